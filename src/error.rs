@@ -1,0 +1,109 @@
+//! Errors and the exit codes the CLI maps them to.
+//!
+//! Exit codes are a contract (issue #2): 0 path found, 2 bad input, 3 no path.
+
+use std::path::PathBuf;
+
+/// Where in an input file a problem was found.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    pub line: usize,
+    pub column: usize,
+}
+
+/// Everything that can go wrong in antnav's library.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The input (a world file, a flag value) is wrong. The message names the file, the
+    /// obstacle and the field, with a line and column where the format has them.
+    #[error("{}", display_input(file, location, what))]
+    Input {
+        file: Option<PathBuf>,
+        location: Option<Location>,
+        what: String,
+    },
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+fn display_input(file: &Option<PathBuf>, location: &Option<Location>, what: &str) -> String {
+    match (file, location) {
+        (Some(f), Some(l)) => format!("{}:{}:{}: {what}", f.display(), l.line, l.column),
+        (Some(f), None) => format!("{}: {what}", f.display()),
+        (None, Some(l)) => format!("line {}, column {}: {what}", l.line, l.column),
+        (None, None) => what.to_string(),
+    }
+}
+
+impl Error {
+    /// A bad-input error with no file attached (flags, programmatic worlds).
+    pub fn input(what: impl Into<String>) -> Self {
+        Error::Input {
+            file: None,
+            location: None,
+            what: what.into(),
+        }
+    }
+
+    /// Attach the file name to an input error that has none yet.
+    pub fn in_file(self, path: impl Into<PathBuf>) -> Self {
+        match self {
+            Error::Input {
+                file: None,
+                location,
+                what,
+            } => Error::Input {
+                file: Some(path.into()),
+                location,
+                what,
+            },
+            other => other,
+        }
+    }
+
+    /// The process exit code for this error (2: bad input or unreadable file).
+    pub fn exit_code(&self) -> i32 {
+        2
+    }
+}
+
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Line and column (both 1-based, column in characters) of a byte offset in `src`.
+pub fn location_of(src: &str, offset: usize) -> Location {
+    let offset = offset.min(src.len());
+    let before = &src[..offset];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map(|i| i + 1).unwrap_or(0);
+    let column = before[line_start..].chars().count() + 1;
+    Location { line, column }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn location_counts_lines_and_columns() {
+        let src = "a = 1\nbb = 2\n";
+        assert_eq!(location_of(src, 0), Location { line: 1, column: 1 });
+        assert_eq!(location_of(src, 6), Location { line: 2, column: 1 });
+        assert_eq!(location_of(src, 9), Location { line: 2, column: 4 });
+    }
+
+    #[test]
+    fn input_error_names_file_and_position() {
+        let e = Error::Input {
+            file: Some("w.toml".into()),
+            location: Some(Location { line: 3, column: 7 }),
+            what: "cell: must be > 0".into(),
+        };
+        assert_eq!(e.to_string(), "w.toml:3:7: cell: must be > 0");
+        assert_eq!(e.exit_code(), 2);
+    }
+}

@@ -1,0 +1,287 @@
+//! The safety-inflated occupancy grid (paper §3.1), rasterised from the world's colliders.
+//!
+//! Cell (i, j) covers `[i·cell, (i+1)·cell] x [j·cell, (j+1)·cell]` (column i along x, row j
+//! along y, y up). It is blocked when the robot disc grown by `safety`, centred on the cell
+//! centre, touches an obstacle or the border: the paper's "barrier stretched according to
+//! security and the size of robot".
+//!
+//! Like Nav2's inflation layer, the grid keeps more than a bit per cell: the exact (parry)
+//! clearance of each cell centre, capped at [`Grid::cap`]. Blocked means clearance <=
+//! inflation. The clearance also lets the planner certify many line-of-sight tests without a
+//! shape cast (see [`crate::planner::los`]).
+
+use rayon::prelude::*;
+
+use crate::math::Vec2;
+use crate::world::World;
+use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
+
+/// Side of the square blocks of cells that share one broad-phase query.
+const BLOCK: usize = 8;
+
+/// Index of a cell, `j * cols + i`.
+pub type CellId = usize;
+
+#[derive(Debug, Clone)]
+pub struct Grid {
+    pub cols: usize,
+    pub rows: usize,
+    pub cell: f32,
+    /// Radius + safety of the robot the grid was inflated for.
+    pub inflation: f32,
+    /// Clearances are exact up to this distance and clamped to it beyond.
+    pub cap: f32,
+    clearance: Vec<f32>,
+    blocked: Vec<bool>,
+}
+
+impl Grid {
+    /// Rasterise the world's colliders. Each block of 8 x 8 cells asks rapier's BVH once for
+    /// the colliders near it, then measures each cell centre against those alone; blocks
+    /// run in parallel.
+    pub fn from_world(world: &World) -> Grid {
+        let spec = &world.spec;
+        let cell = spec.cell;
+        let cols = (spec.width / cell).ceil().max(1.0) as usize;
+        let rows = (spec.height / cell).ceil().max(1.0) as usize;
+        let inflation = world.inflation();
+        let cap = inflation + 8.0 * cell;
+        let bcols = cols.div_ceil(BLOCK);
+        let brows = rows.div_ceil(BLOCK);
+        let mut clearance = vec![cap; cols * rows];
+        // One band of block rows per task: each band owns a disjoint slice of rows.
+        clearance
+            .par_chunks_mut(cols * BLOCK)
+            .enumerate()
+            .for_each(|(bj, band)| {
+                let q = world.query();
+                let mut near = Vec::new();
+                let band_rows = band.len() / cols;
+                for bi in 0..bcols {
+                    let (i0, j0) = (bi * BLOCK, bj * BLOCK);
+                    let i1 = (i0 + BLOCK).min(cols);
+                    let j1 = (j0 + band_rows).min(rows);
+                    let lo = Vec2::new((i0 as f32 + 0.5) * cell, (j0 as f32 + 0.5) * cell);
+                    let hi = Vec2::new((i1 as f32 - 0.5) * cell, (j1 as f32 - 0.5) * cell);
+                    near.clear();
+                    near.extend(
+                        q.intersect_aabb_conservative(Aabb::new(lo, hi).loosened(cap))
+                            .map(|(_, co)| (*co.position(), co.shape())),
+                    );
+                    if near.is_empty() {
+                        continue;
+                    }
+                    for j in j0..j1 {
+                        for i in i0..i1 {
+                            let p = Vec2::new((i as f32 + 0.5) * cell, (j as f32 + 0.5) * cell);
+                            let mut d = cap;
+                            for (pose, shape) in &near {
+                                d = d.min(shape.distance_to_point(pose, p, true));
+                                if d <= 0.0 {
+                                    break;
+                                }
+                            }
+                            band[(j - j0) * cols + i] = d.max(0.0);
+                        }
+                    }
+                }
+            });
+        let _ = brows;
+        let blocked = clearance.iter().map(|&c| c <= inflation).collect();
+        Grid {
+            cols,
+            rows,
+            cell,
+            inflation,
+            cap,
+            clearance,
+            blocked,
+        }
+    }
+
+    /// A grid from explicit blocked flags (row-major, row 0 at the bottom), for tests and
+    /// imported maps. Free cells get clearance 0 above the inflation, so that nothing is
+    /// certified from it.
+    pub fn from_blocked(cols: usize, rows: usize, cell: f32, blocked: Vec<bool>) -> Grid {
+        assert_eq!(blocked.len(), cols * rows);
+        Grid {
+            cols,
+            rows,
+            cell,
+            inflation: 0.0,
+            cap: 0.0,
+            clearance: blocked.iter().map(|_| 0.0).collect(),
+            blocked,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.cols * self.rows
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    #[inline]
+    pub fn id(&self, i: usize, j: usize) -> CellId {
+        j * self.cols + i
+    }
+
+    #[inline]
+    pub fn coords(&self, id: CellId) -> (usize, usize) {
+        (id % self.cols, id / self.cols)
+    }
+
+    /// The cell (i, j) offset by (di, dj), if it is on the grid.
+    #[inline]
+    pub fn offset(&self, id: CellId, di: i32, dj: i32) -> Option<CellId> {
+        let (i, j) = self.coords(id);
+        let (ni, nj) = (i as i64 + di as i64, j as i64 + dj as i64);
+        if ni < 0 || nj < 0 || ni >= self.cols as i64 || nj >= self.rows as i64 {
+            None
+        } else {
+            Some(self.id(ni as usize, nj as usize))
+        }
+    }
+
+    /// The cell containing `p`, if `p` is on the grid.
+    pub fn cell_of(&self, p: Vec2) -> Option<CellId> {
+        let i = (p.x / self.cell).floor();
+        let j = (p.y / self.cell).floor();
+        if !(i >= 0.0 && j >= 0.0) {
+            return None;
+        }
+        // A point on the far border belongs to the last cell.
+        let i = (i as usize).min(self.cols - 1);
+        let j = (j as usize).min(self.rows - 1);
+        if p.x > self.cols as f32 * self.cell || p.y > self.rows as f32 * self.cell {
+            return None;
+        }
+        Some(self.id(i, j))
+    }
+
+    #[inline]
+    pub fn center(&self, id: CellId) -> Vec2 {
+        let (i, j) = self.coords(id);
+        Vec2::new((i as f32 + 0.5) * self.cell, (j as f32 + 0.5) * self.cell)
+    }
+
+    #[inline]
+    pub fn is_blocked(&self, id: CellId) -> bool {
+        self.blocked[id]
+    }
+
+    #[inline]
+    pub fn is_free(&self, id: CellId) -> bool {
+        !self.blocked[id]
+    }
+
+    /// Exact clearance of the cell centre, clamped to [`Grid::cap`].
+    #[inline]
+    pub fn clearance(&self, id: CellId) -> f32 {
+        self.clearance[id]
+    }
+
+    pub fn blocked_count(&self) -> usize {
+        self.blocked.iter().filter(|&&b| b).count()
+    }
+
+    pub fn blocked_fraction(&self) -> f64 {
+        self.blocked_count() as f64 / self.len().max(1) as f64
+    }
+
+    /// The blocked flags, row-major.
+    pub fn blocked(&self) -> &[bool] {
+        &self.blocked
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::{Obstacle, RobotSpec, Shape, WorldSpec};
+
+    fn world(obstacles: Vec<Obstacle>, radius: f32, safety: f32) -> World {
+        World::new(WorldSpec {
+            name: "g".into(),
+            description: None,
+            width: 40.0,
+            height: 20.0,
+            cell: 1.0,
+            start: Vec2::new(2.0, 10.0),
+            goal: Vec2::new(38.0, 10.0),
+            robot: RobotSpec {
+                radius,
+                safety,
+                ..Default::default()
+            },
+            obstacles,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn point_robot_blocks_only_cells_whose_centre_touches() {
+        // A rectangle covering x in [10, 20], y in [5, 15]; with a point robot exactly the
+        // cells with centres inside (or on) it are blocked, plus none at the border (the
+        // border slabs start at 0, the first centre is at 0.5).
+        let w = world(
+            vec![Obstacle {
+                name: None,
+                shape: Shape::Rectangle {
+                    center: Vec2::new(15.0, 10.0),
+                    size: Vec2::new(10.0, 10.0),
+                    angle_deg: 0.0,
+                },
+            }],
+            0.0,
+            0.0,
+        );
+        let g = Grid::from_world(&w);
+        assert_eq!((g.cols, g.rows), (40, 20));
+        assert_eq!(g.blocked_count(), 100);
+        assert!(g.is_blocked(g.id(10, 5)));
+        assert!(g.is_free(g.id(9, 5)));
+        assert!(g.is_free(g.id(20, 5)));
+    }
+
+    #[test]
+    fn inflation_grows_a_circle_and_the_border() {
+        // Circle of radius 4 at (20, 10), robot radius 1.5 + safety 0.5: blocked where the
+        // centre is within 6 of the circle centre, or within 2 of the border.
+        let w = world(
+            vec![Obstacle {
+                name: None,
+                shape: Shape::Circle {
+                    center: Vec2::new(20.0, 10.0),
+                    radius: 4.0,
+                },
+            }],
+            1.5,
+            0.5,
+        );
+        let g = Grid::from_world(&w);
+        for id in 0..g.len() {
+            let c = g.center(id);
+            let near_circle = c.distance(Vec2::new(20.0, 10.0)) <= 6.0 + 1e-4;
+            let near_border = c.x <= 2.0 || c.y <= 2.0 || c.x >= 38.0 || c.y >= 18.0;
+            assert_eq!(g.is_blocked(id), near_circle || near_border, "cell {c:?}");
+        }
+        // Exact clearance of a free centre.
+        let id = g.id(10, 10);
+        assert!((g.clearance(id) - (9.5f32.hypot(0.5) - 4.0)).abs() < 1e-3);
+        assert!(g.blocked_fraction() > 0.2 && g.blocked_fraction() < 0.6);
+    }
+
+    #[test]
+    fn cell_of_and_center_agree() {
+        let w = world(vec![], 0.0, 0.0);
+        let g = Grid::from_world(&w);
+        let id = g.cell_of(Vec2::new(3.7, 12.2)).unwrap();
+        assert_eq!(g.coords(id), (3, 12));
+        assert_eq!(g.center(id), Vec2::new(3.5, 12.5));
+        assert_eq!(g.cell_of(Vec2::new(40.0, 20.0)), Some(g.id(39, 19)));
+        assert_eq!(g.cell_of(Vec2::new(-0.1, 3.0)), None);
+    }
+}

@@ -1,0 +1,20 @@
+//! antnav: a headless mobile-robot simulator with a hybrid ant-colony (HACO) global planner.
+//!
+//! Data flows one way, one module per stage:
+//!
+//! ```text
+//! world file -> World (rapier colliders) -> Grid (inflated) -> Planner (HACO, baselines)
+//!            -> Path -> Simulation -> Report
+//! ```
+
+pub mod error;
+pub mod grid;
+pub mod math;
+pub mod path;
+pub mod planner;
+pub mod world;
+
+pub use error::{Error, Result};
+pub use grid::Grid;
+pub use path::Path;
+pub use world::World;

@@ -1,0 +1,3 @@
+//! The one math type of the project: rapier's glam vectors and poses (f32).
+
+pub use rapier2d::math::{Pose as Pose2, Real, Vector as Vec2};

@@ -1,0 +1,162 @@
+//! Adjusting a path (paper §3.5, Fig. 5).
+//!
+//! "First find point Q from point S so that the line between S and the point next Q crosses
+//! the barrier while the line between Q and S does not cross the barrier, then connect Q and
+//! S, and find the point D which is nearest to barrier on QS. The line SD is the part of
+//! final path. Lastly let S = D, find the next D until S = G."
+//!
+//! Reading: "the barrier" is the one the line from S to the point after Q meets; D is the
+//! point of segment SQ nearest to where that line first touches it (the contact point of the
+//! exact sweep, projected onto SQ). D hugs the corner the path bends round, which is what
+//! makes SDG shorter than SQG. When D would sit (almost) on S, D = Q, so the walk always
+//! advances. Every segment is tested by the exact line of sight, so the adjusted path is
+//! safe by construction. A path whose raw step from one point to the next is itself not
+//! clear under the exact test is refused (`None`): the grid let it through a gap the disc
+//! does not fit.
+
+use crate::math::Vec2;
+use crate::planner::los::LineOfSight;
+
+/// Shorten the polyline `pts` (first = S, last = G) by line-of-sight steps.
+pub fn adjust(los: &LineOfSight, pts: &[Vec2], min_progress: f32) -> Option<Vec<Vec2>> {
+    let n = pts.len();
+    if n < 2 {
+        return Some(pts.to_vec());
+    }
+    let mut out = vec![pts[0]];
+    let mut s = pts[0];
+    // Invariant: s sees pts[k].
+    let mut k = 0usize;
+    loop {
+        if k + 1 == n {
+            if out.last() != Some(&pts[k]) {
+                out.push(pts[k]);
+            }
+            return Some(out);
+        }
+        // The goal is usually in view long before the walk gets there.
+        if los.clear(s, pts[n - 1]) {
+            out.push(pts[n - 1]);
+            return Some(out);
+        }
+        let mut blocker = None;
+        while k + 1 < n {
+            match los.hit(s, pts[k + 1]) {
+                None => k += 1,
+                Some(h) => {
+                    blocker = Some(h);
+                    break;
+                }
+            }
+        }
+        let Some(h) = blocker else {
+            // Reached the last point.
+            continue;
+        };
+        let q = pts[k];
+        if s.distance(q) <= 1e-6 {
+            // Not even the next raw point is in sight: the grid path squeezes past an
+            // obstacle the exact disc touches.
+            return None;
+        }
+        let sq = q - s;
+        let t = ((h - s).dot(sq) / sq.length_squared()).clamp(0.0, 1.0);
+        let mut d = s + sq * t;
+        if d.distance(s) < min_progress {
+            d = q;
+        }
+        out.push(d);
+        s = d;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Grid;
+    use crate::path::polyline_length;
+    use crate::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
+
+    #[test]
+    fn a_staircase_round_a_box_becomes_two_segments_hugging_its_corner() {
+        // A box x in [40, 60], y in [0, 30] rising from the floor; go from (10, 10) to
+        // (90, 10) over it along a snaky staircase. Point robot, so the taut path touches the
+        // corners (40, 30) and (60, 30).
+        let w = World::new(WorldSpec {
+            name: "adj".into(),
+            description: None,
+            width: 100.0,
+            height: 60.0,
+            cell: 1.0,
+            start: Vec2::new(10.0, 10.0),
+            goal: Vec2::new(90.0, 10.0),
+            robot: RobotSpec {
+                radius: 0.5,
+                safety: 0.0,
+                ..Default::default()
+            },
+            obstacles: vec![Obstacle {
+                name: None,
+                shape: Shape::Rectangle {
+                    center: Vec2::new(50.0, 15.0),
+                    size: Vec2::new(20.0, 30.0),
+                    angle_deg: 0.0,
+                },
+            }],
+        })
+        .unwrap();
+        let g = Grid::from_world(&w);
+        let los = LineOfSight::new(&w, &g);
+        // Raw walk: up the left side in a zig-zag, across the top, down the right side.
+        let mut pts = vec![Vec2::new(10.0, 10.0)];
+        for k in 0..12 {
+            pts.push(Vec2::new(20.0 + (k % 2) as f32 * 5.0, 12.0 + 2.0 * k as f32));
+        }
+        for k in 0..9 {
+            pts.push(Vec2::new(30.0 + 5.0 * k as f32, 40.0 + (k % 2) as f32 * 3.0));
+        }
+        pts.push(Vec2::new(80.0, 30.0));
+        pts.push(Vec2::new(90.0, 10.0));
+        let raw = polyline_length(&pts);
+        let out = adjust(&los, &pts, 0.5).expect("valid");
+        let len = polyline_length(&out);
+        assert!(len < raw * 0.8, "{len} vs {raw}");
+        // Every segment clears the box exactly.
+        for s in out.windows(2) {
+            assert!(w.segment_clear(s[0], s[1], 0.5));
+        }
+        // The optimum wraps the box grown by 0.5: (10,10) -> (39.5,30.5) -> (60.5,30.5) ->
+        // (90,10), about 92.8.
+        let best = 2.0 * 29.5f32.hypot(20.5) + 21.0;
+        assert!(len < best * 1.08, "{len} vs optimum about {best}");
+        assert_eq!(out.first(), pts.first());
+        assert_eq!(out.last(), pts.last());
+    }
+
+    #[test]
+    fn a_raw_step_through_an_obstacle_is_refused() {
+        let w = World::new(WorldSpec {
+            name: "adj".into(),
+            description: None,
+            width: 100.0,
+            height: 60.0,
+            cell: 1.0,
+            start: Vec2::new(10.0, 30.0),
+            goal: Vec2::new(90.0, 30.0),
+            robot: RobotSpec::default(),
+            obstacles: vec![Obstacle {
+                name: None,
+                shape: Shape::Rectangle {
+                    center: Vec2::new(50.0, 30.0),
+                    size: Vec2::new(2.0, 70.0),
+                    angle_deg: 0.0,
+                },
+            }],
+        })
+        .unwrap();
+        let g = Grid::from_world(&w);
+        let los = LineOfSight::new(&w, &g);
+        let pts = [Vec2::new(10.0, 30.0), Vec2::new(45.0, 30.0), Vec2::new(55.0, 30.0), Vec2::new(90.0, 30.0)];
+        assert_eq!(adjust(&los, &pts, 0.5), None);
+    }
+}

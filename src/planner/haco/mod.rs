@@ -1,0 +1,596 @@
+//! HACO: the hybrid ant colony of the paper (§3.2-3.9, §4), with PPACO and MPPACO as its two
+//! pure cases.
+//!
+//! Each iteration (§3.9, Steps 3-7): every ant starts at its own point of the neighbouring
+//! area (path0), walks cell by cell (path1, [`Colony::walk`]) until it enters the smell area,
+//! goes straight to the goal (path2), and is adjusted ([`adjust`]). Invalid ants (Definition 1)
+//! are dropped. The valid ones deposit P / L_k on the (cell, direction) pairs they left by, all
+//! pheromone evaporates by ρ, and the best adjusted path is kept.
+//!
+//! PPACO ants choose by pheromone, MPPACO ants (the modified Step 4 of §4) choose at random;
+//! HACO mixes K random ants into N.
+
+pub mod adjust;
+pub mod neighbourhood;
+pub mod pheromone;
+
+use std::time::Instant;
+
+use rand::{RngExt, SeedableRng};
+use rand::rngs::ChaCha8Rng;
+use serde::Serialize;
+
+use crate::grid::CellId;
+use crate::math::Vec2;
+use crate::path::polyline_length;
+use crate::planner::Problem;
+use crate::planner::moves::{self, Moves};
+pub use neighbourhood::{AreaShape, NeighbouringArea};
+pub use pheromone::Pheromone;
+
+/// Which colony (paper §3.9 and §4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Algo {
+    /// Pheromone ants and random ants mixed (`--random-ants K` of `--ants N`).
+    Haco,
+    /// Every ant follows pheromone.
+    Ppaco,
+    /// Every ant chooses at random (Step 4 modified).
+    Mppaco,
+}
+
+/// How a pheromone ant turns the probabilities of eq. (1) into a choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum ChoiceRule {
+    /// §3.6: at random when the probabilities are equal, else the most probable direction
+    /// (ties among the most probable broken at random).
+    Paper,
+    /// Sample a direction with the probabilities of eq. (1).
+    Roulette,
+}
+
+/// η of eq. (1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Heuristic {
+    /// η = 1, which gives eq. (2): the paper's setting.
+    None,
+    /// η = 1 / (1 + detour/cell), where detour is how much the step lengthens the shortest
+    /// grid route to the goal (from the distance field): 0 for a step on such a route.
+    DistanceField,
+}
+
+/// Colony settings. `HacoConfig::default()` is antnav's measured default, `paper()` the
+/// paper's own.
+#[derive(Debug, Clone, Serialize)]
+pub struct HacoConfig {
+    pub algo: Algo,
+    /// N_ant.
+    pub ants: usize,
+    /// Random (MPPACO) ants among them, for HACO.
+    pub random_ants: usize,
+    pub iterations: usize,
+    /// Wall-clock budget in seconds; the colony stops after the iteration that exceeds it.
+    pub time_limit: Option<f64>,
+    pub seed: u64,
+    pub moves: Moves,
+    pub choice: ChoiceRule,
+    /// α and β of eq. (1).
+    pub alpha: f32,
+    pub beta: f32,
+    /// η for the forward moves (the paper: none). all8 always uses the distance field.
+    pub heuristic: Heuristic,
+    /// ρ of eq. (3): the pheromone left after evaporation.
+    pub rho: f32,
+    /// Initial τ.
+    pub tau0: f32,
+    /// P of eq. (5); `None` = the straight distance from start to goal, so that deposits
+    /// are of order one whatever the world's units.
+    pub deposit: Option<f32>,
+    pub area: AreaShape,
+    /// Opening angle of the neighbouring area, degrees.
+    pub opening_deg: f32,
+    /// Definition 1 (4): the longest walk, in cells. `None`: 4 x (cols + rows), or three times
+    /// the grid distance to the goal if that is more.
+    pub max_steps: Option<usize>,
+    /// With `moves = auto`: forward iterations without a single valid ant before switching
+    /// to all8.
+    pub probe_iterations: usize,
+}
+
+impl Default for HacoConfig {
+    fn default() -> Self {
+        HacoConfig {
+            algo: Algo::Haco,
+            ants: 20,
+            random_ants: 10,
+            iterations: 40,
+            time_limit: None,
+            seed: 1,
+            moves: Moves::Auto,
+            choice: ChoiceRule::Paper,
+            alpha: 1.0,
+            beta: 2.0,
+            heuristic: Heuristic::None,
+            rho: 0.9,
+            tau0: 1.0,
+            deposit: None,
+            area: AreaShape::Sector,
+            opening_deg: 140.0,
+            max_steps: None,
+            probe_iterations: 3,
+        }
+    }
+}
+
+impl HacoConfig {
+    /// Exactly the paper's settings (§3.6, §3.8, §4): forward3, its choice rule, η = 1,
+    /// ρ = 0.9, 10 ants of which 5 random, 40 iterations, ants on a side of a 140° triangle.
+    pub fn paper() -> Self {
+        HacoConfig {
+            algo: Algo::Haco,
+            ants: 10,
+            random_ants: 5,
+            iterations: 40,
+            moves: Moves::Forward3,
+            choice: ChoiceRule::Paper,
+            alpha: 1.0,
+            beta: 1.0,
+            heuristic: Heuristic::None,
+            rho: 0.9,
+            tau0: 1.0,
+            area: AreaShape::Triangle,
+            opening_deg: 140.0,
+            ..HacoConfig::default()
+        }
+    }
+
+    /// How many of the ants choose at random.
+    pub fn random_count(&self) -> usize {
+        match self.algo {
+            Algo::Haco => self.random_ants.min(self.ants),
+            Algo::Ppaco => 0,
+            Algo::Mppaco => self.ants,
+        }
+    }
+}
+
+/// Why an ant's walk ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WalkEnd {
+    /// Entered the smell area at this cell: a valid path (Definition 2).
+    Smell(CellId),
+    /// Every candidate cell blocked, off the map or already visited (Definition 1, 2-3).
+    DeadEnd,
+    /// Longer than the maximum (Definition 1, 4).
+    TooLong,
+    /// Valid walk, but the adjusting step found a raw step the exact disc does not clear.
+    Unsafe,
+}
+
+/// One ant's walk: path1 as cells, with the pheromone slot it left each cell by.
+#[derive(Debug, Clone)]
+pub struct Walk {
+    pub ant: usize,
+    pub random: bool,
+    pub cells: Vec<CellId>,
+    pub slots: Vec<u8>,
+    pub end: WalkEnd,
+    /// The adjusted path and its length, for a valid ant.
+    pub adjusted: Option<(Vec<Vec2>, f32)>,
+}
+
+/// One line of the convergence record.
+#[derive(Debug, Clone, Serialize)]
+pub struct IterationStats {
+    pub iteration: usize,
+    /// Best adjusted length so far (null before the first valid ant).
+    pub best_length: Option<f32>,
+    /// This iteration's best.
+    pub iteration_best: Option<f32>,
+    pub valid_ants: usize,
+    pub moves: Moves,
+}
+
+/// What a colony run produced.
+#[derive(Debug, Clone)]
+pub struct ColonyOutcome {
+    pub best: Option<(Vec<Vec2>, f32)>,
+    /// The best ant's raw walk (path0 + path1 + path2 before adjusting).
+    pub best_walk: Option<Walk>,
+    pub stats: Vec<IterationStats>,
+    /// Every ant's walk in the final iteration (for pictures).
+    pub last_walks: Vec<Walk>,
+    pub moves_used: Moves,
+    pub fell_back_to_all8: bool,
+    pub area: NeighbouringArea,
+    pub elapsed_ms: f64,
+}
+
+/// The colony: pheromone, the random source and the scratch space of its ants.
+pub struct Colony<'p, 'a> {
+    pub problem: &'p Problem<'a>,
+    pub config: HacoConfig,
+    pub pheromone: Pheromone,
+    rng: ChaCha8Rng,
+    moves: Moves,
+    /// Tabu list as stamps: cell c is tabu for the current ant iff `tabu[c] == stamp`.
+    tabu: Vec<u32>,
+    stamp: u32,
+    /// Exact verdict on a smell cell's path2: 0 unknown, 1 clear, 2 blocked.
+    smell_verdict: Vec<u8>,
+    max_steps: usize,
+    deposit: f64,
+}
+
+impl<'p, 'a> Colony<'p, 'a> {
+    pub fn new(problem: &'p Problem<'a>, config: HacoConfig) -> Self {
+        let moves = match config.moves {
+            Moves::Auto => Moves::Forward3,
+            m => m,
+        };
+        let g = problem.grid;
+        let to_goal = problem.field.get(problem.start_cell);
+        let mut default_steps = 4 * (g.cols + g.rows);
+        if to_goal.is_finite() {
+            default_steps = default_steps.max((3.0 * to_goal / g.cell) as usize);
+        }
+        let max_steps = config.max_steps.unwrap_or(default_steps);
+        let deposit = config
+            .deposit
+            .map(|p| p as f64)
+            .unwrap_or_else(|| problem.start.distance(problem.goal).max(g.cell) as f64);
+        Colony {
+            problem,
+            pheromone: Pheromone::new(g.len(), moves.slots(), config.tau0),
+            rng: ChaCha8Rng::seed_from_u64(config.seed),
+            moves,
+            tabu: vec![0; g.len()],
+            stamp: 0,
+            smell_verdict: vec![0; g.len()],
+            max_steps,
+            deposit,
+            config,
+        }
+    }
+
+    /// Run the iterations (§3.9: repeat Steps 3-7 until the iteration count or the time
+    /// limit) and keep the best path.
+    pub fn run(&mut self) -> ColonyOutcome {
+        let t0 = Instant::now();
+        let area = NeighbouringArea::build(
+            self.problem,
+            self.config.area,
+            self.config.opening_deg,
+            self.config.ants.max(1),
+        );
+        let mut best: Option<(Vec<Vec2>, f32)> = None;
+        let mut best_walk = None;
+        let mut stats = Vec::new();
+        let mut last_walks = Vec::new();
+        let mut fell_back = false;
+        let mut iteration = 0;
+        let mut left = self.config.iterations;
+        while left > 0 {
+            left -= 1;
+            iteration += 1;
+            let walks = self.iterate(&area);
+            let valid: Vec<&Walk> = walks.iter().filter(|w| w.adjusted.is_some()).collect();
+            let it_best = valid
+                .iter()
+                .min_by(|a, b| a.adjusted.as_ref().unwrap().1.total_cmp(&b.adjusted.as_ref().unwrap().1))
+                .copied();
+            if let Some(w) = it_best {
+                let (pts, len) = w.adjusted.clone().unwrap();
+                if best.as_ref().is_none_or(|(_, b)| len < *b) {
+                    best = Some((pts, len));
+                    best_walk = Some(w.clone());
+                }
+            }
+            stats.push(IterationStats {
+                iteration,
+                best_length: best.as_ref().map(|b| b.1),
+                iteration_best: it_best.map(|w| w.adjusted.as_ref().unwrap().1),
+                valid_ants: valid.len(),
+                moves: self.moves,
+            });
+            last_walks = walks;
+            // Beyond the paper: forward-only ants die in dead angles. Under `auto`, give all8
+            // ants the full budget once forward ants have shown they find nothing.
+            if self.config.moves == Moves::Auto
+                && self.moves != Moves::All8
+                && best.is_none()
+                && iteration >= self.config.probe_iterations
+            {
+                self.moves = Moves::All8;
+                self.pheromone = Pheromone::new(self.problem.grid.len(), 8, self.config.tau0);
+                fell_back = true;
+                left = self.config.iterations;
+            }
+            if let Some(limit) = self.config.time_limit
+                && t0.elapsed().as_secs_f64() >= limit
+            {
+                break;
+            }
+        }
+        ColonyOutcome {
+            best,
+            best_walk,
+            stats,
+            last_walks,
+            moves_used: self.moves,
+            fell_back_to_all8: fell_back,
+            area,
+            elapsed_ms: t0.elapsed().as_secs_f64() * 1e3,
+        }
+    }
+
+    /// One iteration: walk every ant, adjust the valid ones, update the pheromone.
+    pub fn iterate(&mut self, area: &NeighbouringArea) -> Vec<Walk> {
+        let n = self.config.ants.max(1);
+        let random = self.config.random_count();
+        let mut walks = Vec::with_capacity(n);
+        for k in 0..n {
+            // The last K ants are the random ones.
+            let is_random = k >= n - random;
+            let mut w = self.walk(k, area.cells[k], is_random);
+            if let WalkEnd::Smell(_) = w.end {
+                let raw = self.raw_polyline(&w, area);
+                match adjust::adjust(&self.problem.los, &raw, 0.5 * self.problem.grid.cell) {
+                    Some(pts) => {
+                        let len = polyline_length(&pts);
+                        w.adjusted = Some((pts, len));
+                    }
+                    None => w.end = WalkEnd::Unsafe,
+                }
+            }
+            walks.push(w);
+        }
+        // Eq. (3): τ ← ρτ + Δτ, Δτ from eqs. (4)-(5) over the valid ants only.
+        self.pheromone.evaporate(self.config.rho);
+        for w in &walks {
+            if let Some((_, len)) = &w.adjusted {
+                let amount = self.deposit / (*len as f64).max(1e-6);
+                for (c, s) in w.cells.iter().zip(&w.slots) {
+                    self.pheromone.deposit(*c, *s as usize, amount);
+                }
+            }
+        }
+        walks
+    }
+
+    /// path0 + path1 + path2 as one polyline: start, the walk's cell centres, goal.
+    pub fn raw_polyline(&self, w: &Walk, _area: &NeighbouringArea) -> Vec<Vec2> {
+        let p = self.problem;
+        let mut pts = Vec::with_capacity(w.cells.len() + 2);
+        pts.push(p.start);
+        pts.extend(w.cells.iter().map(|&c| p.grid.center(c)));
+        pts.push(p.goal);
+        pts.dedup();
+        pts
+    }
+
+    /// Step 4 repeated: one ant walks from `from` until it smells the food or dies.
+    pub fn walk(&mut self, ant: usize, from: CellId, random: bool) -> Walk {
+        let p = self.problem;
+        let g = p.grid;
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.tabu.fill(0);
+            self.stamp = 1;
+        }
+        let stamp = self.stamp;
+        let mut cells = vec![from];
+        let mut slots = Vec::new();
+        self.tabu[from] = stamp;
+        let mut here = from;
+        let end = loop {
+            if p.smell.contains(here) && self.smells(here) {
+                break WalkEnd::Smell(here);
+            }
+            if cells.len() > self.max_steps {
+                break WalkEnd::TooLong;
+            }
+            let (dirs, nd) = moves::directions(self.moves, g, here, p.goal);
+            // J_k(i): the directions whose cell is on the map, free and not tabu.
+            let mut cand: [(u8, CellId, f64); 8] = [(0, 0, 0.0); 8];
+            let mut nc = 0;
+            for &(slot, dir) in &dirs[..nd] {
+                if let Some(next) = moves::step(g, here, dir as usize)
+                    && self.tabu[next] != stamp
+                {
+                    let w = if random {
+                        1.0
+                    } else {
+                        self.weight(here, slot as usize, dir as usize, next)
+                    };
+                    cand[nc] = (slot, next, w);
+                    nc += 1;
+                }
+            }
+            if nc == 0 {
+                break WalkEnd::DeadEnd;
+            }
+            let pick = if random {
+                self.rng.random_range(0..nc)
+            } else {
+                self.choose(&cand[..nc])
+            };
+            let (slot, next, _) = cand[pick];
+            slots.push(slot);
+            cells.push(next);
+            self.tabu[next] = stamp;
+            here = next;
+        };
+        Walk {
+            ant,
+            random,
+            cells,
+            slots,
+            end,
+            adjusted: None,
+        }
+    }
+
+    /// The numerator of eq. (1): τ^α · η^β.
+    fn weight(&self, here: CellId, slot: usize, dir: usize, next: CellId) -> f64 {
+        let tau = self.pheromone.get(here, slot).powf(self.config.alpha as f64);
+        let use_field = self.moves == Moves::All8 || self.config.heuristic == Heuristic::DistanceField;
+        if !use_field {
+            return tau;
+        }
+        let p = self.problem;
+        let (di, dj) = moves::DIRS8[dir];
+        let step = if di != 0 && dj != 0 {
+            p.grid.cell * std::f32::consts::SQRT_2
+        } else {
+            p.grid.cell
+        };
+        let detour = (step + p.field.get(next) - p.field.get(here)).max(0.0) / p.grid.cell;
+        let eta = 1.0 / (1.0 + detour as f64);
+        // all8 needs the heuristic to reach a far goal: at least β = 2 there.
+        let beta = if self.moves == Moves::All8 {
+            self.config.beta.max(2.0)
+        } else {
+            self.config.beta
+        };
+        tau * eta.powf(beta as f64)
+    }
+
+    /// A pheromone ant's choice among candidates with weights (eq. 1).
+    fn choose(&mut self, cand: &[(u8, CellId, f64)]) -> usize {
+        match self.config.choice {
+            ChoiceRule::Paper => {
+                let max = cand.iter().map(|c| c.2).fold(f64::MIN, f64::max);
+                let tol = max.abs() * 1e-6;
+                let mut top = [0usize; 8];
+                let mut nt = 0;
+                for (i, c) in cand.iter().enumerate() {
+                    if c.2 >= max - tol {
+                        top[nt] = i;
+                        nt += 1;
+                    }
+                }
+                // All equal: at random. Otherwise the most probable (ties at random).
+                if nt == 1 { top[0] } else { top[self.rng.random_range(0..nt)] }
+            }
+            ChoiceRule::Roulette => {
+                let total: f64 = cand.iter().map(|c| c.2).sum();
+                if total.is_finite() && total > 0.0 {
+                    let mut x = self.rng.random::<f64>() * total;
+                    for (i, c) in cand.iter().enumerate() {
+                        x -= c.2;
+                        if x <= 0.0 {
+                            return i;
+                        }
+                    }
+                    cand.len() - 1
+                } else {
+                    self.rng.random_range(0..cand.len())
+                }
+            }
+        }
+    }
+
+    /// The exact verdict on a smell cell: is the straight path2 to the goal clear?
+    fn smells(&mut self, cell: CellId) -> bool {
+        match self.smell_verdict[cell] {
+            1 => true,
+            2 => false,
+            _ => {
+                let p = self.problem;
+                let ok = p.los.clear(p.grid.center(cell), p.goal);
+                self.smell_verdict[cell] = if ok { 1 } else { 2 };
+                ok
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Grid;
+    use crate::planner::Problem;
+    use crate::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
+
+    fn wall_world() -> World {
+        World::new(WorldSpec {
+            name: "wall".into(),
+            description: None,
+            width: 120.0,
+            height: 80.0,
+            cell: 2.0,
+            start: Vec2::new(10.0, 40.0),
+            goal: Vec2::new(110.0, 40.0),
+            robot: RobotSpec {
+                radius: 2.0,
+                safety: 1.0,
+                ..Default::default()
+            },
+            obstacles: vec![Obstacle {
+                name: Some("wall".into()),
+                shape: Shape::Rectangle {
+                    center: Vec2::new(60.0, 40.0),
+                    size: Vec2::new(6.0, 50.0),
+                    angle_deg: 0.0,
+                },
+            }],
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn forward3_ants_follow_the_wall_and_find_a_path() {
+        let w = wall_world();
+        let g = Grid::from_world(&w);
+        let p = Problem::new(&w, &g, w.spec.start, w.spec.goal).unwrap();
+        let mut c = Colony::new(&p, HacoConfig::paper());
+        let out = c.run();
+        let (pts, len) = out.best.expect("a path round the wall");
+        assert_eq!(pts[0], w.spec.start);
+        assert_eq!(*pts.last().unwrap(), w.spec.goal);
+        assert!(w.path_hit(&pts, 3.0).is_none());
+        // Round a 50-high wall: at least the taut path over a corner, at most 30% more.
+        let taut = 2.0 * (47.0f32).hypot(28.0);
+        assert!(len >= taut * 0.99 && len < taut * 1.3, "{len} vs {taut}");
+        assert_eq!(out.stats.len(), 40);
+        assert!(!out.fell_back_to_all8);
+    }
+
+    #[test]
+    fn same_seed_same_result_other_seed_other_walks() {
+        let w = wall_world();
+        let g = Grid::from_world(&w);
+        let p = Problem::new(&w, &g, w.spec.start, w.spec.goal).unwrap();
+        let run = |seed| {
+            let mut c = Colony::new(&p, HacoConfig { seed, ..HacoConfig::default() });
+            let o = c.run();
+            (o.best.unwrap(), o.last_walks.iter().map(|w| w.cells.clone()).collect::<Vec<_>>())
+        };
+        assert_eq!(run(7), run(7));
+        assert_ne!(run(7).1, run(8).1);
+    }
+
+    #[test]
+    fn paper_rule_picks_the_strongest_pheromone() {
+        let w = wall_world();
+        let g = Grid::from_world(&w);
+        let p = Problem::new(&w, &g, w.spec.start, w.spec.goal).unwrap();
+        let mut c = Colony::new(&p, HacoConfig::paper());
+        let cand = [(0u8, 0usize, 1.0), (1, 1, 3.0), (2, 2, 1.0)];
+        for _ in 0..20 {
+            assert_eq!(c.choose(&cand), 1);
+        }
+        // All equal: every direction comes up.
+        let eq = [(0u8, 0usize, 1.0), (1, 1, 1.0), (2, 2, 1.0)];
+        let mut seen = [false; 3];
+        for _ in 0..100 {
+            seen[c.choose(&eq)] = true;
+        }
+        assert_eq!(seen, [true; 3]);
+    }
+}

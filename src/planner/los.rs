@@ -1,0 +1,139 @@
+//! Exact line of sight for a disc robot, sped up by a certificate from the grid.
+//!
+//! A segment is clear when the robot disc grown by `safety` (radius = the grid's inflation),
+//! swept along it, touches no collider. The authority is a parry shape cast against the
+//! world. Most segments in open space are proven clear without one: the clearance `c` of a
+//! cell centre is exact, the distance to obstacles is 1-Lipschitz, so every point within
+//! `c - |p - centre| - inflation` of a point `p` is clear too. Walking the segment in such
+//! steps ("sphere tracing") either reaches its end, a proof, or gets stuck near an obstacle,
+//! where the shape cast decides. The answer is always the exact one.
+
+use std::cell::Cell;
+
+use crate::grid::Grid;
+use crate::math::Vec2;
+use crate::world::World;
+
+/// Steps of the certificate before handing over to the shape cast.
+const MAX_TRACE_STEPS: usize = 48;
+
+pub struct LineOfSight<'a> {
+    pub world: &'a World,
+    pub grid: &'a Grid,
+    radius: f32,
+    /// Queries answered, and how many needed a parry shape cast.
+    pub queries: Cell<u64>,
+    pub casts: Cell<u64>,
+}
+
+impl<'a> LineOfSight<'a> {
+    pub fn new(world: &'a World, grid: &'a Grid) -> Self {
+        LineOfSight {
+            world,
+            grid,
+            radius: grid.inflation,
+            queries: Cell::new(0),
+            casts: Cell::new(0),
+        }
+    }
+
+    /// The disc radius tested: robot radius + safety.
+    pub fn radius(&self) -> f32 {
+        self.radius
+    }
+
+    /// Is the segment clear? Exact.
+    pub fn clear(&self, a: Vec2, b: Vec2) -> bool {
+        self.hit(a, b).is_none()
+    }
+
+    /// `None` if the segment is clear, else the point on the obstacle the disc first touches.
+    pub fn hit(&self, a: Vec2, b: Vec2) -> Option<Vec2> {
+        self.queries.set(self.queries.get() + 1);
+        if self.certified(a, b) {
+            return None;
+        }
+        self.casts.set(self.casts.get() + 1);
+        self.world.sweep_hit(a, b, self.radius).map(|(_, p)| p)
+    }
+
+    /// A proof that the segment is clear, from the clearance field alone; `false` means
+    /// "not proven", never "blocked".
+    fn certified(&self, a: Vec2, b: Vec2) -> bool {
+        let g = self.grid;
+        if g.cap <= self.radius {
+            return false;
+        }
+        let len = a.distance(b);
+        let dir = if len > 0.0 { (b - a) / len } else { Vec2::ZERO };
+        let min_step = 0.05 * g.cell;
+        let mut t = 0.0f32;
+        for _ in 0..MAX_TRACE_STEPS {
+            let p = a + dir * t.min(len);
+            let Some(id) = g.cell_of(p) else {
+                return false;
+            };
+            let slack = g.clearance(id) - p.distance(g.center(id)) - self.radius;
+            if slack <= min_step {
+                return false;
+            }
+            // 1% short of the bound, so rounding never turns "clear" into "touching".
+            t += slack * 0.99;
+            if t >= len {
+                return true;
+            }
+        }
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::{Obstacle, RobotSpec, Shape, WorldSpec};
+
+    fn world() -> World {
+        World::new(WorldSpec {
+            name: "los".into(),
+            description: None,
+            width: 100.0,
+            height: 60.0,
+            cell: 1.0,
+            start: Vec2::new(5.0, 30.0),
+            goal: Vec2::new(95.0, 30.0),
+            robot: RobotSpec {
+                radius: 1.0,
+                safety: 0.5,
+                ..Default::default()
+            },
+            obstacles: vec![Obstacle {
+                name: None,
+                shape: Shape::Circle {
+                    center: Vec2::new(50.0, 30.0),
+                    radius: 10.0,
+                },
+            }],
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn certificate_and_cast_agree_with_the_exact_sweep() {
+        let w = world();
+        let g = Grid::from_world(&w);
+        let los = LineOfSight::new(&w, &g);
+        // A fan of segments from the left, some passing, some hitting the circle.
+        for k in 0..60 {
+            let a = Vec2::new(10.0, 5.0 + k as f32 * 0.85);
+            let b = Vec2::new(90.0, 55.0 - k as f32 * 0.85);
+            assert_eq!(los.clear(a, b), w.segment_clear(a, b, 1.5), "{a:?} -> {b:?}");
+        }
+        // Most open-space queries need no shape cast.
+        let before = los.casts.get();
+        assert!(los.clear(Vec2::new(10.0, 5.0), Vec2::new(90.0, 5.0)));
+        assert_eq!(los.casts.get(), before);
+        // A segment through the circle reports the hit on it.
+        let hit = los.hit(Vec2::new(10.0, 30.0), Vec2::new(90.0, 30.0)).unwrap();
+        assert!((hit.x - 40.0).abs() < 0.1);
+    }
+}

@@ -1,0 +1,284 @@
+//! Planners over the inflated grid, with exact line of sight against the world.
+//!
+//! [`Problem`] gathers what every planner needs (the grid cells of start and goal, the smell
+//! area, the distance field, the exact line of sight); [`plan`] runs HACO with its fallbacks
+//! and returns a [`PlanReport`], the object `antnav plan --json` prints.
+
+pub mod astar;
+pub mod distance_field;
+pub mod haco;
+pub mod los;
+pub mod moves;
+pub mod smell;
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::grid::{CellId, Grid};
+use crate::math::Vec2;
+use crate::path::Path;
+use crate::world::World;
+pub use distance_field::DistanceField;
+pub use haco::{Colony, ColonyOutcome, HacoConfig};
+pub use los::LineOfSight;
+pub use moves::Moves;
+pub use smell::SmellArea;
+
+/// A planning query on one world and grid.
+pub struct Problem<'a> {
+    pub world: &'a World,
+    pub grid: &'a Grid,
+    pub los: LineOfSight<'a>,
+    pub start: Vec2,
+    pub goal: Vec2,
+    /// The free cells standing for start and goal: their own cell if free, else the nearest
+    /// free cell in clear sight.
+    pub start_cell: CellId,
+    pub goal_cell: CellId,
+    pub smell: SmellArea,
+    pub field: DistanceField,
+}
+
+/// Why there is no path.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct NoPath(pub String);
+
+impl<'a> Problem<'a> {
+    /// Set up the query; `Err` when no path can exist on this grid.
+    pub fn new(
+        world: &'a World,
+        grid: &'a Grid,
+        start: Vec2,
+        goal: Vec2,
+    ) -> Result<Problem<'a>, NoPath> {
+        let los = LineOfSight::new(world, grid);
+        let start_cell = entry_cell(grid, &los, start).ok_or_else(|| {
+            NoPath(format!(
+                "no free grid cell next to the start is in clear sight of it (cell {})",
+                grid.cell
+            ))
+        })?;
+        let goal_cell = entry_cell(grid, &los, goal).ok_or_else(|| {
+            NoPath(format!(
+                "no free grid cell next to the goal is in clear sight of it (cell {})",
+                grid.cell
+            ))
+        })?;
+        let field = DistanceField::compute(grid, goal_cell);
+        let smell = SmellArea::compute(grid, goal_cell);
+        let p = Problem {
+            world,
+            grid,
+            los,
+            start,
+            goal,
+            start_cell,
+            goal_cell,
+            smell,
+            field,
+        };
+        if !p.field.reachable(start_cell) && !p.los.clear(start, goal) {
+            return Err(NoPath(
+                "the goal cannot be reached from the start: no free grid route joins them"
+                    .to_string(),
+            ));
+        }
+        Ok(p)
+    }
+}
+
+/// The free cell nearest `p` whose centre `p` sees, searched up to 3 cells away.
+fn entry_cell(grid: &Grid, los: &LineOfSight, p: Vec2) -> Option<CellId> {
+    let own = grid.cell_of(p)?;
+    if grid.is_free(own) && los.clear(p, grid.center(own)) {
+        return Some(own);
+    }
+    let mut best: Option<(f32, CellId)> = None;
+    for dj in -3i32..=3 {
+        for di in -3i32..=3 {
+            if let Some(c) = grid.offset(own, di, dj)
+                && grid.is_free(c)
+            {
+                let d = grid.center(c).distance(p);
+                if best.is_none_or(|(bd, _)| d < bd) && los.clear(p, grid.center(c)) {
+                    best = Some((d, c));
+                }
+            }
+        }
+    }
+    best.map(|b| b.1)
+}
+
+/// `grid` in the JSON report.
+#[derive(Debug, Clone, Serialize)]
+pub struct GridReport {
+    pub cols: usize,
+    pub rows: usize,
+    pub cell: f32,
+    pub blocked_fraction: f64,
+    /// Radius + safety the grid was grown by.
+    pub inflation: f32,
+}
+
+impl GridReport {
+    pub fn of(grid: &Grid) -> Self {
+        GridReport {
+            cols: grid.cols,
+            rows: grid.rows,
+            cell: grid.cell,
+            blocked_fraction: grid.blocked_fraction(),
+            inflation: grid.inflation,
+        }
+    }
+}
+
+/// What `antnav plan --json` prints. The keys named in issue #2 are a contract.
+#[derive(Debug, Clone, Serialize)]
+pub struct PlanReport {
+    pub world: String,
+    pub algo: String,
+    pub found: bool,
+    /// Length of the path; null when none was found.
+    pub length: Option<f32>,
+    /// First point exactly the start, last exactly the goal.
+    pub path: Path,
+    /// Wall time of the whole plan (grid + search), ms.
+    pub plan_ms: f64,
+    pub grid_ms: f64,
+    pub search_ms: f64,
+    pub seed: u64,
+    pub start: [f32; 2],
+    pub goal: [f32; 2],
+    /// Moves asked for, and used in the end.
+    pub moves: Moves,
+    pub moves_used: Moves,
+    /// `null`, `"all8"` (forward ants found nothing) or `"astar"` (no ant found a path,
+    /// the exact-edge grid A* did).
+    pub fallback: Option<String>,
+    pub notes: Vec<String>,
+    /// Why no path was found.
+    pub reason: Option<String>,
+    pub ants: usize,
+    pub random_ants: usize,
+    pub iterations: Vec<haco::IterationStats>,
+    pub grid: GridReport,
+    pub smell_cells: usize,
+    pub neighbouring_area: Option<haco::NeighbouringArea>,
+    /// Parry distance from the path to the nearest obstacle or border.
+    pub min_clearance: Option<f32>,
+    /// Line-of-sight tests, and how many needed a parry shape cast.
+    pub los_queries: u64,
+    pub los_casts: u64,
+}
+
+/// Everything a plan produced, for reports and pictures.
+pub struct PlanResult {
+    pub report: PlanReport,
+    pub colony: Option<ColonyOutcome>,
+}
+
+/// Plan with HACO (and its fallbacks) on an already rasterised grid.
+pub fn plan(
+    world: &World,
+    grid: &Grid,
+    start: Vec2,
+    goal: Vec2,
+    config: &HacoConfig,
+    grid_ms: f64,
+) -> PlanResult {
+    let t0 = Instant::now();
+    let mut report = PlanReport {
+        world: world.spec.name.clone(),
+        algo: format!("{:?}", config.algo).to_lowercase(),
+        found: false,
+        length: None,
+        path: Path::default(),
+        plan_ms: 0.0,
+        grid_ms,
+        search_ms: 0.0,
+        seed: config.seed,
+        start: [start.x, start.y],
+        goal: [goal.x, goal.y],
+        moves: config.moves,
+        moves_used: config.moves,
+        fallback: None,
+        notes: Vec::new(),
+        reason: None,
+        ants: config.ants,
+        random_ants: config.random_count(),
+        iterations: Vec::new(),
+        grid: GridReport::of(grid),
+        smell_cells: 0,
+        neighbouring_area: None,
+        min_clearance: None,
+        los_queries: 0,
+        los_casts: 0,
+    };
+    let problem = match Problem::new(world, grid, start, goal) {
+        Ok(p) => p,
+        Err(NoPath(why)) => {
+            report.reason = Some(why);
+            report.search_ms = t0.elapsed().as_secs_f64() * 1e3;
+            report.plan_ms = grid_ms + report.search_ms;
+            return PlanResult {
+                report,
+                colony: None,
+            };
+        }
+    };
+    report.smell_cells = problem.smell.len();
+    let mut colony = Colony::new(&problem, config.clone());
+    let out = colony.run();
+    report.iterations = out.stats.clone();
+    report.moves_used = out.moves_used;
+    report.neighbouring_area = Some(out.area.clone());
+    if out.fell_back_to_all8 {
+        report.fallback = Some("all8".into());
+        report.notes.push(format!(
+            "forward ants found no valid path in {} iterations; switched to all8",
+            config.probe_iterations
+        ));
+    }
+    let mut best = out.best.clone().map(|(p, _)| p);
+    if best.is_none() {
+        // A user must never get "no path" where one exists: the grid A* with exact edges.
+        if let Some(pts) = astar::exact_grid_path(&problem) {
+            best = haco::adjust::adjust(&problem.los, &pts, 0.5 * grid.cell);
+            if best.is_some() {
+                report.fallback = Some("astar".into());
+                report.notes.push(
+                    "no ant found a valid path; the exact-edge grid A* path was adjusted instead"
+                        .into(),
+                );
+            }
+        }
+    }
+    match best {
+        Some(mut pts) => {
+            // Exactly the start and the goal, whatever the grid did.
+            pts[0] = start;
+            *pts.last_mut().unwrap() = goal;
+            let path = Path::new(pts);
+            report.found = true;
+            report.length = Some(path.length());
+            report.min_clearance = Some(world.path_clearance(&path.points));
+            report.path = path;
+        }
+        None => {
+            report.reason = Some(format!(
+                "no path found in {} iterations of {} ants, nor by grid A*",
+                out.stats.len(),
+                config.ants
+            ));
+        }
+    }
+    report.los_queries = problem.los.queries.get();
+    report.los_casts = problem.los.casts.get();
+    report.search_ms = t0.elapsed().as_secs_f64() * 1e3;
+    report.plan_ms = grid_ms + report.search_ms;
+    PlanResult {
+        report,
+        colony: Some(out),
+    }
+}

@@ -1,0 +1,483 @@
+//! The TOML world file: parsing and validation into a [`WorldSpec`].
+//!
+//! The keys are a contract (issue #2). Every problem is reported with the file, the obstacle
+//! (index and name), the field, and the line and column of the offending value.
+
+use std::path::Path;
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use super::{Obstacle, RobotSpec, Shape, WorldSpec};
+use crate::error::{Error, Location, Result, location_of};
+use crate::math::Vec2;
+
+/// Grids above this many cells are refused: at about 48 bytes a cell (clearance, pheromone for
+/// eight directions, distance field, bookkeeping) this is a little over 1 GiB.
+pub const MAX_CELLS: u64 = 25_000_000;
+
+/// Bytes a planning cell costs at most (see [`MAX_CELLS`]).
+pub const BYTES_PER_CELL: u64 = 48;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawWorld {
+    name: Option<String>,
+    description: Option<String>,
+    width: Spanned<f64>,
+    height: Spanned<f64>,
+    cell: Spanned<f64>,
+    start: Spanned<[f64; 2]>,
+    goal: Spanned<[f64; 2]>,
+    robot: Option<RawRobot>,
+    #[serde(default)]
+    obstacles: Vec<Spanned<RawObstacle>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRobot {
+    radius: Option<Spanned<f64>>,
+    safety: Option<Spanned<f64>>,
+    wheel_base: Option<Spanned<f64>>,
+    max_wheel_speed: Option<Spanned<f64>>,
+    max_wheel_accel: Option<Spanned<f64>>,
+    start_heading_deg: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawObstacle {
+    shape: Spanned<String>,
+    name: Option<String>,
+    points: Option<Spanned<Vec<[f64; 2]>>>,
+    center: Option<Spanned<[f64; 2]>>,
+    size: Option<Spanned<[f64; 2]>>,
+    angle_deg: Option<Spanned<f64>>,
+    radius: Option<Spanned<f64>>,
+}
+
+/// Spans of values that can only be checked once the world is built (start and goal against
+/// the grown obstacles), so that those errors can point into the file as well.
+#[derive(Debug, Clone, Default)]
+pub struct SourceSpans {
+    pub start: Option<Location>,
+    pub goal: Option<Location>,
+}
+
+struct Ctx<'a> {
+    src: &'a str,
+    file: Option<&'a Path>,
+}
+
+impl Ctx<'_> {
+    fn err(&self, span: std::ops::Range<usize>, what: impl Into<String>) -> Error {
+        Error::Input {
+            file: self.file.map(Path::to_path_buf),
+            location: Some(location_of(self.src, span.start)),
+            what: what.into(),
+        }
+    }
+
+    fn finite_pos(&self, v: &Spanned<f64>, field: &str) -> Result<f32> {
+        let x = *v.get_ref();
+        if !x.is_finite() || x <= 0.0 {
+            return Err(self.err(
+                v.span(),
+                format!("{field}: must be a finite number > 0, got {x}"),
+            ));
+        }
+        Ok(x as f32)
+    }
+
+    fn finite_nonneg(&self, v: &Spanned<f64>, field: &str) -> Result<f32> {
+        let x = *v.get_ref();
+        if !x.is_finite() || x < 0.0 {
+            return Err(self.err(
+                v.span(),
+                format!("{field}: must be a finite number >= 0, got {x}"),
+            ));
+        }
+        Ok(x as f32)
+    }
+
+    fn point(&self, v: &Spanned<[f64; 2]>, field: &str) -> Result<Vec2> {
+        let [x, y] = *v.get_ref();
+        if !x.is_finite() || !y.is_finite() {
+            return Err(self.err(
+                v.span(),
+                format!("{field}: coordinates must be finite, got [{x}, {y}]"),
+            ));
+        }
+        Ok(Vec2::new(x as f32, y as f32))
+    }
+}
+
+/// Parse and validate a world file's text. `file` is used in error messages only.
+pub fn parse_world(src: &str, file: Option<&Path>) -> Result<(WorldSpec, SourceSpans)> {
+    let ctx = Ctx { src, file };
+    let raw: RawWorld = toml::from_str(src).map_err(|e| {
+        let location = e.span().map(|s| location_of(src, s.start));
+        Error::Input {
+            file: file.map(Path::to_path_buf),
+            location,
+            what: e.message().trim().to_string(),
+        }
+    })?;
+
+    let width = ctx.finite_pos(&raw.width, "width")?;
+    let height = ctx.finite_pos(&raw.height, "height")?;
+    let cell = ctx.finite_pos(&raw.cell, "cell")?;
+    let cols = (width as f64 / cell as f64).ceil() as u64;
+    let rows = (height as f64 / cell as f64).ceil() as u64;
+    let cells = cols.saturating_mul(rows);
+    if cells > MAX_CELLS {
+        let gib = cells as f64 * BYTES_PER_CELL as f64 / (1u64 << 30) as f64;
+        return Err(ctx.err(
+            raw.cell.span(),
+            format!(
+                "cell: a {cols} x {rows} grid ({cells} cells, about {gib:.1} GiB) is too large; \
+                 the limit is {MAX_CELLS} cells: use a larger cell"
+            ),
+        ));
+    }
+
+    let start = ctx.point(&raw.start, "start")?;
+    let goal = ctx.point(&raw.goal, "goal")?;
+    for (p, v, field) in [(start, &raw.start, "start"), (goal, &raw.goal, "goal")] {
+        if p.x < 0.0 || p.y < 0.0 || p.x > width || p.y > height {
+            return Err(ctx.err(
+                v.span(),
+                format!(
+                    "{field}: [{}, {}] is outside the world [0, {width}] x [0, {height}]",
+                    p.x, p.y
+                ),
+            ));
+        }
+    }
+
+    let mut robot = RobotSpec::default();
+    if let Some(r) = &raw.robot {
+        if let Some(v) = &r.radius {
+            robot.radius = ctx.finite_nonneg(v, "robot.radius")?;
+        }
+        if let Some(v) = &r.safety {
+            robot.safety = ctx.finite_nonneg(v, "robot.safety")?;
+        }
+        if let Some(v) = &r.wheel_base {
+            robot.wheel_base = Some(ctx.finite_pos(v, "robot.wheel_base")?);
+        }
+        if let Some(v) = &r.max_wheel_speed {
+            robot.max_wheel_speed = Some(ctx.finite_pos(v, "robot.max_wheel_speed")?);
+        }
+        if let Some(v) = &r.max_wheel_accel {
+            robot.max_wheel_accel = Some(ctx.finite_pos(v, "robot.max_wheel_accel")?);
+        }
+        if let Some(v) = &r.start_heading_deg {
+            let x = *v.get_ref();
+            if !x.is_finite() {
+                return Err(ctx.err(v.span(), "robot.start_heading_deg: must be finite"));
+            }
+            robot.start_heading_deg = Some(x as f32);
+        }
+    }
+
+    let mut obstacles = Vec::with_capacity(raw.obstacles.len());
+    for (i, o) in raw.obstacles.iter().enumerate() {
+        obstacles.push(obstacle(&ctx, i, o)?);
+    }
+
+    let name = raw.name.unwrap_or_else(|| {
+        file.and_then(|f| f.file_stem())
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "world".to_string())
+    });
+    let spec = WorldSpec {
+        name,
+        description: raw.description,
+        width,
+        height,
+        cell,
+        start,
+        goal,
+        robot,
+        obstacles,
+    };
+    let spans = SourceSpans {
+        start: Some(location_of(src, raw.start.span().start)),
+        goal: Some(location_of(src, raw.goal.span().start)),
+    };
+    Ok((spec, spans))
+}
+
+fn obstacle(ctx: &Ctx, i: usize, o: &Spanned<RawObstacle>) -> Result<Obstacle> {
+    let raw = o.get_ref();
+    let who = match &raw.name {
+        Some(n) => format!("obstacles[{i}] (\"{n}\")"),
+        None => format!("obstacles[{i}]"),
+    };
+    let shape_name = raw.shape.get_ref().as_str();
+    // Which optional fields each shape takes; anything else is a mistake worth reporting.
+    let allowed: &[&str] = match shape_name {
+        "polygon" => &["points"],
+        "rectangle" => &["center", "size", "angle_deg"],
+        "circle" => &["center", "radius"],
+        other => {
+            return Err(ctx.err(
+                raw.shape.span(),
+                format!(
+                    "{who}: shape: unknown shape \"{other}\", expected one of \"polygon\", \
+                     \"rectangle\", \"circle\""
+                ),
+            ));
+        }
+    };
+    let present: [(&str, Option<std::ops::Range<usize>>); 5] = [
+        ("points", raw.points.as_ref().map(Spanned::span)),
+        ("center", raw.center.as_ref().map(Spanned::span)),
+        ("size", raw.size.as_ref().map(Spanned::span)),
+        ("angle_deg", raw.angle_deg.as_ref().map(Spanned::span)),
+        ("radius", raw.radius.as_ref().map(Spanned::span)),
+    ];
+    for (field, span) in &present {
+        if let Some(span) = span
+            && !allowed.contains(field)
+        {
+            return Err(ctx.err(
+                span.clone(),
+                format!("{who}: {field}: not a field of shape \"{shape_name}\""),
+            ));
+        }
+    }
+    let missing = |field: &str| {
+        ctx.err(
+            o.span(),
+            format!("{who}: {field}: missing, shape \"{shape_name}\" needs it"),
+        )
+    };
+    let shape = match shape_name {
+        "polygon" => {
+            let pts = raw.points.as_ref().ok_or_else(|| missing("points"))?;
+            let points: Vec<Vec2> = pts
+                .get_ref()
+                .iter()
+                .map(|&[x, y]| Vec2::new(x as f32, y as f32))
+                .collect();
+            if points.iter().any(|p| !p.is_finite()) {
+                return Err(ctx.err(pts.span(), format!("{who}: points: must be finite")));
+            }
+            if let Err(why) = check_simple_polygon(&points) {
+                return Err(ctx.err(pts.span(), format!("{who}: points: {why}")));
+            }
+            Shape::Polygon { points }
+        }
+        "rectangle" => {
+            let center = ctx.point(raw.center.as_ref().ok_or_else(|| missing("center"))?, "")?;
+            let size_v = raw.size.as_ref().ok_or_else(|| missing("size"))?;
+            let [w, h] = *size_v.get_ref();
+            if !(w.is_finite() && h.is_finite() && w > 0.0 && h > 0.0) {
+                return Err(ctx.err(
+                    size_v.span(),
+                    format!("{who}: size: width and height must be finite and > 0, got [{w}, {h}]"),
+                ));
+            }
+            let angle_deg = match &raw.angle_deg {
+                Some(a) if !a.get_ref().is_finite() => {
+                    return Err(ctx.err(a.span(), format!("{who}: angle_deg: must be finite")));
+                }
+                Some(a) => *a.get_ref() as f32,
+                None => 0.0,
+            };
+            Shape::Rectangle {
+                center,
+                size: Vec2::new(w as f32, h as f32),
+                angle_deg,
+            }
+        }
+        _ => {
+            let c = raw.center.as_ref().ok_or_else(|| missing("center"))?;
+            let center = ctx
+                .point(c, "center")
+                .map_err(|_| ctx.err(c.span(), format!("{who}: center: must be finite")))?;
+            let r = raw.radius.as_ref().ok_or_else(|| missing("radius"))?;
+            let radius = ctx
+                .finite_pos(r, "radius")
+                .map_err(|_| {
+                    ctx.err(
+                        r.span(),
+                        format!("{who}: radius: must be finite and > 0, got {}", r.get_ref()),
+                    )
+                })?;
+            Shape::Circle { center, radius }
+        }
+    };
+    Ok(Obstacle {
+        name: raw.name.clone(),
+        shape,
+    })
+}
+
+/// A polygon must have at least three distinct corners, a non-zero area and no two edges that
+/// cross or touch (other than neighbours sharing their corner).
+pub fn check_simple_polygon(points: &[Vec2]) -> std::result::Result<(), String> {
+    let n = points.len();
+    if n < 3 {
+        return Err(format!("a polygon needs at least 3 points, got {n}"));
+    }
+    for i in 0..n {
+        let j = (i + 1) % n;
+        if points[i].distance(points[j]) <= f32::EPSILON * points[i].length().max(1.0) {
+            return Err(format!("points {i} and {j} coincide"));
+        }
+    }
+    for i in 0..n {
+        let (a, b) = (points[i], points[(i + 1) % n]);
+        for j in (i + 1)..n {
+            // Neighbouring edges share a corner; they only matter if they fold back.
+            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+            let (c, d) = (points[j], points[(j + 1) % n]);
+            if adjacent {
+                continue;
+            }
+            if segments_touch(a, b, c, d) {
+                return Err(format!(
+                    "the polygon is self-intersecting: edge {i} ({a:?} -> {b:?}) meets edge {j} \
+                     ({c:?} -> {d:?})"
+                ));
+            }
+        }
+    }
+    let area2: f32 = (0..n)
+        .map(|i| points[i].perp_dot(points[(i + 1) % n]))
+        .sum::<f32>();
+    if area2.abs() <= 1e-9 {
+        return Err("the polygon has zero area".to_string());
+    }
+    Ok(())
+}
+
+/// Whether closed segments ab and cd share a point.
+fn segments_touch(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> bool {
+    let o = |p: Vec2, q: Vec2, r: Vec2| (q - p).perp_dot(r - p);
+    let on = |p: Vec2, q: Vec2, r: Vec2| {
+        r.x >= p.x.min(q.x) && r.x <= p.x.max(q.x) && r.y >= p.y.min(q.y) && r.y <= p.y.max(q.y)
+    };
+    let (d1, d2, d3, d4) = (o(c, d, a), o(c, d, b), o(a, b, c), o(a, b, d));
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        return true;
+    }
+    (d1 == 0.0 && on(c, d, a))
+        || (d2 == 0.0 && on(c, d, b))
+        || (d3 == 0.0 && on(a, b, c))
+        || (d4 == 0.0 && on(a, b, d))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const OK: &str = r#"
+name = "t"
+width = 100.0
+height = 50
+cell = 1.0
+start = [5.0, 25.0]
+goal = [95.0, 25.0]
+[robot]
+radius = 1.0
+safety = 0.5
+[[obstacles]]
+shape = "circle"
+center = [50.0, 25.0]
+radius = 10.0
+"#;
+
+    fn err(src: &str) -> String {
+        parse_world(src, Some(Path::new("w.toml")))
+            .map(|_| ())
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn parses_a_valid_world() {
+        let (w, spans) = parse_world(OK, None).unwrap();
+        assert_eq!(w.width, 100.0);
+        assert_eq!(w.height, 50.0);
+        assert_eq!(w.robot.radius, 1.0);
+        assert_eq!(w.obstacles.len(), 1);
+        assert_eq!(spans.start.unwrap().line, 6);
+    }
+
+    #[test]
+    fn unknown_key_is_reported_with_position() {
+        let e = err(&OK.replace("cell = 1.0", "cell = 1.0\ncel = 2"));
+        assert!(e.starts_with("w.toml:6:1: "), "{e}");
+        assert!(e.contains("cel"), "{e}");
+    }
+
+    #[test]
+    fn unknown_shape_names_obstacle_and_field() {
+        let e = err(&OK.replace("\"circle\"", "\"hexagon\""));
+        assert!(e.contains("obstacles[0]"), "{e}");
+        assert!(e.contains("shape: unknown shape \"hexagon\""), "{e}");
+        assert!(e.starts_with("w.toml:12:9: "), "{e}");
+    }
+
+    #[test]
+    fn negative_radius_and_bad_cell_are_refused() {
+        let e = err(&OK.replace("radius = 10.0", "radius = -10.0"));
+        assert!(e.contains("obstacles[0]: radius"), "{e}");
+        let e = err(&OK.replace("cell = 1.0", "cell = 0.0"));
+        assert!(e.contains("cell: must be a finite number > 0"), "{e}");
+        let e = err(&OK.replace("width = 100.0", "width = inf"));
+        assert!(e.contains("width"), "{e}");
+    }
+
+    #[test]
+    fn start_outside_world_is_refused() {
+        let e = err(&OK.replace("start = [5.0, 25.0]", "start = [500.0, 25.0]"));
+        assert!(e.contains("start: [500, 25] is outside"), "{e}");
+    }
+
+    #[test]
+    fn huge_grid_is_refused_with_its_size() {
+        let e = err(&OK.replace("cell = 1.0", "cell = 0.0001"));
+        assert!(e.contains("too large"), "{e}");
+        assert!(e.contains("GiB"), "{e}");
+    }
+
+    #[test]
+    fn polygons_are_checked() {
+        assert!(check_simple_polygon(&[Vec2::ZERO, Vec2::X]).is_err());
+        // A bow tie crosses itself.
+        let bow = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(0.0, 1.0),
+        ];
+        let e = check_simple_polygon(&bow).unwrap_err();
+        assert!(e.contains("self-intersecting"), "{e}");
+        // A non-convex L shape, either winding, is fine.
+        let mut l = vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(2.0, 0.0),
+            Vec2::new(2.0, 1.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(1.0, 2.0),
+            Vec2::new(0.0, 2.0),
+        ];
+        assert!(check_simple_polygon(&l).is_ok());
+        l.reverse();
+        assert!(check_simple_polygon(&l).is_ok());
+    }
+
+    #[test]
+    fn wrong_field_for_shape_is_named() {
+        let e = err(&OK.replace("radius = 10.0", "radius = 10.0\nsize = [1.0, 2.0]"));
+        assert!(e.contains("size: not a field of shape \"circle\""), "{e}");
+    }
+}

@@ -1,0 +1,454 @@
+//! The world: static obstacles as rapier2d colliders.
+//!
+//! This collider set is the one model of the world. The planning grid, the planner's exact
+//! line-of-sight tests, clearance figures and (later) the simulation all query it through
+//! rapier's query pipeline, so no stage can disagree with another about where obstacles are.
+
+pub mod file;
+
+use std::path::Path;
+
+use rapier2d::parry::query::{self, ShapeCastOptions};
+use rapier2d::parry::shape::{Ball, Segment};
+use rapier2d::parry::transformation::hertel_mehlhorn;
+use rapier2d::prelude::*;
+
+use crate::error::{Error, Result};
+use crate::math::{Pose2, Vec2};
+
+/// Disc robot parameters from the `[robot]` table. Only `radius` and `safety` matter to the
+/// planner; the rest belong to the simulation and are kept here so one file describes a run.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RobotSpec {
+    /// Radius of the disc footprint.
+    pub radius: f32,
+    /// Clearance the planner keeps on top of the radius.
+    pub safety: f32,
+    pub wheel_base: Option<f32>,
+    pub max_wheel_speed: Option<f32>,
+    pub max_wheel_accel: Option<f32>,
+    pub start_heading_deg: Option<f32>,
+}
+
+/// One obstacle's geometry, in world coordinates.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// A simple polygon, convex or not, either winding.
+    Polygon { points: Vec<Vec2> },
+    /// A rectangle of full `size`, rotated counter-clockwise by `angle_deg` about its centre.
+    Rectangle {
+        center: Vec2,
+        size: Vec2,
+        angle_deg: f32,
+    },
+    Circle { center: Vec2, radius: f32 },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Obstacle {
+    pub name: Option<String>,
+    pub shape: Shape,
+}
+
+/// A validated world description, before it becomes colliders.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorldSpec {
+    pub name: String,
+    pub description: Option<String>,
+    pub width: f32,
+    pub height: f32,
+    pub cell: f32,
+    pub start: Vec2,
+    pub goal: Vec2,
+    pub robot: RobotSpec,
+    pub obstacles: Vec<Obstacle>,
+}
+
+/// What a collider stands for; stored in the collider's `user_data`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColliderTag {
+    Obstacle(usize),
+    Border,
+}
+
+const BORDER_TAG: u128 = u128::MAX;
+
+/// The world as rapier colliders, plus the description it came from.
+pub struct World {
+    pub spec: WorldSpec,
+    /// Every set and pipeline rapier needs; the simulation steps this same object.
+    pub physics: PhysicsWorld,
+    /// The collider of each obstacle, by obstacle index.
+    pub obstacle_colliders: Vec<ColliderHandle>,
+}
+
+impl World {
+    /// Read, validate and build a world file.
+    pub fn from_file(path: &Path) -> Result<World> {
+        let src = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml(&src, Some(path))
+    }
+
+    /// Build a world from TOML text; `file` names it in error messages.
+    pub fn from_toml(src: &str, file: Option<&Path>) -> Result<World> {
+        let (spec, spans) = file::parse_world(src, file)?;
+        let world = World::new(spec)?;
+        let with_loc = |e: Error, loc: Option<crate::error::Location>| match e {
+            Error::Input { what, .. } => Error::Input {
+                file: file.map(Path::to_path_buf),
+                location: loc,
+                what,
+            },
+            other => other,
+        };
+        world
+            .check_endpoint(world.spec.start, "start")
+            .map_err(|e| with_loc(e, spans.start.clone()))?;
+        world
+            .check_endpoint(world.spec.goal, "goal")
+            .map_err(|e| with_loc(e, spans.goal.clone()))?;
+        Ok(world)
+    }
+
+    /// Build the colliders of a validated spec. Start and goal are not checked here (see
+    /// [`World::check_endpoint`]), so a caller may override them first.
+    pub fn new(spec: WorldSpec) -> Result<World> {
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = Vec2::ZERO;
+        let mut obstacle_colliders = Vec::with_capacity(spec.obstacles.len());
+        for (i, o) in spec.obstacles.iter().enumerate() {
+            let builder = collider_for(&o.shape).ok_or_else(|| {
+                Error::input(format!(
+                    "obstacles[{i}]: shape: cannot be turned into a collider (degenerate)"
+                ))
+            })?;
+            let h = physics.insert_collider(builder.user_data(i as u128), None);
+            obstacle_colliders.push(h);
+        }
+        // The border is a wall: four thick slabs just outside [0, w] x [0, h]. Thick, so that
+        // nothing tunnels through them, and colliders, so that clearance and collision
+        // checks see them like any obstacle.
+        let (w, h) = (spec.width, spec.height);
+        let t = w.max(h);
+        for (cx, cy, hx, hy) in [
+            (-t / 2.0, h / 2.0, t / 2.0, h / 2.0 + t),
+            (w + t / 2.0, h / 2.0, t / 2.0, h / 2.0 + t),
+            (w / 2.0, -t / 2.0, w / 2.0 + t, t / 2.0),
+            (w / 2.0, h + t / 2.0, w / 2.0 + t, t / 2.0),
+        ] {
+            physics.insert_collider(
+                ColliderBuilder::cuboid(hx, hy)
+                    .translation(Vec2::new(cx, cy))
+                    .user_data(BORDER_TAG),
+                None,
+            );
+        }
+        let mut world = World {
+            spec,
+            physics,
+            obstacle_colliders,
+        };
+        world.refresh();
+        Ok(world)
+    }
+
+    /// Refill rapier's broad-phase BVH after colliders changed. Scene queries see nothing
+    /// until this runs (rapier 0.36 fills the BVH during collision detection).
+    pub fn refresh(&mut self) {
+        self.physics.detect_collisions(&(), &());
+    }
+
+    /// Radius + safety: how far every planned point keeps from every collider.
+    pub fn inflation(&self) -> f32 {
+        self.spec.robot.radius + self.spec.robot.safety
+    }
+
+    /// A query pipeline over the static colliders only (a robot body is never an obstacle).
+    pub fn query(&self) -> QueryPipeline<'_> {
+        self.physics.query_pipeline_with_filter(QueryFilter::only_fixed())
+    }
+
+    /// What a collider stands for.
+    pub fn tag(&self, handle: ColliderHandle) -> Option<ColliderTag> {
+        let co = self.physics.colliders.get(handle)?;
+        Some(match co.user_data {
+            BORDER_TAG => ColliderTag::Border,
+            i => ColliderTag::Obstacle(i as usize),
+        })
+    }
+
+    /// A human label for a collider: the obstacle's name, else `#index`, or `border`.
+    pub fn label(&self, handle: ColliderHandle) -> String {
+        match self.tag(handle) {
+            Some(ColliderTag::Border) => "border".to_string(),
+            Some(ColliderTag::Obstacle(i)) => match &self.spec.obstacles[i].name {
+                Some(n) => n.clone(),
+                None => format!("#{i}"),
+            },
+            None => "?".to_string(),
+        }
+    }
+
+    /// Distance from `p` to the nearest obstacle or border, 0 inside one (parry).
+    pub fn clearance(&self, p: Vec2) -> f32 {
+        match self.query().project_point(p, f32::MAX, true) {
+            Some((_, proj)) if proj.is_inside => 0.0,
+            Some((_, proj)) => proj.point.distance(p),
+            None => f32::MAX,
+        }
+    }
+
+    /// The exact sweep test behind every line of sight: does a disc of `radius` moved
+    /// straight from `a` to `b` touch any collider? Returns the first collider hit and the
+    /// hit point on it.
+    pub fn sweep_hit(&self, a: Vec2, b: Vec2, radius: f32) -> Option<(ColliderHandle, Vec2)> {
+        let ball = Ball::new(radius.max(1e-4));
+        let pose = Pose2::translation(a.x, a.y);
+        let d = b - a;
+        let q = self.query();
+        if d.length_squared() < 1e-12 {
+            return q
+                .intersect_shape(pose, &ball)
+                .next()
+                .map(|(h, co)| (h, co.position().translation));
+        }
+        let opts = ShapeCastOptions {
+            max_time_of_impact: 1.0,
+            target_distance: 0.0,
+            stop_at_penetration: true,
+            compute_impact_geometry_on_penetration: true,
+        };
+        q.cast_shape(&pose, d, &ball, opts)
+            .map(|(h, hit)| (h, hit.witness1))
+    }
+
+    /// Whether a disc of `radius` can move straight from `a` to `b` without touching anything.
+    pub fn segment_clear(&self, a: Vec2, b: Vec2, radius: f32) -> bool {
+        self.sweep_hit(a, b, radius).is_none()
+    }
+
+    /// Exact distance from the segment ab to the nearest collider (parry), 0 if it touches.
+    pub fn segment_clearance(&self, a: Vec2, b: Vec2) -> f32 {
+        // The clearance of an end point bounds the answer from above, so only colliders
+        // within that distance of the segment's box can be nearer.
+        let bound = self.clearance(a).min(self.clearance(b));
+        if bound <= 0.0 {
+            return 0.0;
+        }
+        let seg = Segment::new(a, b);
+        let aabb = rapier2d::parry::bounding_volume::BoundingVolume::loosened(&rapier2d::parry::bounding_volume::Aabb::new(a.min(b), a.max(b)), bound);
+        let mut best = bound;
+        for (_, co) in self.query().intersect_aabb_conservative(aabb) {
+            if let Ok(d) = query::distance(&Pose2::IDENTITY, &seg, co.position(), co.shape()) {
+                best = best.min(d.distance);
+            }
+        }
+        best.max(0.0)
+    }
+
+    /// Minimum clearance along a polyline (0 if it touches an obstacle).
+    pub fn path_clearance(&self, points: &[Vec2]) -> f32 {
+        match points {
+            [] => f32::MAX,
+            [p] => self.clearance(*p),
+            _ => points
+                .windows(2)
+                .map(|w| self.segment_clearance(w[0], w[1]))
+                .fold(f32::MAX, f32::min),
+        }
+    }
+
+    /// The first collider a disc of `radius` swept along the polyline touches, if any.
+    pub fn path_hit(&self, points: &[Vec2], radius: f32) -> Option<(usize, ColliderHandle, Vec2)> {
+        if let [p] = points {
+            return self.sweep_hit(*p, *p, radius).map(|(h, q)| (0, h, q));
+        }
+        points
+            .windows(2)
+            .enumerate()
+            .find_map(|(i, w)| self.sweep_hit(w[0], w[1], radius).map(|(h, q)| (i, h, q)))
+    }
+
+    /// A start or goal must lie in the world and keep `radius + safety` from every obstacle.
+    pub fn check_endpoint(&self, p: Vec2, field: &str) -> Result<()> {
+        let s = &self.spec;
+        if !p.is_finite() || p.x < 0.0 || p.y < 0.0 || p.x > s.width || p.y > s.height {
+            return Err(Error::input(format!(
+                "{field}: [{}, {}] is outside the world [0, {}] x [0, {}]",
+                p.x, p.y, s.width, s.height
+            )));
+        }
+        let r = self.inflation();
+        if let Some((h, _)) = self.sweep_hit(p, p, r) {
+            return Err(Error::input(format!(
+                "{field}: [{}, {}] is inside obstacle {} grown by radius + safety = {r} \
+                 (clearance {:.3})",
+                p.x,
+                p.y,
+                self.label(h),
+                self.clearance(p)
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// One collider per obstacle. A non-convex polygon becomes a compound of convex parts:
+/// earcut triangulates it, parry's Hertel-Mehlhorn merges the triangles back into few convex
+/// pieces.
+fn collider_for(shape: &Shape) -> Option<ColliderBuilder> {
+    match shape {
+        Shape::Circle { center, radius } => {
+            Some(ColliderBuilder::ball(*radius).translation(*center))
+        }
+        Shape::Rectangle {
+            center,
+            size,
+            angle_deg,
+        } => Some(
+            ColliderBuilder::cuboid(size.x / 2.0, size.y / 2.0)
+                .translation(*center)
+                .rotation(angle_deg.to_radians()),
+        ),
+        Shape::Polygon { points } => {
+            let pieces = convex_parts(points)?;
+            if pieces.len() == 1 {
+                let shape = SharedShape::convex_hull(&pieces[0])?;
+                return Some(ColliderBuilder::new(shape));
+            }
+            let parts = pieces
+                .iter()
+                .map(|p| SharedShape::convex_hull(p).map(|s| (Pose2::IDENTITY, s)))
+                .collect::<Option<Vec<_>>>()?;
+            Some(ColliderBuilder::new(SharedShape::compound(parts)))
+        }
+    }
+}
+
+/// Split a simple polygon (either winding) into convex pieces.
+pub fn convex_parts(points: &[Vec2]) -> Option<Vec<Vec<Vec2>>> {
+    let mut ccw: Vec<Vec2> = points.to_vec();
+    let area2: f32 = (0..ccw.len())
+        .map(|i| ccw[i].perp_dot(ccw[(i + 1) % ccw.len()]))
+        .sum();
+    if area2 < 0.0 {
+        ccw.reverse();
+    }
+    let mut tris: Vec<u32> = Vec::new();
+    let mut earcut = earcut::Earcut::new();
+    earcut.earcut(
+        ccw.iter().map(|p| [p.x as f64, p.y as f64]),
+        &[] as &[u32],
+        &mut tris,
+    );
+    if tris.is_empty() {
+        return None;
+    }
+    let mut triangles: Vec<[u32; 3]> = tris.chunks(3).map(|t| [t[0], t[1], t[2]]).collect();
+    // Hertel-Mehlhorn wants counter-clockwise triangles.
+    for t in &mut triangles {
+        let (a, b, c) = (ccw[t[0] as usize], ccw[t[1] as usize], ccw[t[2] as usize]);
+        if (b - a).perp_dot(c - a) < 0.0 {
+            t.swap(1, 2);
+        }
+    }
+    Some(hertel_mehlhorn(&ccw, &triangles))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    pub(crate) fn spec(obstacles: Vec<Obstacle>) -> WorldSpec {
+        WorldSpec {
+            name: "t".into(),
+            description: None,
+            width: 100.0,
+            height: 60.0,
+            cell: 1.0,
+            start: Vec2::new(5.0, 30.0),
+            goal: Vec2::new(95.0, 30.0),
+            robot: RobotSpec {
+                radius: 1.0,
+                safety: 0.5,
+                ..Default::default()
+            },
+            obstacles,
+        }
+    }
+
+    fn circle(x: f32, y: f32, r: f32) -> Obstacle {
+        Obstacle {
+            name: Some("c".into()),
+            shape: Shape::Circle {
+                center: Vec2::new(x, y),
+                radius: r,
+            },
+        }
+    }
+
+    #[test]
+    fn clearance_sees_obstacles_and_border() {
+        let w = World::new(spec(vec![circle(50.0, 30.0, 10.0)])).unwrap();
+        assert!((w.clearance(Vec2::new(30.0, 30.0)) - 10.0).abs() < 1e-3);
+        assert_eq!(w.clearance(Vec2::new(50.0, 30.0)), 0.0);
+        // Near the bottom border, far from the circle.
+        assert!((w.clearance(Vec2::new(10.0, 2.0)) - 2.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn sweep_catches_a_segment_through_an_obstacle() {
+        let w = World::new(spec(vec![circle(50.0, 30.0, 10.0)])).unwrap();
+        let hit = w.sweep_hit(Vec2::new(10.0, 30.0), Vec2::new(90.0, 30.0), 1.5);
+        let (h, p) = hit.expect("must hit the circle");
+        assert_eq!(w.label(h), "c");
+        assert!((p.x - 40.0).abs() < 0.1, "{p:?}");
+        // Passing 11.6 above the centre misses a radius-10 circle with a 1.5 disc...
+        assert!(w.segment_clear(Vec2::new(10.0, 41.6), Vec2::new(90.0, 41.6), 1.5));
+        // ...but 11.4 above does not.
+        assert!(!w.segment_clear(Vec2::new(10.0, 41.4), Vec2::new(90.0, 41.4), 1.5));
+    }
+
+    #[test]
+    fn non_convex_polygon_is_split_and_its_notch_is_free() {
+        // A U shape opening upwards; the notch between its arms is free space.
+        let u = vec![
+            Vec2::new(30.0, 10.0),
+            Vec2::new(70.0, 10.0),
+            Vec2::new(70.0, 50.0),
+            Vec2::new(60.0, 50.0),
+            Vec2::new(60.0, 20.0),
+            Vec2::new(40.0, 20.0),
+            Vec2::new(40.0, 50.0),
+            Vec2::new(30.0, 50.0),
+        ];
+        let parts = convex_parts(&u).unwrap();
+        assert!(parts.len() >= 3);
+        let w = World::new(spec(vec![Obstacle {
+            name: None,
+            shape: Shape::Polygon { points: u },
+        }]))
+        .unwrap();
+        assert!(w.clearance(Vec2::new(50.0, 35.0)) > 9.9);
+        assert_eq!(w.clearance(Vec2::new(35.0, 40.0)), 0.0);
+        assert_eq!(w.clearance(Vec2::new(50.0, 15.0)), 0.0);
+    }
+
+    #[test]
+    fn endpoint_inside_grown_obstacle_is_refused() {
+        let w = World::new(spec(vec![circle(50.0, 30.0, 10.0)])).unwrap();
+        let e = w.check_endpoint(Vec2::new(39.0, 30.0), "start").unwrap_err();
+        assert!(e.to_string().contains("inside obstacle c"), "{e}");
+        assert!(w.check_endpoint(Vec2::new(37.0, 30.0), "start").is_ok());
+    }
+
+    #[test]
+    fn path_clearance_is_exact_for_a_segment_passing_a_circle() {
+        let w = World::new(spec(vec![circle(50.0, 30.0, 10.0)])).unwrap();
+        let c = w.path_clearance(&[Vec2::new(20.0, 45.0), Vec2::new(80.0, 45.0)]);
+        assert!((c - 5.0).abs() < 1e-3, "{c}");
+    }
+}
