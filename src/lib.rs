@@ -7,6 +7,7 @@
 //!            -> Path -> Simulation -> Report
 //! ```
 
+pub mod cli;
 pub mod error;
 pub mod grid;
 pub mod math;

@@ -1,3 +1,5 @@
+//! The `antnav` command line: a thin layer over the library.
+
 fn main() {
-    println!("Hello, world!");
+    std::process::exit(antnav::cli::main());
 }

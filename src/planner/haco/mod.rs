@@ -14,6 +14,8 @@ pub mod adjust;
 pub mod neighbourhood;
 pub mod pheromone;
 
+use std::collections::HashMap;
+use std::hash::{Hash, Hasher};
 use std::time::Instant;
 
 use rand::{RngExt, SeedableRng};
@@ -224,6 +226,8 @@ pub struct Colony<'p, 'a> {
     smell_verdict: Vec<u8>,
     max_steps: usize,
     deposit: f64,
+    /// Adjusted result per distinct walk: pheromone ants repeat walks once they converge.
+    adjusted_cache: HashMap<u64, Option<(Vec<Vec2>, f32)>>,
 }
 
 impl<'p, 'a> Colony<'p, 'a> {
@@ -253,6 +257,7 @@ impl<'p, 'a> Colony<'p, 'a> {
             smell_verdict: vec![0; g.len()],
             max_steps,
             deposit,
+            adjusted_cache: HashMap::new(),
             config,
         }
     }
@@ -338,12 +343,26 @@ impl<'p, 'a> Colony<'p, 'a> {
             let is_random = k >= n - random;
             let mut w = self.walk(k, area.cells[k], is_random);
             if let WalkEnd::Smell(_) = w.end {
-                let raw = self.raw_polyline(&w, area);
-                match adjust::adjust(&self.problem.los, &raw, 0.5 * self.problem.grid.cell) {
-                    Some(pts) => {
-                        let len = polyline_length(&pts);
-                        w.adjusted = Some((pts, len));
+                let key = {
+                    let mut h = std::collections::hash_map::DefaultHasher::new();
+                    w.cells.hash(&mut h);
+                    h.finish()
+                };
+                let result = match self.adjusted_cache.get(&key) {
+                    Some(r) => r.clone(),
+                    None => {
+                        let raw = self.raw_polyline(&w, area);
+                        let r = adjust::adjust(&self.problem.los, &raw, 0.5 * self.problem.grid.cell)
+                            .map(|pts| {
+                                let len = polyline_length(&pts);
+                                (pts, len)
+                            });
+                        self.adjusted_cache.insert(key, r.clone());
+                        r
                     }
+                };
+                match result {
+                    Some(r) => w.adjusted = Some(r),
                     None => w.end = WalkEnd::Unsafe,
                 }
             }
@@ -437,7 +456,7 @@ impl<'p, 'a> Colony<'p, 'a> {
 
     /// The numerator of eq. (1): τ^α · η^β.
     fn weight(&self, here: CellId, slot: usize, dir: usize, next: CellId) -> f64 {
-        let tau = self.pheromone.get(here, slot).powf(self.config.alpha as f64);
+        let tau = pow(self.pheromone.get(here, slot), self.config.alpha);
         let use_field = self.moves == Moves::All8 || self.config.heuristic == Heuristic::DistanceField;
         if !use_field {
             return tau;
@@ -457,7 +476,7 @@ impl<'p, 'a> Colony<'p, 'a> {
         } else {
             self.config.beta
         };
-        tau * eta.powf(beta as f64)
+        tau * pow(eta, beta)
     }
 
     /// A pheromone ant's choice among candidates with weights (eq. 1).
@@ -507,6 +526,20 @@ impl<'p, 'a> Colony<'p, 'a> {
                 ok
             }
         }
+    }
+}
+
+/// x^e with the common exponents 1 and 2 spared a `powf` (the walk's hot spot otherwise).
+#[inline]
+fn pow(x: f64, e: f32) -> f64 {
+    if e == 1.0 {
+        x
+    } else if e == 2.0 {
+        x * x
+    } else if e == 0.0 {
+        1.0
+    } else {
+        x.powf(e as f64)
     }
 }
 

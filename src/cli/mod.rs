@@ -1,0 +1,46 @@
+//! The `antnav` CLI (clap). Each subcommand parses its flags, calls the library and prints.
+//!
+//! Exit codes (a contract): 0 success, 2 bad input, 3 no path.
+
+mod plan;
+
+use clap::{Parser, Subcommand};
+
+pub const EXIT_OK: i32 = 0;
+pub const EXIT_INPUT: i32 = 2;
+pub const EXIT_NO_PATH: i32 = 3;
+
+#[derive(Parser)]
+#[command(
+    name = "antnav",
+    version,
+    about = "Headless mobile-robot planning with a hybrid ant colony (HACO)",
+    long_about = "antnav reads a world of static obstacles, turns them into rapier2d colliders, \
+rasterises a safety-inflated grid and plans a collision-free path with the hybrid ant colony \
+algorithm (HACO) of \"Global path planning approach based on ant colony optimization algorithm\".",
+    after_help = "Examples:\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json\n  antnav plan worlds/u_trap.toml --moves all8 --seed 7"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Plan a path on a world file and print it (a summary, or JSON with --json).
+    Plan(plan::PlanArgs),
+}
+
+/// Parse the process arguments, run, and return the exit code.
+pub fn main() -> i32 {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() { EXIT_INPUT } else { EXIT_OK };
+        }
+    };
+    match cli.command {
+        Command::Plan(args) => plan::run(&args),
+    }
+}

@@ -1,0 +1,255 @@
+//! `antnav plan WORLD`.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+
+use super::{EXIT_INPUT, EXIT_NO_PATH, EXIT_OK};
+use crate::error::{Error, Result};
+use crate::grid::Grid;
+use crate::math::Vec2;
+use crate::planner::haco::{Algo, AreaShape, ChoiceRule, Heuristic};
+use crate::planner::{self, HacoConfig, Moves, PlanReport};
+use crate::world::World;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Preset {
+    /// The paper's settings: forward3, its choice rule, eta = 1, rho = 0.9, 10 ants of which
+    /// 5 random, 40 iterations.
+    Paper,
+}
+
+/// Planner flags, shared by every command that plans.
+#[derive(Args, Debug, Clone)]
+#[command(after_help = "Examples:\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json > plan.json\n  antnav plan worlds/clutter.toml --algo ppaco --ants 10 --seed 3\n  antnav plan worlds/paper.toml --start 20,40 --goal 430,260")]
+pub struct PlanFlags {
+    /// Colony variant (paper §3.9 and §4).
+    #[arg(long, value_enum)]
+    pub algo: Option<Algo>,
+    /// Number of ants, N_ant [default: 20].
+    #[arg(long)]
+    pub ants: Option<usize>,
+    /// HACO: how many of the ants choose at random [default: 10].
+    #[arg(long)]
+    pub random_ants: Option<usize>,
+    /// Colony iterations [default: 40].
+    #[arg(long)]
+    pub iterations: Option<usize>,
+    /// Stop the colony after this many seconds of wall time.
+    #[arg(long, value_name = "S")]
+    pub time_limit: Option<f64>,
+    /// Random seed; the same seed gives the same result [default: 1].
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Override the world's start, as X,Y.
+    #[arg(long, value_name = "X,Y", value_parser = parse_point)]
+    pub start: Option<Vec2>,
+    /// Override the world's goal, as X,Y.
+    #[arg(long, value_name = "X,Y", value_parser = parse_point)]
+    pub goal: Option<Vec2>,
+    /// Which neighbours an ant may step to [default: auto].
+    #[arg(long, value_enum)]
+    pub moves: Option<Moves>,
+    /// Start from a named set of settings; other flags override it.
+    #[arg(long, value_enum)]
+    pub preset: Option<Preset>,
+    /// How a pheromone ant chooses [default: paper].
+    #[arg(long, value_enum)]
+    pub choice: Option<ChoiceRule>,
+    /// Shape of the neighbouring area [default: sector].
+    #[arg(long, value_enum)]
+    pub area: Option<AreaShape>,
+    /// Opening angle of the neighbouring area, degrees [default: 140].
+    #[arg(long)]
+    pub opening: Option<f32>,
+    /// rho of eq. (3): pheromone kept after evaporation [default: 0.9].
+    #[arg(long)]
+    pub rho: Option<f32>,
+    /// Initial pheromone [default: 1].
+    #[arg(long)]
+    pub tau0: Option<f32>,
+    /// alpha of eq. (1) [default: 1].
+    #[arg(long)]
+    pub alpha: Option<f32>,
+    /// beta of eq. (1) [default: 2].
+    #[arg(long)]
+    pub beta: Option<f32>,
+    /// eta for the forward moves [default: none]; all8 always uses the distance field.
+    #[arg(long, value_enum)]
+    pub heuristic: Option<Heuristic>,
+    /// Longest walk in cells (Definition 1, case 4).
+    #[arg(long)]
+    pub max_steps: Option<usize>,
+}
+
+#[derive(Args, Debug)]
+pub struct PlanArgs {
+    /// World file (TOML).
+    pub world: PathBuf,
+    #[command(flatten)]
+    pub flags: PlanFlags,
+    /// Print one JSON document on stdout instead of a summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_point(s: &str) -> std::result::Result<Vec2, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 2 {
+        return Err(format!("expected X,Y, got {s:?}"));
+    }
+    let x: f32 = parts[0].parse().map_err(|_| format!("bad X in {s:?}"))?;
+    let y: f32 = parts[1].parse().map_err(|_| format!("bad Y in {s:?}"))?;
+    if !x.is_finite() || !y.is_finite() {
+        return Err(format!("coordinates must be finite, got {s:?}"));
+    }
+    Ok(Vec2::new(x, y))
+}
+
+impl PlanFlags {
+    /// The colony settings: defaults or the preset, then every flag given.
+    pub fn config(&self) -> Result<HacoConfig> {
+        let mut c = match self.preset {
+            Some(Preset::Paper) => HacoConfig::paper(),
+            None => HacoConfig::default(),
+        };
+        macro_rules! set {
+            ($($f:ident),*) => { $( if let Some(v) = self.$f { c.$f = v; } )* };
+        }
+        set!(algo, ants, random_ants, iterations, seed, moves, choice, area, rho, tau0, alpha, beta, heuristic);
+        if let Some(v) = self.opening {
+            c.opening_deg = v;
+        }
+        c.time_limit = self.time_limit.or(c.time_limit);
+        c.max_steps = self.max_steps.or(c.max_steps);
+        if c.ants == 0 {
+            return Err(Error::input("--ants: must be at least 1"));
+        }
+        if c.random_ants > c.ants && c.algo == Algo::Haco {
+            return Err(Error::input(format!(
+                "--random-ants: {} is more than --ants {}",
+                c.random_ants, c.ants
+            )));
+        }
+        if !(c.rho > 0.0 && c.rho <= 1.0) {
+            return Err(Error::input(format!("--rho: must be in (0, 1], got {}", c.rho)));
+        }
+        if !(c.tau0 > 0.0 && c.tau0.is_finite()) {
+            return Err(Error::input(format!("--tau0: must be > 0, got {}", c.tau0)));
+        }
+        if !(c.opening_deg > 0.0 && c.opening_deg <= 360.0) {
+            return Err(Error::input(format!(
+                "--opening: must be in (0, 360], got {}",
+                c.opening_deg
+            )));
+        }
+        if let Some(t) = c.time_limit
+            && !(t > 0.0 && t.is_finite())
+        {
+            return Err(Error::input(format!("--time-limit: must be > 0, got {t}")));
+        }
+        Ok(c)
+    }
+}
+
+/// A world with the flags' start and goal applied and checked.
+pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
+    let mut world = World::from_file(path)?;
+    if let Some(s) = flags.start {
+        world
+            .check_endpoint(s, "--start")
+            .map_err(|e| e.in_file(path))?;
+        world.spec.start = s;
+    }
+    if let Some(g) = flags.goal {
+        world.check_endpoint(g, "--goal").map_err(|e| e.in_file(path))?;
+        world.spec.goal = g;
+    }
+    Ok(world)
+}
+
+/// Load, rasterise and plan: what `plan` and (later) `simulate` share.
+pub fn plan_world(path: &std::path::Path, flags: &PlanFlags) -> Result<(World, Grid, planner::PlanResult)> {
+    let config = flags.config()?;
+    let world = load_world(path, flags)?;
+    let t = Instant::now();
+    let grid = Grid::from_world(&world);
+    let grid_ms = t.elapsed().as_secs_f64() * 1e3;
+    let result = planner::plan(&world, &grid, world.spec.start, world.spec.goal, &config, grid_ms);
+    Ok((world, grid, result))
+}
+
+pub fn run(args: &PlanArgs) -> i32 {
+    let (_world, _grid, result) = match plan_world(&args.world, &args.flags) {
+        Ok(x) => x,
+        Err(e) => {
+            eprintln!("antnav: error: {e}");
+            return EXIT_INPUT;
+        }
+    };
+    let r = &result.report;
+    if args.json {
+        match serde_json::to_string_pretty(r) {
+            Ok(s) => println!("{s}"),
+            Err(e) => {
+                eprintln!("antnav: error: cannot encode the report: {e}");
+                return EXIT_INPUT;
+            }
+        }
+    } else {
+        print_summary(&args.world, r);
+    }
+    if r.found { EXIT_OK } else { EXIT_NO_PATH }
+}
+
+pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
+    println!("antnav plan: {} ({})", r.world, path.display());
+    println!(
+        "  grid     {} x {} cells of {}, {:.1}% blocked (inflation {}), {:.1} ms",
+        r.grid.cols,
+        r.grid.rows,
+        r.grid.cell,
+        100.0 * r.grid.blocked_fraction,
+        r.grid.inflation,
+        r.grid_ms
+    );
+    println!(
+        "  planner  {}, {} ants ({} random), {} iterations, moves {} (used {}), seed {}",
+        r.algo,
+        r.ants,
+        r.random_ants,
+        r.iterations.len(),
+        r.moves.name(),
+        r.moves_used.name(),
+        r.seed
+    );
+    for n in &r.notes {
+        println!("  note     {n}");
+    }
+    if r.found {
+        let first = r
+            .iterations
+            .iter()
+            .find(|s| s.best_length == r.iterations.last().and_then(|l| l.best_length))
+            .map(|s| s.iteration);
+        println!(
+            "  path     length {:.2}, {} waypoints, min clearance {:.2}",
+            r.length.unwrap_or(f32::NAN),
+            r.path.points.len(),
+            r.min_clearance.unwrap_or(f32::NAN)
+        );
+        if let Some(it) = first {
+            println!("  best     first reached at iteration {it}");
+        }
+    } else {
+        println!(
+            "  no path  {}",
+            r.reason.as_deref().unwrap_or("no path found")
+        );
+    }
+    println!(
+        "  time     {:.1} ms (grid {:.1} ms, search {:.1} ms)",
+        r.plan_ms, r.grid_ms, r.search_ms
+    );
+}
