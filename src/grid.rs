@@ -33,6 +33,10 @@ pub struct Grid {
     pub cap: f32,
     clearance: Vec<f32>,
     blocked: Vec<bool>,
+    /// Bit k set: the step in octant k (see [`crate::planner::moves::DIRS8`]) leads to a free
+    /// cell on the grid without cutting a blocked corner. Precomputed: ants take millions of
+    /// steps.
+    steps: Vec<u8>,
 }
 
 impl Grid {
@@ -96,7 +100,47 @@ impl Grid {
             cap,
             clearance,
             blocked,
+            steps: Vec::new(),
         }
+        .with_steps()
+    }
+
+    fn with_steps(mut self) -> Self {
+        let mut steps = vec![0u8; self.len()];
+        for (id, mask) in steps.iter_mut().enumerate() {
+            if self.blocked[id] {
+                continue;
+            }
+            for (k, &(di, dj)) in crate::planner::moves::DIRS8.iter().enumerate() {
+                let Some(to) = self.offset(id, di, dj) else {
+                    continue;
+                };
+                if self.blocked[to] {
+                    continue;
+                }
+                if di != 0 && dj != 0 {
+                    let a = self.offset(id, di, 0);
+                    let b = self.offset(id, 0, dj);
+                    if a.is_none_or(|a| self.blocked[a]) || b.is_none_or(|b| self.blocked[b]) {
+                        continue;
+                    }
+                }
+                *mask |= 1 << k;
+            }
+        }
+        self.steps = steps;
+        self
+    }
+
+    /// The cell one step from `from` in octant `dir`, if that step is allowed: on the grid,
+    /// into a free cell, and for a diagonal not past a blocked corner.
+    #[inline]
+    pub fn step(&self, from: CellId, dir: usize) -> Option<CellId> {
+        if self.steps[from] & (1 << dir) == 0 {
+            return None;
+        }
+        let (di, dj) = crate::planner::moves::DIRS8[dir];
+        Some((from as isize + di as isize + dj as isize * self.cols as isize) as usize)
     }
 
     /// A grid from explicit blocked flags (row-major, row 0 at the bottom), for tests and
@@ -112,7 +156,9 @@ impl Grid {
             cap: 0.0,
             clearance: blocked.iter().map(|_| 0.0).collect(),
             blocked,
+            steps: Vec::new(),
         }
+        .with_steps()
     }
 
     pub fn len(&self) -> usize {

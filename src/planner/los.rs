@@ -54,7 +54,18 @@ impl<'a> LineOfSight<'a> {
             return None;
         }
         self.casts.set(self.casts.get() + 1);
-        self.world.sweep_hit(a, b, self.radius).map(|(_, p)| p)
+        // Most segments are clear: the capsule test settles them; only a blocked one pays
+        // for the time-of-impact cast that finds where it is blocked.
+        if self.world.segment_clear(a, b, self.radius) {
+            return None;
+        }
+        Some(
+            self.world
+                .sweep_hit(a, b, self.radius)
+                .map(|(_, p)| p)
+                // Touching within rounding at the very start: the start itself is the contact.
+                .unwrap_or(a),
+        )
     }
 
     /// A proof that the segment is clear, from the clearance field alone; `false` means
@@ -64,26 +75,53 @@ impl<'a> LineOfSight<'a> {
         if g.cap <= self.radius {
             return false;
         }
+        // Give up early where the trace would crawl: next to an obstacle the shape cast is
+        // cheaper than many tiny steps. Walks hug walls, so check both ends first.
+        let min_step = 0.25 * g.cell;
+        let (Some(sa), Some(sb)) = (self.slack(a), self.slack(b)) else {
+            return false;
+        };
+        if sa <= min_step || sb <= min_step {
+            return false;
+        }
         let len = a.distance(b);
-        let dir = if len > 0.0 { (b - a) / len } else { Vec2::ZERO };
-        let min_step = 0.05 * g.cell;
-        let mut t = 0.0f32;
+        if sa + sb >= len {
+            return true;
+        }
+        let dir = (b - a) / len;
+        // Trace from both ends towards the middle; 1% short of each bound, so rounding
+        // never turns "clear" into "touching".
+        let (mut lo, mut hi) = (sa * 0.99, len - sb * 0.99);
         for _ in 0..MAX_TRACE_STEPS {
-            let p = a + dir * t.min(len);
-            let Some(id) = g.cell_of(p) else {
+            let Some(s) = self.slack(a + dir * lo) else {
                 return false;
             };
-            let slack = g.clearance(id) - p.distance(g.center(id)) - self.radius;
-            if slack <= min_step {
+            if s <= min_step {
                 return false;
             }
-            // 1% short of the bound, so rounding never turns "clear" into "touching".
-            t += slack * 0.99;
-            if t >= len {
+            lo += s * 0.99;
+            if lo >= hi {
+                return true;
+            }
+            let Some(s) = self.slack(a + dir * hi) else {
+                return false;
+            };
+            if s <= min_step {
+                return false;
+            }
+            hi -= s * 0.99;
+            if lo >= hi {
                 return true;
             }
         }
         false
+    }
+
+    /// A lower bound on how far `p` is from touching: clearance - radius, from the field.
+    #[inline]
+    fn slack(&self, p: Vec2) -> Option<f32> {
+        let id = self.grid.cell_of(p)?;
+        Some(self.grid.clearance(id) - p.distance(self.grid.center(id)) - self.radius)
     }
 }
 

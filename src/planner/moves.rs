@@ -73,19 +73,7 @@ pub fn quadrant(v: Vec2) -> usize {
 /// diagonal step, both cells beside it are free too (no corner cutting).
 #[inline]
 pub fn step(grid: &Grid, from: CellId, dir: usize) -> Option<CellId> {
-    let (di, dj) = DIRS8[dir];
-    let to = grid.offset(from, di, dj)?;
-    if grid.is_blocked(to) {
-        return None;
-    }
-    if di != 0 && dj != 0 {
-        let a = grid.offset(from, di, 0)?;
-        let b = grid.offset(from, 0, dj)?;
-        if grid.is_blocked(a) || grid.is_blocked(b) {
-            return None;
-        }
-    }
-    Some(to)
+    grid.step(from, dir)
 }
 
 /// The directions an ant in `cell` may consider, as (pheromone slot, octant) pairs, before

@@ -9,7 +9,7 @@ pub mod file;
 use std::path::Path;
 
 use rapier2d::parry::query::{self, ShapeCastOptions};
-use rapier2d::parry::shape::{Ball, Segment};
+use rapier2d::parry::shape::{Ball, Capsule, Segment};
 use rapier2d::parry::transformation::hertel_mehlhorn;
 use rapier2d::prelude::*;
 
@@ -226,8 +226,18 @@ impl World {
     }
 
     /// Whether a disc of `radius` can move straight from `a` to `b` without touching anything.
+    ///
+    /// The swept disc is exactly the capsule of that radius round the segment, so this is
+    /// one intersection test per nearby collider instead of a time-of-impact search.
     pub fn segment_clear(&self, a: Vec2, b: Vec2, radius: f32) -> bool {
-        self.sweep_hit(a, b, radius).is_none()
+        if a.distance_squared(b) < 1e-12 {
+            return self.sweep_hit(a, a, radius).is_none();
+        }
+        let capsule = Capsule::new(a, b, radius.max(1e-4));
+        self.query()
+            .intersect_shape(Pose2::IDENTITY, &capsule)
+            .next()
+            .is_none()
     }
 
     /// Exact distance from the segment ab to the nearest collider (parry), 0 if it touches.

@@ -34,11 +34,6 @@ pub fn adjust(los: &LineOfSight, pts: &[Vec2], min_progress: f32) -> Option<Vec<
             }
             return Some(out);
         }
-        // The goal is usually in view long before the walk gets there.
-        if los.clear(s, pts[n - 1]) {
-            out.push(pts[n - 1]);
-            return Some(out);
-        }
         let mut blocker = None;
         while k + 1 < n {
             match los.hit(s, pts[k + 1]) {

@@ -1,0 +1,224 @@
+//! The `antnav` binary end to end: outputs, exit codes and error messages are contracts.
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+fn antnav() -> Command {
+    Command::cargo_bin("antnav").unwrap()
+}
+
+fn plan_json(args: &[&str]) -> (i32, Value) {
+    let out = antnav().arg("plan").args(args).arg("--json").output().unwrap();
+    let code = out.status.code().unwrap();
+    let v: Value = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("bad JSON ({e}): {}", String::from_utf8_lossy(&out.stdout)));
+    (code, v)
+}
+
+fn write(dir: &tempfile::TempDir, name: &str, text: &str) -> String {
+    let p = dir.path().join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_string_lossy().into_owned()
+}
+
+const SMALL: &str = r#"name = "small"
+width = 100.0
+height = 60.0
+cell = 1.0
+start = [10.0, 30.0]
+goal = [90.0, 30.0]
+
+[robot]
+radius = 2.0
+safety = 0.5
+
+[[obstacles]]
+name = "pillar"
+shape = "circle"
+center = [50.0, 30.0]
+radius = 10.0
+"#;
+
+#[test]
+fn plan_json_has_the_contract_keys_and_an_exact_safe_path() {
+    let (code, v) = plan_json(&["worlds/paper.toml"]);
+    assert_eq!(code, 0);
+    assert_eq!(v["found"], true);
+    let path = v["path"].as_array().unwrap();
+    assert_eq!(path.first().unwrap(), &serde_json::json!([20.0, 150.0]));
+    assert_eq!(path.last().unwrap(), &serde_json::json!([430.0, 150.0]));
+    let len = v["length"].as_f64().unwrap();
+    // At least the straight distance; a detour round the field, not a tour of the map.
+    assert!(len >= 410.0 && len < 520.0, "{len}");
+    for key in ["plan_ms", "seed", "iterations", "grid", "min_clearance"] {
+        assert!(!v[key].is_null(), "missing {key}");
+    }
+    let it = v["iterations"].as_array().unwrap();
+    assert_eq!(it.len(), 40);
+    for key in ["best_length", "iteration_best", "valid_ants"] {
+        assert!(it[39].get(key).is_some(), "iterations[] lacks {key}");
+    }
+    for key in ["cols", "rows", "cell", "blocked_fraction"] {
+        assert!(!v["grid"][key].is_null(), "grid lacks {key}");
+    }
+    assert_eq!(v["grid"]["cols"], 225);
+    assert_eq!(v["grid"]["rows"], 150);
+    // Radius 3 + safety 1: the path keeps at least 4 from everything.
+    assert!(v["min_clearance"].as_f64().unwrap() >= 4.0 - 1e-3);
+}
+
+#[test]
+fn same_seed_gives_identical_json_apart_from_wall_times() {
+    let strip = |mut v: Value| {
+        for k in ["plan_ms", "grid_ms", "search_ms"] {
+            v.as_object_mut().unwrap().remove(k);
+        }
+        v
+    };
+    let (_, a) = plan_json(&["worlds/clutter.toml", "--seed", "11"]);
+    let (_, b) = plan_json(&["worlds/clutter.toml", "--seed", "11"]);
+    assert_eq!(strip(a.clone()), strip(b));
+    let (_, c) = plan_json(&["worlds/clutter.toml", "--seed", "12"]);
+    assert_ne!(a["iterations"], c["iterations"]);
+}
+
+#[test]
+fn sealed_goal_exits_3_quickly() {
+    let (code, v) = plan_json(&["worlds/sealed.toml"]);
+    assert_eq!(code, 3);
+    assert_eq!(v["found"], false);
+    assert!(v["length"].is_null());
+    assert!(v["reason"].as_str().unwrap().contains("cannot be reached"));
+    // Reported before any colony iteration ran.
+    assert_eq!(v["iterations"].as_array().unwrap().len(), 0);
+}
+
+#[test]
+fn u_trap_falls_back_to_all8_and_says_so() {
+    let (code, v) = plan_json(&["worlds/u_trap.toml"]);
+    assert_eq!(code, 0);
+    assert_eq!(v["moves_used"], "all8");
+    assert_eq!(v["fallback"], "all8");
+    assert!(v["notes"][0].as_str().unwrap().contains("switched to all8"));
+    // Forced forward-only ants find nothing; the exact grid A* still gives a path.
+    let (code, v) = plan_json(&["worlds/u_trap.toml", "--moves", "forward3", "--iterations", "5"]);
+    assert_eq!(code, 0);
+    assert_eq!(v["fallback"], "astar");
+    assert!(v["iterations"].as_array().unwrap().iter().all(|i| i["valid_ants"] == 0));
+}
+
+#[test]
+fn preset_paper_is_the_papers_settings() {
+    let (code, v) = plan_json(&["worlds/paper.toml", "--preset", "paper"]);
+    assert_eq!(code, 0);
+    assert_eq!(v["ants"], 10);
+    assert_eq!(v["random_ants"], 5);
+    assert_eq!(v["moves"], "forward3");
+    assert_eq!(v["iterations"].as_array().unwrap().len(), 40);
+    assert_eq!(v["neighbouring_area"]["shape"], "triangle");
+    // Flags still override the preset.
+    let (_, v) = plan_json(&["worlds/paper.toml", "--preset", "paper", "--ants", "6", "--iterations", "3"]);
+    assert_eq!(v["ants"], 6);
+    assert_eq!(v["iterations"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn algos_ppaco_and_mppaco_set_the_random_share() {
+    let (_, v) = plan_json(&["worlds/clutter.toml", "--algo", "ppaco", "--iterations", "5"]);
+    assert_eq!(v["random_ants"], 0);
+    let (_, v) = plan_json(&["worlds/clutter.toml", "--algo", "mppaco", "--iterations", "5", "--ants", "8"]);
+    assert_eq!(v["random_ants"], 8);
+}
+
+#[test]
+fn start_and_goal_flags_override_the_world() {
+    let (code, v) = plan_json(&["worlds/paper.toml", "--start", "20,40", "--goal", "430,260", "--iterations", "10"]);
+    assert_eq!(code, 0);
+    let path = v["path"].as_array().unwrap();
+    assert_eq!(path[0], serde_json::json!([20.0, 40.0]));
+    assert_eq!(path[path.len() - 1], serde_json::json!([430.0, 260.0]));
+}
+
+#[test]
+fn human_summary_names_the_world_and_the_length() {
+    let out = antnav().args(["plan", "worlds/paper.toml"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let s = String::from_utf8(out.stdout).unwrap();
+    assert!(s.contains("antnav plan: paper"), "{s}");
+    assert!(s.contains("length"), "{s}");
+}
+
+fn bad(text: &str, flags: &[&str]) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(&dir, "bad.toml", text);
+    let out = antnav().arg("plan").arg(&p).args(flags).output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "stdout {}", String::from_utf8_lossy(&out.stdout));
+    let e = String::from_utf8(out.stderr).unwrap();
+    assert!(e.contains("bad.toml"), "error must name the file: {e}");
+    assert!(!e.contains("panicked"), "{e}");
+    e
+}
+
+#[test]
+fn bad_input_gets_a_clear_error_and_exit_2() {
+    let e = bad(&SMALL.replace("\"circle\"", "\"blob\""), &[]);
+    assert!(e.contains("bad.toml:14:9: obstacles[0] (\"pillar\"): shape: unknown shape \"blob\""), "{e}");
+
+    let e = bad(&SMALL.replace("radius = 10.0", "radius = -1.0"), &[]);
+    assert!(e.contains("obstacles[0] (\"pillar\"): radius"), "{e}");
+
+    let e = bad(&SMALL.replace("cell = 1.0", "cell = 0.0"), &[]);
+    assert!(e.contains(":4:8: cell"), "{e}");
+
+    let e = bad(&SMALL.replace("cell = 1.0", "cell = 0.00001"), &[]);
+    assert!(e.contains("too large"), "{e}");
+
+    let e = bad(&SMALL.replace("safety = 0.5", "safety = 0.5\ncolour = \"red\""), &[]);
+    assert!(e.contains("colour"), "{e}");
+    assert!(e.contains(":11:1"), "{e}");
+
+    let e = bad(&SMALL.replace("start = [10.0, 30.0]", "start = [41.0, 30.0]"), &[]);
+    assert!(e.contains(":5:9: start: [41, 30] is inside obstacle pillar"), "{e}");
+
+    let e = bad(&SMALL.replace("goal = [90.0, 30.0]", "goal = [190.0, 30.0]"), &[]);
+    assert!(e.contains("goal: [190, 30] is outside the world"), "{e}");
+
+    let poly = SMALL.replace(
+        "shape = \"circle\"\ncenter = [50.0, 30.0]\nradius = 10.0",
+        "shape = \"polygon\"\npoints = [[40.0, 20.0], [60.0, 40.0], [60.0, 20.0], [40.0, 40.0]]",
+    );
+    let e = bad(&poly, &[]);
+    assert!(e.contains("points: the polygon is self-intersecting"), "{e}");
+
+    let two = SMALL.replace(
+        "shape = \"circle\"\ncenter = [50.0, 30.0]\nradius = 10.0",
+        "shape = \"polygon\"\npoints = [[40.0, 20.0], [60.0, 40.0]]",
+    );
+    let e = bad(&two, &[]);
+    assert!(e.contains("at least 3 points"), "{e}");
+
+    let e = bad(SMALL, &["--start", "50,30"]);
+    assert!(e.contains("--start: [50, 30] is inside obstacle pillar"), "{e}");
+}
+
+#[test]
+fn missing_file_and_bad_flags_exit_2() {
+    let out = antnav().args(["plan", "no/such/world.toml"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/world.toml"));
+    let out = antnav().args(["plan", "worlds/paper.toml", "--moves", "sideways"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = antnav().args(["plan", "worlds/paper.toml", "--ants", "0"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = antnav().args(["plan", "worlds/paper.toml", "--start", "1;2"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn help_shows_examples() {
+    let out = antnav().args(["plan", "--help"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let s = String::from_utf8(out.stdout).unwrap();
+    assert!(s.contains("Examples:"), "{s}");
+    assert!(s.contains("--preset"), "{s}");
+}

@@ -1,0 +1,129 @@
+//! Over random worlds: every path found starts at the start, ends at the goal, and an
+//! independent parry sweep of the robot disc along it touches nothing. And the sweep does
+//! catch a path through an obstacle.
+
+use antnav::math::Vec2;
+use antnav::planner::{self, HacoConfig};
+use antnav::world::{Obstacle, RobotSpec, Shape, WorldSpec};
+use antnav::{Grid, World};
+use proptest::prelude::*;
+use rapier2d::parry::query::ShapeCastOptions;
+use rapier2d::parry::shape::Ball;
+use rapier2d::prelude::QueryFilter;
+
+/// Sweep the disc along each segment with parry's shape cast, straight on rapier's pipeline,
+/// independent of the planner's line-of-sight code.
+fn sweep_touches(world: &World, path: &[Vec2], radius: f32) -> Option<usize> {
+    let q = world
+        .physics
+        .query_pipeline_with_filter(QueryFilter::only_fixed());
+    let ball = Ball::new(radius);
+    path.windows(2).position(|w| {
+        let opts = ShapeCastOptions {
+            max_time_of_impact: 1.0,
+            stop_at_penetration: true,
+            ..Default::default()
+        };
+        q.cast_shape(
+            &antnav::math::Pose2::translation(w[0].x, w[0].y),
+            w[1] - w[0],
+            &ball,
+            opts,
+        )
+        .is_some()
+    })
+}
+
+fn obstacle() -> impl Strategy<Value = Obstacle> {
+    prop_oneof![
+        (20.0f32..100.0, 5.0f32..75.0, 2.0f32..12.0).prop_map(|(x, y, r)| Obstacle {
+            name: None,
+            shape: Shape::Circle { center: Vec2::new(x, y), radius: r },
+        }),
+        (20.0f32..100.0, 5.0f32..75.0, 2.0f32..25.0, 2.0f32..25.0, 0.0f32..180.0).prop_map(
+            |(x, y, w, h, a)| Obstacle {
+                name: None,
+                shape: Shape::Rectangle {
+                    center: Vec2::new(x, y),
+                    size: Vec2::new(w, h),
+                    angle_deg: a,
+                },
+            }
+        ),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    #[test]
+    fn found_paths_are_exact_and_collision_free(
+        obstacles in prop::collection::vec(obstacle(), 0..12),
+        sy in 10.0f32..70.0,
+        gy in 10.0f32..70.0,
+        seed in 0u64..1000,
+    ) {
+        let spec = WorldSpec {
+            name: "prop".into(),
+            description: None,
+            width: 120.0,
+            height: 80.0,
+            cell: 1.5,
+            start: Vec2::new(6.0, sy),
+            goal: Vec2::new(114.0, gy),
+            robot: RobotSpec { radius: 1.5, safety: 0.5, ..Default::default() },
+            obstacles,
+        };
+        let world = World::new(spec).unwrap();
+        // Worlds whose start or goal is inside an obstacle are bad input, not a test case.
+        prop_assume!(world.check_endpoint(world.spec.start, "start").is_ok());
+        prop_assume!(world.check_endpoint(world.spec.goal, "goal").is_ok());
+        let grid = Grid::from_world(&world);
+        let config = HacoConfig { iterations: 6, ants: 8, random_ants: 4, seed, ..HacoConfig::default() };
+        let r = planner::plan(&world, &grid, world.spec.start, world.spec.goal, &config, 0.0).report;
+        if r.found {
+            let pts = &r.path.points;
+            prop_assert_eq!(pts[0], world.spec.start);
+            prop_assert_eq!(*pts.last().unwrap(), world.spec.goal);
+            prop_assert_eq!(sweep_touches(&world, pts, 2.0), None);
+            prop_assert!(r.min_clearance.unwrap() >= 2.0 - 1e-3);
+        } else {
+            // "No path" only when the grid really has none.
+            prop_assert!(r.reason.unwrap().contains("cannot be reached"));
+        }
+    }
+}
+
+#[test]
+fn the_sweep_catches_a_path_through_an_obstacle() {
+    let world = World::new(WorldSpec {
+        name: "x".into(),
+        description: None,
+        width: 100.0,
+        height: 60.0,
+        cell: 1.0,
+        start: Vec2::new(5.0, 30.0),
+        goal: Vec2::new(95.0, 30.0),
+        robot: RobotSpec { radius: 1.0, safety: 0.0, ..Default::default() },
+        obstacles: vec![Obstacle {
+            name: Some("block".into()),
+            shape: Shape::Rectangle {
+                center: Vec2::new(50.0, 45.0),
+                size: Vec2::new(10.0, 10.0),
+                angle_deg: 0.0,
+            },
+        }],
+    })
+    .unwrap();
+    let through = [Vec2::new(5.0, 30.0), Vec2::new(50.0, 45.0), Vec2::new(95.0, 30.0)];
+    assert_eq!(sweep_touches(&world, &through, 1.0), Some(0));
+    // Grazing the block's bottom (y = 40) with a radius-1 disc at y = 38.9 is clear,
+    // at y = 39.1 it is not.
+    let below = [Vec2::new(5.0, 38.9), Vec2::new(95.0, 38.9)];
+    assert_eq!(sweep_touches(&world, &below, 1.0), None);
+    let grazing = [Vec2::new(5.0, 39.1), Vec2::new(95.0, 39.1)];
+    assert_eq!(sweep_touches(&world, &grazing, 1.0), Some(0));
+    // The library's own checker agrees and names the obstacle.
+    let (seg, h, _) = world.path_hit(&through, 1.0).unwrap();
+    assert_eq!((seg, world.label(h)), (0, "block".to_string()));
+}
