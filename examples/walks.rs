@@ -9,7 +9,10 @@ use antnav::{Grid, World};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let path = args.get(1).map(String::as_str).unwrap_or("worlds/paper.toml");
+    let path = args
+        .get(1)
+        .map(String::as_str)
+        .unwrap_or("worlds/paper.toml");
     let moves = match args.get(2).map(String::as_str) {
         Some("all8") => Moves::All8,
         Some("forward3-diagonal") => Moves::Forward3Diagonal,
@@ -19,10 +22,17 @@ fn main() {
     let grid = Grid::from_world(&world);
     let problem = Problem::new(&world, &grid, world.spec.start, world.spec.goal).expect("problem");
     println!("smell cells: {}", problem.smell.len());
-    let config = HacoConfig { moves, iterations: 5, ..HacoConfig::paper() };
+    let config = HacoConfig {
+        moves,
+        iterations: 5,
+        ..HacoConfig::paper()
+    };
     let mut colony = Colony::new(&problem, config);
     let out = colony.run();
-    println!("area radius {:.2}, positions {:?}", out.area.radius, out.area.positions);
+    println!(
+        "area radius {:.2}, positions {:?}",
+        out.area.radius, out.area.positions
+    );
     for w in &out.last_walks {
         let last = *w.cells.last().unwrap();
         let end = match w.end {

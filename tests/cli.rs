@@ -8,7 +8,12 @@ fn antnav() -> Command {
 }
 
 fn plan_json(args: &[&str]) -> (i32, Value) {
-    let out = antnav().arg("plan").args(args).arg("--json").output().unwrap();
+    let out = antnav()
+        .arg("plan")
+        .args(args)
+        .arg("--json")
+        .output()
+        .unwrap();
     let code = out.status.code().unwrap();
     let v: Value = serde_json::from_slice(&out.stdout)
         .unwrap_or_else(|e| panic!("bad JSON ({e}): {}", String::from_utf8_lossy(&out.stdout)));
@@ -49,7 +54,7 @@ fn plan_json_has_the_contract_keys_and_an_exact_safe_path() {
     assert_eq!(path.last().unwrap(), &serde_json::json!([430.0, 150.0]));
     let len = v["length"].as_f64().unwrap();
     // At least the straight distance; a detour round the field, not a tour of the map.
-    assert!(len >= 410.0 && len < 520.0, "{len}");
+    assert!((410.0..520.0).contains(&len), "{len}");
     for key in ["plan_ms", "seed", "iterations", "grid", "min_clearance"] {
         assert!(!v[key].is_null(), "missing {key}");
     }
@@ -101,10 +106,22 @@ fn u_trap_falls_back_to_all8_and_says_so() {
     assert_eq!(v["fallback"], "all8");
     assert!(v["notes"][0].as_str().unwrap().contains("switched to all8"));
     // Forced forward-only ants find nothing; the exact grid A* still gives a path.
-    let (code, v) = plan_json(&["worlds/u_trap.toml", "--moves", "forward3", "--iterations", "5"]);
+    let (code, v) = plan_json(&[
+        "worlds/u_trap.toml",
+        "--moves",
+        "forward3",
+        "--iterations",
+        "5",
+    ]);
     assert_eq!(code, 0);
     assert_eq!(v["fallback"], "astar");
-    assert!(v["iterations"].as_array().unwrap().iter().all(|i| i["valid_ants"] == 0));
+    assert!(
+        v["iterations"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|i| i["valid_ants"] == 0)
+    );
 }
 
 #[test]
@@ -117,22 +134,52 @@ fn preset_paper_is_the_papers_settings() {
     assert_eq!(v["iterations"].as_array().unwrap().len(), 40);
     assert_eq!(v["neighbouring_area"]["shape"], "triangle");
     // Flags still override the preset.
-    let (_, v) = plan_json(&["worlds/paper.toml", "--preset", "paper", "--ants", "6", "--iterations", "3"]);
+    let (_, v) = plan_json(&[
+        "worlds/paper.toml",
+        "--preset",
+        "paper",
+        "--ants",
+        "6",
+        "--iterations",
+        "3",
+    ]);
     assert_eq!(v["ants"], 6);
     assert_eq!(v["iterations"].as_array().unwrap().len(), 3);
 }
 
 #[test]
 fn algos_ppaco_and_mppaco_set_the_random_share() {
-    let (_, v) = plan_json(&["worlds/clutter.toml", "--algo", "ppaco", "--iterations", "5"]);
+    let (_, v) = plan_json(&[
+        "worlds/clutter.toml",
+        "--algo",
+        "ppaco",
+        "--iterations",
+        "5",
+    ]);
     assert_eq!(v["random_ants"], 0);
-    let (_, v) = plan_json(&["worlds/clutter.toml", "--algo", "mppaco", "--iterations", "5", "--ants", "8"]);
+    let (_, v) = plan_json(&[
+        "worlds/clutter.toml",
+        "--algo",
+        "mppaco",
+        "--iterations",
+        "5",
+        "--ants",
+        "8",
+    ]);
     assert_eq!(v["random_ants"], 8);
 }
 
 #[test]
 fn start_and_goal_flags_override_the_world() {
-    let (code, v) = plan_json(&["worlds/paper.toml", "--start", "20,40", "--goal", "430,260", "--iterations", "10"]);
+    let (code, v) = plan_json(&[
+        "worlds/paper.toml",
+        "--start",
+        "20,40",
+        "--goal",
+        "430,260",
+        "--iterations",
+        "10",
+    ]);
     assert_eq!(code, 0);
     let path = v["path"].as_array().unwrap();
     assert_eq!(path[0], serde_json::json!([20.0, 40.0]));
@@ -141,7 +188,10 @@ fn start_and_goal_flags_override_the_world() {
 
 #[test]
 fn human_summary_names_the_world_and_the_length() {
-    let out = antnav().args(["plan", "worlds/paper.toml"]).output().unwrap();
+    let out = antnav()
+        .args(["plan", "worlds/paper.toml"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(0));
     let s = String::from_utf8(out.stdout).unwrap();
     assert!(s.contains("antnav plan: paper"), "{s}");
@@ -152,7 +202,12 @@ fn bad(text: &str, flags: &[&str]) -> String {
     let dir = tempfile::tempdir().unwrap();
     let p = write(&dir, "bad.toml", text);
     let out = antnav().arg("plan").arg(&p).args(flags).output().unwrap();
-    assert_eq!(out.status.code(), Some(2), "stdout {}", String::from_utf8_lossy(&out.stdout));
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "stdout {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
     let e = String::from_utf8(out.stderr).unwrap();
     assert!(e.contains("bad.toml"), "error must name the file: {e}");
     assert!(!e.contains("panicked"), "{e}");
@@ -162,7 +217,10 @@ fn bad(text: &str, flags: &[&str]) -> String {
 #[test]
 fn bad_input_gets_a_clear_error_and_exit_2() {
     let e = bad(&SMALL.replace("\"circle\"", "\"blob\""), &[]);
-    assert!(e.contains("bad.toml:14:9: obstacles[0] (\"pillar\"): shape: unknown shape \"blob\""), "{e}");
+    assert!(
+        e.contains("bad.toml:14:9: obstacles[0] (\"pillar\"): shape: unknown shape \"blob\""),
+        "{e}"
+    );
 
     let e = bad(&SMALL.replace("radius = 10.0", "radius = -1.0"), &[]);
     assert!(e.contains("obstacles[0] (\"pillar\"): radius"), "{e}");
@@ -173,14 +231,26 @@ fn bad_input_gets_a_clear_error_and_exit_2() {
     let e = bad(&SMALL.replace("cell = 1.0", "cell = 0.00001"), &[]);
     assert!(e.contains("too large"), "{e}");
 
-    let e = bad(&SMALL.replace("safety = 0.5", "safety = 0.5\ncolour = \"red\""), &[]);
+    let e = bad(
+        &SMALL.replace("safety = 0.5", "safety = 0.5\ncolour = \"red\""),
+        &[],
+    );
     assert!(e.contains("colour"), "{e}");
     assert!(e.contains(":11:1"), "{e}");
 
-    let e = bad(&SMALL.replace("start = [10.0, 30.0]", "start = [41.0, 30.0]"), &[]);
-    assert!(e.contains(":5:9: start: [41, 30] is inside obstacle pillar"), "{e}");
+    let e = bad(
+        &SMALL.replace("start = [10.0, 30.0]", "start = [41.0, 30.0]"),
+        &[],
+    );
+    assert!(
+        e.contains(":5:9: start: [41, 30] is inside obstacle pillar"),
+        "{e}"
+    );
 
-    let e = bad(&SMALL.replace("goal = [90.0, 30.0]", "goal = [190.0, 30.0]"), &[]);
+    let e = bad(
+        &SMALL.replace("goal = [90.0, 30.0]", "goal = [190.0, 30.0]"),
+        &[],
+    );
     assert!(e.contains("goal: [190, 30] is outside the world"), "{e}");
 
     let poly = SMALL.replace(
@@ -188,7 +258,10 @@ fn bad_input_gets_a_clear_error_and_exit_2() {
         "shape = \"polygon\"\npoints = [[40.0, 20.0], [60.0, 40.0], [60.0, 20.0], [40.0, 40.0]]",
     );
     let e = bad(&poly, &[]);
-    assert!(e.contains("points: the polygon is self-intersecting"), "{e}");
+    assert!(
+        e.contains("points: the polygon is self-intersecting"),
+        "{e}"
+    );
 
     let two = SMALL.replace(
         "shape = \"circle\"\ncenter = [50.0, 30.0]\nradius = 10.0",
@@ -198,19 +271,34 @@ fn bad_input_gets_a_clear_error_and_exit_2() {
     assert!(e.contains("at least 3 points"), "{e}");
 
     let e = bad(SMALL, &["--start", "50,30"]);
-    assert!(e.contains("--start: [50, 30] is inside obstacle pillar"), "{e}");
+    assert!(
+        e.contains("--start: [50, 30] is inside obstacle pillar"),
+        "{e}"
+    );
 }
 
 #[test]
 fn missing_file_and_bad_flags_exit_2() {
-    let out = antnav().args(["plan", "no/such/world.toml"]).output().unwrap();
+    let out = antnav()
+        .args(["plan", "no/such/world.toml"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/world.toml"));
-    let out = antnav().args(["plan", "worlds/paper.toml", "--moves", "sideways"]).output().unwrap();
+    let out = antnav()
+        .args(["plan", "worlds/paper.toml", "--moves", "sideways"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
-    let out = antnav().args(["plan", "worlds/paper.toml", "--ants", "0"]).output().unwrap();
+    let out = antnav()
+        .args(["plan", "worlds/paper.toml", "--ants", "0"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
-    let out = antnav().args(["plan", "worlds/paper.toml", "--start", "1;2"]).output().unwrap();
+    let out = antnav()
+        .args(["plan", "worlds/paper.toml", "--start", "1;2"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
 

@@ -38,18 +38,26 @@ fn obstacle() -> impl Strategy<Value = Obstacle> {
     prop_oneof![
         (20.0f32..100.0, 5.0f32..75.0, 2.0f32..12.0).prop_map(|(x, y, r)| Obstacle {
             name: None,
-            shape: Shape::Circle { center: Vec2::new(x, y), radius: r },
+            shape: Shape::Circle {
+                center: Vec2::new(x, y),
+                radius: r
+            },
         }),
-        (20.0f32..100.0, 5.0f32..75.0, 2.0f32..25.0, 2.0f32..25.0, 0.0f32..180.0).prop_map(
-            |(x, y, w, h, a)| Obstacle {
+        (
+            20.0f32..100.0,
+            5.0f32..75.0,
+            2.0f32..25.0,
+            2.0f32..25.0,
+            0.0f32..180.0
+        )
+            .prop_map(|(x, y, w, h, a)| Obstacle {
                 name: None,
                 shape: Shape::Rectangle {
                     center: Vec2::new(x, y),
                     size: Vec2::new(w, h),
                     angle_deg: a,
                 },
-            }
-        ),
+            }),
     ]
 }
 
@@ -104,7 +112,11 @@ fn the_sweep_catches_a_path_through_an_obstacle() {
         cell: 1.0,
         start: Vec2::new(5.0, 30.0),
         goal: Vec2::new(95.0, 30.0),
-        robot: RobotSpec { radius: 1.0, safety: 0.0, ..Default::default() },
+        robot: RobotSpec {
+            radius: 1.0,
+            safety: 0.0,
+            ..Default::default()
+        },
         obstacles: vec![Obstacle {
             name: Some("block".into()),
             shape: Shape::Rectangle {
@@ -115,7 +127,11 @@ fn the_sweep_catches_a_path_through_an_obstacle() {
         }],
     })
     .unwrap();
-    let through = [Vec2::new(5.0, 30.0), Vec2::new(50.0, 45.0), Vec2::new(95.0, 30.0)];
+    let through = [
+        Vec2::new(5.0, 30.0),
+        Vec2::new(50.0, 45.0),
+        Vec2::new(95.0, 30.0),
+    ];
     assert_eq!(sweep_touches(&world, &through, 1.0), Some(0));
     // Grazing the block's bottom (y = 40) with a radius-1 disc at y = 38.9 is clear,
     // at y = 39.1 it is not.

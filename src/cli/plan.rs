@@ -22,7 +22,9 @@ pub enum Preset {
 
 /// Planner flags, shared by every command that plans.
 #[derive(Args, Debug, Clone)]
-#[command(after_help = "Examples:\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json > plan.json\n  antnav plan worlds/clutter.toml --algo ppaco --ants 10 --seed 3\n  antnav plan worlds/paper.toml --start 20,40 --goal 430,260")]
+#[command(
+    after_help = "Examples:\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json > plan.json\n  antnav plan worlds/clutter.toml --algo ppaco --ants 10 --seed 3\n  antnav plan worlds/paper.toml --start 20,40 --goal 430,260"
+)]
 pub struct PlanFlags {
     /// Colony variant (paper §3.9 and §4).
     #[arg(long, value_enum)]
@@ -117,7 +119,21 @@ impl PlanFlags {
         macro_rules! set {
             ($($f:ident),*) => { $( if let Some(v) = self.$f { c.$f = v; } )* };
         }
-        set!(algo, ants, random_ants, iterations, seed, moves, choice, area, rho, tau0, alpha, beta, heuristic);
+        set!(
+            algo,
+            ants,
+            random_ants,
+            iterations,
+            seed,
+            moves,
+            choice,
+            area,
+            rho,
+            tau0,
+            alpha,
+            beta,
+            heuristic
+        );
         if let Some(v) = self.opening {
             c.opening_deg = v;
         }
@@ -133,7 +149,10 @@ impl PlanFlags {
             )));
         }
         if !(c.rho > 0.0 && c.rho <= 1.0) {
-            return Err(Error::input(format!("--rho: must be in (0, 1], got {}", c.rho)));
+            return Err(Error::input(format!(
+                "--rho: must be in (0, 1], got {}",
+                c.rho
+            )));
         }
         if !(c.tau0 > 0.0 && c.tau0.is_finite()) {
             return Err(Error::input(format!("--tau0: must be > 0, got {}", c.tau0)));
@@ -163,20 +182,32 @@ pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
         world.spec.start = s;
     }
     if let Some(g) = flags.goal {
-        world.check_endpoint(g, "--goal").map_err(|e| e.in_file(path))?;
+        world
+            .check_endpoint(g, "--goal")
+            .map_err(|e| e.in_file(path))?;
         world.spec.goal = g;
     }
     Ok(world)
 }
 
 /// Load, rasterise and plan: what `plan` and (later) `simulate` share.
-pub fn plan_world(path: &std::path::Path, flags: &PlanFlags) -> Result<(World, Grid, planner::PlanResult)> {
+pub fn plan_world(
+    path: &std::path::Path,
+    flags: &PlanFlags,
+) -> Result<(World, Grid, planner::PlanResult)> {
     let config = flags.config()?;
     let world = load_world(path, flags)?;
     let t = Instant::now();
     let grid = Grid::from_world(&world);
     let grid_ms = t.elapsed().as_secs_f64() * 1e3;
-    let result = planner::plan(&world, &grid, world.spec.start, world.spec.goal, &config, grid_ms);
+    let result = planner::plan(
+        &world,
+        &grid,
+        world.spec.start,
+        world.spec.goal,
+        &config,
+        grid_ms,
+    );
     Ok((world, grid, result))
 }
 

@@ -37,7 +37,11 @@ impl DistanceField {
                 let Some(n) = step(grid, id, dir) else {
                     continue;
                 };
-                let nd = d + if *di != 0 && *dj != 0 { diag } else { grid.cell };
+                let nd = d + if *di != 0 && *dj != 0 {
+                    diag
+                } else {
+                    grid.cell
+                };
                 if nd < dist[n] {
                     dist[n] = nd;
                     // Non-negative floats order like their bit patterns.
@@ -84,7 +88,16 @@ mod tests {
     #[test]
     fn sealed_goal_is_unreachable() {
         let mut b = vec![false; 25];
-        for (i, j) in [(1, 1), (2, 1), (3, 1), (1, 2), (3, 2), (1, 3), (2, 3), (3, 3)] {
+        for (i, j) in [
+            (1, 1),
+            (2, 1),
+            (3, 1),
+            (1, 2),
+            (3, 2),
+            (1, 3),
+            (2, 3),
+            (3, 3),
+        ] {
             b[j * 5 + i] = true;
         }
         let g = Grid::from_blocked(5, 5, 1.0, b);

@@ -164,14 +164,20 @@ mod tests {
         for k in 0..60 {
             let a = Vec2::new(10.0, 5.0 + k as f32 * 0.85);
             let b = Vec2::new(90.0, 55.0 - k as f32 * 0.85);
-            assert_eq!(los.clear(a, b), w.segment_clear(a, b, 1.5), "{a:?} -> {b:?}");
+            assert_eq!(
+                los.clear(a, b),
+                w.segment_clear(a, b, 1.5),
+                "{a:?} -> {b:?}"
+            );
         }
         // Most open-space queries need no shape cast.
         let before = los.casts.get();
         assert!(los.clear(Vec2::new(10.0, 5.0), Vec2::new(90.0, 5.0)));
         assert_eq!(los.casts.get(), before);
         // A segment through the circle reports the hit on it.
-        let hit = los.hit(Vec2::new(10.0, 30.0), Vec2::new(90.0, 30.0)).unwrap();
+        let hit = los
+            .hit(Vec2::new(10.0, 30.0), Vec2::new(90.0, 30.0))
+            .unwrap();
         assert!((hit.x - 40.0).abs() < 0.1);
     }
 }

@@ -254,7 +254,7 @@ pub fn plan(
             }
         }
     }
-    match best {
+    match best.map(|pts| haco::adjust::shortcut(&problem.los, &pts)) {
         Some(mut pts) => {
             // Exactly the start and the goal, whatever the grid did.
             pts[0] = start;

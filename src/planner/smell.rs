@@ -26,7 +26,11 @@ impl SmellArea {
         let rows = grid.rows as i64;
         // Opaque: blocked or off the grid.
         let wall = |x: i64, y: i64| -> bool {
-            x < 0 || y < 0 || x >= cols || y >= rows || grid.is_blocked(grid.id(x as usize, y as usize))
+            x < 0
+                || y < 0
+                || x >= cols
+                || y >= rows
+                || grid.is_blocked(grid.id(x as usize, y as usize))
         };
         for quadrant in 0..4u8 {
             let transform = |depth: i64, col: i64| -> (i64, i64) {
@@ -38,7 +42,7 @@ impl SmellArea {
                 }
             };
             // Rows to scan: (depth, start slope, end slope), slopes as fractions (num, den).
-            let mut stack: Vec<(i64, (i64, i64), (i64, i64))> = vec![(1, (-1, 1), (1, 1))];
+            let mut stack: Vec<(i64, Slope, Slope)> = vec![(1, (-1, 1), (1, 1))];
             while let Some((depth, mut start, end)) = stack.pop() {
                 if depth > cols.max(rows) + 1 {
                     continue;
@@ -50,7 +54,8 @@ impl SmellArea {
                 for col in min_col..=max_col {
                     let (x, y) = transform(depth, col);
                     let is_wall = wall(x, y);
-                    let symmetric = col * start.1 >= depth * start.0 && col * end.1 <= depth * end.0;
+                    let symmetric =
+                        col * start.1 >= depth * start.0 && col * end.1 <= depth * end.0;
                     if symmetric && !is_wall {
                         visible[grid.id(x as usize, y as usize)] = true;
                     }
@@ -90,6 +95,9 @@ impl SmellArea {
     }
 }
 
+/// A slope as an exact fraction (numerator, denominator > 0).
+type Slope = (i64, i64);
+
 /// floor(n/d + 1/2) for d > 0.
 fn round_ties_up(n: i64, d: i64) -> i64 {
     (2 * n + d).div_euclid(2 * d)
@@ -97,7 +105,7 @@ fn round_ties_up(n: i64, d: i64) -> i64 {
 
 /// ceil(n/d - 1/2) for d > 0.
 fn round_ties_down(n: i64, d: i64) -> i64 {
-    -(( -2 * n + d).div_euclid(2 * d))
+    -((-2 * n + d).div_euclid(2 * d))
 }
 
 #[cfg(test)]
@@ -207,7 +215,12 @@ mod tests {
                 // go through the middle of a wall.
                 if g.is_blocked(c) {
                     let d = (p - g.center(c)).abs();
-                    assert!(d.x > 0.2 || d.y > 0.2, "cell {:?} sees through {:?}", g.coords(id), g.coords(c));
+                    assert!(
+                        d.x > 0.2 || d.y > 0.2,
+                        "cell {:?} sees through {:?}",
+                        g.coords(id),
+                        g.coords(c)
+                    );
                 }
             }
         }

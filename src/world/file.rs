@@ -300,14 +300,12 @@ fn obstacle(ctx: &Ctx, i: usize, o: &Spanned<RawObstacle>) -> Result<Obstacle> {
                 .point(c, "center")
                 .map_err(|_| ctx.err(c.span(), format!("{who}: center: must be finite")))?;
             let r = raw.radius.as_ref().ok_or_else(|| missing("radius"))?;
-            let radius = ctx
-                .finite_pos(r, "radius")
-                .map_err(|_| {
-                    ctx.err(
-                        r.span(),
-                        format!("{who}: radius: must be finite and > 0, got {}", r.get_ref()),
-                    )
-                })?;
+            let radius = ctx.finite_pos(r, "radius").map_err(|_| {
+                ctx.err(
+                    r.span(),
+                    format!("{who}: radius: must be finite and > 0, got {}", r.get_ref()),
+                )
+            })?;
             Shape::Circle { center, radius }
         }
     };

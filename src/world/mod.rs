@@ -34,14 +34,19 @@ pub struct RobotSpec {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
     /// A simple polygon, convex or not, either winding.
-    Polygon { points: Vec<Vec2> },
+    Polygon {
+        points: Vec<Vec2>,
+    },
     /// A rectangle of full `size`, rotated counter-clockwise by `angle_deg` about its centre.
     Rectangle {
         center: Vec2,
         size: Vec2,
         angle_deg: f32,
     },
-    Circle { center: Vec2, radius: f32 },
+    Circle {
+        center: Vec2,
+        radius: f32,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -168,7 +173,8 @@ impl World {
 
     /// A query pipeline over the static colliders only (a robot body is never an obstacle).
     pub fn query(&self) -> QueryPipeline<'_> {
-        self.physics.query_pipeline_with_filter(QueryFilter::only_fixed())
+        self.physics
+            .query_pipeline_with_filter(QueryFilter::only_fixed())
     }
 
     /// What a collider stands for.
@@ -249,7 +255,10 @@ impl World {
             return 0.0;
         }
         let seg = Segment::new(a, b);
-        let aabb = rapier2d::parry::bounding_volume::BoundingVolume::loosened(&rapier2d::parry::bounding_volume::Aabb::new(a.min(b), a.max(b)), bound);
+        let aabb = rapier2d::parry::bounding_volume::BoundingVolume::loosened(
+            &rapier2d::parry::bounding_volume::Aabb::new(a.min(b), a.max(b)),
+            bound,
+        );
         let mut best = bound;
         for (_, co) in self.query().intersect_aabb_conservative(aabb) {
             if let Ok(d) = query::distance(&Pose2::IDENTITY, &seg, co.position(), co.shape()) {
@@ -450,7 +459,9 @@ mod tests {
     #[test]
     fn endpoint_inside_grown_obstacle_is_refused() {
         let w = World::new(spec(vec![circle(50.0, 30.0, 10.0)])).unwrap();
-        let e = w.check_endpoint(Vec2::new(39.0, 30.0), "start").unwrap_err();
+        let e = w
+            .check_endpoint(Vec2::new(39.0, 30.0), "start")
+            .unwrap_err();
         assert!(e.to_string().contains("inside obstacle c"), "{e}");
         assert!(w.check_endpoint(Vec2::new(37.0, 30.0), "start").is_ok());
     }

@@ -65,6 +65,27 @@ pub fn adjust(los: &LineOfSight, pts: &[Vec2], min_progress: f32) -> Option<Vec<
     }
 }
 
+/// A final clean-up beyond the paper: drop every waypoint whose neighbours see each other,
+/// greedily from the start (farthest visible waypoint first). Adjusting leaves runs of
+/// nearly collinear D points along an obstacle's side; this removes them and can only
+/// shorten the path (triangle inequality). Every kept segment passes the exact test.
+pub fn shortcut(los: &LineOfSight, pts: &[Vec2]) -> Vec<Vec2> {
+    if pts.len() <= 2 {
+        return pts.to_vec();
+    }
+    let mut out = vec![pts[0]];
+    let mut i = 0;
+    while i + 1 < pts.len() {
+        let mut j = pts.len() - 1;
+        while j > i + 1 && !los.clear(pts[i], pts[j]) {
+            j -= 1;
+        }
+        out.push(pts[j]);
+        i = j;
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -105,10 +126,16 @@ mod tests {
         // Raw walk: up the left side in a zig-zag, across the top, down the right side.
         let mut pts = vec![Vec2::new(10.0, 10.0)];
         for k in 0..12 {
-            pts.push(Vec2::new(20.0 + (k % 2) as f32 * 5.0, 12.0 + 2.0 * k as f32));
+            pts.push(Vec2::new(
+                20.0 + (k % 2) as f32 * 5.0,
+                12.0 + 2.0 * k as f32,
+            ));
         }
         for k in 0..9 {
-            pts.push(Vec2::new(30.0 + 5.0 * k as f32, 40.0 + (k % 2) as f32 * 3.0));
+            pts.push(Vec2::new(
+                30.0 + 5.0 * k as f32,
+                40.0 + (k % 2) as f32 * 3.0,
+            ));
         }
         pts.push(Vec2::new(80.0, 30.0));
         pts.push(Vec2::new(90.0, 10.0));
@@ -126,6 +153,17 @@ mod tests {
         assert!(len < best * 1.08, "{len} vs optimum about {best}");
         assert_eq!(out.first(), pts.first());
         assert_eq!(out.last(), pts.last());
+        // The clean-up keeps the ends, never lengthens, and stays clear.
+        let short = shortcut(&los, &out);
+        assert!(polyline_length(&short) <= len + 1e-3);
+        assert!(short.len() <= out.len() && short.len() >= 3);
+        assert_eq!(
+            (short[0], *short.last().unwrap()),
+            (pts[0], *pts.last().unwrap())
+        );
+        for s in short.windows(2) {
+            assert!(w.segment_clear(s[0], s[1], 0.5));
+        }
     }
 
     #[test]
@@ -151,7 +189,12 @@ mod tests {
         .unwrap();
         let g = Grid::from_world(&w);
         let los = LineOfSight::new(&w, &g);
-        let pts = [Vec2::new(10.0, 30.0), Vec2::new(45.0, 30.0), Vec2::new(55.0, 30.0), Vec2::new(90.0, 30.0)];
+        let pts = [
+            Vec2::new(10.0, 30.0),
+            Vec2::new(45.0, 30.0),
+            Vec2::new(55.0, 30.0),
+            Vec2::new(90.0, 30.0),
+        ];
         assert_eq!(adjust(&los, &pts, 0.5), None);
     }
 }

@@ -18,8 +18,8 @@ use std::collections::HashMap;
 use std::hash::{Hash, Hasher};
 use std::time::Instant;
 
-use rand::{RngExt, SeedableRng};
 use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
 use serde::Serialize;
 
 use crate::grid::CellId;
@@ -286,7 +286,13 @@ impl<'p, 'a> Colony<'p, 'a> {
             let valid: Vec<&Walk> = walks.iter().filter(|w| w.adjusted.is_some()).collect();
             let it_best = valid
                 .iter()
-                .min_by(|a, b| a.adjusted.as_ref().unwrap().1.total_cmp(&b.adjusted.as_ref().unwrap().1))
+                .min_by(|a, b| {
+                    a.adjusted
+                        .as_ref()
+                        .unwrap()
+                        .1
+                        .total_cmp(&b.adjusted.as_ref().unwrap().1)
+                })
                 .copied();
             if let Some(w) = it_best {
                 let (pts, len) = w.adjusted.clone().unwrap();
@@ -352,11 +358,12 @@ impl<'p, 'a> Colony<'p, 'a> {
                     Some(r) => r.clone(),
                     None => {
                         let raw = self.raw_polyline(&w, area);
-                        let r = adjust::adjust(&self.problem.los, &raw, 0.5 * self.problem.grid.cell)
-                            .map(|pts| {
-                                let len = polyline_length(&pts);
-                                (pts, len)
-                            });
+                        let r =
+                            adjust::adjust(&self.problem.los, &raw, 0.5 * self.problem.grid.cell)
+                                .map(|pts| {
+                                    let len = polyline_length(&pts);
+                                    (pts, len)
+                                });
                         self.adjusted_cache.insert(key, r.clone());
                         r
                     }
@@ -457,7 +464,8 @@ impl<'p, 'a> Colony<'p, 'a> {
     /// The numerator of eq. (1): τ^α · η^β.
     fn weight(&self, here: CellId, slot: usize, dir: usize, next: CellId) -> f64 {
         let tau = pow(self.pheromone.get(here, slot), self.config.alpha);
-        let use_field = self.moves == Moves::All8 || self.config.heuristic == Heuristic::DistanceField;
+        let use_field =
+            self.moves == Moves::All8 || self.config.heuristic == Heuristic::DistanceField;
         if !use_field {
             return tau;
         }
@@ -494,7 +502,11 @@ impl<'p, 'a> Colony<'p, 'a> {
                     }
                 }
                 // All equal: at random. Otherwise the most probable (ties at random).
-                if nt == 1 { top[0] } else { top[self.rng.random_range(0..nt)] }
+                if nt == 1 {
+                    top[0]
+                } else {
+                    top[self.rng.random_range(0..nt)]
+                }
             }
             ChoiceRule::Roulette => {
                 let total: f64 = cand.iter().map(|c| c.2).sum();
@@ -600,9 +612,21 @@ mod tests {
         let g = Grid::from_world(&w);
         let p = Problem::new(&w, &g, w.spec.start, w.spec.goal).unwrap();
         let run = |seed| {
-            let mut c = Colony::new(&p, HacoConfig { seed, ..HacoConfig::default() });
+            let mut c = Colony::new(
+                &p,
+                HacoConfig {
+                    seed,
+                    ..HacoConfig::default()
+                },
+            );
             let o = c.run();
-            (o.best.unwrap(), o.last_walks.iter().map(|w| w.cells.clone()).collect::<Vec<_>>())
+            (
+                o.best.unwrap(),
+                o.last_walks
+                    .iter()
+                    .map(|w| w.cells.clone())
+                    .collect::<Vec<_>>(),
+            )
         };
         assert_eq!(run(7), run(7));
         assert_ne!(run(7).1, run(8).1);

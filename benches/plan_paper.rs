@@ -1,0 +1,45 @@
+//! `plan_paper`: the paper world under the paper's settings and under the defaults, with the
+//! world-to-grid stage measured on its own (issue #2, target: colony search <= 10 ms).
+
+use std::hint::black_box;
+use std::path::Path;
+
+use antnav::planner::{Colony, HacoConfig, Problem};
+use antnav::{Grid, World};
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn bench(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/paper.toml");
+    let world = World::from_file(&path).unwrap();
+    let grid = Grid::from_world(&world);
+    let mut g = c.benchmark_group("plan_paper");
+    g.sample_size(30);
+    g.bench_function("world_to_grid", |b| {
+        b.iter(|| {
+            let w = World::from_file(&path).unwrap();
+            black_box(Grid::from_world(&w).blocked_count())
+        })
+    });
+    g.bench_function("problem_setup", |b| {
+        b.iter(|| {
+            let p = Problem::new(&world, &grid, world.spec.start, world.spec.goal).unwrap();
+            black_box(p.smell.len())
+        })
+    });
+    let problem = Problem::new(&world, &grid, world.spec.start, world.spec.goal).unwrap();
+    for (name, config) in [
+        ("colony_paper_preset", HacoConfig::paper()),
+        ("colony_defaults", HacoConfig::default()),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut colony = Colony::new(&problem, config.clone());
+                black_box(colony.run().best.map(|b| b.1))
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
