@@ -633,6 +633,27 @@ mod tests {
     }
 
     #[test]
+    fn diagonal_reading_dies_at_a_facing_wall_where_forward3_follows_it() {
+        // From the middle of a wall's face, the goal straight behind it.
+        let w = wall_world();
+        let g = Grid::from_world(&w);
+        let p = Problem::new(&w, &g, w.spec.start, w.spec.goal).unwrap();
+        let at_wall = g.cell_of(Vec2::new(53.0, 41.0)).unwrap();
+        assert!(g.is_free(at_wall) && g.is_blocked(g.offset(at_wall, 1, 0).unwrap()));
+        for (moves, survives) in [(Moves::Forward3Diagonal, false), (Moves::Forward3, true)] {
+            let mut c = Colony::new(&p, HacoConfig { moves, ..HacoConfig::paper() });
+            let ends: Vec<WalkEnd> = (0..20).map(|k| c.walk(k, at_wall, true).end).collect();
+            let valid = ends.iter().filter(|e| matches!(e, WalkEnd::Smell(_))).count();
+            if survives {
+                assert!(valid > 0, "{moves:?}: {ends:?}");
+            } else {
+                assert_eq!(valid, 0, "{moves:?}: {ends:?}");
+                assert!(ends.iter().all(|e| *e == WalkEnd::DeadEnd));
+            }
+        }
+    }
+
+    #[test]
     fn paper_rule_picks_the_strongest_pheromone() {
         let w = wall_world();
         let g = Grid::from_world(&w);

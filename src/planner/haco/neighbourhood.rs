@@ -90,3 +90,78 @@ fn place(p: &Problem, start: Vec2, dir: Vec2, reach: f32) -> (Vec2, CellId) {
     }
     (p.grid.center(p.start_cell), p.start_cell)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Grid;
+    use crate::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
+
+    /// Start at (20, 30); a pillar of radius 5 at (20, 50) is the nearest barrier:
+    /// clearance 15, minus inflation 2 gives d = 13.
+    fn world() -> World {
+        World::new(WorldSpec {
+            name: "na".into(),
+            description: None,
+            width: 100.0,
+            height: 60.0,
+            cell: 1.0,
+            start: Vec2::new(20.0, 30.0),
+            goal: Vec2::new(90.0, 30.0),
+            robot: RobotSpec {
+                radius: 1.5,
+                safety: 0.5,
+                ..Default::default()
+            },
+            obstacles: vec![Obstacle {
+                name: None,
+                shape: Shape::Circle {
+                    center: Vec2::new(20.0, 50.0),
+                    radius: 5.0,
+                },
+            }],
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn sector_radius_is_the_grown_clearance_and_ants_face_the_goal() {
+        let w = world();
+        let g = Grid::from_world(&w);
+        let p = Problem::new(&w, &g, w.spec.start, w.spec.goal).unwrap();
+        let a = NeighbouringArea::build(&p, AreaShape::Sector, 140.0, 7);
+        assert!((a.radius - 13.0).abs() < 1e-3, "{}", a.radius);
+        assert!(a.heading.abs() < 1e-6);
+        assert_eq!(a.positions.len(), 7);
+        let start = w.spec.start;
+        let mut distinct = a.cells.clone();
+        distinct.sort();
+        distinct.dedup();
+        assert_eq!(distinct.len(), 7, "every ant has its own cell");
+        for (pos, &c) in a.positions.iter().zip(&a.cells) {
+            let v = Vec2::new(pos[0], pos[1]) - start;
+            // On the arc (within a cell's snapping), inside the 140 degree opening.
+            assert!((v.length() - 13.0).abs() <= 0.75, "{pos:?}");
+            assert!(v.y.atan2(v.x).abs() <= 70f32.to_radians() + 0.08, "{pos:?}");
+            assert!(g.is_free(c));
+            // path0 is safe for the robot.
+            assert!(w.segment_clear(start, Vec2::new(pos[0], pos[1]), 2.0));
+        }
+        // The middle ant heads straight for the goal.
+        assert_eq!(a.positions[3], [33.5, 30.5]);
+    }
+
+    #[test]
+    fn triangle_puts_ants_on_its_far_side() {
+        let w = world();
+        let g = Grid::from_world(&w);
+        let p = Problem::new(&w, &g, w.spec.start, w.spec.goal).unwrap();
+        let a = NeighbouringArea::build(&p, AreaShape::Triangle, 140.0, 5);
+        // Far side at x = 20 + 13 where nothing is in the way; snapped to cell centres.
+        for pos in &a.positions {
+            if pos[1] < 40.0 {
+                assert!((pos[0] - 33.5).abs() <= 0.5, "{pos:?}");
+            }
+        }
+    }
+}
