@@ -11,7 +11,7 @@ use pathfinding::prelude::astar;
 use crate::grid::CellId;
 use crate::math::Vec2;
 use crate::planner::Problem;
-use crate::planner::moves::{DIRS8, step};
+use crate::planner::moves::DIRS8;
 
 /// Start, cell centres from the start cell to the goal cell, goal; `None` if the grid has
 /// no route.
@@ -27,13 +27,12 @@ pub fn exact_grid_path(p: &Problem) -> Option<Vec<Vec2>> {
     let (cells, _) = astar(
         &p.start_cell,
         |&c| {
-            let from = g.center(c);
             DIRS8
                 .iter()
                 .enumerate()
                 .filter_map(|(dir, (di, dj))| {
-                    let n = step(g, c, dir)?;
-                    if !p.field.reachable(n) || !p.los.clear(from, g.center(n)) {
+                    let n = p.safe_step(c, dir)?;
+                    if !p.field.reachable(n) {
                         return None;
                     }
                     Some((n, if *di != 0 && *dj != 0 { 14u64 } else { 10 }))

@@ -38,6 +38,8 @@ pub struct Problem<'a> {
     pub goal_cell: CellId,
     pub smell: SmellArea,
     pub field: DistanceField,
+    /// Per cell: bits 0-7 say which steps were checked exactly, bits 8-15 which passed.
+    exact_steps: Vec<std::cell::Cell<u16>>,
 }
 
 /// Why there is no path.
@@ -77,6 +79,7 @@ impl<'a> Problem<'a> {
             goal_cell,
             smell,
             field,
+            exact_steps: vec![std::cell::Cell::new(0); grid.len()],
         };
         if !p.field.reachable(start_cell) && !p.los.clear(start, goal) {
             return Err(NoPath(
@@ -85,6 +88,26 @@ impl<'a> Problem<'a> {
             ));
         }
         Ok(p)
+    }
+}
+
+impl Problem<'_> {
+    /// A grid step ([`Grid::step`]) that the exact disc also clears: two free cell centres
+    /// can still have an obstacle corner between them closer than radius + safety. Decided
+    /// lazily, once per step, and cheaply where the two clearances prove it: every point of
+    /// the step is at least (c_a + c_b - length) / 2 from any obstacle.
+    pub fn safe_step(&self, from: CellId, dir: usize) -> Option<CellId> {
+        let to = self.grid.step(from, dir)?;
+        let cache = &self.exact_steps[from];
+        let bits = cache.get();
+        if bits & (1 << dir) != 0 {
+            return (bits & (1 << (8 + dir)) != 0).then_some(to);
+        }
+        let (a, b) = (self.grid.center(from), self.grid.center(to));
+        let bound = (self.grid.clearance(from) + self.grid.clearance(to) - a.distance(b)) / 2.0;
+        let ok = bound > self.grid.inflation || self.los.clear(a, b);
+        cache.set(bits | (1 << dir) | if ok { 1 << (8 + dir) } else { 0 });
+        ok.then_some(to)
     }
 }
 

@@ -413,6 +413,9 @@ impl<'p, 'a> Colony<'p, 'a> {
         let mut slots = Vec::new();
         self.tabu[from] = stamp;
         let mut here = from;
+        // Beyond the paper: on all8 a uniformly random walk almost never reaches a far goal,
+        // so random ants there ignore pheromone but keep the heuristic (roulette on η^β).
+        let all8 = self.moves == Moves::All8;
         let end = loop {
             if p.smell.contains(here) && self.smells(here) {
                 break WalkEnd::Smell(here);
@@ -425,13 +428,13 @@ impl<'p, 'a> Colony<'p, 'a> {
             let mut cand: [(u8, CellId, f64); 8] = [(0, 0, 0.0); 8];
             let mut nc = 0;
             for &(slot, dir) in &dirs[..nd] {
-                if let Some(next) = moves::step(g, here, dir as usize)
+                if let Some(next) = p.safe_step(here, dir as usize)
                     && self.tabu[next] != stamp
                 {
-                    let w = if random {
+                    let w = if random && !all8 {
                         1.0
                     } else {
-                        self.weight(here, slot as usize, dir as usize, next)
+                        self.weight(here, slot as usize, dir as usize, next, random)
                     };
                     cand[nc] = (slot, next, w);
                     nc += 1;
@@ -440,8 +443,10 @@ impl<'p, 'a> Colony<'p, 'a> {
             if nc == 0 {
                 break WalkEnd::DeadEnd;
             }
-            let pick = if random {
+            let pick = if random && !all8 {
                 self.rng.random_range(0..nc)
+            } else if random {
+                roulette(&mut self.rng, &cand[..nc])
             } else {
                 self.choose(&cand[..nc])
             };
@@ -461,9 +466,20 @@ impl<'p, 'a> Colony<'p, 'a> {
         }
     }
 
-    /// The numerator of eq. (1): τ^α · η^β.
-    fn weight(&self, here: CellId, slot: usize, dir: usize, next: CellId) -> f64 {
-        let tau = pow(self.pheromone.get(here, slot), self.config.alpha);
+    /// The numerator of eq. (1): τ^α · η^β (η^β alone when `heuristic_only`).
+    fn weight(
+        &self,
+        here: CellId,
+        slot: usize,
+        dir: usize,
+        next: CellId,
+        heuristic_only: bool,
+    ) -> f64 {
+        let tau = if heuristic_only {
+            1.0
+        } else {
+            pow(self.pheromone.get(here, slot), self.config.alpha)
+        };
         let use_field =
             self.moves == Moves::All8 || self.config.heuristic == Heuristic::DistanceField;
         if !use_field {
@@ -508,21 +524,7 @@ impl<'p, 'a> Colony<'p, 'a> {
                     top[self.rng.random_range(0..nt)]
                 }
             }
-            ChoiceRule::Roulette => {
-                let total: f64 = cand.iter().map(|c| c.2).sum();
-                if total.is_finite() && total > 0.0 {
-                    let mut x = self.rng.random::<f64>() * total;
-                    for (i, c) in cand.iter().enumerate() {
-                        x -= c.2;
-                        if x <= 0.0 {
-                            return i;
-                        }
-                    }
-                    cand.len() - 1
-                } else {
-                    self.rng.random_range(0..cand.len())
-                }
-            }
+            ChoiceRule::Roulette => roulette(&mut self.rng, cand),
         }
     }
 
@@ -539,6 +541,22 @@ impl<'p, 'a> Colony<'p, 'a> {
             }
         }
     }
+}
+
+/// Sample an index with probability proportional to the candidates' weights.
+fn roulette(rng: &mut ChaCha8Rng, cand: &[(u8, CellId, f64)]) -> usize {
+    let total: f64 = cand.iter().map(|c| c.2).sum();
+    if !(total.is_finite() && total > 0.0) {
+        return rng.random_range(0..cand.len());
+    }
+    let mut x = rng.random::<f64>() * total;
+    for (i, c) in cand.iter().enumerate() {
+        x -= c.2;
+        if x <= 0.0 {
+            return i;
+        }
+    }
+    cand.len() - 1
 }
 
 /// x^e with the common exponents 1 and 2 spared a `powf` (the walk's hot spot otherwise).
@@ -641,9 +659,18 @@ mod tests {
         let at_wall = g.cell_of(Vec2::new(53.0, 41.0)).unwrap();
         assert!(g.is_free(at_wall) && g.is_blocked(g.offset(at_wall, 1, 0).unwrap()));
         for (moves, survives) in [(Moves::Forward3Diagonal, false), (Moves::Forward3, true)] {
-            let mut c = Colony::new(&p, HacoConfig { moves, ..HacoConfig::paper() });
+            let mut c = Colony::new(
+                &p,
+                HacoConfig {
+                    moves,
+                    ..HacoConfig::paper()
+                },
+            );
             let ends: Vec<WalkEnd> = (0..20).map(|k| c.walk(k, at_wall, true).end).collect();
-            let valid = ends.iter().filter(|e| matches!(e, WalkEnd::Smell(_))).count();
+            let valid = ends
+                .iter()
+                .filter(|e| matches!(e, WalkEnd::Smell(_)))
+                .count();
             if survives {
                 assert!(valid > 0, "{moves:?}: {ends:?}");
             } else {
