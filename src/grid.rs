@@ -35,8 +35,9 @@ pub struct Grid {
     blocked: Vec<bool>,
     /// Bit k set: the step in octant k (see [`crate::planner::moves::DIRS8`]) leads to a free
     /// cell on the grid without cutting a blocked corner. Precomputed: ants take millions of
-    /// steps.
-    steps: Vec<u8>,
+    /// steps. Bits 8-15: the same steps where the two cells' clearances already prove the
+    /// exact disc clears the step (see [`Grid::sure_step`]).
+    steps: Vec<u16>,
 }
 
 impl Grid {
@@ -106,7 +107,7 @@ impl Grid {
     }
 
     fn with_steps(mut self) -> Self {
-        let mut steps = vec![0u8; self.len()];
+        let mut steps = vec![0u16; self.len()];
         for (id, mask) in steps.iter_mut().enumerate() {
             if self.blocked[id] {
                 continue;
@@ -126,6 +127,16 @@ impl Grid {
                     }
                 }
                 *mask |= 1 << k;
+                // Every point of the step is within half its length of an end, and distance
+                // is 1-Lipschitz: it keeps at least (c_a + c_b - length) / 2 from obstacles.
+                let len = if di != 0 && dj != 0 {
+                    self.cell * std::f32::consts::SQRT_2
+                } else {
+                    self.cell
+                };
+                if (self.clearance[id] + self.clearance[to] - len) / 2.0 > self.inflation {
+                    *mask |= 1 << (8 + k);
+                }
             }
         }
         self.steps = steps;
@@ -141,6 +152,13 @@ impl Grid {
         }
         let (di, dj) = crate::planner::moves::DIRS8[dir];
         Some((from as isize + di as isize + dj as isize * self.cols as isize) as usize)
+    }
+
+    /// Whether the clearances alone prove that the robot disc, moved straight between the
+    /// two cell centres of this (allowed) step, touches nothing.
+    #[inline]
+    pub fn sure_step(&self, from: CellId, dir: usize) -> bool {
+        self.steps[from] & (1 << (8 + dir)) != 0
     }
 
     /// A grid from explicit blocked flags (row-major, row 0 at the bottom), for tests and
@@ -205,6 +223,25 @@ impl Grid {
             return None;
         }
         Some(self.id(i, j))
+    }
+
+    /// The cell containing `p` and its centre, without a division: the hot path of the
+    /// line-of-sight certificate.
+    #[inline]
+    pub fn locate(&self, p: Vec2) -> Option<(CellId, Vec2)> {
+        let fi = (p.x / self.cell).floor();
+        let fj = (p.y / self.cell).floor();
+        if !(fi >= 0.0 && fj >= 0.0) {
+            return None;
+        }
+        let (i, j) = (fi as usize, fj as usize);
+        if i >= self.cols || j >= self.rows {
+            return self.cell_of(p).map(|id| (id, self.center(id)));
+        }
+        Some((
+            j * self.cols + i,
+            Vec2::new((fi + 0.5) * self.cell, (fj + 0.5) * self.cell),
+        ))
     }
 
     #[inline]

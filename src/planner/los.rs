@@ -8,22 +8,22 @@
 //! steps ("sphere tracing") either reaches its end, a proof, or gets stuck near an obstacle,
 //! where the shape cast decides. The answer is always the exact one.
 
-use std::cell::Cell;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::grid::Grid;
 use crate::math::Vec2;
 use crate::world::World;
 
 /// Steps of the certificate before handing over to the shape cast.
-const MAX_TRACE_STEPS: usize = 48;
+const MAX_TRACE_STEPS: usize = 24;
 
 pub struct LineOfSight<'a> {
     pub world: &'a World,
     pub grid: &'a Grid,
     radius: f32,
-    /// Queries answered, and how many needed a parry shape cast.
-    pub queries: Cell<u64>,
-    pub casts: Cell<u64>,
+    /// Queries answered, and how many needed a parry query.
+    queries: AtomicU64,
+    casts: AtomicU64,
 }
 
 impl<'a> LineOfSight<'a> {
@@ -32,14 +32,41 @@ impl<'a> LineOfSight<'a> {
             world,
             grid,
             radius: grid.inflation,
-            queries: Cell::new(0),
-            casts: Cell::new(0),
+            queries: AtomicU64::new(0),
+            casts: AtomicU64::new(0),
         }
     }
 
     /// The disc radius tested: robot radius + safety.
     pub fn radius(&self) -> f32 {
         self.radius
+    }
+
+    /// Line-of-sight tests answered so far.
+    pub fn queries(&self) -> u64 {
+        self.queries.load(Ordering::Relaxed)
+    }
+
+    /// How many of them needed a parry query (the certificate could not decide).
+    pub fn casts(&self) -> u64 {
+        self.casts.load(Ordering::Relaxed)
+    }
+
+    /// Whether every segment from `s` to a point of segment `ab` is clear, given that `s`
+    /// sees `a`. Exact: those segments fill the triangle s-a-b; their swept discs lie in
+    /// the filled triangle plus the discs swept along its three sides. So the fan is clear
+    /// when s-b and a-b are clear and no collider meets the filled triangle.
+    pub fn fan_clear(&self, s: Vec2, a: Vec2, b: Vec2) -> bool {
+        if !self.clear(s, b) || !self.clear(a, b) {
+            return false;
+        }
+        let area2 = (a - s).perp_dot(b - s).abs();
+        if area2 <= 1e-6 * (a - s).length_squared().max((b - s).length_squared()) {
+            // Degenerate: every segment is part of s-a or s-b, both clear.
+            return true;
+        }
+        self.casts.fetch_add(1, Ordering::Relaxed);
+        self.world.triangle_clear(s, a, b)
     }
 
     /// Is the segment clear? Exact.
@@ -49,11 +76,11 @@ impl<'a> LineOfSight<'a> {
 
     /// `None` if the segment is clear, else the point on the obstacle the disc first touches.
     pub fn hit(&self, a: Vec2, b: Vec2) -> Option<Vec2> {
-        self.queries.set(self.queries.get() + 1);
+        self.queries.fetch_add(1, Ordering::Relaxed);
         if self.certified(a, b) {
             return None;
         }
-        self.casts.set(self.casts.get() + 1);
+        self.casts.fetch_add(1, Ordering::Relaxed);
         // Most segments are clear: the capsule test settles them; only a blocked one pays
         // for the time-of-impact cast that finds where it is blocked.
         if self.world.segment_clear(a, b, self.radius) {
@@ -120,8 +147,8 @@ impl<'a> LineOfSight<'a> {
     /// A lower bound on how far `p` is from touching: clearance - radius, from the field.
     #[inline]
     fn slack(&self, p: Vec2) -> Option<f32> {
-        let id = self.grid.cell_of(p)?;
-        Some(self.grid.clearance(id) - p.distance(self.grid.center(id)) - self.radius)
+        let (id, centre) = self.grid.locate(p)?;
+        Some(self.grid.clearance(id) - p.distance(centre) - self.radius)
     }
 }
 
@@ -171,9 +198,15 @@ mod tests {
             );
         }
         // Most open-space queries need no shape cast.
-        let before = los.casts.get();
+        let before = los.casts();
         assert!(los.clear(Vec2::new(10.0, 5.0), Vec2::new(90.0, 5.0)));
-        assert_eq!(los.casts.get(), before);
+        assert_eq!(los.casts(), before);
+        // A fan whose three sides clear the circle but whose inside holds it is not clear;
+        // one that holds nothing is.
+        let (s0, a, b) = (Vec2::new(20.0, 30.0), Vec2::new(80.0, 2.5), Vec2::new(80.0, 57.5));
+        assert!(los.clear(s0, a) && los.clear(s0, b) && los.clear(a, b));
+        assert!(!los.fan_clear(s0, a, b));
+        assert!(los.fan_clear(Vec2::new(10.0, 5.0), Vec2::new(30.0, 4.0), Vec2::new(30.0, 12.0)));
         // A segment through the circle reports the hit on it.
         let hit = los
             .hit(Vec2::new(10.0, 30.0), Vec2::new(90.0, 30.0))

@@ -39,7 +39,7 @@ pub struct Problem<'a> {
     pub smell: SmellArea,
     pub field: DistanceField,
     /// Per cell: bits 0-7 say which steps were checked exactly, bits 8-15 which passed.
-    exact_steps: Vec<std::cell::Cell<u16>>,
+    exact_steps: Vec<std::sync::atomic::AtomicU16>,
 }
 
 /// Why there is no path.
@@ -79,7 +79,9 @@ impl<'a> Problem<'a> {
             goal_cell,
             smell,
             field,
-            exact_steps: vec![std::cell::Cell::new(0); grid.len()],
+            exact_steps: (0..grid.len())
+                .map(|_| std::sync::atomic::AtomicU16::new(0))
+                .collect(),
         };
         if !p.field.reachable(start_cell) && !p.los.clear(start, goal) {
             return Err(NoPath(
@@ -98,15 +100,18 @@ impl Problem<'_> {
     /// the step is at least (c_a + c_b - length) / 2 from any obstacle.
     pub fn safe_step(&self, from: CellId, dir: usize) -> Option<CellId> {
         let to = self.grid.step(from, dir)?;
+        if self.grid.sure_step(from, dir) {
+            return Some(to);
+        }
+        use std::sync::atomic::Ordering::Relaxed;
         let cache = &self.exact_steps[from];
-        let bits = cache.get();
+        let bits = cache.load(Relaxed);
         if bits & (1 << dir) != 0 {
             return (bits & (1 << (8 + dir)) != 0).then_some(to);
         }
-        let (a, b) = (self.grid.center(from), self.grid.center(to));
-        let bound = (self.grid.clearance(from) + self.grid.clearance(to) - a.distance(b)) / 2.0;
-        let ok = bound > self.grid.inflation || self.los.clear(a, b);
-        cache.set(bits | (1 << dir) | if ok { 1 << (8 + dir) } else { 0 });
+        let ok = self.los.clear(self.grid.center(from), self.grid.center(to));
+        // Racing threads compute the same verdict; OR-ing bits in keeps every verdict.
+        cache.fetch_or((1 << dir) | if ok { 1 << (8 + dir) } else { 0 }, Relaxed);
         ok.then_some(to)
     }
 }
@@ -190,8 +195,12 @@ pub struct PlanReport {
     pub neighbouring_area: Option<haco::NeighbouringArea>,
     /// Parry distance from the path to the nearest obstacle or border.
     pub min_clearance: Option<f32>,
-    /// Line-of-sight tests, and how many needed a parry shape cast.
+    /// Line-of-sight tests, and how many needed a parry query. Diagnostics only: with
+    /// parallel ants two threads may both fill the same cache entry, so these can differ by a
+    /// few between identical runs, and they are not printed in the JSON.
+    #[serde(skip)]
     pub los_queries: u64,
+    #[serde(skip)]
     pub los_casts: u64,
 }
 
@@ -267,7 +276,7 @@ pub fn plan(
     if best.is_none() {
         // A user must never get "no path" where one exists: the grid A* with exact edges.
         if let Some(pts) = astar::exact_grid_path(&problem) {
-            best = haco::adjust::adjust(&problem.los, &pts, 0.5 * grid.cell);
+            best = haco::adjust::adjust(&problem.los, &pts, grid.cell);
             if best.is_some() {
                 report.fallback = Some("astar".into());
                 report.notes.push(
@@ -296,8 +305,8 @@ pub fn plan(
             ));
         }
     }
-    report.los_queries = problem.los.queries.get();
-    report.los_casts = problem.los.casts.get();
+    report.los_queries = problem.los.queries();
+    report.los_casts = problem.los.casts();
     report.search_ms = t0.elapsed().as_secs_f64() * 1e3;
     report.plan_ms = grid_ms + report.search_ms;
     PlanResult {

@@ -80,8 +80,13 @@ pub fn step(grid: &Grid, from: CellId, dir: usize) -> Option<CellId> {
 /// blocked and tabu cells are removed. For the forward modes, slot 0 is left, 1 ahead and 2
 /// right of the bearing from the cell centre to `goal`.
 pub fn directions(moves: Moves, grid: &Grid, cell: CellId, goal: Vec2) -> ([(u8, u8); 8], usize) {
+    directions_for_bearing(moves, goal - grid.center(cell))
+}
+
+/// [`directions`] given the bearing from the cell centre to the goal.
+#[inline]
+pub fn directions_for_bearing(moves: Moves, bearing: Vec2) -> ([(u8, u8); 8], usize) {
     let mut out = [(0u8, 0u8); 8];
-    let bearing = goal - grid.center(cell);
     match moves {
         Moves::Forward3 | Moves::Auto => {
             let ahead = quadrant(bearing);

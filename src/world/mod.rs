@@ -9,7 +9,7 @@ pub mod file;
 use std::path::Path;
 
 use rapier2d::parry::query::{self, ShapeCastOptions};
-use rapier2d::parry::shape::{Ball, Capsule, Segment};
+use rapier2d::parry::shape::{Ball, Capsule, Segment, Triangle};
 use rapier2d::parry::transformation::hertel_mehlhorn;
 use rapier2d::prelude::*;
 
@@ -242,6 +242,15 @@ impl World {
         let capsule = Capsule::new(a, b, radius.max(1e-4));
         self.query()
             .intersect_shape(Pose2::IDENTITY, &capsule)
+            .next()
+            .is_none()
+    }
+
+    /// Whether the filled triangle abc meets no collider.
+    pub fn triangle_clear(&self, a: Vec2, b: Vec2, c: Vec2) -> bool {
+        let tri = Triangle::new(a, b, c);
+        self.query()
+            .intersect_shape(Pose2::IDENTITY, &tri)
             .next()
             .is_none()
     }

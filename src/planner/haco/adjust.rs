@@ -23,6 +23,16 @@ pub fn adjust(los: &LineOfSight, pts: &[Vec2], min_progress: f32) -> Option<Vec<
     if n < 2 {
         return Some(pts.to_vec());
     }
+    // run_end[i]: the last index of the straight, evenly spaced run that starts at i.
+    let mut run_end: Vec<usize> = (0..n).collect();
+    for i in (0..n.saturating_sub(2)).rev() {
+        let (d0, d1) = (pts[i + 1] - pts[i], pts[i + 2] - pts[i + 1]);
+        if (d0 - d1).length_squared() <= 1e-10 * d0.length_squared().max(1e-12) {
+            run_end[i] = run_end[i + 1];
+        } else {
+            run_end[i] = i + 1;
+        }
+    }
     let mut out = vec![pts[0]];
     let mut s = pts[0];
     // Invariant: s sees pts[k].
@@ -36,6 +46,13 @@ pub fn adjust(los: &LineOfSight, pts: &[Vec2], min_progress: f32) -> Option<Vec<
         }
         let mut blocker = None;
         while k + 1 < n {
+            // Skip along a straight run of the walk when the whole fan from s over it is
+            // clear: the result is the same Q as testing every point of the run.
+            let m = run_end[k];
+            if m > k + 1 && los.fan_clear(s, pts[k], pts[m]) {
+                k = m;
+                continue;
+            }
             match los.hit(s, pts[k + 1]) {
                 None => k += 1,
                 Some(h) => {

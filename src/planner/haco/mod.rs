@@ -14,12 +14,15 @@ pub mod adjust;
 pub mod neighbourhood;
 pub mod pheromone;
 
+use std::cell::RefCell;
 use std::collections::HashMap;
 use std::hash::{Hash, Hasher};
+use std::sync::atomic::{AtomicU8, Ordering};
 use std::time::Instant;
 
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::grid::CellId;
@@ -106,8 +109,8 @@ impl Default for HacoConfig {
     fn default() -> Self {
         HacoConfig {
             algo: Algo::Haco,
-            ants: 20,
-            random_ants: 10,
+            ants: 10,
+            random_ants: 5,
             iterations: 40,
             time_limit: None,
             seed: 1,
@@ -115,7 +118,7 @@ impl Default for HacoConfig {
             choice: ChoiceRule::Paper,
             alpha: 1.0,
             beta: 2.0,
-            heuristic: Heuristic::None,
+            heuristic: Heuristic::DistanceField,
             rho: 0.9,
             tau0: 1.0,
             deposit: None,
@@ -217,13 +220,10 @@ pub struct Colony<'p, 'a> {
     pub problem: &'p Problem<'a>,
     pub config: HacoConfig,
     pub pheromone: Pheromone,
-    rng: ChaCha8Rng,
     moves: Moves,
-    /// Tabu list as stamps: cell c is tabu for the current ant iff `tabu[c] == stamp`.
-    tabu: Vec<u32>,
-    stamp: u32,
-    /// Exact verdict on a smell cell's path2: 0 unknown, 1 clear, 2 blocked.
-    smell_verdict: Vec<u8>,
+    /// Exact verdict on a smell cell's path2: 0 unknown, 1 clear, 2 blocked. Shared by the
+    /// ants of all threads; a verdict is a pure function of the cell, so races are benign.
+    smell_verdict: Vec<AtomicU8>,
     max_steps: usize,
     deposit: f64,
     /// Adjusted result per distinct walk: pheromone ants repeat walks once they converge.
@@ -250,11 +250,8 @@ impl<'p, 'a> Colony<'p, 'a> {
         Colony {
             problem,
             pheromone: Pheromone::new(g.len(), moves.slots(), config.tau0),
-            rng: ChaCha8Rng::seed_from_u64(config.seed),
             moves,
-            tabu: vec![0; g.len()],
-            stamp: 0,
-            smell_verdict: vec![0; g.len()],
+            smell_verdict: (0..g.len()).map(|_| AtomicU8::new(0)).collect(),
             max_steps,
             deposit,
             adjusted_cache: HashMap::new(),
@@ -282,7 +279,7 @@ impl<'p, 'a> Colony<'p, 'a> {
         while left > 0 {
             left -= 1;
             iteration += 1;
-            let walks = self.iterate(&area);
+            let walks = self.iterate(&area, iteration);
             let valid: Vec<&Walk> = walks.iter().filter(|w| w.adjusted.is_some()).collect();
             let it_best = valid
                 .iter()
@@ -340,38 +337,49 @@ impl<'p, 'a> Colony<'p, 'a> {
     }
 
     /// One iteration: walk every ant, adjust the valid ones, update the pheromone.
-    pub fn iterate(&mut self, area: &NeighbouringArea) -> Vec<Walk> {
+    ///
+    /// Ants of one iteration are independent (they read the pheromone, deposits come after),
+    /// so they walk in parallel. Each ant draws from its own generator, seeded from (seed,
+    /// iteration, ant), so results do not depend on the number of threads.
+    pub fn iterate(&mut self, area: &NeighbouringArea, iteration: usize) -> Vec<Walk> {
         let n = self.config.ants.max(1);
         let random = self.config.random_count();
-        let mut walks = Vec::with_capacity(n);
-        for k in 0..n {
-            // The last K ants are the random ones.
-            let is_random = k >= n - random;
-            let mut w = self.walk(k, area.cells[k], is_random);
-            if let WalkEnd::Smell(_) = w.end {
-                let key = {
-                    let mut h = std::collections::hash_map::DefaultHasher::new();
-                    w.cells.hash(&mut h);
-                    h.finish()
-                };
-                let result = match self.adjusted_cache.get(&key) {
-                    Some(r) => r.clone(),
-                    None => {
-                        let raw = self.raw_polyline(&w, area);
-                        let r =
-                            adjust::adjust(&self.problem.los, &raw, 0.5 * self.problem.grid.cell)
+        let this = &*self;
+        let results: Vec<(Walk, Option<AdjustEntry>)> = (0..n)
+            .into_par_iter()
+            .map(|k| {
+                let mut rng = ant_rng(this.config.seed, iteration, k);
+                // The last K ants are the random ones.
+                let is_random = k >= n - random;
+                let mut w = this.walk(k, area.cells[k], is_random, &mut rng);
+                let mut fresh = None;
+                if let WalkEnd::Smell(_) = w.end {
+                    let key = walk_key(&w.cells);
+                    let result = match this.adjusted_cache.get(&key) {
+                        Some(r) => r.clone(),
+                        None => {
+                            let raw = this.raw_polyline(&w, area);
+                            let r = adjust::adjust(&this.problem.los, &raw, this.problem.grid.cell)
                                 .map(|pts| {
                                     let len = polyline_length(&pts);
                                     (pts, len)
                                 });
-                        self.adjusted_cache.insert(key, r.clone());
-                        r
+                            fresh = Some((key, r.clone()));
+                            r
+                        }
+                    };
+                    match result {
+                        Some(r) => w.adjusted = Some(r),
+                        None => w.end = WalkEnd::Unsafe,
                     }
-                };
-                match result {
-                    Some(r) => w.adjusted = Some(r),
-                    None => w.end = WalkEnd::Unsafe,
                 }
+                (w, fresh)
+            })
+            .collect();
+        let mut walks = Vec::with_capacity(n);
+        for (w, fresh) in results {
+            if let Some((key, r)) = fresh {
+                self.adjusted_cache.insert(key, r);
             }
             walks.push(w);
         }
@@ -400,22 +408,36 @@ impl<'p, 'a> Colony<'p, 'a> {
     }
 
     /// Step 4 repeated: one ant walks from `from` until it smells the food or dies.
-    pub fn walk(&mut self, ant: usize, from: CellId, random: bool) -> Walk {
+    pub fn walk(&self, ant: usize, from: CellId, random: bool, rng: &mut ChaCha8Rng) -> Walk {
+        SCRATCH.with(|scratch| {
+            let mut scratch = scratch.borrow_mut();
+            self.walk_with(ant, from, random, rng, &mut scratch)
+        })
+    }
+
+    fn walk_with(
+        &self,
+        ant: usize,
+        from: CellId,
+        random: bool,
+        rng: &mut ChaCha8Rng,
+        scratch: &mut Scratch,
+    ) -> Walk {
         let p = self.problem;
         let g = p.grid;
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
-            self.tabu.fill(0);
-            self.stamp = 1;
-        }
-        let stamp = self.stamp;
-        let mut cells = vec![from];
-        let mut slots = Vec::new();
-        self.tabu[from] = stamp;
+        let stamp = scratch.next_stamp(g.len());
+        let tabu = &mut scratch.tabu;
+        let mut cells = Vec::with_capacity(512);
+        cells.push(from);
+        let mut slots = Vec::with_capacity(512);
+        tabu[from] = stamp;
         let mut here = from;
         // Beyond the paper: on all8 a uniformly random walk almost never reaches a far goal,
         // so random ants there ignore pheromone but keep the heuristic (roulette on η^β).
         let all8 = self.moves == Moves::All8;
+        // The cell's column and row, tracked as the ant moves (no division per step).
+        let (ci, cj) = g.coords(from);
+        let (mut ci, mut cj) = (ci as i32, cj as i32);
         let end = loop {
             if p.smell.contains(here) && self.smells(here) {
                 break WalkEnd::Smell(here);
@@ -423,13 +445,15 @@ impl<'p, 'a> Colony<'p, 'a> {
             if cells.len() > self.max_steps {
                 break WalkEnd::TooLong;
             }
-            let (dirs, nd) = moves::directions(self.moves, g, here, p.goal);
+            let centre = Vec2::new((ci as f32 + 0.5) * g.cell, (cj as f32 + 0.5) * g.cell);
+            let (dirs, nd) = moves::directions_for_bearing(self.moves, p.goal - centre);
             // J_k(i): the directions whose cell is on the map, free and not tabu.
             let mut cand: [(u8, CellId, f64); 8] = [(0, 0, 0.0); 8];
+            let mut cand_dir = [0u8; 8];
             let mut nc = 0;
             for &(slot, dir) in &dirs[..nd] {
                 if let Some(next) = p.safe_step(here, dir as usize)
-                    && self.tabu[next] != stamp
+                    && tabu[next] != stamp
                 {
                     let w = if random && !all8 {
                         1.0
@@ -437,6 +461,7 @@ impl<'p, 'a> Colony<'p, 'a> {
                         self.weight(here, slot as usize, dir as usize, next, random)
                     };
                     cand[nc] = (slot, next, w);
+                    cand_dir[nc] = dir;
                     nc += 1;
                 }
             }
@@ -444,16 +469,19 @@ impl<'p, 'a> Colony<'p, 'a> {
                 break WalkEnd::DeadEnd;
             }
             let pick = if random && !all8 {
-                self.rng.random_range(0..nc)
+                rng.random_range(0..nc)
             } else if random {
-                roulette(&mut self.rng, &cand[..nc])
+                roulette(rng, &cand[..nc])
             } else {
-                self.choose(&cand[..nc])
+                self.choose(&cand[..nc], rng)
             };
             let (slot, next, _) = cand[pick];
+            let (di, dj) = moves::DIRS8[cand_dir[pick] as usize];
+            ci += di;
+            cj += dj;
             slots.push(slot);
             cells.push(next);
-            self.tabu[next] = stamp;
+            tabu[next] = stamp;
             here = next;
         };
         Walk {
@@ -504,7 +532,7 @@ impl<'p, 'a> Colony<'p, 'a> {
     }
 
     /// A pheromone ant's choice among candidates with weights (eq. 1).
-    fn choose(&mut self, cand: &[(u8, CellId, f64)]) -> usize {
+    fn choose(&self, cand: &[(u8, CellId, f64)], rng: &mut ChaCha8Rng) -> usize {
         match self.config.choice {
             ChoiceRule::Paper => {
                 let max = cand.iter().map(|c| c.2).fold(f64::MIN, f64::max);
@@ -521,26 +549,75 @@ impl<'p, 'a> Colony<'p, 'a> {
                 if nt == 1 {
                     top[0]
                 } else {
-                    top[self.rng.random_range(0..nt)]
+                    top[rng.random_range(0..nt)]
                 }
             }
-            ChoiceRule::Roulette => roulette(&mut self.rng, cand),
+            ChoiceRule::Roulette => roulette(rng, cand),
         }
     }
 
     /// The exact verdict on a smell cell: is the straight path2 to the goal clear?
-    fn smells(&mut self, cell: CellId) -> bool {
-        match self.smell_verdict[cell] {
+    fn smells(&self, cell: CellId) -> bool {
+        match self.smell_verdict[cell].load(Ordering::Relaxed) {
             1 => true,
             2 => false,
             _ => {
                 let p = self.problem;
                 let ok = p.los.clear(p.grid.center(cell), p.goal);
-                self.smell_verdict[cell] = if ok { 1 } else { 2 };
+                self.smell_verdict[cell].store(if ok { 1 } else { 2 }, Ordering::Relaxed);
                 ok
             }
         }
     }
+}
+
+/// An adjusted result computed this iteration, to be cached under its walk's key.
+type AdjustEntry = (u64, Option<(Vec<Vec2>, f32)>);
+
+fn walk_key(cells: &[CellId]) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    cells.hash(&mut h);
+    h.finish()
+}
+
+/// SplitMix64: spreads (seed, iteration, ant) into independent generator seeds.
+fn splitmix(mut x: u64) -> u64 {
+    x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    x ^ (x >> 31)
+}
+
+/// The generator of one ant in one iteration.
+fn ant_rng(seed: u64, iteration: usize, ant: usize) -> ChaCha8Rng {
+    let k = splitmix(((iteration as u64) << 32) ^ ant as u64);
+    ChaCha8Rng::seed_from_u64(splitmix(seed ^ k))
+}
+
+/// A thread's tabu list, as stamps: cell c is tabu for the current ant iff
+/// `tabu[c] == stamp`, so starting a new ant costs nothing.
+struct Scratch {
+    tabu: Vec<u32>,
+    stamp: u32,
+}
+
+impl Scratch {
+    fn next_stamp(&mut self, cells: usize) -> u32 {
+        if self.tabu.len() != cells {
+            self.tabu = vec![0; cells];
+            self.stamp = 0;
+        }
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.tabu.fill(0);
+            self.stamp = 1;
+        }
+        self.stamp
+    }
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = const { RefCell::new(Scratch { tabu: Vec::new(), stamp: 0 }) };
 }
 
 /// Sample an index with probability proportional to the candidates' weights.
@@ -659,14 +736,17 @@ mod tests {
         let at_wall = g.cell_of(Vec2::new(53.0, 41.0)).unwrap();
         assert!(g.is_free(at_wall) && g.is_blocked(g.offset(at_wall, 1, 0).unwrap()));
         for (moves, survives) in [(Moves::Forward3Diagonal, false), (Moves::Forward3, true)] {
-            let mut c = Colony::new(
+            let c = Colony::new(
                 &p,
                 HacoConfig {
                     moves,
                     ..HacoConfig::paper()
                 },
             );
-            let ends: Vec<WalkEnd> = (0..20).map(|k| c.walk(k, at_wall, true).end).collect();
+            let mut rng = ChaCha8Rng::seed_from_u64(5);
+            let ends: Vec<WalkEnd> = (0..20)
+                .map(|k| c.walk(k, at_wall, true, &mut rng).end)
+                .collect();
             let valid = ends
                 .iter()
                 .filter(|e| matches!(e, WalkEnd::Smell(_)))
@@ -685,16 +765,17 @@ mod tests {
         let w = wall_world();
         let g = Grid::from_world(&w);
         let p = Problem::new(&w, &g, w.spec.start, w.spec.goal).unwrap();
-        let mut c = Colony::new(&p, HacoConfig::paper());
+        let c = Colony::new(&p, HacoConfig::paper());
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
         let cand = [(0u8, 0usize, 1.0), (1, 1, 3.0), (2, 2, 1.0)];
         for _ in 0..20 {
-            assert_eq!(c.choose(&cand), 1);
+            assert_eq!(c.choose(&cand, &mut rng), 1);
         }
         // All equal: every direction comes up.
         let eq = [(0u8, 0usize, 1.0), (1, 1, 1.0), (2, 2, 1.0)];
         let mut seen = [false; 3];
         for _ in 0..100 {
-            seen[c.choose(&eq)] = true;
+            seen[c.choose(&eq, &mut rng)] = true;
         }
         assert_eq!(seen, [true; 3]);
     }
