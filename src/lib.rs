@@ -11,8 +11,10 @@ pub mod cli;
 pub mod error;
 pub mod grid;
 pub mod math;
+pub mod output;
 pub mod path;
 pub mod planner;
+pub mod sim;
 pub mod world;
 
 pub use error::{Error, Result};

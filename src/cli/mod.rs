@@ -1,8 +1,10 @@
 //! The `antnav` CLI (clap). Each subcommand parses its flags, calls the library and prints.
 //!
-//! Exit codes (a contract): 0 success, 2 bad input, 3 no path.
+//! Exit codes (a contract): 0 success, 2 bad input, 3 no path, 4 collision (simulate),
+//! 5 goal not reached (simulate).
 
 mod plan;
+mod simulate;
 
 use clap::{Parser, Subcommand};
 
@@ -18,7 +20,7 @@ pub const EXIT_NO_PATH: i32 = 3;
     long_about = "antnav reads a world of static obstacles, turns them into rapier2d colliders, \
 rasterises a safety-inflated grid and plans a collision-free path with the hybrid ant colony \
 algorithm (HACO) of \"Global path planning approach based on ant colony optimization algorithm\".",
-    after_help = "Examples:\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json\n  antnav plan worlds/u_trap.toml --moves all8 --seed 7"
+    after_help = "Examples:\n  antnav simulate worlds/paper.toml\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json\n  antnav plan worlds/u_trap.toml --moves all8 --seed 7"
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -29,6 +31,9 @@ pub struct Cli {
 pub enum Command {
     /// Plan a path on a world file and print it (a summary, or JSON with --json).
     Plan(plan::PlanArgs),
+    /// Plan, then drive the plan with a simulated differential-drive robot (rapier) and
+    /// pure pursuit, checking every step for collisions (parry).
+    Simulate(simulate::SimulateArgs),
 }
 
 /// Parse the process arguments, run, and return the exit code.
@@ -42,5 +47,6 @@ pub fn main() -> i32 {
     };
     match cli.command {
         Command::Plan(args) => plan::run(&args),
+        Command::Simulate(args) => simulate::run(&args),
     }
 }

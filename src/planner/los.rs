@@ -203,10 +203,18 @@ mod tests {
         assert_eq!(los.casts(), before);
         // A fan whose three sides clear the circle but whose inside holds it is not clear;
         // one that holds nothing is.
-        let (s0, a, b) = (Vec2::new(20.0, 30.0), Vec2::new(80.0, 2.5), Vec2::new(80.0, 57.5));
+        let (s0, a, b) = (
+            Vec2::new(20.0, 30.0),
+            Vec2::new(80.0, 2.5),
+            Vec2::new(80.0, 57.5),
+        );
         assert!(los.clear(s0, a) && los.clear(s0, b) && los.clear(a, b));
         assert!(!los.fan_clear(s0, a, b));
-        assert!(los.fan_clear(Vec2::new(10.0, 5.0), Vec2::new(30.0, 4.0), Vec2::new(30.0, 12.0)));
+        assert!(los.fan_clear(
+            Vec2::new(10.0, 5.0),
+            Vec2::new(30.0, 4.0),
+            Vec2::new(30.0, 12.0)
+        ));
         // A segment through the circle reports the hit on it.
         let hit = los
             .hit(Vec2::new(10.0, 30.0), Vec2::new(90.0, 30.0))

@@ -1,0 +1,45 @@
+//! `simulate_paper`: 60 s of simulated driving at 60 Hz on the paper world (issue #3,
+//! target: at least 1000x real time, i.e. at most 60 ms of wall time).
+
+use std::hint::black_box;
+use std::path::Path;
+
+use antnav::planner::{self, HacoConfig};
+use antnav::sim::{self, DiffDrive, PurePursuit, PurePursuitParams, SimConfig};
+use antnav::{Grid, World};
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn bench(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/paper.toml");
+    let mut world = World::from_file(&path).unwrap();
+    let grid = Grid::from_world(&world);
+    let (s, g) = (world.spec.start, world.spec.goal);
+    let plan = planner::plan(&world, &grid, s, g, &HacoConfig::default(), 0.0).report;
+    let drive = DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
+    let params = PurePursuitParams::scaled(world.spec.robot.radius, drive.max_wheel_speed);
+    let cfg = SimConfig {
+        max_time: Some(60.0),
+        ..SimConfig::default()
+    };
+    let mut group = c.benchmark_group("simulate_paper");
+    group.sample_size(20);
+    group.bench_function("60s_at_60hz", |b| {
+        b.iter(|| {
+            let mut ctrl = PurePursuit::new(plan.path.points.clone(), params.clone());
+            let out = sim::run(
+                &mut world,
+                &plan.path.points,
+                &drive,
+                &mut ctrl,
+                &cfg,
+                params.desired_speed,
+            );
+            assert_eq!(out.steps, 3600);
+            black_box(out.min_clearance)
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,264 @@
+//! `antnav simulate WORLD`: plan, then drive the plan with the simulated robot.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use serde::Serialize;
+
+use super::plan::{PlanFlags, load_world, plan_world};
+use super::{EXIT_INPUT, EXIT_NO_PATH, EXIT_OK};
+use crate::error::{Error, Result};
+use crate::grid::Grid;
+use crate::math::Vec2;
+use crate::output::{trajectory_csv, write_atomic};
+use crate::path::Path as PlanPath;
+use crate::planner::{GridReport, PlanReport};
+use crate::sim::{self, DiffDrive, PurePursuit, PurePursuitParams, SimConfig, SimOutcome};
+use crate::world::World;
+
+pub const EXIT_COLLISION: i32 = 4;
+pub const EXIT_NOT_REACHED: i32 = 5;
+
+#[derive(Args, Debug)]
+#[command(
+    after_help = "Examples:\n  antnav simulate worlds/paper.toml\n  antnav simulate worlds/paper.toml --json --trajectory run.csv\n  antnav plan worlds/paper.toml --json > plan.json && antnav simulate worlds/paper.toml --path plan.json\n  antnav simulate worlds/clutter.toml --dt 0.01 --max-time 120 --stop-on-collision\n\nExit codes: 0 goal reached without collision, 4 collision, 5 goal not reached, 3 no path, 2 bad input."
+)]
+pub struct SimulateArgs {
+    /// World file (TOML).
+    pub world: PathBuf,
+    #[command(flatten)]
+    pub flags: PlanFlags,
+    /// Fixed time step, seconds.
+    #[arg(long, default_value_t = 1.0 / 60.0, value_name = "S")]
+    pub dt: f32,
+    /// Simulated time limit, seconds [default: 10 + 3 x path length / cruise speed].
+    #[arg(long, value_name = "S")]
+    pub max_time: Option<f32>,
+    /// End the run at the first collision.
+    #[arg(long)]
+    pub stop_on_collision: bool,
+    /// Drive this path (a JSON document with a `path` key, such as `plan --json` output)
+    /// instead of planning one.
+    #[arg(long, value_name = "FILE")]
+    pub path: Option<PathBuf>,
+    /// Write the trajectory as CSV: t,x,y,heading,v,omega,clearance per step.
+    #[arg(long, value_name = "FILE")]
+    pub trajectory: Option<PathBuf>,
+    /// Print one JSON document on stdout instead of a summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// What `antnav simulate --json` prints.
+#[derive(Serialize)]
+pub struct SimulateReport {
+    #[serde(flatten)]
+    pub outcome: SimOutcome,
+    pub robot: DiffDrive,
+    pub controller: PurePursuitParams,
+    pub dt: f32,
+    /// The plan driven: the object `plan --json` prints.
+    pub plan: PlanReport,
+}
+
+/// Read a path from a JSON document's `path` key.
+pub fn read_path_file(file: &Path) -> Result<Vec<Vec2>> {
+    let text = std::fs::read_to_string(file).map_err(|source| Error::Io {
+        path: file.to_path_buf(),
+        source,
+    })?;
+    let bad = |what: String, loc: Option<(usize, usize)>| Error::Input {
+        file: Some(file.to_path_buf()),
+        location: loc.map(|(line, column)| crate::error::Location { line, column }),
+        what,
+    };
+    let doc: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| bad(e.to_string(), Some((e.line(), e.column()))))?;
+    let Some(arr) = doc.get("path").and_then(|p| p.as_array()) else {
+        return Err(bad(
+            "path: missing, or not a list of [x, y] points".into(),
+            None,
+        ));
+    };
+    let mut pts = Vec::with_capacity(arr.len());
+    for (i, p) in arr.iter().enumerate() {
+        let xy = p
+            .as_array()
+            .filter(|a| a.len() == 2)
+            .and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?)));
+        match xy {
+            Some((x, y)) if x.is_finite() && y.is_finite() => {
+                pts.push(Vec2::new(x as f32, y as f32))
+            }
+            _ => {
+                return Err(bad(
+                    format!("path[{i}]: expected [x, y] with finite numbers, got {p}"),
+                    None,
+                ));
+            }
+        }
+    }
+    if pts.is_empty() {
+        return Err(bad("path: empty".into(), None));
+    }
+    Ok(pts)
+}
+
+/// A plan report for a path given on the command line.
+fn given_plan(world: &World, grid: &Grid, pts: Vec<Vec2>, seed: u64) -> PlanReport {
+    let path = PlanPath::new(pts);
+    let (s, g) = (path.points[0], *path.points.last().unwrap());
+    PlanReport {
+        world: world.spec.name.clone(),
+        algo: "given".into(),
+        found: true,
+        length: Some(path.length()),
+        min_clearance: Some(world.path_clearance(&path.points)),
+        path,
+        plan_ms: 0.0,
+        grid_ms: 0.0,
+        search_ms: 0.0,
+        seed,
+        start: [s.x, s.y],
+        goal: [g.x, g.y],
+        moves: crate::planner::Moves::Auto,
+        moves_used: crate::planner::Moves::Auto,
+        fallback: None,
+        notes: vec!["path read from a file, not planned".into()],
+        reason: None,
+        ants: 0,
+        random_ants: 0,
+        iterations: Vec::new(),
+        grid: GridReport::of(grid),
+        smell_cells: 0,
+        neighbouring_area: None,
+        los_queries: 0,
+        los_casts: 0,
+    }
+}
+
+pub fn run(args: &SimulateArgs) -> i32 {
+    match run_inner(args) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("antnav: error: {e}");
+            EXIT_INPUT
+        }
+    }
+}
+
+fn run_inner(args: &SimulateArgs) -> Result<i32> {
+    if !(args.dt > 0.0 && args.dt.is_finite() && args.dt <= 1.0) {
+        return Err(Error::input(format!(
+            "--dt: must be in (0, 1] seconds, got {}",
+            args.dt
+        )));
+    }
+    if let Some(m) = args.max_time
+        && !(m > 0.0 && m.is_finite())
+    {
+        return Err(Error::input(format!("--max-time: must be > 0, got {m}")));
+    }
+    let (mut world, plan) = match &args.path {
+        Some(file) => {
+            let pts = read_path_file(file)?;
+            let world = load_world(&args.world, &args.flags)?;
+            let grid = Grid::from_world(&world);
+            let seed = args.flags.config()?.seed;
+            let plan = given_plan(&world, &grid, pts, seed);
+            (world, plan)
+        }
+        None => {
+            let (world, _grid, result) = plan_world(&args.world, &args.flags)?;
+            (world, result.report)
+        }
+    };
+    if !plan.found {
+        if args.json {
+            let doc = serde_json::json!({
+                "reached_goal": false,
+                "end_reason": "no_path",
+                "collisions": [],
+                "plan": plan,
+            });
+            println!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
+        } else {
+            super::plan::print_summary(&args.world, &plan);
+        }
+        return Ok(EXIT_NO_PATH);
+    }
+    let drive = DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
+    let scale = sim::robot::scale(&world.spec.robot, world.spec.cell);
+    let params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
+    let cruise = params.desired_speed;
+    let mut controller = PurePursuit::new(plan.path.points.clone(), params.clone());
+    let cfg = SimConfig {
+        dt: args.dt,
+        max_time: args.max_time,
+        stop_on_collision: args.stop_on_collision,
+        ..SimConfig::default()
+    };
+    let points = plan.path.points.clone();
+    let outcome = sim::run(&mut world, &points, &drive, &mut controller, &cfg, cruise);
+    if let Some(csv) = &args.trajectory {
+        write_atomic(csv, &trajectory_csv(&outcome.trajectory)?)?;
+    }
+    let code = if !outcome.collisions.is_empty() {
+        EXIT_COLLISION
+    } else if !outcome.reached_goal {
+        EXIT_NOT_REACHED
+    } else {
+        EXIT_OK
+    };
+    let report = SimulateReport {
+        outcome,
+        robot: drive,
+        controller: params,
+        dt: args.dt,
+        plan,
+    };
+    if args.json {
+        let s = serde_json::to_string_pretty(&report)
+            .map_err(|e| Error::input(format!("cannot encode the report: {e}")))?;
+        println!("{s}");
+    } else {
+        print_summary(&args.world, &report);
+    }
+    Ok(code)
+}
+
+fn print_summary(path: &Path, r: &SimulateReport) {
+    let o = &r.outcome;
+    let p = &r.plan;
+    println!("antnav simulate: {} ({})", p.world, path.display());
+    println!(
+        "  plan     {}: length {:.2}, {} waypoints, min clearance {:.2}, {:.1} ms",
+        p.algo,
+        p.length.unwrap_or(f32::NAN),
+        p.path.points.len(),
+        p.min_clearance.unwrap_or(f32::NAN),
+        p.plan_ms
+    );
+    println!(
+        "  robot    radius {}, wheel base {}, top wheel speed {}, accel {}",
+        r.robot.radius, r.robot.wheel_base, r.robot.max_wheel_speed, r.robot.max_wheel_accel
+    );
+    println!(
+        "  run      {:?} after {:.2} s ({} steps of {:.4} s), travelled {:.2}",
+        o.end_reason, o.time_s, o.steps, r.dt, o.distance
+    );
+    println!(
+        "  safety   {} collisions, min clearance {:.2} (radius {}), max tracking error {:.2}",
+        o.collisions.len(),
+        o.min_clearance,
+        r.robot.radius,
+        o.max_tracking_error
+    );
+    for c in o.collisions.iter().take(5) {
+        println!(
+            "  hit      t = {:.2} s at ({:.2}, {:.2}): {}",
+            c.t, c.x, c.y, c.obstacle
+        );
+    }
+    println!("  time     {:.1} ms wall for the simulation", o.sim_ms);
+}

@@ -1,0 +1,288 @@
+//! The simulation: a differential-drive robot, a dynamic rapier body, follows a path with a
+//! [`Controller`]; parry checks every step for collisions and clearance.
+//!
+//! Each step (fixed `dt`): the controller's (v, ω) become wheel speeds within the speed and
+//! acceleration limits ([`DiffDrive::limit`]), the wheel speeds become the body's velocities,
+//! rapier steps (contacts with static colliders push back, as walls do), and then the robot
+//! disc is tested against the static colliders through the query pipeline.
+
+pub mod control;
+pub mod robot;
+
+use std::sync::mpsc;
+use std::time::Instant;
+
+use rapier2d::parry::shape::Ball;
+use rapier2d::prelude::*;
+use serde::Serialize;
+
+use crate::math::{Pose2, Vec2};
+use crate::world::World;
+pub use control::{Command, Controller, PurePursuit, PurePursuitParams, RobotState};
+pub use robot::DiffDrive;
+
+/// Run settings.
+#[derive(Debug, Clone, Serialize)]
+pub struct SimConfig {
+    /// Fixed time step, seconds (default 1/60).
+    pub dt: f32,
+    /// Give up after this much simulated time; `None`: 10 s + 3 x the path length at
+    /// cruise speed.
+    pub max_time: Option<f32>,
+    /// End the run at the first collision.
+    pub stop_on_collision: bool,
+    /// End the run when progress along the path has not grown by a tenth of the robot's
+    /// scale for this long, seconds (default 5).
+    pub stuck_time: f32,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            dt: 1.0 / 60.0,
+            max_time: None,
+            stop_on_collision: false,
+            stuck_time: 5.0,
+        }
+    }
+}
+
+/// One collision: the robot disc started touching an obstacle.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Collision {
+    pub t: f32,
+    pub x: f32,
+    pub y: f32,
+    /// The obstacle's name, `#index`, or `border`.
+    pub obstacle: String,
+}
+
+/// One row of the trajectory.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct Sample {
+    pub t: f32,
+    pub x: f32,
+    pub y: f32,
+    pub heading: f32,
+    pub v: f32,
+    pub omega: f32,
+    /// Distance from the robot centre to the nearest obstacle or border.
+    pub clearance: f32,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EndReason {
+    GoalReached,
+    MaxTime,
+    Stuck,
+    Collision,
+}
+
+/// What a run measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct SimOutcome {
+    pub reached_goal: bool,
+    pub end_reason: EndReason,
+    pub time_s: f32,
+    /// Distance travelled.
+    pub distance: f32,
+    pub steps: usize,
+    pub collisions: Vec<Collision>,
+    /// Smallest distance from the robot centre to any obstacle or border over the run; the
+    /// robot touched nothing while this stays above its radius.
+    pub min_clearance: f32,
+    /// Largest distance from the robot centre to the planned path.
+    pub max_tracking_error: f32,
+    /// Collision-start events reported by rapier's narrow phase (a cross-check of
+    /// `collisions`, which come from parry queries).
+    pub contact_events: usize,
+    pub sim_ms: f64,
+    #[serde(skip)]
+    pub trajectory: Vec<Sample>,
+}
+
+/// Drive `path` on `world` with `controller`. The robot body is added to the world's rapier
+/// set for the run and removed afterwards.
+pub fn run(
+    world: &mut World,
+    path: &[Vec2],
+    drive: &DiffDrive,
+    controller: &mut dyn Controller,
+    cfg: &SimConfig,
+    cruise_speed: f32,
+) -> SimOutcome {
+    let t0 = Instant::now();
+    let start = path[0];
+    let heading0 = match world.spec.robot.start_heading_deg {
+        Some(deg) => deg.to_radians(),
+        None => path
+            .iter()
+            .find(|p| p.distance(start) > 1e-6)
+            .map(|p| (*p - start).y.atan2((*p - start).x))
+            .unwrap_or(0.0),
+    };
+    let radius = drive.radius.max(1e-3);
+    let scale = robot::scale(&world.spec.robot, world.spec.cell);
+    let length = crate::path::polyline_length(path);
+    let max_time = cfg
+        .max_time
+        .unwrap_or(10.0 + 3.0 * length / cruise_speed.max(1e-6));
+
+    world.physics.integration_parameters.dt = cfg.dt;
+    let body = world.physics.insert_body(
+        RigidBodyBuilder::dynamic()
+            .translation(start)
+            .rotation(heading0)
+            .can_sleep(false),
+    );
+    let robot_collider = world.physics.insert_collider(
+        ColliderBuilder::ball(radius)
+            .friction(0.0)
+            .restitution(0.0)
+            .active_events(ActiveEvents::COLLISION_EVENTS),
+        Some(body),
+    );
+    let (cs, cr) = mpsc::channel();
+    let (fs, _fr) = mpsc::channel();
+    let (ss, _sr) = mpsc::channel();
+    let events = ChannelEventCollector::new(cs, fs, ss);
+    let disc = Ball::new(radius);
+
+    let mut t = 0.0f32;
+    let mut steps = 0usize;
+    let mut wheels = (0.0f32, 0.0f32);
+    let mut distance = 0.0f32;
+    let mut collisions = Vec::new();
+    let mut touching: Vec<ColliderHandle> = Vec::new();
+    let mut contact_events = 0usize;
+    let mut min_clearance = f32::MAX;
+    let mut max_tracking = 0.0f32;
+    let mut best_progress = 0.0f32;
+    let mut last_progress_t = 0.0f32;
+    let mut trajectory = Vec::with_capacity((max_time / cfg.dt) as usize + 2);
+    let (mut pos, mut heading) = (start, heading0);
+    let mut clearance = world.clearance(pos);
+    trajectory.push(Sample {
+        t,
+        x: pos.x,
+        y: pos.y,
+        heading,
+        v: 0.0,
+        omega: 0.0,
+        clearance,
+    });
+    min_clearance = min_clearance.min(clearance);
+    let end = loop {
+        if controller.goal_reached() {
+            break EndReason::GoalReached;
+        }
+        if t >= max_time {
+            break EndReason::MaxTime;
+        }
+        if t - last_progress_t > cfg.stuck_time {
+            break EndReason::Stuck;
+        }
+        let rb = &world.physics.bodies[body];
+        let v_now = rb.linvel().dot(Vec2::new(heading.cos(), heading.sin()));
+        let cmd = controller.command(&RobotState {
+            position: pos,
+            heading,
+            v: v_now,
+            margin: clearance - drive.radius,
+        });
+        wheels = drive.limit(cmd, wheels, cfg.dt);
+        let c = drive.body(wheels);
+        let rb = &mut world.physics.bodies[body];
+        rb.set_linvel(Vec2::new(heading.cos(), heading.sin()) * c.v, true);
+        rb.set_angvel(c.omega, true);
+        world.physics.step_with_events(&(), &events);
+        steps += 1;
+        t = steps as f32 * cfg.dt;
+        let rb = &world.physics.bodies[body];
+        let new_pos = rb.translation();
+        heading = rb.rotation().angle();
+        distance += new_pos.distance(pos);
+        pos = new_pos;
+
+        // Collisions: the disc against the static colliders, through the query pipeline.
+        let now: Vec<ColliderHandle> = world
+            .query()
+            .intersect_shape(Pose2::translation(pos.x, pos.y), &disc)
+            .map(|(h, _)| h)
+            .collect();
+        let mut new_collision = false;
+        for h in now.iter().filter(|h| !touching.contains(h)) {
+            new_collision = true;
+            collisions.push(Collision {
+                t,
+                x: pos.x,
+                y: pos.y,
+                obstacle: world.label(*h),
+            });
+        }
+        touching = now;
+        while let Ok(ev) = cr.try_recv() {
+            if let CollisionEvent::Started(a, b, _) = ev
+                && (a == robot_collider || b == robot_collider)
+            {
+                contact_events += 1;
+            }
+        }
+
+        clearance = world.clearance(pos);
+        min_clearance = min_clearance.min(clearance);
+        max_tracking = max_tracking.max(distance_to_polyline(pos, path));
+        let progress = controller.progress();
+        if progress > best_progress + 0.1 * scale {
+            best_progress = progress;
+            last_progress_t = t;
+        }
+        trajectory.push(Sample {
+            t,
+            x: pos.x,
+            y: pos.y,
+            heading,
+            v: c.v,
+            omega: c.omega,
+            clearance,
+        });
+        if new_collision && cfg.stop_on_collision {
+            break EndReason::Collision;
+        }
+    };
+    world.physics.remove_body_with_colliders(body, true);
+    world.refresh();
+    SimOutcome {
+        reached_goal: end == EndReason::GoalReached,
+        end_reason: end,
+        time_s: t,
+        distance,
+        steps,
+        collisions,
+        min_clearance,
+        max_tracking_error: max_tracking,
+        contact_events,
+        sim_ms: t0.elapsed().as_secs_f64() * 1e3,
+        trajectory,
+    }
+}
+
+/// Distance from `p` to the polyline.
+pub fn distance_to_polyline(p: Vec2, path: &[Vec2]) -> f32 {
+    if path.len() == 1 {
+        return p.distance(path[0]);
+    }
+    path.windows(2)
+        .map(|w| {
+            let ab = w[1] - w[0];
+            let l2 = ab.length_squared();
+            let t = if l2 > 0.0 {
+                ((p - w[0]).dot(ab) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            p.distance(w[0] + ab * t)
+        })
+        .fold(f32::MAX, f32::min)
+}

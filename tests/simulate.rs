@@ -1,0 +1,161 @@
+//! `antnav simulate` end to end: the robot drives the plan without touching anything, a path
+//! through an obstacle is caught, and runs reproduce.
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+fn antnav() -> Command {
+    Command::cargo_bin("antnav").unwrap()
+}
+
+fn simulate(args: &[&str]) -> (i32, Value) {
+    let out = antnav()
+        .arg("simulate")
+        .args(args)
+        .arg("--json")
+        .output()
+        .unwrap();
+    let v = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("bad JSON ({e}): {}", String::from_utf8_lossy(&out.stdout)));
+    (out.status.code().unwrap(), v)
+}
+
+#[test]
+fn every_shipped_world_with_a_path_is_driven_safely_to_the_goal() {
+    for (world, radius) in [
+        ("worlds/paper.toml", 3.0),
+        ("worlds/clutter.toml", 2.0),
+        ("worlds/zigzag.toml", 2.5),
+        ("worlds/u_trap.toml", 2.0),
+    ] {
+        let (code, v) = simulate(&[world]);
+        assert_eq!(code, 0, "{world}: {}", v["end_reason"]);
+        assert_eq!(v["reached_goal"], true, "{world}");
+        assert_eq!(v["end_reason"], "goal_reached", "{world}");
+        assert_eq!(v["collisions"].as_array().unwrap().len(), 0, "{world}");
+        let c = v["min_clearance"].as_f64().unwrap();
+        assert!(c >= radius, "{world}: min clearance {c} < radius {radius}");
+        for key in [
+            "time_s",
+            "distance",
+            "steps",
+            "max_tracking_error",
+            "sim_ms",
+        ] {
+            assert!(v[key].is_number(), "{world}: {key}");
+        }
+        // The plan object is the one `plan --json` prints.
+        assert_eq!(v["plan"]["found"], true);
+        assert!(v["plan"]["path"].is_array() && v["plan"]["grid"]["cols"].is_number());
+        // Travelled about the path's length (pure pursuit cuts corners a little).
+        let (d, l) = (
+            v["distance"].as_f64().unwrap(),
+            v["plan"]["length"].as_f64().unwrap(),
+        );
+        assert!(d > 0.95 * l && d < 1.05 * l, "{world}: {d} vs {l}");
+    }
+}
+
+#[test]
+fn a_path_through_an_obstacle_is_a_collision_with_that_obstacle() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("straight.json");
+    std::fs::write(&p, r#"{"path": [[20.0, 150.0], [430.0, 150.0]]}"#).unwrap();
+    let (code, v) = simulate(&["worlds/paper.toml", "--path", p.to_str().unwrap()]);
+    assert_eq!(code, 4);
+    let hits = v["collisions"].as_array().unwrap();
+    assert!(!hits.is_empty());
+    // b1's left side is at x = 80: the disc of radius 3 touches it at x = 77.
+    assert_eq!(hits[0]["obstacle"], "b1");
+    assert!(
+        (hits[0]["x"].as_f64().unwrap() - 77.0).abs() < 0.5,
+        "{}",
+        hits[0]
+    );
+    assert!(hits[0]["t"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["plan"]["algo"], "given");
+    assert!(
+        v["contact_events"].as_u64().unwrap() >= 1,
+        "rapier saw the contact too"
+    );
+    // With --stop-on-collision the run ends there.
+    let (code, v) = simulate(&[
+        "worlds/paper.toml",
+        "--path",
+        p.to_str().unwrap(),
+        "--stop-on-collision",
+    ]);
+    assert_eq!(code, 4);
+    assert_eq!(v["end_reason"], "collision");
+    assert_eq!(v["reached_goal"], false);
+}
+
+#[test]
+fn a_plan_from_plan_json_drives_as_the_planned_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = antnav()
+        .args(["plan", "worlds/clutter.toml", "--json"])
+        .output()
+        .unwrap();
+    let p = dir.path().join("plan.json");
+    std::fs::write(&p, &plan.stdout).unwrap();
+    let (code, given) = simulate(&["worlds/clutter.toml", "--path", p.to_str().unwrap()]);
+    let (_, planned) = simulate(&["worlds/clutter.toml"]);
+    assert_eq!(code, 0);
+    assert_eq!(given["time_s"], planned["time_s"]);
+    assert_eq!(given["distance"], planned["distance"]);
+}
+
+#[test]
+fn same_seed_same_trajectory() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a.csv"), dir.path().join("b.csv"));
+    for f in [&a, &b] {
+        let out = antnav()
+            .args([
+                "simulate",
+                "worlds/paper.toml",
+                "--seed",
+                "4",
+                "--trajectory",
+            ])
+            .arg(f)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0));
+    }
+    let (ta, tb) = (
+        std::fs::read_to_string(&a).unwrap(),
+        std::fs::read_to_string(&b).unwrap(),
+    );
+    assert_eq!(ta, tb);
+    let mut lines = ta.lines();
+    assert_eq!(lines.next(), Some("t,x,y,heading,v,omega,clearance"));
+    assert!(lines.count() > 1000);
+}
+
+#[test]
+fn endings_have_their_own_exit_codes() {
+    let (code, v) = simulate(&["worlds/paper.toml", "--max-time", "5"]);
+    assert_eq!(code, 5);
+    assert_eq!(v["end_reason"], "max_time");
+    let (code, v) = simulate(&["worlds/sealed.toml"]);
+    assert_eq!(code, 3);
+    assert_eq!(v["end_reason"], "no_path");
+    let out = antnav()
+        .args(["simulate", "worlds/paper.toml", "--dt", "0"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("bad.json");
+    std::fs::write(&p, r#"{"path": [[1.0, "x"]]}"#).unwrap();
+    let out = antnav()
+        .args(["simulate", "worlds/paper.toml", "--path"])
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("bad.json") && e.contains("path[0]"), "{e}");
+}
