@@ -44,6 +44,15 @@ pub struct SimulateArgs {
     /// Write the trajectory as CSV: t,x,y,heading,v,omega,clearance per step.
     #[arg(long, value_name = "FILE")]
     pub trajectory: Option<PathBuf>,
+    /// Pure pursuit: a fixed lookahead distance instead of lookahead_time x speed.
+    #[arg(long, value_name = "D")]
+    pub lookahead: Option<f32>,
+    /// Pure pursuit: cruise speed [default: 80 % of the top wheel speed].
+    #[arg(long, value_name = "V")]
+    pub cruise_speed: Option<f32>,
+    /// Pure pursuit: stop within this distance of the goal [default: radius / 2].
+    #[arg(long, value_name = "D")]
+    pub goal_tolerance: Option<f32>,
     /// Print one JSON document on stdout instead of a summary.
     #[arg(long)]
     pub json: bool,
@@ -189,7 +198,26 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
     }
     let drive = DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
     let scale = sim::robot::scale(&world.spec.robot, world.spec.cell);
-    let params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
+    let mut params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
+    for (flag, v) in [
+        ("--lookahead", args.lookahead),
+        ("--cruise-speed", args.cruise_speed),
+        ("--goal-tolerance", args.goal_tolerance),
+    ] {
+        if let Some(x) = v
+            && !(x > 0.0 && x.is_finite())
+        {
+            return Err(Error::input(format!("{flag}: must be > 0, got {x}")));
+        }
+    }
+    params.fixed_lookahead = args.lookahead;
+    if let Some(v) = args.cruise_speed {
+        params.desired_speed = v.min(drive.max_wheel_speed);
+        params.min_speed = 0.15 * params.desired_speed;
+    }
+    if let Some(g) = args.goal_tolerance {
+        params.goal_tolerance = g;
+    }
     let cruise = params.desired_speed;
     let mut controller = PurePursuit::new(plan.path.points.clone(), params.clone());
     let cfg = SimConfig {
@@ -244,8 +272,12 @@ fn print_summary(path: &Path, r: &SimulateReport) {
         r.robot.radius, r.robot.wheel_base, r.robot.max_wheel_speed, r.robot.max_wheel_accel
     );
     println!(
-        "  run      {:?} after {:.2} s ({} steps of {:.4} s), travelled {:.2}",
-        o.end_reason, o.time_s, o.steps, r.dt, o.distance
+        "  run      {} after {:.2} s ({} steps of {:.4} s), travelled {:.2}",
+        o.end_reason.name(),
+        o.time_s,
+        o.steps,
+        r.dt,
+        o.distance
     );
     println!(
         "  safety   {} collisions, min clearance {:.2} (radius {}), max tracking error {:.2}",

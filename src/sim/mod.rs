@@ -79,6 +79,17 @@ pub enum EndReason {
     Collision,
 }
 
+impl EndReason {
+    pub fn name(self) -> &'static str {
+        match self {
+            EndReason::GoalReached => "goal_reached",
+            EndReason::MaxTime => "max_time",
+            EndReason::Stuck => "stuck",
+            EndReason::Collision => "collision",
+        }
+    }
+}
+
 /// What a run measured.
 #[derive(Debug, Clone, Serialize)]
 pub struct SimOutcome {
