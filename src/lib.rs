@@ -9,11 +9,13 @@
 
 pub mod cli;
 pub mod error;
+pub mod experiment;
 pub mod grid;
 pub mod math;
 pub mod output;
 pub mod path;
 pub mod planner;
+pub mod render;
 pub mod sim;
 pub mod world;
 

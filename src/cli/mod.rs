@@ -3,6 +3,7 @@
 //! Exit codes (a contract): 0 success, 2 bad input, 3 no path, 4 collision (simulate),
 //! 5 goal not reached (simulate).
 
+mod paper;
 mod plan;
 mod simulate;
 
@@ -34,6 +35,9 @@ pub enum Command {
     /// Plan, then drive the plan with a simulated differential-drive robot (rapier) and
     /// pure pursuit, checking every step for collisions (parry).
     Simulate(simulate::SimulateArgs),
+    /// Run the paper's experiment: PPACO vs HACO with 5 and 10 ants over seeds; print
+    /// Table 1 and write Figs. 8-10.
+    Paper(paper::PaperArgs),
 }
 
 /// Parse the process arguments, run, and return the exit code.
@@ -48,5 +52,6 @@ pub fn main() -> i32 {
     match cli.command {
         Command::Plan(args) => plan::run(&args),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Paper(args) => paper::run(&args),
     }
 }

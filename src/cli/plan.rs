@@ -94,6 +94,77 @@ pub struct PlanArgs {
     /// Print one JSON document on stdout instead of a summary.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub pictures: PictureFlags,
+}
+
+/// Picture outputs, shared by `plan` and `simulate`.
+#[derive(Args, Debug, Clone, Default)]
+pub struct PictureFlags {
+    /// Draw the world, the colony and the path as SVG.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// The same picture as PNG.
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
+}
+
+impl PictureFlags {
+    pub fn wanted(&self) -> bool {
+        self.svg.is_some() || self.png.is_some()
+    }
+}
+
+/// Draw a plan (and a run, if given) into the files the flags name.
+pub fn draw(
+    flags: &PictureFlags,
+    world: &World,
+    grid: &Grid,
+    result: Option<&planner::PlanResult>,
+    report: &PlanReport,
+    run: Option<&crate::sim::SimOutcome>,
+) -> Result<()> {
+    if !flags.wanted() {
+        return Ok(());
+    }
+    let mut title = match report.length {
+        Some(l) => format!("{}: {} path, length {:.2}", world.spec.name, report.algo, l),
+        None => format!("{}: no path", world.spec.name),
+    };
+    if let Some(o) = run {
+        title.push_str(&format!(
+            "; run {} in {:.1} s, {} collisions",
+            o.end_reason.name(),
+            o.time_s,
+            o.collisions.len()
+        ));
+    }
+    let mut scene = crate::render::Scene::new(world, title);
+    scene.grid = Some(grid);
+    scene.path = &report.path.points;
+    if report.algo == "given" {
+        scene.path_label = "given path".into();
+    }
+    if let Some(r) = result {
+        scene.smell = r.smell.as_deref();
+        if let Some(c) = &r.colony {
+            scene.area = Some(&c.area);
+            scene.walks = &c.last_walks;
+            scene.best_walk = c.best_walk.as_ref();
+        }
+    }
+    if let Some(p) = report.path.points.first() {
+        scene.start = *p;
+    }
+    if let Some(p) = report.path.points.last() {
+        scene.goal = *p;
+    }
+    if let Some(o) = run {
+        scene.track = &o.trajectory;
+        scene.collisions = &o.collisions;
+    }
+    let svg = crate::render::scene_svg(&scene)?;
+    crate::render::write_pictures(&svg, flags.svg.as_deref(), flags.png.as_deref())
 }
 
 fn parse_point(s: &str) -> std::result::Result<Vec2, String> {
@@ -212,7 +283,7 @@ pub fn plan_world(
 }
 
 pub fn run(args: &PlanArgs) -> i32 {
-    let (_world, _grid, result) = match plan_world(&args.world, &args.flags) {
+    let (world, grid, result) = match plan_world(&args.world, &args.flags) {
         Ok(x) => x,
         Err(e) => {
             eprintln!("antnav: error: {e}");
@@ -220,6 +291,10 @@ pub fn run(args: &PlanArgs) -> i32 {
         }
     };
     let r = &result.report;
+    if let Err(e) = draw(&args.pictures, &world, &grid, Some(&result), r, None) {
+        eprintln!("antnav: error: {e}");
+        return EXIT_INPUT;
+    }
     if args.json {
         match serde_json::to_string_pretty(r) {
             Ok(s) => println!("{s}"),

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde::Serialize;
 
-use super::plan::{PlanFlags, load_world, plan_world};
+use super::plan::{PictureFlags, PlanFlags, draw, load_world, plan_world};
 use super::{EXIT_INPUT, EXIT_NO_PATH, EXIT_OK};
 use crate::error::{Error, Result};
 use crate::grid::Grid;
@@ -56,6 +56,8 @@ pub struct SimulateArgs {
     /// Print one JSON document on stdout instead of a summary.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub pictures: PictureFlags,
 }
 
 /// What `antnav simulate --json` prints.
@@ -168,21 +170,23 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
     {
         return Err(Error::input(format!("--max-time: must be > 0, got {m}")));
     }
-    let (mut world, plan) = match &args.path {
+    let (mut world, grid, result, plan) = match &args.path {
         Some(file) => {
             let pts = read_path_file(file)?;
             let world = load_world(&args.world, &args.flags)?;
             let grid = Grid::from_world(&world);
             let seed = args.flags.config()?.seed;
             let plan = given_plan(&world, &grid, pts, seed);
-            (world, plan)
+            (world, grid, None, plan)
         }
         None => {
-            let (world, _grid, result) = plan_world(&args.world, &args.flags)?;
-            (world, result.report)
+            let (world, grid, result) = plan_world(&args.world, &args.flags)?;
+            let plan = result.report.clone();
+            (world, grid, Some(result), plan)
         }
     };
     if !plan.found {
+        draw(&args.pictures, &world, &grid, result.as_ref(), &plan, None)?;
         if args.json {
             let doc = serde_json::json!({
                 "reached_goal": false,
@@ -231,6 +235,14 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
     if let Some(csv) = &args.trajectory {
         write_atomic(csv, &trajectory_csv(&outcome.trajectory)?)?;
     }
+    draw(
+        &args.pictures,
+        &world,
+        &grid,
+        result.as_ref(),
+        &plan,
+        Some(&outcome),
+    )?;
     let code = if !outcome.collisions.is_empty() {
         EXIT_COLLISION
     } else if !outcome.reached_goal {

@@ -208,6 +208,8 @@ pub struct PlanReport {
 pub struct PlanResult {
     pub report: PlanReport,
     pub colony: Option<ColonyOutcome>,
+    /// The smell area's cells (for pictures).
+    pub smell: Option<Vec<bool>>,
 }
 
 /// Plan with HACO (and its fallbacks) on an already rasterised grid.
@@ -256,6 +258,7 @@ pub fn plan(
             return PlanResult {
                 report,
                 colony: None,
+                smell: None,
             };
         }
     };
@@ -312,5 +315,6 @@ pub fn plan(
     PlanResult {
         report,
         colony: Some(out),
+        smell: Some(problem.smell.cells().to_vec()),
     }
 }

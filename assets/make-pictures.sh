@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Regenerates the README's pictures in assets/ (run from anywhere).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release --quiet
+bin=target/release/antnav
+"$bin" plan worlds/paper.toml --svg assets/plan-paper.svg --png assets/plan-paper.png > /dev/null
+"$bin" simulate worlds/clutter.toml --png assets/run-clutter.png > /dev/null
+"$bin" simulate worlds/u_trap.toml --png assets/run-u-trap.png > /dev/null
+out=$(mktemp -d)
+"$bin" paper --out "$out" > /dev/null 2>&1
+install -m 644 "$out/fig10.png" assets/convergence-paper.png
+install -m 644 "$out/fig9.png" assets/convergence-ppaco.png
+rm -rf "$out"
+echo "pictures written to assets/"

@@ -1,0 +1,148 @@
+//! `antnav paper`: the paper's experiment, Table 1 and Figs. 8-10.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+
+use super::{EXIT_INPUT, EXIT_OK};
+use crate::error::{Error, Result};
+use crate::experiment::{self, CellResult};
+use crate::grid::Grid;
+use crate::output::write_atomic;
+use crate::render::{self, Curve, Scene};
+use crate::world::World;
+
+#[derive(Args, Debug)]
+#[command(
+    after_help = "Examples:\n  antnav paper\n  antnav paper --seeds 30 --out results/paper\n  antnav paper --world worlds/clutter.toml --seeds 5 --out /tmp/clutter\n\nWrites table1.md, table1.json and fig8/fig9/fig10 as SVG and PNG into --out."
+)]
+pub struct PaperArgs {
+    /// The world to run the experiment on.
+    #[arg(long, default_value = "worlds/paper.toml")]
+    pub world: PathBuf,
+    /// Seeds 1..=N for every variant.
+    #[arg(long, default_value_t = 10)]
+    pub seeds: u64,
+    /// Where the table and the figures go (created if missing).
+    #[arg(long, default_value = "paper-out")]
+    pub out: PathBuf,
+}
+
+pub fn run(args: &PaperArgs) -> i32 {
+    match run_inner(args) {
+        Ok(()) => EXIT_OK,
+        Err(e) => {
+            eprintln!("antnav: error: {e}");
+            EXIT_INPUT
+        }
+    }
+}
+
+fn curve(cells: &[CellResult], row: &str, ants: usize, name: &str) -> Option<Curve> {
+    let c = cells
+        .iter()
+        .find(|c| c.variant.row == row && c.variant.ants == ants)?;
+    Some(Curve {
+        name: name.to_string(),
+        values: c.mean_curve.clone(),
+    })
+}
+
+fn run_inner(args: &PaperArgs) -> Result<()> {
+    if args.seeds == 0 {
+        return Err(Error::input("--seeds: must be at least 1"));
+    }
+    let world = World::from_file(&args.world)?;
+    let grid = Grid::from_world(&world);
+    std::fs::create_dir_all(&args.out).map_err(|source| Error::Io {
+        path: args.out.clone(),
+        source,
+    })?;
+    let seeds: Vec<u64> = (1..=args.seeds).collect();
+    let t = Instant::now();
+    eprintln!(
+        "antnav paper: {} variants x {} seeds on {} ...",
+        experiment::paper_variants().len(),
+        seeds.len(),
+        world.spec.name
+    );
+    let (cells, samples) = experiment::run(&world, &grid, &seeds);
+    eprintln!("antnav paper: done in {:.1} s", t.elapsed().as_secs_f64());
+    let table = experiment::table(&cells, &world.spec.name, seeds.len());
+    println!("{table}");
+    write_atomic(&args.out.join("table1.md"), table.as_bytes())?;
+    let json = serde_json::to_string_pretty(&cells)
+        .map_err(|e| Error::input(format!("cannot encode the results: {e}")))?;
+    write_atomic(&args.out.join("table1.json"), json.as_bytes())?;
+
+    // Fig. 8: the result of one HACO run (N_ant = 10, 5 random, seed 1).
+    let idx = cells
+        .iter()
+        .position(|c| c.variant.row == "HACO" && c.variant.ants == 10)
+        .expect("HACO 10 is a variant");
+    let sample = &samples[idx];
+    let report = &sample.report;
+    let mut scene = Scene::new(
+        &world,
+        format!(
+            "Fig. 8 analogue: HACO, 10 ants (5 random), seed 1, length {:.2}",
+            report.length.unwrap_or(f32::NAN)
+        ),
+    );
+    scene.grid = Some(&grid);
+    scene.path = &report.path.points;
+    scene.smell = sample.smell.as_deref();
+    if let Some(c) = &sample.colony {
+        scene.area = Some(&c.area);
+        scene.walks = &c.last_walks;
+        scene.best_walk = c.best_walk.as_ref();
+    }
+    let svg = render::scene_svg(&scene)?;
+    render::write_pictures(
+        &svg,
+        Some(&args.out.join("fig8.svg")),
+        Some(&args.out.join("fig8.png")),
+    )?;
+
+    let n = seeds.len();
+    let fig9: Vec<Curve> = [
+        curve(&cells, "PPACO", 5, "1: PPACO, N_ant = 5"),
+        curve(&cells, "PPACO", 10, "2: PPACO, N_ant = 10"),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    let svg = render::convergence_svg(
+        &format!("Fig. 9 analogue: convergence of PPACO (mean of {n} seeds)"),
+        &fig9,
+    )?;
+    render::write_pictures(
+        &svg,
+        Some(&args.out.join("fig9.svg")),
+        Some(&args.out.join("fig9.png")),
+    )?;
+    let fig10: Vec<Curve> = [
+        curve(&cells, "HACO", 5, "1: HACO, 3 PPACO + 2 MPPACO ants"),
+        curve(&cells, "HACO", 10, "2: HACO, 5 PPACO + 5 MPPACO ants"),
+        curve(&cells, "PPACO", 10, "PPACO, N_ant = 10 (for reference)"),
+        curve(&cells, "defaults", 10, "antnav defaults, 10 ants"),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    let svg = render::convergence_svg(
+        &format!("Fig. 10 analogue: convergence of HACO (mean of {n} seeds)"),
+        &fig10,
+    )?;
+    render::write_pictures(
+        &svg,
+        Some(&args.out.join("fig10.svg")),
+        Some(&args.out.join("fig10.png")),
+    )?;
+    eprintln!(
+        "antnav paper: wrote table1.md, table1.json, fig8, fig9, fig10 (.svg, .png) to {}",
+        args.out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,613 @@
+//! Pictures: the world, the colony, the paths and the run, as SVG (plotters) and PNG (resvg).
+//!
+//! One drawing path: plotters writes SVG; PNG is that SVG rasterised by resvg. Text uses the
+//! DejaVu Sans font shipped in `assets/fonts`, registered with both, so pictures look the
+//! same on every machine, with or without system fonts.
+
+use std::sync::{Arc, Once};
+
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use crate::error::{Error, Result};
+use crate::grid::Grid;
+use crate::math::Vec2;
+use crate::planner::haco::{AreaShape, NeighbouringArea, Walk};
+use crate::sim::{Collision, Sample};
+use crate::world::{Shape, World, convex_parts};
+
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static REGISTER: Once = Once::new();
+
+fn register_font() {
+    REGISTER.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+fn err(e: impl std::fmt::Display) -> Error {
+    Error::input(format!("cannot draw the picture: {e}"))
+}
+
+// A palette that survives printing in grey: dark obstacles, light derived layers, strong
+// hues for the results.
+const OBSTACLE: RGBColor = RGBColor(70, 70, 70);
+const GROWN: RGBColor = RGBColor(190, 190, 190);
+const BLOCKED: RGBColor = RGBColor(238, 238, 238);
+const SMELL: RGBColor = RGBColor(196, 212, 236);
+const AREA: RGBColor = RGBColor(120, 120, 120);
+const WALK_VALID: RGBColor = RGBColor(110, 110, 110);
+const WALK_INVALID: RGBColor = RGBColor(185, 185, 185);
+const PATH0: RGBColor = RGBColor(0, 150, 136);
+const PATH1: RGBColor = RGBColor(230, 120, 0);
+const PATH2: RGBColor = RGBColor(170, 0, 160);
+const FINAL: RGBColor = RGBColor(20, 70, 200);
+const TRACK: RGBColor = RGBColor(0, 120, 60);
+const HIT: RGBColor = RGBColor(220, 0, 0);
+
+/// Everything a picture of a plan (and optionally a run) shows.
+pub struct Scene<'a> {
+    pub world: &'a World,
+    pub grid: Option<&'a Grid>,
+    pub smell: Option<&'a [bool]>,
+    pub area: Option<&'a NeighbouringArea>,
+    /// The ants' walks of the final iteration.
+    pub walks: &'a [Walk],
+    /// The best ant's walk.
+    pub best_walk: Option<&'a Walk>,
+    pub path: &'a [Vec2],
+    pub start: Vec2,
+    pub goal: Vec2,
+    pub track: &'a [Sample],
+    pub collisions: &'a [Collision],
+    pub title: String,
+    /// Legend text of the path ("adjusted path", "given path").
+    pub path_label: String,
+}
+
+impl<'a> Scene<'a> {
+    /// A scene with just the world, start and goal; fill in the rest as available.
+    pub fn new(world: &'a World, title: impl Into<String>) -> Self {
+        Scene {
+            world,
+            grid: None,
+            smell: None,
+            area: None,
+            walks: &[],
+            best_walk: None,
+            path: &[],
+            start: world.spec.start,
+            goal: world.spec.goal,
+            track: &[],
+            collisions: &[],
+            title: title.into(),
+            path_label: "adjusted path".into(),
+        }
+    }
+}
+
+/// Runs of cells with `on(cell)` per row, as world rectangles: a few hundred shapes where
+/// one per cell would be tens of thousands.
+fn cell_runs(grid: &Grid, on: impl Fn(usize) -> bool) -> Vec<[(f32, f32); 2]> {
+    let mut out = Vec::new();
+    let c = grid.cell;
+    for j in 0..grid.rows {
+        let mut i = 0;
+        while i < grid.cols {
+            if on(grid.id(i, j)) {
+                let i0 = i;
+                while i < grid.cols && on(grid.id(i, j)) {
+                    i += 1;
+                }
+                out.push([
+                    (i0 as f32 * c, j as f32 * c),
+                    (i as f32 * c, (j + 1) as f32 * c),
+                ]);
+            } else {
+                i += 1;
+            }
+        }
+    }
+    out
+}
+
+fn circle_points(c: Vec2, r: f32, n: usize) -> Vec<(f32, f32)> {
+    (0..n)
+        .map(|k| {
+            let a = k as f32 / n as f32 * std::f32::consts::TAU;
+            (c.x + r * a.cos(), c.y + r * a.sin())
+        })
+        .collect()
+}
+
+/// An obstacle's outline(s) in world coordinates: polygons, with circles as 64-gons.
+fn outlines(shape: &Shape) -> Vec<Vec<Vec2>> {
+    match shape {
+        Shape::Circle { center, radius } => vec![
+            circle_points(*center, *radius, 64)
+                .into_iter()
+                .map(|(x, y)| Vec2::new(x, y))
+                .collect(),
+        ],
+        Shape::Rectangle {
+            center,
+            size,
+            angle_deg,
+        } => {
+            let (s, c) = angle_deg.to_radians().sin_cos();
+            let h = *size / 2.0;
+            let corners = [(-h.x, -h.y), (h.x, -h.y), (h.x, h.y), (-h.x, h.y)];
+            vec![
+                corners
+                    .iter()
+                    .map(|&(x, y)| *center + Vec2::new(c * x - s * y, s * x + c * y))
+                    .collect(),
+            ]
+        }
+        Shape::Polygon { points } => vec![points.clone()],
+    }
+}
+
+/// The obstacle grown by `r`, as convex pieces (each convex part's hull with discs at its
+/// corners): filled without a stroke, their union is the grown obstacle.
+fn grown_pieces(shape: &Shape, r: f32) -> Vec<Vec<(f32, f32)>> {
+    if r <= 0.0 {
+        return Vec::new();
+    }
+    let parts: Vec<Vec<Vec2>> = match shape {
+        Shape::Circle { center, radius } => {
+            return vec![circle_points(*center, radius + r, 72)];
+        }
+        Shape::Polygon { points } => convex_parts(points).unwrap_or_default(),
+        other => outlines(other),
+    };
+    parts
+        .iter()
+        .filter_map(|part| {
+            let mut pts = Vec::new();
+            for v in part {
+                pts.extend(
+                    circle_points(*v, r, 24)
+                        .into_iter()
+                        .map(|(x, y)| Vec2::new(x, y)),
+                );
+            }
+            let hull = rapier2d::parry::transformation::convex_hull(&pts);
+            (hull.len() >= 3).then(|| hull.iter().map(|p| (p.x, p.y)).collect())
+        })
+        .collect()
+}
+
+fn xy(p: &Vec2) -> (f32, f32) {
+    (p.x, p.y)
+}
+
+/// Legend entries, drawn in a panel beside the map so they never cover it.
+enum Mark {
+    Fill(RGBAColor),
+    Line(RGBAColor, u32),
+    Cross(RGBAColor),
+}
+
+/// Plot area size in pixels for a world: 1000 wide, height to scale.
+fn plot_size(w: f32, h: f32) -> (u32, u32) {
+    let plot_w = 1000.0;
+    let plot_h = (plot_w * h / w).clamp(300.0, 1400.0);
+    (plot_w as u32, plot_h as u32)
+}
+
+const LEGEND_W: u32 = 290;
+
+/// The SVG of a plan or a run.
+pub fn scene_svg(scene: &Scene) -> Result<String> {
+    register_font();
+    let spec = &scene.world.spec;
+    let (w, h) = (spec.width, spec.height);
+    let (pw, ph) = plot_size(w, h);
+    let size = (pw + 80 + LEGEND_W, ph + 110);
+    let mut legend: Vec<(Mark, String)> = Vec::new();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let (left, right) = root.split_horizontally(pw + 80);
+        let mut chart = ChartBuilder::on(&left)
+            .caption(&scene.title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(62)
+            .build_cartesian_2d(0f32..w, 0f32..h)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("x")
+            .y_desc("y")
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(err)?;
+
+        // Light layers first: blocked cells, the grown obstacles, the smell area.
+        if let Some(g) = scene.grid {
+            let runs = cell_runs(g, |c| g.is_blocked(c));
+            chart
+                .draw_series(runs.iter().map(|r| Rectangle::new(*r, BLOCKED.filled())))
+                .map_err(err)?;
+            legend.push((
+                Mark::Fill(BLOCKED.to_rgba()),
+                "blocked cells (inflated grid)".into(),
+            ));
+        }
+        let infl = scene.world.inflation();
+        let grown: Vec<Vec<(f32, f32)>> = spec
+            .obstacles
+            .iter()
+            .flat_map(|o| grown_pieces(&o.shape, infl))
+            .collect();
+        if !grown.is_empty() {
+            chart
+                .draw_series(grown.into_iter().map(|p| Polygon::new(p, GROWN.filled())))
+                .map_err(err)?;
+            legend.push((
+                Mark::Fill(GROWN.to_rgba()),
+                format!("grown by radius + safety ({infl})"),
+            ));
+        }
+        if let (Some(g), Some(smell)) = (scene.grid, scene.smell) {
+            let runs = cell_runs(g, |c| smell[c]);
+            chart
+                .draw_series(
+                    runs.iter()
+                        .map(|r| Rectangle::new(*r, SMELL.mix(0.8).filled())),
+                )
+                .map_err(err)?;
+            legend.push((
+                Mark::Fill(SMELL.mix(0.8)),
+                "smell area (sees the goal)".into(),
+            ));
+        }
+        if let Some(a) = scene.area {
+            let apex = Vec2::new(a.apex[0], a.apex[1]);
+            let half = a.opening_deg.to_radians() / 2.0;
+            let mut poly = vec![xy(&apex)];
+            match a.shape {
+                AreaShape::Sector => {
+                    for k in 0..=32 {
+                        let t = a.heading - half + 2.0 * half * k as f32 / 32.0;
+                        poly.push((apex.x + a.radius * t.cos(), apex.y + a.radius * t.sin()));
+                    }
+                }
+                AreaShape::Triangle => {
+                    for t in [a.heading - half, a.heading + half] {
+                        let r = a.radius / (t - a.heading).cos().max(0.2);
+                        poly.push((apex.x + r * t.cos(), apex.y + r * t.sin()));
+                    }
+                }
+            }
+            chart
+                .draw_series(std::iter::once(Polygon::new(poly, AREA.mix(0.5).filled())))
+                .map_err(err)?;
+            legend.push((Mark::Fill(AREA.mix(0.5)), "neighbouring area".into()));
+        }
+        // The obstacles themselves.
+        let shapes: Vec<Vec<(f32, f32)>> = spec
+            .obstacles
+            .iter()
+            .flat_map(|o| outlines(&o.shape))
+            .map(|p| p.iter().map(xy).collect())
+            .collect();
+        if !shapes.is_empty() {
+            chart
+                .draw_series(
+                    shapes
+                        .into_iter()
+                        .map(|p| Polygon::new(p, OBSTACLE.filled())),
+                )
+                .map_err(err)?;
+            legend.push((Mark::Fill(OBSTACLE.to_rgba()), "obstacles".into()));
+        }
+
+        // The final iteration's walks: thin grey snakes (Fig. 8), valid darker.
+        if let Some(g) = scene.grid {
+            for valid in [false, true] {
+                let sel: Vec<&Walk> = scene
+                    .walks
+                    .iter()
+                    .filter(|w| w.adjusted.is_some() == valid)
+                    .collect();
+                if sel.is_empty() {
+                    continue;
+                }
+                let colour = if valid { WALK_VALID } else { WALK_INVALID };
+                chart
+                    .draw_series(sel.iter().map(|w| {
+                        PathElement::new(
+                            w.cells
+                                .iter()
+                                .map(|&c| xy(&g.center(c)))
+                                .collect::<Vec<_>>(),
+                            colour.stroke_width(1),
+                        )
+                    }))
+                    .map_err(err)?;
+                let name = if valid {
+                    "ant walks of the last iteration: valid"
+                } else {
+                    "ant walks of the last iteration: invalid"
+                };
+                legend.push((Mark::Line(colour.to_rgba(), 1), name.into()));
+            }
+            // The best ant's three parts (§3.4).
+            if let Some(b) = scene.best_walk {
+                let cells: Vec<(f32, f32)> = b.cells.iter().map(|&c| xy(&g.center(c))).collect();
+                if let (Some(first), Some(last)) = (cells.first(), cells.last()) {
+                    let parts = [
+                        (
+                            vec![xy(&scene.start), *first],
+                            PATH0,
+                            "best ant: path0 (nest to its start)",
+                        ),
+                        (cells.clone(), PATH1, "best ant: path1 (its walk)"),
+                        (
+                            vec![*last, xy(&scene.goal)],
+                            PATH2,
+                            "best ant: path2 (smell to food)",
+                        ),
+                    ];
+                    for (pts, colour, name) in parts {
+                        chart
+                            .draw_series(std::iter::once(PathElement::new(
+                                pts,
+                                colour.stroke_width(2),
+                            )))
+                            .map_err(err)?;
+                        legend.push((Mark::Line(colour.to_rgba(), 2), name.into()));
+                    }
+                }
+            }
+        }
+        if scene.path.len() >= 2 {
+            // Under a robot track the path is drawn wide and pale, so both stay visible.
+            let style = if scene.track.is_empty() {
+                FINAL.stroke_width(4)
+            } else {
+                FINAL.mix(0.45).stroke_width(8)
+            };
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    scene.path.iter().map(xy).collect::<Vec<_>>(),
+                    style,
+                )))
+                .map_err(err)?;
+            legend.push((
+                Mark::Line(style.color, style.stroke_width),
+                scene.path_label.clone(),
+            ));
+        }
+        // The robot's track, with its footprint and heading every few seconds.
+        if scene.track.len() >= 2 {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    scene.track.iter().map(|s| (s.x, s.y)).collect::<Vec<_>>(),
+                    TRACK.stroke_width(2),
+                )))
+                .map_err(err)?;
+            let r = spec.robot.radius.max(spec.cell * 0.5);
+            let total = scene.track.last().map(|s| s.t).unwrap_or(0.0);
+            let every = (total / 12.0).max(1.0);
+            let mut next = 0.0;
+            for s in scene.track {
+                if s.t + 1e-6 < next {
+                    continue;
+                }
+                next += every;
+                let c = Vec2::new(s.x, s.y);
+                let mut ring = circle_points(c, r, 32);
+                ring.push(ring[0]);
+                let nose = c + Vec2::new(s.heading.cos(), s.heading.sin()) * r;
+                chart
+                    .draw_series([
+                        PathElement::new(ring, TRACK.stroke_width(1)),
+                        PathElement::new(vec![(c.x, c.y), (nose.x, nose.y)], TRACK.stroke_width(2)),
+                    ])
+                    .map_err(err)?;
+            }
+            legend.push((
+                Mark::Line(TRACK.to_rgba(), 2),
+                format!("robot track, footprint every {every:.1} s"),
+            ));
+        }
+        if !scene.collisions.is_empty() {
+            let k = spec.width.max(spec.height) / 120.0;
+            chart
+                .draw_series(scene.collisions.iter().flat_map(|c| {
+                    [
+                        PathElement::new(
+                            vec![(c.x - k, c.y - k), (c.x + k, c.y + k)],
+                            HIT.stroke_width(3),
+                        ),
+                        PathElement::new(
+                            vec![(c.x - k, c.y + k), (c.x + k, c.y - k)],
+                            HIT.stroke_width(3),
+                        ),
+                    ]
+                }))
+                .map_err(err)?;
+            legend.push((
+                Mark::Cross(HIT.to_rgba()),
+                format!("collisions ({})", scene.collisions.len()),
+            ));
+        }
+        // Start A and goal B.
+        let label = ("sans-serif", 18).into_font().color(&BLACK);
+        for (p, name, colour) in [(scene.start, "A", PATH0), (scene.goal, "B", HIT)] {
+            chart
+                .draw_series([
+                    EmptyElement::at((p.x, p.y)) + Circle::new((0, 0), 6, colour.filled())
+                ])
+                .map_err(err)?;
+            chart
+                .draw_series([Text::new(
+                    name,
+                    (p.x, p.y),
+                    label.clone().pos(Pos::new(HPos::Left, VPos::Bottom)),
+                )])
+                .map_err(err)?;
+        }
+        legend.push((Mark::Fill(PATH0.to_rgba()), "A: start (nest)".into()));
+        legend.push((Mark::Fill(HIT.to_rgba()), "B: goal (food)".into()));
+        draw_legend(&right, &legend)?;
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}
+
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    entries: &[(Mark, String)],
+) -> Result<()> {
+    let font = ("sans-serif", 14).into_font().color(&BLACK);
+    let (x0, mut y) = (10i32, 50i32);
+    for (mark, text) in entries {
+        match mark {
+            Mark::Fill(c) => area
+                .draw(&Rectangle::new([(x0, y - 6), (x0 + 18, y + 6)], c.filled()))
+                .map_err(err)?,
+            Mark::Line(c, w) => area
+                .draw(&PathElement::new(
+                    vec![(x0, y), (x0 + 18, y)],
+                    c.stroke_width(*w),
+                ))
+                .map_err(err)?,
+            Mark::Cross(c) => {
+                area.draw(&PathElement::new(
+                    vec![(x0 + 3, y - 6), (x0 + 15, y + 6)],
+                    c.stroke_width(3),
+                ))
+                .map_err(err)?;
+                area.draw(&PathElement::new(
+                    vec![(x0 + 3, y + 6), (x0 + 15, y - 6)],
+                    c.stroke_width(3),
+                ))
+                .map_err(err)?;
+            }
+        }
+        area.draw(&Text::new(
+            text.as_str(),
+            (x0 + 26, y),
+            font.clone().pos(Pos::new(HPos::Left, VPos::Center)),
+        ))
+        .map_err(err)?;
+        y += 24;
+    }
+    Ok(())
+}
+
+/// One line of a convergence chart: a name and the best length per iteration.
+pub struct Curve {
+    pub name: String,
+    pub values: Vec<Option<f32>>,
+}
+
+/// Best length per iteration for several runs or variants on one chart (Figs. 9-10).
+pub fn convergence_svg(title: &str, curves: &[Curve]) -> Result<String> {
+    register_font();
+    let n = curves
+        .iter()
+        .map(|c| c.values.len())
+        .max()
+        .unwrap_or(1)
+        .max(2);
+    let vals: Vec<f32> = curves
+        .iter()
+        .flat_map(|c| c.values.iter().flatten().copied())
+        .collect();
+    let (lo, hi) = if vals.is_empty() {
+        (0.0, 1.0)
+    } else {
+        let lo = vals.iter().cloned().fold(f32::MAX, f32::min);
+        let hi = vals.iter().cloned().fold(f32::MIN, f32::max);
+        let pad = ((hi - lo) * 0.1).max(lo.abs() * 0.005).max(1e-3);
+        (lo - pad, hi + pad)
+    };
+    let palette = [FINAL, PATH1, PATH2, TRACK, HIT, PATH0, OBSTACLE];
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 22))
+            .margin(14)
+            .x_label_area_size(42)
+            .y_label_area_size(64)
+            .build_cartesian_2d(1f32..n as f32, lo..hi)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("iteration")
+            .y_desc("best path length so far")
+            .label_style(("sans-serif", 13))
+            .light_line_style(BLACK.mix(0.06))
+            .draw()
+            .map_err(err)?;
+        for (k, c) in curves.iter().enumerate() {
+            let colour = palette[k % palette.len()];
+            let pts: Vec<(f32, f32)> = c
+                .values
+                .iter()
+                .enumerate()
+                .filter_map(|(i, v)| v.map(|v| ((i + 1) as f32, v)))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
+                .map_err(err)?
+                .label(c.name.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.4))
+            .label_font(("sans-serif", 14))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}
+
+/// Rasterise an SVG (from this module) to PNG bytes with resvg and the shipped font.
+pub fn svg_to_png(svg: &str) -> Result<Vec<u8>> {
+    use resvg::{tiny_skia, usvg};
+    let mut opt = usvg::Options::default();
+    let mut db = usvg::fontdb::Database::new();
+    db.load_font_data(FONT.to_vec());
+    db.set_sans_serif_family("DejaVu Sans");
+    opt.fontdb = Arc::new(db);
+    opt.font_family = "DejaVu Sans".into();
+    let tree = usvg::Tree::from_str(svg, &opt).map_err(err)?;
+    let size = tree.size().to_int_size();
+    let mut pixmap =
+        tiny_skia::Pixmap::new(size.width(), size.height()).ok_or_else(|| err("empty picture"))?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
+    pixmap.encode_png().map_err(err)
+}
+
+/// Write the SVG and/or its PNG, each whole or not at all.
+pub fn write_pictures(
+    svg: &str,
+    svg_path: Option<&std::path::Path>,
+    png_path: Option<&std::path::Path>,
+) -> Result<()> {
+    if let Some(p) = svg_path {
+        crate::output::write_atomic(p, svg.as_bytes())?;
+    }
+    if let Some(p) = png_path {
+        crate::output::write_atomic(p, &svg_to_png(svg)?)?;
+    }
+    Ok(())
+}

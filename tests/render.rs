@@ -1,0 +1,91 @@
+//! Pictures: valid SVG, non-blank PNG, and the same bytes every time.
+
+use antnav::planner::{self, HacoConfig};
+use antnav::render::{self, Curve, Scene};
+use antnav::{Grid, World};
+use resvg::{tiny_skia, usvg};
+
+fn plan_picture() -> (String, Vec<u8>) {
+    let world = World::from_file(std::path::Path::new("worlds/clutter.toml")).unwrap();
+    let grid = Grid::from_world(&world);
+    let (s, g) = (world.spec.start, world.spec.goal);
+    let result = planner::plan(&world, &grid, s, g, &HacoConfig::default(), 0.0);
+    let colony = result.colony.as_ref().unwrap();
+    let mut scene = Scene::new(&world, "clutter test");
+    scene.grid = Some(&grid);
+    scene.smell = result.smell.as_deref();
+    scene.area = Some(&colony.area);
+    scene.walks = &colony.last_walks;
+    scene.best_walk = colony.best_walk.as_ref();
+    scene.path = &result.report.path.points;
+    let svg = render::scene_svg(&scene).unwrap();
+    let png = render::svg_to_png(&svg).unwrap();
+    (svg, png)
+}
+
+fn assert_valid_svg(svg: &str) {
+    let tree = usvg::Tree::from_str(svg, &usvg::Options::default()).expect("parses as SVG");
+    let size = tree.size();
+    assert!(size.width() > 100.0 && size.height() > 100.0);
+}
+
+/// Share of pixels that are not white, and how many distinct colours there are.
+fn ink(png: &[u8]) -> (f64, usize) {
+    let pix = tiny_skia::Pixmap::decode_png(png).expect("decodes as PNG");
+    let data = pix.data();
+    let mut colours = std::collections::HashSet::new();
+    let mut inked = 0usize;
+    for px in data.chunks(4) {
+        if px[0] < 250 || px[1] < 250 || px[2] < 250 {
+            inked += 1;
+        }
+        colours.insert([px[0] / 16, px[1] / 16, px[2] / 16]);
+    }
+    (inked as f64 / (data.len() / 4) as f64, colours.len())
+}
+
+#[test]
+fn plan_pictures_are_valid_non_blank_and_deterministic() {
+    let (svg, png) = plan_picture();
+    assert_valid_svg(&svg);
+    assert!(svg.contains("clutter test"), "the title is in the picture");
+    assert!(
+        svg.contains("adjusted path") && svg.contains("smell area"),
+        "legend present"
+    );
+    let (share, colours) = ink(&png);
+    assert!(share > 0.2, "only {share} of the pixels are drawn");
+    assert!(colours >= 8, "only {colours} colours");
+    let (svg2, png2) = plan_picture();
+    assert_eq!(svg, svg2);
+    assert_eq!(png, png2);
+}
+
+#[test]
+fn convergence_chart_is_valid_and_non_blank() {
+    let curves = vec![
+        Curve {
+            name: "a".into(),
+            values: vec![None, Some(500.0), Some(480.0), Some(470.0)],
+        },
+        Curve {
+            name: "b".into(),
+            values: vec![Some(490.0), Some(490.0), Some(472.0), Some(472.0)],
+        },
+    ];
+    let svg = render::convergence_svg("test chart", &curves).unwrap();
+    assert_valid_svg(&svg);
+    assert!(svg.contains("iteration"));
+    let png = render::svg_to_png(&svg).unwrap();
+    let (share, _) = ink(&png);
+    assert!(share > 0.01);
+    assert_eq!(png, render::svg_to_png(&svg).unwrap());
+}
+
+#[test]
+fn a_blank_picture_would_be_caught() {
+    // The checker itself: an empty white SVG has no ink.
+    let blank = r#"<svg xmlns="http://www.w3.org/2000/svg" width="200" height="200"><rect width="200" height="200" fill="white"/></svg>"#;
+    let png = render::svg_to_png(blank).unwrap();
+    assert_eq!(ink(&png).0, 0.0);
+}
