@@ -7,15 +7,18 @@
 //!            -> Path -> Simulation -> Report
 //! ```
 
+pub mod batch;
 pub mod cli;
 pub mod error;
 pub mod experiment;
 pub mod grid;
+pub mod job;
 pub mod math;
 pub mod output;
 pub mod path;
 pub mod planner;
 pub mod render;
+pub mod scenario;
 pub mod sim;
 pub mod world;
 

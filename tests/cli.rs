@@ -326,28 +326,63 @@ fn pictures_are_written_by_plan_and_simulate() {
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
     assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
     let run = dir.path().join("run.svg");
-    let out = antnav().args(["simulate", "worlds/clutter.toml", "--svg"]).arg(&run).output().unwrap();
+    let out = antnav()
+        .args(["simulate", "worlds/clutter.toml", "--svg"])
+        .arg(&run)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(0));
-    assert!(std::fs::read_to_string(&run).unwrap().contains("robot track"));
+    assert!(
+        std::fs::read_to_string(&run)
+            .unwrap()
+            .contains("robot track")
+    );
     // A picture that cannot be written is bad input, and nothing half-written is left.
-    let out = antnav().args(["plan", "worlds/clutter.toml", "--png", "/no/such/dir/x.png"]).output().unwrap();
+    let out = antnav()
+        .args(["plan", "worlds/clutter.toml", "--png", "/no/such/dir/x.png"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
 
 #[test]
 fn paper_experiment_prints_table_1_and_writes_the_figures() {
     let dir = tempfile::tempdir().unwrap();
-    let out = antnav().args(["paper", "--seeds", "2", "--out"]).arg(dir.path()).output().unwrap();
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = antnav()
+        .args(["paper", "--seeds", "2", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let table = String::from_utf8(out.stdout).unwrap();
-    for row in ["| PPACO |", "| HACO (3+2, 5+5 random) |", "| antnav defaults"] {
+    for row in [
+        "| PPACO |",
+        "| HACO (3+2, 5+5 random) |",
+        "| antnav defaults",
+    ] {
         assert!(table.contains(row), "{table}");
     }
     assert!(table.contains("N_ant = 10: HACO mean"), "{table}");
-    for f in ["table1.md", "table1.json", "fig8.svg", "fig8.png", "fig9.svg", "fig9.png", "fig10.svg", "fig10.png"] {
+    for f in [
+        "table1.md",
+        "table1.json",
+        "fig8.svg",
+        "fig8.png",
+        "fig9.svg",
+        "fig9.png",
+        "fig10.svg",
+        "fig10.png",
+    ] {
         assert!(dir.path().join(f).exists(), "{f} missing");
     }
-    let json: Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("table1.json")).unwrap()).unwrap();
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("table1.json")).unwrap())
+            .unwrap();
     assert_eq!(json.as_array().unwrap().len(), 6);
     assert_eq!(json[0]["lengths"].as_array().unwrap().len(), 2);
 }

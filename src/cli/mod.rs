@@ -3,6 +3,7 @@
 //! Exit codes (a contract): 0 success, 2 bad input, 3 no path, 4 collision (simulate),
 //! 5 goal not reached (simulate).
 
+mod batch;
 mod paper;
 mod plan;
 mod simulate;
@@ -38,6 +39,11 @@ pub enum Command {
     /// Run the paper's experiment: PPACO vs HACO with 5 and 10 ants over seeds; print
     /// Table 1 and write Figs. 8-10.
     Paper(paper::PaperArgs),
+    /// Run many (world or scenario) x seed pairs headless, in parallel, into a JSONL file,
+    /// with a summary per input.
+    Batch(batch::BatchArgs),
+    /// Join JSONL result files (batch shards) and print their summary.
+    Merge(batch::MergeArgs),
 }
 
 /// Parse the process arguments, run, and return the exit code.
@@ -53,5 +59,7 @@ pub fn main() -> i32 {
         Command::Plan(args) => plan::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Paper(args) => paper::run(&args),
+        Command::Batch(args) => batch::run(&args),
+        Command::Merge(args) => batch::merge(&args),
     }
 }

@@ -123,6 +123,7 @@ pub fn draw(
     result: Option<&planner::PlanResult>,
     report: &PlanReport,
     run: Option<&crate::sim::SimOutcome>,
+    other_paths: &[(Vec<Vec2>, String)],
 ) -> Result<()> {
     if !flags.wanted() {
         return Ok(());
@@ -163,6 +164,7 @@ pub fn draw(
         scene.track = &o.trajectory;
         scene.collisions = &o.collisions;
     }
+    scene.other_paths = other_paths;
     let svg = crate::render::scene_svg(&scene)?;
     crate::render::write_pictures(&svg, flags.svg.as_deref(), flags.png.as_deref())
 }
@@ -291,7 +293,7 @@ pub fn run(args: &PlanArgs) -> i32 {
         }
     };
     let r = &result.report;
-    if let Err(e) = draw(&args.pictures, &world, &grid, Some(&result), r, None) {
+    if let Err(e) = draw(&args.pictures, &world, &grid, Some(&result), r, None, &[]) {
         eprintln!("antnav: error: {e}");
         return EXIT_INPUT;
     }

@@ -5,16 +5,15 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde::Serialize;
 
-use super::plan::{PictureFlags, PlanFlags, draw, load_world, plan_world};
+use super::plan::{PictureFlags, PlanFlags, draw};
 use super::{EXIT_INPUT, EXIT_NO_PATH, EXIT_OK};
 use crate::error::{Error, Result};
-use crate::grid::Grid;
+use crate::job::{self, JobOptions};
 use crate::math::Vec2;
 use crate::output::{trajectory_csv, write_atomic};
-use crate::path::Path as PlanPath;
-use crate::planner::{GridReport, PlanReport};
-use crate::sim::{self, DiffDrive, PurePursuit, PurePursuitParams, SimConfig, SimOutcome};
-use crate::world::World;
+use crate::planner::PlanReport;
+use crate::scenario::{EventRecord, Replan, ReplanRecord};
+use crate::sim::{DiffDrive, PurePursuitParams, SimConfig, SimOutcome};
 
 pub const EXIT_COLLISION: i32 = 4;
 pub const EXIT_NOT_REACHED: i32 = 5;
@@ -24,8 +23,14 @@ pub const EXIT_NOT_REACHED: i32 = 5;
     after_help = "Examples:\n  antnav simulate worlds/paper.toml\n  antnav simulate worlds/paper.toml --json --trajectory run.csv\n  antnav plan worlds/paper.toml --json > plan.json && antnav simulate worlds/paper.toml --path plan.json\n  antnav simulate worlds/clutter.toml --dt 0.01 --max-time 120 --stop-on-collision\n\nExit codes: 0 goal reached without collision, 4 collision, 5 goal not reached, 3 no path, 2 bad input."
 )]
 pub struct SimulateArgs {
-    /// World file (TOML).
-    pub world: PathBuf,
+    /// World file, or a scenario file (recognised by its `world` key).
+    pub world: Option<PathBuf>,
+    /// A scenario file (world + timed obstacle events); the same as giving it as WORLD.
+    #[arg(long, value_name = "FILE")]
+    pub scenario: Option<PathBuf>,
+    /// After an event blocks the path: keep the colony's pheromone (warm) or start afresh.
+    #[arg(long, value_enum, default_value = "warm")]
+    pub replan: Replan,
     #[command(flatten)]
     pub flags: PlanFlags,
     /// Fixed time step, seconds.
@@ -68,7 +73,11 @@ pub struct SimulateReport {
     pub robot: DiffDrive,
     pub controller: PurePursuitParams,
     pub dt: f32,
-    /// The plan driven: the object `plan --json` prints.
+    /// What-if events as they happened (scenarios).
+    pub events: Vec<EventRecord>,
+    /// Replans after an event blocked the path.
+    pub replans: Vec<ReplanRecord>,
+    /// The first plan driven: the object `plan --json` prints.
     pub plan: PlanReport,
 }
 
@@ -115,39 +124,6 @@ pub fn read_path_file(file: &Path) -> Result<Vec<Vec2>> {
     Ok(pts)
 }
 
-/// A plan report for a path given on the command line.
-fn given_plan(world: &World, grid: &Grid, pts: Vec<Vec2>, seed: u64) -> PlanReport {
-    let path = PlanPath::new(pts);
-    let (s, g) = (path.points[0], *path.points.last().unwrap());
-    PlanReport {
-        world: world.spec.name.clone(),
-        algo: "given".into(),
-        found: true,
-        length: Some(path.length()),
-        min_clearance: Some(world.path_clearance(&path.points)),
-        path,
-        plan_ms: 0.0,
-        grid_ms: 0.0,
-        search_ms: 0.0,
-        seed,
-        start: [s.x, s.y],
-        goal: [g.x, g.y],
-        moves: crate::planner::Moves::Auto,
-        moves_used: crate::planner::Moves::Auto,
-        fallback: None,
-        notes: vec!["path read from a file, not planned".into()],
-        reason: None,
-        ants: 0,
-        random_ants: 0,
-        iterations: Vec::new(),
-        grid: GridReport::of(grid),
-        smell_cells: 0,
-        neighbouring_area: None,
-        los_queries: 0,
-        los_casts: 0,
-    }
-}
-
 pub fn run(args: &SimulateArgs) -> i32 {
     match run_inner(args) {
         Ok(code) => code,
@@ -158,7 +134,20 @@ pub fn run(args: &SimulateArgs) -> i32 {
     }
 }
 
-fn run_inner(args: &SimulateArgs) -> Result<i32> {
+/// The input file: the positional WORLD (a world or a scenario) or `--scenario`.
+fn input_of(args: &SimulateArgs) -> Result<PathBuf> {
+    match (&args.world, &args.scenario) {
+        (Some(_), Some(_)) => Err(Error::input(
+            "give either WORLD or --scenario FILE, not both",
+        )),
+        (Some(w), None) => Ok(w.clone()),
+        (None, Some(s)) => Ok(s.clone()),
+        (None, None) => Err(Error::input("missing WORLD (a world or scenario file)")),
+    }
+}
+
+/// The job options the flags describe.
+pub fn job_options(args: &SimulateArgs) -> Result<JobOptions> {
     if !(args.dt > 0.0 && args.dt.is_finite() && args.dt <= 1.0) {
         return Err(Error::input(format!(
             "--dt: must be in (0, 1] seconds, got {}",
@@ -170,39 +159,6 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
     {
         return Err(Error::input(format!("--max-time: must be > 0, got {m}")));
     }
-    let (mut world, grid, result, plan) = match &args.path {
-        Some(file) => {
-            let pts = read_path_file(file)?;
-            let world = load_world(&args.world, &args.flags)?;
-            let grid = Grid::from_world(&world);
-            let seed = args.flags.config()?.seed;
-            let plan = given_plan(&world, &grid, pts, seed);
-            (world, grid, None, plan)
-        }
-        None => {
-            let (world, grid, result) = plan_world(&args.world, &args.flags)?;
-            let plan = result.report.clone();
-            (world, grid, Some(result), plan)
-        }
-    };
-    if !plan.found {
-        draw(&args.pictures, &world, &grid, result.as_ref(), &plan, None)?;
-        if args.json {
-            let doc = serde_json::json!({
-                "reached_goal": false,
-                "end_reason": "no_path",
-                "collisions": [],
-                "plan": plan,
-            });
-            println!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
-        } else {
-            super::plan::print_summary(&args.world, &plan);
-        }
-        return Ok(EXIT_NO_PATH);
-    }
-    let drive = DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
-    let scale = sim::robot::scale(&world.spec.robot, world.spec.cell);
-    let mut params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
     for (flag, v) in [
         ("--lookahead", args.lookahead),
         ("--cruise-speed", args.cruise_speed),
@@ -214,63 +170,144 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
             return Err(Error::input(format!("{flag}: must be > 0, got {x}")));
         }
     }
-    params.fixed_lookahead = args.lookahead;
-    if let Some(v) = args.cruise_speed {
-        params.desired_speed = v.min(drive.max_wheel_speed);
-        params.min_speed = 0.15 * params.desired_speed;
-    }
-    if let Some(g) = args.goal_tolerance {
-        params.goal_tolerance = g;
-    }
-    let cruise = params.desired_speed;
-    let mut controller = PurePursuit::new(plan.path.points.clone(), params.clone());
-    let cfg = SimConfig {
-        dt: args.dt,
-        max_time: args.max_time,
-        stop_on_collision: args.stop_on_collision,
-        ..SimConfig::default()
+    let path = match &args.path {
+        Some(file) => Some(read_path_file(file)?),
+        None => None,
     };
-    let points = plan.path.points.clone();
-    let outcome = sim::run(&mut world, &points, &drive, &mut controller, &cfg, cruise);
+    Ok(JobOptions {
+        config: args.flags.config()?,
+        start: args.flags.start,
+        goal: args.flags.goal,
+        sim: SimConfig {
+            dt: args.dt,
+            max_time: args.max_time,
+            stop_on_collision: args.stop_on_collision,
+            ..SimConfig::default()
+        },
+        replan: args.replan,
+        jitter: 0.0,
+        path,
+        lookahead: args.lookahead,
+        cruise_speed: args.cruise_speed,
+        goal_tolerance: args.goal_tolerance,
+    })
+}
+
+fn run_inner(args: &SimulateArgs) -> Result<i32> {
+    let input = input_of(args)?;
+    let opts = job_options(args)?;
+    let job = job::run(&input, &opts)?;
+    let extra: Vec<(Vec<crate::math::Vec2>, String)> = job
+        .replans
+        .iter()
+        .filter(|r| r.found)
+        .map(|r| (r.path.clone(), format!("replan at t = {:.1} s", r.t)))
+        .collect();
+    let Some(outcome) = job.outcome else {
+        draw(
+            &args.pictures,
+            &job.world,
+            &job.grid,
+            job.first.as_ref(),
+            &job.plan,
+            None,
+            &extra,
+        )?;
+        if args.json {
+            let doc = serde_json::json!({
+                "reached_goal": false,
+                "end_reason": "no_path",
+                "collisions": [],
+                "events": job.events,
+                "replans": job.replans,
+                "plan": job.plan,
+            });
+            println!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
+        } else {
+            super::plan::print_summary(&input, &job.plan);
+        }
+        return Ok(EXIT_NO_PATH);
+    };
     if let Some(csv) = &args.trajectory {
         write_atomic(csv, &trajectory_csv(&outcome.trajectory)?)?;
     }
     draw(
         &args.pictures,
-        &world,
-        &grid,
-        result.as_ref(),
-        &plan,
+        &job.world,
+        &job.grid,
+        job.first.as_ref(),
+        &job.plan,
         Some(&outcome),
+        &extra,
     )?;
-    let code = if !outcome.collisions.is_empty() {
-        EXIT_COLLISION
-    } else if !outcome.reached_goal {
-        EXIT_NOT_REACHED
-    } else {
-        EXIT_OK
-    };
+    let code = exit_code(&outcome);
     let report = SimulateReport {
         outcome,
-        robot: drive,
-        controller: params,
+        robot: job.drive,
+        controller: job.controller,
         dt: args.dt,
-        plan,
+        events: job.events,
+        replans: job.replans,
+        plan: job.plan,
     };
     if args.json {
         let s = serde_json::to_string_pretty(&report)
             .map_err(|e| Error::input(format!("cannot encode the report: {e}")))?;
         println!("{s}");
     } else {
-        print_summary(&args.world, &report);
+        print_summary(&input, &report);
     }
     Ok(code)
+}
+
+/// 0 reached without collision, 4 collision, 5 not reached.
+pub fn exit_code(o: &SimOutcome) -> i32 {
+    if !o.collisions.is_empty() {
+        EXIT_COLLISION
+    } else if !o.reached_goal {
+        EXIT_NOT_REACHED
+    } else {
+        EXIT_OK
+    }
 }
 
 fn print_summary(path: &Path, r: &SimulateReport) {
     let o = &r.outcome;
     let p = &r.plan;
     println!("antnav simulate: {} ({})", p.world, path.display());
+    for e in &r.events {
+        println!(
+            "  event    t = {:.2} s: {} {}{}{}",
+            e.t,
+            e.kind,
+            e.obstacle,
+            if e.on_robot {
+                ", lands on the robot"
+            } else {
+                ""
+            },
+            if e.blocked_path {
+                ", blocks the path"
+            } else {
+                ""
+            }
+        );
+    }
+    for rp in &r.replans {
+        println!(
+            "  replan   t = {:.2} s ({}): {}, {:.1} ms, valid from iteration {}",
+            rp.t,
+            if rp.warm { "warm" } else { "cold" },
+            match rp.length {
+                Some(l) => format!("length {l:.2}"),
+                None => "no path".into(),
+            },
+            rp.plan_ms,
+            rp.iterations_to_valid
+                .map(|i| i.to_string())
+                .unwrap_or_else(|| "-".into())
+        );
+    }
     println!(
         "  plan     {}: length {:.2}, {} waypoints, min clearance {:.2}, {:.1} ms",
         p.algo,

@@ -212,6 +212,51 @@ pub struct PlanResult {
     pub smell: Option<Vec<bool>>,
 }
 
+/// What a colony remembers between plans on the same world (warm replanning, issue #5).
+#[derive(Debug, Clone)]
+pub struct ColonyMemory {
+    pub pheromone: haco::Pheromone,
+    /// The grid's blocked cells when the pheromone was laid.
+    pub blocked: Vec<bool>,
+    pub moves: Moves,
+}
+
+impl ColonyMemory {
+    /// Reset the pheromone the change from `self.blocked` to `grid` invalidates. A trail
+    /// that ran into a new obstacle now leads ants into a dead angle well before they touch
+    /// it, so the reset covers the changed cells and a margin round them as wide as half
+    /// the change's extent (at least 4 cells); pheromone further away is kept.
+    fn invalidate(&mut self, grid: &Grid) {
+        let changed: Vec<CellId> = (0..grid.len())
+            .filter(|&c| grid.is_blocked(c) != self.blocked[c])
+            .collect();
+        if changed.is_empty() {
+            return;
+        }
+        let (mut lo, mut hi) = ((usize::MAX, usize::MAX), (0usize, 0usize));
+        for &c in &changed {
+            let (i, j) = grid.coords(c);
+            lo = (lo.0.min(i), lo.1.min(j));
+            hi = (hi.0.max(i), hi.1.max(j));
+        }
+        let extent = ((hi.0 - lo.0).max(hi.1 - lo.1) + 1) as i32;
+        let margin = (extent / 2).max(4);
+        let mut reset = vec![false; grid.len()];
+        for &c in &changed {
+            for dj in -margin..=margin {
+                for di in -margin..=margin {
+                    if let Some(n) = grid.offset(c, di, dj) {
+                        reset[n] = true;
+                    }
+                }
+            }
+        }
+        self.pheromone
+            .reset_cells((0..grid.len()).filter(|&c| reset[c]));
+        self.blocked = grid.blocked().to_vec();
+    }
+}
+
 /// Plan with HACO (and its fallbacks) on an already rasterised grid.
 pub fn plan(
     world: &World,
@@ -220,6 +265,20 @@ pub fn plan(
     goal: Vec2,
     config: &HacoConfig,
     grid_ms: f64,
+) -> PlanResult {
+    plan_with_memory(world, grid, start, goal, config, grid_ms, &mut None)
+}
+
+/// [`plan`], starting from the pheromone in `memory` when it fits this grid (warm) and
+/// leaving this plan's pheromone there. Pass `&mut None` for a cold start.
+pub fn plan_with_memory(
+    world: &World,
+    grid: &Grid,
+    start: Vec2,
+    goal: Vec2,
+    config: &HacoConfig,
+    grid_ms: f64,
+    memory: &mut Option<ColonyMemory>,
 ) -> PlanResult {
     let t0 = Instant::now();
     let mut report = PlanReport {
@@ -264,7 +323,18 @@ pub fn plan(
     };
     report.smell_cells = problem.smell.len();
     let mut colony = Colony::new(&problem, config.clone());
+    if let Some(m) = memory.as_mut()
+        && m.blocked.len() == grid.len()
+    {
+        m.invalidate(grid);
+        colony.warm_start(m.pheromone.clone(), m.moves);
+    }
     let out = colony.run();
+    *memory = Some(ColonyMemory {
+        pheromone: colony.pheromone.clone(),
+        blocked: grid.blocked().to_vec(),
+        moves: out.moves_used,
+    });
     report.iterations = out.stats.clone();
     report.moves_used = out.moves_used;
     report.neighbouring_area = Some(out.area.clone());

@@ -6,6 +6,7 @@
 
 use std::sync::{Arc, Once};
 
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -63,6 +64,8 @@ pub struct Scene<'a> {
     pub title: String,
     /// Legend text of the path ("adjusted path", "given path").
     pub path_label: String,
+    /// Further plans (replans after what-if events), drawn dashed.
+    pub other_paths: &'a [(Vec<Vec2>, String)],
 }
 
 impl<'a> Scene<'a> {
@@ -82,6 +85,7 @@ impl<'a> Scene<'a> {
             collisions: &[],
             title: title.into(),
             path_label: "adjusted path".into(),
+            other_paths: &[],
         }
     }
 }
@@ -239,10 +243,10 @@ pub fn scene_svg(scene: &Scene) -> Result<String> {
             ));
         }
         let infl = scene.world.inflation();
-        let grown: Vec<Vec<(f32, f32)>> = spec
-            .obstacles
-            .iter()
-            .flat_map(|o| grown_pieces(&o.shape, infl))
+        let grown: Vec<Vec<(f32, f32)>> = scene
+            .world
+            .active_obstacles()
+            .flat_map(|(_, o)| grown_pieces(&o.shape, infl))
             .collect();
         if !grown.is_empty() {
             chart
@@ -290,10 +294,10 @@ pub fn scene_svg(scene: &Scene) -> Result<String> {
             legend.push((Mark::Fill(AREA.mix(0.5)), "neighbouring area".into()));
         }
         // The obstacles themselves.
-        let shapes: Vec<Vec<(f32, f32)>> = spec
-            .obstacles
-            .iter()
-            .flat_map(|o| outlines(&o.shape))
+        let shapes: Vec<Vec<(f32, f32)>> = scene
+            .world
+            .active_obstacles()
+            .flat_map(|(_, o)| outlines(&o.shape))
             .map(|p| p.iter().map(xy).collect())
             .collect();
         if !shapes.is_empty() {
@@ -383,6 +387,18 @@ pub fn scene_svg(scene: &Scene) -> Result<String> {
                 Mark::Line(style.color, style.stroke_width),
                 scene.path_label.clone(),
             ));
+        }
+        for (k, (pts, name)) in scene.other_paths.iter().enumerate() {
+            let colour = [PATH2, PATH1, PATH0][k % 3];
+            chart
+                .draw_series(std::iter::once(DashedPathElement::new(
+                    pts.iter().map(xy).collect::<Vec<_>>(),
+                    8,
+                    5,
+                    colour.stroke_width(3),
+                )))
+                .map_err(err)?;
+            legend.push((Mark::Line(colour.to_rgba(), 3), name.clone()));
         }
         // The robot's track, with its footprint and heading every few seconds.
         if scene.track.len() >= 2 {

@@ -34,6 +34,10 @@ pub trait Controller {
     fn goal_reached(&self) -> bool;
     /// How far along the path the robot has got (arc length of its closest point).
     fn progress(&self) -> f32;
+    /// Follow a new path from now on (after a replan).
+    fn set_path(&mut self, path: Vec<Vec2>);
+    /// The part of the path still ahead: the closest point, then the remaining waypoints.
+    fn remaining(&self) -> Vec<Vec2>;
 }
 
 /// Parameters of [`PurePursuit`], with defaults scaled to the robot (see
@@ -240,6 +244,18 @@ impl Controller for PurePursuit {
 
     fn progress(&self) -> f32 {
         self.progress
+    }
+
+    fn set_path(&mut self, path: Vec<Vec2>) {
+        let params = self.params.clone();
+        *self = PurePursuit::new(path, params);
+    }
+
+    fn remaining(&self) -> Vec<Vec2> {
+        let mut out = vec![self.point_at(self.progress)];
+        let next = self.arc.partition_point(|&a| a <= self.progress);
+        out.extend_from_slice(&self.path[next.min(self.path.len())..]);
+        out
     }
 }
 

@@ -77,6 +77,8 @@ pub enum EndReason {
     MaxTime,
     Stuck,
     Collision,
+    /// A replan after a what-if event found no path.
+    Blocked,
 }
 
 impl EndReason {
@@ -86,6 +88,7 @@ impl EndReason {
             EndReason::MaxTime => "max_time",
             EndReason::Stuck => "stuck",
             EndReason::Collision => "collision",
+            EndReason::Blocked => "blocked",
         }
     }
 }
@@ -113,6 +116,26 @@ pub struct SimOutcome {
     pub trajectory: Vec<Sample>,
 }
 
+/// What a [`Hook`] wants after looking at the world before a step.
+pub enum HookAction {
+    Continue,
+    /// Follow this path from now on.
+    NewPath(Vec<Vec2>),
+    /// End the run (no way on).
+    Stop,
+}
+
+/// Called before every step: the place for what-if events and replanning (issue #5).
+pub trait Hook {
+    fn before_step(
+        &mut self,
+        t: f32,
+        world: &mut World,
+        position: Vec2,
+        controller: &dyn Controller,
+    ) -> HookAction;
+}
+
 /// Drive `path` on `world` with `controller`. The robot body is added to the world's rapier
 /// set for the run and removed afterwards.
 pub fn run(
@@ -122,6 +145,19 @@ pub fn run(
     controller: &mut dyn Controller,
     cfg: &SimConfig,
     cruise_speed: f32,
+) -> SimOutcome {
+    run_with_hook(world, path, drive, controller, cfg, cruise_speed, None)
+}
+
+/// [`run`] with a [`Hook`] called before every step.
+pub fn run_with_hook(
+    world: &mut World,
+    path: &[Vec2],
+    drive: &DiffDrive,
+    controller: &mut dyn Controller,
+    cfg: &SimConfig,
+    cruise_speed: f32,
+    mut hook: Option<&mut dyn Hook>,
 ) -> SimOutcome {
     let t0 = Instant::now();
     let start = path[0];
@@ -171,6 +207,7 @@ pub fn run(
     let mut max_tracking = 0.0f32;
     let mut best_progress = 0.0f32;
     let mut last_progress_t = 0.0f32;
+    let mut tracked: Vec<Vec2> = path.to_vec();
     let mut trajectory = Vec::with_capacity((max_time / cfg.dt) as usize + 2);
     let (mut pos, mut heading) = (start, heading0);
     let mut clearance = world.clearance(pos);
@@ -193,6 +230,18 @@ pub fn run(
         }
         if t - last_progress_t > cfg.stuck_time {
             break EndReason::Stuck;
+        }
+        if let Some(h) = hook.as_deref_mut() {
+            match h.before_step(t, world, pos, &*controller) {
+                HookAction::Continue => {}
+                HookAction::NewPath(p) => {
+                    controller.set_path(p.clone());
+                    tracked = p;
+                    best_progress = 0.0;
+                    last_progress_t = t;
+                }
+                HookAction::Stop => break EndReason::Blocked,
+            }
         }
         let rb = &world.physics.bodies[body];
         let v_now = rb.linvel().dot(Vec2::new(heading.cos(), heading.sin()));
@@ -243,7 +292,7 @@ pub fn run(
 
         clearance = world.clearance(pos);
         min_clearance = min_clearance.min(clearance);
-        max_tracking = max_tracking.max(distance_to_polyline(pos, path));
+        max_tracking = max_tracking.max(distance_to_polyline(pos, &tracked));
         let progress = controller.progress();
         if progress > best_progress + 0.1 * scale {
             best_progress = progress;

@@ -36,7 +36,7 @@ struct RawWorld {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawRobot {
+pub(crate) struct RawRobot {
     radius: Option<Spanned<f64>>,
     safety: Option<Spanned<f64>>,
     wheel_base: Option<Spanned<f64>>,
@@ -47,7 +47,7 @@ struct RawRobot {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawObstacle {
+pub(crate) struct RawObstacle {
     shape: Spanned<String>,
     name: Option<String>,
     points: Option<Spanned<Vec<[f64; 2]>>>,
@@ -65,13 +65,13 @@ pub struct SourceSpans {
     pub goal: Option<Location>,
 }
 
-struct Ctx<'a> {
-    src: &'a str,
-    file: Option<&'a Path>,
+pub(crate) struct Ctx<'a> {
+    pub src: &'a str,
+    pub file: Option<&'a Path>,
 }
 
 impl Ctx<'_> {
-    fn err(&self, span: std::ops::Range<usize>, what: impl Into<String>) -> Error {
+    pub(crate) fn err(&self, span: std::ops::Range<usize>, what: impl Into<String>) -> Error {
         Error::Input {
             file: self.file.map(Path::to_path_buf),
             location: Some(location_of(self.src, span.start)),
@@ -79,7 +79,7 @@ impl Ctx<'_> {
         }
     }
 
-    fn finite_pos(&self, v: &Spanned<f64>, field: &str) -> Result<f32> {
+    pub(crate) fn finite_pos(&self, v: &Spanned<f64>, field: &str) -> Result<f32> {
         let x = *v.get_ref();
         if !x.is_finite() || x <= 0.0 {
             return Err(self.err(
@@ -90,7 +90,7 @@ impl Ctx<'_> {
         Ok(x as f32)
     }
 
-    fn finite_nonneg(&self, v: &Spanned<f64>, field: &str) -> Result<f32> {
+    pub(crate) fn finite_nonneg(&self, v: &Spanned<f64>, field: &str) -> Result<f32> {
         let x = *v.get_ref();
         if !x.is_finite() || x < 0.0 {
             return Err(self.err(
@@ -101,7 +101,7 @@ impl Ctx<'_> {
         Ok(x as f32)
     }
 
-    fn point(&self, v: &Spanned<[f64; 2]>, field: &str) -> Result<Vec2> {
+    pub(crate) fn point(&self, v: &Spanned<[f64; 2]>, field: &str) -> Result<Vec2> {
         let [x, y] = *v.get_ref();
         if !x.is_finite() || !y.is_finite() {
             return Err(self.err(
@@ -158,33 +158,12 @@ pub fn parse_world(src: &str, file: Option<&Path>) -> Result<(WorldSpec, SourceS
 
     let mut robot = RobotSpec::default();
     if let Some(r) = &raw.robot {
-        if let Some(v) = &r.radius {
-            robot.radius = ctx.finite_nonneg(v, "robot.radius")?;
-        }
-        if let Some(v) = &r.safety {
-            robot.safety = ctx.finite_nonneg(v, "robot.safety")?;
-        }
-        if let Some(v) = &r.wheel_base {
-            robot.wheel_base = Some(ctx.finite_pos(v, "robot.wheel_base")?);
-        }
-        if let Some(v) = &r.max_wheel_speed {
-            robot.max_wheel_speed = Some(ctx.finite_pos(v, "robot.max_wheel_speed")?);
-        }
-        if let Some(v) = &r.max_wheel_accel {
-            robot.max_wheel_accel = Some(ctx.finite_pos(v, "robot.max_wheel_accel")?);
-        }
-        if let Some(v) = &r.start_heading_deg {
-            let x = *v.get_ref();
-            if !x.is_finite() {
-                return Err(ctx.err(v.span(), "robot.start_heading_deg: must be finite"));
-            }
-            robot.start_heading_deg = Some(x as f32);
-        }
+        robot_into(&ctx, r, &mut robot)?;
     }
 
     let mut obstacles = Vec::with_capacity(raw.obstacles.len());
     for (i, o) in raw.obstacles.iter().enumerate() {
-        obstacles.push(obstacle(&ctx, i, o)?);
+        obstacles.push(obstacle(&ctx, &who(i, o.get_ref()), o)?);
     }
 
     let name = raw.name.unwrap_or_else(|| {
@@ -210,12 +189,44 @@ pub fn parse_world(src: &str, file: Option<&Path>) -> Result<(WorldSpec, SourceS
     Ok((spec, spans))
 }
 
-fn obstacle(ctx: &Ctx, i: usize, o: &Spanned<RawObstacle>) -> Result<Obstacle> {
-    let raw = o.get_ref();
-    let who = match &raw.name {
+/// `obstacles[i] ("name")`, how messages name an obstacle of a world file.
+pub(crate) fn who(i: usize, raw: &RawObstacle) -> String {
+    match &raw.name {
         Some(n) => format!("obstacles[{i}] (\"{n}\")"),
         None => format!("obstacles[{i}]"),
-    };
+    }
+}
+
+/// Apply a `[robot]` table's keys onto `robot`.
+pub(crate) fn robot_into(ctx: &Ctx, r: &RawRobot, robot: &mut RobotSpec) -> Result<()> {
+    if let Some(v) = &r.radius {
+        robot.radius = ctx.finite_nonneg(v, "robot.radius")?;
+    }
+    if let Some(v) = &r.safety {
+        robot.safety = ctx.finite_nonneg(v, "robot.safety")?;
+    }
+    if let Some(v) = &r.wheel_base {
+        robot.wheel_base = Some(ctx.finite_pos(v, "robot.wheel_base")?);
+    }
+    if let Some(v) = &r.max_wheel_speed {
+        robot.max_wheel_speed = Some(ctx.finite_pos(v, "robot.max_wheel_speed")?);
+    }
+    if let Some(v) = &r.max_wheel_accel {
+        robot.max_wheel_accel = Some(ctx.finite_pos(v, "robot.max_wheel_accel")?);
+    }
+    if let Some(v) = &r.start_heading_deg {
+        let x = *v.get_ref();
+        if !x.is_finite() {
+            return Err(ctx.err(v.span(), "robot.start_heading_deg: must be finite"));
+        }
+        robot.start_heading_deg = Some(x as f32);
+    }
+    Ok(())
+}
+
+/// Validate one obstacle table; `who` names it in messages.
+pub(crate) fn obstacle(ctx: &Ctx, who: &str, o: &Spanned<RawObstacle>) -> Result<Obstacle> {
+    let raw = o.get_ref();
     let shape_name = raw.shape.get_ref().as_str();
     // Which optional fields each shape takes; anything else is a mistake worth reporting.
     let allowed: &[&str] = match shape_name {

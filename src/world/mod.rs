@@ -83,8 +83,10 @@ pub struct World {
     pub spec: WorldSpec,
     /// Every set and pipeline rapier needs; the simulation steps this same object.
     pub physics: PhysicsWorld,
-    /// The collider of each obstacle, by obstacle index.
-    pub obstacle_colliders: Vec<ColliderHandle>,
+    /// The collider of each obstacle, by obstacle index; `None` once removed.
+    pub obstacle_colliders: Vec<Option<ColliderHandle>>,
+    /// Rotation applied to each polygon since it was read (what-if moves), degrees.
+    polygon_turn: Vec<f32>,
 }
 
 impl World {
@@ -131,7 +133,7 @@ impl World {
                 ))
             })?;
             let h = physics.insert_collider(builder.user_data(i as u128), None);
-            obstacle_colliders.push(h);
+            obstacle_colliders.push(Some(h));
         }
         // The border is a wall: four thick slabs just outside [0, w] x [0, h]. Thick, so that
         // nothing tunnels through them, and colliders, so that clearance and collision
@@ -151,10 +153,12 @@ impl World {
                 None,
             );
         }
+        let polygon_turn = vec![0.0; spec.obstacles.len()];
         let mut world = World {
             spec,
             physics,
             obstacle_colliders,
+            polygon_turn,
         };
         world.refresh();
         Ok(world)
@@ -164,6 +168,139 @@ impl World {
     /// until this runs (rapier 0.36 fills the BVH during collision detection).
     pub fn refresh(&mut self) {
         self.physics.detect_collisions(&(), &());
+    }
+
+    /// Whether obstacle `i` is still in the world (not removed by a what-if event).
+    pub fn is_active(&self, i: usize) -> bool {
+        self.obstacle_colliders.get(i).is_some_and(Option::is_some)
+    }
+
+    /// The obstacles still in the world, with their indices.
+    pub fn active_obstacles(&self) -> impl Iterator<Item = (usize, &Obstacle)> {
+        self.spec
+            .obstacles
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| self.is_active(*i))
+    }
+
+    /// The index of the active obstacle called `name`.
+    pub fn find_obstacle(&self, name: &str) -> Option<usize> {
+        self.active_obstacles()
+            .find(|(_, o)| o.name.as_deref() == Some(name))
+            .map(|(i, _)| i)
+    }
+
+    /// Add an obstacle (a what-if event); returns its index.
+    pub fn add_obstacle(&mut self, o: Obstacle) -> Result<usize> {
+        let i = self.spec.obstacles.len();
+        let builder = collider_for(&o.shape).ok_or_else(|| {
+            Error::input("add: shape: cannot be turned into a collider (degenerate)")
+        })?;
+        let h = self
+            .physics
+            .insert_collider(builder.user_data(i as u128), None);
+        self.spec.obstacles.push(o);
+        self.obstacle_colliders.push(Some(h));
+        self.polygon_turn.push(0.0);
+        self.refresh();
+        Ok(i)
+    }
+
+    /// Remove the obstacle called `name` (a what-if event).
+    pub fn remove_obstacle(&mut self, name: &str) -> Result<usize> {
+        let i = self
+            .find_obstacle(name)
+            .ok_or_else(|| Error::input(format!("remove: no obstacle named \"{name}\"")))?;
+        if let Some(h) = self.obstacle_colliders[i].take() {
+            self.physics.remove_collider(h);
+        }
+        self.refresh();
+        Ok(i)
+    }
+
+    /// Move the obstacle called `name` so its centre (a polygon's: the mean of its corners)
+    /// is at `center`, turned to `angle_deg` (a polygon's: relative to how it was read).
+    pub fn move_obstacle(
+        &mut self,
+        name: &str,
+        center: Vec2,
+        angle_deg: Option<f32>,
+    ) -> Result<usize> {
+        let i = self
+            .find_obstacle(name)
+            .ok_or_else(|| Error::input(format!("move: no obstacle named \"{name}\"")))?;
+        self.move_obstacle_at(i, center, angle_deg)?;
+        Ok(i)
+    }
+
+    /// The centre [`World::move_obstacle`] moves: a circle's or rectangle's centre, the mean
+    /// of a polygon's corners.
+    pub fn obstacle_center(&self, i: usize) -> Vec2 {
+        match &self.spec.obstacles[i].shape {
+            Shape::Circle { center, .. } | Shape::Rectangle { center, .. } => *center,
+            Shape::Polygon { points } => points.iter().copied().sum::<Vec2>() / points.len() as f32,
+        }
+    }
+
+    /// [`World::move_obstacle`] by index.
+    pub fn move_obstacle_at(
+        &mut self,
+        i: usize,
+        center: Vec2,
+        angle_deg: Option<f32>,
+    ) -> Result<()> {
+        let name = self.label_of(i);
+        let new_shape = match &self.spec.obstacles[i].shape {
+            Shape::Circle { radius, .. } => Shape::Circle {
+                center,
+                radius: *radius,
+            },
+            Shape::Rectangle {
+                size, angle_deg: a, ..
+            } => Shape::Rectangle {
+                center,
+                size: *size,
+                angle_deg: angle_deg.unwrap_or(*a),
+            },
+            Shape::Polygon { points } => {
+                let c = points.iter().copied().sum::<Vec2>() / points.len() as f32;
+                let turn = angle_deg.map(|a| a - self.polygon_turn[i]).unwrap_or(0.0);
+                if let Some(a) = angle_deg {
+                    self.polygon_turn[i] = a;
+                }
+                let (s, co) = turn.to_radians().sin_cos();
+                Shape::Polygon {
+                    points: points
+                        .iter()
+                        .map(|p| {
+                            let d = *p - c;
+                            center + Vec2::new(co * d.x - s * d.y, s * d.x + co * d.y)
+                        })
+                        .collect(),
+                }
+            }
+        };
+        let builder = collider_for(&new_shape)
+            .ok_or_else(|| Error::input(format!("move: \"{name}\" became degenerate")))?;
+        if let Some(h) = self.obstacle_colliders[i].take() {
+            self.physics.remove_collider(h);
+        }
+        let h = self
+            .physics
+            .insert_collider(builder.user_data(i as u128), None);
+        self.obstacle_colliders[i] = Some(h);
+        self.spec.obstacles[i].shape = new_shape;
+        self.refresh();
+        Ok(())
+    }
+
+    /// An obstacle's name, else `#index`.
+    pub fn label_of(&self, i: usize) -> String {
+        match &self.spec.obstacles[i].name {
+            Some(n) => n.clone(),
+            None => format!("#{i}"),
+        }
     }
 
     /// Radius + safety: how far every planned point keeps from every collider.

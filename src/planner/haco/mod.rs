@@ -259,6 +259,16 @@ impl<'p, 'a> Colony<'p, 'a> {
         }
     }
 
+    /// Start from remembered pheromone (warm replanning) instead of τ0 everywhere.
+    pub fn warm_start(&mut self, pheromone: Pheromone, moves: Moves) {
+        if pheromone.slots() == moves.slots()
+            && (self.config.moves == Moves::Auto || self.config.moves == moves)
+        {
+            self.pheromone = pheromone;
+            self.moves = moves;
+        }
+    }
+
     /// Run the iterations (§3.9: repeat Steps 3-7 until the iteration count or the time
     /// limit) and keep the best path.
     pub fn run(&mut self) -> ColonyOutcome {

@@ -1,0 +1,365 @@
+//! Batch runs: every (input, seed) pair headless and in parallel, one JSON line per run,
+//! resumable, shardable, with a summary per input (issue #5).
+
+use std::collections::{BTreeMap, HashSet};
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::job::{self, JobOptions};
+
+/// One line of `results.jsonl`. The keys named in issue #5 are a contract.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct RunRecord {
+    pub input: String,
+    pub seed: u64,
+    pub reached_goal: bool,
+    /// Number of collisions.
+    pub collisions: usize,
+    /// Length of the first plan (null: no path).
+    pub length: Option<f32>,
+    pub plan_ms: f64,
+    /// Number of replans.
+    pub replans: usize,
+    pub end_reason: String,
+    pub time_s: Option<f32>,
+    pub distance: Option<f32>,
+    pub min_clearance: Option<f32>,
+    pub jitter: f32,
+    /// Why the run could not be done (bad input after jitter, say).
+    pub error: Option<String>,
+}
+
+impl RunRecord {
+    /// The record without wall-clock figures, for comparing runs.
+    pub fn without_timing(&self) -> RunRecord {
+        RunRecord {
+            plan_ms: 0.0,
+            ..self.clone()
+        }
+    }
+}
+
+/// Run one (input, seed) pair.
+pub fn run_one(input: &Path, seed: u64, base: &JobOptions) -> RunRecord {
+    let mut opts = base.clone();
+    opts.config.seed = seed;
+    let name = input.to_string_lossy().into_owned();
+    match job::run(input, &opts) {
+        Ok(j) => {
+            let o = j.outcome.as_ref();
+            RunRecord {
+                input: name,
+                seed,
+                reached_goal: o.is_some_and(|o| o.reached_goal),
+                collisions: o.map_or(0, |o| o.collisions.len()),
+                length: j.plan.length,
+                plan_ms: j.plan.plan_ms + j.replans.iter().map(|r| r.plan_ms).sum::<f64>(),
+                replans: j.replans.len(),
+                end_reason: o.map_or("no_path".into(), |o| o.end_reason.name().into()),
+                time_s: o.map(|o| o.time_s),
+                distance: o.map(|o| o.distance),
+                min_clearance: o.map(|o| o.min_clearance),
+                jitter: base.jitter,
+                error: None,
+            }
+        }
+        Err(e) => RunRecord {
+            input: name,
+            seed,
+            reached_goal: false,
+            collisions: 0,
+            length: None,
+            plan_ms: 0.0,
+            replans: 0,
+            end_reason: "error".into(),
+            time_s: None,
+            distance: None,
+            min_clearance: None,
+            jitter: base.jitter,
+            error: Some(e.to_string()),
+        },
+    }
+}
+
+/// Parse `A..B` or `A..=B` (both ends included) or a single seed.
+pub fn parse_seeds(s: &str) -> std::result::Result<Vec<u64>, String> {
+    let bad = || format!("expected A..B (both included) or a single seed, got {s:?}");
+    if let Some((a, b)) = s.split_once("..") {
+        let b = b.strip_prefix('=').unwrap_or(b);
+        let a: u64 = a.trim().parse().map_err(|_| bad())?;
+        let b: u64 = b.trim().parse().map_err(|_| bad())?;
+        if b < a {
+            return Err(format!("empty seed range {s:?}"));
+        }
+        Ok((a..=b).collect())
+    } else {
+        Ok(vec![s.trim().parse().map_err(|_| bad())?])
+    }
+}
+
+/// Parse `K/N` (1 <= K <= N).
+pub fn parse_shard(s: &str) -> std::result::Result<(usize, usize), String> {
+    let bad = || format!("expected K/N with 1 <= K <= N, got {s:?}");
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if k == 0 || n == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// The (input, seed) pairs of a batch, in order, and the slice a shard takes.
+pub fn pairs(
+    inputs: &[PathBuf],
+    seeds: &[u64],
+    shard: Option<(usize, usize)>,
+) -> Vec<(PathBuf, u64)> {
+    let all = inputs
+        .iter()
+        .flat_map(|i| seeds.iter().map(move |&s| (i.clone(), s)));
+    match shard {
+        Some((k, n)) => all
+            .enumerate()
+            .filter(|(idx, _)| idx % n == k - 1)
+            .map(|(_, p)| p)
+            .collect(),
+        None => all.collect(),
+    }
+}
+
+/// Read a JSONL results file; a torn last line (an interrupted write) is skipped.
+pub fn read_records(path: &Path) -> Result<Vec<RunRecord>> {
+    let f = match std::fs::File::open(path) {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(source) => {
+            return Err(Error::Io {
+                path: path.to_path_buf(),
+                source,
+            });
+        }
+    };
+    let mut out = Vec::new();
+    for (n, line) in std::io::BufReader::new(f).lines().enumerate() {
+        let line = line.map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        match serde_json::from_str::<RunRecord>(&line) {
+            Ok(r) => out.push(r),
+            Err(e) if e.is_eof() => {} // torn last line
+            Err(e) => {
+                return Err(Error::Input {
+                    file: Some(path.to_path_buf()),
+                    location: Some(crate::error::Location {
+                        line: n + 1,
+                        column: e.column(),
+                    }),
+                    what: format!("not a run record: {e}"),
+                });
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Appends records to a JSONL file as runs finish, one whole line per write.
+pub struct Appender {
+    file: Mutex<std::fs::File>,
+    path: PathBuf,
+}
+
+impl Appender {
+    /// Open `path` for appending; a torn last line is cut off first.
+    pub fn open(path: &Path) -> Result<Appender> {
+        let io = |source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        if let Ok(text) = std::fs::read(path)
+            && !text.is_empty()
+            && !text.ends_with(b"\n")
+        {
+            let keep = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            let f = std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .map_err(io)?;
+            f.set_len(keep as u64).map_err(io)?;
+        }
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .map_err(io)?;
+        Ok(Appender {
+            file: Mutex::new(file),
+            path: path.to_path_buf(),
+        })
+    }
+
+    pub fn append(&self, r: &RunRecord) -> Result<()> {
+        let mut line = serde_json::to_string(r)
+            .map_err(|e| Error::input(format!("cannot encode a run record: {e}")))?;
+        line.push('\n');
+        let mut f = self.file.lock().unwrap_or_else(|p| p.into_inner());
+        f.write_all(line.as_bytes())
+            .and_then(|_| f.flush())
+            .map_err(|source| Error::Io {
+                path: self.path.clone(),
+                source,
+            })
+    }
+}
+
+/// The pairs of `todo` not yet in `done`.
+pub fn remaining(todo: Vec<(PathBuf, u64)>, done: &[RunRecord]) -> Vec<(PathBuf, u64)> {
+    let seen: HashSet<(String, u64)> = done.iter().map(|r| (r.input.clone(), r.seed)).collect();
+    todo.into_iter()
+        .filter(|(i, s)| !seen.contains(&(i.to_string_lossy().into_owned(), *s)))
+        .collect()
+}
+
+/// Per-input statistics.
+#[derive(Debug, Clone, Serialize)]
+pub struct InputSummary {
+    pub input: String,
+    pub runs: usize,
+    pub errors: usize,
+    /// Share of runs that reached the goal.
+    pub success_rate: f64,
+    /// Runs with at least one collision, and collisions in all.
+    pub runs_with_collisions: usize,
+    pub collisions: usize,
+    pub length_mean: Option<f64>,
+    pub length_p50: Option<f64>,
+    pub length_p95: Option<f64>,
+    pub plan_ms_p50: Option<f64>,
+    pub plan_ms_p95: Option<f64>,
+    pub replans: usize,
+    pub replans_mean: f64,
+}
+
+/// Nearest-rank percentile of sorted values.
+fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
+    if sorted.is_empty() {
+        return None;
+    }
+    let rank = ((p / 100.0) * sorted.len() as f64).ceil().max(1.0) as usize;
+    Some(sorted[rank.min(sorted.len()) - 1])
+}
+
+/// Summaries per input, inputs in name order; records are deduplicated by (input, seed).
+pub fn summarise(records: &[RunRecord]) -> Vec<InputSummary> {
+    let mut by: BTreeMap<&str, BTreeMap<u64, &RunRecord>> = BTreeMap::new();
+    for r in records {
+        by.entry(&r.input).or_default().entry(r.seed).or_insert(r);
+    }
+    by.into_iter()
+        .map(|(input, runs)| {
+            let rs: Vec<&RunRecord> = runs.into_values().collect();
+            let n = rs.len();
+            let mut lengths: Vec<f64> = rs.iter().filter_map(|r| r.length.map(f64::from)).collect();
+            lengths.sort_by(f64::total_cmp);
+            let mut ms: Vec<f64> = rs
+                .iter()
+                .filter(|r| r.error.is_none())
+                .map(|r| r.plan_ms)
+                .collect();
+            ms.sort_by(f64::total_cmp);
+            let replans: usize = rs.iter().map(|r| r.replans).sum();
+            InputSummary {
+                input: input.to_string(),
+                runs: n,
+                errors: rs.iter().filter(|r| r.error.is_some()).count(),
+                success_rate: rs.iter().filter(|r| r.reached_goal).count() as f64 / n.max(1) as f64,
+                runs_with_collisions: rs.iter().filter(|r| r.collisions > 0).count(),
+                collisions: rs.iter().map(|r| r.collisions).sum(),
+                length_mean: (!lengths.is_empty())
+                    .then(|| lengths.iter().sum::<f64>() / lengths.len() as f64),
+                length_p50: percentile(&lengths, 50.0),
+                length_p95: percentile(&lengths, 95.0),
+                plan_ms_p50: percentile(&ms, 50.0),
+                plan_ms_p95: percentile(&ms, 95.0),
+                replans,
+                replans_mean: replans as f64 / n.max(1) as f64,
+            }
+        })
+        .collect()
+}
+
+/// The summary as a Markdown table.
+pub fn summary_table(s: &[InputSummary]) -> String {
+    let f = |x: Option<f64>, d: usize| x.map_or("-".to_string(), |v| format!("{v:.d$}"));
+    let mut out = String::from(
+        "| input | runs | success | collisions (runs) | length mean | p50 | p95 | plan ms p50 | p95 | replans | errors |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in s {
+        out.push_str(&format!(
+            "| {} | {} | {:.1} % | {} ({}) | {} | {} | {} | {} | {} | {} | {} |\n",
+            r.input,
+            r.runs,
+            100.0 * r.success_rate,
+            r.collisions,
+            r.runs_with_collisions,
+            f(r.length_mean, 2),
+            f(r.length_p50, 2),
+            f(r.length_p95, 2),
+            f(r.plan_ms_p50, 1),
+            f(r.plan_ms_p95, 1),
+            r.replans,
+            r.errors
+        ));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seeds_and_shards_parse() {
+        assert_eq!(parse_seeds("1..3").unwrap(), vec![1, 2, 3]);
+        assert_eq!(parse_seeds("5..=6").unwrap(), vec![5, 6]);
+        assert_eq!(parse_seeds("7").unwrap(), vec![7]);
+        assert!(parse_seeds("3..1").is_err());
+        assert!(parse_seeds("a..b").is_err());
+        assert_eq!(parse_shard("2/4").unwrap(), (2, 4));
+        assert!(parse_shard("0/4").is_err());
+        assert!(parse_shard("5/4").is_err());
+    }
+
+    #[test]
+    fn shards_partition_the_pairs() {
+        let inputs = vec![PathBuf::from("a"), PathBuf::from("b")];
+        let seeds: Vec<u64> = (1..=7).collect();
+        let all = pairs(&inputs, &seeds, None);
+        let mut union: Vec<_> = (1..=3)
+            .flat_map(|k| pairs(&inputs, &seeds, Some((k, 3))))
+            .collect();
+        union.sort();
+        let mut sorted = all.clone();
+        sorted.sort();
+        assert_eq!(union, sorted);
+        assert_eq!(all.len(), 14);
+    }
+
+    #[test]
+    fn percentiles_are_nearest_rank() {
+        let v: Vec<f64> = (1..=20).map(f64::from).collect();
+        assert_eq!(percentile(&v, 50.0), Some(10.0));
+        assert_eq!(percentile(&v, 95.0), Some(19.0));
+        assert_eq!(percentile(&[], 50.0), None);
+    }
+}

@@ -1,0 +1,215 @@
+//! `antnav batch` and `antnav merge`.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+
+use super::plan::PlanFlags;
+use super::{EXIT_INPUT, EXIT_OK};
+use crate::batch::{self, Appender, RunRecord};
+use crate::error::{Error, Result};
+use crate::job::JobOptions;
+use crate::output::write_atomic;
+use crate::scenario::Replan;
+use crate::sim::SimConfig;
+
+#[derive(Args, Debug)]
+#[command(
+    after_help = "Examples:\n  antnav batch worlds/paper.toml worlds/scenarios/paper_blocked.toml --seeds 1..100 --out results.jsonl\n  antnav batch worlds/clutter.toml --seeds 1..500 --jitter 2.0 --jobs 2 --out jitter.jsonl --summary jitter.json\n  antnav batch worlds/*.toml --seeds 1..1000 --shard 3/10 --out part-3.jsonl\n  antnav merge part-*.jsonl --out all.jsonl\n\nRunning again with the same --out skips the pairs already in the file."
+)]
+pub struct BatchArgs {
+    /// World or scenario files.
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// Seeds: A..B (both ends included) or a single seed.
+    #[arg(long, value_parser = parse_seed_list)]
+    pub seeds: SeedList,
+    /// Parallel runs [default: the number of cores].
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Move every obstacle by up to D, seeded per run: a robustness sweep.
+    #[arg(long, value_name = "D", default_value_t = 0.0)]
+    pub jitter: f32,
+    /// Run only the K-th of N slices of the (input, seed) pairs.
+    #[arg(long, value_name = "K/N", value_parser = batch::parse_shard)]
+    pub shard: Option<(usize, usize)>,
+    /// Results, one JSON line per run, appended as runs finish.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Also write the summary as JSON.
+    #[arg(long, value_name = "FILE")]
+    pub summary: Option<PathBuf>,
+    /// Fixed time step of the simulation, seconds.
+    #[arg(long, default_value_t = 1.0 / 60.0)]
+    pub dt: f32,
+    /// Simulated time limit per run, seconds.
+    #[arg(long)]
+    pub max_time: Option<f32>,
+    /// Replanning after a what-if event.
+    #[arg(long, value_enum, default_value = "warm")]
+    pub replan: Replan,
+    #[command(flatten)]
+    pub flags: PlanFlags,
+}
+
+#[derive(Args, Debug)]
+#[command(
+    after_help = "Example:\n  antnav merge part-1.jsonl part-2.jsonl --out all.jsonl --summary all.json"
+)]
+pub struct MergeArgs {
+    /// JSONL result files (from batch runs or shards).
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Write the joined results here (one line per (input, seed)).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Also write the summary as JSON.
+    #[arg(long, value_name = "FILE")]
+    pub summary: Option<PathBuf>,
+}
+
+/// The seeds of `--seeds`.
+#[derive(Debug, Clone)]
+pub struct SeedList(pub Vec<u64>);
+
+fn parse_seed_list(s: &str) -> std::result::Result<SeedList, String> {
+    batch::parse_seeds(s).map(SeedList)
+}
+
+pub fn run(args: &BatchArgs) -> i32 {
+    report(run_inner(args))
+}
+
+pub fn merge(args: &MergeArgs) -> i32 {
+    report(merge_inner(args))
+}
+
+fn report(r: Result<()>) -> i32 {
+    match r {
+        Ok(()) => EXIT_OK,
+        Err(e) => {
+            eprintln!("antnav: error: {e}");
+            EXIT_INPUT
+        }
+    }
+}
+
+fn finish(records: &[RunRecord], summary: Option<&PathBuf>) -> Result<()> {
+    let s = batch::summarise(records);
+    println!("{}", batch::summary_table(&s));
+    if let Some(p) = summary {
+        let json = serde_json::to_string_pretty(&s)
+            .map_err(|e| Error::input(format!("cannot encode the summary: {e}")))?;
+        write_atomic(p, json.as_bytes())?;
+    }
+    Ok(())
+}
+
+fn run_inner(args: &BatchArgs) -> Result<()> {
+    let seeds = &args.seeds.0;
+    if !(args.jitter >= 0.0 && args.jitter.is_finite()) {
+        return Err(Error::input(format!(
+            "--jitter: must be >= 0, got {}",
+            args.jitter
+        )));
+    }
+    if args.jobs == Some(0) {
+        return Err(Error::input("--jobs: must be at least 1"));
+    }
+    for i in &args.inputs {
+        if !i.is_file() {
+            return Err(Error::Io {
+                path: i.clone(),
+                source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
+            });
+        }
+    }
+    let base = JobOptions {
+        config: args.flags.config()?,
+        start: args.flags.start,
+        goal: args.flags.goal,
+        sim: SimConfig {
+            dt: args.dt,
+            max_time: args.max_time,
+            ..SimConfig::default()
+        },
+        replan: args.replan,
+        jitter: args.jitter,
+        ..JobOptions::default()
+    };
+    let todo = batch::pairs(&args.inputs, seeds, args.shard);
+    let done = batch::read_records(&args.out)?;
+    let left = batch::remaining(todo.clone(), &done);
+    if left.len() < todo.len() {
+        eprintln!(
+            "antnav batch: {} of {} runs already in {}, running the other {}",
+            todo.len() - left.len(),
+            todo.len(),
+            args.out.display(),
+            left.len()
+        );
+    }
+    let appender = Appender::open(&args.out)?;
+    let bar = ProgressBar::new(left.len() as u64);
+    if std::io::stderr().is_terminal() {
+        bar.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+    } else {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| Error::input(format!("--jobs: {e}")))?;
+    let results: Vec<Result<RunRecord>> = pool.install(|| {
+        left.par_iter()
+            .map(|(input, seed)| {
+                let r = batch::run_one(input, *seed, &base);
+                appender.append(&r)?;
+                bar.inc(1);
+                Ok(r)
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    let mut records = done;
+    for r in results {
+        records.push(r?);
+    }
+    let wanted: std::collections::HashSet<(String, u64)> = todo
+        .iter()
+        .map(|(i, s)| (i.to_string_lossy().into_owned(), *s))
+        .collect();
+    records.retain(|r| wanted.contains(&(r.input.clone(), r.seed)));
+    finish(&records, args.summary.as_ref())
+}
+
+fn merge_inner(args: &MergeArgs) -> Result<()> {
+    let mut records = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    for f in &args.files {
+        for r in batch::read_records(f)? {
+            if seen.insert((r.input.clone(), r.seed)) {
+                records.push(r);
+            }
+        }
+    }
+    records.sort_by(|a, b| a.input.cmp(&b.input).then(a.seed.cmp(&b.seed)));
+    if let Some(out) = &args.out {
+        let mut text = String::new();
+        for r in &records {
+            text.push_str(
+                &serde_json::to_string(r)
+                    .map_err(|e| Error::input(format!("cannot encode a run record: {e}")))?,
+            );
+            text.push('\n');
+        }
+        write_atomic(out, text.as_bytes())?;
+    }
+    finish(&records, args.summary.as_ref())
+}

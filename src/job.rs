@@ -1,0 +1,248 @@
+//! One full headless run: load a world or scenario, jitter it, plan, drive, with events and
+//! replanning. `antnav simulate` prints one; `antnav batch` runs thousands.
+
+use std::path::Path;
+use std::time::Instant;
+
+use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
+
+use crate::error::{Error, Result};
+use crate::grid::Grid;
+use crate::math::Vec2;
+use crate::planner::{self, HacoConfig, PlanReport, PlanResult};
+use crate::scenario::{self, EventRecord, Replan, ReplanRecord, Scenario, ScenarioHook};
+use crate::sim::{self, DiffDrive, PurePursuit, PurePursuitParams, SimConfig, SimOutcome};
+use crate::world::World;
+
+/// Everything that shapes a run besides the input file.
+#[derive(Debug, Clone)]
+pub struct JobOptions {
+    pub config: HacoConfig,
+    pub start: Option<Vec2>,
+    pub goal: Option<Vec2>,
+    pub sim: SimConfig,
+    pub replan: Replan,
+    /// Move every obstacle by up to this distance, seeded by `config.seed`.
+    pub jitter: f32,
+    /// Drive this path instead of planning.
+    pub path: Option<Vec<Vec2>>,
+    pub lookahead: Option<f32>,
+    pub cruise_speed: Option<f32>,
+    pub goal_tolerance: Option<f32>,
+}
+
+impl Default for JobOptions {
+    fn default() -> Self {
+        JobOptions {
+            config: HacoConfig::default(),
+            start: None,
+            goal: None,
+            sim: SimConfig::default(),
+            replan: Replan::Warm,
+            jitter: 0.0,
+            path: None,
+            lookahead: None,
+            cruise_speed: None,
+            goal_tolerance: None,
+        }
+    }
+}
+
+/// What a run produced.
+pub struct JobResult {
+    /// The world as it ended (after every event).
+    pub world: World,
+    /// The grid of the first plan.
+    pub grid: Grid,
+    /// The first plan, with its colony (None for a given path).
+    pub first: Option<PlanResult>,
+    pub plan: PlanReport,
+    /// None when there was no path to drive.
+    pub outcome: Option<SimOutcome>,
+    pub events: Vec<EventRecord>,
+    pub replans: Vec<ReplanRecord>,
+    pub drive: DiffDrive,
+    pub controller: PurePursuitParams,
+    pub is_scenario: bool,
+}
+
+/// Move every obstacle by a random offset of length at most `d` (uniform over the disc).
+pub fn jitter(world: &mut World, d: f32, seed: u64) -> Result<()> {
+    if d <= 0.0 {
+        return Ok(());
+    }
+    // Its own stream, so the colony's draws do not depend on whether jitter is on.
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6a09_e667_f3bc_c908);
+    for i in 0..world.spec.obstacles.len() {
+        if !world.is_active(i) {
+            continue;
+        }
+        let r = d * rng.random::<f32>().sqrt();
+        let a = rng.random::<f32>() * std::f32::consts::TAU;
+        let c = world.obstacle_center(i) + Vec2::new(a.cos(), a.sin()) * r;
+        world.move_obstacle_at(i, c, None)?;
+    }
+    Ok(())
+}
+
+/// Load `input` (a world or a scenario file), then plan and drive it.
+pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
+    let is_scenario = scenario::is_scenario_file(input);
+    let (mut world, events) = if is_scenario {
+        let s = Scenario::from_file(input)?;
+        (s.world, s.events)
+    } else {
+        (World::from_file(input)?, Vec::new())
+    };
+    jitter(&mut world, opts.jitter, opts.config.seed).map_err(|e| e.in_file(input))?;
+    if let Some(s) = opts.start {
+        world.spec.start = s;
+    }
+    if let Some(g) = opts.goal {
+        world.spec.goal = g;
+    }
+    let with_flag = |e: Error, what: &str| match e {
+        Error::Input { what: w, .. } => Error::Input {
+            file: Some(input.to_path_buf()),
+            location: None,
+            what: if opts.jitter > 0.0 {
+                format!("{w} (after --jitter {})", opts.jitter)
+            } else {
+                format!("{what}{w}")
+            },
+        },
+        other => other,
+    };
+    if opts.path.is_none() {
+        let (s, g) = (world.spec.start, world.spec.goal);
+        world
+            .check_endpoint(
+                s,
+                if opts.start.is_some() {
+                    "--start"
+                } else {
+                    "start"
+                },
+            )
+            .map_err(|e| with_flag(e, ""))?;
+        world
+            .check_endpoint(
+                g,
+                if opts.goal.is_some() {
+                    "--goal"
+                } else {
+                    "goal"
+                },
+            )
+            .map_err(|e| with_flag(e, ""))?;
+    }
+    let radius = world.spec.robot.radius;
+    let goal = opts
+        .path
+        .as_ref()
+        .and_then(|p| p.last().copied())
+        .unwrap_or(world.spec.goal);
+    let mut hook = ScenarioHook::new(&events, opts.config.clone(), opts.replan, goal, radius);
+    // Events at t = 0 happen before planning.
+    hook.apply_due(0.0, &mut world, None);
+
+    let (grid, first, plan) = match &opts.path {
+        Some(pts) => {
+            let grid = Grid::from_world(&world);
+            let plan = given_plan(&world, &grid, pts.clone(), opts.config.seed);
+            (grid, None, plan)
+        }
+        None => {
+            let (r, grid) = hook.plan(&world, world.spec.start);
+            let plan = r.report.clone();
+            (grid, Some(r), plan)
+        }
+    };
+    let drive = DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
+    let scale = sim::robot::scale(&world.spec.robot, world.spec.cell);
+    let mut params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
+    params.fixed_lookahead = opts.lookahead;
+    if let Some(v) = opts.cruise_speed {
+        params.desired_speed = v.min(drive.max_wheel_speed);
+        params.min_speed = 0.15 * params.desired_speed;
+    }
+    if let Some(g) = opts.goal_tolerance {
+        params.goal_tolerance = g;
+    }
+    if !plan.found {
+        let events = std::mem::take(&mut hook.event_log);
+        return Ok(JobResult {
+            world,
+            grid,
+            first,
+            plan,
+            outcome: None,
+            events,
+            replans: Vec::new(),
+            drive,
+            controller: params,
+            is_scenario,
+        });
+    }
+    let mut controller = PurePursuit::new(plan.path.points.clone(), params.clone());
+    let points = plan.path.points.clone();
+    let outcome = sim::run_with_hook(
+        &mut world,
+        &points,
+        &drive,
+        &mut controller,
+        &opts.sim,
+        params.desired_speed,
+        Some(&mut hook),
+    );
+    let events = std::mem::take(&mut hook.event_log);
+    let replans = std::mem::take(&mut hook.replans);
+    Ok(JobResult {
+        world,
+        grid,
+        first,
+        plan,
+        outcome: Some(outcome),
+        events,
+        replans,
+        drive,
+        controller: params,
+        is_scenario,
+    })
+}
+
+/// A plan report for a path given from outside.
+pub fn given_plan(world: &World, grid: &Grid, pts: Vec<Vec2>, seed: u64) -> PlanReport {
+    let t = Instant::now();
+    let path = crate::path::Path::new(pts);
+    let (s, g) = (path.points[0], *path.points.last().unwrap());
+    let min_clearance = Some(world.path_clearance(&path.points));
+    PlanReport {
+        world: world.spec.name.clone(),
+        algo: "given".into(),
+        found: true,
+        length: Some(path.length()),
+        min_clearance,
+        path,
+        plan_ms: t.elapsed().as_secs_f64() * 1e3,
+        grid_ms: 0.0,
+        search_ms: 0.0,
+        seed,
+        start: [s.x, s.y],
+        goal: [g.x, g.y],
+        moves: planner::Moves::Auto,
+        moves_used: planner::Moves::Auto,
+        fallback: None,
+        notes: vec!["path read from a file, not planned".into()],
+        reason: None,
+        ants: 0,
+        random_ants: 0,
+        iterations: Vec::new(),
+        grid: planner::GridReport::of(grid),
+        smell_cells: 0,
+        neighbouring_area: None,
+        los_queries: 0,
+        los_casts: 0,
+    }
+}

@@ -1,0 +1,483 @@
+//! What-if scenarios (issue #5): a world plus timed obstacle events, and the replanning
+//! robot that lives through them (the paper's Fig. 1: an obstacle appears on the trail and
+//! the colony finds the new shortest way).
+//!
+//! ```toml
+//! world = "../worlds/paper.toml"   # relative to the scenario file
+//! # optional overrides: start, goal, [robot] keys
+//! [[events]]
+//! at = 3.0                          # simulation time in s; 0 = before planning
+//! add = { shape = "circle", center = [250.0, 136.0], radius = 14.0, name = "box-1" }
+//! [[events]]
+//! at = 8.0
+//! remove = "box-1"                  # or: move = { name = "...", center = [x, y], angle_deg = 0.0 }
+//! ```
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use rapier2d::parry::shape::Ball;
+use serde::{Deserialize, Serialize};
+use toml::Spanned;
+
+use crate::error::{Error, Result, location_of};
+use crate::grid::Grid;
+use crate::math::{Pose2, Vec2};
+use crate::planner::{self, ColonyMemory, HacoConfig, PlanResult};
+use crate::sim::{Controller, Hook, HookAction};
+use crate::world::file::{Ctx, RawObstacle, RawRobot, obstacle, robot_into};
+use crate::world::{Obstacle, World};
+
+/// One what-if change to the world.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Action {
+    Add(Obstacle),
+    Remove(String),
+    Move {
+        name: String,
+        center: Vec2,
+        angle_deg: Option<f32>,
+    },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    /// Simulation time, s; 0 = before planning.
+    pub at: f32,
+    pub action: Action,
+}
+
+/// A world and its events.
+pub struct Scenario {
+    pub file: PathBuf,
+    pub world_file: PathBuf,
+    /// The world with the scenario's overrides, before any event.
+    pub world: World,
+    /// Sorted by time (stable: events at the same time keep their order in the file).
+    pub events: Vec<Event>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    world: Spanned<String>,
+    name: Option<String>,
+    description: Option<String>,
+    start: Option<Spanned<[f64; 2]>>,
+    goal: Option<Spanned<[f64; 2]>>,
+    robot: Option<RawRobot>,
+    #[serde(default)]
+    events: Vec<Spanned<RawEvent>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEvent {
+    at: Spanned<f64>,
+    add: Option<Spanned<RawObstacle>>,
+    remove: Option<Spanned<String>>,
+    #[serde(rename = "move")]
+    moves: Option<Spanned<RawMove>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMove {
+    name: Spanned<String>,
+    center: Spanned<[f64; 2]>,
+    angle_deg: Option<Spanned<f64>>,
+}
+
+/// Whether TOML text is a scenario (it has a top-level `world` key) rather than a world.
+pub fn is_scenario(src: &str) -> bool {
+    src.parse::<toml::Table>()
+        .map(|t| t.get("world").is_some_and(|v| v.is_str()))
+        .unwrap_or(false)
+}
+
+/// Whether the file at `path` is a scenario.
+pub fn is_scenario_file(path: &Path) -> bool {
+    std::fs::read_to_string(path).is_ok_and(|s| is_scenario(&s))
+}
+
+impl Scenario {
+    pub fn from_file(path: &Path) -> Result<Scenario> {
+        let src = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let ctx = Ctx {
+            src: &src,
+            file: Some(path),
+        };
+        let raw: RawScenario = toml::from_str(&src).map_err(|e| Error::Input {
+            file: Some(path.to_path_buf()),
+            location: e.span().map(|s| location_of(&src, s.start)),
+            what: e.message().trim().to_string(),
+        })?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let world_file = dir.join(raw.world.get_ref());
+        if !world_file.is_file() {
+            return Err(ctx.err(
+                raw.world.span(),
+                format!("world: no world file at {}", world_file.display()),
+            ));
+        }
+        let mut world = World::from_file(&world_file)?;
+        if let Some(n) = raw.name {
+            world.spec.name = n;
+        }
+        if raw.description.is_some() {
+            world.spec.description = raw.description;
+        }
+        if let Some(r) = &raw.robot {
+            let mut robot = world.spec.robot.clone();
+            robot_into(&ctx, r, &mut robot)?;
+            // The inflation may have changed: rebuild the colliders' world with it.
+            let mut spec = world.spec.clone();
+            spec.robot = robot;
+            world = World::new(spec)?;
+        }
+        for (v, field) in [(&raw.start, "start"), (&raw.goal, "goal")] {
+            if let Some(v) = v {
+                let p = ctx.point(v, field)?;
+                world.check_endpoint(p, field).map_err(|e| match e {
+                    Error::Input { what, .. } => ctx.err(v.span(), what),
+                    other => other,
+                })?;
+                if field == "start" {
+                    world.spec.start = p;
+                } else {
+                    world.spec.goal = p;
+                }
+            }
+        }
+        // Names as they come and go, to check remove and move in time order.
+        let mut names: Vec<String> = world
+            .spec
+            .obstacles
+            .iter()
+            .filter_map(|o| o.name.clone())
+            .collect();
+        let mut order: Vec<(usize, f32)> = Vec::new();
+        for (i, e) in raw.events.iter().enumerate() {
+            let at = *e.get_ref().at.get_ref();
+            if !(at.is_finite() && at >= 0.0) {
+                return Err(ctx.err(
+                    e.get_ref().at.span(),
+                    format!("events[{i}]: at: must be a finite time >= 0, got {at}"),
+                ));
+            }
+            order.push((i, at as f32));
+        }
+        order.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let mut events = Vec::with_capacity(order.len());
+        for (i, at) in order {
+            let e = raw.events[i].get_ref();
+            let given = [e.add.is_some(), e.remove.is_some(), e.moves.is_some()]
+                .iter()
+                .filter(|&&b| b)
+                .count();
+            if given != 1 {
+                return Err(ctx.err(
+                    raw.events[i].span(),
+                    format!("events[{i}]: needs exactly one of add, remove, move (got {given})"),
+                ));
+            }
+            let action = if let Some(a) = &e.add {
+                let o = obstacle(&ctx, &format!("events[{i}].add"), a)?;
+                if let Some(n) = &o.name {
+                    if names.contains(n) {
+                        return Err(ctx.err(
+                            a.span(),
+                            format!("events[{i}].add: name \"{n}\" is already taken"),
+                        ));
+                    }
+                    names.push(n.clone());
+                }
+                Action::Add(o)
+            } else if let Some(r) = &e.remove {
+                let n = r.get_ref();
+                let Some(k) = names.iter().position(|x| x == n) else {
+                    return Err(ctx.err(
+                        r.span(),
+                        format!("events[{i}].remove: no obstacle named \"{n}\" at t = {at}"),
+                    ));
+                };
+                names.remove(k);
+                Action::Remove(n.clone())
+            } else {
+                let m = e.moves.as_ref().expect("one of three").get_ref();
+                let n = m.name.get_ref();
+                if !names.contains(n) {
+                    return Err(ctx.err(
+                        m.name.span(),
+                        format!("events[{i}].move: no obstacle named \"{n}\" at t = {at}"),
+                    ));
+                }
+                let center = ctx.point(&m.center, &format!("events[{i}].move.center"))?;
+                let angle_deg = match &m.angle_deg {
+                    Some(a) if !a.get_ref().is_finite() => {
+                        return Err(ctx.err(
+                            a.span(),
+                            format!("events[{i}].move.angle_deg: must be finite"),
+                        ));
+                    }
+                    Some(a) => Some(*a.get_ref() as f32),
+                    None => None,
+                };
+                Action::Move {
+                    name: n.clone(),
+                    center,
+                    angle_deg,
+                }
+            };
+            events.push(Event { at, action });
+        }
+        Ok(Scenario {
+            file: path.to_path_buf(),
+            world_file,
+            world,
+            events,
+        })
+    }
+}
+
+/// How a replan starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Replan {
+    /// Keep the colony's pheromone; reset only the cells the change touched.
+    Warm,
+    /// Start afresh.
+    Cold,
+}
+
+/// An event as it happened.
+#[derive(Debug, Clone, Serialize)]
+pub struct EventRecord {
+    pub t: f32,
+    /// `add`, `remove` or `move`.
+    pub kind: String,
+    pub obstacle: String,
+    /// The changed obstacle now overlaps the robot (a collision is recorded too).
+    pub on_robot: bool,
+    /// The rest of the path was no longer free, so the robot replanned.
+    pub blocked_path: bool,
+}
+
+/// A replan as it happened.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReplanRecord {
+    pub t: f32,
+    /// What made the robot replan.
+    pub trigger: String,
+    pub warm: bool,
+    pub found: bool,
+    pub length: Option<f32>,
+    pub plan_ms: f64,
+    /// The first colony iteration with a valid ant (null: none, or a fallback found it).
+    pub iterations_to_valid: Option<usize>,
+    /// The path planned (for pictures).
+    #[serde(skip)]
+    pub path: Vec<Vec2>,
+}
+
+/// Applies the events as their time comes, checks the path, and replans.
+pub struct ScenarioHook<'e> {
+    pub events: &'e [Event],
+    next: usize,
+    pub config: HacoConfig,
+    pub replan: Replan,
+    pub memory: Option<ColonyMemory>,
+    pub goal: Vec2,
+    pub robot_radius: f32,
+    pub event_log: Vec<EventRecord>,
+    pub replans: Vec<ReplanRecord>,
+}
+
+impl<'e> ScenarioHook<'e> {
+    pub fn new(
+        events: &'e [Event],
+        config: HacoConfig,
+        replan: Replan,
+        goal: Vec2,
+        robot_radius: f32,
+    ) -> Self {
+        ScenarioHook {
+            events,
+            next: 0,
+            config,
+            replan,
+            memory: None,
+            goal,
+            robot_radius,
+            event_log: Vec::new(),
+            replans: Vec::new(),
+        }
+    }
+
+    /// Apply every event due at or before `t`; returns how many were applied.
+    pub fn apply_due(&mut self, t: f32, world: &mut World, robot: Option<Vec2>) -> usize {
+        let mut n = 0;
+        while self.next < self.events.len() && self.events[self.next].at <= t + 1e-6 {
+            let e = &self.events[self.next];
+            self.next += 1;
+            n += 1;
+            let (kind, name, idx) = match &e.action {
+                Action::Add(o) => {
+                    let label = o.name.clone().unwrap_or_else(|| "(unnamed)".into());
+                    ("add", label, world.add_obstacle(o.clone()).ok())
+                }
+                Action::Remove(name) => ("remove", name.clone(), {
+                    let _ = world.remove_obstacle(name);
+                    None
+                }),
+                Action::Move {
+                    name,
+                    center,
+                    angle_deg,
+                } => (
+                    "move",
+                    name.clone(),
+                    world.move_obstacle(name, *center, *angle_deg).ok(),
+                ),
+            };
+            let on_robot = match (robot, idx.and_then(|i| world.obstacle_colliders[i])) {
+                (Some(p), Some(h)) => {
+                    let disc = Ball::new(self.robot_radius.max(1e-3));
+                    world
+                        .query()
+                        .intersect_shape(Pose2::translation(p.x, p.y), &disc)
+                        .any(|(hh, _)| hh == h)
+                }
+                _ => false,
+            };
+            self.event_log.push(EventRecord {
+                t: e.at,
+                kind: kind.into(),
+                obstacle: name,
+                on_robot,
+                blocked_path: false,
+            });
+        }
+        n
+    }
+
+    /// Plan from `start` on the world as it is now, warm or cold.
+    pub fn plan(&mut self, world: &World, start: Vec2) -> (PlanResult, Grid) {
+        let t = Instant::now();
+        let grid = Grid::from_world(world);
+        let grid_ms = t.elapsed().as_secs_f64() * 1e3;
+        if self.replan == Replan::Cold {
+            self.memory = None;
+        }
+        let mut r = planner::plan_with_memory(
+            world,
+            &grid,
+            start,
+            self.goal,
+            &self.config,
+            grid_ms,
+            &mut self.memory,
+        );
+        if !r.report.found {
+            // Replanning from where the robot stands, which may be closer to an obstacle
+            // than radius + safety (pure pursuit cuts corners): start from the nearest free
+            // cell the bare robot reaches, then prepend the robot's position.
+            if let Some(c) = nearest_reachable_cell(world, &grid, start, self.robot_radius) {
+                let mut r2 = planner::plan_with_memory(
+                    world,
+                    &grid,
+                    c,
+                    self.goal,
+                    &self.config,
+                    grid_ms,
+                    &mut self.memory,
+                );
+                if r2.report.found {
+                    r2.report.path.points.insert(0, start);
+                    r2.report.length = Some(r2.report.path.length());
+                    r2.report.start = [start.x, start.y];
+                    r = r2;
+                }
+            }
+        }
+        (r, grid)
+    }
+}
+
+fn nearest_reachable_cell(world: &World, grid: &Grid, p: Vec2, radius: f32) -> Option<Vec2> {
+    let own = grid.cell_of(p)?;
+    let mut best: Option<(f32, Vec2)> = None;
+    for dj in -6i32..=6 {
+        for di in -6i32..=6 {
+            if let Some(c) = grid.offset(own, di, dj)
+                && grid.is_free(c)
+            {
+                let q = grid.center(c);
+                let d = q.distance(p);
+                if best.is_none_or(|(bd, _)| d < bd) && world.segment_clear(p, q, radius) {
+                    best = Some((d, q));
+                }
+            }
+        }
+    }
+    best.map(|b| b.1)
+}
+
+/// The first iteration with a valid ant.
+pub fn iterations_to_valid(r: &PlanResult) -> Option<usize> {
+    r.report
+        .iterations
+        .iter()
+        .find(|s| s.valid_ants > 0)
+        .map(|s| s.iteration)
+}
+
+impl Hook for ScenarioHook<'_> {
+    fn before_step(
+        &mut self,
+        t: f32,
+        world: &mut World,
+        position: Vec2,
+        controller: &dyn Controller,
+    ) -> HookAction {
+        let before = self.event_log.len();
+        if self.apply_due(t, world, Some(position)) == 0 {
+            return HookAction::Continue;
+        }
+        // Global knowledge: is the rest of the path still free? The exact sweep of the disc
+        // grown by safety, from the robot's place on the path onwards.
+        let rest = controller.remaining();
+        let inflation = world.inflation();
+        if world.path_hit(&rest, inflation).is_none() {
+            return HookAction::Continue;
+        }
+        let trigger = self.event_log[before..]
+            .iter()
+            .map(|e| format!("{} {}", e.kind, e.obstacle))
+            .collect::<Vec<_>>()
+            .join(", ");
+        for e in &mut self.event_log[before..] {
+            e.blocked_path = true;
+        }
+        let (r, _grid) = self.plan(world, position);
+        let record = ReplanRecord {
+            t,
+            trigger: format!("path blocked after: {trigger}"),
+            warm: self.replan == Replan::Warm,
+            found: r.report.found,
+            length: r.report.length,
+            plan_ms: r.report.plan_ms,
+            iterations_to_valid: iterations_to_valid(&r),
+            path: r.report.path.points.clone(),
+        };
+        self.replans.push(record);
+        if r.report.found {
+            HookAction::NewPath(r.report.path.points)
+        } else {
+            HookAction::Stop
+        }
+    }
+}
