@@ -294,6 +294,8 @@ pub struct ScenarioHook<'e> {
     pub robot_radius: f32,
     pub event_log: Vec<EventRecord>,
     pub replans: Vec<ReplanRecord>,
+    /// A replan that failed (the robot inside a new obstacle, say) is retried from here on.
+    retry_at: Option<(f32, usize, String)>,
 }
 
 impl<'e> ScenarioHook<'e> {
@@ -314,6 +316,7 @@ impl<'e> ScenarioHook<'e> {
             robot_radius,
             event_log: Vec::new(),
             replans: Vec::new(),
+            retry_at: None,
         }
     }
 
@@ -444,8 +447,19 @@ impl Hook for ScenarioHook<'_> {
         controller: &dyn Controller,
     ) -> HookAction {
         let before = self.event_log.len();
-        if self.apply_due(t, world, Some(position)) == 0 {
-            return HookAction::Continue;
+        let retry = self.retry_at.take();
+        let applied = self.apply_due(t, world, Some(position));
+        if applied == 0 {
+            match retry {
+                Some((at, n, trigger)) if t >= at => {
+                    return self.replan_now(t, world, position, trigger, n);
+                }
+                Some(r) => {
+                    self.retry_at = Some(r);
+                    return HookAction::Continue;
+                }
+                None => return HookAction::Continue,
+            }
         }
         // Global knowledge: is the rest of the path still free? The exact sweep of the disc
         // grown by safety, from the robot's place on the path onwards.
@@ -462,20 +476,43 @@ impl Hook for ScenarioHook<'_> {
         for e in &mut self.event_log[before..] {
             e.blocked_path = true;
         }
-        let (r, _grid) = self.plan(world, position);
-        let record = ReplanRecord {
+        self.replan_now(
             t,
-            trigger: format!("path blocked after: {trigger}"),
+            world,
+            position,
+            format!("path blocked after: {trigger}"),
+            0,
+        )
+    }
+}
+
+impl ScenarioHook<'_> {
+    /// Replan now; on failure try again every half second, up to 10 times (the robot may be
+    /// inside a new obstacle that rapier is pushing it out of), then give up.
+    fn replan_now(
+        &mut self,
+        t: f32,
+        world: &mut World,
+        position: Vec2,
+        trigger: String,
+        tries: usize,
+    ) -> HookAction {
+        let (r, _grid) = self.plan(world, position);
+        self.replans.push(ReplanRecord {
+            t,
+            trigger: trigger.clone(),
             warm: self.replan == Replan::Warm,
             found: r.report.found,
             length: r.report.length,
             plan_ms: r.report.plan_ms,
             iterations_to_valid: iterations_to_valid(&r),
             path: r.report.path.points.clone(),
-        };
-        self.replans.push(record);
+        });
         if r.report.found {
             HookAction::NewPath(r.report.path.points)
+        } else if tries < 10 {
+            self.retry_at = Some((t + 0.5, tries + 1, format!("retry: {trigger}")));
+            HookAction::Continue
         } else {
             HookAction::Stop
         }

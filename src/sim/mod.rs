@@ -232,7 +232,12 @@ pub fn run_with_hook(
             break EndReason::Stuck;
         }
         if let Some(h) = hook.as_deref_mut() {
-            match h.before_step(t, world, pos, &*controller) {
+            let action = h.before_step(t, world, pos, &*controller);
+            // What the hook changed may have landed on the robot: that is a collision now.
+            let hit = check_collisions(world, pos, &disc, t, &mut touching, &mut collisions);
+            clearance = world.clearance(pos);
+            min_clearance = min_clearance.min(clearance);
+            match action {
                 HookAction::Continue => {}
                 HookAction::NewPath(p) => {
                     controller.set_path(p.clone());
@@ -241,6 +246,9 @@ pub fn run_with_hook(
                     last_progress_t = t;
                 }
                 HookAction::Stop => break EndReason::Blocked,
+            }
+            if hit && cfg.stop_on_collision {
+                break EndReason::Collision;
             }
         }
         let rb = &world.physics.bodies[body];
@@ -266,22 +274,7 @@ pub fn run_with_hook(
         pos = new_pos;
 
         // Collisions: the disc against the static colliders, through the query pipeline.
-        let now: Vec<ColliderHandle> = world
-            .query()
-            .intersect_shape(Pose2::translation(pos.x, pos.y), &disc)
-            .map(|(h, _)| h)
-            .collect();
-        let mut new_collision = false;
-        for h in now.iter().filter(|h| !touching.contains(h)) {
-            new_collision = true;
-            collisions.push(Collision {
-                t,
-                x: pos.x,
-                y: pos.y,
-                obstacle: world.label(*h),
-            });
-        }
-        touching = now;
+        let new_collision = check_collisions(world, pos, &disc, t, &mut touching, &mut collisions);
         while let Ok(ev) = cr.try_recv() {
             if let CollisionEvent::Started(a, b, _) = ev
                 && (a == robot_collider || b == robot_collider)
@@ -326,6 +319,34 @@ pub fn run_with_hook(
         sim_ms: t0.elapsed().as_secs_f64() * 1e3,
         trajectory,
     }
+}
+
+/// Record the colliders the robot disc at `pos` newly touches; returns whether there was one.
+fn check_collisions(
+    world: &World,
+    pos: Vec2,
+    disc: &Ball,
+    t: f32,
+    touching: &mut Vec<ColliderHandle>,
+    collisions: &mut Vec<Collision>,
+) -> bool {
+    let now: Vec<ColliderHandle> = world
+        .query()
+        .intersect_shape(Pose2::translation(pos.x, pos.y), disc)
+        .map(|(h, _)| h)
+        .collect();
+    let mut new_collision = false;
+    for h in now.iter().filter(|h| !touching.contains(h)) {
+        new_collision = true;
+        collisions.push(Collision {
+            t,
+            x: pos.x,
+            y: pos.y,
+            obstacle: world.label(*h),
+        });
+    }
+    *touching = now;
+    new_collision
 }
 
 /// Distance from `p` to the polyline.

@@ -1,0 +1,283 @@
+//! What-if scenarios and batches (issue #5).
+
+use std::path::{Path, PathBuf};
+
+use antnav::batch::{self, RunRecord};
+use antnav::job::{self, JobOptions};
+use antnav::planner::{HacoConfig, Moves};
+use antnav::scenario::{Replan, Scenario};
+use assert_cmd::Command;
+use serde_json::Value;
+
+fn antnav() -> Command {
+    Command::cargo_bin("antnav").unwrap()
+}
+
+/// Iterations to the first valid ant of the replan after the crate lands, per seed.
+fn replan_iterations(replan: Replan, seeds: std::ops::RangeInclusive<u64>) -> Vec<usize> {
+    let input = Path::new("worlds/scenarios/zigzag_blocked.toml");
+    seeds
+        .filter_map(|seed| {
+            let opts = JobOptions {
+                config: HacoConfig {
+                    seed,
+                    moves: Moves::Forward3,
+                    iterations: 120,
+                    ..HacoConfig::paper()
+                },
+                replan,
+                ..JobOptions::default()
+            };
+            let j = job::run(input, &opts).unwrap();
+            let r = j.replans.first()?;
+            // A replan the colony could not solve counts as the whole budget.
+            Some(r.iterations_to_valid.unwrap_or(120))
+        })
+        .collect()
+}
+
+#[test]
+fn warm_replanning_finds_a_valid_path_in_fewer_iterations_than_cold() {
+    // The paper's ants (forward3, eta = 1) in the zig-zag: a cold colony has to find its way
+    // through the remaining baffles again; a warm one keeps its trails.
+    let warm = replan_iterations(Replan::Warm, 1..=8);
+    let cold = replan_iterations(Replan::Cold, 1..=8);
+    assert!(
+        warm.len() >= 6 && cold.len() >= 6,
+        "replans: {warm:?} {cold:?}"
+    );
+    let mean = |v: &[usize]| v.iter().sum::<usize>() as f64 / v.len() as f64;
+    let (w, c) = (mean(&warm), mean(&cold));
+    eprintln!("iterations to a valid path: warm {warm:?} (mean {w}), cold {cold:?} (mean {c})");
+    assert!(w <= 2.0, "warm {warm:?}");
+    assert!(c >= 3.0 * w, "warm {w} vs cold {c}: {warm:?} {cold:?}");
+}
+
+#[test]
+fn scenario_json_has_events_and_replans_and_the_robot_arrives() {
+    let out = antnav()
+        .args(["simulate", "worlds/scenarios/paper_blocked.toml", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let events = v["events"].as_array().unwrap();
+    assert_eq!(events.len(), 2);
+    assert_eq!(events[0]["kind"], "add");
+    assert_eq!(events[0]["obstacle"], "box-1");
+    assert_eq!(events[0]["blocked_path"], true);
+    assert_eq!(events[1]["kind"], "remove");
+    let replans = v["replans"].as_array().unwrap();
+    assert_eq!(replans.len(), 1);
+    for key in ["t", "trigger", "length", "plan_ms", "iterations_to_valid"] {
+        assert!(!replans[0][key].is_null(), "replans[0].{key}");
+    }
+    assert!(replans[0]["trigger"].as_str().unwrap().contains("box-1"));
+    assert_eq!(v["collisions"].as_array().unwrap().len(), 0);
+    // --scenario works too, and a cold replan is marked as such.
+    let out = antnav()
+        .args([
+            "simulate",
+            "--scenario",
+            "worlds/scenarios/paper_blocked.toml",
+            "--replan",
+            "cold",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["replans"][0]["warm"], false);
+}
+
+#[test]
+fn an_obstacle_landing_on_the_robot_is_a_recorded_collision() {
+    let dir = tempfile::tempdir().unwrap();
+    let world = std::fs::canonicalize("worlds/paper.toml").unwrap();
+    let p = dir.path().join("drop.toml");
+    // At t = 2 s the robot is about 20 along its way from (20, 150) towards (77, 189).
+    std::fs::write(
+        &p,
+        format!(
+            "world = {world:?}\n[[events]]\nat = 2.0\nadd = {{ shape = \"circle\", center = [30.0, 157.0], radius = 8.0, name = \"rock\" }}\n"
+        ),
+    )
+    .unwrap();
+    let out = antnav()
+        .arg("simulate")
+        .arg(&p)
+        .arg("--json")
+        .output()
+        .unwrap();
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["events"][0]["on_robot"], true, "{}", v["events"]);
+    let hits = v["collisions"].as_array().unwrap();
+    assert!(hits.iter().any(|h| h["obstacle"] == "rock"), "{hits:?}");
+    assert_eq!(out.status.code(), Some(4));
+}
+
+#[test]
+fn bad_scenarios_are_refused_with_the_file_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let world = std::fs::canonicalize("worlds/paper.toml").unwrap();
+    let cases = [
+        (
+            "[[events]]\nat = 1.0\nremove = \"nothing\"\n",
+            "events[0].remove: no obstacle named \"nothing\"",
+        ),
+        (
+            "[[events]]\nat = 1.0\nremove = \"b1\"\nadd = { shape = \"circle\", center = [1.0, 1.0], radius = 1.0 }\n",
+            "needs exactly one of add, remove, move",
+        ),
+        (
+            "[[events]]\nat = -1.0\nremove = \"b1\"\n",
+            "at: must be a finite time >= 0",
+        ),
+        (
+            "[[events]]\nat = 1.0\nadd = { shape = \"blob\", center = [1.0, 1.0] }\n",
+            "unknown shape \"blob\"",
+        ),
+        (
+            "[[events]]\nat = 1.0\nmove = { name = \"b1\", centre = [1.0, 1.0] }\n",
+            "centre",
+        ),
+    ];
+    for (k, (events, expect)) in cases.iter().enumerate() {
+        let p = dir.path().join(format!("bad{k}.toml"));
+        std::fs::write(&p, format!("world = {world:?}\n{events}")).unwrap();
+        let e = match Scenario::from_file(&p) {
+            Ok(_) => panic!("case {k} accepted"),
+            Err(e) => e.to_string(),
+        };
+        assert!(e.contains(&format!("bad{k}.toml:")), "{e}");
+        assert!(e.contains(expect), "case {k}: {e}");
+    }
+    let p = dir.path().join("noworld.toml");
+    std::fs::write(&p, "world = \"missing.toml\"\n").unwrap();
+    let e = Scenario::from_file(&p).err().unwrap().to_string();
+    assert!(e.contains("noworld.toml:1:9: world: no world file"), "{e}");
+}
+
+fn batch(args: &[&str], out: &Path) -> Vec<RunRecord> {
+    let o = antnav()
+        .arg("batch")
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let mut r: Vec<RunRecord> = batch::read_records(out)
+        .unwrap()
+        .iter()
+        .map(RunRecord::without_timing)
+        .collect();
+    r.sort_by(|a, b| a.input.cmp(&b.input).then(a.seed.cmp(&b.seed)));
+    r
+}
+
+#[test]
+fn an_interrupted_batch_resumes_to_the_same_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "worlds/clutter.toml",
+        "worlds/scenarios/clutter_moves.toml",
+        "--seeds",
+        "1..4",
+        "--jobs",
+        "2",
+    ];
+    let full = batch(&args, &dir.path().join("full.jsonl"));
+    assert_eq!(full.len(), 8);
+    // Interrupt: keep three finished lines and half of a fourth.
+    let text = std::fs::read_to_string(dir.path().join("full.jsonl")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let partial = format!(
+        "{}\n{}\n{}\n{}",
+        lines[0],
+        lines[1],
+        lines[2],
+        &lines[3][..lines[3].len() / 2]
+    );
+    let resumed_path = dir.path().join("resumed.jsonl");
+    std::fs::write(&resumed_path, partial).unwrap();
+    let resumed = batch(&args, &resumed_path);
+    assert_eq!(resumed, full);
+    // Running again does nothing new.
+    let again = batch(&args, &resumed_path);
+    assert_eq!(again, full);
+    assert_eq!(
+        std::fs::read_to_string(&resumed_path)
+            .unwrap()
+            .lines()
+            .count(),
+        8
+    );
+}
+
+#[test]
+fn the_union_of_the_shards_is_the_whole_batch() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "worlds/clutter.toml",
+        "worlds/u_trap.toml",
+        "--seeds",
+        "1..3",
+    ];
+    let whole = batch(&args, &dir.path().join("whole.jsonl"));
+    let mut parts: Vec<PathBuf> = Vec::new();
+    for k in 1..=3 {
+        let p = dir.path().join(format!("part{k}.jsonl"));
+        let mut a = args.to_vec();
+        let shard = format!("{k}/3");
+        a.extend(["--shard", &shard]);
+        batch(&a, &p);
+        parts.push(p);
+    }
+    let merged = dir.path().join("merged.jsonl");
+    let o = antnav()
+        .arg("merge")
+        .args(&parts)
+        .arg("--out")
+        .arg(&merged)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let table = String::from_utf8(o.stdout).unwrap();
+    assert!(table.contains("| worlds/u_trap.toml | 3 |"), "{table}");
+    let mut m: Vec<RunRecord> = batch::read_records(&merged)
+        .unwrap()
+        .iter()
+        .map(RunRecord::without_timing)
+        .collect();
+    m.sort_by(|a, b| a.input.cmp(&b.input).then(a.seed.cmp(&b.seed)));
+    assert_eq!(m, whole);
+}
+
+#[test]
+fn jitter_moves_obstacles_reproducibly() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = batch(
+        &["worlds/clutter.toml", "--seeds", "1..3", "--jitter", "3"],
+        &dir.path().join("a.jsonl"),
+    );
+    let b = batch(
+        &["worlds/clutter.toml", "--seeds", "1..3", "--jitter", "3"],
+        &dir.path().join("b.jsonl"),
+    );
+    let c = batch(
+        &["worlds/clutter.toml", "--seeds", "1..3"],
+        &dir.path().join("c.jsonl"),
+    );
+    assert_eq!(a, b);
+    assert_ne!(
+        a.iter().map(|r| r.length).collect::<Vec<_>>(),
+        c.iter().map(|r| r.length).collect::<Vec<_>>()
+    );
+    assert!(a.iter().all(|r| r.jitter == 3.0));
+}
