@@ -7,6 +7,7 @@ bin=target/release/antnav
 "$bin" plan worlds/paper.toml --svg assets/plan-paper.svg --png assets/plan-paper.png > /dev/null
 "$bin" simulate worlds/clutter.toml --png assets/run-clutter.png > /dev/null
 "$bin" simulate worlds/u_trap.toml --png assets/run-u-trap.png > /dev/null
+"$bin" simulate worlds/scenarios/paper_blocked.toml --png assets/run-scenario.png > /dev/null
 out=$(mktemp -d)
 "$bin" paper --out "$out" > /dev/null 2>&1
 install -m 644 "$out/fig10.png" assets/convergence-paper.png

@@ -41,5 +41,10 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group! {
+    name = benches;
+    // Figures are read from the terminal; criterion's plots need system fonts.
+    config = Criterion::default().without_plots();
+    targets = bench
+}
 criterion_main!(benches);

@@ -310,6 +310,35 @@ pub fn scene_svg(scene: &Scene) -> Result<String> {
                 .map_err(err)?;
             legend.push((Mark::Fill(OBSTACLE.to_rgba()), "obstacles".into()));
         }
+        // Obstacles a what-if event removed: dashed outlines, so the run still makes sense.
+        let gone: Vec<Vec<(f32, f32)>> = spec
+            .obstacles
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !scene.world.is_active(*i))
+            .flat_map(|(_, o)| outlines(&o.shape))
+            .map(|p| {
+                let mut v: Vec<(f32, f32)> = p.iter().map(xy).collect();
+                v.push(v[0]);
+                v
+            })
+            .collect();
+        if !gone.is_empty() {
+            for g in gone {
+                chart
+                    .draw_series(std::iter::once(DashedPathElement::new(
+                        g,
+                        6,
+                        4,
+                        OBSTACLE.stroke_width(2),
+                    )))
+                    .map_err(err)?;
+            }
+            legend.push((
+                Mark::Line(OBSTACLE.to_rgba(), 2),
+                "obstacles removed during the run".into(),
+            ));
+        }
 
         // The final iteration's walks: thin grey snakes (Fig. 8), valid darker.
         if let Some(g) = scene.grid {
