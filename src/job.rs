@@ -30,6 +30,10 @@ pub struct JobOptions {
     pub lookahead: Option<f32>,
     pub cruise_speed: Option<f32>,
     pub goal_tolerance: Option<f32>,
+    /// `--radius`, `--safety`, `--cell` overrides.
+    pub radius: Option<f32>,
+    pub safety: Option<f32>,
+    pub cell: Option<f32>,
 }
 
 impl Default for JobOptions {
@@ -45,6 +49,9 @@ impl Default for JobOptions {
             lookahead: None,
             cruise_speed: None,
             goal_tolerance: None,
+            radius: None,
+            safety: None,
+            cell: None,
         }
     }
 }
@@ -93,8 +100,11 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
         let s = Scenario::from_file(input)?;
         (s.world, s.events)
     } else {
-        (World::from_file(input)?, Vec::new())
+        (crate::import::load_world(input)?, Vec::new())
     };
+    world
+        .override_robot(opts.radius, opts.safety, opts.cell)
+        .map_err(|e| e.in_file(input))?;
     jitter(&mut world, opts.jitter, opts.config.seed).map_err(|e| e.in_file(input))?;
     if let Some(s) = opts.start {
         world.spec.start = s;

@@ -8,10 +8,12 @@
 //! ```
 
 pub mod batch;
+pub mod bench;
 pub mod cli;
 pub mod error;
 pub mod experiment;
 pub mod grid;
+pub mod import;
 pub mod job;
 pub mod math;
 pub mod output;

@@ -138,6 +138,9 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
         },
         replan: args.replan,
         jitter: args.jitter,
+        radius: args.flags.radius,
+        safety: args.flags.safety,
+        cell: args.flags.cell,
         ..JobOptions::default()
     };
     let todo = batch::pairs(&args.inputs, seeds, args.shard);

@@ -4,6 +4,7 @@
 //! 5 goal not reached (simulate).
 
 mod batch;
+mod bench;
 mod paper;
 mod plan;
 mod simulate;
@@ -44,6 +45,8 @@ pub enum Command {
     Batch(batch::BatchArgs),
     /// Join JSONL result files (batch shards) and print their summary.
     Merge(batch::MergeArgs),
+    /// Compare planners (HACO, A*, Theta*, the exact optimum) on worlds and benchmark maps.
+    Bench(bench::BenchArgs),
 }
 
 /// Parse the process arguments, run, and return the exit code.
@@ -61,5 +64,6 @@ pub fn main() -> i32 {
         Command::Paper(args) => paper::run(&args),
         Command::Batch(args) => batch::run(&args),
         Command::Merge(args) => batch::merge(&args),
+        Command::Bench(args) => bench::run(&args),
     }
 }

@@ -11,7 +11,6 @@ use crate::experiment::{self, CellResult};
 use crate::grid::Grid;
 use crate::output::write_atomic;
 use crate::render::{self, Curve, Scene};
-use crate::world::World;
 
 #[derive(Args, Debug)]
 #[command(
@@ -53,7 +52,7 @@ fn run_inner(args: &PaperArgs) -> Result<()> {
     if args.seeds == 0 {
         return Err(Error::input("--seeds: must be at least 1"));
     }
-    let world = World::from_file(&args.world)?;
+    let world = crate::import::load_world(&args.world)?;
     let grid = Grid::from_world(&world);
     std::fs::create_dir_all(&args.out).map_err(|source| Error::Io {
         path: args.out.clone(),

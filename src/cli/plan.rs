@@ -83,6 +83,15 @@ pub struct PlanFlags {
     /// Longest walk in cells (Definition 1, case 4).
     #[arg(long)]
     pub max_steps: Option<usize>,
+    /// Override the robot radius (imported grid maps default to a point robot).
+    #[arg(long)]
+    pub radius: Option<f32>,
+    /// Override the safety margin.
+    #[arg(long)]
+    pub safety: Option<f32>,
+    /// Override the planning cell size (imported maps: one cell per map cell).
+    #[arg(long)]
+    pub cell: Option<f32>,
 }
 
 #[derive(Args, Debug)]
@@ -183,6 +192,11 @@ fn parse_point(s: &str) -> std::result::Result<Vec2, String> {
 }
 
 impl PlanFlags {
+    /// Apply `--radius`, `--safety` and `--cell` to a loaded world.
+    pub fn apply_robot(&self, world: &mut World) -> Result<()> {
+        world.override_robot(self.radius, self.safety, self.cell)
+    }
+
     /// The colony settings: defaults or the preset, then every flag given.
     pub fn config(&self) -> Result<HacoConfig> {
         let mut c = match self.preset {
@@ -247,7 +261,8 @@ impl PlanFlags {
 
 /// A world with the flags' start and goal applied and checked.
 pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
-    let mut world = World::from_file(path)?;
+    let mut world = crate::import::load_world(path)?;
+    flags.apply_robot(&mut world).map_err(|e| e.in_file(path))?;
     if let Some(s) = flags.start {
         world
             .check_endpoint(s, "--start")

@@ -190,6 +190,9 @@ pub fn job_options(args: &SimulateArgs) -> Result<JobOptions> {
         lookahead: args.lookahead,
         cruise_speed: args.cruise_speed,
         goal_tolerance: args.goal_tolerance,
+        radius: args.flags.radius,
+        safety: args.flags.safety,
+        cell: args.flags.cell,
     })
 }
 

@@ -5,6 +5,7 @@
 //! and returns a [`PlanReport`], the object `antnav plan --json` prints.
 
 pub mod astar;
+pub mod baselines;
 pub mod distance_field;
 pub mod haco;
 pub mod los;
@@ -322,6 +323,43 @@ pub fn plan_with_memory(
         }
     };
     report.smell_cells = problem.smell.len();
+    if !config.algo.is_colony() {
+        let path = match config.algo {
+            haco::Algo::Astar => Ok(baselines::astar_path(&problem)),
+            haco::Algo::Thetastar => Ok(baselines::thetastar_path(&problem)),
+            _ => baselines::optimal_path(&problem),
+        };
+        match path {
+            Ok(Some(mut pts)) => {
+                pts[0] = start;
+                *pts.last_mut().unwrap() = goal;
+                let path = Path::new(pts);
+                report.found = true;
+                report.length = Some(path.length());
+                report.min_clearance = Some(world.path_clearance(&path.points));
+                report.path = path;
+                if config.algo == haco::Algo::Optimal {
+                    report.notes.push(format!(
+                        "visibility graph over obstacles grown by {}; arcs as circumscribed polygons: at most {:.3} % longer than the exact optimum, never shorter",
+                        grid.inflation,
+                        100.0 * baselines::optimal_error_bound()
+                    ));
+                }
+            }
+            Ok(None) => report.reason = Some(format!("{} found no path", report.algo)),
+            Err(why) => report.reason = Some(why),
+        }
+        report.ants = 0;
+        report.los_queries = problem.los.queries();
+        report.los_casts = problem.los.casts();
+        report.search_ms = t0.elapsed().as_secs_f64() * 1e3;
+        report.plan_ms = grid_ms + report.search_ms;
+        return PlanResult {
+            report,
+            colony: None,
+            smell: None,
+        };
+    }
     let mut colony = Colony::new(&problem, config.clone());
     if let Some(m) = memory.as_mut()
         && m.blocked.len() == grid.len()

@@ -303,6 +303,47 @@ impl World {
         }
     }
 
+    /// Override the robot's radius and safety and the planning cell (flags); checked like
+    /// the file's own values.
+    pub fn override_robot(
+        &mut self,
+        radius: Option<f32>,
+        safety: Option<f32>,
+        cell: Option<f32>,
+    ) -> Result<()> {
+        for (v, flag) in [(radius, "--radius"), (safety, "--safety")] {
+            if let Some(x) = v
+                && !(x >= 0.0 && x.is_finite())
+            {
+                return Err(Error::input(format!(
+                    "{flag}: must be a finite number >= 0, got {x}"
+                )));
+            }
+        }
+        if let Some(c) = cell {
+            if !(c > 0.0 && c.is_finite()) {
+                return Err(Error::input(format!(
+                    "--cell: must be a finite number > 0, got {c}"
+                )));
+            }
+            let cells = (self.spec.width / c).ceil() as u64 * (self.spec.height / c).ceil() as u64;
+            if cells > file::MAX_CELLS {
+                return Err(Error::input(format!(
+                    "--cell: a grid of {cells} cells is too large; the limit is {} cells",
+                    file::MAX_CELLS
+                )));
+            }
+            self.spec.cell = c;
+        }
+        if let Some(r) = radius {
+            self.spec.robot.radius = r;
+        }
+        if let Some(s) = safety {
+            self.spec.robot.safety = s;
+        }
+        Ok(())
+    }
+
     /// Radius + safety: how far every planned point keeps from every collider.
     pub fn inflation(&self) -> f32 {
         self.spec.robot.radius + self.spec.robot.safety

@@ -43,6 +43,19 @@ pub enum Algo {
     Ppaco,
     /// Every ant chooses at random (Step 4 modified).
     Mppaco,
+    /// Baseline: 8-connected grid A* on the same inflated grid, no corner cutting.
+    Astar,
+    /// Baseline: any-angle Theta* with the same exact line of sight as adjusting.
+    Thetastar,
+    /// Baseline: the Euclidean shortest path for the disc robot (visibility graph).
+    Optimal,
+}
+
+impl Algo {
+    /// Whether this is one of the colony variants (as opposed to a baseline).
+    pub fn is_colony(self) -> bool {
+        matches!(self, Algo::Haco | Algo::Ppaco | Algo::Mppaco)
+    }
 }
 
 /// How a pheromone ant turns the probabilities of eq. (1) into a choice.
@@ -156,8 +169,8 @@ impl HacoConfig {
     pub fn random_count(&self) -> usize {
         match self.algo {
             Algo::Haco => self.random_ants.min(self.ants),
-            Algo::Ppaco => 0,
             Algo::Mppaco => self.ants,
+            _ => 0,
         }
     }
 }

@@ -1,0 +1,225 @@
+//! `antnav bench`: planners side by side on worlds and benchmark maps (issue #6).
+
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::error::Result;
+use crate::grid::Grid;
+use crate::import::{self, InputKind};
+use crate::math::Vec2;
+use crate::planner::haco::Algo;
+use crate::planner::{self, HacoConfig};
+use crate::world::World;
+
+/// One row of `bench --json`: a (map, pair, algorithm, seed).
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchRow {
+    pub map: String,
+    pub pair: usize,
+    pub algo: String,
+    pub seed: u64,
+    pub start: [f32; 2],
+    pub goal: [f32; 2],
+    pub found: bool,
+    pub length: Option<f32>,
+    /// The .scen file's octile optimum, else null.
+    pub optimal: Option<f64>,
+    /// The exact Euclidean optimum (the `optimal` algorithm) of this pair, if computed.
+    pub exact: Option<f32>,
+    pub plan_ms: f64,
+}
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct BenchSpec {
+    pub inputs: Vec<PathBuf>,
+    pub scen: Option<PathBuf>,
+    pub algos: Vec<Algo>,
+    pub seeds: u64,
+    pub pairs: Option<usize>,
+    pub config: HacoConfig,
+    pub radius: Option<f32>,
+    pub safety: Option<f32>,
+    pub cell: Option<f32>,
+    /// Start and goal for inputs without a .scen file.
+    pub start: Option<Vec2>,
+    pub goal: Option<Vec2>,
+}
+
+fn algo_name(a: Algo) -> String {
+    format!("{a:?}").to_lowercase()
+}
+
+/// Start/goal pairs of an input: from a .scen file (given, or `<map>.scen` beside a .map),
+/// else the world's own.
+fn pairs_for(
+    input: &Path,
+    world: &World,
+    spec: &BenchSpec,
+) -> Result<Vec<(Vec2, Vec2, Option<f64>)>> {
+    let scen = spec.scen.clone().or_else(|| {
+        let p = PathBuf::from(format!("{}.scen", input.display()));
+        (import::kind_of(input) == InputKind::MovingAi && p.is_file()).then_some(p)
+    });
+    let mut out = match scen {
+        Some(s) => {
+            let rows = world.spec.height / world.spec.cell;
+            let r = world.spec.cell;
+            import::read_scen(&s)?
+                .into_iter()
+                .map(|p| {
+                    let c = |(x, y): (usize, usize)| {
+                        Vec2::new((x as f32 + 0.5) * r, (rows - 1.0 - y as f32 + 0.5) * r)
+                    };
+                    (c(p.start), c(p.goal), Some(p.optimal))
+                })
+                .collect()
+        }
+        None => vec![(world.spec.start, world.spec.goal, None)],
+    };
+    if let Some(n) = spec.pairs {
+        out.truncate(n);
+    }
+    Ok(out)
+}
+
+/// Run the benchmark: every input x pair x algorithm (x seed for the colonies).
+pub fn run(spec: &BenchSpec) -> Result<Vec<BenchRow>> {
+    let mut rows = Vec::new();
+    for input in &spec.inputs {
+        let mut world = import::load_world(input)?;
+        world
+            .override_robot(spec.radius, spec.safety, spec.cell)
+            .map_err(|e| e.in_file(input))?;
+        if let Some(s) = spec.start {
+            world.spec.start = s;
+        }
+        if let Some(g) = spec.goal {
+            world.spec.goal = g;
+        }
+        let grid = Grid::from_world(&world);
+        let pairs = pairs_for(input, &world, spec)?;
+        let name = input.to_string_lossy().into_owned();
+        let mut jobs: Vec<(usize, Algo, u64)> = Vec::new();
+        for k in 0..pairs.len() {
+            for &a in &spec.algos {
+                if a.is_colony() {
+                    jobs.extend((1..=spec.seeds).map(|s| (k, a, s)));
+                } else {
+                    jobs.push((k, a, 0));
+                }
+            }
+        }
+        let mut out: Vec<BenchRow> = jobs
+            .par_iter()
+            .map(|&(k, algo, seed)| {
+                let (s, g, optimal) = pairs[k];
+                let config = HacoConfig {
+                    algo,
+                    seed: seed.max(1),
+                    ..spec.config.clone()
+                };
+                let r = planner::plan(&world, &grid, s, g, &config, 0.0).report;
+                BenchRow {
+                    map: name.clone(),
+                    pair: k,
+                    algo: algo_name(algo),
+                    seed,
+                    start: [s.x, s.y],
+                    goal: [g.x, g.y],
+                    found: r.found,
+                    length: r.length,
+                    optimal,
+                    exact: None,
+                    plan_ms: r.search_ms,
+                }
+            })
+            .collect();
+        // Fill in the exact optimum of each pair where it was computed.
+        let exact: Vec<Option<f32>> = (0..pairs.len())
+            .map(|k| {
+                out.iter()
+                    .find(|r| r.pair == k && r.algo == "optimal")
+                    .and_then(|r| r.length)
+            })
+            .collect();
+        for r in &mut out {
+            r.exact = exact[r.pair];
+        }
+        rows.extend(out);
+    }
+    Ok(rows)
+}
+
+fn median(v: &mut [f64]) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    Some(v[v.len() / 2])
+}
+
+fn p95(v: &mut [f64]) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let rank = ((0.95 * v.len() as f64).ceil() as usize).clamp(1, v.len());
+    Some(v[rank - 1])
+}
+
+/// The Markdown table: per map and algorithm.
+pub fn table(rows: &[BenchRow]) -> String {
+    let f = |x: Option<f64>, d: usize| x.map_or("-".to_string(), |v| format!("{v:.d$}"));
+    let mut out = String::from(
+        "| map | algo | runs | success | mean length | best / worst | / exact optimum | / .scen optimum | plan ms median | p95 |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    let mut keys: Vec<(String, String)> = rows
+        .iter()
+        .map(|r| (r.map.clone(), r.algo.clone()))
+        .collect();
+    keys.dedup();
+    let mut seen = std::collections::HashSet::new();
+    for (map, algo) in keys {
+        if !seen.insert((map.clone(), algo.clone())) {
+            continue;
+        }
+        let rs: Vec<&BenchRow> = rows
+            .iter()
+            .filter(|r| r.map == map && r.algo == algo)
+            .collect();
+        let found: Vec<&BenchRow> = rs.iter().copied().filter(|r| r.found).collect();
+        let lens: Vec<f64> = found
+            .iter()
+            .filter_map(|r| r.length.map(f64::from))
+            .collect();
+        let mean = (!lens.is_empty()).then(|| lens.iter().sum::<f64>() / lens.len() as f64);
+        let best = lens.iter().copied().reduce(f64::min);
+        let worst = lens.iter().copied().reduce(f64::max);
+        let ratio = |get: &dyn Fn(&BenchRow) -> Option<f64>| {
+            let v: Vec<f64> = found
+                .iter()
+                .filter_map(|r| Some(r.length? as f64 / get(r)?))
+                .collect();
+            (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+        };
+        let exact = ratio(&|r| r.exact.map(f64::from));
+        let scen = ratio(&|r| r.optimal);
+        let mut ms: Vec<f64> = rs.iter().map(|r| r.plan_ms).collect();
+        out.push_str(&format!(
+            "| {map} | {algo} | {} | {:.0} % | {} | {} / {} | {} | {} | {} | {} |\n",
+            rs.len(),
+            100.0 * found.len() as f64 / rs.len().max(1) as f64,
+            f(mean, 2),
+            f(best, 2),
+            f(worst, 2),
+            f(exact, 4),
+            f(scen, 4),
+            f(median(&mut ms), 2),
+            f(p95(&mut ms), 2),
+        ));
+    }
+    out
+}

@@ -1,0 +1,81 @@
+//! `antnav bench`.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::plan::PlanFlags;
+use super::{EXIT_INPUT, EXIT_OK};
+use crate::bench::{self, BenchSpec};
+use crate::error::{Error, Result};
+use crate::planner::haco::Algo;
+
+#[derive(Args, Debug)]
+#[command(
+    after_help = "Examples:\n  antnav bench worlds/paper.toml worlds/clutter.toml\n  antnav bench tests/data/arena.map --algos astar,thetastar,haco --pairs 20\n  antnav bench map.yaml --start 1,1 --goal 90,90 --algos haco,astar --json > rows.json\n\nA .map file picks up MAP.scen beside it; --scen names one."
+)]
+pub struct BenchArgs {
+    /// Worlds or maps (TOML, Moving AI .map, ROS .yaml, ACO .txt).
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// A Moving AI .scen file with start/goal pairs and octile optima.
+    #[arg(long)]
+    pub scen: Option<PathBuf>,
+    /// Comma-separated: haco, ppaco, mppaco, astar, thetastar, optimal.
+    #[arg(
+        long,
+        default_value = "haco,astar,thetastar,optimal",
+        value_delimiter = ',',
+        value_enum
+    )]
+    pub algos: Vec<Algo>,
+    /// Seeds 1..=N for the colony variants.
+    #[arg(long, default_value_t = 5)]
+    pub seeds: u64,
+    /// Only the first N pairs of the .scen file.
+    #[arg(long)]
+    pub pairs: Option<usize>,
+    /// One JSON document with `results` instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub flags: PlanFlags,
+}
+
+pub fn run(args: &BenchArgs) -> i32 {
+    match run_inner(args) {
+        Ok(()) => EXIT_OK,
+        Err(e) => {
+            eprintln!("antnav: error: {e}");
+            EXIT_INPUT
+        }
+    }
+}
+
+fn run_inner(args: &BenchArgs) -> Result<()> {
+    if args.seeds == 0 {
+        return Err(Error::input("--seeds: must be at least 1"));
+    }
+    let spec = BenchSpec {
+        inputs: args.inputs.clone(),
+        scen: args.scen.clone(),
+        algos: args.algos.clone(),
+        seeds: args.seeds,
+        pairs: args.pairs,
+        config: args.flags.config()?,
+        radius: args.flags.radius,
+        safety: args.flags.safety,
+        cell: args.flags.cell,
+        start: args.flags.start,
+        goal: args.flags.goal,
+    };
+    let mut rows = bench::run(&spec)?;
+    rows.sort_by(|a, b| a.map.cmp(&b.map).then(a.pair.cmp(&b.pair)));
+    if args.json {
+        let doc = serde_json::json!({ "results": rows });
+        println!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
+    } else {
+        println!("{}", bench::table(&rows));
+    }
+    Ok(())
+}

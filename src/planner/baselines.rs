@@ -1,0 +1,262 @@
+//! Baselines beside HACO, with the same output: grid A*, any-angle Theta*, and the exact
+//! Euclidean shortest path (issue #6).
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use pathfinding::prelude::{astar, dijkstra};
+
+use crate::grid::CellId;
+use crate::math::Vec2;
+use crate::planner::Problem;
+use crate::planner::moves::DIRS8;
+use crate::world::Shape;
+
+/// Scale of the integer costs: 1e-9 world units, so ordering is exact to rounding.
+const UNIT: f64 = 1e9;
+
+fn step_len(cell: f32, dir: usize) -> f64 {
+    let (di, dj) = DIRS8[dir];
+    if di != 0 && dj != 0 {
+        cell as f64 * std::f64::consts::SQRT_2
+    } else {
+        cell as f64
+    }
+}
+
+/// The cells of the shortest 8-connected grid path (no corner cutting) between the start
+/// and goal cells: the Moving AI octile optimum.
+pub fn astar_cells(p: &Problem) -> Option<Vec<CellId>> {
+    let g = p.grid;
+    let (gi, gj) = g.coords(p.goal_cell);
+    let h = |c: CellId| -> u64 {
+        let (i, j) = g.coords(c);
+        let dx = (i as i64 - gi as i64).unsigned_abs() as f64;
+        let dy = (j as i64 - gj as i64).unsigned_abs() as f64;
+        let octile = dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy);
+        // Rounded down, so it never overestimates.
+        (octile * g.cell as f64 * UNIT * (1.0 - 1e-12)) as u64
+    };
+    let (cells, _) = astar(
+        &p.start_cell,
+        |&c| {
+            (0..8)
+                .filter_map(move |d| {
+                    g.step(c, d)
+                        .map(|n| (n, (step_len(g.cell, d) * UNIT).round() as u64))
+                })
+                .collect::<Vec<_>>()
+        },
+        |&c| h(c),
+        |&c| c == p.goal_cell,
+    )?;
+    Some(cells)
+}
+
+/// Grid A*: start, the cell centres, goal.
+pub fn astar_path(p: &Problem) -> Option<Vec<Vec2>> {
+    let cells = astar_cells(p)?;
+    Some(with_ends(
+        p,
+        cells.iter().map(|&c| p.grid.center(c)).collect(),
+    ))
+}
+
+fn with_ends(p: &Problem, mid: Vec<Vec2>) -> Vec<Vec2> {
+    let mut pts = Vec::with_capacity(mid.len() + 2);
+    pts.push(p.start);
+    pts.extend(mid);
+    pts.push(p.goal);
+    pts.dedup();
+    pts
+}
+
+/// Theta* (Nash, Daniel, Koenig and Felner 2007): A* whose nodes may take their grand-parent
+/// as parent when it is in sight, with the exact line of sight of the robot disc.
+pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
+    let g = p.grid;
+    let n = g.len();
+    let goal_c = g.center(p.goal_cell);
+    let mut gcost = vec![f64::INFINITY; n];
+    let mut parent = vec![usize::MAX; n];
+    let mut closed = vec![false; n];
+    let mut heap = BinaryHeap::new();
+    let s = p.start_cell;
+    gcost[s] = 0.0;
+    parent[s] = s;
+    let key =
+        |c: CellId, gc: f64| -> u64 { ((gc + g.center(c).distance(goal_c) as f64) * UNIT) as u64 };
+    heap.push(Reverse((key(s, 0.0), s)));
+    while let Some(Reverse((_, c))) = heap.pop() {
+        if closed[c] {
+            continue;
+        }
+        closed[c] = true;
+        if c == p.goal_cell {
+            let mut cells = vec![c];
+            let mut k = c;
+            while parent[k] != k {
+                k = parent[k];
+                cells.push(k);
+            }
+            cells.reverse();
+            return Some(with_ends(p, cells.iter().map(|&c| g.center(c)).collect()));
+        }
+        for d in 0..8 {
+            let Some(nb) = p.safe_step(c, d) else {
+                continue;
+            };
+            if closed[nb] {
+                continue;
+            }
+            let pc = parent[c];
+            let (cand_parent, cand_g) = if pc != c && p.los.clear(g.center(pc), g.center(nb)) {
+                (pc, gcost[pc] + g.center(pc).distance(g.center(nb)) as f64)
+            } else {
+                (c, gcost[c] + step_len(g.cell, d))
+            };
+            if cand_g < gcost[nb] {
+                gcost[nb] = cand_g;
+                parent[nb] = cand_parent;
+                heap.push(Reverse((key(nb, cand_g), nb)));
+            }
+        }
+    }
+    None
+}
+
+/// Arcs are replaced by polygons circumscribing them with at most this angle per side.
+pub const ARC_STEP: f32 = std::f32::consts::TAU / 64.0;
+
+/// The relative error bound of [`optimal_path`]: the polygons circumscribe the grown
+/// obstacles, so the path is never shorter than the true optimum and at most this much longer
+/// (1 / cos(ARC_STEP / 2) - 1 = 0.12 %, plus 0.02 % for the small outward push that keeps
+/// grazing segments in sight of parry's f32 tests): 0.14 % in all.
+pub fn optimal_error_bound() -> f64 {
+    1.0 / (ARC_STEP as f64 / 2.0).cos() - 1.0 + 2e-4
+}
+
+/// Visibility graphs beyond this many vertices are not built.
+pub const MAX_VISIBILITY_VERTICES: usize = 4000;
+
+/// Corners of the obstacles grown by `r`, circumscribed (see [`optimal_error_bound`]).
+fn grown_vertices(shape: &Shape, r: f32, eps: f32) -> Vec<Vec2> {
+    let push = 1.0 + 1e-4;
+    let arc = |c: Vec2, a0: f32, sweep: f32, out: &mut Vec<Vec2>| {
+        if r <= 0.0 {
+            // A point robot: the corner itself, nudged outwards along the bisector.
+            let mid = a0 + sweep / 2.0;
+            out.push(c + Vec2::new(mid.cos(), mid.sin()) * eps);
+            return;
+        }
+        let k = (sweep / ARC_STEP).ceil().max(1.0) as usize;
+        let step = sweep / k as f32;
+        let rr = r / (step / 2.0).cos() * push + eps;
+        // Circumscribing polygon: vertices at the half steps, plus the two ends.
+        for m in 0..=k {
+            let a = if m == 0 {
+                a0
+            } else if m == k {
+                a0 + sweep
+            } else {
+                a0 + step * (m as f32 - 0.5)
+            };
+            let rad = if m == 0 || m == k { r * push + eps } else { rr };
+            out.push(c + Vec2::new(a.cos(), a.sin()) * rad);
+        }
+    };
+    let mut out = Vec::new();
+    let convex: Vec<Vec<Vec2>> = match shape {
+        Shape::Circle { center, radius } => {
+            let rr = radius + r;
+            let k = 64;
+            let step = std::f32::consts::TAU / k as f32;
+            let rad = rr / (step / 2.0).cos() * push + eps;
+            return (0..k)
+                .map(|m| {
+                    let a = step * m as f32;
+                    *center + Vec2::new(a.cos(), a.sin()) * rad
+                })
+                .collect();
+        }
+        Shape::Rectangle {
+            center,
+            size,
+            angle_deg,
+        } => {
+            let (s, c) = angle_deg.to_radians().sin_cos();
+            let h = *size / 2.0;
+            vec![
+                [(-h.x, -h.y), (h.x, -h.y), (h.x, h.y), (-h.x, h.y)]
+                    .iter()
+                    .map(|&(x, y)| *center + Vec2::new(c * x - s * y, s * x + c * y))
+                    .collect(),
+            ]
+        }
+        Shape::Polygon { points } => crate::world::convex_parts(points).unwrap_or_default(),
+    };
+    for part in convex {
+        let mut hull = rapier2d::parry::transformation::convex_hull(&part);
+        let area2: f32 = (0..hull.len())
+            .map(|i| hull[i].perp_dot(hull[(i + 1) % hull.len()]))
+            .sum();
+        if area2 < 0.0 {
+            hull.reverse();
+        }
+        let n = hull.len();
+        for i in 0..n {
+            let (prev, cur, next) = (hull[(i + n - 1) % n], hull[i], hull[(i + 1) % n]);
+            // Outward normals of the two edges meeting at `cur` (hull is counter-clockwise).
+            let e0 = (cur - prev).normalize_or_zero();
+            let e1 = (next - cur).normalize_or_zero();
+            let n0 = Vec2::new(e0.y, -e0.x);
+            let n1 = Vec2::new(e1.y, -e1.x);
+            let a0 = n0.y.atan2(n0.x);
+            let mut sweep = n1.y.atan2(n1.x) - a0;
+            while sweep < 0.0 {
+                sweep += std::f32::consts::TAU;
+            }
+            arc(cur, a0, sweep, &mut out);
+        }
+    }
+    out
+}
+
+/// The Euclidean shortest path for the disc robot: Dijkstra over the visibility graph of
+/// the start, the goal and the corners of the obstacles grown by radius + safety, every edge
+/// tested by the exact line of sight. `Err` says why it was not built.
+pub fn optimal_path(p: &Problem) -> Result<Option<Vec<Vec2>>, String> {
+    let world = p.world;
+    let r = p.grid.inflation;
+    let (w, h) = (world.spec.width, world.spec.height);
+    // The corners stand a little off the grown obstacles: parry's f32 tests need a margin to
+    // see a segment that grazes a grown corner as clear.
+    let eps = 1e-4 * w.max(h) + 1e-3;
+    let mut verts = vec![p.start, p.goal];
+    for (_, o) in world.active_obstacles() {
+        for v in grown_vertices(&o.shape, r, eps) {
+            // Only corners in free space, inside the world, matter.
+            if v.x > r && v.y > r && v.x < w - r && v.y < h - r && world.clearance(v) > r {
+                verts.push(v);
+            }
+        }
+        if verts.len() > MAX_VISIBILITY_VERTICES {
+            return Err(format!(
+                "more than {MAX_VISIBILITY_VERTICES} obstacle corners: too many for the visibility graph"
+            ));
+        }
+    }
+    let n = verts.len();
+    let mut adj: Vec<Vec<(usize, u64)>> = vec![Vec::new(); n];
+    for i in 0..n {
+        for j in (i + 1)..n {
+            if p.los.clear(verts[i], verts[j]) {
+                let c = (verts[i].distance(verts[j]) as f64 * UNIT) as u64;
+                adj[i].push((j, c));
+                adj[j].push((i, c));
+            }
+        }
+    }
+    let found = dijkstra(&0usize, |&i| adj[i].clone(), |&i| i == 1);
+    Ok(found.map(|(ids, _)| ids.iter().map(|&i| verts[i]).collect()))
+}

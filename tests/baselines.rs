@@ -1,0 +1,143 @@
+//! Baselines and map imports (issue #6).
+
+use std::path::Path;
+
+use antnav::Grid;
+use antnav::import;
+use antnav::math::Vec2;
+use antnav::planner::haco::Algo;
+use antnav::planner::{self, HacoConfig, Problem, baselines};
+
+/// Octile length of a cell path, from the steps between consecutive cell centres.
+fn octile_len(grid: &Grid, cells: &[usize]) -> f64 {
+    cells
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (grid.coords(w[0]), grid.coords(w[1]));
+            let diag = a.0 != b.0 && a.1 != b.1;
+            if diag { std::f64::consts::SQRT_2 } else { 1.0 }
+        })
+        .sum::<f64>()
+        * grid.cell as f64
+}
+
+#[test]
+fn astar_equals_the_scen_optimum_on_every_shipped_moving_ai_scenario() {
+    for map in ["arena", "den312d", "Berlin_0_256"] {
+        let mp = format!("tests/data/{map}.map");
+        let world = import::load_world(Path::new(&mp)).unwrap();
+        let grid = Grid::from_world(&world);
+        let m = import::read_movingai(Path::new(&mp)).unwrap();
+        let pairs = import::read_scen(Path::new(&format!("{mp}.scen"))).unwrap();
+        assert!(pairs.len() > 50, "{map}: {} pairs", pairs.len());
+        for (k, p) in pairs.iter().enumerate() {
+            let (s, g) = (
+                m.centre_top(p.start.0, p.start.1),
+                m.centre_top(p.goal.0, p.goal.1),
+            );
+            let prob = Problem::new(&world, &grid, s, g)
+                .unwrap_or_else(|e| panic!("{map} pair {k}: {e:?}"));
+            let cells =
+                baselines::astar_cells(&prob).unwrap_or_else(|| panic!("{map} pair {k}: no path"));
+            let len = octile_len(&grid, &cells);
+            // The files print lengths to about 6 significant digits.
+            assert!(
+                (len - p.optimal).abs() <= 1e-4 * p.optimal.max(1.0),
+                "{map} pair {k}: A* {len} vs .scen {}",
+                p.optimal
+            );
+        }
+    }
+}
+
+#[test]
+fn the_classic_aco_map_matches_its_reference_lengths() {
+    let path = Path::new("tests/data/classic_20x20.txt");
+    let world = import::load_world(path).unwrap();
+    let grid = Grid::from_world(&world);
+    let (s, g) = (world.spec.start, world.spec.goal);
+    let run = |algo| {
+        let cfg = HacoConfig {
+            algo,
+            ..HacoConfig::default()
+        };
+        planner::plan(&world, &grid, s, g, &cfg, 0.0)
+            .report
+            .length
+            .unwrap() as f64
+    };
+    // 8-connected without corner cutting: 37.8995 (the file's header).
+    assert!((run(Algo::Astar) - 37.8995).abs() < 1e-3);
+    // True Euclidean shortest path round the obstacle squares: 32.7581, which the
+    // visibility graph may exceed by its stated bound only.
+    let opt = run(Algo::Optimal);
+    assert!(
+        opt >= 32.7581 - 1e-3 && opt <= 32.7581 * (1.0 + baselines::optimal_error_bound()) + 1e-2,
+        "{opt}"
+    );
+    // Any-angle planners land between the two.
+    let theta = run(Algo::Thetastar);
+    assert!(theta < 37.8995 && theta > opt, "{theta}");
+}
+
+#[test]
+fn optimal_is_a_lower_bound_for_every_planner_on_the_shipped_worlds() {
+    for w in ["paper", "zigzag", "u_trap"] {
+        let world = antnav::World::from_file(Path::new(&format!("worlds/{w}.toml"))).unwrap();
+        let grid = Grid::from_world(&world);
+        let (s, g) = (world.spec.start, world.spec.goal);
+        let len = |algo| {
+            let cfg = HacoConfig {
+                algo,
+                ..HacoConfig::default()
+            };
+            planner::plan(&world, &grid, s, g, &cfg, 0.0).report
+        };
+        let opt = len(Algo::Optimal);
+        let o = opt.length.unwrap();
+        assert!(
+            world
+                .path_hit(&opt.path.points, world.inflation() * 0.999)
+                .is_none(),
+            "{w}: optimal path collides"
+        );
+        for algo in [Algo::Haco, Algo::Astar, Algo::Thetastar] {
+            let l = len(algo).length.unwrap();
+            assert!(l >= o * (1.0 - 1e-4), "{w} {algo:?}: {l} < optimal {o}");
+        }
+        // The default HACO is within 2 % of the optimum (issue #6 target).
+        let h = len(Algo::Haco).length.unwrap();
+        assert!(h <= o * 1.02, "{w}: HACO {h} vs optimal {o}");
+    }
+}
+
+#[test]
+fn a_ros_map_plans_and_its_obstacles_are_where_the_image_says() {
+    let world = import::load_world(Path::new("tests/data/nav2_crop.yaml")).unwrap();
+    assert_eq!(world.spec.cell, 0.05);
+    assert_eq!((world.spec.width, world.spec.height), (12.0, 8.0));
+    let grid = Grid::from_world(&world);
+    let m = import::read_ros(Path::new("tests/data/nav2_crop.yaml")).unwrap();
+    // Every occupied pixel's centre is inside a collider; every free one is not.
+    for j in 0..m.rows {
+        for i in 0..m.cols {
+            let c = Vec2::new((i as f32 + 0.5) * 0.05, (j as f32 + 0.5) * 0.05);
+            assert_eq!(
+                world.clearance(c) == 0.0,
+                m.is_occupied(i, j),
+                "pixel {i},{j}"
+            );
+        }
+    }
+    assert!(grid.blocked_fraction() > 0.01);
+    let r = planner::plan(
+        &world,
+        &grid,
+        Vec2::new(0.5, 0.5),
+        Vec2::new(11.5, 7.5),
+        &HacoConfig::default(),
+        0.0,
+    )
+    .report;
+    assert!(r.found);
+}
