@@ -386,3 +386,104 @@ fn paper_experiment_prints_table_1_and_writes_the_figures() {
     assert_eq!(json.as_array().unwrap().len(), 6);
     assert_eq!(json[0]["lengths"].as_array().unwrap().len(), 2);
 }
+
+#[test]
+fn grid_maps_are_accepted_wherever_a_world_is() {
+    let (code, v) = plan_json(&[
+        "tests/data/arena.map",
+        "--start",
+        "1.5,37.5",
+        "--goal",
+        "40.5,10.5",
+        "--algo",
+        "astar",
+    ]);
+    assert_eq!(code, 0);
+    assert_eq!(v["grid"]["cols"], 49);
+    assert_eq!(v["grid"]["inflation"], 0.0);
+    let (code, v) = plan_json(&["tests/data/classic_20x20.txt", "--algo", "optimal"]);
+    assert_eq!(code, 0);
+    assert!((v["length"].as_f64().unwrap() - 32.7581).abs() < 0.05);
+    // A robot radius from the flags.
+    let (_, v) = plan_json(&[
+        "tests/data/nav2_crop.yaml",
+        "--start",
+        "0.5,0.5",
+        "--goal",
+        "11.5,7.5",
+        "--radius",
+        "0.1",
+    ]);
+    assert!((v["grid"]["inflation"].as_f64().unwrap() - 0.1).abs() < 1e-6);
+    let out = antnav()
+        .args([
+            "simulate",
+            "tests/data/nav2_crop.yaml",
+            "--start",
+            "0.5,0.5",
+            "--goal",
+            "11.5,7.5",
+            "--radius",
+            "0.1",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    // A broken map names the file.
+    let dir = tempfile::tempdir().unwrap();
+    let bad = write(&dir, "bad.map", "type octile\nheight 2\nwidth 2\nmap\n..\n");
+    let out = antnav().args(["plan", &bad]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("bad.map"));
+}
+
+#[test]
+fn bench_prints_a_table_and_json_rows() {
+    let out = antnav()
+        .args([
+            "bench",
+            "tests/data/arena.map",
+            "--algos",
+            "astar,haco",
+            "--pairs",
+            "3",
+            "--seeds",
+            "2",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let t = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        t.contains("| tests/data/arena.map | astar | 3 | 100 % |"),
+        "{t}"
+    );
+    assert!(t.contains("| 1.0000 |"), "A* equals the .scen optimum: {t}");
+    let out = antnav()
+        .args([
+            "bench",
+            "worlds/u_trap.toml",
+            "--algos",
+            "haco,optimal",
+            "--seeds",
+            "2",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = v["results"].as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    for key in [
+        "algo", "start", "goal", "found", "length", "optimal", "plan_ms",
+    ] {
+        assert!(rows[0].get(key).is_some(), "{key}");
+    }
+    assert!(rows[0]["optimal"].is_null());
+}
