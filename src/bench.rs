@@ -46,6 +46,63 @@ pub struct BenchSpec {
     /// Start and goal for inputs without a .scen file.
     pub start: Option<Vec2>,
     pub goal: Option<Vec2>,
+    /// Draw this many random start/goal pairs instead (free, connected cells at least
+    /// `min_distance` apart, as Nav2's planner benchmark does), seeded by `pair_seed`.
+    pub random_pairs: Option<usize>,
+    pub min_distance: f32,
+    pub pair_seed: u64,
+}
+
+/// Random start/goal pairs on free cells of one connected region, `min_distance` apart.
+pub fn random_pairs(
+    world: &World,
+    grid: &Grid,
+    n: usize,
+    min_distance: f32,
+    seed: u64,
+) -> Vec<(Vec2, Vec2)> {
+    use rand::rngs::ChaCha8Rng;
+    use rand::{RngExt, SeedableRng};
+    // Connected regions of the grid (the same steps the planners take).
+    let mut region = vec![u32::MAX; grid.len()];
+    let mut next = 0u32;
+    let mut stack = Vec::new();
+    for c in 0..grid.len() {
+        if grid.is_blocked(c) || region[c] != u32::MAX {
+            continue;
+        }
+        region[c] = next;
+        stack.push(c);
+        while let Some(x) = stack.pop() {
+            for d in 0..8 {
+                if let Some(y) = grid.step(x, d)
+                    && region[y] == u32::MAX
+                {
+                    region[y] = next;
+                    stack.push(y);
+                }
+            }
+        }
+        next += 1;
+    }
+    let free: Vec<usize> = (0..grid.len()).filter(|&c| grid.is_free(c)).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut out = Vec::with_capacity(n);
+    let mut tries = 0;
+    while out.len() < n && tries < 100 * n.max(1) && !free.is_empty() {
+        tries += 1;
+        let a = free[rng.random_range(0..free.len())];
+        let b = free[rng.random_range(0..free.len())];
+        let (pa, pb) = (grid.center(a), grid.center(b));
+        if region[a] == region[b]
+            && pa.distance(pb) >= min_distance
+            && world.check_endpoint(pa, "start").is_ok()
+            && world.check_endpoint(pb, "goal").is_ok()
+        {
+            out.push((pa, pb));
+        }
+    }
+    out
 }
 
 fn algo_name(a: Algo) -> String {
@@ -63,6 +120,15 @@ fn pairs_for(
         let p = PathBuf::from(format!("{}.scen", input.display()));
         (import::kind_of(input) == InputKind::MovingAi && p.is_file()).then_some(p)
     });
+    if let Some(n) = spec.random_pairs {
+        let grid = Grid::from_world(world);
+        return Ok(
+            random_pairs(world, &grid, n, spec.min_distance, spec.pair_seed)
+                .into_iter()
+                .map(|(a, b)| (a, b, None))
+                .collect(),
+        );
+    }
     let mut out = match scen {
         Some(s) => {
             let rows = world.spec.height / world.spec.cell;

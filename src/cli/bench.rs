@@ -12,7 +12,7 @@ use crate::planner::haco::Algo;
 
 #[derive(Args, Debug)]
 #[command(
-    after_help = "Examples:\n  antnav bench worlds/paper.toml worlds/clutter.toml\n  antnav bench tests/data/arena.map --algos astar,thetastar,haco --pairs 20\n  antnav bench map.yaml --start 1,1 --goal 90,90 --algos haco,astar --json > rows.json\n\nA .map file picks up MAP.scen beside it; --scen names one."
+    after_help = "Examples:\n  antnav bench worlds/paper.toml worlds/clutter.toml\n  antnav bench tests/data/arena.map --algos astar,thetastar,haco --pairs 20\n  antnav bench map.yaml --start 1,1 --goal 90,90 --algos haco,astar --json > rows.json\n  antnav bench nav2_map.yaml --random-pairs 100 --min-distance 3 --algos haco,astar\n\nA .map file picks up MAP.scen beside it; --scen names one."
 )]
 pub struct BenchArgs {
     /// Worlds or maps (TOML, Moving AI .map, ROS .yaml, ACO .txt).
@@ -35,6 +35,15 @@ pub struct BenchArgs {
     /// Only the first N pairs of the .scen file.
     #[arg(long)]
     pub pairs: Option<usize>,
+    /// Draw N random start/goal pairs (free, connected, --min-distance apart) instead.
+    #[arg(long, value_name = "N")]
+    pub random_pairs: Option<usize>,
+    /// Least distance between a random pair's start and goal.
+    #[arg(long, default_value_t = 3.0)]
+    pub min_distance: f32,
+    /// Seed of the random pairs.
+    #[arg(long, default_value_t = 1)]
+    pub pair_seed: u64,
     /// One JSON document with `results` instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -68,6 +77,9 @@ fn run_inner(args: &BenchArgs) -> Result<()> {
         cell: args.flags.cell,
         start: args.flags.start,
         goal: args.flags.goal,
+        random_pairs: args.random_pairs,
+        min_distance: args.min_distance,
+        pair_seed: args.pair_seed,
     };
     let mut rows = bench::run(&spec)?;
     rows.sort_by(|a, b| a.map.cmp(&b.map).then(a.pair.cmp(&b.pair)));
