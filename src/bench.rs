@@ -133,11 +133,12 @@ fn pairs_for(
         Some(s) => {
             let rows = world.spec.height / world.spec.cell;
             let r = world.spec.cell;
+            let o = world.origin;
             import::read_scen(&s)?
                 .into_iter()
                 .map(|p| {
                     let c = |(x, y): (usize, usize)| {
-                        Vec2::new((x as f32 + 0.5) * r, (rows - 1.0 - y as f32 + 0.5) * r)
+                        o + Vec2::new((x as f32 + 0.5) * r, (rows - 1.0 - y as f32 + 0.5) * r)
                     };
                     (c(p.start), c(p.goal), Some(p.optimal))
                 })

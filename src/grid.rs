@@ -31,6 +31,8 @@ pub struct Grid {
     pub inflation: f32,
     /// Clearances are exact up to this distance and clamped to it beyond.
     pub cap: f32,
+    /// World position of the grid's lower-left corner.
+    pub origin: Vec2,
     clearance: Vec<f32>,
     blocked: Vec<bool>,
     /// Bit k set: the step in octant k (see [`crate::planner::moves::DIRS8`]) leads to a free
@@ -51,6 +53,7 @@ impl Grid {
         let rows = (spec.height / cell).ceil().max(1.0) as usize;
         let inflation = world.inflation();
         let cap = inflation + 8.0 * cell;
+        let origin = world.origin;
         let bcols = cols.div_ceil(BLOCK);
         let brows = rows.div_ceil(BLOCK);
         let mut clearance = vec![cap; cols * rows];
@@ -66,8 +69,8 @@ impl Grid {
                     let (i0, j0) = (bi * BLOCK, bj * BLOCK);
                     let i1 = (i0 + BLOCK).min(cols);
                     let j1 = (j0 + band_rows).min(rows);
-                    let lo = Vec2::new((i0 as f32 + 0.5) * cell, (j0 as f32 + 0.5) * cell);
-                    let hi = Vec2::new((i1 as f32 - 0.5) * cell, (j1 as f32 - 0.5) * cell);
+                    let lo = origin + Vec2::new((i0 as f32 + 0.5) * cell, (j0 as f32 + 0.5) * cell);
+                    let hi = origin + Vec2::new((i1 as f32 - 0.5) * cell, (j1 as f32 - 0.5) * cell);
                     near.clear();
                     near.extend(
                         q.intersect_aabb_conservative(Aabb::new(lo, hi).loosened(cap))
@@ -78,7 +81,8 @@ impl Grid {
                     }
                     for j in j0..j1 {
                         for i in i0..i1 {
-                            let p = Vec2::new((i as f32 + 0.5) * cell, (j as f32 + 0.5) * cell);
+                            let p = origin
+                                + Vec2::new((i as f32 + 0.5) * cell, (j as f32 + 0.5) * cell);
                             let mut d = cap;
                             for (pose, shape) in &near {
                                 d = d.min(shape.distance_to_point(pose, p, true));
@@ -99,6 +103,7 @@ impl Grid {
             cell,
             inflation,
             cap,
+            origin,
             clearance,
             blocked,
             steps: Vec::new(),
@@ -172,6 +177,7 @@ impl Grid {
             cell,
             inflation: 0.0,
             cap: 0.0,
+            origin: Vec2::ZERO,
             clearance: blocked.iter().map(|_| 0.0).collect(),
             blocked,
             steps: Vec::new(),
@@ -211,6 +217,7 @@ impl Grid {
 
     /// The cell containing `p`, if `p` is on the grid.
     pub fn cell_of(&self, p: Vec2) -> Option<CellId> {
+        let p = p - self.origin;
         let i = (p.x / self.cell).floor();
         let j = (p.y / self.cell).floor();
         if !(i >= 0.0 && j >= 0.0) {
@@ -229,8 +236,9 @@ impl Grid {
     /// line-of-sight certificate.
     #[inline]
     pub fn locate(&self, p: Vec2) -> Option<(CellId, Vec2)> {
-        let fi = (p.x / self.cell).floor();
-        let fj = (p.y / self.cell).floor();
+        let q = p - self.origin;
+        let fi = (q.x / self.cell).floor();
+        let fj = (q.y / self.cell).floor();
         if !(fi >= 0.0 && fj >= 0.0) {
             return None;
         }
@@ -240,14 +248,14 @@ impl Grid {
         }
         Some((
             j * self.cols + i,
-            Vec2::new((fi + 0.5) * self.cell, (fj + 0.5) * self.cell),
+            self.origin + Vec2::new((fi + 0.5) * self.cell, (fj + 0.5) * self.cell),
         ))
     }
 
     #[inline]
     pub fn center(&self, id: CellId) -> Vec2 {
         let (i, j) = self.coords(id);
-        Vec2::new((i as f32 + 0.5) * self.cell, (j as f32 + 0.5) * self.cell)
+        self.origin + Vec2::new((i as f32 + 0.5) * self.cell, (j as f32 + 0.5) * self.cell)
     }
 
     #[inline]

@@ -24,6 +24,8 @@ pub struct GridMap {
     /// Side of a map cell in world units.
     pub resolution: f32,
     pub occupied: Vec<bool>,
+    /// World position of the map's lower-left corner (a ROS map's `origin`).
+    pub origin: Vec2,
     /// Suggested start and goal (the ACO matrices have them), as world points.
     pub start: Option<Vec2>,
     pub goal: Option<Vec2>,
@@ -38,7 +40,7 @@ impl GridMap {
     /// images count them).
     pub fn centre_top(&self, x: usize, y: usize) -> Vec2 {
         let r = self.resolution;
-        Vec2::new((x as f32 + 0.5) * r, ((self.rows - 1 - y) as f32 + 0.5) * r)
+        self.origin + Vec2::new((x as f32 + 0.5) * r, ((self.rows - 1 - y) as f32 + 0.5) * r)
     }
 
     /// Occupied cells as few rectangles: row runs, merged down identical runs.
@@ -88,7 +90,8 @@ impl GridMap {
             .map(|(i0, i1, j0, j1)| Obstacle {
                 name: None,
                 shape: Shape::Rectangle {
-                    center: Vec2::new((i0 + i1) as f32 * r / 2.0, (j0 + j1) as f32 * r / 2.0),
+                    center: self.origin
+                        + Vec2::new((i0 + i1) as f32 * r / 2.0, (j0 + j1) as f32 * r / 2.0),
                     size: Vec2::new((i1 - i0) as f32 * r, (j1 - j0) as f32 * r),
                     angle_deg: 0.0,
                 },
@@ -102,31 +105,34 @@ impl GridMap {
             };
             ids.find(|&k| !self.occupied[k]).map(|k| {
                 let (i, j) = (k % self.cols, k / self.cols);
-                Vec2::new((i as f32 + 0.5) * r, (j as f32 + 0.5) * r)
+                self.origin + Vec2::new((i as f32 + 0.5) * r, (j as f32 + 0.5) * r)
             })
         };
         let start = self
             .start
             .or_else(|| free(false))
-            .unwrap_or(Vec2::splat(r / 2.0));
+            .unwrap_or(self.origin + Vec2::splat(r / 2.0));
         let goal = self
             .goal
             .or_else(|| free(true))
-            .unwrap_or(Vec2::splat(r / 2.0));
-        World::new(WorldSpec {
-            name: self.name.clone(),
-            description: Some(format!(
-                "imported grid map, {} x {} cells of {}",
-                self.cols, self.rows, r
-            )),
-            width: self.cols as f32 * r,
-            height: self.rows as f32 * r,
-            cell: r,
-            start,
-            goal,
-            robot: RobotSpec::default(),
-            obstacles,
-        })
+            .unwrap_or(self.origin + Vec2::splat(r / 2.0));
+        World::new_at(
+            WorldSpec {
+                name: self.name.clone(),
+                description: Some(format!(
+                    "imported grid map, {} x {} cells of {}",
+                    self.cols, self.rows, r
+                )),
+                width: self.cols as f32 * r,
+                height: self.rows as f32 * r,
+                cell: r,
+                start,
+                goal,
+                robot: RobotSpec::default(),
+                obstacles,
+            },
+            self.origin,
+        )
     }
 }
 
@@ -204,6 +210,7 @@ pub fn read_movingai(file: &Path) -> Result<GridMap> {
         rows: h,
         resolution: 1.0,
         occupied,
+        origin: Vec2::ZERO,
         start: None,
         goal: None,
     })
@@ -309,6 +316,7 @@ pub fn read_aco(file: &Path) -> Result<GridMap> {
         rows: h,
         resolution: 1.0,
         occupied,
+        origin: Vec2::ZERO,
         start: None,
         goal: None,
     };
@@ -336,8 +344,9 @@ struct RosYaml {
 /// occupied_thresh is occupied, p < free_thresh is free, anything between is unknown (and in
 /// `trinary` and `scale` modes a fully transparent pixel is unknown). `raw` mode takes v
 /// itself: 100 occupied, 0 free. Unknown cells are treated as obstacles, as Nav2's planners
-/// do unless told to allow unknown space. The world's (0, 0) is the map's lower-left corner,
-/// `origin` in the map frame.
+/// do unless told to allow unknown space. The world is in the map frame: its lower-left
+/// corner is at `origin` (x, y; a yaw other than 0 is refused, since a rotated map frame
+/// cannot be an axis-aligned world).
 pub fn read_ros(file: &Path) -> Result<GridMap> {
     let text = read(file)?;
     let y: RosYaml = serde_yaml_ng::from_str(&text).map_err(|e| {
@@ -356,6 +365,16 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
     }
     if y.origin.len() != 3 {
         return Err(bad(file, None, "origin: expected [x, y, yaw]"));
+    }
+    if y.origin[2].abs() > 1e-9 {
+        return Err(bad(
+            file,
+            None,
+            format!("origin: a yaw of {} is not supported (0 only)", y.origin[2]),
+        ));
+    }
+    if !(y.origin[0].is_finite() && y.origin[1].is_finite()) {
+        return Err(bad(file, None, "origin: x and y must be finite"));
     }
     let mode = y.mode.as_deref().unwrap_or("trinary");
     if !matches!(mode, "trinary" | "scale" | "raw") {
@@ -401,6 +420,7 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
         rows: h,
         resolution: y.resolution as f32,
         occupied,
+        origin: Vec2::new(y.origin[0] as f32, y.origin[1] as f32),
         start: None,
         goal: None,
     })
@@ -470,6 +490,7 @@ mod tests {
             rows: h,
             resolution: 1.0,
             occupied: occupied.clone(),
+            origin: Vec2::ZERO,
             start: None,
             goal: None,
         };

@@ -141,3 +141,64 @@ fn a_ros_map_plans_and_its_obstacles_are_where_the_image_says() {
     .report;
     assert!(r.found);
 }
+
+#[test]
+fn a_ros_map_origin_puts_the_world_in_the_map_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy("tests/data/nav2_crop.pgm", dir.path().join("nav2_crop.pgm")).unwrap();
+    let yaml = std::fs::read_to_string("tests/data/nav2_crop.yaml").unwrap();
+    let shifted = yaml.replace(
+        "origin: [0.0, 0.000000, 0.000000]",
+        "origin: [-6.0, -4.0, 0.0]",
+    );
+    assert_ne!(shifted, yaml);
+    let p = dir.path().join("shifted.yaml");
+    std::fs::write(&p, &shifted).unwrap();
+    let world = import::load_world(&p).unwrap();
+    assert_eq!(world.origin, Vec2::new(-6.0, -4.0));
+    let m = import::read_ros(&p).unwrap();
+    for j in (0..m.rows).step_by(7) {
+        for i in (0..m.cols).step_by(7) {
+            let c = Vec2::new(
+                -6.0 + (i as f32 + 0.5) * 0.05,
+                -4.0 + (j as f32 + 0.5) * 0.05,
+            );
+            assert_eq!(
+                world.clearance(c) == 0.0,
+                m.is_occupied(i, j),
+                "pixel {i},{j}"
+            );
+        }
+    }
+    let grid = Grid::from_world(&world);
+    let (s, g) = (Vec2::new(-5.5, -3.5), Vec2::new(5.5, 3.5));
+    assert!(world.check_endpoint(s, "start").is_ok());
+    assert!(
+        world
+            .check_endpoint(Vec2::new(0.5, 0.5) + Vec2::new(6.0, 4.0), "goal")
+            .is_err(),
+        "outside the shifted world"
+    );
+    let r = planner::plan(&world, &grid, s, g, &HacoConfig::default(), 0.0).report;
+    assert!(r.found);
+    assert_eq!(r.path.points[0], s);
+    for p in &r.path.points {
+        assert!(
+            p.x >= -6.0 && p.x <= 6.0 && p.y >= -4.0 && p.y <= 4.0,
+            "{p:?}"
+        );
+    }
+    assert!(world.path_hit(&r.path.points, 1e-4).is_none());
+    // A rotated map frame is refused.
+    let q = dir.path().join("yaw.yaml");
+    std::fs::write(
+        &q,
+        yaml.replace(
+            "origin: [0.0, 0.000000, 0.000000]",
+            "origin: [0.0, 0.0, 0.5]",
+        ),
+    )
+    .unwrap();
+    let e = import::load_world(&q).err().unwrap().to_string();
+    assert!(e.contains("yaw.yaml") && e.contains("origin: a yaw"), "{e}");
+}

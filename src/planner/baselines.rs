@@ -229,6 +229,7 @@ pub fn optimal_path(p: &Problem) -> Result<Option<Vec<Vec2>>, String> {
     let world = p.world;
     let r = p.grid.inflation;
     let (w, h) = (world.spec.width, world.spec.height);
+    let org = world.origin;
     // The corners stand a little off the grown obstacles: parry's f32 tests need a margin to
     // see a segment that grazes a grown corner as clear.
     let eps = 1e-4 * w.max(h) + 1e-3;
@@ -236,7 +237,8 @@ pub fn optimal_path(p: &Problem) -> Result<Option<Vec<Vec2>>, String> {
     for (_, o) in world.active_obstacles() {
         for v in grown_vertices(&o.shape, r, eps) {
             // Only corners in free space, inside the world, matter.
-            if v.x > r && v.y > r && v.x < w - r && v.y < h - r && world.clearance(v) > r {
+            let l = v - org;
+            if l.x > r && l.y > r && l.x < w - r && l.y < h - r && world.clearance(v) > r {
                 verts.push(v);
             }
         }

@@ -95,6 +95,7 @@ impl<'a> Scene<'a> {
 fn cell_runs(grid: &Grid, on: impl Fn(usize) -> bool) -> Vec<[(f32, f32); 2]> {
     let mut out = Vec::new();
     let c = grid.cell;
+    let o = grid.origin;
     for j in 0..grid.rows {
         let mut i = 0;
         while i < grid.cols {
@@ -104,8 +105,8 @@ fn cell_runs(grid: &Grid, on: impl Fn(usize) -> bool) -> Vec<[(f32, f32); 2]> {
                     i += 1;
                 }
                 out.push([
-                    (i0 as f32 * c, j as f32 * c),
-                    (i as f32 * c, (j + 1) as f32 * c),
+                    (o.x + i0 as f32 * c, o.y + j as f32 * c),
+                    (o.x + i as f32 * c, o.y + (j + 1) as f32 * c),
                 ]);
             } else {
                 i += 1;
@@ -220,7 +221,10 @@ pub fn scene_svg(scene: &Scene) -> Result<String> {
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(62)
-            .build_cartesian_2d(0f32..w, 0f32..h)
+            .build_cartesian_2d(
+                scene.world.origin.x..scene.world.origin.x + w,
+                scene.world.origin.y..scene.world.origin.y + h,
+            )
             .map_err(err)?;
         chart
             .configure_mesh()

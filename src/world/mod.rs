@@ -87,6 +87,9 @@ pub struct World {
     pub obstacle_colliders: Vec<Option<ColliderHandle>>,
     /// Rotation applied to each polygon since it was read (what-if moves), degrees.
     polygon_turn: Vec<f32>,
+    /// The world is `[origin, origin + (width, height)]`: zero for world files, a ROS map's
+    /// `origin` for an imported map, so coordinates are those of the map frame.
+    pub origin: Vec2,
 }
 
 impl World {
@@ -123,6 +126,12 @@ impl World {
     /// Build the colliders of a validated spec. Start and goal are not checked here (see
     /// [`World::check_endpoint`]), so a caller may override them first.
     pub fn new(spec: WorldSpec) -> Result<World> {
+        Self::new_at(spec, Vec2::ZERO)
+    }
+
+    /// [`World::new`] for a world whose lower-left corner is at `origin` (obstacles, start
+    /// and goal given in that frame).
+    pub fn new_at(spec: WorldSpec, origin: Vec2) -> Result<World> {
         let mut physics = PhysicsWorld::new();
         physics.gravity = Vec2::ZERO;
         let mut obstacle_colliders = Vec::with_capacity(spec.obstacles.len());
@@ -140,6 +149,7 @@ impl World {
         // checks see them like any obstacle.
         let (w, h) = (spec.width, spec.height);
         let t = w.max(h);
+        let (ox, oy) = (origin.x, origin.y);
         for (cx, cy, hx, hy) in [
             (-t / 2.0, h / 2.0, t / 2.0, h / 2.0 + t),
             (w + t / 2.0, h / 2.0, t / 2.0, h / 2.0 + t),
@@ -148,7 +158,7 @@ impl World {
         ] {
             physics.insert_collider(
                 ColliderBuilder::cuboid(hx, hy)
-                    .translation(Vec2::new(cx, cy))
+                    .translation(Vec2::new(cx + ox, cy + oy))
                     .user_data(BORDER_TAG),
                 None,
             );
@@ -159,6 +169,7 @@ impl World {
             physics,
             obstacle_colliders,
             polygon_turn,
+            origin,
         };
         world.refresh();
         Ok(world)
@@ -481,10 +492,11 @@ impl World {
     /// A start or goal must lie in the world and keep `radius + safety` from every obstacle.
     pub fn check_endpoint(&self, p: Vec2, field: &str) -> Result<()> {
         let s = &self.spec;
-        if !p.is_finite() || p.x < 0.0 || p.y < 0.0 || p.x > s.width || p.y > s.height {
+        let (lo, hi) = (self.origin, self.origin + Vec2::new(s.width, s.height));
+        if !p.is_finite() || p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y {
             return Err(Error::input(format!(
-                "{field}: [{}, {}] is outside the world [0, {}] x [0, {}]",
-                p.x, p.y, s.width, s.height
+                "{field}: [{}, {}] is outside the world [{}, {}] x [{}, {}]",
+                p.x, p.y, lo.x, hi.x, lo.y, hi.y
             )));
         }
         let r = self.inflation();
