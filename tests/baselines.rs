@@ -189,6 +189,13 @@ fn a_ros_map_origin_puts_the_world_in_the_map_frame() {
         );
     }
     assert!(world.path_hit(&r.path.points, 1e-4).is_none());
+    // The same plan as in the unshifted map, moved: the colony sees the same geometry.
+    let plain = import::load_world(Path::new("tests/data/nav2_crop.yaml")).unwrap();
+    let pg = Grid::from_world(&plain);
+    let off = Vec2::new(6.0, 4.0);
+    let r0 = planner::plan(&plain, &pg, s + off, g + off, &HacoConfig::default(), 0.0).report;
+    let (l0, l1) = (r0.length.unwrap(), r.length.unwrap());
+    assert!((l0 - l1).abs() <= 0.01 * l0, "{l0} vs {l1}");
     // A rotated map frame is refused.
     let q = dir.path().join("yaw.yaml");
     std::fs::write(
