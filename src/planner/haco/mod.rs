@@ -468,7 +468,8 @@ impl<'p, 'a> Colony<'p, 'a> {
             if cells.len() > self.max_steps {
                 break WalkEnd::TooLong;
             }
-            let centre = g.origin + Vec2::new((ci as f32 + 0.5) * g.cell, (cj as f32 + 0.5) * g.cell);
+            let centre =
+                g.origin + Vec2::new((ci as f32 + 0.5) * g.cell, (cj as f32 + 0.5) * g.cell);
             let (dirs, nd) = moves::directions_for_bearing(self.moves, p.goal - centre);
             // J_k(i): the directions whose cell is on the map, free and not tabu.
             let mut cand: [(u8, CellId, f64); 8] = [(0, 0, 0.0); 8];
