@@ -205,6 +205,20 @@ pub struct PlanReport {
     pub los_casts: u64,
 }
 
+impl PlanReport {
+    /// Record a found path: exactly the start and the goal at its ends, whatever the grid
+    /// did, with its length and exact clearance.
+    fn set_path(&mut self, world: &World, start: Vec2, goal: Vec2, mut pts: Vec<Vec2>) {
+        pts[0] = start;
+        *pts.last_mut().unwrap() = goal;
+        let path = Path::new(pts);
+        self.found = true;
+        self.length = Some(path.length());
+        self.min_clearance = Some(world.path_clearance(&path.points));
+        self.path = path;
+    }
+}
+
 /// Everything a plan produced, for reports and pictures.
 pub struct PlanResult {
     pub report: PlanReport,
@@ -330,14 +344,8 @@ pub fn plan_with_memory(
             _ => baselines::optimal_path(&problem),
         };
         match path {
-            Ok(Some(mut pts)) => {
-                pts[0] = start;
-                *pts.last_mut().unwrap() = goal;
-                let path = Path::new(pts);
-                report.found = true;
-                report.length = Some(path.length());
-                report.min_clearance = Some(world.path_clearance(&path.points));
-                report.path = path;
+            Ok(Some(pts)) => {
+                report.set_path(world, start, goal, pts);
                 if config.algo == haco::Algo::Optimal {
                     report.notes.push(format!(
                         "visibility graph over obstacles grown by {}; arcs as circumscribed polygons: at most {:.3} % longer than the exact optimum, never shorter",
@@ -398,16 +406,7 @@ pub fn plan_with_memory(
         }
     }
     match best.map(|pts| haco::adjust::shortcut(&problem.los, &pts)) {
-        Some(mut pts) => {
-            // Exactly the start and the goal, whatever the grid did.
-            pts[0] = start;
-            *pts.last_mut().unwrap() = goal;
-            let path = Path::new(pts);
-            report.found = true;
-            report.length = Some(path.length());
-            report.min_clearance = Some(world.path_clearance(&path.points));
-            report.path = path;
-        }
+        Some(pts) => report.set_path(world, start, goal, pts),
         None => {
             report.reason = Some(format!(
                 "no path found in {} iterations of {} ants, nor by grid A*",
