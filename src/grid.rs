@@ -55,7 +55,6 @@ impl Grid {
         let cap = inflation + 8.0 * cell;
         let origin = world.origin;
         let bcols = cols.div_ceil(BLOCK);
-        let brows = rows.div_ceil(BLOCK);
         let mut clearance = vec![cap; cols * rows];
         // One band of block rows per task: each band owns a disjoint slice of rows.
         clearance
@@ -95,7 +94,6 @@ impl Grid {
                     }
                 }
             });
-        let _ = brows;
         let blocked = clearance.iter().map(|&c| c <= inflation).collect();
         Grid {
             cols,

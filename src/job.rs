@@ -112,14 +112,15 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
     if let Some(g) = opts.goal {
         world.spec.goal = g;
     }
-    let with_flag = |e: Error, what: &str| match e {
-        Error::Input { what: w, .. } => Error::Input {
+    // Name the file, and say when the jitter is what moved an obstacle onto an endpoint.
+    let with_flag = |e: Error| match e {
+        Error::Input { what, .. } => Error::Input {
             file: Some(input.to_path_buf()),
             location: None,
             what: if opts.jitter > 0.0 {
-                format!("{w} (after --jitter {})", opts.jitter)
+                format!("{what} (after --jitter {})", opts.jitter)
             } else {
-                format!("{what}{w}")
+                what
             },
         },
         other => other,
@@ -135,7 +136,7 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
                     "start"
                 },
             )
-            .map_err(|e| with_flag(e, ""))?;
+            .map_err(with_flag)?;
         world
             .check_endpoint(
                 g,
@@ -145,7 +146,7 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
                     "goal"
                 },
             )
-            .map_err(|e| with_flag(e, ""))?;
+            .map_err(with_flag)?;
     }
     let radius = world.spec.robot.radius;
     let goal = opts

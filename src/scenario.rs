@@ -123,7 +123,7 @@ impl Scenario {
                 format!("world: no world file at {}", world_file.display()),
             ));
         }
-        let mut world = World::from_file(&world_file)?;
+        let mut world = crate::import::load_world(&world_file)?;
         if let Some(n) = raw.name {
             world.spec.name = n;
         }
@@ -131,12 +131,8 @@ impl Scenario {
             world.spec.description = raw.description;
         }
         if let Some(r) = &raw.robot {
-            let mut robot = world.spec.robot.clone();
-            robot_into(&ctx, r, &mut robot)?;
-            // The inflation may have changed: rebuild the colliders' world with it.
-            let mut spec = world.spec.clone();
-            spec.robot = robot;
-            world = World::new(spec)?;
+            // Colliders do not depend on the robot: the grid and the checks read the spec.
+            robot_into(&ctx, r, &mut world.spec.robot)?;
         }
         for (v, field) in [(&raw.start, "start"), (&raw.goal, "goal")] {
             if let Some(v) = v {

@@ -351,11 +351,7 @@ pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
         println!("  note     {n}");
     }
     if r.found {
-        let first = r
-            .iterations
-            .iter()
-            .find(|s| s.best_length == r.iterations.last().and_then(|l| l.best_length))
-            .map(|s| s.iteration);
+        let first = crate::experiment::convergence_iteration(&r.iterations);
         println!(
             "  path     length {:.2}, {} waypoints, min clearance {:.2}",
             r.length.unwrap_or(f32::NAN),

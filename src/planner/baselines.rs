@@ -27,6 +27,15 @@ fn step_len(cell: f32, dir: usize) -> f64 {
 /// The cells of the shortest 8-connected grid path (no corner cutting) between the start
 /// and goal cells: the Moving AI octile optimum.
 pub fn astar_cells(p: &Problem) -> Option<Vec<CellId>> {
+    astar_cells_with(p, |c, d| p.grid.step(c, d))
+}
+
+/// Grid A* over the steps `step(cell, octant)` allows: the grid's own ([`astar_cells`]) or
+/// only those the exact disc clears too (the colony's safety net).
+pub fn astar_cells_with(
+    p: &Problem,
+    step: impl Fn(CellId, usize) -> Option<CellId>,
+) -> Option<Vec<CellId>> {
     let g = p.grid;
     let (gi, gj) = g.coords(p.goal_cell);
     let h = |c: CellId| -> u64 {
@@ -41,9 +50,8 @@ pub fn astar_cells(p: &Problem) -> Option<Vec<CellId>> {
         &p.start_cell,
         |&c| {
             (0..8)
-                .filter_map(move |d| {
-                    g.step(c, d)
-                        .map(|n| (n, (step_len(g.cell, d) * UNIT).round() as u64))
+                .filter_map(|d| {
+                    step(c, d).map(|n| (n, (step_len(g.cell, d) * UNIT).round() as u64))
                 })
                 .collect::<Vec<_>>()
         },
@@ -56,6 +64,16 @@ pub fn astar_cells(p: &Problem) -> Option<Vec<CellId>> {
 /// Grid A*: start, the cell centres, goal.
 pub fn astar_path(p: &Problem) -> Option<Vec<Vec2>> {
     let cells = astar_cells(p)?;
+    Some(with_ends(
+        p,
+        cells.iter().map(|&c| p.grid.center(c)).collect(),
+    ))
+}
+
+/// The colony's safety net: grid A* whose every edge the exact disc clears, so a user never
+/// gets "no path" where the grid has one; start, cell centres, goal.
+pub fn exact_grid_path(p: &Problem) -> Option<Vec<Vec2>> {
+    let cells = astar_cells_with(p, |c, d| p.safe_step(c, d))?;
     Some(with_ends(
         p,
         cells.iter().map(|&c| p.grid.center(c)).collect(),

@@ -10,7 +10,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use crate::grid::{CellId, Grid};
-use crate::planner::moves::{DIRS8, step};
+use crate::planner::moves::DIRS8;
 
 #[derive(Debug, Clone)]
 pub struct DistanceField {
@@ -34,7 +34,7 @@ impl DistanceField {
             }
             for (dir, (di, dj)) in DIRS8.iter().enumerate() {
                 // Steps are symmetric, so stepping from `id` equals stepping into it.
-                let Some(n) = step(grid, id, dir) else {
+                let Some(n) = grid.step(id, dir) else {
                     continue;
                 };
                 let nd = d + if *di != 0 && *dj != 0 {

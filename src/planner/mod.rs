@@ -4,7 +4,6 @@
 //! area, the distance field, the exact line of sight); [`plan`] runs HACO with its fallbacks
 //! and returns a [`PlanReport`], the object `antnav plan --json` prints.
 
-pub mod astar;
 pub mod baselines;
 pub mod distance_field;
 pub mod haco;
@@ -394,7 +393,7 @@ pub fn plan_with_memory(
     let mut best = out.best.clone().map(|(p, _)| p);
     if best.is_none() {
         // A user must never get "no path" where one exists: the grid A* with exact edges.
-        if let Some(pts) = astar::exact_grid_path(&problem) {
+        if let Some(pts) = baselines::exact_grid_path(&problem) {
             best = haco::adjust::adjust(&problem.los, &pts, grid.cell);
             if best.is_some() {
                 report.fallback = Some("astar".into());

@@ -69,13 +69,6 @@ pub fn quadrant(v: Vec2) -> usize {
     }
 }
 
-/// The cell one step from `from` in octant `dir`, if it is on the grid and free and, for a
-/// diagonal step, both cells beside it are free too (no corner cutting).
-#[inline]
-pub fn step(grid: &Grid, from: CellId, dir: usize) -> Option<CellId> {
-    grid.step(from, dir)
-}
-
 /// The directions an ant in `cell` may consider, as (pheromone slot, octant) pairs, before
 /// blocked and tabu cells are removed. For the forward modes, slot 0 is left, 1 ahead and 2
 /// right of the bearing from the cell centre to `goal`.
@@ -134,10 +127,10 @@ mod tests {
         b[1] = true; // cell (1, 0)
         let g = Grid::from_blocked(3, 3, 1.0, b);
         let c = g.id(0, 1);
-        assert_eq!(step(&g, c, 7), None); // to (1, 0): blocked itself
+        assert_eq!(g.step(c, 7), None); // to (1, 0): blocked itself
         let c = g.id(0, 0);
-        assert_eq!(step(&g, c, 1), None); // to (1, 1) past blocked (1, 0)
-        assert_eq!(step(&g, c, 2), Some(g.id(0, 1)));
-        assert_eq!(step(&g, c, 4), None); // off the grid
+        assert_eq!(g.step(c, 1), None); // to (1, 1) past blocked (1, 0)
+        assert_eq!(g.step(c, 2), Some(g.id(0, 1)));
+        assert_eq!(g.step(c, 4), None); // off the grid
     }
 }

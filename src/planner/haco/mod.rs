@@ -381,7 +381,7 @@ impl<'p, 'a> Colony<'p, 'a> {
                     let result = match this.adjusted_cache.get(&key) {
                         Some(r) => r.clone(),
                         None => {
-                            let raw = this.raw_polyline(&w, area);
+                            let raw = this.raw_polyline(&w);
                             let r = adjust::adjust(&this.problem.los, &raw, this.problem.grid.cell)
                                 .map(|pts| {
                                     let len = polyline_length(&pts);
@@ -420,7 +420,7 @@ impl<'p, 'a> Colony<'p, 'a> {
     }
 
     /// path0 + path1 + path2 as one polyline: start, the walk's cell centres, goal.
-    pub fn raw_polyline(&self, w: &Walk, _area: &NeighbouringArea) -> Vec<Vec2> {
+    pub fn raw_polyline(&self, w: &Walk) -> Vec<Vec2> {
         let p = self.problem;
         let mut pts = Vec::with_capacity(w.cells.len() + 2);
         pts.push(p.start);
