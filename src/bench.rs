@@ -114,6 +114,7 @@ fn algo_name(a: Algo) -> String {
 fn pairs_for(
     input: &Path,
     world: &World,
+    grid: &Grid,
     spec: &BenchSpec,
 ) -> Result<Vec<(Vec2, Vec2, Option<f64>)>> {
     let scen = spec.scen.clone().or_else(|| {
@@ -121,9 +122,8 @@ fn pairs_for(
         (import::kind_of(input) == InputKind::MovingAi && p.is_file()).then_some(p)
     });
     if let Some(n) = spec.random_pairs {
-        let grid = Grid::from_world(world);
         return Ok(
-            random_pairs(world, &grid, n, spec.min_distance, spec.pair_seed)
+            random_pairs(world, grid, n, spec.min_distance, spec.pair_seed)
                 .into_iter()
                 .map(|(a, b)| (a, b, None))
                 .collect(),
@@ -167,7 +167,7 @@ pub fn run(spec: &BenchSpec) -> Result<Vec<BenchRow>> {
             world.spec.goal = g;
         }
         let grid = Grid::from_world(&world);
-        let pairs = pairs_for(input, &world, spec)?;
+        let pairs = pairs_for(input, &world, &grid, spec)?;
         let name = input.to_string_lossy().into_owned();
         let mut jobs: Vec<(usize, Algo, u64)> = Vec::new();
         for k in 0..pairs.len() {
