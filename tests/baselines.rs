@@ -209,3 +209,27 @@ fn a_ros_map_origin_puts_the_world_in_the_map_frame() {
     let e = import::load_world(&q).err().unwrap().to_string();
     assert!(e.contains("yaw.yaml") && e.contains("origin: a yaw"), "{e}");
 }
+
+#[test]
+fn random_pairs_are_free_connected_and_far_enough_apart() {
+    let world = antnav::World::from_file(Path::new("worlds/clutter.toml")).unwrap();
+    let grid = Grid::from_world(&world);
+    let pairs = antnav::bench::random_pairs(&world, &grid, 12, 50.0, 3);
+    assert_eq!(pairs.len(), 12);
+    for (s, g) in &pairs {
+        assert!(s.distance(*g) >= 50.0);
+        assert!(
+            world.check_endpoint(*s, "start").is_ok() && world.check_endpoint(*g, "goal").is_ok()
+        );
+        let p = Problem::new(&world, &grid, *s, *g).unwrap();
+        assert!(
+            baselines::astar_cells(&p).is_some(),
+            "{s:?} -> {g:?} not connected"
+        );
+    }
+    assert_eq!(
+        pairs,
+        antnav::bench::random_pairs(&world, &grid, 12, 50.0, 3),
+        "seeded"
+    );
+}
