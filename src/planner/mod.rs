@@ -394,7 +394,8 @@ pub fn plan_with_memory(
     if best.is_none() {
         // A user must never get "no path" where one exists: the grid A* with exact edges.
         if let Some(pts) = baselines::exact_grid_path(&problem) {
-            best = haco::adjust::adjust(&problem.los, &pts, grid.cell);
+            // Every edge of it is exactly clear, so it is a valid path even unadjusted.
+            best = haco::adjust::adjust(&problem.los, &pts, grid.cell).or(Some(pts));
             if best.is_some() {
                 report.fallback = Some("astar".into());
                 report.notes.push(
@@ -407,10 +408,14 @@ pub fn plan_with_memory(
     match best.map(|pts| haco::adjust::shortcut(&problem.los, &pts)) {
         Some(pts) => report.set_path(world, start, goal, pts),
         None => {
+            // The exact-edge A* searched every grid route: the grid joins start and goal
+            // only through gaps the robot disc (grown by safety) touches.
             report.reason = Some(format!(
-                "no path found in {} iterations of {} ants, nor by grid A*",
-                out.stats.len(),
-                config.ants
+                "the goal cannot be reached from the start by the robot disc: the grid's only \
+                 routes squeeze past obstacles closer than radius + safety = {} (the ants \
+                 searched {} iterations); a smaller cell may find a way",
+                grid.inflation,
+                out.stats.len()
             ));
         }
     }
