@@ -62,7 +62,13 @@ fn obstacle() -> impl Strategy<Value = Obstacle> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    // A fixed seed: CI runs the same 64 worlds every time (plus the saved regressions); change
+    // the seed locally to explore new ones.
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261213),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn found_paths_are_exact_and_collision_free(
