@@ -10,6 +10,8 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use crossbeam_utils::CachePadded;
+
 use crate::grid::Grid;
 use crate::math::Vec2;
 use crate::world::World;
@@ -21,7 +23,14 @@ pub struct LineOfSight<'a> {
     pub world: &'a World,
     pub grid: &'a Grid,
     radius: f32,
-    /// Queries answered, and how many needed a parry query.
+    /// Queries answered, and how many needed a parry query: one pair of counters per
+    /// thread, each on its own cache line. Shared counters cost a cache-line transfer
+    /// between cores on every query and slowed the colony's parallel ants by about 20 %.
+    counters: Vec<CachePadded<Counters>>,
+}
+
+#[derive(Default)]
+struct Counters {
     queries: AtomicU64,
     casts: AtomicU64,
 }
@@ -32,9 +41,17 @@ impl<'a> LineOfSight<'a> {
             world,
             grid,
             radius: grid.inflation,
-            queries: AtomicU64::new(0),
-            casts: AtomicU64::new(0),
+            counters: (0..rayon::current_num_threads() + 1)
+                .map(|_| CachePadded::new(Counters::default()))
+                .collect(),
         }
+    }
+
+    /// This thread's counters (threads outside rayon's pool share slot 0).
+    #[inline]
+    fn counters(&self) -> &Counters {
+        let slot = rayon::current_thread_index().map_or(0, |i| i + 1);
+        &self.counters[slot % self.counters.len()]
     }
 
     /// The disc radius tested: robot radius + safety.
@@ -44,12 +61,18 @@ impl<'a> LineOfSight<'a> {
 
     /// Line-of-sight tests answered so far.
     pub fn queries(&self) -> u64 {
-        self.queries.load(Ordering::Relaxed)
+        self.counters
+            .iter()
+            .map(|c| c.queries.load(Ordering::Relaxed))
+            .sum()
     }
 
     /// How many of them needed a parry query (the certificate could not decide).
     pub fn casts(&self) -> u64 {
-        self.casts.load(Ordering::Relaxed)
+        self.counters
+            .iter()
+            .map(|c| c.casts.load(Ordering::Relaxed))
+            .sum()
     }
 
     /// Whether every segment from `s` to a point of segment `ab` is clear, given that `s`
@@ -65,8 +88,22 @@ impl<'a> LineOfSight<'a> {
             // Degenerate: every segment is part of s-a or s-b, both clear.
             return true;
         }
-        self.casts.fetch_add(1, Ordering::Relaxed);
+        self.counters().casts.fetch_add(1, Ordering::Relaxed);
         self.world.triangle_clear(s, a, b)
+    }
+
+    /// A proof that `s` sees every point of `pts`: the hull of `s` and `pts`, grown by the
+    /// disc, meets no collider. `false` means "not proven", never "blocked". The disc is
+    /// grown by a hair (1e-4 relative) so that a proof here always agrees with the exact
+    /// test of each segment, whatever the rounding of either query.
+    pub fn hull_clear(&self, s: Vec2, pts: &[Vec2]) -> bool {
+        self.counters().queries.fetch_add(1, Ordering::Relaxed);
+        self.counters().casts.fetch_add(1, Ordering::Relaxed);
+        let mut all = Vec::with_capacity(pts.len() + 1);
+        all.push(s);
+        all.extend_from_slice(pts);
+        self.world
+            .hull_clear(&all, self.radius * (1.0 + 1e-4) + 1e-5)
     }
 
     /// Is the segment clear? Exact.
@@ -76,11 +113,11 @@ impl<'a> LineOfSight<'a> {
 
     /// `None` if the segment is clear, else the point on the obstacle the disc first touches.
     pub fn hit(&self, a: Vec2, b: Vec2) -> Option<Vec2> {
-        self.queries.fetch_add(1, Ordering::Relaxed);
+        self.counters().queries.fetch_add(1, Ordering::Relaxed);
         if self.certified(a, b) {
             return None;
         }
-        self.casts.fetch_add(1, Ordering::Relaxed);
+        self.counters().casts.fetch_add(1, Ordering::Relaxed);
         // Most segments are clear: the capsule test settles them; only a blocked one pays
         // for the time-of-impact cast that finds where it is blocked.
         if self.world.segment_clear(a, b, self.radius) {

@@ -285,6 +285,17 @@ impl<'p, 'a> Colony<'p, 'a> {
     /// Run the iterations (§3.9: repeat Steps 3-7 until the iteration count or the time
     /// limit) and keep the best path.
     pub fn run(&mut self) -> ColonyOutcome {
+        // The whole run on one of rayon's workers: the ants of each iteration then start
+        // there and at most one other worker is woken, instead of this thread handing every
+        // iteration over to the pool and sleeping until it is done (measured: the handover
+        // cost about 15 % of a paper-preset run on 2 cores).
+        if rayon::current_thread_index().is_none() {
+            return rayon::scope(|_| self.run_here());
+        }
+        self.run_here()
+    }
+
+    fn run_here(&mut self) -> ColonyOutcome {
         let t0 = Instant::now();
         let area = NeighbouringArea::build(
             self.problem,
