@@ -8,7 +8,10 @@ use antnav::{Grid, World};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let path = args.get(1).map(String::as_str).unwrap_or("worlds/paper.toml");
+    let path = args
+        .get(1)
+        .map(String::as_str)
+        .unwrap_or("worlds/paper.toml");
     let config = match args.get(2).map(String::as_str) {
         Some("defaults") => HacoConfig::default(),
         _ => HacoConfig::paper(),

@@ -17,7 +17,8 @@ pub mod pheromone;
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::hash::{Hash, Hasher};
-use std::sync::atomic::{AtomicU8, Ordering};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicU8, AtomicUsize, Ordering};
 use std::time::Instant;
 
 use rand::rngs::ChaCha8Rng;
@@ -243,6 +244,39 @@ pub struct Colony<'p, 'a> {
     adjusted_cache: HashMap<u64, Option<(Vec<Vec2>, f32)>>,
 }
 
+/// What a run has found so far.
+#[derive(Default)]
+struct Record {
+    best: Option<(Vec<Vec2>, f32)>,
+    best_walk: Option<Walk>,
+    stats: Vec<IterationStats>,
+    last_walks: Vec<Walk>,
+}
+
+impl Record {
+    /// Keep the iteration's best adjusted path if it beats the best so far, and log it.
+    fn iteration(&mut self, iteration: usize, walks: Vec<Walk>, moves: Moves) {
+        let it_best = walks
+            .iter()
+            .filter_map(|w| w.adjusted.as_ref().map(|a| (w, a.1)))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((w, len)) = it_best
+            && self.best.as_ref().is_none_or(|(_, b)| len < *b)
+        {
+            self.best = w.adjusted.clone();
+            self.best_walk = Some(w.clone());
+        }
+        self.stats.push(IterationStats {
+            iteration,
+            best_length: self.best.as_ref().map(|b| b.1),
+            iteration_best: it_best.map(|b| b.1),
+            valid_ants: walks.iter().filter(|w| w.adjusted.is_some()).count(),
+            moves,
+        });
+        self.last_walks = walks;
+    }
+}
+
 impl<'p, 'a> Colony<'p, 'a> {
     pub fn new(problem: &'p Problem<'a>, config: HacoConfig) -> Self {
         let moves = match config.moves {
@@ -282,13 +316,23 @@ impl<'p, 'a> Colony<'p, 'a> {
         }
     }
 
+    /// The read-only side of the colony that walking ants see.
+    fn ants(&self) -> Ants<'_, 'p, 'a> {
+        Ants {
+            problem: self.problem,
+            config: &self.config,
+            moves: self.moves,
+            max_steps: self.max_steps,
+            smell_verdict: &self.smell_verdict,
+        }
+    }
+
     /// Run the iterations (§3.9: repeat Steps 3-7 until the iteration count or the time
     /// limit) and keep the best path.
     pub fn run(&mut self) -> ColonyOutcome {
-        // The whole run on one of rayon's workers: the ants of each iteration then start
-        // there and at most one other worker is woken, instead of this thread handing every
-        // iteration over to the pool and sleeping until it is done (measured: the handover
-        // cost about 15 % of a paper-preset run on 2 cores).
+        // The whole run on one of rayon's workers, so that the ants it hands out start
+        // there instead of this thread handing work to the pool and sleeping until it is
+        // done (measured: that handover cost about 15 % of a paper-preset run on 2 cores).
         if rayon::current_thread_index().is_none() {
             return rayon::scope(|_| self.run_here());
         }
@@ -303,66 +347,45 @@ impl<'p, 'a> Colony<'p, 'a> {
             self.config.opening_deg,
             self.config.ants.max(1),
         );
-        let mut best: Option<(Vec<Vec2>, f32)> = None;
-        let mut best_walk = None;
-        let mut stats = Vec::new();
-        let mut last_walks = Vec::new();
+        let mut record = Record::default();
         let mut fell_back = false;
         let mut iteration = 0;
         let mut left = self.config.iterations;
         while left > 0 {
-            left -= 1;
-            iteration += 1;
-            let walks = self.iterate(&area, iteration);
-            let valid: Vec<&Walk> = walks.iter().filter(|w| w.adjusted.is_some()).collect();
-            let it_best = valid
-                .iter()
-                .min_by(|a, b| {
-                    a.adjusted
-                        .as_ref()
-                        .unwrap()
-                        .1
-                        .total_cmp(&b.adjusted.as_ref().unwrap().1)
-                })
-                .copied();
-            if let Some(w) = it_best {
-                let (pts, len) = w.adjusted.clone().unwrap();
-                if best.as_ref().is_none_or(|(_, b)| len < *b) {
-                    best = Some((pts, len));
-                    best_walk = Some(w.clone());
-                }
-            }
-            stats.push(IterationStats {
-                iteration,
-                best_length: best.as_ref().map(|b| b.1),
-                iteration_best: it_best.map(|w| w.adjusted.as_ref().unwrap().1),
-                valid_ants: valid.len(),
-                moves: self.moves,
-            });
-            last_walks = walks;
+            // One phase: iterations with the same moves. Under `auto`, while forward ants
+            // have found nothing, a phase ends when they have had their probe iterations.
+            let probing = self.config.moves == Moves::Auto
+                && self.moves != Moves::All8
+                && record.best.is_none();
+            let len = if probing {
+                self.config
+                    .probe_iterations
+                    .saturating_sub(iteration)
+                    .max(1)
+                    .min(left)
+            } else {
+                left
+            };
+            let (ran, time_up) = self.phase(&area, iteration + 1, len, &mut record, t0);
+            iteration += ran;
+            left -= ran;
             // Beyond the paper: forward-only ants die in dead angles. Under `auto`, give all8
             // ants the full budget once forward ants have shown they find nothing.
-            if self.config.moves == Moves::Auto
-                && self.moves != Moves::All8
-                && best.is_none()
-                && iteration >= self.config.probe_iterations
-            {
+            if probing && record.best.is_none() && iteration >= self.config.probe_iterations {
                 self.moves = Moves::All8;
                 self.pheromone = Pheromone::new(self.problem.grid.len(), 8, self.config.tau0);
                 fell_back = true;
                 left = self.config.iterations;
             }
-            if let Some(limit) = self.config.time_limit
-                && t0.elapsed().as_secs_f64() >= limit
-            {
+            if time_up {
                 break;
             }
         }
         ColonyOutcome {
-            best,
-            best_walk,
-            stats,
-            last_walks,
+            best: record.best,
+            best_walk: record.best_walk,
+            stats: record.stats,
+            last_walks: record.last_walks,
             moves_used: self.moves,
             fell_back_to_all8: fell_back,
             area,
@@ -370,68 +393,286 @@ impl<'p, 'a> Colony<'p, 'a> {
         }
     }
 
-    /// One iteration: walk every ant, adjust the valid ones, update the pheromone.
+    /// Iterations `first .. first + len` with the current moves. Returns how many ran and
+    /// whether the time limit stopped them.
     ///
-    /// Ants of one iteration are independent (they read the pheromone, deposits come after),
-    /// so they walk in parallel. Each ant draws from its own generator, seeded from (seed,
-    /// iteration, ant), so results do not depend on the number of threads.
+    /// The random ants (MPPACO's, §4) never read pheromone, so each one's walk and adjusted
+    /// path depend only on (seed, iteration, ant): they are worked out ahead by the other
+    /// threads, in iteration order, while this thread runs the pheromone ants iteration by
+    /// iteration and takes the random ants' results as it reaches them (computing any not
+    /// yet started itself). Results are exactly those of running the iterations one after
+    /// the other; measured on the paper world (2 cores), it keeps both cores busy where
+    /// splitting each iteration's ten ants across threads kept 1.5 of them busy.
+    fn phase(
+        &mut self,
+        area: &NeighbouringArea,
+        first: usize,
+        len: usize,
+        record: &mut Record,
+        t0: Instant,
+    ) -> (usize, bool) {
+        let n = self.config.ants.max(1);
+        let random = self.config.random_count().min(n);
+        let ants = Ants {
+            problem: self.problem,
+            config: &self.config,
+            moves: self.moves,
+            max_steps: self.max_steps,
+            smell_verdict: &self.smell_verdict,
+        };
+        let ahead = RandomAnts::new(first, len, n - random, random);
+        let pheromone = &mut self.pheromone;
+        let cache = &mut self.adjusted_cache;
+        let deposit = self.deposit;
+        let limit = self.config.time_limit;
+        let workers = if random > 0 {
+            rayon::current_num_threads().saturating_sub(1).max(1)
+        } else {
+            0
+        };
+        rayon::scope(|s| {
+            for _ in 0..workers {
+                s.spawn(|_| ahead.work_ahead(&ants, area, t0, limit));
+            }
+            let mut ran = 0;
+            let mut time_up = false;
+            for t in 0..len {
+                let iteration = first + t;
+                let tau: &Pheromone = pheromone;
+                let known: &AdjustCache = cache;
+                let one = |k: usize| ants.ant(Some(tau), Some(known), area, iteration, k);
+                let mut outs: Vec<AntOutcome> = if random == 0 {
+                    (0..n).into_par_iter().map(one).collect()
+                } else {
+                    (0..n - random).map(one).collect()
+                };
+                outs.extend((0..random).map(|j| ahead.take(t * random + j, &ants, area)));
+                let walks = update(pheromone, cache, deposit, ants.config.rho, outs);
+                record.iteration(iteration, walks, ants.moves);
+                ran += 1;
+                if limit.is_some_and(|l| t0.elapsed().as_secs_f64() >= l) {
+                    time_up = true;
+                    break;
+                }
+            }
+            ahead.stop();
+            (ran, time_up)
+        })
+    }
+
+    /// One iteration on its own: walk every ant, adjust the valid ones, update the
+    /// pheromone. ([`Colony::run`] runs iterations the same way, with the random ants
+    /// worked out ahead.)
     pub fn iterate(&mut self, area: &NeighbouringArea, iteration: usize) -> Vec<Walk> {
         let n = self.config.ants.max(1);
-        let random = self.config.random_count();
-        let this = &*self;
-        let results: Vec<(Walk, Option<AdjustEntry>)> = (0..n)
+        let ants = self.ants();
+        let tau = &self.pheromone;
+        let known = &self.adjusted_cache;
+        let outs: Vec<AntOutcome> = (0..n)
             .into_par_iter()
-            .map(|k| {
-                let mut rng = ant_rng(this.config.seed, iteration, k);
-                // The last K ants are the random ones.
-                let is_random = k >= n - random;
-                let mut w = this.walk(k, area.cells[k], is_random, &mut rng);
-                let mut fresh = None;
-                if let WalkEnd::Smell(_) = w.end {
-                    let key = walk_key(&w.cells);
-                    let result = match this.adjusted_cache.get(&key) {
-                        Some(r) => r.clone(),
-                        None => {
-                            let raw = this.raw_polyline(&w);
-                            let r = adjust::adjust(&this.problem.los, &raw, this.problem.grid.cell)
-                                .map(|pts| {
-                                    let len = polyline_length(&pts);
-                                    (pts, len)
-                                });
-                            fresh = Some((key, r.clone()));
-                            r
-                        }
-                    };
-                    match result {
-                        Some(r) => w.adjusted = Some(r),
-                        None => w.end = WalkEnd::Unsafe,
-                    }
-                }
-                (w, fresh)
-            })
+            .map(|k| ants.ant(Some(tau), Some(known), area, iteration, k))
             .collect();
-        let mut walks = Vec::with_capacity(n);
-        for (w, fresh) in results {
-            if let Some((key, r)) = fresh {
-                self.adjusted_cache.insert(key, r);
-            }
-            walks.push(w);
-        }
-        // Eq. (3): τ ← ρτ + Δτ, Δτ from eqs. (4)-(5) over the valid ants only.
-        self.pheromone.evaporate(self.config.rho);
-        for w in &walks {
-            if let Some((_, len)) = &w.adjusted {
-                let amount = self.deposit / (*len as f64).max(1e-6);
-                for (c, s) in w.cells.iter().zip(&w.slots) {
-                    self.pheromone.deposit(*c, *s as usize, amount);
-                }
-            }
-        }
-        walks
+        let rho = self.config.rho;
+        update(
+            &mut self.pheromone,
+            &mut self.adjusted_cache,
+            self.deposit,
+            rho,
+            outs,
+        )
     }
 
     /// path0 + path1 + path2 as one polyline: start, the walk's cell centres, goal.
     pub fn raw_polyline(&self, w: &Walk) -> Vec<Vec2> {
+        self.ants().raw_polyline(w)
+    }
+
+    /// Step 4 repeated: one ant walks from `from` until it smells the food or dies.
+    pub fn walk(&self, ant: usize, from: CellId, random: bool, rng: &mut ChaCha8Rng) -> Walk {
+        self.ants()
+            .walk(Some(&self.pheromone), ant, from, random, rng)
+    }
+
+    /// A pheromone ant's choice among candidates with weights (eq. 1).
+    #[cfg(test)]
+    fn choose(&self, cand: &[(u8, CellId, f64)], rng: &mut ChaCha8Rng) -> usize {
+        self.ants().choose(cand, rng)
+    }
+}
+
+/// Adjusted results by walk key.
+type AdjustCache = HashMap<u64, Option<(Vec<Vec2>, f32)>>;
+
+/// One ant's walk, with its adjusted result if it was computed afresh (to be cached).
+struct AntOutcome {
+    walk: Walk,
+    fresh: Option<AdjustEntry>,
+}
+
+/// Eq. (3): τ ← ρτ + Δτ, Δτ from eqs. (4)-(5) over the valid ants only; fresh adjusted
+/// results go into the cache.
+fn update(
+    pheromone: &mut Pheromone,
+    cache: &mut AdjustCache,
+    deposit: f64,
+    rho: f32,
+    outs: Vec<AntOutcome>,
+) -> Vec<Walk> {
+    let mut walks = Vec::with_capacity(outs.len());
+    for o in outs {
+        if let Some((key, r)) = o.fresh {
+            cache.insert(key, r);
+        }
+        walks.push(o.walk);
+    }
+    pheromone.evaporate(rho);
+    for w in &walks {
+        if let Some((_, len)) = &w.adjusted {
+            let amount = deposit / (*len as f64).max(1e-6);
+            for (c, s) in w.cells.iter().zip(&w.slots) {
+                pheromone.deposit(*c, *s as usize, amount);
+            }
+        }
+    }
+    walks
+}
+
+/// The random ants of one phase as a queue of tasks (iteration-major), each taken by
+/// whichever thread claims it first and computed exactly once.
+struct RandomAnts {
+    first_iteration: usize,
+    /// Index of the first random ant (the last K ants of N are the random ones).
+    first_ant: usize,
+    per_iteration: usize,
+    claimed: Vec<AtomicBool>,
+    ready: Vec<AtomicBool>,
+    results: Vec<Mutex<Option<AntOutcome>>>,
+    /// The next task a worker ahead of the colony looks at.
+    cursor: AtomicUsize,
+    stopped: AtomicBool,
+}
+
+impl RandomAnts {
+    fn new(
+        first_iteration: usize,
+        iterations: usize,
+        first_ant: usize,
+        per_iteration: usize,
+    ) -> Self {
+        let tasks = iterations * per_iteration;
+        RandomAnts {
+            first_iteration,
+            first_ant,
+            per_iteration,
+            claimed: (0..tasks).map(|_| AtomicBool::new(false)).collect(),
+            ready: (0..tasks).map(|_| AtomicBool::new(false)).collect(),
+            results: (0..tasks).map(|_| Mutex::new(None)).collect(),
+            cursor: AtomicUsize::new(0),
+            stopped: AtomicBool::new(false),
+        }
+    }
+
+    /// Compute task `i` if nobody has claimed it yet.
+    fn try_run(&self, i: usize, ants: &Ants, area: &NeighbouringArea) -> bool {
+        if self.claimed[i].swap(true, Ordering::AcqRel) {
+            return false;
+        }
+        let iteration = self.first_iteration + i / self.per_iteration;
+        let k = self.first_ant + i % self.per_iteration;
+        let out = ants.ant(None, None, area, iteration, k);
+        *self.results[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(out);
+        self.ready[i].store(true, Ordering::Release);
+        true
+    }
+
+    /// A worker ahead of the colony: claim tasks in order until all are taken, the colony
+    /// has stopped, or the time limit is up.
+    fn work_ahead(&self, ants: &Ants, area: &NeighbouringArea, t0: Instant, limit: Option<f64>) {
+        while !self.stopped.load(Ordering::Acquire)
+            && limit.is_none_or(|l| t0.elapsed().as_secs_f64() < l)
+        {
+            let i = self.cursor.fetch_add(1, Ordering::AcqRel);
+            if i >= self.claimed.len() {
+                break;
+            }
+            self.try_run(i, ants, area);
+        }
+    }
+
+    /// The result of task `i`: computed here if nobody has started it, else waited for
+    /// (working on later tasks meanwhile).
+    fn take(&self, i: usize, ants: &Ants, area: &NeighbouringArea) -> AntOutcome {
+        self.try_run(i, ants, area);
+        while !self.ready[i].load(Ordering::Acquire) {
+            let j = self.cursor.fetch_add(1, Ordering::AcqRel);
+            if j >= self.claimed.len() || !self.try_run(j, ants, area) {
+                std::thread::yield_now();
+            }
+        }
+        self.results[i]
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .take()
+            .expect("a ready task holds its result")
+    }
+
+    fn stop(&self) {
+        self.stopped.store(true, Ordering::Release);
+    }
+}
+
+/// What walking ants read: the problem, the settings and the current moves. Pheromone is
+/// passed to each walk, for random ants not at all.
+struct Ants<'c, 'p, 'a> {
+    problem: &'p Problem<'a>,
+    config: &'c HacoConfig,
+    moves: Moves,
+    max_steps: usize,
+    smell_verdict: &'c [AtomicU8],
+}
+
+impl Ants<'_, '_, '_> {
+    /// Ant `k` of `iteration`: its walk, and for a valid walk the adjusted path (§3.5),
+    /// looked up in `known` or computed. Random ants are the last K of N and get no
+    /// pheromone: they never read it.
+    fn ant(
+        &self,
+        pheromone: Option<&Pheromone>,
+        known: Option<&AdjustCache>,
+        area: &NeighbouringArea,
+        iteration: usize,
+        k: usize,
+    ) -> AntOutcome {
+        let n = self.config.ants.max(1);
+        let is_random = k >= n - self.config.random_count().min(n);
+        let mut rng = ant_rng(self.config.seed, iteration, k);
+        let mut w = self.walk(pheromone, k, area.cells[k], is_random, &mut rng);
+        let mut fresh = None;
+        if let WalkEnd::Smell(_) = w.end {
+            let key = walk_key(&w.cells);
+            let result = match known.and_then(|c| c.get(&key)) {
+                Some(r) => r.clone(),
+                None => {
+                    let raw = self.raw_polyline(&w);
+                    let r = adjust::adjust(&self.problem.los, &raw, self.problem.grid.cell).map(
+                        |pts| {
+                            let len = polyline_length(&pts);
+                            (pts, len)
+                        },
+                    );
+                    fresh = Some((key, r.clone()));
+                    r
+                }
+            };
+            match result {
+                Some(r) => w.adjusted = Some(r),
+                None => w.end = WalkEnd::Unsafe,
+            }
+        }
+        AntOutcome { walk: w, fresh }
+    }
+
+    fn raw_polyline(&self, w: &Walk) -> Vec<Vec2> {
         let p = self.problem;
         let mut pts = Vec::with_capacity(w.cells.len() + 2);
         pts.push(p.start);
@@ -441,16 +682,23 @@ impl<'p, 'a> Colony<'p, 'a> {
         pts
     }
 
-    /// Step 4 repeated: one ant walks from `from` until it smells the food or dies.
-    pub fn walk(&self, ant: usize, from: CellId, random: bool, rng: &mut ChaCha8Rng) -> Walk {
+    fn walk(
+        &self,
+        pheromone: Option<&Pheromone>,
+        ant: usize,
+        from: CellId,
+        random: bool,
+        rng: &mut ChaCha8Rng,
+    ) -> Walk {
         SCRATCH.with(|scratch| {
             let mut scratch = scratch.borrow_mut();
-            self.walk_with(ant, from, random, rng, &mut scratch)
+            self.walk_with(pheromone, ant, from, random, rng, &mut scratch)
         })
     }
 
     fn walk_with(
         &self,
+        pheromone: Option<&Pheromone>,
         ant: usize,
         from: CellId,
         random: bool,
@@ -493,7 +741,7 @@ impl<'p, 'a> Colony<'p, 'a> {
                     let w = if random && !all8 {
                         1.0
                     } else {
-                        self.weight(here, slot as usize, dir as usize, next, random)
+                        self.weight(pheromone, here, slot as usize, dir as usize, next, random)
                     };
                     cand[nc] = (slot, next, w);
                     cand_dir[nc] = dir;
@@ -532,16 +780,16 @@ impl<'p, 'a> Colony<'p, 'a> {
     /// The numerator of eq. (1): τ^α · η^β (η^β alone when `heuristic_only`).
     fn weight(
         &self,
+        pheromone: Option<&Pheromone>,
         here: CellId,
         slot: usize,
         dir: usize,
         next: CellId,
         heuristic_only: bool,
     ) -> f64 {
-        let tau = if heuristic_only {
-            1.0
-        } else {
-            pow(self.pheromone.get(here, slot), self.config.alpha)
+        let tau = match pheromone {
+            Some(p) if !heuristic_only => pow(p.get(here, slot), self.config.alpha),
+            _ => 1.0,
         };
         let use_field =
             self.moves == Moves::All8 || self.config.heuristic == Heuristic::DistanceField;
@@ -760,6 +1008,66 @@ mod tests {
         };
         assert_eq!(run(7), run(7));
         assert_ne!(run(7).1, run(8).1);
+    }
+
+    #[test]
+    fn random_ants_worked_out_ahead_change_nothing() {
+        // `run` computes random ants ahead on other threads; the result must be that of
+        // plain iterations one after the other, whatever the number of threads.
+        let w = wall_world();
+        let g = Grid::from_world(&w);
+        let p = Problem::new(&w, &g, w.spec.start, w.spec.goal).unwrap();
+        let config = HacoConfig {
+            iterations: 12,
+            ..HacoConfig::paper()
+        };
+        let summary = |o: &ColonyOutcome| {
+            (
+                o.best.clone().unwrap(),
+                o.stats
+                    .iter()
+                    .map(|s| (s.iteration_best, s.valid_ants))
+                    .collect::<Vec<_>>(),
+                o.last_walks
+                    .iter()
+                    .map(|w| (w.cells.clone(), w.end))
+                    .collect::<Vec<_>>(),
+            )
+        };
+        let in_pool = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| summary(&Colony::new(&p, config.clone()).run()))
+        };
+        let one = in_pool(1);
+        assert_eq!(one, in_pool(3));
+        // The same iterations, one at a time.
+        let mut c = Colony::new(&p, config.clone());
+        let area = NeighbouringArea::build(&p, config.area, config.opening_deg, config.ants);
+        let mut record = Record::default();
+        for it in 1..=config.iterations {
+            let walks = c.iterate(&area, it);
+            record.iteration(it, walks, Moves::Forward3);
+        }
+        assert_eq!(one.0, record.best.clone().unwrap());
+        assert_eq!(
+            one.1,
+            record
+                .stats
+                .iter()
+                .map(|s| (s.iteration_best, s.valid_ants))
+                .collect::<Vec<_>>()
+        );
+        let last: Vec<_> = record
+            .last_walks
+            .iter()
+            .map(|w| (w.cells.clone(), w.end))
+            .collect();
+        assert_eq!(one.2, last);
+        // Half the ants are random ones, and some of them found a way.
+        assert!(one.2.len() == 10 && record.last_walks.iter().filter(|w| w.random).count() == 5);
     }
 
     #[test]
