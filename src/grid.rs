@@ -234,19 +234,19 @@ impl Grid {
     /// line-of-sight certificate.
     #[inline]
     pub fn locate(&self, p: Vec2) -> Option<(CellId, Vec2)> {
-        let q = p - self.origin;
-        let fi = (q.x / self.cell).floor();
-        let fj = (q.y / self.cell).floor();
-        if !(fi >= 0.0 && fj >= 0.0) {
+        let q = (p - self.origin) / self.cell;
+        if !(q.x >= 0.0 && q.y >= 0.0) {
             return None;
         }
-        let (i, j) = (fi as usize, fj as usize);
+        // Truncation is floor here (q >= 0) and, unlike `floor`, needs no library call on
+        // x86-64 without SSE 4.1.
+        let (i, j) = (q.x as usize, q.y as usize);
         if i >= self.cols || j >= self.rows {
             return self.cell_of(p).map(|id| (id, self.center(id)));
         }
         Some((
             j * self.cols + i,
-            self.origin + Vec2::new((fi + 0.5) * self.cell, (fj + 0.5) * self.cell),
+            self.origin + Vec2::new((i as f32 + 0.5) * self.cell, (j as f32 + 0.5) * self.cell),
         ))
     }
 

@@ -76,11 +76,12 @@ impl<'a> LineOfSight<'a> {
     }
 
     /// Whether every segment from `s` to a point of segment `ab` is clear, given that `s`
-    /// sees `a`. Exact: those segments fill the triangle s-a-b; their swept discs lie in
-    /// the filled triangle plus the discs swept along its three sides. So the fan is clear
-    /// when s-b and a-b are clear and no collider meets the filled triangle.
-    pub fn fan_clear(&self, s: Vec2, a: Vec2, b: Vec2) -> bool {
-        if !self.clear(s, b) || !self.clear(a, b) {
+    /// sees `a` (and, with `ab_known_clear`, that `ab` itself is clear). Exact: those
+    /// segments fill the triangle s-a-b; their swept discs lie in the filled triangle plus
+    /// the discs swept along its three sides. So the fan is clear when s-b and a-b are
+    /// clear and no collider meets the filled triangle.
+    pub fn fan_clear(&self, s: Vec2, a: Vec2, b: Vec2, ab_known_clear: bool) -> bool {
+        if !self.clear(s, b) || !(ab_known_clear || self.clear(a, b)) {
             return false;
         }
         let area2 = (a - s).perp_dot(b - s).abs();
@@ -246,11 +247,13 @@ mod tests {
             Vec2::new(80.0, 57.5),
         );
         assert!(los.clear(s0, a) && los.clear(s0, b) && los.clear(a, b));
-        assert!(!los.fan_clear(s0, a, b));
+        assert!(!los.fan_clear(s0, a, b, false));
+        assert!(!los.fan_clear(s0, a, b, true));
         assert!(los.fan_clear(
             Vec2::new(10.0, 5.0),
             Vec2::new(30.0, 4.0),
-            Vec2::new(30.0, 12.0)
+            Vec2::new(30.0, 12.0),
+            false
         ));
         // A segment through the circle reports the hit on it.
         let hit = los

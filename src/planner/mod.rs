@@ -395,7 +395,7 @@ pub fn plan_with_memory(
         // A user must never get "no path" where one exists: the grid A* with exact edges.
         if let Some(pts) = baselines::exact_grid_path(&problem) {
             // Every edge of it is exactly clear, so it is a valid path even unadjusted.
-            best = haco::adjust::adjust(&problem.los, &pts, grid.cell).or(Some(pts));
+            best = haco::adjust::adjust(&problem.los, &pts, grid.cell, true).or(Some(pts));
             if best.is_some() {
                 report.fallback = Some("astar".into());
                 report.notes.push(

@@ -18,7 +18,16 @@ use crate::math::Vec2;
 use crate::planner::los::LineOfSight;
 
 /// Shorten the polyline `pts` (first = S, last = G) by line-of-sight steps.
-pub fn adjust(los: &LineOfSight, pts: &[Vec2], min_progress: f32) -> Option<Vec<Vec2>> {
+///
+/// `interior_steps_clear`: the caller knows that every step between two interior points
+/// (`pts[i]` to `pts[i + 1]` for `1 <= i < n - 2`) is clear for the disc, as a walk of exact
+/// grid steps is; the fan test over a straight run of them then skips testing the run.
+pub fn adjust(
+    los: &LineOfSight,
+    pts: &[Vec2],
+    min_progress: f32,
+    interior_steps_clear: bool,
+) -> Option<Vec<Vec2>> {
     let n = pts.len();
     if n < 2 {
         return Some(pts.to_vec());
@@ -49,7 +58,8 @@ pub fn adjust(los: &LineOfSight, pts: &[Vec2], min_progress: f32) -> Option<Vec<
             // Skip along a straight run of the walk when the whole fan from s over it is
             // clear: the result is the same Q as testing every point of the run.
             let m = run_end[k];
-            if m > k + 1 && los.fan_clear(s, pts[k], pts[m]) {
+            let run_known_clear = interior_steps_clear && k >= 1 && m + 2 <= n;
+            if m > k + 1 && los.fan_clear(s, pts[k], pts[m], run_known_clear) {
                 k = m;
                 continue;
             }
@@ -157,7 +167,7 @@ mod tests {
         pts.push(Vec2::new(80.0, 30.0));
         pts.push(Vec2::new(90.0, 10.0));
         let raw = polyline_length(&pts);
-        let out = adjust(&los, &pts, 0.5).expect("valid");
+        let out = adjust(&los, &pts, 0.5, false).expect("valid");
         let len = polyline_length(&out);
         assert!(len < raw * 0.8, "{len} vs {raw}");
         // Every segment clears the box exactly.
@@ -212,6 +222,6 @@ mod tests {
             Vec2::new(55.0, 30.0),
             Vec2::new(90.0, 30.0),
         ];
-        assert_eq!(adjust(&los, &pts, 0.5), None);
+        assert_eq!(adjust(&los, &pts, 0.5, false), None);
     }
 }

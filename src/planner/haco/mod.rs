@@ -654,7 +654,8 @@ impl Ants<'_, '_, '_> {
                 Some(r) => r.clone(),
                 None => {
                     let raw = self.raw_polyline(&w);
-                    let r = adjust::adjust(&self.problem.los, &raw, self.problem.grid.cell).map(
+                    let r = // Every walk step is an exact grid step (`Problem::safe_step`).
+                    adjust::adjust(&self.problem.los, &raw, self.problem.grid.cell, true).map(
                         |pts| {
                             let len = polyline_length(&pts);
                             (pts, len)
