@@ -47,8 +47,13 @@ impl Grid {
     /// the colliders near it, then measures each cell centre against those alone; blocks
     /// run in parallel.
     pub fn from_world(world: &World) -> Grid {
+        Self::with_cell(world, world.spec.cell)
+    }
+
+    /// [`Grid::from_world`] at another cell size: the planner's finer grid when the world's
+    /// own finds no route.
+    pub fn with_cell(world: &World, cell: f32) -> Grid {
         let spec = &world.spec;
-        let cell = spec.cell;
         let cols = (spec.width / cell).ceil().max(1.0) as usize;
         let rows = (spec.height / cell).ceil().max(1.0) as usize;
         let inflation = world.inflation();
@@ -254,6 +259,50 @@ impl Grid {
     pub fn center(&self, id: CellId) -> Vec2 {
         let (i, j) = self.coords(id);
         self.origin + Vec2::new((i as f32 + 0.5) * self.cell, (j as f32 + 0.5) * self.cell)
+    }
+
+    /// Whether some point of the cell may be clear for the disc: the outer approximation of
+    /// the free space. Distance is 1-Lipschitz, so no point of a cell is farther from the
+    /// obstacles than its centre's clearance plus half the cell's diagonal; a cell failing
+    /// this holds no clear point at all. Every continuous path of the disc crosses a chain
+    /// of such cells, each sharing a side or a corner with the next.
+    #[inline]
+    pub fn may_be_free(&self, id: CellId) -> bool {
+        let half_diagonal = self.cell * std::f32::consts::FRAC_1_SQRT_2;
+        // A hair of slack, so rounding in the distances can only widen the set.
+        self.clearance[id] + half_diagonal * (1.0 + 1e-4) + 1e-5 > self.inflation
+    }
+
+    /// Whether `a` and `b` may be joined by a path of the disc: a flood fill over the cells
+    /// that [may be free](Grid::may_be_free), 8-connected. `false` is a proof that no
+    /// continuous path exists, at any resolution; `true` proves nothing. (A flat bit-vector
+    /// fill: the generic searches of `pathfinding` keep a hash map of visited nodes, too
+    /// slow and too large on a 2000 x 2000 grid.)
+    pub fn may_connect(&self, a: Vec2, b: Vec2) -> bool {
+        let (Some(a), Some(b)) = (self.cell_of(a), self.cell_of(b)) else {
+            return false;
+        };
+        if !self.may_be_free(a) || !self.may_be_free(b) {
+            return false;
+        }
+        let mut seen = vec![false; self.len()];
+        let mut stack = vec![a];
+        seen[a] = true;
+        while let Some(c) = stack.pop() {
+            if c == b {
+                return true;
+            }
+            for &(di, dj) in &crate::planner::moves::DIRS8 {
+                if let Some(n) = self.offset(c, di, dj)
+                    && !seen[n]
+                    && self.may_be_free(n)
+                {
+                    seen[n] = true;
+                    stack.push(n);
+                }
+            }
+        }
+        false
     }
 
     #[inline]

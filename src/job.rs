@@ -247,6 +247,7 @@ pub fn given_plan(world: &World, grid: &Grid, pts: Vec<Vec2>, seed: u64) -> Plan
         fallback: None,
         notes: vec!["path read from a file, not planned".into()],
         reason: None,
+        no_path_proven: false,
         ants: 0,
         random_ants: 0,
         iterations: Vec::new(),

@@ -94,6 +94,8 @@ fn sealed_goal_exits_3_quickly() {
     assert_eq!(v["found"], false);
     assert!(v["length"].is_null());
     assert!(v["reason"].as_str().unwrap().contains("cannot be reached"));
+    // Not merely "not found on this grid": proven for every resolution.
+    assert_eq!(v["no_path_proven"], true);
     // Reported before any colony iteration ran.
     assert_eq!(v["iterations"].as_array().unwrap().len(), 0);
 }

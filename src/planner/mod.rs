@@ -181,12 +181,16 @@ pub struct PlanReport {
     /// Moves asked for, and used in the end.
     pub moves: Moves,
     pub moves_used: Moves,
-    /// `null`, `"all8"` (forward ants found nothing) or `"astar"` (no ant found a path,
-    /// the exact-edge grid A* did).
+    /// `null`, `"all8"` (forward ants found nothing), `"astar"` (no ant found a path,
+    /// the exact-edge grid A* did) or `"finer-grid"` (nothing on the world's grid; the
+    /// plan on a finer one found a path).
     pub fallback: Option<String>,
     pub notes: Vec<String>,
     /// Why no path was found.
     pub reason: Option<String>,
+    /// With no path: whether it is proven that none exists at any resolution (see
+    /// [`Grid::may_connect`]); `false` means undecided below the finest cell tried.
+    pub no_path_proven: bool,
     pub ants: usize,
     pub random_ants: usize,
     pub iterations: Vec<haco::IterationStats>,
@@ -283,9 +287,96 @@ pub fn plan(
     plan_with_memory(world, grid, start, goal, config, grid_ms, &mut None)
 }
 
+/// Finer grids a colony plan tries when the world's own grid finds no route, each halving
+/// the cell ...
+const MAX_REFINEMENTS: usize = 2;
+/// ... and none with more cells than this (memory and time stay bounded on large maps).
+const MAX_REFINED_CELLS: usize = 4_000_000;
+
 /// [`plan`], starting from the pheromone in `memory` when it fits this grid (warm) and
 /// leaving this plan's pheromone there. Pass `&mut None` for a cold start.
+///
+/// Beyond the paper (issue #2: never "no path" where a path exists): a grid can miss a gap
+/// the disc fits through, or join start and goal only through gaps it does not. When a
+/// colony plan finds nothing, the outer approximation of the free space
+/// ([`Grid::may_connect`]) either proves that no path exists at all, or the plan is
+/// repeated on finer grids (`fallback: "finer-grid"`). A "no path" is then either proven
+/// (`no_path_proven: true`) or said to be undecided down to the finest cell tried.
 pub fn plan_with_memory(
+    world: &World,
+    grid: &Grid,
+    start: Vec2,
+    goal: Vec2,
+    config: &HacoConfig,
+    grid_ms: f64,
+    memory: &mut Option<ColonyMemory>,
+) -> PlanResult {
+    let mut result = plan_on_grid(world, grid, start, goal, config, grid_ms, memory);
+    if result.report.found {
+        return result;
+    }
+    let t0 = Instant::now();
+    let mut finer: Option<Grid> = None;
+    let mut tried = Vec::new();
+    loop {
+        let g = finer.as_ref().unwrap_or(grid);
+        if !g.may_connect(start, goal) {
+            result.report.no_path_proven = true;
+            result.report.reason = Some(format!(
+                "the goal cannot be reached from the start: no path exists for the disc \
+                 (radius + safety = {}); proof: on the grid of cell {}, the cells that may \
+                 hold a clear point do not join them",
+                grid.inflation, g.cell
+            ));
+            break;
+        }
+        let cell = g.cell / 2.0;
+        let cells =
+            (world.spec.width / cell).ceil() as usize * (world.spec.height / cell).ceil() as usize;
+        if !config.algo.is_colony() || tried.len() == MAX_REFINEMENTS || cells > MAX_REFINED_CELLS {
+            let why = result.report.reason.take().unwrap_or_default();
+            result.report.reason = Some(if tried.is_empty() {
+                format!("{why} (undecided: a path through gaps narrower than the cell may exist)")
+            } else {
+                format!(
+                    "{why} (undecided: finer grids of cell {} found no route either)",
+                    tried
+                        .iter()
+                        .map(|c: &f32| c.to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            });
+            break;
+        }
+        let refined = Grid::with_cell(world, cell);
+        tried.push(cell);
+        let r = plan_on_grid(world, &refined, start, goal, config, 0.0, &mut None);
+        if r.report.found {
+            // The pictures' colony layers stay those of the caller's grid.
+            let mut report = r.report;
+            report.fallback = Some("finer-grid".into());
+            report.notes.insert(
+                0,
+                format!(
+                    "no route on the grid of cell {}; planned on a finer grid of cell {cell}",
+                    grid.cell
+                ),
+            );
+            report.grid_ms = result.report.grid_ms;
+            report.search_ms = result.report.search_ms;
+            result.report = report;
+            break;
+        }
+        finer = Some(refined);
+    }
+    result.report.search_ms += t0.elapsed().as_secs_f64() * 1e3;
+    result.report.plan_ms = result.report.grid_ms + result.report.search_ms;
+    result
+}
+
+/// One plan on one grid.
+fn plan_on_grid(
     world: &World,
     grid: &Grid,
     start: Vec2,
@@ -312,6 +403,7 @@ pub fn plan_with_memory(
         fallback: None,
         notes: Vec::new(),
         reason: None,
+        no_path_proven: false,
         ants: config.ants,
         random_ants: config.random_count(),
         iterations: Vec::new(),
@@ -427,5 +519,93 @@ pub fn plan_with_memory(
         report,
         colony: Some(out),
         smell: Some(problem.smell.cells().to_vec()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::{Obstacle, RobotSpec, Shape, WorldSpec};
+
+    /// A wall across the world at x = 50 with one gap from y = `lo` to `hi`; disc radius +
+    /// safety = 2.5, cell 2.
+    fn gap_world(lo: f32, hi: f32) -> World {
+        let wall = |y0: f32, y1: f32| Obstacle {
+            name: None,
+            shape: Shape::Rectangle {
+                center: Vec2::new(50.0, (y0 + y1) / 2.0),
+                size: Vec2::new(4.0, y1 - y0),
+                angle_deg: 0.0,
+            },
+        };
+        World::new(WorldSpec {
+            name: "gap".into(),
+            description: None,
+            width: 100.0,
+            height: 80.0,
+            cell: 2.0,
+            start: Vec2::new(10.0, 40.0),
+            goal: Vec2::new(90.0, 40.0),
+            robot: RobotSpec {
+                radius: 2.0,
+                safety: 0.5,
+                ..Default::default()
+            },
+            obstacles: vec![wall(-1.0, lo), wall(hi, 81.0)],
+        })
+        .unwrap()
+    }
+
+    fn plan_gap(lo: f32, hi: f32) -> (PlanReport, PlanReport) {
+        let w = gap_world(lo, hi);
+        let g = Grid::from_world(&w);
+        let config = HacoConfig::default();
+        let (s, e) = (w.spec.start, w.spec.goal);
+        let alone = plan_on_grid(&w, &g, s, e, &config, 0.0, &mut None).report;
+        let full = plan(&w, &g, s, e, &config, 0.0).report;
+        (alone, full)
+    }
+
+    #[test]
+    fn a_gap_the_grid_misses_is_found_on_a_finer_grid() {
+        // The gap is 6 wide: disc centres fit in y (43.7, 44.7), where no centre of a
+        // 2-cell lies (43, 45), but one of a 1-cell does (44.5).
+        let (alone, full) = plan_gap(41.2, 47.2);
+        assert!(!alone.found);
+        assert!(full.found, "{:?}", full.reason);
+        assert_eq!(full.fallback.as_deref(), Some("finer-grid"));
+        assert_eq!(full.grid.cell, 1.0);
+        let w = gap_world(41.2, 47.2);
+        let pts = &full.path.points;
+        assert_eq!((pts[0], *pts.last().unwrap()), (w.spec.start, w.spec.goal));
+        assert!(w.path_hit(pts, 2.5).is_none());
+        // Through the gap: the path crosses x = 50 between its sides.
+        let cross = pts
+            .windows(2)
+            .find(|s| (s[0].x - 50.0) * (s[1].x - 50.0) <= 0.0)
+            .unwrap();
+        let t = (50.0 - cross[0].x) / (cross[1].x - cross[0].x);
+        let y = cross[0].y + t * (cross[1].y - cross[0].y);
+        assert!(y > 43.7 && y < 44.7, "{y}");
+    }
+
+    #[test]
+    fn no_path_is_proven_where_the_disc_cannot_pass_and_undecided_where_it_only_just_cannot() {
+        // A gap of 3 for a disc of 5: the 1-cell grid's outer approximation proves it.
+        let (_, r) = plan_gap(38.5, 41.5);
+        assert!(!r.found);
+        assert!(r.no_path_proven, "{:?}", r.reason);
+        assert!(r.reason.as_deref().unwrap().contains("cannot be reached"));
+        // A gap of 4.98: no finite grid proves that, so the answer says it is undecided.
+        let (_, r) = plan_gap(37.51, 42.49);
+        assert!(!r.found && !r.no_path_proven);
+        assert!(
+            r.reason.as_deref().unwrap().contains("undecided"),
+            "{:?}",
+            r.reason
+        );
+        // Neither claim is made where a path exists: the 6-gap above.
+        let (_, r) = plan_gap(41.2, 47.2);
+        assert!(r.found && !r.no_path_proven);
     }
 }
