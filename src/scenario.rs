@@ -494,9 +494,14 @@ impl ScenarioHook<'_> {
         tries: usize,
     ) -> HookAction {
         let (r, _grid) = self.plan(world, position);
+        let shown = if tries == 0 {
+            trigger.clone()
+        } else {
+            format!("retry {tries}: {trigger}")
+        };
         self.replans.push(ReplanRecord {
             t,
-            trigger: trigger.clone(),
+            trigger: shown,
             warm: self.replan == Replan::Warm,
             found: r.report.found,
             length: r.report.length,
@@ -507,7 +512,7 @@ impl ScenarioHook<'_> {
         if r.report.found {
             HookAction::NewPath(r.report.path.points)
         } else if tries < 10 {
-            self.retry_at = Some((t + 0.5, tries + 1, format!("retry: {trigger}")));
+            self.retry_at = Some((t + 0.5, tries + 1, trigger));
             HookAction::Continue
         } else {
             HookAction::Stop
