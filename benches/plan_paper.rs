@@ -38,6 +38,15 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // The same with a fresh problem each time: nothing cached from earlier runs (its
+    // exact-step verdicts start empty), as in a single `antnav plan`.
+    g.bench_function("problem_and_colony_paper_preset", |b| {
+        b.iter(|| {
+            let p = Problem::new(&world, &grid, world.spec.start, world.spec.goal).unwrap();
+            let mut colony = Colony::new(&p, HacoConfig::paper());
+            black_box(colony.run().best.map(|b| b.1))
+        })
+    });
     g.finish();
 }
 

@@ -2,6 +2,8 @@
 //! the line-of-sight counters.
 //!
 //! `cargo run --release --example colony_profile -- worlds/paper.toml [paper|defaults] [runs]`
+//! (`COLD=1`: a fresh `Problem` per run, so its exact-step cache starts empty; the time then
+//! includes setting the problem up.)
 
 use antnav::planner::{Colony, HacoConfig, Problem};
 use antnav::{Grid, World};
@@ -22,15 +24,32 @@ fn main() {
     let problem = Problem::new(&world, &grid, world.spec.start, world.spec.goal).expect("problem");
     let t = std::time::Instant::now();
     let mut total = 0.0;
+    let cold = std::env::var_os("COLD").is_some();
+    let (mut queries, mut casts) = (0, 0);
     for _ in 0..runs {
-        let mut colony = Colony::new(&problem, config.clone());
+        // COLD=1: a fresh problem per run, so its exact-step cache starts empty.
+        let fresh;
+        let problem = if cold {
+            fresh = Problem::new(&world, &grid, world.spec.start, world.spec.goal).expect("problem");
+            &fresh
+        } else {
+            &problem
+        };
+        let mut colony = Colony::new(problem, config.clone());
         total += colony.run().best.map(|b| b.1).unwrap_or(0.0);
+        if cold {
+            queries += problem.los.queries();
+            casts += problem.los.casts();
+        }
+    }
+    if !cold {
+        (queries, casts) = (problem.los.queries(), problem.los.casts());
     }
     let ms = t.elapsed().as_secs_f64() * 1e3 / runs as f64;
     println!(
         "{runs} runs, {ms:.2} ms each, mean length {:.2}; per run: {} LOS queries, {} parry queries",
         total / runs as f32,
-        problem.los.queries() / runs as u64,
-        problem.los.casts() / runs as u64
+        queries / runs as u64,
+        casts / runs as u64
     );
 }
