@@ -30,7 +30,8 @@ fn main() {
         // COLD=1: a fresh problem per run, so its exact-step cache starts empty.
         let fresh;
         let problem = if cold {
-            fresh = Problem::new(&world, &grid, world.spec.start, world.spec.goal).expect("problem");
+            fresh =
+                Problem::new(&world, &grid, world.spec.start, world.spec.goal).expect("problem");
             &fresh
         } else {
             &problem

@@ -102,8 +102,76 @@ proptest! {
             prop_assert_eq!(sweep_touches(&world, pts, 2.0), None);
             prop_assert!(r.min_clearance.unwrap() >= 2.0 - 1e-3);
         } else {
-            // "No path" only when the grid really has none.
-            prop_assert!(r.reason.unwrap().contains("cannot be reached"));
+            // "No path" only when the grid really has none, and either proven or said to be
+            // undecided.
+            let why = r.reason.unwrap();
+            prop_assert!(why.contains("cannot be reached"), "{}", why);
+            prop_assert!(r.no_path_proven || why.contains("undecided"), "{}", why);
+            if r.no_path_proven {
+                // A proof must survive the continuous planner: the visibility graph over the
+                // grown obstacles finds nothing either (it refuses only on size).
+                let los = planner::LineOfSight::new(&world, &grid);
+                let vg = planner::baselines::visibility_graph_path(&los, world.spec.start, world.spec.goal);
+                prop_assert!(!matches!(vg, Ok(Some(_))), "proof contradicted: {:?}", vg);
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 48,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261214),
+        ..ProptestConfig::default()
+    })]
+
+    /// A wall across the world with one gap: a path exists exactly when the gap is wider
+    /// than the disc (radius + safety = 2, so 4). Wide enough for the finest grid tried
+    /// (cell 1.5 / 4): found. Narrower by more than that grid's cell diagonal: proven to
+    /// have no path. In between the answer may be undecided, but never wrong.
+    #[test]
+    fn no_path_claims_hold_against_a_known_gap(
+        gap in 1.0f32..7.0,
+        gy in 20.0f32..60.0,
+        wx in 40.0f32..80.0,
+        thick in 1.0f32..6.0,
+        sy in 10.0f32..70.0,
+        seed in 0u64..1000,
+    ) {
+        let wall = |y0: f32, y1: f32| Obstacle {
+            name: None,
+            shape: Shape::Rectangle {
+                center: Vec2::new(wx, (y0 + y1) / 2.0),
+                size: Vec2::new(thick, y1 - y0),
+                angle_deg: 0.0,
+            },
+        };
+        let spec = WorldSpec {
+            name: "gap".into(),
+            description: None,
+            width: 120.0,
+            height: 80.0,
+            cell: 1.5,
+            start: Vec2::new(6.0, sy),
+            goal: Vec2::new(114.0, 80.0 - sy),
+            robot: RobotSpec { radius: 1.5, safety: 0.5, ..Default::default() },
+            obstacles: vec![wall(-1.0, gy - gap / 2.0), wall(gy + gap / 2.0, 81.0)],
+        };
+        let world = World::new(spec).unwrap();
+        let grid = Grid::from_world(&world);
+        let config = HacoConfig { iterations: 6, ants: 8, random_ants: 4, seed, ..HacoConfig::default() };
+        let r = planner::plan(&world, &grid, world.spec.start, world.spec.goal, &config, 0.0).report;
+        if r.found {
+            prop_assert!(gap > 4.0, "a path through a gap of {} for a disc of 4", gap);
+            prop_assert_eq!(sweep_touches(&world, &r.path.points, 2.0), None);
+        } else {
+            prop_assert!(gap < 4.0 + 0.4, "no path through a gap of {}: {:?}", gap, r.reason);
+        }
+        if r.no_path_proven {
+            prop_assert!(!r.found && gap <= 4.0, "proof of no path through a gap of {}", gap);
+        }
+        if gap < 4.0 - 0.6 {
+            prop_assert!(r.no_path_proven, "gap {} not proven closed: {:?}", gap, r.reason);
         }
     }
 }

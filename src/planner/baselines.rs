@@ -8,8 +8,8 @@ use pathfinding::prelude::{astar, dijkstra};
 
 use crate::grid::CellId;
 use crate::math::Vec2;
-use crate::planner::Problem;
 use crate::planner::moves::DIRS8;
+use crate::planner::{LineOfSight, Problem};
 use crate::world::Shape;
 
 /// Scale of the integer costs: 1e-9 world units, so ordering is exact to rounding.
@@ -244,14 +244,24 @@ fn grown_vertices(shape: &Shape, r: f32, eps: f32) -> Vec<Vec2> {
 /// the start, the goal and the corners of the obstacles grown by radius + safety, every edge
 /// tested by the exact line of sight. `Err` says why it was not built.
 pub fn optimal_path(p: &Problem) -> Result<Option<Vec<Vec2>>, String> {
-    let world = p.world;
-    let r = p.grid.inflation;
+    visibility_graph_path(&p.los, p.start, p.goal)
+}
+
+/// [`optimal_path`] without a [`Problem`]: needs only the exact line of sight, so it also
+/// runs where the grid joins no route (tests check "no path" proofs with it).
+pub fn visibility_graph_path(
+    los: &LineOfSight,
+    start: Vec2,
+    goal: Vec2,
+) -> Result<Option<Vec<Vec2>>, String> {
+    let world = los.world;
+    let r = los.radius();
     let (w, h) = (world.spec.width, world.spec.height);
     let org = world.origin;
     // The corners stand a little off the grown obstacles: parry's f32 tests need a margin to
     // see a segment that grazes a grown corner as clear.
     let eps = 1e-4 * w.max(h) + 1e-3;
-    let mut verts = vec![p.start, p.goal];
+    let mut verts = vec![start, goal];
     for (_, o) in world.active_obstacles() {
         for v in grown_vertices(&o.shape, r, eps) {
             // Only corners in free space, inside the world, matter.
@@ -270,7 +280,7 @@ pub fn optimal_path(p: &Problem) -> Result<Option<Vec<Vec2>>, String> {
     let mut adj: Vec<Vec<(usize, u64)>> = vec![Vec::new(); n];
     for i in 0..n {
         for j in (i + 1)..n {
-            if p.los.clear(verts[i], verts[j]) {
+            if los.clear(verts[i], verts[j]) {
                 let c = (verts[i].distance(verts[j]) as f64 * UNIT) as u64;
                 adj[i].push((j, c));
                 adj[j].push((i, c));
