@@ -20,12 +20,12 @@ use rapier2d::parry::shape::Ball;
 use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
-use crate::error::{Error, Result, location_of};
+use crate::error::{Error, Result};
 use crate::grid::Grid;
 use crate::math::{Pose2, Vec2};
 use crate::planner::{self, ColonyMemory, HacoConfig, PlanResult};
 use crate::sim::{Controller, Hook, HookAction};
-use crate::world::file::{Ctx, RawObstacle, RawRobot, obstacle, robot_into};
+use crate::world::file::{Ctx, RawObstacle, RawRobot, Xy, obstacle, robot_into, toml_error};
 use crate::world::{Obstacle, World};
 
 /// One what-if change to the world.
@@ -63,8 +63,8 @@ struct RawScenario {
     world: Spanned<String>,
     name: Option<String>,
     description: Option<String>,
-    start: Option<Spanned<[f64; 2]>>,
-    goal: Option<Spanned<[f64; 2]>>,
+    start: Option<Spanned<Xy>>,
+    goal: Option<Spanned<Xy>>,
     robot: Option<RawRobot>,
     #[serde(default)]
     events: Vec<Spanned<RawEvent>>,
@@ -84,7 +84,7 @@ struct RawEvent {
 #[serde(deny_unknown_fields)]
 struct RawMove {
     name: Spanned<String>,
-    center: Spanned<[f64; 2]>,
+    center: Spanned<Xy>,
     angle_deg: Option<Spanned<f64>>,
 }
 
@@ -110,11 +110,8 @@ impl Scenario {
             src: &src,
             file: Some(path),
         };
-        let raw: RawScenario = toml::from_str(&src).map_err(|e| Error::Input {
-            file: Some(path.to_path_buf()),
-            location: e.span().map(|s| location_of(&src, s.start)),
-            what: e.message().trim().to_string(),
-        })?;
+        let raw: RawScenario =
+            toml::from_str(&src).map_err(|e| toml_error(&src, Some(path), &e))?;
         let dir = path.parent().unwrap_or(Path::new("."));
         let world_file = dir.join(raw.world.get_ref());
         if !world_file.is_file() {

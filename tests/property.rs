@@ -111,7 +111,7 @@ proptest! {
                 // A proof must survive the continuous planner: the visibility graph over the
                 // grown obstacles finds nothing either (it refuses only on size).
                 let los = planner::LineOfSight::new(&world, &grid);
-                let vg = planner::baselines::visibility_graph_path(&los, world.spec.start, world.spec.goal);
+                let vg = planner::baselines::visibility_graph_path(&los, world.spec.start, world.spec.goal, 4000);
                 prop_assert!(!matches!(vg, Ok(Some(_))), "proof contradicted: {:?}", vg);
             }
         }

@@ -29,16 +29,17 @@ pub struct PlanFlags {
     /// Colony variant (paper §3.9 and §4).
     #[arg(long, value_enum)]
     pub algo: Option<Algo>,
-    /// Number of ants, N_ant [default: 20].
+    /// Number of ants, N_ant [default: 10].
     #[arg(long)]
     pub ants: Option<usize>,
-    /// HACO: how many of the ants choose at random [default: 10].
+    /// HACO: how many of the ants choose at random [default: 5].
     #[arg(long)]
     pub random_ants: Option<usize>,
     /// Colony iterations [default: 40].
     #[arg(long)]
     pub iterations: Option<usize>,
-    /// Stop the colony after this many seconds of wall time.
+    /// Stop the colony (and its retries on finer grids) after this many seconds of wall
+    /// time; rasterising and setting up the problem come before and are not bounded by it.
     #[arg(long, value_name = "S")]
     pub time_limit: Option<f64>,
     /// Random seed; the same seed gives the same result [default: 1].
@@ -74,10 +75,11 @@ pub struct PlanFlags {
     /// alpha of eq. (1) [default: 1].
     #[arg(long)]
     pub alpha: Option<f32>,
-    /// beta of eq. (1) [default: 2].
+    /// beta of eq. (1) [default: 2; --preset paper: 1]; all8 uses at least 2.
     #[arg(long)]
     pub beta: Option<f32>,
-    /// eta for the forward moves [default: none]; all8 always uses the distance field.
+    /// eta for the forward moves [default: distance-field; --preset paper: none]; all8
+    /// always uses the distance field.
     #[arg(long, value_enum)]
     pub heuristic: Option<Heuristic>,
     /// Longest walk in cells (Definition 1, case 4).
@@ -191,6 +193,11 @@ fn parse_point(s: &str) -> std::result::Result<Vec2, String> {
     Ok(Vec2::new(x, y))
 }
 
+/// Sanity bounds on colony sizes: far beyond any useful run, well before memory runs out
+/// (one convergence record per iteration is kept for the JSON).
+const MAX_ANTS: usize = 100_000;
+const MAX_ITERATIONS: usize = 1_000_000;
+
 impl PlanFlags {
     /// Apply `--radius`, `--safety` and `--cell` to a loaded world.
     pub fn apply_robot(&self, world: &mut World) -> Result<()> {
@@ -228,6 +235,25 @@ impl PlanFlags {
         c.max_steps = self.max_steps.or(c.max_steps);
         if c.ants == 0 {
             return Err(Error::input("--ants: must be at least 1"));
+        }
+        if c.ants > MAX_ANTS {
+            return Err(Error::input(format!(
+                "--ants: at most {MAX_ANTS}, got {}",
+                c.ants
+            )));
+        }
+        if c.iterations > MAX_ITERATIONS {
+            return Err(Error::input(format!(
+                "--iterations: at most {MAX_ITERATIONS}, got {}",
+                c.iterations
+            )));
+        }
+        for (v, flag) in [(c.alpha, "--alpha"), (c.beta, "--beta")] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(Error::input(format!(
+                    "{flag}: must be a finite number >= 0, got {v}"
+                )));
+            }
         }
         if c.random_ants > c.ants && c.algo == Algo::Haco {
             return Err(Error::input(format!(
@@ -274,6 +300,20 @@ pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
             .check_endpoint(g, "--goal")
             .map_err(|e| e.in_file(path))?;
         world.spec.goal = g;
+    }
+    // A larger --radius or --safety can put the file's own start or goal inside a grown
+    // obstacle: bad input, not "no path".
+    if flags.radius.is_some() || flags.safety.is_some() {
+        for (p, name, given) in [
+            (world.spec.start, "start", flags.start.is_some()),
+            (world.spec.goal, "goal", flags.goal.is_some()),
+        ] {
+            if !given {
+                world
+                    .check_endpoint(p, &format!("{name} (with --radius/--safety)"))
+                    .map_err(|e| e.in_file(path))?;
+            }
+        }
     }
     Ok(world)
 }

@@ -244,7 +244,7 @@ fn grown_vertices(shape: &Shape, r: f32, eps: f32) -> Vec<Vec2> {
 /// the start, the goal and the corners of the obstacles grown by radius + safety, every edge
 /// tested by the exact line of sight. `Err` says why it was not built.
 pub fn optimal_path(p: &Problem) -> Result<Option<Vec<Vec2>>, String> {
-    visibility_graph_path(&p.los, p.start, p.goal)
+    visibility_graph_path(&p.los, p.start, p.goal, MAX_VISIBILITY_VERTICES)
 }
 
 /// [`optimal_path`] without a [`Problem`]: needs only the exact line of sight, so it also
@@ -253,6 +253,7 @@ pub fn visibility_graph_path(
     los: &LineOfSight,
     start: Vec2,
     goal: Vec2,
+    max_vertices: usize,
 ) -> Result<Option<Vec<Vec2>>, String> {
     let world = los.world;
     let r = los.radius();
@@ -270,9 +271,9 @@ pub fn visibility_graph_path(
                 verts.push(v);
             }
         }
-        if verts.len() > MAX_VISIBILITY_VERTICES {
+        if verts.len() > max_vertices {
             return Err(format!(
-                "more than {MAX_VISIBILITY_VERTICES} obstacle corners: too many for the visibility graph"
+                "more than {max_vertices} obstacle corners: too many for the visibility graph"
             ));
         }
     }

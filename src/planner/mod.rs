@@ -182,8 +182,9 @@ pub struct PlanReport {
     pub moves: Moves,
     pub moves_used: Moves,
     /// `null`, `"all8"` (forward ants found nothing), `"astar"` (no ant found a path,
-    /// the exact-edge grid A* did) or `"finer-grid"` (nothing on the world's grid; the
-    /// plan on a finer one found a path).
+    /// the exact-edge grid A* did), `"finer-grid"` (nothing on the world's grid; the
+    /// plan on a finer one found a path) or `"visibility-graph"` (nothing on any grid; the
+    /// straight segment or the visibility graph over the grown obstacles found one).
     pub fallback: Option<String>,
     pub notes: Vec<String>,
     /// Why no path was found.
@@ -292,6 +293,8 @@ pub fn plan(
 const MAX_REFINEMENTS: usize = 2;
 /// ... and none with more cells than this (memory and time stay bounded on large maps).
 const MAX_REFINED_CELLS: usize = 4_000_000;
+/// The visibility graph is the last resort only up to this many corners (about a second).
+const FALLBACK_VISIBILITY_VERTICES: usize = 1000;
 
 /// [`plan`], starting from the pheromone in `memory` when it fits this grid (warm) and
 /// leaving this plan's pheromone there. Pass `&mut None` for a cold start.
@@ -349,6 +352,14 @@ pub fn plan_with_memory(
             });
             break;
         }
+        let spent = (result.report.search_ms + t0.elapsed().as_secs_f64() * 1e3) / 1e3;
+        if config.time_limit.is_some_and(|l| spent >= l) {
+            let why = result.report.reason.take().unwrap_or_default();
+            result.report.reason = Some(format!(
+                "{why} (undecided: the time limit stopped the search before a finer grid of cell {cell})"
+            ));
+            break;
+        }
         let refined = Grid::with_cell(world, cell);
         tried.push(cell);
         let r = plan_on_grid(world, &refined, start, goal, config, 0.0, &mut None);
@@ -369,6 +380,28 @@ pub fn plan_with_memory(
             break;
         }
         finer = Some(refined);
+    }
+    if !result.report.found && !result.report.no_path_proven && config.algo.is_colony() {
+        // Undecided on every grid: the continuous planners have the last word where they are
+        // cheap, the straight segment and a small visibility graph (exact edges both).
+        let los = LineOfSight::new(world, grid);
+        let direct = los.clear(start, goal).then(|| vec![start, goal]);
+        let via = direct.or_else(|| {
+            baselines::visibility_graph_path(&los, start, goal, FALLBACK_VISIBILITY_VERTICES)
+                .ok()
+                .flatten()
+        });
+        if let Some(pts) = via {
+            let notes = format!(
+                "no route on grids down to cell {}; the visibility graph over the grown \
+                 obstacles found this path",
+                tried.last().copied().unwrap_or(grid.cell)
+            );
+            result.report.reason = None;
+            result.report.fallback = Some("visibility-graph".into());
+            result.report.notes.insert(0, notes);
+            result.report.set_path(world, start, goal, pts);
+        }
     }
     result.report.search_ms += t0.elapsed().as_secs_f64() * 1e3;
     result.report.plan_ms = result.report.grid_ms + result.report.search_ms;
@@ -607,5 +640,18 @@ mod tests {
         // Neither claim is made where a path exists: the 6-gap above.
         let (_, r) = plan_gap(41.2, 47.2);
         assert!(r.found && !r.no_path_proven);
+    }
+
+    #[test]
+    fn a_gap_too_tight_for_every_grid_falls_to_the_visibility_graph() {
+        // 5.05 for a disc of 5: centres fit in y (39.975, 40.025), between those of every
+        // grid tried (cell 2, 1, 0.5); start and goal face the gap.
+        let (alone, r) = plan_gap(37.475, 42.525);
+        assert!(!alone.found);
+        assert!(r.found, "{:?}", r.reason);
+        assert_eq!(r.fallback.as_deref(), Some("visibility-graph"));
+        let w = gap_world(37.475, 42.525);
+        assert!(w.path_hit(&r.path.points, 2.5).is_none());
+        assert!(r.min_clearance.unwrap() >= 2.5 - 1e-4);
     }
 }

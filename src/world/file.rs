@@ -19,6 +19,27 @@ pub const MAX_CELLS: u64 = 25_000_000;
 /// Bytes a planning cell costs at most (see [`MAX_CELLS`]).
 pub const BYTES_PER_CELL: u64 = 48;
 
+/// Largest length or coordinate a world file may hold. Everything is `f32` inside (rapier's
+/// and parry's precision): beyond this a cell of a few units can no longer be told apart.
+pub const MAX_LENGTH: f64 = 1e7;
+
+/// A point `[x, y]`: exactly two numbers (a third would otherwise be dropped silently).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Xy(pub [f64; 2]);
+
+impl<'de> Deserialize<'de> for Xy {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let v = Vec::<f64>::deserialize(d)?;
+        match v[..] {
+            [x, y] => Ok(Xy([x, y])),
+            _ => Err(serde::de::Error::custom(format!(
+                "expected a point [x, y] of 2 numbers, got {} numbers",
+                v.len()
+            ))),
+        }
+    }
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawWorld {
@@ -27,8 +48,8 @@ struct RawWorld {
     width: Spanned<f64>,
     height: Spanned<f64>,
     cell: Spanned<f64>,
-    start: Spanned<[f64; 2]>,
-    goal: Spanned<[f64; 2]>,
+    start: Spanned<Xy>,
+    goal: Spanned<Xy>,
     robot: Option<RawRobot>,
     #[serde(default)]
     obstacles: Vec<Spanned<RawObstacle>>,
@@ -50,9 +71,9 @@ pub(crate) struct RawRobot {
 pub(crate) struct RawObstacle {
     shape: Spanned<String>,
     name: Option<String>,
-    points: Option<Spanned<Vec<[f64; 2]>>>,
-    center: Option<Spanned<[f64; 2]>>,
-    size: Option<Spanned<[f64; 2]>>,
+    points: Option<Spanned<Vec<Xy>>>,
+    center: Option<Spanned<Xy>>,
+    size: Option<Spanned<Xy>>,
     angle_deg: Option<Spanned<f64>>,
     radius: Option<Spanned<f64>>,
 }
@@ -81,10 +102,13 @@ impl Ctx<'_> {
 
     pub(crate) fn finite_pos(&self, v: &Spanned<f64>, field: &str) -> Result<f32> {
         let x = *v.get_ref();
-        if !x.is_finite() || x <= 0.0 {
+        if !x.is_finite() || x <= 0.0 || x > MAX_LENGTH {
             return Err(self.err(
                 v.span(),
-                format!("{field}: must be a finite number > 0, got {x}"),
+                format!(
+                    "{field}: must be a finite number > 0 and at most {MAX_LENGTH:e}, got {}",
+                    num(x)
+                ),
             ));
         }
         Ok(x as f32)
@@ -92,47 +116,138 @@ impl Ctx<'_> {
 
     pub(crate) fn finite_nonneg(&self, v: &Spanned<f64>, field: &str) -> Result<f32> {
         let x = *v.get_ref();
-        if !x.is_finite() || x < 0.0 {
+        if !x.is_finite() || !(0.0..=MAX_LENGTH).contains(&x) {
             return Err(self.err(
                 v.span(),
-                format!("{field}: must be a finite number >= 0, got {x}"),
+                format!(
+                    "{field}: must be a finite number >= 0 and at most {MAX_LENGTH:e}, got {}",
+                    num(x)
+                ),
             ));
         }
         Ok(x as f32)
     }
 
-    pub(crate) fn point(&self, v: &Spanned<[f64; 2]>, field: &str) -> Result<Vec2> {
-        let [x, y] = *v.get_ref();
-        if !x.is_finite() || !y.is_finite() {
+    pub(crate) fn point(&self, v: &Spanned<Xy>, field: &str) -> Result<Vec2> {
+        let Xy([x, y]) = *v.get_ref();
+        if !coordinate_ok(x) || !coordinate_ok(y) {
             return Err(self.err(
                 v.span(),
-                format!("{field}: coordinates must be finite, got [{x}, {y}]"),
+                format!(
+                    "{field}: coordinates must be finite and within +-{MAX_LENGTH:e}, got [{}, {}]",
+                    num(x),
+                    num(y)
+                ),
             ));
         }
         Ok(Vec2::new(x as f32, y as f32))
     }
 }
 
+/// A number as a message shows it: huge ones in exponent form.
+fn num(x: f64) -> String {
+    if x.is_finite() && x.abs() >= 1e9 {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+fn coordinate_ok(x: f64) -> bool {
+    x.is_finite() && x.abs() <= MAX_LENGTH
+}
+
+/// A TOML or schema error (unknown key, wrong type, missing field) as an input error that
+/// also names the array-of-tables entry it sits in (`obstacles[2] ("wall")`, `events[0]`) and
+/// the key on its line, which the parser's own message may leave out.
+pub(crate) fn toml_error(src: &str, file: Option<&Path>, e: &toml::de::Error) -> Error {
+    let message = e.message().trim().to_string();
+    let Some(span) = e.span() else {
+        return Error::Input {
+            file: file.map(Path::to_path_buf),
+            location: None,
+            what: message,
+        };
+    };
+    let at = span.start.min(src.len());
+    let mut context = Vec::new();
+    // The last `[[table]]` header at or before the error, and how many of its kind precede.
+    let before = &src[..at];
+    let mut header: Option<(&str, usize, usize)> = None; // (table, index, byte offset)
+    let mut counts: Vec<(&str, usize)> = Vec::new();
+    let mut offset = 0;
+    for line in src.split_inclusive('\n') {
+        if offset > at {
+            break;
+        }
+        let t = line.trim();
+        if let Some(name) = t.strip_prefix("[[").and_then(|r| r.split("]]").next()) {
+            let name = name.trim();
+            let n = match counts.iter_mut().find(|(k, _)| *k == name) {
+                Some((_, n)) => {
+                    *n += 1;
+                    *n
+                }
+                None => {
+                    counts.push((name, 0));
+                    0
+                }
+            };
+            header = Some((name, n, offset));
+        } else if let Some(name) = t.strip_prefix('[').and_then(|r| r.split(']').next()) {
+            header = Some((name.trim(), usize::MAX, offset));
+        }
+        offset += line.len();
+    }
+    if let Some((table, index, start)) = header {
+        // The entry's own `name = "..."`, if it has one, before the next header.
+        let body = &src[start..];
+        let body = body
+            .split_inclusive('\n')
+            .skip(1)
+            .take_while(|l| !l.trim_start().starts_with('['))
+            .collect::<String>();
+        let name = body.lines().find_map(|l| {
+            let (k, v) = l.split_once('=')?;
+            (k.trim() == "name").then(|| v.trim().trim_matches('"').to_string())
+        });
+        context.push(match name {
+            _ if index == usize::MAX => table.to_string(),
+            Some(n) => format!("{table}[{index}] (\"{n}\")"),
+            None => format!("{table}[{index}]"),
+        });
+    }
+    // The key on the error's line, unless the message names it already.
+    let line = before.rsplit('\n').next().unwrap_or("");
+    let rest_of_line = src[at..].split('\n').next().unwrap_or("");
+    let whole = format!("{line}{rest_of_line}");
+    if let Some((key, _)) = whole.split_once('=') {
+        let key = key.trim();
+        if !key.is_empty() && !key.starts_with('[') && !message.contains(&format!("`{key}`")) {
+            context.push(key.to_string());
+        }
+    }
+    context.push(message);
+    Error::Input {
+        file: file.map(Path::to_path_buf),
+        location: Some(location_of(src, at)),
+        what: context.join(": "),
+    }
+}
+
 /// Parse and validate a world file's text. `file` is used in error messages only.
 pub fn parse_world(src: &str, file: Option<&Path>) -> Result<(WorldSpec, SourceSpans)> {
     let ctx = Ctx { src, file };
-    let raw: RawWorld = toml::from_str(src).map_err(|e| {
-        let location = e.span().map(|s| location_of(src, s.start));
-        Error::Input {
-            file: file.map(Path::to_path_buf),
-            location,
-            what: e.message().trim().to_string(),
-        }
-    })?;
+    let raw: RawWorld = toml::from_str(src).map_err(|e| toml_error(src, file, &e))?;
 
     let width = ctx.finite_pos(&raw.width, "width")?;
     let height = ctx.finite_pos(&raw.height, "height")?;
     let cell = ctx.finite_pos(&raw.cell, "cell")?;
-    let cols = (width as f64 / cell as f64).ceil() as u64;
-    let rows = (height as f64 / cell as f64).ceil() as u64;
-    let cells = cols.saturating_mul(rows);
-    if cells > MAX_CELLS {
-        let gib = cells as f64 * BYTES_PER_CELL as f64 / (1u64 << 30) as f64;
+    let cols = (width as f64 / cell as f64).ceil();
+    let rows = (height as f64 / cell as f64).ceil();
+    let cells = cols * rows;
+    if cells > MAX_CELLS as f64 {
+        let gib = cells * BYTES_PER_CELL as f64 / (1u64 << 30) as f64;
         return Err(ctx.err(
             raw.cell.span(),
             format!(
@@ -269,27 +384,54 @@ pub(crate) fn obstacle(ctx: &Ctx, who: &str, o: &Spanned<RawObstacle>) -> Result
     let shape = match shape_name {
         "polygon" => {
             let pts = raw.points.as_ref().ok_or_else(|| missing("points"))?;
+            if pts
+                .get_ref()
+                .iter()
+                .any(|Xy([x, y])| !coordinate_ok(*x) || !coordinate_ok(*y))
+            {
+                return Err(ctx.err(
+                    pts.span(),
+                    format!(
+                        "{who}: points: coordinates must be finite and within +-{MAX_LENGTH:e}"
+                    ),
+                ));
+            }
             let points: Vec<Vec2> = pts
                 .get_ref()
                 .iter()
-                .map(|&[x, y]| Vec2::new(x as f32, y as f32))
+                .map(|&Xy([x, y])| Vec2::new(x as f32, y as f32))
                 .collect();
-            if points.iter().any(|p| !p.is_finite()) {
-                return Err(ctx.err(pts.span(), format!("{who}: points: must be finite")));
-            }
             if let Err(why) = check_simple_polygon(&points) {
                 return Err(ctx.err(pts.span(), format!("{who}: points: {why}")));
             }
-            Shape::Polygon { points }
+            let shape = Shape::Polygon { points };
+            if super::collider_for(&shape).is_none() {
+                return Err(ctx.err(
+                    pts.span(),
+                    format!(
+                        "{who}: points: the polygon is too thin to become a collider (degenerate)"
+                    ),
+                ));
+            }
+            shape
         }
         "rectangle" => {
-            let center = ctx.point(raw.center.as_ref().ok_or_else(|| missing("center"))?, "")?;
+            let center = ctx.point(
+                raw.center.as_ref().ok_or_else(|| missing("center"))?,
+                &format!("{who}: center"),
+            )?;
             let size_v = raw.size.as_ref().ok_or_else(|| missing("size"))?;
-            let [w, h] = *size_v.get_ref();
-            if !(w.is_finite() && h.is_finite() && w > 0.0 && h > 0.0) {
+            let Xy([w, h]) = *size_v.get_ref();
+            let ok = |v: f64| v.is_finite() && v > 0.0 && v <= MAX_LENGTH;
+            if !(ok(w) && ok(h)) {
                 return Err(ctx.err(
                     size_v.span(),
-                    format!("{who}: size: width and height must be finite and > 0, got [{w}, {h}]"),
+                    format!(
+                        "{who}: size: width and height must be finite, > 0 and at most \
+                         {MAX_LENGTH:e}, got [{}, {}]",
+                        num(w),
+                        num(h)
+                    ),
                 ));
             }
             let angle_deg = match &raw.angle_deg {
@@ -307,16 +449,9 @@ pub(crate) fn obstacle(ctx: &Ctx, who: &str, o: &Spanned<RawObstacle>) -> Result
         }
         _ => {
             let c = raw.center.as_ref().ok_or_else(|| missing("center"))?;
-            let center = ctx
-                .point(c, "center")
-                .map_err(|_| ctx.err(c.span(), format!("{who}: center: must be finite")))?;
+            let center = ctx.point(c, &format!("{who}: center"))?;
             let r = raw.radius.as_ref().ok_or_else(|| missing("radius"))?;
-            let radius = ctx.finite_pos(r, "radius").map_err(|_| {
-                ctx.err(
-                    r.span(),
-                    format!("{who}: radius: must be finite and > 0, got {}", r.get_ref()),
-                )
-            })?;
+            let radius = ctx.finite_pos(r, &format!("{who}: radius"))?;
             Shape::Circle { center, radius }
         }
     };

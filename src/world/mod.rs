@@ -542,7 +542,7 @@ impl World {
 /// One collider per obstacle. A non-convex polygon becomes a compound of convex parts:
 /// earcut triangulates it, parry's Hertel-Mehlhorn merges the triangles back into few convex
 /// pieces.
-fn collider_for(shape: &Shape) -> Option<ColliderBuilder> {
+pub(crate) fn collider_for(shape: &Shape) -> Option<ColliderBuilder> {
     match shape {
         Shape::Circle { center, radius } => {
             Some(ColliderBuilder::ball(*radius).translation(*center))

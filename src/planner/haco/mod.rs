@@ -366,16 +366,19 @@ impl<'p, 'a> Colony<'p, 'a> {
             } else {
                 left
             };
+            // At most this many iterations' random ants are laid out at a time, so memory
+            // stays small whatever --iterations says.
+            let len = len.min(PHASE_WINDOW);
             let (ran, time_up) = self.phase(&area, iteration + 1, len, &mut record, t0);
             iteration += ran;
             left -= ran;
-            // Beyond the paper: forward-only ants die in dead angles. Under `auto`, give all8
-            // ants the full budget once forward ants have shown they find nothing.
+            // Beyond the paper: forward-only ants die in dead angles. Under `auto`, all8 ants
+            // take the rest of the budget once forward ants have shown they find nothing
+            // (--iterations counts both).
             if probing && record.best.is_none() && iteration >= self.config.probe_iterations {
                 self.moves = Moves::All8;
                 self.pheromone = Pheromone::new(self.problem.grid.len(), 8, self.config.tau0);
                 fell_back = true;
-                left = self.config.iterations;
             }
             if time_up {
                 break;
@@ -499,6 +502,9 @@ impl<'p, 'a> Colony<'p, 'a> {
         self.ants().choose(cand, rng)
     }
 }
+
+/// Iterations whose random ants one [`RandomAnts`] queue holds.
+const PHASE_WINDOW: usize = 64;
 
 /// Adjusted results by walk key.
 type AdjustCache = HashMap<u64, Option<(Vec<Vec2>, f32)>>;
