@@ -384,6 +384,103 @@ mod tests {
         assert!(g.is_free(g.id(20, 5)));
     }
 
+    /// Distance from `p` to the segment ab.
+    fn seg_dist(p: Vec2, a: Vec2, b: Vec2) -> f32 {
+        let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+        p.distance(a + (b - a) * t)
+    }
+
+    /// Even-odd point-in-polygon.
+    fn inside(p: Vec2, poly: &[Vec2]) -> bool {
+        let mut c = false;
+        for k in 0..poly.len() {
+            let (a, b) = (poly[k], poly[(k + 1) % poly.len()]);
+            if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
+                c = !c;
+            }
+        }
+        c
+    }
+
+    #[test]
+    fn inflation_of_a_rotated_rectangle_and_a_non_convex_polygon_matches_geometry() {
+        // An L-shaped (non-convex) polygon and a rectangle turned by 30 degrees, robot 1.2 +
+        // safety 0.3: every cell is blocked exactly when its centre is within 1.5 of a shape
+        // or of the border, by plain geometry independent of parry.
+        let l_shape = vec![
+            Vec2::new(5.0, 3.0),
+            Vec2::new(15.0, 3.0),
+            Vec2::new(15.0, 7.0),
+            Vec2::new(9.0, 7.0),
+            Vec2::new(9.0, 16.0),
+            Vec2::new(5.0, 16.0),
+        ];
+        let (c, half, ang) = (
+            Vec2::new(28.0, 10.0),
+            Vec2::new(5.0, 2.0),
+            30f32.to_radians(),
+        );
+        let rot = |v: Vec2| {
+            Vec2::new(
+                v.x * ang.cos() - v.y * ang.sin(),
+                v.x * ang.sin() + v.y * ang.cos(),
+            )
+        };
+        let rect: Vec<Vec2> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+            .iter()
+            .map(|&(sx, sy)| c + rot(Vec2::new(sx * half.x, sy * half.y)))
+            .collect();
+        let w = world(
+            vec![
+                Obstacle {
+                    name: None,
+                    shape: Shape::Polygon {
+                        points: l_shape.clone(),
+                    },
+                },
+                Obstacle {
+                    name: None,
+                    shape: Shape::Rectangle {
+                        center: c,
+                        size: half * 2.0,
+                        angle_deg: 30.0,
+                    },
+                },
+            ],
+            1.2,
+            0.3,
+        );
+        let g = Grid::from_world(&w);
+        let dist = |p: Vec2, poly: &[Vec2]| {
+            if inside(p, poly) {
+                return 0.0;
+            }
+            (0..poly.len())
+                .map(|k| seg_dist(p, poly[k], poly[(k + 1) % poly.len()]))
+                .fold(f32::MAX, f32::min)
+        };
+        let mut checked = 0;
+        for id in 0..g.len() {
+            let p = g.center(id);
+            let border = p.x.min(p.y).min(40.0 - p.x).min(20.0 - p.y);
+            let d = dist(p, &l_shape).min(dist(p, &rect)).min(border);
+            if (d - 1.5).abs() < 1e-3 {
+                continue; // on the boundary: either answer is rounding
+            }
+            assert_eq!(
+                g.is_blocked(id),
+                d < 1.5,
+                "cell {:?} at distance {d}",
+                g.coords(id)
+            );
+            checked += 1;
+        }
+        assert!(checked > 600, "{checked}");
+        // The concave corner of the L is filled only as far as the inflation reaches.
+        assert!(g.is_free(g.cell_of(Vec2::new(12.5, 11.5)).unwrap()));
+        assert!(g.is_blocked(g.cell_of(Vec2::new(9.5, 7.5)).unwrap()));
+    }
+
     #[test]
     fn inflation_grows_a_circle_and_the_border() {
         // Circle of radius 4 at (20, 10), robot radius 1.5 + safety 0.5: blocked where the

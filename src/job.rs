@@ -248,6 +248,7 @@ pub fn given_plan(world: &World, grid: &Grid, pts: Vec<Vec2>, seed: u64) -> Plan
         notes: vec!["path read from a file, not planned".into()],
         reason: None,
         no_path_proven: false,
+        config: None,
         ants: 0,
         random_ants: 0,
         iterations: Vec::new(),

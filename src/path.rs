@@ -31,10 +31,10 @@ impl Path {
 
 /// Sum of segment lengths, accumulated in f64 so long paths do not drift.
 pub fn polyline_length(points: &[Vec2]) -> f32 {
+    // A fold from +0: an empty sum of floats is -0, which would print as "-0.0".
     points
         .windows(2)
-        .map(|w| w[0].distance(w[1]) as f64)
-        .sum::<f64>() as f32
+        .fold(0.0f64, |acc, w| acc + w[0].distance(w[1]) as f64) as f32
 }
 
 impl Serialize for Path {

@@ -135,6 +135,24 @@ fn preset_paper_is_the_papers_settings() {
     assert_eq!(v["moves"], "forward3");
     assert_eq!(v["iterations"].as_array().unwrap().len(), 40);
     assert_eq!(v["neighbouring_area"]["shape"], "triangle");
+    // The rest of §3.6-3.8: the paper's choice rule, eta = 1 (no heuristic, beta 1), rho 0.9.
+    let c = &v["config"];
+    assert_eq!(c["choice"], "paper");
+    assert_eq!(c["heuristic"], "none");
+    assert_eq!(
+        (c["alpha"].as_f64(), c["beta"].as_f64()),
+        (Some(1.0), Some(1.0))
+    );
+    assert!((c["rho"].as_f64().unwrap() - 0.9).abs() < 1e-6);
+    assert_eq!(c["moves"], "forward3");
+    assert_eq!(
+        (c["ants"].as_u64(), c["random_ants"].as_u64()),
+        (Some(10), Some(5))
+    );
+    // The defaults differ where they were measured to do better.
+    let (_, d) = plan_json(&["worlds/paper.toml"]);
+    assert_eq!(d["config"]["heuristic"], "distance-field");
+    assert_eq!(d["config"]["moves"], "auto");
     // Flags still override the preset.
     let (_, v) = plan_json(&[
         "worlds/paper.toml",

@@ -58,6 +58,28 @@ fn obstacle() -> impl Strategy<Value = Obstacle> {
                     angle_deg: a,
                 },
             }),
+        // Star-shaped polygons, convex or not: corners at evenly spread angles (jittered) and
+        // random radii, so the polygon is always simple.
+        (
+            20.0f32..100.0,
+            5.0f32..75.0,
+            prop::collection::vec((3.0f32..14.0, -0.3f32..0.3), 4..9),
+        )
+            .prop_map(|(x, y, corners)| {
+                let n = corners.len() as f32;
+                let points = corners
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &(r, jitter))| {
+                        let a = (k as f32 + jitter) / n * std::f32::consts::TAU;
+                        Vec2::new(x + r * a.cos(), y + r * a.sin())
+                    })
+                    .collect();
+                Obstacle {
+                    name: None,
+                    shape: Shape::Polygon { points },
+                }
+            }),
     ]
 }
 

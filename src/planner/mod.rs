@@ -200,6 +200,9 @@ pub struct PlanReport {
     pub neighbouring_area: Option<haco::NeighbouringArea>,
     /// Parry distance from the path to the nearest obstacle or border.
     pub min_clearance: Option<f32>,
+    /// Every colony setting the plan ran with (defaults, preset and flags applied), so a
+    /// run can be repeated and a preset checked.
+    pub config: Option<HacoConfig>,
     /// Line-of-sight tests, and how many needed a parry query. Diagnostics only: with
     /// parallel ants two threads may both fill the same cache entry, so these can differ by a
     /// few between identical runs, and they are not printed in the JSON.
@@ -437,6 +440,7 @@ fn plan_on_grid(
         notes: Vec::new(),
         reason: None,
         no_path_proven: false,
+        config: config.algo.is_colony().then(|| config.clone()),
         ants: config.ants,
         random_ants: config.random_count(),
         iterations: Vec::new(),

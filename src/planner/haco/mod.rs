@@ -1018,6 +1018,53 @@ mod tests {
     }
 
     #[test]
+    fn the_update_applies_eqs_3_to_5_over_valid_ants_only() {
+        // Eq. (3): τ ← ρτ + Σ_k Δτ_k; eqs. (4)-(5): Δτ_k = P / L_k on the (cell, direction)
+        // pairs ant k left by, for valid ants only. P = 10, ρ = 0.9, τ0 = 1.
+        let walk = |cells: Vec<CellId>, slots: Vec<u8>, len: Option<f32>| AntOutcome {
+            walk: Walk {
+                ant: 0,
+                random: false,
+                end: if len.is_some() {
+                    WalkEnd::Smell(*cells.last().unwrap())
+                } else {
+                    WalkEnd::DeadEnd
+                },
+                adjusted: len.map(|l| (vec![Vec2::ZERO, Vec2::new(l, 0.0)], l)),
+                cells,
+                slots,
+            },
+            fresh: len.map(|l| (l as u64, Some((vec![], l)))),
+        };
+        let mut tau = Pheromone::new(10, 3, 1.0);
+        let mut cache = AdjustCache::new();
+        let walks = update(
+            &mut tau,
+            &mut cache,
+            10.0,
+            0.9,
+            vec![
+                walk(vec![3, 4], vec![1, 0], Some(100.0)),
+                walk(vec![3], vec![1], Some(200.0)),
+                walk(vec![5, 6], vec![2, 2], None),
+            ],
+        );
+        assert_eq!(walks.len(), 3);
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-6;
+        assert!(
+            close(tau.get(3, 1), 0.9 + 10.0 / 100.0 + 10.0 / 200.0),
+            "{}",
+            tau.get(3, 1)
+        );
+        assert!(close(tau.get(4, 0), 0.9 + 10.0 / 100.0));
+        // The invalid ant deposits nothing; untouched pairs only evaporate.
+        assert!(close(tau.get(5, 2), 0.9) && close(tau.get(6, 2), 0.9));
+        assert!(close(tau.get(3, 0), 0.9) && close(tau.get(4, 1), 0.9));
+        // Fresh adjusted results are remembered.
+        assert_eq!(cache.len(), 2);
+    }
+
+    #[test]
     fn random_ants_worked_out_ahead_change_nothing() {
         // `run` computes random ants ahead on other threads; the result must be that of
         // plain iterations one after the other, whatever the number of threads.
