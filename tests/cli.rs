@@ -295,6 +295,44 @@ fn bad_input_gets_a_clear_error_and_exit_2() {
         e.contains("--start: [50, 30] is inside obstacle pillar"),
         "{e}"
     );
+
+    // Too large for 32-bit floats: refused, never turned into an infinite (vanishing) obstacle.
+    let e = bad(&SMALL.replace("radius = 10.0", "radius = 1e39"), &[]);
+    assert!(
+        e.contains("obstacles[0] (\"pillar\"): radius: must be"),
+        "{e}"
+    );
+    assert!(e.contains("1e39"), "{e}");
+
+    // A point is exactly two numbers.
+    let e = bad(
+        &SMALL.replace("start = [10.0, 30.0]", "start = [10.0, 30.0, 5.0]"),
+        &[],
+    );
+    assert!(
+        e.contains(":5:9: start: expected a point [x, y] of 2 numbers, got 3"),
+        "{e}"
+    );
+
+    // Schema errors name the obstacle and the key as well as the line.
+    let e = bad(&SMALL.replace("radius = 10.0", "radius = \"big\""), &[]);
+    assert!(
+        e.contains("obstacles[0] (\"pillar\"): radius: invalid type"),
+        "{e}"
+    );
+
+    // A sliver too thin for a collider is caught at its line, not while building colliders.
+    let sliver = SMALL.replace(
+        "shape = \"circle\"\ncenter = [50.0, 30.0]\nradius = 10.0",
+        "shape = \"polygon\"\npoints = [[40.0, 20.0], [60.0, 20.0], [50.0, 20.0001]]",
+    );
+    let e = bad(&sliver, &[]);
+    assert!(e.contains("bad.toml:15:10"), "{e}");
+    assert!(e.contains("points: the polygon is too thin"), "{e}");
+
+    // A robot grown by flags over the file's start.
+    let e = bad(SMALL, &["--radius", "12"]);
+    assert!(e.contains("start (with --radius/--safety)"), "{e}");
 }
 
 #[test]
@@ -320,6 +358,20 @@ fn missing_file_and_bad_flags_exit_2() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
+    for (flag, args) in [
+        ("--alpha", ["--alpha", "nan"]),
+        ("--beta", ["--beta=-3", "--seed=1"]),
+        ("--iterations", ["--iterations", "18446744073709551615"]),
+    ] {
+        let out = antnav()
+            .args(["plan", "worlds/paper.toml"])
+            .args(args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert!(e.contains(flag) && !e.contains("panicked"), "{e}");
+    }
 }
 
 #[test]
