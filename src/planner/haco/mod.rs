@@ -17,8 +17,8 @@ pub mod pheromone;
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::hash::{Hash, Hasher};
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicU8, AtomicUsize, Ordering};
+use std::sync::{Condvar, Mutex};
 use std::time::Instant;
 
 use rand::rngs::ChaCha8Rng;
@@ -553,6 +553,8 @@ struct RandomAnts {
     claimed: Vec<AtomicBool>,
     ready: Vec<AtomicBool>,
     results: Vec<Mutex<Option<AntOutcome>>>,
+    /// Signalled when a task's result is stored.
+    finished: Vec<Condvar>,
     /// The next task a worker ahead of the colony looks at.
     cursor: AtomicUsize,
     stopped: AtomicBool,
@@ -573,6 +575,7 @@ impl RandomAnts {
             claimed: (0..tasks).map(|_| AtomicBool::new(false)).collect(),
             ready: (0..tasks).map(|_| AtomicBool::new(false)).collect(),
             results: (0..tasks).map(|_| Mutex::new(None)).collect(),
+            finished: (0..tasks).map(|_| Condvar::new()).collect(),
             cursor: AtomicUsize::new(0),
             stopped: AtomicBool::new(false),
         }
@@ -588,6 +591,7 @@ impl RandomAnts {
         let out = ants.ant(None, None, area, iteration, k);
         *self.results[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(out);
         self.ready[i].store(true, Ordering::Release);
+        self.finished[i].notify_all();
         true
     }
 
@@ -611,9 +615,18 @@ impl RandomAnts {
         self.try_run(i, ants, area);
         while !self.ready[i].load(Ordering::Acquire) {
             let j = self.cursor.fetch_add(1, Ordering::AcqRel);
-            if j >= self.claimed.len() || !self.try_run(j, ants, area) {
-                std::thread::yield_now();
+            if j < self.claimed.len() && self.try_run(j, ants, area) {
+                continue;
             }
+            // Nothing left to do but wait for the thread computing task i: block rather
+            // than spin, so that on a busy machine the waiting does not take its CPU.
+            let mut slot = self.results[i].lock().unwrap_or_else(|e| e.into_inner());
+            while slot.is_none() {
+                slot = self.finished[i]
+                    .wait(slot)
+                    .unwrap_or_else(|e| e.into_inner());
+            }
+            return slot.take().expect("checked above");
         }
         self.results[i]
             .lock()
