@@ -269,8 +269,14 @@ impl Grid {
     #[inline]
     pub fn may_be_free(&self, id: CellId) -> bool {
         let half_diagonal = self.cell * std::f32::consts::FRAC_1_SQRT_2;
-        // A hair of slack, so rounding in the distances can only widen the set.
-        self.clearance[id] + half_diagonal * (1.0 + 1e-4) + 1e-5 > self.inflation
+        // Slack for rounding, so that it can only widen the set: relative to the cell, and
+        // to the size of the coordinates (f32 centres and parry distances far from 0 carry
+        // errors of a few ulps of the coordinates).
+        let magnitude = self.origin.abs().max_element()
+            + self.cols.max(self.rows) as f32 * self.cell
+            + self.inflation;
+        let slack = half_diagonal * 1e-4 + 16.0 * f32::EPSILON * magnitude + 1e-5;
+        self.clearance[id] + half_diagonal + slack > self.inflation
     }
 
     /// Whether `a` and `b` may be joined by a path of the disc: a flood fill over the cells

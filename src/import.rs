@@ -13,6 +13,7 @@ use serde::Deserialize;
 
 use crate::error::{Error, Location, Result};
 use crate::math::Vec2;
+use crate::world::file::MAX_LENGTH;
 use crate::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
 
 /// A map as occupied flags, row 0 at the **bottom** (y up), and its metadata.
@@ -356,11 +357,14 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
             format!("not a map_server YAML: {e}"),
         )
     })?;
-    if !(y.resolution > 0.0 && y.resolution.is_finite()) {
+    if !(y.resolution >= 1e-6 && y.resolution <= MAX_LENGTH) {
         return Err(bad(
             file,
             None,
-            format!("resolution: must be > 0, got {}", y.resolution),
+            format!(
+                "resolution: must be between 1e-6 and {MAX_LENGTH:e} (metres a pixel), got {}",
+                y.resolution
+            ),
         ));
     }
     if y.origin.len() != 3 {
@@ -373,8 +377,12 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
             format!("origin: a yaw of {} is not supported (0 only)", y.origin[2]),
         ));
     }
-    if !(y.origin[0].is_finite() && y.origin[1].is_finite()) {
-        return Err(bad(file, None, "origin: x and y must be finite"));
+    if !(y.origin[0].abs() <= MAX_LENGTH && y.origin[1].abs() <= MAX_LENGTH) {
+        return Err(bad(
+            file,
+            None,
+            format!("origin: x and y must be finite and within +-{MAX_LENGTH:e}"),
+        ));
     }
     let mode = y.mode.as_deref().unwrap_or("trinary");
     if !matches!(mode, "trinary" | "scale" | "raw") {

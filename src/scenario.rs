@@ -155,10 +155,12 @@ impl Scenario {
         let mut order: Vec<(usize, f32)> = Vec::new();
         for (i, e) in raw.events.iter().enumerate() {
             let at = *e.get_ref().at.get_ref();
-            if !(at.is_finite() && at >= 0.0) {
+            if !(at.is_finite() && (0.0..=1e9).contains(&at)) {
                 return Err(ctx.err(
                     e.get_ref().at.span(),
-                    format!("events[{i}]: at: must be a finite time >= 0, got {at}"),
+                    format!(
+                        "events[{i}]: at: must be a finite time >= 0 and at most 1e9 s, got {at}"
+                    ),
                 ));
             }
             order.push((i, at as f32));

@@ -187,8 +187,11 @@ fn parse_point(s: &str) -> std::result::Result<Vec2, String> {
     }
     let x: f32 = parts[0].parse().map_err(|_| format!("bad X in {s:?}"))?;
     let y: f32 = parts[1].parse().map_err(|_| format!("bad Y in {s:?}"))?;
-    if !x.is_finite() || !y.is_finite() {
-        return Err(format!("coordinates must be finite, got {s:?}"));
+    let max = crate::world::file::MAX_LENGTH as f32;
+    if !(x.abs() <= max && y.abs() <= max) {
+        return Err(format!(
+            "coordinates must be finite and within +-{max:e}, got {s:?}"
+        ));
     }
     Ok(Vec2::new(x, y))
 }

@@ -14,6 +14,7 @@ use crate::output::{trajectory_csv, write_atomic};
 use crate::planner::PlanReport;
 use crate::scenario::{EventRecord, Replan, ReplanRecord};
 use crate::sim::{DiffDrive, PurePursuitParams, SimConfig, SimOutcome};
+use crate::world::file::MAX_LENGTH;
 
 pub const EXIT_COLLISION: i32 = 4;
 pub const EXIT_NOT_REACHED: i32 = 5;
@@ -107,12 +108,14 @@ pub fn read_path_file(file: &Path) -> Result<Vec<Vec2>> {
             .filter(|a| a.len() == 2)
             .and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?)));
         match xy {
-            Some((x, y)) if x.is_finite() && y.is_finite() => {
+            Some((x, y)) if x.abs() <= MAX_LENGTH && y.abs() <= MAX_LENGTH => {
                 pts.push(Vec2::new(x as f32, y as f32))
             }
             _ => {
                 return Err(bad(
-                    format!("path[{i}]: expected [x, y] with finite numbers, got {p}"),
+                    format!(
+                        "path[{i}]: expected [x, y] with finite numbers within +-{MAX_LENGTH:e}, got {p}"
+                    ),
                     None,
                 ));
             }

@@ -321,62 +321,82 @@ pub fn plan_with_memory(
     if result.report.found {
         return result;
     }
+    // A start or goal closer to an obstacle than radius + safety (a robot replanning from
+    // where it stands) is no valid place for the disc: no finer grid changes that.
+    let inflation = grid.inflation;
+    if world.clearance(start) <= inflation || world.clearance(goal) <= inflation {
+        return result;
+    }
     let t0 = Instant::now();
+    // The time limit bounds the whole search: what the first grid used is spent.
+    let left = |t0: Instant, first_ms: f64| {
+        config
+            .time_limit
+            .map(|l| l - (first_ms + t0.elapsed().as_secs_f64() * 1e3) / 1e3)
+    };
+    let first_ms = result.report.search_ms;
+    let original = result.report.reason.take().unwrap_or_default();
     let mut finer: Option<Grid> = None;
-    let mut tried = Vec::new();
+    let mut tried: Vec<f32> = Vec::new();
+    let mut undecided = None;
     loop {
         let g = finer.as_ref().unwrap_or(grid);
         if !g.may_connect(start, goal) {
             result.report.no_path_proven = true;
             result.report.reason = Some(format!(
-                "the goal cannot be reached from the start: no path exists for the disc \
-                 (radius + safety = {}); proof: on the grid of cell {}, the cells that may \
-                 hold a clear point do not join them",
-                grid.inflation, g.cell
+                "{original}; the goal cannot be reached from the start by any path of the disc \
+                 (radius + safety = {inflation}): proof: on the grid of cell {}, the cells \
+                 that may hold a clear point do not join them",
+                g.cell
             ));
             break;
         }
         let cell = g.cell / 2.0;
-        let cells =
-            (world.spec.width / cell).ceil() as usize * (world.spec.height / cell).ceil() as usize;
-        if !config.algo.is_colony() || tried.len() == MAX_REFINEMENTS || cells > MAX_REFINED_CELLS {
-            let why = result.report.reason.take().unwrap_or_default();
-            result.report.reason = Some(if tried.is_empty() {
-                format!("{why} (undecided: a path through gaps narrower than the cell may exist)")
+        let cells = (world.spec.width as f64 / cell as f64).ceil()
+            * (world.spec.height as f64 / cell as f64).ceil();
+        if !config.algo.is_colony()
+            || tried.len() == MAX_REFINEMENTS
+            || cells > MAX_REFINED_CELLS as f64
+        {
+            undecided = Some(if tried.is_empty() {
+                "a path through gaps narrower than the cell may exist".to_string()
             } else {
+                let cells: Vec<String> = tried.iter().map(f32::to_string).collect();
                 format!(
-                    "{why} (undecided: finer grids of cell {} found no route either)",
-                    tried
-                        .iter()
-                        .map(|c: &f32| c.to_string())
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    "finer grids of cell {} found no route either",
+                    cells.join(", ")
                 )
             });
             break;
         }
-        let spent = (result.report.search_ms + t0.elapsed().as_secs_f64() * 1e3) / 1e3;
-        if config.time_limit.is_some_and(|l| spent >= l) {
-            let why = result.report.reason.take().unwrap_or_default();
-            result.report.reason = Some(format!(
-                "{why} (undecided: the time limit stopped the search before a finer grid of cell {cell})"
+        let remaining = left(t0, first_ms);
+        if remaining.is_some_and(|r| r <= 0.0) {
+            undecided = Some(format!(
+                "the time limit stopped the search before a finer grid of cell {cell}"
             ));
             break;
         }
         let refined = Grid::with_cell(world, cell);
         tried.push(cell);
-        let r = plan_on_grid(world, &refined, start, goal, config, 0.0, &mut None);
+        let limited = HacoConfig {
+            time_limit: remaining.map(|r| r.max(1e-3)),
+            ..config.clone()
+        };
+        let r = plan_on_grid(world, &refined, start, goal, &limited, 0.0, &mut None);
         if r.report.found {
-            // The pictures' colony layers stay those of the caller's grid.
+            // The pictures' colony layers stay those of the caller's grid; the finer grid's
+            // rasterising counts as search.
             let mut report = r.report;
             report.fallback = Some("finer-grid".into());
             report.notes.insert(
                 0,
                 format!(
-                    "no route on the grid of cell {}; planned on a finer grid of cell {cell}",
+                    "no route on the grid of cell {}; planned on a finer grid of cell {cell} \
+                     (iterations are that plan's)",
                     grid.cell
                 ),
             );
+            report.config = result.report.config.clone();
             report.grid_ms = result.report.grid_ms;
             report.search_ms = result.report.search_ms;
             result.report = report;
@@ -384,27 +404,42 @@ pub fn plan_with_memory(
         }
         finer = Some(refined);
     }
-    if !result.report.found && !result.report.no_path_proven && config.algo.is_colony() {
+    if let Some(why) = &undecided
+        && config.algo.is_colony()
+        && left(t0, first_ms).is_none_or(|r| r > 0.0)
+    {
         // Undecided on every grid: the continuous planners have the last word where they are
         // cheap, the straight segment and a small visibility graph (exact edges both).
         let los = LineOfSight::new(world, grid);
-        let direct = los.clear(start, goal).then(|| vec![start, goal]);
-        let via = direct.or_else(|| {
+        let last = tried.last().copied().unwrap_or(grid.cell);
+        let via = if los.clear(start, goal) {
+            Some((
+                vec![start, goal],
+                "the straight segment from start to goal is clear",
+            ))
+        } else {
             baselines::visibility_graph_path(&los, start, goal, FALLBACK_VISIBILITY_VERTICES)
                 .ok()
                 .flatten()
-        });
-        if let Some(pts) = via {
-            let notes = format!(
-                "no route on grids down to cell {}; the visibility graph over the grown \
-                 obstacles found this path",
-                tried.last().copied().unwrap_or(grid.cell)
-            );
-            result.report.reason = None;
+                .map(|pts| {
+                    (
+                        pts,
+                        "the visibility graph over the grown obstacles found this path",
+                    )
+                })
+        };
+        if let Some((pts, how)) = via {
             result.report.fallback = Some("visibility-graph".into());
-            result.report.notes.insert(0, notes);
+            result
+                .report
+                .notes
+                .insert(0, format!("no route on grids down to cell {last}; {how}"));
             result.report.set_path(world, start, goal, pts);
+        } else {
+            result.report.reason = Some(format!("{original} (undecided: {why})"));
         }
+    } else if let Some(why) = undecided {
+        result.report.reason = Some(format!("{original} (undecided: {why})"));
     }
     result.report.search_ms += t0.elapsed().as_secs_f64() * 1e3;
     result.report.plan_ms = result.report.grid_ms + result.report.search_ms;

@@ -171,19 +171,27 @@ pub(crate) fn toml_error(src: &str, file: Option<&Path>, e: &toml::de::Error) ->
     };
     let at = span.start.min(src.len());
     let mut context = Vec::new();
-    // The last `[[table]]` header at or before the error, and how many of its kind precede.
     let before = &src[..at];
-    let mut header: Option<(&str, usize, usize)> = None; // (table, index, byte offset)
+    // The last table header at or before the error (`[[obstacles]]` as the n-th of its kind,
+    // or `[robot]`), skipping multi-line strings and the lines of multi-line arrays.
+    let mut header: Option<(&str, Option<usize>, usize)> = None; // (table, index, line end)
     let mut counts: Vec<(&str, usize)> = Vec::new();
     let mut offset = 0;
+    let mut in_string: Option<&str> = None;
     for line in src.split_inclusive('\n') {
         if offset > at {
             break;
         }
-        let t = line.trim();
-        if let Some(name) = t.strip_prefix("[[").and_then(|r| r.split("]]").next()) {
-            let name = name.trim();
-            let n = match counts.iter_mut().find(|(k, _)| *k == name) {
+        let end = offset + line.len();
+        offset = end;
+        if let Some(delim) = in_string {
+            if line.contains(delim) {
+                in_string = None;
+            }
+            continue;
+        }
+        if let Some((name, array)) = table_header(line) {
+            let index = array.then(|| match counts.iter_mut().find(|(k, _)| *k == name) {
                 Some((_, n)) => {
                     *n += 1;
                     *n
@@ -192,29 +200,34 @@ pub(crate) fn toml_error(src: &str, file: Option<&Path>, e: &toml::de::Error) ->
                     counts.push((name, 0));
                     0
                 }
-            };
-            header = Some((name, n, offset));
-        } else if let Some(name) = t.strip_prefix('[').and_then(|r| r.split(']').next()) {
-            header = Some((name.trim(), usize::MAX, offset));
+            });
+            header = Some((name, index, end));
+            continue;
         }
-        offset += line.len();
+        for delim in ["\"\"\"", "'''"] {
+            if line.matches(delim).count() % 2 == 1 {
+                in_string = Some(delim);
+            }
+        }
     }
-    if let Some((table, index, start)) = header {
+    if let Some((table, index, body_start)) = header {
         // The entry's own `name = "..."`, if it has one, before the next header.
-        let body = &src[start..];
-        let body = body
+        let name = src[body_start.min(src.len())..]
             .split_inclusive('\n')
-            .skip(1)
-            .take_while(|l| !l.trim_start().starts_with('['))
-            .collect::<String>();
-        let name = body.lines().find_map(|l| {
-            let (k, v) = l.split_once('=')?;
-            (k.trim() == "name").then(|| v.trim().trim_matches('"').to_string())
-        });
-        context.push(match name {
-            _ if index == usize::MAX => table.to_string(),
-            Some(n) => format!("{table}[{index}] (\"{n}\")"),
-            None => format!("{table}[{index}]"),
+            .take_while(|l| table_header(l).is_none())
+            .find_map(|l| {
+                let (k, v) = l.split_once('=')?;
+                if k.trim() != "name" {
+                    return None;
+                }
+                let v = v.trim_start();
+                let quote = v.chars().next().filter(|c| *c == '"' || *c == '\'')?;
+                v[1..].split(quote).next().map(str::to_string)
+            });
+        context.push(match (index, name) {
+            (None, _) => table.to_string(),
+            (Some(i), Some(n)) => format!("{table}[{i}] (\"{n}\")"),
+            (Some(i), None) => format!("{table}[{i}]"),
         });
     }
     // The key on the error's line, unless the message names it already.
@@ -233,6 +246,30 @@ pub(crate) fn toml_error(src: &str, file: Option<&Path>, e: &toml::de::Error) ->
         location: Some(location_of(src, at)),
         what: context.join(": "),
     }
+}
+
+/// A table header line, `[name]` or `[[name]]` (with an optional comment after it), as the
+/// name and whether it is an array of tables. Array values that span lines (`[20, 20],`)
+/// are not headers: a header names a key, which starts with a letter, `_` or a quote.
+fn table_header(line: &str) -> Option<(&str, bool)> {
+    let t = line.trim();
+    let (array, rest) = match t.strip_prefix("[[") {
+        Some(r) => (true, r),
+        None => (false, t.strip_prefix('[')?),
+    };
+    let close = if array { "]]" } else { "]" };
+    let (name, after) = rest.split_once(close)?;
+    let after = after.trim();
+    if !(after.is_empty() || after.starts_with('#')) {
+        return None;
+    }
+    let name = name.trim();
+    let first = name.chars().next()?;
+    let key_like = (first.is_alphabetic() || first == '_' || first == '"' || first == '\'')
+        && name
+            .chars()
+            .all(|c| c.is_alphanumeric() || "_-.\"' ".contains(c));
+    key_like.then_some((name, array))
 }
 
 /// Parse and validate a world file's text. `file` is used in error messages only.
@@ -623,5 +660,50 @@ radius = 10.0
     fn wrong_field_for_shape_is_named() {
         let e = err(&OK.replace("radius = 10.0", "radius = 10.0\nsize = [1.0, 2.0]"));
         assert!(e.contains("size: not a field of shape \"circle\""), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod toml_error_tests {
+    use super::*;
+
+    fn message(src: &str) -> String {
+        match parse_world(src, None) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("accepted: {src}"),
+        }
+    }
+
+    const HEAD: &str =
+        "width = 100.0\nheight = 100.0\ncell = 1.0\nstart = [5.0, 5.0]\ngoal = [90.0, 90.0]\n";
+
+    #[test]
+    fn schema_errors_name_the_entry_and_the_key() {
+        // Second obstacle, name after a multi-line points array, a comment after the name.
+        let src = format!(
+            "{HEAD}\n[[obstacles]]\nshape = \"circle\"\ncenter = [20.0, 20.0]\nradius = 2.0\n\n\
+             [[obstacles]]\nshape = \"polygon\"\npoints = [\n  [40.0, 40.0],\n  [60.0, 40.0],\n  \
+             [50.0, 60.0],\n]\nname = \"tri\" # the triangle\nbogus = 3\n"
+        );
+        let e = message(&src);
+        assert!(
+            e.contains("obstacles[1] (\"tri\"): unknown field `bogus`"),
+            "{e}"
+        );
+        assert!(e.starts_with("line 20, column 1"), "{e}");
+        // A header inside a multi-line string is not a header.
+        let src = format!(
+            "description = \"\"\"\n[[obstacles]]\n\"\"\"\n{HEAD}\n[[obstacles]]\nname = \"real\"\n\
+             shape = \"circle\"\ncenter = [20.0, 20.0]\nradius = \"big\"\n"
+        );
+        let e = message(&src);
+        assert!(
+            e.contains("obstacles[0] (\"real\"): radius: invalid type"),
+            "{e}"
+        );
+        // A plain table, and text that is not ASCII.
+        let src = format!("name = \"café ✓\"\n{HEAD}\n[robot]\nradius = 1.0\nspeed = 3\n");
+        let e = message(&src);
+        assert!(e.contains("robot: unknown field `speed`"), "{e}");
     }
 }

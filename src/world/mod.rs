@@ -322,25 +322,28 @@ impl World {
         safety: Option<f32>,
         cell: Option<f32>,
     ) -> Result<()> {
+        let max = file::MAX_LENGTH as f32;
         for (v, flag) in [(radius, "--radius"), (safety, "--safety")] {
             if let Some(x) = v
-                && !(x >= 0.0 && x.is_finite())
+                && !(x >= 0.0 && x <= max)
             {
                 return Err(Error::input(format!(
-                    "{flag}: must be a finite number >= 0, got {x}"
+                    "{flag}: must be a finite number >= 0 and at most {max:e}, got {x}"
                 )));
             }
         }
         if let Some(c) = cell {
-            if !(c > 0.0 && c.is_finite()) {
+            if !(c > 0.0 && c <= max) {
                 return Err(Error::input(format!(
-                    "--cell: must be a finite number > 0, got {c}"
+                    "--cell: must be a finite number > 0 and at most {max:e}, got {c}"
                 )));
             }
-            let cells = (self.spec.width / c).ceil() as u64 * (self.spec.height / c).ceil() as u64;
-            if cells > file::MAX_CELLS {
+            // In f64: integer products of huge column counts would wrap.
+            let cells = (self.spec.width as f64 / c as f64).ceil()
+                * (self.spec.height as f64 / c as f64).ceil();
+            if cells > file::MAX_CELLS as f64 {
                 return Err(Error::input(format!(
-                    "--cell: a grid of {cells} cells is too large; the limit is {} cells",
+                    "--cell: a grid of {cells:.3e} cells is too large; the limit is {} cells",
                     file::MAX_CELLS
                 )));
             }

@@ -552,7 +552,7 @@ struct RandomAnts {
     per_iteration: usize,
     claimed: Vec<AtomicBool>,
     ready: Vec<AtomicBool>,
-    results: Vec<Mutex<Option<AntOutcome>>>,
+    results: Vec<Mutex<Option<std::thread::Result<AntOutcome>>>>,
     /// Signalled when a task's result is stored.
     finished: Vec<Condvar>,
     /// The next task a worker ahead of the colony looks at.
@@ -588,7 +588,11 @@ impl RandomAnts {
         }
         let iteration = self.first_iteration + i / self.per_iteration;
         let k = self.first_ant + i % self.per_iteration;
-        let out = ants.ant(None, None, area, iteration, k);
+        // A panic is kept and raised again where the result is taken, on the colony's own
+        // thread, as a parallel iterator would; a lost result would leave it waiting.
+        let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            ants.ant(None, None, area, iteration, k)
+        }));
         *self.results[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(out);
         self.ready[i].store(true, Ordering::Release);
         self.finished[i].notify_all();
@@ -626,18 +630,24 @@ impl RandomAnts {
                     .wait(slot)
                     .unwrap_or_else(|e| e.into_inner());
             }
-            return slot.take().expect("checked above");
+            return unwrap_task(slot.take().expect("checked above"));
         }
-        self.results[i]
+        let out = self.results[i]
             .lock()
             .unwrap_or_else(|e| e.into_inner())
             .take()
-            .expect("a ready task holds its result")
+            .expect("a ready task holds its result");
+        unwrap_task(out)
     }
 
     fn stop(&self) {
         self.stopped.store(true, Ordering::Release);
     }
+}
+
+/// A task's outcome, or its panic raised again here.
+fn unwrap_task(out: std::thread::Result<AntOutcome>) -> AntOutcome {
+    out.unwrap_or_else(|panic| std::panic::resume_unwind(panic))
 }
 
 /// What walking ants read: the problem, the settings and the current moves. Pheromone is
