@@ -343,10 +343,14 @@ pub fn plan_with_memory(
         let g = finer.as_ref().unwrap_or(grid);
         if !g.may_connect(start, goal) {
             result.report.no_path_proven = true;
+            let claim = if original.contains("cannot be reached") {
+                "and no path of the disc exists at all"
+            } else {
+                "the goal cannot be reached from the start by any path of the disc"
+            };
             result.report.reason = Some(format!(
-                "{original}; the goal cannot be reached from the start by any path of the disc \
-                 (radius + safety = {inflation}): proof: on the grid of cell {}, the cells \
-                 that may hold a clear point do not join them",
+                "{original}; {claim} (radius + safety = {inflation}; proof: on the grid of \
+                 cell {}, the cells that may hold a clear point do not join start and goal)",
                 g.cell
             ));
             break;
