@@ -472,9 +472,15 @@ pub fn grid_world(path: &Path) -> Result<Option<World>> {
 
 /// Any input that is a world: a TOML world file or a grid map.
 pub fn load_world(path: &Path) -> Result<World> {
+    load_world_checking(path, true, true)
+}
+
+/// [`load_world`], leaving a world file's start and/or goal unchecked for a caller that
+/// replaces them.
+pub fn load_world_checking(path: &Path, check_start: bool, check_goal: bool) -> Result<World> {
     match grid_world(path)? {
         Some(w) => Ok(w),
-        None => World::from_file(path),
+        None => World::from_file_checking(path, check_start, check_goal),
     }
 }
 

@@ -559,3 +559,26 @@ fn bench_prints_a_table_and_json_rows() {
     }
     assert!(rows[0]["optimal"].is_null());
 }
+
+#[test]
+fn a_flag_may_replace_an_invalid_start_or_goal_of_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    // The file's goal sits inside the pillar: refused as it is, planned with --goal.
+    let p = write(
+        &dir,
+        "goal_in.toml",
+        &SMALL.replace("goal = [90.0, 30.0]", "goal = [50.0, 30.0]"),
+    );
+    let out = antnav().arg("plan").arg(&p).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains(":6:8: goal"));
+    let out = antnav()
+        .arg("plan")
+        .arg(&p)
+        .args(["--goal", "90,30", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["goal"], serde_json::json!([90.0, 30.0]));
+}

@@ -290,7 +290,9 @@ impl PlanFlags {
 
 /// A world with the flags' start and goal applied and checked.
 pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
-    let mut world = crate::import::load_world(path)?;
+    // The file's start and goal are checked unless a flag replaces them.
+    let mut world =
+        crate::import::load_world_checking(path, flags.start.is_none(), flags.goal.is_none())?;
     flags.apply_robot(&mut world).map_err(|e| e.in_file(path))?;
     if let Some(s) = flags.start {
         world

@@ -104,6 +104,25 @@ impl World {
 
     /// Build a world from TOML text; `file` names it in error messages.
     pub fn from_toml(src: &str, file: Option<&Path>) -> Result<World> {
+        Self::from_toml_checking(src, file, true, true)
+    }
+
+    /// [`World::from_file`] leaving the start and/or the goal unchecked, for a caller that
+    /// replaces them (`--start`, `--goal`) and checks its own.
+    pub fn from_file_checking(path: &Path, check_start: bool, check_goal: bool) -> Result<World> {
+        let src = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml_checking(&src, Some(path), check_start, check_goal)
+    }
+
+    fn from_toml_checking(
+        src: &str,
+        file: Option<&Path>,
+        check_start: bool,
+        check_goal: bool,
+    ) -> Result<World> {
         let (spec, spans) = file::parse_world(src, file)?;
         let world = World::new(spec)?;
         let with_loc = |e: Error, loc: Option<crate::error::Location>| match e {
@@ -114,12 +133,16 @@ impl World {
             },
             other => other,
         };
-        world
-            .check_endpoint(world.spec.start, "start")
-            .map_err(|e| with_loc(e, spans.start.clone()))?;
-        world
-            .check_endpoint(world.spec.goal, "goal")
-            .map_err(|e| with_loc(e, spans.goal.clone()))?;
+        if check_start {
+            world
+                .check_endpoint(world.spec.start, "start")
+                .map_err(|e| with_loc(e, spans.start.clone()))?;
+        }
+        if check_goal {
+            world
+                .check_endpoint(world.spec.goal, "goal")
+                .map_err(|e| with_loc(e, spans.goal.clone()))?;
+        }
         Ok(world)
     }
 
