@@ -93,20 +93,6 @@ impl<'a> LineOfSight<'a> {
         self.world.triangle_clear(s, a, b)
     }
 
-    /// A proof that `s` sees every point of `pts`: the hull of `s` and `pts`, grown by the
-    /// disc, meets no collider. `false` means "not proven", never "blocked". The disc is
-    /// grown by a hair (1e-4 relative) so that a proof here always agrees with the exact
-    /// test of each segment, whatever the rounding of either query.
-    pub fn hull_clear(&self, s: Vec2, pts: &[Vec2]) -> bool {
-        self.counters().queries.fetch_add(1, Ordering::Relaxed);
-        self.counters().casts.fetch_add(1, Ordering::Relaxed);
-        let mut all = Vec::with_capacity(pts.len() + 1);
-        all.push(s);
-        all.extend_from_slice(pts);
-        self.world
-            .hull_clear(&all, self.radius * (1.0 + 1e-4) + 1e-5)
-    }
-
     /// Is the segment clear? Exact.
     pub fn clear(&self, a: Vec2, b: Vec2) -> bool {
         self.hit(a, b).is_none()

@@ -9,7 +9,7 @@ pub mod file;
 use std::path::Path;
 
 use rapier2d::parry::query::{self, ShapeCastOptions};
-use rapier2d::parry::shape::{Ball, Capsule, ConvexPolygon, RoundShape, Segment, Triangle};
+use rapier2d::parry::shape::{Ball, Capsule, Segment, Triangle};
 use rapier2d::parry::transformation::hertel_mehlhorn;
 use rapier2d::prelude::*;
 
@@ -468,31 +468,6 @@ impl World {
             .intersect_shape(Pose2::IDENTITY, &tri)
             .next()
             .is_none()
-    }
-
-    /// Whether the convex hull of `points`, grown by `radius`, meets no collider: a proof
-    /// that every segment between two of the points is clear for a disc of `radius` (each
-    /// such segment's capsule lies inside the grown hull). `false` means "not proven": a
-    /// degenerate hull, or a shape pair parry cannot test, never counts as clear.
-    pub fn hull_clear(&self, points: &[Vec2], radius: f32) -> bool {
-        let Some(hull) = ConvexPolygon::from_convex_hull(points) else {
-            return false;
-        };
-        if hull.points().len() < 3 {
-            return false;
-        }
-        let shape = RoundShape {
-            inner_shape: hull,
-            border_radius: radius.max(1e-4),
-        };
-        let aabb = rapier2d::parry::shape::Shape::compute_aabb(&shape, &Pose2::IDENTITY);
-        for (_, co) in self.query().intersect_aabb_conservative(aabb) {
-            match query::intersection_test(&Pose2::IDENTITY, &shape, co.position(), co.shape()) {
-                Ok(hit) if !hit.intersecting => {}
-                _ => return false,
-            }
-        }
-        true
     }
 
     /// Exact distance from the segment ab to the nearest collider (parry), 0 if it touches.
