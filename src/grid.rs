@@ -421,21 +421,8 @@ mod tests {
             Vec2::new(9.0, 16.0),
             Vec2::new(5.0, 16.0),
         ];
-        let (c, half, ang) = (
-            Vec2::new(28.0, 10.0),
-            Vec2::new(5.0, 2.0),
-            30f32.to_radians(),
-        );
-        let rot = |v: Vec2| {
-            Vec2::new(
-                v.x * ang.cos() - v.y * ang.sin(),
-                v.x * ang.sin() + v.y * ang.cos(),
-            )
-        };
-        let rect: Vec<Vec2> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
-            .iter()
-            .map(|&(sx, sy)| c + rot(Vec2::new(sx * half.x, sy * half.y)))
-            .collect();
+        let (c, half) = (Vec2::new(28.0, 10.0), Vec2::new(5.0, 2.0));
+        let rect = crate::world::rectangle_corners(c, half * 2.0, 30.0);
         let w = world(
             vec![
                 Obstacle {

@@ -190,27 +190,13 @@ fn grown_vertices(shape: &Shape, r: f32, eps: f32) -> Vec<Vec2> {
             let k = 64;
             let step = std::f32::consts::TAU / k as f32;
             let rad = rr / (step / 2.0).cos() * push + eps;
-            return (0..k)
-                .map(|m| {
-                    let a = step * m as f32;
-                    *center + Vec2::new(a.cos(), a.sin()) * rad
-                })
-                .collect();
+            return crate::world::circle_points(*center, rad, k);
         }
         Shape::Rectangle {
             center,
             size,
             angle_deg,
-        } => {
-            let (s, c) = angle_deg.to_radians().sin_cos();
-            let h = *size / 2.0;
-            vec![
-                [(-h.x, -h.y), (h.x, -h.y), (h.x, h.y), (-h.x, h.y)]
-                    .iter()
-                    .map(|&(x, y)| *center + Vec2::new(c * x - s * y, s * x + c * y))
-                    .collect(),
-            ]
-        }
+        } => vec![crate::world::rectangle_corners(*center, *size, *angle_deg).to_vec()],
         Shape::Polygon { points } => crate::world::convex_parts(points).unwrap_or_default(),
     };
     for part in convex {

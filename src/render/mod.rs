@@ -117,38 +117,23 @@ fn cell_runs(grid: &Grid, on: impl Fn(usize) -> bool) -> Vec<[(f32, f32); 2]> {
 }
 
 fn circle_points(c: Vec2, r: f32, n: usize) -> Vec<(f32, f32)> {
-    (0..n)
-        .map(|k| {
-            let a = k as f32 / n as f32 * std::f32::consts::TAU;
-            (c.x + r * a.cos(), c.y + r * a.sin())
-        })
+    crate::world::circle_points(c, r, n)
+        .into_iter()
+        .map(|p| (p.x, p.y))
         .collect()
 }
 
 /// An obstacle's outline(s) in world coordinates: polygons, with circles as 64-gons.
 fn outlines(shape: &Shape) -> Vec<Vec<Vec2>> {
     match shape {
-        Shape::Circle { center, radius } => vec![
-            circle_points(*center, *radius, 64)
-                .into_iter()
-                .map(|(x, y)| Vec2::new(x, y))
-                .collect(),
-        ],
+        Shape::Circle { center, radius } => {
+            vec![crate::world::circle_points(*center, *radius, 64)]
+        }
         Shape::Rectangle {
             center,
             size,
             angle_deg,
-        } => {
-            let (s, c) = angle_deg.to_radians().sin_cos();
-            let h = *size / 2.0;
-            let corners = [(-h.x, -h.y), (h.x, -h.y), (h.x, h.y), (-h.x, h.y)];
-            vec![
-                corners
-                    .iter()
-                    .map(|&(x, y)| *center + Vec2::new(c * x - s * y, s * x + c * y))
-                    .collect(),
-            ]
-        }
+        } => vec![crate::world::rectangle_corners(*center, *size, *angle_deg).to_vec()],
         Shape::Polygon { points } => vec![points.clone()],
     }
 }

@@ -543,6 +543,25 @@ impl World {
 /// One collider per obstacle. A non-convex polygon becomes a compound of convex parts:
 /// earcut triangulates it, parry's Hertel-Mehlhorn merges the triangles back into few convex
 /// pieces.
+/// The corners of a rectangle of full `size`, turned by `angle_deg` about `center`,
+/// counter-clockwise from the lower left.
+pub fn rectangle_corners(center: Vec2, size: Vec2, angle_deg: f32) -> [Vec2; 4] {
+    let (s, c) = angle_deg.to_radians().sin_cos();
+    let h = size / 2.0;
+    [(-h.x, -h.y), (h.x, -h.y), (h.x, h.y), (-h.x, h.y)]
+        .map(|(x, y)| center + Vec2::new(c * x - s * y, s * x + c * y))
+}
+
+/// `n` points evenly round a circle, the first on the +x side.
+pub fn circle_points(center: Vec2, radius: f32, n: usize) -> Vec<Vec2> {
+    (0..n)
+        .map(|k| {
+            let a = k as f32 / n as f32 * std::f32::consts::TAU;
+            center + Vec2::new(a.cos(), a.sin()) * radius
+        })
+        .collect()
+}
+
 pub(crate) fn collider_for(shape: &Shape) -> Option<ColliderBuilder> {
     match shape {
         Shape::Circle { center, radius } => {
