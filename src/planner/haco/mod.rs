@@ -551,7 +551,6 @@ struct RandomAnts {
     first_ant: usize,
     per_iteration: usize,
     claimed: Vec<AtomicBool>,
-    ready: Vec<AtomicBool>,
     results: Vec<Mutex<Option<std::thread::Result<AntOutcome>>>>,
     /// Signalled when a task's result is stored.
     finished: Vec<Condvar>,
@@ -573,7 +572,6 @@ impl RandomAnts {
             first_ant,
             per_iteration,
             claimed: (0..tasks).map(|_| AtomicBool::new(false)).collect(),
-            ready: (0..tasks).map(|_| AtomicBool::new(false)).collect(),
             results: (0..tasks).map(|_| Mutex::new(None)).collect(),
             finished: (0..tasks).map(|_| Condvar::new()).collect(),
             cursor: AtomicUsize::new(0),
@@ -593,8 +591,7 @@ impl RandomAnts {
         let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             ants.ant(None, None, area, iteration, k)
         }));
-        *self.results[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(out);
-        self.ready[i].store(true, Ordering::Release);
+        *self.slot(i) = Some(out);
         self.finished[i].notify_all();
         true
     }
@@ -617,14 +614,17 @@ impl RandomAnts {
     /// (working on later tasks meanwhile).
     fn take(&self, i: usize, ants: &Ants, area: &NeighbouringArea) -> AntOutcome {
         self.try_run(i, ants, area);
-        while !self.ready[i].load(Ordering::Acquire) {
+        loop {
+            if let Some(out) = self.slot(i).take() {
+                return unwrap_task(out);
+            }
             let j = self.cursor.fetch_add(1, Ordering::AcqRel);
             if j < self.claimed.len() && self.try_run(j, ants, area) {
                 continue;
             }
             // Nothing left to do but wait for the thread computing task i: block rather
             // than spin, so that on a busy machine the waiting does not take its CPU.
-            let mut slot = self.results[i].lock().unwrap_or_else(|e| e.into_inner());
+            let mut slot = self.slot(i);
             while slot.is_none() {
                 slot = self.finished[i]
                     .wait(slot)
@@ -632,12 +632,10 @@ impl RandomAnts {
             }
             return unwrap_task(slot.take().expect("checked above"));
         }
-        let out = self.results[i]
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .take()
-            .expect("a ready task holds its result");
-        unwrap_task(out)
+    }
+
+    fn slot(&self, i: usize) -> std::sync::MutexGuard<'_, Option<std::thread::Result<AntOutcome>>> {
+        self.results[i].lock().unwrap_or_else(|e| e.into_inner())
     }
 
     fn stop(&self) {
