@@ -268,15 +268,20 @@ impl Grid {
     /// of such cells, each sharing a side or a corner with the next.
     #[inline]
     pub fn may_be_free(&self, id: CellId) -> bool {
+        self.clearance[id] > self.outer_threshold()
+    }
+
+    /// The centre clearance above which a cell may hold a clear point: radius + safety less
+    /// half the cell diagonal, less a slack for rounding so that the set can only widen
+    /// (relative to the cell, and to the size of the coordinates: f32 centres and parry
+    /// distances far from 0 carry errors of a few ulps of them).
+    fn outer_threshold(&self) -> f32 {
         let half_diagonal = self.cell * std::f32::consts::FRAC_1_SQRT_2;
-        // Slack for rounding, so that it can only widen the set: relative to the cell, and
-        // to the size of the coordinates (f32 centres and parry distances far from 0 carry
-        // errors of a few ulps of the coordinates).
         let magnitude = self.origin.abs().max_element()
             + self.cols.max(self.rows) as f32 * self.cell
             + self.inflation;
         let slack = half_diagonal * 1e-4 + 16.0 * f32::EPSILON * magnitude + 1e-5;
-        self.clearance[id] + half_diagonal + slack > self.inflation
+        self.inflation - half_diagonal - slack
     }
 
     /// Whether `a` and `b` may be joined by a path of the disc: a flood fill over the cells
@@ -288,7 +293,9 @@ impl Grid {
         let (Some(a), Some(b)) = (self.cell_of(a), self.cell_of(b)) else {
             return false;
         };
-        if !self.may_be_free(a) || !self.may_be_free(b) {
+        let threshold = self.outer_threshold();
+        let may_be_free = |c: CellId| self.clearance[c] > threshold;
+        if !may_be_free(a) || !may_be_free(b) {
             return false;
         }
         let mut seen = vec![false; self.len()];
@@ -301,7 +308,7 @@ impl Grid {
             for &(di, dj) in &crate::planner::moves::DIRS8 {
                 if let Some(n) = self.offset(c, di, dj)
                     && !seen[n]
-                    && self.may_be_free(n)
+                    && may_be_free(n)
                 {
                     seen[n] = true;
                     stack.push(n);

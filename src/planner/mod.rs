@@ -408,46 +408,55 @@ pub fn plan_with_memory(
         }
         finer = Some(refined);
     }
-    if let Some(why) = &undecided
-        && config.algo.is_colony()
-        && left(t0, first_ms).is_none_or(|r| r > 0.0)
-    {
+    if let Some(why) = undecided {
         // Undecided on every grid: the continuous planners have the last word where they are
         // cheap, the straight segment and a small visibility graph (exact edges both).
-        let los = LineOfSight::new(world, grid);
-        let last = tried.last().copied().unwrap_or(grid.cell);
-        let via = if los.clear(start, goal) {
-            Some((
-                vec![start, goal],
-                "the straight segment from start to goal is clear",
-            ))
-        } else {
-            baselines::visibility_graph_path(&los, start, goal, FALLBACK_VISIBILITY_VERTICES)
-                .ok()
-                .flatten()
-                .map(|pts| {
-                    (
-                        pts,
-                        "the visibility graph over the grown obstacles found this path",
-                    )
-                })
-        };
-        if let Some((pts, how)) = via {
-            result.report.fallback = Some("visibility-graph".into());
-            result
-                .report
-                .notes
-                .insert(0, format!("no route on grids down to cell {last}; {how}"));
-            result.report.set_path(world, start, goal, pts);
-        } else {
-            result.report.reason = Some(format!("{original} (undecided: {why})"));
+        let time_left = left(t0, first_ms).is_none_or(|r| r > 0.0);
+        let via = (config.algo.is_colony() && time_left)
+            .then(|| continuous_path(world, grid, start, goal))
+            .flatten();
+        match via {
+            Some((pts, how)) => {
+                let last = tried.last().copied().unwrap_or(grid.cell);
+                result.report.fallback = Some("visibility-graph".into());
+                result
+                    .report
+                    .notes
+                    .insert(0, format!("no route on grids down to cell {last}; {how}"));
+                result.report.set_path(world, start, goal, pts);
+            }
+            None => result.report.reason = Some(format!("{original} (undecided: {why})")),
         }
-    } else if let Some(why) = undecided {
-        result.report.reason = Some(format!("{original} (undecided: {why})"));
     }
     result.report.search_ms += t0.elapsed().as_secs_f64() * 1e3;
     result.report.plan_ms = result.report.grid_ms + result.report.search_ms;
     result
+}
+
+/// The straight segment if it is clear, else a path through a visibility graph of at
+/// most [`FALLBACK_VISIBILITY_VERTICES`] corners, with how it was found.
+fn continuous_path(
+    world: &World,
+    grid: &Grid,
+    start: Vec2,
+    goal: Vec2,
+) -> Option<(Vec<Vec2>, &'static str)> {
+    let los = LineOfSight::new(world, grid);
+    if los.clear(start, goal) {
+        return Some((
+            vec![start, goal],
+            "the straight segment from start to goal is clear",
+        ));
+    }
+    baselines::visibility_graph_path(&los, start, goal, FALLBACK_VISIBILITY_VERTICES)
+        .ok()
+        .flatten()
+        .map(|pts| {
+            (
+                pts,
+                "the visibility graph over the grown obstacles found this path",
+            )
+        })
 }
 
 /// One plan on one grid.

@@ -19,6 +19,41 @@ pub const MAX_CELLS: u64 = 25_000_000;
 /// Bytes a planning cell costs at most (see [`MAX_CELLS`]).
 pub const BYTES_PER_CELL: u64 = 48;
 
+/// Refuse a grid of more than [`MAX_CELLS`] cells, saying how large it would be. In f64:
+/// integer products of huge column counts would wrap.
+pub(crate) fn check_grid_size(
+    width: f32,
+    height: f32,
+    cell: f32,
+) -> std::result::Result<(), String> {
+    let cols = (width as f64 / cell as f64).ceil();
+    let rows = (height as f64 / cell as f64).ceil();
+    let cells = cols * rows;
+    if cells <= MAX_CELLS as f64 {
+        return Ok(());
+    }
+    let gib = cells * BYTES_PER_CELL as f64 / (1u64 << 30) as f64;
+    let n = |x: f64| {
+        if x < 1e15 {
+            format!("{x}")
+        } else {
+            format!("{x:.3e}")
+        }
+    };
+    Err(format!(
+        "a {} x {} grid ({} cells, about {} GiB) is too large; the limit is {MAX_CELLS} \
+         cells: use a larger cell",
+        n(cols),
+        n(rows),
+        n(cells),
+        if gib < 1e6 {
+            format!("{gib:.1}")
+        } else {
+            format!("{gib:.1e}")
+        }
+    ))
+}
+
 /// Largest length or coordinate a world file may hold. Everything is `f32` inside (rapier's
 /// and parry's precision): beyond this a cell of a few units can no longer be told apart.
 pub const MAX_LENGTH: f64 = 1e7;
@@ -280,18 +315,8 @@ pub fn parse_world(src: &str, file: Option<&Path>) -> Result<(WorldSpec, SourceS
     let width = ctx.finite_pos(&raw.width, "width")?;
     let height = ctx.finite_pos(&raw.height, "height")?;
     let cell = ctx.finite_pos(&raw.cell, "cell")?;
-    let cols = (width as f64 / cell as f64).ceil();
-    let rows = (height as f64 / cell as f64).ceil();
-    let cells = cols * rows;
-    if cells > MAX_CELLS as f64 {
-        let gib = cells * BYTES_PER_CELL as f64 / (1u64 << 30) as f64;
-        return Err(ctx.err(
-            raw.cell.span(),
-            format!(
-                "cell: a {cols} x {rows} grid ({cells} cells, about {gib:.1} GiB) is too large; \
-                 the limit is {MAX_CELLS} cells: use a larger cell"
-            ),
-        ));
+    if let Err(why) = check_grid_size(width, height, cell) {
+        return Err(ctx.err(raw.cell.span(), format!("cell: {why}")));
     }
 
     let start = ctx.point(&raw.start, "start")?;

@@ -361,15 +361,8 @@ impl World {
                     "--cell: must be a finite number > 0 and at most {max:e}, got {c}"
                 )));
             }
-            // In f64: integer products of huge column counts would wrap.
-            let cells = (self.spec.width as f64 / c as f64).ceil()
-                * (self.spec.height as f64 / c as f64).ceil();
-            if cells > file::MAX_CELLS as f64 {
-                return Err(Error::input(format!(
-                    "--cell: a grid of {cells:.3e} cells is too large; the limit is {} cells",
-                    file::MAX_CELLS
-                )));
-            }
+            file::check_grid_size(self.spec.width, self.spec.height, c)
+                .map_err(|why| Error::input(format!("--cell: {why}")))?;
             self.spec.cell = c;
         }
         if let Some(r) = radius {
