@@ -362,6 +362,8 @@ fn missing_file_and_bad_flags_exit_2() {
         ("--alpha", ["--alpha", "nan"]),
         ("--beta", ["--beta=-3", "--seed=1"]),
         ("--iterations", ["--iterations", "18446744073709551615"]),
+        // A grid of 1e65 cells: its size must not wrap round to a small number.
+        ("--cell", ["--cell", "1e-30"]),
     ] {
         let out = antnav()
             .args(["plan", "worlds/paper.toml"])
