@@ -92,23 +92,41 @@ pub fn adjust(
     }
 }
 
+/// How many blocked waypoints in a row [`shortcut`] looks past for a farther visible one.
+const SHORTCUT_LOOKAHEAD: usize = 6;
+
 /// A final clean-up beyond the paper: drop every waypoint whose neighbours see each other,
-/// greedily from the start (farthest visible waypoint first). Adjusting leaves runs of
-/// nearly collinear D points along an obstacle's side; this removes them and can only
-/// shorten the path (triangle inequality). Every kept segment passes the exact test.
+/// greedily from the start. Adjusting leaves runs of nearly collinear D points along an
+/// obstacle's side; this removes them and can only shorten the path (triangle inequality).
+/// Every kept segment passes the exact test.
+///
+/// From each kept point the scan goes forward and keeps the farthest waypoint in sight,
+/// giving up after [`SHORTCUT_LOOKAHEAD`] blocked ones in a row: linear in the path's
+/// waypoints. (Trying the farthest waypoint first, as this pass once did, is quadratic: on a
+/// maze path of a thousand waypoints it took seconds, a thousand times the colony's time.)
 pub fn shortcut(los: &LineOfSight, pts: &[Vec2]) -> Vec<Vec2> {
     if pts.len() <= 2 {
         return pts.to_vec();
     }
+    let n = pts.len();
     let mut out = vec![pts[0]];
     let mut i = 0;
-    while i + 1 < pts.len() {
-        let mut j = pts.len() - 1;
-        while j > i + 1 && !los.clear(pts[i], pts[j]) {
-            j -= 1;
+    while i + 1 < n {
+        // pts[i + 1] is in sight of pts[i]: consecutive waypoints of a valid path are.
+        let mut best = i + 1;
+        let mut misses = 0;
+        let mut k = i + 2;
+        while k < n && misses < SHORTCUT_LOOKAHEAD {
+            if los.clear(pts[i], pts[k]) {
+                best = k;
+                misses = 0;
+            } else {
+                misses += 1;
+            }
+            k += 1;
         }
-        out.push(pts[j]);
-        i = j;
+        out.push(pts[best]);
+        i = best;
     }
     out
 }
