@@ -7,11 +7,11 @@
 use std::path::Path;
 use std::time::Instant;
 
+use antnav::Grid;
 use antnav::import;
 use antnav::math::Vec2;
 use antnav::planner::haco::WalkEnd;
 use antnav::planner::{Colony, HacoConfig, Problem, baselines};
-use antnav::Grid;
 
 fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
@@ -30,12 +30,21 @@ fn main() {
     println!("load        {:8.1} ms", ms(t));
     let t = Instant::now();
     let grid = Grid::from_world(&world);
-    println!("grid        {:8.1} ms ({} x {})", ms(t), grid.cols, grid.rows);
+    println!(
+        "grid        {:8.1} ms ({} x {})",
+        ms(t),
+        grid.cols,
+        grid.rows
+    );
     let (start, goal) = if args.len() >= 4 {
         (point(&args[2]), point(&args[3]))
     } else {
-        let scen = import::read_scen(Path::new(&format!("{}.scen", input.display()))).expect("scen");
-        let p = scen.iter().max_by(|a, b| a.optimal.total_cmp(&b.optimal)).expect("pair");
+        let scen =
+            import::read_scen(Path::new(&format!("{}.scen", input.display()))).expect("scen");
+        let p = scen
+            .iter()
+            .max_by(|a, b| a.optimal.total_cmp(&b.optimal))
+            .expect("pair");
         let rows = grid.rows as f32;
         let c = |(x, y): (usize, usize)| Vec2::new(x as f32 + 0.5, rows - 1.0 - y as f32 + 0.5);
         println!("pair        optimal {:.2}", p.optimal);
@@ -43,10 +52,18 @@ fn main() {
     };
     let t = Instant::now();
     let problem = Problem::new(&world, &grid, start, goal).expect("problem");
-    println!("problem     {:8.1} ms (smell cells {})", ms(t), problem.smell.len());
+    println!(
+        "problem     {:8.1} ms (smell cells {})",
+        ms(t),
+        problem.smell.len()
+    );
     let t = Instant::now();
     let a = baselines::astar_path(&problem);
-    println!("astar       {:8.1} ms length {:?}", ms(t), a.map(|p| antnav::path::polyline_length(&p)));
+    println!(
+        "astar       {:8.1} ms length {:?}",
+        ms(t),
+        a.map(|p| antnav::path::polyline_length(&p))
+    );
     let config = HacoConfig::default();
     let t = Instant::now();
     let mut colony = Colony::new(&problem, config);
@@ -75,6 +92,10 @@ fn main() {
     if std::env::var_os("THETA").is_some() {
         let t = Instant::now();
         let th = baselines::thetastar_path(&problem);
-        println!("thetastar   {:8.1} ms length {:?}", ms(t), th.map(|p| antnav::path::polyline_length(&p)));
+        println!(
+            "thetastar   {:8.1} ms length {:?}",
+            ms(t),
+            th.map(|p| antnav::path::polyline_length(&p))
+        );
     }
 }

@@ -12,8 +12,11 @@
 
 use rayon::prelude::*;
 
+use std::sync::Arc;
+
 use crate::math::Vec2;
 use crate::world::World;
+use crate::world::blocks::ColliderBlocks;
 use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
 
 /// Side of the square blocks of cells that share one broad-phase query.
@@ -40,6 +43,9 @@ pub struct Grid {
     /// steps. Bits 8-15: the same steps where the two cells' clearances already prove the
     /// exact disc clears the step (see [`Grid::sure_step`]).
     steps: Vec<u16>,
+    /// The world's colliders by block of [`BLOCK`] x [`BLOCK`] cells, for the exact
+    /// line of sight (`None` for grids made from flags alone).
+    blocks: Option<Arc<ColliderBlocks>>,
 }
 
 impl Grid {
@@ -100,6 +106,14 @@ impl Grid {
                 }
             });
         let blocked = clearance.iter().map(|&c| c <= inflation).collect();
+        let blocks = ColliderBlocks::build(
+            world,
+            origin,
+            cell * BLOCK as f32,
+            bcols,
+            rows.div_ceil(BLOCK),
+            inflation,
+        );
         Grid {
             cols,
             rows,
@@ -110,8 +124,14 @@ impl Grid {
             clearance,
             blocked,
             steps: Vec::new(),
+            blocks: Some(Arc::new(blocks)),
         }
         .with_steps()
+    }
+
+    /// The world's colliders by block, if this grid was rasterised from a world.
+    pub fn collider_blocks(&self) -> Option<&ColliderBlocks> {
+        self.blocks.as_deref()
     }
 
     fn with_steps(mut self) -> Self {
@@ -184,6 +204,7 @@ impl Grid {
             clearance: blocked.iter().map(|_| 0.0).collect(),
             blocked,
             steps: Vec::new(),
+            blocks: None,
         }
         .with_steps()
     }
@@ -259,6 +280,47 @@ impl Grid {
     pub fn center(&self, id: CellId) -> Vec2 {
         let (i, j) = self.coords(id);
         self.origin + Vec2::new((i as f32 + 0.5) * self.cell, (j as f32 + 0.5) * self.cell)
+    }
+
+    /// Whether every cell that the segment between the centres of `a` and `b` crosses is
+    /// free: an integer walk over the cells (a supercover; where the segment passes exactly
+    /// through a cell corner, both cells beside it must be free too). A grid verdict, not the
+    /// exact one: planners use it to skip exact tests the grid already refuses.
+    pub fn line_free(&self, a: CellId, b: CellId) -> bool {
+        let ((x0, y0), (x1, y1)) = (self.coords(a), self.coords(b));
+        let (x0, y0, x1, y1) = (x0 as i64, y0 as i64, x1 as i64, y1 as i64);
+        let (sx, sy) = ((x1 - x0).signum(), (y1 - y0).signum());
+        let (nx, ny) = ((x1 - x0).abs(), (y1 - y0).abs());
+        let cols = self.cols as i64;
+        let blocked = |x: i64, y: i64| self.blocked[(y * cols + x) as usize];
+        if blocked(x0, y0) {
+            return false;
+        }
+        let (mut x, mut y, mut ix, mut iy) = (x0, y0, 0i64, 0i64);
+        while ix < nx || iy < ny {
+            // Which cell border the segment crosses next: x = (0.5 + ix) / nx of the way,
+            // y = (0.5 + iy) / ny, compared without division.
+            let decision = (1 + 2 * ix) * ny - (1 + 2 * iy) * nx;
+            if decision == 0 {
+                if blocked(x + sx, y) || blocked(x, y + sy) {
+                    return false;
+                }
+                x += sx;
+                y += sy;
+                ix += 1;
+                iy += 1;
+            } else if decision < 0 {
+                x += sx;
+                ix += 1;
+            } else {
+                y += sy;
+                iy += 1;
+            }
+            if blocked(x, y) {
+                return false;
+            }
+        }
+        true
     }
 
     /// Whether some point of the cell may be clear for the disc: the outer approximation of

@@ -4,7 +4,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use pathfinding::prelude::{astar, dijkstra};
+use pathfinding::prelude::dijkstra;
 
 use crate::grid::CellId;
 use crate::math::Vec2;
@@ -32,33 +32,76 @@ pub fn astar_cells(p: &Problem) -> Option<Vec<CellId>> {
 
 /// Grid A* over the steps `step(cell, octant)` allows: the grid's own ([`astar_cells`]) or
 /// only those the exact disc clears too (the colony's safety net).
+///
+/// Flat arrays indexed by cell and one binary heap, nothing allocated per node: on a
+/// 2000 x 2000 grid the generic `pathfinding::astar` (a hash map of visited nodes and a
+/// vector of successors per expansion) took three times as long. Costs in f64; among equal
+/// f the deeper node is expanded first, which settles long straight corridors without
+/// expanding their ties. The octile heuristic is consistent, so a node is closed once.
 pub fn astar_cells_with(
     p: &Problem,
     step: impl Fn(CellId, usize) -> Option<CellId>,
 ) -> Option<Vec<CellId>> {
     let g = p.grid;
+    let n = g.len();
     let (gi, gj) = g.coords(p.goal_cell);
-    let h = |c: CellId| -> u64 {
-        let (i, j) = g.coords(c);
-        let dx = (i as i64 - gi as i64).unsigned_abs() as f64;
-        let dy = (j as i64 - gj as i64).unsigned_abs() as f64;
-        let octile = dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy);
-        // Rounded down, so it never overestimates.
-        (octile * g.cell as f64 * UNIT * (1.0 - 1e-12)) as u64
+    let (gi, gj) = (gi as i64, gj as i64);
+    let cell = g.cell as f64;
+    let diag = cell * std::f64::consts::SQRT_2;
+    let cols = g.cols;
+    // Rounded down a little, so it never overestimates.
+    let h = |c: CellId| -> f64 {
+        let (i, j) = ((c % cols) as i64, (c / cols) as i64);
+        let dx = (i - gi).unsigned_abs() as f64;
+        let dy = (j - gj).unsigned_abs() as f64;
+        (dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy)) * cell * (1.0 - 1e-12)
     };
-    let (cells, _) = astar(
-        &p.start_cell,
-        |&c| {
-            (0..8)
-                .filter_map(|d| {
-                    step(c, d).map(|n| (n, (step_len(g.cell, d) * UNIT).round() as u64))
-                })
-                .collect::<Vec<_>>()
-        },
-        |&c| h(c),
-        |&c| c == p.goal_cell,
-    )?;
-    Some(cells)
+    let mut cost = vec![f64::INFINITY; n];
+    let mut parent = vec![u32::MAX; n];
+    let mut closed = vec![false; n];
+    // (f, inverted g, cell): non-negative f64s order like their bit patterns.
+    let mut heap: BinaryHeap<Reverse<(u64, u64, u32)>> = BinaryHeap::new();
+    let s = p.start_cell;
+    cost[s] = 0.0;
+    parent[s] = s as u32;
+    heap.push(Reverse((h(s).to_bits(), u64::MAX, s as u32)));
+    while let Some(Reverse((_, _, c))) = heap.pop() {
+        let c = c as usize;
+        if closed[c] {
+            continue;
+        }
+        closed[c] = true;
+        if c == p.goal_cell {
+            let mut cells = vec![c];
+            let mut k = c;
+            while parent[k] as usize != k {
+                k = parent[k] as usize;
+                cells.push(k);
+            }
+            cells.reverse();
+            return Some(cells);
+        }
+        let gc = cost[c];
+        for d in 0..8 {
+            let Some(nb) = step(c, d) else {
+                continue;
+            };
+            if closed[nb] {
+                continue;
+            }
+            let ng = gc + if d % 2 == 1 { diag } else { cell };
+            if ng < cost[nb] {
+                cost[nb] = ng;
+                parent[nb] = c as u32;
+                heap.push(Reverse((
+                    (ng + h(nb)).to_bits(),
+                    u64::MAX - ng.to_bits(),
+                    nb as u32,
+                )));
+            }
+        }
+    }
+    None
 }
 
 /// Grid A*: start, the cell centres, goal.
@@ -89,37 +132,74 @@ fn with_ends(p: &Problem, mid: Vec<Vec2>) -> Vec<Vec2> {
     pts
 }
 
-/// Theta* (Nash, Daniel, Koenig and Felner 2007): A* whose nodes may take their grand-parent
-/// as parent when it is in sight, with the exact line of sight of the robot disc.
+/// Lazy Theta* (Nash, Koenig and Tovey 2010): A* whose nodes take their grand-parent as
+/// parent, assuming it in sight, and check that sight once, when the node is expanded; where
+/// it fails, the best closed grid neighbour becomes the parent. Theta* checks sight for
+/// every neighbour of every expansion; the lazy form checks once per expansion.
+///
+/// Sight is the grid's first ([`Grid::line_free`](crate::grid::Grid::line_free): every cell
+/// the segment crosses is free, an integer walk) and the exact disc test only where the grid
+/// lets the segment through, so every segment of the path is exact-safe, and the exact test
+/// runs on few segments. Grid steps are the exact-safe ones ([`Problem::safe_step`]).
 pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
     let g = p.grid;
     let n = g.len();
     let goal_c = g.center(p.goal_cell);
     let mut gcost = vec![f64::INFINITY; n];
-    let mut parent = vec![usize::MAX; n];
+    let mut parent = vec![u32::MAX; n];
     let mut closed = vec![false; n];
-    let mut heap = BinaryHeap::new();
+    let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
     let s = p.start_cell;
     gcost[s] = 0.0;
-    parent[s] = s;
-    let key =
-        |c: CellId, gc: f64| -> u64 { ((gc + g.center(c).distance(goal_c) as f64) * UNIT) as u64 };
-    heap.push(Reverse((key(s, 0.0), s)));
+    parent[s] = s as u32;
+    let dist = |a: CellId, b: CellId| g.center(a).distance(g.center(b)) as f64;
+    let key = |c: CellId, gc: f64| -> u64 { (gc + g.center(c).distance(goal_c) as f64).to_bits() };
+    let in_sight = |a: CellId, b: CellId| -> bool {
+        let ((ai, aj), (bi, bj)) = (g.coords(a), g.coords(b));
+        let (di, dj) = (bi as i64 - ai as i64, bj as i64 - aj as i64);
+        if di.abs() <= 1 && dj.abs() <= 1 {
+            // A grid step: its exact verdict is cached.
+            let dir = DIRS8.iter().position(|&d| d == (di as i32, dj as i32));
+            return dir.is_some_and(|d| p.safe_step(a, d).is_some());
+        }
+        g.line_free(a, b) && p.los.clear(g.center(a), g.center(b))
+    };
+    heap.push(Reverse((key(s, 0.0), s as u32)));
     while let Some(Reverse((_, c))) = heap.pop() {
+        let c = c as usize;
         if closed[c] {
             continue;
+        }
+        let pc = parent[c] as usize;
+        if pc != c && !in_sight(pc, c) {
+            // The assumed parent is out of sight: the best closed neighbour instead (one
+            // exists, the node that opened c).
+            let mut best = (f64::INFINITY, pc);
+            for d in 0..8 {
+                if let Some(nb) = p.safe_step(c, d)
+                    && closed[nb]
+                {
+                    let via = gcost[nb] + step_len(g.cell, d);
+                    if via < best.0 {
+                        best = (via, nb);
+                    }
+                }
+            }
+            gcost[c] = best.0;
+            parent[c] = best.1 as u32;
         }
         closed[c] = true;
         if c == p.goal_cell {
             let mut cells = vec![c];
             let mut k = c;
-            while parent[k] != k {
-                k = parent[k];
+            while parent[k] as usize != k {
+                k = parent[k] as usize;
                 cells.push(k);
             }
             cells.reverse();
             return Some(with_ends(p, cells.iter().map(|&c| g.center(c)).collect()));
         }
+        let pc = parent[c] as usize;
         for d in 0..8 {
             let Some(nb) = p.safe_step(c, d) else {
                 continue;
@@ -127,16 +207,11 @@ pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
             if closed[nb] {
                 continue;
             }
-            let pc = parent[c];
-            let (cand_parent, cand_g) = if pc != c && p.los.clear(g.center(pc), g.center(nb)) {
-                (pc, gcost[pc] + g.center(pc).distance(g.center(nb)) as f64)
-            } else {
-                (c, gcost[c] + step_len(g.cell, d))
-            };
-            if cand_g < gcost[nb] {
-                gcost[nb] = cand_g;
-                parent[nb] = cand_parent;
-                heap.push(Reverse((key(nb, cand_g), nb)));
+            let cand = gcost[pc] + dist(pc, nb);
+            if cand < gcost[nb] {
+                gcost[nb] = cand;
+                parent[nb] = pc as u32;
+                heap.push(Reverse((key(nb, cand), nb as u32)));
             }
         }
     }

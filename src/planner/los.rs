@@ -15,6 +15,7 @@ use crossbeam_utils::CachePadded;
 use crate::grid::Grid;
 use crate::math::Vec2;
 use crate::world::World;
+use crate::world::blocks::ColliderBlocks;
 
 /// Steps of the certificate before handing over to the shape cast.
 const MAX_TRACE_STEPS: usize = 24;
@@ -52,6 +53,14 @@ impl<'a> LineOfSight<'a> {
     fn counters(&self) -> &Counters {
         let slot = rayon::current_thread_index().map_or(0, |i| i + 1);
         &self.counters[slot % self.counters.len()]
+    }
+
+    /// The grid's collider blocks, when they were built for this disc.
+    #[inline]
+    fn blocks(&self) -> Option<&ColliderBlocks> {
+        self.grid
+            .collider_blocks()
+            .filter(|b| b.radius() == self.radius.max(1e-4))
     }
 
     /// The disc radius tested: robot radius + safety.
@@ -106,17 +115,24 @@ impl<'a> LineOfSight<'a> {
         }
         self.counters().casts.fetch_add(1, Ordering::Relaxed);
         // Most segments are clear: the capsule test settles them; only a blocked one pays
-        // for the time-of-impact cast that finds where it is blocked.
-        if self.world.segment_clear(a, b, self.radius) {
-            return None;
-        }
-        Some(
-            self.world
-                .sweep_hit(a, b, self.radius)
-                .map(|(_, p)| p)
-                // Touching within rounding at the very start: the start itself is the contact.
-                .unwrap_or(a),
-        )
+        // for the time-of-impact cast that finds where it is blocked. Through the collider
+        // blocks where the grid has them (the cost follows the segment), else rapier's BVH.
+        let hit = match self.blocks() {
+            Some(blocks) => {
+                if blocks.segment_clear(self.world, a, b) {
+                    return None;
+                }
+                blocks.sweep_hit(self.world, a, b)
+            }
+            None => {
+                if self.world.segment_clear(a, b, self.radius) {
+                    return None;
+                }
+                self.world.sweep_hit(a, b, self.radius)
+            }
+        };
+        // Touching within rounding at the very start: the start itself is the contact.
+        Some(hit.map(|(_, p)| p).unwrap_or(a))
     }
 
     /// A proof that the segment is clear, from the clearance field alone; `false` means

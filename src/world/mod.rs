@@ -4,6 +4,7 @@
 //! line-of-sight tests, clearance figures and (later) the simulation all query it through
 //! rapier's query pipeline, so no stage can disagree with another about where obstacles are.
 
+pub mod blocks;
 pub mod file;
 
 use std::path::Path;

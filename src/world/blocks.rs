@@ -1,0 +1,398 @@
+//! The world's static colliders sorted into square blocks, for exact segment tests whose
+//! cost follows the segment, not its bounding box.
+//!
+//! rapier's BVH answers a swept-disc query by the query's bounding box. A long diagonal
+//! segment across a maze has a box holding thousands of wall colliders, and each gets a GJK
+//! test: measured on a 512 x 512 maze, 95 % of a plan's line-of-sight time. Here each
+//! collider is listed in every block its bounding box, grown by the disc radius, overlaps;
+//! a segment visits only the blocks it crosses (a grid walk), in order from its start, and
+//! tests only their colliders: first a ray against the grown box (parry's slab test), then
+//! parry's exact test for the few it meets. The verdict is parry's, as before.
+
+use std::cell::RefCell;
+
+use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
+use rapier2d::parry::query::{self, Ray, RayCast, ShapeCastOptions};
+use rapier2d::parry::shape::{Ball, Capsule};
+use rapier2d::prelude::ColliderHandle;
+
+use crate::math::{Pose2, Vec2};
+use crate::world::World;
+
+/// The block columns and rows a collider's grown box covers, inclusive.
+type Span = ((usize, usize), (usize, usize));
+
+/// The static colliders by block.
+#[derive(Debug, Clone)]
+pub struct ColliderBlocks {
+    origin: Vec2,
+    /// Side of a block, world units.
+    side: f32,
+    cols: usize,
+    rows: usize,
+    /// The disc radius the boxes were grown by.
+    radius: f32,
+    /// Block b lists `items[start[b]..start[b + 1]]`, indices into `colliders`.
+    start: Vec<u32>,
+    items: Vec<u32>,
+    /// Each collider with its bounding box grown by the radius (and a rounding margin).
+    colliders: Vec<(ColliderHandle, Aabb)>,
+}
+
+impl ColliderBlocks {
+    /// Sort the world's enabled static colliders into `cols x rows` blocks of `side`, from
+    /// `origin`, for a disc of `radius`.
+    pub fn build(
+        world: &World,
+        origin: Vec2,
+        side: f32,
+        cols: usize,
+        rows: usize,
+        radius: f32,
+    ) -> Self {
+        let radius = radius.max(1e-4);
+        let extent = world.spec.width.max(world.spec.height) + origin.abs().max_element();
+        // Rounding of the f32 slab test and of the walk: far below any gap that matters,
+        // and only ever listing a collider in more blocks, never fewer.
+        let margin = 1e-3 * side + 16.0 * f32::EPSILON * extent;
+        let colliders: Vec<(ColliderHandle, Aabb)> = world
+            .physics
+            .colliders
+            .iter()
+            .filter(|(_, co)| co.parent().is_none() && co.is_enabled())
+            .map(|(h, co)| (h, co.compute_aabb().loosened(radius + margin)))
+            .collect();
+        let range = |lo: f32, hi: f32, o: f32, n: usize| -> Option<(usize, usize)> {
+            let a = ((lo - o) / side).floor();
+            let b = ((hi - o) / side).floor();
+            // NaN bounds (never from a valid collider) list it nowhere.
+            if b.is_nan() || a.is_nan() || b < 0.0 || a >= n as f32 || a > b {
+                return None;
+            }
+            Some((a.max(0.0) as usize, (b as usize).min(n - 1)))
+        };
+        let spans: Vec<Option<Span>> = colliders
+            .iter()
+            .map(|(_, bb)| {
+                Some((
+                    range(bb.mins.x, bb.maxs.x, origin.x, cols)?,
+                    range(bb.mins.y, bb.maxs.y, origin.y, rows)?,
+                ))
+            })
+            .collect();
+        let mut count = vec![0u32; cols * rows + 1];
+        for ((i0, i1), (j0, j1)) in spans.iter().flatten() {
+            for j in *j0..=*j1 {
+                for i in *i0..=*i1 {
+                    count[j * cols + i + 1] += 1;
+                }
+            }
+        }
+        for b in 1..count.len() {
+            count[b] += count[b - 1];
+        }
+        let start = count.clone();
+        let mut fill = count;
+        let mut items = vec![0u32; *start.last().unwrap_or(&0) as usize];
+        for (k, span) in spans.iter().enumerate() {
+            if let Some(((i0, i1), (j0, j1))) = span {
+                for j in *j0..=*j1 {
+                    for i in *i0..=*i1 {
+                        let b = j * cols + i;
+                        items[fill[b] as usize] = k as u32;
+                        fill[b] += 1;
+                    }
+                }
+            }
+        }
+        ColliderBlocks {
+            origin,
+            side,
+            cols,
+            rows,
+            radius,
+            start,
+            items,
+            colliders,
+        }
+    }
+
+    /// The disc radius these blocks serve.
+    pub fn radius(&self) -> f32 {
+        self.radius
+    }
+
+    /// Visit the blocks segment ab crosses, in order from a, with the segment parameter at
+    /// which it enters each; `f` returns `false` to stop.
+    fn walk(&self, a: Vec2, b: Vec2, mut f: impl FnMut(usize, f32) -> bool) {
+        let ua = (a - self.origin) / self.side;
+        let ub = (b - self.origin) / self.side;
+        let clamp = |v: f32, n: usize| (v.floor().max(0.0) as usize).min(n - 1);
+        let (mut x, mut y) = (clamp(ua.x, self.cols) as i64, clamp(ua.y, self.rows) as i64);
+        let (ex, ey) = (clamp(ub.x, self.cols) as i64, clamp(ub.y, self.rows) as i64);
+        let d = ub - ua;
+        let axis = |u: f32, cell: i64, dir: f32| -> (i64, f32, f32) {
+            if dir > 0.0 {
+                (1, ((cell + 1) as f32 - u) / dir, 1.0 / dir)
+            } else if dir < 0.0 {
+                (-1, (u - cell as f32) / -dir, -1.0 / dir)
+            } else {
+                (0, f32::INFINITY, f32::INFINITY)
+            }
+        };
+        let (sx, mut tx, dx) = axis(ua.x, x, d.x);
+        let (sy, mut ty, dy) = axis(ua.y, y, d.y);
+        // A 4-connected walk from the first block to the last crosses exactly this many.
+        let steps = (ex - x).abs() + (ey - y).abs();
+        let mut t = 0.0;
+        for k in 0..=steps {
+            if !f((y as usize) * self.cols + x as usize, t) || k == steps {
+                return;
+            }
+            // Step along the axis whose border comes first, unless that one is done.
+            let along_x = (tx < ty && x != ex) || y == ey;
+            if along_x {
+                t = tx;
+                x += sx;
+                tx += dx;
+            } else {
+                t = ty;
+                y += sy;
+                ty += dy;
+            }
+        }
+    }
+
+    /// The colliders listed in block `b`.
+    #[inline]
+    fn block(&self, b: usize) -> &[u32] {
+        &self.items[self.start[b] as usize..self.start[b + 1] as usize]
+    }
+
+    /// Whether a disc of the blocks' radius moved straight from `a` to `b` touches no
+    /// collider: parry's capsule test, as [`World::segment_clear`], on the colliders of the
+    /// blocks crossed.
+    pub fn segment_clear(&self, world: &World, a: Vec2, b: Vec2) -> bool {
+        if a.distance_squared(b) < 1e-12 {
+            return world.segment_clear(a, b, self.radius);
+        }
+        let capsule = Capsule::new(a, b, self.radius);
+        let ray = Ray::new(a, b - a);
+        STAMPS.with(|s| {
+            let mut s = s.borrow_mut();
+            let stamp = s.next(self.colliders.len());
+            let mut clear = true;
+            self.walk(a, b, |blk, _| {
+                for &k in self.block(blk) {
+                    let k = k as usize;
+                    if s.seen[k] == stamp {
+                        continue;
+                    }
+                    s.seen[k] = stamp;
+                    let (h, bb) = &self.colliders[k];
+                    if !bb.intersects_local_ray(&ray, 1.0) {
+                        continue;
+                    }
+                    let Some(co) = world.physics.colliders.get(*h) else {
+                        continue;
+                    };
+                    let hit = query::intersection_test(
+                        &Pose2::IDENTITY,
+                        &capsule,
+                        co.position(),
+                        co.shape(),
+                    )
+                    .map_or(true, |r| r.intersecting);
+                    if hit {
+                        clear = false;
+                        return false;
+                    }
+                }
+                true
+            });
+            clear
+        })
+    }
+
+    /// The first contact of the disc moved from `a` to `b`, as [`World::sweep_hit`] finds
+    /// it: the collider and the point on it. Blocks are visited in order, so the walk ends
+    /// once it has passed the block holding the earliest contact found.
+    pub fn sweep_hit(&self, world: &World, a: Vec2, b: Vec2) -> Option<(ColliderHandle, Vec2)> {
+        let d = b - a;
+        if d.length_squared() < 1e-12 {
+            return world.sweep_hit(a, b, self.radius);
+        }
+        let ball = Ball::new(self.radius);
+        let pose = Pose2::translation(a.x, a.y);
+        let opts = ShapeCastOptions {
+            max_time_of_impact: 1.0,
+            target_distance: 0.0,
+            stop_at_penetration: true,
+            compute_impact_geometry_on_penetration: true,
+        };
+        let ray = Ray::new(a, d);
+        STAMPS.with(|s| {
+            let mut s = s.borrow_mut();
+            let stamp = s.next(self.colliders.len());
+            let mut best: Option<(f32, ColliderHandle, Vec2)> = None;
+            self.walk(a, b, |blk, t_enter| {
+                if best.is_some_and(|(toi, _, _)| t_enter > toi) {
+                    return false;
+                }
+                for &k in self.block(blk) {
+                    let k = k as usize;
+                    if s.seen[k] == stamp {
+                        continue;
+                    }
+                    s.seen[k] = stamp;
+                    let (h, bb) = &self.colliders[k];
+                    if !bb.intersects_local_ray(&ray, 1.0) {
+                        continue;
+                    }
+                    let Some(co) = world.physics.colliders.get(*h) else {
+                        continue;
+                    };
+                    if let Ok(Some(hit)) = query::cast_shapes(
+                        co.position(),
+                        Vec2::ZERO,
+                        co.shape(),
+                        &pose,
+                        d,
+                        &ball,
+                        opts,
+                    ) && best.is_none_or(|(toi, _, _)| hit.time_of_impact < toi)
+                    {
+                        best = Some((hit.time_of_impact, *h, *co.position() * hit.witness1));
+                    }
+                }
+                true
+            });
+            best.map(|(_, h, p)| (h, p))
+        })
+    }
+}
+
+/// Per thread: which colliders a segment test has looked at, as stamps (nothing to clear
+/// between tests).
+struct Stamps {
+    seen: Vec<u32>,
+    stamp: u32,
+}
+
+impl Stamps {
+    fn next(&mut self, n: usize) -> u32 {
+        if self.seen.len() < n {
+            self.seen.resize(n, 0);
+        }
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.seen.fill(0);
+            self.stamp = 1;
+        }
+        self.stamp
+    }
+}
+
+thread_local! {
+    static STAMPS: RefCell<Stamps> = const { RefCell::new(Stamps { seen: Vec::new(), stamp: 0 }) };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Grid;
+    use crate::world::{Obstacle, RobotSpec, Shape, WorldSpec};
+    use rand::rngs::ChaCha8Rng;
+    use rand::{RngExt, SeedableRng};
+
+    /// Rectangles (some turned), circles and a polygon scattered over 120 x 80.
+    fn clutter(radius: f32) -> World {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut obstacles = Vec::new();
+        for k in 0..60 {
+            let c = Vec2::new(rng.random_range(5.0..115.0), rng.random_range(5.0..75.0));
+            let shape = match k % 3 {
+                0 => Shape::Rectangle {
+                    center: c,
+                    size: Vec2::new(rng.random_range(1.0..12.0), rng.random_range(1.0..12.0)),
+                    angle_deg: if k % 2 == 0 { 0.0 } else { 30.0 },
+                },
+                1 => Shape::Circle {
+                    center: c,
+                    radius: rng.random_range(0.5..4.0),
+                },
+                _ => Shape::Polygon {
+                    points: vec![c, c + Vec2::new(4.0, 1.0), c + Vec2::new(1.0, 5.0)],
+                },
+            };
+            obstacles.push(Obstacle { name: None, shape });
+        }
+        World::new(WorldSpec {
+            name: "blocks".into(),
+            description: None,
+            width: 120.0,
+            height: 80.0,
+            cell: 1.0,
+            start: Vec2::new(1.0, 1.0),
+            goal: Vec2::new(119.0, 79.0),
+            robot: RobotSpec {
+                radius,
+                safety: 0.0,
+                ..Default::default()
+            },
+            obstacles,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn block_walk_gives_the_bvh_verdict_and_first_contact() {
+        for radius in [0.0, 0.7] {
+            let w = clutter(radius);
+            let g = Grid::from_world(&w);
+            let blocks = g.collider_blocks().unwrap();
+            let mut rng = ChaCha8Rng::seed_from_u64(11);
+            let (mut clear, mut blocked) = (0, 0);
+            for _ in 0..3000 {
+                let p = |rng: &mut ChaCha8Rng| {
+                    Vec2::new(rng.random_range(-2.0..122.0), rng.random_range(-2.0..82.0))
+                };
+                let (a, b) = (p(&mut rng), p(&mut rng));
+                // Short segments too: most tests in planning are between near points.
+                let b = if rng.random_bool(0.5) {
+                    a + (b - a) * 0.05
+                } else {
+                    b
+                };
+                let want = w.segment_clear(a, b, radius);
+                assert_eq!(
+                    blocks.segment_clear(&w, a, b),
+                    want,
+                    "{a:?} -> {b:?} r {radius}"
+                );
+                if want {
+                    clear += 1;
+                    continue;
+                }
+                blocked += 1;
+                // The same first contact as rapier's cast over the BVH, where it finds one
+                // (from a start already touching, every touched collider is a first one).
+                if w.clearance(a) <= radius.max(1e-4) {
+                    continue;
+                }
+                if let Some((h, q)) = w.sweep_hit(a, b, radius.max(1e-4)) {
+                    let (h2, q2) = blocks.sweep_hit(&w, a, b).expect("a contact");
+                    assert!(
+                        h == h2 || q.distance(q2) < 1e-3,
+                        "{a:?} -> {b:?}: {q:?} vs {q2:?}"
+                    );
+                }
+            }
+            // Both verdicts were exercised.
+            assert!(
+                clear > 300 && blocked > 300,
+                "{clear} clear, {blocked} blocked"
+            );
+        }
+    }
+}
