@@ -86,6 +86,7 @@ fn main() {
             WalkEnd::DeadEnd => "dead",
             WalkEnd::TooLong => "long",
             WalkEnd::Unsafe => "unsafe",
+            WalkEnd::TimedOut => "timed-out",
         })
         .collect();
     println!("last walks  {lens:?} {ends:?}");

@@ -22,6 +22,9 @@ use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
 /// Side of the square blocks of cells that share one broad-phase query.
 const BLOCK: usize = 8;
 
+/// Side, in cells, of the blocks the exact line of sight sorts colliders into.
+const COLLIDER_BLOCK: usize = 1;
+
 /// Index of a cell, `j * cols + i`.
 pub type CellId = usize;
 
@@ -109,9 +112,9 @@ impl Grid {
         let blocks = ColliderBlocks::build(
             world,
             origin,
-            cell * BLOCK as f32,
-            bcols,
-            rows.div_ceil(BLOCK),
+            cell * COLLIDER_BLOCK as f32,
+            cols.div_ceil(COLLIDER_BLOCK),
+            rows.div_ceil(COLLIDER_BLOCK),
             inflation,
         );
         Grid {

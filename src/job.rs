@@ -247,6 +247,8 @@ pub fn given_plan(world: &World, grid: &Grid, pts: Vec<Vec2>, seed: u64) -> Plan
         fallback: None,
         notes: vec!["path read from a file, not planned".into()],
         reason: None,
+        time_limited: false,
+        stagnated: false,
         no_path_proven: false,
         config: None,
         ants: 0,

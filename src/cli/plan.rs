@@ -42,6 +42,10 @@ pub struct PlanFlags {
     /// time; rasterising and setting up the problem come before and are not bounded by it.
     #[arg(long, value_name = "S")]
     pub time_limit: Option<f64>,
+    /// Stop the colony once its best length has not improved for N iterations (0: run
+    /// every iteration) [default: 5; --preset paper: 0].
+    #[arg(long, value_name = "N")]
+    pub patience: Option<usize>,
     /// Random seed; the same seed gives the same result [default: 1].
     #[arg(long)]
     pub seed: Option<u64>,
@@ -235,6 +239,9 @@ impl PlanFlags {
             c.opening_deg = v;
         }
         c.time_limit = self.time_limit.or(c.time_limit);
+        if let Some(p) = self.patience {
+            c.patience = (p > 0).then_some(p);
+        }
         c.max_steps = self.max_steps.or(c.max_steps);
         if c.ants == 0 {
             return Err(Error::input("--ants: must be at least 1"));

@@ -189,6 +189,11 @@ pub struct PlanReport {
     pub notes: Vec<String>,
     /// Why no path was found.
     pub reason: Option<String>,
+    /// The colony was stopped by `--time-limit`; the path is the best valid one found by
+    /// then (or a fallback's, if the colony had none).
+    pub time_limited: bool,
+    /// The colony stopped early because its best length stopped improving (`--patience`).
+    pub stagnated: bool,
     /// With no path: whether it is proven that none exists at any resolution (see
     /// [`Grid::may_connect`]); `false` means undecided below the finest cell tried.
     pub no_path_proven: bool,
@@ -487,6 +492,8 @@ fn plan_on_grid(
         fallback: None,
         notes: Vec::new(),
         reason: None,
+        time_limited: false,
+        stagnated: false,
         no_path_proven: false,
         config: config.algo.is_colony().then(|| config.clone()),
         ants: config.ants,
@@ -560,6 +567,15 @@ fn plan_on_grid(
     report.iterations = out.stats.clone();
     report.moves_used = out.moves_used;
     report.neighbouring_area = Some(out.area.clone());
+    report.time_limited = out.time_limited;
+    report.stagnated = out.stagnated;
+    if out.time_limited {
+        report.notes.push(format!(
+            "time limit of {} s reached after {} iterations; the best path found by then",
+            config.time_limit.unwrap_or(0.0),
+            out.stats.len()
+        ));
+    }
     if out.fell_back_to_all8 {
         report.fallback = Some("all8".into());
         report.notes.push(format!(

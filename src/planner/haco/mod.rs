@@ -81,6 +81,9 @@ pub enum Heuristic {
     DistanceField,
 }
 
+/// Iterations without a shorter best path before the default colony stops.
+pub const DEFAULT_PATIENCE: usize = 5;
+
 /// Colony settings. `HacoConfig::default()` is antnav's measured default, `paper()` the
 /// paper's own.
 #[derive(Debug, Clone, Serialize)]
@@ -91,8 +94,16 @@ pub struct HacoConfig {
     /// Random (MPPACO) ants among them, for HACO.
     pub random_ants: usize,
     pub iterations: usize,
-    /// Wall-clock budget in seconds; the colony stops after the iteration that exceeds it.
+    /// Wall-clock budget in seconds. Anytime: the colony stops when it is spent, inside an
+    /// iteration if need be (walks look at the clock every few hundred steps), and keeps the
+    /// best valid path found so far.
     pub time_limit: Option<f64>,
+    /// Beyond the paper: stop once the best length has not improved for this many
+    /// iterations after the first valid path (the stagnation stop of ACO practice; `None`
+    /// runs every iteration, as the paper does). On a 512 x 512 maze the best path of the
+    /// defaults never changed after its first valid iteration, and the other 36 iterations
+    /// were 90 % of the plan time.
+    pub patience: Option<usize>,
     pub seed: u64,
     pub moves: Moves,
     pub choice: ChoiceRule,
@@ -127,6 +138,7 @@ impl Default for HacoConfig {
             random_ants: 5,
             iterations: 40,
             time_limit: None,
+            patience: Some(DEFAULT_PATIENCE),
             seed: 1,
             moves: Moves::Auto,
             choice: ChoiceRule::Paper,
@@ -162,6 +174,7 @@ impl HacoConfig {
             tau0: 1.0,
             area: AreaShape::Triangle,
             opening_deg: 140.0,
+            patience: None,
             ..HacoConfig::default()
         }
     }
@@ -188,6 +201,8 @@ pub enum WalkEnd {
     TooLong,
     /// Valid walk, but the adjusting step found a raw step the exact disc does not clear.
     Unsafe,
+    /// Stopped by the time limit before it ended.
+    TimedOut,
 }
 
 /// One ant's walk: path1 as cells, with the pheromone slot it left each cell by.
@@ -225,6 +240,10 @@ pub struct ColonyOutcome {
     pub last_walks: Vec<Walk>,
     pub moves_used: Moves,
     pub fell_back_to_all8: bool,
+    /// The time limit stopped the run (before its iterations or its patience ran out).
+    pub time_limited: bool,
+    /// The run stopped because the best length stagnated ([`HacoConfig::patience`]).
+    pub stagnated: bool,
     pub area: NeighbouringArea,
     pub elapsed_ms: f64,
 }
@@ -241,12 +260,18 @@ pub struct Colony<'p, 'a> {
     max_steps: usize,
     deposit: f64,
     /// Adjusted result per distinct walk: pheromone ants repeat walks once they converge.
-    adjusted_cache: HashMap<u64, Option<(Vec<Vec2>, f32)>>,
+    /// Shared by every ant of every thread and filled as soon as a result is known: the
+    /// pheromone ants of one iteration often walk the same cells, and a long maze walk
+    /// costs tens of thousands of exact tests to adjust. A result is a pure function of the
+    /// walk, so which thread computes it first does not change it.
+    adjusted_cache: Mutex<AdjustCache>,
 }
 
 /// What a run has found so far.
 #[derive(Default)]
 struct Record {
+    /// Iterations since the best length last improved.
+    since_better: usize,
     best: Option<(Vec<Vec2>, f32)>,
     best_walk: Option<Walk>,
     stats: Vec<IterationStats>,
@@ -260,9 +285,18 @@ impl Record {
             .iter()
             .filter_map(|w| w.adjusted.as_ref().map(|a| (w, a.1)))
             .min_by(|a, b| a.1.total_cmp(&b.1));
+        self.since_better += 1;
         if let Some((w, len)) = it_best
             && self.best.as_ref().is_none_or(|(_, b)| len < *b)
         {
+            // Gains below a part in a million are rounding, not progress.
+            if self
+                .best
+                .as_ref()
+                .is_none_or(|(_, b)| len < *b * (1.0 - 1e-6))
+            {
+                self.since_better = 0;
+            }
             self.best = w.adjusted.clone();
             self.best_walk = Some(w.clone());
         }
@@ -301,7 +335,7 @@ impl<'p, 'a> Colony<'p, 'a> {
             smell_verdict: (0..g.len()).map(|_| AtomicU8::new(0)).collect(),
             max_steps,
             deposit,
-            adjusted_cache: HashMap::new(),
+            adjusted_cache: Mutex::new(HashMap::new()),
             config,
         }
     }
@@ -324,6 +358,8 @@ impl<'p, 'a> Colony<'p, 'a> {
             moves: self.moves,
             max_steps: self.max_steps,
             smell_verdict: &self.smell_verdict,
+            deadline: None,
+            adjusted: &self.adjusted_cache,
         }
     }
 
@@ -351,6 +387,8 @@ impl<'p, 'a> Colony<'p, 'a> {
         let mut fell_back = false;
         let mut iteration = 0;
         let mut left = self.config.iterations;
+        let mut time_limited = false;
+        let mut stagnated = false;
         while left > 0 {
             // One phase: iterations with the same moves. Under `auto`, while forward ants
             // have found nothing, a phase ends when they have had their probe iterations.
@@ -369,9 +407,12 @@ impl<'p, 'a> Colony<'p, 'a> {
             // At most this many iterations' random ants are laid out at a time, so memory
             // stays small whatever --iterations says.
             let len = len.min(PHASE_WINDOW);
-            let (ran, time_up) = self.phase(&area, iteration + 1, len, &mut record, t0);
+            let (ran, stop) = self.phase(&area, iteration + 1, len, &mut record, t0);
             iteration += ran;
             left -= ran;
+            let time_up = stop == Some(Stop::TimeUp);
+            time_limited |= time_up && left > 0;
+            stagnated |= stop == Some(Stop::Stagnated) && left > 0;
             // Beyond the paper: forward-only ants die in dead angles. Under `auto`, all8 ants
             // take the rest of the budget once forward ants have shown they find nothing
             // (--iterations counts both).
@@ -380,7 +421,7 @@ impl<'p, 'a> Colony<'p, 'a> {
                 self.pheromone = Pheromone::new(self.problem.grid.len(), 8, self.config.tau0);
                 fell_back = true;
             }
-            if time_up {
+            if stop.is_some() {
                 break;
             }
         }
@@ -391,13 +432,15 @@ impl<'p, 'a> Colony<'p, 'a> {
             last_walks: record.last_walks,
             moves_used: self.moves,
             fell_back_to_all8: fell_back,
+            time_limited,
+            stagnated,
             area,
             elapsed_ms: t0.elapsed().as_secs_f64() * 1e3,
         }
     }
 
     /// Iterations `first .. first + len` with the current moves. Returns how many ran and
-    /// whether the time limit stopped them.
+    /// whether the time limit or stagnation stopped them.
     ///
     /// The random ants (MPPACO's, §4) never read pheromone, so each one's walk and adjusted
     /// path depend only on (seed, iteration, ant): they are worked out ahead by the other
@@ -413,21 +456,24 @@ impl<'p, 'a> Colony<'p, 'a> {
         len: usize,
         record: &mut Record,
         t0: Instant,
-    ) -> (usize, bool) {
+    ) -> (usize, Option<Stop>) {
         let n = self.config.ants.max(1);
         let random = self.config.random_count().min(n);
+        let limit = self.config.time_limit;
         let ants = Ants {
             problem: self.problem,
             config: &self.config,
             moves: self.moves,
             max_steps: self.max_steps,
             smell_verdict: &self.smell_verdict,
+            deadline: limit.map(|l| t0 + std::time::Duration::from_secs_f64(l.min(1e9))),
+            adjusted: &self.adjusted_cache,
         };
+        let patience = self.config.patience;
         let ahead = RandomAnts::new(first, len, n - random, random);
         let pheromone = &mut self.pheromone;
-        let cache = &mut self.adjusted_cache;
+        let cache = &self.adjusted_cache;
         let deposit = self.deposit;
-        let limit = self.config.time_limit;
         let workers = if random > 0 {
             rayon::current_num_threads().saturating_sub(1).max(1)
         } else {
@@ -435,31 +481,36 @@ impl<'p, 'a> Colony<'p, 'a> {
         };
         rayon::scope(|s| {
             for _ in 0..workers {
-                s.spawn(|_| ahead.work_ahead(&ants, area, t0, limit));
+                s.spawn(|_| ahead.work_ahead(&ants, area));
             }
             let mut ran = 0;
-            let mut time_up = false;
+            let mut stop = None;
             for t in 0..len {
                 let iteration = first + t;
                 let tau: &Pheromone = pheromone;
-                let known: &AdjustCache = cache;
-                let one = |k: usize| ants.ant(Some(tau), Some(known), area, iteration, k);
+                let one = |k: usize| ants.ant(Some(tau), area, iteration, k);
                 let mut outs: Vec<AntOutcome> = if random == 0 {
                     (0..n).into_par_iter().map(one).collect()
                 } else {
                     (0..n - random).map(one).collect()
                 };
                 outs.extend((0..random).map(|j| ahead.take(t * random + j, &ants, area)));
-                let walks = update(pheromone, cache, deposit, ants.config.rho, outs);
+                let walks = update(pheromone, &mut lock(cache), deposit, ants.config.rho, outs);
                 record.iteration(iteration, walks, ants.moves);
                 ran += 1;
-                if limit.is_some_and(|l| t0.elapsed().as_secs_f64() >= l) {
-                    time_up = true;
+                if ants.past_deadline() {
+                    stop = Some(Stop::TimeUp);
+                    break;
+                }
+                if record.best.is_some()
+                    && patience.is_some_and(|p| record.since_better >= p.max(1))
+                {
+                    stop = Some(Stop::Stagnated);
                     break;
                 }
             }
             ahead.stop();
-            (ran, time_up)
+            (ran, stop)
         })
     }
 
@@ -470,16 +521,16 @@ impl<'p, 'a> Colony<'p, 'a> {
         let n = self.config.ants.max(1);
         let ants = self.ants();
         let tau = &self.pheromone;
-        let known = &self.adjusted_cache;
         let outs: Vec<AntOutcome> = (0..n)
             .into_par_iter()
-            .map(|k| ants.ant(Some(tau), Some(known), area, iteration, k))
+            .map(|k| ants.ant(Some(tau), area, iteration, k))
             .collect();
         let rho = self.config.rho;
+        let deposit = self.deposit;
         update(
             &mut self.pheromone,
-            &mut self.adjusted_cache,
-            self.deposit,
+            &mut lock(&self.adjusted_cache),
+            deposit,
             rho,
             outs,
         )
@@ -503,11 +554,23 @@ impl<'p, 'a> Colony<'p, 'a> {
     }
 }
 
+/// Why a phase ended before its iterations did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Stop {
+    TimeUp,
+    Stagnated,
+}
+
 /// Iterations whose random ants one [`RandomAnts`] queue holds.
 const PHASE_WINDOW: usize = 64;
 
 /// Adjusted results by walk key.
 type AdjustCache = HashMap<u64, Option<(Vec<Vec2>, f32)>>;
+
+/// The cache, even if a thread panicked holding it (its entries are still valid).
+fn lock(cache: &Mutex<AdjustCache>) -> std::sync::MutexGuard<'_, AdjustCache> {
+    cache.lock().unwrap_or_else(|e| e.into_inner())
+}
 
 /// One ant's walk, with its adjusted result if it was computed afresh (to be cached).
 struct AntOutcome {
@@ -589,7 +652,7 @@ impl RandomAnts {
         // A panic is kept and raised again where the result is taken, on the colony's own
         // thread, as a parallel iterator would; a lost result would leave it waiting.
         let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            ants.ant(None, None, area, iteration, k)
+            ants.ant(None, area, iteration, k)
         }));
         *self.slot(i) = Some(out);
         self.finished[i].notify_all();
@@ -598,10 +661,8 @@ impl RandomAnts {
 
     /// A worker ahead of the colony: claim tasks in order until all are taken, the colony
     /// has stopped, or the time limit is up.
-    fn work_ahead(&self, ants: &Ants, area: &NeighbouringArea, t0: Instant, limit: Option<f64>) {
-        while !self.stopped.load(Ordering::Acquire)
-            && limit.is_none_or(|l| t0.elapsed().as_secs_f64() < l)
-        {
+    fn work_ahead(&self, ants: &Ants, area: &NeighbouringArea) {
+        while !self.stopped.load(Ordering::Acquire) && !ants.past_deadline() {
             let i = self.cursor.fetch_add(1, Ordering::AcqRel);
             if i >= self.claimed.len() {
                 break;
@@ -656,16 +717,25 @@ struct Ants<'c, 'p, 'a> {
     moves: Moves,
     max_steps: usize,
     smell_verdict: &'c [AtomicU8],
+    /// When the time limit runs out.
+    deadline: Option<Instant>,
+    adjusted: &'c Mutex<AdjustCache>,
 }
 
+/// Walk steps between looks at the clock.
+const CLOCK_EVERY: usize = 256;
+
 impl Ants<'_, '_, '_> {
+    fn past_deadline(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
     /// Ant `k` of `iteration`: its walk, and for a valid walk the adjusted path (§3.5),
     /// looked up in `known` or computed. Random ants are the last K of N and get no
     /// pheromone: they never read it.
     fn ant(
         &self,
         pheromone: Option<&Pheromone>,
-        known: Option<&AdjustCache>,
         area: &NeighbouringArea,
         iteration: usize,
         k: usize,
@@ -677,8 +747,9 @@ impl Ants<'_, '_, '_> {
         let mut fresh = None;
         if let WalkEnd::Smell(_) = w.end {
             let key = walk_key(&w.cells);
-            let result = match known.and_then(|c| c.get(&key)) {
-                Some(r) => r.clone(),
+            let known = lock(self.adjusted).get(&key).cloned();
+            let result = match known {
+                Some(r) => r,
                 None => {
                     let raw = self.raw_polyline(&w);
                     let r = // Every walk step is an exact grid step (`Problem::safe_step`).
@@ -688,6 +759,7 @@ impl Ants<'_, '_, '_> {
                             (pts, len)
                         },
                     );
+                    lock(self.adjusted).insert(key, r.clone());
                     fresh = Some((key, r.clone()));
                     r
                 }
@@ -754,6 +826,9 @@ impl Ants<'_, '_, '_> {
             }
             if cells.len() > self.max_steps {
                 break WalkEnd::TooLong;
+            }
+            if cells.len().is_multiple_of(CLOCK_EVERY) && self.past_deadline() {
+                break WalkEnd::TimedOut;
             }
             let centre =
                 g.origin + Vec2::new((ci as f32 + 0.5) * g.cell, (cj as f32 + 0.5) * g.cell);
