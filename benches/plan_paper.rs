@@ -22,11 +22,11 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("problem_setup", |b| {
         b.iter(|| {
-            let p = Problem::new(&world, &grid, world.spec.start, world.spec.goal).unwrap();
-            black_box(p.smell.len())
+            let p = Problem::with_field(&world, &grid, world.spec.start, world.spec.goal).unwrap();
+            black_box(p.smell().len())
         })
     });
-    let problem = Problem::new(&world, &grid, world.spec.start, world.spec.goal).unwrap();
+    let problem = Problem::with_field(&world, &grid, world.spec.start, world.spec.goal).unwrap();
     for (name, config) in [
         ("colony_paper_preset", HacoConfig::paper()),
         ("colony_defaults", HacoConfig::default()),
@@ -42,7 +42,7 @@ fn bench(c: &mut Criterion) {
     // exact-step verdicts start empty), as in a single `antnav plan`.
     g.bench_function("problem_and_colony_paper_preset", |b| {
         b.iter(|| {
-            let p = Problem::new(&world, &grid, world.spec.start, world.spec.goal).unwrap();
+            let p = Problem::with_field(&world, &grid, world.spec.start, world.spec.goal).unwrap();
             let mut colony = Colony::new(&p, HacoConfig::paper());
             black_box(colony.run().best.map(|b| b.1))
         })

@@ -51,11 +51,33 @@ fn main() {
         (c(p.start), c(p.goal))
     };
     let t = Instant::now();
-    let problem = Problem::new(&world, &grid, start, goal).expect("problem");
+    let bare = Problem::new(&world, &grid, start, goal).expect("problem");
+    println!("bare problem{:8.1} ms", ms(t));
+    let t = Instant::now();
+    let _ = bare.field();
+    println!("field       {:8.1} ms", ms(t));
+    let t = Instant::now();
+    let full = antnav::planner::DistanceField::compute(&grid, bare.goal_cell);
+    println!(
+        "full field  {:8.1} ms ({} reachable)",
+        ms(t),
+        (0..grid.len()).filter(|&c| full.reachable(c)).count()
+    );
+    let f = bare.field();
+    println!(
+        "            bounded settles {}",
+        (0..grid.len()).filter(|&c| f.reachable(c)).count()
+    );
+    let t = Instant::now();
+    let _ = bare.smell();
+    println!("smell       {:8.1} ms", ms(t));
+    drop(bare);
+    let t = Instant::now();
+    let problem = Problem::with_field(&world, &grid, start, goal).expect("problem");
     println!(
         "problem     {:8.1} ms (smell cells {})",
         ms(t),
-        problem.smell.len()
+        problem.smell().len()
     );
     let t = Instant::now();
     let a = baselines::astar_path(&problem);

@@ -21,7 +21,7 @@ fn main() {
     let world = World::from_file(std::path::Path::new(path)).expect("world");
     let grid = Grid::from_world(&world);
     let problem = Problem::new(&world, &grid, world.spec.start, world.spec.goal).expect("problem");
-    println!("smell cells: {}", problem.smell.len());
+    println!("smell cells: {}", problem.smell().len());
     let config = HacoConfig {
         moves,
         iterations: 5,
@@ -40,6 +40,7 @@ fn main() {
             WalkEnd::DeadEnd => "dead-end",
             WalkEnd::TooLong => "too-long",
             WalkEnd::Unsafe => "unsafe",
+            WalkEnd::TimedOut => "timed-out",
         };
         println!(
             "ant {:2} random {:5} steps {:4} end {:8} at {:?}",

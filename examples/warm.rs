@@ -56,6 +56,7 @@ fn main() {
             WalkEnd::DeadEnd => "dead",
             WalkEnd::TooLong => "long",
             WalkEnd::Unsafe => "unsafe",
+            WalkEnd::TimedOut => "timed-out",
         };
         println!(
             "ant {} random {} steps {} end {} at {:?}",

@@ -59,10 +59,16 @@ fn plan_json_has_the_contract_keys_and_an_exact_safe_path() {
         assert!(!v[key].is_null(), "missing {key}");
     }
     let it = v["iterations"].as_array().unwrap();
-    assert_eq!(it.len(), 40);
+    // The default colony stops when its best has not improved for --patience iterations.
+    assert_eq!(v["stagnated"], it.len() < 40);
+    assert!(it.len() <= 40);
     for key in ["best_length", "iteration_best", "valid_ants"] {
-        assert!(it[39].get(key).is_some(), "iterations[] lacks {key}");
+        assert!(it.last().unwrap().get(key).is_some(), "iterations[] lacks {key}");
     }
+    // --patience 0 runs every iteration.
+    let (_, all) = plan_json(&["worlds/paper.toml", "--patience", "0"]);
+    assert_eq!(all["iterations"].as_array().unwrap().len(), 40);
+    assert_eq!(all["stagnated"], false);
     for key in ["cols", "rows", "cell", "blocked_fraction"] {
         assert!(!v["grid"][key].is_null(), "grid lacks {key}");
     }

@@ -11,6 +11,7 @@ pub mod los;
 pub mod moves;
 pub mod smell;
 
+use std::sync::OnceLock;
 use std::time::Instant;
 
 use serde::Serialize;
@@ -36,8 +37,10 @@ pub struct Problem<'a> {
     /// free cell in clear sight.
     pub start_cell: CellId,
     pub goal_cell: CellId,
-    pub smell: SmellArea,
-    pub field: DistanceField,
+    /// The colony's smell area and distance field, computed when first asked for: the grid
+    /// searches need neither, and on a 2000 x 2000 map they cost more than an A*.
+    smell: OnceLock<SmellArea>,
+    field: OnceLock<DistanceField>,
     /// Per cell: bits 0-7 say which steps were checked exactly, bits 8-15 which passed.
     exact_steps: Vec<std::sync::atomic::AtomicU16>,
 }
@@ -67,8 +70,6 @@ impl<'a> Problem<'a> {
                 grid.cell
             ))
         })?;
-        let field = DistanceField::compute(grid, goal_cell);
-        let smell = SmellArea::compute(grid, goal_cell);
         let p = Problem {
             world,
             grid,
@@ -77,13 +78,26 @@ impl<'a> Problem<'a> {
             goal,
             start_cell,
             goal_cell,
-            smell,
-            field,
+            smell: OnceLock::new(),
+            field: OnceLock::new(),
             exact_steps: (0..grid.len())
                 .map(|_| std::sync::atomic::AtomicU16::new(0))
                 .collect(),
         };
-        if !p.field.reachable(start_cell) && !p.los.clear(start, goal) {
+        Ok(p)
+    }
+
+    /// [`Problem::new`], and `Err` at once when the distance field shows that no grid route
+    /// joins start and goal (and the straight segment is not clear either): what the colony
+    /// needs before its ants set out. The grid searches find that out themselves.
+    pub fn with_field(
+        world: &'a World,
+        grid: &'a Grid,
+        start: Vec2,
+        goal: Vec2,
+    ) -> Result<Problem<'a>, NoPath> {
+        let p = Self::new(world, grid, start, goal)?;
+        if !p.field().reachable(p.start_cell) && !p.los.clear(start, goal) {
             return Err(NoPath(
                 "the goal cannot be reached from the start: no free grid route joins them"
                     .to_string(),
@@ -94,6 +108,19 @@ impl<'a> Problem<'a> {
 }
 
 impl Problem<'_> {
+    /// The smell area (paper §3.3), from the goal cell.
+    pub fn smell(&self) -> &SmellArea {
+        self.smell
+            .get_or_init(|| SmellArea::compute(self.grid, self.goal_cell))
+    }
+
+    /// Grid distances to the goal where a route from the start may use them
+    /// ([`DistanceField::toward`]).
+    pub fn field(&self) -> &DistanceField {
+        self.field
+            .get_or_init(|| DistanceField::toward(self.grid, self.goal_cell, self.start_cell))
+    }
+
     /// A grid step ([`Grid::step`]) that the exact disc also clears: two free cell centres
     /// can still have an obstacle corner between them closer than radius + safety. Decided
     /// lazily, once per step, and cheaply where the two clearances prove it: every point of
@@ -506,7 +533,12 @@ fn plan_on_grid(
         los_queries: 0,
         los_casts: 0,
     };
-    let problem = match Problem::new(world, grid, start, goal) {
+    let set_up = if config.algo.is_colony() {
+        Problem::with_field
+    } else {
+        Problem::new
+    };
+    let problem = match set_up(world, grid, start, goal) {
         Ok(p) => p,
         Err(NoPath(why)) => {
             report.reason = Some(why);
@@ -519,7 +551,9 @@ fn plan_on_grid(
             };
         }
     };
-    report.smell_cells = problem.smell.len();
+    if config.algo.is_colony() {
+        report.smell_cells = problem.smell().len();
+    }
     if !config.algo.is_colony() {
         let path = match config.algo {
             haco::Algo::Astar => Ok(baselines::astar_path(&problem)),
@@ -619,7 +653,7 @@ fn plan_on_grid(
     PlanResult {
         report,
         colony: Some(out),
-        smell: Some(problem.smell.cells().to_vec()),
+        smell: Some(problem.smell().cells().to_vec()),
     }
 }
 

@@ -318,7 +318,7 @@ impl<'p, 'a> Colony<'p, 'a> {
             m => m,
         };
         let g = problem.grid;
-        let to_goal = problem.field.get(problem.start_cell);
+        let to_goal = problem.field().get(problem.start_cell);
         let mut default_steps = 4 * (g.cols + g.rows);
         if to_goal.is_finite() {
             default_steps = default_steps.max((3.0 * to_goal / g.cell) as usize);
@@ -821,7 +821,7 @@ impl Ants<'_, '_, '_> {
         let (ci, cj) = g.coords(from);
         let (mut ci, mut cj) = (ci as i32, cj as i32);
         let end = loop {
-            if p.smell.contains(here) && self.smells(here) {
+            if p.smell().contains(here) && self.smells(here) {
                 break WalkEnd::Smell(here);
             }
             if cells.len() > self.max_steps {
@@ -906,8 +906,18 @@ impl Ants<'_, '_, '_> {
         } else {
             p.grid.cell
         };
-        let detour = (step + p.field.get(next) - p.field.get(here)).max(0.0) / p.grid.cell;
-        let eta = 1.0 / (1.0 + detour as f64);
+        let field = p.field();
+        let (f_next, f_here) = (field.get(next), field.get(here));
+        // Outside the settled part of the field (a walk that strayed far from every short
+        // route): a step further out is worth nothing, a step back in is on course.
+        let eta = if !f_next.is_finite() {
+            if f_here.is_finite() { 0.0 } else { 1.0 }
+        } else if !f_here.is_finite() {
+            1.0
+        } else {
+            let detour = (step + f_next - f_here).max(0.0) / p.grid.cell;
+            1.0 / (1.0 + detour as f64)
+        };
         // all8 needs the heuristic to reach a far goal: at least β = 2 there.
         let beta = if self.moves == Moves::All8 {
             self.config.beta.max(2.0)
@@ -932,7 +942,10 @@ impl Ants<'_, '_, '_> {
                     }
                 }
                 // All equal: at random. Otherwise the most probable (ties at random).
-                if nt == 1 {
+                if nt == 0 {
+                    // Only NaN weights: nothing to prefer.
+                    rng.random_range(0..cand.len())
+                } else if nt == 1 {
                     top[0]
                 } else {
                     top[rng.random_range(0..nt)]

@@ -82,7 +82,7 @@ fn place(p: &Problem, start: Vec2, dir: Vec2, reach: f32) -> (Vec2, CellId) {
     while r >= p.grid.cell * 0.5 {
         if let Some(c) = p.grid.cell_of(start + dir * r) {
             let centre = p.grid.center(c);
-            if p.grid.is_free(c) && p.field.reachable(c) && p.los.clear(start, centre) {
+            if p.grid.is_free(c) && p.field().reachable(c) && p.los.clear(start, centre) {
                 return (centre, c);
             }
         }
