@@ -51,6 +51,32 @@ pub struct BenchSpec {
     pub random_pairs: Option<usize>,
     pub min_distance: f32,
     pub pair_seed: u64,
+    /// Only the .scen pairs of this bucket.
+    pub bucket: Option<Bucket>,
+    /// Plans run at once. 1 (the default) times each plan on a quiet machine: a colony
+    /// uses the other cores itself, and plans running side by side slow each other down
+    /// unevenly (an A* next to a colony measured 2-7x its time alone).
+    pub jobs: usize,
+}
+
+/// Which bucket of a Moving AI scenario file to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bucket {
+    /// The highest bucket number: the longest pairs, the hard cases.
+    Longest,
+    Number(u32),
+}
+
+impl std::str::FromStr for Bucket {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        if s == "longest" {
+            return Ok(Bucket::Longest);
+        }
+        s.parse::<u32>()
+            .map(Bucket::Number)
+            .map_err(|_| format!("expected a bucket number or `longest`, got {s:?}"))
+    }
 }
 
 /// Random start/goal pairs on free cells of one connected region, `min_distance` apart.
@@ -134,8 +160,16 @@ fn pairs_for(
             let rows = world.spec.height / world.spec.cell;
             let r = world.spec.cell;
             let o = world.origin;
-            import::read_scen(&s)?
-                .into_iter()
+            let mut scen = import::read_scen(&s)?;
+            let want = match spec.bucket {
+                Some(Bucket::Longest) => scen.iter().map(|p| p.bucket).max(),
+                Some(Bucket::Number(b)) => Some(b),
+                None => None,
+            };
+            if let Some(b) = want {
+                scen.retain(|p| p.bucket == b);
+            }
+            scen.into_iter()
                 .map(|p| {
                     let c = |(x, y): (usize, usize)| {
                         o + Vec2::new((x as f32 + 0.5) * r, (rows - 1.0 - y as f32 + 0.5) * r)
@@ -179,31 +213,37 @@ pub fn run(spec: &BenchSpec) -> Result<Vec<BenchRow>> {
                 }
             }
         }
-        let mut out: Vec<BenchRow> = jobs
-            .par_iter()
-            .map(|&(k, algo, seed)| {
-                let (s, g, optimal) = pairs[k];
-                let config = HacoConfig {
-                    algo,
-                    seed: seed.max(1),
-                    ..spec.config.clone()
-                };
-                let r = planner::plan(&world, &grid, s, g, &config, 0.0).report;
-                BenchRow {
-                    map: name.clone(),
-                    pair: k,
-                    algo: algo_name(algo),
-                    seed,
-                    start: [s.x, s.y],
-                    goal: [g.x, g.y],
-                    found: r.found,
-                    length: r.length,
-                    optimal,
-                    exact: None,
-                    plan_ms: r.search_ms,
-                }
-            })
-            .collect();
+        let one = |&(k, algo, seed): &(usize, Algo, u64)| {
+            let (s, g, optimal) = pairs[k];
+            let config = HacoConfig {
+                algo,
+                seed: seed.max(1),
+                ..spec.config.clone()
+            };
+            let r = planner::plan(&world, &grid, s, g, &config, 0.0).report;
+            BenchRow {
+                map: name.clone(),
+                pair: k,
+                algo: algo_name(algo),
+                seed,
+                start: [s.x, s.y],
+                goal: [g.x, g.y],
+                found: r.found,
+                length: r.length,
+                optimal,
+                exact: None,
+                plan_ms: r.search_ms,
+            }
+        };
+        let mut out: Vec<BenchRow> = if spec.jobs <= 1 {
+            jobs.iter().map(one).collect()
+        } else {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(spec.jobs)
+                .build()
+                .map_err(|e| crate::error::Error::input(format!("--jobs: {e}")))?;
+            pool.install(|| jobs.par_iter().map(one).collect())
+        };
         // Fill in the exact optimum of each pair where it was computed.
         let exact: Vec<Option<f32>> = (0..pairs.len())
             .map(|k| {

@@ -63,7 +63,10 @@ fn plan_json_has_the_contract_keys_and_an_exact_safe_path() {
     assert_eq!(v["stagnated"], it.len() < 40);
     assert!(it.len() <= 40);
     for key in ["best_length", "iteration_best", "valid_ants"] {
-        assert!(it.last().unwrap().get(key).is_some(), "iterations[] lacks {key}");
+        assert!(
+            it.last().unwrap().get(key).is_some(),
+            "iterations[] lacks {key}"
+        );
     }
     // --patience 0 runs every iteration.
     let (_, all) = plan_json(&["worlds/paper.toml", "--patience", "0"]);

@@ -12,7 +12,7 @@ use crate::planner::haco::Algo;
 
 #[derive(Args, Debug)]
 #[command(
-    after_help = "Examples:\n  antnav bench worlds/paper.toml worlds/clutter.toml\n  antnav bench tests/data/arena.map --algos astar,thetastar,haco --pairs 20\n  antnav bench map.yaml --start 1,1 --goal 90,90 --algos haco,astar --json > rows.json\n  antnav bench nav2_map.yaml --random-pairs 100 --min-distance 3 --algos haco,astar\n\nA .map file picks up MAP.scen beside it; --scen names one."
+    after_help = "Examples:\n  antnav bench worlds/paper.toml worlds/clutter.toml\n  antnav bench tests/data/arena.map --algos astar,thetastar,haco --pairs 20\n  antnav bench map.yaml --start 1,1 --goal 90,90 --algos haco,astar --json > rows.json\n  antnav bench nav2_map.yaml --random-pairs 100 --min-distance 3 --algos haco,astar\n\n  antnav bench maze512-2-0.map --bucket longest --algos haco,astar,thetastar --seeds 3\n\nA .map file picks up MAP.scen beside it; --scen names one."
 )]
 pub struct BenchArgs {
     /// Worlds or maps (TOML, Moving AI .map, ROS .yaml, ACO .txt).
@@ -44,6 +44,13 @@ pub struct BenchArgs {
     /// Seed of the random pairs.
     #[arg(long, default_value_t = 1)]
     pub pair_seed: u64,
+    /// Only the .scen pairs of bucket B (`longest`: the highest bucket, the longest pairs).
+    #[arg(long, value_name = "B")]
+    pub bucket: Option<bench::Bucket>,
+    /// Plans run at once [default: 1, so that each plan is timed alone; a colony uses
+    /// the other cores itself].
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub jobs: usize,
     /// One JSON document with `results` instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -80,6 +87,8 @@ fn run_inner(args: &BenchArgs) -> Result<()> {
         random_pairs: args.random_pairs,
         min_distance: args.min_distance,
         pair_seed: args.pair_seed,
+        bucket: args.bucket,
+        jobs: args.jobs,
     };
     let mut rows = bench::run(&spec)?;
     rows.sort_by(|a, b| a.map.cmp(&b.map).then(a.pair.cmp(&b.pair)));

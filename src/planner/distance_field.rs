@@ -58,8 +58,10 @@ impl DistanceField {
         });
         let mut dist = vec![f32::INFINITY; n];
         let mut closed = vec![false; n];
-        // (key, distance, cell): key = distance + heuristic; non-negative floats order like
-        // their bit patterns.
+        // (key, inverted distance, cell): key = distance + heuristic; non-negative floats
+        // order like their bit patterns. Among equal keys the farthest from the goal comes
+        // first (depth first along the plateau of equal keys, which open ground is full of:
+        // breadth first there made the search three times slower).
         let mut heap: BinaryHeap<Reverse<(u32, u32, u32)>> = BinaryHeap::new();
         let cell = grid.cell;
         let (si, sj) = toward.map_or((0, 0), |s| (s % cols, s / cols));
@@ -76,20 +78,20 @@ impl DistanceField {
             dist[goal] = 0.0;
             heap.push(Reverse((
                 h(goal % cols, goal / cols).to_bits(),
-                0,
+                !0u32,
                 goal as u32,
             )));
         }
         let diag = cell * std::f32::consts::SQRT_2;
         let mut bound = f32::INFINITY;
-        while let Some(Reverse((key, dbits, id))) = heap.pop() {
-            let d = f32::from_bits(dbits);
+        while let Some(Reverse((key, inv_d, id))) = heap.pop() {
+            let d = f32::from_bits(!inv_d);
             let id = id as usize;
             if closed[id] || d > dist[id] {
                 continue;
             }
             if f32::from_bits(key) > bound {
-                heap.push(Reverse((key, dbits, id as u32)));
+                heap.push(Reverse((key, inv_d, id as u32)));
                 break;
             }
             closed[id] = true;
@@ -111,7 +113,7 @@ impl DistanceField {
                     let (ni, nj) = ((i + *di as i64) as usize, (j + *dj as i64) as usize);
                     heap.push(Reverse((
                         (nd + h(ni, nj)).to_bits(),
-                        nd.to_bits(),
+                        !nd.to_bits(),
                         nb as u32,
                     )));
                 }

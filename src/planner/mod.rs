@@ -253,9 +253,28 @@ impl PlanReport {
         let path = Path::new(pts);
         self.found = true;
         self.length = Some(path.length());
-        self.min_clearance = Some(world.path_clearance(&path.points));
+        self.min_clearance = Some(world.path_clearance(&merge_collinear(&path.points)));
         self.path = path;
     }
+}
+
+/// The polyline with every interior point dropped that lies on the segment between its
+/// neighbours (same direction, within rounding): the same set of points, so the same
+/// clearance, from far fewer segment queries (a grid path has one point per cell).
+fn merge_collinear(pts: &[Vec2]) -> Vec<Vec2> {
+    let mut out: Vec<Vec2> = Vec::with_capacity(pts.len());
+    for &p in pts {
+        if out.len() >= 2 {
+            let (a, b) = (out[out.len() - 2], out[out.len() - 1]);
+            let (u, v) = (b - a, p - b);
+            if u.perp_dot(v).abs() <= 1e-6 * u.length() * v.length() && u.dot(v) > 0.0 {
+                *out.last_mut().unwrap() = p;
+                continue;
+            }
+        }
+        out.push(p);
+    }
+    out
 }
 
 /// Everything a plan produced, for reports and pictures.
