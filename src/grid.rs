@@ -185,6 +185,13 @@ impl Grid {
         Some((from as isize + di as isize + dj as isize * self.cols as isize) as usize)
     }
 
+    /// The allowed steps from `from` as a bit mask: bit k set iff [`Grid::step`] in octant
+    /// k is allowed (for searches that loop over set bits).
+    #[inline]
+    pub fn step_mask(&self, from: CellId) -> u8 {
+        (self.steps[from] & 0xff) as u8
+    }
+
     /// Whether the clearances alone prove that the robot disc, moved straight between the
     /// two cell centres of this (allowed) step, touches nothing.
     #[inline]

@@ -21,7 +21,7 @@ use crate::math::Vec2;
 use crate::path::Path;
 use crate::world::World;
 pub use distance_field::DistanceField;
-pub use haco::{Colony, ColonyOutcome, HacoConfig};
+pub use haco::{Colony, ColonyOutcome, HacoConfig, Pheromone};
 pub use los::LineOfSight;
 pub use moves::Moves;
 pub use smell::SmellArea;
@@ -339,7 +339,7 @@ pub fn plan(
     config: &HacoConfig,
     grid_ms: f64,
 ) -> PlanResult {
-    plan_with_memory(world, grid, start, goal, config, grid_ms, &mut None)
+    plan_keeping(world, grid, start, goal, config, grid_ms, None)
 }
 
 /// Finer grids a colony plan tries when the world's own grid finds no route, each halving
@@ -367,6 +367,20 @@ pub fn plan_with_memory(
     config: &HacoConfig,
     grid_ms: f64,
     memory: &mut Option<ColonyMemory>,
+) -> PlanResult {
+    plan_keeping(world, grid, start, goal, config, grid_ms, Some(memory))
+}
+
+/// [`plan_with_memory`], keeping the pheromone only where a caller asked for it: on a
+/// 2000 x 2000 grid a copy of it is 48 MB.
+fn plan_keeping(
+    world: &World,
+    grid: &Grid,
+    start: Vec2,
+    goal: Vec2,
+    config: &HacoConfig,
+    grid_ms: f64,
+    memory: Option<&mut Option<ColonyMemory>>,
 ) -> PlanResult {
     let mut result = plan_on_grid(world, grid, start, goal, config, grid_ms, memory);
     if result.report.found {
@@ -437,7 +451,7 @@ pub fn plan_with_memory(
             time_limit: remaining.map(|r| r.max(1e-3)),
             ..config.clone()
         };
-        let r = plan_on_grid(world, &refined, start, goal, &limited, 0.0, &mut None);
+        let r = plan_on_grid(world, &refined, start, goal, &limited, 0.0, None);
         if r.report.found {
             // The pictures' colony layers stay those of the caller's grid; the finer grid's
             // rasterising counts as search.
@@ -518,7 +532,7 @@ fn plan_on_grid(
     goal: Vec2,
     config: &HacoConfig,
     grid_ms: f64,
-    memory: &mut Option<ColonyMemory>,
+    mut memory: Option<&mut Option<ColonyMemory>>,
 ) -> PlanResult {
     let t0 = Instant::now();
     let mut report = PlanReport {
@@ -605,18 +619,20 @@ fn plan_on_grid(
         };
     }
     let mut colony = Colony::new(&problem, config.clone());
-    if let Some(m) = memory.as_mut()
+    if let Some(Some(m)) = memory.as_deref_mut()
         && m.blocked.len() == grid.len()
     {
         m.invalidate(grid);
         colony.warm_start(m.pheromone.clone(), m.moves);
     }
     let out = colony.run();
-    *memory = Some(ColonyMemory {
-        pheromone: colony.pheromone.clone(),
-        blocked: grid.blocked().to_vec(),
-        moves: out.moves_used,
-    });
+    if let Some(memory) = memory {
+        *memory = Some(ColonyMemory {
+            pheromone: std::mem::replace(&mut colony.pheromone, Pheromone::new(0, 1, 1.0)),
+            blocked: grid.blocked().to_vec(),
+            moves: out.moves_used,
+        });
+    }
     report.iterations = out.stats.clone();
     report.moves_used = out.moves_used;
     report.neighbouring_area = Some(out.area.clone());
@@ -715,7 +731,7 @@ mod tests {
         let g = Grid::from_world(&w);
         let config = HacoConfig::default();
         let (s, e) = (w.spec.start, w.spec.goal);
-        let alone = plan_on_grid(&w, &g, s, e, &config, 0.0, &mut None).report;
+        let alone = plan_on_grid(&w, &g, s, e, &config, 0.0, None).report;
         let full = plan(&w, &g, s, e, &config, 0.0).report;
         (alone, full)
     }
