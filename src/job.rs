@@ -249,6 +249,7 @@ pub fn given_plan(world: &World, grid: &Grid, pts: Vec<Vec2>, seed: u64) -> Plan
         reason: None,
         time_limited: false,
         stagnated: false,
+        colony_ms: None,
         no_path_proven: false,
         config: None,
         ants: 0,

@@ -221,6 +221,9 @@ pub struct PlanReport {
     pub time_limited: bool,
     /// The colony stopped early because its best length stopped improving (`--patience`).
     pub stagnated: bool,
+    /// Wall time of the colony's iterations alone (what `--time-limit` bounds), ms; null
+    /// for the grid searches.
+    pub colony_ms: Option<f64>,
     /// With no path: whether it is proven that none exists at any resolution (see
     /// [`Grid::may_connect`]); `false` means undecided below the finest cell tried.
     pub no_path_proven: bool,
@@ -554,6 +557,7 @@ fn plan_on_grid(
         reason: None,
         time_limited: false,
         stagnated: false,
+        colony_ms: None,
         no_path_proven: false,
         config: config.algo.is_colony().then(|| config.clone()),
         ants: config.ants,
@@ -637,6 +641,7 @@ fn plan_on_grid(
     report.moves_used = out.moves_used;
     report.neighbouring_area = Some(out.area.clone());
     report.time_limited = out.time_limited;
+    report.colony_ms = Some(out.elapsed_ms);
     report.stagnated = out.stagnated;
     if out.time_limited {
         report.notes.push(format!(

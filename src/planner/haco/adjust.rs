@@ -28,9 +28,28 @@ pub fn adjust(
     min_progress: f32,
     interior_steps_clear: bool,
 ) -> Option<Vec<Vec2>> {
+    adjust_until(los, pts, min_progress, interior_steps_clear, None).unwrap_or(None)
+}
+
+/// The clock ran out before an adjusting finished.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TimedOut;
+
+/// Points between looks at the clock in [`adjust_until`].
+const CLOCK_EVERY: usize = 64;
+
+/// [`adjust`] that gives up at `deadline` (a maze walk of thousands of cells takes
+/// milliseconds to adjust, and an anytime colony must stop on time).
+pub fn adjust_until(
+    los: &LineOfSight,
+    pts: &[Vec2],
+    min_progress: f32,
+    interior_steps_clear: bool,
+    deadline: Option<std::time::Instant>,
+) -> Result<Option<Vec<Vec2>>, TimedOut> {
     let n = pts.len();
     if n < 2 {
-        return Some(pts.to_vec());
+        return Ok(Some(pts.to_vec()));
     }
     // run_end[i]: the last index of the straight, evenly spaced run that starts at i.
     let mut run_end: Vec<usize> = (0..n).collect();
@@ -46,15 +65,22 @@ pub fn adjust(
     let mut s = pts[0];
     // Invariant: s sees pts[k].
     let mut k = 0usize;
+    let mut tests = 0usize;
     loop {
         if k + 1 == n {
             if out.last() != Some(&pts[k]) {
                 out.push(pts[k]);
             }
-            return Some(out);
+            return Ok(Some(out));
         }
         let mut blocker = None;
         while k + 1 < n {
+            tests += 1;
+            if tests.is_multiple_of(CLOCK_EVERY)
+                && deadline.is_some_and(|d| std::time::Instant::now() >= d)
+            {
+                return Err(TimedOut);
+            }
             // Skip along a straight run of the walk when the whole fan from s over it is
             // clear: the result is the same Q as testing every point of the run.
             let m = run_end[k];
@@ -79,7 +105,7 @@ pub fn adjust(
         if s.distance(q) <= 1e-6 {
             // Not even the next raw point is in sight: the grid path squeezes past an
             // obstacle the exact disc touches.
-            return None;
+            return Ok(None);
         }
         let sq = q - s;
         let t = ((h - s).dot(sq) / sq.length_squared()).clamp(0.0, 1.0);

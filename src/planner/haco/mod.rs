@@ -752,13 +752,17 @@ impl Ants<'_, '_, '_> {
                 Some(r) => r,
                 None => {
                     let raw = self.raw_polyline(&w);
-                    let r = // Every walk step is an exact grid step (`Problem::safe_step`).
-                    adjust::adjust(&self.problem.los, &raw, self.problem.grid.cell, true).map(
-                        |pts| {
-                            let len = polyline_length(&pts);
-                            (pts, len)
-                        },
-                    );
+                    // Every walk step is an exact grid step (`Problem::safe_step`).
+                    let los = &self.problem.los;
+                    let cell = self.problem.grid.cell;
+                    let Ok(r) = adjust::adjust_until(los, &raw, cell, true, self.deadline) else {
+                        w.end = WalkEnd::TimedOut;
+                        return AntOutcome { walk: w, fresh };
+                    };
+                    let r = r.map(|pts| {
+                        let len = polyline_length(&pts);
+                        (pts, len)
+                    });
                     lock(self.adjusted).insert(key, r.clone());
                     fresh = Some((key, r.clone()));
                     r
