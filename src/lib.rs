@@ -22,6 +22,7 @@ pub mod planner;
 pub mod render;
 pub mod scenario;
 pub mod sim;
+pub mod synth;
 pub mod world;
 
 pub use error::{Error, Result};
