@@ -84,7 +84,7 @@ fn plan_json_has_the_contract_keys_and_an_exact_safe_path() {
 #[test]
 fn same_seed_gives_identical_json_apart_from_wall_times() {
     let strip = |mut v: Value| {
-        for k in ["plan_ms", "grid_ms", "search_ms"] {
+        for k in ["plan_ms", "grid_ms", "search_ms", "colony_ms"] {
             v.as_object_mut().unwrap().remove(k);
         }
         v
