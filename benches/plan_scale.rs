@@ -17,7 +17,9 @@ use antnav::{Grid, World, synth};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn shared(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data").join(rel)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data")
+        .join(rel)
 }
 
 /// A Moving AI map and its longest `.scen` pair, or `fallback` with its corner rooms.
@@ -28,8 +30,14 @@ fn movingai(name: &str, fallback: impl FnOnce() -> GridMap) -> (String, World, V
         import::read_scen(&path.with_extension("map.scen")),
     ) {
         let world = map.to_world().unwrap();
-        let p = scen.iter().max_by(|a, b| a.optimal.total_cmp(&b.optimal)).unwrap();
-        let (s, g) = (map.centre_top(p.start.0, p.start.1), map.centre_top(p.goal.0, p.goal.1));
+        let p = scen
+            .iter()
+            .max_by(|a, b| a.optimal.total_cmp(&b.optimal))
+            .unwrap();
+        let (s, g) = (
+            map.centre_top(p.start.0, p.start.1),
+            map.centre_top(p.goal.0, p.goal.1),
+        );
         return (name.to_string(), world, s, g);
     }
     let map = fallback();
@@ -44,7 +52,12 @@ fn nav2() -> (String, World, Vec2, Vec2) {
     let yaml = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/nav2/100by100_10.yaml");
     if let Ok(map) = import::read_ros(&yaml) {
         let world = map.to_world().unwrap();
-        return ("nav2 100by100_10".into(), world, Vec2::new(2.0, 2.0), Vec2::new(98.0, 98.0));
+        return (
+            "nav2 100by100_10".into(),
+            world,
+            Vec2::new(2.0, 2.0),
+            Vec2::new(98.0, 98.0),
+        );
     }
     let map = synth::blocks(2000, 0.05, 0.10, 10, 1);
     let world = map.to_world().unwrap();

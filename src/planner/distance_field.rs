@@ -20,8 +20,10 @@ pub struct DistanceField {
 
 /// How far beyond the shortest start-goal route [`DistanceField::toward`] settles cells:
 /// every cell x with d(start, x) + d(x, goal) up to (1 + this) times the optimum, plus
-/// [`FIELD_MARGIN_CELLS`].
-pub const FIELD_SLACK: f32 = 0.25;
+/// [`FIELD_MARGIN_CELLS`] cells. Measured on the Nav2 10 % map, 30 random pairs: 0.25 took
+/// 119 ms median per plan and 0 took 49 ms, for the same mean length (57.44 / 57.43 m);
+/// the Moving AI maps' and the shipped worlds' lengths were the same or shorter.
+pub const FIELD_SLACK: f32 = 0.0;
 /// See [`FIELD_SLACK`].
 pub const FIELD_MARGIN_CELLS: f32 = 32.0;
 
@@ -33,10 +35,10 @@ impl DistanceField {
 
     /// The field where a route from `start` can use it: a backward A* from the goal towards
     /// `start` (octile heuristic, consistent), continued after it settles `start` until every
-    /// cell on a route at most [`FIELD_SLACK`] longer than the shortest (plus a margin) is
-    /// settled. Those distances are exact; cells beyond are infinite, as if unreachable: a
-    /// walk through one is longer than a quarter above the optimum. On a 2000 x 2000 map
-    /// with a pair 57 m apart this settles a tenth of the cells the full field does. When
+    /// cell on a route at most [`FIELD_MARGIN_CELLS`] cells longer than the shortest is
+    /// settled (see [`FIELD_SLACK`]). Those distances are exact; cells beyond are infinite,
+    /// as if unreachable: a walk through one is far off every short route. On a 2000 x 2000
+    /// map a short pair settles a small fraction of the cells the full field does. When
     /// `start` cannot reach the goal, the search has settled the goal's whole component,
     /// so an infinite start is still a proof.
     pub fn toward(grid: &Grid, goal: CellId, start: CellId) -> DistanceField {

@@ -80,9 +80,9 @@ impl<'a> Problem<'a> {
             goal_cell,
             smell: OnceLock::new(),
             field: OnceLock::new(),
-            exact_steps: (0..grid.len())
-                .map(|_| std::sync::atomic::AtomicU16::new(0))
-                .collect(),
+            // Zero pages, mapped only where a verdict is stored: on a 2000 x 2000 grid
+            // writing the 8 MB up front cost more than many a plan's search.
+            exact_steps: bytemuck::zeroed_vec(grid.len()),
         };
         Ok(p)
     }

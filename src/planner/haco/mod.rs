@@ -332,7 +332,8 @@ impl<'p, 'a> Colony<'p, 'a> {
             problem,
             pheromone: Pheromone::new(g.len(), moves.slots(), config.tau0),
             moves,
-            smell_verdict: (0..g.len()).map(|_| AtomicU8::new(0)).collect(),
+            // Zero pages, mapped only where a verdict is stored.
+            smell_verdict: bytemuck::zeroed_vec(g.len()),
             max_steps,
             deposit,
             adjusted_cache: Mutex::new(HashMap::new()),

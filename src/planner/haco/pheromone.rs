@@ -12,8 +12,11 @@ use crate::grid::CellId;
 pub struct Pheromone {
     slots: usize,
     tau0: f32,
-    /// τ = stored · scale.
+    /// τ = scale · (base + stored): every value starts at stored = 0, so the array is
+    /// allocated as zero pages that the system maps only when an ant's deposit touches them
+    /// (on a 2000 x 2000 grid the 48 MB of τ0 written up front were a fifth of a plan).
     stored: Vec<f32>,
+    base: f64,
     scale: f64,
 }
 
@@ -23,7 +26,8 @@ impl Pheromone {
         Pheromone {
             slots,
             tau0,
-            stored: vec![tau0; cells * slots],
+            stored: vec![0.0; cells * slots],
+            base: tau0 as f64,
             scale: 1.0,
         }
     }
@@ -35,16 +39,18 @@ impl Pheromone {
     /// τ of leaving `cell` by `slot`.
     #[inline]
     pub fn get(&self, cell: CellId, slot: usize) -> f64 {
-        self.stored[cell * self.slots + slot] as f64 * self.scale
+        (self.base + self.stored[cell * self.slots + slot] as f64) * self.scale
     }
 
     /// Eq. (3)'s first term: τ ← ρτ on every value.
     pub fn evaporate(&mut self, rho: f32) {
         self.scale *= rho as f64;
         if self.scale < 1e-20 {
+            // Fold the scale in (rarely: after hundreds of iterations).
             for v in &mut self.stored {
                 *v = (*v as f64 * self.scale) as f32;
             }
+            self.base *= self.scale;
             self.scale = 1.0;
         }
     }
@@ -58,7 +64,7 @@ impl Pheromone {
 
     /// Back to `tau0` on the given cells (used when the world changes under them).
     pub fn reset_cells(&mut self, cells: impl IntoIterator<Item = CellId>) {
-        let init = (self.tau0 as f64 / self.scale) as f32;
+        let init = (self.tau0 as f64 / self.scale - self.base) as f32;
         for c in cells {
             for s in 0..self.slots {
                 self.stored[c * self.slots + s] = init;
