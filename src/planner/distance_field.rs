@@ -8,6 +8,8 @@
 
 use std::cmp::Reverse;
 
+use std::collections::BinaryHeap;
+
 use radix_heap::RadixHeapMap;
 
 use crate::grid::{CellId, Grid};
@@ -26,6 +28,38 @@ pub struct DistanceField {
 pub const FIELD_SLACK: f32 = 0.0;
 /// See [`FIELD_SLACK`].
 pub const FIELD_MARGIN_CELLS: f32 = 32.0;
+
+/// Grids from this many cells on search with the radix heap.
+const RADIX_FROM_CELLS: usize = 1 << 20;
+
+/// A min-queue of (key, cell) whose keys never go below the last one taken.
+trait MonotoneQueue: Default {
+    fn put(&mut self, key: u32, cell: u32);
+    fn take(&mut self) -> Option<(u32, u32)>;
+}
+
+impl MonotoneQueue for RadixHeapMap<Reverse<u32>, u32> {
+    #[inline]
+    fn put(&mut self, key: u32, cell: u32) {
+        self.push(Reverse(key), cell);
+    }
+    #[inline]
+    fn take(&mut self) -> Option<(u32, u32)> {
+        self.pop().map(|(Reverse(k), c)| (k, c))
+    }
+}
+
+/// Key and cell packed into one word: one comparison per sift step.
+impl MonotoneQueue for BinaryHeap<Reverse<u64>> {
+    #[inline]
+    fn put(&mut self, key: u32, cell: u32) {
+        self.push(Reverse(((key as u64) << 32) | cell as u64));
+    }
+    #[inline]
+    fn take(&mut self) -> Option<(u32, u32)> {
+        self.pop().map(|Reverse(e)| ((e >> 32) as u32, e as u32))
+    }
+}
 
 impl DistanceField {
     /// The field over every cell that can reach the goal.
@@ -46,6 +80,22 @@ impl DistanceField {
     }
 
     fn search(grid: &Grid, goal: CellId, start: Option<CellId>) -> DistanceField {
+        // A radix heap: Dijkstra's and a consistent A*'s keys only grow, which lets it beat
+        // a binary heap on large grids (measured on 2000 x 2000: a pair 30 m apart 67 ms ->
+        // 47 ms, corner to corner 80 -> 65 ms); on small ones its 33 buckets cost more than
+        // they save (arena, 49 x 49: 0.19 ms with a binary heap, 0.29 ms without).
+        if grid.len() >= RADIX_FROM_CELLS {
+            Self::search_with::<RadixHeapMap<Reverse<u32>, u32>>(grid, goal, start)
+        } else {
+            Self::search_with::<BinaryHeap<Reverse<u64>>>(grid, goal, start)
+        }
+    }
+
+    fn search_with<Q: MonotoneQueue>(
+        grid: &Grid,
+        goal: CellId,
+        start: Option<CellId>,
+    ) -> DistanceField {
         let n = grid.len();
         let cols = grid.cols;
         // Where the ellipse of routes within the slack (foci start and goal) covers most of
@@ -62,13 +112,9 @@ impl DistanceField {
         // A closed cell keeps its distance with the sign bit set (-0.0 for the goal), so one
         // array answers both "closed?" and "shorter?": no positive distance is below it.
         let mut dist = vec![f32::INFINITY; n];
-        // A radix heap: Dijkstra's and a consistent A*'s keys only grow, which lets it beat
-        // a binary heap (measured on 2000 x 2000: a pair 30 m apart 67 ms -> 47 ms). Keys
-        // are f32 bits (non-negative floats order like their bit patterns), never below the
-        // last one popped (rounding of the heuristic could dip a key a few ulps under it);
-        // among equal keys the last pushed comes first, depth first along a plateau of equal
-        // keys.
-        let mut heap: RadixHeapMap<Reverse<u32>, u32> = RadixHeapMap::new();
+        // Keys are f32 bits (non-negative floats order like their bit patterns), never below
+        // the last one popped (rounding of the heuristic could dip a key a few ulps under it).
+        let mut heap = Q::default();
         let cell = grid.cell;
         let (si, sj) = toward.map_or((0, 0), |s| (s % cols, s / cols));
         let h = |i: usize, j: usize| -> f32 {
@@ -82,13 +128,13 @@ impl DistanceField {
         };
         if grid.is_free(goal) {
             dist[goal] = 0.0;
-            heap.push(Reverse(h(goal % cols, goal / cols).to_bits()), goal as u32);
+            heap.put(h(goal % cols, goal / cols).to_bits(), goal as u32);
         }
         let diag = cell * std::f32::consts::SQRT_2;
         let offset: [isize; 8] =
             std::array::from_fn(|k| DIRS8[k].0 as isize + DIRS8[k].1 as isize * cols as isize);
         let mut bound = f32::INFINITY;
-        while let Some((Reverse(key), id)) = heap.pop() {
+        while let Some((key, id)) = heap.take() {
             let id = id as usize;
             let d = dist[id];
             if d.is_sign_negative() {
@@ -123,7 +169,7 @@ impl DistanceField {
                     } else {
                         nd.to_bits()
                     };
-                    heap.push(Reverse(k), nb as u32);
+                    heap.put(k, nb as u32);
                 }
             }
         }
@@ -169,6 +215,25 @@ mod tests {
         let expect = 4.0 + 2.0 * std::f32::consts::SQRT_2;
         assert!((d - expect).abs() < 1e-4, "{d}");
         assert!(f.reachable(g.id(0, 0)));
+    }
+
+    #[test]
+    fn both_queues_give_the_same_field() {
+        // Scattered walls on 60 x 40; full and bounded fields through either queue.
+        let (w, h) = (60, 40);
+        let b: Vec<bool> = (0..w * h).map(|k| (k * 7919) % 11 == 0).collect();
+        let g = Grid::from_blocked(w, h, 0.5, b);
+        let (goal, start) = (g.id(1, 1), g.id(55, 37));
+        assert!(g.is_free(goal) && g.is_free(start));
+        for toward in [None, Some(start)] {
+            let radix =
+                DistanceField::search_with::<RadixHeapMap<Reverse<u32>, u32>>(&g, goal, toward);
+            let binary = DistanceField::search_with::<BinaryHeap<Reverse<u64>>>(&g, goal, toward);
+            assert!(radix.reachable(start));
+            for c in 0..g.len() {
+                assert_eq!(radix.get(c), binary.get(c), "cell {c}");
+            }
+        }
     }
 
     #[test]
