@@ -473,7 +473,6 @@ impl<'p, 'a> Colony<'p, 'a> {
         let patience = self.config.patience;
         let ahead = RandomAnts::new(first, len, n - random, random);
         let pheromone = &mut self.pheromone;
-        let cache = &self.adjusted_cache;
         let deposit = self.deposit;
         let workers = if random > 0 {
             rayon::current_num_threads().saturating_sub(1).max(1)
@@ -490,13 +489,13 @@ impl<'p, 'a> Colony<'p, 'a> {
                 let iteration = first + t;
                 let tau: &Pheromone = pheromone;
                 let one = |k: usize| ants.ant(Some(tau), area, iteration, k);
-                let mut outs: Vec<AntOutcome> = if random == 0 {
+                let mut outs: Vec<Walk> = if random == 0 {
                     (0..n).into_par_iter().map(one).collect()
                 } else {
                     (0..n - random).map(one).collect()
                 };
                 outs.extend((0..random).map(|j| ahead.take(t * random + j, &ants, area)));
-                let walks = update(pheromone, &mut lock(cache), deposit, ants.config.rho, outs);
+                let walks = update(pheromone, deposit, ants.config.rho, outs);
                 record.iteration(iteration, walks, ants.moves);
                 ran += 1;
                 if ants.past_deadline() {
@@ -522,19 +521,12 @@ impl<'p, 'a> Colony<'p, 'a> {
         let n = self.config.ants.max(1);
         let ants = self.ants();
         let tau = &self.pheromone;
-        let outs: Vec<AntOutcome> = (0..n)
+        let outs: Vec<Walk> = (0..n)
             .into_par_iter()
             .map(|k| ants.ant(Some(tau), area, iteration, k))
             .collect();
         let rho = self.config.rho;
-        let deposit = self.deposit;
-        update(
-            &mut self.pheromone,
-            &mut lock(&self.adjusted_cache),
-            deposit,
-            rho,
-            outs,
-        )
+        update(&mut self.pheromone, self.deposit, rho, outs)
     }
 
     /// path0 + path1 + path2 as one polyline: start, the walk's cell centres, goal.
@@ -573,28 +565,8 @@ fn lock(cache: &Mutex<AdjustCache>) -> std::sync::MutexGuard<'_, AdjustCache> {
     cache.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// One ant's walk, with its adjusted result if it was computed afresh (to be cached).
-struct AntOutcome {
-    walk: Walk,
-    fresh: Option<AdjustEntry>,
-}
-
-/// Eq. (3): τ ← ρτ + Δτ, Δτ from eqs. (4)-(5) over the valid ants only; fresh adjusted
-/// results go into the cache.
-fn update(
-    pheromone: &mut Pheromone,
-    cache: &mut AdjustCache,
-    deposit: f64,
-    rho: f32,
-    outs: Vec<AntOutcome>,
-) -> Vec<Walk> {
-    let mut walks = Vec::with_capacity(outs.len());
-    for o in outs {
-        if let Some((key, r)) = o.fresh {
-            cache.insert(key, r);
-        }
-        walks.push(o.walk);
-    }
+/// Eq. (3): τ ← ρτ + Δτ, Δτ from eqs. (4)-(5) over the valid ants only.
+fn update(pheromone: &mut Pheromone, deposit: f64, rho: f32, walks: Vec<Walk>) -> Vec<Walk> {
     pheromone.evaporate(rho);
     for w in &walks {
         if let Some((_, len)) = &w.adjusted {
@@ -615,7 +587,7 @@ struct RandomAnts {
     first_ant: usize,
     per_iteration: usize,
     claimed: Vec<AtomicBool>,
-    results: Vec<Mutex<Option<std::thread::Result<AntOutcome>>>>,
+    results: Vec<Mutex<Option<std::thread::Result<Walk>>>>,
     /// Signalled when a task's result is stored.
     finished: Vec<Condvar>,
     /// The next task a worker ahead of the colony looks at.
@@ -674,7 +646,7 @@ impl RandomAnts {
 
     /// The result of task `i`: computed here if nobody has started it, else waited for
     /// (working on later tasks meanwhile).
-    fn take(&self, i: usize, ants: &Ants, area: &NeighbouringArea) -> AntOutcome {
+    fn take(&self, i: usize, ants: &Ants, area: &NeighbouringArea) -> Walk {
         self.try_run(i, ants, area);
         loop {
             if let Some(out) = self.slot(i).take() {
@@ -696,7 +668,7 @@ impl RandomAnts {
         }
     }
 
-    fn slot(&self, i: usize) -> std::sync::MutexGuard<'_, Option<std::thread::Result<AntOutcome>>> {
+    fn slot(&self, i: usize) -> std::sync::MutexGuard<'_, Option<std::thread::Result<Walk>>> {
         self.results[i].lock().unwrap_or_else(|e| e.into_inner())
     }
 
@@ -706,7 +678,7 @@ impl RandomAnts {
 }
 
 /// A task's outcome, or its panic raised again here.
-fn unwrap_task(out: std::thread::Result<AntOutcome>) -> AntOutcome {
+fn unwrap_task(out: std::thread::Result<Walk>) -> Walk {
     out.unwrap_or_else(|panic| std::panic::resume_unwind(panic))
 }
 
@@ -740,12 +712,11 @@ impl Ants<'_, '_, '_> {
         area: &NeighbouringArea,
         iteration: usize,
         k: usize,
-    ) -> AntOutcome {
+    ) -> Walk {
         let n = self.config.ants.max(1);
         let is_random = k >= n - self.config.random_count().min(n);
         let mut rng = ant_rng(self.config.seed, iteration, k);
         let mut w = self.walk(pheromone, k, area.cells[k], is_random, &mut rng);
-        let mut fresh = None;
         if let WalkEnd::Smell(_) = w.end {
             let key = walk_key(&w.cells);
             let known = lock(self.adjusted).get(&key).cloned();
@@ -758,14 +729,13 @@ impl Ants<'_, '_, '_> {
                     let cell = self.problem.grid.cell;
                     let Ok(r) = adjust::adjust_until(los, &raw, cell, true, self.deadline) else {
                         w.end = WalkEnd::TimedOut;
-                        return AntOutcome { walk: w, fresh };
+                        return w;
                     };
                     let r = r.map(|pts| {
                         let len = polyline_length(&pts);
                         (pts, len)
                     });
                     lock(self.adjusted).insert(key, r.clone());
-                    fresh = Some((key, r.clone()));
                     r
                 }
             };
@@ -774,7 +744,7 @@ impl Ants<'_, '_, '_> {
                 None => w.end = WalkEnd::Unsafe,
             }
         }
-        AntOutcome { walk: w, fresh }
+        w
     }
 
     fn raw_polyline(&self, w: &Walk) -> Vec<Vec2> {
@@ -975,9 +945,6 @@ impl Ants<'_, '_, '_> {
     }
 }
 
-/// An adjusted result computed this iteration, to be cached under its walk's key.
-type AdjustEntry = (u64, Option<(Vec<Vec2>, f32)>);
-
 fn walk_key(cells: &[CellId]) -> u64 {
     let mut h = std::collections::hash_map::DefaultHasher::new();
     cells.hash(&mut h);
@@ -1135,26 +1102,21 @@ mod tests {
     fn the_update_applies_eqs_3_to_5_over_valid_ants_only() {
         // Eq. (3): τ ← ρτ + Σ_k Δτ_k; eqs. (4)-(5): Δτ_k = P / L_k on the (cell, direction)
         // pairs ant k left by, for valid ants only. P = 10, ρ = 0.9, τ0 = 1.
-        let walk = |cells: Vec<CellId>, slots: Vec<u8>, len: Option<f32>| AntOutcome {
-            walk: Walk {
-                ant: 0,
-                random: false,
-                end: if len.is_some() {
-                    WalkEnd::Smell(*cells.last().unwrap())
-                } else {
-                    WalkEnd::DeadEnd
-                },
-                adjusted: len.map(|l| (vec![Vec2::ZERO, Vec2::new(l, 0.0)], l)),
-                cells,
-                slots,
+        let walk = |cells: Vec<CellId>, slots: Vec<u8>, len: Option<f32>| Walk {
+            ant: 0,
+            random: false,
+            end: if len.is_some() {
+                WalkEnd::Smell(*cells.last().unwrap())
+            } else {
+                WalkEnd::DeadEnd
             },
-            fresh: len.map(|l| (l as u64, Some((vec![], l)))),
+            adjusted: len.map(|l| (vec![Vec2::ZERO, Vec2::new(l, 0.0)], l)),
+            cells,
+            slots,
         };
         let mut tau = Pheromone::new(10, 3, 1.0);
-        let mut cache = AdjustCache::new();
         let walks = update(
             &mut tau,
-            &mut cache,
             10.0,
             0.9,
             vec![
@@ -1174,8 +1136,6 @@ mod tests {
         // The invalid ant deposits nothing; untouched pairs only evaporate.
         assert!(close(tau.get(5, 2), 0.9) && close(tau.get(6, 2), 0.9));
         assert!(close(tau.get(3, 0), 0.9) && close(tau.get(4, 1), 0.9));
-        // Fresh adjusted results are remembered.
-        assert_eq!(cache.len(), 2);
     }
 
     #[test]
@@ -1217,6 +1177,13 @@ mod tests {
         let mut record = Record::default();
         for it in 1..=config.iterations {
             let walks = c.iterate(&area, it);
+            // Fresh adjusted results are remembered: every walk that reached the smell area
+            // has its entry in the shared cache.
+            let cache = lock(&c.adjusted_cache);
+            for w in walks.iter().filter(|w| matches!(w.end, WalkEnd::Smell(_))) {
+                assert!(cache.contains_key(&walk_key(&w.cells)));
+            }
+            drop(cache);
             record.iteration(it, walks, Moves::Forward3);
         }
         assert_eq!(one.0, record.best.clone().unwrap());
