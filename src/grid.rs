@@ -445,6 +445,24 @@ mod tests {
     }
 
     #[test]
+    fn line_free_refuses_a_blocked_cell_on_the_line_and_a_cut_corner() {
+        // 5 x 5, one blocked cell at (2, 2).
+        let mut b = vec![false; 25];
+        b[2 * 5 + 2] = true;
+        let g = Grid::from_blocked(5, 5, 1.0, b);
+        // Straight through it, and diagonally through it: refused.
+        assert!(!g.line_free(g.id(0, 2), g.id(4, 2)));
+        assert!(!g.line_free(g.id(0, 0), g.id(4, 4)));
+        // A row beside it, and a shallow line that passes below it: let through.
+        assert!(g.line_free(g.id(0, 1), g.id(4, 1)));
+        assert!(g.line_free(g.id(0, 0), g.id(4, 1)));
+        // A diagonal step past its corner (the corner of (1, 2), (2, 2), (1, 3), (2, 3)) cuts
+        // it; the same step elsewhere does not.
+        assert!(!g.line_free(g.id(1, 2), g.id(2, 3)));
+        assert!(g.line_free(g.id(0, 0), g.id(1, 1)));
+    }
+
+    #[test]
     fn point_robot_blocks_only_cells_whose_centre_touches() {
         // A rectangle covering x in [10, 20], y in [5, 15]; with a point robot exactly the
         // cells with centres inside (or on) it are blocked, plus none at the border (the

@@ -47,7 +47,6 @@ pub fn astar_cells_with(
     let (gi, gj) = g.coords(p.goal_cell);
     let (gi, gj) = (gi as i64, gj as i64);
     let cell = g.cell as f64;
-    let diag = cell * std::f64::consts::SQRT_2;
     let cols = g.cols;
     // Rounded down a little, so it never overestimates.
     let h = |c: CellId| -> f64 {
@@ -72,14 +71,7 @@ pub fn astar_cells_with(
         }
         closed[c] = true;
         if c == p.goal_cell {
-            let mut cells = vec![c];
-            let mut k = c;
-            while parent[k] as usize != k {
-                k = parent[k] as usize;
-                cells.push(k);
-            }
-            cells.reverse();
-            return Some(cells);
+            return Some(trace_back(&parent, c));
         }
         let gc = cost[c];
         for d in 0..8 {
@@ -89,7 +81,7 @@ pub fn astar_cells_with(
             if closed[nb] {
                 continue;
             }
-            let ng = gc + if d % 2 == 1 { diag } else { cell };
+            let ng = gc + step_len(g.cell, d);
             if ng < cost[nb] {
                 cost[nb] = ng;
                 parent[nb] = c as u32;
@@ -121,6 +113,18 @@ pub fn exact_grid_path(p: &Problem) -> Option<Vec<Vec2>> {
         p,
         cells.iter().map(|&c| p.grid.center(c)).collect(),
     ))
+}
+
+/// The cells from the search's root (its own parent) to `end`, following `parent`.
+fn trace_back(parent: &[u32], end: CellId) -> Vec<CellId> {
+    let mut cells = vec![end];
+    let mut k = end;
+    while parent[k] as usize != k {
+        k = parent[k] as usize;
+        cells.push(k);
+    }
+    cells.reverse();
+    cells
 }
 
 fn with_ends(p: &Problem, mid: Vec<Vec2>) -> Vec<Vec2> {
@@ -199,13 +203,7 @@ pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
         }
         closed[c] = true;
         if c == p.goal_cell {
-            let mut cells = vec![c];
-            let mut k = c;
-            while parent[k] as usize != k {
-                k = parent[k] as usize;
-                cells.push(k);
-            }
-            cells.reverse();
+            let cells = trace_back(&parent, c);
             return Some(with_ends(p, cells.iter().map(|&c| g.center(c)).collect()));
         }
         let pc = parent[c] as usize;

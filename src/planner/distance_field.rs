@@ -98,9 +98,11 @@ impl DistanceField {
     ) -> DistanceField {
         let n = grid.len();
         let cols = grid.cols;
-        // Where the ellipse of routes within the slack (foci start and goal) covers most of
-        // the grid, a plain Dijkstra with the same bound settles the same cells faster
-        // than the A* (measured on 2000 x 2000: 0.28 s against 0.73 s corner to corner).
+        // Where the ellipse of routes within the bound (foci start and goal) covers most of
+        // the grid, a plain Dijkstra with the same bound settles the same cells faster than
+        // the A* (measured on 2000 x 2000 with a slack of 25 %: 0.28 s against 0.73 s corner
+        // to corner). With the slack at 0 the ellipse is thin, so this is the small grids'
+        // and near pairs' case.
         let toward = start.filter(|&s| {
             let dx = (s % cols).abs_diff(goal % cols) as f64;
             let dy = (s / cols).abs_diff(goal / cols) as f64;

@@ -742,6 +742,25 @@ mod tests {
     }
 
     #[test]
+    fn merge_collinear_drops_only_points_inside_straight_runs() {
+        let v = |x: f32, y: f32| Vec2::new(x, y);
+        let pts = [
+            v(0.0, 0.0),
+            v(1.0, 0.0),
+            v(2.0, 0.0),
+            v(2.0, 1.0),
+            v(2.0, 3.0),
+            v(2.0, 2.0),
+        ];
+        // The run along x and the run up x = 2 lose their inner points; the turn back down
+        // (a reversal, not a straight run) is kept.
+        assert_eq!(
+            merge_collinear(&pts),
+            vec![v(0.0, 0.0), v(2.0, 0.0), v(2.0, 3.0), v(2.0, 2.0)]
+        );
+    }
+
+    #[test]
     fn a_gap_the_grid_misses_is_found_on_a_finer_grid() {
         // The gap is 6 wide: disc centres fit in y (43.7, 44.7), where no centre of a
         // 2-cell lies (43, 45), but one of a 1-cell does (44.5).

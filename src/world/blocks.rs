@@ -14,7 +14,7 @@ use std::cell::RefCell;
 use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier2d::parry::query::{self, Ray, RayCast, ShapeCastOptions};
 use rapier2d::parry::shape::{Ball, Capsule};
-use rapier2d::prelude::ColliderHandle;
+use rapier2d::prelude::{Collider, ColliderHandle};
 
 use crate::math::{Pose2, Vec2};
 use crate::world::World;
@@ -169,20 +169,21 @@ impl ColliderBlocks {
         &self.items[self.start[b] as usize..self.start[b + 1] as usize]
     }
 
-    /// Whether a disc of the blocks' radius moved straight from `a` to `b` touches no
-    /// collider: parry's capsule test, as [`World::segment_clear`], on the colliders of the
-    /// blocks crossed.
-    pub fn segment_clear(&self, world: &World, a: Vec2, b: Vec2) -> bool {
-        if a.distance_squared(b) < 1e-12 {
-            return world.segment_clear(a, b, self.radius);
-        }
-        let capsule = Capsule::new(a, b, self.radius);
+    /// Visit, in the order of the blocks segment ab crosses, each collider listed there
+    /// whose grown box the segment's ray meets, once, with the segment parameter at which
+    /// its block is entered; `f` returns `false` to stop.
+    fn candidates(
+        &self,
+        world: &World,
+        a: Vec2,
+        b: Vec2,
+        mut f: impl FnMut(f32, ColliderHandle, &Collider) -> bool,
+    ) {
         let ray = Ray::new(a, b - a);
         STAMPS.with(|s| {
             let mut s = s.borrow_mut();
             let stamp = s.next(self.colliders.len());
-            let mut clear = true;
-            self.walk(a, b, |blk, _| {
+            self.walk(a, b, |blk, t_enter| {
                 for &k in self.block(blk) {
                     let k = k as usize;
                     if s.seen[k] == stamp {
@@ -193,30 +194,38 @@ impl ColliderBlocks {
                     if !bb.intersects_local_ray(&ray, 1.0) {
                         continue;
                     }
-                    let Some(co) = world.physics.colliders.get(*h) else {
-                        continue;
-                    };
-                    let hit = query::intersection_test(
-                        &Pose2::IDENTITY,
-                        &capsule,
-                        co.position(),
-                        co.shape(),
-                    )
-                    .map_or(true, |r| r.intersecting);
-                    if hit {
-                        clear = false;
+                    if let Some(co) = world.physics.colliders.get(*h)
+                        && !f(t_enter, *h, co)
+                    {
                         return false;
                     }
                 }
                 true
             });
-            clear
         })
     }
 
+    /// Whether a disc of the blocks' radius moved straight from `a` to `b` touches no
+    /// collider: parry's capsule test, as [`World::segment_clear`], on the colliders of the
+    /// blocks crossed.
+    pub fn segment_clear(&self, world: &World, a: Vec2, b: Vec2) -> bool {
+        if a.distance_squared(b) < 1e-12 {
+            return world.segment_clear(a, b, self.radius);
+        }
+        let capsule = Capsule::new(a, b, self.radius);
+        let mut clear = true;
+        self.candidates(world, a, b, |_, _, co| {
+            clear =
+                !query::intersection_test(&Pose2::IDENTITY, &capsule, co.position(), co.shape())
+                    .map_or(true, |r| r.intersecting);
+            clear
+        });
+        clear
+    }
+
     /// The first contact of the disc moved from `a` to `b`, as [`World::sweep_hit`] finds
-    /// it: the collider and the point on it. Blocks are visited in order, so the walk ends
-    /// once it has passed the block holding the earliest contact found.
+    /// it: the collider and the point on it. Blocks are visited in order, so the search
+    /// ends once it has passed the block holding the earliest contact found.
     pub fn sweep_hit(&self, world: &World, a: Vec2, b: Vec2) -> Option<(ColliderHandle, Vec2)> {
         let d = b - a;
         if d.length_squared() < 1e-12 {
@@ -230,45 +239,20 @@ impl ColliderBlocks {
             stop_at_penetration: true,
             compute_impact_geometry_on_penetration: true,
         };
-        let ray = Ray::new(a, d);
-        STAMPS.with(|s| {
-            let mut s = s.borrow_mut();
-            let stamp = s.next(self.colliders.len());
-            let mut best: Option<(f32, ColliderHandle, Vec2)> = None;
-            self.walk(a, b, |blk, t_enter| {
-                if best.is_some_and(|(toi, _, _)| t_enter > toi) {
-                    return false;
-                }
-                for &k in self.block(blk) {
-                    let k = k as usize;
-                    if s.seen[k] == stamp {
-                        continue;
-                    }
-                    s.seen[k] = stamp;
-                    let (h, bb) = &self.colliders[k];
-                    if !bb.intersects_local_ray(&ray, 1.0) {
-                        continue;
-                    }
-                    let Some(co) = world.physics.colliders.get(*h) else {
-                        continue;
-                    };
-                    if let Ok(Some(hit)) = query::cast_shapes(
-                        co.position(),
-                        Vec2::ZERO,
-                        co.shape(),
-                        &pose,
-                        d,
-                        &ball,
-                        opts,
-                    ) && best.is_none_or(|(toi, _, _)| hit.time_of_impact < toi)
-                    {
-                        best = Some((hit.time_of_impact, *h, *co.position() * hit.witness1));
-                    }
-                }
-                true
-            });
-            best.map(|(_, h, p)| (h, p))
-        })
+        let mut best: Option<(f32, ColliderHandle, Vec2)> = None;
+        self.candidates(world, a, b, |t_enter, h, co| {
+            if best.is_some_and(|(toi, _, _)| t_enter > toi) {
+                return false;
+            }
+            if let Ok(Some(hit)) =
+                query::cast_shapes(co.position(), Vec2::ZERO, co.shape(), &pose, d, &ball, opts)
+                && best.is_none_or(|(toi, _, _)| hit.time_of_impact < toi)
+            {
+                best = Some((hit.time_of_impact, h, *co.position() * hit.witness1));
+            }
+            true
+        });
+        best.map(|(_, h, p)| (h, p))
     }
 }
 
