@@ -6,7 +6,8 @@
 //! security and the size of robot".
 //!
 //! Like Nav2's inflation layer, the grid keeps more than a bit per cell: the exact (parry)
-//! clearance of each cell centre, capped at [`Grid::cap`]. Blocked means clearance <=
+//! clearance of each cell centre up to [`Grid::cap`], and a lower bound beyond (from the
+//! distance to the cells within it, so open space costs no collider query). Blocked means clearance <=
 //! inflation. The clearance also lets the planner certify many line-of-sight tests without a
 //! shape cast (see [`crate::planner::los`]).
 
@@ -25,6 +26,93 @@ const BLOCK: usize = 8;
 /// Side, in cells, of the blocks the exact line of sight sorts colliders into.
 const COLLIDER_BLOCK: usize = 1;
 
+/// Raise the clearance of the cells in `open` blocks ([`BLOCK`] x [`BLOCK`] cells that no
+/// collider comes within `cap` of, left at `cap` by the exact pass) to a lower bound of their
+/// true clearance. Every obstacle point lies in a block that is not open, or outside the
+/// grid, so a centre is at least as far from the obstacles as from those blocks' squares and
+/// from the grid's edge. The distance between blocks is the 8-neighbour chamfer distance of
+/// two raster passes over the blocks (exact for the 3 x 3 mask, Borgefors 1986), which
+/// overestimates the Euclidean distance by at most sqrt(4 - 2 sqrt 2) = 1.0824; divided by
+/// that, less the half diagonals of the two blocks, it is a lower bound. Sphere tracing
+/// through open space then leaps across it instead of in steps of `cap` (8 cells). The
+/// passes run over the blocks, 1/64 of the cells: over the cells they took 40 ms of a
+/// 130 ms 2000 x 2000 grid.
+fn raise_beyond_cap(
+    clearance: &mut [f32],
+    open: &[bool],
+    cols: usize,
+    rows: usize,
+    cell: f32,
+    cap: f32,
+) {
+    use std::f32::consts::SQRT_2;
+    let (bcols, brows) = (cols.div_ceil(BLOCK), rows.div_ceil(BLOCK));
+    debug_assert_eq!(open.len(), bcols * brows);
+    if !open.iter().any(|&o| o) {
+        return;
+    }
+    // Chamfer distance, in blocks, from each open block to the nearest block that is not.
+    let mut dist: Vec<f32> = open
+        .iter()
+        .map(|&o| if o { f32::INFINITY } else { 0.0 })
+        .collect();
+    let forward = [
+        (-1i64, 0i64, 1.0f32),
+        (-1, -1, SQRT_2),
+        (0, -1, 1.0),
+        (1, -1, SQRT_2),
+    ];
+    let pass = |dist: &mut [f32], i: usize, j: usize, sign: i64| {
+        let id = j * bcols + i;
+        if dist[id] == 0.0 {
+            return;
+        }
+        let mut d = dist[id];
+        for &(di, dj, w) in &forward {
+            let (ni, nj) = (i as i64 + sign * di, j as i64 + sign * dj);
+            if ni >= 0 && nj >= 0 && (ni as usize) < bcols && (nj as usize) < brows {
+                d = d.min(dist[nj as usize * bcols + ni as usize] + w);
+            }
+        }
+        dist[id] = d;
+    };
+    for j in 0..brows {
+        for i in 0..bcols {
+            pass(&mut dist, i, j, 1);
+        }
+    }
+    for j in (0..brows).rev() {
+        for i in (0..bcols).rev() {
+            pass(&mut dist, i, j, -1);
+        }
+    }
+    // A cell lies within one block's half diagonal of its block's centre, an obstacle point
+    // within one of its own; 0.1 % off for the rounding of the f32 sums and centres.
+    let side = BLOCK as f32 * cell;
+    let k = (1.0 - 1e-3) / (4.0 - 2.0 * SQRT_2).sqrt();
+    for bj in 0..brows {
+        for bi in 0..bcols {
+            let d = dist[bj * bcols + bi];
+            if d == 0.0 {
+                continue;
+            }
+            let to_blocks = (d * k - SQRT_2) * side;
+            if to_blocks <= cap {
+                continue;
+            }
+            for j in bj * BLOCK..((bj + 1) * BLOCK).min(rows) {
+                let fj = j as f32 + 0.5;
+                let edge_j = fj.min(rows as f32 - fj);
+                for i in bi * BLOCK..((bi + 1) * BLOCK).min(cols) {
+                    let fi = i as f32 + 0.5;
+                    let to_edge = fi.min(cols as f32 - fi).min(edge_j) * cell * (1.0 - 1e-3);
+                    clearance[j * cols + i] = to_blocks.min(to_edge).max(cap);
+                }
+            }
+        }
+    }
+}
+
 /// Index of a cell, `j * cols + i`.
 pub type CellId = usize;
 
@@ -35,7 +123,8 @@ pub struct Grid {
     pub cell: f32,
     /// Radius + safety of the robot the grid was inflated for.
     pub inflation: f32,
-    /// Clearances are exact up to this distance and clamped to it beyond.
+    /// Clearances are exact up to this distance, and beyond it a lower bound (at least
+    /// `cap`) from the distance to the nearest cell within it.
     pub cap: f32,
     /// World position of the grid's lower-left corner.
     pub origin: Vec2,
@@ -70,15 +159,17 @@ impl Grid {
         let origin = world.origin;
         let bcols = cols.div_ceil(BLOCK);
         let mut clearance = vec![cap; cols * rows];
-        // One band of block rows per task: each band owns a disjoint slice of rows.
-        clearance
+        // One band of block rows per task: each band owns a disjoint slice of rows. Each
+        // says which of its blocks have no collider within `cap` (left at `cap`).
+        let open: Vec<bool> = clearance
             .par_chunks_mut(cols * BLOCK)
             .enumerate()
-            .for_each(|(bj, band)| {
+            .flat_map_iter(|(bj, band)| {
                 let q = world.query();
                 let mut near = Vec::new();
+                let mut open = vec![false; bcols];
                 let band_rows = band.len() / cols;
-                for bi in 0..bcols {
+                for (bi, open) in open.iter_mut().enumerate() {
                     let (i0, j0) = (bi * BLOCK, bj * BLOCK);
                     let i1 = (i0 + BLOCK).min(cols);
                     let j1 = (j0 + band_rows).min(rows);
@@ -90,6 +181,7 @@ impl Grid {
                             .map(|(_, co)| (*co.position(), co.shape())),
                     );
                     if near.is_empty() {
+                        *open = true;
                         continue;
                     }
                     for j in j0..j1 {
@@ -107,7 +199,10 @@ impl Grid {
                         }
                     }
                 }
-            });
+                open
+            })
+            .collect();
+        raise_beyond_cap(&mut clearance, &open, cols, rows, cell, cap);
         let blocked = clearance.iter().map(|&c| c <= inflation).collect();
         let blocks = ColliderBlocks::build(
             world,
@@ -297,6 +392,12 @@ impl Grid {
     /// through a cell corner, both cells beside it must be free too). A grid verdict, not the
     /// exact one: planners use it to skip exact tests the grid already refuses.
     pub fn line_free(&self, a: CellId, b: CellId) -> bool {
+        self.line_walk(a, b, usize::MAX) != Some(false)
+    }
+
+    /// [`Grid::line_free`] from `a` for at most `budget` cells: `Some(false)` when a blocked
+    /// cell is met, `Some(true)` when `b` is reached, `None` when the budget runs out first.
+    pub fn line_walk(&self, a: CellId, b: CellId, budget: usize) -> Option<bool> {
         let ((x0, y0), (x1, y1)) = (self.coords(a), self.coords(b));
         let (x0, y0, x1, y1) = (x0 as i64, y0 as i64, x1 as i64, y1 as i64);
         let (sx, sy) = ((x1 - x0).signum(), (y1 - y0).signum());
@@ -304,16 +405,21 @@ impl Grid {
         let cols = self.cols as i64;
         let blocked = |x: i64, y: i64| self.blocked[(y * cols + x) as usize];
         if blocked(x0, y0) {
-            return false;
+            return Some(false);
         }
         let (mut x, mut y, mut ix, mut iy) = (x0, y0, 0i64, 0i64);
+        let mut left = budget;
         while ix < nx || iy < ny {
+            if left == 0 {
+                return None;
+            }
+            left -= 1;
             // Which cell border the segment crosses next: x = (0.5 + ix) / nx of the way,
             // y = (0.5 + iy) / ny, compared without division.
             let decision = (1 + 2 * ix) * ny - (1 + 2 * iy) * nx;
             if decision == 0 {
                 if blocked(x + sx, y) || blocked(x, y + sy) {
-                    return false;
+                    return Some(false);
                 }
                 x += sx;
                 y += sy;
@@ -327,10 +433,10 @@ impl Grid {
                 iy += 1;
             }
             if blocked(x, y) {
-                return false;
+                return Some(false);
             }
         }
-        true
+        Some(true)
     }
 
     /// Whether some point of the cell may be clear for the disc: the outer approximation of
@@ -400,7 +506,7 @@ impl Grid {
         !self.blocked[id]
     }
 
-    /// Exact clearance of the cell centre, clamped to [`Grid::cap`].
+    /// Clearance of the cell centre: exact up to [`Grid::cap`], a lower bound beyond.
     #[inline]
     pub fn clearance(&self, id: CellId) -> f32 {
         self.clearance[id]
@@ -442,6 +548,60 @@ mod tests {
             obstacles,
         })
         .unwrap()
+    }
+
+    #[test]
+    fn clearance_beyond_the_cap_is_a_lower_bound_that_still_grows() {
+        let w = World::new(WorldSpec {
+            name: "open".into(),
+            description: None,
+            width: 80.0,
+            height: 60.0,
+            cell: 1.0,
+            start: Vec2::new(2.0, 10.0),
+            goal: Vec2::new(78.0, 10.0),
+            robot: RobotSpec {
+                radius: 0.3,
+                safety: 0.2,
+                ..Default::default()
+            },
+            obstacles: vec![
+                Obstacle {
+                    name: None,
+                    shape: Shape::Circle {
+                        center: Vec2::new(22.0, 29.0),
+                        radius: 2.5,
+                    },
+                },
+                Obstacle {
+                    name: None,
+                    shape: Shape::Rectangle {
+                        center: Vec2::new(59.0, 32.0),
+                        size: Vec2::new(6.0, 1.5),
+                        angle_deg: 30.0,
+                    },
+                },
+            ],
+        })
+        .unwrap();
+        let g = Grid::with_cell(&w, 0.25);
+        let mut beyond = 0;
+        let mut best = 0.0f32;
+        for id in 0..g.len() {
+            let exact = w.clearance(g.center(id));
+            let c = g.clearance(id);
+            // Never above the truth; exact (to rounding) below the cap.
+            assert!(c <= exact + 1e-4, "cell {id}: {c} > true {exact}");
+            if c < g.cap {
+                assert!((c - exact).abs() < 1e-3, "cell {id}: {c} against {exact}");
+            } else {
+                beyond += 1;
+                best = best.max(c);
+            }
+        }
+        // Open space gets more than the cap: the middle of the world is ~15 from everything.
+        assert!(beyond > 0);
+        assert!(best > 2.0 * g.cap, "{best} against cap {}", g.cap);
     }
 
     #[test]

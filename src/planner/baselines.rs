@@ -141,13 +141,16 @@ fn with_ends(p: &Problem, mid: Vec<Vec2>) -> Vec<Vec2> {
 /// it fails, the best closed grid neighbour becomes the parent. Theta* checks sight for
 /// every neighbour of every expansion; the lazy form checks once per expansion.
 ///
-/// Sight is the grid's first ([`Grid::line_free`](crate::grid::Grid::line_free): every cell
-/// the segment crosses is free, an integer walk) and the exact disc test only where the grid
-/// lets the segment through, so every segment of the path is exact-safe, and the exact test
-/// runs on few segments. Nodes are opened along the grid's steps; a step a node keeps as
-/// its edge must be exact-safe ([`Problem::safe_step`]), checked lazily as sight is, so most
-/// of the steps never need an exact test (measured on a 512 x 512 maze: checking every
-/// step of every expansion was 40 % of the search).
+/// Sight is the exact line of sight of the colony's adjusting, kept to the grid's free
+/// cells ([`LineOfSight::clear_in_free_cells`]): the clearance field proves most of a
+/// segment clear in a few leaps; each piece next to an obstacle is refused if it crosses a
+/// blocked cell, else tested by parry. Every segment of the path is exact-safe. (A walk of
+/// all the cells first cost more than it saved on open maps: 98.5 % of the sight checks on a
+/// 2000 x 2000 map passed it, 250 cells each on average.) Nodes are
+/// opened along the grid's steps; a step a node keeps as its edge must be exact-safe
+/// ([`Problem::safe_step`]), checked lazily as sight is, so most of the steps never need an
+/// exact test (measured on a 512 x 512 maze: checking every step of every expansion was
+/// 40 % of the search).
 pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
     let g = p.grid;
     let n = g.len();
@@ -169,7 +172,7 @@ pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
             let dir = DIRS8.iter().position(|&d| d == (di as i32, dj as i32));
             return dir.is_some_and(|d| p.safe_step(a, d).is_some());
         }
-        g.line_free(a, b) && p.los.clear(g.center(a), g.center(b))
+        p.los.clear_in_free_cells(g.center(a), g.center(b))
     };
     heap.push(Reverse((key(s, 0.0), s as u32)));
     while let Some(Reverse((_, c))) = heap.pop() {

@@ -5,8 +5,9 @@
 //! world. Most segments in open space are proven clear without one: the clearance `c` of a
 //! cell centre is exact, the distance to obstacles is 1-Lipschitz, so every point within
 //! `c - |p - centre| - inflation` of a point `p` is clear too. Walking the segment in such
-//! steps ("sphere tracing") either reaches its end, a proof, or gets stuck near an obstacle,
-//! where the shape cast decides. The answer is always the exact one.
+//! steps ("sphere tracing") proves it clear where it runs through open space; the pieces
+//! where it gets stuck, next to an obstacle, go to parry's exact test. The answer is always
+//! the exact one.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -16,9 +17,6 @@ use crate::grid::Grid;
 use crate::math::Vec2;
 use crate::world::World;
 use crate::world::blocks::ColliderBlocks;
-
-/// Steps of the certificate before handing over to the shape cast.
-const MAX_TRACE_STEPS: usize = 24;
 
 pub struct LineOfSight<'a> {
     pub world: &'a World,
@@ -104,39 +102,144 @@ impl<'a> LineOfSight<'a> {
 
     /// Is the segment clear? Exact.
     pub fn clear(&self, a: Vec2, b: Vec2) -> bool {
-        self.hit(a, b).is_none()
+        self.counters().queries.fetch_add(1, Ordering::Relaxed);
+        self.trace(a, b, false).is_none()
+    }
+
+    /// [`LineOfSight::clear`], refusing early where a piece next to an obstacle crosses a
+    /// blocked grid cell ([`Grid::line_free`] between the cells of its ends, a walk of
+    /// bytes), and first where the grid's cells within 16 of either end are not all free:
+    /// Theta*'s sight, which keeps to the grid's free cells. In a maze most sight checks
+    /// fail, and the walks refuse them before any exact test or lookup of the field; in
+    /// open space they cost little against a walk of every cell.
+    pub fn clear_in_free_cells(&self, a: Vec2, b: Vec2) -> bool {
+        self.counters().queries.fetch_add(1, Ordering::Relaxed);
+        let g = self.grid;
+        let (Some(ca), Some(cb)) = (g.cell_of(a), g.cell_of(b)) else {
+            return false;
+        };
+        // What the grid refuses near either end is refused before any lookup of the field.
+        const END_CELLS: usize = 16;
+        if !self.crosses_open_space(a, b) {
+            return g.line_free(ca, cb) && (self.certified(a, b) || self.piece_clear(a, b));
+        }
+        match g.line_walk(ca, cb, END_CELLS) {
+            Some(false) => false,
+            // The grid's walk reached the end: only the exact test is left.
+            Some(true) => self.trace(a, b, false).is_none(),
+            None => {
+                g.line_walk(cb, ca, END_CELLS) != Some(false) && self.trace(a, b, true).is_none()
+            }
+        }
     }
 
     /// `None` if the segment is clear, else the point on the obstacle the disc first touches.
     pub fn hit(&self, a: Vec2, b: Vec2) -> Option<Vec2> {
         self.counters().queries.fetch_add(1, Ordering::Relaxed);
+        let from = self.trace(a, b, false)?;
+        // Only a blocked segment pays for the time-of-impact cast that finds where; all of
+        // it before `from` is proven clear, so the first contact after `from` is the first.
+        let hit = match self.blocks() {
+            Some(blocks) => blocks.sweep_hit(self.world, from, b),
+            None => self.world.sweep_hit(from, b, self.radius),
+        };
+        // Touching within rounding at the very start: the start itself is the contact.
+        Some(hit.map(|(_, p)| p).unwrap_or(from))
+    }
+
+    /// The exact capsule test of one piece (through the collider blocks where the grid has
+    /// them: the cost follows the piece; else rapier's BVH).
+    fn piece_clear(&self, a: Vec2, b: Vec2) -> bool {
+        self.counters().casts.fetch_add(1, Ordering::Relaxed);
+        match self.blocks() {
+            Some(blocks) => blocks.segment_clear(self.world, a, b),
+            None => self.world.segment_clear(a, b, self.radius),
+        }
+    }
+
+    /// `None` when the segment is clear, else the start of a piece that is not.
+    ///
+    /// The segment is walked from `a` in steps the clearance field proves clear (sphere
+    /// tracing: the field is 1-Lipschitz, so all within `slack(p)` of `p` is clear). Where
+    /// the field cannot prove a step (next to an obstacle), a piece from there (to where it
+    /// can again, or to the end) goes to parry's exact test. The proven steps and the tested
+    /// pieces cover the
+    /// segment end to end, so the answer is the exact one; a segment from one obstacle
+    /// corner to another across open space costs two short exact tests and a few leaps
+    /// (a whole-segment test walked every collider block along it: on a 2000 x 2000 map
+    /// Theta*'s sight checks were 350,000 such walks, 250 cells long on average).
+    fn trace(&self, a: Vec2, b: Vec2, free_cells: bool) -> Option<Vec2> {
+        let g = self.grid;
+        let len = a.distance(b);
+        // Segments that the quick certificate does not settle and that do not cross open
+        // space go to the exact test whole: short ones
+        // (most of the colony's), and those whose middle is near an obstacle too (on the
+        // Moving AI maps, cells of 1 and rooms a few dozen wide, leaping and testing pieces
+        // took a third longer than one test).
         if self.certified(a, b) {
             return None;
         }
-        self.counters().casts.fetch_add(1, Ordering::Relaxed);
-        // Most segments are clear: the capsule test settles them; only a blocked one pays
-        // for the time-of-impact cast that finds where it is blocked. Through the collider
-        // blocks where the grid has them (the cost follows the segment), else rapier's BVH.
-        let hit = match self.blocks() {
-            Some(blocks) => {
-                if blocks.segment_clear(self.world, a, b) {
-                    return None;
-                }
-                blocks.sweep_hit(self.world, a, b)
+        if !self.crosses_open_space(a, b) {
+            return (!self.piece_ok(a, b, free_cells)).then_some(a);
+        }
+        let dir = (b - a) / len;
+        // A leap the field proves must gain at least this much, or the exact test of the
+        // piece is cheaper (in a maze corridor, leaps of a fraction of a cell between pieces
+        // took twice as long as one test of the whole; measured 0.25-2 cells on a maze and a
+        // 2000 x 2000 map, half a cell was best on both).
+        let min_step = 0.5 * g.cell;
+        let mut t = 0.0f32;
+        // Where the field cannot prove a step, look 1 to 4 cells ahead for a point it
+        // can leap from; the piece up to there goes to the exact test. Where none is found
+        // (a segment hugging walls, as in a maze corridor) the rest goes to one exact test:
+        // pieces of a long stuck run would each test the same walls again.
+        const PROBES: usize = 4;
+        'walk: while t < len {
+            let p = a + dir * t;
+            if let Some(s) = self.slack(p)
+                && s > min_step
+            {
+                // 1 % short of the bound, so rounding never turns "touching" into clear.
+                t += s * 0.99;
+                continue;
             }
-            None => {
-                if self.world.segment_clear(a, b, self.radius) {
-                    return None;
+            for k in 1..=PROBES {
+                let u = t + k as f32 * g.cell;
+                if u >= len {
+                    break;
                 }
-                self.world.sweep_hit(a, b, self.radius)
+                let q = a + dir * u;
+                if self.slack(q).is_some_and(|s| s > min_step) {
+                    if !self.piece_ok(p, q, free_cells) {
+                        return Some(p);
+                    }
+                    t = u;
+                    continue 'walk;
+                }
             }
-        };
-        // Touching within rounding at the very start: the start itself is the contact.
-        Some(hit.map(|(_, p)| p).unwrap_or(a))
+            return (!self.piece_ok(p, b, free_cells)).then_some(p);
+        }
+        None
+    }
+
+    /// The exact test of a piece, refused first if `free_cells` and it crosses a blocked cell.
+    fn piece_ok(&self, a: Vec2, b: Vec2, free_cells: bool) -> bool {
+        (!free_cells || self.cells_free(a, b)) && self.piece_clear(a, b)
+    }
+
+    /// Whether the segment is long (16 cells) and its middle clear of obstacles by 2 cells,
+    /// so that the trace's leaps pay for themselves.
+    fn crosses_open_space(&self, a: Vec2, b: Vec2) -> bool {
+        let g = self.grid;
+        g.cap > self.radius + 2.0 * g.cell
+            && a.distance_squared(b) > (16.0 * g.cell).powi(2)
+            && self.slack((a + b) * 0.5).is_some_and(|s| s > 2.0 * g.cell)
     }
 
     /// A proof that the segment is clear, from the clearance field alone; `false` means
-    /// "not proven", never "blocked".
+    /// "not proven", never "blocked". Sphere tracing from both ends towards the middle, for
+    /// at most 24 steps each way, given up at once where either end is next to an obstacle:
+    /// the quick answer for segments of moderate clearance (rooms a few dozen cells wide).
     fn certified(&self, a: Vec2, b: Vec2) -> bool {
         let g = self.grid;
         if g.cap <= self.radius {
@@ -159,7 +262,7 @@ impl<'a> LineOfSight<'a> {
         // Trace from both ends towards the middle; 1% short of each bound, so rounding
         // never turns "clear" into "touching".
         let (mut lo, mut hi) = (sa * 0.99, len - sb * 0.99);
-        for _ in 0..MAX_TRACE_STEPS {
+        for _ in 0..24 {
             let Some(s) = self.slack(a + dir * lo) else {
                 return false;
             };
@@ -182,6 +285,14 @@ impl<'a> LineOfSight<'a> {
             }
         }
         false
+    }
+
+    /// Whether the grid's cells on the line between the cells of `a` and `b` are free.
+    fn cells_free(&self, a: Vec2, b: Vec2) -> bool {
+        match (self.grid.cell_of(a), self.grid.cell_of(b)) {
+            (Some(ca), Some(cb)) => self.grid.line_free(ca, cb),
+            _ => false,
+        }
     }
 
     /// A lower bound on how far `p` is from touching: clearance - radius, from the field.
@@ -220,6 +331,93 @@ mod tests {
             }],
         })
         .unwrap()
+    }
+
+    /// Random segments over a world with open space beyond the grid's cap (where the trace
+    /// leaps) and obstacles of each kind: the verdict is parry's on every one, and Theta*'s
+    /// sight never calls a blocked segment clear.
+    #[test]
+    fn trace_agrees_with_the_exact_sweep_on_random_segments() {
+        use rand::{RngExt, SeedableRng};
+        let w = World::new(WorldSpec {
+            name: "trace".into(),
+            description: None,
+            width: 120.0,
+            height: 80.0,
+            cell: 1.0,
+            start: Vec2::new(5.0, 40.0),
+            goal: Vec2::new(115.0, 40.0),
+            robot: RobotSpec {
+                radius: 0.4,
+                safety: 0.1,
+                ..Default::default()
+            },
+            obstacles: vec![
+                Obstacle {
+                    name: None,
+                    shape: Shape::Circle {
+                        center: Vec2::new(40.0, 35.0),
+                        radius: 6.0,
+                    },
+                },
+                Obstacle {
+                    name: None,
+                    shape: Shape::Rectangle {
+                        center: Vec2::new(80.0, 50.0),
+                        size: Vec2::new(20.0, 2.0),
+                        angle_deg: 25.0,
+                    },
+                },
+                Obstacle {
+                    name: None,
+                    shape: Shape::Polygon {
+                        points: vec![
+                            Vec2::new(60.0, 10.0),
+                            Vec2::new(75.0, 12.0),
+                            Vec2::new(66.0, 25.0),
+                        ],
+                    },
+                },
+            ],
+        })
+        .unwrap();
+        let g = Grid::with_cell(&w, 0.25);
+        let los = LineOfSight::new(&w, &g);
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(7);
+        let (mut clear, mut blocked) = (0, 0);
+        for _ in 0..3000 {
+            let a = Vec2::new(rng.random_range(1.0..119.0), rng.random_range(1.0..79.0));
+            let b = Vec2::new(rng.random_range(1.0..119.0), rng.random_range(1.0..79.0));
+            // The truth is parry's distance; within 1e-3 of touching, GJK's tolerance on a
+            // long capsule may go either way (a capsule 65 long was called touching at
+            // 0.5013 from a corner), so only the clear-cut cases are judged.
+            let d = w.segment_clearance(a, b);
+            if (d - 0.5).abs() < 1e-3 {
+                continue;
+            }
+            let truth = d > 0.5;
+            assert_eq!(los.clear(a, b), truth, "{a:?} -> {b:?}: {d}");
+            assert_eq!(los.hit(a, b).is_none(), truth, "{a:?} -> {b:?}: {d}");
+            if los.clear_in_free_cells(a, b) {
+                assert!(truth, "Theta*'s sight let {a:?} -> {b:?} through: {d}");
+            }
+            if truth {
+                clear += 1;
+            } else {
+                blocked += 1;
+            }
+        }
+        // Both kinds are exercised, and the field settles much without parry.
+        assert!(
+            clear > 300 && blocked > 300,
+            "{clear} clear, {blocked} blocked"
+        );
+        assert!(
+            los.casts() < los.queries(),
+            "{} of {}",
+            los.casts(),
+            los.queries()
+        );
     }
 
     #[test]
