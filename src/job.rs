@@ -235,6 +235,8 @@ pub fn given_plan(world: &World, grid: &Grid, pts: Vec<Vec2>, seed: u64) -> Plan
         found: true,
         length: Some(path.length()),
         min_clearance,
+        refined: false,
+        refined_gain: None,
         path,
         plan_ms: t.elapsed().as_secs_f64() * 1e3,
         grid_ms: 0.0,

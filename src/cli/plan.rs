@@ -46,6 +46,14 @@ pub struct PlanFlags {
     /// every iteration) [default: 5; --preset paper: 0].
     #[arg(long, value_name = "N")]
     pub patience: Option<usize>,
+    /// Pull the found path tight in the exact geometry (the locally shortest path in its
+    /// corridor) [default: on for haco, ppaco, mppaco; off for astar, thetastar and with
+    /// --preset paper].
+    #[arg(long, overrides_with = "no_refine")]
+    pub refine: bool,
+    /// Do not refine the found path.
+    #[arg(long, overrides_with = "refine")]
+    pub no_refine: bool,
     /// Random seed; the same seed gives the same result [default: 1].
     #[arg(long)]
     pub seed: Option<u64>,
@@ -241,6 +249,11 @@ impl PlanFlags {
         c.time_limit = self.time_limit.or(c.time_limit);
         if let Some(p) = self.patience {
             c.patience = (p > 0).then_some(p);
+        }
+        if self.refine {
+            c.refine = Some(true);
+        } else if self.no_refine {
+            c.refine = Some(false);
         }
         c.max_steps = self.max_steps.or(c.max_steps);
         if c.ants == 0 {

@@ -9,6 +9,7 @@ pub mod distance_field;
 pub mod haco;
 pub mod los;
 pub mod moves;
+pub mod refine;
 pub mod smell;
 
 use std::sync::OnceLock;
@@ -235,6 +236,11 @@ pub struct PlanReport {
     pub neighbouring_area: Option<haco::NeighbouringArea>,
     /// Parry distance from the path to the nearest obstacle or border.
     pub min_clearance: Option<f32>,
+    /// Whether the taut refinement ([`refine::taut`]) ran on the path (`--refine`).
+    pub refined: bool,
+    /// What it took off the path's length, world units (0 when it could not shorten it);
+    /// null when it did not run.
+    pub refined_gain: Option<f32>,
     /// Every colony setting the plan ran with (defaults, preset and flags applied), so a
     /// run can be repeated and a preset checked.
     pub config: Option<HacoConfig>,
@@ -527,6 +533,24 @@ fn continuous_path(
         })
 }
 
+/// The taut refinement of a found path, where the settings ask for it (the optimum is taut
+/// already), recorded in the report.
+fn refine_if(
+    report: &mut PlanReport,
+    config: &HacoConfig,
+    los: &LineOfSight,
+    grid: &Grid,
+    pts: Vec<Vec2>,
+) -> Vec<Vec2> {
+    if !config.refines() || config.algo == haco::Algo::Optimal {
+        return pts;
+    }
+    let r = refine::taut(los, &pts, grid.cell);
+    report.refined = true;
+    report.refined_gain = Some(r.gain);
+    r.points
+}
+
 /// One plan on one grid.
 fn plan_on_grid(
     world: &World,
@@ -567,6 +591,8 @@ fn plan_on_grid(
         smell_cells: 0,
         neighbouring_area: None,
         min_clearance: None,
+        refined: false,
+        refined_gain: None,
         los_queries: 0,
         los_casts: 0,
     };
@@ -599,6 +625,7 @@ fn plan_on_grid(
         };
         match path {
             Ok(Some(pts)) => {
+                let pts = refine_if(&mut report, config, &problem.los, grid, pts);
                 report.set_path(world, start, goal, pts);
                 if config.algo == haco::Algo::Optimal {
                     report.notes.push(format!(
@@ -673,7 +700,10 @@ fn plan_on_grid(
         }
     }
     match best.map(|pts| haco::adjust::shortcut(&problem.los, &pts)) {
-        Some(pts) => report.set_path(world, start, goal, pts),
+        Some(pts) => {
+            let pts = refine_if(&mut report, config, &problem.los, grid, pts);
+            report.set_path(world, start, goal, pts)
+        }
         None => {
             // The exact-edge A* searched every grid route: the grid joins start and goal
             // only through gaps the robot disc (grown by safety) touches.

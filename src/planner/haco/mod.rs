@@ -104,6 +104,10 @@ pub struct HacoConfig {
     /// defaults never changed after its first valid iteration, and the other 36 iterations
     /// were 90 % of the plan time.
     pub patience: Option<usize>,
+    /// Beyond the paper (issue #11): pull the final path tight in the exact geometry
+    /// ([`crate::planner::refine::taut`]). `None`: on for the colony variants, off for the
+    /// grid baselines; `--preset paper` turns it off.
+    pub refine: Option<bool>,
     pub seed: u64,
     pub moves: Moves,
     pub choice: ChoiceRule,
@@ -139,6 +143,7 @@ impl Default for HacoConfig {
             iterations: 40,
             time_limit: None,
             patience: Some(DEFAULT_PATIENCE),
+            refine: None,
             seed: 1,
             moves: Moves::Auto,
             choice: ChoiceRule::Paper,
@@ -175,8 +180,14 @@ impl HacoConfig {
             area: AreaShape::Triangle,
             opening_deg: 140.0,
             patience: None,
+            refine: Some(false),
             ..HacoConfig::default()
         }
+    }
+
+    /// Whether the found path is pulled tight ([`HacoConfig::refine`]).
+    pub fn refines(&self) -> bool {
+        self.refine.unwrap_or(self.algo.is_colony())
     }
 
     /// How many of the ants choose at random.

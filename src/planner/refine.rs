@@ -1,0 +1,316 @@
+//! Taut refinement (issue #11): the locally shortest path in the same corridor.
+//!
+//! Beyond the paper. After adjusting (§3.7) and the shortcut pass a path's waypoints are
+//! grid points (cell centres, or points of the adjusted walk), so its bends stand off the
+//! obstacles' corners by up to a cell. Here each interior waypoint slides towards the chord
+//! of its neighbours, as a string pulled tight, until the disc (radius + safety) would touch
+//! the obstacle it turns around. A move is taken only where the whole region it sweeps is
+//! clear (two [`LineOfSight::fan_clear`] tests: every segment from each neighbour to a point
+//! of the move is clear), so the path never crosses an obstacle while it moves: it keeps its
+//! corridor (homotopy class), stays exact-safe, and can only get shorter (|a v| + |v c| is
+//! convex in v and least on the chord ac). Where the path wraps a round obstacle (a disc,
+//! or any corner grown by the robot's radius) one bend cannot follow the arc, so sharp bends
+//! are split into three points on the path itself and pulled again.
+
+use crate::math::Vec2;
+use crate::path::polyline_length;
+use crate::planner::LineOfSight;
+
+/// Passes over the waypoints per round, at most.
+const MAX_PASSES: usize = 24;
+/// Bisection steps when a full move towards the chord is blocked: the bend stops within
+/// 1/2^6 of the way from where it could go.
+const BISECTIONS: usize = 6;
+/// Rounds of splitting sharp bends.
+const SPLIT_ROUNDS: usize = 3;
+/// Bends sharper than this (radians) are split.
+const SHARP: f32 = 12.0 * std::f32::consts::PI / 180.0;
+/// Paths with more waypoints than this are pulled but not split.
+const MAX_SPLIT_POINTS: usize = 2000;
+
+/// The refined path and what it gained.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refined {
+    pub points: Vec<Vec2>,
+    /// Length before less length after (>= 0).
+    pub gain: f32,
+}
+
+/// Pull `pts` (a valid path: every segment clear for `los`) tight. `cell` sets the scale of
+/// "no longer moving". The ends never move.
+pub fn taut(los: &LineOfSight, pts: &[Vec2], cell: f32) -> Refined {
+    let before = polyline_length(pts);
+    let mut p = pts.to_vec();
+    // Fan checks allowed in all: bounded by the path's size, so a maze path of thousands of
+    // waypoints costs a bounded multiple of its shortcut pass.
+    let mut budget = 400 + 60 * pts.len();
+    for round in 0..=SPLIT_ROUNDS {
+        pull(los, &mut p, cell, &mut budget);
+        if round == SPLIT_ROUNDS || p.len() > MAX_SPLIT_POINTS || !split_sharp(&mut p, cell) {
+            break;
+        }
+    }
+    drop_collinear(los, &mut p, cell);
+    let after = polyline_length(&p);
+    if after > before {
+        // Never longer (rounding of dropped points could only add ulps): keep the input.
+        return Refined {
+            points: pts.to_vec(),
+            gain: 0.0,
+        };
+    }
+    Refined {
+        points: p,
+        gain: before - after,
+    }
+}
+
+/// Passes of moving each interior waypoint towards its neighbours' chord, dropping those
+/// that reach it, until nothing moves by more than a thousandth of a cell.
+fn pull(los: &LineOfSight, p: &mut Vec<Vec2>, cell: f32, budget: &mut usize) {
+    let tol = 1e-3 * cell;
+    for _ in 0..MAX_PASSES {
+        let mut moved = false;
+        let mut i = 1;
+        while i + 1 < p.len() {
+            if *budget < 2 {
+                return;
+            }
+            let (a, v, c) = (p[i - 1], p[i], p[i + 1]);
+            let q = closest_on_segment(v, a, c);
+            if v.distance(q) <= tol {
+                // On the chord (a point of a split, say): nothing to pull; dropped at the
+                // end if it is still there.
+                i += 1;
+                continue;
+            }
+            // A thousandth of a cell of margin beyond touching, by parry's distance: pulled
+            // right onto a corner, the capsule test and a time-of-impact sweep can disagree
+            // by rounding, and the path must be clear by both.
+            // (At least 2e-4: parry's tests give a point robot a disc of 1e-4.)
+            let margin = los.radius().max(1e-4) + 1e-4 + 1e-3 * cell;
+            let ok = |w: Vec2, budget: &mut usize| {
+                *budget = budget.saturating_sub(2);
+                los.fan_clear(a, v, w, false)
+                    && los.fan_clear(c, v, w, true)
+                    && los.world.segment_clearance(a, w) > margin
+                    && los.world.segment_clearance(w, c) > margin
+            };
+            let (mut lo, mut hi) = (0.0f32, 1.0f32);
+            if ok(q, budget) {
+                lo = 1.0;
+            }
+            for _ in 0..if lo == 1.0 { 0 } else { BISECTIONS } {
+                let mid = 0.5 * (lo + hi);
+                if ok(v + (q - v) * mid, budget) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let w = v + (q - v) * lo;
+            if lo == 1.0 {
+                // Pulled onto the chord, the whole way clear: the bend is gone.
+                p.remove(i);
+                moved = true;
+                continue;
+            }
+            if w.distance(v) > tol {
+                p[i] = w;
+                moved = true;
+            }
+            i += 1;
+        }
+        if !moved {
+            return;
+        }
+    }
+}
+
+/// Split every bend sharper than [`SHARP`] by adding a point on each of its two segments,
+/// close to it: the path is unchanged (the new points lie on it), but the next pull can
+/// spread the bend along an arc. Whether any bend was split.
+fn split_sharp(p: &mut Vec<Vec2>, cell: f32) -> bool {
+    let mut out = Vec::with_capacity(p.len() * 2);
+    let mut split = false;
+    out.push(p[0]);
+    for i in 1..p.len() - 1 {
+        let (a, v, c) = (p[i - 1], p[i], p[i + 1]);
+        let (u, w) = (v - a, c - v);
+        let turn = u.perp_dot(w).atan2(u.dot(w)).abs();
+        let (lu, lw) = (u.length(), w.length());
+        if turn > SHARP && lu > 0.1 * cell && lw > 0.1 * cell {
+            let d = (0.25 * lu.min(lw)).min(4.0 * cell);
+            out.push(v - u / lu * d);
+            out.push(v);
+            out.push(v + w / lw * d);
+            split = true;
+        } else {
+            out.push(v);
+        }
+    }
+    out.push(*p.last().unwrap());
+    *p = out;
+    split
+}
+
+/// Drop the waypoints that lie on their neighbours' chord (within a thousandth of a cell)
+/// where the chord is clear: split points that the pull left where they were.
+fn drop_collinear(los: &LineOfSight, p: &mut Vec<Vec2>, cell: f32) {
+    let tol = 1e-3 * cell;
+    let mut i = 1;
+    while i + 1 < p.len() {
+        let (a, v, c) = (p[i - 1], p[i], p[i + 1]);
+        if v.distance(closest_on_segment(v, a, c)) <= tol && los.clear(a, c) {
+            p.remove(i);
+        } else {
+            i += 1;
+        }
+    }
+}
+
+fn closest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
+    let ab = b - a;
+    let l2 = ab.length_squared();
+    if l2 <= 0.0 {
+        return a;
+    }
+    a + ab * ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Grid;
+    use crate::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
+
+    fn world(obstacles: Vec<Obstacle>, radius: f32) -> World {
+        World::new(WorldSpec {
+            name: "taut".into(),
+            description: None,
+            width: 100.0,
+            height: 60.0,
+            cell: 1.0,
+            start: Vec2::new(10.0, 30.0),
+            goal: Vec2::new(90.0, 30.0),
+            robot: RobotSpec {
+                radius,
+                safety: 0.0,
+                ..Default::default()
+            },
+            obstacles,
+        })
+        .unwrap()
+    }
+
+    fn disc(x: f32, y: f32, r: f32) -> Obstacle {
+        Obstacle {
+            name: None,
+            shape: Shape::Circle {
+                center: Vec2::new(x, y),
+                radius: r,
+            },
+        }
+    }
+
+    #[test]
+    fn a_loose_path_round_a_disc_is_pulled_onto_its_arc() {
+        // Round a disc of radius 10 grown by 1 from (10, 30) to (90, 30): the shortest path
+        // is two tangents and the arc between, 2 sqrt(40^2 - 11^2) + 11 (pi - 2 acos(11/40)).
+        let w = world(vec![disc(50.0, 30.0, 10.0)], 1.0);
+        let g = Grid::from_world(&w);
+        let los = LineOfSight::new(&w, &g);
+        let loose = [
+            Vec2::new(10.0, 30.0),
+            Vec2::new(30.0, 45.0),
+            Vec2::new(50.0, 48.0),
+            Vec2::new(70.0, 45.0),
+            Vec2::new(90.0, 30.0),
+        ];
+        for s in loose.windows(2) {
+            assert!(los.clear(s[0], s[1]));
+        }
+        let r = taut(&los, &loose, g.cell);
+        let best = 2.0 * (40.0f32 * 40.0 - 121.0).sqrt()
+            + 11.0 * (std::f32::consts::PI - 2.0 * (11.0f32 / 40.0).acos());
+        let len = polyline_length(&r.points);
+        assert!(
+            len >= best * 0.9999,
+            "{len} shorter than the optimum {best}"
+        );
+        assert!(
+            len <= best * 1.002,
+            "{len} against the optimum {best}: {:?}",
+            r.points
+        );
+        assert!((r.gain - (polyline_length(&loose) - len)).abs() < 1e-3);
+        // Exact-safe, ends kept, still above the disc.
+        for s in r.points.windows(2) {
+            assert!(w.segment_clearance(s[0], s[1]) >= 1.0 - 1e-3);
+        }
+        assert_eq!(r.points[0], loose[0]);
+        assert_eq!(r.points.last(), loose.last());
+        assert!(r.points.iter().all(|p| p.y >= 30.0 - 1e-3));
+    }
+
+    #[test]
+    fn a_path_through_a_gap_keeps_its_corridor_and_never_lengthens() {
+        // Two discs with a gap between them; the path goes through the gap and must not be
+        // pulled round the outside (nor through a disc).
+        let w = world(vec![disc(50.0, 20.0, 8.0), disc(50.0, 40.0, 8.0)], 0.5);
+        let g = Grid::from_world(&w);
+        let los = LineOfSight::new(&w, &g);
+        let through = [
+            Vec2::new(10.0, 30.0),
+            Vec2::new(40.0, 33.0),
+            Vec2::new(50.0, 29.0),
+            Vec2::new(60.0, 33.0),
+            Vec2::new(90.0, 30.0),
+        ];
+        for s in through.windows(2) {
+            assert!(los.clear(s[0], s[1]));
+        }
+        let r = taut(&los, &through, g.cell);
+        let len = polyline_length(&r.points);
+        assert!(len <= polyline_length(&through));
+        // Through the gap: straight, 80 long.
+        assert!((len - 80.0).abs() < 1e-2, "{len}");
+        for s in r.points.windows(2) {
+            assert!(los.clear(s[0], s[1]));
+        }
+    }
+
+    #[test]
+    fn the_check_refuses_a_move_across_an_obstacle() {
+        // A thin wall between the path's bend and its chord: the bend may not jump it, so
+        // the path stays on its side.
+        let wall = Obstacle {
+            name: None,
+            shape: Shape::Rectangle {
+                center: Vec2::new(50.0, 36.0),
+                size: Vec2::new(1.0, 4.0),
+                angle_deg: 0.0,
+            },
+        };
+        let w = world(vec![wall], 0.3);
+        let g = Grid::from_world(&w);
+        let los = LineOfSight::new(&w, &g);
+        let over = [
+            Vec2::new(10.0, 30.0),
+            Vec2::new(50.0, 45.0),
+            Vec2::new(90.0, 30.0),
+        ];
+        let r = taut(&los, &over, g.cell);
+        // Pulled down onto the wall's top (38 + 0.3), never below it.
+        let bend = r
+            .points
+            .iter()
+            .filter(|p| (p.x - 50.0).abs() < 1.0)
+            .map(|p| p.y)
+            .fold(f32::MAX, f32::min);
+        assert!(bend < 40.0 && bend > 38.0, "{:?}", r.points);
+        for s in r.points.windows(2) {
+            assert!(los.clear(s[0], s[1]));
+        }
+    }
+}
