@@ -100,6 +100,24 @@ impl<'a> LineOfSight<'a> {
         self.world.triangle_clear(s, a, b)
     }
 
+    /// Whether the segment is clear for a disc a little wider than [`LineOfSight::radius`]
+    /// (radius at least 1e-4, as parry's tests take it, plus `extra` up to the collider
+    /// blocks' spare, a thousandth of a cell or so): a margin against rounding for paths
+    /// pulled right onto a corner. One capsule test through the collider blocks.
+    pub fn clear_wider(&self, a: Vec2, b: Vec2, extra: f32) -> bool {
+        match self.blocks() {
+            Some(blocks) => blocks.segment_clear_wider(self.world, a, b, extra),
+            None => self
+                .world
+                .segment_clear(a, b, self.radius.max(1e-4) + extra),
+        }
+    }
+
+    /// The extra width [`LineOfSight::clear_wider`] can test exactly.
+    pub fn spare(&self) -> f32 {
+        self.blocks().map_or(1e-3 * self.grid.cell, |b| b.spare())
+    }
+
     /// Is the segment clear? Exact.
     pub fn clear(&self, a: Vec2, b: Vec2) -> bool {
         self.counters().queries.fetch_add(1, Ordering::Relaxed);

@@ -17,14 +17,14 @@ use crate::path::polyline_length;
 use crate::planner::LineOfSight;
 
 /// Passes over the waypoints per round, at most.
-const MAX_PASSES: usize = 24;
+const MAX_PASSES: usize = 64;
 /// Bisection steps when a full move towards the chord is blocked: the bend stops within
 /// 1/2^6 of the way from where it could go.
 const BISECTIONS: usize = 6;
 /// Rounds of splitting sharp bends.
-const SPLIT_ROUNDS: usize = 3;
+const SPLIT_ROUNDS: usize = 5;
 /// Bends sharper than this (radians) are split.
-const SHARP: f32 = 12.0 * std::f32::consts::PI / 180.0;
+const SHARP: f32 = 8.0 * std::f32::consts::PI / 180.0;
 /// Paths with more waypoints than this are pulled but not split.
 const MAX_SPLIT_POINTS: usize = 2000;
 
@@ -43,10 +43,20 @@ pub fn taut(los: &LineOfSight, pts: &[Vec2], cell: f32) -> Refined {
     let mut p = pts.to_vec();
     // Fan checks allowed in all: bounded by the path's size, so a maze path of thousands of
     // waypoints costs a bounded multiple of its shortcut pass.
-    let mut budget = 400 + 60 * pts.len();
-    for round in 0..=SPLIT_ROUNDS {
+    let mut budget = 2000 + 100 * pts.len();
+    // Arcs to follow exist only where the disc has a radius or an obstacle is round; a
+    // point robot's grown polygons have sharp corners that one bend already wraps.
+    let round_obstacles = los.radius() > 1e-2 * cell
+        || los
+            .world
+            .spec
+            .obstacles
+            .iter()
+            .any(|o| matches!(o.shape, crate::world::Shape::Circle { .. }));
+    let rounds = if round_obstacles { SPLIT_ROUNDS } else { 0 };
+    for round in 0..=rounds {
         pull(los, &mut p, cell, &mut budget);
-        if round == SPLIT_ROUNDS || p.len() > MAX_SPLIT_POINTS || !split_sharp(&mut p, cell) {
+        if round == rounds || p.len() > MAX_SPLIT_POINTS || !split_sharp(&mut p, cell) {
             break;
         }
     }
@@ -69,13 +79,25 @@ pub fn taut(los: &LineOfSight, pts: &[Vec2], cell: f32) -> Refined {
 /// that reach it, until nothing moves by more than a thousandth of a cell.
 fn pull(los: &LineOfSight, p: &mut Vec<Vec2>, cell: f32, budget: &mut usize) {
     let tol = 1e-3 * cell;
+    // A margin beyond touching (the collider blocks' spare, about a thousandth of a cell):
+    // pulled right onto a corner, the capsule test and a time-of-impact sweep can disagree
+    // by rounding, and the path must be clear by both.
+    let extra = los.spare();
+    // Only points whose neighbours moved since they were last pulled can move again.
+    let mut dirty = vec![true; p.len()];
     for _ in 0..MAX_PASSES {
-        let mut moved = false;
+        let length = polyline_length(p);
+        let mut gain = 0.0f32;
         let mut i = 1;
         while i + 1 < p.len() {
             if *budget < 2 {
                 return;
             }
+            if !dirty[i] {
+                i += 1;
+                continue;
+            }
+            dirty[i] = false;
             let (a, v, c) = (p[i - 1], p[i], p[i + 1]);
             let q = closest_on_segment(v, a, c);
             if v.distance(q) <= tol {
@@ -84,18 +106,11 @@ fn pull(los: &LineOfSight, p: &mut Vec<Vec2>, cell: f32, budget: &mut usize) {
                 i += 1;
                 continue;
             }
-            // A thousandth of a cell of margin beyond touching, by parry's distance: pulled
-            // right onto a corner, the capsule test and a time-of-impact sweep can disagree
-            // by rounding, and the path must be clear by both.
-            // (At least 2e-4: parry's tests give a point robot a disc of 1e-4.)
-            let margin = los.radius().max(1e-4) + 1e-4 + 1e-3 * cell;
             let ok = |w: Vec2, budget: &mut usize| {
                 *budget = budget.saturating_sub(2);
-                los.fan_clear(a, v, w, false)
-                    && los.fan_clear(c, v, w, true)
-                    && los.world.segment_clearance(a, w) > margin
-                    && los.world.segment_clearance(w, c) > margin
+                los.fan_clear(a, v, w, false) && los.fan_clear(c, v, w, true)
             };
+            let kept = |w: Vec2| los.clear_wider(a, w, extra) && los.clear_wider(w, c, extra);
             let (mut lo, mut hi) = (0.0f32, 1.0f32);
             if ok(q, budget) {
                 lo = 1.0;
@@ -108,20 +123,31 @@ fn pull(los: &LineOfSight, p: &mut Vec<Vec2>, cell: f32, budget: &mut usize) {
                     hi = mid;
                 }
             }
+            // The margin is checked on the move found, backing off towards v where it fails.
+            while lo > 0.0 && !kept(v + (q - v) * lo) {
+                lo = if lo > 1.0 / 64.0 { lo * 0.5 } else { 0.0 };
+            }
             let w = v + (q - v) * lo;
+            let was = a.distance(v) + v.distance(c);
             if lo == 1.0 {
                 // Pulled onto the chord, the whole way clear: the bend is gone.
+                gain += was - a.distance(c);
                 p.remove(i);
-                moved = true;
+                dirty.remove(i);
+                dirty[i - 1] = true;
+                dirty[i] = true;
                 continue;
             }
             if w.distance(v) > tol {
+                gain += was - (a.distance(w) + w.distance(c));
                 p[i] = w;
-                moved = true;
+                dirty[i - 1] = true;
+                dirty[i + 1] = true;
             }
             i += 1;
         }
-        if !moved {
+        // Converged: a pass that takes less than a millionth of the length off.
+        if gain <= 1e-6 * length {
             return;
         }
     }

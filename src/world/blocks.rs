@@ -32,6 +32,8 @@ pub struct ColliderBlocks {
     rows: usize,
     /// The disc radius the boxes were grown by.
     radius: f32,
+    /// The rounding margin the boxes were grown by beyond `radius`.
+    margin: f32,
     /// Block b lists `items[start[b]..start[b + 1]]`, indices into `colliders`.
     start: Vec<u32>,
     items: Vec<u32>,
@@ -111,10 +113,35 @@ impl ColliderBlocks {
             cols,
             rows,
             radius,
+            margin,
             start,
             items,
             colliders,
         }
+    }
+
+    /// How much wider than [`ColliderBlocks::radius`] a disc may be for
+    /// [`ColliderBlocks::segment_clear_wider`]: half the margin the boxes were grown by.
+    pub fn spare(&self) -> f32 {
+        0.5 * self.margin
+    }
+
+    /// [`ColliderBlocks::segment_clear`] for a disc `extra` wider (at most
+    /// [`ColliderBlocks::spare`]): every collider within that of a block is listed in it.
+    pub fn segment_clear_wider(&self, world: &World, a: Vec2, b: Vec2, extra: f32) -> bool {
+        let r = self.radius + extra.clamp(0.0, self.spare());
+        if a.distance_squared(b) < 1e-12 {
+            return world.segment_clear(a, b, r);
+        }
+        let capsule = Capsule::new(a, b, r);
+        let mut clear = true;
+        self.candidates(world, a, b, |_, _, co| {
+            clear =
+                !query::intersection_test(&Pose2::IDENTITY, &capsule, co.position(), co.shape())
+                    .map_or(true, |r| r.intersecting);
+            clear
+        });
+        clear
     }
 
     /// The disc radius these blocks serve.
