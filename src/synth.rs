@@ -10,6 +10,8 @@
 //! assert_eq!((world.spec.width, world.spec.height), (65.0, 65.0));
 //! ```
 
+pub mod suite;
+
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 

@@ -1,0 +1,193 @@
+//! The quality suite of issue #11: seeded random worlds of every family in
+//! [`antnav::synth::suite`], each planned by HACO (defaults, defaults without refinement,
+//! `--preset paper`), Theta*, A* and the exact optimum; prints, per family and planner, the
+//! distribution of length / exact optimum and how often HACO is no longer than Theta*.
+//!
+//! `cargo run --release --example quality_suite -- [--per-family N] [--seeds S] [--json F]`
+//! (defaults: 84 worlds per family, 504 in all; HACO over seeds 1-5).
+
+use std::collections::BTreeMap;
+use std::io::Write;
+
+use clap::Parser;
+use rayon::prelude::*;
+
+use antnav::planner::haco::Algo;
+use antnav::planner::{self, HacoConfig};
+use antnav::synth::suite::{self, Family};
+use antnav::{Grid, World};
+
+#[derive(Parser)]
+struct Args {
+    /// Worlds per family (seeds 1..=N).
+    #[arg(long, default_value_t = 84)]
+    per_family: u64,
+    /// Colony seeds per world.
+    #[arg(long, default_value_t = 5)]
+    seeds: u64,
+    /// Write one JSON record per plan here.
+    #[arg(long)]
+    json: Option<std::path::PathBuf>,
+}
+
+#[derive(serde::Serialize, Clone)]
+struct Record {
+    family: &'static str,
+    world: u64,
+    planner: &'static str,
+    seed: u64,
+    length: Option<f32>,
+    optimal: Option<f32>,
+    plan_ms: f64,
+    refined_gain: Option<f32>,
+}
+
+const PLANNERS: [&str; 5] = ["haco", "haco-unrefined", "haco-paper", "thetastar", "astar"];
+
+fn config(planner: &str, seed: u64) -> HacoConfig {
+    match planner {
+        "haco" => HacoConfig {
+            seed,
+            ..HacoConfig::default()
+        },
+        "haco-unrefined" => HacoConfig {
+            seed,
+            refine: Some(false),
+            ..HacoConfig::default()
+        },
+        "haco-paper" => HacoConfig {
+            seed,
+            ..HacoConfig::paper()
+        },
+        "thetastar" => HacoConfig {
+            algo: Algo::Thetastar,
+            ..HacoConfig::default()
+        },
+        "astar" => HacoConfig {
+            algo: Algo::Astar,
+            ..HacoConfig::default()
+        },
+        _ => HacoConfig {
+            algo: Algo::Optimal,
+            ..HacoConfig::default()
+        },
+    }
+}
+
+fn run_world(family: Family, k: u64, seeds: u64) -> Vec<Record> {
+    let Some(spec) = suite::world(family, k) else {
+        return Vec::new();
+    };
+    let world = World::new(spec).expect("suite worlds are valid");
+    let grid = Grid::from_world(&world);
+    let (s, g) = (world.spec.start, world.spec.goal);
+    let plan = |c: &HacoConfig| planner::plan(&world, &grid, s, g, c, 0.0).report;
+    let opt = plan(&config("optimal", 1)).length;
+    let mut out = Vec::new();
+    for name in PLANNERS {
+        let n = if name.starts_with("haco") { seeds } else { 1 };
+        for seed in 1..=n {
+            let r = plan(&config(name, seed));
+            out.push(Record {
+                family: family.name(),
+                world: k,
+                planner: name,
+                seed,
+                length: r.length,
+                optimal: opt,
+                plan_ms: r.plan_ms,
+                refined_gain: r.refined_gain,
+            });
+        }
+    }
+    out
+}
+
+fn quantile(v: &[f64], q: f64) -> f64 {
+    let i = ((v.len() - 1) as f64 * q).round() as usize;
+    v[i]
+}
+
+fn main() {
+    let args = Args::parse();
+    let jobs: Vec<(Family, u64)> = Family::ALL
+        .iter()
+        .flat_map(|&f| (1..=args.per_family).map(move |k| (f, k)))
+        .collect();
+    let records: Vec<Record> = jobs
+        .par_iter()
+        .flat_map_iter(|&(f, k)| run_world(f, k, args.seeds))
+        .collect();
+    if let Some(path) = &args.json {
+        let mut f = std::fs::File::create(path).expect("json file");
+        for r in &records {
+            writeln!(f, "{}", serde_json::to_string(r).unwrap()).unwrap();
+        }
+    }
+    let worlds: std::collections::BTreeSet<(&str, u64)> =
+        records.iter().map(|r| (r.family, r.world)).collect();
+    println!(
+        "{} worlds ({} per family asked), HACO seeds 1-{}",
+        worlds.len(),
+        args.per_family,
+        args.seeds
+    );
+    println!();
+    println!(
+        "| family | planner | found | with optimum | median / opt | p95 / opt | worst / opt | median plan ms | <= Theta* |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    let theta: BTreeMap<(&str, u64), f32> = records
+        .iter()
+        .filter(|r| r.planner == "thetastar")
+        .filter_map(|r| r.length.map(|l| ((r.family, r.world), l)))
+        .collect();
+    let families: Vec<&str> = Family::ALL
+        .iter()
+        .map(|f| f.name())
+        .chain(["all"])
+        .collect();
+    for fam in families {
+        for name in PLANNERS {
+            let rs: Vec<&Record> = records
+                .iter()
+                .filter(|r| (fam == "all" || r.family == fam) && r.planner == name)
+                .collect();
+            if rs.is_empty() {
+                continue;
+            }
+            let found = rs.iter().filter(|r| r.length.is_some()).count();
+            let mut ratios: Vec<f64> = rs
+                .iter()
+                .filter_map(|r| Some(r.length? as f64 / r.optimal? as f64))
+                .collect();
+            ratios.sort_by(f64::total_cmp);
+            let mut ms: Vec<f64> = rs.iter().map(|r| r.plan_ms).collect();
+            ms.sort_by(f64::total_cmp);
+            let vs_theta: Vec<bool> = rs
+                .iter()
+                .filter_map(|r| {
+                    let t = theta.get(&(r.family, r.world))?;
+                    Some(r.length? <= t * (1.0 + 1e-6))
+                })
+                .collect();
+            let (med, p95, worst) = if ratios.is_empty() {
+                ("-".into(), "-".into(), "-".into())
+            } else {
+                (
+                    format!("{:.4}", quantile(&ratios, 0.5)),
+                    format!("{:.4}", quantile(&ratios, 0.95)),
+                    format!("{:.4}", ratios.last().unwrap()),
+                )
+            };
+            println!(
+                "| {fam} | {name} | {:.0} % | {} | {med} | {p95} | {worst} | {:.2} | {:.1} % |",
+                100.0 * found as f64 / rs.len() as f64,
+                ratios.len(),
+                quantile(&ms, 0.5),
+                100.0 * vs_theta.iter().filter(|&&b| b).count() as f64
+                    / vs_theta.len().max(1) as f64
+            );
+        }
+    }
+}

@@ -1,0 +1,67 @@
+//! The quality suite's small fixed sample (issue #11): on worlds of every family, the
+//! refined HACO path is never longer than the unrefined one, stays exact-safe, and says what
+//! it gained. The full suite is `examples/quality_suite.rs`.
+
+use antnav::planner::{self, HacoConfig, PlanReport};
+use antnav::synth::suite::{self, Family};
+use antnav::{Grid, World};
+
+fn plan(world: &World, grid: &Grid, config: &HacoConfig) -> PlanReport {
+    planner::plan(world, grid, world.spec.start, world.spec.goal, config, 0.0).report
+}
+
+#[test]
+fn the_generator_is_seeded_and_gives_valid_worlds_of_every_family() {
+    for family in Family::ALL {
+        let a = suite::world(family, 11).expect("a world");
+        assert_eq!(Some(&a), suite::world(family, 11).as_ref(), "{family:?}");
+        assert_ne!(Some(&a), suite::world(family, 12).as_ref(), "{family:?}");
+        let w = World::new(a).unwrap();
+        assert!(w.check_endpoint(w.spec.start, "start").is_ok());
+        assert!(w.check_endpoint(w.spec.goal, "goal").is_ok());
+    }
+}
+
+#[test]
+fn refinement_never_lengthens_and_stays_exact_safe_on_the_sample() {
+    let mut gained = 0;
+    for family in Family::ALL {
+        // The large family is a million cells: one world of it.
+        let worlds = if family == Family::Large { 1 } else { 2 };
+        for k in 1..=worlds {
+            let spec = suite::world(family, k).expect("a world");
+            let world = World::new(spec).unwrap();
+            let grid = Grid::from_world(&world);
+            let loose = plan(
+                &world,
+                &grid,
+                &HacoConfig {
+                    refine: Some(false),
+                    ..HacoConfig::default()
+                },
+            );
+            let taut = plan(&world, &grid, &HacoConfig::default());
+            let what = format!("{family:?} {k}");
+            assert!(loose.found && taut.found, "{what}");
+            assert!(!loose.refined && loose.refined_gain.is_none(), "{what}");
+            assert!(taut.refined, "{what}");
+            let (l0, l1) = (loose.length.unwrap(), taut.length.unwrap());
+            assert!(l1 <= l0 + 1e-3, "{what}: refined {l1} > unrefined {l0}");
+            let gain = taut.refined_gain.unwrap();
+            assert!(gain >= 0.0, "{what}");
+            if gain > 1e-3 {
+                gained += 1;
+            }
+            // Exact-safe by parry's own sweep over rapier's BVH, from start to goal.
+            let pts = &taut.path.points;
+            assert_eq!(pts[0], world.spec.start, "{what}");
+            assert_eq!(*pts.last().unwrap(), world.spec.goal, "{what}");
+            assert_eq!(world.path_hit(pts, world.inflation()), None, "{what}");
+        }
+    }
+    // The refinement does something on most of them.
+    assert!(
+        gained >= 6,
+        "refinement shortened only {gained} of 11 paths"
+    );
+}
