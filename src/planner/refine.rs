@@ -44,19 +44,17 @@ pub fn taut(los: &LineOfSight, pts: &[Vec2], cell: f32) -> Refined {
     // Fan checks allowed in all: bounded by the path's size, so a maze path of thousands of
     // waypoints costs a bounded multiple of its shortcut pass.
     let mut budget = 2000 + 100 * pts.len();
-    // Arcs to follow exist only where the disc has a radius or an obstacle is round; a
-    // point robot's grown polygons have sharp corners that one bend already wraps.
-    let round_obstacles = los.radius() > 1e-2 * cell
-        || los
-            .world
-            .spec
-            .obstacles
-            .iter()
-            .any(|o| matches!(o.shape, crate::world::Shape::Circle { .. }));
-    let rounds = if round_obstacles { SPLIT_ROUNDS } else { 0 };
-    for round in 0..=rounds {
+    // Splitting pays where a bend wraps an arc (a disc, a corner grown by the robot's
+    // radius) or several corners (an obstacle made of grid cells); where a round of it
+    // gains less than 1e-5 of the length (bends at single sharp corners, as in a maze)
+    // the next round would not either.
+    for round in 0..=SPLIT_ROUNDS {
+        let length = polyline_length(&p);
         pull(los, &mut p, cell, &mut budget);
-        if round == rounds || p.len() > MAX_SPLIT_POINTS || !split_sharp(&mut p, cell) {
+        if round > 0 && length - polyline_length(&p) < 1e-5 * length {
+            break;
+        }
+        if round == SPLIT_ROUNDS || p.len() > MAX_SPLIT_POINTS || !split_sharp(&mut p, cell) {
             break;
         }
     }
@@ -83,7 +81,8 @@ fn pull(los: &LineOfSight, p: &mut Vec<Vec2>, cell: f32, budget: &mut usize) {
     // pulled right onto a corner, the capsule test and a time-of-impact sweep can disagree
     // by rounding, and the path must be clear by both.
     let extra = los.spare();
-    // Only points whose neighbours moved since they were last pulled can move again.
+    // Only points that moved, or whose neighbours did, since they were last pulled can
+    // move again.
     let mut dirty = vec![true; p.len()];
     for _ in 0..MAX_PASSES {
         let length = polyline_length(p);
@@ -108,9 +107,11 @@ fn pull(los: &LineOfSight, p: &mut Vec<Vec2>, cell: f32, budget: &mut usize) {
             }
             let ok = |w: Vec2, budget: &mut usize| {
                 *budget = budget.saturating_sub(2);
-                los.fan_clear(a, v, w, false) && los.fan_clear(c, v, w, true)
+                los.fan_clear(a, v, w, false)
+                    && los.fan_clear(c, v, w, true)
+                    && los.clear_wider(a, w, extra)
+                    && los.clear_wider(w, c, extra)
             };
-            let kept = |w: Vec2| los.clear_wider(a, w, extra) && los.clear_wider(w, c, extra);
             let (mut lo, mut hi) = (0.0f32, 1.0f32);
             if ok(q, budget) {
                 lo = 1.0;
@@ -122,10 +123,6 @@ fn pull(los: &LineOfSight, p: &mut Vec<Vec2>, cell: f32, budget: &mut usize) {
                 } else {
                     hi = mid;
                 }
-            }
-            // The margin is checked on the move found, backing off towards v where it fails.
-            while lo > 0.0 && !kept(v + (q - v) * lo) {
-                lo = if lo > 1.0 / 64.0 { lo * 0.5 } else { 0.0 };
             }
             let w = v + (q - v) * lo;
             let was = a.distance(v) + v.distance(c);
@@ -141,13 +138,16 @@ fn pull(los: &LineOfSight, p: &mut Vec<Vec2>, cell: f32, budget: &mut usize) {
             if w.distance(v) > tol {
                 gain += was - (a.distance(w) + w.distance(c));
                 p[i] = w;
+                // It may go on from there (towards the chord along another line), and its
+                // neighbours' chords moved.
                 dirty[i - 1] = true;
+                dirty[i] = true;
                 dirty[i + 1] = true;
             }
             i += 1;
         }
-        // Converged: a pass that takes less than a millionth of the length off.
-        if gain <= 1e-6 * length {
+        // Converged: a pass that takes less than 1e-8 of the length off.
+        if gain <= 1e-8 * length {
             return;
         }
     }

@@ -56,7 +56,9 @@ impl ColliderBlocks {
         let extent = world.spec.width.max(world.spec.height) + origin.abs().max_element();
         // Rounding of the f32 slab test and of the walk: far below any gap that matters,
         // and only ever listing a collider in more blocks, never fewer.
-        let margin = 1e-3 * side + 16.0 * f32::EPSILON * extent;
+        // Plus 4e-4, so that a disc 2e-4 wider can be tested through the same lists (see
+        // `spare`): the refinement's margin beyond touching, over parry's 1e-4 point disc.
+        let margin = 1e-3 * side + 16.0 * f32::EPSILON * extent + 4e-4;
         let colliders: Vec<(ColliderHandle, Aabb)> = world
             .physics
             .colliders
