@@ -152,6 +152,24 @@ fn read(file: &Path) -> Result<String> {
     })
 }
 
+/// Refuse a map of more than [`MAX_CELLS`](crate::world::file::MAX_CELLS) cells (the same
+/// limit as world files' grids) before allocating for it; `w * h` in u128, so a header's
+/// huge sizes cannot wrap.
+fn check_cells(file: &Path, w: usize, h: usize) -> Result<()> {
+    let cells = w as u128 * h as u128;
+    if cells > crate::world::file::MAX_CELLS as u128 {
+        return Err(bad(
+            file,
+            None,
+            format!(
+                "a {w} x {h} map ({cells} cells) is too large; the limit is {} cells",
+                crate::world::file::MAX_CELLS
+            ),
+        ));
+    }
+    Ok(())
+}
+
 fn stem(file: &Path) -> String {
     let s = file
         .file_name()
@@ -183,6 +201,16 @@ pub fn read_movingai(file: &Path) -> Result<GridMap> {
     };
     if h == 0 || w == 0 {
         return Err(bad(file, None, "header: empty map"));
+    }
+    check_cells(file, w, h)?;
+    // The body must hold the rows the header promises before anything is allocated for them.
+    let body = lines.clone().count();
+    if body < h {
+        return Err(bad(
+            file,
+            None,
+            format!("map: {h} rows expected (the header's height), found {body}"),
+        ));
     }
     let mut occupied = vec![false; w * h];
     for y in 0..h {
@@ -305,6 +333,7 @@ pub fn read_aco(file: &Path) -> Result<GridMap> {
         return Err(bad(file, None, "no matrix rows"));
     }
     let (h, w) = (rows.len(), rows[0].len());
+    check_cells(file, w, h)?;
     let mut occupied = vec![false; w * h];
     for (y, row) in rows.iter().enumerate() {
         for (x, &o) in row.iter().enumerate() {
@@ -393,11 +422,22 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
         ));
     }
     let img_path: PathBuf = file.parent().unwrap_or(Path::new(".")).join(&y.image);
-    let img = image::open(&img_path).map_err(|e| Error::Input {
+    let img_err = |e: &dyn std::fmt::Display| Error::Input {
         file: Some(img_path.clone()),
         location: None,
         what: format!("cannot read the map image: {e}"),
-    })?;
+    };
+    // Its size from the header, checked before the pixels are decoded.
+    let (iw, ih) = image::ImageReader::open(&img_path)
+        .and_then(|r| r.with_guessed_format())
+        .map_err(|e| img_err(&e))?
+        .into_dimensions()
+        .map_err(|e| img_err(&e))?;
+    if iw == 0 || ih == 0 {
+        return Err(img_err(&format!("the image is {iw} x {ih} pixels: empty")));
+    }
+    check_cells(&img_path, iw as usize, ih as usize)?;
+    let img = image::open(&img_path).map_err(|e| img_err(&e))?;
     let rgba = img.to_rgba8();
     let (w, h) = (rgba.width() as usize, rgba.height() as usize);
     let has_alpha = img.color().has_alpha();

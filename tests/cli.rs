@@ -593,3 +593,99 @@ fn a_flag_may_replace_an_invalid_start_or_goal_of_the_file() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["goal"], serde_json::json!([90.0, 30.0]));
 }
+
+/// Issue #12, crashes: a header's sizes are checked against the limit and the body before
+/// anything is allocated (a huge height once indexed out of bounds, 10^6 x 10^6 aborted).
+#[test]
+fn moving_ai_headers_with_impossible_sizes_are_refused_not_crashed() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, header) in [
+        (
+            "wrap.map",
+            "type octile\nheight 9223372036854775808\nwidth 2\nmap\n..\n",
+        ),
+        (
+            "huge.map",
+            "type octile\nheight 1000000\nwidth 1000000\nmap\n..\n",
+        ),
+        ("short.map", "type octile\nheight 5\nwidth 2\nmap\n..\n..\n"),
+    ] {
+        let f = write(&dir, name, header);
+        let out = antnav().args(["plan", &f]).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(
+            err.contains(name) && !err.contains("panicked"),
+            "{name}: {err}"
+        );
+    }
+    let f = write(
+        &dir,
+        "huge2.map",
+        "type octile\nheight 1000000\nwidth 1000000\nmap\n..\n",
+    );
+    let err =
+        String::from_utf8_lossy(&antnav().args(["plan", &f]).output().unwrap().stderr).into_owned();
+    assert!(err.contains("too large"), "{err}");
+}
+
+/// Issue #12: a user-given duration is never a preallocation.
+#[test]
+fn huge_max_time_and_tiny_cruise_speed_end_quickly() {
+    for flags in [
+        &["--max-time", "1e12"][..],
+        &["--max-time", "1e8"],
+        &["--cruise-speed", "1e-6"],
+    ] {
+        let out = antnav()
+            .args(["simulate", "worlds/paper.toml"])
+            .args(flags)
+            .timeout(std::time::Duration::from_secs(60))
+            .output()
+            .unwrap();
+        let code = out.status.code();
+        assert!(matches!(code, Some(0) | Some(5)), "{flags:?}: {code:?}");
+        assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+    }
+}
+
+/// Issue #12: a full stdout is an error with exit 2; a closed pipe ends quietly.
+#[test]
+fn a_full_stdout_is_an_error_and_a_closed_pipe_ends_quietly() {
+    if std::path::Path::new("/dev/full").exists() {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_antnav"))
+            .args(["plan", "worlds/paper.toml", "--json"])
+            .stdout(full)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains("cannot write to stdout"), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    // Read 10 bytes of an output longer than a pipe's buffer (110 KB), then close the pipe.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_antnav"))
+        .args([
+            "bench",
+            "tests/data/den312d.map",
+            "--algos",
+            "astar",
+            "--json",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut head = [0u8; 10];
+    use std::io::Read;
+    child.stdout.take().unwrap().read_exact(&mut head).unwrap();
+    // stdout is dropped (closed) here.
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.is_empty(), "{err}");
+}

@@ -99,7 +99,7 @@ fn report(r: Result<()>) -> i32 {
 
 fn finish(records: &[RunRecord], summary: Option<&PathBuf>) -> Result<()> {
     let s = batch::summarise(records);
-    println!("{}", batch::summary_table(&s));
+    outln!("{}", batch::summary_table(&s));
     if let Some(p) = summary {
         let json = serde_json::to_string_pretty(&s)
             .map_err(|e| Error::input(format!("cannot encode the summary: {e}")))?;

@@ -94,9 +94,9 @@ fn run_inner(args: &BenchArgs) -> Result<()> {
     rows.sort_by(|a, b| a.map.cmp(&b.map).then(a.pair.cmp(&b.pair)));
     if args.json {
         let doc = serde_json::json!({ "results": rows });
-        println!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
+        outln!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
     } else {
-        println!("{}", bench::table(&rows));
+        outln!("{}", bench::table(&rows));
     }
     Ok(())
 }

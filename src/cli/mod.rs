@@ -3,13 +3,49 @@
 //! Exit codes (a contract): 0 success, 2 bad input, 3 no path, 4 collision (simulate),
 //! 5 goal not reached (simulate).
 
+/// `println!` for the CLI's results: a closed pipe (`antnav bench ... | head`) ends the
+/// output quietly, and any other write error (a full disk, `> /dev/full`) is reported once
+/// at the end with exit code 2, instead of the panic `println!` gives.
+macro_rules! outln {
+    ($($t:tt)*) => {
+        $crate::cli::stdout_line(format_args!($($t)*))
+    };
+}
+
 mod batch;
 mod bench;
 mod paper;
 mod plan;
 mod simulate;
 
+use std::io::Write;
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use clap::{Parser, Subcommand};
+
+/// Set once stdout cannot take more: later lines are dropped.
+static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
+/// The first write error that was not a closed pipe.
+static STDOUT_ERROR: OnceLock<String> = OnceLock::new();
+
+/// Write one line to stdout (see `outln!`).
+pub(crate) fn stdout_line(args: std::fmt::Arguments) {
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return;
+    }
+    let mut out = std::io::stdout().lock();
+    let written = out
+        .write_fmt(args)
+        .and_then(|()| out.write_all(b"\n"))
+        .and_then(|()| out.flush());
+    if let Err(e) = written {
+        STDOUT_CLOSED.store(true, Ordering::Relaxed);
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            let _ = STDOUT_ERROR.set(e.to_string());
+        }
+    }
+}
 
 pub const EXIT_OK: i32 = 0;
 pub const EXIT_INPUT: i32 = 2;
@@ -58,12 +94,19 @@ pub fn main() -> i32 {
             return if e.use_stderr() { EXIT_INPUT } else { EXIT_OK };
         }
     };
-    match cli.command {
+    let code = match cli.command {
         Command::Plan(args) => plan::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Paper(args) => paper::run(&args),
         Command::Batch(args) => batch::run(&args),
         Command::Merge(args) => batch::merge(&args),
         Command::Bench(args) => bench::run(&args),
+    };
+    match STDOUT_ERROR.get() {
+        Some(e) => {
+            eprintln!("antnav: error: cannot write to stdout: {e}");
+            if code == EXIT_OK { EXIT_INPUT } else { code }
+        }
+        None => code,
     }
 }

@@ -69,7 +69,7 @@ fn run_inner(args: &PaperArgs) -> Result<()> {
     let (cells, samples) = experiment::run(&world, &grid, &seeds);
     eprintln!("antnav paper: done in {:.1} s", t.elapsed().as_secs_f64());
     let table = experiment::table(&cells, &world.spec.name, seeds.len());
-    println!("{table}");
+    outln!("{table}");
     write_atomic(&args.out.join("table1.md"), table.as_bytes())?;
     let json = serde_json::to_string_pretty(&cells)
         .map_err(|e| Error::input(format!("cannot encode the results: {e}")))?;

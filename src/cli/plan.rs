@@ -379,7 +379,7 @@ pub fn run(args: &PlanArgs) -> i32 {
     }
     if args.json {
         match serde_json::to_string_pretty(r) {
-            Ok(s) => println!("{s}"),
+            Ok(s) => outln!("{s}"),
             Err(e) => {
                 eprintln!("antnav: error: cannot encode the report: {e}");
                 return EXIT_INPUT;
@@ -392,8 +392,8 @@ pub fn run(args: &PlanArgs) -> i32 {
 }
 
 pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
-    println!("antnav plan: {} ({})", r.world, path.display());
-    println!(
+    outln!("antnav plan: {} ({})", r.world, path.display());
+    outln!(
         "  grid     {} x {} cells of {}, {:.1}% blocked (inflation {}), {:.1} ms",
         r.grid.cols,
         r.grid.rows,
@@ -402,7 +402,7 @@ pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
         r.grid.inflation,
         r.grid_ms
     );
-    println!(
+    outln!(
         "  planner  {}, {} ants ({} random), {} iterations, moves {} (used {}), seed {}",
         r.algo,
         r.ants,
@@ -413,27 +413,29 @@ pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
         r.seed
     );
     for n in &r.notes {
-        println!("  note     {n}");
+        outln!("  note     {n}");
     }
     if r.found {
         let first = crate::experiment::convergence_iteration(&r.iterations);
-        println!(
+        outln!(
             "  path     length {:.2}, {} waypoints, min clearance {:.2}",
             r.length.unwrap_or(f32::NAN),
             r.path.points.len(),
             r.min_clearance.unwrap_or(f32::NAN)
         );
         if let Some(it) = first {
-            println!("  best     first reached at iteration {it}");
+            outln!("  best     first reached at iteration {it}");
         }
     } else {
-        println!(
+        outln!(
             "  no path  {}",
             r.reason.as_deref().unwrap_or("no path found")
         );
     }
-    println!(
+    outln!(
         "  time     {:.1} ms (grid {:.1} ms, search {:.1} ms)",
-        r.plan_ms, r.grid_ms, r.search_ms
+        r.plan_ms,
+        r.grid_ms,
+        r.search_ms
     );
 }

@@ -228,7 +228,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
                 "replans": job.replans,
                 "plan": job.plan,
             });
-            println!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
+            outln!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
         } else {
             super::plan::print_summary(&input, &job.plan);
         }
@@ -259,7 +259,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
     if args.json {
         let s = serde_json::to_string_pretty(&report)
             .map_err(|e| Error::input(format!("cannot encode the report: {e}")))?;
-        println!("{s}");
+        outln!("{s}");
     } else {
         print_summary(&input, &report);
     }
@@ -280,9 +280,9 @@ pub fn exit_code(o: &SimOutcome) -> i32 {
 fn print_summary(path: &Path, r: &SimulateReport) {
     let o = &r.outcome;
     let p = &r.plan;
-    println!("antnav simulate: {} ({})", p.world, path.display());
+    outln!("antnav simulate: {} ({})", p.world, path.display());
     for e in &r.events {
-        println!(
+        outln!(
             "  event    t = {:.2} s: {} {}{}{}",
             e.t,
             e.kind,
@@ -300,7 +300,7 @@ fn print_summary(path: &Path, r: &SimulateReport) {
         );
     }
     for rp in &r.replans {
-        println!(
+        outln!(
             "  replan   t = {:.2} s ({}): {}, {:.1} ms, valid from iteration {}",
             rp.t,
             if rp.warm { "warm" } else { "cold" },
@@ -314,7 +314,7 @@ fn print_summary(path: &Path, r: &SimulateReport) {
                 .unwrap_or_else(|| "-".into())
         );
     }
-    println!(
+    outln!(
         "  plan     {}: length {:.2}, {} waypoints, min clearance {:.2}, {:.1} ms",
         p.algo,
         p.length.unwrap_or(f32::NAN),
@@ -322,11 +322,14 @@ fn print_summary(path: &Path, r: &SimulateReport) {
         p.min_clearance.unwrap_or(f32::NAN),
         p.plan_ms
     );
-    println!(
+    outln!(
         "  robot    radius {}, wheel base {}, top wheel speed {}, accel {}",
-        r.robot.radius, r.robot.wheel_base, r.robot.max_wheel_speed, r.robot.max_wheel_accel
+        r.robot.radius,
+        r.robot.wheel_base,
+        r.robot.max_wheel_speed,
+        r.robot.max_wheel_accel
     );
-    println!(
+    outln!(
         "  run      {} after {:.2} s ({} steps of {:.4} s), travelled {:.2}",
         o.end_reason.name(),
         o.time_s,
@@ -334,7 +337,7 @@ fn print_summary(path: &Path, r: &SimulateReport) {
         r.dt,
         o.distance
     );
-    println!(
+    outln!(
         "  safety   {} collisions, min clearance {:.2} (radius {}), max tracking error {:.2}",
         o.collisions.len(),
         o.min_clearance,
@@ -342,10 +345,13 @@ fn print_summary(path: &Path, r: &SimulateReport) {
         o.max_tracking_error
     );
     for c in o.collisions.iter().take(5) {
-        println!(
+        outln!(
             "  hit      t = {:.2} s at ({:.2}, {:.2}): {}",
-            c.t, c.x, c.y, c.obstacle
+            c.t,
+            c.x,
+            c.y,
+            c.obstacle
         );
     }
-    println!("  time     {:.1} ms wall for the simulation", o.sim_ms);
+    outln!("  time     {:.1} ms wall for the simulation", o.sim_ms);
 }

@@ -208,7 +208,9 @@ pub fn run_with_hook(
     let mut best_progress = 0.0f32;
     let mut last_progress_t = 0.0f32;
     let mut tracked: Vec<Vec2> = path.to_vec();
-    let mut trajectory = Vec::with_capacity((max_time / cfg.dt) as usize + 2);
+    // Reserved for a minute of steps at most: the duration is the user's (`--max-time 1e12`
+    // once asked for petabytes up front), and a run stops long before it when stuck.
+    let mut trajectory = Vec::with_capacity(((max_time / cfg.dt) as usize).min(1 << 16) + 2);
     let (mut pos, mut heading) = (start, heading0);
     let mut clearance = world.clearance(pos);
     trajectory.push(Sample {
