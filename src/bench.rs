@@ -169,6 +169,23 @@ fn pairs_for(
             if let Some(b) = want {
                 scen.retain(|p| p.bucket == b);
             }
+            let cols = world.spec.width / world.spec.cell;
+            for p in &scen {
+                for (what, (x, y)) in [("start", p.start), ("goal", p.goal)] {
+                    if x as f32 >= cols || y as f32 >= rows {
+                        return Err(crate::error::Error::Input {
+                            file: Some(s.clone()),
+                            location: Some(crate::error::Location {
+                                line: p.line,
+                                column: 1,
+                            }),
+                            what: format!(
+                                "{what} ({x}, {y}) is outside the map of {cols} x {rows} cells"
+                            ),
+                        });
+                    }
+                }
+            }
             scen.into_iter()
                 .map(|p| {
                     let c = |(x, y): (usize, usize)| {

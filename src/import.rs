@@ -248,6 +248,8 @@ pub fn read_movingai(file: &Path) -> Result<GridMap> {
 /// One `.scen` row: cells counted from the top-left, and the octile optimum.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScenPair {
+    /// Its line in the file, from 1.
+    pub line: usize,
     pub bucket: u32,
     pub start: (usize, usize),
     pub goal: (usize, usize),
@@ -264,7 +266,13 @@ pub fn read_scen(file: &Path) -> Result<Vec<ScenPair>> {
         if n == 0 && l.starts_with("version") || l.trim().is_empty() {
             continue;
         }
-        let f: Vec<&str> = l.split('\t').collect();
+        // Tab-separated (version 1); the older files (version 1.0, e.g. bg512) separate by
+        // spaces, and their map names hold none.
+        let f: Vec<&str> = if l.contains('\t') {
+            l.split('\t').collect()
+        } else {
+            l.split_whitespace().collect()
+        };
         if f.len() < 9 {
             return Err(bad(
                 file,
@@ -273,19 +281,56 @@ pub fn read_scen(file: &Path) -> Result<Vec<ScenPair>> {
             ));
         }
         let num = |k: usize| -> Result<f64> {
-            f[k].trim().parse::<f64>().map_err(|_| {
-                bad(
+            match f[k].trim().parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(bad(
                     file,
                     Some(n + 1),
-                    format!("field {}: not a number: {:?}", k + 1, f[k]),
-                )
-            })
+                    format!("field {}: not a finite number: {:?}", k + 1, f[k]),
+                )),
+            }
         };
+        // A cell index: a whole number within the row's own map size.
+        let index = |k: usize, size: usize, what: &str| -> Result<usize> {
+            let v = num(k)?;
+            if v < 0.0 || v.fract() != 0.0 || v >= size as f64 {
+                return Err(bad(
+                    file,
+                    Some(n + 1),
+                    format!(
+                        "field {} ({what}): {v} is not a cell index below {size}",
+                        k + 1
+                    ),
+                ));
+            }
+            Ok(v as usize)
+        };
+        let size = |k: usize, what: &str| -> Result<usize> {
+            let v = num(k)?;
+            if v < 1.0 || v.fract() != 0.0 || v > 1e9 {
+                return Err(bad(
+                    file,
+                    Some(n + 1),
+                    format!("field {} ({what}): {v} is not a map size", k + 1),
+                ));
+            }
+            Ok(v as usize)
+        };
+        let (w, h) = (size(2, "map width")?, size(3, "map height")?);
+        let optimal = num(8)?;
+        if optimal < 0.0 {
+            return Err(bad(
+                file,
+                Some(n + 1),
+                format!("field 9 (optimal length): {optimal} is negative"),
+            ));
+        }
         out.push(ScenPair {
-            bucket: num(0)? as u32,
-            start: (num(4)? as usize, num(5)? as usize),
-            goal: (num(6)? as usize, num(7)? as usize),
-            optimal: num(8)?,
+            line: n + 1,
+            bucket: num(0)?.clamp(0.0, u32::MAX as f64) as u32,
+            start: (index(4, w, "start x")?, index(5, h, "start y")?),
+            goal: (index(6, w, "goal x")?, index(7, h, "goal y")?),
+            optimal,
         });
     }
     Ok(out)
@@ -411,6 +456,35 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
             file,
             None,
             format!("origin: x and y must be finite and within +-{MAX_LENGTH:e}"),
+        ));
+    }
+    for (key, v) in [
+        ("occupied_thresh", y.occupied_thresh),
+        ("free_thresh", y.free_thresh),
+    ] {
+        if !(0.0..=1.0).contains(&v) {
+            return Err(bad(
+                file,
+                None,
+                format!("{key}: must be a number in [0, 1], got {v}"),
+            ));
+        }
+    }
+    if y.free_thresh > y.occupied_thresh {
+        return Err(bad(
+            file,
+            None,
+            format!(
+                "free_thresh {} is above occupied_thresh {}",
+                y.free_thresh, y.occupied_thresh
+            ),
+        ));
+    }
+    if !y.origin.iter().all(|v| v.is_finite()) {
+        return Err(bad(
+            file,
+            None,
+            "origin: x, y and yaw must be finite numbers",
         ));
     }
     let mode = y.mode.as_deref().unwrap_or("trinary");

@@ -689,3 +689,88 @@ fn a_full_stdout_is_an_error_and_a_closed_pipe_ends_quietly() {
     assert_eq!(out.status.code(), Some(0), "{err}");
     assert!(err.is_empty(), "{err}");
 }
+
+/// Issue #12: `.scen` pairs are range-checked with their line; the older space-separated
+/// format loads.
+#[test]
+fn scen_pairs_out_of_range_are_refused_with_their_line_and_old_scen_files_load() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = write(
+        &dir,
+        "m.map",
+        "type octile\nheight 4\nwidth 6\nmap\n......\n......\n......\n......\n",
+    );
+    let ok = "version 1\n0\tm.map\t6\t4\t0\t0\t5\t3\t5.8284\n";
+    for (name, row) in [
+        ("neg.scen", "0\tm.map\t6\t4\t-3\t0\t5\t3\t5.8284"),
+        ("nan.scen", "0\tm.map\t6\t4\t0\t0\t5\t3\tnan"),
+        ("far.scen", "0\tm.map\t6\t4\t0\t0\t9\t3\t5.8284"),
+        ("frac.scen", "0\tm.map\t6\t4\t0.5\t0\t5\t3\t5.8284"),
+    ] {
+        let scen = write(&dir, name, &format!("{ok}{row}\n"));
+        let out = antnav()
+            .args(["bench", &map, "--scen", &scen, "--algos", "astar"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(name) && err.contains(":3"), "{name}: {err}");
+    }
+    // The map's own size bounds the pairs too: a scen written for a larger map.
+    let big = write(
+        &dir,
+        "big.scen",
+        "version 1\n0\tm.map\t60\t40\t0\t0\t50\t3\t50\n",
+    );
+    let out = antnav()
+        .args(["bench", &map, "--scen", &big, "--algos", "astar"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("outside the map"));
+    let old = write(
+        &dir,
+        "old.scen",
+        "version 1.0\n0 m.map 6 4 0 0 5 3 5.8284\n",
+    );
+    let out = antnav()
+        .args(["bench", &map, "--scen", &old, "--algos", "astar", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["results"][0]["found"], true);
+}
+
+/// Issue #12: every number of a ROS map YAML is checked (NaN thresholds once made a wall
+/// vanish).
+#[test]
+fn ros_yaml_nan_thresholds_and_origin_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    // A 4 x 1 PGM: free, wall, wall, free.
+    std::fs::write(dir.path().join("m.pgm"), b"P5\n4 1\n255\n\xff\x00\x00\xff").unwrap();
+    let good = "image: m.pgm\nresolution: 1.0\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    for (name, yaml) in [
+        (
+            "nan.yaml",
+            good.replace("occupied_thresh: 0.65", "occupied_thresh: .nan")
+                .replace("free_thresh: 0.196", "free_thresh: .nan"),
+        ),
+        ("yaw.yaml", good.replace("0.0, 0.0]", "0.0, .nan]")),
+        (
+            "order.yaml",
+            good.replace("free_thresh: 0.196", "free_thresh: 0.9"),
+        ),
+    ] {
+        let f = write(&dir, name, &yaml);
+        let out = antnav().args(["plan", &f]).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(name), "{name}: {err}");
+    }
+}
