@@ -330,14 +330,22 @@ fn bad_input_gets_a_clear_error_and_exit_2() {
         "{e}"
     );
 
-    // A sliver too thin for a collider is caught at its line, not while building colliders.
+    // A polygon of no area is caught at its line, not while building colliders; a sliver
+    // of some area is a simple polygon and loads (issue #12).
+    let flat = SMALL.replace(
+        "shape = \"circle\"\ncenter = [50.0, 30.0]\nradius = 10.0",
+        "shape = \"polygon\"\npoints = [[40.0, 20.0], [60.0, 20.0], [50.0, 20.0]]",
+    );
+    let e = bad(&flat, &[]);
+    assert!(e.contains("bad.toml:15:10"), "{e}");
+    assert!(e.contains("points:"), "{e}");
     let sliver = SMALL.replace(
         "shape = \"circle\"\ncenter = [50.0, 30.0]\nradius = 10.0",
         "shape = \"polygon\"\npoints = [[40.0, 20.0], [60.0, 20.0], [50.0, 20.0001]]",
     );
-    let e = bad(&sliver, &[]);
-    assert!(e.contains("bad.toml:15:10"), "{e}");
-    assert!(e.contains("points: the polygon is too thin"), "{e}");
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(&dir, "sliver.toml", &sliver);
+    assert_eq!(antnav().args(["plan", &p]).output().unwrap().status.code(), Some(0));
 
     // A robot grown by flags over the file's start.
     let e = bad(SMALL, &["--radius", "12"]);
@@ -772,5 +780,35 @@ fn ros_yaml_nan_thresholds_and_origin_are_refused() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{name}: {err}");
         assert!(err.contains(name), "{name}: {err}");
+    }
+}
+
+/// Issue #12: a time step the simulation cannot drive correctly is refused, by simulate and
+/// by batch alike.
+#[test]
+fn time_steps_outside_the_documented_range_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_file = dir.path().join("b.jsonl");
+    for dt in ["1e-5", "0", "-1", "nan", "2"] {
+        let out = antnav()
+            .args(["simulate", "worlds/paper.toml", &format!("--dt={dt}")])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "simulate --dt {dt}: {err}");
+        assert!(err.contains("--dt"), "{err}");
+        let out = antnav()
+            .args([
+                "batch",
+                "worlds/paper.toml",
+                "--seeds",
+                "1",
+                &format!("--dt={dt}"),
+                "--out",
+            ])
+            .arg(&out_file)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "batch --dt {dt}");
     }
 }

@@ -42,7 +42,7 @@ pub struct BatchArgs {
     /// Also write the summary as JSON.
     #[arg(long, value_name = "FILE")]
     pub summary: Option<PathBuf>,
-    /// Fixed time step of the simulation, seconds.
+    /// Fixed time step of the simulation, seconds (1e-4 to 1).
     #[arg(long, default_value_t = 1.0 / 60.0)]
     pub dt: f32,
     /// Simulated time limit per run, seconds.
@@ -127,6 +127,7 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
             });
         }
     }
+    super::check_sim_times(args.dt, args.max_time)?;
     let base = JobOptions {
         config: args.flags.config()?,
         start: args.flags.start,

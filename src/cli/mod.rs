@@ -29,6 +29,27 @@ static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
 /// The first write error that was not a closed pipe.
 static STDOUT_ERROR: OnceLock<String> = OnceLock::new();
 
+/// Shortest time step `--dt` accepts: below it a robot's motion in one step falls under the
+/// f32 rounding of its coordinates (at 1e-5 s runs ended "stuck" short of the goal).
+pub const MIN_DT: f32 = 1e-4;
+
+/// `--dt` and `--max-time`, as simulate and batch take them.
+pub(crate) fn check_sim_times(dt: f32, max_time: Option<f32>) -> crate::Result<()> {
+    if !(dt.is_finite() && (MIN_DT..=1.0).contains(&dt)) {
+        return Err(crate::Error::input(format!(
+            "--dt: must be between {MIN_DT} and 1 seconds, got {dt}"
+        )));
+    }
+    if let Some(m) = max_time
+        && !(m > 0.0 && m.is_finite())
+    {
+        return Err(crate::Error::input(format!(
+            "--max-time: must be > 0, got {m}"
+        )));
+    }
+    Ok(())
+}
+
 /// Write one line to stdout (see `outln!`).
 pub(crate) fn stdout_line(args: std::fmt::Arguments) {
     if STDOUT_CLOSED.load(Ordering::Relaxed) {

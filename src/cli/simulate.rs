@@ -34,7 +34,7 @@ pub struct SimulateArgs {
     pub replan: Replan,
     #[command(flatten)]
     pub flags: PlanFlags,
-    /// Fixed time step, seconds.
+    /// Fixed time step, seconds (1e-4 to 1).
     #[arg(long, default_value_t = 1.0 / 60.0, value_name = "S")]
     pub dt: f32,
     /// Simulated time limit, seconds [default: 10 + 3 x path length / cruise speed].
@@ -151,17 +151,7 @@ fn input_of(args: &SimulateArgs) -> Result<PathBuf> {
 
 /// The job options the flags describe.
 pub fn job_options(args: &SimulateArgs) -> Result<JobOptions> {
-    if !(args.dt > 0.0 && args.dt.is_finite() && args.dt <= 1.0) {
-        return Err(Error::input(format!(
-            "--dt: must be in (0, 1] seconds, got {}",
-            args.dt
-        )));
-    }
-    if let Some(m) = args.max_time
-        && !(m > 0.0 && m.is_finite())
-    {
-        return Err(Error::input(format!("--max-time: must be > 0, got {m}")));
-    }
+    super::check_sim_times(args.dt, args.max_time)?;
     for (flag, v) in [
         ("--lookahead", args.lookahead),
         ("--cruise-speed", args.cruise_speed),

@@ -572,17 +572,31 @@ pub(crate) fn collider_for(shape: &Shape) -> Option<ColliderBuilder> {
         ),
         Shape::Polygon { points } => {
             let pieces = convex_parts(points)?;
-            if pieces.len() == 1 {
-                let shape = SharedShape::convex_hull(&pieces[0])?;
-                return Some(ColliderBuilder::new(shape));
+            let mut parts: Vec<SharedShape> = pieces.iter().flat_map(|p| part_shapes(p)).collect();
+            match parts.len() {
+                0 => None,
+                1 => Some(ColliderBuilder::new(parts.pop()?)),
+                _ => Some(ColliderBuilder::new(SharedShape::compound(
+                    parts.into_iter().map(|s| (Pose2::IDENTITY, s)).collect(),
+                ))),
             }
-            let parts = pieces
-                .iter()
-                .map(|p| SharedShape::convex_hull(p).map(|s| (Pose2::IDENTITY, s)))
-                .collect::<Option<Vec<_>>>()?;
-            Some(ColliderBuilder::new(SharedShape::compound(parts)))
         }
     }
+}
+
+/// The shapes of one convex piece: its convex hull, or, where parry's hull gives up on a
+/// thin piece (a sliver triangle of a concave pentagon was refused as "degenerate"), the
+/// triangles of a fan over it; only triangles of zero area are dropped.
+fn part_shapes(piece: &[Vec2]) -> Vec<SharedShape> {
+    if let Some(s) = SharedShape::convex_hull(piece) {
+        return vec![s];
+    }
+    (1..piece.len().saturating_sub(1))
+        .filter_map(|k| {
+            let (a, b, c) = (piece[0], piece[k], piece[k + 1]);
+            ((b - a).perp_dot(c - a) != 0.0).then(|| SharedShape::triangle(a, b, c))
+        })
+        .collect()
 }
 
 /// Split a simple polygon (either winding) into convex pieces.
@@ -709,5 +723,79 @@ mod tests {
         let w = World::new(spec(vec![circle(50.0, 30.0, 10.0)])).unwrap();
         let c = w.path_clearance(&[Vec2::new(20.0, 45.0), Vec2::new(80.0, 45.0)]);
         assert!((c - 5.0).abs() < 1e-3, "{c}");
+    }
+
+    /// Issue #12: simple polygons with sliver pieces (a concave pentagon, star-shaped
+    /// outlines of hundreds of vertices, a fine regular polygon) become colliders that cover
+    /// exactly their inside: a point is in a collider if and only if it is in the polygon.
+    #[test]
+    fn thin_pieces_of_simple_polygons_still_become_colliders_that_cover_them() {
+        use rand::{RngExt, SeedableRng};
+        let inside = |p: Vec2, poly: &[Vec2]| {
+            let mut c = false;
+            for i in 0..poly.len() {
+                let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+                if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x)
+                {
+                    c = !c;
+                }
+            }
+            c
+        };
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(5);
+        let mut polys = vec![
+            [
+                [85.3, 143.1],
+                [60.2, 154.3],
+                [98.3, 122.7],
+                [71.6, 68.9],
+                [152.3, 40.8],
+            ]
+            .iter()
+            .map(|a| Vec2::new(a[0] - 40.0, a[1] - 20.0))
+            .collect::<Vec<_>>(),
+            circle_points(Vec2::new(100.0, 80.0), 50.0, 300),
+        ];
+        for _ in 0..5 {
+            let n = rng.random_range(200..400);
+            let mut a: Vec<f32> = (0..n)
+                .map(|_| rng.random_range(0.0..std::f32::consts::TAU))
+                .collect();
+            a.sort_by(f32::total_cmp);
+            polys.push(
+                a.iter()
+                    .map(|&t| {
+                        Vec2::new(100.0, 80.0)
+                            + Vec2::new(t.cos(), t.sin()) * rng.random_range(15.0..60.0)
+                    })
+                    .collect(),
+            );
+        }
+        for poly in polys {
+            let mut sp = spec(vec![Obstacle {
+                name: None,
+                shape: Shape::Polygon {
+                    points: poly.clone(),
+                },
+            }]);
+            (sp.width, sp.height) = (200.0, 160.0);
+            let w = World::new(sp).expect("a simple polygon loads");
+            for _ in 0..400 {
+                let p = Vec2::new(rng.random_range(30.0..170.0), rng.random_range(10.0..150.0));
+                let d = w.clearance(p);
+                // Off the outline by more than rounding: inside means touching (0).
+                let edge = (0..poly.len())
+                    .map(|i| {
+                        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+                        let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+                        p.distance(a + (b - a) * t)
+                    })
+                    .fold(f32::MAX, f32::min);
+                if edge < 1e-2 {
+                    continue;
+                }
+                assert_eq!(d == 0.0, inside(p, &poly), "{p:?}: clearance {d}");
+            }
+        }
     }
 }
