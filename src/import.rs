@@ -145,11 +145,8 @@ fn bad(file: &Path, line: Option<usize>, what: impl Into<String>) -> Error {
     }
 }
 
-fn read(file: &Path) -> Result<String> {
-    std::fs::read_to_string(file).map_err(|source| Error::Io {
-        path: file.to_path_buf(),
-        source,
-    })
+fn read(file: &Path) -> Result<std::sync::Arc<str>> {
+    crate::input::read_text(file)
 }
 
 /// Refuse a map of more than [`MAX_CELLS`](crate::world::file::MAX_CELLS) cells (the same

@@ -14,6 +14,7 @@ pub mod error;
 pub mod experiment;
 pub mod grid;
 pub mod import;
+pub mod input;
 pub mod job;
 pub mod math;
 pub mod output;

@@ -97,15 +97,12 @@ pub fn is_scenario(src: &str) -> bool {
 
 /// Whether the file at `path` is a scenario.
 pub fn is_scenario_file(path: &Path) -> bool {
-    std::fs::read_to_string(path).is_ok_and(|s| is_scenario(&s))
+    crate::input::read_text(path).is_ok_and(|s| is_scenario(&s))
 }
 
 impl Scenario {
     pub fn from_file(path: &Path) -> Result<Scenario> {
-        let src = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let src = crate::input::read_text(path)?;
         let ctx = Ctx {
             src: &src,
             file: Some(path),

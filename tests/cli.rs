@@ -345,7 +345,10 @@ fn bad_input_gets_a_clear_error_and_exit_2() {
     );
     let dir = tempfile::tempdir().unwrap();
     let p = write(&dir, "sliver.toml", &sliver);
-    assert_eq!(antnav().args(["plan", &p]).output().unwrap().status.code(), Some(0));
+    assert_eq!(
+        antnav().args(["plan", &p]).output().unwrap().status.code(),
+        Some(0)
+    );
 
     // A robot grown by flags over the file's start.
     let e = bad(SMALL, &["--radius", "12"]);
@@ -811,4 +814,41 @@ fn time_steps_outside_the_documented_range_are_refused() {
             .unwrap();
         assert_eq!(out.status.code(), Some(2), "batch --dt {dt}");
     }
+}
+
+/// Issue #12: inputs are bounded in size and read once: `/dev/zero` is refused, and a
+/// world given through a FIFO (as `<(cat world.toml)` gives it) plans.
+#[cfg(unix)]
+#[test]
+fn endless_inputs_are_refused_and_a_fifo_is_read_once() {
+    if std::path::Path::new("/dev/zero").exists() {
+        let out = antnav()
+            .args(["plan", "/dev/zero"])
+            .timeout(std::time::Duration::from_secs(60))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains("/dev/zero") && err.contains("limit"), "{err}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("world");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|s| s.success()) {
+        return;
+    }
+    let text = std::fs::read("worlds/clutter.toml").unwrap();
+    let writer = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::write(fifo, text).unwrap())
+    };
+    let out = antnav()
+        .arg("simulate")
+        .arg(&fifo)
+        .timeout(std::time::Duration::from_secs(60))
+        .output()
+        .unwrap();
+    writer.join().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
 }

@@ -84,10 +84,7 @@ pub struct SimulateReport {
 
 /// Read a path from a JSON document's `path` key.
 pub fn read_path_file(file: &Path) -> Result<Vec<Vec2>> {
-    let text = std::fs::read_to_string(file).map_err(|source| Error::Io {
-        path: file.to_path_buf(),
-        source,
-    })?;
+    let text = crate::input::read_text(file)?;
     let bad = |what: String, loc: Option<(usize, usize)>| Error::Input {
         file: Some(file.to_path_buf()),
         location: loc.map(|(line, column)| crate::error::Location { line, column }),

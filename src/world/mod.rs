@@ -96,10 +96,7 @@ pub struct World {
 impl World {
     /// Read, validate and build a world file.
     pub fn from_file(path: &Path) -> Result<World> {
-        let src = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let src = crate::input::read_text(path)?;
         Self::from_toml(&src, Some(path))
     }
 
@@ -111,10 +108,7 @@ impl World {
     /// [`World::from_file`] leaving the start and/or the goal unchecked, for a caller that
     /// replaces them (`--start`, `--goal`) and checks its own.
     pub fn from_file_checking(path: &Path, check_start: bool, check_goal: bool) -> Result<World> {
-        let src = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let src = crate::input::read_text(path)?;
         Self::from_toml_checking(&src, Some(path), check_start, check_goal)
     }
 
