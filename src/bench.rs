@@ -207,7 +207,7 @@ fn pairs_for(
 pub fn run(spec: &BenchSpec) -> Result<Vec<BenchRow>> {
     let mut rows = Vec::new();
     for input in &spec.inputs {
-        let mut world = import::load_world(input)?;
+        let mut world = import::load_world_checking(input, false, false)?;
         world
             .override_robot(spec.radius, spec.safety, spec.cell)
             .map_err(|e| e.in_file(input))?;

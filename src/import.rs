@@ -590,7 +590,19 @@ pub fn load_world(path: &Path) -> Result<World> {
 /// replaces them.
 pub fn load_world_checking(path: &Path, check_start: bool, check_goal: bool) -> Result<World> {
     match grid_world(path)? {
-        Some(w) => Ok(w),
+        Some(w) => {
+            // A map's own start and goal are checked as a world file's are (exit 2 from
+            // plan and simulate alike).
+            for (check, p, field) in [
+                (check_start, w.spec.start, "start"),
+                (check_goal, w.spec.goal, "goal"),
+            ] {
+                if check {
+                    w.check_endpoint(p, field).map_err(|e| e.in_file(path))?;
+                }
+            }
+            Ok(w)
+        }
         None => World::from_file_checking(path, check_start, check_goal),
     }
 }

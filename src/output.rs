@@ -7,12 +7,41 @@ use std::path::Path;
 use crate::error::{Error, Result};
 use crate::sim::Sample;
 
-/// Write `bytes` to `path` atomically.
+/// Write `bytes` to `path` atomically: a regular file (or a new one) through a temporary
+/// file and a rename; a symlink's target the same way (the link stays a link); a device, a
+/// FIFO or a socket written in place (renaming over `/dev/null` would replace the device
+/// with a file).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let io = |source| Error::Io {
         path: path.to_path_buf(),
         source,
     };
+    if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink()) {
+        // A dangling link names the file to create.
+        let target = match std::fs::canonicalize(path) {
+            Ok(t) => t,
+            Err(_) => {
+                let to = std::fs::read_link(path).map_err(io)?;
+                path.parent().unwrap_or(Path::new(".")).join(to)
+            }
+        };
+        return write_atomic(&target, bytes);
+    }
+    if let Ok(m) = std::fs::metadata(path)
+        && !m.is_file()
+    {
+        if m.is_dir() {
+            return Err(io(std::io::Error::new(
+                std::io::ErrorKind::IsADirectory,
+                "is a directory",
+            )));
+        }
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(io)?;
+        return f.write_all(bytes).and_then(|()| f.flush()).map_err(io);
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -73,5 +102,30 @@ mod tests {
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
         let bad = dir.path().join("no/such/dir/out.txt");
         assert!(write_atomic(&bad, b"x").is_err());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_symlink_keeps_pointing_at_its_target_and_a_device_stays_a_device() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("target.txt");
+        std::fs::write(&target, b"old").unwrap();
+        let link = dir.path().join("link.txt");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        write_atomic(&link, b"new").unwrap();
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(std::fs::read(&target).unwrap(), b"new");
+        // /dev/null is written in place, not replaced by a file (when it can be written).
+        let null = Path::new("/dev/null");
+        if null.exists() {
+            write_atomic(null, b"x").unwrap();
+            assert!(!std::fs::metadata(null).unwrap().is_file());
+        }
+        assert!(write_atomic(dir.path(), b"x").is_err());
     }
 }

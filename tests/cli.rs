@@ -852,3 +852,23 @@ fn endless_inputs_are_refused_and_a_fifo_is_read_once() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{err}");
 }
+
+/// Issue #12: a map whose start cell is blocked is bad input for plan as for simulate.
+#[test]
+fn a_map_with_a_blocked_start_is_bad_input_for_plan_and_simulate() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = write(
+        &dir,
+        "blocked.txt",
+        "1 0 0 0 0\n0 0 0 0 0\n0 0 1 0 0\n0 0 0 0 0\n0 0 0 0 0\n",
+    );
+    for cmd in ["plan", "simulate"] {
+        let out = antnav().args([cmd, &f]).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{cmd}: {err}");
+        assert!(
+            err.contains("blocked.txt") && err.contains("start"),
+            "{cmd}: {err}"
+        );
+    }
+}

@@ -257,6 +257,16 @@ fn the_union_of_the_shards_is_the_whole_batch() {
         .collect();
     m.sort_by(|a, b| a.input.cmp(&b.input).then(a.seed.cmp(&b.seed)));
     assert_eq!(m, whole);
+    // A part that is missing is an error that names it, not a smaller summary (issue #12).
+    let gone = dir.path().join("part9.jsonl");
+    let o = antnav()
+        .arg("merge")
+        .arg(&parts[0])
+        .arg(&gone)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("part9.jsonl"));
 }
 
 #[test]

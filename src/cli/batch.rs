@@ -197,6 +197,14 @@ fn merge_inner(args: &MergeArgs) -> Result<()> {
     let mut records = Vec::new();
     let mut seen = std::collections::HashSet::new();
     for f in &args.files {
+        // A part that is missing is an error here (a batch's own --out may not exist yet,
+        // which `read_records` allows for resuming).
+        if let Err(source) = std::fs::metadata(f) {
+            return Err(Error::Io {
+                path: f.clone(),
+                source,
+            });
+        }
         for r in batch::read_records(f)? {
             if seen.insert((r.input.clone(), r.seed)) {
                 records.push(r);
