@@ -159,3 +159,41 @@ fn endings_have_their_own_exit_codes() {
     let e = String::from_utf8_lossy(&out.stderr);
     assert!(e.contains("bad.json") && e.contains("path[0]"), "{e}");
 }
+
+/// Issue #12: the closest-point search looks ahead by arc length, so a path sampled every
+/// centimetre (tens of thousands of points) drives as the plan's own few waypoints do; a
+/// window of 8 segments once lost it (a collision, the goal 40 s late).
+#[test]
+fn a_densely_sampled_path_drives_like_the_plan() {
+    let (code, plan) = simulate(&["worlds/paper.toml"]);
+    assert_eq!(code, 0);
+    let pts = plan["plan"]["path"].as_array().unwrap().clone();
+    let mut dense: Vec<[f64; 2]> = Vec::new();
+    for w in pts.windows(2) {
+        let a = [w[0][0].as_f64().unwrap(), w[0][1].as_f64().unwrap()];
+        let b = [w[1][0].as_f64().unwrap(), w[1][1].as_f64().unwrap()];
+        let n = ((b[0] - a[0]).hypot(b[1] - a[1]) / 0.01).ceil().max(1.0) as usize;
+        for k in 0..n {
+            let t = k as f64 / n as f64;
+            dense.push([a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t]);
+        }
+    }
+    let last = pts.last().unwrap();
+    dense.push([last[0].as_f64().unwrap(), last[1].as_f64().unwrap()]);
+    assert!(dense.len() > 10_000);
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("dense.json");
+    std::fs::write(&f, serde_json::json!({ "path": dense }).to_string()).unwrap();
+    let (code, run) = simulate(&["worlds/paper.toml", "--path", f.to_str().unwrap()]);
+    assert_eq!(code, 0, "{}", run["end_reason"]);
+    assert_eq!(run["reached_goal"], true);
+    assert_eq!(run["collisions"].as_array().unwrap().len(), 0);
+    let (t0, t1) = (
+        plan["time_s"].as_f64().unwrap(),
+        run["time_s"].as_f64().unwrap(),
+    );
+    assert!(
+        (t1 - t0).abs() < 0.05 * t0,
+        "{t1} s against the plan's {t0} s"
+    );
+}

@@ -154,14 +154,25 @@ impl PurePursuit {
         self.path[i].lerp(self.path[i + 1], t)
     }
 
-    /// Advance the closest-point search from the last segment, within a window.
+    /// Advance the closest-point search from the last segment, within a window of arc
+    /// length ahead (twice the longest lookahead, and at least 8 segments): a window counted
+    /// in segments lost a path sampled every millimetre, which ended at `max_time`.
     fn update_progress(&mut self, p: Vec2) {
         let n = self.path.len();
         if n < 2 {
             return;
         }
         let mut best = (f32::MAX, self.segment, self.progress);
-        let end = (self.segment + 8).min(n - 1);
+        let reach = 2.0
+            * self
+                .params
+                .max_lookahead
+                .max(self.params.fixed_lookahead.unwrap_or(0.0));
+        let horizon = self.arc[self.segment] + reach;
+        let mut end = (self.segment + 8).min(n - 1);
+        while end < n - 1 && self.arc[end] <= horizon {
+            end += 1;
+        }
         for i in self.segment..end {
             let (a, b) = (self.path[i], self.path[i + 1]);
             let ab = b - a;
