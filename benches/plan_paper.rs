@@ -1,5 +1,6 @@
 //! `plan_paper`: the paper world under the paper's settings and under the defaults, with the
-//! world-to-grid stage measured on its own (issue #2, target: colony search <= 10 ms).
+//! world-to-grid stage measured on its own (issue #2, target: colony search <= 10 ms), and a
+//! whole plan of the defaults with and without the taut refinement (issue #11).
 
 use std::hint::black_box;
 use std::path::Path;
@@ -47,6 +48,30 @@ fn bench(c: &mut Criterion) {
             black_box(colony.run().best.map(|b| b.1))
         })
     });
+    // A whole plan of the defaults (problem, colony, shortcut and the taut refinement of
+    // issue #11), with and without the refinement: what it costs on the paper world.
+    for (name, refine) in [
+        ("plan_defaults", None),
+        ("plan_defaults_unrefined", Some(false)),
+    ] {
+        let config = HacoConfig {
+            refine,
+            ..HacoConfig::default()
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let r = antnav::planner::plan(
+                    &world,
+                    &grid,
+                    world.spec.start,
+                    world.spec.goal,
+                    &config,
+                    0.0,
+                );
+                black_box(r.report.length)
+            })
+        });
+    }
     g.finish();
 }
 
