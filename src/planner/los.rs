@@ -91,6 +91,12 @@ impl<'a> LineOfSight<'a> {
         if !self.clear(s, b) || !(ab_known_clear || self.clear(a, b)) {
             return false;
         }
+        self.fan_inside_clear(s, a, b)
+    }
+
+    /// [`LineOfSight::fan_clear`] for a caller that knows all three sides clear already:
+    /// whether the filled triangle s-a-b meets no collider.
+    pub fn fan_inside_clear(&self, s: Vec2, a: Vec2, b: Vec2) -> bool {
         let area2 = (a - s).perp_dot(b - s).abs();
         if area2 <= 1e-6 * (a - s).length_squared().max((b - s).length_squared()) {
             // Degenerate: every segment is part of s-a or s-b, both clear.

@@ -99,18 +99,22 @@ fn pull(los: &LineOfSight, p: &mut Vec<Vec2>, cell: f32, budget: &mut usize) {
             dirty[i] = false;
             let (a, v, c) = (p[i - 1], p[i], p[i + 1]);
             let q = closest_on_segment(v, a, c);
-            if v.distance(q) <= tol {
-                // On the chord (a point of a split, say): nothing to pull; dropped at the
-                // end if it is still there.
+            // Nothing worth a test to gain: on the chord already (a point of a split, say),
+            // or so nearly straight that the bend is worth less than the tolerance.
+            if v.distance(q) <= tol || a.distance(v) + v.distance(c) - a.distance(c) <= tol {
+                // Dropped at the end if it is still on the chord.
                 i += 1;
                 continue;
             }
+            // The two fans a-[v, w] and c-[v, w]: their sides a-w and w-c by the wider test
+            // (which implies the plain one), v-w, then the filled triangles.
             let ok = |w: Vec2, budget: &mut usize| {
                 *budget = budget.saturating_sub(2);
-                los.fan_clear(a, v, w, false)
-                    && los.fan_clear(c, v, w, true)
-                    && los.clear_wider(a, w, extra)
+                los.clear_wider(a, w, extra)
                     && los.clear_wider(w, c, extra)
+                    && los.clear(v, w)
+                    && los.fan_inside_clear(a, v, w)
+                    && los.fan_inside_clear(c, v, w)
             };
             let (mut lo, mut hi) = (0.0f32, 1.0f32);
             if ok(q, budget) {
