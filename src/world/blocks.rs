@@ -238,18 +238,7 @@ impl ColliderBlocks {
     /// collider: parry's capsule test, as [`World::segment_clear`], on the colliders of the
     /// blocks crossed.
     pub fn segment_clear(&self, world: &World, a: Vec2, b: Vec2) -> bool {
-        if a.distance_squared(b) < 1e-12 {
-            return world.segment_clear(a, b, self.radius);
-        }
-        let capsule = Capsule::new(a, b, self.radius);
-        let mut clear = true;
-        self.candidates(world, a, b, |_, _, co| {
-            clear =
-                !query::intersection_test(&Pose2::IDENTITY, &capsule, co.position(), co.shape())
-                    .map_or(true, |r| r.intersecting);
-            clear
-        });
-        clear
+        self.segment_clear_wider(world, a, b, 0.0)
     }
 
     /// The first contact of the disc moved from `a` to `b`, as [`World::sweep_hit`] finds
