@@ -72,6 +72,8 @@ pub struct JobResult {
     pub drive: DiffDrive,
     pub controller: PurePursuitParams,
     pub is_scenario: bool,
+    /// The static check of a given path (`--path`), made before driving it.
+    pub validation: Option<crate::validate::Validation>,
 }
 
 /// Move every obstacle by a random offset of length at most `d` (uniform over the disc).
@@ -149,11 +151,14 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
             .map_err(with_flag)?;
     }
     let radius = world.spec.robot.radius;
-    let goal = opts
-        .path
-        .as_ref()
-        .and_then(|p| p.last().copied())
-        .unwrap_or(world.spec.goal);
+    // A given path is checked before it is driven: one that starts outside the world or
+    // inside an obstacle is refused; the rest is reported (issue #13).
+    let validation = match &opts.path {
+        Some(pts) => Some(check_given_path(&world, pts, opts)?),
+        None => None,
+    };
+    // The run's goal is the world's (or --goal), never merely a given path's last point.
+    let goal = world.spec.goal;
     let mut hook = ScenarioHook::new(&events, opts.config.clone(), opts.replan, goal, radius);
     // Events at t = 0 happen before planning.
     hook.apply_due(0.0, &mut world, None);
@@ -181,6 +186,10 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
     if let Some(g) = opts.goal_tolerance {
         params.goal_tolerance = g;
     }
+    let mut sim_cfg = opts.sim.clone();
+    if opts.path.is_some() {
+        sim_cfg.goal = Some((goal, params.goal_tolerance));
+    }
     if !plan.found {
         let events = std::mem::take(&mut hook.event_log);
         return Ok(JobResult {
@@ -194,6 +203,7 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
             drive,
             controller: params,
             is_scenario,
+            validation,
         });
     }
     let mut controller = PurePursuit::new(plan.path.points.clone(), params.clone());
@@ -203,7 +213,7 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
         &points,
         &drive,
         &mut controller,
-        &opts.sim,
+        &sim_cfg,
         params.desired_speed,
         Some(&mut hook),
     );
@@ -220,7 +230,45 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
         drive,
         controller: params,
         is_scenario,
+        validation,
     })
+}
+
+/// The static check of a path given to drive: `Err` (bad input) when it starts outside the
+/// world or with the robot's disc in an obstacle, where no run can begin.
+fn check_given_path(
+    world: &World,
+    pts: &[Vec2],
+    opts: &JobOptions,
+) -> Result<crate::validate::Validation> {
+    let checks = crate::validate::Checks {
+        goal_tolerance: opts.goal_tolerance,
+        ..crate::validate::Checks::default()
+    };
+    let v = crate::validate::validate(world, pts, &checks);
+    let p = pts[0];
+    if v.first_outside == Some(0) {
+        let mut what = format!(
+            "--path: the first point [{}, {}] is outside the world",
+            p.x, p.y
+        );
+        if let Some(h) = &v.frame_hint {
+            what.push_str(&format!(" ({h})"));
+        }
+        return Err(Error::input(what));
+    }
+    let r = world.spec.robot.radius;
+    if let Some((h, _)) = world.sweep_hit(p, p, r) {
+        return Err(Error::input(format!(
+            "--path: the first point [{}, {}] puts the robot (radius {r}) inside obstacle {} \
+             (clearance {:.3})",
+            p.x,
+            p.y,
+            world.label(h),
+            world.clearance(p)
+        )));
+    }
+    Ok(v)
 }
 
 /// A plan report for a path given from outside.

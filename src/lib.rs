@@ -24,6 +24,7 @@ pub mod render;
 pub mod scenario;
 pub mod sim;
 pub mod synth;
+pub mod validate;
 pub mod world;
 
 pub use error::{Error, Result};

@@ -1,7 +1,8 @@
 //! The `antnav` CLI (clap). Each subcommand parses its flags, calls the library and prints.
 //!
 //! Exit codes (a contract): 0 success, 2 bad input, 3 no path, 4 collision (simulate),
-//! 5 goal not reached (simulate).
+//! 5 goal not reached (simulate), 6 a path leaves the world or does not connect start and goal
+//! (validate), 7 a path breaks a limit asked for (validate).
 
 /// `println!` for the CLI's results: a closed pipe (`antnav bench ... | head`) ends the
 /// output quietly, and any other write error (a full disk, `> /dev/full`) is reported once
@@ -17,6 +18,7 @@ mod bench;
 mod paper;
 mod plan;
 mod simulate;
+mod validate;
 
 use std::io::Write;
 use std::sync::OnceLock;
@@ -102,6 +104,9 @@ pub enum Command {
     Batch(batch::BatchArgs),
     /// Join JSONL result files (batch shards) and print their summary.
     Merge(batch::MergeArgs),
+    /// Check paths from any planner (antnav, Nav2, OMPL, CSV) against a world: inside it,
+    /// from start to goal, the robot's disc clear of every collider (exact, parry).
+    Validate(validate::ValidateArgs),
     /// Compare planners (HACO, A*, Theta*, the exact optimum) on worlds and benchmark maps.
     Bench(bench::BenchArgs),
 }
@@ -122,6 +127,7 @@ pub fn main() -> i32 {
         Command::Batch(args) => batch::run(&args),
         Command::Merge(args) => batch::merge(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Validate(args) => validate::run(&args),
     };
     match STDOUT_ERROR.get() {
         Some(e) => {

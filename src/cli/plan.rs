@@ -192,7 +192,7 @@ pub fn draw(
     crate::render::write_pictures(&svg, flags.svg.as_deref(), flags.png.as_deref())
 }
 
-fn parse_point(s: &str) -> std::result::Result<Vec2, String> {
+pub(crate) fn parse_point(s: &str) -> std::result::Result<Vec2, String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     if parts.len() != 2 {
         return Err(format!("expected X,Y, got {s:?}"));

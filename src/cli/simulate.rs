@@ -9,12 +9,10 @@ use super::plan::{PictureFlags, PlanFlags, draw};
 use super::{EXIT_INPUT, EXIT_NO_PATH, EXIT_OK};
 use crate::error::{Error, Result};
 use crate::job::{self, JobOptions};
-use crate::math::Vec2;
 use crate::output::{trajectory_csv, write_atomic};
 use crate::planner::PlanReport;
 use crate::scenario::{EventRecord, Replan, ReplanRecord};
 use crate::sim::{DiffDrive, PurePursuitParams, SimConfig, SimOutcome};
-use crate::world::file::MAX_LENGTH;
 
 pub const EXIT_COLLISION: i32 = 4;
 pub const EXIT_NOT_REACHED: i32 = 5;
@@ -43,10 +41,15 @@ pub struct SimulateArgs {
     /// End the run at the first collision.
     #[arg(long)]
     pub stop_on_collision: bool,
-    /// Drive this path (a JSON document with a `path` key, such as `plan --json` output)
-    /// instead of planning one.
+    /// Drive this path instead of planning one: antnav JSON (`plan --json`), a JSON list of
+    /// points, CSV, a Nav2 nav_msgs/Path (YAML) or OMPL's printAsMatrix. It is checked first
+    /// as `antnav validate` checks it; the run reaches the goal only at the world's goal (or
+    /// --goal), and ends `path_ended_short` (exit 5) when the path stops before it.
     #[arg(long, value_name = "FILE")]
     pub path: Option<PathBuf>,
+    /// The format of --path [default: told from the content].
+    #[arg(long, value_name = "auto|json|csv|nav2|ompl", default_value = "auto")]
+    pub path_format: crate::path::PathFormat,
     /// Write the trajectory as CSV: t,x,y,heading,v,omega,clearance per step.
     #[arg(long, value_name = "FILE")]
     pub trajectory: Option<PathBuf>,
@@ -80,48 +83,9 @@ pub struct SimulateReport {
     pub replans: Vec<ReplanRecord>,
     /// The first plan driven: the object `plan --json` prints.
     pub plan: PlanReport,
-}
-
-/// Read a path from a JSON document's `path` key.
-pub fn read_path_file(file: &Path) -> Result<Vec<Vec2>> {
-    let text = crate::input::read_text(file)?;
-    let bad = |what: String, loc: Option<(usize, usize)>| Error::Input {
-        file: Some(file.to_path_buf()),
-        location: loc.map(|(line, column)| crate::error::Location { line, column }),
-        what,
-    };
-    let doc: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| bad(e.to_string(), Some((e.line(), e.column()))))?;
-    let Some(arr) = doc.get("path").and_then(|p| p.as_array()) else {
-        return Err(bad(
-            "path: missing, or not a list of [x, y] points".into(),
-            None,
-        ));
-    };
-    let mut pts = Vec::with_capacity(arr.len());
-    for (i, p) in arr.iter().enumerate() {
-        let xy = p
-            .as_array()
-            .filter(|a| a.len() == 2)
-            .and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?)));
-        match xy {
-            Some((x, y)) if x.abs() <= MAX_LENGTH && y.abs() <= MAX_LENGTH => {
-                pts.push(Vec2::new(x as f32, y as f32))
-            }
-            _ => {
-                return Err(bad(
-                    format!(
-                        "path[{i}]: expected [x, y] with finite numbers within +-{MAX_LENGTH:e}, got {p}"
-                    ),
-                    None,
-                ));
-            }
-        }
-    }
-    if pts.is_empty() {
-        return Err(bad("path: empty".into(), None));
-    }
-    Ok(pts)
+    /// The static check of a given `--path` (the report `antnav validate` prints).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub validation: Option<crate::validate::Validation>,
 }
 
 pub fn run(args: &SimulateArgs) -> i32 {
@@ -146,8 +110,8 @@ fn input_of(args: &SimulateArgs) -> Result<PathBuf> {
     }
 }
 
-/// The job options the flags describe.
-pub fn job_options(args: &SimulateArgs) -> Result<JobOptions> {
+/// The job options the flags describe, and the `--path` file as read.
+fn job_options(args: &SimulateArgs) -> Result<(JobOptions, Option<crate::path::PathFile>)> {
     super::check_sim_times(args.dt, args.max_time)?;
     for (flag, v) in [
         ("--lookahead", args.lookahead),
@@ -160,11 +124,12 @@ pub fn job_options(args: &SimulateArgs) -> Result<JobOptions> {
             return Err(Error::input(format!("{flag}: must be > 0, got {x}")));
         }
     }
-    let path = match &args.path {
-        Some(file) => Some(read_path_file(file)?),
+    let path_file = match &args.path {
+        Some(file) => Some(crate::path::read_path(file, args.path_format)?),
         None => None,
     };
-    Ok(JobOptions {
+    let path = path_file.as_ref().map(|p| p.points.clone());
+    let opts = JobOptions {
         config: args.flags.config()?,
         start: args.flags.start,
         goal: args.flags.goal,
@@ -183,13 +148,40 @@ pub fn job_options(args: &SimulateArgs) -> Result<JobOptions> {
         radius: args.flags.radius,
         safety: args.flags.safety,
         cell: args.flags.cell,
-    })
+    };
+    Ok((opts, path_file))
 }
 
 fn run_inner(args: &SimulateArgs) -> Result<i32> {
     let input = input_of(args)?;
-    let opts = job_options(args)?;
-    let job = job::run(&input, &opts)?;
+    let (opts, path_file) = job_options(args)?;
+    let job = job::run(&input, &opts).map_err(|e| match (&args.path, e) {
+        (Some(file), Error::Input { file: None, location, what }) if what.starts_with("--path") => {
+            Error::Input { file: Some(file.clone()), location, what }
+        }
+        (_, e) => e,
+    })?;
+    if let (Some(file), Some(v)) = (&args.path, &job.validation) {
+        // The verdict comes before the run, on stderr: the run's own output stays as it was.
+        eprintln!(
+            "antnav: path check of {}: {}: {}",
+            file.display(),
+            if v.valid { "valid" } else { v.verdict.name() },
+            v.headline()
+        );
+        for w in &v.warnings {
+            eprintln!("antnav: warning: {w}");
+        }
+        if let Some(named) = path_file.as_ref().and_then(|p| p.world.as_ref())
+            && *named != job.world.spec.name
+        {
+            eprintln!(
+                "antnav: warning: {} says it was planned on world {named:?}, this is {:?}",
+                file.display(),
+                job.world.spec.name
+            );
+        }
+    }
     let extra: Vec<(Vec<crate::math::Vec2>, String)> = job
         .replans
         .iter()
@@ -242,6 +234,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
         events: job.events,
         replans: job.replans,
         plan: job.plan,
+        validation: job.validation,
     };
     if args.json {
         let s = serde_json::to_string_pretty(&report)

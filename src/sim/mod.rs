@@ -34,6 +34,11 @@ pub struct SimConfig {
     /// End the run when progress along the path has not grown by a tenth of the robot's
     /// scale for this long, seconds (default 5).
     pub stuck_time: f32,
+    /// Where the run must end and within what distance (issue #13): when the controller
+    /// reaches the end of its path farther than this from it, the run ends
+    /// [`EndReason::PathEndedShort`]. `None`: the path's end is the goal (a planned path).
+    #[serde(skip)]
+    pub goal: Option<(Vec2, f32)>,
 }
 
 impl Default for SimConfig {
@@ -43,6 +48,7 @@ impl Default for SimConfig {
             max_time: None,
             stop_on_collision: false,
             stuck_time: 5.0,
+            goal: None,
         }
     }
 }
@@ -79,6 +85,8 @@ pub enum EndReason {
     Collision,
     /// A replan after a what-if event found no path.
     Blocked,
+    /// The robot reached the end of a given path, and that end is not the goal.
+    PathEndedShort,
 }
 
 impl EndReason {
@@ -89,6 +97,7 @@ impl EndReason {
             EndReason::Stuck => "stuck",
             EndReason::Collision => "collision",
             EndReason::Blocked => "blocked",
+            EndReason::PathEndedShort => "path_ended_short",
         }
     }
 }
@@ -225,7 +234,10 @@ pub fn run_with_hook(
     min_clearance = min_clearance.min(clearance);
     let end = loop {
         if controller.goal_reached() {
-            break EndReason::GoalReached;
+            break match cfg.goal {
+                Some((g, tol)) if pos.distance(g) > tol => EndReason::PathEndedShort,
+                _ => EndReason::GoalReached,
+            };
         }
         if t >= max_time {
             break EndReason::MaxTime;

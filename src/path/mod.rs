@@ -1,6 +1,10 @@
 //! A planned path: a polyline from the start to the goal, in world units.
 
+pub mod read;
+
 use serde::{Deserialize, Serialize};
+
+pub use read::{PathFile, PathFormat, parse_path, read_path};
 
 use crate::math::Vec2;
 

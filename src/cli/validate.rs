@@ -1,0 +1,284 @@
+//! `antnav validate`: check paths from any planner against a world (issue #13).
+
+use std::path::PathBuf;
+
+use clap::Args;
+use serde::Serialize;
+
+use super::EXIT_INPUT;
+use crate::error::{Error, Result};
+use crate::math::Vec2;
+use crate::path::{PathFormat, read_path};
+use crate::validate::{Checks, Validation, Verdict, validate};
+use crate::world::World;
+
+#[derive(Args, Debug)]
+#[command(
+    after_help = "Examples:\n  antnav plan worlds/paper.toml --json > plan.json && antnav validate worlds/paper.toml plan.json\n  antnav validate map.yaml plan.yaml --radius 0.25 --safety 0.05 --start 1,1 --goal 8,3   (ros2 topic echo --once /plan > plan.yaml)\n  antnav validate worlds/clutter.toml ompl_path.txt --format ompl --json\n  antnav validate worlds/paper.toml a.json b.csv c.txt --max-turn-deg 100\n\nExit codes: 0 every path valid, 4 collision, 6 leaves the world or does not connect start and goal,\n7 breaks a limit asked for (--max-turn-deg, --min-segment, --reject-duplicates), 2 bad input.\nWith several paths the code is that of the worst (6, then 4, then 7)."
+)]
+pub struct ValidateArgs {
+    /// The world: a world file (TOML), a scenario (its world at t = 0), or a grid map
+    /// (Moving AI .map, ROS .yaml, ACO .txt).
+    pub world: PathBuf,
+    /// Path files: antnav JSON (`plan --json`), a JSON list of points, CSV (x,y), a Nav2
+    /// nav_msgs/Path as `ros2 topic echo --once /plan` prints it, or OMPL's printAsMatrix.
+    #[arg(required = true)]
+    pub paths: Vec<PathBuf>,
+    /// The paths' format [default: told from each file's content].
+    #[arg(long, value_name = "auto|json|csv|nav2|ompl", default_value = "auto")]
+    pub format: PathFormat,
+    /// Where the paths must start, as X,Y [default: the world's start].
+    #[arg(long, value_name = "X,Y", value_parser = super::plan::parse_point)]
+    pub start: Option<Vec2>,
+    /// Where the paths must end, as X,Y [default: the world's goal].
+    #[arg(long, value_name = "X,Y", value_parser = super::plan::parse_point)]
+    pub goal: Option<Vec2>,
+    /// How far from the start the first point may be [default: half the robot radius, or
+    /// half a cell for a point robot: what simulate counts as arriving].
+    #[arg(long, value_name = "D")]
+    pub start_tolerance: Option<f32>,
+    /// How far from the goal the last point may be [default: as --start-tolerance].
+    #[arg(long, value_name = "D")]
+    pub goal_tolerance: Option<f32>,
+    /// Turns sharper than this many degrees (0 = straight on) make a path invalid
+    /// [default: reported only].
+    #[arg(long, value_name = "DEG")]
+    pub max_turn_deg: Option<f32>,
+    /// Segments shorter than this make a path invalid [default: shorter than the cell is
+    /// reported only].
+    #[arg(long, value_name = "L")]
+    pub min_segment: Option<f32>,
+    /// Repeated consecutive points make a path invalid [default: reported only].
+    #[arg(long)]
+    pub reject_duplicates: bool,
+    /// Skip the exact optimum (and the length ratio to it).
+    #[arg(long)]
+    pub no_optimum: bool,
+    /// The robot's radius [default: the world's; imported grid maps: a point robot].
+    #[arg(long)]
+    pub radius: Option<f32>,
+    /// The safety margin, reported separately from collisions [default: the world's].
+    #[arg(long)]
+    pub safety: Option<f32>,
+    /// Print one JSON document (every path's report and a summary) instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// One path's row: its file, how it was read, and the validator's report.
+#[derive(Serialize)]
+struct Row {
+    file: String,
+    format: &'static str,
+    #[serde(flatten)]
+    validation: Validation,
+}
+
+#[derive(Serialize, Default)]
+struct Summary {
+    paths: usize,
+    valid: usize,
+    invalid: usize,
+    outside: usize,
+    disconnected: usize,
+    collision: usize,
+    infeasible: usize,
+}
+
+pub fn run(args: &ValidateArgs) -> i32 {
+    match run_inner(args) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("antnav: error: {e}");
+            EXIT_INPUT
+        }
+    }
+}
+
+fn load(args: &ValidateArgs) -> Result<(World, bool)> {
+    let file = &args.world;
+    let kind = crate::import::kind_of(file);
+    let mut world = match kind {
+        crate::import::InputKind::Scenario => crate::scenario::Scenario::from_file(file)?.world,
+        _ => crate::import::load_world_checking(file, false, false)?,
+    };
+    world
+        .override_robot(args.radius, args.safety, None)
+        .map_err(|e| e.in_file(file))?;
+    // Moving AI and ROS maps name no start or goal: the endpoints are checked only when given.
+    let has_endpoints = !matches!(
+        kind,
+        crate::import::InputKind::MovingAi | crate::import::InputKind::Ros
+    );
+    Ok((world, has_endpoints))
+}
+
+fn run_inner(args: &ValidateArgs) -> Result<i32> {
+    for (flag, v) in [
+        ("--start-tolerance", args.start_tolerance),
+        ("--goal-tolerance", args.goal_tolerance),
+        ("--min-segment", args.min_segment),
+    ] {
+        if let Some(x) = v
+            && !(x >= 0.0 && x.is_finite())
+        {
+            return Err(Error::input(format!("{flag}: must be >= 0, got {x}")));
+        }
+    }
+    if let Some(a) = args.max_turn_deg
+        && !(0.0..=180.0).contains(&a)
+    {
+        return Err(Error::input(format!(
+            "--max-turn-deg: must be between 0 and 180, got {a}"
+        )));
+    }
+    let (world, has_endpoints) = load(args)?;
+    // Every path is read before any is checked: a bad file is bad input, exit 2, whatever
+    // the others say.
+    let files = args
+        .paths
+        .iter()
+        .map(|f| read_path(f, args.format).map(|p| (f, p)))
+        .collect::<Result<Vec<_>>>()?;
+    let mut rows = Vec::with_capacity(files.len());
+    for (file, pf) in files {
+        let mut checks = Checks {
+            start: args.start,
+            goal: args.goal,
+            start_tolerance: args.start_tolerance,
+            goal_tolerance: args.goal_tolerance,
+            max_turn_deg: args.max_turn_deg,
+            min_segment: args.min_segment,
+            reject_duplicates: args.reject_duplicates,
+            optimum: !args.no_optimum,
+        };
+        let unknown_start = !has_endpoints && args.start.is_none();
+        let unknown_goal = !has_endpoints && args.goal.is_none();
+        // With no start or goal to check against, the path's own end stands for it.
+        if unknown_start {
+            checks.start = pf.points.first().copied();
+        }
+        if unknown_goal {
+            checks.goal = pf.points.last().copied();
+        }
+        let mut v = validate(&world, &pf.points, &checks);
+        if unknown_start || unknown_goal {
+            v.warnings.push(format!(
+                "{} names no start or goal: give --start and --goal to check the path's ends",
+                args.world.display()
+            ));
+        }
+        if let Some(w) = &pf.world
+            && *w != world.spec.name
+        {
+            v.warnings.push(format!(
+                "the path file says it was planned on world {w:?}, this is {:?}",
+                world.spec.name
+            ));
+        }
+        if let Some(f) = &pf.frame
+            && !f.is_empty()
+            && f != "map"
+        {
+            v.warnings.push(format!(
+                "the path is given in frame {f:?}; the world's coordinates are the map frame's"
+            ));
+        }
+        rows.push(Row {
+            file: file.display().to_string(),
+            format: pf.format.name(),
+            validation: v,
+        });
+    }
+    let mut summary = Summary {
+        paths: rows.len(),
+        ..Summary::default()
+    };
+    for r in &rows {
+        match r.validation.verdict {
+            Verdict::Valid => summary.valid += 1,
+            Verdict::Outside => summary.outside += 1,
+            Verdict::Disconnected => summary.disconnected += 1,
+            Verdict::Collision => summary.collision += 1,
+            Verdict::Infeasible => summary.infeasible += 1,
+        }
+    }
+    summary.invalid = summary.paths - summary.valid;
+    let worst = rows
+        .iter()
+        .map(|r| r.validation.verdict)
+        .min()
+        .unwrap_or(Verdict::Valid);
+    if args.json {
+        let doc = serde_json::json!({
+            "world": world.spec.name,
+            "world_file": args.world.display().to_string(),
+            "valid": worst == Verdict::Valid,
+            "verdict": worst,
+            "paths": rows,
+            "summary": summary,
+        });
+        outln!(
+            "{}",
+            serde_json::to_string_pretty(&doc)
+                .map_err(|e| Error::input(format!("cannot encode the report: {e}")))?
+        );
+    } else {
+        for r in &rows {
+            print_row(r);
+        }
+        if rows.len() > 1 {
+            outln!(
+                "{} paths: {} valid, {} invalid ({} outside, {} disconnected, {} collision, {} \
+                 infeasible)",
+                summary.paths,
+                summary.valid,
+                summary.invalid,
+                summary.outside,
+                summary.disconnected,
+                summary.collision,
+                summary.infeasible
+            );
+        }
+    }
+    Ok(worst.exit_code())
+}
+
+fn print_row(r: &Row) {
+    let v = &r.validation;
+    let verdict = if v.valid {
+        "VALID".to_string()
+    } else {
+        format!("INVALID ({})", v.verdict.name())
+    };
+    outln!("{}: {verdict}: {}", r.file, v.headline());
+    for p in v.problems.iter().skip(1) {
+        outln!("  also: {p}");
+    }
+    for w in &v.warnings {
+        outln!("  warning: {w}");
+    }
+    let ratio = match (v.length_ratio, &v.optimum_note) {
+        (Some(q), _) => format!(", {q:.4} x the optimum {:.3}", v.optimum_length.unwrap_or(0.0)),
+        (None, Some(n)) => format!(" ({n})"),
+        _ => String::new(),
+    };
+    let at = v
+        .min_clearance_at
+        .as_ref()
+        .map(|m| format!(" at [{:.3}, {:.3}] to {}", m.at[0], m.at[1], m.obstacle))
+        .unwrap_or_default();
+    outln!(
+        "  {} points ({}), length {:.3}{ratio}; min clearance {:.3}{at} (radius {}, safety {}); \
+         start off by {:.3}, goal by {:.3}; sharpest turn {:.1} deg",
+        v.points,
+        r.format,
+        v.length,
+        v.min_clearance,
+        v.radius,
+        v.safety,
+        v.start_offset,
+        v.goal_offset,
+        v.max_turn_deg
+    );
+}

@@ -1,0 +1,781 @@
+//! Path validation (issue #13): is a path from any planner drivable by this robot in this
+//! world? A static, exact check against the world's colliders with parry, independent of the
+//! planner's grid and line-of-sight code.
+//!
+//! What is checked, in the order a reader needs it:
+//! 1. **inside the world**: every point within the bounds (a path in another frame is the
+//!    most common mistake; the report suggests the likely offset);
+//! 2. **endpoints**: the first point within `start_tolerance` of the start, the last within
+//!    `goal_tolerance` of the goal;
+//! 3. **clearance**: the disc of the robot's radius swept along every segment touches no
+//!    collider (the swept disc is the capsule round the segment, so this is exact); each
+//!    touch is reported with the segment, the first point of contact, the obstacle and the
+//!    depth. The same sweep with radius + safety is reported separately, as a warning;
+//! 4. **feasibility** (warnings unless a limit is asked for): sharp turns, segments shorter
+//!    than the cell, repeated points;
+//! 5. **length**, and its ratio to the exact optimum where the world admits one.
+//!
+//! ```
+//! use antnav::math::Vec2;
+//! use antnav::validate::{Checks, Verdict, validate};
+//! let world = antnav::World::from_toml(
+//!     "name = 'w'\nwidth = 10\nheight = 10\ncell = 0.5\nstart = [1, 5]\ngoal = [9, 5]\n\
+//!      [robot]\nradius = 0.3\nsafety = 0.1\n\
+//!      [[obstacles]]\nshape = 'circle'\ncenter = [5, 5]\nradius = 1\nname = 'pillar'\n",
+//!     None,
+//! )?;
+//! let straight = [Vec2::new(1.0, 5.0), Vec2::new(9.0, 5.0)];
+//! let v = validate(&world, &straight, &Checks::default());
+//! assert_eq!(v.verdict, Verdict::Collision);
+//! assert_eq!(v.collisions[0].obstacle, "pillar");
+//! let round = [Vec2::new(1.0, 5.0), Vec2::new(5.0, 7.0), Vec2::new(9.0, 5.0)];
+//! assert!(validate(&world, &round, &Checks::default()).valid);
+//! # Ok::<(), antnav::Error>(())
+//! ```
+
+use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
+use rapier2d::parry::query::{self, ClosestPoints, ShapeCastOptions};
+use rapier2d::parry::shape::{Ball, Capsule, Segment};
+use rapier2d::prelude::{Collider, ColliderHandle};
+use serde::Serialize;
+
+use crate::math::{Pose2, Vec2};
+use crate::world::World;
+
+/// At most this many entries of each list are kept in a report (the counts stay exact).
+pub const MAX_LISTED: usize = 1000;
+
+/// Turns sharper than this are listed as warnings when no `max_turn_deg` is asked for.
+pub const REPORTED_TURN_DEG: f32 = 90.0;
+
+/// What to check beyond the always-on checks, and against which endpoints.
+#[derive(Debug, Clone, Default)]
+pub struct Checks {
+    /// Where the path must start and end; the world's start and goal when `None`.
+    pub start: Option<Vec2>,
+    pub goal: Option<Vec2>,
+    /// How far off the start and goal the path's ends may be; `None` takes
+    /// [`default_tolerance`] (what `simulate` counts as arriving).
+    pub start_tolerance: Option<f32>,
+    pub goal_tolerance: Option<f32>,
+    /// Turns sharper than this (degrees, 0 = straight on) make the path infeasible.
+    pub max_turn_deg: Option<f32>,
+    /// Segments shorter than this make the path infeasible (repeated points excepted: see
+    /// `reject_duplicates`).
+    pub min_segment: Option<f32>,
+    /// Repeated consecutive points make the path infeasible.
+    pub reject_duplicates: bool,
+    /// Compute the exact optimum between the path's ends and the length ratio to it.
+    pub optimum: bool,
+}
+
+/// The default endpoint tolerance: pure pursuit's goal tolerance, half the robot's radius
+/// (or the cell for a point robot).
+pub fn default_tolerance(world: &World) -> f32 {
+    0.5 * crate::sim::robot::scale(&world.spec.robot, world.spec.cell)
+}
+
+/// The outcome, worst first: a path that leaves the world or misses its ends answers another
+/// question than the one asked, so it is named before a collision.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// A point lies outside the world.
+    Outside,
+    /// The path does not start at the start or does not reach the goal.
+    Disconnected,
+    /// The robot's disc swept along the path touches a collider.
+    Collision,
+    /// A limit asked for (turn, segment length, repeated points) is broken.
+    Infeasible,
+    Valid,
+}
+
+impl Verdict {
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Outside => "outside",
+            Verdict::Disconnected => "disconnected",
+            Verdict::Collision => "collision",
+            Verdict::Infeasible => "infeasible",
+            Verdict::Valid => "valid",
+        }
+    }
+
+    /// The CLI's exit code for it (a contract, see the README): 0 valid, 4 collision, 6 leaves
+    /// the world or does not connect start and goal, 7 infeasible for the robot.
+    pub fn exit_code(self) -> i32 {
+        match self {
+            Verdict::Valid => 0,
+            Verdict::Collision => 4,
+            Verdict::Outside | Verdict::Disconnected => 6,
+            Verdict::Infeasible => 7,
+        }
+    }
+}
+
+/// Where a swept disc touches an obstacle.
+#[derive(Debug, Clone, Serialize)]
+pub struct Contact {
+    /// Segment `i` runs from point `i` to point `i + 1`.
+    pub segment: usize,
+    /// The robot's centre at the first touch along the segment.
+    pub at: [f32; 2],
+    /// The first point of contact, on the obstacle.
+    pub point: [f32; 2],
+    pub obstacle: String,
+    /// How far the disc reaches into the obstacle at its deepest along the segment.
+    pub depth: f32,
+}
+
+/// The path's closest approach to an obstacle.
+#[derive(Debug, Clone, Serialize)]
+pub struct Nearest {
+    pub segment: usize,
+    /// The point of the path nearest to the obstacle.
+    pub at: [f32; 2],
+    pub obstacle: String,
+    /// Distance from the path to the obstacle (0 when the path's line touches it).
+    pub clearance: f32,
+}
+
+/// A turn at an interior point.
+#[derive(Debug, Clone, Serialize)]
+pub struct Turn {
+    /// The index of the point the path turns at.
+    pub index: usize,
+    /// 0 straight on, 180 back the way it came.
+    pub angle_deg: f32,
+}
+
+/// The report of [`validate`]. Field names are part of `antnav validate --json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Validation {
+    pub valid: bool,
+    pub verdict: Verdict,
+    /// Every problem that makes the path invalid, the one to read first first.
+    pub problems: Vec<String>,
+    /// What is worth knowing but does not make the path invalid.
+    pub warnings: Vec<String>,
+    pub points: usize,
+    pub length: f32,
+    pub radius: f32,
+    pub safety: f32,
+    pub start: [f32; 2],
+    pub goal: [f32; 2],
+    /// Distance from the path's first point to the start, and from its last to the goal.
+    pub start_offset: f32,
+    pub goal_offset: f32,
+    pub start_tolerance: f32,
+    pub goal_tolerance: f32,
+    /// Points outside the world, and the first of them.
+    pub outside_points: usize,
+    pub first_outside: Option<usize>,
+    /// The smallest distance from the path (the robot's centre line) to any collider.
+    pub min_clearance: f32,
+    pub min_clearance_at: Option<Nearest>,
+    /// Segments where the disc of `radius` touches a collider (every one counted, the
+    /// first [`MAX_LISTED`] listed).
+    pub collision_count: usize,
+    pub collisions: Vec<Contact>,
+    /// The same for the disc of `radius + safety` (a warning, not a verdict).
+    pub safety_count: usize,
+    pub safety_violations: Vec<Contact>,
+    /// The sharpest turn, and the turns above `max_turn_deg` (or 90 degrees).
+    pub max_turn_deg: f32,
+    pub sharp_turns: Vec<Turn>,
+    /// Segments shorter than the cell (or `min_segment`), by index; repeated points apart.
+    pub short_segments: Vec<usize>,
+    /// Indices of points equal to the one before.
+    pub duplicates: Vec<usize>,
+    /// The exact optimum between the path's ends for radius + safety (as antnav plans it),
+    /// within [`crate::planner::baselines::optimal_error_bound`]; the path may be shorter when
+    /// it keeps less than the safety margin.
+    pub optimum_length: Option<f32>,
+    pub length_ratio: Option<f32>,
+    /// Why there is no optimum, when asked for and not given.
+    pub optimum_note: Option<String>,
+    /// When most of the path lies outside the world: the shift that would bring it in.
+    pub frame_hint: Option<String>,
+}
+
+impl Validation {
+    /// The problem to read first, or the length and clearance of a valid path.
+    pub fn headline(&self) -> String {
+        match self.problems.first() {
+            Some(p) => p.clone(),
+            None => format!(
+                "length {:.3}, min clearance {:.3} (radius {})",
+                self.length, self.min_clearance, self.radius
+            ),
+        }
+    }
+}
+
+fn xy(v: Vec2) -> [f32; 2] {
+    [v.x, v.y]
+}
+
+/// Validate `points` on `world` (see the module docs for what is checked).
+pub fn validate(world: &World, points: &[Vec2], checks: &Checks) -> Validation {
+    let spec = &world.spec;
+    let (radius, safety) = (spec.robot.radius, spec.robot.safety);
+    let start = checks.start.unwrap_or(spec.start);
+    let goal = checks.goal.unwrap_or(spec.goal);
+    let tol = default_tolerance(world);
+    let start_tolerance = checks.start_tolerance.unwrap_or(tol);
+    let goal_tolerance = checks.goal_tolerance.unwrap_or(tol);
+    let mut problems: Vec<(Verdict, String)> = Vec::new();
+    let mut warnings = Vec::new();
+    let n = points.len();
+    let length = crate::path::polyline_length(points);
+
+    // 1. Inside the world.
+    let (lo, hi) = (world.origin, world.origin + Vec2::new(spec.width, spec.height));
+    let inside = |p: Vec2| p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y;
+    let outside: Vec<usize> = (0..n).filter(|&i| !inside(points[i])).collect();
+    let mut frame_hint = None;
+    if let Some(&i) = outside.first() {
+        let p = points[i];
+        problems.push((
+            Verdict::Outside,
+            format!(
+                "leaves the world: point {i} [{}, {}] is outside [{}, {}] x [{}, {}] \
+                 ({} of {n} points outside)",
+                p.x,
+                p.y,
+                lo.x,
+                hi.x,
+                lo.y,
+                hi.y,
+                outside.len()
+            ),
+        ));
+        if 2 * outside.len() > n {
+            frame_hint = frame_hint_for(world, points);
+            if let Some(h) = &frame_hint {
+                problems.push((Verdict::Outside, h.clone()));
+            }
+        }
+    }
+
+    // 2. Endpoints.
+    let (first, last) = (points[0], points[n - 1]);
+    let (start_offset, goal_offset) = (first.distance(start), last.distance(goal));
+    if start_offset > start_tolerance {
+        problems.push((
+            Verdict::Disconnected,
+            format!(
+                "does not start at the start: the first point [{}, {}] is {start_offset:.3} \
+                 from [{}, {}] (tolerance {start_tolerance})",
+                first.x, first.y, start.x, start.y
+            ),
+        ));
+    }
+    if goal_offset > goal_tolerance {
+        problems.push((
+            Verdict::Disconnected,
+            format!(
+                "does not reach the goal: the last point [{}, {}] is {goal_offset:.3} from \
+                 [{}, {}] (tolerance {goal_tolerance})",
+                last.x, last.y, goal.x, goal.y
+            ),
+        ));
+    }
+
+    // 3. Clearance: the swept disc of radius (a verdict) and radius + safety (a warning).
+    let segments: Vec<(usize, Vec2, Vec2)> = if n == 1 {
+        vec![(0, first, first)]
+    } else {
+        (0..n - 1).map(|i| (i, points[i], points[i + 1])).collect()
+    };
+    let (mut collision_count, mut collisions) = (0, Vec::new());
+    let (mut safety_count, mut safety_violations) = (0, Vec::new());
+    let mut nearest: Option<Nearest> = None;
+    for &(i, a, b) in &segments {
+        let touched = contacts(world, i, a, b, radius);
+        if !touched.is_empty() {
+            collision_count += 1;
+            collisions.extend(touched.into_iter().take(MAX_LISTED - collisions.len().min(MAX_LISTED)));
+        }
+        if safety > 0.0 {
+            let close = contacts(world, i, a, b, radius + safety);
+            if !close.is_empty() {
+                safety_count += 1;
+                safety_violations.extend(
+                    close
+                        .into_iter()
+                        .take(MAX_LISTED - safety_violations.len().min(MAX_LISTED)),
+                );
+            }
+        }
+        if let Some(near) = closest(world, i, a, b)
+            && nearest.as_ref().is_none_or(|m| near.clearance < m.clearance)
+        {
+            nearest = Some(near);
+        }
+    }
+    if let Some(c) = collisions.first() {
+        problems.push((
+            Verdict::Collision,
+            format!(
+                "collision: segment {} touches {} at [{:.3}, {:.3}] (the robot's centre at \
+                 [{:.3}, {:.3}]), {:.3} deep for radius {radius}{}",
+                c.segment,
+                c.obstacle,
+                c.point[0],
+                c.point[1],
+                c.at[0],
+                c.at[1],
+                c.depth,
+                if collision_count > 1 {
+                    format!("; {collision_count} segments collide")
+                } else {
+                    String::new()
+                }
+            ),
+        ));
+    } else if let Some(c) = safety_violations.first() {
+        warnings.push(format!(
+            "within the safety margin: segment {} comes {:.3} closer to {} than radius + \
+             safety = {} ({safety_count} segments)",
+            c.segment,
+            c.depth,
+            c.obstacle,
+            radius + safety
+        ));
+    }
+    let min_clearance = nearest.as_ref().map_or(f32::MAX, |m| m.clearance);
+
+    // 4. Feasibility.
+    let mut duplicates = Vec::new();
+    let mut short_segments = Vec::new();
+    let short_limit = checks.min_segment.unwrap_or(spec.cell);
+    for i in 1..n {
+        let d = points[i].distance(points[i - 1]);
+        if d <= 1e-6 * (1.0 + points[i].abs().max_element()) {
+            duplicates.push(i);
+        } else if d < short_limit {
+            short_segments.push(i - 1);
+        }
+    }
+    let turn_limit = checks.max_turn_deg.unwrap_or(REPORTED_TURN_DEG);
+    let mut max_turn_deg = 0.0f32;
+    let mut sharp_turns = Vec::new();
+    // Turns between successive segments of non-zero length.
+    let mut prev: Option<Vec2> = None;
+    for i in 1..n {
+        let d = points[i] - points[i - 1];
+        if d.length() <= 1e-6 * (1.0 + points[i].abs().max_element()) {
+            continue;
+        }
+        if let Some(p) = prev {
+            let angle = p.perp_dot(d).atan2(p.dot(d)).abs().to_degrees();
+            max_turn_deg = max_turn_deg.max(angle);
+            if angle > turn_limit && sharp_turns.len() < MAX_LISTED {
+                sharp_turns.push(Turn {
+                    index: i - 1,
+                    angle_deg: angle,
+                });
+            }
+        }
+        prev = Some(d);
+    }
+    let mut feasibility = Vec::new();
+    if let Some(t) = sharp_turns.first() {
+        feasibility.push((
+            checks.max_turn_deg.is_some(),
+            format!(
+                "sharp turn: {:.1} degrees at point {} (limit {turn_limit}; {} such turns)",
+                t.angle_deg,
+                t.index,
+                sharp_turns.len()
+            ),
+        ));
+    }
+    if let Some(&s) = short_segments.first() {
+        feasibility.push((
+            checks.min_segment.is_some(),
+            format!(
+                "short segment: segment {s} is {:.4} long, under {short_limit} ({} such \
+                 segments)",
+                points[s].distance(points[s + 1]),
+                short_segments.len()
+            ),
+        ));
+    }
+    if let Some(&d) = duplicates.first() {
+        feasibility.push((
+            checks.reject_duplicates,
+            format!(
+                "repeated point: point {d} equals point {} ({} repeats)",
+                d - 1,
+                duplicates.len()
+            ),
+        ));
+    }
+    for (is_error, what) in feasibility {
+        if is_error {
+            problems.push((Verdict::Infeasible, what));
+        } else {
+            warnings.push(what);
+        }
+    }
+    if n == 1 {
+        warnings.push("a single point: the path has no segment".into());
+    }
+
+    // 5. The optimum.
+    let (mut optimum_length, mut optimum_note) = (None, None);
+    if checks.optimum {
+        match optimum_between(world, first, last) {
+            Ok(l) => optimum_length = Some(l),
+            Err(why) => optimum_note = Some(why),
+        }
+    }
+    let length_ratio = optimum_length.filter(|&o| o > 0.0).map(|o| length / o);
+
+    problems.sort_by_key(|(v, _)| *v);
+    let verdict = problems.first().map_or(Verdict::Valid, |(v, _)| *v);
+    Validation {
+        valid: verdict == Verdict::Valid,
+        verdict,
+        problems: problems.into_iter().map(|(_, p)| p).collect(),
+        warnings,
+        points: n,
+        length,
+        radius,
+        safety,
+        start: xy(start),
+        goal: xy(goal),
+        start_offset,
+        goal_offset,
+        start_tolerance,
+        goal_tolerance,
+        outside_points: outside.len(),
+        first_outside: outside.first().copied(),
+        min_clearance,
+        min_clearance_at: nearest,
+        collision_count,
+        collisions,
+        safety_count,
+        safety_violations,
+        max_turn_deg,
+        sharp_turns,
+        short_segments: short_segments.into_iter().take(MAX_LISTED).collect(),
+        duplicates: duplicates.into_iter().take(MAX_LISTED).collect(),
+        optimum_length,
+        length_ratio,
+        optimum_note,
+        frame_hint,
+    }
+}
+
+/// Every collider the disc of radius `r` touches moving from `a` to `b`, with the first
+/// contact along the segment and the deepest reach into the collider.
+fn contacts(world: &World, seg: usize, a: Vec2, b: Vec2, r: f32) -> Vec<Contact> {
+    let r = r.max(1e-4);
+    let q = world.query();
+    let (ball, capsule) = (Ball::new(r), Capsule::new(a, b, r));
+    let hits: Vec<(ColliderHandle, &Collider)> = if a.distance_squared(b) < 1e-12 {
+        q.intersect_shape(Pose2::translation(a.x, a.y), &ball)
+            .collect()
+    } else {
+        q.intersect_shape(Pose2::IDENTITY, &capsule).collect()
+    };
+    let d = b - a;
+    let opts = ShapeCastOptions {
+        max_time_of_impact: 1.0,
+        target_distance: 0.0,
+        stop_at_penetration: true,
+        compute_impact_geometry_on_penetration: false,
+    };
+    hits.into_iter()
+        .map(|(h, co)| {
+            let (pos, shape) = (co.position(), co.shape());
+            // The first touch along the segment: a time of impact of the disc on this collider.
+            let t = query::cast_shapes(
+                &Pose2::translation(a.x, a.y),
+                d,
+                &Ball::new(r),
+                pos,
+                Vec2::ZERO,
+                shape,
+                opts,
+            )
+            .ok()
+            .flatten()
+            .map_or(0.0, |hit| hit.time_of_impact.clamp(0.0, 1.0));
+            let at = a + d * t;
+            let point = shape.project_point(pos, at, false).point;
+            // Deepest reach: the radius minus the segment's signed distance to the collider.
+            let depth = if a.distance_squared(b) < 1e-12 {
+                let p = shape.project_point(pos, a, false);
+                let dist = p.point.distance(a);
+                r + if p.is_inside { dist } else { -dist }
+            } else {
+                let segment = Segment::new(a, b);
+                match query::distance(&Pose2::IDENTITY, &segment, pos, shape) {
+                    Ok(dist) if dist.distance > 0.0 => r - dist.distance,
+                    _ => match query::contact(&Pose2::IDENTITY, &segment, pos, shape, 0.0) {
+                        Ok(Some(c)) => r - c.dist.min(0.0),
+                        _ => r,
+                    },
+                }
+            };
+            Contact {
+                segment: seg,
+                at: xy(at),
+                point: xy(point),
+                obstacle: world.label(h),
+                depth: depth.max(0.0),
+            }
+        })
+        .collect()
+}
+
+/// The segment's closest approach to any collider.
+fn closest(world: &World, seg: usize, a: Vec2, b: Vec2) -> Option<Nearest> {
+    let q = world.query();
+    // Every collider nearer than the nearest one to an end lies within this of the segment.
+    let (ca, cb) = (world.clearance(a), world.clearance(b));
+    let bound = ca.min(cb);
+    if !bound.is_finite() {
+        return None;
+    }
+    let segment = Segment::new(a, b);
+    let aabb = Aabb::new(a.min(b), a.max(b)).loosened(bound + 1e-4);
+    let mut best: Option<Nearest> = None;
+    for (h, co) in q.intersect_aabb_conservative(aabb) {
+        let (at, clearance) = if a.distance_squared(b) < 1e-12 {
+            let p = co.shape().project_point(co.position(), a, true);
+            (a, if p.is_inside { 0.0 } else { p.point.distance(a) })
+        } else {
+            match query::closest_points(
+                &Pose2::IDENTITY,
+                &segment,
+                co.position(),
+                co.shape(),
+                bound + 1e-4,
+            ) {
+                Ok(ClosestPoints::WithinMargin(p1, p2)) => (p1, p1.distance(p2)),
+                Ok(ClosestPoints::Intersecting) => {
+                    // Where the centre line first meets the collider.
+                    let opts = ShapeCastOptions::with_max_time_of_impact(1.0);
+                    let t = query::cast_shapes(
+                        &Pose2::translation(a.x, a.y),
+                        b - a,
+                        &Ball::new(1e-6),
+                        co.position(),
+                        Vec2::ZERO,
+                        co.shape(),
+                        opts,
+                    )
+                    .ok()
+                    .flatten()
+                    .map_or(0.0, |hit| hit.time_of_impact);
+                    (a + (b - a) * t, 0.0)
+                }
+                _ => continue,
+            }
+        };
+        if best.as_ref().is_none_or(|m| clearance < m.clearance) {
+            best = Some(Nearest {
+                segment: seg,
+                at: xy(at),
+                obstacle: world.label(h),
+                clearance,
+            });
+        }
+    }
+    best
+}
+
+/// The exact optimum between two points for the disc of radius + safety.
+fn optimum_between(world: &World, a: Vec2, b: Vec2) -> Result<f32, String> {
+    use crate::planner::baselines::{MAX_VISIBILITY_VERTICES, visibility_graph_path};
+    let r = world.inflation();
+    for (p, which) in [(a, "first"), (b, "last")] {
+        if world.clearance(p) <= r {
+            return Err(format!(
+                "no optimum: the path's {which} point keeps less than radius + safety = {r} \
+                 from the obstacles"
+            ));
+        }
+    }
+    if world.spec.obstacles.len() > MAX_VISIBILITY_VERTICES / 4 {
+        return Err(format!(
+            "no optimum: {} obstacles are too many for the visibility graph",
+            world.spec.obstacles.len()
+        ));
+    }
+    let grid = crate::grid::Grid::from_world(world);
+    let los = crate::planner::LineOfSight::new(world, &grid);
+    match visibility_graph_path(&los, a, b, MAX_VISIBILITY_VERTICES) {
+        Ok(Some(p)) => Ok(crate::path::polyline_length(&p)),
+        Ok(None) => Err("no optimum: no path joins the path's ends for radius + safety".into()),
+        Err(why) => Err(format!("no optimum: {why}")),
+    }
+}
+
+/// When the path lies mostly outside the world: the shift (a ROS map's origin, cells read as
+/// metres, or the offset between the two boxes) that brings all of it inside.
+fn frame_hint_for(world: &World, points: &[Vec2]) -> Option<String> {
+    let spec = &world.spec;
+    let (lo, hi) = (world.origin, world.origin + Vec2::new(spec.width, spec.height));
+    let fits = |f: &dyn Fn(Vec2) -> Vec2| {
+        points.iter().all(|&p| {
+            let q = f(p);
+            q.x >= lo.x && q.y >= lo.y && q.x <= hi.x && q.y <= hi.y
+        })
+    };
+    let (pmin, pmax) = points
+        .iter()
+        .fold((Vec2::splat(f32::MAX), Vec2::splat(f32::MIN)), |(a, b), &p| {
+            (a.min(p), b.max(p))
+        });
+    let span = format!(
+        "the path spans [{}, {}] x [{}, {}]",
+        pmin.x, pmax.x, pmin.y, pmax.y
+    );
+    let o = world.origin;
+    if o != Vec2::ZERO {
+        if fits(&|p| p + o) {
+            return Some(format!(
+                "wrong frame? {span}; shifted by the map's origin [{}, {}] it lies inside",
+                o.x, o.y
+            ));
+        }
+        if fits(&|p| p - o) {
+            return Some(format!(
+                "wrong frame? {span}; shifted by minus the map's origin [{}, {}] it lies inside",
+                -o.x, -o.y
+            ));
+        }
+    }
+    let c = spec.cell;
+    if c > 0.0 && c != 1.0 && fits(&|p| o + p * c) {
+        return Some(format!(
+            "wrong frame? {span}; read as cells ({c} per cell, from the origin) it lies inside"
+        ));
+    }
+    let to_start = spec.start - points[0];
+    if fits(&|p| p + to_start) {
+        return Some(format!(
+            "wrong frame? {span}; shifted by [{}, {}] (its first point onto the start) it lies \
+             inside",
+            to_start.x, to_start.y
+        ));
+    }
+    let size = pmax - pmin;
+    if size.x <= spec.width && size.y <= spec.height {
+        let shift = (lo + hi) * 0.5 - (pmin + pmax) * 0.5;
+        return Some(format!(
+            "wrong frame? {span}; shifted by [{}, {}] it would lie inside the world",
+            shift.x, shift.y
+        ));
+    }
+    Some(format!(
+        "wrong frame? {span}, larger than the world ({} x {})",
+        spec.width, spec.height
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn world() -> World {
+        World::from_toml(
+            "name = 'w'\nwidth = 20\nheight = 10\ncell = 0.5\nstart = [1, 5]\ngoal = [19, 5]\n\
+             [robot]\nradius = 0.3\nsafety = 0.2\n\
+             [[obstacles]]\nshape = 'rectangle'\ncenter = [10, 5]\nsize = [0.2, 6]\nname = 'wall'\n",
+            None,
+        )
+        .unwrap()
+    }
+
+    fn v(pts: &[[f32; 2]], checks: &Checks) -> Validation {
+        let p: Vec<Vec2> = pts.iter().map(|&[x, y]| Vec2::new(x, y)).collect();
+        validate(&world(), &p, checks)
+    }
+
+    #[test]
+    fn a_good_path_passes_and_each_bad_one_is_named() {
+        let c = Checks::default();
+        let good = v(&[[1.0, 5.0], [10.0, 8.7], [19.0, 5.0]], &c);
+        assert!(good.valid, "{:?}", good.problems);
+        assert!(good.min_clearance > 0.3 && good.min_clearance < 1.0);
+        // Through the wall between two far points: a collision on segment 0, with depth.
+        let thin = v(&[[1.0, 5.0], [19.0, 5.0]], &c);
+        assert_eq!(thin.verdict, Verdict::Collision);
+        assert_eq!(thin.collisions[0].obstacle, "wall");
+        assert!((thin.collisions[0].at[0] - 9.6).abs() < 1e-3, "{:?}", thin.collisions);
+        assert!(thin.collisions[0].depth > 0.3);
+        assert_eq!(thin.min_clearance, 0.0);
+        // Clipping the wall's end: the disc touches though the centre line does not.
+        let clip = v(&[[1.0, 5.0], [10.0, 8.2], [19.0, 5.0]], &c);
+        assert_eq!(clip.verdict, Verdict::Collision, "{:?}", clip.problems);
+        assert!(clip.min_clearance > 0.0 && clip.min_clearance < 0.3);
+        assert!(clip.collisions[0].depth < 0.3);
+        // Short of the goal.
+        let short = v(&[[1.0, 5.0], [10.0, 8.7], [15.0, 5.0]], &c);
+        assert_eq!(short.verdict, Verdict::Disconnected);
+        assert!(short.problems[0].contains("does not reach the goal"));
+        // Outside the world.
+        let out = v(&[[1.0, 5.0], [10.0, 12.0], [19.0, 5.0]], &c);
+        assert_eq!(out.verdict, Verdict::Outside);
+        assert_eq!(out.first_outside, Some(1));
+        // Too close for the safety margin only: valid with a warning.
+        let near = v(&[[1.0, 5.0], [10.0, 8.45], [19.0, 5.0]], &c);
+        assert!(near.valid, "{:?}", near.problems);
+        assert!(near.safety_count > 0 && !near.warnings.is_empty());
+    }
+
+    #[test]
+    fn feasibility_is_an_error_only_when_asked() {
+        let zig = [[1.0, 5.0], [5.0, 9.0], [4.0, 9.0], [4.0, 9.0], [19.0, 8.8], [19.0, 5.0]];
+        let loose = v(&zig, &Checks::default());
+        assert!(loose.valid, "{:?}", loose.problems);
+        assert!(loose.max_turn_deg > 130.0);
+        assert_eq!(loose.duplicates, vec![3]);
+        assert!(!loose.warnings.is_empty());
+        let strict = v(
+            &zig,
+            &Checks {
+                max_turn_deg: Some(100.0),
+                ..Checks::default()
+            },
+        );
+        assert_eq!(strict.verdict, Verdict::Infeasible);
+        let dup = v(
+            &zig,
+            &Checks {
+                reject_duplicates: true,
+                ..Checks::default()
+            },
+        );
+        assert_eq!(dup.verdict, Verdict::Infeasible);
+    }
+
+    #[test]
+    fn a_path_in_another_frame_gets_a_hint() {
+        let far = v(&[[101.0, 205.0], [110.0, 208.7], [119.0, 205.0]], &Checks::default());
+        assert_eq!(far.verdict, Verdict::Outside);
+        let hint = far.frame_hint.unwrap();
+        assert!(hint.contains("shifted by [-100, -200]"), "{hint}");
+    }
+
+    #[test]
+    fn the_optimum_ratio_is_at_least_one_for_a_safe_path() {
+        let good = v(
+            &[[1.0, 5.0], [10.0, 8.7], [19.0, 5.0]],
+            &Checks {
+                optimum: true,
+                ..Checks::default()
+            },
+        );
+        let ratio = good.length_ratio.unwrap();
+        assert!((1.0..1.05).contains(&ratio), "{ratio}");
+    }
+}
