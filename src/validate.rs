@@ -231,7 +231,10 @@ pub fn validate(world: &World, points: &[Vec2], checks: &Checks) -> Validation {
     let length = crate::path::polyline_length(points);
 
     // 1. Inside the world.
-    let (lo, hi) = (world.origin, world.origin + Vec2::new(spec.width, spec.height));
+    let (lo, hi) = (
+        world.origin,
+        world.origin + Vec2::new(spec.width, spec.height),
+    );
     let inside = |p: Vec2| p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y;
     let outside: Vec<usize> = (0..n).filter(|&i| !inside(points[i])).collect();
     let mut frame_hint = None;
@@ -296,7 +299,11 @@ pub fn validate(world: &World, points: &[Vec2], checks: &Checks) -> Validation {
         let touched = contacts(world, i, a, b, radius);
         if !touched.is_empty() {
             collision_count += 1;
-            collisions.extend(touched.into_iter().take(MAX_LISTED - collisions.len().min(MAX_LISTED)));
+            collisions.extend(
+                touched
+                    .into_iter()
+                    .take(MAX_LISTED - collisions.len().min(MAX_LISTED)),
+            );
         }
         if safety > 0.0 {
             let close = contacts(world, i, a, b, radius + safety);
@@ -310,7 +317,9 @@ pub fn validate(world: &World, points: &[Vec2], checks: &Checks) -> Validation {
             }
         }
         if let Some(near) = closest(world, i, a, b)
-            && nearest.as_ref().is_none_or(|m| near.clearance < m.clearance)
+            && nearest
+                .as_ref()
+                .is_none_or(|m| near.clearance < m.clearance)
         {
             nearest = Some(near);
         }
@@ -549,7 +558,14 @@ fn closest(world: &World, seg: usize, a: Vec2, b: Vec2) -> Option<Nearest> {
     for (h, co) in q.intersect_aabb_conservative(aabb) {
         let (at, clearance) = if a.distance_squared(b) < 1e-12 {
             let p = co.shape().project_point(co.position(), a, true);
-            (a, if p.is_inside { 0.0 } else { p.point.distance(a) })
+            (
+                a,
+                if p.is_inside {
+                    0.0
+                } else {
+                    p.point.distance(a)
+                },
+            )
         } else {
             match query::closest_points(
                 &Pose2::IDENTITY,
@@ -622,18 +638,20 @@ fn optimum_between(world: &World, a: Vec2, b: Vec2) -> Result<f32, String> {
 /// metres, or the offset between the two boxes) that brings all of it inside.
 fn frame_hint_for(world: &World, points: &[Vec2]) -> Option<String> {
     let spec = &world.spec;
-    let (lo, hi) = (world.origin, world.origin + Vec2::new(spec.width, spec.height));
+    let (lo, hi) = (
+        world.origin,
+        world.origin + Vec2::new(spec.width, spec.height),
+    );
     let fits = |f: &dyn Fn(Vec2) -> Vec2| {
         points.iter().all(|&p| {
             let q = f(p);
             q.x >= lo.x && q.y >= lo.y && q.x <= hi.x && q.y <= hi.y
         })
     };
-    let (pmin, pmax) = points
-        .iter()
-        .fold((Vec2::splat(f32::MAX), Vec2::splat(f32::MIN)), |(a, b), &p| {
-            (a.min(p), b.max(p))
-        });
+    let (pmin, pmax) = points.iter().fold(
+        (Vec2::splat(f32::MAX), Vec2::splat(f32::MIN)),
+        |(a, b), &p| (a.min(p), b.max(p)),
+    );
     let span = format!(
         "the path spans [{}, {}] x [{}, {}]",
         pmin.x, pmax.x, pmin.y, pmax.y
@@ -710,7 +728,11 @@ mod tests {
         let thin = v(&[[1.0, 5.0], [19.0, 5.0]], &c);
         assert_eq!(thin.verdict, Verdict::Collision);
         assert_eq!(thin.collisions[0].obstacle, "wall");
-        assert!((thin.collisions[0].at[0] - 9.6).abs() < 1e-3, "{:?}", thin.collisions);
+        assert!(
+            (thin.collisions[0].at[0] - 9.6).abs() < 1e-3,
+            "{:?}",
+            thin.collisions
+        );
         assert!(thin.collisions[0].depth > 0.3);
         assert_eq!(thin.min_clearance, 0.0);
         // Clipping the wall's end: the disc touches though the centre line does not.
@@ -734,7 +756,14 @@ mod tests {
 
     #[test]
     fn feasibility_is_an_error_only_when_asked() {
-        let zig = [[1.0, 5.0], [5.0, 9.0], [4.0, 9.0], [4.0, 9.0], [19.0, 8.8], [19.0, 5.0]];
+        let zig = [
+            [1.0, 5.0],
+            [5.0, 9.0],
+            [4.0, 9.0],
+            [4.0, 9.0],
+            [19.0, 8.8],
+            [19.0, 5.0],
+        ];
         let loose = v(&zig, &Checks::default());
         assert!(loose.valid, "{:?}", loose.problems);
         assert!(loose.max_turn_deg > 130.0);
@@ -760,7 +789,10 @@ mod tests {
 
     #[test]
     fn a_path_in_another_frame_gets_a_hint() {
-        let far = v(&[[101.0, 205.0], [110.0, 208.7], [119.0, 205.0]], &Checks::default());
+        let far = v(
+            &[[101.0, 205.0], [110.0, 208.7], [119.0, 205.0]],
+            &Checks::default(),
+        );
         assert_eq!(far.verdict, Verdict::Outside);
         let hint = far.frame_hint.unwrap();
         assert!(hint.contains("shifted by [-100, -200]"), "{hint}");

@@ -156,9 +156,18 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
     let input = input_of(args)?;
     let (opts, path_file) = job_options(args)?;
     let job = job::run(&input, &opts).map_err(|e| match (&args.path, e) {
-        (Some(file), Error::Input { file: None, location, what }) if what.starts_with("--path") => {
-            Error::Input { file: Some(file.clone()), location, what }
-        }
+        (
+            Some(file),
+            Error::Input {
+                file: None,
+                location,
+                what,
+            },
+        ) if what.starts_with("--path") => Error::Input {
+            file: Some(file.clone()),
+            location,
+            what,
+        },
         (_, e) => e,
     })?;
     if let (Some(file), Some(v)) = (&args.path, &job.validation) {

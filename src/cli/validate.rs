@@ -259,7 +259,10 @@ fn print_row(r: &Row) {
         outln!("  warning: {w}");
     }
     let ratio = match (v.length_ratio, &v.optimum_note) {
-        (Some(q), _) => format!(", {q:.4} x the optimum {:.3}", v.optimum_length.unwrap_or(0.0)),
+        (Some(q), _) => format!(
+            ", {q:.4} x the optimum {:.3}",
+            v.optimum_length.unwrap_or(0.0)
+        ),
         (None, Some(n)) => format!(" ({n})"),
         _ => String::new(),
     };

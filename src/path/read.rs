@@ -53,7 +53,11 @@ impl std::str::FromStr for PathFormat {
             "csv" => PathFormat::Csv,
             "nav2" | "ros" | "yaml" => PathFormat::Nav2,
             "ompl" | "matrix" => PathFormat::Ompl,
-            _ => return Err(format!("unknown path format {s:?} (auto, json, csv, nav2, ompl)")),
+            _ => {
+                return Err(format!(
+                    "unknown path format {s:?} (auto, json, csv, nav2, ompl)"
+                ));
+            }
         })
     }
 }
@@ -256,7 +260,11 @@ fn parse_columns(text: &str, comma: bool) -> Result<PathFile> {
                 line,
                 format!(
                     "expected {} numbers x{}y, got {l:?}",
-                    if comma { "comma-separated" } else { "space-separated" },
+                    if comma {
+                        "comma-separated"
+                    } else {
+                        "space-separated"
+                    },
                     if comma { "," } else { " " }
                 ),
             ));
@@ -389,7 +397,10 @@ mod tests {
             pts("t,y,x\n0,2,1\n1,4,3.5\n"),
             (PathFormat::Csv, want.clone())
         );
-        assert_eq!(pts("1 2 0.0\n3.5 4 1.57\n\n"), (PathFormat::Ompl, want.clone()));
+        assert_eq!(
+            pts("1 2 0.0\n3.5 4 1.57\n\n"),
+            (PathFormat::Ompl, want.clone())
+        );
         let nav2 = "header:\n  stamp:\n    sec: 1\n    nanosec: 5\n  frame_id: map\nposes:\n\
 - header:\n    stamp:\n      sec: 0\n      nanosec: 0\n    frame_id: map\n  pose:\n    position:\n      x: 1.0\n      y: 2.0\n      z: 0.0\n    orientation:\n      x: 0.0\n      y: 0.0\n      z: 0.0\n      w: 1.0\n\
 - header:\n    stamp:\n      sec: 0\n      nanosec: 0\n    frame_id: map\n  pose:\n    position:\n      x: 3.5\n      y: 4.0\n      z: 0.0\n    orientation:\n      x: 0.0\n      y: 0.0\n      z: 0.0\n      w: 1.0\n---\n";
