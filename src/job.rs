@@ -160,8 +160,9 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
     // The run's goal is the world's (or --goal), never merely a given path's last point.
     let goal = world.spec.goal;
     let mut hook = ScenarioHook::new(&events, opts.config.clone(), opts.replan, goal, radius);
-    // Events at t = 0 happen before planning.
-    hook.apply_due(0.0, &mut world, None);
+    // Events at t = 0 happen before planning, unless they land on the robot.
+    let start = world.spec.start;
+    hook.apply_initial(&mut world, start);
 
     let (grid, first, plan) = match &opts.path {
         Some(pts) => {

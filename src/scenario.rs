@@ -313,12 +313,48 @@ impl<'e> ScenarioHook<'e> {
     }
 
     /// Apply every event due at or before `t`; returns how many were applied.
+    /// Apply the events at t = 0 before the first plan, as far as the first that would land
+    /// on the robot standing at `start`: that one and those after it wait for the run's first
+    /// step, where they are what an event at t = 0.001 is (a collision on the robot, then a
+    /// replan), not a start blocked before planning (issue #12).
+    pub fn apply_initial(&mut self, world: &mut World, start: Vec2) -> usize {
+        let mut n = 0;
+        while let Some(e) = self.events.get(self.next).filter(|e| e.at <= 1e-6) {
+            let lands = match &e.action {
+                Action::Add(o) => world.shape_touches_disc(&o.shape, start, self.robot_radius),
+                Action::Move {
+                    name,
+                    center,
+                    angle_deg,
+                } => world.find_obstacle(name).is_some_and(|i| {
+                    let shape = world.moved_shape(i, *center, *angle_deg);
+                    world.shape_touches_disc(&shape, start, self.robot_radius)
+                }),
+                Action::Remove(_) => false,
+            };
+            if lands {
+                break;
+            }
+            n += self.apply_next(world, None);
+        }
+        n
+    }
+
+    /// Apply every event due by `t`; `robot`: where the robot stands, to say whether an event
+    /// lands on it.
     pub fn apply_due(&mut self, t: f32, world: &mut World, robot: Option<Vec2>) -> usize {
         let mut n = 0;
         while self.next < self.events.len() && self.events[self.next].at <= t + 1e-6 {
+            n += self.apply_next(world, robot);
+        }
+        n
+    }
+
+    /// Apply the next event.
+    fn apply_next(&mut self, world: &mut World, robot: Option<Vec2>) -> usize {
+        {
             let e = &self.events[self.next];
             self.next += 1;
-            n += 1;
             let (kind, name, idx) = match &e.action {
                 Action::Add(o) => {
                     let label = o.name.clone().unwrap_or_else(|| "(unnamed)".into());
@@ -356,7 +392,7 @@ impl<'e> ScenarioHook<'e> {
                 blocked_path: false,
             });
         }
-        n
+        1
     }
 
     /// Plan from `start` on the world as it is now, warm or cold.

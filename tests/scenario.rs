@@ -117,6 +117,48 @@ fn an_obstacle_landing_on_the_robot_is_a_recorded_collision() {
 }
 
 #[test]
+fn an_obstacle_landing_on_the_start_at_t_0_is_what_it_is_a_moment_later() {
+    // Issue #12: at = 0 gave "no path" (exit 3, on_robot false), at = 0.001 a collision.
+    let dir = tempfile::tempdir().unwrap();
+    let world = std::fs::canonicalize("worlds/paper.toml").unwrap();
+    let mut seen = Vec::new();
+    for at in ["0.0", "0.001"] {
+        let p = dir.path().join(format!("drop_{at}.toml"));
+        std::fs::write(
+            &p,
+            format!(
+                "world = {world:?}\n[[events]]\nat = {at}\nadd = {{ shape = \"circle\", center = [20.0, 150.0], radius = 5.0, name = \"drop\" }}\n\
+                 [[events]]\nat = 0.0\nadd = {{ shape = \"circle\", center = [200.0, 30.0], radius = 5.0, name = \"far\" }}\n"
+            ),
+        )
+        .unwrap();
+        let out = antnav()
+            .arg("simulate")
+            .arg(&p)
+            .arg("--json")
+            .output()
+            .unwrap();
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let drop = v["events"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["obstacle"] == "drop")
+            .cloned()
+            .unwrap();
+        assert_eq!(drop["on_robot"], true, "at = {at}: {}", v["events"]);
+        let hits = v["collisions"].as_array().unwrap();
+        assert!(
+            hits.iter().any(|h| h["obstacle"] == "drop"),
+            "at = {at}: {hits:?}"
+        );
+        seen.push((out.status.code(), v["end_reason"].clone()));
+    }
+    assert_eq!(seen[0], seen[1]);
+    assert_eq!(seen[0].0, Some(4));
+}
+
+#[test]
 fn bad_scenarios_are_refused_with_the_file_and_field() {
     let dir = tempfile::tempdir().unwrap();
     let world = std::fs::canonicalize("worlds/paper.toml").unwrap();

@@ -272,15 +272,10 @@ impl World {
         }
     }
 
-    /// [`World::move_obstacle`] by index.
-    pub fn move_obstacle_at(
-        &mut self,
-        i: usize,
-        center: Vec2,
-        angle_deg: Option<f32>,
-    ) -> Result<()> {
-        let name = self.label_of(i);
-        let new_shape = match &self.spec.obstacles[i].shape {
+    /// The shape obstacle `i` would have moved to `center`, turned to `angle_deg` (see
+    /// [`World::move_obstacle`]).
+    pub fn moved_shape(&self, i: usize, center: Vec2, angle_deg: Option<f32>) -> Shape {
+        match &self.spec.obstacles[i].shape {
             Shape::Circle { radius, .. } => Shape::Circle {
                 center,
                 radius: *radius,
@@ -295,9 +290,6 @@ impl World {
             Shape::Polygon { points } => {
                 let c = points.iter().copied().sum::<Vec2>() / points.len() as f32;
                 let turn = angle_deg.map(|a| a - self.polygon_turn[i]).unwrap_or(0.0);
-                if let Some(a) = angle_deg {
-                    self.polygon_turn[i] = a;
-                }
                 let (s, co) = turn.to_radians().sin_cos();
                 Shape::Polygon {
                     points: points
@@ -309,7 +301,38 @@ impl World {
                         .collect(),
                 }
             }
+        }
+    }
+
+    /// Whether an obstacle of `shape` would touch the disc of `radius` at `p` (checked
+    /// before an event is applied: an event landing on the robot's start waits for the run).
+    pub fn shape_touches_disc(&self, shape: &Shape, p: Vec2, radius: f32) -> bool {
+        let Some(builder) = collider_for(shape) else {
+            return false;
         };
+        let co = builder.build();
+        query::intersection_test(
+            co.position(),
+            co.shape(),
+            &Pose2::translation(p.x, p.y),
+            &Ball::new(radius.max(1e-3)),
+        )
+        .map(|t| t.intersecting)
+        .unwrap_or(false)
+    }
+
+    /// [`World::move_obstacle`] by index.
+    pub fn move_obstacle_at(
+        &mut self,
+        i: usize,
+        center: Vec2,
+        angle_deg: Option<f32>,
+    ) -> Result<()> {
+        let name = self.label_of(i);
+        let new_shape = self.moved_shape(i, center, angle_deg);
+        if let (Some(a), Shape::Polygon { .. }) = (angle_deg, &self.spec.obstacles[i].shape) {
+            self.polygon_turn[i] = a;
+        }
         let builder = collider_for(&new_shape)
             .ok_or_else(|| Error::input(format!("move: \"{name}\" became degenerate")))?;
         if let Some(h) = self.obstacle_colliders[i].take() {
