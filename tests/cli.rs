@@ -872,3 +872,35 @@ fn a_map_with_a_blocked_start_is_bad_input_for_plan_and_simulate() {
         );
     }
 }
+
+#[test]
+fn control_characters_in_names_are_escaped_in_text_and_kept_in_json() {
+    // Issue #12: names with escape sequences were printed raw (a terminal acts on them).
+    let dir = tempfile::tempdir().unwrap();
+    let w = write(
+        &dir,
+        "evil.toml",
+        "name = \"evil\\u001b[31mRED\\u202e\"\nwidth = 20\nheight = 20\ncell = 1\nstart = [1, 1]\ngoal = [19, 19]\n\
+         [[obstacles]]\nname = \"o\\u0007\"\nshape = \"circle\"\ncenter = [10, 10]\nradius = 2\n",
+    );
+    let out = antnav().args(["plan", &w]).output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        !text.contains('\u{1b}') && !text.contains('\u{202e}'),
+        "{text:?}"
+    );
+    assert!(text.contains("evil\\u001b[31mRED\\u202e"), "{text}");
+    let (code, doc) = plan_json(&[&w]);
+    assert_eq!(code, 0);
+    assert_eq!(doc["world"], "evil\u{1b}[31mRED\u{202e}");
+    // An error naming the file escapes it too.
+    let bad = write(&dir, "bad\u{1b}[2J.toml", "name = 1\n");
+    let out = antnav().args(["plan", &bad]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        !err.contains('\u{1b}') && err.contains("bad\\u001b[2J.toml"),
+        "{err}"
+    );
+}

@@ -91,7 +91,7 @@ fn report(r: Result<()>) -> i32 {
     match r {
         Ok(()) => EXIT_OK,
         Err(e) => {
-            eprintln!("antnav: error: {e}");
+            errln!("antnav: error: {e}");
             EXIT_INPUT
         }
     }
@@ -148,7 +148,7 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
     let done = batch::read_records(&args.out)?;
     let left = batch::remaining(todo.clone(), &done);
     if left.len() < todo.len() {
-        eprintln!(
+        errln!(
             "antnav batch: {} of {} runs already in {}, running the other {}",
             todo.len() - left.len(),
             todo.len(),

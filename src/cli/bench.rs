@@ -62,7 +62,7 @@ pub fn run(args: &BenchArgs) -> i32 {
     match run_inner(args) {
         Ok(()) => EXIT_OK,
         Err(e) => {
-            eprintln!("antnav: error: {e}");
+            errln!("antnav: error: {e}");
             EXIT_INPUT
         }
     }

@@ -13,6 +13,13 @@ macro_rules! outln {
     };
 }
 
+/// `eprintln!` for the CLI's messages, with control characters escaped as `outln!` does.
+macro_rules! errln {
+    ($($t:tt)*) => {
+        $crate::cli::stderr_line(format_args!($($t)*))
+    };
+}
+
 mod batch;
 mod bench;
 mod paper;
@@ -52,14 +59,47 @@ pub(crate) fn check_sim_times(dt: f32, max_time: Option<f32>) -> crate::Result<(
     Ok(())
 }
 
+/// Names and file names come from the user's files: a control character (an ANSI escape
+/// sequence) or a bidirectional override in them would act on the terminal instead of being
+/// read. Each becomes `\uXXXX`, which also keeps a JSON document valid (serde_json escapes
+/// control characters itself, so only the overrides can occur there).
+pub fn escape_controls(s: &str) -> std::borrow::Cow<'_, str> {
+    let bad = |c: char| {
+        (c.is_control() && c != '\n' && c != '\t')
+            || matches!(c, '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
+    };
+    if !s.chars().any(bad) {
+        return s.into();
+    }
+    let mut out = String::with_capacity(s.len() + 8);
+    for c in s.chars() {
+        if bad(c) {
+            out.push_str(&format!("\\u{:04x}", c as u32));
+        } else {
+            out.push(c);
+        }
+    }
+    out.into()
+}
+
+/// Write one line to stderr (see `errln!`).
+pub(crate) fn stderr_line(args: std::fmt::Arguments) {
+    let text = args.to_string();
+    let mut err = std::io::stderr().lock();
+    let _ = err
+        .write_all(escape_controls(&text).as_bytes())
+        .and_then(|()| err.write_all(b"\n"));
+}
+
 /// Write one line to stdout (see `outln!`).
 pub(crate) fn stdout_line(args: std::fmt::Arguments) {
     if STDOUT_CLOSED.load(Ordering::Relaxed) {
         return;
     }
+    let text = args.to_string();
     let mut out = std::io::stdout().lock();
     let written = out
-        .write_fmt(args)
+        .write_all(escape_controls(&text).as_bytes())
         .and_then(|()| out.write_all(b"\n"))
         .and_then(|()| out.flush());
     if let Err(e) = written {
@@ -116,8 +156,15 @@ pub fn main() -> i32 {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
-            let _ = e.print();
-            return if e.use_stderr() { EXIT_INPUT } else { EXIT_OK };
+            // clap's own message (help and version on stdout), with the offending argument
+            // escaped like everything else.
+            let text = e.render().to_string();
+            if e.use_stderr() {
+                errln!("{}", text.trim_end());
+                return EXIT_INPUT;
+            }
+            outln!("{}", text.trim_end());
+            return EXIT_OK;
         }
     };
     let code = match cli.command {
@@ -131,7 +178,7 @@ pub fn main() -> i32 {
     };
     match STDOUT_ERROR.get() {
         Some(e) => {
-            eprintln!("antnav: error: cannot write to stdout: {e}");
+            errln!("antnav: error: cannot write to stdout: {e}");
             if code == EXIT_OK { EXIT_INPUT } else { code }
         }
         None => code,

@@ -32,7 +32,7 @@ pub fn run(args: &PaperArgs) -> i32 {
     match run_inner(args) {
         Ok(()) => EXIT_OK,
         Err(e) => {
-            eprintln!("antnav: error: {e}");
+            errln!("antnav: error: {e}");
             EXIT_INPUT
         }
     }
@@ -60,14 +60,14 @@ fn run_inner(args: &PaperArgs) -> Result<()> {
     })?;
     let seeds: Vec<u64> = (1..=args.seeds).collect();
     let t = Instant::now();
-    eprintln!(
+    errln!(
         "antnav paper: {} variants x {} seeds on {} ...",
         experiment::paper_variants().len(),
         seeds.len(),
         world.spec.name
     );
     let (cells, samples) = experiment::run(&world, &grid, &seeds);
-    eprintln!("antnav paper: done in {:.1} s", t.elapsed().as_secs_f64());
+    errln!("antnav paper: done in {:.1} s", t.elapsed().as_secs_f64());
     let table = experiment::table(&cells, &world.spec.name, seeds.len());
     outln!("{table}");
     write_atomic(&args.out.join("table1.md"), table.as_bytes())?;
@@ -139,7 +139,7 @@ fn run_inner(args: &PaperArgs) -> Result<()> {
         Some(&args.out.join("fig10.svg")),
         Some(&args.out.join("fig10.png")),
     )?;
-    eprintln!(
+    errln!(
         "antnav paper: wrote table1.md, table1.json, fig8, fig9, fig10 (.svg, .png) to {}",
         args.out.display()
     );

@@ -368,20 +368,20 @@ pub fn run(args: &PlanArgs) -> i32 {
     let (world, grid, result) = match plan_world(&args.world, &args.flags) {
         Ok(x) => x,
         Err(e) => {
-            eprintln!("antnav: error: {e}");
+            errln!("antnav: error: {e}");
             return EXIT_INPUT;
         }
     };
     let r = &result.report;
     if let Err(e) = draw(&args.pictures, &world, &grid, Some(&result), r, None, &[]) {
-        eprintln!("antnav: error: {e}");
+        errln!("antnav: error: {e}");
         return EXIT_INPUT;
     }
     if args.json {
         match serde_json::to_string_pretty(r) {
             Ok(s) => outln!("{s}"),
             Err(e) => {
-                eprintln!("antnav: error: cannot encode the report: {e}");
+                errln!("antnav: error: cannot encode the report: {e}");
                 return EXIT_INPUT;
             }
         }

@@ -92,7 +92,7 @@ pub fn run(args: &SimulateArgs) -> i32 {
     match run_inner(args) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("antnav: error: {e}");
+            errln!("antnav: error: {e}");
             EXIT_INPUT
         }
     }
@@ -172,19 +172,19 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
     })?;
     if let (Some(file), Some(v)) = (&args.path, &job.validation) {
         // The verdict comes before the run, on stderr: the run's own output stays as it was.
-        eprintln!(
+        errln!(
             "antnav: path check of {}: {}: {}",
             file.display(),
             if v.valid { "valid" } else { v.verdict.name() },
             v.headline()
         );
         for w in &v.warnings {
-            eprintln!("antnav: warning: {w}");
+            errln!("antnav: warning: {w}");
         }
         if let Some(named) = path_file.as_ref().and_then(|p| p.world.as_ref())
             && *named != job.world.spec.name
         {
-            eprintln!(
+            errln!(
                 "antnav: warning: {} says it was planned on world {named:?}, this is {:?}",
                 file.display(),
                 job.world.spec.name

@@ -89,7 +89,7 @@ pub fn run(args: &ValidateArgs) -> i32 {
     match run_inner(args) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("antnav: error: {e}");
+            errln!("antnav: error: {e}");
             EXIT_INPUT
         }
     }

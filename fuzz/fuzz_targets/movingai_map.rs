@@ -1,0 +1,13 @@
+//! A Moving AI `.map`, read and turned into a world.
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+
+#[path = "common.rs"]
+mod common;
+
+fuzz_target!(|data: &[u8]| {
+    let p = common::file("m.map", data);
+    if let Ok(map) = antnav::import::read_movingai(&p) {
+        let _ = map.to_world();
+    }
+});
