@@ -31,6 +31,14 @@ pub struct RunRecord {
     pub jitter: f32,
     /// Why the run could not be done (bad input after jitter, say).
     pub error: Option<String>,
+    /// What the result depends on besides the seed (issue #12): resume reuses a record only
+    /// when all three match the batch being run. Absent in records of older versions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub antnav_version: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub input_sha256: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settings_sha256: Option<String>,
 }
 
 impl RunRecord {
@@ -65,6 +73,9 @@ pub fn run_one(input: &Path, seed: u64, base: &JobOptions) -> RunRecord {
                 min_clearance: o.map(|o| o.min_clearance),
                 jitter: base.jitter,
                 error: None,
+                antnav_version: None,
+                input_sha256: None,
+                settings_sha256: None,
             }
         }
         Err(e) => RunRecord {
@@ -81,8 +92,174 @@ pub fn run_one(input: &Path, seed: u64, base: &JobOptions) -> RunRecord {
             min_clearance: None,
             jitter: base.jitter,
             error: Some(e.to_string()),
+            antnav_version: None,
+            input_sha256: None,
+            settings_sha256: None,
         },
     }
+}
+
+/// What a batch's results depend on: antnav's version, every setting, and each input's
+/// content (a scenario's with its world file's, a ROS map's with its image's).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Provenance {
+    pub antnav_version: String,
+    /// Every setting of the runs but the seed, as one canonical JSON object.
+    pub settings: serde_json::Value,
+    pub settings_sha256: String,
+    /// Input (as named on the command line) -> SHA-256 of its content.
+    pub inputs: BTreeMap<String, String>,
+}
+
+fn sha256_hex(parts: &[&[u8]]) -> String {
+    use sha2::Digest;
+    let mut h = sha2::Sha256::new();
+    for p in parts {
+        h.update((p.len() as u64).to_le_bytes());
+        h.update(p);
+    }
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Every setting of `opts` but the seed, as canonical JSON (object keys sorted).
+pub fn settings_json(opts: &JobOptions) -> serde_json::Value {
+    let mut config = opts.config.clone();
+    config.seed = 0;
+    let xy = |v: Option<crate::math::Vec2>| v.map(|v| [v.x, v.y]);
+    let v = serde_json::json!({
+        "planner": config,
+        "start": xy(opts.start),
+        "goal": xy(opts.goal),
+        "sim": opts.sim,
+        "replan": opts.replan,
+        "jitter": opts.jitter,
+        "path": opts.path.as_ref().map(|p| p.iter().map(|v| [v.x, v.y]).collect::<Vec<_>>()),
+        "lookahead": opts.lookahead,
+        "cruise_speed": opts.cruise_speed,
+        "goal_tolerance": opts.goal_tolerance,
+        "radius": opts.radius,
+        "safety": opts.safety,
+        "cell": opts.cell,
+    });
+    // Through a string and back: every number as serde_json writes it, so a settings file
+    // read back compares equal to the settings it was written from.
+    serde_json::from_str(&v.to_string()).unwrap_or(v)
+}
+
+/// The bytes an input's runs depend on: its own, and the files it names.
+fn input_sha256(input: &Path) -> Result<String> {
+    let own = crate::input::read_text(input)?;
+    let named = |key: &str| -> Option<PathBuf> {
+        let rel = match crate::import::kind_of(input) {
+            crate::import::InputKind::Ros => {
+                let y: serde_yaml_ng::Value = serde_yaml_ng::from_str(&own).ok()?;
+                y.get(key)?.as_str()?.to_owned()
+            }
+            _ => {
+                let t: toml::Table = own.parse().ok()?;
+                t.get(key)?.as_str()?.to_owned()
+            }
+        };
+        Some(input.parent().unwrap_or(Path::new(".")).join(rel))
+    };
+    let other = match crate::import::kind_of(input) {
+        crate::import::InputKind::Scenario => named("world"),
+        crate::import::InputKind::Ros => named("image"),
+        _ => None,
+    };
+    let other_bytes = match other {
+        Some(p) => {
+            use std::io::Read;
+            let mut b = Vec::new();
+            if let Ok(f) = std::fs::File::open(&p) {
+                let _ = f.take(crate::input::MAX_INPUT_BYTES).read_to_end(&mut b);
+            }
+            b
+        }
+        None => Vec::new(),
+    };
+    Ok(sha256_hex(&[own.as_bytes(), &other_bytes]))
+}
+
+impl Provenance {
+    /// The provenance of a batch of `inputs` run with `opts`.
+    pub fn of(inputs: &[PathBuf], opts: &JobOptions) -> Result<Provenance> {
+        let settings = settings_json(opts);
+        let mut map = BTreeMap::new();
+        for i in inputs {
+            map.insert(i.to_string_lossy().into_owned(), input_sha256(i)?);
+        }
+        Ok(Provenance {
+            antnav_version: env!("CARGO_PKG_VERSION").to_string(),
+            settings_sha256: sha256_hex(&[settings.to_string().as_bytes()]),
+            settings,
+            inputs: map,
+        })
+    }
+
+    /// Stamp a record with what it was made from.
+    pub fn stamp(&self, r: &mut RunRecord) {
+        r.antnav_version = Some(self.antnav_version.clone());
+        r.input_sha256 = self.inputs.get(&r.input).cloned();
+        r.settings_sha256 = Some(self.settings_sha256.clone());
+    }
+
+    /// Why `r` was not made by this batch, or `None` when it was.
+    pub fn mismatch(&self, r: &RunRecord) -> Option<&'static str> {
+        if r.antnav_version.is_none() || r.settings_sha256.is_none() || r.input_sha256.is_none() {
+            Some("made by an older antnav that did not record its settings")
+        } else if r.antnav_version.as_deref() != Some(self.antnav_version.as_str()) {
+            Some("made by another antnav version")
+        } else if r.settings_sha256.as_deref() != Some(self.settings_sha256.as_str()) {
+            Some("made with other settings")
+        } else if r.input_sha256.as_deref() != self.inputs.get(&r.input).map(String::as_str) {
+            Some("made from another content of the input file")
+        } else {
+            None
+        }
+    }
+
+    /// The sidecar document written beside a batch's `--out` (`<out>.settings.json`).
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "antnav_version": self.antnav_version,
+            "settings": self.settings,
+            "settings_sha256": self.settings_sha256,
+            "inputs": self.inputs,
+        })
+    }
+}
+
+/// The settings that differ between two settings objects, as `key: old -> new` lines.
+pub fn settings_diff(old: &serde_json::Value, new: &serde_json::Value) -> Vec<String> {
+    fn flatten(prefix: String, v: &serde_json::Value, out: &mut BTreeMap<String, String>) {
+        match v {
+            serde_json::Value::Object(m) => {
+                for (k, v) in m {
+                    let key = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    flatten(key, v, out);
+                }
+            }
+            other => {
+                out.insert(prefix, other.to_string());
+            }
+        }
+    }
+    let (mut a, mut b) = (BTreeMap::new(), BTreeMap::new());
+    flatten(String::new(), old, &mut a);
+    flatten(String::new(), new, &mut b);
+    let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
+    keys.into_iter()
+        .filter(|k| a.get(*k) != b.get(*k))
+        .map(|k| {
+            let show = |m: &BTreeMap<String, String>| m.get(k).cloned().unwrap_or("-".into());
+            format!("{k}: {} -> {}", show(&a), show(&b))
+        })
+        .collect()
 }
 
 /// Parse `A..B` or `A..=B` (both ends included) or a single seed.
@@ -180,32 +357,76 @@ pub struct Appender {
 }
 
 impl Appender {
-    /// Open `path` for appending; a torn last line is cut off first.
+    /// Open `path` for appending and lock it for this process (a second batch on the same
+    /// file is refused, issue #12); a torn last line is cut off first.
     pub fn open(path: &Path) -> Result<Appender> {
         let io = |source| Error::Io {
             path: path.to_path_buf(),
             source,
         };
-        if let Ok(text) = std::fs::read(path)
-            && !text.is_empty()
-            && !text.ends_with(b"\n")
-        {
-            let keep = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-            let f = std::fs::OpenOptions::new()
-                .write(true)
-                .open(path)
-                .map_err(io)?;
-            f.set_len(keep as u64).map_err(io)?;
-        }
         let file = std::fs::OpenOptions::new()
             .create(true)
             .append(true)
             .open(path)
             .map_err(io)?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                return Err(Error::Input {
+                    file: Some(path.to_path_buf()),
+                    location: None,
+                    what: "another antnav batch is writing to this file (it is locked): wait \
+                           for it to end, or give another --out"
+                        .into(),
+                });
+            }
+            Err(std::fs::TryLockError::Error(e)) => return Err(io(e)),
+        }
+        if let Ok(text) = std::fs::read(path)
+            && !text.is_empty()
+            && !text.ends_with(b"\n")
+        {
+            let keep = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            file.set_len(keep as u64).map_err(io)?;
+        }
         Ok(Appender {
             file: Mutex::new(file),
             path: path.to_path_buf(),
         })
+    }
+
+    /// Keep only `keep` in the file, after appending `set_aside` to `aside` (nothing is lost:
+    /// the records set aside are written and synced before the file is cut).
+    pub fn replace(&self, keep: &[RunRecord], set_aside: &[RunRecord], aside: &Path) -> Result<()> {
+        let lines = |rs: &[RunRecord]| -> Result<String> {
+            let mut out = String::new();
+            for r in rs {
+                out.push_str(
+                    &serde_json::to_string(r)
+                        .map_err(|e| Error::input(format!("cannot encode a run record: {e}")))?,
+                );
+                out.push('\n');
+            }
+            Ok(out)
+        };
+        let io = |path: &Path| {
+            let path = path.to_path_buf();
+            move |source| Error::Io { path, source }
+        };
+        let mut a = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(aside)
+            .map_err(io(aside))?;
+        a.write_all(lines(set_aside)?.as_bytes())
+            .and_then(|()| a.sync_all())
+            .map_err(io(aside))?;
+        let kept = lines(keep)?;
+        let mut f = self.file.lock().unwrap_or_else(|p| p.into_inner());
+        f.set_len(0)
+            .and_then(|()| f.write_all(kept.as_bytes()))
+            .and_then(|()| f.sync_all())
+            .map_err(io(&self.path))
     }
 
     pub fn append(&self, r: &RunRecord) -> Result<()> {

@@ -333,3 +333,87 @@ fn jitter_moves_obstacles_reproducibly() {
     );
     assert!(a.iter().all(|r| r.jitter == 3.0));
 }
+
+#[test]
+fn resume_reuses_only_records_made_the_same_way_and_says_what_differs() {
+    // Issue #12: resuming with --jitter 5 --algo astar reused results made without them.
+    let dir = tempfile::tempdir().unwrap();
+    let world = dir.path().join("w.toml");
+    std::fs::copy("worlds/paper.toml", &world).unwrap();
+    let w = world.to_str().unwrap();
+    let out = dir.path().join("r.jsonl");
+    let first = batch(&[w, "--seeds", "1..2"], &out);
+    assert!(
+        first
+            .iter()
+            .all(|r| r.settings_sha256.is_some() && r.input_sha256.is_some())
+    );
+    let o = antnav()
+        .args([
+            "batch", w, "--seeds", "1..2", "--jitter", "5", "--algo", "astar", "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("made with other settings"), "{err}");
+    assert!(
+        err.contains("jitter: 0.0 -> 5.0") && err.contains("planner.algo"),
+        "{err}"
+    );
+    let now = batch::read_records(&out).unwrap();
+    assert_eq!(now.len(), 2);
+    assert!(now.iter().all(|r| r.jitter == 5.0), "{now:?}");
+    // Nothing is lost: the old records are set aside.
+    let aside = batch::read_records(&dir.path().join("r.jsonl.stale.jsonl")).unwrap();
+    assert_eq!(aside.len(), 2);
+    assert!(aside.iter().all(|r| r.jitter == 0.0));
+    // The same settings again reuse everything; an edited input file is run again.
+    let o = antnav()
+        .args([
+            "batch", w, "--seeds", "1..2", "--jitter", "5", "--algo", "astar", "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&o.stderr).contains("2 of 2 runs already in"));
+    let text = std::fs::read_to_string(&world).unwrap();
+    std::fs::write(
+        &world,
+        text.replace("name = \"paper\"", "name = \"paper2\""),
+    )
+    .unwrap();
+    let o = antnav()
+        .args([
+            "batch", w, "--seeds", "1..2", "--jitter", "5", "--algo", "astar", "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("another content of the input file"), "{err}");
+}
+
+#[test]
+fn a_second_batch_on_the_same_output_is_refused() {
+    // Issue #12: two batches on one --out wrote every (input, seed) twice.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.jsonl");
+    let held = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&out)
+        .unwrap();
+    held.lock().unwrap();
+    let o = antnav()
+        .args(["batch", "worlds/paper.toml", "--seeds", "1", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("another antnav batch is writing"), "{err}");
+    held.unlock().unwrap();
+    assert_eq!(batch(&["worlds/paper.toml", "--seeds", "1"], &out).len(), 1);
+}

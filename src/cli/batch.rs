@@ -145,7 +145,65 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
         ..JobOptions::default()
     };
     let todo = batch::pairs(&args.inputs, seeds, args.shard);
-    let done = batch::read_records(&args.out)?;
+    let provenance = batch::Provenance::of(&args.inputs, &base)?;
+    // Locked before anything is read: a second batch on the same file is refused.
+    let appender = Appender::open(&args.out)?;
+    let sidecar = side_file(&args.out, "settings.json");
+    let (done, stale): (Vec<RunRecord>, Vec<RunRecord>) = batch::read_records(&args.out)?
+        .into_iter()
+        .partition(|r| provenance.mismatch(r).is_none());
+    if !stale.is_empty() {
+        // Say what differs: the settings file of the earlier batch against these settings.
+        let mut why: Vec<String> = stale
+            .iter()
+            .filter_map(|r| provenance.mismatch(r))
+            .map(str::to_string)
+            .collect();
+        why.sort();
+        why.dedup();
+        let old = std::fs::read_to_string(&sidecar)
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
+        let mut diff = Vec::new();
+        if let Some(old) = &old {
+            diff = batch::settings_diff(&old["settings"], &provenance.settings);
+            if let Some(v) = old["antnav_version"].as_str()
+                && v != provenance.antnav_version
+            {
+                diff.push(format!(
+                    "antnav version: {v} -> {}",
+                    provenance.antnav_version
+                ));
+            }
+            for (input, sha) in &provenance.inputs {
+                if let Some(was) = old["inputs"][input].as_str()
+                    && was != sha
+                {
+                    diff.push(format!("{input}: its content changed"));
+                }
+            }
+        }
+        let aside = side_file(&args.out, "stale.jsonl");
+        errln!(
+            "antnav batch: {} runs in {} were {}{}; they are moved to {} and run again",
+            stale.len(),
+            args.out.display(),
+            why.join(", "),
+            if diff.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", diff.join("; "))
+            },
+            aside.display()
+        );
+        appender.replace(&done, &stale, &aside)?;
+    }
+    write_atomic(
+        &sidecar,
+        serde_json::to_string_pretty(&provenance.to_json())
+            .map_err(|e| Error::input(format!("cannot encode the settings: {e}")))?
+            .as_bytes(),
+    )?;
     let left = batch::remaining(todo.clone(), &done);
     if left.len() < todo.len() {
         errln!(
@@ -156,7 +214,6 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
             left.len()
         );
     }
-    let appender = Appender::open(&args.out)?;
     let bar = ProgressBar::new(left.len() as u64);
     if std::io::stderr().is_terminal() {
         bar.set_style(
@@ -173,7 +230,8 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
     let results: Vec<Result<RunRecord>> = pool.install(|| {
         left.par_iter()
             .map(|(input, seed)| {
-                let r = batch::run_one(input, *seed, &base);
+                let mut r = batch::run_one(input, *seed, &base);
+                provenance.stamp(&mut r);
                 appender.append(&r)?;
                 bar.inc(1);
                 Ok(r)
@@ -191,6 +249,14 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
         .collect();
     records.retain(|r| wanted.contains(&(r.input.clone(), r.seed)));
     finish(&records, args.summary.as_ref())
+}
+
+/// `results.jsonl` -> `results.jsonl.<suffix>`, beside it.
+fn side_file(out: &std::path::Path, suffix: &str) -> std::path::PathBuf {
+    let mut name = out.as_os_str().to_owned();
+    name.push(".");
+    name.push(suffix);
+    std::path::PathBuf::from(name)
 }
 
 fn merge_inner(args: &MergeArgs) -> Result<()> {
