@@ -40,7 +40,7 @@ use rapier2d::prelude::{Collider, ColliderHandle};
 use serde::Serialize;
 
 use crate::math::{Pose2, Vec2};
-use crate::world::World;
+use crate::world::{ColliderTag, World};
 
 /// At most this many entries of each list are kept in a report (the counts stay exact).
 pub const MAX_LISTED: usize = 1000;
@@ -501,6 +501,9 @@ fn contacts(world: &World, seg: usize, a: Vec2, b: Vec2, r: f32) -> Vec<Contact>
     };
     hits.into_iter()
         .map(|(h, co)| {
+            if world.tag(h) == Some(ColliderTag::Border) {
+                return border_contact(world, seg, a, b, r);
+            }
             let (pos, shape) = (co.position(), co.shape());
             // The first touch along the segment: a time of impact of the disc on this collider.
             let t = query::cast_shapes(
@@ -543,6 +546,43 @@ fn contacts(world: &World, seg: usize, a: Vec2, b: Vec2, r: f32) -> Vec<Contact>
         .collect()
 }
 
+/// Where the disc of radius `r` moving from `a` to `b` first comes within `r` of the
+/// border, from the world's box: each side's distance is linear along the segment.
+fn border_contact(world: &World, seg: usize, a: Vec2, b: Vec2, r: f32) -> Contact {
+    let lo = world.origin;
+    let hi = lo + Vec2::new(world.spec.width, world.spec.height);
+    // (distance at a, at b, the point on the side for a centre c)
+    let sides: [(f32, f32, fn(Vec2, Vec2, Vec2) -> Vec2); 4] = [
+        (a.x - lo.x, b.x - lo.x, |c, lo, _| Vec2::new(lo.x, c.y)),
+        (hi.x - a.x, hi.x - b.x, |c, _, hi| Vec2::new(hi.x, c.y)),
+        (a.y - lo.y, b.y - lo.y, |c, lo, _| Vec2::new(c.x, lo.y)),
+        (hi.y - a.y, hi.y - b.y, |c, _, hi| Vec2::new(c.x, hi.y)),
+    ];
+    let mut first = (f32::MAX, Vec2::ZERO);
+    for (da, db, on_side) in sides {
+        let t = if da <= r {
+            0.0
+        } else if db < r {
+            ((da - r) / (da - db)).clamp(0.0, 1.0)
+        } else {
+            continue;
+        };
+        if t < first.0 {
+            let c = a + (b - a) * t;
+            first = (t, on_side(c, lo, hi));
+        }
+    }
+    let t = if first.0 == f32::MAX { 0.0 } else { first.0 };
+    Contact {
+        segment: seg,
+        at: xy(a + (b - a) * t),
+        point: xy(first.1),
+        obstacle: "border".into(),
+        // Deepest at an end: the distance to the sides is least there.
+        depth: (r - world.border_distance(a).min(world.border_distance(b))).max(0.0),
+    }
+}
+
 /// The segment's closest approach to any collider.
 fn closest(world: &World, seg: usize, a: Vec2, b: Vec2) -> Option<Nearest> {
     let q = world.query();
@@ -556,6 +596,9 @@ fn closest(world: &World, seg: usize, a: Vec2, b: Vec2) -> Option<Nearest> {
     let aabb = Aabb::new(a.min(b), a.max(b)).loosened(bound + 1e-4);
     let mut best: Option<Nearest> = None;
     for (h, co) in q.intersect_aabb_conservative(aabb) {
+        if world.tag(h) == Some(ColliderTag::Border) {
+            continue;
+        }
         let (at, clearance) = if a.distance_squared(b) < 1e-12 {
             let p = co.shape().project_point(co.position(), a, true);
             (
@@ -603,6 +646,18 @@ fn closest(world: &World, seg: usize, a: Vec2, b: Vec2) -> Option<Nearest> {
                 clearance,
             });
         }
+    }
+    // The border from its box (see `World::border_distance`).
+    let (da, db) = (world.border_distance(a), world.border_distance(b));
+    let (at, d) = if da <= db { (a, da) } else { (b, db) };
+    let d = d.max(0.0);
+    if best.as_ref().is_none_or(|m| d < m.clearance) {
+        best = Some(Nearest {
+            segment: seg,
+            at: xy(at),
+            obstacle: "border".into(),
+            clearance: d,
+        });
     }
     best
 }

@@ -233,3 +233,114 @@ fn random_pairs_are_free_connected_and_far_enough_apart() {
         "seeded"
     );
 }
+
+fn optimal_len(world: &antnav::World) -> Option<f64> {
+    let grid = Grid::from_world(world);
+    let cfg = HacoConfig {
+        algo: Algo::Optimal,
+        ..HacoConfig::default()
+    };
+    let r = planner::plan(world, &grid, world.spec.start, world.spec.goal, &cfg, 0.0);
+    if let Some(l) = r.report.length {
+        // Exact-safe, by the independent validator.
+        let v = antnav::validate::validate(
+            world,
+            &r.report.path.points,
+            &antnav::validate::Checks::default(),
+        );
+        assert!(v.valid, "{:?}", v.problems);
+    }
+    r.report.length.map(f64::from)
+}
+
+/// Round a disc: two tangents and the arc between them (centre `d` from both ends).
+fn round_disc(radius: f64, d: f64) -> f64 {
+    let t = (d * d - radius * radius).sqrt();
+    let a = (radius / d).acos();
+    2.0 * t + radius * (std::f64::consts::PI - 2.0 * a)
+}
+
+#[test]
+fn optimal_keeps_its_bound_in_a_large_world_and_a_long_narrow_one() {
+    // Issue #12: 2.15 % above the analytic optimum in a 10,000 x 10,000 world (the margin
+    // grew with the world), and "no path" in a 1e6 x 60 world.
+    let big = antnav::World::from_toml(
+        "name = 'b'\nwidth = 10000\nheight = 10000\ncell = 4\nstart = [5000, 5010]\n\
+         goal = [5040, 5010]\n[robot]\nradius = 0.5\nsafety = 0\n[[obstacles]]\n\
+         shape = 'circle'\ncenter = [5020, 5010]\nradius = 5\n",
+        None,
+    )
+    .unwrap();
+    let want = round_disc(5.5, 20.0);
+    let got = optimal_len(&big).unwrap();
+    let bound = baselines::optimal_error_bound();
+    assert!(
+        got >= want * (1.0 - 1e-5) && got <= want * (1.0 + bound),
+        "{got} vs {want} (bound {bound})"
+    );
+    // A wall from the floor to 2/3 of the height: over it, in a 1e6 m corridor.
+    let long = antnav::World::from_toml(
+        "name = 'l'\nwidth = 1000000\nheight = 60\ncell = 5\nstart = [10, 20]\n\
+         goal = [999990, 20]\n[robot]\nradius = 1\nsafety = 0\n[[obstacles]]\n\
+         shape = 'rectangle'\ncenter = [500000, 20]\nsize = [10, 40]\n",
+        None,
+    )
+    .unwrap();
+    let got = optimal_len(&long).expect("a path over the wall");
+    assert!(got >= 999_980.0, "{got}");
+}
+
+#[test]
+fn optimal_plans_among_hundreds_of_rectangles() {
+    // Issue #12: it gave up at about 60 rectangles (4,000 vertices) though the README
+    // promised 4,000 corners; with the bitangent filter 250 take about a second.
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(5);
+    let mut text = String::from(
+        "name = 'r'\nwidth = 300\nheight = 300\ncell = 1\nstart = [2, 2]\ngoal = [298, 298]\n\
+         [robot]\nradius = 0.5\nsafety = 0.2\n",
+    );
+    let mut placed: Vec<(f32, f32)> = Vec::new();
+    while placed.len() < 250 {
+        let (x, y) = (
+            rng.random_range(10.0..290.0f32),
+            rng.random_range(10.0..290.0f32),
+        );
+        if placed
+            .iter()
+            .any(|(a, b)| (x - a).powi(2) + (y - b).powi(2) < 100.0)
+        {
+            continue;
+        }
+        placed.push((x, y));
+        text.push_str(&format!(
+            "[[obstacles]]\nshape = 'rectangle'\ncenter = [{x}, {y}]\nsize = [{}, {}]\nangle_deg = {}\n",
+            rng.random_range(2.0..8.0f32),
+            rng.random_range(2.0..8.0f32),
+            rng.random_range(0.0..90.0f32)
+        ));
+    }
+    let world = antnav::World::from_toml(&text, None).unwrap();
+    let opt = optimal_len(&world).expect("the visibility graph is built");
+    let grid = Grid::from_world(&world);
+    let theta = planner::plan(
+        &world,
+        &grid,
+        world.spec.start,
+        world.spec.goal,
+        &HacoConfig {
+            algo: Algo::Thetastar,
+            ..HacoConfig::default()
+        },
+        0.0,
+    )
+    .report
+    .length
+    .unwrap() as f64;
+    assert!(
+        opt <= theta * (1.0 + 1e-6),
+        "optimal {opt} vs Theta* {theta}"
+    );
+    let straight = 296.0f64 * 2f64.sqrt();
+    assert!(opt >= straight, "{opt}");
+}

@@ -241,11 +241,15 @@ pub fn optimal_error_bound() -> f64 {
     1.0 / (ARC_STEP as f64 / 2.0).cos() - 1.0 + 2e-4
 }
 
-/// Visibility graphs beyond this many vertices are not built.
-pub const MAX_VISIBILITY_VERTICES: usize = 4000;
+/// Visibility graphs beyond this many vertices are not built. A grown rectangle takes 4 arcs
+/// of 18 vertices (72), a grown circle 64; with the bitangent filter below, the edges tested
+/// grow with the pairs of obstacles, not of vertices.
+pub const MAX_VISIBILITY_VERTICES: usize = 20_000;
 
-/// Corners of the obstacles grown by `r`, circumscribed (see [`optimal_error_bound`]).
-fn grown_vertices(shape: &Shape, r: f32, eps: f32) -> Vec<Vec2> {
+/// The obstacles grown by `r` as rings of vertices, counter-clockwise: each ring is the
+/// polygon circumscribing one convex part grown by `r` (see [`optimal_error_bound`]), pushed
+/// out by `eps` more.
+fn grown_rings(shape: &Shape, r: f32, eps: f32) -> Vec<Vec<Vec2>> {
     let push = 1.0 + 1e-4;
     let arc = |c: Vec2, a0: f32, sweep: f32, out: &mut Vec<Vec2>| {
         if r <= 0.0 {
@@ -257,27 +261,24 @@ fn grown_vertices(shape: &Shape, r: f32, eps: f32) -> Vec<Vec2> {
         let k = (sweep / ARC_STEP).ceil().max(1.0) as usize;
         let step = sweep / k as f32;
         let rr = r / (step / 2.0).cos() * push + eps;
-        // Circumscribing polygon: vertices at the half steps, plus the two ends.
-        for m in 0..=k {
-            let a = if m == 0 {
-                a0
-            } else if m == k {
-                a0 + sweep
-            } else {
-                a0 + step * (m as f32 - 0.5)
-            };
-            let rad = if m == 0 || m == k { r * push + eps } else { rr };
-            out.push(c + Vec2::new(a.cos(), a.sin()) * rad);
+        // Circumscribing polygon: the two ends on the arc, and between them a vertex at
+        // each half step, where the tangents at two whole steps meet (k of them: with one
+        // fewer, the side from the last one to the end cut into the grown corner).
+        out.push(c + Vec2::new(a0.cos(), a0.sin()) * (r * push + eps));
+        for m in 1..=k {
+            let a = a0 + step * (m as f32 - 0.5);
+            out.push(c + Vec2::new(a.cos(), a.sin()) * rr);
         }
+        let a1 = a0 + sweep;
+        out.push(c + Vec2::new(a1.cos(), a1.sin()) * (r * push + eps));
     };
-    let mut out = Vec::new();
     let convex: Vec<Vec<Vec2>> = match shape {
         Shape::Circle { center, radius } => {
             let rr = radius + r;
             let k = 64;
             let step = std::f32::consts::TAU / k as f32;
             let rad = rr / (step / 2.0).cos() * push + eps;
-            return crate::world::circle_points(*center, rad, k);
+            return vec![crate::world::circle_points(*center, rad, k)];
         }
         Shape::Rectangle {
             center,
@@ -286,6 +287,7 @@ fn grown_vertices(shape: &Shape, r: f32, eps: f32) -> Vec<Vec2> {
         } => vec![crate::world::rectangle_corners(*center, *size, *angle_deg).to_vec()],
         Shape::Polygon { points } => crate::world::convex_parts(points).unwrap_or_default(),
     };
+    let mut rings = Vec::new();
     for part in convex {
         let mut hull = rapier2d::parry::transformation::convex_hull(&part);
         let area2: f32 = (0..hull.len())
@@ -295,6 +297,7 @@ fn grown_vertices(shape: &Shape, r: f32, eps: f32) -> Vec<Vec2> {
             hull.reverse();
         }
         let n = hull.len();
+        let mut ring = Vec::new();
         for i in 0..n {
             let (prev, cur, next) = (hull[(i + n - 1) % n], hull[i], hull[(i + 1) % n]);
             // Outward normals of the two edges meeting at `cur` (hull is counter-clockwise).
@@ -307,10 +310,34 @@ fn grown_vertices(shape: &Shape, r: f32, eps: f32) -> Vec<Vec2> {
             while sweep < 0.0 {
                 sweep += std::f32::consts::TAU;
             }
-            arc(cur, a0, sweep, &mut out);
+            arc(cur, a0, sweep, &mut ring);
         }
+        rings.push(ring);
     }
-    out
+    rings
+}
+
+/// A vertex of the visibility graph and its two neighbours on its ring (none for the start
+/// and the goal).
+struct Corner {
+    at: Vec2,
+    ring: Option<(Vec2, Vec2)>,
+}
+
+impl Corner {
+    /// Whether a shortest path can leave this corner towards `to`: the line from it to `to`
+    /// must not cut into the ring there (both neighbours on one side). A path through a corner
+    /// that is not tangent there could be shortened, so such edges never lie on an optimum;
+    /// skipping them leaves the bitangents of the reduced visibility graph.
+    fn tangent_towards(&self, to: Vec2) -> bool {
+        let Some((prev, next)) = self.ring else {
+            return true;
+        };
+        let d = to - self.at;
+        let (a, b) = (d.perp_dot(prev - self.at), d.perp_dot(next - self.at));
+        let tol = 1e-6 * d.length() * (prev - self.at).length().max((next - self.at).length());
+        !(a > tol && b < -tol || a < -tol && b > tol)
+    }
 }
 
 /// The Euclidean shortest path for the disc robot: Dijkstra over the visibility graph of
@@ -333,20 +360,42 @@ pub fn visibility_graph_path(
     let (w, h) = (world.spec.width, world.spec.height);
     let org = world.origin;
     // The corners stand a little off the grown obstacles: parry's f32 tests need a margin to
-    // see a segment that grazes a grown corner as clear.
-    let eps = 1e-4 * w.max(h) + 1e-3;
-    let mut verts = vec![start, goal];
+    // see a segment that grazes a grown corner as clear. It is a few rounding steps of the
+    // largest coordinate, not a share of the world's size (which made the path 2 % long in a
+    // 10,000 m world, and left a 1e6 x 60 world's corridor without a corner).
+    let extent = (org.abs() + Vec2::new(w, h)).max_element();
+    // 1e-3 stays above parry's 1e-4 disc for a point robot, whose segments graze corners
+    // pushed out along their bisectors.
+    let eps = 16.0 * f32::EPSILON * extent + 1e-3;
+    let mut verts = vec![
+        Corner {
+            at: start,
+            ring: None,
+        },
+        Corner {
+            at: goal,
+            ring: None,
+        },
+    ];
     for (_, o) in world.active_obstacles() {
-        for v in grown_vertices(&o.shape, r, eps) {
-            // Only corners in free space, inside the world, matter.
-            let l = v - org;
-            if l.x > r && l.y > r && l.x < w - r && l.y < h - r && world.clearance(v) > r {
-                verts.push(v);
+        for ring in grown_rings(&o.shape, r, eps) {
+            let n = ring.len();
+            for i in 0..n {
+                let v = ring[i];
+                // Only corners in free space, inside the world, matter.
+                let l = v - org;
+                if l.x > r && l.y > r && l.x < w - r && l.y < h - r && world.clearance(v) > r {
+                    verts.push(Corner {
+                        at: v,
+                        ring: (n >= 3).then(|| (ring[(i + n - 1) % n], ring[(i + 1) % n])),
+                    });
+                }
             }
         }
         if verts.len() > max_vertices {
             return Err(format!(
-                "more than {max_vertices} obstacle corners: too many for the visibility graph"
+                "more than {max_vertices} vertices of grown obstacles: too many for the \
+                 visibility graph"
             ));
         }
     }
@@ -354,13 +403,14 @@ pub fn visibility_graph_path(
     let mut adj: Vec<Vec<(usize, u64)>> = vec![Vec::new(); n];
     for i in 0..n {
         for j in (i + 1)..n {
-            if los.clear(verts[i], verts[j]) {
-                let c = (verts[i].distance(verts[j]) as f64 * UNIT) as u64;
+            let (a, b) = (verts[i].at, verts[j].at);
+            if verts[i].tangent_towards(b) && verts[j].tangent_towards(a) && los.clear(a, b) {
+                let c = (a.distance(b) as f64 * UNIT) as u64;
                 adj[i].push((j, c));
                 adj[j].push((i, c));
             }
         }
     }
     let found = dijkstra(&0usize, |&i| adj[i].clone(), |&i| i == 1);
-    Ok(found.map(|(ids, _)| ids.iter().map(|&i| verts[i]).collect()))
+    Ok(found.map(|(ids, _)| ids.iter().map(|&i| verts[i].at).collect()))
 }

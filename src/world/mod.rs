@@ -481,7 +481,26 @@ impl World {
             .is_none()
     }
 
-    /// Exact distance from the segment ab to the nearest collider (parry), 0 if it touches.
+    /// Distance from `p` to the world's border, counted inwards (negative outside). The
+    /// border's slabs are as thick as the world is large, and parry's GJK distance between
+    /// such a slab and a long segment is unreliable in a large world (0 for 7.5 in a 1e6 m
+    /// one): distances to the border are taken from the box itself.
+    pub fn border_distance(&self, p: Vec2) -> f32 {
+        let lo = self.origin;
+        let hi = lo + Vec2::new(self.spec.width, self.spec.height);
+        (p.x - lo.x).min(hi.x - p.x).min(p.y - lo.y).min(hi.y - p.y)
+    }
+
+    /// Distance from the segment ab to the border, 0 when it leaves the world: the distance
+    /// to the box's sides is least at an end of a segment inside the box.
+    pub fn segment_border_distance(&self, a: Vec2, b: Vec2) -> f32 {
+        self.border_distance(a)
+            .min(self.border_distance(b))
+            .max(0.0)
+    }
+
+    /// Exact distance from the segment ab to the nearest collider (parry; the border from its
+    /// box, see [`World::border_distance`]), 0 if it touches.
     pub fn segment_clearance(&self, a: Vec2, b: Vec2) -> f32 {
         // The clearance of an end point bounds the answer from above, so only colliders
         // within that distance of the segment's box can be nearer.
@@ -494,8 +513,11 @@ impl World {
             &rapier2d::parry::bounding_volume::Aabb::new(a.min(b), a.max(b)),
             bound,
         );
-        let mut best = bound;
+        let mut best = bound.min(self.segment_border_distance(a, b));
         for (_, co) in self.query().intersect_aabb_conservative(aabb) {
+            if co.user_data == BORDER_TAG {
+                continue;
+            }
             if let Ok(d) = query::distance(&Pose2::IDENTITY, &seg, co.position(), co.shape()) {
                 best = best.min(d.distance);
             }
