@@ -552,7 +552,8 @@ fn border_contact(world: &World, seg: usize, a: Vec2, b: Vec2, r: f32) -> Contac
     let lo = world.origin;
     let hi = lo + Vec2::new(world.spec.width, world.spec.height);
     // (distance at a, at b, the point on the side for a centre c)
-    let sides: [(f32, f32, fn(Vec2, Vec2, Vec2) -> Vec2); 4] = [
+    type OnSide = fn(Vec2, Vec2, Vec2) -> Vec2;
+    let sides: [(f32, f32, OnSide); 4] = [
         (a.x - lo.x, b.x - lo.x, |c, lo, _| Vec2::new(lo.x, c.y)),
         (hi.x - a.x, hi.x - b.x, |c, _, hi| Vec2::new(hi.x, c.y)),
         (a.y - lo.y, b.y - lo.y, |c, lo, _| Vec2::new(c.x, lo.y)),
