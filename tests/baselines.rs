@@ -241,7 +241,7 @@ fn optimal_len(world: &antnav::World) -> Option<f64> {
         ..HacoConfig::default()
     };
     let r = planner::plan(world, &grid, world.spec.start, world.spec.goal, &cfg, 0.0);
-    if let Some(l) = r.report.length {
+    if r.report.length.is_some() {
         // Exact-safe, by the independent validator.
         let v = antnav::validate::validate(
             world,

@@ -20,6 +20,7 @@ fuzz_target!(|data: &[u8]| {
             s.world.spec.goal,
             s.world.spec.robot.radius,
         );
-        hook.apply_due(f32::MAX, &mut s.world, Some(s.world.spec.start));
+        let start = s.world.spec.start;
+        hook.apply_due(f32::MAX, &mut s.world, Some(start));
     }
 });
