@@ -536,22 +536,45 @@ pub fn check_simple_polygon(points: &[Vec2]) -> std::result::Result<(), String> 
             return Err(format!("points {i} and {j} coincide"));
         }
     }
+    // Each edge against the edges whose boxes meet its own, through parry's BVH: a pass
+    // over all pairs took most of the load time of a 20,000-vertex outline.
+    use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
+    use rapier2d::parry::partitioning::{Bvh, BvhBuildStrategy};
+    let scale = points
+        .iter()
+        .fold(1.0f32, |m, p| m.max(p.abs().max_element()));
+    let boxes: Vec<Aabb> = (0..n)
+        .map(|i| {
+            let (a, b) = (points[i], points[(i + 1) % n]);
+            Aabb::new(a.min(b), a.max(b)).loosened(4.0 * f32::EPSILON * scale)
+        })
+        .collect();
+    let bvh = Bvh::from_leaves(BvhBuildStrategy::default(), &boxes);
+    let mut first: Option<(usize, usize)> = None;
     for i in 0..n {
         let (a, b) = (points[i], points[(i + 1) % n]);
-        for j in (i + 1)..n {
-            // Neighbouring edges share a corner; they only matter if they fold back.
-            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
-            let (c, d) = (points[j], points[(j + 1) % n]);
-            if adjacent {
+        for j in bvh.intersect_aabb(&boxes[i]) {
+            let j = j as usize;
+            // Each pair once; neighbouring edges share a corner.
+            if j <= i || j == i + 1 || (i == 0 && j == n - 1) {
                 continue;
             }
-            if segments_touch(a, b, c, d) {
-                return Err(format!(
-                    "the polygon is self-intersecting: edge {i} ({a:?} -> {b:?}) meets edge {j} \
-                     ({c:?} -> {d:?})"
-                ));
+            let (c, d) = (points[j], points[(j + 1) % n]);
+            if segments_touch(a, b, c, d) && first.is_none_or(|f| (i, j) < f) {
+                first = Some((i, j));
             }
         }
+        if first.is_some_and(|(fi, _)| fi <= i) {
+            break;
+        }
+    }
+    if let Some((i, j)) = first {
+        let (a, b) = (points[i], points[(i + 1) % n]);
+        let (c, d) = (points[j], points[(j + 1) % n]);
+        return Err(format!(
+            "the polygon is self-intersecting: edge {i} ({a:?} -> {b:?}) meets edge {j} \
+             ({c:?} -> {d:?})"
+        ));
     }
     let area2: f32 = (0..n)
         .map(|i| points[i].perp_dot(points[(i + 1) % n]))

@@ -5,13 +5,13 @@
 //! rapier's query pipeline, so no stage can disagree with another about where obstacles are.
 
 pub mod blocks;
+pub mod convex;
 pub mod file;
 
 use std::path::Path;
 
 use rapier2d::parry::query::{self, ShapeCastOptions};
 use rapier2d::parry::shape::{Ball, Capsule, Segment, Triangle};
-use rapier2d::parry::transformation::hertel_mehlhorn;
 use rapier2d::prelude::*;
 
 use crate::error::{Error, Result};
@@ -574,7 +574,7 @@ impl World {
 }
 
 /// One collider per obstacle. A non-convex polygon becomes a compound of convex parts:
-/// earcut triangulates it, parry's Hertel-Mehlhorn merges the triangles back into few convex
+/// earcut triangulates it, Hertel-Mehlhorn ([`convex`], linear time) merges the triangles back into few convex
 /// pieces.
 /// The corners of a rectangle of full `size`, turned by `angle_deg` about `center`,
 /// counter-clockwise from the lower left.
@@ -627,6 +627,19 @@ pub(crate) fn collider_for(shape: &Shape) -> Option<ColliderBuilder> {
 /// thin piece (a sliver triangle of a concave pentagon was refused as "degenerate"), the
 /// triangles of a fan over it; only triangles of zero area are dropped.
 fn part_shapes(piece: &[Vec2]) -> Vec<SharedShape> {
+    // A convex piece of many vertices is cut in halves along a chord, recursively, down to
+    // pieces of at most 64: a support point is a scan of all vertices, and the grid asks for
+    // one per cell (a 20,000-gon took seconds); halves, not a fan, so the parts' boxes
+    // hardly overlap.
+    const MAX_PIECE: usize = 64;
+    if piece.len() > MAX_PIECE {
+        let half = piece.len() / 2;
+        let mut out = part_shapes(&piece[..=half]);
+        let mut rest = piece[half..].to_vec();
+        rest.push(piece[0]);
+        out.extend(part_shapes(&rest));
+        return out;
+    }
     if let Some(s) = SharedShape::convex_hull(piece) {
         return vec![s];
     }
@@ -665,7 +678,7 @@ pub fn convex_parts(points: &[Vec2]) -> Option<Vec<Vec<Vec2>>> {
             t.swap(1, 2);
         }
     }
-    Some(hertel_mehlhorn(&ccw, &triangles))
+    Some(convex::hertel_mehlhorn(&ccw, &triangles))
 }
 
 #[cfg(test)]
