@@ -904,3 +904,25 @@ fn control_characters_in_names_are_escaped_in_text_and_kept_in_json() {
         "{err}"
     );
 }
+
+#[test]
+fn the_time_limit_holds_inside_iterations_for_huge_colonies() {
+    // Issue #12: `--ants 100000 --time-limit 0.05` took 6.8 s (11 s in a debug build): every
+    // late ant still walked its first 256 steps, and 64 iterations of random ants were laid
+    // out at once. The bound here is generous (a debug build on a busy machine); the
+    // figures are in BENCHMARKS.md.
+    let (code, v) = plan_json(&[
+        "worlds/paper.toml",
+        "--ants",
+        "100000",
+        "--time-limit",
+        "0.05",
+    ]);
+    assert_eq!(code, 0);
+    assert_eq!(v["time_limited"], true);
+    let colony = v["colony_ms"].as_f64().unwrap();
+    assert!(colony < 1000.0, "colony ran {colony} ms for a 50 ms limit");
+    // The refinement after it is bounded by the same limit.
+    let search = v["search_ms"].as_f64().unwrap();
+    assert!(search < 1500.0, "search {search} ms");
+}

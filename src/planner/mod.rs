@@ -541,11 +541,12 @@ fn refine_if(
     los: &LineOfSight,
     grid: &Grid,
     pts: Vec<Vec2>,
+    deadline: Option<Instant>,
 ) -> Vec<Vec2> {
     if !config.refines() || config.algo == haco::Algo::Optimal {
         return pts;
     }
-    let r = refine::taut(los, &pts, grid.cell);
+    let r = refine::taut_until(los, &pts, grid.cell, deadline);
     report.refined = true;
     report.refined_gain = Some(r.gain);
     r.points
@@ -562,6 +563,10 @@ fn plan_on_grid(
     mut memory: Option<&mut Option<ColonyMemory>>,
 ) -> PlanResult {
     let t0 = Instant::now();
+    // `--time-limit` bounds the colony, the fallback's adjusting and the refinement alike.
+    let deadline = config
+        .time_limit
+        .map(|l| t0 + std::time::Duration::from_secs_f64(l.clamp(0.0, 1e9)));
     let mut report = PlanReport {
         world: world.spec.name.clone(),
         algo: format!("{:?}", config.algo).to_lowercase(),
@@ -625,7 +630,7 @@ fn plan_on_grid(
         };
         match path {
             Ok(Some(pts)) => {
-                let pts = refine_if(&mut report, config, &problem.los, grid, pts);
+                let pts = refine_if(&mut report, config, &problem.los, grid, pts, deadline);
                 report.set_path(world, start, goal, pts);
                 if config.algo == haco::Algo::Optimal {
                     report.notes.push(format!(
@@ -689,7 +694,11 @@ fn plan_on_grid(
         // A user must never get "no path" where one exists: the grid A* with exact edges.
         if let Some(pts) = baselines::exact_grid_path(&problem) {
             // Every edge of it is exactly clear, so it is a valid path even unadjusted.
-            best = haco::adjust::adjust(&problem.los, &pts, grid.cell, true).or(Some(pts));
+            // Past the time limit the A* path is kept unadjusted.
+            best = match haco::adjust::adjust_until(&problem.los, &pts, grid.cell, true, deadline) {
+                Ok(adjusted) => adjusted.or(Some(pts)),
+                Err(_) => Some(pts),
+            };
             if best.is_some() {
                 report.fallback = Some("astar".into());
                 report.notes.push(
@@ -701,7 +710,7 @@ fn plan_on_grid(
     }
     match best.map(|pts| haco::adjust::shortcut(&problem.los, &pts)) {
         Some(pts) => {
-            let pts = refine_if(&mut report, config, &problem.los, grid, pts);
+            let pts = refine_if(&mut report, config, &problem.los, grid, pts, deadline);
             report.set_path(world, start, goal, pts)
         }
         None => {

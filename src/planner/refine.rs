@@ -39,6 +39,17 @@ pub struct Refined {
 /// Pull `pts` (a valid path: every segment clear for `los`) tight. `cell` sets the scale of
 /// "no longer moving". The ends never move.
 pub fn taut(los: &LineOfSight, pts: &[Vec2], cell: f32) -> Refined {
+    taut_until(los, pts, cell, None)
+}
+
+/// [`taut`] that stops pulling at `deadline` (`--time-limit` bounds the whole search): every
+/// move kept so far left the path valid, so it stops with what it has.
+pub fn taut_until(
+    los: &LineOfSight,
+    pts: &[Vec2],
+    cell: f32,
+    deadline: Option<std::time::Instant>,
+) -> Refined {
     let before = polyline_length(pts);
     let mut p = pts.to_vec();
     // Fan checks allowed in all: bounded by the path's size, so a maze path of thousands of
@@ -50,11 +61,13 @@ pub fn taut(los: &LineOfSight, pts: &[Vec2], cell: f32) -> Refined {
     // the next round would not either.
     for round in 0..=SPLIT_ROUNDS {
         let length = polyline_length(&p);
-        pull(los, &mut p, cell, &mut budget);
+        pull(los, &mut p, cell, &mut budget, deadline);
         if round > 0 && length - polyline_length(&p) < 1e-5 * length {
             break;
         }
-        if round == SPLIT_ROUNDS || p.len() > MAX_SPLIT_POINTS || !split_sharp(&mut p, cell) {
+        let late = deadline.is_some_and(|d| std::time::Instant::now() >= d);
+        if late || round == SPLIT_ROUNDS || p.len() > MAX_SPLIT_POINTS || !split_sharp(&mut p, cell)
+        {
             break;
         }
     }
@@ -75,7 +88,13 @@ pub fn taut(los: &LineOfSight, pts: &[Vec2], cell: f32) -> Refined {
 
 /// Passes of moving each interior waypoint towards its neighbours' chord, dropping those
 /// that reach it, until nothing moves by more than a thousandth of a cell.
-fn pull(los: &LineOfSight, p: &mut Vec<Vec2>, cell: f32, budget: &mut usize) {
+fn pull(
+    los: &LineOfSight,
+    p: &mut Vec<Vec2>,
+    cell: f32,
+    budget: &mut usize,
+    deadline: Option<std::time::Instant>,
+) {
     let tol = 1e-3 * cell;
     // A margin beyond touching (the collider blocks' spare, about a thousandth of a cell):
     // pulled right onto a corner, the capsule test and a time-of-impact sweep can disagree
@@ -89,7 +108,7 @@ fn pull(los: &LineOfSight, p: &mut Vec<Vec2>, cell: f32, budget: &mut usize) {
         let mut gain = 0.0f32;
         let mut i = 1;
         while i + 1 < p.len() {
-            if *budget < 2 {
+            if *budget < 2 || deadline.is_some_and(|d| std::time::Instant::now() >= d) {
                 return;
             }
             if !dirty[i] {

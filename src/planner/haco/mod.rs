@@ -417,8 +417,13 @@ impl<'p, 'a> Colony<'p, 'a> {
                 left
             };
             // At most this many iterations' random ants are laid out at a time, so memory
-            // stays small whatever --iterations says.
-            let len = len.min(PHASE_WINDOW);
+            // stays small whatever --iterations and --ants say.
+            let random = self
+                .config
+                .random_count()
+                .min(self.config.ants.max(1))
+                .max(1);
+            let len = len.min(PHASE_WINDOW).min((PHASE_TASKS / random).max(1));
             let (ran, stop) = self.phase(&area, iteration + 1, len, &mut record, t0);
             iteration += ran;
             left -= ran;
@@ -567,6 +572,10 @@ enum Stop {
 
 /// Iterations whose random ants one [`RandomAnts`] queue holds.
 const PHASE_WINDOW: usize = 64;
+
+/// Random ants one [`RandomAnts`] queue holds at most (fewer iterations per window for
+/// large colonies: 64 iterations of 50,000 random ants were 3.2 million tasks).
+const PHASE_TASKS: usize = 1 << 16;
 
 /// Adjusted results by walk key.
 type AdjustCache = HashMap<u64, Option<(Vec<Vec2>, f32)>>;
@@ -726,6 +735,18 @@ impl Ants<'_, '_, '_> {
     ) -> Walk {
         let n = self.config.ants.max(1);
         let is_random = k >= n - self.config.random_count().min(n);
+        // Past the time limit an ant does not set out: with --ants 100000 each late ant's
+        // first 256 steps (before its walk looks at the clock) made a 0.05 s limit 11 s.
+        if self.past_deadline() {
+            return Walk {
+                ant: k,
+                random: is_random,
+                cells: vec![area.cells[k]],
+                slots: Vec::new(),
+                end: WalkEnd::TimedOut,
+                adjusted: None,
+            };
+        }
         let mut rng = ant_rng(self.config.seed, iteration, k);
         let mut w = self.walk(pheromone, k, area.cells[k], is_random, &mut rng);
         if let WalkEnd::Smell(_) = w.end {
