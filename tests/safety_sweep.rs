@@ -1,0 +1,47 @@
+//! The safety sweep's CI share (issue #12): 300 seeded random worlds, every path and every
+//! simulated run checked by an independent f64 geometry (tests/support/sweep.rs).
+//! `cargo run --release --example safety_sweep` runs 10,000.
+
+#[path = "support/sweep.rs"]
+mod sweep;
+
+#[test]
+fn three_hundred_random_worlds_give_no_unsafe_path_no_missed_collision_no_wrong_claim() {
+    let mut total = sweep::Tally::default();
+    let mut details = Vec::new();
+    for seed in 0..300 {
+        total.add(&sweep::run_case(seed, seed % 3 == 0, &mut details));
+    }
+    assert_eq!(total.worlds, 300);
+    assert!(
+        total.unsafe_paths + total.missed_collisions + total.wrong_no_path + total.crashes == 0,
+        "{total:?}: {details:#?}"
+    );
+    // The sweep exercised what it checks: paths found, runs driven, some "no path" worlds.
+    assert!(total.paths > 200 && total.runs > 50, "{total:?}");
+}
+
+#[test]
+fn the_independent_geometry_catches_a_path_through_an_obstacle() {
+    // A checker must fail on the bad case: the straight line between the ends of a world
+    // with a wall across it.
+    let c = (0..200)
+        .map(sweep::case)
+        .find(|c| c.geo.len() >= 2 && c.world.spec.obstacles.len() >= 2)
+        .unwrap();
+    let g = &c.geo[0];
+    let (a, b) = match g {
+        sweep::Geo::Circle(p, r) => ([p[0] - r - 1.0, p[1]], [p[0] + r + 1.0, p[1]]),
+        sweep::Geo::Polygon(pts) => {
+            let cx = pts.iter().map(|p| p[0]).sum::<f64>() / pts.len() as f64;
+            let cy = pts.iter().map(|p| p[1]).sum::<f64>() / pts.len() as f64;
+            ([cx - 10.0, cy], [cx + 10.0, cy])
+        }
+    };
+    assert_eq!(sweep::distance(g, a, b), 0.0);
+    let pts = [
+        antnav::math::Vec2::new(a[0] as f32, a[1] as f32),
+        antnav::math::Vec2::new(b[0] as f32, b[1] as f32),
+    ];
+    assert!(c.path_clearance(&pts) < c.radius);
+}

@@ -1,0 +1,409 @@
+//! The safety sweep (issue #12): seeded random worlds (concave polygons, rotated rectangles,
+//! circles, narrow gaps), each planned and driven, every path and every run checked by an
+//! independent f64 geometry written here, which shares nothing with the planner's line of
+//! sight or the validator. `examples/safety_sweep.rs` runs 10,000 worlds; the test runs 300.
+
+#![allow(dead_code)]
+
+use antnav::math::Vec2;
+use antnav::planner::{self, HacoConfig};
+use antnav::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
+use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
+
+/// An obstacle as the independent geometry sees it.
+#[derive(Debug, Clone)]
+pub enum Geo {
+    Circle([f64; 2], f64),
+    /// A simple polygon, either winding.
+    Polygon(Vec<[f64; 2]>),
+}
+
+fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+pub fn point_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let ab = sub(b, a);
+    let l2 = dot(ab, ab);
+    let t = if l2 == 0.0 {
+        0.0
+    } else {
+        (dot(sub(p, a), ab) / l2).clamp(0.0, 1.0)
+    };
+    let q = [a[0] + ab[0] * t, a[1] + ab[1] * t];
+    dot(sub(p, q), sub(p, q)).sqrt()
+}
+
+fn segments_cross(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
+    let d1 = cross(sub(b, a), sub(c, a));
+    let d2 = cross(sub(b, a), sub(d, a));
+    let d3 = cross(sub(d, c), sub(a, c));
+    let d4 = cross(sub(d, c), sub(b, c));
+    (d1 > 0.0) != (d2 > 0.0) && (d3 > 0.0) != (d4 > 0.0)
+}
+
+pub fn inside_polygon(p: [f64; 2], poly: &[[f64; 2]]) -> bool {
+    let mut inside = false;
+    let n = poly.len();
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        if (a[1] > p[1]) != (b[1] > p[1]) {
+            let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+            if p[0] < x {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// Distance from the segment ab to the obstacle (0 when they meet).
+pub fn distance(g: &Geo, a: [f64; 2], b: [f64; 2]) -> f64 {
+    match g {
+        Geo::Circle(c, r) => (point_segment(*c, a, b) - r).max(0.0),
+        Geo::Polygon(poly) => {
+            if inside_polygon(a, poly) || inside_polygon(b, poly) {
+                return 0.0;
+            }
+            let n = poly.len();
+            let mut best = f64::MAX;
+            for i in 0..n {
+                let (c, d) = (poly[i], poly[(i + 1) % n]);
+                if segments_cross(a, b, c, d) {
+                    return 0.0;
+                }
+                best = best
+                    .min(point_segment(a, c, d))
+                    .min(point_segment(b, c, d))
+                    .min(point_segment(c, a, b))
+                    .min(point_segment(d, a, b));
+            }
+            best
+        }
+    }
+}
+
+/// One world of the sweep, in both forms.
+pub struct Case {
+    pub world: World,
+    pub geo: Vec<Geo>,
+    pub size: [f64; 2],
+    pub radius: f64,
+    pub safety: f64,
+}
+
+impl Case {
+    /// Distance from the segment to the nearest obstacle or the border.
+    pub fn clearance(&self, a: [f64; 2], b: [f64; 2]) -> f64 {
+        let border = |p: [f64; 2]| {
+            p[0].min(self.size[0] - p[0])
+                .min(p[1])
+                .min(self.size[1] - p[1])
+        };
+        let mut d = border(a).min(border(b));
+        for g in &self.geo {
+            d = d.min(distance(g, a, b));
+        }
+        d
+    }
+
+    /// The smallest clearance along a polyline.
+    pub fn path_clearance(&self, pts: &[Vec2]) -> f64 {
+        let p: Vec<[f64; 2]> = pts.iter().map(|v| [v.x as f64, v.y as f64]).collect();
+        if p.len() == 1 {
+            return self.clearance(p[0], p[0]);
+        }
+        p.windows(2)
+            .map(|w| self.clearance(w[0], w[1]))
+            .fold(f64::MAX, f64::min)
+    }
+}
+
+fn star(rng: &mut ChaCha8Rng, c: [f64; 2], r0: f64, r1: f64) -> Vec<[f64; 2]> {
+    let n = rng.random_range(3..14);
+    let mut angles: Vec<f64> = (0..n)
+        .map(|_| rng.random_range(0.0..std::f64::consts::TAU))
+        .collect();
+    angles.sort_by(f64::total_cmp);
+    angles.dedup_by(|a, b| (*a - *b).abs() < 0.05);
+    // Simple by construction only when every gap between the rays is under pi.
+    let ok = angles.len() >= 3
+        && angles
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .chain([angles[0] + std::f64::consts::TAU - angles[angles.len() - 1]])
+            .all(|g| g < 3.0);
+    if !ok {
+        angles = vec![0.3, 2.4, 4.5];
+    }
+    angles
+        .iter()
+        .map(|a| {
+            let r = rng.random_range(r0..r1);
+            // f32 corners, so both geometries hold the very same polygon.
+            [
+                (c[0] + r * a.cos()) as f32 as f64,
+                (c[1] + r * a.sin()) as f32 as f64,
+            ]
+        })
+        .collect()
+}
+
+fn polygon(points: &[[f64; 2]]) -> (Shape, Geo) {
+    (
+        Shape::Polygon {
+            points: points
+                .iter()
+                .map(|p| Vec2::new(p[0] as f32, p[1] as f32))
+                .collect(),
+        },
+        Geo::Polygon(points.to_vec()),
+    )
+}
+
+/// World `seed` of the sweep: 40 x 30, 2 to 9 obstacles, sometimes a wall with a gap near
+/// the robot's width.
+pub fn case(seed: u64) -> Case {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5afe_5eed);
+    let (w, h) = (40.0f64, 30.0f64);
+    let radius = rng.random_range(0.2..1.0f64) as f32 as f64;
+    let safety = rng.random_range(0.0..0.3f64) as f32 as f64;
+    let mut obstacles = Vec::new();
+    let mut geo = Vec::new();
+    let mut push = |shape: Shape, g: Geo, obstacles: &mut Vec<Obstacle>| {
+        obstacles.push(Obstacle {
+            name: Some(format!("o{}", obstacles.len())),
+            shape,
+        });
+        geo.push(g);
+    };
+    if rng.random_bool(0.4) {
+        // A wall across the world with a gap from a little under to a little over the
+        // disc's width (grown by safety): the narrow gaps where rounding decides.
+        let x = rng.random_range(12.0..28.0f64) as f32 as f64;
+        let gap = 2.0 * (radius + safety) * rng.random_range(0.9..1.3f64);
+        let y0 = rng.random_range(5.0..25.0 - gap);
+        let y1 = (y0 + gap) as f32 as f64;
+        let y0 = y0 as f32 as f64;
+        for (lo, hi) in [(-1.0, y0), (y1, h + 1.0)] {
+            let pts = [[x - 0.3, lo], [x + 0.3, lo], [x + 0.3, hi], [x - 0.3, hi]];
+            let (s, g) = polygon(&pts);
+            push(s, g, &mut obstacles);
+        }
+    }
+    for _ in 0..rng.random_range(2..9) {
+        let c = [
+            rng.random_range(3.0..w - 3.0),
+            rng.random_range(3.0..h - 3.0),
+        ];
+        match rng.random_range(0..3) {
+            0 => {
+                let r = rng.random_range(0.5..3.0f64) as f32 as f64;
+                let cc = [c[0] as f32 as f64, c[1] as f32 as f64];
+                push(
+                    Shape::Circle {
+                        center: Vec2::new(cc[0] as f32, cc[1] as f32),
+                        radius: r as f32,
+                    },
+                    Geo::Circle(cc, r),
+                    &mut obstacles,
+                );
+            }
+            1 => {
+                // A rotated rectangle, given as its four corners (the independent side
+                // turns it itself).
+                let (sx, sy) = (rng.random_range(0.2..7.0f64), rng.random_range(0.2..7.0f64));
+                let angle: f64 = rng.random_range(0.0..180.0);
+                let (s, co) = angle.to_radians().sin_cos();
+                let pts: Vec<[f64; 2]> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                    .iter()
+                    .map(|&(x, y): &(f64, f64)| {
+                        let (x, y) = (x * sx / 2.0, y * sy / 2.0);
+                        [
+                            (c[0] + co * x - s * y) as f32 as f64,
+                            (c[1] + s * x + co * y) as f32 as f64,
+                        ]
+                    })
+                    .collect();
+                let (s, g) = polygon(&pts);
+                push(s, g, &mut obstacles);
+            }
+            _ => {
+                let pts = star(&mut rng, c, 0.6, 3.5);
+                let (s, g) = polygon(&pts);
+                push(s, g, &mut obstacles);
+            }
+        }
+    }
+    let spec = WorldSpec {
+        name: format!("sweep-{seed}"),
+        description: None,
+        width: w as f32,
+        height: h as f32,
+        cell: 0.5,
+        start: Vec2::new(1.0, 1.0),
+        goal: Vec2::new(39.0, 29.0),
+        robot: RobotSpec {
+            radius: radius as f32,
+            safety: safety as f32,
+            ..RobotSpec::default()
+        },
+        obstacles,
+    };
+    let mut c = Case {
+        world: World::new(spec).expect("a sweep world is valid"),
+        geo,
+        size: [w, h],
+        radius,
+        safety,
+    };
+    // Start and goal: free points (by the independent geometry), far apart.
+    let margin = radius + safety + 0.05;
+    let pick = |rng: &mut ChaCha8Rng, x0: f64, x1: f64| loop {
+        let p = [
+            rng.random_range(x0..x1) as f32 as f64,
+            rng.random_range(1.0..h - 1.0) as f32 as f64,
+        ];
+        if c.clearance(p, p) > margin {
+            return Vec2::new(p[0] as f32, p[1] as f32);
+        }
+    };
+    let start = pick(&mut rng, 1.0, 10.0);
+    let goal = pick(&mut rng, 30.0, 39.0);
+    c.world.spec.start = start;
+    c.world.spec.goal = goal;
+    c
+}
+
+/// What one world gave.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Tally {
+    pub worlds: usize,
+    pub paths: usize,
+    /// Paths closer than radius + safety to an obstacle (beyond f32 rounding).
+    pub unsafe_paths: usize,
+    /// Runs whose robot disc entered an obstacle with no collision recorded.
+    pub missed_collisions: usize,
+    pub runs: usize,
+    pub runs_with_collisions: usize,
+    /// "No path" where the exact optimum found one that is safe.
+    pub wrong_no_path: usize,
+    pub no_path: usize,
+    pub crashes: usize,
+}
+
+impl Tally {
+    pub fn add(&mut self, o: &Tally) {
+        self.worlds += o.worlds;
+        self.paths += o.paths;
+        self.unsafe_paths += o.unsafe_paths;
+        self.missed_collisions += o.missed_collisions;
+        self.runs += o.runs;
+        self.runs_with_collisions += o.runs_with_collisions;
+        self.wrong_no_path += o.wrong_no_path;
+        self.no_path += o.no_path;
+        self.crashes += o.crashes;
+    }
+}
+
+/// Tolerance for f32 rounding of coordinates around 40: far below any gap that matters.
+pub const TOL: f64 = 1e-3;
+
+/// Plan world `seed` with HACO's defaults, check the path, drive it, check the run.
+/// `details` collects a line per finding.
+pub fn run_case(seed: u64, simulate: bool, details: &mut Vec<String>) -> Tally {
+    let mut t = Tally {
+        worlds: 1,
+        ..Tally::default()
+    };
+    let outcome = std::panic::catch_unwind(|| check_case(seed, simulate));
+    match outcome {
+        Ok((tally, found)) => {
+            details.extend(found);
+            t.add(&tally);
+            t.worlds = 1;
+        }
+        Err(_) => {
+            t.crashes = 1;
+            details.push(format!("seed {seed}: panicked"));
+        }
+    }
+    t
+}
+
+fn check_case(seed: u64, simulate: bool) -> (Tally, Vec<String>) {
+    let mut t = Tally::default();
+    let mut found = Vec::new();
+    let mut c = case(seed);
+    let grid = antnav::Grid::from_world(&c.world);
+    let cfg = HacoConfig {
+        seed,
+        ..HacoConfig::default()
+    };
+    let (s, g) = (c.world.spec.start, c.world.spec.goal);
+    let r = planner::plan(&c.world, &grid, s, g, &cfg, 0.0);
+    let inflation = c.radius + c.safety;
+    if r.report.found {
+        t.paths = 1;
+        let d = c.path_clearance(&r.report.path.points);
+        if d < inflation - TOL {
+            t.unsafe_paths = 1;
+            found.push(format!(
+                "seed {seed}: path clearance {d} < radius + safety {inflation}"
+            ));
+        }
+    } else {
+        t.no_path = 1;
+        // The exact optimum, checked by the independent geometry too.
+        let los = antnav::planner::LineOfSight::new(&c.world, &grid);
+        if let Ok(Some(p)) = antnav::planner::baselines::visibility_graph_path(
+            &los,
+            s,
+            g,
+            antnav::planner::baselines::MAX_VISIBILITY_VERTICES,
+        ) && c.path_clearance(&p) >= inflation - TOL
+        {
+            t.wrong_no_path = 1;
+            found.push(format!(
+                "seed {seed}: no path claimed ({:?}), the optimum found one",
+                r.report.reason
+            ));
+        }
+    }
+    if simulate && r.report.found {
+        let pts = r.report.path.points.clone();
+        let drive = antnav::sim::DiffDrive::from_spec(&c.world.spec.robot, c.world.spec.cell);
+        let scale = antnav::sim::robot::scale(&c.world.spec.robot, c.world.spec.cell);
+        let params = antnav::sim::PurePursuitParams::scaled(scale, drive.max_wheel_speed);
+        let speed = params.desired_speed;
+        let mut controller = antnav::sim::PurePursuit::new(pts.clone(), params);
+        let cfg = antnav::sim::SimConfig::default();
+        let o = antnav::sim::run(&mut c.world, &pts, &drive, &mut controller, &cfg, speed);
+        t.runs = 1;
+        t.runs_with_collisions = (!o.collisions.is_empty()) as usize;
+        // Every step's disc by the independent geometry.
+        let entered = o.trajectory.iter().find(|p| {
+            let q = [p.x as f64, p.y as f64];
+            c.clearance(q, q) < c.radius - TOL
+        });
+        if let Some(p) = entered
+            && o.collisions.is_empty()
+        {
+            t.missed_collisions = 1;
+            found.push(format!(
+                "seed {seed}: the robot entered an obstacle at t = {} ({}, {}) unrecorded",
+                p.t, p.x, p.y
+            ));
+        }
+    }
+    (t, found)
+}
