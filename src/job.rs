@@ -302,6 +302,7 @@ pub fn given_plan(world: &World, grid: &Grid, pts: Vec<Vec2>, seed: u64) -> Plan
         stagnated: false,
         colony_ms: None,
         no_path_proven: false,
+        refused: false,
         config: None,
         ants: 0,
         random_ants: 0,

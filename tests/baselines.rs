@@ -344,3 +344,45 @@ fn optimal_plans_among_hundreds_of_rectangles() {
     let straight = 296.0f64 * 2f64.sqrt();
     assert!(opt >= straight, "{opt}");
 }
+
+#[test]
+fn a_visibility_graph_over_its_limit_is_a_refusal_not_a_no_path_claim() {
+    // Issue #11: over its limit `optimal` exited 3 ("no path") although a path exists.
+    let mut text = String::from(
+        "name = 'many'\nwidth = 420\nheight = 420\ncell = 2\nstart = [2, 2]\ngoal = [418, 418]\n\
+         [robot]\nradius = 0.5\nsafety = 0.1\n",
+    );
+    for i in 0..20 {
+        for j in 0..20 {
+            text.push_str(&format!(
+                "[[obstacles]]\nshape = 'rectangle'\ncenter = [{}, {}]\nsize = [4, 4]\nangle_deg = 10\n",
+                15 + 20 * i,
+                15 + 20 * j
+            ));
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("many.toml");
+    std::fs::write(&f, &text).unwrap();
+    let out = assert_cmd::Command::cargo_bin("antnav")
+        .unwrap()
+        .args(["plan", f.to_str().unwrap(), "--algo", "optimal", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(8));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["refused"], true);
+    assert_eq!(v["no_path_proven"], false);
+    assert!(
+        v["reason"].as_str().unwrap().contains("20000 vertices"),
+        "{}",
+        v["reason"]
+    );
+    // HACO plans it.
+    let out = assert_cmd::Command::cargo_bin("antnav")
+        .unwrap()
+        .args(["plan", f.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+}

@@ -389,7 +389,13 @@ pub fn run(args: &PlanArgs) -> i32 {
     } else {
         print_summary(&args.world, r);
     }
-    if r.found { EXIT_OK } else { EXIT_NO_PATH }
+    if r.found {
+        EXIT_OK
+    } else if r.refused {
+        super::EXIT_REFUSED
+    } else {
+        EXIT_NO_PATH
+    }
 }
 
 pub fn print_summary(path: &std::path::Path, r: &PlanReport) {

@@ -220,7 +220,11 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
         } else {
             super::plan::print_summary(&input, &job.plan);
         }
-        return Ok(EXIT_NO_PATH);
+        return Ok(if job.plan.refused {
+            super::EXIT_REFUSED
+        } else {
+            EXIT_NO_PATH
+        });
     };
     if let Some(csv) = &args.trajectory {
         write_atomic(csv, &trajectory_csv(&outcome.trajectory)?)?;

@@ -228,6 +228,10 @@ pub struct PlanReport {
     /// With no path: whether it is proven that none exists at any resolution (see
     /// [`Grid::may_connect`]); `false` means undecided below the finest cell tried.
     pub no_path_proven: bool,
+    /// With no path: the planner refused the problem (over a limit, such as the visibility
+    /// graph's size for `optimal`), which says nothing about whether a path exists. The CLI
+    /// exits 8 for it, not 3.
+    pub refused: bool,
     pub ants: usize,
     pub random_ants: usize,
     pub iterations: Vec<haco::IterationStats>,
@@ -588,6 +592,7 @@ fn plan_on_grid(
         stagnated: false,
         colony_ms: None,
         no_path_proven: false,
+        refused: false,
         config: config.algo.is_colony().then(|| config.clone()),
         ants: config.ants,
         random_ants: config.random_count(),
@@ -641,7 +646,10 @@ fn plan_on_grid(
                 }
             }
             Ok(None) => report.reason = Some(format!("{} found no path", report.algo)),
-            Err(why) => report.reason = Some(why),
+            Err(why) => {
+                report.reason = Some(format!("refused, not a no-path claim: {why}"));
+                report.refused = true;
+            }
         }
         report.ants = 0;
         report.los_queries = problem.los.queries();
