@@ -60,5 +60,10 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group! {
+    name = benches;
+    // No plots: the machine has no fonts for criterion's charts.
+    config = Criterion::default().without_plots();
+    targets = bench
+}
 criterion_main!(benches);

@@ -6,6 +6,17 @@
 //! world file -> World (rapier colliders) -> Grid (inflated) -> Planner (HACO, baselines)
 //!            -> Path -> Simulation -> Report
 //! ```
+//!
+//! From a file to a driven path:
+//!
+//! ```
+//! let mut world = antnav::World::from_file(std::path::Path::new("worlds/paper.toml"))?;
+//! let planner = antnav::Planner::new(&world, antnav::PlanConfig::default())?;
+//! let plan = planner.plan(world.start(), world.goal()).expect("a path"); // Result<Plan, NoPath>
+//! let run = antnav::Simulation::new(&mut world, &plan.path, antnav::SimConfig::default()).run();
+//! assert!(run.reached_goal() && run.collisions().is_empty());
+//! # Ok::<(), antnav::Error>(())
+//! ```
 
 pub mod batch;
 pub mod bench;
@@ -30,4 +41,6 @@ pub mod world;
 pub use error::{Error, Result};
 pub use grid::Grid;
 pub use path::Path;
+pub use planner::{NoPath, Plan, PlanConfig, Planner};
+pub use sim::{SimConfig, SimOutcome, Simulation};
 pub use world::World;

@@ -6,6 +6,7 @@
 
 pub mod baselines;
 pub mod distance_field;
+pub mod facade;
 pub mod haco;
 pub mod los;
 pub mod moves;
@@ -22,6 +23,7 @@ use crate::math::Vec2;
 use crate::path::Path;
 use crate::world::World;
 pub use distance_field::DistanceField;
+pub use facade::{NoPath, Plan, PlanConfig, Planner};
 pub use haco::{Colony, ColonyOutcome, HacoConfig, Pheromone};
 pub use los::LineOfSight;
 pub use moves::Moves;
@@ -48,7 +50,7 @@ pub struct Problem<'a> {
 
 /// Why there is no path.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct NoPath(pub String);
+pub struct Unsolvable(pub String);
 
 impl<'a> Problem<'a> {
     /// Set up the query; `Err` when no path can exist on this grid.
@@ -57,16 +59,16 @@ impl<'a> Problem<'a> {
         grid: &'a Grid,
         start: Vec2,
         goal: Vec2,
-    ) -> Result<Problem<'a>, NoPath> {
+    ) -> Result<Problem<'a>, Unsolvable> {
         let los = LineOfSight::new(world, grid);
         let start_cell = entry_cell(grid, &los, start).ok_or_else(|| {
-            NoPath(format!(
+            Unsolvable(format!(
                 "no free grid cell next to the start is in clear sight of it (cell {})",
                 grid.cell
             ))
         })?;
         let goal_cell = entry_cell(grid, &los, goal).ok_or_else(|| {
-            NoPath(format!(
+            Unsolvable(format!(
                 "no free grid cell next to the goal is in clear sight of it (cell {})",
                 grid.cell
             ))
@@ -96,10 +98,10 @@ impl<'a> Problem<'a> {
         grid: &'a Grid,
         start: Vec2,
         goal: Vec2,
-    ) -> Result<Problem<'a>, NoPath> {
+    ) -> Result<Problem<'a>, Unsolvable> {
         let p = Self::new(world, grid, start, goal)?;
         if !p.field().reachable(p.start_cell) && !p.los.clear(start, goal) {
-            return Err(NoPath(
+            return Err(Unsolvable(
                 "the goal cannot be reached from the start: no free grid route joins them"
                     .to_string(),
             ));
@@ -613,7 +615,7 @@ fn plan_on_grid(
     };
     let problem = match set_up(world, grid, start, goal) {
         Ok(p) => p,
-        Err(NoPath(why)) => {
+        Err(Unsolvable(why)) => {
             report.reason = Some(why);
             report.search_ms = t0.elapsed().as_secs_f64() * 1e3;
             report.plan_ms = grid_ms + report.search_ms;

@@ -53,6 +53,76 @@ impl Default for SimConfig {
     }
 }
 
+/// One run of the world's robot along a path (issue #14): the differential drive and the
+/// regulated pure pursuit from the world's `[robot]` table with their defaults, stepped by
+/// rapier and checked by parry every step.
+pub struct Simulation<'w> {
+    world: &'w mut World,
+    path: Vec<Vec2>,
+    config: SimConfig,
+}
+
+impl<'w> Simulation<'w> {
+    pub fn new(world: &'w mut World, path: &crate::path::Path, config: SimConfig) -> Self {
+        Simulation {
+            world,
+            path: path.points.clone(),
+            config,
+        }
+    }
+
+    /// Drive the path to its end (or the time limit, a collision with
+    /// `stop_on_collision`, or no progress).
+    pub fn run(self) -> SimOutcome {
+        let spec = &self.world.spec;
+        let drive = DiffDrive::from_spec(&spec.robot, spec.cell);
+        let scale = robot::scale(&spec.robot, spec.cell);
+        let params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
+        let speed = params.desired_speed;
+        if self.path.is_empty() {
+            return SimOutcome::empty();
+        }
+        let mut controller = PurePursuit::new(self.path.clone(), params);
+        run(
+            self.world,
+            &self.path,
+            &drive,
+            &mut controller,
+            &self.config,
+            speed,
+        )
+    }
+}
+
+impl SimOutcome {
+    /// Whether the run ended at the goal.
+    pub fn reached_goal(&self) -> bool {
+        self.reached_goal
+    }
+
+    /// Every collision, in order.
+    pub fn collisions(&self) -> &[Collision] {
+        &self.collisions
+    }
+
+    /// The outcome of a run with nothing to drive.
+    fn empty() -> SimOutcome {
+        SimOutcome {
+            reached_goal: false,
+            end_reason: EndReason::Stuck,
+            time_s: 0.0,
+            distance: 0.0,
+            steps: 0,
+            collisions: Vec::new(),
+            min_clearance: f32::MAX,
+            max_tracking_error: 0.0,
+            contact_events: 0,
+            sim_ms: 0.0,
+            trajectory: Vec::new(),
+        }
+    }
+}
+
 /// One collision: the robot disc started touching an obstacle.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct Collision {

@@ -392,6 +392,16 @@ impl World {
         Ok(())
     }
 
+    /// Where the world's robot starts.
+    pub fn start(&self) -> Vec2 {
+        self.spec.start
+    }
+
+    /// Where the world's robot is to go.
+    pub fn goal(&self) -> Vec2 {
+        self.spec.goal
+    }
+
     /// Radius + safety: how far every planned point keeps from every collider.
     pub fn inflation(&self) -> f32 {
         self.spec.robot.radius + self.spec.robot.safety
