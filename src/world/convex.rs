@@ -69,11 +69,17 @@ pub fn hertel_mehlhorn(points: &[Vec2], triangles: &[[u32; 3]]) -> Vec<Vec<Vec2>
         );
         let (u, v) = (b - a, c - b);
         let tol = 8.0 * f32::EPSILON as f64 * (scale as f64).max(1.0) * (u.length() + v.length());
-        u.perp_dot(v) >= -tol
+        let turn = u.perp_dot(v);
+        // A right turn passes only when nearly straight on: a spike that turns back on
+        // itself has a cross product near zero too, and merging across it tangled a star
+        // outline's pieces.
+        turn >= 0.0 || (turn >= -tol && u.dot(v) > 0.0)
     };
     for e in 0..m {
         let t = p.twin[e];
-        if t == NONE || t < e || !p.alive[e] || !p.alive[t] {
+        // Each diagonal once, and only a consistent pair (two half-edges of one edge running
+        // the same way would be a triangulation wound against itself: never merged).
+        if t == NONE || t < e || p.twin[t] != e || !p.alive[e] || !p.alive[t] {
             continue;
         }
         // e runs u -> v in one piece, t runs v -> u in the other.

@@ -536,25 +536,55 @@ pub fn check_simple_polygon(points: &[Vec2]) -> std::result::Result<(), String> 
             return Err(format!("points {i} and {j} coincide"));
         }
     }
-    // Each edge against the edges whose boxes meet its own, through parry's BVH: a pass
-    // over all pairs took most of the load time of a 20,000-vertex outline.
+    // Each edge against the edges near it, through parry's BVH over pieces of the edges no
+    // longer than the spacing of n points spread over the polygon's box: two edges that
+    // cross have pieces whose boxes meet at the crossing. Whole edges' boxes were not
+    // enough: a star outline's long radial edges each met O(n) boxes (a pass over all pairs
+    // took most of the load time of a 20,000-vertex outline before).
     use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
     use rapier2d::parry::partitioning::{Bvh, BvhBuildStrategy};
     let scale = points
         .iter()
         .fold(1.0f32, |m, p| m.max(p.abs().max_element()));
-    let boxes: Vec<Aabb> = (0..n)
-        .map(|i| {
-            let (a, b) = (points[i], points[(i + 1) % n]);
-            Aabb::new(a.min(b), a.max(b)).loosened(4.0 * f32::EPSILON * scale)
-        })
-        .collect();
-    let bvh = Bvh::from_leaves(BvhBuildStrategy::default(), &boxes);
-    let mut first: Option<(usize, usize)> = None;
+    let (lo, hi) = points
+        .iter()
+        .fold((points[0], points[0]), |(a, b), &p| (a.min(p), b.max(p)));
+    let total: f64 = (0..n)
+        .map(|i| points[i].distance(points[(i + 1) % n]) as f64)
+        .sum();
+    let size = hi - lo;
+    let spacing = ((size.x as f64 * size.y as f64).max(0.0) / n as f64).sqrt();
+    // At most 32 pieces per edge on average, so memory stays linear.
+    let piece = spacing.max(total / (32.0 * n as f64)).max(1e-6);
+    let grow = 4.0 * f32::EPSILON * scale;
+    let mut boxes: Vec<Aabb> = Vec::new();
+    let mut owner: Vec<u32> = Vec::new();
     for i in 0..n {
         let (a, b) = (points[i], points[(i + 1) % n]);
-        for j in bvh.intersect_aabb(&boxes[i]) {
-            let j = j as usize;
+        let k = ((a.distance(b) as f64 / piece).ceil() as usize).max(1);
+        for m in 0..k {
+            let p = a + (b - a) * (m as f32 / k as f32);
+            let q = if m + 1 == k {
+                b
+            } else {
+                a + (b - a) * ((m + 1) as f32 / k as f32)
+            };
+            // Consecutive pieces share their ends; loosened by a few rounding steps, so that
+            // the pieces' boxes cover the edge as computed.
+            boxes.push(Aabb::new(p.min(q), p.max(q)).loosened(grow));
+            owner.push(i as u32);
+        }
+    }
+    let bvh = Bvh::from_leaves(BvhBuildStrategy::default(), &boxes);
+    let mut first: Option<(usize, usize)> = None;
+    for (leaf, bx) in boxes.iter().enumerate() {
+        let i = owner[leaf] as usize;
+        if first.is_some_and(|(fi, _)| fi < i) {
+            break;
+        }
+        let (a, b) = (points[i], points[(i + 1) % n]);
+        for other in bvh.intersect_aabb(bx) {
+            let j = owner[other as usize] as usize;
             // Each pair once; neighbouring edges share a corner.
             if j <= i || j == i + 1 || (i == 0 && j == n - 1) {
                 continue;
@@ -563,9 +593,6 @@ pub fn check_simple_polygon(points: &[Vec2]) -> std::result::Result<(), String> 
             if segments_touch(a, b, c, d) && first.is_none_or(|f| (i, j) < f) {
                 first = Some((i, j));
             }
-        }
-        if first.is_some_and(|(fi, _)| fi <= i) {
-            break;
         }
     }
     if let Some((i, j)) = first {
@@ -606,6 +633,71 @@ fn segments_touch(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every pair of edges, the check as it was before the BVH.
+    fn simple_by_all_pairs(points: &[Vec2]) -> bool {
+        let n = points.len();
+        for i in 0..n {
+            for j in (i + 1)..n {
+                if j == i + 1 || (i == 0 && j == n - 1) {
+                    continue;
+                }
+                let (a, b) = (points[i], points[(i + 1) % n]);
+                let (c, d) = (points[j], points[(j + 1) % n]);
+                if segments_touch(a, b, c, d) {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    #[test]
+    fn the_simplicity_check_agrees_with_all_pairs_on_random_polygons() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(7);
+        let (mut simple, mut crossing) = (0, 0);
+        for case in 0..3000 {
+            let n = rng.random_range(3..40);
+            // Random points (mostly self-intersecting), and star outlines (simple), some
+            // with long radial edges, on a coarse lattice so that touching ends and
+            // collinear overlaps occur too.
+            let star = case % 2 == 0;
+            let mut angles: Vec<f32> = (0..n)
+                .map(|_| rng.random_range(0.0..std::f32::consts::TAU))
+                .collect();
+            angles.sort_by(f32::total_cmp);
+            let pts: Vec<Vec2> = (0..n)
+                .map(|k| {
+                    if star {
+                        let r = rng.random_range(1.0..30.0f32);
+                        Vec2::new(50.0 + r * angles[k].cos(), 50.0 + r * angles[k].sin())
+                    } else {
+                        Vec2::new(
+                            rng.random_range(0..20) as f32 * 5.0,
+                            rng.random_range(0..20) as f32 * 5.0,
+                        )
+                    }
+                })
+                .collect();
+            if (0..n).any(|i| pts[i].distance(pts[(i + 1) % n]) == 0.0) {
+                continue;
+            }
+            let want = simple_by_all_pairs(&pts);
+            let got = check_simple_polygon(&pts);
+            // Zero area is refused after the crossing test: compare the crossing verdict.
+            let got_simple = match &got {
+                Ok(()) => true,
+                Err(e) => !e.contains("self-intersecting"),
+            };
+            assert_eq!(got_simple, want, "case {case}: {pts:?} -> {got:?}");
+            if want { simple += 1 } else { crossing += 1 }
+        }
+        assert!(
+            simple > 500 && crossing > 500,
+            "{simple} simple, {crossing} crossing"
+        );
+    }
 
     const OK: &str = r#"
 name = "t"

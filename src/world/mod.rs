@@ -11,7 +11,7 @@ pub mod file;
 use std::path::Path;
 
 use rapier2d::parry::query::{self, ShapeCastOptions};
-use rapier2d::parry::shape::{Ball, Capsule, Segment, Triangle};
+use rapier2d::parry::shape::{Ball, Capsule, ConvexPolygon, Segment, Triangle};
 use rapier2d::prelude::*;
 
 use crate::error::{Error, Result};
@@ -633,9 +633,13 @@ pub(crate) fn collider_for(shape: &Shape) -> Option<ColliderBuilder> {
     }
 }
 
-/// The shapes of one convex piece: its convex hull, or, where parry's hull gives up on a
-/// thin piece (a sliver triangle of a concave pentagon was refused as "degenerate"), the
-/// triangles of a fan over it; only triangles of zero area are dropped.
+/// The shapes of one convex piece, covering all of it: its convex hull as a convex polygon,
+/// plus a fan of triangles over each run of corners parry left out. parry's convex polygon
+/// drops every corner that turns by less than about 1.5 degrees; a corner left out takes a
+/// sliver off the obstacle (0.05 deep on a traced outline with 20-long edges: points inside
+/// the polygon had clearance), so the slivers are added back as exact triangles. A hull
+/// parry refuses altogether (a sliver, a many-sided arc) is a fan of triangles; only
+/// triangles of zero area are dropped.
 fn part_shapes(piece: &[Vec2]) -> Vec<SharedShape> {
     // A convex piece of many vertices is cut in halves along a chord, recursively, down to
     // pieces of at most 64: a support point is a scan of all vertices, and the grid asks for
@@ -650,15 +654,42 @@ fn part_shapes(piece: &[Vec2]) -> Vec<SharedShape> {
         out.extend(part_shapes(&rest));
         return out;
     }
-    if let Some(s) = SharedShape::convex_hull(piece) {
-        return vec![s];
+    let hull = rapier2d::parry::transformation::convex_hull(piece);
+    let fan = |chain: &[Vec2]| -> Vec<SharedShape> {
+        (1..chain.len().saturating_sub(1))
+            .filter_map(|k| {
+                let (a, b, c) = (chain[0], chain[k], chain[k + 1]);
+                ((b - a).perp_dot(c - a) != 0.0).then(|| SharedShape::triangle(a, b, c))
+            })
+            .collect()
+    };
+    let Some(poly) = ConvexPolygon::from_convex_polyline(hull.clone()) else {
+        return fan(if hull.len() >= 3 { &hull } else { piece });
+    };
+    let kept = poly.points();
+    let mut out = vec![SharedShape::new(poly.clone())];
+    // Runs of hull corners between two kept ones: each run and its chord bound a convex
+    // sliver the polygon lacks.
+    let n = hull.len();
+    let is_kept: Vec<bool> = hull.iter().map(|p| kept.contains(p)).collect();
+    if let Some(start) = is_kept.iter().position(|&k| k) {
+        let mut i = start;
+        loop {
+            let mut j = (i + 1) % n;
+            while !is_kept[j] {
+                j = (j + 1) % n;
+            }
+            if (j + n - i) % n > 1 {
+                let chain: Vec<Vec2> = (0..=((j + n - i) % n)).map(|m| hull[(i + m) % n]).collect();
+                out.extend(fan(&chain));
+            }
+            i = j;
+            if i == start {
+                break;
+            }
+        }
     }
-    (1..piece.len().saturating_sub(1))
-        .filter_map(|k| {
-            let (a, b, c) = (piece[0], piece[k], piece[k + 1]);
-            ((b - a).perp_dot(c - a) != 0.0).then(|| SharedShape::triangle(a, b, c))
-        })
-        .collect()
+    out
 }
 
 /// Split a simple polygon (either winding) into convex pieces.
@@ -681,10 +712,23 @@ pub fn convex_parts(points: &[Vec2]) -> Option<Vec<Vec<Vec2>>> {
         return None;
     }
     let mut triangles: Vec<[u32; 3]> = tris.chunks(3).map(|t| [t[0], t[1], t[2]]).collect();
-    // Hertel-Mehlhorn wants counter-clockwise triangles.
-    for t in &mut triangles {
-        let (a, b, c) = (ccw[t[0] as usize], ccw[t[1] as usize], ccw[t[2] as usize]);
-        if (b - a).perp_dot(c - a) < 0.0 {
+    // Hertel-Mehlhorn wants counter-clockwise triangles. earcut winds all its triangles the
+    // same way, so all are turned alike, by the sign of their summed area (in f64): turned
+    // one by one, a sliver whose f32 area had the wrong sign ran against its neighbours, and
+    // the pieces merged across it came out tangled.
+    let area: f64 = triangles
+        .iter()
+        .map(|t| {
+            let (a, b, c) = (
+                ccw[t[0] as usize].as_dvec2(),
+                ccw[t[1] as usize].as_dvec2(),
+                ccw[t[2] as usize].as_dvec2(),
+            );
+            (b - a).perp_dot(c - a)
+        })
+        .sum();
+    if area < 0.0 {
+        for t in &mut triangles {
             t.swap(1, 2);
         }
     }
@@ -858,6 +902,33 @@ mod tests {
                 }
                 assert_eq!(d == 0.0, inside(p, &poly), "{p:?}: clearance {d}");
             }
+        }
+    }
+
+    #[test]
+    fn corners_that_turn_by_less_than_parrys_tolerance_still_bound_the_obstacle() {
+        // parry's convex polygon drops corners turning by under ~1.5 degrees: a 2,000-gon
+        // (0.18 degrees a corner) must still cover its whole disc, and nothing beyond.
+        let n = 2000;
+        let pts: Vec<Vec2> = (0..n)
+            .map(|i| {
+                let a = std::f32::consts::TAU * i as f32 / n as f32;
+                Vec2::new(50.0 + 25.0 * a.cos(), 30.0 + 25.0 * a.sin())
+            })
+            .collect();
+        let w = World::new(spec(vec![Obstacle {
+            name: None,
+            shape: Shape::Polygon { points: pts },
+        }]))
+        .unwrap();
+        for k in 0..720 {
+            let a = std::f32::consts::TAU * k as f32 / 720.0;
+            let dir = Vec2::new(a.cos(), a.sin());
+            let inside = Vec2::new(50.0, 30.0) + dir * 24.95;
+            let outside = Vec2::new(50.0, 30.0) + dir * 25.05;
+            assert_eq!(w.clearance(inside), 0.0, "{inside:?}");
+            let d = w.clearance(outside);
+            assert!((d - 0.05).abs() < 5e-3, "{outside:?}: {d}");
         }
     }
 }
