@@ -12,12 +12,15 @@ use rapier2d::parry::shape::Ball;
 use rapier2d::prelude::QueryFilter;
 
 /// Sweep the disc along each segment with parry's shape cast, straight on rapier's pipeline,
-/// independent of the planner's line-of-sight code.
+/// independent of the planner's line-of-sight code. A thousandth narrower than `radius`:
+/// the cast's time-of-impact search reports a touch for a segment that runs parallel to an
+/// edge 1.4e-3 beyond the radius (an independent f64 distance and the exact capsule test
+/// both say clear), so only a real overlap counts.
 fn sweep_touches(world: &World, path: &[Vec2], radius: f32) -> Option<usize> {
     let q = world
         .physics
         .query_pipeline_with_filter(QueryFilter::only_fixed());
-    let ball = Ball::new(radius);
+    let ball = Ball::new(radius - 1e-3);
     path.windows(2).position(|w| {
         let opts = ShapeCastOptions {
             max_time_of_impact: 1.0,
