@@ -46,12 +46,13 @@ fn main() {
     }
     let secs = t0.elapsed().as_secs_f64();
     println!(
-        "| worlds | paths found | no path | unsafe paths | runs | runs with collisions | missed collisions | wrong \"no path\" | crashes | seconds |"
+        "| worlds | collider mismatches | paths found | no path | unsafe paths | runs | runs with collisions | missed collisions | wrong \"no path\" | crashes | seconds |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     println!(
-        "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {secs:.0} |",
+        "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {secs:.0} |",
         total.worlds,
+        total.collider_mismatches,
         total.paths,
         total.no_path,
         total.unsafe_paths,
@@ -70,10 +71,15 @@ fn main() {
             "unsafe_paths": total.unsafe_paths, "runs": total.runs,
             "runs_with_collisions": total.runs_with_collisions,
             "missed_collisions": total.missed_collisions, "wrong_no_path": total.wrong_no_path,
-            "crashes": total.crashes, "details": details, "seconds": secs,
+            "crashes": total.crashes, "collider_mismatches": total.collider_mismatches,
+            "details": details, "seconds": secs,
         });
         std::fs::write(path, serde_json::to_string_pretty(&doc).unwrap()).unwrap();
     }
-    let bad = total.unsafe_paths + total.missed_collisions + total.wrong_no_path + total.crashes;
+    let bad = total.unsafe_paths
+        + total.missed_collisions
+        + total.wrong_no_path
+        + total.crashes
+        + total.collider_mismatches;
     std::process::exit(if bad == 0 { 0 } else { 1 });
 }

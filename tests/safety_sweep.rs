@@ -14,7 +14,12 @@ fn three_hundred_random_worlds_give_no_unsafe_path_no_missed_collision_no_wrong_
     }
     assert_eq!(total.worlds, 300);
     assert!(
-        total.unsafe_paths + total.missed_collisions + total.wrong_no_path + total.crashes == 0,
+        total.unsafe_paths
+            + total.missed_collisions
+            + total.wrong_no_path
+            + total.crashes
+            + total.collider_mismatches
+            == 0,
         "{total:?}: {details:#?}"
     );
     // The sweep exercised what it checks: paths found, runs driven, some "no path" worlds.
@@ -44,4 +49,15 @@ fn the_independent_geometry_catches_a_path_through_an_obstacle() {
         antnav::math::Vec2::new(b[0] as f32, b[1] as f32),
     ];
     assert!(c.path_clearance(&pts) < c.radius);
+}
+
+#[test]
+fn the_collider_check_catches_an_obstacle_that_is_not_where_its_geometry_says() {
+    // Move an obstacle's collider away: the points its geometry covers now have clearance.
+    let mut c = sweep::case(3);
+    let far = antnav::math::Vec2::new(2.0, 2.0);
+    c.world.move_obstacle_at(0, far, None).unwrap();
+    let mut found = Vec::new();
+    assert!(sweep::collider_mismatches(&c, 3, &mut found) > 0);
+    assert!(sweep::collider_mismatches(&sweep::case(3), 3, &mut Vec::new()) == 0);
 }

@@ -92,6 +92,24 @@ pub fn distance(g: &Geo, a: [f64; 2], b: [f64; 2]) -> f64 {
     }
 }
 
+/// Distance from `p` to the obstacle's outline (inside or out).
+pub fn outline_distance(g: &Geo, p: [f64; 2]) -> f64 {
+    match g {
+        Geo::Circle(c, r) => (dot(sub(p, *c), sub(p, *c)).sqrt() - r).abs(),
+        Geo::Polygon(poly) => (0..poly.len())
+            .map(|i| point_segment(p, poly[i], poly[(i + 1) % poly.len()]))
+            .fold(f64::MAX, f64::min),
+    }
+}
+
+/// Whether `p` lies inside the obstacle.
+pub fn inside(g: &Geo, p: [f64; 2]) -> bool {
+    match g {
+        Geo::Circle(c, r) => dot(sub(p, *c), sub(p, *c)).sqrt() < *r,
+        Geo::Polygon(poly) => inside_polygon(p, poly),
+    }
+}
+
 /// One world of the sweep, in both forms.
 pub struct Case {
     pub world: World,
@@ -200,6 +218,33 @@ pub fn case(seed: u64) -> Case {
             push(s, g, &mut obstacles);
         }
     }
+    if rng.random_bool(0.15) {
+        // An outline of a few hundred corners, as traced from a scan: most corners turn by
+        // less than parry's convex polygons keep.
+        let c = [
+            rng.random_range(8.0..w - 8.0),
+            rng.random_range(8.0..h - 8.0),
+        ];
+        let n = rng.random_range(100..300);
+        let mut angles: Vec<f64> = (0..n)
+            .map(|_| rng.random_range(0.0..std::f64::consts::TAU))
+            .collect();
+        angles.sort_by(f64::total_cmp);
+        angles.dedup_by(|a, b| (*a - *b).abs() < 1e-3);
+        let r0 = rng.random_range(2.0..6.0f64);
+        let pts: Vec<[f64; 2]> = angles
+            .iter()
+            .map(|a| {
+                let r = r0 * (1.0 + 0.15 * (3.0 * a).sin()) + rng.random_range(0.0..0.05);
+                [
+                    (c[0] + r * a.cos()) as f32 as f64,
+                    (c[1] + r * a.sin()) as f32 as f64,
+                ]
+            })
+            .collect();
+        let (s, g) = polygon(&pts);
+        push(s, g, &mut obstacles);
+    }
     for _ in 0..rng.random_range(2..9) {
         let c = [
             rng.random_range(3.0..w - 3.0),
@@ -299,6 +344,9 @@ pub struct Tally {
     pub wrong_no_path: usize,
     pub no_path: usize,
     pub crashes: usize,
+    /// Sample points where the world's colliders and the independent geometry disagree on
+    /// the clearance (an obstacle shrunk or grown by its colliders).
+    pub collider_mismatches: usize,
 }
 
 impl Tally {
@@ -312,6 +360,7 @@ impl Tally {
         self.wrong_no_path += o.wrong_no_path;
         self.no_path += o.no_path;
         self.crashes += o.crashes;
+        self.collider_mismatches += o.collider_mismatches;
     }
 }
 
@@ -340,10 +389,40 @@ pub fn run_case(seed: u64, simulate: bool, details: &mut Vec<String>) -> Tally {
     t
 }
 
+/// Sample points where `c`'s colliders and its independent geometry disagree.
+pub fn collider_mismatches(c: &Case, seed: u64, found: &mut Vec<String>) -> usize {
+    let mut n = 0;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xc011_1de5);
+    for _ in 0..256 {
+        let p = [
+            rng.random_range(0.5..c.size[0] - 0.5),
+            rng.random_range(0.5..c.size[1] - 0.5),
+        ];
+        if c.geo.iter().any(|g| outline_distance(g, p) < TOL) {
+            continue;
+        }
+        let want = if c.geo.iter().any(|g| inside(g, p)) {
+            0.0
+        } else {
+            c.clearance(p, p)
+        };
+        let got = c.world.clearance(Vec2::new(p[0] as f32, p[1] as f32)) as f64;
+        if (got - want).abs() > TOL * (1.0 + want) {
+            n += 1;
+            found.push(format!(
+                "seed {seed}: at {p:?} the colliders say {got}, the geometry {want}"
+            ));
+        }
+    }
+    n
+}
+
 fn check_case(seed: u64, simulate: bool) -> (Tally, Vec<String>) {
     let mut t = Tally::default();
     let mut found = Vec::new();
     let mut c = case(seed);
+    // The colliders against the geometry they were made from, at random points.
+    t.collider_mismatches = collider_mismatches(&c, seed, &mut found);
     let grid = antnav::Grid::from_world(&c.world);
     let cfg = HacoConfig {
         seed,
