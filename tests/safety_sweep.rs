@@ -61,3 +61,14 @@ fn the_collider_check_catches_an_obstacle_that_is_not_where_its_geometry_says() 
     assert!(sweep::collider_mismatches(&c, 3, &mut found) > 0);
     assert!(sweep::collider_mismatches(&sweep::case(3), 3, &mut Vec::new()) == 0);
 }
+
+#[test]
+fn a_gap_no_grid_resolves_is_found_by_the_visibility_graph() {
+    // Sweep world 6356: a traced outline of a few hundred corners put the last-resort
+    // visibility graph over its old 1,000-corner cap, and the gap went unfound ("no path",
+    // undecided) while the exact optimum passes it.
+    let mut details = Vec::new();
+    let t = sweep::run_case(6356, false, &mut details);
+    assert_eq!(t.paths, 1, "{details:?}");
+    assert_eq!(t.unsafe_paths + t.wrong_no_path + t.collider_mismatches, 0, "{details:?}");
+}

@@ -362,8 +362,10 @@ pub fn plan(
 const MAX_REFINEMENTS: usize = 2;
 /// ... and none with more cells than this (memory and time stay bounded on large maps).
 const MAX_REFINED_CELLS: usize = 4_000_000;
-/// The visibility graph is the last resort only up to this many corners (about a second).
-const FALLBACK_VISIBILITY_VERTICES: usize = 1000;
+/// The visibility graph is the last resort only up to this many corners (bitangent edges
+/// only: 250 rectangles, 18,000 corners, take about a second; a traced outline of 300
+/// corners was over the 1,000 allowed before and its gap went unfound).
+const FALLBACK_VISIBILITY_VERTICES: usize = 8000;
 
 /// [`plan`], starting from the pheromone in `memory` when it fits this grid (warm) and
 /// leaving this plan's pheromone there. Pass `&mut None` for a cold start.
