@@ -70,5 +70,9 @@ fn a_gap_no_grid_resolves_is_found_by_the_visibility_graph() {
     let mut details = Vec::new();
     let t = sweep::run_case(6356, false, &mut details);
     assert_eq!(t.paths, 1, "{details:?}");
-    assert_eq!(t.unsafe_paths + t.wrong_no_path + t.collider_mismatches, 0, "{details:?}");
+    assert_eq!(
+        t.unsafe_paths + t.wrong_no_path + t.collider_mismatches,
+        0,
+        "{details:?}"
+    );
 }

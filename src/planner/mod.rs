@@ -400,7 +400,8 @@ fn plan_keeping(
     memory: Option<&mut Option<ColonyMemory>>,
 ) -> PlanResult {
     let mut result = plan_on_grid(world, grid, start, goal, config, grid_ms, memory);
-    if result.report.found {
+    // A refusal over a limit is the answer as it stands: finer grids would not lift it.
+    if result.report.found || result.report.refused {
         return result;
     }
     // A start or goal closer to an obstacle than radius + safety (a robot replanning from
