@@ -246,10 +246,14 @@ pub fn optimal_error_bound() -> f64 {
 /// grow with the pairs of obstacles, not of vertices.
 pub const MAX_VISIBILITY_VERTICES: usize = 20_000;
 
-/// The obstacles grown by `r` as rings of vertices, counter-clockwise: each ring is the
-/// polygon circumscribing one convex part grown by `r` (see [`optimal_error_bound`]), pushed
-/// out by `eps` more.
-fn grown_rings(shape: &Shape, r: f32, eps: f32) -> Vec<Vec<Vec2>> {
+/// The corner a ring vertex stands for: the part's corner and its two neighbours on the part
+/// (`None` on a circle).
+type CornerOf = Option<(Vec2, Vec2, Vec2)>;
+
+/// The obstacles grown by `r` as rings of vertices, counter-clockwise, each with its corner:
+/// each ring is the polygon circumscribing one convex part grown by `r` (see
+/// [`optimal_error_bound`]), pushed out by `eps` more.
+fn grown_rings_by_corner(shape: &Shape, r: f32, eps: f32) -> Vec<Vec<(Vec2, CornerOf)>> {
     let push = 1.0 + 1e-4;
     let arc = |c: Vec2, a0: f32, sweep: f32, out: &mut Vec<Vec2>| {
         if r <= 0.0 {
@@ -278,7 +282,12 @@ fn grown_rings(shape: &Shape, r: f32, eps: f32) -> Vec<Vec<Vec2>> {
             let k = 64;
             let step = std::f32::consts::TAU / k as f32;
             let rad = rr / (step / 2.0).cos() * push + eps;
-            return vec![crate::world::circle_points(*center, rad, k)];
+            return vec![
+                crate::world::circle_points(*center, rad, k)
+                    .into_iter()
+                    .map(|v| (v, None))
+                    .collect(),
+            ];
         }
         Shape::Rectangle {
             center,
@@ -310,11 +319,41 @@ fn grown_rings(shape: &Shape, r: f32, eps: f32) -> Vec<Vec<Vec2>> {
             while sweep < 0.0 {
                 sweep += std::f32::consts::TAU;
             }
-            arc(cur, a0, sweep, &mut ring);
+            let mut arc_points = Vec::new();
+            arc(cur, a0, sweep, &mut arc_points);
+            ring.extend(arc_points.into_iter().map(|v| (v, Some((prev, cur, next)))));
         }
         rings.push(ring);
     }
     rings
+}
+
+/// Whether `cur` (with neighbours `prev`, `next` on its convex part, counter-clockwise) is a
+/// convex corner of the union of all obstacles: just past it along both of its edges, and
+/// diagonally out, there must be free space. A corner where a neighbouring cell or part goes
+/// on (a grid map's rectangles, a polygon's convex pieces) is no corner a shortest path
+/// wraps: the grown union's convex arcs are all centred on the union's convex corners.
+fn union_corner(
+    world: &crate::world::World,
+    prev: Vec2,
+    cur: Vec2,
+    next: Vec2,
+    delta: f32,
+) -> bool {
+    let (e0, e1) = (
+        (cur - prev).normalize_or_zero(),
+        (next - cur).normalize_or_zero(),
+    );
+    let (n0, n1) = (Vec2::new(e0.y, -e0.x), Vec2::new(e1.y, -e1.x));
+    let d = delta
+        .min(0.25 * cur.distance(prev))
+        .min(0.25 * cur.distance(next));
+    let free = |p: Vec2| world.clearance(p) > 0.0;
+    // Past the corner along each edge, a little to the part's side of the edge's line (on
+    // the line itself a collinear neighbour's boundary would leave it undecided).
+    free(cur + e0 * d - n0 * (0.5 * d))
+        && free(cur - e1 * d - n1 * (0.5 * d))
+        && free(cur + (n0 + n1).normalize_or_zero() * d)
 }
 
 /// A vertex of the visibility graph and its two neighbours on its ring (none for the start
@@ -377,19 +416,31 @@ pub fn visibility_graph_path(
             ring: None,
         },
     ];
+    // How far past a corner its test points stand (see `union_corner`).
+    let delta = (1e-3 * world.spec.cell).max(64.0 * f32::EPSILON * extent);
+    let mut corner_ok: std::collections::HashMap<[u32; 4], bool> = Default::default();
     for (_, o) in world.active_obstacles() {
-        for ring in grown_rings(&o.shape, r, eps) {
+        for ring in grown_rings_by_corner(&o.shape, r, eps) {
             let n = ring.len();
             for i in 0..n {
-                let v = ring[i];
-                // Only corners in free space, inside the world, matter.
+                let (v, corner) = ring[i];
+                // Only corners in free space, inside the world, matter, and of those only
+                // the union's convex corners.
                 let l = v - org;
-                if l.x > r && l.y > r && l.x < w - r && l.y < h - r && world.clearance(v) > r {
-                    verts.push(Corner {
-                        at: v,
-                        ring: (n >= 3).then(|| (ring[(i + n - 1) % n], ring[(i + 1) % n])),
-                    });
+                if !(l.x > r && l.y > r && l.x < w - r && l.y < h - r && world.clearance(v) > r) {
+                    continue;
                 }
+                if let Some((prev, cur, next)) = corner
+                    && !*corner_ok
+                        .entry([cur.x, cur.y, prev.x, prev.y].map(f32::to_bits))
+                        .or_insert_with(|| union_corner(world, prev, cur, next, delta))
+                {
+                    continue;
+                }
+                verts.push(Corner {
+                    at: v,
+                    ring: (n >= 3).then(|| (ring[(i + n - 1) % n].0, ring[(i + 1) % n].0)),
+                });
             }
         }
         if verts.len() > max_vertices {
