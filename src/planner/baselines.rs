@@ -349,11 +349,10 @@ fn union_corner(
         .min(0.25 * cur.distance(prev))
         .min(0.25 * cur.distance(next));
     let free = |p: Vec2| world.clearance(p) > 0.0;
-    // Past the corner along each edge, a little to the part's side of the edge's line (on
-    // the line itself a collinear neighbour's boundary would leave it undecided).
-    free(cur + e0 * d - n0 * (0.5 * d))
-        && free(cur - e1 * d - n1 * (0.5 * d))
-        && free(cur + (n0 + n1).normalize_or_zero() * d)
+    // On each edge's line just past the corner: outside this part (it is convex), on the
+    // boundary of a neighbour that goes on in line (a grid map's next cell), inside one that
+    // overlaps. Only a neighbour rejects the corner; rounding can only keep one too many.
+    free(cur + e0 * d) && free(cur - e1 * d) && free(cur + (n0 + n1).normalize_or_zero() * d)
 }
 
 /// A vertex of the visibility graph and its two neighbours on its ring (none for the start
