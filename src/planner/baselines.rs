@@ -393,6 +393,27 @@ pub fn visibility_graph_path(
     goal: Vec2,
     max_vertices: usize,
 ) -> Result<Option<Vec<Vec2>>, String> {
+    visibility_graph(los, start, goal, max_vertices, true)
+}
+
+/// [`visibility_graph_path`] with every corner in free space a vertex, the union's convex
+/// corners or not: slower, for checking that the filter loses no path.
+pub fn visibility_graph_path_all_corners(
+    los: &LineOfSight,
+    start: Vec2,
+    goal: Vec2,
+    max_vertices: usize,
+) -> Result<Option<Vec<Vec2>>, String> {
+    visibility_graph(los, start, goal, max_vertices, false)
+}
+
+fn visibility_graph(
+    los: &LineOfSight,
+    start: Vec2,
+    goal: Vec2,
+    max_vertices: usize,
+    union_corners_only: bool,
+) -> Result<Option<Vec<Vec2>>, String> {
     let world = los.world;
     let r = los.radius();
     let (w, h) = (world.spec.width, world.spec.height);
@@ -430,6 +451,7 @@ pub fn visibility_graph_path(
                     continue;
                 }
                 if let Some((prev, cur, next)) = corner
+                    && union_corners_only
                     && !*corner_ok
                         .entry([cur.x, cur.y, prev.x, prev.y].map(f32::to_bits))
                         .or_insert_with(|| union_corner(world, prev, cur, next, delta))

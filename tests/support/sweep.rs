@@ -442,9 +442,10 @@ fn check_case(seed: u64, simulate: bool) -> (Tally, Vec<String>) {
         }
     } else {
         t.no_path = 1;
-        // The exact optimum, checked by the independent geometry too.
+        // The exact optimum over every corner (not the planner's union-corner filter),
+        // its path checked by the independent geometry too.
         let los = antnav::planner::LineOfSight::new(&c.world, &grid);
-        if let Ok(Some(p)) = antnav::planner::baselines::visibility_graph_path(
+        if let Ok(Some(p)) = antnav::planner::baselines::visibility_graph_path_all_corners(
             &los,
             s,
             g,
