@@ -403,6 +403,14 @@ fn help_shows_examples() {
     let s = String::from_utf8(out.stdout).unwrap();
     assert!(s.contains("Examples:"), "{s}");
     assert!(s.contains("--preset"), "{s}");
+    let out = antnav().args(["validate", "--help"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let s = String::from_utf8(out.stdout).unwrap();
+    assert!(s.contains("Examples:") && s.contains("Exit codes:"), "{s}");
+    assert!(
+        s.contains("ros2 topic echo") && s.contains("--format"),
+        "{s}"
+    );
 }
 
 #[test]

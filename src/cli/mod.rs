@@ -125,7 +125,7 @@ pub const EXIT_REFUSED: i32 = 8;
     long_about = "antnav reads a world of static obstacles, turns them into rapier2d colliders, \
 rasterises a safety-inflated grid and plans a collision-free path with the hybrid ant colony \
 algorithm (HACO) of \"Global path planning approach based on ant colony optimization algorithm\".",
-    after_help = "Examples:\n  antnav simulate worlds/paper.toml\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json\n  antnav plan worlds/u_trap.toml --moves all8 --seed 7"
+    after_help = "Examples:\n  antnav simulate worlds/paper.toml\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --json > plan.json && antnav validate worlds/paper.toml plan.json\n  antnav plan worlds/paper.toml --preset paper --json\n  antnav plan worlds/u_trap.toml --moves all8 --seed 7"
 )]
 pub struct Cli {
     #[command(subcommand)]
