@@ -23,6 +23,9 @@ pub struct BenchRow {
     pub start: [f32; 2],
     pub goal: [f32; 2],
     pub found: bool,
+    /// The planner refused the pair over a limit (`optimal`'s visibility graph): no claim
+    /// about a path, and not counted as a failure in the success rate.
+    pub refused: bool,
     pub length: Option<f32>,
     /// The .scen file's octile optimum, else null.
     pub optimal: Option<f64>,
@@ -246,6 +249,7 @@ pub fn run(spec: &BenchSpec) -> Result<Vec<BenchRow>> {
                 start: [s.x, s.y],
                 goal: [g.x, g.y],
                 found: r.found,
+                refused: r.refused,
                 length: r.length,
                 optimal,
                 exact: None,
@@ -332,10 +336,24 @@ pub fn table(rows: &[BenchRow]) -> String {
         let exact = ratio(&|r| r.exact.map(f64::from));
         let scen = ratio(&|r| r.optimal);
         let mut ms: Vec<f64> = rs.iter().map(|r| r.plan_ms).collect();
+        // Refused pairs are no failures: the success rate is over the pairs planned.
+        let refused = rs.iter().filter(|r| r.refused).count();
+        let success = if refused == rs.len() {
+            "refused".to_string()
+        } else if refused > 0 {
+            format!(
+                "{:.0} % ({refused} refused)",
+                100.0 * found.len() as f64 / (rs.len() - refused) as f64
+            )
+        } else {
+            format!(
+                "{:.0} %",
+                100.0 * found.len() as f64 / rs.len().max(1) as f64
+            )
+        };
         out.push_str(&format!(
-            "| {map} | {algo} | {} | {:.0} % | {} | {} / {} | {} | {} | {} | {} |\n",
+            "| {map} | {algo} | {} | {success} | {} | {} / {} | {} | {} | {} | {} |\n",
             rs.len(),
-            100.0 * found.len() as f64 / rs.len().max(1) as f64,
             f(mean, 2),
             f(best, 2),
             f(worst, 2),

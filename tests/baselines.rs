@@ -378,6 +378,14 @@ fn a_visibility_graph_over_its_limit_is_a_refusal_not_a_no_path_claim() {
         "{}",
         v["reason"]
     );
+    // bench says so instead of counting a failure.
+    let out = assert_cmd::Command::cargo_bin("antnav")
+        .unwrap()
+        .args(["bench", f.to_str().unwrap(), "--algos", "optimal"])
+        .output()
+        .unwrap();
+    let table = String::from_utf8(out.stdout).unwrap();
+    assert!(table.contains("| optimal | 1 | refused |"), "{table}");
     // HACO plans it.
     let out = assert_cmd::Command::cargo_bin("antnav")
         .unwrap()
