@@ -934,3 +934,41 @@ fn the_time_limit_holds_inside_iterations_for_huge_colonies() {
     let search = v["search_ms"].as_f64().unwrap();
     assert!(search < 1500.0, "search {search} ms");
 }
+
+#[test]
+fn the_time_limit_also_bounds_the_grid_a_star_fallback() {
+    // Forward-only ants never leave the U: the colony finds nothing, and the exact-edge A*
+    // fallback used to run past the limit. Now it stops at it, and says so.
+    let (code, v) = plan_json(&[
+        "worlds/u_trap.toml",
+        "--moves",
+        "forward3",
+        "--patience",
+        "0",
+        "--iterations",
+        "1000000",
+        "--time-limit",
+        "0.001",
+    ]);
+    assert_eq!(code, 3, "{v}");
+    assert_eq!(v["found"], false);
+    assert_eq!(v["time_limited"], true);
+    assert_eq!(v["no_path_proven"], false);
+    assert!(
+        v["reason"].as_str().unwrap().contains("time limit"),
+        "{}",
+        v["reason"]
+    );
+    // With time to spare, the same fallback finds the way out.
+    let (code, v) = plan_json(&[
+        "worlds/u_trap.toml",
+        "--moves",
+        "forward3",
+        "--iterations",
+        "5",
+        "--time-limit",
+        "30",
+    ]);
+    assert_eq!(code, 0, "{v}");
+    assert_eq!(v["fallback"], "astar");
+}

@@ -38,9 +38,9 @@ pub struct PlanFlags {
     /// Colony iterations [default: 40].
     #[arg(long)]
     pub iterations: Option<usize>,
-    /// Stop the colony (and its retries on finer grids), its adjusting and the refinement
-    /// after this many seconds of wall time; rasterising and setting up the problem come
-    /// before and are not bounded by it, nor is the grid A* fallback when no ant found a path.
+    /// Stop the colony (and its retries on finer grids), its adjusting, the grid A* fallback
+    /// and the refinement after this many seconds of wall time; rasterising and setting up
+    /// the problem come before and are not bounded by it.
     #[arg(long, value_name = "S")]
     pub time_limit: Option<f64>,
     /// Stop the colony once its best length has not improved for N iterations (0: run

@@ -108,11 +108,39 @@ pub fn astar_path(p: &Problem) -> Option<Vec<Vec2>> {
 /// The colony's safety net: grid A* whose every edge the exact disc clears, so a user never
 /// gets "no path" where the grid has one; start, cell centres, goal.
 pub fn exact_grid_path(p: &Problem) -> Option<Vec<Vec2>> {
-    let cells = astar_cells_with(p, |c, d| p.safe_step(c, d))?;
-    Some(with_ends(
+    exact_grid_path_until(p, None).unwrap_or(None)
+}
+
+/// [`exact_grid_path`] that gives up at `deadline` (`Err`): the clock is read every 4,096
+/// steps; past it no step is offered, so the search empties its open list and stops.
+pub fn exact_grid_path_until(
+    p: &Problem,
+    deadline: Option<std::time::Instant>,
+) -> Result<Option<Vec<Vec2>>, super::haco::adjust::TimedOut> {
+    let calls = std::cell::Cell::new(0usize);
+    let late = std::cell::Cell::new(false);
+    let found = astar_cells_with(p, |c, d| {
+        if let Some(limit) = deadline {
+            calls.set(calls.get() + 1);
+            if late.get()
+                || (calls.get().is_multiple_of(4096) && std::time::Instant::now() >= limit)
+            {
+                late.set(true);
+                return None;
+            }
+        }
+        p.safe_step(c, d)
+    });
+    if late.get() {
+        return Err(super::haco::adjust::TimedOut);
+    }
+    let Some(cells) = found else {
+        return Ok(None);
+    };
+    Ok(Some(with_ends(
         p,
         cells.iter().map(|&c| p.grid.center(c)).collect(),
-    ))
+    )))
 }
 
 /// The cells from the search's root (its own parent) to `end`, following `parent`.

@@ -703,9 +703,15 @@ fn plan_on_grid(
         ));
     }
     let mut best = out.best.clone().map(|(p, _)| p);
+    let mut fallback_timed_out = false;
     if best.is_none() {
-        // A user must never get "no path" where one exists: the grid A* with exact edges.
-        if let Some(pts) = baselines::exact_grid_path(&problem) {
+        // A user must never get "no path" where one exists: the grid A* with exact edges
+        // (within the time limit, which it also keeps).
+        let exact = baselines::exact_grid_path_until(&problem, deadline).unwrap_or_else(|_| {
+            fallback_timed_out = true;
+            None
+        });
+        if let Some(pts) = exact {
             // Every edge of it is exactly clear, so it is a valid path even unadjusted.
             // Past the time limit the A* path is kept unadjusted.
             best = match haco::adjust::adjust_until(&problem.los, &pts, grid.cell, true, deadline) {
@@ -725,6 +731,15 @@ fn plan_on_grid(
         Some(pts) => {
             let pts = refine_if(&mut report, config, &problem.los, grid, pts, deadline);
             report.set_path(world, start, goal, pts)
+        }
+        None if fallback_timed_out => {
+            report.time_limited = true;
+            report.reason = Some(format!(
+                "the time limit of {} s ran out before any path was found (the ants found \
+                 none in {} iterations, and the exact-edge grid A* was stopped by the limit)",
+                config.time_limit.unwrap_or(0.0),
+                out.stats.len()
+            ));
         }
         None => {
             // The exact-edge A* searched every grid route: the grid joins start and goal
