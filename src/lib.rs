@@ -20,7 +20,6 @@
 
 pub mod batch;
 pub mod bench;
-pub mod cli;
 pub mod error;
 pub mod experiment;
 pub mod grid;

@@ -9,12 +9,12 @@ use rayon::prelude::*;
 
 use super::plan::PlanFlags;
 use super::{EXIT_INPUT, EXIT_OK};
-use crate::batch::{self, Appender, RunRecord};
-use crate::error::{Error, Result};
-use crate::job::JobOptions;
-use crate::output::write_atomic;
-use crate::scenario::Replan;
-use crate::sim::SimConfig;
+use antnav::batch::{self, Appender, RunRecord};
+use antnav::error::{Error, Result};
+use antnav::job::JobOptions;
+use antnav::output::write_atomic;
+use antnav::scenario::Replan;
+use antnav::sim::SimConfig;
 
 #[derive(Args, Debug)]
 #[command(

@@ -6,9 +6,9 @@ use clap::Args;
 
 use super::plan::PlanFlags;
 use super::{EXIT_INPUT, EXIT_OK};
-use crate::bench::{self, BenchSpec};
-use crate::error::{Error, Result};
-use crate::planner::haco::Algo;
+use antnav::bench::{self, BenchSpec};
+use antnav::error::{Error, Result};
+use antnav::planner::haco::Algo;
 
 #[derive(Args, Debug)]
 #[command(

@@ -44,16 +44,16 @@ static STDOUT_ERROR: OnceLock<String> = OnceLock::new();
 pub const MIN_DT: f32 = 1e-4;
 
 /// `--dt` and `--max-time`, as simulate and batch take them.
-pub(crate) fn check_sim_times(dt: f32, max_time: Option<f32>) -> crate::Result<()> {
+pub(crate) fn check_sim_times(dt: f32, max_time: Option<f32>) -> antnav::Result<()> {
     if !(dt.is_finite() && (MIN_DT..=1.0).contains(&dt)) {
-        return Err(crate::Error::input(format!(
+        return Err(antnav::Error::input(format!(
             "--dt: must be between {MIN_DT} and 1 seconds, got {dt}"
         )));
     }
     if let Some(m) = max_time
         && !(m > 0.0 && m.is_finite())
     {
-        return Err(crate::Error::input(format!(
+        return Err(antnav::Error::input(format!(
             "--max-time: must be > 0, got {m}"
         )));
     }

@@ -6,11 +6,11 @@ use std::time::Instant;
 use clap::Args;
 
 use super::{EXIT_INPUT, EXIT_OK};
-use crate::error::{Error, Result};
-use crate::experiment::{self, CellResult};
-use crate::grid::Grid;
-use crate::output::write_atomic;
-use crate::render::{self, Curve, Scene};
+use antnav::error::{Error, Result};
+use antnav::experiment::{self, CellResult};
+use antnav::grid::Grid;
+use antnav::output::write_atomic;
+use antnav::render::{self, Curve, Scene};
 
 #[derive(Args, Debug)]
 #[command(
@@ -52,7 +52,7 @@ fn run_inner(args: &PaperArgs) -> Result<()> {
     if args.seeds == 0 {
         return Err(Error::input("--seeds: must be at least 1"));
     }
-    let world = crate::import::load_world(&args.world)?;
+    let world = antnav::import::load_world(&args.world)?;
     let grid = Grid::from_world(&world);
     std::fs::create_dir_all(&args.out).map_err(|source| Error::Io {
         path: args.out.clone(),

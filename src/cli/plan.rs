@@ -6,12 +6,12 @@ use std::time::Instant;
 use clap::Args;
 
 use super::{EXIT_INPUT, EXIT_NO_PATH, EXIT_OK};
-use crate::error::{Error, Result};
-use crate::grid::Grid;
-use crate::math::Vec2;
-use crate::planner::haco::{Algo, AreaShape, ChoiceRule, Heuristic};
-use crate::planner::{self, HacoConfig, Moves, PlanReport};
-use crate::world::World;
+use antnav::error::{Error, Result};
+use antnav::grid::Grid;
+use antnav::math::Vec2;
+use antnav::planner::haco::{Algo, AreaShape, ChoiceRule, Heuristic};
+use antnav::planner::{self, HacoConfig, Moves, PlanReport};
+use antnav::world::World;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Preset {
@@ -146,7 +146,7 @@ pub fn draw(
     grid: &Grid,
     result: Option<&planner::PlanResult>,
     report: &PlanReport,
-    run: Option<&crate::sim::SimOutcome>,
+    run: Option<&antnav::sim::SimOutcome>,
     other_paths: &[(Vec<Vec2>, String)],
 ) -> Result<()> {
     if !flags.wanted() {
@@ -164,7 +164,7 @@ pub fn draw(
             o.collisions.len()
         ));
     }
-    let mut scene = crate::render::Scene::new(world, title);
+    let mut scene = antnav::render::Scene::new(world, title);
     scene.grid = Some(grid);
     scene.path = &report.path.points;
     if report.algo == "given" {
@@ -189,8 +189,8 @@ pub fn draw(
         scene.collisions = &o.collisions;
     }
     scene.other_paths = other_paths;
-    let svg = crate::render::scene_svg(&scene)?;
-    crate::render::write_pictures(&svg, flags.svg.as_deref(), flags.png.as_deref())
+    let svg = antnav::render::scene_svg(&scene)?;
+    antnav::render::write_pictures(&svg, flags.svg.as_deref(), flags.png.as_deref())
 }
 
 pub(crate) fn parse_point(s: &str) -> std::result::Result<Vec2, String> {
@@ -200,7 +200,7 @@ pub(crate) fn parse_point(s: &str) -> std::result::Result<Vec2, String> {
     }
     let x: f32 = parts[0].parse().map_err(|_| format!("bad X in {s:?}"))?;
     let y: f32 = parts[1].parse().map_err(|_| format!("bad Y in {s:?}"))?;
-    let max = crate::world::file::MAX_LENGTH as f32;
+    let max = antnav::world::file::MAX_LENGTH as f32;
     if !(x.abs() <= max && y.abs() <= max) {
         return Err(format!(
             "coordinates must be finite and within +-{max:e}, got {s:?}"
@@ -313,7 +313,7 @@ impl PlanFlags {
 pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
     // The file's start and goal are checked unless a flag replaces them.
     let mut world =
-        crate::import::load_world_checking(path, flags.start.is_none(), flags.goal.is_none())?;
+        antnav::import::load_world_checking(path, flags.start.is_none(), flags.goal.is_none())?;
     flags.apply_robot(&mut world).map_err(|e| e.in_file(path))?;
     if let Some(s) = flags.start {
         world
@@ -423,7 +423,7 @@ pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
         outln!("  note     {n}");
     }
     if r.found {
-        let first = crate::experiment::convergence_iteration(&r.iterations);
+        let first = antnav::experiment::convergence_iteration(&r.iterations);
         outln!(
             "  path     length {:.2}, {} waypoints, min clearance {:.2}",
             r.length.unwrap_or(f32::NAN),

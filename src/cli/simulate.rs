@@ -7,12 +7,12 @@ use serde::Serialize;
 
 use super::plan::{PictureFlags, PlanFlags, draw};
 use super::{EXIT_INPUT, EXIT_NO_PATH, EXIT_OK};
-use crate::error::{Error, Result};
-use crate::job::{self, JobOptions};
-use crate::output::{trajectory_csv, write_atomic};
-use crate::planner::PlanReport;
-use crate::scenario::{EventRecord, Replan, ReplanRecord};
-use crate::sim::{DiffDrive, PurePursuitParams, SimConfig, SimOutcome};
+use antnav::error::{Error, Result};
+use antnav::job::{self, JobOptions};
+use antnav::output::{trajectory_csv, write_atomic};
+use antnav::planner::PlanReport;
+use antnav::scenario::{EventRecord, Replan, ReplanRecord};
+use antnav::sim::{DiffDrive, PurePursuitParams, SimConfig, SimOutcome};
 
 pub const EXIT_COLLISION: i32 = 4;
 pub const EXIT_NOT_REACHED: i32 = 5;
@@ -49,7 +49,7 @@ pub struct SimulateArgs {
     pub path: Option<PathBuf>,
     /// The format of --path [default: told from the content].
     #[arg(long, value_name = "auto|json|csv|nav2|ompl", default_value = "auto")]
-    pub path_format: crate::path::PathFormat,
+    pub path_format: antnav::path::PathFormat,
     /// Write the trajectory as CSV: t,x,y,heading,v,omega,clearance per step.
     #[arg(long, value_name = "FILE")]
     pub trajectory: Option<PathBuf>,
@@ -85,7 +85,7 @@ pub struct SimulateReport {
     pub plan: PlanReport,
     /// The static check of a given `--path` (the report `antnav validate` prints).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub validation: Option<crate::validate::Validation>,
+    pub validation: Option<antnav::validate::Validation>,
 }
 
 pub fn run(args: &SimulateArgs) -> i32 {
@@ -111,7 +111,7 @@ fn input_of(args: &SimulateArgs) -> Result<PathBuf> {
 }
 
 /// The job options the flags describe, and the `--path` file as read.
-fn job_options(args: &SimulateArgs) -> Result<(JobOptions, Option<crate::path::PathFile>)> {
+fn job_options(args: &SimulateArgs) -> Result<(JobOptions, Option<antnav::path::PathFile>)> {
     super::check_sim_times(args.dt, args.max_time)?;
     for (flag, v) in [
         ("--lookahead", args.lookahead),
@@ -125,7 +125,7 @@ fn job_options(args: &SimulateArgs) -> Result<(JobOptions, Option<crate::path::P
         }
     }
     let path_file = match &args.path {
-        Some(file) => Some(crate::path::read_path(file, args.path_format)?),
+        Some(file) => Some(antnav::path::read_path(file, args.path_format)?),
         None => None,
     };
     let path = path_file.as_ref().map(|p| p.points.clone());
@@ -191,7 +191,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
             );
         }
     }
-    let extra: Vec<(Vec<crate::math::Vec2>, String)> = job
+    let extra: Vec<(Vec<antnav::math::Vec2>, String)> = job
         .replans
         .iter()
         .filter(|r| r.found)

@@ -6,11 +6,11 @@ use clap::Args;
 use serde::Serialize;
 
 use super::EXIT_INPUT;
-use crate::error::{Error, Result};
-use crate::math::Vec2;
-use crate::path::{PathFormat, read_path};
-use crate::validate::{Checks, Validation, Verdict, validate};
-use crate::world::World;
+use antnav::error::{Error, Result};
+use antnav::math::Vec2;
+use antnav::path::{PathFormat, read_path};
+use antnav::validate::{Checks, Validation, Verdict, validate};
+use antnav::world::World;
 
 #[derive(Args, Debug)]
 #[command(
@@ -97,10 +97,10 @@ pub fn run(args: &ValidateArgs) -> i32 {
 
 fn load(args: &ValidateArgs) -> Result<(World, bool)> {
     let file = &args.world;
-    let kind = crate::import::kind_of(file);
+    let kind = antnav::import::kind_of(file);
     let mut world = match kind {
-        crate::import::InputKind::Scenario => crate::scenario::Scenario::from_file(file)?.world,
-        _ => crate::import::load_world_checking(file, false, false)?,
+        antnav::import::InputKind::Scenario => antnav::scenario::Scenario::from_file(file)?.world,
+        _ => antnav::import::load_world_checking(file, false, false)?,
     };
     world
         .override_robot(args.radius, args.safety, None)
@@ -108,7 +108,7 @@ fn load(args: &ValidateArgs) -> Result<(World, bool)> {
     // Moving AI and ROS maps name no start or goal: the endpoints are checked only when given.
     let has_endpoints = !matches!(
         kind,
-        crate::import::InputKind::MovingAi | crate::import::InputKind::Ros
+        antnav::import::InputKind::MovingAi | antnav::import::InputKind::Ros
     );
     Ok((world, has_endpoints))
 }
