@@ -236,7 +236,8 @@ impl Scenario {
 }
 
 /// How a replan starts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum Replan {
     /// Keep the colony's pheromone; reset only the cells the change touched.

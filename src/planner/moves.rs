@@ -18,7 +18,8 @@ pub const DIRS8: [(i32, i32); 8] = [
 ];
 
 /// Which cells an ant may step to (paper §3.6, Fig. 6, and the extension beyond it).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Moves {
     /// forward3 first; all8 when forward ants find no valid path in the first iterations.

@@ -35,7 +35,8 @@ pub use neighbourhood::{AreaShape, NeighbouringArea};
 pub use pheromone::Pheromone;
 
 /// Which colony (paper §3.9 and §4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum Algo {
     /// Pheromone ants and random ants mixed (`--random-ants K` of `--ants N`).
@@ -60,7 +61,8 @@ impl Algo {
 }
 
 /// How a pheromone ant turns the probabilities of eq. (1) into a choice.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum ChoiceRule {
     /// §3.6: at random when the probabilities are equal, else the most probable direction
@@ -71,7 +73,8 @@ pub enum ChoiceRule {
 }
 
 /// η of eq. (1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Heuristic {
     /// η = 1, which gives eq. (2): the paper's setting.

@@ -15,7 +15,8 @@ use crate::grid::CellId;
 use crate::math::Vec2;
 use crate::planner::Problem;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum AreaShape {
     Sector,
