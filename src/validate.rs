@@ -33,8 +33,7 @@
 //! # Ok::<(), antnav::Error>(())
 //! ```
 
-use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
-use rapier2d::parry::query::{self, ClosestPoints, ShapeCastOptions};
+use rapier2d::parry::query::{self, ShapeCastOptions};
 use rapier2d::parry::shape::{Ball, Capsule, Segment};
 use rapier2d::prelude::{Collider, ColliderHandle};
 use serde::Serialize;
@@ -216,8 +215,35 @@ fn xy(v: Vec2) -> [f32; 2] {
     [v.x, v.y]
 }
 
-/// Validate `points` on `world` (see the module docs for what is checked).
+/// Validate `points` on `world` (see the module docs for what is checked). For several
+/// paths on one world, a [`Validator`] rasterises the optimum's grid once.
 pub fn validate(world: &World, points: &[Vec2], checks: &Checks) -> Validation {
+    Validator::new(world).validate(points, checks)
+}
+
+/// Validates any number of paths on one world; the grid the exact optimum needs is built
+/// once, when first asked for.
+pub struct Validator<'w> {
+    world: &'w World,
+    grid: std::sync::OnceLock<crate::grid::Grid>,
+}
+
+impl<'w> Validator<'w> {
+    pub fn new(world: &'w World) -> Self {
+        Validator {
+            world,
+            grid: std::sync::OnceLock::new(),
+        }
+    }
+
+    /// See [`validate`].
+    pub fn validate(&self, points: &[Vec2], checks: &Checks) -> Validation {
+        check(self, points, checks)
+    }
+}
+
+fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
+    let world = v.world;
     let spec = &world.spec;
     let (radius, safety) = (spec.robot.radius, spec.robot.safety);
     let start = checks.start.unwrap_or(spec.start);
@@ -437,7 +463,7 @@ pub fn validate(world: &World, points: &[Vec2], checks: &Checks) -> Validation {
     // 5. The optimum.
     let (mut optimum_length, mut optimum_note) = (None, None);
     if checks.optimum {
-        match optimum_between(world, first, last) {
+        match optimum_between(v, first, last) {
             Ok(l) => optimum_length = Some(l),
             Err(why) => optimum_note = Some(why),
         }
@@ -584,87 +610,20 @@ fn border_contact(world: &World, seg: usize, a: Vec2, b: Vec2, r: f32) -> Contac
     }
 }
 
-/// The segment's closest approach to any collider.
+/// The segment's closest approach to any collider ([`World::segment_nearest`]).
 fn closest(world: &World, seg: usize, a: Vec2, b: Vec2) -> Option<Nearest> {
-    let q = world.query();
-    // Every collider nearer than the nearest one to an end lies within this of the segment.
-    let (ca, cb) = (world.clearance(a), world.clearance(b));
-    let bound = ca.min(cb);
-    if !bound.is_finite() {
-        return None;
-    }
-    let segment = Segment::new(a, b);
-    let aabb = Aabb::new(a.min(b), a.max(b)).loosened(bound + 1e-4);
-    let mut best: Option<Nearest> = None;
-    for (h, co) in q.intersect_aabb_conservative(aabb) {
-        if world.tag(h) == Some(ColliderTag::Border) {
-            continue;
-        }
-        let (at, clearance) = if a.distance_squared(b) < 1e-12 {
-            let p = co.shape().project_point(co.position(), a, true);
-            (
-                a,
-                if p.is_inside {
-                    0.0
-                } else {
-                    p.point.distance(a)
-                },
-            )
-        } else {
-            match query::closest_points(
-                &Pose2::IDENTITY,
-                &segment,
-                co.position(),
-                co.shape(),
-                bound + 1e-4,
-            ) {
-                Ok(ClosestPoints::WithinMargin(p1, p2)) => (p1, p1.distance(p2)),
-                Ok(ClosestPoints::Intersecting) => {
-                    // Where the centre line first meets the collider.
-                    let opts = ShapeCastOptions::with_max_time_of_impact(1.0);
-                    let t = query::cast_shapes(
-                        &Pose2::translation(a.x, a.y),
-                        b - a,
-                        &Ball::new(1e-6),
-                        co.position(),
-                        Vec2::ZERO,
-                        co.shape(),
-                        opts,
-                    )
-                    .ok()
-                    .flatten()
-                    .map_or(0.0, |hit| hit.time_of_impact);
-                    (a + (b - a) * t, 0.0)
-                }
-                _ => continue,
-            }
-        };
-        if best.as_ref().is_none_or(|m| clearance < m.clearance) {
-            best = Some(Nearest {
-                segment: seg,
-                at: xy(at),
-                obstacle: world.label(h),
-                clearance,
-            });
-        }
-    }
-    // The border from its box (see `World::border_distance`).
-    let (da, db) = (world.border_distance(a), world.border_distance(b));
-    let (at, d) = if da <= db { (a, da) } else { (b, db) };
-    let d = d.max(0.0);
-    if best.as_ref().is_none_or(|m| d < m.clearance) {
-        best = Some(Nearest {
-            segment: seg,
-            at: xy(at),
-            obstacle: "border".into(),
-            clearance: d,
-        });
-    }
-    best
+    let (clearance, at, h) = world.segment_nearest(a, b)?;
+    Some(Nearest {
+        segment: seg,
+        at: xy(at),
+        obstacle: h.map_or_else(|| "border".to_string(), |h| world.label(h)),
+        clearance,
+    })
 }
 
 /// The exact optimum between two points for the disc of radius + safety.
-fn optimum_between(world: &World, a: Vec2, b: Vec2) -> Result<f32, String> {
+fn optimum_between(v: &Validator, a: Vec2, b: Vec2) -> Result<f32, String> {
+    let world = v.world;
     use crate::planner::baselines::{MAX_VISIBILITY_VERTICES, visibility_graph_path};
     let r = world.inflation();
     for (p, which) in [(a, "first"), (b, "last")] {
@@ -681,8 +640,8 @@ fn optimum_between(world: &World, a: Vec2, b: Vec2) -> Result<f32, String> {
             world.spec.obstacles.len()
         ));
     }
-    let grid = crate::grid::Grid::from_world(world);
-    let los = crate::planner::LineOfSight::new(world, &grid);
+    let grid = v.grid.get_or_init(|| crate::grid::Grid::from_world(world));
+    let los = crate::planner::LineOfSight::new(world, grid);
     match visibility_graph_path(&los, a, b, MAX_VISIBILITY_VERTICES) {
         Ok(Some(p)) => Ok(crate::path::polyline_length(&p)),
         Ok(None) => Err("no optimum: no path joins the path's ends for radius + safety".into()),

@@ -267,84 +267,10 @@ fn simulate_path_refuses_what_cannot_start_and_never_calls_a_short_path_arrived(
 // ---------------------------------------------------------------------------------------
 // The property test: an independent geometry, in f64, sharing nothing with the validator.
 
-#[derive(Debug, Clone)]
-enum Geo {
-    Circle([f64; 2], f64),
-    Polygon(Vec<[f64; 2]>),
-}
-
-fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-    [a[0] - b[0], a[1] - b[1]]
-}
-
-fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
-    a[0] * b[0] + a[1] * b[1]
-}
-
-fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
-    a[0] * b[1] - a[1] * b[0]
-}
-
-fn point_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let ab = sub(b, a);
-    let l2 = dot(ab, ab);
-    let t = if l2 == 0.0 {
-        0.0
-    } else {
-        (dot(sub(p, a), ab) / l2).clamp(0.0, 1.0)
-    };
-    let q = [a[0] + ab[0] * t, a[1] + ab[1] * t];
-    dot(sub(p, q), sub(p, q)).sqrt()
-}
-
-fn segments_cross(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
-    let d1 = cross(sub(b, a), sub(c, a));
-    let d2 = cross(sub(b, a), sub(d, a));
-    let d3 = cross(sub(d, c), sub(a, c));
-    let d4 = cross(sub(d, c), sub(b, c));
-    (d1 > 0.0) != (d2 > 0.0) && (d3 > 0.0) != (d4 > 0.0)
-}
-
-fn inside_polygon(p: [f64; 2], poly: &[[f64; 2]]) -> bool {
-    let mut inside = false;
-    let n = poly.len();
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[(i + 1) % n]);
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-    }
-    inside
-}
-
-/// Distance from the segment ab to the obstacle (0 when they meet).
-fn distance(g: &Geo, a: [f64; 2], b: [f64; 2]) -> f64 {
-    match g {
-        Geo::Circle(c, r) => (point_segment(*c, a, b) - r).max(0.0),
-        Geo::Polygon(poly) => {
-            if inside_polygon(a, poly) || inside_polygon(b, poly) {
-                return 0.0;
-            }
-            let n = poly.len();
-            let mut best = f64::MAX;
-            for i in 0..n {
-                let (c, d) = (poly[i], poly[(i + 1) % n]);
-                if segments_cross(a, b, c, d) {
-                    return 0.0;
-                }
-                best = best
-                    .min(point_segment(a, c, d))
-                    .min(point_segment(b, c, d))
-                    .min(point_segment(c, a, b))
-                    .min(point_segment(d, a, b));
-            }
-            best
-        }
-    }
-}
+// The sweep's f64 geometry (tests/support/sweep.rs), shared, not the validator's code.
+#[path = "support/sweep.rs"]
+mod sweep;
+use sweep::{Geo, distance};
 
 /// A random world of circles, rotated rectangles and star-shaped (simple, mostly concave)
 /// polygons, as the library's types and as the independent geometry.

@@ -9,7 +9,7 @@ use super::EXIT_INPUT;
 use antnav::error::{Error, Result};
 use antnav::math::Vec2;
 use antnav::path::{PathFormat, read_path};
-use antnav::validate::{Checks, Validation, Verdict, validate};
+use antnav::validate::{Checks, Validation, Validator, Verdict};
 use antnav::world::World;
 
 #[derive(Args, Debug)]
@@ -140,6 +140,7 @@ fn run_inner(args: &ValidateArgs) -> Result<i32> {
         .iter()
         .map(|f| read_path(f, args.format).map(|p| (f, p)))
         .collect::<Result<Vec<_>>>()?;
+    let validator = Validator::new(&world);
     let mut rows = Vec::with_capacity(files.len());
     for (file, pf) in files {
         let mut checks = Checks {
@@ -161,7 +162,7 @@ fn run_inner(args: &ValidateArgs) -> Result<i32> {
         if unknown_goal {
             checks.goal = pf.points.last().copied();
         }
-        let mut v = validate(&world, &pf.points, &checks);
+        let mut v = validator.validate(&pf.points, &checks);
         if unknown_start || unknown_goal {
             v.warnings.push(format!(
                 "{} names no start or goal: give --start and --goal to check the path's ends",

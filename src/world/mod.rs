@@ -512,27 +512,78 @@ impl World {
     /// Exact distance from the segment ab to the nearest collider (parry; the border from its
     /// box, see [`World::border_distance`]), 0 if it touches.
     pub fn segment_clearance(&self, a: Vec2, b: Vec2) -> f32 {
+        self.segment_nearest(a, b).map_or(f32::MAX, |(d, _, _)| d)
+    }
+
+    /// The segment's closest approach to the colliders: the distance, the point of the
+    /// segment where it occurs (where the segment first meets a collider it touches), and
+    /// the collider (`None`: the border, measured from the world's box).
+    pub fn segment_nearest(&self, a: Vec2, b: Vec2) -> Option<(f32, Vec2, Option<ColliderHandle>)> {
         // The clearance of an end point bounds the answer from above, so only colliders
         // within that distance of the segment's box can be nearer.
         let bound = self.clearance(a).min(self.clearance(b));
-        if bound <= 0.0 {
-            return 0.0;
+        if !bound.is_finite() {
+            return None;
         }
-        let seg = Segment::new(a, b);
+        let segment = Segment::new(a, b);
         let aabb = rapier2d::parry::bounding_volume::BoundingVolume::loosened(
             &rapier2d::parry::bounding_volume::Aabb::new(a.min(b), a.max(b)),
-            bound,
+            bound + 1e-4,
         );
-        let mut best = bound.min(self.segment_border_distance(a, b));
-        for (_, co) in self.query().intersect_aabb_conservative(aabb) {
+        let mut best: Option<(f32, Vec2, Option<ColliderHandle>)> = None;
+        for (h, co) in self.query().intersect_aabb_conservative(aabb) {
             if co.user_data == BORDER_TAG {
                 continue;
             }
-            if let Ok(d) = query::distance(&Pose2::IDENTITY, &seg, co.position(), co.shape()) {
-                best = best.min(d.distance);
+            let (at, d) = if a.distance_squared(b) < 1e-12 {
+                let p = co.shape().project_point(co.position(), a, true);
+                (
+                    a,
+                    if p.is_inside {
+                        0.0
+                    } else {
+                        p.point.distance(a)
+                    },
+                )
+            } else {
+                match query::closest_points(
+                    &Pose2::IDENTITY,
+                    &segment,
+                    co.position(),
+                    co.shape(),
+                    bound + 1e-4,
+                ) {
+                    Ok(query::ClosestPoints::WithinMargin(p1, p2)) => (p1, p1.distance(p2)),
+                    Ok(query::ClosestPoints::Intersecting) => {
+                        // Where the centre line first meets the collider.
+                        let t = query::cast_shapes(
+                            &Pose2::translation(a.x, a.y),
+                            b - a,
+                            &Ball::new(1e-6),
+                            co.position(),
+                            Vec2::ZERO,
+                            co.shape(),
+                            ShapeCastOptions::with_max_time_of_impact(1.0),
+                        )
+                        .ok()
+                        .flatten()
+                        .map_or(0.0, |hit| hit.time_of_impact);
+                        (a + (b - a) * t, 0.0)
+                    }
+                    _ => continue,
+                }
+            };
+            if best.is_none_or(|(m, _, _)| d < m) {
+                best = Some((d, at, Some(h)));
             }
         }
-        best.max(0.0)
+        let (da, db) = (self.border_distance(a), self.border_distance(b));
+        let (at, d) = if da <= db { (a, da) } else { (b, db) };
+        let d = d.max(0.0);
+        if best.is_none_or(|(m, _, _)| d < m) {
+            best = Some((d, at, None));
+        }
+        best
     }
 
     /// Minimum clearance along a polyline (0 if it touches an obstacle).

@@ -370,22 +370,16 @@ pub const TOL: f64 = 1e-3;
 /// Plan world `seed` with HACO's defaults, check the path, drive it, check the run.
 /// `details` collects a line per finding.
 pub fn run_case(seed: u64, simulate: bool, details: &mut Vec<String>) -> Tally {
-    let mut t = Tally {
-        worlds: 1,
-        ..Tally::default()
-    };
-    let outcome = std::panic::catch_unwind(|| check_case(seed, simulate));
-    match outcome {
-        Ok((tally, found)) => {
-            details.extend(found);
-            t.add(&tally);
-            t.worlds = 1;
-        }
-        Err(_) => {
-            t.crashes = 1;
-            details.push(format!("seed {seed}: panicked"));
-        }
-    }
+    let (mut t, found) =
+        std::panic::catch_unwind(|| check_case(seed, simulate)).unwrap_or_else(|_| {
+            let crashed = Tally {
+                crashes: 1,
+                ..Tally::default()
+            };
+            (crashed, vec![format!("seed {seed}: panicked")])
+        });
+    details.extend(found);
+    t.worlds = 1;
     t
 }
 
