@@ -112,13 +112,17 @@ fn main() {
         })
         .collect();
     println!("last walks  {lens:?} {ends:?}");
-    if std::env::var_os("THETA").is_some() {
-        let t = Instant::now();
-        let th = baselines::thetastar_path(&problem);
-        println!(
-            "thetastar   {:8.1} ms length {:?}",
-            ms(t),
-            th.map(|p| antnav::path::polyline_length(&p))
-        );
+    if let Some(n) = std::env::var_os("THETA") {
+        // THETA=N plans N times (for perf).
+        let n: usize = n.to_str().and_then(|s| s.parse().ok()).unwrap_or(1);
+        for _ in 0..n.max(1) {
+            let t = Instant::now();
+            let th = baselines::thetastar_path(&problem);
+            println!(
+                "thetastar   {:8.1} ms length {:?}",
+                ms(t),
+                th.map(|p| antnav::path::polyline_length(&p))
+            );
+        }
     }
 }

@@ -516,7 +516,11 @@ fn contacts(world: &World, seg: usize, a: Vec2, b: Vec2, r: f32) -> Vec<Contact>
         q.intersect_shape(Pose2::translation(a.x, a.y), &ball)
             .collect()
     } else {
-        q.intersect_shape(Pose2::IDENTITY, &capsule).collect()
+        // A touch parry's test reports for a graze it cannot resolve is checked by the
+        // segment's distance (see `capsule_meets`).
+        q.intersect_shape(Pose2::IDENTITY, &capsule)
+            .filter(|(_, co)| crate::world::capsule_confirmed(co, a, b, r))
+            .collect()
     };
     let d = b - a;
     let opts = ShapeCastOptions {

@@ -13,7 +13,7 @@ use std::cell::RefCell;
 
 use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier2d::parry::query::{self, Ray, RayCast, ShapeCastOptions};
-use rapier2d::parry::shape::{Ball, Capsule};
+use rapier2d::parry::shape::Ball;
 use rapier2d::prelude::{Collider, ColliderHandle};
 
 use crate::math::{Pose2, Vec2};
@@ -135,12 +135,9 @@ impl ColliderBlocks {
         if a.distance_squared(b) < 1e-12 {
             return world.segment_clear(a, b, r);
         }
-        let capsule = Capsule::new(a, b, r);
         let mut clear = true;
         self.candidates(world, a, b, |_, _, co| {
-            clear =
-                !query::intersection_test(&Pose2::IDENTITY, &capsule, co.position(), co.shape())
-                    .map_or(true, |r| r.intersecting);
+            clear = !crate::world::capsule_meets(co, a, b, r);
             clear
         });
         clear

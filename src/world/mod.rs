@@ -56,6 +56,32 @@ pub struct Obstacle {
     pub shape: Shape,
 }
 
+/// Whether the disc of radius `r` swept from `a` to `b` (the capsule) meets collider `co`.
+///
+/// parry's intersection test runs GJK on the rounded capsule, and for a long capsule that
+/// grazes a polygon's edge nearly parallel it reports an intersection where there is a gap
+/// (seen: a 20-unit segment 0.0017 clear of a triangle's edge; `query::distance` gives
+/// the gap right). Its "no" is kept; each "yes" is checked by the distance between the bare
+/// segment and the shape, GJK on two polytopes, which converges exactly.
+pub fn capsule_meets(co: &Collider, a: Vec2, b: Vec2, r: f32) -> bool {
+    let capsule = Capsule::new(a, b, r);
+    let meets = query::intersection_test(&Pose2::IDENTITY, &capsule, co.position(), co.shape())
+        .map_or(true, |t| t.intersecting);
+    meets && capsule_confirmed(co, a, b, r)
+}
+
+/// The second half of [`capsule_meets`], for a collider parry's intersection test already
+/// found: does the bare segment come within `r` of it? (A degenerate segment or a shape
+/// parry cannot measure counts as meeting.)
+pub(crate) fn capsule_confirmed(co: &Collider, a: Vec2, b: Vec2, r: f32) -> bool {
+    if a.distance_squared(b) < 1e-12 {
+        return true;
+    }
+    let segment = Segment::new(a, b);
+    query::distance(&Pose2::IDENTITY, &segment, co.position(), co.shape())
+        .map_or(true, |d| d.distance <= r)
+}
+
 /// A validated world description, before it becomes colliders.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WorldSpec {
@@ -475,11 +501,11 @@ impl World {
         if a.distance_squared(b) < 1e-12 {
             return self.sweep_hit(a, a, radius).is_none();
         }
-        let capsule = Capsule::new(a, b, radius.max(1e-4));
+        let r = radius.max(1e-4);
+        let capsule = Capsule::new(a, b, r);
         self.query()
             .intersect_shape(Pose2::IDENTITY, &capsule)
-            .next()
-            .is_none()
+            .all(|(_, co)| !capsule_confirmed(co, a, b, r))
     }
 
     /// Whether the filled triangle abc meets no collider.
@@ -789,6 +815,81 @@ pub fn convex_parts(points: &[Vec2]) -> Option<Vec<Vec<Vec2>>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A long segment grazing a sharp triangle's edge, nearly parallel, a little more than
+    /// the disc's radius away: parry's GJK on the capsule alone called it touching, which
+    /// cost the exact optimum its corridor (issue #11's suite, a large world). The same
+    /// segment moved 0.001 closer than the radius must still be refused, by the world, the
+    /// collider blocks' line of sight and the validator.
+    #[test]
+    fn capsule_grazing_an_edge_is_measured_not_guessed() {
+        let (p0, p1) = (
+            Vec2::new(28.347452, 12.201092),
+            Vec2::new(9.779752, 5.37004),
+        );
+        let triangle = Obstacle {
+            name: None,
+            shape: Shape::Polygon {
+                points: vec![p0, p1, Vec2::new(16.543274, 0.42632246)],
+            },
+        };
+        let mut s = spec(vec![triangle]);
+        (s.width, s.height, s.cell) = (300.0, 200.0, 0.25);
+        (s.start, s.goal) = (Vec2::new(5.0, 30.0), Vec2::new(60.0, 30.0));
+        let world = World::new(s).unwrap();
+        let grid = crate::Grid::from_world(&world);
+        let los = crate::planner::LineOfSight::new(&world, &grid);
+        let r = los.radius();
+        // Outward normal of the edge p0 -> p1 (the triangle lies to its left).
+        let along = (p1 - p0).normalize();
+        let out = Vec2::new(along.y, -along.x);
+        let offset = |gap: f32| {
+            let (a, b) = (p0 + out * (r + gap), p1 + out * (r + gap));
+            (a + along * 0.2, b - along * 0.2)
+        };
+        let (a, b) = offset(0.0017);
+        assert!(world.segment_clearance(a, b) > r);
+        assert!(world.segment_clear(a, b, r), "a gap of 0.0017 is clear");
+        assert!(los.clear(a, b));
+        let v = crate::validate::validate(
+            &world,
+            &[a, b],
+            &crate::validate::Checks {
+                start: Some(a),
+                goal: Some(b),
+                ..Default::default()
+            },
+        );
+        assert_eq!(v.collision_count + v.safety_count, 0, "{:?}", v.problems);
+        let (a, b) = offset(-0.001);
+        assert!(
+            !world.segment_clear(a, b, r),
+            "0.001 inside the radius touches"
+        );
+        assert!(!los.clear(a, b));
+        let v = crate::validate::validate(
+            &world,
+            &[a, b],
+            &crate::validate::Checks {
+                start: Some(a),
+                goal: Some(b),
+                ..Default::default()
+            },
+        );
+        assert!(v.safety_count > 0, "within radius + safety");
+        // The validator's collisions are the robot's radius: 0.001 inside it.
+        let (a, b) = offset(world.spec.robot.radius - r - 0.001);
+        let v = crate::validate::validate(
+            &world,
+            &[a, b],
+            &crate::validate::Checks {
+                start: Some(a),
+                goal: Some(b),
+                ..Default::default()
+            },
+        );
+        assert!(v.collision_count > 0);
+    }
 
     pub(crate) fn spec(obstacles: Vec<Obstacle>) -> WorldSpec {
         WorldSpec {
