@@ -286,6 +286,8 @@ pub fn given_plan(world: &World, grid: &Grid, pts: Vec<Vec2>, seed: u64) -> Plan
         min_clearance,
         refined: false,
         refined_gain: None,
+        corridor_candidate: None,
+        corridor_taken: false,
         path,
         plan_ms: t.elapsed().as_secs_f64() * 1e3,
         grid_ms: 0.0,

@@ -65,3 +65,57 @@ fn refinement_never_lengthens_and_stays_exact_safe_on_the_sample() {
         "refinement shortened only {gained} of 11 paths"
     );
 }
+
+#[test]
+fn the_coarse_corridor_is_compared_on_large_grids_only_and_never_lengthens() {
+    let spec = suite::world(Family::Large, 2).expect("a world");
+    let world = World::new(spec).unwrap();
+    let grid = Grid::from_world(&world);
+    let colony_only = plan(
+        &world,
+        &grid,
+        &HacoConfig {
+            corridor_candidate: Some(false),
+            ..HacoConfig::default()
+        },
+    );
+    let compared = plan(&world, &grid, &HacoConfig::default());
+    assert_eq!(colony_only.corridor_candidate, None);
+    let candidate = compared
+        .corridor_candidate
+        .expect("a large grid is compared");
+    let (mine, best) = (colony_only.length.unwrap(), compared.length.unwrap());
+    assert!(best <= mine + 1e-3, "{best} > {mine}");
+    assert!(best <= candidate + 1e-3, "{best} > candidate {candidate}");
+    assert_eq!(compared.corridor_taken, candidate < mine * (1.0 - 1e-6));
+    let pts = &compared.path.points;
+    assert_eq!(pts[0], world.spec.start);
+    assert_eq!(*pts.last().unwrap(), world.spec.goal);
+    assert_eq!(world.path_hit(pts, world.inflation()), None);
+
+    // The candidate alone: exact-safe, and no longer than the fine grid's octile path.
+    let los = planner::LineOfSight::new(&world, &grid);
+    let (s, g) = (world.spec.start, world.spec.goal);
+    let alone = planner::corridor::coarse_corridor(&world, &grid, &los, s, g, None).unwrap();
+    assert_eq!(world.path_hit(&alone, world.inflation()), None);
+    let astar = plan(
+        &world,
+        &grid,
+        &HacoConfig {
+            algo: planner::haco::Algo::Astar,
+            ..HacoConfig::default()
+        },
+    );
+    assert!(antnav::path::polyline_length(&alone) <= astar.length.unwrap());
+
+    // The paper's preset and the small worlds never run it.
+    let paper = plan(&world, &grid, &HacoConfig::paper());
+    assert_eq!(paper.corridor_candidate, None);
+    let small = World::new(suite::world(Family::Clutter, 1).unwrap()).unwrap();
+    let small_grid = Grid::from_world(&small);
+    assert!(small_grid.len() <= planner::corridor::COARSE_CELLS);
+    assert_eq!(
+        plan(&small, &small_grid, &HacoConfig::default()).corridor_candidate,
+        None
+    );
+}

@@ -55,6 +55,14 @@ pub struct PlanFlags {
     /// Do not refine the found path.
     #[arg(long, overrides_with = "refine")]
     pub no_refine: bool,
+    /// On grids over 65,536 cells, also pull tight the corridor Lazy Theta* finds on a
+    /// coarser grid and keep the shorter path (the default for HACO and its variants where
+    /// they refine; beyond the paper).
+    #[arg(long, overrides_with = "no_corridor_candidate")]
+    pub corridor_candidate: bool,
+    /// Keep the colony's corridor, whatever a coarse Theta* finds.
+    #[arg(long, overrides_with = "corridor_candidate")]
+    pub no_corridor_candidate: bool,
     /// Random seed; the same seed gives the same result [default: 1].
     #[arg(long)]
     pub seed: Option<u64>,
@@ -255,6 +263,11 @@ impl PlanFlags {
             c.refine = Some(true);
         } else if self.no_refine {
             c.refine = Some(false);
+        }
+        if self.corridor_candidate {
+            c.corridor_candidate = Some(true);
+        } else if self.no_corridor_candidate {
+            c.corridor_candidate = Some(false);
         }
         c.max_steps = self.max_steps.or(c.max_steps);
         if c.ants == 0 {

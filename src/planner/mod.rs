@@ -5,6 +5,7 @@
 //! and returns a [`PlanReport`], the object `antnav plan --json` prints.
 
 pub mod baselines;
+pub mod corridor;
 pub mod distance_field;
 pub mod facade;
 pub mod haco;
@@ -244,6 +245,12 @@ pub struct PlanReport {
     pub min_clearance: Option<f32>,
     /// Whether the taut refinement ([`refine::taut`]) ran on the path (`--refine`).
     pub refined: bool,
+    /// The length of the coarse grid's corridor, pulled tight ([`corridor`]); null where
+    /// it was not compared (small grids, `--no-corridor-candidate`) or found none.
+    pub corridor_candidate: Option<f32>,
+    /// Whether that corridor was shorter, so the path is its (`refined_gain` stays the
+    /// colony path's).
+    pub corridor_taken: bool,
     /// What it took off the path's length, world units (0 when it could not shorten it);
     /// null when it did not run.
     pub refined_gain: Option<f32>,
@@ -561,6 +568,47 @@ fn refine_if(
     r.points
 }
 
+/// The colony's path or the coarse grid's corridor ([`corridor`]), whichever is shorter,
+/// where the settings ask for the comparison; recorded in the report.
+fn compare_corridors(
+    report: &mut PlanReport,
+    config: &HacoConfig,
+    problem: &Problem,
+    pts: Vec<Vec2>,
+    deadline: Option<Instant>,
+) -> Vec<Vec2> {
+    if !config.compares_corridors() || deadline.is_some_and(|d| Instant::now() >= d) {
+        return pts;
+    }
+    let (world, grid) = (problem.los.world, problem.grid);
+    let Some(other) = corridor::coarse_corridor(
+        world,
+        grid,
+        &problem.los,
+        pts[0],
+        pts[pts.len() - 1],
+        deadline,
+    ) else {
+        return pts;
+    };
+    let (mine, theirs) = (
+        crate::path::polyline_length(&pts),
+        crate::path::polyline_length(&other),
+    );
+    report.corridor_candidate = Some(theirs);
+    if theirs < mine * (1.0 - 1e-6) {
+        report.corridor_taken = true;
+        report.notes.push(format!(
+            "the corridor Lazy Theta* found on a {}x coarser grid, pulled tight, was {:.2} % \
+             shorter than the colony's: its path was taken",
+            corridor::coarse_factor(grid).unwrap_or(1),
+            100.0 * (1.0 - theirs / mine)
+        ));
+        return other;
+    }
+    pts
+}
+
 /// One plan on one grid.
 fn plan_on_grid(
     world: &World,
@@ -608,6 +656,8 @@ fn plan_on_grid(
         min_clearance: None,
         refined: false,
         refined_gain: None,
+        corridor_candidate: None,
+        corridor_taken: false,
         los_queries: 0,
         los_casts: 0,
     };
@@ -730,6 +780,7 @@ fn plan_on_grid(
     match best.map(|pts| haco::adjust::shortcut(&problem.los, &pts)) {
         Some(pts) => {
             let pts = refine_if(&mut report, config, &problem.los, grid, pts, deadline);
+            let pts = compare_corridors(&mut report, config, &problem, pts, deadline);
             report.set_path(world, start, goal, pts)
         }
         None if fallback_timed_out => {

@@ -111,6 +111,11 @@ pub struct HacoConfig {
     /// ([`crate::planner::refine::taut`]). `None`: on for the colony variants, off for the
     /// grid baselines; `--preset paper` turns it off.
     pub refine: Option<bool>,
+    /// Beyond the paper (issue #11): on grids over [`crate::planner::corridor::COARSE_CELLS`]
+    /// cells, also pull tight the corridor Lazy Theta* finds on a coarser grid and keep the
+    /// shorter path ([`crate::planner::corridor`]). `None`: on wherever the path is refined;
+    /// `--preset paper` turns it off.
+    pub corridor_candidate: Option<bool>,
     pub seed: u64,
     pub moves: Moves,
     pub choice: ChoiceRule,
@@ -147,6 +152,7 @@ impl Default for HacoConfig {
             time_limit: None,
             patience: Some(DEFAULT_PATIENCE),
             refine: None,
+            corridor_candidate: None,
             seed: 1,
             moves: Moves::Auto,
             choice: ChoiceRule::Paper,
@@ -184,6 +190,7 @@ impl HacoConfig {
             opening_deg: 140.0,
             patience: None,
             refine: Some(false),
+            corridor_candidate: Some(false),
             ..HacoConfig::default()
         }
     }
@@ -191,6 +198,12 @@ impl HacoConfig {
     /// Whether the found path is pulled tight ([`HacoConfig::refine`]).
     pub fn refines(&self) -> bool {
         self.refine.unwrap_or(self.algo.is_colony())
+    }
+
+    /// Whether a colony's path is compared with the coarse grid's corridor
+    /// ([`HacoConfig::corridor_candidate`]).
+    pub fn compares_corridors(&self) -> bool {
+        self.algo.is_colony() && self.corridor_candidate.unwrap_or(self.refines())
     }
 
     /// How many of the ants choose at random.
