@@ -113,7 +113,7 @@ fn the_coarse_corridor_is_compared_on_large_grids_only_and_never_lengthens() {
     assert_eq!(paper.corridor_candidate, None);
     let small = World::new(suite::world(Family::Clutter, 1).unwrap()).unwrap();
     let small_grid = Grid::from_world(&small);
-    assert!(small_grid.len() <= planner::corridor::COARSE_CELLS);
+    assert_eq!(planner::corridor::coarse_factor(&small_grid), None);
     assert_eq!(
         plan(&small, &small_grid, &HacoConfig::default()).corridor_candidate,
         None

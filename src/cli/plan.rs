@@ -55,7 +55,7 @@ pub struct PlanFlags {
     /// Do not refine the found path.
     #[arg(long, overrides_with = "refine")]
     pub no_refine: bool,
-    /// On grids over 65,536 cells, also pull tight the corridor Lazy Theta* finds on a
+    /// On grids over 262,144 cells, also pull tight the corridor Lazy Theta* finds on a
     /// coarser grid and keep the shorter path (the default for HACO and its variants where
     /// they refine; beyond the paper).
     #[arg(long, overrides_with = "no_corridor_candidate")]

@@ -8,8 +8,9 @@
 //! corridor. The grid's octile-shortest corridor, pulled tight the same way, is no better
 //! guide: octile costs misjudge corridors that differ by a few percent.
 //!
-//! So on large grids the planner also runs Lazy Theta* on a coarser grid of the same
-//! colliders (at most [`COARSE_CELLS`] cells: a few milliseconds), pulls its path tight with
+//! So on large grids (over 262,144 cells) the planner also runs Lazy Theta* on a grid at
+//! least 4x coarser of the same colliders (at most [`COARSE_CELLS`] cells: a few
+//! milliseconds), pulls its path tight with
 //! the exact line of sight, and keeps whichever of the two paths is shorter. Theta*'s
 //! segments are tested exactly against the colliders whatever the grid, and the pull keeps
 //! a path exact-safe, so the guarantee does not depend on the coarse grid: it only guides.
@@ -23,18 +24,24 @@ use crate::math::Vec2;
 use crate::planner::{LineOfSight, Problem, baselines, refine};
 use crate::world::World;
 
-/// The coarse grid has at most this many cells; grids up to this size get no second opinion
-/// (the shipped, paper-sized worlds).
+/// The coarse grid has at most this many cells.
 pub const COARSE_CELLS: usize = 1 << 16;
 
+/// The coarse grid is at least this many times coarser along each axis, so that it has at
+/// most a sixteenth of the cells and its search costs a small part of the plan: at 2x (a
+/// quarter of the cells) it added a quarter to HACO's time on the 512 x 512 Moving AI maps
+/// and shortened no path there.
+pub const MIN_FACTOR: usize = 4;
+
 /// How many fine cells a coarse cell spans along each axis: the smallest power of two that
-/// brings the grid to [`COARSE_CELLS`]; `None` for a grid that is that small already.
+/// brings the grid to [`COARSE_CELLS`]; `None` where that is under [`MIN_FACTOR`] (grids of
+/// up to 262,144 cells: the shipped worlds, the 512 x 512 Moving AI maps).
 pub fn coarse_factor(grid: &Grid) -> Option<usize> {
     let mut k = 1usize;
     while grid.len() / (k * k) > COARSE_CELLS {
         k *= 2;
     }
-    (k > 1).then_some(k)
+    (k >= MIN_FACTOR).then_some(k)
 }
 
 /// The shortest path of the corridor Lazy Theta* finds on the coarse grid, pulled tight
@@ -68,7 +75,8 @@ mod tests {
             Grid::from_blocked(cols, rows, 1.0, vec![false; cols * rows])
         };
         assert_eq!(coarse_factor(&g(256, 256)), None);
-        assert_eq!(coarse_factor(&g(257, 256)), Some(2));
+        assert_eq!(coarse_factor(&g(512, 512)), None);
+        assert_eq!(coarse_factor(&g(513, 512)), Some(4));
         assert_eq!(coarse_factor(&g(1200, 800)), Some(4));
         assert_eq!(coarse_factor(&g(2000, 2000)), Some(8));
     }

@@ -111,8 +111,8 @@ pub struct HacoConfig {
     /// ([`crate::planner::refine::taut`]). `None`: on for the colony variants, off for the
     /// grid baselines; `--preset paper` turns it off.
     pub refine: Option<bool>,
-    /// Beyond the paper (issue #11): on grids over [`crate::planner::corridor::COARSE_CELLS`]
-    /// cells, also pull tight the corridor Lazy Theta* finds on a coarser grid and keep the
+    /// Beyond the paper (issue #11): on grids over 262,144 cells (see
+    /// [`crate::planner::corridor::coarse_factor`]), also pull tight the corridor Lazy Theta* finds on a coarser grid and keep the
     /// shorter path ([`crate::planner::corridor`]). `None`: on wherever the path is refined;
     /// `--preset paper` turns it off.
     pub corridor_candidate: Option<bool>,
