@@ -138,6 +138,9 @@ pub struct Grid {
     /// The world's colliders by block of [`BLOCK`] x [`BLOCK`] cells, for the exact
     /// line of sight (`None` for grids made from flags alone).
     blocks: Option<Arc<ColliderBlocks>>,
+    /// A coarser grid of the same world, built once when first asked for
+    /// ([`crate::planner::corridor`]): a grid is never changed, so neither is this.
+    coarse: std::sync::OnceLock<Arc<Grid>>,
 }
 
 impl Grid {
@@ -223,8 +226,15 @@ impl Grid {
             blocked,
             steps: Vec::new(),
             blocks: Some(Arc::new(blocks)),
+            coarse: Default::default(),
         }
         .with_steps()
+    }
+
+    /// The coarser grid of the same world that `build` makes, built on the first call and
+    /// kept (many plans on one grid pay for it once).
+    pub fn coarse_with(&self, build: impl FnOnce() -> Grid) -> &Grid {
+        self.coarse.get_or_init(|| Arc::new(build()))
     }
 
     /// The world's colliders by block, if this grid was rasterised from a world.
@@ -310,6 +320,7 @@ impl Grid {
             blocked,
             steps: Vec::new(),
             blocks: None,
+            coarse: Default::default(),
         }
         .with_steps()
     }

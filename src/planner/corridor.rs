@@ -56,8 +56,8 @@ pub fn coarse_corridor(
     deadline: Option<Instant>,
 ) -> Option<Vec<Vec2>> {
     let k = coarse_factor(grid)?;
-    let coarse = Grid::with_cell(world, grid.cell * k as f32);
-    let problem = Problem::new(world, &coarse, start, goal).ok()?;
+    let coarse = grid.coarse_with(|| Grid::with_cell(world, grid.cell * k as f32));
+    let problem = Problem::new(world, coarse, start, goal).ok()?;
     if deadline.is_some_and(|d| Instant::now() >= d) {
         return None;
     }

@@ -581,6 +581,11 @@ fn compare_corridors(
         return pts;
     }
     let (world, grid) = (problem.los.world, problem.grid);
+    let (first, last) = (pts[0], pts[pts.len() - 1]);
+    if crate::path::polyline_length(&pts) <= first.distance(last) * (1.0 + 1e-5) {
+        // Within rounding of the straight line: no corridor is shorter.
+        return pts;
+    }
     let Some(other) = corridor::coarse_corridor(
         world,
         grid,
