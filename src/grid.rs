@@ -116,6 +116,18 @@ fn raise_beyond_cap(
 /// Index of a cell, `j * cols + i`.
 pub type CellId = usize;
 
+/// Neighbour offsets by octant: direction k points at k * 45 degrees (0 = +x, 2 = +y).
+pub const DIRS8: [(i32, i32); 8] = [
+    (1, 0),
+    (1, 1),
+    (0, 1),
+    (-1, 1),
+    (-1, 0),
+    (-1, -1),
+    (0, -1),
+    (1, -1),
+];
+
 #[derive(Debug, Clone)]
 pub struct Grid {
     pub cols: usize,
@@ -130,7 +142,7 @@ pub struct Grid {
     pub origin: Vec2,
     clearance: Vec<f32>,
     blocked: Vec<bool>,
-    /// Bit k set: the step in octant k (see [`crate::planner::moves::DIRS8`]) leads to a free
+    /// Bit k set: the step in octant k (see [`DIRS8`]) leads to a free
     /// cell on the grid without cutting a blocked corner. Precomputed: ants take millions of
     /// steps. Bits 8-15: the same steps where the two cells' clearances already prove the
     /// exact disc clears the step (see [`Grid::sure_step`]).
@@ -248,7 +260,7 @@ impl Grid {
             if self.blocked[id] {
                 continue;
             }
-            for (k, &(di, dj)) in crate::planner::moves::DIRS8.iter().enumerate() {
+            for (k, &(di, dj)) in DIRS8.iter().enumerate() {
                 let Some(to) = self.offset(id, di, dj) else {
                     continue;
                 };
@@ -286,7 +298,7 @@ impl Grid {
         if self.steps[from] & (1 << dir) == 0 {
             return None;
         }
-        let (di, dj) = crate::planner::moves::DIRS8[dir];
+        let (di, dj) = DIRS8[dir];
         Some((from as isize + di as isize + dj as isize * self.cols as isize) as usize)
     }
 
@@ -494,7 +506,7 @@ impl Grid {
             if c == b {
                 return true;
             }
-            for &(di, dj) in &crate::planner::moves::DIRS8 {
+            for &(di, dj) in &DIRS8 {
                 if let Some(n) = self.offset(c, di, dj)
                     && !seen[n]
                     && may_be_free(n)

@@ -555,6 +555,18 @@ pub enum InputKind {
     Aco,
 }
 
+/// Whether TOML text is a scenario (it has a top-level `world` key) rather than a world.
+pub fn is_scenario(src: &str) -> bool {
+    src.parse::<toml::Table>()
+        .map(|t| t.get("world").is_some_and(|v| v.is_str()))
+        .unwrap_or(false)
+}
+
+/// Whether the file at `path` is a scenario.
+pub fn is_scenario_file(path: &Path) -> bool {
+    crate::input::read_text(path).is_ok_and(|s| is_scenario(&s))
+}
+
 pub fn kind_of(path: &Path) -> InputKind {
     let name = path.to_string_lossy().to_lowercase();
     if name.ends_with(".map") {
@@ -563,7 +575,7 @@ pub fn kind_of(path: &Path) -> InputKind {
         InputKind::Ros
     } else if name.ends_with(".txt") {
         InputKind::Aco
-    } else if crate::scenario::is_scenario_file(path) {
+    } else if is_scenario_file(path) {
         InputKind::Scenario
     } else {
         InputKind::World

@@ -88,17 +88,7 @@ struct RawMove {
     angle_deg: Option<Spanned<f64>>,
 }
 
-/// Whether TOML text is a scenario (it has a top-level `world` key) rather than a world.
-pub fn is_scenario(src: &str) -> bool {
-    src.parse::<toml::Table>()
-        .map(|t| t.get("world").is_some_and(|v| v.is_str()))
-        .unwrap_or(false)
-}
-
-/// Whether the file at `path` is a scenario.
-pub fn is_scenario_file(path: &Path) -> bool {
-    crate::input::read_text(path).is_ok_and(|s| is_scenario(&s))
-}
+pub use crate::import::{is_scenario, is_scenario_file};
 
 impl Scenario {
     pub fn from_file(path: &Path) -> Result<Scenario> {

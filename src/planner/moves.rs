@@ -5,17 +5,9 @@ use serde::Serialize;
 use crate::grid::{CellId, Grid};
 use crate::math::Vec2;
 
-/// Neighbour offsets by octant: direction k points at k * 45 degrees (0 = +x, 2 = +y).
-pub const DIRS8: [(i32, i32); 8] = [
-    (1, 0),
-    (1, 1),
-    (0, 1),
-    (-1, 1),
-    (-1, 0),
-    (-1, -1),
-    (0, -1),
-    (1, -1),
-];
+/// The grid's eight neighbour directions, by octant (they belong to the grid, whose steps
+/// are precomputed by them).
+pub use crate::grid::DIRS8;
 
 /// Which cells an ant may step to (paper §3.6, Fig. 6, and the extension beyond it).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
