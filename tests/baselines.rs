@@ -1,5 +1,7 @@
 //! Baselines and map imports (issue #6).
 
+mod common;
+
 use std::path::Path;
 
 use antnav::Grid;
@@ -364,13 +366,9 @@ fn a_visibility_graph_over_its_limit_is_a_refusal_not_a_no_path_claim() {
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("many.toml");
     std::fs::write(&f, &text).unwrap();
-    let out = assert_cmd::Command::cargo_bin("antnav")
-        .unwrap()
-        .args(["plan", f.to_str().unwrap(), "--algo", "optimal", "--json"])
-        .output()
-        .unwrap();
+    let out = common::run(["plan", f.to_str().unwrap(), "--algo", "optimal", "--json"]);
     assert_eq!(out.status.code(), Some(8));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v: serde_json::Value = common::json(&out);
     assert_eq!(v["refused"], true);
     assert_eq!(v["no_path_proven"], false);
     assert!(
@@ -379,18 +377,10 @@ fn a_visibility_graph_over_its_limit_is_a_refusal_not_a_no_path_claim() {
         v["reason"]
     );
     // bench says so instead of counting a failure.
-    let out = assert_cmd::Command::cargo_bin("antnav")
-        .unwrap()
-        .args(["bench", f.to_str().unwrap(), "--algos", "optimal"])
-        .output()
-        .unwrap();
+    let out = common::run(["bench", f.to_str().unwrap(), "--algos", "optimal"]);
     let table = String::from_utf8(out.stdout).unwrap();
     assert!(table.contains("| optimal | 1 | refused |"), "{table}");
     // HACO plans it.
-    let out = assert_cmd::Command::cargo_bin("antnav")
-        .unwrap()
-        .args(["plan", f.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let out = common::run(["plan", f.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0));
 }

@@ -1,29 +1,12 @@
 //! The `antnav` binary end to end: outputs, exit codes and error messages are contracts.
 
-use assert_cmd::Command;
+mod common;
+
+use common::{antnav, run_json, write};
 use serde_json::Value;
 
-fn antnav() -> Command {
-    Command::cargo_bin("antnav").unwrap()
-}
-
 fn plan_json(args: &[&str]) -> (i32, Value) {
-    let out = antnav()
-        .arg("plan")
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
-    let code = out.status.code().unwrap();
-    let v: Value = serde_json::from_slice(&out.stdout)
-        .unwrap_or_else(|e| panic!("bad JSON ({e}): {}", String::from_utf8_lossy(&out.stdout)));
-    (code, v)
-}
-
-fn write(dir: &tempfile::TempDir, name: &str, text: &str) -> String {
-    let p = dir.path().join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_string_lossy().into_owned()
+    run_json("plan", args)
 }
 
 const SMALL: &str = r#"name = "small"
@@ -217,10 +200,7 @@ fn start_and_goal_flags_override_the_world() {
 
 #[test]
 fn human_summary_names_the_world_and_the_length() {
-    let out = antnav()
-        .args(["plan", "worlds/paper.toml"])
-        .output()
-        .unwrap();
+    let out = common::run(["plan", "worlds/paper.toml"]);
     assert_eq!(out.status.code(), Some(0));
     let s = String::from_utf8(out.stdout).unwrap();
     assert!(s.contains("antnav plan: paper"), "{s}");
@@ -345,10 +325,7 @@ fn bad_input_gets_a_clear_error_and_exit_2() {
     );
     let dir = tempfile::tempdir().unwrap();
     let p = write(&dir, "sliver.toml", &sliver);
-    assert_eq!(
-        antnav().args(["plan", &p]).output().unwrap().status.code(),
-        Some(0)
-    );
+    assert_eq!(common::run(["plan", &p]).status.code(), Some(0));
 
     // A robot grown by flags over the file's start.
     let e = bad(SMALL, &["--radius", "12"]);
@@ -357,26 +334,14 @@ fn bad_input_gets_a_clear_error_and_exit_2() {
 
 #[test]
 fn missing_file_and_bad_flags_exit_2() {
-    let out = antnav()
-        .args(["plan", "no/such/world.toml"])
-        .output()
-        .unwrap();
+    let out = common::run(["plan", "no/such/world.toml"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/world.toml"));
-    let out = antnav()
-        .args(["plan", "worlds/paper.toml", "--moves", "sideways"])
-        .output()
-        .unwrap();
+    let out = common::run(["plan", "worlds/paper.toml", "--moves", "sideways"]);
     assert_eq!(out.status.code(), Some(2));
-    let out = antnav()
-        .args(["plan", "worlds/paper.toml", "--ants", "0"])
-        .output()
-        .unwrap();
+    let out = common::run(["plan", "worlds/paper.toml", "--ants", "0"]);
     assert_eq!(out.status.code(), Some(2));
-    let out = antnav()
-        .args(["plan", "worlds/paper.toml", "--start", "1;2"])
-        .output()
-        .unwrap();
+    let out = common::run(["plan", "worlds/paper.toml", "--start", "1;2"]);
     assert_eq!(out.status.code(), Some(2));
     for (flag, args) in [
         ("--alpha", ["--alpha", "nan"]),
@@ -398,12 +363,12 @@ fn missing_file_and_bad_flags_exit_2() {
 
 #[test]
 fn help_shows_examples() {
-    let out = antnav().args(["plan", "--help"]).output().unwrap();
+    let out = common::run(["plan", "--help"]);
     assert_eq!(out.status.code(), Some(0));
     let s = String::from_utf8(out.stdout).unwrap();
     assert!(s.contains("Examples:"), "{s}");
     assert!(s.contains("--preset"), "{s}");
-    let out = antnav().args(["validate", "--help"]).output().unwrap();
+    let out = common::run(["validate", "--help"]);
     assert_eq!(out.status.code(), Some(0));
     let s = String::from_utf8(out.stdout).unwrap();
     assert!(s.contains("Examples:") && s.contains("Exit codes:"), "{s}");
@@ -440,10 +405,7 @@ fn pictures_are_written_by_plan_and_simulate() {
             .contains("robot track")
     );
     // A picture that cannot be written is bad input, and nothing half-written is left.
-    let out = antnav()
-        .args(["plan", "worlds/clutter.toml", "--png", "/no/such/dir/x.png"])
-        .output()
-        .unwrap();
+    let out = common::run(["plan", "worlds/clutter.toml", "--png", "/no/such/dir/x.png"]);
     assert_eq!(out.status.code(), Some(2));
 }
 
@@ -517,20 +479,17 @@ fn grid_maps_are_accepted_wherever_a_world_is() {
         "0.1",
     ]);
     assert!((v["grid"]["inflation"].as_f64().unwrap() - 0.1).abs() < 1e-6);
-    let out = antnav()
-        .args([
-            "simulate",
-            "tests/data/nav2_crop.yaml",
-            "--start",
-            "0.5,0.5",
-            "--goal",
-            "11.5,7.5",
-            "--radius",
-            "0.1",
-            "--json",
-        ])
-        .output()
-        .unwrap();
+    let out = common::run([
+        "simulate",
+        "tests/data/nav2_crop.yaml",
+        "--start",
+        "0.5,0.5",
+        "--goal",
+        "11.5,7.5",
+        "--radius",
+        "0.1",
+        "--json",
+    ]);
     assert_eq!(
         out.status.code(),
         Some(0),
@@ -540,26 +499,23 @@ fn grid_maps_are_accepted_wherever_a_world_is() {
     // A broken map names the file.
     let dir = tempfile::tempdir().unwrap();
     let bad = write(&dir, "bad.map", "type octile\nheight 2\nwidth 2\nmap\n..\n");
-    let out = antnav().args(["plan", &bad]).output().unwrap();
+    let out = common::run(["plan", &bad]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("bad.map"));
 }
 
 #[test]
 fn bench_prints_a_table_and_json_rows() {
-    let out = antnav()
-        .args([
-            "bench",
-            "tests/data/arena.map",
-            "--algos",
-            "astar,haco",
-            "--pairs",
-            "3",
-            "--seeds",
-            "2",
-        ])
-        .output()
-        .unwrap();
+    let out = common::run([
+        "bench",
+        "tests/data/arena.map",
+        "--algos",
+        "astar,haco",
+        "--pairs",
+        "3",
+        "--seeds",
+        "2",
+    ]);
     assert_eq!(out.status.code(), Some(0));
     let t = String::from_utf8(out.stdout).unwrap();
     assert!(
@@ -567,19 +523,16 @@ fn bench_prints_a_table_and_json_rows() {
         "{t}"
     );
     assert!(t.contains("| 1.0000 |"), "A* equals the .scen optimum: {t}");
-    let out = antnav()
-        .args([
-            "bench",
-            "worlds/u_trap.toml",
-            "--algos",
-            "haco,optimal",
-            "--seeds",
-            "2",
-            "--json",
-        ])
-        .output()
-        .unwrap();
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let out = common::run([
+        "bench",
+        "worlds/u_trap.toml",
+        "--algos",
+        "haco,optimal",
+        "--seeds",
+        "2",
+        "--json",
+    ]);
+    let v: Value = common::json(&out);
     let rows = v["results"].as_array().unwrap();
     assert_eq!(rows.len(), 3);
     for key in [
@@ -609,7 +562,7 @@ fn a_flag_may_replace_an_invalid_start_or_goal_of_the_file() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(0));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v: serde_json::Value = common::json(&out);
     assert_eq!(v["goal"], serde_json::json!([90.0, 30.0]));
 }
 
@@ -630,7 +583,7 @@ fn moving_ai_headers_with_impossible_sizes_are_refused_not_crashed() {
         ("short.map", "type octile\nheight 5\nwidth 2\nmap\n..\n..\n"),
     ] {
         let f = write(&dir, name, header);
-        let out = antnav().args(["plan", &f]).output().unwrap();
+        let out = common::run(["plan", &f]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{name}: {err}");
         assert!(
@@ -643,8 +596,7 @@ fn moving_ai_headers_with_impossible_sizes_are_refused_not_crashed() {
         "huge2.map",
         "type octile\nheight 1000000\nwidth 1000000\nmap\n..\n",
     );
-    let err =
-        String::from_utf8_lossy(&antnav().args(["plan", &f]).output().unwrap().stderr).into_owned();
+    let err = String::from_utf8_lossy(&common::run(["plan", &f]).stderr).into_owned();
     assert!(err.contains("too large"), "{err}");
 }
 
@@ -727,10 +679,7 @@ fn scen_pairs_out_of_range_are_refused_with_their_line_and_old_scen_files_load()
         ("frac.scen", "0\tm.map\t6\t4\t0.5\t0\t5\t3\t5.8284"),
     ] {
         let scen = write(&dir, name, &format!("{ok}{row}\n"));
-        let out = antnav()
-            .args(["bench", &map, "--scen", &scen, "--algos", "astar"])
-            .output()
-            .unwrap();
+        let out = common::run(["bench", &map, "--scen", &scen, "--algos", "astar"]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{name}: {err}");
         assert!(err.contains(name) && err.contains(":3"), "{name}: {err}");
@@ -741,10 +690,7 @@ fn scen_pairs_out_of_range_are_refused_with_their_line_and_old_scen_files_load()
         "big.scen",
         "version 1\n0\tm.map\t60\t40\t0\t0\t50\t3\t50\n",
     );
-    let out = antnav()
-        .args(["bench", &map, "--scen", &big, "--algos", "astar"])
-        .output()
-        .unwrap();
+    let out = common::run(["bench", &map, "--scen", &big, "--algos", "astar"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("outside the map"));
     let old = write(
@@ -752,17 +698,14 @@ fn scen_pairs_out_of_range_are_refused_with_their_line_and_old_scen_files_load()
         "old.scen",
         "version 1.0\n0 m.map 6 4 0 0 5 3 5.8284\n",
     );
-    let out = antnav()
-        .args(["bench", &map, "--scen", &old, "--algos", "astar", "--json"])
-        .output()
-        .unwrap();
+    let out = common::run(["bench", &map, "--scen", &old, "--algos", "astar", "--json"]);
     assert_eq!(
         out.status.code(),
         Some(0),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v: Value = common::json(&out);
     assert_eq!(v["results"][0]["found"], true);
 }
 
@@ -787,7 +730,7 @@ fn ros_yaml_nan_thresholds_and_origin_are_refused() {
         ),
     ] {
         let f = write(&dir, name, &yaml);
-        let out = antnav().args(["plan", &f]).output().unwrap();
+        let out = common::run(["plan", &f]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{name}: {err}");
         assert!(err.contains(name), "{name}: {err}");
@@ -801,10 +744,7 @@ fn time_steps_outside_the_documented_range_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let out_file = dir.path().join("b.jsonl");
     for dt in ["1e-5", "0", "-1", "nan", "2"] {
-        let out = antnav()
-            .args(["simulate", "worlds/paper.toml", &format!("--dt={dt}")])
-            .output()
-            .unwrap();
+        let out = common::run(["simulate", "worlds/paper.toml", &format!("--dt={dt}")]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "simulate --dt {dt}: {err}");
         assert!(err.contains("--dt"), "{err}");
@@ -871,7 +811,7 @@ fn a_map_with_a_blocked_start_is_bad_input_for_plan_and_simulate() {
         "1 0 0 0 0\n0 0 0 0 0\n0 0 1 0 0\n0 0 0 0 0\n0 0 0 0 0\n",
     );
     for cmd in ["plan", "simulate"] {
-        let out = antnav().args([cmd, &f]).output().unwrap();
+        let out = common::run([cmd, &f]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{cmd}: {err}");
         assert!(
@@ -891,7 +831,7 @@ fn control_characters_in_names_are_escaped_in_text_and_kept_in_json() {
         "name = \"evil\\u001b[31mRED\\u202e\"\nwidth = 20\nheight = 20\ncell = 1\nstart = [1, 1]\ngoal = [19, 19]\n\
          [[obstacles]]\nname = \"o\\u0007\"\nshape = \"circle\"\ncenter = [10, 10]\nradius = 2\n",
     );
-    let out = antnav().args(["plan", &w]).output().unwrap();
+    let out = common::run(["plan", &w]);
     assert_eq!(out.status.code(), Some(0));
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(
@@ -904,7 +844,7 @@ fn control_characters_in_names_are_escaped_in_text_and_kept_in_json() {
     assert_eq!(doc["world"], "evil\u{1b}[31mRED\u{202e}");
     // An error naming the file escapes it too.
     let bad = write(&dir, "bad\u{1b}[2J.toml", "name = 1\n");
-    let out = antnav().args(["plan", &bad]).output().unwrap();
+    let out = common::run(["plan", &bad]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(

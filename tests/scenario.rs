@@ -6,12 +6,11 @@ use antnav::batch::{self, RunRecord};
 use antnav::job::{self, JobOptions};
 use antnav::planner::{HacoConfig, Moves};
 use antnav::scenario::{Replan, Scenario};
-use assert_cmd::Command;
 use serde_json::Value;
 
-fn antnav() -> Command {
-    Command::cargo_bin("antnav").unwrap()
-}
+mod common;
+
+use common::antnav;
 
 /// Iterations to the first valid ant of the replan after the crate lands, per seed.
 fn replan_iterations(replan: Replan, seeds: std::ops::RangeInclusive<u64>) -> Vec<usize> {
@@ -55,12 +54,9 @@ fn warm_replanning_finds_a_valid_path_in_fewer_iterations_than_cold() {
 
 #[test]
 fn scenario_json_has_events_and_replans_and_the_robot_arrives() {
-    let out = antnav()
-        .args(["simulate", "worlds/scenarios/paper_blocked.toml", "--json"])
-        .output()
-        .unwrap();
+    let out = common::run(["simulate", "worlds/scenarios/paper_blocked.toml", "--json"]);
     assert_eq!(out.status.code(), Some(0));
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v: Value = common::json(&out);
     let events = v["events"].as_array().unwrap();
     assert_eq!(events.len(), 2);
     assert_eq!(events[0]["kind"], "add");
@@ -75,18 +71,15 @@ fn scenario_json_has_events_and_replans_and_the_robot_arrives() {
     assert!(replans[0]["trigger"].as_str().unwrap().contains("box-1"));
     assert_eq!(v["collisions"].as_array().unwrap().len(), 0);
     // --scenario works too, and a cold replan is marked as such.
-    let out = antnav()
-        .args([
-            "simulate",
-            "--scenario",
-            "worlds/scenarios/paper_blocked.toml",
-            "--replan",
-            "cold",
-            "--json",
-        ])
-        .output()
-        .unwrap();
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let out = common::run([
+        "simulate",
+        "--scenario",
+        "worlds/scenarios/paper_blocked.toml",
+        "--replan",
+        "cold",
+        "--json",
+    ]);
+    let v: Value = common::json(&out);
     assert_eq!(v["replans"][0]["warm"], false);
 }
 
@@ -109,7 +102,7 @@ fn an_obstacle_landing_on_the_robot_is_a_recorded_collision() {
         .arg("--json")
         .output()
         .unwrap();
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v: Value = common::json(&out);
     assert_eq!(v["events"][0]["on_robot"], true, "{}", v["events"]);
     let hits = v["collisions"].as_array().unwrap();
     assert!(hits.iter().any(|h| h["obstacle"] == "rock"), "{hits:?}");
@@ -138,7 +131,7 @@ fn an_obstacle_landing_on_the_start_at_t_0_is_what_it_is_a_moment_later() {
             .arg("--json")
             .output()
             .unwrap();
-        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let v: Value = common::json(&out);
         let drop = v["events"]
             .as_array()
             .unwrap()

@@ -1,23 +1,13 @@
 //! `antnav simulate` end to end: the robot drives the plan without touching anything, a path
 //! through an obstacle is caught, and runs reproduce.
 
-use assert_cmd::Command;
+mod common;
+
+use common::{antnav, run_json};
 use serde_json::Value;
 
-fn antnav() -> Command {
-    Command::cargo_bin("antnav").unwrap()
-}
-
 fn simulate(args: &[&str]) -> (i32, Value) {
-    let out = antnav()
-        .arg("simulate")
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
-    let v = serde_json::from_slice(&out.stdout)
-        .unwrap_or_else(|e| panic!("bad JSON ({e}): {}", String::from_utf8_lossy(&out.stdout)));
-    (out.status.code().unwrap(), v)
+    run_json("simulate", args)
 }
 
 #[test]
@@ -93,10 +83,7 @@ fn a_path_through_an_obstacle_is_a_collision_with_that_obstacle() {
 #[test]
 fn a_plan_from_plan_json_drives_as_the_planned_run() {
     let dir = tempfile::tempdir().unwrap();
-    let plan = antnav()
-        .args(["plan", "worlds/clutter.toml", "--json"])
-        .output()
-        .unwrap();
+    let plan = common::run(["plan", "worlds/clutter.toml", "--json"]);
     let p = dir.path().join("plan.json");
     std::fs::write(&p, &plan.stdout).unwrap();
     let (code, given) = simulate(&["worlds/clutter.toml", "--path", p.to_str().unwrap()]);
@@ -142,10 +129,7 @@ fn endings_have_their_own_exit_codes() {
     let (code, v) = simulate(&["worlds/sealed.toml"]);
     assert_eq!(code, 3);
     assert_eq!(v["end_reason"], "no_path");
-    let out = antnav()
-        .args(["simulate", "worlds/paper.toml", "--dt", "0"])
-        .output()
-        .unwrap();
+    let out = common::run(["simulate", "worlds/paper.toml", "--dt", "0"]);
     assert_eq!(out.status.code(), Some(2));
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("bad.json");

@@ -2,7 +2,9 @@
 //! exists for and a good path that must pass; and the validator's verdict against an
 //! independent f64 geometry written here, on random paths in random worlds.
 
-use assert_cmd::Command;
+mod common;
+
+use common::{antnav, write};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 use serde_json::Value;
@@ -11,32 +13,20 @@ use antnav::math::Vec2;
 use antnav::validate::{Checks, Verdict, validate};
 use antnav::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
 
-fn antnav() -> Command {
-    Command::cargo_bin("antnav").unwrap()
-}
-
-fn write(dir: &tempfile::TempDir, name: &str, text: &str) -> String {
-    let p = dir.path().join(name);
-    std::fs::write(&p, text).unwrap();
-    p.display().to_string()
-}
-
 /// A 20 x 12 world with a thin wall across the middle, open at the top.
 const WALL: &str = "name = 'wall'\nwidth = 20\nheight = 12\ncell = 0.25\n\
 start = [2, 4]\ngoal = [18, 4]\n[robot]\nradius = 0.3\nsafety = 0.1\n\
 [[obstacles]]\nname = 'wall'\nshape = 'rectangle'\ncenter = [10, 4.5]\nsize = [0.1, 9]\n";
 
 /// Run validate with `args`; the exit code and the JSON document.
+/// (Null where bad input printed no document.)
 fn validate_json(args: &[&str]) -> (i32, Value) {
-    let out = antnav()
-        .arg("validate")
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
+    let out = common::run(["validate"].iter().chain(args).chain(&["--json"]));
     let code = out.status.code().unwrap();
-    let doc = serde_json::from_slice(&out.stdout).unwrap_or(Value::Null);
-    (code, doc)
+    (
+        code,
+        serde_json::from_slice(&out.stdout).unwrap_or(Value::Null),
+    )
 }
 
 fn row(doc: &Value) -> &Value {
@@ -108,7 +98,7 @@ fn text_output_names_the_first_problem_in_one_line() {
     let dir = tempfile::tempdir().unwrap();
     let w = write(&dir, "wall.toml", WALL);
     let thin = write(&dir, "thin.txt", "2 4 0\n18 4 0\n");
-    let out = antnav().args(["validate", &w, &thin]).output().unwrap();
+    let out = common::run(["validate", &w, &thin]);
     assert_eq!(out.status.code(), Some(4));
     let text = String::from_utf8(out.stdout).unwrap();
     let first = text.lines().next().unwrap();
@@ -155,7 +145,7 @@ fn every_path_format_reads() {
         assert_eq!(code, 0, "{name} with --format {format}");
     }
     let bad = write(&dir, "bad.csv", "x,y\n1,2\n3,four\n");
-    let out = antnav().args(["validate", &w, &bad]).output().unwrap();
+    let out = common::run(["validate", &w, &bad]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.contains("bad.csv:3:1:"), "{err}");
@@ -200,28 +190,19 @@ fn simulate_path_refuses_what_cannot_start_and_never_calls_a_short_path_arrived(
     let w = write(&dir, "wall.toml", WALL);
     // Stops 8 m short of the goal: path_ended_short, exit 5.
     let short = write(&dir, "short.csv", "2,4\n10,10\n10.5,10\n");
-    let out = antnav()
-        .args(["simulate", &w, "--path", &short, "--json"])
-        .output()
-        .unwrap();
+    let out = common::run(["simulate", &w, "--path", &short, "--json"]);
     assert_eq!(out.status.code(), Some(5));
-    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let doc: Value = common::json(&out);
     assert_eq!(doc["end_reason"], "path_ended_short");
     assert_eq!(doc["reached_goal"], false);
     assert_eq!(doc["validation"]["verdict"], "disconnected");
     // A one-point path at the start is short too.
     let one = write(&dir, "one.csv", "2,4\n");
-    let out = antnav()
-        .args(["simulate", &w, "--path", &one])
-        .output()
-        .unwrap();
+    let out = common::run(["simulate", &w, "--path", &one]);
     assert_eq!(out.status.code(), Some(5));
     // Starting inside the wall, or outside the world: refused with the reason.
     let inside = write(&dir, "inside.csv", "10,4\n18,4\n");
-    let out = antnav()
-        .args(["simulate", &w, "--path", &inside])
-        .output()
-        .unwrap();
+    let out = common::run(["simulate", &w, "--path", &inside]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(
@@ -229,10 +210,7 @@ fn simulate_path_refuses_what_cannot_start_and_never_calls_a_short_path_arrived(
         "{err}"
     );
     let outside = write(&dir, "outside.csv", "102,104\n110,110\n");
-    let out = antnav()
-        .args(["simulate", &w, "--path", &outside])
-        .output()
-        .unwrap();
+    let out = common::run(["simulate", &w, "--path", &outside]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.contains("outside the world"), "{err}");
@@ -242,10 +220,7 @@ fn simulate_path_refuses_what_cannot_start_and_never_calls_a_short_path_arrived(
         "other.json",
         r#"{"world": "paper", "path": [[2, 4], [10, 9.15], [18, 4]]}"#,
     );
-    let out = antnav()
-        .args(["simulate", &w, "--path", &other])
-        .output()
-        .unwrap();
+    let out = common::run(["simulate", &w, "--path", &other]);
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.contains("planned on world \"paper\""), "{err}");
     assert!(
@@ -254,12 +229,9 @@ fn simulate_path_refuses_what_cannot_start_and_never_calls_a_short_path_arrived(
     );
     // A good path is driven to the world's goal.
     let good = write(&dir, "good.csv", "2,4\n10,10\n18,4\n");
-    let out = antnav()
-        .args(["simulate", &w, "--path", &good, "--json"])
-        .output()
-        .unwrap();
+    let out = common::run(["simulate", &w, "--path", &good, "--json"]);
     assert_eq!(out.status.code(), Some(0));
-    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let doc: Value = common::json(&out);
     assert_eq!(doc["end_reason"], "goal_reached");
     assert_eq!(doc["validation"]["valid"], true);
 }
