@@ -223,113 +223,68 @@ fn bad(text: &str, flags: &[&str]) -> String {
     e
 }
 
+/// SMALL's pillar, as the text a case replaces.
+const PILLAR: &str = "shape = \"circle\"\ncenter = [50.0, 30.0]\nradius = 10.0";
+
 #[test]
 fn bad_input_gets_a_clear_error_and_exit_2() {
-    let e = bad(&SMALL.replace("\"circle\"", "\"blob\""), &[]);
-    assert!(
-        e.contains("bad.toml:14:9: obstacles[0] (\"pillar\"): shape: unknown shape \"blob\""),
-        "{e}"
-    );
+    // (what to replace in SMALL, with what, extra flags, what the error must say)
+    #[rustfmt::skip]
+    let cases: &[(&str, &str, &[&str], &[&str])] = &[
+        ("\"circle\"", "\"blob\"", &[],
+         &["bad.toml:14:9: obstacles[0] (\"pillar\"): shape: unknown shape \"blob\""]),
+        ("radius = 10.0", "radius = -1.0", &[], &["obstacles[0] (\"pillar\"): radius"]),
+        ("cell = 1.0", "cell = 0.0", &[], &[":4:8: cell"]),
+        ("cell = 1.0", "cell = 0.00001", &[], &["too large"]),
+        ("safety = 0.5", "safety = 0.5\ncolour = \"red\"", &[], &["colour", ":11:1"]),
+        ("start = [10.0, 30.0]", "start = [41.0, 30.0]", &[],
+         &[":5:9: start: [41, 30] is inside obstacle pillar"]),
+        ("goal = [90.0, 30.0]", "goal = [190.0, 30.0]", &[],
+         &["goal: [190, 30] is outside the world"]),
+        (PILLAR, "shape = \"polygon\"\npoints = [[40.0, 20.0], [60.0, 40.0], [60.0, 20.0], [40.0, 40.0]]",
+         &[], &["points: the polygon is self-intersecting"]),
+        (PILLAR, "shape = \"polygon\"\npoints = [[40.0, 20.0], [60.0, 40.0]]", &[],
+         &["at least 3 points"]),
+        ("", "", &["--start", "50,30"], &["--start: [50, 30] is inside obstacle pillar"]),
+        // Too large for 32-bit floats: refused, never an infinite (vanishing) obstacle.
+        ("radius = 10.0", "radius = 1e39", &[],
+         &["obstacles[0] (\"pillar\"): radius: must be", "1e39"]),
+        // A point is exactly two numbers.
+        ("start = [10.0, 30.0]", "start = [10.0, 30.0, 5.0]", &[],
+         &[":5:9: start: expected a point [x, y] of 2 numbers, got 3"]),
+        // Schema errors name the obstacle and the key as well as the line.
+        ("radius = 10.0", "radius = \"big\"", &[],
+         &["obstacles[0] (\"pillar\"): radius: invalid type"]),
+        // A polygon of no area is caught at its line, not while building colliders.
+        (PILLAR, "shape = \"polygon\"\npoints = [[40.0, 20.0], [60.0, 20.0], [50.0, 20.0]]", &[],
+         &["bad.toml:15:10", "points:"]),
+        // A robot grown by flags over the file's start.
+        ("", "", &["--radius", "12"], &["start (with --radius/--safety)"]),
+    ];
+    for (from, to, flags, wanted) in cases {
+        let text = if from.is_empty() {
+            SMALL.to_string()
+        } else {
+            assert!(SMALL.contains(from), "the case's text is in SMALL: {from}");
+            SMALL.replace(from, to)
+        };
+        let e = bad(&text, flags);
+        for w in *wanted {
+            assert!(
+                e.contains(w),
+                "{from:?} -> {to:?} {flags:?}: wanted {w:?} in\n{e}"
+            );
+        }
+    }
 
-    let e = bad(&SMALL.replace("radius = 10.0", "radius = -1.0"), &[]);
-    assert!(e.contains("obstacles[0] (\"pillar\"): radius"), "{e}");
-
-    let e = bad(&SMALL.replace("cell = 1.0", "cell = 0.0"), &[]);
-    assert!(e.contains(":4:8: cell"), "{e}");
-
-    let e = bad(&SMALL.replace("cell = 1.0", "cell = 0.00001"), &[]);
-    assert!(e.contains("too large"), "{e}");
-
-    let e = bad(
-        &SMALL.replace("safety = 0.5", "safety = 0.5\ncolour = \"red\""),
-        &[],
-    );
-    assert!(e.contains("colour"), "{e}");
-    assert!(e.contains(":11:1"), "{e}");
-
-    let e = bad(
-        &SMALL.replace("start = [10.0, 30.0]", "start = [41.0, 30.0]"),
-        &[],
-    );
-    assert!(
-        e.contains(":5:9: start: [41, 30] is inside obstacle pillar"),
-        "{e}"
-    );
-
-    let e = bad(
-        &SMALL.replace("goal = [90.0, 30.0]", "goal = [190.0, 30.0]"),
-        &[],
-    );
-    assert!(e.contains("goal: [190, 30] is outside the world"), "{e}");
-
-    let poly = SMALL.replace(
-        "shape = \"circle\"\ncenter = [50.0, 30.0]\nradius = 10.0",
-        "shape = \"polygon\"\npoints = [[40.0, 20.0], [60.0, 40.0], [60.0, 20.0], [40.0, 40.0]]",
-    );
-    let e = bad(&poly, &[]);
-    assert!(
-        e.contains("points: the polygon is self-intersecting"),
-        "{e}"
-    );
-
-    let two = SMALL.replace(
-        "shape = \"circle\"\ncenter = [50.0, 30.0]\nradius = 10.0",
-        "shape = \"polygon\"\npoints = [[40.0, 20.0], [60.0, 40.0]]",
-    );
-    let e = bad(&two, &[]);
-    assert!(e.contains("at least 3 points"), "{e}");
-
-    let e = bad(SMALL, &["--start", "50,30"]);
-    assert!(
-        e.contains("--start: [50, 30] is inside obstacle pillar"),
-        "{e}"
-    );
-
-    // Too large for 32-bit floats: refused, never turned into an infinite (vanishing) obstacle.
-    let e = bad(&SMALL.replace("radius = 10.0", "radius = 1e39"), &[]);
-    assert!(
-        e.contains("obstacles[0] (\"pillar\"): radius: must be"),
-        "{e}"
-    );
-    assert!(e.contains("1e39"), "{e}");
-
-    // A point is exactly two numbers.
-    let e = bad(
-        &SMALL.replace("start = [10.0, 30.0]", "start = [10.0, 30.0, 5.0]"),
-        &[],
-    );
-    assert!(
-        e.contains(":5:9: start: expected a point [x, y] of 2 numbers, got 3"),
-        "{e}"
-    );
-
-    // Schema errors name the obstacle and the key as well as the line.
-    let e = bad(&SMALL.replace("radius = 10.0", "radius = \"big\""), &[]);
-    assert!(
-        e.contains("obstacles[0] (\"pillar\"): radius: invalid type"),
-        "{e}"
-    );
-
-    // A polygon of no area is caught at its line, not while building colliders; a sliver
-    // of some area is a simple polygon and loads (issue #12).
-    let flat = SMALL.replace(
-        "shape = \"circle\"\ncenter = [50.0, 30.0]\nradius = 10.0",
-        "shape = \"polygon\"\npoints = [[40.0, 20.0], [60.0, 20.0], [50.0, 20.0]]",
-    );
-    let e = bad(&flat, &[]);
-    assert!(e.contains("bad.toml:15:10"), "{e}");
-    assert!(e.contains("points:"), "{e}");
+    // A sliver of some area is a simple polygon and loads (issue #12).
     let sliver = SMALL.replace(
-        "shape = \"circle\"\ncenter = [50.0, 30.0]\nradius = 10.0",
+        PILLAR,
         "shape = \"polygon\"\npoints = [[40.0, 20.0], [60.0, 20.0], [50.0, 20.0001]]",
     );
     let dir = tempfile::tempdir().unwrap();
     let p = write(&dir, "sliver.toml", &sliver);
     assert_eq!(common::run(["plan", &p]).status.code(), Some(0));
-
-    // A robot grown by flags over the file's start.
-    let e = bad(SMALL, &["--radius", "12"]);
-    assert!(e.contains("start (with --radius/--safety)"), "{e}");
 }
 
 #[test]

@@ -1,5 +1,6 @@
 //! What-if scenarios and batches (issue #5).
 
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 
 use antnav::batch::{self, RunRecord};
@@ -96,12 +97,7 @@ fn an_obstacle_landing_on_the_robot_is_a_recorded_collision() {
         ),
     )
     .unwrap();
-    let out = antnav()
-        .arg("simulate")
-        .arg(&p)
-        .arg("--json")
-        .output()
-        .unwrap();
+    let out = common::run([OsStr::new("simulate"), p.as_os_str(), OsStr::new("--json")]);
     let v: Value = common::json(&out);
     assert_eq!(v["events"][0]["on_robot"], true, "{}", v["events"]);
     let hits = v["collisions"].as_array().unwrap();
@@ -125,12 +121,7 @@ fn an_obstacle_landing_on_the_start_at_t_0_is_what_it_is_a_moment_later() {
             ),
         )
         .unwrap();
-        let out = antnav()
-            .arg("simulate")
-            .arg(&p)
-            .arg("--json")
-            .output()
-            .unwrap();
+        let out = common::run([OsStr::new("simulate"), p.as_os_str(), OsStr::new("--json")]);
         let v: Value = common::json(&out);
         let drop = v["events"]
             .as_array()
@@ -341,13 +332,7 @@ fn resume_reuses_only_records_made_the_same_way_and_says_what_differs() {
             .iter()
             .all(|r| r.settings_sha256.is_some() && r.input_sha256.is_some())
     );
-    let o = antnav()
-        .args([
-            "batch", w, "--seeds", "1..2", "--jitter", "5", "--algo", "astar", "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = jittered_batch(w, &out);
     assert_eq!(o.status.code(), Some(0));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("made with other settings"), "{err}");
@@ -363,13 +348,7 @@ fn resume_reuses_only_records_made_the_same_way_and_says_what_differs() {
     assert_eq!(aside.len(), 2);
     assert!(aside.iter().all(|r| r.jitter == 0.0));
     // The same settings again reuse everything; an edited input file is run again.
-    let o = antnav()
-        .args([
-            "batch", w, "--seeds", "1..2", "--jitter", "5", "--algo", "astar", "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = jittered_batch(w, &out);
     assert!(String::from_utf8_lossy(&o.stderr).contains("2 of 2 runs already in"));
     let text = std::fs::read_to_string(&world).unwrap();
     std::fs::write(
@@ -377,13 +356,7 @@ fn resume_reuses_only_records_made_the_same_way_and_says_what_differs() {
         text.replace("name = \"paper\"", "name = \"paper2\""),
     )
     .unwrap();
-    let o = antnav()
-        .args([
-            "batch", w, "--seeds", "1..2", "--jitter", "5", "--algo", "astar", "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = jittered_batch(w, &out);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("another content of the input file"), "{err}");
 }
@@ -409,4 +382,15 @@ fn a_second_batch_on_the_same_output_is_refused() {
     assert!(err.contains("another antnav batch is writing"), "{err}");
     held.unlock().unwrap();
     assert_eq!(batch(&["worlds/paper.toml", "--seeds", "1"], &out).len(), 1);
+}
+
+/// `antnav batch W --seeds 1..2 --jitter 5 --algo astar --out OUT`.
+fn jittered_batch(w: &str, out: &Path) -> std::process::Output {
+    antnav()
+        .args([
+            "batch", w, "--seeds", "1..2", "--jitter", "5", "--algo", "astar", "--out",
+        ])
+        .arg(out)
+        .output()
+        .unwrap()
 }

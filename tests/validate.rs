@@ -286,44 +286,7 @@ fn random_world(rng: &mut ChaCha8Rng) -> (World, Vec<Geo>, f64) {
                     Geo::Polygon(corners),
                 )
             }
-            _ => {
-                let n = rng.random_range(3..12);
-                let mut angles: Vec<f64> = (0..n)
-                    .map(|_| rng.random_range(0.0..std::f64::consts::TAU))
-                    .collect();
-                angles.sort_by(f64::total_cmp);
-                angles.dedup_by(|a, b| (*a - *b).abs() < 0.05);
-                // Simple by construction only when every gap between rays is under pi.
-                let gaps_ok = angles.len() >= 3
-                    && angles
-                        .windows(2)
-                        .map(|w| w[1] - w[0])
-                        .chain([angles[0] + std::f64::consts::TAU - angles[angles.len() - 1]])
-                        .all(|g| g < 3.0);
-                if !gaps_ok {
-                    angles = vec![0.0, 2.1, 4.2];
-                }
-                // f32 corners, so both geometries see the very same polygon.
-                let pts: Vec<[f64; 2]> = angles
-                    .iter()
-                    .map(|a| {
-                        let r = rng.random_range(0.8..4.0);
-                        [
-                            (c[0] + r * a.cos()) as f32 as f64,
-                            (c[1] + r * a.sin()) as f32 as f64,
-                        ]
-                    })
-                    .collect();
-                (
-                    Shape::Polygon {
-                        points: pts
-                            .iter()
-                            .map(|p| Vec2::new(p[0] as f32, p[1] as f32))
-                            .collect(),
-                    },
-                    Geo::Polygon(pts),
-                )
-            }
+            _ => sweep::polygon(&sweep::star(rng, c, 0.8, 4.0)),
         };
         obstacles.push(Obstacle {
             name: Some(format!("o{k}")),

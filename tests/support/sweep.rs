@@ -146,7 +146,9 @@ impl Case {
     }
 }
 
-fn star(rng: &mut ChaCha8Rng, c: [f64; 2], r0: f64, r1: f64) -> Vec<[f64; 2]> {
+/// A random star-shaped (so simple) polygon round `c`, its corners `r0..r1` from it, in
+/// f32 so that antnav's colliders and this geometry hold the very same polygon.
+pub fn star(rng: &mut ChaCha8Rng, c: [f64; 2], r0: f64, r1: f64) -> Vec<[f64; 2]> {
     let n = rng.random_range(3..14);
     let mut angles: Vec<f64> = (0..n)
         .map(|_| rng.random_range(0.0..std::f64::consts::TAU))
@@ -176,7 +178,8 @@ fn star(rng: &mut ChaCha8Rng, c: [f64; 2], r0: f64, r1: f64) -> Vec<[f64; 2]> {
         .collect()
 }
 
-fn polygon(points: &[[f64; 2]]) -> (Shape, Geo) {
+/// The obstacle shape and this geometry's polygon of the same corners.
+pub fn polygon(points: &[[f64; 2]]) -> (Shape, Geo) {
     (
         Shape::Polygon {
             points: points
