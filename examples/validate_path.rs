@@ -33,9 +33,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let world = World::from_file(Path::new("worlds/paper.toml"))?;
     let validator = Validator::new(&world);
     let straight = [world.start(), world.goal()];
-    report("straight line", &validator.validate(&straight, &Checks::default()));
+    report(
+        "straight line",
+        &validator.validate(&straight, &Checks::default()),
+    );
     let plan = Planner::new(&world, PlanConfig::default())?.plan(world.start(), world.goal())?;
-    report("antnav's plan", &validator.validate(&plan.path.points, &Checks::default()));
+    report(
+        "antnav's plan",
+        &validator.validate(&plan.path.points, &Checks::default()),
+    );
     // A path that starts a little off the start is refused unless the tolerance allows it.
     let mut shifted: Vec<Vec2> = plan.path.points.clone();
     shifted[0] += Vec2::new(0.5, 0.0);
@@ -43,6 +49,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         start_tolerance: Some(1.0),
         ..Checks::default()
     };
-    report("shifted start, 1.0 tolerance", &validator.validate(&shifted, &loose));
+    report(
+        "shifted start, 1.0 tolerance",
+        &validator.validate(&shifted, &loose),
+    );
     Ok(())
 }

@@ -19,7 +19,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             e.t,
             e.kind,
             e.obstacle,
-            if e.blocked_path { " (blocked the path)" } else { "" }
+            if e.blocked_path {
+                " (blocked the path)"
+            } else {
+                ""
+            }
         );
     }
     for r in &result.replans {

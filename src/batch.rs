@@ -14,20 +14,33 @@ use crate::job::{self, JobOptions};
 /// One line of `results.jsonl`. The keys named in issue #5 are a contract.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct RunRecord {
+    /// The input as named on the command line.
     pub input: String,
+    /// Seed of the run: the planner's, and the jitter's.
     pub seed: u64,
+    /// Whether the robot drove to the goal.
     pub reached_goal: bool,
     /// Number of collisions.
     pub collisions: usize,
     /// Length of the first plan (null: no path).
     pub length: Option<f32>,
+    /// Wall time of all planning in the run (the first plan and every replan, grids included),
+    /// ms; 0 for an error.
     pub plan_ms: f64,
     /// Number of replans.
     pub replans: usize,
+    /// How the run ended: an [`EndReason`](crate::sim::EndReason) name, `no_path` when there
+    /// was nothing to drive, `error` when the run could not be done.
     pub end_reason: String,
+    /// Simulated time at the end, seconds; null when nothing was driven.
     pub time_s: Option<f32>,
+    /// Distance driven, world units; null when nothing was driven.
     pub distance: Option<f32>,
+    /// Smallest distance from the robot centre to an obstacle or border over the drive, world
+    /// units ([`SimOutcome::min_clearance`](crate::sim::SimOutcome::min_clearance)); null when
+    /// nothing was driven.
     pub min_clearance: Option<f32>,
+    /// The batch's obstacle jitter ([`JobOptions::jitter`]), world units.
     pub jitter: f32,
     /// Why the run could not be done (bad input after jitter, say).
     pub error: Option<String>,
@@ -35,8 +48,11 @@ pub struct RunRecord {
     /// when all three match the batch being run. Absent in records of older versions.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub antnav_version: Option<String>,
+    /// SHA-256 of the input's content, with the file it names (a scenario's world, a ROS map's
+    /// image).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub input_sha256: Option<String>,
+    /// SHA-256 of the batch's settings ([`Provenance::settings`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settings_sha256: Option<String>,
 }
@@ -103,9 +119,11 @@ pub fn run_one(input: &Path, seed: u64, base: &JobOptions) -> RunRecord {
 /// content (a scenario's with its world file's, a ROS map's with its image's).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Provenance {
+    /// The antnav version that ran the batch.
     pub antnav_version: String,
     /// Every setting of the runs but the seed, as one canonical JSON object.
     pub settings: serde_json::Value,
+    /// SHA-256 of `settings` as compact JSON.
     pub settings_sha256: String,
     /// Input (as named on the command line) -> SHA-256 of its content.
     pub inputs: BTreeMap<String, String>,
@@ -429,6 +447,7 @@ impl Appender {
             .map_err(io(&self.path))
     }
 
+    /// Append one record as a whole line and flush it.
     pub fn append(&self, r: &RunRecord) -> Result<()> {
         let mut line = serde_json::to_string(r)
             .map_err(|e| Error::input(format!("cannot encode a run record: {e}")))?;
@@ -454,20 +473,31 @@ pub fn remaining(todo: Vec<(PathBuf, u64)>, done: &[RunRecord]) -> Vec<(PathBuf,
 /// Per-input statistics.
 #[derive(Debug, Clone, Serialize)]
 pub struct InputSummary {
+    /// The input as named on the command line.
     pub input: String,
+    /// Runs recorded for it, one per seed, errors included.
     pub runs: usize,
+    /// Runs that could not be done (their `error` is set).
     pub errors: usize,
     /// Share of runs that reached the goal.
     pub success_rate: f64,
     /// Runs with at least one collision, and collisions in all.
     pub runs_with_collisions: usize,
+    /// Collisions over all its runs.
     pub collisions: usize,
+    /// Mean length of the first plans found, world units; null when none was.
     pub length_mean: Option<f64>,
+    /// Median of those lengths (nearest rank), world units.
     pub length_p50: Option<f64>,
+    /// 95th percentile of those lengths (nearest rank), world units.
     pub length_p95: Option<f64>,
+    /// Median of the runs' planning time ([`RunRecord::plan_ms`]), errors left out, ms.
     pub plan_ms_p50: Option<f64>,
+    /// 95th percentile of the same (nearest rank), ms.
     pub plan_ms_p95: Option<f64>,
+    /// Replans over all its runs.
     pub replans: usize,
+    /// Replans per run.
     pub replans_mean: f64,
 }
 

@@ -16,43 +16,66 @@ use crate::world::World;
 /// One row of `bench --json`: a (map, pair, algorithm, seed).
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchRow {
+    /// The input as given on the command line.
     pub map: String,
+    /// Index of the start/goal pair among the map's, from 0.
     pub pair: usize,
+    /// The algorithm in lowercase (`haco`, `astar`, ...).
     pub algo: String,
+    /// The colony's seed, 1 to `--seeds`; 0 for the grid baselines, which run once.
     pub seed: u64,
+    /// Start as `[x, y]`, world units (a .scen cell's centre).
     pub start: [f32; 2],
+    /// Goal as `[x, y]`, world units.
     pub goal: [f32; 2],
+    /// Whether a path was found.
     pub found: bool,
     /// The planner refused the pair over a limit (`optimal`'s visibility graph): no claim
     /// about a path, and not counted as a failure in the success rate.
     pub refused: bool,
+    /// Length of the path found, world units; null when none was.
     pub length: Option<f32>,
     /// The .scen file's octile optimum, else null.
     pub optimal: Option<f64>,
     /// The exact Euclidean optimum (the `optimal` algorithm) of this pair, if computed.
     pub exact: Option<f32>,
+    /// Wall time of the plan, ms, on the map's grid rasterised beforehand (once per map, not
+    /// counted).
     pub plan_ms: f64,
 }
 
 /// What to run.
 #[derive(Debug, Clone)]
 pub struct BenchSpec {
+    /// Worlds and maps to run, in any format [`import`] reads.
     pub inputs: Vec<PathBuf>,
+    /// A Moving AI .scen file of start/goal pairs (`--scen`); without it a .map file picks up
+    /// `<map>.scen` beside it, if there is one.
     pub scen: Option<PathBuf>,
+    /// Planners to run on every pair.
     pub algos: Vec<Algo>,
+    /// Seeds per colony variant (1 to this); the grid baselines run once per pair.
     pub seeds: u64,
+    /// Keep only the first this many pairs (not applied to `random_pairs`).
     pub pairs: Option<usize>,
+    /// Colony settings every plan starts from; `algo` and `seed` are set per plan.
     pub config: HacoConfig,
+    /// Robot radius for every input instead of its own (`--radius`), world units.
     pub radius: Option<f32>,
+    /// Safety margin for every input instead of its own (`--safety`), world units.
     pub safety: Option<f32>,
+    /// Grid cell for every input instead of its own (`--cell`), world units.
     pub cell: Option<f32>,
     /// Start and goal for inputs without a .scen file.
     pub start: Option<Vec2>,
+    /// The goal of that pair; `None` keeps each input's own.
     pub goal: Option<Vec2>,
     /// Draw this many random start/goal pairs instead (free, connected cells at least
     /// `min_distance` apart, as Nav2's planner benchmark does), seeded by `pair_seed`.
     pub random_pairs: Option<usize>,
+    /// Least straight-line distance between a random pair's start and goal, world units.
     pub min_distance: f32,
+    /// Seed of the random pairs.
     pub pair_seed: u64,
     /// Only the .scen pairs of this bucket.
     pub bucket: Option<Bucket>,
@@ -67,6 +90,7 @@ pub struct BenchSpec {
 pub enum Bucket {
     /// The highest bucket number: the longest pairs, the hard cases.
     Longest,
+    /// The bucket of this number, as the .scen file numbers them.
     Number(u32),
 }
 

@@ -7,7 +7,9 @@ use std::path::PathBuf;
 /// Where in an input file a problem was found.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Location {
+    /// Line, from 1.
     pub line: usize,
+    /// Column, from 1, counted in characters (not bytes).
     pub column: usize,
 }
 
@@ -18,14 +20,19 @@ pub enum Error {
     /// obstacle and the field, with a line and column where the format has them.
     #[error("{}", display_input(file, location, what))]
     Input {
+        /// The file at fault; `None` for flags and for worlds built in code.
         file: Option<PathBuf>,
+        /// Line and column of the offending value, where the format has them.
         location: Option<Location>,
+        /// What is wrong, usually led by the field or flag concerned (`cell: must be > 0`).
         what: String,
     },
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
+        /// The file that could not be read or written.
         path: PathBuf,
+        /// The operating system's error.
         #[source]
         source: std::io::Error,
     },
@@ -72,6 +79,7 @@ impl Error {
     }
 }
 
+/// A result whose error is antnav's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
 
 /// Line and column (both 1-based, column in characters) of a byte offset in `src`.

@@ -16,6 +16,7 @@ pub struct Variant {
     pub row: String,
     /// Column: N_ant.
     pub ants: usize,
+    /// How many of them choose at random (MPPACO ants): 0 for PPACO.
     pub random_ants: usize,
     /// How the variant is built, for the record.
     pub config: HacoConfig,
@@ -24,17 +25,23 @@ pub struct Variant {
 /// A variant's results over the seeds.
 #[derive(Debug, Clone, Serialize)]
 pub struct CellResult {
+    /// The variant run.
     pub variant: Variant,
+    /// The seeds it ran with, in the order of `lengths`.
     pub seeds: Vec<u64>,
     /// Final length per seed (null where no path was found).
     pub lengths: Vec<Option<f32>>,
+    /// Mean of the lengths found, world units; null when no seed found a path.
     pub mean: Option<f32>,
+    /// Shortest length found, world units.
     pub best: Option<f32>,
+    /// Longest length found, world units.
     pub worst: Option<f32>,
     /// Mean over seeds of the first iteration that reached the run's final best length.
     pub mean_convergence_iteration: Option<f32>,
     /// Mean over seeds of the best length so far, per iteration (Figs. 9-10).
     pub mean_curve: Vec<Option<f32>>,
+    /// Mean wall time of a plan, ms (the seeds run in parallel, so they share the cores).
     pub mean_plan_ms: f64,
 }
 

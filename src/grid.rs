@@ -128,10 +128,15 @@ pub const DIRS8: [(i32, i32); 8] = [
     (1, -1),
 ];
 
+/// The inflated occupancy grid of one world (see the module doc): blocked flags, each cell
+/// centre's clearance, and the allowed steps, precomputed.
 #[derive(Debug, Clone)]
 pub struct Grid {
+    /// Number of columns (cells along x).
     pub cols: usize,
+    /// Number of rows (cells along y).
     pub rows: usize,
+    /// Cell side, world units.
     pub cell: f32,
     /// Radius + safety of the robot the grid was inflated for.
     pub inflation: f32,
@@ -337,19 +342,23 @@ impl Grid {
         .with_steps()
     }
 
+    /// Number of cells, `cols * rows`.
     pub fn len(&self) -> usize {
         self.cols * self.rows
     }
 
+    /// Whether the grid has no cells (never for a grid rasterised from a world).
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
 
+    /// The id of cell (i, j): column i, row j.
     #[inline]
     pub fn id(&self, i: usize, j: usize) -> CellId {
         j * self.cols + i
     }
 
+    /// Column and row (i, j) of a cell.
     #[inline]
     pub fn coords(&self, id: CellId) -> (usize, usize) {
         (id % self.cols, id / self.cols)
@@ -404,6 +413,7 @@ impl Grid {
         ))
     }
 
+    /// Centre of the cell, world coordinates.
     #[inline]
     pub fn center(&self, id: CellId) -> Vec2 {
         let (i, j) = self.coords(id);
@@ -519,11 +529,14 @@ impl Grid {
         false
     }
 
+    /// Whether the robot disc grown by safety, centred on the cell centre, touches an obstacle
+    /// or the border (clearance <= inflation).
     #[inline]
     pub fn is_blocked(&self, id: CellId) -> bool {
         self.blocked[id]
     }
 
+    /// Whether the cell is not blocked: the disc fits at its centre.
     #[inline]
     pub fn is_free(&self, id: CellId) -> bool {
         !self.blocked[id]
@@ -535,10 +548,12 @@ impl Grid {
         self.clearance[id]
     }
 
+    /// Number of blocked cells.
     pub fn blocked_count(&self) -> usize {
         self.blocked.iter().filter(|&&b| b).count()
     }
 
+    /// Share of the cells blocked, 0 to 1.
     pub fn blocked_fraction(&self) -> f64 {
         self.blocked_count() as f64 / self.len().max(1) as f64
     }

@@ -19,20 +19,26 @@ use crate::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
 /// A map as occupied flags, row 0 at the **bottom** (y up), and its metadata.
 #[derive(Debug, Clone)]
 pub struct GridMap {
+    /// Name for the world: the file's stem.
     pub name: String,
+    /// Number of columns (map cells along x).
     pub cols: usize,
+    /// Number of rows (map cells along y).
     pub rows: usize,
     /// Side of a map cell in world units.
     pub resolution: f32,
+    /// Occupied flags, row-major, row 0 at the bottom.
     pub occupied: Vec<bool>,
     /// World position of the map's lower-left corner (a ROS map's `origin`).
     pub origin: Vec2,
     /// Suggested start and goal (the ACO matrices have them), as world points.
     pub start: Option<Vec2>,
+    /// Suggested goal, as a world point.
     pub goal: Option<Vec2>,
 }
 
 impl GridMap {
+    /// Whether map cell (column `i`, row `j` counted from the bottom) is occupied.
     pub fn is_occupied(&self, i: usize, j: usize) -> bool {
         self.occupied[j * self.cols + i]
     }
@@ -247,9 +253,13 @@ pub fn read_movingai(file: &Path) -> Result<GridMap> {
 pub struct ScenPair {
     /// Its line in the file, from 1.
     pub line: usize,
+    /// The pair's bucket (Moving AI groups pairs of similar optimal length into buckets).
     pub bucket: u32,
+    /// Start cell (x, y), counted from the top-left.
     pub start: (usize, usize),
+    /// Goal cell (x, y), counted from the top-left.
     pub goal: (usize, usize),
+    /// The file's octile optimum, in map cells (a diagonal step √2).
     pub optimal: f64,
 }
 
@@ -548,10 +558,15 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
 /// What kind of input a path names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum InputKind {
+    /// A TOML world file.
     World,
+    /// A TOML scenario file (one with a top-level `world` key).
     Scenario,
+    /// A Moving AI `.map` file.
     MovingAi,
+    /// A ROS map_server YAML file (`.yaml`, `.yml`) naming its PGM or PNG image.
     Ros,
+    /// A 0/1 matrix of the ACO literature (`.txt`).
     Aco,
 }
 
@@ -567,6 +582,7 @@ pub fn is_scenario_file(path: &Path) -> bool {
     crate::input::read_text(path).is_ok_and(|s| is_scenario(&s))
 }
 
+/// What kind of input `path` names: from its extension, and for TOML from its content.
 pub fn kind_of(path: &Path) -> InputKind {
     let name = path.to_string_lossy().to_lowercase();
     if name.ends_with(".map") {

@@ -18,21 +18,33 @@ use crate::world::World;
 /// Everything that shapes a run besides the input file.
 #[derive(Debug, Clone)]
 pub struct JobOptions {
+    /// Planner settings of the first plan and every replan; its seed also seeds the jitter.
     pub config: HacoConfig,
+    /// Start instead of the world's (`--start`), world coordinates.
     pub start: Option<Vec2>,
+    /// Goal instead of the world's (`--goal`), world coordinates.
     pub goal: Option<Vec2>,
+    /// Simulation settings.
     pub sim: SimConfig,
+    /// Whether replans after a scenario's events start warm or cold.
     pub replan: Replan,
     /// Move every obstacle by up to this distance, seeded by `config.seed`.
     pub jitter: f32,
     /// Drive this path instead of planning.
     pub path: Option<Vec<Vec2>>,
+    /// Fixed pure-pursuit lookahead, world units (`--lookahead`); `None`: scaled with speed.
     pub lookahead: Option<f32>,
+    /// Cruise speed, world units per second, capped at the top wheel speed; `None`: 80 % of
+    /// it.
     pub cruise_speed: Option<f32>,
+    /// How close to the goal counts as arrived, world units; `None`: half the robot's scale. A
+    /// given path's last point is checked against it too.
     pub goal_tolerance: Option<f32>,
     /// `--radius`, `--safety`, `--cell` overrides.
     pub radius: Option<f32>,
+    /// Safety margin instead of the world's (`--safety`), world units.
     pub safety: Option<f32>,
+    /// Planning cell instead of the world's (`--cell`), world units.
     pub cell: Option<f32>,
 }
 
@@ -64,13 +76,19 @@ pub struct JobResult {
     pub grid: Grid,
     /// The first plan, with its colony (None for a given path).
     pub first: Option<PlanResult>,
+    /// The first plan's report (`algo: "given"` for a given path).
     pub plan: PlanReport,
     /// None when there was no path to drive.
     pub outcome: Option<SimOutcome>,
+    /// The what-if events as they were applied.
     pub events: Vec<EventRecord>,
+    /// Every replan the events caused.
     pub replans: Vec<ReplanRecord>,
+    /// The differential drive the run used.
     pub drive: DiffDrive,
+    /// The pure-pursuit tuning the run used (the robot's defaults with the options applied).
     pub controller: PurePursuitParams,
+    /// Whether the input was a scenario file rather than a world or map.
     pub is_scenario: bool,
     /// The static check of a given path (`--path`), made before driving it.
     pub validation: Option<crate::validate::Validation>,

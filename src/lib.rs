@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! antnav: a headless mobile-robot simulator with a hybrid ant-colony (HACO) global planner.
 //!
 //! Data flows one way, one module per stage:

@@ -31,25 +31,36 @@ use crate::world::{Obstacle, World};
 /// One what-if change to the world.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Action {
+    /// Add this obstacle.
     Add(Obstacle),
+    /// Remove the obstacle of this name.
     Remove(String),
+    /// Move the obstacle of this name (see [`World::move_obstacle`]).
     Move {
+        /// The obstacle's name.
         name: String,
+        /// Where its centre goes (a polygon's: the mean of its corners), world coordinates.
         center: Vec2,
+        /// Its new rotation, degrees counter-clockwise (a polygon's relative to how it was
+        /// read); `None` keeps the current one.
         angle_deg: Option<f32>,
     },
 }
 
+/// One timed what-if event (an `[[events]]` entry of a scenario file).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {
     /// Simulation time, s; 0 = before planning.
     pub at: f32,
+    /// The change it makes.
     pub action: Action,
 }
 
 /// A world and its events.
 pub struct Scenario {
+    /// The scenario file it was read from.
     pub file: PathBuf,
+    /// The world file it names, resolved against the scenario file's directory.
     pub world_file: PathBuf,
     /// The world with the scenario's overrides, before any event.
     pub world: World,
@@ -91,6 +102,9 @@ struct RawMove {
 pub use crate::import::{is_scenario, is_scenario_file};
 
 impl Scenario {
+    /// Read and check a scenario file: its world (any format [`crate::import`] reads), the
+    /// overrides, and the events, each `remove` and `move` naming an obstacle present at its
+    /// time.
     pub fn from_file(path: &Path) -> Result<Scenario> {
         let src = crate::input::read_text(path)?;
         let ctx = Ctx {
@@ -239,9 +253,12 @@ pub enum Replan {
 /// An event as it happened.
 #[derive(Debug, Clone, Serialize)]
 pub struct EventRecord {
+    /// The event's time from the file, simulated seconds (applied at the first step at or
+    /// after it; 0 before planning).
     pub t: f32,
     /// `add`, `remove` or `move`.
     pub kind: String,
+    /// The obstacle's name (`(unnamed)` for an added obstacle without one).
     pub obstacle: String,
     /// The changed obstacle now overlaps the robot (a collision is recorded too).
     pub on_robot: bool,
@@ -252,12 +269,19 @@ pub struct EventRecord {
 /// A replan as it happened.
 #[derive(Debug, Clone, Serialize)]
 pub struct ReplanRecord {
+    /// Simulated time of the replan, seconds.
     pub t: f32,
     /// What made the robot replan.
     pub trigger: String,
+    /// Whether replanning is warm (`--replan warm`); the colony then starts from the
+    /// remembered pheromone where it fits.
     pub warm: bool,
+    /// Whether a path was found; if not, the robot tries again every 0.5 s, up to 10 times.
     pub found: bool,
+    /// Length of the new path from the robot's position, world units; null when none was
+    /// found.
     pub length: Option<f32>,
+    /// Wall time of the replan, grid included, ms.
     pub plan_ms: f64,
     /// The first colony iteration with a valid ant (null: none, or a fallback found it).
     pub iterations_to_valid: Option<usize>,
@@ -268,20 +292,31 @@ pub struct ReplanRecord {
 
 /// Applies the events as their time comes, checks the path, and replans.
 pub struct ScenarioHook<'e> {
+    /// The scenario's events, sorted by time.
     pub events: &'e [Event],
     next: usize,
+    /// The planner settings of every plan and replan.
     pub config: HacoConfig,
+    /// Whether replans start warm or cold.
     pub replan: Replan,
+    /// The pheromone the last colony plan left, for warm replans; `None` before the first
+    /// colony plan.
     pub memory: Option<ColonyMemory>,
+    /// Where every plan heads, world coordinates.
     pub goal: Vec2,
+    /// Robot radius, world units: whether an event lands on the robot, and which nearby cell a
+    /// replan from too close to an obstacle may start from.
     pub robot_radius: f32,
+    /// Every event applied, in order.
     pub event_log: Vec<EventRecord>,
+    /// Every replan, in order.
     pub replans: Vec<ReplanRecord>,
     /// A replan that failed (the robot inside a new obstacle, say) is retried from here on.
     retry_at: Option<(f32, usize, String)>,
 }
 
 impl<'e> ScenarioHook<'e> {
+    /// A hook that has applied none of `events` yet; `goal` and `robot_radius` as the fields.
     pub fn new(
         events: &'e [Event],
         config: HacoConfig,
@@ -303,11 +338,10 @@ impl<'e> ScenarioHook<'e> {
         }
     }
 
-    /// Apply every event due at or before `t`; returns how many were applied.
     /// Apply the events at t = 0 before the first plan, as far as the first that would land
     /// on the robot standing at `start`: that one and those after it wait for the run's first
     /// step, where they are what an event at t = 0.001 is (a collision on the robot, then a
-    /// replan), not a start blocked before planning (issue #12).
+    /// replan), not a start blocked before planning (issue #12). Returns how many it applied.
     pub fn apply_initial(&mut self, world: &mut World, start: Vec2) -> usize {
         let mut n = 0;
         while let Some(e) = self.events.get(self.next).filter(|e| e.at <= 1e-6) {

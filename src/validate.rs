@@ -52,10 +52,13 @@ pub const REPORTED_TURN_DEG: f32 = 90.0;
 pub struct Checks {
     /// Where the path must start and end; the world's start and goal when `None`.
     pub start: Option<Vec2>,
+    /// The goal the path must end at; the world's when `None`.
     pub goal: Option<Vec2>,
     /// How far off the start and goal the path's ends may be; `None` takes
     /// [`default_tolerance`] (what `simulate` counts as arriving).
     pub start_tolerance: Option<f32>,
+    /// How far off the goal the last point may be, world units; `None` takes
+    /// [`default_tolerance`].
     pub goal_tolerance: Option<f32>,
     /// Turns sharper than this (degrees, 0 = straight on) make the path infeasible.
     pub max_turn_deg: Option<f32>,
@@ -87,10 +90,12 @@ pub enum Verdict {
     Collision,
     /// A limit asked for (turn, segment length, repeated points) is broken.
     Infeasible,
+    /// Every check passed; warnings may remain.
     Valid,
 }
 
 impl Verdict {
+    /// The name the JSON uses for it (`outside`, `valid`, ...).
     pub fn name(self) -> &'static str {
         match self {
             Verdict::Outside => "outside",
@@ -122,6 +127,7 @@ pub struct Contact {
     pub at: [f32; 2],
     /// The first point of contact, on the obstacle.
     pub point: [f32; 2],
+    /// The obstacle's name, `#index`, or `border`.
     pub obstacle: String,
     /// How far the disc reaches into the obstacle at its deepest along the segment.
     pub depth: f32,
@@ -130,9 +136,11 @@ pub struct Contact {
 /// The path's closest approach to an obstacle.
 #[derive(Debug, Clone, Serialize)]
 pub struct Nearest {
+    /// Index of the segment that comes closest (segment `i` runs from point `i` to `i + 1`).
     pub segment: usize,
     /// The point of the path nearest to the obstacle.
     pub at: [f32; 2],
+    /// The obstacle's name, `#index`, or `border`.
     pub obstacle: String,
     /// Distance from the path to the obstacle (0 when the path's line touches it).
     pub clearance: f32,
@@ -150,38 +158,55 @@ pub struct Turn {
 /// The report of [`validate`]. Field names are part of `antnav validate --json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct Validation {
+    /// Whether the verdict is `valid`.
     pub valid: bool,
+    /// The kind of the worst problem (see [`Verdict`]); `valid` when there is none.
     pub verdict: Verdict,
     /// Every problem that makes the path invalid, the one to read first first.
     pub problems: Vec<String>,
     /// What is worth knowing but does not make the path invalid.
     pub warnings: Vec<String>,
+    /// Number of points in the path.
     pub points: usize,
+    /// Length of the path, world units.
     pub length: f32,
+    /// Robot radius the collision sweep used, world units.
     pub radius: f32,
+    /// Safety margin, world units: the warning sweep uses radius + safety.
     pub safety: f32,
+    /// The start checked against, `[x, y]`: [`Checks::start`], else the world's.
     pub start: [f32; 2],
+    /// The goal checked against, `[x, y]`: [`Checks::goal`], else the world's.
     pub goal: [f32; 2],
     /// Distance from the path's first point to the start, and from its last to the goal.
     pub start_offset: f32,
+    /// Distance from the last point to the goal, world units (see `start_offset`).
     pub goal_offset: f32,
+    /// How far the first point may be from the start, world units.
     pub start_tolerance: f32,
+    /// How far the last point may be from the goal, world units.
     pub goal_tolerance: f32,
     /// Points outside the world, and the first of them.
     pub outside_points: usize,
+    /// Index of the first of them; null when every point is inside.
     pub first_outside: Option<usize>,
     /// The smallest distance from the path (the robot's centre line) to any collider.
     pub min_clearance: f32,
+    /// Where that closest approach is, and to what.
     pub min_clearance_at: Option<Nearest>,
     /// Segments where the disc of `radius` touches a collider (every one counted, the
     /// first [`MAX_LISTED`] listed).
     pub collision_count: usize,
+    /// The contacts of the disc of `radius`, one per segment and obstacle touched (the first
+    /// [`MAX_LISTED`]).
     pub collisions: Vec<Contact>,
     /// The same for the disc of `radius + safety` (a warning, not a verdict).
     pub safety_count: usize,
+    /// The contacts of the disc of `radius + safety` (the first [`MAX_LISTED`]).
     pub safety_violations: Vec<Contact>,
     /// The sharpest turn, and the turns above `max_turn_deg` (or 90 degrees).
     pub max_turn_deg: f32,
+    /// Turns sharper than the limit, in path order (the first [`MAX_LISTED`]).
     pub sharp_turns: Vec<Turn>,
     /// Segments shorter than the cell (or `min_segment`), by index; repeated points apart.
     pub short_segments: Vec<usize>,
@@ -191,6 +216,7 @@ pub struct Validation {
     /// within [`crate::planner::baselines::optimal_error_bound`]; the path may be shorter when
     /// it keeps less than the safety margin.
     pub optimum_length: Option<f32>,
+    /// `length / optimum_length`; null without an optimum (or with one of length 0).
     pub length_ratio: Option<f32>,
     /// Why there is no optimum, when asked for and not given.
     pub optimum_note: Option<String>,
@@ -229,6 +255,7 @@ pub struct Validator<'w> {
 }
 
 impl<'w> Validator<'w> {
+    /// A validator for `world`; the optimum's grid is rasterised when first needed.
     pub fn new(world: &'w World) -> Self {
         Validator {
             world,
@@ -397,6 +424,7 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
     let turn_limit = checks.max_turn_deg.unwrap_or(REPORTED_TURN_DEG);
     let mut max_turn_deg = 0.0f32;
     let mut sharp_turns = Vec::new();
+    let mut sharp_count = 0usize;
     // Turns between successive segments of non-zero length.
     let mut prev: Option<Vec2> = None;
     for i in 1..n {
@@ -407,11 +435,14 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
         if let Some(p) = prev {
             let angle = p.perp_dot(d).atan2(p.dot(d)).abs().to_degrees();
             max_turn_deg = max_turn_deg.max(angle);
-            if angle > turn_limit && sharp_turns.len() < MAX_LISTED {
-                sharp_turns.push(Turn {
-                    index: i - 1,
-                    angle_deg: angle,
-                });
+            if angle > turn_limit {
+                sharp_count += 1;
+                if sharp_turns.len() < MAX_LISTED {
+                    sharp_turns.push(Turn {
+                        index: i - 1,
+                        angle_deg: angle,
+                    });
+                }
             }
         }
         prev = Some(d);
@@ -422,9 +453,7 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
             checks.max_turn_deg.is_some(),
             format!(
                 "sharp turn: {:.1} degrees at point {} (limit {turn_limit}; {} such turns)",
-                t.angle_deg,
-                t.index,
-                sharp_turns.len()
+                t.angle_deg, t.index, sharp_count
             ),
         ));
     }

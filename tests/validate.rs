@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{antnav, write};
+use common::write;
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 use serde_json::Value;
@@ -380,4 +380,41 @@ fn the_verdict_agrees_with_an_independent_geometry_on_2000_random_paths() {
         "{colliding} of {cases}"
     );
     assert!(skipped < 100, "{skipped}");
+}
+
+#[test]
+fn counts_in_messages_stay_exact_beyond_the_listed_entries() {
+    // 1,500 zigzag turns of 90 degrees in an empty world: 1,000 are listed, all are counted.
+    let world = World::new(WorldSpec {
+        name: "open".into(),
+        description: None,
+        width: 2000.0,
+        height: 20.0,
+        cell: 1.0,
+        start: Vec2::new(1.0, 5.0),
+        goal: Vec2::new(1502.0, 5.0),
+        robot: RobotSpec {
+            radius: 0.3,
+            safety: 0.1,
+            ..RobotSpec::default()
+        },
+        obstacles: vec![],
+    })
+    .unwrap();
+    let pts: Vec<Vec2> = (0..=1501)
+        .map(|i| Vec2::new(1.0 + i as f32, if i % 2 == 0 { 5.0 } else { 6.0 }))
+        .collect();
+    let checks = Checks {
+        goal: Some(*pts.last().unwrap()),
+        max_turn_deg: Some(45.0),
+        ..Checks::default()
+    };
+    let v = validate(&world, &pts, &checks);
+    assert_eq!(v.verdict, Verdict::Infeasible, "{:?}", v.problems);
+    assert_eq!(v.sharp_turns.len(), antnav::validate::MAX_LISTED);
+    assert!(
+        v.problems[0].contains("1500 such turns"),
+        "{}",
+        v.problems[0]
+    );
 }

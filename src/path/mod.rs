@@ -8,12 +8,16 @@ pub use read::{PathFile, PathFormat, parse_path, read_path};
 
 use crate::math::Vec2;
 
+/// A polyline of waypoints in world coordinates; in JSON, `[[x, y], ...]`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Path {
+    /// The waypoints in order (a planned path's first is exactly the start, its last exactly
+    /// the goal).
     pub points: Vec<Vec2>,
 }
 
 impl Path {
+    /// A path through `points` in order.
     pub fn new(points: Vec<Vec2>) -> Self {
         Path { points }
     }
@@ -28,6 +32,7 @@ impl Path {
         self.points.iter().map(|p| [p.x, p.y]).collect()
     }
 
+    /// A path from `[x, y]` pairs, the inverse of [`Path::to_pairs`].
     pub fn from_pairs(pairs: &[[f32; 2]]) -> Self {
         Path::new(pairs.iter().map(|&[x, y]| Vec2::new(x, y)).collect())
     }

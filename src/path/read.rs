@@ -33,6 +33,7 @@ pub enum PathFormat {
 }
 
 impl PathFormat {
+    /// The format's name as the command line takes it (`auto`, `json`, `csv`, `nav2`, `ompl`).
     pub fn name(self) -> &'static str {
         match self {
             PathFormat::Auto => "auto",
@@ -65,6 +66,8 @@ impl std::str::FromStr for PathFormat {
 /// A path read from a file, with what the file said about where it came from.
 #[derive(Debug, Clone)]
 pub struct PathFile {
+    /// The waypoints, world coordinates (x and y only; headings and other columns are
+    /// dropped).
     pub points: Vec<Vec2>,
     /// The format it was read as.
     pub format: PathFormat,

@@ -15,6 +15,8 @@ use radix_heap::RadixHeapMap;
 use crate::grid::{CellId, Grid};
 use crate::planner::moves::DIRS8;
 
+/// Shortest 8-connected grid distance from each cell to the goal, world units; infinite where
+/// the goal cannot be reached or the cell was not settled.
 #[derive(Debug, Clone)]
 pub struct DistanceField {
     dist: Vec<f32>,
@@ -192,6 +194,8 @@ impl DistanceField {
         self.dist[id]
     }
 
+    /// Whether the cell has a finite distance: it reaches the goal (within the settled part,
+    /// for [`DistanceField::toward`]).
     pub fn reachable(&self, id: CellId) -> bool {
         self.dist[id].is_finite()
     }

@@ -38,7 +38,9 @@ pub struct Planner<'w> {
 /// A found path, with the full report (`plan --json` prints it).
 #[derive(Debug, Clone)]
 pub struct Plan {
+    /// The path, from exactly the start to exactly the goal.
     pub path: Path,
+    /// The full report, as `plan --json` prints it.
     pub report: PlanReport,
 }
 
@@ -106,6 +108,7 @@ impl<'w> Planner<'w> {
         &self.grid
     }
 
+    /// The settings every query runs with.
     pub fn config(&self) -> &PlanConfig {
         &self.config
     }

@@ -18,8 +18,12 @@ use crate::math::Vec2;
 use crate::world::World;
 use crate::world::blocks::ColliderBlocks;
 
+/// Exact line of sight for the disc of radius + safety in one world, sped up by the grid's
+/// clearances (see the module doc), counting the tests it answers.
 pub struct LineOfSight<'a> {
+    /// The world whose colliders decide every test.
     pub world: &'a World,
+    /// The grid whose clearances certify segments clear; its inflation is the disc's radius.
     pub grid: &'a Grid,
     radius: f32,
     /// Queries answered, and how many needed a parry query: one pair of counters per
@@ -35,6 +39,7 @@ struct Counters {
 }
 
 impl<'a> LineOfSight<'a> {
+    /// Line of sight in `world` for `grid`'s disc (radius = its inflation), counters at zero.
     pub fn new(world: &'a World, grid: &'a Grid) -> Self {
         LineOfSight {
             world,

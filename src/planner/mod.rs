@@ -32,14 +32,21 @@ pub use smell::SmellArea;
 
 /// A planning query on one world and grid.
 pub struct Problem<'a> {
+    /// The world whose colliders are the exact geometry every line of sight is tested against.
     pub world: &'a World,
+    /// The inflated grid the planners search.
     pub grid: &'a Grid,
+    /// Exact line of sight for the robot disc (radius + safety), certified by `grid` where it
+    /// can.
     pub los: LineOfSight<'a>,
+    /// Where the path starts, world coordinates (not necessarily a cell centre).
     pub start: Vec2,
+    /// Where the path ends, world coordinates.
     pub goal: Vec2,
     /// The free cells standing for start and goal: their own cell if free, else the nearest
     /// free cell in clear sight.
     pub start_cell: CellId,
+    /// The free cell standing for the goal (see [`Problem::start_cell`]).
     pub goal_cell: CellId,
     /// The colony's smell area and distance field, computed when first asked for: the grid
     /// searches need neither, and on a 2000 x 2000 map they cost more than an A*.
@@ -172,15 +179,20 @@ fn entry_cell(grid: &Grid, los: &LineOfSight, p: Vec2) -> Option<CellId> {
 /// `grid` in the JSON report.
 #[derive(Debug, Clone, Serialize)]
 pub struct GridReport {
+    /// Number of columns (cells along x).
     pub cols: usize,
+    /// Number of rows (cells along y).
     pub rows: usize,
+    /// Cell side, world units.
     pub cell: f32,
+    /// Share of the cells blocked by the inflated obstacles or the border, 0 to 1.
     pub blocked_fraction: f64,
     /// Radius + safety the grid was grown by.
     pub inflation: f32,
 }
 
 impl GridReport {
+    /// The report's summary of `grid`.
     pub fn of(grid: &Grid) -> Self {
         GridReport {
             cols: grid.cols,
@@ -195,8 +207,12 @@ impl GridReport {
 /// What `antnav plan --json` prints. The keys named in issue #2 are a contract.
 #[derive(Debug, Clone, Serialize)]
 pub struct PlanReport {
+    /// Name of the world planned on (its `name`).
     pub world: String,
+    /// The algorithm in lowercase (`haco`, `ppaco`, `mppaco`, `astar`, `thetastar`,
+    /// `optimal`), or `given` for a path read from a file ([`crate::job::given_plan`]).
     pub algo: String,
+    /// Whether a path was found, by the algorithm or one of its fallbacks.
     pub found: bool,
     /// Length of the path; null when none was found.
     pub length: Option<f32>,
@@ -204,19 +220,28 @@ pub struct PlanReport {
     pub path: Path,
     /// Wall time of the whole plan (grid + search), ms.
     pub plan_ms: f64,
+    /// Wall time of rasterising the grid as the caller measured it, ms; 0 where the grid was
+    /// built beforehand and reused.
     pub grid_ms: f64,
+    /// Wall time of everything after the grid (set-up, search, fallbacks, refinement), ms.
     pub search_ms: f64,
+    /// Seed of the colony's random source (`--seed`); the grid baselines do not use it.
     pub seed: u64,
+    /// Start as `[x, y]`, world units.
     pub start: [f32; 2],
+    /// Goal as `[x, y]`, world units.
     pub goal: [f32; 2],
     /// Moves asked for, and used in the end.
     pub moves: Moves,
+    /// Moves of the last iteration: `all8` where `auto` fell back to it, else as asked.
     pub moves_used: Moves,
     /// `null`, `"all8"` (forward ants found nothing), `"astar"` (no ant found a path,
     /// the exact-edge grid A* did), `"finer-grid"` (nothing on the world's grid; the
     /// plan on a finer one found a path) or `"visibility-graph"` (nothing on any grid; the
     /// straight segment or the visibility graph over the grown obstacles found one).
     pub fallback: Option<String>,
+    /// Remarks for a human reader: fallbacks taken, the time limit reached, the corridor
+    /// taken, `optimal`'s error bound.
     pub notes: Vec<String>,
     /// Why no path was found.
     pub reason: Option<String>,
@@ -235,11 +260,18 @@ pub struct PlanReport {
     /// graph's size for `optimal`), which says nothing about whether a path exists. The CLI
     /// exits 8 for it, not 3.
     pub refused: bool,
+    /// Ants per iteration (N_ant); 0 for the grid baselines.
     pub ants: usize,
+    /// How many of them choose at random (MPPACO ants, K of N); 0 for the grid baselines.
     pub random_ants: usize,
+    /// The convergence record, one entry per colony iteration run; empty for the grid
+    /// baselines.
     pub iterations: Vec<haco::IterationStats>,
+    /// The grid the path was planned on (the finer one after a `finer-grid` fallback).
     pub grid: GridReport,
+    /// Cells in the smell area (§3.3); 0 for the grid baselines.
     pub smell_cells: usize,
+    /// Where the ants started (§3.2); null for the grid baselines.
     pub neighbouring_area: Option<haco::NeighbouringArea>,
     /// Parry distance from the path to the nearest obstacle or border.
     pub min_clearance: Option<f32>,
@@ -262,6 +294,7 @@ pub struct PlanReport {
     /// few between identical runs, and they are not printed in the JSON.
     #[serde(skip)]
     pub los_queries: u64,
+    /// How many of `los_queries` needed a parry query (see there).
     #[serde(skip)]
     pub los_casts: u64,
 }
@@ -301,7 +334,10 @@ fn merge_collinear(pts: &[Vec2]) -> Vec<Vec2> {
 
 /// Everything a plan produced, for reports and pictures.
 pub struct PlanResult {
+    /// What `antnav plan --json` prints.
     pub report: PlanReport,
+    /// The colony's run (walks, convergence, neighbouring area) on the caller's grid; `None`
+    /// for the grid baselines and for a problem found unsolvable at set-up.
     pub colony: Option<ColonyOutcome>,
     /// The smell area's cells (for pictures).
     pub smell: Option<Vec<bool>>,
@@ -310,9 +346,11 @@ pub struct PlanResult {
 /// What a colony remembers between plans on the same world (warm replanning, issue #5).
 #[derive(Debug, Clone)]
 pub struct ColonyMemory {
+    /// The pheromone the last plan left.
     pub pheromone: haco::Pheromone,
     /// The grid's blocked cells when the pheromone was laid.
     pub blocked: Vec<bool>,
+    /// The moves it was laid for: its slots per cell are theirs (3 forward, 8 for all8).
     pub moves: Moves,
 }
 

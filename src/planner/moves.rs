@@ -35,6 +35,7 @@ impl Moves {
         }
     }
 
+    /// The name `--moves` and the JSON reports use (`forward3-diagonal`, say).
     pub fn name(self) -> &'static str {
         match self {
             Moves::Auto => "auto",

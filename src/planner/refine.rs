@@ -31,6 +31,7 @@ const MAX_SPLIT_POINTS: usize = 2000;
 /// The refined path and what it gained.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Refined {
+    /// The refined waypoints; the ends are those of the input.
     pub points: Vec<Vec2>,
     /// Length before less length after (>= 0).
     pub gain: f32,

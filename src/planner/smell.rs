@@ -82,14 +82,17 @@ impl SmellArea {
         self.visible[id]
     }
 
+    /// Number of smell cells.
     pub fn len(&self) -> usize {
         self.visible.iter().filter(|&&v| v).count()
     }
 
+    /// Whether no cell smells the goal (only when the goal cell itself is blocked).
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
 
+    /// Per cell (row-major, as [`Grid::blocked`]), whether it is a smell cell.
     pub fn cells(&self) -> &[bool] {
         &self.visible
     }

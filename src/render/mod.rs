@@ -48,19 +48,31 @@ const HIT: RGBColor = RGBColor(220, 0, 0);
 
 /// Everything a picture of a plan (and optionally a run) shows.
 pub struct Scene<'a> {
+    /// The world drawn: its obstacles, and the obstacles grown by radius + safety.
     pub world: &'a World,
+    /// The inflated grid, for the blocked cells, the smell area and the walks (none of them is
+    /// drawn without it).
     pub grid: Option<&'a Grid>,
+    /// The smell area's cells, row-major on `grid`
+    /// ([`SmellArea::cells`](crate::planner::SmellArea::cells)).
     pub smell: Option<&'a [bool]>,
+    /// The ants' neighbouring area and starting points.
     pub area: Option<&'a NeighbouringArea>,
     /// The ants' walks of the final iteration.
     pub walks: &'a [Walk],
     /// The best ant's walk.
     pub best_walk: Option<&'a Walk>,
+    /// The final path, world coordinates (drawn wide and pale under a `track`).
     pub path: &'a [Vec2],
+    /// Start (marked A), world coordinates.
     pub start: Vec2,
+    /// Goal (marked B), world coordinates.
     pub goal: Vec2,
+    /// The robot's trajectory over a run, its footprint and heading drawn at a dozen moments.
     pub track: &'a [Sample],
+    /// Collisions of the run, marked where they happened.
     pub collisions: &'a [Collision],
+    /// Caption above the picture.
     pub title: String,
     /// Legend text of the path ("adjusted path", "given path").
     pub path_label: String,
@@ -539,7 +551,9 @@ fn draw_legend<DB: DrawingBackend>(
 
 /// One line of a convergence chart: a name and the best length per iteration.
 pub struct Curve {
+    /// Legend text of the curve.
     pub name: String,
+    /// Best length so far per iteration, world units; null where there is none yet.
     pub values: Vec<Option<f32>>,
 }
 

@@ -11,6 +11,7 @@ use crate::math::Vec2;
 /// What a controller knows of the robot each step.
 #[derive(Debug, Clone, Copy)]
 pub struct RobotState {
+    /// Robot centre, world coordinates.
     pub position: Vec2,
     /// Heading, radians, counter-clockwise from +x.
     pub heading: f32,
@@ -23,10 +24,14 @@ pub struct RobotState {
 /// Forward speed and turn rate.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Command {
+    /// Forward speed, world units per second.
     pub v: f32,
+    /// Turn rate, radians per second, counter-clockwise positive.
     pub omega: f32,
 }
 
+/// A path follower: turns the robot's state into a (v, ω) command each step and keeps track of
+/// how far along its path the robot has got.
 pub trait Controller {
     /// The command for this step.
     fn command(&mut self, state: &RobotState) -> Command;
@@ -48,7 +53,9 @@ pub struct PurePursuitParams {
     pub desired_speed: f32,
     /// Lookahead = lookahead_time · v, clamped to [min_lookahead, max_lookahead] ...
     pub lookahead_time: f32,
+    /// Shortest lookahead, world units.
     pub min_lookahead: f32,
+    /// Longest lookahead, world units.
     pub max_lookahead: f32,
     /// ... unless a fixed lookahead distance is given.
     pub fixed_lookahead: Option<f32>,
@@ -99,6 +106,7 @@ pub struct PurePursuit {
     path: Vec<Vec2>,
     /// Arc length at each path point.
     arc: Vec<f32>,
+    /// The tuning it drives with.
     pub params: PurePursuitParams,
     /// Index of the segment the robot was last closest to: the search only moves forward,
     /// so a path passing close to itself is not short-cut.
@@ -108,6 +116,7 @@ pub struct PurePursuit {
 }
 
 impl PurePursuit {
+    /// Follow `path` from its first point with `params`.
     pub fn new(path: Vec<Vec2>, params: PurePursuitParams) -> Self {
         let mut arc = Vec::with_capacity(path.len());
         let mut s = 0.0;
@@ -127,6 +136,7 @@ impl PurePursuit {
         }
     }
 
+    /// Arc length of the whole path, world units.
     pub fn length(&self) -> f32 {
         *self.arc.last().unwrap_or(&0.0)
     }

@@ -63,6 +63,8 @@ pub struct Simulation<'w> {
 }
 
 impl<'w> Simulation<'w> {
+    /// A run of `world`'s robot along `path` with `config`; nothing moves until
+    /// [`Simulation::run`].
     pub fn new(world: &'w mut World, path: &crate::path::Path, config: SimConfig) -> Self {
         Simulation {
             world,
@@ -126,8 +128,11 @@ impl SimOutcome {
 /// One collision: the robot disc started touching an obstacle.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct Collision {
+    /// Simulated time the contact began, seconds.
     pub t: f32,
+    /// x of the robot centre at that moment, world units.
     pub x: f32,
+    /// y of the robot centre at that moment, world units.
     pub y: f32,
     /// The obstacle's name, `#index`, or `border`.
     pub obstacle: String,
@@ -136,22 +141,36 @@ pub struct Collision {
 /// One row of the trajectory.
 #[derive(Debug, Clone, Copy, Serialize, PartialEq)]
 pub struct Sample {
+    /// Simulated time, seconds (0 for the start, then one sample per step).
     pub t: f32,
+    /// x of the robot centre, world units.
     pub x: f32,
+    /// y of the robot centre, world units.
     pub y: f32,
+    /// Heading, radians, counter-clockwise from +x.
     pub heading: f32,
+    /// Forward speed set on the body this step (the command within the wheel limits), world
+    /// units per second.
     pub v: f32,
+    /// Turn rate set on the body this step, radians per second, counter-clockwise positive.
     pub omega: f32,
     /// Distance from the robot centre to the nearest obstacle or border.
     pub clearance: f32,
 }
 
+/// Why a run ended (`end_reason` in the JSON).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum EndReason {
+    /// The controller reached the end of the path within its goal tolerance (and that end is
+    /// the goal, where [`SimConfig::goal`] names one).
     GoalReached,
+    /// The simulated time reached the run's limit ([`SimConfig::max_time`]).
     MaxTime,
+    /// Progress along the path stalled for [`SimConfig::stuck_time`]; also a run with no path
+    /// to drive.
     Stuck,
+    /// The robot touched an obstacle and [`SimConfig::stop_on_collision`] was set.
     Collision,
     /// A replan after a what-if event found no path.
     Blocked,
@@ -160,6 +179,7 @@ pub enum EndReason {
 }
 
 impl EndReason {
+    /// The name the JSON uses for it (`goal_reached`, `path_ended_short`, ...).
     pub fn name(self) -> &'static str {
         match self {
             EndReason::GoalReached => "goal_reached",
@@ -175,12 +195,17 @@ impl EndReason {
 /// What a run measured.
 #[derive(Debug, Clone, Serialize)]
 pub struct SimOutcome {
+    /// Whether the run ended `goal_reached`.
     pub reached_goal: bool,
+    /// Why the run ended.
     pub end_reason: EndReason,
+    /// Simulated time at the end of the run, seconds.
     pub time_s: f32,
     /// Distance travelled.
     pub distance: f32,
+    /// Steps of `dt` simulated.
     pub steps: usize,
+    /// Every collision, in order: one each time the disc starts touching an obstacle.
     pub collisions: Vec<Collision>,
     /// Smallest distance from the robot centre to any obstacle or border over the run; the
     /// robot touched nothing while this stays above its radius.
@@ -190,13 +215,17 @@ pub struct SimOutcome {
     /// Collision-start events reported by rapier's narrow phase (a cross-check of
     /// `collisions`, which come from parry queries).
     pub contact_events: usize,
+    /// Wall time of the run, ms.
     pub sim_ms: f64,
+    /// One sample per step, the start first (not in the JSON; `simulate --trajectory` writes
+    /// it as CSV).
     #[serde(skip)]
     pub trajectory: Vec<Sample>,
 }
 
 /// What a [`Hook`] wants after looking at the world before a step.
 pub enum HookAction {
+    /// Carry on as before.
     Continue,
     /// Follow this path from now on.
     NewPath(Vec<Vec2>),
@@ -206,6 +235,9 @@ pub enum HookAction {
 
 /// Called before every step: the place for what-if events and replanning (issue #5).
 pub trait Hook {
+    /// Called at simulated time `t` (seconds) with the robot centre at `position`: may change
+    /// the world, and says how the run goes on. A change that lands on the robot counts as a
+    /// collision.
     fn before_step(
         &mut self,
         t: f32,

@@ -41,6 +41,7 @@ pub enum Family {
 }
 
 impl Family {
+    /// Every family, in the quality suite's order.
     pub const ALL: [Family; 6] = [
         Family::UTrap,
         Family::DiscGap,
@@ -50,6 +51,7 @@ impl Family {
         Family::Large,
     ];
 
+    /// The family's name, as its worlds are named (`u-trap-7`) and reports list it.
     pub fn name(self) -> &'static str {
         match self {
             Family::UTrap => "u-trap",

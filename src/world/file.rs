@@ -117,7 +117,9 @@ pub(crate) struct RawObstacle {
 /// the grown obstacles), so that those errors can point into the file as well.
 #[derive(Debug, Clone, Default)]
 pub struct SourceSpans {
+    /// Line and column of the `start` value.
     pub start: Option<Location>,
+    /// Line and column of the `goal` value.
     pub goal: Option<Location>,
 }
 

@@ -25,9 +25,16 @@ pub struct RobotSpec {
     pub radius: f32,
     /// Clearance the planner keeps on top of the radius.
     pub safety: f32,
+    /// Distance between the wheels, world units; `None`: 1.6 s, s the robot's scale (its
+    /// radius, or the cell for a point robot; see
+    /// [`DiffDrive::from_spec`](crate::sim::DiffDrive::from_spec)).
     pub wheel_base: Option<f32>,
+    /// Top speed of either wheel, world units per second; `None`: 4 s per second.
     pub max_wheel_speed: Option<f32>,
+    /// Top acceleration of either wheel, world units per second²; `None`: 4 s per second².
     pub max_wheel_accel: Option<f32>,
+    /// Initial heading, degrees counter-clockwise from +x; `None`: along the path's first
+    /// segment.
     pub start_heading_deg: Option<f32>,
 }
 
@@ -36,23 +43,34 @@ pub struct RobotSpec {
 pub enum Shape {
     /// A simple polygon, convex or not, either winding.
     Polygon {
+        /// Corners in order, world coordinates.
         points: Vec<Vec2>,
     },
     /// A rectangle of full `size`, rotated counter-clockwise by `angle_deg` about its centre.
     Rectangle {
+        /// Centre, world coordinates.
         center: Vec2,
+        /// Full width (along x before turning) and height, world units.
         size: Vec2,
+        /// Counter-clockwise rotation about the centre, degrees.
         angle_deg: f32,
     },
+    /// A disc.
     Circle {
+        /// Centre, world coordinates.
         center: Vec2,
+        /// Radius, world units.
         radius: f32,
     },
 }
 
+/// One static obstacle (a world file's `[[obstacles]]` entry, say).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Obstacle {
+    /// The name messages, reports and what-if events (`move`, `remove`) know it by; unnamed
+    /// obstacles are `#index`.
     pub name: Option<String>,
+    /// Its geometry.
     pub shape: Shape,
 }
 
@@ -85,21 +103,33 @@ pub(crate) fn capsule_confirmed(co: &Collider, a: Vec2, b: Vec2, r: f32) -> bool
 /// A validated world description, before it becomes colliders.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WorldSpec {
+    /// Name of the world (the `name` key, else the file's stem); reports name the world by it.
     pub name: String,
+    /// Free text from the file's `description`, for a human reader.
     pub description: Option<String>,
+    /// Width of the world along x, world units.
     pub width: f32,
+    /// Height of the world along y, world units.
     pub height: f32,
+    /// Side of the planning grid's cells, world units.
     pub cell: f32,
+    /// Where the robot starts, world coordinates.
     pub start: Vec2,
+    /// Where the robot must get to, world coordinates.
     pub goal: Vec2,
+    /// The `[robot]` table.
     pub robot: RobotSpec,
+    /// Every obstacle, by index; one removed by a what-if event stays here, inactive (see
+    /// [`World::is_active`]), so indices never shift.
     pub obstacles: Vec<Obstacle>,
 }
 
 /// What a collider stands for; stored in the collider's `user_data`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ColliderTag {
+    /// The obstacle of this index in [`WorldSpec::obstacles`].
     Obstacle(usize),
+    /// One of the four slabs walling the world in.
     Border,
 }
 
@@ -107,6 +137,8 @@ const BORDER_TAG: u128 = u128::MAX;
 
 /// The world as rapier colliders, plus the description it came from.
 pub struct World {
+    /// The description the colliders were built from; what-if moves and additions update it
+    /// (removed obstacles stay in it, inactive).
     pub spec: WorldSpec,
     /// Every set and pipeline rapier needs; the simulation steps this same object.
     pub physics: PhysicsWorld,

@@ -127,7 +127,7 @@ const SHORTCUT_LOOKAHEAD: usize = 6;
 /// Every kept segment passes the exact test.
 ///
 /// From each kept point the scan goes forward and keeps the farthest waypoint in sight,
-/// giving up after [`SHORTCUT_LOOKAHEAD`] blocked ones in a row: linear in the path's
+/// giving up after `SHORTCUT_LOOKAHEAD` (6) blocked ones in a row: linear in the path's
 /// waypoints. (Trying the farthest waypoint first, as this pass once did, is quadratic: on a
 /// maze path of a thousand waypoints it took seconds, a thousand times the colony's time.)
 pub fn shortcut(los: &LineOfSight, pts: &[Vec2]) -> Vec<Vec2> {

@@ -91,11 +91,14 @@ pub const DEFAULT_PATIENCE: usize = 5;
 /// paper's own.
 #[derive(Debug, Clone, Serialize)]
 pub struct HacoConfig {
+    /// Which colony runs (§3.9, §4), or which grid baseline instead.
     pub algo: Algo,
     /// N_ant.
     pub ants: usize,
     /// Random (MPPACO) ants among them, for HACO.
     pub random_ants: usize,
+    /// Iterations to run at most (§3.9); `patience` and `time_limit` may stop the colony
+    /// sooner. Under `auto` the forward probe iterations count towards it.
     pub iterations: usize,
     /// Wall-clock budget in seconds. Anytime: the colony stops when it is spent, inside an
     /// iteration if need be (walks look at the clock every few hundred steps), and keeps the
@@ -116,11 +119,17 @@ pub struct HacoConfig {
     /// shorter path ([`crate::planner::corridor`]). `None`: on wherever the path is refined;
     /// `--preset paper` turns it off.
     pub corridor_candidate: Option<bool>,
+    /// Seed of the random source: each ant's generator derives from (seed, iteration, ant), so
+    /// a run repeats exactly (unless a time limit stops it).
     pub seed: u64,
+    /// Which cells an ant may step to (§3.6); `auto` switches from forward3 to all8 when
+    /// forward ants find nothing (see `probe_iterations`).
     pub moves: Moves,
+    /// How a pheromone ant turns the probabilities of eq. (1) into a choice.
     pub choice: ChoiceRule,
     /// α and β of eq. (1).
     pub alpha: f32,
+    /// β (see [`HacoConfig::alpha`]); all8 ants use at least 2.
     pub beta: f32,
     /// η for the forward moves (the paper: none). all8 always uses the distance field.
     pub heuristic: Heuristic,
@@ -131,6 +140,7 @@ pub struct HacoConfig {
     /// P of eq. (5); `None` = the straight distance from start to goal, so that deposits
     /// are of order one whatever the world's units.
     pub deposit: Option<f32>,
+    /// Shape of the neighbouring area the ants start in (§3.2).
     pub area: AreaShape,
     /// Opening angle of the neighbouring area, degrees.
     pub opening_deg: f32,
@@ -235,10 +245,16 @@ pub enum WalkEnd {
 /// One ant's walk: path1 as cells, with the pheromone slot it left each cell by.
 #[derive(Debug, Clone)]
 pub struct Walk {
+    /// Index k of the ant among the N of its iteration (the last K are the random ones).
     pub ant: usize,
+    /// Whether the ant chose at random (an MPPACO ant).
     pub random: bool,
+    /// The cells walked, from the ant's start in the neighbouring area to where the walk
+    /// ended.
     pub cells: Vec<CellId>,
+    /// The pheromone slot each cell was left by, so one fewer than `cells`.
     pub slots: Vec<u8>,
+    /// Why the walk ended; only a walk ending in the smell area can be valid.
     pub end: WalkEnd,
     /// The adjusted path and its length, for a valid ant.
     pub adjusted: Option<(Vec<Vec2>, f32)>,
@@ -247,38 +263,53 @@ pub struct Walk {
 /// One line of the convergence record.
 #[derive(Debug, Clone, Serialize)]
 pub struct IterationStats {
+    /// Iteration number, from 1.
     pub iteration: usize,
     /// Best adjusted length so far (null before the first valid ant).
     pub best_length: Option<f32>,
     /// This iteration's best.
     pub iteration_best: Option<f32>,
+    /// Ants of this iteration with a valid adjusted path (the ones that deposited pheromone).
     pub valid_ants: usize,
+    /// Moves the iteration's ants used (all8 once `auto` has fallen back).
     pub moves: Moves,
 }
 
 /// What a colony run produced.
 #[derive(Debug, Clone)]
 pub struct ColonyOutcome {
+    /// The shortest adjusted path over all iterations and its length, world units; `None` when
+    /// no ant was valid.
     pub best: Option<(Vec<Vec2>, f32)>,
     /// The best ant's raw walk (path0 + path1 + path2 before adjusting).
     pub best_walk: Option<Walk>,
+    /// The convergence record, one entry per iteration run.
     pub stats: Vec<IterationStats>,
     /// Every ant's walk in the final iteration (for pictures).
     pub last_walks: Vec<Walk>,
+    /// Moves the colony ended with (all8 once `auto` has fallen back).
     pub moves_used: Moves,
+    /// Whether `auto` switched to all8 because forward ants found no valid path in
+    /// `probe_iterations` iterations.
     pub fell_back_to_all8: bool,
     /// The time limit stopped the run (before its iterations or its patience ran out).
     pub time_limited: bool,
     /// The run stopped because the best length stagnated ([`HacoConfig::patience`]).
     pub stagnated: bool,
+    /// The neighbouring area the ants started from (§3.2).
     pub area: NeighbouringArea,
+    /// Wall time of the run, ms: what `--time-limit` bounds.
     pub elapsed_ms: f64,
 }
 
 /// The colony: pheromone, the random source and the scratch space of its ants.
 pub struct Colony<'p, 'a> {
+    /// The planning query the colony works on.
     pub problem: &'p Problem<'a>,
+    /// The settings it runs with.
     pub config: HacoConfig,
+    /// τ per (cell, slot), carried over from iteration to iteration (and from plan to plan by
+    /// [`ColonyMemory`](crate::planner::ColonyMemory)).
     pub pheromone: Pheromone,
     moves: Moves,
     /// Exact verdict on a smell cell's path2: 0 unknown, 1 clear, 2 blocked. Shared by the
@@ -339,6 +370,9 @@ impl Record {
 }
 
 impl<'p, 'a> Colony<'p, 'a> {
+    /// A colony for `problem`: τ0 everywhere, forward3 moves under `auto`, and the longest
+    /// walk and the deposit P as `config` says or by default ([`HacoConfig::max_steps`],
+    /// [`HacoConfig::deposit`]).
     pub fn new(problem: &'p Problem<'a>, config: HacoConfig) -> Self {
         let moves = match config.moves {
             Moves::Auto => Moves::Forward3,

@@ -15,16 +15,23 @@ use crate::grid::CellId;
 use crate::math::Vec2;
 use crate::planner::Problem;
 
+/// Shape of the neighbouring area (§3.2, Fig. 2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum AreaShape {
+    /// A circular sector of radius d: the ants sit on its arc.
     Sector,
+    /// An isosceles triangle of height d: the ants sit on its far side, as in the paper's
+    /// experiment (§4).
     Triangle,
 }
 
+/// The neighbouring area of a start and each ant's starting point in it (`neighbouring_area`
+/// in the plan report).
 #[derive(Debug, Clone, Serialize)]
 pub struct NeighbouringArea {
+    /// Sector or triangle.
     pub shape: AreaShape,
     /// The nest, A.
     pub apex: Vec2Json,
@@ -32,9 +39,11 @@ pub struct NeighbouringArea {
     pub radius: f32,
     /// Direction the area faces (towards the goal), radians.
     pub heading: f32,
+    /// Opening angle at the apex, degrees.
     pub opening_deg: f32,
     /// Each ant's starting point (a cell centre, or the start itself).
     pub positions: Vec<Vec2Json>,
+    /// Each ant's starting cell, in the order of `positions` (not in the JSON).
     #[serde(skip)]
     pub cells: Vec<CellId>,
 }
@@ -43,6 +52,8 @@ pub struct NeighbouringArea {
 pub type Vec2Json = [f32; 2];
 
 impl NeighbouringArea {
+    /// Lay out `ants` starting points over the area of `shape` and `opening_deg` at `p`'s
+    /// start, facing its goal (see the module doc).
     pub fn build(p: &Problem, shape: AreaShape, opening_deg: f32, ants: usize) -> Self {
         let start = p.start;
         let to_goal = p.goal - start;

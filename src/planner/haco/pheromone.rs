@@ -8,6 +8,7 @@
 
 use crate::grid::CellId;
 
+/// τ per (cell, slot) (§3.8), evaporated lazily through a common scale factor.
 #[derive(Debug, Clone)]
 pub struct Pheromone {
     slots: usize,
@@ -32,6 +33,8 @@ impl Pheromone {
         }
     }
 
+    /// Values per cell: 3 for the forward moves, 8 for all8
+    /// ([`Moves::slots`](crate::planner::Moves::slots)).
     pub fn slots(&self) -> usize {
         self.slots
     }
