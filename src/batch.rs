@@ -421,7 +421,7 @@ impl Appender {
             for r in rs {
                 out.push_str(
                     &serde_json::to_string(r)
-                        .map_err(|e| Error::input(format!("cannot encode a run record: {e}")))?,
+                        .map_err(|e| Error::output(format!("cannot encode a run record: {e}")))?,
                 );
                 out.push('\n');
             }
@@ -450,7 +450,7 @@ impl Appender {
     /// Append one record as a whole line and flush it.
     pub fn append(&self, r: &RunRecord) -> Result<()> {
         let mut line = serde_json::to_string(r)
-            .map_err(|e| Error::input(format!("cannot encode a run record: {e}")))?;
+            .map_err(|e| Error::output(format!("cannot encode a run record: {e}")))?;
         line.push('\n');
         let mut f = self.file.lock().unwrap_or_else(|p| p.into_inner());
         f.write_all(line.as_bytes())

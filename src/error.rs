@@ -36,6 +36,13 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// An output could not be made: a report or record that would not encode, a picture
+    /// that would not draw. Not the input's fault, so not [`Error::Input`].
+    #[error("{what}")]
+    Output {
+        /// What could not be made and why (`cannot draw the picture: ...`).
+        what: String,
+    },
 }
 
 fn display_input(file: &Option<PathBuf>, location: &Option<Location>, what: &str) -> String {
@@ -57,6 +64,11 @@ impl Error {
         }
     }
 
+    /// An output that could not be made ([`Error::Output`]).
+    pub fn output(what: impl Into<String>) -> Self {
+        Error::Output { what: what.into() }
+    }
+
     /// Attach the file name to an input error that has none yet.
     pub fn in_file(self, path: impl Into<PathBuf>) -> Self {
         match self {
@@ -73,7 +85,8 @@ impl Error {
         }
     }
 
-    /// The process exit code for this error (2: bad input or unreadable file).
+    /// The process exit code for this error: 2 for all of them (bad input, a file that
+    /// cannot be read or written, an output that cannot be made), as the README documents.
     pub fn exit_code(&self) -> i32 {
         2
     }

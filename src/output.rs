@@ -64,10 +64,10 @@ pub fn trajectory_csv(samples: &[Sample]) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for s in samples {
         w.serialize(s)
-            .map_err(|e| Error::input(format!("cannot encode the trajectory: {e}")))?;
+            .map_err(|e| Error::output(format!("cannot encode the trajectory: {e}")))?;
     }
     w.into_inner()
-        .map_err(|e| Error::input(format!("cannot encode the trajectory: {e}")))
+        .map_err(|e| Error::output(format!("cannot encode the trajectory: {e}")))
 }
 
 #[cfg(test)]

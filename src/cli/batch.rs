@@ -8,7 +8,6 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use super::plan::PlanFlags;
-use super::{EXIT_INPUT, EXIT_OK};
 use antnav::batch::{self, Appender, RunRecord};
 use antnav::error::{Error, Result};
 use antnav::job::JobOptions;
@@ -79,22 +78,12 @@ fn parse_seed_list(s: &str) -> std::result::Result<SeedList, String> {
     batch::parse_seeds(s).map(SeedList)
 }
 
-pub fn run(args: &BatchArgs) -> i32 {
-    report(run_inner(args))
+pub fn run(args: &BatchArgs) -> Result<()> {
+    run_inner(args)
 }
 
-pub fn merge(args: &MergeArgs) -> i32 {
-    report(merge_inner(args))
-}
-
-fn report(r: Result<()>) -> i32 {
-    match r {
-        Ok(()) => EXIT_OK,
-        Err(e) => {
-            errln!("antnav: error: {e}");
-            EXIT_INPUT
-        }
-    }
+pub fn merge(args: &MergeArgs) -> Result<()> {
+    merge_inner(args)
 }
 
 fn finish(records: &[RunRecord], summary: Option<&PathBuf>) -> Result<()> {
@@ -102,7 +91,7 @@ fn finish(records: &[RunRecord], summary: Option<&PathBuf>) -> Result<()> {
     outln!("{}", batch::summary_table(&s));
     if let Some(p) = summary {
         let json = serde_json::to_string_pretty(&s)
-            .map_err(|e| Error::input(format!("cannot encode the summary: {e}")))?;
+            .map_err(|e| Error::output(format!("cannot encode the summary: {e}")))?;
         write_atomic(p, json.as_bytes())?;
     }
     Ok(())
@@ -201,7 +190,7 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
     write_atomic(
         &sidecar,
         serde_json::to_string_pretty(&provenance.to_json())
-            .map_err(|e| Error::input(format!("cannot encode the settings: {e}")))?
+            .map_err(|e| Error::output(format!("cannot encode the settings: {e}")))?
             .as_bytes(),
     )?;
     let left = batch::remaining(todo.clone(), &done);
@@ -283,7 +272,7 @@ fn merge_inner(args: &MergeArgs) -> Result<()> {
         for r in &records {
             text.push_str(
                 &serde_json::to_string(r)
-                    .map_err(|e| Error::input(format!("cannot encode a run record: {e}")))?,
+                    .map_err(|e| Error::output(format!("cannot encode a run record: {e}")))?,
             );
             text.push('\n');
         }

@@ -5,7 +5,6 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::plan::PlanFlags;
-use super::{EXIT_INPUT, EXIT_OK};
 use antnav::bench::{self, BenchSpec};
 use antnav::error::{Error, Result};
 use antnav::planner::haco::Algo;
@@ -58,17 +57,7 @@ pub struct BenchArgs {
     pub flags: PlanFlags,
 }
 
-pub fn run(args: &BenchArgs) -> i32 {
-    match run_inner(args) {
-        Ok(()) => EXIT_OK,
-        Err(e) => {
-            errln!("antnav: error: {e}");
-            EXIT_INPUT
-        }
-    }
-}
-
-fn run_inner(args: &BenchArgs) -> Result<()> {
+pub fn run(args: &BenchArgs) -> Result<()> {
     if args.seeds == 0 {
         return Err(Error::input("--seeds: must be at least 1"));
     }

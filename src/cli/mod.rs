@@ -111,11 +111,38 @@ pub(crate) fn stdout_line(args: std::fmt::Arguments) {
     }
 }
 
-pub const EXIT_OK: i32 = 0;
-pub const EXIT_INPUT: i32 = 2;
-pub const EXIT_NO_PATH: i32 = 3;
-/// The planner refused the problem (over a limit): no claim about a path either way.
-pub const EXIT_REFUSED: i32 = 8;
+/// Every exit code the README documents, in one place.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Exit {
+    /// A path found (and driven to the goal, or valid).
+    Ok = 0,
+    /// Bad input (a file, a flag), or a file or output that could not be read or written.
+    Input = 2,
+    /// No path: proven or undecided, as the JSON's `no_path_proven` says.
+    NoPath = 3,
+    /// The robot touched an obstacle (simulate), or the path does (validate).
+    Collision = 4,
+    /// The run ended short of the goal (time up, stuck, or the given path ended short).
+    NotReached = 5,
+    /// validate: the path leaves the world or does not join start and goal.
+    Disconnected = 6,
+    /// validate: a limit asked for (turn, segment length, repeated points) is broken.
+    Infeasible = 7,
+    /// The planner refused the problem (over a limit): no claim about a path either way.
+    Refused = 8,
+}
+
+impl Exit {
+    /// The process exit code.
+    pub fn code(self) -> i32 {
+        self as i32
+    }
+}
+
+pub const EXIT_OK: i32 = Exit::Ok as i32;
+pub const EXIT_INPUT: i32 = Exit::Input as i32;
+pub const EXIT_NO_PATH: i32 = Exit::NoPath as i32;
+pub const EXIT_REFUSED: i32 = Exit::Refused as i32;
 
 #[derive(Parser)]
 #[command(
@@ -170,14 +197,22 @@ pub fn main() -> i32 {
             return EXIT_OK;
         }
     };
-    let code = match cli.command {
+    let outcome = match cli.command {
         Command::Plan(args) => plan::run(&args),
         Command::Simulate(args) => simulate::run(&args),
-        Command::Paper(args) => paper::run(&args),
-        Command::Batch(args) => batch::run(&args),
-        Command::Merge(args) => batch::merge(&args),
-        Command::Bench(args) => bench::run(&args),
+        Command::Paper(args) => paper::run(&args).map(|()| EXIT_OK),
+        Command::Batch(args) => batch::run(&args).map(|()| EXIT_OK),
+        Command::Merge(args) => batch::merge(&args).map(|()| EXIT_OK),
+        Command::Bench(args) => bench::run(&args).map(|()| EXIT_OK),
         Command::Validate(args) => validate::run(&args),
+    };
+    // The one place an error is printed and mapped to its exit code.
+    let code = match outcome {
+        Ok(code) => code,
+        Err(e) => {
+            errln!("antnav: error: {e}");
+            e.exit_code()
+        }
     };
     match STDOUT_ERROR.get() {
         Some(e) => {

@@ -5,7 +5,6 @@ use std::time::Instant;
 
 use clap::Args;
 
-use super::{EXIT_INPUT, EXIT_OK};
 use antnav::error::{Error, Result};
 use antnav::experiment::{self, CellResult};
 use antnav::grid::Grid;
@@ -28,14 +27,8 @@ pub struct PaperArgs {
     pub out: PathBuf,
 }
 
-pub fn run(args: &PaperArgs) -> i32 {
-    match run_inner(args) {
-        Ok(()) => EXIT_OK,
-        Err(e) => {
-            errln!("antnav: error: {e}");
-            EXIT_INPUT
-        }
-    }
+pub fn run(args: &PaperArgs) -> Result<()> {
+    run_inner(args)
 }
 
 fn curve(cells: &[CellResult], row: &str, ants: usize, name: &str) -> Option<Curve> {
@@ -72,7 +65,7 @@ fn run_inner(args: &PaperArgs) -> Result<()> {
     outln!("{table}");
     write_atomic(&args.out.join("table1.md"), table.as_bytes())?;
     let json = serde_json::to_string_pretty(&cells)
-        .map_err(|e| Error::input(format!("cannot encode the results: {e}")))?;
+        .map_err(|e| Error::output(format!("cannot encode the results: {e}")))?;
     write_atomic(&args.out.join("table1.json"), json.as_bytes())?;
 
     // Fig. 8: the result of one HACO run (N_ant = 10, 5 random, seed 1).

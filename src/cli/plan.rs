@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use clap::Args;
 
-use super::{EXIT_INPUT, EXIT_NO_PATH, EXIT_OK};
+use super::{EXIT_NO_PATH, EXIT_OK};
 use antnav::error::{Error, Result};
 use antnav::grid::Grid;
 use antnav::math::Vec2;
@@ -378,37 +378,24 @@ pub fn plan_world(
     Ok((world, grid, result))
 }
 
-pub fn run(args: &PlanArgs) -> i32 {
-    let (world, grid, result) = match plan_world(&args.world, &args.flags) {
-        Ok(x) => x,
-        Err(e) => {
-            errln!("antnav: error: {e}");
-            return EXIT_INPUT;
-        }
-    };
+pub fn run(args: &PlanArgs) -> Result<i32> {
+    let (world, grid, result) = plan_world(&args.world, &args.flags)?;
     let r = &result.report;
-    if let Err(e) = draw(&args.pictures, &world, &grid, Some(&result), r, None, &[]) {
-        errln!("antnav: error: {e}");
-        return EXIT_INPUT;
-    }
+    draw(&args.pictures, &world, &grid, Some(&result), r, None, &[])?;
     if args.json {
-        match serde_json::to_string_pretty(r) {
-            Ok(s) => outln!("{s}"),
-            Err(e) => {
-                errln!("antnav: error: cannot encode the report: {e}");
-                return EXIT_INPUT;
-            }
-        }
+        let s = serde_json::to_string_pretty(r)
+            .map_err(|e| Error::output(format!("cannot encode the report: {e}")))?;
+        outln!("{s}");
     } else {
         print_summary(&args.world, r);
     }
-    if r.found {
+    Ok(if r.found {
         EXIT_OK
     } else if r.refused {
         super::EXIT_REFUSED
     } else {
         EXIT_NO_PATH
-    }
+    })
 }
 
 pub fn print_summary(path: &std::path::Path, r: &PlanReport) {

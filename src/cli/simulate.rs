@@ -6,7 +6,7 @@ use clap::Args;
 use serde::Serialize;
 
 use super::plan::{PictureFlags, PlanFlags, draw};
-use super::{EXIT_INPUT, EXIT_NO_PATH, EXIT_OK};
+use super::{EXIT_NO_PATH, EXIT_OK, Exit};
 use antnav::error::{Error, Result};
 use antnav::job::{self, JobOptions};
 use antnav::output::{trajectory_csv, write_atomic};
@@ -14,8 +14,8 @@ use antnav::planner::PlanReport;
 use antnav::scenario::{EventRecord, Replan, ReplanRecord};
 use antnav::sim::{DiffDrive, PurePursuitParams, SimConfig, SimOutcome};
 
-pub const EXIT_COLLISION: i32 = 4;
-pub const EXIT_NOT_REACHED: i32 = 5;
+pub const EXIT_COLLISION: i32 = Exit::Collision as i32;
+pub const EXIT_NOT_REACHED: i32 = Exit::NotReached as i32;
 
 #[derive(Args, Debug)]
 #[command(
@@ -88,14 +88,8 @@ pub struct SimulateReport {
     pub validation: Option<antnav::validate::Validation>,
 }
 
-pub fn run(args: &SimulateArgs) -> i32 {
-    match run_inner(args) {
-        Ok(code) => code,
-        Err(e) => {
-            errln!("antnav: error: {e}");
-            EXIT_INPUT
-        }
-    }
+pub fn run(args: &SimulateArgs) -> Result<i32> {
+    run_inner(args)
 }
 
 /// The input file: the positional WORLD (a world or a scenario) or `--scenario`.
@@ -251,7 +245,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
     };
     if args.json {
         let s = serde_json::to_string_pretty(&report)
-            .map_err(|e| Error::input(format!("cannot encode the report: {e}")))?;
+            .map_err(|e| Error::output(format!("cannot encode the report: {e}")))?;
         outln!("{s}");
     } else {
         print_summary(&input, &report);

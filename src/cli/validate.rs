@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use super::EXIT_INPUT;
+use super::Exit;
 use antnav::error::{Error, Result};
 use antnav::math::Vec2;
 use antnav::path::{PathFormat, read_path};
@@ -85,14 +85,8 @@ struct Summary {
     infeasible: usize,
 }
 
-pub fn run(args: &ValidateArgs) -> i32 {
-    match run_inner(args) {
-        Ok(code) => code,
-        Err(e) => {
-            errln!("antnav: error: {e}");
-            EXIT_INPUT
-        }
-    }
+pub fn run(args: &ValidateArgs) -> Result<i32> {
+    run_inner(args)
 }
 
 fn load(args: &ValidateArgs) -> Result<(World, bool)> {
@@ -222,7 +216,7 @@ fn run_inner(args: &ValidateArgs) -> Result<i32> {
         outln!(
             "{}",
             serde_json::to_string_pretty(&doc)
-                .map_err(|e| Error::input(format!("cannot encode the report: {e}")))?
+                .map_err(|e| Error::output(format!("cannot encode the report: {e}")))?
         );
     } else {
         for r in &rows {
@@ -242,7 +236,19 @@ fn run_inner(args: &ValidateArgs) -> Result<i32> {
             );
         }
     }
-    Ok(worst.exit_code())
+    Ok(exit_of(worst).code())
+}
+
+/// The verdict's exit code (the library's [`Verdict::exit_code`], spelled by name).
+fn exit_of(v: Verdict) -> Exit {
+    let exit = match v {
+        Verdict::Valid => Exit::Ok,
+        Verdict::Collision => Exit::Collision,
+        Verdict::Outside | Verdict::Disconnected => Exit::Disconnected,
+        Verdict::Infeasible => Exit::Infeasible,
+    };
+    debug_assert_eq!(exit.code(), v.exit_code());
+    exit
 }
 
 fn print_row(r: &Row) {

@@ -27,7 +27,7 @@ fn register_font() {
 }
 
 fn err(e: impl std::fmt::Display) -> Error {
-    Error::input(format!("cannot draw the picture: {e}"))
+    Error::output(format!("cannot draw the picture: {e}"))
 }
 
 // A palette that survives printing in grey: dark obstacles, light derived layers, strong
