@@ -121,115 +121,8 @@ impl Scenario {
                 format!("world: no world file at {}", world_file.display()),
             ));
         }
-        let mut world = crate::import::load_world(&world_file)?;
-        if let Some(n) = raw.name {
-            world.spec.name = n;
-        }
-        if raw.description.is_some() {
-            world.spec.description = raw.description;
-        }
-        if let Some(r) = &raw.robot {
-            // Colliders do not depend on the robot: the grid and the checks read the spec.
-            robot_into(&ctx, r, &mut world.spec.robot)?;
-        }
-        for (v, field) in [(&raw.start, "start"), (&raw.goal, "goal")] {
-            if let Some(v) = v {
-                let p = ctx.point(v, field)?;
-                world.check_endpoint(p, field).map_err(|e| match e {
-                    Error::Input { what, .. } => ctx.err(v.span(), what),
-                    other => other,
-                })?;
-                if field == "start" {
-                    world.spec.start = p;
-                } else {
-                    world.spec.goal = p;
-                }
-            }
-        }
-        // Names as they come and go, to check remove and move in time order.
-        let mut names: Vec<String> = world
-            .spec
-            .obstacles
-            .iter()
-            .filter_map(|o| o.name.clone())
-            .collect();
-        let mut order: Vec<(usize, f32)> = Vec::new();
-        for (i, e) in raw.events.iter().enumerate() {
-            let at = *e.get_ref().at.get_ref();
-            if !(at.is_finite() && (0.0..=1e9).contains(&at)) {
-                return Err(ctx.err(
-                    e.get_ref().at.span(),
-                    format!(
-                        "events[{i}]: at: must be a finite time >= 0 and at most 1e9 s, got {at}"
-                    ),
-                ));
-            }
-            order.push((i, at as f32));
-        }
-        order.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let mut events = Vec::with_capacity(order.len());
-        for (i, at) in order {
-            let e = raw.events[i].get_ref();
-            let given = [e.add.is_some(), e.remove.is_some(), e.moves.is_some()]
-                .iter()
-                .filter(|&&b| b)
-                .count();
-            if given != 1 {
-                return Err(ctx.err(
-                    raw.events[i].span(),
-                    format!("events[{i}]: needs exactly one of add, remove, move (got {given})"),
-                ));
-            }
-            let action = if let Some(a) = &e.add {
-                let o = obstacle(&ctx, &format!("events[{i}].add"), a)?;
-                if let Some(n) = &o.name {
-                    if names.contains(n) {
-                        return Err(ctx.err(
-                            a.span(),
-                            format!("events[{i}].add: name \"{n}\" is already taken"),
-                        ));
-                    }
-                    names.push(n.clone());
-                }
-                Action::Add(o)
-            } else if let Some(r) = &e.remove {
-                let n = r.get_ref();
-                let Some(k) = names.iter().position(|x| x == n) else {
-                    return Err(ctx.err(
-                        r.span(),
-                        format!("events[{i}].remove: no obstacle named \"{n}\" at t = {at}"),
-                    ));
-                };
-                names.remove(k);
-                Action::Remove(n.clone())
-            } else {
-                let m = e.moves.as_ref().expect("one of three").get_ref();
-                let n = m.name.get_ref();
-                if !names.contains(n) {
-                    return Err(ctx.err(
-                        m.name.span(),
-                        format!("events[{i}].move: no obstacle named \"{n}\" at t = {at}"),
-                    ));
-                }
-                let center = ctx.point(&m.center, &format!("events[{i}].move.center"))?;
-                let angle_deg = match &m.angle_deg {
-                    Some(a) if !a.get_ref().is_finite() => {
-                        return Err(ctx.err(
-                            a.span(),
-                            format!("events[{i}].move.angle_deg: must be finite"),
-                        ));
-                    }
-                    Some(a) => Some(*a.get_ref() as f32),
-                    None => None,
-                };
-                Action::Move {
-                    name: n.clone(),
-                    center,
-                    angle_deg,
-                }
-            };
-            events.push(Event { at, action });
-        }
+        let world = scenario_world(&ctx, &raw, &world_file)?;
+        let events = scenario_events(&ctx, &raw, &world)?;
         Ok(Scenario {
             file: path.to_path_buf(),
             world_file,
@@ -237,6 +130,156 @@ impl Scenario {
             events,
         })
     }
+}
+
+/// The scenario's world: its world file, with the scenario's name, description, robot,
+/// start and goal over it.
+fn scenario_world(ctx: &Ctx, raw: &RawScenario, world_file: &Path) -> Result<World> {
+    let mut world = crate::import::load_world(world_file)?;
+    if let Some(n) = &raw.name {
+        world.spec.name = n.clone();
+    }
+    if raw.description.is_some() {
+        world.spec.description = raw.description.clone();
+    }
+    if let Some(r) = &raw.robot {
+        // Colliders do not depend on the robot: the grid and the checks read the spec.
+        robot_into(ctx, r, &mut world.spec.robot)?;
+    }
+    for (v, field) in [(&raw.start, "start"), (&raw.goal, "goal")] {
+        if let Some(v) = v {
+            let p = ctx.point(v, field)?;
+            world.check_endpoint(p, field).map_err(|e| match e {
+                Error::Input { what, .. } => ctx.err(v.span(), what),
+                other => other,
+            })?;
+            if field == "start" {
+                world.spec.start = p;
+            } else {
+                world.spec.goal = p;
+            }
+        }
+    }
+    Ok(world)
+}
+
+/// The events in time order, each checked against the obstacles that exist at its time
+/// (names as they come and go: a remove or move must name one that is there).
+fn scenario_events(ctx: &Ctx, raw: &RawScenario, world: &World) -> Result<Vec<Event>> {
+    let mut names: Vec<String> = world
+        .spec
+        .obstacles
+        .iter()
+        .filter_map(|o| o.name.clone())
+        .collect();
+    let mut order: Vec<(usize, f32)> = Vec::new();
+    for (i, e) in raw.events.iter().enumerate() {
+        let at = *e.get_ref().at.get_ref();
+        if !(at.is_finite() && (0.0..=1e9).contains(&at)) {
+            return Err(ctx.err(
+                e.get_ref().at.span(),
+                format!("events[{i}]: at: must be a finite time >= 0 and at most 1e9 s, got {at}"),
+            ));
+        }
+        order.push((i, at as f32));
+    }
+    order.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let mut events = Vec::with_capacity(order.len());
+    for (i, at) in order {
+        let e = raw.events[i].get_ref();
+        let given = [e.add.is_some(), e.remove.is_some(), e.moves.is_some()]
+            .iter()
+            .filter(|&&b| b)
+            .count();
+        if given != 1 {
+            return Err(ctx.err(
+                raw.events[i].span(),
+                format!("events[{i}]: needs exactly one of add, remove, move (got {given})"),
+            ));
+        }
+        let action = if let Some(a) = &e.add {
+            add_event(ctx, i, a, &mut names)?
+        } else if let Some(r) = &e.remove {
+            remove_event(ctx, i, at, r, &mut names)?
+        } else {
+            move_event(ctx, i, at, e.moves.as_ref().expect("one of three"), &names)?
+        };
+        events.push(Event { at, action });
+    }
+    Ok(events)
+}
+
+/// `add = { ... }`: an obstacle of any shape; its name, if any, must be free.
+fn add_event(
+    ctx: &Ctx,
+    i: usize,
+    a: &Spanned<RawObstacle>,
+    names: &mut Vec<String>,
+) -> Result<Action> {
+    let o = obstacle(ctx, &format!("events[{i}].add"), a)?;
+    if let Some(n) = &o.name {
+        if names.contains(n) {
+            return Err(ctx.err(
+                a.span(),
+                format!("events[{i}].add: name \"{n}\" is already taken"),
+            ));
+        }
+        names.push(n.clone());
+    }
+    Ok(Action::Add(o))
+}
+
+/// `remove = "name"`: an obstacle there at that time.
+fn remove_event(
+    ctx: &Ctx,
+    i: usize,
+    at: f32,
+    r: &Spanned<String>,
+    names: &mut Vec<String>,
+) -> Result<Action> {
+    let n = r.get_ref();
+    let Some(k) = names.iter().position(|x| x == n) else {
+        return Err(ctx.err(
+            r.span(),
+            format!("events[{i}].remove: no obstacle named \"{n}\" at t = {at}"),
+        ));
+    };
+    names.remove(k);
+    Ok(Action::Remove(n.clone()))
+}
+
+/// `move = { name, center, angle_deg }`: an obstacle there at that time, to a new pose.
+fn move_event(
+    ctx: &Ctx,
+    i: usize,
+    at: f32,
+    m: &Spanned<RawMove>,
+    names: &[String],
+) -> Result<Action> {
+    let m = m.get_ref();
+    let n = m.name.get_ref();
+    if !names.contains(n) {
+        return Err(ctx.err(
+            m.name.span(),
+            format!("events[{i}].move: no obstacle named \"{n}\" at t = {at}"),
+        ));
+    }
+    let center = ctx.point(&m.center, &format!("events[{i}].move.center"))?;
+    let angle_deg = match &m.angle_deg {
+        Some(a) if !a.get_ref().is_finite() => {
+            return Err(ctx.err(
+                a.span(),
+                format!("events[{i}].move.angle_deg: must be finite"),
+            ));
+        }
+        Some(a) => Some(*a.get_ref() as f32),
+        None => None,
+    };
+    Ok(Action::Move {
+        name: n.clone(),
+        center,
+        angle_deg,
+    })
 }
 
 /// How a replan starts.

@@ -652,7 +652,8 @@ fn compare_corridors(
     pts
 }
 
-/// One plan on one grid.
+/// One plan on one grid, in stages: the report, the problem, then a baseline's search or
+/// the colony with its fallback ladder, then the path's finish.
 fn plan_on_grid(
     world: &World,
     grid: &Grid,
@@ -660,107 +661,159 @@ fn plan_on_grid(
     goal: Vec2,
     config: &HacoConfig,
     grid_ms: f64,
-    mut memory: Option<&mut Option<ColonyMemory>>,
+    memory: Option<&mut Option<ColonyMemory>>,
 ) -> PlanResult {
     let t0 = Instant::now();
     // `--time-limit` bounds the colony, the fallback's adjusting and the refinement alike.
     let deadline = config
         .time_limit
         .map(|l| t0 + std::time::Duration::from_secs_f64(l.clamp(0.0, 1e9)));
-    let mut report = PlanReport {
-        world: world.spec.name.clone(),
-        algo: format!("{:?}", config.algo).to_lowercase(),
-        found: false,
-        length: None,
-        path: Path::default(),
-        plan_ms: 0.0,
-        grid_ms,
-        search_ms: 0.0,
-        seed: config.seed,
-        start: [start.x, start.y],
-        goal: [goal.x, goal.y],
-        moves: config.moves,
-        moves_used: config.moves,
-        fallback: None,
-        notes: Vec::new(),
-        reason: None,
-        time_limited: false,
-        stagnated: false,
-        colony_ms: None,
-        no_path_proven: false,
-        refused: false,
-        config: config.algo.is_colony().then(|| config.clone()),
-        ants: config.ants,
-        random_ants: config.random_count(),
-        iterations: Vec::new(),
-        grid: GridReport::of(grid),
-        smell_cells: 0,
-        neighbouring_area: None,
-        min_clearance: None,
-        refined: false,
-        refined_gain: None,
-        corridor_candidate: None,
-        corridor_taken: false,
-        los_queries: 0,
-        los_casts: 0,
-    };
+    let mut report = PlanReport::empty(world, grid, start, goal, config, grid_ms);
     let set_up = if config.algo.is_colony() {
         Problem::with_field
     } else {
         Problem::new
     };
+    let finish = |mut report: PlanReport, colony, smell| {
+        report.search_ms = t0.elapsed().as_secs_f64() * 1e3;
+        report.plan_ms = grid_ms + report.search_ms;
+        PlanResult {
+            report,
+            colony,
+            smell,
+        }
+    };
     let problem = match set_up(world, grid, start, goal) {
         Ok(p) => p,
         Err(Unsolvable(why)) => {
             report.reason = Some(why);
-            report.search_ms = t0.elapsed().as_secs_f64() * 1e3;
-            report.plan_ms = grid_ms + report.search_ms;
-            return PlanResult {
-                report,
-                colony: None,
-                smell: None,
-            };
+            return finish(report, None, None);
         }
     };
-    if config.algo.is_colony() {
-        report.smell_cells = problem.smell().len();
-    }
     if !config.algo.is_colony() {
-        let path = match config.algo {
-            haco::Algo::Astar => Ok(baselines::astar_path(&problem)),
-            haco::Algo::Thetastar => Ok(baselines::thetastar_path(&problem)),
-            _ => baselines::optimal_path(&problem),
-        };
-        match path {
-            Ok(Some(pts)) => {
-                let pts = refine_if(&mut report, config, &problem.los, grid, pts, deadline);
-                report.set_path(world, start, goal, pts);
-                if config.algo == haco::Algo::Optimal {
-                    report.notes.push(format!(
-                        "visibility graph over obstacles grown by {}; arcs as circumscribed polygons: at most {:.3} % longer than the exact optimum, never shorter",
-                        grid.inflation,
-                        100.0 * baselines::optimal_error_bound()
-                    ));
-                }
-            }
-            Ok(None) => report.reason = Some(format!("{} found no path", report.algo)),
-            Err(why) => {
-                report.reason = Some(format!("refused, not a no-path claim: {why}"));
-                report.refused = true;
-            }
-        }
-        report.ants = 0;
+        plan_baseline(&mut report, config, &problem, deadline);
         report.los_queries = problem.los.queries();
         report.los_casts = problem.los.casts();
-        report.search_ms = t0.elapsed().as_secs_f64() * 1e3;
-        report.plan_ms = grid_ms + report.search_ms;
-        return PlanResult {
-            report,
-            colony: None,
-            smell: None,
-        };
+        return finish(report, None, None);
     }
-    let mut colony = Colony::new(&problem, config.clone());
+    report.smell_cells = problem.smell().len();
+    let out = run_colony(&mut report, config, &problem, memory);
+    let (best, fallback_timed_out) = match out.best.clone() {
+        Some((p, _)) => (Some(p), false),
+        None => exact_fallback(&mut report, &problem, deadline),
+    };
+    match best.map(|pts| haco::adjust::shortcut(&problem.los, &pts)) {
+        Some(pts) => {
+            let pts = refine_if(&mut report, config, &problem.los, grid, pts, deadline);
+            let pts = compare_corridors(&mut report, config, &problem, pts, deadline);
+            report.set_path(world, start, goal, pts)
+        }
+        None => {
+            report.reason = Some(no_path_reason(config, grid, &out, fallback_timed_out));
+            report.time_limited |= fallback_timed_out;
+        }
+    }
+    report.los_queries = problem.los.queries();
+    report.los_casts = problem.los.casts();
+    let smell = Some(problem.smell().cells().to_vec());
+    finish(report, Some(out), smell)
+}
+
+impl PlanReport {
+    /// The report of a plan not yet made: the query, the settings and the grid.
+    fn empty(
+        world: &World,
+        grid: &Grid,
+        start: Vec2,
+        goal: Vec2,
+        config: &HacoConfig,
+        grid_ms: f64,
+    ) -> Self {
+        PlanReport {
+            world: world.spec.name.clone(),
+            algo: format!("{:?}", config.algo).to_lowercase(),
+            found: false,
+            length: None,
+            path: Path::default(),
+            plan_ms: 0.0,
+            grid_ms,
+            search_ms: 0.0,
+            seed: config.seed,
+            start: [start.x, start.y],
+            goal: [goal.x, goal.y],
+            moves: config.moves,
+            moves_used: config.moves,
+            fallback: None,
+            notes: Vec::new(),
+            reason: None,
+            time_limited: false,
+            stagnated: false,
+            colony_ms: None,
+            no_path_proven: false,
+            refused: false,
+            config: config.algo.is_colony().then(|| config.clone()),
+            ants: config.ants,
+            random_ants: config.random_count(),
+            iterations: Vec::new(),
+            grid: GridReport::of(grid),
+            smell_cells: 0,
+            neighbouring_area: None,
+            min_clearance: None,
+            refined: false,
+            refined_gain: None,
+            corridor_candidate: None,
+            corridor_taken: false,
+            los_queries: 0,
+            los_casts: 0,
+        }
+    }
+}
+
+/// A grid baseline's search (A*, Theta*, the exact optimum), refined where asked.
+fn plan_baseline(
+    report: &mut PlanReport,
+    config: &HacoConfig,
+    problem: &Problem,
+    deadline: Option<Instant>,
+) {
+    let (world, grid) = (problem.world, problem.grid);
+    let path = match config.algo {
+        haco::Algo::Astar => Ok(baselines::astar_path(problem)),
+        haco::Algo::Thetastar => Ok(baselines::thetastar_path(problem)),
+        _ => baselines::optimal_path(problem),
+    };
+    match path {
+        Ok(Some(pts)) => {
+            let pts = refine_if(report, config, &problem.los, grid, pts, deadline);
+            report.set_path(world, problem.start, problem.goal, pts);
+            if config.algo == haco::Algo::Optimal {
+                report.notes.push(format!(
+                    "visibility graph over obstacles grown by {}; arcs as circumscribed polygons: at most {:.3} % longer than the exact optimum, never shorter",
+                    grid.inflation,
+                    100.0 * baselines::optimal_error_bound()
+                ));
+            }
+        }
+        Ok(None) => report.reason = Some(format!("{} found no path", report.algo)),
+        Err(why) => {
+            report.reason = Some(format!("refused, not a no-path claim: {why}"));
+            report.refused = true;
+        }
+    }
+    report.ants = 0;
+}
+
+/// The colony's run (warm from `memory` where it fits this grid, and leaving its pheromone
+/// there for the next plan), recorded in the report.
+fn run_colony(
+    report: &mut PlanReport,
+    config: &HacoConfig,
+    problem: &Problem,
+    memory: Option<&mut Option<ColonyMemory>>,
+) -> ColonyOutcome {
+    let grid = problem.grid;
+    let mut colony = Colony::new(problem, config.clone());
+    let mut memory = memory;
     if let Some(Some(m)) = memory.as_deref_mut()
         && m.blocked.len() == grid.len()
     {
@@ -795,66 +848,65 @@ fn plan_on_grid(
             config.probe_iterations
         ));
     }
-    let mut best = out.best.clone().map(|(p, _)| p);
-    let mut fallback_timed_out = false;
-    if best.is_none() {
-        // A user must never get "no path" where one exists: the grid A* with exact edges
-        // (within the time limit, which it also keeps).
-        let exact = baselines::exact_grid_path_until(&problem, deadline).unwrap_or_else(|_| {
-            fallback_timed_out = true;
-            None
-        });
-        if let Some(pts) = exact {
-            // Every edge of it is exactly clear, so it is a valid path even unadjusted.
-            // Past the time limit the A* path is kept unadjusted.
-            best = match haco::adjust::adjust_until(&problem.los, &pts, grid.cell, true, deadline) {
-                Ok(adjusted) => adjusted.or(Some(pts)),
-                Err(_) => Some(pts),
-            };
-            if best.is_some() {
-                report.fallback = Some("astar".into());
-                report.notes.push(
-                    "no ant found a valid path; the exact-edge grid A* path was adjusted instead"
-                        .into(),
-                );
-            }
-        }
+    out
+}
+
+/// No ant found a path: a user must never get "no path" where one exists, so the grid A*
+/// with exact edges runs (within the time limit, which it also keeps), adjusted. The path,
+/// and whether the limit stopped the A*.
+fn exact_fallback(
+    report: &mut PlanReport,
+    problem: &Problem,
+    deadline: Option<Instant>,
+) -> (Option<Vec<Vec2>>, bool) {
+    let mut timed_out = false;
+    let exact = baselines::exact_grid_path_until(problem, deadline).unwrap_or_else(|_| {
+        timed_out = true;
+        None
+    });
+    let Some(pts) = exact else {
+        return (None, timed_out);
+    };
+    // Every edge of it is exactly clear, so it is a valid path even unadjusted. Past the
+    // time limit the A* path is kept unadjusted.
+    let cell = problem.grid.cell;
+    let best = match haco::adjust::adjust_until(&problem.los, &pts, cell, true, deadline) {
+        Ok(adjusted) => adjusted.or(Some(pts)),
+        Err(_) => Some(pts),
+    };
+    if best.is_some() {
+        report.fallback = Some("astar".into());
+        report.notes.push(
+            "no ant found a valid path; the exact-edge grid A* path was adjusted instead".into(),
+        );
     }
-    match best.map(|pts| haco::adjust::shortcut(&problem.los, &pts)) {
-        Some(pts) => {
-            let pts = refine_if(&mut report, config, &problem.los, grid, pts, deadline);
-            let pts = compare_corridors(&mut report, config, &problem, pts, deadline);
-            report.set_path(world, start, goal, pts)
-        }
-        None if fallback_timed_out => {
-            report.time_limited = true;
-            report.reason = Some(format!(
-                "the time limit of {} s ran out before any path was found (the ants found \
-                 none in {} iterations, and the exact-edge grid A* was stopped by the limit)",
-                config.time_limit.unwrap_or(0.0),
-                out.stats.len()
-            ));
-        }
-        None => {
-            // The exact-edge A* searched every grid route: the grid joins start and goal
-            // only through gaps the robot disc (grown by safety) touches.
-            report.reason = Some(format!(
-                "the goal cannot be reached from the start by the robot disc: the grid's only \
-                 routes squeeze past obstacles closer than radius + safety = {} (the ants \
-                 searched {} iterations); a smaller cell may find a way",
-                grid.inflation,
-                out.stats.len()
-            ));
-        }
-    }
-    report.los_queries = problem.los.queries();
-    report.los_casts = problem.los.casts();
-    report.search_ms = t0.elapsed().as_secs_f64() * 1e3;
-    report.plan_ms = grid_ms + report.search_ms;
-    PlanResult {
-        report,
-        colony: Some(out),
-        smell: Some(problem.smell().cells().to_vec()),
+    (best, timed_out)
+}
+
+/// Why the colony and its fallback found nothing.
+fn no_path_reason(
+    config: &HacoConfig,
+    grid: &Grid,
+    out: &ColonyOutcome,
+    fallback_timed_out: bool,
+) -> String {
+    if fallback_timed_out {
+        format!(
+            "the time limit of {} s ran out before any path was found (the ants found \
+             none in {} iterations, and the exact-edge grid A* was stopped by the limit)",
+            config.time_limit.unwrap_or(0.0),
+            out.stats.len()
+        )
+    } else {
+        // The exact-edge A* searched every grid route: the grid joins start and goal
+        // only through gaps the robot disc (grown by safety) touches.
+        format!(
+            "the goal cannot be reached from the start by the robot disc: the grid's only \
+             routes squeeze past obstacles closer than radius + safety = {} (the ants \
+             searched {} iterations); a smaller cell may find a way",
+            grid.inflation,
+            out.stats.len()
+        )
     }
 }
 

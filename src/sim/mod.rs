@@ -272,14 +272,7 @@ pub fn run_with_hook(
 ) -> SimOutcome {
     let t0 = Instant::now();
     let start = path[0];
-    let heading0 = match world.spec.robot.start_heading_deg {
-        Some(deg) => deg.to_radians(),
-        None => path
-            .iter()
-            .find(|p| p.distance(start) > 1e-6)
-            .map(|p| (*p - start).y.atan2((*p - start).x))
-            .unwrap_or(0.0),
-    };
+    let heading0 = start_heading(world, path);
     let radius = drive.radius.max(1e-3);
     let scale = robot::scale(&world.spec.robot, world.spec.cell);
     let length = crate::path::polyline_length(path);
@@ -288,52 +281,20 @@ pub fn run_with_hook(
         .unwrap_or(10.0 + 3.0 * length / cruise_speed.max(1e-6));
 
     world.physics.integration_parameters.dt = cfg.dt;
-    let body = world.physics.insert_body(
-        RigidBodyBuilder::dynamic()
-            .translation(start)
-            .rotation(heading0)
-            .can_sleep(false),
-    );
-    let robot_collider = world.physics.insert_collider(
-        ColliderBuilder::ball(radius)
-            .friction(0.0)
-            .restitution(0.0)
-            .active_events(ActiveEvents::COLLISION_EVENTS),
-        Some(body),
-    );
+    let (body, robot_collider) = spawn_robot(world, start, heading0, radius);
     let (cs, cr) = mpsc::channel();
     let (fs, _fr) = mpsc::channel();
     let (ss, _sr) = mpsc::channel();
     let events = ChannelEventCollector::new(cs, fs, ss);
-    let disc = Ball::new(radius);
 
     let mut t = 0.0f32;
     let mut steps = 0usize;
     let mut wheels = (0.0f32, 0.0f32);
-    let mut distance = 0.0f32;
-    let mut collisions = Vec::new();
-    let mut touching: Vec<ColliderHandle> = Vec::new();
-    let mut contact_events = 0usize;
-    let mut min_clearance = f32::MAX;
-    let mut max_tracking = 0.0f32;
-    let mut best_progress = 0.0f32;
-    let mut last_progress_t = 0.0f32;
-    let mut tracked: Vec<Vec2> = path.to_vec();
     // Reserved for a minute of steps at most: the duration is the user's (`--max-time 1e12`
     // once asked for petabytes up front), and a run stops long before it when stuck.
-    let mut trajectory = Vec::with_capacity(((max_time / cfg.dt) as usize).min(1 << 16) + 2);
+    let capacity = ((max_time / cfg.dt) as usize).min(1 << 16) + 2;
+    let mut monitor = Monitor::new(world, path, radius, heading0, capacity);
     let (mut pos, mut heading) = (start, heading0);
-    let mut clearance = world.clearance(pos);
-    trajectory.push(Sample {
-        t,
-        x: pos.x,
-        y: pos.y,
-        heading,
-        v: 0.0,
-        omega: 0.0,
-        clearance,
-    });
-    min_clearance = min_clearance.min(clearance);
     let end = loop {
         if controller.goal_reached() {
             break match cfg.goal {
@@ -344,22 +305,18 @@ pub fn run_with_hook(
         if t >= max_time {
             break EndReason::MaxTime;
         }
-        if t - last_progress_t > cfg.stuck_time {
+        if t - monitor.last_progress_t > cfg.stuck_time {
             break EndReason::Stuck;
         }
         if let Some(h) = hook.as_deref_mut() {
             let action = h.before_step(t, world, pos, &*controller);
             // What the hook changed may have landed on the robot: that is a collision now.
-            let hit = check_collisions(world, pos, &disc, t, &mut touching, &mut collisions);
-            clearance = world.clearance(pos);
-            min_clearance = min_clearance.min(clearance);
+            let hit = monitor.after_change(world, pos, t);
             match action {
                 HookAction::Continue => {}
                 HookAction::NewPath(p) => {
                     controller.set_path(p.clone());
-                    tracked = p;
-                    best_progress = 0.0;
-                    last_progress_t = t;
+                    monitor.new_path(p, t);
                 }
                 HookAction::Stop => break EndReason::Blocked,
             }
@@ -373,7 +330,7 @@ pub fn run_with_hook(
             position: pos,
             heading,
             v: v_now,
-            margin: clearance - drive.radius,
+            margin: monitor.clearance - drive.radius,
         });
         wheels = drive.limit(cmd, wheels, cfg.dt);
         let c = drive.body(wheels);
@@ -386,54 +343,187 @@ pub fn run_with_hook(
         let rb = &world.physics.bodies[body];
         let new_pos = rb.translation();
         heading = rb.rotation().angle();
-        distance += new_pos.distance(pos);
+        monitor.distance += new_pos.distance(pos);
         pos = new_pos;
-
-        // Collisions: the disc against the static colliders, through the query pipeline.
-        let new_collision = check_collisions(world, pos, &disc, t, &mut touching, &mut collisions);
         while let Ok(ev) = cr.try_recv() {
             if let CollisionEvent::Started(a, b, _) = ev
                 && (a == robot_collider || b == robot_collider)
             {
-                contact_events += 1;
+                monitor.contact_events += 1;
             }
         }
-
-        clearance = world.clearance(pos);
-        min_clearance = min_clearance.min(clearance);
-        max_tracking = max_tracking.max(distance_to_polyline(pos, &tracked));
-        let progress = controller.progress();
-        if progress > best_progress + 0.1 * scale {
-            best_progress = progress;
-            last_progress_t = t;
-        }
-        trajectory.push(Sample {
-            t,
-            x: pos.x,
-            y: pos.y,
-            heading,
-            v: c.v,
-            omega: c.omega,
-            clearance,
-        });
+        let new_collision =
+            monitor.after_step(world, pos, heading, t, c, controller.progress(), scale);
         if new_collision && cfg.stop_on_collision {
             break EndReason::Collision;
         }
     };
     world.physics.remove_body_with_colliders(body, true);
     world.refresh();
-    SimOutcome {
-        reached_goal: end == EndReason::GoalReached,
-        end_reason: end,
-        time_s: t,
-        distance,
-        steps,
-        collisions,
-        min_clearance,
-        max_tracking_error: max_tracking,
-        contact_events,
-        sim_ms: t0.elapsed().as_secs_f64() * 1e3,
-        trajectory,
+    monitor.outcome(end, t, steps, t0.elapsed().as_secs_f64() * 1e3)
+}
+
+/// The robot's heading at the start: the world's `start_heading_deg`, else along the
+/// path's first segment of some length.
+fn start_heading(world: &World, path: &[Vec2]) -> f32 {
+    let start = path[0];
+    match world.spec.robot.start_heading_deg {
+        Some(deg) => deg.to_radians(),
+        None => path
+            .iter()
+            .find(|p| p.distance(start) > 1e-6)
+            .map(|p| (*p - start).y.atan2((*p - start).x))
+            .unwrap_or(0.0),
+    }
+}
+
+/// The robot as a rapier body: a dynamic disc that never sleeps and reports its contacts.
+fn spawn_robot(
+    world: &mut World,
+    start: Vec2,
+    heading: f32,
+    radius: f32,
+) -> (RigidBodyHandle, ColliderHandle) {
+    let body = world.physics.insert_body(
+        RigidBodyBuilder::dynamic()
+            .translation(start)
+            .rotation(heading)
+            .can_sleep(false),
+    );
+    let collider = world.physics.insert_collider(
+        ColliderBuilder::ball(radius)
+            .friction(0.0)
+            .restitution(0.0)
+            .active_events(ActiveEvents::COLLISION_EVENTS),
+        Some(body),
+    );
+    (body, collider)
+}
+
+/// What a run watches at every step: collisions with the static colliders (parry, through
+/// the query pipeline), rapier's contact events, clearance, tracking error, progress along
+/// the path (for "stuck"), and the trajectory.
+struct Monitor {
+    disc: Ball,
+    touching: Vec<ColliderHandle>,
+    collisions: Vec<Collision>,
+    contact_events: usize,
+    clearance: f32,
+    min_clearance: f32,
+    max_tracking: f32,
+    best_progress: f32,
+    last_progress_t: f32,
+    distance: f32,
+    /// The path being followed (replaced on a replan), for the tracking error.
+    tracked: Vec<Vec2>,
+    trajectory: Vec<Sample>,
+}
+
+impl Monitor {
+    /// Watching from the path's start, where the first sample is taken.
+    fn new(world: &World, path: &[Vec2], radius: f32, heading: f32, capacity: usize) -> Self {
+        let pos = path[0];
+        let clearance = world.clearance(pos);
+        let mut trajectory = Vec::with_capacity(capacity);
+        trajectory.push(Sample {
+            t: 0.0,
+            x: pos.x,
+            y: pos.y,
+            heading,
+            v: 0.0,
+            omega: 0.0,
+            clearance,
+        });
+        Monitor {
+            disc: Ball::new(radius),
+            touching: Vec::new(),
+            collisions: Vec::new(),
+            contact_events: 0,
+            clearance,
+            min_clearance: f32::MAX.min(clearance),
+            max_tracking: 0.0,
+            best_progress: 0.0,
+            last_progress_t: 0.0,
+            distance: 0.0,
+            tracked: path.to_vec(),
+            trajectory,
+        }
+    }
+
+    /// After the world changed under the robot (a scenario's event): a new collision?
+    fn after_change(&mut self, world: &World, pos: Vec2, t: f32) -> bool {
+        let hit = self.collide(world, pos, t);
+        self.clearance = world.clearance(pos);
+        self.min_clearance = self.min_clearance.min(self.clearance);
+        hit
+    }
+
+    /// A new path to follow from time `t`: progress counts afresh.
+    fn new_path(&mut self, path: Vec<Vec2>, t: f32) {
+        self.tracked = path;
+        self.best_progress = 0.0;
+        self.last_progress_t = t;
+    }
+
+    /// After a physics step to `pos`: a new collision?
+    #[allow(clippy::too_many_arguments)]
+    fn after_step(
+        &mut self,
+        world: &World,
+        pos: Vec2,
+        heading: f32,
+        t: f32,
+        cmd: control::Command,
+        progress: f32,
+        scale: f32,
+    ) -> bool {
+        let new_collision = self.collide(world, pos, t);
+        self.clearance = world.clearance(pos);
+        self.min_clearance = self.min_clearance.min(self.clearance);
+        self.max_tracking = self
+            .max_tracking
+            .max(distance_to_polyline(pos, &self.tracked));
+        if progress > self.best_progress + 0.1 * scale {
+            self.best_progress = progress;
+            self.last_progress_t = t;
+        }
+        self.trajectory.push(Sample {
+            t,
+            x: pos.x,
+            y: pos.y,
+            heading,
+            v: cmd.v,
+            omega: cmd.omega,
+            clearance: self.clearance,
+        });
+        new_collision
+    }
+
+    fn collide(&mut self, world: &World, pos: Vec2, t: f32) -> bool {
+        check_collisions(
+            world,
+            pos,
+            &self.disc,
+            t,
+            &mut self.touching,
+            &mut self.collisions,
+        )
+    }
+
+    fn outcome(self, end: EndReason, t: f32, steps: usize, sim_ms: f64) -> SimOutcome {
+        SimOutcome {
+            reached_goal: end == EndReason::GoalReached,
+            end_reason: end,
+            time_s: t,
+            distance: self.distance,
+            steps,
+            collisions: self.collisions,
+            min_clearance: self.min_clearance,
+            max_tracking_error: self.max_tracking,
+            contact_events: self.contact_events,
+            sim_ms,
+            trajectory: self.trajectory,
+        }
     }
 }
 
