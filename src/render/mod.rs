@@ -200,14 +200,23 @@ fn plot_size(w: f32, h: f32) -> (u32, u32) {
 
 const LEGEND_W: u32 = 290;
 
-/// The SVG of a plan or a run.
+/// The map's chart: world coordinates on both axes.
+type Chart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf32, plotters::coord::types::RangedCoordf32>,
+>;
+/// The legend's entries, in drawing order.
+type Legend = Vec<(Mark, String)>;
+
+/// The SVG of a plan or a run: the chart, then each layer in turn, then the legend.
 pub fn scene_svg(scene: &Scene) -> Result<String> {
     register_font();
     let spec = &scene.world.spec;
     let (w, h) = (spec.width, spec.height);
     let (pw, ph) = plot_size(w, h);
     let size = (pw + 80 + LEGEND_W, ph + 110);
-    let mut legend: Vec<(Mark, String)> = Vec::new();
+    let mut legend: Legend = Vec::new();
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
@@ -232,280 +241,324 @@ pub fn scene_svg(scene: &Scene) -> Result<String> {
             .draw()
             .map_err(err)?;
 
-        // Light layers first: blocked cells, the grown obstacles, the smell area.
-        if let Some(g) = scene.grid {
-            let runs = cell_runs(g, |c| g.is_blocked(c));
-            chart
-                .draw_series(runs.iter().map(|r| Rectangle::new(*r, BLOCKED.filled())))
-                .map_err(err)?;
-            legend.push((
-                Mark::Fill(BLOCKED.to_rgba()),
-                "blocked cells (inflated grid)".into(),
-            ));
-        }
-        let infl = scene.world.inflation();
-        let grown: Vec<Vec<(f32, f32)>> = scene
-            .world
-            .active_obstacles()
-            .flat_map(|(_, o)| grown_pieces(&o.shape, infl))
-            .collect();
-        if !grown.is_empty() {
-            chart
-                .draw_series(grown.into_iter().map(|p| Polygon::new(p, GROWN.filled())))
-                .map_err(err)?;
-            legend.push((
-                Mark::Fill(GROWN.to_rgba()),
-                format!("grown by radius + safety ({infl})"),
-            ));
-        }
-        if let (Some(g), Some(smell)) = (scene.grid, scene.smell) {
-            let runs = cell_runs(g, |c| smell[c]);
-            chart
-                .draw_series(
-                    runs.iter()
-                        .map(|r| Rectangle::new(*r, SMELL.mix(0.8).filled())),
-                )
-                .map_err(err)?;
-            legend.push((
-                Mark::Fill(SMELL.mix(0.8)),
-                "smell area (sees the goal)".into(),
-            ));
-        }
-        if let Some(a) = scene.area {
-            let apex = Vec2::new(a.apex[0], a.apex[1]);
-            let half = a.opening_deg.to_radians() / 2.0;
-            let mut poly = vec![xy(&apex)];
-            match a.shape {
-                AreaShape::Sector => {
-                    for k in 0..=32 {
-                        let t = a.heading - half + 2.0 * half * k as f32 / 32.0;
-                        poly.push((apex.x + a.radius * t.cos(), apex.y + a.radius * t.sin()));
-                    }
-                }
-                AreaShape::Triangle => {
-                    for t in [a.heading - half, a.heading + half] {
-                        let r = a.radius / (t - a.heading).cos().max(0.2);
-                        poly.push((apex.x + r * t.cos(), apex.y + r * t.sin()));
-                    }
-                }
-            }
-            chart
-                .draw_series(std::iter::once(Polygon::new(poly, AREA.mix(0.5).filled())))
-                .map_err(err)?;
-            legend.push((Mark::Fill(AREA.mix(0.5)), "neighbouring area".into()));
-        }
-        // The obstacles themselves.
-        let shapes: Vec<Vec<(f32, f32)>> = scene
-            .world
-            .active_obstacles()
-            .flat_map(|(_, o)| outlines(&o.shape))
-            .map(|p| p.iter().map(xy).collect())
-            .collect();
-        if !shapes.is_empty() {
-            chart
-                .draw_series(
-                    shapes
-                        .into_iter()
-                        .map(|p| Polygon::new(p, OBSTACLE.filled())),
-                )
-                .map_err(err)?;
-            legend.push((Mark::Fill(OBSTACLE.to_rgba()), "obstacles".into()));
-        }
-        // Obstacles a what-if event removed: dashed outlines, so the run still makes sense.
-        let gone: Vec<Vec<(f32, f32)>> = spec
-            .obstacles
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| !scene.world.is_active(*i))
-            .flat_map(|(_, o)| outlines(&o.shape))
-            .map(|p| {
-                let mut v: Vec<(f32, f32)> = p.iter().map(xy).collect();
-                v.push(v[0]);
-                v
-            })
-            .collect();
-        if !gone.is_empty() {
-            for g in gone {
-                chart
-                    .draw_series(std::iter::once(DashedPathElement::new(
-                        g,
-                        6,
-                        4,
-                        OBSTACLE.stroke_width(2),
-                    )))
-                    .map_err(err)?;
-            }
-            legend.push((
-                Mark::Line(OBSTACLE.to_rgba(), 2),
-                "obstacles removed during the run".into(),
-            ));
-        }
-
-        // The final iteration's walks: thin grey snakes (Fig. 8), valid darker.
-        if let Some(g) = scene.grid {
-            for valid in [false, true] {
-                let sel: Vec<&Walk> = scene
-                    .walks
-                    .iter()
-                    .filter(|w| w.adjusted.is_some() == valid)
-                    .collect();
-                if sel.is_empty() {
-                    continue;
-                }
-                let colour = if valid { WALK_VALID } else { WALK_INVALID };
-                chart
-                    .draw_series(sel.iter().map(|w| {
-                        PathElement::new(
-                            w.cells
-                                .iter()
-                                .map(|&c| xy(&g.center(c)))
-                                .collect::<Vec<_>>(),
-                            colour.stroke_width(1),
-                        )
-                    }))
-                    .map_err(err)?;
-                let name = if valid {
-                    "ant walks of the last iteration: valid"
-                } else {
-                    "ant walks of the last iteration: invalid"
-                };
-                legend.push((Mark::Line(colour.to_rgba(), 1), name.into()));
-            }
-            // The best ant's three parts (§3.4).
-            if let Some(b) = scene.best_walk {
-                let cells: Vec<(f32, f32)> = b.cells.iter().map(|&c| xy(&g.center(c))).collect();
-                if let (Some(first), Some(last)) = (cells.first(), cells.last()) {
-                    let parts = [
-                        (
-                            vec![xy(&scene.start), *first],
-                            PATH0,
-                            "best ant: path0 (nest to its start)",
-                        ),
-                        (cells.clone(), PATH1, "best ant: path1 (its walk)"),
-                        (
-                            vec![*last, xy(&scene.goal)],
-                            PATH2,
-                            "best ant: path2 (smell to food)",
-                        ),
-                    ];
-                    for (pts, colour, name) in parts {
-                        chart
-                            .draw_series(std::iter::once(PathElement::new(
-                                pts,
-                                colour.stroke_width(2),
-                            )))
-                            .map_err(err)?;
-                        legend.push((Mark::Line(colour.to_rgba(), 2), name.into()));
-                    }
-                }
-            }
-        }
-        if scene.path.len() >= 2 {
-            // Under a robot track the path is drawn wide and pale, so both stay visible.
-            let style = if scene.track.is_empty() {
-                FINAL.stroke_width(4)
-            } else {
-                FINAL.mix(0.45).stroke_width(8)
-            };
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    scene.path.iter().map(xy).collect::<Vec<_>>(),
-                    style,
-                )))
-                .map_err(err)?;
-            legend.push((
-                Mark::Line(style.color, style.stroke_width),
-                scene.path_label.clone(),
-            ));
-        }
-        for (k, (pts, name)) in scene.other_paths.iter().enumerate() {
-            let colour = [PATH2, PATH1, PATH0][k % 3];
-            chart
-                .draw_series(std::iter::once(DashedPathElement::new(
-                    pts.iter().map(xy).collect::<Vec<_>>(),
-                    8,
-                    5,
-                    colour.stroke_width(3),
-                )))
-                .map_err(err)?;
-            legend.push((Mark::Line(colour.to_rgba(), 3), name.clone()));
-        }
-        // The robot's track, with its footprint and heading every few seconds.
-        if scene.track.len() >= 2 {
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    scene.track.iter().map(|s| (s.x, s.y)).collect::<Vec<_>>(),
-                    TRACK.stroke_width(2),
-                )))
-                .map_err(err)?;
-            let r = spec.robot.radius.max(spec.cell * 0.5);
-            let total = scene.track.last().map(|s| s.t).unwrap_or(0.0);
-            let every = (total / 12.0).max(1.0);
-            let mut next = 0.0;
-            for s in scene.track {
-                if s.t + 1e-6 < next {
-                    continue;
-                }
-                next += every;
-                let c = Vec2::new(s.x, s.y);
-                let mut ring = circle_points(c, r, 32);
-                ring.push(ring[0]);
-                let nose = c + Vec2::new(s.heading.cos(), s.heading.sin()) * r;
-                chart
-                    .draw_series([
-                        PathElement::new(ring, TRACK.stroke_width(1)),
-                        PathElement::new(vec![(c.x, c.y), (nose.x, nose.y)], TRACK.stroke_width(2)),
-                    ])
-                    .map_err(err)?;
-            }
-            legend.push((
-                Mark::Line(TRACK.to_rgba(), 2),
-                format!("robot track, footprint every {every:.1} s"),
-            ));
-        }
-        if !scene.collisions.is_empty() {
-            let k = spec.width.max(spec.height) / 120.0;
-            chart
-                .draw_series(scene.collisions.iter().flat_map(|c| {
-                    [
-                        PathElement::new(
-                            vec![(c.x - k, c.y - k), (c.x + k, c.y + k)],
-                            HIT.stroke_width(3),
-                        ),
-                        PathElement::new(
-                            vec![(c.x - k, c.y + k), (c.x + k, c.y - k)],
-                            HIT.stroke_width(3),
-                        ),
-                    ]
-                }))
-                .map_err(err)?;
-            legend.push((
-                Mark::Cross(HIT.to_rgba()),
-                format!("collisions ({})", scene.collisions.len()),
-            ));
-        }
-        // Start A and goal B.
-        let label = ("sans-serif", 18).into_font().color(&BLACK);
-        for (p, name, colour) in [(scene.start, "A", PATH0), (scene.goal, "B", HIT)] {
-            chart
-                .draw_series([
-                    EmptyElement::at((p.x, p.y)) + Circle::new((0, 0), 6, colour.filled())
-                ])
-                .map_err(err)?;
-            chart
-                .draw_series([Text::new(
-                    name,
-                    (p.x, p.y),
-                    label.clone().pos(Pos::new(HPos::Left, VPos::Bottom)),
-                )])
-                .map_err(err)?;
-        }
-        legend.push((Mark::Fill(PATH0.to_rgba()), "A: start (nest)".into()));
-        legend.push((Mark::Fill(HIT.to_rgba()), "B: goal (food)".into()));
+        light_layers(&mut chart, scene, &mut legend)?;
+        obstacle_layers(&mut chart, scene, &mut legend)?;
+        colony_layers(&mut chart, scene, &mut legend)?;
+        path_layers(&mut chart, scene, &mut legend)?;
+        track_layer(&mut chart, scene, &mut legend)?;
+        collision_layer(&mut chart, scene, &mut legend)?;
+        endpoint_layer(&mut chart, scene, &mut legend)?;
         draw_legend(&right, &legend)?;
         root.present().map_err(err)?;
     }
     Ok(svg)
+}
+
+/// The light layers under everything: blocked cells, the grown obstacles, the smell area
+/// and the neighbouring area.
+fn light_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<()> {
+    // Light layers first: blocked cells, the grown obstacles, the smell area.
+    if let Some(g) = scene.grid {
+        let runs = cell_runs(g, |c| g.is_blocked(c));
+        chart
+            .draw_series(runs.iter().map(|r| Rectangle::new(*r, BLOCKED.filled())))
+            .map_err(err)?;
+        legend.push((
+            Mark::Fill(BLOCKED.to_rgba()),
+            "blocked cells (inflated grid)".into(),
+        ));
+    }
+    let infl = scene.world.inflation();
+    let grown: Vec<Vec<(f32, f32)>> = scene
+        .world
+        .active_obstacles()
+        .flat_map(|(_, o)| grown_pieces(&o.shape, infl))
+        .collect();
+    if !grown.is_empty() {
+        chart
+            .draw_series(grown.into_iter().map(|p| Polygon::new(p, GROWN.filled())))
+            .map_err(err)?;
+        legend.push((
+            Mark::Fill(GROWN.to_rgba()),
+            format!("grown by radius + safety ({infl})"),
+        ));
+    }
+    if let (Some(g), Some(smell)) = (scene.grid, scene.smell) {
+        let runs = cell_runs(g, |c| smell[c]);
+        chart
+            .draw_series(
+                runs.iter()
+                    .map(|r| Rectangle::new(*r, SMELL.mix(0.8).filled())),
+            )
+            .map_err(err)?;
+        legend.push((
+            Mark::Fill(SMELL.mix(0.8)),
+            "smell area (sees the goal)".into(),
+        ));
+    }
+    if let Some(a) = scene.area {
+        let apex = Vec2::new(a.apex[0], a.apex[1]);
+        let half = a.opening_deg.to_radians() / 2.0;
+        let mut poly = vec![xy(&apex)];
+        match a.shape {
+            AreaShape::Sector => {
+                for k in 0..=32 {
+                    let t = a.heading - half + 2.0 * half * k as f32 / 32.0;
+                    poly.push((apex.x + a.radius * t.cos(), apex.y + a.radius * t.sin()));
+                }
+            }
+            AreaShape::Triangle => {
+                for t in [a.heading - half, a.heading + half] {
+                    let r = a.radius / (t - a.heading).cos().max(0.2);
+                    poly.push((apex.x + r * t.cos(), apex.y + r * t.sin()));
+                }
+            }
+        }
+        chart
+            .draw_series(std::iter::once(Polygon::new(poly, AREA.mix(0.5).filled())))
+            .map_err(err)?;
+        legend.push((Mark::Fill(AREA.mix(0.5)), "neighbouring area".into()));
+    }
+    Ok(())
+}
+
+/// The obstacles, and (dashed) those a what-if event removed.
+fn obstacle_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<()> {
+    let spec = &scene.world.spec;
+    // The obstacles themselves.
+    let shapes: Vec<Vec<(f32, f32)>> = scene
+        .world
+        .active_obstacles()
+        .flat_map(|(_, o)| outlines(&o.shape))
+        .map(|p| p.iter().map(xy).collect())
+        .collect();
+    if !shapes.is_empty() {
+        chart
+            .draw_series(
+                shapes
+                    .into_iter()
+                    .map(|p| Polygon::new(p, OBSTACLE.filled())),
+            )
+            .map_err(err)?;
+        legend.push((Mark::Fill(OBSTACLE.to_rgba()), "obstacles".into()));
+    }
+    // Obstacles a what-if event removed: dashed outlines, so the run still makes sense.
+    let gone: Vec<Vec<(f32, f32)>> = spec
+        .obstacles
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !scene.world.is_active(*i))
+        .flat_map(|(_, o)| outlines(&o.shape))
+        .map(|p| {
+            let mut v: Vec<(f32, f32)> = p.iter().map(xy).collect();
+            v.push(v[0]);
+            v
+        })
+        .collect();
+    if !gone.is_empty() {
+        for g in gone {
+            chart
+                .draw_series(std::iter::once(DashedPathElement::new(
+                    g,
+                    6,
+                    4,
+                    OBSTACLE.stroke_width(2),
+                )))
+                .map_err(err)?;
+        }
+        legend.push((
+            Mark::Line(OBSTACLE.to_rgba(), 2),
+            "obstacles removed during the run".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// The colony: the last iteration's walks (Fig. 8; valid darker) and the best ant's
+/// path0, path1 and path2 (§3.4).
+fn colony_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<()> {
+    // The final iteration's walks: thin grey snakes (Fig. 8), valid darker.
+    if let Some(g) = scene.grid {
+        for valid in [false, true] {
+            let sel: Vec<&Walk> = scene
+                .walks
+                .iter()
+                .filter(|w| w.adjusted.is_some() == valid)
+                .collect();
+            if sel.is_empty() {
+                continue;
+            }
+            let colour = if valid { WALK_VALID } else { WALK_INVALID };
+            chart
+                .draw_series(sel.iter().map(|w| {
+                    PathElement::new(
+                        w.cells
+                            .iter()
+                            .map(|&c| xy(&g.center(c)))
+                            .collect::<Vec<_>>(),
+                        colour.stroke_width(1),
+                    )
+                }))
+                .map_err(err)?;
+            let name = if valid {
+                "ant walks of the last iteration: valid"
+            } else {
+                "ant walks of the last iteration: invalid"
+            };
+            legend.push((Mark::Line(colour.to_rgba(), 1), name.into()));
+        }
+        // The best ant's three parts (§3.4).
+        if let Some(b) = scene.best_walk {
+            let cells: Vec<(f32, f32)> = b.cells.iter().map(|&c| xy(&g.center(c))).collect();
+            if let (Some(first), Some(last)) = (cells.first(), cells.last()) {
+                let parts = [
+                    (
+                        vec![xy(&scene.start), *first],
+                        PATH0,
+                        "best ant: path0 (nest to its start)",
+                    ),
+                    (cells.clone(), PATH1, "best ant: path1 (its walk)"),
+                    (
+                        vec![*last, xy(&scene.goal)],
+                        PATH2,
+                        "best ant: path2 (smell to food)",
+                    ),
+                ];
+                for (pts, colour, name) in parts {
+                    chart
+                        .draw_series(std::iter::once(PathElement::new(
+                            pts,
+                            colour.stroke_width(2),
+                        )))
+                        .map_err(err)?;
+                    legend.push((Mark::Line(colour.to_rgba(), 2), name.into()));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The final path, and the other paths (replans) dashed.
+fn path_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<()> {
+    if scene.path.len() >= 2 {
+        // Under a robot track the path is drawn wide and pale, so both stay visible.
+        let style = if scene.track.is_empty() {
+            FINAL.stroke_width(4)
+        } else {
+            FINAL.mix(0.45).stroke_width(8)
+        };
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                scene.path.iter().map(xy).collect::<Vec<_>>(),
+                style,
+            )))
+            .map_err(err)?;
+        legend.push((
+            Mark::Line(style.color, style.stroke_width),
+            scene.path_label.clone(),
+        ));
+    }
+    for (k, (pts, name)) in scene.other_paths.iter().enumerate() {
+        let colour = [PATH2, PATH1, PATH0][k % 3];
+        chart
+            .draw_series(std::iter::once(DashedPathElement::new(
+                pts.iter().map(xy).collect::<Vec<_>>(),
+                8,
+                5,
+                colour.stroke_width(3),
+            )))
+            .map_err(err)?;
+        legend.push((Mark::Line(colour.to_rgba(), 3), name.clone()));
+    }
+    Ok(())
+}
+
+/// The robot's track, with its footprint and heading every few seconds.
+fn track_layer(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<()> {
+    let spec = &scene.world.spec;
+    // The robot's track, with its footprint and heading every few seconds.
+    if scene.track.len() >= 2 {
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                scene.track.iter().map(|s| (s.x, s.y)).collect::<Vec<_>>(),
+                TRACK.stroke_width(2),
+            )))
+            .map_err(err)?;
+        let r = spec.robot.radius.max(spec.cell * 0.5);
+        let total = scene.track.last().map(|s| s.t).unwrap_or(0.0);
+        let every = (total / 12.0).max(1.0);
+        let mut next = 0.0;
+        for s in scene.track {
+            if s.t + 1e-6 < next {
+                continue;
+            }
+            next += every;
+            let c = Vec2::new(s.x, s.y);
+            let mut ring = circle_points(c, r, 32);
+            ring.push(ring[0]);
+            let nose = c + Vec2::new(s.heading.cos(), s.heading.sin()) * r;
+            chart
+                .draw_series([
+                    PathElement::new(ring, TRACK.stroke_width(1)),
+                    PathElement::new(vec![(c.x, c.y), (nose.x, nose.y)], TRACK.stroke_width(2)),
+                ])
+                .map_err(err)?;
+        }
+        legend.push((
+            Mark::Line(TRACK.to_rgba(), 2),
+            format!("robot track, footprint every {every:.1} s"),
+        ));
+    }
+    Ok(())
+}
+
+/// A cross at each collision.
+fn collision_layer(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<()> {
+    let spec = &scene.world.spec;
+    if !scene.collisions.is_empty() {
+        let k = spec.width.max(spec.height) / 120.0;
+        chart
+            .draw_series(scene.collisions.iter().flat_map(|c| {
+                [
+                    PathElement::new(
+                        vec![(c.x - k, c.y - k), (c.x + k, c.y + k)],
+                        HIT.stroke_width(3),
+                    ),
+                    PathElement::new(
+                        vec![(c.x - k, c.y + k), (c.x + k, c.y - k)],
+                        HIT.stroke_width(3),
+                    ),
+                ]
+            }))
+            .map_err(err)?;
+        legend.push((
+            Mark::Cross(HIT.to_rgba()),
+            format!("collisions ({})", scene.collisions.len()),
+        ));
+    }
+    Ok(())
+}
+
+/// Start A and goal B.
+fn endpoint_layer(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<()> {
+    // Start A and goal B.
+    let label = ("sans-serif", 18).into_font().color(&BLACK);
+    for (p, name, colour) in [(scene.start, "A", PATH0), (scene.goal, "B", HIT)] {
+        chart
+            .draw_series([EmptyElement::at((p.x, p.y)) + Circle::new((0, 0), 6, colour.filled())])
+            .map_err(err)?;
+        chart
+            .draw_series([Text::new(
+                name,
+                (p.x, p.y),
+                label.clone().pos(Pos::new(HPos::Left, VPos::Bottom)),
+            )])
+            .map_err(err)?;
+    }
+    legend.push((Mark::Fill(PATH0.to_rgba()), "A: start (nest)".into()));
+    legend.push((Mark::Fill(HIT.to_rgba()), "B: goal (food)".into()));
+    Ok(())
 }
 
 fn draw_legend<DB: DrawingBackend>(
