@@ -9,7 +9,7 @@
 //! clearance of each cell centre up to [`Grid::cap`], and a lower bound beyond (from the
 //! distance to the cells within it, so open space costs no collider query). Blocked means clearance <=
 //! inflation. The clearance also lets the planner certify many line-of-sight tests without a
-//! shape cast (see [`crate::planner::los`]).
+//! shape cast (see [`crate::planner::LineOfSight`]).
 
 use rayon::prelude::*;
 
@@ -567,60 +567,36 @@ impl Grid {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::{Obstacle, RobotSpec, Shape, WorldSpec};
+    use crate::world::{Obstacle, Shape, WorldSpec};
 
     fn world(obstacles: Vec<Obstacle>, radius: f32, safety: f32) -> World {
-        World::new(WorldSpec {
-            name: "g".into(),
-            description: None,
-            width: 40.0,
-            height: 20.0,
-            cell: 1.0,
-            start: Vec2::new(2.0, 10.0),
-            goal: Vec2::new(38.0, 10.0),
-            robot: RobotSpec {
-                radius,
-                safety,
-                ..Default::default()
-            },
-            obstacles,
-        })
-        .unwrap()
+        let mut spec = WorldSpec::new("g", 40.0, 20.0)
+            .with_start(Vec2::new(2.0, 10.0))
+            .with_goal(Vec2::new(38.0, 10.0))
+            .with_robot(radius, safety);
+        spec.obstacles = obstacles;
+        World::new(spec).unwrap()
     }
 
     #[test]
     fn clearance_beyond_the_cap_is_a_lower_bound_that_still_grows() {
-        let w = World::new(WorldSpec {
-            name: "open".into(),
-            description: None,
-            width: 80.0,
-            height: 60.0,
-            cell: 1.0,
-            start: Vec2::new(2.0, 10.0),
-            goal: Vec2::new(78.0, 10.0),
-            robot: RobotSpec {
-                radius: 0.3,
-                safety: 0.2,
-                ..Default::default()
-            },
-            obstacles: vec![
-                Obstacle {
-                    name: None,
-                    shape: Shape::Circle {
+        let w = World::new(
+            WorldSpec::new("open", 80.0, 60.0)
+                .with_start(Vec2::new(2.0, 10.0))
+                .with_goal(Vec2::new(78.0, 10.0))
+                .with_robot(0.3, 0.2)
+                .with_shapes([
+                    Shape::Circle {
                         center: Vec2::new(22.0, 29.0),
                         radius: 2.5,
                     },
-                },
-                Obstacle {
-                    name: None,
-                    shape: Shape::Rectangle {
+                    Shape::Rectangle {
                         center: Vec2::new(59.0, 32.0),
                         size: Vec2::new(6.0, 1.5),
                         angle_deg: 30.0,
                     },
-                },
-            ],
-        })
+                ]),
+        )
         .unwrap();
         let g = Grid::with_cell(&w, 0.25);
         let mut beyond = 0;

@@ -4,7 +4,7 @@
 
 use antnav::math::Vec2;
 use antnav::planner::{self, HacoConfig};
-use antnav::world::{Obstacle, RobotSpec, Shape, WorldSpec};
+use antnav::world::{Obstacle, Shape, WorldSpec};
 use antnav::{Grid, World};
 use proptest::prelude::*;
 use rapier2d::parry::query::ShapeCastOptions;
@@ -102,17 +102,12 @@ proptest! {
         gy in 10.0f32..70.0,
         seed in 0u64..1000,
     ) {
-        let spec = WorldSpec {
-            name: "prop".into(),
-            description: None,
-            width: 120.0,
-            height: 80.0,
-            cell: 1.5,
-            start: Vec2::new(6.0, sy),
-            goal: Vec2::new(114.0, gy),
-            robot: RobotSpec { radius: 1.5, safety: 0.5, ..Default::default() },
-            obstacles,
-        };
+        let mut spec = WorldSpec::new("prop", 120.0, 80.0)
+            .with_cell(1.5)
+            .with_start(Vec2::new(6.0, sy))
+            .with_goal(Vec2::new(114.0, gy))
+            .with_robot(1.5, 0.5);
+        spec.obstacles = obstacles;
         let world = World::new(spec).unwrap();
         // Worlds whose start or goal is inside an obstacle are bad input, not a test case.
         prop_assume!(world.check_endpoint(world.spec.start, "start").is_ok());
@@ -163,25 +158,17 @@ proptest! {
         sy in 10.0f32..70.0,
         seed in 0u64..1000,
     ) {
-        let wall = |y0: f32, y1: f32| Obstacle {
-            name: None,
-            shape: Shape::Rectangle {
-                center: Vec2::new(wx, (y0 + y1) / 2.0),
-                size: Vec2::new(thick, y1 - y0),
-                angle_deg: 0.0,
-            },
+        let wall = |y0: f32, y1: f32| Shape::Rectangle {
+            center: Vec2::new(wx, (y0 + y1) / 2.0),
+            size: Vec2::new(thick, y1 - y0),
+            angle_deg: 0.0,
         };
-        let spec = WorldSpec {
-            name: "gap".into(),
-            description: None,
-            width: 120.0,
-            height: 80.0,
-            cell: 1.5,
-            start: Vec2::new(6.0, sy),
-            goal: Vec2::new(114.0, 80.0 - sy),
-            robot: RobotSpec { radius: 1.5, safety: 0.5, ..Default::default() },
-            obstacles: vec![wall(-1.0, gy - gap / 2.0), wall(gy + gap / 2.0, 81.0)],
-        };
+        let spec = WorldSpec::new("gap", 120.0, 80.0)
+            .with_cell(1.5)
+            .with_start(Vec2::new(6.0, sy))
+            .with_goal(Vec2::new(114.0, 80.0 - sy))
+            .with_robot(1.5, 0.5)
+            .with_shapes([wall(-1.0, gy - gap / 2.0), wall(gy + gap / 2.0, 81.0)]);
         let world = World::new(spec).unwrap();
         let grid = Grid::from_world(&world);
         let config = HacoConfig { iterations: 6, ants: 8, random_ants: 4, seed, ..HacoConfig::default() };
@@ -203,28 +190,20 @@ proptest! {
 
 #[test]
 fn the_sweep_catches_a_path_through_an_obstacle() {
-    let world = World::new(WorldSpec {
-        name: "x".into(),
-        description: None,
-        width: 100.0,
-        height: 60.0,
-        cell: 1.0,
-        start: Vec2::new(5.0, 30.0),
-        goal: Vec2::new(95.0, 30.0),
-        robot: RobotSpec {
-            radius: 1.0,
-            safety: 0.0,
-            ..Default::default()
-        },
-        obstacles: vec![Obstacle {
-            name: Some("block".into()),
-            shape: Shape::Rectangle {
-                center: Vec2::new(50.0, 45.0),
-                size: Vec2::new(10.0, 10.0),
-                angle_deg: 0.0,
-            },
-        }],
-    })
+    let world = World::new(
+        WorldSpec::new("x", 100.0, 60.0)
+            .with_start(Vec2::new(5.0, 30.0))
+            .with_goal(Vec2::new(95.0, 30.0))
+            .with_robot(1.0, 0.0)
+            .with_obstacle(
+                "block",
+                Shape::Rectangle {
+                    center: Vec2::new(50.0, 45.0),
+                    size: Vec2::new(10.0, 10.0),
+                    angle_deg: 0.0,
+                },
+            ),
+    )
     .unwrap();
     let through = [
         Vec2::new(5.0, 30.0),

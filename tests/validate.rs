@@ -11,7 +11,7 @@ use serde_json::Value;
 
 use antnav::math::Vec2;
 use antnav::validate::{Checks, Verdict, validate};
-use antnav::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
+use antnav::world::{Shape, World, WorldSpec};
 
 /// A 20 x 12 world with a thin wall across the middle, open at the top.
 const WALL: &str = "name = 'wall'\nwidth = 20\nheight = 12\ncell = 0.25\n\
@@ -249,7 +249,9 @@ use sweep::{Geo, distance};
 fn random_world(rng: &mut ChaCha8Rng) -> (World, Vec<Geo>, f64) {
     let (w, h) = (40.0f64, 30.0f64);
     let radius = rng.random_range(0.1..1.0f64);
-    let mut obstacles = Vec::new();
+    let mut spec = WorldSpec::new("random", w as f32, h as f32)
+        .with_cell(0.5)
+        .with_robot(radius as f32, 0.1);
     let mut geo = Vec::new();
     for k in 0..rng.random_range(1..7) {
         let c = [
@@ -288,27 +290,9 @@ fn random_world(rng: &mut ChaCha8Rng) -> (World, Vec<Geo>, f64) {
             }
             _ => sweep::polygon(&sweep::star(rng, c, 0.8, 4.0)),
         };
-        obstacles.push(Obstacle {
-            name: Some(format!("o{k}")),
-            shape,
-        });
+        spec = spec.with_obstacle(&format!("o{k}"), shape);
         geo.push(g);
     }
-    let spec = WorldSpec {
-        name: "random".into(),
-        description: None,
-        width: w as f32,
-        height: h as f32,
-        cell: 0.5,
-        start: Vec2::new(1.0, 1.0),
-        goal: Vec2::new(39.0, 29.0),
-        robot: RobotSpec {
-            radius: radius as f32,
-            safety: 0.1,
-            ..RobotSpec::default()
-        },
-        obstacles,
-    };
     (World::new(spec).expect("a valid world"), geo, radius)
 }
 
@@ -385,21 +369,12 @@ fn the_verdict_agrees_with_an_independent_geometry_on_2000_random_paths() {
 #[test]
 fn counts_in_messages_stay_exact_beyond_the_listed_entries() {
     // 1,500 zigzag turns of 90 degrees in an empty world: 1,000 are listed, all are counted.
-    let world = World::new(WorldSpec {
-        name: "open".into(),
-        description: None,
-        width: 2000.0,
-        height: 20.0,
-        cell: 1.0,
-        start: Vec2::new(1.0, 5.0),
-        goal: Vec2::new(1502.0, 5.0),
-        robot: RobotSpec {
-            radius: 0.3,
-            safety: 0.1,
-            ..RobotSpec::default()
-        },
-        obstacles: vec![],
-    })
+    let world = World::new(
+        WorldSpec::new("open", 2000.0, 20.0)
+            .with_start(Vec2::new(1.0, 5.0))
+            .with_goal(Vec2::new(1502.0, 5.0))
+            .with_robot(0.3, 0.1),
+    )
     .unwrap();
     let pts: Vec<Vec2> = (0..=1501)
         .map(|i| Vec2::new(1.0 + i as f32, if i % 2 == 0 { 5.0 } else { 6.0 }))

@@ -71,8 +71,8 @@ impl DistanceField {
 
     /// The field where a route from `start` can use it: a backward A* from the goal towards
     /// `start` (octile heuristic, consistent), continued after it settles `start` until every
-    /// cell on a route at most [`FIELD_MARGIN_CELLS`] cells longer than the shortest is
-    /// settled (see [`FIELD_SLACK`]). Those distances are exact; cells beyond are infinite,
+    /// cell on a route at most `FIELD_MARGIN_CELLS` (32) cells longer than the shortest is
+    /// settled (see `FIELD_SLACK`). Those distances are exact; cells beyond are infinite,
     /// as if unreachable: a walk through one is far off every short route. On a 2000 x 2000
     /// map a short pair settles a small fraction of the cells the full field does. When
     /// `start` cannot reach the goal, the search has settled the goal's whole component,

@@ -335,30 +335,19 @@ impl<'a> LineOfSight<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::{Obstacle, RobotSpec, Shape, WorldSpec};
+    use crate::world::{Shape, WorldSpec};
 
     fn world() -> World {
-        World::new(WorldSpec {
-            name: "los".into(),
-            description: None,
-            width: 100.0,
-            height: 60.0,
-            cell: 1.0,
-            start: Vec2::new(5.0, 30.0),
-            goal: Vec2::new(95.0, 30.0),
-            robot: RobotSpec {
-                radius: 1.0,
-                safety: 0.5,
-                ..Default::default()
-            },
-            obstacles: vec![Obstacle {
-                name: None,
-                shape: Shape::Circle {
+        World::new(
+            WorldSpec::new("los", 100.0, 60.0)
+                .with_start(Vec2::new(5.0, 30.0))
+                .with_goal(Vec2::new(95.0, 30.0))
+                .with_robot(1.0, 0.5)
+                .with_shapes([Shape::Circle {
                     center: Vec2::new(50.0, 30.0),
                     radius: 10.0,
-                },
-            }],
-        })
+                }]),
+        )
         .unwrap()
     }
 
@@ -368,47 +357,30 @@ mod tests {
     #[test]
     fn trace_agrees_with_the_exact_sweep_on_random_segments() {
         use rand::{RngExt, SeedableRng};
-        let w = World::new(WorldSpec {
-            name: "trace".into(),
-            description: None,
-            width: 120.0,
-            height: 80.0,
-            cell: 1.0,
-            start: Vec2::new(5.0, 40.0),
-            goal: Vec2::new(115.0, 40.0),
-            robot: RobotSpec {
-                radius: 0.4,
-                safety: 0.1,
-                ..Default::default()
-            },
-            obstacles: vec![
-                Obstacle {
-                    name: None,
-                    shape: Shape::Circle {
+        let w = World::new(
+            WorldSpec::new("trace", 120.0, 80.0)
+                .with_start(Vec2::new(5.0, 40.0))
+                .with_goal(Vec2::new(115.0, 40.0))
+                .with_robot(0.4, 0.1)
+                .with_shapes([
+                    Shape::Circle {
                         center: Vec2::new(40.0, 35.0),
                         radius: 6.0,
                     },
-                },
-                Obstacle {
-                    name: None,
-                    shape: Shape::Rectangle {
+                    Shape::Rectangle {
                         center: Vec2::new(80.0, 50.0),
                         size: Vec2::new(20.0, 2.0),
                         angle_deg: 25.0,
                     },
-                },
-                Obstacle {
-                    name: None,
-                    shape: Shape::Polygon {
+                    Shape::Polygon {
                         points: vec![
                             Vec2::new(60.0, 10.0),
                             Vec2::new(75.0, 12.0),
                             Vec2::new(66.0, 25.0),
                         ],
                     },
-                },
-            ],
-        })
+                ]),
+        )
         .unwrap();
         let g = Grid::with_cell(&w, 0.25);
         let los = LineOfSight::new(&w, &g);

@@ -6,13 +6,13 @@
 
 pub mod baselines;
 pub mod corridor;
-pub mod distance_field;
-pub mod facade;
+mod distance_field;
+mod facade;
 pub mod haco;
-pub mod los;
-pub mod moves;
+mod los;
+mod moves;
 pub mod refine;
-pub mod smell;
+mod smell;
 
 use std::sync::OnceLock;
 use std::time::Instant;

@@ -2,7 +2,6 @@
 
 use serde::Serialize;
 
-use crate::grid::{CellId, Grid};
 use crate::math::Vec2;
 
 /// The grid's eight neighbour directions, by octant (they belong to the grid, whose steps
@@ -65,8 +64,15 @@ pub fn quadrant(v: Vec2) -> usize {
 
 /// The directions an ant in `cell` may consider, as (pheromone slot, octant) pairs, before
 /// blocked and tabu cells are removed. For the forward modes, slot 0 is left, 1 ahead and 2
-/// right of the bearing from the cell centre to `goal`.
-pub fn directions(moves: Moves, grid: &Grid, cell: CellId, goal: Vec2) -> ([(u8, u8); 8], usize) {
+/// right of the bearing from the cell centre to `goal`. (The colony calls
+/// [`directions_for_bearing`] with the bearing it has; this is the tests' way in.)
+#[cfg(test)]
+pub fn directions(
+    moves: Moves,
+    grid: &crate::grid::Grid,
+    cell: crate::grid::CellId,
+    goal: Vec2,
+) -> ([(u8, u8); 8], usize) {
     directions_for_bearing(moves, goal - grid.center(cell))
 }
 
@@ -101,6 +107,7 @@ pub fn directions_for_bearing(moves: Moves, bearing: Vec2) -> ([(u8, u8); 8], us
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::Grid;
 
     #[test]
     fn forward3_is_left_ahead_right_of_the_bearing() {

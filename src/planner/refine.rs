@@ -232,25 +232,15 @@ fn closest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
 mod tests {
     use super::*;
     use crate::grid::Grid;
-    use crate::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
+    use crate::world::{Obstacle, Shape, World, WorldSpec};
 
     fn world(obstacles: Vec<Obstacle>, radius: f32) -> World {
-        World::new(WorldSpec {
-            name: "taut".into(),
-            description: None,
-            width: 100.0,
-            height: 60.0,
-            cell: 1.0,
-            start: Vec2::new(10.0, 30.0),
-            goal: Vec2::new(90.0, 30.0),
-            robot: RobotSpec {
-                radius,
-                safety: 0.0,
-                ..Default::default()
-            },
-            obstacles,
-        })
-        .unwrap()
+        let mut spec = WorldSpec::new("taut", 100.0, 60.0)
+            .with_start(Vec2::new(10.0, 30.0))
+            .with_goal(Vec2::new(90.0, 30.0))
+            .with_robot(radius, 0.0);
+        spec.obstacles = obstacles;
+        World::new(spec).unwrap()
     }
 
     fn disc(x: f32, y: f32, r: f32) -> Obstacle {

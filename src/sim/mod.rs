@@ -6,7 +6,7 @@
 //! rapier steps (contacts with static colliders push back, as walls do), and then the robot
 //! disc is tested against the static colliders through the query pipeline.
 
-pub mod control;
+mod control;
 pub mod robot;
 
 use std::sync::mpsc;

@@ -300,14 +300,14 @@ thread_local! {
 mod tests {
     use super::*;
     use crate::grid::Grid;
-    use crate::world::{Obstacle, RobotSpec, Shape, WorldSpec};
+    use crate::world::{Shape, WorldSpec};
     use rand::rngs::ChaCha8Rng;
     use rand::{RngExt, SeedableRng};
 
     /// Rectangles (some turned), circles and a polygon scattered over 120 x 80.
     fn clutter(radius: f32) -> World {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
-        let mut obstacles = Vec::new();
+        let mut shapes = Vec::new();
         for k in 0..60 {
             let c = Vec2::new(rng.random_range(5.0..115.0), rng.random_range(5.0..75.0));
             let shape = match k % 3 {
@@ -324,23 +324,13 @@ mod tests {
                     points: vec![c, c + Vec2::new(4.0, 1.0), c + Vec2::new(1.0, 5.0)],
                 },
             };
-            obstacles.push(Obstacle { name: None, shape });
+            shapes.push(shape);
         }
-        World::new(WorldSpec {
-            name: "blocks".into(),
-            description: None,
-            width: 120.0,
-            height: 80.0,
-            cell: 1.0,
-            start: Vec2::new(1.0, 1.0),
-            goal: Vec2::new(119.0, 79.0),
-            robot: RobotSpec {
-                radius,
-                safety: 0.0,
-                ..Default::default()
-            },
-            obstacles,
-        })
+        World::new(
+            WorldSpec::new("blocks", 120.0, 80.0)
+                .with_robot(radius, 0.0)
+                .with_shapes(shapes),
+        )
         .unwrap()
     }
 

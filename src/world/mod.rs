@@ -4,8 +4,8 @@
 //! line-of-sight tests, clearance figures and (later) the simulation all query it through
 //! rapier's query pipeline, so no stage can disagree with another about where obstacles are.
 
-pub mod blocks;
-pub mod convex;
+pub(crate) mod blocks;
+mod convex;
 pub mod file;
 
 use std::path::Path;
@@ -122,6 +122,83 @@ pub struct WorldSpec {
     /// Every obstacle, by index; one removed by a what-if event stays here, inactive (see
     /// [`World::is_active`]), so indices never shift.
     pub obstacles: Vec<Obstacle>,
+}
+
+impl WorldSpec {
+    /// An empty world of `width` x `height` world units at cell 1, a point robot, start and
+    /// goal in opposite corners one unit in; set the rest with the `with_` methods.
+    /// [`World::new`] checks the result.
+    ///
+    /// ```
+    /// use antnav::math::Vec2;
+    /// use antnav::world::{Shape, WorldSpec};
+    /// let spec = WorldSpec::new("pillar", 100.0, 60.0)
+    ///     .with_cell(0.5)
+    ///     .with_robot(1.0, 0.25)
+    ///     .with_start(Vec2::new(5.0, 30.0))
+    ///     .with_goal(Vec2::new(95.0, 30.0))
+    ///     .with_obstacle("pillar", Shape::Circle { center: Vec2::new(50.0, 30.0), radius: 8.0 });
+    /// let world = antnav::World::new(spec)?;
+    /// assert_eq!(world.spec.obstacles.len(), 1);
+    /// # Ok::<(), antnav::Error>(())
+    /// ```
+    pub fn new(name: impl Into<String>, width: f32, height: f32) -> Self {
+        WorldSpec {
+            name: name.into(),
+            description: None,
+            width,
+            height,
+            cell: 1.0,
+            start: Vec2::new(1.0, 1.0),
+            goal: Vec2::new(width - 1.0, height - 1.0),
+            robot: RobotSpec::default(),
+            obstacles: Vec::new(),
+        }
+    }
+
+    /// The grid's cell side, world units.
+    pub fn with_cell(mut self, cell: f32) -> Self {
+        self.cell = cell;
+        self
+    }
+
+    /// Where the robot starts.
+    pub fn with_start(mut self, start: Vec2) -> Self {
+        self.start = start;
+        self
+    }
+
+    /// Where it is to go.
+    pub fn with_goal(mut self, goal: Vec2) -> Self {
+        self.goal = goal;
+        self
+    }
+
+    /// A disc robot of `radius`, planned with `safety` on top.
+    pub fn with_robot(mut self, radius: f32, safety: f32) -> Self {
+        self.robot.radius = radius;
+        self.robot.safety = safety;
+        self
+    }
+
+    /// One more obstacle; an empty `name` leaves it unnamed.
+    pub fn with_obstacle(mut self, name: &str, shape: Shape) -> Self {
+        self.obstacles.push(Obstacle {
+            name: (!name.is_empty()).then(|| name.to_string()),
+            shape,
+        });
+        self
+    }
+
+    /// Obstacles, unnamed.
+    pub fn with_shapes(mut self, shapes: impl IntoIterator<Item = Shape>) -> Self {
+        self.obstacles.extend(
+            shapes
+                .into_iter()
+                .map(|shape| Obstacle { name: None, shape }),
+        );
+        self
+    }
 }
 
 /// What a collider stands for; stored in the collider's `user_data`.
@@ -692,9 +769,6 @@ impl World {
     }
 }
 
-/// One collider per obstacle. A non-convex polygon becomes a compound of convex parts:
-/// earcut triangulates it, Hertel-Mehlhorn ([`convex`], linear time) merges the triangles back into few convex
-/// pieces.
 /// The corners of a rectangle of full `size`, turned by `angle_deg` about `center`,
 /// counter-clockwise from the lower left.
 pub fn rectangle_corners(center: Vec2, size: Vec2, angle_deg: f32) -> [Vec2; 4] {
@@ -714,6 +788,9 @@ pub fn circle_points(center: Vec2, radius: f32, n: usize) -> Vec<Vec2> {
         .collect()
 }
 
+/// One collider per obstacle. A non-convex polygon becomes a compound of convex parts:
+/// earcut triangulates it, Hertel-Mehlhorn (the `convex` module, linear time) merges the
+/// triangles back into few convex pieces.
 pub(crate) fn collider_for(shape: &Shape) -> Option<ColliderBuilder> {
     match shape {
         Shape::Circle { center, radius } => {
@@ -924,21 +1001,12 @@ mod tests {
     }
 
     pub(crate) fn spec(obstacles: Vec<Obstacle>) -> WorldSpec {
-        WorldSpec {
-            name: "t".into(),
-            description: None,
-            width: 100.0,
-            height: 60.0,
-            cell: 1.0,
-            start: Vec2::new(5.0, 30.0),
-            goal: Vec2::new(95.0, 30.0),
-            robot: RobotSpec {
-                radius: 1.0,
-                safety: 0.5,
-                ..Default::default()
-            },
-            obstacles,
-        }
+        let mut spec = WorldSpec::new("t", 100.0, 60.0)
+            .with_start(Vec2::new(5.0, 30.0))
+            .with_goal(Vec2::new(95.0, 30.0))
+            .with_robot(1.0, 0.5);
+        spec.obstacles = obstacles;
+        spec
     }
 
     fn circle(x: f32, y: f32, r: f32) -> Obstacle {

@@ -162,35 +162,24 @@ mod tests {
     use super::*;
     use crate::grid::Grid;
     use crate::path::polyline_length;
-    use crate::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
+    use crate::world::{Shape, World, WorldSpec};
 
     #[test]
     fn a_staircase_round_a_box_becomes_two_segments_hugging_its_corner() {
         // A box x in [40, 60], y in [0, 30] rising from the floor; go from (10, 10) to
         // (90, 10) over it along a snaky staircase. Point robot, so the taut path touches the
         // corners (40, 30) and (60, 30).
-        let w = World::new(WorldSpec {
-            name: "adj".into(),
-            description: None,
-            width: 100.0,
-            height: 60.0,
-            cell: 1.0,
-            start: Vec2::new(10.0, 10.0),
-            goal: Vec2::new(90.0, 10.0),
-            robot: RobotSpec {
-                radius: 0.5,
-                safety: 0.0,
-                ..Default::default()
-            },
-            obstacles: vec![Obstacle {
-                name: None,
-                shape: Shape::Rectangle {
+        let w = World::new(
+            WorldSpec::new("adj", 100.0, 60.0)
+                .with_start(Vec2::new(10.0, 10.0))
+                .with_goal(Vec2::new(90.0, 10.0))
+                .with_robot(0.5, 0.0)
+                .with_shapes([Shape::Rectangle {
                     center: Vec2::new(50.0, 15.0),
                     size: Vec2::new(20.0, 30.0),
                     angle_deg: 0.0,
-                },
-            }],
-        })
+                }]),
+        )
         .unwrap();
         let g = Grid::from_world(&w);
         let los = LineOfSight::new(&w, &g);
@@ -239,24 +228,16 @@ mod tests {
 
     #[test]
     fn a_raw_step_through_an_obstacle_is_refused() {
-        let w = World::new(WorldSpec {
-            name: "adj".into(),
-            description: None,
-            width: 100.0,
-            height: 60.0,
-            cell: 1.0,
-            start: Vec2::new(10.0, 30.0),
-            goal: Vec2::new(90.0, 30.0),
-            robot: RobotSpec::default(),
-            obstacles: vec![Obstacle {
-                name: None,
-                shape: Shape::Rectangle {
+        let w = World::new(
+            WorldSpec::new("adj", 100.0, 60.0)
+                .with_start(Vec2::new(10.0, 30.0))
+                .with_goal(Vec2::new(90.0, 30.0))
+                .with_shapes([Shape::Rectangle {
                     center: Vec2::new(50.0, 30.0),
                     size: Vec2::new(2.0, 70.0),
                     angle_deg: 0.0,
-                },
-            }],
-        })
+                }]),
+        )
         .unwrap();
         let g = Grid::from_world(&w);
         let los = LineOfSight::new(&w, &g);

@@ -11,8 +11,8 @@
 //! HACO mixes K random ants into N.
 
 pub mod adjust;
-pub mod neighbourhood;
-pub mod pheromone;
+mod neighbourhood;
+mod pheromone;
 
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -1108,31 +1108,24 @@ mod tests {
     use super::*;
     use crate::grid::Grid;
     use crate::planner::Problem;
-    use crate::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
+    use crate::world::{Shape, World, WorldSpec};
 
     fn wall_world() -> World {
-        World::new(WorldSpec {
-            name: "wall".into(),
-            description: None,
-            width: 120.0,
-            height: 80.0,
-            cell: 2.0,
-            start: Vec2::new(10.0, 40.0),
-            goal: Vec2::new(110.0, 40.0),
-            robot: RobotSpec {
-                radius: 2.0,
-                safety: 1.0,
-                ..Default::default()
-            },
-            obstacles: vec![Obstacle {
-                name: Some("wall".into()),
-                shape: Shape::Rectangle {
-                    center: Vec2::new(60.0, 40.0),
-                    size: Vec2::new(6.0, 50.0),
-                    angle_deg: 0.0,
-                },
-            }],
-        })
+        World::new(
+            WorldSpec::new("wall", 120.0, 80.0)
+                .with_cell(2.0)
+                .with_start(Vec2::new(10.0, 40.0))
+                .with_goal(Vec2::new(110.0, 40.0))
+                .with_robot(2.0, 1.0)
+                .with_obstacle(
+                    "wall",
+                    Shape::Rectangle {
+                        center: Vec2::new(60.0, 40.0),
+                        size: Vec2::new(6.0, 50.0),
+                        angle_deg: 0.0,
+                    },
+                ),
+        )
         .unwrap()
     }
 

@@ -107,32 +107,21 @@ fn place(p: &Problem, start: Vec2, dir: Vec2, reach: f32) -> (Vec2, CellId) {
 mod tests {
     use super::*;
     use crate::grid::Grid;
-    use crate::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
+    use crate::world::{Shape, World, WorldSpec};
 
     /// Start at (20, 30); a pillar of radius 5 at (20, 50) is the nearest barrier:
     /// clearance 15, minus inflation 2 gives d = 13.
     fn world() -> World {
-        World::new(WorldSpec {
-            name: "na".into(),
-            description: None,
-            width: 100.0,
-            height: 60.0,
-            cell: 1.0,
-            start: Vec2::new(20.0, 30.0),
-            goal: Vec2::new(90.0, 30.0),
-            robot: RobotSpec {
-                radius: 1.5,
-                safety: 0.5,
-                ..Default::default()
-            },
-            obstacles: vec![Obstacle {
-                name: None,
-                shape: Shape::Circle {
+        World::new(
+            WorldSpec::new("na", 100.0, 60.0)
+                .with_start(Vec2::new(20.0, 30.0))
+                .with_goal(Vec2::new(90.0, 30.0))
+                .with_robot(1.5, 0.5)
+                .with_shapes([Shape::Circle {
                     center: Vec2::new(20.0, 50.0),
                     radius: 5.0,
-                },
-            }],
-        })
+                }]),
+        )
         .unwrap()
     }
 
