@@ -9,7 +9,7 @@
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 
-use antnav::import::{self, GridMap};
+use antnav::maps::{self, GridMap};
 use antnav::math::Vec2;
 use antnav::planner::haco::Algo;
 use antnav::planner::{self, HacoConfig};
@@ -26,8 +26,8 @@ fn shared(rel: &str) -> PathBuf {
 fn movingai(name: &str, fallback: impl FnOnce() -> GridMap) -> (String, World, Vec2, Vec2) {
     let path = shared(&format!("movingai/{name}.map"));
     if let (Ok(map), Ok(scen)) = (
-        import::read_movingai(&path),
-        import::read_scen(&path.with_extension("map.scen")),
+        maps::read_movingai(&path),
+        maps::read_scen(&path.with_extension("map.scen")),
     ) {
         let world = map.to_world().unwrap();
         let p = scen
@@ -50,7 +50,7 @@ fn nav2() -> (String, World, Vec2, Vec2) {
     // The Nav2 PGMs are gzipped in ../shared/data; benches/unpack_nav2.sh unpacks them
     // into target/nav2 (the bench does not decompress).
     let yaml = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/nav2/100by100_10.yaml");
-    if let Ok(map) = import::read_ros(&yaml) {
+    if let Ok(map) = maps::read_ros(&yaml) {
         let world = map.to_world().unwrap();
         return (
             "nav2 100by100_10".into(),

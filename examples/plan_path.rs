@@ -11,7 +11,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let input = std::env::args()
         .nth(1)
         .unwrap_or("worlds/paper.toml".into());
-    let mut world = antnav::import::load_world(Path::new(&input))?;
+    let mut world = antnav::maps::load_world(Path::new(&input))?;
     // The planner rasterises the colliders once; it can answer many queries.
     let planner = Planner::new(&world, PlanConfig::default())?;
     let plan = planner.plan(world.start(), world.goal())?;

@@ -8,7 +8,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use antnav::Grid;
-use antnav::import;
+use antnav::maps;
 use antnav::math::Vec2;
 use antnav::planner::haco::WalkEnd;
 use antnav::planner::{Colony, HacoConfig, Problem, baselines};
@@ -26,7 +26,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let input = Path::new(&args[1]);
     let t = Instant::now();
-    let world = import::load_world(input).expect("world");
+    let world = maps::load_world(input).expect("world");
     println!("load        {:8.1} ms", ms(t));
     let t = Instant::now();
     let grid = Grid::from_world(&world);
@@ -39,8 +39,7 @@ fn main() {
     let (start, goal) = if args.len() >= 4 {
         (point(&args[2]), point(&args[3]))
     } else {
-        let scen =
-            import::read_scen(Path::new(&format!("{}.scen", input.display()))).expect("scen");
+        let scen = maps::read_scen(Path::new(&format!("{}.scen", input.display()))).expect("scen");
         let p = scen
             .iter()
             .max_by(|a, b| a.optimal.total_cmp(&b.optimal))

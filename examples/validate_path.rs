@@ -24,7 +24,7 @@ fn report(name: &str, v: &antnav::validate::Validation) {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     if let [_, world, path] = &args[..] {
-        let world = antnav::import::load_world(Path::new(world))?;
+        let world = antnav::maps::load_world(Path::new(world))?;
         let file = read_path(Path::new(path), PathFormat::Auto)?;
         let v = Validator::new(&world).validate(&file.points, &Checks::default());
         report(path, &v);

@@ -19,24 +19,24 @@
 //! # Ok::<(), antnav::Error>(())
 //! ```
 
-pub mod batch;
-pub mod bench;
 pub mod error;
-pub mod experiment;
 pub mod grid;
-pub mod import;
 pub mod input;
-pub mod job;
+pub mod maps;
 pub mod math;
 pub mod output;
 pub mod path;
 pub mod planner;
 pub mod render;
-pub mod scenario;
+pub mod runs;
 pub mod sim;
 pub mod synth;
 pub mod validate;
 pub mod world;
+
+/// The map importers under their earlier name ([`maps`]).
+pub use maps as import;
+pub use runs::{batch, bench, experiment, job, scenario};
 
 pub use error::{Error, Result};
 pub use grid::Grid;

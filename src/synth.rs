@@ -15,7 +15,7 @@ pub mod suite;
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 
-use crate::import::GridMap;
+use crate::maps::GridMap;
 use crate::math::Vec2;
 
 /// A perfect maze (one route between any two free cells) of `n x n` cells with corridors

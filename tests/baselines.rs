@@ -5,7 +5,7 @@ mod common;
 use std::path::Path;
 
 use antnav::Grid;
-use antnav::import;
+use antnav::maps;
 use antnav::math::Vec2;
 use antnav::planner::haco::Algo;
 use antnav::planner::{self, HacoConfig, Problem, baselines};
@@ -27,10 +27,10 @@ fn octile_len(grid: &Grid, cells: &[usize]) -> f64 {
 fn astar_equals_the_scen_optimum_on_every_shipped_moving_ai_scenario() {
     for map in ["arena", "den312d", "Berlin_0_256"] {
         let mp = format!("tests/data/{map}.map");
-        let world = import::load_world(Path::new(&mp)).unwrap();
+        let world = maps::load_world(Path::new(&mp)).unwrap();
         let grid = Grid::from_world(&world);
-        let m = import::read_movingai(Path::new(&mp)).unwrap();
-        let pairs = import::read_scen(Path::new(&format!("{mp}.scen"))).unwrap();
+        let m = maps::read_movingai(Path::new(&mp)).unwrap();
+        let pairs = maps::read_scen(Path::new(&format!("{mp}.scen"))).unwrap();
         assert!(pairs.len() > 50, "{map}: {} pairs", pairs.len());
         for (k, p) in pairs.iter().enumerate() {
             let (s, g) = (
@@ -55,7 +55,7 @@ fn astar_equals_the_scen_optimum_on_every_shipped_moving_ai_scenario() {
 #[test]
 fn the_classic_aco_map_matches_its_reference_lengths() {
     let path = Path::new("tests/data/classic_20x20.txt");
-    let world = import::load_world(path).unwrap();
+    let world = maps::load_world(path).unwrap();
     let grid = Grid::from_world(&world);
     let (s, g) = (world.spec.start, world.spec.goal);
     let run = |algo| {
@@ -115,11 +115,11 @@ fn optimal_is_a_lower_bound_for_every_planner_on_the_shipped_worlds() {
 
 #[test]
 fn a_ros_map_plans_and_its_obstacles_are_where_the_image_says() {
-    let world = import::load_world(Path::new("tests/data/nav2_crop.yaml")).unwrap();
+    let world = maps::load_world(Path::new("tests/data/nav2_crop.yaml")).unwrap();
     assert_eq!(world.spec.cell, 0.05);
     assert_eq!((world.spec.width, world.spec.height), (12.0, 8.0));
     let grid = Grid::from_world(&world);
-    let m = import::read_ros(Path::new("tests/data/nav2_crop.yaml")).unwrap();
+    let m = maps::read_ros(Path::new("tests/data/nav2_crop.yaml")).unwrap();
     // Every occupied pixel's centre is inside a collider; every free one is not.
     for j in 0..m.rows {
         for i in 0..m.cols {
@@ -156,9 +156,9 @@ fn a_ros_map_origin_puts_the_world_in_the_map_frame() {
     assert_ne!(shifted, yaml);
     let p = dir.path().join("shifted.yaml");
     std::fs::write(&p, &shifted).unwrap();
-    let world = import::load_world(&p).unwrap();
+    let world = maps::load_world(&p).unwrap();
     assert_eq!(world.origin, Vec2::new(-6.0, -4.0));
-    let m = import::read_ros(&p).unwrap();
+    let m = maps::read_ros(&p).unwrap();
     for j in (0..m.rows).step_by(7) {
         for i in (0..m.cols).step_by(7) {
             let c = Vec2::new(
@@ -192,7 +192,7 @@ fn a_ros_map_origin_puts_the_world_in_the_map_frame() {
     }
     assert!(world.path_hit(&r.path.points, 1e-4).is_none());
     // The same plan as in the unshifted map, moved: the colony sees the same geometry.
-    let plain = import::load_world(Path::new("tests/data/nav2_crop.yaml")).unwrap();
+    let plain = maps::load_world(Path::new("tests/data/nav2_crop.yaml")).unwrap();
     let pg = Grid::from_world(&plain);
     let off = Vec2::new(6.0, 4.0);
     let r0 = planner::plan(&plain, &pg, s + off, g + off, &HacoConfig::default(), 0.0).report;
@@ -208,7 +208,7 @@ fn a_ros_map_origin_puts_the_world_in_the_map_frame() {
         ),
     )
     .unwrap();
-    let e = import::load_world(&q).err().unwrap().to_string();
+    let e = maps::load_world(&q).err().unwrap().to_string();
     assert!(e.contains("yaw.yaml") && e.contains("origin: a yaw"), "{e}");
 }
 

@@ -3,7 +3,7 @@
 //! independent test from the planners' collider blocks. Not timed.
 
 use antnav::Grid;
-use antnav::import::GridMap;
+use antnav::maps::GridMap;
 use antnav::math::Vec2;
 use antnav::planner::haco::Algo;
 use antnav::planner::{self, DistanceField, HacoConfig, PlanReport, Problem};

@@ -45,7 +45,7 @@ fn run_inner(args: &PaperArgs) -> Result<()> {
     if args.seeds == 0 {
         return Err(Error::input("--seeds: must be at least 1"));
     }
-    let world = antnav::import::load_world(&args.world)?;
+    let world = antnav::maps::load_world(&args.world)?;
     let grid = Grid::from_world(&world);
     std::fs::create_dir_all(&args.out).map_err(|source| Error::Io {
         path: args.out.clone(),

@@ -326,7 +326,7 @@ impl PlanFlags {
 pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
     // The file's start and goal are checked unless a flag replaces them.
     let mut world =
-        antnav::import::load_world_checking(path, flags.start.is_none(), flags.goal.is_none())?;
+        antnav::maps::load_world_checking(path, flags.start.is_none(), flags.goal.is_none())?;
     flags.apply_robot(&mut world).map_err(|e| e.in_file(path))?;
     if let Some(s) = flags.start {
         world

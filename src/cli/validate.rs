@@ -91,10 +91,10 @@ pub fn run(args: &ValidateArgs) -> Result<i32> {
 
 fn load(args: &ValidateArgs) -> Result<(World, bool)> {
     let file = &args.world;
-    let kind = antnav::import::kind_of(file);
+    let kind = antnav::maps::kind_of(file);
     let mut world = match kind {
-        antnav::import::InputKind::Scenario => antnav::scenario::Scenario::from_file(file)?.world,
-        _ => antnav::import::load_world_checking(file, false, false)?,
+        antnav::maps::InputKind::Scenario => antnav::scenario::Scenario::from_file(file)?.world,
+        _ => antnav::maps::load_world_checking(file, false, false)?,
     };
     world
         .override_robot(args.radius, args.safety, None)
@@ -102,7 +102,7 @@ fn load(args: &ValidateArgs) -> Result<(World, bool)> {
     // Moving AI and ROS maps name no start or goal: the endpoints are checked only when given.
     let has_endpoints = !matches!(
         kind,
-        antnav::import::InputKind::MovingAi | antnav::import::InputKind::Ros
+        antnav::maps::InputKind::MovingAi | antnav::maps::InputKind::Ros
     );
     Ok((world, has_endpoints))
 }

@@ -210,7 +210,7 @@ pub struct PlanReport {
     /// Name of the world planned on (its `name`).
     pub world: String,
     /// The algorithm in lowercase (`haco`, `ppaco`, `mppaco`, `astar`, `thetastar`,
-    /// `optimal`), or `given` for a path read from a file ([`crate::job::given_plan`]).
+    /// `optimal`), or `given` for a path read from a file ([`crate::runs::job::given_plan`]).
     pub algo: String,
     /// Whether a path was found, by the algorithm or one of its fallbacks.
     pub found: bool,

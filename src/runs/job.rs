@@ -11,7 +11,7 @@ use crate::error::{Error, Result};
 use crate::grid::Grid;
 use crate::math::Vec2;
 use crate::planner::{self, HacoConfig, PlanReport, PlanResult};
-use crate::scenario::{self, EventRecord, Replan, ReplanRecord, Scenario, ScenarioHook};
+use crate::runs::scenario::{self, EventRecord, Replan, ReplanRecord, Scenario, ScenarioHook};
 use crate::sim::{self, DiffDrive, PurePursuit, PurePursuitParams, SimConfig, SimOutcome};
 use crate::world::World;
 
@@ -120,7 +120,7 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
         let s = Scenario::from_file(input)?;
         (s.world, s.events)
     } else {
-        (crate::import::load_world(input)?, Vec::new())
+        (crate::maps::load_world(input)?, Vec::new())
     };
     world
         .override_robot(opts.radius, opts.safety, opts.cell)

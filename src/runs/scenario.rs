@@ -99,10 +99,10 @@ struct RawMove {
     angle_deg: Option<Spanned<f64>>,
 }
 
-pub use crate::import::{is_scenario, is_scenario_file};
+pub use crate::maps::{is_scenario, is_scenario_file};
 
 impl Scenario {
-    /// Read and check a scenario file: its world (any format [`crate::import`] reads), the
+    /// Read and check a scenario file: its world (any format [`crate::maps`] reads), the
     /// overrides, and the events, each `remove` and `move` naming an obstacle present at its
     /// time.
     pub fn from_file(path: &Path) -> Result<Scenario> {
@@ -135,7 +135,7 @@ impl Scenario {
 /// The scenario's world: its world file, with the scenario's name, description, robot,
 /// start and goal over it.
 fn scenario_world(ctx: &Ctx, raw: &RawScenario, world_file: &Path) -> Result<World> {
-    let mut world = crate::import::load_world(world_file)?;
+    let mut world = crate::maps::load_world(world_file)?;
     if let Some(n) = &raw.name {
         world.spec.name = n.clone();
     }

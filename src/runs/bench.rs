@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use crate::error::Result;
 use crate::grid::Grid;
-use crate::import::{self, InputKind};
+use crate::maps::{self, InputKind};
 use crate::math::Vec2;
 use crate::planner::haco::Algo;
 use crate::planner::{self, HacoConfig};
@@ -47,7 +47,7 @@ pub struct BenchRow {
 /// What to run.
 #[derive(Debug, Clone)]
 pub struct BenchSpec {
-    /// Worlds and maps to run, in any format [`import`] reads.
+    /// Worlds and maps to run, in any format [`maps`] reads.
     pub inputs: Vec<PathBuf>,
     /// A Moving AI .scen file of start/goal pairs (`--scen`); without it a .map file picks up
     /// `<map>.scen` beside it, if there is one.
@@ -172,7 +172,7 @@ fn pairs_for(
 ) -> Result<Vec<(Vec2, Vec2, Option<f64>)>> {
     let scen = spec.scen.clone().or_else(|| {
         let p = PathBuf::from(format!("{}.scen", input.display()));
-        (import::kind_of(input) == InputKind::MovingAi && p.is_file()).then_some(p)
+        (maps::kind_of(input) == InputKind::MovingAi && p.is_file()).then_some(p)
     });
     if let Some(n) = spec.random_pairs {
         return Ok(
@@ -187,7 +187,7 @@ fn pairs_for(
             let rows = world.spec.height / world.spec.cell;
             let r = world.spec.cell;
             let o = world.origin;
-            let mut scen = import::read_scen(&s)?;
+            let mut scen = maps::read_scen(&s)?;
             let want = match spec.bucket {
                 Some(Bucket::Longest) => scen.iter().map(|p| p.bucket).max(),
                 Some(Bucket::Number(b)) => Some(b),
@@ -234,7 +234,7 @@ fn pairs_for(
 pub fn run(spec: &BenchSpec) -> Result<Vec<BenchRow>> {
     let mut rows = Vec::new();
     for input in &spec.inputs {
-        let mut world = import::load_world_checking(input, false, false)?;
+        let mut world = maps::load_world_checking(input, false, false)?;
         world
             .override_robot(spec.radius, spec.safety, spec.cell)
             .map_err(|e| e.in_file(input))?;

@@ -9,7 +9,7 @@ use std::sync::Mutex;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::job::{self, JobOptions};
+use crate::runs::job::{self, JobOptions};
 
 /// One line of `results.jsonl`. The keys named in issue #5 are a contract.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -168,8 +168,8 @@ pub fn settings_json(opts: &JobOptions) -> serde_json::Value {
 fn input_sha256(input: &Path) -> Result<String> {
     let own = crate::input::read_text(input)?;
     let named = |key: &str| -> Option<PathBuf> {
-        let rel = match crate::import::kind_of(input) {
-            crate::import::InputKind::Ros => {
+        let rel = match crate::maps::kind_of(input) {
+            crate::maps::InputKind::Ros => {
                 let y: serde_yaml_ng::Value = serde_yaml_ng::from_str(&own).ok()?;
                 y.get(key)?.as_str()?.to_owned()
             }
@@ -180,9 +180,9 @@ fn input_sha256(input: &Path) -> Result<String> {
         };
         Some(input.parent().unwrap_or(Path::new(".")).join(rel))
     };
-    let other = match crate::import::kind_of(input) {
-        crate::import::InputKind::Scenario => named("world"),
-        crate::import::InputKind::Ros => named("image"),
+    let other = match crate::maps::kind_of(input) {
+        crate::maps::InputKind::Scenario => named("world"),
+        crate::maps::InputKind::Ros => named("image"),
         _ => None,
     };
     let other_bytes = match other {

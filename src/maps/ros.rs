@@ -1,0 +1,159 @@
+//! ROS map_server maps: a YAML file and its PGM or PNG image.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::error::{Error, Result};
+use crate::math::Vec2;
+use crate::world::file::MAX_LENGTH;
+
+use super::{GridMap, bad, check_cells, read, stem};
+
+#[derive(Deserialize)]
+struct RosYaml {
+    image: String,
+    resolution: f64,
+    origin: Vec<f64>,
+    #[serde(default)]
+    negate: i64,
+    occupied_thresh: f64,
+    free_thresh: f64,
+    #[serde(default)]
+    mode: Option<String>,
+}
+
+/// A ROS map_server map: YAML (`image`, `resolution`, `origin`, `negate`,
+/// `occupied_thresh`, `free_thresh`, `mode`) plus a PGM or PNG, read as map_server reads it:
+/// p = (255 - v) / 255 (v / 255 with `negate`), v the mean of the colour channels; p >
+/// occupied_thresh is occupied, p < free_thresh is free, anything between is unknown (and in
+/// `trinary` and `scale` modes a fully transparent pixel is unknown). `raw` mode takes v
+/// itself: 100 occupied, 0 free. Unknown cells are treated as obstacles, as Nav2's planners
+/// do unless told to allow unknown space. The world is in the map frame: its lower-left
+/// corner is at `origin` (x, y; a yaw other than 0 is refused, since a rotated map frame
+/// cannot be an axis-aligned world).
+pub fn read_ros(file: &Path) -> Result<GridMap> {
+    let text = read(file)?;
+    let y: RosYaml = serde_yaml_ng::from_str(&text).map_err(|e| {
+        bad(
+            file,
+            e.location().map(|l| l.line()),
+            format!("not a map_server YAML: {e}"),
+        )
+    })?;
+    if !(y.resolution >= 1e-6 && y.resolution <= MAX_LENGTH) {
+        return Err(bad(
+            file,
+            None,
+            format!(
+                "resolution: must be between 1e-6 and {MAX_LENGTH:e} (metres a pixel), got {}",
+                y.resolution
+            ),
+        ));
+    }
+    if y.origin.len() != 3 {
+        return Err(bad(file, None, "origin: expected [x, y, yaw]"));
+    }
+    if y.origin[2].abs() > 1e-9 {
+        return Err(bad(
+            file,
+            None,
+            format!("origin: a yaw of {} is not supported (0 only)", y.origin[2]),
+        ));
+    }
+    if !(y.origin[0].abs() <= MAX_LENGTH && y.origin[1].abs() <= MAX_LENGTH) {
+        return Err(bad(
+            file,
+            None,
+            format!("origin: x and y must be finite and within +-{MAX_LENGTH:e}"),
+        ));
+    }
+    for (key, v) in [
+        ("occupied_thresh", y.occupied_thresh),
+        ("free_thresh", y.free_thresh),
+    ] {
+        if !(0.0..=1.0).contains(&v) {
+            return Err(bad(
+                file,
+                None,
+                format!("{key}: must be a number in [0, 1], got {v}"),
+            ));
+        }
+    }
+    if y.free_thresh > y.occupied_thresh {
+        return Err(bad(
+            file,
+            None,
+            format!(
+                "free_thresh {} is above occupied_thresh {}",
+                y.free_thresh, y.occupied_thresh
+            ),
+        ));
+    }
+    if !y.origin.iter().all(|v| v.is_finite()) {
+        return Err(bad(
+            file,
+            None,
+            "origin: x, y and yaw must be finite numbers",
+        ));
+    }
+    let mode = y.mode.as_deref().unwrap_or("trinary");
+    if !matches!(mode, "trinary" | "scale" | "raw") {
+        return Err(bad(
+            file,
+            None,
+            format!("mode: unknown mode {mode:?} (trinary, scale or raw)"),
+        ));
+    }
+    let img_path: PathBuf = file.parent().unwrap_or(Path::new(".")).join(&y.image);
+    let img_err = |e: &dyn std::fmt::Display| Error::Input {
+        file: Some(img_path.clone()),
+        location: None,
+        what: format!("cannot read the map image: {e}"),
+    };
+    // Its size from the header, checked before the pixels are decoded.
+    let (iw, ih) = image::ImageReader::open(&img_path)
+        .and_then(|r| r.with_guessed_format())
+        .map_err(|e| img_err(&e))?
+        .into_dimensions()
+        .map_err(|e| img_err(&e))?;
+    if iw == 0 || ih == 0 {
+        return Err(img_err(&format!("the image is {iw} x {ih} pixels: empty")));
+    }
+    check_cells(&img_path, iw as usize, ih as usize)?;
+    let img = image::open(&img_path).map_err(|e| img_err(&e))?;
+    let rgba = img.to_rgba8();
+    let (w, h) = (rgba.width() as usize, rgba.height() as usize);
+    let has_alpha = img.color().has_alpha();
+    let mut occupied = vec![false; w * h];
+    for (x, yy, px) in rgba.enumerate_pixels() {
+        let [r, g, b, a] = px.0;
+        let v = if img.color().has_color() {
+            (r as f64 + g as f64 + b as f64) / 3.0
+        } else {
+            r as f64
+        };
+        let occ = if mode == "raw" {
+            v >= 100.0 || (v > 0.0 && v < 100.0 && v / 100.0 > y.free_thresh)
+        } else {
+            let p = if y.negate != 0 {
+                v / 255.0
+            } else {
+                (255.0 - v) / 255.0
+            };
+            let unknown = (has_alpha && a == 0) || (p <= y.occupied_thresh && p >= y.free_thresh);
+            p > y.occupied_thresh || unknown
+        };
+        occupied[(h - 1 - yy as usize) * w + x as usize] = occ;
+    }
+    Ok(GridMap {
+        name: stem(file),
+        cols: w,
+        rows: h,
+        resolution: y.resolution as f32,
+        occupied,
+        origin: Vec2::new(y.origin[0] as f32, y.origin[1] as f32),
+        start: None,
+        goal: None,
+    })
+}
