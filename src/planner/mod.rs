@@ -720,6 +720,28 @@ fn plan_on_grid(
 }
 
 impl PlanReport {
+    /// The report of a path given from outside (`simulate --path`): not planned, so no
+    /// settings, and its own clearance.
+    pub fn given(world: &World, grid: &Grid, pts: Vec<Vec2>, seed: u64) -> Self {
+        let t = Instant::now();
+        let path = Path::new(pts);
+        let (s, g) = (path.points[0], *path.points.last().unwrap());
+        let config = HacoConfig {
+            seed,
+            ..HacoConfig::default()
+        };
+        let mut r = PlanReport::empty(world, grid, s, g, &config, 0.0);
+        r.algo = "given".into();
+        (r.config, r.ants, r.random_ants) = (None, 0, 0);
+        r.found = true;
+        r.length = Some(path.length());
+        r.min_clearance = Some(world.path_clearance(&path.points));
+        r.path = path;
+        r.notes.push("path read from a file, not planned".into());
+        r.plan_ms = t.elapsed().as_secs_f64() * 1e3;
+        r
+    }
+
     /// The report of a plan not yet made: the query, the settings and the grid.
     fn empty(
         world: &World,

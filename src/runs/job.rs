@@ -2,7 +2,6 @@
 //! replanning. `antnav simulate` prints one; `antnav batch` runs thousands.
 
 use std::path::Path;
-use std::time::Instant;
 
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
@@ -10,7 +9,7 @@ use rand::{RngExt, SeedableRng};
 use crate::error::{Error, Result};
 use crate::grid::Grid;
 use crate::math::Vec2;
-use crate::planner::{self, HacoConfig, PlanReport, PlanResult};
+use crate::planner::{HacoConfig, PlanReport, PlanResult};
 use crate::runs::scenario::{self, EventRecord, Replan, ReplanRecord, Scenario, ScenarioHook};
 use crate::sim::{self, DiffDrive, PurePursuit, PurePursuitParams, SimConfig, SimOutcome};
 use crate::world::World;
@@ -292,45 +291,5 @@ fn check_given_path(
 
 /// A plan report for a path given from outside.
 pub fn given_plan(world: &World, grid: &Grid, pts: Vec<Vec2>, seed: u64) -> PlanReport {
-    let t = Instant::now();
-    let path = crate::path::Path::new(pts);
-    let (s, g) = (path.points[0], *path.points.last().unwrap());
-    let min_clearance = Some(world.path_clearance(&path.points));
-    PlanReport {
-        world: world.spec.name.clone(),
-        algo: "given".into(),
-        found: true,
-        length: Some(path.length()),
-        min_clearance,
-        refined: false,
-        refined_gain: None,
-        corridor_candidate: None,
-        corridor_taken: false,
-        path,
-        plan_ms: t.elapsed().as_secs_f64() * 1e3,
-        grid_ms: 0.0,
-        search_ms: 0.0,
-        seed,
-        start: [s.x, s.y],
-        goal: [g.x, g.y],
-        moves: planner::Moves::Auto,
-        moves_used: planner::Moves::Auto,
-        fallback: None,
-        notes: vec!["path read from a file, not planned".into()],
-        reason: None,
-        time_limited: false,
-        stagnated: false,
-        colony_ms: None,
-        no_path_proven: false,
-        refused: false,
-        config: None,
-        ants: 0,
-        random_ants: 0,
-        iterations: Vec::new(),
-        grid: planner::GridReport::of(grid),
-        smell_cells: 0,
-        neighbouring_area: None,
-        los_queries: 0,
-        los_casts: 0,
-    }
+    PlanReport::given(world, grid, pts, seed)
 }
