@@ -86,6 +86,15 @@ fn main() {
         a.map(|p| antnav::path::polyline_length(&p))
     );
     let config = HacoConfig::default();
+    // COLONY=N runs the colony N times more first (for perf).
+    if let Some(n) = std::env::var("COLONY")
+        .ok()
+        .and_then(|s| s.parse::<usize>().ok())
+    {
+        for _ in 0..n {
+            let _ = Colony::new(&problem, config.clone()).run();
+        }
+    }
     let t = Instant::now();
     let mut colony = Colony::new(&problem, config);
     let out = colony.run();

@@ -13,6 +13,24 @@
 //! assert!(other.is_ok());
 //! # Ok::<(), antnav::Error>(())
 //! ```
+//!
+//! The map, the robot and the query are apart: the obstacles are the world's colliders, the
+//! robot's size can be set on a loaded world (the colliders do not depend on it; a planner
+//! built after sees it), and each query names its own start and goal.
+//!
+//! ```
+//! use antnav::{PlanConfig, Planner, World};
+//! let mut world = World::from_file(std::path::Path::new("worlds/paper.toml"))?;
+//! let wide = Planner::new(&world, PlanConfig::default())?
+//!     .plan(world.start(), world.goal())
+//!     .expect("a path for the file's robot");
+//! world.override_robot(Some(1.0), Some(0.2), None)?; // a smaller robot, the same map
+//! let slim = Planner::new(&world, PlanConfig::default())?
+//!     .plan(world.start(), world.goal())
+//!     .expect("a path for the smaller robot");
+//! assert!(slim.length() <= wide.length());
+//! # Ok::<(), antnav::Error>(())
+//! ```
 
 use crate::error::{Error, Result};
 use crate::grid::Grid;
