@@ -70,6 +70,14 @@ fn scenario_json_has_events_and_replans_and_the_robot_arrives() {
         assert!(!replans[0][key].is_null(), "replans[0].{key}");
     }
     assert!(replans[0]["trigger"].as_str().unwrap().contains("box-1"));
+    // The colony's replan started from the first plan's pheromone; a grid baseline keeps
+    // none, so its replan is not warm whatever --replan says.
+    assert_eq!(replans[0]["warm"], true);
+    let (_, astar) = common::run_json(
+        "simulate",
+        &["worlds/scenarios/paper_blocked.toml", "--algo", "astar"],
+    );
+    assert_eq!(astar["replans"][0]["warm"], false, "{}", astar["replans"]);
     assert_eq!(v["collisions"].as_array().unwrap().len(), 0);
     // --scenario works too, and a cold replan is marked as such.
     let out = common::run([

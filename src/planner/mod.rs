@@ -283,6 +283,8 @@ pub struct PlanReport {
     /// Whether that corridor was shorter, so the path is its (`refined_gain` stays the
     /// colony path's).
     pub corridor_taken: bool,
+    /// Whether the colony started from a previous plan's pheromone (a warm replan), not τ0.
+    pub warm_started: bool,
     /// What it took off the path's length, world units (0 when it could not shorten it);
     /// null when it did not run.
     pub refined_gain: Option<f32>,
@@ -785,6 +787,7 @@ impl PlanReport {
             refined_gain: None,
             corridor_candidate: None,
             corridor_taken: false,
+            warm_started: false,
             los_queries: 0,
             los_casts: 0,
         }
@@ -840,7 +843,7 @@ fn run_colony(
         && m.blocked.len() == grid.len()
     {
         m.invalidate(grid);
-        colony.warm_start(m.pheromone.clone(), m.moves);
+        report.warm_started = colony.warm_start(m.pheromone.clone(), m.moves);
     }
     let out = colony.run();
     if let Some(memory) = memory {

@@ -316,8 +316,9 @@ pub struct ReplanRecord {
     pub t: f32,
     /// What made the robot replan.
     pub trigger: String,
-    /// Whether replanning is warm (`--replan warm`); the colony then starts from the
-    /// remembered pheromone where it fits.
+    /// Whether this replan started warm: `--replan warm`, a colony algorithm, and the
+    /// remembered pheromone fitted the colony's moves (false for `--replan cold` and for the
+    /// grid baselines, which keep no pheromone).
     pub warm: bool,
     /// Whether a path was found; if not, the robot tries again every 0.5 s, up to 10 times.
     pub found: bool,
@@ -495,6 +496,9 @@ impl<'e> ScenarioHook<'e> {
                     &mut self.memory,
                 );
                 if r2.report.found {
+                    // The failed first attempt's time is part of this replan.
+                    r2.report.search_ms += r.report.search_ms;
+                    r2.report.plan_ms += r.report.search_ms;
                     r2.report.path.points.insert(0, start);
                     r2.report.length = Some(r2.report.path.length());
                     r2.report.start = [start.x, start.y];
@@ -602,7 +606,7 @@ impl ScenarioHook<'_> {
         self.replans.push(ReplanRecord {
             t,
             trigger: shown,
-            warm: self.replan == Replan::Warm,
+            warm: r.report.warm_started,
             found: r.report.found,
             length: r.report.length,
             plan_ms: r.report.plan_ms,

@@ -402,14 +402,16 @@ impl<'p, 'a> Colony<'p, 'a> {
         }
     }
 
-    /// Start from remembered pheromone (warm replanning) instead of τ0 everywhere.
-    pub fn warm_start(&mut self, pheromone: Pheromone, moves: Moves) {
-        if pheromone.slots() == moves.slots()
-            && (self.config.moves == Moves::Auto || self.config.moves == moves)
-        {
+    /// Start from remembered pheromone (warm replanning) instead of τ0 everywhere; `false`
+    /// (and τ0) where it does not fit these settings' moves.
+    pub fn warm_start(&mut self, pheromone: Pheromone, moves: Moves) -> bool {
+        let fits = pheromone.slots() == moves.slots()
+            && (self.config.moves == Moves::Auto || self.config.moves == moves);
+        if fits {
             self.pheromone = pheromone;
             self.moves = moves;
         }
+        fits
     }
 
     /// The read-only side of the colony that walking ants see.
