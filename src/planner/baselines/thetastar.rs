@@ -1,0 +1,103 @@
+//! Lazy Theta*: any-angle paths with the exact line of sight.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::{step_len, trace_back, with_ends};
+use crate::grid::{CellId, DIRS8};
+use crate::math::Vec2;
+use crate::planner::Problem;
+
+/// Lazy Theta* (Nash, Koenig and Tovey 2010): A* whose nodes take their grand-parent as
+/// parent, assuming it in sight, and check that sight once, when the node is expanded; where
+/// it fails, the best closed grid neighbour becomes the parent. Theta* checks sight for
+/// every neighbour of every expansion; the lazy form checks once per expansion.
+///
+/// Sight is the exact line of sight of the colony's adjusting, kept to the grid's free
+/// cells ([`LineOfSight::clear_in_free_cells`](crate::planner::LineOfSight::clear_in_free_cells)): the clearance field proves most of a
+/// segment clear in a few leaps; each piece next to an obstacle is refused if it crosses a
+/// blocked cell, else tested by parry. Every segment of the path is exact-safe. (A walk of
+/// all the cells first cost more than it saved on open maps: 98.5 % of the sight checks on a
+/// 2000 x 2000 map passed it, 250 cells each on average.) Nodes are
+/// opened along the grid's steps; a step a node keeps as its edge must be exact-safe
+/// ([`Problem::safe_step`]), checked lazily as sight is, so most of the steps never need an
+/// exact test (measured on a 512 x 512 maze: checking every step of every expansion was
+/// 40 % of the search).
+pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
+    let g = p.grid;
+    let n = g.len();
+    let goal_c = g.center(p.goal_cell);
+    let mut gcost = vec![f64::INFINITY; n];
+    let mut parent = vec![u32::MAX; n];
+    let mut closed = vec![false; n];
+    let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
+    let s = p.start_cell;
+    gcost[s] = 0.0;
+    parent[s] = s as u32;
+    let dist = |a: CellId, b: CellId| g.center(a).distance(g.center(b)) as f64;
+    let key = |c: CellId, gc: f64| -> u64 { (gc + g.center(c).distance(goal_c) as f64).to_bits() };
+    let in_sight = |a: CellId, b: CellId| -> bool {
+        let ((ai, aj), (bi, bj)) = (g.coords(a), g.coords(b));
+        let (di, dj) = (bi as i64 - ai as i64, bj as i64 - aj as i64);
+        if di.abs() <= 1 && dj.abs() <= 1 {
+            // A grid step: its exact verdict is cached.
+            let dir = DIRS8.iter().position(|&d| d == (di as i32, dj as i32));
+            return dir.is_some_and(|d| p.safe_step(a, d).is_some());
+        }
+        p.los.clear_in_free_cells(g.center(a), g.center(b))
+    };
+    heap.push(Reverse((key(s, 0.0), s as u32)));
+    while let Some(Reverse((_, c))) = heap.pop() {
+        let c = c as usize;
+        if closed[c] {
+            continue;
+        }
+        let pc = parent[c] as usize;
+        if pc != c && !in_sight(pc, c) {
+            // The assumed parent is out of sight: the best closed neighbour joined to c by
+            // an exact-safe step instead.
+            let mut best = (f64::INFINITY, usize::MAX);
+            for d in 0..8 {
+                if let Some(nb) = p.safe_step(c, d)
+                    && closed[nb]
+                {
+                    let via = gcost[nb] + step_len(g.cell, d);
+                    if via < best.0 {
+                        best = (via, nb);
+                    }
+                }
+            }
+            if best.1 == usize::MAX {
+                // No safe way in yet: open again if a later node offers one.
+                gcost[c] = f64::INFINITY;
+                parent[c] = u32::MAX;
+                continue;
+            }
+            gcost[c] = best.0;
+            parent[c] = best.1 as u32;
+        }
+        closed[c] = true;
+        if c == p.goal_cell {
+            let cells = trace_back(&parent, c);
+            return Some(with_ends(p, cells.iter().map(|&c| g.center(c)).collect()));
+        }
+        let pc = parent[c] as usize;
+        for d in 0..8 {
+            // The grid's steps; whether the exact disc clears the one a node keeps is
+            // checked when it is expanded (`in_sight`, or the safe step to its new parent).
+            let Some(nb) = g.step(c, d) else {
+                continue;
+            };
+            if closed[nb] {
+                continue;
+            }
+            let cand = gcost[pc] + dist(pc, nb);
+            if cand < gcost[nb] {
+                gcost[nb] = cand;
+                parent[nb] = pc as u32;
+                heap.push(Reverse((key(nb, cand), nb as u32)));
+            }
+        }
+    }
+    None
+}
