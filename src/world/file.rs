@@ -446,83 +446,103 @@ pub(crate) fn obstacle(ctx: &Ctx, who: &str, o: &Spanned<RawObstacle>) -> Result
         )
     };
     let shape = match shape_name {
-        "polygon" => {
-            let pts = raw.points.as_ref().ok_or_else(|| missing("points"))?;
-            if pts
-                .get_ref()
-                .iter()
-                .any(|Xy([x, y])| !coordinate_ok(*x) || !coordinate_ok(*y))
-            {
-                return Err(ctx.err(
-                    pts.span(),
-                    format!(
-                        "{who}: points: coordinates must be finite and within +-{MAX_LENGTH:e}"
-                    ),
-                ));
-            }
-            let points: Vec<Vec2> = pts
-                .get_ref()
-                .iter()
-                .map(|&Xy([x, y])| Vec2::new(x as f32, y as f32))
-                .collect();
-            if let Err(why) = check_simple_polygon(&points) {
-                return Err(ctx.err(pts.span(), format!("{who}: points: {why}")));
-            }
-            let shape = Shape::Polygon { points };
-            if super::collider_for(&shape).is_none() {
-                return Err(ctx.err(
-                    pts.span(),
-                    format!(
-                        "{who}: points: the polygon is too thin to become a collider (degenerate)"
-                    ),
-                ));
-            }
-            shape
-        }
-        "rectangle" => {
-            let center = ctx.point(
-                raw.center.as_ref().ok_or_else(|| missing("center"))?,
-                &format!("{who}: center"),
-            )?;
-            let size_v = raw.size.as_ref().ok_or_else(|| missing("size"))?;
-            let Xy([w, h]) = *size_v.get_ref();
-            let ok = |v: f64| v.is_finite() && v > 0.0 && v <= MAX_LENGTH;
-            if !(ok(w) && ok(h)) {
-                return Err(ctx.err(
-                    size_v.span(),
-                    format!(
-                        "{who}: size: width and height must be finite, > 0 and at most \
-                         {MAX_LENGTH:e}, got [{}, {}]",
-                        num(w),
-                        num(h)
-                    ),
-                ));
-            }
-            let angle_deg = match &raw.angle_deg {
-                Some(a) if !a.get_ref().is_finite() => {
-                    return Err(ctx.err(a.span(), format!("{who}: angle_deg: must be finite")));
-                }
-                Some(a) => *a.get_ref() as f32,
-                None => 0.0,
-            };
-            Shape::Rectangle {
-                center,
-                size: Vec2::new(w as f32, h as f32),
-                angle_deg,
-            }
-        }
-        _ => {
-            let c = raw.center.as_ref().ok_or_else(|| missing("center"))?;
-            let center = ctx.point(c, &format!("{who}: center"))?;
-            let r = raw.radius.as_ref().ok_or_else(|| missing("radius"))?;
-            let radius = ctx.finite_pos(r, &format!("{who}: radius"))?;
-            Shape::Circle { center, radius }
-        }
+        "polygon" => polygon(ctx, who, raw, &missing)?,
+        "rectangle" => rectangle(ctx, who, raw, &missing)?,
+        _ => circle(ctx, who, raw, &missing)?,
     };
     Ok(Obstacle {
         name: raw.name.clone(),
         shape,
     })
+}
+
+/// `shape = "polygon"`: `points`, a simple polygon that can become a collider.
+fn polygon(
+    ctx: &Ctx,
+    who: &str,
+    raw: &RawObstacle,
+    missing: &dyn Fn(&str) -> Error,
+) -> Result<Shape> {
+    let pts = raw.points.as_ref().ok_or_else(|| missing("points"))?;
+    if pts
+        .get_ref()
+        .iter()
+        .any(|Xy([x, y])| !coordinate_ok(*x) || !coordinate_ok(*y))
+    {
+        return Err(ctx.err(
+            pts.span(),
+            format!("{who}: points: coordinates must be finite and within +-{MAX_LENGTH:e}"),
+        ));
+    }
+    let points: Vec<Vec2> = pts
+        .get_ref()
+        .iter()
+        .map(|&Xy([x, y])| Vec2::new(x as f32, y as f32))
+        .collect();
+    if let Err(why) = check_simple_polygon(&points) {
+        return Err(ctx.err(pts.span(), format!("{who}: points: {why}")));
+    }
+    let shape = Shape::Polygon { points };
+    if super::collider_for(&shape).is_none() {
+        return Err(ctx.err(
+            pts.span(),
+            format!("{who}: points: the polygon is too thin to become a collider (degenerate)"),
+        ));
+    }
+    Ok(shape)
+}
+
+/// `shape = "rectangle"`: `center`, `size` (both sides > 0), `angle_deg` (default 0).
+fn rectangle(
+    ctx: &Ctx,
+    who: &str,
+    raw: &RawObstacle,
+    missing: &dyn Fn(&str) -> Error,
+) -> Result<Shape> {
+    let center = ctx.point(
+        raw.center.as_ref().ok_or_else(|| missing("center"))?,
+        &format!("{who}: center"),
+    )?;
+    let size_v = raw.size.as_ref().ok_or_else(|| missing("size"))?;
+    let Xy([w, h]) = *size_v.get_ref();
+    let ok = |v: f64| v.is_finite() && v > 0.0 && v <= MAX_LENGTH;
+    if !(ok(w) && ok(h)) {
+        return Err(ctx.err(
+            size_v.span(),
+            format!(
+                "{who}: size: width and height must be finite, > 0 and at most \
+                 {MAX_LENGTH:e}, got [{}, {}]",
+                num(w),
+                num(h)
+            ),
+        ));
+    }
+    let angle_deg = match &raw.angle_deg {
+        Some(a) if !a.get_ref().is_finite() => {
+            return Err(ctx.err(a.span(), format!("{who}: angle_deg: must be finite")));
+        }
+        Some(a) => *a.get_ref() as f32,
+        None => 0.0,
+    };
+    Ok(Shape::Rectangle {
+        center,
+        size: Vec2::new(w as f32, h as f32),
+        angle_deg,
+    })
+}
+
+/// `shape = "circle"`: `center` and `radius` > 0.
+fn circle(
+    ctx: &Ctx,
+    who: &str,
+    raw: &RawObstacle,
+    missing: &dyn Fn(&str) -> Error,
+) -> Result<Shape> {
+    let c = raw.center.as_ref().ok_or_else(|| missing("center"))?;
+    let center = ctx.point(c, &format!("{who}: center"))?;
+    let r = raw.radius.as_ref().ok_or_else(|| missing("radius"))?;
+    let radius = ctx.finite_pos(r, &format!("{who}: radius"))?;
+    Ok(Shape::Circle { center, radius })
 }
 
 /// A polygon must have at least three distinct corners, a non-zero area and no two edges that
