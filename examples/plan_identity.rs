@@ -16,68 +16,56 @@ use antnav::{PlanConfig, Planner, World};
 /// Keys that measure time, not behaviour.
 const TIMINGS: [&str; 4] = ["plan_ms", "grid_ms", "search_ms", "colony_ms"];
 
+/// The report of one plan of `world` with `config`, as compact JSON without the timings.
+fn plan_text(world: &World, config: PlanConfig, what: &str) -> Result<String, antnav::Error> {
+    let planner = Planner::new(world, config)?;
+    let report = match planner.plan(world.start(), world.goal()) {
+        Ok(plan) => plan.report,
+        Err(why) => panic!("{what}: {why}"),
+    };
+    let mut json = serde_json::to_value(&report).expect("a report serialises");
+    if let Some(map) = json.as_object_mut() {
+        for key in TIMINGS {
+            map.remove(key);
+        }
+    }
+    Ok(serde_json::to_string(&json).expect("json"))
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let dump = args
         .iter()
         .position(|a| a == "--dump")
         .and_then(|i| args.get(i + 1));
+    let hex = |d: &[u8]| -> String { d.iter().map(|b| format!("{b:02x}")).collect() };
     let mut all = Sha256::new();
+    let mut baselines = Sha256::new();
     for name in ["paper", "clutter", "zigzag", "u_trap"] {
         let world = World::from_file(Path::new(&format!("worlds/{name}.toml")))?;
         for seed in 1..=25u64 {
-            let planner = Planner::new(
-                &world,
-                PlanConfig {
-                    seed,
-                    ..PlanConfig::default()
-                },
-            )?;
-            let report = match planner.plan(world.start(), world.goal()) {
-                Ok(plan) => plan.report,
-                Err(why) => panic!("{name} seed {seed}: {why}"),
+            let config = PlanConfig {
+                seed,
+                ..PlanConfig::default()
             };
-            let mut json = serde_json::to_value(&report).expect("a report serialises");
-            if let Some(map) = json.as_object_mut() {
-                for key in TIMINGS {
-                    map.remove(key);
-                }
-            }
-            let text = serde_json::to_string(&json).expect("json");
+            let text = plan_text(&world, config, &format!("{name} seed {seed}"))?;
             all.update(text.as_bytes());
             if let Some(dir) = dump {
                 std::fs::create_dir_all(dir)?;
                 std::fs::write(format!("{dir}/{name}-{seed}.json"), &text)?;
             }
         }
-    }
-    let hex = |d: &[u8]| -> String { d.iter().map(|b| format!("{b:02x}")).collect() };
-    println!("100 plans: {}", hex(&all.finalize()));
-    // The baselines once per world (they take no seed).
-    let mut baselines = Sha256::new();
-    for name in ["paper", "clutter", "zigzag", "u_trap"] {
-        let world = World::from_file(Path::new(&format!("worlds/{name}.toml")))?;
+        // The baselines once per world (they take no seed).
         for algo in [Algo::Astar, Algo::Thetastar, Algo::Optimal] {
-            let planner = Planner::new(
-                &world,
-                PlanConfig {
-                    algo,
-                    ..PlanConfig::default()
-                },
-            )?;
-            let report = match planner.plan(world.start(), world.goal()) {
-                Ok(plan) => plan.report,
-                Err(why) => panic!("{name} {algo:?}: {why}"),
+            let config = PlanConfig {
+                algo,
+                ..PlanConfig::default()
             };
-            let mut json = serde_json::to_value(&report).expect("a report serialises");
-            if let Some(map) = json.as_object_mut() {
-                for key in TIMINGS {
-                    map.remove(key);
-                }
-            }
-            baselines.update(serde_json::to_string(&json).expect("json").as_bytes());
+            let text = plan_text(&world, config, &format!("{name} {algo:?}"))?;
+            baselines.update(text.as_bytes());
         }
     }
+    println!("100 plans: {}", hex(&all.finalize()));
     println!("12 baseline plans: {}", hex(&baselines.finalize()));
     // Runs: every shipped world and scenario planned and driven, seed 1, the outcome and
     // its whole trajectory.

@@ -249,8 +249,9 @@ impl Grid {
     }
 
     /// The coarser grid of the same world that `build` makes, built on the first call and
-    /// kept (many plans on one grid pay for it once).
-    pub fn coarse_with(&self, build: impl FnOnce() -> Grid) -> &Grid {
+    /// kept (many plans on one grid pay for it once). One per grid: only
+    /// [`crate::planner::corridor`] asks, always for the factor the grid's size sets.
+    pub(crate) fn coarse_with(&self, build: impl FnOnce() -> Grid) -> &Grid {
         self.coarse.get_or_init(|| Arc::new(build()))
     }
 

@@ -79,14 +79,9 @@ pub fn maze(n: usize, corridor: usize, seed: u64) -> GridMap {
         Vec2::new((1 + rx * step) as f32 + 0.5, (1 + ry * step) as f32 + 0.5)
     };
     GridMap {
-        name: format!("maze{n}-{corridor}-{seed}"),
-        cols: n,
-        rows: n,
-        resolution: 1.0,
-        occupied,
-        origin: Vec2::ZERO,
         start: Some(centre(0, 0)),
         goal: Some(centre(rooms - 1, rooms - 1)),
+        ..GridMap::new(format!("maze{n}-{corridor}-{seed}"), n, n, occupied)
     }
 }
 
@@ -117,14 +112,15 @@ pub fn blocks(n: usize, resolution: f32, density: f64, max_block: usize, seed: u
     }
     let r = resolution;
     GridMap {
-        name: format!("blocks{n}-{:.0}-{seed}", density * 100.0),
-        cols: n,
-        rows: n,
         resolution: r,
-        occupied,
-        origin: Vec2::ZERO,
         start: Some(Vec2::splat(1.5 * r)),
         goal: Some(Vec2::splat((n as f32 - 1.5) * r)),
+        ..GridMap::new(
+            format!("blocks{n}-{:.0}-{seed}", density * 100.0),
+            n,
+            n,
+            occupied,
+        )
     }
 }
 

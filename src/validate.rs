@@ -105,17 +105,6 @@ impl Verdict {
             Verdict::Valid => "valid",
         }
     }
-
-    /// The CLI's exit code for it (a contract, see the README): 0 valid, 4 collision, 6 leaves
-    /// the world or does not connect start and goal, 7 infeasible for the robot.
-    pub fn exit_code(self) -> i32 {
-        match self {
-            Verdict::Valid => 0,
-            Verdict::Collision => 4,
-            Verdict::Outside | Verdict::Disconnected => 6,
-            Verdict::Infeasible => 7,
-        }
-    }
 }
 
 /// Where a swept disc touches an obstacle.

@@ -139,11 +139,6 @@ impl Exit {
     }
 }
 
-pub const EXIT_OK: i32 = Exit::Ok as i32;
-pub const EXIT_INPUT: i32 = Exit::Input as i32;
-pub const EXIT_NO_PATH: i32 = Exit::NoPath as i32;
-pub const EXIT_REFUSED: i32 = Exit::Refused as i32;
-
 #[derive(Parser)]
 #[command(
     name = "antnav",
@@ -191,19 +186,19 @@ pub fn main() -> i32 {
             let text = e.render().to_string();
             if e.use_stderr() {
                 errln!("{}", text.trim_end());
-                return EXIT_INPUT;
+                return Exit::Input.code();
             }
             outln!("{}", text.trim_end());
-            return EXIT_OK;
+            return Exit::Ok.code();
         }
     };
     let outcome = match cli.command {
         Command::Plan(args) => plan::run(&args),
         Command::Simulate(args) => simulate::run(&args),
-        Command::Paper(args) => paper::run(&args).map(|()| EXIT_OK),
-        Command::Batch(args) => batch::run(&args).map(|()| EXIT_OK),
-        Command::Merge(args) => batch::merge(&args).map(|()| EXIT_OK),
-        Command::Bench(args) => bench::run(&args).map(|()| EXIT_OK),
+        Command::Paper(args) => paper::run(&args).map(|()| Exit::Ok.code()),
+        Command::Batch(args) => batch::run(&args).map(|()| Exit::Ok.code()),
+        Command::Merge(args) => batch::merge(&args).map(|()| Exit::Ok.code()),
+        Command::Bench(args) => bench::run(&args).map(|()| Exit::Ok.code()),
         Command::Validate(args) => validate::run(&args),
     };
     // The one place an error is printed and mapped to its exit code.
@@ -217,7 +212,11 @@ pub fn main() -> i32 {
     match STDOUT_ERROR.get() {
         Some(e) => {
             errln!("antnav: error: cannot write to stdout: {e}");
-            if code == EXIT_OK { EXIT_INPUT } else { code }
+            if code == Exit::Ok.code() {
+                Exit::Input.code()
+            } else {
+                code
+            }
         }
         None => code,
     }

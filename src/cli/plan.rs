@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use clap::Args;
 
-use super::{EXIT_NO_PATH, EXIT_OK};
+use super::Exit;
 use antnav::error::{Error, Result};
 use antnav::grid::Grid;
 use antnav::math::Vec2;
@@ -390,11 +390,11 @@ pub fn run(args: &PlanArgs) -> Result<i32> {
         print_summary(&args.world, r);
     }
     Ok(if r.found {
-        EXIT_OK
+        Exit::Ok.code()
     } else if r.refused {
-        super::EXIT_REFUSED
+        Exit::Refused.code()
     } else {
-        EXIT_NO_PATH
+        Exit::NoPath.code()
     })
 }
 

@@ -5,17 +5,14 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde::Serialize;
 
+use super::Exit;
 use super::plan::{PictureFlags, PlanFlags, draw};
-use super::{EXIT_NO_PATH, EXIT_OK, Exit};
 use antnav::error::{Error, Result};
 use antnav::job::{self, JobOptions};
 use antnav::output::{trajectory_csv, write_atomic};
 use antnav::planner::PlanReport;
 use antnav::scenario::{EventRecord, Replan, ReplanRecord};
 use antnav::sim::{DiffDrive, PurePursuitParams, SimConfig, SimOutcome};
-
-pub const EXIT_COLLISION: i32 = Exit::Collision as i32;
-pub const EXIT_NOT_REACHED: i32 = Exit::NotReached as i32;
 
 #[derive(Args, Debug)]
 #[command(
@@ -215,9 +212,9 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
             super::plan::print_summary(&input, &job.plan);
         }
         return Ok(if job.plan.refused {
-            super::EXIT_REFUSED
+            Exit::Refused.code()
         } else {
-            EXIT_NO_PATH
+            Exit::NoPath.code()
         });
     };
     if let Some(csv) = &args.trajectory {
@@ -256,11 +253,11 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
 /// 0 reached without collision, 4 collision, 5 not reached.
 pub fn exit_code(o: &SimOutcome) -> i32 {
     if !o.collisions.is_empty() {
-        EXIT_COLLISION
+        Exit::Collision.code()
     } else if !o.reached_goal {
-        EXIT_NOT_REACHED
+        Exit::NotReached.code()
     } else {
-        EXIT_OK
+        Exit::Ok.code()
     }
 }
 

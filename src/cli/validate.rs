@@ -239,16 +239,15 @@ fn run_inner(args: &ValidateArgs) -> Result<i32> {
     Ok(exit_of(worst).code())
 }
 
-/// The verdict's exit code (the library's [`Verdict::exit_code`], spelled by name).
+/// The verdict's exit code (a contract, see the README): 0 valid, 4 collision, 6 leaves the
+/// world or does not connect start and goal, 7 infeasible for the robot.
 fn exit_of(v: Verdict) -> Exit {
-    let exit = match v {
+    match v {
         Verdict::Valid => Exit::Ok,
         Verdict::Collision => Exit::Collision,
         Verdict::Outside | Verdict::Disconnected => Exit::Disconnected,
         Verdict::Infeasible => Exit::Infeasible,
-    };
-    debug_assert_eq!(exit.code(), v.exit_code());
-    exit
+    }
 }
 
 fn print_row(r: &Row) {

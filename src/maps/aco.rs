@@ -3,7 +3,6 @@
 use std::path::Path;
 
 use crate::error::Result;
-use crate::math::Vec2;
 
 use super::{GridMap, bad, check_cells, read, stem};
 
@@ -56,16 +55,7 @@ pub fn read_aco(file: &Path) -> Result<GridMap> {
             occupied[(h - 1 - y) * w + x] = o;
         }
     }
-    let mut m = GridMap {
-        name: stem(file),
-        cols: w,
-        rows: h,
-        resolution: 1.0,
-        occupied,
-        origin: Vec2::ZERO,
-        start: None,
-        goal: None,
-    };
+    let mut m = GridMap::new(stem(file), w, h, occupied);
     m.start = Some(m.centre_top(0, 0));
     m.goal = Some(m.centre_top(w - 1, h - 1));
     Ok(m)

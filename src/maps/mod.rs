@@ -43,6 +43,21 @@ pub struct GridMap {
 }
 
 impl GridMap {
+    /// A map of `cols` x `rows` cells of side 1 at the origin, with no suggested start or
+    /// goal (set the fields that differ).
+    pub fn new(name: impl Into<String>, cols: usize, rows: usize, occupied: Vec<bool>) -> Self {
+        GridMap {
+            name: name.into(),
+            cols,
+            rows,
+            resolution: 1.0,
+            occupied,
+            origin: Vec2::ZERO,
+            start: None,
+            goal: None,
+        }
+    }
+
     /// Whether map cell (column `i`, row `j` counted from the bottom) is occupied.
     pub fn is_occupied(&self, i: usize, j: usize) -> bool {
         self.occupied[j * self.cols + i]

@@ -3,7 +3,6 @@
 use std::path::Path;
 
 use crate::error::Result;
-use crate::math::Vec2;
 
 use super::{GridMap, bad, check_cells, read, stem};
 
@@ -62,16 +61,7 @@ pub fn read_movingai(file: &Path) -> Result<GridMap> {
             occupied[(h - 1 - y) * w + x] = !matches!(c, '.' | 'G' | 'S');
         }
     }
-    Ok(GridMap {
-        name: stem(file),
-        cols: w,
-        rows: h,
-        resolution: 1.0,
-        occupied,
-        origin: Vec2::ZERO,
-        start: None,
-        goal: None,
-    })
+    Ok(GridMap::new(stem(file), w, h, occupied))
 }
 
 /// One `.scen` row: cells counted from the top-left, and the octile optimum.

@@ -147,13 +147,8 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
         occupied[(h - 1 - yy as usize) * w + x as usize] = occ;
     }
     Ok(GridMap {
-        name: stem(file),
-        cols: w,
-        rows: h,
         resolution: y.resolution as f32,
-        occupied,
         origin: Vec2::new(y.origin[0] as f32, y.origin[1] as f32),
-        start: None,
-        goal: None,
+        ..GridMap::new(stem(file), w, h, occupied)
     })
 }

@@ -210,7 +210,7 @@ pub struct PlanReport {
     /// Name of the world planned on (its `name`).
     pub world: String,
     /// The algorithm in lowercase (`haco`, `ppaco`, `mppaco`, `astar`, `thetastar`,
-    /// `optimal`), or `given` for a path read from a file ([`crate::runs::job::given_plan`]).
+    /// `optimal`), or `given` for a path read from a file ([`PlanReport::given`]).
     pub algo: String,
     /// Whether a path was found, by the algorithm or one of its fallbacks.
     pub found: bool,
@@ -622,7 +622,8 @@ fn compare_corridors(
     }
     let (world, grid) = (problem.los.world, problem.grid);
     let (first, last) = (pts[0], pts[pts.len() - 1]);
-    if crate::path::polyline_length(&pts) <= first.distance(last) * (1.0 + 1e-5) {
+    let mine = crate::path::polyline_length(&pts);
+    if mine <= first.distance(last) * (1.0 + 1e-5) {
         // Within rounding of the straight line: no corridor is shorter.
         return pts;
     }
@@ -636,10 +637,7 @@ fn compare_corridors(
     ) else {
         return pts;
     };
-    let (mine, theirs) = (
-        crate::path::polyline_length(&pts),
-        crate::path::polyline_length(&other),
-    );
+    let theirs = crate::path::polyline_length(&other);
     report.corridor_candidate = Some(theirs);
     if theirs < mine * (1.0 - 1e-6) {
         report.corridor_taken = true;

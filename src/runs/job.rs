@@ -145,27 +145,15 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
         other => other,
     };
     if opts.path.is_none() {
-        let (s, g) = (world.spec.start, world.spec.goal);
-        world
-            .check_endpoint(
-                s,
-                if opts.start.is_some() {
-                    "--start"
-                } else {
-                    "start"
-                },
-            )
-            .map_err(with_flag)?;
-        world
-            .check_endpoint(
-                g,
-                if opts.goal.is_some() {
-                    "--goal"
-                } else {
-                    "goal"
-                },
-            )
-            .map_err(with_flag)?;
+        let ends = [
+            (world.spec.start, opts.start.is_some(), "--start", "start"),
+            (world.spec.goal, opts.goal.is_some(), "--goal", "goal"),
+        ];
+        for (p, by_flag, flag, field) in ends {
+            world
+                .check_endpoint(p, if by_flag { flag } else { field })
+                .map_err(with_flag)?;
+        }
     }
     let radius = world.spec.robot.radius;
     // A given path is checked before it is driven: one that starts outside the world or
@@ -184,7 +172,7 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
     let (grid, first, plan) = match &opts.path {
         Some(pts) => {
             let grid = Grid::from_world(&world);
-            let plan = given_plan(&world, &grid, pts.clone(), opts.config.seed);
+            let plan = PlanReport::given(&world, &grid, pts.clone(), opts.config.seed);
             (grid, None, plan)
         }
         None => {
@@ -287,9 +275,4 @@ fn check_given_path(
         )));
     }
     Ok(v)
-}
-
-/// A plan report for a path given from outside.
-pub fn given_plan(world: &World, grid: &Grid, pts: Vec<Vec2>, seed: u64) -> PlanReport {
-    PlanReport::given(world, grid, pts, seed)
 }

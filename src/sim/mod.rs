@@ -440,7 +440,7 @@ impl Monitor {
             collisions: Vec::new(),
             contact_events: 0,
             clearance,
-            min_clearance: f32::MAX.min(clearance),
+            min_clearance: clearance,
             max_tracking: 0.0,
             best_progress: 0.0,
             last_progress_t: 0.0,
@@ -452,10 +452,7 @@ impl Monitor {
 
     /// After the world changed under the robot (a scenario's event): a new collision?
     fn after_change(&mut self, world: &World, pos: Vec2, t: f32) -> bool {
-        let hit = self.collide(world, pos, t);
-        self.clearance = world.clearance(pos);
-        self.min_clearance = self.min_clearance.min(self.clearance);
-        hit
+        self.sense(world, pos, t)
     }
 
     /// A new path to follow from time `t`: progress counts afresh.
@@ -477,9 +474,7 @@ impl Monitor {
         progress: f32,
         scale: f32,
     ) -> bool {
-        let new_collision = self.collide(world, pos, t);
-        self.clearance = world.clearance(pos);
-        self.min_clearance = self.min_clearance.min(self.clearance);
+        let new_collision = self.sense(world, pos, t);
         self.max_tracking = self
             .max_tracking
             .max(distance_to_polyline(pos, &self.tracked));
@@ -499,15 +494,19 @@ impl Monitor {
         new_collision
     }
 
-    fn collide(&mut self, world: &World, pos: Vec2, t: f32) -> bool {
-        check_collisions(
+    /// Collisions (new ones recorded; `true` if any) and clearance at `pos`.
+    fn sense(&mut self, world: &World, pos: Vec2, t: f32) -> bool {
+        let new_collision = check_collisions(
             world,
             pos,
             &self.disc,
             t,
             &mut self.touching,
             &mut self.collisions,
-        )
+        );
+        self.clearance = world.clearance(pos);
+        self.min_clearance = self.min_clearance.min(self.clearance);
+        new_collision
     }
 
     fn outcome(self, end: EndReason, t: f32, steps: usize, sim_ms: f64) -> SimOutcome {

@@ -956,19 +956,20 @@ mod tests {
             let (a, b) = (p0 + out * (r + gap), p1 + out * (r + gap));
             (a + along * 0.2, b - along * 0.2)
         };
+        // The validator's verdict on the segment alone, start and goal its ends.
+        let validate = |(a, b): (Vec2, Vec2)| {
+            let checks = crate::validate::Checks {
+                start: Some(a),
+                goal: Some(b),
+                ..Default::default()
+            };
+            crate::validate::validate(&world, &[a, b], &checks)
+        };
         let (a, b) = offset(0.0017);
         assert!(world.segment_clearance(a, b) > r);
         assert!(world.segment_clear(a, b, r), "a gap of 0.0017 is clear");
         assert!(los.clear(a, b));
-        let v = crate::validate::validate(
-            &world,
-            &[a, b],
-            &crate::validate::Checks {
-                start: Some(a),
-                goal: Some(b),
-                ..Default::default()
-            },
-        );
+        let v = validate((a, b));
         assert_eq!(v.collision_count + v.safety_count, 0, "{:?}", v.problems);
         let (a, b) = offset(-0.001);
         assert!(
@@ -976,27 +977,11 @@ mod tests {
             "0.001 inside the radius touches"
         );
         assert!(!los.clear(a, b));
-        let v = crate::validate::validate(
-            &world,
-            &[a, b],
-            &crate::validate::Checks {
-                start: Some(a),
-                goal: Some(b),
-                ..Default::default()
-            },
-        );
+        let v = validate((a, b));
         assert!(v.safety_count > 0, "within radius + safety");
         // The validator's collisions are the robot's radius: 0.001 inside it.
         let (a, b) = offset(world.spec.robot.radius - r - 0.001);
-        let v = crate::validate::validate(
-            &world,
-            &[a, b],
-            &crate::validate::Checks {
-                start: Some(a),
-                goal: Some(b),
-                ..Default::default()
-            },
-        );
+        let v = validate((a, b));
         assert!(v.collision_count > 0);
     }
 
