@@ -41,6 +41,10 @@ pub struct BatchArgs {
     /// Also write the summary as JSON.
     #[arg(long, value_name = "FILE")]
     pub summary: Option<PathBuf>,
+    /// Also write a self-contained HTML report: per input success, collisions and
+    /// histograms, and every run in a sortable table, the worst first.
+    #[arg(long, value_name = "FILE")]
+    pub html: Option<PathBuf>,
     /// Fixed time step of the simulation, seconds (1e-4 to 1).
     #[arg(long, default_value_t = 1.0 / 60.0)]
     pub dt: f32,
@@ -68,6 +72,10 @@ pub struct MergeArgs {
     /// Also write the summary as JSON.
     #[arg(long, value_name = "FILE")]
     pub summary: Option<PathBuf>,
+    /// Also write a self-contained HTML report: per input success, collisions and
+    /// histograms, and every run in a sortable table, the worst first.
+    #[arg(long, value_name = "FILE")]
+    pub html: Option<PathBuf>,
 }
 
 /// The seeds of `--seeds`.
@@ -86,13 +94,27 @@ pub fn merge(args: &MergeArgs) -> Result<()> {
     merge_inner(args)
 }
 
-fn finish(records: &[RunRecord], summary: Option<&PathBuf>) -> Result<()> {
+fn finish(records: &[RunRecord], summary: Option<&PathBuf>, html: Option<&PathBuf>) -> Result<()> {
     let s = batch::summarise(records);
     outln!("{}", batch::summary_table(&s));
     if let Some(p) = summary {
         let json = serde_json::to_string_pretty(&s)
             .map_err(|e| Error::output(format!("cannot encode the summary: {e}")))?;
         write_atomic(p, json.as_bytes())?;
+    }
+    if let Some(p) = html {
+        let title = format!(
+            "antnav batch: {} runs over {} inputs",
+            records.len(),
+            s.len()
+        );
+        let page = antnav::render::replay::batch_page(&title, records, &s)?;
+        write_atomic(p, page.as_bytes())?;
+        errln!(
+            "antnav: wrote {} ({} KB)",
+            p.display(),
+            page.len().div_ceil(1024)
+        );
     }
     Ok(())
 }
@@ -237,7 +259,7 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
         .map(|(i, s)| (i.to_string_lossy().into_owned(), *s))
         .collect();
     records.retain(|r| wanted.contains(&(r.input.clone(), r.seed)));
-    finish(&records, args.summary.as_ref())
+    finish(&records, args.summary.as_ref(), args.html.as_ref())
 }
 
 /// `results.jsonl` -> `results.jsonl.<suffix>`, beside it.
@@ -278,5 +300,5 @@ fn merge_inner(args: &MergeArgs) -> Result<()> {
         }
         write_atomic(out, text.as_bytes())?;
     }
-    finish(&records, args.summary.as_ref())
+    finish(&records, args.summary.as_ref(), args.html.as_ref())
 }

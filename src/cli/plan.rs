@@ -139,6 +139,10 @@ pub struct PictureFlags {
     /// The same picture as PNG.
     #[arg(long, value_name = "FILE")]
     pub png: Option<PathBuf>,
+    /// A self-contained HTML replay to open in a browser: the map (pan, zoom), the colony
+    /// iteration by iteration, and for a run the robot over time with synced plots.
+    #[arg(long, value_name = "FILE")]
+    pub html: Option<PathBuf>,
 }
 
 impl PictureFlags {
@@ -361,8 +365,10 @@ pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
 pub fn plan_world(
     path: &std::path::Path,
     flags: &PlanFlags,
+    keep_walks: bool,
 ) -> Result<(World, Grid, planner::PlanResult)> {
-    let config = flags.config()?;
+    let mut config = flags.config()?;
+    config.keep_walks = keep_walks;
     let world = load_world(path, flags)?;
     let t = Instant::now();
     let grid = Grid::from_world(&world);
@@ -379,9 +385,18 @@ pub fn plan_world(
 }
 
 pub fn run(args: &PlanArgs) -> Result<i32> {
-    let (world, grid, result) = plan_world(&args.world, &args.flags)?;
+    let (world, grid, result) = plan_world(&args.world, &args.flags, args.pictures.html.is_some())?;
     let r = &result.report;
     draw(&args.pictures, &world, &grid, Some(&result), r, None, &[])?;
+    if let Some(html) = &args.pictures.html {
+        let page = antnav::render::replay::plan_page(&world, &grid, &result)?;
+        antnav::output::write_atomic(html, page.as_bytes())?;
+        errln!(
+            "antnav: wrote {} ({} KB)",
+            html.display(),
+            page.len().div_ceil(1024)
+        );
+    }
     if args.json {
         let s = serde_json::to_string_pretty(r)
             .map_err(|e| Error::output(format!("cannot encode the report: {e}")))?;

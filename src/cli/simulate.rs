@@ -38,6 +38,10 @@ pub struct SimulateArgs {
     /// End the run at the first collision.
     #[arg(long)]
     pub stop_on_collision: bool,
+    /// Move every obstacle by up to D, seeded by --seed (as `batch --jitter` does: a batch
+    /// record's run is replayed alone with the same --seed and --jitter).
+    #[arg(long, value_name = "D", default_value_t = 0.0)]
+    pub jitter: f32,
     /// Drive this path instead of planning one: antnav JSON (`plan --json`), a JSON list of
     /// points, CSV, a Nav2 nav_msgs/Path (YAML) or OMPL's printAsMatrix. It is checked first
     /// as `antnav validate` checks it; the run reaches the goal only at the world's goal (or
@@ -104,6 +108,12 @@ fn input_of(args: &SimulateArgs) -> Result<PathBuf> {
 /// The job options the flags describe, and the `--path` file as read.
 fn job_options(args: &SimulateArgs) -> Result<(JobOptions, Option<antnav::path::PathFile>)> {
     super::check_sim_times(args.dt, args.max_time)?;
+    if !(args.jitter >= 0.0 && args.jitter.is_finite()) {
+        return Err(Error::input(format!(
+            "--jitter: must be a finite distance >= 0, got {}",
+            args.jitter
+        )));
+    }
     for (flag, v) in [
         ("--lookahead", args.lookahead),
         ("--cruise-speed", args.cruise_speed),
@@ -120,8 +130,11 @@ fn job_options(args: &SimulateArgs) -> Result<(JobOptions, Option<antnav::path::
         None => None,
     };
     let path = path_file.as_ref().map(|p| p.points.clone());
+    let mut config = args.flags.config()?;
+    // The replay shows the first plan's colony iteration by iteration.
+    config.keep_walks = args.pictures.html.is_some();
     let opts = JobOptions {
-        config: args.flags.config()?,
+        config,
         start: args.flags.start,
         goal: args.flags.goal,
         sim: SimConfig {
@@ -131,7 +144,7 @@ fn job_options(args: &SimulateArgs) -> Result<(JobOptions, Option<antnav::path::
             ..SimConfig::default()
         },
         replan: args.replan,
-        jitter: 0.0,
+        jitter: args.jitter,
         path,
         lookahead: args.lookahead,
         cruise_speed: args.cruise_speed,
@@ -181,6 +194,15 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
                 job.world.spec.name
             );
         }
+    }
+    if let Some(html) = &args.pictures.html {
+        let page = antnav::render::replay::run_page(&job)?;
+        write_atomic(html, page.as_bytes())?;
+        errln!(
+            "antnav: wrote {} ({} KB)",
+            html.display(),
+            page.len().div_ceil(1024)
+        );
     }
     let extra: Vec<(Vec<antnav::math::Vec2>, String)> = job
         .replans

@@ -10,6 +10,8 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+pub mod replay;
+
 use crate::error::{Error, Result};
 use crate::grid::Grid;
 use crate::math::Vec2;

@@ -73,6 +73,9 @@ pub struct JobResult {
     pub world: World,
     /// The grid of the first plan.
     pub grid: Grid,
+    /// The obstacles present when the first plan was made (index in the world's list,
+    /// obstacle): with `events`, the obstacles at every moment of the run.
+    pub initial: Vec<(usize, crate::world::Obstacle)>,
     /// The first plan, with its colony (None for a given path).
     pub first: Option<PlanResult>,
     /// The first plan's report (`algo: "given"` for a given path).
@@ -168,6 +171,10 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
     // Events at t = 0 happen before planning, unless they land on the robot.
     let start = world.spec.start;
     hook.apply_initial(&mut world, start);
+    let initial: Vec<(usize, crate::world::Obstacle)> = world
+        .active_obstacles()
+        .map(|(i, o)| (i, o.clone()))
+        .collect();
 
     let (grid, first, plan) = match &opts.path {
         Some(pts) => {
@@ -201,6 +208,7 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
         return Ok(JobResult {
             world,
             grid,
+            initial,
             first,
             plan,
             outcome: None,
@@ -228,6 +236,7 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
     Ok(JobResult {
         world,
         grid,
+        initial,
         first,
         plan,
         outcome: Some(outcome),

@@ -307,6 +307,13 @@ pub struct EventRecord {
     pub on_robot: bool,
     /// The rest of the path was no longer free, so the robot replanned.
     pub blocked_path: bool,
+    /// The obstacle's index in the world's list (`None` when the event failed).
+    #[serde(skip)]
+    pub index: Option<usize>,
+    /// The obstacle's shape after the event (`None` for a removal): for the replay's
+    /// obstacles over time.
+    #[serde(skip)]
+    pub shape: Option<crate::world::Shape>,
 }
 
 /// A replan as it happened.
@@ -424,13 +431,14 @@ impl<'e> ScenarioHook<'e> {
         {
             let e = &self.events[self.next];
             self.next += 1;
+            let mut removed = None;
             let (kind, name, idx) = match &e.action {
                 Action::Add(o) => {
                     let label = o.name.clone().unwrap_or_else(|| "(unnamed)".into());
                     ("add", label, world.add_obstacle(o.clone()).ok())
                 }
                 Action::Remove(name) => ("remove", name.clone(), {
-                    let _ = world.remove_obstacle(name);
+                    removed = world.remove_obstacle(name).ok();
                     None
                 }),
                 Action::Move {
@@ -459,6 +467,8 @@ impl<'e> ScenarioHook<'e> {
                 obstacle: name,
                 on_robot,
                 blocked_path: false,
+                index: idx.or(removed),
+                shape: idx.map(|i| world.spec.obstacles[i].shape.clone()),
             });
         }
         1

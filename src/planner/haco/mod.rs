@@ -150,6 +150,11 @@ pub struct HacoConfig {
     /// With `moves = auto`: forward iterations without a single valid ant before switching
     /// to all8.
     pub probe_iterations: usize,
+    /// Keep every iteration's walks in [`ColonyOutcome::history`] (for the HTML replay's
+    /// iteration slider); off by default, since a long maze run's walks are megabytes.
+    /// Not a planner setting: it changes what is recorded, never what is found.
+    #[serde(skip)]
+    pub keep_walks: bool,
 }
 
 impl Default for HacoConfig {
@@ -176,6 +181,7 @@ impl Default for HacoConfig {
             opening_deg: 140.0,
             max_steps: None,
             probe_iterations: 3,
+            keep_walks: false,
         }
     }
 }
@@ -287,6 +293,9 @@ pub struct ColonyOutcome {
     pub stats: Vec<IterationStats>,
     /// Every ant's walk in the final iteration (for pictures).
     pub last_walks: Vec<Walk>,
+    /// Every iteration's walks, in order, when [`HacoConfig::keep_walks`] asked for them
+    /// (else empty); the last entry is `last_walks`.
+    pub history: Vec<Vec<Walk>>,
     /// Moves the colony ended with (all8 once `auto` has fallen back).
     pub moves_used: Moves,
     /// Whether `auto` switched to all8 because forward ants found no valid path in
@@ -334,6 +343,9 @@ struct Record {
     best_walk: Option<Walk>,
     stats: Vec<IterationStats>,
     last_walks: Vec<Walk>,
+    /// Every iteration's walks, when kept.
+    keep_walks: bool,
+    history: Vec<Vec<Walk>>,
 }
 
 impl Record {
@@ -365,6 +377,9 @@ impl Record {
             valid_ants: walks.iter().filter(|w| w.adjusted.is_some()).count(),
             moves,
         });
+        if self.keep_walks {
+            self.history.push(walks.clone());
+        }
         self.last_walks = walks;
     }
 }
@@ -447,7 +462,10 @@ impl<'p, 'a> Colony<'p, 'a> {
             self.config.opening_deg,
             self.config.ants.max(1),
         );
-        let mut record = Record::default();
+        let mut record = Record {
+            keep_walks: self.config.keep_walks,
+            ..Record::default()
+        };
         let mut fell_back = false;
         let mut iteration = 0;
         let mut left = self.config.iterations;
@@ -499,6 +517,7 @@ impl<'p, 'a> Colony<'p, 'a> {
             best_walk: record.best_walk,
             stats: record.stats,
             last_walks: record.last_walks,
+            history: record.history,
             moves_used: self.moves,
             fell_back_to_all8: fell_back,
             time_limited,
