@@ -89,3 +89,63 @@ fn a_blank_picture_would_be_caught() {
     let png = render::svg_to_png(blank).unwrap();
     assert_eq!(ink(&png).0, 0.0);
 }
+
+/// The data a replay page embeds.
+fn replay_data(html: &str) -> serde_json::Value {
+    let start = html.find("id=\"replay-data\">").unwrap() + "id=\"replay-data\">".len();
+    let end = start + html[start..].find("</script>").unwrap();
+    serde_json::from_str(&html[start..end]).unwrap()
+}
+
+#[test]
+fn a_replay_has_each_obstacle_as_it_was_between_its_events() {
+    // clutter_moves: "crate" added at 0 (before the plan), o3 moved at 12 s.
+    let job = antnav::job::run(
+        std::path::Path::new("worlds/scenarios/clutter_moves.toml"),
+        &antnav::job::JobOptions::default(),
+    )
+    .unwrap();
+    let d = replay_data(&antnav::render::replay::run_page(&job).unwrap());
+    let obstacles = d["obstacles"].as_array().unwrap();
+    let named = |n: &str| -> Vec<&serde_json::Value> {
+        obstacles.iter().filter(|o| o["name"] == n).collect()
+    };
+    let o3 = named("o3");
+    assert_eq!(o3.len(), 2, "{o3:?}");
+    assert_eq!(
+        (o3[0]["from"].as_f64(), o3[0]["to"].as_f64()),
+        (Some(0.0), Some(12.0))
+    );
+    assert_eq!(
+        (o3[1]["from"].as_f64(), o3[1]["to"].as_f64()),
+        (Some(12.0), None)
+    );
+    let place = |o: &serde_json::Value| (o["points"].clone(), o["center"].clone());
+    assert_ne!(
+        place(o3[0]),
+        place(o3[1]),
+        "the move changed nothing: {o3:?}"
+    );
+    // The crate is there from the start, once.
+    let c = named("crate");
+    assert_eq!(c.len(), 1, "{c:?}");
+    assert_eq!(c[0]["from"].as_f64(), Some(0.0));
+    // Every other obstacle once, for the whole run.
+    let world = antnav::World::from_file(std::path::Path::new("worlds/clutter.toml")).unwrap();
+    assert_eq!(obstacles.len(), world.spec.obstacles.len() + 2);
+    // The track is the run's, and its tracking error is measured against the path followed.
+    let track = &d["track"];
+    let n = track["t"].as_array().unwrap().len();
+    assert_eq!(n, job.outcome.as_ref().unwrap().trajectory.len());
+    let max_err = track["error"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e.as_f64().unwrap())
+        .fold(0.0, f64::max);
+    let reported = job.outcome.as_ref().unwrap().max_tracking_error as f64;
+    assert!(
+        (max_err - reported).abs() < 0.01,
+        "{max_err} against {reported}"
+    );
+}

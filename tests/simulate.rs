@@ -3,6 +3,8 @@
 
 mod common;
 
+use std::ffi::OsStr;
+
 use common::{antnav, run_json};
 use serde_json::Value;
 
@@ -180,4 +182,37 @@ fn a_densely_sampled_path_drives_like_the_plan() {
         (t1 - t0).abs() < 0.05 * t0,
         "{t1} s against the plan's {t0} s"
     );
+}
+
+#[test]
+fn a_jittered_batch_record_is_replayed_alone_by_simulate() {
+    let dir = tempfile::tempdir().unwrap();
+    let results = dir.path().join("r.jsonl");
+    let out = common::run([
+        OsStr::new("batch"),
+        OsStr::new("worlds/clutter.toml"),
+        OsStr::new("--seeds"),
+        OsStr::new("3"),
+        OsStr::new("--jitter"),
+        OsStr::new("2.0"),
+        OsStr::new("--out"),
+        results.as_os_str(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&results).unwrap();
+    let rec: Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+    let (_, v) = common::run_json(
+        "simulate",
+        &["worlds/clutter.toml", "--seed", "3", "--jitter", "2.0"],
+    );
+    assert_eq!(v["plan"]["length"], rec["length"], "{rec}");
+    assert_eq!(v["end_reason"], rec["end_reason"], "{rec}");
+    assert_eq!(v["time_s"], rec["time_s"], "{rec}");
+    // Without the jitter the world, and so the plan, differ.
+    let (_, plain) = common::run_json("simulate", &["worlds/clutter.toml", "--seed", "3"]);
+    assert_ne!(plain["plan"]["length"], rec["length"]);
 }

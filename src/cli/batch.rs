@@ -17,7 +17,7 @@ use antnav::sim::SimConfig;
 
 #[derive(Args, Debug)]
 #[command(
-    after_help = "Examples:\n  antnav batch worlds/paper.toml worlds/scenarios/paper_blocked.toml --seeds 1..100 --out results.jsonl\n  antnav batch worlds/clutter.toml --seeds 1..500 --jitter 2.0 --jobs 2 --out jitter.jsonl --summary jitter.json\n  antnav batch worlds/*.toml --seeds 1..1000 --shard 3/10 --out part-3.jsonl\n  antnav merge part-*.jsonl --out all.jsonl\n\nRunning again with the same --out skips the pairs already in the file."
+    after_help = "Examples:\n  antnav batch worlds/paper.toml worlds/scenarios/paper_blocked.toml --seeds 1..100 --out results.jsonl\n  antnav batch worlds/clutter.toml --seeds 1..500 --jitter 2.0 --jobs 2 --out jitter.jsonl --summary jitter.json --html jitter.html\n  antnav batch worlds/*.toml --seeds 1..1000 --shard 3/10 --out part-3.jsonl\n  antnav merge part-*.jsonl --out all.jsonl\n\nRunning again with the same --out skips the pairs already in the file."
 )]
 pub struct BatchArgs {
     /// World or scenario files.

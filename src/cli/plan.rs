@@ -23,7 +23,7 @@ pub enum Preset {
 /// Planner flags, shared by every command that plans.
 #[derive(Args, Debug, Clone)]
 #[command(
-    after_help = "Examples:\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json > plan.json\n  antnav plan worlds/clutter.toml --algo ppaco --ants 10 --seed 3\n  antnav plan worlds/paper.toml --start 20,40 --goal 430,260\n  antnav plan map.yaml --start 2,2 --goal 98,98 --time-limit 0.2   (anytime: best path by then)\n  antnav plan maze.map --patience 0   (every iteration, as the paper)\n  antnav plan worlds/zigzag.toml --no-refine --json   (the path before the taut refinement)"
+    after_help = "Examples:\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json > plan.json\n  antnav plan worlds/clutter.toml --algo ppaco --ants 10 --seed 3\n  antnav plan worlds/paper.toml --start 20,40 --goal 430,260\n  antnav plan map.yaml --start 2,2 --goal 98,98 --time-limit 0.2   (anytime: best path by then)\n  antnav plan maze.map --patience 0   (every iteration, as the paper)\n  antnav plan worlds/zigzag.toml --no-refine --json   (the path before the taut refinement)\n  antnav plan worlds/paper.toml --html plan.html   (the colony iteration by iteration, in a browser)"
 )]
 pub struct PlanFlags {
     /// Colony variant (paper §3.9 and §4).

@@ -16,7 +16,7 @@ use antnav::sim::{DiffDrive, PurePursuitParams, SimConfig, SimOutcome};
 
 #[derive(Args, Debug)]
 #[command(
-    after_help = "Examples:\n  antnav simulate worlds/paper.toml\n  antnav simulate worlds/paper.toml --json --trajectory run.csv\n  antnav plan worlds/paper.toml --json > plan.json && antnav simulate worlds/paper.toml --path plan.json\n  antnav simulate worlds/clutter.toml --dt 0.01 --max-time 120 --stop-on-collision\n\nExit codes: 0 goal reached without collision, 4 collision, 5 goal not reached, 3 no path, 2 bad input."
+    after_help = "Examples:\n  antnav simulate worlds/paper.toml\n  antnav simulate worlds/paper.toml --json --trajectory run.csv\n  antnav plan worlds/paper.toml --json > plan.json && antnav simulate worlds/paper.toml --path plan.json\n  antnav simulate worlds/clutter.toml --dt 0.01 --max-time 120 --stop-on-collision\n  antnav simulate worlds/scenarios/paper_blocked.toml --html run.html   (open run.html#t=30 in a browser)\n\nExit codes: 0 goal reached without collision, 4 collision, 5 goal not reached, 3 no path, 2 bad input."
 )]
 pub struct SimulateArgs {
     /// World file, or a scenario file (recognised by its `world` key).
