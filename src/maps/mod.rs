@@ -157,6 +157,8 @@ impl GridMap {
                 goal,
                 robot: RobotSpec::default(),
                 obstacles,
+                unmapped: Vec::new(),
+                movers: Vec::new(),
             },
             self.origin,
         )

@@ -25,7 +25,9 @@ use crate::grid::Grid;
 use crate::math::{Pose2, Vec2};
 use crate::planner::{self, ColonyMemory, HacoConfig, PlanResult};
 use crate::sim::{Controller, Hook, HookAction};
-use crate::world::file::{Ctx, RawObstacle, RawRobot, Xy, obstacle, robot_into, toml_error};
+use crate::world::file::{
+    Ctx, RawMover, RawObstacle, RawRobot, Xy, dynamic_into, obstacle, robot_into, toml_error,
+};
 use crate::world::{Obstacle, World};
 
 /// One what-if change to the world.
@@ -77,6 +79,10 @@ struct RawScenario {
     start: Option<Spanned<Xy>>,
     goal: Option<Spanned<Xy>>,
     robot: Option<RawRobot>,
+    #[serde(default)]
+    unmapped: Vec<Spanned<RawObstacle>>,
+    #[serde(default)]
+    movers: Vec<Spanned<RawMover>>,
     #[serde(default)]
     events: Vec<Spanned<RawEvent>>,
 }
@@ -145,6 +151,16 @@ fn scenario_world(ctx: &Ctx, raw: &RawScenario, world_file: &Path) -> Result<Wor
     if let Some(r) = &raw.robot {
         // Colliders do not depend on the robot: the grid and the checks read the spec.
         robot_into(ctx, r, &mut world.spec.robot)?;
+    }
+    if !raw.unmapped.is_empty() || !raw.movers.is_empty() {
+        // Obstacles the map lacks and movers, on top of the world file's: the colliders are
+        // built again with them.
+        let mut spec = world.spec.clone();
+        let (unmapped, movers) =
+            dynamic_into(ctx, &raw.unmapped, &raw.movers, &mut spec.obstacles)?;
+        spec.unmapped.extend(unmapped);
+        spec.movers.extend(movers);
+        world = World::new_at(spec, world.origin).map_err(|e| e.in_file(world_file))?;
     }
     for (v, field) in [(&raw.start, "start"), (&raw.goal, "goal")] {
         if let Some(v) = v {
@@ -553,9 +569,10 @@ impl Hook for ScenarioHook<'_> {
         &mut self,
         t: f32,
         world: &mut World,
-        position: Vec2,
+        robot: &crate::sim::RobotState,
         controller: &dyn Controller,
     ) -> HookAction {
+        let position = robot.position;
         let before = self.event_log.len();
         let retry = self.retry_at.take();
         let applied = self.apply_due(t, world, Some(position));

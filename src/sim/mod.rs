@@ -136,6 +136,12 @@ pub struct Collision {
     pub y: f32,
     /// The obstacle's name, `#index`, or `border`.
     pub obstacle: String,
+    /// Whether it was a moving obstacle (a `[[movers]]` entry).
+    pub moving: bool,
+    /// Speed of the robot relative to the obstacle at that moment, world units per second
+    /// (the robot's own speed for a static one; an obstacle walking into a stopped robot
+    /// has its own).
+    pub relative_speed: f32,
 }
 
 /// One row of the trajectory.
@@ -227,6 +233,9 @@ pub struct SimOutcome {
 pub enum HookAction {
     /// Carry on as before.
     Continue,
+    /// Drive at most this fast this step (a collision monitor slowing down; 0 stops): the
+    /// path stays, and time spent held does not count as stuck.
+    Hold(f32),
     /// Follow this path from now on.
     NewPath(Vec<Vec2>),
     /// End the run (no way on).
@@ -242,7 +251,7 @@ pub trait Hook {
         &mut self,
         t: f32,
         world: &mut World,
-        position: Vec2,
+        robot: &RobotState,
         controller: &dyn Controller,
     ) -> HookAction;
 }
@@ -308,12 +317,27 @@ pub fn run_with_hook(
         if t - monitor.last_progress_t > cfg.stuck_time {
             break EndReason::Stuck;
         }
+        let rb = &world.physics.bodies[body];
+        let robot_vel = rb.linvel();
+        let v_now = robot_vel.dot(Vec2::new(heading.cos(), heading.sin()));
+        let state = RobotState {
+            position: pos,
+            heading,
+            v: v_now,
+            margin: monitor.clearance - drive.radius,
+        };
+        let mut cap = f32::INFINITY;
         if let Some(h) = hook.as_deref_mut() {
-            let action = h.before_step(t, world, pos, &*controller);
+            let action = h.before_step(t, world, &state, &*controller);
             // What the hook changed may have landed on the robot: that is a collision now.
-            let hit = monitor.after_change(world, pos, t);
+            let hit = monitor.after_change(world, pos, t, robot_vel);
             match action {
                 HookAction::Continue => {}
+                HookAction::Hold(v) => {
+                    cap = v.max(0.0);
+                    // Waiting for the way to clear is not being stuck.
+                    monitor.last_progress_t = t;
+                }
                 HookAction::NewPath(p) => {
                     controller.set_path(p.clone());
                     monitor.new_path(p, t);
@@ -324,14 +348,16 @@ pub fn run_with_hook(
                 break EndReason::Collision;
             }
         }
-        let rb = &world.physics.bodies[body];
-        let v_now = rb.linvel().dot(Vec2::new(heading.cos(), heading.sin()));
-        let cmd = controller.command(&RobotState {
-            position: pos,
-            heading,
-            v: v_now,
-            margin: monitor.clearance - drive.radius,
-        });
+        let mut cmd = controller.command(&state);
+        if cmd.v > cap {
+            // Slowing down on a curve keeps its radius.
+            let f = if cmd.v > 0.0 { cap / cmd.v } else { 0.0 };
+            cmd.v = cap;
+            cmd.omega *= f;
+        }
+        if !world.movers.is_empty() {
+            world.move_movers(t + cfg.dt);
+        }
         wheels = drive.limit(cmd, wheels, cfg.dt);
         let c = drive.body(wheels);
         let rb = &mut world.physics.bodies[body];
@@ -352,8 +378,9 @@ pub fn run_with_hook(
                 monitor.contact_events += 1;
             }
         }
+        let vel = world.physics.bodies[body].linvel();
         let new_collision =
-            monitor.after_step(world, pos, heading, t, c, controller.progress(), scale);
+            monitor.after_step(world, pos, heading, t, c, controller.progress(), scale, vel);
         if new_collision && cfg.stop_on_collision {
             break EndReason::Collision;
         }
@@ -451,8 +478,8 @@ impl Monitor {
     }
 
     /// After the world changed under the robot (a scenario's event): a new collision?
-    fn after_change(&mut self, world: &World, pos: Vec2, t: f32) -> bool {
-        self.sense(world, pos, t)
+    fn after_change(&mut self, world: &World, pos: Vec2, t: f32, vel: Vec2) -> bool {
+        self.sense(world, pos, t, vel)
     }
 
     /// A new path to follow from time `t`: progress counts afresh.
@@ -473,8 +500,9 @@ impl Monitor {
         cmd: control::Command,
         progress: f32,
         scale: f32,
+        vel: Vec2,
     ) -> bool {
-        let new_collision = self.sense(world, pos, t);
+        let new_collision = self.sense(world, pos, t, vel);
         self.max_tracking = self
             .max_tracking
             .max(distance_to_polyline(pos, &self.tracked));
@@ -495,16 +523,16 @@ impl Monitor {
     }
 
     /// Collisions (new ones recorded; `true` if any) and clearance at `pos`.
-    fn sense(&mut self, world: &World, pos: Vec2, t: f32) -> bool {
+    fn sense(&mut self, world: &World, pos: Vec2, t: f32, vel: Vec2) -> bool {
         let new_collision = check_collisions(
             world,
-            pos,
+            (pos, vel),
             &self.disc,
             t,
             &mut self.touching,
             &mut self.collisions,
         );
-        self.clearance = world.clearance(pos);
+        self.clearance = world.clearance_with_movers(pos);
         self.min_clearance = self.min_clearance.min(self.clearance);
         new_collision
     }
@@ -526,28 +554,36 @@ impl Monitor {
     }
 }
 
-/// Record the colliders the robot disc at `pos` newly touches; returns whether there was one.
+/// Record the colliders (static ones and movers) the robot disc at `pos`, moving at `vel`,
+/// newly touches; returns whether there was one.
 fn check_collisions(
     world: &World,
-    pos: Vec2,
+    (pos, vel): (Vec2, Vec2),
     disc: &Ball,
     t: f32,
     touching: &mut Vec<ColliderHandle>,
     collisions: &mut Vec<Collision>,
 ) -> bool {
     let now: Vec<ColliderHandle> = world
-        .query()
+        .query_with_movers()
         .intersect_shape(Pose2::translation(pos.x, pos.y), disc)
         .map(|(h, _)| h)
         .collect();
     let mut new_collision = false;
     for h in now.iter().filter(|h| !touching.contains(h)) {
         new_collision = true;
+        let mover = match world.tag(*h) {
+            Some(crate::world::ColliderTag::Mover(k)) => Some(k),
+            _ => None,
+        };
+        let other = mover.map_or(Vec2::ZERO, |k| world.spec.movers[k].offset_at(t).1);
         collisions.push(Collision {
             t,
             x: pos.x,
             y: pos.y,
             obstacle: world.label(*h),
+            moving: mover.is_some(),
+            relative_speed: (vel - other).length(),
         });
     }
     *touching = now;

@@ -313,5 +313,7 @@ fn draw(family: Family, seed: u64, rng: &mut ChaCha8Rng) -> WorldSpec {
         goal,
         robot,
         obstacles,
+        unmapped: Vec::new(),
+        movers: Vec::new(),
     }
 }

@@ -8,7 +8,9 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
-use super::{Obstacle, RobotSpec, Shape, WorldSpec};
+use super::{
+    Knowledge, Motion, MoverMode, MoverSpec, Obstacle, RobotSpec, SensorSpec, Shape, WorldSpec,
+};
 use crate::error::{Error, Location, Result, location_of};
 use crate::math::Vec2;
 
@@ -88,6 +90,39 @@ struct RawWorld {
     robot: Option<RawRobot>,
     #[serde(default)]
     obstacles: Vec<Spanned<RawObstacle>>,
+    #[serde(default)]
+    unmapped: Vec<Spanned<RawObstacle>>,
+    #[serde(default)]
+    movers: Vec<Spanned<RawMover>>,
+}
+
+/// A `[robot.sensor]` table.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawSensor {
+    range: Spanned<f64>,
+    fov_deg: Option<Spanned<f64>>,
+    beams: Option<Spanned<i64>>,
+    rate_hz: Option<Spanned<f64>>,
+    knowledge: Option<Spanned<String>>,
+}
+
+/// A `[[movers]]` entry: an obstacle's shape keys and how it moves.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawMover {
+    shape: Spanned<String>,
+    name: Option<String>,
+    points: Option<Spanned<Vec<Xy>>>,
+    center: Option<Spanned<Xy>>,
+    size: Option<Spanned<Xy>>,
+    angle_deg: Option<Spanned<f64>>,
+    radius: Option<Spanned<f64>>,
+    waypoints: Option<Spanned<Vec<Xy>>>,
+    speed: Option<Spanned<f64>>,
+    times: Option<Spanned<Vec<f64>>>,
+    mode: Option<Spanned<String>>,
+    velocity: Option<Spanned<Xy>>,
 }
 
 #[derive(Deserialize)]
@@ -99,6 +134,7 @@ pub(crate) struct RawRobot {
     max_wheel_speed: Option<Spanned<f64>>,
     max_wheel_accel: Option<Spanned<f64>>,
     start_heading_deg: Option<Spanned<f64>>,
+    sensor: Option<Spanned<RawSensor>>,
 }
 
 #[derive(Deserialize)]
@@ -340,10 +376,11 @@ pub fn parse_world(src: &str, file: Option<&Path>) -> Result<(WorldSpec, SourceS
         robot_into(&ctx, r, &mut robot)?;
     }
 
-    let mut obstacles = Vec::with_capacity(raw.obstacles.len());
+    let mut obstacles = Vec::with_capacity(raw.obstacles.len() + raw.unmapped.len());
     for (i, o) in raw.obstacles.iter().enumerate() {
         obstacles.push(obstacle(&ctx, &who(i, o.get_ref()), o)?);
     }
+    let (unmapped, movers) = dynamic_into(&ctx, &raw.unmapped, &raw.movers, &mut obstacles)?;
 
     let name = raw.name.unwrap_or_else(|| {
         file.and_then(|f| f.file_stem())
@@ -360,6 +397,8 @@ pub fn parse_world(src: &str, file: Option<&Path>) -> Result<(WorldSpec, SourceS
         goal,
         robot,
         obstacles,
+        unmapped,
+        movers,
     };
     let spans = SourceSpans {
         start: Some(location_of(src, raw.start.span().start)),
@@ -400,7 +439,220 @@ pub(crate) fn robot_into(ctx: &Ctx, r: &RawRobot, robot: &mut RobotSpec) -> Resu
         }
         robot.start_heading_deg = Some(x as f32);
     }
+    if let Some(sn) = &r.sensor {
+        robot.sensor = Some(sensor(ctx, sn)?);
+    }
     Ok(())
+}
+
+/// `[[unmapped]]` (appended to `obstacles`; their indices returned) and `[[movers]]`.
+pub(crate) fn dynamic_into(
+    ctx: &Ctx,
+    unmapped: &[Spanned<RawObstacle>],
+    movers: &[Spanned<RawMover>],
+    obstacles: &mut Vec<Obstacle>,
+) -> Result<(Vec<usize>, Vec<MoverSpec>)> {
+    let mut idx = Vec::with_capacity(unmapped.len());
+    for (i, o) in unmapped.iter().enumerate() {
+        let who = match &o.get_ref().name {
+            Some(n) => format!("unmapped[{i}] (\"{n}\")"),
+            None => format!("unmapped[{i}]"),
+        };
+        idx.push(obstacles.len());
+        obstacles.push(obstacle(ctx, &who, o)?);
+    }
+    let movers = movers
+        .iter()
+        .enumerate()
+        .map(|(i, m)| mover(ctx, i, m))
+        .collect::<Result<Vec<_>>>()?;
+    Ok((idx, movers))
+}
+
+fn mover(ctx: &Ctx, i: usize, m: &Spanned<RawMover>) -> Result<MoverSpec> {
+    let r = m.get_ref();
+    let who = match &r.name {
+        Some(n) => format!("movers[{i}] (\"{n}\")"),
+        None => format!("movers[{i}]"),
+    };
+    let as_obstacle = Spanned::new(
+        m.span(),
+        RawObstacle {
+            shape: r.shape.clone(),
+            name: r.name.clone(),
+            points: r.points.clone(),
+            center: r.center.clone(),
+            size: r.size.clone(),
+            angle_deg: r.angle_deg.clone(),
+            radius: r.radius.clone(),
+        },
+    );
+    let shape = obstacle(ctx, &who, &as_obstacle)?.shape;
+    let points = |w: &Spanned<Vec<Xy>>| -> Result<Vec<Vec2>> {
+        let pts: Vec<Vec2> = w
+            .get_ref()
+            .iter()
+            .map(|p| Vec2::new(p.0[0] as f32, p.0[1] as f32))
+            .collect();
+        if pts.is_empty()
+            || !w
+                .get_ref()
+                .iter()
+                .all(|p| coordinate_ok(p.0[0]) && coordinate_ok(p.0[1]))
+        {
+            return Err(ctx.err(
+                w.span(),
+                format!("{who}: waypoints: at least one point [x, y] of finite numbers"),
+            ));
+        }
+        Ok(pts)
+    };
+    let motion = match (&r.waypoints, &r.velocity) {
+        (Some(_), Some(v)) => {
+            return Err(ctx.err(
+                v.span(),
+                format!("{who}: velocity: give either waypoints or velocity, not both"),
+            ));
+        }
+        (None, Some(v)) => Motion::Velocity(ctx.point(v, &format!("{who}: velocity"))?),
+        (None, None) => {
+            return Err(ctx.err(
+                m.span(),
+                format!("{who}: waypoints: missing (or a velocity = [vx, vy])"),
+            ));
+        }
+        (Some(w), None) => {
+            let pts = points(w)?;
+            match (&r.speed, &r.times) {
+                (Some(_), Some(t)) => {
+                    return Err(ctx.err(
+                        t.span(),
+                        format!("{who}: times: give either speed or times, not both"),
+                    ));
+                }
+                (None, Some(t)) => {
+                    let times: Vec<f32> = t.get_ref().iter().map(|x| *x as f32).collect();
+                    if times.len() != pts.len()
+                        || !times.iter().all(|x| x.is_finite())
+                        || times.windows(2).any(|p| p[1] < p[0])
+                    {
+                        return Err(ctx.err(
+                            t.span(),
+                            format!(
+                                "{who}: times: one finite, non-decreasing time per waypoint \
+                                 ({} waypoints, {} times)",
+                                pts.len(),
+                                times.len()
+                            ),
+                        ));
+                    }
+                    Motion::Timed { points: pts, times }
+                }
+                (speed, None) => {
+                    let speed = match speed {
+                        Some(v) => ctx.finite_pos(v, &format!("{who}: speed"))?,
+                        None => {
+                            return Err(ctx.err(
+                                w.span(),
+                                format!("{who}: speed: missing (or times = [...])"),
+                            ));
+                        }
+                    };
+                    let mode = match r.mode.as_ref().map(|m| (m.get_ref().as_str(), m.span())) {
+                        None | Some(("back-and-forth", _)) => MoverMode::BackAndForth,
+                        Some(("loop", _)) => MoverMode::Loop,
+                        Some(("once", _)) => MoverMode::Once,
+                        Some((other, span)) => {
+                            return Err(ctx.err(
+                                span,
+                                format!(
+                                    "{who}: mode: unknown mode \"{other}\", expected \
+                                     \"back-and-forth\", \"loop\" or \"once\""
+                                ),
+                            ));
+                        }
+                    };
+                    Motion::Waypoints {
+                        points: pts,
+                        speed,
+                        mode,
+                    }
+                }
+            }
+        }
+    };
+    Ok(MoverSpec {
+        name: r.name.clone(),
+        shape,
+        motion,
+    })
+}
+
+fn sensor(ctx: &Ctx, s: &Spanned<RawSensor>) -> Result<SensorSpec> {
+    let r = s.get_ref();
+    let range = ctx.finite_pos(&r.range, "robot.sensor.range")?;
+    let fov_deg = match &r.fov_deg {
+        Some(v) => {
+            let x = ctx.finite_pos(v, "robot.sensor.fov_deg")?;
+            if x > 360.0 {
+                return Err(ctx.err(
+                    v.span(),
+                    format!("robot.sensor.fov_deg: at most 360, got {x}"),
+                ));
+            }
+            x
+        }
+        None => 360.0,
+    };
+    let beams = match &r.beams {
+        Some(v) => {
+            let n = *v.get_ref();
+            if !(1..=100_000).contains(&n) {
+                return Err(ctx.err(
+                    v.span(),
+                    format!("robot.sensor.beams: 1 to 100000, got {n}"),
+                ));
+            }
+            n as usize
+        }
+        None => 360,
+    };
+    let rate_hz = match &r.rate_hz {
+        Some(v) => {
+            let x = ctx.finite_pos(v, "robot.sensor.rate_hz")?;
+            if x > 1000.0 {
+                return Err(ctx.err(
+                    v.span(),
+                    format!("robot.sensor.rate_hz: at most 1000, got {x}"),
+                ));
+            }
+            x
+        }
+        None => 10.0,
+    };
+    let knowledge = match r
+        .knowledge
+        .as_ref()
+        .map(|k| (k.get_ref().as_str(), k.span()))
+    {
+        None | Some(("global", _)) => Knowledge::Global,
+        Some(("sensed", _)) => Knowledge::Sensed,
+        Some((other, span)) => {
+            return Err(ctx.err(
+                span,
+                format!(
+                    "robot.sensor.knowledge: unknown \"{other}\", expected \"global\" or \"sensed\""
+                ),
+            ));
+        }
+    };
+    Ok(SensorSpec {
+        range,
+        fov_deg,
+        beams,
+        rate_hz,
+        knowledge,
+    })
 }
 
 /// Validate one obstacle table; `who` names it in messages.

@@ -6,7 +6,10 @@
 
 pub(crate) mod blocks;
 mod convex;
+pub mod dynamic;
 pub mod file;
+
+pub use dynamic::{Knowledge, Motion, MoverMode, MoverSpec, SensorSpec};
 
 use std::path::Path;
 
@@ -36,6 +39,9 @@ pub struct RobotSpec {
     /// Initial heading, degrees counter-clockwise from +x; `None`: along the path's first
     /// segment.
     pub start_heading_deg: Option<f32>,
+    /// The range sensor (`[robot.sensor]`), and with it what the robot knows; `None`: no
+    /// sensor, global knowledge.
+    pub sensor: Option<SensorSpec>,
 }
 
 /// One obstacle's geometry, in world coordinates.
@@ -62,6 +68,30 @@ pub enum Shape {
         /// Radius, world units.
         radius: f32,
     },
+}
+
+impl Shape {
+    /// The same shape moved by `d`.
+    pub fn translated(&self, d: Vec2) -> Shape {
+        match self {
+            Shape::Polygon { points } => Shape::Polygon {
+                points: points.iter().map(|p| *p + d).collect(),
+            },
+            Shape::Rectangle {
+                center,
+                size,
+                angle_deg,
+            } => Shape::Rectangle {
+                center: *center + d,
+                size: *size,
+                angle_deg: *angle_deg,
+            },
+            Shape::Circle { center, radius } => Shape::Circle {
+                center: *center + d,
+                radius: *radius,
+            },
+        }
+    }
 }
 
 /// One static obstacle (a world file's `[[obstacles]]` entry, say).
@@ -122,6 +152,11 @@ pub struct WorldSpec {
     /// Every obstacle, by index; one removed by a what-if event stays here, inactive (see
     /// [`World::is_active`]), so indices never shift.
     pub obstacles: Vec<Obstacle>,
+    /// Indices in `obstacles` of the `[[unmapped]]` ones: in the world, not in the map a
+    /// robot with `knowledge = "sensed"` is given.
+    pub unmapped: Vec<usize>,
+    /// Moving obstacles (`[[movers]]`), rapier kinematic bodies; never in a plan.
+    pub movers: Vec<MoverSpec>,
 }
 
 impl WorldSpec {
@@ -153,6 +188,8 @@ impl WorldSpec {
             goal: Vec2::new(width - 1.0, height - 1.0),
             robot: RobotSpec::default(),
             obstacles: Vec::new(),
+            unmapped: Vec::new(),
+            movers: Vec::new(),
         }
     }
 
@@ -208,9 +245,13 @@ pub enum ColliderTag {
     Obstacle(usize),
     /// One of the four slabs walling the world in.
     Border,
+    /// The mover of this index in [`WorldSpec::movers`].
+    Mover(usize),
 }
 
 const BORDER_TAG: u128 = u128::MAX;
+/// Movers' colliders are tagged `MOVER_TAG + k`.
+const MOVER_TAG: u128 = 1 << 64;
 
 /// The world as rapier colliders, plus the description it came from.
 pub struct World {
@@ -226,6 +267,8 @@ pub struct World {
     /// The world is `[origin, origin + (width, height)]`: zero for world files, a ROS map's
     /// `origin` for an imported map, so coordinates are those of the map frame.
     pub origin: Vec2,
+    /// Each mover's kinematic body and collider, in the order of `spec.movers`.
+    pub movers: Vec<(RigidBodyHandle, ColliderHandle)>,
 }
 
 impl World {
@@ -316,6 +359,19 @@ impl World {
                 None,
             );
         }
+        let mut movers = Vec::with_capacity(spec.movers.len());
+        for (k, m) in spec.movers.iter().enumerate() {
+            let builder = collider_for(&m.shape).ok_or_else(|| {
+                Error::input(format!(
+                    "movers[{k}]: shape: cannot be turned into a collider (degenerate)"
+                ))
+            })?;
+            // The body starts at the origin, so the collider sits where the file puts it and
+            // the body's translation is the mover's offset.
+            let body = physics.insert_body(RigidBodyBuilder::kinematic_position_based());
+            let h = physics.insert_collider(builder.user_data(MOVER_TAG + k as u128), Some(body));
+            movers.push((body, h));
+        }
         let polygon_turn = vec![0.0; spec.obstacles.len()];
         let mut world = World {
             spec,
@@ -323,6 +379,7 @@ impl World {
             obstacle_colliders,
             polygon_turn,
             origin,
+            movers,
         };
         world.refresh();
         Ok(world)
@@ -553,6 +610,7 @@ impl World {
         let co = self.physics.colliders.get(handle)?;
         Some(match co.user_data {
             BORDER_TAG => ColliderTag::Border,
+            k if k >= MOVER_TAG => ColliderTag::Mover((k - MOVER_TAG) as usize),
             i => ColliderTag::Obstacle(i as usize),
         })
     }
@@ -565,13 +623,57 @@ impl World {
                 Some(n) => n.clone(),
                 None => format!("#{i}"),
             },
+            Some(ColliderTag::Mover(k)) => match &self.spec.movers[k].name {
+                Some(n) => n.clone(),
+                None => format!("mover #{k}"),
+            },
             None => "?".to_string(),
         }
+    }
+
+    /// Put every mover where it is at time `t` (the next physics step moves it there, so
+    /// rapier gives it the velocity that pushes what it meets).
+    pub fn move_movers(&mut self, t: f32) {
+        for (k, m) in self.spec.movers.iter().enumerate() {
+            let (offset, _) = m.offset_at(t);
+            if let Some(body) = self.physics.bodies.get_mut(self.movers[k].0) {
+                body.set_next_kinematic_translation(offset);
+            }
+        }
+    }
+
+    /// Each mover's shape where it is at time `t`.
+    pub fn mover_shapes(&self, t: f32) -> Vec<Shape> {
+        self.spec
+            .movers
+            .iter()
+            .map(|m| m.shape.translated(m.offset_at(t).0))
+            .collect()
+    }
+
+    /// A query pipeline over what a sensor sees and a robot can hit: the static colliders
+    /// and the movers (not the robot's own dynamic body).
+    pub fn query_with_movers(&self) -> QueryPipeline<'_> {
+        self.physics
+            .query_pipeline_with_filter(QueryFilter::exclude_dynamic())
     }
 
     /// Distance from `p` to the nearest obstacle or border, 0 inside one (parry).
     pub fn clearance(&self, p: Vec2) -> f32 {
         match self.query().project_point(p, f32::MAX, true) {
+            Some((_, proj)) if proj.is_inside => 0.0,
+            Some((_, proj)) => proj.point.distance(p),
+            None => f32::MAX,
+        }
+    }
+
+    /// [`World::clearance`] counting the movers where they are now (the simulation's
+    /// clearance; without movers the same as `clearance`).
+    pub fn clearance_with_movers(&self, p: Vec2) -> f32 {
+        if self.movers.is_empty() {
+            return self.clearance(p);
+        }
+        match self.query_with_movers().project_point(p, f32::MAX, true) {
             Some((_, proj)) if proj.is_inside => 0.0,
             Some((_, proj)) => proj.point.distance(p),
             None => f32::MAX,

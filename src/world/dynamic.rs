@@ -1,0 +1,258 @@
+//! What the map does not say (issue #16): obstacles that move, obstacles missing from the
+//! robot's map, and the range sensor that finds them.
+//!
+//! A mover is a rapier kinematic (position-based) body: it moves every step, pushes the
+//! robot as a wall would, and stays out of every planning query (the world's queries see
+//! fixed colliders only), so the planner plans on the map, never on where a person
+//! happened to stand when the plan was made.
+
+use serde::Serialize;
+
+use crate::math::Vec2;
+use crate::world::Shape;
+
+/// What the robot knows of the world.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Knowledge {
+    /// Every obstacle and every change, everywhere, at once (antnav's behaviour before
+    /// sensing; the default).
+    #[default]
+    Global,
+    /// The map it was given plus what its sensor has seen.
+    Sensed,
+}
+
+/// A planar range sensor (a lidar): `beams` rays over `fov_deg` centred on the heading, out
+/// to `range`, `rate_hz` scans a second (`[robot.sensor]`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SensorSpec {
+    /// Longest range, world units.
+    pub range: f32,
+    /// Field of view, degrees, centred on the robot's heading.
+    pub fov_deg: f32,
+    /// Rays per scan.
+    pub beams: usize,
+    /// Scans per second.
+    pub rate_hz: f32,
+    /// What the robot plans on.
+    pub knowledge: Knowledge,
+}
+
+impl SensorSpec {
+    /// The directions of one scan's beams for a robot heading `heading` (radians): evenly
+    /// over the field of view, both ends included (a full circle without repeating its end).
+    pub fn directions(&self, heading: f32) -> impl Iterator<Item = Vec2> + '_ {
+        let fov = self.fov_deg.to_radians();
+        let n = self.beams.max(1);
+        let full = self.fov_deg >= 359.999;
+        let step = if n == 1 {
+            0.0
+        } else if full {
+            fov / n as f32
+        } else {
+            fov / (n - 1) as f32
+        };
+        let first = if n == 1 { 0.0 } else { -fov / 2.0 };
+        (0..n).map(move |k| {
+            let a = heading + first + step * k as f32;
+            Vec2::new(a.cos(), a.sin())
+        })
+    }
+}
+
+/// How a mover follows its waypoints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MoverMode {
+    /// To the last waypoint, then stand there.
+    Once,
+    /// Round and round: after the last waypoint, back to the first and on.
+    Loop,
+    /// To the last waypoint and back, again and again.
+    BackAndForth,
+}
+
+/// How a mover moves.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Motion {
+    /// Along `points` at `speed` (world units per second), its reference point starting at
+    /// the first.
+    Waypoints {
+        /// The waypoints, world coordinates.
+        points: Vec<Vec2>,
+        /// Speed along them, world units per second.
+        speed: f32,
+        /// What happens at the last one.
+        mode: MoverMode,
+    },
+    /// A constant velocity, world units per second (it leaves the world eventually).
+    Velocity(Vec2),
+    /// Given times for the waypoints: linear in between, still before the first and after
+    /// the last.
+    Timed {
+        /// The waypoints, world coordinates.
+        points: Vec<Vec2>,
+        /// When the reference point is at each waypoint, seconds, increasing.
+        times: Vec<f32>,
+    },
+}
+
+/// A moving obstacle (`[[movers]]`): a shape, and how it moves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MoverSpec {
+    /// The name collisions and reports know it by.
+    pub name: Option<String>,
+    /// Its shape at time 0.
+    pub shape: Shape,
+    /// How it moves.
+    pub motion: Motion,
+}
+
+impl MoverSpec {
+    /// How far the shape has moved from where it is at time 0, and its velocity, at `t`.
+    pub fn offset_at(&self, t: f32) -> (Vec2, Vec2) {
+        match &self.motion {
+            Motion::Velocity(v) => (*v * t, *v),
+            Motion::Waypoints {
+                points,
+                speed,
+                mode,
+            } => {
+                let (p, v) = along(points, *speed, *mode, t);
+                (p - points[0], v)
+            }
+            Motion::Timed { points, times } => {
+                let (p, v) = timed(points, times, t);
+                (p - points[0], v)
+            }
+        }
+    }
+}
+
+/// The point `speed x t` along the polyline (closed for `Loop`, mirrored for
+/// `BackAndForth`), and its velocity.
+fn along(points: &[Vec2], speed: f32, mode: MoverMode, t: f32) -> (Vec2, Vec2) {
+    let mut pts: Vec<Vec2> = points.to_vec();
+    if mode == MoverMode::Loop && pts.len() > 1 {
+        pts.push(pts[0]);
+    }
+    let seg: Vec<f32> = pts.windows(2).map(|w| w[0].distance(w[1])).collect();
+    let total: f32 = seg.iter().sum();
+    if pts.len() < 2 || total <= 0.0 || speed <= 0.0 {
+        return (pts[0], Vec2::ZERO);
+    }
+    let s = (speed * t.max(0.0)) as f64;
+    let total64 = total as f64;
+    let (mut d, backwards) = match mode {
+        MoverMode::Once => {
+            if s >= total64 {
+                return (*pts.last().unwrap_or(&pts[0]), Vec2::ZERO);
+            }
+            (s as f32, false)
+        }
+        MoverMode::Loop => ((s % total64) as f32, false),
+        MoverMode::BackAndForth => {
+            let r = s % (2.0 * total64);
+            if r <= total64 {
+                (r as f32, false)
+            } else {
+                ((2.0 * total64 - r) as f32, true)
+            }
+        }
+    };
+    for (k, len) in seg.iter().enumerate() {
+        if d <= *len || k + 1 == seg.len() {
+            let dir = if *len > 0.0 {
+                (pts[k + 1] - pts[k]) / *len
+            } else {
+                Vec2::ZERO
+            };
+            let p = pts[k] + dir * d.min(*len);
+            let v = if backwards { -dir * speed } else { dir * speed };
+            return (p, v);
+        }
+        d -= len;
+    }
+    (pts[0], Vec2::ZERO)
+}
+
+fn timed(points: &[Vec2], times: &[f32], t: f32) -> (Vec2, Vec2) {
+    if t <= times[0] {
+        return (points[0], Vec2::ZERO);
+    }
+    for k in 0..points.len() - 1 {
+        if t <= times[k + 1] {
+            let dt = times[k + 1] - times[k];
+            let f = if dt > 0.0 { (t - times[k]) / dt } else { 1.0 };
+            let v = if dt > 0.0 {
+                (points[k + 1] - points[k]) / dt
+            } else {
+                Vec2::ZERO
+            };
+            return (points[k] + (points[k + 1] - points[k]) * f, v);
+        }
+    }
+    (*points.last().unwrap_or(&points[0]), Vec2::ZERO)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn mover(points: Vec<Vec2>, mode: MoverMode) -> MoverSpec {
+        MoverSpec {
+            name: None,
+            shape: Shape::Circle {
+                center: points[0],
+                radius: 1.0,
+            },
+            motion: Motion::Waypoints {
+                points,
+                speed: 2.0,
+                mode,
+            },
+        }
+    }
+
+    #[test]
+    fn movers_follow_their_waypoints_in_each_mode() {
+        let pts = vec![Vec2::ZERO, Vec2::new(10.0, 0.0), Vec2::new(10.0, 10.0)];
+        let once = mover(pts.clone(), MoverMode::Once);
+        assert_eq!(once.offset_at(2.5).0, Vec2::new(5.0, 0.0));
+        assert_eq!(once.offset_at(7.5).0, Vec2::new(10.0, 5.0));
+        assert_eq!(once.offset_at(100.0), (Vec2::new(10.0, 10.0), Vec2::ZERO));
+        let back = mover(pts.clone(), MoverMode::BackAndForth);
+        // 20 out, then 5 back: at (10, 5) heading down.
+        let (p, v) = back.offset_at(12.5);
+        assert!((p - Vec2::new(10.0, 5.0)).length() < 1e-4, "{p}");
+        assert!((v - Vec2::new(0.0, -2.0)).length() < 1e-4, "{v}");
+        let lp = mover(pts, MoverMode::Loop);
+        // Perimeter 20 + 14.14: after 30 units it is on the closing diagonal.
+        let (p, _) = lp.offset_at(15.0);
+        assert!((p.x - p.y).abs() < 1e-3 && p.x < 10.0, "{p}");
+    }
+
+    #[test]
+    fn a_full_circle_scan_does_not_repeat_its_first_beam() {
+        let s = SensorSpec {
+            range: 10.0,
+            fov_deg: 360.0,
+            beams: 4,
+            rate_hz: 10.0,
+            knowledge: Knowledge::Sensed,
+        };
+        let d: Vec<Vec2> = s.directions(0.0).collect();
+        assert_eq!(d.len(), 4);
+        assert!((d[0] - Vec2::new(-1.0, 0.0)).length() < 1e-5, "{:?}", d);
+        assert!((d[2] - Vec2::new(1.0, 0.0)).length() < 1e-5, "{:?}", d);
+        let half = SensorSpec {
+            fov_deg: 180.0,
+            beams: 3,
+            ..s
+        };
+        let d: Vec<Vec2> = half.directions(0.0).collect();
+        assert!((d[0] - Vec2::new(0.0, -1.0)).length() < 1e-5);
+        assert!((d[2] - Vec2::new(0.0, 1.0)).length() < 1e-5);
+    }
+}
