@@ -69,7 +69,8 @@ fn scenario_json_has_events_and_replans_and_the_robot_arrives() {
     for key in ["t", "trigger", "length", "plan_ms", "iterations_to_valid"] {
         assert!(!replans[0][key].is_null(), "replans[0].{key}");
     }
-    assert!(replans[0]["trigger"].as_str().unwrap().contains("box-1"));
+    assert_eq!(replans[0]["trigger"], "event");
+    assert!(replans[0]["cause"].as_str().unwrap().contains("box-1"));
     // The colony's replan started from the first plan's pheromone; a grid baseline keeps
     // none, so its replan is not warm whatever --replan says.
     assert_eq!(replans[0]["warm"], true);

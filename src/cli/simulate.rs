@@ -80,8 +80,19 @@ pub struct SimulateReport {
     pub dt: f32,
     /// What-if events as they happened (scenarios).
     pub events: Vec<EventRecord>,
-    /// Replans after an event blocked the path.
+    /// Replans: after an event blocked the path, a sensed obstacle, or a long stop.
     pub replans: Vec<ReplanRecord>,
+    /// The collision monitor's stops: `{t, duration, reason}`.
+    pub stops: Vec<antnav::scenario::StopRecord>,
+    /// What the robot's sensor found that its map lacked, when (`knowledge = "sensed"`).
+    pub sensed: Vec<antnav::runs::sensing::SensedRecord>,
+    /// `global` or `sensed`.
+    pub knowledge: antnav::world::Knowledge,
+    /// Length of the first plan, world units.
+    pub planned_length: Option<f32>,
+    /// Distance driven minus the first plan's length, world units (detours, replans,
+    /// corner cutting).
+    pub driven_minus_planned: Option<f32>,
     /// The first plan driven: the object `plan --json` prints.
     pub plan: PlanReport,
     /// The static check of a given `--path` (the report `antnav validate` prints).
@@ -252,13 +263,27 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
         &extra,
     )?;
     let code = exit_code(&outcome);
+    let knowledge = job
+        .world
+        .spec
+        .robot
+        .sensor
+        .as_ref()
+        .map(|s| s.knowledge)
+        .unwrap_or_default();
+    let planned_length = job.plan.length;
     let report = SimulateReport {
+        driven_minus_planned: planned_length.map(|l| outcome.distance - l),
         outcome,
         robot: job.drive,
         controller: job.controller,
         dt: args.dt,
         events: job.events,
         replans: job.replans,
+        stops: job.stops,
+        sensed: job.sensed,
+        knowledge,
+        planned_length,
         plan: job.plan,
         validation: job.validation,
     };
@@ -305,11 +330,31 @@ fn print_summary(path: &Path, r: &SimulateReport) {
             }
         );
     }
+    for sn in &r.sensed {
+        outln!(
+            "  sensed   t = {:.2} s: {} ({}) at ({:.2}, {:.2})",
+            sn.t,
+            sn.obstacle,
+            sn.kind,
+            sn.x,
+            sn.y
+        );
+    }
+    for st in &r.stops {
+        outln!(
+            "  stop     t = {:.2} s for {:.2} s: {}",
+            st.t,
+            st.duration,
+            st.reason
+        );
+    }
     for rp in &r.replans {
         outln!(
-            "  replan   t = {:.2} s ({}): {}, {:.1} ms, valid from iteration {}",
+            "  replan   t = {:.2} s ({}, {}: {}): {}, {:.1} ms, valid from iteration {}",
             rp.t,
             if rp.warm { "warm" } else { "cold" },
+            rp.trigger,
+            rp.cause,
             match rp.length {
                 Some(l) => format!("length {l:.2}"),
                 None => "no path".into(),

@@ -963,6 +963,8 @@ mod tests {
                 ..Default::default()
             },
             obstacles: vec![wall(-1.0, lo), wall(hi, 81.0)],
+            unmapped: Vec::new(),
+            movers: Vec::new(),
         })
         .unwrap()
     }

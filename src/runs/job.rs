@@ -94,6 +94,13 @@ pub struct JobResult {
     pub is_scenario: bool,
     /// The static check of a given path (`--path`), made before driving it.
     pub validation: Option<crate::validate::Validation>,
+    /// The collision monitor's stops (issue #16).
+    pub stops: Vec<scenario::StopRecord>,
+    /// What the sensor found that the robot's map did not have, when (a sensed map only).
+    pub sensed: Vec<crate::runs::sensing::SensedRecord>,
+    /// The robot's own map at the end (a sensed map only): its sensed cells as
+    /// `[x0, y0, x1, y1]` squares.
+    pub sensed_cells: Vec<[f32; 4]>,
 }
 
 /// Move every obstacle by a random offset of length at most `d` (uniform over the disc).
@@ -167,7 +174,20 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
     };
     // The run's goal is the world's (or --goal), never merely a given path's last point.
     let goal = world.spec.goal;
+    let drive = DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
+    let scale = sim::robot::scale(&world.spec.robot, world.spec.cell);
+    let mut params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
+    params.fixed_lookahead = opts.lookahead;
+    if let Some(v) = opts.cruise_speed {
+        params.desired_speed = v.min(drive.max_wheel_speed);
+        params.min_speed = 0.15 * params.desired_speed;
+    }
+    if let Some(g) = opts.goal_tolerance {
+        params.goal_tolerance = g;
+    }
     let mut hook = ScenarioHook::new(&events, opts.config.clone(), opts.replan, goal, radius);
+    hook.enable_sensing(&world, params.desired_speed, drive.max_wheel_accel)
+        .map_err(|e| e.in_file(input))?;
     // Events at t = 0 happen before planning, unless they land on the robot.
     let start = world.spec.start;
     hook.apply_initial(&mut world, start);
@@ -188,17 +208,6 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
             (grid, Some(r), plan)
         }
     };
-    let drive = DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
-    let scale = sim::robot::scale(&world.spec.robot, world.spec.cell);
-    let mut params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
-    params.fixed_lookahead = opts.lookahead;
-    if let Some(v) = opts.cruise_speed {
-        params.desired_speed = v.min(drive.max_wheel_speed);
-        params.min_speed = 0.15 * params.desired_speed;
-    }
-    if let Some(g) = opts.goal_tolerance {
-        params.goal_tolerance = g;
-    }
     let mut sim_cfg = opts.sim.clone();
     if opts.path.is_some() {
         sim_cfg.goal = Some((goal, params.goal_tolerance));
@@ -218,6 +227,9 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
             controller: params,
             is_scenario,
             validation,
+            stops: Vec::new(),
+            sensed: hook.sensed_log(),
+            sensed_cells: Vec::new(),
         });
     }
     let mut controller = PurePursuit::new(plan.path.points.clone(), params.clone());
@@ -231,8 +243,17 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
         params.desired_speed,
         Some(&mut hook),
     );
+    hook.finish(outcome.time_s);
     let events = std::mem::take(&mut hook.event_log);
     let replans = std::mem::take(&mut hook.replans);
+    let sensed = hook.sensed_log();
+    let (stops, sensed_cells) = match hook.sensing.take() {
+        Some(s) => (
+            s.stops,
+            s.belief.map(|b| b.confirmed_cells()).unwrap_or_default(),
+        ),
+        None => (Vec::new(), Vec::new()),
+    };
     Ok(JobResult {
         world,
         grid,
@@ -246,6 +267,9 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
         controller: params,
         is_scenario,
         validation,
+        stops,
+        sensed,
+        sensed_cells,
     })
 }
 

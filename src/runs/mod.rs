@@ -6,3 +6,4 @@ pub mod bench;
 pub mod experiment;
 pub mod job;
 pub mod scenario;
+pub mod sensing;

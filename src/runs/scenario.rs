@@ -337,8 +337,20 @@ pub struct EventRecord {
 pub struct ReplanRecord {
     /// Simulated time of the replan, seconds.
     pub t: f32,
-    /// What made the robot replan.
+    /// What made the robot replan: `event` (a scenario event blocked the path, global
+    /// knowledge), `sensed` (the path ahead crosses an obstacle the sensor found) or
+    /// `blocked_ahead` (the collision monitor held the robot for
+    /// [`BLOCKED_WAIT`] s).
     pub trigger: String,
+    /// What it was about: the events (`add box-1`), the obstacle sensed, or how long the
+    /// robot was held.
+    pub cause: String,
+    /// 0 for a replan, else which retry after a failed one (every 0.5 s, up to 10).
+    pub retry: usize,
+    /// x of the robot when it replanned, world units.
+    pub x: f32,
+    /// y of the robot when it replanned, world units.
+    pub y: f32,
     /// Whether this replan started warm: `--replan warm`, a colony algorithm, and the
     /// remembered pheromone fitted the colony's moves (false for `--replan cold` and for the
     /// grid baselines, which keep no pheromone).
@@ -378,8 +390,44 @@ pub struct ScenarioHook<'e> {
     pub event_log: Vec<EventRecord>,
     /// Every replan, in order.
     pub replans: Vec<ReplanRecord>,
-    /// A replan that failed (the robot inside a new obstacle, say) is retried from here on.
-    retry_at: Option<(f32, usize, String)>,
+    /// A replan that failed (the robot inside a new obstacle, say) is retried from here on:
+    /// (time, retry, trigger, cause).
+    retry_at: Option<(f32, usize, &'static str, String)>,
+    /// The range sensor, the robot's own map and the collision monitor (issue #16).
+    pub sensing: Option<Sensing>,
+}
+
+/// How long the collision monitor holds the robot before it replans (`blocked_ahead`), s.
+pub const BLOCKED_WAIT: f32 = 3.0;
+
+/// A stop of the collision monitor.
+#[derive(Debug, Clone, Serialize)]
+pub struct StopRecord {
+    /// When the robot was held to a standstill, simulated seconds.
+    pub t: f32,
+    /// For how long, seconds (to the end of the run if it never went on).
+    pub duration: f32,
+    /// `obstacle_ahead`: something within the stopping distance ahead on the path.
+    pub reason: String,
+}
+
+/// The robot's sensor, its map and its collision monitor.
+pub struct Sensing {
+    /// The sensor, if the robot has one.
+    pub sensor: Option<crate::world::SensorSpec>,
+    /// The robot's own map (`knowledge = "sensed"`); `None`: global knowledge.
+    pub belief: Option<super::sensing::Belief>,
+    next_scan: f32,
+    last_unknown: Vec<Vec2>,
+    /// Stopping distance at cruise speed plus the robot's radius, world units.
+    stop_distance: f32,
+    cruise: f32,
+    /// Radius + safety: how near the path ahead counts as in the way.
+    reach: f32,
+    held_since: Option<f32>,
+    last_replan_hold: f32,
+    /// Every stop, in order.
+    pub stops: Vec<StopRecord>,
 }
 
 impl<'e> ScenarioHook<'e> {
@@ -402,7 +450,60 @@ impl<'e> ScenarioHook<'e> {
             event_log: Vec::new(),
             replans: Vec::new(),
             retry_at: None,
+            sensing: None,
         }
+    }
+
+    /// Sense and monitor for a robot on `world` (its `[robot.sensor]` and movers) driving
+    /// at `cruise` with wheels that brake at `accel`: nothing to do for a world without a
+    /// sensor or movers, whose runs stay as they were.
+    pub fn enable_sensing(&mut self, world: &World, cruise: f32, accel: f32) -> Result<()> {
+        let sensor = world.spec.robot.sensor.clone();
+        if sensor.is_none() && world.spec.movers.is_empty() {
+            return Ok(());
+        }
+        let belief = match &sensor {
+            Some(s) if s.knowledge == crate::world::Knowledge::Sensed => {
+                Some(super::sensing::Belief::new(world)?)
+            }
+            _ => None,
+        };
+        let r = world.spec.robot.radius;
+        self.sensing = Some(Sensing {
+            sensor,
+            belief,
+            next_scan: 0.0,
+            last_unknown: Vec::new(),
+            stop_distance: cruise * cruise / (2.0 * accel.max(1e-6)) + r,
+            cruise,
+            reach: world.inflation(),
+            held_since: None,
+            last_replan_hold: f32::NEG_INFINITY,
+            stops: Vec::new(),
+        });
+        Ok(())
+    }
+
+    /// Close an open stop at the end of the run (time `t`).
+    pub fn finish(&mut self, t: f32) {
+        if let Some(s) = &mut self.sensing
+            && let Some(since) = s.held_since.take()
+        {
+            s.stops.push(StopRecord {
+                t: since,
+                duration: t - since,
+                reason: "obstacle_ahead".into(),
+            });
+        }
+    }
+
+    /// What the sensor found, in order (empty without a sensed map).
+    pub fn sensed_log(&self) -> Vec<super::sensing::SensedRecord> {
+        self.sensing
+            .as_ref()
+            .and_then(|s| s.belief.as_ref())
+            .map(|b| b.log.clone())
+            .unwrap_or_default()
     }
 
     /// Apply the events at t = 0 before the first plan, as far as the first that would land
@@ -477,6 +578,11 @@ impl<'e> ScenarioHook<'e> {
                 }
                 _ => false,
             };
+            if let Some(b) = self.sensing.as_mut().and_then(|s| s.belief.as_mut())
+                && let Some(i) = idx.or(removed)
+            {
+                b.truth_changed(i, kind == "remove");
+            }
             self.event_log.push(EventRecord {
                 t: e.at,
                 kind: kind.into(),
@@ -490,8 +596,23 @@ impl<'e> ScenarioHook<'e> {
         1
     }
 
-    /// Plan from `start` on the world as it is now, warm or cold.
+    /// Plan from `start` on the world as the robot knows it now (the world itself with
+    /// global knowledge, its own map with a sensed one), warm or cold.
     pub fn plan(&mut self, world: &World, start: Vec2) -> (PlanResult, Grid) {
+        if let Some(b) = self.sensing.as_mut().and_then(|s| s.belief.as_mut()) {
+            b.sync();
+        }
+        let mut sensing = self.sensing.take();
+        let known = match sensing.as_ref().and_then(|s| s.belief.as_ref()) {
+            Some(b) => &b.map,
+            None => world,
+        };
+        let out = self.plan_on(known, start);
+        std::mem::swap(&mut self.sensing, &mut sensing);
+        out
+    }
+
+    fn plan_on(&mut self, world: &World, start: Vec2) -> (PlanResult, Grid) {
         let t = Instant::now();
         let grid = Grid::from_world(world);
         let grid_ms = t.elapsed().as_secs_f64() * 1e3;
@@ -576,44 +697,142 @@ impl Hook for ScenarioHook<'_> {
         let before = self.event_log.len();
         let retry = self.retry_at.take();
         let applied = self.apply_due(t, world, Some(position));
-        if applied == 0 {
+        let sensed = self.sense(t, world, robot, controller);
+        if let Some(cause) = sensed {
+            return self.replan_now(t, world, position, "sensed", cause, 0);
+        }
+        let global = self.sensing.as_ref().is_none_or(|s| s.belief.is_none());
+        if applied > 0 && global {
+            // Global knowledge: is the rest of the path still free? The exact sweep of the
+            // disc grown by safety, from the robot's place on the path onwards.
+            let rest = controller.remaining();
+            let inflation = world.inflation();
+            if world.path_hit(&rest, inflation).is_some() {
+                let cause = self.event_log[before..]
+                    .iter()
+                    .map(|e| format!("{} {}", e.kind, e.obstacle))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                for e in &mut self.event_log[before..] {
+                    e.blocked_path = true;
+                }
+                return self.replan_now(t, world, position, "event", cause, 0);
+            }
+        } else if applied == 0 {
             match retry {
-                Some((at, n, trigger)) if t >= at => {
-                    return self.replan_now(t, world, position, trigger, n);
+                Some((at, n, trigger, cause)) if t >= at => {
+                    return self.replan_now(t, world, position, trigger, cause, n);
                 }
-                Some(r) => {
-                    self.retry_at = Some(r);
-                    return HookAction::Continue;
-                }
-                None => return HookAction::Continue,
+                Some(r) => self.retry_at = Some(r),
+                None => {}
             }
         }
-        // Global knowledge: is the rest of the path still free? The exact sweep of the disc
-        // grown by safety, from the robot's place on the path onwards.
-        let rest = controller.remaining();
-        let inflation = world.inflation();
-        if world.path_hit(&rest, inflation).is_none() {
-            return HookAction::Continue;
-        }
-        let trigger = self.event_log[before..]
-            .iter()
-            .map(|e| format!("{} {}", e.kind, e.obstacle))
-            .collect::<Vec<_>>()
-            .join(", ");
-        for e in &mut self.event_log[before..] {
-            e.blocked_path = true;
-        }
-        self.replan_now(
-            t,
-            world,
-            position,
-            format!("path blocked after: {trigger}"),
-            0,
-        )
+        self.monitor(t, world, position, controller)
     }
 }
 
 impl ScenarioHook<'_> {
+    /// A scan when one is due; with a sensed map, the cause of a replan when a newly
+    /// confirmed obstacle is in the way of the rest of the path.
+    fn sense(
+        &mut self,
+        t: f32,
+        world: &World,
+        robot: &crate::sim::RobotState,
+        controller: &dyn Controller,
+    ) -> Option<String> {
+        let s = self.sensing.as_mut()?;
+        let sensor = s.sensor.as_ref()?;
+        if t + 1e-6 < s.next_scan {
+            return None;
+        }
+        s.next_scan += 1.0 / sensor.rate_hz;
+        match s.belief.as_mut() {
+            Some(b) => {
+                let scan = b.scan(world, sensor, (robot.position, robot.heading), t);
+                s.last_unknown = scan.unknown;
+                if scan.confirmed.is_empty() {
+                    return None;
+                }
+                let rest = controller.remaining();
+                b.blocks(&scan.confirmed, &rest, s.reach).then(|| {
+                    let names: Vec<String> = b
+                        .log
+                        .iter()
+                        .rev()
+                        .take(1)
+                        .map(|r| r.obstacle.clone())
+                        .collect();
+                    format!("obstacle sensed on the path ({})", names.join(", "))
+                })
+            }
+            None => None,
+        }
+    }
+
+    /// The collision monitor: hold the robot (slow, or stop) while something the robot
+    /// knows of (a mover with global knowledge, the last scan's unexplained hits with a
+    /// sensed map) is within the stopping distance ahead on its path; replan
+    /// (`blocked_ahead`) after [`BLOCKED_WAIT`] s held with a sensed map.
+    fn monitor(
+        &mut self,
+        t: f32,
+        world: &mut World,
+        position: Vec2,
+        controller: &dyn Controller,
+    ) -> HookAction {
+        let Some(s) = self.sensing.as_mut() else {
+            return HookAction::Continue;
+        };
+        let rest = controller.remaining();
+        let zone = (s.stop_distance, 2.0 * s.stop_distance);
+        let cap = match &s.belief {
+            Some(_) => super::sensing::monitor_cap(&rest, zone, s.reach, s.cruise, |piece, r| {
+                super::sensing::point_near(&s.last_unknown, piece, r)
+            }),
+            None if !world.movers.is_empty() => {
+                super::sensing::monitor_cap(&rest, zone, s.reach, s.cruise, |piece, r| {
+                    movers_near(world, piece, r)
+                })
+            }
+            None => None,
+        };
+        match (cap, s.held_since) {
+            (Some(0.0), None) => s.held_since = Some(t),
+            (Some(v), Some(since)) if v > 0.0 => {
+                s.stops.push(StopRecord {
+                    t: since,
+                    duration: t - since,
+                    reason: "obstacle_ahead".into(),
+                });
+                s.held_since = None;
+            }
+            (None, Some(since)) => {
+                s.stops.push(StopRecord {
+                    t: since,
+                    duration: t - since,
+                    reason: "obstacle_ahead".into(),
+                });
+                s.held_since = None;
+            }
+            _ => {}
+        }
+        if let (Some(since), Some(b)) = (s.held_since, s.belief.as_mut())
+            && t - since.max(s.last_replan_hold) >= BLOCKED_WAIT
+        {
+            // Held long enough: what is in the way is taken as an obstacle, and the robot
+            // looks for another way.
+            s.last_replan_hold = t;
+            b.confirm_points(&s.last_unknown);
+            let cause = format!("held for {:.1} s", t - since);
+            return self.replan_now(t, world, position, "blocked_ahead", cause, 0);
+        }
+        match cap {
+            Some(v) => HookAction::Hold(v),
+            None => HookAction::Continue,
+        }
+    }
+
     /// Replan now; on failure try again every half second, up to 10 times (the robot may be
     /// inside a new obstacle that rapier is pushing it out of), then give up.
     fn replan_now(
@@ -621,18 +840,18 @@ impl ScenarioHook<'_> {
         t: f32,
         world: &mut World,
         position: Vec2,
-        trigger: String,
+        trigger: &'static str,
+        cause: String,
         tries: usize,
     ) -> HookAction {
         let (r, _grid) = self.plan(world, position);
-        let shown = if tries == 0 {
-            trigger.clone()
-        } else {
-            format!("retry {tries}: {trigger}")
-        };
         self.replans.push(ReplanRecord {
             t,
-            trigger: shown,
+            trigger: trigger.into(),
+            cause: cause.clone(),
+            retry: tries,
+            x: position.x,
+            y: position.y,
             warm: r.report.warm_started,
             found: r.report.found,
             length: r.report.length,
@@ -643,10 +862,26 @@ impl ScenarioHook<'_> {
         if r.report.found {
             HookAction::NewPath(r.report.path.points)
         } else if tries < 10 {
-            self.retry_at = Some((t + 0.5, tries + 1, trigger));
+            self.retry_at = Some((t + 0.5, tries + 1, trigger, cause));
             HookAction::Continue
         } else {
             HookAction::Stop
         }
     }
+}
+
+/// Whether a mover's collider, where it is now, is within `r` of the polyline.
+fn movers_near(world: &World, path: &[Vec2], r: f32) -> bool {
+    use rapier2d::parry::query;
+    use rapier2d::parry::shape::Segment;
+    world.movers.iter().any(|&(_, h)| {
+        let Some(co) = world.physics.colliders.get(h) else {
+            return false;
+        };
+        path.windows(2).any(|w| {
+            let seg = Segment::new(w[0], w[1]);
+            query::distance(&Pose2::IDENTITY, &seg, co.position(), co.shape())
+                .is_ok_and(|d| d.distance <= r)
+        })
+    })
 }

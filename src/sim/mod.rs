@@ -285,9 +285,8 @@ pub fn run_with_hook(
     let radius = drive.radius.max(1e-3);
     let scale = robot::scale(&world.spec.robot, world.spec.cell);
     let length = crate::path::polyline_length(path);
-    let max_time = cfg
-        .max_time
-        .unwrap_or(10.0 + 3.0 * length / cruise_speed.max(1e-6));
+    let limit_for = |t: f32, len: f32| t + 10.0 + 3.0 * len / cruise_speed.max(1e-6);
+    let mut max_time = cfg.max_time.unwrap_or(limit_for(0.0, length));
 
     world.physics.integration_parameters.dt = cfg.dt;
     let (body, robot_collider) = spawn_robot(world, start, heading0, radius);
@@ -339,6 +338,11 @@ pub fn run_with_hook(
                     monitor.last_progress_t = t;
                 }
                 HookAction::NewPath(p) => {
+                    if cfg.max_time.is_none() {
+                        // The default limit is the new path's from now, if that is later.
+                        let len = crate::path::polyline_length(&p);
+                        max_time = max_time.max(limit_for(t, len));
+                    }
                     controller.set_path(p.clone());
                     monitor.new_path(p, t);
                 }

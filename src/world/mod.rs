@@ -428,6 +428,36 @@ impl World {
         Ok(i)
     }
 
+    /// Add obstacles at once (one refresh of the query pipeline); their indices.
+    pub fn add_obstacles(&mut self, obstacles: Vec<Obstacle>) -> Vec<usize> {
+        let mut idx = Vec::with_capacity(obstacles.len());
+        for o in obstacles {
+            let Some(builder) = collider_for(&o.shape) else {
+                continue;
+            };
+            let i = self.spec.obstacles.len();
+            let h = self
+                .physics
+                .insert_collider(builder.user_data(i as u128), None);
+            self.spec.obstacles.push(o);
+            self.obstacle_colliders.push(Some(h));
+            self.polygon_turn.push(0.0);
+            idx.push(i);
+        }
+        self.refresh();
+        idx
+    }
+
+    /// Remove the obstacles of these indices at once (those still there; one refresh).
+    pub fn remove_obstacles_at(&mut self, idx: &[usize]) {
+        for &i in idx {
+            if let Some(h) = self.obstacle_colliders.get_mut(i).and_then(Option::take) {
+                self.physics.remove_collider(h);
+            }
+        }
+        self.refresh();
+    }
+
     /// Remove the obstacle called `name` (a what-if event).
     pub fn remove_obstacle(&mut self, name: &str) -> Result<usize> {
         let i = self

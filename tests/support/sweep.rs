@@ -306,6 +306,8 @@ pub fn case(seed: u64) -> Case {
             ..RobotSpec::default()
         },
         obstacles,
+        unmapped: Vec::new(),
+        movers: Vec::new(),
     };
     let mut c = Case {
         world: World::new(spec).expect("a sweep world is valid"),
