@@ -351,3 +351,32 @@ fn the_error_hook_catches_a_script_error() {
         "{v}"
     );
 }
+
+#[test]
+fn a_mover_is_replayed_where_it_was() {
+    let Some(bin) = browser() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let html = dir.path().join("forklift.html");
+    let out = antnav_ok(&[
+        OsStr::new("simulate"),
+        OsStr::new("worlds/scenarios/warehouse_forklift.toml"),
+        OsStr::new("--html"),
+        html.as_os_str(),
+        OsStr::new("--json"),
+    ]);
+    let run = common::json(&out);
+    // The forklift leaves (50, 58) at 10 s and is at (50, -10) at 18.5 s: 8 units/s down.
+    for (t, y) in [(5.0, 58.0), (14.0, 58.0 - 8.0 * 4.0), (20.0, -10.0)] {
+        let v = page_state(&bin, dir.path(), &html, &format!("t={t}"));
+        assert_eq!(v["movers_drawn"], 1, "{v}");
+        let p = &v["mover_positions"][0];
+        let (x, yy) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+        assert!((x - 50.0).abs() < 0.05 && (yy - y).abs() < 0.2, "t = {t}: ({x}, {yy})");
+    }
+    // Its collision and the monitor's stop are on the timeline.
+    let v = page_state(&bin, dir.path(), &html, "t=30");
+    let stops = run["stops"].as_array().unwrap().len() as u64;
+    let hits = run["collisions"].as_array().unwrap().len() as u64;
+    assert_eq!(v["collisions_drawn"], hits);
+    assert_eq!(v["timeline_items"], 2 + stops + hits, "{v}");
+}

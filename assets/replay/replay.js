@@ -67,7 +67,8 @@
     walkValid: "rgba(60,60,60,0.75)", walkInvalid: "rgba(150,150,150,0.45)",
     path0: "#009688", path1: "#e67800", path2: "#aa00a0", adjusted: "#7a3db8",
     plan: "#1446c8", old: "rgba(20,70,200,0.35)", track: "#00783c", robot: "#00783c",
-    hit: "#dc0000", start: "#1a1a1a"
+    hit: "#dc0000", start: "#1a1a1a", mover: "#7828be", moverFill: "rgba(120,40,190,0.55)",
+    sensed: "rgba(230,60,60,0.45)", unmapped: "#8c5014"
   };
 
   if (D.kind === "batch") batchPage(); else mapPage();
@@ -116,8 +117,15 @@
       layerBox.appendChild(el("label", null, [cb, sw, document.createTextNode(label)]));
     }
     layer("grown", "obstacles grown by radius + safety", C.grown, true);
+    if (D.obstacles.some(function (o) { return o.unmapped; })) {
+      var sw0 = el("span", { class: "swatch" });
+      sw0.style.background = C.unmapped;
+      layerBox.appendChild(el("label", null, [el("span", { text: "\u00a0\u00a0\u00a0\u00a0" }), sw0, document.createTextNode("obstacles not in the robot's map")]));
+    }
     layer("blocked", "blocked grid cells", C.blocked, false);
     layer("paths", "planned and replanned paths", C.plan, true);
+    if (D.movers.length) layer("movers", "moving obstacles and their tracks", C.mover, true);
+    if (D.sensed_cells.length) layer("sensed", "robot's sensed map (at the end)", C.sensed, true);
     if (track) layer("track", "robot, trail and collisions", C.track, true);
     if (colony) {
       var onColony = D.kind === "plan";
@@ -217,6 +225,28 @@
       smellPath.rect(sm4[k], sm4[k + 1], sm4[k + 2] - sm4[k], sm4[k + 3] - sm4[k + 1]);
     }
     var paths = D.paths.map(function (p) { return { p: p, path: polyPath(p.points) }; });
+    var sensedPath = new Path2D();
+    for (var sc = 0; sc + 3 < D.sensed_cells.length; sc += 4) {
+      var q4 = D.sensed_cells;
+      sensedPath.rect(q4[sc], q4[sc + 1], q4[sc + 2] - q4[sc], q4[sc + 3] - q4[sc + 1]);
+    }
+    var movers = D.movers.map(function (m) {
+      var o = m.shape, shape = new Path2D();
+      if (o.kind === "circle") shape.arc(o.center[0], o.center[1], o.radius, 0, 2 * Math.PI);
+      else { shape = polyPath(o.points); shape.closePath(); }
+      var c = o.kind === "circle" ? o.center : centroid(o.points);
+      return { m: m, shape: shape, c: c };
+    });
+    function centroid(pts) {
+      var x = 0, y = 0, n = pts.length / 2;
+      for (var i = 0; i + 1 < pts.length; i += 2) { x += pts[i]; y += pts[i + 1]; }
+      return [x / n, y / n];
+    }
+    function moverOffset(m, rob) {
+      if (!rob || !m.dx.length) return [0, 0];
+      var k = rob.k, f = rob.f, k1 = Math.min(k + 1, m.dx.length - 1);
+      return [m.dx[k] + f * (m.dx[k1] - m.dx[k]), m.dy[k] + f * (m.dy[k1] - m.dy[k])];
+    }
 
     // --- time --------------------------------------------------------------------------------
     var state = { t: 0, playing: false, speed: 1, iter: colony ? colony.iterations.length - 1 : 0 };
@@ -305,9 +335,9 @@
           else { ctx.lineWidth = 2 * grownR; ctx.stroke(ob.shape); }
         });
       }
-      ctx.fillStyle = C.obstacle;
-      shown.forEach(function (ob) { ctx.fill(ob.shape); });
+      shown.forEach(function (ob) { ctx.fillStyle = ob.o.unmapped ? C.unmapped : C.obstacle; ctx.fill(ob.shape); });
       STATE.obstacles_drawn = shown.length;
+      if (D.sensed_cells.length && layers.sensed) { ctx.fillStyle = C.sensed; ctx.fill(sensedPath); }
       if (colony) drawColony();
       var pathsDrawn = 0;
       if (layers.paths) {
@@ -354,6 +384,34 @@
           ctx.strokeStyle = C.hit; ctx.lineWidth = px(3); ctx.stroke();
         });
       }
+      var moversDrawn = 0;
+      if (movers.length && layers.movers && track) {
+        var rb = robotAt(t);
+        movers.forEach(function (mv) {
+          var m = mv.m, k;
+          // Its track so far, then its shape where it is now.
+          ctx.beginPath();
+          for (k = 0; k <= rb.k && k < m.dx.length; k++) {
+            var x = mv.c[0] + m.dx[k], y = mv.c[1] + m.dy[k];
+            if (k === 0) ctx.moveTo(x, y); else ctx.lineTo(x, y);
+          }
+          ctx.setLineDash([px(6), px(4)]);
+          ctx.strokeStyle = C.mover; ctx.lineWidth = px(1.5); ctx.stroke();
+          ctx.setLineDash([]);
+          var off = moverOffset(m, rb);
+          ctx.save();
+          ctx.translate(off[0], off[1]);
+          ctx.fillStyle = C.moverFill; ctx.fill(mv.shape);
+          ctx.strokeStyle = C.mover; ctx.lineWidth = px(1.5); ctx.stroke(mv.shape);
+          ctx.restore();
+          moversDrawn++;
+        });
+      }
+      STATE.movers_drawn = moversDrawn;
+      STATE.mover_positions = movers.map(function (mv) {
+        var off = moverOffset(mv.m, track ? robotAt(t) : null);
+        return [mv.c[0] + off[0], mv.c[1] + off[1]];
+      });
       STATE.collisions_drawn = hits;
       STATE.robot = rob ? { x: rob.x, y: rob.y, heading: rob.heading } : null;
       scaleBar();
@@ -711,6 +769,12 @@
     });
     D.collisions.forEach(function (c) {
       items.push({ t: c.t, text: "collision with " + c.obstacle + " at (" + fmt(c.x) + ", " + fmt(c.y) + ")", cls: "hit" });
+    });
+    D.sensed.forEach(function (s) {
+      items.push({ t: s.t, text: "sensed " + s.obstacle + " (" + s.kind + ") at (" + fmt(s.x) + ", " + fmt(s.y) + ")", cls: "" });
+    });
+    D.stops.forEach(function (s) {
+      items.push({ t: s.t, text: "stop for " + fmt(s.duration) + " s: " + s.reason.replace("_", " "), cls: "" });
     });
     if (D.summary && D.summary.run) items.push({ t: tEnd, text: "end: " + D.summary.run.end_reason, cls: "" });
     items.sort(function (a, b) { return a.t - b.t; });

@@ -160,6 +160,7 @@ pub fn draw(
     report: &PlanReport,
     run: Option<&antnav::sim::SimOutcome>,
     other_paths: &[(Vec<Vec2>, String)],
+    sensed: &[[f32; 4]],
 ) -> Result<()> {
     if !flags.wanted() {
         return Ok(());
@@ -201,6 +202,7 @@ pub fn draw(
         scene.collisions = &o.collisions;
     }
     scene.other_paths = other_paths;
+    scene.sensed = sensed;
     let svg = antnav::render::scene_svg(&scene)?;
     antnav::render::write_pictures(&svg, flags.svg.as_deref(), flags.png.as_deref())
 }
@@ -387,7 +389,7 @@ pub fn plan_world(
 pub fn run(args: &PlanArgs) -> Result<i32> {
     let (world, grid, result) = plan_world(&args.world, &args.flags, args.pictures.html.is_some())?;
     let r = &result.report;
-    draw(&args.pictures, &world, &grid, Some(&result), r, None, &[])?;
+    draw(&args.pictures, &world, &grid, Some(&result), r, None, &[], &[])?;
     if let Some(html) = &args.pictures.html {
         let page = antnav::render::replay::plan_page(&world, &grid, &result)?;
         antnav::output::write_atomic(html, page.as_bytes())?;

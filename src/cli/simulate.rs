@@ -230,6 +230,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
             &job.plan,
             None,
             &extra,
+            &job.sensed_cells,
         )?;
         if args.json {
             let doc = serde_json::json!({
@@ -261,6 +262,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
         &job.plan,
         Some(&outcome),
         &extra,
+        &job.sensed_cells,
     )?;
     let code = exit_code(&outcome);
     let knowledge = job

@@ -47,6 +47,9 @@ const PATH2: RGBColor = RGBColor(170, 0, 160);
 const FINAL: RGBColor = RGBColor(20, 70, 200);
 const TRACK: RGBColor = RGBColor(0, 120, 60);
 const HIT: RGBColor = RGBColor(220, 0, 0);
+const MOVER: RGBColor = RGBColor(120, 40, 190);
+const UNMAPPED: RGBColor = RGBColor(140, 80, 20);
+const SENSED: RGBColor = RGBColor(230, 60, 60);
 
 /// Everything a picture of a plan (and optionally a run) shows.
 pub struct Scene<'a> {
@@ -80,6 +83,8 @@ pub struct Scene<'a> {
     pub path_label: String,
     /// Further plans (replans after what-if events), drawn dashed.
     pub other_paths: &'a [(Vec<Vec2>, String)],
+    /// The robot's sensed map at the end of a run: cells as `[x0, y0, x1, y1]`.
+    pub sensed: &'a [[f32; 4]],
 }
 
 impl<'a> Scene<'a> {
@@ -100,6 +105,7 @@ impl<'a> Scene<'a> {
             title: title.into(),
             path_label: "adjusted path".into(),
             other_paths: &[],
+            sensed: &[],
         }
     }
 }
@@ -245,6 +251,7 @@ pub fn scene_svg(scene: &Scene) -> Result<String> {
 
         light_layers(&mut chart, scene, &mut legend)?;
         obstacle_layers(&mut chart, scene, &mut legend)?;
+        dynamic_layer(&mut chart, scene, &mut legend)?;
         colony_layers(&mut chart, scene, &mut legend)?;
         path_layers(&mut chart, scene, &mut legend)?;
         track_layer(&mut chart, scene, &mut legend)?;
@@ -327,22 +334,24 @@ fn light_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result
 /// The obstacles, and (dashed) those a what-if event removed.
 fn obstacle_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<()> {
     let spec = &scene.world.spec;
-    // The obstacles themselves.
-    let shapes: Vec<Vec<(f32, f32)>> = scene
-        .world
-        .active_obstacles()
-        .flat_map(|(_, o)| outlines(&o.shape))
-        .map(|p| p.iter().map(xy).collect())
-        .collect();
-    if !shapes.is_empty() {
-        chart
-            .draw_series(
-                shapes
-                    .into_iter()
-                    .map(|p| Polygon::new(p, OBSTACLE.filled())),
-            )
-            .map_err(err)?;
-        legend.push((Mark::Fill(OBSTACLE.to_rgba()), "obstacles".into()));
+    // The obstacles themselves; those missing from a sensing robot's map in brown.
+    for (unmapped, colour, name) in [
+        (false, OBSTACLE, "obstacles"),
+        (true, UNMAPPED, "obstacles not in the robot's map"),
+    ] {
+        let shapes: Vec<Vec<(f32, f32)>> = scene
+            .world
+            .active_obstacles()
+            .filter(|(i, _)| spec.unmapped.contains(i) == unmapped)
+            .flat_map(|(_, o)| outlines(&o.shape))
+            .map(|p| p.iter().map(xy).collect())
+            .collect();
+        if !shapes.is_empty() {
+            chart
+                .draw_series(shapes.into_iter().map(|p| Polygon::new(p, colour.filled())))
+                .map_err(err)?;
+            legend.push((Mark::Fill(colour.to_rgba()), name.into()));
+        }
     }
     // Obstacles a what-if event removed: dashed outlines, so the run still makes sense.
     let gone: Vec<Vec<(f32, f32)>> = spec
@@ -373,6 +382,65 @@ fn obstacle_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Res
             "obstacles removed during the run".into(),
         ));
     }
+    Ok(())
+}
+
+/// Movers' tracks over the run with their outlines every few seconds, and the cells the
+/// robot's sensor confirmed (issue #16).
+fn dynamic_layer(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<()> {
+    if !scene.sensed.is_empty() {
+        chart
+            .draw_series(scene.sensed.iter().map(|c| {
+                Rectangle::new([(c[0], c[1]), (c[2], c[3])], SENSED.mix(0.55).filled())
+            }))
+            .map_err(err)?;
+        legend.push((
+            Mark::Fill(SENSED.mix(0.55)),
+            "robot's sensed map (confirmed cells)".into(),
+        ));
+    }
+    let movers = &scene.world.spec.movers;
+    if movers.is_empty() {
+        return Ok(());
+    }
+    let total = scene.track.last().map_or(20.0, |s| s.t).max(1e-3);
+    let every = (total / 12.0).max(1.0);
+    for m in movers {
+        let c = m.shape.translated(Vec2::ZERO);
+        let centre = outlines(&c)
+            .first()
+            .map(|p| p.iter().copied().sum::<Vec2>() / p.len().max(1) as f32)
+            .unwrap_or(Vec2::ZERO);
+        let track: Vec<(f32, f32)> = (0..=200)
+            .map(|k| {
+                let p = centre + m.offset_at(total * k as f32 / 200.0).0;
+                (p.x, p.y)
+            })
+            .collect();
+        chart
+            .draw_series(std::iter::once(DashedPathElement::new(
+                track,
+                6,
+                4,
+                MOVER.stroke_width(2),
+            )))
+            .map_err(err)?;
+        let mut t = 0.0;
+        while t <= total + 1e-6 {
+            for ring in outlines(&m.shape.translated(m.offset_at(t).0)) {
+                let mut v: Vec<(f32, f32)> = ring.iter().map(xy).collect();
+                v.push(v[0]);
+                chart
+                    .draw_series(std::iter::once(PathElement::new(v, MOVER.stroke_width(1))))
+                    .map_err(err)?;
+            }
+            t += every;
+        }
+    }
+    legend.push((
+        Mark::Line(MOVER.to_rgba(), 2),
+        format!("moving obstacles: track, outline every {every:.1} s"),
+    ));
     Ok(())
 }
 

@@ -67,6 +67,8 @@ struct ObstacleView {
     radius: f32,
     from: f32,
     to: Option<f32>,
+    /// Not in the map a sensing robot was given (`[[unmapped]]`).
+    unmapped: bool,
 }
 
 impl ObstacleView {
@@ -95,7 +97,13 @@ impl ObstacleView {
             radius,
             from,
             to: None,
+            unmapped: false,
         }
+    }
+
+    fn unmapped(mut self, world: &World, i: usize) -> Self {
+        self.unmapped = world.spec.unmapped.contains(&i);
+        self
     }
 }
 
@@ -192,6 +200,22 @@ struct Data {
     track: Option<TrackView>,
     summary: serde_json::Value,
     colony: Option<ColonyView>,
+    /// Moving obstacles: the shape at time 0 and its offset at each track sample.
+    movers: Vec<MoverView>,
+    /// The robot's sensed map at the end (confirmed cells), `x0, y0, x1, y1` quadruples.
+    sensed_cells: Vec<f32>,
+    /// What the sensor found, when.
+    sensed: Vec<crate::runs::sensing::SensedRecord>,
+    /// The collision monitor's stops.
+    stops: Vec<crate::runs::scenario::StopRecord>,
+}
+
+/// A mover: its shape at time 0 and how far it had moved at each of the track's samples.
+#[derive(Serialize)]
+struct MoverView {
+    shape: ObstacleView,
+    dx: Vec<f32>,
+    dy: Vec<f32>,
 }
 
 fn world_view(world: &World) -> WorldView {
@@ -390,6 +414,10 @@ fn base(kind: &'static str, title: String, world: &World, grid: &Grid) -> Data {
         track: None,
         summary: serde_json::Value::Null,
         colony: None,
+        movers: Vec::new(),
+        sensed_cells: Vec::new(),
+        sensed: Vec::new(),
+        stops: Vec::new(),
     }
 }
 
@@ -419,7 +447,7 @@ pub fn plan_page(world: &World, grid: &Grid, result: &PlanResult) -> Result<Stri
     let mut d = base("plan", title, world, grid);
     d.obstacles = world
         .active_obstacles()
-        .map(|(i, o)| ObstacleView::new(world.label_of(i), &o.shape, 0.0))
+        .map(|(i, o)| ObstacleView::new(world.label_of(i), &o.shape, 0.0).unmapped(world, i))
         .collect();
     let (s, g) = ends(r, world);
     d.start = [q(s.x), q(s.y)];
@@ -440,7 +468,10 @@ fn obstacle_timeline(
 ) -> Vec<ObstacleView> {
     let mut out: Vec<(usize, ObstacleView)> = initial
         .iter()
-        .map(|(i, o)| (*i, ObstacleView::new(world.label_of(*i), &o.shape, 0.0)))
+        .map(|(i, o)| {
+            let v = ObstacleView::new(world.label_of(*i), &o.shape, 0.0).unmapped(world, *i);
+            (*i, v)
+        })
         .collect();
     for e in &job.events {
         let Some(i) = e.index else { continue };
@@ -513,7 +544,30 @@ pub fn run_page(job: &JobResult) -> Result<String> {
             if o.collisions.len() == 1 { "" } else { "s" }
         ));
         d.collisions = o.collisions.clone();
-        d.track = Some(track_view(&o.trajectory, &d.paths));
+        let track = track_view(&o.trajectory, &d.paths);
+        d.movers = world
+            .spec
+            .movers
+            .iter()
+            .enumerate()
+            .map(|(k, m)| {
+                let name = m.name.clone().unwrap_or_else(|| format!("mover #{k}"));
+                let (dx, dy) = track
+                    .t
+                    .iter()
+                    .map(|&t| {
+                        let o = m.offset_at(t).0;
+                        (q(o.x), q(o.y))
+                    })
+                    .unzip();
+                MoverView {
+                    shape: ObstacleView::new(name, &m.shape, 0.0),
+                    dx,
+                    dy,
+                }
+            })
+            .collect();
+        d.track = Some(track);
         run = serde_json::json!({
             "end_reason": o.end_reason.name(),
             "reached_goal": o.reached_goal,
@@ -535,6 +589,13 @@ pub fn run_page(job: &JobResult) -> Result<String> {
     if let Some(first) = &job.first {
         d.colony = colony_view(&job.grid, first, s, g);
     }
+    d.sensed_cells = job
+        .sensed_cells
+        .iter()
+        .flat_map(|c| c.iter().map(|v| q(*v)))
+        .collect();
+    d.sensed = job.sensed.clone();
+    d.stops = job.stops.clone();
     page(&d)
 }
 
