@@ -1,11 +1,15 @@
 //! `simulate_paper`: 60 s of simulated driving at 60 Hz on the paper world (issue #3,
-//! target: at least 1000x real time, i.e. at most 60 ms of wall time).
+//! target: at least 1000x real time, i.e. at most 60 ms of wall time), and the same with a
+//! 360-beam range sensor at 10 Hz feeding a sensed map and the collision monitor (issue
+//! #16, the same target).
 
 use std::hint::black_box;
 use std::path::Path;
 
 use antnav::planner::{self, HacoConfig};
+use antnav::scenario::{Replan, ScenarioHook};
 use antnav::sim::{self, DiffDrive, PurePursuit, PurePursuitParams, SimConfig};
+use antnav::world::{Knowledge, SensorSpec};
 use antnav::{Grid, World};
 use criterion::{Criterion, criterion_group, criterion_main};
 
@@ -33,6 +37,35 @@ fn bench(c: &mut Criterion) {
                 &mut ctrl,
                 &cfg,
                 params.desired_speed,
+            );
+            assert_eq!(out.steps, 3600);
+            black_box(out.min_clearance)
+        })
+    });
+    // The same drive, sensing: 600 scans of 360 parry ray casts, the occupancy update and
+    // the monitor's look ahead every step.
+    let mut sensing = World::from_file(&path).unwrap();
+    sensing.spec.robot.sensor = Some(SensorSpec {
+        range: 30.0,
+        fov_deg: 270.0,
+        beams: 360,
+        rate_hz: 10.0,
+        knowledge: Knowledge::Sensed,
+    });
+    group.bench_function("60s_at_60hz_sensing_360_beams_10hz", |b| {
+        b.iter(|| {
+            let mut hook = ScenarioHook::new(&[], HacoConfig::default(), Replan::Warm, g, 3.0);
+            hook.enable_sensing(&sensing, params.desired_speed, drive.max_wheel_accel)
+                .unwrap();
+            let mut ctrl = PurePursuit::new(plan.path.points.clone(), params.clone());
+            let out = sim::run_with_hook(
+                &mut sensing,
+                &plan.path.points,
+                &drive,
+                &mut ctrl,
+                &cfg,
+                params.desired_speed,
+                Some(&mut hook),
             );
             assert_eq!(out.steps, 3600);
             black_box(out.min_clearance)

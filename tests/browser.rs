@@ -371,7 +371,10 @@ fn a_mover_is_replayed_where_it_was() {
         assert_eq!(v["movers_drawn"], 1, "{v}");
         let p = &v["mover_positions"][0];
         let (x, yy) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
-        assert!((x - 50.0).abs() < 0.05 && (yy - y).abs() < 0.2, "t = {t}: ({x}, {yy})");
+        assert!(
+            (x - 50.0).abs() < 0.05 && (yy - y).abs() < 0.2,
+            "t = {t}: ({x}, {yy})"
+        );
     }
     // Its collision and the monitor's stop are on the timeline.
     let v = page_state(&bin, dir.path(), &html, "t=30");

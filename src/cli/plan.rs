@@ -159,8 +159,7 @@ pub fn draw(
     result: Option<&planner::PlanResult>,
     report: &PlanReport,
     run: Option<&antnav::sim::SimOutcome>,
-    other_paths: &[(Vec<Vec2>, String)],
-    sensed: &[[f32; 4]],
+    (other_paths, sensed): (&[(Vec<Vec2>, String)], &[[f32; 4]]),
 ) -> Result<()> {
     if !flags.wanted() {
         return Ok(());
@@ -389,7 +388,15 @@ pub fn plan_world(
 pub fn run(args: &PlanArgs) -> Result<i32> {
     let (world, grid, result) = plan_world(&args.world, &args.flags, args.pictures.html.is_some())?;
     let r = &result.report;
-    draw(&args.pictures, &world, &grid, Some(&result), r, None, &[], &[])?;
+    draw(
+        &args.pictures,
+        &world,
+        &grid,
+        Some(&result),
+        r,
+        None,
+        (&[], &[]),
+    )?;
     if let Some(html) = &args.pictures.html {
         let page = antnav::render::replay::plan_page(&world, &grid, &result)?;
         antnav::output::write_atomic(html, page.as_bytes())?;

@@ -229,8 +229,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
             job.first.as_ref(),
             &job.plan,
             None,
-            &extra,
-            &job.sensed_cells,
+            (&extra, &job.sensed_cells),
         )?;
         if args.json {
             let doc = serde_json::json!({
@@ -261,8 +260,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
         job.first.as_ref(),
         &job.plan,
         Some(&outcome),
-        &extra,
-        &job.sensed_cells,
+        (&extra, &job.sensed_cells),
     )?;
     let code = exit_code(&outcome);
     let knowledge = job

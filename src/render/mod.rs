@@ -390,9 +390,11 @@ fn obstacle_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Res
 fn dynamic_layer(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<()> {
     if !scene.sensed.is_empty() {
         chart
-            .draw_series(scene.sensed.iter().map(|c| {
-                Rectangle::new([(c[0], c[1]), (c[2], c[3])], SENSED.mix(0.55).filled())
-            }))
+            .draw_series(
+                scene.sensed.iter().map(|c| {
+                    Rectangle::new([(c[0], c[1]), (c[2], c[3])], SENSED.mix(0.55).filled())
+                }),
+            )
             .map_err(err)?;
         legend.push((
             Mark::Fill(SENSED.mix(0.55)),
