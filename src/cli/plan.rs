@@ -151,6 +151,10 @@ impl PictureFlags {
     }
 }
 
+/// A run's layers beyond the plan: the replanned paths (with labels) and the robot's
+/// sensed cells.
+pub type ExtraLayers<'a> = (&'a [(Vec<Vec2>, String)], &'a [[f32; 4]]);
+
 /// Draw a plan (and a run, if given) into the files the flags name.
 pub fn draw(
     flags: &PictureFlags,
@@ -159,7 +163,7 @@ pub fn draw(
     result: Option<&planner::PlanResult>,
     report: &PlanReport,
     run: Option<&antnav::sim::SimOutcome>,
-    (other_paths, sensed): (&[(Vec<Vec2>, String)], &[[f32; 4]]),
+    (other_paths, sensed): ExtraLayers,
 ) -> Result<()> {
     if !flags.wanted() {
         return Ok(());
