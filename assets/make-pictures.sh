@@ -8,6 +8,10 @@ bin=target/release/antnav
 "$bin" simulate worlds/clutter.toml --png assets/run-clutter.png > /dev/null
 "$bin" simulate worlds/u_trap.toml --png assets/run-u-trap.png > /dev/null
 "$bin" simulate worlds/scenarios/paper_blocked.toml --png assets/run-scenario.png > /dev/null
+"$bin" simulate worlds/scenarios/warehouse_person.toml --png assets/story-person.png > /dev/null
+"$bin" simulate worlds/scenarios/warehouse_pallet.toml --png assets/story-pallet.png > /dev/null
+"$bin" simulate worlds/scenarios/warehouse_door.toml --png assets/story-door.png > /dev/null
+"$bin" simulate worlds/scenarios/warehouse_forklift.toml --png assets/story-forklift.png > /dev/null || true
 out=$(mktemp -d)
 "$bin" paper --out "$out" > /dev/null 2>&1
 install -m 644 "$out/fig10.png" assets/convergence-paper.png

@@ -174,10 +174,11 @@ pub fn draw(
     };
     if let Some(o) = run {
         title.push_str(&format!(
-            "; run {} in {:.1} s, {} collisions",
+            "; run {} in {:.1} s, {} collision{}",
             o.end_reason.name(),
             o.time_s,
-            o.collisions.len()
+            o.collisions.len(),
+            if o.collisions.len() == 1 { "" } else { "s" }
         ));
     }
     let mut scene = antnav::render::Scene::new(world, title);
