@@ -54,6 +54,13 @@ pub struct BatchArgs {
     /// Replanning after a what-if event.
     #[arg(long, value_enum, default_value = "warm")]
     pub replan: Replan,
+    /// Sweep a setting: `section.key=V1,V2,...` with the config file's keys
+    /// (`robot.radius=0.2,0.3`, `planner.ants=5,10,20`, `controller.lookahead=0.5,1.0`;
+    /// points as `X,Y;X,Y`). Repeatable: the batch runs every combination x input x seed,
+    /// each record carries its values in `params`, the summary has a row per (input,
+    /// params), and --shard and resume work over the whole product.
+    #[arg(long, value_name = "KEY=V1,V2,...")]
+    pub sweep: Vec<String>,
     #[command(flatten)]
     pub flags: PlanFlags,
 }
@@ -119,8 +126,8 @@ fn finish(records: &[RunRecord], summary: Option<&PathBuf>, html: Option<&PathBu
     Ok(())
 }
 
-fn run_inner(args: &BatchArgs) -> Result<()> {
-    let seeds = &args.seeds.0;
+/// The job options of a batch's flags, checked.
+fn base_options(args: &BatchArgs) -> Result<JobOptions> {
     if !(args.jitter >= 0.0 && args.jitter.is_finite()) {
         return Err(Error::input(format!(
             "--jitter: must be >= 0, got {}",
@@ -139,7 +146,7 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
         }
     }
     super::check_sim_times(args.dt, args.max_time)?;
-    let base = JobOptions {
+    Ok(JobOptions {
         config: args.flags.config()?,
         start: args.flags.start,
         goal: args.flags.goal,
@@ -154,20 +161,183 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
         safety: args.flags.safety,
         cell: args.flags.cell,
         ..JobOptions::default()
+    })
+}
+
+/// A setting swept, as `--sweep` gave it.
+struct Sweep {
+    key: String,
+    values: Vec<serde_json::Value>,
+}
+
+fn parse_sweep(text: &str) -> Result<Sweep> {
+    let bad = |why: String| Error::input(format!("--sweep {text}: {why}"));
+    let (key, vals) = text
+        .split_once('=')
+        .ok_or_else(|| bad("expected SECTION.KEY=V1,V2,...".into()))?;
+    let (section, name) = key
+        .split_once('.')
+        .ok_or_else(|| bad("the key is section.key, e.g. robot.radius".into()))?;
+    if !super::config::known(section, name) {
+        return Err(bad(format!(
+            "unknown key {key}; the keys are the config file's ([planner], [robot], [controller], [sim])"
+        )));
+    }
+    let long = name.replace('_', "-");
+    if !super::takes_flag("batch", &long) {
+        return Err(bad(format!("batch has no flag --{long} to sweep")));
+    }
+    let sep = if matches!(name, "start" | "goal") {
+        ';'
+    } else {
+        ','
     };
-    let todo = batch::pairs(&args.inputs, seeds, args.shard);
-    let provenance = batch::Provenance::of(&args.inputs, &base)?;
+    let values: Vec<serde_json::Value> = vals
+        .split(sep)
+        .map(str::trim)
+        .filter(|v| !v.is_empty())
+        .map(|v| {
+            if let Ok(i) = v.parse::<i64>() {
+                serde_json::json!(i)
+            } else if let Ok(f) = v.parse::<f64>() {
+                serde_json::json!(f)
+            } else if v == "true" || v == "false" {
+                serde_json::json!(v == "true")
+            } else if sep == ';' {
+                let p: Vec<f64> = v.split(',').filter_map(|x| x.trim().parse().ok()).collect();
+                serde_json::json!(p)
+            } else {
+                serde_json::json!(v)
+            }
+        })
+        .collect();
+    if values.is_empty() {
+        return Err(bad("no values".into()));
+    }
+    Ok(Sweep {
+        key: key.to_string(),
+        values,
+    })
+}
+
+/// Every combination of the sweeps, with its job options: the batch's own flags with each
+/// swept value given as its flag.
+fn combinations(args: &BatchArgs) -> Result<Vec<(batch::Params, JobOptions)>> {
+    if args.sweep.is_empty() {
+        return Ok(vec![(batch::Params::new(), base_options(args)?)]);
+    }
+    let sweeps = args
+        .sweep
+        .iter()
+        .map(|s| parse_sweep(s))
+        .collect::<Result<Vec<_>>>()?;
+    // The command line without its sweeps; a swept flag must not be given as well.
+    let argv = super::ARGS.get().cloned().unwrap_or_default();
+    let mut base: Vec<std::ffi::OsString> = Vec::new();
+    let mut skip = false;
+    for a in argv {
+        if skip {
+            skip = false;
+            continue;
+        }
+        let text = a.to_string_lossy();
+        if text == "--sweep" {
+            skip = true;
+            continue;
+        }
+        if text.starts_with("--sweep=") {
+            continue;
+        }
+        base.push(a);
+    }
+    for sw in &sweeps {
+        let long = format!(
+            "--{}",
+            sw.key.split('.').nth(1).unwrap_or("").replace('_', "-")
+        );
+        if base.iter().any(|a| {
+            let t = a.to_string_lossy();
+            t == long.as_str() || t.starts_with(&format!("{long}="))
+        }) {
+            return Err(Error::input(format!(
+                "--sweep {}: {long} is given as well; give one or the other",
+                sw.key
+            )));
+        }
+    }
+    let mut combos: Vec<batch::Params> = vec![batch::Params::new()];
+    for sw in &sweeps {
+        combos = combos
+            .into_iter()
+            .flat_map(|c| {
+                sw.values.iter().map(move |v| {
+                    let mut c = c.clone();
+                    c.insert(sw.key.clone(), v.clone());
+                    c
+                })
+            })
+            .collect();
+    }
+    if combos.len() > 100_000 {
+        return Err(Error::input(format!(
+            "--sweep: {} combinations; at most 100000",
+            combos.len()
+        )));
+    }
+    combos
+        .into_iter()
+        .map(|params| {
+            let mut argv = base.clone();
+            for (key, value) in &params {
+                let name = key.split('.').nth(1).unwrap_or("");
+                let flags =
+                    super::config::flags_for(name, value, &|l| super::takes_flag("batch", l))
+                        .map_err(|e| Error::input(format!("--sweep {key}: {e}")))?;
+                argv.extend(flags);
+            }
+            let cli = <super::Cli as clap::Parser>::try_parse_from(&argv).map_err(|e| {
+                Error::input(format!(
+                    "--sweep {}: {}",
+                    batch::params_label(&params),
+                    e.render().to_string().lines().next().unwrap_or("").trim()
+                ))
+            })?;
+            let super::Command::Batch(a) = cli.command else {
+                return Err(Error::input("--sweep: only batch sweeps"));
+            };
+            Ok((params, base_options(&a)?))
+        })
+        .collect()
+}
+
+fn run_inner(args: &BatchArgs) -> Result<()> {
+    let seeds = &args.seeds.0;
+    let combos = combinations(args)?;
+    let todo = batch::runs_of(&args.inputs, seeds, combos.len(), args.shard);
+    let provenances = combos
+        .iter()
+        .map(|(_, opts)| batch::Provenance::of(&args.inputs, opts))
+        .collect::<Result<Vec<_>>>()?;
+    let provenance = &provenances[0];
+    // Which combination a record belongs to, and what differs if it is stale.
+    let combo_of = |r: &RunRecord| combos.iter().position(|(p, _)| *p == r.params);
+    let mismatch = |r: &RunRecord| -> Option<&'static str> {
+        match combo_of(r) {
+            Some(c) => provenances[c].mismatch(r),
+            None => Some("of other --sweep values"),
+        }
+    };
     // Locked before anything is read: a second batch on the same file is refused.
     let appender = Appender::open(&args.out)?;
     let sidecar = side_file(&args.out, "settings.json");
     let (done, stale): (Vec<RunRecord>, Vec<RunRecord>) = batch::read_records(&args.out)?
         .into_iter()
-        .partition(|r| provenance.mismatch(r).is_none());
+        .partition(|r| mismatch(r).is_none());
     if !stale.is_empty() {
         // Say what differs: the settings file of the earlier batch against these settings.
         let mut why: Vec<String> = stale
             .iter()
-            .filter_map(|r| provenance.mismatch(r))
+            .filter_map(&mismatch)
             .map(str::to_string)
             .collect();
         why.sort();
@@ -209,13 +379,37 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
         );
         appender.replace(&done, &stale, &aside)?;
     }
+    let mut side = provenance.to_json();
+    if combos.len() > 1 {
+        side["sweep"] = serde_json::json!(args.sweep);
+        side["combinations"] = serde_json::Value::Array(
+            combos
+                .iter()
+                .zip(&provenances)
+                .map(|((params, _), p)| serde_json::json!({"params": params, "settings_sha256": p.settings_sha256, "settings": p.settings}))
+                .collect(),
+        );
+    }
     write_atomic(
         &sidecar,
-        serde_json::to_string_pretty(&provenance.to_json())
+        serde_json::to_string_pretty(&side)
             .map_err(|e| Error::output(format!("cannot encode the settings: {e}")))?
             .as_bytes(),
     )?;
-    let left = batch::remaining(todo.clone(), &done);
+    let done_keys: std::collections::HashSet<(String, String, u64)> =
+        done.iter().map(batch::run_key).collect();
+    let key_of = |(input, seed, c): &(std::path::PathBuf, u64, usize)| {
+        (
+            input.to_string_lossy().into_owned(),
+            batch::params_label(&combos[*c].0),
+            *seed,
+        )
+    };
+    let left: Vec<(std::path::PathBuf, u64, usize)> = todo
+        .iter()
+        .filter(|t| !done_keys.contains(&key_of(t)))
+        .cloned()
+        .collect();
     if left.len() < todo.len() {
         errln!(
             "antnav batch: {} of {} runs already in {}, running the other {}",
@@ -240,9 +434,10 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
         .map_err(|e| Error::input(format!("--jobs: {e}")))?;
     let results: Vec<Result<RunRecord>> = pool.install(|| {
         left.par_iter()
-            .map(|(input, seed)| {
-                let mut r = batch::run_one(input, *seed, &base);
-                provenance.stamp(&mut r);
+            .map(|(input, seed, c)| {
+                let mut r = batch::run_one(input, *seed, &combos[*c].1);
+                r.params = combos[*c].0.clone();
+                provenances[*c].stamp(&mut r);
                 appender.append(&r)?;
                 bar.inc(1);
                 Ok(r)
@@ -254,11 +449,9 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
     for r in results {
         records.push(r?);
     }
-    let wanted: std::collections::HashSet<(String, u64)> = todo
-        .iter()
-        .map(|(i, s)| (i.to_string_lossy().into_owned(), *s))
-        .collect();
-    records.retain(|r| wanted.contains(&(r.input.clone(), r.seed)));
+    let wanted: std::collections::HashSet<(String, String, u64)> =
+        todo.iter().map(key_of).collect();
+    records.retain(|r| wanted.contains(&batch::run_key(r)));
     finish(&records, args.summary.as_ref(), args.html.as_ref())
 }
 
@@ -283,12 +476,12 @@ fn merge_inner(args: &MergeArgs) -> Result<()> {
             });
         }
         for r in batch::read_records(f)? {
-            if seen.insert((r.input.clone(), r.seed)) {
+            if seen.insert(batch::run_key(&r)) {
                 records.push(r);
             }
         }
     }
-    records.sort_by(|a, b| a.input.cmp(&b.input).then(a.seed.cmp(&b.seed)));
+    records.sort_by_key(batch::run_key);
     if let Some(out) = &args.out {
         let mut text = String::new();
         for r in &records {

@@ -23,6 +23,7 @@ macro_rules! errln {
 
 mod batch;
 mod bench;
+pub mod config;
 mod paper;
 mod plan;
 mod simulate;
@@ -152,6 +153,23 @@ algorithm (HACO) of \"Global path planning approach based on ant colony optimiza
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// Settings from a TOML (or YAML) file with sections [planner], [robot], [controller]
+    /// and [sim], keys as the flags without dashes (`ants = 20`, `cruise_speed = 0.5`);
+    /// flags on the command line override it. Examples in configs/.
+    #[arg(long, global = true, value_name = "FILE")]
+    pub config: Option<std::path::PathBuf>,
+}
+
+/// The arguments as parsed, `--config` expanded: `batch --sweep` parses them again with
+/// each sweep's values.
+pub static ARGS: OnceLock<Vec<std::ffi::OsString>> = OnceLock::new();
+
+/// Whether subcommand `sub` takes the flag `--long`.
+pub fn takes_flag(sub: &str, long: &str) -> bool {
+    use clap::CommandFactory;
+    Cli::command()
+        .find_subcommand(sub)
+        .is_some_and(|c| c.get_arguments().any(|a| a.get_long() == Some(long)))
 }
 
 #[derive(Subcommand)]
@@ -178,7 +196,15 @@ pub enum Command {
 
 /// Parse the process arguments, run, and return the exit code.
 pub fn main() -> i32 {
-    let cli = match Cli::try_parse() {
+    let argv = match config::expand(std::env::args_os().collect(), &takes_flag) {
+        Ok(a) => a,
+        Err(e) => {
+            errln!("antnav: error: {e}");
+            return e.exit_code();
+        }
+    };
+    let _ = ARGS.set(argv.clone());
+    let cli = match Cli::try_parse_from(argv) {
         Ok(c) => c,
         Err(e) => {
             // clap's own message (help and version on stdout), with the offending argument

@@ -55,6 +55,24 @@ pub struct RunRecord {
     /// SHA-256 of the batch's settings ([`Provenance::settings`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settings_sha256: Option<String>,
+    /// The swept settings of this run (`batch --sweep`), e.g. `{"robot.radius": 0.3}`;
+    /// absent without sweeps.
+    #[serde(default, skip_serializing_if = "Params::is_empty")]
+    pub params: Params,
+}
+
+/// Swept settings by `section.key`, in key order.
+pub type Params = BTreeMap<String, serde_json::Value>;
+
+/// The params as one label: `robot.radius=0.3 planner.ants=10` (empty without sweeps).
+pub fn params_label(p: &Params) -> String {
+    p.iter()
+        .map(|(k, v)| match v {
+            serde_json::Value::String(s) => format!("{k}={s}"),
+            other => format!("{k}={other}"),
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 impl RunRecord {
@@ -92,6 +110,7 @@ pub fn run_one(input: &Path, seed: u64, base: &JobOptions) -> RunRecord {
                 antnav_version: None,
                 input_sha256: None,
                 settings_sha256: None,
+                params: Params::new(),
             }
         }
         Err(e) => RunRecord {
@@ -111,6 +130,7 @@ pub fn run_one(input: &Path, seed: u64, base: &JobOptions) -> RunRecord {
             antnav_version: None,
             input_sha256: None,
             settings_sha256: None,
+            params: Params::new(),
         },
     }
 }
@@ -470,11 +490,42 @@ pub fn remaining(todo: Vec<(PathBuf, u64)>, done: &[RunRecord]) -> Vec<(PathBuf,
         .collect()
 }
 
+/// The (input, seed, combination) runs of a swept batch: every sweep combination x every
+/// input x every seed, in that order, and the slice a shard takes of the whole product.
+pub fn runs_of(
+    inputs: &[PathBuf],
+    seeds: &[u64],
+    combos: usize,
+    shard: Option<(usize, usize)>,
+) -> Vec<(PathBuf, u64, usize)> {
+    let all = (0..combos.max(1)).flat_map(|c| {
+        inputs
+            .iter()
+            .flat_map(move |i| seeds.iter().map(move |&s| (i.clone(), s, c)))
+    });
+    match shard {
+        Some((k, n)) => all
+            .enumerate()
+            .filter(|(idx, _)| idx % n == k - 1)
+            .map(|(_, p)| p)
+            .collect(),
+        None => all.collect(),
+    }
+}
+
+/// A run's identity in a swept batch: input, params, seed.
+pub fn run_key(r: &RunRecord) -> (String, String, u64) {
+    (r.input.clone(), params_label(&r.params), r.seed)
+}
+
 /// Per-input statistics.
 #[derive(Debug, Clone, Serialize)]
 pub struct InputSummary {
     /// The input as named on the command line.
     pub input: String,
+    /// The swept settings of this row (`batch --sweep`); absent without sweeps.
+    #[serde(skip_serializing_if = "Params::is_empty")]
+    pub params: Params,
     /// Runs recorded for it, one per seed, errors included.
     pub runs: usize,
     /// Runs that could not be done (their `error` is set).
@@ -510,14 +561,20 @@ fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
     Some(sorted[rank.min(sorted.len()) - 1])
 }
 
-/// Summaries per input, inputs in name order; records are deduplicated by (input, seed).
+/// Summaries per (input, params), inputs in name order; records are deduplicated by
+/// (input, params, seed).
 pub fn summarise(records: &[RunRecord]) -> Vec<InputSummary> {
-    let mut by: BTreeMap<&str, BTreeMap<u64, &RunRecord>> = BTreeMap::new();
+    type Runs<'r> = (Params, BTreeMap<u64, &'r RunRecord>);
+    let mut by: BTreeMap<(&str, String), Runs> = BTreeMap::new();
     for r in records {
-        by.entry(&r.input).or_default().entry(r.seed).or_insert(r);
+        by.entry((&r.input, params_label(&r.params)))
+            .or_insert_with(|| (r.params.clone(), BTreeMap::new()))
+            .1
+            .entry(r.seed)
+            .or_insert(r);
     }
     by.into_iter()
-        .map(|(input, runs)| {
+        .map(|((input, _), (params, runs))| {
             let rs: Vec<&RunRecord> = runs.into_values().collect();
             let n = rs.len();
             let mut lengths: Vec<f64> = rs.iter().filter_map(|r| r.length.map(f64::from)).collect();
@@ -531,6 +588,7 @@ pub fn summarise(records: &[RunRecord]) -> Vec<InputSummary> {
             let replans: usize = rs.iter().map(|r| r.replans).sum();
             InputSummary {
                 input: input.to_string(),
+                params,
                 runs: n,
                 errors: rs.iter().filter(|r| r.error.is_some()).count(),
                 success_rate: rs.iter().filter(|r| r.reached_goal).count() as f64 / n.max(1) as f64,
@@ -556,9 +614,14 @@ pub fn summary_table(s: &[InputSummary]) -> String {
         "| input | runs | success | collisions (runs) | length mean | p50 | p95 | plan ms p50 | p95 | replans | errors |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in s {
+        let input = if r.params.is_empty() {
+            r.input.clone()
+        } else {
+            format!("{} [{}]", r.input, params_label(&r.params))
+        };
         out.push_str(&format!(
             "| {} | {} | {:.1} % | {} ({}) | {} | {} | {} | {} | {} | {} | {} |\n",
-            r.input,
+            input,
             r.runs,
             100.0 * r.success_rate,
             r.collisions,

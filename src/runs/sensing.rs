@@ -19,7 +19,7 @@
 
 use std::collections::HashSet;
 
-use rapier2d::parry::query;
+use rapier2d::parry::query::{self, RayCast};
 use rapier2d::parry::shape::{Cuboid, Segment};
 use rapier2d::prelude::*;
 use serde::Serialize;
@@ -84,6 +84,8 @@ pub struct Belief {
     reported: HashSet<String>,
     /// What was sensed when.
     pub log: Vec<SensedRecord>,
+    /// The beams' directions for heading 0, worked out once.
+    dirs: Vec<Vec2>,
 }
 
 impl Belief {
@@ -113,6 +115,7 @@ impl Belief {
             stale: Vec::new(),
             reported: HashSet::new(),
             log: Vec::new(),
+            dirs: Vec::new(),
         })
     }
 
@@ -125,6 +128,14 @@ impl Belief {
         if self.map.is_active(i) && !self.stale.contains(&i) {
             self.stale.push(i);
         }
+    }
+
+    /// The beams' directions at heading 0 (sines and cosines once per run, not per scan).
+    fn beam_dirs(&mut self, sensor: &SensorSpec) -> Vec<Vec2> {
+        if self.dirs.len() != sensor.beams.max(1) {
+            self.dirs = sensor.directions(0.0).collect();
+        }
+        self.dirs.clone()
     }
 
     fn cell_of(&self, p: Vec2) -> Option<usize> {
@@ -158,14 +169,15 @@ impl Belief {
     /// `truth`, mark what the map does not explain, clear what the beams pass through.
     pub fn scan(&mut self, truth: &World, sensor: &SensorSpec, pose: (Vec2, f32), t: f32) -> Scan {
         let (p, heading) = pose;
-        let q = truth.query_with_movers();
+        let caster = BeamCaster::new(truth, p, sensor.range);
         let mut unknown = Vec::new();
         let mut hit_now: Vec<usize> = Vec::new();
-        let mut passed: Vec<(Vec2, Vec2)> = Vec::new();
-        for dir in sensor.directions(heading) {
-            let ray = Ray::new(p, dir);
-            let (free_to, hit) = match q.cast_ray(&ray, sensor.range, true) {
-                Some((h, toi)) => (toi, Some((h, p + dir * toi))),
+        let mut passed: Vec<(Vec2, Vec2)> = Vec::with_capacity(sensor.beams);
+        let (sin, cos) = heading.sin_cos();
+        for d in self.beam_dirs(sensor) {
+            let dir = Vec2::new(d.x * cos - d.y * sin, d.x * sin + d.y * cos);
+            let (free_to, hit) = match caster.cast(dir, sensor.range) {
+                Some((h, toi)) => (toi, h.map(|h| (h, p + dir * toi))),
                 None => (sensor.range, None),
             };
             passed.push((p, p + dir * free_to));
@@ -357,6 +369,87 @@ impl Belief {
     }
 }
 
+/// Ray casts for one scan: the query pipeline picks the colliders within range once (its
+/// BVH, a box round the sensor's disc), and each beam is tested against those few and
+/// against the world's border, which is the world's rectangle (its slabs' inner faces).
+/// Measured on the paper world: each beam's walk of the whole BVH, whose border slabs
+/// overlap every node, took 60 % of a sensing run; this gives the same first hit.
+pub struct BeamCaster<'w> {
+    origin: Vec2,
+    lo: Vec2,
+    hi: Vec2,
+    near: Vec<(
+        ColliderHandle,
+        Pose2,
+        SharedShape,
+        rapier2d::parry::bounding_volume::Aabb,
+    )>,
+    world: std::marker::PhantomData<&'w World>,
+}
+
+impl<'w> BeamCaster<'w> {
+    /// The colliders of `truth` (static ones and movers) within `range` of `origin`.
+    pub fn new(truth: &'w World, origin: Vec2, range: f32) -> Self {
+        let q = truth.query_with_movers();
+        let area = rapier2d::parry::bounding_volume::Aabb::new(
+            origin - Vec2::splat(range),
+            origin + Vec2::splat(range),
+        );
+        let near = q
+            .intersect_aabb_conservative(area)
+            .filter(|(h, _)| truth.tag(*h) != Some(ColliderTag::Border))
+            .map(|(h, co)| {
+                (
+                    h,
+                    *co.position(),
+                    co.shared_shape().clone(),
+                    co.compute_aabb(),
+                )
+            })
+            .collect();
+        BeamCaster {
+            origin,
+            lo: truth.origin,
+            hi: truth.origin + Vec2::new(truth.spec.width, truth.spec.height),
+            near,
+            world: std::marker::PhantomData,
+        }
+    }
+
+    /// The first thing the beam from the origin along unit `dir` meets within `range`:
+    /// `(Some(collider), distance)`, or `(None, distance)` for the world's border.
+    pub fn cast(&self, dir: Vec2, range: f32) -> Option<(Option<ColliderHandle>, f32)> {
+        let ray = Ray::new(self.origin, dir);
+        // Where the beam leaves the world's rectangle (the border slabs' inner faces).
+        let mut exit = f32::INFINITY;
+        for (o, d, lo, hi) in [
+            (self.origin.x, dir.x, self.lo.x, self.hi.x),
+            (self.origin.y, dir.y, self.lo.y, self.hi.y),
+        ] {
+            if d > 0.0 {
+                exit = exit.min((hi - o) / d);
+            } else if d < 0.0 {
+                exit = exit.min((lo - o) / d);
+            }
+        }
+        let mut best: Option<(Option<ColliderHandle>, f32)> =
+            (exit <= range).then_some((None, exit.max(0.0)));
+        let mut reach = best.map_or(range, |b| b.1);
+        for (h, pose, shape, aabb) in &self.near {
+            if aabb.cast_local_ray(&ray, reach, true).is_none() {
+                continue;
+            }
+            if let Some(toi) = shape.cast_ray(pose, &ray, reach, true)
+                && toi <= reach
+            {
+                reach = toi;
+                best = Some((Some(*h), toi));
+            }
+        }
+        best
+    }
+}
+
 /// The collision monitor's zone (Nav2's collision monitor, in its simplest form): the piece
 /// of `path` from the robot out to `stop` (the stopping distance) and to `slow` (twice
 /// that), swept by `r`. Returns the speed cap: 0 with something in the stop zone, half
@@ -411,6 +504,46 @@ pub fn point_near(points: &[Vec2], path: &[Vec2], r: f32) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn beams_meet_what_the_query_pipeline_says() {
+        use rand::{RngExt, SeedableRng};
+        for file in ["worlds/paper.toml", "worlds/clutter.toml"] {
+            let world = World::from_file(std::path::Path::new(file)).unwrap();
+            let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(7);
+            let (w, h) = (world.spec.width, world.spec.height);
+            let mut hits = 0;
+            for _ in 0..400 {
+                let p = Vec2::new(rng.random_range(0.0..w), rng.random_range(0.0..h));
+                if world.clearance(p) <= 0.0 {
+                    continue;
+                }
+                let range = rng.random_range(5.0..200.0);
+                let caster = BeamCaster::new(&world, p, range);
+                for _ in 0..16 {
+                    let a: f32 = rng.random_range(0.0..std::f32::consts::TAU);
+                    let dir = Vec2::new(a.cos(), a.sin());
+                    let ours = caster.cast(dir, range);
+                    let theirs = world
+                        .query_with_movers()
+                        .cast_ray(&Ray::new(p, dir), range, true);
+                    match (ours, theirs) {
+                        (None, None) => {}
+                        (Some((mine, t1)), Some((h, t2))) => {
+                            hits += 1;
+                            assert!((t1 - t2).abs() < 1e-3, "{file} {p} {dir}: {t1} vs {t2}");
+                            match mine {
+                                Some(m) => assert_eq!(m, h),
+                                None => assert_eq!(world.tag(h), Some(ColliderTag::Border)),
+                            }
+                        }
+                        other => panic!("{file} {p} {dir} range {range}: {other:?}"),
+                    }
+                }
+            }
+            assert!(hits > 500, "{file}: {hits}");
+        }
+    }
 
     #[test]
     fn the_path_piece_is_as_long_as_asked() {

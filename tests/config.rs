@@ -1,0 +1,240 @@
+//! A study in one file and parameter sweeps (issue #17): `--config FILE` (TOML or YAML)
+//! sets the flags, flags override it, mistakes name the file and line; `batch --sweep`
+//! runs every combination, records its params, summarises per (input, params), resumes and
+//! shards over the whole product.
+
+mod common;
+
+use common::{run, run_json, write};
+use serde_json::Value;
+
+#[test]
+fn a_config_file_sets_the_flags_and_a_flag_overrides_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write(
+        &dir,
+        "study.toml",
+        "[planner]\nants = 6\nrandom_ants = 2\niterations = 7\nrefine = false\n[robot]\nradius = 2.5\n[controller]\ncruise_speed = 4.0\n[sim]\ndt = 0.02\n",
+    );
+    let (code, v) = run_json("plan", &["worlds/paper.toml", "--config", &cfg]);
+    assert_eq!(code, 0);
+    assert_eq!(v["ants"], 6);
+    assert_eq!(v["random_ants"], 2);
+    assert_eq!(v["config"]["iterations"], 7);
+    assert_eq!(v["refined"], false);
+    // radius 2.5 + the world's safety 1.
+    assert_eq!(v["grid"]["inflation"], 3.5);
+    let (_, v) = run_json(
+        "plan",
+        &[
+            "worlds/paper.toml",
+            "--config",
+            &cfg,
+            "--ants",
+            "9",
+            "--refine",
+        ],
+    );
+    assert_eq!(v["ants"], 9);
+    assert_eq!(v["refined"], true);
+    // simulate takes the controller and sim sections too.
+    let (_, v) = run_json("simulate", &["worlds/paper.toml", "--config", &cfg]);
+    assert_eq!(v["dt"], 0.02);
+    assert_eq!(v["controller"]["desired_speed"], 4.0);
+    // And YAML.
+    let yaml = write(
+        &dir,
+        "study.yaml",
+        "planner:\n  ants: 4\n  random_ants: 1\n",
+    );
+    let (_, v) = run_json("plan", &["worlds/paper.toml", "--config", &yaml]);
+    assert_eq!(v["ants"], 4);
+}
+
+#[test]
+fn config_mistakes_name_the_file_the_line_and_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text, want) in [
+        (
+            "key.toml",
+            "[planner]\nants = 3\nbogus = 1\n",
+            ":3:1: planner.bogus: unknown key",
+        ),
+        (
+            "section.toml",
+            "[planer]\nants = 3\n",
+            "planer: unknown section",
+        ),
+        ("syntax.toml", "[planner]\nants = = 3\n", ":2:"),
+        (
+            "type.toml",
+            "[planner]\nstart = [1.0]\n",
+            "planner.start: expected [x, y]",
+        ),
+    ] {
+        let f = write(&dir, name, text);
+        let out = run(["plan", "worlds/paper.toml", "--config", &f]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(name) && err.contains(want), "{name}: {err}");
+    }
+}
+
+#[test]
+fn the_shipped_configs_run() {
+    for (cmd, world, cfg) in [
+        ("plan", "worlds/clutter.toml", "configs/quick.toml"),
+        ("plan", "worlds/paper.toml", "configs/paper.toml"),
+        (
+            "simulate",
+            "worlds/scenarios/warehouse_pallet.toml",
+            "configs/conservative.toml",
+        ),
+    ] {
+        let (code, v) = run_json(cmd, &[world, "--config", cfg]);
+        assert_eq!(code, 0, "{cfg}: {v}");
+    }
+    let (_, v) = run_json(
+        "plan",
+        &["worlds/paper.toml", "--config", "configs/paper.toml"],
+    );
+    assert_eq!(v["config"]["moves"], "forward3");
+    assert_eq!(v["refined"], false);
+}
+
+fn lines(path: &std::path::Path) -> Vec<Value> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+fn batch(args: &[&str]) -> std::process::Output {
+    let mut all = vec!["batch"];
+    all.extend_from_slice(args);
+    let out = run(all);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+#[test]
+fn a_sweep_runs_every_combination_and_records_its_params() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.jsonl");
+    let summary = dir.path().join("s.json");
+    let sweep = [
+        "--sweep",
+        "robot.radius=1.5,2.0",
+        "--sweep",
+        "planner.ants=6,10",
+    ];
+    let mut args = vec![
+        "worlds/u_trap.toml",
+        "--seeds",
+        "1..2",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(&sweep);
+    args.extend_from_slice(&["--summary", summary.to_str().unwrap()]);
+    batch(&args);
+    let recs = lines(&out);
+    assert_eq!(recs.len(), 8, "2 radii x 2 colony sizes x 2 seeds");
+    let mut combos: Vec<String> = recs.iter().map(|r| r["params"].to_string()).collect();
+    combos.sort();
+    combos.dedup();
+    assert_eq!(combos.len(), 4, "{combos:?}");
+    assert!(recs.iter().all(
+        |r| r["params"]["robot.radius"].is_number() && r["params"]["planner.ants"].is_number()
+    ));
+    // The swept values really were used: a wider robot keeps a wider margin.
+    let clear = |radius: f64| -> f64 {
+        recs.iter()
+            .filter(|r| r["params"]["robot.radius"].as_f64() == Some(radius))
+            .map(|r| r["min_clearance"].as_f64().unwrap())
+            .fold(f64::INFINITY, f64::min)
+    };
+    assert!(clear(2.0) > clear(1.5), "{} vs {}", clear(2.0), clear(1.5));
+    let s: Value = serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    let rows = s.as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    assert!(
+        rows.iter()
+            .all(|r| r["runs"] == 2 && r["params"].is_object())
+    );
+    // Resume: nothing left to run.
+    let again = batch(&args);
+    assert!(String::from_utf8_lossy(&again.stderr).contains("8 of 8 runs already"));
+    assert_eq!(lines(&out).len(), 8);
+    // Shards cover the whole product, each run once.
+    let mut parts = Vec::new();
+    for k in 1..=3 {
+        let part = dir.path().join(format!("p{k}.jsonl"));
+        let shard = format!("{k}/3");
+        let mut a = vec![
+            "worlds/u_trap.toml",
+            "--seeds",
+            "1..2",
+            "--out",
+            part.to_str().unwrap(),
+            "--shard",
+            &shard,
+        ];
+        a.extend_from_slice(&sweep);
+        batch(&a);
+        parts.push(part);
+    }
+    let merged = dir.path().join("m.jsonl");
+    let mut m = vec!["merge".to_string()];
+    m.extend(parts.iter().map(|p| p.to_string_lossy().into_owned()));
+    m.extend(["--out".into(), merged.to_string_lossy().into_owned()]);
+    assert!(run(&m).status.success());
+    let strip = |mut v: Vec<Value>| {
+        for r in &mut v {
+            r["plan_ms"] = Value::Null;
+        }
+        let mut s: Vec<String> = v.iter().map(|r| r.to_string()).collect();
+        s.sort();
+        s
+    };
+    assert_eq!(strip(lines(&merged)), strip(lines(&out)));
+}
+
+#[test]
+fn bad_sweeps_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.jsonl");
+    for (sweep, extra, want) in [
+        ("robot.wings=1,2", None, "unknown key robot.wings"),
+        ("radius=1,2", None, "the key is section.key"),
+        ("robot.radius=", None, "no values"),
+        (
+            "robot.radius=1,2",
+            Some("--radius"),
+            "--radius is given as well",
+        ),
+    ] {
+        let mut args = vec![
+            "batch",
+            "worlds/u_trap.toml",
+            "--seeds",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+            "--sweep",
+            sweep,
+        ];
+        if let Some(f) = extra {
+            args.extend_from_slice(&[f, "1.0"]);
+        }
+        let o = run(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{sweep}: {err}");
+        assert!(err.contains(want), "{sweep}: {err}");
+    }
+}
