@@ -33,8 +33,15 @@ pub struct BatchArgs {
     #[arg(long, value_name = "D", default_value_t = 0.0)]
     pub jitter: f32,
     /// Run only the K-th of N slices of the (input, seed) pairs.
-    #[arg(long, value_name = "K/N", value_parser = batch::parse_shard)]
-    pub shard: Option<(usize, usize)>,
+    /// Run only the K-th of N slices of the runs; `auto`: K and N from the scheduler's
+    /// environment (a Slurm job array's SLURM_ARRAY_TASK_ID/_MIN/_MAX or _COUNT, or a
+    /// Kubernetes Indexed Job's JOB_COMPLETION_INDEX with --shards N).
+    #[arg(long, value_name = "K/N|auto", value_parser = batch::parse_shard_spec)]
+    pub shard: Option<batch::ShardSpec>,
+    /// The number of shards, for --shard auto under a Kubernetes Indexed Job (its
+    /// completions); with Slurm, a check of the array's size.
+    #[arg(long, value_name = "N")]
+    pub shards: Option<usize>,
     /// Results, one JSON line per run, appended as runs finish.
     #[arg(long)]
     pub out: PathBuf,
@@ -73,6 +80,9 @@ pub struct MergeArgs {
     /// JSONL result files (from batch runs or shards).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
+    /// Summarise even when runs of the batch are in none of the parts (they are listed).
+    #[arg(long)]
+    pub allow_missing: bool,
     /// Write the joined results here (one line per (input, seed)).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -313,7 +323,17 @@ fn combinations(args: &BatchArgs) -> Result<Vec<(batch::Params, JobOptions)>> {
 fn run_inner(args: &BatchArgs) -> Result<()> {
     let seeds = &args.seeds.0;
     let combos = combinations(args)?;
-    let todo = batch::runs_of(&args.inputs, seeds, combos.len(), args.shard);
+    let shard = match args.shard {
+        None => None,
+        Some(batch::ShardSpec::Fixed(k, n)) => Some((k, n)),
+        Some(batch::ShardSpec::Auto) => Some(
+            batch::shard_from_env(|k| std::env::var(k).ok(), args.shards).map_err(Error::input)?,
+        ),
+    };
+    if let (Some((k, n)), Some(batch::ShardSpec::Auto)) = (shard, args.shard) {
+        errln!("antnav batch: shard {k}/{n} from the scheduler's environment");
+    }
+    let todo = batch::runs_of(&args.inputs, seeds, combos.len(), shard);
     let provenances = combos
         .iter()
         .map(|(_, opts)| batch::Provenance::of(&args.inputs, opts))
@@ -380,6 +400,15 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
         appender.replace(&done, &stale, &aside)?;
     }
     let mut side = provenance.to_json();
+    // What the whole batch is, so that merge can check its parts belong together and say
+    // which runs are missing.
+    side["batch"] = serde_json::json!({
+        "inputs": args.inputs.iter().map(|i| i.to_string_lossy()).collect::<Vec<_>>(),
+        "seeds": seeds,
+        "sweep": args.sweep,
+        "runs": seeds.len() * args.inputs.len() * combos.len(),
+        "shard": shard.map(|(k, n)| format!("{k}/{n}")),
+    });
     if combos.len() > 1 {
         side["sweep"] = serde_json::json!(args.sweep);
         side["combinations"] = serde_json::Value::Array(
@@ -466,6 +495,26 @@ fn side_file(out: &std::path::Path, suffix: &str) -> std::path::PathBuf {
 fn merge_inner(args: &MergeArgs) -> Result<()> {
     let mut records = Vec::new();
     let mut seen = std::collections::HashSet::new();
+    // What each record's provenance was first seen as, and in which file: parts of
+    // different batches do not merge.
+    let mut first: std::collections::HashMap<String, (String, std::path::PathBuf)> =
+        std::collections::HashMap::new();
+    let mut check = |what: String, value: String, file: &std::path::Path| -> Result<()> {
+        match first.get(&what) {
+            Some((v, f)) if *v != value => Err(Error::input(format!(
+                "{} and {} are parts of different batches: their {what} differ ({v} against \
+                 {value}); merge the parts of one batch",
+                f.display(),
+                file.display()
+            ))),
+            Some(_) => Ok(()),
+            None => {
+                first.insert(what, (value, file.to_path_buf()));
+                Ok(())
+            }
+        }
+    };
+    let mut expected: Option<(serde_json::Value, std::path::PathBuf)> = None;
     for f in &args.files {
         // A part that is missing is an error here (a batch's own --out may not exist yet,
         // which `read_records` allows for resuming).
@@ -475,10 +524,102 @@ fn merge_inner(args: &MergeArgs) -> Result<()> {
                 source,
             });
         }
+        // The batch the part says it belongs to (written beside it by `batch`).
+        let side = std::fs::read_to_string(side_file(f, "settings.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
+        if let Some(side) = &side {
+            let mut b = side["batch"].clone();
+            if let Some(o) = b.as_object_mut() {
+                o.remove("shard");
+            }
+            check("batch (inputs, seeds, sweeps)".into(), b.to_string(), f)?;
+            check("settings".into(), side["settings_sha256"].to_string(), f)?;
+            if expected.is_none() && b.is_object() {
+                expected = Some((side.clone(), f.clone()));
+            }
+        }
         for r in batch::read_records(f)? {
+            if let Some(v) = &r.antnav_version {
+                check("antnav versions".into(), v.clone(), f)?;
+            }
+            if let Some(sha) = &r.input_sha256 {
+                check(format!("contents of {}", r.input), sha.clone(), f)?;
+            }
+            if let Some(sha) = &r.settings_sha256 {
+                check(
+                    format!("settings ({})", batch::params_label(&r.params)),
+                    sha.clone(),
+                    f,
+                )?;
+            }
             if seen.insert(batch::run_key(&r)) {
                 records.push(r);
             }
+        }
+    }
+    if let Some((side, from)) = &expected {
+        let inputs: Vec<String> = side["batch"]["inputs"]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|v| v.as_str().map(str::to_string))
+                    .collect()
+            })
+            .unwrap_or_default();
+        let seeds: Vec<u64> = side["batch"]["seeds"]
+            .as_array()
+            .map(|a| a.iter().filter_map(|v| v.as_u64()).collect())
+            .unwrap_or_default();
+        let combos: Vec<batch::Params> = match side["combinations"].as_array() {
+            Some(c) => c
+                .iter()
+                .filter_map(|c| serde_json::from_value(c["params"].clone()).ok())
+                .collect(),
+            None => vec![batch::Params::new()],
+        };
+        let mut missing = Vec::new();
+        for params in &combos {
+            for input in &inputs {
+                for &seed in &seeds {
+                    if !seen.contains(&(input.clone(), batch::params_label(params), seed)) {
+                        missing.push(format!(
+                            "{input} seed {seed}{}",
+                            if params.is_empty() {
+                                String::new()
+                            } else {
+                                format!(" [{}]", batch::params_label(params))
+                            }
+                        ));
+                    }
+                }
+            }
+        }
+        if !missing.is_empty() {
+            let list = missing
+                .iter()
+                .take(10)
+                .cloned()
+                .collect::<Vec<_>>()
+                .join("; ");
+            let more = if missing.len() > 10 {
+                format!(" and {} more", missing.len() - 10)
+            } else {
+                String::new()
+            };
+            let what = format!(
+                "{} of the batch's {} runs (as {} describes it) are in none of the parts: \
+                 {list}{more}",
+                missing.len(),
+                inputs.len() * seeds.len() * combos.len(),
+                side_file(from, "settings.json").display()
+            );
+            if !args.allow_missing {
+                return Err(Error::input(format!(
+                    "{what}; run the missing shards, or --allow-missing to summarise the rest"
+                )));
+            }
+            errln!("antnav merge: warning: {what}");
         }
     }
     records.sort_by_key(batch::run_key);

@@ -330,6 +330,94 @@ pub fn parse_shard(s: &str) -> std::result::Result<(usize, usize), String> {
     Ok((k, n))
 }
 
+/// `--shard`: a slice given as K/N, or `auto` from the scheduler's environment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShardSpec {
+    /// The K-th of N slices (1-based).
+    Fixed(usize, usize),
+    /// From the scheduler: see [`shard_from_env`].
+    Auto,
+}
+
+/// `K/N` or `auto`.
+pub fn parse_shard_spec(s: &str) -> std::result::Result<ShardSpec, String> {
+    if s.trim() == "auto" {
+        return Ok(ShardSpec::Auto);
+    }
+    parse_shard(s)
+        .map(|(k, n)| ShardSpec::Fixed(k, n))
+        .map_err(|e| format!("{e}, or auto"))
+}
+
+/// The shard (K, N) a scheduler's environment names, read through `var`: a Slurm job
+/// array (`SLURM_ARRAY_TASK_ID` with `SLURM_ARRAY_TASK_MIN` and `_MAX` or `_COUNT`, and
+/// `_STEP` if not 1), or a Kubernetes Indexed Job (`JOB_COMPLETION_INDEX`, 0-based, with
+/// `shards` = N from `--shards`). `Err` says what is missing or wrong.
+pub fn shard_from_env(
+    var: impl Fn(&str) -> Option<String>,
+    shards: Option<usize>,
+) -> std::result::Result<(usize, usize), String> {
+    let num = |name: &str| -> std::result::Result<Option<i64>, String> {
+        match var(name) {
+            None => Ok(None),
+            Some(v) => v
+                .trim()
+                .parse::<i64>()
+                .map(Some)
+                .map_err(|_| format!("{name}={v:?} is not a whole number")),
+        }
+    };
+    if let Some(id) = num("SLURM_ARRAY_TASK_ID")? {
+        let step = num("SLURM_ARRAY_TASK_STEP")?.unwrap_or(1).max(1);
+        let count = num("SLURM_ARRAY_TASK_COUNT")?;
+        let (min, n) = match (
+            num("SLURM_ARRAY_TASK_MIN")?,
+            num("SLURM_ARRAY_TASK_MAX")?,
+            count,
+        ) {
+            (Some(min), Some(max), _) => (min, (max - min) / step + 1),
+            (Some(min), None, Some(c)) => (min, c),
+            (None, _, Some(c)) => (0, c),
+            _ => {
+                return Err(
+                    "SLURM_ARRAY_TASK_ID is set but not SLURM_ARRAY_TASK_MIN with _MAX or _COUNT"
+                        .into(),
+                );
+            }
+        };
+        let k = (id - min) / step + 1;
+        if n < 1 || k < 1 || k > n || (id - min) % step != 0 {
+            return Err(format!(
+                "SLURM_ARRAY_TASK_ID={id} is not one of the array's {n} tasks from {min} step {step}"
+            ));
+        }
+        if let Some(s) = shards
+            && s as i64 != n
+        {
+            return Err(format!("--shards {s} but the Slurm array has {n} tasks"));
+        }
+        return Ok((k as usize, n as usize));
+    }
+    if let Some(idx) = num("JOB_COMPLETION_INDEX")? {
+        let Some(n) = shards else {
+            return Err(
+                "JOB_COMPLETION_INDEX is set: give the job's completions as --shards N".into(),
+            );
+        };
+        if idx < 0 || idx as usize >= n {
+            return Err(format!(
+                "JOB_COMPLETION_INDEX={idx} is not below --shards {n}"
+            ));
+        }
+        return Ok((idx as usize + 1, n));
+    }
+    Err(
+        "--shard auto: no scheduler environment (a Slurm array's SLURM_ARRAY_TASK_ID, or a \
+         Kubernetes Indexed Job's JOB_COMPLETION_INDEX with --shards N); give --shard K/N"
+            .into(),
+    )
+}
+
 /// The (input, seed) pairs of a batch, in order, and the slice a shard takes.
 pub fn pairs(
     inputs: &[PathBuf],
@@ -636,6 +724,59 @@ pub fn summary_table(s: &[InputSummary]) -> String {
         ));
     }
     out
+}
+
+#[cfg(test)]
+mod shard_tests {
+    use super::*;
+
+    fn env<'a>(vars: &'a [(&'a str, &'a str)]) -> impl Fn(&str) -> Option<String> + 'a {
+        move |k| {
+            vars.iter()
+                .find(|(n, _)| *n == k)
+                .map(|(_, v)| v.to_string())
+        }
+    }
+
+    #[test]
+    fn the_shard_comes_from_slurm_or_kubernetes() {
+        let slurm = [
+            ("SLURM_ARRAY_TASK_ID", "3"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+            ("SLURM_ARRAY_TASK_MAX", "4"),
+        ];
+        assert_eq!(shard_from_env(env(&slurm), None), Ok((3, 4)));
+        let zero = [
+            ("SLURM_ARRAY_TASK_ID", "0"),
+            ("SLURM_ARRAY_TASK_MIN", "0"),
+            ("SLURM_ARRAY_TASK_COUNT", "10"),
+        ];
+        assert_eq!(shard_from_env(env(&zero), None), Ok((1, 10)));
+        let stepped = [
+            ("SLURM_ARRAY_TASK_ID", "5"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+            ("SLURM_ARRAY_TASK_MAX", "9"),
+            ("SLURM_ARRAY_TASK_STEP", "2"),
+        ];
+        assert_eq!(shard_from_env(env(&stepped), None), Ok((3, 5)));
+        assert!(shard_from_env(env(&slurm), Some(5)).is_err());
+        let k8s = [("JOB_COMPLETION_INDEX", "2")];
+        assert_eq!(shard_from_env(env(&k8s), Some(4)), Ok((3, 4)));
+        assert!(
+            shard_from_env(env(&k8s), None)
+                .unwrap_err()
+                .contains("--shards")
+        );
+        assert!(shard_from_env(env(&k8s), Some(2)).is_err());
+        let err = shard_from_env(env(&[]), None).unwrap_err();
+        assert!(err.contains("no scheduler environment"), "{err}");
+        let bad = [("SLURM_ARRAY_TASK_ID", "x")];
+        assert!(
+            shard_from_env(env(&bad), None)
+                .unwrap_err()
+                .contains("not a whole number")
+        );
+    }
 }
 
 #[cfg(test)]
