@@ -38,8 +38,9 @@ pub struct BatchArgs {
     /// Kubernetes Indexed Job's JOB_COMPLETION_INDEX with --shards N).
     #[arg(long, value_name = "K/N|auto", value_parser = batch::parse_shard_spec)]
     pub shard: Option<batch::ShardSpec>,
-    /// The number of shards, for --shard auto under a Kubernetes Indexed Job (its
-    /// completions); with Slurm, a check of the array's size.
+    /// The number of shards, for --shard auto: a Kubernetes Indexed Job's completions; with
+    /// a Slurm array of tasks 1-N, N, and the task id is then the shard (a task submitted
+    /// again alone with `sbatch --array=K` keeps its slice).
     #[arg(long, value_name = "N")]
     pub shards: Option<usize>,
     /// Results, one JSON line per run, appended as runs finish.

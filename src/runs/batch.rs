@@ -351,8 +351,10 @@ pub fn parse_shard_spec(s: &str) -> std::result::Result<ShardSpec, String> {
 
 /// The shard (K, N) a scheduler's environment names, read through `var`: a Slurm job
 /// array (`SLURM_ARRAY_TASK_ID` with `SLURM_ARRAY_TASK_MIN` and `_MAX` or `_COUNT`, and
-/// `_STEP` if not 1), or a Kubernetes Indexed Job (`JOB_COMPLETION_INDEX`, 0-based, with
-/// `shards` = N from `--shards`). `Err` says what is missing or wrong.
+/// `_STEP` if not 1; with `shards` = N from `--shards`, the task id itself is K, 1 to N, so
+/// that a task submitted again alone keeps its slice), or a Kubernetes Indexed Job
+/// (`JOB_COMPLETION_INDEX`, 0-based, with `--shards N`). `Err` says what is missing or
+/// wrong.
 pub fn shard_from_env(
     var: impl Fn(&str) -> Option<String>,
     shards: Option<usize>,
@@ -368,6 +370,17 @@ pub fn shard_from_env(
         }
     };
     if let Some(id) = num("SLURM_ARRAY_TASK_ID")? {
+        if let Some(n) = shards {
+            // The task id is the shard's number: a task submitted again on its own
+            // (`sbatch --array=K`, an array of one) keeps its slice of the N.
+            if id < 1 || id as usize > n {
+                return Err(format!(
+                    "SLURM_ARRAY_TASK_ID={id}: with --shards {n} the array's task ids are the \
+                     shard numbers 1 to {n}"
+                ));
+            }
+            return Ok((id as usize, n));
+        }
         let step = num("SLURM_ARRAY_TASK_STEP")?.unwrap_or(1).max(1);
         let count = num("SLURM_ARRAY_TASK_COUNT")?;
         let (min, n) = match (
@@ -390,11 +403,6 @@ pub fn shard_from_env(
             return Err(format!(
                 "SLURM_ARRAY_TASK_ID={id} is not one of the array's {n} tasks from {min} step {step}"
             ));
-        }
-        if let Some(s) = shards
-            && s as i64 != n
-        {
-            return Err(format!("--shards {s} but the Slurm array has {n} tasks"));
         }
         return Ok((k as usize, n as usize));
     }
@@ -759,7 +767,15 @@ mod shard_tests {
             ("SLURM_ARRAY_TASK_STEP", "2"),
         ];
         assert_eq!(shard_from_env(env(&stepped), None), Ok((3, 5)));
-        assert!(shard_from_env(env(&slurm), Some(5)).is_err());
+        // With --shards the task id is the shard: task 3 resubmitted alone is still 3 of 4.
+        let alone = [
+            ("SLURM_ARRAY_TASK_ID", "3"),
+            ("SLURM_ARRAY_TASK_MIN", "3"),
+            ("SLURM_ARRAY_TASK_MAX", "3"),
+        ];
+        assert_eq!(shard_from_env(env(&alone), None), Ok((1, 1)));
+        assert_eq!(shard_from_env(env(&alone), Some(4)), Ok((3, 4)));
+        assert!(shard_from_env(env(&alone), Some(2)).is_err());
         let k8s = [("JOB_COMPLETION_INDEX", "2")];
         assert_eq!(shard_from_env(env(&k8s), Some(4)), Ok((3, 4)));
         assert!(
