@@ -246,3 +246,39 @@ fn bad_movers_and_sensors_are_refused_with_the_field() {
         );
     }
 }
+
+#[test]
+fn a_mapped_obstacle_removed_unseen_stays_in_the_robots_map_until_sensed_gone() {
+    // An event removes the second row's east rack at 0.5 s; the robot's map keeps it (it
+    // was not told) until a beam passes through where it was.
+    let dir = tempfile::tempdir().unwrap();
+    let world = std::fs::canonicalize("worlds/warehouse.toml").unwrap();
+    let file = write(
+        &dir,
+        "gone.toml",
+        &format!(
+            "world = {world:?}\n[robot.sensor]\nrange = 30.0\nfov_deg = 270.0\nbeams = 360\nrate_hz = 10.0\nknowledge = \"sensed\"\n[[events]]\nat = 0.5\nremove = \"rack-2e\"\n"
+        ),
+    );
+    let (code, v) = simulate(&file);
+    assert_eq!(code, 0, "{v}");
+    let sensed = v["sensed"].as_array().unwrap();
+    let gone = sensed
+        .iter()
+        .find(|s| s["obstacle"] == "rack-2e")
+        .unwrap_or_else(|| panic!("not sensed gone: {sensed:?}"));
+    assert_eq!(gone["kind"], "gone");
+    assert!(gone["t"].as_f64().unwrap() > 0.5);
+    // The event does not make the robot replan: it did not know of it.
+    assert_eq!(v["events"][0]["blocked_path"], false);
+    // With global knowledge the same event is known at once, and nothing is "sensed".
+    let global = write(
+        &dir,
+        "global.toml",
+        &std::fs::read_to_string(&file)
+            .unwrap()
+            .replace("\"sensed\"", "\"global\""),
+    );
+    let (_, g) = simulate(&global);
+    assert_eq!(g["sensed"].as_array().unwrap().len(), 0);
+}
