@@ -238,3 +238,24 @@ fn bad_sweeps_are_refused() {
         assert!(err.contains(want), "{sweep}: {err}");
     }
 }
+
+#[test]
+fn plan_on_a_scenario_and_batch_seed_say_what_to_do_instead() {
+    let out = run(["plan", "worlds/scenarios/paper_blocked.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("antnav simulate"));
+    let dir = tempfile::tempdir().unwrap();
+    let r = dir.path().join("r.jsonl");
+    let out = run([
+        "batch",
+        "worlds/paper.toml",
+        "--seeds",
+        "1",
+        "--seed",
+        "3",
+        "--out",
+        r.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("give --seeds"));
+}

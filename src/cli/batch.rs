@@ -139,6 +139,11 @@ fn finish(records: &[RunRecord], summary: Option<&PathBuf>, html: Option<&PathBu
 
 /// The job options of a batch's flags, checked.
 fn base_options(args: &BatchArgs) -> Result<JobOptions> {
+    if args.flags.seed.is_some() {
+        return Err(Error::input(
+            "--seed: a batch runs every seed of --seeds (A..B, or one seed); give --seeds",
+        ));
+    }
     if !(args.jitter >= 0.0 && args.jitter.is_finite()) {
         return Err(Error::input(format!(
             "--jitter: must be >= 0, got {}",

@@ -391,6 +391,15 @@ pub fn plan_world(
 }
 
 pub fn run(args: &PlanArgs) -> Result<i32> {
+    if antnav::scenario::is_scenario_file(&args.world) {
+        return Err(Error::Input {
+            file: Some(args.world.clone()),
+            location: None,
+            what: "this is a scenario (it has a `world` key): plan its world file, or run it \
+                   with `antnav simulate`"
+                .into(),
+        });
+    }
     let (world, grid, result) = plan_world(&args.world, &args.flags, args.pictures.html.is_some())?;
     let r = &result.report;
     draw(
