@@ -58,6 +58,7 @@ fn chrome(bin: &Path, profile: &Path) -> Command {
         "--disable-component-update",
         "--disable-sync",
         "--hide-scrollbars",
+        "--disable-dev-shm-usage",
         "--window-size=1400,1300",
     ])
     .arg(format!("--user-data-dir={}", profile.display()));
