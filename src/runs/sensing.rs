@@ -374,7 +374,7 @@ impl Belief {
 /// against the world's border, which is the world's rectangle (its slabs' inner faces).
 /// Measured on the paper world: each beam's walk of the whole BVH, whose border slabs
 /// overlap every node, took 60 % of a sensing run; this gives the same first hit.
-pub struct BeamCaster<'w> {
+pub struct BeamCaster {
     origin: Vec2,
     lo: Vec2,
     hi: Vec2,
@@ -384,12 +384,11 @@ pub struct BeamCaster<'w> {
         SharedShape,
         rapier2d::parry::bounding_volume::Aabb,
     )>,
-    world: std::marker::PhantomData<&'w World>,
 }
 
-impl<'w> BeamCaster<'w> {
+impl BeamCaster {
     /// The colliders of `truth` (static ones and movers) within `range` of `origin`.
-    pub fn new(truth: &'w World, origin: Vec2, range: f32) -> Self {
+    pub fn new(truth: &World, origin: Vec2, range: f32) -> Self {
         let q = truth.query_with_movers();
         let area = rapier2d::parry::bounding_volume::Aabb::new(
             origin - Vec2::splat(range),
@@ -412,7 +411,6 @@ impl<'w> BeamCaster<'w> {
             lo: truth.origin,
             hi: truth.origin + Vec2::new(truth.spec.width, truth.spec.height),
             near,
-            world: std::marker::PhantomData,
         }
     }
 
