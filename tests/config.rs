@@ -259,3 +259,50 @@ fn plan_on_a_scenario_and_batch_seed_say_what_to_do_instead() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("give --seeds"));
 }
+
+#[test]
+fn every_subcommand_lists_its_exit_codes() {
+    for c in [
+        "plan", "simulate", "batch", "merge", "validate", "bench", "paper",
+    ] {
+        let out = run([c, "--help"]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(text.contains("Exit codes:"), "{c} --help:\n{text}");
+        assert!(text.contains("--config"), "{c} --help has no --config");
+    }
+}
+
+#[test]
+fn mistakes_are_said_plainly() {
+    let dir = tempfile::tempdir().unwrap();
+    // A missing output folder is named, not a temporary file in it.
+    let out = run([
+        "plan",
+        "worlds/paper.toml",
+        "--svg",
+        "/nonexistent-antnav/dir/x.svg",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        err.contains("the folder /nonexistent-antnav/dir does not exist") && !err.contains(".tmp"),
+        "{err}"
+    );
+    // serde's type names become words.
+    let w = write(
+        &dir,
+        "w.toml",
+        "width = 10\nheight = 10\ncell = \"a\"\nstart = [1, 1]\ngoal = [9, 9]\n",
+    );
+    let out = run(["plan", &w]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("expected a number") && !err.contains("f64"),
+        "{err}"
+    );
+    // A grid map's stand-in endpoints are said, and the text output prints start and goal.
+    let out = run(["plan", "tests/data/arena.map"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("names no start or goal; using start"), "{err}");
+    assert!(String::from_utf8_lossy(&out.stdout).contains("  task     start ("));
+}

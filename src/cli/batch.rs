@@ -17,7 +17,7 @@ use antnav::sim::SimConfig;
 
 #[derive(Args, Debug)]
 #[command(
-    after_help = "Examples:\n  antnav batch worlds/paper.toml worlds/scenarios/paper_blocked.toml --seeds 1..100 --out results.jsonl\n  antnav batch worlds/clutter.toml --seeds 1..500 --jitter 2.0 --jobs 2 --out jitter.jsonl --summary jitter.json --html jitter.html\n  antnav batch worlds/*.toml --seeds 1..1000 --shard 3/10 --out part-3.jsonl\n  antnav merge part-*.jsonl --out all.jsonl\n\nRunning again with the same --out skips the pairs already in the file."
+    after_help = "Examples:\n  antnav batch worlds/paper.toml worlds/scenarios/paper_blocked.toml --seeds 1..100 --out results.jsonl\n  antnav batch worlds/clutter.toml --seeds 1..500 --jitter 2.0 --jobs 2 --out jitter.jsonl --summary jitter.json --html jitter.html\n  antnav batch worlds/*.toml --seeds 1..1000 --shard 3/10 --out part-3.jsonl\n  antnav merge part-*.jsonl --out all.jsonl\n\nRunning again with the same --out skips the pairs already in the file.\n\nExit codes: 0 the batch ran (runs that failed are records, not an exit code), 2 bad input."
 )]
 pub struct BatchArgs {
     /// World or scenario files.
@@ -75,7 +75,7 @@ pub struct BatchArgs {
 
 #[derive(Args, Debug)]
 #[command(
-    after_help = "Example:\n  antnav merge part-1.jsonl part-2.jsonl --out all.jsonl --summary all.json"
+    after_help = "Example:\n  antnav merge part-1.jsonl part-2.jsonl --out all.jsonl --summary all.json\n\nExit codes: 0 merged, 2 bad input (a missing part, parts of different batches, runs in no part)."
 )]
 pub struct MergeArgs {
     /// JSONL result files (from batch runs or shards).

@@ -11,7 +11,7 @@ use antnav::planner::haco::Algo;
 
 #[derive(Args, Debug)]
 #[command(
-    after_help = "Examples:\n  antnav bench worlds/paper.toml worlds/clutter.toml\n  antnav bench tests/data/arena.map --algos astar,thetastar,haco --pairs 20\n  antnav bench map.yaml --start 1,1 --goal 90,90 --algos haco,astar --json > rows.json\n  antnav bench nav2_map.yaml --random-pairs 100 --min-distance 3 --algos haco,astar\n\n  antnav bench maze512-2-0.map --bucket longest --algos haco,astar,thetastar --seeds 3\n\nA .map file picks up MAP.scen beside it; --scen names one."
+    after_help = "Examples:\n  antnav bench worlds/paper.toml worlds/clutter.toml\n  antnav bench tests/data/arena.map --algos astar,thetastar,haco --pairs 20\n  antnav bench map.yaml --start 1,1 --goal 90,90 --algos haco,astar --json > rows.json\n  antnav bench nav2_map.yaml --random-pairs 100 --min-distance 3 --algos haco,astar\n\n  antnav bench maze512-2-0.map --bucket longest --algos haco,astar,thetastar --seeds 3\n\nA .map file picks up MAP.scen beside it; --scen names one.\n\nExit codes: 0 done, 2 bad input."
 )]
 pub struct BenchArgs {
     /// Worlds or maps (TOML, Moving AI .map, ROS .yaml, ACO .txt).

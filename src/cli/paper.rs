@@ -13,7 +13,7 @@ use antnav::render::{self, Curve, Scene};
 
 #[derive(Args, Debug)]
 #[command(
-    after_help = "Examples:\n  antnav paper\n  antnav paper --seeds 30 --out results/paper\n  antnav paper --world worlds/clutter.toml --seeds 5 --out /tmp/clutter\n\nWrites table1.md, table1.json and fig8/fig9/fig10 as SVG and PNG into --out."
+    after_help = "Examples:\n  antnav paper\n  antnav paper --seeds 30 --out results/paper\n  antnav paper --world worlds/clutter.toml --seeds 5 --out /tmp/clutter\n\nWrites table1.md, table1.json and fig8/fig9/fig10 as SVG and PNG into --out.\n\nExit codes: 0 done, 2 bad input."
 )]
 pub struct PaperArgs {
     /// The world to run the experiment on.

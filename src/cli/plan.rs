@@ -23,7 +23,7 @@ pub enum Preset {
 /// Planner flags, shared by every command that plans.
 #[derive(Args, Debug, Clone)]
 #[command(
-    after_help = "Examples:\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json > plan.json\n  antnav plan worlds/clutter.toml --algo ppaco --ants 10 --seed 3\n  antnav plan worlds/paper.toml --start 20,40 --goal 430,260\n  antnav plan map.yaml --start 2,2 --goal 98,98 --time-limit 0.2   (anytime: best path by then)\n  antnav plan maze.map --patience 0   (every iteration, as the paper)\n  antnav plan worlds/zigzag.toml --no-refine --json   (the path before the taut refinement)\n  antnav plan worlds/paper.toml --html plan.html   (the colony iteration by iteration, in a browser)"
+    after_help = "Examples:\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json > plan.json\n  antnav plan worlds/clutter.toml --algo ppaco --ants 10 --seed 3\n  antnav plan worlds/paper.toml --start 20,40 --goal 430,260\n  antnav plan map.yaml --start 2,2 --goal 98,98 --time-limit 0.2   (anytime: best path by then)\n  antnav plan maze.map --patience 0   (every iteration, as the paper)\n  antnav plan worlds/zigzag.toml --no-refine --json   (the path before the taut refinement)\n  antnav plan worlds/paper.toml --html plan.html   (the colony iteration by iteration, in a browser)\n\nExit codes: 0 path found, 3 no path, 8 refused (over a limit), 2 bad input."
 )]
 pub struct PlanFlags {
     /// Colony variant (paper §3.9 and §4).
@@ -337,6 +337,21 @@ pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
     // The file's start and goal are checked unless a flag replaces them.
     let mut world =
         antnav::maps::load_world_checking(path, flags.start.is_none(), flags.goal.is_none())?;
+    let imported = !path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+    if imported && (flags.start.is_none() || flags.goal.is_none()) {
+        // A grid map names no start or goal: say which points stand in for them.
+        errln!(
+            "antnav: note: {} names no start or goal; using start ({}, {}) and goal ({}, {}) \
+             (give --start X,Y and --goal X,Y)",
+            path.display(),
+            world.spec.start.x,
+            world.spec.start.y,
+            world.spec.goal.x,
+            world.spec.goal.y
+        );
+    }
     flags.apply_robot(&mut world).map_err(|e| e.in_file(path))?;
     if let Some(s) = flags.start {
         world
@@ -446,6 +461,13 @@ pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
         100.0 * r.grid.blocked_fraction,
         r.grid.inflation,
         r.grid_ms
+    );
+    outln!(
+        "  task     start ({}, {}), goal ({}, {})",
+        r.start[0],
+        r.start[1],
+        r.goal[0],
+        r.goal[1]
     );
     outln!(
         "  planner  {}, {} ants ({} random), {} iterations, moves {} (used {}), seed {}",

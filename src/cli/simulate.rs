@@ -312,59 +312,6 @@ fn print_summary(path: &Path, r: &SimulateReport) {
     let o = &r.outcome;
     let p = &r.plan;
     outln!("antnav simulate: {} ({})", p.world, path.display());
-    for e in &r.events {
-        outln!(
-            "  event    t = {:.2} s: {} {}{}{}",
-            e.t,
-            e.kind,
-            e.obstacle,
-            if e.on_robot {
-                ", lands on the robot"
-            } else {
-                ""
-            },
-            if e.blocked_path {
-                ", blocks the path"
-            } else {
-                ""
-            }
-        );
-    }
-    for sn in &r.sensed {
-        outln!(
-            "  sensed   t = {:.2} s: {} ({}) at ({:.2}, {:.2})",
-            sn.t,
-            sn.obstacle,
-            sn.kind,
-            sn.x,
-            sn.y
-        );
-    }
-    for st in &r.stops {
-        outln!(
-            "  stop     t = {:.2} s for {:.2} s: {}",
-            st.t,
-            st.duration,
-            st.reason
-        );
-    }
-    for rp in &r.replans {
-        outln!(
-            "  replan   t = {:.2} s ({}, {}: {}): {}, {:.1} ms, valid from iteration {}",
-            rp.t,
-            if rp.warm { "warm" } else { "cold" },
-            rp.trigger,
-            rp.cause,
-            match rp.length {
-                Some(l) => format!("length {l:.2}"),
-                None => "no path".into(),
-            },
-            rp.plan_ms,
-            rp.iterations_to_valid
-                .map(|i| i.to_string())
-                .unwrap_or_else(|| "-".into())
-        );
-    }
     outln!(
         "  plan     {}: length {:.2}, {} waypoints, min clearance {:.2}, {:.1} ms",
         p.algo,
@@ -373,6 +320,83 @@ fn print_summary(path: &Path, r: &SimulateReport) {
         p.min_clearance.unwrap_or(f32::NAN),
         p.plan_ms
     );
+    // One timeline in time order: events, what the sensor found, stops, replans.
+    let mut timeline: Vec<(f32, usize, String)> = Vec::new();
+    for e in &r.events {
+        let effect = if e.blocked_path {
+            ", blocks the path"
+        } else if r.knowledge == antnav::world::Knowledge::Sensed {
+            " (the robot is not told)"
+        } else {
+            ": path unaffected"
+        };
+        timeline.push((
+            e.t,
+            0,
+            format!(
+                "  event    t = {:.2} s: {} {}{}{}",
+                e.t,
+                e.kind,
+                e.obstacle,
+                if e.on_robot {
+                    ", lands on the robot"
+                } else {
+                    ""
+                },
+                effect
+            ),
+        ));
+    }
+    for sn in &r.sensed {
+        timeline.push((
+            sn.t,
+            1,
+            format!(
+                "  sensed   t = {:.2} s: {} ({}) at ({:.2}, {:.2})",
+                sn.t, sn.obstacle, sn.kind, sn.x, sn.y
+            ),
+        ));
+    }
+    for st in &r.stops {
+        timeline.push((
+            st.t,
+            2,
+            format!(
+                "  stop     t = {:.2} s for {:.2} s: {}",
+                st.t,
+                st.duration,
+                st.reason.replace('_', " ")
+            ),
+        ));
+    }
+    for rp in &r.replans {
+        let result = match rp.length {
+            Some(l) => format!("length {l:.2}"),
+            None => "no path".into(),
+        };
+        timeline.push((
+            rp.t,
+            3,
+            format!(
+                "  replan   t = {:.2} s at ({:.2}, {:.2}) ({}, {}: {}): {}, {:.1} ms, valid from iteration {}",
+                rp.t,
+                rp.x,
+                rp.y,
+                if rp.warm { "warm" } else { "cold" },
+                rp.trigger,
+                rp.cause,
+                result,
+                rp.plan_ms,
+                rp.iterations_to_valid
+                    .map(|i| i.to_string())
+                    .unwrap_or_else(|| "-".into())
+            ),
+        ));
+    }
+    timeline.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    for (_, _, line) in &timeline {
+        outln!("{line}");
+    }
     outln!(
         "  robot    radius {}, wheel base {}, top wheel speed {}, accel {}",
         r.robot.radius,

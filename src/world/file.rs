@@ -234,7 +234,15 @@ fn coordinate_ok(x: f64) -> bool {
 /// also names the array-of-tables entry it sits in (`obstacles[2] ("wall")`, `events[0]`) and
 /// the key on its line, which the parser's own message may leave out.
 pub(crate) fn toml_error(src: &str, file: Option<&Path>, e: &toml::de::Error) -> Error {
-    let message = e.message().trim().to_string();
+    // serde's type names mean nothing to a robotics user: say what kind of value it wants.
+    let message = e
+        .message()
+        .trim()
+        .replace("expected f64", "expected a number")
+        .replace("expected f32", "expected a number")
+        .replace("expected i64", "expected a whole number")
+        .replace("expected u64", "expected a whole number >= 0")
+        .replace("expected usize", "expected a whole number >= 0");
     let Some(span) = e.span() else {
         return Error::Input {
             file: file.map(Path::to_path_buf),
