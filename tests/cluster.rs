@@ -66,8 +66,14 @@ fn shard_auto_takes_the_slurm_array_task() {
     );
     assert!(String::from_utf8_lossy(&out.stderr).contains("shard 2/3"));
     let key = |v: &serde_json::Value| (v["input"].to_string(), v["seed"].as_u64());
-    let a: Vec<_> = lines(&fixed).iter().map(key).collect();
-    let b: Vec<_> = lines(&auto).iter().map(key).collect();
+    // Runs finish in parallel, so records come in any order.
+    let sorted = |p: &Path| {
+        let mut v: Vec<_> = lines(p).iter().map(key).collect();
+        v.sort();
+        v
+    };
+    let a = sorted(&fixed);
+    let b = sorted(&auto);
     assert_eq!(a, b);
     assert_eq!(a.len(), 2, "6 runs in 3 shards");
     // A Kubernetes Indexed Job: index 0 of 3 is the first shard.
@@ -82,8 +88,7 @@ fn shard_auto_takes_the_slurm_array_task() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let c: Vec<_> = lines(&k8s).iter().map(key).collect();
-    assert_eq!(c, a);
+    assert_eq!(sorted(&k8s), a);
 }
 
 #[test]
