@@ -190,15 +190,7 @@ fn a_run_replay_shows_the_robot_where_the_trajectory_has_it() {
 fn a_collision_is_marked_from_its_time_on() {
     let Some(bin) = browser() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let world = std::fs::canonicalize("worlds/paper.toml").unwrap();
-    let scenario = dir.path().join("drop.toml");
-    std::fs::write(
-        &scenario,
-        format!(
-            "world = {world:?}\n[[events]]\nat = 2.0\nadd = {{ shape = \"circle\", center = [30.0, 157.0], radius = 8.0, name = \"rock\" }}\n"
-        ),
-    )
-    .unwrap();
+    let scenario = std::path::PathBuf::from(common::rock_on_robot(&dir));
     let html = dir.path().join("drop.html");
     let out = antnav_ok(&[
         OsStr::new("simulate"),
@@ -255,15 +247,7 @@ fn a_plan_replay_shows_each_iterations_ants() {
 fn a_batch_report_lists_every_run_the_worst_first() {
     let Some(bin) = browser() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let world = std::fs::canonicalize("worlds/paper.toml").unwrap();
-    let scenario = dir.path().join("drop.toml");
-    std::fs::write(
-        &scenario,
-        format!(
-            "world = {world:?}\n[[events]]\nat = 2.0\nadd = {{ shape = \"circle\", center = [30.0, 157.0], radius = 8.0, name = \"rock\" }}\n"
-        ),
-    )
-    .unwrap();
+    let scenario = std::path::PathBuf::from(common::rock_on_robot(&dir));
     let results = dir.path().join("results.jsonl");
     let html = dir.path().join("batch.html");
     let out = common::run([

@@ -155,14 +155,7 @@ fn a_forklift_that_stopping_cannot_avoid_is_a_recorded_collision() {
 fn a_static_hit_is_not_moving() {
     // The robot driving into a parked obstacle: moving false, relative speed its own.
     let dir = tempfile::tempdir().unwrap();
-    let world = std::fs::canonicalize("worlds/paper.toml").unwrap();
-    let file = write(
-        &dir,
-        "drop.toml",
-        &format!(
-            "world = {world:?}\n[[events]]\nat = 2.0\nadd = {{ shape = \"circle\", center = [30.0, 157.0], radius = 8.0, name = \"rock\" }}\n"
-        ),
-    );
+    let file = common::rock_on_robot(&dir);
     let (_, v) = simulate(&file);
     let hit = &v["collisions"][0];
     assert_eq!(hit["moving"], false, "{hit}");

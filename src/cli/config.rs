@@ -135,8 +135,11 @@ fn line_of(src: &str, section: &str, key: &str) -> Option<Location> {
     None
 }
 
-/// The settings of a config file as (section, key, value), checked against [`SECTIONS`].
-pub fn read(path: &Path) -> Result<Vec<(String, String, serde_json::Value)>> {
+/// A config file's setting: section, key, value, and where the key is in the file.
+pub type Setting = (String, String, serde_json::Value, Option<Location>);
+
+/// The settings of a config file, checked against [`SECTIONS`].
+pub fn read(path: &Path) -> Result<Vec<Setting>> {
     let src = antnav::input::read_text(path)?;
     let bad = |loc: Option<Location>, what: String| Error::Input {
         file: Some(path.to_path_buf()),
@@ -196,7 +199,12 @@ pub fn read(path: &Path) -> Result<Vec<(String, String, serde_json::Value)>> {
                     format!("{section}.{key}: unknown key; [{section}] takes {keys}"),
                 ));
             }
-            out.push((section.clone(), key.clone(), value.clone()));
+            out.push((
+                section.clone(),
+                key.clone(),
+                value.clone(),
+                line_of(&src, section, key),
+            ));
         }
     }
     Ok(out)
@@ -250,17 +258,13 @@ pub fn expand(args: Vec<OsString>, has: &dyn Fn(&str, &str) -> bool) -> Result<V
         })
         .collect();
     let mut flags = Vec::new();
-    for (section, key, value) in read(path)? {
+    for (section, key, value, location) in read(path)? {
         if given.contains(&key.replace('_', "-")) {
             continue;
         }
         let f = flags_for(&key, &value, &|long| has(&sub, long)).map_err(|what| Error::Input {
             file: Some(path.to_path_buf()),
-            location: line_of(
-                &antnav::input::read_text(path).unwrap_or_default(),
-                &section,
-                &key,
-            ),
+            location,
             what: format!("{section}.{what}"),
         })?;
         flags.extend(f);

@@ -457,7 +457,7 @@ pub fn plan_page(world: &World, grid: &Grid, result: &PlanResult) -> Result<Stri
     }
     d.summary = serde_json::json!({ "plan": plan_summary(r) });
     d.colony = colony_view(grid, result, s, g);
-    page(&d)
+    page(&d.title, &d)
 }
 
 /// The obstacles over a run: those present at its start, then each event's change.
@@ -596,7 +596,7 @@ pub fn run_page(job: &JobResult) -> Result<String> {
         .collect();
     d.sensed = job.sensed.clone();
     d.stops = job.stops.clone();
-    page(&d)
+    page(&d.title, &d)
 }
 
 fn polyline(points: &[f32]) -> Vec<Vec2> {
@@ -655,13 +655,16 @@ struct BatchData<'a> {
 /// The page of a batch: per input its success rate, collisions and the histograms of
 /// length and plan time; every run in a sortable table, the worst first.
 pub fn batch_page(title: &str, records: &[RunRecord], summary: &[InputSummary]) -> Result<String> {
-    page(&BatchData {
-        kind: "batch",
-        title: title.to_string(),
-        antnav: env!("CARGO_PKG_VERSION"),
-        summary,
-        records,
-    })
+    page(
+        title,
+        &BatchData {
+            kind: "batch",
+            title: title.to_string(),
+            antnav: env!("CARGO_PKG_VERSION"),
+            summary,
+            records,
+        },
+    )
 }
 
 /// Escape text for the page's `<title>`.
@@ -674,16 +677,12 @@ fn escape_html(s: &str) -> String {
 
 /// The page with `data` embedded: JSON in a `<script type="application/json">`, with `<`
 /// escaped so no string in it can close the element.
-fn page(data: &impl Serialize) -> Result<String> {
+fn page(title: &str, data: &impl Serialize) -> Result<String> {
     let json = serde_json::to_string(data)
         .map_err(|e| Error::output(format!("cannot encode the replay's data: {e}")))?
         .replace('<', "\\u003c");
-    let title = serde_json::to_value(data)
-        .ok()
-        .and_then(|v| v.get("title").and_then(|t| t.as_str()).map(str::to_string))
-        .unwrap_or_else(|| "antnav".into());
     Ok(PAGE
-        .replace("{{TITLE}}", &escape_html(&title))
+        .replace("{{TITLE}}", &escape_html(title))
         .replace("{{STYLE}}", STYLE)
         .replace("{{SCRIPT}}", &SCRIPT.replace("</script", "<\\/script"))
         .replace("{{DATA}}", &json))
@@ -718,7 +717,7 @@ mod tests {
             summary: &[],
             records: &[],
         };
-        let html = page(&d).unwrap();
+        let html = page(&d.title, &d).unwrap();
         let data_start = html.find("id=\"replay-data\"").unwrap();
         let rest = &html[data_start..];
         let end = rest.find("</script>").unwrap();

@@ -784,9 +784,19 @@ impl ScenarioHook<'_> {
         let Some(s) = self.sensing.as_mut() else {
             return HookAction::Continue;
         };
-        let rest = controller.remaining();
+        let watching = match &s.belief {
+            Some(_) => !s.last_unknown.is_empty(),
+            None => !world.movers.is_empty(),
+        };
+        // Nothing to watch for (the common case): no copy of the rest of the path.
+        let rest = if watching {
+            controller.remaining()
+        } else {
+            Vec::new()
+        };
         let zone = (s.stop_distance, 2.0 * s.stop_distance);
         let cap = match &s.belief {
+            _ if !watching => None,
             Some(_) => super::sensing::monitor_cap(&rest, zone, s.reach, s.cruise, |piece, r| {
                 super::sensing::point_near(&s.last_unknown, piece, r)
             }),

@@ -85,7 +85,7 @@ pub struct Belief {
     /// What was sensed when.
     pub log: Vec<SensedRecord>,
     /// The beams' directions for heading 0, worked out once.
-    dirs: Vec<Vec2>,
+    dirs: std::sync::Arc<[Vec2]>,
 }
 
 impl Belief {
@@ -115,7 +115,7 @@ impl Belief {
             stale: Vec::new(),
             reported: HashSet::new(),
             log: Vec::new(),
-            dirs: Vec::new(),
+            dirs: std::sync::Arc::from(Vec::new()),
         })
     }
 
@@ -130,8 +130,9 @@ impl Belief {
         }
     }
 
-    /// The beams' directions at heading 0 (sines and cosines once per run, not per scan).
-    fn beam_dirs(&mut self, sensor: &SensorSpec) -> Vec<Vec2> {
+    /// The beams' directions at heading 0 (sines and cosines once per run, not per scan),
+    /// shared, not copied, by every scan.
+    fn beam_dirs(&mut self, sensor: &SensorSpec) -> std::sync::Arc<[Vec2]> {
         if self.dirs.len() != sensor.beams.max(1) {
             self.dirs = sensor.directions(0.0).collect();
         }
@@ -174,7 +175,8 @@ impl Belief {
         let mut hit_now: Vec<usize> = Vec::new();
         let mut passed: Vec<(Vec2, Vec2)> = Vec::with_capacity(sensor.beams);
         let (sin, cos) = heading.sin_cos();
-        for d in self.beam_dirs(sensor) {
+        let dirs = self.beam_dirs(sensor);
+        for d in dirs.iter() {
             let dir = Vec2::new(d.x * cos - d.y * sin, d.x * sin + d.y * cos);
             let (free_to, hit) = match caster.cast(dir, sensor.range) {
                 Some((h, toi)) => (toi, h.map(|h| (h, p + dir * toi))),

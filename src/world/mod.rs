@@ -414,36 +414,33 @@ impl World {
 
     /// Add an obstacle (a what-if event); returns its index.
     pub fn add_obstacle(&mut self, o: Obstacle) -> Result<usize> {
-        let i = self.spec.obstacles.len();
-        let builder = collider_for(&o.shape).ok_or_else(|| {
+        let i = self.insert_obstacle(o).ok_or_else(|| {
             Error::input("add: shape: cannot be turned into a collider (degenerate)")
         })?;
+        self.refresh();
+        Ok(i)
+    }
+
+    /// The collider and bookkeeping of a new obstacle, without refreshing the query
+    /// pipeline; `None` for a shape that cannot be a collider.
+    fn insert_obstacle(&mut self, o: Obstacle) -> Option<usize> {
+        let builder = collider_for(&o.shape)?;
+        let i = self.spec.obstacles.len();
         let h = self
             .physics
             .insert_collider(builder.user_data(i as u128), None);
         self.spec.obstacles.push(o);
         self.obstacle_colliders.push(Some(h));
         self.polygon_turn.push(0.0);
-        self.refresh();
-        Ok(i)
+        Some(i)
     }
 
     /// Add obstacles at once (one refresh of the query pipeline); their indices.
     pub fn add_obstacles(&mut self, obstacles: Vec<Obstacle>) -> Vec<usize> {
-        let mut idx = Vec::with_capacity(obstacles.len());
-        for o in obstacles {
-            let Some(builder) = collider_for(&o.shape) else {
-                continue;
-            };
-            let i = self.spec.obstacles.len();
-            let h = self
-                .physics
-                .insert_collider(builder.user_data(i as u128), None);
-            self.spec.obstacles.push(o);
-            self.obstacle_colliders.push(Some(h));
-            self.polygon_turn.push(0.0);
-            idx.push(i);
-        }
+        let idx = obstacles
+            .into_iter()
+            .filter_map(|o| self.insert_obstacle(o))
+            .collect();
         self.refresh();
         idx
     }

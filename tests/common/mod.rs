@@ -49,3 +49,16 @@ pub fn write(dir: &tempfile::TempDir, name: &str, text: &str) -> String {
     std::fs::write(&p, text).unwrap();
     p.to_string_lossy().into_owned()
 }
+
+/// A scenario on the paper world in which a rock lands on the robot 2 s into its drive
+/// (about 20 along its way from (20, 150) towards (77, 189)): a run with a collision.
+pub fn rock_on_robot(dir: &tempfile::TempDir) -> String {
+    let world = std::fs::canonicalize("worlds/paper.toml").unwrap();
+    write(
+        dir,
+        "drop.toml",
+        &format!(
+            "world = {world:?}\n[[events]]\nat = 2.0\nadd = {{ shape = \"circle\", center = [30.0, 157.0], radius = 8.0, name = \"rock\" }}\n"
+        ),
+    )
+}
