@@ -107,6 +107,9 @@ impl<'a> LineOfSight<'a> {
             // Degenerate: every segment is part of s-a or s-b, both clear.
             return true;
         }
+        if let Some(clear) = self.grid.exact_triangle_clear(s, a, b) {
+            return clear;
+        }
         self.counters().casts.fetch_add(1, Ordering::Relaxed);
         self.world.triangle_clear(s, a, b)
     }
@@ -116,6 +119,12 @@ impl<'a> LineOfSight<'a> {
     /// blocks' spare, a thousandth of a cell or so): a margin against rounding for paths
     /// pulled right onto a corner. One capsule test through the collider blocks.
     pub fn clear_wider(&self, a: Vec2, b: Vec2, extra: f32) -> bool {
+        if let Some(clear) = self
+            .grid
+            .exact_segment_clear(a, b, self.radius.max(1e-4) + extra)
+        {
+            return clear;
+        }
         match self.blocks() {
             Some(blocks) => blocks.segment_clear_wider(self.world, a, b, extra),
             None => self
@@ -132,6 +141,9 @@ impl<'a> LineOfSight<'a> {
     /// Is the segment clear? Exact.
     pub fn clear(&self, a: Vec2, b: Vec2) -> bool {
         self.counters().queries.fetch_add(1, Ordering::Relaxed);
+        if let Some(clear) = self.exact_from_grid(a, b) {
+            return clear;
+        }
         self.trace(a, b, false).is_none()
     }
 
@@ -143,6 +155,10 @@ impl<'a> LineOfSight<'a> {
     /// open space they cost little against a walk of every cell.
     pub fn clear_in_free_cells(&self, a: Vec2, b: Vec2) -> bool {
         self.counters().queries.fetch_add(1, Ordering::Relaxed);
+        // Clear on a cell-exact grid is at 1e-4 from every blocked square: in free cells.
+        if let Some(clear) = self.exact_from_grid(a, b) {
+            return clear;
+        }
         let g = self.grid;
         let (Some(ca), Some(cb)) = (g.cell_of(a), g.cell_of(b)) else {
             return false;
@@ -165,7 +181,11 @@ impl<'a> LineOfSight<'a> {
     /// `None` if the segment is clear, else the point on the obstacle the disc first touches.
     pub fn hit(&self, a: Vec2, b: Vec2) -> Option<Vec2> {
         self.counters().queries.fetch_add(1, Ordering::Relaxed);
-        let from = self.trace(a, b, false)?;
+        let from = match self.exact_from_grid(a, b) {
+            Some(true) => return None,
+            Some(false) => a,
+            None => self.trace(a, b, false)?,
+        };
         // Only a blocked segment pays for the time-of-impact cast that finds where; all of
         // it before `from` is proven clear, so the first contact after `from` is the first.
         let hit = match self.blocks() {
@@ -174,6 +194,12 @@ impl<'a> LineOfSight<'a> {
         };
         // Touching within rounding at the very start: the start itself is the contact.
         Some(hit.map(|(_, p)| p).unwrap_or(from))
+    }
+
+    /// The grid's exact verdict where the grid is the world ([`Grid::is_cell_exact`]).
+    #[inline]
+    fn exact_from_grid(&self, a: Vec2, b: Vec2) -> Option<bool> {
+        self.grid.exact_segment_clear(a, b, self.radius.max(1e-4))
     }
 
     /// The exact capsule test of one piece (through the collider blocks where the grid has

@@ -11,6 +11,8 @@
 //! inflation. The clearance also lets the planner certify many line-of-sight tests without a
 //! shape cast (see [`crate::planner::LineOfSight`]).
 
+mod exact;
+
 use rayon::prelude::*;
 
 use std::sync::Arc;
@@ -155,6 +157,9 @@ pub struct Grid {
     /// The world's colliders by block of [`BLOCK`] x [`BLOCK`] cells, for the exact
     /// line of sight (`None` for grids made from flags alone).
     blocks: Option<Arc<ColliderBlocks>>,
+    /// The world's obstacles are exactly the blocked cells' squares, so the grid itself
+    /// answers exact line-of-sight tests ([`Grid::is_cell_exact`]).
+    cell_exact: bool,
     /// A coarser grid of the same world, built once when first asked for
     /// ([`crate::planner::corridor`]): a grid is never changed, so neither is this.
     coarse: std::sync::OnceLock<Arc<Grid>>,
@@ -232,7 +237,7 @@ impl Grid {
             rows.div_ceil(COLLIDER_BLOCK),
             inflation,
         );
-        Grid {
+        let mut grid = Grid {
             cols,
             rows,
             cell,
@@ -243,9 +248,11 @@ impl Grid {
             blocked,
             steps: Vec::new(),
             blocks: Some(Arc::new(blocks)),
+            cell_exact: false,
             coarse: Default::default(),
-        }
-        .with_steps()
+        };
+        grid.cell_exact = exact::cell_exact(world, &grid);
+        grid.with_steps()
     }
 
     /// The coarser grid of the same world that `build` makes, built on the first call and
@@ -288,7 +295,10 @@ impl Grid {
                 } else {
                     self.cell
                 };
-                if (self.clearance[id] + self.clearance[to] - len) / 2.0 > self.inflation {
+                // On a cell-exact grid every allowed step keeps half a cell from the blocked
+                // squares (a diagonal passes the corner of four free cells).
+                let exact = self.cell_exact && self.cell > 1e-3;
+                if exact || (self.clearance[id] + self.clearance[to] - len) / 2.0 > self.inflation {
                     *mask |= 1 << (8 + k);
                 }
             }
@@ -338,6 +348,7 @@ impl Grid {
             blocked,
             steps: Vec::new(),
             blocks: None,
+            cell_exact: false,
             coarse: Default::default(),
         }
         .with_steps()

@@ -1,0 +1,562 @@
+//! Exact line of sight from the grid alone, where the grid *is* the world.
+//!
+//! On a grid map planned for a point robot (every Moving AI map, a ROS map with radius and
+//! safety 0) the obstacles are axis-aligned boxes on the grid's lines and nothing is
+//! inflated: the union of the colliders is exactly the union of the blocked cells' squares.
+//! There the exact verdict on a segment needs no shape cast. The segment is clear for a
+//! disc of radius `r` iff every blocked square is farther than `r` from it, and only the
+//! squares within `r` of it can be nearer: a walk over the thin band of cells round the
+//! segment, a byte per cell, and a closed-form distance in `f64` for the few blocked
+//! squares in the band. That is the verdict parry gives (it is the same geometry, measured
+//! in `f64` instead of by GJK in `f32`); on the 512 x 512 maze parry's capsule tests were
+//! most of Theta*'s time and half of HACO's.
+//!
+//! [`cell_exact`] decides once, when the grid is built, whether a world is such a world;
+//! the tests are [`Grid::exact_segment_clear`] and [`Grid::exact_triangle_clear`].
+
+use crate::grid::Grid;
+use crate::math::Vec2;
+use crate::world::{ColliderTag, World};
+
+/// Whether the world's static obstacles are exactly the grid's blocked cells and the grid
+/// covers exactly the world's box: no inflation, every collider an axis-aligned box with its
+/// sides on the grid's lines, and the cells those boxes cover are the blocked ones.
+pub(super) fn cell_exact(world: &World, grid: &Grid) -> bool {
+    why_not_cell_exact(world, grid).is_none()
+}
+
+/// What keeps the world from being its grid, `None` when nothing does.
+fn why_not_cell_exact(world: &World, grid: &Grid) -> Option<&'static str> {
+    if grid.inflation > 0.0 {
+        return Some("inflated");
+    }
+    let (cell, origin) = (grid.cell as f64, grid.origin);
+    let (w, h) = (world.spec.width as f64, world.spec.height as f64);
+    // Agreement to the rounding of f32 coordinates of this size.
+    let magnitude = origin.abs().max_element() as f64 + w.max(h);
+    let tol = |_: f64| 1e-6 * cell + 16.0 * f32::EPSILON as f64 * magnitude;
+    if (grid.cols as f64 * cell - w).abs() > tol(w)
+        || (grid.rows as f64 * cell - h).abs() > tol(h)
+        || origin != world.origin
+    {
+        return Some("the grid's box is not the world's");
+    }
+    let mut covered = vec![false; grid.len()];
+    for (handle, co) in world.physics.colliders.iter() {
+        if co.parent().is_some() || !co.is_enabled() {
+            continue;
+        }
+        match world.tag(handle) {
+            Some(ColliderTag::Obstacle(_)) => {}
+            Some(ColliderTag::Border) => continue,
+            _ => return Some("a collider that is neither obstacle nor border"),
+        }
+        let Some(cuboid) = co.shape().as_cuboid() else {
+            return Some("an obstacle that is not a box");
+        };
+        let bb = co.compute_aabb();
+        // A turned box has a bounding box larger than itself.
+        let (hx, hy) = (cuboid.half_extents.x as f64, cuboid.half_extents.y as f64);
+        let (bw, bh) = (
+            (bb.maxs.x - bb.mins.x) as f64,
+            (bb.maxs.y - bb.mins.y) as f64,
+        );
+        if (bw - 2.0 * hx).abs() > tol(bw) || (bh - 2.0 * hy).abs() > tol(bh) {
+            return Some("a turned box");
+        }
+        // Its sides on grid lines, in cells from the origin.
+        let on_line = |v: f32, o: f32| -> Option<i64> {
+            let u = (v as f64 - o as f64) / cell;
+            let k = u.round();
+            ((u - k).abs() * cell <= tol(v as f64)).then_some(k as i64)
+        };
+        let (Some(i0), Some(i1), Some(j0), Some(j1)) = (
+            on_line(bb.mins.x, origin.x),
+            on_line(bb.maxs.x, origin.x),
+            on_line(bb.mins.y, origin.y),
+            on_line(bb.maxs.y, origin.y),
+        ) else {
+            return Some("a box off the grid's lines");
+        };
+        let clamp = |k: i64, n: usize| k.clamp(0, n as i64) as usize;
+        let (i0, i1) = (clamp(i0, grid.cols), clamp(i1, grid.cols));
+        let (j0, j1) = (clamp(j0, grid.rows), clamp(j1, grid.rows));
+        for j in j0..j1 {
+            covered[j * grid.cols + i0..j * grid.cols + i1].fill(true);
+        }
+    }
+    (covered != grid.blocked).then_some("blocked cells that are not the boxes")
+}
+
+/// A point in grid units: cells from the grid's origin.
+#[derive(Clone, Copy)]
+struct P {
+    x: f64,
+    y: f64,
+}
+
+impl Grid {
+    fn to_units(&self, p: Vec2) -> P {
+        let cell = self.cell as f64;
+        P {
+            x: (p.x as f64 - self.origin.x as f64) / cell,
+            y: (p.y as f64 - self.origin.y as f64) / cell,
+        }
+    }
+
+    /// Whether the world's obstacles are exactly the blocked cells (see the module doc), so
+    /// that [`Grid::exact_segment_clear`] and [`Grid::exact_triangle_clear`] answer.
+    pub fn is_cell_exact(&self) -> bool {
+        self.cell_exact
+    }
+
+    /// On a [cell-exact](Grid::is_cell_exact) grid, whether a disc of radius `r` moved
+    /// straight from `a` to `b` touches no obstacle and not the world's border; `None` on
+    /// other grids. The same verdict as the capsule test against the colliders.
+    pub fn exact_segment_clear(&self, a: Vec2, b: Vec2, r: f32) -> Option<bool> {
+        if !self.cell_exact {
+            return None;
+        }
+        let (p, q) = (self.to_units(a), self.to_units(b));
+        let r = r as f64 / self.cell as f64;
+        let (cols, rows) = (self.cols as f64, self.rows as f64);
+        // The border: the distance to the box's sides is least at an end.
+        for e in [p, q] {
+            if e.x.min(e.y).min(cols - e.x).min(rows - e.y) <= r {
+                return Some(false);
+            }
+        }
+        let mut clear = true;
+        self.band(&[p, q], r, |i, j| {
+            let d2 = segment_square_dist2(p, q, i as f64, j as f64);
+            if d2 <= r * r {
+                clear = false;
+            }
+            clear
+        });
+        Some(clear)
+    }
+
+    /// On a [cell-exact](Grid::is_cell_exact) grid, whether the filled triangle abc meets no
+    /// obstacle and stays inside the world; `None` on other grids.
+    pub fn exact_triangle_clear(&self, a: Vec2, b: Vec2, c: Vec2) -> Option<bool> {
+        if !self.cell_exact {
+            return None;
+        }
+        let t = [self.to_units(a), self.to_units(b), self.to_units(c)];
+        let (cols, rows) = (self.cols as f64, self.rows as f64);
+        if t.iter()
+            .any(|e| e.x.min(e.y).min(cols - e.x).min(rows - e.y) <= 0.0)
+        {
+            return Some(false);
+        }
+        let mut clear = true;
+        // A sliver of a cell's millionth round it: touching counts as meeting.
+        self.band(&t, 1e-6, |i, j| {
+            if triangle_meets_square(&t, i as f64, j as f64) {
+                clear = false;
+            }
+            clear
+        });
+        Some(clear)
+    }
+
+    /// Visit the blocked cells whose squares come within `m` (in the maximum norm, a
+    /// superset of the Euclidean band) of the convex hull of `pts` (a segment or a
+    /// triangle, inside the grid), row by row, while `visit` returns `true`. In each row the
+    /// hull's x-extent is that of its edges clipped to the row's strip: the extreme points
+    /// of the convex hull cut by the strip are ends of those clipped edges.
+    fn band(&self, pts: &[P], m: f64, mut visit: impl FnMut(usize, usize) -> bool) {
+        let (ylo, yhi) = pts
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.y), hi.max(p.y))
+            });
+        let last_row = self.rows as i64 - 1;
+        let last_col = self.cols as i64 - 1;
+        let j0 = ((ylo - m).floor() as i64).clamp(0, last_row);
+        let j1 = ((yhi + m).floor() as i64).clamp(0, last_row);
+        for j in j0..=j1 {
+            let (s0, s1) = (j as f64 - m, j as f64 + 1.0 + m);
+            let (mut xl, mut xh) = (f64::INFINITY, f64::NEG_INFINITY);
+            for k in 0..pts.len() {
+                let (u, v) = (pts[k], pts[(k + 1) % pts.len()]);
+                if let Some((x0, x1)) = clip_x(u, v, s0, s1) {
+                    xl = xl.min(x0);
+                    xh = xh.max(x1);
+                }
+                if pts.len() == 2 {
+                    break;
+                }
+            }
+            if xl > xh {
+                continue;
+            }
+            let i0 = ((xl - m).floor() as i64).clamp(0, last_col) as usize;
+            let i1 = ((xh + m).floor() as i64).clamp(0, last_col) as usize;
+            let row = &self.blocked[j as usize * self.cols..(j as usize + 1) * self.cols];
+            for (i, _) in row[i0..=i1].iter().enumerate().filter(|(_, b)| **b) {
+                if !visit(i0 + i, j as usize) {
+                    return;
+                }
+            }
+        }
+    }
+}
+
+/// The x-range of segment uv where its y lies in [s0, s1], if it reaches the strip.
+fn clip_x(u: P, v: P, s0: f64, s1: f64) -> Option<(f64, f64)> {
+    let dy = v.y - u.y;
+    let (t0, t1) = if dy.abs() < 1e-300 {
+        if u.y < s0 || u.y > s1 {
+            return None;
+        }
+        (0.0, 1.0)
+    } else {
+        let (ta, tb) = ((s0 - u.y) / dy, (s1 - u.y) / dy);
+        (ta.min(tb).max(0.0), ta.max(tb).min(1.0))
+    };
+    if t0 > t1 {
+        return None;
+    }
+    let (xa, xb) = (u.x + (v.x - u.x) * t0, u.x + (v.x - u.x) * t1);
+    Some((xa.min(xb), xa.max(xb)))
+}
+
+/// Squared distance from segment pq to the closed unit square with lower corner (i, j).
+fn segment_square_dist2(p: P, q: P, i: f64, j: f64) -> f64 {
+    let (lo, hi) = (
+        P { x: i, y: j },
+        P {
+            x: i + 1.0,
+            y: j + 1.0,
+        },
+    );
+    if segment_meets_box(p, q, lo, hi) {
+        return 0.0;
+    }
+    // Disjoint convex sets: the nearest pair has a vertex of one of them.
+    let point_box = |e: P| {
+        let dx = (lo.x - e.x).max(0.0).max(e.x - hi.x);
+        let dy = (lo.y - e.y).max(0.0).max(e.y - hi.y);
+        dx * dx + dy * dy
+    };
+    let mut d2 = point_box(p).min(point_box(q));
+    for c in [lo, P { x: hi.x, y: lo.y }, hi, P { x: lo.x, y: hi.y }] {
+        d2 = d2.min(point_segment_dist2(c, p, q));
+    }
+    d2
+}
+
+fn point_segment_dist2(c: P, p: P, q: P) -> f64 {
+    let (dx, dy) = (q.x - p.x, q.y - p.y);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 {
+        (((c.x - p.x) * dx + (c.y - p.y) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (ex, ey) = (p.x + dx * t - c.x, p.y + dy * t - c.y);
+    ex * ex + ey * ey
+}
+
+/// Whether segment pq meets the closed box [lo, hi] (Liang-Barsky clipping).
+fn segment_meets_box(p: P, q: P, lo: P, hi: P) -> bool {
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (o, d, l, h) in [(p.x, q.x - p.x, lo.x, hi.x), (p.y, q.y - p.y, lo.y, hi.y)] {
+        if d == 0.0 {
+            if o < l || o > h {
+                return false;
+            }
+        } else {
+            let (a, b) = ((l - o) / d, (h - o) / d);
+            t0 = t0.max(a.min(b));
+            t1 = t1.min(a.max(b));
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Whether the filled triangle meets the closed unit square with lower corner (i, j):
+/// separating axes, the square's two and the triangle's three edge normals.
+fn triangle_meets_square(t: &[P; 3], i: f64, j: f64) -> bool {
+    let (xl, xh) = t
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+            (l.min(p.x), h.max(p.x))
+        });
+    let (yl, yh) = t
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+            (l.min(p.y), h.max(p.y))
+        });
+    if xh < i || xl > i + 1.0 || yh < j || yl > j + 1.0 {
+        return false;
+    }
+    let corners = [(i, j), (i + 1.0, j), (i + 1.0, j + 1.0), (i, j + 1.0)];
+    for k in 0..3 {
+        let (u, v, w) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+        let (nx, ny) = (v.y - u.y, u.x - v.x);
+        let side = |x: f64, y: f64| (x - u.x) * nx + (y - u.y) * ny;
+        let s = side(w.x, w.y);
+        if s == 0.0 {
+            continue;
+        }
+        // Every corner strictly on the side away from the triangle's third vertex.
+        if corners.iter().all(|&(x, y)| side(x, y) * s.signum() < 0.0) {
+            return false;
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::maps::GridMap;
+    use crate::math::Pose2;
+    use crate::world::{Shape, WorldSpec};
+    use rand::{RngExt, SeedableRng};
+    use rapier2d::parry::query;
+    use rapier2d::parry::shape::Triangle;
+
+    fn random_map(seed: u64, cols: usize, rows: usize, origin: Vec2, res: f32) -> World {
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
+        let occupied = (0..cols * rows).map(|_| rng.random_bool(0.3)).collect();
+        GridMap {
+            name: "random".into(),
+            cols,
+            rows,
+            resolution: res,
+            occupied,
+            origin,
+            start: None,
+            goal: None,
+        }
+        .to_world()
+        .unwrap()
+    }
+
+    /// On random maps (at the origin and off it, cells of 1 and of 0.05) the grid's verdict
+    /// on random segments, from cell centres, from points near corners and from anywhere,
+    /// is parry's, blocked and clear alike; so is the triangles'.
+    #[test]
+    fn the_grid_verdict_is_parrys_on_random_maps() {
+        for (seed, origin, res) in [
+            (1u64, Vec2::ZERO, 1.0f32),
+            (2, Vec2::new(-10.0, -7.5), 0.05),
+            (3, Vec2::new(3.0, 2.0), 0.5),
+        ] {
+            let (cols, rows) = (40, 30);
+            let w = random_map(seed, cols, rows, origin, res);
+            let g = Grid::from_world(&w);
+            assert_eq!(why_not_cell_exact(&w, &g), None, "seed {seed}");
+            let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed + 100);
+            let size = Vec2::new(cols as f32, rows as f32) * res;
+            let point = |rng: &mut rand::rngs::ChaCha8Rng| -> Vec2 {
+                let u = Vec2::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0)) * size;
+                match rng.random_range(0..3) {
+                    // A cell centre.
+                    0 => origin + ((u / res).floor() + Vec2::splat(0.5)) * res,
+                    // Next to a cell corner.
+                    1 => {
+                        origin
+                            + ((u / res).round()
+                                + Vec2::new(
+                                    rng.random_range(-1e-3..1e-3),
+                                    rng.random_range(-1e-3..1e-3),
+                                ))
+                                * res
+                    }
+                    _ => origin + u,
+                }
+            };
+            let (mut clear, mut blocked, mut triangles) = (0, 0, 0);
+            for _ in 0..4000 {
+                let a = point(&mut rng);
+                // Mostly short segments: a long one across 30 % random walls is blocked.
+                let b = if rng.random_bool(0.8) {
+                    let d = Vec2::new(rng.random_range(-4.0..4.0), rng.random_range(-4.0..4.0));
+                    // Whole cells keep the kind of end (a centre, next to a corner).
+                    let step = if rng.random_bool(0.5) { d.round() } else { d };
+                    (a + step * res).clamp(origin, origin + size)
+                } else {
+                    point(&mut rng)
+                };
+                let r = if rng.random_bool(0.5) {
+                    1e-4
+                } else {
+                    0.1 * res
+                };
+                // The truth: every blocked square and the border measured in f64.
+                let (p, q) = (g.to_units(a), g.to_units(b));
+                let mut gap = f64::MAX;
+                for (k, _) in g.blocked.iter().enumerate().filter(|(_, b)| **b) {
+                    let (i, j) = g.coords(k);
+                    gap = gap.min(segment_square_dist2(p, q, i as f64, j as f64).sqrt());
+                }
+                let border = (w.border_distance(a).min(w.border_distance(b)) / res) as f64;
+                let gap = gap.min(border.max(0.0)) * res as f64;
+                let truth = gap > r as f64;
+                assert_eq!(
+                    g.exact_segment_clear(a, b, r),
+                    Some(truth),
+                    "seed {seed}: {a:?} -> {b:?}, r {r}, gap {gap}"
+                );
+                // And parry agrees where it is clear-cut: its GJK distances are off by up
+                // to 1e-5 of a segment's length (0 for a gap of 1.4e-4 along 12.7).
+                // (The border is left out: parry's test against its thick slabs missed a
+                // segment ending on it.)
+                let tol = 2e-5 * a.distance(b).max(res) as f64;
+                let off_border = border * res as f64 > r as f64 + tol;
+                if (gap - r as f64).abs() > tol && off_border {
+                    assert_eq!(w.segment_clear(a, b, r), truth, "parry: {a:?} -> {b:?}");
+                }
+                if truth {
+                    clear += 1;
+                } else {
+                    blocked += 1;
+                }
+                let c = point(&mut rng);
+                if a.distance(b) > 1e-3 && b.distance(c) > 1e-3 && a.distance(c) > 1e-3 {
+                    // The truth in f64 over every blocked square; parry agrees where it is
+                    // clear-cut. (Its intersection test calls thin triangles touching a box
+                    // that they miss, GJK's tolerance on the safe side, and its distances
+                    // round to 0 within 1e-5 of a corner.)
+                    let t = [g.to_units(a), g.to_units(b), g.to_units(c)];
+                    let meets = g.blocked.iter().enumerate().any(|(k, &bl)| {
+                        let (i, j) = g.coords(k);
+                        bl && triangle_meets_square(&t, i as f64, j as f64)
+                    });
+                    let inside = [a, b, c].iter().all(|&p| w.border_distance(p) > 0.0);
+                    assert_eq!(
+                        g.exact_triangle_clear(a, b, c),
+                        Some(!meets && inside),
+                        "seed {seed}: triangle {a:?} {b:?} {c:?}"
+                    );
+                    let tri = Triangle::new(a, b, c);
+                    let gap = w
+                        .query()
+                        .intersect_shape(Pose2::IDENTITY, &tri)
+                        .map(|(_, co)| {
+                            query::distance(co.position(), co.shape(), &Pose2::IDENTITY, &tri)
+                                .unwrap()
+                                .distance
+                        })
+                        .fold(f32::MAX, |m, d| m.min(d));
+                    let centroid = (a + b + c) / 3.0;
+                    let shrunk = |p: Vec2| centroid + (p - centroid) * 0.99;
+                    if gap > 1e-4 * res {
+                        assert!(!meets, "parry: {a:?} {b:?} {c:?} {gap}");
+                    } else if !w.triangle_clear(shrunk(a), shrunk(b), shrunk(c)) {
+                        assert!(meets, "parry: {a:?} {b:?} {c:?} meets deep");
+                    }
+                    triangles += 1;
+                }
+            }
+            assert!(
+                clear > 300 && blocked > 300,
+                "{clear} clear, {blocked} blocked"
+            );
+            assert!(triangles > 1000, "{triangles} triangles");
+        }
+    }
+
+    /// A segment through a wall, one grazing a corner within the radius, one along a wall
+    /// within it, and one leaving the world are refused; their clear neighbours pass.
+    #[test]
+    fn catches_walls_corners_and_the_border() {
+        // Column 5 blocked from row 0 to row 9 of a 20 x 20 map.
+        let occupied = (0..400).map(|k| k % 20 == 5 && k / 20 < 10).collect();
+        let w = GridMap {
+            name: "wall".into(),
+            cols: 20,
+            rows: 20,
+            resolution: 1.0,
+            occupied,
+            origin: Vec2::ZERO,
+            start: None,
+            goal: None,
+        }
+        .to_world()
+        .unwrap();
+        let g = Grid::from_world(&w);
+        assert!(g.is_cell_exact());
+        let clear = |a: (f32, f32), b: (f32, f32), r: f32| {
+            g.exact_segment_clear(Vec2::new(a.0, a.1), Vec2::new(b.0, b.1), r)
+                .unwrap()
+        };
+        assert!(!clear((2.5, 5.5), (8.5, 5.5), 1e-4));
+        assert!(clear((2.5, 12.5), (8.5, 12.5), 1e-4));
+        // Past the wall's top corner (5, 10) and (6, 10): 0.05 above it.
+        assert!(!clear((2.0, 10.05), (9.0, 10.05), 0.1));
+        assert!(clear((2.0, 10.05), (9.0, 10.05), 0.04));
+        // Along the wall's side x = 5, 0.02 from it.
+        assert!(!clear((4.98, 1.0), (4.98, 9.0), 0.05));
+        assert!(clear((4.98, 1.0), (4.98, 9.0), 0.01));
+        // The border.
+        assert!(!clear((0.05, 15.0), (3.0, 15.0), 0.1));
+        assert!(!clear((1.0, 15.0), (21.0, 15.0), 1e-4));
+        let tri = |a: (f32, f32), b: (f32, f32), c: (f32, f32)| {
+            g.exact_triangle_clear(
+                Vec2::new(a.0, a.1),
+                Vec2::new(b.0, b.1),
+                Vec2::new(c.0, c.1),
+            )
+            .unwrap()
+        };
+        // A triangle round the wall's top, its sides clear of it, holds it.
+        assert!(!tri((2.0, 12.0), (9.0, 12.0), (5.5, 9.5)));
+        assert!(tri((2.0, 12.0), (9.0, 12.0), (5.5, 10.5)));
+    }
+
+    #[test]
+    fn worlds_that_are_not_their_grid_are_not_cell_exact() {
+        let off_grid = World::new(
+            WorldSpec::new("off", 20.0, 20.0)
+                .with_start(Vec2::new(1.0, 1.0))
+                .with_goal(Vec2::new(19.0, 19.0))
+                .with_robot(0.0, 0.0)
+                .with_shapes([Shape::Rectangle {
+                    center: Vec2::new(10.25, 10.0),
+                    size: Vec2::new(2.0, 2.0),
+                    angle_deg: 0.0,
+                }]),
+        )
+        .unwrap();
+        assert!(!Grid::from_world(&off_grid).is_cell_exact());
+        let turned = World::new(
+            WorldSpec::new("turned", 20.0, 20.0)
+                .with_start(Vec2::new(1.0, 1.0))
+                .with_goal(Vec2::new(19.0, 19.0))
+                .with_robot(0.0, 0.0)
+                .with_shapes([Shape::Rectangle {
+                    center: Vec2::new(10.0, 10.0),
+                    size: Vec2::new(2.0, 2.0),
+                    angle_deg: 30.0,
+                }]),
+        )
+        .unwrap();
+        assert!(!Grid::from_world(&turned).is_cell_exact());
+        let circle = World::new(
+            WorldSpec::new("circle", 20.0, 20.0)
+                .with_start(Vec2::new(1.0, 1.0))
+                .with_goal(Vec2::new(19.0, 19.0))
+                .with_robot(0.0, 0.0)
+                .with_shapes([Shape::Circle {
+                    center: Vec2::new(10.0, 10.0),
+                    radius: 2.0,
+                }]),
+        )
+        .unwrap();
+        assert!(!Grid::from_world(&circle).is_cell_exact());
+        // A map's own world is, until the robot has a size.
+        let mut w = random_map(5, 20, 20, Vec2::ZERO, 1.0);
+        assert!(Grid::from_world(&w).is_cell_exact());
+        w.override_robot(Some(0.2), None, None).unwrap();
+        assert!(!Grid::from_world(&w).is_cell_exact());
+    }
+}
