@@ -126,6 +126,21 @@ impl Grid {
                 return Some(false);
             }
         }
+        // Between two cell centres the integer walk of the cells crossed is exact: a line
+        // through two centres passes a cell corner at 0 or at least 0.5 / length cells
+        // (|integer + (dx - dy) / 2| / length), so where that exceeds r, clear means no
+        // blocked cell crossed and, where it passes through a corner, none beside it.
+        let centre = |e: P| {
+            let (fx, fy) = (e.x - 0.5, e.y - 0.5);
+            ((fx - fx.round()).abs() < 1e-6 && (fy - fy.round()).abs() < 1e-6)
+                .then(|| self.id(fx.round() as usize, fy.round() as usize))
+        };
+        if let (Some(ca), Some(cb)) = (centre(p), centre(q)) {
+            let len = ((q.x - p.x).powi(2) + (q.y - p.y).powi(2)).sqrt();
+            if 0.5 / len.max(1.0) > 2.0 * r + 1e-5 {
+                return Some(self.line_free(ca, cb));
+            }
+        }
         let mut clear = true;
         self.band(&[p, q], r, |i, j| {
             let d2 = segment_square_dist2(p, q, i as f64, j as f64);

@@ -199,6 +199,13 @@ impl<'a> LineOfSight<'a> {
     /// The grid's exact verdict where the grid is the world ([`Grid::is_cell_exact`]).
     #[inline]
     fn exact_from_grid(&self, a: Vec2, b: Vec2) -> Option<bool> {
+        if !self.grid.is_cell_exact() {
+            return None;
+        }
+        // Across open space the field's leaps are cheaper than the walk of every cell.
+        if self.certified(a, b) {
+            return Some(true);
+        }
         self.grid.exact_segment_clear(a, b, self.radius.max(1e-4))
     }
 

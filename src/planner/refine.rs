@@ -159,6 +159,12 @@ fn pull(
                 dirty[i] = true;
                 continue;
             }
+            // Blocked short of the chord: one of the two segments now rests on a corner, and
+            // the bend may stand off it (moving straight to the chord cannot go on). Slide
+            // it along each segment towards that neighbour: the segment only shortens, the
+            // other one sweeps a fan, and the bend ends on the corner it wraps.
+            let w = slide(los, a, w, c, extra, tol, budget);
+            let w = slide(los, c, w, a, extra, tol, budget);
             if w.distance(v) > tol {
                 gain += was - (a.distance(w) + w.distance(c));
                 p[i] = w;
@@ -175,6 +181,45 @@ fn pull(
             return;
         }
     }
+}
+
+/// Slide bend `v` along its segment towards `toward` (the segment `toward`-v only
+/// shortens, so stays clear), as far as the other segment, to `other`, sweeps clear space:
+/// bisected, never onto `toward` itself (the chord, already refused). Returns where it
+/// stops (`v` when it cannot move by more than `tol`).
+fn slide(
+    los: &LineOfSight,
+    toward: Vec2,
+    v: Vec2,
+    other: Vec2,
+    extra: f32,
+    tol: f32,
+    budget: &mut usize,
+) -> Vec2 {
+    if v.distance(toward) <= 2.0 * tol {
+        return v;
+    }
+    let ok = |w: Vec2, budget: &mut usize| {
+        *budget = budget.saturating_sub(1);
+        los.clear_wider(w, other, extra) && los.fan_inside_clear(other, v, w)
+    };
+    let (mut lo, mut hi) = (0.0f32, 1.0f32);
+    for _ in 0..BISECTIONS {
+        if *budget < 2 {
+            break;
+        }
+        let mid = 0.5 * (lo + hi);
+        if ok(v + (toward - v) * mid, budget) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if (hi - lo) * v.distance(toward) <= tol {
+            break;
+        }
+    }
+    let w = v + (toward - v) * lo;
+    if w.distance(v) > tol { w } else { v }
 }
 
 /// Split every bend sharper than [`SHARP`] by adding a point on each of its two segments,
