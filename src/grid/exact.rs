@@ -126,20 +126,8 @@ impl Grid {
                 return Some(false);
             }
         }
-        // Between two cell centres the integer walk of the cells crossed is exact: a line
-        // through two centres passes a cell corner at 0 or at least 0.5 / length cells
-        // (|integer + (dx - dy) / 2| / length), so where that exceeds r, clear means no
-        // blocked cell crossed and, where it passes through a corner, none beside it.
-        let centre = |e: P| {
-            let (fx, fy) = (e.x - 0.5, e.y - 0.5);
-            ((fx - fx.round()).abs() < 1e-6 && (fy - fy.round()).abs() < 1e-6)
-                .then(|| self.id(fx.round() as usize, fy.round() as usize))
-        };
-        if let (Some(ca), Some(cb)) = (centre(p), centre(q)) {
-            let len = ((q.x - p.x).powi(2) + (q.y - p.y).powi(2)).sqrt();
-            if 0.5 / len.max(1.0) > 2.0 * r + 1e-5 {
-                return Some(self.line_free(ca, cb));
-            }
+        if let Some(clear) = self.centre_walk(p, q, r) {
+            return Some(clear);
         }
         let mut clear = true;
         self.band(&[p, q], r, |i, j| {
@@ -150,6 +138,44 @@ impl Grid {
             clear
         });
         Some(clear)
+    }
+
+    /// [`Grid::exact_segment_clear`] for a segment between two cell centres (within 1e-6 of
+    /// a cell), answered by the integer walk where that is exact; `None` for other segments
+    /// or where it is not.
+    pub fn exact_centres_clear(&self, a: Vec2, b: Vec2, r: f32) -> Option<bool> {
+        if !self.cell_exact {
+            return None;
+        }
+        self.centre_walk(
+            self.to_units(a),
+            self.to_units(b),
+            r as f64 / self.cell as f64,
+        )
+    }
+
+    fn centre_walk(&self, p: P, q: P, r: f64) -> Option<bool> {
+        // Between two cell centres the integer walk of the cells crossed is exact: a line
+        // through two centres passes a cell corner at 0 or at least 0.5 / length cells
+        // (|integer + (dx - dy) / 2| / length), so where that exceeds r, clear means no
+        // blocked cell crossed and, where it passes through a corner, none beside it.
+        let centre = |e: P| {
+            let (fx, fy) = (e.x - 0.5, e.y - 0.5);
+            if !(e.x >= 0.0 && e.y >= 0.0) {
+                return None;
+            }
+            // Truncation is rounding here (x >= 0) and needs no library call.
+            let (i, j) = ((e.x as i64) as f64, (e.y as i64) as f64);
+            let on_grid = i < self.cols as f64 && j < self.rows as f64;
+            (on_grid && (fx - i).abs() < 1e-6 && (fy - j).abs() < 1e-6)
+                .then(|| self.id(i as usize, j as usize))
+        };
+        let (ca, cb) = (centre(p)?, centre(q)?);
+        let len = ((q.x - p.x).powi(2) + (q.y - p.y).powi(2)).sqrt();
+        if 0.5 / len.max(1.0) > 2.0 * r + 1e-5 {
+            return Some(self.line_free(ca, cb));
+        }
+        None
     }
 
     /// On a [cell-exact](Grid::is_cell_exact) grid, whether the filled triangle abc meets no

@@ -447,37 +447,42 @@ impl Grid {
         let (x0, y0, x1, y1) = (x0 as i64, y0 as i64, x1 as i64, y1 as i64);
         let (sx, sy) = ((x1 - x0).signum(), (y1 - y0).signum());
         let (nx, ny) = ((x1 - x0).abs(), (y1 - y0).abs());
-        let cols = self.cols as i64;
-        let blocked = |x: i64, y: i64| self.blocked[(y * cols + x) as usize];
-        if blocked(x0, y0) {
+        // Steps in the flat array: one column, one row, both.
+        let (step_x, step_y) = (sx as isize, sy as isize * self.cols as isize);
+        let blocked = &self.blocked;
+        let mut at = a as isize;
+        if blocked[a] {
             return Some(false);
         }
-        let (mut x, mut y, mut ix, mut iy) = (x0, y0, 0i64, 0i64);
+        // Which cell border the segment crosses next: x = (0.5 + ix) / nx of the way,
+        // y = (0.5 + iy) / ny; `decision` is (1 + 2 ix) ny - (1 + 2 iy) nx, kept up to date
+        // by additions.
+        let mut decision = ny - nx;
+        let mut steps = nx + ny;
         let mut left = budget;
-        while ix < nx || iy < ny {
+        while steps > 0 {
             if left == 0 {
                 return None;
             }
             left -= 1;
-            // Which cell border the segment crosses next: x = (0.5 + ix) / nx of the way,
-            // y = (0.5 + iy) / ny, compared without division.
-            let decision = (1 + 2 * ix) * ny - (1 + 2 * iy) * nx;
             if decision == 0 {
-                if blocked(x + sx, y) || blocked(x, y + sy) {
+                // Through a corner: both cells beside it must be free.
+                if blocked[(at + step_x) as usize] || blocked[(at + step_y) as usize] {
                     return Some(false);
                 }
-                x += sx;
-                y += sy;
-                ix += 1;
-                iy += 1;
+                at += step_x + step_y;
+                decision += 2 * ny - 2 * nx;
+                steps -= 2;
             } else if decision < 0 {
-                x += sx;
-                ix += 1;
+                at += step_x;
+                decision += 2 * ny;
+                steps -= 1;
             } else {
-                y += sy;
-                iy += 1;
+                at += step_y;
+                decision -= 2 * nx;
+                steps -= 1;
             }
-            if blocked(x, y) {
+            if blocked[at as usize] {
                 return Some(false);
             }
         }

@@ -202,11 +202,15 @@ impl<'a> LineOfSight<'a> {
         if !self.grid.is_cell_exact() {
             return None;
         }
-        // Across open space the field's leaps are cheaper than the walk of every cell.
-        if self.certified(a, b) {
-            return Some(true);
+        let r = self.radius.max(1e-4);
+        // Between cell centres (most of Theta*'s and the ants' tests) a walk of bytes; else
+        // the band of cells round the segment. (The field's leaps first cost more than they
+        // saved, even on long segments across a city map's streets: 286 against 262
+        // million instructions for Theta* on Berlin_0_256.)
+        if let Some(clear) = self.grid.exact_centres_clear(a, b, r) {
+            return Some(clear);
         }
-        self.grid.exact_segment_clear(a, b, self.radius.max(1e-4))
+        self.grid.exact_segment_clear(a, b, r)
     }
 
     /// The exact capsule test of one piece (through the collider blocks where the grid has

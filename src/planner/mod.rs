@@ -1010,7 +1010,14 @@ mod tests {
         let w = gap_world(41.2, 47.2);
         let pts = &full.path.points;
         assert_eq!((pts[0], *pts.last().unwrap()), (w.spec.start, w.spec.goal));
-        assert!(w.path_hit(pts, 2.5).is_none());
+        // Clear by the exact distance, as the validator measures it. (Not by parry's
+        // time-of-impact sweep: the taut path runs along the wall's top edge through the
+        // gap, 2.5008 from it, and the sweep calls that a hit at 2.5.)
+        assert!(
+            pts.windows(2)
+                .all(|s| w.segment_clearance(s[0], s[1]) >= 2.5),
+            "{pts:?}"
+        );
         // Through the gap: the path crosses x = 50 between its sides.
         let cross = pts
             .windows(2)

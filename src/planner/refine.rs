@@ -219,7 +219,13 @@ fn slide(
         }
     }
     let w = v + (toward - v) * lo;
-    if w.distance(v) > tol { w } else { v }
+    // The shortened segment is part of a clear one, but maybe only by the plain test (an
+    // adjusted path's): everything the pull makes is clear by the wider one.
+    if w.distance(v) > tol && los.clear_wider(toward, w, extra) {
+        w
+    } else {
+        v
+    }
 }
 
 /// Split every bend sharper than [`SHARP`] by adding a point on each of its two segments,

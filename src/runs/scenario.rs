@@ -703,11 +703,16 @@ impl Hook for ScenarioHook<'_> {
         }
         let global = self.sensing.as_ref().is_none_or(|s| s.belief.is_none());
         if applied > 0 && global {
-            // Global knowledge: is the rest of the path still free? The exact sweep of the
-            // disc grown by safety, from the robot's place on the path onwards.
+            // Global knowledge: is the rest of the path still free? The exact distance of
+            // each segment from the robot's place on the path onwards to the colliders
+            // (the validator's measure; parry's time-of-impact sweep called a taut path
+            // along a wall's edge, 2.5008 from it, a hit at 2.5).
             let rest = controller.remaining();
             let inflation = world.inflation();
-            if world.path_hit(&rest, inflation).is_some() {
+            if rest
+                .windows(2)
+                .any(|s| world.segment_clearance(s[0], s[1]) < inflation.max(1e-4))
+            {
                 let cause = self.event_log[before..]
                     .iter()
                     .map(|e| format!("{} {}", e.kind, e.obstacle))

@@ -26,18 +26,27 @@ use crate::planner::Problem;
 pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
     let g = p.grid;
     let n = g.len();
-    let goal_c = g.center(p.goal_cell);
+    let cols = g.cols;
+    let cell = g.cell as f64;
+    let (gi, gj) = g.coords(p.goal_cell);
     let mut gcost = vec![f64::INFINITY; n];
     let mut parent = vec![u32::MAX; n];
     let mut closed = vec![false; n];
-    let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
+    // (f, inverted g, cell): among equal f the deeper node first, as in the grid A*.
+    let mut heap: BinaryHeap<Reverse<(u64, u64, u32)>> = BinaryHeap::new();
     let s = p.start_cell;
     gcost[s] = 0.0;
     parent[s] = s as u32;
-    let dist = |a: CellId, b: CellId| g.center(a).distance(g.center(b)) as f64;
-    let key = |c: CellId, gc: f64| -> u64 { (gc + g.center(c).distance(goal_c) as f64).to_bits() };
-    let in_sight = |a: CellId, b: CellId| -> bool {
-        let ((ai, aj), (bi, bj)) = (g.coords(a), g.coords(b));
+    // Distances between cell centres from the cells' columns and rows: no division per
+    // neighbour (a cell id's column and row cost one; they were most of the loop).
+    let between = |(ai, aj): (usize, usize), (bi, bj): (usize, usize)| -> f64 {
+        let (di, dj) = (ai as f64 - bi as f64, aj as f64 - bj as f64);
+        (di * di + dj * dj).sqrt() * cell
+    };
+    // Rounded down a little, so it never overestimates.
+    let h = |c: (usize, usize)| between(c, (gi, gj)) * (1.0 - 1e-12);
+    let key = |c: (usize, usize), gc: f64| -> (u64, u64) { ((gc + h(c)).to_bits(), !gc.to_bits()) };
+    let in_sight = |a: CellId, b: CellId, (ai, aj): (usize, usize), (bi, bj): (usize, usize)| {
         let (di, dj) = (bi as i64 - ai as i64, bj as i64 - aj as i64);
         if di.abs() <= 1 && dj.abs() <= 1 {
             // A grid step: its exact verdict is cached.
@@ -46,14 +55,16 @@ pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
         }
         p.los.clear_in_free_cells(g.center(a), g.center(b))
     };
-    heap.push(Reverse((key(s, 0.0), s as u32)));
-    while let Some(Reverse((_, c))) = heap.pop() {
+    let (k0, k1) = key(g.coords(s), 0.0);
+    heap.push(Reverse((k0, k1, s as u32)));
+    while let Some(Reverse((_, _, c))) = heap.pop() {
         let c = c as usize;
         if closed[c] {
             continue;
         }
+        let cij = (c % cols, c / cols);
         let pc = parent[c] as usize;
-        if pc != c && !in_sight(pc, c) {
+        if pc != c && !in_sight(pc, c, (pc % cols, pc / cols), cij) {
             // The assumed parent is out of sight: the best closed neighbour joined to c by
             // an exact-safe step instead.
             let mut best = (f64::INFINITY, usize::MAX);
@@ -82,7 +93,8 @@ pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
             return Some(with_ends(p, cells.iter().map(|&c| g.center(c)).collect()));
         }
         let pc = parent[c] as usize;
-        for d in 0..8 {
+        let pij = (pc % cols, pc / cols);
+        for (d, &(di, dj)) in DIRS8.iter().enumerate() {
             // The grid's steps; whether the exact disc clears the one a node keeps is
             // checked when it is expanded (`in_sight`, or the safe step to its new parent).
             let Some(nb) = g.step(c, d) else {
@@ -91,11 +103,16 @@ pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
             if closed[nb] {
                 continue;
             }
-            let cand = gcost[pc] + dist(pc, nb);
+            let nij = (
+                (cij.0 as i64 + di as i64) as usize,
+                (cij.1 as i64 + dj as i64) as usize,
+            );
+            let cand = gcost[pc] + between(pij, nij);
             if cand < gcost[nb] {
                 gcost[nb] = cand;
                 parent[nb] = pc as u32;
-                heap.push(Reverse((key(nb, cand), nb as u32)));
+                let (k0, k1) = key(nij, cand);
+                heap.push(Reverse((k0, k1, nb as u32)));
             }
         }
     }
