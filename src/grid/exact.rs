@@ -88,6 +88,20 @@ fn why_not_cell_exact(world: &World, grid: &Grid) -> Option<&'static str> {
     (covered != grid.blocked).then_some("blocked cells that are not the boxes")
 }
 
+/// Blocked cells before each column of each row, `cols + 1` entries per row.
+pub(super) fn row_prefix(grid: &Grid) -> Vec<u32> {
+    let mut out = Vec::with_capacity(grid.rows * (grid.cols + 1));
+    for row in grid.blocked.chunks(grid.cols) {
+        let mut n = 0u32;
+        out.push(0);
+        for &b in row {
+            n += b as u32;
+            out.push(n);
+        }
+    }
+    out
+}
+
 /// A point in grid units: cells from the grid's origin.
 #[derive(Clone, Copy)]
 struct P {
@@ -215,8 +229,8 @@ impl Grid {
             });
         let last_row = self.rows as i64 - 1;
         let last_col = self.cols as i64 - 1;
-        let j0 = ((ylo - m).floor() as i64).clamp(0, last_row);
-        let j1 = ((yhi + m).floor() as i64).clamp(0, last_row);
+        let j0 = floor(ylo - m).clamp(0, last_row);
+        let j1 = floor(yhi + m).clamp(0, last_row);
         for j in j0..=j1 {
             let (s0, s1) = (j as f64 - m, j as f64 + 1.0 + m);
             let (mut xl, mut xh) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -233,8 +247,12 @@ impl Grid {
             if xl > xh {
                 continue;
             }
-            let i0 = ((xl - m).floor() as i64).clamp(0, last_col) as usize;
-            let i1 = ((xh + m).floor() as i64).clamp(0, last_col) as usize;
+            let i0 = floor(xl - m).clamp(0, last_col) as usize;
+            let i1 = floor(xh + m).clamp(0, last_col) as usize;
+            let base = j as usize * (self.cols + 1);
+            if self.row_blocked[base + i1 + 1] == self.row_blocked[base + i0] {
+                continue;
+            }
             let row = &self.blocked[j as usize * self.cols..(j as usize + 1) * self.cols];
             for (i, _) in row[i0..=i1].iter().enumerate().filter(|(_, b)| **b) {
                 if !visit(i0 + i, j as usize) {
@@ -243,6 +261,14 @@ impl Grid {
             }
         }
     }
+}
+
+/// `x.floor()` as an integer without the library call that `floor` is on x86-64 without
+/// SSE 4.1 (it was 5 % of a plan's instructions on a city map).
+#[inline]
+fn floor(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x { t - 1 } else { t }
 }
 
 /// The x-range of segment uv where its y lies in [s0, s1], if it reaches the strip.

@@ -160,6 +160,10 @@ pub struct Grid {
     /// The world's obstacles are exactly the blocked cells' squares, so the grid itself
     /// answers exact line-of-sight tests ([`Grid::is_cell_exact`]).
     cell_exact: bool,
+    /// On a cell-exact grid, blocked cells before each column of each row (`cols + 1` per
+    /// row): the exact tests skip a row's stretch with none in O(1) (a fan across a city
+    /// map's open square spans thousands of cells). Empty on other grids.
+    row_blocked: Vec<u32>,
     /// A coarser grid of the same world, built once when first asked for
     /// ([`crate::planner::corridor`]): a grid is never changed, so neither is this.
     coarse: std::sync::OnceLock<Arc<Grid>>,
@@ -249,9 +253,13 @@ impl Grid {
             steps: Vec::new(),
             blocks: Some(Arc::new(blocks)),
             cell_exact: false,
+            row_blocked: Vec::new(),
             coarse: Default::default(),
         };
         grid.cell_exact = exact::cell_exact(world, &grid);
+        if grid.cell_exact {
+            grid.row_blocked = exact::row_prefix(&grid);
+        }
         grid.with_steps()
     }
 
@@ -349,6 +357,7 @@ impl Grid {
             steps: Vec::new(),
             blocks: None,
             cell_exact: false,
+            row_blocked: Vec::new(),
             coarse: Default::default(),
         }
         .with_steps()
