@@ -202,11 +202,21 @@ impl<'a> LineOfSight<'a> {
         if !self.grid.is_cell_exact() {
             return None;
         }
+        // A long segment across open space (a 2000 x 2000 building map's halls) goes to
+        // the trace: leaps the field proves clear, and the exact test of the grid for the
+        // pieces next to obstacles ([`LineOfSight::piece_clear`]); walking its 2000 cells
+        // made Theta* 5x slower there.
+        // Beyond 128 cells: below that the walk was cheaper (Theta* on Berlin_0_256, 256 x
+        // 256: 251 million instructions against 453 with the trace from 16 cells on).
+        let far = a.distance_squared(b) > (128.0 * self.grid.cell).powi(2);
+        if far && self.crosses_open_space(a, b) {
+            return None;
+        }
         let r = self.radius.max(1e-4);
         // Between cell centres (most of Theta*'s and the ants' tests) a walk of bytes; else
         // the band of cells round the segment. (The field's leaps first cost more than they
-        // saved, even on long segments across a city map's streets: 286 against 262
-        // million instructions for Theta* on Berlin_0_256.)
+        // saved on the segments of a city map's streets: 286 against 262 million
+        // instructions for Theta* on Berlin_0_256.)
         if let Some(clear) = self.grid.exact_centres_clear(a, b, r) {
             return Some(clear);
         }
@@ -216,6 +226,9 @@ impl<'a> LineOfSight<'a> {
     /// The exact capsule test of one piece (through the collider blocks where the grid has
     /// them: the cost follows the piece; else rapier's BVH).
     fn piece_clear(&self, a: Vec2, b: Vec2) -> bool {
+        if let Some(clear) = self.grid.exact_segment_clear(a, b, self.radius.max(1e-4)) {
+            return clear;
+        }
         self.counters().casts.fetch_add(1, Ordering::Relaxed);
         match self.blocks() {
             Some(blocks) => blocks.segment_clear(self.world, a, b),
