@@ -34,9 +34,9 @@ fn why_not_cell_exact(world: &World, grid: &Grid) -> Option<&'static str> {
     let (w, h) = (world.spec.width as f64, world.spec.height as f64);
     // Agreement to the rounding of f32 coordinates of this size.
     let magnitude = origin.abs().max_element() as f64 + w.max(h);
-    let tol = |_: f64| 1e-6 * cell + 16.0 * f32::EPSILON as f64 * magnitude;
-    if (grid.cols as f64 * cell - w).abs() > tol(w)
-        || (grid.rows as f64 * cell - h).abs() > tol(h)
+    let tol = 1e-6 * cell + 16.0 * f32::EPSILON as f64 * magnitude;
+    if (grid.cols as f64 * cell - w).abs() > tol
+        || (grid.rows as f64 * cell - h).abs() > tol
         || origin != world.origin
     {
         return Some("the grid's box is not the world's");
@@ -61,14 +61,14 @@ fn why_not_cell_exact(world: &World, grid: &Grid) -> Option<&'static str> {
             (bb.maxs.x - bb.mins.x) as f64,
             (bb.maxs.y - bb.mins.y) as f64,
         );
-        if (bw - 2.0 * hx).abs() > tol(bw) || (bh - 2.0 * hy).abs() > tol(bh) {
+        if (bw - 2.0 * hx).abs() > tol || (bh - 2.0 * hy).abs() > tol {
             return Some("a turned box");
         }
         // Its sides on grid lines, in cells from the origin.
         let on_line = |v: f32, o: f32| -> Option<i64> {
             let u = (v as f64 - o as f64) / cell;
             let k = u.round();
-            ((u - k).abs() * cell <= tol(v as f64)).then_some(k as i64)
+            ((u - k).abs() * cell <= tol).then_some(k as i64)
         };
         let (Some(i0), Some(i1), Some(j0), Some(j1)) = (
             on_line(bb.mins.x, origin.x),
@@ -154,20 +154,8 @@ impl Grid {
         Some(clear)
     }
 
-    /// [`Grid::exact_segment_clear`] for a segment between two cell centres (within 1e-6 of
-    /// a cell), answered by the integer walk where that is exact; `None` for other segments
-    /// or where it is not.
-    pub fn exact_centres_clear(&self, a: Vec2, b: Vec2, r: f32) -> Option<bool> {
-        if !self.cell_exact {
-            return None;
-        }
-        self.centre_walk(
-            self.to_units(a),
-            self.to_units(b),
-            r as f64 / self.cell as f64,
-        )
-    }
-
+    /// The exact verdict on a segment between two cell centres by the integer walk of the
+    /// cells it crosses, where that is exact; `None` for other segments or where it is not.
     fn centre_walk(&self, p: P, q: P, r: f64) -> Option<bool> {
         // Between two cell centres the integer walk of the cells crossed is exact: a line
         // through two centres passes a cell corner at 0 or at least 0.5 / length cells
@@ -582,44 +570,30 @@ mod tests {
 
     #[test]
     fn worlds_that_are_not_their_grid_are_not_cell_exact() {
-        let off_grid = World::new(
-            WorldSpec::new("off", 20.0, 20.0)
-                .with_start(Vec2::new(1.0, 1.0))
-                .with_goal(Vec2::new(19.0, 19.0))
-                .with_robot(0.0, 0.0)
-                .with_shapes([Shape::Rectangle {
-                    center: Vec2::new(10.25, 10.0),
-                    size: Vec2::new(2.0, 2.0),
-                    angle_deg: 0.0,
-                }]),
-        )
-        .unwrap();
-        assert!(!Grid::from_world(&off_grid).is_cell_exact());
-        let turned = World::new(
-            WorldSpec::new("turned", 20.0, 20.0)
-                .with_start(Vec2::new(1.0, 1.0))
-                .with_goal(Vec2::new(19.0, 19.0))
-                .with_robot(0.0, 0.0)
-                .with_shapes([Shape::Rectangle {
-                    center: Vec2::new(10.0, 10.0),
-                    size: Vec2::new(2.0, 2.0),
-                    angle_deg: 30.0,
-                }]),
-        )
-        .unwrap();
-        assert!(!Grid::from_world(&turned).is_cell_exact());
-        let circle = World::new(
-            WorldSpec::new("circle", 20.0, 20.0)
-                .with_start(Vec2::new(1.0, 1.0))
-                .with_goal(Vec2::new(19.0, 19.0))
-                .with_robot(0.0, 0.0)
-                .with_shapes([Shape::Circle {
-                    center: Vec2::new(10.0, 10.0),
-                    radius: 2.0,
-                }]),
-        )
-        .unwrap();
-        assert!(!Grid::from_world(&circle).is_cell_exact());
+        let with = |shape: Shape| {
+            let w = World::new(
+                WorldSpec::new("one", 20.0, 20.0)
+                    .with_start(Vec2::new(1.0, 1.0))
+                    .with_goal(Vec2::new(19.0, 19.0))
+                    .with_robot(0.0, 0.0)
+                    .with_shapes([shape]),
+            )
+            .unwrap();
+            Grid::from_world(&w).is_cell_exact()
+        };
+        let square = |center: Vec2, angle_deg: f32| Shape::Rectangle {
+            center,
+            size: Vec2::new(2.0, 2.0),
+            angle_deg,
+        };
+        // On the grid's lines it is; off them, turned, or round it is not.
+        assert!(with(square(Vec2::new(10.0, 10.0), 0.0)));
+        assert!(!with(square(Vec2::new(10.25, 10.0), 0.0)));
+        assert!(!with(square(Vec2::new(10.0, 10.0), 30.0)));
+        assert!(!with(Shape::Circle {
+            center: Vec2::new(10.0, 10.0),
+            radius: 2.0,
+        }));
         // A map's own world is, until the robot has a size.
         let mut w = random_map(5, 20, 20, Vec2::ZERO, 1.0);
         assert!(Grid::from_world(&w).is_cell_exact());

@@ -214,12 +214,9 @@ impl<'a> LineOfSight<'a> {
         }
         let r = self.radius.max(1e-4);
         // Between cell centres (most of Theta*'s and the ants' tests) a walk of bytes; else
-        // the band of cells round the segment. (The field's leaps first cost more than they
-        // saved on the segments of a city map's streets: 286 against 262 million
-        // instructions for Theta* on Berlin_0_256.)
-        if let Some(clear) = self.grid.exact_centres_clear(a, b, r) {
-            return Some(clear);
-        }
+        // the band of cells round the segment (both inside `exact_segment_clear`). The
+        // field's leaps first cost more than they saved on the segments of a city map's
+        // streets: 286 against 262 million instructions for Theta* on Berlin_0_256.
         self.grid.exact_segment_clear(a, b, r)
     }
 
