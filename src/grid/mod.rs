@@ -17,16 +17,48 @@ use rayon::prelude::*;
 
 use std::sync::Arc;
 
-use crate::math::Vec2;
+use crate::math::{Pose2 as Pose, Vec2};
 use crate::world::World;
 use crate::world::blocks::ColliderBlocks;
 use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
+use rapier2d::parry::shape::Shape;
 
 /// Side of the square blocks of cells that share one broad-phase query.
 const BLOCK: usize = 8;
 
 /// Side, in cells, of the blocks the exact line of sight sorts colliders into.
 const COLLIDER_BLOCK: usize = 1;
+
+/// A collider near a block of cells, as the exact pass measures it: boxes (every collider
+/// of a grid map) in closed form, anything else through parry's dynamic dispatch.
+enum Near<'a> {
+    Cuboid { pose: Pose, half: Vec2 },
+    Shape { pose: Pose, shape: &'a dyn Shape },
+}
+
+impl<'a> Near<'a> {
+    fn of(pose: Pose, shape: &'a dyn Shape) -> Self {
+        match shape.as_cuboid() {
+            Some(c) => Near::Cuboid {
+                pose,
+                half: c.half_extents,
+            },
+            None => Near::Shape { pose, shape },
+        }
+    }
+
+    /// Distance from `p` to the solid shape (0 inside).
+    #[inline]
+    fn distance(&self, p: Vec2) -> f32 {
+        match self {
+            Near::Cuboid { pose, half } => {
+                let l = pose.inverse_transform_point(p);
+                (l.abs() - *half).max(Vec2::ZERO).length()
+            }
+            Near::Shape { pose, shape } => shape.distance_to_point(pose, p, true),
+        }
+    }
+}
 
 /// Raise the clearance of the cells in `open` blocks ([`BLOCK`] x [`BLOCK`] cells that no
 /// collider comes within `cap` of, left at `cap` by the exact pass) to a lower bound of their
@@ -154,9 +186,13 @@ pub struct Grid {
     /// steps. Bits 8-15: the same steps where the two cells' clearances already prove the
     /// exact disc clears the step (see [`Grid::sure_step`]).
     steps: Vec<u16>,
-    /// The world's colliders by block of [`BLOCK`] x [`BLOCK`] cells, for the exact
-    /// line of sight (`None` for grids made from flags alone).
-    blocks: Option<Arc<ColliderBlocks>>,
+    /// The world's colliders by block of [`COLLIDER_BLOCK`] cells, for the exact line of
+    /// sight: built on the first call of [`Grid::collider_blocks`] (a cell-exact grid
+    /// answers line of sight itself and seldom asks; on 2000 x 2000 cells they took 40 ms).
+    /// Never built for grids made from flags alone (`from_world` false).
+    blocks: std::sync::OnceLock<Arc<ColliderBlocks>>,
+    /// Whether this grid was rasterised from a world (so it has collider blocks to build).
+    from_world: bool,
     /// The world's obstacles are exactly the blocked cells' squares, so the grid itself
     /// answers exact line-of-sight tests ([`Grid::is_cell_exact`]).
     cell_exact: bool,
@@ -207,7 +243,7 @@ impl Grid {
                     near.clear();
                     near.extend(
                         q.intersect_aabb_conservative(Aabb::new(lo, hi).loosened(cap))
-                            .map(|(_, co)| (*co.position(), co.shape())),
+                            .map(|(_, co)| Near::of(*co.position(), co.shape())),
                     );
                     if near.is_empty() {
                         *open = true;
@@ -218,8 +254,8 @@ impl Grid {
                             let p = origin
                                 + Vec2::new((i as f32 + 0.5) * cell, (j as f32 + 0.5) * cell);
                             let mut d = cap;
-                            for (pose, shape) in &near {
-                                d = d.min(shape.distance_to_point(pose, p, true));
+                            for n in &near {
+                                d = d.min(n.distance(p));
                                 if d <= 0.0 {
                                     break;
                                 }
@@ -233,14 +269,6 @@ impl Grid {
             .collect();
         raise_beyond_cap(&mut clearance, &open, cols, rows, cell, cap);
         let blocked = clearance.iter().map(|&c| c <= inflation).collect();
-        let blocks = ColliderBlocks::build(
-            world,
-            origin,
-            cell * COLLIDER_BLOCK as f32,
-            cols.div_ceil(COLLIDER_BLOCK),
-            rows.div_ceil(COLLIDER_BLOCK),
-            inflation,
-        );
         let mut grid = Grid {
             cols,
             rows,
@@ -251,7 +279,8 @@ impl Grid {
             clearance,
             blocked,
             steps: Vec::new(),
-            blocks: Some(Arc::new(blocks)),
+            blocks: Default::default(),
+            from_world: true,
             cell_exact: false,
             row_blocked: Vec::new(),
             coarse: Default::default(),
@@ -270,47 +299,94 @@ impl Grid {
         self.coarse.get_or_init(|| Arc::new(build()))
     }
 
-    /// The world's colliders by block, if this grid was rasterised from a world.
-    pub fn collider_blocks(&self) -> Option<&ColliderBlocks> {
-        self.blocks.as_deref()
+    /// How much wider than the grid's disc [`ColliderBlocks::spare`] lets a test be, without
+    /// building the blocks (`None` for a grid not rasterised from a world).
+    pub fn collider_blocks_spare(&self, world: &World) -> Option<f32> {
+        self.from_world.then(|| {
+            0.5 * ColliderBlocks::margin(world, self.origin, self.cell * COLLIDER_BLOCK as f32)
+        })
     }
 
+    /// The colliders of `world` (the one this grid was rasterised from) by block, built on
+    /// the first call; `None` for a grid not rasterised from a world.
+    pub fn collider_blocks(&self, world: &World) -> Option<&ColliderBlocks> {
+        if !self.from_world {
+            return None;
+        }
+        let blocks = self.blocks.get_or_init(|| {
+            Arc::new(ColliderBlocks::build(
+                world,
+                self.origin,
+                self.cell * COLLIDER_BLOCK as f32,
+                self.cols.div_ceil(COLLIDER_BLOCK),
+                self.rows.div_ceil(COLLIDER_BLOCK),
+                self.inflation,
+            ))
+        });
+        Some(blocks)
+    }
+
+    /// Each free cell's allowed steps (bits 0-7) and, of those, the ones that are sure to
+    /// keep the inflation's distance (bits 8-15). One pass over rows, in parallel, with flat
+    /// indices: through `offset` per neighbour it was 230 ms of a 2000 x 2000 grid.
     fn with_steps(mut self) -> Self {
+        let (cols, rows) = (self.cols, self.rows);
         let mut steps = vec![0u16; self.len()];
-        for (id, mask) in steps.iter_mut().enumerate() {
-            if self.blocked[id] {
-                continue;
-            }
-            for (k, &(di, dj)) in DIRS8.iter().enumerate() {
-                let Some(to) = self.offset(id, di, dj) else {
-                    continue;
-                };
-                if self.blocked[to] {
+        let blocked = &self.blocked;
+        let clearance = &self.clearance;
+        let (cell, inflation) = (self.cell, self.inflation);
+        // On a cell-exact grid every allowed step keeps half a cell from the blocked squares
+        // (a diagonal passes the corner of four free cells).
+        let exact = self.cell_exact && cell > 1e-3;
+        let diag = cell * std::f32::consts::SQRT_2;
+        // Flat offsets of the eight neighbours, in the order of DIRS8.
+        let off: [isize; 8] = DIRS8.map(|(di, dj)| di as isize + dj as isize * cols as isize);
+        steps.par_chunks_mut(cols).enumerate().for_each(|(j, row)| {
+            let base = j * cols;
+            let inner_row = j > 0 && j + 1 < rows;
+            for (i, mask) in row.iter_mut().enumerate() {
+                let id = base + i;
+                if blocked[id] {
                     continue;
                 }
-                if di != 0 && dj != 0 {
-                    let a = self.offset(id, di, 0);
-                    let b = self.offset(id, 0, dj);
-                    if a.is_none_or(|a| self.blocked[a]) || b.is_none_or(|b| self.blocked[b]) {
-                        continue;
+                // Bit k: the neighbour in octant k is on the grid and free.
+                let mut near = 0u8;
+                if inner_row && i > 0 && i + 1 < cols {
+                    for (k, &o) in off.iter().enumerate() {
+                        near |= (!blocked[(id as isize + o) as usize] as u8) << k;
+                    }
+                } else {
+                    for (k, &(di, dj)) in DIRS8.iter().enumerate() {
+                        let (ni, nj) = (i as i64 + di as i64, j as i64 + dj as i64);
+                        if ni >= 0 && nj >= 0 && ni < cols as i64 && nj < rows as i64 {
+                            near |= (!blocked[nj as usize * cols + ni as usize] as u8) << k;
+                        }
                     }
                 }
-                *mask |= 1 << k;
-                // Every point of the step is within half its length of an end, and distance
-                // is 1-Lipschitz: it keeps at least (c_a + c_b - length) / 2 from obstacles.
-                let len = if di != 0 && dj != 0 {
-                    self.cell * std::f32::consts::SQRT_2
-                } else {
-                    self.cell
-                };
-                // On a cell-exact grid every allowed step keeps half a cell from the blocked
-                // squares (a diagonal passes the corner of four free cells).
-                let exact = self.cell_exact && self.cell > 1e-3;
-                if exact || (self.clearance[id] + self.clearance[to] - len) / 2.0 > self.inflation {
-                    *mask |= 1 << (8 + k);
+                // Straight steps (even k) into a free cell; diagonals (odd k) also need
+                // both cells beside them free, the octants k - 1 and k + 1.
+                let allowed =
+                    (near & 0x55) | (near & near.rotate_left(1) & near.rotate_right(1) & 0xAA);
+                let mut sure = allowed;
+                if !exact {
+                    sure = 0;
+                    let mut bits = allowed;
+                    while bits != 0 {
+                        let k = bits.trailing_zeros() as usize;
+                        bits &= bits - 1;
+                        let to = (id as isize + off[k]) as usize;
+                        let len = if k % 2 == 1 { diag } else { cell };
+                        // Every point of the step is within half its length of an end,
+                        // and distance is 1-Lipschitz: it keeps at least
+                        // (c_a + c_b - length) / 2 from obstacles.
+                        if (clearance[id] + clearance[to] - len) / 2.0 > inflation {
+                            sure |= 1 << k;
+                        }
+                    }
                 }
+                *mask = allowed as u16 | (sure as u16) << 8;
             }
-        }
+        });
         self.steps = steps;
         self
     }
@@ -355,7 +431,8 @@ impl Grid {
             clearance: blocked.iter().map(|_| 0.0).collect(),
             blocked,
             steps: Vec::new(),
-            blocks: None,
+            blocks: Default::default(),
+            from_world: false,
             cell_exact: false,
             row_blocked: Vec::new(),
             coarse: Default::default(),
@@ -797,6 +874,90 @@ mod tests {
         let id = g.id(10, 10);
         assert!((g.clearance(id) - (9.5f32.hypot(0.5) - 4.0)).abs() < 1e-3);
         assert!(g.blocked_fraction() > 0.2 && g.blocked_fraction() < 0.6);
+    }
+
+    /// The step masks, computed in one flat pass, against the rule cell by cell: a step
+    /// into a free cell on the grid, a diagonal only with both cells beside it free; sure
+    /// where the two clearances prove it. On an inflated world with a disc and a turned
+    /// box (clearances of every size) and on random blocked grids, edges included.
+    #[test]
+    fn step_masks_follow_the_rule_cell_by_cell() {
+        let w = world(
+            vec![
+                Obstacle {
+                    name: None,
+                    shape: Shape::Circle {
+                        center: Vec2::new(12.0, 9.0),
+                        radius: 3.0,
+                    },
+                },
+                Obstacle {
+                    name: None,
+                    shape: Shape::Rectangle {
+                        center: Vec2::new(28.0, 11.0),
+                        size: Vec2::new(7.0, 3.0),
+                        angle_deg: 25.0,
+                    },
+                },
+            ],
+            0.6,
+            0.2,
+        );
+        let mut grids = vec![Grid::with_cell(&w, 0.5)];
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        for (cols, rows) in [(1, 1), (1, 7), (9, 1), (23, 17)] {
+            let blocked = (0..cols * rows)
+                .map(|_| {
+                    state = state
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    (state >> 33).is_multiple_of(3)
+                })
+                .collect();
+            grids.push(Grid::from_blocked(cols, rows, 1.0, blocked));
+        }
+        for g in &grids {
+            let free =
+                |id: CellId, di: i32, dj: i32| g.offset(id, di, dj).filter(|&t| !g.blocked[t]);
+            let mut allowed = 0;
+            for id in 0..g.len() {
+                for (k, &(di, dj)) in DIRS8.iter().enumerate() {
+                    let want = !g.blocked[id]
+                        && free(id, di, dj).is_some()
+                        && (di == 0
+                            || dj == 0
+                            || (free(id, di, 0).is_some() && free(id, 0, dj).is_some()));
+                    assert_eq!(
+                        g.step(id, k).is_some(),
+                        want,
+                        "cell {:?} octant {k}",
+                        g.coords(id)
+                    );
+                    if want {
+                        let to = free(id, di, dj).unwrap();
+                        assert_eq!(g.step(id, k), Some(to));
+                        let len = g.cell * ((di * di + dj * dj) as f32).sqrt();
+                        let proven = (g.clearance[id] + g.clearance[to] - len) / 2.0 > g.inflation;
+                        assert_eq!(
+                            g.sure_step(id, k),
+                            proven,
+                            "cell {:?} octant {k}",
+                            g.coords(id)
+                        );
+                        allowed += 1;
+                    }
+                }
+            }
+            assert!(g.len() < 10 || allowed > 0);
+        }
+        let g = &grids[0];
+        let sure: usize = (0..g.len())
+            .map(|id| (g.steps[id] >> 8).count_ones() as usize)
+            .sum();
+        let all: usize = (0..g.len())
+            .map(|id| (g.steps[id] & 0xff).count_ones() as usize)
+            .sum();
+        assert!(sure > 0 && sure < all, "{sure} sure of {all} steps");
     }
 
     #[test]

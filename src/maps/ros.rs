@@ -122,18 +122,12 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
     }
     check_cells(&img_path, iw as usize, ih as usize)?;
     let img = image::open(&img_path).map_err(|e| img_err(&e))?;
-    let rgba = img.to_rgba8();
-    let (w, h) = (rgba.width() as usize, rgba.height() as usize);
+    let (w, h) = (img.width() as usize, img.height() as usize);
     let has_alpha = img.color().has_alpha();
-    let mut occupied = vec![false; w * h];
-    for (x, yy, px) in rgba.enumerate_pixels() {
-        let [r, g, b, a] = px.0;
-        let v = if img.color().has_color() {
-            (r as f64 + g as f64 + b as f64) / 3.0
-        } else {
-            r as f64
-        };
-        let occ = if mode == "raw" {
+    // map_server's reading of one pixel: its grey value `v` (the mean of r, g, b for a
+    // colour image) and whether it is transparent.
+    let occupied_at = |v: f64, transparent: bool| -> bool {
+        if mode == "raw" {
             v >= 100.0 || (v > 0.0 && v < 100.0 && v / 100.0 > y.free_thresh)
         } else {
             let p = if y.negate != 0 {
@@ -141,14 +135,85 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
             } else {
                 (255.0 - v) / 255.0
             };
-            let unknown = (has_alpha && a == 0) || (p <= y.occupied_thresh && p >= y.free_thresh);
+            let unknown = transparent || (p <= y.occupied_thresh && p >= y.free_thresh);
             p > y.occupied_thresh || unknown
-        };
-        occupied[(h - 1 - yy as usize) * w + x as usize] = occ;
+        }
+    };
+    let mut occupied = vec![false; w * h];
+    if let Some(grey) = img.as_luma8() {
+        // An 8-bit grey image (every PGM map): one table of the 256 values, no conversion
+        // (converting 4 million pixels to RGBA took a tenth of a 2000 x 2000 map's plan).
+        let table: Vec<bool> = (0..=255u8).map(|v| occupied_at(v as f64, false)).collect();
+        for (yy, row) in grey.as_raw().chunks_exact(w).enumerate() {
+            let out = &mut occupied[(h - 1 - yy) * w..(h - yy) * w];
+            for (o, &v) in out.iter_mut().zip(row) {
+                *o = table[v as usize];
+            }
+        }
+    } else {
+        let rgba = img.to_rgba8();
+        for (x, yy, px) in rgba.enumerate_pixels() {
+            let [r, g, b, a] = px.0;
+            let v = if img.color().has_color() {
+                (r as f64 + g as f64 + b as f64) / 3.0
+            } else {
+                r as f64
+            };
+            occupied[(h - 1 - yy as usize) * w + x as usize] = occupied_at(v, has_alpha && a == 0);
+        }
     }
     Ok(GridMap {
         resolution: y.resolution as f32,
         origin: Vec2::new(y.origin[0] as f32, y.origin[1] as f32),
         ..GridMap::new(stem(file), w, h, occupied)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The same map as an 8-bit grey PGM (the table of grey values) and as an RGB PNG
+    /// (the general path through RGBA): the same cells occupied, in every mode and with
+    /// `negate`, over all 256 grey values and both thresholds' edges.
+    #[test]
+    fn grey_and_colour_images_read_alike() {
+        let dir = std::env::temp_dir().join(format!("antnav-ros-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (w, h) = (32u32, 8u32);
+        let grey = image::GrayImage::from_fn(w, h, |x, y| image::Luma([(y * w + x) as u8]));
+        let rgb = image::RgbImage::from_fn(w, h, |x, y| {
+            let v = (y * w + x) as u8;
+            image::Rgb([v, v, v])
+        });
+        grey.save(dir.join("m.pgm")).unwrap();
+        rgb.save(dir.join("m.png")).unwrap();
+        for (mode, negate) in [("trinary", 0), ("trinary", 1), ("scale", 0), ("raw", 0)] {
+            let mut maps = Vec::new();
+            for img in ["m.pgm", "m.png"] {
+                let yaml = dir.join(format!("{img}.yaml"));
+                std::fs::write(
+                    &yaml,
+                    format!(
+                        "image: {img}\nresolution: 0.5\norigin: [0.0, 0.0, 0.0]\n\
+                         negate: {negate}\noccupied_thresh: 0.65\nfree_thresh: 0.196\n\
+                         mode: {mode}\n"
+                    ),
+                )
+                .unwrap();
+                maps.push(read_ros(&yaml).unwrap());
+            }
+            assert_eq!(maps[0].occupied, maps[1].occupied, "{mode} negate {negate}");
+            let n = maps[0].occupied.iter().filter(|&&o| o).count();
+            assert!(n > 0 && n < (w * h) as usize, "{mode}: {n} occupied of 256");
+            // Row 0 of the image (values 0-31, black) is the map's top row.
+            let top = &maps[0].occupied[((h - 1) * w) as usize..];
+            assert_eq!(
+                top[0],
+                mode != "raw" && negate == 0,
+                "{mode} negate {negate}"
+            );
+        }
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

@@ -53,12 +53,7 @@ impl ColliderBlocks {
         radius: f32,
     ) -> Self {
         let radius = radius.max(1e-4);
-        let extent = world.spec.width.max(world.spec.height) + origin.abs().max_element();
-        // Rounding of the f32 slab test and of the walk: far below any gap that matters,
-        // and only ever listing a collider in more blocks, never fewer.
-        // Plus 4e-4, so that a disc 2e-4 wider can be tested through the same lists (see
-        // `spare`): the refinement's margin beyond touching, over parry's 1e-4 point disc.
-        let margin = 1e-3 * side + 16.0 * f32::EPSILON * extent + 4e-4;
+        let margin = Self::margin(world, origin, side);
         let colliders: Vec<(ColliderHandle, Aabb)> = world
             .physics
             .colliders
@@ -120,6 +115,17 @@ impl ColliderBlocks {
             items,
             colliders,
         }
+    }
+
+    /// How far beyond the disc's reach a collider is listed in a block, for blocks of
+    /// `side` from `origin` in `world`: the rounding of the f32 slab test and of the walk
+    /// (far below any gap that matters, and only ever listing a collider in more blocks,
+    /// never fewer), plus 4e-4, so that a disc 2e-4 wider can be tested through the same
+    /// lists (see `spare`): the refinement's margin beyond touching, over parry's 1e-4
+    /// point disc.
+    pub fn margin(world: &World, origin: Vec2, side: f32) -> f32 {
+        let extent = world.spec.width.max(world.spec.height) + origin.abs().max_element();
+        1e-3 * side + 16.0 * f32::EPSILON * extent + 4e-4
     }
 
     /// How much wider than [`ColliderBlocks::radius`] a disc may be for
@@ -339,7 +345,7 @@ mod tests {
         for radius in [0.0, 0.7] {
             let w = clutter(radius);
             let g = Grid::from_world(&w);
-            let blocks = g.collider_blocks().unwrap();
+            let blocks = g.collider_blocks(&w).unwrap();
             let mut rng = ChaCha8Rng::seed_from_u64(11);
             let (mut clear, mut blocked) = (0, 0);
             for _ in 0..3000 {
