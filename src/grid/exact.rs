@@ -219,17 +219,23 @@ impl Grid {
         let last_col = self.cols as i64 - 1;
         let j0 = floor(ylo - m).clamp(0, last_row);
         let j1 = floor(yhi + m).clamp(0, last_row);
+        // The hull's edges, each with its y-range and slope worked out once: per row only
+        // multiply-adds (dividing per row and edge was a third of a fan test's time).
+        let n = if pts.len() == 2 { 1 } else { pts.len() };
+        let edges: [Edge; 3] = std::array::from_fn(|k| {
+            if k < n {
+                Edge::new(pts[k], pts[(k + 1) % pts.len()])
+            } else {
+                Edge::EMPTY
+            }
+        });
         for j in j0..=j1 {
             let (s0, s1) = (j as f64 - m, j as f64 + 1.0 + m);
             let (mut xl, mut xh) = (f64::INFINITY, f64::NEG_INFINITY);
-            for k in 0..pts.len() {
-                let (u, v) = (pts[k], pts[(k + 1) % pts.len()]);
-                if let Some((x0, x1)) = clip_x(u, v, s0, s1) {
+            for e in &edges[..n] {
+                if let Some((x0, x1)) = e.clip_x(s0, s1) {
                     xl = xl.min(x0);
                     xh = xh.max(x1);
-                }
-                if pts.len() == 2 {
-                    break;
                 }
             }
             if xl > xh {
@@ -259,23 +265,60 @@ fn floor(x: f64) -> i64 {
     if (t as f64) > x { t - 1 } else { t }
 }
 
-/// The x-range of segment uv where its y lies in [s0, s1], if it reaches the strip.
-fn clip_x(u: P, v: P, s0: f64, s1: f64) -> Option<(f64, f64)> {
-    let dy = v.y - u.y;
-    let (t0, t1) = if dy.abs() < 1e-300 {
-        if u.y < s0 || u.y > s1 {
+/// An edge of a hull [`Grid::band`] walks: clipped to each row's strip in turn.
+struct Edge {
+    u: P,
+    ylo: f64,
+    yhi: f64,
+    /// dx / dy; `None` for a horizontal edge.
+    slope: Option<f64>,
+    xlo: f64,
+    xhi: f64,
+}
+
+impl Edge {
+    const EMPTY: Edge = Edge {
+        u: P { x: 0.0, y: 0.0 },
+        ylo: f64::INFINITY,
+        yhi: f64::NEG_INFINITY,
+        slope: None,
+        xlo: 0.0,
+        xhi: 0.0,
+    };
+
+    fn new(u: P, v: P) -> Edge {
+        let dy = v.y - u.y;
+        Edge {
+            u,
+            ylo: u.y.min(v.y),
+            yhi: u.y.max(v.y),
+            slope: (dy.abs() >= 1e-300).then(|| (v.x - u.x) / dy),
+            xlo: u.x.min(v.x),
+            xhi: u.x.max(v.x),
+        }
+    }
+
+    /// The x-extent of the edge clipped to the strip s0 <= y <= s1, widened by a few ulps
+    /// (the band is a superset; the visits measure exactly).
+    #[inline]
+    fn clip_x(&self, s0: f64, s1: f64) -> Option<(f64, f64)> {
+        let (y0, y1) = (self.ylo.max(s0), self.yhi.min(s1));
+        if y0 > y1 {
             return None;
         }
-        (0.0, 1.0)
-    } else {
-        let (ta, tb) = ((s0 - u.y) / dy, (s1 - u.y) / dy);
-        (ta.min(tb).max(0.0), ta.max(tb).min(1.0))
-    };
-    if t0 > t1 {
-        return None;
+        let Some(slope) = self.slope else {
+            return Some((self.xlo, self.xhi));
+        };
+        let (xa, xb) = (
+            self.u.x + (y0 - self.u.y) * slope,
+            self.u.x + (y1 - self.u.y) * slope,
+        );
+        let slack = 1e-12 * (1.0 + xa.abs().max(xb.abs()));
+        Some((
+            xa.min(xb).max(self.xlo) - slack,
+            xa.max(xb).min(self.xhi) + slack,
+        ))
     }
-    let (xa, xb) = (u.x + (v.x - u.x) * t0, u.x + (v.x - u.x) * t1);
-    Some((xa.min(xb), xa.max(xb)))
 }
 
 /// Squared distance from segment pq to the closed unit square with lower corner (i, j).
