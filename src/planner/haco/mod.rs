@@ -558,7 +558,19 @@ impl<'p, 'a> Colony<'p, 'a> {
             adjusted: &self.adjusted_cache,
         };
         let patience = self.config.patience;
-        let ahead = RandomAnts::new(first, len, n - random, random);
+        // The iterations the colony is sure to run from iteration t (of this phase) on: with
+        // a patience p, those before the stagnation stop could come (p - since_better after
+        // a first valid path, p before one); without, all of the phase.
+        let sure_from = |t: usize, record: &Record| -> usize {
+            match patience {
+                None => len,
+                Some(p) if record.best.is_some() => {
+                    t + p.max(1).saturating_sub(record.since_better).max(1)
+                }
+                Some(p) => t + p.max(1),
+            }
+        };
+        let ahead = RandomAnts::new(first, len, n - random, random, sure_from(0, record));
         let pheromone = &mut self.pheromone;
         let deposit = self.deposit;
         let workers = if random > 0 {
@@ -595,6 +607,7 @@ impl<'p, 'a> Colony<'p, 'a> {
                     stop = Some(Stop::Stagnated);
                     break;
                 }
+                ahead.advance(sure_from(t, record));
             }
             ahead.stop();
             (ran, stop)
@@ -683,6 +696,13 @@ struct RandomAnts {
     finished: Vec<Condvar>,
     /// The next task a worker ahead of the colony looks at.
     cursor: AtomicUsize,
+    /// The last iteration (counted in this phase) the colony is sure to run: workers
+    /// ahead of it go no further. Beyond it the colony may have stopped (stagnation), and
+    /// working out random ants for 64 iterations that never ran was a third of a small
+    /// map's plan (the 49 x 49 arena: 17 of 49 million instructions).
+    horizon: Mutex<usize>,
+    /// Signalled when `horizon` moves or the colony stops.
+    horizon_moved: Condvar,
     stopped: AtomicBool,
 }
 
@@ -692,6 +712,7 @@ impl RandomAnts {
         iterations: usize,
         first_ant: usize,
         per_iteration: usize,
+        horizon: usize,
     ) -> Self {
         let tasks = iterations * per_iteration;
         RandomAnts {
@@ -702,7 +723,36 @@ impl RandomAnts {
             results: (0..tasks).map(|_| Mutex::new(None)).collect(),
             finished: (0..tasks).map(|_| Condvar::new()).collect(),
             cursor: AtomicUsize::new(0),
+            horizon: Mutex::new(horizon),
+            horizon_moved: Condvar::new(),
             stopped: AtomicBool::new(false),
+        }
+    }
+
+    /// The colony is now sure to run up to iteration `horizon` (of this phase).
+    fn advance(&self, horizon: usize) {
+        let mut h = self.horizon.lock().unwrap_or_else(|e| e.into_inner());
+        if horizon > *h {
+            *h = horizon;
+            self.horizon_moved.notify_all();
+        }
+    }
+
+    /// Claim the next task in order if its iteration is within the horizon.
+    fn next_task(&self) -> Option<usize> {
+        let h = *self.horizon.lock().unwrap_or_else(|e| e.into_inner());
+        let mut i = self.cursor.load(Ordering::Acquire);
+        loop {
+            if i >= self.claimed.len() || i / self.per_iteration > h {
+                return None;
+            }
+            match self
+                .cursor
+                .compare_exchange(i, i + 1, Ordering::AcqRel, Ordering::Acquire)
+            {
+                Ok(_) => return Some(i),
+                Err(now) => i = now,
+            }
         }
     }
 
@@ -727,11 +777,22 @@ impl RandomAnts {
     /// has stopped, or the time limit is up.
     fn work_ahead(&self, ants: &Ants, area: &NeighbouringArea) {
         while !self.stopped.load(Ordering::Acquire) && !ants.past_deadline() {
-            let i = self.cursor.fetch_add(1, Ordering::AcqRel);
-            if i >= self.claimed.len() {
+            if let Some(i) = self.next_task() {
+                self.try_run(i, ants, area);
+                continue;
+            }
+            if self.cursor.load(Ordering::Acquire) >= self.claimed.len() {
                 break;
             }
-            self.try_run(i, ants, area);
+            // At the horizon: wait for the colony to move it (or stop); the timeout keeps
+            // an eye on the time limit.
+            let h = self.horizon.lock().unwrap_or_else(|e| e.into_inner());
+            let next = self.cursor.load(Ordering::Acquire) / self.per_iteration;
+            if next > *h && !self.stopped.load(Ordering::Acquire) {
+                let _ = self
+                    .horizon_moved
+                    .wait_timeout(h, std::time::Duration::from_millis(5));
+            }
         }
     }
 
@@ -743,8 +804,9 @@ impl RandomAnts {
             if let Some(out) = self.slot(i).take() {
                 return unwrap_task(out);
             }
-            let j = self.cursor.fetch_add(1, Ordering::AcqRel);
-            if j < self.claimed.len() && self.try_run(j, ants, area) {
+            if let Some(j) = self.next_task()
+                && self.try_run(j, ants, area)
+            {
                 continue;
             }
             // Nothing left to do but wait for the thread computing task i: block rather
@@ -765,6 +827,8 @@ impl RandomAnts {
 
     fn stop(&self) {
         self.stopped.store(true, Ordering::Release);
+        let _h = self.horizon.lock().unwrap_or_else(|e| e.into_inner());
+        self.horizon_moved.notify_all();
     }
 }
 
