@@ -6,21 +6,22 @@
 //! Written over flat arrays rather than with `pathfinding::dijkstra_all`, whose hash map
 //! would cost more than the search on large grids.
 
-use std::cmp::Reverse;
-
-use std::collections::BinaryHeap;
-
-use radix_heap::RadixHeapMap;
-
 use crate::grid::{CellId, Grid};
 use crate::planner::moves::DIRS8;
+use crate::planner::queue::{self, MonotoneQueue};
 
 /// Shortest 8-connected grid distance from each cell to the goal, world units; infinite where
 /// the goal cannot be reached or the cell was not settled.
 #[derive(Debug, Clone)]
 pub struct DistanceField {
-    dist: Vec<f32>,
+    /// Per cell, the bits of its distance XOR those of infinity, so that a zero word (a
+    /// zero page never written: the search reaches a small part of a large grid) is
+    /// "unknown". A settled cell's distance is stored negated (see `search_with`).
+    dist: Vec<u32>,
 }
+
+/// `f32::INFINITY.to_bits()`.
+const INF_BITS: u32 = 0x7f80_0000;
 
 /// How far beyond the shortest start-goal route [`DistanceField::toward`] settles cells:
 /// every cell x with d(start, x) + d(x, goal) up to (1 + this) times the optimum, plus
@@ -31,36 +32,22 @@ pub const FIELD_SLACK: f32 = 0.0;
 /// See [`FIELD_SLACK`].
 pub const FIELD_MARGIN_CELLS: f32 = 32.0;
 
-/// Grids from this many cells on search with the radix heap.
-const RADIX_FROM_CELLS: usize = 1 << 20;
-
-/// A min-queue of (key, cell) whose keys never go below the last one taken.
-trait MonotoneQueue: Default {
-    fn put(&mut self, key: u32, cell: u32);
-    fn take(&mut self) -> Option<(u32, u32)>;
-}
-
-impl MonotoneQueue for RadixHeapMap<Reverse<u32>, u32> {
-    #[inline]
-    fn put(&mut self, key: u32, cell: u32) {
-        self.push(Reverse(key), cell);
-    }
-    #[inline]
-    fn take(&mut self) -> Option<(u32, u32)> {
-        self.pop().map(|(Reverse(k), c)| (k, c))
-    }
-}
-
-/// Key and cell packed into one word: one comparison per sift step.
-impl MonotoneQueue for BinaryHeap<Reverse<u64>> {
-    #[inline]
-    fn put(&mut self, key: u32, cell: u32) {
-        self.push(Reverse(((key as u64) << 32) | cell as u64));
-    }
-    #[inline]
-    fn take(&mut self) -> Option<(u32, u32)> {
-        self.pop().map(|Reverse(e)| ((e >> 32) as u32, e as u32))
-    }
+/// Whether [`DistanceField::toward`] searches by A* towards `start` (`Some(start)`) or by
+/// Dijkstra's search with the same bound (`None`). Where the ellipse of routes within the
+/// bound (foci start and goal) covers most of the grid, the plain search settles the same
+/// cells faster than the A* (measured on 2000 x 2000 with a slack of 25 %: 0.28 s against
+/// 0.73 s corner to corner). With the slack at 0 the ellipse is thin, so this is the small
+/// grids' and near pairs' case.
+fn astar_toward(grid: &Grid, goal: CellId, start: Option<CellId>) -> Option<CellId> {
+    let (n, cols) = (grid.len(), grid.cols);
+    start.filter(|&s| {
+        let dx = (s % cols).abs_diff(goal % cols) as f64;
+        let dy = (s / cols).abs_diff(goal / cols) as f64;
+        let c = dx.hypot(dy);
+        let a = ((1.0 + FIELD_SLACK as f64) * c + FIELD_MARGIN_CELLS as f64) / 2.0;
+        let b = (a * a - c * c / 4.0).max(0.0).sqrt();
+        std::f64::consts::PI * a * b < 0.5 * n as f64
+    })
 }
 
 impl DistanceField {
@@ -82,42 +69,102 @@ impl DistanceField {
     }
 
     fn search(grid: &Grid, goal: CellId, start: Option<CellId>) -> DistanceField {
-        // A radix heap: Dijkstra's and a consistent A*'s keys only grow, which lets it beat
-        // a binary heap on large grids (measured on 2000 x 2000: a pair 30 m apart 67 ms ->
-        // 47 ms, corner to corner 80 -> 65 ms); on small ones its 33 buckets cost more than
-        // they save (arena, 49 x 49: 0.19 ms with a binary heap, 0.29 ms without).
-        if grid.len() >= RADIX_FROM_CELLS {
-            Self::search_with::<RadixHeapMap<Reverse<u32>, u32>>(grid, goal, start)
+        if astar_toward(grid, goal, start).is_none() {
+            return Self::search_buckets(grid, goal, start);
+        }
+        // A consistent A*'s keys only grow: a radix heap on large grids.
+        if grid.len() >= queue::RADIX_FROM_CELLS {
+            Self::search_with::<queue::Radix>(grid, goal, start)
         } else {
-            Self::search_with::<BinaryHeap<Reverse<u64>>>(grid, goal, start)
+            Self::search_with::<queue::Packed>(grid, goal, start)
         }
     }
 
-    fn search_with<Q: MonotoneQueue>(
+    /// Dijkstra's search over buckets of distance a little under one cell wide (Dial 1969):
+    /// every step is at least a cell long, so a cell taken from the lowest bucket can only
+    /// improve cells in later buckets, and the cells of one bucket are settled in any
+    /// order, each exact. A step is at most sqrt 2 cells, so three buckets in a ring hold
+    /// every open cell; push and pop are O(1) against a heap's O(log n) (the field was
+    /// 1.3x a grid A*'s whole search on a 256 x 256 city map). Settles the cells
+    /// [`DistanceField::search_with`] does without a heuristic: all within `bound`.
+    fn search_buckets(grid: &Grid, goal: CellId, start: Option<CellId>) -> DistanceField {
+        let n = grid.len();
+        let cols = grid.cols;
+        let mut dist = vec![0u32; n];
+        let read = |w: u32| f32::from_bits(w ^ INF_BITS);
+        let write = |d: f32| d.to_bits() ^ INF_BITS;
+        let cell = grid.cell;
+        // Narrower than a cell by more than f32's rounding of the sums (10^-7 of them).
+        let width = cell as f64 * (1.0 - 1e-4);
+        let per_width = 1.0 / width;
+        let bucket = |d: f32| (d as f64 * per_width) as usize;
+        const RING: usize = 4;
+        let mut ring: [Vec<u32>; RING] = Default::default();
+        let mut pending = 0usize;
+        if grid.is_free(goal) {
+            dist[goal] = write(0.0);
+            ring[0].push(goal as u32);
+            pending = 1;
+        }
+        let diag = cell * std::f32::consts::SQRT_2;
+        let offset: [isize; 8] =
+            std::array::from_fn(|k| DIRS8[k].0 as isize + DIRS8[k].1 as isize * cols as isize);
+        let mut bound = f32::INFINITY;
+        let mut k = 0usize;
+        while pending > 0 {
+            if (k as f64) * width > bound as f64 {
+                break;
+            }
+            while let Some(id) = ring[k % RING].pop() {
+                pending -= 1;
+                let id = id as usize;
+                let d = read(dist[id]);
+                // Closed already, or improved into an earlier bucket since (and closed there).
+                if d.is_sign_negative() || bucket(d) < k || d > bound {
+                    continue;
+                }
+                dist[id] = write(-d);
+                if Some(id) == start {
+                    bound = d * (1.0 + FIELD_SLACK) + FIELD_MARGIN_CELLS * cell;
+                }
+                let mut mask = grid.step_mask(id);
+                while mask != 0 {
+                    let dir = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    let nb = (id as isize + offset[dir]) as usize;
+                    let nd = d + if dir % 2 == 1 { diag } else { cell };
+                    if nd < read(dist[nb]) {
+                        dist[nb] = write(nd);
+                        // Never an earlier bucket than this one; the same one only by
+                        // rounding, and then taken in this same pass.
+                        let b = bucket(nd).max(k);
+                        debug_assert!(b < k + RING);
+                        ring[b % RING].push(nb as u32);
+                        pending += 1;
+                    }
+                }
+            }
+            k += 1;
+        }
+        DistanceField { dist }
+    }
+
+    fn search_with<Q: MonotoneQueue<Key = u32>>(
         grid: &Grid,
         goal: CellId,
         start: Option<CellId>,
     ) -> DistanceField {
         let n = grid.len();
         let cols = grid.cols;
-        // Where the ellipse of routes within the bound (foci start and goal) covers most of
-        // the grid, a plain Dijkstra with the same bound settles the same cells faster than
-        // the A* (measured on 2000 x 2000 with a slack of 25 %: 0.28 s against 0.73 s corner
-        // to corner). With the slack at 0 the ellipse is thin, so this is the small grids'
-        // and near pairs' case.
-        let toward = start.filter(|&s| {
-            let dx = (s % cols).abs_diff(goal % cols) as f64;
-            let dy = (s / cols).abs_diff(goal / cols) as f64;
-            let c = dx.hypot(dy);
-            let a = ((1.0 + FIELD_SLACK as f64) * c + FIELD_MARGIN_CELLS as f64) / 2.0;
-            let b = (a * a - c * c / 4.0).max(0.0).sqrt();
-            std::f64::consts::PI * a * b < 0.5 * n as f64
-        });
+        let toward = astar_toward(grid, goal, start);
         // A closed cell keeps its distance with the sign bit set (-0.0 for the goal), so one
         // array answers both "closed?" and "shorter?": no positive distance is below it.
-        let mut dist = vec![f32::INFINITY; n];
-        // Keys are f32 bits (non-negative floats order like their bit patterns), never below
-        // the last one popped (rounding of the heuristic could dip a key a few ulps under it).
+        let mut dist = vec![0u32; n];
+        let read = |w: u32| f32::from_bits(w ^ INF_BITS);
+        let write = |d: f32| d.to_bits() ^ INF_BITS;
+        // Keys are f32 bits (non-negative floats order like their bit patterns); the queue
+        // keeps them from going below the last one taken (rounding of the heuristic could
+        // dip a key a few ulps under it).
         let mut heap = Q::default();
         let cell = grid.cell;
         let (si, sj) = toward.map_or((0, 0), |s| (s % cols, s / cols));
@@ -131,7 +178,7 @@ impl DistanceField {
             (dx.max(dy) + (std::f32::consts::SQRT_2 - 1.0) * dx.min(dy)) * cell * (1.0 - 1e-6)
         };
         if grid.is_free(goal) {
-            dist[goal] = 0.0;
+            dist[goal] = write(0.0);
             heap.put(h(goal % cols, goal / cols).to_bits(), goal as u32);
         }
         let diag = cell * std::f32::consts::SQRT_2;
@@ -140,7 +187,7 @@ impl DistanceField {
         let mut bound = f32::INFINITY;
         while let Some((key, id)) = heap.take() {
             let id = id as usize;
-            let d = dist[id];
+            let d = read(dist[id]);
             if d.is_sign_negative() {
                 continue;
             }
@@ -149,7 +196,7 @@ impl DistanceField {
             }
             // An entry pushed before a shorter way to the cell was found has a larger key
             // than the newer one, so the cell is closed by then: `d` is its distance.
-            dist[id] = -d;
+            dist[id] = write(-d);
             if Some(id) == start {
                 bound = d * (1.0 + FIELD_SLACK) + FIELD_MARGIN_CELLS * cell;
             }
@@ -161,14 +208,15 @@ impl DistanceField {
                 mask &= mask - 1;
                 let nb = (id as isize + offset[dir]) as usize;
                 let nd = d + if dir % 2 == 1 { diag } else { cell };
-                if nd < dist[nb] {
-                    dist[nb] = nd;
+                if nd < read(dist[nb]) {
+                    dist[nb] = write(nd);
                     let k = if toward.is_some() {
                         let (di, dj) = DIRS8[dir];
                         let (ni, nj) = (
                             (i as i64 + di as i64) as usize,
                             (j as i64 + dj as i64) as usize,
                         );
+                        // Under `key` by rounding only: popped next either way.
                         (nd + h(ni, nj)).to_bits().max(key)
                     } else {
                         nd.to_bits()
@@ -177,27 +225,25 @@ impl DistanceField {
                 }
             }
         }
-        // Closed cells: their distance. Others are upper bounds at best: unknown.
-        for d in dist.iter_mut() {
-            *d = if d.is_sign_negative() {
-                -*d
-            } else {
-                f32::INFINITY
-            };
-        }
         DistanceField { dist }
     }
 
     /// Grid distance to the goal; infinite when the goal cannot be reached.
     #[inline]
     pub fn get(&self, id: CellId) -> f32 {
-        self.dist[id]
+        // Closed cells: their distance. Others are upper bounds at best: unknown.
+        let d = f32::from_bits(self.dist[id] ^ INF_BITS);
+        if d.is_sign_negative() {
+            -d
+        } else {
+            f32::INFINITY
+        }
     }
 
     /// Whether the cell has a finite distance: it reaches the goal (within the settled part,
     /// for [`DistanceField::toward`]).
     pub fn reachable(&self, id: CellId) -> bool {
-        self.dist[id].is_finite()
+        self.get(id).is_finite()
     }
 }
 
@@ -232,12 +278,72 @@ mod tests {
         let (goal, start) = (g.id(1, 1), g.id(55, 37));
         assert!(g.is_free(goal) && g.is_free(start));
         for toward in [None, Some(start)] {
-            let radix =
-                DistanceField::search_with::<RadixHeapMap<Reverse<u32>, u32>>(&g, goal, toward);
-            let binary = DistanceField::search_with::<BinaryHeap<Reverse<u64>>>(&g, goal, toward);
+            let radix = DistanceField::search_with::<queue::Radix>(&g, goal, toward);
+            let binary = DistanceField::search_with::<queue::Packed>(&g, goal, toward);
             assert!(radix.reachable(start));
             for c in 0..g.len() {
                 assert_eq!(radix.get(c), binary.get(c), "cell {c}");
+            }
+        }
+    }
+
+    /// Dial's buckets settle the same cells as the heap's Dijkstra, with the same distances
+    /// to f32 rounding, on scattered walls at cells of 1, 0.5 and 0.05, over the whole
+    /// component and within a start's bound.
+    #[test]
+    fn buckets_give_the_heaps_field() {
+        for (w, h, cell, stride) in [(60, 40, 1.0, 11), (90, 70, 0.5, 7), (300, 200, 0.05, 5)] {
+            let b: Vec<bool> = (0..w * h).map(|k| (k * 7919) % stride == 0).collect();
+            let g = Grid::from_blocked(w, h, cell, b);
+            let goal = (0..g.len()).find(|&c| g.is_free(c)).unwrap();
+            let heap = DistanceField::search_with::<queue::Packed>(&g, goal, None);
+            // A start far off in the goal's component.
+            let far = (0..g.len())
+                .filter(|&c| heap.reachable(c))
+                .max_by(|&a, &b| heap.get(a).total_cmp(&heap.get(b)))
+                .unwrap();
+            assert!(heap.get(far) > 40.0 * cell, "{}", heap.get(far));
+            // A start halfway out, so that the bound leaves cells beyond it.
+            let half = heap.get(far) / 2.0;
+            let mid = (0..g.len())
+                .filter(|&c| heap.reachable(c))
+                .min_by(|&a, &b| {
+                    (heap.get(a) - half)
+                        .abs()
+                        .total_cmp(&(heap.get(b) - half).abs())
+                })
+                .unwrap();
+            for start in [None, Some(mid)] {
+                let mut bounded = DistanceField::search_buckets(&g, goal, start);
+                let full = DistanceField::search_buckets(&g, goal, None);
+                let mut settled = 0;
+                for c in 0..g.len() {
+                    let (a, f) = (heap.get(c), full.get(c));
+                    assert_eq!(a.is_finite(), f.is_finite(), "cell {c}");
+                    if a.is_finite() {
+                        assert!((a - f).abs() <= 1e-5 * a.max(cell), "cell {c}: {a} vs {f}");
+                    }
+                    let d = bounded.get(c);
+                    if d.is_finite() {
+                        assert!((d - a).abs() <= 1e-5 * a.max(cell), "cell {c}: {d} vs {a}");
+                        settled += 1;
+                    }
+                }
+                if let Some(s) = start {
+                    // Within the bound: every cell no farther than the start plus the margin.
+                    let bound = heap.get(s) + FIELD_MARGIN_CELLS * cell;
+                    for c in 0..g.len() {
+                        let a = heap.get(c);
+                        if a.is_finite() && (a - bound).abs() > 1e-3 * cell {
+                            assert_eq!(bounded.get(c).is_finite(), a < bound, "cell {c}");
+                        }
+                    }
+                    let reachable = (0..g.len()).filter(|&c| heap.reachable(c)).count();
+                    assert!(settled < reachable, "{settled} of {reachable}");
+                } else {
+                    bounded = full;
+                    assert!(bounded.reachable(far));
+                }
             }
         }
     }

@@ -11,6 +11,7 @@ mod facade;
 pub mod haco;
 mod los;
 mod moves;
+mod queue;
 pub mod refine;
 mod smell;
 

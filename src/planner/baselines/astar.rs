@@ -1,13 +1,11 @@
 //! Grid A* over flat arrays: the Moving AI octile optimum, and the exact-edge variant that
 //! is the colony's safety net.
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
-use super::{step_len, trace_back, with_ends};
+use super::{State, step_len, trace_back, with_ends};
 use crate::grid::CellId;
 use crate::math::Vec2;
 use crate::planner::Problem;
+use crate::planner::queue::{self, MonotoneQueue};
 
 /// The cells of the shortest 8-connected grid path (no corner cutting) between the start
 /// and goal cells: the Moving AI octile optimum.
@@ -18,12 +16,24 @@ pub fn astar_cells(p: &Problem) -> Option<Vec<CellId>> {
 /// Grid A* over the steps `step(cell, octant)` allows: the grid's own ([`astar_cells`]) or
 /// only those the exact disc clears too (the colony's safety net).
 ///
-/// Flat arrays indexed by cell and one binary heap, nothing allocated per node: on a
-/// 2000 x 2000 grid the generic `pathfinding::astar` (a hash map of visited nodes and a
-/// vector of successors per expansion) took three times as long. Costs in f64; among equal
-/// f the deeper node is expanded first, which settles long straight corridors without
-/// expanding their ties. The octile heuristic is consistent, so a node is closed once.
+/// Flat arrays indexed by cell, nothing allocated per node: on a 2000 x 2000 grid the
+/// generic `pathfinding::astar` (a hash map of visited nodes and a vector of successors per
+/// expansion) took three times as long. The arrays start as zero pages (a cell's state is
+/// stored so that all-zero bits mean "not reached"), so only the cells the search reaches
+/// are ever written; the open list is a binary heap of one 64-bit key per node (f, then
+/// g: [`queue::key`]; a radix heap over such keys was a third slower). Costs in
+/// f64; the queue orders by f rounded to f32 (optimal to that rounding, a 10^-7 of the
+/// length) and, among equal f, expands the deeper node first, which settles long straight
+/// corridors without expanding their ties. The octile heuristic is consistent, so a node
+/// is closed once.
 pub fn astar_cells_with(
+    p: &Problem,
+    step: impl Fn(CellId, usize) -> Option<CellId>,
+) -> Option<Vec<CellId>> {
+    search::<queue::Binary>(p, step)
+}
+
+fn search<Q: MonotoneQueue<Key = u64>>(
     p: &Problem,
     step: impl Fn(CellId, usize) -> Option<CellId>,
 ) -> Option<Vec<CellId>> {
@@ -40,41 +50,38 @@ pub fn astar_cells_with(
         let dy = (j - gj).unsigned_abs() as f64;
         (dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy)) * cell * (1.0 - 1e-12)
     };
-    let mut cost = vec![f64::INFINITY; n];
-    let mut parent = vec![u32::MAX; n];
-    let mut closed = vec![false; n];
-    // (f, inverted g, cell): non-negative f64s order like their bit patterns.
-    let mut heap: BinaryHeap<Reverse<(u64, u64, u32)>> = BinaryHeap::new();
+    let mut state = vec![0u64; n];
+    // parent + 1 (0: none), so that this array too starts as zero pages.
+    let mut parent = vec![0u32; n];
+    let mut open = Q::default();
     let s = p.start_cell;
-    cost[s] = 0.0;
-    parent[s] = s as u32;
-    heap.push(Reverse((h(s).to_bits(), u64::MAX, s as u32)));
-    while let Some(Reverse((_, _, c))) = heap.pop() {
+    state[s] = State::open(0.0).0;
+    parent[s] = s as u32 + 1;
+    open.put(queue::key(h(s), 0.0), s as u32);
+    while let Some((_, c)) = open.take() {
         let c = c as usize;
-        if closed[c] {
+        let sc = State(state[c]);
+        if sc.closed() {
             continue;
         }
-        closed[c] = true;
+        state[c] = sc.close().0;
         if c == p.goal_cell {
             return Some(trace_back(&parent, c));
         }
-        let gc = cost[c];
+        let gc = sc.cost();
         for d in 0..8 {
             let Some(nb) = step(c, d) else {
                 continue;
             };
-            if closed[nb] {
+            let sn = State(state[nb]);
+            if sn.closed() {
                 continue;
             }
             let ng = gc + step_len(g.cell, d);
-            if ng < cost[nb] {
-                cost[nb] = ng;
-                parent[nb] = c as u32;
-                heap.push(Reverse((
-                    (ng + h(nb)).to_bits(),
-                    u64::MAX - ng.to_bits(),
-                    nb as u32,
-                )));
+            if ng < sn.cost() {
+                state[nb] = State::open(ng).0;
+                parent[nb] = c as u32 + 1;
+                open.put(queue::key(ng + h(nb), ng), nb as u32);
             }
         }
     }

@@ -1,12 +1,10 @@
 //! Lazy Theta*: any-angle paths with the exact line of sight.
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
-use super::{step_len, trace_back, with_ends};
+use super::{State, step_len, trace_back, with_ends};
 use crate::grid::{CellId, DIRS8};
 use crate::math::Vec2;
 use crate::planner::Problem;
+use crate::planner::queue::{self, MonotoneQueue};
 
 /// Lazy Theta* (Nash, Koenig and Tovey 2010): A* whose nodes take their grand-parent as
 /// parent, assuming it in sight, and check that sight once, when the node is expanded; where
@@ -29,14 +27,17 @@ pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
     let cols = g.cols;
     let cell = g.cell as f64;
     let (gi, gj) = g.coords(p.goal_cell);
-    let mut gcost = vec![f64::INFINITY; n];
-    let mut parent = vec![u32::MAX; n];
-    let mut closed = vec![false; n];
-    // (f, inverted g, cell): among equal f the deeper node first, as in the grid A*.
-    let mut heap: BinaryHeap<Reverse<(u64, u64, u32)>> = BinaryHeap::new();
+    // Cost and closed flag per cell, and parent + 1 (0: none): zero pages until reached,
+    // as in the grid A* ([`State`]).
+    let mut state = vec![0u64; n];
+    let mut parent = vec![0u32; n];
+    let cost = |state: &[u64], c: CellId| State(state[c]).cost();
+    let closed = |state: &[u64], c: CellId| State(state[c]).closed();
+    // f, then among equal f the deeper node first, as in the grid A*.
+    let mut heap = queue::Binary::default();
     let s = p.start_cell;
-    gcost[s] = 0.0;
-    parent[s] = s as u32;
+    state[s] = State::open(0.0).0;
+    parent[s] = s as u32 + 1;
     // Distances between cell centres from the cells' columns and rows: no division per
     // neighbour (a cell id's column and row cost one; they were most of the loop).
     let between = |(ai, aj): (usize, usize), (bi, bj): (usize, usize)| -> f64 {
@@ -45,7 +46,7 @@ pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
     };
     // Rounded down a little, so it never overestimates.
     let h = |c: (usize, usize)| between(c, (gi, gj)) * (1.0 - 1e-12);
-    let key = |c: (usize, usize), gc: f64| -> (u64, u64) { ((gc + h(c)).to_bits(), !gc.to_bits()) };
+    let key = |c: (usize, usize), gc: f64| queue::key(gc + h(c), gc);
     let in_sight = |a: CellId, b: CellId, (ai, aj): (usize, usize), (bi, bj): (usize, usize)| {
         let (di, dj) = (bi as i64 - ai as i64, bj as i64 - aj as i64);
         if di.abs() <= 1 && dj.abs() <= 1 {
@@ -55,24 +56,23 @@ pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
         }
         p.los.clear_in_free_cells(g.center(a), g.center(b))
     };
-    let (k0, k1) = key(g.coords(s), 0.0);
-    heap.push(Reverse((k0, k1, s as u32)));
-    while let Some(Reverse((_, _, c))) = heap.pop() {
+    heap.put(key(g.coords(s), 0.0), s as u32);
+    while let Some((_, c)) = heap.take() {
         let c = c as usize;
-        if closed[c] {
+        if closed(&state, c) {
             continue;
         }
         let cij = (c % cols, c / cols);
-        let pc = parent[c] as usize;
+        let pc = parent[c] as usize - 1;
         if pc != c && !in_sight(pc, c, (pc % cols, pc / cols), cij) {
             // The assumed parent is out of sight: the best closed neighbour joined to c by
             // an exact-safe step instead.
             let mut best = (f64::INFINITY, usize::MAX);
             for d in 0..8 {
                 if let Some(nb) = p.safe_step(c, d)
-                    && closed[nb]
+                    && closed(&state, nb)
                 {
-                    let via = gcost[nb] + step_len(g.cell, d);
+                    let via = cost(&state, nb) + step_len(g.cell, d);
                     if via < best.0 {
                         best = (via, nb);
                     }
@@ -80,19 +80,19 @@ pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
             }
             if best.1 == usize::MAX {
                 // No safe way in yet: open again if a later node offers one.
-                gcost[c] = f64::INFINITY;
-                parent[c] = u32::MAX;
+                state[c] = 0;
+                parent[c] = 0;
                 continue;
             }
-            gcost[c] = best.0;
-            parent[c] = best.1 as u32;
+            state[c] = State::open(best.0).0;
+            parent[c] = best.1 as u32 + 1;
         }
-        closed[c] = true;
+        state[c] = State(state[c]).close().0;
         if c == p.goal_cell {
             let cells = trace_back(&parent, c);
             return Some(with_ends(p, cells.iter().map(|&c| g.center(c)).collect()));
         }
-        let pc = parent[c] as usize;
+        let pc = parent[c] as usize - 1;
         let pij = (pc % cols, pc / cols);
         for (d, &(di, dj)) in DIRS8.iter().enumerate() {
             // The grid's steps; whether the exact disc clears the one a node keeps is
@@ -100,19 +100,18 @@ pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
             let Some(nb) = g.step(c, d) else {
                 continue;
             };
-            if closed[nb] {
+            if closed(&state, nb) {
                 continue;
             }
             let nij = (
                 (cij.0 as i64 + di as i64) as usize,
                 (cij.1 as i64 + dj as i64) as usize,
             );
-            let cand = gcost[pc] + between(pij, nij);
-            if cand < gcost[nb] {
-                gcost[nb] = cand;
-                parent[nb] = pc as u32;
-                let (k0, k1) = key(nij, cand);
-                heap.push(Reverse((k0, k1, nb as u32)));
+            let cand = cost(&state, pc) + between(pij, nij);
+            if cand < cost(&state, nb) {
+                state[nb] = State::open(cand).0;
+                parent[nb] = pc as u32 + 1;
+                heap.put(key(nij, cand), nb as u32);
             }
         }
     }
