@@ -29,8 +29,14 @@ const INF_BITS: u32 = 0x7f80_0000;
 /// 119 ms median per plan and 0 took 49 ms, for the same mean length (57.44 / 57.43 m);
 /// the Moving AI maps' and the shipped worlds' lengths were the same or shorter.
 pub const FIELD_SLACK: f32 = 0.0;
-/// See [`FIELD_SLACK`].
-pub const FIELD_MARGIN_CELLS: f32 = 32.0;
+/// See [`FIELD_SLACK`]. 8 cells (32 until session 9): on the Nav2 10 % map's random pairs
+/// the band of routes within 32 cells of the shortest was 5x the cells a grid A* settles
+/// (a pair 55 m apart: 144 million instructions for the field against 145 for the whole
+/// colony). At 8 the same mean length over 40 random pairs (59.42 m) for a fifth less plan
+/// time, the same lengths on every Moving AI map's longest bucket, and the same quality
+/// suite (240 worlds x 3 seeds: every median, p95 and worst within 0.0001; the 1200 x 800
+/// worlds planned in 67 ms against 87). At 0 random512-25-0 lost 0.05 %.
+pub const FIELD_MARGIN_CELLS: f32 = 8.0;
 
 /// Whether [`DistanceField::toward`] searches by A* towards `start` (`Some(start)`) or by
 /// Dijkstra's search with the same bound (`None`). Where the ellipse of routes within the
@@ -58,7 +64,7 @@ impl DistanceField {
 
     /// The field where a route from `start` can use it: a backward A* from the goal towards
     /// `start` (octile heuristic, consistent), continued after it settles `start` until every
-    /// cell on a route at most `FIELD_MARGIN_CELLS` (32) cells longer than the shortest is
+    /// cell on a route at most `FIELD_MARGIN_CELLS` (8) cells longer than the shortest is
     /// settled (see `FIELD_SLACK`). Those distances are exact; cells beyond are infinite,
     /// as if unreachable: a walk through one is far off every short route. On a 2000 x 2000
     /// map a short pair settles a small fraction of the cells the full field does. When

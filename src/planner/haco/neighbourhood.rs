@@ -88,13 +88,17 @@ impl NeighbouringArea {
     }
 }
 
-/// The farthest usable cell centre along `dir` up to `reach`, else the start's own cell.
+/// The farthest usable cell centre along `dir` up to `reach`, else the start's own cell:
+/// a free cell whose path0 (the segment from the start) the robot clears. Such a cell is in
+/// the start's component, so it needs no look at the distance field, which is only known
+/// within a few cells of the shortest route (`FIELD_MARGIN_CELLS`): asking it dropped the
+/// arc's outer positions, which the paper's neighbouring area (§3.3) keeps.
 fn place(p: &Problem, start: Vec2, dir: Vec2, reach: f32) -> (Vec2, CellId) {
     let mut r = reach;
     while r >= p.grid.cell * 0.5 {
         if let Some(c) = p.grid.cell_of(start + dir * r) {
             let centre = p.grid.center(c);
-            if p.grid.is_free(c) && p.field().reachable(c) && p.los.clear(start, centre) {
+            if p.grid.is_free(c) && p.los.clear(start, centre) {
                 return (centre, c);
             }
         }
