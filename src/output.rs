@@ -141,3 +141,78 @@ mod tests {
         assert!(write_atomic(dir.path(), b"x").is_err());
     }
 }
+
+/// A report as pretty JSON with every scalar number printed with the precision it has:
+/// values computed in f32 (7 significant digits: `0.48`, not `0.48000002`; `30.5`, not
+/// `30.500002`) and timings in f64 (`6.701401`, not `6.701400999999999`) alike. Arrays of
+/// numbers (coordinates: a path, a start, a goal) keep every digit, so a path read back
+/// from a report is the one planned, to the bit.
+pub fn report_json<T: serde::Serialize>(value: &T) -> serde_json::Result<String> {
+    let mut v = serde_json::to_value(value)?;
+    tidy(&mut v);
+    serde_json::to_string_pretty(&v)
+}
+
+/// [`report_json`] on one line (a JSON Lines record).
+pub fn report_json_line<T: serde::Serialize>(value: &T) -> serde_json::Result<String> {
+    let mut v = serde_json::to_value(value)?;
+    tidy(&mut v);
+    serde_json::to_string(&v)
+}
+
+/// Round the scalar floats of `v` (see [`report_json`]).
+fn tidy(v: &mut serde_json::Value) {
+    use serde_json::Value;
+    match v {
+        Value::Number(n) if n.is_f64() => {
+            if let Some(x) = n.as_f64().map(round_significant)
+                && let Some(m) = serde_json::Number::from_f64(x)
+            {
+                *n = m;
+            }
+        }
+        Value::Array(items) if !items.iter().all(Value::is_number) => {
+            items.iter_mut().for_each(tidy)
+        }
+        Value::Object(map) => map.values_mut().for_each(tidy),
+        _ => {}
+    }
+}
+
+/// `x` to 7 significant digits (f32's precision), as the nearest f64.
+fn round_significant(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    // Through the decimal form: the shortest f64 of the rounded digits.
+    format!("{x:.6e}").parse().unwrap_or(x)
+}
+
+#[cfg(test)]
+mod tidy_tests {
+    use super::*;
+
+    #[test]
+    fn scalars_lose_their_float_noise_and_coordinates_keep_every_digit() {
+        let doc = serde_json::json!({
+            "time_s": 30.500002f32,
+            "min_speed": 0.48000002f32,
+            "plan_ms": 6.701400999999999f64,
+            "tiny": 7.6293945e-06f32,
+            "count": 5,
+            "path": [[1.0000001f32, 2.5f32]],
+            "nested": {"dt": 0.016666668f32},
+        });
+        let s = report_json(&doc).unwrap();
+        let back: serde_json::Value = serde_json::from_str(&s).unwrap();
+        assert_eq!(back["time_s"], serde_json::json!(30.5));
+        assert_eq!(back["min_speed"], serde_json::json!(0.48));
+        assert_eq!(back["plan_ms"], serde_json::json!(6.701401));
+        assert_eq!(back["tiny"], serde_json::json!(7.629395e-6));
+        assert_eq!(back["count"], serde_json::json!(5));
+        assert_eq!(back["nested"]["dt"], serde_json::json!(0.01666667));
+        // The coordinate is the f32 1.0000001 exactly (as f64), not rounded.
+        assert_eq!(back["path"][0][0].as_f64().unwrap() as f32, 1.0000001f32);
+        assert!(!s.contains("0.48000002") && !s.contains("30.500002"), "{s}");
+    }
+}

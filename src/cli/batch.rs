@@ -116,7 +116,7 @@ fn finish(records: &[RunRecord], summary: Option<&PathBuf>, html: Option<&PathBu
     let s = batch::summarise(records);
     outln!("{}", batch::summary_table(&s));
     if let Some(p) = summary {
-        let json = serde_json::to_string_pretty(&s)
+        let json = antnav::output::report_json(&s)
             .map_err(|e| Error::output(format!("cannot encode the summary: {e}")))?;
         write_atomic(p, json.as_bytes())?;
     }
@@ -427,7 +427,7 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
     }
     write_atomic(
         &sidecar,
-        serde_json::to_string_pretty(&side)
+        antnav::output::report_json(&side)
             .map_err(|e| Error::output(format!("cannot encode the settings: {e}")))?
             .as_bytes(),
     )?;
@@ -633,7 +633,7 @@ fn merge_inner(args: &MergeArgs) -> Result<()> {
         let mut text = String::new();
         for r in &records {
             text.push_str(
-                &serde_json::to_string(r)
+                &antnav::output::report_json_line(r)
                     .map_err(|e| Error::output(format!("cannot encode a run record: {e}")))?,
             );
             text.push('\n');

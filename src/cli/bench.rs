@@ -83,7 +83,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     rows.sort_by(|a, b| a.map.cmp(&b.map).then(a.pair.cmp(&b.pair)));
     if args.json {
         let doc = serde_json::json!({ "results": rows });
-        outln!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
+        outln!("{}", antnav::output::report_json(&doc).unwrap_or_default());
     } else {
         outln!("{}", bench::table(&rows));
     }

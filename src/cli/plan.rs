@@ -436,7 +436,7 @@ pub fn run(args: &PlanArgs) -> Result<i32> {
         );
     }
     if args.json {
-        let s = serde_json::to_string_pretty(r)
+        let s = antnav::output::report_json(r)
             .map_err(|e| Error::output(format!("cannot encode the report: {e}")))?;
         outln!("{s}");
     } else {

@@ -240,7 +240,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
                 "replans": job.replans,
                 "plan": job.plan,
             });
-            outln!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
+            outln!("{}", antnav::output::report_json(&doc).unwrap_or_default());
         } else {
             super::plan::print_summary(&input, &job.plan);
         }
@@ -288,7 +288,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
         validation: job.validation,
     };
     if args.json {
-        let s = serde_json::to_string_pretty(&report)
+        let s = antnav::output::report_json(&report)
             .map_err(|e| Error::output(format!("cannot encode the report: {e}")))?;
         outln!("{s}");
     } else {

@@ -215,7 +215,7 @@ fn run_inner(args: &ValidateArgs) -> Result<i32> {
         });
         outln!(
             "{}",
-            serde_json::to_string_pretty(&doc)
+            antnav::output::report_json(&doc)
                 .map_err(|e| Error::output(format!("cannot encode the report: {e}")))?
         );
     } else {

@@ -536,7 +536,7 @@ impl Appender {
             let mut out = String::new();
             for r in rs {
                 out.push_str(
-                    &serde_json::to_string(r)
+                    &crate::output::report_json_line(r)
                         .map_err(|e| Error::output(format!("cannot encode a run record: {e}")))?,
                 );
                 out.push('\n');
@@ -565,7 +565,7 @@ impl Appender {
 
     /// Append one record as a whole line and flush it.
     pub fn append(&self, r: &RunRecord) -> Result<()> {
-        let mut line = serde_json::to_string(r)
+        let mut line = crate::output::report_json_line(r)
             .map_err(|e| Error::output(format!("cannot encode a run record: {e}")))?;
         line.push('\n');
         let mut f = self.file.lock().unwrap_or_else(|p| p.into_inner());
