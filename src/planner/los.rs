@@ -196,38 +196,12 @@ impl<'a> LineOfSight<'a> {
         };
         // Only a blocked segment pays for the time-of-impact cast that finds where; all of
         // it before `from` is proven clear, so the first contact after `from` is the first.
-        if self.grid.is_cell_exact() {
-            return Some(self.grid_hit(from, b));
-        }
         let hit = match self.blocks() {
             Some(blocks) => blocks.sweep_hit(self.world, from, b),
             None => self.world.sweep_hit(from, b, self.radius),
         };
         // Touching within rounding at the very start: the start itself is the contact.
         Some(hit.map(|(_, p)| p).unwrap_or(from))
-    }
-
-    /// [`LineOfSight::hit`] on a cell-exact grid, for a segment known blocked: the grid's
-    /// exact test halves the stretch where the first contact lies down to two cells, and
-    /// rapier's cast over that short piece finds the point (its query box holds a few
-    /// colliders; the collider blocks would cost 40 ms to build on 2000 x 2000 cells).
-    fn grid_hit(&self, a: Vec2, b: Vec2) -> Vec2 {
-        let r = self.radius.max(1e-4);
-        let (mut lo, mut hi) = (0.0f32, 1.0f32);
-        let piece = 2.0 * self.grid.cell / a.distance(b).max(f32::MIN_POSITIVE);
-        // Invariant: a..a + lo (b - a) is clear (or lo = 0), a..a + hi (b - a) is not.
-        while hi - lo > piece {
-            let mid = 0.5 * (lo + hi);
-            if self.grid.exact_segment_clear(a, a.lerp(b, mid), r) == Some(true) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        let (p, q) = (a.lerp(b, lo), a.lerp(b, hi));
-        self.world
-            .sweep_hit(p, q, self.radius)
-            .map_or(p, |(_, h)| h)
     }
 
     /// The grid's exact verdict where the grid is the world ([`Grid::is_cell_exact`]).
