@@ -67,31 +67,35 @@ impl MonotoneQueue for Packed {
     }
 }
 
-/// A binary heap over A*'s keys ([`key`]: f, then the larger g), ties by cell.
+/// A binary heap over 64-bit keys ([`key`]: f, then the larger g), ties by cell.
 #[derive(Default)]
 pub(crate) struct Binary {
-    heap: BinaryHeap<Reverse<(u64, u64, u32)>>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
 }
 
 impl MonotoneQueue for Binary {
-    type Key = (u64, u64);
+    type Key = u64;
     #[inline]
-    fn put(&mut self, key: (u64, u64), cell: u32) {
-        self.heap.push(Reverse((key.0, key.1, cell)));
+    fn put(&mut self, key: u64, cell: u32) {
+        self.heap.push(Reverse((key, cell)));
     }
     #[inline]
-    fn take(&mut self) -> Option<((u64, u64), u32)> {
-        self.heap.pop().map(|Reverse((f, g, c))| ((f, g), c))
+    fn take(&mut self) -> Option<(u64, u32)> {
+        self.heap.pop().map(|Reverse(e)| e)
     }
 }
 
-/// The key of an A* node: its f (non-negative f64s order like their bit patterns), and of
-/// two with equal f the larger g first (deeper first: A* settles a long straight corridor
-/// without expanding its ties). Rounding f to f32 to pack both in one word cost 12-40 %
-/// more instructions on the 512 x 512 maps (more ties to break).
+/// The key of an A* node: its f (non-negative, rounded to f32; non-negative floats order
+/// like their bit patterns) in the high half, and of two with equal f the larger g first
+/// (deeper first: A* settles a long straight corridor without expanding its ties).
+/// Measured against exact f64 keys (f, then g): rounding f merges the ties that float
+/// noise splits, and deeper-first then settles them; on the Nav2 maps' random pairs that
+/// halved A*'s median (29 -> 14 ms) and cut its p95 from 160 to 35 ms; on 16room_000 it
+/// cost 27 % more instructions (masking f's low 24 bits instead of rounding to f32 did
+/// the same on both).
 #[inline]
-pub(crate) fn key(f: f64, g: f64) -> (u64, u64) {
-    (f.to_bits(), !g.to_bits())
+pub(crate) fn key(f: f64, g: f64) -> u64 {
+    ((f as f32).to_bits() as u64) << 32 | (u32::MAX - (g as f32).to_bits()) as u64
 }
 
 #[cfg(test)]

@@ -33,7 +33,7 @@ pub fn astar_cells_with(
     search::<queue::Binary>(p, step)
 }
 
-fn search<Q: MonotoneQueue<Key = (u64, u64)>>(
+fn search<Q: MonotoneQueue<Key = u64>>(
     p: &Problem,
     step: impl Fn(CellId, usize) -> Option<CellId>,
 ) -> Option<Vec<CellId>> {
