@@ -867,3 +867,73 @@ fn the_time_limit_also_bounds_the_grid_a_star_fallback() {
     assert_eq!(code, 0, "{v}");
     assert_eq!(v["fallback"], "astar");
 }
+
+/// Issue #17: `--seeds` has one grammar in every command: N is 1..N, A..B and A..=B include
+/// both ends; 0 and ranges over the limit are refused with exit 2, naming the flag.
+#[test]
+fn seeds_mean_the_same_in_every_command() {
+    let seeds_of = |args: &[&str]| -> Vec<u64> {
+        let (code, v) = common::run_json("bench", args);
+        assert_eq!(code, 0, "{args:?}");
+        let mut s: Vec<u64> = v["results"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["seed"].as_u64().unwrap())
+            .collect();
+        s.sort();
+        s.dedup();
+        s
+    };
+    let base = ["worlds/u_trap.toml", "--algos", "haco"];
+    for (spec, want) in [
+        ("3", vec![1, 2, 3]),
+        ("4..5", vec![4, 5]),
+        ("2..=3", vec![2, 3]),
+        ("7..7", vec![7]),
+    ] {
+        let mut a = base.to_vec();
+        a.extend(["--seeds", spec]);
+        assert_eq!(seeds_of(&a), want, "bench --seeds {spec}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out_file = dir.path().join("s.jsonl");
+    let out = antnav()
+        .args([
+            "batch",
+            "worlds/u_trap.toml",
+            "--algo",
+            "astar",
+            "--seeds",
+            "2",
+            "--out",
+        ])
+        .arg(&out_file)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&out_file).unwrap();
+    let mut seeds: Vec<u64> = text
+        .lines()
+        .map(|l| {
+            serde_json::from_str::<serde_json::Value>(l).unwrap()["seed"]
+                .as_u64()
+                .unwrap()
+        })
+        .collect();
+    seeds.sort();
+    assert_eq!(seeds, vec![1, 2], "batch --seeds 2 is seeds 1 and 2");
+    for bad in ["0", "3..1", "1..99999999999", "x"] {
+        for cmd in ["bench", "paper"] {
+            let out = common::run([cmd, "--seeds", bad]);
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{cmd} --seeds {bad}: {err}");
+            assert!(err.contains("--seeds"), "{err}");
+        }
+    }
+}

@@ -21,7 +21,7 @@ set -euo pipefail
 # --- edit these (or pass them with sbatch --export=ALL,INPUTS=...,SEEDS=...) -------------
 ANTNAV=${ANTNAV:-antnav}                                    # the binary
 INPUTS=${INPUTS:-"worlds/*.toml worlds/scenarios/*.toml"}   # worlds and scenarios (globs)
-SEEDS=${SEEDS:-1..100}                                      # A..B, both ends included
+SEEDS=${SEEDS:-1..100}                                      # N (1..N) or A..B, both ends included
 OUT=${OUT:-results}                                         # the parts' directory
 SHARDS=${SHARDS:-4}                                         # = the N of --array=1-N above
 # Further batch flags (--jitter, --sweep, a --config file, ...) go in EXTRA.

@@ -23,9 +23,9 @@ pub struct BatchArgs {
     /// World or scenario files.
     #[arg(required = true)]
     pub inputs: Vec<PathBuf>,
-    /// Seeds: A..B (both ends included) or a single seed.
-    #[arg(long, value_parser = parse_seed_list)]
-    pub seeds: SeedList,
+    /// Seeds: N (1..N), A..B or A..=B (both ends included; K..K for the one seed K).
+    #[arg(long, value_parser = super::parse_seed_list)]
+    pub seeds: super::SeedList,
     /// Parallel runs [default: the number of cores].
     #[arg(long)]
     pub jobs: Option<usize>,
@@ -96,14 +96,6 @@ pub struct MergeArgs {
     pub html: Option<PathBuf>,
 }
 
-/// The seeds of `--seeds`.
-#[derive(Debug, Clone)]
-pub struct SeedList(pub Vec<u64>);
-
-fn parse_seed_list(s: &str) -> std::result::Result<SeedList, String> {
-    batch::parse_seeds(s).map(SeedList)
-}
-
 pub fn run(args: &BatchArgs) -> Result<()> {
     run_inner(args)
 }
@@ -141,7 +133,7 @@ fn finish(records: &[RunRecord], summary: Option<&PathBuf>, html: Option<&PathBu
 fn base_options(args: &BatchArgs) -> Result<JobOptions> {
     if args.flags.seed.is_some() {
         return Err(Error::input(
-            "--seed: a batch runs every seed of --seeds (A..B, or one seed); give --seeds",
+            "--seed: a batch runs every seed of --seeds (N, A..B, or K..K for one seed); give --seeds",
         ));
     }
     if !(args.jitter >= 0.0 && args.jitter.is_finite()) {

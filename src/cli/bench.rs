@@ -6,7 +6,7 @@ use clap::Args;
 
 use super::plan::PlanFlags;
 use antnav::bench::{self, BenchSpec};
-use antnav::error::{Error, Result};
+use antnav::error::Result;
 use antnav::planner::haco::Algo;
 
 #[derive(Args, Debug)]
@@ -28,9 +28,9 @@ pub struct BenchArgs {
         value_enum
     )]
     pub algos: Vec<Algo>,
-    /// Seeds 1..=N for the colony variants.
-    #[arg(long, default_value_t = 5)]
-    pub seeds: u64,
+    /// Seeds for the colony variants: N (1..N), A..B or A..=B (both ends included).
+    #[arg(long, default_value = "5", value_parser = super::parse_seed_list)]
+    pub seeds: super::SeedList,
     /// Only the first N pairs of the .scen file.
     #[arg(long)]
     pub pairs: Option<usize>,
@@ -58,14 +58,11 @@ pub struct BenchArgs {
 }
 
 pub fn run(args: &BenchArgs) -> Result<()> {
-    if args.seeds == 0 {
-        return Err(Error::input("--seeds: must be at least 1"));
-    }
     let spec = BenchSpec {
         inputs: args.inputs.clone(),
         scen: args.scen.clone(),
         algos: args.algos.clone(),
-        seeds: args.seeds,
+        seeds: args.seeds.0.clone(),
         pairs: args.pairs,
         config: args.flags.config()?,
         radius: args.flags.radius,

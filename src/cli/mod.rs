@@ -247,3 +247,12 @@ pub fn main() -> i32 {
         None => code,
     }
 }
+
+/// The seeds of `--seeds`, one grammar in every command ([`antnav::runs::batch::parse_seeds`]):
+/// `N` (seeds 1..N), `A..B` or `A..=B` (both ends included).
+#[derive(Debug, Clone)]
+pub struct SeedList(pub Vec<u64>);
+
+fn parse_seed_list(s: &str) -> std::result::Result<SeedList, String> {
+    antnav::runs::batch::parse_seeds(s).map(SeedList)
+}

@@ -19,9 +19,9 @@ pub struct PaperArgs {
     /// The world to run the experiment on.
     #[arg(long, default_value = "worlds/paper.toml")]
     pub world: PathBuf,
-    /// Seeds 1..=N for every variant.
-    #[arg(long, default_value_t = 10)]
-    pub seeds: u64,
+    /// Seeds for every variant: N (1..N), A..B or A..=B (both ends included).
+    #[arg(long, default_value = "10", value_parser = super::parse_seed_list)]
+    pub seeds: super::SeedList,
     /// Where the table and the figures go (created if missing).
     #[arg(long, default_value = "paper-out")]
     pub out: PathBuf,
@@ -42,16 +42,13 @@ fn curve(cells: &[CellResult], row: &str, ants: usize, name: &str) -> Option<Cur
 }
 
 fn run_inner(args: &PaperArgs) -> Result<()> {
-    if args.seeds == 0 {
-        return Err(Error::input("--seeds: must be at least 1"));
-    }
     let world = antnav::maps::load_world(&args.world)?;
     let grid = Grid::from_world(&world);
     std::fs::create_dir_all(&args.out).map_err(|source| Error::Io {
         path: args.out.clone(),
         source,
     })?;
-    let seeds: Vec<u64> = (1..=args.seeds).collect();
+    let seeds: Vec<u64> = args.seeds.0.clone();
     let t = Instant::now();
     errln!(
         "antnav paper: {} variants x {} seeds on {} ...",

@@ -300,21 +300,39 @@ pub fn settings_diff(old: &serde_json::Value, new: &serde_json::Value) -> Vec<St
         .collect()
 }
 
-/// Parse `A..B` or `A..=B` (both ends included) or a single seed.
+/// Parse `--seeds`, the same grammar in every command: `N` (seeds 1..N), or `A..B` and
+/// `A..=B` (both ends included; `K..K` is the one seed K).
 pub fn parse_seeds(s: &str) -> std::result::Result<Vec<u64>, String> {
-    let bad = || format!("expected A..B (both included) or a single seed, got {s:?}");
-    if let Some((a, b)) = s.split_once("..") {
+    let bad = || format!("expected N (seeds 1..N), A..B or A..=B (both ends included), got {s:?}");
+    let (a, b) = if let Some((a, b)) = s.split_once("..") {
         let b = b.strip_prefix('=').unwrap_or(b);
         let a: u64 = a.trim().parse().map_err(|_| bad())?;
         let b: u64 = b.trim().parse().map_err(|_| bad())?;
         if b < a {
             return Err(format!("empty seed range {s:?}"));
         }
-        Ok((a..=b).collect())
+        (a, b)
     } else {
-        Ok(vec![s.trim().parse().map_err(|_| bad())?])
+        let n: u64 = s.trim().parse().map_err(|_| bad())?;
+        if n == 0 {
+            return Err(format!(
+                "{s:?}: N seeds means 1..N, so N must be at least 1"
+            ));
+        }
+        (1, n)
+    };
+    // Checked before the list is made: a run per seed, so more is never meant.
+    if b - a >= MAX_SEEDS {
+        return Err(format!(
+            "{s:?}: {} seeds, over the limit of {MAX_SEEDS}",
+            (b - a).saturating_add(1)
+        ));
     }
+    Ok((a..=b).collect())
 }
+
+/// The most seeds one `--seeds` may name.
+pub const MAX_SEEDS: u64 = 10_000_000;
 
 /// Parse `K/N` (1 <= K <= N).
 pub fn parse_shard(s: &str) -> std::result::Result<(usize, usize), String> {
@@ -803,7 +821,14 @@ mod tests {
     fn seeds_and_shards_parse() {
         assert_eq!(parse_seeds("1..3").unwrap(), vec![1, 2, 3]);
         assert_eq!(parse_seeds("5..=6").unwrap(), vec![5, 6]);
-        assert_eq!(parse_seeds("7").unwrap(), vec![7]);
+        // N alone: seeds 1..N, as in every command; one seed K is K..K.
+        assert_eq!(parse_seeds("3").unwrap(), vec![1, 2, 3]);
+        assert_eq!(parse_seeds("7..7").unwrap(), vec![7]);
+        assert!(parse_seeds("0").is_err());
+        assert!(
+            parse_seeds("1..100000000000").is_err(),
+            "over the limit, before allocating"
+        );
         assert!(parse_seeds("3..1").is_err());
         assert!(parse_seeds("a..b").is_err());
         assert_eq!(parse_shard("2/4").unwrap(), (2, 4));

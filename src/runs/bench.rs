@@ -22,7 +22,7 @@ pub struct BenchRow {
     pub pair: usize,
     /// The algorithm in lowercase (`haco`, `astar`, ...).
     pub algo: String,
-    /// The colony's seed, 1 to `--seeds`; 0 for the grid baselines, which run once.
+    /// The colony's seed, one of `--seeds`; 0 for the grid baselines, which run once.
     pub seed: u64,
     /// Start as `[x, y]`, world units (a .scen cell's centre).
     pub start: [f32; 2],
@@ -54,8 +54,8 @@ pub struct BenchSpec {
     pub scen: Option<PathBuf>,
     /// Planners to run on every pair.
     pub algos: Vec<Algo>,
-    /// Seeds per colony variant (1 to this); the grid baselines run once per pair.
-    pub seeds: u64,
+    /// The colony variants' seeds; the grid baselines run once per pair.
+    pub seeds: Vec<u64>,
     /// Keep only the first this many pairs (not applied to `random_pairs`).
     pub pairs: Option<usize>,
     /// Colony settings every plan starts from; `algo` and `seed` are set per plan.
@@ -251,7 +251,7 @@ pub fn run(spec: &BenchSpec) -> Result<Vec<BenchRow>> {
         for k in 0..pairs.len() {
             for &a in &spec.algos {
                 if a.is_colony() {
-                    jobs.extend((1..=spec.seeds).map(|s| (k, a, s)));
+                    jobs.extend(spec.seeds.iter().map(|&s| (k, a, s)));
                 } else {
                     jobs.push((k, a, 0));
                 }
