@@ -937,3 +937,75 @@ fn seeds_mean_the_same_in_every_command() {
         }
     }
 }
+
+/// Issue #17: `--start-cell C,R` / `--goal-cell C,R` take a Moving AI map's own column and
+/// row (rows from the top, as in .scen): the .scen file's third pair, copied as it reads,
+/// plans its octile optimum with A*, in plan, simulate and bench alike; a cell off the map
+/// is bad input naming the flag; a point and a cell for the same end conflict.
+#[test]
+fn start_and_goal_cells_read_as_the_scen_file_counts_them() {
+    let cells = [
+        "--start-cell",
+        "1,13",
+        "--goal-cell",
+        "4,12",
+        "--algo",
+        "astar",
+    ];
+    let (code, v) = common::run_json("plan", &[&["tests/data/arena.map"][..], &cells].concat());
+    assert_eq!(code, 0, "{v}");
+    // Cell (C, R) of a 49-row map: x = C + 0.5, y = 49 - R - 0.5.
+    assert_eq!(v["start"], serde_json::json!([1.5, 35.5]));
+    assert_eq!(v["goal"], serde_json::json!([4.5, 36.5]));
+    let len = v["length"].as_f64().unwrap();
+    assert!((len - 3.41421).abs() < 1e-3, "{len}");
+    let (code, v) = common::run_json(
+        "simulate",
+        &[&["tests/data/arena.map"][..], &cells].concat(),
+    );
+    assert_eq!(code, 0, "{v}");
+    assert_eq!(v["plan"]["start"], serde_json::json!([1.5, 35.5]));
+    // bench: a copy of the map without its .scen beside it (else the .scen's pairs run).
+    let dir = tempfile::tempdir().unwrap();
+    let map = dir.path().join("arena.map");
+    std::fs::copy("tests/data/arena.map", &map).unwrap();
+    let map = map.to_string_lossy().into_owned();
+    let (code, v) = common::run_json(
+        "bench",
+        &[
+            &map,
+            "--start-cell",
+            "1,13",
+            "--goal-cell",
+            "4,12",
+            "--algos",
+            "astar",
+        ],
+    );
+    assert_eq!(code, 0, "{v}");
+    assert_eq!(v["results"][0]["start"], serde_json::json!([1.5, 35.5]));
+    assert_eq!(v["results"][0]["goal"], serde_json::json!([4.5, 36.5]));
+    let out = common::run([
+        "plan",
+        "tests/data/arena.map",
+        "--start-cell",
+        "49,0",
+        "--goal-cell",
+        "4,12",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--start-cell") && err.contains("off the map"),
+        "{err}"
+    );
+    let out = common::run([
+        "plan",
+        "tests/data/arena.map",
+        "--start-cell",
+        "1,13",
+        "--start",
+        "1,1",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}

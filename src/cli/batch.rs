@@ -156,8 +156,8 @@ fn base_options(args: &BatchArgs) -> Result<JobOptions> {
     super::check_sim_times(args.dt, args.max_time)?;
     Ok(JobOptions {
         config: args.flags.config()?,
-        start: args.flags.start,
-        goal: args.flags.goal,
+        start: args.flags.start_endpoint(),
+        goal: args.flags.goal_endpoint(),
         sim: SimConfig {
             dt: args.dt,
             max_time: args.max_time,

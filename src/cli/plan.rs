@@ -8,6 +8,7 @@ use clap::Args;
 use super::Exit;
 use antnav::error::{Error, Result};
 use antnav::grid::Grid;
+use antnav::maps::Endpoint;
 use antnav::math::Vec2;
 use antnav::planner::haco::{Algo, AreaShape, ChoiceRule, Heuristic};
 use antnav::planner::{self, HacoConfig, Moves, PlanReport};
@@ -72,6 +73,13 @@ pub struct PlanFlags {
     /// Override the world's goal, as X,Y.
     #[arg(long, value_name = "X,Y", value_parser = parse_point)]
     pub goal: Option<Vec2>,
+    /// The start as a cell of the map: column C, row R counted from the top, as a Moving
+    /// AI .scen file (and an image editor) counts them.
+    #[arg(long, value_name = "C,R", value_parser = parse_cell, conflicts_with = "start")]
+    pub start_cell: Option<(u32, u32)>,
+    /// The goal as a cell of the map (see --start-cell).
+    #[arg(long, value_name = "C,R", value_parser = parse_cell, conflicts_with = "goal")]
+    pub goal_cell: Option<(u32, u32)>,
     /// Which neighbours an ant may step to [default: auto].
     #[arg(long, value_enum)]
     pub moves: Option<Moves>,
@@ -211,6 +219,16 @@ pub fn draw(
     antnav::render::write_pictures(&svg, flags.svg.as_deref(), flags.png.as_deref())
 }
 
+/// `C,R`: a column and a row, non-negative integers.
+fn parse_cell(s: &str) -> std::result::Result<(u32, u32), String> {
+    let bad = || format!("expected C,R (column, row from the top, whole numbers), got {s:?}");
+    let (c, r) = s.split_once(',').ok_or_else(bad)?;
+    Ok((
+        c.trim().parse().map_err(|_| bad())?,
+        r.trim().parse().map_err(|_| bad())?,
+    ))
+}
+
 pub(crate) fn parse_point(s: &str) -> std::result::Result<Vec2, String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     if parts.len() != 2 {
@@ -233,6 +251,20 @@ const MAX_ANTS: usize = 100_000;
 const MAX_ITERATIONS: usize = 1_000_000;
 
 impl PlanFlags {
+    /// The start the flags give, as a point or a cell (`--start`, `--start-cell`).
+    pub fn start_endpoint(&self) -> Option<Endpoint> {
+        self.start.map(Endpoint::Point).or(self
+            .start_cell
+            .map(|(col, row)| Endpoint::Cell { col, row }))
+    }
+
+    /// The goal the flags give (`--goal`, `--goal-cell`).
+    pub fn goal_endpoint(&self) -> Option<Endpoint> {
+        self.goal
+            .map(Endpoint::Point)
+            .or(self.goal_cell.map(|(col, row)| Endpoint::Cell { col, row }))
+    }
+
     /// Apply `--radius`, `--safety` and `--cell` to a loaded world.
     pub fn apply_robot(&self, world: &mut World) -> Result<()> {
         world.override_robot(self.radius, self.safety, self.cell)
@@ -335,12 +367,21 @@ impl PlanFlags {
 /// A world with the flags' start and goal applied and checked.
 pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
     // The file's start and goal are checked unless a flag replaces them.
-    let mut world =
-        antnav::maps::load_world_checking(path, flags.start.is_none(), flags.goal.is_none())?;
+    let (start, goal) = (flags.start_endpoint(), flags.goal_endpoint());
+    let mut world = antnav::maps::load_world_checking(path, start.is_none(), goal.is_none())?;
+    // Cells name the map's own cells, before --cell changes the planning cell.
+    let start = start
+        .map(|e| e.resolve(&world, "--start-cell"))
+        .transpose()
+        .map_err(|e| e.in_file(path))?;
+    let goal = goal
+        .map(|e| e.resolve(&world, "--goal-cell"))
+        .transpose()
+        .map_err(|e| e.in_file(path))?;
     let imported = !path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
-    if imported && (flags.start.is_none() || flags.goal.is_none()) {
+    if imported && (start.is_none() || goal.is_none()) {
         // A grid map names no start or goal: say which points stand in for them.
         errln!(
             "antnav: note: {} names no start or goal; using start ({}, {}) and goal ({}, {}) \
@@ -353,15 +394,27 @@ pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
         );
     }
     flags.apply_robot(&mut world).map_err(|e| e.in_file(path))?;
-    if let Some(s) = flags.start {
+    let (start_flag, goal_flag) = (
+        if flags.start_cell.is_some() {
+            "--start-cell"
+        } else {
+            "--start"
+        },
+        if flags.goal_cell.is_some() {
+            "--goal-cell"
+        } else {
+            "--goal"
+        },
+    );
+    if let Some(s) = start {
         world
-            .check_endpoint(s, "--start")
+            .check_endpoint(s, start_flag)
             .map_err(|e| e.in_file(path))?;
         world.spec.start = s;
     }
-    if let Some(g) = flags.goal {
+    if let Some(g) = goal {
         world
-            .check_endpoint(g, "--goal")
+            .check_endpoint(g, goal_flag)
             .map_err(|e| e.in_file(path))?;
         world.spec.goal = g;
     }
@@ -369,8 +422,8 @@ pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
     // obstacle: bad input, not "no path".
     if flags.radius.is_some() || flags.safety.is_some() {
         for (p, name, given) in [
-            (world.spec.start, "start", flags.start.is_some()),
-            (world.spec.goal, "goal", flags.goal.is_some()),
+            (world.spec.start, "start", start.is_some()),
+            (world.spec.goal, "goal", goal.is_some()),
         ] {
             if !given {
                 world

@@ -146,8 +146,8 @@ fn job_options(args: &SimulateArgs) -> Result<(JobOptions, Option<antnav::path::
     config.keep_walks = args.pictures.html.is_some();
     let opts = JobOptions {
         config,
-        start: args.flags.start,
-        goal: args.flags.goal,
+        start: args.flags.start_endpoint(),
+        goal: args.flags.goal_endpoint(),
         sim: SimConfig {
             dt: args.dt,
             max_time: args.max_time,

@@ -262,6 +262,50 @@ pub fn load_world(path: &Path) -> Result<World> {
     load_world_checking(path, true, true)
 }
 
+/// A start or goal as a user gives it: a point in world coordinates (`--start X,Y`), or a
+/// cell of the world's grid (`--start-cell C,R`): column C from the left and row R counted
+/// from the top, as a Moving AI `.scen` file and an image editor count them, so that the
+/// numbers copied from either plan as they read.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Endpoint {
+    /// World coordinates.
+    Point(Vec2),
+    /// Column and row (from the top) of the world's own cells (`cell` of its file, a
+    /// map's resolution), at the cell's centre.
+    Cell {
+        /// Column, from 0 at the left.
+        col: u32,
+        /// Row, from 0 at the top.
+        row: u32,
+    },
+}
+
+impl Endpoint {
+    /// The point this names in `world`, before any `--cell` changes the planning cell; a
+    /// cell off the map is bad input naming `flag`.
+    pub fn resolve(&self, world: &World, flag: &str) -> Result<Vec2> {
+        match *self {
+            Endpoint::Point(p) => Ok(p),
+            Endpoint::Cell { col, row } => {
+                let c = world.spec.cell;
+                let cols = (world.spec.width / c).round() as u64;
+                let rows = (world.spec.height / c).round() as u64;
+                if col as u64 >= cols || row as u64 >= rows {
+                    return Err(Error::input(format!(
+                        "{flag}: cell {col},{row} is off the map ({cols} columns x {rows} rows \
+                         of {c}; rows count from the top)"
+                    )));
+                }
+                Ok(world.origin
+                    + Vec2::new(
+                        (col as f32 + 0.5) * c,
+                        world.spec.height - (row as f32 + 0.5) * c,
+                    ))
+            }
+        }
+    }
+}
+
 /// [`load_world`], leaving a world file's start and/or goal unchecked for a caller that
 /// replaces them.
 pub fn load_world_checking(path: &Path, check_start: bool, check_goal: bool) -> Result<World> {

@@ -163,7 +163,14 @@ fn sha256_hex(parts: &[&[u8]]) -> String {
 pub fn settings_json(opts: &JobOptions) -> serde_json::Value {
     let mut config = opts.config.clone();
     config.seed = 0;
-    let xy = |v: Option<crate::math::Vec2>| v.map(|v| [v.x, v.y]);
+    // A point as [x, y] (as before cells could be given: the same settings keep their
+    // hash), a cell as {"cell": [column, row from the top]}.
+    let xy = |v: Option<crate::maps::Endpoint>| {
+        v.map(|e| match e {
+            crate::maps::Endpoint::Point(v) => serde_json::json!([v.x, v.y]),
+            crate::maps::Endpoint::Cell { col, row } => serde_json::json!({"cell": [col, row]}),
+        })
+    };
     let v = serde_json::json!({
         "planner": config,
         "start": xy(opts.start),

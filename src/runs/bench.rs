@@ -66,10 +66,10 @@ pub struct BenchSpec {
     pub safety: Option<f32>,
     /// Grid cell for every input instead of its own (`--cell`), world units.
     pub cell: Option<f32>,
-    /// Start and goal for inputs without a .scen file.
-    pub start: Option<Vec2>,
+    /// Start and goal for inputs without a .scen file (a point, or a cell of each input).
+    pub start: Option<maps::Endpoint>,
     /// The goal of that pair; `None` keeps each input's own.
-    pub goal: Option<Vec2>,
+    pub goal: Option<maps::Endpoint>,
     /// Draw this many random start/goal pairs instead (free, connected cells at least
     /// `min_distance` apart, as Nav2's planner benchmark does), seeded by `pair_seed`.
     pub random_pairs: Option<usize>,
@@ -235,13 +235,24 @@ pub fn run(spec: &BenchSpec) -> Result<Vec<BenchRow>> {
     let mut rows = Vec::new();
     for input in &spec.inputs {
         let mut world = maps::load_world_checking(input, false, false)?;
+        // Cells name the map's own cells, before --cell changes the planning cell.
+        let start = spec
+            .start
+            .map(|e| e.resolve(&world, "--start-cell"))
+            .transpose()
+            .map_err(|e| e.in_file(input))?;
+        let goal = spec
+            .goal
+            .map(|e| e.resolve(&world, "--goal-cell"))
+            .transpose()
+            .map_err(|e| e.in_file(input))?;
         world
             .override_robot(spec.radius, spec.safety, spec.cell)
             .map_err(|e| e.in_file(input))?;
-        if let Some(s) = spec.start {
+        if let Some(s) = start {
             world.spec.start = s;
         }
-        if let Some(g) = spec.goal {
+        if let Some(g) = goal {
             world.spec.goal = g;
         }
         let grid = Grid::from_world(&world);

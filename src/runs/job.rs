@@ -19,10 +19,10 @@ use crate::world::World;
 pub struct JobOptions {
     /// Planner settings of the first plan and every replan; its seed also seeds the jitter.
     pub config: HacoConfig,
-    /// Start instead of the world's (`--start`), world coordinates.
-    pub start: Option<Vec2>,
-    /// Goal instead of the world's (`--goal`), world coordinates.
-    pub goal: Option<Vec2>,
+    /// Start instead of the world's (`--start X,Y` or `--start-cell C,R`).
+    pub start: Option<crate::maps::Endpoint>,
+    /// Goal instead of the world's (`--goal X,Y` or `--goal-cell C,R`).
+    pub goal: Option<crate::maps::Endpoint>,
     /// Simulation settings.
     pub sim: SimConfig,
     /// Whether replans after a scenario's events start warm or cold.
@@ -131,14 +131,25 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
     } else {
         (crate::maps::load_world(input)?, Vec::new())
     };
+    // Cells name the map's own cells, before --cell changes the planning cell.
+    let start = opts
+        .start
+        .map(|e| e.resolve(&world, "--start-cell"))
+        .transpose()
+        .map_err(|e| e.in_file(input))?;
+    let goal = opts
+        .goal
+        .map(|e| e.resolve(&world, "--goal-cell"))
+        .transpose()
+        .map_err(|e| e.in_file(input))?;
     world
         .override_robot(opts.radius, opts.safety, opts.cell)
         .map_err(|e| e.in_file(input))?;
     jitter(&mut world, opts.jitter, opts.config.seed).map_err(|e| e.in_file(input))?;
-    if let Some(s) = opts.start {
+    if let Some(s) = start {
         world.spec.start = s;
     }
-    if let Some(g) = opts.goal {
+    if let Some(g) = goal {
         world.spec.goal = g;
     }
     // Name the file, and say when the jitter is what moved an obstacle onto an endpoint.
