@@ -192,7 +192,7 @@ fn a_jittered_batch_record_is_replayed_alone_by_simulate() {
         OsStr::new("batch"),
         OsStr::new("worlds/clutter.toml"),
         OsStr::new("--seeds"),
-        OsStr::new("3"),
+        OsStr::new("3..3"),
         OsStr::new("--jitter"),
         OsStr::new("2.0"),
         OsStr::new("--out"),
