@@ -299,7 +299,7 @@ impl Grid {
         self.coarse.get_or_init(|| Arc::new(build()))
     }
 
-    /// How much wider than the grid's disc [`ColliderBlocks::spare`] lets a test be, without
+    /// How much wider than the grid's disc `ColliderBlocks::spare` lets a test be, without
     /// building the blocks (`None` for a grid not rasterised from a world).
     pub fn collider_blocks_spare(&self, world: &World) -> Option<f32> {
         self.from_world.then(|| {
