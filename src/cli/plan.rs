@@ -24,7 +24,7 @@ pub enum Preset {
 /// Planner flags, shared by every command that plans.
 #[derive(Args, Debug, Clone)]
 #[command(
-    after_help = "Examples:\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json > plan.json\n  antnav plan worlds/clutter.toml --algo ppaco --ants 10 --seed 3\n  antnav plan worlds/paper.toml --start 20,40 --goal 430,260\n  antnav plan map.yaml --start 2,2 --goal 98,98 --time-limit 0.2   (anytime: best path by then)\n  antnav plan maze.map --patience 0   (every iteration, as the paper)\n  antnav plan worlds/zigzag.toml --no-refine --json   (the path before the taut refinement)\n  antnav plan worlds/paper.toml --html plan.html   (the colony iteration by iteration, in a browser)\n\nExit codes: 0 path found, 3 no path, 8 refused (over a limit), 2 bad input."
+    after_help = "Examples:\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json > plan.json\n  antnav plan worlds/clutter.toml --algo ppaco --ants 10 --seed 3\n  antnav plan worlds/paper.toml --start 20,40 --goal 430,260\n  antnav plan map.yaml --start 2,2 --goal 98,98 --time-limit 0.2   (anytime: best path by then)\n  antnav plan arena.map --start-cell 1,13 --goal-cell 4,12   (a .scen line's cells, rows from the top)\n  antnav plan maze.map --patience 0   (every iteration, as the paper)\n  antnav plan worlds/zigzag.toml --no-refine --json   (the path before the taut refinement)\n  antnav plan worlds/paper.toml --html plan.html   (the colony iteration by iteration, in a browser)\n\nExit codes: 0 path found, 3 no path, 8 refused (over a limit), 2 bad input."
 )]
 pub struct PlanFlags {
     /// Colony variant (paper §3.9 and §4).
@@ -370,14 +370,7 @@ pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
     let (start, goal) = (flags.start_endpoint(), flags.goal_endpoint());
     let mut world = antnav::maps::load_world_checking(path, start.is_none(), goal.is_none())?;
     // Cells name the map's own cells, before --cell changes the planning cell.
-    let start = start
-        .map(|e| e.resolve(&world, "--start-cell"))
-        .transpose()
-        .map_err(|e| e.in_file(path))?;
-    let goal = goal
-        .map(|e| e.resolve(&world, "--goal-cell"))
-        .transpose()
-        .map_err(|e| e.in_file(path))?;
+    let (start, goal) = Endpoint::resolve_pair(start, goal, &world, path)?;
     let imported = !path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("toml"));

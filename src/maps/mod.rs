@@ -281,6 +281,23 @@ pub enum Endpoint {
 }
 
 impl Endpoint {
+    /// A start and a goal resolved in `world` ([`Endpoint::resolve`]), errors naming
+    /// `--start-cell` / `--goal-cell` and the file `input`: what every command that takes
+    /// them does right after loading the world, before any `--cell` override.
+    pub fn resolve_pair(
+        start: Option<Endpoint>,
+        goal: Option<Endpoint>,
+        world: &World,
+        input: &Path,
+    ) -> Result<(Option<Vec2>, Option<Vec2>)> {
+        let one = |e: Option<Endpoint>, flag: &str| {
+            e.map(|e| e.resolve(world, flag))
+                .transpose()
+                .map_err(|err| err.in_file(input))
+        };
+        Ok((one(start, "--start-cell")?, one(goal, "--goal-cell")?))
+    }
+
     /// The point this names in `world`, before any `--cell` changes the planning cell; a
     /// cell off the map is bad input naming `flag`.
     pub fn resolve(&self, world: &World, flag: &str) -> Result<Vec2> {

@@ -75,94 +75,29 @@ impl DistanceField {
     }
 
     fn search(grid: &Grid, goal: CellId, start: Option<CellId>) -> DistanceField {
-        if astar_toward(grid, goal, start).is_none() {
-            return Self::search_buckets(grid, goal, start);
-        }
-        // A consistent A*'s keys only grow: a radix heap on large grids.
-        if grid.len() >= queue::RADIX_FROM_CELLS {
-            Self::search_with::<queue::Radix>(grid, goal, start)
+        let toward = astar_toward(grid, goal, start);
+        if toward.is_none() {
+            // Without a heuristic: Dijkstra's search over buckets.
+            Self::search_with::<queue::Dial>(grid, goal, start, None)
+        } else if grid.len() >= queue::RADIX_FROM_CELLS {
+            // A consistent A*'s keys only grow: a radix heap on large grids.
+            Self::search_with::<queue::Radix>(grid, goal, start, toward)
         } else {
-            Self::search_with::<queue::Packed>(grid, goal, start)
+            Self::search_with::<queue::Packed>(grid, goal, start, toward)
         }
     }
 
-    /// Dijkstra's search over buckets of distance a little under one cell wide (Dial 1969):
-    /// every step is at least a cell long, so a cell taken from the lowest bucket can only
-    /// improve cells in later buckets, and the cells of one bucket are settled in any
-    /// order, each exact. A step is at most sqrt 2 cells, so three buckets in a ring hold
-    /// every open cell; push and pop are O(1) against a heap's O(log n) (the field was
-    /// 1.3x a grid A*'s whole search on a 256 x 256 city map). Settles the cells
-    /// [`DistanceField::search_with`] does without a heuristic: all within `bound`.
-    fn search_buckets(grid: &Grid, goal: CellId, start: Option<CellId>) -> DistanceField {
-        let n = grid.len();
-        let cols = grid.cols;
-        let mut dist = vec![0u32; n];
-        let read = |w: u32| f32::from_bits(w ^ INF_BITS);
-        let write = |d: f32| d.to_bits() ^ INF_BITS;
-        let cell = grid.cell;
-        // Narrower than a cell by more than f32's rounding of the sums (10^-7 of them).
-        let width = cell as f64 * (1.0 - 1e-4);
-        let per_width = 1.0 / width;
-        let bucket = |d: f32| (d as f64 * per_width) as usize;
-        const RING: usize = 4;
-        let mut ring: [Vec<u32>; RING] = Default::default();
-        let mut pending = 0usize;
-        if grid.is_free(goal) {
-            dist[goal] = write(0.0);
-            ring[0].push(goal as u32);
-            pending = 1;
-        }
-        let diag = cell * std::f32::consts::SQRT_2;
-        let offset: [isize; 8] =
-            std::array::from_fn(|k| DIRS8[k].0 as isize + DIRS8[k].1 as isize * cols as isize);
-        let mut bound = f32::INFINITY;
-        let mut k = 0usize;
-        while pending > 0 {
-            if (k as f64) * width > bound as f64 {
-                break;
-            }
-            while let Some(id) = ring[k % RING].pop() {
-                pending -= 1;
-                let id = id as usize;
-                let d = read(dist[id]);
-                // Closed already, or improved into an earlier bucket since (and closed there).
-                if d.is_sign_negative() || bucket(d) < k || d > bound {
-                    continue;
-                }
-                dist[id] = write(-d);
-                if Some(id) == start {
-                    bound = d * (1.0 + FIELD_SLACK) + FIELD_MARGIN_CELLS * cell;
-                }
-                let mut mask = grid.step_mask(id);
-                while mask != 0 {
-                    let dir = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    let nb = (id as isize + offset[dir]) as usize;
-                    let nd = d + if dir % 2 == 1 { diag } else { cell };
-                    if nd < read(dist[nb]) {
-                        dist[nb] = write(nd);
-                        // Never an earlier bucket than this one; the same one only by
-                        // rounding, and then taken in this same pass.
-                        let b = bucket(nd).max(k);
-                        debug_assert!(b < k + RING);
-                        ring[b % RING].push(nb as u32);
-                        pending += 1;
-                    }
-                }
-            }
-            k += 1;
-        }
-        DistanceField { dist }
-    }
-
+    /// The search from `goal`, bounded once it settles `start` (see
+    /// [`DistanceField::toward`]): an A* towards `toward` if given (its octile heuristic),
+    /// else Dijkstra's.
     fn search_with<Q: MonotoneQueue<Key = u32>>(
         grid: &Grid,
         goal: CellId,
         start: Option<CellId>,
+        toward: Option<CellId>,
     ) -> DistanceField {
         let n = grid.len();
         let cols = grid.cols;
-        let toward = astar_toward(grid, goal, start);
         // A closed cell keeps its distance with the sign bit set (-0.0 for the goal), so one
         // array answers both "closed?" and "shorter?": no positive distance is below it.
         let mut dist = vec![0u32; n];
@@ -171,7 +106,7 @@ impl DistanceField {
         // Keys are f32 bits (non-negative floats order like their bit patterns); the queue
         // keeps them from going below the last one taken (rounding of the heuristic could
         // dip a key a few ulps under it).
-        let mut heap = Q::default();
+        let mut heap = Q::for_cell(grid.cell);
         let cell = grid.cell;
         let (si, sj) = toward.map_or((0, 0), |s| (s % cols, s / cols));
         let h = |i: usize, j: usize| -> f32 {
@@ -197,8 +132,13 @@ impl DistanceField {
             if d.is_sign_negative() {
                 continue;
             }
+            // Beyond the bound: skipped, and once past it by more than the queue's slack,
+            // nothing later can be within it.
             if f32::from_bits(key) > bound {
-                break;
+                if f32::from_bits(key) > bound + Q::SLACK_CELLS * cell {
+                    break;
+                }
+                continue;
             }
             // An entry pushed before a shorter way to the cell was found has a larger key
             // than the newer one, so the cell is closed by then: `d` is its distance.
@@ -284,8 +224,18 @@ mod tests {
         let (goal, start) = (g.id(1, 1), g.id(55, 37));
         assert!(g.is_free(goal) && g.is_free(start));
         for toward in [None, Some(start)] {
-            let radix = DistanceField::search_with::<queue::Radix>(&g, goal, toward);
-            let binary = DistanceField::search_with::<queue::Packed>(&g, goal, toward);
+            let radix = DistanceField::search_with::<queue::Radix>(
+                &g,
+                goal,
+                toward,
+                astar_toward(&g, goal, toward),
+            );
+            let binary = DistanceField::search_with::<queue::Packed>(
+                &g,
+                goal,
+                toward,
+                astar_toward(&g, goal, toward),
+            );
             assert!(radix.reachable(start));
             for c in 0..g.len() {
                 assert_eq!(radix.get(c), binary.get(c), "cell {c}");
@@ -302,7 +252,7 @@ mod tests {
             let b: Vec<bool> = (0..w * h).map(|k| (k * 7919) % stride == 0).collect();
             let g = Grid::from_blocked(w, h, cell, b);
             let goal = (0..g.len()).find(|&c| g.is_free(c)).unwrap();
-            let heap = DistanceField::search_with::<queue::Packed>(&g, goal, None);
+            let heap = DistanceField::search_with::<queue::Packed>(&g, goal, None, None);
             // A start far off in the goal's component.
             let far = (0..g.len())
                 .filter(|&c| heap.reachable(c))
@@ -320,8 +270,8 @@ mod tests {
                 })
                 .unwrap();
             for start in [None, Some(mid)] {
-                let mut bounded = DistanceField::search_buckets(&g, goal, start);
-                let full = DistanceField::search_buckets(&g, goal, None);
+                let mut bounded = DistanceField::search_with::<queue::Dial>(&g, goal, start, None);
+                let full = DistanceField::search_with::<queue::Dial>(&g, goal, None, None);
                 let mut settled = 0;
                 for c in 0..g.len() {
                     let (a, f) = (heap.get(c), full.get(c));

@@ -236,16 +236,7 @@ pub fn run(spec: &BenchSpec) -> Result<Vec<BenchRow>> {
     for input in &spec.inputs {
         let mut world = maps::load_world_checking(input, false, false)?;
         // Cells name the map's own cells, before --cell changes the planning cell.
-        let start = spec
-            .start
-            .map(|e| e.resolve(&world, "--start-cell"))
-            .transpose()
-            .map_err(|e| e.in_file(input))?;
-        let goal = spec
-            .goal
-            .map(|e| e.resolve(&world, "--goal-cell"))
-            .transpose()
-            .map_err(|e| e.in_file(input))?;
+        let (start, goal) = maps::Endpoint::resolve_pair(spec.start, spec.goal, &world, input)?;
         world
             .override_robot(spec.radius, spec.safety, spec.cell)
             .map_err(|e| e.in_file(input))?;

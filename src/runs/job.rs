@@ -132,16 +132,7 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
         (crate::maps::load_world(input)?, Vec::new())
     };
     // Cells name the map's own cells, before --cell changes the planning cell.
-    let start = opts
-        .start
-        .map(|e| e.resolve(&world, "--start-cell"))
-        .transpose()
-        .map_err(|e| e.in_file(input))?;
-    let goal = opts
-        .goal
-        .map(|e| e.resolve(&world, "--goal-cell"))
-        .transpose()
-        .map_err(|e| e.in_file(input))?;
+    let (start, goal) = crate::maps::Endpoint::resolve_pair(opts.start, opts.goal, &world, input)?;
     world
         .override_robot(opts.radius, opts.safety, opts.cell)
         .map_err(|e| e.in_file(input))?;
