@@ -272,6 +272,64 @@ fn every_subcommand_lists_its_exit_codes() {
     }
 }
 
+/// Each subcommand's flags sit under headings, in the order of the data flow (input,
+/// planner, robot, controller, simulation, runs, output), with none left among "Options".
+#[test]
+fn help_groups_flags_under_headings() {
+    let want: &[(&str, &[&str])] = &[
+        ("plan", &["Input:", "Planner:", "Robot:", "Output:"]),
+        (
+            "simulate",
+            &[
+                "Input:",
+                "Planner:",
+                "Robot:",
+                "Controller:",
+                "Simulation:",
+                "Output:",
+            ],
+        ),
+        (
+            "batch",
+            &[
+                "Input:",
+                "Planner:",
+                "Robot:",
+                "Simulation:",
+                "Runs:",
+                "Output:",
+            ],
+        ),
+        ("bench", &["Input:", "Planner:", "Robot:", "Runs:", "Output:"]),
+        ("validate", &["Input:", "Checks:", "Robot:", "Output:"]),
+    ];
+    for (c, headings) in want {
+        let out = run([c, "--help"]);
+        let text = String::from_utf8_lossy(&out.stdout).to_string();
+        let lines: Vec<&str> = text.lines().collect();
+        let mut last = 0;
+        for h in *headings {
+            let at = lines
+                .iter()
+                .position(|l| l == h)
+                .unwrap_or_else(|| panic!("{c} --help has no {h}:\n{text}"));
+            assert!(at > last, "{c} --help: {h} out of order:\n{text}");
+            last = at;
+        }
+        // "Options:" keeps only --help (and -V at the top level).
+        let opts = lines.iter().position(|l| *l == "Options:").unwrap();
+        let next = lines[opts + 1..]
+            .iter()
+            .position(|l| l.ends_with(':') && !l.starts_with(' '))
+            .unwrap();
+        let flags: Vec<&&str> = lines[opts + 1..opts + 1 + next]
+            .iter()
+            .filter(|l| l.trim_start().starts_with('-'))
+            .collect();
+        assert_eq!(flags.len(), 1, "{c} --help: flags without a heading: {flags:?}");
+    }
+}
+
 #[test]
 fn mistakes_are_said_plainly() {
     let dir = tempfile::tempdir().unwrap();

@@ -23,54 +23,59 @@ pub struct BatchArgs {
     /// World or scenario files.
     #[arg(required = true)]
     pub inputs: Vec<PathBuf>,
+    #[command(flatten)]
+    pub flags: PlanFlags,
+    /// Move every obstacle by up to D, seeded per run: a robustness sweep.
+    #[arg(
+        long,
+        value_name = "D",
+        default_value_t = 0.0,
+        help_heading = "Simulation"
+    )]
+    pub jitter: f32,
+    /// Fixed time step of the simulation, seconds (1e-4 to 1).
+    #[arg(long, default_value_t = 1.0 / 60.0, help_heading = "Simulation")]
+    pub dt: f32,
+    /// Simulated time limit per run, seconds.
+    #[arg(long, help_heading = "Simulation")]
+    pub max_time: Option<f32>,
+    /// Replanning after a what-if event.
+    #[arg(long, value_enum, default_value = "warm", help_heading = "Simulation")]
+    pub replan: Replan,
     /// Seeds: N (1..N), A..B or A..=B (both ends included; K..K for the one seed K).
-    #[arg(long, value_parser = super::parse_seed_list)]
+    #[arg(long, value_parser = super::parse_seed_list, help_heading = "Runs")]
     pub seeds: super::SeedList,
     /// Parallel runs [default: the number of cores].
-    #[arg(long)]
+    #[arg(long, help_heading = "Runs")]
     pub jobs: Option<usize>,
-    /// Move every obstacle by up to D, seeded per run: a robustness sweep.
-    #[arg(long, value_name = "D", default_value_t = 0.0)]
-    pub jitter: f32,
     /// Run only the K-th of N slices of the (input, seed) pairs.
     /// Run only the K-th of N slices of the runs; `auto`: K and N from the scheduler's
     /// environment (a Slurm job array's SLURM_ARRAY_TASK_ID/_MIN/_MAX or _COUNT, or a
     /// Kubernetes Indexed Job's JOB_COMPLETION_INDEX with --shards N).
-    #[arg(long, value_name = "K/N|auto", value_parser = batch::parse_shard_spec)]
+    #[arg(long, value_name = "K/N|auto", value_parser = batch::parse_shard_spec, help_heading = "Runs")]
     pub shard: Option<batch::ShardSpec>,
     /// The number of shards, for --shard auto: a Kubernetes Indexed Job's completions; with
     /// a Slurm array of tasks 1-N, N, and the task id is then the shard (a task submitted
     /// again alone with `sbatch --array=K` keeps its slice).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", help_heading = "Runs")]
     pub shards: Option<usize>,
-    /// Results, one JSON line per run, appended as runs finish.
-    #[arg(long)]
-    pub out: PathBuf,
-    /// Also write the summary as JSON.
-    #[arg(long, value_name = "FILE")]
-    pub summary: Option<PathBuf>,
-    /// Also write a self-contained HTML report: per input success, collisions and
-    /// histograms, and every run in a sortable table, the worst first.
-    #[arg(long, value_name = "FILE")]
-    pub html: Option<PathBuf>,
-    /// Fixed time step of the simulation, seconds (1e-4 to 1).
-    #[arg(long, default_value_t = 1.0 / 60.0)]
-    pub dt: f32,
-    /// Simulated time limit per run, seconds.
-    #[arg(long)]
-    pub max_time: Option<f32>,
-    /// Replanning after a what-if event.
-    #[arg(long, value_enum, default_value = "warm")]
-    pub replan: Replan,
     /// Sweep a setting: `section.key=V1,V2,...` with the config file's keys
     /// (`robot.radius=0.2,0.3`, `planner.ants=5,10,20`, `controller.lookahead=0.5,1.0`;
     /// points as `X,Y;X,Y`). Repeatable: the batch runs every combination x input x seed,
     /// each record carries its values in `params`, the summary has a row per (input,
     /// params), and --shard and resume work over the whole product.
-    #[arg(long, value_name = "KEY=V1,V2,...")]
+    #[arg(long, value_name = "KEY=V1,V2,...", help_heading = "Runs")]
     pub sweep: Vec<String>,
-    #[command(flatten)]
-    pub flags: PlanFlags,
+    /// Results, one JSON line per run, appended as runs finish.
+    #[arg(long, help_heading = "Output")]
+    pub out: PathBuf,
+    /// Also write the summary as JSON.
+    #[arg(long, value_name = "FILE", help_heading = "Output")]
+    pub summary: Option<PathBuf>,
+    /// Also write a self-contained HTML report: per input success, collisions and
+    /// histograms, and every run in a sortable table, the worst first.
+    #[arg(long, value_name = "FILE", help_heading = "Output")]
+    pub html: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -82,17 +87,17 @@ pub struct MergeArgs {
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
     /// Summarise even when runs of the batch are in none of the parts (they are listed).
-    #[arg(long)]
+    #[arg(long, help_heading = "Input")]
     pub allow_missing: bool,
     /// Write the joined results here (one line per (input, seed)).
-    #[arg(long)]
+    #[arg(long, help_heading = "Output")]
     pub out: Option<PathBuf>,
     /// Also write the summary as JSON.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", help_heading = "Output")]
     pub summary: Option<PathBuf>,
     /// Also write a self-contained HTML report: per input success, collisions and
     /// histograms, and every run in a sortable table, the worst first.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", help_heading = "Output")]
     pub html: Option<PathBuf>,
 }
 

@@ -18,43 +18,44 @@ pub struct BenchArgs {
     #[arg(required = true)]
     pub inputs: Vec<PathBuf>,
     /// A Moving AI .scen file with start/goal pairs and octile optima.
-    #[arg(long)]
+    #[arg(long, help_heading = "Input")]
     pub scen: Option<PathBuf>,
+    /// Only the first N pairs of the .scen file.
+    #[arg(long, help_heading = "Input")]
+    pub pairs: Option<usize>,
+    /// Draw N random start/goal pairs (free, connected, --min-distance apart) instead.
+    #[arg(long, value_name = "N", help_heading = "Input")]
+    pub random_pairs: Option<usize>,
+    /// Least distance between a random pair's start and goal.
+    #[arg(long, default_value_t = 3.0, help_heading = "Input")]
+    pub min_distance: f32,
+    /// Seed of the random pairs.
+    #[arg(long, default_value_t = 1, help_heading = "Input")]
+    pub pair_seed: u64,
+    /// Only the .scen pairs of bucket B (`longest`: the highest bucket, the longest pairs).
+    #[arg(long, value_name = "B", help_heading = "Input")]
+    pub bucket: Option<bench::Bucket>,
     /// Comma-separated: haco, ppaco, mppaco, astar, thetastar, optimal.
     #[arg(
         long,
         default_value = "haco,astar,thetastar,optimal",
         value_delimiter = ',',
-        value_enum
+        value_enum,
+        help_heading = "Planner"
     )]
     pub algos: Vec<Algo>,
-    /// Seeds for the colony variants: N (1..N), A..B or A..=B (both ends included).
-    #[arg(long, default_value = "5", value_parser = super::parse_seed_list)]
-    pub seeds: super::SeedList,
-    /// Only the first N pairs of the .scen file.
-    #[arg(long)]
-    pub pairs: Option<usize>,
-    /// Draw N random start/goal pairs (free, connected, --min-distance apart) instead.
-    #[arg(long, value_name = "N")]
-    pub random_pairs: Option<usize>,
-    /// Least distance between a random pair's start and goal.
-    #[arg(long, default_value_t = 3.0)]
-    pub min_distance: f32,
-    /// Seed of the random pairs.
-    #[arg(long, default_value_t = 1)]
-    pub pair_seed: u64,
-    /// Only the .scen pairs of bucket B (`longest`: the highest bucket, the longest pairs).
-    #[arg(long, value_name = "B")]
-    pub bucket: Option<bench::Bucket>,
-    /// Plans run at once [default: 1, so that each plan is timed alone; a colony uses
-    /// the other cores itself].
-    #[arg(long, default_value_t = 1, value_name = "N")]
-    pub jobs: usize,
-    /// One JSON document with `results` instead of the table.
-    #[arg(long)]
-    pub json: bool,
     #[command(flatten)]
     pub flags: PlanFlags,
+    /// Seeds for the colony variants: N (1..N), A..B or A..=B (both ends included).
+    #[arg(long, default_value = "5", value_parser = super::parse_seed_list, help_heading = "Runs")]
+    pub seeds: super::SeedList,
+    /// Plans run at once [default: 1, so that each plan is timed alone; a colony uses
+    /// the other cores itself].
+    #[arg(long, default_value_t = 1, value_name = "N", help_heading = "Runs")]
+    pub jobs: usize,
+    /// One JSON document with `results` instead of the table.
+    #[arg(long, help_heading = "Output")]
+    pub json: bool,
 }
 
 pub fn run(args: &BenchArgs) -> Result<()> {

@@ -156,7 +156,7 @@ pub struct Cli {
     /// Settings from a TOML (or YAML) file with sections [planner], [robot], [controller]
     /// and [sim], keys as the flags without dashes (`ants = 20`, `cruise_speed = 0.5`);
     /// flags on the command line override it. Examples in configs/.
-    #[arg(long, global = true, value_name = "FILE")]
+    #[arg(long, global = true, value_name = "FILE", help_heading = "Input")]
     pub config: Option<std::path::PathBuf>,
 }
 

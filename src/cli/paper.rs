@@ -17,13 +17,13 @@ use antnav::render::{self, Curve, Scene};
 )]
 pub struct PaperArgs {
     /// The world to run the experiment on.
-    #[arg(long, default_value = "worlds/paper.toml")]
+    #[arg(long, default_value = "worlds/paper.toml", help_heading = "Input")]
     pub world: PathBuf,
     /// Seeds for every variant: N (1..N), A..B or A..=B (both ends included).
-    #[arg(long, default_value = "10", value_parser = super::parse_seed_list)]
+    #[arg(long, default_value = "10", value_parser = super::parse_seed_list, help_heading = "Runs")]
     pub seeds: super::SeedList,
     /// Where the table and the figures go (created if missing).
-    #[arg(long, default_value = "paper-out")]
+    #[arg(long, default_value = "paper-out", help_heading = "Output")]
     pub out: PathBuf,
 }
 

@@ -27,102 +27,106 @@ pub enum Preset {
     after_help = "Examples:\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json > plan.json\n  antnav plan worlds/clutter.toml --algo ppaco --ants 10 --seed 3\n  antnav plan worlds/paper.toml --start 20,40 --goal 430,260\n  antnav plan map.yaml --start 2,2 --goal 98,98 --time-limit 0.2   (anytime: best path by then)\n  antnav plan arena.map --start-cell 1,13 --goal-cell 4,12   (a .scen line's cells, rows from the top)\n  antnav plan maze.map --patience 0   (every iteration, as the paper)\n  antnav plan worlds/zigzag.toml --no-refine --json   (the path before the taut refinement)\n  antnav plan worlds/paper.toml --html plan.html   (the colony iteration by iteration, in a browser)\n\nExit codes: 0 path found, 3 no path, 8 refused (over a limit), 2 bad input."
 )]
 pub struct PlanFlags {
+    /// Override the world's start, as X,Y.
+    #[arg(long, value_name = "X,Y", value_parser = parse_point, help_heading = "Input")]
+    pub start: Option<Vec2>,
+    /// Override the world's goal, as X,Y.
+    #[arg(long, value_name = "X,Y", value_parser = parse_point, help_heading = "Input")]
+    pub goal: Option<Vec2>,
+    /// The start as a cell of the map: column C, row R counted from the top, as a Moving
+    /// AI .scen file (and an image editor) counts them.
+    #[arg(long, value_name = "C,R", value_parser = parse_cell, conflicts_with = "start", help_heading = "Input")]
+    pub start_cell: Option<(u32, u32)>,
+    /// The goal as a cell of the map (see --start-cell).
+    #[arg(long, value_name = "C,R", value_parser = parse_cell, conflicts_with = "goal", help_heading = "Input")]
+    pub goal_cell: Option<(u32, u32)>,
     /// Colony variant (paper §3.9 and §4).
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, help_heading = "Planner")]
     pub algo: Option<Algo>,
     /// Number of ants, N_ant [default: 10].
-    #[arg(long)]
+    #[arg(long, help_heading = "Planner")]
     pub ants: Option<usize>,
     /// HACO: how many of the ants choose at random [default: 5].
-    #[arg(long)]
+    #[arg(long, help_heading = "Planner")]
     pub random_ants: Option<usize>,
     /// Colony iterations [default: 40].
-    #[arg(long)]
+    #[arg(long, help_heading = "Planner")]
     pub iterations: Option<usize>,
     /// Stop the colony (and its retries on finer grids), its adjusting, the grid A* fallback
     /// and the refinement after this many seconds of wall time; rasterising and setting up
     /// the problem come before and are not bounded by it.
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", help_heading = "Planner")]
     pub time_limit: Option<f64>,
     /// Stop the colony once its best length has not improved for N iterations (0: run
     /// every iteration) [default: 5; --preset paper: 0].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", help_heading = "Planner")]
     pub patience: Option<usize>,
     /// Pull the found path tight in the exact geometry (the locally shortest path in its
     /// corridor) [default: on for haco, ppaco, mppaco; off for astar, thetastar and with
     /// --preset paper].
-    #[arg(long, overrides_with = "no_refine")]
+    #[arg(long, overrides_with = "no_refine", help_heading = "Planner")]
     pub refine: bool,
     /// Do not refine the found path.
-    #[arg(long, overrides_with = "refine")]
+    #[arg(long, overrides_with = "refine", help_heading = "Planner")]
     pub no_refine: bool,
     /// On grids over 262,144 cells, also pull tight the corridor Lazy Theta* finds on a
     /// coarser grid and keep the shorter path (the default for HACO and its variants where
     /// they refine; beyond the paper).
-    #[arg(long, overrides_with = "no_corridor_candidate")]
+    #[arg(
+        long,
+        overrides_with = "no_corridor_candidate",
+        help_heading = "Planner"
+    )]
     pub corridor_candidate: bool,
     /// Keep the colony's corridor, whatever a coarse Theta* finds.
-    #[arg(long, overrides_with = "corridor_candidate")]
+    #[arg(long, overrides_with = "corridor_candidate", help_heading = "Planner")]
     pub no_corridor_candidate: bool,
     /// Random seed; the same seed gives the same result [default: 1].
-    #[arg(long)]
+    #[arg(long, help_heading = "Planner")]
     pub seed: Option<u64>,
-    /// Override the world's start, as X,Y.
-    #[arg(long, value_name = "X,Y", value_parser = parse_point)]
-    pub start: Option<Vec2>,
-    /// Override the world's goal, as X,Y.
-    #[arg(long, value_name = "X,Y", value_parser = parse_point)]
-    pub goal: Option<Vec2>,
-    /// The start as a cell of the map: column C, row R counted from the top, as a Moving
-    /// AI .scen file (and an image editor) counts them.
-    #[arg(long, value_name = "C,R", value_parser = parse_cell, conflicts_with = "start")]
-    pub start_cell: Option<(u32, u32)>,
-    /// The goal as a cell of the map (see --start-cell).
-    #[arg(long, value_name = "C,R", value_parser = parse_cell, conflicts_with = "goal")]
-    pub goal_cell: Option<(u32, u32)>,
     /// Which neighbours an ant may step to [default: auto].
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, help_heading = "Planner")]
     pub moves: Option<Moves>,
     /// Start from a named set of settings; other flags override it.
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, help_heading = "Planner")]
     pub preset: Option<Preset>,
     /// How a pheromone ant chooses [default: paper].
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, help_heading = "Planner")]
     pub choice: Option<ChoiceRule>,
     /// Shape of the neighbouring area [default: sector].
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, help_heading = "Planner")]
     pub area: Option<AreaShape>,
     /// Opening angle of the neighbouring area, degrees [default: 140].
-    #[arg(long)]
+    #[arg(long, help_heading = "Planner")]
     pub opening: Option<f32>,
     /// rho of eq. (3): pheromone kept after evaporation [default: 0.9].
-    #[arg(long)]
+    #[arg(long, help_heading = "Planner")]
     pub rho: Option<f32>,
     /// Initial pheromone [default: 1].
-    #[arg(long)]
+    #[arg(long, help_heading = "Planner")]
     pub tau0: Option<f32>,
     /// alpha of eq. (1) [default: 1].
-    #[arg(long)]
+    #[arg(long, help_heading = "Planner")]
     pub alpha: Option<f32>,
     /// beta of eq. (1) [default: 2; --preset paper: 1]; all8 uses at least 2.
-    #[arg(long)]
+    #[arg(long, help_heading = "Planner")]
     pub beta: Option<f32>,
     /// eta for the forward moves [default: distance-field; --preset paper: none]; all8
     /// always uses the distance field.
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, help_heading = "Planner")]
     pub heuristic: Option<Heuristic>,
     /// Longest walk in cells (Definition 1, case 4).
-    #[arg(long)]
+    #[arg(long, help_heading = "Planner")]
     pub max_steps: Option<usize>,
+    /// Override the planning cell size (imported maps: one cell per map cell).
+    #[arg(long, help_heading = "Planner")]
+    pub cell: Option<f32>,
     /// Override the robot radius (imported grid maps default to a point robot).
-    #[arg(long)]
+    #[arg(long, help_heading = "Robot")]
     pub radius: Option<f32>,
     /// Override the safety margin.
-    #[arg(long)]
+    #[arg(long, help_heading = "Robot")]
     pub safety: Option<f32>,
-    /// Override the planning cell size (imported maps: one cell per map cell).
-    #[arg(long)]
-    pub cell: Option<f32>,
 }
 
 #[derive(Args, Debug)]
@@ -132,7 +136,7 @@ pub struct PlanArgs {
     #[command(flatten)]
     pub flags: PlanFlags,
     /// Print one JSON document on stdout instead of a summary.
-    #[arg(long)]
+    #[arg(long, help_heading = "Output")]
     pub json: bool,
     #[command(flatten)]
     pub pictures: PictureFlags,
@@ -142,14 +146,14 @@ pub struct PlanArgs {
 #[derive(Args, Debug, Clone, Default)]
 pub struct PictureFlags {
     /// Draw the world, the colony and the path as SVG.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", help_heading = "Output")]
     pub svg: Option<PathBuf>,
     /// The same picture as PNG.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", help_heading = "Output")]
     pub png: Option<PathBuf>,
     /// A self-contained HTML replay to open in a browser: the map (pan, zoom), the colony
     /// iteration by iteration, and for a run the robot over time with synced plots.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", help_heading = "Output")]
     pub html: Option<PathBuf>,
 }
 

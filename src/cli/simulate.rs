@@ -22,49 +22,59 @@ pub struct SimulateArgs {
     /// World file, or a scenario file (recognised by its `world` key).
     pub world: Option<PathBuf>,
     /// A scenario file (world + timed obstacle events); the same as giving it as WORLD.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", help_heading = "Input")]
     pub scenario: Option<PathBuf>,
-    /// After an event blocks the path: keep the colony's pheromone (warm) or start afresh.
-    #[arg(long, value_enum, default_value = "warm")]
-    pub replan: Replan,
-    #[command(flatten)]
-    pub flags: PlanFlags,
-    /// Fixed time step, seconds (1e-4 to 1).
-    #[arg(long, default_value_t = 1.0 / 60.0, value_name = "S")]
-    pub dt: f32,
-    /// Simulated time limit, seconds [default: 10 + 3 x path length / cruise speed].
-    #[arg(long, value_name = "S")]
-    pub max_time: Option<f32>,
-    /// End the run at the first collision.
-    #[arg(long)]
-    pub stop_on_collision: bool,
-    /// Move every obstacle by up to D, seeded by --seed (as `batch --jitter` does: a batch
-    /// record's run is replayed alone with the same --seed and --jitter).
-    #[arg(long, value_name = "D", default_value_t = 0.0)]
-    pub jitter: f32,
     /// Drive this path instead of planning one: antnav JSON (`plan --json`), a JSON list of
     /// points, CSV, a Nav2 nav_msgs/Path (YAML) or OMPL's printAsMatrix. It is checked first
     /// as `antnav validate` checks it; the run reaches the goal only at the world's goal (or
     /// --goal), and ends `path_ended_short` (exit 5) when the path stops before it.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", help_heading = "Input")]
     pub path: Option<PathBuf>,
     /// The format of --path [default: told from the content].
-    #[arg(long, value_name = "auto|json|csv|nav2|ompl", default_value = "auto")]
+    #[arg(
+        long,
+        value_name = "auto|json|csv|nav2|ompl",
+        default_value = "auto",
+        help_heading = "Input"
+    )]
     pub path_format: antnav::path::PathFormat,
-    /// Write the trajectory as CSV: t,x,y,heading,v,omega,clearance per step.
-    #[arg(long, value_name = "FILE")]
-    pub trajectory: Option<PathBuf>,
+    #[command(flatten)]
+    pub flags: PlanFlags,
     /// Pure pursuit: a fixed lookahead distance instead of lookahead_time x speed.
-    #[arg(long, value_name = "D")]
+    #[arg(long, value_name = "D", help_heading = "Controller")]
     pub lookahead: Option<f32>,
     /// Pure pursuit: cruise speed [default: 80 % of the top wheel speed].
-    #[arg(long, value_name = "V")]
+    #[arg(long, value_name = "V", help_heading = "Controller")]
     pub cruise_speed: Option<f32>,
     /// Pure pursuit: stop within this distance of the goal [default: radius / 2].
-    #[arg(long, value_name = "D")]
+    #[arg(long, value_name = "D", help_heading = "Controller")]
     pub goal_tolerance: Option<f32>,
+    /// Fixed time step, seconds (1e-4 to 1).
+    #[arg(long, default_value_t = 1.0 / 60.0, value_name = "S", help_heading = "Simulation")]
+    pub dt: f32,
+    /// Simulated time limit, seconds [default: 10 + 3 x path length / cruise speed].
+    #[arg(long, value_name = "S", help_heading = "Simulation")]
+    pub max_time: Option<f32>,
+    /// End the run at the first collision.
+    #[arg(long, help_heading = "Simulation")]
+    pub stop_on_collision: bool,
+    /// Move every obstacle by up to D, seeded by --seed (as `batch --jitter` does: a batch
+    /// record's run is replayed alone with the same --seed and --jitter).
+    #[arg(
+        long,
+        value_name = "D",
+        default_value_t = 0.0,
+        help_heading = "Simulation"
+    )]
+    pub jitter: f32,
+    /// After an event blocks the path: keep the colony's pheromone (warm) or start afresh.
+    #[arg(long, value_enum, default_value = "warm", help_heading = "Simulation")]
+    pub replan: Replan,
+    /// Write the trajectory as CSV: t,x,y,heading,v,omega,clearance per step.
+    #[arg(long, value_name = "FILE", help_heading = "Output")]
+    pub trajectory: Option<PathBuf>,
     /// Print one JSON document on stdout instead of a summary.
-    #[arg(long)]
+    #[arg(long, help_heading = "Output")]
     pub json: bool,
     #[command(flatten)]
     pub pictures: PictureFlags,

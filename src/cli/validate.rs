@@ -25,43 +25,48 @@ pub struct ValidateArgs {
     #[arg(required = true)]
     pub paths: Vec<PathBuf>,
     /// The paths' format [default: told from each file's content].
-    #[arg(long, value_name = "auto|json|csv|nav2|ompl", default_value = "auto")]
+    #[arg(
+        long,
+        value_name = "auto|json|csv|nav2|ompl",
+        default_value = "auto",
+        help_heading = "Input"
+    )]
     pub format: PathFormat,
     /// Where the paths must start, as X,Y [default: the world's start].
-    #[arg(long, value_name = "X,Y", value_parser = super::plan::parse_point)]
+    #[arg(long, value_name = "X,Y", value_parser = super::plan::parse_point, help_heading = "Input")]
     pub start: Option<Vec2>,
     /// Where the paths must end, as X,Y [default: the world's goal].
-    #[arg(long, value_name = "X,Y", value_parser = super::plan::parse_point)]
+    #[arg(long, value_name = "X,Y", value_parser = super::plan::parse_point, help_heading = "Input")]
     pub goal: Option<Vec2>,
     /// How far from the start the first point may be [default: half the robot radius, or
     /// half a cell for a point robot: what simulate counts as arriving].
-    #[arg(long, value_name = "D")]
+    #[arg(long, value_name = "D", help_heading = "Checks")]
     pub start_tolerance: Option<f32>,
     /// How far from the goal the last point may be [default: as --start-tolerance].
-    #[arg(long, value_name = "D")]
+    #[arg(long, value_name = "D", help_heading = "Checks")]
     pub goal_tolerance: Option<f32>,
     /// Turns sharper than this many degrees (0 = straight on) make a path invalid
     /// [default: reported only].
-    #[arg(long, value_name = "DEG")]
+    #[arg(long, value_name = "DEG", help_heading = "Checks")]
     pub max_turn_deg: Option<f32>,
     /// Segments shorter than this make a path invalid [default: shorter than the cell is
     /// reported only].
-    #[arg(long, value_name = "L")]
+    #[arg(long, value_name = "L", help_heading = "Checks")]
     pub min_segment: Option<f32>,
     /// Repeated consecutive points make a path invalid [default: reported only].
-    #[arg(long)]
+    #[arg(long, help_heading = "Checks")]
     pub reject_duplicates: bool,
     /// Skip the exact optimum (and the length ratio to it).
-    #[arg(long)]
+    #[arg(long, help_heading = "Checks")]
     pub no_optimum: bool,
     /// The robot's radius [default: the world's; imported grid maps: a point robot].
-    #[arg(long)]
+    #[arg(long, help_heading = "Robot")]
     pub radius: Option<f32>,
     /// The safety margin, reported separately from collisions [default: the world's].
-    #[arg(long)]
+    #[arg(long, help_heading = "Robot")]
     pub safety: Option<f32>,
     /// Print one JSON document (every path's report and a summary) instead of text.
-    #[arg(long)]
+    #[arg(long, help_heading = "Output")]
     pub json: bool,
 }
 
