@@ -364,3 +364,24 @@ fn mistakes_are_said_plainly() {
     assert!(err.contains("names no start or goal; using start"), "{err}");
     assert!(String::from_utf8_lossy(&out.stdout).contains("  task     start ("));
 }
+
+/// A negative value reaches the flag's own check (which names the valid range) instead of
+/// clap's tip to write `-- -1`, and a point may have negative coordinates, as a ROS map's
+/// often do.
+#[test]
+fn negative_values_reach_the_flags_checks() {
+    let out = run(["plan", "worlds/paper.toml", "--cell", "-1"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--cell: must be a finite number > 0") && !err.contains("-- -1"),
+        "{err}"
+    );
+    let out = run(["plan", "worlds/paper.toml", "--start", "-1,20"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("--start: [-1, 20] is outside the world"), "{err}");
+    let out = run(["simulate", "worlds/paper.toml", "--dt", "-0.5"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--dt: must be between"), "{err}");
+}

@@ -308,7 +308,7 @@ fn combinations(args: &BatchArgs) -> Result<Vec<(batch::Params, JobOptions)>> {
                         .map_err(|e| Error::input(format!("--sweep {key}: {e}")))?;
                 argv.extend(flags);
             }
-            let cli = <super::Cli as clap::Parser>::try_parse_from(&argv).map_err(|e| {
+            let cli = super::parse(&argv).map_err(|e| {
                 Error::input(format!(
                     "--sweep {}: {}",
                     batch::params_label(&params),

@@ -194,6 +194,36 @@ pub enum Command {
     Bench(bench::BenchArgs),
 }
 
+/// The command line as clap sees it: a value may be negative (`--cell -1` reaches the
+/// flag's own check, which names the valid range, instead of clap's tip to write `-- -1`,
+/// which would make it a positional argument), and a point's may start with a minus
+/// (`--start -1,2`).
+fn command() -> clap::Command {
+    use clap::CommandFactory;
+    Cli::command().mut_subcommands(|c| {
+        c.mut_args(|a| {
+            if a.get_long().is_none() || !a.get_action().takes_values() {
+                return a;
+            }
+            let point = a
+                .get_value_names()
+                .is_some_and(|v| v.iter().any(|n| n.contains(',')));
+            a.allow_negative_numbers(true).allow_hyphen_values(point)
+        })
+    })
+}
+
+/// Parse a command line (the program's name first) as [`command`] reads it.
+pub fn parse<I, T>(argv: I) -> Result<Cli, clap::Error>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    command()
+        .try_get_matches_from(argv)
+        .and_then(|m| <Cli as clap::FromArgMatches>::from_arg_matches(&m))
+}
+
 /// Parse the process arguments, run, and return the exit code.
 pub fn main() -> i32 {
     let argv = match config::expand(std::env::args_os().collect(), &takes_flag) {
@@ -204,7 +234,7 @@ pub fn main() -> i32 {
         }
     };
     let _ = ARGS.set(argv.clone());
-    let cli = match Cli::try_parse_from(argv) {
+    let cli = match parse(argv) {
         Ok(c) => c,
         Err(e) => {
             // clap's own message (help and version on stdout), with the offending argument
