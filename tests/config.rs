@@ -300,7 +300,10 @@ fn help_groups_flags_under_headings() {
                 "Output:",
             ],
         ),
-        ("bench", &["Input:", "Planner:", "Robot:", "Runs:", "Output:"]),
+        (
+            "bench",
+            &["Input:", "Planner:", "Robot:", "Runs:", "Output:"],
+        ),
         ("validate", &["Input:", "Checks:", "Robot:", "Output:"]),
     ];
     for (c, headings) in want {
@@ -326,7 +329,11 @@ fn help_groups_flags_under_headings() {
             .iter()
             .filter(|l| l.trim_start().starts_with('-'))
             .collect();
-        assert_eq!(flags.len(), 1, "{c} --help: flags without a heading: {flags:?}");
+        assert_eq!(
+            flags.len(),
+            1,
+            "{c} --help: flags without a heading: {flags:?}"
+        );
     }
 }
 
@@ -380,8 +387,110 @@ fn negative_values_reach_the_flags_checks() {
     let out = run(["plan", "worlds/paper.toml", "--start", "-1,20"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("--start: [-1, 20] is outside the world"), "{err}");
+    assert!(
+        err.contains("--start: [-1, 20] is outside the world"),
+        "{err}"
+    );
     let out = run(["simulate", "worlds/paper.toml", "--dt", "-0.5"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--dt: must be between"), "{err}");
+}
+
+/// Mistakes that do not stop a run are warned about: an obstacle wholly outside the world
+/// (plan and simulate, and in simulate's JSON), a cruise speed above the wheels' top speed
+/// (with the speed the robot cruises at instead).
+#[test]
+fn harmless_mistakes_are_warned_about() {
+    let dir = tempfile::tempdir().unwrap();
+    let w = write(
+        &dir,
+        "w.toml",
+        "name = \"w\"\nwidth = 10\nheight = 10\ncell = 0.5\nstart = [1, 1]\ngoal = [9, 9]\n\
+         [[obstacles]]\nname = \"lost\"\nshape = \"circle\"\ncenter = [50, 5]\nradius = 1\n",
+    );
+    let out = run(["plan", &w]);
+    assert_eq!(out.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("warning") && err.contains("obstacle lost (obstacles[0]) lies wholly outside"),
+        "{err}"
+    );
+    let (code, v) = run_json("simulate", &[&w, "--cruise-speed", "100"]);
+    assert_eq!(code, 0);
+    let warnings: Vec<&str> = v["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    assert_eq!(warnings.len(), 2, "{warnings:?}");
+    assert!(
+        warnings[1].contains("--cruise-speed 100 is above"),
+        "{warnings:?}"
+    );
+    let top = v["robot"]["max_wheel_speed"].as_f64().unwrap();
+    assert!(
+        warnings[1].ends_with(&format!("it cruises at {top}")),
+        "{warnings:?}"
+    );
+    // Without the mistakes: no warnings.
+    let (_, v) = run_json("simulate", &["worlds/paper.toml"]);
+    assert_eq!(v["warnings"].as_array().map(Vec::len), Some(0));
+}
+
+/// A ROS map whose image is there only gzipped (`map.pgm.gz` beside the YAML that names
+/// `map.pgm`), or named as `.gz`, is read; the same cells as the plain image.
+#[test]
+fn a_gzipped_map_image_is_read() {
+    use std::io::Write;
+    let dir = tempfile::tempdir().unwrap();
+    let pgm = std::fs::read("tests/data/nav2_crop.pgm").unwrap();
+    let yaml = std::fs::read_to_string("tests/data/nav2_crop.yaml").unwrap();
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    gz.write_all(&pgm).unwrap();
+    std::fs::write(dir.path().join("nav2_crop.pgm.gz"), gz.finish().unwrap()).unwrap();
+    let beside = write(&dir, "beside.yaml", &yaml);
+    let named = write(
+        &dir,
+        "named.yaml",
+        &yaml.replace("nav2_crop.pgm", "nav2_crop.pgm.gz"),
+    );
+    let (code, plain) = run_json("plan", &["tests/data/nav2_crop.yaml", "--algo", "astar"]);
+    assert_eq!(code, 0, "{plain}");
+    for y in [&beside, &named] {
+        let (code, v) = run_json("plan", &[y, "--algo", "astar"]);
+        assert_eq!(code, 0, "{y}: {v}");
+        assert_eq!(v["length"], plain["length"], "{y}");
+        assert_eq!(v["path"], plain["path"], "{y}");
+    }
+    // A corrupt one is named, with what is wrong.
+    std::fs::write(dir.path().join("bad.pgm.gz"), b"\x1f\x8b\x08\x00garbage").unwrap();
+    let bad = write(
+        &dir,
+        "bad.yaml",
+        &yaml.replace("nav2_crop.pgm", "bad.pgm.gz"),
+    );
+    let out = run(["plan", &bad]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("bad.pgm.gz: cannot read the map image"),
+        "{err}"
+    );
+}
+
+/// `antnav paper` outside the repository uses the built-in copy of the paper's world, and
+/// says so.
+#[test]
+fn paper_runs_outside_the_repository() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = common::antnav()
+        .current_dir(dir.path())
+        .args(["paper", "--seeds", "1", "--out", "out"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.contains("using the copy built into antnav"), "{err}");
+    assert!(dir.path().join("out/table1.md").exists());
 }

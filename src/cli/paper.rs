@@ -16,9 +16,10 @@ use antnav::render::{self, Curve, Scene};
     after_help = "Examples:\n  antnav paper\n  antnav paper --seeds 30 --out results/paper\n  antnav paper --world worlds/clutter.toml --seeds 5 --out /tmp/clutter\n\nWrites table1.md, table1.json and fig8/fig9/fig10 as SVG and PNG into --out.\n\nExit codes: 0 done, 2 bad input."
 )]
 pub struct PaperArgs {
-    /// The world to run the experiment on.
-    #[arg(long, default_value = "worlds/paper.toml", help_heading = "Input")]
-    pub world: PathBuf,
+    /// The world to run the experiment on [default: worlds/paper.toml, or outside the
+    /// repository the copy of it built into antnav].
+    #[arg(long, help_heading = "Input")]
+    pub world: Option<PathBuf>,
     /// Seeds for every variant: N (1..N), A..B or A..=B (both ends included).
     #[arg(long, default_value = "10", value_parser = super::parse_seed_list, help_heading = "Runs")]
     pub seeds: super::SeedList,
@@ -41,8 +42,31 @@ fn curve(cells: &[CellResult], row: &str, ants: usize, name: &str) -> Option<Cur
     })
 }
 
+/// The paper's world as shipped, for `antnav paper` run outside the repository.
+const PAPER_WORLD: &str = include_str!("../../worlds/paper.toml");
+
+/// The world `--world` names, else `worlds/paper.toml` where it exists, else the built-in
+/// copy of it (saying so).
+fn paper_world(args: &PaperArgs) -> Result<antnav::World> {
+    if let Some(w) = &args.world {
+        return antnav::maps::load_world(w);
+    }
+    let shipped = std::path::Path::new("worlds/paper.toml");
+    if shipped.exists() {
+        return antnav::maps::load_world(shipped);
+    }
+    errln!(
+        "antnav paper: no worlds/paper.toml here: using the copy built into antnav (give \
+         --world FILE for another)"
+    );
+    antnav::World::from_toml(
+        PAPER_WORLD,
+        Some(std::path::Path::new("paper.toml (built in)")),
+    )
+}
+
 fn run_inner(args: &PaperArgs) -> Result<()> {
-    let world = antnav::maps::load_world(&args.world)?;
+    let world = paper_world(args)?;
     let grid = Grid::from_world(&world);
     std::fs::create_dir_all(&args.out).map_err(|source| Error::Io {
         path: args.out.clone(),

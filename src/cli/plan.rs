@@ -373,6 +373,9 @@ pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
     // The file's start and goal are checked unless a flag replaces them.
     let (start, goal) = (flags.start_endpoint(), flags.goal_endpoint());
     let mut world = antnav::maps::load_world_checking(path, start.is_none(), goal.is_none())?;
+    for w in world.warnings() {
+        errln!("antnav: warning: {}: {w}", path.display());
+    }
     // Cells name the map's own cells, before --cell changes the planning cell.
     let (start, goal) = Endpoint::resolve_pair(start, goal, &world, path)?;
     let imported = !path

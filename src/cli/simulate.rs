@@ -108,6 +108,8 @@ pub struct SimulateReport {
     /// The static check of a given `--path` (the report `antnav validate` prints).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub validation: Option<antnav::validate::Validation>,
+    /// Mistakes that did not stop the run (also printed on stderr).
+    pub warnings: Vec<String>,
 }
 
 pub fn run(args: &SimulateArgs) -> Result<i32> {
@@ -195,6 +197,9 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
         },
         (_, e) => e,
     })?;
+    for w in &job.warnings {
+        errln!("antnav: warning: {}: {w}", input.display());
+    }
     if let (Some(file), Some(v)) = (&args.path, &job.validation) {
         // The verdict comes before the run, on stderr: the run's own output stays as it was.
         errln!(
@@ -296,6 +301,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
         planned_length,
         plan: job.plan,
         validation: job.validation,
+        warnings: job.warnings,
     };
     if args.json {
         let s = antnav::output::report_json(&report)

@@ -15,7 +15,7 @@ use crate::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
 
 mod aco;
 mod movingai;
-mod ros;
+pub(crate) mod ros;
 
 pub use aco::read_aco;
 pub use movingai::{ScenPair, read_movingai, read_scen};

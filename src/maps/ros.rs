@@ -23,6 +23,56 @@ struct RosYaml {
     mode: Option<String>,
 }
 
+/// The image a map's YAML names, or where only a gzipped copy of it lies beside it (maps are
+/// often shipped as `map.pgm.gz`), that copy.
+pub(crate) fn image_file(named: &Path) -> PathBuf {
+    if named.exists() {
+        return named.to_path_buf();
+    }
+    let mut gz = named.as_os_str().to_owned();
+    gz.push(".gz");
+    let gz = PathBuf::from(gz);
+    if gz.exists() { gz } else { named.to_path_buf() }
+}
+
+/// Most bytes a map image may hold (or decompress to): 8 per cell at the cell limit, plus
+/// a header.
+const MAX_IMAGE_BYTES: u64 = crate::world::file::MAX_CELLS * 8 + (1 << 20);
+
+/// The image's bytes, read once; a `.gz` file decompressed (bounded by
+/// [`MAX_IMAGE_BYTES`], so a small file cannot unpack to gigabytes).
+fn read_image_bytes(path: &Path) -> std::result::Result<Vec<u8>, String> {
+    use std::io::Read;
+    let f = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let gz = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("gz"));
+    let mut src: Box<dyn Read> = if gz {
+        Box::new(flate2::read::GzDecoder::new(std::io::BufReader::new(f)))
+    } else {
+        Box::new(f)
+    };
+    let mut bytes = Vec::new();
+    (&mut src)
+        .take(MAX_IMAGE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| {
+            if gz {
+                format!("gzip: {e}")
+            } else {
+                e.to_string()
+            }
+        })?;
+    if bytes.len() as u64 > MAX_IMAGE_BYTES {
+        return Err(format!(
+            "it holds over {} MB, more than a map of {} cells needs",
+            MAX_IMAGE_BYTES >> 20,
+            crate::world::file::MAX_CELLS
+        ));
+    }
+    Ok(bytes)
+}
+
 /// A ROS map_server map: YAML (`image`, `resolution`, `origin`, `negate`,
 /// `occupied_thresh`, `free_thresh`, `mode`) plus a PGM or PNG, read as map_server reads it:
 /// p = (255 - v) / 255 (v / 255 with `negate`), v the mean of the colour channels; p >
@@ -105,23 +155,25 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
             format!("mode: unknown mode {mode:?} (trinary, scale or raw)"),
         ));
     }
-    let img_path: PathBuf = file.parent().unwrap_or(Path::new(".")).join(&y.image);
+    let img_path = image_file(&file.parent().unwrap_or(Path::new(".")).join(&y.image));
     let img_err = |e: &dyn std::fmt::Display| Error::Input {
         file: Some(img_path.clone()),
         location: None,
         what: format!("cannot read the map image: {e}"),
     };
+    let bytes = read_image_bytes(&img_path).map_err(|e| img_err(&e))?;
+    let reader = || {
+        image::ImageReader::new(std::io::Cursor::new(&bytes[..]))
+            .with_guessed_format()
+            .map_err(|e| img_err(&e))
+    };
     // Its size from the header, checked before the pixels are decoded.
-    let (iw, ih) = image::ImageReader::open(&img_path)
-        .and_then(|r| r.with_guessed_format())
-        .map_err(|e| img_err(&e))?
-        .into_dimensions()
-        .map_err(|e| img_err(&e))?;
+    let (iw, ih) = reader()?.into_dimensions().map_err(|e| img_err(&e))?;
     if iw == 0 || ih == 0 {
         return Err(img_err(&format!("the image is {iw} x {ih} pixels: empty")));
     }
     check_cells(&img_path, iw as usize, ih as usize)?;
-    let img = image::open(&img_path).map_err(|e| img_err(&e))?;
+    let img = reader()?.decode().map_err(|e| img_err(&e))?;
     let (w, h) = (img.width() as usize, img.height() as usize);
     let has_alpha = img.color().has_alpha();
     // map_server's reading of one pixel: its grey value `v` (the mean of r, g, b for a

@@ -59,6 +59,9 @@ pub struct RunRecord {
     /// absent without sweeps.
     #[serde(default, skip_serializing_if = "Params::is_empty")]
     pub params: Params,
+    /// Mistakes that did not stop the run ([`job::JobResult::warnings`]); absent when none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// Swept settings by `section.key`, in key order.
@@ -111,6 +114,7 @@ pub fn run_one(input: &Path, seed: u64, base: &JobOptions) -> RunRecord {
                 input_sha256: None,
                 settings_sha256: None,
                 params: Params::new(),
+                warnings: j.warnings.clone(),
             }
         }
         Err(e) => RunRecord {
@@ -131,6 +135,7 @@ pub fn run_one(input: &Path, seed: u64, base: &JobOptions) -> RunRecord {
             input_sha256: None,
             settings_sha256: None,
             params: Params::new(),
+            warnings: Vec::new(),
         },
     }
 }
@@ -209,7 +214,7 @@ fn input_sha256(input: &Path) -> Result<String> {
     };
     let other = match crate::maps::kind_of(input) {
         crate::maps::InputKind::Scenario => named("world"),
-        crate::maps::InputKind::Ros => named("image"),
+        crate::maps::InputKind::Ros => named("image").map(|p| crate::maps::ros::image_file(&p)),
         _ => None,
     };
     let other_bytes = match other {

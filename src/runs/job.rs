@@ -101,6 +101,9 @@ pub struct JobResult {
     /// The robot's own map at the end (a sensed map only): its sensed cells as
     /// `[x0, y0, x1, y1]` squares.
     pub sensed_cells: Vec<[f32; 4]>,
+    /// Mistakes that did not stop the run: obstacles wholly outside the world
+    /// ([`World::warnings`]), a cruise speed above what the wheels allow.
+    pub warnings: Vec<String>,
 }
 
 /// Move every obstacle by a random offset of length at most `d` (uniform over the disc).
@@ -180,7 +183,14 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
     let scale = sim::robot::scale(&world.spec.robot, world.spec.cell);
     let mut params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
     params.fixed_lookahead = opts.lookahead;
+    let mut warnings = world.warnings();
     if let Some(v) = opts.cruise_speed {
+        if v > drive.max_wheel_speed {
+            warnings.push(format!(
+                "--cruise-speed {v} is above the robot's top wheel speed {}: it cruises at {}",
+                drive.max_wheel_speed, drive.max_wheel_speed
+            ));
+        }
         params.desired_speed = v.min(drive.max_wheel_speed);
         params.min_speed = 0.15 * params.desired_speed;
     }
@@ -232,6 +242,7 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
             stops: Vec::new(),
             sensed: hook.sensed_log(),
             sensed_cells: Vec::new(),
+            warnings,
         });
     }
     let mut controller = PurePursuit::new(plan.path.points.clone(), params.clone());
@@ -272,6 +283,7 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
         stops,
         sensed,
         sensed_cells,
+        warnings,
     })
 }
 

@@ -880,9 +880,13 @@ pub fn check_simple_polygon(points: &[Vec2]) -> std::result::Result<(), String> 
     if let Some((i, j)) = first {
         let (a, b) = (points[i], points[(i + 1) % n]);
         let (c, d) = (points[j], points[(j + 1) % n]);
+        let pt = |p: Vec2| format!("({}, {})", p.x, p.y);
         return Err(format!(
-            "the polygon is self-intersecting: edge {i} ({a:?} -> {b:?}) meets edge {j} \
-             ({c:?} -> {d:?})"
+            "the polygon is self-intersecting: edge {i} ({} -> {}) meets edge {j} ({} -> {})",
+            pt(a),
+            pt(b),
+            pt(c),
+            pt(d)
         ));
     }
     let area2: f32 = (0..n)
@@ -1064,6 +1068,11 @@ radius = 10.0
         ];
         let e = check_simple_polygon(&bow).unwrap_err();
         assert!(e.contains("self-intersecting"), "{e}");
+        // Points as a person writes them, not as Rust debug-prints them.
+        assert!(
+            e.contains("edge 0 ((0, 0) -> (1, 1))") && !e.contains("Vec2"),
+            "{e}"
+        );
         // A non-convex L shape, either winding, is fine.
         let mut l = vec![
             Vec2::new(0.0, 0.0),

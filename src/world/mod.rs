@@ -566,6 +566,33 @@ impl World {
         Ok(())
     }
 
+    /// Mistakes in the description that do not make it invalid: obstacles that lie wholly
+    /// outside the world (their bounding box misses it), which nothing can meet.
+    pub fn warnings(&self) -> Vec<String> {
+        let (lo, hi) = (
+            self.origin,
+            self.origin + Vec2::new(self.spec.width, self.spec.height),
+        );
+        let mut out = Vec::new();
+        for (i, h) in self.obstacle_colliders.iter().enumerate() {
+            let Some(co) = h.and_then(|h| self.physics.colliders.get(h)) else {
+                continue;
+            };
+            let b = co.compute_aabb();
+            if b.maxs.x <= lo.x || b.maxs.y <= lo.y || b.mins.x >= hi.x || b.mins.y >= hi.y {
+                let which = match &self.spec.obstacles[i].name {
+                    Some(n) => format!("obstacle {n} (obstacles[{i}])"),
+                    None => format!("obstacles[{i}]"),
+                };
+                out.push(format!(
+                    "{which} lies wholly outside the world [{}, {}] x [{}, {}]: it has no effect",
+                    lo.x, hi.x, lo.y, hi.y
+                ));
+            }
+        }
+        out
+    }
+
     /// An obstacle's name, else `#index`.
     pub fn label_of(&self, i: usize) -> String {
         match &self.spec.obstacles[i].name {
@@ -1053,6 +1080,42 @@ pub fn convex_parts(points: &[Vec2]) -> Option<Vec<Vec<Vec2>>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Obstacles whose bounding box misses the world are named; one that reaches in by a
+    /// little, or touches the border from inside, is not.
+    #[test]
+    fn obstacles_wholly_outside_are_warned_about() {
+        let o = |name: Option<&str>, center: Vec2, radius: f32| Obstacle {
+            name: name.map(str::to_string),
+            shape: Shape::Circle { center, radius },
+        };
+        let mut s = spec(vec![
+            o(Some("far"), Vec2::new(500.0, 50.0), 2.0),
+            o(None, Vec2::new(-3.0, 20.0), 2.0),
+            o(Some("reaching"), Vec2::new(-1.0, 20.0), 2.0),
+            o(Some("inside"), Vec2::new(40.0, 40.0), 2.0),
+        ]);
+        s.obstacles.push(Obstacle {
+            name: Some("turned".into()),
+            shape: Shape::Rectangle {
+                center: Vec2::new(50.0, -1.0),
+                size: Vec2::new(4.0, 1.0),
+                angle_deg: 45.0,
+            },
+        });
+        let world = World::new(s).unwrap();
+        let w = world.warnings();
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert!(
+            w[0].starts_with("obstacle far (obstacles[0]) lies wholly outside"),
+            "{w:?}"
+        );
+        assert!(
+            w[1].starts_with("obstacles[1] lies wholly outside"),
+            "{w:?}"
+        );
+        assert!(w[0].contains("[0, 100] x [0, 60]"), "{w:?}");
+    }
 
     /// A long segment grazing a sharp triangle's edge, nearly parallel, a little more than
     /// the disc's radius away: parry's GJK on the capsule alone called it touching, which
