@@ -494,3 +494,114 @@ fn paper_runs_outside_the_repository() {
     assert!(err.contains("using the copy built into antnav"), "{err}");
     assert!(dir.path().join("out/table1.md").exists());
 }
+
+/// Every batch record carries the command that replays it alone, and the text summary
+/// lists the worst runs with theirs: run as printed (picture and trajectory included), the
+/// replay gives the record's own run.
+#[test]
+fn a_batch_record_replays_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let drop = common::rock_on_robot(&dir);
+    let out_file = dir.path().join("r.jsonl");
+    let out = common::antnav()
+        .current_dir(dir.path())
+        .args([
+            "batch",
+            &drop,
+            "--seeds",
+            "2",
+            "--max-time",
+            "8",
+            "--jitter",
+            "0.5",
+            "--sweep",
+            "planner.ants=6,8",
+            "--out",
+            out_file.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{text}");
+    assert!(text.contains("4 of 4 runs went wrong"), "{text}");
+    let records: Vec<Value> = std::fs::read_to_string(&out_file)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(records.len(), 4);
+    // The summary lists three of them, with their commands.
+    let listed = records
+        .iter()
+        .filter(|r| text.contains(r["replay"].as_str().unwrap()))
+        .count();
+    assert_eq!(listed, 3, "{text}");
+    for r in &records {
+        let cmd = r["replay"].as_str().expect("a replay command");
+        let words: Vec<&str> = cmd.split(' ').collect();
+        assert_eq!(&words[..3], &["antnav", "simulate", drop.as_str()], "{cmd}");
+        assert!(
+            !cmd.contains("--out") && !cmd.contains("--seeds") && !cmd.contains("--sweep"),
+            "{cmd}"
+        );
+        let replay = common::antnav()
+            .current_dir(dir.path())
+            .args(&words[1..])
+            .arg("--json")
+            .output()
+            .unwrap();
+        let v = common::json(&replay);
+        for key in ["collisions", "end_reason", "reached_goal"] {
+            let got = if key == "collisions" {
+                Value::from(v["collisions"].as_array().unwrap().len())
+            } else {
+                v[key].clone()
+            };
+            assert_eq!(got, r[key], "{key}: {cmd}");
+        }
+        assert_eq!(v["distance"], r["distance"], "{cmd}");
+        assert_eq!(v["plan"]["length"], r["length"], "{cmd}");
+        let tag = format!("drop-seed{}", r["seed"]);
+        assert!(dir.path().join(format!("{tag}.png")).exists(), "{cmd}");
+        assert!(dir.path().join(format!("{tag}.csv")).exists(), "{cmd}");
+    }
+}
+
+/// The controller's keys sweep too (the issue's own example), and batch takes every
+/// controller and simulation flag simulate takes: a slower cruise takes longer.
+#[test]
+fn controller_settings_sweep_in_a_batch() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.jsonl");
+    batch(&[
+        "worlds/u_trap.toml",
+        "--seeds",
+        "1",
+        "--stop-on-collision",
+        "--goal-tolerance",
+        "0.5",
+        "--sweep",
+        "controller.cruise_speed=2,4",
+        "--sweep",
+        "controller.lookahead=1.0,2.0",
+        "--max-time",
+        "1000",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let recs = lines(&out);
+    assert_eq!(recs.len(), 4);
+    let time = |v: f64| -> f64 {
+        recs.iter()
+            .filter(|r| r["params"]["controller.cruise_speed"].as_f64() == Some(v))
+            .map(|r| r["time_s"].as_f64().unwrap())
+            .fold(0.0, f64::max)
+    };
+    assert!(recs.iter().all(|r| r["reached_goal"] == true), "{recs:?}");
+    assert!(
+        time(2.0) > 1.5 * time(4.0),
+        "{} against {}",
+        time(2.0),
+        time(4.0)
+    );
+}

@@ -12,8 +12,6 @@ use antnav::batch::{self, Appender, RunRecord};
 use antnav::error::{Error, Result};
 use antnav::job::JobOptions;
 use antnav::output::write_atomic;
-use antnav::scenario::Replan;
-use antnav::sim::SimConfig;
 
 #[derive(Args, Debug)]
 #[command(
@@ -25,23 +23,8 @@ pub struct BatchArgs {
     pub inputs: Vec<PathBuf>,
     #[command(flatten)]
     pub flags: PlanFlags,
-    /// Move every obstacle by up to D, seeded per run: a robustness sweep.
-    #[arg(
-        long,
-        value_name = "D",
-        default_value_t = 0.0,
-        help_heading = "Simulation"
-    )]
-    pub jitter: f32,
-    /// Fixed time step of the simulation, seconds (1e-4 to 1).
-    #[arg(long, default_value_t = 1.0 / 60.0, help_heading = "Simulation")]
-    pub dt: f32,
-    /// Simulated time limit per run, seconds.
-    #[arg(long, help_heading = "Simulation")]
-    pub max_time: Option<f32>,
-    /// Replanning after a what-if event.
-    #[arg(long, value_enum, default_value = "warm", help_heading = "Simulation")]
-    pub replan: Replan,
+    #[command(flatten)]
+    pub drive: super::simulate::DriveFlags,
     /// Seeds: N (1..N), A..B or A..=B (both ends included; K..K for the one seed K).
     #[arg(long, value_parser = super::parse_seed_list, help_heading = "Runs")]
     pub seeds: super::SeedList,
@@ -112,6 +95,7 @@ pub fn merge(args: &MergeArgs) -> Result<()> {
 fn finish(records: &[RunRecord], summary: Option<&PathBuf>, html: Option<&PathBuf>) -> Result<()> {
     let s = batch::summarise(records);
     outln!("{}", batch::summary_table(&s));
+    print_worst(records);
     if let Some(p) = summary {
         let json = antnav::output::report_json(&s)
             .map_err(|e| Error::output(format!("cannot encode the summary: {e}")))?;
@@ -141,12 +125,6 @@ fn base_options(args: &BatchArgs) -> Result<JobOptions> {
             "--seed: a batch runs every seed of --seeds (N, A..B, or K..K for one seed); give --seeds",
         ));
     }
-    if !(args.jitter >= 0.0 && args.jitter.is_finite()) {
-        return Err(Error::input(format!(
-            "--jitter: must be >= 0, got {}",
-            args.jitter
-        )));
-    }
     if args.jobs == Some(0) {
         return Err(Error::input("--jobs: must be at least 1"));
     }
@@ -158,23 +136,7 @@ fn base_options(args: &BatchArgs) -> Result<JobOptions> {
             });
         }
     }
-    super::check_sim_times(args.dt, args.max_time)?;
-    Ok(JobOptions {
-        config: args.flags.config()?,
-        start: args.flags.start_endpoint(),
-        goal: args.flags.goal_endpoint(),
-        sim: SimConfig {
-            dt: args.dt,
-            max_time: args.max_time,
-            ..SimConfig::default()
-        },
-        replan: args.replan,
-        jitter: args.jitter,
-        radius: args.flags.radius,
-        safety: args.flags.safety,
-        cell: args.flags.cell,
-        ..JobOptions::default()
-    })
+    args.drive.options(&args.flags)
 }
 
 /// A setting swept, as `--sweep` gave it.
@@ -451,6 +413,7 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
             left.len()
         );
     }
+    let replay = replay_flags(&batch_argv());
     let bar = ProgressBar::new(left.len() as u64);
     if std::io::stderr().is_terminal() {
         bar.set_style(
@@ -469,6 +432,7 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
             .map(|(input, seed, c)| {
                 let mut r = batch::run_one(input, *seed, &combos[*c].1);
                 r.params = combos[*c].0.clone();
+                r.replay = Some(replay_command(&replay, &r));
                 provenances[*c].stamp(&mut r);
                 appender.append(&r)?;
                 bar.inc(1);
@@ -485,6 +449,157 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
         todo.iter().map(key_of).collect();
     records.retain(|r| wanted.contains(&batch::run_key(r)));
     finish(&records, args.summary.as_ref(), args.html.as_ref())
+}
+
+/// The flags of `batch` that `simulate` does not take: which runs, where they go.
+const BATCH_ONLY: [&str; 8] = [
+    "seeds", "jobs", "shard", "shards", "out", "summary", "html", "sweep",
+];
+
+/// A word as a POSIX shell reads it back: as is when it is plain, else single-quoted.
+fn shell_word(w: &str) -> String {
+    let plain = !w.is_empty()
+        && w.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-./,=:+@%".contains(c));
+    if plain {
+        w.to_string()
+    } else {
+        format!("'{}'", w.replace('\'', "'\\''"))
+    }
+}
+
+/// The batch's own flags that `simulate` takes too, as they were given (`argv` after the
+/// `batch` subcommand): every setting a run depends on besides its input, seed and sweeps.
+fn replay_flags(argv: &[std::ffi::OsString]) -> Vec<String> {
+    use clap::CommandFactory;
+    let cmd = super::Cli::command();
+    let batch = cmd.find_subcommand("batch");
+    let takes_value = |long: &str| {
+        batch
+            .and_then(|b| b.get_arguments().find(|a| a.get_long() == Some(long)))
+            .or_else(|| cmd.get_arguments().find(|a| a.get_long() == Some(long)))
+            .is_some_and(|a| a.get_action().takes_values())
+    };
+    let mut out = Vec::new();
+    let mut it = argv.iter().map(|a| a.to_string_lossy().into_owned());
+    while let Some(tok) = it.next() {
+        if tok == "--" {
+            break;
+        }
+        let Some(flag) = tok.strip_prefix("--") else {
+            // An input: the replay names its own.
+            continue;
+        };
+        let (name, inline) = match flag.split_once('=') {
+            Some((n, _)) => (n.to_string(), true),
+            None => (flag.to_string(), false),
+        };
+        let value = if takes_value(&name) && !inline {
+            it.next()
+        } else {
+            None
+        };
+        if BATCH_ONLY.contains(&name.replace('-', "_").as_str()) {
+            continue;
+        }
+        out.push(tok);
+        out.extend(value);
+    }
+    out
+}
+
+/// The command that replays one run alone: `antnav simulate` on its input with the batch's
+/// flags (`flags`, from [`replay_flags`]), its swept values and its seed, writing a picture
+/// and the trajectory beside the working folder.
+fn replay_command(flags: &[String], r: &RunRecord) -> String {
+    let stem = std::path::Path::new(&r.input)
+        .file_stem()
+        .map_or("run".into(), |s| s.to_string_lossy().into_owned());
+    let mut words: Vec<String> = vec!["antnav".into(), "simulate".into(), r.input.clone()];
+    words.extend(flags.iter().cloned());
+    for (key, value) in &r.params {
+        let name = key.split('.').nth(1).unwrap_or("");
+        if let Ok(f) = super::config::flags_for(name, value, &|l| super::takes_flag("simulate", l))
+        {
+            words.extend(f.into_iter().map(|w| w.to_string_lossy().into_owned()));
+        }
+    }
+    let tag = format!("{stem}-seed{}", r.seed);
+    words.extend([
+        "--seed".into(),
+        r.seed.to_string(),
+        "--png".into(),
+        format!("{tag}.png"),
+        "--trajectory".into(),
+        format!("{tag}.csv"),
+    ]);
+    words
+        .iter()
+        .map(|w| shell_word(w))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The batch's arguments after its subcommand, as the shell gave them (`--config FILE`
+/// kept as a flag, not expanded).
+fn batch_argv() -> Vec<std::ffi::OsString> {
+    let all: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    let at = all
+        .iter()
+        .position(|a| a == "batch")
+        .map_or(all.len(), |i| i + 1);
+    all[at..].to_vec()
+}
+
+/// How many of the worst runs the text summary lists with their replay commands.
+const WORST_LISTED: usize = 3;
+
+/// The runs that went wrong, worst first (errors, then most collisions, then not reaching
+/// the goal, then the least clearance), each with the command that replays it.
+fn print_worst(records: &[RunRecord]) {
+    let mut bad: Vec<&RunRecord> = records
+        .iter()
+        .filter(|r| r.error.is_some() || r.collisions > 0 || !r.reached_goal)
+        .collect();
+    if bad.is_empty() {
+        return;
+    }
+    bad.sort_by(|a, b| {
+        (b.error.is_some(), b.collisions, !b.reached_goal)
+            .cmp(&(a.error.is_some(), a.collisions, !a.reached_goal))
+            .then(
+                a.min_clearance
+                    .unwrap_or(f32::INFINITY)
+                    .total_cmp(&b.min_clearance.unwrap_or(f32::INFINITY)),
+            )
+            .then((&a.input, a.seed).cmp(&(&b.input, b.seed)))
+    });
+    outln!(
+        "\n{} of {} runs went wrong; the worst, each replayed alone by its command:",
+        bad.len(),
+        records.len()
+    );
+    for r in bad.iter().take(WORST_LISTED) {
+        let what = match &r.error {
+            Some(e) => format!("error: {e}"),
+            None => format!(
+                "{}, {} collision{}",
+                r.end_reason,
+                r.collisions,
+                if r.collisions == 1 { "" } else { "s" }
+            ),
+        };
+        let params = batch::params_label(&r.params);
+        let params = if params.is_empty() {
+            String::new()
+        } else {
+            format!(" ({params})")
+        };
+        outln!("  {} seed {}{params}: {what}", r.input, r.seed);
+        if let Some(cmd) = &r.replay {
+            outln!("    {cmd}");
+        }
+    }
 }
 
 /// `results.jsonl` -> `results.jsonl.<suffix>`, beside it.

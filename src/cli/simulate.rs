@@ -40,6 +40,22 @@ pub struct SimulateArgs {
     pub path_format: antnav::path::PathFormat,
     #[command(flatten)]
     pub flags: PlanFlags,
+    #[command(flatten)]
+    pub drive: DriveFlags,
+    /// Write the trajectory as CSV: t,x,y,heading,v,omega,clearance per step.
+    #[arg(long, value_name = "FILE", help_heading = "Output")]
+    pub trajectory: Option<PathBuf>,
+    /// Print one JSON document on stdout instead of a summary.
+    #[arg(long, help_heading = "Output")]
+    pub json: bool,
+    #[command(flatten)]
+    pub pictures: PictureFlags,
+}
+
+/// How the robot is driven: the controller's and the simulation's flags, the same for
+/// `simulate` and `batch` (so that any batch record can be replayed alone).
+#[derive(Args, Debug, Clone)]
+pub struct DriveFlags {
     /// Pure pursuit: a fixed lookahead distance instead of lookahead_time x speed.
     #[arg(long, value_name = "D", help_heading = "Controller")]
     pub lookahead: Option<f32>,
@@ -58,8 +74,8 @@ pub struct SimulateArgs {
     /// End the run at the first collision.
     #[arg(long, help_heading = "Simulation")]
     pub stop_on_collision: bool,
-    /// Move every obstacle by up to D, seeded by --seed (as `batch --jitter` does: a batch
-    /// record's run is replayed alone with the same --seed and --jitter).
+    /// Move every obstacle by up to D, seeded by the run's seed (a batch record's run is
+    /// replayed alone with its --seed and the same --jitter).
     #[arg(
         long,
         value_name = "D",
@@ -70,14 +86,50 @@ pub struct SimulateArgs {
     /// After an event blocks the path: keep the colony's pheromone (warm) or start afresh.
     #[arg(long, value_enum, default_value = "warm", help_heading = "Simulation")]
     pub replan: Replan,
-    /// Write the trajectory as CSV: t,x,y,heading,v,omega,clearance per step.
-    #[arg(long, value_name = "FILE", help_heading = "Output")]
-    pub trajectory: Option<PathBuf>,
-    /// Print one JSON document on stdout instead of a summary.
-    #[arg(long, help_heading = "Output")]
-    pub json: bool,
-    #[command(flatten)]
-    pub pictures: PictureFlags,
+}
+
+impl DriveFlags {
+    /// The job options these flags and the planner's describe, checked; no given path.
+    pub fn options(&self, flags: &PlanFlags) -> Result<JobOptions> {
+        super::check_sim_times(self.dt, self.max_time)?;
+        if !(self.jitter >= 0.0 && self.jitter.is_finite()) {
+            return Err(Error::input(format!(
+                "--jitter: must be a finite distance >= 0, got {}",
+                self.jitter
+            )));
+        }
+        for (flag, v) in [
+            ("--lookahead", self.lookahead),
+            ("--cruise-speed", self.cruise_speed),
+            ("--goal-tolerance", self.goal_tolerance),
+        ] {
+            if let Some(x) = v
+                && !(x > 0.0 && x.is_finite())
+            {
+                return Err(Error::input(format!("{flag}: must be > 0, got {x}")));
+            }
+        }
+        Ok(JobOptions {
+            config: flags.config()?,
+            start: flags.start_endpoint(),
+            goal: flags.goal_endpoint(),
+            sim: SimConfig {
+                dt: self.dt,
+                max_time: self.max_time,
+                stop_on_collision: self.stop_on_collision,
+                ..SimConfig::default()
+            },
+            replan: self.replan,
+            jitter: self.jitter,
+            path: None,
+            lookahead: self.lookahead,
+            cruise_speed: self.cruise_speed,
+            goal_tolerance: self.goal_tolerance,
+            radius: flags.radius,
+            safety: flags.safety,
+            cell: flags.cell,
+        })
+    }
 }
 
 /// What `antnav simulate --json` prints.
@@ -130,52 +182,14 @@ fn input_of(args: &SimulateArgs) -> Result<PathBuf> {
 
 /// The job options the flags describe, and the `--path` file as read.
 fn job_options(args: &SimulateArgs) -> Result<(JobOptions, Option<antnav::path::PathFile>)> {
-    super::check_sim_times(args.dt, args.max_time)?;
-    if !(args.jitter >= 0.0 && args.jitter.is_finite()) {
-        return Err(Error::input(format!(
-            "--jitter: must be a finite distance >= 0, got {}",
-            args.jitter
-        )));
-    }
-    for (flag, v) in [
-        ("--lookahead", args.lookahead),
-        ("--cruise-speed", args.cruise_speed),
-        ("--goal-tolerance", args.goal_tolerance),
-    ] {
-        if let Some(x) = v
-            && !(x > 0.0 && x.is_finite())
-        {
-            return Err(Error::input(format!("{flag}: must be > 0, got {x}")));
-        }
-    }
+    let mut opts = args.drive.options(&args.flags)?;
     let path_file = match &args.path {
         Some(file) => Some(antnav::path::read_path(file, args.path_format)?),
         None => None,
     };
-    let path = path_file.as_ref().map(|p| p.points.clone());
-    let mut config = args.flags.config()?;
+    opts.path = path_file.as_ref().map(|p| p.points.clone());
     // The replay shows the first plan's colony iteration by iteration.
-    config.keep_walks = args.pictures.html.is_some();
-    let opts = JobOptions {
-        config,
-        start: args.flags.start_endpoint(),
-        goal: args.flags.goal_endpoint(),
-        sim: SimConfig {
-            dt: args.dt,
-            max_time: args.max_time,
-            stop_on_collision: args.stop_on_collision,
-            ..SimConfig::default()
-        },
-        replan: args.replan,
-        jitter: args.jitter,
-        path,
-        lookahead: args.lookahead,
-        cruise_speed: args.cruise_speed,
-        goal_tolerance: args.goal_tolerance,
-        radius: args.flags.radius,
-        safety: args.flags.safety,
-        cell: args.flags.cell,
-    };
+    opts.config.keep_walks = args.pictures.html.is_some();
     Ok((opts, path_file))
 }
 
@@ -292,7 +306,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
         outcome,
         robot: job.drive,
         controller: job.controller,
-        dt: args.dt,
+        dt: args.drive.dt,
         events: job.events,
         replans: job.replans,
         stops: job.stops,

@@ -59,6 +59,11 @@ pub struct RunRecord {
     /// absent without sweeps.
     #[serde(default, skip_serializing_if = "Params::is_empty")]
     pub params: Params,
+    /// The command that replays this run alone (`antnav simulate` with the batch's flags,
+    /// the run's seed and swept values, a picture and the trajectory); absent in records of
+    /// older versions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replay: Option<String>,
     /// Mistakes that did not stop the run ([`job::JobResult::warnings`]); absent when none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
@@ -115,6 +120,7 @@ pub fn run_one(input: &Path, seed: u64, base: &JobOptions) -> RunRecord {
                 settings_sha256: None,
                 params: Params::new(),
                 warnings: j.warnings.clone(),
+                replay: None,
             }
         }
         Err(e) => RunRecord {
@@ -136,6 +142,7 @@ pub fn run_one(input: &Path, seed: u64, base: &JobOptions) -> RunRecord {
             settings_sha256: None,
             params: Params::new(),
             warnings: Vec::new(),
+            replay: None,
         },
     }
 }
