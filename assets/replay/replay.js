@@ -895,7 +895,8 @@
       order.forEach(function (r) {
         var tr = el("tr", { class: badness(r) > 0 ? "bad" : "" });
         cols.forEach(function (c) {
-          var v = c.key === "replay" ? "antnav simulate " + r.input + " --seed " + r.seed + (r.jitter ? " --jitter " + r.jitter : "")
+          // The record's own command (every flag, its sweeps); older records: the seed and jitter.
+          var v = c.key === "replay" ? (r.replay || "antnav simulate " + r.input + " --seed " + r.seed + (r.jitter ? " --jitter " + r.jitter : ""))
             : c.key === "end_reason" && r.error ? "error: " + r.error : r[c.key];
           tr.appendChild(el("td", { class: c.key === "replay" ? "mono" : "",
             text: c.d !== undefined ? fmt(v, c.d) : (v === null || v === undefined ? "-" : String(v)) }));
