@@ -179,6 +179,16 @@ fn tidy(v: &mut serde_json::Value) {
     }
 }
 
+/// A value computed in f32 as the text output prints it: 6 significant digits, trailing
+/// zeros dropped (`0.08`, not `0.080000006`, for a wheel base of 1.6 cells of 0.05).
+pub fn num(x: f32) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return x.to_string();
+    }
+    let v: f64 = format!("{x:.5e}").parse().unwrap_or(x as f64);
+    v.to_string()
+}
+
 /// `x` to 7 significant digits (f32's precision), as the nearest f64.
 fn round_significant(x: f64) -> f64 {
     if x == 0.0 || !x.is_finite() {
@@ -214,5 +224,16 @@ mod tidy_tests {
         // The coordinate is the f32 1.0000001 exactly (as f64), not rounded.
         assert_eq!(back["path"][0][0].as_f64().unwrap() as f32, 1.0000001f32);
         assert!(!s.contains("0.48000002") && !s.contains("30.500002"), "{s}");
+    }
+
+    #[test]
+    fn text_numbers_have_the_precision_they_carry() {
+        assert_eq!(num(1.6 * 0.05), "0.08");
+        assert_eq!(num(0.8 * 0.2), "0.16");
+        assert_eq!(num(0.48000002), "0.48");
+        assert_eq!(num(12.0), "12");
+        assert_eq!(num(1234567.0), "1234570");
+        assert_eq!(num(0.0), "0");
+        assert_eq!(num(-2.5), "-2.5");
     }
 }

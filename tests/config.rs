@@ -605,3 +605,41 @@ fn controller_settings_sweep_in_a_batch() {
         time(4.0)
     );
 }
+
+/// `units = "m"` in a world file (and a ROS map, in metres) puts the unit after every
+/// length and speed in the text output, and in the JSON's `units`; the clearance is given
+/// from the robot's centre and from its edge. A unit that is not one is refused with its
+/// line.
+#[test]
+fn units_are_printed_with_lengths_and_speeds() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = "name = \"w\"\nwidth = 10\nheight = 10\ncell = 0.5\nstart = [1, 1]\ngoal = [9, 9]\n\
+                [robot]\nradius = 0.5\n";
+    let w = write(&dir, "w.toml", &format!("units = \"m\"\n{base}"));
+    let out = run(["simulate", &w]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("length 11.31 m, "), "{text}");
+    assert!(text.contains("top wheel speed "), "{text}");
+    assert!(text.contains(" m/s, accel ") && text.contains(" m/s²"), "{text}");
+    assert!(text.contains("travelled 1") && text.contains(" m\n"), "{text}");
+    assert!(
+        text.contains("from the centre (") && text.contains(" m from the edge)"),
+        "{text}"
+    );
+    let (_, v) = run_json("plan", &[&w]);
+    assert_eq!(v["units"], "m");
+    assert_eq!(v["robot_radius"], 0.5);
+    // Without units: numbers alone.
+    let bare = write(&dir, "bare.toml", base);
+    let text = String::from_utf8_lossy(&run(["plan", &bare]).stdout).to_string();
+    assert!(text.contains("length 11.31, ") && !text.contains(" m,"), "{text}");
+    // A ROS map is in metres.
+    let (_, v) = run_json("plan", &["tests/data/nav2_crop.yaml", "--algo", "astar"]);
+    assert_eq!(v["units"], "m");
+    // Not a unit.
+    let bad = write(&dir, "bad.toml", &format!("units = \"two metres\"\n{base}"));
+    let out = run(["plan", &bad]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("bad.toml:") && err.contains("units: expected a unit"), "{err}");
+}

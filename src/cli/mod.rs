@@ -194,6 +194,12 @@ pub enum Command {
     Bench(bench::BenchArgs),
 }
 
+/// The unit the text output prints after a length: ` m` for a world in metres (`units =
+/// "m"`, a ROS map), nothing where the world file names no unit.
+pub fn unit(units: Option<&str>) -> String {
+    units.map_or(String::new(), |u| format!(" {u}"))
+}
+
 /// The command line as clap sees it: a value may be negative (`--cell -1` reaches the
 /// flag's own check, which names the valid range, instead of clap's tip to write `-- -1`,
 /// which would make it a positional argument), and a point's may start with a minus

@@ -504,15 +504,29 @@ pub fn run(args: &PlanArgs) -> Result<i32> {
     })
 }
 
+/// A clearance as the text output prints it: from the robot's centre, and for a robot with
+/// a radius also from its edge (the centre's clearance minus the radius, as Nav2 reads it).
+pub fn clearance_text(clearance: f32, radius: f32, u: &str) -> String {
+    if radius > 0.0 {
+        format!(
+            "min clearance {clearance:.2}{u} from the centre ({:.2}{u} from the edge)",
+            clearance - radius
+        )
+    } else {
+        format!("min clearance {clearance:.2}{u}")
+    }
+}
+
 pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
+    let u = super::unit(r.units.as_deref());
     outln!("antnav plan: {} ({})", r.world, path.display());
     outln!(
-        "  grid     {} x {} cells of {}, {:.1}% blocked (inflation {}), {:.1} ms",
+        "  grid     {} x {} cells of {}{u}, {:.1}% blocked (inflation {}{u}), {:.1} ms",
         r.grid.cols,
         r.grid.rows,
-        r.grid.cell,
+        antnav::output::num(r.grid.cell),
         100.0 * r.grid.blocked_fraction,
-        r.grid.inflation,
+        antnav::output::num(r.grid.inflation),
         r.grid_ms
     );
     outln!(
@@ -538,10 +552,10 @@ pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
     if r.found {
         let first = antnav::experiment::convergence_iteration(&r.iterations);
         outln!(
-            "  path     length {:.2}, {} waypoints, min clearance {:.2}",
+            "  path     length {:.2}{u}, {} waypoints, {}",
             r.length.unwrap_or(f32::NAN),
             r.path.points.len(),
-            r.min_clearance.unwrap_or(f32::NAN)
+            clearance_text(r.min_clearance.unwrap_or(f32::NAN), r.robot_radius, &u)
         );
         if let Some(it) = first {
             outln!("  best     first reached at iteration {it}");

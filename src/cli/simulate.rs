@@ -339,15 +339,18 @@ pub fn exit_code(o: &SimOutcome) -> i32 {
 }
 
 fn print_summary(path: &Path, r: &SimulateReport) {
+    use antnav::output::num;
     let o = &r.outcome;
     let p = &r.plan;
+    let u = super::unit(p.units.as_deref());
+    let clearance = |c: f32| super::plan::clearance_text(c, r.robot.radius, &u);
     outln!("antnav simulate: {} ({})", p.world, path.display());
     outln!(
-        "  plan     {}: length {:.2}, {} waypoints, min clearance {:.2}, {:.1} ms",
+        "  plan     {}: length {:.2}{u}, {} waypoints, {}, {:.1} ms",
         p.algo,
         p.length.unwrap_or(f32::NAN),
         p.path.points.len(),
-        p.min_clearance.unwrap_or(f32::NAN),
+        clearance(p.min_clearance.unwrap_or(f32::NAN)),
         p.plan_ms
     );
     // One timeline in time order: events, what the sensor found, stops, replans.
@@ -401,7 +404,7 @@ fn print_summary(path: &Path, r: &SimulateReport) {
     }
     for rp in &r.replans {
         let result = match rp.length {
-            Some(l) => format!("length {l:.2}"),
+            Some(l) => format!("length {l:.2}{u}"),
             None => "no path".into(),
         };
         timeline.push((
@@ -427,15 +430,22 @@ fn print_summary(path: &Path, r: &SimulateReport) {
     for (_, _, line) in &timeline {
         outln!("{line}");
     }
+    // Speeds per second, accelerations per second squared, of the world's unit.
+    let (per_s, per_s2) = match p.units.as_deref() {
+        Some(x) => (format!(" {x}/s"), format!(" {x}/s²")),
+        None => (" /s".to_string(), " /s²".to_string()),
+    };
     outln!(
-        "  robot    radius {}, wheel base {}, top wheel speed {}, accel {}",
-        r.robot.radius,
-        r.robot.wheel_base,
-        r.robot.max_wheel_speed,
-        r.robot.max_wheel_accel
+        "  robot    radius {}{u}, wheel base {}{u}, top wheel speed {}{per_s}, accel {}{per_s2}, \
+         cruise {}{per_s}",
+        num(r.robot.radius),
+        num(r.robot.wheel_base),
+        num(r.robot.max_wheel_speed),
+        num(r.robot.max_wheel_accel),
+        num(r.controller.desired_speed)
     );
     outln!(
-        "  run      {} after {:.2} s ({} steps of {:.4} s), travelled {:.2}",
+        "  run      {} after {:.2} s ({} steps of {:.4} s), travelled {:.2}{u}",
         o.end_reason.name(),
         o.time_s,
         o.steps,
@@ -443,10 +453,10 @@ fn print_summary(path: &Path, r: &SimulateReport) {
         o.distance
     );
     outln!(
-        "  safety   {} collisions, min clearance {:.2} (radius {}), max tracking error {:.2}",
+        "  safety   {} collision{}, {}, max tracking error {:.2}{u}",
         o.collisions.len(),
-        o.min_clearance,
-        r.robot.radius,
+        if o.collisions.len() == 1 { "" } else { "s" },
+        clearance(o.min_clearance),
         o.max_tracking_error
     );
     for c in o.collisions.iter().take(5) {

@@ -433,6 +433,7 @@ mod tests {
             origin,
             start: None,
             goal: None,
+            units: None,
         }
         .to_world()
         .unwrap()
@@ -578,6 +579,7 @@ mod tests {
             origin: Vec2::ZERO,
             start: None,
             goal: None,
+            units: None,
         }
         .to_world()
         .unwrap();

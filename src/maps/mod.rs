@@ -40,6 +40,8 @@ pub struct GridMap {
     pub start: Option<Vec2>,
     /// Suggested goal, as a world point.
     pub goal: Option<Vec2>,
+    /// The unit of its lengths where the format says (`m` for ROS maps).
+    pub units: Option<String>,
 }
 
 impl GridMap {
@@ -55,6 +57,7 @@ impl GridMap {
             origin: Vec2::ZERO,
             start: None,
             goal: None,
+            units: None,
         }
     }
 
@@ -159,6 +162,7 @@ impl GridMap {
                 obstacles,
                 unmapped: Vec::new(),
                 movers: Vec::new(),
+                units: self.units.clone(),
             },
             self.origin,
         )

@@ -274,8 +274,14 @@ pub struct PlanReport {
     pub smell_cells: usize,
     /// Where the ants started (§3.2); null for the grid baselines.
     pub neighbouring_area: Option<haco::NeighbouringArea>,
-    /// Parry distance from the path to the nearest obstacle or border.
+    /// Parry distance from the path to the nearest obstacle or border, measured from the
+    /// robot's centre (the edge clearance is this minus `robot_radius`).
     pub min_clearance: Option<f32>,
+    /// The robot's radius, world units.
+    pub robot_radius: f32,
+    /// The unit of the world's lengths (`units` in the world file, `m` for a ROS map); null
+    /// when the file names none.
+    pub units: Option<String>,
     /// Whether the taut refinement ([`refine::taut`]) ran on the path (`--refine`).
     pub refined: bool,
     /// The length of the coarse grid's corridor, pulled tight ([`corridor`]); null where
@@ -782,6 +788,8 @@ impl PlanReport {
             smell_cells: 0,
             neighbouring_area: None,
             min_clearance: None,
+            robot_radius: world.spec.robot.radius,
+            units: world.spec.units.clone(),
             refined: false,
             refined_gain: None,
             corridor_candidate: None,

@@ -306,6 +306,7 @@ fn draw(family: Family, seed: u64, rng: &mut ChaCha8Rng) -> WorldSpec {
     WorldSpec {
         name: format!("{}-{seed}", family.name()),
         description: Some(format!("quality suite: {}, seed {seed}", family.name())),
+        units: None,
         width: w,
         height: h,
         cell,

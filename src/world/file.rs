@@ -82,6 +82,7 @@ impl<'de> Deserialize<'de> for Xy {
 struct RawWorld {
     name: Option<String>,
     description: Option<String>,
+    units: Option<Spanned<String>>,
     width: Spanned<f64>,
     height: Spanned<f64>,
     cell: Spanned<f64>,
@@ -395,6 +396,26 @@ pub fn parse_world(src: &str, file: Option<&Path>) -> Result<(WorldSpec, SourceS
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "world".to_string())
     });
+    let units = match raw.units {
+        None => None,
+        Some(u) => {
+            let at = Some(location_of(src, u.span().start));
+            let u = u.into_inner();
+            let ok = !u.is_empty()
+                && u.chars().count() <= 16
+                && u.chars().all(|c| c.is_alphanumeric() || "/^_.µ°".contains(c));
+            if !ok {
+                return Err(Error::Input {
+                    file: file.map(Path::to_path_buf),
+                    location: at,
+                    what: format!(
+                        "units: expected a unit such as \"m\" (1 to 16 letters or digits), got {u:?}"
+                    ),
+                });
+            }
+            Some(u)
+        }
+    };
     let spec = WorldSpec {
         name,
         description: raw.description,
@@ -407,6 +428,7 @@ pub fn parse_world(src: &str, file: Option<&Path>) -> Result<(WorldSpec, SourceS
         obstacles,
         unmapped,
         movers,
+        units,
     };
     let spans = SourceSpans {
         start: Some(location_of(src, raw.start.span().start)),

@@ -157,6 +157,9 @@ pub struct WorldSpec {
     pub unmapped: Vec<usize>,
     /// Moving obstacles (`[[movers]]`), rapier kinematic bodies; never in a plan.
     pub movers: Vec<MoverSpec>,
+    /// The unit of every length (`units = "m"`; a ROS map's are metres), printed with
+    /// lengths and speeds in the text output; none when the file does not say.
+    pub units: Option<String>,
 }
 
 impl WorldSpec {
@@ -190,6 +193,7 @@ impl WorldSpec {
             obstacles: Vec::new(),
             unmapped: Vec::new(),
             movers: Vec::new(),
+            units: None,
         }
     }
 

@@ -308,6 +308,7 @@ pub fn case(seed: u64) -> Case {
         obstacles,
         unmapped: Vec::new(),
         movers: Vec::new(),
+        units: None,
     };
     let mut c = Case {
         world: World::new(spec).expect("a sweep world is valid"),
