@@ -620,8 +620,14 @@ fn units_are_printed_with_lengths_and_speeds() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("length 11.31 m, "), "{text}");
     assert!(text.contains("top wheel speed "), "{text}");
-    assert!(text.contains(" m/s, accel ") && text.contains(" m/s²"), "{text}");
-    assert!(text.contains("travelled 1") && text.contains(" m\n"), "{text}");
+    assert!(
+        text.contains(" m/s, accel ") && text.contains(" m/s²"),
+        "{text}"
+    );
+    assert!(
+        text.contains("travelled 1") && text.contains(" m\n"),
+        "{text}"
+    );
     assert!(
         text.contains("from the centre (") && text.contains(" m from the edge)"),
         "{text}"
@@ -632,7 +638,10 @@ fn units_are_printed_with_lengths_and_speeds() {
     // Without units: numbers alone.
     let bare = write(&dir, "bare.toml", base);
     let text = String::from_utf8_lossy(&run(["plan", &bare]).stdout).to_string();
-    assert!(text.contains("length 11.31, ") && !text.contains(" m,"), "{text}");
+    assert!(
+        text.contains("length 11.31, ") && !text.contains(" m,"),
+        "{text}"
+    );
     // A ROS map is in metres.
     let (_, v) = run_json("plan", &["tests/data/nav2_crop.yaml", "--algo", "astar"]);
     assert_eq!(v["units"], "m");
@@ -641,5 +650,56 @@ fn units_are_printed_with_lengths_and_speeds() {
     let out = run(["plan", &bad]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("bad.toml:") && err.contains("units: expected a unit"), "{err}");
+    assert!(
+        err.contains("bad.toml:") && err.contains("units: expected a unit"),
+        "{err}"
+    );
+}
+
+/// Ctrl-C on a batch says how to resume and leaves only whole records behind (exit 130).
+#[cfg(unix)]
+#[test]
+fn an_interrupted_batch_says_how_to_resume() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.jsonl");
+    let bin = assert_cmd::cargo::cargo_bin("antnav");
+    let child = std::process::Command::new(bin)
+        .args([
+            "batch",
+            "worlds/paper.toml",
+            "--seeds",
+            "1..2000",
+            "--jobs",
+            "1",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait for the first record, then interrupt.
+    let t0 = std::time::Instant::now();
+    while std::fs::read_to_string(&out).map_or(true, |t| t.lines().count() < 1) {
+        assert!(t0.elapsed().as_secs() < 120, "no record after 120 s");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let kill = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let done = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(done.status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("interrupted after") && err.contains("Run the same command again to resume"),
+        "{err}"
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    let whole = text
+        .lines()
+        .filter(|l| serde_json::from_str::<Value>(l).is_ok())
+        .count();
+    assert!(whole >= 1 && whole < 2000, "{whole} records");
 }

@@ -15,7 +15,7 @@ use antnav::output::write_atomic;
 
 #[derive(Args, Debug)]
 #[command(
-    after_help = "Examples:\n  antnav batch worlds/paper.toml worlds/scenarios/paper_blocked.toml --seeds 1..100 --out results.jsonl\n  antnav batch worlds/clutter.toml --seeds 1..500 --jitter 2.0 --jobs 2 --out jitter.jsonl --summary jitter.json --html jitter.html\n  antnav batch worlds/*.toml --seeds 1..1000 --shard 3/10 --out part-3.jsonl\n  antnav merge part-*.jsonl --out all.jsonl\n\nRunning again with the same --out skips the pairs already in the file.\n\nExit codes: 0 the batch ran (runs that failed are records, not an exit code), 2 bad input."
+    after_help = "Examples:\n  antnav batch worlds/paper.toml worlds/scenarios/paper_blocked.toml --seeds 1..100 --out results.jsonl\n  antnav batch worlds/clutter.toml --seeds 1..500 --jitter 2.0 --jobs 2 --out jitter.jsonl --summary jitter.json --html jitter.html\n  antnav batch worlds/*.toml --seeds 1..1000 --shard 3/10 --out part-3.jsonl\n  antnav merge part-*.jsonl --out all.jsonl\n\nRunning again with the same --out skips the pairs already in the file.\n\nExit codes: 0 the batch ran (runs that failed are records, not an exit code), 2 bad input, 130 interrupted (Ctrl-C; run the same command again to resume)."
 )]
 pub struct BatchArgs {
     /// World or scenario files.
@@ -422,6 +422,21 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
         );
     } else {
         bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    // Ctrl-C: the progress bar cleared, and how to go on. Every finished run is already a
+    // whole line in --out (a torn last line is dropped on resuming).
+    {
+        let (bar, out, total) = (bar.clone(), args.out.clone(), left.len());
+        let _ = ctrlc::set_handler(move || {
+            let done = bar.position();
+            bar.finish_and_clear();
+            errln!(
+                "antnav batch: interrupted after {done} of {total} runs; they are in {}. Run \
+                 the same command again to resume: the runs already there are skipped.",
+                out.display()
+            );
+            std::process::exit(130);
+        });
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))

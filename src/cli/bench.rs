@@ -1,5 +1,6 @@
 //! `antnav bench`.
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -77,7 +78,29 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         bucket: args.bucket,
         jobs: args.jobs,
     };
-    let mut rows = bench::run(&spec)?;
+    // Progress on a terminal only: pipes and logs get the table alone.
+    let bar = indicatif::ProgressBar::new(0);
+    if std::io::stderr().is_terminal() {
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{msg} {bar:30} {pos}/{len} plans, {elapsed} elapsed, ETA {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+    } else {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    let rows = bench::run_with_progress(&spec, &|input, done, total| {
+        if done == 0 {
+            bar.set_message(input.to_string());
+            bar.set_length(total as u64);
+            bar.set_position(0);
+        } else {
+            bar.inc(1);
+        }
+    });
+    bar.finish_and_clear();
+    let mut rows = rows?;
     rows.sort_by(|a, b| a.map.cmp(&b.map).then(a.pair.cmp(&b.pair)));
     if args.json {
         let doc = serde_json::json!({ "results": rows });

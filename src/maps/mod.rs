@@ -371,6 +371,7 @@ mod tests {
             origin: Vec2::ZERO,
             start: None,
             goal: None,
+            units: None,
         };
         let rects = m.rectangles();
         let mut cover = vec![0; w * h];

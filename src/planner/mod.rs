@@ -974,6 +974,7 @@ mod tests {
             obstacles: vec![wall(-1.0, lo), wall(hi, 81.0)],
             unmapped: Vec::new(),
             movers: Vec::new(),
+            units: None,
         })
         .unwrap()
     }

@@ -232,6 +232,15 @@ fn pairs_for(
 
 /// Run the benchmark: every input x pair x algorithm (x seed for the colonies).
 pub fn run(spec: &BenchSpec) -> Result<Vec<BenchRow>> {
+    run_with_progress(spec, &|_, _, _| {})
+}
+
+/// [`run`], telling `progress(input, plans done, plans of this input)` after each plan (a
+/// large map's bench runs for minutes: a terminal shows how far it is).
+pub fn run_with_progress(
+    spec: &BenchSpec,
+    progress: &(dyn Fn(&str, usize, usize) + Sync),
+) -> Result<Vec<BenchRow>> {
     let mut rows = Vec::new();
     for input in &spec.inputs {
         let mut world = maps::load_world_checking(input, false, false)?;
@@ -259,6 +268,8 @@ pub fn run(spec: &BenchSpec) -> Result<Vec<BenchRow>> {
                 }
             }
         }
+        let done = std::sync::atomic::AtomicUsize::new(0);
+        progress(&name, 0, jobs.len());
         let one = |&(k, algo, seed): &(usize, Algo, u64)| {
             let (s, g, optimal) = pairs[k];
             let config = HacoConfig {
@@ -267,6 +278,8 @@ pub fn run(spec: &BenchSpec) -> Result<Vec<BenchRow>> {
                 ..spec.config.clone()
             };
             let r = planner::plan(&world, &grid, s, g, &config, 0.0).report;
+            let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(&name, d, jobs.len());
             BenchRow {
                 map: name.clone(),
                 pair: k,

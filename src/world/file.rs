@@ -403,7 +403,8 @@ pub fn parse_world(src: &str, file: Option<&Path>) -> Result<(WorldSpec, SourceS
             let u = u.into_inner();
             let ok = !u.is_empty()
                 && u.chars().count() <= 16
-                && u.chars().all(|c| c.is_alphanumeric() || "/^_.µ°".contains(c));
+                && u.chars()
+                    .all(|c| c.is_alphanumeric() || "/^_.µ°".contains(c));
             if !ok {
                 return Err(Error::Input {
                     file: file.map(Path::to_path_buf),
