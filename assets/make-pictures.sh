@@ -4,7 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
 bin=target/release/antnav
-"$bin" plan worlds/paper.toml --svg assets/plan-paper.svg --png assets/plan-paper.png > /dev/null
+"$bin" plan worlds/paper.toml --layers paper --svg assets/plan-paper.svg --png assets/plan-paper.png > /dev/null
 "$bin" simulate worlds/clutter.toml --png assets/run-clutter.png > /dev/null
 "$bin" simulate worlds/u_trap.toml --png assets/run-u-trap.png > /dev/null
 "$bin" simulate worlds/scenarios/paper_blocked.toml --png assets/run-scenario.png > /dev/null

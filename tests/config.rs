@@ -701,5 +701,31 @@ fn an_interrupted_batch_says_how_to_resume() {
         .lines()
         .filter(|l| serde_json::from_str::<Value>(l).is_ok())
         .count();
-    assert!(whole >= 1 && whole < 2000, "{whole} records");
+    assert!((1..2000).contains(&whole), "{whole} records");
+}
+
+/// `--layers paper` adds the paper's layers to a picture; without it they are left out.
+#[test]
+fn paper_layers_are_drawn_on_request() {
+    let dir = tempfile::tempdir().unwrap();
+    let plain = dir.path().join("plain.svg");
+    let paper = dir.path().join("paper.svg");
+    for (file, extra) in [(&plain, None), (&paper, Some("paper"))] {
+        let mut args = vec![
+            "plan",
+            "worlds/clutter.toml",
+            "--svg",
+            file.to_str().unwrap(),
+        ];
+        if let Some(l) = extra {
+            args.extend(["--layers", l]);
+        }
+        assert_eq!(run(args).status.code(), Some(0));
+    }
+    let plain = std::fs::read_to_string(plain).unwrap();
+    let paper = std::fs::read_to_string(paper).unwrap();
+    assert!(!plain.contains("smell area") && !plain.contains("path0"));
+    assert!(paper.contains("smell area") && paper.contains("path0"));
+    // Obstacles are named on the map.
+    assert!(plain.contains("o12"), "no obstacle names");
 }

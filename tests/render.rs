@@ -5,7 +5,7 @@ use antnav::render::{self, Curve, Scene};
 use antnav::{Grid, World};
 use resvg::{tiny_skia, usvg};
 
-fn plan_picture() -> (String, Vec<u8>) {
+fn plan_picture(paper_layers: bool) -> (String, Vec<u8>) {
     let world = World::from_file(std::path::Path::new("worlds/clutter.toml")).unwrap();
     let grid = Grid::from_world(&world);
     let (s, g) = (world.spec.start, world.spec.goal);
@@ -18,6 +18,7 @@ fn plan_picture() -> (String, Vec<u8>) {
     scene.walks = &colony.last_walks;
     scene.best_walk = colony.best_walk.as_ref();
     scene.path = &result.report.path.points;
+    scene.paper_layers = paper_layers;
     let svg = render::scene_svg(&scene).unwrap();
     let png = render::svg_to_png(&svg).unwrap();
     (svg, png)
@@ -46,17 +47,28 @@ fn ink(png: &[u8]) -> (f64, usize) {
 
 #[test]
 fn plan_pictures_are_valid_non_blank_and_deterministic() {
-    let (svg, png) = plan_picture();
+    let (svg, png) = plan_picture(false);
     assert_valid_svg(&svg);
     assert!(svg.contains("clutter test"), "the title is in the picture");
     assert!(
-        svg.contains("adjusted path") && svg.contains("smell area"),
+        svg.contains("adjusted path") && svg.contains("neighbouring area"),
         "legend present"
+    );
+    // The paper's own layers only on request (`--layers paper`).
+    assert!(
+        !svg.contains("smell area") && !svg.contains("path0"),
+        "paper layers by default"
+    );
+    let (paper, _) = plan_picture(true);
+    assert_valid_svg(&paper);
+    assert!(
+        paper.contains("smell area") && paper.contains("best ant: path0"),
+        "paper layers missing"
     );
     let (share, colours) = ink(&png);
     assert!(share > 0.2, "only {share} of the pixels are drawn");
     assert!(colours >= 8, "only {colours} colours");
-    let (svg2, png2) = plan_picture();
+    let (svg2, png2) = plan_picture(false);
     assert_eq!(svg, svg2);
     assert_eq!(png, png2);
 }

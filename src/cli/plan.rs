@@ -155,6 +155,17 @@ pub struct PictureFlags {
     /// iteration by iteration, and for a run the robot over time with synced plots.
     #[arg(long, value_name = "FILE", help_heading = "Output")]
     pub html: Option<PathBuf>,
+    /// Layers of --svg and --png beyond the world, the plan and the run: `paper` adds the
+    /// paper's own (the smell area of §3.3, the best ant's path0, path1 and path2 of §3.4).
+    #[arg(long, value_enum, value_name = "SET", help_heading = "Output")]
+    pub layers: Option<Layers>,
+}
+
+/// Extra picture layers (`--layers`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Layers {
+    /// The smell area and the best ant's path0, path1 and path2.
+    Paper,
 }
 
 impl PictureFlags {
@@ -195,6 +206,7 @@ pub fn draw(
     }
     let mut scene = antnav::render::Scene::new(world, title);
     scene.grid = Some(grid);
+    scene.paper_layers = flags.layers == Some(Layers::Paper);
     scene.path = &report.path.points;
     if report.algo == "given" {
         scene.path_label = "given path".into();

@@ -38,7 +38,9 @@ const OBSTACLE: RGBColor = RGBColor(70, 70, 70);
 const GROWN: RGBColor = RGBColor(190, 190, 190);
 const BLOCKED: RGBColor = RGBColor(238, 238, 238);
 const SMELL: RGBColor = RGBColor(196, 212, 236);
-const AREA: RGBColor = RGBColor(120, 120, 120);
+/// Amber, outlined: told apart from the grey grown obstacles in colour and in grey print.
+const AREA: RGBColor = RGBColor(245, 190, 60);
+const AREA_EDGE: RGBColor = RGBColor(170, 110, 0);
 const WALK_VALID: RGBColor = RGBColor(110, 110, 110);
 const WALK_INVALID: RGBColor = RGBColor(185, 185, 185);
 const PATH0: RGBColor = RGBColor(0, 150, 136);
@@ -85,6 +87,10 @@ pub struct Scene<'a> {
     pub other_paths: &'a [(Vec<Vec2>, String)],
     /// The robot's sensed map at the end of a run: cells as `[x0, y0, x1, y1]`.
     pub sensed: &'a [[f32; 4]],
+    /// Also draw the paper's own layers (the smell area of §3.3 and the best ant's path0,
+    /// path1 and path2 of §3.4): `--layers paper`. Off by default, so a picture shows the
+    /// world, the plan and the run.
+    pub paper_layers: bool,
 }
 
 impl<'a> Scene<'a> {
@@ -106,6 +112,7 @@ impl<'a> Scene<'a> {
             path_label: "adjusted path".into(),
             other_paths: &[],
             sensed: &[],
+            paper_layers: false,
         }
     }
 }
@@ -223,6 +230,11 @@ pub fn scene_svg(scene: &Scene) -> Result<String> {
     let spec = &scene.world.spec;
     let (w, h) = (spec.width, spec.height);
     let (pw, ph) = plot_size(w, h);
+    // Axis titles with the world's unit where it names one.
+    let axis = |a: &str| match &scene.world.spec.units {
+        Some(u) => format!("{a} ({u})"),
+        None => a.to_string(),
+    };
     let size = (pw + 80 + LEGEND_W, ph + 110);
     let mut legend: Legend = Vec::new();
     let mut svg = String::new();
@@ -243,8 +255,8 @@ pub fn scene_svg(scene: &Scene) -> Result<String> {
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc("x")
-            .y_desc("y")
+            .x_desc(axis("x"))
+            .y_desc(axis("y"))
             .label_style(("sans-serif", 13))
             .draw()
             .map_err(err)?;
@@ -292,7 +304,7 @@ fn light_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result
             format!("grown by radius + safety ({infl})"),
         ));
     }
-    if let (Some(g), Some(smell)) = (scene.grid, scene.smell) {
+    if let (Some(g), Some(smell), true) = (scene.grid, scene.smell, scene.paper_layers) {
         let runs = cell_runs(g, |c| smell[c]);
         chart
             .draw_series(
@@ -323,10 +335,18 @@ fn light_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result
                 }
             }
         }
+        let mut edge = poly.clone();
+        edge.push(poly[0]);
         chart
-            .draw_series(std::iter::once(Polygon::new(poly, AREA.mix(0.5).filled())))
+            .draw_series(std::iter::once(Polygon::new(poly, AREA.mix(0.45).filled())))
             .map_err(err)?;
-        legend.push((Mark::Fill(AREA.mix(0.5)), "neighbouring area".into()));
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                edge,
+                AREA_EDGE.stroke_width(2),
+            )))
+            .map_err(err)?;
+        legend.push((Mark::Fill(AREA.mix(0.45)), "neighbouring area".into()));
     }
     Ok(())
 }
@@ -352,6 +372,24 @@ fn obstacle_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Res
                 .map_err(err)?;
             legend.push((Mark::Fill(colour.to_rgba()), name.into()));
         }
+    }
+    // Their names where the file gives them (a grid map's thousands of cells have none).
+    let named: Vec<(Vec2, &str)> = scene
+        .world
+        .active_obstacles()
+        .filter_map(|(i, o)| Some((scene.world.obstacle_center(i), o.name.as_deref()?)))
+        .collect();
+    if !named.is_empty() && named.len() <= MAX_NAMES {
+        let font = ("sans-serif", 12).into_font().color(&WHITE);
+        chart
+            .draw_series(named.iter().map(|(c, n)| {
+                Text::new(
+                    n.to_string(),
+                    (c.x, c.y),
+                    font.clone().pos(Pos::new(HPos::Center, VPos::Center)),
+                )
+            }))
+            .map_err(err)?;
     }
     // Obstacles a what-if event removed: dashed outlines, so the run still makes sense.
     let gone: Vec<Vec<(f32, f32)>> = spec
@@ -384,6 +422,9 @@ fn obstacle_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Res
     }
     Ok(())
 }
+
+/// Most obstacle names written on a picture; beyond this they would cover the map.
+const MAX_NAMES: usize = 60;
 
 /// Movers' tracks over the run with their outlines every few seconds, and the cells the
 /// robot's sensor confirmed (issue #16).
@@ -479,8 +520,8 @@ fn colony_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Resul
             };
             legend.push((Mark::Line(colour.to_rgba(), 1), name.into()));
         }
-        // The best ant's three parts (§3.4).
-        if let Some(b) = scene.best_walk {
+        // The best ant's three parts (§3.4), on request.
+        if let (Some(b), true) = (scene.best_walk, scene.paper_layers) {
             let cells: Vec<(f32, f32)> = b.cells.iter().map(|&c| xy(&g.center(c))).collect();
             if let (Some(first), Some(last)) = (cells.first(), cells.last()) {
                 let parts = [
@@ -575,6 +616,17 @@ fn track_layer(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<
                     PathElement::new(ring, TRACK.stroke_width(1)),
                     PathElement::new(vec![(c.x, c.y), (nose.x, nose.y)], TRACK.stroke_width(2)),
                 ])
+                .map_err(err)?;
+            // Its time beside it, off the disc.
+            chart
+                .draw_series([Text::new(
+                    format!("{:.0} s", s.t),
+                    (c.x + r, c.y + r),
+                    ("sans-serif", 11)
+                        .into_font()
+                        .color(&TRACK)
+                        .pos(Pos::new(HPos::Left, VPos::Bottom)),
+                )])
                 .map_err(err)?;
         }
         legend.push((
@@ -783,4 +835,33 @@ pub fn write_pictures(
         crate::output::write_atomic(p, &svg_to_png(svg)?)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every light layer's colour, as drawn over white, is told apart from every other's
+    /// (the grown obstacles and the neighbouring area were nearly the same grey once).
+    #[test]
+    fn legend_fills_are_distinguishable() {
+        let on_white = |c: RGBColor, a: f64| -> [f64; 3] {
+            [c.0, c.1, c.2].map(|v| 255.0 - a * (255.0 - v as f64))
+        };
+        let fills = [
+            ("obstacles", on_white(OBSTACLE, 1.0)),
+            ("grown", on_white(GROWN, 1.0)),
+            ("blocked", on_white(BLOCKED, 1.0)),
+            ("smell", on_white(SMELL, 0.8)),
+            ("area", on_white(AREA, 0.45)),
+            ("unmapped", on_white(UNMAPPED, 1.0)),
+            ("sensed", on_white(SENSED, 0.55)),
+        ];
+        for (i, (a, ca)) in fills.iter().enumerate() {
+            for (b, cb) in &fills[i + 1..] {
+                let d = (0..3).map(|k| (ca[k] - cb[k]).powi(2)).sum::<f64>().sqrt();
+                assert!(d >= 30.0, "{a} and {b} are {d:.0} apart");
+            }
+        }
+    }
 }
