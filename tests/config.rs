@@ -729,3 +729,35 @@ fn paper_layers_are_drawn_on_request() {
     // Obstacles are named on the map.
     assert!(plain.contains("o12"), "no obstacle names");
 }
+
+/// `bench --algo X` runs X alone (as `--algos X`), both together are refused, and a
+/// picture's file is named when written.
+#[test]
+fn bench_honours_algo_and_pictures_say_where_they_went() {
+    let (code, v) = run_json("bench", &["worlds/u_trap.toml", "--algo", "astar"]);
+    assert_eq!(code, 0);
+    let algos: Vec<&str> = v["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["algo"].as_str().unwrap())
+        .collect();
+    assert_eq!(algos, ["astar"]);
+    let out = run([
+        "bench",
+        "worlds/u_trap.toml",
+        "--algo",
+        "astar",
+        "--algos",
+        "haco",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("p.png");
+    let out = run(["plan", "worlds/u_trap.toml", "--png", png.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!("antnav: wrote {}", png.display())),
+        "{err}"
+    );
+}

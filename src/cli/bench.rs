@@ -37,14 +37,15 @@ pub struct BenchArgs {
     #[arg(long, value_name = "B", help_heading = "Input")]
     pub bucket: Option<bench::Bucket>,
     /// Comma-separated: haco, ppaco, mppaco, astar, thetastar, optimal.
+    /// [default: haco,astar,thetastar,optimal; --algo X alone: X]
     #[arg(
         long,
-        default_value = "haco,astar,thetastar,optimal",
         value_delimiter = ',',
         value_enum,
+        conflicts_with = "algo",
         help_heading = "Planner"
     )]
-    pub algos: Vec<Algo>,
+    pub algos: Option<Vec<Algo>>,
     #[command(flatten)]
     pub flags: PlanFlags,
     /// Seeds for the colony variants: N (1..N), A..B or A..=B (both ends included).
@@ -63,7 +64,12 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let spec = BenchSpec {
         inputs: args.inputs.clone(),
         scen: args.scen.clone(),
-        algos: args.algos.clone(),
+        // `--algo X` is `--algos X`: one of the two, never one ignored.
+        algos: match (&args.algos, args.flags.algo) {
+            (Some(a), _) => a.clone(),
+            (None, Some(a)) => vec![a],
+            (None, None) => vec![Algo::Haco, Algo::Astar, Algo::Thetastar, Algo::Optimal],
+        },
         seeds: args.seeds.0.clone(),
         pairs: args.pairs,
         config: args.flags.config()?,

@@ -232,7 +232,13 @@ pub fn draw(
     scene.other_paths = other_paths;
     scene.sensed = sensed;
     let svg = antnav::render::scene_svg(&scene)?;
-    antnav::render::write_pictures(&svg, flags.svg.as_deref(), flags.png.as_deref())
+    antnav::render::write_pictures(&svg, flags.svg.as_deref(), flags.png.as_deref())?;
+    // Say where each picture went (stderr: stdout stays the report).
+    for p in [&flags.svg, &flags.png].into_iter().flatten() {
+        let kb = std::fs::metadata(p).map_or(0, |m| m.len().div_ceil(1024));
+        errln!("antnav: wrote {} ({kb} KB)", p.display());
+    }
+    Ok(())
 }
 
 /// `C,R`: a column and a row, non-negative integers.
