@@ -27,10 +27,10 @@ pub enum Preset {
     after_help = "Examples:\n  antnav plan worlds/paper.toml\n  antnav plan worlds/paper.toml --preset paper --json > plan.json\n  antnav plan worlds/clutter.toml --algo ppaco --ants 10 --seed 3\n  antnav plan worlds/paper.toml --start 20,40 --goal 430,260\n  antnav plan map.yaml --start 2,2 --goal 98,98 --time-limit 0.2   (anytime: best path by then)\n  antnav plan arena.map --start-cell 1,13 --goal-cell 4,12   (a .scen line's cells, rows from the top)\n  antnav plan maze.map --patience 0   (every iteration, as the paper)\n  antnav plan worlds/zigzag.toml --no-refine --json   (the path before the taut refinement)\n  antnav plan worlds/paper.toml --html plan.html   (the colony iteration by iteration, in a browser)\n\nExit codes: 0 path found, 3 no path, 8 refused (over a limit), 2 bad input."
 )]
 pub struct PlanFlags {
-    /// Override the world's start, as X,Y.
+    /// Override the world's start, as X,Y [default: the world's].
     #[arg(long, value_name = "X,Y", value_parser = parse_point, help_heading = "Input")]
     pub start: Option<Vec2>,
-    /// Override the world's goal, as X,Y.
+    /// Override the world's goal, as X,Y [default: the world's].
     #[arg(long, value_name = "X,Y", value_parser = parse_point, help_heading = "Input")]
     pub goal: Option<Vec2>,
     /// The start as a cell of the map: column C, row R counted from the top, as a Moving
@@ -54,7 +54,7 @@ pub struct PlanFlags {
     pub iterations: Option<usize>,
     /// Stop the colony (and its retries on finer grids), its adjusting, the grid A* fallback
     /// and the refinement after this many seconds of wall time; rasterising and setting up
-    /// the problem come before and are not bounded by it.
+    /// the problem come before and are not bounded by it [default: no limit].
     #[arg(long, value_name = "S", help_heading = "Planner")]
     pub time_limit: Option<f64>,
     /// Stop the colony once its best length has not improved for N iterations (0: run
@@ -87,7 +87,8 @@ pub struct PlanFlags {
     /// Which neighbours an ant may step to [default: auto].
     #[arg(long, value_enum, help_heading = "Planner")]
     pub moves: Option<Moves>,
-    /// Start from a named set of settings; other flags override it.
+    /// Start from a named set of settings; other flags override it [default: antnav's
+    /// defaults, as each flag shows].
     #[arg(long, value_enum, help_heading = "Planner")]
     pub preset: Option<Preset>,
     /// How a pheromone ant chooses [default: paper].
@@ -115,16 +116,18 @@ pub struct PlanFlags {
     /// always uses the distance field.
     #[arg(long, value_enum, help_heading = "Planner")]
     pub heuristic: Option<Heuristic>,
-    /// Longest walk in cells (Definition 1, case 4).
+    /// Longest walk in cells (Definition 1, case 4) [default: 4 x (columns + rows), or 3 x
+    /// the grid distance to the goal in cells where that is more].
     #[arg(long, help_heading = "Planner")]
     pub max_steps: Option<usize>,
-    /// Override the planning cell size (imported maps: one cell per map cell).
+    /// Override the planning cell size [default: the world's; imported maps: one cell per
+    /// map cell].
     #[arg(long, help_heading = "Planner")]
     pub cell: Option<f32>,
-    /// Override the robot radius (imported grid maps default to a point robot).
+    /// Override the robot radius [default: the world's; imported grid maps: a point robot].
     #[arg(long, help_heading = "Robot")]
     pub radius: Option<f32>,
-    /// Override the safety margin.
+    /// Override the safety margin [default: the world's; imported maps: 0].
     #[arg(long, help_heading = "Robot")]
     pub safety: Option<f32>,
 }

@@ -56,7 +56,8 @@ pub struct SimulateArgs {
 /// `simulate` and `batch` (so that any batch record can be replayed alone).
 #[derive(Args, Debug, Clone)]
 pub struct DriveFlags {
-    /// Pure pursuit: a fixed lookahead distance instead of lookahead_time x speed.
+    /// Pure pursuit: a fixed lookahead distance instead of lookahead_time x speed [default:
+    /// 1 s of travel, between 1.5 and 4 robot radii].
     #[arg(long, value_name = "D", help_heading = "Controller")]
     pub lookahead: Option<f32>,
     /// Pure pursuit: cruise speed [default: 80 % of the top wheel speed].
