@@ -466,11 +466,6 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
     finish(&records, args.summary.as_ref(), args.html.as_ref())
 }
 
-/// The flags of `batch` that `simulate` does not take: which runs, where they go.
-const BATCH_ONLY: [&str; 8] = [
-    "seeds", "jobs", "shard", "shards", "out", "summary", "html", "sweep",
-];
-
 /// A word as a POSIX shell reads it back: as is when it is plain, else single-quoted.
 fn shell_word(w: &str) -> String {
     let plain = !w.is_empty()
@@ -483,7 +478,8 @@ fn shell_word(w: &str) -> String {
     }
 }
 
-/// The batch's own flags that `simulate` takes too, as they were given (`argv` after the
+/// The batch's own flags that `simulate` takes too (every one but those that choose the runs
+/// and their outputs), as they were given (`argv` after the
 /// `batch` subcommand): every setting a run depends on besides its input, seed and sweeps.
 fn replay_flags(argv: &[std::ffi::OsString]) -> Vec<String> {
     use clap::CommandFactory;
@@ -514,7 +510,12 @@ fn replay_flags(argv: &[std::ffi::OsString]) -> Vec<String> {
         } else {
             None
         };
-        if BATCH_ONLY.contains(&name.replace('-', "_").as_str()) {
+        // What chooses the runs and their outputs (`--seeds`, `--out`, `--sweep`, ...) is
+        // what simulate does not take; global flags (`--config`) it takes.
+        let global = cmd
+            .get_arguments()
+            .any(|a| a.get_long() == Some(name.as_str()));
+        if !global && !super::takes_flag("simulate", &name) {
             continue;
         }
         out.push(tok);

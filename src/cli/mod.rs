@@ -213,7 +213,7 @@ fn command() -> clap::Command {
             }
             let point = a
                 .get_value_names()
-                .is_some_and(|v| v.iter().any(|n| n.contains(',')));
+                .is_some_and(|v| v.iter().any(|n| *n == "X,Y" || *n == "C,R"));
             a.allow_negative_numbers(true).allow_hyphen_values(point)
         })
     })
