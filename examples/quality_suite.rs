@@ -3,8 +3,9 @@
 //! `--preset paper`), Theta*, A* and the exact optimum; prints, per family and planner, the
 //! distribution of length / exact optimum and how often HACO is no longer than Theta*.
 //!
-//! `cargo run --release --example quality_suite -- [--per-family N] [--seeds S] [--json F]`
-//! (defaults: 84 worlds per family, 504 in all; HACO over seeds 1-5).
+//! `cargo run --release --example quality_suite -- [--per-family N] [--seeds S] [--json F]
+//! [--family NAME ...] [--planners haco,thetastar]` (defaults: 84 worlds per family, 504 in
+//! all; HACO over seeds 1-5; every family and planner).
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -28,6 +29,13 @@ struct Args {
     /// Write one JSON record per plan here.
     #[arg(long)]
     json: Option<std::path::PathBuf>,
+    /// Only these families (u-trap, disc-gap, slit, clutter, baffles, large); repeatable.
+    #[arg(long)]
+    family: Vec<String>,
+    /// Only these planners (comma-separated, of haco, haco-unrefined, haco-paper,
+    /// thetastar, astar); "<= Theta*" needs thetastar among them.
+    #[arg(long, value_delimiter = ',')]
+    planners: Vec<String>,
 }
 
 #[derive(serde::Serialize, Clone)]
@@ -74,7 +82,7 @@ fn config(planner: &str, seed: u64) -> HacoConfig {
     }
 }
 
-fn run_world(family: Family, k: u64, seeds: u64) -> Vec<Record> {
+fn run_world(family: Family, k: u64, seeds: u64, planners: &[&'static str]) -> Vec<Record> {
     let Some(spec) = suite::world(family, k) else {
         return Vec::new();
     };
@@ -84,7 +92,7 @@ fn run_world(family: Family, k: u64, seeds: u64) -> Vec<Record> {
     let plan = |c: &HacoConfig| planner::plan(&world, &grid, s, g, c, 0.0).report;
     let opt = plan(&config("optimal", 1)).length;
     let mut out = Vec::new();
-    for name in PLANNERS {
+    for &name in planners {
         let n = if name.starts_with("haco") { seeds } else { 1 };
         for seed in 1..=n {
             let r = plan(&config(name, seed));
@@ -110,13 +118,30 @@ fn quantile(v: &[f64], q: f64) -> f64 {
 
 fn main() {
     let args = Args::parse();
+    for f in &args.family {
+        if !Family::ALL.iter().any(|x| x.name() == f) {
+            eprintln!("quality_suite: no family {f:?}");
+            std::process::exit(2);
+        }
+    }
+    for p in &args.planners {
+        if !PLANNERS.contains(&p.as_str()) {
+            eprintln!("quality_suite: no planner {p:?}");
+            std::process::exit(2);
+        }
+    }
+    let planners: Vec<&'static str> = PLANNERS
+        .into_iter()
+        .filter(|p| args.planners.is_empty() || args.planners.iter().any(|x| x == p))
+        .collect();
     let jobs: Vec<(Family, u64)> = Family::ALL
         .iter()
+        .filter(|f| args.family.is_empty() || args.family.iter().any(|x| x == f.name()))
         .flat_map(|&f| (1..=args.per_family).map(move |k| (f, k)))
         .collect();
     let records: Vec<Record> = jobs
         .par_iter()
-        .flat_map_iter(|&(f, k)| run_world(f, k, args.seeds))
+        .flat_map_iter(|&(f, k)| run_world(f, k, args.seeds, &planners))
         .collect();
     if let Some(path) = &args.json {
         let mut f = std::fs::File::create(path).expect("json file");

@@ -24,6 +24,7 @@ pub mod grid;
 pub mod input;
 pub mod maps;
 pub mod math;
+pub mod named;
 pub mod output;
 pub mod path;
 pub mod planner;
@@ -40,7 +41,8 @@ pub use runs::{batch, bench, experiment, job, scenario};
 
 pub use error::{Error, Result};
 pub use grid::Grid;
+pub use named::Named;
 pub use path::Path;
-pub use planner::{NoPath, Plan, PlanConfig, Planner};
+pub use planner::{Fallback, NoPath, Plan, PlanConfig, Planner};
 pub use sim::{SimConfig, SimOutcome, Simulation};
-pub use world::World;
+pub use world::{RobotSpec, World};

@@ -381,6 +381,5 @@ fn a_visibility_graph_over_its_limit_is_a_refusal_not_a_no_path_claim() {
     let table = String::from_utf8(out.stdout).unwrap();
     assert!(table.contains("| optimal | 1 | refused |"), "{table}");
     // HACO plans it.
-    let out = common::run(["plan", f.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(0));
+    common::expect(0, ["plan", f.to_str().unwrap()]);
 }

@@ -250,21 +250,16 @@ fn a_batch_report_lists_every_run_the_worst_first() {
     let scenario = std::path::PathBuf::from(common::rock_on_robot(&dir));
     let results = dir.path().join("results.jsonl");
     let html = dir.path().join("batch.html");
-    let out = common::run([
-        OsStr::new("batch"),
-        OsStr::new("worlds/u_trap.toml"),
-        scenario.as_os_str(),
-        OsStr::new("--seeds"),
-        OsStr::new("1..3"),
-        OsStr::new("--out"),
-        results.as_os_str(),
-        OsStr::new("--html"),
-        html.as_os_str(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    common::batch(
+        [
+            OsStr::new("worlds/u_trap.toml"),
+            scenario.as_os_str(),
+            OsStr::new("--seeds"),
+            OsStr::new("1..3"),
+            OsStr::new("--html"),
+            html.as_os_str(),
+        ],
+        &results,
     );
     let v = page_state(&bin, dir.path(), &html, "");
     assert_eq!(v["kind"], "batch");

@@ -2,6 +2,8 @@
 
 mod common;
 
+use std::ffi::OsStr;
+
 use common::{antnav, run_json, write};
 use serde_json::Value;
 
@@ -200,9 +202,7 @@ fn start_and_goal_flags_override_the_world() {
 
 #[test]
 fn human_summary_names_the_world_and_the_length() {
-    let out = common::run(["plan", "worlds/paper.toml"]);
-    assert_eq!(out.status.code(), Some(0));
-    let s = String::from_utf8(out.stdout).unwrap();
+    let s = common::expect(0, ["plan", "worlds/paper.toml"]).stdout;
     assert!(s.contains("antnav plan: paper"), "{s}");
     assert!(s.contains("length"), "{s}");
 }
@@ -210,14 +210,7 @@ fn human_summary_names_the_world_and_the_length() {
 fn bad(text: &str, flags: &[&str]) -> String {
     let dir = tempfile::tempdir().unwrap();
     let p = write(&dir, "bad.toml", text);
-    let out = antnav().arg("plan").arg(&p).args(flags).output().unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "stdout {}",
-        String::from_utf8_lossy(&out.stdout)
-    );
-    let e = String::from_utf8(out.stderr).unwrap();
+    let e = common::expect(2, ["plan", p.as_str()].iter().chain(flags)).stderr;
     assert!(e.contains("bad.toml"), "error must name the file: {e}");
     assert!(!e.contains("panicked"), "{e}");
     e
@@ -284,20 +277,16 @@ fn bad_input_gets_a_clear_error_and_exit_2() {
     );
     let dir = tempfile::tempdir().unwrap();
     let p = write(&dir, "sliver.toml", &sliver);
-    assert_eq!(common::run(["plan", &p]).status.code(), Some(0));
+    common::expect(0, ["plan", &p]);
 }
 
 #[test]
 fn missing_file_and_bad_flags_exit_2() {
-    let out = common::run(["plan", "no/such/world.toml"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/world.toml"));
-    let out = common::run(["plan", "worlds/paper.toml", "--moves", "sideways"]);
-    assert_eq!(out.status.code(), Some(2));
-    let out = common::run(["plan", "worlds/paper.toml", "--ants", "0"]);
-    assert_eq!(out.status.code(), Some(2));
-    let out = common::run(["plan", "worlds/paper.toml", "--start", "1;2"]);
-    assert_eq!(out.status.code(), Some(2));
+    let r = common::expect(2, ["plan", "no/such/world.toml"]);
+    assert!(r.stderr.contains("no/such/world.toml"));
+    common::expect(2, ["plan", "worlds/paper.toml", "--moves", "sideways"]);
+    common::expect(2, ["plan", "worlds/paper.toml", "--ants", "0"]);
+    common::expect(2, ["plan", "worlds/paper.toml", "--start", "1;2"]);
     for (flag, args) in [
         ("--alpha", ["--alpha", "nan"]),
         ("--beta", ["--beta=-3", "--seed=1"]),
@@ -305,27 +294,17 @@ fn missing_file_and_bad_flags_exit_2() {
         // A grid of 1e65 cells: its size must not wrap round to a small number.
         ("--cell", ["--cell", "1e-30"]),
     ] {
-        let out = antnav()
-            .args(["plan", "worlds/paper.toml"])
-            .args(args)
-            .output()
-            .unwrap();
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        let e = String::from_utf8_lossy(&out.stderr);
+        let e = common::expect(2, ["plan", "worlds/paper.toml"].into_iter().chain(args)).stderr;
         assert!(e.contains(flag) && !e.contains("panicked"), "{e}");
     }
 }
 
 #[test]
 fn help_shows_examples() {
-    let out = common::run(["plan", "--help"]);
-    assert_eq!(out.status.code(), Some(0));
-    let s = String::from_utf8(out.stdout).unwrap();
+    let s = common::expect(0, ["plan", "--help"]).stdout;
     assert!(s.contains("Examples:"), "{s}");
     assert!(s.contains("--preset"), "{s}");
-    let out = common::run(["validate", "--help"]);
-    assert_eq!(out.status.code(), Some(0));
-    let s = String::from_utf8(out.stdout).unwrap();
+    let s = common::expect(0, ["validate", "--help"]).stdout;
     assert!(s.contains("Examples:") && s.contains("Exit codes:"), "{s}");
     assert!(
         s.contains("ros2 topic echo") && s.contains("--format"),
@@ -337,48 +316,55 @@ fn help_shows_examples() {
 fn pictures_are_written_by_plan_and_simulate() {
     let dir = tempfile::tempdir().unwrap();
     let (svg, png) = (dir.path().join("p.svg"), dir.path().join("p.png"));
-    let out = antnav()
-        .args(["plan", "worlds/clutter.toml", "--svg"])
-        .arg(&svg)
-        .arg("--png")
-        .arg(&png)
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(0));
+    common::expect(
+        0,
+        [
+            OsStr::new("plan"),
+            OsStr::new("worlds/clutter.toml"),
+            OsStr::new("--svg"),
+            svg.as_os_str(),
+            OsStr::new("--png"),
+            png.as_os_str(),
+        ],
+    );
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
     assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
     let run = dir.path().join("run.svg");
-    let out = antnav()
-        .args(["simulate", "worlds/clutter.toml", "--svg"])
-        .arg(&run)
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(0));
+    common::expect(
+        0,
+        [
+            OsStr::new("simulate"),
+            OsStr::new("worlds/clutter.toml"),
+            OsStr::new("--svg"),
+            run.as_os_str(),
+        ],
+    );
     assert!(
         std::fs::read_to_string(&run)
             .unwrap()
             .contains("robot track")
     );
     // A picture that cannot be written is bad input, and nothing half-written is left.
-    let out = common::run(["plan", "worlds/clutter.toml", "--png", "/no/such/dir/x.png"]);
-    assert_eq!(out.status.code(), Some(2));
+    common::expect(
+        2,
+        ["plan", "worlds/clutter.toml", "--png", "/no/such/dir/x.png"],
+    );
 }
 
 #[test]
 fn paper_experiment_prints_table_1_and_writes_the_figures() {
     let dir = tempfile::tempdir().unwrap();
-    let out = antnav()
-        .args(["paper", "--seeds", "2", "--out"])
-        .arg(dir.path())
-        .output()
-        .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let table = String::from_utf8(out.stdout).unwrap();
+    let table = common::expect(
+        0,
+        [
+            OsStr::new("paper"),
+            OsStr::new("--seeds"),
+            OsStr::new("2"),
+            OsStr::new("--out"),
+            dir.path().as_os_str(),
+        ],
+    )
+    .stdout;
     for row in [
         "| PPACO |",
         "| HACO (3+2, 5+5 random) |",
@@ -423,8 +409,8 @@ fn grid_maps_are_accepted_wherever_a_world_is() {
     let (code, v) = plan_json(&["tests/data/classic_20x20.txt", "--algo", "optimal"]);
     assert_eq!(code, 0);
     assert!((v["length"].as_f64().unwrap() - 32.7581).abs() < 0.05);
-    // A robot radius from the flags.
-    let (_, v) = plan_json(&[
+    // A robot radius from the flags, planned and driven.
+    let task = [
         "tests/data/nav2_crop.yaml",
         "--start",
         "0.5,0.5",
@@ -432,47 +418,32 @@ fn grid_maps_are_accepted_wherever_a_world_is() {
         "11.5,7.5",
         "--radius",
         "0.1",
-    ]);
+    ];
+    let (_, v) = plan_json(&task);
     assert!((v["grid"]["inflation"].as_f64().unwrap() - 0.1).abs() < 1e-6);
-    let out = common::run([
-        "simulate",
-        "tests/data/nav2_crop.yaml",
-        "--start",
-        "0.5,0.5",
-        "--goal",
-        "11.5,7.5",
-        "--radius",
-        "0.1",
-        "--json",
-    ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stdout)
-    );
+    common::expect(0, ["simulate"].iter().chain(&task).chain(&["--json"]));
     // A broken map names the file.
     let dir = tempfile::tempdir().unwrap();
     let bad = write(&dir, "bad.map", "type octile\nheight 2\nwidth 2\nmap\n..\n");
-    let out = common::run(["plan", &bad]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("bad.map"));
+    assert!(common::expect(2, ["plan", &bad]).stderr.contains("bad.map"));
 }
 
 #[test]
 fn bench_prints_a_table_and_json_rows() {
-    let out = common::run([
-        "bench",
-        "tests/data/arena.map",
-        "--algos",
-        "astar,haco",
-        "--pairs",
-        "3",
-        "--seeds",
-        "2",
-    ]);
-    assert_eq!(out.status.code(), Some(0));
-    let t = String::from_utf8(out.stdout).unwrap();
+    let t = common::expect(
+        0,
+        [
+            "bench",
+            "tests/data/arena.map",
+            "--algos",
+            "astar,haco",
+            "--pairs",
+            "3",
+            "--seeds",
+            "2",
+        ],
+    )
+    .stdout;
     assert!(
         t.contains("| tests/data/arena.map | astar | 3 | 100 % |"),
         "{t}"
@@ -507,9 +478,11 @@ fn a_flag_may_replace_an_invalid_start_or_goal_of_the_file() {
         "goal_in.toml",
         &SMALL.replace("goal = [90.0, 30.0]", "goal = [50.0, 30.0]"),
     );
-    let out = antnav().arg("plan").arg(&p).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains(":6:8: goal"));
+    assert!(
+        common::expect(2, ["plan", &p])
+            .stderr
+            .contains(":6:8: goal")
+    );
     let out = antnav()
         .arg("plan")
         .arg(&p)
@@ -538,9 +511,7 @@ fn moving_ai_headers_with_impossible_sizes_are_refused_not_crashed() {
         ("short.map", "type octile\nheight 5\nwidth 2\nmap\n..\n..\n"),
     ] {
         let f = write(&dir, name, header);
-        let out = common::run(["plan", &f]);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        let err = common::expect(2, ["plan", &f]).stderr;
         assert!(
             err.contains(name) && !err.contains("panicked"),
             "{name}: {err}"
@@ -634,9 +605,7 @@ fn scen_pairs_out_of_range_are_refused_with_their_line_and_old_scen_files_load()
         ("frac.scen", "0\tm.map\t6\t4\t0.5\t0\t5\t3\t5.8284"),
     ] {
         let scen = write(&dir, name, &format!("{ok}{row}\n"));
-        let out = common::run(["bench", &map, "--scen", &scen, "--algos", "astar"]);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        let err = common::expect(2, ["bench", &map, "--scen", &scen, "--algos", "astar"]).stderr;
         assert!(err.contains(name) && err.contains(":3"), "{name}: {err}");
     }
     // The map's own size bounds the pairs too: a scen written for a larger map.
@@ -645,9 +614,8 @@ fn scen_pairs_out_of_range_are_refused_with_their_line_and_old_scen_files_load()
         "big.scen",
         "version 1\n0\tm.map\t60\t40\t0\t0\t50\t3\t50\n",
     );
-    let out = common::run(["bench", &map, "--scen", &big, "--algos", "astar"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("outside the map"));
+    let r = common::expect(2, ["bench", &map, "--scen", &big, "--algos", "astar"]);
+    assert!(r.stderr.contains("outside the map"));
     let old = write(
         &dir,
         "old.scen",
@@ -685,9 +653,7 @@ fn ros_yaml_nan_thresholds_and_origin_are_refused() {
         ),
     ] {
         let f = write(&dir, name, &yaml);
-        let out = common::run(["plan", &f]);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        let err = common::expect(2, ["plan", &f]).stderr;
         assert!(err.contains(name), "{name}: {err}");
     }
 }
@@ -699,23 +665,21 @@ fn time_steps_outside_the_documented_range_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let out_file = dir.path().join("b.jsonl");
     for dt in ["1e-5", "0", "-1", "nan", "2"] {
-        let out = common::run(["simulate", "worlds/paper.toml", &format!("--dt={dt}")]);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "simulate --dt {dt}: {err}");
+        let flag = format!("--dt={dt}");
+        let err = common::expect(2, ["simulate", "worlds/paper.toml", &flag]).stderr;
         assert!(err.contains("--dt"), "{err}");
-        let out = antnav()
-            .args([
-                "batch",
-                "worlds/paper.toml",
-                "--seeds",
-                "1",
-                &format!("--dt={dt}"),
-                "--out",
-            ])
-            .arg(&out_file)
-            .output()
-            .unwrap();
-        assert_eq!(out.status.code(), Some(2), "batch --dt {dt}");
+        common::expect(
+            2,
+            [
+                OsStr::new("batch"),
+                OsStr::new("worlds/paper.toml"),
+                OsStr::new("--seeds"),
+                OsStr::new("1"),
+                OsStr::new(&flag),
+                OsStr::new("--out"),
+                out_file.as_os_str(),
+            ],
+        );
     }
 }
 
@@ -766,9 +730,7 @@ fn a_map_with_a_blocked_start_is_bad_input_for_plan_and_simulate() {
         "1 0 0 0 0\n0 0 0 0 0\n0 0 1 0 0\n0 0 0 0 0\n0 0 0 0 0\n",
     );
     for cmd in ["plan", "simulate"] {
-        let out = common::run([cmd, &f]);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{cmd}: {err}");
+        let err = common::expect(2, [cmd, &f]).stderr;
         assert!(
             err.contains("blocked.txt") && err.contains("start"),
             "{cmd}: {err}"
@@ -786,9 +748,7 @@ fn control_characters_in_names_are_escaped_in_text_and_kept_in_json() {
         "name = \"evil\\u001b[31mRED\\u202e\"\nwidth = 20\nheight = 20\ncell = 1\nstart = [1, 1]\ngoal = [19, 19]\n\
          [[obstacles]]\nname = \"o\\u0007\"\nshape = \"circle\"\ncenter = [10, 10]\nradius = 2\n",
     );
-    let out = common::run(["plan", &w]);
-    assert_eq!(out.status.code(), Some(0));
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = common::expect(0, ["plan", &w]).stdout;
     assert!(
         !text.contains('\u{1b}') && !text.contains('\u{202e}'),
         "{text:?}"
@@ -799,9 +759,7 @@ fn control_characters_in_names_are_escaped_in_text_and_kept_in_json() {
     assert_eq!(doc["world"], "evil\u{1b}[31mRED\u{202e}");
     // An error naming the file escapes it too.
     let bad = write(&dir, "bad\u{1b}[2J.toml", "name = 1\n");
-    let out = common::run(["plan", &bad]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8(out.stderr).unwrap();
+    let err = common::expect(2, ["plan", &bad]).stderr;
     assert!(
         !err.contains('\u{1b}') && err.contains("bad\\u001b[2J.toml"),
         "{err}"
@@ -898,41 +856,19 @@ fn seeds_mean_the_same_in_every_command() {
     }
     let dir = tempfile::tempdir().unwrap();
     let out_file = dir.path().join("s.jsonl");
-    let out = antnav()
-        .args([
-            "batch",
-            "worlds/u_trap.toml",
-            "--algo",
-            "astar",
-            "--seeds",
-            "2",
-            "--out",
-        ])
-        .arg(&out_file)
-        .output()
-        .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let records = common::batch(
+        ["worlds/u_trap.toml", "--algo", "astar", "--seeds", "2"],
+        &out_file,
     );
-    let text = std::fs::read_to_string(&out_file).unwrap();
-    let mut seeds: Vec<u64> = text
-        .lines()
-        .map(|l| {
-            serde_json::from_str::<serde_json::Value>(l).unwrap()["seed"]
-                .as_u64()
-                .unwrap()
-        })
+    let mut seeds: Vec<u64> = records
+        .iter()
+        .map(|r| r["seed"].as_u64().unwrap())
         .collect();
     seeds.sort();
     assert_eq!(seeds, vec![1, 2], "batch --seeds 2 is seeds 1 and 2");
     for bad in ["0", "3..1", "1..99999999999", "x"] {
         for cmd in ["bench", "paper"] {
-            let out = common::run([cmd, "--seeds", bad]);
-            let err = String::from_utf8_lossy(&out.stderr);
-            assert_eq!(out.status.code(), Some(2), "{cmd} --seeds {bad}: {err}");
+            let err = common::expect(2, [cmd, "--seeds", bad]).stderr;
             assert!(err.contains("--seeds"), "{err}");
         }
     }
@@ -985,27 +921,31 @@ fn start_and_goal_cells_read_as_the_scen_file_counts_them() {
     assert_eq!(code, 0, "{v}");
     assert_eq!(v["results"][0]["start"], serde_json::json!([1.5, 35.5]));
     assert_eq!(v["results"][0]["goal"], serde_json::json!([4.5, 36.5]));
-    let out = common::run([
-        "plan",
-        "tests/data/arena.map",
-        "--start-cell",
-        "49,0",
-        "--goal-cell",
-        "4,12",
-    ]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = common::expect(
+        2,
+        [
+            "plan",
+            "tests/data/arena.map",
+            "--start-cell",
+            "49,0",
+            "--goal-cell",
+            "4,12",
+        ],
+    )
+    .stderr;
     assert!(
         err.contains("--start-cell") && err.contains("off the map"),
         "{err}"
     );
-    let out = common::run([
-        "plan",
-        "tests/data/arena.map",
-        "--start-cell",
-        "1,13",
-        "--start",
-        "1,1",
-    ]);
-    assert_eq!(out.status.code(), Some(2));
+    common::expect(
+        2,
+        [
+            "plan",
+            "tests/data/arena.map",
+            "--start-cell",
+            "1,13",
+            "--start",
+            "1,1",
+        ],
+    );
 }

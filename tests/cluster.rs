@@ -4,6 +4,7 @@
 
 mod common;
 
+use std::ffi::OsStr;
 use std::path::Path;
 
 use common::antnav;
@@ -117,28 +118,23 @@ fn merge_names_the_missing_runs_and_refuses_other_batches() {
     let p2 = dir.path().join("p2.jsonl");
     assert!(batch(&p1, &["--shard", "1/2"], &[]).status.success());
     // Only one of two parts: three runs are in none.
-    let out = antnav().args(["merge"]).arg(&p1).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = common::expect(2, [OsStr::new("merge"), p1.as_os_str()]).stderr;
     assert!(
         err.contains("3 of the batch's 6 runs") && err.contains("seed 2"),
         "{err}"
     );
-    let out = antnav()
-        .args(["merge", "--allow-missing"])
-        .arg(&p1)
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("warning"));
+    let r = common::expect(
+        0,
+        [
+            OsStr::new("merge"),
+            OsStr::new("--allow-missing"),
+            p1.as_os_str(),
+        ],
+    );
+    assert!(r.stderr.contains("warning"));
     // The other part, of the same batch: they merge.
     assert!(batch(&p2, &["--shard", "2/2"], &[]).status.success());
-    let out = antnav().args(["merge"]).arg(&p1).arg(&p2).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::expect(0, [OsStr::new("merge"), p1.as_os_str(), p2.as_os_str()]);
     // A part of another batch (other settings): refused, naming both files.
     let other = dir.path().join("other.jsonl");
     assert!(
@@ -146,14 +142,7 @@ fn merge_names_the_missing_runs_and_refuses_other_batches() {
             .status
             .success()
     );
-    let out = antnav()
-        .args(["merge"])
-        .arg(&p1)
-        .arg(&other)
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = common::expect(2, [OsStr::new("merge"), p1.as_os_str(), other.as_os_str()]).stderr;
     assert!(
         err.contains("parts of different batches")
             && err.contains("p1.jsonl")

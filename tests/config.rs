@@ -73,9 +73,7 @@ fn config_mistakes_name_the_file_the_line_and_the_key() {
         ),
     ] {
         let f = write(&dir, name, text);
-        let out = run(["plan", "worlds/paper.toml", "--config", &f]);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        let err = common::expect(2, ["plan", "worlds/paper.toml", "--config", &f]).stderr;
         assert!(err.contains(name) && err.contains(want), "{name}: {err}");
     }
 }
@@ -110,18 +108,6 @@ fn lines(path: &std::path::Path) -> Vec<Value> {
         .collect()
 }
 
-fn batch(args: &[&str]) -> std::process::Output {
-    let mut all = vec!["batch"];
-    all.extend_from_slice(args);
-    let out = run(all);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
-
 #[test]
 fn a_sweep_runs_every_combination_and_records_its_params() {
     let dir = tempfile::tempdir().unwrap();
@@ -133,17 +119,10 @@ fn a_sweep_runs_every_combination_and_records_its_params() {
         "--sweep",
         "planner.ants=6,10",
     ];
-    let mut args = vec![
-        "worlds/u_trap.toml",
-        "--seeds",
-        "1..2",
-        "--out",
-        out.to_str().unwrap(),
-    ];
+    let mut args = vec!["worlds/u_trap.toml", "--seeds", "1..2"];
     args.extend_from_slice(&sweep);
     args.extend_from_slice(&["--summary", summary.to_str().unwrap()]);
-    batch(&args);
-    let recs = lines(&out);
+    let recs = common::batch(&args, &out);
     assert_eq!(recs.len(), 8, "2 radii x 2 colony sizes x 2 seeds");
     let mut combos: Vec<String> = recs.iter().map(|r| r["params"].to_string()).collect();
     combos.sort();
@@ -168,32 +147,30 @@ fn a_sweep_runs_every_combination_and_records_its_params() {
             .all(|r| r["runs"] == 2 && r["params"].is_object())
     );
     // Resume: nothing left to run.
-    let again = batch(&args);
-    assert!(String::from_utf8_lossy(&again.stderr).contains("8 of 8 runs already"));
+    let again = common::expect(
+        0,
+        ["batch"]
+            .iter()
+            .chain(&args)
+            .chain(&["--out", out.to_str().unwrap()]),
+    );
+    assert!(again.stderr.contains("8 of 8 runs already"));
     assert_eq!(lines(&out).len(), 8);
     // Shards cover the whole product, each run once.
     let mut parts = Vec::new();
     for k in 1..=3 {
         let part = dir.path().join(format!("p{k}.jsonl"));
         let shard = format!("{k}/3");
-        let mut a = vec![
-            "worlds/u_trap.toml",
-            "--seeds",
-            "1..2",
-            "--out",
-            part.to_str().unwrap(),
-            "--shard",
-            &shard,
-        ];
+        let mut a = vec!["worlds/u_trap.toml", "--seeds", "1..2", "--shard", &shard];
         a.extend_from_slice(&sweep);
-        batch(&a);
+        common::batch(&a, &part);
         parts.push(part);
     }
     let merged = dir.path().join("m.jsonl");
     let mut m = vec!["merge".to_string()];
     m.extend(parts.iter().map(|p| p.to_string_lossy().into_owned()));
     m.extend(["--out".into(), merged.to_string_lossy().into_owned()]);
-    assert!(run(&m).status.success());
+    common::expect(0, &m);
     let strip = |mut v: Vec<Value>| {
         for r in &mut v {
             r["plan_ms"] = Value::Null;
@@ -232,32 +209,31 @@ fn bad_sweeps_are_refused() {
         if let Some(f) = extra {
             args.extend_from_slice(&[f, "1.0"]);
         }
-        let o = run(&args);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{sweep}: {err}");
+        let err = common::expect(2, &args).stderr;
         assert!(err.contains(want), "{sweep}: {err}");
     }
 }
 
 #[test]
 fn plan_on_a_scenario_and_batch_seed_say_what_to_do_instead() {
-    let out = run(["plan", "worlds/scenarios/paper_blocked.toml"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("antnav simulate"));
+    let r = common::expect(2, ["plan", "worlds/scenarios/paper_blocked.toml"]);
+    assert!(r.stderr.contains("antnav simulate"));
     let dir = tempfile::tempdir().unwrap();
     let r = dir.path().join("r.jsonl");
-    let out = run([
-        "batch",
-        "worlds/paper.toml",
-        "--seeds",
-        "1",
-        "--seed",
-        "3",
-        "--out",
-        r.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("give --seeds"));
+    let ran = common::expect(
+        2,
+        [
+            "batch",
+            "worlds/paper.toml",
+            "--seeds",
+            "1",
+            "--seed",
+            "3",
+            "--out",
+            r.to_str().unwrap(),
+        ],
+    );
+    assert!(ran.stderr.contains("give --seeds"));
 }
 
 #[test]
@@ -341,14 +317,16 @@ fn help_groups_flags_under_headings() {
 fn mistakes_are_said_plainly() {
     let dir = tempfile::tempdir().unwrap();
     // A missing output folder is named, not a temporary file in it.
-    let out = run([
-        "plan",
-        "worlds/paper.toml",
-        "--svg",
-        "/nonexistent-antnav/dir/x.svg",
-    ]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2));
+    let err = common::expect(
+        2,
+        [
+            "plan",
+            "worlds/paper.toml",
+            "--svg",
+            "/nonexistent-antnav/dir/x.svg",
+        ],
+    )
+    .stderr;
     assert!(
         err.contains("the folder /nonexistent-antnav/dir does not exist") && !err.contains(".tmp"),
         "{err}"
@@ -377,16 +355,12 @@ fn mistakes_are_said_plainly() {
 /// often do.
 #[test]
 fn negative_values_reach_the_flags_checks() {
-    let out = run(["plan", "worlds/paper.toml", "--cell", "-1"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = common::expect(2, ["plan", "worlds/paper.toml", "--cell", "-1"]).stderr;
     assert!(
         err.contains("--cell: must be a finite number > 0") && !err.contains("-- -1"),
         "{err}"
     );
-    let out = run(["plan", "worlds/paper.toml", "--start", "-1,20"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = common::expect(2, ["plan", "worlds/paper.toml", "--start", "-1,20"]).stderr;
     assert!(
         err.contains("--start: [-1, 20] is outside the world"),
         "{err}"
@@ -408,9 +382,7 @@ fn harmless_mistakes_are_warned_about() {
         "name = \"w\"\nwidth = 10\nheight = 10\ncell = 0.5\nstart = [1, 1]\ngoal = [9, 9]\n\
          [[obstacles]]\nname = \"lost\"\nshape = \"circle\"\ncenter = [50, 5]\nradius = 1\n",
     );
-    let out = run(["plan", &w]);
-    assert_eq!(out.status.code(), Some(0));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = common::expect(0, ["plan", &w]).stderr;
     assert!(
         err.contains("warning") && err.contains("obstacle lost (obstacles[0]) lies wholly outside"),
         "{err}"
@@ -470,9 +442,7 @@ fn a_gzipped_map_image_is_read() {
         "bad.yaml",
         &yaml.replace("nav2_crop.pgm", "bad.pgm.gz"),
     );
-    let out = run(["plan", &bad]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = common::expect(2, ["plan", &bad]).stderr;
     assert!(
         err.contains("bad.pgm.gz: cannot read the map image"),
         "{err}"
@@ -573,23 +543,23 @@ fn a_batch_record_replays_alone() {
 fn controller_settings_sweep_in_a_batch() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("r.jsonl");
-    batch(&[
-        "worlds/u_trap.toml",
-        "--seeds",
-        "1",
-        "--stop-on-collision",
-        "--goal-tolerance",
-        "0.5",
-        "--sweep",
-        "controller.cruise_speed=2,4",
-        "--sweep",
-        "controller.lookahead=1.0,2.0",
-        "--max-time",
-        "1000",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    let recs = lines(&out);
+    let recs = common::batch(
+        [
+            "worlds/u_trap.toml",
+            "--seeds",
+            "1",
+            "--stop-on-collision",
+            "--goal-tolerance",
+            "0.5",
+            "--sweep",
+            "controller.cruise_speed=2,4",
+            "--sweep",
+            "controller.lookahead=1.0,2.0",
+            "--max-time",
+            "1000",
+        ],
+        &out,
+    );
     assert_eq!(recs.len(), 4);
     let time = |v: f64| -> f64 {
         recs.iter()
@@ -647,9 +617,7 @@ fn units_are_printed_with_lengths_and_speeds() {
     assert_eq!(v["units"], "m");
     // Not a unit.
     let bad = write(&dir, "bad.toml", &format!("units = \"two metres\"\n{base}"));
-    let out = run(["plan", &bad]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = common::expect(2, ["plan", &bad]).stderr;
     assert!(
         err.contains("bad.toml:") && err.contains("units: expected a unit"),
         "{err}"
@@ -720,7 +688,7 @@ fn paper_layers_are_drawn_on_request() {
         if let Some(l) = extra {
             args.extend(["--layers", l]);
         }
-        assert_eq!(run(args).status.code(), Some(0));
+        common::expect(0, args);
     }
     let plain = std::fs::read_to_string(plain).unwrap();
     let paper = std::fs::read_to_string(paper).unwrap();
@@ -743,15 +711,17 @@ fn bench_honours_algo_and_pictures_say_where_they_went() {
         .map(|r| r["algo"].as_str().unwrap())
         .collect();
     assert_eq!(algos, ["astar"]);
-    let out = run([
-        "bench",
-        "worlds/u_trap.toml",
-        "--algo",
-        "astar",
-        "--algos",
-        "haco",
-    ]);
-    assert_eq!(out.status.code(), Some(2));
+    common::expect(
+        2,
+        [
+            "bench",
+            "worlds/u_trap.toml",
+            "--algo",
+            "astar",
+            "--algos",
+            "haco",
+        ],
+    );
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("p.png");
     let out = run(["plan", "worlds/u_trap.toml", "--png", png.to_str().unwrap()]);

@@ -108,14 +108,62 @@ fn the_coarse_corridor_is_compared_on_large_grids_only_and_never_lengthens() {
     );
     assert!(antnav::path::polyline_length(&alone) <= astar.length.unwrap());
 
-    // The paper's preset and the small worlds never run it.
+    // The paper's preset never runs it.
     let paper = plan(&world, &grid, &HacoConfig::paper());
     assert_eq!(paper.corridor_candidate, None);
+    // A small cluttered world of shapes gets the guide on its own grid; a winding route
+    // (the shipped zigzag world, 1.6 times the straight line) and a cell-exact map do not.
     let small = World::new(suite::world(Family::Clutter, 1).unwrap()).unwrap();
     let small_grid = Grid::from_world(&small);
     assert_eq!(planner::corridor::coarse_factor(&small_grid), None);
+    let r = plan(&small, &small_grid, &HacoConfig::default());
+    let theirs = r.corridor_candidate.expect("an open route is compared");
+    assert!(r.length.unwrap() <= theirs + 1e-3);
+    assert_eq!(small.path_hit(&r.path.points, small.inflation()), None);
+    let zigzag = World::from_file(std::path::Path::new("worlds/zigzag.toml")).unwrap();
+    let zigzag_grid = Grid::from_world(&zigzag);
     assert_eq!(
-        plan(&small, &small_grid, &HacoConfig::default()).corridor_candidate,
+        plan(&zigzag, &zigzag_grid, &HacoConfig::default()).corridor_candidate,
         None
     );
+    let map =
+        antnav::maps::load_world(std::path::Path::new("tests/data/classic_20x20.txt")).unwrap();
+    let map_grid = Grid::from_world(&map);
+    assert!(map_grid.is_cell_exact());
+    assert_eq!(
+        plan(&map, &map_grid, &HacoConfig::default()).corridor_candidate,
+        None
+    );
+}
+
+#[test]
+fn a_path_through_a_slit_the_grid_closes_is_found_and_exact_safe() {
+    // The quality suite's slit worlds: before the gap search every grid planner went round
+    // by the door on some of them (up to 1.9 times the optimum). Each plan stays
+    // exact-safe; where a gap was taken it is shorter than what the colony had.
+    let mut taken = 0;
+    for k in 1..=12 {
+        let world = World::new(suite::world(Family::Slit, k).unwrap()).unwrap();
+        let grid = Grid::from_world(&world);
+        let r = plan(&world, &grid, &HacoConfig::default());
+        assert_eq!(
+            world.path_hit(&r.path.points, world.inflation()),
+            None,
+            "slit {k}"
+        );
+        if r.gap_taken {
+            taken += 1;
+            let without = plan(
+                &world,
+                &grid,
+                &HacoConfig {
+                    corridor_candidate: Some(false),
+                    ..HacoConfig::default()
+                },
+            );
+            assert!(!without.gap_taken && without.gap_candidate.is_none());
+            assert!(r.length.unwrap() < without.length.unwrap(), "slit {k}");
+        }
+    }
+    assert!(taken >= 1, "no slit world took a gap");
 }

@@ -131,7 +131,7 @@ fn a_time_limit_returns_the_best_valid_path_found_by_then() {
     assert!(r.colony_ms.is_some());
     assert_exact_safe(&world, &r, "time-limited haco");
     // The path is the best the colony had (or a fallback's, if it had none).
-    if r.fallback.as_deref() != Some("astar") {
+    if r.fallback != Some(antnav::planner::Fallback::Astar) {
         let best = r.iterations.last().unwrap().best_length.unwrap();
         assert!(r.length.unwrap() <= best + 1e-3);
     }

@@ -194,19 +194,7 @@ fn bad_scenarios_are_refused_with_the_file_and_field() {
 }
 
 fn batch(args: &[&str], out: &Path) -> Vec<RunRecord> {
-    let o = antnav()
-        .arg("batch")
-        .args(args)
-        .arg("--out")
-        .arg(out)
-        .output()
-        .unwrap();
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    common::batch(args, out);
     let mut r: Vec<RunRecord> = batch::read_records(out)
         .unwrap()
         .iter()
@@ -275,15 +263,10 @@ fn the_union_of_the_shards_is_the_whole_batch() {
         parts.push(p);
     }
     let merged = dir.path().join("merged.jsonl");
-    let o = antnav()
-        .arg("merge")
-        .args(&parts)
-        .arg("--out")
-        .arg(&merged)
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(0));
-    let table = String::from_utf8(o.stdout).unwrap();
+    let mut merge: Vec<&OsStr> = vec![OsStr::new("merge")];
+    merge.extend(parts.iter().map(|p| p.as_os_str()));
+    merge.extend([OsStr::new("--out"), merged.as_os_str()]);
+    let table = common::expect(0, merge).stdout;
     assert!(table.contains("| worlds/u_trap.toml | 3 |"), "{table}");
     let mut m: Vec<RunRecord> = batch::read_records(&merged)
         .unwrap()
@@ -294,14 +277,11 @@ fn the_union_of_the_shards_is_the_whole_batch() {
     assert_eq!(m, whole);
     // A part that is missing is an error that names it, not a smaller summary (issue #12).
     let gone = dir.path().join("part9.jsonl");
-    let o = antnav()
-        .arg("merge")
-        .arg(&parts[0])
-        .arg(&gone)
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("part9.jsonl"));
+    let r = common::expect(
+        2,
+        [OsStr::new("merge"), parts[0].as_os_str(), gone.as_os_str()],
+    );
+    assert!(r.stderr.contains("part9.jsonl"));
 }
 
 #[test]
@@ -381,13 +361,18 @@ fn a_second_batch_on_the_same_output_is_refused() {
         .open(&out)
         .unwrap();
     held.lock().unwrap();
-    let o = antnav()
-        .args(["batch", "worlds/paper.toml", "--seeds", "1", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&o.stderr);
+    let err = common::expect(
+        2,
+        [
+            OsStr::new("batch"),
+            OsStr::new("worlds/paper.toml"),
+            OsStr::new("--seeds"),
+            OsStr::new("1"),
+            OsStr::new("--out"),
+            out.as_os_str(),
+        ],
+    )
+    .stderr;
     assert!(err.contains("another antnav batch is writing"), "{err}");
     held.unlock().unwrap();
     assert_eq!(batch(&["worlds/paper.toml", "--seeds", "1"], &out).len(), 1);

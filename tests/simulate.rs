@@ -5,7 +5,7 @@ mod common;
 
 use std::ffi::OsStr;
 
-use common::{antnav, run_json};
+use common::run_json;
 use serde_json::Value;
 
 fn simulate(args: &[&str]) -> (i32, Value) {
@@ -100,18 +100,17 @@ fn same_seed_same_trajectory() {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a.csv"), dir.path().join("b.csv"));
     for f in [&a, &b] {
-        let out = antnav()
-            .args([
-                "simulate",
-                "worlds/paper.toml",
-                "--seed",
-                "4",
-                "--trajectory",
-            ])
-            .arg(f)
-            .output()
-            .unwrap();
-        assert_eq!(out.status.code(), Some(0));
+        common::expect(
+            0,
+            [
+                OsStr::new("simulate"),
+                OsStr::new("worlds/paper.toml"),
+                OsStr::new("--seed"),
+                OsStr::new("4"),
+                OsStr::new("--trajectory"),
+                f.as_os_str(),
+            ],
+        );
     }
     let (ta, tb) = (
         std::fs::read_to_string(&a).unwrap(),
@@ -131,18 +130,20 @@ fn endings_have_their_own_exit_codes() {
     let (code, v) = simulate(&["worlds/sealed.toml"]);
     assert_eq!(code, 3);
     assert_eq!(v["end_reason"], "no_path");
-    let out = common::run(["simulate", "worlds/paper.toml", "--dt", "0"]);
-    assert_eq!(out.status.code(), Some(2));
+    common::expect(2, ["simulate", "worlds/paper.toml", "--dt", "0"]);
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("bad.json");
     std::fs::write(&p, r#"{"path": [[1.0, "x"]]}"#).unwrap();
-    let out = antnav()
-        .args(["simulate", "worlds/paper.toml", "--path"])
-        .arg(&p)
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let e = String::from_utf8_lossy(&out.stderr);
+    let e = common::expect(
+        2,
+        [
+            OsStr::new("simulate"),
+            OsStr::new("worlds/paper.toml"),
+            OsStr::new("--path"),
+            p.as_os_str(),
+        ],
+    )
+    .stderr;
     assert!(e.contains("bad.json") && e.contains("path[0]"), "{e}");
 }
 
@@ -188,23 +189,11 @@ fn a_densely_sampled_path_drives_like_the_plan() {
 fn a_jittered_batch_record_is_replayed_alone_by_simulate() {
     let dir = tempfile::tempdir().unwrap();
     let results = dir.path().join("r.jsonl");
-    let out = common::run([
-        OsStr::new("batch"),
-        OsStr::new("worlds/clutter.toml"),
-        OsStr::new("--seeds"),
-        OsStr::new("3..3"),
-        OsStr::new("--jitter"),
-        OsStr::new("2.0"),
-        OsStr::new("--out"),
-        results.as_os_str(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let records = common::batch(
+        ["worlds/clutter.toml", "--seeds", "3..3", "--jitter", "2.0"],
+        &results,
     );
-    let text = std::fs::read_to_string(&results).unwrap();
-    let rec: Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+    let rec = &records[0];
     let (_, v) = common::run_json(
         "simulate",
         &["worlds/clutter.toml", "--seed", "3", "--jitter", "2.0"],

@@ -98,9 +98,7 @@ fn text_output_names_the_first_problem_in_one_line() {
     let dir = tempfile::tempdir().unwrap();
     let w = write(&dir, "wall.toml", WALL);
     let thin = write(&dir, "thin.txt", "2 4 0\n18 4 0\n");
-    let out = common::run(["validate", &w, &thin]);
-    assert_eq!(out.status.code(), Some(4));
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = common::expect(4, ["validate", &w, &thin]).stdout;
     let first = text.lines().next().unwrap();
     assert!(
         first.contains("INVALID (collision)") && first.contains("wall"),
@@ -145,9 +143,7 @@ fn every_path_format_reads() {
         assert_eq!(code, 0, "{name} with --format {format}");
     }
     let bad = write(&dir, "bad.csv", "x,y\n1,2\n3,four\n");
-    let out = common::run(["validate", &w, &bad]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8(out.stderr).unwrap();
+    let err = common::expect(2, ["validate", &w, &bad]).stderr;
     assert!(err.contains("bad.csv:3:1:"), "{err}");
 }
 
@@ -198,21 +194,16 @@ fn simulate_path_refuses_what_cannot_start_and_never_calls_a_short_path_arrived(
     assert_eq!(doc["validation"]["verdict"], "disconnected");
     // A one-point path at the start is short too.
     let one = write(&dir, "one.csv", "2,4\n");
-    let out = common::run(["simulate", &w, "--path", &one]);
-    assert_eq!(out.status.code(), Some(5));
+    common::expect(5, ["simulate", &w, "--path", &one]);
     // Starting inside the wall, or outside the world: refused with the reason.
     let inside = write(&dir, "inside.csv", "10,4\n18,4\n");
-    let out = common::run(["simulate", &w, "--path", &inside]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8(out.stderr).unwrap();
+    let err = common::expect(2, ["simulate", &w, "--path", &inside]).stderr;
     assert!(
         err.contains("inside obstacle wall") && err.contains("inside.csv"),
         "{err}"
     );
     let outside = write(&dir, "outside.csv", "102,104\n110,110\n");
-    let out = common::run(["simulate", &w, "--path", &outside]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8(out.stderr).unwrap();
+    let err = common::expect(2, ["simulate", &w, "--path", &outside]).stderr;
     assert!(err.contains("outside the world"), "{err}");
     // Another world's path: a warning; a too-close path: the static verdict before the run.
     let other = write(

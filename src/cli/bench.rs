@@ -41,7 +41,7 @@ pub struct BenchArgs {
     #[arg(
         long,
         value_delimiter = ',',
-        value_enum,
+        value_parser = super::named::<Algo>(),
         conflicts_with = "algo",
         help_heading = "Planner"
     )]

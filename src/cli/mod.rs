@@ -292,3 +292,16 @@ pub struct SeedList(pub Vec<u64>);
 fn parse_seed_list(s: &str) -> std::result::Result<SeedList, String> {
     antnav::runs::batch::parse_seeds(s).map(SeedList)
 }
+
+/// The value parser of a library setting picked by name ([`antnav::Named`]): its names as
+/// the possible values, each with its help (the variant's doc comment, as clap's derive
+/// shows it), so only the binary depends on clap.
+pub fn named<T: antnav::Named>() -> impl clap::builder::TypedValueParser<Value = T> {
+    use clap::builder::TypedValueParser;
+    let values = T::VALUES.iter().map(|&(_, name, help)| {
+        let help = help.trim();
+        clap::builder::PossibleValue::new(name).help(help.strip_suffix('.').unwrap_or(help))
+    });
+    clap::builder::PossibleValuesParser::new(values)
+        .map(|s: String| T::from_name(&s).expect("clap admits only the listed names"))
+}

@@ -6,6 +6,7 @@ use std::time::Instant;
 use clap::Args;
 
 use super::Exit;
+use antnav::Named;
 use antnav::error::{Error, Result};
 use antnav::grid::Grid;
 use antnav::maps::Endpoint;
@@ -41,7 +42,7 @@ pub struct PlanFlags {
     #[arg(long, value_name = "C,R", value_parser = parse_cell, conflicts_with = "goal", help_heading = "Input")]
     pub goal_cell: Option<(u32, u32)>,
     /// Colony variant (paper §3.9 and §4).
-    #[arg(long, value_enum, help_heading = "Planner")]
+    #[arg(long, value_parser = super::named::<Algo>(), help_heading = "Planner")]
     pub algo: Option<Algo>,
     /// Number of ants, N_ant [default: 10].
     #[arg(long, help_heading = "Planner")]
@@ -69,33 +70,33 @@ pub struct PlanFlags {
     /// Do not refine the found path.
     #[arg(long, overrides_with = "refine", help_heading = "Planner")]
     pub no_refine: bool,
-    /// On grids over 262,144 cells, also pull tight the corridor Lazy Theta* finds on a
-    /// coarser grid and keep the shorter path (the default for HACO and its variants where
-    /// they refine; beyond the paper).
+    /// Also pull tight the corridor Lazy Theta* finds (on a coarser grid over 262,144
+    /// cells) and the best path through a gap the grid closes, and keep the shortest (the
+    /// default for HACO and its variants where they refine; beyond the paper).
     #[arg(
         long,
         overrides_with = "no_corridor_candidate",
         help_heading = "Planner"
     )]
     pub corridor_candidate: bool,
-    /// Keep the colony's corridor, whatever a coarse Theta* finds.
+    /// Keep the colony's corridor, whatever Theta* or a narrow gap offers.
     #[arg(long, overrides_with = "corridor_candidate", help_heading = "Planner")]
     pub no_corridor_candidate: bool,
     /// Random seed; the same seed gives the same result [default: 1].
     #[arg(long, help_heading = "Planner")]
     pub seed: Option<u64>,
     /// Which neighbours an ant may step to [default: auto].
-    #[arg(long, value_enum, help_heading = "Planner")]
+    #[arg(long, value_parser = super::named::<Moves>(), help_heading = "Planner")]
     pub moves: Option<Moves>,
     /// Start from a named set of settings; other flags override it [default: antnav's
     /// defaults, as each flag shows].
     #[arg(long, value_enum, help_heading = "Planner")]
     pub preset: Option<Preset>,
     /// How a pheromone ant chooses [default: paper].
-    #[arg(long, value_enum, help_heading = "Planner")]
+    #[arg(long, value_parser = super::named::<ChoiceRule>(), help_heading = "Planner")]
     pub choice: Option<ChoiceRule>,
     /// Shape of the neighbouring area [default: sector].
-    #[arg(long, value_enum, help_heading = "Planner")]
+    #[arg(long, value_parser = super::named::<AreaShape>(), help_heading = "Planner")]
     pub area: Option<AreaShape>,
     /// Opening angle of the neighbouring area, degrees [default: 140].
     #[arg(long, help_heading = "Planner")]
@@ -114,7 +115,7 @@ pub struct PlanFlags {
     pub beta: Option<f32>,
     /// eta for the forward moves [default: distance-field; --preset paper: none]; all8
     /// always uses the distance field.
-    #[arg(long, value_enum, help_heading = "Planner")]
+    #[arg(long, value_parser = super::named::<Heuristic>(), help_heading = "Planner")]
     pub heuristic: Option<Heuristic>,
     /// Longest walk in cells (Definition 1, case 4) [default: 4 x (columns + rows), or 3 x
     /// the grid distance to the goal in cells where that is more].

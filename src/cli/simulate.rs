@@ -85,7 +85,7 @@ pub struct DriveFlags {
     )]
     pub jitter: f32,
     /// After an event blocks the path: keep the colony's pheromone (warm) or start afresh.
-    #[arg(long, value_enum, default_value = "warm", help_heading = "Simulation")]
+    #[arg(long, value_parser = super::named::<Replan>(), default_value = "warm", help_heading = "Simulation")]
     pub replan: Replan,
 }
 

@@ -18,8 +18,8 @@ use rayon::prelude::*;
 use std::sync::Arc;
 
 use crate::math::{Pose2 as Pose, Vec2};
-use crate::world::World;
 use crate::world::blocks::ColliderBlocks;
+use crate::world::{RobotSpec, World};
 use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier2d::parry::shape::Shape;
 
@@ -216,10 +216,28 @@ impl Grid {
     /// [`Grid::from_world`] at another cell size: the planner's finer grid when the world's
     /// own finds no route.
     pub fn with_cell(world: &World, cell: f32) -> Grid {
+        Self::rasterise(world, cell, world.inflation())
+    }
+
+    /// This grid's world again at another cell, grown as this grid is (by its
+    /// `inflation`, which is a [`Planner::for_robot`](crate::Planner::for_robot)'s robot's,
+    /// not necessarily the world file's): the fallback's finer grids, the corridor's coarse
+    /// one.
+    pub fn resampled(&self, world: &World, cell: f32) -> Grid {
+        Self::rasterise(world, cell, self.inflation)
+    }
+
+    /// [`Grid::from_world`] for a robot of its own rather than the world's `[robot]`: the
+    /// colliders grown by `robot`'s radius + safety (issue #14: map and robot apart).
+    pub fn for_robot(world: &World, robot: &RobotSpec) -> Grid {
+        Self::rasterise(world, world.spec.cell, robot.inflation())
+    }
+
+    /// The world's colliders on a grid of `cell`, grown by `inflation`.
+    fn rasterise(world: &World, cell: f32, inflation: f32) -> Grid {
         let spec = &world.spec;
         let cols = (spec.width / cell).ceil().max(1.0) as usize;
         let rows = (spec.height / cell).ceil().max(1.0) as usize;
-        let inflation = world.inflation();
         let cap = inflation + 8.0 * cell;
         let origin = world.origin;
         let bcols = cols.div_ceil(BLOCK);

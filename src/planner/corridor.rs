@@ -16,6 +16,18 @@
 //! a path exact-safe, so the guarantee does not depend on the coarse grid: it only guides.
 //! A coarse grid closes gaps narrower than a few of its cells; there the colony's path
 //! stands. `--preset paper` turns it off (`--no-corridor-candidate`).
+//!
+//! On smaller grids that are not the world itself (worlds of shapes, not cell-exact maps),
+//! the same mistake showed on the quality suite's cluttered worlds (HACO no longer than
+//! Theta* on 85 % of them), so the second opinion there is Lazy Theta* on the grid itself,
+//! trusting the grid's cells for its sight ([`baselines::thetastar_guide`]: a third of the
+//! cost of the exact sight), its segments then tested exactly (where one fails, the exact
+//! Lazy Theta* between its ends replaces it), pulled tight. It runs only where the colony's path is at most [`OPEN_RATIO`]
+//! times the straight line: where the route winds (the shipped zigzag and U-trap worlds),
+//! the corridor is forced by walls and Theta*'s search floods the map (measured: 51 million
+//! instructions on zigzag against 34 for the whole plan). Not on cell-exact grids: on the
+//! Moving AI maps' longest pairs HACO was already no longer than Theta* on every pair, and
+//! the guide would cost about a grid search more.
 
 use std::time::Instant;
 
@@ -23,6 +35,16 @@ use crate::grid::Grid;
 use crate::math::Vec2;
 use crate::planner::{LineOfSight, Problem, baselines, refine};
 use crate::world::World;
+
+/// The small grids' guide runs only where the colony's path is at most this many times
+/// the straight line from start to goal (see the module's text).
+pub const OPEN_RATIO: f32 = 1.4;
+
+/// The small grids' guide, shortcut, is pulled tight only where it is at most this much
+/// longer than the colony's path. Measured on the quality suite (seeds 1-3): at 1 % the
+/// paper world's plan took 83.7 M instructions, at 0.5 % 77.7 M, for the same results; at
+/// 0.3 % a U-trap world's worst went from 1.0006 to 1.0040 of the optimum.
+pub const TAUT_GAIN: f32 = 0.005;
 
 /// The coarse grid has at most this many cells.
 pub const COARSE_CELLS: usize = 1 << 16;
@@ -44,6 +66,66 @@ pub fn coarse_factor(grid: &Grid) -> Option<usize> {
     (k >= MIN_FACTOR).then_some(k)
 }
 
+/// The second opinion on the corridor of a path of length `mine` from `start` to `goal`
+/// (see the module's text), pulled tight and exact-safe, and how many times coarser than
+/// `grid` the grid it was found on was (1: the grid itself); `None` where none applies or
+/// found a route.
+pub fn candidate(
+    world: &World,
+    grid: &Grid,
+    los: &LineOfSight,
+    (start, goal): (Vec2, Vec2),
+    mine: f32,
+    deadline: Option<Instant>,
+) -> Option<(Vec<Vec2>, usize)> {
+    if let Some(k) = coarse_factor(grid) {
+        return coarse_corridor(world, grid, los, start, goal, deadline).map(|p| (p, k));
+    }
+    if grid.is_cell_exact() || mine > OPEN_RATIO * start.distance(goal) {
+        return None;
+    }
+    let path = guided_path(world, grid, los, start, goal)?;
+    if deadline.is_some_and(|d| Instant::now() >= d) {
+        return None;
+    }
+    // Pulled tight only if it may beat the colony's: the pull after the shortcuts gains
+    // a fraction of a percent (the bends' slide onto the corners they wrap).
+    let path = crate::planner::haco::adjust::shortcut(los, &path);
+    if crate::path::polyline_length(&path) > mine * (1.0 + TAUT_GAIN) {
+        return None;
+    }
+    Some((
+        refine::taut_until(los, &path, grid.cell, deadline).points,
+        1,
+    ))
+}
+
+/// Lazy Theta* trusting the grid's cells for its sight ([`baselines::thetastar_guide`]),
+/// made exact-safe: each segment is tested exactly, and one the grid's sight was wrong
+/// about (it grazes an obstacle between cells) is replaced by the exact Lazy Theta* between
+/// its ends, a short search round the corner (the exact search of the whole route cost a
+/// third of the paper world's plan more).
+pub(crate) fn guided_path(
+    world: &World,
+    grid: &Grid,
+    los: &LineOfSight,
+    start: Vec2,
+    goal: Vec2,
+) -> Option<Vec<Vec2>> {
+    let problem = Problem::new(world, grid, start, goal).ok()?;
+    let guide = baselines::thetastar_guide(&problem)?;
+    let mut path = vec![guide[0]];
+    for s in guide.windows(2) {
+        if los.clear(s[0], s[1]) {
+            path.push(s[1]);
+        } else {
+            let around = Problem::new(world, grid, s[0], s[1]).ok()?;
+            path.extend(baselines::thetastar_path(&around)?.into_iter().skip(1));
+        }
+    }
+    Some(path)
+}
+
 /// The shortest path of the corridor Lazy Theta* finds on the coarse grid, pulled tight
 /// with `los` (the fine grid's line of sight); `None` where the coarse grid finds no route
 /// or the grid is small. Every segment is exact-safe.
@@ -56,7 +138,7 @@ pub fn coarse_corridor(
     deadline: Option<Instant>,
 ) -> Option<Vec<Vec2>> {
     let k = coarse_factor(grid)?;
-    let coarse = grid.coarse_with(|| Grid::with_cell(world, grid.cell * k as f32));
+    let coarse = grid.coarse_with(|| grid.resampled(world, grid.cell * k as f32));
     let problem = Problem::new(world, coarse, start, goal).ok()?;
     if deadline.is_some_and(|d| Instant::now() >= d) {
         return None;

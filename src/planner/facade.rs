@@ -14,21 +14,22 @@
 //! # Ok::<(), antnav::Error>(())
 //! ```
 //!
-//! The map, the robot and the query are apart: the obstacles are the world's colliders, the
-//! robot's size can be set on a loaded world (the colliders do not depend on it; a planner
-//! built after sees it), and each query names its own start and goal.
+//! The map, the robot and the query are apart: the obstacles are the world's colliders (they
+//! do not depend on the robot), a [`RobotSpec`] is a value of its own
+//! ([`Planner::for_robot`]; [`Planner::new`] takes the world file's `[robot]`), and each query
+//! names its own start and goal. One world serves any number of robots, untouched:
 //!
 //! ```
-//! use antnav::{PlanConfig, Planner, World};
-//! let mut world = World::from_file(std::path::Path::new("worlds/paper.toml"))?;
+//! use antnav::{PlanConfig, Planner, RobotSpec, World};
+//! let world = World::from_file(std::path::Path::new("worlds/paper.toml"))?;
 //! let wide = Planner::new(&world, PlanConfig::default())?
 //!     .plan(world.start(), world.goal())
 //!     .expect("a path for the file's robot");
-//! world.override_robot(Some(1.0), Some(0.2), None)?; // a smaller robot, the same map
-//! let slim = Planner::new(&world, PlanConfig::default())?
+//! let slim = Planner::for_robot(&world, RobotSpec::disc(1.0, 0.2), PlanConfig::default())?
 //!     .plan(world.start(), world.goal())
 //!     .expect("a path for the smaller robot");
 //! assert!(slim.length() <= wide.length());
+//! assert_eq!(slim.report.robot_radius, 1.0);
 //! # Ok::<(), antnav::Error>(())
 //! ```
 
@@ -36,9 +37,9 @@ use crate::error::{Error, Result};
 use crate::grid::Grid;
 use crate::math::Vec2;
 use crate::path::Path;
-use crate::world::World;
+use crate::world::{RobotSpec, World};
 
-use super::{HacoConfig, PlanReport};
+use super::{Fallback, HacoConfig, PlanReport};
 
 /// The planner's settings: the algorithm (HACO, its variants, the baselines) and the colony's
 /// parameters. `PlanConfig::default()` is antnav's measured default, `PlanConfig::paper()`
@@ -49,6 +50,7 @@ pub type PlanConfig = HacoConfig;
 /// query.
 pub struct Planner<'w> {
     world: &'w World,
+    robot: RobotSpec,
     grid: Grid,
     config: PlanConfig,
 }
@@ -66,6 +68,11 @@ impl Plan {
     /// The path's length.
     pub fn length(&self) -> f32 {
         self.path.length()
+    }
+
+    /// What found the path where the colony's own search did not (see [`Fallback`]).
+    pub fn fallback(&self) -> Option<Fallback> {
+        self.report.fallback
     }
 }
 
@@ -104,8 +111,17 @@ impl std::fmt::Display for NoPath {
 impl std::error::Error for NoPath {}
 
 impl<'w> Planner<'w> {
-    /// Rasterise `world`'s colliders into the inflated grid and keep `config`.
+    /// Rasterise `world`'s colliders into the grid inflated for the world file's own robot
+    /// (its `[robot]` table) and keep `config`.
     pub fn new(world: &'w World, config: PlanConfig) -> Result<Self> {
+        Self::for_robot(world, world.spec.robot.clone(), config)
+    }
+
+    /// [`Planner::new`] for `robot` instead of the world file's: the grid is grown by its
+    /// radius + safety, and every query's start and goal must keep that far from the
+    /// obstacles. The world is not changed.
+    pub fn for_robot(world: &'w World, robot: RobotSpec, config: PlanConfig) -> Result<Self> {
+        robot.check()?;
         if config.ants == 0 {
             return Err(Error::input("ants: must be at least 1"));
         }
@@ -116,9 +132,15 @@ impl<'w> Planner<'w> {
         }
         Ok(Planner {
             world,
-            grid: Grid::from_world(world),
+            grid: Grid::for_robot(world, &robot),
+            robot,
             config,
         })
+    }
+
+    /// The robot every query plans for.
+    pub fn robot(&self) -> &RobotSpec {
+        &self.robot
     }
 
     /// The inflated grid every query plans on.
@@ -137,14 +159,16 @@ impl<'w> Planner<'w> {
             Error::Input { what, .. } => what,
             other => other.to_string(),
         };
+        let inflation = self.robot.inflation();
         self.world
-            .check_endpoint(start, "start")
+            .check_endpoint_for(start, "start", inflation)
             .map_err(|e| NoPath::StartBlocked(text(e)))?;
         self.world
-            .check_endpoint(goal, "goal")
+            .check_endpoint_for(goal, "goal", inflation)
             .map_err(|e| NoPath::GoalBlocked(text(e)))?;
         let r = super::plan(self.world, &self.grid, start, goal, &self.config, 0.0);
-        let report = r.report;
+        let mut report = r.report;
+        report.robot_radius = self.robot.radius;
         if report.found {
             return Ok(Plan {
                 path: report.path.clone(),
@@ -199,6 +223,96 @@ mod tests {
                 }
             )
             .is_err()
+        );
+    }
+
+    #[test]
+    fn a_robot_of_its_own_plans_as_the_same_robot_in_the_world_file_would() {
+        let path = std::path::Path::new("worlds/paper.toml");
+        let world = World::from_file(path).unwrap();
+        let robot = RobotSpec::disc(1.0, 0.25);
+        let apart = Planner::for_robot(&world, robot.clone(), PlanConfig::default())
+            .unwrap()
+            .plan(world.start(), world.goal())
+            .unwrap();
+        // The world is untouched ...
+        assert_eq!(world.spec.robot.radius, 3.0);
+        // ... and the plan is the one of a world whose file names that robot.
+        let mut edited = World::from_file(path).unwrap();
+        edited.override_robot(Some(1.0), Some(0.25), None).unwrap();
+        let inside = Planner::new(&edited, PlanConfig::default())
+            .unwrap()
+            .plan(edited.start(), edited.goal())
+            .unwrap();
+        assert_eq!(apart.path, inside.path);
+        assert_eq!(apart.report.robot_radius, 1.0);
+        // A wider robot than the file's does not fit at the file's start: the query says so
+        // for that robot, not the world's.
+        let start = world.start();
+        let wide = RobotSpec::disc(world.clearance(start) + 1.0, 0.0);
+        let planner = Planner::for_robot(&world, wide, PlanConfig::default()).unwrap();
+        assert!(matches!(
+            planner.plan(start, world.goal()),
+            Err(NoPath::StartBlocked(_))
+        ));
+    }
+
+    #[test]
+    fn a_robot_built_in_code_is_checked_like_a_robot_table() {
+        let world = World::from_file(std::path::Path::new("worlds/paper.toml")).unwrap();
+        for (robot, key) in [
+            (RobotSpec::disc(-1.0, 0.0), "robot.radius"),
+            (RobotSpec::disc(1.0, f32::NAN), "robot.safety"),
+            (
+                RobotSpec {
+                    wheel_base: Some(0.0),
+                    ..RobotSpec::disc(1.0, 0.0)
+                },
+                "robot.wheel_base",
+            ),
+            (
+                RobotSpec {
+                    start_heading_deg: Some(f32::INFINITY),
+                    ..RobotSpec::disc(1.0, 0.0)
+                },
+                "robot.start_heading_deg",
+            ),
+        ] {
+            let e = Planner::for_robot(&world, robot, PlanConfig::default())
+                .err()
+                .unwrap_or_else(|| panic!("{key} accepted"));
+            assert!(e.to_string().contains(key), "{e}");
+        }
+    }
+
+    #[test]
+    fn the_finer_grids_of_the_fallback_are_grown_for_the_planners_robot() {
+        use crate::world::{Shape, WorldSpec};
+        // A wall at x = 50 with a gap 6 wide; the file's robot is a point, the planner's a
+        // disc of 2.5 with its safety, for which the grid of cell 2 closes the gap and only
+        // a finer grid finds it. That grid must be grown for the disc, not for the point.
+        let wall = |y0: f32, y1: f32| Shape::Rectangle {
+            center: Vec2::new(50.0, (y0 + y1) / 2.0),
+            size: Vec2::new(4.0, y1 - y0),
+            angle_deg: 0.0,
+        };
+        let world = World::new(
+            WorldSpec::new("gap", 100.0, 80.0)
+                .with_cell(2.0)
+                .with_start(Vec2::new(10.0, 40.0))
+                .with_goal(Vec2::new(90.0, 40.0))
+                .with_shapes([wall(-1.0, 41.2), wall(47.2, 81.0)]),
+        )
+        .unwrap();
+        let planner =
+            Planner::for_robot(&world, RobotSpec::disc(2.0, 0.5), PlanConfig::default()).unwrap();
+        let plan = planner.plan(world.start(), world.goal()).unwrap();
+        assert_eq!(plan.fallback(), Some(Fallback::FinerGrid));
+        let pts = &plan.path.points;
+        assert!(
+            pts.windows(2)
+                .all(|s| world.segment_clearance(s[0], s[1]) >= 2.5 - 1e-4),
+            "{pts:?}"
         );
     }
 }

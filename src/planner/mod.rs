@@ -8,6 +8,8 @@ pub mod baselines;
 pub mod corridor;
 mod distance_field;
 mod facade;
+mod fallback;
+pub mod gaps;
 pub mod haco;
 mod los;
 mod moves;
@@ -26,6 +28,8 @@ use crate::path::Path;
 use crate::world::World;
 pub use distance_field::DistanceField;
 pub use facade::{NoPath, Plan, PlanConfig, Planner};
+pub use fallback::Fallback;
+use fallback::{Ladder, Rung};
 pub use haco::{Colony, ColonyOutcome, HacoConfig, Pheromone};
 pub use los::LineOfSight;
 pub use moves::Moves;
@@ -240,7 +244,7 @@ pub struct PlanReport {
     /// the exact-edge grid A* did), `"finer-grid"` (nothing on the world's grid; the
     /// plan on a finer one found a path) or `"visibility-graph"` (nothing on any grid; the
     /// straight segment or the visibility graph over the grown obstacles found one).
-    pub fallback: Option<String>,
+    pub fallback: Option<Fallback>,
     /// Remarks for a human reader: fallbacks taken, the time limit reached, the corridor
     /// taken, `optimal`'s error bound.
     pub notes: Vec<String>,
@@ -284,12 +288,20 @@ pub struct PlanReport {
     pub units: Option<String>,
     /// Whether the taut refinement ([`refine::taut`]) ran on the path (`--refine`).
     pub refined: bool,
-    /// The length of the coarse grid's corridor, pulled tight ([`corridor`]); null where
-    /// it was not compared (small grids, `--no-corridor-candidate`) or found none.
+    /// The length of the second opinion's corridor, pulled tight ([`corridor`]); null where
+    /// it was not compared (cell-exact grids up to 262,144 cells, winding routes on small
+    /// grids, `--no-corridor-candidate`) or found none.
     pub corridor_candidate: Option<f32>,
     /// Whether that corridor was shorter, so the path is its (`refined_gain` stays the
     /// colony path's).
     pub corridor_taken: bool,
+    /// The length of the best path through a narrow gap the grid closes, pulled tight
+    /// ([`gaps`]); null where none was tried (no such gap, none through which a path could
+    /// be shorter, cell-exact grids, `--no-corridor-candidate`).
+    pub gap_candidate: Option<f32>,
+    /// Whether that path was shorter than the colony's (and the corridor's), so the path
+    /// is its.
+    pub gap_taken: bool,
     /// Whether the colony started from a previous plan's pheromone (a warm replan), not τ0.
     pub warm_started: bool,
     /// What it took off the path's length, world units (0 when it could not shorten it);
@@ -411,16 +423,6 @@ pub fn plan(
     plan_keeping(world, grid, start, goal, config, grid_ms, None)
 }
 
-/// Finer grids a colony plan tries when the world's own grid finds no route, each halving
-/// the cell ...
-const MAX_REFINEMENTS: usize = 2;
-/// ... and none with more cells than this (memory and time stay bounded on large maps).
-const MAX_REFINED_CELLS: usize = 4_000_000;
-/// The visibility graph is the last resort only up to this many corners (bitangent edges
-/// only: 250 rectangles, 18,000 corners, take about a second; a traced outline of 300
-/// corners was over the 1,000 allowed before and its gap went unfound).
-const FALLBACK_VISIBILITY_VERTICES: usize = 8000;
-
 /// [`plan`], starting from the pheromone in `memory` when it fits this grid (warm) and
 /// leaving this plan's pheromone there. Pass `&mut None` for a cold start.
 ///
@@ -464,21 +466,11 @@ fn plan_keeping(
     if world.clearance(start) <= inflation || world.clearance(goal) <= inflation {
         return result;
     }
-    let t0 = Instant::now();
-    // The time limit bounds the whole search: what the first grid used is spent.
-    let left = |t0: Instant, first_ms: f64| {
-        config
-            .time_limit
-            .map(|l| l - (first_ms + t0.elapsed().as_secs_f64() * 1e3) / 1e3)
-    };
     let first_ms = result.report.search_ms;
+    let mut ladder = Ladder::new(world, grid, (start, goal), config, first_ms);
     let original = result.report.reason.take().unwrap_or_default();
-    let mut finer: Option<Grid> = None;
-    let mut tried: Vec<f32> = Vec::new();
-    let mut undecided = None;
-    loop {
-        let g = finer.as_ref().unwrap_or(grid);
-        if !g.may_connect(start, goal) {
+    match ladder.climb_grids() {
+        Rung::Proven { cell } => {
             result.report.no_path_proven = true;
             let claim = if original.contains("cannot be reached") {
                 "and no path of the disc exists at all"
@@ -487,48 +479,14 @@ fn plan_keeping(
             };
             result.report.reason = Some(format!(
                 "{original}; {claim} (radius + safety = {inflation}; proof: on the grid of \
-                 cell {}, the cells that may hold a clear point do not join start and goal)",
-                g.cell
+                 cell {cell}, the cells that may hold a clear point do not join start and goal)"
             ));
-            break;
         }
-        let cell = g.cell / 2.0;
-        let cells = (world.spec.width as f64 / cell as f64).ceil()
-            * (world.spec.height as f64 / cell as f64).ceil();
-        if !config.algo.is_colony()
-            || tried.len() == MAX_REFINEMENTS
-            || cells > MAX_REFINED_CELLS as f64
-        {
-            undecided = Some(if tried.is_empty() {
-                "a path through gaps narrower than the cell may exist".to_string()
-            } else {
-                let cells: Vec<String> = tried.iter().map(f32::to_string).collect();
-                format!(
-                    "finer grids of cell {} found no route either",
-                    cells.join(", ")
-                )
-            });
-            break;
-        }
-        let remaining = left(t0, first_ms);
-        if remaining.is_some_and(|r| r <= 0.0) {
-            undecided = Some(format!(
-                "the time limit stopped the search before a finer grid of cell {cell}"
-            ));
-            break;
-        }
-        let refined = Grid::with_cell(world, cell);
-        tried.push(cell);
-        let limited = HacoConfig {
-            time_limit: remaining.map(|r| r.max(1e-3)),
-            ..config.clone()
-        };
-        let r = plan_on_grid(world, &refined, start, goal, &limited, 0.0, None);
-        if r.report.found {
+        Rung::FinerGrid { cell, report } => {
             // The pictures' colony layers stay those of the caller's grid; the finer grid's
             // rasterising counts as search.
-            let mut report = r.report;
-            report.fallback = Some("finer-grid".into());
+            let mut report = *report;
+            report.fallback = Some(Fallback::FinerGrid);
             report.notes.insert(
                 0,
                 format!(
@@ -541,59 +499,24 @@ fn plan_keeping(
             report.grid_ms = result.report.grid_ms;
             report.search_ms = result.report.search_ms;
             result.report = report;
-            break;
         }
-        finer = Some(refined);
-    }
-    if let Some(why) = undecided {
-        // Undecided on every grid: the continuous planners have the last word where they are
-        // cheap, the straight segment and a small visibility graph (exact edges both).
-        let time_left = left(t0, first_ms).is_none_or(|r| r > 0.0);
-        let via = (config.algo.is_colony() && time_left)
-            .then(|| continuous_path(world, grid, start, goal))
-            .flatten();
-        match via {
+        Rung::Undecided(why) => match ladder.last_resort() {
+            // Undecided on every grid: the continuous planners have the last word where
+            // they are cheap, the straight segment and a small visibility graph.
             Some((pts, how)) => {
-                let last = tried.last().copied().unwrap_or(grid.cell);
-                result.report.fallback = Some("visibility-graph".into());
-                result
-                    .report
-                    .notes
-                    .insert(0, format!("no route on grids down to cell {last}; {how}"));
+                result.report.fallback = Some(Fallback::VisibilityGraph);
+                result.report.notes.insert(
+                    0,
+                    format!("no route on grids down to cell {}; {how}", ladder.finest()),
+                );
                 result.report.set_path(world, start, goal, pts);
             }
             None => result.report.reason = Some(format!("{original} (undecided: {why})")),
-        }
+        },
     }
-    result.report.search_ms += t0.elapsed().as_secs_f64() * 1e3;
+    result.report.search_ms += ladder.elapsed_ms();
     result.report.plan_ms = result.report.grid_ms + result.report.search_ms;
     result
-}
-
-/// The straight segment if it is clear, else a path through a visibility graph of at
-/// most [`FALLBACK_VISIBILITY_VERTICES`] corners, with how it was found.
-fn continuous_path(
-    world: &World,
-    grid: &Grid,
-    start: Vec2,
-    goal: Vec2,
-) -> Option<(Vec<Vec2>, &'static str)> {
-    let los = LineOfSight::new(world, grid);
-    if los.clear(start, goal) {
-        return Some((
-            vec![start, goal],
-            "the straight segment from start to goal is clear",
-        ));
-    }
-    baselines::visibility_graph_path(&los, start, goal, FALLBACK_VISIBILITY_VERTICES)
-        .ok()
-        .flatten()
-        .map(|pts| {
-            (
-                pts,
-                "the visibility graph over the grown obstacles found this path",
-            )
-        })
 }
 
 /// The taut refinement of a found path, where the settings ask for it (the optimum is taut
@@ -615,46 +538,72 @@ fn refine_if(
     r.points
 }
 
-/// The colony's path or the coarse grid's corridor ([`corridor`]), whichever is shorter,
-/// where the settings ask for the comparison; recorded in the report.
-fn compare_corridors(
+/// The second opinions on the colony's path (beyond the paper, issue #11), where the settings
+/// ask for them: the corridor Lazy Theta* finds ([`corridor`]), then the best path through a
+/// gap the grid closes ([`gaps`]); each is kept where it is shorter, and recorded in the
+/// report.
+fn second_opinions(
     report: &mut PlanReport,
     config: &HacoConfig,
     problem: &Problem,
-    pts: Vec<Vec2>,
+    mut pts: Vec<Vec2>,
     deadline: Option<Instant>,
 ) -> Vec<Vec2> {
-    if !config.compares_corridors() || deadline.is_some_and(|d| Instant::now() >= d) {
+    if !config.compares_corridors() {
         return pts;
     }
-    let (world, grid) = (problem.los.world, problem.grid);
     let (first, last) = (pts[0], pts[pts.len() - 1]);
-    let mine = crate::path::polyline_length(&pts);
-    if mine <= first.distance(last) * (1.0 + 1e-5) {
-        // Within rounding of the straight line: no corridor is shorter.
-        return pts;
-    }
-    let Some(other) = corridor::coarse_corridor(
-        world,
-        grid,
-        &problem.los,
-        pts[0],
-        pts[pts.len() - 1],
-        deadline,
-    ) else {
-        return pts;
+    // The length to beat, unless time is up or the path is the straight line (within
+    // rounding): then no opinion can be shorter.
+    let to_beat = |pts: &[Vec2]| {
+        let mine = crate::path::polyline_length(pts);
+        let open = mine > first.distance(last) * (1.0 + 1e-5);
+        (open && deadline.is_none_or(|d| Instant::now() < d)).then_some(mine)
     };
-    let theirs = crate::path::polyline_length(&other);
-    report.corridor_candidate = Some(theirs);
-    if theirs < mine * (1.0 - 1e-6) {
-        report.corridor_taken = true;
-        report.notes.push(format!(
-            "the corridor Lazy Theta* found on a {}x coarser grid, pulled tight, was {:.2} % \
-             shorter than the colony's: its path was taken",
-            corridor::coarse_factor(grid).unwrap_or(1),
-            100.0 * (1.0 - theirs / mine)
-        ));
-        return other;
+    // The share `theirs` takes off `mine`, where it is shorter.
+    let gain = |mine: f32, theirs: f32| (theirs < mine * (1.0 - 1e-6)).then(|| 1.0 - theirs / mine);
+    if let Some(mine) = to_beat(&pts)
+        && let Some((other, factor)) = corridor::candidate(
+            problem.world,
+            problem.grid,
+            &problem.los,
+            (first, last),
+            mine,
+            deadline,
+        )
+    {
+        let theirs = crate::path::polyline_length(&other);
+        report.corridor_candidate = Some(theirs);
+        if let Some(g) = gain(mine, theirs) {
+            report.corridor_taken = true;
+            let on = if factor == 1 {
+                "on the grid".to_string()
+            } else {
+                format!("on a {factor}x coarser grid")
+            };
+            report.notes.push(format!(
+                "the corridor Lazy Theta* found {on}, pulled tight, was {:.2} % shorter than \
+                 the colony's: its path was taken",
+                100.0 * g
+            ));
+            pts = other;
+        }
+    }
+    if let Some(mine) = to_beat(&pts)
+        && let Some(other) = gaps::through_gaps(problem, mine, deadline)
+    {
+        let theirs = crate::path::polyline_length(&other);
+        report.gap_candidate = Some(theirs);
+        if let Some(g) = gain(mine, theirs) {
+            report.gap_taken = true;
+            report.notes.push(format!(
+                "a path through a gap the grid closes (narrower than the disc plus {} cells), \
+                 pulled tight, was {:.2} % shorter: its path was taken",
+                gaps::GAP_CELLS,
+                100.0 * g
+            ));
+            pts = other;
+        }
     }
     pts
 }
@@ -712,7 +661,7 @@ fn plan_on_grid(
     match best.map(|pts| haco::adjust::shortcut(&problem.los, &pts)) {
         Some(pts) => {
             let pts = refine_if(&mut report, config, &problem.los, grid, pts, deadline);
-            let pts = compare_corridors(&mut report, config, &problem, pts, deadline);
+            let pts = second_opinions(&mut report, config, &problem, pts, deadline);
             report.set_path(world, start, goal, pts)
         }
         None => {
@@ -722,7 +671,8 @@ fn plan_on_grid(
     }
     report.los_queries = problem.los.queries();
     report.los_casts = problem.los.casts();
-    let smell = Some(problem.smell().cells().to_vec());
+    // The smell area goes to the pictures as it is: on a 2000 x 2000 grid a copy is 4 MB.
+    let smell = problem.smell.into_inner().map(SmellArea::into_cells);
     finish(report, Some(out), smell)
 }
 
@@ -794,6 +744,8 @@ impl PlanReport {
             refined_gain: None,
             corridor_candidate: None,
             corridor_taken: false,
+            gap_candidate: None,
+            gap_taken: false,
             warm_started: false,
             los_queries: 0,
             los_casts: 0,
@@ -874,7 +826,7 @@ fn run_colony(
         ));
     }
     if out.fell_back_to_all8 {
-        report.fallback = Some("all8".into());
+        report.fallback = Some(Fallback::All8);
         report.notes.push(format!(
             "forward ants found no valid path in {} iterations; switched to all8",
             config.probe_iterations
@@ -907,7 +859,7 @@ fn exact_fallback(
         Err(_) => Some(pts),
     };
     if best.is_some() {
-        report.fallback = Some("astar".into());
+        report.fallback = Some(Fallback::Astar);
         report.notes.push(
             "no ant found a valid path; the exact-edge grid A* path was adjusted instead".into(),
         );
@@ -1015,7 +967,7 @@ mod tests {
         let (alone, full) = plan_gap(41.2, 47.2);
         assert!(!alone.found);
         assert!(full.found, "{:?}", full.reason);
-        assert_eq!(full.fallback.as_deref(), Some("finer-grid"));
+        assert_eq!(full.fallback, Some(Fallback::FinerGrid));
         assert_eq!(full.grid.cell, 1.0);
         let w = gap_world(41.2, 47.2);
         let pts = &full.path.points;
@@ -1065,7 +1017,7 @@ mod tests {
         let (alone, r) = plan_gap(37.475, 42.525);
         assert!(!alone.found);
         assert!(r.found, "{:?}", r.reason);
-        assert_eq!(r.fallback.as_deref(), Some("visibility-graph"));
+        assert_eq!(r.fallback, Some(Fallback::VisibilityGraph));
         let w = gap_world(37.475, 42.525);
         assert!(w.path_hit(&r.path.points, 2.5).is_none());
         assert!(r.min_clearance.unwrap() >= 2.5 - 1e-4);

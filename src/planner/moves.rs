@@ -1,5 +1,6 @@
 //! Grid moves: the eight neighbour directions and the paper's three forward directions.
 
+use crate::named::named_enum;
 use serde::Serialize;
 
 use crate::math::Vec2;
@@ -8,21 +9,22 @@ use crate::math::Vec2;
 /// are precomputed by them).
 pub use crate::grid::DIRS8;
 
-/// Which cells an ant may step to (paper §3.6, Fig. 6, and the extension beyond it).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
-#[serde(rename_all = "kebab-case")]
-pub enum Moves {
-    /// forward3 first; all8 when forward ants find no valid path in the first iterations.
-    Auto,
-    /// Left, ahead, right: the 4-neighbour direction nearest the bearing to the goal and the
-    /// two perpendicular to it. Ants can follow a wall they meet.
-    Forward3,
-    /// The 8-neighbour direction nearest the bearing and its two 45-degree neighbours. An
-    /// ant dies at a wall that faces it.
-    Forward3Diagonal,
-    /// All eight neighbours, with the tabu list and a distance-field heuristic.
-    All8,
+named_enum! {
+    /// Which cells an ant may step to (paper §3.6, Fig. 6, and the extension beyond it).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+    #[serde(rename_all = "kebab-case")]
+    pub enum Moves {
+        /// forward3 first; all8 when forward ants find no valid path in the first iterations.
+        Auto = "auto",
+        /// Left, ahead, right: the 4-neighbour direction nearest the bearing to the goal and the
+        /// two perpendicular to it. Ants can follow a wall they meet.
+        Forward3 = "forward3",
+        /// The 8-neighbour direction nearest the bearing and its two 45-degree neighbours. An
+        /// ant dies at a wall that faces it.
+        Forward3Diagonal = "forward3-diagonal",
+        /// All eight neighbours, with the tabu list and a distance-field heuristic.
+        All8 = "all8",
+    }
 }
 
 impl Moves {
@@ -31,16 +33,6 @@ impl Moves {
         match self {
             Moves::All8 => 8,
             _ => 3,
-        }
-    }
-
-    /// The name `--moves` and the JSON reports use (`forward3-diagonal`, say).
-    pub fn name(self) -> &'static str {
-        match self {
-            Moves::Auto => "auto",
-            Moves::Forward3 => "forward3",
-            Moves::Forward3Diagonal => "forward3-diagonal",
-            Moves::All8 => "all8",
         }
     }
 }

@@ -13,6 +13,9 @@ use crate::grid::{CellId, Grid};
 #[derive(Debug, Clone)]
 pub struct SmellArea {
     visible: Vec<bool>,
+    /// How many cells are visible, counted as they are marked (a scan of a 2000 x 2000
+    /// grid's cells per plan cost more than a millisecond).
+    count: usize,
 }
 
 impl SmellArea {
@@ -22,6 +25,7 @@ impl SmellArea {
         let (gx, gy) = grid.coords(goal);
         let (ox, oy) = (gx as i64, gy as i64);
         visible[goal] = grid.is_free(goal);
+        let mut count = usize::from(visible[goal]);
         let cols = grid.cols as i64;
         let rows = grid.rows as i64;
         // Opaque: blocked or off the grid.
@@ -57,7 +61,10 @@ impl SmellArea {
                     let symmetric =
                         col * start.1 >= depth * start.0 && col * end.1 <= depth * end.0;
                     if symmetric && !is_wall {
-                        visible[grid.id(x as usize, y as usize)] = true;
+                        let id = grid.id(x as usize, y as usize);
+                        // The octants share their edges: count each cell once.
+                        count += usize::from(!visible[id]);
+                        visible[id] = true;
                     }
                     if prev == Some(true) && !is_wall {
                         // slope(tile) = (2col - 1) / (2depth)
@@ -73,7 +80,7 @@ impl SmellArea {
                 }
             }
         }
-        SmellArea { visible }
+        SmellArea { visible, count }
     }
 
     /// Whether a free cell sees the goal on the grid.
@@ -84,7 +91,7 @@ impl SmellArea {
 
     /// Number of smell cells.
     pub fn len(&self) -> usize {
-        self.visible.iter().filter(|&&v| v).count()
+        self.count
     }
 
     /// Whether no cell smells the goal (only when the goal cell itself is blocked).
@@ -95,6 +102,11 @@ impl SmellArea {
     /// Per cell (row-major, as [`Grid::blocked`]), whether it is a smell cell.
     pub fn cells(&self) -> &[bool] {
         &self.visible
+    }
+
+    /// The per-cell flags, without a copy (for the pictures, once the plan is done).
+    pub fn into_cells(self) -> Vec<bool> {
+        self.visible
     }
 }
 
@@ -156,6 +168,22 @@ mod tests {
         assert_eq!(round_ties_down(-1, 2), -1);
         assert_eq!(round_ties_up(3, 1), 3);
         assert_eq!(round_ties_down(-3, 1), -3);
+    }
+
+    #[test]
+    fn the_count_is_the_cells_marked() {
+        // Counted while marking (the octants share their edges); the same as a scan.
+        let g = grid(&[
+            "..........",
+            "..#....#..",
+            "....##....",
+            ".#........",
+            "......#...",
+        ]);
+        for goal in [g.id(0, 0), g.id(5, 3), g.id(9, 4), g.id(2, 1)] {
+            let s = SmellArea::compute(&g, goal);
+            assert_eq!(s.len(), s.cells().iter().filter(|&&v| v).count());
+        }
     }
 
     #[test]

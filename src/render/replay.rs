@@ -372,7 +372,7 @@ fn colony_view(grid: &Grid, result: &PlanResult, start: Vec2, goal: Vec2) -> Opt
             .map(|s| runs(grid, |c| s[c]))
             .unwrap_or_default(),
         iterations,
-        moves_used: c.moves_used.name().to_string(),
+        moves_used: crate::named::Named::name(c.moves_used).to_string(),
         best_walk,
     })
 }

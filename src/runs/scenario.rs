@@ -13,6 +13,7 @@
 //! remove = "box-1"                  # or: move = { name = "...", center = [x, y], angle_deg = 0.0 }
 //! ```
 
+use crate::named::named_enum;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -298,15 +299,16 @@ fn move_event(
     })
 }
 
-/// How a replan starts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
-#[serde(rename_all = "lowercase")]
-pub enum Replan {
-    /// Keep the colony's pheromone; reset only the cells the change touched.
-    Warm,
-    /// Start afresh.
-    Cold,
+named_enum! {
+    /// How a replan starts.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+    #[serde(rename_all = "lowercase")]
+    pub enum Replan {
+        /// Keep the colony's pheromone; reset only the cells the change touched.
+        Warm = "warm",
+        /// Start afresh.
+        Cold = "cold",
+    }
 }
 
 /// An event as it happened.

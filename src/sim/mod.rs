@@ -17,7 +17,7 @@ use rapier2d::prelude::*;
 use serde::Serialize;
 
 use crate::math::{Pose2, Vec2};
-use crate::world::World;
+use crate::world::{RobotSpec, World};
 pub use control::{Command, Controller, PurePursuit, PurePursuitParams, RobotState};
 pub use robot::DiffDrive;
 
@@ -53,13 +53,15 @@ impl Default for SimConfig {
     }
 }
 
-/// One run of the world's robot along a path (issue #14): the differential drive and the
-/// regulated pure pursuit from the world's `[robot]` table with their defaults, stepped by
-/// rapier and checked by parry every step.
+/// One run of a robot along a path (issue #14): the differential drive and the regulated
+/// pure pursuit from a [`RobotSpec`] (the world's `[robot]` table unless
+/// [`Simulation::with_robot`] gives another) with their defaults, stepped by rapier and
+/// checked by parry every step.
 pub struct Simulation<'w> {
     world: &'w mut World,
     path: Vec<Vec2>,
     config: SimConfig,
+    robot: Option<RobotSpec>,
 }
 
 impl<'w> Simulation<'w> {
@@ -70,29 +72,60 @@ impl<'w> Simulation<'w> {
             world,
             path: path.points.clone(),
             config,
+            robot: None,
         }
+    }
+
+    /// Drive `robot` instead of the world file's own (checked as a `[robot]` table is).
+    ///
+    /// ```
+    /// use antnav::{PlanConfig, Planner, RobotSpec, SimConfig, Simulation, World};
+    /// let mut world = World::from_file(std::path::Path::new("worlds/paper.toml"))?;
+    /// let robot = RobotSpec::disc(1.0, 0.2);
+    /// let plan = Planner::for_robot(&world, robot.clone(), PlanConfig::default())?
+    ///     .plan(world.start(), world.goal())
+    ///     .expect("a path");
+    /// let run = Simulation::new(&mut world, &plan.path, SimConfig::default())
+    ///     .with_robot(robot)?
+    ///     .run();
+    /// assert!(run.reached_goal() && run.collisions().is_empty());
+    /// assert_eq!(world.spec.robot.radius, 3.0); // the file's robot, as it was
+    /// # Ok::<(), antnav::Error>(())
+    /// ```
+    pub fn with_robot(mut self, robot: RobotSpec) -> crate::error::Result<Self> {
+        robot.check()?;
+        self.robot = Some(robot);
+        Ok(self)
     }
 
     /// Drive the path to its end (or the time limit, a collision with
     /// `stop_on_collision`, or no progress).
     pub fn run(self) -> SimOutcome {
-        let spec = &self.world.spec;
+        // The robot of this run is the world's while it drives (the body rapier steps is
+        // in the world too); the file's own is put back after.
+        let own = self
+            .robot
+            .clone()
+            .map(|r| std::mem::replace(&mut self.world.spec.robot, r));
+        let world = self.world;
+        let outcome = Self::drive(world, &self.path, &self.config);
+        if let Some(r) = own {
+            world.spec.robot = r;
+        }
+        outcome
+    }
+
+    fn drive(world: &mut World, path: &[Vec2], config: &SimConfig) -> SimOutcome {
+        let spec = &world.spec;
         let drive = DiffDrive::from_spec(&spec.robot, spec.cell);
         let scale = robot::scale(&spec.robot, spec.cell);
         let params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
         let speed = params.desired_speed;
-        if self.path.is_empty() {
+        if path.is_empty() {
             return SimOutcome::empty();
         }
-        let mut controller = PurePursuit::new(self.path.clone(), params);
-        run(
-            self.world,
-            &self.path,
-            &drive,
-            &mut controller,
-            &self.config,
-            speed,
-        )
+        let mut controller = PurePursuit::new(path.to_vec(), params);
+        run(world, path, &drive, &mut controller, config, speed)
     }
 }
 
@@ -279,119 +312,249 @@ pub fn run_with_hook(
     cruise_speed: f32,
     mut hook: Option<&mut dyn Hook>,
 ) -> SimOutcome {
-    let t0 = Instant::now();
-    let start = path[0];
-    let heading0 = start_heading(world, path);
-    let radius = drive.radius.max(1e-3);
-    let scale = robot::scale(&world.spec.robot, world.spec.cell);
-    let length = crate::path::polyline_length(path);
-    let limit_for = |t: f32, len: f32| t + 10.0 + 3.0 * len / cruise_speed.max(1e-6);
-    let mut max_time = cfg.max_time.unwrap_or(limit_for(0.0, length));
-
-    world.physics.integration_parameters.dt = cfg.dt;
-    let (body, robot_collider) = spawn_robot(world, start, heading0, radius);
-    let (cs, cr) = mpsc::channel();
-    let (fs, _fr) = mpsc::channel();
-    let (ss, _sr) = mpsc::channel();
-    let events = ChannelEventCollector::new(cs, fs, ss);
-
-    let mut t = 0.0f32;
-    let mut steps = 0usize;
-    let mut wheels = (0.0f32, 0.0f32);
-    // Reserved for a minute of steps at most: the duration is the user's (`--max-time 1e12`
-    // once asked for petabytes up front), and a run stops long before it when stuck.
-    let capacity = ((max_time / cfg.dt) as usize).min(1 << 16) + 2;
-    let mut monitor = Monitor::new(world, path, radius, heading0, capacity);
-    let (mut pos, mut heading) = (start, heading0);
+    let mut run = Run::start(world, path, drive, controller, cfg, cruise_speed);
     let end = loop {
-        if controller.goal_reached() {
-            break match cfg.goal {
-                Some((g, tol)) if pos.distance(g) > tol => EndReason::PathEndedShort,
+        if let Some(end) = run.step(hook.as_deref_mut()) {
+            break end;
+        }
+    };
+    run.finish(end)
+}
+
+/// A run in progress (issue #14): the robot's rapier body in the world, its controller,
+/// and the monitor of collisions, clearance, tracking and progress, advanced one fixed
+/// step at a time by [`Run::step`] ([`run_with_hook`] is that loop) and ended by
+/// [`Run::finish`], which takes the body out of the world again.
+///
+/// ```
+/// use antnav::sim::{DiffDrive, PurePursuit, PurePursuitParams, Run, SimConfig};
+/// use antnav::{PlanConfig, Planner, World};
+/// let mut world = World::from_file(std::path::Path::new("worlds/paper.toml"))?;
+/// let path = Planner::new(&world, PlanConfig::default())?
+///     .plan(world.start(), world.goal())
+///     .expect("a path")
+///     .path;
+/// let drive = DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
+/// let params = PurePursuitParams::scaled(world.spec.robot.radius, drive.max_wheel_speed);
+/// let speed = params.desired_speed;
+/// let mut controller = PurePursuit::new(path.points.clone(), params);
+/// let config = SimConfig::default();
+/// let mut run = Run::start(&mut world, &path.points, &drive, &mut controller, &config, speed);
+/// let mut steps = 0;
+/// let end = loop {
+///     if let Some(end) = run.step(None) {
+///         break end;
+///     }
+///     steps += 1; // a caller's own work between steps: drawing, logging, a hook of its own
+/// };
+/// let outcome = run.finish(end);
+/// assert!(outcome.reached_goal() && outcome.steps == steps);
+/// # Ok::<(), antnav::Error>(())
+/// ```
+pub struct Run<'a> {
+    world: &'a mut World,
+    drive: &'a DiffDrive,
+    controller: &'a mut dyn Controller,
+    cfg: &'a SimConfig,
+    cruise_speed: f32,
+    body: RigidBodyHandle,
+    robot_collider: ColliderHandle,
+    events: ChannelEventCollector,
+    contacts: mpsc::Receiver<CollisionEvent>,
+    // The collector's other channels, kept open for the run.
+    _forces: mpsc::Receiver<ContactForceEvent>,
+    _tears: mpsc::Receiver<SoftBodyTearEvent>,
+    monitor: Monitor,
+    scale: f32,
+    max_time: f32,
+    t: f32,
+    steps: usize,
+    wheels: (f32, f32),
+    pos: Vec2,
+    heading: f32,
+    t0: Instant,
+}
+
+impl<'a> Run<'a> {
+    /// Put the robot at the start of `path` (heading from the world's `[robot]`, else along
+    /// the path) and get ready to drive it with `controller` and `drive`'s limits.
+    pub fn start(
+        world: &'a mut World,
+        path: &[Vec2],
+        drive: &'a DiffDrive,
+        controller: &'a mut dyn Controller,
+        cfg: &'a SimConfig,
+        cruise_speed: f32,
+    ) -> Self {
+        let t0 = Instant::now();
+        let start = path[0];
+        let heading0 = start_heading(world, path);
+        let radius = drive.radius.max(1e-3);
+        let scale = robot::scale(&world.spec.robot, world.spec.cell);
+        let length = crate::path::polyline_length(path);
+        let max_time = cfg
+            .max_time
+            .unwrap_or(Self::limit_for(cruise_speed, 0.0, length));
+        world.physics.integration_parameters.dt = cfg.dt;
+        let (body, robot_collider) = spawn_robot(world, start, heading0, radius);
+        let (cs, contacts) = mpsc::channel();
+        let (fs, forces) = mpsc::channel();
+        let (ss, tears) = mpsc::channel();
+        let events = ChannelEventCollector::new(cs, fs, ss);
+        // Reserved for a minute of steps at most: the duration is the user's (`--max-time
+        // 1e12` once asked for petabytes up front), and a run stops long before it when
+        // stuck.
+        let capacity = ((max_time / cfg.dt) as usize).min(1 << 16) + 2;
+        let monitor = Monitor::new(world, path, radius, heading0, capacity);
+        Run {
+            world,
+            drive,
+            controller,
+            cfg,
+            cruise_speed,
+            body,
+            robot_collider,
+            events,
+            contacts,
+            _forces: forces,
+            _tears: tears,
+            monitor,
+            scale,
+            max_time,
+            t: 0.0,
+            steps: 0,
+            wheels: (0.0, 0.0),
+            pos: start,
+            heading: heading0,
+            t0,
+        }
+    }
+
+    /// The default time limit of a path of length `len` from time `t`.
+    fn limit_for(cruise_speed: f32, t: f32, len: f32) -> f32 {
+        t + 10.0 + 3.0 * len / cruise_speed.max(1e-6)
+    }
+
+    /// Simulated time so far, seconds.
+    pub fn time(&self) -> f32 {
+        self.t
+    }
+
+    /// The robot's centre and heading now.
+    pub fn pose(&self) -> (Vec2, f32) {
+        (self.pos, self.heading)
+    }
+
+    /// One fixed step: the end checks (goal, time limit, no progress), `hook` (events,
+    /// replans), the controller's command within the wheel limits, rapier's step, and the
+    /// monitor's checks. `Some(reason)` when the run is over (then call [`Run::finish`]).
+    pub fn step<'r, 'h: 'r>(&mut self, hook: Option<&'r mut (dyn Hook + 'h)>) -> Option<EndReason> {
+        let cfg = self.cfg;
+        if self.controller.goal_reached() {
+            return Some(match cfg.goal {
+                Some((g, tol)) if self.pos.distance(g) > tol => EndReason::PathEndedShort,
                 _ => EndReason::GoalReached,
-            };
+            });
         }
-        if t >= max_time {
-            break EndReason::MaxTime;
+        if self.t >= self.max_time {
+            return Some(EndReason::MaxTime);
         }
-        if t - monitor.last_progress_t > cfg.stuck_time {
-            break EndReason::Stuck;
+        if self.t - self.monitor.last_progress_t > cfg.stuck_time {
+            return Some(EndReason::Stuck);
         }
-        let rb = &world.physics.bodies[body];
+        let (t, pos, heading) = (self.t, self.pos, self.heading);
+        let rb = &self.world.physics.bodies[self.body];
         let robot_vel = rb.linvel();
         let v_now = robot_vel.dot(Vec2::new(heading.cos(), heading.sin()));
         let state = RobotState {
             position: pos,
             heading,
             v: v_now,
-            margin: monitor.clearance - drive.radius,
+            margin: self.monitor.clearance - self.drive.radius,
         };
         let mut cap = f32::INFINITY;
-        if let Some(h) = hook.as_deref_mut() {
-            let action = h.before_step(t, world, &state, &*controller);
+        if let Some(h) = hook {
+            let action = h.before_step(t, self.world, &state, &*self.controller);
             // What the hook changed may have landed on the robot: that is a collision now.
-            let hit = monitor.after_change(world, pos, t, robot_vel);
+            let hit = self.monitor.after_change(self.world, pos, t, robot_vel);
             match action {
                 HookAction::Continue => {}
                 HookAction::Hold(v) => {
                     cap = v.max(0.0);
                     // Waiting for the way to clear is not being stuck.
-                    monitor.last_progress_t = t;
+                    self.monitor.last_progress_t = t;
                 }
                 HookAction::NewPath(p) => {
                     if cfg.max_time.is_none() {
                         // The default limit is the new path's from now, if that is later.
                         let len = crate::path::polyline_length(&p);
-                        max_time = max_time.max(limit_for(t, len));
+                        self.max_time =
+                            self.max_time
+                                .max(Self::limit_for(self.cruise_speed, t, len));
                     }
-                    controller.set_path(p.clone());
-                    monitor.new_path(p, t);
+                    self.controller.set_path(p.clone());
+                    self.monitor.new_path(p, t);
                 }
-                HookAction::Stop => break EndReason::Blocked,
+                HookAction::Stop => return Some(EndReason::Blocked),
             }
             if hit && cfg.stop_on_collision {
-                break EndReason::Collision;
+                return Some(EndReason::Collision);
             }
         }
-        let mut cmd = controller.command(&state);
+        let mut cmd = self.controller.command(&state);
         if cmd.v > cap {
             // Slowing down on a curve keeps its radius.
             let f = if cmd.v > 0.0 { cap / cmd.v } else { 0.0 };
             cmd.v = cap;
             cmd.omega *= f;
         }
-        if !world.movers.is_empty() {
-            world.move_movers(t + cfg.dt);
+        if !self.world.movers.is_empty() {
+            self.world.move_movers(t + cfg.dt);
         }
-        wheels = drive.limit(cmd, wheels, cfg.dt);
-        let c = drive.body(wheels);
-        let rb = &mut world.physics.bodies[body];
+        self.wheels = self.drive.limit(cmd, self.wheels, cfg.dt);
+        let c = self.drive.body(self.wheels);
+        let rb = &mut self.world.physics.bodies[self.body];
         rb.set_linvel(Vec2::new(heading.cos(), heading.sin()) * c.v, true);
         rb.set_angvel(c.omega, true);
-        world.physics.step_with_events(&(), &events);
-        steps += 1;
-        t = steps as f32 * cfg.dt;
-        let rb = &world.physics.bodies[body];
+        self.world.physics.step_with_events(&(), &self.events);
+        self.steps += 1;
+        self.t = self.steps as f32 * cfg.dt;
+        let rb = &self.world.physics.bodies[self.body];
         let new_pos = rb.translation();
-        heading = rb.rotation().angle();
-        monitor.distance += new_pos.distance(pos);
-        pos = new_pos;
-        while let Ok(ev) = cr.try_recv() {
+        self.heading = rb.rotation().angle();
+        self.monitor.distance += new_pos.distance(pos);
+        self.pos = new_pos;
+        while let Ok(ev) = self.contacts.try_recv() {
             if let CollisionEvent::Started(a, b, _) = ev
-                && (a == robot_collider || b == robot_collider)
+                && (a == self.robot_collider || b == self.robot_collider)
             {
-                monitor.contact_events += 1;
+                self.monitor.contact_events += 1;
             }
         }
-        let vel = world.physics.bodies[body].linvel();
-        let new_collision =
-            monitor.after_step(world, pos, heading, t, c, controller.progress(), scale, vel);
-        if new_collision && cfg.stop_on_collision {
-            break EndReason::Collision;
-        }
-    };
-    world.physics.remove_body_with_colliders(body, true);
-    world.refresh();
-    monitor.outcome(end, t, steps, t0.elapsed().as_secs_f64() * 1e3)
+        let vel = self.world.physics.bodies[self.body].linvel();
+        let new_collision = self.monitor.after_step(
+            self.world,
+            self.pos,
+            self.heading,
+            self.t,
+            c,
+            self.controller.progress(),
+            self.scale,
+            vel,
+        );
+        (new_collision && cfg.stop_on_collision).then_some(EndReason::Collision)
+    }
+
+    /// End the run for `end`: the robot's body leaves the world, and the monitor's record
+    /// is the outcome.
+    pub fn finish(self, end: EndReason) -> SimOutcome {
+        self.world
+            .physics
+            .remove_body_with_colliders(self.body, true);
+        self.world.refresh();
+        let ms = self.t0.elapsed().as_secs_f64() * 1e3;
+        self.monitor.outcome(end, self.t, self.steps, ms)
+    }
 }
 
 /// The robot's heading at the start: the world's `start_heading_deg`, else along the

@@ -44,6 +44,58 @@ pub struct RobotSpec {
     pub sensor: Option<SensorSpec>,
 }
 
+impl RobotSpec {
+    /// A disc of `radius`, planned with `safety` on top; wheels, speeds and heading at their
+    /// defaults, no sensor.
+    pub fn disc(radius: f32, safety: f32) -> Self {
+        RobotSpec {
+            radius,
+            safety,
+            ..RobotSpec::default()
+        }
+    }
+
+    /// Radius + safety: how far every planned point keeps from every collider.
+    pub fn inflation(&self) -> f32 {
+        self.radius + self.safety
+    }
+
+    /// The checks a world file's `[robot]` table gets, for a robot built in code: radius
+    /// and safety finite, >= 0 and at most the largest length a file may give; wheel base,
+    /// speed and acceleration finite and > 0; the heading finite.
+    pub fn check(&self) -> Result<()> {
+        let max = file::MAX_LENGTH as f32;
+        for (v, key) in [(self.radius, "robot.radius"), (self.safety, "robot.safety")] {
+            if !(v >= 0.0 && v <= max) {
+                return Err(Error::input(format!(
+                    "{key}: must be a finite number >= 0 and at most {max:e}, got {v}"
+                )));
+            }
+        }
+        for (v, key) in [
+            (self.wheel_base, "robot.wheel_base"),
+            (self.max_wheel_speed, "robot.max_wheel_speed"),
+            (self.max_wheel_accel, "robot.max_wheel_accel"),
+        ] {
+            if let Some(x) = v
+                && !(x > 0.0 && x.is_finite())
+            {
+                return Err(Error::input(format!(
+                    "{key}: must be a finite number > 0, got {x}"
+                )));
+            }
+        }
+        if let Some(h) = self.start_heading_deg
+            && !h.is_finite()
+        {
+            return Err(Error::input(format!(
+                "robot.start_heading_deg: must be finite, got {h}"
+            )));
+        }
+        Ok(())
+    }
+}
+
 /// One obstacle's geometry, in world coordinates.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
@@ -654,7 +706,7 @@ impl World {
 
     /// Radius + safety: how far every planned point keeps from every collider.
     pub fn inflation(&self) -> f32 {
-        self.spec.robot.radius + self.spec.robot.safety
+        self.spec.robot.inflation()
     }
 
     /// A query pipeline over the static colliders only (a robot body is never an obstacle).
@@ -906,6 +958,12 @@ impl World {
 
     /// A start or goal must lie in the world and keep `radius + safety` from every obstacle.
     pub fn check_endpoint(&self, p: Vec2, field: &str) -> Result<()> {
+        self.check_endpoint_for(p, field, self.inflation())
+    }
+
+    /// [`World::check_endpoint`] for a disc grown to `inflation` (a robot other than the
+    /// world's own).
+    pub fn check_endpoint_for(&self, p: Vec2, field: &str, inflation: f32) -> Result<()> {
         let s = &self.spec;
         let (lo, hi) = (self.origin, self.origin + Vec2::new(s.width, s.height));
         if !p.is_finite() || p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y {
@@ -914,7 +972,7 @@ impl World {
                 p.x, p.y, lo.x, hi.x, lo.y, hi.y
             )));
         }
-        let r = self.inflation();
+        let r = inflation;
         if let Some((h, _)) = self.sweep_hit(p, p, r) {
             return Err(Error::input(format!(
                 "{field}: [{}, {}] is inside obstacle {} grown by radius + safety = {r} \

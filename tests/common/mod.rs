@@ -2,7 +2,8 @@
 //! (issue #14). Each test crate uses a part of it.
 #![allow(dead_code)]
 
-use std::ffi::OsStr;
+use std::ffi::{OsStr, OsString};
+use std::path::Path;
 use std::process::Output;
 
 use serde_json::Value;
@@ -19,6 +20,54 @@ where
     S: AsRef<OsStr>,
 {
     antnav().args(args).output().unwrap()
+}
+
+/// The text of a finished run: its exit code (-1 if a signal ended it), stdout and stderr.
+pub struct Ran {
+    pub code: i32,
+    pub stdout: String,
+    pub stderr: String,
+}
+
+/// Run `antnav ARGS...`, failing (with args, stdout, stderr) unless it exits `code`: its text.
+pub fn expect<I, S>(code: i32, args: I) -> Ran
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<OsStr>,
+{
+    let args: Vec<OsString> = args.into_iter().map(|a| a.as_ref().to_owned()).collect();
+    let out = run(&args);
+    let ran = Ran {
+        code: out.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    };
+    assert_eq!(
+        ran.code, code,
+        "antnav {args:?}: exit {} ({}), expected {code}\nstdout:\n{}\nstderr:\n{}",
+        ran.code, out.status, ran.stdout, ran.stderr
+    );
+    ran
+}
+
+/// Run `antnav batch ARGS... --out OUT` to success; OUT's records, one JSON value a line.
+pub fn batch<I, S>(args: I, out: &Path) -> Vec<Value>
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<OsStr>,
+{
+    let mut all: Vec<OsString> = vec!["batch".into()];
+    all.extend(args.into_iter().map(|a| a.as_ref().to_owned()));
+    all.extend(["--out".into(), out.as_os_str().to_owned()]);
+    expect(0, &all);
+    std::fs::read_to_string(out)
+        .unwrap_or_else(|e| panic!("{}: {e}", out.display()))
+        .lines()
+        .map(|l| {
+            serde_json::from_str(l)
+                .unwrap_or_else(|e| panic!("{}: not a JSON record ({e}): {l}", out.display()))
+        })
+        .collect()
 }
 
 /// Standard output as one JSON document; a test that expected JSON and got none fails with

@@ -8,7 +8,7 @@ mod visibility;
 pub use astar::{
     astar_cells, astar_cells_with, astar_path, exact_grid_path, exact_grid_path_until,
 };
-pub use thetastar::thetastar_path;
+pub use thetastar::{thetastar_guide, thetastar_path};
 pub use visibility::{
     ARC_STEP, MAX_VISIBILITY_VERTICES, optimal_error_bound, optimal_path, visibility_graph_path,
     visibility_graph_path_all_corners,

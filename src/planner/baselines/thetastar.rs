@@ -22,6 +22,27 @@ use crate::planner::queue::{self, MonotoneQueue};
 /// exact test (measured on a 512 x 512 maze: checking every step of every expansion was
 /// 40 % of the search).
 pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
+    search(p, Sight::Exact)
+}
+
+/// Lazy Theta* with the grid's line of sight alone (no cell the segment's line crosses is
+/// blocked; a grid step is allowed): a guide to a corridor, cheaper than the exact sight,
+/// but its segments are not tested against the colliders, so a caller tests them
+/// ([`crate::planner::corridor`] does).
+pub fn thetastar_guide(p: &Problem) -> Option<Vec<Vec2>> {
+    search(p, Sight::Grid)
+}
+
+/// Which line of sight the search trusts.
+#[derive(Clone, Copy, PartialEq)]
+enum Sight {
+    /// The exact test (exact-safe paths).
+    Exact,
+    /// The grid's cells alone.
+    Grid,
+}
+
+fn search(p: &Problem, sight: Sight) -> Option<Vec<Vec2>> {
     let g = p.grid;
     let n = g.len();
     let cols = g.cols;
@@ -49,6 +70,13 @@ pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
     let key = |c: (usize, usize), gc: f64| queue::key(gc + h(c), gc);
     let in_sight = |a: CellId, b: CellId, (ai, aj): (usize, usize), (bi, bj): (usize, usize)| {
         let (di, dj) = (bi as i64 - ai as i64, bj as i64 - aj as i64);
+        if sight == Sight::Grid {
+            let dir = DIRS8.iter().position(|&d| d == (di as i32, dj as i32));
+            return match dir {
+                Some(d) => g.step(a, d).is_some(),
+                None => g.line_free(a, b),
+            };
+        }
         if di.abs() <= 1 && dj.abs() <= 1 {
             // A grid step: its exact verdict is cached.
             let dir = DIRS8.iter().position(|&d| d == (di as i32, dj as i32));
@@ -69,7 +97,11 @@ pub fn thetastar_path(p: &Problem) -> Option<Vec<Vec2>> {
             // an exact-safe step instead.
             let mut best = (f64::INFINITY, usize::MAX);
             for d in 0..8 {
-                if let Some(nb) = p.safe_step(c, d)
+                let step = match sight {
+                    Sight::Exact => p.safe_step(c, d),
+                    Sight::Grid => g.step(c, d),
+                };
+                if let Some(nb) = step
                     && closed(&state, nb)
                 {
                     let via = cost(&state, nb) + step_len(g.cell, d);

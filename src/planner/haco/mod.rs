@@ -14,6 +14,7 @@ pub mod adjust;
 mod neighbourhood;
 mod pheromone;
 
+use crate::named::named_enum;
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::hash::{Hash, Hasher};
@@ -34,23 +35,24 @@ use crate::planner::moves::{self, Moves};
 pub use neighbourhood::{AreaShape, NeighbouringArea};
 pub use pheromone::Pheromone;
 
-/// Which colony (paper §3.9 and §4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
-#[serde(rename_all = "lowercase")]
-pub enum Algo {
-    /// Pheromone ants and random ants mixed (`--random-ants K` of `--ants N`).
-    Haco,
-    /// Every ant follows pheromone.
-    Ppaco,
-    /// Every ant chooses at random (Step 4 modified).
-    Mppaco,
-    /// Baseline: 8-connected grid A* on the same inflated grid, no corner cutting.
-    Astar,
-    /// Baseline: any-angle Theta* with the same exact line of sight as adjusting.
-    Thetastar,
-    /// Baseline: the Euclidean shortest path for the disc robot (visibility graph).
-    Optimal,
+named_enum! {
+    /// Which colony (paper §3.9 and §4).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+    #[serde(rename_all = "lowercase")]
+    pub enum Algo {
+        /// Pheromone ants and random ants mixed (`--random-ants K` of `--ants N`).
+        Haco = "haco",
+        /// Every ant follows pheromone.
+        Ppaco = "ppaco",
+        /// Every ant chooses at random (Step 4 modified).
+        Mppaco = "mppaco",
+        /// Baseline: 8-connected grid A* on the same inflated grid, no corner cutting.
+        Astar = "astar",
+        /// Baseline: any-angle Theta* with the same exact line of sight as adjusting.
+        Thetastar = "thetastar",
+        /// Baseline: the Euclidean shortest path for the disc robot (visibility graph).
+        Optimal = "optimal",
+    }
 }
 
 impl Algo {
@@ -60,28 +62,30 @@ impl Algo {
     }
 }
 
-/// How a pheromone ant turns the probabilities of eq. (1) into a choice.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
-#[serde(rename_all = "lowercase")]
-pub enum ChoiceRule {
-    /// §3.6: at random when the probabilities are equal, else the most probable direction
-    /// (ties among the most probable broken at random).
-    Paper,
-    /// Sample a direction with the probabilities of eq. (1).
-    Roulette,
+named_enum! {
+    /// How a pheromone ant turns the probabilities of eq. (1) into a choice.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+    #[serde(rename_all = "lowercase")]
+    pub enum ChoiceRule {
+        /// §3.6: at random when the probabilities are equal, else the most probable direction
+        /// (ties among the most probable broken at random).
+        Paper = "paper",
+        /// Sample a direction with the probabilities of eq. (1).
+        Roulette = "roulette",
+    }
 }
 
-/// η of eq. (1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
-#[serde(rename_all = "kebab-case")]
-pub enum Heuristic {
-    /// η = 1, which gives eq. (2): the paper's setting.
-    None,
-    /// η = 1 / (1 + detour/cell), where detour is how much the step lengthens the shortest
-    /// grid route to the goal (from the distance field): 0 for a step on such a route.
-    DistanceField,
+named_enum! {
+    /// η of eq. (1).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+    #[serde(rename_all = "kebab-case")]
+    pub enum Heuristic {
+        /// η = 1, which gives eq. (2): the paper's setting.
+        None = "none",
+        /// η = 1 / (1 + detour/cell), where detour is how much the step lengthens the shortest
+        /// grid route to the goal (from the distance field): 0 for a step on such a route.
+        DistanceField = "distance-field",
+    }
 }
 
 /// Iterations without a shorter best path before the default colony stops.
@@ -114,10 +118,11 @@ pub struct HacoConfig {
     /// ([`crate::planner::refine::taut`]). `None`: on for the colony variants, off for the
     /// grid baselines; `--preset paper` turns it off.
     pub refine: Option<bool>,
-    /// Beyond the paper (issue #11): on grids over 262,144 cells (see
-    /// [`crate::planner::corridor::coarse_factor`]), also pull tight the corridor Lazy Theta* finds on a coarser grid and keep the
-    /// shorter path ([`crate::planner::corridor`]). `None`: on wherever the path is refined;
-    /// `--preset paper` turns it off.
+    /// Beyond the paper (issue #11): also pull tight the corridor Lazy Theta* finds (on a
+    /// coarser grid over 262,144 cells, on the grid itself on smaller grids of shapes where
+    /// the route is open) and the best path through a gap the grid closes, and keep the
+    /// shortest ([`crate::planner::corridor`], [`crate::planner::gaps`]). `None`: on
+    /// wherever the path is refined; `--preset paper` turns it off.
     pub corridor_candidate: Option<bool>,
     /// Seed of the random source: each ant's generator derives from (seed, iteration, ant), so
     /// a run repeats exactly (unless a time limit stops it).

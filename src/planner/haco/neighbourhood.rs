@@ -9,22 +9,24 @@
 //! centre. A position whose cell is blocked or whose segment from the start (path0) is not
 //! clear is pulled towards the start until it is.
 
+use crate::named::named_enum;
 use serde::Serialize;
 
 use crate::grid::CellId;
 use crate::math::Vec2;
 use crate::planner::Problem;
 
-/// Shape of the neighbouring area (§3.2, Fig. 2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
-#[serde(rename_all = "lowercase")]
-pub enum AreaShape {
-    /// A circular sector of radius d: the ants sit on its arc.
-    Sector,
-    /// An isosceles triangle of height d: the ants sit on its far side, as in the paper's
-    /// experiment (§4).
-    Triangle,
+named_enum! {
+    /// Shape of the neighbouring area (§3.2, Fig. 2).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+    #[serde(rename_all = "lowercase")]
+    pub enum AreaShape {
+        /// A circular sector of radius d: the ants sit on its arc.
+        Sector = "sector",
+        /// An isosceles triangle of height d: the ants sit on its far side, as in the paper's
+        /// experiment (§4).
+        Triangle = "triangle",
+    }
 }
 
 /// The neighbouring area of a start and each ant's starting point in it (`neighbouring_area`

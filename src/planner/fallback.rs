@@ -1,0 +1,216 @@
+//! The fallback ladder (beyond the paper, issue #2): a user must never get "no path" where a
+//! path exists.
+//!
+//! On one grid the colony has two fallbacks of its own: `all8` ants when the paper's forward
+//! ants find nothing, and the exact-edge grid A* when no ant does. When even that finds
+//! nothing, the grid may have missed a gap the disc fits through (or joined start and goal
+//! only through gaps it does not), so [`Ladder`] climbs, rung by rung, until one answers:
+//!
+//! 1. **the proof**: the outer approximation of the free space ([`Grid::may_connect`]) does
+//!    not join start and goal, so no path of the disc exists at any resolution;
+//! 2. **a finer grid**: the whole plan again on a grid of half the cell, at most
+//!    [`MAX_REFINEMENTS`] times and never over [`MAX_REFINED_CELLS`] cells (then the proof
+//!    is tried on it first);
+//! 3. **the continuous planners**: the straight segment, then a visibility graph of at most
+//!    [`FALLBACK_VISIBILITY_VERTICES`] corners, exact edges both.
+//!
+//! Whatever is left is "undecided": no path was found and none is proven impossible.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::{HacoConfig, LineOfSight, PlanReport, baselines, plan_on_grid};
+use crate::grid::Grid;
+use crate::math::Vec2;
+use crate::world::World;
+
+/// Finer grids the ladder tries, each halving the cell ...
+pub const MAX_REFINEMENTS: usize = 2;
+/// ... and none with more cells than this (memory and time stay bounded on large maps).
+pub const MAX_REFINED_CELLS: usize = 4_000_000;
+/// The visibility graph is the last resort only up to this many corners (bitangent edges
+/// only: 250 rectangles, 18,000 corners, take about a second; a traced outline of 300
+/// corners was over the 1,000 allowed before and its gap went unfound).
+pub const FALLBACK_VISIBILITY_VERTICES: usize = 8000;
+
+/// What found the path when the colony's own search on the world's grid did not: the
+/// report's `fallback` key (`null` when nothing had to).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Fallback {
+    /// The paper's forward ants found no valid path; ants with all eight moves did.
+    #[serde(rename = "all8")]
+    All8,
+    /// No ant found a valid path; the exact-edge grid A*'s path, adjusted, is the answer.
+    #[serde(rename = "astar")]
+    Astar,
+    /// Nothing on the world's grid; the plan on a finer grid found a path.
+    #[serde(rename = "finer-grid")]
+    FinerGrid,
+    /// Nothing on any grid; the straight segment or the visibility graph over the grown
+    /// obstacles found one.
+    #[serde(rename = "visibility-graph")]
+    VisibilityGraph,
+}
+
+impl std::fmt::Display for Fallback {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Fallback::All8 => "all8",
+            Fallback::Astar => "astar",
+            Fallback::FinerGrid => "finer-grid",
+            Fallback::VisibilityGraph => "visibility-graph",
+        })
+    }
+}
+
+/// Where the grids of the ladder left a plan.
+pub(super) enum Rung {
+    /// No path of the disc exists: the grid of `cell` proves it.
+    Proven {
+        /// The cell of the grid whose outer approximation separates start and goal.
+        cell: f32,
+    },
+    /// The plan on a finer grid of `cell` found a path; its report.
+    FinerGrid {
+        /// That grid's cell.
+        cell: f32,
+        /// That plan's report.
+        report: Box<PlanReport>,
+    },
+    /// No grid found a route and none proves there is none: why the grids stopped.
+    Undecided(String),
+}
+
+/// The climb after the world's grid found no route: the grids tried so far and the time
+/// they took, against the plan's time limit.
+pub(super) struct Ladder<'a> {
+    world: &'a World,
+    grid: &'a Grid,
+    start: Vec2,
+    goal: Vec2,
+    config: &'a HacoConfig,
+    t0: Instant,
+    /// What the first grid's plan spent of the time limit, ms.
+    first_ms: f64,
+    /// The cells of the finer grids planned on, in order.
+    tried: Vec<f32>,
+}
+
+impl<'a> Ladder<'a> {
+    /// The ladder for a plan of `config` on `grid` that found nothing in `first_ms`.
+    pub fn new(
+        world: &'a World,
+        grid: &'a Grid,
+        (start, goal): (Vec2, Vec2),
+        config: &'a HacoConfig,
+        first_ms: f64,
+    ) -> Self {
+        Ladder {
+            world,
+            grid,
+            start,
+            goal,
+            config,
+            t0: Instant::now(),
+            first_ms,
+            tried: Vec::new(),
+        }
+    }
+
+    /// Seconds left of the time limit (the whole search's: what the first grid used is
+    /// spent); `None` without a limit.
+    fn remaining(&self) -> Option<f64> {
+        self.config
+            .time_limit
+            .map(|l| l - (self.first_ms + self.t0.elapsed().as_secs_f64() * 1e3) / 1e3)
+    }
+
+    /// The cell of the finest grid planned on (the world's own if none finer was).
+    pub fn finest(&self) -> f32 {
+        self.tried.last().copied().unwrap_or(self.grid.cell)
+    }
+
+    /// Wall time of the climb so far, ms.
+    pub fn elapsed_ms(&self) -> f64 {
+        self.t0.elapsed().as_secs_f64() * 1e3
+    }
+
+    /// Rungs 1 and 2: the proof on each grid, then a finer one, until a proof, a path, or
+    /// a limit (refinements, cells, time; the grid baselines take no finer grid).
+    pub fn climb_grids(&mut self) -> Rung {
+        let mut finer: Option<Grid> = None;
+        loop {
+            let g = finer.as_ref().unwrap_or(self.grid);
+            if !g.may_connect(self.start, self.goal) {
+                return Rung::Proven { cell: g.cell };
+            }
+            let cell = g.cell / 2.0;
+            let spec = &self.world.spec;
+            let cells = (spec.width as f64 / cell as f64).ceil()
+                * (spec.height as f64 / cell as f64).ceil();
+            if !self.config.algo.is_colony()
+                || self.tried.len() == MAX_REFINEMENTS
+                || cells > MAX_REFINED_CELLS as f64
+            {
+                return Rung::Undecided(if self.tried.is_empty() {
+                    "a path through gaps narrower than the cell may exist".to_string()
+                } else {
+                    let cells: Vec<String> = self.tried.iter().map(f32::to_string).collect();
+                    format!(
+                        "finer grids of cell {} found no route either",
+                        cells.join(", ")
+                    )
+                });
+            }
+            let remaining = self.remaining();
+            if remaining.is_some_and(|r| r <= 0.0) {
+                return Rung::Undecided(format!(
+                    "the time limit stopped the search before a finer grid of cell {cell}"
+                ));
+            }
+            let refined = self.grid.resampled(self.world, cell);
+            self.tried.push(cell);
+            let limited = HacoConfig {
+                time_limit: remaining.map(|r| r.max(1e-3)),
+                ..self.config.clone()
+            };
+            let r = plan_on_grid(
+                self.world, &refined, self.start, self.goal, &limited, 0.0, None,
+            );
+            if r.report.found {
+                return Rung::FinerGrid {
+                    cell,
+                    report: Box::new(r.report),
+                };
+            }
+            finer = Some(refined);
+        }
+    }
+
+    /// Rung 3, for a colony plan with time left: the straight segment if it is clear, else
+    /// a path through a visibility graph of at most [`FALLBACK_VISIBILITY_VERTICES`]
+    /// corners, with how it was found.
+    pub fn last_resort(&self) -> Option<(Vec<Vec2>, &'static str)> {
+        let time_left = self.remaining().is_none_or(|r| r > 0.0);
+        if !(self.config.algo.is_colony() && time_left) {
+            return None;
+        }
+        let los = LineOfSight::new(self.world, self.grid);
+        if los.clear(self.start, self.goal) {
+            return Some((
+                vec![self.start, self.goal],
+                "the straight segment from start to goal is clear",
+            ));
+        }
+        baselines::visibility_graph_path(&los, self.start, self.goal, FALLBACK_VISIBILITY_VERTICES)
+            .ok()
+            .flatten()
+            .map(|pts| {
+                (
+                    pts,
+                    "the visibility graph over the grown obstacles found this path",
+                )
+            })
+    }
+}
