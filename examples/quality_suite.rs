@@ -36,6 +36,57 @@ struct Args {
     /// thetastar, astar); "<= Theta*" needs thetastar among them.
     #[arg(long, value_delimiter = ',')]
     planners: Vec<String>,
+    /// Print world K of FAMILY (as FAMILY:K, e.g. large:56) as a world file and exit, to
+    /// look at one world with `antnav plan`.
+    #[arg(long, value_name = "FAMILY:K")]
+    dump: Option<String>,
+}
+
+/// `spec` as a TOML world file (the shapes of the suite: polygons, rectangles, discs).
+fn world_toml(spec: &antnav::world::WorldSpec) -> String {
+    use antnav::world::Shape;
+    let p = |v: antnav::math::Vec2| format!("[{}, {}]", v.x, v.y);
+    let mut s = format!(
+        "name = {:?}\nwidth = {}\nheight = {}\ncell = {}\nstart = {}\ngoal = {}\n\n\
+         [robot]\nradius = {}\nsafety = {}\n",
+        spec.name,
+        spec.width,
+        spec.height,
+        spec.cell,
+        p(spec.start),
+        p(spec.goal),
+        spec.robot.radius,
+        spec.robot.safety
+    );
+    for o in &spec.obstacles {
+        s += "\n[[obstacles]]\n";
+        match &o.shape {
+            Shape::Polygon { points } => {
+                let pts: Vec<String> = points.iter().map(|&v| p(v)).collect();
+                s += &format!("shape = \"polygon\"\npoints = [{}]\n", pts.join(", "));
+            }
+            Shape::Rectangle {
+                center,
+                size,
+                angle_deg,
+            } => {
+                s += &format!(
+                    "shape = \"rectangle\"\ncenter = {}\nsize = {}\nangle_deg = {}\n",
+                    p(*center),
+                    p(*size),
+                    angle_deg
+                );
+            }
+            Shape::Circle { center, radius } => {
+                s += &format!(
+                    "shape = \"circle\"\ncenter = {}\nradius = {}\n",
+                    p(*center),
+                    radius
+                );
+            }
+        }
+    }
+    s
 }
 
 #[derive(serde::Serialize, Clone)]
@@ -118,6 +169,18 @@ fn quantile(v: &[f64], q: f64) -> f64 {
 
 fn main() {
     let args = Args::parse();
+    if let Some(d) = &args.dump {
+        let found = d.split_once(':').and_then(|(f, k)| {
+            let f = Family::ALL.iter().find(|x| x.name() == f)?;
+            suite::world(*f, k.parse().ok()?)
+        });
+        let Some(spec) = found else {
+            eprintln!("quality_suite: --dump {d:?}: no such world (FAMILY:K, K from 1)");
+            std::process::exit(2);
+        };
+        print!("{}", world_toml(&spec));
+        return;
+    }
     for f in &args.family {
         if !Family::ALL.iter().any(|x| x.name() == f) {
             eprintln!("quality_suite: no family {f:?}");

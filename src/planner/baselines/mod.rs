@@ -3,6 +3,7 @@
 
 mod astar;
 mod thetastar;
+mod view;
 mod visibility;
 
 pub use astar::{
@@ -17,9 +18,6 @@ pub use visibility::{
 use crate::grid::{CellId, DIRS8};
 use crate::math::Vec2;
 use crate::planner::Problem;
-
-/// Scale of the integer costs: 1e-9 world units, so ordering is exact to rounding.
-pub(crate) const UNIT: f64 = 1e9;
 
 pub(crate) fn step_len(cell: f32, dir: usize) -> f64 {
     let (di, dj) = DIRS8[dir];

@@ -1,9 +1,10 @@
 //! The exact Euclidean shortest path for the disc robot: the reduced visibility graph over
 //! the obstacles grown by radius + safety.
 
-use pathfinding::prelude::dijkstra;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
-use super::UNIT;
+use super::view::View;
 use crate::math::Vec2;
 use crate::planner::{LineOfSight, Problem};
 use crate::world::Shape;
@@ -19,10 +20,12 @@ pub fn optimal_error_bound() -> f64 {
     1.0 / (ARC_STEP as f64 / 2.0).cos() - 1.0 + 2e-4
 }
 
-/// Visibility graphs beyond this many vertices are not built. A grown rectangle takes 4 arcs
-/// of 18 vertices (72), a grown circle 64; with the bitangent filter below, the edges tested
-/// grow with the pairs of obstacles, not of vertices.
-pub const MAX_VISIBILITY_VERTICES: usize = 20_000;
+/// Visibility graphs beyond this many vertices are not built (about 60 bytes each with the
+/// search's arrays: 60 MB). A grown rectangle takes 4 arcs of 18 vertices (72), a grown
+/// circle 64; only the union's convex corners count (a grid map's cells that meet do not).
+/// The search asks the exact line of sight only of the vertices it expands and the corners
+/// they may see, so time grows with the map's corners in sight, not with their pairs.
+pub const MAX_VISIBILITY_VERTICES: usize = 1_000_000;
 
 /// The corner a ring vertex stands for: the part's corner and its two neighbours on the part
 /// (`None` on a circle).
@@ -192,6 +195,20 @@ fn visibility_graph(
     max_vertices: usize,
     union_corners_only: bool,
 ) -> Result<Option<Vec<Vec2>>, String> {
+    let verts = graph_vertices(los, start, goal, max_vertices, union_corners_only)?;
+    Ok(shortest_path(los, &verts))
+}
+
+/// The visibility graph's vertices: the start (0), the goal (1), and the corners of the
+/// grown obstacles' rings in free space inside the world (only the union's convex ones if
+/// `union_corners_only`); `Err` over `max_vertices`.
+fn graph_vertices(
+    los: &LineOfSight,
+    start: Vec2,
+    goal: Vec2,
+    max_vertices: usize,
+    union_corners_only: bool,
+) -> Result<Vec<Corner>, String> {
     let world = los.world;
     let r = los.radius();
     let (w, h) = (world.spec.width, world.spec.height);
@@ -217,6 +234,24 @@ fn visibility_graph(
     // How far past a corner its test points stand (see `union_corner`).
     let delta = (1e-3 * world.spec.cell).max(64.0 * f32::EPSILON * extent);
     let mut corner_ok: std::collections::HashMap<[u32; 4], bool> = Default::default();
+    // Whether a corner stands in free space: the grid's clearance of the cell's centre
+    // decides where it is more than half a diagonal from the disc's radius (clearances are
+    // 1-Lipschitz), parry elsewhere. On a 512 x 512 maze that spared most of a million
+    // distance queries.
+    let grid = los.grid;
+    let half_diag = 0.5 * std::f32::consts::SQRT_2 * grid.cell + 1e-3 * grid.cell;
+    let clear_of = |v: Vec2| {
+        if let Some(id) = grid.cell_of(v) {
+            let c = grid.clearance(id);
+            if c - half_diag > r {
+                return true;
+            }
+            if c + half_diag < r {
+                return false;
+            }
+        }
+        world.clearance(v) > r
+    };
     for (_, o) in world.active_obstacles() {
         for ring in grown_rings_by_corner(&o.shape, r, eps) {
             let n = ring.len();
@@ -225,7 +260,7 @@ fn visibility_graph(
                 // Only corners in free space, inside the world, matter, and of those only
                 // the union's convex corners.
                 let l = v - org;
-                if !(l.x > r && l.y > r && l.x < w - r && l.y < h - r && world.clearance(v) > r) {
+                if !(l.x > r && l.y > r && l.x < w - r && l.y < h - r && clear_of(v)) {
                     continue;
                 }
                 if let Some((prev, cur, next)) = corner
@@ -249,18 +284,191 @@ fn visibility_graph(
             ));
         }
     }
+    Ok(verts)
+}
+
+/// A vertex's sweep gives up after examining one cell per this many vertices of the graph
+/// (see [`shortest_path`]): a sweep's cell costs a few times a vertex's bitangent test.
+/// Measured (`--algo optimal`, search ms, at 1/4 against sweeps without a limit and no
+/// sweeps): 16room_000 longest pairs 34 (35; 1,377), Berlin_0_256 79 (26; 121), paper.toml
+/// 2.8 (7.5; 1.9-3.1), the Nav2 10 % map corner to corner for a 0.2 m disc 3,644 (7,761;
+/// 3,018); at 1 cell per vertex, 53, 67, 4.8 and 4,258, at 4 cells 8,255 on the Nav2 map.
+const VERTICES_PER_SWEPT_CELL: usize = 4;
+
+/// A* over the visibility graph of `verts` (vertex 0 the start, 1 the goal), its edges
+/// found as each vertex is expanded: the bitangents to vertices not yet closed that
+/// would lower their cost, tested by the exact line of sight only then. The candidates of
+/// a vertex are the vertices in the cells it may see ([`View`]: the sweep costs the
+/// cells in sight, short on mazes, rooms and cluttered maps), or every vertex where the
+/// sweep runs past a cell per [`VERTICES_PER_SWEPT_CELL`] vertices (long sight over open
+/// space, few corners: the worlds of shapes). Both are supersets of the vertices in
+/// sight, so the graph is the one of every bitangent pair and the path as short; but only
+/// the vertices A* expands pay, instead of every pair of corners (quadratic: 24 s on a
+/// 2000 x 2000 Nav2 map, and mazes of over 20,000 corners refused).
+fn shortest_path(los: &LineOfSight, verts: &[Corner]) -> Option<Vec<Vec2>> {
+    shortest_path_within(los, verts, verts.len() / VERTICES_PER_SWEPT_CELL)
+}
+
+/// [`shortest_path`] with each sweep given up after `budget` cells.
+fn shortest_path_within(los: &LineOfSight, verts: &[Corner], budget: usize) -> Option<Vec<Vec2>> {
+    let grid = los.grid;
     let n = verts.len();
-    let mut adj: Vec<Vec<(usize, u64)>> = vec![Vec::new(); n];
-    for i in 0..n {
-        for j in (i + 1)..n {
-            let (a, b) = (verts[i].at, verts[j].at);
-            if verts[i].tangent_towards(b) && verts[j].tangent_towards(a) && los.clear(a, b) {
-                let c = (a.distance(b) as f64 * UNIT) as u64;
-                adj[i].push((j, c));
-                adj[j].push((i, c));
+    // The vertices by cell, for the sweep: `in_cell[first[c]..first[c + 1]]`.
+    let (first, in_cell) = {
+        let cells: Vec<u32> = verts
+            .iter()
+            .map(|v| grid.cell_of(v.at).map_or(u32::MAX, |c| c as u32))
+            .collect();
+        let mut first = vec![0u32; grid.len() + 1];
+        for &c in cells.iter().filter(|&&c| c != u32::MAX) {
+            first[c as usize + 1] += 1;
+        }
+        for c in 0..grid.len() {
+            first[c + 1] += first[c];
+        }
+        let mut fill = first.clone();
+        let mut in_cell = vec![0u32; first[grid.len()] as usize];
+        for (i, &c) in cells.iter().enumerate().filter(|(_, c)| **c != u32::MAX) {
+            in_cell[fill[c as usize] as usize] = i as u32;
+            fill[c as usize] += 1;
+        }
+        (first, in_cell)
+    };
+    let mut view = View::new(grid, los.radius());
+    let goal = verts[1].at;
+    let h = |i: usize| verts[i].at.distance(goal) as f64;
+    let mut g = vec![f64::INFINITY; n];
+    let mut parent = vec![u32::MAX; n];
+    let mut closed = vec![false; n];
+    let mut heap = BinaryHeap::new();
+    g[0] = 0.0;
+    heap.push(Reverse((h(0).to_bits(), 0u32)));
+    while let Some(Reverse((_, u))) = heap.pop() {
+        let u = u as usize;
+        if closed[u] {
+            continue;
+        }
+        closed[u] = true;
+        if u == 1 {
+            let mut ids = vec![1usize];
+            while ids[ids.len() - 1] != 0 {
+                ids.push(parent[ids[ids.len() - 1]] as usize);
             }
+            return Some(ids.iter().rev().map(|&i| verts[i].at).collect());
+        }
+        let (at, gu) = (verts[u].at, g[u]);
+        let mut relax = |v: usize| {
+            if closed[v] {
+                return;
+            }
+            let b = verts[v].at;
+            let t = gu + at.distance(b) as f64;
+            if t >= g[v]
+                || t + h(v) >= g[1]
+                || !verts[u].tangent_towards(b)
+                || !verts[v].tangent_towards(at)
+                || !los.clear(at, b)
+            {
+                return;
+            }
+            g[v] = t;
+            parent[v] = u as u32;
+            heap.push(Reverse(((t + h(v)).to_bits(), v as u32)));
+        };
+        // Relaxing is idempotent: the vertices a sweep that gave up reached are skipped
+        // the second time (their cost is no longer lowered).
+        let swept = view.sweep_within(at, budget, |c| {
+            for &v in &in_cell[first[c] as usize..first[c + 1] as usize] {
+                relax(v as usize);
+            }
+        });
+        if !swept {
+            (0..n).for_each(relax);
         }
     }
-    let found = dijkstra(&0usize, |&i| adj[i].clone(), |&i| i == 1);
-    Ok(found.map(|(ids, _)| ids.iter().map(|&i| verts[i].at).collect()))
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Grid;
+    use crate::synth::suite::{self, Family};
+    use crate::world::World;
+
+    /// Dijkstra over every bitangent pair in clear sight: the graph before the search
+    /// found its edges lazily.
+    fn every_pair_length(los: &LineOfSight, verts: &[Corner]) -> Option<f64> {
+        let n = verts.len();
+        let mut adj = vec![Vec::new(); n];
+        for i in 0..n {
+            for j in (i + 1)..n {
+                let (a, b) = (verts[i].at, verts[j].at);
+                if verts[i].tangent_towards(b) && verts[j].tangent_towards(a) && los.clear(a, b)
+                {
+                    let c = (a.distance(b) as f64 * 1e9) as u64;
+                    adj[i].push((j, c));
+                    adj[j].push((i, c));
+                }
+            }
+        }
+        pathfinding::prelude::dijkstra(&0usize, |&i| adj[i].clone(), |&i| i == 1)
+            .map(|(_, c)| c as f64 / 1e9)
+    }
+
+    fn same_length(world: &World, start: Vec2, goal: Vec2, what: &str) {
+        let grid = Grid::from_world(world);
+        let los = LineOfSight::new(world, &grid);
+        let verts = graph_vertices(&los, start, goal, 100_000, true).unwrap();
+        let lazy = shortest_path(&los, &verts).map(|p| crate::path::polyline_length(&p) as f64);
+        let every = every_pair_length(&los, &verts);
+        // Every one of these worlds has a path.
+        let (a, b) = (lazy.unwrap(), every.unwrap());
+        assert!((a - b).abs() <= 1e-4 * b, "{what}: {a} vs {b}");
+    }
+
+    /// The lazy search, sweeping or testing every vertex, finds a path exactly as short as
+    /// Dijkstra over every pair, on worlds of shapes (the grids not cell-exact) and on
+    /// mazes and block maps (cell-exact, where sight is short and the sweep runs).
+    #[test]
+    fn the_lazy_search_is_as_short_as_the_graph_of_every_pair() {
+        for family in [Family::UTrap, Family::DiscGap, Family::Clutter, Family::Baffles] {
+            for seed in 1..=2 {
+                let spec = suite::world(family, seed).unwrap();
+                let (start, goal) = (spec.start, spec.goal);
+                let world = World::new(spec).unwrap();
+                same_length(&world, start, goal, &format!("{} {seed}", family.name()));
+            }
+        }
+        for (name, map) in [
+            ("maze", crate::synth::maze(33, 2, 3)),
+            ("blocks", crate::synth::blocks(60, 1.0, 0.2, 3, 4)),
+        ] {
+            let world = map.to_world().unwrap();
+            let grid = Grid::from_world(&world);
+            let free: Vec<usize> = (0..grid.len()).filter(|&c| grid.is_free(c)).collect();
+            let (a, b) = (grid.center(free[0]), grid.center(free[free.len() - 1]));
+            same_length(&world, a, b, name);
+        }
+    }
+
+    /// Forced to sweep every vertex's sight (no budget) or never to sweep, the search
+    /// finds the same length: the sweep loses no edge.
+    #[test]
+    fn sweeping_and_testing_every_vertex_agree() {
+        let world = crate::synth::maze(41, 1, 9).to_world().unwrap();
+        let grid = Grid::from_world(&world);
+        assert!(grid.is_cell_exact());
+        let los = LineOfSight::new(&world, &grid);
+        let free: Vec<usize> = (0..grid.len()).filter(|&c| grid.is_free(c)).collect();
+        let (a, b) = (grid.center(free[0]), grid.center(free[free.len() - 1]));
+        let verts = graph_vertices(&los, a, b, 100_000, true).unwrap();
+        let len = |budget| {
+            shortest_path_within(&los, &verts, budget)
+                .map(|p| crate::path::polyline_length(&p))
+                .unwrap()
+        };
+        let (swept, every) = (len(usize::MAX), len(0));
+        assert!((swept - every).abs() <= 1e-4 * every, "{swept} vs {every}");
+    }
 }
