@@ -350,16 +350,17 @@ fn optimal_plans_among_hundreds_of_rectangles() {
 #[test]
 fn a_visibility_graph_over_its_limit_is_a_refusal_not_a_no_path_claim() {
     // Issue #11: over its limit `optimal` exited 3 ("no path") although a path exists.
+    // 126 x 126 discs of 64 corners each: over the 1,000,000 vertices of the limit.
     let mut text = String::from(
         "name = 'many'\nwidth = 420\nheight = 420\ncell = 2\nstart = [2, 2]\ngoal = [418, 418]\n\
          [robot]\nradius = 0.5\nsafety = 0.1\n",
     );
-    for i in 0..20 {
-        for j in 0..20 {
+    for i in 0..126 {
+        for j in 0..126 {
             text.push_str(&format!(
-                "[[obstacles]]\nshape = 'rectangle'\ncenter = [{}, {}]\nsize = [4, 4]\nangle_deg = 10\n",
-                15 + 20 * i,
-                15 + 20 * j
+                "[[obstacles]]\nshape = 'circle'\ncenter = [{}, {}]\nradius = 0.5\n",
+                6.0 + 3.25 * i as f64,
+                6.0 + 3.25 * j as f64
             ));
         }
     }
@@ -372,7 +373,7 @@ fn a_visibility_graph_over_its_limit_is_a_refusal_not_a_no_path_claim() {
     assert_eq!(v["refused"], true);
     assert_eq!(v["no_path_proven"], false);
     assert!(
-        v["reason"].as_str().unwrap().contains("20000 vertices"),
+        v["reason"].as_str().unwrap().contains("1000000 vertices"),
         "{}",
         v["reason"]
     );

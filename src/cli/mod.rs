@@ -3,7 +3,7 @@
 //! Exit codes (a contract): 0 success, 2 bad input, 3 no path, 4 collision (simulate),
 //! 5 goal not reached (simulate), 6 a path leaves the world or does not connect start and goal
 //! (validate), 7 a path breaks a limit asked for (validate), 8 the planner refused the problem
-//! (over a limit, e.g. `--algo optimal` on more than 20,000 corners: not a no-path claim).
+//! (over a limit, e.g. `--algo optimal` on more than 1,000,000 corners: not a no-path claim).
 
 /// `println!` for the CLI's results: a closed pipe (`antnav bench ... | head`) ends the
 /// output quietly, and any other write error (a full disk, `> /dev/full`) is reported once

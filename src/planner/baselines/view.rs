@@ -344,7 +344,11 @@ mod tests {
             let (mut hidden, mut shown) = (0, 0);
             for j in 0..rows {
                 for i in 0..cols {
-                    for t in [Vec2::new(0.5, 0.5), Vec2::new(0.1, 0.9), Vec2::new(0.9, 0.2)] {
+                    for t in [
+                        Vec2::new(0.5, 0.5),
+                        Vec2::new(0.1, 0.9),
+                        Vec2::new(0.9, 0.2),
+                    ] {
                         let q = Vec2::new(i as f32, j as f32) + t;
                         if opaque.iter().all(|&(oi, oj)| !meets(p, q, oi, oj, 1e-3)) {
                             assert!(seen[g.id(i, j)], "({i}, {j}) seen from {p}");
@@ -355,7 +359,10 @@ mod tests {
                     }
                 }
             }
-            assert!(hidden > 0 && shown > 0, "a grid a fifth opaque hides something");
+            assert!(
+                hidden > 0 && shown > 0,
+                "a grid a fifth opaque hides something"
+            );
             // Reported cells are few more than the ones a clear segment reaches: fewer than
             // all the free ones, where anything is hidden.
             let reported = seen.iter().filter(|&&s| s).count();

@@ -337,18 +337,26 @@ fn shortest_path_within(los: &LineOfSight, verts: &[Corner], budget: usize) -> O
     let mut view = View::new(grid, los.radius());
     let goal = verts[1].at;
     let h = |i: usize| verts[i].at.distance(goal) as f64;
-    let mut g = vec![f64::INFINITY; n];
     let mut parent = vec![u32::MAX; n];
     let mut closed = vec![false; n];
+    // The vertex whose expansion last offered an edge to each vertex: a sweep that gave up
+    // and the pass over every vertex after it offer each edge once.
+    let mut offered = vec![u32::MAX; n];
+    // Entries (f, g, vertex, parent): the edge to the parent is tested only when the entry
+    // comes off the heap (lazy weighted A*, Cohen, Phillips and Likhachev 2014). A vertex
+    // is closed by its first entry whose edge is clear; with a consistent heuristic that
+    // entry has the least cost of any clear edge from a closed vertex, as in A*, so the
+    // path is the graph's shortest. Most offered edges never come off (their f is over the
+    // optimum): on the Nav2 maps the exact tests were three quarters of the time.
     let mut heap = BinaryHeap::new();
-    g[0] = 0.0;
-    heap.push(Reverse((h(0).to_bits(), 0u32)));
-    while let Some(Reverse((_, u))) = heap.pop() {
+    heap.push(Reverse((h(0).to_bits(), 0f64.to_bits(), 0u32, u32::MAX)));
+    while let Some(Reverse((_, g_bits, u, from))) = heap.pop() {
         let u = u as usize;
-        if closed[u] {
+        if closed[u] || (from != u32::MAX && !los.clear(verts[from as usize].at, verts[u].at)) {
             continue;
         }
         closed[u] = true;
+        parent[u] = from;
         if u == 1 {
             let mut ids = vec![1usize];
             while ids[ids.len() - 1] != 0 {
@@ -356,34 +364,32 @@ fn shortest_path_within(los: &LineOfSight, verts: &[Corner], budget: usize) -> O
             }
             return Some(ids.iter().rev().map(|&i| verts[i].at).collect());
         }
-        let (at, gu) = (verts[u].at, g[u]);
-        let mut relax = |v: usize| {
-            if closed[v] {
+        let (at, gu) = (verts[u].at, f64::from_bits(g_bits));
+        let mut offer = |v: usize| {
+            if closed[v] || offered[v] == u as u32 {
                 return;
             }
             let b = verts[v].at;
-            let t = gu + at.distance(b) as f64;
-            if t >= g[v]
-                || t + h(v) >= g[1]
-                || !verts[u].tangent_towards(b)
-                || !verts[v].tangent_towards(at)
-                || !los.clear(at, b)
-            {
+            // The tangency at `u` first: no square root, and it rejects most corners.
+            if !verts[u].tangent_towards(b) || !verts[v].tangent_towards(at) {
                 return;
             }
-            g[v] = t;
-            parent[v] = u as u32;
-            heap.push(Reverse(((t + h(v)).to_bits(), v as u32)));
+            offered[v] = u as u32;
+            let t = gu + at.distance(b) as f64;
+            heap.push(Reverse((
+                (t + h(v)).to_bits(),
+                t.to_bits(),
+                v as u32,
+                u as u32,
+            )));
         };
-        // Relaxing is idempotent: the vertices a sweep that gave up reached are skipped
-        // the second time (their cost is no longer lowered).
         let swept = view.sweep_within(at, budget, |c| {
             for &v in &in_cell[first[c] as usize..first[c + 1] as usize] {
-                relax(v as usize);
+                offer(v as usize);
             }
         });
         if !swept {
-            (0..n).for_each(relax);
+            (0..n).for_each(offer);
         }
     }
     None
@@ -404,8 +410,7 @@ mod tests {
         for i in 0..n {
             for j in (i + 1)..n {
                 let (a, b) = (verts[i].at, verts[j].at);
-                if verts[i].tangent_towards(b) && verts[j].tangent_towards(a) && los.clear(a, b)
-                {
+                if verts[i].tangent_towards(b) && verts[j].tangent_towards(a) && los.clear(a, b) {
                     let c = (a.distance(b) as f64 * 1e9) as u64;
                     adj[i].push((j, c));
                     adj[j].push((i, c));
@@ -432,7 +437,12 @@ mod tests {
     /// mazes and block maps (cell-exact, where sight is short and the sweep runs).
     #[test]
     fn the_lazy_search_is_as_short_as_the_graph_of_every_pair() {
-        for family in [Family::UTrap, Family::DiscGap, Family::Clutter, Family::Baffles] {
+        for family in [
+            Family::UTrap,
+            Family::DiscGap,
+            Family::Clutter,
+            Family::Baffles,
+        ] {
             for seed in 1..=2 {
                 let spec = suite::world(family, seed).unwrap();
                 let (start, goal) = (spec.start, spec.goal);
