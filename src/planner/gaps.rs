@@ -209,7 +209,16 @@ pub fn through_gaps(
         if bound >= beat * (1.0 - 1e-6) {
             continue;
         }
-        let leg = |from: Vec2, to: Vec2| super::corridor::guided_path(world, grid, los, from, to);
+        // On grids large enough for the coarse corridor, the legs come from the coarse
+        // grid's Lazy Theta* pulled tight (a few milliseconds): the fine grid's guide cost
+        // the quality suite's 1200 x 800 worlds 0.5-1.5 s a plan where gaps were tried.
+        let leg = |from: Vec2, to: Vec2| {
+            if super::corridor::coarse_factor(grid).is_some() {
+                super::corridor::coarse_corridor(world, grid, los, from, to, deadline)
+            } else {
+                super::corridor::guided_path(world, grid, los, from, to)
+            }
+        };
         let (Some(first), Some(second)) = (leg(start, a), leg(b, goal)) else {
             continue;
         };

@@ -289,15 +289,15 @@ fn graph_vertices(
 
 /// A vertex's sweep gives up after examining one cell per this many vertices of the graph
 /// (see [`shortest_path`]): a sweep's cell costs a few times a vertex's bitangent test.
-/// Measured (`--algo optimal`, search ms, at 1/4 against sweeps without a limit and no
-/// sweeps): 16room_000 longest pairs 34 (35; 1,377), Berlin_0_256 79 (26; 121), paper.toml
+/// Measured with sight tested as edges were offered (`--algo optimal`, search ms, at 1/4
+/// against sweeps without a limit and no sweeps): 16room_000 longest pairs 34 (35; 1,377), Berlin_0_256 79 (26; 121), paper.toml
 /// 2.8 (7.5; 1.9-3.1), the Nav2 10 % map corner to corner for a 0.2 m disc 3,644 (7,761;
 /// 3,018); at 1 cell per vertex, 53, 67, 4.8 and 4,258, at 4 cells 8,255 on the Nav2 map.
 const VERTICES_PER_SWEPT_CELL: usize = 4;
 
 /// A* over the visibility graph of `verts` (vertex 0 the start, 1 the goal), its edges
-/// found as each vertex is expanded: the bitangents to vertices not yet closed that
-/// would lower their cost, tested by the exact line of sight only then. The candidates of
+/// found as each vertex is expanded: the bitangents to vertices not yet closed, tested by
+/// the exact line of sight when they come off the heap. The candidates of
 /// a vertex are the vertices in the cells it may see ([`View`]: the sweep costs the
 /// cells in sight, short on mazes, rooms and cluttered maps), or every vertex where the
 /// sweep runs past a cell per [`VERTICES_PER_SWEPT_CELL`] vertices (long sight over open
