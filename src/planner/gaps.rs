@@ -111,15 +111,17 @@ fn open_gap(world: &World, grid: &Grid, los: &LineOfSight, pa: Vec2, pb: Vec2) -
     let across = (pb - pa).normalize_or_zero();
     let along = Vec2::new(-across.y, across.x);
     let step = 0.5 * grid.cell;
-    let side = |sign: f32| -> Option<Vec2> {
-        // Along the gap's axis to the first points on free cells, the first the disc
-        // reaches straight from the middle (a point off the axis, a free cell's centre,
-        // would leave a slit's thin band of free centres).
+    let side = |sign: f32, spare: f32| -> Option<Vec2> {
+        // Along the gap's axis to the first points on free cells (with `spare` clearance
+        // beyond the disc's), the first the disc reaches straight from the middle (a point
+        // off the axis, a free cell's centre, would leave a slit's thin band of free
+        // centres).
         let mut t = step;
         let mut tries = 0;
         while t <= MAX_EXIT_CELLS * grid.cell {
             let q = mid + along * (sign * t);
-            if grid.is_free(grid.cell_of(q)?) {
+            let c = grid.cell_of(q)?;
+            if grid.is_free(c) && grid.clearance(c) > grid.inflation + spare {
                 if los.clear(mid, q) {
                     return Some(q);
                 }
@@ -132,20 +134,26 @@ fn open_gap(world: &World, grid: &Grid, los: &LineOfSight, pa: Vec2, pb: Vec2) -
         }
         None
     };
-    let sides = [side(1.0)?, side(-1.0)?];
     // Closed on the grid: no grid route joins the two sides in a few more steps than the
-    // gap is long (a longer one, round by a door, is a detour the gap may save).
-    let direct = sides[0].distance(sides[1]) / grid.cell;
-    let steps = (DETOUR * direct).ceil() as usize + 2;
-    if grid_joins_within(
-        grid,
-        grid.cell_of(sides[0])?,
-        grid.cell_of(sides[1])?,
-        steps,
-    ) {
-        return None;
-    }
-    Some(Gap { mid, sides })
+    // gap is long (a longer one, round by a door, is a detour the gap may save). The sides
+    // are the first free cells either way, else the first a cell freer than the disc
+    // needs: the first free cells may lie in a pocket of the gap's thin band of free
+    // centres that joins neither side (a disc and a triangle's edge 0.3 wider apart than
+    // the disc, quality suite large 56: the gap was not seen, the path 2.8 % long).
+    let closed = |sides: [Vec2; 2]| -> Option<bool> {
+        let direct = sides[0].distance(sides[1]) / grid.cell;
+        let steps = (DETOUR * direct).ceil() as usize + 2;
+        Some(!grid_joins_within(
+            grid,
+            grid.cell_of(sides[0])?,
+            grid.cell_of(sides[1])?,
+            steps,
+        ))
+    };
+    [0.0, grid.cell].into_iter().find_map(|spare| {
+        let sides = [side(1.0, spare)?, side(-1.0, spare)?];
+        closed(sides)?.then_some(Gap { mid, sides })
+    })
 }
 
 /// Whether the grid's steps join cells `a` and `b` in at most `steps` steps (a
