@@ -294,6 +294,48 @@ mod tests {
         assert!(w.path_clearance(&through) >= 1.5 - 1e-4);
     }
 
+    /// A disc and a triangle's edge 0.31 wider apart than the disc (from the quality
+    /// suite's large world 56): the grid's first free cells either way of the middle lie
+    /// in one pocket of the gap's thin band, joined to each other but to neither side.
+    /// The gap is seen by the sides a cell freer than the disc needs, and passed.
+    #[test]
+    fn a_gap_whose_band_holds_a_pocket_of_free_cells_is_still_seen() {
+        let w = World::new(
+            WorldSpec::new("pocket", 40.0, 40.0)
+                .with_start(Vec2::new(14.0, 20.0))
+                .with_goal(Vec2::new(36.0, 26.0))
+                .with_robot(1.308331, 0.22754523)
+                .with_cell(0.25)
+                .with_shapes([
+                    Shape::Circle {
+                        center: Vec2::new(21.9209, 28.245422),
+                        radius: 6.7402415,
+                    },
+                    Shape::Polygon {
+                        points: vec![
+                            Vec2::new(27.8406, 19.72095),
+                            Vec2::new(21.33173, 17.076527),
+                            Vec2::new(25.58972, 8.091976),
+                        ],
+                    },
+                ]),
+        )
+        .unwrap();
+        let g = Grid::from_world(&w);
+        let p = Problem::new(&w, &g, w.spec.start, w.spec.goal).unwrap();
+        let gaps = closed_gaps(&w, &g, &p.los);
+        assert!(
+            gaps.iter()
+                .any(|gap| gap.mid.distance(Vec2::new(25.095, 20.433)) < 0.1),
+            "{gaps:?}"
+        );
+        let around = crate::planner::baselines::astar_path(&p).unwrap();
+        let around_len = crate::path::polyline_length(&around);
+        let through = through_gaps(&p, around_len, None).expect("a shorter path");
+        assert!(crate::path::polyline_length(&through) < around_len);
+        assert!(w.path_hit(&through, w.inflation()).is_none(), "{through:?}");
+    }
+
     #[test]
     fn a_gap_too_narrow_for_the_disc_is_not_a_gap() {
         // 2.9 wide for a disc 3 wide: closed in the world too.
