@@ -16,7 +16,8 @@
 //! colony's (by the straight-line bound through both sides), at most [`MAX_GAPS`], it joins
 //! a Lazy Theta* path from the start to one side, the two exact segments through the gap and
 //! a Lazy Theta* path from the other side to the goal (each the grid-sight search made
-//! exact-safe, [`super::corridor`]'s guide), pulls the whole tight
+//! exact-safe, [`super::corridor`]'s guide; on grids large enough for the coarse corridor,
+//! the coarse grid's Theta* pulled tight), pulls the whole tight
 //! ([`refine::taut_until`]) and keeps it if it is shorter. Every segment is tested exactly,
 //! so the path is exact-safe whatever the grid. Not on cell-exact grids (the grid is the
 //! world there and closes no gap) and not under `--preset paper`.
