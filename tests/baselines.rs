@@ -347,6 +347,54 @@ fn optimal_plans_among_hundreds_of_rectangles() {
     assert!(opt >= straight, "{opt}");
 }
 
+/// `--time-limit` bounds the exact optimum's search: out of time it is a refusal (exit 8,
+/// `refused` and `time_limited`), never a no-path claim.
+#[test]
+fn the_exact_optimum_out_of_time_is_a_refusal() {
+    // 60 x 60 discs of 64 corners: 230,000 vertices, far more than 0.05 s of search.
+    let mut text = String::from(
+        "name = 'field'\nwidth = 200\nheight = 200\ncell = 1\nstart = [1.5, 1.5]\ngoal = [198.5, 198.5]\n\
+         [robot]\nradius = 0.4\nsafety = 0.1\n",
+    );
+    for i in 0..60 {
+        for j in 0..60 {
+            text.push_str(&format!(
+                "[[obstacles]]\nshape = 'circle'\ncenter = [{}, {}]\nradius = 0.6\n",
+                5.0 + 3.2 * i as f64,
+                5.0 + 3.2 * j as f64 + if i % 2 == 0 { 0.0 } else { 1.6 }
+            ));
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("field.toml");
+    std::fs::write(&f, &text).unwrap();
+    let args = [
+        "plan",
+        f.to_str().unwrap(),
+        "--algo",
+        "optimal",
+        "--time-limit",
+        "0.05",
+        "--json",
+    ];
+    let out = common::run(args);
+    assert_eq!(
+        out.status.code(),
+        Some(8),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = common::json(&out);
+    assert_eq!(v["refused"], true);
+    assert_eq!(v["time_limited"], true);
+    assert_eq!(v["no_path_proven"], false);
+    assert!(
+        v["reason"].as_str().unwrap().contains("time limit"),
+        "{}",
+        v["reason"]
+    );
+}
+
 #[test]
 fn a_visibility_graph_over_its_limit_is_a_refusal_not_a_no_path_claim() {
     // Issue #11: over its limit `optimal` exited 3 ("no path") although a path exists.

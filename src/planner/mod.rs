@@ -764,7 +764,7 @@ fn plan_baseline(
     let path = match config.algo {
         haco::Algo::Astar => Ok(baselines::astar_path(problem)),
         haco::Algo::Thetastar => Ok(baselines::thetastar_path(problem)),
-        _ => baselines::optimal_path(problem),
+        _ => baselines::optimal_path_until(problem, deadline),
     };
     match path {
         Ok(Some(pts)) => {
@@ -782,6 +782,7 @@ fn plan_baseline(
         Err(why) => {
             report.reason = Some(format!("refused, not a no-path claim: {why}"));
             report.refused = true;
+            report.time_limited = deadline.is_some_and(|d| Instant::now() >= d);
         }
     }
     report.ants = 0;

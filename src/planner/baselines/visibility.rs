@@ -3,6 +3,7 @@
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+use std::time::Instant;
 
 use super::view::View;
 use crate::math::Vec2;
@@ -159,11 +160,21 @@ impl Corner {
     }
 }
 
-/// The Euclidean shortest path for the disc robot: Dijkstra over the visibility graph of
-/// the start, the goal and the corners of the obstacles grown by radius + safety, every edge
-/// tested by the exact line of sight. `Err` says why it was not built.
+/// The Euclidean shortest path for the disc robot: A* over the visibility graph of the
+/// start, the goal and the corners of the obstacles grown by radius + safety, every edge
+/// tested by the exact line of sight. `Err` says why it was not built or not finished.
 pub fn optimal_path(p: &Problem) -> Result<Option<Vec<Vec2>>, String> {
-    visibility_graph_path(&p.los, p.start, p.goal, MAX_VISIBILITY_VERTICES)
+    optimal_path_until(p, None)
+}
+
+/// [`optimal_path`] that gives up at `deadline` (`--time-limit`): `Err` then, a refusal,
+/// never a claim that there is no path.
+pub fn optimal_path_until(
+    p: &Problem,
+    deadline: Option<Instant>,
+) -> Result<Option<Vec<Vec2>>, String> {
+    let verts = graph_vertices(&p.los, p.start, p.goal, MAX_VISIBILITY_VERTICES, true)?;
+    shortest_path(&p.los, &verts, deadline)
 }
 
 /// [`optimal_path`] without a [`Problem`]: needs only the exact line of sight, so it also
@@ -196,7 +207,7 @@ fn visibility_graph(
     union_corners_only: bool,
 ) -> Result<Option<Vec<Vec2>>, String> {
     let verts = graph_vertices(los, start, goal, max_vertices, union_corners_only)?;
-    Ok(shortest_path(los, &verts))
+    shortest_path(los, &verts, None)
 }
 
 /// The visibility graph's vertices: the start (0), the goal (1), and the corners of the
@@ -305,12 +316,34 @@ const VERTICES_PER_SWEPT_CELL: usize = 4;
 /// sight, so the graph is the one of every bitangent pair and the path as short; but only
 /// the vertices A* expands pay, instead of every pair of corners (quadratic: 24 s on a
 /// 2000 x 2000 Nav2 map, and mazes of over 20,000 corners refused).
-fn shortest_path(los: &LineOfSight, verts: &[Corner]) -> Option<Vec<Vec2>> {
-    shortest_path_within(los, verts, verts.len() / VERTICES_PER_SWEPT_CELL)
+///
+/// `Err` where `deadline` passed, or the heap outgrew [`MAX_WAITING_EDGES`] (memory stays
+/// bounded): a refusal, not a claim that no path exists.
+fn shortest_path(
+    los: &LineOfSight,
+    verts: &[Corner],
+    deadline: Option<Instant>,
+) -> Result<Option<Vec<Vec2>>, String> {
+    shortest_path_within(los, verts, verts.len() / VERTICES_PER_SWEPT_CELL, deadline)
 }
 
+/// At most this many edges wait on the search's heap (24 bytes each: 384 MB).
+pub const MAX_WAITING_EDGES: usize = 16_000_000;
+
+/// At most this many corners are offered as candidate edges in one search (about 37 ns
+/// each, measured: some 10 s), so that the search ends without `--time-limit` too. A
+/// lattice of 3,600 small discs 3 apart (230,000 corners, each in sight of thousands of
+/// others along the lattice's rows) took 160 s to offer 2^32; the Moving AI and Nav2 maps
+/// stay below.
+pub const MAX_OFFERS: u64 = 1 << 28;
+
 /// [`shortest_path`] with each sweep given up after `budget` cells.
-fn shortest_path_within(los: &LineOfSight, verts: &[Corner], budget: usize) -> Option<Vec<Vec2>> {
+fn shortest_path_within(
+    los: &LineOfSight,
+    verts: &[Corner],
+    budget: usize,
+    deadline: Option<Instant>,
+) -> Result<Option<Vec<Vec2>>, String> {
     let grid = los.grid;
     let n = verts.len();
     // The vertices by cell, for the sweep: `in_cell[first[c]..first[c + 1]]`.
@@ -350,7 +383,25 @@ fn shortest_path_within(los: &LineOfSight, verts: &[Corner], budget: usize) -> O
     // optimum): on the Nav2 maps the exact tests were three quarters of the time.
     let mut heap = BinaryHeap::new();
     heap.push(Reverse((h(0).to_bits(), 0f64.to_bits(), 0u32, u32::MAX)));
+    let mut pops = 0u32;
+    let mut offers = 0u64;
     while let Some(Reverse((_, g_bits, u, from))) = heap.pop() {
+        if offers > MAX_OFFERS {
+            return Err(format!(
+                "more than {MAX_OFFERS} candidate edges offered in the visibility graph's \
+                 search: too many corners in sight of each other"
+            ));
+        }
+        pops = pops.wrapping_add(1);
+        if pops.is_multiple_of(256) && deadline.is_some_and(|d| Instant::now() >= d) {
+            return Err("the time limit ran out in the visibility graph's search".into());
+        }
+        if heap.len() > MAX_WAITING_EDGES {
+            return Err(format!(
+                "more than {MAX_WAITING_EDGES} edges waiting in the visibility graph's \
+                 search: too many for its memory"
+            ));
+        }
         let u = u as usize;
         if closed[u] || (from != u32::MAX && !los.clear(verts[from as usize].at, verts[u].at)) {
             continue;
@@ -362,10 +413,11 @@ fn shortest_path_within(los: &LineOfSight, verts: &[Corner], budget: usize) -> O
             while ids[ids.len() - 1] != 0 {
                 ids.push(parent[ids[ids.len() - 1]] as usize);
             }
-            return Some(ids.iter().rev().map(|&i| verts[i].at).collect());
+            return Ok(Some(ids.iter().rev().map(|&i| verts[i].at).collect()));
         }
         let (at, gu) = (verts[u].at, f64::from_bits(g_bits));
         let mut offer = |v: usize| {
+            offers += 1;
             if closed[v] || offered[v] == u as u32 {
                 return;
             }
@@ -392,7 +444,7 @@ fn shortest_path_within(los: &LineOfSight, verts: &[Corner], budget: usize) -> O
             (0..n).for_each(offer);
         }
     }
-    None
+    Ok(None)
 }
 
 #[cfg(test)]
@@ -425,7 +477,9 @@ mod tests {
         let grid = Grid::from_world(world);
         let los = LineOfSight::new(world, &grid);
         let verts = graph_vertices(&los, start, goal, 100_000, true).unwrap();
-        let lazy = shortest_path(&los, &verts).map(|p| crate::path::polyline_length(&p) as f64);
+        let lazy = shortest_path(&los, &verts, None)
+            .unwrap()
+            .map(|p| crate::path::polyline_length(&p) as f64);
         let every = every_pair_length(&los, &verts);
         // Every one of these worlds has a path.
         let (a, b) = (lazy.unwrap(), every.unwrap());
@@ -474,7 +528,8 @@ mod tests {
         let (a, b) = (grid.center(free[0]), grid.center(free[free.len() - 1]));
         let verts = graph_vertices(&los, a, b, 100_000, true).unwrap();
         let len = |budget| {
-            shortest_path_within(&los, &verts, budget)
+            shortest_path_within(&los, &verts, budget, None)
+                .unwrap()
                 .map(|p| crate::path::polyline_length(&p))
                 .unwrap()
         };
