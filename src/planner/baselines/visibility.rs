@@ -301,9 +301,10 @@ fn graph_vertices(
 /// A vertex's sweep gives up after examining one cell per this many vertices of the graph
 /// (see [`shortest_path`]): a sweep's cell costs a few times a vertex's bitangent test.
 /// Measured with sight tested as edges were offered (`--algo optimal`, search ms, at 1/4
-/// against sweeps without a limit and no sweeps): 16room_000 longest pairs 34 (35; 1,377), Berlin_0_256 79 (26; 121), paper.toml
-/// 2.8 (7.5; 1.9-3.1), the Nav2 10 % map corner to corner for a 0.2 m disc 3,644 (7,761;
-/// 3,018); at 1 cell per vertex, 53, 67, 4.8 and 4,258, at 4 cells 8,255 on the Nav2 map.
+/// against sweeps without a limit and no sweeps): 16room_000 longest pairs 34 (35;
+/// 1,377), Berlin_0_256 79 (26; 121), paper.toml 2.8 (7.5; 1.9-3.1), the Nav2 10 % map
+/// corner to corner for a 0.2 m disc 3,644 (7,761; 3,018); at 1 cell per vertex 53, 67,
+/// 4.8 and 4,258, at 4 cells 8,255 on the Nav2 map.
 const VERTICES_PER_SWEPT_CELL: usize = 4;
 
 /// A* over the visibility graph of `verts` (vertex 0 the start, 1 the goal), its edges
@@ -317,8 +318,9 @@ const VERTICES_PER_SWEPT_CELL: usize = 4;
 /// the vertices A* expands pay, instead of every pair of corners (quadratic: 24 s on a
 /// 2000 x 2000 Nav2 map, and mazes of over 20,000 corners refused).
 ///
-/// `Err` where `deadline` passed, or the heap outgrew [`MAX_WAITING_EDGES`] (memory stays
-/// bounded): a refusal, not a claim that no path exists.
+/// `Err` where `deadline` passed, the heap outgrew [`MAX_WAITING_EDGES`] (memory stays
+/// bounded) or more than [`MAX_OFFERS`] candidates were offered (time stays bounded): a
+/// refusal, not a claim that no path exists.
 fn shortest_path(
     los: &LineOfSight,
     verts: &[Corner],
