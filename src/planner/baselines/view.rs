@@ -312,6 +312,45 @@ mod tests {
         t0 <= t1
     }
 
+    /// Viewers on cell borders and corners, on the grid's edge, on grids one cell wide or
+    /// tall: no panic, and the promise below still holds.
+    #[test]
+    fn viewers_on_borders_and_thin_grids_keep_the_promise() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(11);
+        for (cols, rows) in [(1, 1), (1, 7), (9, 1), (2, 3), (6, 6)] {
+            let g = Grid::from_blocked(cols, rows, 1.0, vec![false; cols * rows]);
+            for _ in 0..30 {
+                let mut view = View::new(&g, 0.4);
+                for o in view.opaque.iter_mut() {
+                    *o = rng.random_bool(0.3);
+                }
+                // Integer and half-integer coordinates, the edges included.
+                let x = rng.random_range(0..=2 * cols) as f32 / 2.0;
+                let y = rng.random_range(0..=2 * rows) as f32 / 2.0;
+                let p = Vec2::new(x, y);
+                let Some(own) = g.cell_of(p) else { continue };
+                view.opaque[own] = false;
+                let opaque: Vec<(usize, usize)> = (0..g.len())
+                    .filter(|&id| view.opaque[id])
+                    .map(|id| g.coords(id))
+                    .collect();
+                let mut seen = vec![false; g.len()];
+                view.sweep(p, |id| seen[id] = true);
+                for j in 0..rows {
+                    for i in 0..cols {
+                        let q = Vec2::new(i as f32 + 0.5, j as f32 + 0.5);
+                        if !view.opaque[g.id(i, j)]
+                            && opaque.iter().all(|&(oi, oj)| !meets(p, q, oi, oj, 1e-3))
+                        {
+                            assert!(seen[g.id(i, j)], "{cols} x {rows}: ({i}, {j}) from {p}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     /// The sweep's promise: every point that a segment keeping clear of every opaque square
     /// reaches lies in a reported cell. Checked on random grids, from viewers off the cells'
     /// centres, against segments to three points of every cell (a segment counts as clear
