@@ -347,44 +347,74 @@ fn optimal_plans_among_hundreds_of_rectangles() {
     assert!(opt >= straight, "{opt}");
 }
 
+/// A world file of `n` x `n` discs of `radius`, `spacing` apart from (`first`, `first`),
+/// every other column shifted by `shift`, in a square world of `side` (cell `cell`) from
+/// (`start`, `start`) to (`side - start`, `side - start`), for a robot of radius 0.4-0.5 +
+/// safety 0.1: the exact optimum's worst inputs (64 corners per disc).
+struct Lattice {
+    side: f64,
+    cell: f64,
+    start: f64,
+    robot: f64,
+    n: usize,
+    first: f64,
+    spacing: f64,
+    shift: f64,
+    radius: f64,
+}
+
+impl Lattice {
+    fn write(&self, dir: &tempfile::TempDir, name: &str) -> String {
+        let Lattice {
+            side,
+            cell,
+            start,
+            robot,
+            n,
+            first,
+            spacing,
+            shift,
+            radius,
+        } = *self;
+        let mut text = format!(
+            "name = '{name}'\nwidth = {side}\nheight = {side}\ncell = {cell}\n\
+             start = [{start}, {start}]\ngoal = [{g}, {g}]\n[robot]\nradius = {robot}\n\
+             safety = 0.1\n",
+            g = side - start
+        );
+        for i in 0..n {
+            for j in 0..n {
+                let y = first + spacing * j as f64 + if i % 2 == 0 { 0.0 } else { shift };
+                text.push_str(&format!(
+                    "[[obstacles]]\nshape = 'circle'\ncenter = [{}, {y}]\nradius = {radius}\n",
+                    first + spacing * i as f64
+                ));
+            }
+        }
+        common::write(dir, &format!("{name}.toml"), &text)
+    }
+}
+
 /// `--time-limit` bounds the exact optimum's search: out of time it is a refusal (exit 8,
 /// `refused` and `time_limited`), never a no-path claim.
 #[test]
 fn the_exact_optimum_out_of_time_is_a_refusal() {
     // 60 x 60 discs of 64 corners: 230,000 vertices, far more than 0.05 s of search.
-    let mut text = String::from(
-        "name = 'field'\nwidth = 200\nheight = 200\ncell = 1\nstart = [1.5, 1.5]\ngoal = [198.5, 198.5]\n\
-         [robot]\nradius = 0.4\nsafety = 0.1\n",
-    );
-    for i in 0..60 {
-        for j in 0..60 {
-            text.push_str(&format!(
-                "[[obstacles]]\nshape = 'circle'\ncenter = [{}, {}]\nradius = 0.6\n",
-                5.0 + 3.2 * i as f64,
-                5.0 + 3.2 * j as f64 + if i % 2 == 0 { 0.0 } else { 1.6 }
-            ));
-        }
-    }
     let dir = tempfile::tempdir().unwrap();
-    let f = dir.path().join("field.toml");
-    std::fs::write(&f, &text).unwrap();
-    let args = [
-        "plan",
-        f.to_str().unwrap(),
-        "--algo",
-        "optimal",
-        "--time-limit",
-        "0.05",
-        "--json",
-    ];
-    let out = common::run(args);
-    assert_eq!(
-        out.status.code(),
-        Some(8),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = common::json(&out);
+    let f = Lattice {
+        side: 200.0,
+        cell: 1.0,
+        start: 1.5,
+        robot: 0.4,
+        n: 60,
+        first: 5.0,
+        spacing: 3.2,
+        shift: 1.6,
+        radius: 0.6,
+    }
+    .write(&dir, "field");
+    let (code, v) = common::run_json("plan", &[&f, "--algo", "optimal", "--time-limit", "0.05"]);
+    assert_eq!(code, 8, "{v}");
     assert_eq!(v["refused"], true);
     assert_eq!(v["time_limited"], true);
     assert_eq!(v["no_path_proven"], false);
@@ -399,25 +429,21 @@ fn the_exact_optimum_out_of_time_is_a_refusal() {
 fn a_visibility_graph_over_its_limit_is_a_refusal_not_a_no_path_claim() {
     // Issue #11: over its limit `optimal` exited 3 ("no path") although a path exists.
     // 126 x 126 discs of 64 corners each: over the 1,000,000 vertices of the limit.
-    let mut text = String::from(
-        "name = 'many'\nwidth = 420\nheight = 420\ncell = 2\nstart = [2, 2]\ngoal = [418, 418]\n\
-         [robot]\nradius = 0.5\nsafety = 0.1\n",
-    );
-    for i in 0..126 {
-        for j in 0..126 {
-            text.push_str(&format!(
-                "[[obstacles]]\nshape = 'circle'\ncenter = [{}, {}]\nradius = 0.5\n",
-                6.0 + 3.25 * i as f64,
-                6.0 + 3.25 * j as f64
-            ));
-        }
-    }
     let dir = tempfile::tempdir().unwrap();
-    let f = dir.path().join("many.toml");
-    std::fs::write(&f, &text).unwrap();
-    let out = common::run(["plan", f.to_str().unwrap(), "--algo", "optimal", "--json"]);
-    assert_eq!(out.status.code(), Some(8));
-    let v: serde_json::Value = common::json(&out);
+    let f = Lattice {
+        side: 420.0,
+        cell: 2.0,
+        start: 2.0,
+        robot: 0.5,
+        n: 126,
+        first: 6.0,
+        spacing: 3.25,
+        shift: 0.0,
+        radius: 0.5,
+    }
+    .write(&dir, "many");
+    let (code, v) = common::run_json("plan", &[&f, "--algo", "optimal"]);
+    assert_eq!(code, 8, "{v}");
     assert_eq!(v["refused"], true);
     assert_eq!(v["no_path_proven"], false);
     assert!(
@@ -426,9 +452,9 @@ fn a_visibility_graph_over_its_limit_is_a_refusal_not_a_no_path_claim() {
         v["reason"]
     );
     // bench says so instead of counting a failure.
-    let out = common::run(["bench", f.to_str().unwrap(), "--algos", "optimal"]);
+    let out = common::run(["bench", &f, "--algos", "optimal"]);
     let table = String::from_utf8(out.stdout).unwrap();
     assert!(table.contains("| optimal | 1 | refused |"), "{table}");
     // HACO plans it.
-    common::expect(0, ["plan", f.to_str().unwrap()]);
+    common::expect(0, ["plan", &f]);
 }
