@@ -271,8 +271,7 @@ mod tests {
         for j in 0..16 {
             view.opaque[j * 20 + 10] = true;
         }
-        let mut seen = vec![false; g.len()];
-        view.sweep(Vec2::new(5.5, 5.5), |id| seen[id] = true);
+        let seen = seen_from(&mut view, Vec2::new(5.5, 5.5));
         assert!(seen[g.id(5, 5)] && seen[g.id(9, 5)] && seen[g.id(9, 0)]);
         assert!(!seen[g.id(11, 5)] && !seen[g.id(15, 5)] && !seen[g.id(19, 1)]);
         assert!(!seen[g.id(10, 5)], "opaque cells are never reported");
@@ -312,6 +311,34 @@ mod tests {
         t0 <= t1
     }
 
+    /// Each of `view`'s cells opaque with probability `share`.
+    fn randomise(view: &mut View, rng: &mut rand::rngs::ChaCha8Rng, share: f64) {
+        use rand::RngExt;
+        for o in view.opaque.iter_mut() {
+            *o = rng.random_bool(share);
+        }
+    }
+
+    /// The opaque squares of `view`, as (column, row).
+    fn opaque_squares(view: &View) -> Vec<(usize, usize)> {
+        (0..view.grid.len())
+            .filter(|&id| view.opaque[id])
+            .map(|id| view.grid.coords(id))
+            .collect()
+    }
+
+    /// Whether segment pq keeps 0.001 off every one of `squares`.
+    fn keeps_off(squares: &[(usize, usize)], p: Vec2, q: Vec2) -> bool {
+        squares.iter().all(|&(i, j)| !meets(p, q, i, j, 1e-3))
+    }
+
+    /// Which cells the sweep from `p` reports.
+    fn seen_from(view: &mut View, p: Vec2) -> Vec<bool> {
+        let mut seen = vec![false; view.grid.len()];
+        view.sweep(p, |id| seen[id] = true);
+        seen
+    }
+
     /// Viewers on cell borders and corners, on the grid's edge, on grids one cell wide or
     /// tall: no panic, and the promise below still holds.
     #[test]
@@ -322,27 +349,19 @@ mod tests {
             let g = Grid::from_blocked(cols, rows, 1.0, vec![false; cols * rows]);
             for _ in 0..30 {
                 let mut view = View::new(&g, 0.4);
-                for o in view.opaque.iter_mut() {
-                    *o = rng.random_bool(0.3);
-                }
+                randomise(&mut view, &mut rng, 0.3);
                 // Integer and half-integer coordinates, the edges included.
                 let x = rng.random_range(0..=2 * cols) as f32 / 2.0;
                 let y = rng.random_range(0..=2 * rows) as f32 / 2.0;
                 let p = Vec2::new(x, y);
                 let Some(own) = g.cell_of(p) else { continue };
                 view.opaque[own] = false;
-                let opaque: Vec<(usize, usize)> = (0..g.len())
-                    .filter(|&id| view.opaque[id])
-                    .map(|id| g.coords(id))
-                    .collect();
-                let mut seen = vec![false; g.len()];
-                view.sweep(p, |id| seen[id] = true);
+                let opaque = opaque_squares(&view);
+                let seen = seen_from(&mut view, p);
                 for j in 0..rows {
                     for i in 0..cols {
                         let q = Vec2::new(i as f32 + 0.5, j as f32 + 0.5);
-                        if !view.opaque[g.id(i, j)]
-                            && opaque.iter().all(|&(oi, oj)| !meets(p, q, oi, oj, 1e-3))
-                        {
+                        if !view.opaque[g.id(i, j)] && keeps_off(&opaque, p, q) {
                             assert!(seen[g.id(i, j)], "{cols} x {rows}: ({i}, {j}) from {p}");
                         }
                     }
@@ -364,9 +383,7 @@ mod tests {
         let g = Grid::from_blocked(cols, rows, 1.0, vec![false; cols * rows]);
         for _ in 0..20 {
             let mut view = View::new(&g, 0.4);
-            for o in view.opaque.iter_mut() {
-                *o = rng.random_bool(0.2);
-            }
+            randomise(&mut view, &mut rng, 0.2);
             let vx = rng.random_range(0..cols);
             let vy = rng.random_range(0..rows);
             view.opaque[vy * cols + vx] = false;
@@ -374,12 +391,8 @@ mod tests {
                 vx as f32 + rng.random_range(0.05..0.95),
                 vy as f32 + rng.random_range(0.05..0.95),
             );
-            let opaque: Vec<(usize, usize)> = (0..g.len())
-                .filter(|&id| view.opaque[id])
-                .map(|id| g.coords(id))
-                .collect();
-            let mut seen = vec![false; g.len()];
-            view.sweep(p, |id| seen[id] = true);
+            let opaque = opaque_squares(&view);
+            let seen = seen_from(&mut view, p);
             let (mut hidden, mut shown) = (0, 0);
             for j in 0..rows {
                 for i in 0..cols {
@@ -389,7 +402,7 @@ mod tests {
                         Vec2::new(0.9, 0.2),
                     ] {
                         let q = Vec2::new(i as f32, j as f32) + t;
-                        if opaque.iter().all(|&(oi, oj)| !meets(p, q, oi, oj, 1e-3)) {
+                        if keeps_off(&opaque, p, q) {
                             assert!(seen[g.id(i, j)], "({i}, {j}) seen from {p}");
                             shown += 1;
                         } else {
