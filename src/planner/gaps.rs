@@ -209,6 +209,7 @@ pub fn through_gaps(
         .collect();
     tries.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut best: Option<(f32, Vec<Vec2>)> = None;
+    let coarse = super::corridor::coarse_factor(grid).is_some();
     for (bound, a, mid, b) in tries.into_iter().take(MAX_GAPS) {
         if deadline.is_some_and(|d| Instant::now() >= d) {
             break;
@@ -222,7 +223,7 @@ pub fn through_gaps(
         // grid's Lazy Theta* pulled tight (a few milliseconds): the fine grid's guide cost
         // the quality suite's 1200 x 800 worlds 0.5-1.5 s a plan where gaps were tried.
         let leg = |from: Vec2, to: Vec2| {
-            if super::corridor::coarse_factor(grid).is_some() {
+            if coarse {
                 super::corridor::coarse_corridor(world, grid, los, from, to, deadline)
             } else {
                 super::corridor::guided_path(world, grid, los, from, to)

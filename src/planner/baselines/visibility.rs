@@ -326,7 +326,21 @@ fn shortest_path(
     verts: &[Corner],
     deadline: Option<Instant>,
 ) -> Result<Option<Vec<Vec2>>, String> {
-    shortest_path_within(los, verts, verts.len() / VERTICES_PER_SWEPT_CELL, deadline)
+    let limits = Limits {
+        sweep_cells: verts.len() / VERTICES_PER_SWEPT_CELL,
+        offers: MAX_OFFERS,
+        waiting: MAX_WAITING_EDGES,
+    };
+    shortest_path_within(los, verts, limits, deadline)
+}
+
+/// The search's bounds: cells per sweep before it gives up (see
+/// [`VERTICES_PER_SWEPT_CELL`]), candidates offered and edges waiting before it refuses.
+#[derive(Clone, Copy)]
+struct Limits {
+    sweep_cells: usize,
+    offers: u64,
+    waiting: usize,
 }
 
 /// At most this many edges wait on the search's heap (24 bytes each: 384 MB).
@@ -339,11 +353,11 @@ pub const MAX_WAITING_EDGES: usize = 16_000_000;
 /// stay below.
 pub const MAX_OFFERS: u64 = 1 << 28;
 
-/// [`shortest_path`] with each sweep given up after `budget` cells.
+/// [`shortest_path`] within `limits`.
 fn shortest_path_within(
     los: &LineOfSight,
     verts: &[Corner],
-    budget: usize,
+    limits: Limits,
     deadline: Option<Instant>,
 ) -> Result<Option<Vec<Vec2>>, String> {
     let grid = los.grid;
@@ -388,20 +402,22 @@ fn shortest_path_within(
     let mut pops = 0u32;
     let mut offers = 0u64;
     while let Some(Reverse((_, g_bits, u, from))) = heap.pop() {
-        if offers > MAX_OFFERS {
+        if offers > limits.offers {
             return Err(format!(
-                "more than {MAX_OFFERS} candidate edges offered in the visibility graph's \
-                 search: too many corners in sight of each other"
+                "more than {} candidate edges offered in the visibility graph's search: too \
+                 many corners in sight of each other",
+                limits.offers
             ));
         }
         pops = pops.wrapping_add(1);
         if pops.is_multiple_of(256) && deadline.is_some_and(|d| Instant::now() >= d) {
             return Err("the time limit ran out in the visibility graph's search".into());
         }
-        if heap.len() > MAX_WAITING_EDGES {
+        if heap.len() > limits.waiting {
             return Err(format!(
-                "more than {MAX_WAITING_EDGES} edges waiting in the visibility graph's \
-                 search: too many for its memory"
+                "more than {} edges waiting in the visibility graph's search: too many for \
+                 its memory",
+                limits.waiting
             ));
         }
         let u = u as usize;
@@ -437,7 +453,7 @@ fn shortest_path_within(
                 u as u32,
             )));
         };
-        let swept = view.sweep_within(at, budget, |c| {
+        let swept = view.sweep_within(at, limits.sweep_cells, |c| {
             for &v in &in_cell[first[c] as usize..first[c + 1] as usize] {
                 offer(v as usize);
             }
@@ -529,13 +545,43 @@ mod tests {
         let free: Vec<usize> = (0..grid.len()).filter(|&c| grid.is_free(c)).collect();
         let (a, b) = (grid.center(free[0]), grid.center(free[free.len() - 1]));
         let verts = graph_vertices(&los, a, b, 100_000, true).unwrap();
-        let len = |budget| {
-            shortest_path_within(&los, &verts, budget, None)
+        let len = |sweep_cells| {
+            let limits = Limits {
+                sweep_cells,
+                offers: MAX_OFFERS,
+                waiting: MAX_WAITING_EDGES,
+            };
+            shortest_path_within(&los, &verts, limits, None)
                 .unwrap()
                 .map(|p| crate::path::polyline_length(&p))
                 .unwrap()
         };
         let (swept, every) = (len(usize::MAX), len(0));
         assert!((swept - every).abs() <= 1e-4 * every, "{swept} vs {every}");
+    }
+
+    /// Over either bound the search refuses, saying which, instead of running on (or
+    /// answering "no path"); within both it finds the path.
+    #[test]
+    fn the_search_refuses_past_its_bounds() {
+        let world = crate::synth::maze(33, 2, 3).to_world().unwrap();
+        let grid = Grid::from_world(&world);
+        let los = LineOfSight::new(&world, &grid);
+        let free: Vec<usize> = (0..grid.len()).filter(|&c| grid.is_free(c)).collect();
+        let (a, b) = (grid.center(free[0]), grid.center(free[free.len() - 1]));
+        let verts = graph_vertices(&los, a, b, 100_000, true).unwrap();
+        let run = |offers, waiting| {
+            let limits = Limits {
+                sweep_cells: verts.len() / VERTICES_PER_SWEPT_CELL,
+                offers,
+                waiting,
+            };
+            shortest_path_within(&los, &verts, limits, None)
+        };
+        let why = run(10, MAX_WAITING_EDGES).unwrap_err();
+        assert!(why.contains("more than 10 candidate edges"), "{why}");
+        let why = run(MAX_OFFERS, 1).unwrap_err();
+        assert!(why.contains("more than 1 edges waiting"), "{why}");
+        assert!(run(MAX_OFFERS, MAX_WAITING_EDGES).unwrap().is_some());
     }
 }
