@@ -3,8 +3,8 @@
 //!
 //! A cell is *opaque* when no segment that is clear for the disc can touch it: on a
 //! cell-exact grid its square is an obstacle; on any grid, every point of it is nearer
-//! than the disc's radius to an obstacle (its centre's clearance plus the half diagonal is
-//! under the radius: the clearance is 1-Lipschitz). The sweep walks rows of cells away from
+//! than the disc's radius to an obstacle ([`Grid::may_be_free`] fails: its centre's
+//! clearance plus the half diagonal is under the radius, the clearance being 1-Lipschitz). The sweep walks rows of cells away from
 //! the viewer in four quarter-plane cones, keeping the set of slopes not yet cut by an
 //! opaque cell (shadowcasting, as roguelike field-of-view algorithms do, here from any point,
 //! not only from a cell's centre), and reports every cell that a ray of an uncut slope
@@ -40,16 +40,14 @@ struct Cone {
 }
 
 impl<'g> View<'g> {
-    /// The sweep over `grid` for a disc of radius `radius` (the grid's inflation, for the
-    /// visibility graph).
-    pub(crate) fn new(grid: &'g Grid, radius: f32) -> Self {
-        let half_diag = 0.5 * std::f32::consts::SQRT_2 * grid.cell;
-        // The clearances are parry's f32 distances: a thousandth of a cell covers their
-        // rounding many times over.
-        let bar = radius - half_diag - 1e-3 * grid.cell;
+    /// The sweep over `grid` for its own disc (radius = its inflation, the visibility
+    /// graph's): opaque where the cell holds no point clear for the disc
+    /// ([`Grid::may_be_free`], the outer approximation of the free space), or where it is
+    /// an obstacle's square on a cell-exact grid.
+    pub(crate) fn new(grid: &'g Grid) -> Self {
         let exact = grid.is_cell_exact();
         let opaque = (0..grid.len())
-            .map(|id| (exact && grid.is_blocked(id)) || grid.clearance(id) < bar)
+            .map(|id| (exact && grid.is_blocked(id)) || !grid.may_be_free(id))
             .collect();
         View {
             grid,
@@ -265,7 +263,7 @@ mod tests {
     #[test]
     fn a_wall_hides_what_is_behind_it_and_not_what_is_beside_it() {
         let g = walled();
-        let mut view = View::new(&g, 0.4);
+        let mut view = View::new(&g);
         // from_blocked grids are not cell-exact: the blocked cells' clearance is 0, under
         // 0.4 - 0.707, is false; mark the wall opaque as a cell-exact map would.
         for j in 0..16 {
@@ -348,7 +346,7 @@ mod tests {
         for (cols, rows) in [(1, 1), (1, 7), (9, 1), (2, 3), (6, 6)] {
             let g = Grid::from_blocked(cols, rows, 1.0, vec![false; cols * rows]);
             for _ in 0..30 {
-                let mut view = View::new(&g, 0.4);
+                let mut view = View::new(&g);
                 randomise(&mut view, &mut rng, 0.3);
                 // Integer and half-integer coordinates, the edges included.
                 let x = rng.random_range(0..=2 * cols) as f32 / 2.0;
@@ -382,7 +380,7 @@ mod tests {
         let (cols, rows) = (24, 17);
         let g = Grid::from_blocked(cols, rows, 1.0, vec![false; cols * rows]);
         for _ in 0..20 {
-            let mut view = View::new(&g, 0.4);
+            let mut view = View::new(&g);
             randomise(&mut view, &mut rng, 0.2);
             let vx = rng.random_range(0..cols);
             let vy = rng.random_range(0..rows);

@@ -247,18 +247,17 @@ fn graph_vertices(
     let mut corner_ok: std::collections::HashMap<[u32; 4], bool> = Default::default();
     // Whether a corner stands in free space: the grid's clearance of the cell's centre
     // decides where it is more than half a diagonal from the disc's radius (clearances are
-    // 1-Lipschitz), parry elsewhere. On a 512 x 512 maze that spared most of a million
-    // distance queries.
+    // 1-Lipschitz; a cell that holds no clear point at all fails `may_be_free`), parry
+    // elsewhere. On a 512 x 512 maze that spared most of a million distance queries.
     let grid = los.grid;
-    let half_diag = 0.5 * std::f32::consts::SQRT_2 * grid.cell + 1e-3 * grid.cell;
+    let half_diag = (0.5 * std::f32::consts::SQRT_2 + 1e-3) * grid.cell;
     let clear_of = |v: Vec2| {
         if let Some(id) = grid.cell_of(v) {
-            let c = grid.clearance(id);
-            if c - half_diag > r {
-                return true;
-            }
-            if c + half_diag < r {
+            if !grid.may_be_free(id) {
                 return false;
+            }
+            if grid.clearance(id) - half_diag > r {
+                return true;
             }
         }
         world.clearance(v) > r
@@ -383,7 +382,7 @@ fn shortest_path_within(
         }
         (first, in_cell)
     };
-    let mut view = View::new(grid, los.radius());
+    let mut view = View::new(grid);
     let goal = verts[1].at;
     let h = |i: usize| verts[i].at.distance(goal) as f64;
     let mut parent = vec![u32::MAX; n];
