@@ -74,30 +74,85 @@ pub fn candidate(
     world: &World,
     grid: &Grid,
     los: &LineOfSight,
-    (start, goal): (Vec2, Vec2),
+    ends: (Vec2, Vec2),
     mine: f32,
     deadline: Option<Instant>,
 ) -> Option<(Vec<Vec2>, usize)> {
+    let early = prepare(world, grid, los, ends, mine, deadline);
+    finish(early, world, grid, los, ends, mine, deadline)
+}
+
+/// The part of [`candidate`] that needs no more of the colony's path than a bound on its
+/// length (`loose`, at least `mine`): the planner runs it beside the taut refinement, which
+/// only shortens the path.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Early {
+    /// No second opinion applies (a cell-exact grid).
+    None,
+    /// The guide on the grid, shortcut (`None`: it found no route).
+    Guide(Option<Vec<Vec2>>),
+    /// The path was too winding for the guide by `loose`; by `mine` it may not be.
+    Later,
+    /// The coarse grid's corridor, pulled tight, and the factor.
+    Coarse(Option<Vec<Vec2>>, usize),
+}
+
+/// The early part of [`candidate`] for a path at most `loose` long.
+pub fn prepare(
+    world: &World,
+    grid: &Grid,
+    los: &LineOfSight,
+    (start, goal): (Vec2, Vec2),
+    loose: f32,
+    deadline: Option<Instant>,
+) -> Early {
     if let Some(k) = coarse_factor(grid) {
-        return coarse_corridor(world, grid, los, start, goal, deadline).map(|p| (p, k));
+        return Early::Coarse(coarse_corridor(world, grid, los, start, goal, deadline), k);
     }
-    if grid.is_cell_exact() || mine > OPEN_RATIO * start.distance(goal) {
-        return None;
+    if grid.is_cell_exact() {
+        return Early::None;
     }
-    let path = guided_path(world, grid, los, start, goal)?;
+    if loose > OPEN_RATIO * start.distance(goal) {
+        return Early::Later;
+    }
+    let path = guided_path(world, grid, los, start, goal);
     if deadline.is_some_and(|d| Instant::now() >= d) {
-        return None;
+        return Early::Guide(None);
     }
-    // Pulled tight only if it may beat the colony's: the pull after the shortcuts gains
-    // a fraction of a percent (the bends' slide onto the corners they wrap).
-    let path = crate::planner::haco::adjust::shortcut(los, &path);
-    if crate::path::polyline_length(&path) > mine * (1.0 + TAUT_GAIN) {
-        return None;
+    // Pulled tight (in `finish`) only if it may beat the colony's: the pull after the
+    // shortcuts gains a fraction of a percent (the bends' slide onto the corners they wrap).
+    Early::Guide(path.map(|p| crate::planner::haco::adjust::shortcut(los, &p)))
+}
+
+/// The rest of [`candidate`], for the colony's path of length `mine`, from what
+/// [`prepare`] found.
+pub fn finish(
+    early: Early,
+    world: &World,
+    grid: &Grid,
+    los: &LineOfSight,
+    ends: (Vec2, Vec2),
+    mine: f32,
+    deadline: Option<Instant>,
+) -> Option<(Vec<Vec2>, usize)> {
+    match early {
+        Early::None => None,
+        Early::Coarse(path, k) => path.map(|p| (p, k)),
+        Early::Later => match prepare(world, grid, los, ends, mine, deadline) {
+            Early::Later => None,
+            early => finish(early, world, grid, los, ends, mine, deadline),
+        },
+        Early::Guide(path) => {
+            let path = path?;
+            if crate::path::polyline_length(&path) > mine * (1.0 + TAUT_GAIN) {
+                return None;
+            }
+            Some((
+                refine::taut_until(los, &path, grid.cell, deadline).points,
+                1,
+            ))
+        }
     }
-    Some((
-        refine::taut_until(los, &path, grid.cell, deadline).points,
-        1,
-    ))
 }
 
 /// Lazy Theta* trusting the grid's cells for its sight ([`baselines::thetastar_guide`]),

@@ -39,21 +39,35 @@ pub const FIELD_SLACK: f32 = 0.0;
 pub const FIELD_MARGIN_CELLS: f32 = 8.0;
 
 /// Whether [`DistanceField::toward`] searches by A* towards `start` (`Some(start)`) or by
-/// Dijkstra's search with the same bound (`None`). Where the ellipse of routes within the
-/// bound (foci start and goal) covers most of the grid, the plain search settles the same
-/// cells faster than the A* (measured on 2000 x 2000 with a slack of 25 %: 0.28 s against
-/// 0.73 s corner to corner). With the slack at 0 the ellipse is thin, so this is the small
-/// grids' and near pairs' case.
+/// Dijkstra's search with the same bound and band (`None`). Where the ellipse of the routes
+/// within the bound (foci start and goal, major axis the shortest route plus the margin)
+/// covers more than half the grid, the plain search's buckets settle the band faster than
+/// the A*'s heap (measured on 2000 x 2000 with a slack of 25 %: 0.28 s against 0.73 s corner
+/// to corner). The shortest route is not known before the search; its lower bound here is
+/// the octile distance (the A*'s own first key), not the straight line, which on the
+/// shipped zigzag world (a route 1.8x the straight line) chose the A*: 16.1 million
+/// instructions for the field against 8.1 by Dijkstra's search. With the slack at 0 the
+/// ellipse is thin, so the A* is the small grids' and near pairs' case.
 fn astar_toward(grid: &Grid, goal: CellId, start: Option<CellId>) -> Option<CellId> {
     let (n, cols) = (grid.len(), grid.cols);
     start.filter(|&s| {
         let dx = (s % cols).abs_diff(goal % cols) as f64;
         let dy = (s / cols).abs_diff(goal / cols) as f64;
         let c = dx.hypot(dy);
-        let a = ((1.0 + FIELD_SLACK as f64) * c + FIELD_MARGIN_CELLS as f64) / 2.0;
+        let route = dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy);
+        let a = ((1.0 + FIELD_SLACK as f64) * route + FIELD_MARGIN_CELLS as f64) / 2.0;
         let b = (a * a - c * c / 4.0).max(0.0).sqrt();
         std::f64::consts::PI * a * b < 0.5 * n as f64
     })
+}
+
+/// The octile distance from cell (i, j) to `to`, world units, rounded down a little: never
+/// above the true distance, so a consistent A* heuristic.
+#[inline]
+fn octile(grid: &Grid, to: CellId, i: usize, j: usize) -> f32 {
+    let dx = i.abs_diff(to % grid.cols) as f32;
+    let dy = j.abs_diff(to / grid.cols) as f32;
+    (dx.max(dy) + (std::f32::consts::SQRT_2 - 1.0) * dx.min(dy)) * grid.cell * (1.0 - 1e-6)
 }
 
 impl DistanceField {
@@ -77,8 +91,12 @@ impl DistanceField {
     fn search(grid: &Grid, goal: CellId, start: Option<CellId>) -> DistanceField {
         let toward = astar_toward(grid, goal, start);
         if toward.is_none() {
-            // Without a heuristic: Dijkstra's search over buckets.
-            Self::search_with::<queue::Dial>(grid, goal, start, None)
+            // Without a heuristic: Dijkstra's search over buckets, and the A*'s band.
+            let mut field = Self::search_with::<queue::Dial>(grid, goal, start, None);
+            if let Some(s) = start {
+                field.keep_band(grid, s);
+            }
+            field
         } else if grid.len() >= queue::RADIX_FROM_CELLS {
             // A consistent A*'s keys only grow: a radix heap on large grids.
             Self::search_with::<queue::Radix>(grid, goal, start, toward)
@@ -108,16 +126,7 @@ impl DistanceField {
         // dip a key a few ulps under it).
         let mut heap = Q::for_cell(grid.cell);
         let cell = grid.cell;
-        let (si, sj) = toward.map_or((0, 0), |s| (s % cols, s / cols));
-        let h = |i: usize, j: usize| -> f32 {
-            if toward.is_none() {
-                return 0.0;
-            }
-            let dx = i.abs_diff(si) as f32;
-            let dy = j.abs_diff(sj) as f32;
-            // Rounded down a little: never above the true distance.
-            (dx.max(dy) + (std::f32::consts::SQRT_2 - 1.0) * dx.min(dy)) * cell * (1.0 - 1e-6)
-        };
+        let h = |i: usize, j: usize| -> f32 { toward.map_or(0.0, |s| octile(grid, s, i, j)) };
         if grid.is_free(goal) {
             dist[goal] = write(0.0);
             heap.put(h(goal % cols, goal / cols).to_bits(), goal as u32);
@@ -174,6 +183,27 @@ impl DistanceField {
         DistanceField { dist }
     }
 
+    /// Forget the distances of the cells off every route from `start` within the bound:
+    /// d(cell) + octile(cell, start) over it. Dijkstra's search settles every cell within the
+    /// bound of the goal, behind the goal too; the colony is to see the band an A* would give
+    /// (see [`DistanceField::toward`]): on the shipped U-trap world the wider one made the
+    /// colony's walks cost a third more. Nothing is forgotten where `start` was not reached:
+    /// the search settled the goal's whole component, the proof that it cannot be reached.
+    fn keep_band(&mut self, grid: &Grid, start: CellId) {
+        let d = self.get(start);
+        if !d.is_finite() {
+            return;
+        }
+        let bound = d * (1.0 + FIELD_SLACK) + FIELD_MARGIN_CELLS * grid.cell;
+        let cols = grid.cols;
+        for (id, w) in self.dist.iter_mut().enumerate() {
+            let g = f32::from_bits(*w ^ INF_BITS);
+            if g.is_sign_negative() && -g + octile(grid, start, id % cols, id / cols) > bound {
+                *w = 0;
+            }
+        }
+    }
+
     /// Grid distance to the goal; infinite when the goal cannot be reached.
     #[inline]
     pub fn get(&self, id: CellId) -> f32 {
@@ -213,6 +243,53 @@ mod tests {
         let expect = 4.0 + 2.0 * std::f32::consts::SQRT_2;
         assert!((d - expect).abs() < 1e-4, "{d}");
         assert!(f.reachable(g.id(0, 0)));
+    }
+
+    /// Where the plain search is chosen (a winding route), its field keeps the A*'s band: the
+    /// same cells settled, the same distances, so the colony sees one field whichever search
+    /// made it; cells of the band Dijkstra's search settles beyond it are forgotten.
+    #[test]
+    fn the_plain_search_keeps_the_astars_band() {
+        // A serpentine: walls across a 61 x 41 grid, open at alternate ends, start and goal
+        // at the two ends; the route is several times the straight line.
+        let (w, h) = (61, 41);
+        let mut b = vec![false; w * h];
+        for (k, x) in (6..w - 3).step_by(6).enumerate() {
+            for y in 0..h {
+                let gap = if k % 2 == 0 { y >= h - 3 } else { y < 3 };
+                b[y * w + x] = !gap;
+            }
+        }
+        let g = Grid::from_blocked(w, h, 1.0, b);
+        let (goal, start) = (g.id(1, 20), g.id(w - 2, 20));
+        assert!(
+            astar_toward(&g, goal, Some(start)).is_none(),
+            "the route winds"
+        );
+        let plain = DistanceField::toward(&g, goal, start);
+        let astar = DistanceField::search_with::<queue::Packed>(&g, goal, Some(start), Some(start));
+        let unbanded = DistanceField::search_with::<queue::Dial>(&g, goal, Some(start), None);
+        let bound = astar.get(start) + FIELD_MARGIN_CELLS;
+        let (mut same, mut forgotten) = (0, 0);
+        for c in 0..g.len() {
+            let (p, a) = (plain.get(c), astar.get(c));
+            let u = unbanded.get(c);
+            if u.is_finite() && (u + octile(&g, start, c % w, c / w) - bound).abs() < 1e-3 {
+                continue; // On the band's edge, where rounding decides.
+            }
+            assert_eq!(p.is_finite(), a.is_finite(), "cell {c}: {p} vs {a}");
+            if a.is_finite() {
+                assert!((p - a).abs() <= 1e-4 * a.max(1.0), "cell {c}: {p} vs {a}");
+                same += 1;
+            } else if unbanded.get(c).is_finite() {
+                forgotten += 1;
+            }
+        }
+        assert!(plain.reachable(start) && same > 100, "{same}");
+        assert!(
+            forgotten > 0,
+            "the plain search settled nothing beyond the band"
+        );
     }
 
     #[test]

@@ -547,11 +547,12 @@ fn second_opinions(
     config: &HacoConfig,
     problem: &Problem,
     mut pts: Vec<Vec2>,
+    early: Option<corridor::Early>,
     deadline: Option<Instant>,
 ) -> Vec<Vec2> {
-    if !config.compares_corridors() {
+    let Some(early) = early.filter(|_| config.compares_corridors()) else {
         return pts;
-    }
+    };
     let (first, last) = (pts[0], pts[pts.len() - 1]);
     // The length to beat, unless time is up or the path is the straight line (within
     // rounding): then no opinion can be shorter.
@@ -563,7 +564,8 @@ fn second_opinions(
     // The share `theirs` takes off `mine`, where it is shorter.
     let gain = |mine: f32, theirs: f32| (theirs < mine * (1.0 - 1e-6)).then(|| 1.0 - theirs / mine);
     if let Some(mine) = to_beat(&pts)
-        && let Some((other, factor)) = corridor::candidate(
+        && let Some((other, factor)) = corridor::finish(
+            early,
             problem.world,
             problem.grid,
             &problem.los,
@@ -660,8 +662,19 @@ fn plan_on_grid(
     };
     match best.map(|pts| haco::adjust::shortcut(&problem.los, &pts)) {
         Some(pts) => {
-            let pts = refine_if(&mut report, config, &problem.los, grid, pts, deadline);
-            let pts = second_opinions(&mut report, config, &problem, pts, deadline);
+            // The corridor's second opinion needs only a bound on the path's length, which
+            // the refinement can only shorten: the two run side by side.
+            let loose = crate::path::polyline_length(&pts);
+            let ends = (pts[0], pts[pts.len() - 1]);
+            let (pts, early) = rayon::join(
+                || refine_if(&mut report, config, &problem.los, grid, pts, deadline),
+                || {
+                    config.compares_corridors().then(|| {
+                        corridor::prepare(world, grid, &problem.los, ends, loose, deadline)
+                    })
+                },
+            );
+            let pts = second_opinions(&mut report, config, &problem, pts, early, deadline);
             report.set_path(world, start, goal, pts)
         }
         None => {

@@ -60,16 +60,20 @@ pub fn taut_until(
     // radius) or several corners (an obstacle made of grid cells); where a round of it
     // gains less than 1e-5 of the length (bends at single sharp corners, as in a maze)
     // the next round would not either.
+    let mut dirty = vec![true; p.len()];
     for round in 0..=SPLIT_ROUNDS {
         let length = polyline_length(&p);
-        pull(los, &mut p, cell, &mut budget, deadline);
+        pull(los, &mut p, &mut dirty, cell, &mut budget, deadline);
         if round > 0 && length - polyline_length(&p) < 1e-5 * length {
             break;
         }
         let late = deadline.is_some_and(|d| std::time::Instant::now() >= d);
-        if late || round == SPLIT_ROUNDS || p.len() > MAX_SPLIT_POINTS || !split_sharp(&mut p, cell)
-        {
+        if late || round == SPLIT_ROUNDS || p.len() > MAX_SPLIT_POINTS {
             break;
+        }
+        match split_sharp(&p, cell) {
+            Some((split, flags)) => (p, dirty) = (split, flags),
+            None => break,
         }
     }
     drop_collinear(los, &mut p, cell);
@@ -87,99 +91,167 @@ pub fn taut_until(
     }
 }
 
+/// What one bend's pull does: nothing, a move to a point, or onto the chord (the bend is
+/// dropped).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Move {
+    Stay,
+    To(Vec2),
+    Drop,
+}
+
+/// The share of the way a bisection's first probe moves (its finest step).
+const FINEST: f32 = 1.0 / (1 << BISECTIONS) as f32;
+
+/// The most budget one bend's pull uses: the chord, the finest step and [`BISECTIONS`]
+/// tests (2 each), and two slides of a finest step and [`BISECTIONS`] tests (1 each).
+const MOVE_UNITS: usize = 2 * (2 + BISECTIONS) + 2 * (1 + BISECTIONS);
+
 /// Passes of moving each interior waypoint towards its neighbours' chord, dropping those
 /// that reach it, until nothing moves by more than a thousandth of a cell.
+///
+/// A pass moves the odd-numbered bends, then the even ones (red-black order): a bend's move
+/// is tested with both its neighbours held where they are, so bends two apart move
+/// independently, on rayon's threads, and every segment's sweep was tested with its other
+/// end fixed. The result does not depend on the number of threads.
 fn pull(
     los: &LineOfSight,
     p: &mut Vec<Vec2>,
+    dirty: &mut Vec<bool>,
     cell: f32,
     budget: &mut usize,
     deadline: Option<std::time::Instant>,
 ) {
+    use rayon::prelude::*;
     let tol = 1e-3 * cell;
     // A margin beyond touching (the collider blocks' spare, about a thousandth of a cell):
     // pulled right onto a corner, the capsule test and a time-of-impact sweep can disagree
     // by rounding, and the path must be clear by both.
     let extra = los.spare();
-    // Only points that moved, or whose neighbours did, since they were last pulled can
-    // move again.
-    let mut dirty = vec![true; p.len()];
+    let mut todo: Vec<usize> = Vec::new();
     for _ in 0..MAX_PASSES {
         let length = polyline_length(p);
         let mut gain = 0.0f32;
-        let mut i = 1;
-        while i + 1 < p.len() {
+        for parity in [1, 0] {
+            // Each phase may use up to MOVE_UNITS per bend: the budget is checked before it,
+            // so the total stays within the budget plus one phase.
             if *budget < 2 || deadline.is_some_and(|d| std::time::Instant::now() >= d) {
                 return;
             }
-            if !dirty[i] {
-                i += 1;
+            todo.clear();
+            todo.extend((1..p.len().saturating_sub(1)).filter(|&i| i % 2 == parity && dirty[i]));
+            if todo.is_empty() {
                 continue;
             }
-            dirty[i] = false;
-            let (a, v, c) = (p[i - 1], p[i], p[i + 1]);
-            let q = closest_on_segment(v, a, c);
-            // Nothing worth a test to gain: on the chord already (a point of a split, say),
-            // or so nearly straight that the bend is worth less than the tolerance.
-            if v.distance(q) <= tol || a.distance(v) + v.distance(c) - a.distance(c) <= tol {
-                // Dropped at the end if it is still on the chord.
-                i += 1;
-                continue;
-            }
-            // The two fans a-[v, w] and c-[v, w]: their sides a-w and w-c by the wider test
-            // (which implies the plain one), v-w, then the filled triangles.
-            let ok = |w: Vec2, budget: &mut usize| {
-                *budget = budget.saturating_sub(2);
-                los.clear_wider(a, w, extra)
-                    && los.clear_wider(w, c, extra)
-                    && los.clear(v, w)
-                    && los.fan_inside_clear(a, v, w)
-                    && los.fan_inside_clear(c, v, w)
-            };
-            let (mut lo, mut hi) = (0.0f32, 1.0f32);
-            if ok(q, budget) {
-                lo = 1.0;
-            }
-            for _ in 0..if lo == 1.0 { 0 } else { BISECTIONS } {
-                let mid = 0.5 * (lo + hi);
-                if ok(v + (q - v) * mid, budget) {
-                    lo = mid;
+            let pts: &[Vec2] = p;
+            let moves: Vec<(Move, usize)> = todo
+                .par_iter()
+                .with_min_len(2)
+                .map(|&i| pull_bend(los, pts[i - 1], pts[i], pts[i + 1], tol, extra))
+                .collect();
+            // Applied in order: the gain's sum, and the new waypoints and flags.
+            let mut next = Vec::with_capacity(p.len());
+            let mut flags = Vec::with_capacity(p.len());
+            let mut k = 0;
+            for (i, &v) in p.iter().enumerate() {
+                let mv = if k < todo.len() && todo[k] == i {
+                    let (mv, units) = moves[k];
+                    *budget = budget.saturating_sub(units);
+                    k += 1;
+                    dirty[i] = false;
+                    mv
                 } else {
-                    hi = mid;
+                    Move::Stay
+                };
+                let (a, c) = (p[i.saturating_sub(1)], p[(i + 1).min(p.len() - 1)]);
+                match mv {
+                    Move::Stay => {
+                        next.push(v);
+                        flags.push(dirty[i]);
+                    }
+                    Move::Drop => {
+                        // Its neighbours' chords moved.
+                        gain += a.distance(v) + v.distance(c) - a.distance(c);
+                        if let Some(f) = flags.last_mut() {
+                            *f = true;
+                        }
+                        dirty[i + 1] = true;
+                    }
+                    Move::To(w) => {
+                        gain += a.distance(v) + v.distance(c) - (a.distance(w) + w.distance(c));
+                        // It may go on from there (towards the chord along another line),
+                        // and its neighbours' chords moved.
+                        next.push(w);
+                        if let Some(f) = flags.last_mut() {
+                            *f = true;
+                        }
+                        flags.push(true);
+                        dirty[i + 1] = true;
+                    }
                 }
             }
-            let w = v + (q - v) * lo;
-            let was = a.distance(v) + v.distance(c);
-            if lo == 1.0 {
-                // Pulled onto the chord, the whole way clear: the bend is gone.
-                gain += was - a.distance(c);
-                p.remove(i);
-                dirty.remove(i);
-                dirty[i - 1] = true;
-                dirty[i] = true;
-                continue;
-            }
-            // Blocked short of the chord: one of the two segments now rests on a corner, and
-            // the bend may stand off it (moving straight to the chord cannot go on). Slide
-            // it along each segment towards that neighbour: the segment only shortens, the
-            // other one sweeps a fan, and the bend ends on the corner it wraps.
-            let w = slide(los, a, w, c, extra, tol, budget);
-            let w = slide(los, c, w, a, extra, tol, budget);
-            if w.distance(v) > tol {
-                gain += was - (a.distance(w) + w.distance(c));
-                p[i] = w;
-                // It may go on from there (towards the chord along another line), and its
-                // neighbours' chords moved.
-                dirty[i - 1] = true;
-                dirty[i] = true;
-                dirty[i + 1] = true;
-            }
-            i += 1;
+            *p = next;
+            *dirty = flags;
         }
         // Converged: a pass that takes less than 1e-8 of the length off.
         if gain <= 1e-8 * length {
             return;
         }
+    }
+}
+
+/// The pull of one bend `v` between `a` and `c`, both held: towards the chord `ac` as far
+/// as the fans from `a` and `c` sweep clear space, then along its segments onto the corner
+/// it wraps. The move and the budget it used.
+fn pull_bend(los: &LineOfSight, a: Vec2, v: Vec2, c: Vec2, tol: f32, extra: f32) -> (Move, usize) {
+    let mut budget = MOVE_UNITS;
+    let q = closest_on_segment(v, a, c);
+    // Nothing worth a test to gain: on the chord already (a point of a split, say), or so
+    // nearly straight that the bend is worth less than the tolerance. Dropped at the end if
+    // it is still on the chord.
+    if v.distance(q) <= tol || a.distance(v) + v.distance(c) - a.distance(c) <= tol {
+        return (Move::Stay, 0);
+    }
+    // The two fans a-[v, w] and c-[v, w]: their sides a-w and w-c by the wider test (which
+    // implies the plain one), v-w, then the filled triangles.
+    let ok = |w: Vec2, budget: &mut usize| {
+        *budget = budget.saturating_sub(2);
+        los.clear_wider(a, w, extra)
+            && los.clear_wider(w, c, extra)
+            && los.clear(v, w)
+            && los.fan_inside_clear(a, v, w)
+            && los.fan_inside_clear(c, v, w)
+    };
+    if ok(q, &mut budget) {
+        // Pulled onto the chord, the whole way clear: the bend is gone.
+        return (Move::Drop, MOVE_UNITS - budget);
+    }
+    // The finest step first: most bends tested again (a neighbour moved a little) still
+    // rest on their corner, and then the bisection's other steps would all fail too.
+    let (mut lo, mut hi) = (0.0f32, 1.0f32);
+    if ok(v + (q - v) * FINEST, &mut budget) {
+        lo = FINEST;
+        for _ in 0..BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            if ok(v + (q - v) * mid, &mut budget) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+    }
+    let w = v + (q - v) * lo;
+    // Blocked short of the chord: one of the two segments now rests on a corner, and the
+    // bend may stand off it (moving straight to the chord cannot go on). Slide it along
+    // each segment towards that neighbour: the segment only shortens, the other one sweeps
+    // a fan, and the bend ends on the corner it wraps.
+    let w = slide(los, a, w, c, extra, tol, &mut budget);
+    let w = slide(los, c, w, a, extra, tol, &mut budget);
+    let used = MOVE_UNITS - budget;
+    if w.distance(v) > tol {
+        (Move::To(w), used)
+    } else {
+        (Move::Stay, used)
     }
 }
 
@@ -203,7 +275,11 @@ fn slide(
         *budget = budget.saturating_sub(1);
         los.clear_wider(w, other, extra) && los.fan_inside_clear(other, v, w)
     };
-    let (mut lo, mut hi) = (0.0f32, 1.0f32);
+    // The finest step first, as in `pull_bend`.
+    if !ok(v + (toward - v) * FINEST, budget) {
+        return v;
+    }
+    let (mut lo, mut hi) = (FINEST, 1.0f32);
     for _ in 0..BISECTIONS {
         if *budget < 2 {
             break;
@@ -230,11 +306,17 @@ fn slide(
 
 /// Split every bend sharper than [`SHARP`] by adding a point on each of its two segments,
 /// close to it: the path is unchanged (the new points lie on it), but the next pull can
-/// spread the bend along an arc. Whether any bend was split.
-fn split_sharp(p: &mut Vec<Vec2>, cell: f32) -> bool {
+/// spread the bend along an arc. The split path and which of its points the pull should
+/// test (the three of each split and their neighbours: the others rest where the last pull
+/// left them), or `None` where no bend was split.
+fn split_sharp(p: &[Vec2], cell: f32) -> Option<(Vec<Vec2>, Vec<bool>)> {
     let mut out = Vec::with_capacity(p.len() * 2);
+    let mut dirty = Vec::with_capacity(p.len() * 2);
     let mut split = false;
     out.push(p[0]);
+    dirty.push(false);
+    // Whether the last point pushed was a split's: its next neighbour is dirty.
+    let mut after_split = false;
     for i in 1..p.len() - 1 {
         let (a, v, c) = (p[i - 1], p[i], p[i + 1]);
         let (u, w) = (v - a, c - v);
@@ -242,17 +324,22 @@ fn split_sharp(p: &mut Vec<Vec2>, cell: f32) -> bool {
         let (lu, lw) = (u.length(), w.length());
         if turn > SHARP && lu > 0.1 * cell && lw > 0.1 * cell {
             let d = (0.25 * lu.min(lw)).min(4.0 * cell);
-            out.push(v - u / lu * d);
-            out.push(v);
-            out.push(v + w / lw * d);
+            if let Some(f) = dirty.last_mut() {
+                *f = true;
+            }
+            out.extend([v - u / lu * d, v, v + w / lw * d]);
+            dirty.extend([true; 3]);
             split = true;
+            after_split = true;
         } else {
             out.push(v);
+            dirty.push(after_split);
+            after_split = false;
         }
     }
     out.push(*p.last().unwrap());
-    *p = out;
-    split
+    dirty.push(false);
+    split.then_some((out, dirty))
 }
 
 /// Drop the waypoints that lie on their neighbours' chord (within a thousandth of a cell)
@@ -401,6 +488,50 @@ mod tests {
             .fold(f32::MAX, f32::min);
         assert!(bend < 40.0 && bend > 38.0, "{:?}", r.points);
         for s in r.points.windows(2) {
+            assert!(los.clear(s[0], s[1]));
+        }
+    }
+
+    /// The pull moves bends two apart side by side (red-black order): the same points on
+    /// one thread as on four, and the moves keep the path clear and no longer.
+    #[test]
+    fn the_pull_gives_the_same_path_on_any_number_of_threads() {
+        let w = world(
+            vec![
+                disc(30.0, 30.0, 6.0),
+                disc(50.0, 26.0, 6.0),
+                disc(70.0, 34.0, 6.0),
+            ],
+            1.0,
+        );
+        let g = Grid::from_world(&w);
+        let los = LineOfSight::new(&w, &g);
+        // A loose, wavy path over the three discs.
+        let loose = [
+            Vec2::new(10.0, 30.0),
+            Vec2::new(20.0, 45.0),
+            Vec2::new(30.0, 44.0),
+            Vec2::new(40.0, 46.0),
+            Vec2::new(50.0, 40.0),
+            Vec2::new(60.0, 47.0),
+            Vec2::new(70.0, 48.0),
+            Vec2::new(80.0, 45.0),
+            Vec2::new(90.0, 30.0),
+        ];
+        for s in loose.windows(2) {
+            assert!(los.clear(s[0], s[1]), "{s:?}");
+        }
+        let on = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| taut(&los, &loose, g.cell))
+        };
+        let one = on(1);
+        assert_eq!(one, on(4));
+        assert!(one.gain > 1.0, "{}", one.gain);
+        for s in one.points.windows(2) {
             assert!(los.clear(s[0], s[1]));
         }
     }

@@ -156,18 +156,18 @@ pub struct Obstacle {
     pub shape: Shape,
 }
 
-/// Whether the disc of radius `r` swept from `a` to `b` (the capsule) meets collider `co`.
+/// Whether the disc of radius `r` swept from `a` to `b` (the capsule) meets collider `co`:
+/// whether the bare segment comes within `r` of it, by parry's distance (GJK on two
+/// polytopes, which converges exactly).
 ///
-/// parry's intersection test runs GJK on the rounded capsule, and for a long capsule that
-/// grazes a polygon's edge nearly parallel it reports an intersection where there is a gap
-/// (seen: a 20-unit segment 0.0017 clear of a triangle's edge; `query::distance` gives
-/// the gap right). Its "no" is kept; each "yes" is checked by the distance between the bare
-/// segment and the shape, GJK on two polytopes, which converges exactly.
+/// Not parry's intersection test of the rounded capsule: for a long capsule that grazes a
+/// polygon's edge nearly parallel it reports an intersection where there is a gap (seen: a
+/// 20-unit segment 0.0017 clear of a triangle's edge; the distance gives the gap right).
+/// Keeping its "no" and checking each "yes" by the distance cost more than the distance
+/// alone (the shipped zigzag world's plan: the capsule tests 17.9 against 8.2 million
+/// instructions, the same path).
 pub fn capsule_meets(co: &Collider, a: Vec2, b: Vec2, r: f32) -> bool {
-    let capsule = Capsule::new(a, b, r);
-    let meets = query::intersection_test(&Pose2::IDENTITY, &capsule, co.position(), co.shape())
-        .map_or(true, |t| t.intersecting);
-    meets && capsule_confirmed(co, a, b, r)
+    capsule_confirmed(co, a, b, r)
 }
 
 /// The second half of [`capsule_meets`], for a collider parry's intersection test already
