@@ -92,9 +92,10 @@ impl DistanceField {
         let toward = astar_toward(grid, goal, start);
         if toward.is_none() {
             // Without a heuristic: Dijkstra's search over buckets, and the A*'s band.
-            let mut field = Self::search_with::<queue::Dial>(grid, goal, start, None);
+            let (mut field, settled) =
+                Self::search_recording::<queue::Dial>(grid, goal, start, None, start.is_some());
             if let Some(s) = start {
-                field.keep_band(grid, s);
+                field.keep_band(grid, s, &settled);
             }
             field
         } else if grid.len() >= queue::RADIX_FROM_CELLS {
@@ -114,6 +115,20 @@ impl DistanceField {
         start: Option<CellId>,
         toward: Option<CellId>,
     ) -> DistanceField {
+        Self::search_recording::<Q>(grid, goal, start, toward, false).0
+    }
+
+    /// [`DistanceField::search_with`], and the cells it settled in order where `record`
+    /// (for [`DistanceField::keep_band`]: a scan of every cell of a 2000 x 2000 grid cost
+    /// 70 million instructions, a fifth of a plan).
+    fn search_recording<Q: MonotoneQueue<Key = u32>>(
+        grid: &Grid,
+        goal: CellId,
+        start: Option<CellId>,
+        toward: Option<CellId>,
+        record: bool,
+    ) -> (DistanceField, Vec<u32>) {
+        let mut settled = Vec::new();
         let n = grid.len();
         let cols = grid.cols;
         // A closed cell keeps its distance with the sign bit set (-0.0 for the goal), so one
@@ -152,6 +167,9 @@ impl DistanceField {
             // An entry pushed before a shorter way to the cell was found has a larger key
             // than the newer one, so the cell is closed by then: `d` is its distance.
             dist[id] = write(-d);
+            if record {
+                settled.push(id as u32);
+            }
             if Some(id) == start {
                 bound = d * (1.0 + FIELD_SLACK) + FIELD_MARGIN_CELLS * cell;
             }
@@ -180,7 +198,7 @@ impl DistanceField {
                 }
             }
         }
-        DistanceField { dist }
+        (DistanceField { dist }, settled)
     }
 
     /// Forget the distances of the cells off every route from `start` within the bound:
@@ -189,17 +207,19 @@ impl DistanceField {
     /// (see [`DistanceField::toward`]): on the shipped U-trap world the wider one made the
     /// colony's walks cost a third more. Nothing is forgotten where `start` was not reached:
     /// the search settled the goal's whole component, the proof that it cannot be reached.
-    fn keep_band(&mut self, grid: &Grid, start: CellId) {
+    /// `settled` lists every settled cell.
+    fn keep_band(&mut self, grid: &Grid, start: CellId, settled: &[u32]) {
         let d = self.get(start);
         if !d.is_finite() {
             return;
         }
         let bound = d * (1.0 + FIELD_SLACK) + FIELD_MARGIN_CELLS * grid.cell;
         let cols = grid.cols;
-        for (id, w) in self.dist.iter_mut().enumerate() {
-            let g = f32::from_bits(*w ^ INF_BITS);
-            if g.is_sign_negative() && -g + octile(grid, start, id % cols, id / cols) > bound {
-                *w = 0;
+        for &id in settled {
+            let id = id as usize;
+            let g = self.get(id);
+            if g + octile(grid, start, id % cols, id / cols) > bound {
+                self.dist[id] = 0;
             }
         }
     }
