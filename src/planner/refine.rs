@@ -71,7 +71,7 @@ pub fn taut_until(
         if late || round == SPLIT_ROUNDS || p.len() > MAX_SPLIT_POINTS {
             break;
         }
-        match split_sharp(&p, cell) {
+        match split_sharp(&p, &dirty, cell) {
             Some((split, flags)) => (p, dirty) = (split, flags),
             None => break,
         }
@@ -147,7 +147,14 @@ fn pull(
             let moves: Vec<(Move, usize)> = todo
                 .par_iter()
                 .with_min_len(2)
-                .map(|&i| pull_bend(los, pts[i - 1], pts[i], pts[i + 1], tol, extra))
+                .map(|&i| {
+                    // Checked per bend, as before the phases ran in parallel: a phase of a
+                    // maze path's thousand bends would run well past the limit.
+                    if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+                        return (Move::Stay, 0);
+                    }
+                    pull_bend(los, pts[i - 1], pts[i], pts[i + 1], tol, extra)
+                })
                 .collect();
             // Applied in order: the gain's sum, and the new waypoints and flags.
             let mut next = Vec::with_capacity(p.len());
@@ -281,7 +288,7 @@ fn slide(
     }
     let (mut lo, mut hi) = (FINEST, 1.0f32);
     for _ in 0..BISECTIONS {
-        if *budget < 2 {
+        if *budget < 1 {
             break;
         }
         let mid = 0.5 * (lo + hi);
@@ -307,9 +314,9 @@ fn slide(
 /// Split every bend sharper than [`SHARP`] by adding a point on each of its two segments,
 /// close to it: the path is unchanged (the new points lie on it), but the next pull can
 /// spread the bend along an arc. The split path and which of its points the pull should
-/// test (the three of each split and their neighbours: the others rest where the last pull
-/// left them), or `None` where no bend was split.
-fn split_sharp(p: &[Vec2], cell: f32) -> Option<(Vec<Vec2>, Vec<bool>)> {
+/// test (the three of each split and their neighbours, and those `dirty` still marks: the
+/// others rest where the last pull left them), or `None` where no bend was split.
+fn split_sharp(p: &[Vec2], dirty_before: &[bool], cell: f32) -> Option<(Vec<Vec2>, Vec<bool>)> {
     let mut out = Vec::with_capacity(p.len() * 2);
     let mut dirty = Vec::with_capacity(p.len() * 2);
     let mut split = false;
@@ -333,7 +340,7 @@ fn split_sharp(p: &[Vec2], cell: f32) -> Option<(Vec<Vec2>, Vec<bool>)> {
             after_split = true;
         } else {
             out.push(v);
-            dirty.push(after_split);
+            dirty.push(after_split || dirty_before[i]);
             after_split = false;
         }
     }
