@@ -535,9 +535,9 @@ fn contacts(world: &World, seg: usize, a: Vec2, b: Vec2, r: f32) -> Vec<Contact>
             .collect()
     } else {
         // A touch parry's test reports for a graze it cannot resolve is checked by the
-        // segment's distance (see `capsule_meets`).
+        // segment's distance (`capsule_meets`).
         q.intersect_shape(Pose2::IDENTITY, &capsule)
-            .filter(|(_, co)| crate::world::capsule_confirmed(co, a, b, r))
+            .filter(|(_, co)| crate::world::capsule_meets(co, a, b, r))
             .collect()
     };
     let d = b - a;

@@ -301,7 +301,7 @@ mod tests {
             if a.is_finite() {
                 assert!((p - a).abs() <= 1e-4 * a.max(1.0), "cell {c}: {p} vs {a}");
                 same += 1;
-            } else if unbanded.get(c).is_finite() {
+            } else if u.is_finite() {
                 forgotten += 1;
             }
         }

@@ -541,16 +541,16 @@ fn refine_if(
 /// The second opinions on the colony's path (beyond the paper, issue #11), where the settings
 /// ask for them: the corridor Lazy Theta* finds ([`corridor`]), then the best path through a
 /// gap the grid closes ([`gaps`]); each is kept where it is shorter, and recorded in the
-/// report.
+/// report. `early` is the corridor's [`corridor::prepare`], run beside the refinement;
+/// `None` where the settings compare no corridors, and then neither opinion is asked.
 fn second_opinions(
     report: &mut PlanReport,
-    config: &HacoConfig,
     problem: &Problem,
     mut pts: Vec<Vec2>,
     early: Option<corridor::Early>,
     deadline: Option<Instant>,
 ) -> Vec<Vec2> {
-    let Some(early) = early.filter(|_| config.compares_corridors()) else {
+    let Some(early) = early else {
         return pts;
     };
     let (first, last) = (pts[0], pts[pts.len() - 1]);
@@ -674,7 +674,7 @@ fn plan_on_grid(
                     })
                 },
             );
-            let pts = second_opinions(&mut report, config, &problem, pts, early, deadline);
+            let pts = second_opinions(&mut report, &problem, pts, early, deadline);
             report.set_path(world, start, goal, pts)
         }
         None => {

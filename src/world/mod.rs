@@ -158,7 +158,8 @@ pub struct Obstacle {
 
 /// Whether the disc of radius `r` swept from `a` to `b` (the capsule) meets collider `co`:
 /// whether the bare segment comes within `r` of it, by parry's distance (GJK on two
-/// polytopes, which converges exactly).
+/// polytopes, which converges exactly). A degenerate segment, or a shape parry cannot
+/// measure, counts as meeting (callers test a point's disc themselves).
 ///
 /// Not parry's intersection test of the rounded capsule: for a long capsule that grazes a
 /// polygon's edge nearly parallel it reports an intersection where there is a gap (seen: a
@@ -167,13 +168,6 @@ pub struct Obstacle {
 /// alone (the shipped zigzag world's plan: the capsule tests 17.9 against 8.2 million
 /// instructions, the same path).
 pub fn capsule_meets(co: &Collider, a: Vec2, b: Vec2, r: f32) -> bool {
-    capsule_confirmed(co, a, b, r)
-}
-
-/// The second half of [`capsule_meets`], for a collider parry's intersection test already
-/// found: does the bare segment come within `r` of it? (A degenerate segment or a shape
-/// parry cannot measure counts as meeting.)
-pub(crate) fn capsule_confirmed(co: &Collider, a: Vec2, b: Vec2, r: f32) -> bool {
     if a.distance_squared(b) < 1e-12 {
         return true;
     }
@@ -826,7 +820,7 @@ impl World {
         let capsule = Capsule::new(a, b, r);
         self.query()
             .intersect_shape(Pose2::IDENTITY, &capsule)
-            .all(|(_, co)| !capsule_confirmed(co, a, b, r))
+            .all(|(_, co)| !capsule_meets(co, a, b, r))
     }
 
     /// Whether the filled triangle abc meets no collider.
