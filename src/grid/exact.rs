@@ -14,7 +14,7 @@
 //! [`cell_exact`] decides once, when the grid is built, whether a world is such a world;
 //! the tests are [`Grid::exact_segment_clear`] and [`Grid::exact_triangle_clear`].
 
-use crate::grid::Grid;
+use crate::grid::{CellId, Grid};
 use crate::math::Vec2;
 use crate::world::{ColliderTag, World};
 
@@ -88,15 +88,17 @@ fn why_not_cell_exact(world: &World, grid: &Grid) -> Option<&'static str> {
     (covered != grid.blocked).then_some("blocked cells that are not the boxes")
 }
 
-/// Blocked cells before each column of each row, `cols + 1` entries per row.
-pub(super) fn row_prefix(grid: &Grid) -> Vec<u32> {
-    let mut out = Vec::with_capacity(grid.rows * (grid.cols + 1));
-    for row in grid.blocked.chunks(grid.cols) {
+/// The summed-area table of the blocked cells: entry `j * (cols + 1) + i` counts the blocked
+/// cells in columns below `i` and rows below `j`, so any box's count is four lookups
+/// ([`Grid::blocked_in`]).
+pub(super) fn summed_area(grid: &Grid) -> Vec<u32> {
+    let w = grid.cols + 1;
+    let mut out = vec![0u32; w * (grid.rows + 1)];
+    for (j, row) in grid.blocked.chunks(grid.cols).enumerate() {
         let mut n = 0u32;
-        out.push(0);
-        for &b in row {
+        for (i, &b) in row.iter().enumerate() {
             n += b as u32;
-            out.push(n);
+            out[(j + 1) * w + i + 1] = out[j * w + i + 1] + n;
         }
     }
     out
@@ -116,6 +118,92 @@ impl Grid {
             x: (p.x as f64 - self.origin.x as f64) / cell,
             y: (p.y as f64 - self.origin.y as f64) / cell,
         }
+    }
+
+    /// Blocked cells in the box of columns `i0..=i1` and rows `j0..=j1` (inside the grid), in
+    /// four lookups; only on a [cell-exact](Grid::is_cell_exact) grid, which keeps the table.
+    #[inline]
+    pub(crate) fn blocked_in(&self, i0: usize, j0: usize, i1: usize, j1: usize) -> u32 {
+        let w = self.cols + 1;
+        let s = &self.summed;
+        let (lo, hi) = (j0 * w, (j1 + 1) * w);
+        s[hi + i1 + 1]
+            .wrapping_sub(s[lo + i1 + 1])
+            .wrapping_sub(s[hi + i0])
+            .wrapping_add(s[lo + i0])
+    }
+
+    /// [`Grid::line_free`] by boxes of the summed-area table, where the grid keeps one
+    /// (`None` elsewhere): the same cells, decided in O(log length) lookups where they are
+    /// free. Along the segment's longer axis, the cells it meets in the k-th line of cells
+    /// across (of `short + 1`) are one run, from `lo(k)` to `hi(k)` steps along; the runs of
+    /// lines `k0..=k1` lie in one box. A free box proves its lines free; a box of one line
+    /// is exactly that line's run. So boxes are halved until free, or one line and blocked.
+    /// On a 256 x 256 city map walking every cell was most of Theta*'s sight checks.
+    pub(crate) fn line_free_by_boxes(&self, a: CellId, b: CellId) -> Option<bool> {
+        if self.summed.is_empty() {
+            return None;
+        }
+        let ((x0, y0), (x1, y1)) = (self.coords(a), self.coords(b));
+        let (nx, ny) = (x1.abs_diff(x0) as i64, y1.abs_diff(y0) as i64);
+        let x_long = nx >= ny;
+        let (long, short) = if x_long { (nx, ny) } else { (ny, nx) };
+        // The cells of line k: steps lo(k)..=hi(k) along, those whose closed squares meet the
+        // segment's part in the closed strip of line k (a corner passed exactly counts the
+        // cells on both sides, as the walk does). In halves of a cell, over 2 * short.
+        let run = |k: i64| -> (i64, i64) {
+            if short == 0 {
+                return (0, long);
+            }
+            let d = 2 * short;
+            let lo = ((2 * k - 1) * long - short).div_euclid(d)
+                + ((2 * k - 1) * long - short).rem_euclid(d).min(1);
+            let hi = ((2 * k + 1) * long + short).div_euclid(d);
+            (lo.max(0), hi.min(long))
+        };
+        // Steps along and across, as cells: columns and rows with their signs.
+        let sign = |from: usize, to: usize| if to >= from { 1i64 } else { -1 };
+        let (sx, sy) = (sign(x0, x1), sign(y0, y1));
+        let free = |k0: i64, k1: i64| -> bool {
+            let (u0, u1) = (run(k0).0, run(k1).1);
+            let (ua, ub, va, vb) = if x_long {
+                (
+                    x0 as i64 + sx * u0,
+                    x0 as i64 + sx * u1,
+                    y0 as i64 + sy * k0,
+                    y0 as i64 + sy * k1,
+                )
+            } else {
+                (
+                    x0 as i64 + sx * k0,
+                    x0 as i64 + sx * k1,
+                    y0 as i64 + sy * u0,
+                    y0 as i64 + sy * u1,
+                )
+            };
+            let (i0, i1) = (ua.min(ub) as usize, ua.max(ub) as usize);
+            let (j0, j1) = (va.min(vb) as usize, va.max(vb) as usize);
+            self.blocked_in(i0, j0, i1, j1) == 0
+        };
+        // Depth-first over halves, nearest `a` first; at most 2 log2(short) boxes pending.
+        let mut stack = [(0i64, 0i64); 64];
+        stack[0] = (0, short);
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let (k0, k1) = stack[top];
+            if free(k0, k1) {
+                continue;
+            }
+            if k0 == k1 {
+                return Some(false);
+            }
+            let mid = k0 + (k1 - k0) / 2;
+            stack[top] = (mid + 1, k1);
+            stack[top + 1] = (k0, mid);
+            top += 2;
+        }
+        Some(true)
     }
 
     /// Whether the world's obstacles are exactly the blocked cells (see the module doc), so
@@ -143,6 +231,52 @@ impl Grid {
         if let Some(clear) = self.centre_walk(p, q, r) {
             return Some(clear);
         }
+        Some(self.pieces_clear(p, q, r))
+    }
+
+    /// The exact verdict on a segment (ends inside the grid) by halves: a piece whose box,
+    /// grown by `r`, holds no blocked cell is clear (one lookup of the summed-area table);
+    /// a short one that does goes to the band test; a longer one is halved. The pieces
+    /// cover the segment, so it is clear iff every piece is. A long segment across open
+    /// space costs a few lookups per free stretch, not a walk of its cells.
+    fn pieces_clear(&self, p: P, q: P, r: f64) -> bool {
+        /// Pieces up to this many cells along go to the band test whole.
+        const SHORT: f64 = 2.0;
+        let (last_col, last_row) = (self.cols as i64 - 1, self.rows as i64 - 1);
+        // Grown a little more than r, so that a square touching the grown box counts.
+        let m = r + 1e-9;
+        let mut stack = [(p, q); 64];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let (a, b) = stack[top];
+            let i0 = floor(a.x.min(b.x) - m).clamp(0, last_col) as usize;
+            let i1 = floor(a.x.max(b.x) + m).clamp(0, last_col) as usize;
+            let j0 = floor(a.y.min(b.y) - m).clamp(0, last_row) as usize;
+            let j1 = floor(a.y.max(b.y) + m).clamp(0, last_row) as usize;
+            if self.blocked_in(i0, j0, i1, j1) == 0 {
+                continue;
+            }
+            let long = (b.x - a.x).abs().max((b.y - a.y).abs());
+            if long <= SHORT || top + 2 > stack.len() {
+                if !self.band_segment_clear(a, b, r) {
+                    return false;
+                }
+                continue;
+            }
+            let mid = P {
+                x: a.x + (b.x - a.x) * 0.5,
+                y: a.y + (b.y - a.y) * 0.5,
+            };
+            stack[top] = (mid, b);
+            stack[top + 1] = (a, mid);
+            top += 2;
+        }
+        true
+    }
+
+    /// The exact verdict on a segment by the band of cells round it.
+    fn band_segment_clear(&self, p: P, q: P, r: f64) -> bool {
         let mut clear = true;
         self.band(&[p, q], r, |i, j| {
             let d2 = segment_square_dist2(p, q, i as f64, j as f64);
@@ -151,7 +285,7 @@ impl Grid {
             }
             clear
         });
-        Some(clear)
+        clear
     }
 
     /// The exact verdict on a segment between two cell centres by the integer walk of the
@@ -243,8 +377,7 @@ impl Grid {
             }
             let i0 = floor(xl - m).clamp(0, last_col) as usize;
             let i1 = floor(xh + m).clamp(0, last_col) as usize;
-            let base = j as usize * (self.cols + 1);
-            if self.row_blocked[base + i1 + 1] == self.row_blocked[base + i0] {
+            if self.blocked_in(i0, j as usize, i1, j as usize) == 0 {
                 continue;
             }
             let row = &self.blocked[j as usize * self.cols..(j as usize + 1) * self.cols];
@@ -422,8 +555,19 @@ mod tests {
     use rapier2d::parry::shape::Triangle;
 
     fn random_map(seed: u64, cols: usize, rows: usize, origin: Vec2, res: f32) -> World {
+        random_map_with(seed, cols, rows, origin, res, 0.3)
+    }
+
+    fn random_map_with(
+        seed: u64,
+        cols: usize,
+        rows: usize,
+        origin: Vec2,
+        res: f32,
+        share: f64,
+    ) -> World {
         let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
-        let occupied = (0..cols * rows).map(|_| rng.random_bool(0.3)).collect();
+        let occupied = (0..cols * rows).map(|_| rng.random_bool(share)).collect();
         GridMap {
             name: "random".into(),
             cols,
@@ -437,6 +581,93 @@ mod tests {
         }
         .to_world()
         .unwrap()
+    }
+
+    /// Long segments across sparse maps (where halving into pieces whose boxes are free
+    /// decides most of a segment) get the verdict of the distance to every blocked square,
+    /// for a point's disc and a wider one, clear and blocked alike.
+    #[test]
+    fn long_segments_by_pieces_are_exact_on_sparse_maps() {
+        for (seed, share, res) in [(5u64, 0.01, 0.05f32), (6, 0.03, 1.0)] {
+            let (cols, rows) = (160, 120);
+            let origin = Vec2::new(-3.0, 1.5);
+            let w = random_map_with(seed, cols, rows, origin, res, share);
+            let g = Grid::from_world(&w);
+            assert!(g.is_cell_exact());
+            let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
+            let size = Vec2::new(cols as f32, rows as f32) * res;
+            let blocked: Vec<(f64, f64)> = (0..g.len())
+                .filter(|&k| g.blocked[k])
+                .map(|k| (g.coords(k).0 as f64, g.coords(k).1 as f64))
+                .collect();
+            let (mut clear, mut hit) = (0, 0);
+            for _ in 0..3000 {
+                let mut point = || {
+                    let u = Vec2::new(rng.random_range(0.01..0.99), rng.random_range(0.01..0.99));
+                    origin + u * size
+                };
+                let (a, b) = (point(), point());
+                let r = [1e-4, 0.01 * res, 0.3 * res][rng.random_range(0..3)];
+                let (p, q) = (g.to_units(a), g.to_units(b));
+                let gap = blocked
+                    .iter()
+                    .map(|&(i, j)| segment_square_dist2(p, q, i, j).sqrt())
+                    .fold(f64::MAX, f64::min);
+                let border = (w.border_distance(a).min(w.border_distance(b)) / res) as f64;
+                let gap = gap.min(border.max(0.0)) * res as f64;
+                // Within rounding of touching, either verdict is fair.
+                if (gap - r as f64).abs() < 1e-9 {
+                    continue;
+                }
+                let truth = gap > r as f64;
+                assert_eq!(
+                    g.exact_segment_clear(a, b, r),
+                    Some(truth),
+                    "seed {seed}: {a:?} -> {b:?}, r {r}, gap {gap}"
+                );
+                if truth { clear += 1 } else { hit += 1 }
+            }
+            assert!(clear > 200 && hit > 200, "{clear} clear, {hit} blocked");
+        }
+    }
+
+    /// The boxes of the summed-area table decide every segment between cell centres as the
+    /// walk of its cells does, blocked and free alike, on maps from sparse to dense (every
+    /// pair of cells of a small map: corners passed exactly, steep and shallow lines).
+    #[test]
+    fn boxes_decide_centre_lines_as_the_cell_walk() {
+        for (seed, share) in [(1u64, 0.02), (2, 0.1), (3, 0.3)] {
+            let (cols, rows) = (23, 17);
+            let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
+            let occupied: Vec<bool> = (0..cols * rows).map(|_| rng.random_bool(share)).collect();
+            let w = GridMap {
+                name: "boxes".into(),
+                cols,
+                rows,
+                resolution: 1.0,
+                occupied,
+                origin: Vec2::ZERO,
+                start: None,
+                goal: None,
+                units: None,
+            }
+            .to_world()
+            .unwrap();
+            let g = Grid::from_world(&w);
+            assert!(g.is_cell_exact());
+            let (mut free, mut blocked) = (0, 0);
+            for a in 0..g.len() {
+                for b in 0..g.len() {
+                    let walk = g.line_walk(a, b, usize::MAX) != Some(false);
+                    assert_eq!(g.line_free_by_boxes(a, b), Some(walk), "{a} -> {b}");
+                    if walk { free += 1 } else { blocked += 1 }
+                }
+            }
+            assert!(
+                free > 1000 && blocked > 1000,
+                "{free} free, {blocked} blocked"
+            );
+        }
     }
 
     /// On random maps (at the origin and off it, cells of 1 and of 0.05) the grid's verdict

@@ -210,16 +210,11 @@ impl<'a> LineOfSight<'a> {
         if !self.grid.is_cell_exact() {
             return None;
         }
-        // A long segment across open space (a 2000 x 2000 building map's halls) goes to
-        // the trace: leaps the field proves clear, and the exact test of the grid for the
-        // pieces next to obstacles ([`LineOfSight::piece_clear`]); walking its 2000 cells
-        // made Theta* 5x slower there.
-        // Beyond 128 cells: below that the walk was cheaper (Theta* on Berlin_0_256, 256 x
-        // 256: 251 million instructions against 453 with the trace from 16 cells on).
-        let far = a.distance_squared(b) > (128.0 * self.grid.cell).powi(2);
-        if far && self.crosses_open_space(a, b) {
-            return None;
-        }
+        // However long: the grid halves a segment into pieces until each piece's box holds
+        // no blocked cell or the piece is short ([`Grid::exact_segment_clear`]). Across a
+        // 2000 x 2000 map's open halls that beat the field's leaps (`trace`, which other grids
+        // use): Theta*
+        // on a pair 56 m apart, 121 million instructions against 205.
         let r = self.radius.max(1e-4);
         // Between cell centres (most of Theta*'s and the ants' tests) a walk of bytes; else
         // the band of cells round the segment (both inside `exact_segment_clear`). The
