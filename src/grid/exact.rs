@@ -88,6 +88,20 @@ fn why_not_cell_exact(world: &World, grid: &Grid) -> Option<&'static str> {
     (covered != grid.blocked).then_some("blocked cells that are not the boxes")
 }
 
+/// Blocked cells before each column of each row, `cols + 1` entries per row.
+pub(super) fn row_prefix(grid: &Grid) -> Vec<u32> {
+    let mut out = Vec::with_capacity(grid.rows * (grid.cols + 1));
+    for row in grid.blocked.chunks(grid.cols) {
+        let mut n = 0u32;
+        out.push(0);
+        for &b in row {
+            n += b as u32;
+            out.push(n);
+        }
+    }
+    out
+}
+
 /// The summed-area table of the blocked cells: entry `j * (cols + 1) + i` counts the blocked
 /// cells in columns below `i` and rows below `j`, so any box's count is four lookups
 /// ([`Grid::blocked_in`]).
@@ -240,8 +254,18 @@ impl Grid {
     /// cover the segment, so it is clear iff every piece is. A long segment across open
     /// space costs a few lookups per free stretch, not a walk of its cells.
     fn pieces_clear(&self, p: P, q: P, r: f64) -> bool {
+        // A segment of up to 16 cells (most of the ants' and the refinement's on Moving AI
+        // maps) goes to the band at once: there the box seldom is free, and testing it
+        // first cost 1-4 % more in the colony.
+        if (q.x - p.x).abs().max((q.y - p.y).abs()) <= 16.0 {
+            return self.band_segment_clear(p, q, r);
+        }
         /// Pieces up to this many cells along go to the band test whole.
         const SHORT: f64 = 2.0;
+        /// Pieces up to this many cells along whose boxes hold one blocked cell in
+        /// [`DENSE`] or more are not halved either.
+        const LONG: f64 = 16.0;
+        const DENSE: usize = 8;
         let (last_col, last_row) = (self.cols as i64 - 1, self.rows as i64 - 1);
         // Grown a little more than r, so that a square touching the grown box counts.
         let m = r + 1e-9;
@@ -254,11 +278,17 @@ impl Grid {
             let i1 = floor(a.x.max(b.x) + m).clamp(0, last_col) as usize;
             let j0 = floor(a.y.min(b.y) - m).clamp(0, last_row) as usize;
             let j1 = floor(a.y.max(b.y) + m).clamp(0, last_row) as usize;
-            if self.blocked_in(i0, j0, i1, j1) == 0 {
+            let blocked = self.blocked_in(i0, j0, i1, j1) as usize;
+            if blocked == 0 {
                 continue;
             }
+            // Halved only where the box's obstacles are sparse, so that its halves' boxes may
+            // be free: in a maze, walls line every piece, and halving only added tests
+            // (a 512 x 512 maze's plan: 95 million instructions in these tests against 82).
+            let area = (i1 - i0 + 1) * (j1 - j0 + 1);
             let long = (b.x - a.x).abs().max((b.y - a.y).abs());
-            if long <= SHORT || top + 2 > stack.len() {
+            let dense = long <= LONG && blocked * DENSE >= area;
+            if long <= SHORT || dense || top + 2 > stack.len() {
                 if !self.band_segment_clear(a, b, r) {
                     return false;
                 }
@@ -309,6 +339,13 @@ impl Grid {
         let (ca, cb) = (centre(p)?, centre(q)?);
         let len = ((q.x - p.x).powi(2) + (q.y - p.y).powi(2)).sqrt();
         if 0.5 / len.max(1.0) > 2.0 * r + 1e-5 {
+            // Long lines by boxes; short ones by the walk, cheaper than a box's two
+            // divisions for a few steps.
+            if len >= 32.0
+                && let Some(free) = self.line_free_by_boxes(ca, cb)
+            {
+                return Some(free);
+            }
             return Some(self.line_free(ca, cb));
         }
         None
@@ -377,7 +414,8 @@ impl Grid {
             }
             let i0 = floor(xl - m).clamp(0, last_col) as usize;
             let i1 = floor(xh + m).clamp(0, last_col) as usize;
-            if self.blocked_in(i0, j as usize, i1, j as usize) == 0 {
+            let base = j as usize * (self.cols + 1);
+            if self.row_blocked[base + i1 + 1] == self.row_blocked[base + i0] {
                 continue;
             }
             let row = &self.blocked[j as usize * self.cols..(j as usize + 1) * self.cols];

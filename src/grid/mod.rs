@@ -196,10 +196,14 @@ pub struct Grid {
     /// The world's obstacles are exactly the blocked cells' squares, so the grid itself
     /// answers exact line-of-sight tests ([`Grid::is_cell_exact`]).
     cell_exact: bool,
+    /// On a cell-exact grid, blocked cells before each column of each row (`cols + 1` per
+    /// row): the exact tests skip a row's stretch with none in O(1) (a fan across a city
+    /// map's open square spans thousands of cells). Empty on other grids.
+    row_blocked: Vec<u32>,
     /// On a cell-exact grid, the summed-area table of the blocked cells (see
-    /// [`Grid::blocked_in`]): the exact tests skip a row's stretch with none in O(1) (a fan
-    /// across a city map's open square spans thousands of cells), and a segment whose box
-    /// holds none in O(1) too. Empty on other grids.
+    /// [`Grid::blocked_in`]): a segment whose box holds none is clear in O(1). (The row
+    /// counts above answer a row in two lookups instead of four: the band tests' rows cost
+    /// 3 % more in the colony without them.) Empty on other grids.
     summed: Vec<u32>,
     /// A coarser grid of the same world, built once when first asked for
     /// ([`crate::planner::corridor`]): a grid is never changed, so neither is this.
@@ -301,11 +305,13 @@ impl Grid {
             blocks: Default::default(),
             from_world: true,
             cell_exact: false,
+            row_blocked: Vec::new(),
             summed: Vec::new(),
             coarse: Default::default(),
         };
         grid.cell_exact = exact::cell_exact(world, &grid);
         if grid.cell_exact {
+            grid.row_blocked = exact::row_prefix(&grid);
             grid.summed = exact::summed_area(&grid);
         }
         grid.with_steps()
@@ -453,6 +459,7 @@ impl Grid {
             blocks: Default::default(),
             from_world: false,
             cell_exact: false,
+            row_blocked: Vec::new(),
             summed: Vec::new(),
             coarse: Default::default(),
         }
@@ -542,9 +549,6 @@ impl Grid {
     /// through a cell corner, both cells beside it must be free too). A grid verdict, not the
     /// exact one: planners use it to skip exact tests the grid already refuses.
     pub fn line_free(&self, a: CellId, b: CellId) -> bool {
-        if let Some(free) = self.line_free_by_boxes(a, b) {
-            return free;
-        }
         self.line_walk(a, b, usize::MAX) != Some(false)
     }
 

@@ -212,9 +212,8 @@ impl<'a> LineOfSight<'a> {
         }
         // However long: the grid halves a segment into pieces until each piece's box holds
         // no blocked cell or the piece is short ([`Grid::exact_segment_clear`]). Across a
-        // 2000 x 2000 map's open halls that beat the field's leaps (`trace`, which other grids
-        // use): Theta*
-        // on a pair 56 m apart, 121 million instructions against 205.
+        // 2000 x 2000 map's open halls that beat the field's leaps (`trace`, which other
+        // grids use): Theta* on a pair 56 m apart, 121 million instructions against 205.
         let r = self.radius.max(1e-4);
         // Between cell centres (most of Theta*'s and the ants' tests) a walk of bytes; else
         // the band of cells round the segment (both inside `exact_segment_clear`). The
