@@ -113,6 +113,12 @@ impl<'a> Problem<'a> {
         goal: Vec2,
     ) -> Result<Problem<'a>, Unsolvable> {
         let p = Self::new(world, grid, start, goal)?;
+        // The smell area does not depend on the field: both at once on large grids (on a
+        // 2000 x 2000 map the goal's field of view is 46 million instructions, the field
+        // 47-193); on small ones handing work to the pool costs more than it saves.
+        if grid.len() >= 1 << 18 {
+            rayon::join(|| p.field(), || p.smell());
+        }
         if !p.field().reachable(p.start_cell) && !p.los.clear(start, goal) {
             return Err(Unsolvable(
                 "the goal cannot be reached from the start: no free grid route joins them"
