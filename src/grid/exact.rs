@@ -147,79 +147,6 @@ impl Grid {
             .wrapping_add(s[lo + i0])
     }
 
-    /// [`Grid::line_free`] by boxes of the summed-area table, where the grid keeps one
-    /// (`None` elsewhere): the same cells, decided in O(log length) lookups where they are
-    /// free. Along the segment's longer axis, the cells it meets in the k-th line of cells
-    /// across (of `short + 1`) are one run, from `lo(k)` to `hi(k)` steps along; the runs of
-    /// lines `k0..=k1` lie in one box. A free box proves its lines free; a box of one line
-    /// is exactly that line's run. So boxes are halved until free, or one line and blocked.
-    /// On a 256 x 256 city map walking every cell was most of Theta*'s sight checks.
-    pub(crate) fn line_free_by_boxes(&self, a: CellId, b: CellId) -> Option<bool> {
-        if self.summed.is_empty() {
-            return None;
-        }
-        let ((x0, y0), (x1, y1)) = (self.coords(a), self.coords(b));
-        let (nx, ny) = (x1.abs_diff(x0) as i64, y1.abs_diff(y0) as i64);
-        let x_long = nx >= ny;
-        let (long, short) = if x_long { (nx, ny) } else { (ny, nx) };
-        // The cells of line k: steps lo(k)..=hi(k) along, those whose closed squares meet the
-        // segment's part in the closed strip of line k (a corner passed exactly counts the
-        // cells on both sides, as the walk does). In halves of a cell, over 2 * short.
-        let run = |k: i64| -> (i64, i64) {
-            if short == 0 {
-                return (0, long);
-            }
-            let d = 2 * short;
-            let lo = ((2 * k - 1) * long - short).div_euclid(d)
-                + ((2 * k - 1) * long - short).rem_euclid(d).min(1);
-            let hi = ((2 * k + 1) * long + short).div_euclid(d);
-            (lo.max(0), hi.min(long))
-        };
-        // Steps along and across, as cells: columns and rows with their signs.
-        let sign = |from: usize, to: usize| if to >= from { 1i64 } else { -1 };
-        let (sx, sy) = (sign(x0, x1), sign(y0, y1));
-        let free = |k0: i64, k1: i64| -> bool {
-            let (u0, u1) = (run(k0).0, run(k1).1);
-            let (ua, ub, va, vb) = if x_long {
-                (
-                    x0 as i64 + sx * u0,
-                    x0 as i64 + sx * u1,
-                    y0 as i64 + sy * k0,
-                    y0 as i64 + sy * k1,
-                )
-            } else {
-                (
-                    x0 as i64 + sx * k0,
-                    x0 as i64 + sx * k1,
-                    y0 as i64 + sy * u0,
-                    y0 as i64 + sy * u1,
-                )
-            };
-            let (i0, i1) = (ua.min(ub) as usize, ua.max(ub) as usize);
-            let (j0, j1) = (va.min(vb) as usize, va.max(vb) as usize);
-            self.blocked_in(i0, j0, i1, j1) == 0
-        };
-        // Depth-first over halves, nearest `a` first; at most 2 log2(short) boxes pending.
-        let mut stack = [(0i64, 0i64); 64];
-        stack[0] = (0, short);
-        let mut top = 1;
-        while top > 0 {
-            top -= 1;
-            let (k0, k1) = stack[top];
-            if free(k0, k1) {
-                continue;
-            }
-            if k0 == k1 {
-                return Some(false);
-            }
-            let mid = k0 + (k1 - k0) / 2;
-            stack[top] = (mid + 1, k1);
-            stack[top + 1] = (k0, mid);
-            top += 2;
-        }
-        Some(true)
-    }
-
     /// Whether the world's obstacles are exactly the blocked cells (see the module doc), so
     /// that [`Grid::exact_segment_clear`] and [`Grid::exact_triangle_clear`] answer.
     pub fn is_cell_exact(&self) -> bool {
@@ -318,6 +245,25 @@ impl Grid {
         clear
     }
 
+    /// [`Grid::exact_segment_clear`] for the segment between the centres of cells `a` and
+    /// `b`, from their columns and rows alone (no conversion of world coordinates): Theta*'s
+    /// sight checks, one per expansion. `None` where the walk of the cells crossed does not
+    /// decide it (not a cell-exact grid, or a line long enough to pass a corner within `r`).
+    pub fn exact_cells_clear(&self, a: CellId, b: CellId, r: f32) -> Option<bool> {
+        if !self.cell_exact {
+            return None;
+        }
+        let r = r as f64 / self.cell as f64;
+        let ((ai, aj), (bi, bj)) = (self.coords(a), self.coords(b));
+        let (dx, dy) = (ai.abs_diff(bi) as f64, aj.abs_diff(bj) as f64);
+        let len = (dx * dx + dy * dy).sqrt();
+        // Centres are half a cell from the border; see `centre_walk` for the corners.
+        if r >= 0.5 || 0.5 / len.max(1.0) <= 2.0 * r + 1e-5 {
+            return None;
+        }
+        Some(self.line_free(a, b))
+    }
+
     /// The exact verdict on a segment between two cell centres by the integer walk of the
     /// cells it crosses, where that is exact; `None` for other segments or where it is not.
     fn centre_walk(&self, p: P, q: P, r: f64) -> Option<bool> {
@@ -339,13 +285,6 @@ impl Grid {
         let (ca, cb) = (centre(p)?, centre(q)?);
         let len = ((q.x - p.x).powi(2) + (q.y - p.y).powi(2)).sqrt();
         if 0.5 / len.max(1.0) > 2.0 * r + 1e-5 {
-            // Long lines by boxes; short ones by the walk, cheaper than a box's two
-            // divisions for a few steps.
-            if len >= 32.0
-                && let Some(free) = self.line_free_by_boxes(ca, cb)
-            {
-                return Some(free);
-            }
             return Some(self.line_free(ca, cb));
         }
         None
@@ -669,17 +608,18 @@ mod tests {
         }
     }
 
-    /// The boxes of the summed-area table decide every segment between cell centres as the
-    /// walk of its cells does, blocked and free alike, on maps from sparse to dense (every
-    /// pair of cells of a small map: corners passed exactly, steep and shallow lines).
+    /// The walk along the longer axis ([`Grid::line_free`]) decides every segment between
+    /// cell centres as the walk of its cells does, blocked and free alike, on maps from
+    /// sparse to dense (every pair of cells of a small map: corners passed exactly, steep
+    /// and shallow lines).
     #[test]
-    fn boxes_decide_centre_lines_as_the_cell_walk() {
+    fn the_walk_along_decides_centre_lines_as_the_cell_walk() {
         for (seed, share) in [(1u64, 0.02), (2, 0.1), (3, 0.3)] {
             let (cols, rows) = (23, 17);
             let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
             let occupied: Vec<bool> = (0..cols * rows).map(|_| rng.random_bool(share)).collect();
             let w = GridMap {
-                name: "boxes".into(),
+                name: "walks".into(),
                 cols,
                 rows,
                 resolution: 1.0,
@@ -697,7 +637,7 @@ mod tests {
             for a in 0..g.len() {
                 for b in 0..g.len() {
                     let walk = g.line_walk(a, b, usize::MAX) != Some(false);
-                    assert_eq!(g.line_free_by_boxes(a, b), Some(walk), "{a} -> {b}");
+                    assert_eq!(g.line_free(a, b), walk, "{a} -> {b}");
                     if walk { free += 1 } else { blocked += 1 }
                 }
             }

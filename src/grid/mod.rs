@@ -549,7 +549,58 @@ impl Grid {
     /// through a cell corner, both cells beside it must be free too). A grid verdict, not the
     /// exact one: planners use it to skip exact tests the grid already refuses.
     pub fn line_free(&self, a: CellId, b: CellId) -> bool {
-        self.line_walk(a, b, usize::MAX) != Some(false)
+        // The walk of `line_walk`, one step along the longer axis per turn (with the step
+        // across before it where the line crosses a row first), and no budget: Theta*'s
+        // sight checks walk every cell of lines tens of cells long.
+        let ((x0, y0), (x1, y1)) = (self.coords(a), self.coords(b));
+        let (nx, ny) = (x1.abs_diff(x0) as i64, y1.abs_diff(y0) as i64);
+        let step_x = if x1 >= x0 { 1 } else { -1 };
+        let step_y = if y1 >= y0 {
+            self.cols as isize
+        } else {
+            -(self.cols as isize)
+        };
+        let (long, short, step_long, step_short) = if nx >= ny {
+            (nx, ny, step_x, step_y)
+        } else {
+            (ny, nx, step_y, step_x)
+        };
+        let blocked = &self.blocked;
+        let free = |at: isize| !blocked[at as usize];
+        let mut at = a as isize;
+        if !free(at) {
+            return false;
+        }
+        // Which border comes next, as in `line_walk`: the one along when negative, the one
+        // across when positive, a corner at zero. One across at most per step along, since
+        // the line rises at most one cell per cell along.
+        let mut decision = short - long;
+        for _ in 0..long {
+            if decision > 0 {
+                at += step_short;
+                if !free(at) {
+                    return false;
+                }
+                decision -= 2 * long;
+            } else if decision == 0 {
+                // Through a corner: both cells beside it must be free.
+                if !free(at + step_long) || !free(at + step_short) {
+                    return false;
+                }
+                at += step_long + step_short;
+                if !free(at) {
+                    return false;
+                }
+                decision += 2 * short - 2 * long;
+                continue;
+            }
+            at += step_long;
+            if !free(at) {
+                return false;
+            }
+            decision += 2 * short;
+        }
+        true
     }
 
     /// [`Grid::line_free`] from `a` for at most `budget` cells: `Some(false)` when a blocked

@@ -71,6 +71,13 @@ impl<'a> LineOfSight<'a> {
         self.radius
     }
 
+    /// Count a test answered by the caller from the grid alone (Theta*'s sight checks
+    /// between cell centres), so that [`LineOfSight::queries`] counts every test.
+    #[inline]
+    pub(crate) fn count_query(&self) {
+        self.counters().queries.fetch_add(1, Ordering::Relaxed);
+    }
+
     /// Line-of-sight tests answered so far.
     pub fn queries(&self) -> u64 {
         self.counters

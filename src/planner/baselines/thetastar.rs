@@ -82,6 +82,13 @@ fn search(p: &Problem, sight: Sight) -> Option<Vec<Vec2>> {
             let dir = DIRS8.iter().position(|&d| d == (di as i32, dj as i32));
             return dir.is_some_and(|d| p.safe_step(a, d).is_some());
         }
+        // Between cell centres on a cell-exact grid the cells crossed decide it, from the
+        // cells' columns and rows alone (Berlin_0_256: 11 % of Theta*'s instructions were
+        // turning cells into points and back).
+        if let Some(clear) = g.exact_cells_clear(a, b, p.los.radius().max(1e-4)) {
+            p.los.count_query();
+            return clear;
+        }
         p.los.clear_in_free_cells(g.center(a), g.center(b))
     };
     heap.put(key(g.coords(s), 0.0), s as u32);
