@@ -303,15 +303,91 @@ impl Grid {
         {
             return Some(false);
         }
+        Some(self.triangle_pieces_clear(t))
+    }
+
+    /// The exact verdict on a filled triangle (inside the grid) by halves, as
+    /// [`Grid::exact_segment_clear`] takes a segment's: a piece whose box holds no blocked
+    /// cell is clear; a small one (up to 16 cells across, or 2 once cut), or one whose box
+    /// has a blocked cell in 8 or more, goes to the band test; others are cut in two at
+    /// the middle of their longest side. The two halves fill the triangle, so it is clear
+    /// iff both are. The colony's fans over a straight run cross open ground on a 2000 x
+    /// 2000 map: its colony 207 -> 178 million instructions on a pair 56 m apart. Where
+    /// boxes are dense at every size (city blocks) the band takes the triangle whole:
+    /// halving there too cost Berlin_0_256's colony a third more.
+    fn triangle_pieces_clear(&self, t: [P; 3]) -> bool {
+        let extent = |t: &[P; 3]| -> f64 {
+            let (mut lo, mut hi) = (t[0], t[0]);
+            for e in &t[1..] {
+                (lo.x, lo.y, hi.x, hi.y) =
+                    (lo.x.min(e.x), lo.y.min(e.y), hi.x.max(e.x), hi.y.max(e.y));
+            }
+            (hi.x - lo.x).max(hi.y - lo.y)
+        };
+        if extent(&t) <= 16.0 {
+            return self.band_triangle_clear(&t);
+        }
+        // A sliver of a cell's millionth round it, as the band's: touching counts as meeting.
+        let m = 1e-6 + 1e-9;
+        let (last_col, last_row) = (self.cols as i64 - 1, self.rows as i64 - 1);
+        let mut stack = [t; 64];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let t = stack[top];
+            let (xl, xh) = (
+                t[0].x.min(t[1].x).min(t[2].x),
+                t[0].x.max(t[1].x).max(t[2].x),
+            );
+            let (yl, yh) = (
+                t[0].y.min(t[1].y).min(t[2].y),
+                t[0].y.max(t[1].y).max(t[2].y),
+            );
+            let i0 = floor(xl - m).clamp(0, last_col) as usize;
+            let i1 = floor(xh + m).clamp(0, last_col) as usize;
+            let j0 = floor(yl - m).clamp(0, last_row) as usize;
+            let j1 = floor(yh + m).clamp(0, last_row) as usize;
+            let blocked = self.blocked_in(i0, j0, i1, j1) as usize;
+            if blocked == 0 {
+                continue;
+            }
+            let area = (i1 - i0 + 1) * (j1 - j0 + 1);
+            let long = (xh - xl).max(yh - yl);
+            let dense = blocked * 8 >= area;
+            if long <= 2.0 || dense || top + 2 > stack.len() {
+                if !self.band_triangle_clear(&t) {
+                    return false;
+                }
+                continue;
+            }
+            // Cut the longest side in two.
+            let len2 = |a: P, b: P| (a.x - b.x).powi(2) + (a.y - b.y).powi(2);
+            let k = (0..3)
+                .max_by(|&u, &v| len2(t[u], t[(u + 1) % 3]).total_cmp(&len2(t[v], t[(v + 1) % 3])))
+                .unwrap_or(0);
+            let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+            let mid = P {
+                x: a.x + (b.x - a.x) * 0.5,
+                y: a.y + (b.y - a.y) * 0.5,
+            };
+            stack[top] = [mid, b, c];
+            stack[top + 1] = [a, mid, c];
+            top += 2;
+        }
+        true
+    }
+
+    /// The exact verdict on a filled triangle by the band of cells round it.
+    fn band_triangle_clear(&self, t: &[P; 3]) -> bool {
         let mut clear = true;
         // A sliver of a cell's millionth round it: touching counts as meeting.
-        self.band(&t, 1e-6, |i, j| {
-            if triangle_meets_square(&t, i as f64, j as f64) {
+        self.band(t, 1e-6, |i, j| {
+            if triangle_meets_square(t, i as f64, j as f64) {
                 clear = false;
             }
             clear
         });
-        Some(clear)
+        clear
     }
 
     /// Visit the blocked cells whose squares come within `m` (in the maximum norm, a
@@ -560,9 +636,9 @@ mod tests {
         .unwrap()
     }
 
-    /// Long segments across sparse maps (where halving into pieces whose boxes are free
-    /// decides most of a segment) get the verdict of the distance to every blocked square,
-    /// for a point's disc and a wider one, clear and blocked alike.
+    /// Long segments and large triangles across sparse maps (where halving into pieces
+    /// whose boxes are free decides most of them) get the verdict of the distance to every
+    /// blocked square (for a point's disc and wider ones), clear and blocked alike.
     #[test]
     fn long_segments_by_pieces_are_exact_on_sparse_maps() {
         for (seed, share, res) in [(5u64, 0.01, 0.05f32), (6, 0.03, 1.0)] {
@@ -605,6 +681,28 @@ mod tests {
                 if truth { clear += 1 } else { hit += 1 }
             }
             assert!(clear > 200 && hit > 200, "{clear} clear, {hit} blocked");
+            // Filled triangles, large and small, against every blocked square.
+            let (mut open, mut met) = (0, 0);
+            for _ in 0..1500 {
+                let mut point = || {
+                    let u = Vec2::new(rng.random_range(0.01..0.99), rng.random_range(0.01..0.99));
+                    origin + u * size
+                };
+                let (a, pb, pc) = (point(), point(), point());
+                let scale = [1.0, 0.2, 0.05][rng.random_range(0..3)];
+                let (b, c) = (a + (pb - a) * scale, a + (pc - a) * scale);
+                let t = [g.to_units(a), g.to_units(b), g.to_units(c)];
+                let meets = blocked
+                    .iter()
+                    .any(|&(i, j)| triangle_meets_square(&t, i, j));
+                assert_eq!(
+                    g.exact_triangle_clear(a, b, c),
+                    Some(!meets),
+                    "seed {seed}: triangle {a:?} {b:?} {c:?}"
+                );
+                if meets { met += 1 } else { open += 1 }
+            }
+            assert!(open > 100 && met > 100, "{open} clear, {met} meeting");
         }
     }
 
