@@ -196,7 +196,7 @@ impl Grid {
         let (last_col, last_row) = (self.cols as i64 - 1, self.rows as i64 - 1);
         // Grown a little more than r, so that a square touching the grown box counts.
         let m = r + 1e-9;
-        let mut stack = [(p, q); 64];
+        let mut stack = [(p, q); 24];
         let mut top = 1;
         while top > 0 {
             top -= 1;
@@ -330,7 +330,7 @@ impl Grid {
         // A sliver of a cell's millionth round it, as the band's: touching counts as meeting.
         let m = 1e-6 + 1e-9;
         let (last_col, last_row) = (self.cols as i64 - 1, self.rows as i64 - 1);
-        let mut stack = [t; 64];
+        let mut stack = [t; 24];
         let mut top = 1;
         while top > 0 {
             top -= 1;
