@@ -90,13 +90,15 @@ fn why_not_cell_exact(world: &World, grid: &Grid) -> Option<&'static str> {
 
 /// Blocked cells before each column of each row, `cols + 1` entries per row.
 pub(super) fn row_prefix(grid: &Grid) -> Vec<u32> {
-    let mut out = Vec::with_capacity(grid.rows * (grid.cols + 1));
-    for row in grid.blocked.chunks(grid.cols) {
+    let mut out = vec![0u32; grid.rows * (grid.cols + 1)];
+    for (o, row) in out
+        .chunks_mut(grid.cols + 1)
+        .zip(grid.blocked.chunks(grid.cols))
+    {
         let mut n = 0u32;
-        out.push(0);
-        for &b in row {
+        for (o, &b) in o[1..].iter_mut().zip(row) {
             n += b as u32;
-            out.push(n);
+            *o = n;
         }
     }
     out
@@ -108,11 +110,15 @@ pub(super) fn row_prefix(grid: &Grid) -> Vec<u32> {
 pub(super) fn summed_area(grid: &Grid) -> Vec<u32> {
     let w = grid.cols + 1;
     let mut out = vec![0u32; w * (grid.rows + 1)];
+    // Row by row as slices, so that no index is checked per cell (14 instructions a cell
+    // with them on a 2000 x 2000 grid).
     for (j, row) in grid.blocked.chunks(grid.cols).enumerate() {
+        let (done, rest) = out.split_at_mut((j + 1) * w);
+        let (above, here) = (&done[j * w + 1..], &mut rest[1..w]);
         let mut n = 0u32;
-        for (i, &b) in row.iter().enumerate() {
+        for ((o, &a), &b) in here.iter_mut().zip(above).zip(row) {
             n += b as u32;
-            out[(j + 1) * w + i + 1] = out[j * w + i + 1] + n;
+            *o = a + n;
         }
     }
     out
