@@ -253,8 +253,9 @@ impl Grid {
 
     /// [`Grid::exact_segment_clear`] for the segment between the centres of cells `a` and
     /// `b`, from their columns and rows alone (no conversion of world coordinates): Theta*'s
-    /// sight checks, one per expansion. `None` where the walk of the cells crossed does not
-    /// decide it (not a cell-exact grid, or a line long enough to pass a corner within `r`).
+    /// sight checks, one per expansion. The walk of the cells crossed where it decides,
+    /// else by pieces (a line long enough to pass a corner within `r`); `None` where the
+    /// grid is not cell-exact or `r` is half a cell or more.
     pub fn exact_cells_clear(&self, a: CellId, b: CellId, r: f32) -> Option<bool> {
         if !self.cell_exact {
             return None;
@@ -264,8 +265,16 @@ impl Grid {
         let (dx, dy) = (ai.abs_diff(bi) as f64, aj.abs_diff(bj) as f64);
         let len = (dx * dx + dy * dy).sqrt();
         // Centres are half a cell from the border; see `centre_walk` for the corners.
-        if r >= 0.5 || 0.5 / len.max(1.0) <= 2.0 * r + 1e-5 {
+        if r >= 0.5 {
             return None;
+        }
+        if 0.5 / len.max(1.0) <= 2.0 * r + 1e-5 {
+            // Long enough to pass a corner within r: by pieces, as any segment.
+            let centre = |i: usize, j: usize| P {
+                x: i as f64 + 0.5,
+                y: j as f64 + 0.5,
+            };
+            return Some(self.pieces_clear(centre(ai, aj), centre(bi, bj), r));
         }
         Some(self.line_free(a, b))
     }
