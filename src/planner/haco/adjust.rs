@@ -35,6 +35,15 @@ pub fn adjust(
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TimedOut;
 
+/// The fewest steps of a straight run that [`adjust_until`] skips by one fan test, where the
+/// grid is the world ([`crate::grid::Grid::is_cell_exact`]): a fan costs a sight test and
+/// a triangle about twice a segment's, so over a run of two or three points it saved
+/// nothing (630 of the 635 fans of a Berlin_0_256 plan were clear, over runs of 2.4 points
+/// on average; its colony took 23.3 million instructions instead of 29.4). Against
+/// colliders parry's triangle test is cheap beside its segment tests, and fans over runs
+/// of 2 still pay (the shipped zigzag world's colony 4 % more without them).
+const FAN_RUN_CELL_EXACT: usize = 4;
+
 /// Points between looks at the clock in [`adjust_until`].
 const CLOCK_EVERY: usize = 64;
 
@@ -65,6 +74,11 @@ pub fn adjust_until(
     let mut s = pts[0];
     // Invariant: s sees pts[k].
     let mut k = 0usize;
+    let fan_run = if los.grid.is_cell_exact() {
+        FAN_RUN_CELL_EXACT
+    } else {
+        2
+    };
     let mut tests = 0usize;
     loop {
         if k + 1 == n {
@@ -85,7 +99,7 @@ pub fn adjust_until(
             // clear: the result is the same Q as testing every point of the run.
             let m = run_end[k];
             let run_known_clear = interior_steps_clear && k >= 1 && m + 2 <= n;
-            if m > k + 1 && los.fan_clear(s, pts[k], pts[m], run_known_clear) {
+            if m >= k + fan_run && los.fan_clear(s, pts[k], pts[m], run_known_clear) {
                 k = m;
                 continue;
             }
