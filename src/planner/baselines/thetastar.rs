@@ -14,7 +14,10 @@ use crate::planner::queue::{self, MonotoneQueue};
 /// Sight is the exact line of sight of the colony's adjusting, kept to the grid's free
 /// cells ([`LineOfSight::clear_in_free_cells`](crate::planner::LineOfSight::clear_in_free_cells)): the clearance field proves most of a
 /// segment clear in a few leaps; each piece next to an obstacle is refused if it crosses a
-/// blocked cell, else tested by parry. Every segment of the path is exact-safe. (A walk of
+/// blocked cell, else tested by parry. Where the grid is the world
+/// ([`Grid::is_cell_exact`](crate::grid::Grid::is_cell_exact)) the grid decides it from the
+/// two cells alone ([`Grid::exact_cells_clear`](crate::grid::Grid::exact_cells_clear)).
+/// Every segment of the path is exact-safe. (A walk of
 /// all the cells first cost more than it saved on open maps: 98.5 % of the sight checks on a
 /// 2000 x 2000 map passed it, 250 cells each on average.) Nodes are
 /// opened along the grid's steps; a step a node keeps as its edge must be exact-safe
