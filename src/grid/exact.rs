@@ -124,6 +124,21 @@ pub(super) fn summed_area(grid: &Grid) -> Vec<u32> {
     out
 }
 
+/// A box of cells, columns `i0..=i1` and rows `j0..=j1`.
+#[derive(Clone, Copy)]
+struct CellBox {
+    i0: usize,
+    i1: usize,
+    j0: usize,
+    j1: usize,
+}
+
+impl CellBox {
+    fn area(self) -> usize {
+        (self.i1 - self.i0 + 1) * (self.j1 - self.j0 + 1)
+    }
+}
+
 /// A point in grid units: cells from the grid's origin.
 #[derive(Clone, Copy)]
 struct P {
@@ -199,7 +214,6 @@ impl Grid {
         /// [`DENSE`] or more are not halved either.
         const LONG: f64 = 16.0;
         const DENSE: usize = 8;
-        let (last_col, last_row) = (self.cols as i64 - 1, self.rows as i64 - 1);
         // Grown a little more than r, so that a square touching the grown box counts.
         let m = r + 1e-9;
         let mut stack = [(p, q); 24];
@@ -207,18 +221,23 @@ impl Grid {
         while top > 0 {
             top -= 1;
             let (a, b) = stack[top];
-            let i0 = floor(a.x.min(b.x) - m).clamp(0, last_col) as usize;
-            let i1 = floor(a.x.max(b.x) + m).clamp(0, last_col) as usize;
-            let j0 = floor(a.y.min(b.y) - m).clamp(0, last_row) as usize;
-            let j1 = floor(a.y.max(b.y) + m).clamp(0, last_row) as usize;
-            let blocked = self.blocked_in(i0, j0, i1, j1) as usize;
+            let lo = P {
+                x: a.x.min(b.x),
+                y: a.y.min(b.y),
+            };
+            let hi = P {
+                x: a.x.max(b.x),
+                y: a.y.max(b.y),
+            };
+            let cells = self.cell_box(lo, hi, m);
+            let blocked = self.blocked_in_box(cells);
             if blocked == 0 {
                 continue;
             }
+            let area = cells.area();
             // Halved only where the box's obstacles are sparse, so that its halves' boxes may
             // be free: in a maze, walls line every piece, and halving only added tests
             // (a 512 x 512 maze's plan: 95 million instructions in these tests against 82).
-            let area = (i1 - i0 + 1) * (j1 - j0 + 1);
             let long = (b.x - a.x).abs().max((b.y - a.y).abs());
             let dense = long <= LONG && blocked * DENSE >= area;
             if long <= SHORT || dense || top + 2 > stack.len() {
@@ -251,6 +270,25 @@ impl Grid {
         clear
     }
 
+    /// The cells whose squares meet the box from `lo` to `hi` grown by `m` (grid units),
+    /// clamped to the grid: the pieces' boxes.
+    #[inline]
+    fn cell_box(&self, lo: P, hi: P, m: f64) -> CellBox {
+        let (last_col, last_row) = (self.cols as i64 - 1, self.rows as i64 - 1);
+        CellBox {
+            i0: floor(lo.x - m).clamp(0, last_col) as usize,
+            i1: floor(hi.x + m).clamp(0, last_col) as usize,
+            j0: floor(lo.y - m).clamp(0, last_row) as usize,
+            j1: floor(hi.y + m).clamp(0, last_row) as usize,
+        }
+    }
+
+    /// The blocked cells of a [`CellBox`] ([`Grid::blocked_in`]).
+    #[inline]
+    fn blocked_in_box(&self, b: CellBox) -> usize {
+        self.blocked_in(b.i0, b.j0, b.i1, b.j1) as usize
+    }
+
     /// [`Grid::exact_segment_clear`] for the segment between the centres of cells `a` and
     /// `b`, from their columns and rows alone (no conversion of world coordinates): Theta*'s
     /// sight checks, one per expansion. The walk of the cells crossed where it decides,
@@ -268,7 +306,7 @@ impl Grid {
         if r >= 0.5 {
             return None;
         }
-        if 0.5 / len.max(1.0) <= 2.0 * r + 1e-5 {
+        if !walk_decides(len, r) {
             // Long enough to pass a corner within r: by pieces, as any segment.
             let centre = |i: usize, j: usize| P {
                 x: i as f64 + 0.5,
@@ -299,10 +337,7 @@ impl Grid {
         };
         let (ca, cb) = (centre(p)?, centre(q)?);
         let len = ((q.x - p.x).powi(2) + (q.y - p.y).powi(2)).sqrt();
-        if 0.5 / len.max(1.0) > 2.0 * r + 1e-5 {
-            return Some(self.line_free(ca, cb));
-        }
-        None
+        walk_decides(len, r).then(|| self.line_free(ca, cb))
     }
 
     /// On a [cell-exact](Grid::is_cell_exact) grid, whether the filled triangle abc meets no
@@ -331,44 +366,33 @@ impl Grid {
     /// boxes are dense at every size (city blocks) the band takes the triangle whole:
     /// halving there too cost Berlin_0_256's colony a third more.
     fn triangle_pieces_clear(&self, t: [P; 3]) -> bool {
-        let extent = |t: &[P; 3]| -> f64 {
+        let bounds = |t: &[P; 3]| {
             let (mut lo, mut hi) = (t[0], t[0]);
             for e in &t[1..] {
-                (lo.x, lo.y, hi.x, hi.y) =
-                    (lo.x.min(e.x), lo.y.min(e.y), hi.x.max(e.x), hi.y.max(e.y));
+                (lo.x, lo.y) = (lo.x.min(e.x), lo.y.min(e.y));
+                (hi.x, hi.y) = (hi.x.max(e.x), hi.y.max(e.y));
             }
-            (hi.x - lo.x).max(hi.y - lo.y)
+            (lo, hi)
         };
-        if extent(&t) <= 16.0 {
+        let extent = |(lo, hi): (P, P)| (hi.x - lo.x).max(hi.y - lo.y);
+        if extent(bounds(&t)) <= 16.0 {
             return self.band_triangle_clear(&t);
         }
         // A sliver of a cell's millionth round it, as the band's: touching counts as meeting.
         let m = 1e-6 + 1e-9;
-        let (last_col, last_row) = (self.cols as i64 - 1, self.rows as i64 - 1);
         let mut stack = [t; 24];
         let mut top = 1;
         while top > 0 {
             top -= 1;
             let t = stack[top];
-            let (xl, xh) = (
-                t[0].x.min(t[1].x).min(t[2].x),
-                t[0].x.max(t[1].x).max(t[2].x),
-            );
-            let (yl, yh) = (
-                t[0].y.min(t[1].y).min(t[2].y),
-                t[0].y.max(t[1].y).max(t[2].y),
-            );
-            let i0 = floor(xl - m).clamp(0, last_col) as usize;
-            let i1 = floor(xh + m).clamp(0, last_col) as usize;
-            let j0 = floor(yl - m).clamp(0, last_row) as usize;
-            let j1 = floor(yh + m).clamp(0, last_row) as usize;
-            let blocked = self.blocked_in(i0, j0, i1, j1) as usize;
+            let (lo, hi) = bounds(&t);
+            let cells = self.cell_box(lo, hi, m);
+            let blocked = self.blocked_in_box(cells);
             if blocked == 0 {
                 continue;
             }
-            let area = (i1 - i0 + 1) * (j1 - j0 + 1);
-            let long = (xh - xl).max(yh - yl);
-            let dense = blocked * 8 >= area;
+            let long = extent((lo, hi));
+            let dense = blocked * 8 >= cells.area();
             if long <= 2.0 || dense || top + 2 > stack.len() {
                 if !self.band_triangle_clear(&t) {
                     return false;
@@ -456,6 +480,14 @@ impl Grid {
             }
         }
     }
+}
+
+/// Whether the walk of the cells crossed decides a line of `len` cells between two cell
+/// centres for a disc of radius `r` cells: such a line passes a cell corner at 0 or at
+/// least 0.5 / `len` cells (see `Grid::centre_walk`).
+#[inline]
+fn walk_decides(len: f64, r: f64) -> bool {
+    0.5 / len.max(1.0) > 2.0 * r + 1e-5
 }
 
 /// `x.floor()` as an integer without the library call that `floor` is on x86-64 without
@@ -728,22 +760,7 @@ mod tests {
     #[test]
     fn the_walk_along_decides_centre_lines_as_the_cell_walk() {
         for (seed, share) in [(1u64, 0.02), (2, 0.1), (3, 0.3)] {
-            let (cols, rows) = (23, 17);
-            let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
-            let occupied: Vec<bool> = (0..cols * rows).map(|_| rng.random_bool(share)).collect();
-            let w = GridMap {
-                name: "walks".into(),
-                cols,
-                rows,
-                resolution: 1.0,
-                occupied,
-                origin: Vec2::ZERO,
-                start: None,
-                goal: None,
-                units: None,
-            }
-            .to_world()
-            .unwrap();
+            let w = random_map_with(seed, 23, 17, Vec2::ZERO, 1.0, share);
             let g = Grid::from_world(&w);
             assert!(g.is_cell_exact());
             let (mut free, mut blocked) = (0, 0);

@@ -217,16 +217,14 @@ impl<'a> LineOfSight<'a> {
         if !self.grid.is_cell_exact() {
             return None;
         }
-        // However long: the grid halves a segment into pieces until each piece's box holds
-        // no blocked cell or the piece is short ([`Grid::exact_segment_clear`]). Across a
-        // 2000 x 2000 map's open halls that beat the field's leaps (`trace`, which other
-        // grids use): Theta* on a pair 56 m apart, 121 million instructions against 205.
-        let r = self.radius.max(1e-4);
-        // Between cell centres (most of Theta*'s and the ants' tests) a walk of bytes; else
-        // the band of cells round the segment (both inside `exact_segment_clear`). The
-        // field's leaps first cost more than they saved on the segments of a city map's
-        // streets: 286 against 262 million instructions for Theta* on Berlin_0_256.
-        self.grid.exact_segment_clear(a, b, r)
+        // However long, the grid decides ([`Grid::exact_segment_clear`]): between cell
+        // centres (most of Theta*'s and the ants' tests) by the walk of the cells crossed
+        // where that is exact, else by pieces halved until each piece's box holds no
+        // blocked cell or the band of cells round it decides. Across a 2000 x 2000 map's
+        // open halls that beat the field's leaps (`trace`, which other grids use): Theta* on
+        // a pair 56 m apart, 121 million instructions against 205; on a city map's streets
+        // the leaps cost more than the walk (286 against 262 million on Berlin_0_256).
+        self.grid.exact_segment_clear(a, b, self.radius.max(1e-4))
     }
 
     /// The exact capsule test of one piece (through the collider blocks where the grid has
