@@ -66,25 +66,9 @@ pub fn coarse_factor(grid: &Grid) -> Option<usize> {
     (k >= MIN_FACTOR).then_some(k)
 }
 
-/// The second opinion on the corridor of a path of length `mine` from `start` to `goal`
-/// (see the module's text), pulled tight and exact-safe, and how many times coarser than
-/// `grid` the grid it was found on was (1: the grid itself); `None` where none applies or
-/// found a route.
-pub fn candidate(
-    world: &World,
-    grid: &Grid,
-    los: &LineOfSight,
-    ends: (Vec2, Vec2),
-    mine: f32,
-    deadline: Option<Instant>,
-) -> Option<(Vec<Vec2>, usize)> {
-    let early = prepare(world, grid, los, ends, mine, deadline);
-    finish(early, world, grid, los, ends, mine, deadline)
-}
-
-/// The part of [`candidate`] that needs no more of the colony's path than a bound on its
-/// length (`loose`, at least `mine`): the planner runs it beside the taut refinement, which
-/// only shortens the path.
+/// What [`prepare`] finds: the part of the second opinion that needs no more of the
+/// colony's path than a bound on its length (`loose`, at least `mine`), so the planner runs
+/// it beside the taut refinement, which only shortens the path; [`finish`] completes it.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Early {
     /// No second opinion applies (a cell-exact grid).
@@ -97,15 +81,15 @@ pub enum Early {
     Coarse(Option<Vec<Vec2>>, usize),
 }
 
-/// The early part of [`candidate`] for a path at most `loose` long.
+/// The early part of the second opinion on the corridor (see the module's text) of a path
+/// from `start` to `goal` at most `loose` long, in `problem`'s world and grid.
 pub fn prepare(
-    world: &World,
-    grid: &Grid,
-    los: &LineOfSight,
+    problem: &Problem,
     (start, goal): (Vec2, Vec2),
     loose: f32,
     deadline: Option<Instant>,
 ) -> Early {
+    let (world, grid, los) = (problem.world, problem.grid, &problem.los);
     if let Some(k) = coarse_factor(grid) {
         return Early::Coarse(coarse_corridor(world, grid, los, start, goal, deadline), k);
     }
@@ -124,13 +108,13 @@ pub fn prepare(
     Early::Guide(path.map(|p| crate::planner::haco::adjust::shortcut(los, &p)))
 }
 
-/// The rest of [`candidate`], for the colony's path of length `mine`, from what
-/// [`prepare`] found.
+/// The rest of the second opinion, for the colony's path of length `mine`, from what
+/// [`prepare`] found: the corridor pulled tight and exact-safe, and how many times coarser
+/// than the grid the grid it was found on was (1: the grid itself); `None` where none
+/// applies or it found no route.
 pub fn finish(
     early: Early,
-    world: &World,
-    grid: &Grid,
-    los: &LineOfSight,
+    problem: &Problem,
     ends: (Vec2, Vec2),
     mine: f32,
     deadline: Option<Instant>,
@@ -138,9 +122,9 @@ pub fn finish(
     match early {
         Early::None => None,
         Early::Coarse(path, k) => path.map(|p| (p, k)),
-        Early::Later => match prepare(world, grid, los, ends, mine, deadline) {
+        Early::Later => match prepare(problem, ends, mine, deadline) {
             Early::Later => None,
-            early => finish(early, world, grid, los, ends, mine, deadline),
+            early => finish(early, problem, ends, mine, deadline),
         },
         Early::Guide(path) => {
             let path = path?;
@@ -148,7 +132,7 @@ pub fn finish(
                 return None;
             }
             Some((
-                refine::taut_until(los, &path, grid.cell, deadline).points,
+                refine::taut_until(&problem.los, &path, problem.grid.cell, deadline).points,
                 1,
             ))
         }

@@ -570,15 +570,8 @@ fn second_opinions(
     // The share `theirs` takes off `mine`, where it is shorter.
     let gain = |mine: f32, theirs: f32| (theirs < mine * (1.0 - 1e-6)).then(|| 1.0 - theirs / mine);
     if let Some(mine) = to_beat(&pts)
-        && let Some((other, factor)) = corridor::finish(
-            early,
-            problem.world,
-            problem.grid,
-            &problem.los,
-            (first, last),
-            mine,
-            deadline,
-        )
+        && let Some((other, factor)) =
+            corridor::finish(early, problem, (first, last), mine, deadline)
     {
         let theirs = crate::path::polyline_length(&other);
         report.corridor_candidate = Some(theirs);
@@ -675,9 +668,9 @@ fn plan_on_grid(
             let (pts, early) = rayon::join(
                 || refine_if(&mut report, config, &problem.los, grid, pts, deadline),
                 || {
-                    config.compares_corridors().then(|| {
-                        corridor::prepare(world, grid, &problem.los, ends, loose, deadline)
-                    })
+                    config
+                        .compares_corridors()
+                        .then(|| corridor::prepare(&problem, ends, loose, deadline))
                 },
             );
             let pts = second_opinions(&mut report, &problem, pts, early, deadline);
