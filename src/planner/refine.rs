@@ -388,6 +388,13 @@ mod tests {
         World::new(spec).unwrap()
     }
 
+    /// Every segment of `pts` clear by the exact line of sight.
+    fn assert_clear(los: &LineOfSight, pts: &[Vec2]) {
+        for s in pts.windows(2) {
+            assert!(los.clear(s[0], s[1]), "{s:?}");
+        }
+    }
+
     fn disc(x: f32, y: f32, r: f32) -> Obstacle {
         Obstacle {
             name: None,
@@ -412,9 +419,7 @@ mod tests {
             Vec2::new(70.0, 45.0),
             Vec2::new(90.0, 30.0),
         ];
-        for s in loose.windows(2) {
-            assert!(los.clear(s[0], s[1]));
-        }
+        assert_clear(&los, &loose);
         let r = taut(&los, &loose, g.cell);
         let best = 2.0 * (40.0f32 * 40.0 - 121.0).sqrt()
             + 11.0 * (std::f32::consts::PI - 2.0 * (11.0f32 / 40.0).acos());
@@ -452,17 +457,13 @@ mod tests {
             Vec2::new(60.0, 33.0),
             Vec2::new(90.0, 30.0),
         ];
-        for s in through.windows(2) {
-            assert!(los.clear(s[0], s[1]));
-        }
+        assert_clear(&los, &through);
         let r = taut(&los, &through, g.cell);
         let len = polyline_length(&r.points);
         assert!(len <= polyline_length(&through));
         // Through the gap: straight, 80 long.
         assert!((len - 80.0).abs() < 1e-2, "{len}");
-        for s in r.points.windows(2) {
-            assert!(los.clear(s[0], s[1]));
-        }
+        assert_clear(&los, &r.points);
     }
 
     #[test]
@@ -494,9 +495,7 @@ mod tests {
             .map(|p| p.y)
             .fold(f32::MAX, f32::min);
         assert!(bend < 40.0 && bend > 38.0, "{:?}", r.points);
-        for s in r.points.windows(2) {
-            assert!(los.clear(s[0], s[1]));
-        }
+        assert_clear(&los, &r.points);
     }
 
     /// The pull moves bends two apart side by side (red-black order): the same points on
@@ -525,9 +524,7 @@ mod tests {
             Vec2::new(80.0, 45.0),
             Vec2::new(90.0, 30.0),
         ];
-        for s in loose.windows(2) {
-            assert!(los.clear(s[0], s[1]), "{s:?}");
-        }
+        assert_clear(&los, &loose);
         let on = |threads: usize| {
             rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
@@ -538,8 +535,6 @@ mod tests {
         let one = on(1);
         assert_eq!(one, on(4));
         assert!(one.gain > 1.0, "{}", one.gain);
-        for s in one.points.windows(2) {
-            assert!(los.clear(s[0], s[1]));
-        }
+        assert_clear(&los, &one.points);
     }
 }
