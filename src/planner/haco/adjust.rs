@@ -56,6 +56,32 @@ pub fn adjust_until(
     interior_steps_clear: bool,
     deadline: Option<std::time::Instant>,
 ) -> Result<Option<Vec<Vec2>>, TimedOut> {
+    let fan_run = if los.grid.is_cell_exact() {
+        FAN_RUN_CELL_EXACT
+    } else {
+        2
+    };
+    adjust_with_fans(
+        los,
+        pts,
+        min_progress,
+        interior_steps_clear,
+        deadline,
+        fan_run,
+    )
+}
+
+/// [`adjust_until`] skipping straight runs of `fan_run` or more steps by one fan test.
+/// Fans only prove points in sight that the scan would find in sight one by one, so the
+/// result does not depend on `fan_run` (tested), only the cost.
+fn adjust_with_fans(
+    los: &LineOfSight,
+    pts: &[Vec2],
+    min_progress: f32,
+    interior_steps_clear: bool,
+    deadline: Option<std::time::Instant>,
+    fan_run: usize,
+) -> Result<Option<Vec<Vec2>>, TimedOut> {
     let n = pts.len();
     if n < 2 {
         return Ok(Some(pts.to_vec()));
@@ -74,11 +100,6 @@ pub fn adjust_until(
     let mut s = pts[0];
     // Invariant: s sees pts[k].
     let mut k = 0usize;
-    let fan_run = if los.grid.is_cell_exact() {
-        FAN_RUN_CELL_EXACT
-    } else {
-        2
-    };
     let mut tests = 0usize;
     loop {
         if k + 1 == n {
@@ -99,7 +120,7 @@ pub fn adjust_until(
             // clear: the result is the same Q as testing every point of the run.
             let m = run_end[k];
             let run_known_clear = interior_steps_clear && k >= 1 && m + 2 <= n;
-            if m >= k + fan_run && los.fan_clear(s, pts[k], pts[m], run_known_clear) {
+            if m - k >= fan_run && los.fan_clear(s, pts[k], pts[m], run_known_clear) {
                 k = m;
                 continue;
             }
@@ -238,6 +259,66 @@ mod tests {
         for s in short.windows(2) {
             assert!(w.segment_clear(s[0], s[1], 0.5));
         }
+    }
+
+    /// The fans are certificates only: on grid maps (where they skip runs of 4 steps) and
+    /// against colliders, adjusting exact-safe A* paths gives the same points with fans
+    /// over runs of 2, of 4, or none at all.
+    #[test]
+    fn fans_change_the_cost_and_never_the_path() {
+        use crate::maps::GridMap;
+        use crate::planner::{Problem, baselines};
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(3);
+        let (cols, rows) = (60, 40);
+        let map = GridMap {
+            name: "fans".into(),
+            cols,
+            rows,
+            resolution: 1.0,
+            occupied: (0..cols * rows).map(|_| rng.random_bool(0.08)).collect(),
+            origin: Vec2::ZERO,
+            start: None,
+            goal: None,
+            units: None,
+        };
+        let cell_exact = map.to_world().unwrap();
+        let shapes =
+            World::new(
+                WorldSpec::new("fans", 60.0, 40.0).with_shapes([Shape::Rectangle {
+                    center: Vec2::new(30.0, 20.0),
+                    size: Vec2::new(6.0, 14.0),
+                    angle_deg: 30.0,
+                }]),
+            )
+            .unwrap();
+        let mut compared = 0;
+        for w in [&cell_exact, &shapes] {
+            let g = Grid::from_world(w);
+            let los = LineOfSight::new(w, &g);
+            for _ in 0..40 {
+                let mut point = || {
+                    Vec2::new(
+                        rng.random_range(0..cols) as f32 + 0.5,
+                        rng.random_range(0..rows) as f32 + 0.5,
+                    )
+                };
+                let (a, b) = (point(), point());
+                let Ok(p) = Problem::new(w, &g, a, b) else {
+                    continue;
+                };
+                let Some(path) = baselines::exact_grid_path(&p) else {
+                    continue;
+                };
+                let runs = |fan_run| adjust_with_fans(&los, &path, 0.5, false, None, fan_run);
+                let none = runs(usize::MAX).unwrap();
+                assert!(none.is_some(), "{a:?} -> {b:?}");
+                assert_eq!(runs(2).unwrap(), none, "{a:?} -> {b:?}");
+                assert_eq!(runs(4).unwrap(), none, "{a:?} -> {b:?}");
+                compared += 1;
+            }
+        }
+        assert!(compared > 40, "{compared}");
     }
 
     #[test]
