@@ -54,7 +54,7 @@ fn astar_toward(grid: &Grid, goal: CellId, start: Option<CellId>) -> Option<Cell
         let dx = (s % cols).abs_diff(goal % cols) as f64;
         let dy = (s / cols).abs_diff(goal / cols) as f64;
         let c = dx.hypot(dy);
-        let route = dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy);
+        let route = crate::planner::moves::octile(dx, dy);
         let a = ((1.0 + FIELD_SLACK as f64) * route + FIELD_MARGIN_CELLS as f64) / 2.0;
         let b = (a * a - c * c / 4.0).max(0.0).sqrt();
         std::f64::consts::PI * a * b < 0.5 * n as f64
@@ -62,7 +62,8 @@ fn astar_toward(grid: &Grid, goal: CellId, start: Option<CellId>) -> Option<Cell
 }
 
 /// The octile distance from cell (i, j) to `to`, world units, rounded down a little: never
-/// above the true distance, so a consistent A* heuristic.
+/// above the true distance, so a consistent A* heuristic. In f32, as the field's keys are
+/// (not [`crate::planner::moves::octile`], whose f64 would round the keys otherwise).
 #[inline]
 fn octile(grid: &Grid, to: CellId, i: usize, j: usize) -> f32 {
     let dx = i.abs_diff(to % grid.cols) as f32;

@@ -9,6 +9,14 @@ use crate::math::Vec2;
 /// are precomputed by them).
 pub use crate::grid::DIRS8;
 
+/// The octile distance of `dx` columns and `dy` rows in cells: the length of the shortest
+/// 8-connected route on an open grid (straight steps 1, diagonal ones sqrt 2), the grid
+/// searches' heuristic and lower bound.
+#[inline]
+pub(crate) fn octile(dx: f64, dy: f64) -> f64 {
+    dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy)
+}
+
 named_enum! {
     /// Which cells an ant may step to (paper §3.6, Fig. 6, and the extension beyond it).
     #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

@@ -48,7 +48,7 @@ fn search<Q: MonotoneQueue<Key = u64>>(
         let (i, j) = ((c % cols) as i64, (c / cols) as i64);
         let dx = (i - gi).unsigned_abs() as f64;
         let dy = (j - gj).unsigned_abs() as f64;
-        (dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy)) * cell * (1.0 - 1e-12)
+        crate::planner::moves::octile(dx, dy) * cell * (1.0 - 1e-12)
     };
     let mut state = vec![0u64; n];
     // parent + 1 (0: none), so that this array too starts as zero pages.
