@@ -303,18 +303,77 @@ impl Grid {
         let (dx, dy) = (ai.abs_diff(bi) as f64, aj.abs_diff(bj) as f64);
         let len = (dx * dx + dy * dy).sqrt();
         // Centres are half a cell from the border; see `centre_walk` for the corners.
-        if r >= 0.5 {
+        if r >= 0.49 {
             return None;
         }
         if !walk_decides(len, r) {
-            // Long enough to pass a corner within r: by pieces, as any segment.
-            let centre = |i: usize, j: usize| P {
-                x: i as f64 + 0.5,
-                y: j as f64 + 0.5,
-            };
-            return Some(self.pieces_clear(centre(ai, aj), centre(bi, bj), r));
+            // Long enough to pass a corner within r: by pieces, in fixed point.
+            return Some(self.centre_pieces_clear((ai, aj), (bi, bj), r));
         }
         Some(self.line_free(a, b))
+    }
+
+    /// [`Grid::pieces_clear`] for the segment between the centres of cells `a` and `b`
+    /// (columns and rows; `r` under 0.49 cells), with the pieces' ends in fixed point: a
+    /// box's cells are shifts, not the four `f64` floors and clamps a piece cost in
+    /// `pieces_clear` (a third of Theta*'s instructions on a 2000 x 2000 map). Halving
+    /// keeps the ends exact (multiples of 2^-FIX cells, FIX above the stack's depth), and
+    /// the band measures the pieces it is given in `f64` exactly, so the verdict is the same.
+    fn centre_pieces_clear(&self, a: (usize, usize), b: (usize, usize), r: f64) -> bool {
+        const FIX: u32 = 32;
+        let one = (1u64 << FIX) as f64;
+        let fixed = |(i, j): (usize, usize)| {
+            (
+                (2 * i as i64 + 1) << (FIX - 1),
+                (2 * j as i64 + 1) << (FIX - 1),
+            )
+        };
+        let (p, q) = (fixed(a), fixed(b));
+        let point = |(x, y): (i64, i64)| P {
+            x: x as f64 / one,
+            y: y as f64 / one,
+        };
+        if (q.0 - p.0).abs().max((q.1 - p.1).abs()) <= 16 << FIX {
+            return self.band_segment_clear(point(p), point(q), r);
+        }
+        // The pieces' boxes grown by at least r: 2^-32 cells over it at most. Centres are
+        // half a cell inside the grid and r < 0.49, so no box leaves it.
+        let m = ((r + 1e-9) * one).ceil() as i64;
+        let (short, long_max) = (2i64 << FIX, 16i64 << FIX);
+        let mut stack = [(p, q); 24];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let (a, b) = stack[top];
+            let (x0, x1) = (a.0.min(b.0), a.0.max(b.0));
+            let (y0, y1) = (a.1.min(b.1), a.1.max(b.1));
+            let cells = CellBox {
+                i0: ((x0 - m) >> FIX) as usize,
+                i1: ((x1 + m) >> FIX) as usize,
+                j0: ((y0 - m) >> FIX) as usize,
+                j1: ((y1 + m) >> FIX) as usize,
+            };
+            let blocked = self.blocked_in_box(cells);
+            if blocked == 0 {
+                continue;
+            }
+            // As in `pieces_clear`: short or dense pieces go to the band whole.
+            let long = (x1 - x0).max(y1 - y0);
+            let dense = long <= long_max && blocked * 8 >= cells.area();
+            if long <= short || dense || top + 2 > stack.len() {
+                if !self.band_segment_clear(point(a), point(b), r) {
+                    return false;
+                }
+                continue;
+            }
+            let mid = ((a.0 + b.0) >> 1, (a.1 + b.1) >> 1);
+            // The half at b first: Theta*'s b is the node expanded, whose assumed parent a
+            // saw its predecessor, so a line that fails tends to fail near b.
+            stack[top] = (a, mid);
+            stack[top + 1] = (mid, b);
+            top += 2;
+        }
+        true
     }
 
     /// The exact verdict on a segment between two cell centres by the integer walk of the
@@ -750,6 +809,73 @@ mod tests {
                 if meets { met += 1 } else { open += 1 }
             }
             assert!(open > 100 && met > 100, "{open} clear, {met} meeting");
+        }
+    }
+
+    /// Theta*'s sight between cell centres ([`Grid::exact_cells_clear`]), whose long lines go
+    /// by pieces in fixed point, gets the verdict of the distance to every blocked square
+    /// and the verdict of the pieces in `f64`, clear and blocked alike: lines up to the
+    /// whole map long, for a point's disc (the walk decides only lines under 125 cells) and
+    /// for discs a third and nearly half a cell wide (where corners passed near count).
+    #[test]
+    fn centre_lines_by_fixed_pieces_are_exact() {
+        for (seed, share, res) in [(7u64, 0.001, 0.05f32), (8, 0.005, 0.05), (9, 0.02, 1.0)] {
+            let (cols, rows) = (300, 200);
+            let w = random_map_with(seed, cols, rows, Vec2::new(1.0, -2.0), res, share);
+            let g = Grid::from_world(&w);
+            assert!(g.is_cell_exact());
+            let blocked: Vec<(f64, f64)> = (0..g.len())
+                .filter(|&k| g.blocked[k])
+                .map(|k| (g.coords(k).0 as f64, g.coords(k).1 as f64))
+                .collect();
+            let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
+            let (mut clear, mut hit, mut long) = (0, 0, 0);
+            for _ in 0..2500 {
+                // Lines of every length: b within a square of a half-side of 40, 150 or 300.
+                let reach = [40, 150, 300][rng.random_range(0..3)];
+                let mut cell = |near: (usize, usize)| loop {
+                    let (i0, i1) = (near.0.saturating_sub(reach), (near.0 + reach).min(cols - 1));
+                    let (j0, j1) = (near.1.saturating_sub(reach), (near.1 + reach).min(rows - 1));
+                    let c = g.id(rng.random_range(i0..=i1), rng.random_range(j0..=j1));
+                    if !g.blocked[c] {
+                        return c;
+                    }
+                };
+                let a = cell((cols / 2, rows / 2));
+                let b = cell(g.coords(a));
+                let r = [1e-4, 0.3 * res, 0.45 * res][rng.random_range(0..3)];
+                let centre = |c: CellId| P {
+                    x: g.coords(c).0 as f64 + 0.5,
+                    y: g.coords(c).1 as f64 + 0.5,
+                };
+                let (p, q) = (centre(a), centre(b));
+                let rc = r as f64 / res as f64;
+                let gap = blocked
+                    .iter()
+                    .map(|&(i, j)| segment_square_dist2(p, q, i, j).sqrt())
+                    .fold(f64::MAX, f64::min);
+                if (gap - rc).abs() < 1e-9 {
+                    continue;
+                }
+                let truth = gap > rc;
+                assert_eq!(
+                    g.exact_cells_clear(a, b, r),
+                    Some(truth),
+                    "seed {seed}: {:?} -> {:?}, r {r}, gap {gap}",
+                    g.coords(a),
+                    g.coords(b)
+                );
+                assert_eq!(g.pieces_clear(p, q, rc), truth);
+                let len = ((q.x - p.x).powi(2) + (q.y - p.y).powi(2)).sqrt();
+                if !walk_decides(len, rc) {
+                    long += 1;
+                }
+                if truth { clear += 1 } else { hit += 1 }
+            }
+            assert!(
+                clear > 150 && hit > 150 && long > 1000,
+                "{clear} clear, {hit} blocked, {long} by pieces"
+            );
         }
     }
 
