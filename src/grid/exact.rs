@@ -812,6 +812,39 @@ mod tests {
         }
     }
 
+    /// `Grid::blocked_in` counts the blocked cells of any box: boxes of one cell to the
+    /// whole grid, at its edges and inside, on sparse and dense maps.
+    #[test]
+    fn blocked_in_counts_every_box() {
+        for (seed, share, cols, rows) in
+            [(11u64, 0.002, 61, 45), (12, 0.05, 37, 29), (13, 0.4, 16, 9)]
+        {
+            let w = random_map_with(seed, cols, rows, Vec2::ZERO, 1.0, share);
+            let g = Grid::from_world(&w);
+            assert!(g.is_cell_exact());
+            let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
+            let (mut empty, mut some) = (0, 0);
+            for _ in 0..4000 {
+                // Sides up to 2 cells, 12, or the grid's.
+                let side = [2, 12, cols.max(rows)][rng.random_range(0..3)];
+                let (i0, j0) = (rng.random_range(0..cols), rng.random_range(0..rows));
+                let i1 = (i0 + rng.random_range(0..side)).min(cols - 1);
+                let j1 = (j0 + rng.random_range(0..side)).min(rows - 1);
+                let truth = (j0..=j1)
+                    .flat_map(|j| (i0..=i1).map(move |i| (i, j)))
+                    .filter(|&(i, j)| g.blocked[g.id(i, j)])
+                    .count() as u32;
+                assert_eq!(
+                    g.blocked_in(i0, j0, i1, j1),
+                    truth,
+                    "seed {seed}: {i0}..{i1} x {j0}..{j1}"
+                );
+                if truth == 0 { empty += 1 } else { some += 1 }
+            }
+            assert!(empty > 100 && some > 100, "{empty} empty, {some} not");
+        }
+    }
+
     /// Theta*'s sight between cell centres ([`Grid::exact_cells_clear`]), whose long lines go
     /// by pieces in fixed point, gets the verdict of the distance to every blocked square
     /// and the verdict of the pieces in `f64`, clear and blocked alike: lines up to the
