@@ -537,11 +537,14 @@ impl<'p, 'a> Colony<'p, 'a> {
     ///
     /// The random ants (MPPACO's, §4) never read pheromone, so each one's walk and adjusted
     /// path depend only on (seed, iteration, ant): they are worked out ahead by the other
-    /// threads, in iteration order, while this thread runs the pheromone ants iteration by
-    /// iteration and takes the random ants' results as it reaches them (computing any not
-    /// yet started itself). Results are exactly those of running the iterations one after
-    /// the other; measured on the paper world (2 cores), it keeps both cores busy where
-    /// splitting each iteration's ten ants across threads kept 1.5 of them busy.
+    /// threads, in iteration order up to the iterations the colony is sure to run, while
+    /// this thread runs the pheromone ants iteration by iteration (in parallel: a worker
+    /// at that horizon takes some) and takes the random ants' results as it reaches them
+    /// (computing any not yet started itself). Results are exactly those of running the
+    /// iterations one after the other; measured on the paper world (2 cores), it keeps
+    /// both cores busy where splitting each iteration's ten ants across threads kept 1.5 of
+    /// them busy. On the Moving AI maps, where random ants end early, letting the worker
+    /// take pheromone ants too cut HACO's plan time on the maze by a fifth.
     fn phase(
         &mut self,
         area: &NeighbouringArea,
@@ -584,20 +587,22 @@ impl<'p, 'a> Colony<'p, 'a> {
             0
         };
         rayon::scope(|s| {
-            for _ in 0..workers {
-                s.spawn(|_| ahead.work_ahead(&ants, area));
-            }
+            // Workers ahead return at the horizon (free to take pheromone ants from this
+            // thread's parallel iterator) and are started again when it moves.
+            let spawn_ahead = || {
+                while ahead.active.load(Ordering::Acquire) < workers {
+                    ahead.active.fetch_add(1, Ordering::AcqRel);
+                    s.spawn(|_| ahead.work_ahead(&ants, area));
+                }
+            };
+            spawn_ahead();
             let mut ran = 0;
             let mut stop = None;
             for t in 0..len {
                 let iteration = first + t;
                 let tau: &Pheromone = pheromone;
                 let one = |k: usize| ants.ant(Some(tau), area, iteration, k);
-                let mut outs: Vec<Walk> = if random == 0 {
-                    (0..n).into_par_iter().map(one).collect()
-                } else {
-                    (0..n - random).map(one).collect()
-                };
+                let mut outs: Vec<Walk> = (0..n - random).into_par_iter().map(one).collect();
                 outs.extend((0..random).map(|j| ahead.take(t * random + j, &ants, area)));
                 let walks = update(pheromone, deposit, ants.config.rho, outs);
                 record.iteration(iteration, walks, ants.moves);
@@ -613,6 +618,9 @@ impl<'p, 'a> Colony<'p, 'a> {
                     break;
                 }
                 ahead.advance(sure_from(t, record));
+                if workers > 0 {
+                    spawn_ahead();
+                }
             }
             ahead.stop();
             (ran, stop)
@@ -706,9 +714,9 @@ struct RandomAnts {
     /// working out random ants for 64 iterations that never ran was a third of a small
     /// map's plan (the 49 x 49 arena: 17 of 49 million instructions).
     horizon: Mutex<usize>,
-    /// Signalled when `horizon` moves or the colony stops.
-    horizon_moved: Condvar,
     stopped: AtomicBool,
+    /// Workers ahead running (see `work_ahead`).
+    active: AtomicUsize,
 }
 
 impl RandomAnts {
@@ -729,8 +737,8 @@ impl RandomAnts {
             finished: (0..tasks).map(|_| Condvar::new()).collect(),
             cursor: AtomicUsize::new(0),
             horizon: Mutex::new(horizon),
-            horizon_moved: Condvar::new(),
             stopped: AtomicBool::new(false),
+            active: AtomicUsize::new(0),
         }
     }
 
@@ -739,7 +747,6 @@ impl RandomAnts {
         let mut h = self.horizon.lock().unwrap_or_else(|e| e.into_inner());
         if horizon > *h {
             *h = horizon;
-            self.horizon_moved.notify_all();
         }
     }
 
@@ -778,27 +785,20 @@ impl RandomAnts {
         true
     }
 
-    /// A worker ahead of the colony: claim tasks in order until all are taken, the colony
-    /// has stopped, or the time limit is up.
+    /// A worker ahead of the colony: claim tasks in order until all within the horizon are
+    /// taken, the colony has stopped, or the time limit is up. It returns at the horizon
+    /// rather than wait there, so that its thread can take pheromone ants of the colony's
+    /// iteration meanwhile; the colony starts it again when the horizon moves. (Waiting
+    /// left the pheromone ants to one thread: on the Moving AI maps the random ants, which
+    /// end early, were a tenth of the ants' work, and a second thread saved nothing.)
     fn work_ahead(&self, ants: &Ants, area: &NeighbouringArea) {
         while !self.stopped.load(Ordering::Acquire) && !ants.past_deadline() {
-            if let Some(i) = self.next_task() {
-                self.try_run(i, ants, area);
-                continue;
-            }
-            if self.cursor.load(Ordering::Acquire) >= self.claimed.len() {
+            let Some(i) = self.next_task() else {
                 break;
-            }
-            // At the horizon: wait for the colony to move it (or stop); the timeout keeps
-            // an eye on the time limit.
-            let h = self.horizon.lock().unwrap_or_else(|e| e.into_inner());
-            let next = self.cursor.load(Ordering::Acquire) / self.per_iteration;
-            if next > *h && !self.stopped.load(Ordering::Acquire) {
-                let _ = self
-                    .horizon_moved
-                    .wait_timeout(h, std::time::Duration::from_millis(5));
-            }
+            };
+            self.try_run(i, ants, area);
         }
+        self.active.fetch_sub(1, Ordering::AcqRel);
     }
 
     /// The result of task `i`: computed here if nobody has started it, else waited for
@@ -832,8 +832,6 @@ impl RandomAnts {
 
     fn stop(&self) {
         self.stopped.store(true, Ordering::Release);
-        let _h = self.horizon.lock().unwrap_or_else(|e| e.into_inner());
-        self.horizon_moved.notify_all();
     }
 }
 
