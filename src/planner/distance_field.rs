@@ -65,9 +65,9 @@ fn astar_toward(grid: &Grid, goal: CellId, start: Option<CellId>) -> Option<Cell
 /// above the true distance, so a consistent A* heuristic. In f32, as the field's keys are
 /// (not [`crate::planner::moves::octile`], whose f64 would round the keys otherwise).
 #[inline]
-fn octile(grid: &Grid, to: CellId, i: usize, j: usize) -> f32 {
-    let dx = i.abs_diff(to % grid.cols) as f32;
-    let dy = j.abs_diff(to / grid.cols) as f32;
+fn octile(grid: &Grid, (ti, tj): (usize, usize), i: usize, j: usize) -> f32 {
+    let dx = i.abs_diff(ti) as f32;
+    let dy = j.abs_diff(tj) as f32;
     (dx.max(dy) + (std::f32::consts::SQRT_2 - 1.0) * dx.min(dy)) * grid.cell * (1.0 - 1e-6)
 }
 
@@ -142,7 +142,9 @@ impl DistanceField {
         // dip a key a few ulps under it).
         let mut heap = Q::for_cell(grid.cell);
         let cell = grid.cell;
-        let h = |i: usize, j: usize| -> f32 { toward.map_or(0.0, |s| octile(grid, s, i, j)) };
+        // The target's column and row once: a division per key was most of the heuristic.
+        let target = toward.map(|s| grid.coords(s));
+        let h = |i: usize, j: usize| -> f32 { target.map_or(0.0, |t| octile(grid, t, i, j)) };
         if grid.is_free(goal) {
             dist[goal] = write(0.0);
             heap.put(h(goal % cols, goal / cols).to_bits(), goal as u32);
@@ -216,10 +218,11 @@ impl DistanceField {
         }
         let bound = d * (1.0 + FIELD_SLACK) + FIELD_MARGIN_CELLS * grid.cell;
         let cols = grid.cols;
+        let target = grid.coords(start);
         for &id in settled {
             let id = id as usize;
             let g = self.get(id);
-            if g + octile(grid, start, id % cols, id / cols) > bound {
+            if g + octile(grid, target, id % cols, id / cols) > bound {
                 self.dist[id] = 0;
             }
         }
@@ -295,7 +298,8 @@ mod tests {
         for c in 0..g.len() {
             let (p, a) = (plain.get(c), astar.get(c));
             let u = unbanded.get(c);
-            if u.is_finite() && (u + octile(&g, start, c % w, c / w) - bound).abs() < 1e-3 {
+            if u.is_finite() && (u + octile(&g, g.coords(start), c % w, c / w) - bound).abs() < 1e-3
+            {
                 continue; // On the band's edge, where rounding decides.
             }
             assert_eq!(p.is_finite(), a.is_finite(), "cell {c}: {p} vs {a}");

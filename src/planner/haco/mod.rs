@@ -982,10 +982,25 @@ impl Ants<'_, '_, '_> {
             let mut cand: [(u8, CellId, f64); 8] = [(0, 0, 0.0); 8];
             let mut cand_dir = [0u8; 8];
             let mut nc = 0;
+            // The cell's allowed and sure steps in one load; only a step the clearances do
+            // not prove goes to the exact test (`safe_step`, a call per direction was a
+            // sixth of the walk on den312d).
+            let bits = g.step_bits(here);
             for &(slot, dir) in &dirs[..nd] {
-                if let Some(next) = p.safe_step(here, dir as usize)
-                    && tabu[next] != stamp
-                {
+                let d = dir as usize;
+                if bits & (1 << d) == 0 {
+                    continue;
+                }
+                let next = if bits & (1 << (8 + d)) != 0 {
+                    let (di, dj) = moves::DIRS8[d];
+                    (here as isize + di as isize + dj as isize * g.cols as isize) as usize
+                } else {
+                    match p.safe_step(here, d) {
+                        Some(next) => next,
+                        None => continue,
+                    }
+                };
+                if tabu[next] != stamp {
                     let w = if random && !all8 {
                         1.0
                     } else {
