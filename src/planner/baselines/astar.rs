@@ -2,7 +2,7 @@
 //! is the colony's safety net.
 
 use super::{State, step_len, trace_back, with_ends};
-use crate::grid::CellId;
+use crate::grid::{CellId, DIRS8};
 use crate::math::Vec2;
 use crate::planner::Problem;
 use crate::planner::queue::{self, MonotoneQueue};
@@ -43,9 +43,9 @@ fn search<Q: MonotoneQueue<Key = u64>>(
     let (gi, gj) = (gi as i64, gj as i64);
     let cell = g.cell as f64;
     let cols = g.cols;
-    // Rounded down a little, so it never overestimates.
-    let h = |c: CellId| -> f64 {
-        let (i, j) = ((c % cols) as i64, (c / cols) as i64);
+    // Rounded down a little, so it never overestimates. From the cell's column and row:
+    // a division per neighbour pushed was a fifth of the search on a 2000 x 2000 map.
+    let h = |(i, j): (i64, i64)| -> f64 {
         let dx = (i - gi).unsigned_abs() as f64;
         let dy = (j - gj).unsigned_abs() as f64;
         crate::planner::moves::octile(dx, dy) * cell * (1.0 - 1e-12)
@@ -57,7 +57,8 @@ fn search<Q: MonotoneQueue<Key = u64>>(
     let s = p.start_cell;
     state[s] = State::open(0.0).0;
     parent[s] = s as u32 + 1;
-    open.put(queue::key(h(s), 0.0), s as u32);
+    let coords = |c: CellId| ((c % cols) as i64, (c / cols) as i64);
+    open.put(queue::key(h(coords(s)), 0.0), s as u32);
     while let Some((_, c)) = open.take() {
         let c = c as usize;
         let sc = State(state[c]);
@@ -69,7 +70,8 @@ fn search<Q: MonotoneQueue<Key = u64>>(
             return Some(trace_back(&parent, c));
         }
         let gc = sc.cost();
-        for d in 0..8 {
+        let (ci, cj) = coords(c);
+        for (d, &(di, dj)) in DIRS8.iter().enumerate() {
             let Some(nb) = step(c, d) else {
                 continue;
             };
@@ -81,7 +83,8 @@ fn search<Q: MonotoneQueue<Key = u64>>(
             if ng < sn.cost() {
                 state[nb] = State::open(ng).0;
                 parent[nb] = c as u32 + 1;
-                open.put(queue::key(ng + h(nb), ng), nb as u32);
+                let nij = (ci + di as i64, cj + dj as i64);
+                open.put(queue::key(ng + h(nij), ng), nb as u32);
             }
         }
     }
