@@ -434,13 +434,6 @@ impl Grid {
         (self.steps[from] & 0xff) as u8
     }
 
-    /// [`Grid::step_mask`] (bits 0-7) with the [sure](Grid::sure_step) steps in bits 8-15,
-    /// in one load: the ants' walk reads a cell's steps once, not per direction.
-    #[inline]
-    pub fn step_bits(&self, from: CellId) -> u16 {
-        self.steps[from]
-    }
-
     /// Whether the clearances alone prove that the robot disc, moved straight between the
     /// two cell centres of this (allowed) step, touches nothing.
     #[inline]

@@ -147,11 +147,21 @@ impl Problem<'_> {
     /// can still have an obstacle corner between them closer than radius + safety. Decided
     /// lazily, once per step, and cheaply where the two clearances prove it: every point of
     /// the step is at least (c_a + c_b - length) / 2 from any obstacle.
+    ///
+    /// Inlined, with the exact test out of line: the ants take millions of these steps, and
+    /// a call per direction was a sixth of their walk on den312d.
+    #[inline]
     pub fn safe_step(&self, from: CellId, dir: usize) -> Option<CellId> {
         let to = self.grid.step(from, dir)?;
         if self.grid.sure_step(from, dir) {
             return Some(to);
         }
+        self.exact_step(from, dir, to)
+    }
+
+    /// [`Problem::safe_step`] for an allowed step the clearances do not prove: the exact
+    /// verdict, cached per cell and direction.
+    fn exact_step(&self, from: CellId, dir: usize, to: CellId) -> Option<CellId> {
         use std::sync::atomic::Ordering::Relaxed;
         let cache = &self.exact_steps[from];
         let bits = cache.load(Relaxed);

@@ -713,7 +713,7 @@ struct RandomAnts {
     /// ahead of it go no further. Beyond it the colony may have stopped (stagnation), and
     /// working out random ants for 64 iterations that never ran was a third of a small
     /// map's plan (the 49 x 49 arena: 17 of 49 million instructions).
-    horizon: Mutex<usize>,
+    horizon: AtomicUsize,
     stopped: AtomicBool,
     /// Workers ahead running (see `work_ahead`).
     active: AtomicUsize,
@@ -736,7 +736,7 @@ impl RandomAnts {
             results: (0..tasks).map(|_| Mutex::new(None)).collect(),
             finished: (0..tasks).map(|_| Condvar::new()).collect(),
             cursor: AtomicUsize::new(0),
-            horizon: Mutex::new(horizon),
+            horizon: AtomicUsize::new(horizon),
             stopped: AtomicBool::new(false),
             active: AtomicUsize::new(0),
         }
@@ -744,15 +744,12 @@ impl RandomAnts {
 
     /// The colony is now sure to run up to iteration `horizon` (of this phase).
     fn advance(&self, horizon: usize) {
-        let mut h = self.horizon.lock().unwrap_or_else(|e| e.into_inner());
-        if horizon > *h {
-            *h = horizon;
-        }
+        self.horizon.fetch_max(horizon, Ordering::AcqRel);
     }
 
     /// Claim the next task in order if its iteration is within the horizon.
     fn next_task(&self) -> Option<usize> {
-        let h = *self.horizon.lock().unwrap_or_else(|e| e.into_inner());
+        let h = self.horizon.load(Ordering::Acquire);
         let mut i = self.cursor.load(Ordering::Acquire);
         loop {
             if i >= self.claimed.len() || i / self.per_iteration > h {
@@ -982,25 +979,10 @@ impl Ants<'_, '_, '_> {
             let mut cand: [(u8, CellId, f64); 8] = [(0, 0, 0.0); 8];
             let mut cand_dir = [0u8; 8];
             let mut nc = 0;
-            // The cell's allowed and sure steps in one load; only a step the clearances do
-            // not prove goes to the exact test (`safe_step`, a call per direction was a
-            // sixth of the walk on den312d).
-            let bits = g.step_bits(here);
             for &(slot, dir) in &dirs[..nd] {
-                let d = dir as usize;
-                if bits & (1 << d) == 0 {
-                    continue;
-                }
-                let next = if bits & (1 << (8 + d)) != 0 {
-                    let (di, dj) = moves::DIRS8[d];
-                    (here as isize + di as isize + dj as isize * g.cols as isize) as usize
-                } else {
-                    match p.safe_step(here, d) {
-                        Some(next) => next,
-                        None => continue,
-                    }
-                };
-                if tabu[next] != stamp {
+                if let Some(next) = p.safe_step(here, dir as usize)
+                    && tabu[next] != stamp
+                {
                     let w = if random && !all8 {
                         1.0
                     } else {
