@@ -293,7 +293,8 @@ impl Grid {
     /// `b`, from their columns and rows alone (no conversion of world coordinates): Theta*'s
     /// sight checks, one per expansion. The walk of the cells crossed where it decides,
     /// else by pieces (a line long enough to pass a corner within `r`); `None` where the
-    /// grid is not cell-exact or `r` is half a cell or more.
+    /// grid is not cell-exact or `r` is 0.49 of a cell or more (the fixed-point pieces'
+    /// boxes must stay inside the grid).
     pub fn exact_cells_clear(&self, a: CellId, b: CellId, r: f32) -> Option<bool> {
         if !self.cell_exact {
             return None;
@@ -357,7 +358,9 @@ impl Grid {
             if blocked == 0 {
                 continue;
             }
-            // As in `pieces_clear`: short or dense pieces go to the band whole.
+            // As in `pieces_clear` (its loop, in integers: sharing one generic loop with it
+            // cost Theta* 3 % more instructions on the Nav2 pair): short or dense pieces go
+            // to the band whole.
             let long = (x1 - x0).max(y1 - y0);
             let dense = long <= long_max && blocked * 8 >= cells.area();
             if long <= short || dense || top + 2 > stack.len() {

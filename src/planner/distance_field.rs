@@ -142,7 +142,7 @@ impl DistanceField {
         // dip a key a few ulps under it).
         let mut heap = Q::for_cell(grid.cell);
         let cell = grid.cell;
-        // The target's column and row once: a division per key was most of the heuristic.
+        // The target's column and row once, not a division per key.
         let target = toward.map(|s| grid.coords(s));
         let h = |i: usize, j: usize| -> f32 { target.map_or(0.0, |t| octile(grid, t, i, j)) };
         if grid.is_free(goal) {
@@ -295,11 +295,11 @@ mod tests {
         let unbanded = DistanceField::search_with::<queue::Dial>(&g, goal, Some(start), None);
         let bound = astar.get(start) + FIELD_MARGIN_CELLS;
         let (mut same, mut forgotten) = (0, 0);
+        let target = g.coords(start);
         for c in 0..g.len() {
             let (p, a) = (plain.get(c), astar.get(c));
             let u = unbanded.get(c);
-            if u.is_finite() && (u + octile(&g, g.coords(start), c % w, c / w) - bound).abs() < 1e-3
-            {
+            if u.is_finite() && (u + octile(&g, target, c % w, c / w) - bound).abs() < 1e-3 {
                 continue; // On the band's edge, where rounding decides.
             }
             assert_eq!(p.is_finite(), a.is_finite(), "cell {c}: {p} vs {a}");

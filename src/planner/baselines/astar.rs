@@ -43,8 +43,9 @@ fn search<Q: MonotoneQueue<Key = u64>>(
     let (gi, gj) = (gi as i64, gj as i64);
     let cell = g.cell as f64;
     let cols = g.cols;
-    // Rounded down a little, so it never overestimates. From the cell's column and row:
-    // a division per neighbour pushed was a fifth of the search on a 2000 x 2000 map.
+    // Rounded down a little, so it never overestimates. From the cell's column and row,
+    // not its id: a division per neighbour pushed cost A* 5-20 % (Berlin_0_256's longest
+    // pairs 1.8-2.1 -> 1.6-1.7 ms).
     let h = |(i, j): (i64, i64)| -> f64 {
         let dx = (i - gi).unsigned_abs() as f64;
         let dy = (j - gj).unsigned_abs() as f64;
