@@ -10,6 +10,7 @@
 //! parry's exact test for the few it meets. The verdict is parry's, as before.
 
 use std::cell::RefCell;
+use std::sync::OnceLock;
 
 use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier2d::parry::query::{self, Ray, RayCast, ShapeCastOptions};
@@ -21,6 +22,12 @@ use crate::world::World;
 
 /// The block columns and rows a collider's grown box covers, inclusive.
 type Span = ((usize, usize), (usize, usize));
+
+/// Side, in blocks, of the tiles whose block lists are built on first use: a plan that
+/// asks for a few first contacts on a 2000 x 2000 map visits a few tiles, where listing
+/// every block's colliders took 101 million instructions (a maze's plan, which visits them
+/// all, pays the same as listing them at once).
+const TILE: usize = 32;
 
 /// The static colliders by block.
 #[derive(Debug, Clone)]
@@ -34,11 +41,27 @@ pub struct ColliderBlocks {
     radius: f32,
     /// The rounding margin the boxes were grown by beyond `radius`.
     margin: f32,
-    /// Block b lists `items[start[b]..start[b + 1]]`, indices into `colliders`.
-    start: Vec<u32>,
-    items: Vec<u32>,
     /// Each collider with its bounding box grown by the radius (and a rounding margin).
     colliders: Vec<(ColliderHandle, Aabb)>,
+    /// The blocks each collider's grown box covers (`None`: none of the grid's).
+    spans: Vec<Option<Span>>,
+    /// Tiles per row of tiles.
+    tile_cols: usize,
+    /// Tile t's colliders are `tile_items[tile_start[t]..tile_start[t + 1]]`, indices into
+    /// `colliders`, ascending.
+    tile_start: Vec<u32>,
+    tile_items: Vec<u32>,
+    /// Each tile's block lists, built on first use.
+    tiles: Vec<OnceLock<Tile>>,
+}
+
+/// The block lists of one tile: block (i, j) of the tile (`j * TILE + i`) lists
+/// `items[start[b]..start[b + 1]]`, indices into the colliders, ascending as the whole
+/// grid's lists were.
+#[derive(Debug, Clone)]
+struct Tile {
+    start: Vec<u32>,
+    items: Vec<u32>,
 }
 
 impl ColliderBlocks {
@@ -79,27 +102,34 @@ impl ColliderBlocks {
                 ))
             })
             .collect();
-        let mut count = vec![0u32; cols * rows + 1];
-        for ((i0, i1), (j0, j1)) in spans.iter().flatten() {
-            for j in *j0..=*j1 {
-                for i in *i0..=*i1 {
-                    count[j * cols + i + 1] += 1;
+        // Which colliders each tile holds, ascending.
+        let tile_cols = cols.div_ceil(TILE);
+        let tiles_n = tile_cols * rows.div_ceil(TILE);
+        let tile_range =
+            |((i0, i1), (j0, j1)): Span| ((i0 / TILE, i1 / TILE), (j0 / TILE, j1 / TILE));
+        let mut count = vec![0u32; tiles_n + 1];
+        for span in spans.iter().flatten() {
+            let ((i0, i1), (j0, j1)) = tile_range(*span);
+            for j in j0..=j1 {
+                for i in i0..=i1 {
+                    count[j * tile_cols + i + 1] += 1;
                 }
             }
         }
-        for b in 1..count.len() {
-            count[b] += count[b - 1];
+        for t in 1..count.len() {
+            count[t] += count[t - 1];
         }
-        let start = count.clone();
+        let tile_start = count.clone();
         let mut fill = count;
-        let mut items = vec![0u32; *start.last().unwrap_or(&0) as usize];
+        let mut tile_items = vec![0u32; *tile_start.last().unwrap_or(&0) as usize];
         for (k, span) in spans.iter().enumerate() {
-            if let Some(((i0, i1), (j0, j1))) = span {
-                for j in *j0..=*j1 {
-                    for i in *i0..=*i1 {
-                        let b = j * cols + i;
-                        items[fill[b] as usize] = k as u32;
-                        fill[b] += 1;
+            if let Some(span) = span {
+                let ((i0, i1), (j0, j1)) = tile_range(*span);
+                for j in j0..=j1 {
+                    for i in i0..=i1 {
+                        let t = j * tile_cols + i;
+                        tile_items[fill[t] as usize] = k as u32;
+                        fill[t] += 1;
                     }
                 }
             }
@@ -111,10 +141,55 @@ impl ColliderBlocks {
             rows,
             radius,
             margin,
-            start,
-            items,
             colliders,
+            spans,
+            tile_cols,
+            tile_start,
+            tile_items,
+            tiles: (0..tiles_n).map(|_| OnceLock::new()).collect(),
         }
+    }
+
+    /// The block lists of tile `t`: each collider of the tile listed in every block of the
+    /// tile its span covers, in ascending order.
+    fn build_tile(&self, t: usize) -> Tile {
+        let (ti, tj) = (t % self.tile_cols, t / self.tile_cols);
+        let (bi0, bj0) = (ti * TILE, tj * TILE);
+        let mine = &self.tile_items[self.tile_start[t] as usize..self.tile_start[t + 1] as usize];
+        // The span clipped to this tile, in the tile's block coordinates.
+        let local = |k: u32| {
+            let ((i0, i1), (j0, j1)) = self.spans[k as usize].expect("listed colliders have spans");
+            (
+                (i0.max(bi0) - bi0, i1.min(bi0 + TILE - 1) - bi0),
+                (j0.max(bj0) - bj0, j1.min(bj0 + TILE - 1) - bj0),
+            )
+        };
+        let mut count = vec![0u32; TILE * TILE + 1];
+        for &k in mine {
+            let ((i0, i1), (j0, j1)) = local(k);
+            for j in j0..=j1 {
+                for i in i0..=i1 {
+                    count[j * TILE + i + 1] += 1;
+                }
+            }
+        }
+        for b in 1..count.len() {
+            count[b] += count[b - 1];
+        }
+        let start = count.clone();
+        let mut fill = count;
+        let mut items = vec![0u32; *start.last().unwrap_or(&0) as usize];
+        for &k in mine {
+            let ((i0, i1), (j0, j1)) = local(k);
+            for j in j0..=j1 {
+                for i in i0..=i1 {
+                    let b = j * TILE + i;
+                    items[fill[b] as usize] = k;
+                    fill[b] += 1;
+                }
+            }
+        }
+        Tile { start, items }
     }
 
     /// How far beyond the disc's reach a collider is listed in a block, for blocks of
@@ -156,7 +231,7 @@ impl ColliderBlocks {
 
     /// Visit the blocks segment ab crosses, in order from a, with the segment parameter at
     /// which it enters each; `f` returns `false` to stop.
-    fn walk(&self, a: Vec2, b: Vec2, mut f: impl FnMut(usize, f32) -> bool) {
+    fn walk(&self, a: Vec2, b: Vec2, mut f: impl FnMut(usize, usize, f32) -> bool) {
         let ua = (a - self.origin) / self.side;
         let ub = (b - self.origin) / self.side;
         let clamp = |v: f32, n: usize| (v.floor().max(0.0) as usize).min(n - 1);
@@ -178,7 +253,7 @@ impl ColliderBlocks {
         let steps = (ex - x).abs() + (ey - y).abs();
         let mut t = 0.0;
         for k in 0..=steps {
-            if !f((y as usize) * self.cols + x as usize, t) || k == steps {
+            if !f(x as usize, y as usize, t) || k == steps {
                 return;
             }
             // Step along the axis whose border comes first, unless that one is done.
@@ -195,10 +270,13 @@ impl ColliderBlocks {
         }
     }
 
-    /// The colliders listed in block `b`.
+    /// The colliders listed in block (x, y), its tile's lists built if they are not yet.
     #[inline]
-    fn block(&self, b: usize) -> &[u32] {
-        &self.items[self.start[b] as usize..self.start[b + 1] as usize]
+    fn block(&self, x: usize, y: usize) -> &[u32] {
+        let t = (y / TILE) * self.tile_cols + x / TILE;
+        let tile = self.tiles[t].get_or_init(|| self.build_tile(t));
+        let b = (y % TILE) * TILE + x % TILE;
+        &tile.items[tile.start[b] as usize..tile.start[b + 1] as usize]
     }
 
     /// Visit, in the order of the blocks segment ab crosses, each collider listed there
@@ -215,8 +293,8 @@ impl ColliderBlocks {
         STAMPS.with(|s| {
             let mut s = s.borrow_mut();
             let stamp = s.next(self.colliders.len());
-            self.walk(a, b, |blk, t_enter| {
-                for &k in self.block(blk) {
+            self.walk(a, b, |x, y, t_enter| {
+                for &k in self.block(x, y) {
                     let k = k as usize;
                     if s.seen[k] == stamp {
                         continue;
