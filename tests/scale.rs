@@ -160,3 +160,39 @@ fn the_bounded_distance_field_is_exact_where_it_is_finite_and_settles_the_start(
     }
     assert!(settled * 4 < reachable, "{settled} of {reachable}");
 }
+
+/// On a cell-exact map above 262,144 cells the corridor's second opinion searches a grid
+/// pooled from the map's own cells, with the map's exact sight: its path is exact-safe by
+/// parry's sweep over rapier's BVH, joins start and goal, is no longer than the octile
+/// optimum, and the plan that compares it stays exact-safe and no longer than either.
+#[test]
+fn the_coarse_corridor_of_a_large_map_is_pooled_and_exact_safe() {
+    let world = synth::blocks(600, 0.05, 0.10, 8, 9).to_world().unwrap();
+    let grid = Grid::from_world(&world);
+    assert!(grid.is_cell_exact());
+    let k = planner::corridor::coarse_factor(&grid).expect("a large grid");
+    let pooled = grid.pooled(k).expect("a cell-exact grid pools");
+    assert_eq!((pooled.cols, pooled.rows), (600 / k, 600 / k));
+    let los = planner::LineOfSight::new(&world, &grid);
+    let (s, g) = (world.spec.start, world.spec.goal);
+    let alone = planner::corridor::coarse_corridor(&world, &grid, &los, s, g, None)
+        .expect("the coarse grid has a route");
+    assert_eq!((alone[0], *alone.last().unwrap()), (s, g));
+    assert_eq!(world.path_hit(&alone, world.inflation()), None);
+    let run = |algo| {
+        plan(
+            &world,
+            &grid,
+            &HacoConfig {
+                algo,
+                ..HacoConfig::default()
+            },
+        )
+    };
+    let (haco, astar) = (run(Algo::Haco), run(Algo::Astar));
+    let octile = astar.length.unwrap();
+    assert!(antnav::path::polyline_length(&alone) <= octile);
+    assert_exact_safe(&world, &haco, "600 x 600 blocks: haco");
+    let candidate = haco.corridor_candidate.expect("a large grid is compared");
+    assert!(haco.length.unwrap() <= candidate + 1e-3);
+}

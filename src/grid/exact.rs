@@ -1146,4 +1146,82 @@ mod tests {
         w.override_robot(Some(0.2), None, None).unwrap();
         assert!(!Grid::from_world(&w).is_cell_exact());
     }
+
+    /// A cell-exact grid pooled `k` times coarser has the cells the world rasterised at
+    /// that size has: on maps sparse and dense, an origin off zero, and sides the factor
+    /// does not divide (the last coarse cells reach past the border). Where the cell's
+    /// side is not exact in `f32` (0.05), a coarse centre on an obstacle's edge, or on the
+    /// seam of two of the map's rectangles, is one the rasteriser's rounding decides (its
+    /// distance comes out a little above 0): only such centres may differ there, and the
+    /// pooled grid is right (the centre touches an obstacle). A rule that looked at fewer of the four cells
+    /// round a coarse centre would fail it: the cell up and right of the centre alone
+    /// disagrees on every map.
+    #[test]
+    fn pooled_cells_are_the_rasterised_ones() {
+        let mut disagreed = 0;
+        for (seed, share, res, (cols, rows)) in [
+            (11u64, 0.03, 1.0f32, (64, 48)),
+            (12, 0.3, 0.25, (90, 70)),
+            (13, 0.6, 0.5, (101, 37)),
+            (14, 0.1, 1.0, (33, 65)),
+            (15, 0.3, 0.05, (90, 70)),
+        ] {
+            let w = random_map_with(seed, cols, rows, Vec2::new(-3.0, 1.5), res, share);
+            let g = Grid::from_world(&w);
+            assert!(g.is_cell_exact());
+            for k in [2usize, 4, 8] {
+                let pooled = g.pooled(k).unwrap();
+                let ras = g.resampled(&w, g.cell * k as f32);
+                assert_eq!(
+                    (pooled.cols, pooled.rows),
+                    (ras.cols, ras.rows),
+                    "seed {seed} k {k}"
+                );
+                assert_eq!(pooled.origin, ras.origin);
+                assert_eq!(pooled.cell, ras.cell);
+                assert_eq!(pooled.inflation, ras.inflation);
+                // The four fine cells round coarse cell c's centre (off the grid: blocked).
+                let round = |c: usize| {
+                    let (ci, cj) = pooled.coords(c);
+                    let (x, y) = (ci * k + k / 2, cj * k + k / 2);
+                    [(x - 1, y - 1), (x, y - 1), (x - 1, y), (x, y)]
+                        .map(|(i, j)| i >= g.cols || j >= g.rows || g.is_blocked(g.id(i, j)))
+                };
+                let differ: Vec<usize> = (0..ras.len())
+                    .filter(|&c| pooled.is_blocked(c) != ras.is_blocked(c))
+                    .collect();
+                if res == 0.05 {
+                    // Only centres the rasteriser put within rounding of an obstacle (the
+                    // f32 rounding of these coordinates, as the cell-exact check allows):
+                    // on an edge, or on the seam of two of the map's rectangles inside one.
+                    let size = g.cols.max(g.rows) as f32 * g.cell;
+                    let tol = 16.0 * f32::EPSILON * (g.origin.abs().max_element() + size);
+                    assert!(
+                        differ.iter().all(|&c| ras.clearance(c) <= tol),
+                        "seed {seed} k {k}"
+                    );
+                    assert!(!differ.is_empty(), "seed {seed} k {k}: none on an edge?");
+                } else {
+                    assert!(differ.is_empty(), "seed {seed} k {k}: cells {differ:?}");
+                    for c in 0..ras.len() {
+                        assert_eq!(pooled.step_mask(c), ras.step_mask(c), "seed {seed} k {k}");
+                    }
+                }
+                // The weaker rule: only the fine cell up and right of the coarse centre.
+                disagreed += (0..ras.len()).any(|c| round(c)[3] != ras.is_blocked(c)) as usize;
+                // Nothing certified from flags alone: every step is tested exactly.
+                assert!((0..pooled.len()).all(|c| (0..8).all(|d| !pooled.sure_step(c, d))));
+            }
+        }
+        assert_eq!(disagreed, 15);
+        // Only cell-exact grids pool, and only by even factors.
+        let inflated = {
+            let mut w = random_map_with(15, 40, 40, Vec2::ZERO, 1.0, 0.1);
+            w.override_robot(Some(0.2), None, None).unwrap();
+            w
+        };
+        assert!(Grid::from_world(&inflated).pooled(4).is_none());
+        let w = random_map_with(16, 40, 40, Vec2::ZERO, 1.0, 0.1);
+        assert!(Grid::from_world(&w).pooled(3).is_none());
+    }
 }

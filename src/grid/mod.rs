@@ -232,6 +232,46 @@ impl Grid {
         Self::rasterise(world, cell, self.inflation)
     }
 
+    /// On a [cell-exact](Grid::is_cell_exact) grid, the grid of cells `k` times the side
+    /// (`k` even) that [`Grid::resampled`] would rasterise, from this grid's cells alone:
+    /// a coarse cell is blocked where its centre is, and its centre is a corner of this
+    /// grid's cells, inside an obstacle or on one's edge exactly when one of the four cells
+    /// round it is blocked (or off the grid: the border). No collider is measured (the
+    /// corridor's coarse grid of a 2000 x 2000 map: 194 million instructions rasterised,
+    /// 3 pooled). Where the cell's side is not exact in `f32` (0.05 m), the rasteriser's
+    /// rounding calls some centres on an edge, or on the seam of two of a map's
+    /// rectangles, free; pooled, they touch an obstacle and are blocked.
+    /// Its clearances are 0, so it certifies nothing: a search on it takes its sight from
+    /// this grid ([`Problem::with_sight_of`](crate::planner::Problem::with_sight_of)).
+    /// `None` on other grids or for an odd `k`.
+    pub fn pooled(&self, k: usize) -> Option<Grid> {
+        if !self.cell_exact || k < 2 || !k.is_multiple_of(2) {
+            return None;
+        }
+        let (cols, rows) = (self.cols.div_ceil(k), self.rows.div_ceil(k));
+        let fine_blocked = |i: usize, j: usize| {
+            i >= self.cols || j >= self.rows || self.blocked[j * self.cols + i]
+        };
+        let mut blocked = vec![false; cols * rows];
+        blocked
+            .par_chunks_mut(cols)
+            .enumerate()
+            .for_each(|(cj, row)| {
+                let y = cj * k + k / 2;
+                for (ci, b) in row.iter_mut().enumerate() {
+                    let x = ci * k + k / 2;
+                    *b = fine_blocked(x - 1, y - 1)
+                        || fine_blocked(x, y - 1)
+                        || fine_blocked(x - 1, y)
+                        || fine_blocked(x, y);
+                }
+            });
+        let mut grid = Grid::from_blocked(cols, rows, self.cell * k as f32, blocked);
+        grid.origin = self.origin;
+        grid.inflation = self.inflation;
+        Some(grid)
+    }
+
     /// [`Grid::from_world`] for a robot of its own rather than the world's `[robot]`: the
     /// colliders grown by `robot`'s radius + safety (issue #14: map and robot apart).
     pub fn for_robot(world: &World, robot: &RobotSpec) -> Grid {
@@ -363,6 +403,9 @@ impl Grid {
         // On a cell-exact grid every allowed step keeps half a cell from the blocked squares
         // (a diagonal passes the corner of four free cells).
         let exact = self.cell_exact && cell > 1e-3;
+        // A grid from flags alone has clearances of 0, which prove no step (the pooled
+        // coarse grid of a 2000 x 2000 map: 17 million instructions to find that out).
+        let certifies = self.from_world;
         let diag = cell * std::f32::consts::SQRT_2;
         // Flat offsets of the eight neighbours, in the order of DIRS8.
         let off: [isize; 8] = DIRS8.map(|(di, dj)| di as isize + dj as isize * cols as isize);
@@ -393,7 +436,9 @@ impl Grid {
                 let allowed =
                     (near & 0x55) | (near & near.rotate_left(1) & near.rotate_right(1) & 0xAA);
                 let mut sure = allowed;
-                if !exact {
+                if !certifies {
+                    sure = 0;
+                } else if !exact {
                     sure = 0;
                     let mut bits = allowed;
                     while bits != 0 {

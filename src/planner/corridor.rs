@@ -14,6 +14,11 @@
 //! the exact line of sight, and keeps whichever of the two paths is shorter. Theta*'s
 //! segments are tested exactly against the colliders whatever the grid, and the pull keeps
 //! a path exact-safe, so the guarantee does not depend on the coarse grid: it only guides.
+//! A cell-exact grid (a map) pools its own cells into the coarse one ([`Grid::pooled`]:
+//! the cells the rasteriser would give, without measuring a collider) and lends the
+//! search its exact sight, so the coarse grid certifies nothing and builds no collider
+//! lists of its own: on a 2000 x 2000 map a single plan's search went from 83 to 38 ms
+//! (median of 24 pairs), most of it the coarse grid's rasterising.
 //! A coarse grid closes gaps narrower than a few of its cells; there the colony's path
 //! stands. `--preset paper` turns it off (`--no-corridor-candidate`).
 //!
@@ -177,8 +182,14 @@ pub fn coarse_corridor(
     deadline: Option<Instant>,
 ) -> Option<Vec<Vec2>> {
     let k = coarse_factor(grid)?;
-    let coarse = grid.coarse_with(|| grid.resampled(world, grid.cell * k as f32));
-    let problem = Problem::new(world, coarse, start, goal).ok()?;
+    // A cell-exact grid pools its own cells and lends its exact sight: the same coarse
+    // cells as rasterised, without measuring a collider.
+    let coarse = grid.coarse_with(|| {
+        grid.pooled(k)
+            .unwrap_or_else(|| grid.resampled(world, grid.cell * k as f32))
+    });
+    let sight = if grid.is_cell_exact() { grid } else { coarse };
+    let problem = Problem::with_sight_of(world, coarse, sight, start, goal).ok()?;
     if deadline.is_some_and(|d| Instant::now() >= d) {
         return None;
     }
