@@ -1,7 +1,7 @@
 //! Grid A* over flat arrays: the Moving AI octile optimum, and the exact-edge variant that
 //! is the colony's safety net.
 
-use super::{State, step_len, trace_back, with_ends};
+use super::{SearchArrays, State, step_len, trace_back, with_ends};
 use crate::grid::{CellId, DIRS8};
 use crate::math::Vec2;
 use crate::planner::Problem;
@@ -51,11 +51,16 @@ fn search<Q: MonotoneQueue<Key = u64>>(
         let dy = (j - gj).unsigned_abs() as f64;
         crate::planner::moves::octile(dx, dy) * cell * (1.0 - 1e-12)
     };
-    let mut state = vec![0u64; n];
-    // parent + 1 (0: none), so that this array too starts as zero pages.
-    let mut parent = vec![0u32; n];
+    // Zero until reached; kept on the thread for the next search ([`SearchArrays`]).
+    let mut arrays = SearchArrays::take(n);
     let mut open = Q::default();
     let s = p.start_cell;
+    arrays.reach(s);
+    let SearchArrays {
+        state,
+        parent,
+        touched,
+    } = &mut arrays;
     state[s] = State::open(0.0).0;
     parent[s] = s as u32 + 1;
     let coords = |c: CellId| ((c % cols) as i64, (c / cols) as i64);
@@ -68,7 +73,7 @@ fn search<Q: MonotoneQueue<Key = u64>>(
         }
         state[c] = sc.close().0;
         if c == p.goal_cell {
-            return Some(trace_back(&parent, c));
+            return Some(trace_back(parent, c));
         }
         let gc = sc.cost();
         let (ci, cj) = coords(c);
@@ -82,6 +87,9 @@ fn search<Q: MonotoneQueue<Key = u64>>(
             }
             let ng = gc + step_len(g.cell, d);
             if ng < sn.cost() {
+                if sn.0 == 0 {
+                    touched.push(nb as u32);
+                }
                 state[nb] = State::open(ng).0;
                 parent[nb] = c as u32 + 1;
                 let nij = (ci + di as i64, cj + dj as i64);

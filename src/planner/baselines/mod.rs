@@ -57,6 +57,87 @@ impl State {
     }
 }
 
+/// A grid search's per-cell words ([`State`]) and parents + 1, all zero when taken.
+///
+/// Kept on the thread between searches of grids of one size and cleared only where the
+/// last search wrote: in a batch of plans on a 2000 x 2000 map, a fresh pair of arrays per
+/// search (48 MB) was cleared by `memset` or faulted in page by page each time, about
+/// half of A*'s time on the Nav2 maps' random pairs. The first search on a thread gets
+/// zero pages, as before; each thread keeps at most one pair (the last size it searched).
+pub(crate) struct SearchArrays {
+    /// Per cell, its [`State`] word (0: not reached).
+    pub(crate) state: Vec<u64>,
+    /// Per cell, its parent + 1 (0: none).
+    pub(crate) parent: Vec<u32>,
+    /// The cells whose word was 0 when [`SearchArrays::reach`] was called on them.
+    touched: Vec<u32>,
+}
+
+/// The arrays a [`SearchArrays`] hands back: state, parents, the touched list (empty).
+type Spare = (Vec<u64>, Vec<u32>, Vec<u32>);
+
+thread_local! {
+    static SPARE: std::cell::RefCell<Option<Spare>> = const { std::cell::RefCell::new(None) };
+}
+
+impl SearchArrays {
+    /// Arrays for a grid of `n` cells: the thread's spare ones if they are that size, else
+    /// new zeroed ones.
+    pub(crate) fn take(n: usize) -> SearchArrays {
+        let spare = SPARE.with(|s| s.borrow_mut().take());
+        match spare {
+            Some((state, parent, touched)) if state.len() == n => SearchArrays {
+                state,
+                parent,
+                touched,
+            },
+            _ => SearchArrays {
+                state: vec![0; n],
+                parent: vec![0; n],
+                touched: Vec::new(),
+            },
+        }
+    }
+
+    /// Note that the search is about to write cell `c`'s word or parent: called before
+    /// every write to a cell that may not have been reached yet.
+    #[inline]
+    pub(crate) fn reach(&mut self, c: CellId) {
+        if self.state[c] == 0 {
+            self.touched.push(c as u32);
+        }
+    }
+}
+
+impl Drop for SearchArrays {
+    /// Clear what the search wrote and keep the arrays as the thread's spare.
+    fn drop(&mut self) {
+        let n = self.state.len();
+        if self.touched.len() > n / 8 {
+            // Most of the grid: one pass is cheaper than a scattered one.
+            self.state.fill(0);
+            self.parent.fill(0);
+        } else {
+            for &c in &self.touched {
+                self.state[c as usize] = 0;
+                self.parent[c as usize] = 0;
+            }
+        }
+        self.touched.clear();
+        let arrays = (
+            std::mem::take(&mut self.state),
+            std::mem::take(&mut self.parent),
+            std::mem::take(&mut self.touched),
+        );
+        // During a thread's teardown the slot may be gone: the arrays are then freed.
+        let _ = SPARE.try_with(|s| {
+            if let Ok(mut slot) = s.try_borrow_mut() {
+                *slot = Some(arrays);
+            }
+        });
+    }
+}
+
 /// The cells from the search's root to `end`, following `parent` (each cell's parent + 1,
 /// 0 for none; the root is its own parent).
 pub(crate) fn trace_back(parent: &[u32], end: CellId) -> Vec<CellId> {
@@ -102,5 +183,52 @@ mod tests {
         let parent = [3, 0, 3, 1];
         assert_eq!(trace_back(&parent, 3), vec![2, 0, 3]);
         assert_eq!(trace_back(&parent, 2), vec![2]);
+    }
+
+    /// Searches one after another on a thread's kept arrays find what searches on fresh
+    /// arrays find (each on a thread of its own), and leave the arrays all zero: Theta*'s
+    /// reopened cells, A*'s, and the exact-edge A*'s included. A search that wrote a cell
+    /// without noting it would leave a word behind and fail the last check.
+    #[test]
+    fn kept_search_arrays_are_cleared_and_change_no_result() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(21);
+        let (cols, rows) = (70, 50);
+        let occupied = (0..cols * rows).map(|_| rng.random_bool(0.3)).collect();
+        let world = crate::maps::GridMap {
+            name: "kept".into(),
+            cols,
+            rows,
+            resolution: 1.0,
+            occupied,
+            origin: Vec2::ZERO,
+            start: None,
+            goal: None,
+            units: None,
+        }
+        .to_world()
+        .unwrap();
+        let grid = crate::grid::Grid::from_world(&world);
+        let free: Vec<CellId> = (0..grid.len()).filter(|&c| grid.is_free(c)).collect();
+        type Search = fn(&Problem) -> Option<Vec<Vec2>>;
+        let searches: [Search; 3] = [astar_path, thetastar_path, exact_grid_path];
+        let mut found = 0;
+        for k in 0..40 {
+            let (a, b) = (
+                free[rng.random_range(0..free.len())],
+                free[rng.random_range(0..free.len())],
+            );
+            let (s, g) = (grid.center(a), grid.center(b));
+            let p = Problem::new(&world, &grid, s, g).unwrap();
+            let search = searches[k % 3];
+            let here = search(&p);
+            let fresh = std::thread::scope(|t| t.spawn(|| search(&p)).join().unwrap());
+            assert_eq!(here, fresh, "pair {k}");
+            found += here.is_some() as usize;
+        }
+        assert!(found > 10, "{found} of 40 pairs joined");
+        let kept = SearchArrays::take(grid.len());
+        assert!(kept.state.iter().all(|&w| w == 0));
+        assert!(kept.parent.iter().all(|&w| w == 0));
     }
 }

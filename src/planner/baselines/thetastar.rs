@@ -1,6 +1,6 @@
 //! Lazy Theta*: any-angle paths with the exact line of sight.
 
-use super::{State, step_len, trace_back, with_ends};
+use super::{SearchArrays, State, step_len, trace_back, with_ends};
 use crate::grid::{CellId, DIRS8};
 use crate::math::Vec2;
 use crate::planner::Problem;
@@ -51,10 +51,15 @@ fn search(p: &Problem, sight: Sight) -> Option<Vec<Vec2>> {
     let cols = g.cols;
     let cell = g.cell as f64;
     let (gi, gj) = g.coords(p.goal_cell);
-    // Cost and closed flag per cell, and parent + 1 (0: none): zero pages until reached,
-    // as in the grid A* ([`State`]).
-    let mut state = vec![0u64; n];
-    let mut parent = vec![0u32; n];
+    // Cost and closed flag per cell, and parent + 1 (0: none): zero until reached, as in
+    // the grid A* ([`State`], [`SearchArrays`]).
+    let mut arrays = SearchArrays::take(n);
+    arrays.reach(p.start_cell);
+    let SearchArrays {
+        state,
+        parent,
+        touched,
+    } = &mut arrays;
     let cost = |state: &[u64], c: CellId| State(state[c]).cost();
     let closed = |state: &[u64], c: CellId| State(state[c]).closed();
     // f, then among equal f the deeper node first, as in the grid A*.
@@ -97,7 +102,7 @@ fn search(p: &Problem, sight: Sight) -> Option<Vec<Vec2>> {
     heap.put(key(g.coords(s), 0.0), s as u32);
     while let Some((_, c)) = heap.take() {
         let c = c as usize;
-        if closed(&state, c) {
+        if closed(state, c) {
             continue;
         }
         let cij = (c % cols, c / cols);
@@ -112,9 +117,9 @@ fn search(p: &Problem, sight: Sight) -> Option<Vec<Vec2>> {
                     Sight::Grid => g.step(c, d),
                 };
                 if let Some(nb) = step
-                    && closed(&state, nb)
+                    && closed(state, nb)
                 {
-                    let via = cost(&state, nb) + step_len(g.cell, d);
+                    let via = cost(state, nb) + step_len(g.cell, d);
                     if via < best.0 {
                         best = (via, nb);
                     }
@@ -131,7 +136,7 @@ fn search(p: &Problem, sight: Sight) -> Option<Vec<Vec2>> {
         }
         state[c] = State(state[c]).close().0;
         if c == p.goal_cell {
-            let cells = trace_back(&parent, c);
+            let cells = trace_back(parent, c);
             return Some(with_ends(p, cells.iter().map(|&c| g.center(c)).collect()));
         }
         let pc = parent[c] as usize - 1;
@@ -142,15 +147,18 @@ fn search(p: &Problem, sight: Sight) -> Option<Vec<Vec2>> {
             let Some(nb) = g.step(c, d) else {
                 continue;
             };
-            if closed(&state, nb) {
+            if closed(state, nb) {
                 continue;
             }
             let nij = (
                 (cij.0 as i64 + di as i64) as usize,
                 (cij.1 as i64 + dj as i64) as usize,
             );
-            let cand = cost(&state, pc) + between(pij, nij);
-            if cand < cost(&state, nb) {
+            let cand = cost(state, pc) + between(pij, nij);
+            if cand < cost(state, nb) {
+                if state[nb] == 0 {
+                    touched.push(nb as u32);
+                }
                 state[nb] = State::open(cand).0;
                 parent[nb] = pc as u32 + 1;
                 heap.put(key(nij, cand), nb as u32);
