@@ -238,7 +238,7 @@ impl Grid {
     /// grid's cells, inside an obstacle or on one's edge exactly when one of the four cells
     /// round it is blocked (or off the grid: the border). No collider is measured (the
     /// corridor's coarse grid of a 2000 x 2000 map: 194 million instructions rasterised,
-    /// 3 pooled). Where the cell's side is not exact in `f32` (0.05 m), the rasteriser's
+    /// 9 pooled). Where the cell's side is not exact in `f32` (0.05 m), the rasteriser's
     /// rounding calls some centres on an edge, or on the seam of two of a map's
     /// rectangles, free; pooled, they touch an obstacle and are blocked.
     /// Its clearances are 0, so it certifies nothing: a search on it takes its sight from
