@@ -20,60 +20,87 @@ pub struct SmellArea {
 
 impl SmellArea {
     /// Shadowcast from `goal` over `grid`'s blocked cells.
+    ///
+    /// Each row's columns are clipped to the grid first (the cells beyond it are walls:
+    /// all they can do is end the row, which is done once), and walked by flat index; only
+    /// a row's two end columns can lie outside its slopes (the symmetry test). The same
+    /// cells as the textbook loop (kept in the tests), at half its instructions on a
+    /// 2000 x 2000 map (42 -> 21 million for a goal that sees 616,000 cells).
     pub fn compute(grid: &Grid, goal: CellId) -> SmellArea {
         let mut visible = vec![false; grid.len()];
         let (gx, gy) = grid.coords(goal);
         let (ox, oy) = (gx as i64, gy as i64);
+        let blocked = grid.blocked();
         visible[goal] = grid.is_free(goal);
         let mut count = usize::from(visible[goal]);
-        let cols = grid.cols as i64;
-        let rows = grid.rows as i64;
-        // Opaque: blocked or off the grid.
-        let wall = |x: i64, y: i64| -> bool {
-            x < 0
-                || y < 0
-                || x >= cols
-                || y >= rows
-                || grid.is_blocked(grid.id(x as usize, y as usize))
-        };
+        let (cols, rows) = (grid.cols as i64, grid.rows as i64);
         for quadrant in 0..4u8 {
-            let transform = |depth: i64, col: i64| -> (i64, i64) {
-                match quadrant {
-                    0 => (ox + col, oy + depth), // north (y up)
-                    1 => (ox + col, oy - depth), // south
-                    2 => (ox + depth, oy + col), // east
-                    _ => (ox - depth, oy + col), // west
-                }
+            // Row `depth` of the quadrant: the cell of column `col` is `(x, y)` below; along
+            // a row, cells are `stride` apart. `across` is the extent along the row, `along`
+            // the one the depth runs in, `o_across` the goal's coordinate along the row.
+            let (stride, across, along, o_across, o_along, sign) = match quadrant {
+                0 => (1, cols, rows, ox, oy, 1),     // north (y up)
+                1 => (1, cols, rows, ox, oy, -1),    // south
+                2 => (cols, rows, cols, oy, ox, 1),  // east
+                _ => (cols, rows, cols, oy, ox, -1), // west
             };
-            // Rows to scan: (depth, start slope, end slope), slopes as fractions (num, den).
+            let id_of = |depth: i64, col: i64| -> usize {
+                let (x, y) = match quadrant {
+                    0 => (ox + col, oy + depth),
+                    1 => (ox + col, oy - depth),
+                    2 => (ox + depth, oy + col),
+                    _ => (ox - depth, oy + col),
+                };
+                (y * cols + x) as usize
+            };
+            // Columns on the grid: o_across + col in [0, across).
+            let (col_lo, col_hi) = (-o_across, across - 1 - o_across);
+            // Rows: (depth, start slope, end slope), slopes as fractions (num, den).
             let mut stack: Vec<(i64, Slope, Slope)> = vec![(1, (-1, 1), (1, 1))];
             while let Some((depth, mut start, end)) = stack.pop() {
-                if depth > cols.max(rows) + 1 {
+                let line = o_along + sign * depth;
+                if line < 0 || line >= along {
+                    // Off the grid: every cell a wall, nothing seen, nothing further.
                     continue;
                 }
                 // Columns of this row: round_ties_up(depth * start) ..= round_ties_down(depth * end)
                 let min_col = round_ties_up(depth * start.0, start.1);
                 let max_col = round_ties_down(depth * end.0, end.1);
-                let mut prev: Option<bool> = None; // Some(is_wall)
-                for col in min_col..=max_col {
-                    let (x, y) = transform(depth, col);
-                    let is_wall = wall(x, y);
-                    let symmetric =
-                        col * start.1 >= depth * start.0 && col * end.1 <= depth * end.0;
-                    if symmetric && !is_wall {
-                        let id = grid.id(x as usize, y as usize);
-                        // The octants share their edges: count each cell once.
-                        count += usize::from(!visible[id]);
-                        visible[id] = true;
-                    }
-                    if prev == Some(true) && !is_wall {
-                        // slope(tile) = (2col - 1) / (2depth)
-                        start = (2 * col - 1, 2 * depth);
-                    }
-                    if prev == Some(false) && is_wall {
+                let (first, last) = (min_col.max(col_lo), max_col.min(col_hi));
+                if first > last {
+                    // Every column off the grid.
+                    continue;
+                }
+                // Columns before `first` are walls (off the grid).
+                let mut prev: Option<bool> = (min_col < first).then_some(true);
+                let mut id = id_of(depth, first);
+                for col in first..=last {
+                    let is_wall = blocked[id];
+                    if !is_wall {
+                        let symmetric = (col != min_col || col * start.1 >= depth * start.0)
+                            && (col != max_col || col * end.1 <= depth * end.0);
+                        if symmetric {
+                            // The octants share their edges: count each cell once.
+                            count += usize::from(!visible[id]);
+                            visible[id] = true;
+                        }
+                        if prev == Some(true) {
+                            // slope(tile) = (2col - 1) / (2depth)
+                            start = (2 * col - 1, 2 * depth);
+                        }
+                    } else if prev == Some(false) {
                         stack.push((depth + 1, start, (2 * col - 1, 2 * depth)));
                     }
                     prev = Some(is_wall);
+                    id = id.wrapping_add(stride as usize);
+                }
+                if max_col > last {
+                    // The next column is off the grid: a wall that ends the row.
+                    if prev == Some(false) {
+                        let col = last + 1;
+                        stack.push((depth + 1, start, (2 * col - 1, 2 * depth)));
+                    }
+                    prev = Some(true);
                 }
                 if prev == Some(false) {
                     stack.push((depth + 1, start, end));
@@ -158,6 +185,100 @@ mod tests {
                     .collect()
             })
             .collect()
+    }
+
+    /// The textbook loop (Albert Ford's symmetric shadowcasting, cell by cell, every
+    /// column of every row with its symmetry test): the oracle for [`SmellArea::compute`].
+    fn reference(grid: &Grid, goal: CellId) -> Vec<bool> {
+        let mut visible = vec![false; grid.len()];
+        let (gx, gy) = grid.coords(goal);
+        let (ox, oy) = (gx as i64, gy as i64);
+        visible[goal] = grid.is_free(goal);
+        let (cols, rows) = (grid.cols as i64, grid.rows as i64);
+        let wall = |x: i64, y: i64| {
+            x < 0
+                || y < 0
+                || x >= cols
+                || y >= rows
+                || grid.is_blocked(grid.id(x as usize, y as usize))
+        };
+        for quadrant in 0..4u8 {
+            let transform = |depth: i64, col: i64| match quadrant {
+                0 => (ox + col, oy + depth),
+                1 => (ox + col, oy - depth),
+                2 => (ox + depth, oy + col),
+                _ => (ox - depth, oy + col),
+            };
+            let mut stack: Vec<(i64, Slope, Slope)> = vec![(1, (-1, 1), (1, 1))];
+            while let Some((depth, mut start, end)) = stack.pop() {
+                if depth > cols.max(rows) + 1 {
+                    continue;
+                }
+                let min_col = round_ties_up(depth * start.0, start.1);
+                let max_col = round_ties_down(depth * end.0, end.1);
+                let mut prev: Option<bool> = None;
+                for col in min_col..=max_col {
+                    let (x, y) = transform(depth, col);
+                    let is_wall = wall(x, y);
+                    let symmetric =
+                        col * start.1 >= depth * start.0 && col * end.1 <= depth * end.0;
+                    if symmetric && !is_wall {
+                        visible[grid.id(x as usize, y as usize)] = true;
+                    }
+                    if prev == Some(true) && !is_wall {
+                        start = (2 * col - 1, 2 * depth);
+                    }
+                    if prev == Some(false) && is_wall {
+                        stack.push((depth + 1, start, (2 * col - 1, 2 * depth)));
+                    }
+                    prev = Some(is_wall);
+                }
+                if prev == Some(false) {
+                    stack.push((depth + 1, start, end));
+                }
+            }
+        }
+        visible
+    }
+
+    /// The clipped, flat-index sweep marks exactly the textbook loop's cells: on random
+    /// grids of several shapes and densities, from goals in the middle, on the edges and in
+    /// the corners (where most rows run off the grid), and the count is the cells marked.
+    #[test]
+    fn the_clipped_sweep_sees_what_the_textbook_loop_sees() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(3);
+        let mut differing_shapes = 0;
+        for (w, h, share) in [
+            (40, 30, 0.1),
+            (17, 61, 0.3),
+            (64, 64, 0.02),
+            (25, 9, 0.5),
+            (1, 12, 0.1),
+        ] {
+            let blocked: Vec<bool> = (0..w * h).map(|_| rng.random_bool(share)).collect();
+            let g = Grid::from_blocked(w, h, 1.0, blocked);
+            let mut goals = vec![
+                0,
+                w - 1,
+                g.id(0, h - 1),
+                g.id(w - 1, h - 1),
+                g.id(w / 2, h / 2),
+            ];
+            goals.extend((0..20).map(|_| rng.random_range(0..g.len())));
+            for goal in goals {
+                let want = reference(&g, goal);
+                let s = SmellArea::compute(&g, goal);
+                assert_eq!(s.cells(), &want[..], "{w} x {h}, goal {:?}", g.coords(goal));
+                assert_eq!(s.len(), want.iter().filter(|&&v| v).count());
+                // Not all-or-nothing: shadows were cast.
+                let seen = s.len();
+                differing_shapes += usize::from(
+                    seen > 1 && seen < g.len() - g.blocked().iter().filter(|&&b| b).count(),
+                );
+            }
+        }
+        assert!(differing_shapes > 50, "{differing_shapes}");
     }
 
     #[test]
