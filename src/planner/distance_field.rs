@@ -18,6 +18,43 @@ pub struct DistanceField {
     /// zero page never written: the search reaches a small part of a large grid) is
     /// "unknown". A settled cell's distance is stored negated (see `search_with`).
     dist: Vec<u32>,
+    /// The cells the search wrote, so that a dropped field's array is cleared where it
+    /// was written and kept for the next field of the same size ([`SPARE`]); noted up to
+    /// an eighth of the grid, beyond which the whole array is cleared.
+    touched: Vec<u32>,
+}
+
+/// One cleared array kept for the next field of its size: in a batch of plans on a
+/// 2000 x 2000 map each field's 16 MB was cleared by `memset` or faulted in afresh.
+/// Process-wide (a field is computed on one of rayon's threads and dropped on another).
+static SPARE: std::sync::Mutex<Option<Vec<u32>>> = std::sync::Mutex::new(None);
+
+/// A zeroed array of `n` words: the spare one if it is that size.
+fn zeroed(n: usize) -> Vec<u32> {
+    let spare = SPARE.lock().ok().and_then(|mut s| s.take());
+    match spare {
+        Some(v) if v.len() == n => v,
+        _ => vec![0; n],
+    }
+}
+
+impl Drop for DistanceField {
+    /// Clear what the search wrote and keep the array as the spare.
+    fn drop(&mut self) {
+        if self.dist.is_empty() {
+            return;
+        }
+        if self.touched.len() > self.dist.len() / 8 {
+            self.dist.fill(0);
+        } else {
+            for &c in &self.touched {
+                self.dist[c as usize] = 0;
+            }
+        }
+        if let Ok(mut spare) = SPARE.lock() {
+            *spare = Some(std::mem::take(&mut self.dist));
+        }
+    }
 }
 
 /// `f32::INFINITY.to_bits()`.
@@ -134,7 +171,8 @@ impl DistanceField {
         let cols = grid.cols;
         // A closed cell keeps its distance with the sign bit set (-0.0 for the goal), so one
         // array answers both "closed?" and "shorter?": no positive distance is below it.
-        let mut dist = vec![0u32; n];
+        let mut dist = zeroed(n);
+        let mut touched = Vec::new();
         let read = |w: u32| f32::from_bits(w ^ INF_BITS);
         let write = |d: f32| d.to_bits() ^ INF_BITS;
         // Keys are f32 bits (non-negative floats order like their bit patterns); the queue
@@ -147,6 +185,7 @@ impl DistanceField {
         let h = |i: usize, j: usize| -> f32 { target.map_or(0.0, |t| octile(grid, t, i, j)) };
         if grid.is_free(goal) {
             dist[goal] = write(0.0);
+            touched.push(goal as u32);
             heap.put(h(goal % cols, goal / cols).to_bits(), goal as u32);
         }
         let diag = cell * std::f32::consts::SQRT_2;
@@ -185,6 +224,10 @@ impl DistanceField {
                 let nb = (id as isize + offset[dir]) as usize;
                 let nd = d + if dir % 2 == 1 { diag } else { cell };
                 if nd < read(dist[nb]) {
+                    // Past an eighth of the grid the drop clears it all: no longer noted.
+                    if dist[nb] == 0 && touched.len() <= n / 8 {
+                        touched.push(nb as u32);
+                    }
                     dist[nb] = write(nd);
                     let k = if toward.is_some() {
                         let (di, dj) = DIRS8[dir];
@@ -201,7 +244,7 @@ impl DistanceField {
                 }
             }
         }
-        (DistanceField { dist }, settled)
+        (DistanceField { dist, touched }, settled)
     }
 
     /// Forget the distances of the cells off every route from `start` within the bound:
@@ -425,5 +468,44 @@ mod tests {
         let f = DistanceField::compute(&g, g.id(2, 2));
         assert!(!f.reachable(g.id(0, 0)));
         assert!(f.reachable(g.id(2, 2)));
+    }
+
+    /// A field computed on the kept array of a dropped one has the values of one computed
+    /// on a fresh array, whether the dropped field noted its cells (a bounded search) or
+    /// wrote more than an eighth of the grid (the full field, cleared whole); and what is
+    /// kept is all zero. A search that wrote a cell without noting it would leave a value
+    /// behind for the next field and fail.
+    #[test]
+    fn kept_field_arrays_are_cleared_and_change_no_value() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(8);
+        let (w, h) = (90, 70);
+        let blocked: Vec<bool> = (0..w * h).map(|_| rng.random_bool(0.25)).collect();
+        let g = Grid::from_blocked(w, h, 1.0, blocked);
+        let free: Vec<CellId> = (0..g.len()).filter(|&c| g.is_free(c)).collect();
+        let pick = |rng: &mut rand::rngs::ChaCha8Rng| free[rng.random_range(0..free.len())];
+        for round in 0..12 {
+            // The one before: bounded (a near pair) or the whole field.
+            let before = if round % 2 == 0 {
+                DistanceField::toward(&g, pick(&mut rng), pick(&mut rng))
+            } else {
+                DistanceField::compute(&g, pick(&mut rng))
+            };
+            drop(before);
+            let (goal, start) = (pick(&mut rng), pick(&mut rng));
+            let kept = DistanceField::toward(&g, goal, start);
+            // A fresh array: the spare taken away first.
+            drop(SPARE.lock().unwrap().take());
+            let fresh = DistanceField::toward(&g, goal, start);
+            for c in 0..g.len() {
+                assert_eq!(
+                    kept.get(c).to_bits(),
+                    fresh.get(c).to_bits(),
+                    "round {round} cell {c}"
+                );
+            }
+        }
+        let spare = zeroed(g.len());
+        assert!(spare.iter().all(|&w| w == 0));
     }
 }

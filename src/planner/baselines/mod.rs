@@ -69,7 +69,9 @@ pub(crate) struct SearchArrays {
     pub(crate) state: Vec<u64>,
     /// Per cell, its parent + 1 (0: none).
     pub(crate) parent: Vec<u32>,
-    /// The cells whose word was 0 when [`SearchArrays::reach`] was called on them.
+    /// The cells whose word was 0 when [`SearchArrays::reach`] was called on them, up to
+    /// an eighth of the grid (beyond it the drop clears the whole arrays, and the searches
+    /// note no more: a list of every cell would cost 4 bytes a cell).
     touched: Vec<u32>,
 }
 
@@ -103,7 +105,7 @@ impl SearchArrays {
     /// every write to a cell that may not have been reached yet.
     #[inline]
     pub(crate) fn reach(&mut self, c: CellId) {
-        if self.state[c] == 0 {
+        if self.state[c] == 0 && self.touched.len() <= self.state.len() / 8 {
             self.touched.push(c as u32);
         }
     }

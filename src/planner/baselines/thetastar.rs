@@ -156,7 +156,7 @@ fn search(p: &Problem, sight: Sight) -> Option<Vec<Vec2>> {
             );
             let cand = cost(state, pc) + between(pij, nij);
             if cand < cost(state, nb) {
-                if state[nb] == 0 {
+                if state[nb] == 0 && touched.len() <= n / 8 {
                     touched.push(nb as u32);
                 }
                 state[nb] = State::open(cand).0;
