@@ -1148,7 +1148,8 @@ mod tests {
     }
 
     /// A cell-exact grid pooled `k` times coarser has the cells the world rasterised at
-    /// that size has: on maps sparse and dense, an origin off zero, and sides the factor
+    /// that size has, and clearances that never overstate its exact ones and are within a
+    /// fine cell's diagonal of them near obstacles: on maps sparse and dense, an origin off zero, and sides the factor
     /// does not divide (the last coarse cells reach past the border). Where the cell's
     /// side is not exact in `f32` (0.05), a coarse centre on an obstacle's edge, or on the
     /// seam of two of the map's rectangles, is one the rasteriser's rounding decides (its
@@ -1209,8 +1210,26 @@ mod tests {
                 }
                 // The weaker rule: only the fine cell up and right of the coarse centre.
                 disagreed += (0..ras.len()).any(|c| round(c)[3] != ras.is_blocked(c)) as usize;
-                // Nothing certified from flags alone: every step is tested exactly.
-                assert!((0..pooled.len()).all(|c| (0..8).all(|d| !pooled.sure_step(c, d))));
+                // The clearances never overstate the rasteriser's where those are exact
+                // (below its cap), and are within a fine cell's diagonal of them where the
+                // fine grid's own are exact (below its cap).
+                let size = g.cols.max(g.rows) as f32 * g.cell;
+                let tol =
+                    16.0 * f32::EPSILON * (g.origin.abs().max_element() + size) + 1e-5 * g.cell;
+                let half_diagonal = g.cell * std::f32::consts::FRAC_1_SQRT_2;
+                assert_eq!(pooled.cap, ras.cap);
+                for c in 0..ras.len() {
+                    let (p, r) = (pooled.clearance(c), ras.clearance(c));
+                    if r < ras.cap {
+                        assert!(p <= r + tol, "seed {seed} k {k} cell {c}: {p} over {r}");
+                    }
+                    if r < g.cap - half_diagonal && !pooled.is_blocked(c) {
+                        assert!(
+                            p >= r - 2.0 * half_diagonal - tol,
+                            "seed {seed} k {k} cell {c}: {p} vs {r}"
+                        );
+                    }
+                }
             }
         }
         assert_eq!(disagreed, 15);

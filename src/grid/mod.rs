@@ -233,25 +233,48 @@ impl Grid {
     }
 
     /// On a [cell-exact](Grid::is_cell_exact) grid, the grid of cells `k` times the side
-    /// (`k` even) that [`Grid::resampled`] would rasterise, from this grid's cells alone:
-    /// a coarse cell is blocked where its centre is, and its centre is a corner of this
-    /// grid's cells, inside an obstacle or on one's edge exactly when one of the four cells
-    /// round it is blocked (or off the grid: the border). No collider is measured (the
-    /// corridor's coarse grid of a 2000 x 2000 map: 194 million instructions rasterised,
-    /// 9 pooled). Where the cell's side is not exact in `f32` (0.05 m), the rasteriser's
-    /// rounding calls some centres on an edge, or on the seam of two of a map's
-    /// rectangles, free; pooled, they touch an obstacle and are blocked.
-    /// Its clearances are 0, so it certifies nothing: a search on it takes its sight from
-    /// this grid ([`Problem::with_sight_of`](crate::planner::Problem::with_sight_of)).
-    /// `None` on other grids or for an odd `k`.
+    /// (`k` even) that [`Grid::resampled`] would rasterise, from this grid's cells alone,
+    /// without measuring a collider (the corridor's coarse grid of a 2000 x 2000 map: 194
+    /// million instructions rasterised).
+    ///
+    /// A coarse centre is a corner of this grid's cells. It is blocked where it touches an
+    /// obstacle: one of the four cells round it is blocked, or it is on the border. Its
+    /// clearance is a lower bound from theirs (distance is 1-Lipschitz: the largest of
+    /// their clearances less the half diagonal to their centres), within a cell's
+    /// diagonal of the truth where their own are exact (up to this grid's cap); the
+    /// coarse grid's searches only need clearances that never overstate (they certify
+    /// segments and steps clear, the exact test decides the rest). Where the cell's side is
+    /// not exact in `f32` (0.05 m), the rasteriser's rounding calls some centres on an
+    /// edge, or on the seam of two of a map's rectangles, free, which touch an obstacle
+    /// and are blocked here. `None` on other grids or for an odd `k`.
     pub fn pooled(&self, k: usize) -> Option<Grid> {
         if !self.cell_exact || k < 2 || !k.is_multiple_of(2) {
             return None;
         }
-        let (cols, rows) = (self.cols.div_ceil(k), self.rows.div_ceil(k));
-        let fine_blocked = |i: usize, j: usize| {
-            i >= self.cols || j >= self.rows || self.blocked[j * self.cols + i]
-        };
+        let (fc, fr) = (self.cols, self.rows);
+        let (cols, rows) = (fc.div_ceil(k), fr.div_ceil(k));
+        // The half diagonal of a fine cell, and a margin for f32's rounding.
+        let half_diagonal = self.cell * std::f32::consts::FRAC_1_SQRT_2 * (1.0 + 1e-5);
+        let mut clearance = vec![0f32; cols * rows];
+        clearance
+            .par_chunks_mut(cols)
+            .enumerate()
+            .for_each(|(cj, out)| {
+                let y = cj * k + k / 2;
+                for (ci, c) in out.iter_mut().enumerate() {
+                    let x = ci * k + k / 2;
+                    // The four cells round corner (x, y); off the grid or blocked: touching.
+                    let mut best = 0f32;
+                    for (i, j) in [(x - 1, y - 1), (x, y - 1), (x - 1, y), (x, y)] {
+                        if i >= fc || j >= fr || self.blocked[j * fc + i] {
+                            best = f32::NEG_INFINITY;
+                            break;
+                        }
+                        best = best.max(self.clearance[j * fc + i]);
+                    }
+                    *c = (best - half_diagonal).max(0.0);
+                }
+            });
         let mut blocked = vec![false; cols * rows];
         blocked
             .par_chunks_mut(cols)
@@ -260,16 +283,31 @@ impl Grid {
                 let y = cj * k + k / 2;
                 for (ci, b) in row.iter_mut().enumerate() {
                     let x = ci * k + k / 2;
-                    *b = fine_blocked(x - 1, y - 1)
-                        || fine_blocked(x, y - 1)
-                        || fine_blocked(x - 1, y)
-                        || fine_blocked(x, y);
+                    *b = [(x - 1, y - 1), (x, y - 1), (x - 1, y), (x, y)]
+                        .iter()
+                        .any(|&(i, j)| i >= fc || j >= fr || self.blocked[j * fc + i]);
                 }
             });
-        let mut grid = Grid::from_blocked(cols, rows, self.cell * k as f32, blocked);
-        grid.origin = self.origin;
-        grid.inflation = self.inflation;
-        Some(grid)
+        let cell = self.cell * k as f32;
+        let grid = Grid {
+            cols,
+            rows,
+            cell,
+            inflation: self.inflation,
+            // As rasterised: the line of sight's trace is worth its leaps on this grid.
+            cap: self.inflation + 8.0 * cell,
+            origin: self.origin,
+            clearance,
+            blocked,
+            steps: Vec::new(),
+            blocks: Default::default(),
+            from_world: true,
+            cell_exact: false,
+            row_blocked: Vec::new(),
+            summed: Vec::new(),
+            coarse: Default::default(),
+        };
+        Some(grid.with_steps())
     }
 
     /// [`Grid::from_world`] for a robot of its own rather than the world's `[robot]`: the

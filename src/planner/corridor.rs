@@ -15,10 +15,9 @@
 //! segments are tested exactly against the colliders whatever the grid, and the pull keeps
 //! a path exact-safe, so the guarantee does not depend on the coarse grid: it only guides.
 //! A cell-exact grid (a map) pools its own cells into the coarse one ([`Grid::pooled`]:
-//! the cells the rasteriser gives, to its rounding, without measuring a collider) and lends the
-//! search its exact sight, so the coarse grid certifies nothing and builds no collider
-//! lists of its own: on a 2000 x 2000 map a single plan's search went from 83 to 38 ms
-//! (median of 24 pairs), most of it the coarse grid's rasterising.
+//! the cells and clearances the rasteriser gives, to its rounding, without measuring a
+//! collider): on a 2000 x 2000 map the coarse grid took 194 million instructions to
+//! rasterise, most of a single plan's search.
 //! A coarse grid closes gaps narrower than a few of its cells; there the colony's path
 //! stands. `--preset paper` turns it off (`--no-corridor-candidate`).
 //!
@@ -182,14 +181,13 @@ pub fn coarse_corridor(
     deadline: Option<Instant>,
 ) -> Option<Vec<Vec2>> {
     let k = coarse_factor(grid)?;
-    // A cell-exact grid pools its own cells and lends its exact sight: the coarse cells
-    // the rasteriser gives (to its rounding), without measuring a collider.
+    // A cell-exact grid pools its own cells: the coarse cells and clearances the
+    // rasteriser gives (to its rounding), without measuring a collider.
     let coarse = grid.coarse_with(|| {
         grid.pooled(k)
             .unwrap_or_else(|| grid.resampled(world, grid.cell * k as f32))
     });
-    let sight = if grid.is_cell_exact() { grid } else { coarse };
-    let problem = Problem::with_sight_of(world, coarse, sight, start, goal).ok()?;
+    let problem = Problem::new(world, coarse, start, goal).ok()?;
     if deadline.is_some_and(|d| Instant::now() >= d) {
         return None;
     }

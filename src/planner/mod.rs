@@ -73,22 +73,7 @@ impl<'a> Problem<'a> {
         start: Vec2,
         goal: Vec2,
     ) -> Result<Problem<'a>, Unsolvable> {
-        Self::with_sight_of(world, grid, grid, start, goal)
-    }
-
-    /// [`Problem::new`] on `grid` with the line of sight of `sight`, a grid of the same
-    /// world and disc (the same inflation), finer: the corridor's search on a grid
-    /// [pooled](Grid::pooled) from a cell-exact one, which certifies nothing itself, tests
-    /// its segments and steps exactly on the cell-exact grid.
-    pub fn with_sight_of(
-        world: &'a World,
-        grid: &'a Grid,
-        sight: &'a Grid,
-        start: Vec2,
-        goal: Vec2,
-    ) -> Result<Problem<'a>, Unsolvable> {
-        debug_assert_eq!(grid.inflation, sight.inflation);
-        let los = LineOfSight::new(world, sight);
+        let los = LineOfSight::new(world, grid);
         let start_cell = entry_cell(grid, &los, start).ok_or_else(|| {
             Unsolvable(format!(
                 "no free grid cell next to the start is in clear sight of it (cell {})",
