@@ -187,8 +187,9 @@ pub struct Grid {
     /// exact disc clears the step (see [`Grid::sure_step`]).
     steps: Vec<u16>,
     /// The world's colliders by block of [`COLLIDER_BLOCK`] cells, for the exact line of
-    /// sight: built on the first call of [`Grid::collider_blocks`] (a cell-exact grid
-    /// answers line of sight itself and seldom asks; on 2000 x 2000 cells they took 40 ms).
+    /// sight: set up on the first call of [`Grid::collider_blocks`], each tile's lists on
+    /// first use (a cell-exact grid answers line of sight itself and seldom asks; on
+    /// 2000 x 2000 cells all the lists took 40 ms).
     /// Never built for grids made from flags alone (`from_world` false).
     blocks: std::sync::OnceLock<Arc<ColliderBlocks>>,
     /// Whether this grid was rasterised from a world (so it has collider blocks to build).

@@ -7,7 +7,9 @@
 //! collider is listed in every block its bounding box, grown by the disc radius, overlaps;
 //! a segment visits only the blocks it crosses (a grid walk), in order from its start, and
 //! tests only their colliders: first a ray against the grown box (parry's slab test), then
-//! parry's exact test for the few it meets. The verdict is parry's, as before.
+//! parry's exact test for the few it meets. The verdict is parry's, as before. The lists of
+//! a tile of 32 x 32 blocks are built when a segment first visits it, so a plan that asks
+//! for a few contacts on a large map pays for a few tiles.
 
 use std::cell::RefCell;
 use std::sync::OnceLock;
