@@ -14,6 +14,15 @@ fn plan(world: &World, grid: &Grid, config: &HacoConfig) -> PlanReport {
     planner::plan(world, grid, world.spec.start, world.spec.goal, config, 0.0).report
 }
 
+/// The plan of `algo` with otherwise default settings.
+fn plan_algo(world: &World, grid: &Grid, algo: Algo) -> PlanReport {
+    let config = HacoConfig {
+        algo,
+        ..HacoConfig::default()
+    };
+    plan(world, grid, &config)
+}
+
 /// Found, from exactly the start to exactly the goal, and no point of the swept disc touches
 /// a collider (parry's cast through rapier's BVH, not the planner's own test).
 fn assert_exact_safe(world: &World, r: &PlanReport, what: &str) {
@@ -40,16 +49,7 @@ fn haco_astar_and_thetastar_paths_are_exact_safe_on_mazes_and_nav2_like_maps() {
     for (name, map) in families() {
         let world = map.to_world().unwrap();
         let grid = Grid::from_world(&world);
-        let run = |algo| {
-            plan(
-                &world,
-                &grid,
-                &HacoConfig {
-                    algo,
-                    ..HacoConfig::default()
-                },
-            )
-        };
+        let run = |algo| plan_algo(&world, &grid, algo);
         let (haco, astar, theta) = (run(Algo::Haco), run(Algo::Astar), run(Algo::Thetastar));
         for (r, algo) in [(&haco, "haco"), (&astar, "astar"), (&theta, "thetastar")] {
             assert_exact_safe(&world, r, &format!("{name}: {algo}"));
@@ -162,7 +162,7 @@ fn the_bounded_distance_field_is_exact_where_it_is_finite_and_settles_the_start(
 }
 
 /// On a cell-exact map above 262,144 cells the corridor's second opinion searches a grid
-/// pooled from the map's own cells, with the map's exact sight: its path is exact-safe by
+/// pooled from the map's own cells ([`Grid::pooled`]): its path is exact-safe by
 /// parry's sweep over rapier's BVH, joins start and goal, is no longer than the octile
 /// optimum, and the plan that compares it stays exact-safe and no longer than either.
 #[test]
@@ -179,16 +179,7 @@ fn the_coarse_corridor_of_a_large_map_is_pooled_and_exact_safe() {
         .expect("the coarse grid has a route");
     assert_eq!((alone[0], *alone.last().unwrap()), (s, g));
     assert_eq!(world.path_hit(&alone, world.inflation()), None);
-    let run = |algo| {
-        plan(
-            &world,
-            &grid,
-            &HacoConfig {
-                algo,
-                ..HacoConfig::default()
-            },
-        )
-    };
+    let run = |algo| plan_algo(&world, &grid, algo);
     let (haco, astar) = (run(Algo::Haco), run(Algo::Astar));
     let octile = astar.length.unwrap();
     assert!(antnav::path::polyline_length(&alone) <= octile);

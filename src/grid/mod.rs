@@ -257,57 +257,40 @@ impl Grid {
         // The half diagonal of a fine cell, and a margin for f32's rounding.
         let half_diagonal = self.cell * std::f32::consts::FRAC_1_SQRT_2 * (1.0 + 1e-5);
         let mut clearance = vec![0f32; cols * rows];
+        let mut blocked = vec![false; cols * rows];
         clearance
             .par_chunks_mut(cols)
+            .zip(blocked.par_chunks_mut(cols))
             .enumerate()
-            .for_each(|(cj, out)| {
+            .for_each(|(cj, (clear, touch))| {
                 let y = cj * k + k / 2;
-                for (ci, c) in out.iter_mut().enumerate() {
+                for (ci, (c, b)) in clear.iter_mut().zip(touch.iter_mut()).enumerate() {
                     let x = ci * k + k / 2;
-                    // The four cells round corner (x, y); off the grid or blocked: touching.
-                    let mut best = 0f32;
-                    for (i, j) in [(x - 1, y - 1), (x, y - 1), (x - 1, y), (x, y)] {
-                        if i >= fc || j >= fr || self.blocked[j * fc + i] {
-                            best = f32::NEG_INFINITY;
-                            break;
-                        }
-                        best = best.max(self.clearance[j * fc + i]);
-                    }
-                    *c = (best - half_diagonal).max(0.0);
-                }
-            });
-        let mut blocked = vec![false; cols * rows];
-        blocked
-            .par_chunks_mut(cols)
-            .enumerate()
-            .for_each(|(cj, row)| {
-                let y = cj * k + k / 2;
-                for (ci, b) in row.iter_mut().enumerate() {
-                    let x = ci * k + k / 2;
-                    *b = [(x - 1, y - 1), (x, y - 1), (x - 1, y), (x, y)]
+                    // The four cells round corner (x, y); one off the grid or blocked:
+                    // the corner touches an obstacle.
+                    let round = [(x - 1, y - 1), (x, y - 1), (x - 1, y), (x, y)];
+                    *b = round
                         .iter()
                         .any(|&(i, j)| i >= fc || j >= fr || self.blocked[j * fc + i]);
+                    if !*b {
+                        let best = round
+                            .iter()
+                            .map(|&(i, j)| self.clearance[j * fc + i])
+                            .fold(0f32, f32::max);
+                        *c = (best - half_diagonal).max(0.0);
+                    }
                 }
             });
         let cell = self.cell * k as f32;
-        let grid = Grid {
-            cols,
-            rows,
-            cell,
-            inflation: self.inflation,
-            // As rasterised: the line of sight's trace is worth its leaps on this grid.
-            cap: self.inflation + 8.0 * cell,
-            origin: self.origin,
+        // As rasterised (the cap): the line of sight's trace is worth its leaps on this grid.
+        let grid = Grid::assemble(
+            (cols, rows, cell),
+            (self.inflation, self.inflation + 8.0 * cell),
+            self.origin,
             clearance,
             blocked,
-            steps: Vec::new(),
-            blocks: Default::default(),
-            from_world: true,
-            cell_exact: false,
-            row_blocked: Vec::new(),
-            summed: Vec::new(),
-            coarse: Default::default(),
-        };
+            true,
+        );
         Some(grid.with_steps())
     }
 
@@ -371,23 +354,14 @@ impl Grid {
             .collect();
         raise_beyond_cap(&mut clearance, &open, cols, rows, cell, cap);
         let blocked = clearance.iter().map(|&c| c <= inflation).collect();
-        let mut grid = Grid {
-            cols,
-            rows,
-            cell,
-            inflation,
-            cap,
+        let mut grid = Grid::assemble(
+            (cols, rows, cell),
+            (inflation, cap),
             origin,
             clearance,
             blocked,
-            steps: Vec::new(),
-            blocks: Default::default(),
-            from_world: true,
-            cell_exact: false,
-            row_blocked: Vec::new(),
-            summed: Vec::new(),
-            coarse: Default::default(),
-        };
+            true,
+        );
         grid.cell_exact = exact::cell_exact(world, &grid);
         if grid.cell_exact {
             grid.row_blocked = exact::row_prefix(&grid);
@@ -442,9 +416,6 @@ impl Grid {
         // On a cell-exact grid every allowed step keeps half a cell from the blocked squares
         // (a diagonal passes the corner of four free cells).
         let exact = self.cell_exact && cell > 1e-3;
-        // A grid from flags alone has clearances of 0, which prove no step (the pooled
-        // coarse grid of a 2000 x 2000 map: 17 million instructions to find that out).
-        let certifies = self.from_world;
         let diag = cell * std::f32::consts::SQRT_2;
         // Flat offsets of the eight neighbours, in the order of DIRS8.
         let off: [isize; 8] = DIRS8.map(|(di, dj)| di as isize + dj as isize * cols as isize);
@@ -475,9 +446,7 @@ impl Grid {
                 let allowed =
                     (near & 0x55) | (near & near.rotate_left(1) & near.rotate_right(1) & 0xAA);
                 let mut sure = allowed;
-                if !certifies {
-                    sure = 0;
-                } else if !exact {
+                if !exact {
                     sure = 0;
                     let mut bits = allowed;
                     while bits != 0 {
@@ -530,24 +499,45 @@ impl Grid {
     /// certified from it.
     pub fn from_blocked(cols: usize, rows: usize, cell: f32, blocked: Vec<bool>) -> Grid {
         assert_eq!(blocked.len(), cols * rows);
+        let clearance = vec![0.0; blocked.len()];
+        Grid::assemble(
+            (cols, rows, cell),
+            (0.0, 0.0),
+            Vec2::ZERO,
+            clearance,
+            blocked,
+            false,
+        )
+        .with_steps()
+    }
+
+    /// A grid of `(cols, rows, cell)` with `(inflation, cap)`, its clearances and blocked
+    /// flags, not cell-exact, its steps not yet worked out ([`Grid::with_steps`]).
+    fn assemble(
+        (cols, rows, cell): (usize, usize, f32),
+        (inflation, cap): (f32, f32),
+        origin: Vec2,
+        clearance: Vec<f32>,
+        blocked: Vec<bool>,
+        from_world: bool,
+    ) -> Grid {
         Grid {
             cols,
             rows,
             cell,
-            inflation: 0.0,
-            cap: 0.0,
-            origin: Vec2::ZERO,
-            clearance: blocked.iter().map(|_| 0.0).collect(),
+            inflation,
+            cap,
+            origin,
+            clearance,
             blocked,
             steps: Vec::new(),
             blocks: Default::default(),
-            from_world: false,
+            from_world,
             cell_exact: false,
             row_blocked: Vec::new(),
             summed: Vec::new(),
             coarse: Default::default(),
         }
-        .with_steps()
     }
 
     /// Number of cells, `cols * rows`.

@@ -9,6 +9,7 @@
 use crate::grid::{CellId, Grid};
 use crate::planner::moves::DIRS8;
 use crate::planner::queue::{self, MonotoneQueue};
+use crate::planner::scratch::Touched;
 
 /// Shortest 8-connected grid distance from each cell to the goal, world units; infinite where
 /// the goal cannot be reached or the cell was not settled.
@@ -19,9 +20,8 @@ pub struct DistanceField {
     /// "unknown". A settled cell's distance is stored negated (see `search_with`).
     dist: Vec<u32>,
     /// The cells the search wrote, so that a dropped field's array is cleared where it
-    /// was written and kept for the next field of the same size ([`SPARE`]); noted up to
-    /// an eighth of the grid, beyond which the whole array is cleared.
-    touched: Vec<u32>,
+    /// was written and kept for the next field of the same size ([`SPARE`]).
+    touched: Touched,
 }
 
 /// One cleared array kept for the next field of its size: in a batch of plans on a
@@ -44,13 +44,7 @@ impl Drop for DistanceField {
         if self.dist.is_empty() {
             return;
         }
-        if self.touched.len() > self.dist.len() / 8 {
-            self.dist.fill(0);
-        } else {
-            for &c in &self.touched {
-                self.dist[c as usize] = 0;
-            }
-        }
+        self.touched.clear(&mut self.dist);
         if let Ok(mut spare) = SPARE.lock() {
             *spare = Some(std::mem::take(&mut self.dist));
         }
@@ -172,7 +166,7 @@ impl DistanceField {
         // A closed cell keeps its distance with the sign bit set (-0.0 for the goal), so one
         // array answers both "closed?" and "shorter?": no positive distance is below it.
         let mut dist = zeroed(n);
-        let mut touched = Vec::new();
+        let mut touched = Touched::default();
         let read = |w: u32| f32::from_bits(w ^ INF_BITS);
         let write = |d: f32| d.to_bits() ^ INF_BITS;
         // Keys are f32 bits (non-negative floats order like their bit patterns); the queue
@@ -185,7 +179,7 @@ impl DistanceField {
         let h = |i: usize, j: usize| -> f32 { target.map_or(0.0, |t| octile(grid, t, i, j)) };
         if grid.is_free(goal) {
             dist[goal] = write(0.0);
-            touched.push(goal as u32);
+            touched.note(goal, n);
             heap.put(h(goal % cols, goal / cols).to_bits(), goal as u32);
         }
         let diag = cell * std::f32::consts::SQRT_2;
@@ -224,9 +218,8 @@ impl DistanceField {
                 let nb = (id as isize + offset[dir]) as usize;
                 let nd = d + if dir % 2 == 1 { diag } else { cell };
                 if nd < read(dist[nb]) {
-                    // Past an eighth of the grid the drop clears it all: no longer noted.
-                    if dist[nb] == 0 && touched.len() <= n / 8 {
-                        touched.push(nb as u32);
+                    if dist[nb] == 0 {
+                        touched.note(nb, n);
                     }
                     dist[nb] = write(nd);
                     let k = if toward.is_some() {

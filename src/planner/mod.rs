@@ -15,6 +15,7 @@ mod los;
 mod moves;
 mod queue;
 pub mod refine;
+mod scratch;
 mod smell;
 
 use std::sync::OnceLock;

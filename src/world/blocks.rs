@@ -109,33 +109,14 @@ impl ColliderBlocks {
         let tiles_n = tile_cols * rows.div_ceil(TILE);
         let tile_range =
             |((i0, i1), (j0, j1)): Span| ((i0 / TILE, i1 / TILE), (j0 / TILE, j1 / TILE));
-        let mut count = vec![0u32; tiles_n + 1];
-        for span in spans.iter().flatten() {
-            let ((i0, i1), (j0, j1)) = tile_range(*span);
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    count[j * tile_cols + i + 1] += 1;
-                }
-            }
-        }
-        for t in 1..count.len() {
-            count[t] += count[t - 1];
-        }
-        let tile_start = count.clone();
-        let mut fill = count;
-        let mut tile_items = vec![0u32; *tile_start.last().unwrap_or(&0) as usize];
-        for (k, span) in spans.iter().enumerate() {
-            if let Some(span) = span {
-                let ((i0, i1), (j0, j1)) = tile_range(*span);
-                for j in j0..=j1 {
-                    for i in i0..=i1 {
-                        let t = j * tile_cols + i;
-                        tile_items[fill[t] as usize] = k as u32;
-                        fill[t] += 1;
-                    }
-                }
-            }
-        }
+        let (tile_start, tile_items) = lists(
+            tiles_n,
+            tile_cols,
+            spans
+                .iter()
+                .enumerate()
+                .filter_map(|(k, span)| Some((k as u32, tile_range((*span)?)))),
+        );
         ColliderBlocks {
             origin,
             side,
@@ -166,31 +147,7 @@ impl ColliderBlocks {
                 (j0.max(bj0) - bj0, j1.min(bj0 + TILE - 1) - bj0),
             )
         };
-        let mut count = vec![0u32; TILE * TILE + 1];
-        for &k in mine {
-            let ((i0, i1), (j0, j1)) = local(k);
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    count[j * TILE + i + 1] += 1;
-                }
-            }
-        }
-        for b in 1..count.len() {
-            count[b] += count[b - 1];
-        }
-        let start = count.clone();
-        let mut fill = count;
-        let mut items = vec![0u32; *start.last().unwrap_or(&0) as usize];
-        for &k in mine {
-            let ((i0, i1), (j0, j1)) = local(k);
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    let b = j * TILE + i;
-                    items[fill[b] as usize] = k;
-                    fill[b] += 1;
-                }
-            }
-        }
+        let (start, items) = lists(TILE * TILE, TILE, mine.iter().map(|&k| (k, local(k))));
         Tile { start, items }
     }
 
@@ -355,6 +312,38 @@ impl ColliderBlocks {
         });
         best.map(|(_, h, p)| (h, p))
     }
+}
+
+/// Lists in `bins` bins, `width` to a row: each item `k`, in the order given, in every bin
+/// of its inclusive rectangle of columns and rows. Bin b lists
+/// `items[start[b]..start[b + 1]]`; returns `(start, items)`.
+fn lists(
+    bins: usize,
+    width: usize,
+    rects: impl Iterator<Item = (u32, Span)> + Clone,
+) -> (Vec<u32>, Vec<u32>) {
+    let cells = |((i0, i1), (j0, j1)): Span| {
+        (j0..=j1).flat_map(move |j| (i0..=i1).map(move |i| j * width + i))
+    };
+    let mut count = vec![0u32; bins + 1];
+    for (_, rect) in rects.clone() {
+        for b in cells(rect) {
+            count[b + 1] += 1;
+        }
+    }
+    for b in 1..count.len() {
+        count[b] += count[b - 1];
+    }
+    let start = count.clone();
+    let mut fill = count;
+    let mut items = vec![0u32; *start.last().unwrap_or(&0) as usize];
+    for (k, rect) in rects {
+        for b in cells(rect) {
+            items[fill[b] as usize] = k;
+            fill[b] += 1;
+        }
+    }
+    (start, items)
 }
 
 /// Per thread: which colliders a segment test has looked at, as stamps (nothing to clear

@@ -87,8 +87,8 @@ fn search<Q: MonotoneQueue<Key = u64>>(
             }
             let ng = gc + step_len(g.cell, d);
             if ng < sn.cost() {
-                if sn.0 == 0 && touched.len() <= n / 8 {
-                    touched.push(nb as u32);
+                if sn.0 == 0 {
+                    touched.note(nb, n);
                 }
                 state[nb] = State::open(ng).0;
                 parent[nb] = c as u32 + 1;

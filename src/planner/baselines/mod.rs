@@ -18,6 +18,7 @@ pub use visibility::{
 use crate::grid::{CellId, DIRS8};
 use crate::math::Vec2;
 use crate::planner::Problem;
+use crate::planner::scratch::Touched;
 
 pub(crate) fn step_len(cell: f32, dir: usize) -> f64 {
     let (di, dj) = DIRS8[dir];
@@ -69,14 +70,12 @@ pub(crate) struct SearchArrays {
     pub(crate) state: Vec<u64>,
     /// Per cell, its parent + 1 (0: none).
     pub(crate) parent: Vec<u32>,
-    /// The cells whose word was 0 when [`SearchArrays::reach`] was called on them, up to
-    /// an eighth of the grid (beyond it the drop clears the whole arrays, and the searches
-    /// note no more: a list of every cell would cost 4 bytes a cell).
-    touched: Vec<u32>,
+    /// The cells the search wrote (whose word was 0 when it first wrote them).
+    pub(crate) touched: Touched,
 }
 
 /// The arrays a [`SearchArrays`] hands back: state, parents, the touched list (empty).
-type Spare = (Vec<u64>, Vec<u32>, Vec<u32>);
+type Spare = (Vec<u64>, Vec<u32>, Touched);
 
 thread_local! {
     static SPARE: std::cell::RefCell<Option<Spare>> = const { std::cell::RefCell::new(None) };
@@ -96,7 +95,7 @@ impl SearchArrays {
             _ => SearchArrays {
                 state: vec![0; n],
                 parent: vec![0; n],
-                touched: Vec::new(),
+                touched: Touched::default(),
             },
         }
     }
@@ -105,8 +104,8 @@ impl SearchArrays {
     /// every write to a cell that may not have been reached yet.
     #[inline]
     pub(crate) fn reach(&mut self, c: CellId) {
-        if self.state[c] == 0 && self.touched.len() <= self.state.len() / 8 {
-            self.touched.push(c as u32);
+        if self.state[c] == 0 {
+            self.touched.note(c, self.state.len());
         }
     }
 }
@@ -114,18 +113,9 @@ impl SearchArrays {
 impl Drop for SearchArrays {
     /// Clear what the search wrote and keep the arrays as the thread's spare.
     fn drop(&mut self) {
-        let n = self.state.len();
-        if self.touched.len() > n / 8 {
-            // Most of the grid: one pass is cheaper than a scattered one.
-            self.state.fill(0);
-            self.parent.fill(0);
-        } else {
-            for &c in &self.touched {
-                self.state[c as usize] = 0;
-                self.parent[c as usize] = 0;
-            }
-        }
-        self.touched.clear();
+        self.touched.clear(&mut self.state);
+        self.touched.clear(&mut self.parent);
+        self.touched.forget();
         let arrays = (
             std::mem::take(&mut self.state),
             std::mem::take(&mut self.parent),
@@ -197,19 +187,9 @@ mod tests {
         let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(21);
         let (cols, rows) = (70, 50);
         let occupied = (0..cols * rows).map(|_| rng.random_bool(0.3)).collect();
-        let world = crate::maps::GridMap {
-            name: "kept".into(),
-            cols,
-            rows,
-            resolution: 1.0,
-            occupied,
-            origin: Vec2::ZERO,
-            start: None,
-            goal: None,
-            units: None,
-        }
-        .to_world()
-        .unwrap();
+        let world = crate::maps::GridMap::new("kept", cols, rows, occupied)
+            .to_world()
+            .unwrap();
         let grid = crate::grid::Grid::from_world(&world);
         let free: Vec<CellId> = (0..grid.len()).filter(|&c| grid.is_free(c)).collect();
         type Search = fn(&Problem) -> Option<Vec<Vec2>>;

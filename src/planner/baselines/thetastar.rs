@@ -156,8 +156,8 @@ fn search(p: &Problem, sight: Sight) -> Option<Vec<Vec2>> {
             );
             let cand = cost(state, pc) + between(pij, nij);
             if cand < cost(state, nb) {
-                if state[nb] == 0 && touched.len() <= n / 8 {
-                    touched.push(nb as u32);
+                if state[nb] == 0 {
+                    touched.note(nb, n);
                 }
                 state[nb] = State::open(cand).0;
                 parent[nb] = pc as u32 + 1;
