@@ -59,7 +59,7 @@ pub struct PlanFlags {
     #[arg(long, value_name = "S", help_heading = "Planner")]
     pub time_limit: Option<f64>,
     /// Stop the colony once its best length has not improved for N iterations (0: run
-    /// every iteration) [default: 5; --preset paper: 0].
+    /// every iteration) [default: 2; --preset paper: 0].
     #[arg(long, value_name = "N", help_heading = "Planner")]
     pub patience: Option<usize>,
     /// Pull the found path tight in the exact geometry (the locally shortest path in its

@@ -88,8 +88,14 @@ named_enum! {
     }
 }
 
-/// Iterations without a shorter best path before the default colony stops.
-pub const DEFAULT_PATIENCE: usize = 5;
+/// Iterations without a shorter best path before the default colony stops. Measured at
+/// 5, 2 and 1 (session 17): the defaults' (refined) lengths over the quality suite's 2,515
+/// plans had the same median, p95 and worst at all three (at 2, 48 plans a little longer,
+/// at most 0.07 %, and 32 shorter); the Moving AI maps' longest pairs and 30 Nav2 pairs per
+/// map were as long or shorter; a colony without the refinement lost 0.04 % of median
+/// length at 2 and 0.10 % at 1. Instructions per plan against 5: the arena -33 %, den312d
+/// -21 %, Berlin_0_256 -15 %. 2 keeps a second unimproved iteration in hand.
+pub const DEFAULT_PATIENCE: usize = 2;
 
 /// Colony settings. `HacoConfig::default()` is antnav's measured default, `paper()` the
 /// paper's own.
@@ -112,7 +118,9 @@ pub struct HacoConfig {
     /// iterations after the first valid path (the stagnation stop of ACO practice; `None`
     /// runs every iteration, as the paper does). On a 512 x 512 maze the best path of the
     /// defaults never changed after its first valid iteration, and the other 36 iterations
-    /// were 90 % of the plan time.
+    /// were 90 % of the plan time. The default, [`DEFAULT_PATIENCE`], is 2 (5 until session
+    /// 17): the refined paths of the quality suite, the Moving AI maps and the Nav2 pairs
+    /// were as short, for a fifth to a third fewer instructions on the small maps.
     pub patience: Option<usize>,
     /// Beyond the paper (issue #11): pull the final path tight in the exact geometry
     /// ([`crate::planner::refine::taut`]). `None`: on for the colony variants, off for the
