@@ -131,16 +131,179 @@ impl DistanceField {
             }
             field
         } else if grid.len() >= queue::RADIX_FROM_CELLS {
-            // A consistent A*'s keys only grow: a radix heap on large grids.
-            Self::search_with::<queue::Radix>(grid, goal, start, toward)
+            Self::search_banded::<queue::Radix>(grid, goal, toward.unwrap_or(goal))
         } else {
-            Self::search_with::<queue::Packed>(grid, goal, start, toward)
+            Self::search_banded::<queue::Packed>(grid, goal, toward.unwrap_or(goal))
+        }
+    }
+
+    /// The field over the band round the shortest routes from `start` ([`FIELD_MARGIN_CELLS`]),
+    /// in two phases.
+    ///
+    /// First an A* from the goal towards `start`, until it settles `start`: its distance
+    /// sets the bound. Its keys are f (the distance plus the octile distance to `start`,
+    /// the latter in f64) rounded to f32, so that the cells of the octile-shortest routes
+    /// tie exactly, and on large grids the radix heap takes the last pushed of equal keys
+    /// first: the A* goes straight through the ties, as the grid A* does by its
+    /// deeper-first rule. (The field's own heuristic, a little under the octile distance,
+    /// made the shallower of two tied cells first: the whole band by heap. On grids under
+    /// [`queue::RADIX_FROM_CELLS`] the 4-ary heap breaks ties by cell; their bands are
+    /// small.)
+    ///
+    /// Then Dijkstra's search by distance over buckets a little narrower than a cell
+    /// ([`queue::Dial`]'s reasoning: a cell taken from the lowest bucket can only improve
+    /// cells in later ones), from the cells the A* left open, each cell pushed only where
+    /// its distance plus the octile distance to `start` is within the bound. Every cell
+    /// on a shortest route to a cell of the band is in the band (the octile heuristic is
+    /// consistent), so the pruning cuts no route a band cell needs: the same cells and
+    /// distances as the A* continued to the bound, but for f32 rounding and the cells on
+    /// the bound's edge.
+    ///
+    /// Why: on an open map the band is the whole parallelogram of octile-shortest routes,
+    /// every cell of it a tie, and the A* took all of it through the radix heap (a third
+    /// of the field's instructions on the Nav2 maps); a bucket costs a push and a pop.
+    /// Callgrind, 8 random pairs of the Nav2 20 % map, one thread: the field 795 -> 555
+    /// million instructions. On a winding route the A* settles most of the band before it
+    /// reaches `start` (den312d: three quarters), and the second phase has little left.
+    fn search_banded<Q: MonotoneQueue<Key = u32>>(
+        grid: &Grid,
+        goal: CellId,
+        start: CellId,
+    ) -> DistanceField {
+        let n = grid.len();
+        let cell = grid.cell;
+        let mut field = DistanceField {
+            dist: zeroed(n),
+            touched: Touched::default(),
+        };
+        if !grid.is_free(goal) {
+            return field;
+        }
+        let target = grid.coords(start);
+        let h = |(i, j): (usize, usize)| octile(grid, target, i, j);
+        let h64 = |(i, j): (usize, usize)| {
+            let (dx, dy) = (i.abs_diff(target.0) as f64, j.abs_diff(target.1) as f64);
+            crate::planner::moves::octile(dx, dy) * cell as f64
+        };
+        let key = |d: f32, ij| ((d as f64 + h64(ij)) as f32).to_bits();
+        field.dist[goal] = (0.0f32).to_bits() ^ INF_BITS;
+        field.touched.note(goal, n);
+        // Phase 1.
+        let mut heap = Q::default();
+        heap.put(key(0.0, grid.coords(goal)), goal as u32);
+        let mut bound = None;
+        while let Some((_, id)) = heap.take() {
+            let id = id as usize;
+            let Some(d) = field.close(id) else { continue };
+            field.relax(grid, id, d, |nb, nd, ij| heap.put(key(nd, ij), nb as u32));
+            if id == start {
+                bound = Some(d * (1.0 + FIELD_SLACK) + FIELD_MARGIN_CELLS * cell);
+                break;
+            }
+        }
+        // The goal's whole component settled without reaching `start`: the proof that it
+        // cannot be reached.
+        let Some(bound) = bound else { return field };
+        // Phase 2: what the A* left open within the bound, by distance.
+        let mut open: Vec<(u32, u32)> = Vec::new();
+        while let Some((_, id)) = heap.take() {
+            let d = field.read(id as usize);
+            if !d.is_sign_negative() && d + h(grid.coords(id as usize)) <= bound {
+                open.push((d.to_bits(), id));
+            }
+        }
+        open.sort_unstable();
+        let per_width = 1.0 / (cell as f64 * (1.0 - 1e-4));
+        let bucket = |d: u32| (f32::from_bits(d) as f64 * per_width) as usize;
+        // A step is at most sqrt 2 cells: four buckets in a ring hold every pushed cell.
+        let mut ring: [Vec<u32>; 4] = Default::default();
+        let (mut pending, mut next) = (0usize, 0usize);
+        let mut current = open.first().map_or(0, |&(d, _)| bucket(d));
+        loop {
+            while next < open.len() && bucket(open[next].0) <= current {
+                ring[current % 4].push(open[next].1);
+                pending += 1;
+                next += 1;
+            }
+            let Some(id) = ring[current % 4].pop() else {
+                if pending > 0 {
+                    current += 1;
+                } else if next < open.len() {
+                    current = bucket(open[next].0);
+                } else {
+                    break;
+                }
+                continue;
+            };
+            pending -= 1;
+            let id = id as usize;
+            let Some(d) = field.close(id) else { continue };
+            field.relax(grid, id, d, |nb, nd, ij| {
+                if nd + h(ij) <= bound {
+                    ring[bucket(nd.to_bits()).max(current) % 4].push(nb as u32);
+                    pending += 1;
+                }
+            });
+        }
+        field
+    }
+
+    /// The distance of a cell as stored: settled ones negated, unknown ones infinite.
+    #[inline]
+    fn read(&self, id: CellId) -> f32 {
+        f32::from_bits(self.dist[id] ^ INF_BITS)
+    }
+
+    /// Settle `id` at its distance, unless it is settled already.
+    #[inline]
+    fn close(&mut self, id: CellId) -> Option<f32> {
+        let d = self.read(id);
+        if d.is_sign_negative() {
+            return None;
+        }
+        self.dist[id] = (-d).to_bits() ^ INF_BITS;
+        Some(d)
+    }
+
+    /// Every allowed step from the settled `id` (at `d`) that shortens its neighbour's
+    /// distance: written, and handed to `push` with the neighbour's column and row.
+    #[inline]
+    fn relax(
+        &mut self,
+        grid: &Grid,
+        id: CellId,
+        d: f32,
+        mut push: impl FnMut(CellId, f32, (usize, usize)),
+    ) {
+        let (cols, n) = (grid.cols, grid.len());
+        let (i, j) = (id % cols, id / cols);
+        let diag = grid.cell * std::f32::consts::SQRT_2;
+        let mut mask = grid.step_mask(id);
+        while mask != 0 {
+            let dir = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            let (di, dj) = DIRS8[dir];
+            let (ni, nj) = (
+                (i as isize + di as isize) as usize,
+                (j as isize + dj as isize) as usize,
+            );
+            let nb = nj * cols + ni;
+            let nd = d + if dir % 2 == 1 { diag } else { grid.cell };
+            if nd < self.read(nb) {
+                if self.dist[nb] == 0 {
+                    self.touched.note(nb, n);
+                }
+                self.dist[nb] = nd.to_bits() ^ INF_BITS;
+                push(nb, nd, (ni, nj));
+            }
         }
     }
 
     /// The search from `goal`, bounded once it settles `start` (see
     /// [`DistanceField::toward`]): an A* towards `toward` if given (its octile heuristic),
-    /// else Dijkstra's.
+    /// else Dijkstra's. The single A* continued to the bound is the tests' reference for
+    /// [`DistanceField::search_banded`].
+    #[cfg(test)]
     fn search_with<Q: MonotoneQueue<Key = u32>>(
         grid: &Grid,
         goal: CellId,
@@ -440,6 +603,90 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The two phases settle the cells the single A* continued to the bound settles, with
+    /// the same distances to f32 rounding (cells on the bound's edge aside), through either
+    /// queue: on open grids (the band a parallelogram of ties), scattered walls and dense
+    /// ones, at cells of 1 and 0.05, over random pairs; and where the start cannot be
+    /// reached, the goal's whole component, as the full field has it. A second phase that
+    /// did not start from the cells the A* left open, or pruned by less than the bound,
+    /// would miss cells or get distances wrong.
+    #[test]
+    fn the_two_phases_give_the_single_astars_band() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(17);
+        let (mut compared, mut ties, mut unreached) = (0usize, 0usize, 0usize);
+        for (w, h, cell, density) in [
+            (80, 60, 1.0, 0.01),
+            (80, 60, 1.0, 0.2),
+            (120, 90, 0.05, 0.05),
+            (70, 70, 0.5, 0.35),
+        ] {
+            let blocked: Vec<bool> = (0..w * h).map(|_| rng.random_bool(density)).collect();
+            let g = Grid::from_blocked(w, h, cell, blocked);
+            let free: Vec<CellId> = (0..g.len()).filter(|&c| g.is_free(c)).collect();
+            for _ in 0..12 {
+                let goal = free[rng.random_range(0..free.len())];
+                let start = free[rng.random_range(0..free.len())];
+                let single =
+                    DistanceField::search_with::<queue::Packed>(&g, goal, Some(start), Some(start));
+                let packed = DistanceField::search_banded::<queue::Packed>(&g, goal, start);
+                let radix = DistanceField::search_banded::<queue::Radix>(&g, goal, start);
+                let whole = DistanceField::compute(&g, goal);
+                let target = g.coords(start);
+                let reached = single.reachable(start);
+                assert_eq!(packed.reachable(start), reached);
+                unreached += !reached as usize;
+                let bound = single.get(start) + FIELD_MARGIN_CELLS * cell;
+                for c in 0..g.len() {
+                    let a = single.get(c);
+                    let u = whole.get(c);
+                    let edge = u.is_finite()
+                        && (u + octile(&g, target, c % w, c / w) - bound).abs() < 1e-3 * cell;
+                    for f in [&packed, &radix] {
+                        let b = f.get(c);
+                        if !reached {
+                            // The goal's whole component, exact.
+                            assert_eq!(b.is_finite(), u.is_finite(), "cell {c}");
+                        } else if !edge {
+                            assert_eq!(b.is_finite(), a.is_finite(), "cell {c}: {b} vs {a}");
+                        }
+                        if b.is_finite() {
+                            assert!((b - u).abs() <= 1e-5 * u.max(cell), "cell {c}: {b} vs {u}");
+                            compared += 1;
+                        }
+                    }
+                }
+                // An open grid's band: more than the cells on one shortest route.
+                if reached && density < 0.02 {
+                    let settled = (0..g.len()).filter(|&c| packed.reachable(c)).count();
+                    let route = (single.get(start) / cell) as usize;
+                    ties += (settled > 3 * route) as usize;
+                }
+            }
+        }
+        // A wall across the grid: the start beyond it.
+        let (w, h) = (40, 30);
+        let g = Grid::from_blocked(w, h, 1.0, (0..w * h).map(|k| k % w == 25).collect());
+        let (goal, start) = (g.id(3, 4), g.id(35, 20));
+        let whole = DistanceField::compute(&g, goal);
+        for f in [
+            DistanceField::search_banded::<queue::Packed>(&g, goal, start),
+            DistanceField::search_banded::<queue::Radix>(&g, goal, start),
+        ] {
+            unreached += !f.reachable(start) as usize;
+            for c in 0..g.len() {
+                let (a, b) = (f.get(c), whole.get(c));
+                assert_eq!(a.is_finite(), b.is_finite(), "cell {c}");
+                if b.is_finite() {
+                    assert!((a - b).abs() <= 1e-5 * b.max(1.0), "cell {c}: {a} vs {b}");
+                }
+            }
+        }
+        assert!(compared > 10_000, "{compared}");
+        assert!(ties > 0, "no open pair had a band of ties");
+        assert!(unreached > 0, "every start was reached");
     }
 
     #[test]

@@ -1,8 +1,9 @@
 //! The open lists of the grid searches (the distance field, A*): min-queues of (key, cell)
 //! whose keys never go below the last one taken, as Dijkstra's and a consistent A*'s do.
 //!
-//! The distance field's keys are f32 bits: without a heuristic Dial's buckets ([`Dial`]);
-//! with one, on large grids a radix heap (`radix_heap`), whose
+//! The distance field's keys are f32 bits: without a heuristic Dial's buckets ([`Dial`],
+//! also the second phase of the banded field, which goes by distance); with one, on large
+//! grids a radix heap (`radix_heap`), whose
 //! buckets by the highest differing key bit make a pop cheaper than a binary heap's sift
 //! through 20 levels; on small grids a 4-ary heap (`dary_heap`), since the radix heap's 33
 //! buckets cost more than they save there. A*'s keys carry a tie-break too (64 bits): a
