@@ -201,6 +201,9 @@ pub struct Grid {
     /// row): the exact tests skip a row's stretch with none in O(1) (a fan across a city
     /// map's open square spans thousands of cells). Empty on other grids.
     row_blocked: Vec<u32>,
+    /// How many cells are blocked, counted once: every plan's report gives the share, and
+    /// a count over 4 million flags per plan was 1 % of a Nav2 batch's time.
+    blocked_count: usize,
     /// On a cell-exact grid, the summed-area table of the blocked cells (see
     /// [`Grid::blocked_in`]): a segment whose box holds none is clear in O(1). (The row
     /// counts above answer a row in two lookups instead of four: the band tests' rows cost
@@ -529,6 +532,7 @@ impl Grid {
             cap,
             origin,
             clearance,
+            blocked_count: blocked.iter().filter(|&&b| b).count(),
             blocked,
             steps: Vec::new(),
             blocks: Default::default(),
@@ -804,7 +808,7 @@ impl Grid {
 
     /// Number of blocked cells.
     pub fn blocked_count(&self) -> usize {
-        self.blocked.iter().filter(|&&b| b).count()
+        self.blocked_count
     }
 
     /// Share of the cells blocked, 0 to 1.
