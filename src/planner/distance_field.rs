@@ -162,8 +162,8 @@ impl DistanceField {
     /// Why: on an open map the band is the whole parallelogram of octile-shortest routes,
     /// every cell of it a tie, and the A* took all of it through the radix heap (a third
     /// of the field's instructions on the Nav2 maps); a bucket costs a push and a pop.
-    /// Callgrind, 8 random pairs of the Nav2 20 % map, one thread: the field 795 -> 555
-    /// million instructions. On a winding route the A* settles most of the band before it
+    /// Callgrind, 8 random pairs of the Nav2 20 % map, one thread, release with LTO: the
+    /// field 628 -> 483 million instructions, HACO's median over 100 pairs 12-20 % less. On a winding route the A* settles most of the band before it
     /// reaches `start` (den312d: three quarters), and the second phase has little left.
     fn search_banded<Q: MonotoneQueue<Key = u32>>(
         grid: &Grid,
