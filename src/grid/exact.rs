@@ -1147,16 +1147,15 @@ mod tests {
         assert!(!Grid::from_world(&w).is_cell_exact());
     }
 
-    /// A cell-exact grid pooled `k` times coarser has the cells the world rasterised at
-    /// that size has, and clearances that never overstate its exact ones and are within a
-    /// fine cell's diagonal of them near obstacles: on maps sparse and dense, an origin off zero, and sides the factor
-    /// does not divide (the last coarse cells reach past the border). Where the cell's
-    /// side is not exact in `f32` (0.05), a coarse centre on an obstacle's edge, or on the
-    /// seam of two of the map's rectangles, is one the rasteriser's rounding decides (its
-    /// distance comes out a little above 0): only such centres may differ there, and the
-    /// pooled grid is right (the centre touches an obstacle). A rule that looked at fewer of the four cells
-    /// round a coarse centre would fail it: the cell up and right of the centre alone
-    /// disagrees on every map.
+    /// A cell-exact grid pooled `k` times coarser has the cells the world rasterised at that size
+    /// has, and clearances that never overstate its exact ones and are within a fine cell's
+    /// diagonal of them near obstacles: on maps sparse and dense, an origin off zero, and sides the
+    /// factor does not divide (the last coarse cells reach past the border). Where the cell's side
+    /// is not exact in `f32` (0.05), a coarse centre on an obstacle's edge, or on the seam of two
+    /// of the map's rectangles, is one the rasteriser's rounding decides (its distance comes out a
+    /// little above 0): only such centres may differ there, and the pooled grid is right (the
+    /// centre touches an obstacle). A rule that looked at fewer of the four cells round a coarse
+    /// centre would fail it: the cell up and right of the centre alone disagrees on every map.
     #[test]
     fn pooled_cells_are_the_rasterised_ones() {
         let mut disagreed = 0;

@@ -121,19 +121,20 @@ impl DistanceField {
     }
 
     fn search(grid: &Grid, goal: CellId, start: Option<CellId>) -> DistanceField {
-        let toward = astar_toward(grid, goal, start);
-        if toward.is_none() {
-            // Without a heuristic: Dijkstra's search over buckets, and the A*'s band.
-            let (mut field, settled) =
-                Self::search_recording::<queue::Dial>(grid, goal, start, None, start.is_some());
-            if let Some(s) = start {
-                field.keep_band(grid, s, &settled);
+        match astar_toward(grid, goal, start) {
+            None => {
+                // Without a heuristic: Dijkstra's search over buckets, and the A*'s band.
+                let (mut field, settled) =
+                    Self::search_recording::<queue::Dial>(grid, goal, start, None, start.is_some());
+                if let Some(s) = start {
+                    field.keep_band(grid, s, &settled);
+                }
+                field
             }
-            field
-        } else if grid.len() >= queue::RADIX_FROM_CELLS {
-            Self::search_banded::<queue::Radix>(grid, goal, toward.unwrap_or(goal))
-        } else {
-            Self::search_banded::<queue::Packed>(grid, goal, toward.unwrap_or(goal))
+            Some(s) if grid.len() >= queue::RADIX_FROM_CELLS => {
+                Self::search_banded::<queue::Radix>(grid, goal, s)
+            }
+            Some(s) => Self::search_banded::<queue::Packed>(grid, goal, s),
         }
     }
 
@@ -159,12 +160,13 @@ impl DistanceField {
     /// distances as the A* continued to the bound, but for f32 rounding and the cells on
     /// the bound's edge.
     ///
-    /// Why: on an open map the band is the whole parallelogram of octile-shortest routes,
-    /// every cell of it a tie, and the A* took all of it through the radix heap (a third
-    /// of the field's instructions on the Nav2 maps); a bucket costs a push and a pop.
-    /// Callgrind, 8 random pairs of the Nav2 20 % map, one thread, release with LTO: the
-    /// field 628 -> 483 million instructions, HACO's median over 100 pairs 12-20 % less. On a winding route the A* settles most of the band before it
-    /// reaches `start` (den312d: three quarters), and the second phase has little left.
+    /// Why: on an open map the band is the whole parallelogram of octile-shortest routes, every
+    /// cell of it a tie, and the A* took all of it through the radix heap (a third of the field's
+    /// instructions on the Nav2 maps); a bucket costs a push and a pop. Callgrind, 8 random pairs
+    /// of the Nav2 20 % map, one thread, release with LTO: the field 628 -> 483 million
+    /// instructions, HACO's median over 100 pairs 12-20 % less. On a winding route the A* settles
+    /// most of the band before it reaches `start` (den312d: three quarters), and the second phase
+    /// has little left.
     fn search_banded<Q: MonotoneQueue<Key = u32>>(
         grid: &Grid,
         goal: CellId,
@@ -254,7 +256,8 @@ impl DistanceField {
         f32::from_bits(self.dist[id] ^ INF_BITS)
     }
 
-    /// Settle `id` at its distance, unless it is settled already.
+    /// Settle `id` at its distance, unless it is settled already (its distance with the
+    /// sign bit set, as in `search_recording`).
     #[inline]
     fn close(&mut self, id: CellId) -> Option<f32> {
         let d = self.read(id);
@@ -313,6 +316,11 @@ impl DistanceField {
         Self::search_recording::<Q>(grid, goal, start, toward, false).0
     }
 
+    /// Its loop is not written with [`DistanceField::relax`] and `close`, nor the banded
+    /// field's second phase with [`queue::Dial`] (which would need seeds beyond its ring):
+    /// both were tried, same results, and cost the field 5-15 % more instructions (the
+    /// arena's 14.6 -> 17.2 million, the Nav2 pairs' 483 -> 532).
+    ///
     /// [`DistanceField::search_with`], and the cells it settled in order where `record`
     /// (for [`DistanceField::keep_band`]: a scan of every cell of a 2000 x 2000 grid cost
     /// 70 million instructions, a fifth of a plan).
@@ -431,7 +439,7 @@ impl DistanceField {
     #[inline]
     pub fn get(&self, id: CellId) -> f32 {
         // Closed cells: their distance. Others are upper bounds at best: unknown.
-        let d = f32::from_bits(self.dist[id] ^ INF_BITS);
+        let d = self.read(id);
         if d.is_sign_negative() {
             -d
         } else {

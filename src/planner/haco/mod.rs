@@ -88,13 +88,13 @@ named_enum! {
     }
 }
 
-/// Iterations without a shorter best path before the default colony stops. Measured at
-/// 5, 2 and 1 (session 17): the defaults' (refined) lengths over the quality suite's 2,515
-/// plans had the same median, p95 and worst at all three (at 2, 48 plans a little longer,
-/// at most 0.07 %, and 32 shorter); the Moving AI maps' longest pairs and 30 Nav2 pairs per
-/// map were as long or shorter; a colony without the refinement lost 0.04 % of median
-/// length at 2 and 0.10 % at 1. Instructions per plan against 5: the arena -33 %, den312d
-/// -21 %, Berlin_0_256 -15 %. 2 keeps a second unimproved iteration in hand.
+/// Iterations without a shorter best path before the default colony stops. Measured at 5, 2 and 1
+/// (session 17): the defaults' (refined) lengths over the quality suite's 2,515 plans had the same
+/// median, p95 and worst at all three (at 2, 48 plans a little longer, at most 0.07 %, and 32
+/// shorter); the Moving AI maps' longest pairs and 30 Nav2 pairs per map were as long or shorter; a
+/// colony without the refinement lost 0.04 % of median length at 2 and 0.10 % at 1. Instructions
+/// against 5 (ten pairs, two seeds, the whole process): the arena -30 %, den312d -21 %,
+/// Berlin_0_256 -15 %. 2 keeps a second unimproved iteration in hand.
 pub const DEFAULT_PATIENCE: usize = 2;
 
 /// Colony settings. `HacoConfig::default()` is antnav's measured default, `paper()` the
