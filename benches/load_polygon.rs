@@ -7,7 +7,7 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 
-fn world_text(points: &[(f32, f32)], w: f32, h: f32) -> String {
+fn world_text(points: &[(f64, f64)], w: f64, h: f64) -> String {
     let pts: Vec<String> = points.iter().map(|(x, y)| format!("[{x}, {y}]")).collect();
     format!(
         "name = 'poly'\nwidth = {w}\nheight = {h}\ncell = 1\nstart = [1, 1]\ngoal = [{}, {}]\n\
@@ -22,25 +22,25 @@ fn comb(n: usize) -> String {
     let teeth = n / 4;
     let mut pts = Vec::new();
     for i in 0..teeth {
-        let x = 10.0 + 2.0 * i as f32;
+        let x = 10.0 + 2.0 * i as f64;
         pts.extend([(x, 10.0), (x, 50.0), (x + 1.0, 50.0), (x + 1.0, 12.0)]);
     }
-    let end = 10.0 + 2.0 * teeth as f32;
+    let end = 10.0 + 2.0 * teeth as f64;
     pts.extend([(end, 12.0), (end, 8.0), (10.0, 8.0)]);
     world_text(&pts, end + 20.0, 60.0)
 }
 
 fn star(n: usize) -> String {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
-    let mut angles: Vec<f32> = (0..n)
-        .map(|_| rng.random_range(0.0..std::f32::consts::TAU))
+    let mut angles: Vec<f64> = (0..n)
+        .map(|_| rng.random_range(0.0..std::f64::consts::TAU))
         .collect();
-    angles.sort_by(f32::total_cmp);
+    angles.sort_by(f64::total_cmp);
     angles.dedup();
-    let pts: Vec<(f32, f32)> = angles
+    let pts: Vec<(f64, f64)> = angles
         .iter()
         .map(|a| {
-            let r = rng.random_range(20.0..90.0f32);
+            let r = rng.random_range(20.0..90.0f64);
             (100.0 + r * a.cos(), 100.0 + r * a.sin())
         })
         .collect();

@@ -49,7 +49,7 @@ fn main() {
     let ms = t.elapsed().as_secs_f64() * 1e3 / runs as f64;
     println!(
         "{runs} runs, {ms:.2} ms each, mean length {:.2}; per run: {} LOS queries, {} parry queries",
-        total / runs as f32,
+        total / runs as f64,
         queries / runs as u64,
         casts / runs as u64
     );

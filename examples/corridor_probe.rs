@@ -39,7 +39,7 @@ fn main() {
         else {
             continue;
         };
-        let r = |l: Option<f32>| l.map_or(f32::NAN, |l| l / opt);
+        let r = |l: Option<f64>| l.map_or(f64::NAN, |l| l / opt);
         let haco = plan(&HacoConfig::default());
         let colony = plan(&HacoConfig {
             corridor_candidate: Some(false),
@@ -64,7 +64,7 @@ fn main() {
             r(theta.length),
             r(theta_refined.length),
         );
-        for f in [2.0f32, 4.0, 8.0] {
+        for f in [2.0f64, 4.0, 8.0] {
             let t = Instant::now();
             let coarse = Grid::with_cell(&world, grid.cell * f);
             let th = Problem::new(&world, &coarse, s, g)

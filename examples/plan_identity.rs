@@ -38,10 +38,10 @@ fn outcome_text(world: &World, config: PlanConfig) -> Result<String, antnav::Err
 
 /// A wall across a 100 x 80 world at x = 50 with one gap from y = `lo` to `hi`, for a disc
 /// of radius 2 with safety 0.5 on a grid of cell 2 (the planner's unit tests' world).
-fn gap_world(lo: f32, hi: f32) -> Result<World, antnav::Error> {
+fn gap_world(lo: f64, hi: f64) -> Result<World, antnav::Error> {
     use antnav::math::Vec2;
     use antnav::world::{Shape, WorldSpec};
-    let wall = |y0: f32, y1: f32| Shape::Rectangle {
+    let wall = |y0: f64, y1: f64| Shape::Rectangle {
         center: Vec2::new(50.0, (y0 + y1) / 2.0),
         size: Vec2::new(4.0, y1 - y0),
         angle_deg: 0.0,

@@ -95,10 +95,10 @@ struct Record {
     world: u64,
     planner: &'static str,
     seed: u64,
-    length: Option<f32>,
-    optimal: Option<f32>,
+    length: Option<f64>,
+    optimal: Option<f64>,
     plan_ms: f64,
-    refined_gain: Option<f32>,
+    refined_gain: Option<f64>,
 }
 
 const PLANNERS: [&str; 5] = ["haco", "haco-unrefined", "haco-paper", "thetastar", "astar"];
@@ -225,7 +225,7 @@ fn main() {
         "| family | planner | found | with optimum | median / opt | p95 / opt | worst / opt | median plan ms | <= Theta* |"
     );
     println!("|---|---|---|---|---|---|---|---|---|");
-    let theta: BTreeMap<(&str, u64), f32> = records
+    let theta: BTreeMap<(&str, u64), f64> = records
         .iter()
         .filter(|r| r.planner == "thetastar")
         .filter_map(|r| r.length.map(|l| ((r.family, r.world), l)))
@@ -247,7 +247,7 @@ fn main() {
             let found = rs.iter().filter(|r| r.length.is_some()).count();
             let mut ratios: Vec<f64> = rs
                 .iter()
-                .filter_map(|r| Some(r.length? as f64 / r.optimal? as f64))
+                .filter_map(|r| Some(r.length? / r.optimal?))
                 .collect();
             ratios.sort_by(f64::total_cmp);
             let mut ms: Vec<f64> = rs.iter().map(|r| r.plan_ms).collect();

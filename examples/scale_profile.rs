@@ -18,7 +18,7 @@ fn ms(t: Instant) -> f64 {
 }
 
 fn point(s: &str) -> Vec2 {
-    let v: Vec<f32> = s.split(',').map(|x| x.parse().expect("number")).collect();
+    let v: Vec<f64> = s.split(',').map(|x| x.parse().expect("number")).collect();
     Vec2::new(v[0], v[1])
 }
 
@@ -44,8 +44,8 @@ fn main() {
             .iter()
             .max_by(|a, b| a.optimal.total_cmp(&b.optimal))
             .expect("pair");
-        let rows = grid.rows as f32;
-        let c = |(x, y): (usize, usize)| Vec2::new(x as f32 + 0.5, rows - 1.0 - y as f32 + 0.5);
+        let rows = grid.rows as f64;
+        let c = |(x, y): (usize, usize)| Vec2::new(x as f64 + 0.5, rows - 1.0 - y as f64 + 0.5);
         println!("pair        optimal {:.2}", p.optimal);
         (c(p.start), c(p.goal))
     };

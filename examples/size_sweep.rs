@@ -50,8 +50,8 @@ fn main() {
             h.search_ms,
             h.search_ms * 1e6 / cells,
             h.search_ms / a.search_ms,
-            a.length.unwrap_or(f32::NAN),
-            h.length.unwrap_or(f32::NAN),
+            a.length.unwrap_or(f64::NAN),
+            h.length.unwrap_or(f64::NAN),
         );
     }
 }

@@ -142,9 +142,10 @@ mod tests {
     }
 }
 
-/// A report as pretty JSON with every scalar number printed with the precision it has:
-/// values computed in f32 (7 significant digits: `0.48`, not `0.48000002`; `30.5`, not
-/// `30.500002`) and timings in f64 (`6.701401`, not `6.701400999999999`) alike. Arrays of
+/// A report as pretty JSON with every scalar number printed to 12 significant digits, free of
+/// f64's summation noise (`0.3`, not `0.30000000000000004`; `84.2333333333`, not
+/// `84.23333333333297`). The rounding is at most 5e-13 of the value, far under the exactness
+/// tolerance of 1e-9 of the world's size that every safety figure keeps. Arrays of
 /// numbers (coordinates: a path, a start, a goal) keep every digit, so a path read back
 /// from a report is the one planned, to the bit.
 pub fn report_json<T: serde::Serialize>(value: &T) -> serde_json::Result<String> {
@@ -179,23 +180,23 @@ fn tidy(v: &mut serde_json::Value) {
     }
 }
 
-/// A value computed in f32 as the text output prints it: 6 significant digits, trailing
+/// A value computed in f64 as the text output prints it: 6 significant digits, trailing
 /// zeros dropped (`0.08`, not `0.080000006`, for a wheel base of 1.6 cells of 0.05).
-pub fn num(x: f32) -> String {
+pub fn num(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return x.to_string();
     }
-    let v: f64 = format!("{x:.5e}").parse().unwrap_or(x as f64);
+    let v: f64 = format!("{x:.5e}").parse().unwrap_or(x);
     v.to_string()
 }
 
-/// `x` to 7 significant digits (f32's precision), as the nearest f64.
+/// `x` to 12 significant digits, as the nearest f64.
 fn round_significant(x: f64) -> f64 {
     if x == 0.0 || !x.is_finite() {
         return x;
     }
     // Through the decimal form: the shortest f64 of the rounded digits.
-    format!("{x:.6e}").parse().unwrap_or(x)
+    format!("{x:.11e}").parse().unwrap_or(x)
 }
 
 #[cfg(test)]
@@ -205,25 +206,27 @@ mod tidy_tests {
     #[test]
     fn scalars_lose_their_float_noise_and_coordinates_keep_every_digit() {
         let doc = serde_json::json!({
-            "time_s": 30.500002f32,
-            "min_speed": 0.48000002f32,
+            "time_s": 84.23333333333297f64,
+            "sum": 0.1f64 + 0.2f64,
             "plan_ms": 6.701400999999999f64,
-            "tiny": 7.6293945e-06f32,
+            "clearance": 0.499791234567f64,
+            "tiny": 7.62939453125e-06f64,
             "count": 5,
-            "path": [[1.0000001f32, 2.5f32]],
-            "nested": {"dt": 0.016666668f32},
+            "path": [[0.1f64 + 0.2f64, 2.5f64]],
+            "nested": {"dt": 1.0f64 / 60.0},
         });
         let s = report_json(&doc).unwrap();
         let back: serde_json::Value = serde_json::from_str(&s).unwrap();
-        assert_eq!(back["time_s"], serde_json::json!(30.5));
-        assert_eq!(back["min_speed"], serde_json::json!(0.48));
-        assert_eq!(back["plan_ms"], serde_json::json!(6.701401));
-        assert_eq!(back["tiny"], serde_json::json!(7.629395e-6));
+        assert_eq!(back["time_s"], serde_json::json!(84.2333333333));
+        assert_eq!(back["sum"], serde_json::json!(0.3));
+        assert_eq!(back["plan_ms"], serde_json::json!(6.7014010000));
+        assert_eq!(back["clearance"], serde_json::json!(0.499791234567));
+        assert_eq!(back["tiny"], serde_json::json!(7.62939453125e-6));
         assert_eq!(back["count"], serde_json::json!(5));
-        assert_eq!(back["nested"]["dt"], serde_json::json!(0.01666667));
-        // The coordinate is the f32 1.0000001 exactly (as f64), not rounded.
-        assert_eq!(back["path"][0][0].as_f64().unwrap() as f32, 1.0000001f32);
-        assert!(!s.contains("0.48000002") && !s.contains("30.500002"), "{s}");
+        assert_eq!(back["nested"]["dt"], serde_json::json!(0.0166666666667));
+        // The coordinate keeps every bit: 0.30000000000000004, not rounded.
+        assert_eq!(back["path"][0][0].as_f64().unwrap(), 0.1f64 + 0.2f64);
+        assert!(!s.contains("84.23333333333297"), "{s}");
     }
 
     #[test]

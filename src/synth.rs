@@ -76,7 +76,7 @@ pub fn maze(n: usize, corridor: usize, seed: u64) -> GridMap {
         stack.push((nx, ny));
     }
     let centre = |rx: usize, ry: usize| {
-        Vec2::new((1 + rx * step) as f32 + 0.5, (1 + ry * step) as f32 + 0.5)
+        Vec2::new((1 + rx * step) as f64 + 0.5, (1 + ry * step) as f64 + 0.5)
     };
     GridMap {
         start: Some(centre(0, 0)),
@@ -89,7 +89,7 @@ pub fn maze(n: usize, corridor: usize, seed: u64) -> GridMap {
 /// cells of `resolution` until `density` of it is occupied, corners kept free for a start and
 /// a goal. The same density and block sizes at every `n` make a family whose plan time can
 /// be compared across sizes.
-pub fn blocks(n: usize, resolution: f32, density: f64, max_block: usize, seed: u64) -> GridMap {
+pub fn blocks(n: usize, resolution: f64, density: f64, max_block: usize, seed: u64) -> GridMap {
     let mut occupied = vec![false; n * n];
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let target = (density.clamp(0.0, 0.9) * (n * n) as f64) as usize;
@@ -114,7 +114,7 @@ pub fn blocks(n: usize, resolution: f32, density: f64, max_block: usize, seed: u
     GridMap {
         resolution: r,
         start: Some(Vec2::splat(1.5 * r)),
-        goal: Some(Vec2::splat((n as f32 - 1.5) * r)),
+        goal: Some(Vec2::splat((n as f64 - 1.5) * r)),
         ..GridMap::new(
             format!("blocks{n}-{:.0}-{seed}", density * 100.0),
             n,

@@ -45,7 +45,7 @@ use crate::world::{ColliderTag, World};
 pub const MAX_LISTED: usize = 1000;
 
 /// Turns sharper than this are listed as warnings when no `max_turn_deg` is asked for.
-pub const REPORTED_TURN_DEG: f32 = 90.0;
+pub const REPORTED_TURN_DEG: f64 = 90.0;
 
 /// What to check beyond the always-on checks, and against which endpoints.
 #[derive(Debug, Clone, Default)]
@@ -56,15 +56,15 @@ pub struct Checks {
     pub goal: Option<Vec2>,
     /// How far off the start and goal the path's ends may be; `None` takes
     /// [`default_tolerance`] (what `simulate` counts as arriving).
-    pub start_tolerance: Option<f32>,
+    pub start_tolerance: Option<f64>,
     /// How far off the goal the last point may be, world units; `None` takes
     /// [`default_tolerance`].
-    pub goal_tolerance: Option<f32>,
+    pub goal_tolerance: Option<f64>,
     /// Turns sharper than this (degrees, 0 = straight on) make the path infeasible.
-    pub max_turn_deg: Option<f32>,
+    pub max_turn_deg: Option<f64>,
     /// Segments shorter than this make the path infeasible (repeated points excepted: see
     /// `reject_duplicates`).
-    pub min_segment: Option<f32>,
+    pub min_segment: Option<f64>,
     /// Repeated consecutive points make the path infeasible.
     pub reject_duplicates: bool,
     /// Compute the exact optimum between the path's ends and the length ratio to it.
@@ -73,7 +73,7 @@ pub struct Checks {
 
 /// The default endpoint tolerance: pure pursuit's goal tolerance, half the robot's radius
 /// (or the cell for a point robot).
-pub fn default_tolerance(world: &World) -> f32 {
+pub fn default_tolerance(world: &World) -> f64 {
     0.5 * crate::sim::robot::scale(&world.spec.robot, world.spec.cell)
 }
 
@@ -113,13 +113,13 @@ pub struct Contact {
     /// Segment `i` runs from point `i` to point `i + 1`.
     pub segment: usize,
     /// The robot's centre at the first touch along the segment.
-    pub at: [f32; 2],
+    pub at: [f64; 2],
     /// The first point of contact, on the obstacle.
-    pub point: [f32; 2],
+    pub point: [f64; 2],
     /// The obstacle's name, `#index`, or `border`.
     pub obstacle: String,
     /// How far the disc reaches into the obstacle at its deepest along the segment.
-    pub depth: f32,
+    pub depth: f64,
 }
 
 /// The path's closest approach to an obstacle.
@@ -128,11 +128,11 @@ pub struct Nearest {
     /// Index of the segment that comes closest (segment `i` runs from point `i` to `i + 1`).
     pub segment: usize,
     /// The point of the path nearest to the obstacle.
-    pub at: [f32; 2],
+    pub at: [f64; 2],
     /// The obstacle's name, `#index`, or `border`.
     pub obstacle: String,
     /// Distance from the path to the obstacle (0 when the path's line touches it).
-    pub clearance: f32,
+    pub clearance: f64,
 }
 
 /// A turn at an interior point.
@@ -141,7 +141,7 @@ pub struct Turn {
     /// The index of the point the path turns at.
     pub index: usize,
     /// 0 straight on, 180 back the way it came.
-    pub angle_deg: f32,
+    pub angle_deg: f64,
 }
 
 /// The report of [`validate`]. Field names are part of `antnav validate --json`.
@@ -158,29 +158,29 @@ pub struct Validation {
     /// Number of points in the path.
     pub points: usize,
     /// Length of the path, world units.
-    pub length: f32,
+    pub length: f64,
     /// Robot radius the collision sweep used, world units.
-    pub radius: f32,
+    pub radius: f64,
     /// Safety margin, world units: the warning sweep uses radius + safety.
-    pub safety: f32,
+    pub safety: f64,
     /// The start checked against, `[x, y]`: [`Checks::start`], else the world's.
-    pub start: [f32; 2],
+    pub start: [f64; 2],
     /// The goal checked against, `[x, y]`: [`Checks::goal`], else the world's.
-    pub goal: [f32; 2],
+    pub goal: [f64; 2],
     /// Distance from the path's first point to the start, and from its last to the goal.
-    pub start_offset: f32,
+    pub start_offset: f64,
     /// Distance from the last point to the goal, world units (see `start_offset`).
-    pub goal_offset: f32,
+    pub goal_offset: f64,
     /// How far the first point may be from the start, world units.
-    pub start_tolerance: f32,
+    pub start_tolerance: f64,
     /// How far the last point may be from the goal, world units.
-    pub goal_tolerance: f32,
+    pub goal_tolerance: f64,
     /// Points outside the world, and the first of them.
     pub outside_points: usize,
     /// Index of the first of them; null when every point is inside.
     pub first_outside: Option<usize>,
     /// The smallest distance from the path (the robot's centre line) to any collider.
-    pub min_clearance: f32,
+    pub min_clearance: f64,
     /// Where that closest approach is, and to what.
     pub min_clearance_at: Option<Nearest>,
     /// Segments where the disc of `radius` touches a collider (every one counted, the
@@ -194,7 +194,7 @@ pub struct Validation {
     /// The contacts of the disc of `radius + safety` (the first [`MAX_LISTED`]).
     pub safety_violations: Vec<Contact>,
     /// The sharpest turn, and the turns above `max_turn_deg` (or 90 degrees).
-    pub max_turn_deg: f32,
+    pub max_turn_deg: f64,
     /// Turns sharper than the limit, in path order (the first [`MAX_LISTED`]).
     pub sharp_turns: Vec<Turn>,
     /// Segments shorter than the cell (or `min_segment`), by index; repeated points apart.
@@ -204,9 +204,9 @@ pub struct Validation {
     /// The exact optimum between the path's ends for radius + safety (as antnav plans it),
     /// within [`crate::planner::baselines::optimal_error_bound`]; the path may be shorter when
     /// it keeps less than the safety margin.
-    pub optimum_length: Option<f32>,
+    pub optimum_length: Option<f64>,
     /// `length / optimum_length`; null without an optimum (or with one of length 0).
-    pub length_ratio: Option<f32>,
+    pub length_ratio: Option<f64>,
     /// Why there is no optimum, when asked for and not given.
     pub optimum_note: Option<String>,
     /// When most of the path lies outside the world: the shift that would bring it in.
@@ -226,7 +226,7 @@ impl Validation {
     }
 }
 
-fn xy(v: Vec2) -> [f32; 2] {
+fn xy(v: Vec2) -> [f64; 2] {
     [v.x, v.y]
 }
 
@@ -396,7 +396,7 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
             radius + safety
         ));
     }
-    let min_clearance = nearest.as_ref().map_or(f32::MAX, |m| m.clearance);
+    let min_clearance = nearest.as_ref().map_or(f64::MAX, |m| m.clearance);
 
     // 4. Feasibility.
     let mut duplicates = Vec::new();
@@ -411,7 +411,7 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
         }
     }
     let turn_limit = checks.max_turn_deg.unwrap_or(REPORTED_TURN_DEG);
-    let mut max_turn_deg = 0.0f32;
+    let mut max_turn_deg = 0.0f64;
     let mut sharp_turns = Vec::new();
     let mut sharp_count = 0usize;
     // Turns between successive segments of non-zero length.
@@ -526,7 +526,7 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
 
 /// Every collider the disc of radius `r` touches moving from `a` to `b`, with the first
 /// contact along the segment and the deepest reach into the collider.
-fn contacts(world: &World, seg: usize, a: Vec2, b: Vec2, r: f32) -> Vec<Contact> {
+fn contacts(world: &World, seg: usize, a: Vec2, b: Vec2, r: f64) -> Vec<Contact> {
     let r = r.max(1e-4);
     let q = world.query();
     let (ball, capsule) = (Ball::new(r), Capsule::new(a, b, r));
@@ -596,18 +596,18 @@ fn contacts(world: &World, seg: usize, a: Vec2, b: Vec2, r: f32) -> Vec<Contact>
 
 /// Where the disc of radius `r` moving from `a` to `b` first comes within `r` of the
 /// border, from the world's box: each side's distance is linear along the segment.
-fn border_contact(world: &World, seg: usize, a: Vec2, b: Vec2, r: f32) -> Contact {
+fn border_contact(world: &World, seg: usize, a: Vec2, b: Vec2, r: f64) -> Contact {
     let lo = world.origin;
     let hi = lo + Vec2::new(world.spec.width, world.spec.height);
     // (distance at a, at b, the point on the side for a centre c)
     type OnSide = fn(Vec2, Vec2, Vec2) -> Vec2;
-    let sides: [(f32, f32, OnSide); 4] = [
+    let sides: [(f64, f64, OnSide); 4] = [
         (a.x - lo.x, b.x - lo.x, |c, lo, _| Vec2::new(lo.x, c.y)),
         (hi.x - a.x, hi.x - b.x, |c, _, hi| Vec2::new(hi.x, c.y)),
         (a.y - lo.y, b.y - lo.y, |c, lo, _| Vec2::new(c.x, lo.y)),
         (hi.y - a.y, hi.y - b.y, |c, _, hi| Vec2::new(c.x, hi.y)),
     ];
-    let mut first = (f32::MAX, Vec2::ZERO);
+    let mut first = (f64::MAX, Vec2::ZERO);
     for (da, db, on_side) in sides {
         let t = if da <= r {
             0.0
@@ -621,7 +621,7 @@ fn border_contact(world: &World, seg: usize, a: Vec2, b: Vec2, r: f32) -> Contac
             first = (t, on_side(c, lo, hi));
         }
     }
-    let t = if first.0 == f32::MAX { 0.0 } else { first.0 };
+    let t = if first.0 == f64::MAX { 0.0 } else { first.0 };
     Contact {
         segment: seg,
         at: xy(a + (b - a) * t),
@@ -644,7 +644,7 @@ fn closest(world: &World, seg: usize, a: Vec2, b: Vec2) -> Option<Nearest> {
 }
 
 /// The exact optimum between two points for the disc of radius + safety.
-fn optimum_between(v: &Validator, a: Vec2, b: Vec2) -> Result<f32, String> {
+fn optimum_between(v: &Validator, a: Vec2, b: Vec2) -> Result<f64, String> {
     let world = v.world;
     use crate::planner::baselines::{MAX_VISIBILITY_VERTICES, visibility_graph_path};
     let r = world.inflation();
@@ -686,7 +686,7 @@ fn frame_hint_for(world: &World, points: &[Vec2]) -> Option<String> {
         })
     };
     let (pmin, pmax) = points.iter().fold(
-        (Vec2::splat(f32::MAX), Vec2::splat(f32::MIN)),
+        (Vec2::splat(f64::MAX), Vec2::splat(f64::MIN)),
         |(a, b), &p| (a.min(p), b.max(p)),
     );
     let span = format!(
@@ -750,7 +750,7 @@ mod tests {
         .unwrap()
     }
 
-    fn v(pts: &[[f32; 2]], checks: &Checks) -> Validation {
+    fn v(pts: &[[f64; 2]], checks: &Checks) -> Validation {
         let p: Vec<Vec2> = pts.iter().map(|&[x, y]| Vec2::new(x, y)).collect();
         validate(&world(), &p, checks)
     }

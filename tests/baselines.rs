@@ -20,7 +20,7 @@ fn octile_len(grid: &Grid, cells: &[usize]) -> f64 {
             if diag { std::f64::consts::SQRT_2 } else { 1.0 }
         })
         .sum::<f64>()
-        * grid.cell as f64
+        * grid.cell
 }
 
 #[test]
@@ -123,7 +123,7 @@ fn a_ros_map_plans_and_its_obstacles_are_where_the_image_says() {
     // Every occupied pixel's centre is inside a collider; every free one is not.
     for j in 0..m.rows {
         for i in 0..m.cols {
-            let c = Vec2::new((i as f32 + 0.5) * 0.05, (j as f32 + 0.5) * 0.05);
+            let c = Vec2::new((i as f64 + 0.5) * 0.05, (j as f64 + 0.5) * 0.05);
             assert_eq!(
                 world.clearance(c) == 0.0,
                 m.is_occupied(i, j),
@@ -162,8 +162,8 @@ fn a_ros_map_origin_puts_the_world_in_the_map_frame() {
     for j in (0..m.rows).step_by(7) {
         for i in (0..m.cols).step_by(7) {
             let c = Vec2::new(
-                -6.0 + (i as f32 + 0.5) * 0.05,
-                -4.0 + (j as f32 + 0.5) * 0.05,
+                -6.0 + (i as f64 + 0.5) * 0.05,
+                -4.0 + (j as f64 + 0.5) * 0.05,
             );
             assert_eq!(
                 world.clearance(c) == 0.0,
@@ -252,7 +252,7 @@ fn optimal_len(world: &antnav::World) -> Option<f64> {
         );
         assert!(v.valid, "{:?}", v.problems);
     }
-    r.report.length.map(f64::from)
+    r.report.length
 }
 
 /// Round a disc: two tangents and the arc between them (centre `d` from both ends).
@@ -302,11 +302,11 @@ fn optimal_plans_among_hundreds_of_rectangles() {
         "name = 'r'\nwidth = 300\nheight = 300\ncell = 1\nstart = [2, 2]\ngoal = [298, 298]\n\
          [robot]\nradius = 0.5\nsafety = 0.2\n",
     );
-    let mut placed: Vec<(f32, f32)> = Vec::new();
+    let mut placed: Vec<(f64, f64)> = Vec::new();
     while placed.len() < 250 {
         let (x, y) = (
-            rng.random_range(10.0..290.0f32),
-            rng.random_range(10.0..290.0f32),
+            rng.random_range(10.0..290.0f64),
+            rng.random_range(10.0..290.0f64),
         );
         if placed
             .iter()
@@ -317,9 +317,9 @@ fn optimal_plans_among_hundreds_of_rectangles() {
         placed.push((x, y));
         text.push_str(&format!(
             "[[obstacles]]\nshape = 'rectangle'\ncenter = [{x}, {y}]\nsize = [{}, {}]\nangle_deg = {}\n",
-            rng.random_range(2.0..8.0f32),
-            rng.random_range(2.0..8.0f32),
-            rng.random_range(0.0..90.0f32)
+            rng.random_range(2.0..8.0f64),
+            rng.random_range(2.0..8.0f64),
+            rng.random_range(0.0..90.0f64)
         ));
     }
     let world = antnav::World::from_toml(&text, None).unwrap();

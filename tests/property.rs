@@ -16,7 +16,7 @@ use rapier2d::prelude::QueryFilter;
 /// the cast's time-of-impact search reports a touch for a segment that runs parallel to an
 /// edge 1.4e-3 beyond the radius (an independent f64 distance and the exact capsule test
 /// both say clear), so only a real overlap counts.
-fn sweep_touches(world: &World, path: &[Vec2], radius: f32) -> Option<usize> {
+fn sweep_touches(world: &World, path: &[Vec2], radius: f64) -> Option<usize> {
     let q = world
         .physics
         .query_pipeline_with_filter(QueryFilter::only_fixed());
@@ -39,7 +39,7 @@ fn sweep_touches(world: &World, path: &[Vec2], radius: f32) -> Option<usize> {
 
 fn obstacle() -> impl Strategy<Value = Obstacle> {
     prop_oneof![
-        (20.0f32..100.0, 5.0f32..75.0, 2.0f32..12.0).prop_map(|(x, y, r)| Obstacle {
+        (20.0f64..100.0, 5.0f64..75.0, 2.0f64..12.0).prop_map(|(x, y, r)| Obstacle {
             name: None,
             shape: Shape::Circle {
                 center: Vec2::new(x, y),
@@ -47,11 +47,11 @@ fn obstacle() -> impl Strategy<Value = Obstacle> {
             },
         }),
         (
-            20.0f32..100.0,
-            5.0f32..75.0,
-            2.0f32..25.0,
-            2.0f32..25.0,
-            0.0f32..180.0
+            20.0f64..100.0,
+            5.0f64..75.0,
+            2.0f64..25.0,
+            2.0f64..25.0,
+            0.0f64..180.0
         )
             .prop_map(|(x, y, w, h, a)| Obstacle {
                 name: None,
@@ -64,17 +64,17 @@ fn obstacle() -> impl Strategy<Value = Obstacle> {
         // Star-shaped polygons, convex or not: corners at evenly spread angles (jittered) and
         // random radii, so the polygon is always simple.
         (
-            20.0f32..100.0,
-            5.0f32..75.0,
-            prop::collection::vec((3.0f32..14.0, -0.3f32..0.3), 4..9),
+            20.0f64..100.0,
+            5.0f64..75.0,
+            prop::collection::vec((3.0f64..14.0, -0.3f64..0.3), 4..9),
         )
             .prop_map(|(x, y, corners)| {
-                let n = corners.len() as f32;
+                let n = corners.len() as f64;
                 let points = corners
                     .iter()
                     .enumerate()
                     .map(|(k, &(r, jitter))| {
-                        let a = (k as f32 + jitter) / n * std::f32::consts::TAU;
+                        let a = (k as f64 + jitter) / n * std::f64::consts::TAU;
                         Vec2::new(x + r * a.cos(), y + r * a.sin())
                     })
                     .collect();
@@ -98,8 +98,8 @@ proptest! {
     #[test]
     fn found_paths_are_exact_and_collision_free(
         obstacles in prop::collection::vec(obstacle(), 0..12),
-        sy in 10.0f32..70.0,
-        gy in 10.0f32..70.0,
+        sy in 10.0f64..70.0,
+        gy in 10.0f64..70.0,
         seed in 0u64..1000,
     ) {
         let mut spec = WorldSpec::new("prop", 120.0, 80.0)
@@ -151,14 +151,14 @@ proptest! {
     /// have no path. In between the answer may be undecided, but never wrong.
     #[test]
     fn no_path_claims_hold_against_a_known_gap(
-        gap in 1.0f32..7.0,
-        gy in 20.0f32..60.0,
-        wx in 40.0f32..80.0,
-        thick in 1.0f32..6.0,
-        sy in 10.0f32..70.0,
+        gap in 1.0f64..7.0,
+        gy in 20.0f64..60.0,
+        wx in 40.0f64..80.0,
+        thick in 1.0f64..6.0,
+        sy in 10.0f64..70.0,
         seed in 0u64..1000,
     ) {
-        let wall = |y0: f32, y1: f32| Shape::Rectangle {
+        let wall = |y0: f64, y1: f64| Shape::Rectangle {
             center: Vec2::new(wx, (y0 + y1) / 2.0),
             size: Vec2::new(thick, y1 - y0),
             angle_deg: 0.0,

@@ -45,8 +45,8 @@ fn the_independent_geometry_catches_a_path_through_an_obstacle() {
     };
     assert_eq!(sweep::distance(g, a, b), 0.0);
     let pts = [
-        antnav::math::Vec2::new(a[0] as f32, a[1] as f32),
-        antnav::math::Vec2::new(b[0] as f32, b[1] as f32),
+        antnav::math::Vec2::new(a[0], a[1]),
+        antnav::math::Vec2::new(b[0], b[1]),
     ];
     assert!(c.path_clearance(&pts) < c.radius);
 }

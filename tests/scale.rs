@@ -85,7 +85,7 @@ fn the_default_colony_stops_when_its_best_stagnates_and_the_paper_preset_does_no
     assert!(r.stagnated);
     assert!(r.iterations.len() < 40);
     // The last `patience` iterations found nothing shorter than the best before them, but
-    // for gains below a part in a million (rounding, which the stop does not count; f32
+    // for gains below a part in a million (rounding, which the stop does not count; f64
     // rounds that bound itself by an ulp).
     let n = r.iterations.len();
     let p = r.config.as_ref().unwrap().patience.unwrap();
@@ -93,7 +93,7 @@ fn the_default_colony_stops_when_its_best_stagnates_and_the_paper_preset_does_no
     let last = r.iterations[n - 1].best_length.unwrap();
     assert!(last <= before, "{last} vs {before}");
     assert!(
-        before - last <= before * 1e-6 + 2.0 * f32::EPSILON * before,
+        before - last <= before * 1e-6 + 2.0 * f64::EPSILON * before,
         "{last} vs {before}"
     );
     // The paper runs every iteration.

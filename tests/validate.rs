@@ -240,9 +240,9 @@ use sweep::{Geo, distance};
 fn random_world(rng: &mut ChaCha8Rng) -> (World, Vec<Geo>, f64) {
     let (w, h) = (40.0f64, 30.0f64);
     let radius = rng.random_range(0.1..1.0f64);
-    let mut spec = WorldSpec::new("random", w as f32, h as f32)
+    let mut spec = WorldSpec::new("random", w, h)
         .with_cell(0.5)
-        .with_robot(radius as f32, 0.1);
+        .with_robot(radius, 0.1);
     let mut geo = Vec::new();
     for k in 0..rng.random_range(1..7) {
         let c = [
@@ -254,8 +254,8 @@ fn random_world(rng: &mut ChaCha8Rng) -> (World, Vec<Geo>, f64) {
                 let r = rng.random_range(0.5..4.0);
                 (
                     Shape::Circle {
-                        center: Vec2::new(c[0] as f32, c[1] as f32),
-                        radius: r as f32,
+                        center: Vec2::new(c[0], c[1]),
+                        radius: r,
                     },
                     Geo::Circle(c, r),
                 )
@@ -272,9 +272,9 @@ fn random_world(rng: &mut ChaCha8Rng) -> (World, Vec<Geo>, f64) {
                     .to_vec();
                 (
                     Shape::Rectangle {
-                        center: Vec2::new(c[0] as f32, c[1] as f32),
-                        size: Vec2::new(sx as f32, sy as f32),
-                        angle_deg: angle as f32,
+                        center: Vec2::new(c[0], c[1]),
+                        size: Vec2::new(sx, sy),
+                        angle_deg: angle,
                     },
                     Geo::Polygon(corners),
                 )
@@ -299,8 +299,8 @@ fn the_verdict_agrees_with_an_independent_geometry_on_2000_random_paths() {
             let pts: Vec<[f64; 2]> = (0..n)
                 .map(|_| {
                     [
-                        rng.random_range(0.5..39.5f64) as f32 as f64,
-                        rng.random_range(0.5..29.5f64) as f32 as f64,
+                        rng.random_range(0.5..39.5f64),
+                        rng.random_range(0.5..29.5f64),
                     ]
                 })
                 .collect();
@@ -315,15 +315,12 @@ fn the_verdict_agrees_with_an_independent_geometry_on_2000_random_paths() {
                     d = d.min(distance(g, w[0], w[1]));
                 }
             }
-            // f32 geometry on one side, f64 on the other: too close to call is skipped.
+            // f64 geometry on one side, f64 on the other: too close to call is skipped.
             if (d - r).abs() < 2e-3 {
                 skipped += 1;
                 continue;
             }
-            let path: Vec<Vec2> = pts
-                .iter()
-                .map(|p| Vec2::new(p[0] as f32, p[1] as f32))
-                .collect();
+            let path: Vec<Vec2> = pts.iter().map(|p| Vec2::new(p[0], p[1])).collect();
             let checks = Checks {
                 start: Some(path[0]),
                 goal: Some(path[n - 1]),
@@ -368,7 +365,7 @@ fn counts_in_messages_stay_exact_beyond_the_listed_entries() {
     )
     .unwrap();
     let pts: Vec<Vec2> = (0..=1501)
-        .map(|i| Vec2::new(1.0 + i as f32, if i % 2 == 0 { 5.0 } else { 6.0 }))
+        .map(|i| Vec2::new(1.0 + i as f64, if i % 2 == 0 { 5.0 } else { 6.0 }))
         .collect();
     let checks = Checks {
         goal: Some(*pts.last().unwrap()),

@@ -21,6 +21,6 @@ fuzz_target!(|data: &[u8]| {
             s.world.spec.robot.radius,
         );
         let start = s.world.spec.start;
-        hook.apply_due(f32::MAX, &mut s.world, Some(start));
+        hook.apply_due(f64::MAX, &mut s.world, Some(start));
     }
 });

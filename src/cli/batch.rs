@@ -585,8 +585,8 @@ fn print_worst(records: &[RunRecord]) {
             .cmp(&(a.error.is_some(), a.collisions, !a.reached_goal))
             .then(
                 a.min_clearance
-                    .unwrap_or(f32::INFINITY)
-                    .total_cmp(&b.min_clearance.unwrap_or(f32::INFINITY)),
+                    .unwrap_or(f64::INFINITY)
+                    .total_cmp(&b.min_clearance.unwrap_or(f64::INFINITY)),
             )
             .then((&a.input, a.seed).cmp(&(&b.input, b.seed)))
     });

@@ -29,7 +29,7 @@ pub struct BenchArgs {
     pub random_pairs: Option<usize>,
     /// Least distance between a random pair's start and goal.
     #[arg(long, default_value_t = 3.0, help_heading = "Input")]
-    pub min_distance: f32,
+    pub min_distance: f64,
     /// Seed of the random pairs.
     #[arg(long, default_value_t = 1, help_heading = "Input")]
     pub pair_seed: u64,

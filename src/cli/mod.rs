@@ -41,11 +41,11 @@ static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
 static STDOUT_ERROR: OnceLock<String> = OnceLock::new();
 
 /// Shortest time step `--dt` accepts: below it a robot's motion in one step falls under the
-/// f32 rounding of its coordinates (at 1e-5 s runs ended "stuck" short of the goal).
-pub const MIN_DT: f32 = 1e-4;
+/// f64 rounding of its coordinates (at 1e-5 s runs ended "stuck" short of the goal).
+pub const MIN_DT: f64 = 1e-4;
 
 /// `--dt` and `--max-time`, as simulate and batch take them.
-pub(crate) fn check_sim_times(dt: f32, max_time: Option<f32>) -> antnav::Result<()> {
+pub(crate) fn check_sim_times(dt: f64, max_time: Option<f64>) -> antnav::Result<()> {
     if !(dt.is_finite() && (MIN_DT..=1.0).contains(&dt)) {
         return Err(antnav::Error::input(format!(
             "--dt: must be between {MIN_DT} and 1 seconds, got {dt}"

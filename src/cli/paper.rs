@@ -100,7 +100,7 @@ fn run_inner(args: &PaperArgs) -> Result<()> {
         &world,
         format!(
             "Fig. 8 analogue: HACO, 10 ants (5 random), seed 1, length {:.2}",
-            report.length.unwrap_or(f32::NAN)
+            report.length.unwrap_or(f64::NAN)
         ),
     );
     scene.grid = Some(&grid);

@@ -100,19 +100,19 @@ pub struct PlanFlags {
     pub area: Option<AreaShape>,
     /// Opening angle of the neighbouring area, degrees [default: 140].
     #[arg(long, help_heading = "Planner")]
-    pub opening: Option<f32>,
+    pub opening: Option<f64>,
     /// rho of eq. (3): pheromone kept after evaporation [default: 0.9].
     #[arg(long, help_heading = "Planner")]
-    pub rho: Option<f32>,
+    pub rho: Option<f64>,
     /// Initial pheromone [default: 1].
     #[arg(long, help_heading = "Planner")]
-    pub tau0: Option<f32>,
+    pub tau0: Option<f64>,
     /// alpha of eq. (1) [default: 1].
     #[arg(long, help_heading = "Planner")]
-    pub alpha: Option<f32>,
+    pub alpha: Option<f64>,
     /// beta of eq. (1) [default: 2; --preset paper: 1]; all8 uses at least 2.
     #[arg(long, help_heading = "Planner")]
-    pub beta: Option<f32>,
+    pub beta: Option<f64>,
     /// eta for the forward moves [default: distance-field; --preset paper: none]; all8
     /// always uses the distance field.
     #[arg(long, value_parser = super::named::<Heuristic>(), help_heading = "Planner")]
@@ -124,13 +124,13 @@ pub struct PlanFlags {
     /// Override the planning cell size [default: the world's; imported maps: one cell per
     /// map cell].
     #[arg(long, help_heading = "Planner")]
-    pub cell: Option<f32>,
+    pub cell: Option<f64>,
     /// Override the robot radius [default: the world's; imported grid maps: a point robot].
     #[arg(long, help_heading = "Robot")]
-    pub radius: Option<f32>,
+    pub radius: Option<f64>,
     /// Override the safety margin [default: the world's; imported maps: 0].
     #[arg(long, help_heading = "Robot")]
-    pub safety: Option<f32>,
+    pub safety: Option<f64>,
 }
 
 #[derive(Args, Debug)]
@@ -180,7 +180,7 @@ impl PictureFlags {
 
 /// A run's layers beyond the plan: the replanned paths (with labels) and the robot's
 /// sensed cells.
-pub type ExtraLayers<'a> = (&'a [(Vec<Vec2>, String)], &'a [[f32; 4]]);
+pub type ExtraLayers<'a> = (&'a [(Vec<Vec2>, String)], &'a [[f64; 4]]);
 
 /// Draw a plan (and a run, if given) into the files the flags name.
 pub fn draw(
@@ -260,9 +260,9 @@ pub(crate) fn parse_point(s: &str) -> std::result::Result<Vec2, String> {
     if parts.len() != 2 {
         return Err(format!("expected X,Y, got {s:?}"));
     }
-    let x: f32 = parts[0].parse().map_err(|_| format!("bad X in {s:?}"))?;
-    let y: f32 = parts[1].parse().map_err(|_| format!("bad Y in {s:?}"))?;
-    let max = antnav::world::file::MAX_LENGTH as f32;
+    let x: f64 = parts[0].parse().map_err(|_| format!("bad X in {s:?}"))?;
+    let y: f64 = parts[1].parse().map_err(|_| format!("bad Y in {s:?}"))?;
+    let max = antnav::world::file::MAX_LENGTH;
     if !(x.abs() <= max && y.abs() <= max) {
         return Err(format!(
             "coordinates must be finite and within +-{max:e}, got {s:?}"
@@ -528,7 +528,7 @@ pub fn run(args: &PlanArgs) -> Result<i32> {
 
 /// A clearance as the text output prints it: from the robot's centre, and for a robot with
 /// a radius also from its edge (the centre's clearance minus the radius, as Nav2 reads it).
-pub fn clearance_text(clearance: f32, radius: f32, u: &str) -> String {
+pub fn clearance_text(clearance: f64, radius: f64, u: &str) -> String {
     if radius > 0.0 {
         format!(
             "min clearance {clearance:.2}{u} from the centre ({:.2}{u} from the edge)",
@@ -575,9 +575,9 @@ pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
         let first = antnav::experiment::convergence_iteration(&r.iterations);
         outln!(
             "  path     length {:.2}{u}, {} waypoints, {}",
-            r.length.unwrap_or(f32::NAN),
+            r.length.unwrap_or(f64::NAN),
             r.path.points.len(),
-            clearance_text(r.min_clearance.unwrap_or(f32::NAN), r.robot_radius, &u)
+            clearance_text(r.min_clearance.unwrap_or(f64::NAN), r.robot_radius, &u)
         );
         if let Some(it) = first {
             outln!("  best     first reached at iteration {it}");

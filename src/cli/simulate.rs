@@ -59,19 +59,19 @@ pub struct DriveFlags {
     /// Pure pursuit: a fixed lookahead distance instead of lookahead_time x speed [default:
     /// 1 s of travel, between 1.5 and 4 robot radii].
     #[arg(long, value_name = "D", help_heading = "Controller")]
-    pub lookahead: Option<f32>,
+    pub lookahead: Option<f64>,
     /// Pure pursuit: cruise speed [default: 80 % of the top wheel speed].
     #[arg(long, value_name = "V", help_heading = "Controller")]
-    pub cruise_speed: Option<f32>,
+    pub cruise_speed: Option<f64>,
     /// Pure pursuit: stop within this distance of the goal [default: radius / 2].
     #[arg(long, value_name = "D", help_heading = "Controller")]
-    pub goal_tolerance: Option<f32>,
+    pub goal_tolerance: Option<f64>,
     /// Fixed time step, seconds (1e-4 to 1).
     #[arg(long, default_value_t = 1.0 / 60.0, value_name = "S", help_heading = "Simulation")]
-    pub dt: f32,
+    pub dt: f64,
     /// Simulated time limit, seconds [default: 10 + 3 x path length / cruise speed].
     #[arg(long, value_name = "S", help_heading = "Simulation")]
-    pub max_time: Option<f32>,
+    pub max_time: Option<f64>,
     /// End the run at the first collision.
     #[arg(long, help_heading = "Simulation")]
     pub stop_on_collision: bool,
@@ -83,7 +83,7 @@ pub struct DriveFlags {
         default_value_t = 0.0,
         help_heading = "Simulation"
     )]
-    pub jitter: f32,
+    pub jitter: f64,
     /// After an event blocks the path: keep the colony's pheromone (warm) or start afresh.
     #[arg(long, value_parser = super::named::<Replan>(), default_value = "warm", help_heading = "Simulation")]
     pub replan: Replan,
@@ -140,7 +140,7 @@ pub struct SimulateReport {
     pub outcome: SimOutcome,
     pub robot: DiffDrive,
     pub controller: PurePursuitParams,
-    pub dt: f32,
+    pub dt: f64,
     /// What-if events as they happened (scenarios).
     pub events: Vec<EventRecord>,
     /// Replans: after an event blocked the path, a sensed obstacle, or a long stop.
@@ -152,10 +152,10 @@ pub struct SimulateReport {
     /// `global` or `sensed`.
     pub knowledge: antnav::world::Knowledge,
     /// Length of the first plan, world units.
-    pub planned_length: Option<f32>,
+    pub planned_length: Option<f64>,
     /// Distance driven minus the first plan's length, world units (detours, replans,
     /// corner cutting).
-    pub driven_minus_planned: Option<f32>,
+    pub driven_minus_planned: Option<f64>,
     /// The first plan driven: the object `plan --json` prints.
     pub plan: PlanReport,
     /// The static check of a given `--path` (the report `antnav validate` prints).
@@ -344,18 +344,18 @@ fn print_summary(path: &Path, r: &SimulateReport) {
     let o = &r.outcome;
     let p = &r.plan;
     let u = super::unit(p.units.as_deref());
-    let clearance = |c: f32| super::plan::clearance_text(c, r.robot.radius, &u);
+    let clearance = |c: f64| super::plan::clearance_text(c, r.robot.radius, &u);
     outln!("antnav simulate: {} ({})", p.world, path.display());
     outln!(
         "  plan     {}: length {:.2}{u}, {} waypoints, {}, {:.1} ms",
         p.algo,
-        p.length.unwrap_or(f32::NAN),
+        p.length.unwrap_or(f64::NAN),
         p.path.points.len(),
-        clearance(p.min_clearance.unwrap_or(f32::NAN)),
+        clearance(p.min_clearance.unwrap_or(f64::NAN)),
         p.plan_ms
     );
     // One timeline in time order: events, what the sensor found, stops, replans.
-    let mut timeline: Vec<(f32, usize, String)> = Vec::new();
+    let mut timeline: Vec<(f64, usize, String)> = Vec::new();
     for e in &r.events {
         let effect = if e.blocked_path {
             ", blocks the path"

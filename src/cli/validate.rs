@@ -41,18 +41,18 @@ pub struct ValidateArgs {
     /// How far from the start the first point may be [default: half the robot radius, or
     /// half a cell for a point robot: what simulate counts as arriving].
     #[arg(long, value_name = "D", help_heading = "Checks")]
-    pub start_tolerance: Option<f32>,
+    pub start_tolerance: Option<f64>,
     /// How far from the goal the last point may be [default: as --start-tolerance].
     #[arg(long, value_name = "D", help_heading = "Checks")]
-    pub goal_tolerance: Option<f32>,
+    pub goal_tolerance: Option<f64>,
     /// Turns sharper than this many degrees (0 = straight on) make a path invalid
     /// [default: reported only].
     #[arg(long, value_name = "DEG", help_heading = "Checks")]
-    pub max_turn_deg: Option<f32>,
+    pub max_turn_deg: Option<f64>,
     /// Segments shorter than this make a path invalid [default: shorter than the cell is
     /// reported only].
     #[arg(long, value_name = "L", help_heading = "Checks")]
-    pub min_segment: Option<f32>,
+    pub min_segment: Option<f64>,
     /// Repeated consecutive points make a path invalid [default: reported only].
     #[arg(long, help_heading = "Checks")]
     pub reject_duplicates: bool,
@@ -61,10 +61,10 @@ pub struct ValidateArgs {
     pub no_optimum: bool,
     /// The robot's radius [default: the world's; imported grid maps: a point robot].
     #[arg(long, help_heading = "Robot")]
-    pub radius: Option<f32>,
+    pub radius: Option<f64>,
     /// The safety margin, reported separately from collisions [default: the world's].
     #[arg(long, help_heading = "Robot")]
-    pub safety: Option<f32>,
+    pub safety: Option<f64>,
     /// Print one JSON document (every path's report and a summary) instead of text.
     #[arg(long, help_heading = "Output")]
     pub json: bool,

@@ -8,7 +8,7 @@
 //! squares within `r` of it can be nearer: a walk over the thin band of cells round the
 //! segment, a byte per cell, and a closed-form distance in `f64` for the few blocked
 //! squares in the band. That is the verdict parry gives (it is the same geometry, measured
-//! in `f64` instead of by GJK in `f32`); on the 512 x 512 maze parry's capsule tests were
+//! in `f64` instead of by GJK in `f64`); on the 512 x 512 maze parry's capsule tests were
 //! most of Theta*'s time and half of HACO's.
 //!
 //! [`cell_exact`] decides once, when the grid is built, whether a world is such a world;
@@ -30,11 +30,11 @@ fn why_not_cell_exact(world: &World, grid: &Grid) -> Option<&'static str> {
     if grid.inflation > 0.0 {
         return Some("inflated");
     }
-    let (cell, origin) = (grid.cell as f64, grid.origin);
-    let (w, h) = (world.spec.width as f64, world.spec.height as f64);
-    // Agreement to the rounding of f32 coordinates of this size.
-    let magnitude = origin.abs().max_element() as f64 + w.max(h);
-    let tol = 1e-6 * cell + 16.0 * f32::EPSILON as f64 * magnitude;
+    let (cell, origin) = (grid.cell, grid.origin);
+    let (w, h) = (world.spec.width, world.spec.height);
+    // Agreement to the rounding of f64 coordinates of this size.
+    let magnitude = origin.abs().max_element() + w.max(h);
+    let tol = 1e-6 * cell + 16.0 * f64::EPSILON * magnitude;
     if (grid.cols as f64 * cell - w).abs() > tol
         || (grid.rows as f64 * cell - h).abs() > tol
         || origin != world.origin
@@ -56,17 +56,14 @@ fn why_not_cell_exact(world: &World, grid: &Grid) -> Option<&'static str> {
         };
         let bb = co.compute_aabb();
         // A turned box has a bounding box larger than itself.
-        let (hx, hy) = (cuboid.half_extents.x as f64, cuboid.half_extents.y as f64);
-        let (bw, bh) = (
-            (bb.maxs.x - bb.mins.x) as f64,
-            (bb.maxs.y - bb.mins.y) as f64,
-        );
+        let (hx, hy) = (cuboid.half_extents.x, cuboid.half_extents.y);
+        let (bw, bh) = ((bb.maxs.x - bb.mins.x), (bb.maxs.y - bb.mins.y));
         if (bw - 2.0 * hx).abs() > tol || (bh - 2.0 * hy).abs() > tol {
             return Some("a turned box");
         }
         // Its sides on grid lines, in cells from the origin.
-        let on_line = |v: f32, o: f32| -> Option<i64> {
-            let u = (v as f64 - o as f64) / cell;
+        let on_line = |v: f64, o: f64| -> Option<i64> {
+            let u = (v - o) / cell;
             let k = u.round();
             ((u - k).abs() * cell <= tol).then_some(k as i64)
         };
@@ -148,10 +145,10 @@ struct P {
 
 impl Grid {
     fn to_units(&self, p: Vec2) -> P {
-        let cell = self.cell as f64;
+        let cell = self.cell;
         P {
-            x: (p.x as f64 - self.origin.x as f64) / cell,
-            y: (p.y as f64 - self.origin.y as f64) / cell,
+            x: (p.x - self.origin.x) / cell,
+            y: (p.y - self.origin.y) / cell,
         }
     }
 
@@ -177,12 +174,12 @@ impl Grid {
     /// On a [cell-exact](Grid::is_cell_exact) grid, whether a disc of radius `r` moved
     /// straight from `a` to `b` touches no obstacle and not the world's border; `None` on
     /// other grids. The same verdict as the capsule test against the colliders.
-    pub fn exact_segment_clear(&self, a: Vec2, b: Vec2, r: f32) -> Option<bool> {
+    pub fn exact_segment_clear(&self, a: Vec2, b: Vec2, r: f64) -> Option<bool> {
         if !self.cell_exact {
             return None;
         }
         let (p, q) = (self.to_units(a), self.to_units(b));
-        let r = r as f64 / self.cell as f64;
+        let r = r / self.cell;
         let (cols, rows) = (self.cols as f64, self.rows as f64);
         // The border: the distance to the box's sides is least at an end.
         for e in [p, q] {
@@ -295,11 +292,11 @@ impl Grid {
     /// else by pieces (a line long enough to pass a corner within `r`); `None` where the
     /// grid is not cell-exact or `r` is 0.49 of a cell or more (the fixed-point pieces'
     /// boxes must stay inside the grid).
-    pub fn exact_cells_clear(&self, a: CellId, b: CellId, r: f32) -> Option<bool> {
+    pub fn exact_cells_clear(&self, a: CellId, b: CellId, r: f64) -> Option<bool> {
         if !self.cell_exact {
             return None;
         }
-        let r = r as f64 / self.cell as f64;
+        let r = r / self.cell;
         let ((ai, aj), (bi, bj)) = (self.coords(a), self.coords(b));
         let (dx, dy) = (ai.abs_diff(bi) as f64, aj.abs_diff(bj) as f64);
         let len = (dx * dx + dy * dy).sqrt();
@@ -716,7 +713,7 @@ mod tests {
     use rapier2d::parry::query;
     use rapier2d::parry::shape::Triangle;
 
-    fn random_map(seed: u64, cols: usize, rows: usize, origin: Vec2, res: f32) -> World {
+    fn random_map(seed: u64, cols: usize, rows: usize, origin: Vec2, res: f64) -> World {
         random_map_with(seed, cols, rows, origin, res, 0.3)
     }
 
@@ -725,7 +722,7 @@ mod tests {
         cols: usize,
         rows: usize,
         origin: Vec2,
-        res: f32,
+        res: f64,
         share: f64,
     ) -> World {
         let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
@@ -750,14 +747,14 @@ mod tests {
     /// blocked square (for a point's disc and wider ones), clear and blocked alike.
     #[test]
     fn long_segments_by_pieces_are_exact_on_sparse_maps() {
-        for (seed, share, res) in [(5u64, 0.01, 0.05f32), (6, 0.03, 1.0)] {
+        for (seed, share, res) in [(5u64, 0.01, 0.05f64), (6, 0.03, 1.0)] {
             let (cols, rows) = (160, 120);
             let origin = Vec2::new(-3.0, 1.5);
             let w = random_map_with(seed, cols, rows, origin, res, share);
             let g = Grid::from_world(&w);
             assert!(g.is_cell_exact());
             let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
-            let size = Vec2::new(cols as f32, rows as f32) * res;
+            let size = Vec2::new(cols as f64, rows as f64) * res;
             let blocked: Vec<(f64, f64)> = (0..g.len())
                 .filter(|&k| g.blocked[k])
                 .map(|k| (g.coords(k).0 as f64, g.coords(k).1 as f64))
@@ -775,13 +772,13 @@ mod tests {
                     .iter()
                     .map(|&(i, j)| segment_square_dist2(p, q, i, j).sqrt())
                     .fold(f64::MAX, f64::min);
-                let border = (w.border_distance(a).min(w.border_distance(b)) / res) as f64;
-                let gap = gap.min(border.max(0.0)) * res as f64;
+                let border = w.border_distance(a).min(w.border_distance(b)) / res;
+                let gap = gap.min(border.max(0.0)) * res;
                 // Within rounding of touching, either verdict is fair.
-                if (gap - r as f64).abs() < 1e-9 {
+                if (gap - r).abs() < 1e-9 {
                     continue;
                 }
-                let truth = gap > r as f64;
+                let truth = gap > r;
                 assert_eq!(
                     g.exact_segment_clear(a, b, r),
                     Some(truth),
@@ -855,7 +852,7 @@ mod tests {
     /// for discs a third and nearly half a cell wide (where corners passed near count).
     #[test]
     fn centre_lines_by_fixed_pieces_are_exact() {
-        for (seed, share, res) in [(7u64, 0.001, 0.05f32), (8, 0.005, 0.05), (9, 0.02, 1.0)] {
+        for (seed, share, res) in [(7u64, 0.001, 0.05f64), (8, 0.005, 0.05), (9, 0.02, 1.0)] {
             let (cols, rows) = (300, 200);
             let w = random_map_with(seed, cols, rows, Vec2::new(1.0, -2.0), res, share);
             let g = Grid::from_world(&w);
@@ -885,7 +882,7 @@ mod tests {
                     y: g.coords(c).1 as f64 + 0.5,
                 };
                 let (p, q) = (centre(a), centre(b));
-                let rc = r as f64 / res as f64;
+                let rc = r / res;
                 let gap = blocked
                     .iter()
                     .map(|&(i, j)| segment_square_dist2(p, q, i, j).sqrt())
@@ -946,7 +943,7 @@ mod tests {
     #[test]
     fn the_grid_verdict_is_parrys_on_random_maps() {
         for (seed, origin, res) in [
-            (1u64, Vec2::ZERO, 1.0f32),
+            (1u64, Vec2::ZERO, 1.0f64),
             (2, Vec2::new(-10.0, -7.5), 0.05),
             (3, Vec2::new(3.0, 2.0), 0.5),
         ] {
@@ -955,7 +952,7 @@ mod tests {
             let g = Grid::from_world(&w);
             assert_eq!(why_not_cell_exact(&w, &g), None, "seed {seed}");
             let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed + 100);
-            let size = Vec2::new(cols as f32, rows as f32) * res;
+            let size = Vec2::new(cols as f64, rows as f64) * res;
             let point = |rng: &mut rand::rngs::ChaCha8Rng| -> Vec2 {
                 let u = Vec2::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0)) * size;
                 match rng.random_range(0..3) {
@@ -998,9 +995,9 @@ mod tests {
                     let (i, j) = g.coords(k);
                     gap = gap.min(segment_square_dist2(p, q, i as f64, j as f64).sqrt());
                 }
-                let border = (w.border_distance(a).min(w.border_distance(b)) / res) as f64;
-                let gap = gap.min(border.max(0.0)) * res as f64;
-                let truth = gap > r as f64;
+                let border = w.border_distance(a).min(w.border_distance(b)) / res;
+                let gap = gap.min(border.max(0.0)) * res;
+                let truth = gap > r;
                 assert_eq!(
                     g.exact_segment_clear(a, b, r),
                     Some(truth),
@@ -1010,9 +1007,9 @@ mod tests {
                 // to 1e-5 of a segment's length (0 for a gap of 1.4e-4 along 12.7).
                 // (The border is left out: parry's test against its thick slabs missed a
                 // segment ending on it.)
-                let tol = 2e-5 * a.distance(b).max(res) as f64;
-                let off_border = border * res as f64 > r as f64 + tol;
-                if (gap - r as f64).abs() > tol && off_border {
+                let tol = 2e-5 * a.distance(b).max(res);
+                let off_border = border * res > r + tol;
+                if (gap - r).abs() > tol && off_border {
                     assert_eq!(w.segment_clear(a, b, r), truth, "parry: {a:?} -> {b:?}");
                 }
                 if truth {
@@ -1046,7 +1043,7 @@ mod tests {
                                 .unwrap()
                                 .distance
                         })
-                        .fold(f32::MAX, |m, d| m.min(d));
+                        .fold(f64::MAX, |m, d| m.min(d));
                     let centroid = (a + b + c) / 3.0;
                     let shrunk = |p: Vec2| centroid + (p - centroid) * 0.99;
                     if gap > 1e-4 * res {
@@ -1086,7 +1083,7 @@ mod tests {
         .unwrap();
         let g = Grid::from_world(&w);
         assert!(g.is_cell_exact());
-        let clear = |a: (f32, f32), b: (f32, f32), r: f32| {
+        let clear = |a: (f64, f64), b: (f64, f64), r: f64| {
             g.exact_segment_clear(Vec2::new(a.0, a.1), Vec2::new(b.0, b.1), r)
                 .unwrap()
         };
@@ -1101,7 +1098,7 @@ mod tests {
         // The border.
         assert!(!clear((0.05, 15.0), (3.0, 15.0), 0.1));
         assert!(!clear((1.0, 15.0), (21.0, 15.0), 1e-4));
-        let tri = |a: (f32, f32), b: (f32, f32), c: (f32, f32)| {
+        let tri = |a: (f64, f64), b: (f64, f64), c: (f64, f64)| {
             g.exact_triangle_clear(
                 Vec2::new(a.0, a.1),
                 Vec2::new(b.0, b.1),
@@ -1127,7 +1124,7 @@ mod tests {
             .unwrap();
             Grid::from_world(&w).is_cell_exact()
         };
-        let square = |center: Vec2, angle_deg: f32| Shape::Rectangle {
+        let square = |center: Vec2, angle_deg: f64| Shape::Rectangle {
             center,
             size: Vec2::new(2.0, 2.0),
             angle_deg,
@@ -1151,7 +1148,7 @@ mod tests {
     /// has, and clearances that never overstate its exact ones and are within a fine cell's
     /// diagonal of them near obstacles: on maps sparse and dense, an origin off zero, and sides the
     /// factor does not divide (the last coarse cells reach past the border). Where the cell's side
-    /// is not exact in `f32` (0.05), a coarse centre on an obstacle's edge, or on the seam of two
+    /// is not exact in `f64` (0.05), a coarse centre on an obstacle's edge, or on the seam of two
     /// of the map's rectangles, is one the rasteriser's rounding decides (its distance comes out a
     /// little above 0): only such centres may differ there, and the pooled grid is right (the
     /// centre touches an obstacle). A rule that looked at fewer of the four cells round a coarse
@@ -1160,7 +1157,7 @@ mod tests {
     fn pooled_cells_are_the_rasterised_ones() {
         let mut disagreed = 0;
         for (seed, share, res, (cols, rows)) in [
-            (11u64, 0.03, 1.0f32, (64, 48)),
+            (11u64, 0.03, 1.0f64, (64, 48)),
             (12, 0.3, 0.25, (90, 70)),
             (13, 0.6, 0.5, (101, 37)),
             (14, 0.1, 1.0, (33, 65)),
@@ -1171,7 +1168,7 @@ mod tests {
             assert!(g.is_cell_exact());
             for k in [2usize, 4, 8] {
                 let pooled = g.pooled(k).unwrap();
-                let ras = g.resampled(&w, g.cell * k as f32);
+                let ras = g.resampled(&w, g.cell * k as f64);
                 assert_eq!(
                     (pooled.cols, pooled.rows),
                     (ras.cols, ras.rows),
@@ -1192,10 +1189,10 @@ mod tests {
                     .collect();
                 if res == 0.05 {
                     // Only centres the rasteriser put within rounding of an obstacle (the
-                    // f32 rounding of these coordinates, as the cell-exact check allows):
+                    // f64 rounding of these coordinates, as the cell-exact check allows):
                     // on an edge, or on the seam of two of the map's rectangles inside one.
-                    let size = g.cols.max(g.rows) as f32 * g.cell;
-                    let tol = 16.0 * f32::EPSILON * (g.origin.abs().max_element() + size);
+                    let size = g.cols.max(g.rows) as f64 * g.cell;
+                    let tol = 16.0 * f64::EPSILON * (g.origin.abs().max_element() + size);
                     assert!(
                         differ.iter().all(|&c| ras.clearance(c) <= tol),
                         "seed {seed} k {k}"
@@ -1212,10 +1209,10 @@ mod tests {
                 // The clearances never overstate the rasteriser's where those are exact
                 // (below its cap), and are within a fine cell's diagonal of them where the
                 // fine grid's own are exact (below its cap).
-                let size = g.cols.max(g.rows) as f32 * g.cell;
+                let size = g.cols.max(g.rows) as f64 * g.cell;
                 let tol =
-                    16.0 * f32::EPSILON * (g.origin.abs().max_element() + size) + 1e-5 * g.cell;
-                let half_diagonal = g.cell * std::f32::consts::FRAC_1_SQRT_2;
+                    16.0 * f64::EPSILON * (g.origin.abs().max_element() + size) + 1e-5 * g.cell;
+                let half_diagonal = g.cell * std::f64::consts::FRAC_1_SQRT_2;
                 assert_eq!(pooled.cap, ras.cap);
                 for c in 0..ras.len() {
                     let (p, r) = (pooled.clearance(c), ras.clearance(c));

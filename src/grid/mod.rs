@@ -49,7 +49,7 @@ impl<'a> Near<'a> {
 
     /// Distance from `p` to the solid shape (0 inside).
     #[inline]
-    fn distance(&self, p: Vec2) -> f32 {
+    fn distance(&self, p: Vec2) -> f64 {
         match self {
             Near::Cuboid { pose, half } => {
                 let l = pose.inverse_transform_point(p);
@@ -72,31 +72,31 @@ impl<'a> Near<'a> {
 /// passes run over the blocks, 1/64 of the cells: over the cells they took 40 ms of a
 /// 130 ms 2000 x 2000 grid.
 fn raise_beyond_cap(
-    clearance: &mut [f32],
+    clearance: &mut [f64],
     open: &[bool],
     cols: usize,
     rows: usize,
-    cell: f32,
-    cap: f32,
+    cell: f64,
+    cap: f64,
 ) {
-    use std::f32::consts::SQRT_2;
+    use std::f64::consts::SQRT_2;
     let (bcols, brows) = (cols.div_ceil(BLOCK), rows.div_ceil(BLOCK));
     debug_assert_eq!(open.len(), bcols * brows);
     if !open.iter().any(|&o| o) {
         return;
     }
     // Chamfer distance, in blocks, from each open block to the nearest block that is not.
-    let mut dist: Vec<f32> = open
+    let mut dist: Vec<f64> = open
         .iter()
-        .map(|&o| if o { f32::INFINITY } else { 0.0 })
+        .map(|&o| if o { f64::INFINITY } else { 0.0 })
         .collect();
     let forward = [
-        (-1i64, 0i64, 1.0f32),
+        (-1i64, 0i64, 1.0f64),
         (-1, -1, SQRT_2),
         (0, -1, 1.0),
         (1, -1, SQRT_2),
     ];
-    let pass = |dist: &mut [f32], i: usize, j: usize, sign: i64| {
+    let pass = |dist: &mut [f64], i: usize, j: usize, sign: i64| {
         let id = j * bcols + i;
         if dist[id] == 0.0 {
             return;
@@ -121,8 +121,8 @@ fn raise_beyond_cap(
         }
     }
     // A cell lies within one block's half diagonal of its block's centre, an obstacle point
-    // within one of its own; 0.1 % off for the rounding of the f32 sums and centres.
-    let side = BLOCK as f32 * cell;
+    // within one of its own; 0.1 % off for the rounding of the f64 sums and centres.
+    let side = BLOCK as f64 * cell;
     let k = (1.0 - 1e-3) / (4.0 - 2.0 * SQRT_2).sqrt();
     for bj in 0..brows {
         for bi in 0..bcols {
@@ -135,11 +135,11 @@ fn raise_beyond_cap(
                 continue;
             }
             for j in bj * BLOCK..((bj + 1) * BLOCK).min(rows) {
-                let fj = j as f32 + 0.5;
-                let edge_j = fj.min(rows as f32 - fj);
+                let fj = j as f64 + 0.5;
+                let edge_j = fj.min(rows as f64 - fj);
                 for i in bi * BLOCK..((bi + 1) * BLOCK).min(cols) {
-                    let fi = i as f32 + 0.5;
-                    let to_edge = fi.min(cols as f32 - fi).min(edge_j) * cell * (1.0 - 1e-3);
+                    let fi = i as f64 + 0.5;
+                    let to_edge = fi.min(cols as f64 - fi).min(edge_j) * cell * (1.0 - 1e-3);
                     clearance[j * cols + i] = to_blocks.min(to_edge).max(cap);
                 }
             }
@@ -171,15 +171,15 @@ pub struct Grid {
     /// Number of rows (cells along y).
     pub rows: usize,
     /// Cell side, world units.
-    pub cell: f32,
+    pub cell: f64,
     /// Radius + safety of the robot the grid was inflated for.
-    pub inflation: f32,
+    pub inflation: f64,
     /// Clearances are exact up to this distance, and beyond it a lower bound (at least
     /// `cap`) from the distance to the nearest cell within it.
-    pub cap: f32,
+    pub cap: f64,
     /// World position of the grid's lower-left corner.
     pub origin: Vec2,
-    clearance: Vec<f32>,
+    clearance: Vec<f64>,
     blocked: Vec<bool>,
     /// Bit k set: the step in octant k (see [`DIRS8`]) leads to a free
     /// cell on the grid without cutting a blocked corner. Precomputed: ants take millions of
@@ -224,7 +224,7 @@ impl Grid {
 
     /// [`Grid::from_world`] at another cell size: the planner's finer grid when the world's
     /// own finds no route.
-    pub fn with_cell(world: &World, cell: f32) -> Grid {
+    pub fn with_cell(world: &World, cell: f64) -> Grid {
         Self::rasterise(world, cell, world.inflation())
     }
 
@@ -232,7 +232,7 @@ impl Grid {
     /// `inflation`, which is a [`Planner::for_robot`](crate::Planner::for_robot)'s robot's,
     /// not necessarily the world file's): the fallback's finer grids, the corridor's coarse
     /// one.
-    pub fn resampled(&self, world: &World, cell: f32) -> Grid {
+    pub fn resampled(&self, world: &World, cell: f64) -> Grid {
         Self::rasterise(world, cell, self.inflation)
     }
 
@@ -248,7 +248,7 @@ impl Grid {
     /// diagonal of the truth where their own are exact (up to this grid's cap); the
     /// coarse grid's searches only need clearances that never overstate (they certify
     /// segments and steps clear, the exact test decides the rest). Where the cell's side is
-    /// not exact in `f32` (0.05 m), the rasteriser's rounding calls some centres on an
+    /// not exact in `f64` (0.05 m), the rasteriser's rounding calls some centres on an
     /// edge, or on the seam of two of a map's rectangles, free, which touch an obstacle
     /// and are blocked here. `None` on other grids or for an odd `k`.
     pub fn pooled(&self, k: usize) -> Option<Grid> {
@@ -257,9 +257,9 @@ impl Grid {
         }
         let (fc, fr) = (self.cols, self.rows);
         let (cols, rows) = (fc.div_ceil(k), fr.div_ceil(k));
-        // The half diagonal of a fine cell, and a margin for f32's rounding.
-        let half_diagonal = self.cell * std::f32::consts::FRAC_1_SQRT_2 * (1.0 + 1e-5);
-        let mut clearance = vec![0f32; cols * rows];
+        // The half diagonal of a fine cell, and a margin for f64's rounding.
+        let half_diagonal = self.cell * std::f64::consts::FRAC_1_SQRT_2 * (1.0 + 1e-5);
+        let mut clearance = vec![0f64; cols * rows];
         let mut blocked = vec![false; cols * rows];
         clearance
             .par_chunks_mut(cols)
@@ -279,12 +279,12 @@ impl Grid {
                         let best = round
                             .iter()
                             .map(|&(i, j)| self.clearance[j * fc + i])
-                            .fold(0f32, f32::max);
+                            .fold(0f64, f64::max);
                         *c = (best - half_diagonal).max(0.0);
                     }
                 }
             });
-        let cell = self.cell * k as f32;
+        let cell = self.cell * k as f64;
         // As rasterised (the cap): the line of sight's trace is worth its leaps on this grid.
         let grid = Grid::assemble(
             (cols, rows, cell),
@@ -304,7 +304,7 @@ impl Grid {
     }
 
     /// The world's colliders on a grid of `cell`, grown by `inflation`.
-    fn rasterise(world: &World, cell: f32, inflation: f32) -> Grid {
+    fn rasterise(world: &World, cell: f64, inflation: f64) -> Grid {
         let spec = &world.spec;
         let cols = (spec.width / cell).ceil().max(1.0) as usize;
         let rows = (spec.height / cell).ceil().max(1.0) as usize;
@@ -326,8 +326,8 @@ impl Grid {
                     let (i0, j0) = (bi * BLOCK, bj * BLOCK);
                     let i1 = (i0 + BLOCK).min(cols);
                     let j1 = (j0 + band_rows).min(rows);
-                    let lo = origin + Vec2::new((i0 as f32 + 0.5) * cell, (j0 as f32 + 0.5) * cell);
-                    let hi = origin + Vec2::new((i1 as f32 - 0.5) * cell, (j1 as f32 - 0.5) * cell);
+                    let lo = origin + Vec2::new((i0 as f64 + 0.5) * cell, (j0 as f64 + 0.5) * cell);
+                    let hi = origin + Vec2::new((i1 as f64 - 0.5) * cell, (j1 as f64 - 0.5) * cell);
                     near.clear();
                     near.extend(
                         q.intersect_aabb_conservative(Aabb::new(lo, hi).loosened(cap))
@@ -340,7 +340,7 @@ impl Grid {
                     for j in j0..j1 {
                         for i in i0..i1 {
                             let p = origin
-                                + Vec2::new((i as f32 + 0.5) * cell, (j as f32 + 0.5) * cell);
+                                + Vec2::new((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
                             let mut d = cap;
                             for n in &near {
                                 d = d.min(n.distance(p));
@@ -382,9 +382,9 @@ impl Grid {
 
     /// How much wider than the grid's disc `ColliderBlocks::spare` lets a test be, without
     /// building the blocks (`None` for a grid not rasterised from a world).
-    pub fn collider_blocks_spare(&self, world: &World) -> Option<f32> {
+    pub fn collider_blocks_spare(&self, world: &World) -> Option<f64> {
         self.from_world.then(|| {
-            0.5 * ColliderBlocks::margin(world, self.origin, self.cell * COLLIDER_BLOCK as f32)
+            0.5 * ColliderBlocks::margin(world, self.origin, self.cell * COLLIDER_BLOCK as f64)
         })
     }
 
@@ -398,7 +398,7 @@ impl Grid {
             Arc::new(ColliderBlocks::build(
                 world,
                 self.origin,
-                self.cell * COLLIDER_BLOCK as f32,
+                self.cell * COLLIDER_BLOCK as f64,
                 self.cols.div_ceil(COLLIDER_BLOCK),
                 self.rows.div_ceil(COLLIDER_BLOCK),
                 self.inflation,
@@ -419,7 +419,7 @@ impl Grid {
         // On a cell-exact grid every allowed step keeps half a cell from the blocked squares
         // (a diagonal passes the corner of four free cells).
         let exact = self.cell_exact && cell > 1e-3;
-        let diag = cell * std::f32::consts::SQRT_2;
+        let diag = cell * std::f64::consts::SQRT_2;
         // Flat offsets of the eight neighbours, in the order of DIRS8.
         let off: [isize; 8] = DIRS8.map(|(di, dj)| di as isize + dj as isize * cols as isize);
         steps.par_chunks_mut(cols).enumerate().for_each(|(j, row)| {
@@ -500,7 +500,7 @@ impl Grid {
     /// A grid from explicit blocked flags (row-major, row 0 at the bottom), for tests and
     /// imported maps. Free cells get clearance 0 above the inflation, so that nothing is
     /// certified from it.
-    pub fn from_blocked(cols: usize, rows: usize, cell: f32, blocked: Vec<bool>) -> Grid {
+    pub fn from_blocked(cols: usize, rows: usize, cell: f64, blocked: Vec<bool>) -> Grid {
         assert_eq!(blocked.len(), cols * rows);
         let clearance = vec![0.0; blocked.len()];
         Grid::assemble(
@@ -517,10 +517,10 @@ impl Grid {
     /// A grid of `(cols, rows, cell)` with `(inflation, cap)`, its clearances and blocked
     /// flags, not cell-exact, its steps not yet worked out ([`Grid::with_steps`]).
     fn assemble(
-        (cols, rows, cell): (usize, usize, f32),
-        (inflation, cap): (f32, f32),
+        (cols, rows, cell): (usize, usize, f64),
+        (inflation, cap): (f64, f64),
         origin: Vec2,
-        clearance: Vec<f32>,
+        clearance: Vec<f64>,
         blocked: Vec<bool>,
         from_world: bool,
     ) -> Grid {
@@ -589,7 +589,7 @@ impl Grid {
         // A point on the far border belongs to the last cell.
         let i = (i as usize).min(self.cols - 1);
         let j = (j as usize).min(self.rows - 1);
-        if p.x > self.cols as f32 * self.cell || p.y > self.rows as f32 * self.cell {
+        if p.x > self.cols as f64 * self.cell || p.y > self.rows as f64 * self.cell {
             return None;
         }
         Some(self.id(i, j))
@@ -611,7 +611,7 @@ impl Grid {
         }
         Some((
             j * self.cols + i,
-            self.origin + Vec2::new((i as f32 + 0.5) * self.cell, (j as f32 + 0.5) * self.cell),
+            self.origin + Vec2::new((i as f64 + 0.5) * self.cell, (j as f64 + 0.5) * self.cell),
         ))
     }
 
@@ -619,7 +619,7 @@ impl Grid {
     #[inline]
     pub fn center(&self, id: CellId) -> Vec2 {
         let (i, j) = self.coords(id);
-        self.origin + Vec2::new((i as f32 + 0.5) * self.cell, (j as f32 + 0.5) * self.cell)
+        self.origin + Vec2::new((i as f64 + 0.5) * self.cell, (j as f64 + 0.5) * self.cell)
     }
 
     /// Whether every cell that the segment between the centres of `a` and `b` crosses is
@@ -742,14 +742,14 @@ impl Grid {
 
     /// The centre clearance above which a cell may hold a clear point: radius + safety less
     /// half the cell diagonal, less a slack for rounding so that the set can only widen
-    /// (relative to the cell, and to the size of the coordinates: f32 centres and parry
+    /// (relative to the cell, and to the size of the coordinates: f64 centres and parry
     /// distances far from 0 carry errors of a few ulps of them).
-    fn outer_threshold(&self) -> f32 {
-        let half_diagonal = self.cell * std::f32::consts::FRAC_1_SQRT_2;
+    fn outer_threshold(&self) -> f64 {
+        let half_diagonal = self.cell * std::f64::consts::FRAC_1_SQRT_2;
         let magnitude = self.origin.abs().max_element()
-            + self.cols.max(self.rows) as f32 * self.cell
+            + self.cols.max(self.rows) as f64 * self.cell
             + self.inflation;
-        let slack = half_diagonal * 1e-4 + 16.0 * f32::EPSILON * magnitude + 1e-5;
+        let slack = half_diagonal * 1e-4 + 16.0 * f64::EPSILON * magnitude + 1e-5;
         self.inflation - half_diagonal - slack
     }
 
@@ -802,7 +802,7 @@ impl Grid {
 
     /// Clearance of the cell centre: exact up to [`Grid::cap`], a lower bound beyond.
     #[inline]
-    pub fn clearance(&self, id: CellId) -> f32 {
+    pub fn clearance(&self, id: CellId) -> f64 {
         self.clearance[id]
     }
 
@@ -827,7 +827,7 @@ mod tests {
     use super::*;
     use crate::world::{Obstacle, Shape, WorldSpec};
 
-    fn world(obstacles: Vec<Obstacle>, radius: f32, safety: f32) -> World {
+    fn world(obstacles: Vec<Obstacle>, radius: f64, safety: f64) -> World {
         let mut spec = WorldSpec::new("g", 40.0, 20.0)
             .with_start(Vec2::new(2.0, 10.0))
             .with_goal(Vec2::new(38.0, 10.0))
@@ -858,7 +858,7 @@ mod tests {
         .unwrap();
         let g = Grid::with_cell(&w, 0.25);
         let mut beyond = 0;
-        let mut best = 0.0f32;
+        let mut best = 0.0f64;
         for id in 0..g.len() {
             let exact = w.clearance(g.center(id));
             let c = g.clearance(id);
@@ -920,7 +920,7 @@ mod tests {
     }
 
     /// Distance from `p` to the segment ab.
-    fn seg_dist(p: Vec2, a: Vec2, b: Vec2) -> f32 {
+    fn seg_dist(p: Vec2, a: Vec2, b: Vec2) -> f64 {
         let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
         p.distance(a + (b - a) * t)
     }
@@ -979,7 +979,7 @@ mod tests {
             }
             (0..poly.len())
                 .map(|k| seg_dist(p, poly[k], poly[(k + 1) % poly.len()]))
-                .fold(f32::MAX, f32::min)
+                .fold(f64::MAX, f64::min)
         };
         let mut checked = 0;
         for id in 0..g.len() {
@@ -1027,7 +1027,7 @@ mod tests {
         }
         // Exact clearance of a free centre.
         let id = g.id(10, 10);
-        assert!((g.clearance(id) - (9.5f32.hypot(0.5) - 4.0)).abs() < 1e-3);
+        assert!((g.clearance(id) - (9.5f64.hypot(0.5) - 4.0)).abs() < 1e-3);
         assert!(g.blocked_fraction() > 0.2 && g.blocked_fraction() < 0.6);
     }
 
@@ -1091,7 +1091,7 @@ mod tests {
                     if want {
                         let to = free(id, di, dj).unwrap();
                         assert_eq!(g.step(id, k), Some(to));
-                        let len = g.cell * ((di * di + dj * dj) as f32).sqrt();
+                        let len = g.cell * ((di * di + dj * dj) as f64).sqrt();
                         let proven = (g.clearance[id] + g.clearance[to] - len) / 2.0 > g.inflation;
                         assert_eq!(
                             g.sure_step(id, k),

@@ -31,7 +31,7 @@ pub struct GridMap {
     /// Number of rows (map cells along y).
     pub rows: usize,
     /// Side of a map cell in world units.
-    pub resolution: f32,
+    pub resolution: f64,
     /// Occupied flags, row-major, row 0 at the bottom.
     pub occupied: Vec<bool>,
     /// World position of the map's lower-left corner (a ROS map's `origin`).
@@ -70,7 +70,7 @@ impl GridMap {
     /// images count them).
     pub fn centre_top(&self, x: usize, y: usize) -> Vec2 {
         let r = self.resolution;
-        self.origin + Vec2::new((x as f32 + 0.5) * r, ((self.rows - 1 - y) as f32 + 0.5) * r)
+        self.origin + Vec2::new((x as f64 + 0.5) * r, ((self.rows - 1 - y) as f64 + 0.5) * r)
     }
 
     /// Occupied cells as few rectangles: row runs, merged down identical runs.
@@ -121,8 +121,8 @@ impl GridMap {
                 name: None,
                 shape: Shape::Rectangle {
                     center: self.origin
-                        + Vec2::new((i0 + i1) as f32 * r / 2.0, (j0 + j1) as f32 * r / 2.0),
-                    size: Vec2::new((i1 - i0) as f32 * r, (j1 - j0) as f32 * r),
+                        + Vec2::new((i0 + i1) as f64 * r / 2.0, (j0 + j1) as f64 * r / 2.0),
+                    size: Vec2::new((i1 - i0) as f64 * r, (j1 - j0) as f64 * r),
                     angle_deg: 0.0,
                 },
             })
@@ -135,7 +135,7 @@ impl GridMap {
             };
             ids.find(|&k| !self.occupied[k]).map(|k| {
                 let (i, j) = (k % self.cols, k / self.cols);
-                self.origin + Vec2::new((i as f32 + 0.5) * r, (j as f32 + 0.5) * r)
+                self.origin + Vec2::new((i as f64 + 0.5) * r, (j as f64 + 0.5) * r)
             })
         };
         let start = self
@@ -153,8 +153,8 @@ impl GridMap {
                     "imported grid map, {} x {} cells of {}",
                     self.cols, self.rows, r
                 )),
-                width: self.cols as f32 * r,
-                height: self.rows as f32 * r,
+                width: self.cols as f64 * r,
+                height: self.rows as f64 * r,
                 cell: r,
                 start,
                 goal,
@@ -319,8 +319,8 @@ impl Endpoint {
                 }
                 Ok(world.origin
                     + Vec2::new(
-                        (col as f32 + 0.5) * c,
-                        world.spec.height - (row as f32 + 0.5) * c,
+                        (col as f64 + 0.5) * c,
+                        world.spec.height - (row as f64 + 0.5) * c,
                     ))
             }
         }

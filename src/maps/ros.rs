@@ -215,8 +215,8 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
         }
     }
     Ok(GridMap {
-        resolution: y.resolution as f32,
-        origin: Vec2::new(y.origin[0] as f32, y.origin[1] as f32),
+        resolution: y.resolution as f64,
+        origin: Vec2::new(y.origin[0] as f64, y.origin[1] as f64),
         // map_server's resolution is metres per pixel.
         units: Some("m".into()),
         ..GridMap::new(stem(file), w, h, occupied)

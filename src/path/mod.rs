@@ -23,27 +23,27 @@ impl Path {
     }
 
     /// Euclidean length of the polyline.
-    pub fn length(&self) -> f32 {
+    pub fn length(&self) -> f64 {
         polyline_length(&self.points)
     }
 
     /// The points as `[x, y]` pairs, the form the JSON output uses.
-    pub fn to_pairs(&self) -> Vec<[f32; 2]> {
+    pub fn to_pairs(&self) -> Vec<[f64; 2]> {
         self.points.iter().map(|p| [p.x, p.y]).collect()
     }
 
     /// A path from `[x, y]` pairs, the inverse of [`Path::to_pairs`].
-    pub fn from_pairs(pairs: &[[f32; 2]]) -> Self {
+    pub fn from_pairs(pairs: &[[f64; 2]]) -> Self {
         Path::new(pairs.iter().map(|&[x, y]| Vec2::new(x, y)).collect())
     }
 }
 
 /// Sum of segment lengths, accumulated in f64 so long paths do not drift.
-pub fn polyline_length(points: &[Vec2]) -> f32 {
+pub fn polyline_length(points: &[Vec2]) -> f64 {
     // A fold from +0: an empty sum of floats is -0, which would print as "-0.0".
     points
         .windows(2)
-        .fold(0.0f64, |acc, w| acc + w[0].distance(w[1]) as f64) as f32
+        .fold(0.0f64, |acc, w| acc + w[0].distance(w[1]))
 }
 
 impl Serialize for Path {
@@ -54,7 +54,7 @@ impl Serialize for Path {
 
 impl<'de> Deserialize<'de> for Path {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let pairs = Vec::<[f32; 2]>::deserialize(d)?;
+        let pairs = Vec::<[f64; 2]>::deserialize(d)?;
         Ok(Path::from_pairs(&pairs))
     }
 }

@@ -139,7 +139,7 @@ fn at_line(line: usize, what: String) -> Error {
 
 fn point(x: f64, y: f64) -> Option<Vec2> {
     (x.is_finite() && y.is_finite() && x.abs() <= MAX_LENGTH && y.abs() <= MAX_LENGTH)
-        .then(|| Vec2::new(x as f32, y as f32))
+        .then(|| Vec2::new(x, y))
 }
 
 fn too_many() -> Error {
@@ -377,7 +377,7 @@ fn parse_nav2(text: &str) -> Result<PathFile> {
 mod tests {
     use super::*;
 
-    fn pts(text: &str) -> (PathFormat, Vec<[f32; 2]>) {
+    fn pts(text: &str) -> (PathFormat, Vec<[f64; 2]>) {
         let p = parse_path(text, PathFormat::Auto).unwrap();
         (p.format, p.points.iter().map(|v| [v.x, v.y]).collect())
     }

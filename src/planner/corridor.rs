@@ -42,13 +42,13 @@ use crate::world::World;
 
 /// The small grids' guide runs only where the colony's path is at most this many times
 /// the straight line from start to goal (see the module's text).
-pub const OPEN_RATIO: f32 = 1.4;
+pub const OPEN_RATIO: f64 = 1.4;
 
 /// The small grids' guide, shortcut, is pulled tight only where it is at most this much
 /// longer than the colony's path. Measured on the quality suite (seeds 1-3): at 1 % the
 /// paper world's plan took 83.7 M instructions, at 0.5 % 77.7 M, for the same results; at
 /// 0.3 % a U-trap world's worst went from 1.0006 to 1.0040 of the optimum.
-pub const TAUT_GAIN: f32 = 0.005;
+pub const TAUT_GAIN: f64 = 0.005;
 
 /// The coarse grid has at most this many cells.
 pub const COARSE_CELLS: usize = 1 << 16;
@@ -90,7 +90,7 @@ pub enum Early {
 pub fn prepare(
     problem: &Problem,
     (start, goal): (Vec2, Vec2),
-    loose: f32,
+    loose: f64,
     deadline: Option<Instant>,
 ) -> Early {
     let (world, grid, los) = (problem.world, problem.grid, &problem.los);
@@ -120,7 +120,7 @@ pub fn finish(
     early: Early,
     problem: &Problem,
     ends: (Vec2, Vec2),
-    mine: f32,
+    mine: f64,
     deadline: Option<Instant>,
 ) -> Option<(Vec<Vec2>, usize)> {
     match early {
@@ -185,7 +185,7 @@ pub fn coarse_corridor(
     // rasteriser gives (to its rounding), without measuring a collider.
     let coarse = grid.coarse_with(|| {
         grid.pooled(k)
-            .unwrap_or_else(|| grid.resampled(world, grid.cell * k as f32))
+            .unwrap_or_else(|| grid.resampled(world, grid.cell * k as f64))
     });
     let problem = Problem::new(world, coarse, start, goal).ok()?;
     if deadline.is_some_and(|d| Instant::now() >= d) {

@@ -99,7 +99,7 @@ fn astar_toward(grid: &Grid, goal: CellId, start: Option<CellId>) -> Option<Cell
 fn octile(grid: &Grid, (ti, tj): (usize, usize), i: usize, j: usize) -> f32 {
     let dx = i.abs_diff(ti) as f32;
     let dy = j.abs_diff(tj) as f32;
-    (dx.max(dy) + (std::f32::consts::SQRT_2 - 1.0) * dx.min(dy)) * grid.cell * (1.0 - 1e-6)
+    (dx.max(dy) + (std::f32::consts::SQRT_2 - 1.0) * dx.min(dy)) * grid.cell as f32 * (1.0 - 1e-6)
 }
 
 impl DistanceField {
@@ -173,7 +173,7 @@ impl DistanceField {
         start: CellId,
     ) -> DistanceField {
         let n = grid.len();
-        let cell = grid.cell;
+        let cell = grid.cell as f32;
         let mut field = DistanceField {
             dist: zeroed(n),
             touched: Touched::default(),
@@ -280,7 +280,7 @@ impl DistanceField {
     ) {
         let (cols, n) = (grid.cols, grid.len());
         let (i, j) = (id % cols, id / cols);
-        let diag = grid.cell * std::f32::consts::SQRT_2;
+        let diag = grid.cell as f32 * std::f32::consts::SQRT_2;
         let mut mask = grid.step_mask(id);
         while mask != 0 {
             let dir = mask.trailing_zeros() as usize;
@@ -291,7 +291,7 @@ impl DistanceField {
                 (j as isize + dj as isize) as usize,
             );
             let nb = nj * cols + ni;
-            let nd = d + if dir % 2 == 1 { diag } else { grid.cell };
+            let nd = d + if dir % 2 == 1 { diag } else { grid.cell as f32 };
             if nd < self.read(nb) {
                 if self.dist[nb] == 0 {
                     self.touched.note(nb, n);
@@ -343,8 +343,8 @@ impl DistanceField {
         // Keys are f32 bits (non-negative floats order like their bit patterns); the queue
         // keeps them from going below the last one taken (rounding of the heuristic could
         // dip a key a few ulps under it).
-        let mut heap = Q::for_cell(grid.cell);
-        let cell = grid.cell;
+        let mut heap = Q::for_cell(grid.cell as f32);
+        let cell = grid.cell as f32;
         // The target's column and row once, not a division per key.
         let target = toward.map(|s| grid.coords(s));
         let h = |i: usize, j: usize| -> f32 { target.map_or(0.0, |t| octile(grid, t, i, j)) };
@@ -419,16 +419,16 @@ impl DistanceField {
     /// the search settled the goal's whole component, the proof that it cannot be reached.
     /// `settled` lists every settled cell.
     fn keep_band(&mut self, grid: &Grid, start: CellId, settled: &[u32]) {
-        let d = self.get(start);
+        let d = self.get32(start);
         if !d.is_finite() {
             return;
         }
-        let bound = d * (1.0 + FIELD_SLACK) + FIELD_MARGIN_CELLS * grid.cell;
+        let bound = d * (1.0 + FIELD_SLACK) + FIELD_MARGIN_CELLS * grid.cell as f32;
         let cols = grid.cols;
         let target = grid.coords(start);
         for &id in settled {
             let id = id as usize;
-            let g = self.get(id);
+            let g = self.get32(id);
             if g + octile(grid, target, id % cols, id / cols) > bound {
                 self.dist[id] = 0;
             }
@@ -437,7 +437,13 @@ impl DistanceField {
 
     /// Grid distance to the goal; infinite when the goal cannot be reached.
     #[inline]
-    pub fn get(&self, id: CellId) -> f32 {
+    pub fn get(&self, id: CellId) -> f64 {
+        self.get32(id) as f64
+    }
+
+    /// [`DistanceField::get`] as stored, in f32 (the field's own arithmetic).
+    #[inline]
+    fn get32(&self, id: CellId) -> f32 {
         // Closed cells: their distance. Others are upper bounds at best: unknown.
         let d = self.read(id);
         if d.is_sign_negative() {
@@ -471,7 +477,7 @@ mod tests {
         // Up to (1,2) for 1 + sqrt2, along the top row past the wall for 2, down to the goal
         // for 1 + sqrt2: no diagonal may cut the wall's corner at (2,1).
         let d = f.get(g.id(0, 0));
-        let expect = 4.0 + 2.0 * std::f32::consts::SQRT_2;
+        let expect = 4.0 + 2.0 * std::f64::consts::SQRT_2;
         assert!((d - expect).abs() < 1e-4, "{d}");
         assert!(f.reachable(g.id(0, 0)));
     }
@@ -500,13 +506,14 @@ mod tests {
         let plain = DistanceField::toward(&g, goal, start);
         let astar = DistanceField::search_with::<queue::Packed>(&g, goal, Some(start), Some(start));
         let unbanded = DistanceField::search_with::<queue::Dial>(&g, goal, Some(start), None);
-        let bound = astar.get(start) + FIELD_MARGIN_CELLS;
+        let bound = astar.get(start) + FIELD_MARGIN_CELLS as f64;
         let (mut same, mut forgotten) = (0, 0);
         let target = g.coords(start);
         for c in 0..g.len() {
             let (p, a) = (plain.get(c), astar.get(c));
             let u = unbanded.get(c);
-            if u.is_finite() && (u + octile(&g, target, c % w, c / w) - bound).abs() < 1e-3 {
+            if u.is_finite() && (u + (octile(&g, target, c % w, c / w) as f64) - bound).abs() < 1e-3
+            {
                 continue; // On the band's edge, where rounding decides.
             }
             assert_eq!(p.is_finite(), a.is_finite(), "cell {c}: {p} vs {a}");
@@ -553,7 +560,7 @@ mod tests {
     }
 
     /// Dial's buckets settle the same cells as the heap's Dijkstra, with the same distances
-    /// to f32 rounding, on scattered walls at cells of 1, 0.5 and 0.05, over the whole
+    /// to f64 rounding, on scattered walls at cells of 1, 0.5 and 0.05, over the whole
     /// component and within a start's bound.
     #[test]
     fn buckets_give_the_heaps_field() {
@@ -596,7 +603,7 @@ mod tests {
                 }
                 if let Some(s) = start {
                     // Within the bound: every cell no farther than the start plus the margin.
-                    let bound = heap.get(s) + FIELD_MARGIN_CELLS * cell;
+                    let bound = heap.get(s) + FIELD_MARGIN_CELLS as f64 * cell;
                     for c in 0..g.len() {
                         let a = heap.get(c);
                         if a.is_finite() && (a - bound).abs() > 1e-3 * cell {
@@ -614,7 +621,7 @@ mod tests {
     }
 
     /// The two phases settle the cells the single A* continued to the bound settles, with
-    /// the same distances to f32 rounding (cells on the bound's edge aside), through either
+    /// the same distances to f64 rounding (cells on the bound's edge aside), through either
     /// queue: on open grids (the band a parallelogram of ties), scattered walls and dense
     /// ones, at cells of 1 and 0.05, over random pairs; and where the start cannot be
     /// reached, the goal's whole component, as the full field has it. A second phase that
@@ -646,12 +653,13 @@ mod tests {
                 let reached = single.reachable(start);
                 assert_eq!(packed.reachable(start), reached);
                 unreached += !reached as usize;
-                let bound = single.get(start) + FIELD_MARGIN_CELLS * cell;
+                let bound = single.get(start) + FIELD_MARGIN_CELLS as f64 * cell;
                 for c in 0..g.len() {
                     let a = single.get(c);
                     let u = whole.get(c);
                     let edge = u.is_finite()
-                        && (u + octile(&g, target, c % w, c / w) - bound).abs() < 1e-3 * cell;
+                        && (u + (octile(&g, target, c % w, c / w) as f64) - bound).abs()
+                            < 1e-3 * cell;
                     for f in [&packed, &radix] {
                         let b = f.get(c);
                         if !reached {

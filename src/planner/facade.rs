@@ -66,7 +66,7 @@ pub struct Plan {
 
 impl Plan {
     /// The path's length.
-    pub fn length(&self) -> f32 {
+    pub fn length(&self) -> f64 {
         self.path.length()
     }
 
@@ -262,7 +262,7 @@ mod tests {
         let world = World::from_file(std::path::Path::new("worlds/paper.toml")).unwrap();
         for (robot, key) in [
             (RobotSpec::disc(-1.0, 0.0), "robot.radius"),
-            (RobotSpec::disc(1.0, f32::NAN), "robot.safety"),
+            (RobotSpec::disc(1.0, f64::NAN), "robot.safety"),
             (
                 RobotSpec {
                     wheel_base: Some(0.0),
@@ -272,7 +272,7 @@ mod tests {
             ),
             (
                 RobotSpec {
-                    start_heading_deg: Some(f32::INFINITY),
+                    start_heading_deg: Some(f64::INFINITY),
                     ..RobotSpec::disc(1.0, 0.0)
                 },
                 "robot.start_heading_deg",
@@ -291,7 +291,7 @@ mod tests {
         // A wall at x = 50 with a gap 6 wide; the file's robot is a point, the planner's a
         // disc of 2.5 with its safety, for which the grid of cell 2 closes the gap and only
         // a finer grid finds it. That grid must be grown for the disc, not for the point.
-        let wall = |y0: f32, y1: f32| Shape::Rectangle {
+        let wall = |y0: f64, y1: f64| Shape::Rectangle {
             center: Vec2::new(50.0, (y0 + y1) / 2.0),
             size: Vec2::new(4.0, y1 - y0),
             angle_deg: 0.0,

@@ -70,12 +70,12 @@ pub(super) enum Rung {
     /// No path of the disc exists: the grid of `cell` proves it.
     Proven {
         /// The cell of the grid whose outer approximation separates start and goal.
-        cell: f32,
+        cell: f64,
     },
     /// The plan on a finer grid of `cell` found a path; its report.
     FinerGrid {
         /// That grid's cell.
-        cell: f32,
+        cell: f64,
         /// That plan's report.
         report: Box<PlanReport>,
     },
@@ -95,7 +95,7 @@ pub(super) struct Ladder<'a> {
     /// What the first grid's plan spent of the time limit, ms.
     first_ms: f64,
     /// The cells of the finer grids planned on, in order.
-    tried: Vec<f32>,
+    tried: Vec<f64>,
 }
 
 impl<'a> Ladder<'a> {
@@ -128,7 +128,7 @@ impl<'a> Ladder<'a> {
     }
 
     /// The cell of the finest grid planned on (the world's own if none finer was).
-    pub fn finest(&self) -> f32 {
+    pub fn finest(&self) -> f64 {
         self.tried.last().copied().unwrap_or(self.grid.cell)
     }
 
@@ -148,8 +148,7 @@ impl<'a> Ladder<'a> {
             }
             let cell = g.cell / 2.0;
             let spec = &self.world.spec;
-            let cells = (spec.width as f64 / cell as f64).ceil()
-                * (spec.height as f64 / cell as f64).ceil();
+            let cells = (spec.width / cell).ceil() * (spec.height / cell).ceil();
             if !self.config.algo.is_colony()
                 || self.tried.len() == MAX_REFINEMENTS
                 || cells > MAX_REFINED_CELLS as f64
@@ -157,7 +156,7 @@ impl<'a> Ladder<'a> {
                 return Rung::Undecided(if self.tried.is_empty() {
                     "a path through gaps narrower than the cell may exist".to_string()
                 } else {
-                    let cells: Vec<String> = self.tried.iter().map(f32::to_string).collect();
+                    let cells: Vec<String> = self.tried.iter().map(f64::to_string).collect();
                     format!(
                         "finer grids of cell {} found no route either",
                         cells.join(", ")

@@ -35,7 +35,7 @@ use crate::world::{ColliderTag, World};
 /// A gap counts when it is wider than the disc by less than this many cells: wider gaps
 /// hold a free cell centre across (a row of centres one cell apart lies in any band of
 /// free centres a cell wide, and the diagonal adds the rest).
-pub const GAP_CELLS: f32 = 2.0;
+pub const GAP_CELLS: f64 = 2.0;
 
 /// At most this many gaps are tried per plan, the most promising first.
 pub const MAX_GAPS: usize = 3;
@@ -46,10 +46,10 @@ pub const MAX_COLLIDERS: usize = 4096;
 
 /// A gap counts as closed where the grid joins its two sides in no fewer than this many
 /// times the steps of the straight passage (plus 2).
-const DETOUR: f32 = 1.2;
+const DETOUR: f64 = 1.2;
 
 /// How far from a gap's middle its sides are looked for, in cells.
-const MAX_EXIT_CELLS: f32 = 32.0;
+const MAX_EXIT_CELLS: f64 = 32.0;
 
 /// A gap the grid closes: its exactly clear middle and a free, exactly visible point on
 /// each side.
@@ -112,7 +112,7 @@ fn open_gap(world: &World, grid: &Grid, los: &LineOfSight, pa: Vec2, pb: Vec2) -
     let across = (pb - pa).normalize_or_zero();
     let along = Vec2::new(-across.y, across.x);
     let step = 0.5 * grid.cell;
-    let side = |sign: f32, spare: f32| -> Option<Vec2> {
+    let side = |sign: f64, spare: f64| -> Option<Vec2> {
         // Along the gap's axis to the first points on free cells (with `spare` clearance
         // beyond the disc's), the first the disc reaches straight from the middle (a point
         // off the axis, a free cell's centre, would leave a slit's thin band of free
@@ -185,14 +185,14 @@ fn grid_joins_within(grid: &Grid, a: CellId, b: CellId, steps: usize) -> bool {
 /// straight-line bound. `None` where none was tried or the deadline passed first.
 pub fn through_gaps(
     problem: &Problem,
-    mine_len: f32,
+    mine_len: f64,
     deadline: Option<Instant>,
 ) -> Option<Vec<Vec2>> {
     let (world, grid, los) = (problem.world, problem.grid, &problem.los);
     let (start, goal) = (problem.start, problem.goal);
     // Each gap in the direction that passes it shorter, with the straight-line bound of a
     // path through it.
-    let mut tries: Vec<(f32, Vec2, Vec2, Vec2)> = closed_gaps(world, grid, los)
+    let mut tries: Vec<(f64, Vec2, Vec2, Vec2)> = closed_gaps(world, grid, los)
         .into_iter()
         .map(|g| {
             let via = |a: Vec2, b: Vec2| {
@@ -208,7 +208,7 @@ pub fn through_gaps(
         .filter(|t| t.0 < mine_len * (1.0 - 1e-6))
         .collect();
     tries.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut best: Option<(f32, Vec<Vec2>)> = None;
+    let mut best: Option<(f64, Vec<Vec2>)> = None;
     let coarse = super::corridor::coarse_factor(grid).is_some();
     for (bound, a, mid, b) in tries.into_iter().take(MAX_GAPS) {
         if deadline.is_some_and(|d| Instant::now() >= d) {
@@ -252,8 +252,8 @@ mod tests {
 
     /// A wall at x = 50, 2 thick, with a slit at y = 40 `width` wide and a door near the
     /// top; a disc of radius + safety 1.5 on a grid of cell 1.
-    fn slit_world(width: f32) -> World {
-        let rect = |y0: f32, y1: f32| Shape::Rectangle {
+    fn slit_world(width: f64) -> World {
+        let rect = |y0: f64, y1: f64| Shape::Rectangle {
             center: Vec2::new(50.0, (y0 + y1) / 2.0),
             size: Vec2::new(2.0, y1 - y0),
             angle_deg: 0.0,

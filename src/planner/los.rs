@@ -25,7 +25,7 @@ pub struct LineOfSight<'a> {
     pub world: &'a World,
     /// The grid whose clearances certify segments clear; its inflation is the disc's radius.
     pub grid: &'a Grid,
-    radius: f32,
+    radius: f64,
     /// Queries answered, and how many needed a parry query: one pair of counters per
     /// thread, each on its own cache line. Shared counters cost a cache-line transfer
     /// between cores on every query and slowed the colony's parallel ants by about 20 %.
@@ -67,7 +67,7 @@ impl<'a> LineOfSight<'a> {
     }
 
     /// The disc radius tested: robot radius + safety.
-    pub fn radius(&self) -> f32 {
+    pub fn radius(&self) -> f64 {
         self.radius
     }
 
@@ -125,7 +125,7 @@ impl<'a> LineOfSight<'a> {
     /// (radius at least 1e-4, as parry's tests take it, plus `extra` up to the collider
     /// blocks' spare, a thousandth of a cell or so): a margin against rounding for paths
     /// pulled right onto a corner. One capsule test through the collider blocks.
-    pub fn clear_wider(&self, a: Vec2, b: Vec2, extra: f32) -> bool {
+    pub fn clear_wider(&self, a: Vec2, b: Vec2, extra: f64) -> bool {
         if let Some(clear) = self
             .grid
             .exact_segment_clear(a, b, self.radius.max(1e-4) + extra)
@@ -141,7 +141,7 @@ impl<'a> LineOfSight<'a> {
     }
 
     /// The extra width [`LineOfSight::clear_wider`] can test exactly.
-    pub fn spare(&self) -> f32 {
+    pub fn spare(&self) -> f64 {
         // The same figure on a cell-exact grid, which tests any width itself: the blocks
         // are not built for it (40 ms on 2000 x 2000 cells).
         if self.grid.is_cell_exact()
@@ -271,7 +271,7 @@ impl<'a> LineOfSight<'a> {
         // took twice as long as one test of the whole; measured 0.25-2 cells on a maze and a
         // 2000 x 2000 map, half a cell was best on both).
         let min_step = 0.5 * g.cell;
-        let mut t = 0.0f32;
+        let mut t = 0.0f64;
         // Where the field cannot prove a step, look 1 to 4 cells ahead for a point it
         // can leap from; the piece up to there goes to the exact test. Where none is found
         // (a segment hugging walls, as in a maze corridor) the rest goes to one exact test:
@@ -287,7 +287,7 @@ impl<'a> LineOfSight<'a> {
                 continue;
             }
             for k in 1..=PROBES {
-                let u = t + k as f32 * g.cell;
+                let u = t + k as f64 * g.cell;
                 if u >= len {
                     break;
                 }
@@ -380,7 +380,7 @@ impl<'a> LineOfSight<'a> {
 
     /// A lower bound on how far `p` is from touching: clearance - radius, from the field.
     #[inline]
-    fn slack(&self, p: Vec2) -> Option<f32> {
+    fn slack(&self, p: Vec2) -> Option<f64> {
         let (id, centre) = self.grid.locate(p)?;
         Some(self.grid.clearance(id) - p.distance(centre) - self.radius)
     }
@@ -482,8 +482,8 @@ mod tests {
         let los = LineOfSight::new(&w, &g);
         // A fan of segments from the left, some passing, some hitting the circle.
         for k in 0..60 {
-            let a = Vec2::new(10.0, 5.0 + k as f32 * 0.85);
-            let b = Vec2::new(90.0, 55.0 - k as f32 * 0.85);
+            let a = Vec2::new(10.0, 5.0 + k as f64 * 0.85);
+            let b = Vec2::new(90.0, 55.0 - k as f64 * 0.85);
             assert_eq!(
                 los.clear(a, b),
                 w.segment_clear(a, b, 1.5),

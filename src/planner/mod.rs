@@ -182,7 +182,7 @@ fn entry_cell(grid: &Grid, los: &LineOfSight, p: Vec2) -> Option<CellId> {
     if grid.is_free(own) && los.clear(p, grid.center(own)) {
         return Some(own);
     }
-    let mut best: Option<(f32, CellId)> = None;
+    let mut best: Option<(f64, CellId)> = None;
     for dj in -3i32..=3 {
         for di in -3i32..=3 {
             if let Some(c) = grid.offset(own, di, dj)
@@ -206,11 +206,11 @@ pub struct GridReport {
     /// Number of rows (cells along y).
     pub rows: usize,
     /// Cell side, world units.
-    pub cell: f32,
+    pub cell: f64,
     /// Share of the cells blocked by the inflated obstacles or the border, 0 to 1.
     pub blocked_fraction: f64,
     /// Radius + safety the grid was grown by.
-    pub inflation: f32,
+    pub inflation: f64,
 }
 
 impl GridReport {
@@ -237,7 +237,7 @@ pub struct PlanReport {
     /// Whether a path was found, by the algorithm or one of its fallbacks.
     pub found: bool,
     /// Length of the path; null when none was found.
-    pub length: Option<f32>,
+    pub length: Option<f64>,
     /// First point exactly the start, last exactly the goal.
     pub path: Path,
     /// Wall time of the whole plan (grid + search), ms.
@@ -250,9 +250,9 @@ pub struct PlanReport {
     /// Seed of the colony's random source (`--seed`); the grid baselines do not use it.
     pub seed: u64,
     /// Start as `[x, y]`, world units.
-    pub start: [f32; 2],
+    pub start: [f64; 2],
     /// Goal as `[x, y]`, world units.
-    pub goal: [f32; 2],
+    pub goal: [f64; 2],
     /// Moves asked for, and used in the end.
     pub moves: Moves,
     /// Moves of the last iteration: `all8` where `auto` fell back to it, else as asked.
@@ -297,9 +297,9 @@ pub struct PlanReport {
     pub neighbouring_area: Option<haco::NeighbouringArea>,
     /// Parry distance from the path to the nearest obstacle or border, measured from the
     /// robot's centre (the edge clearance is this minus `robot_radius`).
-    pub min_clearance: Option<f32>,
+    pub min_clearance: Option<f64>,
     /// The robot's radius, world units.
-    pub robot_radius: f32,
+    pub robot_radius: f64,
     /// The unit of the world's lengths (`units` in the world file, `m` for a ROS map); null
     /// when the file names none.
     pub units: Option<String>,
@@ -308,14 +308,14 @@ pub struct PlanReport {
     /// The length of the second opinion's corridor, pulled tight ([`corridor`]); null where
     /// it was not compared (cell-exact grids up to 262,144 cells, winding routes on small
     /// grids, `--no-corridor-candidate`) or found none.
-    pub corridor_candidate: Option<f32>,
+    pub corridor_candidate: Option<f64>,
     /// Whether that corridor was shorter, so the path is its (`refined_gain` stays the
     /// colony path's).
     pub corridor_taken: bool,
     /// The length of the best path through a narrow gap the grid closes, pulled tight
     /// ([`gaps`]); null where none was tried (no such gap, none through which a path could
     /// be shorter, cell-exact grids, `--no-corridor-candidate`).
-    pub gap_candidate: Option<f32>,
+    pub gap_candidate: Option<f64>,
     /// Whether that path was shorter than the colony's (and the corridor's), so the path
     /// is its.
     pub gap_taken: bool,
@@ -323,7 +323,7 @@ pub struct PlanReport {
     pub warm_started: bool,
     /// What it took off the path's length, world units (0 when it could not shorten it);
     /// null when it did not run.
-    pub refined_gain: Option<f32>,
+    pub refined_gain: Option<f64>,
     /// Every colony setting the plan ran with (defaults, preset and flags applied), so a
     /// run can be repeated and a preset checked.
     pub config: Option<HacoConfig>,
@@ -579,7 +579,7 @@ fn second_opinions(
         (open && deadline.is_none_or(|d| Instant::now() < d)).then_some(mine)
     };
     // The share `theirs` takes off `mine`, where it is shorter.
-    let gain = |mine: f32, theirs: f32| (theirs < mine * (1.0 - 1e-6)).then(|| 1.0 - theirs / mine);
+    let gain = |mine: f64, theirs: f64| (theirs < mine * (1.0 - 1e-6)).then(|| 1.0 - theirs / mine);
     if let Some(mine) = to_beat(&pts)
         && let Some((other, factor)) =
             corridor::finish(early, problem, (first, last), mine, deadline)
@@ -925,8 +925,8 @@ mod tests {
 
     /// A wall across the world at x = 50 with one gap from y = `lo` to `hi`; disc radius +
     /// safety = 2.5, cell 2.
-    fn gap_world(lo: f32, hi: f32) -> World {
-        let wall = |y0: f32, y1: f32| Obstacle {
+    fn gap_world(lo: f64, hi: f64) -> World {
+        let wall = |y0: f64, y1: f64| Obstacle {
             name: None,
             shape: Shape::Rectangle {
                 center: Vec2::new(50.0, (y0 + y1) / 2.0),
@@ -955,7 +955,7 @@ mod tests {
         .unwrap()
     }
 
-    fn plan_gap(lo: f32, hi: f32) -> (PlanReport, PlanReport) {
+    fn plan_gap(lo: f64, hi: f64) -> (PlanReport, PlanReport) {
         let w = gap_world(lo, hi);
         let g = Grid::from_world(&w);
         let config = HacoConfig::default();
@@ -967,7 +967,7 @@ mod tests {
 
     #[test]
     fn merge_collinear_drops_only_points_inside_straight_runs() {
-        let v = |x: f32, y: f32| Vec2::new(x, y);
+        let v = |x: f64, y: f64| Vec2::new(x, y);
         let pts = [
             v(0.0, 0.0),
             v(1.0, 0.0),

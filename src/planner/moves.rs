@@ -48,7 +48,7 @@ impl Moves {
 /// The octant (0..8) nearest to the direction `v`.
 pub fn octant(v: Vec2) -> usize {
     let a = v.y.atan2(v.x);
-    ((a / std::f32::consts::FRAC_PI_4).round() as i32).rem_euclid(8) as usize
+    ((a / std::f64::consts::FRAC_PI_4).round() as i32).rem_euclid(8) as usize
 }
 
 /// The 4-neighbour direction (as an octant 0, 2, 4 or 6) nearest to `v`; ties go to x.

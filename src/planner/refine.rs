@@ -24,7 +24,7 @@ const BISECTIONS: usize = 6;
 /// Rounds of splitting sharp bends.
 const SPLIT_ROUNDS: usize = 5;
 /// Bends sharper than this (radians) are split.
-const SHARP: f32 = 8.0 * std::f32::consts::PI / 180.0;
+const SHARP: f64 = 8.0 * std::f64::consts::PI / 180.0;
 /// Paths with more waypoints than this are pulled but not split.
 const MAX_SPLIT_POINTS: usize = 2000;
 
@@ -34,12 +34,12 @@ pub struct Refined {
     /// The refined waypoints; the ends are those of the input.
     pub points: Vec<Vec2>,
     /// Length before less length after (>= 0).
-    pub gain: f32,
+    pub gain: f64,
 }
 
 /// Pull `pts` (a valid path: every segment clear for `los`) tight. `cell` sets the scale of
 /// "no longer moving". The ends never move.
-pub fn taut(los: &LineOfSight, pts: &[Vec2], cell: f32) -> Refined {
+pub fn taut(los: &LineOfSight, pts: &[Vec2], cell: f64) -> Refined {
     taut_until(los, pts, cell, None)
 }
 
@@ -48,7 +48,7 @@ pub fn taut(los: &LineOfSight, pts: &[Vec2], cell: f32) -> Refined {
 pub fn taut_until(
     los: &LineOfSight,
     pts: &[Vec2],
-    cell: f32,
+    cell: f64,
     deadline: Option<std::time::Instant>,
 ) -> Refined {
     let before = polyline_length(pts);
@@ -101,7 +101,7 @@ enum Move {
 }
 
 /// The share of the way a bisection's first probe moves (its finest step).
-const FINEST: f32 = 1.0 / (1 << BISECTIONS) as f32;
+const FINEST: f64 = 1.0 / (1 << BISECTIONS) as f64;
 
 /// The most budget one bend's pull uses: the chord, the finest step and [`BISECTIONS`]
 /// tests (2 each), and two slides of a finest step and [`BISECTIONS`] tests (1 each).
@@ -118,7 +118,7 @@ fn pull(
     los: &LineOfSight,
     p: &mut Vec<Vec2>,
     dirty: &mut Vec<bool>,
-    cell: f32,
+    cell: f64,
     budget: &mut usize,
     deadline: Option<std::time::Instant>,
 ) {
@@ -131,7 +131,7 @@ fn pull(
     let mut todo: Vec<usize> = Vec::new();
     for _ in 0..MAX_PASSES {
         let length = polyline_length(p);
-        let mut gain = 0.0f32;
+        let mut gain = 0.0f64;
         for parity in [1, 0] {
             // Each phase may use up to MOVE_UNITS per bend: the budget is checked before it,
             // so the total stays within the budget plus one phase.
@@ -210,7 +210,7 @@ fn pull(
 /// The pull of one bend `v` between `a` and `c`, both held: towards the chord `ac` as far
 /// as the fans from `a` and `c` sweep clear space, then along its segments onto the corner
 /// it wraps. The move and the budget it used.
-fn pull_bend(los: &LineOfSight, a: Vec2, v: Vec2, c: Vec2, tol: f32, extra: f32) -> (Move, usize) {
+fn pull_bend(los: &LineOfSight, a: Vec2, v: Vec2, c: Vec2, tol: f64, extra: f64) -> (Move, usize) {
     let mut budget = MOVE_UNITS;
     let q = closest_on_segment(v, a, c);
     // Nothing worth a test to gain: on the chord already (a point of a split, say), or so
@@ -235,7 +235,7 @@ fn pull_bend(los: &LineOfSight, a: Vec2, v: Vec2, c: Vec2, tol: f32, extra: f32)
     }
     // The finest step first: most bends tested again (a neighbour moved a little) still
     // rest on their corner, and then the bisection's other steps would all fail too.
-    let (mut lo, mut hi) = (0.0f32, 1.0f32);
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
     if ok(v + (q - v) * FINEST, &mut budget) {
         lo = FINEST;
         for _ in 0..BISECTIONS {
@@ -271,8 +271,8 @@ fn slide(
     toward: Vec2,
     v: Vec2,
     other: Vec2,
-    extra: f32,
-    tol: f32,
+    extra: f64,
+    tol: f64,
     budget: &mut usize,
 ) -> Vec2 {
     if v.distance(toward) <= 2.0 * tol {
@@ -286,7 +286,7 @@ fn slide(
     if !ok(v + (toward - v) * FINEST, budget) {
         return v;
     }
-    let (mut lo, mut hi) = (FINEST, 1.0f32);
+    let (mut lo, mut hi) = (FINEST, 1.0f64);
     for _ in 0..BISECTIONS {
         if *budget < 1 {
             break;
@@ -316,7 +316,7 @@ fn slide(
 /// spread the bend along an arc. The split path and which of its points the pull should
 /// test (the three of each split and their neighbours, and those `dirty` still marks: the
 /// others rest where the last pull left them), or `None` where no bend was split.
-fn split_sharp(p: &[Vec2], dirty_before: &[bool], cell: f32) -> Option<(Vec<Vec2>, Vec<bool>)> {
+fn split_sharp(p: &[Vec2], dirty_before: &[bool], cell: f64) -> Option<(Vec<Vec2>, Vec<bool>)> {
     let mut out = Vec::with_capacity(p.len() * 2);
     let mut dirty = Vec::with_capacity(p.len() * 2);
     let mut split = false;
@@ -351,7 +351,7 @@ fn split_sharp(p: &[Vec2], dirty_before: &[bool], cell: f32) -> Option<(Vec<Vec2
 
 /// Drop the waypoints that lie on their neighbours' chord (within a thousandth of a cell)
 /// where the chord is clear: split points that the pull left where they were.
-fn drop_collinear(los: &LineOfSight, p: &mut Vec<Vec2>, cell: f32) {
+fn drop_collinear(los: &LineOfSight, p: &mut Vec<Vec2>, cell: f64) {
     let tol = 1e-3 * cell;
     let mut i = 1;
     while i + 1 < p.len() {
@@ -379,7 +379,7 @@ mod tests {
     use crate::grid::Grid;
     use crate::world::{Obstacle, Shape, World, WorldSpec};
 
-    fn world(obstacles: Vec<Obstacle>, radius: f32) -> World {
+    fn world(obstacles: Vec<Obstacle>, radius: f64) -> World {
         let mut spec = WorldSpec::new("taut", 100.0, 60.0)
             .with_start(Vec2::new(10.0, 30.0))
             .with_goal(Vec2::new(90.0, 30.0))
@@ -395,7 +395,7 @@ mod tests {
         }
     }
 
-    fn disc(x: f32, y: f32, r: f32) -> Obstacle {
+    fn disc(x: f64, y: f64, r: f64) -> Obstacle {
         Obstacle {
             name: None,
             shape: Shape::Circle {
@@ -421,8 +421,8 @@ mod tests {
         ];
         assert_clear(&los, &loose);
         let r = taut(&los, &loose, g.cell);
-        let best = 2.0 * (40.0f32 * 40.0 - 121.0).sqrt()
-            + 11.0 * (std::f32::consts::PI - 2.0 * (11.0f32 / 40.0).acos());
+        let best = 2.0 * (40.0f64 * 40.0 - 121.0).sqrt()
+            + 11.0 * (std::f64::consts::PI - 2.0 * (11.0f64 / 40.0).acos());
         let len = polyline_length(&r.points);
         assert!(
             len >= best * 0.9999,
@@ -493,7 +493,7 @@ mod tests {
             .iter()
             .filter(|p| (p.x - 50.0).abs() < 1.0)
             .map(|p| p.y)
-            .fold(f32::MAX, f32::min);
+            .fold(f64::MAX, f64::min);
         assert!(bend < 40.0 && bend > 38.0, "{:?}", r.points);
         assert_clear(&los, &r.points);
     }

@@ -361,7 +361,7 @@ mod tests {
             }
             let (a, b) = (g.center(goal), g.center(id));
             for k in 1..100 {
-                let p = a + (b - a) * (k as f32 / 100.0);
+                let p = a + (b - a) * (k as f64 / 100.0);
                 let c = g.cell_of(p).unwrap();
                 // The symmetric algorithm lets lines graze corners; interior passes never
                 // go through the middle of a wall.

@@ -86,7 +86,7 @@ pub struct Scene<'a> {
     /// Further plans (replans after what-if events), drawn dashed.
     pub other_paths: &'a [(Vec<Vec2>, String)],
     /// The robot's sensed map at the end of a run: cells as `[x0, y0, x1, y1]`.
-    pub sensed: &'a [[f32; 4]],
+    pub sensed: &'a [[f64; 4]],
     /// Also draw the paper's own layers (the smell area of §3.3 and the best ant's path0,
     /// path1 and path2 of §3.4): `--layers paper`. Off by default, so a picture shows the
     /// world, the plan and the run.
@@ -119,7 +119,7 @@ impl<'a> Scene<'a> {
 
 /// Runs of cells with `on(cell)` per row, as world rectangles: a few hundred shapes where
 /// one per cell would be tens of thousands.
-fn cell_runs(grid: &Grid, on: impl Fn(usize) -> bool) -> Vec<[(f32, f32); 2]> {
+fn cell_runs(grid: &Grid, on: impl Fn(usize) -> bool) -> Vec<[(f64, f64); 2]> {
     let mut out = Vec::new();
     let c = grid.cell;
     let o = grid.origin;
@@ -132,8 +132,8 @@ fn cell_runs(grid: &Grid, on: impl Fn(usize) -> bool) -> Vec<[(f32, f32); 2]> {
                     i += 1;
                 }
                 out.push([
-                    (o.x + i0 as f32 * c, o.y + j as f32 * c),
-                    (o.x + i as f32 * c, o.y + (j + 1) as f32 * c),
+                    (o.x + i0 as f64 * c, o.y + j as f64 * c),
+                    (o.x + i as f64 * c, o.y + (j + 1) as f64 * c),
                 ]);
             } else {
                 i += 1;
@@ -143,7 +143,7 @@ fn cell_runs(grid: &Grid, on: impl Fn(usize) -> bool) -> Vec<[(f32, f32); 2]> {
     out
 }
 
-fn circle_points(c: Vec2, r: f32, n: usize) -> Vec<(f32, f32)> {
+fn circle_points(c: Vec2, r: f64, n: usize) -> Vec<(f64, f64)> {
     crate::world::circle_points(c, r, n)
         .into_iter()
         .map(|p| (p.x, p.y))
@@ -167,7 +167,7 @@ fn outlines(shape: &Shape) -> Vec<Vec<Vec2>> {
 
 /// The obstacle grown by `r`, as convex pieces (each convex part's hull with discs at its
 /// corners): filled without a stroke, their union is the grown obstacle.
-fn grown_pieces(shape: &Shape, r: f32) -> Vec<Vec<(f32, f32)>> {
+fn grown_pieces(shape: &Shape, r: f64) -> Vec<Vec<(f64, f64)>> {
     if r <= 0.0 {
         return Vec::new();
     }
@@ -195,7 +195,7 @@ fn grown_pieces(shape: &Shape, r: f32) -> Vec<Vec<(f32, f32)>> {
         .collect()
 }
 
-fn xy(p: &Vec2) -> (f32, f32) {
+fn xy(p: &Vec2) -> (f64, f64) {
     (p.x, p.y)
 }
 
@@ -207,7 +207,7 @@ enum Mark {
 }
 
 /// Plot area size in pixels for a world: 1000 wide, height to scale.
-fn plot_size(w: f32, h: f32) -> (u32, u32) {
+fn plot_size(w: f64, h: f64) -> (u32, u32) {
     let plot_w = 1000.0;
     let plot_h = (plot_w * h / w).clamp(300.0, 1400.0);
     (plot_w as u32, plot_h as u32)
@@ -219,7 +219,7 @@ const LEGEND_W: u32 = 290;
 type Chart<'a, 'b> = ChartContext<
     'a,
     SVGBackend<'b>,
-    Cartesian2d<plotters::coord::types::RangedCoordf32, plotters::coord::types::RangedCoordf32>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
 >;
 /// The legend's entries, in drawing order.
 type Legend = Vec<(Mark, String)>;
@@ -290,7 +290,7 @@ fn light_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result
         ));
     }
     let infl = scene.world.inflation();
-    let grown: Vec<Vec<(f32, f32)>> = scene
+    let grown: Vec<Vec<(f64, f64)>> = scene
         .world
         .active_obstacles()
         .flat_map(|(_, o)| grown_pieces(&o.shape, infl))
@@ -324,7 +324,7 @@ fn light_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result
         match a.shape {
             AreaShape::Sector => {
                 for k in 0..=32 {
-                    let t = a.heading - half + 2.0 * half * k as f32 / 32.0;
+                    let t = a.heading - half + 2.0 * half * k as f64 / 32.0;
                     poly.push((apex.x + a.radius * t.cos(), apex.y + a.radius * t.sin()));
                 }
             }
@@ -359,7 +359,7 @@ fn obstacle_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Res
         (false, OBSTACLE, "obstacles"),
         (true, UNMAPPED, "obstacles not in the robot's map"),
     ] {
-        let shapes: Vec<Vec<(f32, f32)>> = scene
+        let shapes: Vec<Vec<(f64, f64)>> = scene
             .world
             .active_obstacles()
             .filter(|(i, _)| spec.unmapped.contains(i) == unmapped)
@@ -392,14 +392,14 @@ fn obstacle_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Res
             .map_err(err)?;
     }
     // Obstacles a what-if event removed: dashed outlines, so the run still makes sense.
-    let gone: Vec<Vec<(f32, f32)>> = spec
+    let gone: Vec<Vec<(f64, f64)>> = spec
         .obstacles
         .iter()
         .enumerate()
         .filter(|(i, _)| !scene.world.is_active(*i))
         .flat_map(|(_, o)| outlines(&o.shape))
         .map(|p| {
-            let mut v: Vec<(f32, f32)> = p.iter().map(xy).collect();
+            let mut v: Vec<(f64, f64)> = p.iter().map(xy).collect();
             v.push(v[0]);
             v
         })
@@ -452,11 +452,11 @@ fn dynamic_layer(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Resul
         let c = m.shape.translated(Vec2::ZERO);
         let centre = outlines(&c)
             .first()
-            .map(|p| p.iter().copied().sum::<Vec2>() / p.len().max(1) as f32)
+            .map(|p| p.iter().copied().sum::<Vec2>() / p.len().max(1) as f64)
             .unwrap_or(Vec2::ZERO);
-        let track: Vec<(f32, f32)> = (0..=200)
+        let track: Vec<(f64, f64)> = (0..=200)
             .map(|k| {
-                let p = centre + m.offset_at(total * k as f32 / 200.0).0;
+                let p = centre + m.offset_at(total * k as f64 / 200.0).0;
                 (p.x, p.y)
             })
             .collect();
@@ -471,7 +471,7 @@ fn dynamic_layer(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Resul
         let mut t = 0.0;
         while t <= total + 1e-6 {
             for ring in outlines(&m.shape.translated(m.offset_at(t).0)) {
-                let mut v: Vec<(f32, f32)> = ring.iter().map(xy).collect();
+                let mut v: Vec<(f64, f64)> = ring.iter().map(xy).collect();
                 v.push(v[0]);
                 chart
                     .draw_series(std::iter::once(PathElement::new(v, MOVER.stroke_width(1))))
@@ -522,7 +522,7 @@ fn colony_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Resul
         }
         // The best ant's three parts (§3.4), on request.
         if let (Some(b), true) = (scene.best_walk, scene.paper_layers) {
-            let cells: Vec<(f32, f32)> = b.cells.iter().map(|&c| xy(&g.center(c))).collect();
+            let cells: Vec<(f64, f64)> = b.cells.iter().map(|&c| xy(&g.center(c))).collect();
             if let (Some(first), Some(last)) = (cells.first(), cells.last()) {
                 let parts = [
                     (
@@ -731,7 +731,7 @@ pub struct Curve {
     /// Legend text of the curve.
     pub name: String,
     /// Best length so far per iteration, world units; null where there is none yet.
-    pub values: Vec<Option<f32>>,
+    pub values: Vec<Option<f64>>,
 }
 
 /// Best length per iteration for several runs or variants on one chart (Figs. 9-10).
@@ -743,15 +743,15 @@ pub fn convergence_svg(title: &str, curves: &[Curve]) -> Result<String> {
         .max()
         .unwrap_or(1)
         .max(2);
-    let vals: Vec<f32> = curves
+    let vals: Vec<f64> = curves
         .iter()
         .flat_map(|c| c.values.iter().flatten().copied())
         .collect();
     let (lo, hi) = if vals.is_empty() {
         (0.0, 1.0)
     } else {
-        let lo = vals.iter().cloned().fold(f32::MAX, f32::min);
-        let hi = vals.iter().cloned().fold(f32::MIN, f32::max);
+        let lo = vals.iter().cloned().fold(f64::MAX, f64::min);
+        let hi = vals.iter().cloned().fold(f64::MIN, f64::max);
         let pad = ((hi - lo) * 0.1).max(lo.abs() * 0.005).max(1e-3);
         (lo - pad, hi + pad)
     };
@@ -765,7 +765,7 @@ pub fn convergence_svg(title: &str, curves: &[Curve]) -> Result<String> {
             .margin(14)
             .x_label_area_size(42)
             .y_label_area_size(64)
-            .build_cartesian_2d(1f32..n as f32, lo..hi)
+            .build_cartesian_2d(1f64..n as f64, lo..hi)
             .map_err(err)?;
         chart
             .configure_mesh()
@@ -777,11 +777,11 @@ pub fn convergence_svg(title: &str, curves: &[Curve]) -> Result<String> {
             .map_err(err)?;
         for (k, c) in curves.iter().enumerate() {
             let colour = palette[k % palette.len()];
-            let pts: Vec<(f32, f32)> = c
+            let pts: Vec<(f64, f64)> = c
                 .values
                 .iter()
                 .enumerate()
-                .filter_map(|(i, v)| v.map(|v| ((i + 1) as f32, v)))
+                .filter_map(|(i, v)| v.map(|v| ((i + 1) as f64, v)))
                 .collect();
             chart
                 .draw_series(LineSeries::new(pts, colour.stroke_width(2)))

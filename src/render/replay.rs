@@ -32,7 +32,7 @@ pub const MAX_WALK_STEPS: usize = 600_000;
 const MAX_BLOCKED_RUNS: usize = 200_000;
 
 /// Round to a thousandth: millimetres for maps in metres, and a third of the page's size.
-fn q(x: f32) -> f32 {
+fn q(x: f64) -> f64 {
     if x.is_finite() {
         (x * 1000.0).round() / 1000.0
     } else {
@@ -40,7 +40,7 @@ fn q(x: f32) -> f32 {
     }
 }
 
-fn flat(points: &[Vec2]) -> Vec<f32> {
+fn flat(points: &[Vec2]) -> Vec<f64> {
     points.iter().flat_map(|p| [q(p.x), q(p.y)]).collect()
 }
 
@@ -48,12 +48,12 @@ fn flat(points: &[Vec2]) -> Vec<f32> {
 #[derive(Serialize)]
 struct WorldView {
     name: String,
-    origin: [f32; 2],
-    width: f32,
-    height: f32,
-    cell: f32,
-    radius: f32,
-    safety: f32,
+    origin: [f64; 2],
+    width: f64,
+    height: f64,
+    cell: f64,
+    radius: f64,
+    safety: f64,
 }
 
 /// One obstacle as it was between `from` and `to` (seconds; `to` null: to the end).
@@ -62,17 +62,17 @@ struct ObstacleView {
     name: String,
     /// `polygon` (outline `points`) or `circle` (`center`, `radius`).
     kind: &'static str,
-    points: Vec<f32>,
-    center: [f32; 2],
-    radius: f32,
-    from: f32,
-    to: Option<f32>,
+    points: Vec<f64>,
+    center: [f64; 2],
+    radius: f64,
+    from: f64,
+    to: Option<f64>,
     /// Not in the map a sensing robot was given (`[[unmapped]]`).
     unmapped: bool,
 }
 
 impl ObstacleView {
-    fn new(name: String, shape: &Shape, from: f32) -> Self {
+    fn new(name: String, shape: &Shape, from: f64) -> Self {
         let (kind, points, center, radius) = match shape {
             Shape::Circle { center, radius } => {
                 ("circle", Vec::new(), [q(center.x), q(center.y)], q(*radius))
@@ -110,31 +110,31 @@ impl ObstacleView {
 /// A path the robot was given, from time `t`.
 #[derive(Serialize)]
 struct PathView {
-    t: f32,
+    t: f64,
     label: String,
     found: bool,
-    length: Option<f32>,
-    points: Vec<f32>,
+    length: Option<f64>,
+    points: Vec<f64>,
 }
 
 /// The trajectory, one array per column.
 #[derive(Serialize, Default)]
 struct TrackView {
     stride: usize,
-    t: Vec<f32>,
-    x: Vec<f32>,
-    y: Vec<f32>,
-    heading: Vec<f32>,
-    v: Vec<f32>,
-    omega: Vec<f32>,
-    clearance: Vec<f32>,
+    t: Vec<f64>,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    heading: Vec<f64>,
+    v: Vec<f64>,
+    omega: Vec<f64>,
+    clearance: Vec<f64>,
     /// Distance from the robot centre to the path it was following at that moment.
-    error: Vec<f32>,
+    error: Vec<f64>,
 }
 
 #[derive(Serialize)]
 struct EventView {
-    t: f32,
+    t: f64,
     kind: String,
     obstacle: String,
     on_robot: bool,
@@ -157,27 +157,27 @@ struct WalkView {
 #[derive(Serialize)]
 struct IterationView {
     iteration: usize,
-    best_length: Option<f32>,
-    iteration_best: Option<f32>,
+    best_length: Option<f64>,
+    iteration_best: Option<f64>,
     valid_ants: usize,
     /// Whether the walks were kept (iterations beyond the budget show only their figures).
     kept: bool,
     walks: Vec<WalkView>,
     /// Index in `walks` of the iteration's best ant, and its adjusted path.
     best: Option<usize>,
-    adjusted: Vec<f32>,
+    adjusted: Vec<f64>,
 }
 
 #[derive(Serialize)]
 struct ColonyView {
     area: NeighbouringArea,
     /// Runs of smell-area cells as `x0, y0, x1, y1` quadruples.
-    smell: Vec<f32>,
+    smell: Vec<f64>,
     iterations: Vec<IterationView>,
     moves_used: String,
     /// The best ant over the run: path0 (start to its first cell), path1 (its walk),
     /// path2 (its last cell to the goal), §3.4.
-    best_walk: Vec<f32>,
+    best_walk: Vec<f64>,
 }
 
 #[derive(Serialize)]
@@ -187,13 +187,13 @@ struct Data {
     antnav: &'static str,
     world: WorldView,
     grid: [usize; 2],
-    grid_origin: [f32; 2],
-    grid_cell: f32,
+    grid_origin: [f64; 2],
+    grid_cell: f64,
     obstacles: Vec<ObstacleView>,
     /// Runs of blocked cells as `x0, y0, x1, y1` quadruples (empty when too many).
-    blocked: Vec<f32>,
-    start: [f32; 2],
-    goal: [f32; 2],
+    blocked: Vec<f64>,
+    start: [f64; 2],
+    goal: [f64; 2],
     paths: Vec<PathView>,
     events: Vec<EventView>,
     collisions: Vec<Collision>,
@@ -203,7 +203,7 @@ struct Data {
     /// Moving obstacles: the shape at time 0 and its offset at each track sample.
     movers: Vec<MoverView>,
     /// The robot's sensed map at the end (confirmed cells), `x0, y0, x1, y1` quadruples.
-    sensed_cells: Vec<f32>,
+    sensed_cells: Vec<f64>,
     /// What the sensor found, when.
     sensed: Vec<crate::runs::sensing::SensedRecord>,
     /// The collision monitor's stops.
@@ -214,8 +214,8 @@ struct Data {
 #[derive(Serialize)]
 struct MoverView {
     shape: ObstacleView,
-    dx: Vec<f32>,
-    dy: Vec<f32>,
+    dx: Vec<f64>,
+    dy: Vec<f64>,
 }
 
 fn world_view(world: &World) -> WorldView {
@@ -232,14 +232,14 @@ fn world_view(world: &World) -> WorldView {
 }
 
 /// Row runs of the cells `on` says, as flat rectangles.
-fn runs(grid: &Grid, on: impl Fn(usize) -> bool) -> Vec<f32> {
+fn runs(grid: &Grid, on: impl Fn(usize) -> bool) -> Vec<f64> {
     super::cell_runs(grid, on)
         .into_iter()
         .flat_map(|[(x0, y0), (x1, y1)]| [q(x0), q(y0), q(x1), q(y1)])
         .collect()
 }
 
-fn blocked_runs(grid: &Grid) -> Vec<f32> {
+fn blocked_runs(grid: &Grid) -> Vec<f64> {
     let r = runs(grid, |c| grid.is_blocked(c));
     if r.len() / 4 > MAX_BLOCKED_RUNS {
         Vec::new()
@@ -599,7 +599,7 @@ pub fn run_page(job: &JobResult) -> Result<String> {
     page(&d.title, &d)
 }
 
-fn polyline(points: &[f32]) -> Vec<Vec2> {
+fn polyline(points: &[f64]) -> Vec<Vec2> {
     points
         .chunks_exact(2)
         .map(|c| Vec2::new(c[0], c[1]))
@@ -616,7 +616,7 @@ fn track_view(samples: &[crate::sim::Sample], paths: &[PathView]) -> TrackView {
     {
         keep.push(last);
     }
-    let lines: Vec<(f32, Vec<Vec2>)> = paths
+    let lines: Vec<(f64, Vec<Vec2>)> = paths
         .iter()
         .filter(|p| p.found && p.points.len() >= 4)
         .map(|p| (p.t, polyline(&p.points)))

@@ -23,7 +23,7 @@ pub struct RunRecord {
     /// Number of collisions.
     pub collisions: usize,
     /// Length of the first plan (null: no path).
-    pub length: Option<f32>,
+    pub length: Option<f64>,
     /// Wall time of all planning in the run (the first plan and every replan, grids included),
     /// ms; 0 for an error.
     pub plan_ms: f64,
@@ -33,15 +33,15 @@ pub struct RunRecord {
     /// was nothing to drive, `error` when the run could not be done.
     pub end_reason: String,
     /// Simulated time at the end, seconds; null when nothing was driven.
-    pub time_s: Option<f32>,
+    pub time_s: Option<f64>,
     /// Distance driven, world units; null when nothing was driven.
-    pub distance: Option<f32>,
+    pub distance: Option<f64>,
     /// Smallest distance from the robot centre to an obstacle or border over the drive, world
     /// units ([`SimOutcome::min_clearance`](crate::sim::SimOutcome::min_clearance)); null when
     /// nothing was driven.
-    pub min_clearance: Option<f32>,
+    pub min_clearance: Option<f64>,
     /// The batch's obstacle jitter ([`JobOptions::jitter`]), world units.
-    pub jitter: f32,
+    pub jitter: f64,
     /// Why the run could not be done (bad input after jitter, say).
     pub error: Option<String>,
     /// What the result depends on besides the seed (issue #12): resume reuses a record only
@@ -710,7 +710,7 @@ pub fn summarise(records: &[RunRecord]) -> Vec<InputSummary> {
         .map(|((input, _), (params, runs))| {
             let rs: Vec<&RunRecord> = runs.into_values().collect();
             let n = rs.len();
-            let mut lengths: Vec<f64> = rs.iter().filter_map(|r| r.length.map(f64::from)).collect();
+            let mut lengths: Vec<f64> = rs.iter().filter_map(|r| r.length).collect();
             lengths.sort_by(f64::total_cmp);
             let mut ms: Vec<f64> = rs
                 .iter()

@@ -25,20 +25,20 @@ pub struct BenchRow {
     /// The colony's seed, one of `--seeds`; 0 for the grid baselines, which run once.
     pub seed: u64,
     /// Start as `[x, y]`, world units (a .scen cell's centre).
-    pub start: [f32; 2],
+    pub start: [f64; 2],
     /// Goal as `[x, y]`, world units.
-    pub goal: [f32; 2],
+    pub goal: [f64; 2],
     /// Whether a path was found.
     pub found: bool,
     /// The planner refused the pair over a limit (`optimal`'s visibility graph): no claim
     /// about a path, and not counted as a failure in the success rate.
     pub refused: bool,
     /// Length of the path found, world units; null when none was.
-    pub length: Option<f32>,
+    pub length: Option<f64>,
     /// The .scen file's octile optimum, else null.
     pub optimal: Option<f64>,
     /// The exact Euclidean optimum (the `optimal` algorithm) of this pair, if computed.
-    pub exact: Option<f32>,
+    pub exact: Option<f64>,
     /// Wall time of the plan, ms, on the map's grid rasterised beforehand (once per map, not
     /// counted).
     pub plan_ms: f64,
@@ -61,11 +61,11 @@ pub struct BenchSpec {
     /// Colony settings every plan starts from; `algo` and `seed` are set per plan.
     pub config: HacoConfig,
     /// Robot radius for every input instead of its own (`--radius`), world units.
-    pub radius: Option<f32>,
+    pub radius: Option<f64>,
     /// Safety margin for every input instead of its own (`--safety`), world units.
-    pub safety: Option<f32>,
+    pub safety: Option<f64>,
     /// Grid cell for every input instead of its own (`--cell`), world units.
-    pub cell: Option<f32>,
+    pub cell: Option<f64>,
     /// Start and goal for inputs without a .scen file (a point, or a cell of each input).
     pub start: Option<maps::Endpoint>,
     /// The goal of that pair; `None` keeps each input's own.
@@ -74,7 +74,7 @@ pub struct BenchSpec {
     /// `min_distance` apart, as Nav2's planner benchmark does), seeded by `pair_seed`.
     pub random_pairs: Option<usize>,
     /// Least straight-line distance between a random pair's start and goal, world units.
-    pub min_distance: f32,
+    pub min_distance: f64,
     /// Seed of the random pairs.
     pub pair_seed: u64,
     /// Only the .scen pairs of this bucket.
@@ -111,7 +111,7 @@ pub fn random_pairs(
     world: &World,
     grid: &Grid,
     n: usize,
-    min_distance: f32,
+    min_distance: f64,
     seed: u64,
 ) -> Vec<(Vec2, Vec2)> {
     use rand::rngs::ChaCha8Rng;
@@ -199,7 +199,7 @@ fn pairs_for(
             let cols = world.spec.width / world.spec.cell;
             for p in &scen {
                 for (what, (x, y)) in [("start", p.start), ("goal", p.goal)] {
-                    if x as f32 >= cols || y as f32 >= rows {
+                    if x as f64 >= cols || y as f64 >= rows {
                         return Err(crate::error::Error::Input {
                             file: Some(s.clone()),
                             location: Some(crate::error::Location {
@@ -216,7 +216,7 @@ fn pairs_for(
             scen.into_iter()
                 .map(|p| {
                     let c = |(x, y): (usize, usize)| {
-                        o + Vec2::new((x as f32 + 0.5) * r, (rows - 1.0 - y as f32 + 0.5) * r)
+                        o + Vec2::new((x as f64 + 0.5) * r, (rows - 1.0 - y as f64 + 0.5) * r)
                     };
                     (c(p.start), c(p.goal), Some(p.optimal))
                 })
@@ -305,7 +305,7 @@ pub fn run_with_progress(
             pool.install(|| jobs.par_iter().map(one).collect())
         };
         // Fill in the exact optimum of each pair where it was computed.
-        let exact: Vec<Option<f32>> = (0..pairs.len())
+        let exact: Vec<Option<f64>> = (0..pairs.len())
             .map(|k| {
                 out.iter()
                     .find(|r| r.pair == k && r.algo == "optimal")
@@ -358,21 +358,18 @@ pub fn table(rows: &[BenchRow]) -> String {
             .filter(|r| r.map == map && r.algo == algo)
             .collect();
         let found: Vec<&BenchRow> = rs.iter().copied().filter(|r| r.found).collect();
-        let lens: Vec<f64> = found
-            .iter()
-            .filter_map(|r| r.length.map(f64::from))
-            .collect();
+        let lens: Vec<f64> = found.iter().filter_map(|r| r.length).collect();
         let mean = (!lens.is_empty()).then(|| lens.iter().sum::<f64>() / lens.len() as f64);
         let best = lens.iter().copied().reduce(f64::min);
         let worst = lens.iter().copied().reduce(f64::max);
         let ratio = |get: &dyn Fn(&BenchRow) -> Option<f64>| {
             let v: Vec<f64> = found
                 .iter()
-                .filter_map(|r| Some(r.length? as f64 / get(r)?))
+                .filter_map(|r| Some(r.length? / get(r)?))
                 .collect();
             (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
         };
-        let exact = ratio(&|r| r.exact.map(f64::from));
+        let exact = ratio(&|r| r.exact);
         let scen = ratio(&|r| r.optimal);
         let mut ms: Vec<f64> = rs.iter().map(|r| r.plan_ms).collect();
         // Refused pairs are no failures: the success rate is over the pairs planned.

@@ -30,17 +30,17 @@ pub struct CellResult {
     /// The seeds it ran with, in the order of `lengths`.
     pub seeds: Vec<u64>,
     /// Final length per seed (null where no path was found).
-    pub lengths: Vec<Option<f32>>,
+    pub lengths: Vec<Option<f64>>,
     /// Mean of the lengths found, world units; null when no seed found a path.
-    pub mean: Option<f32>,
+    pub mean: Option<f64>,
     /// Shortest length found, world units.
-    pub best: Option<f32>,
+    pub best: Option<f64>,
     /// Longest length found, world units.
-    pub worst: Option<f32>,
+    pub worst: Option<f64>,
     /// Mean over seeds of the first iteration that reached the run's final best length.
-    pub mean_convergence_iteration: Option<f32>,
+    pub mean_convergence_iteration: Option<f64>,
     /// Mean over seeds of the best length so far, per iteration (Figs. 9-10).
-    pub mean_curve: Vec<Option<f32>>,
+    pub mean_curve: Vec<Option<f64>>,
     /// Mean wall time of a plan, ms (the seeds run in parallel, so they share the cores).
     pub mean_plan_ms: f64,
 }
@@ -116,17 +116,17 @@ pub fn run(world: &World, grid: &Grid, seeds: &[u64]) -> (Vec<CellResult>, Vec<P
                 planner::plan(world, grid, s, g, &config, 0.0)
             })
             .collect();
-        let lengths: Vec<Option<f32>> = runs.iter().map(|r| r.report.length).collect();
-        let found: Vec<f32> = lengths.iter().flatten().copied().collect();
-        let mean = (!found.is_empty()).then(|| found.iter().sum::<f32>() / found.len() as f32);
-        let best = found.iter().copied().reduce(f32::min);
-        let worst = found.iter().copied().reduce(f32::max);
+        let lengths: Vec<Option<f64>> = runs.iter().map(|r| r.report.length).collect();
+        let found: Vec<f64> = lengths.iter().flatten().copied().collect();
+        let mean = (!found.is_empty()).then(|| found.iter().sum::<f64>() / found.len() as f64);
+        let best = found.iter().copied().reduce(f64::min);
+        let worst = found.iter().copied().reduce(f64::max);
         let conv: Vec<usize> = runs
             .iter()
             .filter_map(|r| convergence_iteration(&r.report.iterations))
             .collect();
         let mean_conv =
-            (!conv.is_empty()).then(|| conv.iter().sum::<usize>() as f32 / conv.len() as f32);
+            (!conv.is_empty()).then(|| conv.iter().sum::<usize>() as f64 / conv.len() as f64);
         let n_it = runs
             .iter()
             .map(|r| r.report.iterations.len())
@@ -134,13 +134,13 @@ pub fn run(world: &World, grid: &Grid, seeds: &[u64]) -> (Vec<CellResult>, Vec<P
             .unwrap_or(0);
         let mean_curve = (0..n_it)
             .map(|i| {
-                let vals: Vec<f32> = runs
+                let vals: Vec<f64> = runs
                     .iter()
                     .filter_map(|r| r.report.iterations.get(i).and_then(|s| s.best_length))
                     .collect();
                 // Only once every seed has a path, so the mean is over the same runs.
                 (vals.len() == runs.len() && !vals.is_empty())
-                    .then(|| vals.iter().sum::<f32>() / vals.len() as f32)
+                    .then(|| vals.iter().sum::<f64>() / vals.len() as f64)
             })
             .collect();
         let mean_plan_ms =

@@ -28,23 +28,23 @@ pub struct JobOptions {
     /// Whether replans after a scenario's events start warm or cold.
     pub replan: Replan,
     /// Move every obstacle by up to this distance, seeded by `config.seed`.
-    pub jitter: f32,
+    pub jitter: f64,
     /// Drive this path instead of planning.
     pub path: Option<Vec<Vec2>>,
     /// Fixed pure-pursuit lookahead, world units (`--lookahead`); `None`: scaled with speed.
-    pub lookahead: Option<f32>,
+    pub lookahead: Option<f64>,
     /// Cruise speed, world units per second, capped at the top wheel speed; `None`: 80 % of
     /// it.
-    pub cruise_speed: Option<f32>,
+    pub cruise_speed: Option<f64>,
     /// How close to the goal counts as arrived, world units; `None`: half the robot's scale. A
     /// given path's last point is checked against it too.
-    pub goal_tolerance: Option<f32>,
+    pub goal_tolerance: Option<f64>,
     /// `--radius`, `--safety`, `--cell` overrides.
-    pub radius: Option<f32>,
+    pub radius: Option<f64>,
     /// Safety margin instead of the world's (`--safety`), world units.
-    pub safety: Option<f32>,
+    pub safety: Option<f64>,
     /// Planning cell instead of the world's (`--cell`), world units.
-    pub cell: Option<f32>,
+    pub cell: Option<f64>,
 }
 
 impl Default for JobOptions {
@@ -100,14 +100,14 @@ pub struct JobResult {
     pub sensed: Vec<crate::runs::sensing::SensedRecord>,
     /// The robot's own map at the end (a sensed map only): its sensed cells as
     /// `[x0, y0, x1, y1]` squares.
-    pub sensed_cells: Vec<[f32; 4]>,
+    pub sensed_cells: Vec<[f64; 4]>,
     /// Mistakes that did not stop the run: obstacles wholly outside the world
     /// ([`World::warnings`]), a cruise speed above what the wheels allow.
     pub warnings: Vec<String>,
 }
 
 /// Move every obstacle by a random offset of length at most `d` (uniform over the disc).
-pub fn jitter(world: &mut World, d: f32, seed: u64) -> Result<()> {
+pub fn jitter(world: &mut World, d: f64, seed: u64) -> Result<()> {
     if d <= 0.0 {
         return Ok(());
     }
@@ -117,8 +117,8 @@ pub fn jitter(world: &mut World, d: f32, seed: u64) -> Result<()> {
         if !world.is_active(i) {
             continue;
         }
-        let r = d * rng.random::<f32>().sqrt();
-        let a = rng.random::<f32>() * std::f32::consts::TAU;
+        let r = d * rng.random::<f64>().sqrt();
+        let a = rng.random::<f64>() * std::f64::consts::TAU;
         let c = world.obstacle_center(i) + Vec2::new(a.cos(), a.sin()) * r;
         world.move_obstacle_at(i, c, None)?;
     }

@@ -46,7 +46,7 @@ pub enum Action {
         center: Vec2,
         /// Its new rotation, degrees counter-clockwise (a polygon's relative to how it was
         /// read); `None` keeps the current one.
-        angle_deg: Option<f32>,
+        angle_deg: Option<f64>,
     },
 }
 
@@ -54,7 +54,7 @@ pub enum Action {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {
     /// Simulation time, s; 0 = before planning.
-    pub at: f32,
+    pub at: f64,
     /// The change it makes.
     pub action: Action,
 }
@@ -189,7 +189,7 @@ fn scenario_events(ctx: &Ctx, raw: &RawScenario, world: &World) -> Result<Vec<Ev
         .iter()
         .filter_map(|o| o.name.clone())
         .collect();
-    let mut order: Vec<(usize, f32)> = Vec::new();
+    let mut order: Vec<(usize, f64)> = Vec::new();
     for (i, e) in raw.events.iter().enumerate() {
         let at = *e.get_ref().at.get_ref();
         if !(at.is_finite() && (0.0..=1e9).contains(&at)) {
@@ -198,7 +198,7 @@ fn scenario_events(ctx: &Ctx, raw: &RawScenario, world: &World) -> Result<Vec<Ev
                 format!("events[{i}]: at: must be a finite time >= 0 and at most 1e9 s, got {at}"),
             ));
         }
-        order.push((i, at as f32));
+        order.push((i, at));
     }
     order.sort_by(|a, b| a.1.total_cmp(&b.1));
     let mut events = Vec::with_capacity(order.len());
@@ -250,7 +250,7 @@ fn add_event(
 fn remove_event(
     ctx: &Ctx,
     i: usize,
-    at: f32,
+    at: f64,
     r: &Spanned<String>,
     names: &mut Vec<String>,
 ) -> Result<Action> {
@@ -269,7 +269,7 @@ fn remove_event(
 fn move_event(
     ctx: &Ctx,
     i: usize,
-    at: f32,
+    at: f64,
     m: &Spanned<RawMove>,
     names: &[String],
 ) -> Result<Action> {
@@ -289,7 +289,7 @@ fn move_event(
                 format!("events[{i}].move.angle_deg: must be finite"),
             ));
         }
-        Some(a) => Some(*a.get_ref() as f32),
+        Some(a) => Some(*a.get_ref()),
         None => None,
     };
     Ok(Action::Move {
@@ -316,7 +316,7 @@ named_enum! {
 pub struct EventRecord {
     /// The event's time from the file, simulated seconds (applied at the first step at or
     /// after it; 0 before planning).
-    pub t: f32,
+    pub t: f64,
     /// `add`, `remove` or `move`.
     pub kind: String,
     /// The obstacle's name (`(unnamed)` for an added obstacle without one).
@@ -338,7 +338,7 @@ pub struct EventRecord {
 #[derive(Debug, Clone, Serialize)]
 pub struct ReplanRecord {
     /// Simulated time of the replan, seconds.
-    pub t: f32,
+    pub t: f64,
     /// What made the robot replan: `event` (a scenario event blocked the path, global
     /// knowledge), `sensed` (the path ahead crosses an obstacle the sensor found) or
     /// `blocked_ahead` (the collision monitor held the robot for
@@ -350,9 +350,9 @@ pub struct ReplanRecord {
     /// 0 for a replan, else which retry after a failed one (every 0.5 s, up to 10).
     pub retry: usize,
     /// x of the robot when it replanned, world units.
-    pub x: f32,
+    pub x: f64,
     /// y of the robot when it replanned, world units.
-    pub y: f32,
+    pub y: f64,
     /// Whether this replan started warm: `--replan warm`, a colony algorithm, and the
     /// remembered pheromone fitted the colony's moves (false for `--replan cold` and for the
     /// grid baselines, which keep no pheromone).
@@ -361,7 +361,7 @@ pub struct ReplanRecord {
     pub found: bool,
     /// Length of the new path from the robot's position, world units; null when none was
     /// found.
-    pub length: Option<f32>,
+    pub length: Option<f64>,
     /// Wall time of the replan, grid included, ms.
     pub plan_ms: f64,
     /// The first colony iteration with a valid ant (null: none, or a fallback found it).
@@ -387,28 +387,28 @@ pub struct ScenarioHook<'e> {
     pub goal: Vec2,
     /// Robot radius, world units: whether an event lands on the robot, and which nearby cell a
     /// replan from too close to an obstacle may start from.
-    pub robot_radius: f32,
+    pub robot_radius: f64,
     /// Every event applied, in order.
     pub event_log: Vec<EventRecord>,
     /// Every replan, in order.
     pub replans: Vec<ReplanRecord>,
     /// A replan that failed (the robot inside a new obstacle, say) is retried from here on:
     /// (time, retry, trigger, cause).
-    retry_at: Option<(f32, usize, &'static str, String)>,
+    retry_at: Option<(f64, usize, &'static str, String)>,
     /// The range sensor, the robot's own map and the collision monitor (issue #16).
     pub sensing: Option<Sensing>,
 }
 
 /// How long the collision monitor holds the robot before it replans (`blocked_ahead`), s.
-pub const BLOCKED_WAIT: f32 = 3.0;
+pub const BLOCKED_WAIT: f64 = 3.0;
 
 /// A stop of the collision monitor.
 #[derive(Debug, Clone, Serialize)]
 pub struct StopRecord {
     /// When the robot was held to a standstill, simulated seconds.
-    pub t: f32,
+    pub t: f64,
     /// For how long, seconds (to the end of the run if it never went on).
-    pub duration: f32,
+    pub duration: f64,
     /// `obstacle_ahead`: something within the stopping distance ahead on the path.
     pub reason: String,
 }
@@ -419,15 +419,15 @@ pub struct Sensing {
     pub sensor: Option<crate::world::SensorSpec>,
     /// The robot's own map (`knowledge = "sensed"`); `None`: global knowledge.
     pub belief: Option<super::sensing::Belief>,
-    next_scan: f32,
+    next_scan: f64,
     last_unknown: Vec<Vec2>,
     /// Stopping distance at cruise speed plus the robot's radius, world units.
-    stop_distance: f32,
-    cruise: f32,
+    stop_distance: f64,
+    cruise: f64,
     /// Radius + safety: how near the path ahead counts as in the way.
-    reach: f32,
-    held_since: Option<f32>,
-    last_replan_hold: f32,
+    reach: f64,
+    held_since: Option<f64>,
+    last_replan_hold: f64,
     /// Every stop, in order.
     pub stops: Vec<StopRecord>,
 }
@@ -439,7 +439,7 @@ impl<'e> ScenarioHook<'e> {
         config: HacoConfig,
         replan: Replan,
         goal: Vec2,
-        robot_radius: f32,
+        robot_radius: f64,
     ) -> Self {
         ScenarioHook {
             events,
@@ -459,7 +459,7 @@ impl<'e> ScenarioHook<'e> {
     /// Sense and monitor for a robot on `world` (its `[robot.sensor]` and movers) driving
     /// at `cruise` with wheels that brake at `accel`: nothing to do for a world without a
     /// sensor or movers, whose runs stay as they were.
-    pub fn enable_sensing(&mut self, world: &World, cruise: f32, accel: f32) -> Result<()> {
+    pub fn enable_sensing(&mut self, world: &World, cruise: f64, accel: f64) -> Result<()> {
         let sensor = world.spec.robot.sensor.clone();
         if sensor.is_none() && world.spec.movers.is_empty() {
             return Ok(());
@@ -480,14 +480,14 @@ impl<'e> ScenarioHook<'e> {
             cruise,
             reach: world.inflation(),
             held_since: None,
-            last_replan_hold: f32::NEG_INFINITY,
+            last_replan_hold: f64::NEG_INFINITY,
             stops: Vec::new(),
         });
         Ok(())
     }
 
     /// Close an open stop at the end of the run (time `t`).
-    pub fn finish(&mut self, t: f32) {
+    pub fn finish(&mut self, t: f64) {
         if let Some(s) = &mut self.sensing
             && let Some(since) = s.held_since.take()
         {
@@ -537,7 +537,7 @@ impl<'e> ScenarioHook<'e> {
 
     /// Apply every event due by `t`; `robot`: where the robot stands, to say whether an event
     /// lands on it.
-    pub fn apply_due(&mut self, t: f32, world: &mut World, robot: Option<Vec2>) -> usize {
+    pub fn apply_due(&mut self, t: f64, world: &mut World, robot: Option<Vec2>) -> usize {
         let mut n = 0;
         while self.next < self.events.len() && self.events[self.next].at <= t + 1e-6 {
             n += self.apply_next(world, robot);
@@ -659,9 +659,9 @@ impl<'e> ScenarioHook<'e> {
     }
 }
 
-fn nearest_reachable_cell(world: &World, grid: &Grid, p: Vec2, radius: f32) -> Option<Vec2> {
+fn nearest_reachable_cell(world: &World, grid: &Grid, p: Vec2, radius: f64) -> Option<Vec2> {
     let own = grid.cell_of(p)?;
-    let mut best: Option<(f32, Vec2)> = None;
+    let mut best: Option<(f64, Vec2)> = None;
     for dj in -6i32..=6 {
         for di in -6i32..=6 {
             if let Some(c) = grid.offset(own, di, dj)
@@ -690,7 +690,7 @@ pub fn iterations_to_valid(r: &PlanResult) -> Option<usize> {
 impl Hook for ScenarioHook<'_> {
     fn before_step(
         &mut self,
-        t: f32,
+        t: f64,
         world: &mut World,
         robot: &crate::sim::RobotState,
         controller: &dyn Controller,
@@ -743,7 +743,7 @@ impl ScenarioHook<'_> {
     /// confirmed obstacle is in the way of the rest of the path.
     fn sense(
         &mut self,
-        t: f32,
+        t: f64,
         world: &World,
         robot: &crate::sim::RobotState,
         controller: &dyn Controller,
@@ -783,7 +783,7 @@ impl ScenarioHook<'_> {
     /// (`blocked_ahead`) after [`BLOCKED_WAIT`] s held with a sensed map.
     fn monitor(
         &mut self,
-        t: f32,
+        t: f64,
         world: &mut World,
         position: Vec2,
         controller: &dyn Controller,
@@ -854,7 +854,7 @@ impl ScenarioHook<'_> {
     /// inside a new obstacle that rapier is pushing it out of), then give up.
     fn replan_now(
         &mut self,
-        t: f32,
+        t: f64,
         world: &mut World,
         position: Vec2,
         trigger: &'static str,
@@ -888,7 +888,7 @@ impl ScenarioHook<'_> {
 }
 
 /// Whether a mover's collider, where it is now, is within `r` of the polyline.
-fn movers_near(world: &World, path: &[Vec2], r: f32) -> bool {
+fn movers_near(world: &World, path: &[Vec2], r: f64) -> bool {
     use rapier2d::parry::query;
     use rapier2d::parry::shape::Segment;
     world.movers.iter().any(|&(_, h)| {

@@ -29,13 +29,13 @@ use crate::math::{Pose2, Vec2};
 use crate::world::{ColliderTag, Obstacle, SensorSpec, Shape, World};
 
 /// How long a cell must keep being hit before it is an obstacle of the robot's map, s.
-pub const CONFIRM_TIME: f32 = 1.0;
+pub const CONFIRM_TIME: f64 = 1.0;
 
 /// Something the sensor found that the robot's map did not have, the first time it was seen.
 #[derive(Debug, Clone, Serialize)]
 pub struct SensedRecord {
     /// Simulated time of the scan, seconds.
-    pub t: f32,
+    pub t: f64,
     /// The obstacle's name (`border` never appears: it is known).
     pub obstacle: String,
     /// `unmapped` (in the world, not in the map), `moving` (a mover), `changed` (a mapped
@@ -43,9 +43,9 @@ pub struct SensedRecord {
     /// through: removed from the robot's map).
     pub kind: String,
     /// x of the first point seen, world units.
-    pub x: f32,
+    pub x: f64,
     /// y of the first point seen, world units.
-    pub y: f32,
+    pub y: f64,
 }
 
 /// One scan's hits that the map does not explain, as points.
@@ -63,10 +63,10 @@ pub struct Belief {
     pub map: World,
     cols: usize,
     rows: usize,
-    cell: f32,
+    cell: f64,
     origin: Vec2,
     /// When each marked cell was first hit (infinite: not marked).
-    first_hit: Vec<f32>,
+    first_hit: Vec<f64>,
     /// Cells confirmed as obstacles.
     confirmed: Vec<bool>,
     /// How many cells are marked.
@@ -106,7 +106,7 @@ impl Belief {
             rows,
             cell,
             origin: truth.origin,
-            first_hit: vec![f32::INFINITY; cols * rows],
+            first_hit: vec![f64::INFINITY; cols * rows],
             confirmed: vec![false; cols * rows],
             marked: 0,
             dirty: false,
@@ -168,7 +168,7 @@ impl Belief {
 
     /// One scan from `pose` (position, heading) at time `t`: cast every beam through
     /// `truth`, mark what the map does not explain, clear what the beams pass through.
-    pub fn scan(&mut self, truth: &World, sensor: &SensorSpec, pose: (Vec2, f32), t: f32) -> Scan {
+    pub fn scan(&mut self, truth: &World, sensor: &SensorSpec, pose: (Vec2, f64), t: f64) -> Scan {
         let (p, heading) = pose;
         let caster = BeamCaster::new(truth, p, sensor.range);
         let mut unknown = Vec::new();
@@ -238,14 +238,14 @@ impl Belief {
         let mut cleared = false;
         // Stop half a cell short of the hit: that cell is the obstacle's.
         for k in 0..n {
-            let f = k as f32 / n.max(1) as f32;
+            let f = k as f64 / n.max(1) as f64;
             if let Some(c) = self.cell_of(a + (b - a) * f)
                 && self.first_hit[c].is_finite()
                 && keep.binary_search(&c).is_err()
             {
                 cleared |= self.confirmed[c];
                 self.confirmed[c] = false;
-                self.first_hit[c] = f32::INFINITY;
+                self.first_hit[c] = f64::INFINITY;
                 self.marked -= 1;
             }
         }
@@ -254,7 +254,7 @@ impl Belief {
 
     /// Beams through where the map has an obstacle the truth no longer has there: the map
     /// loses it.
-    fn see_through_stale(&mut self, passed: &[(Vec2, Vec2)], t: f32) {
+    fn see_through_stale(&mut self, passed: &[(Vec2, Vec2)], t: f64) {
         let mut gone = Vec::new();
         for &i in &self.stale {
             let Some(h) = self.map.obstacle_colliders[i] else {
@@ -305,13 +305,13 @@ impl Belief {
 
     /// Whether a confirmed cell lies within `r` of the polyline (the exact distance from the
     /// cell's square to each segment).
-    pub fn blocks(&self, cells: &[usize], path: &[Vec2], r: f32) -> bool {
+    pub fn blocks(&self, cells: &[usize], path: &[Vec2], r: f64) -> bool {
         let half = Cuboid::new(Vec2::splat(0.5 * self.cell));
         cells.iter().any(|&c| {
             let centre = self.origin
                 + Vec2::new(
-                    ((c % self.cols) as f32 + 0.5) * self.cell,
-                    ((c / self.cols) as f32 + 0.5) * self.cell,
+                    ((c % self.cols) as f64 + 0.5) * self.cell,
+                    ((c / self.cols) as f64 + 0.5) * self.cell,
                 );
             let pose = Pose2::translation(centre.x, centre.y);
             path.windows(2).any(|w| {
@@ -339,9 +339,9 @@ impl Belief {
                     while i < self.cols && self.confirmed[j * self.cols + i] {
                         i += 1;
                     }
-                    let w = (i - i0) as f32 * self.cell;
-                    let x0 = self.origin.x + i0 as f32 * self.cell;
-                    let y0 = self.origin.y + j as f32 * self.cell;
+                    let w = (i - i0) as f64 * self.cell;
+                    let x0 = self.origin.x + i0 as f64 * self.cell;
+                    let y0 = self.origin.y + j as f64 * self.cell;
                     rects.push(Obstacle {
                         name: Some("sensed".into()),
                         shape: Shape::Rectangle {
@@ -359,12 +359,12 @@ impl Belief {
     }
 
     /// The confirmed cells as `(x0, y0, x1, y1)` squares, for pictures.
-    pub fn confirmed_cells(&self) -> Vec<[f32; 4]> {
+    pub fn confirmed_cells(&self) -> Vec<[f64; 4]> {
         (0..self.confirmed.len())
             .filter(|&c| self.confirmed[c])
             .map(|c| {
-                let x0 = self.origin.x + (c % self.cols) as f32 * self.cell;
-                let y0 = self.origin.y + (c / self.cols) as f32 * self.cell;
+                let x0 = self.origin.x + (c % self.cols) as f64 * self.cell;
+                let y0 = self.origin.y + (c / self.cols) as f64 * self.cell;
                 [x0, y0, x0 + self.cell, y0 + self.cell]
             })
             .collect()
@@ -390,7 +390,7 @@ pub struct BeamCaster {
 
 impl BeamCaster {
     /// The colliders of `truth` (static ones and movers) within `range` of `origin`.
-    pub fn new(truth: &World, origin: Vec2, range: f32) -> Self {
+    pub fn new(truth: &World, origin: Vec2, range: f64) -> Self {
         let q = truth.query_with_movers();
         let area = rapier2d::parry::bounding_volume::Aabb::new(
             origin - Vec2::splat(range),
@@ -418,10 +418,10 @@ impl BeamCaster {
 
     /// The first thing the beam from the origin along unit `dir` meets within `range`:
     /// `(Some(collider), distance)`, or `(None, distance)` for the world's border.
-    pub fn cast(&self, dir: Vec2, range: f32) -> Option<(Option<ColliderHandle>, f32)> {
+    pub fn cast(&self, dir: Vec2, range: f64) -> Option<(Option<ColliderHandle>, f64)> {
         let ray = Ray::new(self.origin, dir);
         // Where the beam leaves the world's rectangle (the border slabs' inner faces).
-        let mut exit = f32::INFINITY;
+        let mut exit = f64::INFINITY;
         for (o, d, lo, hi) in [
             (self.origin.x, dir.x, self.lo.x, self.hi.x),
             (self.origin.y, dir.y, self.lo.y, self.hi.y),
@@ -432,7 +432,7 @@ impl BeamCaster {
                 exit = exit.min((lo - o) / d);
             }
         }
-        let mut best: Option<(Option<ColliderHandle>, f32)> =
+        let mut best: Option<(Option<ColliderHandle>, f64)> =
             (exit <= range).then_some((None, exit.max(0.0)));
         let mut reach = best.map_or(range, |b| b.1);
         for (h, pose, shape, aabb) in &self.near {
@@ -456,11 +456,11 @@ impl BeamCaster {
 /// `cruise` in the slow zone, else none.
 pub fn monitor_cap(
     path: &[Vec2],
-    (stop, slow): (f32, f32),
-    r: f32,
-    cruise: f32,
-    near: impl Fn(&[Vec2], f32) -> bool,
-) -> Option<f32> {
+    (stop, slow): (f64, f64),
+    r: f64,
+    cruise: f64,
+    near: impl Fn(&[Vec2], f64) -> bool,
+) -> Option<f64> {
     let stop_piece = path_piece(path, stop);
     if near(&stop_piece, r) {
         return Some(0.0);
@@ -470,7 +470,7 @@ pub fn monitor_cap(
 }
 
 /// The first `len` of the polyline.
-pub fn path_piece(path: &[Vec2], len: f32) -> Vec<Vec2> {
+pub fn path_piece(path: &[Vec2], len: f64) -> Vec<Vec2> {
     let mut out = Vec::with_capacity(4);
     let Some(&first) = path.first() else {
         return out;
@@ -495,7 +495,7 @@ pub fn path_piece(path: &[Vec2], len: f32) -> Vec<Vec2> {
 }
 
 /// Distance from `p` to the polyline within `r`?
-pub fn point_near(points: &[Vec2], path: &[Vec2], r: f32) -> bool {
+pub fn point_near(points: &[Vec2], path: &[Vec2], r: f64) -> bool {
     points
         .iter()
         .any(|&p| crate::sim::distance_to_polyline(p, path) <= r)
@@ -521,7 +521,7 @@ mod tests {
                 let range = rng.random_range(5.0..200.0);
                 let caster = BeamCaster::new(&world, p, range);
                 for _ in 0..16 {
-                    let a: f32 = rng.random_range(0.0..std::f32::consts::TAU);
+                    let a: f64 = rng.random_range(0.0..std::f64::consts::TAU);
                     let dir = Vec2::new(a.cos(), a.sin());
                     let ours = caster.cast(dir, range);
                     let theirs = world

@@ -14,20 +14,20 @@ pub struct RobotState {
     /// Robot centre, world coordinates.
     pub position: Vec2,
     /// Heading, radians, counter-clockwise from +x.
-    pub heading: f32,
+    pub heading: f64,
     /// Current forward speed.
-    pub v: f32,
+    pub v: f64,
     /// Distance from the robot's edge to the nearest obstacle (centre clearance - radius).
-    pub margin: f32,
+    pub margin: f64,
 }
 
 /// Forward speed and turn rate.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Command {
     /// Forward speed, world units per second.
-    pub v: f32,
+    pub v: f64,
     /// Turn rate, radians per second, counter-clockwise positive.
-    pub omega: f32,
+    pub omega: f64,
 }
 
 /// A path follower: turns the robot's state into a (v, ω) command each step and keeps track of
@@ -38,7 +38,7 @@ pub trait Controller {
     /// Whether the robot is within the goal tolerance (the controller then commands a stop).
     fn goal_reached(&self) -> bool;
     /// How far along the path the robot has got (arc length of its closest point).
-    fn progress(&self) -> f32;
+    fn progress(&self) -> f64;
     /// Follow a new path from now on (after a replan).
     fn set_path(&mut self, path: Vec<Vec2>);
     /// The part of the path still ahead: the closest point, then the remaining waypoints.
@@ -50,30 +50,30 @@ pub trait Controller {
 #[derive(Debug, Clone, Serialize)]
 pub struct PurePursuitParams {
     /// Cruise speed.
-    pub desired_speed: f32,
+    pub desired_speed: f64,
     /// Lookahead = lookahead_time · v, clamped to [min_lookahead, max_lookahead] ...
-    pub lookahead_time: f32,
+    pub lookahead_time: f64,
     /// Shortest lookahead, world units.
-    pub min_lookahead: f32,
+    pub min_lookahead: f64,
     /// Longest lookahead, world units.
-    pub max_lookahead: f32,
+    pub max_lookahead: f64,
     /// ... unless a fixed lookahead distance is given.
-    pub fixed_lookahead: Option<f32>,
+    pub fixed_lookahead: Option<f64>,
     /// Curvature regulation: below this turning radius, speed scales with radius / it.
-    pub regulated_min_radius: f32,
+    pub regulated_min_radius: f64,
     /// Proximity regulation: closer to an obstacle than this margin, speed scales with
     /// margin / it.
-    pub slow_margin: f32,
+    pub slow_margin: f64,
     /// Approach regulation: within this distance of the goal, speed scales with distance / it.
-    pub approach_distance: f32,
+    pub approach_distance: f64,
     /// Regulation never slows the robot below this (except the final stop).
-    pub min_speed: f32,
+    pub min_speed: f64,
     /// Rotate in place when the heading error to the lookahead point exceeds this (radians).
-    pub rotate_threshold: f32,
+    pub rotate_threshold: f64,
     /// Turn rate when rotating in place.
-    pub rotate_speed: f32,
+    pub rotate_speed: f64,
     /// Stop within this distance of the goal.
-    pub goal_tolerance: f32,
+    pub goal_tolerance: f64,
 }
 
 impl PurePursuitParams {
@@ -82,7 +82,7 @@ impl PurePursuitParams {
     /// 4 s, slow below a turning radius of 2 s, within 1.5 s of an obstacle and the last
     /// 4 s to the goal, never below 15 % of cruise, rotate in place beyond 60 degrees, stop
     /// within 0.5 s of the goal.
-    pub fn scaled(s: f32, max_speed: f32) -> Self {
+    pub fn scaled(s: f64, max_speed: f64) -> Self {
         let v = 0.8 * max_speed;
         PurePursuitParams {
             desired_speed: v,
@@ -94,8 +94,8 @@ impl PurePursuitParams {
             slow_margin: 1.5 * s,
             approach_distance: 4.0 * s,
             min_speed: 0.15 * v,
-            rotate_threshold: 60f32.to_radians(),
-            rotate_speed: (v / s).min(std::f32::consts::PI),
+            rotate_threshold: 60f64.to_radians(),
+            rotate_speed: (v / s).min(std::f64::consts::PI),
             goal_tolerance: 0.5 * s,
         }
     }
@@ -105,13 +105,13 @@ impl PurePursuitParams {
 pub struct PurePursuit {
     path: Vec<Vec2>,
     /// Arc length at each path point.
-    arc: Vec<f32>,
+    arc: Vec<f64>,
     /// The tuning it drives with.
     pub params: PurePursuitParams,
     /// Index of the segment the robot was last closest to: the search only moves forward,
     /// so a path passing close to itself is not short-cut.
     segment: usize,
-    progress: f32,
+    progress: f64,
     reached: bool,
 }
 
@@ -137,12 +137,12 @@ impl PurePursuit {
     }
 
     /// Arc length of the whole path, world units.
-    pub fn length(&self) -> f32 {
+    pub fn length(&self) -> f64 {
         *self.arc.last().unwrap_or(&0.0)
     }
 
     /// The path point at arc length `s` (clamped to the path).
-    pub fn point_at(&self, s: f32) -> Vec2 {
+    pub fn point_at(&self, s: f64) -> Vec2 {
         let n = self.path.len();
         if n == 1 || s <= 0.0 {
             return self.path[0];
@@ -172,7 +172,7 @@ impl PurePursuit {
         if n < 2 {
             return;
         }
-        let mut best = (f32::MAX, self.segment, self.progress);
+        let mut best = (f64::MAX, self.segment, self.progress);
         let reach = 2.0
             * self
                 .params
@@ -201,7 +201,7 @@ impl PurePursuit {
     }
 
     /// Lookahead distance for the current speed.
-    pub fn lookahead(&self, v: f32) -> f32 {
+    pub fn lookahead(&self, v: f64) -> f64 {
         let p = &self.params;
         p.fixed_lookahead
             .unwrap_or_else(|| (p.lookahead_time * v.abs()).clamp(p.min_lookahead, p.max_lookahead))
@@ -263,7 +263,7 @@ impl Controller for PurePursuit {
         self.reached
     }
 
-    fn progress(&self) -> f32 {
+    fn progress(&self) -> f64 {
         self.progress
     }
 
@@ -288,10 +288,10 @@ mod tests {
     fn drive(
         ctrl: &mut PurePursuit,
         mut p: Vec2,
-        mut h: f32,
+        mut h: f64,
         steps: usize,
-        dt: f32,
-    ) -> Vec<(Vec2, f32)> {
+        dt: f64,
+    ) -> Vec<(Vec2, f64)> {
         let mut out = Vec::new();
         let mut v = 0.0;
         for _ in 0..steps {
@@ -309,14 +309,14 @@ mod tests {
         out
     }
 
-    fn dist_to_polyline(p: Vec2, path: &[Vec2]) -> f32 {
+    fn dist_to_polyline(p: Vec2, path: &[Vec2]) -> f64 {
         path.windows(2)
             .map(|w| {
                 let ab = w[1] - w[0];
                 let t = ((p - w[0]).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
                 p.distance(w[0] + ab * t)
             })
-            .fold(f32::MAX, f32::min)
+            .fold(f64::MAX, f64::min)
     }
 
     #[test]
@@ -325,11 +325,11 @@ mod tests {
         let mut c = PurePursuit::new(path.clone(), PurePursuitParams::scaled(1.0, 5.0));
         // Start 3 off the line, heading 30 degrees away from it.
         let states = drive(&mut c, Vec2::new(0.0, 3.0), 0.5, 4000, 0.02);
-        let after: Vec<f32> = states[1500..].iter().map(|(p, _)| p.y.abs()).collect();
+        let after: Vec<f64> = states[1500..].iter().map(|(p, _)| p.y.abs()).collect();
         assert!(
             after.iter().all(|&e| e < 0.05),
             "max error {}",
-            after.iter().cloned().fold(0.0, f32::max)
+            after.iter().cloned().fold(0.0, f64::max)
         );
         assert!(c.goal_reached());
         let (end, _) = states.last().unwrap();
@@ -341,7 +341,7 @@ mod tests {
         // A circle of radius 20 as a 200-gon, driven once round.
         let path: Vec<Vec2> = (0..=200)
             .map(|k| {
-                let a = k as f32 / 200.0 * std::f32::consts::TAU;
+                let a = k as f64 / 200.0 * std::f64::consts::TAU;
                 Vec2::new(20.0 * a.cos(), 20.0 * a.sin())
             })
             .collect();
@@ -362,7 +362,7 @@ mod tests {
         let mut c = PurePursuit::new(path, PurePursuitParams::scaled(1.0, 5.0));
         let cmd = c.command(&RobotState {
             position: Vec2::ZERO,
-            heading: std::f32::consts::PI,
+            heading: std::f64::consts::PI,
             v: 0.0,
             margin: 10.0,
         });

@@ -25,20 +25,20 @@ pub use robot::DiffDrive;
 #[derive(Debug, Clone, Serialize)]
 pub struct SimConfig {
     /// Fixed time step, seconds (default 1/60).
-    pub dt: f32,
+    pub dt: f64,
     /// Give up after this much simulated time; `None`: 10 s + 3 x the path length at
     /// cruise speed.
-    pub max_time: Option<f32>,
+    pub max_time: Option<f64>,
     /// End the run at the first collision.
     pub stop_on_collision: bool,
     /// End the run when progress along the path has not grown by a tenth of the robot's
     /// scale for this long, seconds (default 5).
-    pub stuck_time: f32,
+    pub stuck_time: f64,
     /// Where the run must end and within what distance (issue #13): when the controller
     /// reaches the end of its path farther than this from it, the run ends
     /// [`EndReason::PathEndedShort`]. `None`: the path's end is the goal (a planned path).
     #[serde(skip)]
-    pub goal: Option<(Vec2, f32)>,
+    pub goal: Option<(Vec2, f64)>,
 }
 
 impl Default for SimConfig {
@@ -149,7 +149,7 @@ impl SimOutcome {
             distance: 0.0,
             steps: 0,
             collisions: Vec::new(),
-            min_clearance: f32::MAX,
+            min_clearance: f64::MAX,
             max_tracking_error: 0.0,
             contact_events: 0,
             sim_ms: 0.0,
@@ -162,11 +162,11 @@ impl SimOutcome {
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct Collision {
     /// Simulated time the contact began, seconds.
-    pub t: f32,
+    pub t: f64,
     /// x of the robot centre at that moment, world units.
-    pub x: f32,
+    pub x: f64,
     /// y of the robot centre at that moment, world units.
-    pub y: f32,
+    pub y: f64,
     /// The obstacle's name, `#index`, or `border`.
     pub obstacle: String,
     /// Whether it was a moving obstacle (a `[[movers]]` entry).
@@ -174,27 +174,27 @@ pub struct Collision {
     /// Speed of the robot relative to the obstacle at that moment, world units per second
     /// (the robot's own speed for a static one; an obstacle walking into a stopped robot
     /// has its own).
-    pub relative_speed: f32,
+    pub relative_speed: f64,
 }
 
 /// One row of the trajectory.
 #[derive(Debug, Clone, Copy, Serialize, PartialEq)]
 pub struct Sample {
     /// Simulated time, seconds (0 for the start, then one sample per step).
-    pub t: f32,
+    pub t: f64,
     /// x of the robot centre, world units.
-    pub x: f32,
+    pub x: f64,
     /// y of the robot centre, world units.
-    pub y: f32,
+    pub y: f64,
     /// Heading, radians, counter-clockwise from +x.
-    pub heading: f32,
+    pub heading: f64,
     /// Forward speed set on the body this step (the command within the wheel limits), world
     /// units per second.
-    pub v: f32,
+    pub v: f64,
     /// Turn rate set on the body this step, radians per second, counter-clockwise positive.
-    pub omega: f32,
+    pub omega: f64,
     /// Distance from the robot centre to the nearest obstacle or border.
-    pub clearance: f32,
+    pub clearance: f64,
 }
 
 /// Why a run ended (`end_reason` in the JSON).
@@ -239,18 +239,18 @@ pub struct SimOutcome {
     /// Why the run ended.
     pub end_reason: EndReason,
     /// Simulated time at the end of the run, seconds.
-    pub time_s: f32,
+    pub time_s: f64,
     /// Distance travelled.
-    pub distance: f32,
+    pub distance: f64,
     /// Steps of `dt` simulated.
     pub steps: usize,
     /// Every collision, in order: one each time the disc starts touching an obstacle.
     pub collisions: Vec<Collision>,
     /// Smallest distance from the robot centre to any obstacle or border over the run; the
     /// robot touched nothing while this stays above its radius.
-    pub min_clearance: f32,
+    pub min_clearance: f64,
     /// Largest distance from the robot centre to the planned path.
-    pub max_tracking_error: f32,
+    pub max_tracking_error: f64,
     /// Collision-start events reported by rapier's narrow phase (a cross-check of
     /// `collisions`, which come from parry queries).
     pub contact_events: usize,
@@ -268,7 +268,7 @@ pub enum HookAction {
     Continue,
     /// Drive at most this fast this step (a collision monitor slowing down; 0 stops): the
     /// path stays, and time spent held does not count as stuck.
-    Hold(f32),
+    Hold(f64),
     /// Follow this path from now on.
     NewPath(Vec<Vec2>),
     /// End the run (no way on).
@@ -282,7 +282,7 @@ pub trait Hook {
     /// collision.
     fn before_step(
         &mut self,
-        t: f32,
+        t: f64,
         world: &mut World,
         robot: &RobotState,
         controller: &dyn Controller,
@@ -297,7 +297,7 @@ pub fn run(
     drive: &DiffDrive,
     controller: &mut dyn Controller,
     cfg: &SimConfig,
-    cruise_speed: f32,
+    cruise_speed: f64,
 ) -> SimOutcome {
     run_with_hook(world, path, drive, controller, cfg, cruise_speed, None)
 }
@@ -309,7 +309,7 @@ pub fn run_with_hook(
     drive: &DiffDrive,
     controller: &mut dyn Controller,
     cfg: &SimConfig,
-    cruise_speed: f32,
+    cruise_speed: f64,
     mut hook: Option<&mut dyn Hook>,
 ) -> SimOutcome {
     let mut run = Run::start(world, path, drive, controller, cfg, cruise_speed);
@@ -356,7 +356,7 @@ pub struct Run<'a> {
     drive: &'a DiffDrive,
     controller: &'a mut dyn Controller,
     cfg: &'a SimConfig,
-    cruise_speed: f32,
+    cruise_speed: f64,
     body: RigidBodyHandle,
     robot_collider: ColliderHandle,
     events: ChannelEventCollector,
@@ -365,13 +365,13 @@ pub struct Run<'a> {
     _forces: mpsc::Receiver<ContactForceEvent>,
     _tears: mpsc::Receiver<SoftBodyTearEvent>,
     monitor: Monitor,
-    scale: f32,
-    max_time: f32,
-    t: f32,
+    scale: f64,
+    max_time: f64,
+    t: f64,
     steps: usize,
-    wheels: (f32, f32),
+    wheels: (f64, f64),
     pos: Vec2,
-    heading: f32,
+    heading: f64,
     t0: Instant,
 }
 
@@ -384,7 +384,7 @@ impl<'a> Run<'a> {
         drive: &'a DiffDrive,
         controller: &'a mut dyn Controller,
         cfg: &'a SimConfig,
-        cruise_speed: f32,
+        cruise_speed: f64,
     ) -> Self {
         let t0 = Instant::now();
         let start = path[0];
@@ -431,17 +431,17 @@ impl<'a> Run<'a> {
     }
 
     /// The default time limit of a path of length `len` from time `t`.
-    fn limit_for(cruise_speed: f32, t: f32, len: f32) -> f32 {
+    fn limit_for(cruise_speed: f64, t: f64, len: f64) -> f64 {
         t + 10.0 + 3.0 * len / cruise_speed.max(1e-6)
     }
 
     /// Simulated time so far, seconds.
-    pub fn time(&self) -> f32 {
+    pub fn time(&self) -> f64 {
         self.t
     }
 
     /// The robot's centre and heading now.
-    pub fn pose(&self) -> (Vec2, f32) {
+    pub fn pose(&self) -> (Vec2, f64) {
         (self.pos, self.heading)
     }
 
@@ -472,7 +472,7 @@ impl<'a> Run<'a> {
             v: v_now,
             margin: self.monitor.clearance - self.drive.radius,
         };
-        let mut cap = f32::INFINITY;
+        let mut cap = f64::INFINITY;
         if let Some(h) = hook {
             let action = h.before_step(t, self.world, &state, &*self.controller);
             // What the hook changed may have landed on the robot: that is a collision now.
@@ -518,7 +518,7 @@ impl<'a> Run<'a> {
         rb.set_angvel(c.omega, true);
         self.world.physics.step_with_events(&(), &self.events);
         self.steps += 1;
-        self.t = self.steps as f32 * cfg.dt;
+        self.t = self.steps as f64 * cfg.dt;
         let rb = &self.world.physics.bodies[self.body];
         let new_pos = rb.translation();
         self.heading = rb.rotation().angle();
@@ -559,7 +559,7 @@ impl<'a> Run<'a> {
 
 /// The robot's heading at the start: the world's `start_heading_deg`, else along the
 /// path's first segment of some length.
-fn start_heading(world: &World, path: &[Vec2]) -> f32 {
+fn start_heading(world: &World, path: &[Vec2]) -> f64 {
     let start = path[0];
     match world.spec.robot.start_heading_deg {
         Some(deg) => deg.to_radians(),
@@ -575,8 +575,8 @@ fn start_heading(world: &World, path: &[Vec2]) -> f32 {
 fn spawn_robot(
     world: &mut World,
     start: Vec2,
-    heading: f32,
-    radius: f32,
+    heading: f64,
+    radius: f64,
 ) -> (RigidBodyHandle, ColliderHandle) {
     let body = world.physics.insert_body(
         RigidBodyBuilder::dynamic()
@@ -602,12 +602,12 @@ struct Monitor {
     touching: Vec<ColliderHandle>,
     collisions: Vec<Collision>,
     contact_events: usize,
-    clearance: f32,
-    min_clearance: f32,
-    max_tracking: f32,
-    best_progress: f32,
-    last_progress_t: f32,
-    distance: f32,
+    clearance: f64,
+    min_clearance: f64,
+    max_tracking: f64,
+    best_progress: f64,
+    last_progress_t: f64,
+    distance: f64,
     /// The path being followed (replaced on a replan), for the tracking error.
     tracked: Vec<Vec2>,
     trajectory: Vec<Sample>,
@@ -615,7 +615,7 @@ struct Monitor {
 
 impl Monitor {
     /// Watching from the path's start, where the first sample is taken.
-    fn new(world: &World, path: &[Vec2], radius: f32, heading: f32, capacity: usize) -> Self {
+    fn new(world: &World, path: &[Vec2], radius: f64, heading: f64, capacity: usize) -> Self {
         let pos = path[0];
         let clearance = world.clearance(pos);
         let mut trajectory = Vec::with_capacity(capacity);
@@ -645,12 +645,12 @@ impl Monitor {
     }
 
     /// After the world changed under the robot (a scenario's event): a new collision?
-    fn after_change(&mut self, world: &World, pos: Vec2, t: f32, vel: Vec2) -> bool {
+    fn after_change(&mut self, world: &World, pos: Vec2, t: f64, vel: Vec2) -> bool {
         self.sense(world, pos, t, vel)
     }
 
     /// A new path to follow from time `t`: progress counts afresh.
-    fn new_path(&mut self, path: Vec<Vec2>, t: f32) {
+    fn new_path(&mut self, path: Vec<Vec2>, t: f64) {
         self.tracked = path;
         self.best_progress = 0.0;
         self.last_progress_t = t;
@@ -662,11 +662,11 @@ impl Monitor {
         &mut self,
         world: &World,
         pos: Vec2,
-        heading: f32,
-        t: f32,
+        heading: f64,
+        t: f64,
         cmd: control::Command,
-        progress: f32,
-        scale: f32,
+        progress: f64,
+        scale: f64,
         vel: Vec2,
     ) -> bool {
         let new_collision = self.sense(world, pos, t, vel);
@@ -690,7 +690,7 @@ impl Monitor {
     }
 
     /// Collisions (new ones recorded; `true` if any) and clearance at `pos`.
-    fn sense(&mut self, world: &World, pos: Vec2, t: f32, vel: Vec2) -> bool {
+    fn sense(&mut self, world: &World, pos: Vec2, t: f64, vel: Vec2) -> bool {
         let new_collision = check_collisions(
             world,
             (pos, vel),
@@ -704,7 +704,7 @@ impl Monitor {
         new_collision
     }
 
-    fn outcome(self, end: EndReason, t: f32, steps: usize, sim_ms: f64) -> SimOutcome {
+    fn outcome(self, end: EndReason, t: f64, steps: usize, sim_ms: f64) -> SimOutcome {
         SimOutcome {
             reached_goal: end == EndReason::GoalReached,
             end_reason: end,
@@ -727,7 +727,7 @@ fn check_collisions(
     world: &World,
     (pos, vel): (Vec2, Vec2),
     disc: &Ball,
-    t: f32,
+    t: f64,
     touching: &mut Vec<ColliderHandle>,
     collisions: &mut Vec<Collision>,
 ) -> bool {
@@ -758,7 +758,7 @@ fn check_collisions(
 }
 
 /// Distance from `p` to the polyline.
-pub fn distance_to_polyline(p: Vec2, path: &[Vec2]) -> f32 {
+pub fn distance_to_polyline(p: Vec2, path: &[Vec2]) -> f64 {
     if path.len() == 1 {
         return p.distance(path[0]);
     }
@@ -773,5 +773,5 @@ pub fn distance_to_polyline(p: Vec2, path: &[Vec2]) -> f32 {
             };
             p.distance(w[0] + ab * t)
         })
-        .fold(f32::MAX, f32::min)
+        .fold(f64::MAX, f64::min)
 }

@@ -9,20 +9,20 @@ use crate::world::RobotSpec;
 #[derive(Debug, Clone, Serialize)]
 pub struct DiffDrive {
     /// Disc footprint.
-    pub radius: f32,
+    pub radius: f64,
     /// Distance between the wheels.
-    pub wheel_base: f32,
+    pub wheel_base: f64,
     /// Top speed of either wheel.
-    pub max_wheel_speed: f32,
+    pub max_wheel_speed: f64,
     /// Top acceleration of either wheel.
-    pub max_wheel_accel: f32,
+    pub max_wheel_accel: f64,
 }
 
 impl DiffDrive {
     /// The `[robot]` table's values, with defaults for the ones left out, in terms of the
     /// scale `s` = radius (or the grid cell for a point robot): wheel_base = 1.6 s,
     /// max_wheel_speed = 4 s per second, max_wheel_accel = 4 s per second².
-    pub fn from_spec(spec: &RobotSpec, cell: f32) -> Self {
+    pub fn from_spec(spec: &RobotSpec, cell: f64) -> Self {
         let s = scale(spec, cell);
         DiffDrive {
             radius: spec.radius,
@@ -33,13 +33,13 @@ impl DiffDrive {
     }
 
     /// Wheel speeds (left, right) for a body command.
-    pub fn wheels(&self, c: Command) -> (f32, f32) {
+    pub fn wheels(&self, c: Command) -> (f64, f64) {
         let h = self.wheel_base / 2.0;
         (c.v - c.omega * h, c.v + c.omega * h)
     }
 
     /// Body command for wheel speeds.
-    pub fn body(&self, (l, r): (f32, f32)) -> Command {
+    pub fn body(&self, (l, r): (f64, f64)) -> Command {
         Command {
             v: (l + r) / 2.0,
             omega: (r - l) / self.wheel_base,
@@ -50,7 +50,7 @@ impl DiffDrive {
     /// the previous wheel speeds `prev`, over one step `dt`. When a limit binds, both wheels
     /// are scaled together so the curvature of the command is kept; only if no such scaling
     /// is reachable within one step's acceleration is each wheel clamped on its own.
-    pub fn limit(&self, cmd: Command, prev: (f32, f32), dt: f32) -> (f32, f32) {
+    pub fn limit(&self, cmd: Command, prev: (f64, f64), dt: f64) -> (f64, f64) {
         let (mut l, mut r) = self.wheels(cmd);
         let top = l.abs().max(r.abs());
         if top > self.max_wheel_speed {
@@ -60,12 +60,12 @@ impl DiffDrive {
         }
         let dv = self.max_wheel_accel * dt;
         // Largest s in [0, 1] with |s·l - prev.0| <= dv and |s·r - prev.1| <= dv.
-        let mut lo = 0.0f32;
-        let mut hi = 1.0f32;
+        let mut lo = 0.0f64;
+        let mut hi = 1.0f64;
         for (w, p) in [(l, prev.0), (r, prev.1)] {
             if w.abs() < 1e-9 {
                 if p.abs() > dv {
-                    lo = f32::INFINITY;
+                    lo = f64::INFINITY;
                 }
                 continue;
             }
@@ -84,7 +84,7 @@ impl DiffDrive {
 }
 
 /// The length scale of a robot: its radius, or the grid cell for a point robot.
-pub fn scale(spec: &RobotSpec, cell: f32) -> f32 {
+pub fn scale(spec: &RobotSpec, cell: f64) -> f64 {
     if spec.radius > 0.0 { spec.radius } else { cell }
 }
 
@@ -148,10 +148,8 @@ mod tests {
             ..Default::default()
         };
         let d = DiffDrive::from_spec(&spec, 2.0);
-        assert_eq!(
-            (d.wheel_base, d.max_wheel_speed, d.max_wheel_accel),
-            (4.8, 12.0, 12.0)
-        );
+        assert!((d.wheel_base - 4.8).abs() < 1e-12, "{}", d.wheel_base);
+        assert_eq!((d.max_wheel_speed, d.max_wheel_accel), (12.0, 12.0));
         let point = RobotSpec::default();
         assert_eq!(DiffDrive::from_spec(&point, 0.5).max_wheel_speed, 2.0);
     }

@@ -86,7 +86,7 @@ pub fn world(family: Family, seed: u64) -> Option<WorldSpec> {
     None
 }
 
-fn rect(c: Vec2, size: Vec2, angle_deg: f32) -> Obstacle {
+fn rect(c: Vec2, size: Vec2, angle_deg: f64) -> Obstacle {
     Obstacle {
         name: None,
         shape: Shape::Rectangle {
@@ -97,7 +97,7 @@ fn rect(c: Vec2, size: Vec2, angle_deg: f32) -> Obstacle {
     }
 }
 
-fn disc(c: Vec2, r: f32) -> Obstacle {
+fn disc(c: Vec2, r: f64) -> Obstacle {
     Obstacle {
         name: None,
         shape: Shape::Circle {
@@ -108,12 +108,12 @@ fn disc(c: Vec2, r: f32) -> Obstacle {
 }
 
 /// A convex polygon of `k` corners at random angles round `c`, radii in [r/2, r].
-fn blob(rng: &mut ChaCha8Rng, c: Vec2, r: f32) -> Obstacle {
+fn blob(rng: &mut ChaCha8Rng, c: Vec2, r: f64) -> Obstacle {
     let k = rng.random_range(3..=6);
-    let mut angles: Vec<f32> = (0..k)
-        .map(|_| rng.random_range(0.0..std::f32::consts::TAU))
+    let mut angles: Vec<f64> = (0..k)
+        .map(|_| rng.random_range(0.0..std::f64::consts::TAU))
         .collect();
-    angles.sort_by(f32::total_cmp);
+    angles.sort_by(f64::total_cmp);
     let pts: Vec<Vec2> = angles
         .iter()
         .map(|&a| c + Vec2::new(a.cos(), a.sin()) * rng.random_range(0.5 * r..r))
@@ -129,7 +129,7 @@ fn blob(rng: &mut ChaCha8Rng, c: Vec2, r: f32) -> Obstacle {
     }
 }
 
-fn clutter(rng: &mut ChaCha8Rng, n: usize, w: f32, h: f32, scale: f32) -> Vec<Obstacle> {
+fn clutter(rng: &mut ChaCha8Rng, n: usize, w: f64, h: f64, scale: f64) -> Vec<Obstacle> {
     (0..n)
         .map(|_| {
             let c = Vec2::new(
@@ -163,8 +163,8 @@ fn draw(family: Family, seed: u64, rng: &mut ChaCha8Rng) -> WorldSpec {
     };
     let infl = robot.radius + robot.safety;
     let (mut w, mut h, mut cell) = (
-        rng.random_range(100.0f32..200.0).round(),
-        rng.random_range(60.0f32..120.0).round(),
+        rng.random_range(100.0f64..200.0).round(),
+        rng.random_range(60.0f64..120.0).round(),
         1.0,
     );
     let mut start = Vec2::new(
@@ -258,7 +258,7 @@ fn draw(family: Family, seed: u64, rng: &mut ChaCha8Rng) -> WorldSpec {
             ];
             cuts.sort_by(|a, b| a.0.total_cmp(&b.0));
             let mut obs = Vec::new();
-            let mut lo = 0.0f32;
+            let mut lo = 0.0f64;
             for (a, b) in cuts.into_iter().chain([(h, h)]) {
                 if a > lo {
                     obs.push(rect(
@@ -287,7 +287,7 @@ fn draw(family: Family, seed: u64, rng: &mut ChaCha8Rng) -> WorldSpec {
             let t = rng.random_range(1.0..3.0);
             (0..k)
                 .map(|i| {
-                    let x = w * (i as f32 + 1.0) / (k as f32 + 1.0);
+                    let x = w * (i as f64 + 1.0) / (k as f64 + 1.0);
                     let len = h * rng.random_range(0.6..0.85);
                     let y = if i % 2 == 0 { len / 2.0 } else { h - len / 2.0 };
                     let tilt = rng.random_range(-15.0..15.0);

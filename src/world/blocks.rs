@@ -36,13 +36,13 @@ const TILE: usize = 32;
 pub struct ColliderBlocks {
     origin: Vec2,
     /// Side of a block, world units.
-    side: f32,
+    side: f64,
     cols: usize,
     rows: usize,
     /// The disc radius the boxes were grown by.
-    radius: f32,
+    radius: f64,
     /// The rounding margin the boxes were grown by beyond `radius`.
-    margin: f32,
+    margin: f64,
     /// Each collider with its bounding box grown by the radius (and a rounding margin).
     colliders: Vec<(ColliderHandle, Aabb)>,
     /// The blocks each collider's grown box covers (`None`: none of the grid's).
@@ -72,10 +72,10 @@ impl ColliderBlocks {
     pub fn build(
         world: &World,
         origin: Vec2,
-        side: f32,
+        side: f64,
         cols: usize,
         rows: usize,
-        radius: f32,
+        radius: f64,
     ) -> Self {
         let radius = radius.max(1e-4);
         let margin = Self::margin(world, origin, side);
@@ -86,11 +86,11 @@ impl ColliderBlocks {
             .filter(|(_, co)| co.parent().is_none() && co.is_enabled())
             .map(|(h, co)| (h, co.compute_aabb().loosened(radius + margin)))
             .collect();
-        let range = |lo: f32, hi: f32, o: f32, n: usize| -> Option<(usize, usize)> {
+        let range = |lo: f64, hi: f64, o: f64, n: usize| -> Option<(usize, usize)> {
             let a = ((lo - o) / side).floor();
             let b = ((hi - o) / side).floor();
             // NaN bounds (never from a valid collider) list it nowhere.
-            if b.is_nan() || a.is_nan() || b < 0.0 || a >= n as f32 || a > b {
+            if b.is_nan() || a.is_nan() || b < 0.0 || a >= n as f64 || a > b {
                 return None;
             }
             Some((a.max(0.0) as usize, (b as usize).min(n - 1)))
@@ -152,25 +152,25 @@ impl ColliderBlocks {
     }
 
     /// How far beyond the disc's reach a collider is listed in a block, for blocks of
-    /// `side` from `origin` in `world`: the rounding of the f32 slab test and of the walk
+    /// `side` from `origin` in `world`: the rounding of the f64 slab test and of the walk
     /// (far below any gap that matters, and only ever listing a collider in more blocks,
     /// never fewer), plus 4e-4, so that a disc 2e-4 wider can be tested through the same
     /// lists (see `spare`): the refinement's margin beyond touching, over parry's 1e-4
     /// point disc.
-    pub fn margin(world: &World, origin: Vec2, side: f32) -> f32 {
+    pub fn margin(world: &World, origin: Vec2, side: f64) -> f64 {
         let extent = world.spec.width.max(world.spec.height) + origin.abs().max_element();
-        1e-3 * side + 16.0 * f32::EPSILON * extent + 4e-4
+        1e-3 * side + 16.0 * f64::EPSILON * extent + 4e-4
     }
 
     /// How much wider than [`ColliderBlocks::radius`] a disc may be for
     /// [`ColliderBlocks::segment_clear_wider`]: half the margin the boxes were grown by.
-    pub fn spare(&self) -> f32 {
+    pub fn spare(&self) -> f64 {
         0.5 * self.margin
     }
 
     /// [`ColliderBlocks::segment_clear`] for a disc `extra` wider (at most
     /// [`ColliderBlocks::spare`]): every collider within that of a block is listed in it.
-    pub fn segment_clear_wider(&self, world: &World, a: Vec2, b: Vec2, extra: f32) -> bool {
+    pub fn segment_clear_wider(&self, world: &World, a: Vec2, b: Vec2, extra: f64) -> bool {
         let r = self.radius + extra.clamp(0.0, self.spare());
         if a.distance_squared(b) < 1e-12 {
             return world.segment_clear(a, b, r);
@@ -184,26 +184,26 @@ impl ColliderBlocks {
     }
 
     /// The disc radius these blocks serve.
-    pub fn radius(&self) -> f32 {
+    pub fn radius(&self) -> f64 {
         self.radius
     }
 
     /// Visit the blocks segment ab crosses, in order from a, with the segment parameter at
     /// which it enters each; `f` returns `false` to stop.
-    fn walk(&self, a: Vec2, b: Vec2, mut f: impl FnMut(usize, usize, f32) -> bool) {
+    fn walk(&self, a: Vec2, b: Vec2, mut f: impl FnMut(usize, usize, f64) -> bool) {
         let ua = (a - self.origin) / self.side;
         let ub = (b - self.origin) / self.side;
-        let clamp = |v: f32, n: usize| (v.floor().max(0.0) as usize).min(n - 1);
+        let clamp = |v: f64, n: usize| (v.floor().max(0.0) as usize).min(n - 1);
         let (mut x, mut y) = (clamp(ua.x, self.cols) as i64, clamp(ua.y, self.rows) as i64);
         let (ex, ey) = (clamp(ub.x, self.cols) as i64, clamp(ub.y, self.rows) as i64);
         let d = ub - ua;
-        let axis = |u: f32, cell: i64, dir: f32| -> (i64, f32, f32) {
+        let axis = |u: f64, cell: i64, dir: f64| -> (i64, f64, f64) {
             if dir > 0.0 {
-                (1, ((cell + 1) as f32 - u) / dir, 1.0 / dir)
+                (1, ((cell + 1) as f64 - u) / dir, 1.0 / dir)
             } else if dir < 0.0 {
-                (-1, (u - cell as f32) / -dir, -1.0 / dir)
+                (-1, (u - cell as f64) / -dir, -1.0 / dir)
             } else {
-                (0, f32::INFINITY, f32::INFINITY)
+                (0, f64::INFINITY, f64::INFINITY)
             }
         };
         let (sx, mut tx, dx) = axis(ua.x, x, d.x);
@@ -246,7 +246,7 @@ impl ColliderBlocks {
         world: &World,
         a: Vec2,
         b: Vec2,
-        mut f: impl FnMut(f32, ColliderHandle, &Collider) -> bool,
+        mut f: impl FnMut(f64, ColliderHandle, &Collider) -> bool,
     ) {
         let ray = Ray::new(a, b - a);
         STAMPS.with(|s| {
@@ -297,7 +297,7 @@ impl ColliderBlocks {
             stop_at_penetration: true,
             compute_impact_geometry_on_penetration: true,
         };
-        let mut best: Option<(f32, ColliderHandle, Vec2)> = None;
+        let mut best: Option<(f64, ColliderHandle, Vec2)> = None;
         self.candidates(world, a, b, |t_enter, h, co| {
             if best.is_some_and(|(toi, _, _)| t_enter > toi) {
                 return false;
@@ -380,7 +380,7 @@ mod tests {
     use rand::{RngExt, SeedableRng};
 
     /// Rectangles (some turned), circles and a polygon scattered over 120 x 80.
-    fn clutter(radius: f32) -> World {
+    fn clutter(radius: f64) -> World {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let mut shapes = Vec::new();
         for k in 0..60 {

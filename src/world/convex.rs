@@ -52,8 +52,8 @@ pub fn hertel_mehlhorn(points: &[Vec2], triangles: &[[u32; 3]]) -> Vec<Vec<Vec2>
         }
     }
     // Is the corner at `b` between a -> b and b -> c convex (or straight)? In f64, and a
-    // corner whose point lies within a few f32 rounding steps of the line through its
-    // neighbours counts as straight: a 20,000-gon's vertices, rounded to f32, zigzag by that
+    // corner whose point lies within a few f64 rounding steps of the line through its
+    // neighbours counts as straight: a 20,000-gon's vertices, rounded to f64, zigzag by that
     // much and stayed in 3,000 pieces. A piece becomes a collider by its convex hull, which
     // covers it by that rounding more: the obstacle never shrinks.
     let convex = |a: usize, b: usize, c: usize| {
@@ -62,13 +62,9 @@ pub fn hertel_mehlhorn(points: &[Vec2], triangles: &[[u32; 3]]) -> Vec<Vec<Vec2>
             .max(points[b].abs())
             .max(points[c].abs())
             .max_element();
-        let (a, b, c) = (
-            points[a].as_dvec2(),
-            points[b].as_dvec2(),
-            points[c].as_dvec2(),
-        );
+        let (a, b, c) = (points[a], points[b], points[c]);
         let (u, v) = (b - a, c - b);
-        let tol = 8.0 * f32::EPSILON as f64 * (scale as f64).max(1.0) * (u.length() + v.length());
+        let tol = 8.0 * f64::EPSILON * scale.max(1.0) * (u.length() + v.length());
         let turn = u.perp_dot(v);
         // A right turn passes only when nearly straight on: a spike that turns back on
         // itself has a cross product near zero too, and merging across it tangled a star
@@ -119,7 +115,7 @@ pub fn hertel_mehlhorn(points: &[Vec2], triangles: &[[u32; 3]]) -> Vec<Vec<Vec2>
 mod tests {
     use super::*;
 
-    fn area2(poly: &[Vec2]) -> f32 {
+    fn area2(poly: &[Vec2]) -> f64 {
         (0..poly.len())
             .map(|i| poly[i].perp_dot(poly[(i + 1) % poly.len()]))
             .sum()
@@ -128,11 +124,7 @@ mod tests {
     /// Earcut's triangles of a counter-clockwise polygon, made counter-clockwise.
     fn triangulate(points: &[Vec2]) -> Vec<[u32; 3]> {
         let mut tris: Vec<u32> = Vec::new();
-        earcut::Earcut::new().earcut(
-            points.iter().map(|p| [p.x as f64, p.y as f64]),
-            &[] as &[u32],
-            &mut tris,
-        );
+        earcut::Earcut::new().earcut(points.iter().map(|p| [p.x, p.y]), &[] as &[u32], &mut tris);
         tris.chunks(3)
             .map(|t| {
                 let (a, b, c) = (
@@ -151,14 +143,14 @@ mod tests {
 
     /// A base bar with `teeth` teeth of width 1 standing on it, counter-clockwise.
     fn comb(teeth: usize) -> Vec<Vec2> {
-        let end = 2.0 * teeth as f32;
+        let end = 2.0 * teeth as f64;
         let mut pts = vec![
             Vec2::new(0.0, -2.0),
             Vec2::new(end, -2.0),
             Vec2::new(end, 0.0),
         ];
         for i in (0..teeth).rev() {
-            let x = 2.0 * i as f32;
+            let x = 2.0 * i as f64;
             pts.extend([
                 Vec2::new(x + 1.0, 0.0),
                 Vec2::new(x + 1.0, 40.0),
@@ -183,7 +175,7 @@ mod tests {
         for poly in [l.to_vec(), comb(50)] {
             let tris = triangulate(&poly);
             let pieces = hertel_mehlhorn(&poly, &tris);
-            let total: f32 = pieces.iter().map(|p| area2(p)).sum();
+            let total: f64 = pieces.iter().map(|p| area2(p)).sum();
             assert!(
                 (total - area2(&poly)).abs() < 1e-3 * area2(&poly),
                 "{total}"
@@ -206,11 +198,11 @@ mod tests {
 
     #[test]
     fn a_large_regular_polygon_rounded_to_f32_stays_one_piece() {
-        // Its corners turn by 3e-4 rad, about what f32 rounding moves them: they zigzag.
+        // Its corners turn by 3e-4 rad, about what f64 rounding moves them: they zigzag.
         let n = 20_000;
         let pts: Vec<Vec2> = (0..n)
             .map(|i| {
-                let a = std::f32::consts::TAU * i as f32 / n as f32;
+                let a = std::f64::consts::TAU * i as f64 / n as f64;
                 Vec2::new(100.0 + 90.0 * a.cos(), 100.0 + 90.0 * a.sin())
             })
             .collect();

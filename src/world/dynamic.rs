@@ -28,13 +28,13 @@ pub enum Knowledge {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SensorSpec {
     /// Longest range, world units.
-    pub range: f32,
+    pub range: f64,
     /// Field of view, degrees, centred on the robot's heading.
-    pub fov_deg: f32,
+    pub fov_deg: f64,
     /// Rays per scan.
     pub beams: usize,
     /// Scans per second.
-    pub rate_hz: f32,
+    pub rate_hz: f64,
     /// What the robot plans on.
     pub knowledge: Knowledge,
 }
@@ -42,20 +42,20 @@ pub struct SensorSpec {
 impl SensorSpec {
     /// The directions of one scan's beams for a robot heading `heading` (radians): evenly
     /// over the field of view, both ends included (a full circle without repeating its end).
-    pub fn directions(&self, heading: f32) -> impl Iterator<Item = Vec2> + '_ {
+    pub fn directions(&self, heading: f64) -> impl Iterator<Item = Vec2> + '_ {
         let fov = self.fov_deg.to_radians();
         let n = self.beams.max(1);
         let full = self.fov_deg >= 359.999;
         let step = if n == 1 {
             0.0
         } else if full {
-            fov / n as f32
+            fov / n as f64
         } else {
-            fov / (n - 1) as f32
+            fov / (n - 1) as f64
         };
         let first = if n == 1 { 0.0 } else { -fov / 2.0 };
         (0..n).map(move |k| {
-            let a = heading + first + step * k as f32;
+            let a = heading + first + step * k as f64;
             Vec2::new(a.cos(), a.sin())
         })
     }
@@ -82,7 +82,7 @@ pub enum Motion {
         /// The waypoints, world coordinates.
         points: Vec<Vec2>,
         /// Speed along them, world units per second.
-        speed: f32,
+        speed: f64,
         /// What happens at the last one.
         mode: MoverMode,
     },
@@ -94,7 +94,7 @@ pub enum Motion {
         /// The waypoints, world coordinates.
         points: Vec<Vec2>,
         /// When the reference point is at each waypoint, seconds, increasing.
-        times: Vec<f32>,
+        times: Vec<f64>,
     },
 }
 
@@ -111,7 +111,7 @@ pub struct MoverSpec {
 
 impl MoverSpec {
     /// How far the shape has moved from where it is at time 0, and its velocity, at `t`.
-    pub fn offset_at(&self, t: f32) -> (Vec2, Vec2) {
+    pub fn offset_at(&self, t: f64) -> (Vec2, Vec2) {
         match &self.motion {
             Motion::Velocity(v) => (*v * t, *v),
             Motion::Waypoints {
@@ -132,32 +132,32 @@ impl MoverSpec {
 
 /// The point `speed x t` along the polyline (closed for `Loop`, mirrored for
 /// `BackAndForth`), and its velocity.
-fn along(points: &[Vec2], speed: f32, mode: MoverMode, t: f32) -> (Vec2, Vec2) {
+fn along(points: &[Vec2], speed: f64, mode: MoverMode, t: f64) -> (Vec2, Vec2) {
     let mut pts: Vec<Vec2> = points.to_vec();
     if mode == MoverMode::Loop && pts.len() > 1 {
         pts.push(pts[0]);
     }
-    let seg: Vec<f32> = pts.windows(2).map(|w| w[0].distance(w[1])).collect();
-    let total: f32 = seg.iter().sum();
+    let seg: Vec<f64> = pts.windows(2).map(|w| w[0].distance(w[1])).collect();
+    let total: f64 = seg.iter().sum();
     if pts.len() < 2 || total <= 0.0 || speed <= 0.0 {
         return (pts[0], Vec2::ZERO);
     }
-    let s = (speed * t.max(0.0)) as f64;
-    let total64 = total as f64;
+    let s = speed * t.max(0.0);
+    let total64 = total;
     let (mut d, backwards) = match mode {
         MoverMode::Once => {
             if s >= total64 {
                 return (*pts.last().unwrap_or(&pts[0]), Vec2::ZERO);
             }
-            (s as f32, false)
+            (s, false)
         }
-        MoverMode::Loop => ((s % total64) as f32, false),
+        MoverMode::Loop => ((s % total64), false),
         MoverMode::BackAndForth => {
             let r = s % (2.0 * total64);
             if r <= total64 {
-                (r as f32, false)
+                (r, false)
             } else {
-                ((2.0 * total64 - r) as f32, true)
+                ((2.0 * total64 - r), true)
             }
         }
     };
@@ -177,7 +177,7 @@ fn along(points: &[Vec2], speed: f32, mode: MoverMode, t: f32) -> (Vec2, Vec2) {
     (pts[0], Vec2::ZERO)
 }
 
-fn timed(points: &[Vec2], times: &[f32], t: f32) -> (Vec2, Vec2) {
+fn timed(points: &[Vec2], times: &[f64], t: f64) -> (Vec2, Vec2) {
     if t <= times[0] {
         return (points[0], Vec2::ZERO);
     }

@@ -24,12 +24,12 @@ pub const BYTES_PER_CELL: u64 = 48;
 /// Refuse a grid of more than [`MAX_CELLS`] cells, saying how large it would be. In f64:
 /// integer products of huge column counts would wrap.
 pub(crate) fn check_grid_size(
-    width: f32,
-    height: f32,
-    cell: f32,
+    width: f64,
+    height: f64,
+    cell: f64,
 ) -> std::result::Result<(), String> {
-    let cols = (width as f64 / cell as f64).ceil();
-    let rows = (height as f64 / cell as f64).ceil();
+    let cols = (width / cell).ceil();
+    let rows = (height / cell).ceil();
     let cells = cols * rows;
     if cells <= MAX_CELLS as f64 {
         return Ok(());
@@ -56,7 +56,7 @@ pub(crate) fn check_grid_size(
     ))
 }
 
-/// Largest length or coordinate a world file may hold. Everything is `f32` inside (rapier's
+/// Largest length or coordinate a world file may hold. Everything is `f64` inside (rapier's
 /// and parry's precision): beyond this a cell of a few units can no longer be told apart.
 pub const MAX_LENGTH: f64 = 1e7;
 
@@ -174,7 +174,7 @@ impl Ctx<'_> {
         }
     }
 
-    pub(crate) fn finite_pos(&self, v: &Spanned<f64>, field: &str) -> Result<f32> {
+    pub(crate) fn finite_pos(&self, v: &Spanned<f64>, field: &str) -> Result<f64> {
         let x = *v.get_ref();
         if !x.is_finite() || x <= 0.0 || x > MAX_LENGTH {
             return Err(self.err(
@@ -185,10 +185,10 @@ impl Ctx<'_> {
                 ),
             ));
         }
-        Ok(x as f32)
+        Ok(x)
     }
 
-    pub(crate) fn finite_nonneg(&self, v: &Spanned<f64>, field: &str) -> Result<f32> {
+    pub(crate) fn finite_nonneg(&self, v: &Spanned<f64>, field: &str) -> Result<f64> {
         let x = *v.get_ref();
         if !x.is_finite() || !(0.0..=MAX_LENGTH).contains(&x) {
             return Err(self.err(
@@ -199,7 +199,7 @@ impl Ctx<'_> {
                 ),
             ));
         }
-        Ok(x as f32)
+        Ok(x)
     }
 
     pub(crate) fn point(&self, v: &Spanned<Xy>, field: &str) -> Result<Vec2> {
@@ -214,7 +214,7 @@ impl Ctx<'_> {
                 ),
             ));
         }
-        Ok(Vec2::new(x as f32, y as f32))
+        Ok(Vec2::new(x, y))
     }
 }
 
@@ -240,7 +240,7 @@ pub(crate) fn toml_error(src: &str, file: Option<&Path>, e: &toml::de::Error) ->
         .message()
         .trim()
         .replace("expected f64", "expected a number")
-        .replace("expected f32", "expected a number")
+        .replace("expected f64", "expected a number")
         .replace("expected i64", "expected a whole number")
         .replace("expected u64", "expected a whole number >= 0")
         .replace("expected usize", "expected a whole number >= 0");
@@ -468,7 +468,7 @@ pub(crate) fn robot_into(ctx: &Ctx, r: &RawRobot, robot: &mut RobotSpec) -> Resu
         if !x.is_finite() {
             return Err(ctx.err(v.span(), "robot.start_heading_deg: must be finite"));
         }
-        robot.start_heading_deg = Some(x as f32);
+        robot.start_heading_deg = Some(x);
     }
     if let Some(sn) = &r.sensor {
         robot.sensor = Some(sensor(ctx, sn)?);
@@ -523,7 +523,7 @@ fn mover(ctx: &Ctx, i: usize, m: &Spanned<RawMover>) -> Result<MoverSpec> {
         let pts: Vec<Vec2> = w
             .get_ref()
             .iter()
-            .map(|p| Vec2::new(p.0[0] as f32, p.0[1] as f32))
+            .map(|p| Vec2::new(p.0[0], p.0[1]))
             .collect();
         if pts.is_empty()
             || !w
@@ -562,7 +562,7 @@ fn mover(ctx: &Ctx, i: usize, m: &Spanned<RawMover>) -> Result<MoverSpec> {
                     ));
                 }
                 (None, Some(t)) => {
-                    let times: Vec<f32> = t.get_ref().iter().map(|x| *x as f32).collect();
+                    let times: Vec<f64> = t.get_ref().to_vec();
                     if times.len() != pts.len()
                         || !times.iter().all(|x| x.is_finite())
                         || times.windows(2).any(|p| p[1] < p[0])
@@ -760,7 +760,7 @@ fn polygon(
     let points: Vec<Vec2> = pts
         .get_ref()
         .iter()
-        .map(|&Xy([x, y])| Vec2::new(x as f32, y as f32))
+        .map(|&Xy([x, y])| Vec2::new(x, y))
         .collect();
     if let Err(why) = check_simple_polygon(&points) {
         return Err(ctx.err(pts.span(), format!("{who}: points: {why}")));
@@ -804,12 +804,12 @@ fn rectangle(
         Some(a) if !a.get_ref().is_finite() => {
             return Err(ctx.err(a.span(), format!("{who}: angle_deg: must be finite")));
         }
-        Some(a) => *a.get_ref() as f32,
+        Some(a) => *a.get_ref(),
         None => 0.0,
     };
     Ok(Shape::Rectangle {
         center,
-        size: Vec2::new(w as f32, h as f32),
+        size: Vec2::new(w, h),
         angle_deg,
     })
 }
@@ -837,7 +837,7 @@ pub fn check_simple_polygon(points: &[Vec2]) -> std::result::Result<(), String> 
     }
     for i in 0..n {
         let j = (i + 1) % n;
-        if points[i].distance(points[j]) <= f32::EPSILON * points[i].length().max(1.0) {
+        if points[i].distance(points[j]) <= f64::EPSILON * points[i].length().max(1.0) {
             return Err(format!("points {i} and {j} coincide"));
         }
     }
@@ -850,29 +850,29 @@ pub fn check_simple_polygon(points: &[Vec2]) -> std::result::Result<(), String> 
     use rapier2d::parry::partitioning::{Bvh, BvhBuildStrategy};
     let scale = points
         .iter()
-        .fold(1.0f32, |m, p| m.max(p.abs().max_element()));
+        .fold(1.0f64, |m, p| m.max(p.abs().max_element()));
     let (lo, hi) = points
         .iter()
         .fold((points[0], points[0]), |(a, b), &p| (a.min(p), b.max(p)));
     let total: f64 = (0..n)
-        .map(|i| points[i].distance(points[(i + 1) % n]) as f64)
+        .map(|i| points[i].distance(points[(i + 1) % n]))
         .sum();
     let size = hi - lo;
-    let spacing = ((size.x as f64 * size.y as f64).max(0.0) / n as f64).sqrt();
+    let spacing = ((size.x * size.y).max(0.0) / n as f64).sqrt();
     // At most 32 pieces per edge on average, so memory stays linear.
     let piece = spacing.max(total / (32.0 * n as f64)).max(1e-6);
-    let grow = 4.0 * f32::EPSILON * scale;
+    let grow = 4.0 * f64::EPSILON * scale;
     let mut boxes: Vec<Aabb> = Vec::new();
     let mut owner: Vec<u32> = Vec::new();
     for i in 0..n {
         let (a, b) = (points[i], points[(i + 1) % n]);
-        let k = ((a.distance(b) as f64 / piece).ceil() as usize).max(1);
+        let k = ((a.distance(b) / piece).ceil() as usize).max(1);
         for m in 0..k {
-            let p = a + (b - a) * (m as f32 / k as f32);
+            let p = a + (b - a) * (m as f64 / k as f64);
             let q = if m + 1 == k {
                 b
             } else {
-                a + (b - a) * ((m + 1) as f32 / k as f32)
+                a + (b - a) * ((m + 1) as f64 / k as f64)
             };
             // Consecutive pieces share their ends; loosened by a few rounding steps, so that
             // the pieces' boxes cover the edge as computed.
@@ -912,9 +912,9 @@ pub fn check_simple_polygon(points: &[Vec2]) -> std::result::Result<(), String> 
             pt(d)
         ));
     }
-    let area2: f32 = (0..n)
+    let area2: f64 = (0..n)
         .map(|i| points[i].perp_dot(points[(i + 1) % n]))
-        .sum::<f32>();
+        .sum::<f64>();
     if area2.abs() <= 1e-9 {
         return Err("the polygon has zero area".to_string());
     }
@@ -972,19 +972,19 @@ mod tests {
             // with long radial edges, on a coarse lattice so that touching ends and
             // collinear overlaps occur too.
             let star = case % 2 == 0;
-            let mut angles: Vec<f32> = (0..n)
-                .map(|_| rng.random_range(0.0..std::f32::consts::TAU))
+            let mut angles: Vec<f64> = (0..n)
+                .map(|_| rng.random_range(0.0..std::f64::consts::TAU))
                 .collect();
-            angles.sort_by(f32::total_cmp);
+            angles.sort_by(f64::total_cmp);
             let pts: Vec<Vec2> = (0..n)
                 .map(|k| {
                     if star {
-                        let r = rng.random_range(1.0..30.0f32);
+                        let r = rng.random_range(1.0..30.0f64);
                         Vec2::new(50.0 + r * angles[k].cos(), 50.0 + r * angles[k].sin())
                     } else {
                         Vec2::new(
-                            rng.random_range(0..20) as f32 * 5.0,
-                            rng.random_range(0..20) as f32 * 5.0,
+                            rng.random_range(0..20) as f64 * 5.0,
+                            rng.random_range(0..20) as f64 * 5.0,
                         )
                     }
                 })

@@ -25,20 +25,20 @@ use crate::math::{Pose2, Vec2};
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct RobotSpec {
     /// Radius of the disc footprint.
-    pub radius: f32,
+    pub radius: f64,
     /// Clearance the planner keeps on top of the radius.
-    pub safety: f32,
+    pub safety: f64,
     /// Distance between the wheels, world units; `None`: 1.6 s, s the robot's scale (its
     /// radius, or the cell for a point robot; see
     /// [`DiffDrive::from_spec`](crate::sim::DiffDrive::from_spec)).
-    pub wheel_base: Option<f32>,
+    pub wheel_base: Option<f64>,
     /// Top speed of either wheel, world units per second; `None`: 4 s per second.
-    pub max_wheel_speed: Option<f32>,
+    pub max_wheel_speed: Option<f64>,
     /// Top acceleration of either wheel, world units per second²; `None`: 4 s per second².
-    pub max_wheel_accel: Option<f32>,
+    pub max_wheel_accel: Option<f64>,
     /// Initial heading, degrees counter-clockwise from +x; `None`: along the path's first
     /// segment.
-    pub start_heading_deg: Option<f32>,
+    pub start_heading_deg: Option<f64>,
     /// The range sensor (`[robot.sensor]`), and with it what the robot knows; `None`: no
     /// sensor, global knowledge.
     pub sensor: Option<SensorSpec>,
@@ -47,7 +47,7 @@ pub struct RobotSpec {
 impl RobotSpec {
     /// A disc of `radius`, planned with `safety` on top; wheels, speeds and heading at their
     /// defaults, no sensor.
-    pub fn disc(radius: f32, safety: f32) -> Self {
+    pub fn disc(radius: f64, safety: f64) -> Self {
         RobotSpec {
             radius,
             safety,
@@ -56,7 +56,7 @@ impl RobotSpec {
     }
 
     /// Radius + safety: how far every planned point keeps from every collider.
-    pub fn inflation(&self) -> f32 {
+    pub fn inflation(&self) -> f64 {
         self.radius + self.safety
     }
 
@@ -64,7 +64,7 @@ impl RobotSpec {
     /// and safety finite, >= 0 and at most the largest length a file may give; wheel base,
     /// speed and acceleration finite and > 0; the heading finite.
     pub fn check(&self) -> Result<()> {
-        let max = file::MAX_LENGTH as f32;
+        let max = file::MAX_LENGTH;
         for (v, key) in [(self.radius, "robot.radius"), (self.safety, "robot.safety")] {
             if !(v >= 0.0 && v <= max) {
                 return Err(Error::input(format!(
@@ -111,14 +111,14 @@ pub enum Shape {
         /// Full width (along x before turning) and height, world units.
         size: Vec2,
         /// Counter-clockwise rotation about the centre, degrees.
-        angle_deg: f32,
+        angle_deg: f64,
     },
     /// A disc.
     Circle {
         /// Centre, world coordinates.
         center: Vec2,
         /// Radius, world units.
-        radius: f32,
+        radius: f64,
     },
 }
 
@@ -167,7 +167,7 @@ pub struct Obstacle {
 /// Keeping its "no" and checking each "yes" by the distance cost more than the distance
 /// alone (the shipped zigzag world's plan: the capsule tests 17.9 against 8.2 million
 /// instructions, the same path).
-pub fn capsule_meets(co: &Collider, a: Vec2, b: Vec2, r: f32) -> bool {
+pub fn capsule_meets(co: &Collider, a: Vec2, b: Vec2, r: f64) -> bool {
     if a.distance_squared(b) < 1e-12 {
         return true;
     }
@@ -184,11 +184,11 @@ pub struct WorldSpec {
     /// Free text from the file's `description`, for a human reader.
     pub description: Option<String>,
     /// Width of the world along x, world units.
-    pub width: f32,
+    pub width: f64,
     /// Height of the world along y, world units.
-    pub height: f32,
+    pub height: f64,
     /// Side of the planning grid's cells, world units.
-    pub cell: f32,
+    pub cell: f64,
     /// Where the robot starts, world coordinates.
     pub start: Vec2,
     /// Where the robot must get to, world coordinates.
@@ -226,7 +226,7 @@ impl WorldSpec {
     /// assert_eq!(world.spec.obstacles.len(), 1);
     /// # Ok::<(), antnav::Error>(())
     /// ```
-    pub fn new(name: impl Into<String>, width: f32, height: f32) -> Self {
+    pub fn new(name: impl Into<String>, width: f64, height: f64) -> Self {
         WorldSpec {
             name: name.into(),
             description: None,
@@ -244,7 +244,7 @@ impl WorldSpec {
     }
 
     /// The grid's cell side, world units.
-    pub fn with_cell(mut self, cell: f32) -> Self {
+    pub fn with_cell(mut self, cell: f64) -> Self {
         self.cell = cell;
         self
     }
@@ -262,7 +262,7 @@ impl WorldSpec {
     }
 
     /// A disc robot of `radius`, planned with `safety` on top.
-    pub fn with_robot(mut self, radius: f32, safety: f32) -> Self {
+    pub fn with_robot(mut self, radius: f64, safety: f64) -> Self {
         self.robot.radius = radius;
         self.robot.safety = safety;
         self
@@ -313,7 +313,7 @@ pub struct World {
     /// The collider of each obstacle, by obstacle index; `None` once removed.
     pub obstacle_colliders: Vec<Option<ColliderHandle>>,
     /// Rotation applied to each polygon since it was read (what-if moves), degrees.
-    polygon_turn: Vec<f32>,
+    polygon_turn: Vec<f64>,
     /// The world is `[origin, origin + (width, height)]`: zero for world files, a ROS map's
     /// `origin` for an imported map, so coordinates are those of the map frame.
     pub origin: Vec2,
@@ -523,7 +523,7 @@ impl World {
         &mut self,
         name: &str,
         center: Vec2,
-        angle_deg: Option<f32>,
+        angle_deg: Option<f64>,
     ) -> Result<usize> {
         let i = self
             .find_obstacle(name)
@@ -537,13 +537,13 @@ impl World {
     pub fn obstacle_center(&self, i: usize) -> Vec2 {
         match &self.spec.obstacles[i].shape {
             Shape::Circle { center, .. } | Shape::Rectangle { center, .. } => *center,
-            Shape::Polygon { points } => points.iter().copied().sum::<Vec2>() / points.len() as f32,
+            Shape::Polygon { points } => points.iter().copied().sum::<Vec2>() / points.len() as f64,
         }
     }
 
     /// The shape obstacle `i` would have moved to `center`, turned to `angle_deg` (see
     /// [`World::move_obstacle`]).
-    pub fn moved_shape(&self, i: usize, center: Vec2, angle_deg: Option<f32>) -> Shape {
+    pub fn moved_shape(&self, i: usize, center: Vec2, angle_deg: Option<f64>) -> Shape {
         match &self.spec.obstacles[i].shape {
             Shape::Circle { radius, .. } => Shape::Circle {
                 center,
@@ -557,7 +557,7 @@ impl World {
                 angle_deg: angle_deg.unwrap_or(*a),
             },
             Shape::Polygon { points } => {
-                let c = points.iter().copied().sum::<Vec2>() / points.len() as f32;
+                let c = points.iter().copied().sum::<Vec2>() / points.len() as f64;
                 let turn = angle_deg.map(|a| a - self.polygon_turn[i]).unwrap_or(0.0);
                 let (s, co) = turn.to_radians().sin_cos();
                 Shape::Polygon {
@@ -575,7 +575,7 @@ impl World {
 
     /// Whether an obstacle of `shape` would touch the disc of `radius` at `p` (checked
     /// before an event is applied: an event landing on the robot's start waits for the run).
-    pub fn shape_touches_disc(&self, shape: &Shape, p: Vec2, radius: f32) -> bool {
+    pub fn shape_touches_disc(&self, shape: &Shape, p: Vec2, radius: f64) -> bool {
         let Some(builder) = collider_for(shape) else {
             return false;
         };
@@ -595,7 +595,7 @@ impl World {
         &mut self,
         i: usize,
         center: Vec2,
-        angle_deg: Option<f32>,
+        angle_deg: Option<f64>,
     ) -> Result<()> {
         let name = self.label_of(i);
         let new_shape = self.moved_shape(i, center, angle_deg);
@@ -655,11 +655,11 @@ impl World {
     /// the file's own values.
     pub fn override_robot(
         &mut self,
-        radius: Option<f32>,
-        safety: Option<f32>,
-        cell: Option<f32>,
+        radius: Option<f64>,
+        safety: Option<f64>,
+        cell: Option<f64>,
     ) -> Result<()> {
-        let max = file::MAX_LENGTH as f32;
+        let max = file::MAX_LENGTH;
         for (v, flag) in [(radius, "--radius"), (safety, "--safety")] {
             if let Some(x) = v
                 && !(x >= 0.0 && x <= max)
@@ -699,7 +699,7 @@ impl World {
     }
 
     /// Radius + safety: how far every planned point keeps from every collider.
-    pub fn inflation(&self) -> f32 {
+    pub fn inflation(&self) -> f64 {
         self.spec.robot.inflation()
     }
 
@@ -737,7 +737,7 @@ impl World {
 
     /// Put every mover where it is at time `t` (the next physics step moves it there, so
     /// rapier gives it the velocity that pushes what it meets).
-    pub fn move_movers(&mut self, t: f32) {
+    pub fn move_movers(&mut self, t: f64) {
         for (k, m) in self.spec.movers.iter().enumerate() {
             let (offset, _) = m.offset_at(t);
             if let Some(body) = self.physics.bodies.get_mut(self.movers[k].0) {
@@ -747,7 +747,7 @@ impl World {
     }
 
     /// Each mover's shape where it is at time `t`.
-    pub fn mover_shapes(&self, t: f32) -> Vec<Shape> {
+    pub fn mover_shapes(&self, t: f64) -> Vec<Shape> {
         self.spec
             .movers
             .iter()
@@ -763,31 +763,31 @@ impl World {
     }
 
     /// Distance from `p` to the nearest obstacle or border, 0 inside one (parry).
-    pub fn clearance(&self, p: Vec2) -> f32 {
-        match self.query().project_point(p, f32::MAX, true) {
+    pub fn clearance(&self, p: Vec2) -> f64 {
+        match self.query().project_point(p, f64::MAX, true) {
             Some((_, proj)) if proj.is_inside => 0.0,
             Some((_, proj)) => proj.point.distance(p),
-            None => f32::MAX,
+            None => f64::MAX,
         }
     }
 
     /// [`World::clearance`] counting the movers where they are now (the simulation's
     /// clearance; without movers the same as `clearance`).
-    pub fn clearance_with_movers(&self, p: Vec2) -> f32 {
+    pub fn clearance_with_movers(&self, p: Vec2) -> f64 {
         if self.movers.is_empty() {
             return self.clearance(p);
         }
-        match self.query_with_movers().project_point(p, f32::MAX, true) {
+        match self.query_with_movers().project_point(p, f64::MAX, true) {
             Some((_, proj)) if proj.is_inside => 0.0,
             Some((_, proj)) => proj.point.distance(p),
-            None => f32::MAX,
+            None => f64::MAX,
         }
     }
 
     /// The exact sweep test behind every line of sight: does a disc of `radius` moved
     /// straight from `a` to `b` touch any collider? Returns the first collider hit and the
     /// hit point on it.
-    pub fn sweep_hit(&self, a: Vec2, b: Vec2, radius: f32) -> Option<(ColliderHandle, Vec2)> {
+    pub fn sweep_hit(&self, a: Vec2, b: Vec2, radius: f64) -> Option<(ColliderHandle, Vec2)> {
         let ball = Ball::new(radius.max(1e-4));
         let pose = Pose2::translation(a.x, a.y);
         let d = b - a;
@@ -812,7 +812,7 @@ impl World {
     ///
     /// The swept disc is exactly the capsule of that radius round the segment, so this is
     /// one intersection test per nearby collider instead of a time-of-impact search.
-    pub fn segment_clear(&self, a: Vec2, b: Vec2, radius: f32) -> bool {
+    pub fn segment_clear(&self, a: Vec2, b: Vec2, radius: f64) -> bool {
         if a.distance_squared(b) < 1e-12 {
             return self.sweep_hit(a, a, radius).is_none();
         }
@@ -836,7 +836,7 @@ impl World {
     /// border's slabs are as thick as the world is large, and parry's GJK distance between
     /// such a slab and a long segment is unreliable in a large world (0 for 7.5 in a 1e6 m
     /// one): distances to the border are taken from the box itself.
-    pub fn border_distance(&self, p: Vec2) -> f32 {
+    pub fn border_distance(&self, p: Vec2) -> f64 {
         let lo = self.origin;
         let hi = lo + Vec2::new(self.spec.width, self.spec.height);
         (p.x - lo.x).min(hi.x - p.x).min(p.y - lo.y).min(hi.y - p.y)
@@ -844,7 +844,7 @@ impl World {
 
     /// Distance from the segment ab to the border, 0 when it leaves the world: the distance
     /// to the box's sides is least at an end of a segment inside the box.
-    pub fn segment_border_distance(&self, a: Vec2, b: Vec2) -> f32 {
+    pub fn segment_border_distance(&self, a: Vec2, b: Vec2) -> f64 {
         self.border_distance(a)
             .min(self.border_distance(b))
             .max(0.0)
@@ -852,14 +852,14 @@ impl World {
 
     /// Exact distance from the segment ab to the nearest collider (parry; the border from its
     /// box, see [`World::border_distance`]), 0 if it touches.
-    pub fn segment_clearance(&self, a: Vec2, b: Vec2) -> f32 {
-        self.segment_nearest(a, b).map_or(f32::MAX, |(d, _, _)| d)
+    pub fn segment_clearance(&self, a: Vec2, b: Vec2) -> f64 {
+        self.segment_nearest(a, b).map_or(f64::MAX, |(d, _, _)| d)
     }
 
     /// The segment's closest approach to the colliders: the distance, the point of the
     /// segment where it occurs (where the segment first meets a collider it touches), and
     /// the collider (`None`: the border, measured from the world's box).
-    pub fn segment_nearest(&self, a: Vec2, b: Vec2) -> Option<(f32, Vec2, Option<ColliderHandle>)> {
+    pub fn segment_nearest(&self, a: Vec2, b: Vec2) -> Option<(f64, Vec2, Option<ColliderHandle>)> {
         // The clearance of an end point bounds the answer from above, so only colliders
         // within that distance of the segment's box can be nearer.
         let bound = self.clearance(a).min(self.clearance(b));
@@ -871,7 +871,7 @@ impl World {
             &rapier2d::parry::bounding_volume::Aabb::new(a.min(b), a.max(b)),
             bound + 1e-4,
         );
-        let mut best: Option<(f32, Vec2, Option<ColliderHandle>)> = None;
+        let mut best: Option<(f64, Vec2, Option<ColliderHandle>)> = None;
         for (h, co) in self.query().intersect_aabb_conservative(aabb) {
             if co.user_data == BORDER_TAG {
                 continue;
@@ -928,19 +928,19 @@ impl World {
     }
 
     /// Minimum clearance along a polyline (0 if it touches an obstacle).
-    pub fn path_clearance(&self, points: &[Vec2]) -> f32 {
+    pub fn path_clearance(&self, points: &[Vec2]) -> f64 {
         match points {
-            [] => f32::MAX,
+            [] => f64::MAX,
             [p] => self.clearance(*p),
             _ => points
                 .windows(2)
                 .map(|w| self.segment_clearance(w[0], w[1]))
-                .fold(f32::MAX, f32::min),
+                .fold(f64::MAX, f64::min),
         }
     }
 
     /// The first collider a disc of `radius` swept along the polyline touches, if any.
-    pub fn path_hit(&self, points: &[Vec2], radius: f32) -> Option<(usize, ColliderHandle, Vec2)> {
+    pub fn path_hit(&self, points: &[Vec2], radius: f64) -> Option<(usize, ColliderHandle, Vec2)> {
         if let [p] = points {
             return self.sweep_hit(*p, *p, radius).map(|(h, q)| (0, h, q));
         }
@@ -957,7 +957,7 @@ impl World {
 
     /// [`World::check_endpoint`] for a disc grown to `inflation` (a robot other than the
     /// world's own).
-    pub fn check_endpoint_for(&self, p: Vec2, field: &str, inflation: f32) -> Result<()> {
+    pub fn check_endpoint_for(&self, p: Vec2, field: &str, inflation: f64) -> Result<()> {
         let s = &self.spec;
         let (lo, hi) = (self.origin, self.origin + Vec2::new(s.width, s.height));
         if !p.is_finite() || p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y {
@@ -983,7 +983,7 @@ impl World {
 
 /// The corners of a rectangle of full `size`, turned by `angle_deg` about `center`,
 /// counter-clockwise from the lower left.
-pub fn rectangle_corners(center: Vec2, size: Vec2, angle_deg: f32) -> [Vec2; 4] {
+pub fn rectangle_corners(center: Vec2, size: Vec2, angle_deg: f64) -> [Vec2; 4] {
     let (s, c) = angle_deg.to_radians().sin_cos();
     let h = size / 2.0;
     [(-h.x, -h.y), (h.x, -h.y), (h.x, h.y), (-h.x, h.y)]
@@ -991,10 +991,10 @@ pub fn rectangle_corners(center: Vec2, size: Vec2, angle_deg: f32) -> [Vec2; 4] 
 }
 
 /// `n` points evenly round a circle, the first on the +x side.
-pub fn circle_points(center: Vec2, radius: f32, n: usize) -> Vec<Vec2> {
+pub fn circle_points(center: Vec2, radius: f64, n: usize) -> Vec<Vec2> {
     (0..n)
         .map(|k| {
-            let a = k as f32 / n as f32 * std::f32::consts::TAU;
+            let a = k as f64 / n as f64 * std::f64::consts::TAU;
             center + Vec2::new(a.cos(), a.sin()) * radius
         })
         .collect()
@@ -1093,7 +1093,7 @@ fn part_shapes(piece: &[Vec2]) -> Vec<SharedShape> {
 /// Split a simple polygon (either winding) into convex pieces.
 pub fn convex_parts(points: &[Vec2]) -> Option<Vec<Vec<Vec2>>> {
     let mut ccw: Vec<Vec2> = points.to_vec();
-    let area2: f32 = (0..ccw.len())
+    let area2: f64 = (0..ccw.len())
         .map(|i| ccw[i].perp_dot(ccw[(i + 1) % ccw.len()]))
         .sum();
     if area2 < 0.0 {
@@ -1101,27 +1101,19 @@ pub fn convex_parts(points: &[Vec2]) -> Option<Vec<Vec<Vec2>>> {
     }
     let mut tris: Vec<u32> = Vec::new();
     let mut earcut = earcut::Earcut::new();
-    earcut.earcut(
-        ccw.iter().map(|p| [p.x as f64, p.y as f64]),
-        &[] as &[u32],
-        &mut tris,
-    );
+    earcut.earcut(ccw.iter().map(|p| [p.x, p.y]), &[] as &[u32], &mut tris);
     if tris.is_empty() {
         return None;
     }
     let mut triangles: Vec<[u32; 3]> = tris.chunks(3).map(|t| [t[0], t[1], t[2]]).collect();
     // Hertel-Mehlhorn wants counter-clockwise triangles. earcut winds all its triangles the
     // same way, so all are turned alike, by the sign of their summed area (in f64): turned
-    // one by one, a sliver whose f32 area had the wrong sign ran against its neighbours, and
+    // one by one, a sliver whose f64 area had the wrong sign ran against its neighbours, and
     // the pieces merged across it came out tangled.
     let area: f64 = triangles
         .iter()
         .map(|t| {
-            let (a, b, c) = (
-                ccw[t[0] as usize].as_dvec2(),
-                ccw[t[1] as usize].as_dvec2(),
-                ccw[t[2] as usize].as_dvec2(),
-            );
+            let (a, b, c) = (ccw[t[0] as usize], ccw[t[1] as usize], ccw[t[2] as usize]);
             (b - a).perp_dot(c - a)
         })
         .sum();
@@ -1141,7 +1133,7 @@ mod tests {
     /// little, or touches the border from inside, is not.
     #[test]
     fn obstacles_wholly_outside_are_warned_about() {
-        let o = |name: Option<&str>, center: Vec2, radius: f32| Obstacle {
+        let o = |name: Option<&str>, center: Vec2, radius: f64| Obstacle {
             name: name.map(str::to_string),
             shape: Shape::Circle { center, radius },
         };
@@ -1200,7 +1192,7 @@ mod tests {
         // Outward normal of the edge p0 -> p1 (the triangle lies to its left).
         let along = (p1 - p0).normalize();
         let out = Vec2::new(along.y, -along.x);
-        let offset = |gap: f32| {
+        let offset = |gap: f64| {
             let (a, b) = (p0 + out * (r + gap), p1 + out * (r + gap));
             (a + along * 0.2, b - along * 0.2)
         };
@@ -1242,7 +1234,7 @@ mod tests {
         spec
     }
 
-    fn circle(x: f32, y: f32, r: f32) -> Obstacle {
+    fn circle(x: f64, y: f64, r: f64) -> Obstacle {
         Obstacle {
             name: Some("c".into()),
             shape: Shape::Circle {
@@ -1349,10 +1341,10 @@ mod tests {
         ];
         for _ in 0..5 {
             let n = rng.random_range(200..400);
-            let mut a: Vec<f32> = (0..n)
-                .map(|_| rng.random_range(0.0..std::f32::consts::TAU))
+            let mut a: Vec<f64> = (0..n)
+                .map(|_| rng.random_range(0.0..std::f64::consts::TAU))
                 .collect();
-            a.sort_by(f32::total_cmp);
+            a.sort_by(f64::total_cmp);
             polys.push(
                 a.iter()
                     .map(|&t| {
@@ -1381,7 +1373,7 @@ mod tests {
                         let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
                         p.distance(a + (b - a) * t)
                     })
-                    .fold(f32::MAX, f32::min);
+                    .fold(f64::MAX, f64::min);
                 if edge < 1e-2 {
                     continue;
                 }
@@ -1397,7 +1389,7 @@ mod tests {
         let n = 2000;
         let pts: Vec<Vec2> = (0..n)
             .map(|i| {
-                let a = std::f32::consts::TAU * i as f32 / n as f32;
+                let a = std::f64::consts::TAU * i as f64 / n as f64;
                 Vec2::new(50.0 + 25.0 * a.cos(), 30.0 + 25.0 * a.sin())
             })
             .collect();
@@ -1407,7 +1399,7 @@ mod tests {
         }]))
         .unwrap();
         for k in 0..720 {
-            let a = std::f32::consts::TAU * k as f32 / 720.0;
+            let a = std::f64::consts::TAU * k as f64 / 720.0;
             let dir = Vec2::new(a.cos(), a.sin());
             let inside = Vec2::new(50.0, 30.0) + dir * 24.95;
             let outside = Vec2::new(50.0, 30.0) + dir * 25.05;

@@ -136,7 +136,7 @@ impl Case {
 
     /// The smallest clearance along a polyline.
     pub fn path_clearance(&self, pts: &[Vec2]) -> f64 {
-        let p: Vec<[f64; 2]> = pts.iter().map(|v| [v.x as f64, v.y as f64]).collect();
+        let p: Vec<[f64; 2]> = pts.iter().map(|v| [v.x, v.y]).collect();
         if p.len() == 1 {
             return self.clearance(p[0], p[0]);
         }
@@ -147,7 +147,7 @@ impl Case {
 }
 
 /// A random star-shaped (so simple) polygon round `c`, its corners `r0..r1` from it, in
-/// f32 so that antnav's colliders and this geometry hold the very same polygon.
+/// f64 so that antnav's colliders and this geometry hold the very same polygon.
 pub fn star(rng: &mut ChaCha8Rng, c: [f64; 2], r0: f64, r1: f64) -> Vec<[f64; 2]> {
     let n = rng.random_range(3..14);
     let mut angles: Vec<f64> = (0..n)
@@ -169,11 +169,8 @@ pub fn star(rng: &mut ChaCha8Rng, c: [f64; 2], r0: f64, r1: f64) -> Vec<[f64; 2]
         .iter()
         .map(|a| {
             let r = rng.random_range(r0..r1);
-            // f32 corners, so both geometries hold the very same polygon.
-            [
-                (c[0] + r * a.cos()) as f32 as f64,
-                (c[1] + r * a.sin()) as f32 as f64,
-            ]
+            // f64 corners, so both geometries hold the very same polygon.
+            [(c[0] + r * a.cos()), (c[1] + r * a.sin())]
         })
         .collect()
 }
@@ -182,10 +179,7 @@ pub fn star(rng: &mut ChaCha8Rng, c: [f64; 2], r0: f64, r1: f64) -> Vec<[f64; 2]
 pub fn polygon(points: &[[f64; 2]]) -> (Shape, Geo) {
     (
         Shape::Polygon {
-            points: points
-                .iter()
-                .map(|p| Vec2::new(p[0] as f32, p[1] as f32))
-                .collect(),
+            points: points.iter().map(|p| Vec2::new(p[0], p[1])).collect(),
         },
         Geo::Polygon(points.to_vec()),
     )
@@ -196,8 +190,8 @@ pub fn polygon(points: &[[f64; 2]]) -> (Shape, Geo) {
 pub fn case(seed: u64) -> Case {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5afe_5eed);
     let (w, h) = (40.0f64, 30.0f64);
-    let radius = rng.random_range(0.2..1.0f64) as f32 as f64;
-    let safety = rng.random_range(0.0..0.3f64) as f32 as f64;
+    let radius = rng.random_range(0.2..1.0f64);
+    let safety = rng.random_range(0.0..0.3f64);
     let mut obstacles = Vec::new();
     let mut geo = Vec::new();
     let mut push = |shape: Shape, g: Geo, obstacles: &mut Vec<Obstacle>| {
@@ -210,11 +204,10 @@ pub fn case(seed: u64) -> Case {
     if rng.random_bool(0.4) {
         // A wall across the world with a gap from a little under to a little over the
         // disc's width (grown by safety): the narrow gaps where rounding decides.
-        let x = rng.random_range(12.0..28.0f64) as f32 as f64;
+        let x = rng.random_range(12.0..28.0f64);
         let gap = 2.0 * (radius + safety) * rng.random_range(0.9..1.3f64);
         let y0 = rng.random_range(5.0..25.0 - gap);
-        let y1 = (y0 + gap) as f32 as f64;
-        let y0 = y0 as f32 as f64;
+        let y1 = y0 + gap;
         for (lo, hi) in [(-1.0, y0), (y1, h + 1.0)] {
             let pts = [[x - 0.3, lo], [x + 0.3, lo], [x + 0.3, hi], [x - 0.3, hi]];
             let (s, g) = polygon(&pts);
@@ -239,10 +232,7 @@ pub fn case(seed: u64) -> Case {
             .iter()
             .map(|a| {
                 let r = r0 * (1.0 + 0.15 * (3.0 * a).sin()) + rng.random_range(0.0..0.05);
-                [
-                    (c[0] + r * a.cos()) as f32 as f64,
-                    (c[1] + r * a.sin()) as f32 as f64,
-                ]
+                [(c[0] + r * a.cos()), (c[1] + r * a.sin())]
             })
             .collect();
         let (s, g) = polygon(&pts);
@@ -255,12 +245,12 @@ pub fn case(seed: u64) -> Case {
         ];
         match rng.random_range(0..3) {
             0 => {
-                let r = rng.random_range(0.5..3.0f64) as f32 as f64;
-                let cc = [c[0] as f32 as f64, c[1] as f32 as f64];
+                let r = rng.random_range(0.5..3.0f64);
+                let cc = [c[0], c[1]];
                 push(
                     Shape::Circle {
-                        center: Vec2::new(cc[0] as f32, cc[1] as f32),
-                        radius: r as f32,
+                        center: Vec2::new(cc[0], cc[1]),
+                        radius: r,
                     },
                     Geo::Circle(cc, r),
                     &mut obstacles,
@@ -276,10 +266,7 @@ pub fn case(seed: u64) -> Case {
                     .iter()
                     .map(|&(x, y): &(f64, f64)| {
                         let (x, y) = (x * sx / 2.0, y * sy / 2.0);
-                        [
-                            (c[0] + co * x - s * y) as f32 as f64,
-                            (c[1] + s * x + co * y) as f32 as f64,
-                        ]
+                        [(c[0] + co * x - s * y), (c[1] + s * x + co * y)]
                     })
                     .collect();
                 let (s, g) = polygon(&pts);
@@ -295,14 +282,14 @@ pub fn case(seed: u64) -> Case {
     let spec = WorldSpec {
         name: format!("sweep-{seed}"),
         description: None,
-        width: w as f32,
-        height: h as f32,
+        width: w,
+        height: h,
         cell: 0.5,
         start: Vec2::new(1.0, 1.0),
         goal: Vec2::new(39.0, 29.0),
         robot: RobotSpec {
-            radius: radius as f32,
-            safety: safety as f32,
+            radius,
+            safety,
             ..RobotSpec::default()
         },
         obstacles,
@@ -320,12 +307,9 @@ pub fn case(seed: u64) -> Case {
     // Start and goal: free points (by the independent geometry), far apart.
     let margin = radius + safety + 0.05;
     let pick = |rng: &mut ChaCha8Rng, x0: f64, x1: f64| loop {
-        let p = [
-            rng.random_range(x0..x1) as f32 as f64,
-            rng.random_range(1.0..h - 1.0) as f32 as f64,
-        ];
+        let p = [rng.random_range(x0..x1), rng.random_range(1.0..h - 1.0)];
         if c.clearance(p, p) > margin {
-            return Vec2::new(p[0] as f32, p[1] as f32);
+            return Vec2::new(p[0], p[1]);
         }
     };
     let start = pick(&mut rng, 1.0, 10.0);
@@ -340,7 +324,7 @@ pub fn case(seed: u64) -> Case {
 pub struct Tally {
     pub worlds: usize,
     pub paths: usize,
-    /// Paths closer than radius + safety to an obstacle (beyond f32 rounding).
+    /// Paths closer than radius + safety to an obstacle (beyond f64 rounding).
     pub unsafe_paths: usize,
     /// Runs whose robot disc entered an obstacle with no collision recorded.
     pub missed_collisions: usize,
@@ -370,7 +354,7 @@ impl Tally {
     }
 }
 
-/// Tolerance for f32 rounding of coordinates around 40: far below any gap that matters.
+/// Tolerance for f64 rounding of coordinates around 40: far below any gap that matters.
 pub const TOL: f64 = 1e-3;
 
 /// Plan world `seed` with HACO's defaults, check the path, drive it, check the run.
@@ -406,7 +390,7 @@ pub fn collider_mismatches(c: &Case, seed: u64, found: &mut Vec<String>) -> usiz
         } else {
             c.clearance(p, p)
         };
-        let got = c.world.clearance(Vec2::new(p[0] as f32, p[1] as f32)) as f64;
+        let got = c.world.clearance(Vec2::new(p[0], p[1]));
         if (got - want).abs() > TOL * (1.0 + want) {
             n += 1;
             found.push(format!(
@@ -472,7 +456,7 @@ fn check_case(seed: u64, simulate: bool) -> (Tally, Vec<String>) {
         t.runs_with_collisions = (!o.collisions.is_empty()) as usize;
         // Every step's disc by the independent geometry.
         let entered = o.trajectory.iter().find(|p| {
-            let q = [p.x as f64, p.y as f64];
+            let q = [p.x, p.y];
             c.clearance(q, q) < c.radius - TOL
         });
         if let Some(p) = entered

@@ -22,7 +22,7 @@ pub fn astar_cells(p: &Problem) -> Option<Vec<CellId>> {
 /// stored so that all-zero bits mean "not reached"), so only the cells the search reaches
 /// are ever written; the open list is a binary heap of one 64-bit key per node (f, then
 /// g, `planner::queue::key`; a radix heap over such keys was a third slower). Costs in
-/// f64; the queue orders by f rounded to f32 (optimal to that rounding, a 10^-7 of the
+/// f64; the queue orders by f rounded to f64 (optimal to that rounding, a 10^-7 of the
 /// length) and, among equal f, expands the deeper node first, which settles long straight
 /// corridors without expanding their ties. The octile heuristic is consistent, so a node
 /// is closed once.
@@ -41,7 +41,7 @@ fn search<Q: MonotoneQueue<Key = u64>>(
     let n = g.len();
     let (gi, gj) = g.coords(p.goal_cell);
     let (gi, gj) = (gi as i64, gj as i64);
-    let cell = g.cell as f64;
+    let cell = g.cell;
     let cols = g.cols;
     // Rounded down a little, so it never overestimates. From the cell's column and row,
     // not its id: a division per neighbour pushed cost A* 5-20 % (Berlin_0_256's longest

@@ -20,12 +20,12 @@ use crate::math::Vec2;
 use crate::planner::Problem;
 use crate::planner::scratch::Touched;
 
-pub(crate) fn step_len(cell: f32, dir: usize) -> f64 {
+pub(crate) fn step_len(cell: f64, dir: usize) -> f64 {
     let (di, dj) = DIRS8[dir];
     if di != 0 && dj != 0 {
-        cell as f64 * std::f64::consts::SQRT_2
+        cell * std::f64::consts::SQRT_2
     } else {
-        cell as f64
+        cell
     }
 }
 

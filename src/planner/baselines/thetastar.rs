@@ -49,7 +49,7 @@ fn search(p: &Problem, sight: Sight) -> Option<Vec<Vec2>> {
     let g = p.grid;
     let n = g.len();
     let cols = g.cols;
-    let cell = g.cell as f64;
+    let cell = g.cell;
     let (gi, gj) = g.coords(p.goal_cell);
     // Cost and closed flag per cell, and parent + 1 (0: none): zero until reached, as in
     // the grid A* ([`State`], [`SearchArrays`]).

@@ -83,7 +83,7 @@ impl<'g> View<'g> {
         }
         let g = self.grid;
         let q = (p - g.origin) / g.cell;
-        let (x, y) = (q.x as f64, q.y as f64);
+        let (x, y) = (q.x, q.y);
         for cone in [
             Cone {
                 swap: false,
@@ -286,12 +286,12 @@ mod tests {
 
     /// Whether segment pq meets the square [i - d, i + 1 + d] x [j - d, j + 1 + d]
     /// (Liang-Barsky clipping).
-    fn meets(p: Vec2, q: Vec2, i: usize, j: usize, d: f32) -> bool {
-        let (mut t0, mut t1) = (0.0f32, 1.0f32);
+    fn meets(p: Vec2, q: Vec2, i: usize, j: usize, d: f64) -> bool {
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
         let e = q - p;
         for (delta, lo, hi, at) in [
-            (e.x, i as f32 - d, i as f32 + 1.0 + d, p.x),
-            (e.y, j as f32 - d, j as f32 + 1.0 + d, p.y),
+            (e.x, i as f64 - d, i as f64 + 1.0 + d, p.x),
+            (e.y, j as f64 - d, j as f64 + 1.0 + d, p.y),
         ] {
             if delta == 0.0 {
                 if at < lo || at > hi {
@@ -349,8 +349,8 @@ mod tests {
                 let mut view = View::new(&g);
                 randomise(&mut view, &mut rng, 0.3);
                 // Integer and half-integer coordinates, the edges included.
-                let x = rng.random_range(0..=2 * cols) as f32 / 2.0;
-                let y = rng.random_range(0..=2 * rows) as f32 / 2.0;
+                let x = rng.random_range(0..=2 * cols) as f64 / 2.0;
+                let y = rng.random_range(0..=2 * rows) as f64 / 2.0;
                 let p = Vec2::new(x, y);
                 let Some(own) = g.cell_of(p) else { continue };
                 view.opaque[own] = false;
@@ -358,7 +358,7 @@ mod tests {
                 let seen = seen_from(&mut view, p);
                 for j in 0..rows {
                     for i in 0..cols {
-                        let q = Vec2::new(i as f32 + 0.5, j as f32 + 0.5);
+                        let q = Vec2::new(i as f64 + 0.5, j as f64 + 0.5);
                         if !view.opaque[g.id(i, j)] && keeps_off(&opaque, p, q) {
                             assert!(seen[g.id(i, j)], "{cols} x {rows}: ({i}, {j}) from {p}");
                         }
@@ -386,8 +386,8 @@ mod tests {
             let vy = rng.random_range(0..rows);
             view.opaque[vy * cols + vx] = false;
             let p = Vec2::new(
-                vx as f32 + rng.random_range(0.05..0.95),
-                vy as f32 + rng.random_range(0.05..0.95),
+                vx as f64 + rng.random_range(0.05..0.95),
+                vy as f64 + rng.random_range(0.05..0.95),
             );
             let opaque = opaque_squares(&view);
             let seen = seen_from(&mut view, p);
@@ -399,7 +399,7 @@ mod tests {
                         Vec2::new(0.1, 0.9),
                         Vec2::new(0.9, 0.2),
                     ] {
-                        let q = Vec2::new(i as f32, j as f32) + t;
+                        let q = Vec2::new(i as f64, j as f64) + t;
                         if keeps_off(&opaque, p, q) {
                             assert!(seen[g.id(i, j)], "({i}, {j}) seen from {p}");
                             shown += 1;

@@ -11,14 +11,14 @@ use crate::planner::{LineOfSight, Problem};
 use crate::world::Shape;
 
 /// Arcs are replaced by polygons circumscribing them with at most this angle per side.
-pub const ARC_STEP: f32 = std::f32::consts::TAU / 64.0;
+pub const ARC_STEP: f64 = std::f64::consts::TAU / 64.0;
 
 /// The relative error bound of [`optimal_path`]: the polygons circumscribe the grown
 /// obstacles, so the path is never shorter than the true optimum and at most this much longer
 /// (1 / cos(ARC_STEP / 2) - 1 = 0.12 %, plus 0.02 % for the small outward push that keeps
-/// grazing segments in sight of parry's f32 tests): 0.14 % in all.
+/// grazing segments in sight of parry's f64 tests): 0.14 % in all.
 pub fn optimal_error_bound() -> f64 {
-    1.0 / (ARC_STEP as f64 / 2.0).cos() - 1.0 + 2e-4
+    1.0 / (ARC_STEP / 2.0).cos() - 1.0 + 2e-4
 }
 
 /// Visibility graphs beyond this many vertices are not built (about 60 bytes each with the
@@ -35,9 +35,9 @@ type CornerOf = Option<(Vec2, Vec2, Vec2)>;
 /// The obstacles grown by `r` as rings of vertices, counter-clockwise, each with its corner:
 /// each ring is the polygon circumscribing one convex part grown by `r` (see
 /// [`optimal_error_bound`]), pushed out by `eps` more.
-fn grown_rings_by_corner(shape: &Shape, r: f32, eps: f32) -> Vec<Vec<(Vec2, CornerOf)>> {
+fn grown_rings_by_corner(shape: &Shape, r: f64, eps: f64) -> Vec<Vec<(Vec2, CornerOf)>> {
     let push = 1.0 + 1e-4;
-    let arc = |c: Vec2, a0: f32, sweep: f32, out: &mut Vec<Vec2>| {
+    let arc = |c: Vec2, a0: f64, sweep: f64, out: &mut Vec<Vec2>| {
         if r <= 0.0 {
             // A point robot: the corner itself, nudged outwards along the bisector.
             let mid = a0 + sweep / 2.0;
@@ -45,14 +45,14 @@ fn grown_rings_by_corner(shape: &Shape, r: f32, eps: f32) -> Vec<Vec<(Vec2, Corn
             return;
         }
         let k = (sweep / ARC_STEP).ceil().max(1.0) as usize;
-        let step = sweep / k as f32;
+        let step = sweep / k as f64;
         let rr = r / (step / 2.0).cos() * push + eps;
         // Circumscribing polygon: the two ends on the arc, and between them a vertex at
         // each half step, where the tangents at two whole steps meet (k of them: with one
         // fewer, the side from the last one to the end cut into the grown corner).
         out.push(c + Vec2::new(a0.cos(), a0.sin()) * (r * push + eps));
         for m in 1..=k {
-            let a = a0 + step * (m as f32 - 0.5);
+            let a = a0 + step * (m as f64 - 0.5);
             out.push(c + Vec2::new(a.cos(), a.sin()) * rr);
         }
         let a1 = a0 + sweep;
@@ -62,7 +62,7 @@ fn grown_rings_by_corner(shape: &Shape, r: f32, eps: f32) -> Vec<Vec<(Vec2, Corn
         Shape::Circle { center, radius } => {
             let rr = radius + r;
             let k = 64;
-            let step = std::f32::consts::TAU / k as f32;
+            let step = std::f64::consts::TAU / k as f64;
             let rad = rr / (step / 2.0).cos() * push + eps;
             return vec![
                 crate::world::circle_points(*center, rad, k)
@@ -81,7 +81,7 @@ fn grown_rings_by_corner(shape: &Shape, r: f32, eps: f32) -> Vec<Vec<(Vec2, Corn
     let mut rings = Vec::new();
     for part in convex {
         let mut hull = rapier2d::parry::transformation::convex_hull(&part);
-        let area2: f32 = (0..hull.len())
+        let area2: f64 = (0..hull.len())
             .map(|i| hull[i].perp_dot(hull[(i + 1) % hull.len()]))
             .sum();
         if area2 < 0.0 {
@@ -99,7 +99,7 @@ fn grown_rings_by_corner(shape: &Shape, r: f32, eps: f32) -> Vec<Vec<(Vec2, Corn
             let a0 = n0.y.atan2(n0.x);
             let mut sweep = n1.y.atan2(n1.x) - a0;
             while sweep < 0.0 {
-                sweep += std::f32::consts::TAU;
+                sweep += std::f64::consts::TAU;
             }
             let mut arc_points = Vec::new();
             arc(cur, a0, sweep, &mut arc_points);
@@ -120,7 +120,7 @@ fn union_corner(
     prev: Vec2,
     cur: Vec2,
     next: Vec2,
-    delta: f32,
+    delta: f64,
 ) -> bool {
     let (e0, e1) = (
         (cur - prev).normalize_or_zero(),
@@ -224,14 +224,14 @@ fn graph_vertices(
     let r = los.radius();
     let (w, h) = (world.spec.width, world.spec.height);
     let org = world.origin;
-    // The corners stand a little off the grown obstacles: parry's f32 tests need a margin to
+    // The corners stand a little off the grown obstacles: parry's f64 tests need a margin to
     // see a segment that grazes a grown corner as clear. It is a few rounding steps of the
     // largest coordinate, not a share of the world's size (which made the path 2 % long in a
     // 10,000 m world, and left a 1e6 x 60 world's corridor without a corner).
     let extent = (org.abs() + Vec2::new(w, h)).max_element();
     // 1e-3 stays above parry's 1e-4 disc for a point robot, whose segments graze corners
     // pushed out along their bisectors.
-    let eps = 16.0 * f32::EPSILON * extent + 1e-3;
+    let eps = 16.0 * f64::EPSILON * extent + 1e-3;
     let mut verts = vec![
         Corner {
             at: start,
@@ -243,14 +243,14 @@ fn graph_vertices(
         },
     ];
     // How far past a corner its test points stand (see `union_corner`).
-    let delta = (1e-3 * world.spec.cell).max(64.0 * f32::EPSILON * extent);
-    let mut corner_ok: std::collections::HashMap<[u32; 4], bool> = Default::default();
+    let delta = (1e-3 * world.spec.cell).max(64.0 * f64::EPSILON * extent);
+    let mut corner_ok: std::collections::HashMap<[u64; 4], bool> = Default::default();
     // Whether a corner stands in free space: the grid's clearance of the cell's centre
     // decides where it is more than half a diagonal from the disc's radius (clearances are
     // 1-Lipschitz; a cell that holds no clear point at all fails `may_be_free`), parry
     // elsewhere. On a 512 x 512 maze that spared most of a million distance queries.
     let grid = los.grid;
-    let half_diag = (0.5 * std::f32::consts::SQRT_2 + 1e-3) * grid.cell;
+    let half_diag = (0.5 * std::f64::consts::SQRT_2 + 1e-3) * grid.cell;
     let clear_of = |v: Vec2| {
         if let Some(id) = grid.cell_of(v) {
             if !grid.may_be_free(id) {
@@ -276,7 +276,7 @@ fn graph_vertices(
                 if let Some((prev, cur, next)) = corner
                     && union_corners_only
                     && !*corner_ok
-                        .entry([cur.x, cur.y, prev.x, prev.y].map(f32::to_bits))
+                        .entry([cur.x, cur.y, prev.x, prev.y].map(f64::to_bits))
                         .or_insert_with(|| union_corner(world, prev, cur, next, delta))
                 {
                     continue;
@@ -384,7 +384,7 @@ fn shortest_path_within(
     };
     let mut view = View::new(grid);
     let goal = verts[1].at;
-    let h = |i: usize| verts[i].at.distance(goal) as f64;
+    let h = |i: usize| verts[i].at.distance(goal);
     let mut parent = vec![u32::MAX; n];
     let mut closed = vec![false; n];
     // The vertex whose expansion last offered an edge to each vertex: a sweep that gave up
@@ -444,7 +444,7 @@ fn shortest_path_within(
                 return;
             }
             offered[v] = u as u32;
-            let t = gu + at.distance(b) as f64;
+            let t = gu + at.distance(b);
             heap.push(Reverse((
                 (t + h(v)).to_bits(),
                 t.to_bits(),
@@ -480,7 +480,7 @@ mod tests {
             for j in (i + 1)..n {
                 let (a, b) = (verts[i].at, verts[j].at);
                 if verts[i].tangent_towards(b) && verts[j].tangent_towards(a) && los.clear(a, b) {
-                    let c = (a.distance(b) as f64 * 1e9) as u64;
+                    let c = (a.distance(b) * 1e9) as u64;
                     adj[i].push((j, c));
                     adj[j].push((i, c));
                 }
@@ -496,7 +496,7 @@ mod tests {
         let verts = graph_vertices(&los, start, goal, 100_000, true).unwrap();
         let lazy = shortest_path(&los, &verts, None)
             .unwrap()
-            .map(|p| crate::path::polyline_length(&p) as f64);
+            .map(|p| crate::path::polyline_length(&p));
         let every = every_pair_length(&los, &verts);
         // Every one of these worlds has a path.
         let (a, b) = (lazy.unwrap(), every.unwrap());

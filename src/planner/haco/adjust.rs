@@ -25,7 +25,7 @@ use crate::planner::los::LineOfSight;
 pub fn adjust(
     los: &LineOfSight,
     pts: &[Vec2],
-    min_progress: f32,
+    min_progress: f64,
     interior_steps_clear: bool,
 ) -> Option<Vec<Vec2>> {
     adjust_until(los, pts, min_progress, interior_steps_clear, None).unwrap_or(None)
@@ -52,7 +52,7 @@ const CLOCK_EVERY: usize = 64;
 pub fn adjust_until(
     los: &LineOfSight,
     pts: &[Vec2],
-    min_progress: f32,
+    min_progress: f64,
     interior_steps_clear: bool,
     deadline: Option<std::time::Instant>,
 ) -> Result<Option<Vec<Vec2>>, TimedOut> {
@@ -77,7 +77,7 @@ pub fn adjust_until(
 fn adjust_with_fans(
     los: &LineOfSight,
     pts: &[Vec2],
-    min_progress: f32,
+    min_progress: f64,
     interior_steps_clear: bool,
     deadline: Option<std::time::Instant>,
     fan_run: usize,
@@ -222,14 +222,14 @@ mod tests {
         let mut pts = vec![Vec2::new(10.0, 10.0)];
         for k in 0..12 {
             pts.push(Vec2::new(
-                20.0 + (k % 2) as f32 * 5.0,
-                12.0 + 2.0 * k as f32,
+                20.0 + (k % 2) as f64 * 5.0,
+                12.0 + 2.0 * k as f64,
             ));
         }
         for k in 0..9 {
             pts.push(Vec2::new(
-                30.0 + 5.0 * k as f32,
-                40.0 + (k % 2) as f32 * 3.0,
+                30.0 + 5.0 * k as f64,
+                40.0 + (k % 2) as f64 * 3.0,
             ));
         }
         pts.push(Vec2::new(80.0, 30.0));
@@ -244,7 +244,7 @@ mod tests {
         }
         // The optimum wraps the box grown by 0.5: (10,10) -> (39.5,30.5) -> (60.5,30.5) ->
         // (90,10), about 92.8.
-        let best = 2.0 * 29.5f32.hypot(20.5) + 21.0;
+        let best = 2.0 * 29.5f64.hypot(20.5) + 21.0;
         assert!(len < best * 1.08, "{len} vs optimum about {best}");
         assert_eq!(out.first(), pts.first());
         assert_eq!(out.last(), pts.last());
@@ -299,8 +299,8 @@ mod tests {
             for _ in 0..40 {
                 let mut point = || {
                     Vec2::new(
-                        rng.random_range(0..cols) as f32 + 0.5,
-                        rng.random_range(0..rows) as f32 + 0.5,
+                        rng.random_range(0..cols) as f64 + 0.5,
+                        rng.random_range(0..rows) as f64 + 0.5,
                     )
                 };
                 let (a, b) = (point(), point());

@@ -141,22 +141,22 @@ pub struct HacoConfig {
     /// How a pheromone ant turns the probabilities of eq. (1) into a choice.
     pub choice: ChoiceRule,
     /// α and β of eq. (1).
-    pub alpha: f32,
+    pub alpha: f64,
     /// β (see [`HacoConfig::alpha`]); all8 ants use at least 2.
-    pub beta: f32,
+    pub beta: f64,
     /// η for the forward moves (the paper: none). all8 always uses the distance field.
     pub heuristic: Heuristic,
     /// ρ of eq. (3): the pheromone left after evaporation.
-    pub rho: f32,
+    pub rho: f64,
     /// Initial τ.
-    pub tau0: f32,
+    pub tau0: f64,
     /// P of eq. (5); `None` = the straight distance from start to goal, so that deposits
     /// are of order one whatever the world's units.
-    pub deposit: Option<f32>,
+    pub deposit: Option<f64>,
     /// Shape of the neighbouring area the ants start in (§3.2).
     pub area: AreaShape,
     /// Opening angle of the neighbouring area, degrees.
-    pub opening_deg: f32,
+    pub opening_deg: f64,
     /// Definition 1 (4): the longest walk, in cells. `None`: 4 x (cols + rows), or three times
     /// the grid distance to the goal if that is more.
     pub max_steps: Option<usize>,
@@ -276,7 +276,7 @@ pub struct Walk {
     /// Why the walk ended; only a walk ending in the smell area can be valid.
     pub end: WalkEnd,
     /// The adjusted path and its length, for a valid ant.
-    pub adjusted: Option<(Vec<Vec2>, f32)>,
+    pub adjusted: Option<(Vec<Vec2>, f64)>,
 }
 
 /// One line of the convergence record.
@@ -285,9 +285,9 @@ pub struct IterationStats {
     /// Iteration number, from 1.
     pub iteration: usize,
     /// Best adjusted length so far (null before the first valid ant).
-    pub best_length: Option<f32>,
+    pub best_length: Option<f64>,
     /// This iteration's best.
-    pub iteration_best: Option<f32>,
+    pub iteration_best: Option<f64>,
     /// Ants of this iteration with a valid adjusted path (the ones that deposited pheromone).
     pub valid_ants: usize,
     /// Moves the iteration's ants used (all8 once `auto` has fallen back).
@@ -299,7 +299,7 @@ pub struct IterationStats {
 pub struct ColonyOutcome {
     /// The shortest adjusted path over all iterations and its length, world units; `None` when
     /// no ant was valid.
-    pub best: Option<(Vec<Vec2>, f32)>,
+    pub best: Option<(Vec<Vec2>, f64)>,
     /// The best ant's raw walk (path0 + path1 + path2 before adjusting).
     pub best_walk: Option<Walk>,
     /// The convergence record, one entry per iteration run.
@@ -352,7 +352,7 @@ pub struct Colony<'p, 'a> {
 struct Record {
     /// Iterations since the best length last improved.
     since_better: usize,
-    best: Option<(Vec<Vec2>, f32)>,
+    best: Option<(Vec<Vec2>, f64)>,
     best_walk: Option<Walk>,
     stats: Vec<IterationStats>,
     last_walks: Vec<Walk>,
@@ -415,11 +415,10 @@ impl<'p, 'a> Colony<'p, 'a> {
         let max_steps = config.max_steps.unwrap_or(default_steps);
         let deposit = config
             .deposit
-            .map(|p| p as f64)
-            .unwrap_or_else(|| problem.start.distance(problem.goal).max(g.cell) as f64);
+            .unwrap_or_else(|| problem.start.distance(problem.goal).max(g.cell));
         Colony {
             problem,
-            pheromone: Pheromone::new(g.len(), moves.slots(), config.tau0),
+            pheromone: Pheromone::new(g.len(), moves.slots(), config.tau0 as f32),
             moves,
             // Zero pages, mapped only where a verdict is stored.
             smell_verdict: bytemuck::zeroed_vec(g.len()),
@@ -518,7 +517,8 @@ impl<'p, 'a> Colony<'p, 'a> {
             // (--iterations counts both).
             if probing && record.best.is_none() && iteration >= self.config.probe_iterations {
                 self.moves = Moves::All8;
-                self.pheromone = Pheromone::new(self.problem.grid.len(), 8, self.config.tau0);
+                self.pheromone =
+                    Pheromone::new(self.problem.grid.len(), 8, self.config.tau0 as f32);
                 fell_back = true;
             }
             if stop.is_some() {
@@ -683,7 +683,7 @@ const PHASE_WINDOW: usize = 64;
 const PHASE_TASKS: usize = 1 << 16;
 
 /// Adjusted results by walk key.
-type AdjustCache = HashMap<u64, Option<(Vec<Vec2>, f32)>>;
+type AdjustCache = HashMap<u64, Option<(Vec<Vec2>, f64)>>;
 
 /// The cache, even if a thread panicked holding it (its entries are still valid).
 fn lock(cache: &Mutex<AdjustCache>) -> std::sync::MutexGuard<'_, AdjustCache> {
@@ -691,11 +691,11 @@ fn lock(cache: &Mutex<AdjustCache>) -> std::sync::MutexGuard<'_, AdjustCache> {
 }
 
 /// Eq. (3): τ ← ρτ + Δτ, Δτ from eqs. (4)-(5) over the valid ants only.
-fn update(pheromone: &mut Pheromone, deposit: f64, rho: f32, walks: Vec<Walk>) -> Vec<Walk> {
-    pheromone.evaporate(rho);
+fn update(pheromone: &mut Pheromone, deposit: f64, rho: f64, walks: Vec<Walk>) -> Vec<Walk> {
+    pheromone.evaporate(rho as f32);
     for w in &walks {
         if let Some((_, len)) = &w.adjusted {
-            let amount = deposit / (*len as f64).max(1e-6);
+            let amount = deposit / (*len).max(1e-6);
             for (c, s) in w.cells.iter().zip(&w.slots) {
                 pheromone.deposit(*c, *s as usize, amount);
             }
@@ -981,7 +981,7 @@ impl Ants<'_, '_, '_> {
                 break WalkEnd::TimedOut;
             }
             let centre =
-                g.origin + Vec2::new((ci as f32 + 0.5) * g.cell, (cj as f32 + 0.5) * g.cell);
+                g.origin + Vec2::new((ci as f64 + 0.5) * g.cell, (cj as f64 + 0.5) * g.cell);
             let (dirs, nd) = moves::directions_for_bearing(self.moves, p.goal - centre);
             // J_k(i): the directions whose cell is on the map, free and not tabu.
             let mut cand: [(u8, CellId, f64); 8] = [(0, 0, 0.0); 8];
@@ -1052,7 +1052,7 @@ impl Ants<'_, '_, '_> {
         let p = self.problem;
         let (di, dj) = moves::DIRS8[dir];
         let step = if di != 0 && dj != 0 {
-            p.grid.cell * std::f32::consts::SQRT_2
+            p.grid.cell * std::f64::consts::SQRT_2
         } else {
             p.grid.cell
         };
@@ -1066,7 +1066,7 @@ impl Ants<'_, '_, '_> {
             1.0
         } else {
             let detour = (step + f_next - f_here).max(0.0) / p.grid.cell;
-            1.0 / (1.0 + detour as f64)
+            1.0 / (1.0 + detour)
         };
         // all8 needs the heuristic to reach a far goal: at least β = 2 there.
         let beta = if self.moves == Moves::All8 {
@@ -1184,7 +1184,7 @@ fn roulette(rng: &mut ChaCha8Rng, cand: &[(u8, CellId, f64)]) -> usize {
 
 /// x^e with the common exponents 1 and 2 spared a `powf` (the walk's hot spot otherwise).
 #[inline]
-fn pow(x: f64, e: f32) -> f64 {
+fn pow(x: f64, e: f64) -> f64 {
     if e == 1.0 {
         x
     } else if e == 2.0 {
@@ -1192,7 +1192,7 @@ fn pow(x: f64, e: f32) -> f64 {
     } else if e == 0.0 {
         1.0
     } else {
-        x.powf(e as f64)
+        x.powf(e)
     }
 }
 
@@ -1234,7 +1234,7 @@ mod tests {
         assert_eq!(*pts.last().unwrap(), w.spec.goal);
         assert!(w.path_hit(&pts, 3.0).is_none());
         // Round a 50-high wall: at least the taut path over a corner, at most 30% more.
-        let taut = 2.0 * (47.0f32).hypot(28.0);
+        let taut = 2.0 * (47.0f64).hypot(28.0);
         assert!(len >= taut * 0.99 && len < taut * 1.3, "{len} vs {taut}");
         assert_eq!(out.stats.len(), 40);
         assert!(!out.fell_back_to_all8);
@@ -1270,7 +1270,7 @@ mod tests {
     fn the_update_applies_eqs_3_to_5_over_valid_ants_only() {
         // Eq. (3): τ ← ρτ + Σ_k Δτ_k; eqs. (4)-(5): Δτ_k = P / L_k on the (cell, direction)
         // pairs ant k left by, for valid ants only. P = 10, ρ = 0.9, τ0 = 1.
-        let walk = |cells: Vec<CellId>, slots: Vec<u8>, len: Option<f32>| Walk {
+        let walk = |cells: Vec<CellId>, slots: Vec<u8>, len: Option<f64>| Walk {
             ant: 0,
             random: false,
             end: if len.is_some() {

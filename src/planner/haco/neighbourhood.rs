@@ -38,11 +38,11 @@ pub struct NeighbouringArea {
     /// The nest, A.
     pub apex: Vec2Json,
     /// d: the sector's radius or the triangle's height.
-    pub radius: f32,
+    pub radius: f64,
     /// Direction the area faces (towards the goal), radians.
-    pub heading: f32,
+    pub heading: f64,
     /// Opening angle at the apex, degrees.
-    pub opening_deg: f32,
+    pub opening_deg: f64,
     /// Each ant's starting point (a cell centre, or the start itself).
     pub positions: Vec<Vec2Json>,
     /// Each ant's starting cell, in the order of `positions` (not in the JSON).
@@ -51,12 +51,12 @@ pub struct NeighbouringArea {
 }
 
 /// `[x, y]` in JSON.
-pub type Vec2Json = [f32; 2];
+pub type Vec2Json = [f64; 2];
 
 impl NeighbouringArea {
     /// Lay out `ants` starting points over the area of `shape` and `opening_deg` at `p`'s
     /// start, facing its goal (see the module doc).
-    pub fn build(p: &Problem, shape: AreaShape, opening_deg: f32, ants: usize) -> Self {
+    pub fn build(p: &Problem, shape: AreaShape, opening_deg: f64, ants: usize) -> Self {
         let start = p.start;
         let to_goal = p.goal - start;
         let heading = to_goal.y.atan2(to_goal.x);
@@ -67,7 +67,7 @@ impl NeighbouringArea {
         let mut positions = Vec::with_capacity(ants);
         let mut cells = Vec::with_capacity(ants);
         for k in 0..ants {
-            let phi = -half + (2.0 * half) * (k as f32 + 0.5) / ants as f32;
+            let phi = -half + (2.0 * half) * (k as f64 + 0.5) / ants as f64;
             let reach = match shape {
                 AreaShape::Sector => d,
                 // On the far side of an isosceles triangle of height d.
@@ -95,7 +95,7 @@ impl NeighbouringArea {
 /// the start's component, so it needs no look at the distance field, which is only known
 /// within a few cells of the shortest route (`FIELD_MARGIN_CELLS`): asking it dropped the
 /// arc's outer positions, which the paper's neighbouring area (§3.3) keeps.
-fn place(p: &Problem, start: Vec2, dir: Vec2, reach: f32) -> (Vec2, CellId) {
+fn place(p: &Problem, start: Vec2, dir: Vec2, reach: f64) -> (Vec2, CellId) {
     let mut r = reach;
     while r >= p.grid.cell * 0.5 {
         if let Some(c) = p.grid.cell_of(start + dir * r) {
@@ -149,7 +149,7 @@ mod tests {
             let v = Vec2::new(pos[0], pos[1]) - start;
             // On the arc (within a cell's snapping), inside the 140 degree opening.
             assert!((v.length() - 13.0).abs() <= 0.75, "{pos:?}");
-            assert!(v.y.atan2(v.x).abs() <= 70f32.to_radians() + 0.08, "{pos:?}");
+            assert!(v.y.atan2(v.x).abs() <= 70f64.to_radians() + 0.08, "{pos:?}");
             assert!(g.is_free(c));
             // path0 is safe for the robot.
             assert!(w.segment_clear(start, Vec2::new(pos[0], pos[1]), 2.0));
