@@ -1,5 +1,5 @@
 //! The safety sweep (issue #12): 10,000 seeded random worlds (concave polygons, rotated
-//! rectangles, circles, narrow gaps), each planned with HACO's defaults and driven; every
+//! rectangles, circles, narrow gaps), each planned by every planner and driven; every
 //! path and every run checked by an independent f64 geometry (tests/support/sweep.rs), not
 //! the planner's own line of sight. CI runs 300 of them (tests/safety_sweep.rs).
 //!
@@ -46,19 +46,26 @@ fn main() {
     }
     let secs = t0.elapsed().as_secs_f64();
     println!(
-        "| worlds | collider mismatches | paths found | no path | unsafe paths | runs | runs with collisions | missed collisions | wrong \"no path\" | crashes | seconds |"
+        "| worlds | collider mismatches | paths found (6 planners) | no path | unsafe paths | wrong clearance claims | runs | runs with collisions | mover runs | mover contacts (between steps) | missed collisions | grazing validations | false valid | false collision | wrong \"no path\" | crashes | seconds |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     println!(
-        "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {secs:.0} |",
+        "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {secs:.0} |",
         total.worlds,
         total.collider_mismatches,
         total.paths,
         total.no_path,
         total.unsafe_paths,
+        total.wrong_clearance,
         total.runs,
         total.runs_with_collisions,
+        total.mover_runs,
+        total.mover_contacts,
+        total.between_step_contacts,
         total.missed_collisions,
+        total.validations,
+        total.false_valid,
+        total.false_collision,
         total.wrong_no_path,
         total.crashes
     );
@@ -72,14 +79,15 @@ fn main() {
             "runs_with_collisions": total.runs_with_collisions,
             "missed_collisions": total.missed_collisions, "wrong_no_path": total.wrong_no_path,
             "crashes": total.crashes, "collider_mismatches": total.collider_mismatches,
+            "wrong_clearance": total.wrong_clearance, "mover_runs": total.mover_runs,
+            "mover_contacts": total.mover_contacts,
+            "between_step_contacts": total.between_step_contacts,
+            "validations": total.validations, "false_valid": total.false_valid,
+            "false_collision": total.false_collision,
             "details": details, "seconds": secs,
         });
         std::fs::write(path, serde_json::to_string_pretty(&doc).unwrap()).unwrap();
     }
-    let bad = total.unsafe_paths
-        + total.missed_collisions
-        + total.wrong_no_path
-        + total.crashes
-        + total.collider_mismatches;
+    let bad = total.bad();
     std::process::exit(if bad == 0 { 0 } else { 1 });
 }

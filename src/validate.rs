@@ -211,6 +211,51 @@ pub struct Validation {
     pub optimum_note: Option<String>,
     /// When most of the path lies outside the world: the shift that would bring it in.
     pub frame_hint: Option<String>,
+    /// The movers (by name) whose shape at t = 0 the disc of `radius` swept along the path
+    /// touches, each with the first segment that does: a warning, not a verdict.
+    pub movers_on_path: Vec<MoverOnPath>,
+}
+
+/// A mover standing on the path at t = 0.
+#[derive(Debug, Clone, Serialize)]
+pub struct MoverOnPath {
+    /// The mover's name (`mover #k` when unnamed).
+    pub mover: String,
+    /// The first segment whose swept disc touches it.
+    pub segment: usize,
+}
+
+/// The movers whose colliders (where they stand now: t = 0 for a fresh world) the disc of
+/// `r` swept along `segments` touches, with the first segment that does.
+fn movers_met(world: &World, segments: &[(usize, Vec2, Vec2)], r: f64) -> Vec<(String, usize)> {
+    let mut out: Vec<(String, usize)> = Vec::new();
+    if world.movers.is_empty() {
+        return out;
+    }
+    let r = r.max(1e-4);
+    for &(i, a, b) in segments {
+        let q = world.query_with_movers();
+        let hits: Vec<String> = if a.distance_squared(b) < 1e-12 {
+            q.intersect_shape(Pose2::translation(a.x, a.y), &Ball::new(r))
+                .filter(|(h, _)| matches!(world.tag(*h), Some(ColliderTag::Mover(_))))
+                .map(|(h, _)| world.label(h))
+                .collect()
+        } else {
+            q.intersect_shape(Pose2::IDENTITY, &Capsule::new(a, b, r))
+                .filter(|(h, co)| {
+                    matches!(world.tag(*h), Some(ColliderTag::Mover(_)))
+                        && crate::world::capsule_meets(co, a, b, r)
+                })
+                .map(|(h, _)| world.label(h))
+                .collect()
+        };
+        for name in hits {
+            if !out.iter().any(|(n, _)| *n == name) {
+                out.push((name, i));
+            }
+        }
+    }
+    out
 }
 
 impl Validation {
@@ -397,6 +442,20 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
         ));
     }
     let min_clearance = nearest.as_ref().map_or(f64::MAX, |m| m.clearance);
+    // Movers where they stand at t = 0: not obstacles of the static check (they move on),
+    // but a path through one parked there is worth a warning (issue #41: it was silent).
+    let movers_on_path = movers_met(world, &segments, radius);
+    if let Some((name, seg)) = movers_on_path.first() {
+        warnings.push(format!(
+            "mover {name} stands on the path at t = 0 (segment {seg}{}): the static check \
+             leaves movers out; `antnav simulate` drives their motion",
+            if movers_on_path.len() > 1 {
+                format!("; {} movers in all", movers_on_path.len())
+            } else {
+                String::new()
+            }
+        ));
+    }
 
     // 4. Feasibility.
     let mut duplicates = Vec::new();
@@ -518,6 +577,10 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
         short_segments: short_segments.into_iter().take(MAX_LISTED).collect(),
         duplicates: duplicates.into_iter().take(MAX_LISTED).collect(),
         optimum_length,
+        movers_on_path: movers_on_path
+            .into_iter()
+            .map(|(mover, segment)| MoverOnPath { mover, segment })
+            .collect(),
         length_ratio,
         optimum_note,
         frame_hint,

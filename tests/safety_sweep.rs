@@ -1,5 +1,7 @@
-//! The safety sweep's CI share (issue #12): 300 seeded random worlds, every path and every
-//! simulated run checked by an independent f64 geometry (tests/support/sweep.rs).
+//! The safety sweep's CI share (issues #12, #41): 300 seeded random worlds, every planner's
+//! path, every clearance claim, every simulated run (movers crossing between steps
+//! included) and `validate` on grazing paths checked by an independent f64 geometry
+//! (tests/support/sweep.rs) at 1e-9 of the world's size.
 //! `cargo run --release --example safety_sweep` runs 10,000.
 
 #[path = "support/sweep.rs"]
@@ -13,17 +15,15 @@ fn three_hundred_random_worlds_give_no_unsafe_path_no_missed_collision_no_wrong_
         total.add(&sweep::run_case(seed, seed % 3 == 0, &mut details));
     }
     assert_eq!(total.worlds, 300);
+    assert!(total.bad() == 0, "{total:?}: {details:#?}");
+    // The sweep exercised what it checks: paths of every planner, runs driven, movers met
+    // between two steps, grazing paths validated.
+    assert!(total.paths > 1000 && total.runs > 50, "{total:?}");
     assert!(
-        total.unsafe_paths
-            + total.missed_collisions
-            + total.wrong_no_path
-            + total.crashes
-            + total.collider_mismatches
-            == 0,
-        "{total:?}: {details:#?}"
+        total.mover_runs > 20 && total.between_step_contacts > 0,
+        "{total:?}"
     );
-    // The sweep exercised what it checks: paths found, runs driven, some "no path" worlds.
-    assert!(total.paths > 200 && total.runs > 50, "{total:?}");
+    assert!(total.validations > 1000, "{total:?}");
 }
 
 #[test]
@@ -69,10 +69,6 @@ fn a_gap_no_grid_resolves_is_found_by_the_visibility_graph() {
     // undecided) while the exact optimum passes it.
     let mut details = Vec::new();
     let t = sweep::run_case(6356, false, &mut details);
-    assert_eq!(t.paths, 1, "{details:?}");
-    assert_eq!(
-        t.unsafe_paths + t.wrong_no_path + t.collider_mismatches,
-        0,
-        "{details:?}"
-    );
+    assert!(t.paths >= 1, "{details:?}");
+    assert_eq!(t.bad(), 0, "{details:?}");
 }

@@ -98,7 +98,9 @@ fn load(args: &ValidateArgs) -> Result<(World, bool)> {
     let file = &args.world;
     let kind = antnav::maps::kind_of(file);
     let mut world = match kind {
-        antnav::maps::InputKind::Scenario => antnav::scenario::Scenario::from_file(file)?.world,
+        antnav::maps::InputKind::Scenario => antnav::scenario::Scenario::from_file(file)?
+            .world_at_zero()
+            .map_err(|e| e.in_file(file))?,
         _ => antnav::maps::load_world_checking(file, false, false)?,
     };
     world

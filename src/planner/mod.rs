@@ -321,6 +321,10 @@ pub struct PlanReport {
     pub gap_taken: bool,
     /// Whether the colony started from a previous plan's pheromone (a warm replan), not τ0.
     pub warm_started: bool,
+    /// Whether the path the algorithm found failed the final exact check (it came closer
+    /// than radius + safety, less the world's tolerance, to a collider: issue #41) and was
+    /// replaced by the exact-edge grid A* path, shortcut; a note says by how much it failed.
+    pub repaired: bool,
     /// What it took off the path's length, world units (0 when it could not shorten it);
     /// null when it did not run.
     pub refined_gain: Option<f64>,
@@ -353,14 +357,18 @@ impl PlanReport {
 
 /// The polyline with every interior point dropped that lies on the segment between its
 /// neighbours (same direction, within rounding): the same set of points, so the same
-/// clearance, from far fewer segment queries (a grid path has one point per cell).
+/// clearance, from far fewer segment queries (a grid path has one point per cell). The
+/// test allows a sine of 1e-12 between the two directions, so a dropped point lies within
+/// 1e-12 of a segment's length off the merged one: far under the exactness tolerance
+/// ([`World::tolerance`]); a looser 1e-6 once let a merged path's clearance differ from the
+/// path's by a few millionths of its length.
 fn merge_collinear(pts: &[Vec2]) -> Vec<Vec2> {
     let mut out: Vec<Vec2> = Vec::with_capacity(pts.len());
     for &p in pts {
         if out.len() >= 2 {
             let (a, b) = (out[out.len() - 2], out[out.len() - 1]);
             let (u, v) = (b - a, p - b);
-            if u.perp_dot(v).abs() <= 1e-6 * u.length() * v.length() && u.dot(v) > 0.0 {
+            if u.perp_dot(v).abs() <= 1e-12 * u.length() * v.length() && u.dot(v) > 0.0 {
                 *out.last_mut().unwrap() = p;
                 continue;
             }
@@ -462,8 +470,81 @@ pub fn plan_with_memory(
 }
 
 /// [`plan_with_memory`], keeping the pheromone only where a caller asked for it: on a
-/// 2000 x 2000 grid a copy of it is 48 MB.
+/// 2000 x 2000 grid a copy of it is 48 MB. Every plan, of every algorithm, ends at the exact
+/// gate ([`exact_gate`]).
 fn plan_keeping(
+    world: &World,
+    grid: &Grid,
+    start: Vec2,
+    goal: Vec2,
+    config: &HacoConfig,
+    grid_ms: f64,
+    memory: Option<&mut Option<ColonyMemory>>,
+) -> PlanResult {
+    let t0 = Instant::now();
+    let mut result = plan_with_fallbacks(world, grid, start, goal, config, grid_ms, memory);
+    exact_gate(world, grid, (start, goal), &mut result.report);
+    result.report.search_ms = result
+        .report
+        .search_ms
+        .max(t0.elapsed().as_secs_f64() * 1e3);
+    result.report.plan_ms = result.report.grid_ms + result.report.search_ms;
+    result
+}
+
+/// The last stage of every plan (issue #41): the path's clearance, measured exactly (f64
+/// parry distances from every segment to every collider, [`World::path_clearance`]), must
+/// be at least radius + safety less the world's tolerance ([`World::tolerance`]). Every
+/// stage before tests its segments exactly, so a path that fails here is a defect of one of
+/// them; it is not returned as it is. It is replaced by the exact-edge grid A* path (every
+/// step passed the exact test), shortcut by the exact line of sight and measured again
+/// (`repaired: true`, with a note of by how much the first path failed); where that fails
+/// too, the plan reports no path and says why.
+pub fn exact_gate(
+    world: &World,
+    grid: &Grid,
+    (start, goal): (Vec2, Vec2),
+    report: &mut PlanReport,
+) {
+    let need = grid.inflation - world.tolerance();
+    let Some(got) = report.min_clearance.filter(|_| report.found) else {
+        return;
+    };
+    if got >= need {
+        return;
+    }
+    let algo = report.algo.clone();
+    let why = format!(
+        "the {algo} path came {got} from an obstacle, under radius + safety = {} (by {:.3e})",
+        grid.inflation,
+        grid.inflation - got
+    );
+    let repaired = Problem::new(world, grid, start, goal).ok().and_then(|p| {
+        baselines::exact_grid_path(&p).map(|pts| haco::adjust::shortcut(&p.los, &pts))
+    });
+    match repaired {
+        Some(pts) if world.path_clearance(&merge_collinear(&pts)) >= need => {
+            report.set_path(world, start, goal, pts);
+            report.repaired = true;
+            report.notes.push(format!(
+                "{why}: replaced by the exact-edge grid A* path, shortcut"
+            ));
+        }
+        _ => {
+            report.found = false;
+            report.path = Path::default();
+            report.length = None;
+            report.min_clearance = None;
+            report.reason = Some(format!(
+                "{why}, and the exact-edge grid A* found no path that keeps it"
+            ));
+        }
+    }
+}
+
+/// The plan on the caller's grid, then, where it found nothing, the ladder of finer grids
+/// and the continuous last resorts.
+fn plan_with_fallbacks(
     world: &World,
     grid: &Grid,
     start: Vec2,
@@ -770,6 +851,7 @@ impl PlanReport {
             gap_candidate: None,
             gap_taken: false,
             warm_started: false,
+            repaired: false,
             los_queries: 0,
             los_casts: 0,
         }

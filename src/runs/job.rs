@@ -171,12 +171,6 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
         }
     }
     let radius = world.spec.robot.radius;
-    // A given path is checked before it is driven: one that starts outside the world or
-    // inside an obstacle is refused; the rest is reported (issue #13).
-    let validation = match &opts.path {
-        Some(pts) => Some(check_given_path(&world, pts, opts)?),
-        None => None,
-    };
     // The run's goal is the world's (or --goal), never merely a given path's last point.
     let goal = world.spec.goal;
     let drive = DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
@@ -200,9 +194,18 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
     let mut hook = ScenarioHook::new(&events, opts.config.clone(), opts.replan, goal, radius);
     hook.enable_sensing(&world, params.desired_speed, drive.max_wheel_accel)
         .map_err(|e| e.in_file(input))?;
-    // Events at t = 0 happen before planning, unless they land on the robot.
-    let start = world.spec.start;
+    // Events at t = 0 happen before planning, unless they land on the robot (where a given
+    // path puts it: its first point).
+    let start = opts.path.as_ref().map_or(world.spec.start, |p| p[0]);
     hook.apply_initial(&mut world, start);
+    // A given path is checked before it is driven, against the world at t = 0 (issue #41:
+    // the events at t = 0 were not yet applied, so a path through an obstacle they add was
+    // called valid): one that starts outside the world, away from the start, or inside an
+    // obstacle is refused; the rest is reported (issue #13).
+    let validation = match &opts.path {
+        Some(pts) => Some(check_given_path(&world, pts, opts)?),
+        None => None,
+    };
     let initial: Vec<(usize, crate::world::Obstacle)> = world
         .active_obstacles()
         .map(|(i, o)| (i, o.clone()))
@@ -319,6 +322,17 @@ fn check_given_path(
             p.y,
             world.label(h),
             world.clearance(p)
+        )));
+    }
+    if v.start_offset > v.start_tolerance {
+        // The robot would start where the path does, not at the run's start: a path from
+        // elsewhere (say one that starts at the goal) is another run's (issue #41: it ended
+        // `goal_reached`, distance 0, exit 0).
+        return Err(Error::input(format!(
+            "--path: the first point [{}, {}] is {:.3} from the start [{}, {}] (tolerance \
+             {}): the run starts at the world's start, or --start; give a path that starts \
+             there",
+            p.x, p.y, v.start_offset, v.start[0], v.start[1], v.start_tolerance
         )));
     }
     Ok(v)

@@ -109,6 +109,33 @@ struct RawMove {
 pub use crate::maps::{is_scenario, is_scenario_file};
 
 impl Scenario {
+    /// The world at t = 0, as `validate` checks it: the file's world with every event at
+    /// t = 0 applied in the file's order (issue #41: they were ignored, so a path through an
+    /// obstacle added at t = 0 was called valid). A run applies the same events before it
+    /// plans ([`ScenarioHook::apply_initial`]), but for one that lands on the robot where it
+    /// stands, which it applies at its first step.
+    pub fn world_at_zero(self) -> Result<World> {
+        let mut world = self.world;
+        for e in self.events.iter().filter(|e| e.at <= 1e-6) {
+            match &e.action {
+                Action::Add(o) => {
+                    world.add_obstacle(o.clone())?;
+                }
+                Action::Remove(name) => {
+                    world.remove_obstacle(name)?;
+                }
+                Action::Move {
+                    name,
+                    center,
+                    angle_deg,
+                } => {
+                    world.move_obstacle(name, *center, *angle_deg)?;
+                }
+            }
+        }
+        Ok(world)
+    }
+
     /// Read and check a scenario file: its world (any format [`crate::maps`] reads), the
     /// overrides, and the events, each `remove` and `move` naming an obstacle present at its
     /// time.

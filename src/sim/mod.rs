@@ -21,6 +21,14 @@ use crate::world::{RobotSpec, World};
 pub use control::{Command, Controller, PurePursuit, PurePursuitParams, RobotState};
 pub use robot::DiffDrive;
 
+/// [`SimConfig::stall_time`]'s default, seconds.
+pub const DEFAULT_STALL_TIME: f64 = 30.0;
+
+/// A run keeps at most this many trajectory samples (2^20, about 56 MB): a longer run keeps
+/// every second step's, then every fourth's, and so on ([`SimOutcome::trajectory_stride`]),
+/// so that its memory stays bounded whatever `--max-time` allows.
+pub const MAX_TRAJECTORY_SAMPLES: usize = 1 << 20;
+
 /// Run settings.
 #[derive(Debug, Clone, Serialize)]
 pub struct SimConfig {
@@ -34,6 +42,15 @@ pub struct SimConfig {
     /// End the run when progress along the path has not grown by a tenth of the robot's
     /// scale for this long, seconds (default 5).
     pub stuck_time: f64,
+    /// End the run [`EndReason::Stalled`] when the robot has not moved a tenth of its scale
+    /// for this long, seconds (default 30), whatever kept it: a collision monitor holding
+    /// it behind a mover that never leaves, or replans that each give it the same blocked
+    /// path. Waiting does not count as stuck ([`SimConfig::stuck_time`]); waiting forever is
+    /// stalled (issue #41: with `--max-time 1e12` such a run never ended).
+    pub stall_time: f64,
+    /// Most trajectory samples kept ([`MAX_TRAJECTORY_SAMPLES`] by default); beyond, every
+    /// second step's, then every fourth's, ...
+    pub max_trajectory_samples: usize,
     /// Where the run must end and within what distance (issue #13): when the controller
     /// reaches the end of its path farther than this from it, the run ends
     /// [`EndReason::PathEndedShort`]. `None`: the path's end is the goal (a planned path).
@@ -48,6 +65,8 @@ impl Default for SimConfig {
             max_time: None,
             stop_on_collision: false,
             stuck_time: 5.0,
+            stall_time: DEFAULT_STALL_TIME,
+            max_trajectory_samples: MAX_TRAJECTORY_SAMPLES,
             goal: None,
         }
     }
@@ -154,6 +173,7 @@ impl SimOutcome {
             contact_events: 0,
             sim_ms: 0.0,
             trajectory: Vec::new(),
+            trajectory_stride: 1,
         }
     }
 }
@@ -209,6 +229,9 @@ pub enum EndReason {
     /// Progress along the path stalled for [`SimConfig::stuck_time`]; also a run with no path
     /// to drive.
     Stuck,
+    /// The robot did not move for [`SimConfig::stall_time`] although it was waiting (held by
+    /// its collision monitor, or replanning onto the same blocked way).
+    Stalled,
     /// The robot touched an obstacle and [`SimConfig::stop_on_collision`] was set.
     Collision,
     /// A replan after a what-if event found no path.
@@ -224,6 +247,7 @@ impl EndReason {
             EndReason::GoalReached => "goal_reached",
             EndReason::MaxTime => "max_time",
             EndReason::Stuck => "stuck",
+            EndReason::Stalled => "stalled",
             EndReason::Collision => "collision",
             EndReason::Blocked => "blocked",
             EndReason::PathEndedShort => "path_ended_short",
@@ -257,9 +281,12 @@ pub struct SimOutcome {
     /// Wall time of the run, ms.
     pub sim_ms: f64,
     /// One sample per step, the start first (not in the JSON; `simulate --trajectory` writes
-    /// it as CSV).
+    /// it as CSV); every `trajectory_stride`-th step's in a run of more than
+    /// [`MAX_TRAJECTORY_SAMPLES`] steps.
     #[serde(skip)]
     pub trajectory: Vec<Sample>,
+    /// 1, or the steps between two kept samples of a run too long to keep every one.
+    pub trajectory_stride: usize,
 }
 
 /// What a [`Hook`] wants after looking at the world before a step.
@@ -405,7 +432,8 @@ impl<'a> Run<'a> {
         // 1e12` once asked for petabytes up front), and a run stops long before it when
         // stuck.
         let capacity = ((max_time / cfg.dt) as usize).min(1 << 16) + 2;
-        let monitor = Monitor::new(world, path, radius, heading0, capacity);
+        let mut monitor = Monitor::new(world, path, radius, heading0, capacity);
+        monitor.max_samples = cfg.max_trajectory_samples;
         Run {
             world,
             drive,
@@ -461,6 +489,9 @@ impl<'a> Run<'a> {
         }
         if self.t - self.monitor.last_progress_t > cfg.stuck_time {
             return Some(EndReason::Stuck);
+        }
+        if self.t - self.monitor.moved_t > cfg.stall_time {
+            return Some(EndReason::Stalled);
         }
         let (t, pos, heading) = (self.t, self.pos, self.heading);
         let rb = &self.world.physics.bodies[self.body];
@@ -534,9 +565,9 @@ impl<'a> Run<'a> {
         let vel = self.world.physics.bodies[self.body].linvel();
         let new_collision = self.monitor.after_step(
             self.world,
-            self.pos,
+            (pos, self.pos),
             self.heading,
-            self.t,
+            (t, self.t),
             c,
             self.controller.progress(),
             self.scale,
@@ -611,6 +642,15 @@ struct Monitor {
     /// The path being followed (replaced on a replan), for the tracking error.
     tracked: Vec<Vec2>,
     trajectory: Vec<Sample>,
+    /// Steps between two kept samples (doubled each time the trajectory fills up), and the
+    /// steps since the last kept one.
+    stride: usize,
+    since_kept: usize,
+    max_samples: usize,
+    /// Where the robot was when it last moved a tenth of its scale, and when (for
+    /// [`EndReason::Stalled`]).
+    moved_from: Vec2,
+    moved_t: f64,
 }
 
 impl Monitor {
@@ -641,12 +681,36 @@ impl Monitor {
             distance: 0.0,
             tracked: path.to_vec(),
             trajectory,
+            stride: 1,
+            since_kept: 0,
+            max_samples: MAX_TRAJECTORY_SAMPLES,
+            moved_from: pos,
+            moved_t: 0.0,
         }
+    }
+
+    /// Keep `sample`, every `stride`-th step's; when the trajectory is full, every other
+    /// sample kept so far is dropped and the stride doubles.
+    fn keep(&mut self, sample: Sample) {
+        self.since_kept += 1;
+        if self.since_kept < self.stride {
+            return;
+        }
+        self.since_kept = 0;
+        if self.trajectory.len() >= self.max_samples.max(2) {
+            let mut k = 0;
+            self.trajectory.retain(|_| {
+                k += 1;
+                k % 2 == 1
+            });
+            self.stride *= 2;
+        }
+        self.trajectory.push(sample);
     }
 
     /// After the world changed under the robot (a scenario's event): a new collision?
     fn after_change(&mut self, world: &World, pos: Vec2, t: f64, vel: Vec2) -> bool {
-        self.sense(world, pos, t, vel)
+        self.sense(world, pos, t, vel, None)
     }
 
     /// A new path to follow from time `t`: progress counts afresh.
@@ -661,15 +725,15 @@ impl Monitor {
     fn after_step(
         &mut self,
         world: &World,
-        pos: Vec2,
+        (prev, pos): (Vec2, Vec2),
         heading: f64,
-        t: f64,
+        (t0, t): (f64, f64),
         cmd: control::Command,
         progress: f64,
         scale: f64,
         vel: Vec2,
     ) -> bool {
-        let new_collision = self.sense(world, pos, t, vel);
+        let new_collision = self.sense(world, pos, t, vel, Some((prev, t0)));
         self.max_tracking = self
             .max_tracking
             .max(distance_to_polyline(pos, &self.tracked));
@@ -677,7 +741,10 @@ impl Monitor {
             self.best_progress = progress;
             self.last_progress_t = t;
         }
-        self.trajectory.push(Sample {
+        if pos.distance(self.moved_from) > 0.1 * scale {
+            (self.moved_from, self.moved_t) = (pos, t);
+        }
+        self.keep(Sample {
             t,
             x: pos.x,
             y: pos.y,
@@ -689,13 +756,21 @@ impl Monitor {
         new_collision
     }
 
-    /// Collisions (new ones recorded; `true` if any) and clearance at `pos`.
-    fn sense(&mut self, world: &World, pos: Vec2, t: f64, vel: Vec2) -> bool {
+    /// Collisions (new ones recorded; `true` if any) and clearance at `pos`; with `prev`
+    /// (where the robot was, and when), the motion since is checked too.
+    fn sense(
+        &mut self,
+        world: &World,
+        pos: Vec2,
+        t: f64,
+        vel: Vec2,
+        prev: Option<(Vec2, f64)>,
+    ) -> bool {
         let new_collision = check_collisions(
             world,
             (pos, vel),
             &self.disc,
-            t,
+            (prev, t),
             &mut self.touching,
             &mut self.collisions,
         );
@@ -717,17 +792,24 @@ impl Monitor {
             contact_events: self.contact_events,
             sim_ms,
             trajectory: self.trajectory,
+            trajectory_stride: self.stride,
         }
     }
 }
 
 /// Record the colliders (static ones and movers) the robot disc at `pos`, moving at `vel`,
-/// newly touches; returns whether there was one.
+/// newly touches; returns whether there was one. With `prev` (the robot's centre at the
+/// last sample, and its time) the motion between the two samples is checked too (issue
+/// #41: a fast mover, or a coarse `--dt`, can pass through the robot between two samples):
+/// each collider the disc did not touch at the last sample gets an exact time of first
+/// contact over the step from parry's shape cast of the two motions ([`swept_contacts`]),
+/// and the collision is recorded at that time and place, whether or not the two still
+/// touch at the step's end.
 fn check_collisions(
     world: &World,
     (pos, vel): (Vec2, Vec2),
     disc: &Ball,
-    t: f64,
+    (prev, t): (Option<(Vec2, f64)>, f64),
     touching: &mut Vec<ColliderHandle>,
     collisions: &mut Vec<Collision>,
 ) -> bool {
@@ -736,25 +818,119 @@ fn check_collisions(
         .intersect_shape(Pose2::translation(pos.x, pos.y), disc)
         .map(|(h, _)| h)
         .collect();
-    let mut new_collision = false;
-    for h in now.iter().filter(|h| !touching.contains(h)) {
-        new_collision = true;
-        let mover = match world.tag(*h) {
+    let mut new: Vec<(ColliderHandle, f64, Vec2)> = match prev {
+        Some((p0, t0)) => swept_contacts(world, disc, (p0, t0), (pos, t), touching),
+        None => Vec::new(),
+    };
+    for &h in now.iter().filter(|h| !touching.contains(h)) {
+        if !new.iter().any(|n| n.0 == h) {
+            new.push((h, t, pos));
+        }
+    }
+    new.sort_by(|a, b| a.1.total_cmp(&b.1));
+    for &(h, tc, at) in &new {
+        let mover = match world.tag(h) {
             Some(crate::world::ColliderTag::Mover(k)) => Some(k),
             _ => None,
         };
-        let other = mover.map_or(Vec2::ZERO, |k| world.spec.movers[k].offset_at(t).1);
+        let other = mover.map_or(Vec2::ZERO, |k| world.spec.movers[k].offset_at(tc).1);
         collisions.push(Collision {
-            t,
-            x: pos.x,
-            y: pos.y,
-            obstacle: world.label(*h),
+            t: tc,
+            x: at.x,
+            y: at.y,
+            obstacle: world.label(h),
             moving: mover.is_some(),
             relative_speed: (vel - other).length(),
         });
     }
     *touching = now;
-    new_collision
+    !new.is_empty()
+}
+
+/// The colliders the robot's disc, moving in a straight line from `p0` at `t0` to `p1` at
+/// `t1` (as rapier integrated it), touches during the step, but for those in `skip`
+/// (touching already at `t0`), each with the time of first contact and the disc's centre
+/// then. Static colliders stand still; a mover follows its motion, piece by piece between
+/// the corners it turns at within the step ([`MoverSpec::corner_times`]), each piece a
+/// straight line at a constant speed, so parry's shape cast of the two linear motions gives
+/// the exact first contact.
+///
+/// [`MoverSpec::corner_times`]: crate::world::MoverSpec::corner_times
+fn swept_contacts(
+    world: &World,
+    disc: &Ball,
+    (p0, t0): (Vec2, f64),
+    (p1, t1): (Vec2, f64),
+    skip: &[ColliderHandle],
+) -> Vec<(ColliderHandle, f64, Vec2)> {
+    use rapier2d::parry::query::{self, ShapeCastOptions};
+    let mut out = Vec::new();
+    let span = t1 - t0;
+    if !(span > 0.0) {
+        return out;
+    }
+    let opts = ShapeCastOptions {
+        max_time_of_impact: 1.0,
+        target_distance: 0.0,
+        stop_at_penetration: true,
+        compute_impact_geometry_on_penetration: false,
+    };
+    let r = Vec2::splat(disc.radius);
+    let swept = rapier2d::parry::bounding_volume::Aabb::new(p0.min(p1) - r, p0.max(p1) + r);
+    let d = p1 - p0;
+    for (h, co) in world.query().intersect_aabb_conservative(swept) {
+        if skip.contains(&h) {
+            continue;
+        }
+        if let Ok(Some(hit)) = query::cast_shapes(
+            &Pose2::translation(p0.x, p0.y),
+            d,
+            disc,
+            co.position(),
+            Vec2::ZERO,
+            co.shape(),
+            opts,
+        ) {
+            let f = hit.time_of_impact.clamp(0.0, 1.0);
+            out.push((h, t0 + f * span, p0 + d * f));
+        }
+    }
+    let robot_at = |tt: f64| p0 + d * ((tt - t0) / span);
+    for (k, &(_, ch)) in world.movers.iter().enumerate() {
+        if skip.contains(&ch) {
+            continue;
+        }
+        let (Some(co), Some(spec)) = (world.physics.colliders.get(ch), world.spec.movers.get(k))
+        else {
+            continue;
+        };
+        // The collider's place without the mover's offset (the body started at the origin).
+        let base = co.position().translation - spec.offset_at(t1).0;
+        let mut times = vec![t0];
+        times.extend(spec.corner_times(t0, t1));
+        times.push(t1);
+        for w in times.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let (ra, rb) = (robot_at(a), robot_at(b));
+            let (ma, mb) = (spec.offset_at(a).0, spec.offset_at(b).0);
+            let mut pose = *co.position();
+            pose.translation = base + ma;
+            if let Ok(Some(hit)) = query::cast_shapes(
+                &Pose2::translation(ra.x, ra.y),
+                rb - ra,
+                disc,
+                &pose,
+                mb - ma,
+                co.shape(),
+                opts,
+            ) {
+                let f = hit.time_of_impact.clamp(0.0, 1.0);
+                out.push((ch, a + f * (b - a), ra + (rb - ra) * f));
+                break;
+            }
+        }
+    }
+    out
 }
 
 /// Distance from `p` to the polyline.

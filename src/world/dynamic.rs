@@ -130,6 +130,96 @@ impl MoverSpec {
     }
 }
 
+/// At most this many corners of a mover's motion are honoured within one step; beyond
+/// them (a mover circling a tiny loop many times a step) the step is cut evenly into this
+/// many pieces instead.
+pub const MAX_CORNERS_PER_STEP: usize = 64;
+
+impl MoverSpec {
+    /// The times strictly between `t0` and `t1` at which the mover's velocity changes (it
+    /// reaches a waypoint, turns back, stops): between two of them it moves in a straight
+    /// line at a constant speed, so a swept test over each piece is exact. At most
+    /// [`MAX_CORNERS_PER_STEP`]; more are replaced by an even cut into that many pieces.
+    pub fn corner_times(&self, t0: f64, t1: f64) -> Vec<f64> {
+        let mut out = Vec::new();
+        if t1.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) {
+            return out;
+        }
+        let push = |x: f64, out: &mut Vec<f64>| {
+            if x > t0 && x < t1 {
+                out.push(x);
+            }
+        };
+        match &self.motion {
+            Motion::Velocity(_) => {}
+            Motion::Timed { times, .. } => {
+                for &x in times {
+                    push(x, &mut out);
+                }
+            }
+            Motion::Waypoints {
+                points,
+                speed,
+                mode,
+            } => {
+                let mut pts = points.clone();
+                if *mode == MoverMode::Loop && pts.len() > 1 {
+                    pts.push(pts[0]);
+                }
+                let mut arc = vec![0.0];
+                for w in pts.windows(2) {
+                    arc.push(arc.last().unwrap() + w[0].distance(w[1]));
+                }
+                let total = *arc.last().unwrap();
+                if !(total > 0.0 && *speed > 0.0) {
+                    return out;
+                }
+                let pass = total / speed;
+                let (period, marks): (f64, Vec<f64>) = match mode {
+                    MoverMode::Once => (f64::INFINITY, arc.iter().map(|a| a / speed).collect()),
+                    MoverMode::Loop => (pass, arc.iter().map(|a| a / speed).collect()),
+                    MoverMode::BackAndForth => (
+                        2.0 * pass,
+                        arc.iter()
+                            .map(|a| a / speed)
+                            .chain(arc.iter().map(|a| (2.0 * total - a) / speed))
+                            .collect(),
+                    ),
+                };
+                if period.is_finite() {
+                    let (first, last) = ((t0 / period).floor(), (t1 / period).ceil());
+                    if (last - first) * marks.len() as f64 > MAX_CORNERS_PER_STEP as f64 {
+                        let n = MAX_CORNERS_PER_STEP;
+                        return (1..n)
+                            .map(|i| t0 + (t1 - t0) * i as f64 / n as f64)
+                            .collect();
+                    }
+                    let mut k = first;
+                    while k <= last {
+                        for m in &marks {
+                            push(k * period + m, &mut out);
+                        }
+                        k += 1.0;
+                    }
+                } else {
+                    for m in marks {
+                        push(m, &mut out);
+                    }
+                }
+            }
+        }
+        out.sort_by(f64::total_cmp);
+        out.dedup();
+        if out.len() > MAX_CORNERS_PER_STEP {
+            let n = MAX_CORNERS_PER_STEP;
+            return (1..n)
+                .map(|i| t0 + (t1 - t0) * i as f64 / n as f64)
+                .collect();
+        }
+        out
+    }
+}
+
 /// The point `speed x t` along the polyline (closed for `Loop`, mirrored for
 /// `BackAndForth`), and its velocity.
 fn along(points: &[Vec2], speed: f64, mode: MoverMode, t: f64) -> (Vec2, Vec2) {

@@ -60,6 +60,13 @@ pub(crate) fn check_grid_size(
 /// and parry's precision): beyond this a cell of a few units can no longer be told apart.
 pub const MAX_LENGTH: f64 = 1e7;
 
+/// Most beams a `[robot.sensor]` may have (issue #41: 100,000 took minutes to simulate; a
+/// 2D lidar has a few hundred to a few thousand).
+pub const MAX_BEAMS: usize = 4096;
+
+/// Most movers a world or scenario may hold (issue #41: 5,000 took over five minutes).
+pub const MAX_MOVERS: usize = 1000;
+
 /// A point `[x, y]`: exactly two numbers (a third would otherwise be dropped silently).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Xy(pub [f64; 2]);
@@ -492,6 +499,16 @@ pub(crate) fn dynamic_into(
         idx.push(obstacles.len());
         obstacles.push(obstacle(ctx, &who, o)?);
     }
+    if movers.len() > MAX_MOVERS {
+        return Err(ctx.err(
+            movers[MAX_MOVERS].span(),
+            format!(
+                "movers: at most {MAX_MOVERS} (each is a body rapier steps and the sensor \
+                 sees), got {}",
+                movers.len()
+            ),
+        ));
+    }
     let movers = movers
         .iter()
         .enumerate()
@@ -638,10 +655,10 @@ fn sensor(ctx: &Ctx, s: &Spanned<RawSensor>) -> Result<SensorSpec> {
     let beams = match &r.beams {
         Some(v) => {
             let n = *v.get_ref();
-            if !(1..=100_000).contains(&n) {
+            if !(1..=MAX_BEAMS as i64).contains(&n) {
                 return Err(ctx.err(
                     v.span(),
-                    format!("robot.sensor.beams: 1 to 100000, got {n}"),
+                    format!("robot.sensor.beams: 1 to {MAX_BEAMS}, got {n}"),
                 ));
             }
             n as usize

@@ -299,6 +299,21 @@ pub enum ColliderTag {
     Mover(usize),
 }
 
+/// The exactness contract's tolerance, as a share of the world's size (issue #41): every
+/// safety figure antnav reports (a plan's clearance, `validate`'s verdict, a run's
+/// collisions and clearances) holds in f64 against the input as given to within this
+/// share of the larger of the world's width and height ([`World::tolerance`]).
+pub const TOLERANCE_OF_SIZE: f64 = 1e-9;
+
+/// Above this many times the world's size, a coordinate's own rounding (half an f64 unit in
+/// the last place, 2^-53 of it) exceeds [`TOLERANCE_OF_SIZE`]: such a world is refused.
+pub const MAX_EXTENT_OF_SIZE: f64 = TOLERANCE_OF_SIZE * (1u64 << 53) as f64;
+
+/// Above this many times the world's size (2^16), the few dozen roundings of a distance
+/// query (each up to 2^-53 of the coordinates) may add up to the tolerance: such a world
+/// gets a warning.
+pub const WARN_EXTENT_OF_SIZE: f64 = 65_536.0;
+
 const BORDER_TAG: u128 = u128::MAX;
 /// Movers' colliders are tagged `MOVER_TAG + k`.
 const MOVER_TAG: u128 = 1 << 64;
@@ -423,6 +438,16 @@ impl World {
             movers.push((body, h));
         }
         let polygon_turn = vec![0.0; spec.obstacles.len()];
+        let size = spec.width.max(spec.height);
+        let extent = extent_of(&physics, origin, spec.width, spec.height);
+        if extent > MAX_EXTENT_OF_SIZE * size {
+            return Err(Error::input(format!(
+                "coordinates reach {extent:e}, more than {MAX_EXTENT_OF_SIZE:.3e} times the \
+                 world's size {size}: f64 cannot hold them to the exactness tolerance of \
+                 {TOLERANCE_OF_SIZE:e} of the size; give the world in a frame nearer its own \
+                 origin"
+            )));
+        }
         let mut world = World {
             spec,
             physics,
@@ -624,6 +649,23 @@ impl World {
             self.origin + Vec2::new(self.spec.width, self.spec.height),
         );
         let mut out = Vec::new();
+        let extent = extent_of(
+            &self.physics,
+            self.origin,
+            self.spec.width,
+            self.spec.height,
+        );
+        if extent > WARN_EXTENT_OF_SIZE * self.size() {
+            out.push(format!(
+                "coordinates reach {extent:e}, {:.0} times the world's size {}: distances are \
+                 rounded by up to about {:.1e}, which may exceed the exactness tolerance of \
+                 {:e} (give the world in a frame nearer its own origin)",
+                extent / self.size(),
+                self.size(),
+                64.0 * extent * f64::EPSILON / 2.0,
+                self.tolerance()
+            ));
+        }
         for (i, h) in self.obstacle_colliders.iter().enumerate() {
             let Some(co) = h.and_then(|h| self.physics.colliders.get(h)) else {
                 continue;
@@ -641,6 +683,19 @@ impl World {
             }
         }
         out
+    }
+
+    /// The larger of the world's width and height.
+    pub fn size(&self) -> f64 {
+        self.spec.width.max(self.spec.height)
+    }
+
+    /// The exactness contract's tolerance for this world: [`TOLERANCE_OF_SIZE`] of its size.
+    /// A plan's path keeps at least radius + safety minus this from every collider, a path
+    /// `validate` calls valid keeps at least the radius minus this, and every clearance
+    /// reported is the f64 truth within it.
+    pub fn tolerance(&self) -> f64 {
+        TOLERANCE_OF_SIZE * self.size()
     }
 
     /// An obstacle's name, else `#index`.
@@ -979,6 +1034,23 @@ impl World {
         }
         Ok(())
     }
+}
+
+/// The largest coordinate magnitude of the world's box and its obstacles' colliders (the
+/// border's slabs aside): what f64's rounding is relative to.
+fn extent_of(physics: &PhysicsWorld, origin: Vec2, width: f64, height: f64) -> f64 {
+    let mut m = origin
+        .abs()
+        .max((origin + Vec2::new(width, height)).abs())
+        .max_element();
+    for (_, co) in physics.colliders.iter() {
+        if co.user_data == BORDER_TAG {
+            continue;
+        }
+        let b = co.compute_aabb();
+        m = m.max(b.mins.abs().max(b.maxs.abs()).max_element());
+    }
+    m
 }
 
 /// The corners of a rectangle of full `size`, turned by `angle_deg` about `center`,

@@ -1,7 +1,10 @@
-//! The safety sweep (issue #12): seeded random worlds (concave polygons, rotated rectangles,
-//! circles, narrow gaps), each planned and driven, every path and every run checked by an
-//! independent f64 geometry written here, which shares nothing with the planner's line of
-//! sight or the validator. `examples/safety_sweep.rs` runs 10,000 worlds; the test runs 300.
+//! The safety sweep (issues #12, #41): seeded random worlds (concave polygons, rotated
+//! rectangles, circles, narrow gaps, thin walls that cover no cell centre, safety 0), each
+//! planned by every planner and driven (some with movers that cross the robot's way between
+//! two steps), every path, every clearance claim, every run and `validate` on grazing paths
+//! checked by an independent f64 geometry written here, which shares nothing with the
+//! planner's line of sight or the validator, at a tolerance of 1e-9 of the world's size.
+//! `examples/safety_sweep.rs` runs 10,000 worlds; the test runs a sample.
 
 #![allow(dead_code)]
 
@@ -190,8 +193,29 @@ pub fn polygon(points: &[[f64; 2]]) -> (Shape, Geo) {
 pub fn case(seed: u64) -> Case {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5afe_5eed);
     let (w, h) = (40.0f64, 30.0f64);
-    let radius = rng.random_range(0.2..1.0f64);
-    let safety = rng.random_range(0.0..0.3f64);
+    // One world in three has thin walls that cover no cell centre (issue #41): the disc
+    // grown by safety fits between the wall and the cell centres on both sides, so the grid
+    // sees nothing there. Such a world has cells of 1 and a small robot.
+    let thin = rng.random_bool(0.35);
+    let cell = if thin { 1.0 } else { 0.5 };
+    let (radius, safety) = if thin {
+        let r = rng.random_range(0.05..0.3f64);
+        let s = if rng.random_bool(0.5) {
+            0.0
+        } else {
+            rng.random_range(0.0..0.05f64)
+        };
+        (r, s)
+    } else {
+        let r = rng.random_range(0.2..1.0f64);
+        // Safety 0 in one world of four: the path may touch radius exactly.
+        let s = if rng.random_bool(0.25) {
+            0.0
+        } else {
+            rng.random_range(0.0..0.3f64)
+        };
+        (r, s)
+    };
     let mut obstacles = Vec::new();
     let mut geo = Vec::new();
     let mut push = |shape: Shape, g: Geo, obstacles: &mut Vec<Obstacle>| {
@@ -210,6 +234,37 @@ pub fn case(seed: u64) -> Case {
         let y1 = y0 + gap;
         for (lo, hi) in [(-1.0, y0), (y1, h + 1.0)] {
             let pts = [[x - 0.3, lo], [x + 0.3, lo], [x + 0.3, hi], [x - 0.3, hi]];
+            let (s, g) = polygon(&pts);
+            push(s, g, &mut obstacles);
+        }
+    }
+    if thin {
+        // Walls 0.02 to 0.2 thick centred on a line between two rows or columns of cell
+        // centres, 3 to 15 long, some turned by a few degrees (then they cross the lines).
+        for _ in 0..rng.random_range(2..7) {
+            let th = rng.random_range(0.02..0.2f64);
+            let len = rng.random_range(3.0..15.0f64);
+            let along_x = rng.random_bool(0.5);
+            let k = rng.random_range(3..27) as f64;
+            let m = rng.random_range(2.0..(if along_x { w } else { h }) - 2.0 - len);
+            let turn: f64 = if rng.random_bool(0.3) {
+                rng.random_range(-4.0..4.0f64).to_radians()
+            } else {
+                0.0
+            };
+            let (c, half) = if along_x {
+                ([m + len / 2.0, k], [len / 2.0, th / 2.0])
+            } else {
+                ([k, m + len / 2.0], [th / 2.0, len / 2.0])
+            };
+            let (sn, cs) = turn.sin_cos();
+            let pts: Vec<[f64; 2]> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                .iter()
+                .map(|&(x, y): &(f64, f64)| {
+                    let (x, y) = (x * half[0], y * half[1]);
+                    [c[0] + cs * x - sn * y, c[1] + sn * x + cs * y]
+                })
+                .collect();
             let (s, g) = polygon(&pts);
             push(s, g, &mut obstacles);
         }
@@ -284,7 +339,7 @@ pub fn case(seed: u64) -> Case {
         description: None,
         width: w,
         height: h,
-        cell: 0.5,
+        cell,
         start: Vec2::new(1.0, 1.0),
         goal: Vec2::new(39.0, 29.0),
         robot: RobotSpec {
@@ -337,6 +392,18 @@ pub struct Tally {
     /// Sample points where the world's colliders and the independent geometry disagree on
     /// the clearance (an obstacle shrunk or grown by its colliders).
     pub collider_mismatches: usize,
+    /// Plans whose reported `min_clearance` differs from the truth by more than [`TOL`].
+    pub wrong_clearance: usize,
+    /// Runs with movers crossing the robot's way, and the steps in which the independent
+    /// geometry saw the robot's disc meet a mover's (at a sample or between two).
+    pub mover_runs: usize,
+    pub mover_contacts: usize,
+    /// Of those, contacts that happened between two samples only (at neither end).
+    pub between_step_contacts: usize,
+    /// Grazing paths given to `validate`, and its wrong verdicts either way.
+    pub validations: usize,
+    pub false_valid: usize,
+    pub false_collision: usize,
 }
 
 impl Tally {
@@ -351,11 +418,36 @@ impl Tally {
         self.no_path += o.no_path;
         self.crashes += o.crashes;
         self.collider_mismatches += o.collider_mismatches;
+        self.wrong_clearance += o.wrong_clearance;
+        self.mover_runs += o.mover_runs;
+        self.mover_contacts += o.mover_contacts;
+        self.between_step_contacts += o.between_step_contacts;
+        self.validations += o.validations;
+        self.false_valid += o.false_valid;
+        self.false_collision += o.false_collision;
+    }
+
+    /// Every finding that breaks a safety claim.
+    pub fn bad(&self) -> usize {
+        self.unsafe_paths
+            + self.missed_collisions
+            + self.wrong_no_path
+            + self.crashes
+            + self.collider_mismatches
+            + self.wrong_clearance
+            + self.false_valid
+            + self.false_collision
     }
 }
 
-/// Tolerance for f64 rounding of coordinates around 40: far below any gap that matters.
-pub const TOL: f64 = 1e-3;
+/// The exactness contract's tolerance: 1e-9 of the world's size (40).
+pub const TOL: f64 = 1e-9 * 40.0;
+
+/// Every planner the sweep checks.
+pub const ALGOS: [antnav::planner::haco::Algo; 6] = {
+    use antnav::planner::haco::Algo::*;
+    [Haco, Ppaco, Mppaco, Astar, Thetastar, Optimal]
+};
 
 /// Plan world `seed` with HACO's defaults, check the path, drive it, check the run.
 /// `details` collects a line per finding.
@@ -408,66 +500,327 @@ fn check_case(seed: u64, simulate: bool) -> (Tally, Vec<String>) {
     // The colliders against the geometry they were made from, at random points.
     t.collider_mismatches = collider_mismatches(&c, seed, &mut found);
     let grid = antnav::Grid::from_world(&c.world);
-    let cfg = HacoConfig {
-        seed,
-        ..HacoConfig::default()
-    };
     let (s, g) = (c.world.spec.start, c.world.spec.goal);
-    let r = planner::plan(&c.world, &grid, s, g, &cfg, 0.0);
     let inflation = c.radius + c.safety;
-    if r.report.found {
-        t.paths = 1;
-        let d = c.path_clearance(&r.report.path.points);
-        if d < inflation - TOL {
-            t.unsafe_paths = 1;
-            found.push(format!(
-                "seed {seed}: path clearance {d} < radius + safety {inflation}"
-            ));
+    let mut first_path = None;
+    // Every planner; in the CI sample the colony variants other than HACO take turns.
+    for (k, &algo) in ALGOS.iter().enumerate() {
+        use antnav::planner::haco::Algo;
+        if matches!(algo, Algo::Ppaco | Algo::Mppaco) && !simulate && (seed + k as u64) % 2 == 0 {
+            continue;
         }
-    } else {
-        t.no_path = 1;
-        // The exact optimum over every corner (not the planner's union-corner filter),
-        // its path checked by the independent geometry too.
-        let los = antnav::planner::LineOfSight::new(&c.world, &grid);
-        if let Ok(Some(p)) = antnav::planner::baselines::visibility_graph_path_all_corners(
-            &los,
-            s,
-            g,
-            antnav::planner::baselines::MAX_VISIBILITY_VERTICES,
-        ) && c.path_clearance(&p) >= inflation - TOL
-        {
-            t.wrong_no_path = 1;
-            found.push(format!(
-                "seed {seed}: no path claimed ({:?}), the optimum found one",
-                r.report.reason
-            ));
+        let cfg = HacoConfig {
+            seed,
+            algo,
+            ..HacoConfig::default()
+        };
+        let r = planner::plan(&c.world, &grid, s, g, &cfg, 0.0);
+        let name = r.report.algo.clone();
+        if r.report.found {
+            t.paths += 1;
+            let d = c.path_clearance(&r.report.path.points);
+            if d < inflation - TOL {
+                t.unsafe_paths += 1;
+                found.push(format!(
+                    "seed {seed} {name}: path clearance {d} < radius + safety {inflation}"
+                ));
+            }
+            let claimed = r.report.min_clearance.unwrap_or(f64::NAN);
+            if !((claimed - d).abs() <= TOL) {
+                t.wrong_clearance += 1;
+                found.push(format!(
+                    "seed {seed} {name}: min_clearance {claimed} claimed, the truth is {d}"
+                ));
+            }
+            if first_path.is_none() {
+                first_path = Some(r.report.path.points.clone());
+            }
+        } else if !r.report.refused {
+            t.no_path += 1;
+            // The grid baselines take no finer grid: their "no path" is honest when it says
+            // it is undecided; only a proof can be wrong. The colony's never may be.
+            if !algo.is_colony() && !r.report.no_path_proven {
+                continue;
+            }
+            // The exact optimum over every corner (not the planner's union-corner filter),
+            // its path checked by the independent geometry too.
+            let los = antnav::planner::LineOfSight::new(&c.world, &grid);
+            if let Ok(Some(p)) = antnav::planner::baselines::visibility_graph_path_all_corners(
+                &los,
+                s,
+                g,
+                antnav::planner::baselines::MAX_VISIBILITY_VERTICES,
+            ) && c.path_clearance(&p) >= inflation + TOL
+            {
+                t.wrong_no_path += 1;
+                found.push(format!(
+                    "seed {seed} {name}: no path claimed ({:?}), the optimum found one",
+                    r.report.reason
+                ));
+            }
         }
     }
-    if simulate && r.report.found {
-        let pts = r.report.path.points.clone();
-        let drive = antnav::sim::DiffDrive::from_spec(&c.world.spec.robot, c.world.spec.cell);
-        let scale = antnav::sim::robot::scale(&c.world.spec.robot, c.world.spec.cell);
-        let params = antnav::sim::PurePursuitParams::scaled(scale, drive.max_wheel_speed);
-        let speed = params.desired_speed;
-        let mut controller = antnav::sim::PurePursuit::new(pts.clone(), params);
-        let cfg = antnav::sim::SimConfig::default();
-        let o = antnav::sim::run(&mut c.world, &pts, &drive, &mut controller, &cfg, speed);
-        t.runs = 1;
-        t.runs_with_collisions = (!o.collisions.is_empty()) as usize;
-        // Every step's disc by the independent geometry.
-        let entered = o.trajectory.iter().find(|p| {
-            let q = [p.x, p.y];
-            c.clearance(q, q) < c.radius - TOL
-        });
-        if let Some(p) = entered
-            && o.collisions.is_empty()
-        {
-            t.missed_collisions = 1;
-            found.push(format!(
-                "seed {seed}: the robot entered an obstacle at t = {} ({}, {}) unrecorded",
-                p.t, p.x, p.y
-            ));
-        }
+    graze_validations(&c, seed, &mut t, &mut found);
+    if let (true, Some(pts)) = (simulate, first_path) {
+        drive_and_check(&mut c, &pts, seed, &mut t, &mut found);
     }
     (t, found)
+}
+
+/// `validate` on paths made to graze an obstacle by 1e-4 to 1e-6 inside or outside the
+/// robot's radius: its verdict must be the independent geometry's.
+fn graze_validations(c: &Case, seed: u64, t: &mut Tally, found: &mut Vec<String>) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x0061_a2e0);
+    let r = c.radius;
+    for _ in 0..12 {
+        let gi = rng.random_range(0..c.geo.len());
+        let delta = [1e-4, 1e-5, 1e-6][rng.random_range(0..3)]
+            * if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+        let (a, b) = match &c.geo[gi] {
+            Geo::Circle(ctr, rc) => {
+                // A tangent segment at radius + rc + delta from the centre.
+                let ang: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+                let n = [ang.cos(), ang.sin()];
+                let d = rc + r + delta;
+                let p = [ctr[0] + n[0] * d, ctr[1] + n[1] * d];
+                let tl = rng.random_range(0.5..3.0);
+                (
+                    [p[0] - n[1] * tl, p[1] + n[0] * tl],
+                    [p[0] + n[1] * tl, p[1] - n[0] * tl],
+                )
+            }
+            Geo::Polygon(poly) => {
+                // Parallel to an edge, offset outwards by radius + delta, as long as it.
+                let k = rng.random_range(0..poly.len());
+                let (p, q) = (poly[k], poly[(k + 1) % poly.len()]);
+                let e = sub(q, p);
+                let l = dot(e, e).sqrt();
+                if l < 1e-3 {
+                    continue;
+                }
+                let mut n = [e[1] / l, -e[0] / l];
+                let mid = [(p[0] + q[0]) / 2.0, (p[1] + q[1]) / 2.0];
+                if inside_polygon([mid[0] + n[0] * 1e-3, mid[1] + n[1] * 1e-3], poly) {
+                    n = [-n[0], -n[1]];
+                }
+                let d = r + delta;
+                let f = rng.random_range(0.1..0.45);
+                (
+                    [p[0] + e[0] * f + n[0] * d, p[1] + e[1] * f + n[1] * d],
+                    [q[0] - e[0] * f + n[0] * d, q[1] - e[1] * f + n[1] * d],
+                )
+            }
+        };
+        let inside = |p: [f64; 2]| p[0] > 0.0 && p[1] > 0.0 && p[0] < c.size[0] && p[1] < c.size[1];
+        if !inside(a) || !inside(b) {
+            continue;
+        }
+        let truth = c.clearance(a, b);
+        if (truth - r).abs() <= TOL {
+            continue;
+        }
+        let pts = [Vec2::new(a[0], a[1]), Vec2::new(b[0], b[1])];
+        let checks = antnav::validate::Checks {
+            start: Some(pts[0]),
+            goal: Some(pts[1]),
+            ..Default::default()
+        };
+        let v = antnav::validate::validate(&c.world, &pts, &checks);
+        t.validations += 1;
+        let collides = v.verdict == antnav::validate::Verdict::Collision;
+        if truth > r && collides {
+            t.false_collision += 1;
+            found.push(format!(
+                "seed {seed}: validate says collision for {a:?}-{b:?}, clearance {truth} > radius {r}"
+            ));
+        } else if truth < r && v.valid {
+            t.false_valid += 1;
+            found.push(format!(
+                "seed {seed}: validate says VALID for {a:?}-{b:?}, clearance {truth} < radius {r}"
+            ));
+        }
+        if (v.min_clearance - truth).abs() > TOL {
+            t.wrong_clearance += 1;
+            found.push(format!(
+                "seed {seed}: validate's min_clearance {} for {a:?}-{b:?}, the truth {truth}",
+                v.min_clearance
+            ));
+        }
+    }
+}
+
+/// Distance at closest approach of two points moving linearly from `a0` to `a1` and `b0`
+/// to `b1` over the same interval.
+pub fn closest_approach(a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2]) -> f64 {
+    let r0 = sub(a0, b0);
+    let dv = sub(sub(a1, a0), sub(b1, b0));
+    let vv = dot(dv, dv);
+    let tau = if vv == 0.0 {
+        0.0
+    } else {
+        (-dot(r0, dv) / vv).clamp(0.0, 1.0)
+    };
+    let r = [r0[0] + dv[0] * tau, r0[1] + dv[1] * tau];
+    dot(r, r).sqrt()
+}
+
+/// Drive `pts` (with fast movers crossing it in one run of two, some at a coarse step) and
+/// check every step, and the motion between steps, by the independent geometry.
+fn drive_and_check(c: &mut Case, pts: &[Vec2], seed: u64, t: &mut Tally, found: &mut Vec<String>) {
+    use antnav::world::{Motion, MoverSpec};
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x00c0_55ed);
+    let with_movers = rng.random_bool(0.5);
+    let dt = if with_movers && rng.random_bool(0.5) {
+        0.25
+    } else {
+        1.0 / 60.0
+    };
+    let drive = antnav::sim::DiffDrive::from_spec(&c.world.spec.robot, c.world.spec.cell);
+    let scale = antnav::sim::robot::scale(&c.world.spec.robot, c.world.spec.cell);
+    let params = antnav::sim::PurePursuitParams::scaled(scale, drive.max_wheel_speed);
+    let speed = params.desired_speed;
+    // Movers: discs that cross the path at right angles, fast (8 to 30 units/s: several
+    // times their own size per step at dt = 0.25), timed to pass a point of the path about
+    // when the robot gets there.
+    let mut movers: Vec<([f64; 2], [f64; 2], f64)> = Vec::new();
+    if with_movers {
+        let len = antnav::path::polyline_length(pts);
+        for _ in 0..3 {
+            let s_at = rng.random_range(0.2..0.8) * len;
+            let (mut acc, mut p, mut dir) = (0.0, pts[0], Vec2::X);
+            for w in pts.windows(2) {
+                let l = w[0].distance(w[1]);
+                if acc + l >= s_at && l > 0.0 {
+                    dir = (w[1] - w[0]) / l;
+                    p = w[0] + dir * (s_at - acc);
+                    break;
+                }
+                acc += l;
+            }
+            let when = s_at / speed * rng.random_range(0.8..1.3);
+            let v = rng.random_range(8.0..30.0);
+            let n = Vec2::new(-dir.y, dir.x) * v;
+            let c0 = p - n * when;
+            let rm = rng.random_range(0.1..0.4);
+            movers.push(([c0.x, c0.y], [n.x, n.y], rm));
+        }
+        c.world.spec.movers = movers
+            .iter()
+            .enumerate()
+            .map(|(k, (c0, v, rm))| MoverSpec {
+                name: Some(format!("m{k}")),
+                shape: Shape::Circle {
+                    center: Vec2::new(c0[0], c0[1]),
+                    radius: *rm,
+                },
+                motion: Motion::Velocity(Vec2::new(v[0], v[1])),
+            })
+            .collect();
+        let spec = c.world.spec.clone();
+        c.world = World::new(spec).expect("movers are valid");
+        t.mover_runs = 1;
+    }
+    let mut controller = antnav::sim::PurePursuit::new(pts.to_vec(), params);
+    let cfg = antnav::sim::SimConfig {
+        dt,
+        ..antnav::sim::SimConfig::default()
+    };
+    let o = antnav::sim::run(&mut c.world, pts, &drive, &mut controller, &cfg, speed);
+    t.runs = 1;
+    t.runs_with_collisions = (!o.collisions.is_empty()) as usize;
+    // Every step's disc by the independent geometry, static obstacles.
+    let entered = o.trajectory.iter().find(|p| {
+        let q = [p.x, p.y];
+        c.clearance(q, q) < c.radius - TOL
+    });
+    if let Some(p) = entered
+        && !o.collisions.iter().any(|k| !k.moving && k.t <= p.t + 1e-9)
+    {
+        t.missed_collisions = 1;
+        found.push(format!(
+            "seed {seed}: the robot entered an obstacle at t = {} ({}, {}) unrecorded",
+            p.t, p.x, p.y
+        ));
+    }
+    // The static clearance each sample reports, against the truth (runs without movers).
+    if !with_movers
+        && let Some(p) = o.trajectory.iter().find(|p| {
+            let q = [p.x, p.y];
+            let truth = if c.geo.iter().any(|g| inside(g, q)) {
+                0.0
+            } else {
+                c.clearance(q, q)
+            };
+            (p.clearance - truth).abs() > TOL
+        })
+    {
+        t.wrong_clearance += 1;
+        found.push(format!(
+            "seed {seed}: the run's clearance at t = {} is {}, the truth {}",
+            p.t,
+            p.clearance,
+            c.clearance([p.x, p.y], [p.x, p.y])
+        ));
+    }
+    // Movers: between samples k and k + 1 both move linearly (the robot as rapier
+    // integrated it, the movers by their constant velocity), so their closest approach is
+    // exact. Every contact must be recorded as a collision with a mover by the end of
+    // that step; none may be recorded where the discs stayed apart.
+    for (mi, (c0, v, rm)) in movers.iter().enumerate() {
+        let at = |tt: f64| [c0[0] + v[0] * tt, c0[1] + v[1] * tt];
+        let reach = c.radius + rm;
+        let name = format!("m{mi}");
+        for w in o.trajectory.windows(2) {
+            let (a0, a1) = ([w[0].x, w[0].y], [w[1].x, w[1].y]);
+            let (b0, b1) = (at(w[0].t), at(w[1].t));
+            let d = closest_approach(a0, a1, b0, b1);
+            if d >= reach - TOL {
+                continue;
+            }
+            t.mover_contacts += 1;
+            let ends = dot(sub(a0, b0), sub(a0, b0))
+                .sqrt()
+                .min(dot(sub(a1, b1), sub(a1, b1)).sqrt());
+            if ends >= reach {
+                t.between_step_contacts += 1;
+            }
+            let recorded = o
+                .collisions
+                .iter()
+                .any(|k| k.moving && k.obstacle == name && k.t <= w[1].t + 1e-9);
+            if !recorded {
+                t.missed_collisions = 1;
+                found.push(format!(
+                    "seed {seed}: mover {name} met the robot between t = {} and {} (closest {d}, \
+                     reach {reach}) unrecorded",
+                    w[0].t, w[1].t
+                ));
+                break;
+            }
+        }
+        for k in o
+            .collisions
+            .iter()
+            .filter(|k| k.moving && k.obstacle == name)
+        {
+            // The contact recorded at k.t: the discs within reach at that time by the
+            // robot's chord through the step and the mover's line.
+            let step = o
+                .trajectory
+                .windows(2)
+                .find(|w| w[0].t - 1e-9 <= k.t && k.t <= w[1].t + 1e-9);
+            if let Some(w) = step {
+                let d =
+                    closest_approach([w[0].x, w[0].y], [w[1].x, w[1].y], at(w[0].t), at(w[1].t));
+                if d > reach + TOL {
+                    t.false_collision += 1;
+                    found.push(format!(
+                        "seed {seed}: a collision with {name} recorded at t = {} where the discs \
+                         stayed {d} apart (reach {reach})",
+                        k.t
+                    ));
+                }
+            }
+        }
+    }
 }

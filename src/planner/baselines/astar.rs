@@ -100,9 +100,13 @@ fn search<Q: MonotoneQueue<Key = u64>>(
     None
 }
 
-/// Grid A*: start, the cell centres, goal.
+/// Grid A* for `--algo astar`: start, the cell centres, goal; every step one the exact disc
+/// clears ([`Problem::safe_step`]). Two free cell centres can have an obstacle between them
+/// that covers neither (a wall thinner than the cell less the disc, issue #41): the grid's
+/// own steps would cross it. Where the clearances prove a step (most of them) or the grid
+/// is the world (a cell-exact map), this is [`astar_cells`]'s search, the octile optimum.
 pub fn astar_path(p: &Problem) -> Option<Vec<Vec2>> {
-    let cells = astar_cells(p)?;
+    let cells = astar_cells_with(p, |c, d| p.safe_step(c, d))?;
     Some(with_ends(
         p,
         cells.iter().map(|&c| p.grid.center(c)).collect(),

@@ -105,6 +105,11 @@ fn search(p: &Problem, sight: Sight) -> Option<Vec<Vec2>> {
         if closed(state, c) {
             continue;
         }
+        if parent[c] == 0 {
+            // Reset below ("no safe way in yet") after this entry was queued: it waits for
+            // a new offer, which queues it again.
+            continue;
+        }
         let cij = (c % cols, c / cols);
         let pc = parent[c] as usize - 1;
         if pc != c && !in_sight(pc, c, (pc % cols, pc / cols), cij) {

@@ -46,7 +46,8 @@ named_enum! {
         Ppaco = "ppaco",
         /// Every ant chooses at random (Step 4 modified).
         Mppaco = "mppaco",
-        /// Baseline: 8-connected grid A* on the same inflated grid, no corner cutting.
+        /// Baseline: 8-connected grid A* on the same inflated grid, no corner cutting, every step
+        /// exact-safe.
         Astar = "astar",
         /// Baseline: any-angle Theta* with the same exact line of sight as adjusting.
         Thetastar = "thetastar",
