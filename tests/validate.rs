@@ -144,7 +144,7 @@ fn every_path_format_reads() {
     }
     let bad = write(&dir, "bad.csv", "x,y\n1,2\n3,four\n");
     let err = common::expect(2, ["validate", &w, &bad]).stderr;
-    assert!(err.contains("bad.csv:3:1:"), "{err}");
+    assert!(err.contains("bad.csv:3:3:"), "{err}");
 }
 
 #[test]

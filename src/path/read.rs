@@ -23,7 +23,9 @@ pub enum PathFormat {
     /// antnav's `plan --json` (an object with a `path` key), or a plain list of `[x, y]` or
     /// `{"x": .., "y": ..}` points.
     Json,
-    /// `x,y` per line, with or without a header; further columns are ignored.
+    /// `x,y` per line, with or without a header; fields split at the first line's `,`, `;`
+    /// or tab, and with `;` or tabs a decimal comma (`9,9;6,2`) is read as one; every row
+    /// has as many fields as the header (or the first row), further columns are ignored.
     Csv,
     /// A `nav_msgs/Path` in YAML (`poses[].pose.position.{x,y}`), as `ros2 topic echo` prints.
     Nav2,
@@ -107,7 +109,8 @@ pub fn parse_path(text: &str, format: PathFormat) -> Result<PathFile> {
 }
 
 /// The format the text looks like: JSON starts with a bracket, a Nav2 path has `poses:`,
-/// a line with a comma is CSV, anything else numbers by spaces (OMPL).
+/// a first line with a comma, a semicolon or a tab is CSV, anything else numbers by spaces
+/// (OMPL).
 pub fn detect(text: &str) -> PathFormat {
     let body = text.trim_start_matches('\u{feff}').trim_start();
     if body.starts_with('{') || body.starts_with('[') {
@@ -124,15 +127,15 @@ pub fn detect(text: &str) -> PathFormat {
         .map(str::trim)
         .find(|l| !l.is_empty() && !l.starts_with('#'));
     match first {
-        Some(l) if l.contains(',') || l.contains(';') => PathFormat::Csv,
+        Some(l) if l.contains([',', ';', '\t']) => PathFormat::Csv,
         _ => PathFormat::Ompl,
     }
 }
 
-fn at_line(line: usize, what: String) -> Error {
+fn at(line: usize, column: usize, what: String) -> Error {
     Error::Input {
         file: None,
-        location: Some(Location { line, column: 1 }),
+        location: Some(Location { line, column }),
         what,
     }
 }
@@ -219,70 +222,184 @@ fn parse_json(text: &str) -> Result<PathFile> {
     })
 }
 
-/// CSV (`comma`: fields split at `,`, `;` or tabs; a first line that is not numbers is a
-/// header, and names the `x` and `y` columns if it has them) or OMPL's matrix (fields split
-/// at white space, no header; `#` comments skipped).
-fn parse_columns(text: &str, comma: bool) -> Result<PathFile> {
-    let split = |l: &str| -> Vec<String> {
-        if comma {
-            l.split([',', ';', '\t'])
-                .map(|f| f.trim().trim_matches('"').to_string())
-                .collect()
+/// What separates a line's fields.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Delimiter {
+    Comma,
+    Semicolon,
+    Tab,
+    /// Runs of white space (OMPL's matrix, or a CSV file with none of the others).
+    Space,
+}
+
+impl Delimiter {
+    /// The delimiter of a CSV file, from its first line: a tab, else `;`, else `,` (a tab or
+    /// `;` file may hold decimal commas, so a comma is the delimiter only without the
+    /// others), else white space.
+    fn of(first: &str) -> Delimiter {
+        if first.contains('\t') {
+            Delimiter::Tab
+        } else if first.contains(';') {
+            Delimiter::Semicolon
+        } else if first.contains(',') {
+            Delimiter::Comma
         } else {
-            l.split_whitespace().map(str::to_string).collect()
+            Delimiter::Space
         }
-    };
+    }
+
+    fn is(self, c: char) -> bool {
+        match self {
+            Delimiter::Comma => c == ',',
+            Delimiter::Semicolon => c == ';',
+            Delimiter::Tab => c == '\t',
+            Delimiter::Space => c.is_whitespace(),
+        }
+    }
+
+    /// Whether a number's comma is its decimal separator (`9,9` is 9.9): in a file whose
+    /// fields are split at `;` or tabs, as spreadsheets in many locales write CSV.
+    fn decimal_comma(self) -> bool {
+        matches!(self, Delimiter::Semicolon | Delimiter::Tab)
+    }
+}
+
+/// The fields of `line`, each with the column (from 1, in characters) it starts at, trimmed
+/// of white space and quotes.
+fn fields(line: &str, delim: Delimiter) -> Vec<(usize, &str)> {
+    let mut out = Vec::new();
+    // Byte offset and column of the field being read.
+    let mut start: Option<(usize, usize)> = None;
+    let mut column = 0;
+    for (i, c) in line.char_indices() {
+        column += 1;
+        if delim.is(c) {
+            if let Some((s, col)) = start.take() {
+                out.push((col, &line[s..i]));
+            } else if delim != Delimiter::Space {
+                out.push((column, ""));
+            }
+            continue;
+        }
+        if start.is_none() {
+            start = Some((i, column));
+        }
+    }
+    if let Some((s, col)) = start {
+        out.push((col, &line[s..]));
+    } else if delim != Delimiter::Space && !line.is_empty() {
+        out.push((column + 1, ""));
+    }
+    out.into_iter()
+        .map(|(col, f)| {
+            let lead = f.len() - f.trim_start().len();
+            let col = col + f[..lead].chars().count();
+            (col, f.trim().trim_matches('"').trim())
+        })
+        .collect()
+}
+
+/// A field as a number: the whole field, never a prefix of it; with `decimal_comma`, a
+/// single comma is the decimal separator.
+fn number(field: &str, decimal_comma: bool) -> Option<f64> {
+    if decimal_comma && field.matches(',').count() == 1 && !field.contains('.') {
+        return field.replace(',', ".").parse().ok();
+    }
+    field.parse().ok()
+}
+
+/// CSV (`csv`: fields split at the first line's delimiter, `,`, `;`, a tab or white space;
+/// a first line that is not numbers is a header, and names the `x` and `y` columns if it
+/// has them) or OMPL's matrix (fields split at white space, no header). `#` comments and
+/// blank lines are skipped; every row has as many fields as the header (or the first row).
+fn parse_columns(text: &str, csv: bool) -> Result<PathFile> {
     let mut cols = (0usize, 1usize);
     let mut points = Vec::new();
-    let mut seen_data = false;
+    // The delimiter, and the field count with what set it, once the first line is read.
+    let mut shape: Option<(Delimiter, usize, &str)> = None;
     for (n, raw) in text.lines().enumerate() {
         let line = n + 1;
-        let l = raw.trim().trim_start_matches('\u{feff}');
-        if l.is_empty() || l.starts_with('#') {
+        let l = if n == 0 {
+            raw.trim_start_matches('\u{feff}')
+        } else {
+            raw
+        };
+        // Trailing white space is no field, but a trailing tab ends an empty one.
+        let l = l.trim_end_matches(|c: char| c.is_whitespace() && c != '\t');
+        let t = l.trim_start();
+        if t.is_empty() || t.starts_with('#') {
             continue;
         }
-        let fields = split(l);
-        let nums: Vec<Option<f64>> = fields.iter().map(|f| f.parse::<f64>().ok()).collect();
-        if !seen_data && comma && nums.iter().all(|v| v.is_none()) {
-            // A header: find x and y by name, else keep the first two columns.
-            let find = |name: &str| {
-                fields
+        let delim = match shape {
+            Some((d, ..)) => d,
+            None if csv => Delimiter::of(t),
+            None => Delimiter::Space,
+        };
+        let fields = fields(l, delim);
+        let Some((delim, count, what)) = shape else {
+            let header = csv
+                && fields
                     .iter()
-                    .position(|f| f.eq_ignore_ascii_case(name) || f.ends_with(&format!(".{name}")))
-            };
-            if let (Some(x), Some(y)) = (find("x"), find("y")) {
-                cols = (x, y);
+                    .all(|(_, f)| number(f, delim.decimal_comma()).is_none());
+            if header {
+                // Find x and y by name, else keep the first two columns.
+                let find = |name: &str| {
+                    fields.iter().position(|(_, f)| {
+                        f.eq_ignore_ascii_case(name) || f.ends_with(&format!(".{name}"))
+                    })
+                };
+                if let (Some(x), Some(y)) = (find("x"), find("y")) {
+                    cols = (x, y);
+                }
             }
-            seen_data = true;
-            continue;
-        }
-        seen_data = true;
-        let get = |i: usize| nums.get(i).copied().flatten();
-        let (Some(x), Some(y)) = (get(cols.0), get(cols.1)) else {
-            return Err(at_line(
-                line,
-                format!(
-                    "expected {} numbers x{}y, got {l:?}",
-                    if comma {
-                        "comma-separated"
-                    } else {
-                        "space-separated"
-                    },
-                    if comma { "," } else { " " }
-                ),
+            if fields.len() <= cols.0.max(cols.1) {
+                return Err(at(
+                    line,
+                    1,
+                    format!(
+                        "expected at least 2 fields (x and y) split at {}, got {}",
+                        match delim {
+                            Delimiter::Comma => "commas",
+                            Delimiter::Semicolon => "semicolons",
+                            Delimiter::Tab => "tabs",
+                            Delimiter::Space => "spaces",
+                        },
+                        fields.len()
+                    ),
+                ));
+            }
+            shape = Some((
+                delim,
+                fields.len(),
+                if header {
+                    "the header"
+                } else {
+                    "the first row"
+                },
             ));
+            if header {
+                continue;
+            }
+            push_point(&mut points, &fields, cols, delim, line, l)?;
+            continue;
         };
-        let Some(p) = point(x, y) else {
-            return Err(at_line(line, bad_point("point".into(), &l)));
-        };
-        if points.len() >= MAX_PATH_POINTS {
-            return Err(too_many());
+        if fields.len() != count {
+            // The first extra field, or the end of a short line.
+            let column = match fields.get(count) {
+                Some((c, _)) => *c,
+                None => l.chars().count() + 1,
+            };
+            return Err(at(
+                line,
+                column,
+                format!("{} fields, {what} has {count}", fields.len()),
+            ));
         }
-        points.push(p);
+        push_point(&mut points, &fields, cols, delim, line, l)?;
     }
     Ok(PathFile {
         points,
-        format: if comma {
+        format: if csv {
             PathFormat::Csv
         } else {
             PathFormat::Ompl
@@ -290,6 +407,36 @@ fn parse_columns(text: &str, comma: bool) -> Result<PathFile> {
         world: None,
         frame: None,
     })
+}
+
+/// The point of one row's fields: `x` and `y` from columns `cols`.
+fn push_point(
+    points: &mut Vec<Vec2>,
+    fields: &[(usize, &str)],
+    cols: (usize, usize),
+    delim: Delimiter,
+    line: usize,
+    l: &str,
+) -> Result<()> {
+    let get = |i: usize, name: &str| -> Result<f64> {
+        let (column, f) = fields[i];
+        number(f, delim.decimal_comma()).ok_or_else(|| {
+            at(
+                line,
+                column,
+                format!("{name}: expected a number, got {f:?}"),
+            )
+        })
+    };
+    let (x, y) = (get(cols.0, "x")?, get(cols.1, "y")?);
+    let Some(p) = point(x, y) else {
+        return Err(at(line, 1, bad_point("point".into(), &l.trim())));
+    };
+    if points.len() >= MAX_PATH_POINTS {
+        return Err(too_many());
+    }
+    points.push(p);
+    Ok(())
 }
 
 #[derive(serde::Deserialize)]
@@ -417,7 +564,7 @@ mod tests {
     #[test]
     fn bad_paths_say_where() {
         let e = parse_path("x,y\n1,2\n3,oops\n", PathFormat::Auto).unwrap_err();
-        assert!(e.to_string().starts_with("line 3, column 1:"), "{e}");
+        assert!(e.to_string().starts_with("line 3, column 3:"), "{e}");
         let e = parse_path("[[1,2],[3]]", PathFormat::Auto).unwrap_err();
         assert!(e.to_string().contains("[1]"), "{e}");
         let e = parse_path("[[1,2],[NaN, 3]]", PathFormat::Auto).unwrap_err();
@@ -430,5 +577,43 @@ mod tests {
         assert!(e.to_string().contains("nav_msgs/Path"), "{e}");
         let e = parse_path(r#"{"plan": []}"#, PathFormat::Auto).unwrap_err();
         assert!(e.to_string().contains("path: missing"), "{e}");
+    }
+
+    #[test]
+    fn csv_delimiters_and_decimal_commas() {
+        let want = vec![[9.9, 6.2], [1.0, -2.5]];
+        for text in [
+            "x;y\n9,9;6,2\n1;-2,5\n",
+            "x\ty\n9,9\t6,2\n1\t-2,5\n",
+            "\u{feff}\"x\";\"y\"\n\"9,9\";\"6,2\"\n1;-2.5\n",
+            "9,9;6,2\n1;-2,5\n",
+            "x,y\n9.9,6.2\n1,-2.5\n",
+        ] {
+            assert_eq!(pts(text), (PathFormat::Csv, want.clone()), "{text:?}");
+        }
+        // A comma file has no decimal commas: `9,9,6,2` is four fields, not two numbers.
+        let e = parse_path("x,y\n9,9,6,2\n", PathFormat::Auto).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "line 2, column 5: 4 fields, the header has 2"
+        );
+        // Nor is a field ever read in part.
+        let e = parse_path("x;y\n9,9,1;6\n", PathFormat::Auto).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "line 2, column 1: x: expected a number, got \"9,9,1\""
+        );
+        let e = parse_path("1 2\n3 4abc\n", PathFormat::Auto).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "line 2, column 3: y: expected a number, got \"4abc\""
+        );
+        // Empty fields count: a trailing delimiter is one more field.
+        let e = parse_path("x,y\n1,2\n3,4,\n", PathFormat::Auto).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "line 3, column 5: 3 fields, the header has 2"
+        );
+        assert_eq!(pts("x,y,\n1,2,\n3,4,\n").1, vec![[1.0, 2.0], [3.0, 4.0]]);
     }
 }
