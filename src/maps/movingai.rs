@@ -2,12 +2,13 @@
 
 use std::path::Path;
 
-use crate::error::Result;
+use crate::error::{Error, Location, Result};
 
 use super::{GridMap, bad, check_cells, read, stem};
 
-/// A Moving AI `.map`: `type octile`, `height H`, `width W`, `map`, then H rows; row 0 is the
-/// top. Passable: `.` `G` `S`; everything else is blocked.
+/// A Moving AI `.map`: `type octile`, `height H`, `width W`, `map`, then H rows of W cells
+/// each (a row of any other width, or a further row, is refused with its line); row 0 is
+/// the top. Passable: `.` `G` `S`; everything else is blocked.
 pub fn read_movingai(file: &Path) -> Result<GridMap> {
     let text = read(file)?;
     let mut lines = text.lines().map(|l| l.trim_end_matches('\r'));
@@ -50,16 +51,31 @@ pub fn read_movingai(file: &Path) -> Result<GridMap> {
             ));
         };
         let row: Vec<char> = row.chars().collect();
-        if row.len() < w {
-            return Err(bad(
-                file,
-                Some(n + y + 1),
-                format!("map: row {y} has {} cells, expected {w}", row.len()),
-            ));
+        if row.len() != w {
+            // The first cell too many, or where the first missing one would be.
+            return Err(Error::Input {
+                file: Some(file.to_path_buf()),
+                location: Some(Location {
+                    line: n + y + 1,
+                    column: row.len().min(w) + 1,
+                }),
+                what: format!(
+                    "map: row {y} has {} cells, the header's width is {w}",
+                    row.len()
+                ),
+            });
         }
-        for (x, c) in row.iter().take(w).enumerate() {
+        for (x, c) in row.iter().enumerate() {
             occupied[(h - 1 - y) * w + x] = !matches!(c, '.' | 'G' | 'S');
         }
+    }
+    // Nothing but empty lines may follow the rows.
+    if let Some(extra) = lines.position(|l| !l.is_empty()) {
+        return Err(bad(
+            file,
+            Some(n + h + extra + 1),
+            format!("map: more rows than the header's height {h}"),
+        ));
     }
     Ok(GridMap::new(stem(file), w, h, occupied))
 }
