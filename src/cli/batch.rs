@@ -172,20 +172,29 @@ fn parse_sweep(text: &str) -> Result<Sweep> {
         .map(str::trim)
         .filter(|v| !v.is_empty())
         .map(|v| {
+            // A value that is no number (a NaN included), boolean or point stays a string,
+            // for the key's check to refuse where a string does not belong.
+            let finite = |x: &str| x.trim().parse::<f64>().ok().filter(|f| f.is_finite());
             if let Ok(i) = v.parse::<i64>() {
                 serde_json::json!(i)
-            } else if let Ok(f) = v.parse::<f64>() {
+            } else if let Some(f) = finite(v) {
                 serde_json::json!(f)
             } else if v == "true" || v == "false" {
                 serde_json::json!(v == "true")
-            } else if sep == ';' {
-                let p: Vec<f64> = v.split(',').filter_map(|x| x.trim().parse().ok()).collect();
+            } else if let Some(p) = (sep == ';')
+                .then(|| v.split(',').map(finite).collect::<Option<Vec<f64>>>())
+                .flatten()
+            {
                 serde_json::json!(p)
             } else {
                 serde_json::json!(v)
             }
         })
         .collect();
+    for v in &values {
+        super::config::check(name, &super::config::Raw::from_json(v))
+            .map_err(|e| bad(format!("{key}: {e}")))?;
+    }
     if values.is_empty() {
         return Err(bad("no values".into()));
     }

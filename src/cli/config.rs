@@ -14,50 +14,87 @@
 //!
 //! YAML (`.yaml`, `.yml`) takes the same sections and keys. A key a subcommand has no flag
 //! for is left out for it (one file serves `plan`, `simulate` and `batch`); a key no section
-//! knows is an error that names the file, the line and the key.
+//! knows is an error that names the file, the line and the key. Every value is checked
+//! against its key's [`Kind`] before anything becomes an argument (a string where a boolean
+//! or a number belongs, a NaN, a name the flag does not take: an error with the file, the
+//! value's line and column, the key, what was expected and what was got), and goes on as
+//! one argument, `--key=value`, so no value can be read as a flag of its own.
 
 use std::ffi::OsString;
 use std::path::Path;
+use std::sync::OnceLock;
 
 use antnav::error::{Error, Location, Result};
 
-/// The keys of each section: the flag is `--` and the key with `-` for `_`.
-pub const SECTIONS: &[(&str, &[&str])] = &[
+/// What a key's value must be. Every value is checked against its key's kind before it
+/// becomes a flag, and goes on as one argument (`--key=value`), so no value can be read as
+/// another flag.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// `true` or `false`: the flag, or its `--no-` form (nothing where there is none).
+    Bool,
+    /// A whole number >= 0.
+    Count,
+    /// A finite number.
+    Number,
+    /// One of the flag's names (`algo = "haco"`).
+    Name,
+    /// `[x, y]`, both finite.
+    Point,
+}
+
+use Kind::{Bool, Count, Name, Number, Point};
+
+/// The keys of each section and their kinds: the flag is `--` and the key with `-` for `_`.
+pub const SECTIONS: &[(&str, &[(&str, Kind)])] = &[
     (
         "planner",
         &[
-            "algo",
-            "ants",
-            "random_ants",
-            "iterations",
-            "time_limit",
-            "patience",
-            "refine",
-            "corridor_candidate",
-            "seed",
-            "start",
-            "goal",
-            "moves",
-            "preset",
-            "choice",
-            "area",
-            "opening",
-            "rho",
-            "tau0",
-            "alpha",
-            "beta",
-            "heuristic",
-            "max_steps",
+            ("algo", Name),
+            ("ants", Count),
+            ("random_ants", Count),
+            ("iterations", Count),
+            ("time_limit", Number),
+            ("patience", Count),
+            ("refine", Bool),
+            ("corridor_candidate", Bool),
+            ("seed", Count),
+            ("start", Point),
+            ("goal", Point),
+            ("moves", Name),
+            ("preset", Name),
+            ("choice", Name),
+            ("area", Name),
+            ("opening", Number),
+            ("rho", Number),
+            ("tau0", Number),
+            ("alpha", Number),
+            ("beta", Number),
+            ("heuristic", Name),
+            ("max_steps", Count),
         ],
     ),
-    ("robot", &["radius", "safety", "cell"]),
+    (
+        "robot",
+        &[("radius", Number), ("safety", Number), ("cell", Number)],
+    ),
     (
         "controller",
-        &["lookahead", "cruise_speed", "goal_tolerance"],
+        &[
+            ("lookahead", Number),
+            ("cruise_speed", Number),
+            ("goal_tolerance", Number),
+        ],
     ),
     (
         "sim",
-        &["dt", "max_time", "stop_on_collision", "jitter", "replan"],
+        &[
+            ("dt", Number),
+            ("max_time", Number),
+            ("stop_on_collision", Bool),
+            ("jitter", Number),
+            ("replan", Name),
+        ],
     ),
 ];
 
@@ -65,23 +102,243 @@ pub const SECTIONS: &[(&str, &[&str])] = &[
 pub fn known(section: &str, key: &str) -> bool {
     SECTIONS
         .iter()
-        .any(|(s, keys)| *s == section && keys.contains(&key))
+        .any(|(s, keys)| *s == section && keys.iter().any(|(k, _)| *k == key))
 }
 
-/// The flags `section.key = value` stands for, if the subcommand takes that flag
-/// (`has(long)` says whether it does).
+/// The kind of `key` (the keys are unique over the sections).
+fn kind_of(key: &str) -> Option<Kind> {
+    SECTIONS
+        .iter()
+        .flat_map(|(_, keys)| keys.iter())
+        .find(|(k, _)| *k == key)
+        .map(|&(_, kind)| kind)
+}
+
+/// The names a [`Kind::Name`] key takes: its flag's possible values (with their aliases),
+/// from the first subcommand that has the flag; the names shown first.
+fn names_of(key: &str) -> &'static [(String, bool)] {
+    /// A name, and whether `--help` shows it (an alias or a hidden name is not shown).
+    type Names = Vec<(String, bool)>;
+    static NAMES: OnceLock<Vec<(String, Names)>> = OnceLock::new();
+    let all = NAMES.get_or_init(|| {
+        use clap::CommandFactory;
+        let cmd = super::Cli::command();
+        SECTIONS
+            .iter()
+            .flat_map(|(_, keys)| keys.iter())
+            .filter(|(_, kind)| *kind == Name)
+            .map(|(k, _)| {
+                let long = k.replace('_', "-");
+                let arg = cmd
+                    .get_subcommands()
+                    .flat_map(|c| c.get_arguments())
+                    .find(|a| a.get_long() == Some(long.as_str()));
+                let mut names = Vec::new();
+                for pv in arg.map(|a| a.get_possible_values()).unwrap_or_default() {
+                    for (i, n) in pv.get_name_and_aliases().enumerate() {
+                        names.push((n.to_string(), i == 0 && !pv.is_hide_set()));
+                    }
+                }
+                (k.to_string(), names)
+            })
+            .collect()
+    });
+    all.iter()
+        .find(|(k, _)| k == key)
+        .map_or(&[], |(_, n)| n.as_slice())
+}
+
+/// A config value as the file gave it, before any check: TOML, YAML and a sweep's JSON
+/// values alike (a NaN stays a NaN here, where JSON would make it null).
+#[derive(Debug, Clone)]
+pub enum Raw {
+    /// `~` or nothing (YAML), JSON's null.
+    Null,
+    /// `true` or `false`.
+    Bool(bool),
+    /// A whole number.
+    Int(i128),
+    /// A floating-point number, NaN and infinities included.
+    Float(f64),
+    /// A string.
+    Str(String),
+    /// A list.
+    List(Vec<Raw>),
+    /// A table (mapping), its keys as strings.
+    Table(Vec<(String, Raw)>),
+    /// Anything else: a TOML date, a YAML tagged value.
+    Other(&'static str),
+}
+
+impl Raw {
+    fn from_toml(v: &toml::Value) -> Raw {
+        match v {
+            toml::Value::String(s) => Raw::Str(s.clone()),
+            toml::Value::Integer(i) => Raw::Int(i128::from(*i)),
+            toml::Value::Float(f) => Raw::Float(*f),
+            toml::Value::Boolean(b) => Raw::Bool(*b),
+            toml::Value::Datetime(_) => Raw::Other("a date"),
+            toml::Value::Array(a) => Raw::List(a.iter().map(Raw::from_toml).collect()),
+            toml::Value::Table(t) => Raw::Table(
+                t.iter()
+                    .map(|(k, v)| (k.clone(), Raw::from_toml(v)))
+                    .collect(),
+            ),
+        }
+    }
+
+    fn from_yaml(v: &serde_yaml_ng::Value) -> Raw {
+        use serde_yaml_ng::Value as Y;
+        match v {
+            Y::Null => Raw::Null,
+            Y::Bool(b) => Raw::Bool(*b),
+            Y::Number(n) => match (n.as_i64(), n.as_u64(), n.as_f64()) {
+                (Some(i), _, _) => Raw::Int(i128::from(i)),
+                (_, Some(u), _) => Raw::Int(i128::from(u)),
+                (_, _, Some(f)) => Raw::Float(f),
+                _ => Raw::Other("a number"),
+            },
+            Y::String(s) => Raw::Str(s.clone()),
+            Y::Sequence(a) => Raw::List(a.iter().map(Raw::from_yaml).collect()),
+            Y::Mapping(m) => Raw::Table(
+                m.iter()
+                    .map(|(k, v)| {
+                        let key = match k {
+                            Y::String(s) => s.clone(),
+                            other => serde_yaml_ng::to_string(other)
+                                .unwrap_or_default()
+                                .trim_end()
+                                .to_string(),
+                        };
+                        (key, Raw::from_yaml(v))
+                    })
+                    .collect(),
+            ),
+            Y::Tagged(_) => Raw::Other("a tagged value"),
+        }
+    }
+
+    /// A JSON value (a `--sweep` value, a batch record's params).
+    pub fn from_json(v: &serde_json::Value) -> Raw {
+        use serde_json::Value as J;
+        match v {
+            J::Null => Raw::Null,
+            J::Bool(b) => Raw::Bool(*b),
+            J::Number(n) => match (n.as_i64(), n.as_u64(), n.as_f64()) {
+                (Some(i), _, _) => Raw::Int(i128::from(i)),
+                (_, Some(u), _) => Raw::Int(i128::from(u)),
+                (_, _, Some(f)) => Raw::Float(f),
+                _ => Raw::Other("a number"),
+            },
+            J::String(s) => Raw::Str(s.clone()),
+            J::Array(a) => Raw::List(a.iter().map(Raw::from_json).collect()),
+            J::Object(o) => Raw::Table(
+                o.iter()
+                    .map(|(k, v)| (k.clone(), Raw::from_json(v)))
+                    .collect(),
+            ),
+        }
+    }
+
+    /// A finite number, whole or not.
+    fn finite(&self) -> Option<f64> {
+        match *self {
+            Raw::Int(i) => Some(i as f64),
+            Raw::Float(f) if f.is_finite() => Some(f),
+            _ => None,
+        }
+    }
+
+    fn show(&self, top: bool) -> String {
+        match self {
+            Raw::Null => "nothing (null)".into(),
+            Raw::Bool(b) => b.to_string(),
+            Raw::Int(i) => i.to_string(),
+            Raw::Float(f) => format!("{f:?}"),
+            Raw::Str(s) if top => format!("the string {s:?}"),
+            Raw::Str(s) => format!("{s:?}"),
+            Raw::List(a) => format!(
+                "[{}]",
+                a.iter()
+                    .map(|v| v.show(false))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            Raw::Table(_) => "a table".into(),
+            Raw::Other(what) => (*what).into(),
+        }
+    }
+}
+
+impl std::fmt::Display for Raw {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.show(true))
+    }
+}
+
+/// `value` checked against `key`'s kind, as the JSON value a setting is kept as; the error
+/// says what was expected and what was got (without the key).
+pub fn check(key: &str, value: &Raw) -> std::result::Result<serde_json::Value, String> {
+    let Some(kind) = kind_of(key) else {
+        return Err("not a config key".into());
+    };
+    let got = || format!("got {value}");
+    match kind {
+        Bool => match value {
+            Raw::Bool(b) => Ok(serde_json::json!(b)),
+            _ => Err(format!("expected true or false, {}", got())),
+        },
+        Count => match value {
+            Raw::Int(i) if (0..=i128::from(u64::MAX)).contains(i) => {
+                Ok(serde_json::json!(*i as u64))
+            }
+            _ => Err(format!("expected a whole number >= 0, {}", got())),
+        },
+        Number => match (value, value.finite()) {
+            (Raw::Int(i), _) if i64::try_from(*i).is_ok() => Ok(serde_json::json!(*i as i64)),
+            (_, Some(f)) => Ok(serde_json::json!(f)),
+            _ => Err(format!("expected a finite number, {}", got())),
+        },
+        Name => {
+            let names = names_of(key);
+            match value {
+                Raw::Str(s) if names.iter().any(|(n, _)| n == s) => Ok(serde_json::json!(s)),
+                _ => {
+                    let shown: Vec<&str> = names
+                        .iter()
+                        .filter(|(_, shown)| *shown)
+                        .map(|(n, _)| n.as_str())
+                        .collect();
+                    Err(format!("expected one of {}, {}", shown.join(", "), got()))
+                }
+            }
+        }
+        Point => match value {
+            Raw::List(a) if a.len() == 2 => match (a[0].finite(), a[1].finite()) {
+                (Some(x), Some(y)) => Ok(serde_json::json!([x, y])),
+                _ => Err(format!("expected [x, y] with finite x and y, {}", got())),
+            },
+            _ => Err(format!("expected [x, y] with finite x and y, {}", got())),
+        },
+    }
+}
+
+/// The flags `key = value` stands for, if the subcommand takes that flag (`has(long)` says
+/// whether it does): the value is checked against the key's kind first (the error, without
+/// the key, says what was expected and got), and goes on as one argument, `--key=value`,
+/// so that nothing in it can be read as a flag of its own.
 pub fn flags_for(
     key: &str,
     value: &serde_json::Value,
     has: &dyn Fn(&str) -> bool,
 ) -> std::result::Result<Vec<OsString>, String> {
+    let value = check(key, &Raw::from_json(value))?;
     let long = key.replace('_', "-");
     if !has(&long) {
         return Ok(Vec::new());
     }
-    let flag = format!("--{long}");
     Ok(match value {
-        serde_json::Value::Bool(true) => vec![flag.into()],
+        serde_json::Value::Bool(true) => vec![format!("--{long}").into()],
         serde_json::Value::Bool(false) => {
             let no = format!("no-{long}");
             if has(&no) {
@@ -90,23 +347,80 @@ pub fn flags_for(
                 Vec::new()
             }
         }
-        serde_json::Value::Number(n) => vec![flag.into(), n.to_string().into()],
-        serde_json::Value::String(s) => vec![flag.into(), s.into()],
+        serde_json::Value::Number(n) => vec![format!("--{long}={n}").into()],
+        serde_json::Value::String(s) => vec![format!("--{long}={s}").into()],
         serde_json::Value::Array(a) => {
-            let parts: Option<Vec<String>> = a
+            let xy: Vec<String> = a
                 .iter()
-                .map(|x| x.as_f64().map(|v| v.to_string()))
+                .map(|v| v.as_f64().unwrap_or(f64::NAN).to_string())
                 .collect();
-            match parts {
-                Some(p) if p.len() == 2 => vec![flag.into(), p.join(",").into()],
-                _ => return Err(format!("{key}: expected [x, y], got {value}")),
+            vec![format!("--{long}={}", xy.join(",")).into()]
+        }
+        other => unreachable!("check gives a bool, a number, a string or a point, not {other}"),
+    })
+}
+
+/// Where the value of `section.key` starts in a TOML document (its span).
+fn toml_value_at(src: &str, section: &str, key: &str) -> Option<Location> {
+    let doc = toml::de::DeTable::parse(src).ok()?;
+    let value = doc.get_ref().get(section)?.get_ref().as_table()?.get(key)?;
+    Some(antnav::error::location_of(src, value.span().start))
+}
+
+/// Where the value of `section.key` starts in a YAML document: serde_yaml_ng gives no
+/// positions but with its errors, so the value is visited with a visitor that refuses it.
+fn yaml_value_at(src: &str, section: &str, key: &str) -> Option<Location> {
+    use serde::de::{DeserializeSeed, Deserializer, IgnoredAny, MapAccess, Visitor};
+    struct Find<'a> {
+        path: [&'a str; 2],
+        depth: usize,
+    }
+    struct Refuse;
+    impl<'de> Visitor<'de> for Refuse {
+        type Value = ();
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("nothing (a position is sought)")
+        }
+    }
+    impl<'de> DeserializeSeed<'de> for Find<'_> {
+        type Value = ();
+        fn deserialize<D: Deserializer<'de>>(self, d: D) -> std::result::Result<(), D::Error> {
+            if self.depth == self.path.len() {
+                d.deserialize_any(Refuse)
+            } else {
+                d.deserialize_map(self)
             }
         }
-        other => {
-            return Err(format!(
-                "{key}: expected a number, a string or true/false, got {other}"
-            ));
+    }
+    impl<'de> Visitor<'de> for Find<'_> {
+        type Value = ();
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a mapping")
         }
+        fn visit_map<A: MapAccess<'de>>(self, mut m: A) -> std::result::Result<(), A::Error> {
+            while let Some(k) = m.next_key::<serde_yaml_ng::Value>()? {
+                if k.as_str() == Some(self.path[self.depth]) {
+                    m.next_value_seed(Find {
+                        path: self.path,
+                        depth: self.depth + 1,
+                    })?;
+                } else {
+                    m.next_value::<IgnoredAny>()?;
+                }
+            }
+            Ok(())
+        }
+    }
+    let seek = Find {
+        path: [section, key],
+        depth: 0,
+    };
+    let e = seek
+        .deserialize(serde_yaml_ng::Deserializer::from_str(src))
+        .err()?;
+    e.location().map(|l| Location {
+        line: l.line(),
+        column: l.column(),
     })
 }
 
@@ -135,10 +449,13 @@ fn line_of(src: &str, section: &str, key: &str) -> Option<Location> {
     None
 }
 
-/// A config file's setting: section, key, value, and where the key is in the file.
+/// A config file's setting: section, key, value (checked against the key's kind), and
+/// where the key is in the file.
 pub type Setting = (String, String, serde_json::Value, Option<Location>);
 
-/// The settings of a config file, checked against [`SECTIONS`].
+/// The settings of a config file, checked against [`SECTIONS`]: every key known, every
+/// value of its key's kind (a mistake names the file, the line and column of the value,
+/// the key, what was expected and what was got).
 pub fn read(path: &Path) -> Result<Vec<Setting>> {
     let src = antnav::input::read_text(path)?;
     let bad = |loc: Option<Location>, what: String| Error::Input {
@@ -150,29 +467,30 @@ pub fn read(path: &Path) -> Result<Vec<Setting>> {
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("yaml") || e.eq_ignore_ascii_case("yml"));
-    let doc: serde_json::Value = if yaml {
-        serde_yaml_ng::from_str(&src).map_err(|e| {
+    let doc = if yaml {
+        let v: serde_yaml_ng::Value = serde_yaml_ng::from_str(&src).map_err(|e| {
             let loc = e.location().map(|l| Location {
                 line: l.line(),
                 column: l.column(),
             });
             bad(loc, e.to_string())
-        })?
+        })?;
+        Raw::from_yaml(&v)
     } else {
         let t: toml::Table = toml::from_str(&src).map_err(|e| {
             let loc = e.span().map(|s| antnav::error::location_of(&src, s.start));
             bad(loc, e.message().to_string())
         })?;
-        serde_json::to_value(t).map_err(|e| bad(None, e.to_string()))?
+        Raw::from_toml(&toml::Value::Table(t))
     };
-    let Some(top) = doc.as_object() else {
+    let Raw::Table(top) = doc else {
         return Err(bad(
             None,
             "expected sections [planner], [robot], [controller], [sim]".into(),
         ));
     };
     let mut out = Vec::new();
-    for (section, body) in top {
+    for (section, body) in &top {
         if !SECTIONS.iter().any(|(s, _)| s == section) {
             return Err(bad(
                 line_of(&src, "", section).or_else(|| line_of_header(&src, section)),
@@ -181,7 +499,7 @@ pub fn read(path: &Path) -> Result<Vec<Setting>> {
                 ),
             ));
         }
-        let Some(table) = body.as_object() else {
+        let Raw::Table(table) = body else {
             return Err(bad(
                 line_of_header(&src, section),
                 format!("{section}: expected a table of settings"),
@@ -192,17 +510,28 @@ pub fn read(path: &Path) -> Result<Vec<Setting>> {
                 let keys = SECTIONS
                     .iter()
                     .find(|(s, _)| s == section)
-                    .map(|(_, k)| k.join(", "))
+                    .map(|(_, k)| k.iter().map(|(k, _)| *k).collect::<Vec<_>>().join(", "))
                     .unwrap_or_default();
                 return Err(bad(
                     line_of(&src, section, key),
                     format!("{section}.{key}: unknown key; [{section}] takes {keys}"),
                 ));
             }
+            let value = check(key, value).map_err(|what| {
+                let at = if yaml {
+                    yaml_value_at(&src, section, key)
+                } else {
+                    toml_value_at(&src, section, key)
+                };
+                bad(
+                    at.or_else(|| line_of(&src, section, key)),
+                    format!("{section}.{key}: {what}"),
+                )
+            })?;
             out.push((
                 section.clone(),
                 key.clone(),
-                value.clone(),
+                value,
                 line_of(&src, section, key),
             ));
         }
@@ -265,7 +594,7 @@ pub fn expand(args: Vec<OsString>, has: &dyn Fn(&str, &str) -> bool) -> Result<V
         let f = flags_for(&key, &value, &|long| has(&sub, long)).map_err(|what| Error::Input {
             file: Some(path.to_path_buf()),
             location,
-            what: format!("{section}.{what}"),
+            what: format!("{section}.{key}: {what}"),
         })?;
         flags.extend(f);
     }
@@ -273,4 +602,79 @@ pub fn expand(args: Vec<OsString>, has: &dyn Fn(&str, &str) -> bool) -> Result<V
     out.extend(flags);
     out.extend(args[2..].iter().cloned());
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use std::any::TypeId;
+
+    use super::*;
+
+    /// Every key's kind is its flag's, in every subcommand that has the flag.
+    #[test]
+    fn every_kind_is_its_flags() {
+        use clap::CommandFactory;
+        let cmd = super::super::Cli::command();
+        for (section, keys) in SECTIONS {
+            for &(key, kind) in *keys {
+                let long = key.replace('_', "-");
+                let mut seen = false;
+                for sub in cmd.get_subcommands() {
+                    let Some(a) = sub
+                        .get_arguments()
+                        .find(|a| a.get_long() == Some(long.as_str()))
+                    else {
+                        continue;
+                    };
+                    seen = true;
+                    let t = a.get_value_parser().type_id();
+                    let ok = match kind {
+                        Bool => matches!(a.get_action(), clap::ArgAction::SetTrue),
+                        Count => t == TypeId::of::<usize>() || t == TypeId::of::<u64>(),
+                        Number => t == TypeId::of::<f64>(),
+                        Point => t == TypeId::of::<antnav::math::Vec2>(),
+                        Name => !a.get_possible_values().is_empty(),
+                    };
+                    assert!(ok, "{section}.{key} in {}: not {kind:?}", sub.get_name());
+                }
+                assert!(seen, "{section}.{key}: no subcommand has --{long}");
+                if kind == Name {
+                    assert!(!names_of(key).is_empty(), "{section}.{key}: no names");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_value_is_one_argument_and_of_its_kind() {
+        let all = |_: &str| true;
+        let flags = |key: &str, v: serde_json::Value| flags_for(key, &v, &all);
+        let one = |s: &str| Ok(vec![OsString::from(s)]);
+        assert_eq!(flags("algo", serde_json::json!("haco")), one("--algo=haco"));
+        assert_eq!(flags("ants", serde_json::json!(6)), one("--ants=6"));
+        assert_eq!(flags("cell", serde_json::json!(0.5)), one("--cell=0.5"));
+        assert_eq!(
+            flags("start", serde_json::json!([-1, 2.5])),
+            one("--start=-1,2.5")
+        );
+        assert_eq!(flags("refine", serde_json::json!(true)), one("--refine"));
+        assert_eq!(
+            flags("refine", serde_json::json!(false)),
+            one("--no-refine")
+        );
+        for (key, v) in [
+            ("stop_on_collision", serde_json::json!("--shard=1/3")),
+            ("algo", serde_json::json!("--shard=1/3")),
+            ("ants", serde_json::json!("--shard=1/3")),
+            ("ants", serde_json::json!(-1)),
+            ("ants", serde_json::json!(1.5)),
+            ("cell", serde_json::json!(null)),
+            ("start", serde_json::json!("1,2")),
+            ("start", serde_json::json!([1, 2, 3])),
+        ] {
+            assert!(flags(key, v.clone()).is_err(), "{key} = {v}");
+        }
+        let e = check("rho", &Raw::Float(f64::NAN)).unwrap_err();
+        assert_eq!(e, "expected a finite number, got NaN");
+    }
 }
