@@ -1,7 +1,9 @@
 //! `antnav batch` and `antnav merge`.
 
+use std::collections::{HashMap, HashSet};
 use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -118,8 +120,8 @@ fn finish(records: &[RunRecord], summary: Option<&PathBuf>, html: Option<&PathBu
     Ok(())
 }
 
-/// The job options of a batch's flags, checked.
-fn base_options(args: &BatchArgs) -> Result<JobOptions> {
+/// The checks of a batch's own flags, once: `--seed`, `--jobs`, the inputs.
+fn check_runs(args: &BatchArgs) -> Result<()> {
     if args.flags.seed.is_some() {
         return Err(Error::input(
             "--seed: a batch runs every seed of --seeds (N, A..B, or K..K for one seed); give --seeds",
@@ -136,16 +138,11 @@ fn base_options(args: &BatchArgs) -> Result<JobOptions> {
             });
         }
     }
-    args.drive.options(&args.flags)
+    Ok(())
 }
 
-/// A setting swept, as `--sweep` gave it.
-struct Sweep {
-    key: String,
-    values: Vec<serde_json::Value>,
-}
-
-fn parse_sweep(text: &str) -> Result<Sweep> {
+/// A setting swept, as `--sweep` gave it: its key and values, each value once.
+fn parse_sweep(text: &str) -> Result<batch::Axis> {
     let bad = |why: String| Error::input(format!("--sweep {text}: {why}"));
     let (key, vals) = text
         .split_once('=')
@@ -167,45 +164,74 @@ fn parse_sweep(text: &str) -> Result<Sweep> {
     } else {
         ','
     };
-    let values: Vec<serde_json::Value> = vals
-        .split(sep)
-        .map(str::trim)
-        .filter(|v| !v.is_empty())
-        .map(|v| {
-            if let Ok(i) = v.parse::<i64>() {
-                serde_json::json!(i)
-            } else if let Ok(f) = v.parse::<f64>() {
-                serde_json::json!(f)
-            } else if v == "true" || v == "false" {
-                serde_json::json!(v == "true")
-            } else if sep == ';' {
-                let p: Vec<f64> = v.split(',').filter_map(|x| x.trim().parse().ok()).collect();
-                serde_json::json!(p)
+    let mut values: Vec<serde_json::Value> = Vec::new();
+    // Each value once: `planner.ants=5,5` ran everything twice (issue #41).
+    let mut seen: std::collections::HashMap<String, &str> = std::collections::HashMap::new();
+    for v in vals.split(sep).map(str::trim).filter(|v| !v.is_empty()) {
+        let value = if let Ok(i) = v.parse::<i64>() {
+            serde_json::json!(i)
+        } else if let Ok(f) = v.parse::<f64>() {
+            serde_json::json!(f)
+        } else if v == "true" || v == "false" {
+            serde_json::json!(v == "true")
+        } else if sep == ';' {
+            let p: Vec<f64> = v.split(',').filter_map(|x| x.trim().parse().ok()).collect();
+            serde_json::json!(p)
+        } else {
+            serde_json::json!(v)
+        };
+        if let Some(first) = seen.insert(batch::value_key(&value), v) {
+            return Err(bad(if first == v {
+                format!("{key}: the value {v} is given twice; give each value once")
             } else {
-                serde_json::json!(v)
-            }
-        })
-        .collect();
+                format!(
+                    "{key}: the values {first} and {v} are the same value; give each value once"
+                )
+            }));
+        }
+        values.push(value);
+    }
     if values.is_empty() {
         return Err(bad("no values".into()));
     }
-    Ok(Sweep {
+    Ok(batch::Axis {
         key: key.to_string(),
         values,
     })
 }
 
-/// Every combination of the sweeps, with its job options: the batch's own flags with each
-/// swept value given as its flag.
-fn combinations(args: &BatchArgs) -> Result<Vec<(batch::Params, JobOptions)>> {
-    if args.sweep.is_empty() {
-        return Ok(vec![(batch::Params::new(), base_options(args)?)]);
+/// Where a flag's value came from when the command line does not have it: the `--config`
+/// file it was expanded from.
+fn config_file_of_process() -> Option<String> {
+    let raw: Vec<String> = std::env::args_os()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
+    raw.iter().enumerate().find_map(|(i, a)| {
+        if a == "--config" {
+            raw.get(i + 1).cloned()
+        } else {
+            a.strip_prefix("--config=").map(str::to_string)
+        }
+    })
+}
+
+/// The sweeps of a batch, checked: each key once, each value once, no key given as its flag
+/// as well (on the command line or in the `--config` file). With the command line (its
+/// `--config` expanded) without its sweeps, which each combination's values are added to.
+fn sweeps(args: &BatchArgs) -> Result<(Vec<batch::Axis>, Vec<std::ffi::OsString>)> {
+    let mut axes: Vec<batch::Axis> = Vec::new();
+    for (n, text) in args.sweep.iter().enumerate() {
+        let axis = parse_sweep(text)?;
+        if let Some(prev) = axes.iter().position(|a| a.key == axis.key) {
+            // `--sweep k=5 --sweep k=6` silently kept 6 (issue #41).
+            return Err(Error::input(format!(
+                "--sweep {}: the key is given twice (--sweep {} and --sweep {}); give all its \
+                 values in one --sweep",
+                axis.key, args.sweep[prev], args.sweep[n]
+            )));
+        }
+        axes.push(axis);
     }
-    let sweeps = args
-        .sweep
-        .iter()
-        .map(|s| parse_sweep(s))
-        .collect::<Result<Vec<_>>>()?;
     // The command line without its sweeps; a swept flag must not be given as well.
     let argv = super::ARGS.get().cloned().unwrap_or_default();
     let mut base: Vec<std::ffi::OsString> = Vec::new();
@@ -225,69 +251,214 @@ fn combinations(args: &BatchArgs) -> Result<Vec<(batch::Params, JobOptions)>> {
         }
         base.push(a);
     }
-    for sw in &sweeps {
+    let raw: Vec<String> = std::env::args_os()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
+    for axis in &axes {
         let long = format!(
             "--{}",
-            sw.key.split('.').nth(1).unwrap_or("").replace('_', "-")
+            axis.key.split('.').nth(1).unwrap_or("").replace('_', "-")
         );
-        if base.iter().any(|a| {
-            let t = a.to_string_lossy();
-            t == long.as_str() || t.starts_with(&format!("{long}="))
-        }) {
+        let has = |t: &str| t == long.as_str() || t.starts_with(&format!("{long}="));
+        if base.iter().any(|a| has(&a.to_string_lossy())) {
+            let why = match config_file_of_process() {
+                Some(file) if !raw.iter().any(|a| has(a)) => {
+                    format!("the config file {file} sets {} as well", axis.key)
+                }
+                _ => format!("{long} is given as well"),
+            };
             return Err(Error::input(format!(
-                "--sweep {}: {long} is given as well; give one or the other",
-                sw.key
+                "--sweep {}: {why}; give one or the other",
+                axis.key
             )));
         }
     }
-    let mut combos: Vec<batch::Params> = vec![batch::Params::new()];
-    for sw in &sweeps {
-        combos = combos
-            .into_iter()
-            .flat_map(|c| {
-                sw.values.iter().map(move |v| {
-                    let mut c = c.clone();
-                    c.insert(sw.key.clone(), v.clone());
-                    c
-                })
-            })
+    Ok((axes, base))
+}
+
+/// The job options of one combination of a batch's sweeps: the batch's command line with
+/// each swept value given as its flag, parsed again.
+fn options_of(base: &[std::ffi::OsString], params: &batch::Params) -> Result<JobOptions> {
+    let label = batch::params_label(params);
+    let mut argv = base.to_vec();
+    for (key, value) in params {
+        let name = key.split('.').nth(1).unwrap_or("");
+        let flags = super::config::flags_for(name, value, &|l| super::takes_flag("batch", l))
+            .map_err(|e| Error::input(format!("--sweep {key}: {e}")))?;
+        argv.extend(flags);
+    }
+    let cli = super::parse_again(&argv).map_err(|e| {
+        Error::input(format!(
+            "--sweep {label}: {}",
+            e.render().to_string().lines().next().unwrap_or("").trim()
+        ))
+    })?;
+    let super::Command::Batch(a) = cli.command else {
+        return Err(Error::input("--sweep: only batch sweeps"));
+    };
+    a.drive
+        .options(&a.flags)
+        .map_err(|e| Error::input(format!("--sweep {label}: {e}")))
+}
+
+/// One combination of a batch's sweeps, made when a run needs it.
+struct Combo {
+    params: batch::Params,
+    opts: JobOptions,
+    provenance: batch::Provenance,
+}
+
+/// How many combinations [`Combos`] keeps made (a shard's runs come a combination at a
+/// time, so a few suffice; the product may have billions).
+const COMBOS_KEPT: usize = 256;
+
+/// The combinations of a batch's sweeps, each made from its index when it is needed, a few
+/// kept: never all of them (issue #41).
+struct Combos {
+    product: batch::Product,
+    /// The command line without its sweeps (with sweeps only).
+    base: Vec<std::ffi::OsString>,
+    /// The provenance of the first combination: the inputs' hashes, read once.
+    first: Arc<Combo>,
+    kept: Mutex<HashMap<u64, Arc<Combo>>>,
+}
+
+impl Combos {
+    fn new(args: &BatchArgs) -> Result<Combos> {
+        check_runs(args)?;
+        let (axes, base) = sweeps(args)?;
+        let inputs = args
+            .inputs
+            .iter()
+            .map(|i| i.to_string_lossy().into_owned())
             .collect();
-    }
-    if combos.len() > 100_000 {
-        return Err(Error::input(format!(
-            "--sweep: {} combinations; at most 100000",
-            combos.len()
-        )));
-    }
-    combos
-        .into_iter()
-        .map(|params| {
-            let mut argv = base.clone();
-            for (key, value) in &params {
-                let name = key.split('.').nth(1).unwrap_or("");
-                let flags =
-                    super::config::flags_for(name, value, &|l| super::takes_flag("batch", l))
-                        .map_err(|e| Error::input(format!("--sweep {key}: {e}")))?;
-                argv.extend(flags);
-            }
-            let cli = super::parse(&argv).map_err(|e| {
-                Error::input(format!(
-                    "--sweep {}: {}",
-                    batch::params_label(&params),
-                    e.render().to_string().lines().next().unwrap_or("").trim()
-                ))
-            })?;
-            let super::Command::Batch(a) = cli.command else {
-                return Err(Error::input("--sweep: only batch sweeps"));
-            };
-            Ok((params, base_options(&a)?))
+        // Its size checked before anything is made for its runs.
+        let product = batch::Product::new(axes, inputs, args.seeds.0)
+            .map_err(|e| Error::input(format!("batch: {e} (--sweep values x inputs x --seeds)")))?;
+        let params = product.params(0);
+        let opts = if product.axes().is_empty() {
+            args.drive.options(&args.flags)?
+        } else {
+            options_of(&base, &params)?
+        };
+        let provenance = batch::Provenance::of(&args.inputs, &opts)?;
+        Ok(Combos {
+            product,
+            base,
+            first: Arc::new(Combo {
+                params,
+                opts,
+                provenance,
+            }),
+            kept: Mutex::new(HashMap::new()),
         })
-        .collect()
+    }
+
+    /// Combination `c`: its swept values, job options and provenance.
+    fn get(&self, c: u64) -> Result<Arc<Combo>> {
+        if c == 0 {
+            return Ok(self.first.clone());
+        }
+        let kept = |m: &Mutex<HashMap<u64, Arc<Combo>>>| {
+            m.lock().unwrap_or_else(|p| p.into_inner()).get(&c).cloned()
+        };
+        if let Some(k) = kept(&self.kept) {
+            return Ok(k);
+        }
+        let params = self.product.params(c);
+        let opts = options_of(&self.base, &params)?;
+        let combo = Arc::new(Combo {
+            provenance: self.first.provenance.with_options(&opts),
+            params,
+            opts,
+        });
+        let mut m = self.kept.lock().unwrap_or_else(|p| p.into_inner());
+        if m.len() >= COMBOS_KEPT {
+            m.clear();
+        }
+        m.insert(c, combo.clone());
+        Ok(combo)
+    }
+
+    /// Every combination the shard has runs of made once, in parallel, before any run: a
+    /// combination its flags refuse (`--random-ants` above a swept `--ants`) is refused
+    /// here, not halfway through. A chunk at a time: never a list of them all.
+    fn check(&self, shard: Option<(usize, usize)>) -> Result<()> {
+        if self.product.axes().is_empty() {
+            return Ok(());
+        }
+        let mut it = self.product.shard_combinations(shard).peekable();
+        while it.peek().is_some() {
+            let chunk: Vec<u64> = it.by_ref().take(1024).collect();
+            if let Some(e) = chunk.par_iter().find_map_first(|&c| self.get(c).err()) {
+                return Err(e);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The batch's own side file (`<out>.settings.json`): the provenance of its first
+/// combination and what the batch is (its inputs, seeds and sweeps: the description of the
+/// product, not one entry per run), numbers exactly as they are (not rounded as reports
+/// are), so that they read back as the same settings.
+fn write_settings(
+    path: &std::path::Path,
+    combos: &Combos,
+    shard: Option<(usize, usize)>,
+) -> Result<()> {
+    let mut side = combos.first.provenance.to_json();
+    let mut b = combos.product.description();
+    b["shard"] = serde_json::json!(shard.map(|(k, n)| format!("{k}/{n}")));
+    side["batch"] = b;
+    let text = serde_json::to_string_pretty(&side)
+        .map_err(|e| Error::output(format!("cannot encode the settings: {e}")))?;
+    write_atomic(path, text.as_bytes())
+}
+
+/// The product an earlier batch's side file describes; an older antnav's (its seeds listed,
+/// its sweeps as `--sweep` gave them) read too. `None` when it describes none.
+fn product_of_side(
+    side: &serde_json::Value,
+    path: &std::path::Path,
+) -> Result<Option<batch::Product>> {
+    let b = &side["batch"];
+    if !b.is_object() {
+        return Ok(None);
+    }
+    let bad = |e: String| Error::Input {
+        file: Some(path.to_path_buf()),
+        location: None,
+        what: format!("not a batch's settings: {e}"),
+    };
+    if let Some(seeds) = b["seeds"].as_array() {
+        // Written by an antnav before issue #41: every seed listed, sweeps as text.
+        let seeds: Vec<u64> = seeds.iter().filter_map(serde_json::Value::as_u64).collect();
+        let range = match (seeds.first(), seeds.last()) {
+            (Some(&first), Some(&last))
+                if last >= first && last - first + 1 == seeds.len() as u64 =>
+            {
+                batch::SeedRange { first, last }
+            }
+            _ => return Err(bad("its seeds are not a range".into())),
+        };
+        let inputs: Vec<String> =
+            serde_json::from_value(b["inputs"].clone()).map_err(|e| bad(format!("inputs: {e}")))?;
+        let mut axes = Vec::new();
+        for s in b["sweep"].as_array().into_iter().flatten() {
+            let text = s.as_str().ok_or_else(|| bad("sweep: not text".into()))?;
+            axes.push(parse_sweep(text).map_err(|e| bad(e.to_string()))?);
+        }
+        return batch::Product::new(axes, inputs, range)
+            .map(Some)
+            .map_err(bad);
+    }
+    batch::Product::from_description(b).map(Some).map_err(bad)
 }
 
 fn run_inner(args: &BatchArgs) -> Result<()> {
-    let seeds = &args.seeds.0;
-    let combos = combinations(args)?;
+    let combos = Combos::new(args)?;
+    let product = &combos.product;
     let shard = match args.shard {
         None => None,
         Some(batch::ShardSpec::Fixed(k, n)) => Some((k, n)),
@@ -298,26 +469,50 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
     if let (Some((k, n)), Some(batch::ShardSpec::Auto)) = (shard, args.shard) {
         errln!("antnav batch: shard {k}/{n} from the scheduler's environment");
     }
-    let todo = batch::runs_of(&args.inputs, seeds, combos.len(), shard);
-    let provenances = combos
-        .iter()
-        .map(|(_, opts)| batch::Provenance::of(&args.inputs, opts))
-        .collect::<Result<Vec<_>>>()?;
-    let provenance = &provenances[0];
-    // Which combination a record belongs to, and what differs if it is stale.
-    let combo_of = |r: &RunRecord| combos.iter().position(|(p, _)| *p == r.params);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| Error::input(format!("--jobs: {e}")))?;
+    pool.install(|| combos.check(shard))?;
+    let provenance = &combos.first.provenance;
+    // Why a record is not one of this batch's as it is now, if it is not.
     let mismatch = |r: &RunRecord| -> Option<&'static str> {
-        match combo_of(r) {
-            Some(c) => provenances[c].mismatch(r),
+        match product.combination_of(&r.params) {
             None => Some("of other --sweep values"),
+            Some(c) => match combos.get(c) {
+                Ok(combo) => combo.provenance.mismatch(r),
+                Err(_) => Some("made with settings this batch refuses"),
+            },
         }
     };
     // Locked before anything is read: a second batch on the same file is refused.
     let appender = Appender::open(&args.out)?;
     let sidecar = side_file(&args.out, "settings.json");
-    let (done, stale): (Vec<RunRecord>, Vec<RunRecord>) = batch::read_records(&args.out)?
-        .into_iter()
-        .partition(|r| mismatch(r).is_none());
+    let read = batch::read_records_checked(&args.out)?;
+    if let Some(b) = read.bad.first() {
+        // Not dropped, nor cut off by rewriting the file: the user decides.
+        return Err(Error::Input {
+            file: Some(args.out.clone()),
+            location: Some(antnav::error::Location {
+                line: b.line,
+                column: b.column,
+            }),
+            what: format!(
+                "not a run record: {}{}; repair or remove the line, then run again",
+                b.what,
+                if read.bad.len() > 1 {
+                    format!(" ({} such lines)", read.bad.len())
+                } else {
+                    String::new()
+                }
+            ),
+        });
+    }
+    let (done, stale): (Vec<RunRecord>, Vec<RunRecord>) = pool.install(|| {
+        read.records
+            .into_par_iter()
+            .partition(|r| mismatch(r).is_none())
+    });
     if !stale.is_empty() {
         // Say what differs: the settings file of the earlier batch against these settings.
         let mut why: Vec<String> = stale
@@ -333,6 +528,14 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
         let mut diff = Vec::new();
         if let Some(old) = &old {
             diff = batch::settings_diff(&old["settings"], &provenance.settings);
+            if diff.is_empty()
+                && old["settings_sha256"].as_str() != Some(provenance.settings_sha256.as_str())
+                && old["settings"].is_object()
+            {
+                diff.push(
+                    "no setting differs in value: they were recorded at another precision".into(),
+                );
+            }
             if let Some(v) = old["antnav_version"].as_str()
                 && v != provenance.antnav_version
             {
@@ -364,57 +567,28 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
         );
         appender.replace(&done, &stale, &aside)?;
     }
-    let mut side = provenance.to_json();
     // What the whole batch is, so that merge can check its parts belong together and say
     // which runs are missing.
-    side["batch"] = serde_json::json!({
-        "inputs": args.inputs.iter().map(|i| i.to_string_lossy()).collect::<Vec<_>>(),
-        "seeds": seeds,
-        "sweep": args.sweep,
-        "runs": seeds.len() * args.inputs.len() * combos.len(),
-        "shard": shard.map(|(k, n)| format!("{k}/{n}")),
-    });
-    if combos.len() > 1 {
-        side["sweep"] = serde_json::json!(args.sweep);
-        side["combinations"] = serde_json::Value::Array(
-            combos
-                .iter()
-                .zip(&provenances)
-                .map(|((params, _), p)| serde_json::json!({"params": params, "settings_sha256": p.settings_sha256, "settings": p.settings}))
-                .collect(),
-        );
-    }
-    write_atomic(
-        &sidecar,
-        antnav::output::report_json(&side)
-            .map_err(|e| Error::output(format!("cannot encode the settings: {e}")))?
-            .as_bytes(),
-    )?;
-    let done_keys: std::collections::HashSet<(String, String, u64)> =
-        done.iter().map(batch::run_key).collect();
-    let key_of = |(input, seed, c): &(std::path::PathBuf, u64, usize)| {
-        (
-            input.to_string_lossy().into_owned(),
-            batch::params_label(&combos[*c].0),
-            *seed,
-        )
-    };
-    let left: Vec<(std::path::PathBuf, u64, usize)> = todo
+    write_settings(&sidecar, &combos, shard)?;
+    // The runs already done, by their index in the product.
+    let done_runs: HashSet<u64> = done
         .iter()
-        .filter(|t| !done_keys.contains(&key_of(t)))
-        .cloned()
+        .filter_map(|r| product.index_of_record(r))
         .collect();
-    if left.len() < todo.len() {
+    let todo = batch::shard_len(product.len(), shard);
+    let already = done_runs
+        .iter()
+        .filter(|&&i| batch::in_shard(shard, i))
+        .count() as u64;
+    let left = todo - already;
+    if already > 0 {
         errln!(
-            "antnav batch: {} of {} runs already in {}, running the other {}",
-            todo.len() - left.len(),
-            todo.len(),
+            "antnav batch: {already} of {todo} runs already in {}, running the other {left}",
             args.out.display(),
-            left.len()
         );
     }
     let replay = replay_flags(&batch_argv());
-    let bar = ProgressBar::new(left.len() as u64);
+    let bar = ProgressBar::new(left);
     if std::io::stderr().is_terminal() {
         bar.set_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
@@ -426,7 +600,7 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
     // Ctrl-C: the progress bar cleared, and how to go on. Every finished run is already a
     // whole line in --out (a torn last line is dropped on resuming).
     {
-        let (bar, out, total) = (bar.clone(), args.out.clone(), left.len());
+        let (bar, out, total) = (bar.clone(), args.out.clone(), left);
         let _ = ctrlc::set_handler(move || {
             let done = bar.position();
             bar.finish_and_clear();
@@ -438,17 +612,19 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
             std::process::exit(130);
         });
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.jobs.unwrap_or(0))
-        .build()
-        .map_err(|e| Error::input(format!("--jobs: {e}")))?;
+    // The shard's runs that are left, each decoded from its index as it is run.
     let results: Vec<Result<RunRecord>> = pool.install(|| {
-        left.par_iter()
-            .map(|(input, seed, c)| {
-                let mut r = batch::run_one(input, *seed, &combos[*c].1);
-                r.params = combos[*c].0.clone();
+        (0..todo)
+            .into_par_iter()
+            .map(|j| batch::shard_index(shard, j))
+            .filter(|i| !done_runs.contains(i))
+            .map(|i| {
+                let run = product.run(i);
+                let combo = combos.get(run.combination)?;
+                let mut r = batch::run_one(&args.inputs[run.input], run.seed, &combo.opts);
+                r.params = combo.params.clone();
                 r.replay = Some(replay_command(&replay, &r));
-                provenances[*c].stamp(&mut r);
+                combo.provenance.stamp(&mut r);
                 appender.append(&r)?;
                 bar.inc(1);
                 Ok(r)
@@ -456,13 +632,19 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
             .collect()
     });
     bar.finish_and_clear();
-    let mut records = done;
+    // The shard's records: those done before (records of other runs stay in the file, out
+    // of the summary) and the new ones.
+    let mut records: Vec<RunRecord> = done
+        .into_iter()
+        .filter(|r| {
+            product
+                .index_of_record(r)
+                .is_some_and(|i| batch::in_shard(shard, i))
+        })
+        .collect();
     for r in results {
         records.push(r?);
     }
-    let wanted: std::collections::HashSet<(String, String, u64)> =
-        todo.iter().map(key_of).collect();
-    records.retain(|r| wanted.contains(&batch::run_key(r)));
     finish(&records, args.summary.as_ref(), args.html.as_ref())
 }
 
@@ -627,12 +809,9 @@ fn side_file(out: &std::path::Path, suffix: &str) -> std::path::PathBuf {
 }
 
 fn merge_inner(args: &MergeArgs) -> Result<()> {
-    let mut records = Vec::new();
-    let mut seen = std::collections::HashSet::new();
     // What each record's provenance was first seen as, and in which file: parts of
     // different batches do not merge.
-    let mut first: std::collections::HashMap<String, (String, std::path::PathBuf)> =
-        std::collections::HashMap::new();
+    let mut first: HashMap<String, (String, std::path::PathBuf)> = HashMap::new();
     let mut check = |what: String, value: String, file: &std::path::Path| -> Result<()> {
         match first.get(&what) {
             Some((v, f)) if *v != value => Err(Error::input(format!(
@@ -648,8 +827,14 @@ fn merge_inner(args: &MergeArgs) -> Result<()> {
             }
         }
     };
-    let mut expected: Option<(serde_json::Value, std::path::PathBuf)> = None;
-    for f in &args.files {
+    // The batch the parts describe, and which side file says so.
+    let mut expected: Option<(batch::Product, std::path::PathBuf)> = None;
+    // Every record read, with the file it is in.
+    let mut read: Vec<(RunRecord, usize)> = Vec::new();
+    // Lines that are not records (file, line, why), and last lines cut off (file, line).
+    let mut bad: Vec<(usize, batch::BadLine)> = Vec::new();
+    let mut torn: Vec<(usize, usize)> = Vec::new();
+    for (n, f) in args.files.iter().enumerate() {
         // A part that is missing is an error here (a batch's own --out may not exist yet,
         // which `read_records` allows for resuming).
         if let Err(source) = std::fs::metadata(f) {
@@ -659,21 +844,31 @@ fn merge_inner(args: &MergeArgs) -> Result<()> {
             });
         }
         // The batch the part says it belongs to (written beside it by `batch`).
-        let side = std::fs::read_to_string(side_file(f, "settings.json"))
+        let side_path = side_file(f, "settings.json");
+        let side = std::fs::read_to_string(&side_path)
             .ok()
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
-        if let Some(side) = &side {
-            let mut b = side["batch"].clone();
-            if let Some(o) = b.as_object_mut() {
-                o.remove("shard");
-            }
-            check("batch (inputs, seeds, sweeps)".into(), b.to_string(), f)?;
+        if let Some(side) = &side
+            && let Some(product) = product_of_side(side, &side_path)?
+        {
+            check(
+                "batch (inputs, seeds, sweeps)".into(),
+                product.description().to_string(),
+                f,
+            )?;
             check("settings".into(), side["settings_sha256"].to_string(), f)?;
-            if expected.is_none() && b.is_object() {
-                expected = Some((side.clone(), f.clone()));
+            if expected.is_none() {
+                expected = Some((product, side_path.clone()));
             }
         }
-        for r in batch::read_records(f)? {
+        let part = batch::read_records_checked(f)?;
+        for b in part.bad {
+            bad.push((n, b));
+        }
+        if let Some(line) = part.torn_last {
+            torn.push((n, line));
+        }
+        for r in part.records {
             if let Some(v) = &r.antnav_version {
                 check("antnav versions".into(), v.clone(), f)?;
             }
@@ -687,66 +882,103 @@ fn merge_inner(args: &MergeArgs) -> Result<()> {
                     f,
                 )?;
             }
-            if seen.insert(batch::run_key(&r)) {
-                records.push(r);
-            }
+            read.push((r, n));
         }
     }
-    if let Some((side, from)) = &expected {
-        let inputs: Vec<String> = side["batch"]["inputs"]
-            .as_array()
-            .map(|a| {
-                a.iter()
-                    .filter_map(|v| v.as_str().map(str::to_string))
-                    .collect()
-            })
-            .unwrap_or_default();
-        let seeds: Vec<u64> = side["batch"]["seeds"]
-            .as_array()
-            .map(|a| a.iter().filter_map(|v| v.as_u64()).collect())
-            .unwrap_or_default();
-        let combos: Vec<batch::Params> = match side["combinations"].as_array() {
-            Some(c) => c
-                .iter()
-                .filter_map(|c| serde_json::from_value(c["params"].clone()).ok())
-                .collect(),
-            None => vec![batch::Params::new()],
-        };
-        let mut missing = Vec::new();
-        for params in &combos {
-            for input in &inputs {
-                for &seed in &seeds {
-                    if !seen.contains(&(input.clone(), batch::params_label(params), seed)) {
-                        missing.push(format!(
-                            "{input} seed {seed}{}",
+    let name = |n: usize| args.files[n].display().to_string();
+    for (n, b) in &bad {
+        errln!(
+            "antnav merge: warning: {}:{}:{}: not a run record ({}); the line is left out",
+            name(*n),
+            b.line,
+            b.column,
+            b.what
+        );
+    }
+    for (n, line) in &torn {
+        errln!(
+            "antnav merge: note: {}:{line}: the last line is cut off (a run killed while it \
+             was written): that run is not done",
+            name(*n)
+        );
+    }
+    // Each record checked against the batch its settings describe: a run of another batch
+    // (a seed, an input or swept values it does not have) is not one of its runs, and the
+    // same run twice counts once.
+    let read_count = read.len();
+    let mut records = Vec::new();
+    let mut seen = HashSet::new();
+    let mut in_batch: HashSet<u64> = HashSet::new();
+    let mut outside: Vec<String> = Vec::new();
+    let mut outside_count = 0usize;
+    let mut twice = 0usize;
+    for (r, n) in read {
+        if let Some((product, _)) = &expected {
+            match product.index_of_record(&r) {
+                Some(i) => {
+                    in_batch.insert(i);
+                }
+                None => {
+                    outside_count += 1;
+                    if outside.len() < 10 {
+                        let params = batch::params_label(&r.params);
+                        outside.push(format!(
+                            "{} seed {}{} ({})",
+                            r.input,
+                            r.seed,
                             if params.is_empty() {
                                 String::new()
                             } else {
-                                format!(" [{}]", batch::params_label(params))
-                            }
+                                format!(" [{params}]")
+                            },
+                            name(n)
                         ));
                     }
+                    continue;
                 }
             }
         }
-        if !missing.is_empty() {
-            let list = missing
-                .iter()
+        if seen.insert(batch::run_key(&r)) {
+            records.push(r);
+        } else {
+            twice += 1;
+        }
+    }
+    if let Some((product, from)) = &expected {
+        if outside_count > 0 {
+            let more = if outside_count > outside.len() {
+                format!(" and {} more", outside_count - outside.len())
+            } else {
+                String::new()
+            };
+            errln!(
+                "antnav merge: warning: {outside_count} records are of runs outside the batch \
+                 (as {} describes it: {} runs), left out: {}{more}",
+                from.display(),
+                product.len(),
+                outside.join("; ")
+            );
+        }
+        let missing_count = product.len() - in_batch.len() as u64;
+        if missing_count > 0 {
+            // The first few, found without listing the batch: at most as many steps as
+            // there are records, and ten.
+            let missing: Vec<String> = (0..product.len())
+                .filter(|i| !in_batch.contains(i))
                 .take(10)
-                .cloned()
-                .collect::<Vec<_>>()
-                .join("; ");
-            let more = if missing.len() > 10 {
-                format!(" and {} more", missing.len() - 10)
+                .map(|i| product.label(i))
+                .collect();
+            let list = missing.join("; ");
+            let more = if missing_count > missing.len() as u64 {
+                format!(" and {} more", missing_count - missing.len() as u64)
             } else {
                 String::new()
             };
             let what = format!(
-                "{} of the batch's {} runs (as {} describes it) are in none of the parts: \
-                 {list}{more}",
-                missing.len(),
-                inputs.len() * seeds.len() * combos.len(),
-                side_file(from, "settings.json").display()
+                "{missing_count} of the batch's {} runs (as {} describes it) are in none of the \
+                 parts: {list}{more}",
+                product.len(),
+                from.display()
             );
             if !args.allow_missing {
                 return Err(Error::input(format!(
@@ -756,6 +988,38 @@ fn merge_inner(args: &MergeArgs) -> Result<()> {
             errln!("antnav merge: warning: {what}");
         }
     }
+    // How many records there were and which were left out, and why.
+    let mut ignored = Vec::new();
+    if outside_count > 0 {
+        ignored.push(format!("{outside_count} outside the batch"));
+    }
+    if twice > 0 {
+        ignored.push(format!("{twice} of a run already in"));
+    }
+    if !bad.is_empty() {
+        ignored.push(format!(
+            "{} lines that are not records ({})",
+            bad.len(),
+            bad.iter()
+                .take(5)
+                .map(|(n, b)| format!("{}:{}", name(*n), b.line))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    if !torn.is_empty() {
+        ignored.push(format!("{} last lines cut off", torn.len()));
+    }
+    errln!(
+        "antnav merge: {} runs from {read_count} records in {} files{}",
+        records.len(),
+        args.files.len(),
+        if ignored.is_empty() {
+            String::new()
+        } else {
+            format!("; left out: {}", ignored.join(", "))
+        }
+    );
     records.sort_by_key(batch::run_key);
     if let Some(out) = &args.out {
         let mut text = String::new();

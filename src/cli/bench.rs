@@ -70,7 +70,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             (None, Some(a)) => vec![a],
             (None, None) => vec![Algo::Haco, Algo::Astar, Algo::Thetastar, Algo::Optimal],
         },
-        seeds: args.seeds.0.clone(),
+        seeds: args.seeds.to_vec(),
         pairs: args.pairs,
         config: args.flags.config()?,
         radius: args.flags.radius,

@@ -167,9 +167,22 @@ pub static ARGS: OnceLock<Vec<std::ffi::OsString>> = OnceLock::new();
 /// Whether subcommand `sub` takes the flag `--long`.
 pub fn takes_flag(sub: &str, long: &str) -> bool {
     use clap::CommandFactory;
-    Cli::command()
-        .find_subcommand(sub)
-        .is_some_and(|c| c.get_arguments().any(|a| a.get_long() == Some(long)))
+    // Built once: a sweep asks for every flag of every combination it checks.
+    static FLAGS: OnceLock<std::collections::HashSet<(String, String)>> = OnceLock::new();
+    FLAGS
+        .get_or_init(|| {
+            Cli::command()
+                .get_subcommands()
+                .flat_map(|c| {
+                    let name = c.get_name().to_string();
+                    c.get_arguments()
+                        .filter_map(|a| a.get_long())
+                        .map(move |l| (name.clone(), l.to_string()))
+                        .collect::<Vec<_>>()
+                })
+                .collect()
+        })
+        .contains(&(sub.to_string(), long.to_string()))
 }
 
 #[derive(Subcommand)]
@@ -216,6 +229,19 @@ fn command() -> clap::Command {
                 .is_some_and(|v| v.iter().any(|n| *n == "X,Y" || *n == "C,R"));
             a.allow_negative_numbers(true).allow_hyphen_values(point)
         })
+    })
+}
+
+/// [`parse`] for a command line parsed again and again (`batch --sweep`, once per
+/// combination): the command is built once, not for each (building it was most of a
+/// combination's cost).
+pub fn parse_again(argv: &[std::ffi::OsString]) -> Result<Cli, clap::Error> {
+    thread_local! {
+        static BUILT: std::cell::RefCell<clap::Command> = std::cell::RefCell::new(command());
+    }
+    BUILT.with_borrow_mut(|c| {
+        c.try_get_matches_from_mut(argv)
+            .and_then(|m| <Cli as clap::FromArgMatches>::from_arg_matches(&m))
     })
 }
 
@@ -284,13 +310,21 @@ pub fn main() -> i32 {
     }
 }
 
-/// The seeds of `--seeds`, one grammar in every command ([`antnav::runs::batch::parse_seeds`]):
-/// `N` (seeds 1..N), `A..B` or `A..=B` (both ends included).
+/// The seeds of `--seeds`, one grammar in every command
+/// ([`antnav::runs::batch::parse_seed_range`]): `N` (seeds 1..N), `A..B` or `A..=B` (both
+/// ends included). A range: `batch` never lists it.
 #[derive(Debug, Clone)]
-pub struct SeedList(pub Vec<u64>);
+pub struct SeedList(pub antnav::runs::batch::SeedRange);
+
+impl SeedList {
+    /// The seeds, listed (`paper` and `bench` run each).
+    pub fn to_vec(&self) -> Vec<u64> {
+        self.0.iter().collect()
+    }
+}
 
 fn parse_seed_list(s: &str) -> std::result::Result<SeedList, String> {
-    antnav::runs::batch::parse_seeds(s).map(SeedList)
+    antnav::runs::batch::parse_seed_range(s).map(SeedList)
 }
 
 /// The value parser of a library setting picked by name ([`antnav::Named`]): its names as

@@ -72,7 +72,7 @@ fn run_inner(args: &PaperArgs) -> Result<()> {
         path: args.out.clone(),
         source,
     })?;
-    let seeds: Vec<u64> = args.seeds.0.clone();
+    let seeds: Vec<u64> = args.seeds.to_vec();
     let t = Instant::now();
     errln!(
         "antnav paper: {} variants x {} seeds on {} ...",

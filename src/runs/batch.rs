@@ -254,6 +254,18 @@ impl Provenance {
         })
     }
 
+    /// The provenance of the same inputs run with other options (a sweep's combination):
+    /// the inputs are not read again.
+    pub fn with_options(&self, opts: &JobOptions) -> Provenance {
+        let settings = settings_json(opts);
+        Provenance {
+            antnav_version: self.antnav_version.clone(),
+            settings_sha256: sha256_hex(&[settings.to_string().as_bytes()]),
+            settings,
+            inputs: self.inputs.clone(),
+        }
+    }
+
     /// Stamp a record with what it was made from.
     pub fn stamp(&self, r: &mut RunRecord) {
         r.antnav_version = Some(self.antnav_version.clone());
@@ -288,8 +300,18 @@ impl Provenance {
 }
 
 /// The settings that differ between two settings objects, as `key: old -> new` lines.
+///
+/// Values are compared at their own precision (issue #41): `old` comes from a settings file
+/// an earlier antnav wrote, perhaps rounded to the digits it printed (7 or 12 significant
+/// ones) or from a value held as an f32 (`0.8999999761581421` for 0.9), so a number that
+/// agrees with the new one to the digits it was written with, or as the same f32, is no
+/// difference. Numbers print in their shortest form (`0.9`, not `0.8999999761581421`).
 pub fn settings_diff(old: &serde_json::Value, new: &serde_json::Value) -> Vec<String> {
-    fn flatten(prefix: String, v: &serde_json::Value, out: &mut BTreeMap<String, String>) {
+    fn flatten<'v>(
+        prefix: String,
+        v: &'v serde_json::Value,
+        out: &mut BTreeMap<String, &'v serde_json::Value>,
+    ) {
         match v {
             serde_json::Value::Object(m) => {
                 for (k, v) in m {
@@ -302,7 +324,7 @@ pub fn settings_diff(old: &serde_json::Value, new: &serde_json::Value) -> Vec<St
                 }
             }
             other => {
-                out.insert(prefix, other.to_string());
+                out.insert(prefix, other);
             }
         }
     }
@@ -311,17 +333,148 @@ pub fn settings_diff(old: &serde_json::Value, new: &serde_json::Value) -> Vec<St
     flatten(String::new(), new, &mut b);
     let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
     keys.into_iter()
-        .filter(|k| a.get(*k) != b.get(*k))
+        .filter(|k| match (a.get(*k), b.get(*k)) {
+            (Some(x), Some(y)) => !same_setting(x, y),
+            _ => true,
+        })
         .map(|k| {
-            let show = |m: &BTreeMap<String, String>| m.get(k).cloned().unwrap_or("-".into());
+            let show = |m: &BTreeMap<String, &serde_json::Value>| {
+                m.get(k).map_or("-".into(), |v| shortest(v))
+            };
             format!("{k}: {} -> {}", show(&a), show(&b))
         })
         .collect()
 }
 
+/// Whether a setting read back (`old`) is the setting `new`, at `old`'s precision (see
+/// [`settings_diff`]).
+pub fn same_setting(old: &serde_json::Value, new: &serde_json::Value) -> bool {
+    use serde_json::Value;
+    match (old, new) {
+        (Value::Number(a), Value::Number(b)) => match (a.as_f64(), b.as_f64()) {
+            (Some(x), Some(y)) => same_number(x, y) || a == b,
+            _ => a == b,
+        },
+        (Value::Array(a), Value::Array(b)) => {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| same_setting(x, y))
+        }
+        (Value::Object(a), Value::Object(b)) => {
+            a.len() == b.len()
+                && a.iter()
+                    .all(|(k, x)| b.get(k).is_some_and(|y| same_setting(x, y)))
+        }
+        (a, b) => a == b,
+    }
+}
+
+/// The significant digits of `x`'s shortest decimal form.
+fn significant_digits(x: f64) -> usize {
+    let e = format!("{x:e}");
+    let mantissa = e.split('e').next().unwrap_or("");
+    mantissa.chars().filter(char::is_ascii_digit).count()
+}
+
+/// `x` to `digits` significant digits, as the nearest f64.
+fn to_digits(x: f64, digits: usize) -> f64 {
+    let d = digits.clamp(1, 17) - 1;
+    format!("{x:.d$e}").parse().unwrap_or(x)
+}
+
+fn same_number(old: f64, new: f64) -> bool {
+    if old == new {
+        return true;
+    }
+    if !(old.is_finite() && new.is_finite()) {
+        return false;
+    }
+    // Written rounded to the digits it was printed with (7 or 12 significant ones).
+    let digits = significant_digits(old);
+    if digits >= 7 && to_digits(new, digits) == old {
+        return true;
+    }
+    // The same f32: one side an f32 widened to f64, the other its decimal.
+    let f32_exact = |x: f64| (x as f32) as f64 == x;
+    (f32_exact(old) || f32_exact(new)) && (old as f32) == (new as f32)
+}
+
+/// A value with its numbers in their shortest form: an f32 widened to f64 as the f32
+/// (`0.9` for `0.8999999761581421`), else the shortest decimal that reads back as the f64.
+pub fn shortest(v: &serde_json::Value) -> String {
+    use serde_json::Value;
+    match v {
+        Value::Number(n) if n.is_f64() => {
+            let x = n.as_f64().unwrap_or(f64::NAN);
+            let wide = format!("{x:?}");
+            if (x as f32) as f64 == x {
+                let narrow = format!("{:?}", x as f32);
+                if narrow.len() < wide.len() {
+                    return narrow;
+                }
+            }
+            wide
+        }
+        Value::Array(a) => format!(
+            "[{}]",
+            a.iter().map(shortest).collect::<Vec<_>>().join(", ")
+        ),
+        Value::Object(m) => format!(
+            "{{{}}}",
+            m.iter()
+                .map(|(k, v)| format!("{k:?}: {}", shortest(v)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        other => other.to_string(),
+    }
+}
+
+/// Seeds `first..=last` of a batch: a range, never listed (issue #41: `--seeds 10000000`
+/// was a vector of ten million seeds, and its settings file listed them all).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SeedRange {
+    /// The first seed.
+    pub first: u64,
+    /// The last seed, included.
+    pub last: u64,
+}
+
+impl SeedRange {
+    /// How many seeds (at least 1).
+    pub fn len(&self) -> u64 {
+        self.last - self.first + 1
+    }
+
+    /// Never: a range has at least one seed.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The `i`-th seed (0-based).
+    pub fn get(&self, i: u64) -> u64 {
+        self.first + i
+    }
+
+    /// Where `seed` is in the range.
+    pub fn index_of(&self, seed: u64) -> Option<u64> {
+        (self.first..=self.last)
+            .contains(&seed)
+            .then(|| seed - self.first)
+    }
+
+    /// The seeds, in order.
+    pub fn iter(&self) -> std::ops::RangeInclusive<u64> {
+        self.first..=self.last
+    }
+
+    /// As `--seeds` takes it: `A..=B`.
+    pub fn spec(&self) -> String {
+        format!("{}..={}", self.first, self.last)
+    }
+}
+
 /// Parse `--seeds`, the same grammar in every command: `N` (seeds 1..N), or `A..B` and
 /// `A..=B` (both ends included; `K..K` is the one seed K).
-pub fn parse_seeds(s: &str) -> std::result::Result<Vec<u64>, String> {
+pub fn parse_seed_range(s: &str) -> std::result::Result<SeedRange, String> {
     let bad = || format!("expected N (seeds 1..N), A..B or A..=B (both ends included), got {s:?}");
     let (a, b) = if let Some((a, b)) = s.split_once("..") {
         let b = b.strip_prefix('=').unwrap_or(b);
@@ -340,14 +493,18 @@ pub fn parse_seeds(s: &str) -> std::result::Result<Vec<u64>, String> {
         }
         (1, n)
     };
-    // Checked before the list is made: a run per seed, so more is never meant.
     if b - a >= MAX_SEEDS {
         return Err(format!(
             "{s:?}: {} seeds, over the limit of {MAX_SEEDS}",
             (b - a).saturating_add(1)
         ));
     }
-    Ok((a..=b).collect())
+    Ok(SeedRange { first: a, last: b })
+}
+
+/// [`parse_seed_range`] as the list of its seeds (checked before the list is made).
+pub fn parse_seeds(s: &str) -> std::result::Result<Vec<u64>, String> {
+    parse_seed_range(s).map(|r| r.iter().collect())
 }
 
 /// The most seeds one `--seeds` may name.
@@ -482,11 +639,36 @@ pub fn pairs(
     }
 }
 
-/// Read a JSONL results file; a torn last line (an interrupted write) is skipped.
-pub fn read_records(path: &Path) -> Result<Vec<RunRecord>> {
+/// A line of a results file that is not a run record.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BadLine {
+    /// 1-based line number.
+    pub line: usize,
+    /// 1-based column where it stops being a record.
+    pub column: usize,
+    /// Why it is not one.
+    pub what: String,
+}
+
+/// A results file as read: its records, the lines in it that are not records, and whether
+/// its last line was cut off (a run killed while its line was written: not done).
+#[derive(Debug, Clone, Default)]
+pub struct Records {
+    /// The whole records, in file order.
+    pub records: Vec<RunRecord>,
+    /// Lines that are not run records, but the last one cut off.
+    pub bad: Vec<BadLine>,
+    /// The line number of a last line cut off mid-record, if there is one.
+    pub torn_last: Option<usize>,
+}
+
+/// Read a JSONL results file (a missing file has no records). A line cut off at the end of
+/// the file (an interrupted write) is `torn_last`; any other line that is not a record,
+/// cut off or not, is in `bad` (issue #41: a corrupted middle line was dropped silently).
+pub fn read_records_checked(path: &Path) -> Result<Records> {
     let f = match std::fs::File::open(path) {
         Ok(f) => f,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Records::default()),
         Err(source) => {
             return Err(Error::Io {
                 path: path.to_path_buf(),
@@ -494,7 +676,9 @@ pub fn read_records(path: &Path) -> Result<Vec<RunRecord>> {
             });
         }
     };
-    let mut out = Vec::new();
+    let mut out = Records::default();
+    // A cut-off line is the torn last line only if no record follows it.
+    let mut pending: Option<BadLine> = None;
     for (n, line) in std::io::BufReader::new(f).lines().enumerate() {
         let line = line.map_err(|source| Error::Io {
             path: path.to_path_buf(),
@@ -503,22 +687,46 @@ pub fn read_records(path: &Path) -> Result<Vec<RunRecord>> {
         if line.trim().is_empty() {
             continue;
         }
+        out.bad.extend(pending.take());
         match serde_json::from_str::<RunRecord>(&line) {
-            Ok(r) => out.push(r),
-            Err(e) if e.is_eof() => {} // torn last line
+            Ok(r) => out.records.push(r),
             Err(e) => {
-                return Err(Error::Input {
-                    file: Some(path.to_path_buf()),
-                    location: Some(crate::error::Location {
-                        line: n + 1,
-                        column: e.column(),
-                    }),
-                    what: format!("not a run record: {e}"),
-                });
+                let bad = BadLine {
+                    line: n + 1,
+                    column: e.column(),
+                    what: if e.is_eof() {
+                        format!("a line cut off ({e})")
+                    } else {
+                        e.to_string()
+                    },
+                };
+                if e.is_eof() {
+                    pending = Some(bad);
+                } else {
+                    out.bad.push(bad);
+                }
             }
         }
     }
+    out.torn_last = pending.map(|b| b.line);
     Ok(out)
+}
+
+/// Read a JSONL results file: its records. A torn last line (an interrupted write) is
+/// skipped; any other line that is not a record is an error naming the file and the line.
+pub fn read_records(path: &Path) -> Result<Vec<RunRecord>> {
+    let read = read_records_checked(path)?;
+    if let Some(b) = read.bad.first() {
+        return Err(Error::Input {
+            file: Some(path.to_path_buf()),
+            location: Some(crate::error::Location {
+                line: b.line,
+                column: b.column,
+            }),
+            what: format!("not a run record: {}", b.what),
+        });
+    }
+    Ok(read.records)
 }
 
 /// Appends records to a JSONL file as runs finish, one whole line per write.
@@ -623,26 +831,324 @@ pub fn remaining(todo: Vec<(PathBuf, u64)>, done: &[RunRecord]) -> Vec<(PathBuf,
         .collect()
 }
 
-/// The (input, seed, combination) runs of a swept batch: every sweep combination x every
-/// input x every seed, in that order, and the slice a shard takes of the whole product.
-pub fn runs_of(
-    inputs: &[PathBuf],
-    seeds: &[u64],
-    combos: usize,
-    shard: Option<(usize, usize)>,
-) -> Vec<(PathBuf, u64, usize)> {
-    let all = (0..combos.max(1)).flat_map(|c| {
-        inputs
-            .iter()
-            .flat_map(move |i| seeds.iter().map(move |&s| (i.clone(), s, c)))
-    });
+/// The most runs one batch may have (sweep combinations x inputs x seeds), checked before
+/// anything is made: a run's index is a `u64`, and no machine runs more.
+pub const MAX_RUNS: u64 = 1 << 32;
+
+/// One swept setting: its `section.key` and its values, in the order given.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Axis {
+    /// `section.key`, e.g. `robot.radius`.
+    pub key: String,
+    /// The values, each once.
+    pub values: Vec<serde_json::Value>,
+}
+
+/// A value as records keep it, for telling values apart: a number at the 12 significant
+/// digits a record is written with ([`crate::output::report_json_line`]), so `1`, `1.0` and
+/// the 1.0 read back from a record are one value; other values as JSON.
+pub fn value_key(v: &serde_json::Value) -> String {
+    match v {
+        serde_json::Value::Number(n) => match (n.as_i64(), n.as_u64(), n.as_f64()) {
+            (Some(i), _, _) => i.to_string(),
+            (_, Some(u), _) => u.to_string(),
+            (_, _, Some(x)) => {
+                let r: f64 = format!("{x:.11e}").parse().unwrap_or(x);
+                if r.fract() == 0.0 && r.abs() < 9e15 {
+                    (r as i64).to_string()
+                } else {
+                    r.to_string()
+                }
+            }
+            _ => n.to_string(),
+        },
+        serde_json::Value::Array(a) => {
+            format!(
+                "[{}]",
+                a.iter().map(value_key).collect::<Vec<_>>().join(",")
+            )
+        }
+        other => other.to_string(),
+    }
+}
+
+/// One run of a [`Product`], decoded from its index.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Run {
+    /// Its index in the product.
+    pub index: u64,
+    /// Its combination of the sweeps' values ([`Product::params`]).
+    pub combination: u64,
+    /// Its input, an index into [`Product::inputs`].
+    pub input: usize,
+    /// Its seed.
+    pub seed: u64,
+}
+
+/// The runs of a batch: every combination of the sweeps x every input x every seed, in
+/// that order (the sweeps' first key varying slowest, the seed fastest). Run `i` is decoded
+/// from `i` (mixed radix), never listed, so a batch of billions of runs, or a shard of it,
+/// costs nothing until it runs (issue #41: 100,000 combinations took 44 s and 2.6 GB for a
+/// shard of one run).
+#[derive(Debug, Clone)]
+pub struct Product {
+    axes: Vec<Axis>,
+    inputs: Vec<String>,
+    seeds: SeedRange,
+    combinations: u64,
+    runs: u64,
+    /// Per axis: [`value_key`] -> the value's position.
+    lookup: Vec<std::collections::HashMap<String, usize>>,
+}
+
+impl PartialEq for Product {
+    fn eq(&self, other: &Product) -> bool {
+        self.description() == other.description()
+    }
+}
+
+impl Product {
+    /// The product of `axes` x `inputs` x `seeds`. `Err` when a key is swept twice, a value
+    /// is given twice, an axis or the inputs are empty, or there are more than [`MAX_RUNS`]
+    /// runs (checked before anything is allocated for them).
+    pub fn new(
+        axes: Vec<Axis>,
+        inputs: Vec<String>,
+        seeds: SeedRange,
+    ) -> std::result::Result<Product, String> {
+        if inputs.is_empty() {
+            return Err("no inputs".into());
+        }
+        if seeds.last < seeds.first {
+            return Err(format!("empty seed range {}..={}", seeds.first, seeds.last));
+        }
+        let mut lookup = Vec::with_capacity(axes.len());
+        for (n, axis) in axes.iter().enumerate() {
+            if axis.values.is_empty() {
+                return Err(format!("{}: no values", axis.key));
+            }
+            if axes[..n].iter().any(|a| a.key == axis.key) {
+                return Err(format!("{} is swept twice", axis.key));
+            }
+            let mut at = std::collections::HashMap::new();
+            for (i, v) in axis.values.iter().enumerate() {
+                if let Some(j) = at.insert(value_key(v), i) {
+                    return Err(format!(
+                        "{}: the value {} is given twice (as {} and {})",
+                        axis.key, v, axis.values[j], v
+                    ));
+                }
+            }
+            lookup.push(at);
+        }
+        let too_many = |what: String| {
+            format!("{what}: more than the limit of {MAX_RUNS} runs a batch may have")
+        };
+        let combinations = axes.iter().try_fold(1u64, |acc, a| {
+            acc.checked_mul(a.values.len() as u64)
+                .filter(|&c| c <= MAX_RUNS)
+        });
+        let Some(combinations) = combinations else {
+            return Err(too_many(format!(
+                "{} sweep combinations",
+                axes.iter()
+                    .map(|a| a.values.len().to_string())
+                    .collect::<Vec<_>>()
+                    .join(" x ")
+            )));
+        };
+        let runs = combinations
+            .checked_mul(inputs.len() as u64)
+            .and_then(|r| r.checked_mul(seeds.len()))
+            .filter(|&r| r <= MAX_RUNS);
+        let Some(runs) = runs else {
+            return Err(too_many(format!(
+                "{combinations} combinations x {} inputs x {} seeds",
+                inputs.len(),
+                seeds.len()
+            )));
+        };
+        Ok(Product {
+            axes,
+            inputs,
+            seeds,
+            combinations,
+            runs,
+            lookup,
+        })
+    }
+
+    /// How many runs.
+    pub fn len(&self) -> u64 {
+        self.runs
+    }
+
+    /// Never: a product has at least one run.
+    pub fn is_empty(&self) -> bool {
+        self.runs == 0
+    }
+
+    /// How many combinations of the sweeps' values (1 without sweeps).
+    pub fn combinations(&self) -> u64 {
+        self.combinations
+    }
+
+    /// The swept settings.
+    pub fn axes(&self) -> &[Axis] {
+        &self.axes
+    }
+
+    /// The inputs, as named on the command line.
+    pub fn inputs(&self) -> &[String] {
+        &self.inputs
+    }
+
+    /// The seeds.
+    pub fn seeds(&self) -> SeedRange {
+        self.seeds
+    }
+
+    /// Runs per combination: inputs x seeds.
+    fn per_combination(&self) -> u64 {
+        self.inputs.len() as u64 * self.seeds.len()
+    }
+
+    /// Run `i` (below [`Product::len`]).
+    pub fn run(&self, i: u64) -> Run {
+        let per = self.per_combination();
+        let rest = i % per;
+        Run {
+            index: i,
+            combination: i / per,
+            input: (rest / self.seeds.len()) as usize,
+            seed: self.seeds.get(rest % self.seeds.len()),
+        }
+    }
+
+    /// The swept values of combination `c` (empty without sweeps).
+    pub fn params(&self, mut c: u64) -> Params {
+        let mut p = Params::new();
+        for axis in self.axes.iter().rev() {
+            let n = axis.values.len() as u64;
+            p.insert(axis.key.clone(), axis.values[(c % n) as usize].clone());
+            c /= n;
+        }
+        p
+    }
+
+    /// The combination whose swept values are `params`, if it is one of the product's.
+    pub fn combination_of(&self, params: &Params) -> Option<u64> {
+        if params.len() != self.axes.len() {
+            return None;
+        }
+        let mut c = 0u64;
+        for (axis, at) in self.axes.iter().zip(&self.lookup) {
+            let i = *at.get(&value_key(params.get(&axis.key)?))?;
+            c = c * axis.values.len() as u64 + i as u64;
+        }
+        Some(c)
+    }
+
+    /// The index of the run of `input`, `params` and `seed`, if it is one of the product's.
+    pub fn index_of(&self, input: &str, params: &Params, seed: u64) -> Option<u64> {
+        let c = self.combination_of(params)?;
+        let i = self.inputs.iter().position(|x| x == input)? as u64;
+        let s = self.seeds.index_of(seed)?;
+        Some((c * self.inputs.len() as u64 + i) * self.seeds.len() + s)
+    }
+
+    /// The index of the run a record is of, if it is one of the product's.
+    pub fn index_of_record(&self, r: &RunRecord) -> Option<u64> {
+        self.index_of(&r.input, &r.params, r.seed)
+    }
+
+    /// A run as a person reads it: `worlds/a.toml seed 3 [planner.ants=5]`.
+    pub fn label(&self, i: u64) -> String {
+        let r = self.run(i);
+        let params = params_label(&self.params(r.combination));
+        format!(
+            "{} seed {}{}",
+            self.inputs[r.input],
+            r.seed,
+            if params.is_empty() {
+                String::new()
+            } else {
+                format!(" [{params}]")
+            }
+        )
+    }
+
+    /// What the product is, for a settings file: the inputs, the seeds as a range, the
+    /// sweeps' keys and values, and the number of runs (not one entry per run).
+    pub fn description(&self) -> serde_json::Value {
+        serde_json::json!({
+            "inputs": self.inputs,
+            "seeds": self.seeds,
+            "sweep": self.axes,
+            "runs": self.runs,
+        })
+    }
+
+    /// The product a [`Product::description`] describes.
+    pub fn from_description(v: &serde_json::Value) -> std::result::Result<Product, String> {
+        let inputs: Vec<String> =
+            serde_json::from_value(v["inputs"].clone()).map_err(|e| format!("inputs: {e}"))?;
+        let seeds: SeedRange =
+            serde_json::from_value(v["seeds"].clone()).map_err(|e| format!("seeds: {e}"))?;
+        let axes: Vec<Axis> = match &v["sweep"] {
+            serde_json::Value::Null => Vec::new(),
+            s => serde_json::from_value(s.clone()).map_err(|e| format!("sweep: {e}"))?,
+        };
+        Product::new(axes, inputs, seeds)
+    }
+}
+
+/// How many of `total` runs the K-th of N shards has (all without a shard).
+pub fn shard_len(total: u64, shard: Option<(usize, usize)>) -> u64 {
     match shard {
-        Some((k, n)) => all
-            .enumerate()
-            .filter(|(idx, _)| idx % n == k - 1)
-            .map(|(_, p)| p)
-            .collect(),
-        None => all.collect(),
+        None => total,
+        Some((k, n)) => {
+            let (k, n) = (k as u64, n as u64);
+            if total < k { 0 } else { (total - k) / n + 1 }
+        }
+    }
+}
+
+/// The `j`-th run index of a shard: the K-th of N takes runs K-1, K-1+N, K-1+2N, ...
+pub fn shard_index(shard: Option<(usize, usize)>, j: u64) -> u64 {
+    match shard {
+        None => j,
+        Some((k, n)) => k as u64 - 1 + j * n as u64,
+    }
+}
+
+/// Whether run `i` is in the shard.
+pub fn in_shard(shard: Option<(usize, usize)>, i: u64) -> bool {
+    shard.is_none_or(|(k, n)| i % n as u64 == k as u64 - 1)
+}
+
+impl Product {
+    /// The combinations a shard has runs of, in order: one step per combination, not per
+    /// run.
+    pub fn shard_combinations(
+        &self,
+        shard: Option<(usize, usize)>,
+    ) -> impl Iterator<Item = u64> + '_ {
+        let per = self.per_combination();
+        let (k, n) = shard.map_or((1, 1), |(k, n)| (k as u64, n as u64));
+        let mut next = k - 1;
+        std::iter::from_fn(move || {
+            if next >= self.runs {
+                return None;
+            }
+            let c = next / per;
+            // The shard's first run of a later combination.
+            let start = (c + 1) * per;
+            let r = start % n;
+            let want = k - 1;
+            next = start + (want + n - r) % n;
+            Some(c)
+        })
     }
 }
 
