@@ -195,6 +195,17 @@ fn bad_sweeps_are_refused() {
             Some("--radius"),
             "--radius is given as well",
         ),
+        // Issue #41: a value twice ran every run twice.
+        (
+            "planner.ants=5,5",
+            None,
+            "planner.ants: the value 5 is given twice",
+        ),
+        (
+            "robot.radius=1,1.0",
+            None,
+            "robot.radius: the values 1 and 1.0 are the same value",
+        ),
     ] {
         let mut args = vec![
             "batch",
@@ -212,6 +223,34 @@ fn bad_sweeps_are_refused() {
         let err = common::expect(2, &args).stderr;
         assert!(err.contains(want), "{sweep}: {err}");
     }
+}
+
+/// Issue #41: `--sweep k=5 --sweep k=6` silently kept 6; a key a config file sets and a
+/// sweep sweeps said `--radius is given as well` of a flag nobody gave.
+#[test]
+fn a_sweep_key_is_given_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.jsonl");
+    let out = out.to_str().unwrap();
+    let base = ["batch", "worlds/u_trap.toml", "--seeds", "1", "--out", out];
+    let mut twice = base.to_vec();
+    twice.extend(["--sweep", "planner.ants=5", "--sweep", "planner.ants=6"]);
+    let err = common::expect(2, &twice).stderr;
+    assert!(
+        err.contains("--sweep planner.ants: the key is given twice")
+            && err.contains("--sweep planner.ants=5 and --sweep planner.ants=6"),
+        "{err}"
+    );
+    assert!(!std::path::Path::new(out).exists(), "nothing ran");
+    let cfg = write(&dir, "study.toml", "[robot]\nradius = 2.0\n");
+    let mut both = base.to_vec();
+    both.extend(["--config", &cfg, "--sweep", "robot.radius=1,2"]);
+    let err = common::expect(2, &both).stderr;
+    assert!(
+        err.contains("--sweep robot.radius: the config file")
+            && err.contains("study.toml sets robot.radius as well"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -388,3 +388,54 @@ fn jittered_batch(w: &str, out: &Path) -> std::process::Output {
         .output()
         .unwrap()
 }
+
+/// Issue #41: a stale batch's message listed differences that were only float noise
+/// (`rho 0.9 -> 0.8999999761581421`, `dt 0.01666667 -> 0.01666666753590107`): the settings
+/// file's rounding, or an f32 an older antnav held. Values compare at the precision they
+/// were written with and print in their shortest form.
+#[test]
+fn stale_settings_list_real_differences_only_in_their_shortest_form() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.jsonl");
+    let side = dir.path().join("r.jsonl.settings.json");
+    let run = |extra: &[&str]| -> String {
+        let o = antnav()
+            .args([
+                "batch",
+                "worlds/u_trap.toml",
+                "--seeds",
+                "1",
+                "--dt",
+                "0.016666666666666666",
+            ])
+            .args(extra)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    run(&[]);
+    // Another jitter: that, and nothing else, differs (dt has all its digits).
+    let err = run(&["--jitter", "0.5"]);
+    assert!(err.contains("made with other settings"), "{err}");
+    assert!(err.contains("(jitter: 0.0 -> 0.5)"), "{err}");
+    // A settings file of an older antnav: rho as the f32 it held, dt at 7 digits.
+    let edit = |rho: f64, dt: f64| {
+        let mut s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&side).unwrap()).unwrap();
+        s["settings"]["planner"]["rho"] = serde_json::json!(rho);
+        s["settings"]["sim"]["dt"] = serde_json::json!(dt);
+        std::fs::write(&side, s.to_string()).unwrap();
+    };
+    edit(0.8999999761581421, 0.01666667);
+    let err = run(&["--jitter", "1"]);
+    assert!(err.contains("(jitter: 0.5 -> 1.0)"), "{err}");
+    assert!(!err.contains("rho") && !err.contains("sim.dt"), "{err}");
+    // A real difference prints each side in its shortest form.
+    edit(0.8999999761581421, 0.016666666666666666);
+    let err = run(&["--jitter", "1", "--rho", "0.8"]);
+    assert!(err.contains("planner.rho: 0.9 -> 0.8"), "{err}");
+    assert!(!err.contains("0.8999999761581421"), "{err}");
+}

@@ -1376,6 +1376,182 @@ mod tests {
         assert_eq!(all.len(), 14);
     }
 
+    fn product(sizes: &[usize], inputs: usize, seeds: (u64, u64)) -> Product {
+        let axes = sizes
+            .iter()
+            .enumerate()
+            .map(|(a, &n)| Axis {
+                key: format!("planner.k{a}"),
+                values: (0..n).map(|v| serde_json::json!(v * 10 + a)).collect(),
+            })
+            .collect();
+        let inputs = (0..inputs).map(|i| format!("in{i}")).collect();
+        let seeds = SeedRange {
+            first: seeds.0,
+            last: seeds.1,
+        };
+        Product::new(axes, inputs, seeds).unwrap()
+    }
+
+    #[test]
+    fn a_product_decodes_each_run_from_its_index_in_the_listed_order() {
+        let p = product(&[3, 2], 2, (5, 8));
+        assert_eq!(p.len(), 3 * 2 * 2 * 4);
+        // As the runs were once listed: combinations (the first key slowest), inputs, seeds.
+        let mut i = 0;
+        for a in 0..3 {
+            for b in 0..2 {
+                for input in 0..2 {
+                    for seed in 5..=8 {
+                        let run = p.run(i);
+                        assert_eq!((run.input, run.seed), (input, seed));
+                        let params = p.params(run.combination);
+                        assert_eq!(params["planner.k0"], serde_json::json!(a * 10));
+                        assert_eq!(params["planner.k1"], serde_json::json!(b * 10 + 1));
+                        assert_eq!(p.index_of(&format!("in{input}"), &params, seed), Some(i));
+                        i += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(i, p.len());
+        let params = p.params(0);
+        assert_eq!(
+            p.index_of("in0", &params, 9),
+            None,
+            "a seed outside the range"
+        );
+        assert_eq!(p.index_of("other", &params, 5), None);
+        let mut other = params.clone();
+        other.insert("planner.k1".into(), serde_json::json!(99));
+        assert_eq!(p.index_of("in0", &other, 5), None, "a value not swept");
+        // A value read back from a record (a float of the integer) is the same value.
+        let mut read = params.clone();
+        read.insert("planner.k0".into(), serde_json::json!(0.0));
+        assert_eq!(p.index_of("in0", &read, 5), Some(0));
+    }
+
+    #[test]
+    fn a_shard_visits_its_combinations_once_each_without_listing_its_runs() {
+        for (sizes, inputs, seeds) in [
+            (vec![3usize, 2], 2usize, (1u64, 4u64)),
+            (vec![7], 1, (1, 1)),
+            (vec![], 3, (1, 5)),
+        ] {
+            let p = product(&sizes, inputs, seeds);
+            for n in 1..=30usize {
+                for k in 1..=n {
+                    let shard = Some((k, n));
+                    let idx: Vec<u64> = (0..shard_len(p.len(), shard))
+                        .map(|j| shard_index(shard, j))
+                        .collect();
+                    let brute: Vec<u64> = (0..p.len()).filter(|&i| in_shard(shard, i)).collect();
+                    assert_eq!(idx, brute, "{k}/{n}");
+                    let mut combos: Vec<u64> =
+                        brute.iter().map(|&i| p.run(i).combination).collect();
+                    combos.dedup();
+                    assert_eq!(
+                        p.shard_combinations(shard).collect::<Vec<_>>(),
+                        combos,
+                        "{k}/{n}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_product_is_bounded_and_its_axes_distinct() {
+        let big = Axis {
+            key: "planner.ants".into(),
+            values: (1..=1000).map(|v| serde_json::json!(v)).collect(),
+        };
+        let seeds = SeedRange {
+            first: 1,
+            last: 10_000_000,
+        };
+        let err = Product::new(vec![big.clone()], vec!["a".into()], seeds).unwrap_err();
+        assert!(err.contains("limit of 4294967296"), "{err}");
+        let ten_million = Product::new(vec![], vec!["a".into()], seeds).unwrap();
+        assert_eq!(ten_million.len(), 10_000_000);
+        let twice = Product::new(vec![big.clone(), big], vec!["a".into()], seeds);
+        assert!(twice.unwrap_err().contains("swept twice"));
+        let dup = Axis {
+            key: "robot.radius".into(),
+            values: vec![serde_json::json!(1), serde_json::json!(1.0)],
+        };
+        let err = Product::new(vec![dup], vec!["a".into()], seeds).unwrap_err();
+        assert!(err.contains("given twice"), "{err}");
+        // The description reads back as the same product.
+        let p = product(&[3, 2], 2, (5, 8));
+        assert_eq!(Product::from_description(&p.description()).unwrap(), p);
+    }
+
+    #[test]
+    fn settings_compare_at_their_own_precision() {
+        let old = serde_json::json!({
+            "planner": {"rho": 0.8999999761581421, "ants": 10},
+            "sim": {"dt": 0.01666667},
+            "jitter": 0.0,
+            "start": [1.0, 2.0],
+        });
+        let new = serde_json::json!({
+            "planner": {"rho": 0.9, "ants": 10},
+            "sim": {"dt": 1.0 / 60.0},
+            "jitter": 0.0,
+            "start": [1.0, 2.0],
+        });
+        assert_eq!(settings_diff(&old, &new), Vec::<String>::new());
+        // 12 significant digits, as reports round.
+        let rounded = serde_json::json!({"sim": {"dt": 0.0166666666667}});
+        let exact = serde_json::json!({"sim": {"dt": 1.0 / 60.0}});
+        assert!(settings_diff(&rounded, &exact).is_empty());
+        // Real differences, in the shortest form.
+        let other = serde_json::json!({
+            "planner": {"rho": 0.8, "ants": 12},
+            "sim": {"dt": 0.02},
+            "jitter": 5.0,
+            "start": [1.0, 2.5],
+        });
+        assert_eq!(
+            settings_diff(&old, &other),
+            vec![
+                "jitter: 0.0 -> 5.0",
+                "planner.ants: 10 -> 12",
+                "planner.rho: 0.9 -> 0.8",
+                "sim.dt: 0.01666667 -> 0.02",
+                "start: [1.0, 2.0] -> [1.0, 2.5]",
+            ]
+        );
+        // A small value is no rounding of a larger one.
+        let a = serde_json::json!({"x": 0.5});
+        let b = serde_json::json!({"x": 0.54});
+        assert_eq!(settings_diff(&a, &b), vec!["x: 0.5 -> 0.54"]);
+    }
+
+    #[test]
+    fn a_corrupted_middle_line_is_reported_and_a_torn_last_line_is_not_done() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("r.jsonl");
+        let rec = |seed| {
+            let mut r = run_one(Path::new("no/such.toml"), seed, &JobOptions::default());
+            r.seed = seed;
+            serde_json::to_string(&r).unwrap()
+        };
+        let (a, b, c) = (rec(1), rec(2), rec(3));
+        std::fs::write(&p, format!("{a}\n{}\n{c}\n{}", &b[..10], &c[..10])).unwrap();
+        let read = read_records_checked(&p).unwrap();
+        assert_eq!(read.records.len(), 2);
+        assert_eq!(read.bad.len(), 1);
+        assert_eq!(read.bad[0].line, 2);
+        assert_eq!(read.torn_last, Some(4));
+        let err = read_records(&p).unwrap_err().to_string();
+        assert!(
+            err.contains("r.jsonl:2:") && err.contains("not a run record"),
+            "{err}"
+        );
+    }
+
     #[test]
     fn percentiles_are_nearest_rank() {
         let v: Vec<f64> = (1..=20).map(f64::from).collect();
