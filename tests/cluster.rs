@@ -437,3 +437,56 @@ fn merge_checks_every_record_against_the_batch() {
     );
     assert!(std::fs::read_to_string(&p).unwrap().contains(&rows[1]));
 }
+
+/// A part whose settings file an antnav before issue #41 wrote (every seed listed, the
+/// sweeps as `--sweep` gave them, a settings entry per combination) still merges, with a
+/// part of the same batch written now.
+#[test]
+fn merge_reads_an_older_settings_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let part = |k: &str| {
+        let p = dir.path().join(format!("p{k}.jsonl"));
+        let shard = format!("{k}/2");
+        let mut c = antnav();
+        c.args([
+            "batch",
+            "worlds/u_trap.toml",
+            "--seeds",
+            "1..2",
+            "--sweep",
+            "planner.ants=6,7",
+            "--shard",
+            &shard,
+            "--out",
+        ])
+        .arg(&p);
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        p
+    };
+    let p1 = part("1");
+    let side = dir.path().join("p1.jsonl.settings.json");
+    let mut s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&side).unwrap()).unwrap();
+    s["batch"]["seeds"] = serde_json::json!([1, 2]);
+    s["batch"]["sweep"] = serde_json::json!(["planner.ants=6,7"]);
+    s["sweep"] = serde_json::json!(["planner.ants=6,7"]);
+    s["combinations"] = serde_json::json!([
+        {"params": {"planner.ants": 6}},
+        {"params": {"planner.ants": 7}},
+    ]);
+    std::fs::write(&side, s.to_string()).unwrap();
+    let err = common::expect(2, [OsStr::new("merge"), p1.as_os_str()]).stderr;
+    assert!(
+        err.contains("2 of the batch's 4 runs")
+            && err.contains("worlds/u_trap.toml seed 2 [planner.ants=6]"),
+        "{err}"
+    );
+    let p2 = part("2");
+    let r = common::expect(0, [OsStr::new("merge"), p1.as_os_str(), p2.as_os_str()]);
+    assert!(
+        r.stderr.contains("4 runs from 4 records in 2 files"),
+        "{}",
+        r.stderr
+    );
+}

@@ -46,7 +46,8 @@ pub struct BatchArgs {
     pub shards: Option<usize>,
     /// Sweep a setting: `section.key=V1,V2,...` with the config file's keys
     /// (`robot.radius=0.2,0.3`, `planner.ants=5,10,20`, `controller.lookahead=0.5,1.0`;
-    /// points as `X,Y;X,Y`). Repeatable: the batch runs every combination x input x seed,
+    /// points as `X,Y;X,Y`). Repeatable, each key once and each value once (and not also
+    /// as its flag or in --config): the batch runs every combination x input x seed,
     /// each record carries its values in `params`, the summary has a row per (input,
     /// params), and --shard and resume work over the whole product.
     #[arg(long, value_name = "KEY=V1,V2,...", help_heading = "Runs")]
