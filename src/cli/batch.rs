@@ -489,7 +489,16 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
     // Locked before anything is read: a second batch on the same file is refused.
     let appender = Appender::open(&args.out)?;
     let sidecar = side_file(&args.out, "settings.json");
-    let read = batch::read_records_checked(&args.out)?;
+    let mut read = batch::read_records_checked(&args.out)?;
+    // A line cut off at the end was cut from the file when it was opened; one still there
+    // ends with a newline, so the next run's line would follow it: it is a bad line too.
+    if let Some(line) = read.torn_last {
+        read.bad.push(batch::BadLine {
+            line,
+            column: 1,
+            what: "a line cut off".into(),
+        });
+    }
     if let Some(b) = read.bad.first() {
         // Not dropped, nor cut off by rewriting the file: the user decides.
         return Err(Error::Input {
