@@ -866,7 +866,7 @@ fn swept_contacts(
     use rapier2d::parry::query::{self, ShapeCastOptions};
     let mut out = Vec::new();
     let span = t1 - t0;
-    if !(span > 0.0) {
+    if span.is_nan() || span <= 0.0 {
         return out;
     }
     let opts = ShapeCastOptions {

@@ -506,7 +506,10 @@ fn check_case(seed: u64, simulate: bool) -> (Tally, Vec<String>) {
     // Every planner; in the CI sample the colony variants other than HACO take turns.
     for (k, &algo) in ALGOS.iter().enumerate() {
         use antnav::planner::haco::Algo;
-        if matches!(algo, Algo::Ppaco | Algo::Mppaco) && !simulate && (seed + k as u64) % 2 == 0 {
+        if matches!(algo, Algo::Ppaco | Algo::Mppaco)
+            && !simulate
+            && (seed + k as u64).is_multiple_of(2)
+        {
             continue;
         }
         let cfg = HacoConfig {
@@ -526,7 +529,7 @@ fn check_case(seed: u64, simulate: bool) -> (Tally, Vec<String>) {
                 ));
             }
             let claimed = r.report.min_clearance.unwrap_or(f64::NAN);
-            if !((claimed - d).abs() <= TOL) {
+            if claimed.is_nan() || (claimed - d).abs() > TOL {
                 t.wrong_clearance += 1;
                 found.push(format!(
                     "seed {seed} {name}: min_clearance {claimed} claimed, the truth is {d}"
