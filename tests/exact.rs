@@ -282,12 +282,18 @@ fn a_person_crossing_between_two_steps_is_a_collision() {
     let ran = expect(4, ["simulate", &w, "--dt", "1", "--json"]);
     let v: serde_json::Value = serde_json::from_str(&ran.stdout).unwrap();
     let hits = v["collisions"].as_array().unwrap();
-    assert!(
-        hits.iter()
-            .any(|c| c["obstacle"] == "person" && c["moving"] == true),
-        "{}",
-        ran.stdout
-    );
+    let hit = hits
+        .iter()
+        .find(|c| c["obstacle"] == "person" && c["moving"] == true)
+        .unwrap_or_else(|| panic!("{}", ran.stdout));
+    // At the exact time of first contact, inside a step of 1 s, not at a sample (the check
+    // at the samples alone recorded it at t = 8, where the discs overlapped by 0.2).
+    let t = hit["t"].as_f64().unwrap();
+    assert!((t - t.round()).abs() > 1e-6, "{hit}");
+    // There the two discs touch: the person's centre is at (10, -2 + 1.5 t).
+    let (x, y) = (hit["x"].as_f64().unwrap(), hit["y"].as_f64().unwrap());
+    let d = ((x - 10.0).powi(2) + (y - (-2.0 + 1.5 * t)).powi(2)).sqrt();
+    assert!((d - 0.6).abs() < 1e-6, "{hit}: {d}");
 }
 
 #[test]
