@@ -8,7 +8,7 @@
 //! radius = 0.3
 //! [controller]     # lookahead, cruise_speed, goal_tolerance
 //! cruise_speed = 0.5
-//! [sim]            # dt, max_time, stop_on_collision, jitter, replan
+//! [sim]            # dt, max_time, stop_on_collision, stall_time, jitter, replan
 //! dt = 0.02
 //! ```
 //!
@@ -92,6 +92,7 @@ pub const SECTIONS: &[(&str, &[(&str, Kind)])] = &[
             ("dt", Number),
             ("max_time", Number),
             ("stop_on_collision", Bool),
+            ("stall_time", Number),
             ("jitter", Number),
             ("replan", Name),
         ],

@@ -40,8 +40,9 @@ static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
 /// The first write error that was not a closed pipe.
 static STDOUT_ERROR: OnceLock<String> = OnceLock::new();
 
-/// Shortest time step `--dt` accepts: below it a robot's motion in one step falls under the
-/// f64 rounding of its coordinates (at 1e-5 s runs ended "stuck" short of the goal).
+/// Shortest time step `--dt` accepts: below it a minute's run is over half a million steps
+/// (when the geometry was f32, a robot's motion in one step at 1e-5 s also fell under the
+/// rounding of its coordinates and runs ended "stuck" short of the goal).
 pub const MIN_DT: f64 = 1e-4;
 
 /// `--dt` and `--max-time`, as simulate and batch take them.

@@ -75,6 +75,11 @@ pub struct DriveFlags {
     /// End the run at the first collision.
     #[arg(long, help_heading = "Simulation")]
     pub stop_on_collision: bool,
+    /// End the run `stalled` (exit 5) when the robot has not moved a tenth of its radius
+    /// (or cell) for this long, seconds, though it waited (held by its collision monitor
+    /// behind a mover, or replanning onto the same blocked way).
+    #[arg(long, value_name = "S", default_value_t = antnav::sim::DEFAULT_STALL_TIME, help_heading = "Simulation")]
+    pub stall_time: f64,
     /// Move every obstacle by up to D, seeded by the run's seed (a batch record's run is
     /// replayed alone with its --seed and the same --jitter).
     #[arg(
@@ -99,6 +104,12 @@ impl DriveFlags {
                 self.jitter
             )));
         }
+        if self.stall_time.is_nan() || self.stall_time <= 0.0 {
+            return Err(Error::input(format!(
+                "--stall-time: must be > 0 seconds, got {}",
+                self.stall_time
+            )));
+        }
         for (flag, v) in [
             ("--lookahead", self.lookahead),
             ("--cruise-speed", self.cruise_speed),
@@ -118,6 +129,7 @@ impl DriveFlags {
                 dt: self.dt,
                 max_time: self.max_time,
                 stop_on_collision: self.stop_on_collision,
+                stall_time: self.stall_time,
                 ..SimConfig::default()
             },
             replan: self.replan,

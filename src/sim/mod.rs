@@ -270,8 +270,10 @@ pub struct SimOutcome {
     pub steps: usize,
     /// Every collision, in order: one each time the disc starts touching an obstacle.
     pub collisions: Vec<Collision>,
-    /// Smallest distance from the robot centre to any obstacle or border over the run; the
-    /// robot touched nothing while this stays above its radius.
+    /// Smallest distance from the robot centre to any obstacle or border over the run: to
+    /// the static ones along the whole motion (each step's chord, exactly), to movers at the
+    /// samples; the robot touched nothing while this stays above its radius (touches between
+    /// samples are in `collisions` either way).
     pub min_clearance: f64,
     /// Largest distance from the robot centre to the planned path.
     pub max_tracking_error: f64,
@@ -774,8 +776,19 @@ impl Monitor {
             &mut self.touching,
             &mut self.collisions,
         );
+        let before = self.clearance;
         self.clearance = world.clearance_with_movers(pos);
         self.min_clearance = self.min_clearance.min(self.clearance);
+        if let Some((p0, _)) = prev {
+            // Between the samples: the distance is 1-Lipschitz, so along the chord it is at
+            // least (c0 + c1 - length) / 2; only where that bound is under the least so far
+            // can the chord come closer than the samples say, and then the exact distance
+            // from the chord to the static colliders decides (movers: at the samples).
+            let lower = 0.5 * (before + self.clearance - p0.distance(pos));
+            if lower < self.min_clearance {
+                self.min_clearance = self.min_clearance.min(world.segment_clearance(p0, pos));
+            }
+        }
         new_collision
     }
 

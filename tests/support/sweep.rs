@@ -765,6 +765,21 @@ fn drive_and_check(c: &mut Case, pts: &[Vec2], seed: u64, t: &mut Tally, found: 
             c.clearance([p.x, p.y], [p.x, p.y])
         ));
     }
+    // The run's least clearance is the truth along every step's chord (runs without movers).
+    if !with_movers {
+        let truth = o
+            .trajectory
+            .windows(2)
+            .map(|w| c.clearance([w[0].x, w[0].y], [w[1].x, w[1].y]))
+            .fold(f64::MAX, f64::min);
+        if (o.min_clearance - truth).abs() > TOL {
+            t.wrong_clearance += 1;
+            found.push(format!(
+                "seed {seed}: the run's min_clearance {} where the truth along its motion is {truth}",
+                o.min_clearance
+            ));
+        }
+    }
     // Movers: between samples k and k + 1 both move linearly (the robot as rapier
     // integrated it, the movers by their constant velocity), so their closest approach is
     // exact. Every contact must be recorded as a collision with a mover by the end of
