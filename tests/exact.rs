@@ -441,3 +441,21 @@ fn the_trajectory_of_a_long_run_stays_bounded() {
         "{dt}"
     );
 }
+
+#[test]
+fn the_exact_gate_holds_a_point_robot_off_the_walls_too() {
+    // Radius and safety 0: "radius + safety less the tolerance" is below 0, so the gate asks
+    // for a clearance above 0 instead: a path through the wall is still caught.
+    let mut spec = thin_wall().spec.clone();
+    spec.robot = RobotSpec::disc(0.0, 0.0);
+    let world = World::new(spec).unwrap();
+    let grid = antnav::Grid::from_world(&world);
+    let (s, g) = (world.spec.start, world.spec.goal);
+    let mut r = planner::plan(&world, &grid, s, g, &HacoConfig::default(), 0.0).report;
+    assert!(r.found && thin_wall_clearance(&r.path.points) > 0.0);
+    r.path = antnav::Path::new(vec![s, g]);
+    r.min_clearance = Some(world.path_clearance(&[s, g]));
+    planner::exact_gate(&world, &grid, (s, g), &mut r);
+    assert!(r.found && r.repaired, "{r:?}");
+    assert!(thin_wall_clearance(&r.path.points) > 0.0);
+}

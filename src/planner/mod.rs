@@ -483,7 +483,10 @@ fn plan_keeping(
 ) -> PlanResult {
     let t0 = Instant::now();
     let mut result = plan_with_fallbacks(world, grid, start, goal, config, grid_ms, memory);
-    exact_gate(world, grid, (start, goal), &mut result.report);
+    let deadline = config
+        .time_limit
+        .map(|l| t0 + std::time::Duration::from_secs_f64(l.clamp(0.0, 1e9)));
+    exact_gate_until(world, grid, (start, goal), &mut result.report, deadline);
     result.report.search_ms = result
         .report
         .search_ms
@@ -494,36 +497,69 @@ fn plan_keeping(
 
 /// The last stage of every plan (issue #41): the path's clearance, measured exactly (f64
 /// parry distances from every segment to every collider, [`World::path_clearance`]), must
-/// be at least radius + safety less the world's tolerance ([`World::tolerance`]). Every
+/// be at least radius + safety less the world's tolerance ([`World::tolerance`]); for a
+/// point robot without safety, more than 0 (the path must not touch a collider). Every
 /// stage before tests its segments exactly, so a path that fails here is a defect of one of
 /// them; it is not returned as it is. It is replaced by the exact-edge grid A* path (every
-/// step passed the exact test), shortcut by the exact line of sight and measured again
+/// step passed the exact test) on the grid the path was planned on (a finer one after a
+/// `finer-grid` fallback), shortcut by the exact line of sight and measured again
 /// (`repaired: true`, with a note of by how much the first path failed); where that fails
 /// too, the plan reports no path and says why.
-pub fn exact_gate(
+pub fn exact_gate(world: &World, grid: &Grid, ends: (Vec2, Vec2), report: &mut PlanReport) {
+    exact_gate_until(world, grid, ends, report, None)
+}
+
+/// Whether a path of clearance `got` keeps what a plan for `inflation` promises.
+fn keeps(world: &World, inflation: f64, got: f64) -> bool {
+    if inflation > world.tolerance() {
+        got >= inflation - world.tolerance()
+    } else {
+        got > 0.0
+    }
+}
+
+/// [`exact_gate`] whose repair stops at `deadline` (then: no path, time-limited).
+fn exact_gate_until(
     world: &World,
     grid: &Grid,
     (start, goal): (Vec2, Vec2),
     report: &mut PlanReport,
+    deadline: Option<Instant>,
 ) {
-    let need = grid.inflation - world.tolerance();
+    let inflation = grid.inflation;
     let Some(got) = report.min_clearance.filter(|_| report.found) else {
         return;
     };
-    if got >= need {
+    if keeps(world, inflation, got) {
         return;
     }
     let algo = report.algo.clone();
     let why = format!(
-        "the {algo} path came {got} from an obstacle, under radius + safety = {} (by {:.3e})",
-        grid.inflation,
-        grid.inflation - got
+        "the {algo} path came {got} from an obstacle, under radius + safety = {inflation} \
+         (by {:.3e})",
+        inflation - got
     );
-    let repaired = Problem::new(world, grid, start, goal).ok().and_then(|p| {
-        baselines::exact_grid_path(&p).map(|pts| haco::adjust::shortcut(&p.los, &pts))
+    // The grid the path came from: a finer one after the finer-grid fallback.
+    let finer = (report.grid.cell < grid.cell).then(|| grid.resampled(world, report.grid.cell));
+    let on = finer.as_ref().unwrap_or(grid);
+    let mut timed_out = false;
+    let repaired = Problem::new(world, on, start, goal).ok().and_then(|p| {
+        match baselines::exact_grid_path_until(&p, deadline) {
+            Ok(found) => found.map(|pts| haco::adjust::shortcut(&p.los, &pts)),
+            Err(_) => {
+                timed_out = true;
+                None
+            }
+        }
     });
     match repaired {
-        Some(pts) if world.path_clearance(&merge_collinear(&pts)) >= need => {
+        Some(pts)
+            if keeps(
+                world,
+                inflation,
+                world.path_clearance(&merge_collinear(&pts)),
+            ) =>
+        {
             report.set_path(world, start, goal, pts);
             report.repaired = true;
             report.notes.push(format!(
@@ -535,9 +571,12 @@ pub fn exact_gate(
             report.path = Path::default();
             report.length = None;
             report.min_clearance = None;
-            report.reason = Some(format!(
-                "{why}, and the exact-edge grid A* found no path that keeps it"
-            ));
+            report.time_limited |= timed_out;
+            report.reason = Some(if timed_out {
+                format!("{why}, and the time limit stopped the exact-edge grid A* that replaces it")
+            } else {
+                format!("{why}, and the exact-edge grid A* found no path that keeps it")
+            });
         }
     }
 }

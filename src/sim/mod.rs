@@ -865,10 +865,12 @@ fn check_collisions(
 /// (touching already at `t0`), each with the time of first contact and the disc's centre
 /// then. Static colliders stand still; a mover follows its motion, piece by piece between
 /// the corners it turns at within the step ([`MoverSpec::corner_times`]), each piece a
-/// straight line at a constant speed, so parry's shape cast of the two linear motions gives
-/// the exact first contact.
+/// straight line at a constant speed ([`MoverSpec::piece_offsets`]: a jump is not swept),
+/// so parry's shape cast of the two linear motions gives the exact first contact. Movers
+/// whose box along their pieces misses the robot's swept box are skipped without a cast.
 ///
 /// [`MoverSpec::corner_times`]: crate::world::MoverSpec::corner_times
+/// [`MoverSpec::piece_offsets`]: crate::world::MoverSpec::piece_offsets
 fn swept_contacts(
     world: &World,
     disc: &Ball,
@@ -909,6 +911,7 @@ fn swept_contacts(
         }
     }
     let robot_at = |tt: f64| p0 + d * ((tt - t0) / span);
+    let mut times = Vec::new();
     for (k, &(_, ch)) in world.movers.iter().enumerate() {
         if skip.contains(&ch) {
             continue;
@@ -918,14 +921,35 @@ fn swept_contacts(
             continue;
         };
         // The collider's place without the mover's offset (the body started at the origin).
-        let base = co.position().translation - spec.offset_at(t1).0;
-        let mut times = vec![t0];
+        let now = spec.offset_at(t1).0;
+        let base = co.position().translation - now;
+        times.clear();
+        times.push(t0);
         times.extend(spec.corner_times(t0, t1));
         times.push(t1);
-        for w in times.windows(2) {
-            let (a, b) = (w[0], w[1]);
+        let pieces: Vec<(f64, f64, Vec2, Vec2)> = times
+            .windows(2)
+            .map(|w| {
+                let (ma, mb) = spec.piece_offsets(w[0], w[1]);
+                (w[0], w[1], ma, mb)
+            })
+            .collect();
+        // Only a mover whose box, moved along its pieces, meets the robot's swept box can
+        // touch it: most movers are far away, and cost no shape cast.
+        let aabb = co.compute_aabb();
+        let (mut lo, mut hi) = (aabb.mins, aabb.maxs);
+        for &(_, _, ma, mb) in &pieces {
+            for m in [ma, mb] {
+                lo = lo.min(aabb.mins + (m - now));
+                hi = hi.max(aabb.maxs + (m - now));
+            }
+        }
+        if lo.x > swept.maxs.x || lo.y > swept.maxs.y || hi.x < swept.mins.x || hi.y < swept.mins.y
+        {
+            continue;
+        }
+        for (a, b, ma, mb) in pieces {
             let (ra, rb) = (robot_at(a), robot_at(b));
-            let (ma, mb) = (spec.offset_at(a).0, spec.offset_at(b).0);
             let mut pose = *co.position();
             pose.translation = base + ma;
             if let Ok(Some(hit)) = query::cast_shapes(

@@ -137,86 +137,103 @@ pub const MAX_CORNERS_PER_STEP: usize = 64;
 
 impl MoverSpec {
     /// The times strictly between `t0` and `t1` at which the mover's velocity changes (it
-    /// reaches a waypoint, turns back, stops): between two of them it moves in a straight
-    /// line at a constant speed, so a swept test over each piece is exact. At most
-    /// [`MAX_CORNERS_PER_STEP`]; more are replaced by an even cut into that many pieces.
+    /// reaches a waypoint, turns back, stops, jumps): between two of them it moves in a
+    /// straight line at a constant speed, so a swept test over each piece is exact. At most
+    /// [`MAX_CORNERS_PER_STEP`]; a mover that turns more often within the step (a tiny loop
+    /// at a huge speed) gets an even cut into that many pieces instead.
     pub fn corner_times(&self, t0: f64, t1: f64) -> Vec<f64> {
         let mut out = Vec::new();
-        if t1.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) {
+        if !(t0.is_finite() && t1.is_finite() && t1 > t0) {
             return out;
         }
-        let push = |x: f64, out: &mut Vec<f64>| {
-            if x > t0 && x < t1 {
-                out.push(x);
-            }
+        let even = |n: usize| -> Vec<f64> {
+            (1..n)
+                .map(|i| t0 + (t1 - t0) * i as f64 / n as f64)
+                .collect()
         };
+        let inside = |x: f64| x > t0 && x < t1;
         match &self.motion {
             Motion::Velocity(_) => {}
             Motion::Timed { times, .. } => {
-                for &x in times {
-                    push(x, &mut out);
-                }
+                // Sorted (the file checks it): the ones inside by binary search.
+                let lo = times.partition_point(|&x| x <= t0);
+                let hi = times.partition_point(|&x| x < t1);
+                out.extend(times[lo..hi.max(lo)].iter().copied());
             }
             Motion::Waypoints {
                 points,
                 speed,
                 mode,
             } => {
-                let mut pts = points.clone();
-                if *mode == MoverMode::Loop && pts.len() > 1 {
-                    pts.push(pts[0]);
-                }
+                // The arc length at each waypoint (and back at the first, for a loop).
+                let closing = (*mode == MoverMode::Loop && points.len() > 1).then(|| points[0]);
                 let mut arc = vec![0.0];
-                for w in pts.windows(2) {
+                for w in points.windows(2) {
                     arc.push(arc.last().unwrap() + w[0].distance(w[1]));
                 }
+                if let Some(first) = closing {
+                    arc.push(arc.last().unwrap() + points[points.len() - 1].distance(first));
+                }
                 let total = *arc.last().unwrap();
-                if !(total > 0.0 && *speed > 0.0) {
+                if !(total > 0.0 && *speed > 0.0 && speed.is_finite()) {
                     return out;
                 }
-                let pass = total / speed;
+                // The corners of one period, in time, sorted.
                 let (period, marks): (f64, Vec<f64>) = match mode {
                     MoverMode::Once => (f64::INFINITY, arc.iter().map(|a| a / speed).collect()),
-                    MoverMode::Loop => (pass, arc.iter().map(|a| a / speed).collect()),
-                    MoverMode::BackAndForth => (
-                        2.0 * pass,
-                        arc.iter()
-                            .map(|a| a / speed)
-                            .chain(arc.iter().map(|a| (2.0 * total - a) / speed))
-                            .collect(),
-                    ),
+                    MoverMode::Loop => (total / speed, arc.iter().map(|a| a / speed).collect()),
+                    MoverMode::BackAndForth => {
+                        let mut m: Vec<f64> = arc.iter().map(|a| a / speed).collect();
+                        m.extend(arc.iter().rev().map(|a| (2.0 * total - a) / speed));
+                        (2.0 * total / speed, m)
+                    }
                 };
-                if period.is_finite() {
-                    let (first, last) = ((t0 / period).floor(), (t1 / period).ceil());
-                    if (last - first) * marks.len() as f64 > MAX_CORNERS_PER_STEP as f64 {
-                        let n = MAX_CORNERS_PER_STEP;
-                        return (1..n)
-                            .map(|i| t0 + (t1 - t0) * i as f64 / n as f64)
-                            .collect();
-                    }
-                    let mut k = first;
-                    while k <= last {
-                        for m in &marks {
-                            push(k * period + m, &mut out);
-                        }
-                        k += 1.0;
-                    }
+                if !period.is_finite() {
+                    out.extend(marks.into_iter().filter(|&m| inside(m)));
                 } else {
-                    for m in marks {
-                        push(m, &mut out);
+                    // The periods the step overlaps, counted in integers; more than a
+                    // handful (or a period under f64's reach of t) is a tiny loop.
+                    let (first, last) = ((t0 / period).floor(), (t1 / period).floor());
+                    if !(first.is_finite() && last.is_finite())
+                        || last - first > MAX_CORNERS_PER_STEP as f64
+                        || first >= 2f64.powi(52)
+                    {
+                        return even(MAX_CORNERS_PER_STEP);
+                    }
+                    for k in 0..=(last - first) as u64 {
+                        let base = (first + k as f64) * period;
+                        let lo = marks.partition_point(|&m| base + m <= t0);
+                        for &m in &marks[lo..] {
+                            let x = base + m;
+                            if x >= t1 {
+                                break;
+                            }
+                            out.push(x);
+                            if out.len() > MAX_CORNERS_PER_STEP {
+                                return even(MAX_CORNERS_PER_STEP);
+                            }
+                        }
                     }
                 }
             }
         }
+        out.retain(|&x| inside(x));
         out.sort_by(f64::total_cmp);
         out.dedup();
         if out.len() > MAX_CORNERS_PER_STEP {
-            let n = MAX_CORNERS_PER_STEP;
-            return (1..n)
-                .map(|i| t0 + (t1 - t0) * i as f64 / n as f64)
-                .collect();
+            return even(MAX_CORNERS_PER_STEP);
         }
         out
+    }
+
+    /// Where the mover's offset is at `a` and at `b`, two times between which it moves in a
+    /// straight line at a constant speed (no corner strictly between them): taken from its
+    /// position and velocity at the middle, so that a jump at `a` or `b` (a `times` entry
+    /// repeated) is not swept through as if the mover slid along it.
+    pub fn piece_offsets(&self, a: f64, b: f64) -> (Vec2, Vec2) {
+        let mid = 0.5 * (a + b);
+        let (m, v) = self.offset_at(mid);
+        (m + v * (a - mid), m + v * (b - mid))
     }
 }
 
@@ -344,5 +361,100 @@ mod tests {
         let d: Vec<Vec2> = half.directions(0.0).collect();
         assert!((d[0] - Vec2::new(0.0, -1.0)).length() < 1e-5);
         assert!((d[2] - Vec2::new(0.0, 1.0)).length() < 1e-5);
+    }
+
+    fn with_motion(motion: Motion) -> MoverSpec {
+        MoverSpec {
+            name: None,
+            shape: Shape::Circle {
+                center: Vec2::ZERO,
+                radius: 0.5,
+            },
+            motion,
+        }
+    }
+
+    fn way(points: &[(f64, f64)], speed: f64, mode: MoverMode) -> MoverSpec {
+        with_motion(Motion::Waypoints {
+            points: points.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
+            speed,
+            mode,
+        })
+    }
+
+    fn close(a: &[f64], b: &[f64]) -> bool {
+        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9)
+    }
+
+    #[test]
+    fn corner_times_are_where_the_motion_turns() {
+        let v = with_motion(Motion::Velocity(Vec2::new(3.0, 0.0)));
+        assert!(v.corner_times(0.0, 100.0).is_empty());
+        let once = way(&[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0)], 1.0, MoverMode::Once);
+        assert!(close(&once.corner_times(0.5, 2.5), &[1.0, 2.0]));
+        assert!(once.corner_times(2.5, 9.0).is_empty());
+        let square = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
+        let lp = way(&square, 1.0, MoverMode::Loop);
+        assert!(close(&lp.corner_times(3.5, 6.5), &[4.0, 5.0, 6.0]));
+        let bf = way(&[(0.0, 0.0), (2.0, 0.0)], 1.0, MoverMode::BackAndForth);
+        assert!(close(&bf.corner_times(1.0, 9.0), &[2.0, 4.0, 6.0, 8.0]));
+        let timed = with_motion(Motion::Timed {
+            points: vec![Vec2::ZERO, Vec2::X, Vec2::Y],
+            times: vec![0.0, 2.0, 3.0],
+        });
+        assert!(close(&timed.corner_times(1.0, 2.5), &[2.0]));
+        assert!(close(&timed.corner_times(-1.0, 9.0), &[0.0, 2.0, 3.0]));
+    }
+
+    #[test]
+    fn a_loop_of_many_waypoints_keeps_its_real_corners_in_a_short_step() {
+        // 100 corners a lap; a step of 0.15 s at 1 unit/s holds at most two of them.
+        let ring: Vec<(f64, f64)> = (0..100)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::TAU / 100.0;
+                (10.0 * a.cos(), 10.0 * a.sin())
+            })
+            .collect();
+        let m = way(&ring, 1.0, MoverMode::Loop);
+        let side = 2.0 * 10.0 * (std::f64::consts::PI / 100.0).sin();
+        let c = m.corner_times(100.0 * side + 0.5 * side, 100.0 * side + 0.5 * side + 0.15);
+        assert!(c.len() <= 1, "{c:?}");
+        let c = m.corner_times(3.0 * side - 0.05, 3.0 * side + 0.1);
+        assert!(close(&c, &[3.0 * side]), "{c:?}");
+    }
+
+    #[test]
+    fn a_tiny_fast_loop_is_cut_evenly_and_does_not_hang() {
+        let m = way(&[(0.0, 0.0), (1e-10, 0.0)], 1e300, MoverMode::Loop);
+        for (a, b) in [(0.0, 1.0), (1.0, 2.0), (1e9, 1e9 + 1.0)] {
+            let c = m.corner_times(a, b);
+            assert!(c.len() < MAX_CORNERS_PER_STEP, "{}", c.len());
+        }
+        let nan = way(&[(0.0, 0.0), (1.0, 0.0)], 1.0, MoverMode::Loop);
+        assert!(nan.corner_times(f64::NAN, 1.0).is_empty());
+    }
+
+    #[test]
+    fn a_jump_is_not_swept_as_a_slide() {
+        // At t = 5 the mover jumps from B to C: the piece after it starts at C.
+        let (a, b, c, d) = (
+            Vec2::ZERO,
+            Vec2::new(1.0, 0.0),
+            Vec2::new(5.0, 5.0),
+            Vec2::new(6.0, 5.0),
+        );
+        let m = with_motion(Motion::Timed {
+            points: vec![a, b, c, d],
+            times: vec![0.0, 5.0, 5.0, 10.0],
+        });
+        assert!(close(&m.corner_times(4.0, 6.0), &[5.0]));
+        let (p, q) = m.piece_offsets(5.0, 6.0);
+        assert!((p - (c - a)).length() < 1e-12, "{p:?}");
+        assert!((q - (c + (d - c) * 0.2 - a)).length() < 1e-12, "{q:?}");
+        let (p, q) = m.piece_offsets(4.0, 5.0);
+        assert!(
+            (p - (b * 0.8)).length() < 1e-12 && (q - b).length() < 1e-12,
+            "{p:?} {q:?}"
+        );
     }
 }
