@@ -144,10 +144,11 @@ mod tests {
 
 /// A report as pretty JSON with every scalar number printed to 12 significant digits, free of
 /// f64's summation noise (`0.3`, not `0.30000000000000004`; `84.2333333333`, not
-/// `84.23333333333297`). The rounding is at most 5e-13 of the value, far under the exactness
-/// tolerance of 1e-9 of the world's size that every safety figure keeps. Arrays of
-/// numbers (coordinates: a path, a start, a goal) keep every digit, so a path read back
-/// from a report is the one planned, to the bit.
+/// `84.23333333333297`). The rounding is at most 5e-13 of the value: for a clearance, a
+/// length or a time, far under the exactness tolerance of 1e-9 of the world's size. Scalars
+/// keyed `x` or `y` (a point's coordinates) keep every digit, as do arrays of numbers
+/// (coordinates: a path, a start, a goal), so a path read back from a report is the one
+/// planned, to the bit.
 pub fn report_json<T: serde::Serialize>(value: &T) -> serde_json::Result<String> {
     let mut v = serde_json::to_value(value)?;
     tidy(&mut v);
@@ -175,7 +176,12 @@ fn tidy(v: &mut serde_json::Value) {
         Value::Array(items) if !items.iter().all(Value::is_number) => {
             items.iter_mut().for_each(tidy)
         }
-        Value::Object(map) => map.values_mut().for_each(tidy),
+        // A point's coordinates as scalars (a collision's or a replan's `x` and `y`) keep
+        // every digit, as coordinate arrays do: 12 digits of 1e6 is 1e-6.
+        Value::Object(map) => map
+            .iter_mut()
+            .filter(|(k, _)| !matches!(k.as_str(), "x" | "y"))
+            .for_each(|(_, v)| tidy(v)),
         _ => {}
     }
 }
@@ -214,6 +220,7 @@ mod tidy_tests {
             "count": 5,
             "path": [[0.1f64 + 0.2f64, 2.5f64]],
             "nested": {"dt": 1.0f64 / 60.0},
+            "collision": {"x": 1e6 + 0.1234567891, "y": 0.1f64 + 0.2f64, "t": 0.1f64 + 0.2f64},
         });
         let s = report_json(&doc).unwrap();
         let back: serde_json::Value = serde_json::from_str(&s).unwrap();
@@ -224,6 +231,9 @@ mod tidy_tests {
         assert_eq!(back["tiny"], serde_json::json!(7.62939453125e-6));
         assert_eq!(back["count"], serde_json::json!(5));
         assert_eq!(back["nested"]["dt"], serde_json::json!(0.0166666666667));
+        assert_eq!(back["collision"]["x"].as_f64().unwrap(), 1e6 + 0.1234567891);
+        assert_eq!(back["collision"]["y"].as_f64().unwrap(), 0.1 + 0.2);
+        assert_eq!(back["collision"]["t"], serde_json::json!(0.3));
         // The coordinate keeps every bit: 0.30000000000000004, not rounded.
         assert_eq!(back["path"][0][0].as_f64().unwrap(), 0.1f64 + 0.2f64);
         assert!(!s.contains("84.23333333333297"), "{s}");

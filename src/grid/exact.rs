@@ -8,7 +8,7 @@
 //! squares within `r` of it can be nearer: a walk over the thin band of cells round the
 //! segment, a byte per cell, and a closed-form distance in `f64` for the few blocked
 //! squares in the band. That is the verdict parry gives (it is the same geometry, measured
-//! in `f64` instead of by GJK in `f64`); on the 512 x 512 maze parry's capsule tests were
+//! in closed form in `f64` instead of by GJK); on the 512 x 512 maze parry's capsule tests were
 //! most of Theta*'s time and half of HACO's.
 //!
 //! [`cell_exact`] decides once, when the grid is built, whether a world is such a world;

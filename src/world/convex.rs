@@ -53,8 +53,9 @@ pub fn hertel_mehlhorn(points: &[Vec2], triangles: &[[u32; 3]]) -> Vec<Vec<Vec2>
     }
     // Is the corner at `b` between a -> b and b -> c convex (or straight)? In f64, and a
     // corner whose point lies within a few f64 rounding steps of the line through its
-    // neighbours counts as straight: a 20,000-gon's vertices, rounded to f64, zigzag by that
-    // much and stayed in 3,000 pieces. A piece becomes a collider by its convex hull, which
+    // neighbours counts as straight (a 20,000-gon's vertices, rounded to f32 when antnav
+    // was f32, zigzagged by that much and stayed in 3,000 pieces; in f64 the tolerance is
+    // f64's, so a collider is the polygon to within its rounding). A piece becomes a collider by its convex hull, which
     // covers it by that rounding more: the obstacle never shrinks.
     let convex = |a: usize, b: usize, c: usize| {
         let scale = points[a]
@@ -197,8 +198,11 @@ mod tests {
     }
 
     #[test]
-    fn a_large_regular_polygon_rounded_to_f32_stays_one_piece() {
-        // Its corners turn by 3e-4 rad, about what f64 rounding moves them: they zigzag.
+    fn a_large_regular_polygon_stays_one_piece() {
+        // Its corners turn by 3e-4 rad; rounded to f64 some zigzag by a few rounding steps.
+        // (Rounded to f32, as antnav's geometry once was, they zigzag by 1e-7 of the size:
+        // such a polygon now loads in more pieces, but its colliders are the polygon to
+        // within f64's rounding, not grown by f32's.)
         let n = 20_000;
         let pts: Vec<Vec2> = (0..n)
             .map(|i| {

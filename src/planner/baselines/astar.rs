@@ -22,8 +22,8 @@ pub fn astar_cells(p: &Problem) -> Option<Vec<CellId>> {
 /// stored so that all-zero bits mean "not reached"), so only the cells the search reaches
 /// are ever written; the open list is a binary heap of one 64-bit key per node (f, then
 /// g, `planner::queue::key`; a radix heap over such keys was a third slower). Costs in
-/// f64; the queue orders by f rounded to f64 (optimal to that rounding, a 10^-7 of the
-/// length) and, among equal f, expands the deeper node first, which settles long straight
+/// f64; the queue orders by f rounded to f32 (optimal to that rounding, a 10^-7 of the
+/// length; the path's own length and clearance are f64) and, among equal f, expands the deeper node first, which settles long straight
 /// corridors without expanding their ties. The octile heuristic is consistent, so a node
 /// is closed once.
 pub fn astar_cells_with(
