@@ -233,25 +233,26 @@ fn movers_met(world: &World, segments: &[(usize, Vec2, Vec2)], r: f64) -> Vec<(S
         return out;
     }
     let r = r.max(1e-4);
+    let mut seen: Vec<ColliderHandle> = Vec::new();
+    // Movers are kinematic bodies' colliders: the query sees only them.
+    let q = world
+        .physics
+        .query_pipeline_with_filter(rapier2d::prelude::QueryFilter::only_kinematic());
     for &(i, a, b) in segments {
-        let q = world.query_with_movers();
-        let hits: Vec<String> = if a.distance_squared(b) < 1e-12 {
+        let hits: Vec<ColliderHandle> = if a.distance_squared(b) < 1e-12 {
             q.intersect_shape(Pose2::translation(a.x, a.y), &Ball::new(r))
-                .filter(|(h, _)| matches!(world.tag(*h), Some(ColliderTag::Mover(_))))
-                .map(|(h, _)| world.label(h))
+                .map(|(h, _)| h)
                 .collect()
         } else {
             q.intersect_shape(Pose2::IDENTITY, &Capsule::new(a, b, r))
-                .filter(|(h, co)| {
-                    matches!(world.tag(*h), Some(ColliderTag::Mover(_)))
-                        && crate::world::capsule_meets(co, a, b, r)
-                })
-                .map(|(h, _)| world.label(h))
+                .filter(|(_, co)| crate::world::capsule_meets(co, a, b, r))
+                .map(|(h, _)| h)
                 .collect()
         };
-        for name in hits {
-            if !out.iter().any(|(n, _)| *n == name) {
-                out.push((name, i));
+        for h in hits {
+            if matches!(world.tag(h), Some(ColliderTag::Mover(_))) && !seen.contains(&h) {
+                seen.push(h);
+                out.push((world.label(h), i));
             }
         }
     }

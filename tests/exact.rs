@@ -374,7 +374,7 @@ fn simulate_path_that_starts_at_the_goal_is_refused() {
 }
 
 #[test]
-fn a_mover_parked_on_the_path_stalls_the_run_instead_of_holding_it_forever() {
+fn a_mover_parked_across_the_way_ends_the_run_instead_of_holding_it_forever() {
     // Sensed knowledge: the collision monitor holds the robot behind the parked cart. With
     // --max-time 1e12 the run never ended and its trajectory grew 10 MB/s.
     let dir = tempfile::tempdir().unwrap();
@@ -385,12 +385,56 @@ fn a_mover_parked_on_the_path_stalls_the_run_instead_of_holding_it_forever() {
     );
     let ran = expect(5, ["simulate", &w, "--max-time", "1e12", "--json"]);
     let v: serde_json::Value = serde_json::from_str(&ran.stdout).unwrap();
-    assert!(
-        ["stalled", "blocked", "stuck"].contains(&v["end_reason"].as_str().unwrap()),
-        "{}",
-        ran.stdout
-    );
-    assert!(v["time_s"].as_f64().unwrap() < 600.0, "{}", v["time_s"]);
+    assert_eq!(v["end_reason"], "blocked", "{}", ran.stdout);
+    assert!(v["time_s"].as_f64().unwrap() < 60.0, "{}", v["time_s"]);
+}
+
+/// A hook that holds the robot where it stands, for ever (a collision monitor behind
+/// something that never leaves, whose replans give the same way back).
+struct HoldForever;
+
+impl antnav::sim::Hook for HoldForever {
+    fn before_step(
+        &mut self,
+        _t: f64,
+        _world: &mut World,
+        _robot: &antnav::sim::RobotState,
+        _controller: &dyn antnav::sim::Controller,
+    ) -> antnav::sim::HookAction {
+        antnav::sim::HookAction::Hold(0.0)
+    }
+}
+
+#[test]
+fn a_robot_held_for_ever_ends_stalled_after_the_stall_time() {
+    use antnav::sim::{EndReason, SimConfig};
+    let mut world = thin_wall();
+    let pts = vec![Vec2::new(5.5, 9.0), Vec2::new(14.5, 9.0)];
+    let drive = antnav::sim::DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
+    let scale = antnav::sim::robot::scale(&world.spec.robot, world.spec.cell);
+    let params = antnav::sim::PurePursuitParams::scaled(scale, drive.max_wheel_speed);
+    let speed = params.desired_speed;
+    for stall in [30.0, 7.5] {
+        let mut controller = antnav::sim::PurePursuit::new(pts.clone(), params.clone());
+        let cfg = SimConfig {
+            max_time: Some(1e12),
+            stall_time: stall,
+            ..SimConfig::default()
+        };
+        let o = antnav::sim::run_with_hook(
+            &mut world,
+            &pts,
+            &drive,
+            &mut controller,
+            &cfg,
+            speed,
+            Some(&mut HoldForever),
+        );
+        // Held, so never "stuck"; not moving, so stalled once the stall time is over.
+        assert_eq!(o.end_reason, EndReason::Stalled, "{o:?}");
+        assert!((o.time_s - stall).abs() < 0.1, "{}", o.time_s);
+        assert!(o.distance < 1e-6);
+    }
 }
 
 #[test]
@@ -432,14 +476,17 @@ fn the_trajectory_of_a_long_run_stays_bounded() {
     };
     let o = antnav::Simulation::new(&mut world, &path, cfg).run();
     assert!(o.reached_goal && o.steps > 400, "{} steps", o.steps);
-    assert!(o.trajectory.len() <= 201, "{}", o.trajectory.len());
+    assert!(o.trajectory.len() <= 202, "{}", o.trajectory.len());
     assert!(o.trajectory_stride >= 2);
     let w = &o.trajectory;
-    let dt = w[w.len() - 1].t - w[w.len() - 2].t;
+    let dt = w[w.len() - 2].t - w[w.len() - 3].t;
     assert!(
         (dt - o.trajectory_stride as f64 / 60.0).abs() < 1e-9,
         "{dt}"
     );
+    // It ends where the run ended.
+    let last = w[w.len() - 1].t;
+    assert!((last - o.time_s).abs() < 1e-9, "{last} {}", o.time_s);
 }
 
 #[test]
@@ -458,4 +505,40 @@ fn the_exact_gate_holds_a_point_robot_off_the_walls_too() {
     planner::exact_gate(&world, &grid, (s, g), &mut r);
     assert!(r.found && r.repaired, "{r:?}");
     assert!(thin_wall_clearance(&r.path.points) > 0.0);
+}
+
+#[test]
+fn an_event_held_back_for_landing_on_the_robot_does_not_hold_back_the_others() {
+    // [a box on the start, a crate on the path], both at t = 0: the box waits for the first
+    // step (a collision then), the crate is in the world the --path is checked against.
+    let dir = tempfile::tempdir().unwrap();
+    let w = crossing(&dir, "");
+    let scen = write(
+        &dir,
+        "s.toml",
+        &format!(
+            "world = {w:?}\n\
+             [[events]]\nat = 0.0\nadd = {{ shape = \"circle\", center = [2.0, 10.0], radius = 0.5, name = \"box\" }}\n\
+             [[events]]\nat = 0.0\nadd = {{ shape = \"rectangle\", center = [20.0, 10.0], size = [1.0, 4.0], name = \"crate\" }}\n"
+        ),
+    );
+    let path = write(&dir, "p.csv", "x,y\n2,10\n38,10\n");
+    let ran = expect(4, ["simulate", &scen, "--path", &path, "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&ran.stdout).unwrap();
+    assert_eq!(v["validation"]["verdict"], "collision", "{}", ran.stdout);
+    assert_eq!(
+        v["validation"]["collisions"][0]["obstacle"], "crate",
+        "{}",
+        ran.stdout
+    );
+    // The box came at the first step, on the robot: a collision.
+    assert!(
+        v["collisions"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|c| c["obstacle"] == "box"),
+        "{}",
+        ran.stdout
+    );
 }

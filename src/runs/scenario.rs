@@ -403,6 +403,9 @@ pub struct ScenarioHook<'e> {
     /// The scenario's events, sorted by time.
     pub events: &'e [Event],
     next: usize,
+    /// Events at t = 0 that would land on the robot where it starts: held back by
+    /// [`ScenarioHook::apply_initial`] for the run's first step.
+    held: Vec<usize>,
     /// The planner settings of every plan and replan.
     pub config: HacoConfig,
     /// Whether replans start warm or cold.
@@ -471,6 +474,7 @@ impl<'e> ScenarioHook<'e> {
         ScenarioHook {
             events,
             next: 0,
+            held: Vec::new(),
             config,
             replan,
             memory: None,
@@ -535,13 +539,16 @@ impl<'e> ScenarioHook<'e> {
             .unwrap_or_default()
     }
 
-    /// Apply the events at t = 0 before the first plan, as far as the first that would land
-    /// on the robot standing at `start`: that one and those after it wait for the run's first
-    /// step, where they are what an event at t = 0.001 is (a collision on the robot, then a
-    /// replan), not a start blocked before planning (issue #12). Returns how many it applied.
+    /// Apply the events at t = 0 before the first plan, in the file's order, but those that
+    /// would land on the robot standing at `start`: they wait for the run's first step, where
+    /// they are what an event at t = 0.001 is (a collision on the robot, then a replan), not
+    /// a start blocked before planning (issue #12). The others are applied now (issue #41:
+    /// once the first landing event held back every later one too, so a `--path` was
+    /// checked against a world without them). Returns how many it applied.
     pub fn apply_initial(&mut self, world: &mut World, start: Vec2) -> usize {
         let mut n = 0;
-        while let Some(e) = self.events.get(self.next).filter(|e| e.at <= 1e-6) {
+        let mut i = self.next;
+        while let Some(e) = self.events.get(i).filter(|e| e.at <= 1e-6) {
             let lands = match &e.action {
                 Action::Add(o) => world.shape_touches_disc(&o.shape, start, self.robot_radius),
                 Action::Move {
@@ -555,10 +562,22 @@ impl<'e> ScenarioHook<'e> {
                 Action::Remove(_) => false,
             };
             if lands {
-                break;
+                self.held.push(i);
+            } else {
+                n += self.apply_index(i, world, None);
             }
-            n += self.apply_next(world, None);
+            i += 1;
         }
+        self.next = i;
+        n
+    }
+
+    /// Apply event `i` (out of turn: one [`ScenarioHook::apply_initial`] held back, or one
+    /// after those).
+    fn apply_index(&mut self, i: usize, world: &mut World, robot: Option<Vec2>) -> usize {
+        let next = std::mem::replace(&mut self.next, i);
+        let n = self.apply_next(world, robot);
+        self.next = next;
         n
     }
 
@@ -566,6 +585,9 @@ impl<'e> ScenarioHook<'e> {
     /// lands on it.
     pub fn apply_due(&mut self, t: f64, world: &mut World, robot: Option<Vec2>) -> usize {
         let mut n = 0;
+        for i in std::mem::take(&mut self.held) {
+            n += self.apply_index(i, world, robot);
+        }
         while self.next < self.events.len() && self.events[self.next].at <= t + 1e-6 {
             n += self.apply_next(world, robot);
         }

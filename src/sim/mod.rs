@@ -649,6 +649,8 @@ struct Monitor {
     stride: usize,
     since_kept: usize,
     max_samples: usize,
+    /// The last sample, when the stride skipped it: the trajectory still ends at the end.
+    skipped: Option<Sample>,
     /// Where the robot was when it last moved a tenth of its scale, and when (for
     /// [`EndReason::Stalled`]).
     moved_from: Vec2,
@@ -686,6 +688,7 @@ impl Monitor {
             stride: 1,
             since_kept: 0,
             max_samples: MAX_TRAJECTORY_SAMPLES,
+            skipped: None,
             moved_from: pos,
             moved_t: 0.0,
         }
@@ -696,10 +699,13 @@ impl Monitor {
     fn keep(&mut self, sample: Sample) {
         self.since_kept += 1;
         if self.since_kept < self.stride {
+            self.skipped = Some(sample);
             return;
         }
         self.since_kept = 0;
-        if self.trajectory.len() >= self.max_samples.max(2) {
+        self.skipped = None;
+        // Even, so that every other sample dropped leaves an even stride's gaps.
+        if self.trajectory.len() >= self.max_samples.max(2) & !1 {
             let mut k = 0;
             self.trajectory.retain(|_| {
                 k += 1;
@@ -804,7 +810,11 @@ impl Monitor {
             max_tracking_error: self.max_tracking,
             contact_events: self.contact_events,
             sim_ms,
-            trajectory: self.trajectory,
+            trajectory: {
+                let mut t = self.trajectory;
+                t.extend(self.skipped);
+                t
+            },
             trajectory_stride: self.stride,
         }
     }
