@@ -821,20 +821,37 @@ fn drive_and_check(c: &mut Case, pts: &[Vec2], seed: u64, t: &mut Tally, found: 
             .iter()
             .filter(|k| k.moving && k.obstacle == name)
         {
-            // The contact recorded at k.t: the discs within reach at that time by the
-            // robot's chord through the step and the mover's line.
+            // The contact recorded at k.t: at that very time (the robot on its chord through
+            // the step, the mover on its line) the discs are within reach, and where the step
+            // began apart, k.t is the first contact: the discs just touch.
             let step = o
                 .trajectory
                 .windows(2)
                 .find(|w| w[0].t - 1e-9 <= k.t && k.t <= w[1].t + 1e-9);
             if let Some(w) = step {
-                let d =
-                    closest_approach([w[0].x, w[0].y], [w[1].x, w[1].y], at(w[0].t), at(w[1].t));
-                if d > reach + TOL {
+                let span = w[1].t - w[0].t;
+                let f = if span > 0.0 {
+                    (k.t - w[0].t) / span
+                } else {
+                    0.0
+                };
+                let r = [
+                    w[0].x + (w[1].x - w[0].x) * f,
+                    w[0].y + (w[1].y - w[0].y) * f,
+                ];
+                let m = at(k.t);
+                let d = dot(sub(r, m), sub(r, m)).sqrt();
+                let apart_before = dot(
+                    sub([w[0].x, w[0].y], at(w[0].t)),
+                    sub([w[0].x, w[0].y], at(w[0].t)),
+                )
+                .sqrt()
+                    > reach;
+                if d > reach + 1e-6 || (apart_before && k.t > w[0].t + 1e-9 && d < reach - 1e-6) {
                     t.false_collision += 1;
                     found.push(format!(
                         "seed {seed}: a collision with {name} recorded at t = {} where the discs \
-                         stayed {d} apart (reach {reach})",
+                         are {d} apart (reach {reach})",
                         k.t
                     ));
                 }
