@@ -780,6 +780,23 @@ fn drive_and_check(c: &mut Case, pts: &[Vec2], seed: u64, t: &mut Tally, found: 
             ));
         }
     }
+    // Static obstacles between the samples: a step whose chord comes closer than the radius
+    // (beyond the tolerance) must have a static collision recorded by its end.
+    if let Some(w) = o
+        .trajectory
+        .windows(2)
+        .find(|w| c.clearance([w[0].x, w[0].y], [w[1].x, w[1].y]) < c.radius - TOL)
+        && !o
+            .collisions
+            .iter()
+            .any(|k| !k.moving && k.t <= w[1].t + 1e-9)
+    {
+        t.missed_collisions = 1;
+        found.push(format!(
+            "seed {seed}: the robot's motion from t = {} to {} met an obstacle unrecorded",
+            w[0].t, w[1].t
+        ));
+    }
     // Movers: between samples k and k + 1 both move linearly (the robot as rapier
     // integrated it, the movers by their constant velocity), so their closest approach is
     // exact. Every contact must be recorded as a collision with a mover by the end of
