@@ -35,7 +35,7 @@
 
 use rapier2d::parry::query::{self, ShapeCastOptions};
 use rapier2d::parry::shape::{Ball, Capsule, Segment};
-use rapier2d::prelude::{Collider, ColliderHandle};
+use rapier2d::prelude::ColliderHandle;
 use serde::Serialize;
 
 use crate::math::{Pose2, Vec2};
@@ -232,24 +232,13 @@ fn movers_met(world: &World, segments: &[(usize, Vec2, Vec2)], r: f64) -> Vec<(S
     if world.movers.is_empty() {
         return out;
     }
-    let r = r.max(1e-4);
     let mut seen: Vec<ColliderHandle> = Vec::new();
     // Movers are kinematic bodies' colliders: the query sees only them.
     let q = world
         .physics
         .query_pipeline_with_filter(rapier2d::prelude::QueryFilter::only_kinematic());
     for &(i, a, b) in segments {
-        let hits: Vec<ColliderHandle> = if a.distance_squared(b) < 1e-12 {
-            q.intersect_shape(Pose2::translation(a.x, a.y), &Ball::new(r))
-                .map(|(h, _)| h)
-                .collect()
-        } else {
-            q.intersect_shape(Pose2::IDENTITY, &Capsule::new(a, b, r))
-                .filter(|(_, co)| crate::world::capsule_meets(co, a, b, r))
-                .map(|(h, _)| h)
-                .collect()
-        };
-        for h in hits {
+        for h in swept_disc_hits(&q, a, b, r) {
             if matches!(world.tag(h), Some(ColliderTag::Mover(_))) && !seen.contains(&h) {
                 seen.push(h);
                 out.push((world.label(h), i));
@@ -590,20 +579,32 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
 
 /// Every collider the disc of radius `r` touches moving from `a` to `b`, with the first
 /// contact along the segment and the deepest reach into the collider.
-fn contacts(world: &World, seg: usize, a: Vec2, b: Vec2, r: f64) -> Vec<Contact> {
+/// The colliders `q` sees that the disc of radius `r` (at least 1e-4) swept from `a` to `b`
+/// touches.
+fn swept_disc_hits(
+    q: &rapier2d::prelude::QueryPipeline<'_>,
+    a: Vec2,
+    b: Vec2,
+    r: f64,
+) -> Vec<ColliderHandle> {
     let r = r.max(1e-4);
-    let q = world.query();
-    let (ball, capsule) = (Ball::new(r), Capsule::new(a, b, r));
-    let hits: Vec<(ColliderHandle, &Collider)> = if a.distance_squared(b) < 1e-12 {
-        q.intersect_shape(Pose2::translation(a.x, a.y), &ball)
+    if a.distance_squared(b) < 1e-12 {
+        q.intersect_shape(Pose2::translation(a.x, a.y), &Ball::new(r))
+            .map(|(h, _)| h)
             .collect()
     } else {
         // A touch parry's test reports for a graze it cannot resolve is checked by the
         // segment's distance (`capsule_meets`).
-        q.intersect_shape(Pose2::IDENTITY, &capsule)
+        q.intersect_shape(Pose2::IDENTITY, &Capsule::new(a, b, r))
             .filter(|(_, co)| crate::world::capsule_meets(co, a, b, r))
+            .map(|(h, _)| h)
             .collect()
-    };
+    }
+}
+
+fn contacts(world: &World, seg: usize, a: Vec2, b: Vec2, r: f64) -> Vec<Contact> {
+    let r = r.max(1e-4);
+    let hits = swept_disc_hits(&world.query(), a, b, r);
     let d = b - a;
     let opts = ShapeCastOptions {
         max_time_of_impact: 1.0,
@@ -612,7 +613,8 @@ fn contacts(world: &World, seg: usize, a: Vec2, b: Vec2, r: f64) -> Vec<Contact>
         compute_impact_geometry_on_penetration: false,
     };
     hits.into_iter()
-        .map(|(h, co)| {
+        .map(|h| {
+            let co = &world.physics.colliders[h];
             if world.tag(h) == Some(ColliderTag::Border) {
                 return border_contact(world, seg, a, b, r);
             }

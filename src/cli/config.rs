@@ -188,17 +188,22 @@ impl Raw {
         }
     }
 
+    /// A YAML or JSON number, as a whole number where it is one.
+    fn number(i: Option<i64>, u: Option<u64>, f: Option<f64>) -> Raw {
+        match (i, u, f) {
+            (Some(i), _, _) => Raw::Int(i128::from(i)),
+            (_, Some(u), _) => Raw::Int(i128::from(u)),
+            (_, _, Some(f)) => Raw::Float(f),
+            _ => Raw::Other("a number"),
+        }
+    }
+
     fn from_yaml(v: &serde_yaml_ng::Value) -> Raw {
         use serde_yaml_ng::Value as Y;
         match v {
             Y::Null => Raw::Null,
             Y::Bool(b) => Raw::Bool(*b),
-            Y::Number(n) => match (n.as_i64(), n.as_u64(), n.as_f64()) {
-                (Some(i), _, _) => Raw::Int(i128::from(i)),
-                (_, Some(u), _) => Raw::Int(i128::from(u)),
-                (_, _, Some(f)) => Raw::Float(f),
-                _ => Raw::Other("a number"),
-            },
+            Y::Number(n) => Raw::number(n.as_i64(), n.as_u64(), n.as_f64()),
             Y::String(s) => Raw::Str(s.clone()),
             Y::Sequence(a) => Raw::List(a.iter().map(Raw::from_yaml).collect()),
             Y::Mapping(m) => Raw::Table(
@@ -225,12 +230,7 @@ impl Raw {
         match v {
             J::Null => Raw::Null,
             J::Bool(b) => Raw::Bool(*b),
-            J::Number(n) => match (n.as_i64(), n.as_u64(), n.as_f64()) {
-                (Some(i), _, _) => Raw::Int(i128::from(i)),
-                (_, Some(u), _) => Raw::Int(i128::from(u)),
-                (_, _, Some(f)) => Raw::Float(f),
-                _ => Raw::Other("a number"),
-            },
+            J::Number(n) => Raw::number(n.as_i64(), n.as_u64(), n.as_f64()),
             J::String(s) => Raw::Str(s.clone()),
             J::Array(a) => Raw::List(a.iter().map(Raw::from_json).collect()),
             J::Object(o) => Raw::Table(

@@ -483,9 +483,7 @@ fn plan_keeping(
 ) -> PlanResult {
     let t0 = Instant::now();
     let mut result = plan_with_fallbacks(world, grid, start, goal, config, grid_ms, memory);
-    let deadline = config
-        .time_limit
-        .map(|l| t0 + std::time::Duration::from_secs_f64(l.clamp(0.0, 1e9)));
+    let deadline = deadline_from(config, t0);
     exact_gate_until(world, grid, (start, goal), &mut result.report, deadline);
     result.report.search_ms = result
         .report
@@ -493,6 +491,13 @@ fn plan_keeping(
         .max(t0.elapsed().as_secs_f64() * 1e3);
     result.report.plan_ms = result.report.grid_ms + result.report.search_ms;
     result
+}
+
+/// When `--time-limit` runs out for a plan that started at `t0`.
+fn deadline_from(config: &HacoConfig, t0: Instant) -> Option<Instant> {
+    config
+        .time_limit
+        .map(|l| t0 + std::time::Duration::from_secs_f64(l.clamp(0.0, 1e9)))
 }
 
 /// The last stage of every plan (issue #41): the path's clearance, measured exactly (f64
@@ -540,7 +545,8 @@ fn exact_gate_until(
         inflation - got
     );
     // The grid the path came from: a finer one after the finer-grid fallback.
-    let finer = (report.grid.cell < grid.cell).then(|| grid.resampled(world, report.grid.cell));
+    let finer = (report.fallback == Some(Fallback::FinerGrid))
+        .then(|| grid.resampled(world, report.grid.cell));
     let on = finer.as_ref().unwrap_or(grid);
     let mut timed_out = false;
     let repaired = Problem::new(world, on, start, goal).ok().and_then(|p| {
@@ -753,9 +759,7 @@ fn plan_on_grid(
 ) -> PlanResult {
     let t0 = Instant::now();
     // `--time-limit` bounds the colony, the fallback's adjusting and the refinement alike.
-    let deadline = config
-        .time_limit
-        .map(|l| t0 + std::time::Duration::from_secs_f64(l.clamp(0.0, 1e9)));
+    let deadline = deadline_from(config, t0);
     let mut report = PlanReport::empty(world, grid, start, goal, config, grid_ms);
     let set_up = if config.algo.is_colony() {
         Problem::with_field

@@ -564,20 +564,11 @@ impl<'e> ScenarioHook<'e> {
             if lands {
                 self.held.push(i);
             } else {
-                n += self.apply_index(i, world, None);
+                n += self.apply(i, world, None);
             }
             i += 1;
         }
         self.next = i;
-        n
-    }
-
-    /// Apply event `i` (out of turn: one [`ScenarioHook::apply_initial`] held back, or one
-    /// after those).
-    fn apply_index(&mut self, i: usize, world: &mut World, robot: Option<Vec2>) -> usize {
-        let next = std::mem::replace(&mut self.next, i);
-        let n = self.apply_next(world, robot);
-        self.next = next;
         n
     }
 
@@ -586,19 +577,19 @@ impl<'e> ScenarioHook<'e> {
     pub fn apply_due(&mut self, t: f64, world: &mut World, robot: Option<Vec2>) -> usize {
         let mut n = 0;
         for i in std::mem::take(&mut self.held) {
-            n += self.apply_index(i, world, robot);
+            n += self.apply(i, world, robot);
         }
         while self.next < self.events.len() && self.events[self.next].at <= t + 1e-6 {
-            n += self.apply_next(world, robot);
+            self.next += 1;
+            n += self.apply(self.next - 1, world, robot);
         }
         n
     }
 
-    /// Apply the next event.
-    fn apply_next(&mut self, world: &mut World, robot: Option<Vec2>) -> usize {
+    /// Apply event `i` (the next in time, or one [`ScenarioHook::apply_initial`] held back).
+    fn apply(&mut self, i: usize, world: &mut World, robot: Option<Vec2>) -> usize {
         {
-            let e = &self.events[self.next];
-            self.next += 1;
+            let e = &self.events[i];
             let mut removed = None;
             let (kind, name, idx) = match &e.action {
                 Action::Add(o) => {

@@ -922,6 +922,10 @@ fn swept_contacts(
     }
     let robot_at = |tt: f64| p0 + d * ((tt - t0) / span);
     let mut times = Vec::new();
+    let mut pieces: Vec<(f64, f64, Vec2, Vec2)> = Vec::new();
+    let meets = |lo: Vec2, hi: Vec2| {
+        !(lo.x > swept.maxs.x || lo.y > swept.maxs.y || hi.x < swept.mins.x || hi.y < swept.mins.y)
+    };
     for (k, &(_, ch)) in world.movers.iter().enumerate() {
         if skip.contains(&ch) {
             continue;
@@ -930,6 +934,14 @@ fn swept_contacts(
         else {
             continue;
         };
+        // Only a mover whose box, moved as far as its top speed takes it in the step, meets
+        // the robot's swept box can touch it: most movers are far away, and cost neither
+        // their corners nor a shape cast.
+        let aabb = co.compute_aabb();
+        let reach = Vec2::splat(spec.top_speed() * span);
+        if reach.is_finite() && !meets(aabb.mins - reach, aabb.maxs + reach) {
+            continue;
+        }
         // The collider's place without the mover's offset (the body started at the origin).
         let now = spec.offset_at(t1).0;
         let base = co.position().translation - now;
@@ -937,16 +949,12 @@ fn swept_contacts(
         times.push(t0);
         times.extend(spec.corner_times(t0, t1));
         times.push(t1);
-        let pieces: Vec<(f64, f64, Vec2, Vec2)> = times
-            .windows(2)
-            .map(|w| {
-                let (ma, mb) = spec.piece_offsets(w[0], w[1]);
-                (w[0], w[1], ma, mb)
-            })
-            .collect();
-        // Only a mover whose box, moved along its pieces, meets the robot's swept box can
-        // touch it: most movers are far away, and cost no shape cast.
-        let aabb = co.compute_aabb();
+        pieces.clear();
+        pieces.extend(times.windows(2).map(|w| {
+            let (ma, mb) = spec.piece_offsets(w[0], w[1]);
+            (w[0], w[1], ma, mb)
+        }));
+        // Then the box along the pieces themselves.
         let (mut lo, mut hi) = (aabb.mins, aabb.maxs);
         for &(_, _, ma, mb) in &pieces {
             for m in [ma, mb] {
@@ -954,11 +962,10 @@ fn swept_contacts(
                 hi = hi.max(aabb.maxs + (m - now));
             }
         }
-        if lo.x > swept.maxs.x || lo.y > swept.maxs.y || hi.x < swept.mins.x || hi.y < swept.mins.y
-        {
+        if !meets(lo, hi) {
             continue;
         }
-        for (a, b, ma, mb) in pieces {
+        for &(a, b, ma, mb) in &pieces {
             let (ra, rb) = (robot_at(a), robot_at(b));
             let mut pose = *co.position();
             pose.translation = base + ma;

@@ -226,6 +226,23 @@ impl MoverSpec {
         out
     }
 
+    /// The fastest the mover ever moves, world units per second (infinite where a `times`
+    /// entry repeats: a jump): how far it can get in a step, without tracing its corners.
+    pub fn top_speed(&self) -> f64 {
+        match &self.motion {
+            Motion::Velocity(v) => v.length(),
+            Motion::Waypoints { speed, .. } => *speed,
+            Motion::Timed { points, times } => points
+                .windows(2)
+                .zip(times.windows(2))
+                .map(|(p, t)| {
+                    let d = p[0].distance(p[1]);
+                    if d == 0.0 { 0.0 } else { d / (t[1] - t[0]) }
+                })
+                .fold(0.0, f64::max),
+        }
+    }
+
     /// Where the mover's offset is at `a` and at `b`, two times between which it moves in a
     /// straight line at a constant speed (no corner strictly between them): taken from its
     /// position and velocity at the middle, so that a jump at `a` or `b` (a `times` entry
@@ -432,6 +449,27 @@ mod tests {
         }
         let nan = way(&[(0.0, 0.0), (1.0, 0.0)], 1.0, MoverMode::Loop);
         assert!(nan.corner_times(f64::NAN, 1.0).is_empty());
+    }
+
+    #[test]
+    fn top_speed_bounds_every_motion() {
+        assert_eq!(
+            with_motion(Motion::Velocity(Vec2::new(3.0, 4.0))).top_speed(),
+            5.0
+        );
+        assert_eq!(
+            way(&[(0.0, 0.0), (1.0, 0.0)], 2.5, MoverMode::Loop).top_speed(),
+            2.5
+        );
+        let timed = |times: Vec<f64>| {
+            with_motion(Motion::Timed {
+                points: vec![Vec2::ZERO, Vec2::new(4.0, 0.0), Vec2::new(4.0, 1.0)],
+                times,
+            })
+        };
+        assert_eq!(timed(vec![0.0, 1.0, 3.0]).top_speed(), 4.0);
+        // A jump has no bound: the culling must not skip such a mover.
+        assert!(timed(vec![0.0, 1.0, 1.0]).top_speed().is_infinite());
     }
 
     #[test]
