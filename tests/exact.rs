@@ -209,6 +209,13 @@ fn a_plan_keeps_the_disc_off_a_wall_it_grazes() {
             .fold(f64::MAX, f64::min);
         assert!(d >= 0.5 - 1e-8, "{algo:?}: {d}");
         assert!((r.min_clearance.unwrap() - d).abs() < 1e-8 || r.min_clearance.unwrap() < d);
+        // The wall is the nearest thing to every path here (the border is 1 away at the
+        // ends): the claim is the truth.
+        assert!(
+            (r.min_clearance.unwrap() - d).abs() < 1e-8,
+            "{algo:?}: {:?} vs {d}",
+            r.min_clearance
+        );
     }
 }
 
@@ -358,6 +365,14 @@ fn validate_and_simulate_path_see_the_events_at_t_zero_and_warn_of_parked_movers
     assert_eq!(row["collisions"][0]["obstacle"], "crate");
     // The parked cart is warned of.
     assert_eq!(row["movers_on_path"][0]["mover"], "cart", "{}", ran.stdout);
+    // A path that keeps off the cart gets no such warning.
+    let round = write(&dir, "r.csv", "x,y\n2,10\n20,16\n38,10\n");
+    let (_, v) = common::validate_json(&[&w, &round, "--no-optimum"]);
+    assert_eq!(
+        v["paths"][0]["movers_on_path"],
+        serde_json::json!([]),
+        "{v}"
+    );
     // simulate --path checks the same world: its check says collision before driving.
     let ran = expect(4, ["simulate", &scen, "--path", &path, "--json"]);
     let v: serde_json::Value = serde_json::from_str(&ran.stdout).unwrap();
@@ -442,6 +457,7 @@ fn too_many_beams_or_movers_are_refused_with_their_line() {
     let dir = tempfile::tempdir().unwrap();
     let w = crossing(&dir, "[robot.sensor]\nrange = 8\nbeams = 100000\n");
     let ran = expect(2, ["plan", &w]);
+    assert!(ran.stderr.contains("cross.toml:12:9:"), "{}", ran.stderr);
     assert!(
         ran.stderr.contains("robot.sensor.beams: 1 to 4096"),
         "{}",
@@ -457,7 +473,15 @@ fn too_many_beams_or_movers_are_refused_with_their_line() {
         "{}",
         ran.stderr
     );
-    assert!(ran.stderr.contains(":"), "{}", ran.stderr);
+    // At the 1001st mover: the world's nine lines, then five a mover.
+    let at = ran.stderr.split("cross.toml:").nth(1).unwrap_or_default();
+    let line: usize = at
+        .split(':')
+        .next()
+        .unwrap_or_default()
+        .parse()
+        .unwrap_or(0);
+    assert!((5010..5015).contains(&line), "{}", ran.stderr);
 }
 
 #[test]

@@ -6,22 +6,7 @@
 
 mod common;
 
-use common::write;
-use serde_json::Value;
-
-/// A 20 x 12 world with a thin wall across the middle (x 9.95..10.05, y up to 9).
-const WALL: &str = "name = 'wall'\nwidth = 20\nheight = 12\ncell = 0.25\n\
-start = [2, 4]\ngoal = [18, 4]\n[robot]\nradius = 0.3\nsafety = 0.1\n\
-[[obstacles]]\nname = 'wall'\nshape = 'rectangle'\ncenter = [10, 4.5]\nsize = [0.1, 9]\n";
-
-fn validate_json(args: &[&str]) -> (i32, Value) {
-    let out = common::run(["validate"].iter().chain(args).chain(&["--json"]));
-    let code = out.status.code().unwrap();
-    (
-        code,
-        serde_json::from_slice(&out.stdout).unwrap_or(Value::Null),
-    )
-}
+use common::{WALL, validate_json, write};
 
 fn length(points: &[(f64, f64)]) -> f64 {
     points

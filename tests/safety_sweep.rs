@@ -72,3 +72,16 @@ fn a_gap_no_grid_resolves_is_found_by_the_visibility_graph() {
     assert!(t.paths >= 1, "{details:?}");
     assert_eq!(t.bad(), 0, "{details:?}");
 }
+
+#[test]
+fn the_independent_closest_approach_sees_a_meeting_between_two_samples() {
+    // Two discs that cross between samples: 1.41 apart at both ends, 0 in between. The
+    // sweep's mover check rests on this; a check at the samples alone would miss it.
+    let (a0, a1) = ([0.0, 0.0], [2.0, 0.0]);
+    let (b0, b1) = ([1.0, -1.0], [1.0, 1.0]);
+    assert!(sweep::closest_approach(a0, a0, b0, b0) > 1.4);
+    assert!(sweep::closest_approach(a1, a1, b1, b1) > 1.4);
+    assert!(sweep::closest_approach(a0, a1, b0, b1) < 1e-12);
+    // Moving side by side, they never meet.
+    assert!((sweep::closest_approach(a0, a1, [0.0, 1.0], [2.0, 1.0]) - 1.0).abs() < 1e-12);
+}

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::write;
+use common::{WALL, validate_json, write};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 use serde_json::Value;
@@ -12,22 +12,6 @@ use serde_json::Value;
 use antnav::math::Vec2;
 use antnav::validate::{Checks, Verdict, validate};
 use antnav::world::{Shape, World, WorldSpec};
-
-/// A 20 x 12 world with a thin wall across the middle, open at the top.
-const WALL: &str = "name = 'wall'\nwidth = 20\nheight = 12\ncell = 0.25\n\
-start = [2, 4]\ngoal = [18, 4]\n[robot]\nradius = 0.3\nsafety = 0.1\n\
-[[obstacles]]\nname = 'wall'\nshape = 'rectangle'\ncenter = [10, 4.5]\nsize = [0.1, 9]\n";
-
-/// Run validate with `args`; the exit code and the JSON document.
-/// (Null where bad input printed no document.)
-fn validate_json(args: &[&str]) -> (i32, Value) {
-    let out = common::run(["validate"].iter().chain(args).chain(&["--json"]));
-    let code = out.status.code().unwrap();
-    (
-        code,
-        serde_json::from_slice(&out.stdout).unwrap_or(Value::Null),
-    )
-}
 
 fn row(doc: &Value) -> &Value {
     &doc["paths"][0]

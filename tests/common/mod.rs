@@ -111,3 +111,20 @@ pub fn rock_on_robot(dir: &tempfile::TempDir) -> String {
         ),
     )
 }
+
+/// A 20 x 12 world with a thin wall across the middle (x 9.95..10.05, y up to 9), open at
+/// the top.
+pub const WALL: &str = "name = 'wall'\nwidth = 20\nheight = 12\ncell = 0.25\n\
+start = [2, 4]\ngoal = [18, 4]\n[robot]\nradius = 0.3\nsafety = 0.1\n\
+[[obstacles]]\nname = 'wall'\nshape = 'rectangle'\ncenter = [10, 4.5]\nsize = [0.1, 9]\n";
+
+/// Run validate with `args`; the exit code and the JSON document.
+/// (Null where bad input printed no document.)
+pub fn validate_json(args: &[&str]) -> (i32, Value) {
+    let out = run(["validate"].iter().chain(args).chain(&["--json"]));
+    let code = out.status.code().unwrap();
+    (
+        code,
+        serde_json::from_slice(&out.stdout).unwrap_or(Value::Null),
+    )
+}
