@@ -60,14 +60,9 @@ fn bench(c: &mut Criterion) {
         };
         g.bench_function(name, |b| {
             b.iter(|| {
-                let r = antnav::planner::plan(
-                    &world,
-                    &grid,
-                    world.spec.start,
-                    world.spec.goal,
-                    &config,
-                    0.0,
-                );
+                let r = antnav::Planner::on_grid(&world, &grid, config.clone())
+                    .unwrap()
+                    .run(world.spec.start, world.spec.goal);
                 black_box(r.report.length)
             })
         });

@@ -11,8 +11,8 @@ use std::path::{Path, PathBuf};
 
 use antnav::maps::{self, GridMap};
 use antnav::math::Vec2;
+use antnav::planner::HacoConfig;
 use antnav::planner::haco::Algo;
-use antnav::planner::{self, HacoConfig};
 use antnav::{Grid, World, synth};
 use criterion::{Criterion, criterion_group, criterion_main};
 
@@ -85,7 +85,10 @@ fn bench(c: &mut Criterion) {
             };
             group.bench_function(format!("{algo:?}").to_lowercase(), |b| {
                 b.iter(|| {
-                    let r = planner::plan(world, &grid, *s, *g, &config, 0.0).report;
+                    let r = antnav::Planner::on_grid(world, &grid, config.clone())
+                        .unwrap()
+                        .run(*s, *g)
+                        .report;
                     assert!(r.found);
                     black_box(r.length)
                 })

@@ -6,7 +6,7 @@
 use std::hint::black_box;
 use std::path::Path;
 
-use antnav::planner::{self, HacoConfig};
+use antnav::planner::HacoConfig;
 use antnav::scenario::{Replan, ScenarioHook};
 use antnav::sim::{self, DiffDrive, PurePursuit, PurePursuitParams, SimConfig};
 use antnav::world::{Knowledge, SensorSpec};
@@ -18,7 +18,10 @@ fn bench(c: &mut Criterion) {
     let mut world = World::from_file(&path).unwrap();
     let grid = Grid::from_world(&world);
     let (s, g) = (world.spec.start, world.spec.goal);
-    let plan = planner::plan(&world, &grid, s, g, &HacoConfig::default(), 0.0).report;
+    let plan = antnav::Planner::on_grid(&world, &grid, (HacoConfig::default()).clone())
+        .unwrap()
+        .run(s, g)
+        .report;
     let drive = DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
     let params = PurePursuitParams::scaled(world.spec.robot.radius, drive.max_wheel_speed);
     let cfg = SimConfig {

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use antnav::path::polyline_length;
 use antnav::planner::haco::Algo;
-use antnav::planner::{self, HacoConfig, LineOfSight, Problem, baselines, refine};
+use antnav::planner::{HacoConfig, LineOfSight, Problem, baselines, refine};
 use antnav::synth::suite::{self, Family};
 use antnav::{Grid, World};
 
@@ -30,7 +30,12 @@ fn main() {
         let world = World::new(spec).expect("suite worlds are valid");
         let grid = Grid::from_world(&world);
         let (s, g) = (world.spec.start, world.spec.goal);
-        let plan = |c: &HacoConfig| planner::plan(&world, &grid, s, g, c, 0.0).report;
+        let plan = |c: &HacoConfig| {
+            antnav::Planner::on_grid(&world, &grid, c.clone())
+                .unwrap()
+                .run(s, g)
+                .report
+        };
         let Some(opt) = plan(&HacoConfig {
             algo: Algo::Optimal,
             ..Default::default()

@@ -13,8 +13,8 @@ use std::io::Write;
 use clap::Parser;
 use rayon::prelude::*;
 
+use antnav::planner::HacoConfig;
 use antnav::planner::haco::Algo;
-use antnav::planner::{self, HacoConfig};
 use antnav::synth::suite::{self, Family};
 use antnav::{Grid, World};
 
@@ -140,7 +140,12 @@ fn run_world(family: Family, k: u64, seeds: u64, planners: &[&'static str]) -> V
     let world = World::new(spec).expect("suite worlds are valid");
     let grid = Grid::from_world(&world);
     let (s, g) = (world.spec.start, world.spec.goal);
-    let plan = |c: &HacoConfig| planner::plan(&world, &grid, s, g, c, 0.0).report;
+    let plan = |c: &HacoConfig| {
+        antnav::Planner::on_grid(&world, &grid, c.clone())
+            .unwrap()
+            .run(s, g)
+            .report
+    };
     let opt = plan(&config("optimal", 1)).length;
     let mut out = Vec::new();
     for &name in planners {

@@ -7,8 +7,8 @@
 
 use std::time::Instant;
 
+use antnav::planner::HacoConfig;
 use antnav::planner::haco::Algo;
-use antnav::planner::{self, HacoConfig};
 use antnav::{Grid, synth};
 
 fn main() {
@@ -36,7 +36,12 @@ fn main() {
             };
             // Best of three: the figure of a quiet machine.
             (0..3)
-                .map(|_| planner::plan(&world, &grid, s, g, &config, 0.0).report)
+                .map(|_| {
+                    antnav::Planner::on_grid(&world, &grid, config.clone())
+                        .unwrap()
+                        .run(s, g)
+                        .report
+                })
                 .min_by(|a, b| a.search_ms.total_cmp(&b.search_ms))
                 .expect("three runs")
         };

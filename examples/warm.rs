@@ -3,7 +3,7 @@
 
 use antnav::math::Vec2;
 use antnav::planner::haco::{HacoConfig, WalkEnd};
-use antnav::planner::{self, Colony, Problem};
+use antnav::planner::{Colony, Problem};
 use antnav::world::{Obstacle, Shape};
 use antnav::{Grid, World};
 
@@ -12,15 +12,14 @@ fn main() {
     let grid = Grid::from_world(&world);
     let cfg = HacoConfig::default();
     let mut mem = None;
-    let r = planner::plan_with_memory(
-        &world,
-        &grid,
-        world.spec.start,
-        world.spec.goal,
-        &cfg,
-        0.0,
-        &mut mem,
-    );
+    let r = antnav::Planner::on_grid(&world, &grid, cfg.clone())
+        .unwrap()
+        .run_with(
+            world.spec.start,
+            world.spec.goal,
+            &antnav::planner::Budget::unlimited(),
+            Some(&mut mem),
+        );
     println!("first plan {:?}", r.report.length);
     world
         .add_obstacle(Obstacle {

@@ -8,7 +8,7 @@ use antnav::Grid;
 use antnav::maps;
 use antnav::math::Vec2;
 use antnav::planner::haco::Algo;
-use antnav::planner::{self, HacoConfig, Problem, baselines};
+use antnav::planner::{HacoConfig, Problem, baselines};
 
 /// Octile length of a cell path, from the steps between consecutive cell centres.
 fn octile_len(grid: &Grid, cells: &[usize]) -> f64 {
@@ -63,7 +63,9 @@ fn the_classic_aco_map_matches_its_reference_lengths() {
             algo,
             ..HacoConfig::default()
         };
-        planner::plan(&world, &grid, s, g, &cfg, 0.0)
+        antnav::Planner::on_grid(&world, &grid, cfg.clone())
+            .unwrap()
+            .run(s, g)
             .report
             .length
             .unwrap() as f64
@@ -93,7 +95,10 @@ fn optimal_is_a_lower_bound_for_every_planner_on_the_shipped_worlds() {
                 algo,
                 ..HacoConfig::default()
             };
-            planner::plan(&world, &grid, s, g, &cfg, 0.0).report
+            antnav::Planner::on_grid(&world, &grid, cfg.clone())
+                .unwrap()
+                .run(s, g)
+                .report
         };
         let opt = len(Algo::Optimal);
         let o = opt.length.unwrap();
@@ -132,15 +137,10 @@ fn a_ros_map_plans_and_its_obstacles_are_where_the_image_says() {
         }
     }
     assert!(grid.blocked_fraction() > 0.01);
-    let r = planner::plan(
-        &world,
-        &grid,
-        Vec2::new(0.5, 0.5),
-        Vec2::new(11.5, 7.5),
-        &HacoConfig::default(),
-        0.0,
-    )
-    .report;
+    let r = antnav::Planner::on_grid(&world, &grid, (HacoConfig::default()).clone())
+        .unwrap()
+        .run(Vec2::new(0.5, 0.5), Vec2::new(11.5, 7.5))
+        .report;
     assert!(r.found);
 }
 
@@ -181,7 +181,10 @@ fn a_ros_map_origin_puts_the_world_in_the_map_frame() {
             .is_err(),
         "outside the shifted world"
     );
-    let r = planner::plan(&world, &grid, s, g, &HacoConfig::default(), 0.0).report;
+    let r = antnav::Planner::on_grid(&world, &grid, (HacoConfig::default()).clone())
+        .unwrap()
+        .run(s, g)
+        .report;
     assert!(r.found);
     assert_eq!(r.path.points[0], s);
     for p in &r.path.points {
@@ -195,7 +198,10 @@ fn a_ros_map_origin_puts_the_world_in_the_map_frame() {
     let plain = maps::load_world(Path::new("tests/data/nav2_crop.yaml")).unwrap();
     let pg = Grid::from_world(&plain);
     let off = Vec2::new(6.0, 4.0);
-    let r0 = planner::plan(&plain, &pg, s + off, g + off, &HacoConfig::default(), 0.0).report;
+    let r0 = antnav::Planner::on_grid(&plain, &pg, (HacoConfig::default()).clone())
+        .unwrap()
+        .run(s + off, g + off)
+        .report;
     let (l0, l1) = (r0.length.unwrap(), r.length.unwrap());
     assert!((l0 - l1).abs() <= 0.01 * l0, "{l0} vs {l1}");
     // A rotated map frame is refused.
@@ -242,7 +248,9 @@ fn optimal_len(world: &antnav::World) -> Option<f64> {
         algo: Algo::Optimal,
         ..HacoConfig::default()
     };
-    let r = planner::plan(world, &grid, world.spec.start, world.spec.goal, &cfg, 0.0);
+    let r = antnav::Planner::on_grid(world, &grid, cfg.clone())
+        .unwrap()
+        .run(world.spec.start, world.spec.goal);
     if r.report.length.is_some() {
         // Exact-safe, by the independent validator.
         let v = antnav::validate::validate(
@@ -325,17 +333,17 @@ fn optimal_plans_among_hundreds_of_rectangles() {
     let world = antnav::World::from_toml(&text, None).unwrap();
     let opt = optimal_len(&world).expect("the visibility graph is built");
     let grid = Grid::from_world(&world);
-    let theta = planner::plan(
+    let theta = antnav::Planner::on_grid(
         &world,
         &grid,
-        world.spec.start,
-        world.spec.goal,
-        &HacoConfig {
+        (HacoConfig {
             algo: Algo::Thetastar,
             ..HacoConfig::default()
-        },
-        0.0,
+        })
+        .clone(),
     )
+    .unwrap()
+    .run(world.spec.start, world.spec.goal)
     .report
     .length
     .unwrap() as f64;

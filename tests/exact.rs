@@ -66,7 +66,10 @@ fn every_planner_goes_round_a_wall_that_covers_no_cell_centre() {
             algo,
             ..HacoConfig::default()
         };
-        let r = planner::plan(&world, &grid, s, g, &cfg, 0.0).report;
+        let r = antnav::Planner::on_grid(&world, &grid, cfg.clone())
+            .unwrap()
+            .run(s, g)
+            .report;
         assert!(r.found, "{algo:?}: {:?}", r.reason);
         let d = thin_wall_clearance(&r.path.points);
         assert!(d >= 0.3 - 1e-8, "{algo:?} passes {d} from the wall");
@@ -111,7 +114,10 @@ fn the_exact_gate_catches_a_path_into_an_obstacle_and_repairs_it() {
     let world = thin_wall();
     let grid = antnav::Grid::from_world(&world);
     let (s, g) = (world.spec.start, world.spec.goal);
-    let mut r = planner::plan(&world, &grid, s, g, &HacoConfig::default(), 0.0).report;
+    let mut r = antnav::Planner::on_grid(&world, &grid, (HacoConfig::default()).clone())
+        .unwrap()
+        .run(s, g)
+        .report;
     assert!(!r.repaired);
     r.path = antnav::Path::new(vec![s, g]);
     r.min_clearance = Some(world.path_clearance(&[s, g]));
@@ -199,7 +205,10 @@ fn a_plan_keeps_the_disc_off_a_wall_it_grazes() {
             algo,
             ..HacoConfig::default()
         };
-        let r = planner::plan(&w, &grid, s, g, &cfg, 0.0).report;
+        let r = antnav::Planner::on_grid(&w, &grid, cfg.clone())
+            .unwrap()
+            .run(s, g)
+            .report;
         assert!(r.found, "{algo:?}");
         let d = r
             .path
@@ -522,7 +531,10 @@ fn the_exact_gate_holds_a_point_robot_off_the_walls_too() {
     let world = World::new(spec).unwrap();
     let grid = antnav::Grid::from_world(&world);
     let (s, g) = (world.spec.start, world.spec.goal);
-    let mut r = planner::plan(&world, &grid, s, g, &HacoConfig::default(), 0.0).report;
+    let mut r = antnav::Planner::on_grid(&world, &grid, (HacoConfig::default()).clone())
+        .unwrap()
+        .run(s, g)
+        .report;
     assert!(r.found && thin_wall_clearance(&r.path.points) > 0.0);
     r.path = antnav::Path::new(vec![s, g]);
     r.min_clearance = Some(world.path_clearance(&[s, g]));

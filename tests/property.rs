@@ -114,7 +114,7 @@ proptest! {
         prop_assume!(world.check_endpoint(world.spec.goal, "goal").is_ok());
         let grid = Grid::from_world(&world);
         let config = HacoConfig { iterations: 6, ants: 8, random_ants: 4, seed, ..HacoConfig::default() };
-        let r = planner::plan(&world, &grid, world.spec.start, world.spec.goal, &config, 0.0).report;
+        let r = antnav::Planner::on_grid(&world, &grid, config.clone()).unwrap().run(world.spec.start, world.spec.goal).report;
         if r.found {
             let pts = &r.path.points;
             prop_assert_eq!(pts[0], world.spec.start);
@@ -172,7 +172,7 @@ proptest! {
         let world = World::new(spec).unwrap();
         let grid = Grid::from_world(&world);
         let config = HacoConfig { iterations: 6, ants: 8, random_ants: 4, seed, ..HacoConfig::default() };
-        let r = planner::plan(&world, &grid, world.spec.start, world.spec.goal, &config, 0.0).report;
+        let r = antnav::Planner::on_grid(&world, &grid, config.clone()).unwrap().run(world.spec.start, world.spec.goal).report;
         if r.found {
             prop_assert!(gap > 4.0, "a path through a gap of {} for a disc of 4", gap);
             prop_assert_eq!(sweep_touches(&world, &r.path.points, 2.0), None);

@@ -7,7 +7,10 @@ use antnav::synth::suite::{self, Family};
 use antnav::{Grid, World};
 
 fn plan(world: &World, grid: &Grid, config: &HacoConfig) -> PlanReport {
-    planner::plan(world, grid, world.spec.start, world.spec.goal, config, 0.0).report
+    antnav::Planner::on_grid(world, grid, config.clone())
+        .unwrap()
+        .run(world.spec.start, world.spec.goal)
+        .report
 }
 
 #[test]
@@ -96,7 +99,15 @@ fn the_coarse_corridor_is_compared_on_large_grids_only_and_never_lengthens() {
     // The candidate alone: exact-safe, and no longer than the fine grid's octile path.
     let los = planner::LineOfSight::new(&world, &grid);
     let (s, g) = (world.spec.start, world.spec.goal);
-    let alone = planner::corridor::coarse_corridor(&world, &grid, &los, s, g, None).unwrap();
+    let alone = planner::corridor::coarse_corridor(
+        &world,
+        &grid,
+        &los,
+        s,
+        g,
+        &planner::Budget::unlimited(),
+    )
+    .unwrap();
     assert_eq!(world.path_hit(&alone, world.inflation()), None);
     let astar = plan(
         &world,

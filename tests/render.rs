@@ -1,6 +1,6 @@
 //! Pictures: valid SVG, non-blank PNG, and the same bytes every time.
 
-use antnav::planner::{self, HacoConfig};
+use antnav::planner::HacoConfig;
 use antnav::render::{self, Curve, Scene};
 use antnav::{Grid, World};
 use resvg::{tiny_skia, usvg};
@@ -9,7 +9,9 @@ fn plan_picture(paper_layers: bool) -> (String, Vec<u8>) {
     let world = World::from_file(std::path::Path::new("worlds/clutter.toml")).unwrap();
     let grid = Grid::from_world(&world);
     let (s, g) = (world.spec.start, world.spec.goal);
-    let result = planner::plan(&world, &grid, s, g, &HacoConfig::default(), 0.0);
+    let result = antnav::Planner::on_grid(&world, &grid, (HacoConfig::default()).clone())
+        .unwrap()
+        .run(s, g);
     let colony = result.colony.as_ref().unwrap();
     let mut scene = Scene::new(&world, "clutter test");
     scene.grid = Some(&grid);

@@ -11,7 +11,10 @@ use antnav::synth;
 use antnav::world::World;
 
 fn plan(world: &World, grid: &Grid, config: &HacoConfig) -> PlanReport {
-    planner::plan(world, grid, world.spec.start, world.spec.goal, config, 0.0).report
+    antnav::Planner::on_grid(world, grid, config.clone())
+        .unwrap()
+        .run(world.spec.start, world.spec.goal)
+        .report
 }
 
 /// The plan of `algo` with otherwise default settings.
@@ -175,8 +178,15 @@ fn the_coarse_corridor_of_a_large_map_is_pooled_and_exact_safe() {
     assert_eq!((pooled.cols, pooled.rows), (600 / k, 600 / k));
     let los = planner::LineOfSight::new(&world, &grid);
     let (s, g) = (world.spec.start, world.spec.goal);
-    let alone = planner::corridor::coarse_corridor(&world, &grid, &los, s, g, None)
-        .expect("the coarse grid has a route");
+    let alone = planner::corridor::coarse_corridor(
+        &world,
+        &grid,
+        &los,
+        s,
+        g,
+        &planner::Budget::unlimited(),
+    )
+    .expect("the coarse grid has a route");
     assert_eq!((alone[0], *alone.last().unwrap()), (s, g));
     assert_eq!(world.path_hit(&alone, world.inflation()), None);
     let run = |algo| plan_algo(&world, &grid, algo);

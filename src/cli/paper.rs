@@ -80,7 +80,7 @@ fn run_inner(args: &PaperArgs) -> Result<()> {
         seeds.len(),
         world.spec.name
     );
-    let (cells, samples) = experiment::run(&world, &grid, &seeds);
+    let (cells, samples) = experiment::run(&world, &grid, &seeds)?;
     errln!("antnav paper: done in {:.1} s", t.elapsed().as_secs_f64());
     let table = experiment::table(&cells, &world.spec.name, seeds.len());
     outln!("{table}");

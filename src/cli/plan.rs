@@ -1,7 +1,6 @@
 //! `antnav plan WORLD`.
 
 use std::path::PathBuf;
-use std::time::Instant;
 
 use clap::Args;
 
@@ -12,7 +11,7 @@ use antnav::grid::Grid;
 use antnav::maps::Endpoint;
 use antnav::math::Vec2;
 use antnav::planner::haco::{Algo, AreaShape, ChoiceRule, Heuristic};
-use antnav::planner::{self, HacoConfig, Moves, PlanReport};
+use antnav::planner::{self, HacoConfig, Moves, PlanReport, Planner};
 use antnav::world::World;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -466,17 +465,9 @@ pub fn plan_world(
     let mut config = flags.config()?;
     config.keep_walks = keep_walks;
     let world = load_world(path, flags)?;
-    let t = Instant::now();
-    let grid = Grid::from_world(&world);
-    let grid_ms = t.elapsed().as_secs_f64() * 1e3;
-    let result = planner::plan(
-        &world,
-        &grid,
-        world.spec.start,
-        world.spec.goal,
-        &config,
-        grid_ms,
-    );
+    let planner = Planner::new(&world, config)?;
+    let result = planner.run(world.spec.start, world.spec.goal);
+    let grid = planner.into_grid();
     Ok((world, grid, result))
 }
 

@@ -33,11 +33,9 @@
 //! Moving AI maps' longest pairs HACO was already no longer than Theta* on every pair, and
 //! the guide would cost about a grid search more.
 
-use std::time::Instant;
-
 use crate::grid::Grid;
 use crate::math::Vec2;
-use crate::planner::{LineOfSight, Problem, baselines, refine};
+use crate::planner::{Budget, LineOfSight, Problem, baselines, refine};
 use crate::world::World;
 
 /// The small grids' guide runs only where the colony's path is at most this many times
@@ -91,11 +89,11 @@ pub fn prepare(
     problem: &Problem,
     (start, goal): (Vec2, Vec2),
     loose: f64,
-    deadline: Option<Instant>,
+    budget: &Budget,
 ) -> Early {
     let (world, grid, los) = (problem.world, problem.grid, &problem.los);
     if let Some(k) = coarse_factor(grid) {
-        return Early::Coarse(coarse_corridor(world, grid, los, start, goal, deadline), k);
+        return Early::Coarse(coarse_corridor(world, grid, los, start, goal, budget), k);
     }
     if grid.is_cell_exact() {
         return Early::None;
@@ -104,7 +102,7 @@ pub fn prepare(
         return Early::Later;
     }
     let path = guided_path(world, grid, los, start, goal);
-    if deadline.is_some_and(|d| Instant::now() >= d) {
+    if budget.spent() {
         return Early::Guide(None);
     }
     // Pulled tight (in `finish`) only if it may beat the colony's: the pull after the
@@ -121,14 +119,14 @@ pub fn finish(
     problem: &Problem,
     ends: (Vec2, Vec2),
     mine: f64,
-    deadline: Option<Instant>,
+    budget: &Budget,
 ) -> Option<(Vec<Vec2>, usize)> {
     match early {
         Early::None => None,
         Early::Coarse(path, k) => path.map(|p| (p, k)),
-        Early::Later => match prepare(problem, ends, mine, deadline) {
+        Early::Later => match prepare(problem, ends, mine, budget) {
             Early::Later => None,
-            early => finish(early, problem, ends, mine, deadline),
+            early => finish(early, problem, ends, mine, budget),
         },
         Early::Guide(path) => {
             let path = path?;
@@ -136,7 +134,7 @@ pub fn finish(
                 return None;
             }
             Some((
-                refine::taut_until(&problem.los, &path, problem.grid.cell, deadline).points,
+                refine::taut_until(&problem.los, &path, problem.grid.cell, budget).points,
                 1,
             ))
         }
@@ -178,7 +176,7 @@ pub fn coarse_corridor(
     los: &LineOfSight,
     start: Vec2,
     goal: Vec2,
-    deadline: Option<Instant>,
+    budget: &Budget,
 ) -> Option<Vec<Vec2>> {
     let k = coarse_factor(grid)?;
     // A cell-exact grid pools its own cells: the coarse cells and clearances the
@@ -188,11 +186,11 @@ pub fn coarse_corridor(
             .unwrap_or_else(|| grid.resampled(world, grid.cell * k as f64))
     });
     let problem = Problem::new(world, coarse, start, goal).ok()?;
-    if deadline.is_some_and(|d| Instant::now() >= d) {
+    if budget.spent() {
         return None;
     }
     let pts = baselines::thetastar_path(&problem)?;
-    Some(refine::taut_until(los, &pts, grid.cell, deadline).points)
+    Some(refine::taut_until(los, &pts, grid.cell, budget).points)
 }
 
 #[cfg(test)]

@@ -33,13 +33,17 @@
 //! # Ok::<(), antnav::Error>(())
 //! ```
 
+use std::borrow::Cow;
+use std::time::Instant;
+
 use crate::error::{Error, Result};
 use crate::grid::Grid;
 use crate::math::Vec2;
 use crate::path::Path;
 use crate::world::{RobotSpec, World};
 
-use super::{Fallback, HacoConfig, PlanReport};
+use super::pipeline::{self, Context};
+use super::{Budget, ColonyMemory, Fallback, HacoConfig, Outcome, PlanReport, PlanResult};
 
 /// The planner's settings: the algorithm (HACO, its variants, the baselines) and the colony's
 /// parameters. `PlanConfig::default()` is antnav's measured default, `PlanConfig::paper()`
@@ -47,11 +51,14 @@ use super::{Fallback, HacoConfig, PlanReport};
 pub type PlanConfig = HacoConfig;
 
 /// A planner for one world: the grid rasterised from its colliders once, reused by every
-/// query.
+/// query. The one door to every algorithm ([`super::GlobalPlanner`]) and every stage of a
+/// plan: the CLI, the runs, the benches and the examples all plan through it.
 pub struct Planner<'w> {
     world: &'w World,
     robot: RobotSpec,
-    grid: Grid,
+    grid: Cow<'w, Grid>,
+    /// Wall time of rasterising the grid, ms (0 for a grid handed over).
+    grid_ms: f64,
     config: PlanConfig,
 }
 
@@ -122,20 +129,70 @@ impl<'w> Planner<'w> {
     /// obstacles. The world is not changed.
     pub fn for_robot(world: &'w World, robot: RobotSpec, config: PlanConfig) -> Result<Self> {
         robot.check()?;
-        if config.ants == 0 {
-            return Err(Error::input("ants: must be at least 1"));
-        }
-        if let Some(t) = config.time_limit
-            && !(t > 0.0 && t.is_finite())
-        {
-            return Err(Error::input(format!("time_limit: must be > 0, got {t}")));
-        }
+        check(&config)?;
+        let t = Instant::now();
+        let grid = Grid::for_robot(world, &robot);
         Ok(Planner {
             world,
-            grid: Grid::for_robot(world, &robot),
+            grid: Cow::Owned(grid),
+            grid_ms: t.elapsed().as_secs_f64() * 1e3,
             robot,
             config,
         })
+    }
+
+    /// A planner on `grid`, rasterised from `world` before (for the world file's robot) and
+    /// shared: many plans on one map, in parallel, rasterise it once. Its reports' `grid_ms`
+    /// is 0.
+    pub fn on_grid(world: &'w World, grid: &'w Grid, config: PlanConfig) -> Result<Self> {
+        check(&config)?;
+        Ok(Planner {
+            world,
+            robot: world.spec.robot.clone(),
+            grid: Cow::Borrowed(grid),
+            grid_ms: 0.0,
+            config,
+        })
+    }
+
+    /// The grid, for a caller that keeps it after the plans (pictures, replays).
+    pub fn into_grid(self) -> Grid {
+        self.grid.into_owned()
+    }
+
+    /// The world planned in.
+    pub fn world(&self) -> &'w World {
+        self.world
+    }
+
+    /// Every stage's result for a path from `start` to `goal` within the settings'
+    /// `time_limit` (from now): the report (whatever the outcome), the records it is
+    /// derived from, the colony's run and the smell area for pictures. Unlike
+    /// [`Planner::plan`], the ends are not checked first: a robot replanning from where it
+    /// stands may be nearer an obstacle than radius + safety.
+    pub fn run(&self, start: Vec2, goal: Vec2) -> PlanResult {
+        self.run_with(start, goal, &Budget::seconds(self.config.time_limit), None)
+    }
+
+    /// [`Planner::run`] within `budget` (deadline and cancellation), starting the colony
+    /// from the pheromone in `memory` where it fits this grid (warm replanning, issue #5)
+    /// and leaving this plan's there; `None` keeps none (on a 2000 x 2000 grid a copy is
+    /// 48 MB).
+    pub fn run_with(
+        &self,
+        start: Vec2,
+        goal: Vec2,
+        budget: &Budget,
+        memory: Option<&mut Option<ColonyMemory>>,
+    ) -> PlanResult {
+        let cx = Context {
+            world: self.world,
+            grid: &self.grid,
+            robot_radius: self.robot.radius,
+            config: &self.config,
+            grid_ms: self.grid_ms,
+        };
+        pipeline::plan(&cx, (start, goal), budget, memory)
     }
 
     /// The robot every query plans for.
@@ -155,6 +212,17 @@ impl<'w> Planner<'w> {
 
     /// A path from `start` to `goal`, or why there is none.
     pub fn plan(&self, start: Vec2, goal: Vec2) -> std::result::Result<Plan, NoPath> {
+        self.plan_within(start, goal, &Budget::seconds(self.config.time_limit))
+    }
+
+    /// [`Planner::plan`] within `budget`: a deadline of its own, or a flag another thread
+    /// raises to cancel it.
+    pub fn plan_within(
+        &self,
+        start: Vec2,
+        goal: Vec2,
+        budget: &Budget,
+    ) -> std::result::Result<Plan, NoPath> {
         let text = |e: Error| match e {
             Error::Input { what, .. } => what,
             other => other.to_string(),
@@ -166,26 +234,34 @@ impl<'w> Planner<'w> {
         self.world
             .check_endpoint_for(goal, "goal", inflation)
             .map_err(|e| NoPath::GoalBlocked(text(e)))?;
-        let r = super::plan(self.world, &self.grid, start, goal, &self.config, 0.0);
-        let mut report = r.report;
-        report.robot_radius = self.robot.radius;
-        if report.found {
-            return Ok(Plan {
-                path: report.path.clone(),
-                report,
-            });
-        }
+        let report = self.run_with(start, goal, budget, None).report;
         let why = report.reason.clone().unwrap_or_default();
-        Err(if report.refused {
-            NoPath::OverLimit(why)
-        } else if report.no_path_proven {
-            NoPath::Disconnected(why)
-        } else if report.time_limited {
-            NoPath::TimedOut(why)
-        } else {
-            NoPath::Undecided(why)
+        Err(match report.outcome {
+            Outcome::Found => {
+                return Ok(Plan {
+                    path: report.path.clone(),
+                    report,
+                });
+            }
+            Outcome::Refused => NoPath::OverLimit(why),
+            Outcome::Proven => NoPath::Disconnected(why),
+            Outcome::TimedOut => NoPath::TimedOut(why),
+            Outcome::Undecided => NoPath::Undecided(why),
         })
     }
+}
+
+/// The settings a planner refuses to be built with.
+fn check(config: &PlanConfig) -> Result<()> {
+    if config.ants == 0 {
+        return Err(Error::input("ants: must be at least 1"));
+    }
+    if let Some(t) = config.time_limit
+        && !(t > 0.0 && t.is_finite())
+    {
+        return Err(Error::input(format!("time_limit: must be > 0, got {t}")));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

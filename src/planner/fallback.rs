@@ -16,11 +16,10 @@
 //!
 //! Whatever is left is "undecided": no path was found and none is proven impossible.
 
-use std::time::Instant;
-
 use serde::Serialize;
 
-use super::{HacoConfig, LineOfSight, PlanReport, baselines, plan_on_grid};
+use super::pipeline::{GridRun, on_grid};
+use super::{Budget, HacoConfig, LineOfSight, baselines};
 use crate::grid::Grid;
 use crate::math::Vec2;
 use crate::world::World;
@@ -37,7 +36,7 @@ pub const FALLBACK_VISIBILITY_VERTICES: usize = 50_000;
 
 /// What found the path when the colony's own search on the world's grid did not: the
 /// report's `fallback` key (`null` when nothing had to).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 pub enum Fallback {
     /// The paper's forward ants found no valid path; ants with all eight moves did.
     #[serde(rename = "all8")]
@@ -72,40 +71,37 @@ pub(super) enum Rung {
         /// The cell of the grid whose outer approximation separates start and goal.
         cell: f64,
     },
-    /// The plan on a finer grid of `cell` found a path; its report.
+    /// The plan on a finer grid of `cell` found a path.
     FinerGrid {
         /// That grid's cell.
         cell: f64,
-        /// That plan's report.
-        report: Box<PlanReport>,
+        /// That grid.
+        finer: Grid,
+        /// That plan's stages.
+        found: Box<GridRun>,
     },
     /// No grid found a route and none proves there is none: why the grids stopped.
     Undecided(String),
 }
 
-/// The climb after the world's grid found no route: the grids tried so far and the time
-/// they took, against the plan's time limit.
+/// The climb after the world's grid found no route: the grids tried so far.
 pub(super) struct Ladder<'a> {
     world: &'a World,
     grid: &'a Grid,
     start: Vec2,
     goal: Vec2,
     config: &'a HacoConfig,
-    t0: Instant,
-    /// What the first grid's plan spent of the time limit, ms.
-    first_ms: f64,
     /// The cells of the finer grids planned on, in order.
     tried: Vec<f64>,
 }
 
 impl<'a> Ladder<'a> {
-    /// The ladder for a plan of `config` on `grid` that found nothing in `first_ms`.
+    /// The ladder for a plan of `config` on `grid` that found nothing.
     pub fn new(
         world: &'a World,
         grid: &'a Grid,
         (start, goal): (Vec2, Vec2),
         config: &'a HacoConfig,
-        first_ms: f64,
     ) -> Self {
         Ladder {
             world,
@@ -113,18 +109,8 @@ impl<'a> Ladder<'a> {
             start,
             goal,
             config,
-            t0: Instant::now(),
-            first_ms,
             tried: Vec::new(),
         }
-    }
-
-    /// Seconds left of the time limit (the whole search's: what the first grid used is
-    /// spent); `None` without a limit.
-    fn remaining(&self) -> Option<f64> {
-        self.config
-            .time_limit
-            .map(|l| l - (self.first_ms + self.t0.elapsed().as_secs_f64() * 1e3) / 1e3)
     }
 
     /// The cell of the finest grid planned on (the world's own if none finer was).
@@ -132,14 +118,9 @@ impl<'a> Ladder<'a> {
         self.tried.last().copied().unwrap_or(self.grid.cell)
     }
 
-    /// Wall time of the climb so far, ms.
-    pub fn elapsed_ms(&self) -> f64 {
-        self.t0.elapsed().as_secs_f64() * 1e3
-    }
-
     /// Rungs 1 and 2: the proof on each grid, then a finer one, until a proof, a path, or
     /// a limit (refinements, cells, time; the grid baselines take no finer grid).
-    pub fn climb_grids(&mut self) -> Rung {
+    pub fn climb_grids(&mut self, budget: &Budget) -> Rung {
         let mut finer: Option<Grid> = None;
         loop {
             let g = finer.as_ref().unwrap_or(self.grid);
@@ -163,25 +144,26 @@ impl<'a> Ladder<'a> {
                     )
                 });
             }
-            let remaining = self.remaining();
-            if remaining.is_some_and(|r| r <= 0.0) {
+            let remaining = budget.remaining_s();
+            if budget.spent() {
                 return Rung::Undecided(format!(
                     "the time limit stopped the search before a finer grid of cell {cell}"
                 ));
             }
             let refined = self.grid.resampled(self.world, cell);
             self.tried.push(cell);
+            // The settings as the finer plan's notes name them: the time left.
             let limited = HacoConfig {
                 time_limit: remaining.map(|r| r.max(1e-3)),
                 ..self.config.clone()
             };
-            let r = plan_on_grid(
-                self.world, &refined, self.start, self.goal, &limited, 0.0, None,
-            );
-            if r.report.found {
+            let ends = (self.start, self.goal);
+            let run = on_grid(self.world, &refined, ends, &limited, budget, None);
+            if run.route.is_some() {
                 return Rung::FinerGrid {
                     cell,
-                    report: Box::new(r.report),
+                    finer: refined,
+                    found: Box::new(run),
                 };
             }
             finer = Some(refined);
@@ -191,9 +173,8 @@ impl<'a> Ladder<'a> {
     /// Rung 3, for a colony plan with time left: the straight segment if it is clear, else
     /// a path through a visibility graph of at most [`FALLBACK_VISIBILITY_VERTICES`]
     /// corners, with how it was found.
-    pub fn last_resort(&self) -> Option<(Vec<Vec2>, &'static str)> {
-        let time_left = self.remaining().is_none_or(|r| r > 0.0);
-        if !(self.config.algo.is_colony() && time_left) {
+    pub fn last_resort(&self, budget: &Budget) -> Option<(Vec<Vec2>, &'static str)> {
+        if !self.config.algo.is_colony() || budget.spent() {
             return None;
         }
         let los = LineOfSight::new(self.world, self.grid);

@@ -22,12 +22,10 @@
 //! so the path is exact-safe whatever the grid. Not on cell-exact grids (the grid is the
 //! world there and closes no gap) and not under `--preset paper`.
 
-use std::time::Instant;
-
 use rapier2d::parry::bounding_volume::BoundingVolume;
 use rapier2d::parry::query;
 
-use super::{LineOfSight, Problem, refine};
+use super::{Budget, LineOfSight, Problem, refine};
 use crate::grid::{CellId, Grid};
 use crate::math::Vec2;
 use crate::world::{ColliderTag, World};
@@ -182,12 +180,8 @@ fn grid_joins_within(grid: &Grid, a: CellId, b: CellId, steps: usize) -> bool {
 
 /// The shortest path through a gap the grid closes, pulled tight, of those tried: the gaps
 /// through which a path could be shorter than `mine_len` (the colony's, say), by the
-/// straight-line bound. `None` where none was tried or the deadline passed first.
-pub fn through_gaps(
-    problem: &Problem,
-    mine_len: f64,
-    deadline: Option<Instant>,
-) -> Option<Vec<Vec2>> {
+/// straight-line bound. `None` where none was tried or the budget passed first.
+pub fn through_gaps(problem: &Problem, mine_len: f64, budget: &Budget) -> Option<Vec<Vec2>> {
     let (world, grid, los) = (problem.world, problem.grid, &problem.los);
     let (start, goal) = (problem.start, problem.goal);
     // Each gap in the direction that passes it shorter, with the straight-line bound of a
@@ -211,7 +205,7 @@ pub fn through_gaps(
     let mut best: Option<(f64, Vec<Vec2>)> = None;
     let coarse = super::corridor::coarse_factor(grid).is_some();
     for (bound, a, mid, b) in tries.into_iter().take(MAX_GAPS) {
-        if deadline.is_some_and(|d| Instant::now() >= d) {
+        if budget.spent() {
             break;
         }
         // Worth a try only if it could beat both the colony's path and the best tried.
@@ -224,7 +218,7 @@ pub fn through_gaps(
         // the quality suite's 1200 x 800 worlds 0.5-1.5 s a plan where gaps were tried.
         let leg = |from: Vec2, to: Vec2| {
             if coarse {
-                super::corridor::coarse_corridor(world, grid, los, from, to, deadline)
+                super::corridor::coarse_corridor(world, grid, los, from, to, budget)
             } else {
                 super::corridor::guided_path(world, grid, los, from, to)
             }
@@ -236,7 +230,7 @@ pub fn through_gaps(
         pts.push(mid);
         pts.extend(second);
         pts.dedup();
-        let pulled = refine::taut_until(los, &pts, grid.cell, deadline).points;
+        let pulled = refine::taut_until(los, &pts, grid.cell, budget).points;
         let len = crate::path::polyline_length(&pulled);
         if best.as_ref().is_none_or(|b| len < b.0) {
             best = Some((len, pulled));
@@ -289,7 +283,7 @@ mod tests {
         let around = crate::planner::baselines::astar_path(&p).unwrap();
         let around_len = crate::path::polyline_length(&around);
         assert!(around_len > 70.0, "{around_len}");
-        let through = through_gaps(&p, around_len, None).expect("a shorter path");
+        let through = through_gaps(&p, around_len, &Budget::unlimited()).expect("a shorter path");
         let len = crate::path::polyline_length(&through);
         assert!(len < 60.01, "{len}: {through:?}");
         assert!(w.path_hit(&through, 1.5).is_none(), "{through:?}");
@@ -333,7 +327,7 @@ mod tests {
         );
         let around = crate::planner::baselines::astar_path(&p).unwrap();
         let around_len = crate::path::polyline_length(&around);
-        let through = through_gaps(&p, around_len, None).expect("a shorter path");
+        let through = through_gaps(&p, around_len, &Budget::unlimited()).expect("a shorter path");
         assert!(crate::path::polyline_length(&through) < around_len);
         assert!(w.path_hit(&through, w.inflation()).is_none(), "{through:?}");
     }
@@ -349,13 +343,15 @@ mod tests {
                 .iter()
                 .all(|gap| (gap.mid.y - 40.0).abs() > 1.0)
         );
-        assert!(through_gaps(&p, 1e6, None).is_none_or(|pts| {
-            // Whatever it finds goes by the door, never through the slit.
-            w.path_hit(&pts, 1.5).is_none()
-                && pts.windows(2).all(|s| {
-                    let crosses = (s[0].x - 50.0) * (s[1].x - 50.0) <= 0.0;
-                    !crosses || s[0].y.max(s[1].y) > 70.0
-                })
-        }));
+        assert!(
+            through_gaps(&p, 1e6, &Budget::unlimited()).is_none_or(|pts| {
+                // Whatever it finds goes by the door, never through the slit.
+                w.path_hit(&pts, 1.5).is_none()
+                    && pts.windows(2).all(|s| {
+                        let crosses = (s[0].x - 50.0) * (s[1].x - 50.0) <= 0.0;
+                        !crosses || s[0].y.max(s[1].y) > 70.0
+                    })
+            })
+        );
     }
 }

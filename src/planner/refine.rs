@@ -14,7 +14,7 @@
 
 use crate::math::Vec2;
 use crate::path::polyline_length;
-use crate::planner::LineOfSight;
+use crate::planner::{Budget, LineOfSight};
 
 /// Passes over the waypoints per round, at most.
 const MAX_PASSES: usize = 64;
@@ -40,17 +40,12 @@ pub struct Refined {
 /// Pull `pts` (a valid path: every segment clear for `los`) tight. `cell` sets the scale of
 /// "no longer moving". The ends never move.
 pub fn taut(los: &LineOfSight, pts: &[Vec2], cell: f64) -> Refined {
-    taut_until(los, pts, cell, None)
+    taut_until(los, pts, cell, &Budget::unlimited())
 }
 
-/// [`taut`] that stops pulling at `deadline` (`--time-limit` bounds the whole search): every
+/// [`taut`] that stops pulling when `clock` is spent (`--time-limit` bounds the whole search): every
 /// move kept so far left the path valid, so it stops with what it has.
-pub fn taut_until(
-    los: &LineOfSight,
-    pts: &[Vec2],
-    cell: f64,
-    deadline: Option<std::time::Instant>,
-) -> Refined {
+pub fn taut_until(los: &LineOfSight, pts: &[Vec2], cell: f64, clock: &Budget) -> Refined {
     let before = polyline_length(pts);
     let mut p = pts.to_vec();
     // Fan checks allowed in all: bounded by the path's size, so a maze path of thousands of
@@ -63,11 +58,11 @@ pub fn taut_until(
     let mut dirty = vec![true; p.len()];
     for round in 0..=SPLIT_ROUNDS {
         let length = polyline_length(&p);
-        pull(los, &mut p, &mut dirty, cell, &mut budget, deadline);
+        pull(los, &mut p, &mut dirty, cell, &mut budget, clock);
         if round > 0 && length - polyline_length(&p) < 1e-5 * length {
             break;
         }
-        let late = deadline.is_some_and(|d| std::time::Instant::now() >= d);
+        let late = clock.spent();
         if late || round == SPLIT_ROUNDS || p.len() > MAX_SPLIT_POINTS {
             break;
         }
@@ -120,7 +115,7 @@ fn pull(
     dirty: &mut Vec<bool>,
     cell: f64,
     budget: &mut usize,
-    deadline: Option<std::time::Instant>,
+    clock: &Budget,
 ) {
     use rayon::prelude::*;
     let tol = 1e-3 * cell;
@@ -135,7 +130,7 @@ fn pull(
         for parity in [1, 0] {
             // Each phase may use up to MOVE_UNITS per bend: the budget is checked before it,
             // so the total stays within the budget plus one phase.
-            if *budget < 2 || deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            if *budget < 2 || clock.spent() {
                 return;
             }
             todo.clear();
@@ -150,7 +145,7 @@ fn pull(
                 .map(|&i| {
                     // Checked per bend, as before the phases ran in parallel: a phase of a
                     // maze path's thousand bends would run well past the limit.
-                    if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+                    if clock.spent() {
                         return (Move::Stay, 0);
                     }
                     pull_bend(los, pts[i - 1], pts[i], pts[i + 1], tol, extra)

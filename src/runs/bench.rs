@@ -10,7 +10,7 @@ use crate::grid::Grid;
 use crate::maps::{self, InputKind};
 use crate::math::Vec2;
 use crate::planner::haco::Algo;
-use crate::planner::{self, HacoConfig};
+use crate::planner::{HacoConfig, Planner};
 use crate::world::World;
 
 /// One row of `bench --json`: a (map, pair, algorithm, seed).
@@ -270,17 +270,17 @@ pub fn run_with_progress(
         }
         let done = std::sync::atomic::AtomicUsize::new(0);
         progress(&name, 0, jobs.len());
-        let one = |&(k, algo, seed): &(usize, Algo, u64)| {
+        let one = |&(k, algo, seed): &(usize, Algo, u64)| -> Result<BenchRow> {
             let (s, g, optimal) = pairs[k];
             let config = HacoConfig {
                 algo,
                 seed: seed.max(1),
                 ..spec.config.clone()
             };
-            let r = planner::plan(&world, &grid, s, g, &config, 0.0).report;
+            let r = Planner::on_grid(&world, &grid, config)?.run(s, g).report;
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(&name, d, jobs.len());
-            BenchRow {
+            Ok(BenchRow {
                 map: name.clone(),
                 pair: k,
                 algo: algo_name(algo),
@@ -293,9 +293,9 @@ pub fn run_with_progress(
                 optimal,
                 exact: None,
                 plan_ms: r.search_ms,
-            }
+            })
         };
-        let mut out: Vec<BenchRow> = if spec.jobs <= 1 {
+        let out: Result<Vec<BenchRow>> = if spec.jobs <= 1 {
             jobs.iter().map(one).collect()
         } else {
             let pool = rayon::ThreadPoolBuilder::new()
@@ -304,6 +304,7 @@ pub fn run_with_progress(
                 .map_err(|e| crate::error::Error::input(format!("--jobs: {e}")))?;
             pool.install(|| jobs.par_iter().map(one).collect())
         };
+        let mut out = out?;
         // Fill in the exact optimum of each pair where it was computed.
         let exact: Vec<Option<f64>> = (0..pairs.len())
             .map(|k| {

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use crate::grid::Grid;
 use crate::planner::haco::{Algo, IterationStats};
-use crate::planner::{self, HacoConfig, PlanResult};
+use crate::planner::{HacoConfig, PlanResult, Planner};
 use crate::world::World;
 
 /// One cell of Table 1: a variant at one colony size.
@@ -100,7 +100,11 @@ pub fn convergence_iteration(stats: &[IterationStats]) -> Option<usize> {
 
 /// Run every variant over `seeds` (in parallel); also returns one full plan per variant
 /// (the first seed's), for pictures.
-pub fn run(world: &World, grid: &Grid, seeds: &[u64]) -> (Vec<CellResult>, Vec<PlanResult>) {
+pub fn run(
+    world: &World,
+    grid: &Grid,
+    seeds: &[u64],
+) -> crate::error::Result<(Vec<CellResult>, Vec<PlanResult>)> {
     let variants = paper_variants();
     let (s, g) = (world.spec.start, world.spec.goal);
     let mut cells = Vec::new();
@@ -113,9 +117,9 @@ pub fn run(world: &World, grid: &Grid, seeds: &[u64]) -> (Vec<CellResult>, Vec<P
                     seed,
                     ..v.config.clone()
                 };
-                planner::plan(world, grid, s, g, &config, 0.0)
+                Ok(Planner::on_grid(world, grid, config)?.run(s, g))
             })
-            .collect();
+            .collect::<crate::error::Result<_>>()?;
         let lengths: Vec<Option<f64>> = runs.iter().map(|r| r.report.length).collect();
         let found: Vec<f64> = lengths.iter().flatten().copied().collect();
         let mean = (!found.is_empty()).then(|| found.iter().sum::<f64>() / found.len() as f64);
@@ -158,7 +162,7 @@ pub fn run(world: &World, grid: &Grid, seeds: &[u64]) -> (Vec<CellResult>, Vec<P
         });
         samples.push(runs.into_iter().next().expect("at least one seed"));
     }
-    (cells, samples)
+    Ok((cells, samples))
 }
 
 /// Table 1 in the paper's layout, with mean / best length and mean iterations to

@@ -218,7 +218,7 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
             (grid, None, plan)
         }
         None => {
-            let (r, grid) = hook.plan(&world, world.spec.start);
+            let (r, grid) = hook.plan(&world, world.spec.start)?;
             let plan = r.report.clone();
             (grid, Some(r), plan)
         }

@@ -15,7 +15,6 @@
 
 use crate::named::named_enum;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use rapier2d::parry::shape::Ball;
 use serde::{Deserialize, Serialize};
@@ -24,7 +23,7 @@ use toml::Spanned;
 use crate::error::{Error, Result};
 use crate::grid::Grid;
 use crate::math::{Pose2, Vec2};
-use crate::planner::{self, ColonyMemory, HacoConfig, PlanResult};
+use crate::planner::{Budget, ColonyMemory, HacoConfig, PlanResult, Planner};
 use crate::sim::{Controller, Hook, HookAction};
 use crate::world::file::{
     Ctx, RawMover, RawObstacle, RawRobot, Xy, dynamic_into, obstacle, robot_into, toml_error,
@@ -640,7 +639,7 @@ impl<'e> ScenarioHook<'e> {
 
     /// Plan from `start` on the world as the robot knows it now (the world itself with
     /// global knowledge, its own map with a sensed one), warm or cold.
-    pub fn plan(&mut self, world: &World, start: Vec2) -> (PlanResult, Grid) {
+    pub fn plan(&mut self, world: &World, start: Vec2) -> Result<(PlanResult, Grid)> {
         if let Some(b) = self.sensing.as_mut().and_then(|s| s.belief.as_mut()) {
             b.sync();
         }
@@ -654,36 +653,21 @@ impl<'e> ScenarioHook<'e> {
         out
     }
 
-    fn plan_on(&mut self, world: &World, start: Vec2) -> (PlanResult, Grid) {
-        let t = Instant::now();
-        let grid = Grid::from_world(world);
-        let grid_ms = t.elapsed().as_secs_f64() * 1e3;
+    fn plan_on(&mut self, world: &World, start: Vec2) -> Result<(PlanResult, Grid)> {
+        let planner = Planner::new(world, self.config.clone())?;
         if self.replan == Replan::Cold {
             self.memory = None;
         }
-        let mut r = planner::plan_with_memory(
-            world,
-            &grid,
-            start,
-            self.goal,
-            &self.config,
-            grid_ms,
-            &mut self.memory,
-        );
+        let budget = Budget::seconds(self.config.time_limit);
+        let mut r = planner.run_with(start, self.goal, &budget, Some(&mut self.memory));
         if !r.report.found {
             // Replanning from where the robot stands, which may be closer to an obstacle
             // than radius + safety (pure pursuit cuts corners): start from the nearest free
             // cell the bare robot reaches, then prepend the robot's position.
-            if let Some(c) = nearest_reachable_cell(world, &grid, start, self.robot_radius) {
-                let mut r2 = planner::plan_with_memory(
-                    world,
-                    &grid,
-                    c,
-                    self.goal,
-                    &self.config,
-                    grid_ms,
-                    &mut self.memory,
-                );
+            if let Some(c) = nearest_reachable_cell(world, planner.grid(), start, self.robot_radius)
+            {
+                let budget = Budget::seconds(self.config.time_limit);
+                let mut r2 = planner.run_with(c, self.goal, &budget, Some(&mut self.memory));
                 if r2.report.found {
                     // The failed first attempt's time is part of this replan.
                     r2.report.search_ms += r.report.search_ms;
@@ -695,7 +679,7 @@ impl<'e> ScenarioHook<'e> {
                 }
             }
         }
-        (r, grid)
+        Ok((r, planner.into_grid()))
     }
 }
 
@@ -901,7 +885,10 @@ impl ScenarioHook<'_> {
         cause: String,
         tries: usize,
     ) -> HookAction {
-        let (r, _grid) = self.plan(world, position);
+        // The settings were checked before the run: a planner that cannot be built stops it.
+        let Ok((r, _grid)) = self.plan(world, position) else {
+            return HookAction::Stop;
+        };
         self.replans.push(ReplanRecord {
             t,
             trigger: trigger.into(),

@@ -9,7 +9,7 @@
 #![allow(dead_code)]
 
 use antnav::math::Vec2;
-use antnav::planner::{self, HacoConfig};
+use antnav::planner::HacoConfig;
 use antnav::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
@@ -517,7 +517,9 @@ fn check_case(seed: u64, simulate: bool) -> (Tally, Vec<String>) {
             algo,
             ..HacoConfig::default()
         };
-        let r = planner::plan(&c.world, &grid, s, g, &cfg, 0.0);
+        let r = antnav::Planner::on_grid(&c.world, &grid, cfg.clone())
+            .unwrap()
+            .run(s, g);
         let name = r.report.algo.clone();
         if r.report.found {
             t.paths += 1;

@@ -4,8 +4,8 @@
 use super::{SearchArrays, State, step_len, trace_back, with_ends};
 use crate::grid::{CellId, DIRS8};
 use crate::math::Vec2;
-use crate::planner::Problem;
 use crate::planner::queue::{self, MonotoneQueue};
+use crate::planner::{Budget, Problem};
 
 /// The cells of the shortest 8-connected grid path (no corner cutting) between the start
 /// and goal cells: the Moving AI octile optimum.
@@ -116,23 +116,21 @@ pub fn astar_path(p: &Problem) -> Option<Vec<Vec2>> {
 /// The colony's safety net: grid A* whose every edge the exact disc clears, so a user never
 /// gets "no path" where the grid has one; start, cell centres, goal.
 pub fn exact_grid_path(p: &Problem) -> Option<Vec<Vec2>> {
-    exact_grid_path_until(p, None).unwrap_or(None)
+    exact_grid_path_until(p, &Budget::unlimited()).unwrap_or(None)
 }
 
-/// [`exact_grid_path`] that gives up at `deadline` (`Err`): the clock is read every 4,096
+/// [`exact_grid_path`] that gives up when `budget` is spent (`Err`): the clock is read every 4,096
 /// steps; past it no step is offered, so the search empties its open list and stops.
 pub fn exact_grid_path_until(
     p: &Problem,
-    deadline: Option<std::time::Instant>,
+    budget: &Budget,
 ) -> Result<Option<Vec<Vec2>>, crate::planner::haco::adjust::TimedOut> {
     let calls = std::cell::Cell::new(0usize);
     let late = std::cell::Cell::new(false);
     let found = astar_cells_with(p, |c, d| {
-        if let Some(limit) = deadline {
+        if budget.is_limited() {
             calls.set(calls.get() + 1);
-            if late.get()
-                || (calls.get().is_multiple_of(4096) && std::time::Instant::now() >= limit)
-            {
+            if late.get() || (calls.get().is_multiple_of(4096) && budget.spent()) {
                 late.set(true);
                 return None;
             }

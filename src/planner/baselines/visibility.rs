@@ -3,11 +3,10 @@
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
-use std::time::Instant;
 
 use super::view::View;
 use crate::math::Vec2;
-use crate::planner::{LineOfSight, Problem};
+use crate::planner::{Budget, LineOfSight, Problem};
 use crate::world::Shape;
 
 /// Arcs are replaced by polygons circumscribing them with at most this angle per side.
@@ -164,17 +163,14 @@ impl Corner {
 /// start, the goal and the corners of the obstacles grown by radius + safety, every edge
 /// tested by the exact line of sight. `Err` says why it was not built or not finished.
 pub fn optimal_path(p: &Problem) -> Result<Option<Vec<Vec2>>, String> {
-    optimal_path_until(p, None)
+    optimal_path_until(p, &Budget::unlimited())
 }
 
-/// [`optimal_path`] that gives up at `deadline` (`--time-limit`): `Err` then, a refusal,
+/// [`optimal_path`] that gives up at `budget` (`--time-limit`): `Err` then, a refusal,
 /// never a claim that there is no path.
-pub fn optimal_path_until(
-    p: &Problem,
-    deadline: Option<Instant>,
-) -> Result<Option<Vec<Vec2>>, String> {
+pub fn optimal_path_until(p: &Problem, budget: &Budget) -> Result<Option<Vec<Vec2>>, String> {
     let verts = graph_vertices(&p.los, p.start, p.goal, MAX_VISIBILITY_VERTICES, true)?;
-    shortest_path(&p.los, &verts, deadline)
+    shortest_path(&p.los, &verts, budget)
 }
 
 /// [`optimal_path`] without a [`Problem`]: needs only the exact line of sight, so it also
@@ -207,7 +203,7 @@ fn visibility_graph(
     union_corners_only: bool,
 ) -> Result<Option<Vec<Vec2>>, String> {
     let verts = graph_vertices(los, start, goal, max_vertices, union_corners_only)?;
-    shortest_path(los, &verts, None)
+    shortest_path(los, &verts, &Budget::unlimited())
 }
 
 /// The visibility graph's vertices: the start (0), the goal (1), and the corners of the
@@ -317,20 +313,20 @@ const VERTICES_PER_SWEPT_CELL: usize = 4;
 /// the vertices A* expands pay, instead of every pair of corners (quadratic: 24 s on a
 /// 2000 x 2000 Nav2 map, and mazes of over 20,000 corners refused).
 ///
-/// `Err` where `deadline` passed, the heap outgrew [`MAX_WAITING_EDGES`] (memory stays
+/// `Err` where `budget` passed, the heap outgrew [`MAX_WAITING_EDGES`] (memory stays
 /// bounded) or more than [`MAX_OFFERS`] candidates were offered (time stays bounded): a
 /// refusal, not a claim that no path exists.
 fn shortest_path(
     los: &LineOfSight,
     verts: &[Corner],
-    deadline: Option<Instant>,
+    budget: &Budget,
 ) -> Result<Option<Vec<Vec2>>, String> {
     let limits = Limits {
         sweep_cells: verts.len() / VERTICES_PER_SWEPT_CELL,
         offers: MAX_OFFERS,
         waiting: MAX_WAITING_EDGES,
     };
-    shortest_path_within(los, verts, limits, deadline)
+    shortest_path_within(los, verts, limits, budget)
 }
 
 /// The search's bounds: cells per sweep before it gives up (see
@@ -357,7 +353,7 @@ fn shortest_path_within(
     los: &LineOfSight,
     verts: &[Corner],
     limits: Limits,
-    deadline: Option<Instant>,
+    budget: &Budget,
 ) -> Result<Option<Vec<Vec2>>, String> {
     let grid = los.grid;
     let n = verts.len();
@@ -409,7 +405,7 @@ fn shortest_path_within(
             ));
         }
         pops = pops.wrapping_add(1);
-        if pops.is_multiple_of(256) && deadline.is_some_and(|d| Instant::now() >= d) {
+        if pops.is_multiple_of(256) && budget.spent() {
             return Err("the time limit ran out in the visibility graph's search".into());
         }
         if heap.len() > limits.waiting {
@@ -494,7 +490,7 @@ mod tests {
         let grid = Grid::from_world(world);
         let los = LineOfSight::new(world, &grid);
         let verts = graph_vertices(&los, start, goal, 100_000, true).unwrap();
-        let lazy = shortest_path(&los, &verts, None)
+        let lazy = shortest_path(&los, &verts, &Budget::unlimited())
             .unwrap()
             .map(|p| crate::path::polyline_length(&p));
         let every = every_pair_length(&los, &verts);
@@ -550,7 +546,7 @@ mod tests {
                 offers: MAX_OFFERS,
                 waiting: MAX_WAITING_EDGES,
             };
-            shortest_path_within(&los, &verts, limits, None)
+            shortest_path_within(&los, &verts, limits, &Budget::unlimited())
                 .unwrap()
                 .map(|p| crate::path::polyline_length(&p))
                 .unwrap()
@@ -575,7 +571,7 @@ mod tests {
                 offers,
                 waiting,
             };
-            shortest_path_within(&los, &verts, limits, None)
+            shortest_path_within(&los, &verts, limits, &Budget::unlimited())
         };
         let why = run(10, MAX_WAITING_EDGES).unwrap_err();
         assert!(why.contains("more than 10 candidate edges"), "{why}");

@@ -15,6 +15,7 @@
 //! does not fit.
 
 use crate::math::Vec2;
+use crate::planner::Budget;
 use crate::planner::los::LineOfSight;
 
 /// Shorten the polyline `pts` (first = S, last = G) by line-of-sight steps.
@@ -28,7 +29,14 @@ pub fn adjust(
     min_progress: f64,
     interior_steps_clear: bool,
 ) -> Option<Vec<Vec2>> {
-    adjust_until(los, pts, min_progress, interior_steps_clear, None).unwrap_or(None)
+    adjust_until(
+        los,
+        pts,
+        min_progress,
+        interior_steps_clear,
+        &Budget::unlimited(),
+    )
+    .unwrap_or(None)
 }
 
 /// The clock ran out before an adjusting finished.
@@ -47,14 +55,14 @@ const FAN_RUN_CELL_EXACT: usize = 4;
 /// Points between looks at the clock in [`adjust_until`].
 const CLOCK_EVERY: usize = 64;
 
-/// [`adjust`] that gives up at `deadline` (a maze walk of thousands of cells takes
+/// [`adjust`] that gives up at `budget` (a maze walk of thousands of cells takes
 /// milliseconds to adjust, and an anytime colony must stop on time).
 pub fn adjust_until(
     los: &LineOfSight,
     pts: &[Vec2],
     min_progress: f64,
     interior_steps_clear: bool,
-    deadline: Option<std::time::Instant>,
+    budget: &Budget,
 ) -> Result<Option<Vec<Vec2>>, TimedOut> {
     let fan_run = if los.grid.is_cell_exact() {
         FAN_RUN_CELL_EXACT
@@ -66,7 +74,7 @@ pub fn adjust_until(
         pts,
         min_progress,
         interior_steps_clear,
-        deadline,
+        budget,
         fan_run,
     )
 }
@@ -79,7 +87,7 @@ fn adjust_with_fans(
     pts: &[Vec2],
     min_progress: f64,
     interior_steps_clear: bool,
-    deadline: Option<std::time::Instant>,
+    budget: &Budget,
     fan_run: usize,
 ) -> Result<Option<Vec<Vec2>>, TimedOut> {
     let n = pts.len();
@@ -111,9 +119,7 @@ fn adjust_with_fans(
         let mut blocker = None;
         while k + 1 < n {
             tests += 1;
-            if tests.is_multiple_of(CLOCK_EVERY)
-                && deadline.is_some_and(|d| std::time::Instant::now() >= d)
-            {
+            if tests.is_multiple_of(CLOCK_EVERY) && budget.spent() {
                 return Err(TimedOut);
             }
             // Skip along a straight run of the walk when the whole fan from s over it is
@@ -310,7 +316,9 @@ mod tests {
                 let Some(path) = baselines::exact_grid_path(&p) else {
                     continue;
                 };
-                let runs = |fan_run| adjust_with_fans(&los, &path, 0.5, false, None, fan_run);
+                let runs = |fan_run| {
+                    adjust_with_fans(&los, &path, 0.5, false, &Budget::unlimited(), fan_run)
+                };
                 let none = runs(usize::MAX).unwrap();
                 assert!(none.is_some(), "{a:?} -> {b:?}");
                 assert_eq!(runs(2).unwrap(), none, "{a:?} -> {b:?}");

@@ -30,8 +30,8 @@ use serde::Serialize;
 use crate::grid::CellId;
 use crate::math::Vec2;
 use crate::path::polyline_length;
-use crate::planner::Problem;
 use crate::planner::moves::{self, Moves};
+use crate::planner::{Budget, Problem};
 pub use neighbourhood::{AreaShape, NeighbouringArea};
 pub use pheromone::Pheromone;
 
@@ -450,24 +450,30 @@ impl<'p, 'a> Colony<'p, 'a> {
             moves: self.moves,
             max_steps: self.max_steps,
             smell_verdict: &self.smell_verdict,
-            deadline: None,
+            budget: &super::budget::UNLIMITED,
             adjusted: &self.adjusted_cache,
         }
     }
 
     /// Run the iterations (§3.9: repeat Steps 3-7 until the iteration count or the time
-    /// limit) and keep the best path.
+    /// limit) and keep the best path; the time limit is the settings' `time_limit`, from now.
     pub fn run(&mut self) -> ColonyOutcome {
+        self.run_within(&Budget::seconds(self.config.time_limit))
+    }
+
+    /// [`Colony::run`] within `budget` (a plan's: its deadline counts from the plan's start,
+    /// and its cancel flag stops the ants too).
+    pub fn run_within(&mut self, budget: &Budget) -> ColonyOutcome {
         // The whole run on one of rayon's workers, so that the ants it hands out start
         // there instead of this thread handing work to the pool and sleeping until it is
         // done (measured: that handover cost about 15 % of a paper-preset run on 2 cores).
         if rayon::current_thread_index().is_none() {
-            return rayon::scope(|_| self.run_here());
+            return rayon::scope(|_| self.run_here(budget));
         }
-        self.run_here()
+        self.run_here(budget)
     }
 
-    fn run_here(&mut self) -> ColonyOutcome {
+    fn run_here(&mut self, budget: &Budget) -> ColonyOutcome {
         let t0 = Instant::now();
         let area = NeighbouringArea::build(
             self.problem,
@@ -507,7 +513,7 @@ impl<'p, 'a> Colony<'p, 'a> {
                 .min(self.config.ants.max(1))
                 .max(1);
             let len = len.min(PHASE_WINDOW).min((PHASE_TASKS / random).max(1));
-            let (ran, stop) = self.phase(&area, iteration + 1, len, &mut record, t0);
+            let (ran, stop) = self.phase(&area, iteration + 1, len, &mut record, budget);
             iteration += ran;
             left -= ran;
             let time_up = stop == Some(Stop::TimeUp);
@@ -560,18 +566,17 @@ impl<'p, 'a> Colony<'p, 'a> {
         first: usize,
         len: usize,
         record: &mut Record,
-        t0: Instant,
+        budget: &Budget,
     ) -> (usize, Option<Stop>) {
         let n = self.config.ants.max(1);
         let random = self.config.random_count().min(n);
-        let limit = self.config.time_limit;
         let ants = Ants {
             problem: self.problem,
             config: &self.config,
             moves: self.moves,
             max_steps: self.max_steps,
             smell_verdict: &self.smell_verdict,
-            deadline: limit.map(|l| t0 + std::time::Duration::from_secs_f64(l.min(1e9))),
+            budget,
             adjusted: &self.adjusted_cache,
         };
         let patience = self.config.patience;
@@ -854,8 +859,8 @@ struct Ants<'c, 'p, 'a> {
     moves: Moves,
     max_steps: usize,
     smell_verdict: &'c [AtomicU8],
-    /// When the time limit runs out.
-    deadline: Option<Instant>,
+    /// When the ants must stop (the plan's time limit, or its cancel flag).
+    budget: &'c Budget,
     adjusted: &'c Mutex<AdjustCache>,
 }
 
@@ -864,7 +869,7 @@ const CLOCK_EVERY: usize = 256;
 
 impl Ants<'_, '_, '_> {
     fn past_deadline(&self) -> bool {
-        self.deadline.is_some_and(|d| Instant::now() >= d)
+        self.budget.spent()
     }
 
     /// Ant `k` of `iteration`: its walk, and for a valid walk the adjusted path (§3.5),
@@ -903,7 +908,7 @@ impl Ants<'_, '_, '_> {
                     // Every walk step is an exact grid step (`Problem::safe_step`).
                     let los = &self.problem.los;
                     let cell = self.problem.grid.cell;
-                    let Ok(r) = adjust::adjust_until(los, &raw, cell, true, self.deadline) else {
+                    let Ok(r) = adjust::adjust_until(los, &raw, cell, true, self.budget) else {
                         w.end = WalkEnd::TimedOut;
                         return w;
                     };
