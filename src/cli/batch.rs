@@ -1,6 +1,6 @@
 //! `antnav batch` and `antnav merge`.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
@@ -10,7 +10,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use super::plan::PlanFlags;
-use antnav::batch::{self, Appender, RunRecord};
+use antnav::batch::{self, RunRecord};
 use antnav::error::{Error, Result};
 use antnav::job::JobOptions;
 use antnav::output::write_atomic;
@@ -85,14 +85,6 @@ pub struct MergeArgs {
     /// histograms, and every run in a sortable table, the worst first.
     #[arg(long, value_name = "FILE", help_heading = "Output")]
     pub html: Option<PathBuf>,
-}
-
-pub fn run(args: &BatchArgs) -> Result<()> {
-    run_inner(args)
-}
-
-pub fn merge(args: &MergeArgs) -> Result<()> {
-    merge_inner(args)
 }
 
 fn finish(records: &[RunRecord], summary: Option<&PathBuf>, html: Option<&PathBuf>) -> Result<()> {
@@ -313,7 +305,7 @@ fn options_of(base: &[std::ffi::OsString], params: &batch::Params) -> Result<Job
 struct Combo {
     params: batch::Params,
     opts: JobOptions,
-    provenance: batch::Provenance,
+    provenance: Arc<batch::Provenance>,
 }
 
 /// How many combinations [`Combos`] keeps made (a shard's runs come a combination at a
@@ -349,7 +341,7 @@ impl Combos {
         } else {
             options_of(&base, &params)?
         };
-        let provenance = batch::Provenance::of(&args.inputs, &opts)?;
+        let provenance = Arc::new(batch::Provenance::of(&args.inputs, &opts)?);
         Ok(Combos {
             product,
             base,
@@ -376,7 +368,7 @@ impl Combos {
         let params = self.product.params(c);
         let opts = options_of(&self.base, &params)?;
         let combo = Arc::new(Combo {
-            provenance: self.first.provenance.with_options(&opts),
+            provenance: Arc::new(self.first.provenance.with_options(&opts)),
             params,
             opts,
         });
@@ -406,206 +398,102 @@ impl Combos {
     }
 }
 
-/// The batch's own side file (`<out>.settings.json`): the provenance of its first
-/// combination and what the batch is (its inputs, seeds and sweeps: the description of the
-/// product, not one entry per run), numbers exactly as they are (not rounded as reports
-/// are), so that they read back as the same settings.
-fn write_settings(
-    path: &std::path::Path,
-    combos: &Combos,
-    shard: Option<(usize, usize)>,
-) -> Result<()> {
-    let mut side = combos.first.provenance.to_json();
-    let mut b = combos.product.description();
-    b["shard"] = serde_json::json!(shard.map(|(k, n)| format!("{k}/{n}")));
-    side["batch"] = b;
-    let text = serde_json::to_string_pretty(&side)
-        .map_err(|e| Error::output(format!("cannot encode the settings: {e}")))?;
-    write_atomic(path, text.as_bytes())
+/// Resume asks for each combination's provenance by its index.
+impl batch::Combinations for Combos {
+    fn provenance(&self, c: u64) -> Result<Arc<batch::Provenance>> {
+        self.get(c).map(|k| k.provenance.clone())
+    }
 }
 
-/// The product an earlier batch's side file describes; an older antnav's (its seeds listed,
-/// its sweeps as `--sweep` gave them) read too. `None` when it describes none.
-fn product_of_side(
-    side: &serde_json::Value,
-    path: &std::path::Path,
-) -> Result<Option<batch::Product>> {
-    let b = &side["batch"];
-    if !b.is_object() {
-        return Ok(None);
-    }
-    let bad = |e: String| Error::Input {
-        file: Some(path.to_path_buf()),
-        location: None,
-        what: format!("not a batch's settings: {e}"),
-    };
-    if let Some(seeds) = b["seeds"].as_array() {
-        // Written by an antnav before issue #41: every seed listed, sweeps as text.
-        let seeds: Vec<u64> = seeds.iter().filter_map(serde_json::Value::as_u64).collect();
-        let range = match (seeds.first(), seeds.last()) {
-            (Some(&first), Some(&last))
-                if last >= first && last - first + 1 == seeds.len() as u64 =>
-            {
-                batch::SeedRange { first, last }
-            }
-            _ => return Err(bad("its seeds are not a range".into())),
-        };
-        let inputs: Vec<String> =
-            serde_json::from_value(b["inputs"].clone()).map_err(|e| bad(format!("inputs: {e}")))?;
-        let mut axes = Vec::new();
-        for s in b["sweep"].as_array().into_iter().flatten() {
-            let text = s.as_str().ok_or_else(|| bad("sweep: not text".into()))?;
-            axes.push(parse_sweep(text).map_err(|e| bad(e.to_string()))?);
-        }
-        return batch::Product::new(axes, inputs, range)
-            .map(Some)
-            .map_err(bad);
-    }
-    batch::Product::from_description(b).map(Some).map_err(bad)
-}
-
-fn run_inner(args: &BatchArgs) -> Result<()> {
+/// `antnav batch`: the runs of the batch (or of its shard) not yet in `--out`, each appended
+/// as it finishes, then the summary.
+pub fn run(args: &BatchArgs) -> Result<()> {
     let combos = Combos::new(args)?;
     let product = &combos.product;
-    let shard = match args.shard {
-        None => None,
-        Some(batch::ShardSpec::Fixed(k, n)) => Some((k, n)),
-        Some(batch::ShardSpec::Auto) => Some(
-            batch::shard_from_env(|k| std::env::var(k).ok(), args.shards).map_err(Error::input)?,
-        ),
-    };
-    if let (Some((k, n)), Some(batch::ShardSpec::Auto)) = (shard, args.shard) {
-        errln!("antnav batch: shard {k}/{n} from the scheduler's environment");
-    }
+    let shard = shard_of(args)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()
         .map_err(|e| Error::input(format!("--jobs: {e}")))?;
     pool.install(|| combos.check(shard))?;
     let provenance = &combos.first.provenance;
-    // Why a record is not one of this batch's as it is now, if it is not.
-    let mismatch = |r: &RunRecord| -> Option<&'static str> {
-        match product.combination_of(&r.params) {
-            None => Some("of other --sweep values"),
-            Some(c) => match combos.get(c) {
-                Ok(combo) => combo.provenance.mismatch(r),
-                Err(_) => Some("made with settings this batch refuses"),
-            },
-        }
-    };
-    // Locked before anything is read: a second batch on the same file is refused.
-    let appender = Appender::open(&args.out)?;
-    let sidecar = side_file(&args.out, "settings.json");
-    let mut read = batch::read_records_checked(&args.out)?;
-    // A line cut off at the end was cut from the file when it was opened; one still there
-    // ends with a newline, so the next run's line would follow it: it is a bad line too.
-    if let Some(line) = read.torn_last {
-        read.bad.push(batch::BadLine {
-            line,
-            column: 1,
-            what: "a line cut off".into(),
-        });
-    }
-    if let Some(b) = read.bad.first() {
-        // Not dropped, nor cut off by rewriting the file: the user decides.
-        return Err(Error::Input {
-            file: Some(args.out.clone()),
-            location: Some(antnav::error::Location {
-                line: b.line,
-                column: b.column,
-            }),
-            what: format!(
-                "not a run record: {}{}; repair or remove the line, then run again",
-                b.what,
-                if read.bad.len() > 1 {
-                    format!(" ({} such lines)", read.bad.len())
-                } else {
-                    String::new()
-                }
-            ),
-        });
-    }
-    let (done, stale): (Vec<RunRecord>, Vec<RunRecord>) = pool.install(|| {
-        read.records
-            .into_par_iter()
-            .partition(|r| mismatch(r).is_none())
-    });
-    if !stale.is_empty() {
-        // Say what differs: the settings file of the earlier batch against these settings.
-        let mut why: Vec<String> = stale
-            .iter()
-            .filter_map(&mismatch)
-            .map(str::to_string)
-            .collect();
-        why.sort();
-        why.dedup();
-        let old = std::fs::read_to_string(&sidecar)
-            .ok()
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
-        let mut diff = Vec::new();
-        if let Some(old) = &old {
-            diff = batch::settings_diff(&old["settings"], &provenance.settings);
-            if diff.is_empty()
-                && old["settings_sha256"].as_str() != Some(provenance.settings_sha256.as_str())
-                && old["settings"].is_object()
-            {
-                diff.push(
-                    "no setting differs in value: they were recorded at another precision".into(),
-                );
-            }
-            if let Some(v) = old["antnav_version"].as_str()
-                && v != provenance.antnav_version
-            {
-                diff.push(format!(
-                    "antnav version: {v} -> {}",
-                    provenance.antnav_version
-                ));
-            }
-            for (input, sha) in &provenance.inputs {
-                if let Some(was) = old["inputs"][input].as_str()
-                    && was != sha
-                {
-                    diff.push(format!("{input}: its content changed"));
-                }
-            }
-        }
-        let aside = side_file(&args.out, "stale.jsonl");
+    let resume = pool.install(|| batch::Resume::open(&args.out, product, &combos))?;
+    if !resume.stale.is_empty() {
+        // Said before the records move: what was found, and where they go.
+        let diff = resume.differences(provenance);
         errln!(
             "antnav batch: {} runs in {} were {}{}; they are moved to {} and run again",
-            stale.len(),
+            resume.stale.len(),
             args.out.display(),
-            why.join(", "),
+            resume.why.join(", "),
             if diff.is_empty() {
                 String::new()
             } else {
                 format!(" ({})", diff.join("; "))
             },
-            aside.display()
+            resume.aside_path().display()
         );
-        appender.replace(&done, &stale, &aside)?;
+        resume.set_aside()?;
     }
     // What the whole batch is, so that merge can check its parts belong together and say
     // which runs are missing.
-    write_settings(&sidecar, &combos, shard)?;
-    // The runs already done, by their index in the product.
-    let done_runs: HashSet<u64> = done
-        .iter()
-        .filter_map(|r| product.index_of_record(r))
-        .collect();
-    let todo = batch::shard_len(product.len(), shard);
-    let already = done_runs
-        .iter()
-        .filter(|&&i| batch::in_shard(shard, i))
-        .count() as u64;
-    let left = todo - already;
-    if already > 0 {
+    batch::Manifest::new(provenance, product, shard).write(&batch::manifest_path(&args.out))?;
+    let pending = resume.pending(product, shard);
+    if pending.already > 0 {
         errln!(
-            "antnav batch: {already} of {todo} runs already in {}, running the other {left}",
+            "antnav batch: {} of {} runs already in {}, running the other {}",
+            pending.already,
+            pending.todo,
             args.out.display(),
+            pending.left()
         );
     }
     let replay = replay_flags(&batch_argv());
-    let bar = ProgressBar::new(left);
+    let bar = progress_bar(pending.left());
+    on_interrupt(&bar, &args.out, pending.left());
+    // The shard's runs that are left, each decoded from its index as it is run.
+    let results: Vec<Result<RunRecord>> = pool.install(|| {
+        pending
+            .runs()
+            .map(|i| {
+                let run = product.run(i);
+                let combo = combos.get(run.combination)?;
+                let mut r = batch::run_one(&args.inputs[run.input], run.seed, &combo.opts);
+                r.params = combo.params.clone();
+                r.replay = Some(replay_command(&replay, &r));
+                combo.provenance.stamp(&mut r);
+                resume.appender.append(&r)?;
+                bar.inc(1);
+                Ok(r)
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    // The shard's records: those done before and the new ones.
+    let mut records = resume.into_shard_records(product, shard);
+    for r in results {
+        records.push(r?);
+    }
+    finish(&records, args.summary.as_ref(), args.html.as_ref())
+}
+
+/// The shard `--shard` gives: K/N as given, or from the scheduler's environment (said).
+fn shard_of(args: &BatchArgs) -> Result<Option<(usize, usize)>> {
+    match args.shard {
+        None => Ok(None),
+        Some(batch::ShardSpec::Fixed(k, n)) => Ok(Some((k, n))),
+        Some(batch::ShardSpec::Auto) => {
+            let (k, n) = batch::shard_from_env(|k| std::env::var(k).ok(), args.shards)
+                .map_err(Error::input)?;
+            errln!("antnav batch: shard {k}/{n} from the scheduler's environment");
+            Ok(Some((k, n)))
+        }
+    }
+}
+
+/// A progress bar of `len` runs on a terminal; hidden otherwise (a log is no place for it).
+fn progress_bar(len: u64) -> ProgressBar {
+    let bar = ProgressBar::new(len);
     if std::io::stderr().is_terminal() {
         bar.set_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
@@ -614,55 +502,23 @@ fn run_inner(args: &BatchArgs) -> Result<()> {
     } else {
         bar.set_draw_target(ProgressDrawTarget::hidden());
     }
-    // Ctrl-C: the progress bar cleared, and how to go on. Every finished run is already a
-    // whole line in --out (a torn last line is dropped on resuming).
-    {
-        let (bar, out, total) = (bar.clone(), args.out.clone(), left);
-        let _ = ctrlc::set_handler(move || {
-            let done = bar.position();
-            bar.finish_and_clear();
-            errln!(
-                "antnav batch: interrupted after {done} of {total} runs; they are in {}. Run \
-                 the same command again to resume: the runs already there are skipped.",
-                out.display()
-            );
-            std::process::exit(130);
-        });
-    }
-    // The shard's runs that are left, each decoded from its index as it is run.
-    let results: Vec<Result<RunRecord>> = pool.install(|| {
-        (0..todo)
-            .into_par_iter()
-            .map(|j| batch::shard_index(shard, j))
-            .filter(|i| !done_runs.contains(i))
-            .map(|i| {
-                let run = product.run(i);
-                let combo = combos.get(run.combination)?;
-                let mut r = batch::run_one(&args.inputs[run.input], run.seed, &combo.opts);
-                r.params = combo.params.clone();
-                r.replay = Some(replay_command(&replay, &r));
-                combo.provenance.stamp(&mut r);
-                appender.append(&r)?;
-                bar.inc(1);
-                Ok(r)
-            })
-            .collect()
+    bar
+}
+
+/// Ctrl-C: the progress bar cleared, and how to go on (exit 130). Every finished run is
+/// already a whole line in `out` (a torn last line is dropped on resuming).
+fn on_interrupt(bar: &ProgressBar, out: &std::path::Path, total: u64) {
+    let (bar, out) = (bar.clone(), out.to_path_buf());
+    let _ = ctrlc::set_handler(move || {
+        let done = bar.position();
+        bar.finish_and_clear();
+        errln!(
+            "antnav batch: interrupted after {done} of {total} runs; they are in {}. Run \
+             the same command again to resume: the runs already there are skipped.",
+            out.display()
+        );
+        std::process::exit(130);
     });
-    bar.finish_and_clear();
-    // The shard's records: those done before (records of other runs stay in the file, out
-    // of the summary) and the new ones.
-    let mut records: Vec<RunRecord> = done
-        .into_iter()
-        .filter(|r| {
-            product
-                .index_of_record(r)
-                .is_some_and(|i| batch::in_shard(shard, i))
-        })
-        .collect();
-    for r in results {
-        records.push(r?);
-    }
-    finish(&records, args.summary.as_ref(), args.html.as_ref())
 }
 
 /// A word as a POSIX shell reads it back: as is when it is plain, else single-quoted.
@@ -817,186 +673,15 @@ fn print_worst(records: &[RunRecord]) {
     }
 }
 
-/// `results.jsonl` -> `results.jsonl.<suffix>`, beside it.
-fn side_file(out: &std::path::Path, suffix: &str) -> std::path::PathBuf {
-    let mut name = out.as_os_str().to_owned();
-    name.push(".");
-    name.push(suffix);
-    std::path::PathBuf::from(name)
-}
-
-fn merge_inner(args: &MergeArgs) -> Result<()> {
-    // What each record's provenance was first seen as, and in which file: parts of
-    // different batches do not merge.
-    let mut first: HashMap<String, (String, std::path::PathBuf)> = HashMap::new();
-    let mut check = |what: String, value: String, file: &std::path::Path| -> Result<()> {
-        match first.get(&what) {
-            Some((v, f)) if *v != value => Err(Error::input(format!(
-                "{} and {} are parts of different batches: their {what} differ ({v} against \
-                 {value}); merge the parts of one batch",
-                f.display(),
-                file.display()
-            ))),
-            Some(_) => Ok(()),
-            None => {
-                first.insert(what, (value, file.to_path_buf()));
-                Ok(())
-            }
-        }
-    };
-    // The batch the parts describe, and which side file says so.
-    let mut expected: Option<(batch::Product, std::path::PathBuf)> = None;
-    // Every record read, with the file it is in.
-    let mut read: Vec<(RunRecord, usize)> = Vec::new();
-    // Lines that are not records (file, line, why), and last lines cut off (file, line).
-    let mut bad: Vec<(usize, batch::BadLine)> = Vec::new();
-    let mut torn: Vec<(usize, usize)> = Vec::new();
-    for (n, f) in args.files.iter().enumerate() {
-        // A part that is missing is an error here (a batch's own --out may not exist yet,
-        // which `read_records` allows for resuming).
-        if let Err(source) = std::fs::metadata(f) {
-            return Err(Error::Io {
-                path: f.clone(),
-                source,
-            });
-        }
-        // The batch the part says it belongs to (written beside it by `batch`).
-        let side_path = side_file(f, "settings.json");
-        let side = std::fs::read_to_string(&side_path)
-            .ok()
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
-        if let Some(side) = &side
-            && let Some(product) = product_of_side(side, &side_path)?
-        {
-            check(
-                "batch (inputs, seeds, sweeps)".into(),
-                product.description().to_string(),
-                f,
-            )?;
-            check("settings".into(), side["settings_sha256"].to_string(), f)?;
-            if expected.is_none() {
-                expected = Some((product, side_path.clone()));
-            }
-        }
-        let part = batch::read_records_checked(f)?;
-        for b in part.bad {
-            bad.push((n, b));
-        }
-        if let Some(line) = part.torn_last {
-            torn.push((n, line));
-        }
-        for r in part.records {
-            if let Some(v) = &r.antnav_version {
-                check("antnav versions".into(), v.clone(), f)?;
-            }
-            if let Some(sha) = &r.input_sha256 {
-                check(format!("contents of {}", r.input), sha.clone(), f)?;
-            }
-            if let Some(sha) = &r.settings_sha256 {
-                check(
-                    format!("settings ({})", batch::params_label(&r.params)),
-                    sha.clone(),
-                    f,
-                )?;
-            }
-            read.push((r, n));
-        }
-    }
-    let name = |n: usize| args.files[n].display().to_string();
-    for (n, b) in &bad {
-        errln!(
-            "antnav merge: warning: {}:{}:{}: not a run record ({}); the line is left out",
-            name(*n),
-            b.line,
-            b.column,
-            b.what
-        );
-    }
-    for (n, line) in &torn {
-        errln!(
-            "antnav merge: note: {}:{line}: the last line is cut off (a run killed while it \
-             was written): that run is not done",
-            name(*n)
-        );
-    }
-    // Each record checked against the batch its settings describe: a run of another batch
-    // (a seed, an input or swept values it does not have) is not one of its runs, and the
-    // same run twice counts once.
-    let read_count = read.len();
-    let mut records = Vec::new();
-    let mut seen = HashSet::new();
-    let mut in_batch: HashSet<u64> = HashSet::new();
-    let mut outside: Vec<String> = Vec::new();
-    let mut outside_count = 0usize;
-    let mut twice = 0usize;
-    for (r, n) in read {
-        if let Some((product, _)) = &expected {
-            match product.index_of_record(&r) {
-                Some(i) => {
-                    in_batch.insert(i);
-                }
-                None => {
-                    outside_count += 1;
-                    if outside.len() < 10 {
-                        let params = batch::params_label(&r.params);
-                        outside.push(format!(
-                            "{} seed {}{} ({})",
-                            r.input,
-                            r.seed,
-                            if params.is_empty() {
-                                String::new()
-                            } else {
-                                format!(" [{params}]")
-                            },
-                            name(n)
-                        ));
-                    }
-                    continue;
-                }
-            }
-        }
-        if seen.insert(batch::run_key(&r)) {
-            records.push(r);
-        } else {
-            twice += 1;
-        }
-    }
-    if let Some((product, from)) = &expected {
-        if outside_count > 0 {
-            let more = if outside_count > outside.len() {
-                format!(" and {} more", outside_count - outside.len())
-            } else {
-                String::new()
-            };
-            errln!(
-                "antnav merge: warning: {outside_count} records are of runs outside the batch \
-                 (as {} describes it: {} runs), left out: {}{more}",
-                from.display(),
-                product.len(),
-                outside.join("; ")
-            );
-        }
-        let missing_count = product.len() - in_batch.len() as u64;
-        if missing_count > 0 {
-            // The first few, found without listing the batch: at most as many steps as
-            // there are records, and ten.
-            let missing: Vec<String> = (0..product.len())
-                .filter(|i| !in_batch.contains(i))
-                .take(10)
-                .map(|i| product.label(i))
-                .collect();
-            let list = missing.join("; ");
-            let more = if missing_count > missing.len() as u64 {
-                format!(" and {} more", missing_count - missing.len() as u64)
-            } else {
-                String::new()
-            };
-            let what = format!(
-                "{missing_count} of the batch's {} runs (as {} describes it) are in none of the \
-                 parts: {list}{more}",
-                product.len(),
-                from.display()
-            );
+/// `antnav merge`: the parts of a batch joined (each run once, checked against the batch
+/// their manifests describe), what was left out and why, then the summary.
+pub fn merge(args: &MergeArgs) -> Result<()> {
+    let m = batch::merge(&args.files, &parse_sweep)?;
+    warn_unread(&m);
+    if let Some(b) = &m.batch {
+        warn_outside(&m, b);
+        if b.missing > 0 {
+            let what = missing_text(b);
             if !args.allow_missing {
                 return Err(Error::input(format!(
                     "{what}; run the missing shards, or --allow-missing to summarise the rest"
@@ -1005,49 +690,103 @@ fn merge_inner(args: &MergeArgs) -> Result<()> {
             errln!("antnav merge: warning: {what}");
         }
     }
-    // How many records there were and which were left out, and why.
+    errln!(
+        "antnav merge: {} runs from {} records in {} files{}",
+        m.records.len(),
+        m.read,
+        args.files.len(),
+        left_out(&m)
+    );
+    if let Some(out) = &args.out {
+        batch::write_records(out, &m.records)?;
+    }
+    finish(&m.records, args.summary.as_ref(), args.html.as_ref())
+}
+
+/// The lines of the parts that are not records, and their last lines cut off.
+fn warn_unread(m: &batch::Merged) {
+    for (file, b) in &m.bad {
+        errln!(
+            "antnav merge: warning: {}:{}:{}: not a run record ({}); the line is left out",
+            file.display(),
+            b.line,
+            b.column,
+            b.what
+        );
+    }
+    for (file, line) in &m.torn {
+        errln!(
+            "antnav merge: note: {}:{line}: the last line is cut off (a run killed while it \
+             was written): that run is not done",
+            file.display()
+        );
+    }
+}
+
+/// ` and N more` when `named` of `count` were named.
+fn and_more(count: u64, named: usize) -> String {
+    if count > named as u64 {
+        format!(" and {} more", count - named as u64)
+    } else {
+        String::new()
+    }
+}
+
+/// The records of runs outside the batch, left out.
+fn warn_outside(m: &batch::Merged, b: &batch::MergedBatch) {
+    if m.outside == 0 {
+        return;
+    }
+    errln!(
+        "antnav merge: warning: {} records are of runs outside the batch (as {} describes it: \
+         {} runs), left out: {}{}",
+        m.outside,
+        b.manifest.display(),
+        b.runs,
+        m.outside_named.join("; "),
+        and_more(m.outside as u64, m.outside_named.len())
+    );
+}
+
+/// The runs of the batch that are in none of the parts, as a sentence.
+fn missing_text(b: &batch::MergedBatch) -> String {
+    format!(
+        "{} of the batch's {} runs (as {} describes it) are in none of the parts: {}{}",
+        b.missing,
+        b.runs,
+        b.manifest.display(),
+        b.missing_named.join("; "),
+        and_more(b.missing, b.missing_named.len())
+    )
+}
+
+/// `; left out: ...`: which records were left out and why (empty when none were).
+fn left_out(m: &batch::Merged) -> String {
     let mut ignored = Vec::new();
-    if outside_count > 0 {
-        ignored.push(format!("{outside_count} outside the batch"));
+    if m.outside > 0 {
+        ignored.push(format!("{} outside the batch", m.outside));
     }
-    if twice > 0 {
-        ignored.push(format!("{twice} of a run already in"));
+    if m.twice > 0 {
+        ignored.push(format!("{} of a run already in", m.twice));
     }
-    if !bad.is_empty() {
+    if !m.bad.is_empty() {
         ignored.push(format!(
             "{} lines that are not records ({})",
-            bad.len(),
-            bad.iter()
+            m.bad.len(),
+            m.bad
+                .iter()
                 .take(5)
-                .map(|(n, b)| format!("{}:{}", name(*n), b.line))
+                .map(|(file, b)| format!("{}:{}", file.display(), b.line))
                 .collect::<Vec<_>>()
                 .join(", ")
         ));
     }
-    if !torn.is_empty() {
-        ignored.push(format!("{} last lines cut off", torn.len()));
+    if !m.torn.is_empty() {
+        ignored.push(format!("{} last lines cut off", m.torn.len()));
     }
-    errln!(
-        "antnav merge: {} runs from {read_count} records in {} files{}",
-        records.len(),
-        args.files.len(),
-        if ignored.is_empty() {
-            String::new()
-        } else {
-            format!("; left out: {}", ignored.join(", "))
-        }
-    );
-    records.sort_by_key(batch::run_key);
-    if let Some(out) = &args.out {
-        let mut text = String::new();
-        for r in &records {
-            text.push_str(
-                &antnav::output::report_json_line(r)
-                    .map_err(|e| Error::output(format!("cannot encode a run record: {e}")))?,
-            );
-            text.push('\n');
-        }
-        write_atomic(out, text.as_bytes())?;
+    if ignored.is_empty() {
+        String::new()
+    } else {
+        format!("; left out: {}", ignored.join(", "))
     }
-    finish(&records, args.summary.as_ref(), args.html.as_ref())
 }

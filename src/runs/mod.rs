@@ -5,5 +5,6 @@ pub mod batch;
 pub mod bench;
 pub mod experiment;
 pub mod job;
+pub mod manifest;
 pub mod scenario;
 pub mod sensing;
