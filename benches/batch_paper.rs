@@ -5,8 +5,8 @@
 use std::hint::black_box;
 use std::path::Path;
 
-use antnav::batch;
-use antnav::job::JobOptions;
+use antnav::runs::batch;
+use antnav::runs::job::JobOptions;
 use criterion::{Criterion, criterion_group, criterion_main};
 use rayon::prelude::*;
 

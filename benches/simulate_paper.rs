@@ -7,7 +7,7 @@ use std::hint::black_box;
 use std::path::Path;
 
 use antnav::planner::HacoConfig;
-use antnav::scenario::{Replan, ScenarioHook};
+use antnav::runs::scenario::{Replan, ScenarioHook};
 use antnav::sim::{self, DiffDrive, PurePursuit, PurePursuitParams, SimConfig};
 use antnav::world::{Knowledge, SensorSpec};
 use antnav::{Grid, World};

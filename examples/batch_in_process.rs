@@ -8,8 +8,8 @@ use std::path::PathBuf;
 
 use rayon::prelude::*;
 
-use antnav::batch::{self, RunRecord};
-use antnav::job::JobOptions;
+use antnav::runs::batch::{self, RunRecord};
+use antnav::runs::job::JobOptions;
 
 fn main() {
     let seeds: u64 = std::env::args()

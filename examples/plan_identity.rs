@@ -114,7 +114,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "worlds/scenarios/zigzag_blocked.toml",
         "worlds/scenarios/clutter_moves.toml",
     ] {
-        let job = antnav::job::run(Path::new(input), &antnav::job::JobOptions::default())?;
+        let job =
+            antnav::runs::job::run(Path::new(input), &antnav::runs::job::JobOptions::default())?;
         let outcome = job.outcome.expect("every shipped input has a path");
         let mut json = serde_json::to_value(&outcome).expect("an outcome serialises");
         if let Some(map) = json.as_object_mut() {

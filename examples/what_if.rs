@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use antnav::job::{self, JobOptions};
+use antnav::runs::job::{self, JobOptions};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let input = std::env::args()

@@ -35,14 +35,31 @@ pub mod synth;
 pub mod validate;
 pub mod world;
 
-/// The map importers under their earlier name ([`maps`]).
-pub use maps as import;
 pub use runs::{batch, bench, experiment, job, scenario};
 
 pub use error::{Error, Result};
 pub use grid::Grid;
 pub use named::Named;
 pub use path::Path;
-pub use planner::{Fallback, NoPath, Plan, PlanConfig, Planner};
+pub use planner::{Budget, Fallback, NoPath, Outcome, Plan, PlanConfig, Planner};
 pub use sim::{SimConfig, SimOutcome, Simulation};
 pub use world::{RobotSpec, World};
+
+/// What most programs need, in one line: `use antnav::prelude::*;`.
+///
+/// ```
+/// use antnav::prelude::*;
+/// let world = World::from_file(std::path::Path::new("worlds/paper.toml"))?;
+/// let planner = Planner::new(&world, PlanConfig::default())?;
+/// let budget = Budget::seconds(Some(30.0));
+/// let plan = planner.plan_within(world.start(), world.goal(), &budget).expect("a path");
+/// assert_eq!(plan.report.outcome, Outcome::Found);
+/// # Ok::<(), Error>(())
+/// ```
+pub mod prelude {
+    pub use crate::math::Vec2;
+    pub use crate::{
+        Budget, Error, Fallback, Grid, NoPath, Outcome, Path, Plan, PlanConfig, Planner, Result,
+        RobotSpec, SimConfig, SimOutcome, Simulation, World,
+    };
+}

@@ -222,7 +222,7 @@ fn a_ros_map_origin_puts_the_world_in_the_map_frame() {
 fn random_pairs_are_free_connected_and_far_enough_apart() {
     let world = antnav::World::from_file(Path::new("worlds/clutter.toml")).unwrap();
     let grid = Grid::from_world(&world);
-    let pairs = antnav::bench::random_pairs(&world, &grid, 12, 50.0, 3);
+    let pairs = antnav::runs::bench::random_pairs(&world, &grid, 12, 50.0, 3);
     assert_eq!(pairs.len(), 12);
     for (s, g) in &pairs {
         assert!(s.distance(*g) >= 50.0);
@@ -237,7 +237,7 @@ fn random_pairs_are_free_connected_and_far_enough_apart() {
     }
     assert_eq!(
         pairs,
-        antnav::bench::random_pairs(&world, &grid, 12, 50.0, 3),
+        antnav::runs::bench::random_pairs(&world, &grid, 12, 50.0, 3),
         "seeded"
     );
 }

@@ -114,9 +114,9 @@ fn replay_data(html: &str) -> serde_json::Value {
 #[test]
 fn a_replay_has_each_obstacle_as_it_was_between_its_events() {
     // clutter_moves: "crate" added at 0 (before the plan), o3 moved at 12 s.
-    let job = antnav::job::run(
+    let job = antnav::runs::job::run(
         std::path::Path::new("worlds/scenarios/clutter_moves.toml"),
-        &antnav::job::JobOptions::default(),
+        &antnav::runs::job::JobOptions::default(),
     )
     .unwrap();
     let d = replay_data(&antnav::render::replay::run_page(&job).unwrap());

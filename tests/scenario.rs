@@ -3,10 +3,10 @@
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 
-use antnav::batch::{self, RunRecord};
-use antnav::job::{self, JobOptions};
 use antnav::planner::{HacoConfig, Moves};
-use antnav::scenario::{Replan, Scenario};
+use antnav::runs::batch::{self, RunRecord};
+use antnav::runs::job::{self, JobOptions};
+use antnav::runs::scenario::{Replan, Scenario};
 use serde_json::Value;
 
 mod common;

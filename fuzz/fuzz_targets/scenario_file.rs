@@ -11,12 +11,12 @@ const WORLD: &str = "name = 'w'\nwidth = 40\nheight = 30\ncell = 1\nstart = [2, 
 fuzz_target!(|data: &[u8]| {
     common::file("w.toml", WORLD.as_bytes());
     let p = common::file("s.toml", data);
-    if let Ok(mut s) = antnav::scenario::Scenario::from_file(&p) {
+    if let Ok(mut s) = antnav::runs::scenario::Scenario::from_file(&p) {
         // Apply every event, as a run would.
-        let mut hook = antnav::scenario::ScenarioHook::new(
+        let mut hook = antnav::runs::scenario::ScenarioHook::new(
             &s.events,
             antnav::planner::HacoConfig::default(),
-            antnav::scenario::Replan::Warm,
+            antnav::runs::scenario::Replan::Warm,
             s.world.spec.goal,
             s.world.spec.robot.radius,
         );

@@ -10,10 +10,10 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use super::plan::PlanFlags;
-use antnav::batch::{self, RunRecord};
 use antnav::error::{Error, Result};
-use antnav::job::JobOptions;
 use antnav::output::write_atomic;
+use antnav::runs::batch::{self, RunRecord};
+use antnav::runs::job::JobOptions;
 
 #[derive(Args, Debug)]
 #[command(

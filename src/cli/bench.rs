@@ -6,9 +6,9 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::plan::PlanFlags;
-use antnav::bench::{self, BenchSpec};
 use antnav::error::Result;
 use antnav::planner::haco::Algo;
+use antnav::runs::bench::{self, BenchSpec};
 
 #[derive(Args, Debug)]
 #[command(

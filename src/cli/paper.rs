@@ -6,10 +6,10 @@ use std::time::Instant;
 use clap::Args;
 
 use antnav::error::{Error, Result};
-use antnav::experiment::{self, CellResult};
 use antnav::grid::Grid;
 use antnav::output::write_atomic;
 use antnav::render::{self, Curve, Scene};
+use antnav::runs::experiment::{self, CellResult};
 
 #[derive(Args, Debug)]
 #[command(

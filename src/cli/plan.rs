@@ -472,7 +472,7 @@ pub fn plan_world(
 }
 
 pub fn run(args: &PlanArgs) -> Result<i32> {
-    if antnav::scenario::is_scenario_file(&args.world) {
+    if antnav::runs::scenario::is_scenario_file(&args.world) {
         return Err(Error::Input {
             file: Some(args.world.clone()),
             location: None,
@@ -563,7 +563,7 @@ pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
         outln!("  note     {n}");
     }
     if r.found {
-        let first = antnav::experiment::convergence_iteration(&r.iterations);
+        let first = antnav::runs::experiment::convergence_iteration(&r.iterations);
         outln!(
             "  path     length {:.2}{u}, {} waypoints, {}",
             r.length.unwrap_or(f64::NAN),

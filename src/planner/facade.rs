@@ -269,6 +269,99 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_raised_cancel_flag_stops_the_colony_and_is_reported() {
+        use std::sync::Arc;
+        use std::sync::atomic::{AtomicBool, Ordering};
+        let world = World::from_file(std::path::Path::new("worlds/paper.toml")).unwrap();
+        // Far more iterations than the flag leaves time for, and no stagnation stop.
+        let config = PlanConfig {
+            iterations: 100_000,
+            patience: None,
+            ..PlanConfig::default()
+        };
+        let planner = Planner::new(&world, config).unwrap();
+        let (s, g) = (world.start(), world.goal());
+        // Raised before the plan: no ant sets out.
+        let raised = Budget::unlimited().with_cancel(Arc::new(AtomicBool::new(true)));
+        let r = planner.run_with(s, g, &raised, None).report;
+        assert!(r.time_limited, "{r:?}");
+        assert!(r.iterations.len() <= 1, "{}", r.iterations.len());
+        // Raised by another thread while the colony runs: it stops with the best path so
+        // far, which passed the exact gate like any other.
+        let flag = Arc::new(AtomicBool::new(false));
+        let budget = Budget::unlimited().with_cancel(flag.clone());
+        let r = std::thread::scope(|t| {
+            t.spawn(|| {
+                std::thread::sleep(std::time::Duration::from_millis(100));
+                flag.store(true, Ordering::Relaxed);
+            });
+            planner.run_with(s, g, &budget, None).report
+        });
+        assert!(r.time_limited && r.iterations.len() < 100_000);
+        assert_eq!(r.outcome, Outcome::Found, "{:?}", r.reason);
+        assert!(r.min_clearance.unwrap() >= planner.grid().inflation - world.tolerance());
+    }
+
+    #[test]
+    fn the_report_is_the_records_read_in_order() {
+        let world = World::from_file(std::path::Path::new("worlds/paper.toml")).unwrap();
+        let planner = Planner::new(&world, PlanConfig::default()).unwrap();
+        let r = planner.run(world.start(), world.goal());
+        use super::super::Record;
+        let kinds: Vec<&str> = r
+            .records
+            .iter()
+            .map(|rec| match rec {
+                Record::SmellArea { .. } => "smell",
+                Record::Colony(_) => "colony",
+                Record::Refined { .. } => "refined",
+                Record::Corridor { .. } => "corridor",
+                Record::Gap { .. } => "gap",
+                Record::Route(_) => "route",
+                Record::Queries { .. } => "queries",
+                _ => "other",
+            })
+            .collect();
+        // Set-up and search, then the finishing stages in FINISH's order, then the path.
+        let pos = |k: &str| kinds.iter().position(|x| *x == k);
+        assert!(
+            pos("smell") < pos("colony") && pos("colony") < pos("refined"),
+            "{kinds:?}"
+        );
+        assert!(pos("refined") < pos("route"), "{kinds:?}");
+        // The report says what the records say.
+        let route = r.records.iter().find_map(Record::route).unwrap();
+        assert_eq!(r.report.length, Some(route.length));
+        assert_eq!(r.report.path.points, route.points);
+        let Some(Record::Refined { gain }) = r
+            .records
+            .iter()
+            .find(|x| matches!(x, Record::Refined { .. }))
+        else {
+            unreachable!()
+        };
+        assert_eq!(r.report.refined_gain, Some(*gain));
+        assert_eq!(r.report.outcome, Outcome::Found);
+        // The baselines' records: no colony, no smell area.
+        let astar = Planner::new(
+            &world,
+            PlanConfig {
+                algo: super::super::haco::Algo::Astar,
+                ..PlanConfig::default()
+            },
+        )
+        .unwrap()
+        .run(world.start(), world.goal());
+        assert!(
+            astar
+                .records
+                .iter()
+                .all(|x| !matches!(x, Record::Colony(_)))
+        );
+        assert_eq!((astar.report.ants, astar.report.random_ants), (0, 0));
+    }
+
+    #[test]
     fn every_reason_is_typed() {
         let world = World::from_file(std::path::Path::new("worlds/sealed.toml")).unwrap();
         let planner = Planner::new(&world, PlanConfig::default()).unwrap();

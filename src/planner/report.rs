@@ -50,6 +50,9 @@ pub struct PlanReport {
     pub algo: String,
     /// Whether a path was found, by the algorithm or one of its fallbacks.
     pub found: bool,
+    /// How the plan ended: `found`, `refused`, `proven` (no path exists), `timed-out` or
+    /// `undecided`; `found`, `refused` and `no_path_proven` are its older spellings.
+    pub outcome: Outcome,
     /// Length of the path; null when none was found.
     pub length: Option<f64>,
     /// First point exactly the start, last exactly the goal.
@@ -135,10 +138,6 @@ pub struct PlanReport {
     pub gap_taken: bool,
     /// Whether the colony started from a previous plan's pheromone (a warm replan), not τ0.
     pub warm_started: bool,
-    /// How the plan ended (`found`, `refused` and `no_path_proven` say the same for the
-    /// JSON's readers); not printed.
-    #[serde(skip)]
-    pub outcome: Outcome,
     /// Whether the path the algorithm found failed the final exact check (it came closer
     /// than radius + safety, less the world's tolerance, to a collider: issue #41) and was
     /// replaced by the exact-edge grid A* path, shortcut; a note says by how much it failed.
@@ -478,7 +477,7 @@ impl PlanReport {
             refused: false,
             config: colony.then(|| config.clone()),
             ants: if colony { config.ants } else { 0 },
-            random_ants: config.random_count(),
+            random_ants: if colony { config.random_count() } else { 0 },
             iterations: Vec::new(),
             grid: GridReport::of(q.grid),
             smell_cells: 0,

@@ -127,6 +127,76 @@ pub fn jitter(world: &mut World, d: f64, seed: u64) -> Result<()> {
 
 /// Load `input` (a world or a scenario file), then plan and drive it.
 pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
+    let (mut world, events, is_scenario) = load(input, opts)?;
+    let mut warnings = world.warnings();
+    let (drive, params) = controller(&world, opts, &mut warnings);
+    // The run's goal is the world's (or --goal), never merely a given path's last point.
+    let goal = world.spec.goal;
+    let radius = world.spec.robot.radius;
+    let mut hook = ScenarioHook::new(&events, opts.config.clone(), opts.replan, goal, radius);
+    hook.enable_sensing(&world, params.desired_speed, drive.max_wheel_accel)
+        .map_err(|e| e.in_file(input))?;
+    // Events at t = 0 happen before planning, unless they land on the robot (where a given
+    // path puts it: its first point).
+    let start = opts.path.as_ref().map_or(world.spec.start, |p| p[0]);
+    hook.apply_initial(&mut world, start);
+    // A given path is checked before it is driven, against the world at t = 0 (issue #41:
+    // the events at t = 0 were not yet applied, so a path through an obstacle they add was
+    // called valid): one that starts outside the world, away from the start, or inside an
+    // obstacle is refused; the rest is reported (issue #13).
+    let validation = match &opts.path {
+        Some(pts) => Some(check_given_path(&world, pts, opts)?),
+        None => None,
+    };
+    let initial: Vec<(usize, crate::world::Obstacle)> = world
+        .active_obstacles()
+        .map(|(i, o)| (i, o.clone()))
+        .collect();
+    let (grid, first, plan) = first_plan(&world, &mut hook, opts)?;
+    let mut sim_cfg = opts.sim.clone();
+    if opts.path.is_some() {
+        sim_cfg.goal = Some((goal, params.goal_tolerance));
+    }
+    let outcome = plan.found.then(|| {
+        let mut controller = PurePursuit::new(plan.path.points.clone(), params.clone());
+        let outcome = sim::run_with_hook(
+            &mut world,
+            &plan.path.points,
+            &drive,
+            &mut controller,
+            &sim_cfg,
+            params.desired_speed,
+            Some(&mut hook),
+        );
+        hook.finish(outcome.time_s);
+        outcome
+    });
+    let logs = Logs::of(&mut hook, outcome.is_some());
+    Ok(JobResult {
+        world,
+        grid,
+        initial,
+        first,
+        plan,
+        outcome,
+        events: logs.events,
+        replans: logs.replans,
+        drive,
+        controller: params,
+        is_scenario,
+        validation,
+        stops: logs.stops,
+        sensed: logs.sensed,
+        sensed_cells: logs.sensed_cells,
+        warnings,
+    })
+}
+
+/// The world (or the scenario's world and its events) with the options applied: the
+/// robot's and the grid's overrides, the jitter, the start and goal; and whether it was a
+/// scenario. Planned-for ends that the disc does not fit are refused here, naming the flag
+/// or the field (and the jitter, where it moved an obstacle onto one).
+fn load(input: &Path, opts: &JobOptions) -> Result<(World, Vec<scenario::Event>, bool)> {
     let is_scenario = scenario::is_scenario_file(input);
     let (mut world, events) = if is_scenario {
         let s = Scenario::from_file(input)?;
@@ -170,14 +240,21 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
                 .map_err(with_flag)?;
         }
     }
-    let radius = world.spec.robot.radius;
-    // The run's goal is the world's (or --goal), never merely a given path's last point.
-    let goal = world.spec.goal;
+    Ok((world, events, is_scenario))
+}
+
+/// The drive and the pure-pursuit tuning of the run: the robot's own, with the options'
+/// lookahead, cruise speed (capped at the top wheel speed, with a warning) and goal
+/// tolerance.
+fn controller(
+    world: &World,
+    opts: &JobOptions,
+    warnings: &mut Vec<String>,
+) -> (DiffDrive, PurePursuitParams) {
     let drive = DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
     let scale = sim::robot::scale(&world.spec.robot, world.spec.cell);
     let mut params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
     params.fixed_lookahead = opts.lookahead;
-    let mut warnings = world.warnings();
     if let Some(v) = opts.cruise_speed {
         if v > drive.max_wheel_speed {
             warnings.push(format!(
@@ -191,103 +268,59 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
     if let Some(g) = opts.goal_tolerance {
         params.goal_tolerance = g;
     }
-    let mut hook = ScenarioHook::new(&events, opts.config.clone(), opts.replan, goal, radius);
-    hook.enable_sensing(&world, params.desired_speed, drive.max_wheel_accel)
-        .map_err(|e| e.in_file(input))?;
-    // Events at t = 0 happen before planning, unless they land on the robot (where a given
-    // path puts it: its first point).
-    let start = opts.path.as_ref().map_or(world.spec.start, |p| p[0]);
-    hook.apply_initial(&mut world, start);
-    // A given path is checked before it is driven, against the world at t = 0 (issue #41:
-    // the events at t = 0 were not yet applied, so a path through an obstacle they add was
-    // called valid): one that starts outside the world, away from the start, or inside an
-    // obstacle is refused; the rest is reported (issue #13).
-    let validation = match &opts.path {
-        Some(pts) => Some(check_given_path(&world, pts, opts)?),
-        None => None,
-    };
-    let initial: Vec<(usize, crate::world::Obstacle)> = world
-        .active_obstacles()
-        .map(|(i, o)| (i, o.clone()))
-        .collect();
+    (drive, params)
+}
 
-    let (grid, first, plan) = match &opts.path {
+/// The path to drive: the given one (reported as `given`), or the first plan.
+fn first_plan(
+    world: &World,
+    hook: &mut ScenarioHook,
+    opts: &JobOptions,
+) -> Result<(Grid, Option<PlanResult>, PlanReport)> {
+    Ok(match &opts.path {
         Some(pts) => {
-            let grid = Grid::from_world(&world);
-            let plan = PlanReport::given(&world, &grid, pts.clone(), opts.config.seed);
+            let grid = Grid::from_world(world);
+            let plan = PlanReport::given(world, &grid, pts.clone(), opts.config.seed);
             (grid, None, plan)
         }
         None => {
-            let (r, grid) = hook.plan(&world, world.spec.start)?;
+            let (r, grid) = hook.plan(world, world.spec.start)?;
             let plan = r.report.clone();
             (grid, Some(r), plan)
         }
-    };
-    let mut sim_cfg = opts.sim.clone();
-    if opts.path.is_some() {
-        sim_cfg.goal = Some((goal, params.goal_tolerance));
-    }
-    if !plan.found {
-        let events = std::mem::take(&mut hook.event_log);
-        return Ok(JobResult {
-            world,
-            grid,
-            initial,
-            first,
-            plan,
-            outcome: None,
-            events,
-            replans: Vec::new(),
-            drive,
-            controller: params,
-            is_scenario,
-            validation,
-            stops: Vec::new(),
-            sensed: hook.sensed_log(),
-            sensed_cells: Vec::new(),
-            warnings,
-        });
-    }
-    let mut controller = PurePursuit::new(plan.path.points.clone(), params.clone());
-    let points = plan.path.points.clone();
-    let outcome = sim::run_with_hook(
-        &mut world,
-        &points,
-        &drive,
-        &mut controller,
-        &sim_cfg,
-        params.desired_speed,
-        Some(&mut hook),
-    );
-    hook.finish(outcome.time_s);
-    let events = std::mem::take(&mut hook.event_log);
-    let replans = std::mem::take(&mut hook.replans);
-    let sensed = hook.sensed_log();
-    let (stops, sensed_cells) = match hook.sensing.take() {
-        Some(s) => (
-            s.stops,
-            s.belief.map(|b| b.confirmed_cells()).unwrap_or_default(),
-        ),
-        None => (Vec::new(), Vec::new()),
-    };
-    Ok(JobResult {
-        world,
-        grid,
-        initial,
-        first,
-        plan,
-        outcome: Some(outcome),
-        events,
-        replans,
-        drive,
-        controller: params,
-        is_scenario,
-        validation,
-        stops,
-        sensed,
-        sensed_cells,
-        warnings,
     })
+}
+
+/// What the scenario hook logged during the run.
+struct Logs {
+    events: Vec<EventRecord>,
+    replans: Vec<ReplanRecord>,
+    stops: Vec<scenario::StopRecord>,
+    sensed: Vec<crate::runs::sensing::SensedRecord>,
+    sensed_cells: Vec<[f64; 4]>,
+}
+
+impl Logs {
+    /// The hook's logs; the sensing's (stops, the robot's map) only where the robot drove.
+    fn of(hook: &mut ScenarioHook, drove: bool) -> Logs {
+        let events = std::mem::take(&mut hook.event_log);
+        let replans = std::mem::take(&mut hook.replans);
+        let sensed = hook.sensed_log();
+        let (stops, sensed_cells) = match hook.sensing.take().filter(|_| drove) {
+            Some(s) => (
+                s.stops,
+                s.belief.map(|b| b.confirmed_cells()).unwrap_or_default(),
+            ),
+            None => (Vec::new(), Vec::new()),
+        };
+        Logs {
+            events,
+            replans,
+            stops,
+            sensed,
+            sensed_cells,
+        }
+    }
 }
 
 /// The static check of a path given to drive: `Err` (bad input) when it starts outside the
