@@ -74,24 +74,31 @@ impl Default for SimConfig {
 
 /// One run of a robot along a path (issue #14): the differential drive and the regulated
 /// pure pursuit from a [`RobotSpec`] (the world's `[robot]` table unless
-/// [`Simulation::with_robot`] gives another) with their defaults, stepped by rapier and
-/// checked by parry every step.
+/// [`Simulation::with_robot`] gives another) with their defaults (or
+/// [`Simulation::with_controller`]'s), stepped by rapier and checked by parry every step.
+///
+/// The robot and the controller's settings are values the simulation holds: the world only
+/// lends its colliders (and the body it steps, for the run), and its `[robot]` table is
+/// never written (issue #34: it used to be swapped in and out for the run).
 pub struct Simulation<'w> {
     world: &'w mut World,
     path: Vec<Vec2>,
     config: SimConfig,
-    robot: Option<RobotSpec>,
+    robot: RobotSpec,
+    controller: Option<PurePursuitParams>,
 }
 
 impl<'w> Simulation<'w> {
     /// A run of `world`'s robot along `path` with `config`; nothing moves until
     /// [`Simulation::run`].
     pub fn new(world: &'w mut World, path: &crate::path::Path, config: SimConfig) -> Self {
+        let robot = world.spec.robot.clone();
         Simulation {
             world,
             path: path.points.clone(),
             config,
-            robot: None,
+            robot,
+            controller: None,
         }
     }
 
@@ -113,38 +120,77 @@ impl<'w> Simulation<'w> {
     /// ```
     pub fn with_robot(mut self, robot: RobotSpec) -> crate::error::Result<Self> {
         robot.check()?;
-        self.robot = Some(robot);
+        self.robot = robot;
         Ok(self)
+    }
+
+    /// Follow the path with these pure-pursuit settings instead of the defaults scaled to
+    /// the robot ([`PurePursuitParams::scaled`]); their `desired_speed` also sets the
+    /// default time limit ([`SimConfig::max_time`]).
+    pub fn with_controller(mut self, params: PurePursuitParams) -> Self {
+        self.controller = Some(params);
+        self
     }
 
     /// Drive the path to its end (or the time limit, a collision with
     /// `stop_on_collision`, or no progress).
     pub fn run(self) -> SimOutcome {
-        // The robot of this run is the world's while it drives (the body rapier steps is
-        // in the world too); the file's own is put back after.
-        let own = self
-            .robot
-            .clone()
-            .map(|r| std::mem::replace(&mut self.world.spec.robot, r));
-        let world = self.world;
-        let outcome = Self::drive(world, &self.path, &self.config);
-        if let Some(r) = own {
-            world.spec.robot = r;
-        }
-        outcome
-    }
-
-    fn drive(world: &mut World, path: &[Vec2], config: &SimConfig) -> SimOutcome {
-        let spec = &world.spec;
-        let drive = DiffDrive::from_spec(&spec.robot, spec.cell);
-        let scale = robot::scale(&spec.robot, spec.cell);
-        let params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
-        let speed = params.desired_speed;
-        if path.is_empty() {
+        if self.path.is_empty() {
             return SimOutcome::empty();
         }
-        let mut controller = PurePursuit::new(path.to_vec(), params);
-        run(world, path, &drive, &mut controller, config, speed)
+        let vehicle = Vehicle::from_spec(&self.robot, self.world.spec.cell);
+        let params = self.controller.unwrap_or_else(|| {
+            PurePursuitParams::scaled(vehicle.scale, vehicle.drive.max_wheel_speed)
+        });
+        let speed = params.desired_speed;
+        let mut controller = PurePursuit::new(self.path.clone(), params);
+        let (world, config) = (self.world, &self.config);
+        run_vehicle(
+            world,
+            &self.path,
+            vehicle,
+            &mut controller,
+            config,
+            speed,
+            None,
+        )
+    }
+}
+
+/// The robot a run drives, as values (issue #34): its differential drive, the length it
+/// measures progress and stillness in (a tenth of it counts as moving), and its heading at
+/// the start. [`Vehicle::from_spec`] builds one from a [`RobotSpec`]; a run given one never
+/// reads the world's `[robot]` table.
+#[derive(Debug, Clone)]
+pub struct Vehicle {
+    /// Wheels, limits and the disc's radius.
+    pub drive: DiffDrive,
+    /// The robot's length scale ([`robot::scale`]): its radius, or the cell for a point.
+    pub scale: f64,
+    /// Initial heading, degrees counter-clockwise from +x; `None`: along the path's first
+    /// segment.
+    pub start_heading_deg: Option<f64>,
+}
+
+impl Vehicle {
+    /// The robot `spec` describes on a world of planning cell `cell` (the scale of a point
+    /// robot), its drive's left-out values at their defaults ([`DiffDrive::from_spec`]).
+    pub fn from_spec(spec: &RobotSpec, cell: f64) -> Self {
+        Vehicle {
+            drive: DiffDrive::from_spec(spec, cell),
+            scale: robot::scale(spec, cell),
+            start_heading_deg: spec.start_heading_deg,
+        }
+    }
+
+    /// `drive` as the world's `[robot]` table places and scales it: what [`run`],
+    /// [`run_with_hook`] and [`Run::start`] drive, for the callers that keep their robot
+    /// in the world.
+    fn of_world(world: &World, drive: &DiffDrive) -> Self {
+        Vehicle {
+            drive: drive.clone(),
+            ..Vehicle::from_spec(&world.spec.robot, world.spec.cell)
+        }
     }
 }
 
@@ -319,7 +365,8 @@ pub trait Hook {
 }
 
 /// Drive `path` on `world` with `controller`. The robot body is added to the world's rapier
-/// set for the run and removed afterwards.
+/// set for the run and removed afterwards. The robot is `drive` placed and scaled as the
+/// world's `[robot]` table says ([`run_vehicle`] takes it as a value instead).
 pub fn run(
     world: &mut World,
     path: &[Vec2],
@@ -339,15 +386,25 @@ pub fn run_with_hook(
     controller: &mut dyn Controller,
     cfg: &SimConfig,
     cruise_speed: f64,
-    mut hook: Option<&mut dyn Hook>,
+    hook: Option<&mut dyn Hook>,
 ) -> SimOutcome {
-    let mut run = Run::start(world, path, drive, controller, cfg, cruise_speed);
-    let end = loop {
-        if let Some(end) = run.step(hook.as_deref_mut()) {
-            break end;
-        }
-    };
-    run.finish(end)
+    let vehicle = Vehicle::of_world(world, drive);
+    run_vehicle(world, path, vehicle, controller, cfg, cruise_speed, hook)
+}
+
+/// Drive `path` on `world` with `vehicle` and `controller`, `hook` (if any) called before
+/// every step: [`run_with_hook`] with the robot a value, whatever the world's `[robot]`
+/// table says (issue #34). `cruise_speed` sets the default time limit.
+pub fn run_vehicle(
+    world: &mut World,
+    path: &[Vec2],
+    vehicle: Vehicle,
+    controller: &mut dyn Controller,
+    cfg: &SimConfig,
+    cruise_speed: f64,
+    hook: Option<&mut dyn Hook>,
+) -> SimOutcome {
+    Run::start_vehicle(world, path, vehicle, controller, cfg, cruise_speed).drive_to_end(hook)
 }
 
 /// A run in progress (issue #14): the robot's rapier body in the world, its controller,
@@ -356,19 +413,20 @@ pub fn run_with_hook(
 /// [`Run::finish`], which takes the body out of the world again.
 ///
 /// ```
-/// use antnav::sim::{DiffDrive, PurePursuit, PurePursuitParams, Run, SimConfig};
+/// use antnav::sim::{PurePursuit, PurePursuitParams, Run, SimConfig, Vehicle};
 /// use antnav::{PlanConfig, Planner, World};
 /// let mut world = World::from_file(std::path::Path::new("worlds/paper.toml"))?;
 /// let path = Planner::new(&world, PlanConfig::default())?
 ///     .plan(world.start(), world.goal())
 ///     .expect("a path")
 ///     .path;
-/// let drive = DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
-/// let params = PurePursuitParams::scaled(world.spec.robot.radius, drive.max_wheel_speed);
+/// let vehicle = Vehicle::from_spec(&world.spec.robot, world.spec.cell);
+/// let params = PurePursuitParams::scaled(vehicle.scale, vehicle.drive.max_wheel_speed);
 /// let speed = params.desired_speed;
 /// let mut controller = PurePursuit::new(path.points.clone(), params);
 /// let config = SimConfig::default();
-/// let mut run = Run::start(&mut world, &path.points, &drive, &mut controller, &config, speed);
+/// let mut run =
+///     Run::start_vehicle(&mut world, &path.points, vehicle, &mut controller, &config, speed);
 /// let mut steps = 0;
 /// let end = loop {
 ///     if let Some(end) = run.step(None) {
@@ -382,7 +440,7 @@ pub fn run_with_hook(
 /// ```
 pub struct Run<'a> {
     world: &'a mut World,
-    drive: &'a DiffDrive,
+    vehicle: Vehicle,
     controller: &'a mut dyn Controller,
     cfg: &'a SimConfig,
     cruise_speed: f64,
@@ -394,7 +452,6 @@ pub struct Run<'a> {
     _forces: mpsc::Receiver<ContactForceEvent>,
     _tears: mpsc::Receiver<SoftBodyTearEvent>,
     monitor: Monitor,
-    scale: f64,
     max_time: f64,
     t: f64,
     steps: usize,
@@ -406,20 +463,34 @@ pub struct Run<'a> {
 
 impl<'a> Run<'a> {
     /// Put the robot at the start of `path` (heading from the world's `[robot]`, else along
-    /// the path) and get ready to drive it with `controller` and `drive`'s limits.
+    /// the path) and get ready to drive it with `controller` and `drive`'s limits, its
+    /// scale the world's robot's ([`Run::start_vehicle`] takes the robot as a value).
     pub fn start(
         world: &'a mut World,
         path: &[Vec2],
-        drive: &'a DiffDrive,
+        drive: &DiffDrive,
+        controller: &'a mut dyn Controller,
+        cfg: &'a SimConfig,
+        cruise_speed: f64,
+    ) -> Self {
+        let vehicle = Vehicle::of_world(world, drive);
+        Self::start_vehicle(world, path, vehicle, controller, cfg, cruise_speed)
+    }
+
+    /// Put `vehicle` at the start of `path` (its start heading, else along the path) and get
+    /// ready to drive it with `controller`; the world's `[robot]` table is not read.
+    pub fn start_vehicle(
+        world: &'a mut World,
+        path: &[Vec2],
+        vehicle: Vehicle,
         controller: &'a mut dyn Controller,
         cfg: &'a SimConfig,
         cruise_speed: f64,
     ) -> Self {
         let t0 = Instant::now();
         let start = path[0];
-        let heading0 = start_heading(world, path);
-        let radius = drive.radius.max(1e-3);
-        let scale = robot::scale(&world.spec.robot, world.spec.cell);
+        let heading0 = start_heading(vehicle.start_heading_deg, path);
+        let radius = vehicle.drive.radius.max(1e-3);
         let length = crate::path::polyline_length(path);
         let max_time = cfg
             .max_time
@@ -438,7 +509,7 @@ impl<'a> Run<'a> {
         monitor.max_samples = cfg.max_trajectory_samples;
         Run {
             world,
-            drive,
+            vehicle,
             controller,
             cfg,
             cruise_speed,
@@ -449,7 +520,6 @@ impl<'a> Run<'a> {
             _forces: forces,
             _tears: tears,
             monitor,
-            scale,
             max_time,
             t: 0.0,
             steps: 0,
@@ -463,6 +533,16 @@ impl<'a> Run<'a> {
     /// The default time limit of a path of length `len` from time `t`.
     fn limit_for(cruise_speed: f64, t: f64, len: f64) -> f64 {
         t + 10.0 + 3.0 * len / cruise_speed.max(1e-6)
+    }
+
+    /// Step until the run is over, `hook` (if any) called before every step, and finish it.
+    fn drive_to_end(mut self, mut hook: Option<&mut dyn Hook>) -> SimOutcome {
+        let end = loop {
+            if let Some(end) = self.step(hook.as_deref_mut()) {
+                break end;
+            }
+        };
+        self.finish(end)
     }
 
     /// Simulated time so far, seconds.
@@ -503,7 +583,7 @@ impl<'a> Run<'a> {
             position: pos,
             heading,
             v: v_now,
-            margin: self.monitor.clearance - self.drive.radius,
+            margin: self.monitor.clearance - self.vehicle.drive.radius,
         };
         let mut cap = f64::INFINITY;
         if let Some(h) = hook {
@@ -544,8 +624,8 @@ impl<'a> Run<'a> {
         if !self.world.movers.is_empty() {
             self.world.move_movers(t + cfg.dt);
         }
-        self.wheels = self.drive.limit(cmd, self.wheels, cfg.dt);
-        let c = self.drive.body(self.wheels);
+        self.wheels = self.vehicle.drive.limit(cmd, self.wheels, cfg.dt);
+        let c = self.vehicle.drive.body(self.wheels);
         let rb = &mut self.world.physics.bodies[self.body];
         rb.set_linvel(Vec2::new(heading.cos(), heading.sin()) * c.v, true);
         rb.set_angvel(c.omega, true);
@@ -572,7 +652,7 @@ impl<'a> Run<'a> {
             (t, self.t),
             c,
             self.controller.progress(),
-            self.scale,
+            self.vehicle.scale,
             vel,
         );
         (new_collision && cfg.stop_on_collision).then_some(EndReason::Collision)
@@ -590,11 +670,11 @@ impl<'a> Run<'a> {
     }
 }
 
-/// The robot's heading at the start: the world's `start_heading_deg`, else along the
-/// path's first segment of some length.
-fn start_heading(world: &World, path: &[Vec2]) -> f64 {
+/// The robot's heading at the start: its `start_heading_deg`, else along the path's first
+/// segment of some length.
+fn start_heading(start_heading_deg: Option<f64>, path: &[Vec2]) -> f64 {
     let start = path[0];
-    match world.spec.robot.start_heading_deg {
+    match start_heading_deg {
         Some(deg) => deg.to_radians(),
         None => path
             .iter()

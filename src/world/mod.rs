@@ -60,6 +60,28 @@ impl RobotSpec {
         self.radius + self.safety
     }
 
+    /// This robot with the `--radius` and `--safety` flags' values where given, checked as
+    /// the flags are (finite, >= 0, at most the largest length a file may give; the error
+    /// names the flag): the robot a run or a plan is given as a value (issue #34), the
+    /// world's own table left as the file says.
+    pub fn overridden(&self, radius: Option<f64>, safety: Option<f64>) -> Result<RobotSpec> {
+        let max = file::MAX_LENGTH;
+        for (v, flag) in [(radius, "--radius"), (safety, "--safety")] {
+            if let Some(x) = v
+                && !(x >= 0.0 && x <= max)
+            {
+                return Err(Error::input(format!(
+                    "{flag}: must be a finite number >= 0 and at most {max:e}, got {x}"
+                )));
+            }
+        }
+        Ok(RobotSpec {
+            radius: radius.unwrap_or(self.radius),
+            safety: safety.unwrap_or(self.safety),
+            ..self.clone()
+        })
+    }
+
     /// The checks a world file's `[robot]` table gets, for a robot built in code: radius
     /// and safety finite, >= 0 and at most the largest length a file may give; wheel base,
     /// speed and acceleration finite and > 0; the heading finite.
@@ -707,7 +729,8 @@ impl World {
     }
 
     /// Override the robot's radius and safety and the planning cell (flags); checked like
-    /// the file's own values.
+    /// the file's own values. A caller that drives or plans for the flags' robot can build
+    /// it as a value instead ([`RobotSpec::overridden`]) and leave the world's as it is.
     pub fn override_robot(
         &mut self,
         radius: Option<f64>,
@@ -715,15 +738,7 @@ impl World {
         cell: Option<f64>,
     ) -> Result<()> {
         let max = file::MAX_LENGTH;
-        for (v, flag) in [(radius, "--radius"), (safety, "--safety")] {
-            if let Some(x) = v
-                && !(x >= 0.0 && x <= max)
-            {
-                return Err(Error::input(format!(
-                    "{flag}: must be a finite number >= 0 and at most {max:e}, got {x}"
-                )));
-            }
-        }
+        let robot = self.spec.robot.overridden(radius, safety)?;
         if let Some(c) = cell {
             if !(c > 0.0 && c <= max) {
                 return Err(Error::input(format!(
@@ -734,12 +749,7 @@ impl World {
                 .map_err(|why| Error::input(format!("--cell: {why}")))?;
             self.spec.cell = c;
         }
-        if let Some(r) = radius {
-            self.spec.robot.radius = r;
-        }
-        if let Some(s) = safety {
-            self.spec.robot.safety = s;
-        }
+        self.spec.robot = robot;
         Ok(())
     }
 
