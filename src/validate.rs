@@ -293,6 +293,17 @@ impl<'w> Validator<'w> {
     }
 }
 
+/// What the checks found: the problems (each with the verdict it stands for) and the
+/// warnings, in the order found. The report sorts the problems by verdict, stably, so
+/// that within a verdict the order here is the order read.
+#[derive(Default)]
+struct Findings {
+    problems: Vec<(Verdict, String)>,
+    warnings: Vec<String>,
+}
+
+/// The five checks of the module docs in their order, then the report. Each check is its
+/// own helper; this one only fixes the robot, the ends and their tolerances they share.
 fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
     let world = v.world;
     let spec = &world.spec;
@@ -302,241 +313,54 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
     let tol = default_tolerance(world);
     let start_tolerance = checks.start_tolerance.unwrap_or(tol);
     let goal_tolerance = checks.goal_tolerance.unwrap_or(tol);
-    let mut problems: Vec<(Verdict, String)> = Vec::new();
-    let mut warnings = Vec::new();
+    let mut found = Findings::default();
     let n = points.len();
     let length = crate::path::polyline_length(points);
 
     // 1. Inside the world.
-    let (lo, hi) = (
-        world.origin,
-        world.origin + Vec2::new(spec.width, spec.height),
-    );
-    let inside = |p: Vec2| p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y;
-    let outside: Vec<usize> = (0..n).filter(|&i| !inside(points[i])).collect();
-    let mut frame_hint = None;
-    if let Some(&i) = outside.first() {
-        let p = points[i];
-        problems.push((
-            Verdict::Outside,
-            format!(
-                "leaves the world: point {i} [{}, {}] is outside [{}, {}] x [{}, {}] \
-                 ({} of {n} points outside)",
-                p.x,
-                p.y,
-                lo.x,
-                hi.x,
-                lo.y,
-                hi.y,
-                outside.len()
-            ),
-        ));
-        if 2 * outside.len() > n {
-            frame_hint = frame_hint_for(world, points);
-            if let Some(h) = &frame_hint {
-                problems.push((Verdict::Outside, h.clone()));
-            }
-        }
-    }
+    let (outside, frame_hint) = check_inside(world, points, &mut found);
 
     // 2. Endpoints.
     let (first, last) = (points[0], points[n - 1]);
-    let (start_offset, goal_offset) = (first.distance(start), last.distance(goal));
-    if start_offset > start_tolerance {
-        problems.push((
-            Verdict::Disconnected,
-            format!(
-                "does not start at the start: the first point [{}, {}] is {start_offset:.3} \
-                 from [{}, {}] (tolerance {start_tolerance})",
-                first.x, first.y, start.x, start.y
-            ),
-        ));
-    }
-    if goal_offset > goal_tolerance {
-        problems.push((
-            Verdict::Disconnected,
-            format!(
-                "does not reach the goal: the last point [{}, {}] is {goal_offset:.3} from \
-                 [{}, {}] (tolerance {goal_tolerance})",
-                last.x, last.y, goal.x, goal.y
-            ),
-        ));
-    }
+    let (start_offset, goal_offset) = check_ends(
+        (first, last),
+        (start, start_tolerance),
+        (goal, goal_tolerance),
+        &mut found,
+    );
 
     // 3. Clearance: the swept disc of radius (a verdict) and radius + safety (a warning).
-    let segments: Vec<(usize, Vec2, Vec2)> = if n == 1 {
-        vec![(0, first, first)]
-    } else {
-        (0..n - 1).map(|i| (i, points[i], points[i + 1])).collect()
-    };
-    let (mut collision_count, mut collisions) = (0, Vec::new());
-    let (mut safety_count, mut safety_violations) = (0, Vec::new());
-    let mut nearest: Option<Nearest> = None;
-    for &(i, a, b) in &segments {
-        let touched = contacts(world, i, a, b, radius);
-        if !touched.is_empty() {
-            collision_count += 1;
-            collisions.extend(
-                touched
-                    .into_iter()
-                    .take(MAX_LISTED - collisions.len().min(MAX_LISTED)),
-            );
-        }
-        if safety > 0.0 {
-            let close = contacts(world, i, a, b, radius + safety);
-            if !close.is_empty() {
-                safety_count += 1;
-                safety_violations.extend(
-                    close
-                        .into_iter()
-                        .take(MAX_LISTED - safety_violations.len().min(MAX_LISTED)),
-                );
-            }
-        }
-        if let Some(near) = closest(world, i, a, b)
-            && nearest
-                .as_ref()
-                .is_none_or(|m| near.clearance < m.clearance)
-        {
-            nearest = Some(near);
-        }
-    }
-    if let Some(c) = collisions.first() {
-        problems.push((
-            Verdict::Collision,
-            format!(
-                "collision: segment {} touches {} at [{:.3}, {:.3}] (the robot's centre at \
-                 [{:.3}, {:.3}]), {:.3} deep for radius {radius}{}",
-                c.segment,
-                c.obstacle,
-                c.point[0],
-                c.point[1],
-                c.at[0],
-                c.at[1],
-                c.depth,
-                if collision_count > 1 {
-                    format!("; {collision_count} segments collide")
-                } else {
-                    String::new()
-                }
-            ),
-        ));
-    } else if let Some(c) = safety_violations.first() {
-        warnings.push(format!(
-            "within the safety margin: segment {} comes {:.3} closer to {} than radius + \
-             safety = {} ({safety_count} segments)",
-            c.segment,
-            c.depth,
-            c.obstacle,
-            radius + safety
-        ));
-    }
-    let min_clearance = nearest.as_ref().map_or(f64::MAX, |m| m.clearance);
+    let segments = segments_of(points);
+    let sweep = Sweep::along(world, &segments, radius, safety);
+    sweep.report(radius, safety, &mut found);
     // Movers where they stand at t = 0: not obstacles of the static check (they move on),
     // but a path through one parked there is worth a warning (issue #41: it was silent).
     let movers_on_path = movers_met(world, &segments, radius);
-    if let Some((name, seg)) = movers_on_path.first() {
-        warnings.push(format!(
-            "mover {name} stands on the path at t = 0 (segment {seg}{}): the static check \
-             leaves movers out; `antnav simulate` drives their motion",
-            if movers_on_path.len() > 1 {
-                format!("; {} movers in all", movers_on_path.len())
-            } else {
-                String::new()
-            }
-        ));
-    }
+    warn_movers_on_path(&movers_on_path, &mut found);
 
     // 4. Feasibility.
-    let mut duplicates = Vec::new();
-    let mut short_segments = Vec::new();
-    let short_limit = checks.min_segment.unwrap_or(spec.cell);
-    for i in 1..n {
-        let d = points[i].distance(points[i - 1]);
-        if d <= 1e-6 * (1.0 + points[i].abs().max_element()) {
-            duplicates.push(i);
-        } else if d < short_limit {
-            short_segments.push(i - 1);
-        }
-    }
-    let turn_limit = checks.max_turn_deg.unwrap_or(REPORTED_TURN_DEG);
-    let mut max_turn_deg = 0.0f64;
-    let mut sharp_turns = Vec::new();
-    let mut sharp_count = 0usize;
-    // Turns between successive segments of non-zero length.
-    let mut prev: Option<Vec2> = None;
-    for i in 1..n {
-        let d = points[i] - points[i - 1];
-        if d.length() <= 1e-6 * (1.0 + points[i].abs().max_element()) {
-            continue;
-        }
-        if let Some(p) = prev {
-            let angle = p.perp_dot(d).atan2(p.dot(d)).abs().to_degrees();
-            max_turn_deg = max_turn_deg.max(angle);
-            if angle > turn_limit {
-                sharp_count += 1;
-                if sharp_turns.len() < MAX_LISTED {
-                    sharp_turns.push(Turn {
-                        index: i - 1,
-                        angle_deg: angle,
-                    });
-                }
-            }
-        }
-        prev = Some(d);
-    }
-    let mut feasibility = Vec::new();
-    if let Some(t) = sharp_turns.first() {
-        feasibility.push((
-            checks.max_turn_deg.is_some(),
-            format!(
-                "sharp turn: {:.1} degrees at point {} (limit {turn_limit}; {} such turns)",
-                t.angle_deg, t.index, sharp_count
-            ),
-        ));
-    }
-    if let Some(&s) = short_segments.first() {
-        feasibility.push((
-            checks.min_segment.is_some(),
-            format!(
-                "short segment: segment {s} is {:.4} long, under {short_limit} ({} such \
-                 segments)",
-                points[s].distance(points[s + 1]),
-                short_segments.len()
-            ),
-        ));
-    }
-    if let Some(&d) = duplicates.first() {
-        feasibility.push((
-            checks.reject_duplicates,
-            format!(
-                "repeated point: point {d} equals point {} ({} repeats)",
-                d - 1,
-                duplicates.len()
-            ),
-        ));
-    }
-    for (is_error, what) in feasibility {
-        if is_error {
-            problems.push((Verdict::Infeasible, what));
-        } else {
-            warnings.push(what);
-        }
-    }
+    let shape = Feasibility::of(points, checks, spec.cell);
+    shape.report(points, checks, &mut found);
     if n == 1 {
-        warnings.push("a single point: the path has no segment".into());
+        found
+            .warnings
+            .push("a single point: the path has no segment".into());
     }
 
     // 5. The optimum.
-    let (mut optimum_length, mut optimum_note) = (None, None);
-    if checks.optimum {
-        match optimum_between(v, first, last) {
-            Ok(l) => optimum_length = Some(l),
-            Err(why) => optimum_note = Some(why),
-        }
-    }
+    let (optimum_length, optimum_note) = match checks.optimum {
+        false => (None, None),
+        true => match optimum_between(v, first, last) {
+            Ok(l) => (Some(l), None),
+            Err(why) => (None, Some(why)),
+        },
+    };
     let length_ratio = optimum_length.filter(|&o| o > 0.0).map(|o| length / o);
 
+    let Findings {
+        mut problems,
+        warnings,
+    } = found;
     problems.sort_by_key(|(v, _)| *v);
     let verdict = problems.first().map_or(Verdict::Valid, |(v, _)| *v);
     Validation {
@@ -556,16 +380,16 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
         goal_tolerance,
         outside_points: outside.len(),
         first_outside: outside.first().copied(),
-        min_clearance,
-        min_clearance_at: nearest,
-        collision_count,
-        collisions,
-        safety_count,
-        safety_violations,
-        max_turn_deg,
-        sharp_turns,
-        short_segments: short_segments.into_iter().take(MAX_LISTED).collect(),
-        duplicates: duplicates.into_iter().take(MAX_LISTED).collect(),
+        min_clearance: sweep.nearest.as_ref().map_or(f64::MAX, |m| m.clearance),
+        min_clearance_at: sweep.nearest,
+        collision_count: sweep.collision_count,
+        collisions: sweep.collisions,
+        safety_count: sweep.safety_count,
+        safety_violations: sweep.safety_violations,
+        max_turn_deg: shape.max_turn_deg,
+        sharp_turns: shape.sharp_turns,
+        short_segments: shape.short_segments.into_iter().take(MAX_LISTED).collect(),
+        duplicates: shape.duplicates.into_iter().take(MAX_LISTED).collect(),
         optimum_length,
         movers_on_path: movers_on_path
             .into_iter()
@@ -577,8 +401,313 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
     }
 }
 
-/// Every collider the disc of radius `r` touches moving from `a` to `b`, with the first
-/// contact along the segment and the deepest reach into the collider.
+/// Check 1: the points outside the world's bounds, by index. The first is a problem; when
+/// most are outside, the path is likely in another frame, and the shift that would bring it
+/// in (if one does) is a second problem and the report's `frame_hint`.
+fn check_inside(
+    world: &World,
+    points: &[Vec2],
+    found: &mut Findings,
+) -> (Vec<usize>, Option<String>) {
+    let spec = &world.spec;
+    let n = points.len();
+    let (lo, hi) = (
+        world.origin,
+        world.origin + Vec2::new(spec.width, spec.height),
+    );
+    let inside = |p: Vec2| p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y;
+    let outside: Vec<usize> = (0..n).filter(|&i| !inside(points[i])).collect();
+    let mut frame_hint = None;
+    if let Some(&i) = outside.first() {
+        let p = points[i];
+        found.problems.push((
+            Verdict::Outside,
+            format!(
+                "leaves the world: point {i} [{}, {}] is outside [{}, {}] x [{}, {}] \
+                 ({} of {n} points outside)",
+                p.x,
+                p.y,
+                lo.x,
+                hi.x,
+                lo.y,
+                hi.y,
+                outside.len()
+            ),
+        ));
+        if 2 * outside.len() > n {
+            frame_hint = frame_hint_for(world, points);
+            if let Some(h) = &frame_hint {
+                found.problems.push((Verdict::Outside, h.clone()));
+            }
+        }
+    }
+    (outside, frame_hint)
+}
+
+/// Check 2: how far the path's `first` and `last` points are from the start and the goal;
+/// farther than the tolerance is a problem (the start's named before the goal's).
+fn check_ends(
+    (first, last): (Vec2, Vec2),
+    (start, start_tolerance): (Vec2, f64),
+    (goal, goal_tolerance): (Vec2, f64),
+    found: &mut Findings,
+) -> (f64, f64) {
+    let (start_offset, goal_offset) = (first.distance(start), last.distance(goal));
+    if start_offset > start_tolerance {
+        found.problems.push((
+            Verdict::Disconnected,
+            format!(
+                "does not start at the start: the first point [{}, {}] is {start_offset:.3} \
+                 from [{}, {}] (tolerance {start_tolerance})",
+                first.x, first.y, start.x, start.y
+            ),
+        ));
+    }
+    if goal_offset > goal_tolerance {
+        found.problems.push((
+            Verdict::Disconnected,
+            format!(
+                "does not reach the goal: the last point [{}, {}] is {goal_offset:.3} from \
+                 [{}, {}] (tolerance {goal_tolerance})",
+                last.x, last.y, goal.x, goal.y
+            ),
+        ));
+    }
+    (start_offset, goal_offset)
+}
+
+/// The path's segments as (index, from, to); a single point is one segment of length 0, so
+/// that the disc standing there is checked too.
+fn segments_of(points: &[Vec2]) -> Vec<(usize, Vec2, Vec2)> {
+    let n = points.len();
+    if n == 1 {
+        vec![(0, points[0], points[0])]
+    } else {
+        (0..n - 1).map(|i| (i, points[i], points[i + 1])).collect()
+    }
+}
+
+/// Check 3's findings: the contacts of the disc of the robot's radius swept along the path
+/// (a verdict) and of radius + safety (a warning), each list kept to [`MAX_LISTED`] but
+/// counted in full (segments that touch), and the path's closest approach to any collider.
+struct Sweep {
+    collision_count: usize,
+    collisions: Vec<Contact>,
+    safety_count: usize,
+    safety_violations: Vec<Contact>,
+    nearest: Option<Nearest>,
+}
+
+impl Sweep {
+    /// Sweep the discs of `radius` and (when `safety` > 0) `radius + safety` along every
+    /// segment against the static colliders, and find the closest approach.
+    fn along(world: &World, segments: &[(usize, Vec2, Vec2)], radius: f64, safety: f64) -> Self {
+        let (mut collision_count, mut collisions) = (0, Vec::new());
+        let (mut safety_count, mut safety_violations) = (0, Vec::new());
+        let mut nearest: Option<Nearest> = None;
+        for &(i, a, b) in segments {
+            let touched = contacts(world, i, a, b, radius);
+            if !touched.is_empty() {
+                collision_count += 1;
+                collisions.extend(
+                    touched
+                        .into_iter()
+                        .take(MAX_LISTED - collisions.len().min(MAX_LISTED)),
+                );
+            }
+            if safety > 0.0 {
+                let close = contacts(world, i, a, b, radius + safety);
+                if !close.is_empty() {
+                    safety_count += 1;
+                    safety_violations.extend(
+                        close
+                            .into_iter()
+                            .take(MAX_LISTED - safety_violations.len().min(MAX_LISTED)),
+                    );
+                }
+            }
+            if let Some(near) = closest(world, i, a, b)
+                && nearest
+                    .as_ref()
+                    .is_none_or(|m| near.clearance < m.clearance)
+            {
+                nearest = Some(near);
+            }
+        }
+        Sweep {
+            collision_count,
+            collisions,
+            safety_count,
+            safety_violations,
+            nearest,
+        }
+    }
+
+    /// The first collision as a problem; else the first breach of the safety margin as a
+    /// warning (a path that collides need not be told it is also too close).
+    fn report(&self, radius: f64, safety: f64, found: &mut Findings) {
+        if let Some(c) = self.collisions.first() {
+            let collision_count = self.collision_count;
+            found.problems.push((
+                Verdict::Collision,
+                format!(
+                    "collision: segment {} touches {} at [{:.3}, {:.3}] (the robot's centre at \
+                     [{:.3}, {:.3}]), {:.3} deep for radius {radius}{}",
+                    c.segment,
+                    c.obstacle,
+                    c.point[0],
+                    c.point[1],
+                    c.at[0],
+                    c.at[1],
+                    c.depth,
+                    if collision_count > 1 {
+                        format!("; {collision_count} segments collide")
+                    } else {
+                        String::new()
+                    }
+                ),
+            ));
+        } else if let Some(c) = self.safety_violations.first() {
+            found.warnings.push(format!(
+                "within the safety margin: segment {} comes {:.3} closer to {} than radius + \
+                 safety = {} ({} segments)",
+                c.segment,
+                c.depth,
+                c.obstacle,
+                radius + safety,
+                self.safety_count
+            ));
+        }
+    }
+}
+
+/// The warning for movers that stand on the path at t = 0 (the first named, with how many
+/// in all): the static check leaves them out, the simulation does not.
+fn warn_movers_on_path(movers: &[(String, usize)], found: &mut Findings) {
+    if let Some((name, seg)) = movers.first() {
+        found.warnings.push(format!(
+            "mover {name} stands on the path at t = 0 (segment {seg}{}): the static check \
+             leaves movers out; `antnav simulate` drives their motion",
+            if movers.len() > 1 {
+                format!("; {} movers in all", movers.len())
+            } else {
+                String::new()
+            }
+        ));
+    }
+}
+
+/// Check 4's findings, the path's shape: repeated points, segments shorter than the limit
+/// (the cell, or `min_segment`), and the turns between successive segments of non-zero
+/// length. Each is a warning unless its limit was asked for ([`Feasibility::report`]).
+struct Feasibility {
+    duplicates: Vec<usize>,
+    short_segments: Vec<usize>,
+    short_limit: f64,
+    turn_limit: f64,
+    max_turn_deg: f64,
+    /// The first [`MAX_LISTED`] turns over `turn_limit`, and how many there are in all.
+    sharp_turns: Vec<Turn>,
+    sharp_count: usize,
+}
+
+impl Feasibility {
+    /// Measure `points` against `checks`' limits, the short-segment limit `cell` by default.
+    fn of(points: &[Vec2], checks: &Checks, cell: f64) -> Self {
+        let n = points.len();
+        // A step this short counts as a repeated point, not a segment.
+        let repeated = |i: usize, d: f64| d <= 1e-6 * (1.0 + points[i].abs().max_element());
+        let mut duplicates = Vec::new();
+        let mut short_segments = Vec::new();
+        let short_limit = checks.min_segment.unwrap_or(cell);
+        for i in 1..n {
+            let d = points[i].distance(points[i - 1]);
+            if repeated(i, d) {
+                duplicates.push(i);
+            } else if d < short_limit {
+                short_segments.push(i - 1);
+            }
+        }
+        let turn_limit = checks.max_turn_deg.unwrap_or(REPORTED_TURN_DEG);
+        let mut max_turn_deg = 0.0f64;
+        let mut sharp_turns = Vec::new();
+        let mut sharp_count = 0usize;
+        let mut prev: Option<Vec2> = None;
+        for i in 1..n {
+            let d = points[i] - points[i - 1];
+            if repeated(i, d.length()) {
+                continue;
+            }
+            if let Some(p) = prev {
+                let angle = p.perp_dot(d).atan2(p.dot(d)).abs().to_degrees();
+                max_turn_deg = max_turn_deg.max(angle);
+                if angle > turn_limit {
+                    sharp_count += 1;
+                    if sharp_turns.len() < MAX_LISTED {
+                        sharp_turns.push(Turn {
+                            index: i - 1,
+                            angle_deg: angle,
+                        });
+                    }
+                }
+            }
+            prev = Some(d);
+        }
+        Feasibility {
+            duplicates,
+            short_segments,
+            short_limit,
+            turn_limit,
+            max_turn_deg,
+            sharp_turns,
+            sharp_count,
+        }
+    }
+
+    /// The first sharp turn, short segment and repeated point, in that order: each a
+    /// problem when `checks` asked for its limit, a warning otherwise.
+    fn report(&self, points: &[Vec2], checks: &Checks, found: &mut Findings) {
+        let mut feasibility = Vec::new();
+        if let Some(t) = self.sharp_turns.first() {
+            feasibility.push((
+                checks.max_turn_deg.is_some(),
+                format!(
+                    "sharp turn: {:.1} degrees at point {} (limit {}; {} such turns)",
+                    t.angle_deg, t.index, self.turn_limit, self.sharp_count
+                ),
+            ));
+        }
+        if let Some(&s) = self.short_segments.first() {
+            feasibility.push((
+                checks.min_segment.is_some(),
+                format!(
+                    "short segment: segment {s} is {:.4} long, under {} ({} such segments)",
+                    points[s].distance(points[s + 1]),
+                    self.short_limit,
+                    self.short_segments.len()
+                ),
+            ));
+        }
+        if let Some(&d) = self.duplicates.first() {
+            feasibility.push((
+                checks.reject_duplicates,
+                format!(
+                    "repeated point: point {d} equals point {} ({} repeats)",
+                    d - 1,
+                    self.duplicates.len()
+                ),
+            ));
+        }
+        for (is_error, what) in feasibility {
+            if is_error {
+                found.problems.push((Verdict::Infeasible, what));
+            } else {
+                found.warnings.push(what);
+            }
+        }
+    }
+}
+
 /// The colliders `q` sees that the disc of radius `r` (at least 1e-4) swept from `a` to `b`
 /// touches.
 fn swept_disc_hits(
@@ -602,6 +731,8 @@ fn swept_disc_hits(
     }
 }
 
+/// Every collider the disc of radius `r` touches moving from `a` to `b`, with the first
+/// contact along the segment and the deepest reach into the collider.
 fn contacts(world: &World, seg: usize, a: Vec2, b: Vec2, r: f64) -> Vec<Contact> {
     let r = r.max(1e-4);
     let hits = swept_disc_hits(&world.query(), a, b, r);
