@@ -155,6 +155,44 @@ fn clutter(rng: &mut ChaCha8Rng, n: usize, w: f64, h: f64, scale: f64) -> Vec<Ob
         .collect()
 }
 
+/// The size, cell and ends every family's world starts from, drawn before its obstacles;
+/// a family may move the ends (a start inside the U-trap, clutter's corners) or resize the
+/// world (the large map).
+struct Frame {
+    w: f64,
+    h: f64,
+    cell: f64,
+    start: Vec2,
+    goal: Vec2,
+}
+
+impl Frame {
+    /// 100-200 x 60-120 at cell 1, the start 4-10 in from the left, the goal as far in from
+    /// the right, both in the middle 60 % of the height.
+    fn draw(rng: &mut ChaCha8Rng) -> Self {
+        let w = rng.random_range(100.0f64..200.0).round();
+        let h = rng.random_range(60.0f64..120.0).round();
+        let start = Vec2::new(
+            rng.random_range(4.0..10.0),
+            rng.random_range(0.2 * h..0.8 * h),
+        );
+        let goal = Vec2::new(
+            w - rng.random_range(4.0..10.0),
+            rng.random_range(0.2 * h..0.8 * h),
+        );
+        Frame {
+            w,
+            h,
+            cell: 1.0,
+            start,
+            goal,
+        }
+    }
+}
+
+/// One draw of `family`'s world for `seed`: the robot, the frame, then the family's
+/// obstacles, every value from `rng` in that order (a seed's world is the same world
+/// whatever else changes). The start and goal may still be blocked: [`world`] draws again.
 fn draw(family: Family, seed: u64, rng: &mut ChaCha8Rng) -> WorldSpec {
     let robot = RobotSpec {
         radius: rng.random_range(0.3..1.5),
@@ -162,159 +200,174 @@ fn draw(family: Family, seed: u64, rng: &mut ChaCha8Rng) -> WorldSpec {
         ..Default::default()
     };
     let infl = robot.radius + robot.safety;
-    let (mut w, mut h, mut cell) = (
-        rng.random_range(100.0f64..200.0).round(),
-        rng.random_range(60.0f64..120.0).round(),
-        1.0,
-    );
-    let mut start = Vec2::new(
-        rng.random_range(4.0..10.0),
-        rng.random_range(0.2 * h..0.8 * h),
-    );
-    let mut goal = Vec2::new(
-        w - rng.random_range(4.0..10.0),
-        rng.random_range(0.2 * h..0.8 * h),
-    );
+    let mut f = Frame::draw(rng);
     let obstacles = match family {
-        Family::UTrap => {
-            let (uw, uh) = (
-                rng.random_range(20.0..0.4 * w),
-                rng.random_range(20.0..0.7 * h),
-            );
-            let t = rng.random_range(2.0..5.0);
-            let c = Vec2::new(0.5 * w, 0.5 * h);
-            let (x0, x1, y0, y1) = (
-                c.x - uw / 2.0,
-                c.x + uw / 2.0,
-                c.y - uh / 2.0,
-                c.y + uh / 2.0,
-            );
-            // Open to the left (towards the start) or to the right.
-            let open_left = rng.random_bool(0.5);
-            let pts = if open_left {
-                vec![
-                    [x0, y0],
-                    [x1, y0],
-                    [x1, y1],
-                    [x0, y1],
-                    [x0, y1 - t],
-                    [x1 - t, y1 - t],
-                    [x1 - t, y0 + t],
-                    [x0, y0 + t],
-                ]
-            } else {
-                vec![
-                    [x1, y0],
-                    [x0, y0],
-                    [x0, y1],
-                    [x1, y1],
-                    [x1, y1 - t],
-                    [x0 + t, y1 - t],
-                    [x0 + t, y0 + t],
-                    [x1, y0 + t],
-                ]
-            };
-            if rng.random_bool(0.4) {
-                // Start inside the trap.
-                start = Vec2::new(c.x + rng.random_range(-0.2..0.2) * uw, c.y);
-            }
-            let mut obs = vec![Obstacle {
-                name: Some("u".into()),
-                shape: Shape::Polygon {
-                    points: pts.into_iter().map(|[x, y]| Vec2::new(x, y)).collect(),
-                },
-            }];
-            let n = rng.random_range(0..6);
-            obs.extend(clutter(rng, n, w, h, 1.0));
-            obs
-        }
-        Family::DiscGap => {
-            let x = 0.5 * w;
-            let mut y = 0.0;
-            let mut obs = Vec::new();
-            while y < h {
-                let r = rng.random_range(4.0..14.0);
-                let gap = 2.0 * infl * rng.random_range(0.8..3.0);
-                obs.push(disc(Vec2::new(x + rng.random_range(-3.0..3.0), y + r), r));
-                y += 2.0 * r + gap;
-            }
-            obs
-        }
-        Family::Slit => {
-            let x = rng.random_range(0.35..0.65) * w;
-            let t = rng.random_range(1.0..4.0);
-            let slit = 2.0 * infl * rng.random_range(1.05..1.3);
-            let door = rng.random_range(4.0..8.0) * infl;
-            let ys = rng.random_range(0.3..0.7) * h;
-            let yd = if rng.random_bool(0.5) {
-                rng.random_range(0.05..0.2) * h
-            } else {
-                rng.random_range(0.8..0.95) * h
-            };
-            // Wall pieces between the openings, sorted bottom to top.
-            let mut cuts = [
-                (ys - slit / 2.0, ys + slit / 2.0),
-                (yd - door / 2.0, yd + door / 2.0),
-            ];
-            cuts.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let mut obs = Vec::new();
-            let mut lo = 0.0f64;
-            for (a, b) in cuts.into_iter().chain([(h, h)]) {
-                if a > lo {
-                    obs.push(rect(
-                        Vec2::new(x, (lo + a) / 2.0),
-                        Vec2::new(t, a - lo),
-                        0.0,
-                    ));
-                }
-                lo = lo.max(b);
-            }
-            let n = rng.random_range(0..8);
-            obs.extend(clutter(rng, n, w, h, 1.0));
-            obs
-        }
-        Family::Clutter => {
-            start = Vec2::new(rng.random_range(3.0..8.0), rng.random_range(3.0..8.0));
-            goal = Vec2::new(
-                w - rng.random_range(3.0..8.0),
-                h - rng.random_range(3.0..8.0),
-            );
-            let n = rng.random_range(15..=40);
-            clutter(rng, n, w, h, 1.5)
-        }
-        Family::Baffles => {
-            let k = rng.random_range(3..=6);
-            let t = rng.random_range(1.0..3.0);
-            (0..k)
-                .map(|i| {
-                    let x = w * (i as f64 + 1.0) / (k as f64 + 1.0);
-                    let len = h * rng.random_range(0.6..0.85);
-                    let y = if i % 2 == 0 { len / 2.0 } else { h - len / 2.0 };
-                    let tilt = rng.random_range(-15.0..15.0);
-                    rect(Vec2::new(x, y), Vec2::new(t, len), tilt)
-                })
-                .collect()
-        }
-        Family::Large => {
-            (w, h, cell) = (300.0, 200.0, 0.25);
-            start = Vec2::new(rng.random_range(3.0..10.0), rng.random_range(3.0..197.0));
-            goal = Vec2::new(rng.random_range(290.0..297.0), rng.random_range(3.0..197.0));
-            let n = rng.random_range(60..=120);
-            clutter(rng, n, w, h, 2.5)
-        }
+        Family::UTrap => u_trap(rng, &mut f),
+        Family::DiscGap => disc_gap(rng, &f, infl),
+        Family::Slit => slit(rng, &f, infl),
+        Family::Clutter => corner_to_corner_clutter(rng, &mut f),
+        Family::Baffles => baffles(rng, &f),
+        Family::Large => large(rng, &mut f),
     };
     WorldSpec {
         name: format!("{}-{seed}", family.name()),
         description: Some(format!("quality suite: {}, seed {seed}", family.name())),
         units: None,
-        width: w,
-        height: h,
-        cell,
-        start,
-        goal,
+        width: f.w,
+        height: f.h,
+        cell: f.cell,
+        start: f.start,
+        goal: f.goal,
         robot,
         obstacles,
         unmapped: Vec::new(),
         movers: Vec::new(),
     }
+}
+
+/// A U of wall thickness 2-5 in the middle, open towards the start or away from it, the
+/// start inside it 40 % of the time; up to 5 pieces of clutter about.
+fn u_trap(rng: &mut ChaCha8Rng, f: &mut Frame) -> Vec<Obstacle> {
+    let (w, h) = (f.w, f.h);
+    let (uw, uh) = (
+        rng.random_range(20.0..0.4 * w),
+        rng.random_range(20.0..0.7 * h),
+    );
+    let t = rng.random_range(2.0..5.0);
+    let c = Vec2::new(0.5 * w, 0.5 * h);
+    let (x0, x1, y0, y1) = (
+        c.x - uw / 2.0,
+        c.x + uw / 2.0,
+        c.y - uh / 2.0,
+        c.y + uh / 2.0,
+    );
+    // Open to the left (towards the start) or to the right.
+    let open_left = rng.random_bool(0.5);
+    let pts = if open_left {
+        vec![
+            [x0, y0],
+            [x1, y0],
+            [x1, y1],
+            [x0, y1],
+            [x0, y1 - t],
+            [x1 - t, y1 - t],
+            [x1 - t, y0 + t],
+            [x0, y0 + t],
+        ]
+    } else {
+        vec![
+            [x1, y0],
+            [x0, y0],
+            [x0, y1],
+            [x1, y1],
+            [x1, y1 - t],
+            [x0 + t, y1 - t],
+            [x0 + t, y0 + t],
+            [x1, y0 + t],
+        ]
+    };
+    if rng.random_bool(0.4) {
+        // Start inside the trap.
+        f.start = Vec2::new(c.x + rng.random_range(-0.2..0.2) * uw, c.y);
+    }
+    let mut obs = vec![Obstacle {
+        name: Some("u".into()),
+        shape: Shape::Polygon {
+            points: pts.into_iter().map(|[x, y]| Vec2::new(x, y)).collect(),
+        },
+    }];
+    let n = rng.random_range(0..6);
+    obs.extend(clutter(rng, n, w, h, 1.0));
+    obs
+}
+
+/// A column of discs of radius 4-14 across the middle, bottom to top, with gaps of 0.8 to
+/// 3 times the inflated robot's width between them (the narrow ones it cannot pass).
+fn disc_gap(rng: &mut ChaCha8Rng, f: &Frame, infl: f64) -> Vec<Obstacle> {
+    let x = 0.5 * f.w;
+    let mut y = 0.0;
+    let mut obs = Vec::new();
+    while y < f.h {
+        let r = rng.random_range(4.0..14.0);
+        let gap = 2.0 * infl * rng.random_range(0.8..3.0);
+        obs.push(disc(Vec2::new(x + rng.random_range(-3.0..3.0), y + r), r));
+        y += 2.0 * r + gap;
+    }
+    obs
+}
+
+/// A wall across the world with a slit 5-30 % wider than the inflated robot near the
+/// middle and a wide door near the top or the bottom; up to 7 pieces of clutter about.
+fn slit(rng: &mut ChaCha8Rng, f: &Frame, infl: f64) -> Vec<Obstacle> {
+    let (w, h) = (f.w, f.h);
+    let x = rng.random_range(0.35..0.65) * w;
+    let t = rng.random_range(1.0..4.0);
+    let slit = 2.0 * infl * rng.random_range(1.05..1.3);
+    let door = rng.random_range(4.0..8.0) * infl;
+    let ys = rng.random_range(0.3..0.7) * h;
+    let yd = if rng.random_bool(0.5) {
+        rng.random_range(0.05..0.2) * h
+    } else {
+        rng.random_range(0.8..0.95) * h
+    };
+    // Wall pieces between the openings, sorted bottom to top.
+    let mut cuts = [
+        (ys - slit / 2.0, ys + slit / 2.0),
+        (yd - door / 2.0, yd + door / 2.0),
+    ];
+    cuts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut obs = Vec::new();
+    let mut lo = 0.0f64;
+    for (a, b) in cuts.into_iter().chain([(h, h)]) {
+        if a > lo {
+            obs.push(rect(
+                Vec2::new(x, (lo + a) / 2.0),
+                Vec2::new(t, a - lo),
+                0.0,
+            ));
+        }
+        lo = lo.max(b);
+    }
+    let n = rng.random_range(0..8);
+    obs.extend(clutter(rng, n, w, h, 1.0));
+    obs
+}
+
+/// 15-40 pieces of clutter, the start near the lower-left corner and the goal near the
+/// upper-right one (a diagonal through all of it).
+fn corner_to_corner_clutter(rng: &mut ChaCha8Rng, f: &mut Frame) -> Vec<Obstacle> {
+    f.start = Vec2::new(rng.random_range(3.0..8.0), rng.random_range(3.0..8.0));
+    f.goal = Vec2::new(
+        f.w - rng.random_range(3.0..8.0),
+        f.h - rng.random_range(3.0..8.0),
+    );
+    let n = rng.random_range(15..=40);
+    clutter(rng, n, f.w, f.h, 1.5)
+}
+
+/// 3-6 walls tilted up to 15 degrees, evenly spaced, from the bottom and the top in turn,
+/// each 60-85 % of the height: the way snakes round their free ends.
+fn baffles(rng: &mut ChaCha8Rng, f: &Frame) -> Vec<Obstacle> {
+    let (w, h) = (f.w, f.h);
+    let k = rng.random_range(3..=6);
+    let t = rng.random_range(1.0..3.0);
+    (0..k)
+        .map(|i| {
+            let x = w * (i as f64 + 1.0) / (k as f64 + 1.0);
+            let len = h * rng.random_range(0.6..0.85);
+            let y = if i % 2 == 0 { len / 2.0 } else { h - len / 2.0 };
+            let tilt = rng.random_range(-15.0..15.0);
+            rect(Vec2::new(x, y), Vec2::new(t, len), tilt)
+        })
+        .collect()
+}
+
+/// The large map: 300 x 200 at cell 0.25 whatever the frame drew, the ends near the left
+/// and right sides, and 60-120 pieces of clutter of 2.5 times the usual size.
+fn large(rng: &mut ChaCha8Rng, f: &mut Frame) -> Vec<Obstacle> {
+    (f.w, f.h, f.cell) = (300.0, 200.0, 0.25);
+    f.start = Vec2::new(rng.random_range(3.0..10.0), rng.random_range(3.0..197.0));
+    f.goal = Vec2::new(rng.random_range(290.0..297.0), rng.random_range(3.0..197.0));
+    let n = rng.random_range(60..=120);
+    clutter(rng, n, f.w, f.h, 2.5)
 }
