@@ -83,6 +83,25 @@ fn read_image_bytes(path: &Path) -> std::result::Result<Vec<u8>, String> {
 /// corner is at `origin` (x, y; a yaw other than 0 is refused, since a rotated map frame
 /// cannot be an axis-aligned world).
 pub fn read_ros(file: &Path) -> Result<GridMap> {
+    let y = read_yaml(file)?;
+    let mode = y.mode.as_deref().unwrap_or("trinary");
+    let img_path = image_file(&file.parent().unwrap_or(Path::new(".")).join(&y.image));
+    let img = read_image(&img_path)?;
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    let occupied = occupancy(&img, &y, mode);
+    Ok(GridMap {
+        resolution: y.resolution as f64,
+        origin: Vec2::new(y.origin[0] as f64, y.origin[1] as f64),
+        // map_server's resolution is metres per pixel.
+        units: Some("m".into()),
+        ..GridMap::new(stem(file), w, h, occupied)
+    })
+}
+
+/// The map's YAML, parsed and checked: a resolution and an origin a world can have, a yaw
+/// of 0, thresholds in [0, 1] in order, and a mode map_server knows. Every error names
+/// the YAML file (the image's come later and name the image).
+fn read_yaml(file: &Path) -> Result<RosYaml> {
     let text = read(file)?;
     let y: RosYaml = serde_yaml_ng::from_str(&text).map_err(|e| {
         bad(
@@ -101,23 +120,51 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
             ),
         ));
     }
-    if y.origin.len() != 3 {
-        return Err(bad(file, None, "origin: expected [x, y, yaw]"));
-    }
-    if y.origin[2].abs() > 1e-9 {
+    check_origin(file, &y.origin)?;
+    check_thresholds(file, &y)?;
+    if !y.origin.iter().all(|v| v.is_finite()) {
         return Err(bad(
             file,
             None,
-            format!("origin: a yaw of {} is not supported (0 only)", y.origin[2]),
+            "origin: x, y and yaw must be finite numbers",
         ));
     }
-    if !(y.origin[0].abs() <= MAX_LENGTH && y.origin[1].abs() <= MAX_LENGTH) {
+    let mode = y.mode.as_deref().unwrap_or("trinary");
+    if !matches!(mode, "trinary" | "scale" | "raw") {
+        return Err(bad(
+            file,
+            None,
+            format!("mode: unknown mode {mode:?} (trinary, scale or raw)"),
+        ));
+    }
+    Ok(y)
+}
+
+/// `origin` is [x, y, yaw], the yaw 0 (a rotated map frame cannot be an axis-aligned
+/// world), x and y within the largest length a world may have.
+fn check_origin(file: &Path, origin: &[f64]) -> Result<()> {
+    if origin.len() != 3 {
+        return Err(bad(file, None, "origin: expected [x, y, yaw]"));
+    }
+    if origin[2].abs() > 1e-9 {
+        return Err(bad(
+            file,
+            None,
+            format!("origin: a yaw of {} is not supported (0 only)", origin[2]),
+        ));
+    }
+    if !(origin[0].abs() <= MAX_LENGTH && origin[1].abs() <= MAX_LENGTH) {
         return Err(bad(
             file,
             None,
             format!("origin: x and y must be finite and within +-{MAX_LENGTH:e}"),
         ));
     }
+    Ok(())
+}
+
+/// Both thresholds in [0, 1], the free one not above the occupied one.
+fn check_thresholds(file: &Path, y: &RosYaml) -> Result<()> {
     for (key, v) in [
         ("occupied_thresh", y.occupied_thresh),
         ("free_thresh", y.free_thresh),
@@ -140,28 +187,18 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
             ),
         ));
     }
-    if !y.origin.iter().all(|v| v.is_finite()) {
-        return Err(bad(
-            file,
-            None,
-            "origin: x, y and yaw must be finite numbers",
-        ));
-    }
-    let mode = y.mode.as_deref().unwrap_or("trinary");
-    if !matches!(mode, "trinary" | "scale" | "raw") {
-        return Err(bad(
-            file,
-            None,
-            format!("mode: unknown mode {mode:?} (trinary, scale or raw)"),
-        ));
-    }
-    let img_path = image_file(&file.parent().unwrap_or(Path::new(".")).join(&y.image));
+    Ok(())
+}
+
+/// The map image at `img_path` (gzipped or not), decoded only once its header's size has
+/// passed the cell limit: a small file that claims a huge image costs nothing.
+fn read_image(img_path: &Path) -> Result<image::DynamicImage> {
     let img_err = |e: &dyn std::fmt::Display| Error::Input {
-        file: Some(img_path.clone()),
+        file: Some(img_path.to_path_buf()),
         location: None,
         what: format!("cannot read the map image: {e}"),
     };
-    let bytes = read_image_bytes(&img_path).map_err(|e| img_err(&e))?;
+    let bytes = read_image_bytes(img_path).map_err(|e| img_err(&e))?;
     let reader = || {
         image::ImageReader::new(std::io::Cursor::new(&bytes[..]))
             .with_guessed_format()
@@ -172,8 +209,13 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
     if iw == 0 || ih == 0 {
         return Err(img_err(&format!("the image is {iw} x {ih} pixels: empty")));
     }
-    check_cells(&img_path, iw as usize, ih as usize)?;
-    let img = reader()?.decode().map_err(|e| img_err(&e))?;
+    check_cells(img_path, iw as usize, ih as usize)?;
+    reader()?.decode().map_err(|e| img_err(&e))
+}
+
+/// Which cells of `img` are obstacles (occupied or unknown) under `y`'s thresholds and
+/// `mode`, row 0 at the bottom (the image's last row: the map frame's y points up).
+fn occupancy(img: &image::DynamicImage, y: &RosYaml, mode: &str) -> Vec<bool> {
     let (w, h) = (img.width() as usize, img.height() as usize);
     let has_alpha = img.color().has_alpha();
     // map_server's reading of one pixel: its grey value `v` (the mean of r, g, b for a
@@ -214,13 +256,7 @@ pub fn read_ros(file: &Path) -> Result<GridMap> {
             occupied[(h - 1 - yy as usize) * w + x as usize] = occupied_at(v, has_alpha && a == 0);
         }
     }
-    Ok(GridMap {
-        resolution: y.resolution as f64,
-        origin: Vec2::new(y.origin[0] as f64, y.origin[1] as f64),
-        // map_server's resolution is metres per pixel.
-        units: Some("m".into()),
-        ..GridMap::new(stem(file), w, h, occupied)
-    })
+    occupied
 }
 
 #[cfg(test)]
