@@ -115,6 +115,42 @@ fn load(args: &ValidateArgs) -> Result<(World, bool)> {
 }
 
 fn run_inner(args: &ValidateArgs) -> Result<i32> {
+    check_flags(args)?;
+    let (world, has_endpoints) = load(args)?;
+    // Every path is read before any is checked: a bad file is bad input, exit 2, whatever
+    // the others say.
+    let files = args
+        .paths
+        .iter()
+        .map(|f| read_path(f, args.format).map(|p| (f, p)))
+        .collect::<Result<Vec<_>>>()?;
+    let validator = Validator::new(&world);
+    let rows: Vec<Row> = files
+        .into_iter()
+        .map(|(file, pf)| validate_file(args, &validator, &world, has_endpoints, file, pf))
+        .collect();
+    let summary = Summary::of(&rows);
+    let worst = rows
+        .iter()
+        .map(|r| r.validation.verdict)
+        .min()
+        .unwrap_or(Verdict::Valid);
+    if args.json {
+        print_json(args, &world, &rows, &summary, worst)?;
+    } else {
+        for r in &rows {
+            print_row(r);
+        }
+        if rows.len() > 1 {
+            summary.print();
+        }
+    }
+    Ok(exit_of(worst).code())
+}
+
+/// The checks' flags, before any file is read: tolerances and the shortest segment finite
+/// and >= 0, the sharpest turn between 0 and 180 degrees.
+fn check_flags(args: &ValidateArgs) -> Result<()> {
     for (flag, v) in [
         ("--start-tolerance", args.start_tolerance),
         ("--goal-tolerance", args.goal_tolerance),
@@ -133,117 +169,127 @@ fn run_inner(args: &ValidateArgs) -> Result<i32> {
             "--max-turn-deg: must be between 0 and 180, got {a}"
         )));
     }
-    let (world, has_endpoints) = load(args)?;
-    // Every path is read before any is checked: a bad file is bad input, exit 2, whatever
-    // the others say.
-    let files = args
-        .paths
-        .iter()
-        .map(|f| read_path(f, args.format).map(|p| (f, p)))
-        .collect::<Result<Vec<_>>>()?;
-    let validator = Validator::new(&world);
-    let mut rows = Vec::with_capacity(files.len());
-    for (file, pf) in files {
-        let mut checks = Checks {
-            start: args.start,
-            goal: args.goal,
-            start_tolerance: args.start_tolerance,
-            goal_tolerance: args.goal_tolerance,
-            max_turn_deg: args.max_turn_deg,
-            min_segment: args.min_segment,
-            reject_duplicates: args.reject_duplicates,
-            optimum: !args.no_optimum,
-        };
-        let unknown_start = !has_endpoints && args.start.is_none();
-        let unknown_goal = !has_endpoints && args.goal.is_none();
-        // With no start or goal to check against, the path's own end stands for it.
-        if unknown_start {
-            checks.start = pf.points.first().copied();
-        }
-        if unknown_goal {
-            checks.goal = pf.points.last().copied();
-        }
-        let mut v = validator.validate(&pf.points, &checks);
-        if unknown_start || unknown_goal {
-            v.warnings.push(format!(
-                "{} names no start or goal: give --start and --goal to check the path's ends",
-                args.world.display()
-            ));
-        }
-        if let Some(w) = &pf.world
-            && *w != world.spec.name
-        {
-            v.warnings.push(format!(
-                "the path file says it was planned on world {w:?}, this is {:?}",
-                world.spec.name
-            ));
-        }
-        if let Some(f) = &pf.frame
-            && !f.is_empty()
-            && f != "map"
-        {
-            v.warnings.push(format!(
-                "the path is given in frame {f:?}; the world's coordinates are the map frame's"
-            ));
-        }
-        rows.push(Row {
-            file: file.display().to_string(),
-            format: pf.format.name(),
-            validation: v,
-        });
-    }
-    let mut summary = Summary {
-        paths: rows.len(),
-        ..Summary::default()
+    Ok(())
+}
+
+/// One path file's row: the validator's report with the flags' checks, and the warnings
+/// only the command can give (a map with no ends to check against, a path planned on
+/// another world or given in another frame).
+fn validate_file(
+    args: &ValidateArgs,
+    validator: &Validator,
+    world: &World,
+    has_endpoints: bool,
+    file: &std::path::Path,
+    pf: antnav::path::PathFile,
+) -> Row {
+    let mut checks = Checks {
+        start: args.start,
+        goal: args.goal,
+        start_tolerance: args.start_tolerance,
+        goal_tolerance: args.goal_tolerance,
+        max_turn_deg: args.max_turn_deg,
+        min_segment: args.min_segment,
+        reject_duplicates: args.reject_duplicates,
+        optimum: !args.no_optimum,
     };
-    for r in &rows {
-        match r.validation.verdict {
-            Verdict::Valid => summary.valid += 1,
-            Verdict::Outside => summary.outside += 1,
-            Verdict::Disconnected => summary.disconnected += 1,
-            Verdict::Collision => summary.collision += 1,
-            Verdict::Infeasible => summary.infeasible += 1,
-        }
+    let unknown_start = !has_endpoints && args.start.is_none();
+    let unknown_goal = !has_endpoints && args.goal.is_none();
+    // With no start or goal to check against, the path's own end stands for it.
+    if unknown_start {
+        checks.start = pf.points.first().copied();
     }
-    summary.invalid = summary.paths - summary.valid;
-    let worst = rows
-        .iter()
-        .map(|r| r.validation.verdict)
-        .min()
-        .unwrap_or(Verdict::Valid);
-    if args.json {
-        let doc = serde_json::json!({
-            "world": world.spec.name,
-            "world_file": args.world.display().to_string(),
-            "valid": worst == Verdict::Valid,
-            "verdict": worst,
-            "paths": rows,
-            "summary": summary,
-        });
+    if unknown_goal {
+        checks.goal = pf.points.last().copied();
+    }
+    let mut v = validator.validate(&pf.points, &checks);
+    if unknown_start || unknown_goal {
+        v.warnings.push(format!(
+            "{} names no start or goal: give --start and --goal to check the path's ends",
+            args.world.display()
+        ));
+    }
+    if let Some(w) = &pf.world
+        && *w != world.spec.name
+    {
+        v.warnings.push(format!(
+            "the path file says it was planned on world {w:?}, this is {:?}",
+            world.spec.name
+        ));
+    }
+    if let Some(f) = &pf.frame
+        && !f.is_empty()
+        && f != "map"
+    {
+        v.warnings.push(format!(
+            "the path is given in frame {f:?}; the world's coordinates are the map frame's"
+        ));
+    }
+    Row {
+        file: file.display().to_string(),
+        format: pf.format.name(),
+        validation: v,
+    }
+}
+
+impl Summary {
+    /// How many of `rows` got each verdict.
+    fn of(rows: &[Row]) -> Self {
+        let mut summary = Summary {
+            paths: rows.len(),
+            ..Summary::default()
+        };
+        for r in rows {
+            match r.validation.verdict {
+                Verdict::Valid => summary.valid += 1,
+                Verdict::Outside => summary.outside += 1,
+                Verdict::Disconnected => summary.disconnected += 1,
+                Verdict::Collision => summary.collision += 1,
+                Verdict::Infeasible => summary.infeasible += 1,
+            }
+        }
+        summary.invalid = summary.paths - summary.valid;
+        summary
+    }
+
+    /// The text report's last line, under several paths' rows.
+    fn print(&self) {
         outln!(
-            "{}",
-            antnav::output::report_json(&doc)
-                .map_err(|e| Error::output(format!("cannot encode the report: {e}")))?
+            "{} paths: {} valid, {} invalid ({} outside, {} disconnected, {} collision, {} \
+             infeasible)",
+            self.paths,
+            self.valid,
+            self.invalid,
+            self.outside,
+            self.disconnected,
+            self.collision,
+            self.infeasible
         );
-    } else {
-        for r in &rows {
-            print_row(r);
-        }
-        if rows.len() > 1 {
-            outln!(
-                "{} paths: {} valid, {} invalid ({} outside, {} disconnected, {} collision, {} \
-                 infeasible)",
-                summary.paths,
-                summary.valid,
-                summary.invalid,
-                summary.outside,
-                summary.disconnected,
-                summary.collision,
-                summary.infeasible
-            );
-        }
     }
-    Ok(exit_of(worst).code())
+}
+
+/// `--json`'s one document: the world, the worst verdict, every path's row, the summary.
+fn print_json(
+    args: &ValidateArgs,
+    world: &World,
+    rows: &[Row],
+    summary: &Summary,
+    worst: Verdict,
+) -> Result<()> {
+    let doc = serde_json::json!({
+        "world": world.spec.name,
+        "world_file": args.world.display().to_string(),
+        "valid": worst == Verdict::Valid,
+        "verdict": worst,
+        "paths": rows,
+        "summary": summary,
+    });
+    outln!(
+        "{}",
+        antnav::output::report_json(&doc)
+            .map_err(|e| Error::output(format!("cannot encode the report: {e}")))?
+    );
+    Ok(())
 }
 
 /// The verdict's exit code (a contract, see the README): 0 valid, 4 collision, 6 leaves the
