@@ -209,88 +209,19 @@ fn job_options(args: &SimulateArgs) -> Result<(JobOptions, Option<antnav::path::
 fn run_inner(args: &SimulateArgs) -> Result<i32> {
     let input = input_of(args)?;
     let (opts, path_file) = job_options(args)?;
-    let job = job::run(&input, &opts).map_err(|e| match (&args.path, e) {
-        (
-            Some(file),
-            Error::Input {
-                file: None,
-                location,
-                what,
-            },
-        ) if what.starts_with("--path") => Error::Input {
-            file: Some(file.clone()),
-            location,
-            what,
-        },
-        (_, e) => e,
-    })?;
+    let mut job = job::run(&input, &opts).map_err(|e| in_path_file(args, e))?;
     for w in &job.warnings {
         errln!("antnav: warning: {}: {w}", input.display());
     }
     if let (Some(file), Some(v)) = (&args.path, &job.validation) {
-        // The verdict comes before the run, on stderr: the run's own output stays as it was.
-        errln!(
-            "antnav: path check of {}: {}: {}",
-            file.display(),
-            if v.valid { "valid" } else { v.verdict.name() },
-            v.headline()
-        );
-        for w in &v.warnings {
-            errln!("antnav: warning: {w}");
-        }
-        if let Some(named) = path_file.as_ref().and_then(|p| p.world.as_ref())
-            && *named != job.world.spec.name
-        {
-            errln!(
-                "antnav: warning: {} says it was planned on world {named:?}, this is {:?}",
-                file.display(),
-                job.world.spec.name
-            );
-        }
+        print_path_check(file, v, path_file.as_ref(), &job.world.spec.name);
     }
     if let Some(html) = &args.pictures.html {
-        let page = antnav::render::replay::run_page(&job)?;
-        write_atomic(html, page.as_bytes())?;
-        errln!(
-            "antnav: wrote {} ({} KB)",
-            html.display(),
-            page.len().div_ceil(1024)
-        );
+        write_replay(html, &job)?;
     }
-    let extra: Vec<(Vec<antnav::math::Vec2>, String)> = job
-        .replans
-        .iter()
-        .filter(|r| r.found)
-        .map(|r| (r.path.clone(), format!("replan at t = {:.1} s", r.t)))
-        .collect();
-    let Some(outcome) = job.outcome else {
-        draw(
-            &args.pictures,
-            &job.world,
-            &job.grid,
-            job.first.as_ref(),
-            &job.plan,
-            None,
-            (&extra, &job.sensed_cells),
-        )?;
-        if args.json {
-            let doc = serde_json::json!({
-                "reached_goal": false,
-                "end_reason": "no_path",
-                "collisions": [],
-                "events": job.events,
-                "replans": job.replans,
-                "plan": job.plan,
-            });
-            outln!("{}", antnav::output::report_json(&doc).unwrap_or_default());
-        } else {
-            super::plan::print_summary(&input, &job.plan);
-        }
-        return Ok(if job.plan.refused {
-            Exit::Refused.code()
-        } else {
-            Exit::NoPath.code()
-        });
+    let extra = replan_paths(&job);
+    let Some(outcome) = job.outcome.take() else {
+        return no_path(args, &input, &job, &extra);
     };
     if let Some(csv) = &args.trajectory {
         write_atomic(csv, &trajectory_csv(&outcome.trajectory)?)?;
@@ -305,31 +236,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
         (&extra, &job.sensed_cells),
     )?;
     let code = exit_code(&outcome);
-    let knowledge = job
-        .world
-        .spec
-        .robot
-        .sensor
-        .as_ref()
-        .map(|s| s.knowledge)
-        .unwrap_or_default();
-    let planned_length = job.plan.length;
-    let report = SimulateReport {
-        driven_minus_planned: planned_length.map(|l| outcome.distance - l),
-        outcome,
-        robot: job.drive,
-        controller: job.controller,
-        dt: args.drive.dt,
-        events: job.events,
-        replans: job.replans,
-        stops: job.stops,
-        sensed: job.sensed,
-        knowledge,
-        planned_length,
-        plan: job.plan,
-        validation: job.validation,
-        warnings: job.warnings,
-    };
+    let report = SimulateReport::new(job, outcome, args.drive.dt);
     if args.json {
         let s = antnav::output::report_json(&report)
             .map_err(|e| Error::output(format!("cannot encode the report: {e}")))?;
@@ -338,6 +245,142 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
         print_summary(&input, &report);
     }
     Ok(code)
+}
+
+/// A `--path` mistake the job found names the `--path` file (the job knows only its
+/// points); every other error is the job's as it is.
+fn in_path_file(args: &SimulateArgs, e: Error) -> Error {
+    match (&args.path, e) {
+        (
+            Some(file),
+            Error::Input {
+                file: None,
+                location,
+                what,
+            },
+        ) if what.starts_with("--path") => Error::Input {
+            file: Some(file.clone()),
+            location,
+            what,
+        },
+        (_, e) => e,
+    }
+}
+
+/// The static check of a given `--path` file, on stderr before the run (so the run's own
+/// output stays as it was): the verdict, its warnings, and a path planned on another world.
+fn print_path_check(
+    file: &Path,
+    v: &antnav::validate::Validation,
+    path_file: Option<&antnav::path::PathFile>,
+    world: &str,
+) {
+    errln!(
+        "antnav: path check of {}: {}: {}",
+        file.display(),
+        if v.valid { "valid" } else { v.verdict.name() },
+        v.headline()
+    );
+    for w in &v.warnings {
+        errln!("antnav: warning: {w}");
+    }
+    if let Some(named) = path_file.and_then(|p| p.world.as_ref())
+        && named != world
+    {
+        errln!(
+            "antnav: warning: {} says it was planned on world {named:?}, this is {world:?}",
+            file.display()
+        );
+    }
+}
+
+/// `--html`: the run's replay page, and a note of its size on stderr.
+fn write_replay(html: &Path, job: &job::JobResult) -> Result<()> {
+    let page = antnav::render::replay::run_page(job)?;
+    write_atomic(html, page.as_bytes())?;
+    errln!(
+        "antnav: wrote {} ({} KB)",
+        html.display(),
+        page.len().div_ceil(1024)
+    );
+    Ok(())
+}
+
+/// The replans that found a path, each with its label, drawn over the first plan.
+fn replan_paths(job: &job::JobResult) -> Vec<(Vec<antnav::math::Vec2>, String)> {
+    job.replans
+        .iter()
+        .filter(|r| r.found)
+        .map(|r| (r.path.clone(), format!("replan at t = {:.1} s", r.t)))
+        .collect()
+}
+
+/// No path to drive: the pictures and the plan's report (or a short JSON document saying
+/// `no_path`), exit 3, or the refusal's code when the planner refused the input.
+fn no_path(
+    args: &SimulateArgs,
+    input: &Path,
+    job: &job::JobResult,
+    extra: &[(Vec<antnav::math::Vec2>, String)],
+) -> Result<i32> {
+    draw(
+        &args.pictures,
+        &job.world,
+        &job.grid,
+        job.first.as_ref(),
+        &job.plan,
+        None,
+        (extra, &job.sensed_cells),
+    )?;
+    if args.json {
+        let doc = serde_json::json!({
+            "reached_goal": false,
+            "end_reason": "no_path",
+            "collisions": [],
+            "events": job.events,
+            "replans": job.replans,
+            "plan": job.plan,
+        });
+        outln!("{}", antnav::output::report_json(&doc).unwrap_or_default());
+    } else {
+        super::plan::print_summary(input, &job.plan);
+    }
+    Ok(if job.plan.refused {
+        Exit::Refused.code()
+    } else {
+        Exit::NoPath.code()
+    })
+}
+
+impl SimulateReport {
+    /// The report of `job`'s run, its `outcome` taken out of it, stepped at `dt`.
+    fn new(job: job::JobResult, outcome: SimOutcome, dt: f64) -> Self {
+        let knowledge = job
+            .world
+            .spec
+            .robot
+            .sensor
+            .as_ref()
+            .map(|s| s.knowledge)
+            .unwrap_or_default();
+        let planned_length = job.plan.length;
+        SimulateReport {
+            driven_minus_planned: planned_length.map(|l| outcome.distance - l),
+            outcome,
+            robot: job.drive,
+            controller: job.controller,
+            dt,
+            events: job.events,
+            replans: job.replans,
+            stops: job.stops,
+            sensed: job.sensed,
+            knowledge,
+            planned_length,
+            plan: job.plan,
+            validation: job.validation,
+            warnings: job.warnings,
+        }
+    }
 }
 
 /// 0 reached without collision, 4 collision, 5 not reached.
@@ -351,8 +394,9 @@ pub fn exit_code(o: &SimOutcome) -> i32 {
     }
 }
 
+/// The text report: the plan, the run's timeline, the robot, how the run ended, its
+/// safety record and collisions (the first five), and the wall time.
 fn print_summary(path: &Path, r: &SimulateReport) {
-    use antnav::output::num;
     let o = &r.outcome;
     let p = &r.plan;
     let u = super::unit(p.units.as_deref());
@@ -366,97 +410,10 @@ fn print_summary(path: &Path, r: &SimulateReport) {
         clearance(p.min_clearance.unwrap_or(f64::NAN)),
         p.plan_ms
     );
-    // One timeline in time order: events, what the sensor found, stops, replans.
-    let mut timeline: Vec<(f64, usize, String)> = Vec::new();
-    for e in &r.events {
-        let effect = if e.blocked_path {
-            ", blocks the path"
-        } else if r.knowledge == antnav::world::Knowledge::Sensed {
-            " (the robot is not told)"
-        } else {
-            ": path unaffected"
-        };
-        timeline.push((
-            e.t,
-            0,
-            format!(
-                "  event    t = {:.2} s: {} {}{}{}",
-                e.t,
-                e.kind,
-                e.obstacle,
-                if e.on_robot {
-                    ", lands on the robot"
-                } else {
-                    ""
-                },
-                effect
-            ),
-        ));
-    }
-    for sn in &r.sensed {
-        timeline.push((
-            sn.t,
-            1,
-            format!(
-                "  sensed   t = {:.2} s: {} ({}) at ({:.2}, {:.2})",
-                sn.t, sn.obstacle, sn.kind, sn.x, sn.y
-            ),
-        ));
-    }
-    for st in &r.stops {
-        timeline.push((
-            st.t,
-            2,
-            format!(
-                "  stop     t = {:.2} s for {:.2} s: {}",
-                st.t,
-                st.duration,
-                st.reason.replace('_', " ")
-            ),
-        ));
-    }
-    for rp in &r.replans {
-        let result = match rp.length {
-            Some(l) => format!("length {l:.2}{u}"),
-            None => "no path".into(),
-        };
-        timeline.push((
-            rp.t,
-            3,
-            format!(
-                "  replan   t = {:.2} s at ({:.2}, {:.2}) ({}, {}: {}): {}, {:.1} ms, valid from iteration {}",
-                rp.t,
-                rp.x,
-                rp.y,
-                if rp.warm { "warm" } else { "cold" },
-                rp.trigger,
-                rp.cause,
-                result,
-                rp.plan_ms,
-                rp.iterations_to_valid
-                    .map(|i| i.to_string())
-                    .unwrap_or_else(|| "-".into())
-            ),
-        ));
-    }
-    timeline.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    for (_, _, line) in &timeline {
+    for line in timeline(r, &u) {
         outln!("{line}");
     }
-    // Speeds per second, accelerations per second squared, of the world's unit.
-    let (per_s, per_s2) = match p.units.as_deref() {
-        Some(x) => (format!(" {x}/s"), format!(" {x}/s²")),
-        None => (" /s".to_string(), " /s²".to_string()),
-    };
-    outln!(
-        "  robot    radius {}{u}, wheel base {}{u}, top wheel speed {}{per_s}, accel {}{per_s2}, \
-         cruise {}{per_s}",
-        num(r.robot.radius),
-        num(r.robot.wheel_base),
-        num(r.robot.max_wheel_speed),
-        num(r.robot.max_wheel_accel),
-        num(r.controller.desired_speed)
-    );
+    print_robot(r, &u);
     outln!(
         "  run      {} after {:.2} s ({} steps of {:.4} s), travelled {:.2}{u}",
         o.end_reason.name(),
@@ -482,4 +439,107 @@ fn print_summary(path: &Path, r: &SimulateReport) {
         );
     }
     outln!("  time     {:.1} ms wall for the simulation", o.sim_ms);
+}
+
+/// The run's happenings as one timeline in time order, lengths in unit `u`: events, what
+/// the sensor found, the collision monitor's stops, replans (at the same time, in that
+/// order: an event is what a replan answers).
+fn timeline(r: &SimulateReport, u: &str) -> Vec<String> {
+    let mut timeline: Vec<(f64, usize, String)> = Vec::new();
+    for e in &r.events {
+        timeline.push((e.t, 0, event_line(e, r.knowledge)));
+    }
+    for sn in &r.sensed {
+        timeline.push((
+            sn.t,
+            1,
+            format!(
+                "  sensed   t = {:.2} s: {} ({}) at ({:.2}, {:.2})",
+                sn.t, sn.obstacle, sn.kind, sn.x, sn.y
+            ),
+        ));
+    }
+    for st in &r.stops {
+        timeline.push((
+            st.t,
+            2,
+            format!(
+                "  stop     t = {:.2} s for {:.2} s: {}",
+                st.t,
+                st.duration,
+                st.reason.replace('_', " ")
+            ),
+        ));
+    }
+    for rp in &r.replans {
+        timeline.push((rp.t, 3, replan_line(rp, u)));
+    }
+    timeline.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    timeline.into_iter().map(|(_, _, line)| line).collect()
+}
+
+/// A what-if event's line: what happened to which obstacle, and what it did to the path
+/// (a robot that only senses is not told of it).
+fn event_line(e: &EventRecord, knowledge: antnav::world::Knowledge) -> String {
+    let effect = if e.blocked_path {
+        ", blocks the path"
+    } else if knowledge == antnav::world::Knowledge::Sensed {
+        " (the robot is not told)"
+    } else {
+        ": path unaffected"
+    };
+    format!(
+        "  event    t = {:.2} s: {} {}{}{}",
+        e.t,
+        e.kind,
+        e.obstacle,
+        if e.on_robot {
+            ", lands on the robot"
+        } else {
+            ""
+        },
+        effect
+    )
+}
+
+/// A replan's line: where, warm or cold, why, what it found (lengths in unit `u`), and
+/// from which colony iteration its path was valid.
+fn replan_line(rp: &ReplanRecord, u: &str) -> String {
+    let result = match rp.length {
+        Some(l) => format!("length {l:.2}{u}"),
+        None => "no path".into(),
+    };
+    format!(
+        "  replan   t = {:.2} s at ({:.2}, {:.2}) ({}, {}: {}): {}, {:.1} ms, valid from iteration {}",
+        rp.t,
+        rp.x,
+        rp.y,
+        if rp.warm { "warm" } else { "cold" },
+        rp.trigger,
+        rp.cause,
+        result,
+        rp.plan_ms,
+        rp.iterations_to_valid
+            .map(|i| i.to_string())
+            .unwrap_or_else(|| "-".into())
+    )
+}
+
+/// The robot's line: its drive's geometry and limits and the controller's cruise speed,
+/// speeds per second and accelerations per second squared of the world's unit `u`.
+fn print_robot(r: &SimulateReport, u: &str) {
+    use antnav::output::num;
+    let (per_s, per_s2) = match r.plan.units.as_deref() {
+        Some(x) => (format!(" {x}/s"), format!(" {x}/s²")),
+        None => (" /s".to_string(), " /s²".to_string()),
+    };
+    outln!(
+        "  robot    radius {}{u}, wheel base {}{u}, top wheel speed {}{per_s}, accel {}{per_s2}, \
+         cruise {}{per_s}",
+        num(r.robot.radius),
+        num(r.robot.wheel_base),
+        num(r.robot.max_wheel_speed),
+        num(r.robot.max_wheel_accel),
+        num(r.controller.desired_speed)
+    );
 }
