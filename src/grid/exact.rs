@@ -952,105 +952,28 @@ mod tests {
             let g = Grid::from_world(&w);
             assert_eq!(why_not_cell_exact(&w, &g), None, "seed {seed}");
             let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed + 100);
-            let size = Vec2::new(cols as f64, rows as f64) * res;
-            let point = |rng: &mut rand::rngs::ChaCha8Rng| -> Vec2 {
-                let u = Vec2::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0)) * size;
-                match rng.random_range(0..3) {
-                    // A cell centre.
-                    0 => origin + ((u / res).floor() + Vec2::splat(0.5)) * res,
-                    // Next to a cell corner.
-                    1 => {
-                        origin
-                            + ((u / res).round()
-                                + Vec2::new(
-                                    rng.random_range(-1e-3..1e-3),
-                                    rng.random_range(-1e-3..1e-3),
-                                ))
-                                * res
-                    }
-                    _ => origin + u,
-                }
+            let map = MapFrame {
+                origin,
+                size: Vec2::new(cols as f64, rows as f64) * res,
+                res,
             };
             let (mut clear, mut blocked, mut triangles) = (0, 0, 0);
             for _ in 0..4000 {
-                let a = point(&mut rng);
-                // Mostly short segments: a long one across 30 % random walls is blocked.
-                let b = if rng.random_bool(0.8) {
-                    let d = Vec2::new(rng.random_range(-4.0..4.0), rng.random_range(-4.0..4.0));
-                    // Whole cells keep the kind of end (a centre, next to a corner).
-                    let step = if rng.random_bool(0.5) { d.round() } else { d };
-                    (a + step * res).clamp(origin, origin + size)
-                } else {
-                    point(&mut rng)
-                };
+                let a = map.point(&mut rng);
+                let b = map.segment_end(&mut rng, a);
                 let r = if rng.random_bool(0.5) {
                     1e-4
                 } else {
                     0.1 * res
                 };
-                // The truth: every blocked square and the border measured in f64.
-                let (p, q) = (g.to_units(a), g.to_units(b));
-                let mut gap = f64::MAX;
-                for (k, _) in g.blocked.iter().enumerate().filter(|(_, b)| **b) {
-                    let (i, j) = g.coords(k);
-                    gap = gap.min(segment_square_dist2(p, q, i as f64, j as f64).sqrt());
-                }
-                let border = w.border_distance(a).min(w.border_distance(b)) / res;
-                let gap = gap.min(border.max(0.0)) * res;
-                let truth = gap > r;
-                assert_eq!(
-                    g.exact_segment_clear(a, b, r),
-                    Some(truth),
-                    "seed {seed}: {a:?} -> {b:?}, r {r}, gap {gap}"
-                );
-                // And parry agrees where it is clear-cut: its GJK distances are off by up
-                // to 1e-5 of a segment's length (0 for a gap of 1.4e-4 along 12.7).
-                // (The border is left out: parry's test against its thick slabs missed a
-                // segment ending on it.)
-                let tol = 2e-5 * a.distance(b).max(res);
-                let off_border = border * res > r + tol;
-                if (gap - r).abs() > tol && off_border {
-                    assert_eq!(w.segment_clear(a, b, r), truth, "parry: {a:?} -> {b:?}");
-                }
-                if truth {
+                if segment_verdict_is_the_truth((&w, &g, res), (a, b), r, seed) {
                     clear += 1;
                 } else {
                     blocked += 1;
                 }
-                let c = point(&mut rng);
+                let c = map.point(&mut rng);
                 if a.distance(b) > 1e-3 && b.distance(c) > 1e-3 && a.distance(c) > 1e-3 {
-                    // The truth in f64 over every blocked square; parry agrees where it is
-                    // clear-cut. (Its intersection test calls thin triangles touching a box
-                    // that they miss, GJK's tolerance on the safe side, and its distances
-                    // round to 0 within 1e-5 of a corner.)
-                    let t = [g.to_units(a), g.to_units(b), g.to_units(c)];
-                    let meets = g.blocked.iter().enumerate().any(|(k, &bl)| {
-                        let (i, j) = g.coords(k);
-                        bl && triangle_meets_square(&t, i as f64, j as f64)
-                    });
-                    let inside = [a, b, c].iter().all(|&p| w.border_distance(p) > 0.0);
-                    assert_eq!(
-                        g.exact_triangle_clear(a, b, c),
-                        Some(!meets && inside),
-                        "seed {seed}: triangle {a:?} {b:?} {c:?}"
-                    );
-                    let tri = Triangle::new(a, b, c);
-                    let gap = w
-                        .query()
-                        .intersect_shape(Pose2::IDENTITY, &tri)
-                        .map(|(_, co)| {
-                            query::distance(co.position(), co.shape(), &Pose2::IDENTITY, &tri)
-                                .unwrap()
-                                .distance
-                        })
-                        .fold(f64::MAX, |m, d| m.min(d));
-                    let centroid = (a + b + c) / 3.0;
-                    let shrunk = |p: Vec2| centroid + (p - centroid) * 0.99;
-                    if gap > 1e-4 * res {
-                        assert!(!meets, "parry: {a:?} {b:?} {c:?} {gap}");
-                    } else if !w.triangle_clear(shrunk(a), shrunk(b), shrunk(c)) {
-                        assert!(meets, "parry: {a:?} {b:?} {c:?} meets deep");
-                    }
+                    triangle_verdict_is_the_truth((&w, &g, res), [a, b, c], seed);
                     triangles += 1;
                 }
             }
@@ -1059,6 +982,126 @@ mod tests {
                 "{clear} clear, {blocked} blocked"
             );
             assert!(triangles > 1000, "{triangles} triangles");
+        }
+    }
+
+    /// Where random points of [`the_grid_verdict_is_parrys_on_random_maps`] fall: a map of
+    /// `size` world units from `origin`, cells of `res`.
+    struct MapFrame {
+        origin: Vec2,
+        size: Vec2,
+        res: f64,
+    }
+
+    impl MapFrame {
+        /// A cell centre, a point next to a cell corner, or any point, a third of the time
+        /// each: the ends where the exact test's cases are.
+        fn point(&self, rng: &mut rand::rngs::ChaCha8Rng) -> Vec2 {
+            let (origin, res) = (self.origin, self.res);
+            let u = Vec2::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0)) * self.size;
+            match rng.random_range(0..3) {
+                // A cell centre.
+                0 => origin + ((u / res).floor() + Vec2::splat(0.5)) * res,
+                // Next to a cell corner.
+                1 => {
+                    origin
+                        + ((u / res).round()
+                            + Vec2::new(
+                                rng.random_range(-1e-3..1e-3),
+                                rng.random_range(-1e-3..1e-3),
+                            ))
+                            * res
+                }
+                _ => origin + u,
+            }
+        }
+
+        /// The far end of a segment from `a`: mostly within 4 cells (a long one across 30 %
+        /// random walls is blocked), else another random point.
+        fn segment_end(&self, rng: &mut rand::rngs::ChaCha8Rng, a: Vec2) -> Vec2 {
+            if rng.random_bool(0.8) {
+                let d = Vec2::new(rng.random_range(-4.0..4.0), rng.random_range(-4.0..4.0));
+                // Whole cells keep the kind of end (a centre, next to a corner).
+                let step = if rng.random_bool(0.5) { d.round() } else { d };
+                (a + step * self.res).clamp(self.origin, self.origin + self.size)
+            } else {
+                self.point(rng)
+            }
+        }
+    }
+
+    /// The grid `g` of the map `w` (cells of `res`): its verdict on the disc of radius `r`
+    /// swept from `a` to `b` is the truth,
+    /// every blocked square and the border measured in f64, and parry's where that is
+    /// clear-cut; returns whether the segment is clear.
+    fn segment_verdict_is_the_truth(
+        (w, g, res): (&World, &Grid, f64),
+        (a, b): (Vec2, Vec2),
+        r: f64,
+        seed: u64,
+    ) -> bool {
+        let (p, q) = (g.to_units(a), g.to_units(b));
+        let mut gap = f64::MAX;
+        for (k, _) in g.blocked.iter().enumerate().filter(|(_, b)| **b) {
+            let (i, j) = g.coords(k);
+            gap = gap.min(segment_square_dist2(p, q, i as f64, j as f64).sqrt());
+        }
+        let border = w.border_distance(a).min(w.border_distance(b)) / res;
+        let gap = gap.min(border.max(0.0)) * res;
+        let truth = gap > r;
+        assert_eq!(
+            g.exact_segment_clear(a, b, r),
+            Some(truth),
+            "seed {seed}: {a:?} -> {b:?}, r {r}, gap {gap}"
+        );
+        // And parry agrees where it is clear-cut: its GJK distances are off by up to 1e-5
+        // of a segment's length (0 for a gap of 1.4e-4 along 12.7). (The border is left
+        // out: parry's test against its thick slabs missed a segment ending on it.)
+        let tol = 2e-5 * a.distance(b).max(res);
+        let off_border = border * res > r + tol;
+        if (gap - r).abs() > tol && off_border {
+            assert_eq!(w.segment_clear(a, b, r), truth, "parry: {a:?} -> {b:?}");
+        }
+        truth
+    }
+
+    /// The grid `g` of the map `w` (cells of `res`): its verdict on the triangle `a b c` is
+    /// the truth in f64 over every blocked
+    /// square (and the border), and parry agrees where it is clear-cut. (Its intersection
+    /// test calls thin triangles touching a box that they miss, GJK's tolerance on the safe
+    /// side, and its distances round to 0 within 1e-5 of a corner.)
+    fn triangle_verdict_is_the_truth(
+        (w, g, res): (&World, &Grid, f64),
+        [a, b, c]: [Vec2; 3],
+        seed: u64,
+    ) {
+        let t = [g.to_units(a), g.to_units(b), g.to_units(c)];
+        let meets = g.blocked.iter().enumerate().any(|(k, &bl)| {
+            let (i, j) = g.coords(k);
+            bl && triangle_meets_square(&t, i as f64, j as f64)
+        });
+        let inside = [a, b, c].iter().all(|&p| w.border_distance(p) > 0.0);
+        assert_eq!(
+            g.exact_triangle_clear(a, b, c),
+            Some(!meets && inside),
+            "seed {seed}: triangle {a:?} {b:?} {c:?}"
+        );
+        let tri = Triangle::new(a, b, c);
+        let gap = w
+            .query()
+            .intersect_shape(Pose2::IDENTITY, &tri)
+            .map(|(_, co)| {
+                query::distance(co.position(), co.shape(), &Pose2::IDENTITY, &tri)
+                    .unwrap()
+                    .distance
+            })
+            .fold(f64::MAX, |m, d| m.min(d));
+        let centroid = (a + b + c) / 3.0;
+        let shrunk = |p: Vec2| centroid + (p - centroid) * 0.99;
+        if gap > 1e-4 * res {
+            assert!(!meets, "parry: {a:?} {b:?} {c:?} {gap}");
+        } else if !w.triangle_clear(shrunk(a), shrunk(b), shrunk(c)) {
+            assert!(meets, "parry: {a:?} {b:?} {c:?} meets deep");
         }
     }
 
