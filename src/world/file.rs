@@ -517,6 +517,8 @@ pub(crate) fn dynamic_into(
     Ok((idx, movers))
 }
 
+/// The `[[movers]]` entry `m`, the `i`th: its shape read as an obstacle's, then its motion
+/// ([`motion`]); errors name it (`movers[2] ("cart")`) and point at the key at fault.
 fn mover(ctx: &Ctx, i: usize, m: &Spanned<RawMover>) -> Result<MoverSpec> {
     let r = m.get_ref();
     let who = match &r.name {
@@ -536,104 +538,106 @@ fn mover(ctx: &Ctx, i: usize, m: &Spanned<RawMover>) -> Result<MoverSpec> {
         },
     );
     let shape = obstacle(ctx, &who, &as_obstacle)?.shape;
-    let points = |w: &Spanned<Vec<Xy>>| -> Result<Vec<Vec2>> {
-        let pts: Vec<Vec2> = w
-            .get_ref()
-            .iter()
-            .map(|p| Vec2::new(p.0[0], p.0[1]))
-            .collect();
-        if pts.is_empty()
-            || !w
-                .get_ref()
-                .iter()
-                .all(|p| coordinate_ok(p.0[0]) && coordinate_ok(p.0[1]))
-        {
-            return Err(ctx.err(
-                w.span(),
-                format!("{who}: waypoints: at least one point [x, y] of finite numbers"),
-            ));
-        }
-        Ok(pts)
-    };
-    let motion = match (&r.waypoints, &r.velocity) {
-        (Some(_), Some(v)) => {
-            return Err(ctx.err(
-                v.span(),
-                format!("{who}: velocity: give either waypoints or velocity, not both"),
-            ));
-        }
-        (None, Some(v)) => Motion::Velocity(ctx.point(v, &format!("{who}: velocity"))?),
-        (None, None) => {
-            return Err(ctx.err(
-                m.span(),
-                format!("{who}: waypoints: missing (or a velocity = [vx, vy])"),
-            ));
-        }
-        (Some(w), None) => {
-            let pts = points(w)?;
-            match (&r.speed, &r.times) {
-                (Some(_), Some(t)) => {
-                    return Err(ctx.err(
-                        t.span(),
-                        format!("{who}: times: give either speed or times, not both"),
-                    ));
-                }
-                (None, Some(t)) => {
-                    let times: Vec<f64> = t.get_ref().to_vec();
-                    if times.len() != pts.len()
-                        || !times.iter().all(|x| x.is_finite())
-                        || times.windows(2).any(|p| p[1] < p[0])
-                    {
-                        return Err(ctx.err(
-                            t.span(),
-                            format!(
-                                "{who}: times: one finite, non-decreasing time per waypoint \
-                                 ({} waypoints, {} times)",
-                                pts.len(),
-                                times.len()
-                            ),
-                        ));
-                    }
-                    Motion::Timed { points: pts, times }
-                }
-                (speed, None) => {
-                    let speed = match speed {
-                        Some(v) => ctx.finite_pos(v, &format!("{who}: speed"))?,
-                        None => {
-                            return Err(ctx.err(
-                                w.span(),
-                                format!("{who}: speed: missing (or times = [...])"),
-                            ));
-                        }
-                    };
-                    let mode = match r.mode.as_ref().map(|m| (m.get_ref().as_str(), m.span())) {
-                        None | Some(("back-and-forth", _)) => MoverMode::BackAndForth,
-                        Some(("loop", _)) => MoverMode::Loop,
-                        Some(("once", _)) => MoverMode::Once,
-                        Some((other, span)) => {
-                            return Err(ctx.err(
-                                span,
-                                format!(
-                                    "{who}: mode: unknown mode \"{other}\", expected \
-                                     \"back-and-forth\", \"loop\" or \"once\""
-                                ),
-                            ));
-                        }
-                    };
-                    Motion::Waypoints {
-                        points: pts,
-                        speed,
-                        mode,
-                    }
-                }
-            }
-        }
-    };
     Ok(MoverSpec {
         name: r.name.clone(),
         shape,
-        motion,
+        motion: motion(ctx, &who, m)?,
     })
+}
+
+/// How the mover `m` (named `who` in errors) moves: a constant `velocity`, or `waypoints`
+/// ([`waypoint_motion`]), exactly one of the two.
+fn motion(ctx: &Ctx, who: &str, m: &Spanned<RawMover>) -> Result<Motion> {
+    let r = m.get_ref();
+    match (&r.waypoints, &r.velocity) {
+        (Some(_), Some(v)) => Err(ctx.err(
+            v.span(),
+            format!("{who}: velocity: give either waypoints or velocity, not both"),
+        )),
+        (None, Some(v)) => Ok(Motion::Velocity(ctx.point(v, &format!("{who}: velocity"))?)),
+        (None, None) => Err(ctx.err(
+            m.span(),
+            format!("{who}: waypoints: missing (or a velocity = [vx, vy])"),
+        )),
+        (Some(w), None) => waypoint_motion(ctx, who, r, w),
+    }
+}
+
+/// A motion through the waypoints `w`: at the given `times` (one per waypoint), or at
+/// `speed` in a `mode` (back and forth by default), exactly one of `times` and `speed`.
+fn waypoint_motion(ctx: &Ctx, who: &str, r: &RawMover, w: &Spanned<Vec<Xy>>) -> Result<Motion> {
+    let pts = waypoints(ctx, who, w)?;
+    match (&r.speed, &r.times) {
+        (Some(_), Some(t)) => Err(ctx.err(
+            t.span(),
+            format!("{who}: times: give either speed or times, not both"),
+        )),
+        (None, Some(t)) => {
+            let times: Vec<f64> = t.get_ref().to_vec();
+            if times.len() != pts.len()
+                || !times.iter().all(|x| x.is_finite())
+                || times.windows(2).any(|p| p[1] < p[0])
+            {
+                return Err(ctx.err(
+                    t.span(),
+                    format!(
+                        "{who}: times: one finite, non-decreasing time per waypoint \
+                         ({} waypoints, {} times)",
+                        pts.len(),
+                        times.len()
+                    ),
+                ));
+            }
+            Ok(Motion::Timed { points: pts, times })
+        }
+        (Some(v), None) => Ok(Motion::Waypoints {
+            points: pts,
+            speed: ctx.finite_pos(v, &format!("{who}: speed"))?,
+            mode: mover_mode(ctx, who, r)?,
+        }),
+        (None, None) => Err(ctx.err(
+            w.span(),
+            format!("{who}: speed: missing (or times = [...])"),
+        )),
+    }
+}
+
+/// The waypoints `w`: at least one, every coordinate finite and within the largest length.
+fn waypoints(ctx: &Ctx, who: &str, w: &Spanned<Vec<Xy>>) -> Result<Vec<Vec2>> {
+    let pts: Vec<Vec2> = w
+        .get_ref()
+        .iter()
+        .map(|p| Vec2::new(p.0[0], p.0[1]))
+        .collect();
+    if pts.is_empty()
+        || !w
+            .get_ref()
+            .iter()
+            .all(|p| coordinate_ok(p.0[0]) && coordinate_ok(p.0[1]))
+    {
+        return Err(ctx.err(
+            w.span(),
+            format!("{who}: waypoints: at least one point [x, y] of finite numbers"),
+        ));
+    }
+    Ok(pts)
+}
+
+/// How a mover at a speed goes along its waypoints: `back-and-forth` (the default),
+/// `loop` or `once`.
+fn mover_mode(ctx: &Ctx, who: &str, r: &RawMover) -> Result<MoverMode> {
+    match r.mode.as_ref().map(|m| (m.get_ref().as_str(), m.span())) {
+        None | Some(("back-and-forth", _)) => Ok(MoverMode::BackAndForth),
+        Some(("loop", _)) => Ok(MoverMode::Loop),
+        Some(("once", _)) => Ok(MoverMode::Once),
+        Some((other, span)) => Err(ctx.err(
+            span,
+            format!(
+                "{who}: mode: unknown mode \"{other}\", expected \"back-and-forth\", \"loop\" \
+                 or \"once\""
+            ),
+        )),
+    }
 }
 
 fn sensor(ctx: &Ctx, s: &Spanned<RawSensor>) -> Result<SensorSpec> {
