@@ -953,14 +953,12 @@ fn check_collisions(
 /// The colliders the robot's disc, moving in a straight line from `p0` at `t0` to `p1` at
 /// `t1` (as rapier integrated it), touches during the step, but for those in `skip`
 /// (touching already at `t0`), each with the time of first contact and the disc's centre
-/// then. Static colliders stand still; a mover follows its motion, piece by piece between
-/// the corners it turns at within the step ([`MoverSpec::corner_times`]), each piece a
-/// straight line at a constant speed ([`MoverSpec::piece_offsets`]: a jump is not swept),
-/// so parry's shape cast of the two linear motions gives the exact first contact. Movers
-/// whose box along their pieces misses the robot's swept box are skipped without a cast.
-///
-/// [`MoverSpec::corner_times`]: crate::world::MoverSpec::corner_times
-/// [`MoverSpec::piece_offsets`]: crate::world::MoverSpec::piece_offsets
+/// then: the static colliders first ([`static_contacts`]), then the movers
+/// ([`mover_contacts`]). Static colliders stand still; a mover follows its motion, piece by
+/// piece between the corners it turns at within the step, each piece a straight line at a
+/// constant speed, so parry's shape cast of the two linear motions gives the exact first
+/// contact. Movers whose box along their pieces misses the robot's swept box are skipped
+/// without a cast.
 fn swept_contacts(
     world: &World,
     disc: &Ball,
@@ -968,44 +966,103 @@ fn swept_contacts(
     (p1, t1): (Vec2, f64),
     skip: &[ColliderHandle],
 ) -> Vec<(ColliderHandle, f64, Vec2)> {
-    use rapier2d::parry::query::{self, ShapeCastOptions};
     let mut out = Vec::new();
     let span = t1 - t0;
     if span.is_nan() || span <= 0.0 {
         return out;
     }
-    let opts = ShapeCastOptions {
+    let r = Vec2::splat(disc.radius);
+    let step = StepSweep {
+        disc,
+        p0,
+        t0,
+        t1,
+        d: p1 - p0,
+        span,
+        bounds: rapier2d::parry::bounding_volume::Aabb::new(p0.min(p1) - r, p0.max(p1) + r),
+    };
+    static_contacts(world, &step, skip, &mut out);
+    mover_contacts(world, &step, skip, &mut out);
+    out
+}
+
+/// The robot's disc moving in a straight line over one step, from `p0` at `t0` by `d` to
+/// `t1` (`span` = t1 - t0 > 0), and the box it sweeps: what [`swept_contacts`] casts.
+struct StepSweep<'a> {
+    disc: &'a Ball,
+    p0: Vec2,
+    t0: f64,
+    t1: f64,
+    d: Vec2,
+    span: f64,
+    bounds: rapier2d::parry::bounding_volume::Aabb,
+}
+
+impl StepSweep<'_> {
+    /// The disc's centre at time `t` of the step.
+    fn at(&self, t: f64) -> Vec2 {
+        self.p0 + self.d * ((t - self.t0) / self.span)
+    }
+
+    /// Whether the box from `lo` to `hi` meets the swept box.
+    fn meets(&self, lo: Vec2, hi: Vec2) -> bool {
+        let b = &self.bounds;
+        !(lo.x > b.maxs.x || lo.y > b.maxs.y || hi.x < b.mins.x || hi.y < b.mins.y)
+    }
+}
+
+/// The shape casts' options: the whole step (time of impact 0 to 1), touching counts, and
+/// a disc already in contact is a hit at 0 (its impact geometry is not needed).
+fn step_cast_options() -> rapier2d::parry::query::ShapeCastOptions {
+    rapier2d::parry::query::ShapeCastOptions {
         max_time_of_impact: 1.0,
         target_distance: 0.0,
         stop_at_penetration: true,
         compute_impact_geometry_on_penetration: false,
-    };
-    let r = Vec2::splat(disc.radius);
-    let swept = rapier2d::parry::bounding_volume::Aabb::new(p0.min(p1) - r, p0.max(p1) + r);
-    let d = p1 - p0;
-    for (h, co) in world.query().intersect_aabb_conservative(swept) {
+    }
+}
+
+/// The static colliders (but those in `skip`) in the step's swept box that the moving
+/// disc touches, each with the time and the disc's centre of the first contact.
+fn static_contacts(
+    world: &World,
+    step: &StepSweep,
+    skip: &[ColliderHandle],
+    out: &mut Vec<(ColliderHandle, f64, Vec2)>,
+) {
+    let p0 = step.p0;
+    for (h, co) in world.query().intersect_aabb_conservative(step.bounds) {
         if skip.contains(&h) {
             continue;
         }
-        if let Ok(Some(hit)) = query::cast_shapes(
+        if let Ok(Some(hit)) = rapier2d::parry::query::cast_shapes(
             &Pose2::translation(p0.x, p0.y),
-            d,
-            disc,
+            step.d,
+            step.disc,
             co.position(),
             Vec2::ZERO,
             co.shape(),
-            opts,
+            step_cast_options(),
         ) {
             let f = hit.time_of_impact.clamp(0.0, 1.0);
-            out.push((h, t0 + f * span, p0 + d * f));
+            out.push((h, step.t0 + f * step.span, p0 + step.d * f));
         }
     }
-    let robot_at = |tt: f64| p0 + d * ((tt - t0) / span);
+}
+
+/// The movers (but those in `skip`) the moving disc touches during the step, each with
+/// the time and the disc's centre of the first contact ([`mover_first_contact`]). A mover
+/// whose box, moved as far as its top speed takes it in the step, misses the swept box is
+/// skipped first: most movers are far away, and cost neither their corners nor a cast.
+fn mover_contacts(
+    world: &World,
+    step: &StepSweep,
+    skip: &[ColliderHandle],
+    out: &mut Vec<(ColliderHandle, f64, Vec2)>,
+) {
+    // Buffers reused from mover to mover.
     let mut times = Vec::new();
     let mut pieces: Vec<(f64, f64, Vec2, Vec2)> = Vec::new();
-    let meets = |lo: Vec2, hi: Vec2| {
-        !(lo.x > swept.maxs.x || lo.y > swept.maxs.y || hi.x < swept.mins.x || hi.y < swept.mins.y)
-    };
     for (k, &(_, ch)) in world.movers.iter().enumerate() {
         if skip.contains(&ch) {
             continue;
@@ -1014,57 +1071,75 @@ fn swept_contacts(
         else {
             continue;
         };
-        // Only a mover whose box, moved as far as its top speed takes it in the step, meets
-        // the robot's swept box can touch it: most movers are far away, and cost neither
-        // their corners nor a shape cast.
         let aabb = co.compute_aabb();
-        let reach = Vec2::splat(spec.top_speed() * span);
-        if reach.is_finite() && !meets(aabb.mins - reach, aabb.maxs + reach) {
+        let reach = Vec2::splat(spec.top_speed() * step.span);
+        if reach.is_finite() && !step.meets(aabb.mins - reach, aabb.maxs + reach) {
             continue;
         }
-        // The collider's place without the mover's offset (the body started at the origin).
-        let now = spec.offset_at(t1).0;
-        let base = co.position().translation - now;
-        times.clear();
-        times.push(t0);
-        times.extend(spec.corner_times(t0, t1));
-        times.push(t1);
-        pieces.clear();
-        pieces.extend(times.windows(2).map(|w| {
-            let (ma, mb) = spec.piece_offsets(w[0], w[1]);
-            (w[0], w[1], ma, mb)
-        }));
-        // Then the box along the pieces themselves.
-        let (mut lo, mut hi) = (aabb.mins, aabb.maxs);
-        for &(_, _, ma, mb) in &pieces {
-            for m in [ma, mb] {
-                lo = lo.min(aabb.mins + (m - now));
-                hi = hi.max(aabb.maxs + (m - now));
-            }
-        }
-        if !meets(lo, hi) {
-            continue;
-        }
-        for &(a, b, ma, mb) in &pieces {
-            let (ra, rb) = (robot_at(a), robot_at(b));
-            let mut pose = *co.position();
-            pose.translation = base + ma;
-            if let Ok(Some(hit)) = query::cast_shapes(
-                &Pose2::translation(ra.x, ra.y),
-                rb - ra,
-                disc,
-                &pose,
-                mb - ma,
-                co.shape(),
-                opts,
-            ) {
-                let f = hit.time_of_impact.clamp(0.0, 1.0);
-                out.push((ch, a + f * (b - a), ra + (rb - ra) * f));
-                break;
-            }
+        if let Some((t, at)) = mover_first_contact(step, (co, aabb), spec, &mut times, &mut pieces)
+        {
+            out.push((ch, t, at));
         }
     }
-    out
+}
+
+/// The first contact of the moving disc with the mover `spec` (its collider `co`, whose box
+/// is `aabb`) during the step: the mover's motion cut at the corners it turns at within the
+/// step ([`MoverSpec::corner_times`]) into pieces of constant velocity
+/// ([`MoverSpec::piece_offsets`]: a jump is not swept), each cast against the disc's motion
+/// over the same times; `None` when the box along the pieces misses the swept box, or no
+/// piece touches. `times` and `pieces` are scratch buffers.
+///
+/// [`MoverSpec::corner_times`]: crate::world::MoverSpec::corner_times
+/// [`MoverSpec::piece_offsets`]: crate::world::MoverSpec::piece_offsets
+fn mover_first_contact(
+    step: &StepSweep,
+    (co, aabb): (&Collider, rapier2d::parry::bounding_volume::Aabb),
+    spec: &crate::world::MoverSpec,
+    times: &mut Vec<f64>,
+    pieces: &mut Vec<(f64, f64, Vec2, Vec2)>,
+) -> Option<(f64, Vec2)> {
+    // The collider's place without the mover's offset (the body started at the origin).
+    let now = spec.offset_at(step.t1).0;
+    let base = co.position().translation - now;
+    times.clear();
+    times.push(step.t0);
+    times.extend(spec.corner_times(step.t0, step.t1));
+    times.push(step.t1);
+    pieces.clear();
+    pieces.extend(times.windows(2).map(|w| {
+        let (ma, mb) = spec.piece_offsets(w[0], w[1]);
+        (w[0], w[1], ma, mb)
+    }));
+    // Then the box along the pieces themselves.
+    let (mut lo, mut hi) = (aabb.mins, aabb.maxs);
+    for &(_, _, ma, mb) in pieces.iter() {
+        for m in [ma, mb] {
+            lo = lo.min(aabb.mins + (m - now));
+            hi = hi.max(aabb.maxs + (m - now));
+        }
+    }
+    if !step.meets(lo, hi) {
+        return None;
+    }
+    for &(a, b, ma, mb) in pieces.iter() {
+        let (ra, rb) = (step.at(a), step.at(b));
+        let mut pose = *co.position();
+        pose.translation = base + ma;
+        if let Ok(Some(hit)) = rapier2d::parry::query::cast_shapes(
+            &Pose2::translation(ra.x, ra.y),
+            rb - ra,
+            step.disc,
+            &pose,
+            mb - ma,
+            co.shape(),
+            step_cast_options(),
+        ) {
+            let f = hit.time_of_impact.clamp(0.0, 1.0);
+            return Some((a + f * (b - a), ra + (rb - ra) * f));
+        }
+    }
+    None
 }
 
 /// Distance from `p` to the polyline.
