@@ -350,10 +350,8 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
     // 5. The optimum.
     let (optimum_length, optimum_note) = match checks.optimum {
         false => (None, None),
-        true => match optimum_between(v, first, last) {
-            Ok(l) => (Some(l), None),
-            Err(why) => (None, Some(why)),
-        },
+        true => optimum_between(v, first, last)
+            .map_or_else(|why| (None, Some(why)), |l| (Some(l), None)),
     };
     let length_ratio = optimum_length.filter(|&o| o > 0.0).map(|o| length / o);
 

@@ -560,20 +560,8 @@ impl<'a> Run<'a> {
     /// monitor's checks. `Some(reason)` when the run is over (then call [`Run::finish`]).
     pub fn step<'r, 'h: 'r>(&mut self, hook: Option<&'r mut (dyn Hook + 'h)>) -> Option<EndReason> {
         let cfg = self.cfg;
-        if self.controller.goal_reached() {
-            return Some(match cfg.goal {
-                Some((g, tol)) if self.pos.distance(g) > tol => EndReason::PathEndedShort,
-                _ => EndReason::GoalReached,
-            });
-        }
-        if self.t >= self.max_time {
-            return Some(EndReason::MaxTime);
-        }
-        if self.t - self.monitor.last_progress_t > cfg.stuck_time {
-            return Some(EndReason::Stuck);
-        }
-        if self.t - self.monitor.moved_t > cfg.stall_time {
-            return Some(EndReason::Stalled);
+        if let Some(end) = self.ended() {
+            return Some(end);
         }
         let (t, pos, heading) = (self.t, self.pos, self.heading);
         let rb = &self.world.physics.bodies[self.body];
@@ -585,35 +573,13 @@ impl<'a> Run<'a> {
             v: v_now,
             margin: self.monitor.clearance - self.vehicle.drive.radius,
         };
-        let mut cap = f64::INFINITY;
-        if let Some(h) = hook {
-            let action = h.before_step(t, self.world, &state, &*self.controller);
-            // What the hook changed may have landed on the robot: that is a collision now.
-            let hit = self.monitor.after_change(self.world, pos, t, robot_vel);
-            match action {
-                HookAction::Continue => {}
-                HookAction::Hold(v) => {
-                    cap = v.max(0.0);
-                    // Waiting for the way to clear is not being stuck.
-                    self.monitor.last_progress_t = t;
-                }
-                HookAction::NewPath(p) => {
-                    if cfg.max_time.is_none() {
-                        // The default limit is the new path's from now, if that is later.
-                        let len = crate::path::polyline_length(&p);
-                        self.max_time =
-                            self.max_time
-                                .max(Self::limit_for(self.cruise_speed, t, len));
-                    }
-                    self.controller.set_path(p.clone());
-                    self.monitor.new_path(p, t);
-                }
-                HookAction::Stop => return Some(EndReason::Blocked),
-            }
-            if hit && cfg.stop_on_collision {
-                return Some(EndReason::Collision);
-            }
-        }
+        let cap = match hook {
+            Some(h) => match self.consult(h, &state, robot_vel) {
+                Ok(cap) => cap,
+                Err(end) => return Some(end),
+            },
+            None => f64::INFINITY,
+        };
         let mut cmd = self.controller.command(&state);
         if cmd.v > cap {
             // Slowing down on a curve keeps its radius.
@@ -656,6 +622,68 @@ impl<'a> Run<'a> {
             vel,
         );
         (new_collision && cfg.stop_on_collision).then_some(EndReason::Collision)
+    }
+
+    /// Why the run is over before this step, if it is: the end of the path reached (at the
+    /// goal, or short of it), the time limit, no progress, or no motion for too long.
+    fn ended(&self) -> Option<EndReason> {
+        let cfg = self.cfg;
+        if self.controller.goal_reached() {
+            return Some(match cfg.goal {
+                Some((g, tol)) if self.pos.distance(g) > tol => EndReason::PathEndedShort,
+                _ => EndReason::GoalReached,
+            });
+        }
+        if self.t >= self.max_time {
+            return Some(EndReason::MaxTime);
+        }
+        if self.t - self.monitor.last_progress_t > cfg.stuck_time {
+            return Some(EndReason::Stuck);
+        }
+        if self.t - self.monitor.moved_t > cfg.stall_time {
+            return Some(EndReason::Stalled);
+        }
+        None
+    }
+
+    /// Ask `hook` how the run goes on with the robot in `state` (moving at `robot_vel`),
+    /// and do it: the speed cap of this step (infinite but for a hold), or why the run
+    /// ends (a stop, or a collision the hook's change caused with `stop_on_collision`).
+    fn consult(
+        &mut self,
+        hook: &mut dyn Hook,
+        state: &RobotState,
+        robot_vel: Vec2,
+    ) -> Result<f64, EndReason> {
+        let (cfg, t, pos) = (self.cfg, self.t, self.pos);
+        let mut cap = f64::INFINITY;
+        let action = hook.before_step(t, self.world, state, &*self.controller);
+        // What the hook changed may have landed on the robot: that is a collision now.
+        let hit = self.monitor.after_change(self.world, pos, t, robot_vel);
+        match action {
+            HookAction::Continue => {}
+            HookAction::Hold(v) => {
+                cap = v.max(0.0);
+                // Waiting for the way to clear is not being stuck.
+                self.monitor.last_progress_t = t;
+            }
+            HookAction::NewPath(p) => {
+                if cfg.max_time.is_none() {
+                    // The default limit is the new path's from now, if that is later.
+                    let len = crate::path::polyline_length(&p);
+                    self.max_time = self
+                        .max_time
+                        .max(Self::limit_for(self.cruise_speed, t, len));
+                }
+                self.controller.set_path(p.clone());
+                self.monitor.new_path(p, t);
+            }
+            HookAction::Stop => return Err(EndReason::Blocked),
+        }
+        if hit && cfg.stop_on_collision {
+            return Err(EndReason::Collision);
+        }
+        Ok(cap)
     }
 
     /// End the run for `end`: the robot's body leaves the world, and the monitor's record
