@@ -1188,3 +1188,65 @@ pub fn distance_to_polyline(p: Vec2, path: &[Vec2]) -> f64 {
         })
         .fold(f64::MAX, f64::min)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{PlanConfig, Planner};
+
+    /// A robot given as a value (issue #34) drives exactly as the same robot written into
+    /// the world's `[robot]` table, by [`Simulation`] and by [`run`] alike, and the world's
+    /// own table is left as it was; pure-pursuit settings given as a value are the ones
+    /// driven.
+    #[test]
+    fn a_robot_given_as_a_value_drives_as_the_same_robot_in_the_world() {
+        let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/paper.toml");
+        let mut world = World::from_file(&file).unwrap();
+        let robot = RobotSpec {
+            start_heading_deg: Some(30.0),
+            max_wheel_speed: Some(6.0),
+            ..RobotSpec::disc(2.0, 0.5)
+        };
+        let plan = Planner::for_robot(&world, robot.clone(), PlanConfig::default())
+            .unwrap()
+            .plan(world.start(), world.goal())
+            .expect("a path");
+        let own = world.spec.robot.clone();
+        let by_value = Simulation::new(&mut world, &plan.path, SimConfig::default())
+            .with_robot(robot.clone())
+            .unwrap()
+            .run();
+        assert_eq!(world.spec.robot, own);
+        assert!(by_value.reached_goal() && by_value.collisions().is_empty());
+        assert_eq!(by_value.trajectory[0].heading, 30f64.to_radians());
+
+        world.spec.robot = robot.clone();
+        let in_world = Simulation::new(&mut world, &plan.path, SimConfig::default()).run();
+        assert_eq!(by_value.trajectory, in_world.trajectory);
+        assert_eq!(by_value.end_reason, in_world.end_reason);
+        let drive = DiffDrive::from_spec(&robot, world.spec.cell);
+        let params = PurePursuitParams::scaled(robot.radius, drive.max_wheel_speed);
+        let speed = params.desired_speed;
+        let mut controller = PurePursuit::new(plan.path.points.clone(), params.clone());
+        let pts = &plan.path.points;
+        let cfg = SimConfig::default();
+        let by_run = run(&mut world, pts, &drive, &mut controller, &cfg, speed);
+        assert_eq!(by_value.trajectory, by_run.trajectory);
+
+        world.spec.robot = own;
+        let slow = PurePursuitParams {
+            desired_speed: 0.5 * params.desired_speed,
+            ..params.clone()
+        };
+        let given = |world: &mut World, p: PurePursuitParams| {
+            Simulation::new(world, &plan.path, SimConfig::default())
+                .with_robot(robot.clone())
+                .unwrap()
+                .with_controller(p)
+                .run()
+        };
+        assert_eq!(given(&mut world, params).trajectory, by_value.trajectory);
+        let slowly = given(&mut world, slow);
+        assert!(slowly.reached_goal() && slowly.time_s > by_value.time_s);
+    }
+}
