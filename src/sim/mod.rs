@@ -74,24 +74,31 @@ impl Default for SimConfig {
 
 /// One run of a robot along a path (issue #14): the differential drive and the regulated
 /// pure pursuit from a [`RobotSpec`] (the world's `[robot]` table unless
-/// [`Simulation::with_robot`] gives another) with their defaults, stepped by rapier and
-/// checked by parry every step.
+/// [`Simulation::with_robot`] gives another) with their defaults (or
+/// [`Simulation::with_controller`]'s), stepped by rapier and checked by parry every step.
+///
+/// The robot and the controller's settings are values the simulation holds: the world only
+/// lends its colliders (and the body it steps, for the run), and its `[robot]` table is
+/// never written (issue #34: it used to be swapped in and out for the run).
 pub struct Simulation<'w> {
     world: &'w mut World,
     path: Vec<Vec2>,
     config: SimConfig,
-    robot: Option<RobotSpec>,
+    robot: RobotSpec,
+    controller: Option<PurePursuitParams>,
 }
 
 impl<'w> Simulation<'w> {
     /// A run of `world`'s robot along `path` with `config`; nothing moves until
     /// [`Simulation::run`].
     pub fn new(world: &'w mut World, path: &crate::path::Path, config: SimConfig) -> Self {
+        let robot = world.spec.robot.clone();
         Simulation {
             world,
             path: path.points.clone(),
             config,
-            robot: None,
+            robot,
+            controller: None,
         }
     }
 
@@ -113,38 +120,77 @@ impl<'w> Simulation<'w> {
     /// ```
     pub fn with_robot(mut self, robot: RobotSpec) -> crate::error::Result<Self> {
         robot.check()?;
-        self.robot = Some(robot);
+        self.robot = robot;
         Ok(self)
+    }
+
+    /// Follow the path with these pure-pursuit settings instead of the defaults scaled to
+    /// the robot ([`PurePursuitParams::scaled`]); their `desired_speed` also sets the
+    /// default time limit ([`SimConfig::max_time`]).
+    pub fn with_controller(mut self, params: PurePursuitParams) -> Self {
+        self.controller = Some(params);
+        self
     }
 
     /// Drive the path to its end (or the time limit, a collision with
     /// `stop_on_collision`, or no progress).
     pub fn run(self) -> SimOutcome {
-        // The robot of this run is the world's while it drives (the body rapier steps is
-        // in the world too); the file's own is put back after.
-        let own = self
-            .robot
-            .clone()
-            .map(|r| std::mem::replace(&mut self.world.spec.robot, r));
-        let world = self.world;
-        let outcome = Self::drive(world, &self.path, &self.config);
-        if let Some(r) = own {
-            world.spec.robot = r;
-        }
-        outcome
-    }
-
-    fn drive(world: &mut World, path: &[Vec2], config: &SimConfig) -> SimOutcome {
-        let spec = &world.spec;
-        let drive = DiffDrive::from_spec(&spec.robot, spec.cell);
-        let scale = robot::scale(&spec.robot, spec.cell);
-        let params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
-        let speed = params.desired_speed;
-        if path.is_empty() {
+        if self.path.is_empty() {
             return SimOutcome::empty();
         }
-        let mut controller = PurePursuit::new(path.to_vec(), params);
-        run(world, path, &drive, &mut controller, config, speed)
+        let vehicle = Vehicle::from_spec(&self.robot, self.world.spec.cell);
+        let params = self.controller.unwrap_or_else(|| {
+            PurePursuitParams::scaled(vehicle.scale, vehicle.drive.max_wheel_speed)
+        });
+        let speed = params.desired_speed;
+        let mut controller = PurePursuit::new(self.path.clone(), params);
+        let (world, config) = (self.world, &self.config);
+        run_vehicle(
+            world,
+            &self.path,
+            vehicle,
+            &mut controller,
+            config,
+            speed,
+            None,
+        )
+    }
+}
+
+/// The robot a run drives, as values (issue #34): its differential drive, the length it
+/// measures progress and stillness in (a tenth of it counts as moving), and its heading at
+/// the start. [`Vehicle::from_spec`] builds one from a [`RobotSpec`]; a run given one never
+/// reads the world's `[robot]` table.
+#[derive(Debug, Clone)]
+pub struct Vehicle {
+    /// Wheels, limits and the disc's radius.
+    pub drive: DiffDrive,
+    /// The robot's length scale ([`robot::scale`]): its radius, or the cell for a point.
+    pub scale: f64,
+    /// Initial heading, degrees counter-clockwise from +x; `None`: along the path's first
+    /// segment.
+    pub start_heading_deg: Option<f64>,
+}
+
+impl Vehicle {
+    /// The robot `spec` describes on a world of planning cell `cell` (the scale of a point
+    /// robot), its drive's left-out values at their defaults ([`DiffDrive::from_spec`]).
+    pub fn from_spec(spec: &RobotSpec, cell: f64) -> Self {
+        Vehicle {
+            drive: DiffDrive::from_spec(spec, cell),
+            scale: robot::scale(spec, cell),
+            start_heading_deg: spec.start_heading_deg,
+        }
+    }
+
+    /// `drive` as the world's `[robot]` table places and scales it: what [`run`],
+    /// [`run_with_hook`] and [`Run::start`] drive, for the callers that keep their robot
+    /// in the world.
+    fn of_world(world: &World, drive: &DiffDrive) -> Self {
+        Vehicle {
+            drive: drive.clone(),
+            ..Vehicle::from_spec(&world.spec.robot, world.spec.cell)
+        }
     }
 }
 
@@ -319,7 +365,8 @@ pub trait Hook {
 }
 
 /// Drive `path` on `world` with `controller`. The robot body is added to the world's rapier
-/// set for the run and removed afterwards.
+/// set for the run and removed afterwards. The robot is `drive` placed and scaled as the
+/// world's `[robot]` table says ([`run_vehicle`] takes it as a value instead).
 pub fn run(
     world: &mut World,
     path: &[Vec2],
@@ -339,15 +386,25 @@ pub fn run_with_hook(
     controller: &mut dyn Controller,
     cfg: &SimConfig,
     cruise_speed: f64,
-    mut hook: Option<&mut dyn Hook>,
+    hook: Option<&mut dyn Hook>,
 ) -> SimOutcome {
-    let mut run = Run::start(world, path, drive, controller, cfg, cruise_speed);
-    let end = loop {
-        if let Some(end) = run.step(hook.as_deref_mut()) {
-            break end;
-        }
-    };
-    run.finish(end)
+    let vehicle = Vehicle::of_world(world, drive);
+    run_vehicle(world, path, vehicle, controller, cfg, cruise_speed, hook)
+}
+
+/// Drive `path` on `world` with `vehicle` and `controller`, `hook` (if any) called before
+/// every step: [`run_with_hook`] with the robot a value, whatever the world's `[robot]`
+/// table says (issue #34). `cruise_speed` sets the default time limit.
+pub fn run_vehicle(
+    world: &mut World,
+    path: &[Vec2],
+    vehicle: Vehicle,
+    controller: &mut dyn Controller,
+    cfg: &SimConfig,
+    cruise_speed: f64,
+    hook: Option<&mut dyn Hook>,
+) -> SimOutcome {
+    Run::start_vehicle(world, path, vehicle, controller, cfg, cruise_speed).drive_to_end(hook)
 }
 
 /// A run in progress (issue #14): the robot's rapier body in the world, its controller,
@@ -356,19 +413,20 @@ pub fn run_with_hook(
 /// [`Run::finish`], which takes the body out of the world again.
 ///
 /// ```
-/// use antnav::sim::{DiffDrive, PurePursuit, PurePursuitParams, Run, SimConfig};
+/// use antnav::sim::{PurePursuit, PurePursuitParams, Run, SimConfig, Vehicle};
 /// use antnav::{PlanConfig, Planner, World};
 /// let mut world = World::from_file(std::path::Path::new("worlds/paper.toml"))?;
 /// let path = Planner::new(&world, PlanConfig::default())?
 ///     .plan(world.start(), world.goal())
 ///     .expect("a path")
 ///     .path;
-/// let drive = DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
-/// let params = PurePursuitParams::scaled(world.spec.robot.radius, drive.max_wheel_speed);
+/// let vehicle = Vehicle::from_spec(&world.spec.robot, world.spec.cell);
+/// let params = PurePursuitParams::scaled(vehicle.scale, vehicle.drive.max_wheel_speed);
 /// let speed = params.desired_speed;
 /// let mut controller = PurePursuit::new(path.points.clone(), params);
 /// let config = SimConfig::default();
-/// let mut run = Run::start(&mut world, &path.points, &drive, &mut controller, &config, speed);
+/// let mut run =
+///     Run::start_vehicle(&mut world, &path.points, vehicle, &mut controller, &config, speed);
 /// let mut steps = 0;
 /// let end = loop {
 ///     if let Some(end) = run.step(None) {
@@ -382,7 +440,7 @@ pub fn run_with_hook(
 /// ```
 pub struct Run<'a> {
     world: &'a mut World,
-    drive: &'a DiffDrive,
+    vehicle: Vehicle,
     controller: &'a mut dyn Controller,
     cfg: &'a SimConfig,
     cruise_speed: f64,
@@ -394,7 +452,6 @@ pub struct Run<'a> {
     _forces: mpsc::Receiver<ContactForceEvent>,
     _tears: mpsc::Receiver<SoftBodyTearEvent>,
     monitor: Monitor,
-    scale: f64,
     max_time: f64,
     t: f64,
     steps: usize,
@@ -406,20 +463,34 @@ pub struct Run<'a> {
 
 impl<'a> Run<'a> {
     /// Put the robot at the start of `path` (heading from the world's `[robot]`, else along
-    /// the path) and get ready to drive it with `controller` and `drive`'s limits.
+    /// the path) and get ready to drive it with `controller` and `drive`'s limits, its
+    /// scale the world's robot's ([`Run::start_vehicle`] takes the robot as a value).
     pub fn start(
         world: &'a mut World,
         path: &[Vec2],
-        drive: &'a DiffDrive,
+        drive: &DiffDrive,
+        controller: &'a mut dyn Controller,
+        cfg: &'a SimConfig,
+        cruise_speed: f64,
+    ) -> Self {
+        let vehicle = Vehicle::of_world(world, drive);
+        Self::start_vehicle(world, path, vehicle, controller, cfg, cruise_speed)
+    }
+
+    /// Put `vehicle` at the start of `path` (its start heading, else along the path) and get
+    /// ready to drive it with `controller`; the world's `[robot]` table is not read.
+    pub fn start_vehicle(
+        world: &'a mut World,
+        path: &[Vec2],
+        vehicle: Vehicle,
         controller: &'a mut dyn Controller,
         cfg: &'a SimConfig,
         cruise_speed: f64,
     ) -> Self {
         let t0 = Instant::now();
         let start = path[0];
-        let heading0 = start_heading(world, path);
-        let radius = drive.radius.max(1e-3);
-        let scale = robot::scale(&world.spec.robot, world.spec.cell);
+        let heading0 = start_heading(vehicle.start_heading_deg, path);
+        let radius = vehicle.drive.radius.max(1e-3);
         let length = crate::path::polyline_length(path);
         let max_time = cfg
             .max_time
@@ -438,7 +509,7 @@ impl<'a> Run<'a> {
         monitor.max_samples = cfg.max_trajectory_samples;
         Run {
             world,
-            drive,
+            vehicle,
             controller,
             cfg,
             cruise_speed,
@@ -449,7 +520,6 @@ impl<'a> Run<'a> {
             _forces: forces,
             _tears: tears,
             monitor,
-            scale,
             max_time,
             t: 0.0,
             steps: 0,
@@ -463,6 +533,16 @@ impl<'a> Run<'a> {
     /// The default time limit of a path of length `len` from time `t`.
     fn limit_for(cruise_speed: f64, t: f64, len: f64) -> f64 {
         t + 10.0 + 3.0 * len / cruise_speed.max(1e-6)
+    }
+
+    /// Step until the run is over, `hook` (if any) called before every step, and finish it.
+    fn drive_to_end(mut self, mut hook: Option<&mut dyn Hook>) -> SimOutcome {
+        let end = loop {
+            if let Some(end) = self.step(hook.as_deref_mut()) {
+                break end;
+            }
+        };
+        self.finish(end)
     }
 
     /// Simulated time so far, seconds.
@@ -480,20 +560,8 @@ impl<'a> Run<'a> {
     /// monitor's checks. `Some(reason)` when the run is over (then call [`Run::finish`]).
     pub fn step<'r, 'h: 'r>(&mut self, hook: Option<&'r mut (dyn Hook + 'h)>) -> Option<EndReason> {
         let cfg = self.cfg;
-        if self.controller.goal_reached() {
-            return Some(match cfg.goal {
-                Some((g, tol)) if self.pos.distance(g) > tol => EndReason::PathEndedShort,
-                _ => EndReason::GoalReached,
-            });
-        }
-        if self.t >= self.max_time {
-            return Some(EndReason::MaxTime);
-        }
-        if self.t - self.monitor.last_progress_t > cfg.stuck_time {
-            return Some(EndReason::Stuck);
-        }
-        if self.t - self.monitor.moved_t > cfg.stall_time {
-            return Some(EndReason::Stalled);
+        if let Some(end) = self.ended() {
+            return Some(end);
         }
         let (t, pos, heading) = (self.t, self.pos, self.heading);
         let rb = &self.world.physics.bodies[self.body];
@@ -503,37 +571,15 @@ impl<'a> Run<'a> {
             position: pos,
             heading,
             v: v_now,
-            margin: self.monitor.clearance - self.drive.radius,
+            margin: self.monitor.clearance - self.vehicle.drive.radius,
         };
-        let mut cap = f64::INFINITY;
-        if let Some(h) = hook {
-            let action = h.before_step(t, self.world, &state, &*self.controller);
-            // What the hook changed may have landed on the robot: that is a collision now.
-            let hit = self.monitor.after_change(self.world, pos, t, robot_vel);
-            match action {
-                HookAction::Continue => {}
-                HookAction::Hold(v) => {
-                    cap = v.max(0.0);
-                    // Waiting for the way to clear is not being stuck.
-                    self.monitor.last_progress_t = t;
-                }
-                HookAction::NewPath(p) => {
-                    if cfg.max_time.is_none() {
-                        // The default limit is the new path's from now, if that is later.
-                        let len = crate::path::polyline_length(&p);
-                        self.max_time =
-                            self.max_time
-                                .max(Self::limit_for(self.cruise_speed, t, len));
-                    }
-                    self.controller.set_path(p.clone());
-                    self.monitor.new_path(p, t);
-                }
-                HookAction::Stop => return Some(EndReason::Blocked),
-            }
-            if hit && cfg.stop_on_collision {
-                return Some(EndReason::Collision);
-            }
-        }
+        let cap = match hook {
+            Some(h) => match self.consult(h, &state, robot_vel) {
+                Ok(cap) => cap,
+                Err(end) => return Some(end),
+            },
+            None => f64::INFINITY,
+        };
         let mut cmd = self.controller.command(&state);
         if cmd.v > cap {
             // Slowing down on a curve keeps its radius.
@@ -544,8 +590,8 @@ impl<'a> Run<'a> {
         if !self.world.movers.is_empty() {
             self.world.move_movers(t + cfg.dt);
         }
-        self.wheels = self.drive.limit(cmd, self.wheels, cfg.dt);
-        let c = self.drive.body(self.wheels);
+        self.wheels = self.vehicle.drive.limit(cmd, self.wheels, cfg.dt);
+        let c = self.vehicle.drive.body(self.wheels);
         let rb = &mut self.world.physics.bodies[self.body];
         rb.set_linvel(Vec2::new(heading.cos(), heading.sin()) * c.v, true);
         rb.set_angvel(c.omega, true);
@@ -572,10 +618,72 @@ impl<'a> Run<'a> {
             (t, self.t),
             c,
             self.controller.progress(),
-            self.scale,
+            self.vehicle.scale,
             vel,
         );
         (new_collision && cfg.stop_on_collision).then_some(EndReason::Collision)
+    }
+
+    /// Why the run is over before this step, if it is: the end of the path reached (at the
+    /// goal, or short of it), the time limit, no progress, or no motion for too long.
+    fn ended(&self) -> Option<EndReason> {
+        let cfg = self.cfg;
+        if self.controller.goal_reached() {
+            return Some(match cfg.goal {
+                Some((g, tol)) if self.pos.distance(g) > tol => EndReason::PathEndedShort,
+                _ => EndReason::GoalReached,
+            });
+        }
+        if self.t >= self.max_time {
+            return Some(EndReason::MaxTime);
+        }
+        if self.t - self.monitor.last_progress_t > cfg.stuck_time {
+            return Some(EndReason::Stuck);
+        }
+        if self.t - self.monitor.moved_t > cfg.stall_time {
+            return Some(EndReason::Stalled);
+        }
+        None
+    }
+
+    /// Ask `hook` how the run goes on with the robot in `state` (moving at `robot_vel`),
+    /// and do it: the speed cap of this step (infinite but for a hold), or why the run
+    /// ends (a stop, or a collision the hook's change caused with `stop_on_collision`).
+    fn consult(
+        &mut self,
+        hook: &mut dyn Hook,
+        state: &RobotState,
+        robot_vel: Vec2,
+    ) -> Result<f64, EndReason> {
+        let (cfg, t, pos) = (self.cfg, self.t, self.pos);
+        let mut cap = f64::INFINITY;
+        let action = hook.before_step(t, self.world, state, &*self.controller);
+        // What the hook changed may have landed on the robot: that is a collision now.
+        let hit = self.monitor.after_change(self.world, pos, t, robot_vel);
+        match action {
+            HookAction::Continue => {}
+            HookAction::Hold(v) => {
+                cap = v.max(0.0);
+                // Waiting for the way to clear is not being stuck.
+                self.monitor.last_progress_t = t;
+            }
+            HookAction::NewPath(p) => {
+                if cfg.max_time.is_none() {
+                    // The default limit is the new path's from now, if that is later.
+                    let len = crate::path::polyline_length(&p);
+                    self.max_time = self
+                        .max_time
+                        .max(Self::limit_for(self.cruise_speed, t, len));
+                }
+                self.controller.set_path(p.clone());
+                self.monitor.new_path(p, t);
+            }
+            HookAction::Stop => return Err(EndReason::Blocked),
+        }
+        if hit && cfg.stop_on_collision {
+            return Err(EndReason::Collision);
+        }
+        Ok(cap)
     }
 
     /// End the run for `end`: the robot's body leaves the world, and the monitor's record
@@ -590,11 +698,11 @@ impl<'a> Run<'a> {
     }
 }
 
-/// The robot's heading at the start: the world's `start_heading_deg`, else along the
-/// path's first segment of some length.
-fn start_heading(world: &World, path: &[Vec2]) -> f64 {
+/// The robot's heading at the start: its `start_heading_deg`, else along the path's first
+/// segment of some length.
+fn start_heading(start_heading_deg: Option<f64>, path: &[Vec2]) -> f64 {
     let start = path[0];
-    match world.spec.robot.start_heading_deg {
+    match start_heading_deg {
         Some(deg) => deg.to_radians(),
         None => path
             .iter()
@@ -873,14 +981,12 @@ fn check_collisions(
 /// The colliders the robot's disc, moving in a straight line from `p0` at `t0` to `p1` at
 /// `t1` (as rapier integrated it), touches during the step, but for those in `skip`
 /// (touching already at `t0`), each with the time of first contact and the disc's centre
-/// then. Static colliders stand still; a mover follows its motion, piece by piece between
-/// the corners it turns at within the step ([`MoverSpec::corner_times`]), each piece a
-/// straight line at a constant speed ([`MoverSpec::piece_offsets`]: a jump is not swept),
-/// so parry's shape cast of the two linear motions gives the exact first contact. Movers
-/// whose box along their pieces misses the robot's swept box are skipped without a cast.
-///
-/// [`MoverSpec::corner_times`]: crate::world::MoverSpec::corner_times
-/// [`MoverSpec::piece_offsets`]: crate::world::MoverSpec::piece_offsets
+/// then: the static colliders first ([`static_contacts`]), then the movers
+/// ([`mover_contacts`]). Static colliders stand still; a mover follows its motion, piece by
+/// piece between the corners it turns at within the step, each piece a straight line at a
+/// constant speed, so parry's shape cast of the two linear motions gives the exact first
+/// contact. Movers whose box along their pieces misses the robot's swept box are skipped
+/// without a cast.
 fn swept_contacts(
     world: &World,
     disc: &Ball,
@@ -888,44 +994,103 @@ fn swept_contacts(
     (p1, t1): (Vec2, f64),
     skip: &[ColliderHandle],
 ) -> Vec<(ColliderHandle, f64, Vec2)> {
-    use rapier2d::parry::query::{self, ShapeCastOptions};
     let mut out = Vec::new();
     let span = t1 - t0;
     if span.is_nan() || span <= 0.0 {
         return out;
     }
-    let opts = ShapeCastOptions {
+    let r = Vec2::splat(disc.radius);
+    let step = StepSweep {
+        disc,
+        p0,
+        t0,
+        t1,
+        d: p1 - p0,
+        span,
+        bounds: rapier2d::parry::bounding_volume::Aabb::new(p0.min(p1) - r, p0.max(p1) + r),
+    };
+    static_contacts(world, &step, skip, &mut out);
+    mover_contacts(world, &step, skip, &mut out);
+    out
+}
+
+/// The robot's disc moving in a straight line over one step, from `p0` at `t0` by `d` to
+/// `t1` (`span` = t1 - t0 > 0), and the box it sweeps: what [`swept_contacts`] casts.
+struct StepSweep<'a> {
+    disc: &'a Ball,
+    p0: Vec2,
+    t0: f64,
+    t1: f64,
+    d: Vec2,
+    span: f64,
+    bounds: rapier2d::parry::bounding_volume::Aabb,
+}
+
+impl StepSweep<'_> {
+    /// The disc's centre at time `t` of the step.
+    fn at(&self, t: f64) -> Vec2 {
+        self.p0 + self.d * ((t - self.t0) / self.span)
+    }
+
+    /// Whether the box from `lo` to `hi` meets the swept box.
+    fn meets(&self, lo: Vec2, hi: Vec2) -> bool {
+        let b = &self.bounds;
+        !(lo.x > b.maxs.x || lo.y > b.maxs.y || hi.x < b.mins.x || hi.y < b.mins.y)
+    }
+}
+
+/// The shape casts' options: the whole step (time of impact 0 to 1), touching counts, and
+/// a disc already in contact is a hit at 0 (its impact geometry is not needed).
+fn step_cast_options() -> rapier2d::parry::query::ShapeCastOptions {
+    rapier2d::parry::query::ShapeCastOptions {
         max_time_of_impact: 1.0,
         target_distance: 0.0,
         stop_at_penetration: true,
         compute_impact_geometry_on_penetration: false,
-    };
-    let r = Vec2::splat(disc.radius);
-    let swept = rapier2d::parry::bounding_volume::Aabb::new(p0.min(p1) - r, p0.max(p1) + r);
-    let d = p1 - p0;
-    for (h, co) in world.query().intersect_aabb_conservative(swept) {
+    }
+}
+
+/// The static colliders (but those in `skip`) in the step's swept box that the moving
+/// disc touches, each with the time and the disc's centre of the first contact.
+fn static_contacts(
+    world: &World,
+    step: &StepSweep,
+    skip: &[ColliderHandle],
+    out: &mut Vec<(ColliderHandle, f64, Vec2)>,
+) {
+    let p0 = step.p0;
+    for (h, co) in world.query().intersect_aabb_conservative(step.bounds) {
         if skip.contains(&h) {
             continue;
         }
-        if let Ok(Some(hit)) = query::cast_shapes(
+        if let Ok(Some(hit)) = rapier2d::parry::query::cast_shapes(
             &Pose2::translation(p0.x, p0.y),
-            d,
-            disc,
+            step.d,
+            step.disc,
             co.position(),
             Vec2::ZERO,
             co.shape(),
-            opts,
+            step_cast_options(),
         ) {
             let f = hit.time_of_impact.clamp(0.0, 1.0);
-            out.push((h, t0 + f * span, p0 + d * f));
+            out.push((h, step.t0 + f * step.span, p0 + step.d * f));
         }
     }
-    let robot_at = |tt: f64| p0 + d * ((tt - t0) / span);
+}
+
+/// The movers (but those in `skip`) the moving disc touches during the step, each with
+/// the time and the disc's centre of the first contact ([`mover_first_contact`]). A mover
+/// whose box, moved as far as its top speed takes it in the step, misses the swept box is
+/// skipped first: most movers are far away, and cost neither their corners nor a cast.
+fn mover_contacts(
+    world: &World,
+    step: &StepSweep,
+    skip: &[ColliderHandle],
+    out: &mut Vec<(ColliderHandle, f64, Vec2)>,
+) {
+    // Buffers reused from mover to mover.
     let mut times = Vec::new();
     let mut pieces: Vec<(f64, f64, Vec2, Vec2)> = Vec::new();
-    let meets = |lo: Vec2, hi: Vec2| {
-        !(lo.x > swept.maxs.x || lo.y > swept.maxs.y || hi.x < swept.mins.x || hi.y < swept.mins.y)
-    };
     for (k, &(_, ch)) in world.movers.iter().enumerate() {
         if skip.contains(&ch) {
             continue;
@@ -934,57 +1099,75 @@ fn swept_contacts(
         else {
             continue;
         };
-        // Only a mover whose box, moved as far as its top speed takes it in the step, meets
-        // the robot's swept box can touch it: most movers are far away, and cost neither
-        // their corners nor a shape cast.
         let aabb = co.compute_aabb();
-        let reach = Vec2::splat(spec.top_speed() * span);
-        if reach.is_finite() && !meets(aabb.mins - reach, aabb.maxs + reach) {
+        let reach = Vec2::splat(spec.top_speed() * step.span);
+        if reach.is_finite() && !step.meets(aabb.mins - reach, aabb.maxs + reach) {
             continue;
         }
-        // The collider's place without the mover's offset (the body started at the origin).
-        let now = spec.offset_at(t1).0;
-        let base = co.position().translation - now;
-        times.clear();
-        times.push(t0);
-        times.extend(spec.corner_times(t0, t1));
-        times.push(t1);
-        pieces.clear();
-        pieces.extend(times.windows(2).map(|w| {
-            let (ma, mb) = spec.piece_offsets(w[0], w[1]);
-            (w[0], w[1], ma, mb)
-        }));
-        // Then the box along the pieces themselves.
-        let (mut lo, mut hi) = (aabb.mins, aabb.maxs);
-        for &(_, _, ma, mb) in &pieces {
-            for m in [ma, mb] {
-                lo = lo.min(aabb.mins + (m - now));
-                hi = hi.max(aabb.maxs + (m - now));
-            }
-        }
-        if !meets(lo, hi) {
-            continue;
-        }
-        for &(a, b, ma, mb) in &pieces {
-            let (ra, rb) = (robot_at(a), robot_at(b));
-            let mut pose = *co.position();
-            pose.translation = base + ma;
-            if let Ok(Some(hit)) = query::cast_shapes(
-                &Pose2::translation(ra.x, ra.y),
-                rb - ra,
-                disc,
-                &pose,
-                mb - ma,
-                co.shape(),
-                opts,
-            ) {
-                let f = hit.time_of_impact.clamp(0.0, 1.0);
-                out.push((ch, a + f * (b - a), ra + (rb - ra) * f));
-                break;
-            }
+        if let Some((t, at)) = mover_first_contact(step, (co, aabb), spec, &mut times, &mut pieces)
+        {
+            out.push((ch, t, at));
         }
     }
-    out
+}
+
+/// The first contact of the moving disc with the mover `spec` (its collider `co`, whose box
+/// is `aabb`) during the step: the mover's motion cut at the corners it turns at within the
+/// step ([`MoverSpec::corner_times`]) into pieces of constant velocity
+/// ([`MoverSpec::piece_offsets`]: a jump is not swept), each cast against the disc's motion
+/// over the same times; `None` when the box along the pieces misses the swept box, or no
+/// piece touches. `times` and `pieces` are scratch buffers.
+///
+/// [`MoverSpec::corner_times`]: crate::world::MoverSpec::corner_times
+/// [`MoverSpec::piece_offsets`]: crate::world::MoverSpec::piece_offsets
+fn mover_first_contact(
+    step: &StepSweep,
+    (co, aabb): (&Collider, rapier2d::parry::bounding_volume::Aabb),
+    spec: &crate::world::MoverSpec,
+    times: &mut Vec<f64>,
+    pieces: &mut Vec<(f64, f64, Vec2, Vec2)>,
+) -> Option<(f64, Vec2)> {
+    // The collider's place without the mover's offset (the body started at the origin).
+    let now = spec.offset_at(step.t1).0;
+    let base = co.position().translation - now;
+    times.clear();
+    times.push(step.t0);
+    times.extend(spec.corner_times(step.t0, step.t1));
+    times.push(step.t1);
+    pieces.clear();
+    pieces.extend(times.windows(2).map(|w| {
+        let (ma, mb) = spec.piece_offsets(w[0], w[1]);
+        (w[0], w[1], ma, mb)
+    }));
+    // Then the box along the pieces themselves.
+    let (mut lo, mut hi) = (aabb.mins, aabb.maxs);
+    for &(_, _, ma, mb) in pieces.iter() {
+        for m in [ma, mb] {
+            lo = lo.min(aabb.mins + (m - now));
+            hi = hi.max(aabb.maxs + (m - now));
+        }
+    }
+    if !step.meets(lo, hi) {
+        return None;
+    }
+    for &(a, b, ma, mb) in pieces.iter() {
+        let (ra, rb) = (step.at(a), step.at(b));
+        let mut pose = *co.position();
+        pose.translation = base + ma;
+        if let Ok(Some(hit)) = rapier2d::parry::query::cast_shapes(
+            &Pose2::translation(ra.x, ra.y),
+            rb - ra,
+            step.disc,
+            &pose,
+            mb - ma,
+            co.shape(),
+            step_cast_options(),
+        ) {
+            let f = hit.time_of_impact.clamp(0.0, 1.0);
+            return Some((a + f * (b - a), ra + (rb - ra) * f));
+        }
+    }
+    None
 }
 
 /// Distance from `p` to the polyline.
@@ -1004,4 +1187,66 @@ pub fn distance_to_polyline(p: Vec2, path: &[Vec2]) -> f64 {
             p.distance(w[0] + ab * t)
         })
         .fold(f64::MAX, f64::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{PlanConfig, Planner};
+
+    /// A robot given as a value (issue #34) drives exactly as the same robot written into
+    /// the world's `[robot]` table, by [`Simulation`] and by [`run`] alike, and the world's
+    /// own table is left as it was; pure-pursuit settings given as a value are the ones
+    /// driven.
+    #[test]
+    fn a_robot_given_as_a_value_drives_as_the_same_robot_in_the_world() {
+        let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/paper.toml");
+        let mut world = World::from_file(&file).unwrap();
+        let robot = RobotSpec {
+            start_heading_deg: Some(30.0),
+            max_wheel_speed: Some(6.0),
+            ..RobotSpec::disc(2.0, 0.5)
+        };
+        let plan = Planner::for_robot(&world, robot.clone(), PlanConfig::default())
+            .unwrap()
+            .plan(world.start(), world.goal())
+            .expect("a path");
+        let own = world.spec.robot.clone();
+        let by_value = Simulation::new(&mut world, &plan.path, SimConfig::default())
+            .with_robot(robot.clone())
+            .unwrap()
+            .run();
+        assert_eq!(world.spec.robot, own);
+        assert!(by_value.reached_goal() && by_value.collisions().is_empty());
+        assert_eq!(by_value.trajectory[0].heading, 30f64.to_radians());
+
+        world.spec.robot = robot.clone();
+        let in_world = Simulation::new(&mut world, &plan.path, SimConfig::default()).run();
+        assert_eq!(by_value.trajectory, in_world.trajectory);
+        assert_eq!(by_value.end_reason, in_world.end_reason);
+        let drive = DiffDrive::from_spec(&robot, world.spec.cell);
+        let params = PurePursuitParams::scaled(robot.radius, drive.max_wheel_speed);
+        let speed = params.desired_speed;
+        let mut controller = PurePursuit::new(plan.path.points.clone(), params.clone());
+        let pts = &plan.path.points;
+        let cfg = SimConfig::default();
+        let by_run = run(&mut world, pts, &drive, &mut controller, &cfg, speed);
+        assert_eq!(by_value.trajectory, by_run.trajectory);
+
+        world.spec.robot = own;
+        let slow = PurePursuitParams {
+            desired_speed: 0.5 * params.desired_speed,
+            ..params.clone()
+        };
+        let given = |world: &mut World, p: PurePursuitParams| {
+            Simulation::new(world, &plan.path, SimConfig::default())
+                .with_robot(robot.clone())
+                .unwrap()
+                .with_controller(p)
+                .run()
+        };
+        assert_eq!(given(&mut world, params).trajectory, by_value.trajectory);
+        let slowly = given(&mut world, slow);
+        assert!(slowly.reached_goal() && slowly.time_s > by_value.time_s);
+    }
 }
