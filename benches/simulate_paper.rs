@@ -18,7 +18,7 @@ fn bench(c: &mut Criterion) {
     let mut world = World::from_file(&path).unwrap();
     let grid = Grid::from_world(&world);
     let (s, g) = (world.spec.start, world.spec.goal);
-    let plan = antnav::Planner::on_grid(&world, &grid, (HacoConfig::default()).clone())
+    let plan = antnav::Planner::on_grid(&world, &grid, HacoConfig::default())
         .unwrap()
         .run(s, g)
         .report;

@@ -30,12 +30,11 @@ pub mod path;
 pub mod planner;
 pub mod render;
 pub mod runs;
+pub mod settings;
 pub mod sim;
 pub mod synth;
 pub mod validate;
 pub mod world;
-
-pub use runs::{batch, bench, experiment, job, scenario};
 
 pub use error::{Error, Result};
 pub use grid::Grid;

@@ -137,7 +137,7 @@ fn a_ros_map_plans_and_its_obstacles_are_where_the_image_says() {
         }
     }
     assert!(grid.blocked_fraction() > 0.01);
-    let r = antnav::Planner::on_grid(&world, &grid, (HacoConfig::default()).clone())
+    let r = antnav::Planner::on_grid(&world, &grid, HacoConfig::default())
         .unwrap()
         .run(Vec2::new(0.5, 0.5), Vec2::new(11.5, 7.5))
         .report;
@@ -181,7 +181,7 @@ fn a_ros_map_origin_puts_the_world_in_the_map_frame() {
             .is_err(),
         "outside the shifted world"
     );
-    let r = antnav::Planner::on_grid(&world, &grid, (HacoConfig::default()).clone())
+    let r = antnav::Planner::on_grid(&world, &grid, HacoConfig::default())
         .unwrap()
         .run(s, g)
         .report;
@@ -198,7 +198,7 @@ fn a_ros_map_origin_puts_the_world_in_the_map_frame() {
     let plain = maps::load_world(Path::new("tests/data/nav2_crop.yaml")).unwrap();
     let pg = Grid::from_world(&plain);
     let off = Vec2::new(6.0, 4.0);
-    let r0 = antnav::Planner::on_grid(&plain, &pg, (HacoConfig::default()).clone())
+    let r0 = antnav::Planner::on_grid(&plain, &pg, HacoConfig::default())
         .unwrap()
         .run(s + off, g + off)
         .report;
@@ -336,17 +336,16 @@ fn optimal_plans_among_hundreds_of_rectangles() {
     let theta = antnav::Planner::on_grid(
         &world,
         &grid,
-        (HacoConfig {
+        HacoConfig {
             algo: Algo::Thetastar,
             ..HacoConfig::default()
-        })
-        .clone(),
+        },
     )
     .unwrap()
     .run(world.spec.start, world.spec.goal)
     .report
     .length
-    .unwrap() as f64;
+    .unwrap();
     assert!(
         opt <= theta * (1.0 + 1e-6),
         "optimal {opt} vs Theta* {theta}"

@@ -114,7 +114,7 @@ fn the_exact_gate_catches_a_path_into_an_obstacle_and_repairs_it() {
     let world = thin_wall();
     let grid = antnav::Grid::from_world(&world);
     let (s, g) = (world.spec.start, world.spec.goal);
-    let mut r = antnav::Planner::on_grid(&world, &grid, (HacoConfig::default()).clone())
+    let mut r = antnav::Planner::on_grid(&world, &grid, HacoConfig::default())
         .unwrap()
         .run(s, g)
         .report;
@@ -531,7 +531,7 @@ fn the_exact_gate_holds_a_point_robot_off_the_walls_too() {
     let world = World::new(spec).unwrap();
     let grid = antnav::Grid::from_world(&world);
     let (s, g) = (world.spec.start, world.spec.goal);
-    let mut r = antnav::Planner::on_grid(&world, &grid, (HacoConfig::default()).clone())
+    let mut r = antnav::Planner::on_grid(&world, &grid, HacoConfig::default())
         .unwrap()
         .run(s, g)
         .report;

@@ -9,7 +9,7 @@ fn plan_picture(paper_layers: bool) -> (String, Vec<u8>) {
     let world = World::from_file(std::path::Path::new("worlds/clutter.toml")).unwrap();
     let grid = Grid::from_world(&world);
     let (s, g) = (world.spec.start, world.spec.goal);
-    let result = antnav::Planner::on_grid(&world, &grid, (HacoConfig::default()).clone())
+    let result = antnav::Planner::on_grid(&world, &grid, HacoConfig::default())
         .unwrap()
         .run(s, g);
     let colony = result.colony.as_ref().unwrap();

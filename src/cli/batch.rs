@@ -14,6 +14,7 @@ use antnav::error::{Error, Result};
 use antnav::output::write_atomic;
 use antnav::runs::batch::{self, RunRecord};
 use antnav::runs::job::JobOptions;
+use antnav::settings::Settings;
 
 #[derive(Args, Debug)]
 #[command(
@@ -115,7 +116,7 @@ fn finish(records: &[RunRecord], summary: Option<&PathBuf>, html: Option<&PathBu
 
 /// The checks of a batch's own flags, once: `--seed`, `--jobs`, the inputs.
 fn check_runs(args: &BatchArgs) -> Result<()> {
-    if args.flags.seed.is_some() {
+    if args.flags.settings().planner.seed.is_some() {
         return Err(Error::input(
             "--seed: a batch runs every seed of --seeds (N, A..B, or K..K for one seed); give --seeds",
         ));
@@ -200,25 +201,18 @@ fn parse_sweep(text: &str) -> Result<batch::Axis> {
     })
 }
 
-/// Where a flag's value came from when the command line does not have it: the `--config`
-/// file it was expanded from.
-fn config_file_of_process() -> Option<String> {
-    let raw: Vec<String> = std::env::args_os()
-        .map(|a| a.to_string_lossy().into_owned())
-        .collect();
-    raw.iter().enumerate().find_map(|(i, a)| {
-        if a == "--config" {
-            raw.get(i + 1).cloned()
-        } else {
-            a.strip_prefix("--config=").map(str::to_string)
-        }
-    })
+/// Whether `settings` give `section.key`.
+fn gives(settings: &Settings, key: &str) -> bool {
+    let (section, name) = key.split_once('.').unwrap_or((key, ""));
+    serde_json::to_value(settings)
+        .ok()
+        .and_then(|v| v.get(section).and_then(|s| s.get(name)).cloned())
+        .is_some_and(|v| !v.is_null())
 }
 
 /// The sweeps of a batch, checked: each key once, each value once, no key given as its flag
-/// as well (on the command line or in the `--config` file). With the command line (its
-/// `--config` expanded) without its sweeps, which each combination's values are added to.
-fn sweeps(args: &BatchArgs) -> Result<(Vec<batch::Axis>, Vec<std::ffi::OsString>)> {
+/// as well (on the command line or in the `--config` file).
+fn sweeps(args: &BatchArgs) -> Result<Vec<batch::Axis>> {
     let mut axes: Vec<batch::Axis> = Vec::new();
     for (n, text) in args.sweep.iter().enumerate() {
         let axis = parse_sweep(text)?;
@@ -232,74 +226,51 @@ fn sweeps(args: &BatchArgs) -> Result<(Vec<batch::Axis>, Vec<std::ffi::OsString>
         }
         axes.push(axis);
     }
-    // The command line without its sweeps; a swept flag must not be given as well.
-    let argv = super::ARGS.get().cloned().unwrap_or_default();
-    let mut base: Vec<std::ffi::OsString> = Vec::new();
-    let mut skip = false;
-    for a in argv {
-        if skip {
-            skip = false;
-            continue;
-        }
-        let text = a.to_string_lossy();
-        if text == "--sweep" {
-            skip = true;
-            continue;
-        }
-        if text.starts_with("--sweep=") {
-            continue;
-        }
-        base.push(a);
-    }
-    let raw: Vec<String> = std::env::args_os()
-        .map(|a| a.to_string_lossy().into_owned())
-        .collect();
+    let flags = args.flags.layer().overlay(&args.drive.layer());
     for axis in &axes {
         let long = format!(
             "--{}",
             axis.key.split('.').nth(1).unwrap_or("").replace('_', "-")
         );
-        let has = |t: &str| t == long.as_str() || t.starts_with(&format!("{long}="));
-        if base.iter().any(|a| has(&a.to_string_lossy())) {
-            let why = match config_file_of_process() {
-                Some(file) if !raw.iter().any(|a| has(a)) => {
-                    format!("the config file {file} sets {} as well", axis.key)
-                }
-                _ => format!("{long} is given as well"),
-            };
-            return Err(Error::input(format!(
-                "--sweep {}: {why}; give one or the other",
-                axis.key
-            )));
-        }
+        let why = if gives(&flags, &axis.key) {
+            format!("{long} is given as well")
+        } else if gives(&args.flags.file, &axis.key) {
+            let file = super::config_path().unwrap_or_default();
+            format!("the config file {file} sets {} as well", axis.key)
+        } else {
+            continue;
+        };
+        return Err(Error::input(format!(
+            "--sweep {}: {why}; give one or the other",
+            axis.key
+        )));
     }
-    Ok((axes, base))
+    Ok(axes)
 }
 
-/// The job options of one combination of a batch's sweeps: the batch's command line with
-/// each swept value given as its flag, parsed again.
-fn options_of(base: &[std::ffi::OsString], params: &batch::Params) -> Result<JobOptions> {
+/// The job options of one combination of a batch's sweeps: the batch's settings with each
+/// swept value set (no command line parsed again), and the start and goal cells the flags
+/// give (`--start-cell`), which no sweep sets.
+fn options_of(base: &Settings, params: &batch::Params, cells: Cells) -> Result<JobOptions> {
     let label = batch::params_label(params);
-    let mut argv = base.to_vec();
+    let mut settings = base.clone();
     for (key, value) in params {
-        let name = key.split('.').nth(1).unwrap_or("");
-        let flags = super::config::flags_for(name, value, &|l| super::takes_flag("batch", l))
-            .map_err(|e| Error::input(format!("--sweep {key}: {e}")))?;
-        argv.extend(flags);
+        settings
+            .set(key, value)
+            .map_err(|e| Error::input(format!("--sweep {e}")))?;
     }
-    let cli = super::parse_again(&argv).map_err(|e| {
-        Error::input(format!(
-            "--sweep {label}: {}",
-            e.render().to_string().lines().next().unwrap_or("").trim()
-        ))
-    })?;
-    let super::Command::Batch(a) = cli.command else {
-        return Err(Error::input("--sweep: only batch sweeps"));
-    };
-    a.drive
-        .options(&a.flags)
-        .map_err(|e| Error::input(format!("--sweep {label}: {e}")))
+    let mut opts = settings
+        .job_options()
+        .map_err(|e| Error::input(format!("--sweep {label}: {e}")))?;
+    let cell =
+        |c: Option<(u32, u32)>| c.map(|(col, row)| antnav::maps::Endpoint::Cell { col, row });
+    opts.start = cell(cells.0).or(opts.start);
+    opts.goal = cell(cells.1).or(opts.goal);
+    Ok(opts)
 }
+
+/// `--start-cell` and `--goal-cell`.
+type Cells = (Option<(u32, u32)>, Option<(u32, u32)>);
 
 /// One combination of a batch's sweeps, made when a run needs it.
 struct Combo {
@@ -316,8 +287,11 @@ const COMBOS_KEPT: usize = 256;
 /// kept: never all of them (issue #41).
 struct Combos {
     product: batch::Product,
-    /// The command line without its sweeps (with sweeps only).
-    base: Vec<std::ffi::OsString>,
+    /// The batch's settings (the file's, then the flags), which a combination's values are
+    /// set in.
+    base: Settings,
+    /// `--start-cell` and `--goal-cell`.
+    cells: Cells,
     /// The provenance of the first combination: the inputs' hashes, read once.
     first: Arc<Combo>,
     kept: Mutex<HashMap<u64, Arc<Combo>>>,
@@ -326,7 +300,9 @@ struct Combos {
 impl Combos {
     fn new(args: &BatchArgs) -> Result<Combos> {
         check_runs(args)?;
-        let (axes, base) = sweeps(args)?;
+        let axes = sweeps(args)?;
+        let base = args.flags.settings().overlay(&args.drive.layer());
+        let cells = (args.flags.start_cell, args.flags.goal_cell);
         let inputs = args
             .inputs
             .iter()
@@ -339,12 +315,13 @@ impl Combos {
         let opts = if product.axes().is_empty() {
             args.drive.options(&args.flags)?
         } else {
-            options_of(&base, &params)?
+            options_of(&base, &params, cells)?
         };
         let provenance = Arc::new(batch::Provenance::of(&args.inputs, &opts)?);
         Ok(Combos {
             product,
             base,
+            cells,
             first: Arc::new(Combo {
                 params,
                 opts,
@@ -366,7 +343,7 @@ impl Combos {
             return Ok(k);
         }
         let params = self.product.params(c);
-        let opts = options_of(&self.base, &params)?;
+        let opts = options_of(&self.base, &params, self.cells)?;
         let combo = Arc::new(Combo {
             provenance: Arc::new(self.first.provenance.with_options(&opts)),
             params,

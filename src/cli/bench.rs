@@ -61,11 +61,12 @@ pub struct BenchArgs {
 }
 
 pub fn run(args: &BenchArgs) -> Result<()> {
+    let robot = args.flags.settings().robot;
     let spec = BenchSpec {
         inputs: args.inputs.clone(),
         scen: args.scen.clone(),
         // `--algo X` is `--algos X`: one of the two, never one ignored.
-        algos: match (&args.algos, args.flags.algo) {
+        algos: match (&args.algos, args.flags.settings().planner.algo) {
             (Some(a), _) => a.clone(),
             (None, Some(a)) => vec![a],
             (None, None) => vec![Algo::Haco, Algo::Astar, Algo::Thetastar, Algo::Optimal],
@@ -73,9 +74,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         seeds: args.seeds.to_vec(),
         pairs: args.pairs,
         config: args.flags.config()?,
-        radius: args.flags.radius,
-        safety: args.flags.safety,
-        cell: args.flags.cell,
+        radius: robot.radius,
+        safety: robot.safety,
+        cell: robot.cell,
         start: args.flags.start_endpoint(),
         goal: args.flags.goal_endpoint(),
         random_pairs: args.random_pairs,

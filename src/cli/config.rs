@@ -1,5 +1,6 @@
-//! `--config FILE`: a study in one file (issue #17). The file's settings become the
-//! subcommand's flags, but those the command line gives itself: a flag overrides the file.
+//! `--config FILE`: a study in one file (issue #17). The file's settings are the layer of
+//! the settings tree ([`antnav::settings::Settings`]) under the command line's flags: a
+//! flag overrides the file.
 //!
 //! ```toml
 //! [planner]        # the plan flags without dashes: ants, random_ants, iterations, algo, ...
@@ -12,92 +13,21 @@
 //! dt = 0.02
 //! ```
 //!
-//! YAML (`.yaml`, `.yml`) takes the same sections and keys. A key a subcommand has no flag
-//! for is left out for it (one file serves `plan`, `simulate` and `batch`); a key no section
+//! YAML (`.yaml`, `.yml`) takes the same sections and keys. A key a subcommand does not use
+//! is left out for it (one file serves `plan`, `simulate` and `batch`); a key no section
 //! knows is an error that names the file, the line and the key. Every value is checked
-//! against its key's [`Kind`] before anything becomes an argument (a string where a boolean
-//! or a number belongs, a NaN, a name the flag does not take: an error with the file, the
-//! value's line and column, the key, what was expected and what was got), and goes on as
-//! one argument, `--key=value`, so no value can be read as a flag of its own.
+//! against its key's [`Kind`] (a string where a boolean or a number belongs, a NaN, a name
+//! the setting does not take: an error with the file, the value's line and column, the key,
+//! what was expected and what was got).
 
 use std::ffi::OsString;
 use std::path::Path;
-use std::sync::OnceLock;
 
 use antnav::error::{Error, Location, Result};
 
-/// What a key's value must be. Every value is checked against its key's kind before it
-/// becomes a flag, and goes on as one argument (`--key=value`), so no value can be read as
-/// another flag.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    /// `true` or `false`: the flag, or its `--no-` form (nothing where there is none).
-    Bool,
-    /// A whole number >= 0.
-    Count,
-    /// A finite number.
-    Number,
-    /// One of the flag's names (`algo = "haco"`).
-    Name,
-    /// `[x, y]`, both finite.
-    Point,
-}
-
 use Kind::{Bool, Count, Name, Number, Point};
-
-/// The keys of each section and their kinds: the flag is `--` and the key with `-` for `_`.
-pub const SECTIONS: &[(&str, &[(&str, Kind)])] = &[
-    (
-        "planner",
-        &[
-            ("algo", Name),
-            ("ants", Count),
-            ("random_ants", Count),
-            ("iterations", Count),
-            ("time_limit", Number),
-            ("patience", Count),
-            ("refine", Bool),
-            ("corridor_candidate", Bool),
-            ("seed", Count),
-            ("start", Point),
-            ("goal", Point),
-            ("moves", Name),
-            ("preset", Name),
-            ("choice", Name),
-            ("area", Name),
-            ("opening", Number),
-            ("rho", Number),
-            ("tau0", Number),
-            ("alpha", Number),
-            ("beta", Number),
-            ("heuristic", Name),
-            ("max_steps", Count),
-        ],
-    ),
-    (
-        "robot",
-        &[("radius", Number), ("safety", Number), ("cell", Number)],
-    ),
-    (
-        "controller",
-        &[
-            ("lookahead", Number),
-            ("cruise_speed", Number),
-            ("goal_tolerance", Number),
-        ],
-    ),
-    (
-        "sim",
-        &[
-            ("dt", Number),
-            ("max_time", Number),
-            ("stop_on_collision", Bool),
-            ("stall_time", Number),
-            ("jitter", Number),
-            ("replan", Name),
-        ],
-    ),
-];
+use antnav::settings::Settings;
+pub use antnav::settings::{KEYS as SECTIONS, Kind};
 
 /// Whether `section.key` is a key of the config file (and so of `--sweep`).
 pub fn known(section: &str, key: &str) -> bool {
@@ -115,38 +45,12 @@ fn kind_of(key: &str) -> Option<Kind> {
         .map(|&(_, kind)| kind)
 }
 
-/// The names a [`Kind::Name`] key takes: its flag's possible values (with their aliases),
-/// from the first subcommand that has the flag; the names shown first.
-fn names_of(key: &str) -> &'static [(String, bool)] {
-    /// A name, and whether `--help` shows it (an alias or a hidden name is not shown).
-    type Names = Vec<(String, bool)>;
-    static NAMES: OnceLock<Vec<(String, Names)>> = OnceLock::new();
-    let all = NAMES.get_or_init(|| {
-        use clap::CommandFactory;
-        let cmd = super::Cli::command();
-        SECTIONS
-            .iter()
-            .flat_map(|(_, keys)| keys.iter())
-            .filter(|(_, kind)| *kind == Name)
-            .map(|(k, _)| {
-                let long = k.replace('_', "-");
-                let arg = cmd
-                    .get_subcommands()
-                    .flat_map(|c| c.get_arguments())
-                    .find(|a| a.get_long() == Some(long.as_str()));
-                let mut names = Vec::new();
-                for pv in arg.map(|a| a.get_possible_values()).unwrap_or_default() {
-                    for (i, n) in pv.get_name_and_aliases().enumerate() {
-                        names.push((n.to_string(), i == 0 && !pv.is_hide_set()));
-                    }
-                }
-                (k.to_string(), names)
-            })
-            .collect()
-    });
-    all.iter()
-        .find(|(k, _)| k == key)
-        .map_or(&[], |(_, n)| n.as_slice())
+/// The names a [`Kind::Name`] key takes, each shown in messages.
+fn names_of(key: &str) -> Vec<(String, bool)> {
+    antnav::settings::names_of(key)
+        .into_iter()
+        .map(|n| (n.to_string(), true))
+        .collect()
 }
 
 /// A config value as the file gave it, before any check: TOML, YAML and a sweep's JSON
@@ -550,58 +454,18 @@ fn line_of_header(src: &str, section: &str) -> Option<Location> {
     })
 }
 
-/// The process arguments with `--config FILE` replaced by the flags it stands for, put
-/// right after the subcommand; `has(subcommand, long)` says which flags a subcommand takes.
-pub fn expand(args: Vec<OsString>, has: &dyn Fn(&str, &str) -> bool) -> Result<Vec<OsString>> {
-    let Some(pos) = args
-        .iter()
-        .position(|a| a == "--config" || a.to_string_lossy().starts_with("--config="))
-    else {
-        return Ok(args);
-    };
-    let mut args = args;
-    let arg = args.remove(pos).to_string_lossy().into_owned();
-    let file = match arg.strip_prefix("--config=") {
-        Some(f) => f.to_string(),
-        None => {
-            if pos >= args.len() {
-                return Err(Error::input("--config: missing FILE"));
-            }
-            args.remove(pos).to_string_lossy().into_owned()
-        }
-    };
-    let Some(sub) = args.get(1).map(|s| s.to_string_lossy().into_owned()) else {
-        return Err(Error::input(
-            "--config: give it after a subcommand (antnav plan --config FILE)",
-        ));
-    };
-    let path = Path::new(&file);
-    // A flag the command line gives itself wins over the file's.
-    let given: std::collections::HashSet<String> = args[2..]
-        .iter()
-        .filter_map(|a| a.to_str())
-        .filter(|a| a.starts_with("--"))
-        .map(|a| {
-            let name = a.trim_start_matches("--");
-            let name = name.split('=').next().unwrap_or(name);
-            name.strip_prefix("no-").unwrap_or(name).to_string()
-        })
-        .collect();
-    let mut flags = Vec::new();
+/// The settings of a config file ([`read`]) as the one schema's tree: the layer under
+/// the command line's flags.
+pub fn settings(path: &Path) -> Result<Settings> {
+    let mut out = Settings::default();
     for (section, key, value, location) in read(path)? {
-        if given.contains(&key.replace('_', "-")) {
-            continue;
-        }
-        let f = flags_for(&key, &value, &|long| has(&sub, long)).map_err(|what| Error::Input {
-            file: Some(path.to_path_buf()),
-            location,
-            what: format!("{section}.{key}: {what}"),
-        })?;
-        flags.extend(f);
+        out.set(&format!("{section}.{key}"), &value)
+            .map_err(|what| Error::Input {
+                file: Some(path.to_path_buf()),
+                location,
+                what,
+            })?;
     }
-    let mut out = args[..2].to_vec();
-    out.extend(flags);
-    out.extend(args[2..].iter().cloned());
     Ok(out)
 }
 

@@ -40,28 +40,6 @@ static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
 /// The first write error that was not a closed pipe.
 static STDOUT_ERROR: OnceLock<String> = OnceLock::new();
 
-/// Shortest time step `--dt` accepts: below it a minute's run is over half a million steps
-/// (when the geometry was f32, a robot's motion in one step at 1e-5 s also fell under the
-/// rounding of its coordinates and runs ended "stuck" short of the goal).
-pub const MIN_DT: f64 = 1e-4;
-
-/// `--dt` and `--max-time`, as simulate and batch take them.
-pub(crate) fn check_sim_times(dt: f64, max_time: Option<f64>) -> antnav::Result<()> {
-    if !(dt.is_finite() && (MIN_DT..=1.0).contains(&dt)) {
-        return Err(antnav::Error::input(format!(
-            "--dt: must be between {MIN_DT} and 1 seconds, got {dt}"
-        )));
-    }
-    if let Some(m) = max_time
-        && !(m > 0.0 && m.is_finite())
-    {
-        return Err(antnav::Error::input(format!(
-            "--max-time: must be > 0, got {m}"
-        )));
-    }
-    Ok(())
-}
-
 /// Names and file names come from the user's files: a control character (an ANSI escape
 /// sequence) or a bidirectional override in them would act on the terminal instead of being
 /// read. Each becomes `\uXXXX`, which also keeps a JSON document valid (serde_json escapes
@@ -161,8 +139,7 @@ pub struct Cli {
     pub config: Option<std::path::PathBuf>,
 }
 
-/// The arguments as parsed, `--config` expanded: `batch --sweep` parses them again with
-/// each sweep's values.
+/// The arguments as given: `batch` names the flags a run's replay takes from them.
 pub static ARGS: OnceLock<Vec<std::ffi::OsString>> = OnceLock::new();
 
 /// Whether subcommand `sub` takes the flag `--long`.
@@ -208,6 +185,35 @@ pub enum Command {
     Bench(bench::BenchArgs),
 }
 
+/// The `--config` file named on the command line, for messages.
+pub fn config_path() -> Option<String> {
+    let raw: Vec<String> = ARGS
+        .get()
+        .map(|a| a.iter().map(|a| a.to_string_lossy().into_owned()).collect())
+        .unwrap_or_default();
+    raw.iter().enumerate().find_map(|(i, a)| {
+        if a == "--config" {
+            raw.get(i + 1).cloned()
+        } else {
+            a.strip_prefix("--config=").map(str::to_string)
+        }
+    })
+}
+
+impl Command {
+    /// Put the `--config` file's settings under the subcommand's flags.
+    fn set_file(&mut self, settings: antnav::settings::Settings) {
+        match self {
+            Command::Plan(a) => a.flags.file = settings,
+            Command::Simulate(a) => a.flags.file = settings,
+            Command::Batch(a) => a.flags.file = settings,
+            Command::Bench(a) => a.flags.file = settings,
+            Command::Validate(a) => a.file = settings,
+            Command::Paper(_) | Command::Merge(_) => {}
+        }
+    }
+}
+
 /// The unit the text output prints after a length: ` m` for a world in metres (`units =
 /// "m"`, a ROS map), nothing where the world file names no unit.
 pub fn unit(units: Option<&str>) -> String {
@@ -233,19 +239,6 @@ fn command() -> clap::Command {
     })
 }
 
-/// [`parse`] for a command line parsed again and again (`batch --sweep`, once per
-/// combination): the command is built once, not for each (building it was most of a
-/// combination's cost).
-pub fn parse_again(argv: &[std::ffi::OsString]) -> Result<Cli, clap::Error> {
-    thread_local! {
-        static BUILT: std::cell::RefCell<clap::Command> = std::cell::RefCell::new(command());
-    }
-    BUILT.with_borrow_mut(|c| {
-        c.try_get_matches_from_mut(argv)
-            .and_then(|m| <Cli as clap::FromArgMatches>::from_arg_matches(&m))
-    })
-}
-
 /// Parse a command line (the program's name first) as [`command`] reads it.
 pub fn parse<I, T>(argv: I) -> Result<Cli, clap::Error>
 where
@@ -259,13 +252,7 @@ where
 
 /// Parse the process arguments, run, and return the exit code.
 pub fn main() -> i32 {
-    let argv = match config::expand(std::env::args_os().collect(), &takes_flag) {
-        Ok(a) => a,
-        Err(e) => {
-            errln!("antnav: error: {e}");
-            return e.exit_code();
-        }
-    };
+    let argv: Vec<std::ffi::OsString> = std::env::args_os().collect();
     let _ = ARGS.set(argv.clone());
     let cli = match parse(argv) {
         Ok(c) => c,
@@ -281,7 +268,17 @@ pub fn main() -> i32 {
             return Exit::Ok.code();
         }
     };
-    let outcome = match cli.command {
+    let mut command = cli.command;
+    if let Some(file) = &cli.config {
+        match config::settings(file) {
+            Ok(settings) => command.set_file(settings),
+            Err(e) => {
+                errln!("antnav: error: {e}");
+                return e.exit_code();
+            }
+        }
+    }
+    let outcome = match command {
         Command::Plan(args) => plan::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Paper(args) => paper::run(&args).map(|()| Exit::Ok.code()),

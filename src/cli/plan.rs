@@ -12,6 +12,7 @@ use antnav::maps::Endpoint;
 use antnav::math::Vec2;
 use antnav::planner::haco::{Algo, AreaShape, ChoiceRule, Heuristic};
 use antnav::planner::{self, HacoConfig, Moves, PlanReport, Planner};
+use antnav::settings::Settings;
 use antnav::world::World;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -130,6 +131,9 @@ pub struct PlanFlags {
     /// Override the safety margin [default: the world's; imported maps: 0].
     #[arg(long, help_heading = "Robot")]
     pub safety: Option<f64>,
+    /// The `--config` file's settings, under these flags (filled in after parsing).
+    #[arg(skip)]
+    pub file: Settings,
 }
 
 #[derive(Args, Debug)]
@@ -270,122 +274,63 @@ pub(crate) fn parse_point(s: &str) -> std::result::Result<Vec2, String> {
     Ok(Vec2::new(x, y))
 }
 
-/// Sanity bounds on colony sizes: far beyond any useful run, well before memory runs out
-/// (one convergence record per iteration is kept for the JSON).
-const MAX_ANTS: usize = 100_000;
-const MAX_ITERATIONS: usize = 1_000_000;
-
 impl PlanFlags {
-    /// The start the flags give, as a point or a cell (`--start`, `--start-cell`).
+    /// The start the settings give, as a point or a cell (`--start`, `--start-cell`, the
+    /// file's `start`).
     pub fn start_endpoint(&self) -> Option<Endpoint> {
-        self.start.map(Endpoint::Point).or(self
+        let cell = self
             .start_cell
-            .map(|(col, row)| Endpoint::Cell { col, row }))
+            .map(|(col, row)| Endpoint::Cell { col, row });
+        let point = self.settings().planner.start;
+        cell.or(point.map(|[x, y]| Endpoint::Point(Vec2::new(x, y))))
     }
 
-    /// The goal the flags give (`--goal`, `--goal-cell`).
+    /// The goal the settings give (`--goal`, `--goal-cell`, the file's `goal`).
     pub fn goal_endpoint(&self) -> Option<Endpoint> {
-        self.goal
-            .map(Endpoint::Point)
-            .or(self.goal_cell.map(|(col, row)| Endpoint::Cell { col, row }))
+        let cell = self.goal_cell.map(|(col, row)| Endpoint::Cell { col, row });
+        let point = self.settings().planner.goal;
+        cell.or(point.map(|[x, y]| Endpoint::Point(Vec2::new(x, y))))
     }
 
-    /// Apply `--radius`, `--safety` and `--cell` to a loaded world.
+    /// Apply the radius, safety and cell the settings give to a loaded world.
     pub fn apply_robot(&self, world: &mut World) -> Result<()> {
-        world.override_robot(self.radius, self.safety, self.cell)
+        let r = self.settings().robot;
+        world.override_robot(r.radius, r.safety, r.cell)
     }
 
-    /// The colony settings: defaults or the preset, then every flag given.
+    /// The settings these flags give themselves: the layer over the config file's.
+    pub fn layer(&self) -> Settings {
+        let mut s = Settings::default();
+        let p = &mut s.planner;
+        (p.algo, p.ants, p.random_ants, p.iterations) =
+            (self.algo, self.ants, self.random_ants, self.iterations);
+        (p.time_limit, p.patience, p.seed, p.moves) =
+            (self.time_limit, self.patience, self.seed, self.moves);
+        (p.choice, p.area, p.opening, p.rho, p.tau0) =
+            (self.choice, self.area, self.opening, self.rho, self.tau0);
+        (p.alpha, p.beta, p.heuristic, p.max_steps) =
+            (self.alpha, self.beta, self.heuristic, self.max_steps);
+        p.preset = self
+            .preset
+            .map(|Preset::Paper| antnav::settings::Preset::Paper);
+        p.start = self.start.map(|v| [v.x, v.y]);
+        p.goal = self.goal.map(|v| [v.x, v.y]);
+        let given = |on: bool, off: bool| (on || off).then_some(on);
+        p.refine = given(self.refine, self.no_refine);
+        p.corridor_candidate = given(self.corridor_candidate, self.no_corridor_candidate);
+        let r = &mut s.robot;
+        (r.radius, r.safety, r.cell) = (self.radius, self.safety, self.cell);
+        s
+    }
+
+    /// Every setting: the config file's, then these flags.
+    pub fn settings(&self) -> Settings {
+        self.file.overlay(&self.layer())
+    }
+
+    /// The colony settings: defaults or the preset, then every setting given, checked.
     pub fn config(&self) -> Result<HacoConfig> {
-        let mut c = match self.preset {
-            Some(Preset::Paper) => HacoConfig::paper(),
-            None => HacoConfig::default(),
-        };
-        macro_rules! set {
-            ($($f:ident),*) => { $( if let Some(v) = self.$f { c.$f = v; } )* };
-        }
-        set!(
-            algo,
-            ants,
-            random_ants,
-            iterations,
-            seed,
-            moves,
-            choice,
-            area,
-            rho,
-            tau0,
-            alpha,
-            beta,
-            heuristic
-        );
-        if let Some(v) = self.opening {
-            c.opening_deg = v;
-        }
-        c.time_limit = self.time_limit.or(c.time_limit);
-        if let Some(p) = self.patience {
-            c.patience = (p > 0).then_some(p);
-        }
-        if self.refine {
-            c.refine = Some(true);
-        } else if self.no_refine {
-            c.refine = Some(false);
-        }
-        if self.corridor_candidate {
-            c.corridor_candidate = Some(true);
-        } else if self.no_corridor_candidate {
-            c.corridor_candidate = Some(false);
-        }
-        c.max_steps = self.max_steps.or(c.max_steps);
-        if c.ants == 0 {
-            return Err(Error::input("--ants: must be at least 1"));
-        }
-        if c.ants > MAX_ANTS {
-            return Err(Error::input(format!(
-                "--ants: at most {MAX_ANTS}, got {}",
-                c.ants
-            )));
-        }
-        if c.iterations > MAX_ITERATIONS {
-            return Err(Error::input(format!(
-                "--iterations: at most {MAX_ITERATIONS}, got {}",
-                c.iterations
-            )));
-        }
-        for (v, flag) in [(c.alpha, "--alpha"), (c.beta, "--beta")] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(Error::input(format!(
-                    "{flag}: must be a finite number >= 0, got {v}"
-                )));
-            }
-        }
-        if c.random_ants > c.ants && c.algo == Algo::Haco {
-            return Err(Error::input(format!(
-                "--random-ants: {} is more than --ants {}",
-                c.random_ants, c.ants
-            )));
-        }
-        if !(c.rho > 0.0 && c.rho <= 1.0) {
-            return Err(Error::input(format!(
-                "--rho: must be in (0, 1], got {}",
-                c.rho
-            )));
-        }
-        if !(c.tau0 > 0.0 && c.tau0.is_finite()) {
-            return Err(Error::input(format!("--tau0: must be > 0, got {}", c.tau0)));
-        }
-        if !(c.opening_deg > 0.0 && c.opening_deg <= 360.0) {
-            return Err(Error::input(format!(
-                "--opening: must be in (0, 360], got {}",
-                c.opening_deg
-            )));
-        }
-        if let Some(t) = c.time_limit
-            && !(t > 0.0 && t.is_finite())
-        {
-            return Err(Error::input(format!("--time-limit: must be > 0, got {t}")));
-        }
-        Ok(c)
+        self.settings().plan_config()
     }
 }
 
@@ -441,7 +386,8 @@ pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
     }
     // A larger --radius or --safety can put the file's own start or goal inside a grown
     // obstacle: bad input, not "no path".
-    if flags.radius.is_some() || flags.safety.is_some() {
+    let robot = flags.settings().robot;
+    if robot.radius.is_some() || robot.safety.is_some() {
         for (p, name, given) in [
             (world.spec.start, "start", start.is_some()),
             (world.spec.goal, "goal", goal.is_some()),

@@ -8,11 +8,12 @@ use serde::Serialize;
 use super::Exit;
 use super::plan::{PictureFlags, PlanFlags, draw};
 use antnav::error::{Error, Result};
-use antnav::job::{self, JobOptions};
 use antnav::output::{trajectory_csv, write_atomic};
 use antnav::planner::PlanReport;
-use antnav::scenario::{EventRecord, Replan, ReplanRecord};
-use antnav::sim::{DiffDrive, PurePursuitParams, SimConfig, SimOutcome};
+use antnav::runs::job::{self, JobOptions};
+use antnav::runs::scenario::{EventRecord, Replan, ReplanRecord};
+use antnav::settings::Settings;
+use antnav::sim::{DiffDrive, PurePursuitParams, SimOutcome};
 
 #[derive(Args, Debug)]
 #[command(
@@ -66,9 +67,11 @@ pub struct DriveFlags {
     /// Pure pursuit: stop within this distance of the goal [default: radius / 2].
     #[arg(long, value_name = "D", help_heading = "Controller")]
     pub goal_tolerance: Option<f64>,
-    /// Fixed time step, seconds (1e-4 to 1).
-    #[arg(long, default_value_t = 1.0 / 60.0, value_name = "S", help_heading = "Simulation")]
-    pub dt: f64,
+    /// Fixed time step, seconds (1e-4 to 1)
+    ///
+    /// [default: 0.016666666666666666]
+    #[arg(long, value_name = "S", help_heading = "Simulation")]
+    pub dt: Option<f64>,
     /// Simulated time limit, seconds [default: 10 + 3 x path length / cruise speed].
     #[arg(long, value_name = "S", help_heading = "Simulation")]
     pub max_time: Option<f64>,
@@ -77,71 +80,45 @@ pub struct DriveFlags {
     pub stop_on_collision: bool,
     /// End the run `stalled` (exit 5) when the robot has not moved a tenth of its radius
     /// (or cell) for this long, seconds, though it waited (held by its collision monitor
-    /// behind a mover, or replanning onto the same blocked way).
-    #[arg(long, value_name = "S", default_value_t = antnav::sim::DEFAULT_STALL_TIME, help_heading = "Simulation")]
-    pub stall_time: f64,
+    /// behind a mover, or replanning onto the same blocked way)
+    ///
+    /// [default: 30]
+    #[arg(long, value_name = "S", help_heading = "Simulation")]
+    pub stall_time: Option<f64>,
     /// Move every obstacle by up to D, seeded by the run's seed (a batch record's run is
-    /// replayed alone with its --seed and the same --jitter).
-    #[arg(
-        long,
-        value_name = "D",
-        default_value_t = 0.0,
-        help_heading = "Simulation"
-    )]
-    pub jitter: f64,
-    /// After an event blocks the path: keep the colony's pheromone (warm) or start afresh.
-    #[arg(long, value_parser = super::named::<Replan>(), default_value = "warm", help_heading = "Simulation")]
-    pub replan: Replan,
+    /// replayed alone with its --seed and the same --jitter)
+    ///
+    /// [default: 0]
+    #[arg(long, value_name = "D", help_heading = "Simulation")]
+    pub jitter: Option<f64>,
+    /// After an event blocks the path: keep the colony's pheromone (warm) or start afresh
+    ///
+    /// [default: warm]
+    #[arg(long, value_parser = super::named::<Replan>(), help_heading = "Simulation")]
+    pub replan: Option<Replan>,
 }
 
 impl DriveFlags {
-    /// The job options these flags and the planner's describe, checked; no given path.
+    /// The settings these flags give themselves: the `[controller]` and `[sim]` layer over
+    /// the config file's.
+    pub fn layer(&self) -> Settings {
+        let mut s = Settings::default();
+        let c = &mut s.controller;
+        (c.lookahead, c.cruise_speed, c.goal_tolerance) =
+            (self.lookahead, self.cruise_speed, self.goal_tolerance);
+        let sim = &mut s.sim;
+        (sim.dt, sim.max_time, sim.stall_time) = (self.dt, self.max_time, self.stall_time);
+        (sim.jitter, sim.replan) = (self.jitter, self.replan);
+        sim.stop_on_collision = self.stop_on_collision.then_some(true);
+        s
+    }
+
+    /// The job options these flags, the planner's and the config file's settings describe,
+    /// checked; no given path.
     pub fn options(&self, flags: &PlanFlags) -> Result<JobOptions> {
-        super::check_sim_times(self.dt, self.max_time)?;
-        if !(self.jitter >= 0.0 && self.jitter.is_finite()) {
-            return Err(Error::input(format!(
-                "--jitter: must be a finite distance >= 0, got {}",
-                self.jitter
-            )));
-        }
-        if self.stall_time.is_nan() || self.stall_time <= 0.0 {
-            return Err(Error::input(format!(
-                "--stall-time: must be > 0 seconds, got {}",
-                self.stall_time
-            )));
-        }
-        for (flag, v) in [
-            ("--lookahead", self.lookahead),
-            ("--cruise-speed", self.cruise_speed),
-            ("--goal-tolerance", self.goal_tolerance),
-        ] {
-            if let Some(x) = v
-                && !(x > 0.0 && x.is_finite())
-            {
-                return Err(Error::input(format!("{flag}: must be > 0, got {x}")));
-            }
-        }
-        Ok(JobOptions {
-            config: flags.config()?,
-            start: flags.start_endpoint(),
-            goal: flags.goal_endpoint(),
-            sim: SimConfig {
-                dt: self.dt,
-                max_time: self.max_time,
-                stop_on_collision: self.stop_on_collision,
-                stall_time: self.stall_time,
-                ..SimConfig::default()
-            },
-            replan: self.replan,
-            jitter: self.jitter,
-            path: None,
-            lookahead: self.lookahead,
-            cruise_speed: self.cruise_speed,
-            goal_tolerance: self.goal_tolerance,
-            radius: flags.radius,
-            safety: flags.safety,
-            cell: flags.cell,
-        })
+        let mut opts = flags.settings().overlay(&self.layer()).job_options()?;
+        (opts.start, opts.goal) = (flags.start_endpoint(), flags.goal_endpoint());
+        Ok(opts)
     }
 }
 
@@ -158,7 +135,7 @@ pub struct SimulateReport {
     /// Replans: after an event blocked the path, a sensed obstacle, or a long stop.
     pub replans: Vec<ReplanRecord>,
     /// The collision monitor's stops: `{t, duration, reason}`.
-    pub stops: Vec<antnav::scenario::StopRecord>,
+    pub stops: Vec<antnav::runs::scenario::StopRecord>,
     /// What the robot's sensor found that its map lacked, when (`knowledge = "sensed"`).
     pub sensed: Vec<antnav::runs::sensing::SensedRecord>,
     /// `global` or `sensed`.
@@ -236,7 +213,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
         (&extra, &job.sensed_cells),
     )?;
     let code = exit_code(&outcome);
-    let report = SimulateReport::new(job, outcome, args.drive.dt);
+    let report = SimulateReport::new(job, outcome, opts.sim.dt);
     if args.json {
         let s = antnav::output::report_json(&report)
             .map_err(|e| Error::output(format!("cannot encode the report: {e}")))?;

@@ -12,7 +12,7 @@ use antnav::path::{PathFormat, read_path};
 use antnav::validate::{Checks, Validation, Validator, Verdict};
 use antnav::world::World;
 
-#[derive(Args, Debug)]
+#[derive(Args, Debug, Clone)]
 #[command(
     after_help = "Examples:\n  antnav plan worlds/paper.toml --json > plan.json && antnav validate worlds/paper.toml plan.json\n  antnav validate map.yaml plan.yaml --radius 0.25 --safety 0.05 --start 1,1 --goal 8,3   (ros2 topic echo --once /plan > plan.yaml)\n  antnav validate worlds/clutter.toml ompl_path.txt --format ompl --json\n  antnav validate worlds/paper.toml a.json b.csv c.txt --max-turn-deg 100\n\nExit codes: 0 every path valid, 4 collision, 6 leaves the world or does not connect start and goal,\n7 breaks a limit asked for (--max-turn-deg, --min-segment, --reject-duplicates), 2 bad input.\nWith several paths the code is that of the worst (6, then 4, then 7)."
 )]
@@ -68,6 +68,26 @@ pub struct ValidateArgs {
     /// Print one JSON document (every path's report and a summary) instead of text.
     #[arg(long, help_heading = "Output")]
     pub json: bool,
+    /// The `--config` file's settings, under these flags (filled in after parsing).
+    #[arg(skip)]
+    pub file: antnav::settings::Settings,
+}
+
+impl ValidateArgs {
+    /// These flags with what they do not give taken from the config file: `[planner]`'s
+    /// start and goal, `[controller]`'s goal tolerance, `[robot]`'s radius and safety.
+    fn with_file(&self) -> ValidateArgs {
+        let f = &self.file;
+        let point = |p: Option<[f64; 2]>| p.map(|[x, y]| Vec2::new(x, y));
+        ValidateArgs {
+            start: self.start.or(point(f.planner.start)),
+            goal: self.goal.or(point(f.planner.goal)),
+            goal_tolerance: self.goal_tolerance.or(f.controller.goal_tolerance),
+            radius: self.radius.or(f.robot.radius),
+            safety: self.safety.or(f.robot.safety),
+            ..self.clone()
+        }
+    }
 }
 
 /// One path's row: its file, how it was read, and the validator's report.
@@ -91,14 +111,14 @@ struct Summary {
 }
 
 pub fn run(args: &ValidateArgs) -> Result<i32> {
-    run_inner(args)
+    run_inner(&args.with_file())
 }
 
 fn load(args: &ValidateArgs) -> Result<(World, bool)> {
     let file = &args.world;
     let kind = antnav::maps::kind_of(file);
     let mut world = match kind {
-        antnav::maps::InputKind::Scenario => antnav::scenario::Scenario::from_file(file)?
+        antnav::maps::InputKind::Scenario => antnav::runs::scenario::Scenario::from_file(file)?
             .world_at_zero()
             .map_err(|e| e.in_file(file))?,
         _ => antnav::maps::load_world_checking(file, false, false)?,

@@ -76,7 +76,7 @@ pub(super) enum Rung {
         /// That grid's cell.
         cell: f64,
         /// That grid.
-        finer: Grid,
+        finer: Box<Grid>,
         /// That plan's stages.
         found: Box<GridRun>,
     },
@@ -162,7 +162,7 @@ impl<'a> Ladder<'a> {
             if run.route.is_some() {
                 return Rung::FinerGrid {
                     cell,
-                    finer: refined,
+                    finer: Box::new(refined),
                     found: Box::new(run),
                 };
             }

@@ -311,7 +311,7 @@ fn ladder(cx: &Context, (start, goal): (Vec2, Vec2), budget: &Budget, run: &mut 
                 records: found.records,
                 superseded,
             });
-            run.finer = Some(finer);
+            run.finer = Some(*finer);
         }
         Rung::Undecided(why) => match ladder.last_resort(budget) {
             // Undecided on every grid: the continuous planners have the last word where
