@@ -54,8 +54,9 @@ pub struct PlanFlags {
     #[arg(long, help_heading = "Planner")]
     pub iterations: Option<usize>,
     /// Stop the colony (and its retries on finer grids), its adjusting, the grid A* fallback
-    /// and the refinement after this many seconds of wall time; rasterising and setting up
-    /// the problem come before and are not bounded by it [default: no limit].
+    /// and the refinement after this many seconds of wall time from the plan's start;
+    /// rasterising comes before and is not bounded by it, setting up the problem spends it
+    /// but is not cut short [default: no limit].
     #[arg(long, value_name = "S", help_heading = "Planner")]
     pub time_limit: Option<f64>,
     /// Stop the colony once its best length has not improved for N iterations (0: run

@@ -89,7 +89,7 @@ pub struct PlanReport {
     pub time_limited: bool,
     /// The colony stopped early because its best length stopped improving (`--patience`).
     pub stagnated: bool,
-    /// Wall time of the colony's iterations alone (what `--time-limit` bounds), ms; null
+    /// Wall time of the colony's iterations alone (a part of what `--time-limit` bounds), ms; null
     /// for the grid searches.
     pub colony_ms: Option<f64>,
     /// With no path: whether it is proven that none exists at any resolution (see
