@@ -16,20 +16,19 @@
 //! a path exact-safe, so the guarantee does not depend on the coarse grid: it only guides.
 //! A cell-exact grid (a map) pools its own cells into the coarse one ([`Grid::pooled`]:
 //! the cells and clearances the rasteriser gives, to its rounding, without measuring a
-//! collider): on a 2000 x 2000 map the coarse grid took 194 million instructions to
-//! rasterise, most of a single plan's search.
+//! collider): rasterising the coarse grid was most of a single plan's search on a large map.
 //! A coarse grid closes gaps narrower than a few of its cells; there the colony's path
 //! stands. `--preset paper` turns it off (`--no-corridor-candidate`).
 //!
 //! On smaller grids that are not the world itself (worlds of shapes, not cell-exact maps),
 //! the same mistake showed on the quality suite's cluttered worlds (HACO no longer than
 //! Theta* on 85 % of them), so the second opinion there is Lazy Theta* on the grid itself,
-//! trusting the grid's cells for its sight ([`baselines::thetastar_guide`]: a third of the
-//! cost of the exact sight), its segments then tested exactly (where one fails, the exact
+//! trusting the grid's cells for its sight ([`baselines::thetastar_guide`]: cheaper than
+//! the exact sight), its segments then tested exactly (where one fails, the exact
 //! Lazy Theta* between its ends replaces it), pulled tight. It runs only where the colony's path is at most [`OPEN_RATIO`]
 //! times the straight line: where the route winds (the shipped zigzag and U-trap worlds),
-//! the corridor is forced by walls and Theta*'s search floods the map (measured: 51 million
-//! instructions on zigzag against 34 for the whole plan). Not on cell-exact grids: on the
+//! the corridor is forced by walls and Theta*'s search floods the map, costing more than the
+//! whole plan. Not on cell-exact grids: on the
 //! Moving AI maps' longest pairs HACO was already no longer than Theta* on every pair, and
 //! the guide would cost about a grid search more.
 
@@ -43,9 +42,8 @@ use crate::world::World;
 pub const OPEN_RATIO: f64 = 1.4;
 
 /// The small grids' guide, shortcut, is pulled tight only where it is at most this much
-/// longer than the colony's path. Measured on the quality suite (seeds 1-3): at 1 % the
-/// paper world's plan took 83.7 M instructions, at 0.5 % 77.7 M, for the same results; at
-/// 0.3 % a U-trap world's worst went from 1.0006 to 1.0040 of the optimum.
+/// longer than the colony's path: a looser gain cost instructions for the same results, a
+/// tighter one lost length.
 pub const TAUT_GAIN: f64 = 0.005;
 
 /// The coarse grid has at most this many cells.

@@ -8,8 +8,8 @@
 
 use crate::grid::{CellId, Grid};
 use crate::planner::moves::DIRS8;
-use crate::planner::queue::{self, MonotoneQueue};
-use crate::planner::scratch::Touched;
+use crate::planner::speed::queue::{self, MonotoneQueue};
+use crate::planner::speed::scratch::{self, Touched};
 
 /// Shortest 8-connected grid distance from each cell to the goal, world units; infinite where
 /// the goal cannot be reached or the cell was not settled.
@@ -20,22 +20,8 @@ pub struct DistanceField {
     /// "unknown". A settled cell's distance is stored negated (see `search_with`).
     dist: Vec<u32>,
     /// The cells the search wrote, so that a dropped field's array is cleared where it
-    /// was written and kept for the next field of the same size ([`SPARE`]).
+    /// was written and kept for the next field of the same size (`speed::scratch::field_array`).
     touched: Touched,
-}
-
-/// One cleared array kept for the next field of its size: in a batch of plans on a
-/// 2000 x 2000 map each field's 16 MB was cleared by `memset` or faulted in afresh.
-/// Process-wide (a field is computed on one of rayon's threads and dropped on another).
-static SPARE: std::sync::Mutex<Option<Vec<u32>>> = std::sync::Mutex::new(None);
-
-/// A zeroed array of `n` words: the spare one if it is that size.
-fn zeroed(n: usize) -> Vec<u32> {
-    let spare = SPARE.lock().ok().and_then(|mut s| s.take());
-    match spare {
-        Some(v) if v.len() == n => v,
-        _ => vec![0; n],
-    }
 }
 
 impl Drop for DistanceField {
@@ -44,10 +30,7 @@ impl Drop for DistanceField {
         if self.dist.is_empty() {
             return;
         }
-        self.touched.clear(&mut self.dist);
-        if let Ok(mut spare) = SPARE.lock() {
-            *spare = Some(std::mem::take(&mut self.dist));
-        }
+        scratch::keep_field_array(&mut self.dist, &self.touched);
     }
 }
 
@@ -56,28 +39,19 @@ const INF_BITS: u32 = 0x7f80_0000;
 
 /// How far beyond the shortest start-goal route [`DistanceField::toward`] settles cells:
 /// every cell x with d(start, x) + d(x, goal) up to (1 + this) times the optimum, plus
-/// [`FIELD_MARGIN_CELLS`] cells. Measured on the Nav2 10 % map, 30 random pairs: 0.25 took
-/// 119 ms median per plan and 0 took 49 ms, for the same mean length (57.44 / 57.43 m);
-/// the Moving AI maps' and the shipped worlds' lengths were the same or shorter.
+/// [`FIELD_MARGIN_CELLS`] cells. 0: a wider band cost plan time for no shorter paths.
 pub const FIELD_SLACK: f32 = 0.0;
-/// See [`FIELD_SLACK`]. 8 cells (32 until session 9): on the Nav2 10 % map's random pairs
-/// the band of routes within 32 cells of the shortest was 5x the cells a grid A* settles
-/// (a pair 55 m apart: 144 million instructions for the field against 145 for the whole
-/// colony). At 8 the same mean length over 40 random pairs (59.42 m) for a fifth less plan
-/// time, the same lengths on every Moving AI map's longest bucket, and the same quality
-/// suite (240 worlds x 3 seeds: every median, p95 and worst within 0.0001; the 1200 x 800
-/// worlds planned in 67 ms against 87). At 0 random512-25-0 lost 0.05 %.
+/// See [`FIELD_SLACK`]. 8 cells: a wider band settled many times the cells a grid A* does,
+/// for no shorter paths; none at all lost length.
 pub const FIELD_MARGIN_CELLS: f32 = 8.0;
 
 /// Whether [`DistanceField::toward`] searches by A* towards `start` (`Some(start)`) or by
 /// Dijkstra's search with the same bound and band (`None`). Where the ellipse of the routes
 /// within the bound (foci start and goal, major axis the shortest route plus the margin)
 /// covers more than half the grid, the plain search's buckets settle the band faster than
-/// the A*'s heap (measured on 2000 x 2000 with a slack of 25 %: 0.28 s against 0.73 s corner
-/// to corner). The shortest route is not known before the search; its lower bound here is
-/// the octile distance (the A*'s own first key), not the straight line, which on the
-/// shipped zigzag world (a route 1.8x the straight line) chose the A*: 16.1 million
-/// instructions for the field against 8.1 by Dijkstra's search. With the slack at 0 the
+/// the A*'s heap. The shortest route is not known before the search; its lower bound here is
+/// the octile distance (the A*'s own first key), not the straight line, which chose the
+/// slower A* on winding routes. With the slack at 0 the
 /// ellipse is thin, so the A* is the small grids' and near pairs' case.
 fn astar_toward(grid: &Grid, goal: CellId, start: Option<CellId>) -> Option<CellId> {
     let (n, cols) = (grid.len(), grid.cols);
@@ -161,12 +135,9 @@ impl DistanceField {
     /// the bound's edge.
     ///
     /// Why: on an open map the band is the whole parallelogram of octile-shortest routes, every
-    /// cell of it a tie, and the A* took all of it through the radix heap (a third of the field's
-    /// instructions on the Nav2 maps); a bucket costs a push and a pop. Callgrind, 8 random pairs
-    /// of the Nav2 20 % map, one thread, release with LTO: the field 628 -> 483 million
-    /// instructions, HACO's median over 100 pairs 12-20 % less. On a winding route the A* settles
-    /// most of the band before it reaches `start` (den312d: three quarters), and the second phase
-    /// has little left.
+    /// cell of it a tie, and the A* took all of it through the radix heap; a bucket costs a push
+    /// and a pop. On a winding route the A* settles most of the band before it reaches `start`,
+    /// and the second phase has little left.
     fn search_banded<Q: MonotoneQueue<Key = u32>>(
         grid: &Grid,
         goal: CellId,
@@ -175,7 +146,7 @@ impl DistanceField {
         let n = grid.len();
         let cell = grid.cell as f32;
         let mut field = DistanceField {
-            dist: zeroed(n),
+            dist: scratch::field_array(n),
             touched: Touched::default(),
         };
         if !grid.is_free(goal) {
@@ -318,12 +289,11 @@ impl DistanceField {
 
     /// Its loop is not written with [`DistanceField::relax`] and `close`, nor the banded
     /// field's second phase with [`queue::Dial`] (which would need seeds beyond its ring):
-    /// both were tried, same results, and cost the field 5-15 % more instructions (the
-    /// arena's 14.6 -> 17.2 million, the Nav2 pairs' 483 -> 532).
+    /// both were tried, same results, and cost the field more instructions.
     ///
     /// [`DistanceField::search_with`], and the cells it settled in order where `record`
-    /// (for [`DistanceField::keep_band`]: a scan of every cell of a 2000 x 2000 grid cost
-    /// 70 million instructions, a fifth of a plan).
+    /// (for [`DistanceField::keep_band`]: a scan of every cell of a large grid costs a good
+    /// part of a plan).
     fn search_recording<Q: MonotoneQueue<Key = u32>>(
         grid: &Grid,
         goal: CellId,
@@ -336,7 +306,7 @@ impl DistanceField {
         let cols = grid.cols;
         // A closed cell keeps its distance with the sign bit set (-0.0 for the goal), so one
         // array answers both "closed?" and "shorter?": no positive distance is below it.
-        let mut dist = zeroed(n);
+        let mut dist = scratch::field_array(n);
         let mut touched = Touched::default();
         let read = |w: u32| f32::from_bits(w ^ INF_BITS);
         let write = |d: f32| d.to_bits() ^ INF_BITS;
@@ -414,8 +384,8 @@ impl DistanceField {
     /// Forget the distances of the cells off every route from `start` within the bound:
     /// d(cell) + octile(cell, start) over it. Dijkstra's search settles every cell within the
     /// bound of the goal, behind the goal too; the colony is to see the band an A* would give
-    /// (see [`DistanceField::toward`]): on the shipped U-trap world the wider one made the
-    /// colony's walks cost a third more. Nothing is forgotten where `start` was not reached:
+    /// (see [`DistanceField::toward`]): the wider one made the colony's walks cost more.
+    /// Nothing is forgotten where `start` was not reached:
     /// the search settled the goal's whole component, the proof that it cannot be reached.
     /// `settled` lists every settled cell.
     fn keep_band(&mut self, grid: &Grid, start: CellId, settled: &[u32]) {
@@ -751,7 +721,7 @@ mod tests {
             let (goal, start) = (pick(&mut rng), pick(&mut rng));
             let kept = DistanceField::toward(&g, goal, start);
             // A fresh array: the spare taken away first.
-            drop(SPARE.lock().unwrap().take());
+            drop(scratch::field_array(0));
             let fresh = DistanceField::toward(&g, goal, start);
             for c in 0..g.len() {
                 assert_eq!(
@@ -761,7 +731,7 @@ mod tests {
                 );
             }
         }
-        let spare = zeroed(g.len());
+        let spare = scratch::field_array(g.len());
         assert!(spare.iter().all(|&w| w == 0));
     }
 }

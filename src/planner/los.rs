@@ -28,7 +28,7 @@ pub struct LineOfSight<'a> {
     radius: f64,
     /// Queries answered, and how many needed a parry query: one pair of counters per
     /// thread, each on its own cache line. Shared counters cost a cache-line transfer
-    /// between cores on every query and slowed the colony's parallel ants by about 20 %.
+    /// between cores on every query and slowed the colony's parallel ants.
     counters: Vec<CachePadded<Counters>>,
 }
 
@@ -143,7 +143,7 @@ impl<'a> LineOfSight<'a> {
     /// The extra width [`LineOfSight::clear_wider`] can test exactly.
     pub fn spare(&self) -> f64 {
         // The same figure on a cell-exact grid, which tests any width itself: the blocks
-        // are not built for it (40 ms on 2000 x 2000 cells).
+        // are not built for it (costly on a large map).
         if self.grid.is_cell_exact()
             && self.radius.max(1e-4) == 1e-4
             && let Some(spare) = self.grid.collider_blocks_spare(self.world)
@@ -221,9 +221,8 @@ impl<'a> LineOfSight<'a> {
         // centres (most of Theta*'s and the ants' tests) by the walk of the cells crossed
         // where that is exact, else by pieces halved until each piece's box holds no
         // blocked cell or the band of cells round it decides. Across a 2000 x 2000 map's
-        // open halls that beat the field's leaps (`trace`, which other grids use): Theta* on
-        // a pair 56 m apart, 121 million instructions against 205; on a city map's streets
-        // the leaps cost more than the walk (286 against 262 million on Berlin_0_256).
+        // open halls that beat the field's leaps (`trace`, which other grids use); on a city
+        // map's streets the leaps cost more than the walk.
         self.grid.exact_segment_clear(a, b, self.radius.max(1e-4))
     }
 
@@ -249,16 +248,14 @@ impl<'a> LineOfSight<'a> {
     /// pieces cover the
     /// segment end to end, so the answer is the exact one; a segment from one obstacle
     /// corner to another across open space costs two short exact tests and a few leaps
-    /// (a whole-segment test walked every collider block along it: on a 2000 x 2000 map
-    /// Theta*'s sight checks were 350,000 such walks, 250 cells long on average).
+    /// (a whole-segment test walks every collider block along it: long walks on large maps).
     fn trace(&self, a: Vec2, b: Vec2, free_cells: bool) -> Option<Vec2> {
         let g = self.grid;
         let len = a.distance(b);
         // Segments that the quick certificate does not settle and that do not cross open
         // space go to the exact test whole: short ones
-        // (most of the colony's), and those whose middle is near an obstacle too (on the
-        // Moving AI maps, cells of 1 and rooms a few dozen wide, leaping and testing pieces
-        // took a third longer than one test).
+        // (most of the colony's), and those whose middle is near an obstacle too (there
+        // leaping and testing pieces took longer than one test).
         if self.certified(a, b) {
             return None;
         }
@@ -268,8 +265,7 @@ impl<'a> LineOfSight<'a> {
         let dir = (b - a) / len;
         // A leap the field proves must gain at least this much, or the exact test of the
         // piece is cheaper (in a maze corridor, leaps of a fraction of a cell between pieces
-        // took twice as long as one test of the whole; measured 0.25-2 cells on a maze and a
-        // 2000 x 2000 map, half a cell was best on both).
+        // cost more than one test of the whole); half a cell was best.
         let min_step = 0.5 * g.cell;
         let mut t = 0.0f64;
         // Where the field cannot prove a step, look 1 to 4 cells ahead for a point it

@@ -20,13 +20,12 @@ mod memory;
 mod moves;
 mod pipeline;
 mod problem;
-mod queue;
 mod record;
 pub mod refine;
 mod report;
-mod scratch;
 mod search;
 mod smell;
+pub(crate) mod speed;
 
 use crate::grid::Grid;
 use crate::math::Vec2;

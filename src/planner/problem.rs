@@ -88,9 +88,9 @@ impl<'a> Problem<'a> {
         goal: Vec2,
     ) -> Result<Problem<'a>, Unsolvable> {
         let p = Self::new(world, grid, start, goal)?;
-        // The smell area does not depend on the field: both at once on large grids (on a
-        // 2000 x 2000 map the goal's field of view is 46 million instructions, the field
-        // 47-193); on small ones handing work to the pool costs more than it saves.
+        // The smell area does not depend on the field: both at once on large grids (each is
+        // a large share of the set-up); on small ones handing work to the pool costs more
+        // than it saves.
         if grid.len() >= 1 << 18 {
             rayon::join(|| p.field(), || p.smell());
         }
@@ -123,8 +123,7 @@ impl Problem<'_> {
     /// lazily, once per step, and cheaply where the two clearances prove it: every point of
     /// the step is at least (c_a + c_b - length) / 2 from any obstacle.
     ///
-    /// Inlined, with the exact test out of line: the ants take millions of these steps, and
-    /// a call per direction was a sixth of their walk on den312d.
+    /// Inlined, with the exact test out of line: the ants take millions of these steps.
     #[inline]
     pub fn safe_step(&self, from: CellId, dir: usize) -> Option<CellId> {
         let to = self.grid.step(from, dir)?;

@@ -24,8 +24,7 @@ impl SmellArea {
     /// Each row's columns are clipped to the grid first (the cells beyond it are walls:
     /// all they can do is end the row, which is done once), and walked by flat index; only
     /// a row's two end columns can lie outside its slopes (the symmetry test). The same
-    /// cells as the textbook loop (kept in the tests), at half its instructions on a
-    /// 2000 x 2000 map (42 -> 21 million for a goal that sees 616,000 cells).
+    /// cells as the textbook loop (kept in the tests), for fewer instructions.
     pub fn compute(grid: &Grid, goal: CellId) -> SmellArea {
         let mut visible = vec![false; grid.len()];
         let (gx, gy) = grid.coords(goal);

@@ -1,31 +1,83 @@
 //! Grid A* over flat arrays: the Moving AI octile optimum, and the exact-edge variant that
 //! is the colony's safety net.
 
-use super::{SearchArrays, State, step_len, trace_back, with_ends};
+use super::{step_len, with_ends};
 use crate::grid::{CellId, DIRS8};
 use crate::math::Vec2;
-use crate::planner::queue::{self, MonotoneQueue};
+use crate::planner::speed::arrays::{SearchArrays, State, trace_back};
+use crate::planner::speed::queue::{self, MonotoneQueue};
 use crate::planner::{Budget, Problem};
 
 /// The cells of the shortest 8-connected grid path (no corner cutting) between the start
 /// and goal cells: the Moving AI octile optimum.
+///
+/// - `p` is the query: its grid, and its start and goal cells ([`Problem::start_cell`],
+///   [`Problem::goal_cell`]).
+///
+/// Returns the cells from the start cell to the goal cell, or `None` where the grid joins
+/// them by no path. The grid's own steps ([`Grid::step`](crate::grid::Grid::step)): a
+/// step between free cells can still graze a collider the cells do not show; for steps the
+/// exact disc clears, see [`astar_path`].
+///
+/// # Example
+///
+/// ```
+/// use antnav::planner::Problem;
+/// use antnav::{Grid, World};
+///
+/// let world = World::from_file(std::path::Path::new("worlds/paper.toml")).unwrap();
+/// let grid = Grid::from_world(&world);
+/// let (start, goal) = (world.spec.start, world.spec.goal);
+/// let problem = Problem::new(&world, &grid, start, goal).unwrap();
+/// let cells = antnav::planner::baselines::astar_cells(&problem).unwrap();
+/// assert_eq!(cells[0], problem.start_cell);
+/// assert_eq!(*cells.last().unwrap(), problem.goal_cell);
+/// let ((ai, aj), (bi, bj)) = (grid.coords(cells[0]), grid.coords(cells[1]));
+/// assert!(ai.abs_diff(bi) <= 1 && aj.abs_diff(bj) <= 1);
+/// ```
 pub fn astar_cells(p: &Problem) -> Option<Vec<CellId>> {
     astar_cells_with(p, |c, d| p.grid.step(c, d))
 }
 
-/// Grid A* over the steps `step(cell, octant)` allows: the grid's own ([`astar_cells`]) or
-/// only those the exact disc clears too (the colony's safety net).
+/// Grid A* over the steps `step` allows: the grid's own ([`astar_cells`]) or only those the
+/// exact disc clears too (the colony's safety net).
 ///
-/// Flat arrays indexed by cell, nothing allocated per node: on a 2000 x 2000 grid the
-/// generic `pathfinding::astar` (a hash map of visited nodes and a vector of successors per
-/// expansion) took three times as long. The arrays start as zero pages (a cell's state is
-/// stored so that all-zero bits mean "not reached"), so only the cells the search reaches
-/// are ever written; the open list is a binary heap of one 64-bit key per node (f, then
-/// g, `planner::queue::key`; a radix heap over such keys was a third slower). Costs in
-/// f64; the queue orders by f rounded to f32 (optimal to that rounding, a 10^-7 of the
-/// length; the path's own length and clearance are f64) and, among equal f, expands the deeper node first, which settles long straight
-/// corridors without expanding their ties. The octile heuristic is consistent, so a node
-/// is closed once.
+/// - `p` is the query: its grid, and its start and goal cells.
+/// - `step(cell, octant)` is the cell one step from `cell` in direction `octant` (an index
+///   of [`DIRS8`]), or `None` where that step is not allowed. A step's cost is its length:
+///   the cell, or the cell times √2 on a diagonal.
+///
+/// Returns the cells from the start cell to the goal cell of a shortest path over the
+/// allowed steps, or `None` where they join none.
+///
+/// # Example
+///
+/// ```
+/// use antnav::planner::Problem;
+/// use antnav::{Grid, World};
+///
+/// let world = World::from_file(std::path::Path::new("worlds/paper.toml")).unwrap();
+/// let grid = Grid::from_world(&world);
+/// let (start, goal) = (world.spec.start, world.spec.goal);
+/// let problem = Problem::new(&world, &grid, start, goal).unwrap();
+/// use antnav::planner::baselines::astar_cells_with;
+///
+/// // Only the steps the exact disc clears.
+/// let safe = astar_cells_with(&problem, |c, d| problem.safe_step(c, d)).unwrap();
+/// let grid_only = astar_cells_with(&problem, |c, d| grid.step(c, d)).unwrap();
+/// for cells in [&safe, &grid_only] {
+///     assert_eq!((cells[0], *cells.last().unwrap()), (problem.start_cell, problem.goal_cell));
+/// }
+/// ```
+///
+/// Flat arrays indexed by cell, nothing allocated per node (the generic
+/// `pathfinding::astar`'s hash map of visited nodes was much slower on large grids): the
+/// per-cell words and parents of [`SearchArrays`], kept on the thread; the open list is a
+/// binary heap of one 64-bit key per node (f, then g: [`queue::key`]). Costs in f64; the
+/// queue orders by f rounded to f32 (optimal to that rounding, a 10^-7 of the length; the
+/// path's own length and clearance are f64) and, among equal f, expands the deeper node
+/// first, which settles long straight corridors without expanding their ties. The octile
+/// heuristic is consistent, so a node is closed once.
 pub fn astar_cells_with(
     p: &Problem,
     step: impl Fn(CellId, usize) -> Option<CellId>,
@@ -44,8 +96,7 @@ fn search<Q: MonotoneQueue<Key = u64>>(
     let cell = g.cell;
     let cols = g.cols;
     // Rounded down a little, so it never overestimates. From the cell's column and row,
-    // not its id: a division per neighbour pushed cost A* 5-20 % (Berlin_0_256's longest
-    // pairs 1.8-2.1 -> 1.6-1.7 ms).
+    // not its id: a division per neighbour pushed was a cost.
     let h = |(i, j): (i64, i64)| -> f64 {
         let dx = (i - gi).unsigned_abs() as f64;
         let dy = (j - gj).unsigned_abs() as f64;
@@ -101,7 +152,28 @@ fn search<Q: MonotoneQueue<Key = u64>>(
 }
 
 /// Grid A* for `--algo astar`: start, the cell centres, goal; every step one the exact disc
-/// clears ([`Problem::safe_step`]). Two free cell centres can have an obstacle between them
+/// clears ([`Problem::safe_step`]).
+///
+/// - `p` is the query: the world, its grid, the start and goal points and their cells.
+///
+/// Returns the path as points, or `None` where no path of exact-safe grid steps exists.
+///
+/// # Example
+///
+/// ```
+/// use antnav::planner::Problem;
+/// use antnav::{Grid, World};
+///
+/// let world = World::from_file(std::path::Path::new("worlds/paper.toml")).unwrap();
+/// let grid = Grid::from_world(&world);
+/// let (start, goal) = (world.spec.start, world.spec.goal);
+/// let problem = Problem::new(&world, &grid, start, goal).unwrap();
+/// let path = antnav::planner::baselines::astar_path(&problem).unwrap();
+/// assert_eq!((path[0], *path.last().unwrap()), (start, goal));
+/// assert!(world.path_hit(&path, world.spec.robot.radius).is_none());
+/// ```
+///
+/// Two free cell centres can have an obstacle between them
 /// that covers neither (a wall thinner than the cell less the disc, issue #41): the grid's
 /// own steps would cross it. Where the clearances prove a step (most of them) or the grid
 /// is the world (a cell-exact map), this is [`astar_cells`]'s search, the octile optimum.
@@ -115,12 +187,52 @@ pub fn astar_path(p: &Problem) -> Option<Vec<Vec2>> {
 
 /// The colony's safety net: grid A* whose every edge the exact disc clears, so a user never
 /// gets "no path" where the grid has one; start, cell centres, goal.
+///
+/// - `p` is the query: the world, its grid, the start and goal points and their cells.
+///
+/// Returns the path as points, or `None` where no path of exact-safe grid steps exists.
+///
+/// # Example
+///
+/// ```
+/// use antnav::planner::Problem;
+/// use antnav::{Grid, World};
+///
+/// let world = World::from_file(std::path::Path::new("worlds/paper.toml")).unwrap();
+/// let grid = Grid::from_world(&world);
+/// let (start, goal) = (world.spec.start, world.spec.goal);
+/// let problem = Problem::new(&world, &grid, start, goal).unwrap();
+/// let path = antnav::planner::baselines::exact_grid_path(&problem).unwrap();
+/// assert_eq!((path[0], *path.last().unwrap()), (start, goal));
+/// ```
 pub fn exact_grid_path(p: &Problem) -> Option<Vec<Vec2>> {
     exact_grid_path_until(p, &Budget::unlimited()).unwrap_or(None)
 }
 
-/// [`exact_grid_path`] that gives up when `budget` is spent (`Err`): the clock is read every 4,096
-/// steps; past it no step is offered, so the search empties its open list and stops.
+/// [`exact_grid_path`] that gives up when `budget` is spent.
+///
+/// - `p` is the query: the world, its grid, the start and goal points and their cells.
+/// - `budget` is when to give up: the clock is read every 4,096 steps; past it no step is
+///   offered, so the search empties its open list and stops.
+///
+/// Returns `Err` where the budget ran out, else what [`exact_grid_path`] returns.
+///
+/// # Example
+///
+/// ```
+/// use antnav::planner::Problem;
+/// use antnav::{Grid, World};
+///
+/// let world = World::from_file(std::path::Path::new("worlds/paper.toml")).unwrap();
+/// let grid = Grid::from_world(&world);
+/// let (start, goal) = (world.spec.start, world.spec.goal);
+/// let problem = Problem::new(&world, &grid, start, goal).unwrap();
+/// use antnav::planner::Budget;
+/// use antnav::planner::baselines::exact_grid_path_until;
+///
+/// let path = exact_grid_path_until(&problem, &Budget::seconds(Some(60.0))).unwrap();
+/// assert_eq!(path, antnav::planner::baselines::exact_grid_path(&problem));
+/// ```
 pub fn exact_grid_path_until(
     p: &Problem,
     budget: &Budget,

@@ -5,6 +5,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use super::view::View;
+use crate::grid::Grid;
 use crate::math::Vec2;
 use crate::planner::{Budget, LineOfSight, Problem};
 use crate::world::Shape;
@@ -244,7 +245,7 @@ fn graph_vertices(
     // Whether a corner stands in free space: the grid's clearance of the cell's centre
     // decides where it is more than half a diagonal from the disc's radius (clearances are
     // 1-Lipschitz; a cell that holds no clear point at all fails `may_be_free`), parry
-    // elsewhere. On a 512 x 512 maze that spared most of a million distance queries.
+    // elsewhere, sparing most of the distance queries.
     let grid = los.grid;
     let half_diag = (0.5 * std::f64::consts::SQRT_2 + 1e-3) * grid.cell;
     let clear_of = |v: Vec2| {
@@ -295,11 +296,7 @@ fn graph_vertices(
 
 /// A vertex's sweep gives up after examining one cell per this many vertices of the graph
 /// (see [`shortest_path`]): a sweep's cell costs a few times a vertex's bitangent test.
-/// Measured with sight tested as edges were offered (`--algo optimal`, search ms, at 1/4
-/// against sweeps without a limit and no sweeps): 16room_000 longest pairs 34 (35;
-/// 1,377), Berlin_0_256 79 (26; 121), paper.toml 2.8 (7.5; 1.9-3.1), the Nav2 10 % map
-/// corner to corner for a 0.2 m disc 3,644 (7,761; 3,018); at 1 cell per vertex 53, 67,
-/// 4.8 and 4,258, at 4 cells 8,255 on the Nav2 map.
+/// 4 was the best of the settings tried on mazes, rooms, cities and worlds of shapes.
 const VERTICES_PER_SWEPT_CELL: usize = 4;
 
 /// A* over the visibility graph of `verts` (vertex 0 the start, 1 the goal), its edges
@@ -310,8 +307,7 @@ const VERTICES_PER_SWEPT_CELL: usize = 4;
 /// sweep runs past a cell per [`VERTICES_PER_SWEPT_CELL`] vertices (long sight over open
 /// space, few corners: the worlds of shapes). Both are supersets of the vertices in
 /// sight, so the graph is the one of every bitangent pair and the path as short; but only
-/// the vertices A* expands pay, instead of every pair of corners (quadratic: 24 s on a
-/// 2000 x 2000 Nav2 map, and mazes of over 20,000 corners refused).
+/// the vertices A* expands pay, instead of every pair of corners (quadratic).
 ///
 /// `Err` where `budget` passed, the heap outgrew [`MAX_WAITING_EDGES`] (memory stays
 /// bounded) or more than [`MAX_OFFERS`] candidates were offered (time stays bounded): a
@@ -341,11 +337,9 @@ struct Limits {
 /// At most this many edges wait on the search's heap (24 bytes each: 384 MB).
 pub const MAX_WAITING_EDGES: usize = 16_000_000;
 
-/// At most this many corners are offered as candidate edges in one search (about 37 ns
-/// each, measured: some 10 s), so that the search ends without `--time-limit` too. A
-/// lattice of 3,600 small discs 3 apart (230,000 corners, each in sight of thousands of
-/// others along the lattice's rows) took 160 s to offer 2^32; the Moving AI and Nav2 maps
-/// stay below.
+/// At most this many corners are offered as candidate edges in one search (some seconds),
+/// so that the search ends without `--time-limit` too, even on a lattice of discs whose
+/// corners each see thousands of others; the Moving AI and Nav2 maps stay below.
 pub const MAX_OFFERS: u64 = 1 << 28;
 
 /// [`shortest_path`] within `limits`.
@@ -358,26 +352,7 @@ fn shortest_path_within(
     let grid = los.grid;
     let n = verts.len();
     // The vertices by cell, for the sweep: `in_cell[first[c]..first[c + 1]]`.
-    let (first, in_cell) = {
-        let cells: Vec<u32> = verts
-            .iter()
-            .map(|v| grid.cell_of(v.at).map_or(u32::MAX, |c| c as u32))
-            .collect();
-        let mut first = vec![0u32; grid.len() + 1];
-        for &c in cells.iter().filter(|&&c| c != u32::MAX) {
-            first[c as usize + 1] += 1;
-        }
-        for c in 0..grid.len() {
-            first[c + 1] += first[c];
-        }
-        let mut fill = first.clone();
-        let mut in_cell = vec![0u32; first[grid.len()] as usize];
-        for (i, &c) in cells.iter().enumerate().filter(|(_, c)| **c != u32::MAX) {
-            in_cell[fill[c as usize] as usize] = i as u32;
-            fill[c as usize] += 1;
-        }
-        (first, in_cell)
-    };
+    let (first, in_cell) = vertices_by_cell(grid, verts);
     let mut view = View::new(grid);
     let goal = verts[1].at;
     let h = |i: usize| verts[i].at.distance(goal);
@@ -391,30 +366,14 @@ fn shortest_path_within(
     // is closed by its first entry whose edge is clear; with a consistent heuristic that
     // entry has the least cost of any clear edge from a closed vertex, as in A*, so the
     // path is the graph's shortest. Most offered edges never come off (their f is over the
-    // optimum): on the Nav2 maps the exact tests were three quarters of the time.
+    // optimum), and the exact tests are most of the time.
     let mut heap = BinaryHeap::new();
     heap.push(Reverse((h(0).to_bits(), 0f64.to_bits(), 0u32, u32::MAX)));
     let mut pops = 0u32;
     let mut offers = 0u64;
     while let Some(Reverse((_, g_bits, u, from))) = heap.pop() {
-        if offers > limits.offers {
-            return Err(format!(
-                "more than {} candidate edges offered in the visibility graph's search: too \
-                 many corners in sight of each other",
-                limits.offers
-            ));
-        }
         pops = pops.wrapping_add(1);
-        if pops.is_multiple_of(256) && budget.spent() {
-            return Err("the time limit ran out in the visibility graph's search".into());
-        }
-        if heap.len() > limits.waiting {
-            return Err(format!(
-                "more than {} edges waiting in the visibility graph's search: too many for \
-                 its memory",
-                limits.waiting
-            ));
-        }
+        limits.check(offers, pops, heap.len(), budget)?;
         let u = u as usize;
         if closed[u] || (from != u32::MAX && !los.clear(verts[from as usize].at, verts[u].at)) {
             continue;
@@ -422,11 +381,7 @@ fn shortest_path_within(
         closed[u] = true;
         parent[u] = from;
         if u == 1 {
-            let mut ids = vec![1usize];
-            while ids[ids.len() - 1] != 0 {
-                ids.push(parent[ids[ids.len() - 1]] as usize);
-            }
-            return Ok(Some(ids.iter().rev().map(|&i| verts[i].at).collect()));
+            return Ok(Some(path_back(&parent, verts)));
         }
         let (at, gu) = (verts[u].at, f64::from_bits(g_bits));
         let mut offer = |v: usize| {
@@ -458,6 +413,63 @@ fn shortest_path_within(
         }
     }
     Ok(None)
+}
+
+/// The vertices by grid cell: `in_cell[first[c]..first[c + 1]]` are those in cell c (a
+/// vertex off the grid is in none).
+fn vertices_by_cell(grid: &Grid, verts: &[Corner]) -> (Vec<u32>, Vec<u32>) {
+    let cells: Vec<u32> = verts
+        .iter()
+        .map(|v| grid.cell_of(v.at).map_or(u32::MAX, |c| c as u32))
+        .collect();
+    let mut first = vec![0u32; grid.len() + 1];
+    for &c in cells.iter().filter(|&&c| c != u32::MAX) {
+        first[c as usize + 1] += 1;
+    }
+    for c in 0..grid.len() {
+        first[c + 1] += first[c];
+    }
+    let mut fill = first.clone();
+    let mut in_cell = vec![0u32; first[grid.len()] as usize];
+    for (i, &c) in cells.iter().enumerate().filter(|(_, c)| **c != u32::MAX) {
+        in_cell[fill[c as usize] as usize] = i as u32;
+        fill[c as usize] += 1;
+    }
+    (first, in_cell)
+}
+
+impl Limits {
+    /// `Err` once the search has offered too many candidates, the time is up (looked at
+    /// every 256 pops) or too many edges wait on its heap.
+    fn check(&self, offers: u64, pops: u32, waiting: usize, budget: &Budget) -> Result<(), String> {
+        if offers > self.offers {
+            return Err(format!(
+                "more than {} candidate edges offered in the visibility graph's search: too \
+                 many corners in sight of each other",
+                self.offers
+            ));
+        }
+        if pops.is_multiple_of(256) && budget.spent() {
+            return Err("the time limit ran out in the visibility graph's search".into());
+        }
+        if waiting > self.waiting {
+            return Err(format!(
+                "more than {} edges waiting in the visibility graph's search: too many for \
+                 its memory",
+                self.waiting
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The goal's path back to the start (vertices 1 and 0) through `parent`, as points.
+fn path_back(parent: &[u32], verts: &[Corner]) -> Vec<Vec2> {
+    let mut ids = vec![1usize];
+    while ids[ids.len() - 1] != 0 {
+        ids.push(parent[ids[ids.len() - 1]] as usize);
+    }
+    ids.iter().rev().map(|&i| verts[i].at).collect()
 }
 
 #[cfg(test)]

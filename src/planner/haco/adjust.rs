@@ -45,11 +45,9 @@ pub struct TimedOut;
 
 /// The fewest steps of a straight run that [`adjust_until`] skips by one fan test, where the
 /// grid is the world ([`crate::grid::Grid::is_cell_exact`]): a fan costs a sight test and
-/// a triangle about twice a segment's, so over a run of two or three points it saved
-/// nothing (630 of the 635 fans of a Berlin_0_256 plan were clear, over runs of 2.4 points
-/// on average; its colony took 23.3 million instructions instead of 29.4). Against
-/// colliders parry's triangle test is cheap beside its segment tests, and fans over runs
-/// of 2 still pay (the shipped zigzag world's colony 4 % more without them).
+/// a triangle about twice a segment's, so over a run of two or three points it saves
+/// nothing. Against colliders parry's triangle test is cheap beside its segment tests, and
+/// fans over runs of 2 still pay.
 const FAN_RUN_CELL_EXACT: usize = 4;
 
 /// Points between looks at the clock in [`adjust_until`].

@@ -9,17 +9,21 @@
 //!
 //! PPACO ants choose by pheromone, MPPACO ants (the modified Step 4 of §4) choose at random;
 //! HACO mixes K random ants into N.
+//!
+//! The file in the paper's order: the settings ([`HacoConfig`]) and what a run produces
+//! ([`Walk`], [`ColonyOutcome`]); the colony ([`Colony::new`]: τ0, the longest walk, P) and
+//! its iterations ([`Colony::run`], §3.9); then one ant's Steps 3-5 (`Ants::ant`: path0 from
+//! the neighbouring area of §3.2, the walk of Step 4 with eq. (1) and the choice rule of
+//! §3.6, the smell area's path2, the adjusting of §3.5), Step 6 (`update`, eqs. 3-5) and
+//! Step 7 (`Convergence`, the best path kept). What only makes it fast (the random ants
+//! worked out ahead, the caches, the tabu list's stamps) is in `planner::speed`, called by
+//! name.
 
 pub mod adjust;
 mod neighbourhood;
 mod pheromone;
 
 use crate::named::named_enum;
-use std::cell::RefCell;
-use std::collections::HashMap;
-use std::hash::{Hash, Hasher};
-use std::sync::atomic::{AtomicBool, AtomicU8, AtomicUsize, Ordering};
-use std::sync::{Condvar, Mutex};
 use std::time::Instant;
 
 use rand::rngs::ChaCha8Rng;
@@ -31,6 +35,10 @@ use crate::grid::CellId;
 use crate::math::Vec2;
 use crate::path::polyline_length;
 use crate::planner::moves::{self, Moves};
+use crate::planner::speed::ahead::{PHASE_TASKS, PHASE_WINDOW, RandomAnts};
+use crate::planner::speed::cache::{Verdicts, WalkCache};
+use crate::planner::speed::pow;
+use crate::planner::speed::tabu::{TabuList, with_tabu};
 use crate::planner::{Budget, Problem};
 pub use neighbourhood::{AreaShape, NeighbouringArea};
 pub use pheromone::Pheromone;
@@ -89,13 +97,8 @@ named_enum! {
     }
 }
 
-/// Iterations without a shorter best path before the default colony stops. Measured at 5, 2 and 1
-/// (session 17): the defaults' (refined) lengths over the quality suite's 2,515 plans had the same
-/// median, p95 and worst at all three (at 2, 48 plans a little longer, at most 0.07 %, and 32
-/// shorter); the Moving AI maps' longest pairs and 30 Nav2 pairs per map were as long or shorter; a
-/// colony without the refinement lost 0.04 % of median length at 2 and 0.10 % at 1. Instructions
-/// against 5 (ten pairs, two seeds, the whole process): the arena -30 %, den312d -21 %,
-/// Berlin_0_256 -15 %. 2 keeps a second unimproved iteration in hand.
+/// Iterations without a shorter best path before the default colony stops: 2 found paths as
+/// short as 5 for far fewer instructions, and keeps a second unimproved iteration in hand.
 pub const DEFAULT_PATIENCE: usize = 2;
 
 /// Colony settings. `HacoConfig::default()` is antnav's measured default, `paper()` the
@@ -117,11 +120,8 @@ pub struct HacoConfig {
     pub time_limit: Option<f64>,
     /// Beyond the paper: stop once the best length has not improved for this many
     /// iterations after the first valid path (the stagnation stop of ACO practice; `None`
-    /// runs every iteration, as the paper does). On a 512 x 512 maze the best path of the
-    /// defaults never changed after its first valid iteration, and the other 36 iterations
-    /// were 90 % of the plan time. The default, [`DEFAULT_PATIENCE`], is 2 (5 until session
-    /// 17): the refined paths of the quality suite, the Moving AI maps and the Nav2 pairs
-    /// were as short, for a fifth to a third fewer instructions on the small maps.
+    /// runs every iteration, as the paper does): once converged, further iterations rarely
+    /// shorten the best path. The default is [`DEFAULT_PATIENCE`].
     pub patience: Option<usize>,
     /// Beyond the paper (issue #11): pull the final path tight in the exact geometry
     /// ([`crate::planner::refine::taut`]). `None`: on for the colony variants, off for the
@@ -280,7 +280,7 @@ pub struct Walk {
     pub adjusted: Option<(Vec<Vec2>, f64)>,
 }
 
-/// One line of the convergence record.
+/// One line of the convergence convergence.
 #[derive(Debug, Clone, Serialize)]
 pub struct IterationStats {
     /// Iteration number, from 1.
@@ -303,7 +303,7 @@ pub struct ColonyOutcome {
     pub best: Option<(Vec<Vec2>, f64)>,
     /// The best ant's raw walk (path0 + path1 + path2 before adjusting).
     pub best_walk: Option<Walk>,
-    /// The convergence record, one entry per iteration run.
+    /// The convergence convergence, one entry per iteration run.
     pub stats: Vec<IterationStats>,
     /// Every ant's walk in the final iteration (for pictures).
     pub last_walks: Vec<Walk>,
@@ -337,7 +337,7 @@ pub struct Colony<'p, 'a> {
     moves: Moves,
     /// Exact verdict on a smell cell's path2: 0 unknown, 1 clear, 2 blocked. Shared by the
     /// ants of all threads; a verdict is a pure function of the cell, so races are benign.
-    smell_verdict: Vec<AtomicU8>,
+    smell_verdict: Verdicts,
     max_steps: usize,
     deposit: f64,
     /// Adjusted result per distinct walk: pheromone ants repeat walks once they converge.
@@ -345,57 +345,7 @@ pub struct Colony<'p, 'a> {
     /// pheromone ants of one iteration often walk the same cells, and a long maze walk
     /// costs tens of thousands of exact tests to adjust. A result is a pure function of the
     /// walk, so which thread computes it first does not change it.
-    adjusted_cache: Mutex<AdjustCache>,
-}
-
-/// What a run has found so far.
-#[derive(Default)]
-struct Record {
-    /// Iterations since the best length last improved.
-    since_better: usize,
-    best: Option<(Vec<Vec2>, f64)>,
-    best_walk: Option<Walk>,
-    stats: Vec<IterationStats>,
-    last_walks: Vec<Walk>,
-    /// Every iteration's walks, when kept.
-    keep_walks: bool,
-    history: Vec<Vec<Walk>>,
-}
-
-impl Record {
-    /// Keep the iteration's best adjusted path if it beats the best so far, and log it.
-    fn iteration(&mut self, iteration: usize, walks: Vec<Walk>, moves: Moves) {
-        let it_best = walks
-            .iter()
-            .filter_map(|w| w.adjusted.as_ref().map(|a| (w, a.1)))
-            .min_by(|a, b| a.1.total_cmp(&b.1));
-        self.since_better += 1;
-        if let Some((w, len)) = it_best
-            && self.best.as_ref().is_none_or(|(_, b)| len < *b)
-        {
-            // Gains below a part in a million are rounding, not progress.
-            if self
-                .best
-                .as_ref()
-                .is_none_or(|(_, b)| len < *b * (1.0 - 1e-6))
-            {
-                self.since_better = 0;
-            }
-            self.best = w.adjusted.clone();
-            self.best_walk = Some(w.clone());
-        }
-        self.stats.push(IterationStats {
-            iteration,
-            best_length: self.best.as_ref().map(|b| b.1),
-            iteration_best: it_best.map(|b| b.1),
-            valid_ants: walks.iter().filter(|w| w.adjusted.is_some()).count(),
-            moves,
-        });
-        if self.keep_walks {
-            self.history.push(walks.clone());
-        }
-        self.last_walks = walks;
-    }
+    adjusted_cache: WalkCache<Adjusted>,
 }
 
 impl<'p, 'a> Colony<'p, 'a> {
@@ -421,11 +371,10 @@ impl<'p, 'a> Colony<'p, 'a> {
             problem,
             pheromone: Pheromone::new(g.len(), moves.slots(), config.tau0 as f32),
             moves,
-            // Zero pages, mapped only where a verdict is stored.
-            smell_verdict: bytemuck::zeroed_vec(g.len()),
+            smell_verdict: Verdicts::new(g.len()),
             max_steps,
             deposit,
-            adjusted_cache: Mutex::new(HashMap::new()),
+            adjusted_cache: WalkCache::new(),
             config,
         }
     }
@@ -466,7 +415,7 @@ impl<'p, 'a> Colony<'p, 'a> {
     pub fn run_within(&mut self, budget: &Budget) -> ColonyOutcome {
         // The whole run on one of rayon's workers, so that the ants it hands out start
         // there instead of this thread handing work to the pool and sleeping until it is
-        // done (measured: that handover cost about 15 % of a paper-preset run on 2 cores).
+        // done (a costly handover: BENCHMARKS.md, issue #34).
         if rayon::current_thread_index().is_none() {
             return rayon::scope(|_| self.run_here(budget));
         }
@@ -481,9 +430,9 @@ impl<'p, 'a> Colony<'p, 'a> {
             self.config.opening_deg,
             self.config.ants.max(1),
         );
-        let mut record = Record {
+        let mut convergence = Convergence {
             keep_walks: self.config.keep_walks,
-            ..Record::default()
+            ..Convergence::default()
         };
         let mut fell_back = false;
         let mut iteration = 0;
@@ -495,7 +444,7 @@ impl<'p, 'a> Colony<'p, 'a> {
             // have found nothing, a phase ends when they have had their probe iterations.
             let probing = self.config.moves == Moves::Auto
                 && self.moves != Moves::All8
-                && record.best.is_none();
+                && convergence.best.is_none();
             let len = if probing {
                 self.config
                     .probe_iterations
@@ -513,7 +462,7 @@ impl<'p, 'a> Colony<'p, 'a> {
                 .min(self.config.ants.max(1))
                 .max(1);
             let len = len.min(PHASE_WINDOW).min((PHASE_TASKS / random).max(1));
-            let (ran, stop) = self.phase(&area, iteration + 1, len, &mut record, budget);
+            let (ran, stop) = self.phase(&area, iteration + 1, len, &mut convergence, budget);
             iteration += ran;
             left -= ran;
             let time_up = stop == Some(Stop::TimeUp);
@@ -522,7 +471,7 @@ impl<'p, 'a> Colony<'p, 'a> {
             // Beyond the paper: forward-only ants die in dead angles. Under `auto`, all8 ants
             // take the rest of the budget once forward ants have shown they find nothing
             // (--iterations counts both).
-            if probing && record.best.is_none() && iteration >= self.config.probe_iterations {
+            if probing && convergence.best.is_none() && iteration >= self.config.probe_iterations {
                 self.moves = Moves::All8;
                 self.pheromone =
                     Pheromone::new(self.problem.grid.len(), 8, self.config.tau0 as f32);
@@ -533,11 +482,11 @@ impl<'p, 'a> Colony<'p, 'a> {
             }
         }
         ColonyOutcome {
-            best: record.best,
-            best_walk: record.best_walk,
-            stats: record.stats,
-            last_walks: record.last_walks,
-            history: record.history,
+            best: convergence.best,
+            best_walk: convergence.best_walk,
+            stats: convergence.stats,
+            last_walks: convergence.last_walks,
+            history: convergence.history,
             moves_used: self.moves,
             fell_back_to_all8: fell_back,
             time_limited,
@@ -555,17 +504,15 @@ impl<'p, 'a> Colony<'p, 'a> {
     /// threads, in iteration order up to the iterations the colony is sure to run, while
     /// this thread runs the pheromone ants iteration by iteration (in parallel: a worker
     /// at that horizon takes some) and takes the random ants' results as it reaches them
-    /// (computing any not yet started itself). Results are exactly those of running the
-    /// iterations one after the other; measured on the paper world (2 cores), it keeps
-    /// both cores busy where splitting each iteration's ten ants across threads kept 1.5 of
-    /// them busy. On the Moving AI maps, where random ants end early, letting the worker
-    /// take pheromone ants too cut HACO's plan time on the maze by a fifth.
+    /// (computing any not yet started itself), with [`RandomAnts`]. Results are exactly those
+    /// of running the iterations one after the other; it keeps every core busy where
+    /// splitting each iteration's ants across threads did not.
     fn phase(
         &mut self,
         area: &NeighbouringArea,
         first: usize,
         len: usize,
-        record: &mut Record,
+        convergence: &mut Convergence,
         budget: &Budget,
     ) -> (usize, Option<Stop>) {
         let n = self.config.ants.max(1);
@@ -583,16 +530,18 @@ impl<'p, 'a> Colony<'p, 'a> {
         // The iterations the colony is sure to run from iteration t (of this phase) on: with
         // a patience p, those before the stagnation stop could come (p - since_better after
         // a first valid path, p before one); without, all of the phase.
-        let sure_from = |t: usize, record: &Record| -> usize {
+        let sure_from = |t: usize, convergence: &Convergence| -> usize {
             match patience {
                 None => len,
-                Some(p) if record.best.is_some() => {
-                    t + p.max(1).saturating_sub(record.since_better).max(1)
+                Some(p) if convergence.best.is_some() => {
+                    t + p.max(1).saturating_sub(convergence.since_better).max(1)
                 }
                 Some(p) => t + p.max(1),
             }
         };
-        let ahead = RandomAnts::new(first, len, n - random, random, sure_from(0, record));
+        let ahead = RandomAnts::new(first, len, n - random, random, sure_from(0, convergence));
+        let random_ant = |iteration: usize, k: usize| ants.ant(None, area, iteration, k);
+        let spent = || ants.past_deadline();
         let pheromone = &mut self.pheromone;
         let deposit = self.deposit;
         let workers = if random > 0 {
@@ -601,15 +550,7 @@ impl<'p, 'a> Colony<'p, 'a> {
             0
         };
         rayon::scope(|s| {
-            // Workers ahead return at the horizon (free to take pheromone ants from this
-            // thread's parallel iterator) and are started again when it moves.
-            let spawn_ahead = || {
-                while ahead.active.load(Ordering::Acquire) < workers {
-                    ahead.active.fetch_add(1, Ordering::AcqRel);
-                    s.spawn(|_| ahead.work_ahead(&ants, area));
-                }
-            };
-            spawn_ahead();
+            ahead.top_up(s, workers, &random_ant, &spent);
             let mut ran = 0;
             let mut stop = None;
             for t in 0..len {
@@ -617,23 +558,23 @@ impl<'p, 'a> Colony<'p, 'a> {
                 let tau: &Pheromone = pheromone;
                 let one = |k: usize| ants.ant(Some(tau), area, iteration, k);
                 let mut outs: Vec<Walk> = (0..n - random).into_par_iter().map(one).collect();
-                outs.extend((0..random).map(|j| ahead.take(t * random + j, &ants, area)));
+                outs.extend((0..random).map(|j| ahead.take(t * random + j, &random_ant)));
                 let walks = update(pheromone, deposit, ants.config.rho, outs);
-                record.iteration(iteration, walks, ants.moves);
+                convergence.iteration(iteration, walks, ants.moves);
                 ran += 1;
                 if ants.past_deadline() {
                     stop = Some(Stop::TimeUp);
                     break;
                 }
-                if record.best.is_some()
-                    && patience.is_some_and(|p| record.since_better >= p.max(1))
+                if convergence.best.is_some()
+                    && patience.is_some_and(|p| convergence.since_better >= p.max(1))
                 {
                     stop = Some(Stop::Stagnated);
                     break;
                 }
-                ahead.advance(sure_from(t, record));
+                ahead.advance(sure_from(t, convergence));
                 if workers > 0 {
-                    spawn_ahead();
+                    ahead.top_up(s, workers, &random_ant, &spent);
                 }
             }
             ahead.stop();
@@ -681,176 +622,6 @@ enum Stop {
     Stagnated,
 }
 
-/// Iterations whose random ants one [`RandomAnts`] queue holds.
-const PHASE_WINDOW: usize = 64;
-
-/// Random ants one [`RandomAnts`] queue holds at most (fewer iterations per window for
-/// large colonies: 64 iterations of 50,000 random ants were 3.2 million tasks).
-const PHASE_TASKS: usize = 1 << 16;
-
-/// Adjusted results by walk key.
-type AdjustCache = HashMap<u64, Option<(Vec<Vec2>, f64)>>;
-
-/// The cache, even if a thread panicked holding it (its entries are still valid).
-fn lock(cache: &Mutex<AdjustCache>) -> std::sync::MutexGuard<'_, AdjustCache> {
-    cache.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-/// Eq. (3): τ ← ρτ + Δτ, Δτ from eqs. (4)-(5) over the valid ants only.
-fn update(pheromone: &mut Pheromone, deposit: f64, rho: f64, walks: Vec<Walk>) -> Vec<Walk> {
-    pheromone.evaporate(rho as f32);
-    for w in &walks {
-        if let Some((_, len)) = &w.adjusted {
-            let amount = deposit / (*len).max(1e-6);
-            for (c, s) in w.cells.iter().zip(&w.slots) {
-                pheromone.deposit(*c, *s as usize, amount);
-            }
-        }
-    }
-    walks
-}
-
-/// The random ants of one phase as a queue of tasks (iteration-major), each taken by
-/// whichever thread claims it first and computed exactly once.
-struct RandomAnts {
-    first_iteration: usize,
-    /// Index of the first random ant (the last K ants of N are the random ones).
-    first_ant: usize,
-    per_iteration: usize,
-    claimed: Vec<AtomicBool>,
-    results: Vec<Mutex<Option<std::thread::Result<Walk>>>>,
-    /// Signalled when a task's result is stored.
-    finished: Vec<Condvar>,
-    /// The next task a worker ahead of the colony looks at.
-    cursor: AtomicUsize,
-    /// The last iteration (counted in this phase) the colony is sure to run: workers
-    /// ahead of it go no further. Beyond it the colony may have stopped (stagnation), and
-    /// working out random ants for 64 iterations that never ran was a third of a small
-    /// map's plan (the 49 x 49 arena: 17 of 49 million instructions).
-    horizon: AtomicUsize,
-    stopped: AtomicBool,
-    /// Workers ahead running (see `work_ahead`).
-    active: AtomicUsize,
-}
-
-impl RandomAnts {
-    fn new(
-        first_iteration: usize,
-        iterations: usize,
-        first_ant: usize,
-        per_iteration: usize,
-        horizon: usize,
-    ) -> Self {
-        let tasks = iterations * per_iteration;
-        RandomAnts {
-            first_iteration,
-            first_ant,
-            per_iteration,
-            claimed: (0..tasks).map(|_| AtomicBool::new(false)).collect(),
-            results: (0..tasks).map(|_| Mutex::new(None)).collect(),
-            finished: (0..tasks).map(|_| Condvar::new()).collect(),
-            cursor: AtomicUsize::new(0),
-            horizon: AtomicUsize::new(horizon),
-            stopped: AtomicBool::new(false),
-            active: AtomicUsize::new(0),
-        }
-    }
-
-    /// The colony is now sure to run up to iteration `horizon` (of this phase).
-    fn advance(&self, horizon: usize) {
-        self.horizon.fetch_max(horizon, Ordering::AcqRel);
-    }
-
-    /// Claim the next task in order if its iteration is within the horizon.
-    fn next_task(&self) -> Option<usize> {
-        let h = self.horizon.load(Ordering::Acquire);
-        let mut i = self.cursor.load(Ordering::Acquire);
-        loop {
-            if i >= self.claimed.len() || i / self.per_iteration > h {
-                return None;
-            }
-            match self
-                .cursor
-                .compare_exchange(i, i + 1, Ordering::AcqRel, Ordering::Acquire)
-            {
-                Ok(_) => return Some(i),
-                Err(now) => i = now,
-            }
-        }
-    }
-
-    /// Compute task `i` if nobody has claimed it yet.
-    fn try_run(&self, i: usize, ants: &Ants, area: &NeighbouringArea) -> bool {
-        if self.claimed[i].swap(true, Ordering::AcqRel) {
-            return false;
-        }
-        let iteration = self.first_iteration + i / self.per_iteration;
-        let k = self.first_ant + i % self.per_iteration;
-        // A panic is kept and raised again where the result is taken, on the colony's own
-        // thread, as a parallel iterator would; a lost result would leave it waiting.
-        let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            ants.ant(None, area, iteration, k)
-        }));
-        *self.slot(i) = Some(out);
-        self.finished[i].notify_all();
-        true
-    }
-
-    /// A worker ahead of the colony: claim tasks in order until all within the horizon are
-    /// taken, the colony has stopped, or the time limit is up. It returns at the horizon
-    /// rather than wait there, so that its thread can take pheromone ants of the colony's
-    /// iteration meanwhile; the colony starts it again when the horizon moves. (Waiting
-    /// left the pheromone ants to one thread: on the Moving AI maps the random ants, which
-    /// end early, were a tenth of the ants' work, and a second thread saved nothing.)
-    fn work_ahead(&self, ants: &Ants, area: &NeighbouringArea) {
-        while !self.stopped.load(Ordering::Acquire) && !ants.past_deadline() {
-            let Some(i) = self.next_task() else {
-                break;
-            };
-            self.try_run(i, ants, area);
-        }
-        self.active.fetch_sub(1, Ordering::AcqRel);
-    }
-
-    /// The result of task `i`: computed here if nobody has started it, else waited for
-    /// (working on later tasks meanwhile).
-    fn take(&self, i: usize, ants: &Ants, area: &NeighbouringArea) -> Walk {
-        self.try_run(i, ants, area);
-        loop {
-            if let Some(out) = self.slot(i).take() {
-                return unwrap_task(out);
-            }
-            if let Some(j) = self.next_task()
-                && self.try_run(j, ants, area)
-            {
-                continue;
-            }
-            // Nothing left to do but wait for the thread computing task i: block rather
-            // than spin, so that on a busy machine the waiting does not take its CPU.
-            let mut slot = self.slot(i);
-            while slot.is_none() {
-                slot = self.finished[i]
-                    .wait(slot)
-                    .unwrap_or_else(|e| e.into_inner());
-            }
-            return unwrap_task(slot.take().expect("checked above"));
-        }
-    }
-
-    fn slot(&self, i: usize) -> std::sync::MutexGuard<'_, Option<std::thread::Result<Walk>>> {
-        self.results[i].lock().unwrap_or_else(|e| e.into_inner())
-    }
-
-    fn stop(&self) {
-        self.stopped.store(true, Ordering::Release);
-    }
-}
-
-/// A task's outcome, or its panic raised again here.
-fn unwrap_task(out: std::thread::Result<Walk>) -> Walk {
-    out.unwrap_or_else(|panic| std::panic::resume_unwind(panic))
-}
-
 /// What walking ants read: the problem, the settings and the current moves. Pheromone is
 /// passed to each walk, for random ants not at all.
 struct Ants<'c, 'p, 'a> {
@@ -858,11 +629,14 @@ struct Ants<'c, 'p, 'a> {
     config: &'c HacoConfig,
     moves: Moves,
     max_steps: usize,
-    smell_verdict: &'c [AtomicU8],
+    smell_verdict: &'c Verdicts,
     /// When the ants must stop (the plan's time limit, or its cancel flag).
     budget: &'c Budget,
-    adjusted: &'c Mutex<AdjustCache>,
+    adjusted: &'c WalkCache<Adjusted>,
 }
+
+/// An adjusted path and its length, or `None` where the exact disc does not clear a raw step.
+type Adjusted = Option<(Vec<Vec2>, f64)>;
 
 /// Walk steps between looks at the clock.
 const CLOCK_EVERY: usize = 256;
@@ -872,8 +646,9 @@ impl Ants<'_, '_, '_> {
         self.budget.spent()
     }
 
-    /// Ant `k` of `iteration`: its walk, and for a valid walk the adjusted path (§3.5),
-    /// looked up in `known` or computed. Random ants are the last K of N and get no
+    /// Steps 3-5 for ant `k` of `iteration`: it sets out from its point of the neighbouring
+    /// area (path0, §3.2), walks (path1, Step 4) until it smells the food (path2), and a
+    /// valid walk is adjusted (§3.5). Random ants are the last K of N and get no
     /// pheromone: they never read it.
     fn ant(
         &self,
@@ -884,8 +659,8 @@ impl Ants<'_, '_, '_> {
     ) -> Walk {
         let n = self.config.ants.max(1);
         let is_random = k >= n - self.config.random_count().min(n);
-        // Past the time limit an ant does not set out: with --ants 100000 each late ant's
-        // first 256 steps (before its walk looks at the clock) made a 0.05 s limit 11 s.
+        // Past the time limit an ant does not set out: with a huge colony the late ants'
+        // first steps (before a walk looks at the clock) would overrun a short limit.
         if self.past_deadline() {
             return Walk {
                 ant: k,
@@ -899,33 +674,33 @@ impl Ants<'_, '_, '_> {
         let mut rng = ant_rng(self.config.seed, iteration, k);
         let mut w = self.walk(pheromone, k, area.cells[k], is_random, &mut rng);
         if let WalkEnd::Smell(_) = w.end {
-            let key = walk_key(&w.cells);
-            let known = lock(self.adjusted).get(&key).cloned();
-            let result = match known {
-                Some(r) => r,
-                None => {
-                    let raw = self.raw_polyline(&w);
-                    // Every walk step is an exact grid step (`Problem::safe_step`).
-                    let los = &self.problem.los;
-                    let cell = self.problem.grid.cell;
-                    let Ok(r) = adjust::adjust_until(los, &raw, cell, true, self.budget) else {
-                        w.end = WalkEnd::TimedOut;
-                        return w;
-                    };
-                    let r = r.map(|pts| {
-                        let len = polyline_length(&pts);
-                        (pts, len)
-                    });
-                    lock(self.adjusted).insert(key, r.clone());
-                    r
-                }
-            };
-            match result {
-                Some(r) => w.adjusted = Some(r),
-                None => w.end = WalkEnd::Unsafe,
+            match self.adjust(&w) {
+                Ok(Some(r)) => w.adjusted = Some(r),
+                Ok(None) => w.end = WalkEnd::Unsafe,
+                Err(adjust::TimedOut) => w.end = WalkEnd::TimedOut,
             }
         }
         w
+    }
+
+    /// Step 5 (§3.5): a valid walk's adjusted path and its length, `None` where a raw step
+    /// is not clear for the exact disc; remembered per walk ([`WalkCache`]), since pheromone
+    /// ants repeat walks once they converge.
+    fn adjust(&self, w: &Walk) -> Result<Adjusted, adjust::TimedOut> {
+        let key = WalkCache::<Adjusted>::key(&w.cells);
+        if let Some(known) = self.adjusted.get(key) {
+            return Ok(known);
+        }
+        let raw = self.raw_polyline(w);
+        // Every walk step is an exact grid step (`Problem::safe_step`).
+        let los = &self.problem.los;
+        let cell = self.problem.grid.cell;
+        let r = adjust::adjust_until(los, &raw, cell, true, self.budget)?.map(|pts| {
+            let len = polyline_length(&pts);
+            (pts, len)
+        });
+        self.adjusted.insert(key, r.clone());
+        Ok(r)
     }
 
     fn raw_polyline(&self, w: &Walk) -> Vec<Vec2> {
@@ -938,6 +713,9 @@ impl Ants<'_, '_, '_> {
         pts
     }
 
+    /// Step 4 repeated: the ant walks from `from`, each step to a cell of J_k(i) chosen by
+    /// eq. (1), never twice to a cell (its tabu list, [`with_tabu`]), until it enters the
+    /// smell area where path2 is clear, dies (Definition 1) or runs out of time.
     fn walk(
         &self,
         pheromone: Option<&Pheromone>,
@@ -946,12 +724,12 @@ impl Ants<'_, '_, '_> {
         random: bool,
         rng: &mut ChaCha8Rng,
     ) -> Walk {
-        SCRATCH.with(|scratch| {
-            let mut scratch = scratch.borrow_mut();
-            self.walk_with(pheromone, ant, from, random, rng, &mut scratch)
+        with_tabu(self.problem.grid.len(), |tabu| {
+            self.walk_with(pheromone, ant, from, random, rng, tabu)
         })
     }
 
+    /// [`Ants::walk`] with its tabu list.
     fn walk_with(
         &self,
         pheromone: Option<&Pheromone>,
@@ -959,16 +737,14 @@ impl Ants<'_, '_, '_> {
         from: CellId,
         random: bool,
         rng: &mut ChaCha8Rng,
-        scratch: &mut Scratch,
+        tabu: &mut TabuList,
     ) -> Walk {
         let p = self.problem;
         let g = p.grid;
-        let stamp = scratch.next_stamp(g.len());
-        let tabu = &mut scratch.tabu;
         let mut cells = Vec::with_capacity(512);
         cells.push(from);
         let mut slots = Vec::with_capacity(512);
-        tabu[from] = stamp;
+        tabu.insert(from);
         let mut here = from;
         // Beyond the paper: on all8 a uniformly random walk almost never reaches a far goal,
         // so random ants there ignore pheromone but keep the heuristic (roulette on η^β).
@@ -995,7 +771,7 @@ impl Ants<'_, '_, '_> {
             let mut nc = 0;
             for &(slot, dir) in &dirs[..nd] {
                 if let Some(next) = p.safe_step(here, dir as usize)
-                    && tabu[next] != stamp
+                    && !tabu.contains(next)
                 {
                     let w = if random && !all8 {
                         1.0
@@ -1023,7 +799,7 @@ impl Ants<'_, '_, '_> {
             cj += dj;
             slots.push(slot);
             cells.push(next);
-            tabu[next] = stamp;
+            tabu.insert(next);
             here = next;
         };
         Walk {
@@ -1113,23 +889,76 @@ impl Ants<'_, '_, '_> {
 
     /// The exact verdict on a smell cell: is the straight path2 to the goal clear?
     fn smells(&self, cell: CellId) -> bool {
-        match self.smell_verdict[cell].load(Ordering::Relaxed) {
-            1 => true,
-            2 => false,
-            _ => {
-                let p = self.problem;
-                let ok = p.los.clear(p.grid.center(cell), p.goal);
-                self.smell_verdict[cell].store(if ok { 1 } else { 2 }, Ordering::Relaxed);
-                ok
-            }
-        }
+        let p = self.problem;
+        self.smell_verdict
+            .get_or(cell, || p.los.clear(p.grid.center(cell), p.goal))
     }
 }
 
-fn walk_key(cells: &[CellId]) -> u64 {
-    let mut h = std::collections::hash_map::DefaultHasher::new();
-    cells.hash(&mut h);
-    h.finish()
+/// Step 6, eq. (3): τ ← ρτ + Δτ, Δτ from eqs. (4)-(5) over the valid ants only.
+fn update(pheromone: &mut Pheromone, deposit: f64, rho: f64, walks: Vec<Walk>) -> Vec<Walk> {
+    pheromone.evaporate(rho as f32);
+    for w in &walks {
+        if let Some((_, len)) = &w.adjusted {
+            let amount = deposit / (*len).max(1e-6);
+            for (c, s) in w.cells.iter().zip(&w.slots) {
+                pheromone.deposit(*c, *s as usize, amount);
+            }
+        }
+    }
+    walks
+}
+
+/// Step 7: the best adjusted path so far and the convergence record, one line per
+/// iteration ([`IterationStats`]), with how long the best has not improved (for
+/// [`HacoConfig::patience`]).
+#[derive(Default)]
+struct Convergence {
+    /// Iterations since the best length last improved.
+    since_better: usize,
+    best: Option<(Vec<Vec2>, f64)>,
+    best_walk: Option<Walk>,
+    stats: Vec<IterationStats>,
+    last_walks: Vec<Walk>,
+    /// Every iteration's walks, when kept.
+    keep_walks: bool,
+    history: Vec<Vec<Walk>>,
+}
+
+impl Convergence {
+    /// Keep the iteration's best adjusted path if it beats the best so far, and log it.
+    fn iteration(&mut self, iteration: usize, walks: Vec<Walk>, moves: Moves) {
+        let it_best = walks
+            .iter()
+            .filter_map(|w| w.adjusted.as_ref().map(|a| (w, a.1)))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        self.since_better += 1;
+        if let Some((w, len)) = it_best
+            && self.best.as_ref().is_none_or(|(_, b)| len < *b)
+        {
+            // Gains below a part in a million are rounding, not progress.
+            if self
+                .best
+                .as_ref()
+                .is_none_or(|(_, b)| len < *b * (1.0 - 1e-6))
+            {
+                self.since_better = 0;
+            }
+            self.best = w.adjusted.clone();
+            self.best_walk = Some(w.clone());
+        }
+        self.stats.push(IterationStats {
+            iteration,
+            best_length: self.best.as_ref().map(|b| b.1),
+            iteration_best: it_best.map(|b| b.1),
+            valid_ants: walks.iter().filter(|w| w.adjusted.is_some()).count(),
+            moves,
+        });
+        if self.keep_walks {
+            self.history.push(walks.clone());
+        }
+        self.last_walks = walks;
+    }
 }
 
 /// SplitMix64: spreads (seed, iteration, ant) into independent generator seeds.
@@ -1146,32 +975,6 @@ fn ant_rng(seed: u64, iteration: usize, ant: usize) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(splitmix(seed ^ k))
 }
 
-/// A thread's tabu list, as stamps: cell c is tabu for the current ant iff
-/// `tabu[c] == stamp`, so starting a new ant costs nothing.
-struct Scratch {
-    tabu: Vec<u32>,
-    stamp: u32,
-}
-
-impl Scratch {
-    fn next_stamp(&mut self, cells: usize) -> u32 {
-        if self.tabu.len() != cells {
-            self.tabu = vec![0; cells];
-            self.stamp = 0;
-        }
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
-            self.tabu.fill(0);
-            self.stamp = 1;
-        }
-        self.stamp
-    }
-}
-
-thread_local! {
-    static SCRATCH: RefCell<Scratch> = const { RefCell::new(Scratch { tabu: Vec::new(), stamp: 0 }) };
-}
-
 /// Sample an index with probability proportional to the candidates' weights.
 fn roulette(rng: &mut ChaCha8Rng, cand: &[(u8, CellId, f64)]) -> usize {
     let total: f64 = cand.iter().map(|c| c.2).sum();
@@ -1186,20 +989,6 @@ fn roulette(rng: &mut ChaCha8Rng, cand: &[(u8, CellId, f64)]) -> usize {
         }
     }
     cand.len() - 1
-}
-
-/// x^e with the common exponents 1 and 2 spared a `powf` (the walk's hot spot otherwise).
-#[inline]
-fn pow(x: f64, e: f64) -> f64 {
-    if e == 1.0 {
-        x
-    } else if e == 2.0 {
-        x * x
-    } else if e == 0.0 {
-        1.0
-    } else {
-        x.powf(e)
-    }
 }
 
 #[cfg(test)]
@@ -1348,35 +1137,35 @@ mod tests {
         // The same iterations, one at a time.
         let mut c = Colony::new(&p, config.clone());
         let area = NeighbouringArea::build(&p, config.area, config.opening_deg, config.ants);
-        let mut record = Record::default();
+        let mut convergence = Convergence::default();
         for it in 1..=config.iterations {
             let walks = c.iterate(&area, it);
             // Fresh adjusted results are remembered: every walk that reached the smell area
             // has its entry in the shared cache.
-            let cache = lock(&c.adjusted_cache);
             for w in walks.iter().filter(|w| matches!(w.end, WalkEnd::Smell(_))) {
-                assert!(cache.contains_key(&walk_key(&w.cells)));
+                assert!(c.adjusted_cache.contains(&w.cells));
             }
-            drop(cache);
-            record.iteration(it, walks, Moves::Forward3);
+            convergence.iteration(it, walks, Moves::Forward3);
         }
-        assert_eq!(one.0, record.best.clone().unwrap());
+        assert_eq!(one.0, convergence.best.clone().unwrap());
         assert_eq!(
             one.1,
-            record
+            convergence
                 .stats
                 .iter()
                 .map(|s| (s.iteration_best, s.valid_ants))
                 .collect::<Vec<_>>()
         );
-        let last: Vec<_> = record
+        let last: Vec<_> = convergence
             .last_walks
             .iter()
             .map(|w| (w.cells.clone(), w.end))
             .collect();
         assert_eq!(one.2, last);
         // Half the ants are random ones, and some of them found a way.
-        assert!(one.2.len() == 10 && record.last_walks.iter().filter(|w| w.random).count() == 5);
+        assert!(
+            one.2.len() == 10 && convergence.last_walks.iter().filter(|w| w.random).count() == 5
+        );
     }
 
     #[test]

@@ -15,7 +15,7 @@ pub struct Pheromone {
     tau0: f32,
     /// τ = scale · (base + stored): every value starts at stored = 0, so the array is
     /// allocated as zero pages that the system maps only when an ant's deposit touches them
-    /// (on a 2000 x 2000 grid the 48 MB of τ0 written up front were a fifth of a plan).
+    /// (τ0 written up front was a large share of a plan on a large grid).
     stored: Vec<f32>,
     base: f64,
     scale: f64,

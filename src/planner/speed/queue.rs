@@ -14,9 +14,8 @@ use std::collections::BinaryHeap;
 
 use radix_heap::RadixHeapMap;
 
-/// Grids from this many cells on search with the radix heap (measured on the distance
-/// field: 2000 x 2000, a pair 30 m apart 67 -> 47 ms, corner to corner 80 -> 65 ms; the
-/// 49 x 49 arena 0.19 ms with a binary heap, 0.29 ms without).
+/// Grids from this many cells on search with the radix heap: faster on large grids, slower
+/// than a heap on small ones.
 pub(crate) const RADIX_FROM_CELLS: usize = 1 << 20;
 
 /// A min-queue of (key, cell) whose keys never go below the last one taken.
@@ -95,7 +94,7 @@ impl MonotoneQueue for Dial {
 
 /// The radix heap over 32-bit keys (the distance field's f32 bits), with the last key
 /// taken: a key under it is raised to it (rounding of a heuristic can dip a key a few ulps
-/// under). Over 64-bit keys its 65 buckets made A* a third slower than a binary heap.
+/// under). Not for 64-bit keys: there its 65 buckets cost more than a binary heap.
 #[derive(Default)]
 pub(crate) struct Radix {
     heap: RadixHeapMap<Reverse<u32>, u32>,
@@ -118,9 +117,8 @@ impl MonotoneQueue for Radix {
 
 /// A 4-ary heap over 32-bit keys, key and cell packed in one word (one comparison per
 /// sift step); ties by cell, so the order of the pops is that of any exact min-queue.
-/// Against `std`'s binary heap the field took 5-10 % fewer instructions on every Moving AI
-/// map's longest pairs (half the levels to sift through); for A*'s and Theta*'s wider keys
-/// ([`Binary`]) it took 2 % more.
+/// Fewer instructions than `std`'s binary heap for the field (half the levels to sift
+/// through); not for A*'s and Theta*'s wider keys ([`Binary`]).
 #[derive(Default)]
 pub(crate) struct Packed {
     heap: dary_heap::QuaternaryHeap<Reverse<u64>>,
@@ -161,11 +159,8 @@ impl MonotoneQueue for Binary {
 /// The key of an A* node: its f (non-negative, rounded to f32; non-negative floats order
 /// like their bit patterns) in the high half, and of two with equal f the larger g first
 /// (deeper first: A* settles a long straight corridor without expanding its ties).
-/// Measured against exact f64 keys (f, then g): rounding f merges the ties that float
-/// noise splits, and deeper-first then settles them; on the Nav2 maps' random pairs that
-/// halved A*'s median (29 -> 14 ms) and cut its p95 from 160 to 35 ms; on 16room_000 it
-/// cost 27 % more instructions (masking f's low 24 bits instead of rounding to f32 did
-/// the same on both).
+/// Against exact f64 keys (f, then g): rounding f merges the ties that float noise splits,
+/// and deeper-first then settles them, much faster on open maps.
 #[inline]
 pub(crate) fn key(f: f64, g: f64) -> u64 {
     ((f as f32).to_bits() as u64) << 32 | (u32::MAX - (g as f32).to_bits()) as u64
