@@ -64,9 +64,7 @@ impl std::fmt::Display for Fallback {
     }
 }
 
-/// Where the grids of the ladder left a plan. One per plan that climbs the ladder, so the
-/// finer grid is held inline rather than boxed.
-#[allow(clippy::large_enum_variant)]
+/// Where the grids of the ladder left a plan.
 pub(super) enum Rung {
     /// No path of the disc exists: the grid of `cell` proves it.
     Proven {
