@@ -98,6 +98,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             };
             let text = plan_text(&world, config, &format!("{name} {algo:?}"))?;
             baselines.update(text.as_bytes());
+            if let Some(dir) = dump {
+                std::fs::write(format!("{dir}/base-{name}-{algo:?}.json"), &text)?;
+            }
         }
     }
     println!("100 plans: {}", hex(&all.finalize()));
@@ -127,6 +130,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The fallback ladder: u_trap's all8 switch and (forward ants only, 5 iterations) the
     // grid A*; the gap worlds' finer grid, visibility graph, proof and undecided answer.
     let mut ladder = Sha256::new();
+    let mut rung = 0;
+    let mut keep = |text: &str| {
+        rung += 1;
+        if let Some(dir) = dump {
+            let _ = std::fs::write(format!("{dir}/ladder-{rung}.txt"), text);
+        }
+    };
     let u_trap = World::from_file(Path::new("worlds/u_trap.toml"))?;
     let forward = PlanConfig {
         moves: antnav::planner::Moves::Forward3,
@@ -134,7 +144,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ..PlanConfig::default()
     };
     for config in [PlanConfig::default(), forward] {
-        ladder.update(outcome_text(&u_trap, config)?.as_bytes());
+        let t = outcome_text(&u_trap, config)?;
+        keep(&t);
+        ladder.update(t.as_bytes());
     }
     for (lo, hi) in [(41.2, 47.2), (37.475, 42.525), (38.5, 41.5), (37.51, 42.49)] {
         for seed in 1..=3u64 {
@@ -142,11 +154,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 seed,
                 ..PlanConfig::default()
             };
-            ladder.update(outcome_text(&gap_world(lo, hi)?, config)?.as_bytes());
+            let t = outcome_text(&gap_world(lo, hi)?, config)?;
+            keep(&t);
+            ladder.update(t.as_bytes());
         }
     }
     let sealed = World::from_file(Path::new("worlds/sealed.toml"))?;
-    ladder.update(outcome_text(&sealed, PlanConfig::default())?.as_bytes());
+    let t = outcome_text(&sealed, PlanConfig::default())?;
+    keep(&t);
+    ladder.update(t.as_bytes());
     println!("15 fallback plans: {}", hex(&ladder.finalize()));
     Ok(())
 }

@@ -39,21 +39,21 @@ use crate::world::World;
 
 /// The small grids' guide runs only where the colony's path is at most this many times
 /// the straight line from start to goal (see the module's text).
-pub const OPEN_RATIO: f64 = 1.4;
+pub(crate) const OPEN_RATIO: f64 = 1.4;
 
 /// The small grids' guide, shortcut, is pulled tight only where it is at most this much
 /// longer than the colony's path: a looser gain cost instructions for the same results, a
 /// tighter one lost length.
-pub const TAUT_GAIN: f64 = 0.005;
+pub(crate) const TAUT_GAIN: f64 = 0.005;
 
 /// The coarse grid has at most this many cells.
-pub const COARSE_CELLS: usize = 1 << 16;
+pub(crate) const COARSE_CELLS: usize = 1 << 16;
 
 /// The coarse grid is at least this many times coarser along each axis, so that it has at
 /// most a sixteenth of the cells and its search costs a small part of the plan: at 2x (a
 /// quarter of the cells) it added a quarter to HACO's time on the 512 x 512 Moving AI maps
 /// and shortened no path there.
-pub const MIN_FACTOR: usize = 4;
+pub(crate) const MIN_FACTOR: usize = 4;
 
 /// How many fine cells a coarse cell spans along each axis: the smallest power of two that
 /// brings the grid to [`COARSE_CELLS`]; `None` where that is under [`MIN_FACTOR`] (grids of

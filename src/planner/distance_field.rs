@@ -40,10 +40,10 @@ const INF_BITS: u32 = 0x7f80_0000;
 /// How far beyond the shortest start-goal route [`DistanceField::toward`] settles cells:
 /// every cell x with d(start, x) + d(x, goal) up to (1 + this) times the optimum, plus
 /// [`FIELD_MARGIN_CELLS`] cells. 0: a wider band cost plan time for no shorter paths.
-pub const FIELD_SLACK: f32 = 0.0;
+pub(crate) const FIELD_SLACK: f32 = 0.0;
 /// See [`FIELD_SLACK`]. 8 cells: a wider band settled many times the cells a grid A* does,
 /// for no shorter paths; none at all lost length.
-pub const FIELD_MARGIN_CELLS: f32 = 8.0;
+pub(crate) const FIELD_MARGIN_CELLS: f32 = 8.0;
 
 /// Whether [`DistanceField::toward`] searches by A* towards `start` (`Some(start)`) or by
 /// Dijkstra's search with the same bound and band (`None`). Where the ellipse of the routes

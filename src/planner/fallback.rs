@@ -25,14 +25,14 @@ use crate::math::Vec2;
 use crate::world::World;
 
 /// Finer grids the ladder tries, each halving the cell ...
-pub const MAX_REFINEMENTS: usize = 2;
+pub(crate) const MAX_REFINEMENTS: usize = 2;
 /// ... and none with more cells than this (memory and time stay bounded on large maps).
-pub const MAX_REFINED_CELLS: usize = 4_000_000;
+pub(crate) const MAX_REFINED_CELLS: usize = 4_000_000;
 /// The visibility graph is the last resort only up to this many corners (a traced outline
 /// of 300 corners was over the 1,000 allowed at first and its gap went unfound; 8,000 until
 /// the graph's lazy search of session 12, which plans a 2000 x 2000 Nav2 map's 57,000
 /// corners for a 0.2 m disc in about 3 s, and a 512 x 512 maze's in 0.2 s).
-pub const FALLBACK_VISIBILITY_VERTICES: usize = 50_000;
+pub(crate) const FALLBACK_VISIBILITY_VERTICES: usize = 50_000;
 
 /// What found the path when the colony's own search on the world's grid did not: the
 /// report's `fallback` key (`null` when nothing had to).

@@ -33,10 +33,10 @@ use crate::world::{ColliderTag, World};
 /// A gap counts when it is wider than the disc by less than this many cells: wider gaps
 /// hold a free cell centre across (a row of centres one cell apart lies in any band of
 /// free centres a cell wide, and the diagonal adds the rest).
-pub const GAP_CELLS: f64 = 2.0;
+pub(crate) const GAP_CELLS: f64 = 2.0;
 
 /// At most this many gaps are tried per plan, the most promising first.
-pub const MAX_GAPS: usize = 3;
+pub(crate) const MAX_GAPS: usize = 3;
 
 /// Worlds with more colliders than this are not searched for gaps (the pairs are found
 /// through the BVH, but each near pair costs a closest-points query).

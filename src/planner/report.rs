@@ -232,38 +232,7 @@ impl PlanReport {
                  polygons: at most {:.3} % longer than the exact optimum, never shorter",
                 100.0 * bound
             )),
-            Record::Corridor {
-                length,
-                shorter_by,
-                coarser,
-            } => {
-                self.corridor_candidate = Some(*length);
-                if let Some(g) = shorter_by {
-                    self.corridor_taken = true;
-                    let on = if *coarser == 1 {
-                        "on the grid".to_string()
-                    } else {
-                        format!("on a {coarser}x coarser grid")
-                    };
-                    self.notes.push(format!(
-                        "the corridor Lazy Theta* found {on}, pulled tight, was {:.2} % \
-                         shorter than the colony's: its path was taken",
-                        100.0 * g
-                    ));
-                }
-            }
-            Record::Gap { length, shorter_by } => {
-                self.gap_candidate = Some(*length);
-                if let Some(g) = shorter_by {
-                    self.gap_taken = true;
-                    self.notes.push(format!(
-                        "a path through a gap the grid closes (narrower than the disc plus {} \
-                         cells), pulled tight, was {:.2} % shorter: its path was taken",
-                        gaps::GAP_CELLS,
-                        100.0 * g
-                    ));
-                }
-            }
+            Record::Corridor { .. } | Record::Gap { .. } => self.apply_opinion(record),
             Record::Route(route) => self.set_route(route),
             Record::NoRoute { why, timed_out } => {
                 self.reason = Some(why.clone());
@@ -293,6 +262,54 @@ impl PlanReport {
                 self.set_route(route);
             }
             Record::Undecided { reason } => self.reason = Some(reason.clone()),
+            Record::Repaired { .. } | Record::Rejected { .. } => self.apply_gate(record),
+            Record::Queries { los, casts } => (self.los_queries, self.los_casts) = (*los, *casts),
+        }
+        self.settle();
+    }
+
+    /// A second opinion (issue #11): its length, and where it was shorter, the note.
+    fn apply_opinion(&mut self, record: &Record) {
+        match record {
+            Record::Corridor {
+                length,
+                shorter_by,
+                coarser,
+            } => {
+                self.corridor_candidate = Some(*length);
+                if let Some(g) = shorter_by {
+                    self.corridor_taken = true;
+                    let on = if *coarser == 1 {
+                        "on the grid".to_string()
+                    } else {
+                        format!("on a {coarser}x coarser grid")
+                    };
+                    self.notes.push(format!(
+                        "the corridor Lazy Theta* found {on}, pulled tight, was {:.2} % \
+                     shorter than the colony's: its path was taken",
+                        100.0 * g
+                    ));
+                }
+            }
+            Record::Gap { length, shorter_by } => {
+                self.gap_candidate = Some(*length);
+                if let Some(g) = shorter_by {
+                    self.gap_taken = true;
+                    self.notes.push(format!(
+                        "a path through a gap the grid closes (narrower than the disc plus {} \
+                     cells), pulled tight, was {:.2} % shorter: its path was taken",
+                        gaps::GAP_CELLS,
+                        100.0 * g
+                    ));
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// The exact gate's verdict on a path that failed it (issue #41).
+    fn apply_gate(&mut self, record: &Record) {
+        match record {
             Record::Repaired { why, route } => {
                 self.set_route(route);
                 self.repaired = true;
@@ -309,9 +326,8 @@ impl PlanReport {
                 self.time_limited |= timed_out;
                 self.reason = Some(reason.clone());
             }
-            Record::Queries { los, casts } => (self.los_queries, self.los_casts) = (*los, *casts),
+            _ => {}
         }
-        self.settle();
     }
 
     /// The colony's run, as the report shows it.

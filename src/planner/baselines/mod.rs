@@ -12,8 +12,8 @@ pub use astar::{
 };
 pub use thetastar::{thetastar_guide, thetastar_path};
 pub use visibility::{
-    ARC_STEP, MAX_VISIBILITY_VERTICES, MAX_WAITING_EDGES, optimal_error_bound, optimal_path,
-    optimal_path_until, visibility_graph_path, visibility_graph_path_all_corners,
+    MAX_VISIBILITY_VERTICES, optimal_error_bound, optimal_path, optimal_path_until,
+    visibility_graph_path, visibility_graph_path_all_corners,
 };
 
 use crate::grid::DIRS8;

@@ -11,7 +11,7 @@ use crate::planner::{Budget, LineOfSight, Problem};
 use crate::world::Shape;
 
 /// Arcs are replaced by polygons circumscribing them with at most this angle per side.
-pub const ARC_STEP: f64 = std::f64::consts::TAU / 64.0;
+pub(crate) const ARC_STEP: f64 = std::f64::consts::TAU / 64.0;
 
 /// The relative error bound of [`optimal_path`]: the polygons circumscribe the grown
 /// obstacles, so the path is never shorter than the true optimum and at most this much longer
@@ -335,12 +335,12 @@ struct Limits {
 }
 
 /// At most this many edges wait on the search's heap (24 bytes each: 384 MB).
-pub const MAX_WAITING_EDGES: usize = 16_000_000;
+pub(crate) const MAX_WAITING_EDGES: usize = 16_000_000;
 
 /// At most this many corners are offered as candidate edges in one search (some seconds),
 /// so that the search ends without `--time-limit` too, even on a lattice of discs whose
 /// corners each see thousands of others; the Moving AI and Nav2 maps stay below.
-pub const MAX_OFFERS: u64 = 1 << 28;
+pub(crate) const MAX_OFFERS: u64 = 1 << 28;
 
 /// [`shortest_path`] within `limits`.
 fn shortest_path_within(
