@@ -14,6 +14,7 @@ use antnav::error::{Error, Result};
 use antnav::output::write_atomic;
 use antnav::runs::batch::{self, RunRecord};
 use antnav::runs::job::JobOptions;
+use antnav::runs::resume;
 use antnav::settings::Settings;
 
 #[derive(Args, Debug)]
@@ -376,7 +377,7 @@ impl Combos {
 }
 
 /// Resume asks for each combination's provenance by its index.
-impl batch::Combinations for Combos {
+impl resume::Combinations for Combos {
     fn provenance(&self, c: u64) -> Result<Arc<batch::Provenance>> {
         self.get(c).map(|k| k.provenance.clone())
     }
@@ -394,7 +395,7 @@ pub fn run(args: &BatchArgs) -> Result<()> {
         .map_err(|e| Error::input(format!("--jobs: {e}")))?;
     pool.install(|| combos.check(shard))?;
     let provenance = &combos.first.provenance;
-    let resume = pool.install(|| batch::Resume::open(&args.out, product, &combos))?;
+    let resume = pool.install(|| resume::Resume::open(&args.out, product, &combos))?;
     if !resume.stale.is_empty() {
         // Said before the records move: what was found, and where they go.
         let diff = resume.differences(provenance);
@@ -414,7 +415,7 @@ pub fn run(args: &BatchArgs) -> Result<()> {
     }
     // What the whole batch is, so that merge can check its parts belong together and say
     // which runs are missing.
-    batch::Manifest::new(provenance, product, shard).write(&batch::manifest_path(&args.out))?;
+    resume::Manifest::new(provenance, product, shard).write(&resume::manifest_path(&args.out))?;
     let pending = resume.pending(product, shard);
     if pending.already > 0 {
         errln!(
@@ -653,7 +654,7 @@ fn print_worst(records: &[RunRecord]) {
 /// `antnav merge`: the parts of a batch joined (each run once, checked against the batch
 /// their manifests describe), what was left out and why, then the summary.
 pub fn merge(args: &MergeArgs) -> Result<()> {
-    let m = batch::merge(&args.files, &parse_sweep)?;
+    let m = resume::merge(&args.files, &parse_sweep)?;
     warn_unread(&m);
     if let Some(b) = &m.batch {
         warn_outside(&m, b);
@@ -681,7 +682,7 @@ pub fn merge(args: &MergeArgs) -> Result<()> {
 }
 
 /// The lines of the parts that are not records, and their last lines cut off.
-fn warn_unread(m: &batch::Merged) {
+fn warn_unread(m: &resume::Merged) {
     for (file, b) in &m.bad {
         errln!(
             "antnav merge: warning: {}:{}:{}: not a run record ({}); the line is left out",
@@ -710,7 +711,7 @@ fn and_more(count: u64, named: usize) -> String {
 }
 
 /// The records of runs outside the batch, left out.
-fn warn_outside(m: &batch::Merged, b: &batch::MergedBatch) {
+fn warn_outside(m: &resume::Merged, b: &resume::MergedBatch) {
     if m.outside == 0 {
         return;
     }
@@ -726,7 +727,7 @@ fn warn_outside(m: &batch::Merged, b: &batch::MergedBatch) {
 }
 
 /// The runs of the batch that are in none of the parts, as a sentence.
-fn missing_text(b: &batch::MergedBatch) -> String {
+fn missing_text(b: &resume::MergedBatch) -> String {
     format!(
         "{} of the batch's {} runs (as {} describes it) are in none of the parts: {}{}",
         b.missing,
@@ -738,7 +739,7 @@ fn missing_text(b: &batch::MergedBatch) -> String {
 }
 
 /// `; left out: ...`: which records were left out and why (empty when none were).
-fn left_out(m: &batch::Merged) -> String {
+fn left_out(m: &resume::Merged) -> String {
     let mut ignored = Vec::new();
     if m.outside > 0 {
         ignored.push(format!("{} outside the batch", m.outside));

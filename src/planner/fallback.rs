@@ -18,7 +18,6 @@
 
 use serde::Serialize;
 
-use super::pipeline::{GridRun, on_grid};
 use super::{Budget, HacoConfig, LineOfSight, baselines};
 use crate::grid::Grid;
 use crate::math::Vec2;
@@ -64,8 +63,8 @@ impl std::fmt::Display for Fallback {
     }
 }
 
-/// Where the grids of the ladder left a plan.
-pub(super) enum Rung {
+/// Where the grids of the ladder left a plan; `R` is what a plan on a finer grid found.
+pub(super) enum Rung<R> {
     /// No path of the disc exists: the grid of `cell` proves it.
     Proven {
         /// The cell of the grid whose outer approximation separates start and goal.
@@ -77,8 +76,8 @@ pub(super) enum Rung {
         cell: f64,
         /// That grid.
         finer: Box<Grid>,
-        /// That plan's stages.
-        found: Box<GridRun>,
+        /// What that plan found.
+        found: Box<R>,
     },
     /// No grid found a route and none proves there is none: why the grids stopped.
     Undecided(String),
@@ -119,8 +118,14 @@ impl<'a> Ladder<'a> {
     }
 
     /// Rungs 1 and 2: the proof on each grid, then a finer one, until a proof, a path, or
-    /// a limit (refinements, cells, time; the grid baselines take no finer grid).
-    pub fn climb_grids(&mut self, budget: &Budget) -> Rung {
+    /// a limit (refinements, cells, time; the grid baselines take no finer grid). `plan`
+    /// is the whole plan on one grid with the given settings: what it finds, if anything
+    /// (the pipeline's stages 1-3; the ladder knows nothing of them).
+    pub fn climb_grids<R>(
+        &mut self,
+        budget: &Budget,
+        mut plan: impl FnMut(&Grid, &HacoConfig) -> Option<R>,
+    ) -> Rung<R> {
         let mut finer: Option<Grid> = None;
         loop {
             let g = finer.as_ref().unwrap_or(self.grid);
@@ -157,13 +162,11 @@ impl<'a> Ladder<'a> {
                 time_limit: remaining.map(|r| r.max(1e-3)),
                 ..self.config.clone()
             };
-            let ends = (self.start, self.goal);
-            let run = on_grid(self.world, &refined, ends, &limited, budget, None);
-            if run.route.is_some() {
+            if let Some(found) = plan(&refined, &limited) {
                 return Rung::FinerGrid {
                     cell,
                     finer: Box::new(refined),
-                    found: Box::new(run),
+                    found: Box::new(found),
                 };
             }
             finer = Some(refined);

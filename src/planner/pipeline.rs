@@ -284,7 +284,11 @@ fn ladder(cx: &Context, (start, goal): (Vec2, Vec2), budget: &Budget, run: &mut 
     }
     let mut ladder = Ladder::new(world, grid, (start, goal), cx.config);
     let original = std::mem::take(&mut run.why);
-    match ladder.climb_grids(budget) {
+    let on_finer = |finer: &Grid, config: &HacoConfig| {
+        Some(on_grid(world, finer, (start, goal), config, budget, None))
+            .filter(|r| r.route.is_some())
+    };
+    match ladder.climb_grids(budget, on_finer) {
         Rung::Proven { cell } => {
             let claim = if original.contains("cannot be reached") {
                 "and no path of the disc exists at all"

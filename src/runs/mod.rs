@@ -6,5 +6,6 @@ pub mod bench;
 pub mod experiment;
 pub mod job;
 pub mod manifest;
+pub mod resume;
 pub mod scenario;
 pub mod sensing;
