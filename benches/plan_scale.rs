@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use antnav::maps::{self, GridMap};
 use antnav::math::Vec2;
 use antnav::planner::HacoConfig;
-use antnav::planner::haco::Algo;
+use antnav::planner::Algo;
 use antnav::{Grid, World, synth};
 use criterion::{Criterion, criterion_group, criterion_main};
 

@@ -9,7 +9,7 @@
 use std::time::Instant;
 
 use antnav::path::polyline_length;
-use antnav::planner::haco::Algo;
+use antnav::planner::Algo;
 use antnav::planner::{HacoConfig, LineOfSight, Problem, baselines, refine};
 use antnav::synth::suite::{self, Family};
 use antnav::{Grid, World};

@@ -12,7 +12,7 @@ use std::path::Path;
 
 use sha2::{Digest, Sha256};
 
-use antnav::planner::haco::Algo;
+use antnav::planner::Algo;
 use antnav::{PlanConfig, Planner, World};
 
 /// Keys that measure time, not behaviour.

@@ -14,7 +14,7 @@ use clap::Parser;
 use rayon::prelude::*;
 
 use antnav::planner::HacoConfig;
-use antnav::planner::haco::Algo;
+use antnav::planner::Algo;
 use antnav::synth::suite::{self, Family};
 use antnav::{Grid, World};
 

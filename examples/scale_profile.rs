@@ -10,7 +10,7 @@ use std::time::Instant;
 use antnav::Grid;
 use antnav::maps;
 use antnav::math::Vec2;
-use antnav::planner::haco::WalkEnd;
+use antnav::planner::WalkEnd;
 use antnav::planner::{Colony, HacoConfig, Problem, baselines};
 
 fn ms(t: Instant) -> f64 {

@@ -8,7 +8,7 @@
 use std::time::Instant;
 
 use antnav::planner::HacoConfig;
-use antnav::planner::haco::Algo;
+use antnav::planner::Algo;
 use antnav::{Grid, synth};
 
 fn main() {

@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release --example walks -- worlds/paper.toml [forward3|all8]`
 
-use antnav::planner::haco::{HacoConfig, WalkEnd};
+use antnav::planner::{HacoConfig, WalkEnd};
 use antnav::planner::{Colony, Moves, Problem};
 use antnav::{Grid, World};
 

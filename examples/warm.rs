@@ -2,7 +2,7 @@
 //! `cargo run --release --example warm`
 
 use antnav::math::Vec2;
-use antnav::planner::haco::{HacoConfig, WalkEnd};
+use antnav::planner::{HacoConfig, WalkEnd};
 use antnav::planner::{Colony, Problem};
 use antnav::world::{Obstacle, Shape};
 use antnav::{Grid, World};

@@ -7,7 +7,7 @@ use std::path::Path;
 use antnav::Grid;
 use antnav::maps;
 use antnav::math::Vec2;
-use antnav::planner::haco::Algo;
+use antnav::planner::Algo;
 use antnav::planner::{HacoConfig, Problem, baselines};
 
 /// Octile length of a cell path, from the steps between consecutive cell centres.

@@ -2,7 +2,7 @@
 //! against an independent f64 geometry (tests/support/sweep.rs) at 1e-9 of the world's size.
 
 use antnav::math::Vec2;
-use antnav::planner::{self, HacoConfig, haco::Algo};
+use antnav::planner::{self, Algo, HacoConfig};
 use antnav::validate::{Checks, Verdict, validate};
 use antnav::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
 

@@ -113,7 +113,7 @@ fn the_coarse_corridor_is_compared_on_large_grids_only_and_never_lengthens() {
         &world,
         &grid,
         &HacoConfig {
-            algo: planner::haco::Algo::Astar,
+            algo: planner::Algo::Astar,
             ..HacoConfig::default()
         },
     );

@@ -5,7 +5,7 @@
 use antnav::Grid;
 use antnav::maps::GridMap;
 use antnav::math::Vec2;
-use antnav::planner::haco::Algo;
+use antnav::planner::Algo;
 use antnav::planner::{self, DistanceField, HacoConfig, PlanReport, Problem};
 use antnav::synth;
 use antnav::world::World;

@@ -7,7 +7,7 @@ use clap::Args;
 
 use super::plan::PlanFlags;
 use antnav::error::Result;
-use antnav::planner::haco::Algo;
+use antnav::planner::Algo;
 use antnav::runs::bench::{self, BenchSpec};
 
 #[derive(Args, Debug)]

@@ -34,7 +34,10 @@ pub use budget::Budget;
 pub use distance_field::DistanceField;
 pub use facade::{NoPath, Plan, PlanConfig, Planner};
 pub use fallback::Fallback;
-pub use haco::{Colony, ColonyOutcome, HacoConfig, Pheromone};
+pub use haco::{
+    Algo, AreaShape, ChoiceRule, Colony, ColonyOutcome, DEFAULT_PATIENCE, HacoConfig, Heuristic,
+    IterationStats, NeighbouringArea, Pheromone, Walk, WalkEnd,
+};
 pub use los::LineOfSight;
 pub use memory::ColonyMemory;
 pub use moves::Moves;

@@ -444,8 +444,8 @@ impl Tally {
 pub const TOL: f64 = 1e-9 * 40.0;
 
 /// Every planner the sweep checks.
-pub const ALGOS: [antnav::planner::haco::Algo; 6] = {
-    use antnav::planner::haco::Algo::*;
+pub const ALGOS: [antnav::planner::Algo; 6] = {
+    use antnav::planner::Algo::*;
     [Haco, Ppaco, Mppaco, Astar, Thetastar, Optimal]
 };
 
@@ -505,7 +505,7 @@ fn check_case(seed: u64, simulate: bool) -> (Tally, Vec<String>) {
     let mut first_path = None;
     // Every planner; in the CI sample the colony variants other than HACO take turns.
     for (k, &algo) in ALGOS.iter().enumerate() {
-        use antnav::planner::haco::Algo;
+        use antnav::planner::Algo;
         if matches!(algo, Algo::Ppaco | Algo::Mppaco)
             && !simulate
             && (seed + k as u64).is_multiple_of(2)
