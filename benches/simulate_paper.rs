@@ -57,7 +57,8 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("60s_at_60hz_sensing_360_beams_10hz", |b| {
         b.iter(|| {
-            let mut hook = ScenarioHook::new(&[], HacoConfig::default(), Replan::Warm, g, 3.0);
+            let robot = sensing.spec.robot.clone();
+            let mut hook = ScenarioHook::new(&[], HacoConfig::default(), Replan::Warm, g, robot);
             hook.enable_sensing(&sensing, params.desired_speed, drive.max_wheel_accel)
                 .unwrap();
             let mut ctrl = PurePursuit::new(plan.path.points.clone(), params.clone());

@@ -39,7 +39,7 @@ use rapier2d::prelude::ColliderHandle;
 use serde::Serialize;
 
 use crate::math::{Pose2, Vec2};
-use crate::world::{ColliderTag, World};
+use crate::world::{ColliderTag, RobotSpec, World};
 
 /// At most this many entries of each list are kept in a report (the counts stay exact).
 pub const MAX_LISTED: usize = 1000;
@@ -71,10 +71,17 @@ pub struct Checks {
     pub optimum: bool,
 }
 
-/// The default endpoint tolerance: pure pursuit's goal tolerance, half the robot's radius
-/// (or the cell for a point robot).
+/// The default endpoint tolerance for the world file's own robot: pure pursuit's goal
+/// tolerance, half the robot's radius (or the cell for a point robot).
 pub fn default_tolerance(world: &World) -> f64 {
-    0.5 * crate::sim::robot::scale(&world.spec.robot, world.spec.cell)
+    default_tolerance_for(&world.spec.robot, world.spec.cell)
+}
+
+/// [`default_tolerance`] for `robot` on a world of planning cell `cell` (a point robot's
+/// scale): a robot given as a value ([`Validator::for_robot`]) arrives as `simulate`
+/// drives it.
+pub fn default_tolerance_for(robot: &RobotSpec, cell: f64) -> f64 {
+    0.5 * crate::sim::robot::scale(robot, cell)
 }
 
 /// The outcome, worst first: a path that leaves the world or misses its ends answers another
@@ -271,20 +278,37 @@ pub fn validate(world: &World, points: &[Vec2], checks: &Checks) -> Validation {
     Validator::new(world).validate(points, checks)
 }
 
-/// Validates any number of paths on one world; the grid the exact optimum needs is built
-/// once, when first asked for.
+/// Validates any number of paths on one world for one robot; the grid the exact optimum
+/// needs is built once, when first asked for.
 pub struct Validator<'w> {
     world: &'w World,
+    /// The robot whose disc is swept (radius, and radius + safety) and whose scale sets the
+    /// default tolerances.
+    robot: RobotSpec,
     grid: std::sync::OnceLock<crate::grid::Grid>,
 }
 
 impl<'w> Validator<'w> {
-    /// A validator for `world`; the optimum's grid is rasterised when first needed.
+    /// A validator for `world` and the world file's own robot (its `[robot]` table); the
+    /// optimum's grid is rasterised when first needed.
     pub fn new(world: &'w World) -> Self {
+        Self::for_robot(world, world.spec.robot.clone())
+    }
+
+    /// A validator for `robot` on `world` (`--radius`, `--safety`: the robot given as a
+    /// value, the world's `[robot]` table not read). It is not checked again: a robot from
+    /// [`RobotSpec::overridden`] or a world file has been.
+    pub fn for_robot(world: &'w World, robot: RobotSpec) -> Self {
         Validator {
             world,
+            robot,
             grid: std::sync::OnceLock::new(),
         }
+    }
+
+    /// The robot the paths are checked for.
+    pub fn robot(&self) -> &RobotSpec {
+        &self.robot
     }
 
     /// See [`validate`].
@@ -307,10 +331,10 @@ struct Findings {
 fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
     let world = v.world;
     let spec = &world.spec;
-    let (radius, safety) = (spec.robot.radius, spec.robot.safety);
+    let (radius, safety) = (v.robot.radius, v.robot.safety);
     let start = checks.start.unwrap_or(spec.start);
     let goal = checks.goal.unwrap_or(spec.goal);
-    let tol = default_tolerance(world);
+    let tol = default_tolerance_for(&v.robot, spec.cell);
     let start_tolerance = checks.start_tolerance.unwrap_or(tol);
     let goal_tolerance = checks.goal_tolerance.unwrap_or(tol);
     let mut found = Findings::default();
@@ -842,7 +866,7 @@ fn closest(world: &World, seg: usize, a: Vec2, b: Vec2) -> Option<Nearest> {
 fn optimum_between(v: &Validator, a: Vec2, b: Vec2) -> Result<f64, String> {
     let world = v.world;
     use crate::planner::baselines::{MAX_VISIBILITY_VERTICES, visibility_graph_path};
-    let r = world.inflation();
+    let r = v.robot.inflation();
     for (p, which) in [(a, "first"), (b, "last")] {
         if world.clearance(p) <= r {
             return Err(format!(
@@ -857,7 +881,9 @@ fn optimum_between(v: &Validator, a: Vec2, b: Vec2) -> Result<f64, String> {
             world.spec.obstacles.len()
         ));
     }
-    let grid = v.grid.get_or_init(|| crate::grid::Grid::from_world(world));
+    let grid = v
+        .grid
+        .get_or_init(|| crate::grid::Grid::for_robot(world, &v.robot));
     let los = crate::planner::LineOfSight::new(world, grid);
     match visibility_graph_path(&los, a, b, MAX_VISIBILITY_VERTICES) {
         Ok(Some(p)) => Ok(crate::path::polyline_length(&p)),
@@ -948,6 +974,28 @@ mod tests {
     fn v(pts: &[[f64; 2]], checks: &Checks) -> Validation {
         let p: Vec<Vec2> = pts.iter().map(|&[x, y]| Vec2::new(x, y)).collect();
         validate(&world(), &p, checks)
+    }
+
+    #[test]
+    fn a_validator_for_another_robot_sweeps_its_disc_and_leaves_the_world_alone() {
+        let w = world();
+        let own = w.spec.robot.clone();
+        // 0.4 past the wall's end (y 2 to 8): clear of the file's 0.3, not of a 0.5 disc.
+        let p = [
+            Vec2::new(1.0, 5.0),
+            Vec2::new(10.0, 8.4),
+            Vec2::new(19.0, 5.0),
+        ];
+        assert!(Validator::new(&w).validate(&p, &Checks::default()).valid);
+        let wide = own.overridden(Some(0.5), Some(0.0)).unwrap();
+        let v = Validator::for_robot(&w, wide.clone());
+        assert_eq!(v.robot(), &wide);
+        let r = v.validate(&p, &Checks::default());
+        assert_eq!(r.verdict, Verdict::Collision, "{:?}", r.problems);
+        assert_eq!((r.radius, r.safety), (0.5, 0.0));
+        // Its tolerances are its own: half of 0.5.
+        assert_eq!(r.goal_tolerance, 0.25);
+        assert_eq!(w.spec.robot, own);
     }
 
     #[test]

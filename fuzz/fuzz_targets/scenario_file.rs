@@ -18,7 +18,7 @@ fuzz_target!(|data: &[u8]| {
             antnav::planner::HacoConfig::default(),
             antnav::runs::scenario::Replan::Warm,
             s.world.spec.goal,
-            s.world.spec.robot.radius,
+            s.world.spec.robot.clone(),
         );
         let start = s.world.spec.start;
         hook.apply_due(f64::MAX, &mut s.world, Some(start));

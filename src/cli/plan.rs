@@ -13,7 +13,7 @@ use antnav::math::Vec2;
 use antnav::planner::haco::{Algo, AreaShape, ChoiceRule, Heuristic};
 use antnav::planner::{self, HacoConfig, Moves, PlanReport, Planner};
 use antnav::settings::Settings;
-use antnav::world::World;
+use antnav::world::{RobotSpec, World};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Preset {
@@ -185,10 +185,12 @@ impl PictureFlags {
 /// sensed cells.
 pub type ExtraLayers<'a> = (&'a [(Vec<Vec2>, String)], &'a [[f64; 4]]);
 
-/// Draw a plan (and a run, if given) into the files the flags name.
+/// Draw a plan (and a run, if given) into the files the flags name: `world` with its
+/// obstacles grown for `robot` (the robot planned and driven, which may not be the world
+/// file's).
 pub fn draw(
     flags: &PictureFlags,
-    world: &World,
+    (world, robot): (&World, &RobotSpec),
     grid: &Grid,
     result: Option<&planner::PlanResult>,
     report: &PlanReport,
@@ -212,6 +214,7 @@ pub fn draw(
         ));
     }
     let mut scene = antnav::render::Scene::new(world, title);
+    scene.robot = robot;
     scene.grid = Some(grid);
     scene.paper_layers = flags.layers == Some(Layers::Paper);
     scene.path = &report.path.points;
@@ -292,10 +295,17 @@ impl PlanFlags {
         cell.or(point.map(|[x, y]| Endpoint::Point(Vec2::new(x, y))))
     }
 
-    /// Apply the radius, safety and cell the settings give to a loaded world.
-    pub fn apply_robot(&self, world: &mut World) -> Result<()> {
+    /// The robot the settings give on a loaded world: its `[robot]` with the radius and
+    /// safety over it, as a value (the world's own table is left as the file has it); and
+    /// the cell they give set in the world, whose grid it is. The robot's values are checked
+    /// before the cell.
+    pub fn robot(&self, world: &mut World) -> Result<RobotSpec> {
         let r = self.settings().robot;
-        world.override_robot(r.radius, r.safety, r.cell)
+        let robot = world.spec.robot.overridden(r.radius, r.safety)?;
+        if let Some(c) = r.cell {
+            world.set_cell(c)?;
+        }
+        Ok(robot)
     }
 
     /// The settings these flags give themselves: the layer over the config file's.
@@ -334,8 +344,9 @@ impl PlanFlags {
     }
 }
 
-/// A world with the flags' start and goal applied and checked.
-pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
+/// A world with the flags' start, goal and cell applied, and the robot the flags give
+/// ([`PlanFlags::robot`]); the ends checked for that robot.
+pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<(World, RobotSpec)> {
     // The file's start and goal are checked unless a flag replaces them.
     let (start, goal) = (flags.start_endpoint(), flags.goal_endpoint());
     let mut world = antnav::maps::load_world_checking(path, start.is_none(), goal.is_none())?;
@@ -359,7 +370,8 @@ pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
             world.spec.goal.y
         );
     }
-    flags.apply_robot(&mut world).map_err(|e| e.in_file(path))?;
+    let robot = flags.robot(&mut world).map_err(|e| e.in_file(path))?;
+    let inflation = robot.inflation();
     let (start_flag, goal_flag) = (
         if flags.start_cell.is_some() {
             "--start-cell"
@@ -374,47 +386,48 @@ pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<World> {
     );
     if let Some(s) = start {
         world
-            .check_endpoint(s, start_flag)
+            .check_endpoint_for(s, start_flag, inflation)
             .map_err(|e| e.in_file(path))?;
         world.spec.start = s;
     }
     if let Some(g) = goal {
         world
-            .check_endpoint(g, goal_flag)
+            .check_endpoint_for(g, goal_flag, inflation)
             .map_err(|e| e.in_file(path))?;
         world.spec.goal = g;
     }
     // A larger --radius or --safety can put the file's own start or goal inside a grown
     // obstacle: bad input, not "no path".
-    let robot = flags.settings().robot;
-    if robot.radius.is_some() || robot.safety.is_some() {
+    let flagged = flags.settings().robot;
+    if flagged.radius.is_some() || flagged.safety.is_some() {
         for (p, name, given) in [
             (world.spec.start, "start", start.is_some()),
             (world.spec.goal, "goal", goal.is_some()),
         ] {
             if !given {
+                let field = format!("{name} (with --radius/--safety)");
                 world
-                    .check_endpoint(p, &format!("{name} (with --radius/--safety)"))
+                    .check_endpoint_for(p, &field, inflation)
                     .map_err(|e| e.in_file(path))?;
             }
         }
     }
-    Ok(world)
+    Ok((world, robot))
 }
 
-/// Load, rasterise and plan: what `plan` and (later) `simulate` share.
-pub fn plan_world(
-    path: &std::path::Path,
-    flags: &PlanFlags,
-    keep_walks: bool,
-) -> Result<(World, Grid, planner::PlanResult)> {
+/// What [`plan_world`] gives: the world, the robot planned for, the grid, the plan.
+pub type Planned = (World, RobotSpec, Grid, planner::PlanResult);
+
+/// Load, rasterise and plan for the flags' robot: what `plan` and (later) `simulate`
+/// share.
+pub fn plan_world(path: &std::path::Path, flags: &PlanFlags, keep_walks: bool) -> Result<Planned> {
     let mut config = flags.config()?;
     config.keep_walks = keep_walks;
-    let world = load_world(path, flags)?;
-    let planner = Planner::new(&world, config)?;
+    let (world, robot) = load_world(path, flags)?;
+    let planner = Planner::for_robot(&world, robot.clone(), config)?;
     let result = planner.run(world.spec.start, world.spec.goal);
     let grid = planner.into_grid();
-    Ok((world, grid, result))
+    Ok((world, robot, grid, result))
 }
 
 pub fn run(args: &PlanArgs) -> Result<i32> {
@@ -427,11 +440,12 @@ pub fn run(args: &PlanArgs) -> Result<i32> {
                 .into(),
         });
     }
-    let (world, grid, result) = plan_world(&args.world, &args.flags, args.pictures.html.is_some())?;
+    let html = args.pictures.html.is_some();
+    let (world, robot, grid, result) = plan_world(&args.world, &args.flags, html)?;
     let r = &result.report;
     draw(
         &args.pictures,
-        &world,
+        (&world, &robot),
         &grid,
         Some(&result),
         r,
@@ -439,7 +453,7 @@ pub fn run(args: &PlanArgs) -> Result<i32> {
         (&[], &[]),
     )?;
     if let Some(html) = &args.pictures.html {
-        let page = antnav::render::replay::plan_page(&world, &grid, &result)?;
+        let page = antnav::render::replay::plan_page(&world, &robot, &grid, &result)?;
         antnav::output::write_atomic(html, page.as_bytes())?;
         errln!(
             "antnav: wrote {} ({} KB)",

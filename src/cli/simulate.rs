@@ -205,7 +205,7 @@ fn run_inner(args: &SimulateArgs) -> Result<i32> {
     }
     draw(
         &args.pictures,
-        &job.world,
+        (&job.world, &job.robot),
         &job.grid,
         job.first.as_ref(),
         &job.plan,
@@ -302,7 +302,7 @@ fn no_path(
 ) -> Result<i32> {
     draw(
         &args.pictures,
-        &job.world,
+        (&job.world, &job.robot),
         &job.grid,
         job.first.as_ref(),
         &job.plan,
@@ -333,8 +333,6 @@ impl SimulateReport {
     /// The report of `job`'s run, its `outcome` taken out of it, stepped at `dt`.
     fn new(job: job::JobResult, outcome: SimOutcome, dt: f64) -> Self {
         let knowledge = job
-            .world
-            .spec
             .robot
             .sensor
             .as_ref()

@@ -10,7 +10,7 @@ use antnav::error::{Error, Result};
 use antnav::math::Vec2;
 use antnav::path::{PathFormat, read_path};
 use antnav::validate::{Checks, Validation, Validator, Verdict};
-use antnav::world::World;
+use antnav::world::{RobotSpec, World};
 
 #[derive(Args, Debug, Clone)]
 #[command(
@@ -114,29 +114,34 @@ pub fn run(args: &ValidateArgs) -> Result<i32> {
     run_inner(&args.with_file())
 }
 
-fn load(args: &ValidateArgs) -> Result<(World, bool)> {
+/// The world (a scenario's at t = 0), the robot the paths are checked for (the file's, with
+/// `--radius` and `--safety` over it; the world's own table left as the file has it), and
+/// whether the input names a start and a goal.
+fn load(args: &ValidateArgs) -> Result<(World, RobotSpec, bool)> {
     let file = &args.world;
     let kind = antnav::maps::kind_of(file);
-    let mut world = match kind {
+    let world = match kind {
         antnav::maps::InputKind::Scenario => antnav::runs::scenario::Scenario::from_file(file)?
             .world_at_zero()
             .map_err(|e| e.in_file(file))?,
         _ => antnav::maps::load_world_checking(file, false, false)?,
     };
-    world
-        .override_robot(args.radius, args.safety, None)
+    let robot = world
+        .spec
+        .robot
+        .overridden(args.radius, args.safety)
         .map_err(|e| e.in_file(file))?;
     // Moving AI and ROS maps name no start or goal: the endpoints are checked only when given.
     let has_endpoints = !matches!(
         kind,
         antnav::maps::InputKind::MovingAi | antnav::maps::InputKind::Ros
     );
-    Ok((world, has_endpoints))
+    Ok((world, robot, has_endpoints))
 }
 
 fn run_inner(args: &ValidateArgs) -> Result<i32> {
     check_flags(args)?;
-    let (world, has_endpoints) = load(args)?;
+    let (world, robot, has_endpoints) = load(args)?;
     // Every path is read before any is checked: a bad file is bad input, exit 2, whatever
     // the others say.
     let files = args
@@ -144,7 +149,7 @@ fn run_inner(args: &ValidateArgs) -> Result<i32> {
         .iter()
         .map(|f| read_path(f, args.format).map(|p| (f, p)))
         .collect::<Result<Vec<_>>>()?;
-    let validator = Validator::new(&world);
+    let validator = Validator::for_robot(&world, robot);
     let rows: Vec<Row> = files
         .into_iter()
         .map(|(file, pf)| validate_file(args, &validator, &world, has_endpoints, file, pf))

@@ -17,7 +17,7 @@ use crate::grid::Grid;
 use crate::math::Vec2;
 use crate::planner::haco::{AreaShape, NeighbouringArea, Walk};
 use crate::sim::{Collision, Sample};
-use crate::world::{Shape, World, convex_parts};
+use crate::world::{RobotSpec, Shape, World, convex_parts};
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
@@ -55,8 +55,12 @@ const SENSED: RGBColor = RGBColor(230, 60, 60);
 
 /// Everything a picture of a plan (and optionally a run) shows.
 pub struct Scene<'a> {
-    /// The world drawn: its obstacles, and the obstacles grown by radius + safety.
+    /// The world drawn: its obstacles, and the obstacles grown by `robot`'s radius + safety.
     pub world: &'a World,
+    /// The robot planned and driven: its radius + safety grows the obstacles drawn, its
+    /// radius is the track's footprint. [`Scene::new`] takes the world file's `[robot]`; a
+    /// plan or a run for another (`--radius`, `--safety`) sets its own here.
+    pub robot: &'a RobotSpec,
     /// The inflated grid, for the blocked cells, the smell area and the walks (none of them is
     /// drawn without it).
     pub grid: Option<&'a Grid>,
@@ -98,6 +102,7 @@ impl<'a> Scene<'a> {
     pub fn new(world: &'a World, title: impl Into<String>) -> Self {
         Scene {
             world,
+            robot: &world.spec.robot,
             grid: None,
             smell: None,
             area: None,
@@ -289,7 +294,7 @@ fn light_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result
             "blocked cells (inflated grid)".into(),
         ));
     }
-    let infl = scene.world.inflation();
+    let infl = scene.robot.inflation();
     let grown: Vec<Vec<(f64, f64)>> = scene
         .world
         .active_obstacles()
@@ -598,7 +603,7 @@ fn track_layer(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<
                 TRACK.stroke_width(2),
             )))
             .map_err(err)?;
-        let r = spec.robot.radius.max(spec.cell * 0.5);
+        let r = scene.robot.radius.max(spec.cell * 0.5);
         let total = scene.track.last().map(|s| s.t).unwrap_or(0.0);
         let every = (total / 12.0).max(1.0);
         let mut next = 0.0;

@@ -17,7 +17,7 @@ use crate::planner::{PlanReport, PlanResult};
 use crate::runs::batch::{InputSummary, RunRecord};
 use crate::runs::job::JobResult;
 use crate::sim::Collision;
-use crate::world::{Obstacle, Shape, World};
+use crate::world::{Obstacle, RobotSpec, Shape, World};
 
 static PAGE: &str = include_str!("../../assets/replay/replay.html");
 static STYLE: &str = include_str!("../../assets/replay/replay.css");
@@ -218,7 +218,9 @@ struct MoverView {
     dy: Vec<f64>,
 }
 
-fn world_view(world: &World) -> WorldView {
+/// The world's frame, and the robot planned and driven in it (not necessarily the world
+/// file's `[robot]`: `--radius`, `--safety`).
+fn world_view(world: &World, robot: &RobotSpec) -> WorldView {
     let s = &world.spec;
     WorldView {
         name: s.name.clone(),
@@ -226,8 +228,8 @@ fn world_view(world: &World) -> WorldView {
         width: q(s.width),
         height: q(s.height),
         cell: s.cell,
-        radius: s.robot.radius,
-        safety: s.robot.safety,
+        radius: robot.radius,
+        safety: robot.safety,
     }
 }
 
@@ -395,12 +397,13 @@ fn first_path(report: &PlanReport) -> PathView {
     }
 }
 
-fn base(kind: &'static str, title: String, world: &World, grid: &Grid) -> Data {
+/// A page's data with the world, the robot and the grid filled in, the rest empty.
+fn base(kind: &'static str, title: String, world: &World, robot: &RobotSpec, grid: &Grid) -> Data {
     Data {
         kind,
         title,
         antnav: env!("CARGO_PKG_VERSION"),
-        world: world_view(world),
+        world: world_view(world, robot),
         grid: [grid.cols, grid.rows],
         grid_origin: [q(grid.origin.x), q(grid.origin.y)],
         grid_cell: grid.cell,
@@ -437,14 +440,19 @@ fn plan_summary(r: &PlanReport) -> serde_json::Value {
 
 /// The page of one plan: the map, the path, and the colony iteration by iteration (its
 /// walks when the plan was made with [`HacoConfig::keep_walks`](crate::planner::HacoConfig::keep_walks),
-/// else the last iteration's).
-pub fn plan_page(world: &World, grid: &Grid, result: &PlanResult) -> Result<String> {
+/// else the last iteration's), for `robot` (the planner's: its radius and safety shown).
+pub fn plan_page(
+    world: &World,
+    robot: &RobotSpec,
+    grid: &Grid,
+    result: &PlanResult,
+) -> Result<String> {
     let r = &result.report;
     let title = match r.length {
         Some(l) => format!("{}: {} path, length {:.2}", world.spec.name, r.algo, l),
         None => format!("{}: no path", world.spec.name),
     };
-    let mut d = base("plan", title, world, grid);
+    let mut d = base("plan", title, world, robot, grid);
     d.obstacles = world
         .active_obstacles()
         .map(|(i, o)| ObstacleView::new(world.label_of(i), &o.shape, 0.0).unmapped(world, i))
@@ -506,7 +514,7 @@ pub fn run_page(job: &JobResult) -> Result<String> {
     if let Some(l) = r.length {
         title.push_str(&format!(", length {l:.2}"));
     }
-    let mut d = base("run", String::new(), world, &job.grid);
+    let mut d = base("run", String::new(), world, &job.robot, &job.grid);
     d.obstacles = obstacle_timeline(world, &job.initial, job);
     let (s, g) = ends(r, world);
     d.start = [q(s.x), q(s.y)];

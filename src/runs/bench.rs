@@ -106,7 +106,9 @@ impl std::str::FromStr for Bucket {
     }
 }
 
-/// Random start/goal pairs on free cells of one connected region, `min_distance` apart.
+/// Random start/goal pairs on free cells of one connected region, `min_distance` apart,
+/// each end keeping the grid's inflation (the radius + safety of the robot it was grown
+/// for, not necessarily the world file's) from every obstacle.
 pub fn random_pairs(
     world: &World,
     grid: &Grid,
@@ -149,8 +151,10 @@ pub fn random_pairs(
         let (pa, pb) = (grid.center(a), grid.center(b));
         if region[a] == region[b]
             && pa.distance(pb) >= min_distance
-            && world.check_endpoint(pa, "start").is_ok()
-            && world.check_endpoint(pb, "goal").is_ok()
+            && world
+                .check_endpoint_for(pa, "start", grid.inflation)
+                .is_ok()
+            && world.check_endpoint_for(pb, "goal", grid.inflation).is_ok()
         {
             out.push((pa, pb));
         }
@@ -246,16 +250,26 @@ pub fn run_with_progress(
         let mut world = maps::load_world_checking(input, false, false)?;
         // Cells name the map's own cells, before --cell changes the planning cell.
         let (start, goal) = maps::Endpoint::resolve_pair(spec.start, spec.goal, &world, input)?;
-        world
-            .override_robot(spec.radius, spec.safety, spec.cell)
+        // The flags' robot as a value (checked before the cell, as the flags always were);
+        // the world's `[robot]` table stays the file's.
+        let robot = world
+            .spec
+            .robot
+            .overridden(spec.radius, spec.safety)
             .map_err(|e| e.in_file(input))?;
+        if let Some(c) = spec.cell {
+            world.set_cell(c).map_err(|e| e.in_file(input))?;
+        }
         if let Some(s) = start {
             world.spec.start = s;
         }
         if let Some(g) = goal {
             world.spec.goal = g;
         }
-        let grid = Grid::from_world(&world);
+        // One grid, grown for the flags' robot, shared by every plan. `Planner::on_grid`
+        // takes the world file's robot for its reports' `robot_radius`, which no bench row
+        // carries: what the robot changes in a plan is the grid's inflation.
+        let grid = Grid::for_robot(&world, &robot);
         let pairs = pairs_for(input, &world, &grid, spec)?;
         let name = input.to_string_lossy().into_owned();
         let mut jobs: Vec<(usize, Algo, u64)> = Vec::new();

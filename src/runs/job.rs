@@ -12,7 +12,7 @@ use crate::math::Vec2;
 use crate::planner::{HacoConfig, PlanReport, PlanResult};
 use crate::runs::scenario::{self, EventRecord, Replan, ReplanRecord, Scenario, ScenarioHook};
 use crate::sim::{self, DiffDrive, PurePursuit, PurePursuitParams, SimConfig, SimOutcome};
-use crate::world::World;
+use crate::world::{RobotSpec, World};
 
 /// Everything that shapes a run besides the input file.
 #[derive(Debug, Clone)]
@@ -39,11 +39,14 @@ pub struct JobOptions {
     /// How close to the goal counts as arrived, world units; `None`: half the robot's scale. A
     /// given path's last point is checked against it too.
     pub goal_tolerance: Option<f64>,
-    /// `--radius`, `--safety`, `--cell` overrides.
+    /// Robot radius instead of the world's (`--radius`), world units: the run's robot is the
+    /// world file's with this and `safety` over it ([`JobResult::robot`]); the world's own
+    /// `[robot]` table is left as the file has it.
     pub radius: Option<f64>,
     /// Safety margin instead of the world's (`--safety`), world units.
     pub safety: Option<f64>,
-    /// Planning cell instead of the world's (`--cell`), world units.
+    /// Planning cell instead of the world's (`--cell`), world units: a property of the
+    /// world's grid, so it is set in the world.
     pub cell: Option<f64>,
 }
 
@@ -86,6 +89,9 @@ pub struct JobResult {
     pub events: Vec<EventRecord>,
     /// Every replan the events caused.
     pub replans: Vec<ReplanRecord>,
+    /// The robot the run planned, drove and checked for: the world file's `[robot]` with
+    /// the options' radius and safety over it (`world.spec.robot` stays the file's).
+    pub robot: RobotSpec,
     /// The differential drive the run used.
     pub drive: DiffDrive,
     /// The pure-pursuit tuning the run used (the robot's defaults with the options applied).
@@ -127,13 +133,13 @@ pub fn jitter(world: &mut World, d: f64, seed: u64) -> Result<()> {
 
 /// Load `input` (a world or a scenario file), then plan and drive it.
 pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
-    let (mut world, events, is_scenario) = load(input, opts)?;
+    let (mut world, robot, events, is_scenario) = load(input, opts)?;
     let mut warnings = world.warnings();
-    let (drive, params) = controller(&world, opts, &mut warnings);
+    let (drive, params) = controller(&robot, world.spec.cell, opts, &mut warnings);
     // The run's goal is the world's (or --goal), never merely a given path's last point.
     let goal = world.spec.goal;
-    let radius = world.spec.robot.radius;
-    let mut hook = ScenarioHook::new(&events, opts.config.clone(), opts.replan, goal, radius);
+    let config = opts.config.clone();
+    let mut hook = ScenarioHook::new(&events, config, opts.replan, goal, robot.clone());
     hook.enable_sensing(&world, params.desired_speed, drive.max_wheel_accel)
         .map_err(|e| e.in_file(input))?;
     // Events at t = 0 happen before planning, unless they land on the robot (where a given
@@ -145,24 +151,25 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
     // called valid): one that starts outside the world, away from the start, or inside an
     // obstacle is refused; the rest is reported (issue #13).
     let validation = match &opts.path {
-        Some(pts) => Some(check_given_path(&world, pts, opts)?),
+        Some(pts) => Some(check_given_path(&world, &robot, pts, opts)?),
         None => None,
     };
     let initial: Vec<(usize, crate::world::Obstacle)> = world
         .active_obstacles()
         .map(|(i, o)| (i, o.clone()))
         .collect();
-    let (grid, first, plan) = first_plan(&world, &mut hook, opts)?;
+    let (grid, first, plan) = first_plan(&world, &robot, &mut hook, opts)?;
     let mut sim_cfg = opts.sim.clone();
     if opts.path.is_some() {
         sim_cfg.goal = Some((goal, params.goal_tolerance));
     }
     let outcome = plan.found.then(|| {
         let mut controller = PurePursuit::new(plan.path.points.clone(), params.clone());
-        let outcome = sim::run_with_hook(
+        let vehicle = sim::Vehicle::from_spec(&robot, world.spec.cell);
+        let outcome = sim::run_vehicle(
             &mut world,
             &plan.path.points,
-            &drive,
+            vehicle,
             &mut controller,
             &sim_cfg,
             params.desired_speed,
@@ -181,6 +188,7 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
         outcome,
         events: logs.events,
         replans: logs.replans,
+        robot,
         drive,
         controller: params,
         is_scenario,
@@ -192,11 +200,17 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
     })
 }
 
+/// What [`load`] gives a run: the world with the options applied, the run's robot, the
+/// scenario's events, and whether it was a scenario.
+type Loaded = (World, RobotSpec, Vec<scenario::Event>, bool);
+
 /// The world (or the scenario's world and its events) with the options applied: the
-/// robot's and the grid's overrides, the jitter, the start and goal; and whether it was a
-/// scenario. Planned-for ends that the disc does not fit are refused here, naming the flag
-/// or the field (and the jitter, where it moved an obstacle onto one).
-fn load(input: &Path, opts: &JobOptions) -> Result<(World, Vec<scenario::Event>, bool)> {
+/// cell, the jitter, the start and goal; the run's robot, the world file's (or the
+/// scenario's) with the options' radius and safety, as a value, the world's own table
+/// left as it is; and whether it was a scenario. Planned-for ends that the robot's disc
+/// does not fit are refused here, naming the flag or the field (and the jitter, where it
+/// moved an obstacle onto one).
+fn load(input: &Path, opts: &JobOptions) -> Result<Loaded> {
     let is_scenario = scenario::is_scenario_file(input);
     let (mut world, events) = if is_scenario {
         let s = Scenario::from_file(input)?;
@@ -206,9 +220,15 @@ fn load(input: &Path, opts: &JobOptions) -> Result<(World, Vec<scenario::Event>,
     };
     // Cells name the map's own cells, before --cell changes the planning cell.
     let (start, goal) = crate::maps::Endpoint::resolve_pair(opts.start, opts.goal, &world, input)?;
-    world
-        .override_robot(opts.radius, opts.safety, opts.cell)
+    // Checked in the order the flags always were: the robot's, then the cell.
+    let robot = world
+        .spec
+        .robot
+        .overridden(opts.radius, opts.safety)
         .map_err(|e| e.in_file(input))?;
+    if let Some(c) = opts.cell {
+        world.set_cell(c).map_err(|e| e.in_file(input))?;
+    }
     jitter(&mut world, opts.jitter, opts.config.seed).map_err(|e| e.in_file(input))?;
     if let Some(s) = start {
         world.spec.start = s;
@@ -235,24 +255,26 @@ fn load(input: &Path, opts: &JobOptions) -> Result<(World, Vec<scenario::Event>,
             (world.spec.goal, opts.goal.is_some(), "--goal", "goal"),
         ];
         for (p, by_flag, flag, field) in ends {
+            let name = if by_flag { flag } else { field };
             world
-                .check_endpoint(p, if by_flag { flag } else { field })
+                .check_endpoint_for(p, name, robot.inflation())
                 .map_err(with_flag)?;
         }
     }
-    Ok((world, events, is_scenario))
+    Ok((world, robot, events, is_scenario))
 }
 
-/// The drive and the pure-pursuit tuning of the run: the robot's own, with the options'
-/// lookahead, cruise speed (capped at the top wheel speed, with a warning) and goal
-/// tolerance.
+/// The drive and the pure-pursuit tuning of the run's `robot` on a world of planning cell
+/// `cell` (a point robot's scale): the robot's own, with the options' lookahead, cruise
+/// speed (capped at the top wheel speed, with a warning) and goal tolerance.
 fn controller(
-    world: &World,
+    robot: &RobotSpec,
+    cell: f64,
     opts: &JobOptions,
     warnings: &mut Vec<String>,
 ) -> (DiffDrive, PurePursuitParams) {
-    let drive = DiffDrive::from_spec(&world.spec.robot, world.spec.cell);
-    let scale = sim::robot::scale(&world.spec.robot, world.spec.cell);
+    let drive = DiffDrive::from_spec(robot, cell);
+    let scale = sim::robot::scale(robot, cell);
     let mut params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
     params.fixed_lookahead = opts.lookahead;
     if let Some(v) = opts.cruise_speed {
@@ -271,16 +293,20 @@ fn controller(
     (drive, params)
 }
 
-/// The path to drive: the given one (reported as `given`), or the first plan.
+/// The path to drive: the given one (reported as `given`, on the grid grown for `robot`),
+/// or the first plan (the hook plans for the same robot).
 fn first_plan(
     world: &World,
+    robot: &RobotSpec,
     hook: &mut ScenarioHook,
     opts: &JobOptions,
 ) -> Result<(Grid, Option<PlanResult>, PlanReport)> {
     Ok(match &opts.path {
         Some(pts) => {
-            let grid = Grid::from_world(world);
-            let plan = PlanReport::given(world, &grid, pts.clone(), opts.config.seed);
+            let grid = Grid::for_robot(world, robot);
+            let mut plan = PlanReport::given(world, &grid, pts.clone(), opts.config.seed);
+            // `given` reports the world file's radius; the path is driven by this robot.
+            plan.robot_radius = robot.radius;
             (grid, None, plan)
         }
         None => {
@@ -323,10 +349,12 @@ impl Logs {
     }
 }
 
-/// The static check of a path given to drive: `Err` (bad input) when it starts outside the
-/// world or with the robot's disc in an obstacle, where no run can begin.
+/// The static check of a path given to drive, for the run's `robot`: `Err` (bad input)
+/// when it starts outside the world or with the robot's disc in an obstacle, where no run
+/// can begin.
 fn check_given_path(
     world: &World,
+    robot: &RobotSpec,
     pts: &[Vec2],
     opts: &JobOptions,
 ) -> Result<crate::validate::Validation> {
@@ -334,7 +362,7 @@ fn check_given_path(
         goal_tolerance: opts.goal_tolerance,
         ..crate::validate::Checks::default()
     };
-    let v = crate::validate::validate(world, pts, &checks);
+    let v = crate::validate::Validator::for_robot(world, robot.clone()).validate(pts, &checks);
     let p = pts[0];
     if v.first_outside == Some(0) {
         let mut what = format!(
@@ -346,7 +374,7 @@ fn check_given_path(
         }
         return Err(Error::input(what));
     }
-    let r = world.spec.robot.radius;
+    let r = robot.radius;
     if let Some((h, _)) = world.sweep_hit(p, p, r) {
         return Err(Error::input(format!(
             "--path: the first point [{}, {}] puts the robot (radius {r}) inside obstacle {} \
@@ -369,4 +397,105 @@ fn check_given_path(
         )));
     }
     Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PAPER: &str = "worlds/paper.toml";
+
+    /// `--radius 2 --safety 0.5` on the paper world (its file says 3 and 1).
+    fn flags() -> JobOptions {
+        JobOptions {
+            radius: Some(2.0),
+            safety: Some(0.5),
+            ..JobOptions::default()
+        }
+    }
+
+    /// The paper world's file with the flags' robot written into its `[robot]` table: the
+    /// run a run with the flags must be.
+    fn paper_saying_the_flags(dir: &tempfile::TempDir) -> std::path::PathBuf {
+        let text = std::fs::read_to_string(PAPER).unwrap();
+        let table = "[robot]\nradius = 3.0\nsafety = 1.0\n";
+        assert!(
+            text.contains(table),
+            "the paper world's [robot] table moved"
+        );
+        let p = dir.path().join("paper.toml");
+        std::fs::write(
+            &p,
+            text.replace(table, "[robot]\nradius = 2.0\nsafety = 0.5\n"),
+        )
+        .unwrap();
+        p
+    }
+
+    #[test]
+    fn the_flags_robot_is_planned_driven_and_checked_while_the_world_keeps_the_files() {
+        let file_robot = World::from_file(Path::new(PAPER)).unwrap().spec.robot;
+        assert_eq!((file_robot.radius, file_robot.safety), (3.0, 1.0));
+        let dir = tempfile::tempdir().unwrap();
+        let filed = run(&paper_saying_the_flags(&dir), &JobOptions::default()).unwrap();
+        let flagged = run(Path::new(PAPER), &flags()).unwrap();
+        // The world is the file's; the run's robot is the flags'.
+        assert_eq!(flagged.world.spec.robot, file_robot);
+        assert_eq!(flagged.robot, filed.robot);
+        assert_eq!((flagged.robot.radius, flagged.robot.safety), (2.0, 0.5));
+        // The plan: grown by the flags' 2.5, reported for radius 2, the same path as the
+        // file that says so (a dropped override plans for 3 + 1 and differs).
+        assert_eq!(flagged.grid.inflation, 2.5);
+        assert_eq!(flagged.plan.robot_radius, 2.0);
+        assert_eq!(flagged.plan.path.points, filed.plan.path.points);
+        // The run: the flags' disc, the same drive and trajectory.
+        assert_eq!(flagged.drive.radius, 2.0);
+        let (a, b) = (flagged.outcome.unwrap(), filed.outcome.unwrap());
+        assert!(a.reached_goal());
+        assert_eq!(a.trajectory, b.trajectory);
+        assert_eq!(a.min_clearance, b.min_clearance);
+    }
+
+    #[test]
+    fn a_given_path_is_checked_and_reported_for_the_flags_robot() {
+        let planned = run(Path::new(PAPER), &flags()).unwrap().plan.path.points;
+        let given = JobOptions {
+            path: Some(planned),
+            ..flags()
+        };
+        let j = run(Path::new(PAPER), &given).unwrap();
+        assert_eq!(
+            (j.world.spec.robot.radius, j.world.spec.robot.safety),
+            (3.0, 1.0)
+        );
+        let v = j.validation.unwrap();
+        assert_eq!((v.radius, v.safety), (2.0, 0.5));
+        // Planned for 2 + 0.5: clear of the flags' disc, within the file's 3 + 1.
+        assert!(v.valid, "{:?}", v.problems);
+        assert!(v.safety_count == 0 && v.min_clearance < 4.0);
+        assert_eq!(j.plan.robot_radius, 2.0);
+        assert_eq!(j.grid.inflation, 2.5);
+        assert!(j.outcome.unwrap().reached_goal());
+    }
+
+    #[test]
+    fn the_ends_are_checked_for_the_flags_robot() {
+        // 3.5 from the border: inside the file's 3 + 1, clear of the flags' 2 + 0.5.
+        let near = JobOptions {
+            goal: Some(crate::maps::Endpoint::Point(Vec2::new(446.5, 150.0))),
+            ..JobOptions::default()
+        };
+        let e = run(Path::new(PAPER), &near).err().unwrap().to_string();
+        assert!(
+            e.contains("--goal") && e.contains("radius + safety = 4"),
+            "{e}"
+        );
+        let flagged = JobOptions {
+            goal: near.goal,
+            ..flags()
+        };
+        let j = run(Path::new(PAPER), &flagged).unwrap();
+        assert!(j.outcome.unwrap().reached_goal());
+        assert_eq!(j.world.spec.robot.radius, 3.0);
+    }
 }

@@ -28,7 +28,7 @@ use crate::sim::{Controller, Hook, HookAction};
 use crate::world::file::{
     Ctx, RawMover, RawObstacle, RawRobot, Xy, dynamic_into, obstacle, robot_into, toml_error,
 };
-use crate::world::{Obstacle, World};
+use crate::world::{Obstacle, RobotSpec, World};
 
 /// One what-if change to the world.
 #[derive(Debug, Clone, PartialEq)]
@@ -414,9 +414,12 @@ pub struct ScenarioHook<'e> {
     pub memory: Option<ColonyMemory>,
     /// Where every plan heads, world coordinates.
     pub goal: Vec2,
-    /// Robot radius, world units: whether an event lands on the robot, and which nearby cell a
-    /// replan from too close to an obstacle may start from.
-    pub robot_radius: f64,
+    /// The robot of the run, as a value (the flags' radius and safety over the world file's
+    /// `[robot]`, which the world keeps as the file has it): every plan and replan is grown
+    /// by its radius + safety, its radius says whether an event lands on it and which nearby
+    /// cell a replan from too close to an obstacle may start from, and its sensor is the one
+    /// that scans.
+    pub robot: RobotSpec,
     /// Every event applied, in order.
     pub event_log: Vec<EventRecord>,
     /// Every replan, in order.
@@ -462,13 +465,13 @@ pub struct Sensing {
 }
 
 impl<'e> ScenarioHook<'e> {
-    /// A hook that has applied none of `events` yet; `goal` and `robot_radius` as the fields.
+    /// A hook that has applied none of `events` yet; `goal` and `robot` as the fields.
     pub fn new(
         events: &'e [Event],
         config: HacoConfig,
         replan: Replan,
         goal: Vec2,
-        robot_radius: f64,
+        robot: RobotSpec,
     ) -> Self {
         ScenarioHook {
             events,
@@ -478,7 +481,7 @@ impl<'e> ScenarioHook<'e> {
             replan,
             memory: None,
             goal,
-            robot_radius,
+            robot,
             event_log: Vec::new(),
             replans: Vec::new(),
             retry_at: None,
@@ -486,11 +489,11 @@ impl<'e> ScenarioHook<'e> {
         }
     }
 
-    /// Sense and monitor for a robot on `world` (its `[robot.sensor]` and movers) driving
-    /// at `cruise` with wheels that brake at `accel`: nothing to do for a world without a
-    /// sensor or movers, whose runs stay as they were.
+    /// Sense and monitor for the hook's robot (its sensor) on `world` (its movers) driving
+    /// at `cruise` with wheels that brake at `accel`: nothing to do without a sensor or
+    /// movers, whose runs stay as they were.
     pub fn enable_sensing(&mut self, world: &World, cruise: f64, accel: f64) -> Result<()> {
-        let sensor = world.spec.robot.sensor.clone();
+        let sensor = self.robot.sensor.clone();
         if sensor.is_none() && world.spec.movers.is_empty() {
             return Ok(());
         }
@@ -500,7 +503,7 @@ impl<'e> ScenarioHook<'e> {
             }
             _ => None,
         };
-        let r = world.spec.robot.radius;
+        let r = self.robot.radius;
         self.sensing = Some(Sensing {
             sensor,
             belief,
@@ -508,7 +511,7 @@ impl<'e> ScenarioHook<'e> {
             last_unknown: Vec::new(),
             stop_distance: cruise * cruise / (2.0 * accel.max(1e-6)) + r,
             cruise,
-            reach: world.inflation(),
+            reach: self.robot.inflation(),
             held_since: None,
             last_replan_hold: f64::NEG_INFINITY,
             stops: Vec::new(),
@@ -549,14 +552,14 @@ impl<'e> ScenarioHook<'e> {
         let mut i = self.next;
         while let Some(e) = self.events.get(i).filter(|e| e.at <= 1e-6) {
             let lands = match &e.action {
-                Action::Add(o) => world.shape_touches_disc(&o.shape, start, self.robot_radius),
+                Action::Add(o) => world.shape_touches_disc(&o.shape, start, self.robot.radius),
                 Action::Move {
                     name,
                     center,
                     angle_deg,
                 } => world.find_obstacle(name).is_some_and(|i| {
                     let shape = world.moved_shape(i, *center, *angle_deg);
-                    world.shape_touches_disc(&shape, start, self.robot_radius)
+                    world.shape_touches_disc(&shape, start, self.robot.radius)
                 }),
                 Action::Remove(_) => false,
             };
@@ -611,7 +614,7 @@ impl<'e> ScenarioHook<'e> {
             };
             let on_robot = match (robot, idx.and_then(|i| world.obstacle_colliders[i])) {
                 (Some(p), Some(h)) => {
-                    let disc = Ball::new(self.robot_radius.max(1e-3));
+                    let disc = Ball::new(self.robot.radius.max(1e-3));
                     world
                         .query()
                         .intersect_shape(Pose2::translation(p.x, p.y), &disc)
@@ -653,8 +656,10 @@ impl<'e> ScenarioHook<'e> {
         out
     }
 
+    /// [`ScenarioHook::plan`] on `world` (the truth or the robot's map, whose own `[robot]`
+    /// is the file's): for the hook's robot, not the world's table.
     fn plan_on(&mut self, world: &World, start: Vec2) -> Result<(PlanResult, Grid)> {
-        let planner = Planner::new(world, self.config.clone())?;
+        let planner = Planner::for_robot(world, self.robot.clone(), self.config.clone())?;
         if self.replan == Replan::Cold {
             self.memory = None;
         }
@@ -664,7 +669,7 @@ impl<'e> ScenarioHook<'e> {
             // Replanning from where the robot stands, which may be closer to an obstacle
             // than radius + safety (pure pursuit cuts corners): start from the nearest free
             // cell the bare robot reaches, then prepend the robot's position.
-            if let Some(c) = nearest_reachable_cell(world, planner.grid(), start, self.robot_radius)
+            if let Some(c) = nearest_reachable_cell(world, planner.grid(), start, self.robot.radius)
             {
                 let budget = Budget::seconds(self.config.time_limit);
                 let mut r2 = planner.run_with(c, self.goal, &budget, Some(&mut self.memory));
@@ -734,7 +739,7 @@ impl Hook for ScenarioHook<'_> {
             // (the validator's measure; parry's time-of-impact sweep called a taut path
             // along a wall's edge, 2.5008 from it, a hit at 2.5).
             let rest = controller.remaining();
-            let inflation = world.inflation();
+            let inflation = self.robot.inflation();
             if rest
                 .windows(2)
                 .any(|s| world.segment_clearance(s[0], s[1]) < inflation.max(1e-4))

@@ -729,27 +729,38 @@ impl World {
     }
 
     /// Override the robot's radius and safety and the planning cell (flags); checked like
-    /// the file's own values. A caller that drives or plans for the flags' robot can build
-    /// it as a value instead ([`RobotSpec::overridden`]) and leave the world's as it is.
+    /// the file's own values. The commands do not call it: they build the flags' robot as a
+    /// value ([`RobotSpec::overridden`]) and leave the world's as the file had it, setting
+    /// only the cell ([`World::set_cell`]); it stays for tests that want a world whose own
+    /// robot is another.
     pub fn override_robot(
         &mut self,
         radius: Option<f64>,
         safety: Option<f64>,
         cell: Option<f64>,
     ) -> Result<()> {
-        let max = file::MAX_LENGTH;
         let robot = self.spec.robot.overridden(radius, safety)?;
         if let Some(c) = cell {
-            if !(c > 0.0 && c <= max) {
-                return Err(Error::input(format!(
-                    "--cell: must be a finite number > 0 and at most {max:e}, got {c}"
-                )));
-            }
-            file::check_grid_size(self.spec.width, self.spec.height, c)
-                .map_err(|why| Error::input(format!("--cell: {why}")))?;
-            self.spec.cell = c;
+            self.set_cell(c)?;
         }
         self.spec.robot = robot;
+        Ok(())
+    }
+
+    /// Plan on cells of side `cell` (`--cell`), checked like the file's own `cell` and
+    /// named as the flag. The cell is the world's grid, not the robot's: unlike radius and
+    /// safety it is the world's to carry, and every grid and point robot's scale reads it
+    /// from here.
+    pub fn set_cell(&mut self, cell: f64) -> Result<()> {
+        let max = file::MAX_LENGTH;
+        if !(cell > 0.0 && cell <= max) {
+            return Err(Error::input(format!(
+                "--cell: must be a finite number > 0 and at most {max:e}, got {cell}"
+            )));
+        }
+        file::check_grid_size(self.spec.width, self.spec.height, cell)
+            .map_err(|why| Error::input(format!("--cell: {why}")))?;
+        self.spec.cell = cell;
         Ok(())
     }
 
