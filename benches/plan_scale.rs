@@ -11,8 +11,8 @@ use std::path::{Path, PathBuf};
 
 use antnav::maps::{self, GridMap};
 use antnav::math::Vec2;
-use antnav::planner::HacoConfig;
 use antnav::planner::Algo;
+use antnav::planner::HacoConfig;
 use antnav::{Grid, World, synth};
 use criterion::{Criterion, criterion_group, criterion_main};
 

@@ -13,8 +13,8 @@ use std::io::Write;
 use clap::Parser;
 use rayon::prelude::*;
 
-use antnav::planner::HacoConfig;
 use antnav::planner::Algo;
+use antnav::planner::HacoConfig;
 use antnav::synth::suite::{self, Family};
 use antnav::{Grid, World};
 

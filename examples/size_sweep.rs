@@ -7,8 +7,8 @@
 
 use std::time::Instant;
 
-use antnav::planner::HacoConfig;
 use antnav::planner::Algo;
+use antnav::planner::HacoConfig;
 use antnav::{Grid, synth};
 
 fn main() {

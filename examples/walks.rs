@@ -3,8 +3,8 @@
 //!
 //! `cargo run --release --example walks -- worlds/paper.toml [forward3|all8]`
 
-use antnav::planner::{HacoConfig, WalkEnd};
 use antnav::planner::{Colony, Moves, Problem};
+use antnav::planner::{HacoConfig, WalkEnd};
 use antnav::{Grid, World};
 
 fn main() {

@@ -2,8 +2,8 @@
 //! `cargo run --release --example warm`
 
 use antnav::math::Vec2;
-use antnav::planner::{HacoConfig, WalkEnd};
 use antnav::planner::{Colony, Problem};
+use antnav::planner::{HacoConfig, WalkEnd};
 use antnav::world::{Obstacle, Shape};
 use antnav::{Grid, World};
 

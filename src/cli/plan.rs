@@ -10,8 +10,8 @@ use antnav::error::{Error, Result};
 use antnav::grid::Grid;
 use antnav::maps::Endpoint;
 use antnav::math::Vec2;
-use antnav::planner::haco::{Algo, AreaShape, ChoiceRule, Heuristic};
 use antnav::planner::{self, HacoConfig, Moves, PlanReport, Planner};
+use antnav::planner::{Algo, AreaShape, ChoiceRule, Heuristic};
 use antnav::settings::Settings;
 use antnav::world::{RobotSpec, World};
 

@@ -9,7 +9,7 @@
 //! guide: octile costs misjudge corridors that differ by a few percent.
 //!
 //! So on large grids (over 262,144 cells) the planner also runs Lazy Theta* on a grid at
-//! least 4x coarser of the same colliders (at most [`COARSE_CELLS`] cells: a few
+//! least 4x coarser of the same colliders (at most `COARSE_CELLS` cells: a few
 //! milliseconds), pulls its path tight with
 //! the exact line of sight, and keeps whichever of the two paths is shorter. Theta*'s
 //! segments are tested exactly against the colliders whatever the grid, and the pull keeps
@@ -25,7 +25,7 @@
 //! Theta* on 85 % of them), so the second opinion there is Lazy Theta* on the grid itself,
 //! trusting the grid's cells for its sight ([`baselines::thetastar_guide`]: cheaper than
 //! the exact sight), its segments then tested exactly (where one fails, the exact
-//! Lazy Theta* between its ends replaces it), pulled tight. It runs only where the colony's path is at most [`OPEN_RATIO`]
+//! Lazy Theta* between its ends replaces it), pulled tight. It runs only where the colony's path is at most `OPEN_RATIO`
 //! times the straight line: where the route winds (the shipped zigzag and U-trap worlds),
 //! the corridor is forced by walls and Theta*'s search floods the map, costing more than the
 //! whole plan. Not on cell-exact grids: on the
@@ -56,7 +56,7 @@ pub(crate) const COARSE_CELLS: usize = 1 << 16;
 pub(crate) const MIN_FACTOR: usize = 4;
 
 /// How many fine cells a coarse cell spans along each axis: the smallest power of two that
-/// brings the grid to [`COARSE_CELLS`]; `None` where that is under [`MIN_FACTOR`] (grids of
+/// brings the grid to `COARSE_CELLS`; `None` where that is under `MIN_FACTOR` (grids of
 /// up to 262,144 cells: the shipped worlds, the 512 x 512 Moving AI maps).
 pub fn coarse_factor(grid: &Grid) -> Option<usize> {
     let mut k = 1usize;

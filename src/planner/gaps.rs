@@ -9,11 +9,11 @@
 //!
 //! So, after the corridor comparison, the planner looks for such gaps: pairs of colliders
 //! (obstacles and the border's slabs) more than the disc's width but less than
-//! [`GAP_CELLS`] cells more apart, whose middle point is exactly clear. From the middle it
+//! `GAP_CELLS` cells more apart, whose middle point is exactly clear. From the middle it
 //! steps out both ways, across the line between the two closest points, to the first point
 //! on a free cell it reaches exactly; the gap counts where no grid route joins the two
 //! sides in a few more steps than the passage is long. For the gaps through which a path could beat the
-//! colony's (by the straight-line bound through both sides), at most [`MAX_GAPS`], it joins
+//! colony's (by the straight-line bound through both sides), at most `MAX_GAPS`, it joins
 //! a Lazy Theta* path from the start to one side, the two exact segments through the gap and
 //! a Lazy Theta* path from the other side to the goal (each the grid-sight search made
 //! exact-safe, [`super::corridor`]'s guide; on grids large enough for the coarse corridor,

@@ -14,7 +14,7 @@ mod distance_field;
 mod facade;
 mod fallback;
 pub mod gaps;
-pub mod haco;
+pub(crate) mod haco;
 mod los;
 mod memory;
 mod moves;
@@ -60,7 +60,7 @@ pub struct PlanResult {
     pub smell: Option<Vec<bool>>,
 }
 
-/// The exact gate of every plan (issue #41, [`pipeline`]'s last stage) on a report made
+/// The exact gate of every plan (issue #41, `pipeline`'s last stage) on a report made
 /// elsewhere: where its path comes closer than radius + safety (less the world's
 /// tolerance) to a collider, it is replaced by the exact-edge grid A* path, shortcut
 /// (`repaired: true`), or the report says no path. For a checker's tests: hand it a bad

@@ -120,9 +120,9 @@ pub struct PlanReport {
     /// The unit of the world's lengths (`units` in the world file, `m` for a ROS map); null
     /// when the file names none.
     pub units: Option<String>,
-    /// Whether the taut refinement ([`refine::taut`]) ran on the path (`--refine`).
+    /// Whether the taut refinement ([`super::refine::taut`]) ran on the path (`--refine`).
     pub refined: bool,
-    /// The length of the second opinion's corridor, pulled tight ([`corridor`]); null where
+    /// The length of the second opinion's corridor, pulled tight ([`super::corridor`]); null where
     /// it was not compared (cell-exact grids up to 262,144 cells, winding routes on small
     /// grids, `--no-corridor-candidate`) or found none.
     pub corridor_candidate: Option<f64>,
@@ -433,9 +433,15 @@ impl PlanReport {
         self.no_path_proven = self.outcome == Outcome::Proven;
     }
 
-    /// The report of a path given from outside (`simulate --path`): not planned, so no
-    /// settings, and its own clearance.
-    pub fn given(world: &World, grid: &Grid, pts: Vec<Vec2>, seed: u64) -> Self {
+    /// The report of a path given from outside (`simulate --path`) for `robot`: not
+    /// planned, so no settings, and its own clearance.
+    pub fn given(
+        world: &World,
+        robot: &crate::world::RobotSpec,
+        grid: &Grid,
+        pts: Vec<Vec2>,
+        seed: u64,
+    ) -> Self {
         let t = std::time::Instant::now();
         let path = Path::new(pts);
         let (s, g) = (path.points[0], *path.points.last().unwrap());
@@ -449,7 +455,7 @@ impl PlanReport {
             start: s,
             goal: g,
             config: &config,
-            robot_radius: world.spec.robot.radius,
+            robot_radius: robot.radius,
             grid_ms: 0.0,
         };
         let mut r = PlanReport::empty(&query);

@@ -304,9 +304,7 @@ fn first_plan(
     Ok(match &opts.path {
         Some(pts) => {
             let grid = Grid::for_robot(world, robot);
-            let mut plan = PlanReport::given(world, &grid, pts.clone(), opts.config.seed);
-            // `given` reports the world file's radius; the path is driven by this robot.
-            plan.robot_radius = robot.radius;
+            let plan = PlanReport::given(world, robot, &grid, pts.clone(), opts.config.seed);
             (grid, None, plan)
         }
         None => {

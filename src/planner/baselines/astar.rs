@@ -72,8 +72,8 @@ pub fn astar_cells(p: &Problem) -> Option<Vec<CellId>> {
 ///
 /// Flat arrays indexed by cell, nothing allocated per node (the generic
 /// `pathfinding::astar`'s hash map of visited nodes was much slower on large grids): the
-/// per-cell words and parents of [`SearchArrays`], kept on the thread; the open list is a
-/// binary heap of one 64-bit key per node (f, then g: [`queue::key`]). Costs in f64; the
+/// per-cell words and parents of `SearchArrays`, kept on the thread; the open list is a
+/// binary heap of one 64-bit key per node (f, then g: `queue::key`). Costs in f64; the
 /// queue orders by f rounded to f32 (optimal to that rounding, a 10^-7 of the length; the
 /// path's own length and clearance are f64) and, among equal f, expands the deeper node
 /// first, which settles long straight corridors without expanding their ties. The octile
@@ -102,7 +102,7 @@ fn search<Q: MonotoneQueue<Key = u64>>(
         let dy = (j - gj).unsigned_abs() as f64;
         crate::planner::moves::octile(dx, dy) * cell * (1.0 - 1e-12)
     };
-    // Zero until reached; kept on the thread for the next search ([`SearchArrays`]).
+    // Zero until reached; kept on the thread for the next search (`SearchArrays`).
     let mut arrays = SearchArrays::take(n);
     let mut open = Q::default();
     let s = p.start_cell;

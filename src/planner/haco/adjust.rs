@@ -23,6 +23,8 @@ use crate::planner::los::LineOfSight;
 /// `interior_steps_clear`: the caller knows that every step between two interior points
 /// (`pts[i]` to `pts[i + 1]` for `1 <= i < n - 2`) is clear for the disc, as a walk of exact
 /// grid steps is; the fan test over a straight run of them then skips testing the run.
+/// Without a budget: the tests' form of [`adjust_until`].
+#[cfg(test)]
 pub fn adjust(
     los: &LineOfSight,
     pts: &[Vec2],
