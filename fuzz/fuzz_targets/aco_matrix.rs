@@ -7,7 +7,7 @@ mod common;
 
 fuzz_target!(|data: &[u8]| {
     let p = common::file("m.txt", data);
-    if let Ok(map) = antnav::import::read_aco(&p) {
+    if let Ok(map) = antnav::maps::read_aco(&p) {
         let _ = map.to_world();
     }
 });

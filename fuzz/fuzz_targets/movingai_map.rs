@@ -7,7 +7,7 @@ mod common;
 
 fuzz_target!(|data: &[u8]| {
     let p = common::file("m.map", data);
-    if let Ok(map) = antnav::import::read_movingai(&p) {
+    if let Ok(map) = antnav::maps::read_movingai(&p) {
         let _ = map.to_world();
     }
 });

@@ -7,5 +7,5 @@ mod common;
 
 fuzz_target!(|data: &[u8]| {
     let p = common::file("m.map.scen", data);
-    let _ = antnav::import::read_scen(&p);
+    let _ = antnav::maps::read_scen(&p);
 });

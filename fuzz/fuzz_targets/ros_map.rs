@@ -14,7 +14,7 @@ fuzz_target!(|data: &[u8]| {
     common::file("m.pgm", image);
     common::file("m.png", image);
     let p = common::file("m.yaml", yaml);
-    if let Ok(map) = antnav::import::read_ros(&p) {
+    if let Ok(map) = antnav::maps::read_ros(&p) {
         let _ = map.to_world();
     }
 });
