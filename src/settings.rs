@@ -564,6 +564,59 @@ mod tests {
         );
     }
 
+    /// A value of each key other than its default, for the test below.
+    fn other(kind: Kind, key: &str) -> serde_json::Value {
+        match (kind, key) {
+            (Name, _) => unreachable!("named keys try each of their names"),
+            (Bool, "stop_on_collision") => serde_json::json!(true),
+            (Bool, _) => serde_json::json!(false),
+            (Count, "random_ants") => serde_json::json!(1),
+            (Count, "patience") => serde_json::json!(0),
+            (Count, _) => serde_json::json!(7),
+            (Number, "rho") => serde_json::json!(0.5),
+            (Number, "opening") => serde_json::json!(90.0),
+            (Number, "dt") => serde_json::json!(0.01),
+            (Number, _) => serde_json::json!(0.25),
+            (Point, _) => serde_json::json!([1.5, 2.5]),
+        }
+    }
+
+    /// Every key reaches what it sets: a planner key the planner's settings, any other key
+    /// a run's options. A key that `plan_config` or `job_options` dropped would leave them
+    /// as the defaults are, and fail here.
+    #[test]
+    fn every_key_reaches_the_options() {
+        let plain = Settings::default();
+        let (config, opts) = (plain.plan_config().unwrap(), plain.job_options().unwrap());
+        let shown = |o: &JobOptions| format!("{o:?}");
+        for (section, keys) in KEYS {
+            for &(key, kind) in *keys {
+                // A named key: any of its names other than the default's.
+                let values: Vec<serde_json::Value> = match kind {
+                    Name => names_of(key).iter().map(|n| serde_json::json!(n)).collect(),
+                    _ => vec![other(kind, key)],
+                };
+                let changed = values.iter().any(|v| {
+                    let mut s = Settings::default();
+                    s.set(&format!("{section}.{key}"), v).unwrap();
+                    match (*section, key) {
+                        // The preset and the start/goal reach the options, not the colony.
+                        ("planner", "start" | "goal") => {
+                            shown(&s.job_options().unwrap()) != shown(&opts)
+                        }
+                        ("planner", _) => {
+                            let c = s.plan_config().unwrap();
+                            serde_json::to_value(&c).unwrap()
+                                != serde_json::to_value(&config).unwrap()
+                        }
+                        _ => shown(&s.job_options().unwrap()) != shown(&opts),
+                    }
+                });
+                assert!(changed, "{section}.{key} changed nothing");
+            }
+        }
+    }
+
     #[test]
     fn a_nan_given_is_kept_for_its_check_to_refuse() {
         let mut flags = Settings::default();

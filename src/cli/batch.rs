@@ -233,7 +233,14 @@ fn sweeps(args: &BatchArgs) -> Result<Vec<batch::Axis>> {
             "--{}",
             axis.key.split('.').nth(1).unwrap_or("").replace('_', "-")
         );
-        let why = if gives(&flags, &axis.key) {
+        let cell_flag = match axis.key.as_str() {
+            "planner.start" => args.flags.start_cell.is_some().then_some("--start-cell"),
+            "planner.goal" => args.flags.goal_cell.is_some().then_some("--goal-cell"),
+            _ => None,
+        };
+        let why = if let Some(cell) = cell_flag {
+            format!("{cell} is given as well")
+        } else if gives(&flags, &axis.key) {
             format!("{long} is given as well")
         } else if gives(&args.flags.file, &axis.key) {
             let file = super::config_path().unwrap_or_default();

@@ -220,6 +220,17 @@ pub fn check(key: &str, value: &Raw) -> std::result::Result<serde_json::Value, S
         }
         Point => match value {
             Raw::List(a) if a.len() == 2 => match (a[0].finite(), a[1].finite()) {
+                // The bound `--start X,Y` has: a point beyond it is no place in a world.
+                (Some(x), Some(y))
+                    if x.abs() > antnav::world::file::MAX_LENGTH
+                        || y.abs() > antnav::world::file::MAX_LENGTH =>
+                {
+                    Err(format!(
+                        "expected coordinates within +-{:e}, {}",
+                        antnav::world::file::MAX_LENGTH,
+                        got()
+                    ))
+                }
                 (Some(x), Some(y)) => Ok(serde_json::json!([x, y])),
                 _ => Err(format!("expected [x, y] with finite x and y, {}", got())),
             },
@@ -539,6 +550,8 @@ mod tests {
         ] {
             assert!(flags(key, v.clone()).is_err(), "{key} = {v}");
         }
+        let far = check("start", &Raw::List(vec![Raw::Float(1e300), Raw::Int(5)])).unwrap_err();
+        assert!(far.starts_with("expected coordinates within"), "{far}");
         let e = check("rho", &Raw::Float(f64::NAN)).unwrap_err();
         assert_eq!(e, "expected a finite number, got NaN");
     }

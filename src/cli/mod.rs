@@ -139,7 +139,7 @@ pub struct Cli {
     pub config: Option<std::path::PathBuf>,
 }
 
-/// The arguments as given: `batch` names the flags a run's replay takes from them.
+/// The arguments as given (for messages that name the `--config` file).
 pub static ARGS: OnceLock<Vec<std::ffi::OsString>> = OnceLock::new();
 
 /// Whether subcommand `sub` takes the flag `--long`.

@@ -12,15 +12,8 @@ use antnav::maps::Endpoint;
 use antnav::math::Vec2;
 use antnav::planner::{self, HacoConfig, Moves, PlanReport, Planner};
 use antnav::planner::{Algo, AreaShape, ChoiceRule, Heuristic};
-use antnav::settings::Settings;
+use antnav::settings::{Preset, Settings};
 use antnav::world::{RobotSpec, World};
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Preset {
-    /// The paper's settings: forward3, its choice rule, eta = 1, rho = 0.9, 10 ants of which
-    /// 5 random, 40 iterations.
-    Paper,
-}
 
 /// Planner flags, shared by every command that plans.
 #[derive(Args, Debug, Clone)]
@@ -91,7 +84,7 @@ pub struct PlanFlags {
     pub moves: Option<Moves>,
     /// Start from a named set of settings; other flags override it [default: antnav's
     /// defaults, as each flag shows].
-    #[arg(long, value_enum, help_heading = "Planner")]
+    #[arg(long, value_parser = super::named::<Preset>(), help_heading = "Planner")]
     pub preset: Option<Preset>,
     /// How a pheromone ant chooses [default: paper].
     #[arg(long, value_parser = super::named::<ChoiceRule>(), help_heading = "Planner")]
@@ -321,9 +314,7 @@ impl PlanFlags {
             (self.choice, self.area, self.opening, self.rho, self.tau0);
         (p.alpha, p.beta, p.heuristic, p.max_steps) =
             (self.alpha, self.beta, self.heuristic, self.max_steps);
-        p.preset = self
-            .preset
-            .map(|Preset::Paper| antnav::settings::Preset::Paper);
+        p.preset = self.preset;
         p.start = self.start.map(|v| [v.x, v.y]);
         p.goal = self.goal.map(|v| [v.x, v.y]);
         let given = |on: bool, off: bool| (on || off).then_some(on);

@@ -67,9 +67,7 @@ pub struct DriveFlags {
     /// Pure pursuit: stop within this distance of the goal [default: radius / 2].
     #[arg(long, value_name = "D", help_heading = "Controller")]
     pub goal_tolerance: Option<f64>,
-    /// Fixed time step, seconds (1e-4 to 1)
-    ///
-    /// [default: 0.016666666666666666]
+    /// Fixed time step, seconds (1e-4 to 1) [default: 0.016666666666666666]
     #[arg(long, value_name = "S", help_heading = "Simulation")]
     pub dt: Option<f64>,
     /// Simulated time limit, seconds [default: 10 + 3 x path length / cruise speed].
@@ -80,20 +78,14 @@ pub struct DriveFlags {
     pub stop_on_collision: bool,
     /// End the run `stalled` (exit 5) when the robot has not moved a tenth of its radius
     /// (or cell) for this long, seconds, though it waited (held by its collision monitor
-    /// behind a mover, or replanning onto the same blocked way)
-    ///
-    /// [default: 30]
+    /// behind a mover, or replanning onto the same blocked way) [default: 30]
     #[arg(long, value_name = "S", help_heading = "Simulation")]
     pub stall_time: Option<f64>,
     /// Move every obstacle by up to D, seeded by the run's seed (a batch record's run is
-    /// replayed alone with its --seed and the same --jitter)
-    ///
-    /// [default: 0]
+    /// replayed alone with its --seed and the same --jitter) [default: 0]
     #[arg(long, value_name = "D", help_heading = "Simulation")]
     pub jitter: Option<f64>,
-    /// After an event blocks the path: keep the colony's pheromone (warm) or start afresh
-    ///
-    /// [default: warm]
+    /// After an event blocks the path: keep the colony's pheromone (warm) or start afresh [default: warm]
     #[arg(long, value_parser = super::named::<Replan>(), help_heading = "Simulation")]
     pub replan: Option<Replan>,
 }

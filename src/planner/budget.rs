@@ -8,7 +8,11 @@ use std::time::{Duration, Instant};
 
 /// When a plan must stop: at its deadline, or as soon as another thread raises its cancel
 /// flag. Anytime stages (the colony, the refinement, the second opinions) stop early and
-/// keep what they have; exhaustive ones (the exact-edge A*, the visibility graph) give up.
+/// keep what they have; exhaustive ones (the exact-edge A*, the optimum's and the last
+/// resort's visibility graphs) give up, and no finer grid is started. The problem's set-up
+/// (the distance field, the smell area) and the grid A* and Theta* baselines run to their
+/// end: each is bounded by the grid's size. A cancelled plan is reported as one the time
+/// limit stopped (`time_limited`, [`super::Outcome::TimedOut`]).
 ///
 /// ```
 /// use antnav::planner::Budget;
@@ -41,7 +45,10 @@ impl Budget {
     /// absurd limit is no overflow.
     pub fn seconds(seconds: Option<f64>) -> Self {
         Budget {
-            deadline: seconds.map(|s| Instant::now() + Duration::from_secs_f64(s.clamp(0.0, 1e9))),
+            // A NaN or a negative limit is no time at all (not a panic in `from_secs_f64`).
+            deadline: seconds.map(|s| {
+                Instant::now() + Duration::from_secs_f64(if s > 0.0 { s.min(1e9) } else { 0.0 })
+            }),
             cancel: None,
         }
     }
@@ -114,5 +121,7 @@ mod tests {
         flag.store(true, Ordering::Relaxed);
         assert!(b.spent() && b.cancelled());
         assert!(Budget::seconds(Some(0.0)).remaining_s().unwrap() <= 0.0);
+        assert!(Budget::seconds(Some(f64::NAN)).spent());
+        assert!(Budget::seconds(Some(-1.0)).spent());
     }
 }

@@ -57,8 +57,11 @@ pub struct Planner<'w> {
     world: &'w World,
     robot: RobotSpec,
     grid: Cow<'w, Grid>,
-    /// Wall time of rasterising the grid, ms (0 for a grid handed over).
+    /// Wall time of rasterising the grid, ms (0 for a grid handed over): reported by the
+    /// first query only, as the grid is reused by the rest.
     grid_ms: f64,
+    /// Whether a query has reported `grid_ms` yet.
+    grid_reported: std::sync::atomic::AtomicBool,
     config: PlanConfig,
 }
 
@@ -136,21 +139,43 @@ impl<'w> Planner<'w> {
             world,
             grid: Cow::Owned(grid),
             grid_ms: t.elapsed().as_secs_f64() * 1e3,
+            grid_reported: Default::default(),
             robot,
             config,
         })
     }
 
-    /// A planner on `grid`, rasterised from `world` before (for the world file's robot) and
+    /// A planner on `grid`, rasterised from `world` before for the world file's robot, and
     /// shared: many plans on one map, in parallel, rasterise it once. Its reports' `grid_ms`
     /// is 0.
     pub fn on_grid(world: &'w World, grid: &'w Grid, config: PlanConfig) -> Result<Self> {
+        Self::on_grid_for(world, world.spec.robot.clone(), grid, config)
+    }
+
+    /// [`Planner::on_grid`] for `robot`, whose radius + safety `grid` must be grown by
+    /// ([`Grid::for_robot`]).
+    pub fn on_grid_for(
+        world: &'w World,
+        robot: RobotSpec,
+        grid: &'w Grid,
+        config: PlanConfig,
+    ) -> Result<Self> {
+        robot.check()?;
         check(&config)?;
+        if (grid.inflation - robot.inflation()).abs() > 1e-12 * robot.inflation().max(1.0) {
+            return Err(Error::input(format!(
+                "the grid is grown by {}, the robot's radius + safety is {}: rasterise it \
+                 with Grid::for_robot",
+                grid.inflation,
+                robot.inflation()
+            )));
+        }
         Ok(Planner {
             world,
-            robot: world.spec.robot.clone(),
+            robot,
             grid: Cow::Borrowed(grid),
             grid_ms: 0.0,
+            grid_reported: Default::default(),
             config,
         })
     }
@@ -185,12 +210,14 @@ impl<'w> Planner<'w> {
         budget: &Budget,
         memory: Option<&mut Option<ColonyMemory>>,
     ) -> PlanResult {
+        use std::sync::atomic::Ordering::Relaxed;
+        let first = !self.grid_reported.swap(true, Relaxed);
         let cx = Context {
             world: self.world,
             grid: &self.grid,
             robot_radius: self.robot.radius,
             config: &self.config,
-            grid_ms: self.grid_ms,
+            grid_ms: if first { self.grid_ms } else { 0.0 },
         };
         pipeline::plan(&cx, (start, goal), budget, memory)
     }
@@ -323,14 +350,19 @@ mod tests {
             })
             .collect();
         // Set-up and search, then the finishing stages in FINISH's order, then the path.
-        let pos = |k: &str| kinds.iter().position(|x| *x == k);
+        let pos = |k: &str| {
+            kinds
+                .iter()
+                .position(|x| *x == k)
+                .unwrap_or_else(|| panic!("no {k} record in {kinds:?}"))
+        };
         assert!(
             pos("smell") < pos("colony") && pos("colony") < pos("refined"),
             "{kinds:?}"
         );
         assert!(pos("refined") < pos("route"), "{kinds:?}");
         // The report says what the records say.
-        let route = r.records.iter().find_map(Record::route).unwrap();
+        let route = r.records.iter().rev().find_map(Record::route).unwrap();
         assert_eq!(r.report.length, Some(route.length));
         assert_eq!(r.report.path.points, route.points);
         let Some(Record::Refined { gain }) = r

@@ -187,7 +187,8 @@ impl<'a> Ladder<'a> {
                 "the straight segment from start to goal is clear",
             ));
         }
-        baselines::visibility_graph_path(&los, self.start, self.goal, FALLBACK_VISIBILITY_VERTICES)
+        let ends = (self.start, self.goal);
+        baselines::visibility_graph_path_within(&los, ends, FALLBACK_VISIBILITY_VERTICES, budget)
             .ok()
             .flatten()
             .map(|pts| {

@@ -266,9 +266,7 @@ pub fn run_with_progress(
         if let Some(g) = goal {
             world.spec.goal = g;
         }
-        // One grid, grown for the flags' robot, shared by every plan. `Planner::on_grid`
-        // takes the world file's robot for its reports' `robot_radius`, which no bench row
-        // carries: what the robot changes in a plan is the grid's inflation.
+        // One grid, grown for the flags' robot, shared by every plan.
         let grid = Grid::for_robot(&world, &robot);
         let pairs = pairs_for(input, &world, &grid, spec)?;
         let name = input.to_string_lossy().into_owned();
@@ -291,7 +289,9 @@ pub fn run_with_progress(
                 seed: seed.max(1),
                 ..spec.config.clone()
             };
-            let r = Planner::on_grid(&world, &grid, config)?.run(s, g).report;
+            let r = Planner::on_grid_for(&world, robot.clone(), &grid, config)?
+                .run(s, g)
+                .report;
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(&name, d, jobs.len());
             Ok(BenchRow {

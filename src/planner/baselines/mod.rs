@@ -13,7 +13,7 @@ pub use astar::{
 pub use thetastar::{thetastar_guide, thetastar_path};
 pub use visibility::{
     MAX_VISIBILITY_VERTICES, optimal_error_bound, optimal_path, optimal_path_until,
-    visibility_graph_path, visibility_graph_path_all_corners,
+    visibility_graph_path, visibility_graph_path_all_corners, visibility_graph_path_within,
 };
 
 use crate::grid::DIRS8;

@@ -182,7 +182,18 @@ pub fn visibility_graph_path(
     goal: Vec2,
     max_vertices: usize,
 ) -> Result<Option<Vec<Vec2>>, String> {
-    visibility_graph(los, start, goal, max_vertices, true)
+    visibility_graph(los, start, goal, max_vertices, true, &Budget::unlimited())
+}
+
+/// [`visibility_graph_path`] that gives up (`Err`) when `budget` is spent: the ladder's
+/// last resort within the plan's budget.
+pub fn visibility_graph_path_within(
+    los: &LineOfSight,
+    (start, goal): (Vec2, Vec2),
+    max_vertices: usize,
+    budget: &Budget,
+) -> Result<Option<Vec<Vec2>>, String> {
+    visibility_graph(los, start, goal, max_vertices, true, budget)
 }
 
 /// [`visibility_graph_path`] with every corner in free space a vertex, the union's convex
@@ -193,7 +204,7 @@ pub fn visibility_graph_path_all_corners(
     goal: Vec2,
     max_vertices: usize,
 ) -> Result<Option<Vec<Vec2>>, String> {
-    visibility_graph(los, start, goal, max_vertices, false)
+    visibility_graph(los, start, goal, max_vertices, false, &Budget::unlimited())
 }
 
 fn visibility_graph(
@@ -202,9 +213,10 @@ fn visibility_graph(
     goal: Vec2,
     max_vertices: usize,
     union_corners_only: bool,
+    budget: &Budget,
 ) -> Result<Option<Vec<Vec2>>, String> {
     let verts = graph_vertices(los, start, goal, max_vertices, union_corners_only)?;
-    shortest_path(los, &verts, &Budget::unlimited())
+    shortest_path(los, &verts, budget)
 }
 
 /// The visibility graph's vertices: the start (0), the goal (1), and the corners of the
