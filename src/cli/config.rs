@@ -240,9 +240,10 @@ pub fn check(key: &str, value: &Raw) -> std::result::Result<serde_json::Value, S
 }
 
 /// The flags `key = value` stands for, if the subcommand takes that flag (`has(long)` says
-/// whether it does): the value is checked against the key's kind first (the error, without
-/// the key, says what was expected and got), and goes on as one argument, `--key=value`,
-/// so that nothing in it can be read as a flag of its own.
+/// whether it does), for a command line shown to a person (a batch record's `replay`): the
+/// value is checked against the key's kind first (the error, without the key, says what
+/// was expected and got), and goes on as one argument, `--key=value`, so that nothing in it
+/// can be read as a flag of its own. No setting is read back through it.
 pub fn flags_for(
     key: &str,
     value: &serde_json::Value,

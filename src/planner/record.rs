@@ -169,7 +169,9 @@ pub enum Record {
 }
 
 impl Record {
-    /// The route this record sets, if any.
+    /// The route this record sets, if any. A later [`Record::Rejected`] clears it, so the
+    /// plan's final path is the report's (`PlanReport::path`), not the last record's
+    /// route.
     pub fn route(&self) -> Option<&Route> {
         match self {
             Record::Route(r) | Record::LastResort { route: r, .. } => Some(r),

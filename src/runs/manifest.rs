@@ -31,8 +31,8 @@ pub fn manifest_path(out: &Path) -> PathBuf {
 }
 
 /// Reads a sweep as an antnav before issue #41 wrote it (`planner.ants=5,10`). The caller
-/// gives it: which keys are settings, and how their values are typed, is the command line's
-/// knowledge, not the library's.
+/// gives it: the text's grammar (value lists, points as `X,Y;X,Y`) is the command line's
+/// `--sweep`, whose parser lives in the binary; the keys are [`crate::settings::KEYS`].
 pub type SweepParser<'a> = &'a (dyn Fn(&str) -> Result<Axis> + Sync);
 
 /// The side file. Fields in key order: serde_json writes a map's keys sorted, so the files

@@ -15,8 +15,8 @@ use crate::runs::batch::*;
 pub use crate::runs::manifest::{Manifest, SweepParser, manifest_path, side_file};
 
 /// The provenance of each combination of a batch's sweeps, by its index. The caller makes
-/// them: a combination's settings are the command line's flags with its values, which the
-/// library does not parse.
+/// them: a combination's settings are the batch's (the config file's and the flags',
+/// [`crate::settings::Settings`]) with its swept values set.
 pub trait Combinations: Sync {
     /// Combination `c`'s provenance; `Err` when its settings are refused.
     fn provenance(&self, c: u64) -> Result<Arc<Provenance>>;
