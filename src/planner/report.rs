@@ -130,7 +130,7 @@ pub struct PlanReport {
     /// colony path's).
     pub corridor_taken: bool,
     /// The length of the best path through a narrow gap the grid closes, pulled tight
-    /// ([`gaps`]); null where none was tried (no such gap, none through which a path could
+    /// (`planner::gaps`); null where none was tried (no such gap, none through which a path could
     /// be shorter, cell-exact grids, `--no-corridor-candidate`).
     pub gap_candidate: Option<f64>,
     /// Whether that path was shorter than the colony's (and the corridor's), so the path

@@ -4,7 +4,7 @@
 //! The page is `assets/replay/` (HTML, CSS, JavaScript: no framework, no network) with the
 //! run's data embedded as JSON. The data is decimated where it is dense and never where it
 //! is rare: the trajectory keeps at most [`MAX_SAMPLES`] samples (and the last), colony
-//! walks are one character per step, and iterations are thinned to [`MAX_WALK_STEPS`] walk
+//! walks are one character per step, and iterations are thinned to `MAX_WALK_STEPS` walk
 //! steps in all; every event, replan and collision is kept exactly.
 
 use serde::Serialize;
@@ -27,7 +27,7 @@ static SCRIPT: &str = include_str!("../../assets/replay/replay.js");
 pub const MAX_SAMPLES: usize = 6000;
 /// Colony walk steps kept at most over all iterations; beyond it, iterations are thinned
 /// evenly (the first and the last always kept).
-pub const MAX_WALK_STEPS: usize = 600_000;
+pub(crate) const MAX_WALK_STEPS: usize = 600_000;
 /// Blocked-cell runs drawn at most (a 2000 x 2000 map has more; the layer is left out).
 const MAX_BLOCKED_RUNS: usize = 200_000;
 

@@ -368,7 +368,7 @@ pub struct ReplanRecord {
     /// What made the robot replan: `event` (a scenario event blocked the path, global
     /// knowledge), `sensed` (the path ahead crosses an obstacle the sensor found) or
     /// `blocked_ahead` (the collision monitor held the robot for
-    /// [`BLOCKED_WAIT`] s).
+    /// `BLOCKED_WAIT` s).
     pub trigger: String,
     /// What it was about: the events (`add box-1`), the obstacle sensed, or how long the
     /// robot was held.
@@ -432,7 +432,7 @@ pub struct ScenarioHook<'e> {
 }
 
 /// How long the collision monitor holds the robot before it replans (`blocked_ahead`), s.
-pub const BLOCKED_WAIT: f64 = 3.0;
+pub(crate) const BLOCKED_WAIT: f64 = 3.0;
 
 /// A stop of the collision monitor.
 #[derive(Debug, Clone, Serialize)]
@@ -809,7 +809,7 @@ impl ScenarioHook<'_> {
     /// The collision monitor: hold the robot (slow, or stop) while something the robot
     /// knows of (a mover with global knowledge, the last scan's unexplained hits with a
     /// sensed map) is within the stopping distance ahead on its path; replan
-    /// (`blocked_ahead`) after [`BLOCKED_WAIT`] s held with a sensed map.
+    /// (`blocked_ahead`) after `BLOCKED_WAIT` s held with a sensed map.
     fn monitor(
         &mut self,
         t: f64,

@@ -11,7 +11,7 @@
 //! Only hits the map does not explain (an unmapped obstacle, a mover, a mapped obstacle
 //! moved by an event) are marked; a hit on the border or on a mapped obstacle where the
 //! map has it is already known. A marked cell becomes an obstacle of the robot's map once
-//! it has been hit again [`CONFIRM_TIME`] s after it was first marked without being cleared
+//! it has been hit again `CONFIRM_TIME` s after it was first marked without being cleared
 //! in between: a person walking by is hit for a fraction of a second at any one place and
 //! cleared behind, a pallet is hit every scan (a reading beyond the issue, which asks for
 //! "a simple occupancy update": without it, every passer-by became a wall to plan round).
@@ -29,7 +29,7 @@ use crate::math::{Pose2, Vec2};
 use crate::world::{ColliderTag, Obstacle, SensorSpec, Shape, World};
 
 /// How long a cell must keep being hit before it is an obstacle of the robot's map, s.
-pub const CONFIRM_TIME: f64 = 1.0;
+pub(crate) const CONFIRM_TIME: f64 = 1.0;
 
 /// Something the sensor found that the robot's map did not have, the first time it was seen.
 #[derive(Debug, Clone, Serialize)]

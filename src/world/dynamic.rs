@@ -133,13 +133,13 @@ impl MoverSpec {
 /// At most this many corners of a mover's motion are honoured within one step; beyond
 /// them (a mover circling a tiny loop many times a step) the step is cut evenly into this
 /// many pieces instead.
-pub const MAX_CORNERS_PER_STEP: usize = 64;
+pub(crate) const MAX_CORNERS_PER_STEP: usize = 64;
 
 impl MoverSpec {
     /// The times strictly between `t0` and `t1` at which the mover's velocity changes (it
     /// reaches a waypoint, turns back, stops, jumps): between two of them it moves in a
     /// straight line at a constant speed, so a swept test over each piece is exact. At most
-    /// [`MAX_CORNERS_PER_STEP`]; a mover that turns more often within the step (a tiny loop
+    /// `MAX_CORNERS_PER_STEP`; a mover that turns more often within the step (a tiny loop
     /// at a huge speed) gets an even cut into that many pieces instead.
     pub fn corner_times(&self, t0: f64, t1: f64) -> Vec<f64> {
         let mut out = Vec::new();

@@ -19,7 +19,7 @@ use crate::math::Vec2;
 pub const MAX_CELLS: u64 = 25_000_000;
 
 /// Bytes a planning cell costs at most (see [`MAX_CELLS`]).
-pub const BYTES_PER_CELL: u64 = 48;
+pub(crate) const BYTES_PER_CELL: u64 = 48;
 
 /// Refuse a grid of more than [`MAX_CELLS`] cells, saying how large it would be. In f64:
 /// integer products of huge column counts would wrap.

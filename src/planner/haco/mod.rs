@@ -130,7 +130,7 @@ pub struct HacoConfig {
     /// Beyond the paper (issue #11): also pull tight the corridor Lazy Theta* finds (on a
     /// coarser grid over 262,144 cells, on the grid itself on smaller grids of shapes where
     /// the route is open) and the best path through a gap the grid closes, and keep the
-    /// shortest ([`crate::planner::corridor`], [`crate::planner::gaps`]). `None`: on
+    /// shortest ([`crate::planner::corridor`], `planner::gaps`). `None`: on
     /// wherever the path is refined; `--preset paper` turns it off.
     pub corridor_candidate: Option<bool>,
     /// Seed of the random source: each ant's generator derives from (seed, iteration, ant), so
