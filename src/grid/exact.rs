@@ -107,8 +107,7 @@ pub(super) fn row_prefix(grid: &Grid) -> Vec<u32> {
 pub(super) fn summed_area(grid: &Grid) -> Vec<u32> {
     let w = grid.cols + 1;
     let mut out = vec![0u32; w * (grid.rows + 1)];
-    // Row by row as slices, so that no index is checked per cell (14 instructions a cell
-    // with them on a 2000 x 2000 grid).
+    // Row by row as slices, so that no index is checked per cell.
     for (j, row) in grid.blocked.chunks(grid.cols).enumerate() {
         let (done, rest) = out.split_at_mut((j + 1) * w);
         let (above, here) = (&done[j * w + 1..], &mut rest[1..w]);
@@ -233,8 +232,7 @@ impl Grid {
             }
             let area = cells.area();
             // Halved only where the box's obstacles are sparse, so that its halves' boxes may
-            // be free: in a maze, walls line every piece, and halving only added tests
-            // (a 512 x 512 maze's plan: 95 million instructions in these tests against 82).
+            // be free: in a maze, walls line every piece, and halving only added tests.
             let long = (b.x - a.x).abs().max((b.y - a.y).abs());
             let dense = long <= LONG && blocked * DENSE >= area;
             if long <= SHORT || dense || top + 2 > stack.len() {
@@ -314,7 +312,7 @@ impl Grid {
     /// [`Grid::pieces_clear`] for the segment between the centres of cells `a` and `b`
     /// (columns and rows; `r` under 0.49 cells), with the pieces' ends in fixed point: a
     /// box's cells are shifts, not the four `f64` floors and clamps a piece cost in
-    /// `pieces_clear` (a third of Theta*'s instructions on a 2000 x 2000 map). Halving
+    /// `pieces_clear` (a large share of Theta*'s time on large maps). Halving
     /// keeps the ends exact (multiples of 2^-FIX cells, FIX above the stack's depth), and
     /// the band measures the pieces it is given in `f64` exactly, so the verdict is the same.
     fn centre_pieces_clear(&self, a: (usize, usize), b: (usize, usize), r: f64) -> bool {
@@ -355,9 +353,8 @@ impl Grid {
             if blocked == 0 {
                 continue;
             }
-            // As in `pieces_clear` (its loop, in integers: sharing one generic loop with it
-            // cost Theta* 3 % more instructions on the Nav2 pair): short or dense pieces go
-            // to the band whole.
+            // As in `pieces_clear` (its loop, in integers: one generic loop shared with it
+            // was slower): short or dense pieces go to the band whole.
             let long = (x1 - x0).max(y1 - y0);
             let dense = long <= long_max && blocked * 8 >= cells.area();
             if long <= short || dense || top + 2 > stack.len() {
@@ -420,10 +417,9 @@ impl Grid {
     /// cell is clear; a small one (up to 16 cells across, or 2 once cut), or one whose box
     /// has a blocked cell in 8 or more, goes to the band test; others are cut in two at
     /// the middle of their longest side. The two halves fill the triangle, so it is clear
-    /// iff both are. The colony's fans over a straight run cross open ground on a 2000 x
-    /// 2000 map: its colony 207 -> 178 million instructions on a pair 56 m apart. Where
-    /// boxes are dense at every size (city blocks) the band takes the triangle whole:
-    /// halving there too cost Berlin_0_256's colony a third more.
+    /// iff both are. The colony's fans over a straight run cross open ground on large
+    /// maps, where halving pays. Where boxes are dense at every size (city blocks) the band
+    /// takes the triangle whole: halving there only adds tests.
     fn triangle_pieces_clear(&self, t: [P; 3]) -> bool {
         let bounds = |t: &[P; 3]| {
             let (mut lo, mut hi) = (t[0], t[0]);
@@ -550,7 +546,7 @@ fn walk_decides(len: f64, r: f64) -> bool {
 }
 
 /// `x.floor()` as an integer without the library call that `floor` is on x86-64 without
-/// SSE 4.1 (it was 5 % of a plan's instructions on a city map).
+/// SSE 4.1 (measurable on city maps).
 #[inline]
 fn floor(x: f64) -> i64 {
     let t = x as i64;

@@ -238,8 +238,8 @@ impl Grid {
 
     /// On a [cell-exact](Grid::is_cell_exact) grid, the grid of cells `k` times the side
     /// (`k` even) that [`Grid::resampled`] would rasterise, from this grid's cells alone,
-    /// without measuring a collider (the corridor's coarse grid of a 2000 x 2000 map: 194
-    /// million instructions rasterised).
+    /// without measuring a collider (rasterising the corridor's coarse grid of a large map
+    /// again is costly).
     ///
     /// A coarse centre is a corner of this grid's cells. It is blocked where it touches an
     /// obstacle: one of the four cells round it is blocked, or it is on the border. Its

@@ -27,8 +27,8 @@ type Span = ((usize, usize), (usize, usize));
 
 /// Side, in blocks, of the tiles whose block lists are built on first use: a plan that
 /// asks for a few first contacts on a 2000 x 2000 map visits a few tiles, where listing
-/// every block's colliders took 101 million instructions (a maze's plan, which visits them
-/// all, pays the same as listing them at once).
+/// every block's colliders cost a large share of the plan (a maze's plan, which visits
+/// them all, pays the same as listing them at once).
 const TILE: usize = 32;
 
 /// The static colliders by block.

@@ -187,8 +187,7 @@ pub struct Obstacle {
 /// polygon's edge nearly parallel it reports an intersection where there is a gap (seen: a
 /// 20-unit segment 0.0017 clear of a triangle's edge; the distance gives the gap right).
 /// Keeping its "no" and checking each "yes" by the distance cost more than the distance
-/// alone (the shipped zigzag world's plan: the capsule tests 17.9 against 8.2 million
-/// instructions, the same path).
+/// alone, for the same path.
 pub fn capsule_meets(co: &Collider, a: Vec2, b: Vec2, r: f64) -> bool {
     if a.distance_squared(b) < 1e-12 {
         return true;
