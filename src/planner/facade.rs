@@ -312,6 +312,25 @@ mod tests {
         let raised = Budget::unlimited().with_cancel(Arc::new(AtomicBool::new(true)));
         let r = planner.run_with(s, g, &raised, None).report;
         assert!(r.time_limited, "{r:?}");
+        // Said as a cancel, not as a time limit of 0 s.
+        assert!(
+            r.notes
+                .iter()
+                .chain(&r.reason)
+                .any(|n| n.contains("cancelled")),
+            "{:?} {:?}",
+            r.notes,
+            r.reason
+        );
+        assert!(
+            !r.notes
+                .iter()
+                .chain(&r.reason)
+                .any(|n| n.contains("time limit of")),
+            "{:?} {:?}",
+            r.notes,
+            r.reason
+        );
         assert!(r.iterations.len() <= 1, "{}", r.iterations.len());
         // Raised by another thread while the colony runs: it stops with the best path so
         // far, which passed the exact gate like any other.

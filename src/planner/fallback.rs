@@ -151,9 +151,12 @@ impl<'a> Ladder<'a> {
             }
             let remaining = budget.remaining_s();
             if budget.spent() {
-                return Rung::Undecided(format!(
-                    "the time limit stopped the search before a finer grid of cell {cell}"
-                ));
+                let by = if budget.cancelled() {
+                    "the plan was cancelled"
+                } else {
+                    "the time limit stopped the search"
+                };
+                return Rung::Undecided(format!("{by} before a finer grid of cell {cell}"));
             }
             let refined = self.grid.resampled(self.world, cell);
             self.tried.push(cell);

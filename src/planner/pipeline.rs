@@ -401,7 +401,11 @@ pub(crate) fn gate_route(
     Some(match repaired {
         Some(route) => Record::Repaired { why, route },
         None => Record::Rejected {
-            reason: if timed_out {
+            reason: if timed_out && budget.cancelled() {
+                format!(
+                    "{why}, and the plan was cancelled before the exact-edge grid A* that replaces it found one"
+                )
+            } else if timed_out {
                 format!("{why}, and the time limit stopped the exact-edge grid A* that replaces it")
             } else {
                 format!("{why}, and the exact-edge grid A* found no path that keeps it")

@@ -42,6 +42,8 @@ pub struct ColonyRun {
     pub fell_back_to_all8: bool,
     /// The time limit it ran under, s (for the note).
     pub time_limit: Option<f64>,
+    /// What stopped it was the budget's cancel flag, not the clock.
+    pub cancelled: bool,
     /// Its probe iterations (for the note).
     pub probe_iterations: usize,
 }

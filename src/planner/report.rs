@@ -339,7 +339,12 @@ impl PlanReport {
         self.time_limited = run.time_limited;
         self.colony_ms = Some(run.elapsed_ms);
         self.stagnated = run.stagnated;
-        if run.time_limited {
+        if run.cancelled {
+            self.notes.push(format!(
+                "cancelled after {} iterations; the best path found by then",
+                run.iterations.len()
+            ));
+        } else if run.time_limited {
             self.notes.push(format!(
                 "time limit of {} s reached after {} iterations; the best path found by then",
                 run.time_limit.unwrap_or(0.0),

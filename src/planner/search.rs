@@ -174,6 +174,7 @@ impl GlobalPlanner for Haco<'_> {
             warm_started,
             fell_back_to_all8: out.fell_back_to_all8,
             time_limit: self.config.time_limit,
+            cancelled: out.time_limited && budget.cancelled(),
             probe_iterations: self.config.probe_iterations,
         })));
         let found = match out.best.clone() {
@@ -187,7 +188,7 @@ impl GlobalPlanner for Haco<'_> {
                 match rescued {
                     Some(pts) => Found::Route(pts),
                     None => Found::Nothing {
-                        why: no_path_reason(self.config, problem, &out, timed_out),
+                        why: no_path_reason(self.config, problem, &out, (timed_out, budget)),
                         timed_out,
                     },
                 }
@@ -250,9 +251,15 @@ fn no_path_reason(
     config: &HacoConfig,
     problem: &Problem,
     out: &ColonyOutcome,
-    fallback_timed_out: bool,
+    (fallback_timed_out, budget): (bool, &Budget),
 ) -> String {
-    if fallback_timed_out {
+    if fallback_timed_out && budget.cancelled() {
+        format!(
+            "the plan was cancelled before any path was found (the ants found none in {} \
+             iterations, and the exact-edge grid A* was stopped)",
+            out.stats.len()
+        )
+    } else if fallback_timed_out {
         format!(
             "the time limit of {} s ran out before any path was found (the ants found \
              none in {} iterations, and the exact-edge grid A* was stopped by the limit)",
