@@ -143,6 +143,16 @@ pub(crate) struct RawRobot {
     max_wheel_accel: Option<Spanned<f64>>,
     start_heading_deg: Option<Spanned<f64>>,
     sensor: Option<Spanned<RawSensor>>,
+    footprint: Option<Spanned<RawFootprint>>,
+    footprint_padding: Option<Spanned<f64>>,
+}
+
+/// `footprint = [[x, y], ...]`, or Nav2's string form `"[[x, y], ...]"`.
+#[derive(Deserialize)]
+#[serde(untagged)]
+pub(crate) enum RawFootprint {
+    Points(Vec<Xy>),
+    Text(String),
 }
 
 #[derive(Deserialize)]
@@ -480,6 +490,44 @@ pub(crate) fn robot_into(ctx: &Ctx, r: &RawRobot, robot: &mut RobotSpec) -> Resu
     if let Some(sn) = &r.sensor {
         robot.sensor = Some(sensor(ctx, sn)?);
     }
+    footprint_into(ctx, r, robot)
+}
+
+/// `footprint` and `footprint_padding` (issue #35): a footprint replaces the disc (its
+/// radius becomes the disc round it); giving `radius` too is refused, as is a padding
+/// without a footprint.
+fn footprint_into(ctx: &Ctx, r: &RawRobot, robot: &mut RobotSpec) -> Result<()> {
+    let padding = match &r.footprint_padding {
+        Some(v) => ctx.finite_nonneg(v, "robot.footprint_padding")?,
+        None => 0.0,
+    };
+    let Some(f) = &r.footprint else {
+        if let Some(v) = &r.footprint_padding {
+            return Err(ctx.err(
+                v.span(),
+                "robot.footprint_padding: pads a footprint; give `footprint = [[x, y], ...]` \
+                 too (or grow `radius`)",
+            ));
+        }
+        if r.radius.is_some() {
+            robot.footprint = None;
+        }
+        return Ok(());
+    };
+    if r.radius.is_some() {
+        return Err(ctx.err(
+            f.span(),
+            "robot.footprint: give either `radius` (a round robot) or `footprint`, not both",
+        ));
+    }
+    let points = match f.get_ref() {
+        RawFootprint::Points(p) => p.iter().map(|&Xy([x, y])| Vec2::new(x, y)).collect(),
+        RawFootprint::Text(t) => super::parse_points(t)
+            .map_err(|why| ctx.err(f.span(), format!("robot.footprint: {why}")))?,
+    };
+    let fp = super::Footprint::polygon(&points, padding)
+        .map_err(|why| ctx.err(f.span(), format!("robot.footprint: {why}")))?;
+    *robot = std::mem::take(robot).with_footprint(fp);
     Ok(())
 }
 

@@ -8,8 +8,11 @@ pub(crate) mod blocks;
 mod convex;
 pub mod dynamic;
 pub mod file;
+mod footprint;
+pub mod motion;
 
 pub use dynamic::{Knowledge, Motion, MoverMode, MoverSpec, SensorSpec};
+pub use footprint::{Footprint, MAX_FOOTPRINT_POINTS, parse_points};
 
 use std::path::Path;
 
@@ -42,6 +45,10 @@ pub struct RobotSpec {
     /// The range sensor (`[robot.sensor]`), and with it what the robot knows; `None`: no
     /// sensor, global knowledge.
     pub sensor: Option<SensorSpec>,
+    /// The robot's outline (`footprint`, issue #35); `None`: the disc of `radius`. With a
+    /// footprint, `radius` is the disc round it (its circumscribed radius), so that a stage
+    /// that checks the disc stays safe for the footprint.
+    pub footprint: Option<Footprint>,
 }
 
 impl RobotSpec {
@@ -78,8 +85,19 @@ impl RobotSpec {
         Ok(RobotSpec {
             radius: radius.unwrap_or(self.radius),
             safety: safety.unwrap_or(self.safety),
+            // A radius given replaces the footprint: the robot is that disc.
+            footprint: self.footprint.clone().filter(|_| radius.is_none()),
             ..self.clone()
         })
+    }
+
+    /// This robot with the body `fp`; its `radius` becomes the disc round the footprint.
+    pub fn with_footprint(self, fp: Footprint) -> Self {
+        RobotSpec {
+            radius: fp.circumscribed_radius(),
+            footprint: Some(fp),
+            ..self
+        }
     }
 
     /// The checks a world file's `[robot]` table gets, for a robot built in code: radius
@@ -335,7 +353,7 @@ pub const MAX_EXTENT_OF_SIZE: f64 = TOLERANCE_OF_SIZE * (1u64 << 53) as f64;
 /// gets a warning.
 pub const WARN_EXTENT_OF_SIZE: f64 = 65_536.0;
 
-const BORDER_TAG: u128 = u128::MAX;
+pub(crate) const BORDER_TAG: u128 = u128::MAX;
 /// Movers' colliders are tagged `MOVER_TAG + k`.
 const MOVER_TAG: u128 = 1 << 64;
 
@@ -1130,7 +1148,7 @@ pub(crate) fn collider_for(shape: &Shape) -> Option<ColliderBuilder> {
 /// the polygon had clearance), so the slivers are added back as exact triangles. A hull
 /// parry refuses altogether (a sliver, a many-sided arc) is a fan of triangles; only
 /// triangles of zero area are dropped.
-fn part_shapes(piece: &[Vec2]) -> Vec<SharedShape> {
+pub(crate) fn part_shapes(piece: &[Vec2]) -> Vec<SharedShape> {
     // A convex piece of many vertices is cut in halves along a chord, recursively, down to
     // pieces of at most 64: a support point is a scan of all vertices, and the grid asks for
     // one per cell (a 20,000-gon took seconds); halves, not a fan, so the parts' boxes

@@ -1,0 +1,579 @@
+//! Exact checks of a footprint's motion (issue #35): translation and rotation together,
+//! never sampling alone.
+//!
+//! A [`Move`] takes the robot from one [`Pose`] to the next, position and heading linear in
+//! time (a straight drive, a turn in place, or both at once as a path with its own headings
+//! may ask). Two checks, both exact:
+//! - **at a fixed heading** the region a convex piece sweeps is the convex hull of the piece
+//!   at the two ends, so one distance query per piece and nearby collider answers "does it
+//!   come within the margin"; parry's linear shape cast gives the first contact;
+//! - **where the heading changes**, conservative advancement: no point of the footprint moves
+//!   faster than `|Δp| + R |Δθ|` (R the circumscribed radius), so the distance to a collider
+//!   cannot fall by more than that per unit of time; the next time tried is the current one
+//!   plus the distance left over the margin divided by that speed. A collider is never
+//!   stepped over; a contact is found to within the world's tolerance
+//!   ([`World::tolerance`]), the exactness contract of every other check.
+//!
+//! The border is measured from the world's box (as [`World::border_distance`]): the nearest
+//! point of a polygon to a side is a corner, so the corners' distances are the footprint's.
+
+use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
+use rapier2d::parry::query::{self, ShapeCastOptions};
+use rapier2d::parry::shape::SharedShape;
+use rapier2d::prelude::ColliderHandle;
+
+use super::{BORDER_TAG, Footprint, World};
+use crate::math::{Pose2, Vec2};
+
+/// Most distance evaluations one conservative advancement makes before it calls the move a
+/// contact (a graze closer than the tolerance over a long turn); reported as such.
+pub const MAX_ADVANCE_STEPS: usize = 100_000;
+
+/// Where the robot is and which way it faces: x, y and yaw (radians, counter-clockwise from +x).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// The point the path describes (the footprint's origin), world coordinates.
+    pub at: Vec2,
+    /// Heading, radians.
+    pub yaw: f64,
+}
+
+impl Pose {
+    /// The pose at `at` facing `yaw`.
+    pub fn new(at: Vec2, yaw: f64) -> Self {
+        Pose { at, yaw }
+    }
+
+    /// As rapier's pose.
+    pub fn to_pose2(self) -> Pose2 {
+        Pose2::new(self.at, self.yaw)
+    }
+
+    /// `[x, y, yaw]`, as reports write it.
+    pub fn to_triple(self) -> [f64; 3] {
+        [self.at.x, self.at.y, self.yaw]
+    }
+}
+
+/// One motion between two poses, position and heading linear in time `t` in [0, 1]. The
+/// turn is `to.yaw - from.yaw` as given: callers that want the shorter way round give it so
+/// ([`moves_of`] does).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Move {
+    /// Where it starts.
+    pub from: Pose,
+    /// Where it ends.
+    pub to: Pose,
+}
+
+impl Move {
+    /// The pose at time `t`.
+    pub fn at(&self, t: f64) -> Pose {
+        Pose {
+            at: self.from.at + (self.to.at - self.from.at) * t,
+            yaw: self.from.yaw + (self.to.yaw - self.from.yaw) * t,
+        }
+    }
+
+    /// Whether the heading changes along it.
+    pub fn turns(&self) -> bool {
+        self.to.yaw != self.from.yaw
+    }
+
+    /// The fastest any point of `fp` moves, world units per unit of `t`.
+    fn speed_bound(&self, fp: &Footprint) -> f64 {
+        self.from.at.distance(self.to.at)
+            + fp.circumscribed_radius() * (self.to.yaw - self.from.yaw).abs()
+    }
+}
+
+/// The heading rule for a path without headings (issue #35, said in reports): the robot
+/// faces along each segment and turns in place at the corners, the shorter way round; a
+/// corner where it turns appears once per heading. `start_yaw`, when given, is a turn in
+/// place at the first point before the first segment; repeated points are skipped.
+pub fn poses_of(points: &[Vec2], start_yaw: Option<f64>) -> Vec<Pose> {
+    let mut out: Vec<Pose> = Vec::with_capacity(2 * points.len());
+    let mut yaw: Option<f64> = start_yaw;
+    if let (Some(y), Some(&p)) = (yaw, points.first()) {
+        out.push(Pose::new(p, y));
+    }
+    for w in points.windows(2) {
+        let d = w[1] - w[0];
+        if d.length_squared() <= 1e-24 * (1.0 + w[0].length_squared()) {
+            continue;
+        }
+        let along = d.y.atan2(d.x);
+        let along = match yaw {
+            // Unwrapped to the shorter turn from the heading before.
+            Some(y) => y + wrap(along - y),
+            None => along,
+        };
+        if yaw != Some(along) {
+            out.push(Pose::new(w[0], along));
+        }
+        out.push(Pose::new(w[1], along));
+        yaw = Some(along);
+    }
+    if out.is_empty()
+        && let Some(&p) = points.first()
+    {
+        out.push(Pose::new(p, start_yaw.unwrap_or(0.0)));
+    }
+    out
+}
+
+/// `a` wrapped into (-pi, pi].
+pub fn wrap(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    let r = a.rem_euclid(t);
+    if r > std::f64::consts::PI { r - t } else { r }
+}
+
+/// The moves between successive poses, each turning the shorter way round.
+pub fn moves_of(poses: &[Pose]) -> Vec<Move> {
+    if let [p] = poses {
+        return vec![Move { from: *p, to: *p }];
+    }
+    poses
+        .windows(2)
+        .map(|w| Move {
+            from: w[0],
+            to: Pose::new(w[1].at, w[0].yaw + wrap(w[1].yaw - w[0].yaw)),
+        })
+        .collect()
+}
+
+/// A collider the footprint comes within the margin of along a move.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MoveHit {
+    /// The collider; `None` for the world's border.
+    pub collider: Option<ColliderHandle>,
+    /// Time of the first contact along the move, in [0, 1].
+    pub t: f64,
+    /// The robot's pose then.
+    pub pose: Pose,
+    /// The point of the obstacle touched first.
+    pub point: Vec2,
+    /// How far the footprint reaches inside the margin: margin minus the distance at the
+    /// deepest pose checked (exact for moves at a fixed heading; for turns the deepest of the
+    /// first contact, the move's end and its middle).
+    pub depth: f64,
+}
+
+/// The footprint's convex pieces placed at `pose`, as parry shapes (each piece exactly,
+/// corners parry's convex polygon would drop kept as triangles).
+fn placed_shapes(fp: &Footprint, pose: Pose) -> Vec<SharedShape> {
+    let p = pose.to_pose2();
+    fp.pieces()
+        .iter()
+        .flat_map(|piece| {
+            let pts: Vec<Vec2> = piece.iter().map(|&v| p * v).collect();
+            super::part_shapes(&pts)
+        })
+        .collect()
+}
+
+/// The footprint's distance to the collider `h` at `pose` (0 when they overlap).
+fn distance_at(world: &World, fp: &Footprint, pose: Pose, h: ColliderHandle) -> f64 {
+    let co = &world.physics.colliders[h];
+    placed_shapes(fp, pose)
+        .iter()
+        .map(|s| {
+            query::distance(&Pose2::IDENTITY, s.as_ref(), co.position(), co.shape())
+                .map_or(0.0, |d| d.distance)
+        })
+        .fold(f64::MAX, f64::min)
+}
+
+/// The footprint's distance to the border at `pose` (negative when a corner is outside).
+fn border_at(world: &World, fp: &Footprint, pose: Pose) -> f64 {
+    let p = pose.to_pose2();
+    fp.outline()
+        .iter()
+        .map(|&v| world.border_distance(p * v))
+        .fold(f64::MAX, f64::min)
+}
+
+impl World {
+    /// Every collider (and the border) that `fp` comes within `margin` of along `m`, with
+    /// the first contact and the depth: exact (see the module docs), so an empty answer
+    /// means the footprint keeps more than `margin` minus [`World::tolerance`] from
+    /// everything at every instant of the move.
+    pub fn footprint_hits(&self, fp: &Footprint, m: &Move, margin: f64) -> Vec<MoveHit> {
+        let mut out = Vec::new();
+        let eps = self.tolerance();
+        for h in self.candidates(fp, m, margin) {
+            let hit = if m.turns() {
+                self.turning_hit(fp, m, margin, eps, h)
+            } else {
+                self.straight_hit(fp, m, margin, h)
+            };
+            out.extend(hit);
+        }
+        // The border: every corner's distance to the box.
+        let f = |t: f64| border_at(self, fp, m.at(t));
+        let first = if m.turns() {
+            advance(&f, m.speed_bound(fp), margin, eps)
+        } else {
+            // At a fixed heading each corner's distance to a side is linear in t.
+            linear_first(self, fp, m, margin)
+        };
+        if let Some(t) = first {
+            let pose = m.at(t);
+            let depth = [t, 0.5 * (t + 1.0), 1.0]
+                .iter()
+                .map(|&s| margin - f(s))
+                .fold(f64::MIN, f64::max);
+            out.push(MoveHit {
+                collider: None,
+                t,
+                pose,
+                point: self.nearest_border_point(fp, pose),
+                depth: depth.max(0.0),
+            });
+        }
+        out
+    }
+
+    /// The smallest distance from `fp` to any collider or the border along `m`, and the time
+    /// it occurs: exact at a fixed heading; within [`World::tolerance`] where it turns.
+    pub fn footprint_clearance(&self, fp: &Footprint, m: &Move) -> (f64, f64) {
+        let eps = self.tolerance();
+        let lip = m.speed_bound(fp);
+        // Only colliders within the move's end clearances can be nearest.
+        let bound = [0.0, 1.0]
+            .iter()
+            .map(|&t| self.footprint_distance(fp, m.at(t)))
+            .fold(f64::MAX, f64::min);
+        let mut best = (bound, 0.0);
+        for t in [0.0, 1.0] {
+            let d = self.footprint_distance(fp, m.at(t));
+            if d < best.0 {
+                best = (d, t);
+            }
+        }
+        let cand = self.candidates(fp, m, bound);
+        let f = |t: f64| {
+            let pose = m.at(t);
+            cand.iter()
+                .map(|&h| distance_at(self, fp, pose, h))
+                .fold(border_at(self, fp, pose), f64::min)
+        };
+        if m.turns() || !cand.is_empty() {
+            let (d, t) = lipschitz_min(&f, lip, eps);
+            if d < best.0 {
+                best = (d, t);
+            }
+        }
+        (best.0.max(0.0), best.1)
+    }
+
+    /// The footprint's distance to the nearest collider or the border at `pose` (0 when it
+    /// touches one).
+    pub fn footprint_distance(&self, fp: &Footprint, pose: Pose) -> f64 {
+        let r = fp.circumscribed_radius();
+        let bound = self.clearance(pose.at).max(0.0) + r;
+        let aabb = Aabb::new(pose.at, pose.at).loosened(bound + 1e-9);
+        self.query()
+            .intersect_aabb_conservative(aabb)
+            .filter(|(_, co)| co.user_data != BORDER_TAG)
+            .map(|(h, _)| distance_at(self, fp, pose, h))
+            .fold(border_at(self, fp, pose), f64::min)
+            .max(0.0)
+    }
+
+    /// Colliders (border slabs apart) whose boxes come within `margin` of the region the
+    /// footprint can reach along `m`.
+    fn candidates(&self, fp: &Footprint, m: &Move, margin: f64) -> Vec<ColliderHandle> {
+        let reach = if m.turns() {
+            let r = fp.circumscribed_radius();
+            Aabb::new(m.from.at.min(m.to.at), m.from.at.max(m.to.at)).loosened(r)
+        } else {
+            let (a, b) = (m.from.to_pose2(), m.to.to_pose2());
+            let pts: Vec<Vec2> = fp.outline().iter().flat_map(|&v| [a * v, b * v]).collect();
+            Aabb::from_points(pts.iter().copied())
+        };
+        let aabb = reach.loosened(margin.max(0.0) + 1e-9);
+        self.query()
+            .intersect_aabb_conservative(aabb)
+            .filter(|(_, co)| co.user_data != BORDER_TAG)
+            .map(|(h, _)| h)
+            .collect()
+    }
+
+    /// At a fixed heading: the swept hull of each piece against `h`, the first contact by
+    /// parry's linear cast.
+    fn straight_hit(
+        &self,
+        fp: &Footprint,
+        m: &Move,
+        margin: f64,
+        h: ColliderHandle,
+    ) -> Option<MoveHit> {
+        let co = &self.physics.colliders[h];
+        let (a, b) = (m.from.to_pose2(), m.to.to_pose2());
+        let mut least = f64::MAX;
+        for piece in fp.pieces() {
+            let pts: Vec<Vec2> = piece.iter().flat_map(|&v| [a * v, b * v]).collect();
+            let hull = rapier2d::parry::transformation::convex_hull(&pts);
+            for s in super::part_shapes(&hull) {
+                let d = query::distance(&Pose2::IDENTITY, s.as_ref(), co.position(), co.shape())
+                    .map_or(0.0, |d| d.distance);
+                least = least.min(d);
+            }
+        }
+        if least > margin {
+            return None;
+        }
+        let depth = if least > 0.0 {
+            margin - least
+        } else {
+            // Overlapping: how deep at the deeper end or at the first contact.
+            margin
+                + self
+                    .penetration(fp, m.from, h)
+                    .max(self.penetration(fp, m.to, h))
+        };
+        let opts = ShapeCastOptions {
+            max_time_of_impact: 1.0,
+            target_distance: margin.max(0.0),
+            stop_at_penetration: true,
+            compute_impact_geometry_on_penetration: true,
+        };
+        let vel = m.to.at - m.from.at;
+        let t = placed_shapes(fp, m.from)
+            .iter()
+            .filter_map(|s| {
+                query::cast_shapes(
+                    &Pose2::IDENTITY,
+                    vel,
+                    s.as_ref(),
+                    co.position(),
+                    Vec2::ZERO,
+                    co.shape(),
+                    opts,
+                )
+                .ok()
+                .flatten()
+                .map(|hit| hit.time_of_impact)
+            })
+            .fold(f64::MAX, f64::min);
+        // The cast can miss a contact only the hull test saw (a graze at the margin): the
+        // pose nearest the collider along the move stands for it.
+        let t = if t <= 1.0 { t.clamp(0.0, 1.0) } else { 0.0 };
+        let pose = m.at(t);
+        Some(MoveHit {
+            collider: Some(h),
+            t,
+            pose,
+            point: self.touch_point(fp, pose, h),
+            depth: depth.max(0.0),
+        })
+    }
+
+    /// Where the heading changes: conservative advancement against `h`.
+    fn turning_hit(
+        &self,
+        fp: &Footprint,
+        m: &Move,
+        margin: f64,
+        eps: f64,
+        h: ColliderHandle,
+    ) -> Option<MoveHit> {
+        let f = |t: f64| distance_at(self, fp, m.at(t), h);
+        let t = advance(&f, m.speed_bound(fp), margin, eps)?;
+        let pose = m.at(t);
+        let depth = [t, 0.5 * (t + 1.0), 1.0]
+            .iter()
+            .map(|&s| {
+                let p = m.at(s);
+                let d = distance_at(self, fp, p, h);
+                if d > 0.0 {
+                    margin - d
+                } else {
+                    margin + self.penetration(fp, p, h)
+                }
+            })
+            .fold(f64::MIN, f64::max);
+        Some(MoveHit {
+            collider: Some(h),
+            t,
+            pose,
+            point: self.touch_point(fp, pose, h),
+            depth: depth.max(0.0),
+        })
+    }
+
+    /// How deep the footprint at `pose` reaches into `h` (0 when apart).
+    fn penetration(&self, fp: &Footprint, pose: Pose, h: ColliderHandle) -> f64 {
+        let co = &self.physics.colliders[h];
+        placed_shapes(fp, pose)
+            .iter()
+            .filter_map(|s| {
+                query::contact(&Pose2::IDENTITY, s.as_ref(), co.position(), co.shape(), 0.0)
+                    .ok()
+                    .flatten()
+                    .map(|c| (-c.dist).max(0.0))
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The point of `h` nearest the footprint at `pose`.
+    fn touch_point(&self, fp: &Footprint, pose: Pose, h: ColliderHandle) -> Vec2 {
+        let co = &self.physics.colliders[h];
+        let mut best = (f64::MAX, co.position().translation);
+        for s in placed_shapes(fp, pose) {
+            if let Ok(Some(c)) = query::contact(
+                &Pose2::IDENTITY,
+                s.as_ref(),
+                co.position(),
+                co.shape(),
+                f64::MAX,
+            ) && c.dist < best.0
+            {
+                best = (c.dist, c.point2);
+            }
+        }
+        best.1
+    }
+
+    /// The point of the border nearest the footprint's corners at `pose`.
+    fn nearest_border_point(&self, fp: &Footprint, pose: Pose) -> Vec2 {
+        let p = pose.to_pose2();
+        let lo = self.origin;
+        let hi = lo + Vec2::new(self.spec.width, self.spec.height);
+        let mut best = (f64::MAX, pose.at);
+        for &v in fp.outline() {
+            let c = p * v;
+            for (d, q) in [
+                (c.x - lo.x, Vec2::new(lo.x, c.y)),
+                (hi.x - c.x, Vec2::new(hi.x, c.y)),
+                (c.y - lo.y, Vec2::new(c.x, lo.y)),
+                (hi.y - c.y, Vec2::new(c.x, hi.y)),
+            ] {
+                if d < best.0 {
+                    best = (d, q);
+                }
+            }
+        }
+        best.1
+    }
+}
+
+/// At a fixed heading, the first time any corner comes within `margin` of the border (each
+/// corner's distance to each side is linear in t).
+fn linear_first(world: &World, fp: &Footprint, m: &Move, margin: f64) -> Option<f64> {
+    let (a, b) = (m.from.to_pose2(), m.to.to_pose2());
+    let mut first: Option<f64> = None;
+    for &v in fp.outline() {
+        let (da, db) = (world.border_distance(a * v), world.border_distance(b * v));
+        let t = if da <= margin {
+            0.0
+        } else if db <= margin {
+            // The least of four linear sides is concave: its first crossing is found by
+            // bisection on the exact distance (each step exact, 60 halvings).
+            let (mut lo, mut hi) = (0.0f64, 1.0f64);
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                let p = Pose2::new(m.at(mid).at, m.from.yaw) * v;
+                if world.border_distance(p) <= margin {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            hi
+        } else {
+            continue;
+        };
+        first = Some(first.map_or(t, |f: f64| f.min(t)));
+    }
+    first
+}
+
+/// Conservative advancement: the first `t` in [0, 1] where `f(t) <= margin + eps`, for an
+/// `f` that changes by at most `lip` per unit of t; `None` when there is none. After
+/// [`MAX_ADVANCE_STEPS`] the current time is called a contact (a graze within a few
+/// tolerances along the whole move): never a miss.
+fn advance(f: &dyn Fn(f64) -> f64, lip: f64, margin: f64, eps: f64) -> Option<f64> {
+    let mut t = 0.0;
+    for _ in 0..MAX_ADVANCE_STEPS {
+        let d = f(t);
+        if d <= margin + eps {
+            return Some(t);
+        }
+        if lip <= 0.0 {
+            return None;
+        }
+        if t >= 1.0 {
+            return None;
+        }
+        t = (t + (d - margin) / lip).min(1.0);
+    }
+    Some(t)
+}
+
+/// The least of `f` over [0, 1] to within `eps` (branch and bound with the Lipschitz
+/// constant `lip`), and where.
+fn lipschitz_min(f: &dyn Fn(f64) -> f64, lip: f64, eps: f64) -> (f64, f64) {
+    let (f0, f1) = (f(0.0), f(1.0));
+    let mut best = if f0 <= f1 { (f0, 0.0) } else { (f1, 1.0) };
+    // Intervals (a, b, f(a), f(b)); a lower bound over one is the meeting of the two cones.
+    let mut stack = vec![(0.0f64, 1.0f64, f0, f1)];
+    let mut evals = 0usize;
+    while let Some((a, b, fa, fb)) = stack.pop() {
+        let lower = 0.5 * (fa + fb) - 0.5 * lip * (b - a);
+        if lower >= best.0 - eps || evals > MAX_ADVANCE_STEPS {
+            continue;
+        }
+        let mid = 0.5 * (a + b);
+        let fm = f(mid);
+        evals += 1;
+        if fm < best.0 {
+            best = (fm, mid);
+        }
+        stack.push((a, mid, fa, fm));
+        stack.push((mid, b, fm, fb));
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_path_without_headings_faces_along_and_turns_at_corners() {
+        let pts = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.0, 1.0),
+        ];
+        let poses = poses_of(&pts, None);
+        let yaws: Vec<f64> = poses.iter().map(|p| p.yaw).collect();
+        let half = std::f64::consts::FRAC_PI_2;
+        assert_eq!(yaws, vec![0.0, 0.0, half, half]);
+        assert_eq!(poses[1].at, poses[2].at);
+        let moves = moves_of(&poses);
+        assert_eq!(moves.len(), 3);
+        assert!(!moves[0].turns() && moves[1].turns() && !moves[2].turns());
+        // A turn of 270 degrees one way is 90 the other.
+        let back = poses_of(
+            &[Vec2::ZERO, Vec2::new(-1.0, 0.0), Vec2::new(-1.0, -1.0)],
+            None,
+        );
+        let m = moves_of(&back);
+        assert!(((m[1].to.yaw - m[1].from.yaw).abs() - half).abs() < 1e-12);
+    }
+
+    #[test]
+    fn advancement_finds_the_first_dip_and_never_steps_over_it() {
+        // A narrow dip below the margin at t = 0.7, of slope 10.
+        let f = |t: f64| 1.0f64.min(10.0 * (t - 0.7).abs());
+        let t = advance(&f, 10.0, 0.05, 1e-9).expect("the dip is found");
+        assert!((t - 0.695).abs() < 1e-6, "{t}");
+        assert_eq!(advance(&|_| 1.0, 10.0, 0.5, 1e-9), None);
+        let (m, at) = lipschitz_min(&f, 10.0, 1e-9);
+        assert!(m < 1e-8 && (at - 0.7).abs() < 1e-8, "{m} at {at}");
+    }
+}
