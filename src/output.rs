@@ -186,6 +186,16 @@ fn tidy(v: &mut serde_json::Value) {
     }
 }
 
+/// A footprint's corners as a report prints them: `[[0.6, 0.3], [-0.6, 0.3], ...]`, each
+/// number as [`num`] writes it.
+pub fn corners(points: &[[f64; 2]]) -> String {
+    let each: Vec<String> = points
+        .iter()
+        .map(|[x, y]| format!("[{}, {}]", num(*x), num(*y)))
+        .collect();
+    format!("[{}]", each.join(", "))
+}
+
 /// A value computed in f64 as the text output prints it: 6 significant digits, trailing
 /// zeros dropped (`0.08`, not `0.080000006`, for a wheel base of 1.6 cells of 0.05).
 pub fn num(x: f64) -> String {

@@ -39,6 +39,7 @@ use rapier2d::prelude::ColliderHandle;
 use serde::Serialize;
 
 use crate::math::{Pose2, Vec2};
+use crate::world::motion::{Move, Pose};
 use crate::world::{ColliderTag, RobotSpec, World};
 
 /// At most this many entries of each list are kept in a report (the counts stay exact).
@@ -69,6 +70,11 @@ pub struct Checks {
     pub reject_duplicates: bool,
     /// Compute the exact optimum between the path's ends and the length ratio to it.
     pub optimum: bool,
+    /// The heading at each point (radians), as a path file with orientations gives them
+    /// ([`crate::path::PathFile::yaws`]); `None`: the robot faces along each segment and
+    /// turns in place at the corners ([`crate::world::motion::poses_of`]). Only a footprint
+    /// robot's check reads them (a disc is the same at every heading).
+    pub headings: Option<Vec<f64>>,
 }
 
 /// The default endpoint tolerance for the world file's own robot: pure pursuit's goal
@@ -127,6 +133,12 @@ pub struct Contact {
     pub obstacle: String,
     /// How far the disc reaches into the obstacle at its deepest along the segment.
     pub depth: f64,
+    /// A footprint robot's pose at the first touch, `[x, y, yaw]` (yaw in radians); null
+    /// for a disc.
+    pub pose: Option<[f64; 3]>,
+    /// Whether the touch is in a turn in place at point `segment` (a footprint robot's
+    /// rotation sweeping into the obstacle), not on the segment from it.
+    pub turning: bool,
 }
 
 /// The path's closest approach to an obstacle.
@@ -166,8 +178,16 @@ pub struct Validation {
     pub points: usize,
     /// Length of the path, world units.
     pub length: f64,
-    /// Robot radius the collision sweep used, world units.
+    /// Robot radius the collision sweep used, world units (a footprint robot's: the disc
+    /// round its footprint).
     pub radius: f64,
+    /// The footprint checked, `[[x, y], ...]` in the robot's frame (padding applied); null
+    /// for a round robot.
+    pub footprint: Option<Vec<[f64; 2]>>,
+    /// Where a footprint robot's headings came from: `given` (the path file's) or
+    /// `along_segments` (facing along each segment, turning in place at the corners); null
+    /// for a round robot.
+    pub headings: Option<&'static str>,
     /// Safety margin, world units: the warning sweep uses radius + safety.
     pub safety: f64,
     /// The start checked against, `[x, y]`: [`Checks::start`], else the world's.
@@ -355,8 +375,11 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
 
     // 3. Clearance: the swept disc of radius (a verdict) and radius + safety (a warning).
     let segments = segments_of(points);
-    let sweep = Sweep::along(world, &segments, radius, safety);
-    sweep.report(radius, safety, &mut found);
+    let sweep = match &v.robot.footprint {
+        None => Sweep::along(world, &segments, radius, safety),
+        Some(fp) => Sweep::of_footprint(world, fp, &footprint_moves(points, checks), safety),
+    };
+    sweep.report(radius, safety, v.robot.footprint.is_some(), &mut found);
     // Movers where they stand at t = 0: not obstacles of the static check (they move on),
     // but a path through one parked there is worth a warning (issue #41: it was silent).
     let movers_on_path = movers_met(world, &segments, radius);
@@ -393,6 +416,11 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
         points: n,
         length,
         radius,
+        footprint: v.robot.footprint.as_ref().map(|fp| fp.to_pairs()),
+        headings: v.robot.footprint.as_ref().map(|_| match checks.headings {
+            Some(_) => "given",
+            None => "along_segments",
+        }),
         safety,
         start: xy(start),
         goal: xy(goal),
@@ -567,12 +595,29 @@ impl Sweep {
 
     /// The first collision as a problem; else the first breach of the safety margin as a
     /// warning (a path that collides need not be told it is also too close).
-    fn report(&self, radius: f64, safety: f64, found: &mut Findings) {
+    fn report(&self, radius: f64, safety: f64, footprint: bool, found: &mut Findings) {
+        let more = |n: usize| {
+            if n > 1 {
+                format!("; {n} motions collide")
+            } else {
+                String::new()
+            }
+        };
         if let Some(c) = self.collisions.first() {
             let collision_count = self.collision_count;
-            found.problems.push((
-                Verdict::Collision,
-                format!(
+            let what = match (footprint, c.pose) {
+                (true, Some([x, y, yaw])) => format!(
+                    "collision: the footprint {} touches {} at [{:.3}, {:.3}] (the robot at \
+                     [{x:.3}, {y:.3}] facing {:.1} degrees), {:.3} deep{}",
+                    where_in(c),
+                    c.obstacle,
+                    c.point[0],
+                    c.point[1],
+                    yaw.to_degrees(),
+                    c.depth,
+                    more(collision_count)
+                ),
+                _ => format!(
                     "collision: segment {} touches {} at [{:.3}, {:.3}] (the robot's centre at \
                      [{:.3}, {:.3}]), {:.3} deep for radius {radius}{}",
                     c.segment,
@@ -588,19 +633,207 @@ impl Sweep {
                         String::new()
                     }
                 ),
-            ));
+            };
+            found.problems.push((Verdict::Collision, what));
         } else if let Some(c) = self.safety_violations.first() {
-            found.warnings.push(format!(
-                "within the safety margin: segment {} comes {:.3} closer to {} than radius + \
-                 safety = {} ({} segments)",
-                c.segment,
-                c.depth,
-                c.obstacle,
-                radius + safety,
-                self.safety_count
-            ));
+            found.warnings.push(if footprint {
+                format!(
+                    "within the safety margin: the footprint {} comes {:.3} closer to {} than \
+                     safety = {safety} ({} motions)",
+                    where_in(c),
+                    c.depth,
+                    c.obstacle,
+                    self.safety_count
+                )
+            } else {
+                format!(
+                    "within the safety margin: segment {} comes {:.3} closer to {} than radius + \
+                     safety = {} ({} segments)",
+                    c.segment,
+                    c.depth,
+                    c.obstacle,
+                    radius + safety,
+                    self.safety_count
+                )
+            });
         }
     }
+
+    /// Check 3 for a footprint robot: every motion (straight, turn in place, or both, see
+    /// [`footprint_moves`]) checked exactly with [`World::footprint_hits`] against margin 0
+    /// (a verdict) and `safety` (a warning); the clearance is the footprint's.
+    fn of_footprint(
+        world: &World,
+        fp: &crate::world::Footprint,
+        moves: &[FootprintMove],
+        safety: f64,
+    ) -> Self {
+        let (mut collision_count, mut collisions) = (0, Vec::new());
+        let (mut safety_count, mut safety_violations) = (0, Vec::new());
+        let mut nearest: Option<Nearest> = None;
+        let contact = |fm: &FootprintMove, hit: crate::world::motion::MoveHit| Contact {
+            segment: fm.index,
+            at: xy(hit.pose.at),
+            point: xy(hit.point),
+            obstacle: hit
+                .collider
+                .map_or_else(|| "border".into(), |h| world.label(h)),
+            depth: hit.depth,
+            pose: Some(hit.pose.to_triple()),
+            turning: fm.turning,
+        };
+        for fm in moves {
+            let touched = world.footprint_hits(fp, &fm.motion, 0.0);
+            if !touched.is_empty() {
+                collision_count += 1;
+                for hit in touched {
+                    if collisions.len() < MAX_LISTED {
+                        collisions.push(contact(fm, hit));
+                    }
+                }
+            }
+            if safety > 0.0 {
+                let close = world.footprint_hits(fp, &fm.motion, safety);
+                if !close.is_empty() {
+                    safety_count += 1;
+                    for hit in close {
+                        if safety_violations.len() < MAX_LISTED {
+                            safety_violations.push(contact(fm, hit));
+                        }
+                    }
+                }
+            }
+            let (clearance, t) = world.footprint_clearance(fp, &fm.motion);
+            if nearest.as_ref().is_none_or(|m| clearance < m.clearance) {
+                let pose = fm.motion.at(t);
+                nearest = Some(Nearest {
+                    segment: fm.index,
+                    at: xy(pose.at),
+                    obstacle: nearest_label(world, fp, pose),
+                    clearance,
+                });
+            }
+        }
+        // Within each list, the contacts in path order, the first contact of a motion first.
+        Sweep {
+            collision_count,
+            collisions,
+            safety_count,
+            safety_violations,
+            nearest,
+        }
+    }
+}
+
+/// "on segment 3" or "turning in place at point 3".
+fn where_in(c: &Contact) -> String {
+    if c.turning {
+        format!("turning in place at point {}", c.segment)
+    } else {
+        format!("on segment {}", c.segment)
+    }
+}
+
+/// The name of the collider (or `border`) nearest the footprint at `pose`.
+fn nearest_label(world: &World, fp: &crate::world::Footprint, pose: Pose) -> String {
+    let d = world.footprint_distance(fp, pose);
+    if world.border_distance(pose.at) - fp.circumscribed_radius() <= d {
+        let corners = fp.placed(&pose.to_pose2());
+        if corners
+            .iter()
+            .any(|&c| world.border_distance(c) <= d + world.tolerance())
+        {
+            return "border".into();
+        }
+    }
+    let single = crate::world::motion::Move {
+        from: pose,
+        to: pose,
+    };
+    world
+        .footprint_hits(fp, &single, d + world.tolerance())
+        .into_iter()
+        .find_map(|h| h.collider)
+        .map_or_else(|| "border".into(), |h| world.label(h))
+}
+
+/// One motion of a footprint robot along a path, and where in the path it is.
+struct FootprintMove {
+    /// The segment it drives along, or the point it turns at (`turning`).
+    index: usize,
+    /// Whether it turns in place at point `index`.
+    turning: bool,
+    motion: Move,
+}
+
+/// The motions a footprint robot makes along `points`: with [`Checks::headings`], from each
+/// pose straight to the next (position and heading together, segment `i` from point `i`);
+/// without, facing along each segment and turning in place at its corners, the shorter way
+/// round (the rule [`crate::world::motion::poses_of`] states). A single point is the robot
+/// standing there.
+fn footprint_moves(points: &[Vec2], checks: &Checks) -> Vec<FootprintMove> {
+    use crate::world::motion::{Pose as P, wrap};
+    if let Some(yaws) = checks
+        .headings
+        .as_deref()
+        .filter(|y| y.len() == points.len())
+    {
+        let poses: Vec<P> = points
+            .iter()
+            .zip(yaws)
+            .map(|(&p, &y)| P::new(p, y))
+            .collect();
+        return crate::world::motion::moves_of(&poses)
+            .into_iter()
+            .enumerate()
+            .map(|(i, motion)| FootprintMove {
+                index: i,
+                turning: motion.from.at == motion.to.at && motion.turns(),
+                motion,
+            })
+            .collect();
+    }
+    let mut out = Vec::new();
+    let mut yaw: Option<f64> = None;
+    for i in 0..points.len().saturating_sub(1) {
+        let (a, b) = (points[i], points[i + 1]);
+        let d = b - a;
+        if d.length_squared() <= 1e-24 * (1.0 + a.length_squared()) {
+            continue;
+        }
+        let along = d.y.atan2(d.x);
+        if let Some(y) = yaw {
+            let turn = wrap(along - y);
+            if turn != 0.0 {
+                out.push(FootprintMove {
+                    index: i,
+                    turning: true,
+                    motion: Move {
+                        from: P::new(a, y),
+                        to: P::new(a, y + turn),
+                    },
+                });
+            }
+        }
+        out.push(FootprintMove {
+            index: i,
+            turning: false,
+            motion: Move {
+                from: P::new(a, along),
+                to: P::new(b, along),
+            },
+        });
+        yaw = Some(along);
+    }
+    if out.is_empty() {
+        let p = P::new(points[0], 0.0);
+        out.push(FootprintMove {
+            index: 0,
+            turning: false,
+            motion: Move { from: p, to: p },
+        });
+    }
+    out
 }
 
 /// The warning for movers that stand on the path at t = 0 (the first named, with how many
@@ -808,6 +1041,8 @@ fn contacts(world: &World, seg: usize, a: Vec2, b: Vec2, r: f64) -> Vec<Contact>
                 point: xy(point),
                 obstacle: world.label(h),
                 depth: depth.max(0.0),
+                pose: None,
+                turning: false,
             }
         })
         .collect()
@@ -848,6 +1083,8 @@ fn border_contact(world: &World, seg: usize, a: Vec2, b: Vec2, r: f64) -> Contac
         obstacle: "border".into(),
         // Deepest at an end: the distance to the sides is least there.
         depth: (r - world.border_distance(a).min(world.border_distance(b))).max(0.0),
+        pose: None,
+        turning: false,
     }
 }
 

@@ -65,6 +65,18 @@ pub struct ValidateArgs {
     /// The safety margin, reported separately from collisions [default: the world's].
     #[arg(long, help_heading = "Robot")]
     pub safety: Option<f64>,
+    /// The robot's outline in its frame (x forward, y left), Nav2's form:
+    /// "[[0.6, 0.3], [0.6, -0.3], [-0.6, -0.3], [-0.6, 0.3]]" [default: the world's].
+    #[arg(
+        long,
+        value_name = "[[X, Y], ...]",
+        conflicts_with = "radius",
+        help_heading = "Robot"
+    )]
+    pub footprint: Option<String>,
+    /// Nav2's footprint_padding: each corner moved out by this in x and y [default: 0].
+    #[arg(long, value_name = "D", requires = "footprint", help_heading = "Robot")]
+    pub footprint_padding: Option<f64>,
     /// Print one JSON document (every path's report and a summary) instead of text.
     #[arg(long, help_heading = "Output")]
     pub json: bool,
@@ -131,6 +143,15 @@ fn load(args: &ValidateArgs) -> Result<(World, RobotSpec, bool)> {
         .robot
         .overridden(args.radius, args.safety)
         .map_err(|e| e.in_file(file))?;
+    let robot = match &args.footprint {
+        None => robot,
+        Some(text) => {
+            let fp =
+                antnav::world::Footprint::parse_nav2(text, args.footprint_padding.unwrap_or(0.0))
+                    .map_err(|why| Error::input(format!("--footprint: {why}")))?;
+            robot.with_footprint(fp)
+        }
+    };
     // Moving AI and ROS maps name no start or goal: the endpoints are checked only when given.
     let has_endpoints = !matches!(
         kind,
@@ -217,6 +238,7 @@ fn validate_file(
         min_segment: args.min_segment,
         reject_duplicates: args.reject_duplicates,
         optimum: !args.no_optimum,
+        headings: None,
     };
     let unknown_start = !has_endpoints && args.start.is_none();
     let unknown_goal = !has_endpoints && args.goal.is_none();
@@ -355,14 +377,24 @@ fn print_row(r: &Row) {
         .as_ref()
         .map(|m| format!(" at [{:.3}, {:.3}] to {}", m.at[0], m.at[1], m.obstacle))
         .unwrap_or_default();
+    let body = match (&v.footprint, v.headings) {
+        (Some(fp), rule) => format!(
+            "footprint {}, headings {}",
+            antnav::output::corners(fp),
+            match rule {
+                Some("given") => "from the file",
+                _ => "along each segment, turning in place at corners",
+            }
+        ),
+        (None, _) => format!("radius {}", v.radius),
+    };
     outln!(
-        "  {} points ({}), length {:.3}{ratio}; min clearance {:.3}{at} (radius {}, safety {}); \
+        "  {} points ({}), length {:.3}{ratio}; min clearance {:.3}{at} ({body}, safety {}); \
          start off by {:.3}, goal by {:.3}; sharpest turn {:.1} deg",
         v.points,
         r.format,
         v.length,
         v.min_clearance,
-        v.radius,
         v.safety,
         v.start_offset,
         v.goal_offset,

@@ -219,7 +219,19 @@ impl<'w> Planner<'w> {
             config: &self.config,
             grid_ms: if first { self.grid_ms } else { 0.0 },
         };
-        pipeline::plan(&cx, (start, goal), budget, memory)
+        let mut result = pipeline::plan(&cx, (start, goal), budget, memory);
+        if let Some(fp) = &self.robot.footprint {
+            super::footprint::finish(
+                self.world,
+                &self.robot,
+                fp,
+                &self.config,
+                (start, goal),
+                budget,
+                &mut result,
+            );
+        }
+        result
     }
 
     /// The robot every query plans for.
@@ -254,7 +266,9 @@ impl<'w> Planner<'w> {
             Error::Input { what, .. } => what,
             other => other.to_string(),
         };
-        let inflation = self.robot.inflation();
+        // A footprint robot's ends need room for the disc inside it (the disc round it is
+        // stage 1's robot only; see `super::footprint`).
+        let inflation = self.robot.end_inflation();
         self.world
             .check_endpoint_for(start, "start", inflation)
             .map_err(|e| NoPath::StartBlocked(text(e)))?;

@@ -13,6 +13,7 @@ pub mod corridor;
 mod distance_field;
 mod facade;
 mod fallback;
+pub mod footprint;
 pub(crate) mod gaps;
 pub(crate) mod haco;
 mod los;

@@ -148,6 +148,13 @@ pub struct PlanReport {
     /// Every colony setting the plan ran with (defaults, preset and flags applied), so a
     /// run can be repeated and a preset checked.
     pub config: Option<HacoConfig>,
+    /// `[x, y, yaw]` for every point of `path` (yaw in radians): the heading the robot has
+    /// there, facing along each segment; where it turns in place, the point appears once per
+    /// heading (issue #35).
+    pub poses: Vec<[f64; 3]>,
+    /// A footprint robot's plan: the footprint, the stage that gave the path and the
+    /// footprint's clearance ([`super::footprint`]); null for a round robot.
+    pub footprint: Option<super::footprint::FootprintReport>,
     /// Line-of-sight tests, and how many needed a parry query. Diagnostics only: with
     /// parallel ants two threads may both fill the same cache entry, so these can differ by a
     /// few between identical runs, and they are not printed in the JSON.
@@ -419,6 +426,16 @@ impl PlanReport {
         self.length = Some(route.length);
         self.min_clearance = Some(route.clearance);
         self.path = Path::new(route.points.clone());
+        self.set_poses();
+    }
+
+    /// `poses` from `path` (the heading rule of [`crate::world::motion::poses_of`]); a
+    /// caller that changes `path` calls it again.
+    pub fn set_poses(&mut self) {
+        self.poses = crate::world::motion::poses_of(&self.path.points, None)
+            .into_iter()
+            .map(|p| p.to_triple())
+            .collect();
     }
 
     /// The JSON's flags from the outcome: one source of truth.
@@ -503,6 +520,8 @@ impl PlanReport {
             no_path_proven: false,
             refused: false,
             config: colony.then(|| config.clone()),
+            poses: Vec::new(),
+            footprint: None,
             ants: if colony { config.ants } else { 0 },
             random_ants: if colony { config.random_count() } else { 0 },
             iterations: Vec::new(),

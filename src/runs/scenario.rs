@@ -679,6 +679,7 @@ impl<'e> ScenarioHook<'e> {
                     r2.report.plan_ms += r.report.search_ms;
                     r2.report.path.points.insert(0, start);
                     r2.report.length = Some(r2.report.path.length());
+                    r2.report.set_poses();
                     r2.report.start = [start.x, start.y];
                     r = r2;
                 }

@@ -67,6 +67,16 @@ impl RobotSpec {
         self.radius + self.safety
     }
 
+    /// How far a start or goal must keep from every collider: radius + safety, or for a
+    /// footprint robot the disc inside the footprint + safety (the disc round it need not
+    /// fit there: a long robot may end in a narrow aisle; the planner checks the footprint).
+    pub fn end_inflation(&self) -> f64 {
+        match &self.footprint {
+            Some(fp) => fp.inscribed_radius() + self.safety,
+            None => self.inflation(),
+        }
+    }
+
     /// This robot with the `--radius` and `--safety` flags' values where given, checked as
     /// the flags are (finite, >= 0, at most the largest length a file may give; the error
     /// names the flag): the robot a run or a plan is given as a value (issue #34), the
@@ -1045,7 +1055,7 @@ impl World {
 
     /// A start or goal must lie in the world and keep `radius + safety` from every obstacle.
     pub fn check_endpoint(&self, p: Vec2, field: &str) -> Result<()> {
-        self.check_endpoint_for(p, field, self.inflation())
+        self.check_endpoint_for(p, field, self.spec.robot.end_inflation())
     }
 
     /// [`World::check_endpoint`] for a disc grown to `inflation` (a robot other than the

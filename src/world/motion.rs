@@ -235,37 +235,112 @@ impl World {
         out
     }
 
+    /// Whether `fp` keeps more than `margin` from every collider and the border along `m`:
+    /// [`World::footprint_hits`] is empty, answered with the first contact found (and with
+    /// one distance query where the disc round the footprint is clear).
+    pub fn footprint_clear(&self, fp: &Footprint, m: &Move, margin: f64) -> bool {
+        let r = fp.circumscribed_radius();
+        let eps = self.tolerance();
+        let line = if m.from.at == m.to.at {
+            self.clearance(m.from.at)
+        } else {
+            self.segment_clearance(m.from.at, m.to.at)
+        };
+        if line > r + margin + eps {
+            return true;
+        }
+        let f = |t: f64| border_at(self, fp, m.at(t));
+        let border = if m.turns() {
+            advance(&f, m.speed_bound(fp), margin, eps)
+        } else {
+            linear_first(self, fp, m, margin)
+        };
+        if border.is_some() {
+            return false;
+        }
+        let (a, b) = (m.from.to_pose2(), m.to.to_pose2());
+        self.candidates(fp, m, margin).into_iter().all(|h| {
+            if m.turns() {
+                let f = |t: f64| distance_at(self, fp, m.at(t), h);
+                advance(&f, m.speed_bound(fp), margin, eps).is_none()
+            } else {
+                let co = &self.physics.colliders[h];
+                fp.pieces().iter().all(|piece| {
+                    let pts: Vec<Vec2> = piece.iter().flat_map(|&v| [a * v, b * v]).collect();
+                    let hull = rapier2d::parry::transformation::convex_hull(&pts);
+                    super::part_shapes(&hull).iter().all(|s| {
+                        query::distance(&Pose2::IDENTITY, s.as_ref(), co.position(), co.shape())
+                            .is_ok_and(|d| d.distance > margin)
+                    })
+                })
+            }
+        })
+    }
+
     /// The smallest distance from `fp` to any collider or the border along `m`, and the time
     /// it occurs: exact at a fixed heading; within [`World::tolerance`] where it turns.
     pub fn footprint_clearance(&self, fp: &Footprint, m: &Move) -> (f64, f64) {
         let eps = self.tolerance();
-        let lip = m.speed_bound(fp);
-        // Only colliders within the move's end clearances can be nearest.
-        let bound = [0.0, 1.0]
-            .iter()
-            .map(|&t| self.footprint_distance(fp, m.at(t)))
-            .fold(f64::MAX, f64::min);
-        let mut best = (bound, 0.0);
-        for t in [0.0, 1.0] {
-            let d = self.footprint_distance(fp, m.at(t));
-            if d < best.0 {
-                best = (d, t);
+        let (d0, d1) = (
+            self.footprint_distance(fp, m.from),
+            self.footprint_distance(fp, m.to),
+        );
+        let mut best = if d0 <= d1 { (d0, 0.0) } else { (d1, 1.0) };
+        // Only colliders within the ends' clearance of the region swept can be nearer.
+        let cand = self.candidates(fp, m, best.0);
+        if !m.turns() {
+            // Exact: the swept hulls' distances; the border's least is at an end.
+            let (a, b) = (m.from.to_pose2(), m.to.to_pose2());
+            for &h in &cand {
+                let co = &self.physics.colliders[h];
+                for piece in fp.pieces() {
+                    let pts: Vec<Vec2> = piece.iter().flat_map(|&v| [a * v, b * v]).collect();
+                    let hull = rapier2d::parry::transformation::convex_hull(&pts);
+                    for s in super::part_shapes(&hull) {
+                        let d = query::distance(
+                            &Pose2::IDENTITY,
+                            s.as_ref(),
+                            co.position(),
+                            co.shape(),
+                        )
+                        .map_or(0.0, |d| d.distance);
+                        if d < best.0 {
+                            // Where along the move: the piece's own nearest pose.
+                            best = (d, self.nearest_time(fp, m, h));
+                        }
+                    }
+                }
             }
+            return (best.0.max(0.0), best.1);
         }
-        let cand = self.candidates(fp, m, bound);
         let f = |t: f64| {
             let pose = m.at(t);
             cand.iter()
                 .map(|&h| distance_at(self, fp, pose, h))
                 .fold(border_at(self, fp, pose), f64::min)
         };
-        if m.turns() || !cand.is_empty() {
-            let (d, t) = lipschitz_min(&f, lip, eps);
-            if d < best.0 {
-                best = (d, t);
-            }
+        let (d, t) = lipschitz_min(&f, m.speed_bound(fp), eps);
+        if d < best.0 {
+            best = (d, t);
         }
         (best.0.max(0.0), best.1)
+    }
+
+    /// At a fixed heading, the time along `m` the footprint is nearest `h` (the distance is
+    /// convex in time for convex pieces: golden-section search on each piece's, to 1e-12).
+    fn nearest_time(&self, fp: &Footprint, m: &Move, h: ColliderHandle) -> f64 {
+        let f = |t: f64| distance_at(self, fp, m.at(t), h);
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..60 {
+            let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+            if f(x1) <= f(x2) {
+                hi = x2;
+            } else {
+                lo = x1;
+            }
+        }
+        0.5 * (lo + hi)
     }
 
     /// The footprint's distance to the nearest collider or the border at `pose` (0 when it
