@@ -566,3 +566,11 @@ fn pull_straight(world: &World, fp: &Footprint, safety: f64, poses: &[Pose]) -> 
     }
     out
 }
+
+/// Distance from `p` to the segment ab.
+pub(crate) fn point_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    let d = b - a;
+    let l2 = d.length_squared();
+    let t = if l2 > 0.0 { ((p - a).dot(d) / l2).clamp(0.0, 1.0) } else { 0.0 };
+    p.distance(a + d * t)
+}

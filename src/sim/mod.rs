@@ -12,7 +12,7 @@ pub mod robot;
 use std::sync::mpsc;
 use std::time::Instant;
 
-use rapier2d::parry::shape::Ball;
+use rapier2d::parry::shape::{Ball, SharedShape};
 use rapier2d::prelude::*;
 use serde::Serialize;
 
@@ -170,6 +170,8 @@ pub struct Vehicle {
     /// Initial heading, degrees counter-clockwise from +x; `None`: along the path's first
     /// segment.
     pub start_heading_deg: Option<f64>,
+    /// The body's outline (issue #35); `None`: the disc of the drive's radius.
+    pub footprint: Option<crate::world::Footprint>,
 }
 
 impl Vehicle {
@@ -180,6 +182,7 @@ impl Vehicle {
             drive: DiffDrive::from_spec(spec, cell),
             scale: robot::scale(spec, cell),
             start_heading_deg: spec.start_heading_deg,
+            footprint: spec.footprint.clone(),
         }
     }
 
@@ -496,7 +499,8 @@ impl<'a> Run<'a> {
             .max_time
             .unwrap_or(Self::limit_for(cruise_speed, 0.0, length));
         world.physics.integration_parameters.dt = cfg.dt;
-        let (body, robot_collider) = spawn_robot(world, start, heading0, radius);
+        let (body, robot_collider) =
+            spawn_robot(world, start, heading0, radius, vehicle.footprint.as_ref());
         let (cs, contacts) = mpsc::channel();
         let (fs, forces) = mpsc::channel();
         let (ss, tears) = mpsc::channel();
@@ -506,6 +510,9 @@ impl<'a> Run<'a> {
         // stuck.
         let capacity = ((max_time / cfg.dt) as usize).min(1 << 16) + 2;
         let mut monitor = Monitor::new(world, path, radius, heading0, capacity);
+        if let Some(fp) = &vehicle.footprint {
+            monitor.set_footprint(world, fp.clone(), path[0]);
+        }
         monitor.max_samples = cfg.max_trajectory_samples;
         Run {
             world,
@@ -571,7 +578,10 @@ impl<'a> Run<'a> {
             position: pos,
             heading,
             v: v_now,
-            margin: self.monitor.clearance - self.vehicle.drive.radius,
+            margin: match self.monitor.footprint {
+                Some(_) => self.monitor.clearance,
+                None => self.monitor.clearance - self.vehicle.drive.radius,
+            },
         };
         let cap = match hook {
             Some(h) => match self.consult(h, &state, robot_vel) {
@@ -712,12 +722,14 @@ fn start_heading(start_heading_deg: Option<f64>, path: &[Vec2]) -> f64 {
     }
 }
 
-/// The robot as a rapier body: a dynamic disc that never sleeps and reports its contacts.
+/// The robot as a rapier body that never sleeps and reports its contacts: a dynamic disc,
+/// or the footprint's convex pieces (issue #35).
 fn spawn_robot(
     world: &mut World,
     start: Vec2,
     heading: f64,
     radius: f64,
+    footprint: Option<&crate::world::Footprint>,
 ) -> (RigidBodyHandle, ColliderHandle) {
     let body = world.physics.insert_body(
         RigidBodyBuilder::dynamic()
@@ -725,8 +737,12 @@ fn spawn_robot(
             .rotation(heading)
             .can_sleep(false),
     );
+    let builder = match footprint {
+        Some(fp) => ColliderBuilder::new(footprint_shape(fp)),
+        None => ColliderBuilder::ball(radius),
+    };
     let collider = world.physics.insert_collider(
-        ColliderBuilder::ball(radius)
+        builder
             .friction(0.0)
             .restitution(0.0)
             .active_events(ActiveEvents::COLLISION_EVENTS),
@@ -740,6 +756,10 @@ fn spawn_robot(
 /// the path (for "stuck"), and the trajectory.
 struct Monitor {
     disc: Ball,
+    /// A footprint robot's outline, its shape (robot frame), and its heading at the last
+    /// sample: collisions and clearance are the footprint's.
+    footprint: Option<(crate::world::Footprint, SharedShape)>,
+    heading: f64,
     touching: Vec<ColliderHandle>,
     collisions: Vec<Collision>,
     contact_events: usize,
@@ -782,6 +802,8 @@ impl Monitor {
         });
         Monitor {
             disc: Ball::new(radius),
+            footprint: None,
+            heading,
             touching: Vec::new(),
             collisions: Vec::new(),
             contact_events: 0,
@@ -800,6 +822,18 @@ impl Monitor {
             moved_from: pos,
             moved_t: 0.0,
         }
+    }
+
+    /// Watch the footprint `fp` instead of the disc, its clearance at the start `pos` first.
+    fn set_footprint(&mut self, world: &World, fp: crate::world::Footprint, pos: Vec2) {
+        let shape = footprint_shape(&fp);
+        let pose = crate::world::motion::Pose::new(pos, self.heading);
+        self.clearance = footprint_clearance_now(world, &fp, &shape, pose);
+        self.min_clearance = self.clearance;
+        if let Some(s) = self.trajectory.first_mut() {
+            s.clearance = self.clearance;
+        }
+        self.footprint = Some((fp, shape));
     }
 
     /// Keep `sample`, every `stride`-th step's; when the trajectory is full, every other
@@ -826,7 +860,8 @@ impl Monitor {
 
     /// After the world changed under the robot (a scenario's event): a new collision?
     fn after_change(&mut self, world: &World, pos: Vec2, t: f64, vel: Vec2) -> bool {
-        self.sense(world, pos, t, vel, None)
+        let heading = self.heading;
+        self.sense(world, (pos, heading), t, vel, None)
     }
 
     /// A new path to follow from time `t`: progress counts afresh.
@@ -849,7 +884,7 @@ impl Monitor {
         scale: f64,
         vel: Vec2,
     ) -> bool {
-        let new_collision = self.sense(world, pos, t, vel, Some((prev, t0)));
+        let new_collision = self.sense(world, (pos, heading), t, vel, Some((prev, t0)));
         self.max_tracking = self
             .max_tracking
             .max(distance_to_polyline(pos, &self.tracked));
@@ -877,11 +912,40 @@ impl Monitor {
     fn sense(
         &mut self,
         world: &World,
-        pos: Vec2,
+        (pos, heading): (Vec2, f64),
         t: f64,
         vel: Vec2,
         prev: Option<(Vec2, f64)>,
     ) -> bool {
+        if let Some((fp, shape)) = &self.footprint {
+            use crate::world::motion::Pose;
+            let from = prev.map(|(p0, t0)| (Pose::new(p0, self.heading), t0));
+            let to = Pose::new(pos, heading);
+            let new_collision = check_footprint_collisions(
+                world,
+                (fp, shape),
+                (to, vel),
+                (from, t),
+                &mut self.touching,
+                &mut self.collisions,
+            );
+            self.heading = heading;
+            self.clearance = footprint_clearance_now(world, fp, shape, to);
+            self.min_clearance = self.min_clearance.min(self.clearance);
+            if let Some((from, _)) = from {
+                // Between the samples, the static colliders' exact least distance along the
+                // move where it could be under the least so far (movers: at the samples).
+                let m = crate::world::motion::Move { from, to };
+                let r = fp.circumscribed_radius();
+                let lower = world.segment_clearance(from.at, to.at) - r;
+                if lower < self.min_clearance {
+                    let (d, _) = world.footprint_clearance(fp, &m);
+                    self.min_clearance = self.min_clearance.min(d);
+                }
+            }
+            return new_collision;
+        }
+        self.heading = heading;
         let new_collision = check_collisions(
             world,
             (pos, vel),
@@ -926,6 +990,167 @@ impl Monitor {
             trajectory_stride: self.stride,
         }
     }
+}
+
+/// The footprint's convex pieces as one shape in the robot's frame (each piece exactly: see
+/// `world::part_shapes`).
+fn footprint_shape(fp: &crate::world::Footprint) -> SharedShape {
+    let parts: Vec<(Pose2, SharedShape)> = fp
+        .pieces()
+        .iter()
+        .flat_map(|p| crate::world::part_shapes(p))
+        .map(|s| (Pose2::IDENTITY, s))
+        .collect();
+    SharedShape::compound(parts)
+}
+
+/// The footprint's distance at `pose` to the nearest static collider, border or mover where
+/// it stands now (0 when touching).
+fn footprint_clearance_now(
+    world: &World,
+    fp: &crate::world::Footprint,
+    shape: &SharedShape,
+    pose: crate::world::motion::Pose,
+) -> f64 {
+    let mut d = world.footprint_distance(fp, pose);
+    let p = pose.to_pose2();
+    for &(_, ch) in &world.movers {
+        if let Some(co) = world.physics.colliders.get(ch)
+            && let Ok(dist) = rapier2d::parry::query::distance(
+                &p,
+                shape.as_ref(),
+                co.position(),
+                co.shape(),
+            )
+        {
+            d = d.min(dist.distance);
+        }
+    }
+    d.max(0.0)
+}
+
+/// [`check_collisions`] for a footprint robot: the colliders the footprint at `to` touches
+/// and, with `from` (the pose at the last sample, and its time), those it touched on the way
+/// there: the static ones by the exact motion check ([`World::footprint_hits`], turning and
+/// driving together), the movers by conservative advancement on the two motions (a mover
+/// the disc round the footprint cannot reach in the step is skipped). The border is caught
+/// where the robot ends: its slabs are as thick as the world.
+fn check_footprint_collisions(
+    world: &World,
+    (fp, shape): (&crate::world::Footprint, &SharedShape),
+    (to, vel): (crate::world::motion::Pose, Vec2),
+    (from, t): (Option<(crate::world::motion::Pose, f64)>, f64),
+    touching: &mut Vec<ColliderHandle>,
+    collisions: &mut Vec<Collision>,
+) -> bool {
+    use crate::world::motion::Move;
+    let now: Vec<ColliderHandle> = world
+        .query_with_movers()
+        .intersect_shape(to.to_pose2(), shape.as_ref())
+        .map(|(h, _)| h)
+        .collect();
+    let mut new: Vec<(ColliderHandle, f64, Vec2)> = Vec::new();
+    if let Some((from, t0)) = from {
+        let m = Move { from, to };
+        for hit in world.footprint_hits(fp, &m, 0.0) {
+            if let Some(h) = hit.collider
+                && !touching.contains(&h)
+            {
+                new.push((h, t0 + hit.t * (t - t0), hit.pose.at));
+            }
+        }
+        for (k, &(_, ch)) in world.movers.iter().enumerate() {
+            if touching.contains(&ch) || new.iter().any(|n| n.0 == ch) {
+                continue;
+            }
+            if let Some((tc, at)) = mover_footprint_contact(world, fp, shape, &m, (t0, t), k) {
+                new.push((ch, tc, at));
+            }
+        }
+    }
+    for &h in now.iter().filter(|h| !touching.contains(h)) {
+        if !new.iter().any(|n| n.0 == h) {
+            new.push((h, t, to.at));
+        }
+    }
+    new.sort_by(|a, b| a.1.total_cmp(&b.1));
+    for &(h, tc, at) in &new {
+        let mover = match world.tag(h) {
+            Some(crate::world::ColliderTag::Mover(k)) => Some(k),
+            _ => None,
+        };
+        let other = mover.map_or(Vec2::ZERO, |k| world.spec.movers[k].offset_at(tc).1);
+        collisions.push(Collision {
+            t: tc,
+            x: at.x,
+            y: at.y,
+            obstacle: world.label(h),
+            moving: mover.is_some(),
+            relative_speed: (vel - other).length(),
+        });
+    }
+    *touching = now;
+    !new.is_empty()
+}
+
+/// The first contact of the footprint moving along `m` over `(t0, t1)` with mover `k`, by
+/// conservative advancement: no point of either moves faster than the footprint's bound
+/// plus the mover's top speed, so the distance falls by at most that; within the world's
+/// tolerance, never stepped over.
+fn mover_footprint_contact(
+    world: &World,
+    fp: &crate::world::Footprint,
+    shape: &SharedShape,
+    m: &crate::world::motion::Move,
+    (t0, t1): (f64, f64),
+    k: usize,
+) -> Option<(f64, Vec2)> {
+    let (_, ch) = world.movers[k];
+    let co = world.physics.colliders.get(ch)?;
+    let spec = world.spec.movers.get(k)?;
+    let span = t1 - t0;
+    if span.is_nan() || span <= 0.0 {
+        return None;
+    }
+    // The collider's place without the mover's offset (the body started at the origin).
+    let now = spec.offset_at(t1).0;
+    let base = co.position().translation - now;
+    let r = fp.circumscribed_radius();
+    let reach = spec.top_speed() * span;
+    let aabb = co.compute_aabb();
+    let centre = 0.5 * (aabb.mins + aabb.maxs);
+    let half = 0.5 * (aabb.maxs - aabb.mins).length();
+    let seg = crate::planner::footprint::point_segment_distance(centre, m.from.at, m.to.at);
+    // A jump is not swept (as for the disc); a mover out of reach in the step is skipped.
+    if !reach.is_finite() || seg > half + r + reach + 1e-9 {
+        return None;
+    }
+    let lip = m.from.at.distance(m.to.at) + r * (m.to.yaw - m.from.yaw).abs() + reach;
+    let f = |s: f64| {
+        let tc = t0 + s * span;
+        let mut pose = *co.position();
+        pose.translation = base + spec.offset_at(tc).0;
+        rapier2d::parry::query::distance(
+            &m.at(s).to_pose2(),
+            shape.as_ref(),
+            &pose,
+            co.shape(),
+        )
+        .map_or(0.0, |d| d.distance)
+    };
+    let eps = world.tolerance();
+    let mut s = 0.0;
+    for _ in 0..crate::world::motion::MAX_ADVANCE_STEPS {
+        let d = f(s);
+        if d <= eps {
+            return Some((t0 + s * span, m.at(s).at));
+        }
+        if s >= 1.0 || lip <= 0.0 {
+            return None;
+        }
+        s = (s + d / lip).min(1.0);
+    }
+    Some((t0 + s * span, m.at(s).at))
 }
 
 /// Record the colliders (static ones and movers) the robot disc at `pos`, moving at `vel`,
