@@ -482,6 +482,20 @@ pub fn clearance_text(clearance: f64, radius: f64, u: &str) -> String {
     }
 }
 
+/// A plan's clearance as the text output prints it: a footprint robot's from its footprint
+/// (every move, turns in place included), with the stage that gave the path; else
+/// [`clearance_text`].
+pub fn plan_clearance_text(r: &PlanReport, u: &str) -> String {
+    match &r.footprint {
+        Some(f) => format!(
+            "min clearance {:.3}{u} from the footprint{}",
+            f.clearance.unwrap_or(f64::NAN),
+            f.stage.map(|s| format!(" ({s} stage)")).unwrap_or_default()
+        ),
+        None => clearance_text(r.min_clearance.unwrap_or(f64::NAN), r.robot_radius, u),
+    }
+}
+
 pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
     let u = super::unit(r.units.as_deref());
     outln!("antnav plan: {} ({})", r.world, path.display());
@@ -520,7 +534,7 @@ pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
             "  path     length {:.2}{u}, {} waypoints, {}",
             r.length.unwrap_or(f64::NAN),
             r.path.points.len(),
-            clearance_text(r.min_clearance.unwrap_or(f64::NAN), r.robot_radius, &u)
+            plan_clearance_text(r, &u)
         );
         if let Some(it) = first {
             outln!("  best     first reached at iteration {it}");

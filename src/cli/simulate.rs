@@ -367,14 +367,18 @@ fn print_summary(path: &Path, r: &SimulateReport) {
     let o = &r.outcome;
     let p = &r.plan;
     let u = super::unit(p.units.as_deref());
-    let clearance = |c: f64| super::plan::clearance_text(c, r.robot.radius, &u);
+    let clearance = |c: f64| match &p.footprint {
+        // A footprint robot's run measures from its footprint.
+        Some(_) => format!("min clearance {c:.3}{u} from the footprint"),
+        None => super::plan::clearance_text(c, r.robot.radius, &u),
+    };
     outln!("antnav simulate: {} ({})", p.world, path.display());
     outln!(
         "  plan     {}: length {:.2}{u}, {} waypoints, {}, {:.1} ms",
         p.algo,
         p.length.unwrap_or(f64::NAN),
         p.path.points.len(),
-        clearance(p.min_clearance.unwrap_or(f64::NAN)),
+        super::plan::plan_clearance_text(p, &u),
         p.plan_ms
     );
     for line in timeline(r, &u) {
@@ -500,10 +504,17 @@ fn print_robot(r: &SimulateReport, u: &str) {
         Some(x) => (format!(" {x}/s"), format!(" {x}/s²")),
         None => (" /s".to_string(), " /s²".to_string()),
     };
+    let body = match &r.plan.footprint {
+        Some(f) => format!(
+            "footprint {}{u} (the disc round it {}{u})",
+            antnav::output::corners(&f.outline),
+            num(f.circumscribed_radius)
+        ),
+        None => format!("radius {}{u}", num(r.robot.radius)),
+    };
     outln!(
-        "  robot    radius {}{u}, wheel base {}{u}, top wheel speed {}{per_s}, accel {}{per_s2}, \
+        "  robot    {body}, wheel base {}{u}, top wheel speed {}{per_s}, accel {}{per_s2}, \
          cruise {}{per_s}",
-        num(r.robot.radius),
         num(r.robot.wheel_base),
         num(r.robot.max_wheel_speed),
         num(r.robot.max_wheel_accel),

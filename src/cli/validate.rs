@@ -238,7 +238,7 @@ fn validate_file(
         min_segment: args.min_segment,
         reject_duplicates: args.reject_duplicates,
         optimum: !args.no_optimum,
-        headings: None,
+        headings: pf.yaws.clone(),
     };
     let unknown_start = !has_endpoints && args.start.is_none();
     let unknown_goal = !has_endpoints && args.goal.is_none();

@@ -90,6 +90,7 @@ pub(crate) fn finish(
     budget: &Budget,
     result: &mut PlanResult,
 ) {
+    let t0 = std::time::Instant::now();
     let safety = robot.safety;
     let mut stage = None;
     if result.report.outcome == Outcome::Found {
@@ -133,6 +134,9 @@ pub(crate) fn finish(
                 Err(why) => {
                     let proven = inscribed_proven && fp.contains(Vec2::ZERO);
                     let report = &mut result.report;
+                    let spent = t0.elapsed().as_secs_f64() * 1e3;
+                    report.search_ms += spent;
+                    report.plan_ms += spent;
                     report.outcome = if proven {
                         Outcome::Proven
                     } else {
@@ -156,7 +160,10 @@ pub(crate) fn finish(
         }
         if let Some((name, mut rep)) = found {
             stage = Some(name);
-            rep.plan_ms += result.report.plan_ms;
+            // The disc's plan, then everything this stage did (the inner plan included).
+            let spent = t0.elapsed().as_secs_f64() * 1e3;
+            rep.search_ms = result.report.search_ms + spent;
+            rep.plan_ms = result.report.plan_ms + spent;
             rep.grid_ms = result.report.grid_ms;
             rep.robot_radius = robot.radius;
             let mut notes = std::mem::take(&mut result.report.notes);
@@ -174,16 +181,27 @@ pub(crate) fn finish(
             result.smell = r.smell;
         }
     }
-    let clearance = stage.map(|_| path_clearance(world, fp, &result.report.path.points));
-    result.report.footprint = Some(FootprintReport {
-        outline: fp.to_pairs(),
-        padding: fp.padding(),
-        circumscribed_radius: fp.circumscribed_radius(),
-        inscribed_radius: fp.inscribed_radius(),
-        stage,
-        clearance,
-        headings: "along_segments",
-    });
+    let mut rep = FootprintReport::of(world, fp, stage, &result.report.path.points);
+    if stage.is_none() {
+        rep.clearance = None;
+    }
+    result.report.footprint = Some(rep);
+}
+
+impl FootprintReport {
+    /// The report for `fp` on the path `points` (its clearance measured; `stage` as given:
+    /// null for a path not planned).
+    pub fn of(world: &World, fp: &Footprint, stage: Option<&'static str>, points: &[Vec2]) -> Self {
+        FootprintReport {
+            outline: fp.to_pairs(),
+            padding: fp.padding(),
+            circumscribed_radius: fp.circumscribed_radius(),
+            inscribed_radius: fp.inscribed_radius(),
+            stage,
+            clearance: (!points.is_empty()).then(|| path_clearance(world, fp, points)),
+            headings: "along_segments",
+        }
+    }
 }
 
 /// The moves a footprint robot makes along `points` (facing along each segment, turning in
@@ -571,6 +589,10 @@ fn pull_straight(world: &World, fp: &Footprint, safety: f64, poses: &[Pose]) -> 
 pub(crate) fn point_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
     let d = b - a;
     let l2 = d.length_squared();
-    let t = if l2 > 0.0 { ((p - a).dot(d) / l2).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if l2 > 0.0 {
+        ((p - a).dot(d) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     p.distance(a + d * t)
 }

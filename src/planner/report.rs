@@ -489,6 +489,14 @@ impl PlanReport {
             points: path.points,
         });
         r.notes.push("path read from a file, not planned".into());
+        if let Some(fp) = &robot.footprint {
+            r.footprint = Some(super::footprint::FootprintReport::of(
+                world,
+                fp,
+                None,
+                &r.path.points,
+            ));
+        }
         r.plan_ms = t.elapsed().as_secs_f64() * 1e3;
         r
     }

@@ -257,7 +257,7 @@ fn load(input: &Path, opts: &JobOptions) -> Result<Loaded> {
         for (p, by_flag, flag, field) in ends {
             let name = if by_flag { flag } else { field };
             world
-                .check_endpoint_for(p, name, robot.inflation())
+                .check_endpoint_for(p, name, robot.end_inflation())
                 .map_err(with_flag)?;
         }
     }

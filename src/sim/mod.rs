@@ -930,16 +930,23 @@ impl Monitor {
                 &mut self.collisions,
             );
             self.heading = heading;
+            let before = self.clearance;
             self.clearance = footprint_clearance_now(world, fp, shape, to);
             self.min_clearance = self.min_clearance.min(self.clearance);
             if let Some((from, _)) = from {
-                // Between the samples, the static colliders' exact least distance along the
-                // move where it could be under the least so far (movers: at the samples).
+                // Between the samples the distance falls by at most the motion's bound, so
+                // it is at least (c0 + c1 - bound) / 2; only where that is under the least so
+                // far is the static colliders' exact least distance along the move taken
+                // (movers: at the samples).
                 let m = crate::world::motion::Move { from, to };
-                let r = fp.circumscribed_radius();
-                let lower = world.segment_clearance(from.at, to.at) - r;
+                let bound =
+                    from.at.distance(to.at) + fp.circumscribed_radius() * (to.yaw - from.yaw).abs();
+                let lower = 0.5 * (before + self.clearance - bound);
                 if lower < self.min_clearance {
-                    let (d, _) = world.footprint_clearance(fp, &m);
+                    // Within a thousandth of the robot's size between samples where it
+                    // turns (exact where it does not), never above the truth.
+                    let eps = world.tolerance().max(1e-3 * fp.inscribed_radius());
+                    let (d, _) = world.footprint_clearance_within(fp, &m, eps);
                     self.min_clearance = self.min_clearance.min(d);
                 }
             }
@@ -1016,12 +1023,8 @@ fn footprint_clearance_now(
     let p = pose.to_pose2();
     for &(_, ch) in &world.movers {
         if let Some(co) = world.physics.colliders.get(ch)
-            && let Ok(dist) = rapier2d::parry::query::distance(
-                &p,
-                shape.as_ref(),
-                co.position(),
-                co.shape(),
-            )
+            && let Ok(dist) =
+                rapier2d::parry::query::distance(&p, shape.as_ref(), co.position(), co.shape())
         {
             d = d.min(dist.distance);
         }
@@ -1052,7 +1055,14 @@ fn check_footprint_collisions(
     let mut new: Vec<(ColliderHandle, f64, Vec2)> = Vec::new();
     if let Some((from, t0)) = from {
         let m = Move { from, to };
-        for hit in world.footprint_hits(fp, &m, 0.0) {
+        // One distance query answers most steps; the hits are looked for only where the
+        // footprint is not clear of the static colliders by the exact check.
+        let hits = if world.footprint_clear(fp, &m, 0.0) {
+            Vec::new()
+        } else {
+            world.footprint_hits(fp, &m, 0.0)
+        };
+        for hit in hits {
             if let Some(h) = hit.collider
                 && !touching.contains(&h)
             {
@@ -1130,13 +1140,8 @@ fn mover_footprint_contact(
         let tc = t0 + s * span;
         let mut pose = *co.position();
         pose.translation = base + spec.offset_at(tc).0;
-        rapier2d::parry::query::distance(
-            &m.at(s).to_pose2(),
-            shape.as_ref(),
-            &pose,
-            co.shape(),
-        )
-        .map_or(0.0, |d| d.distance)
+        rapier2d::parry::query::distance(&m.at(s).to_pose2(), shape.as_ref(), &pose, co.shape())
+            .map_or(0.0, |d| d.distance)
     };
     let eps = world.tolerance();
     let mut s = 0.0;

@@ -25,7 +25,7 @@ pub const MAX_FOOTPRINT_POINTS: usize = 256;
 
 /// A simple polygon in the robot's frame, padded, with its convex pieces and the two discs
 /// that bound it.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone)]
 pub struct Footprint {
     /// Corners, counter-clockwise, padding applied.
     outline: Vec<Vec2>,
@@ -37,6 +37,25 @@ pub struct Footprint {
     inscribed: f64,
     /// The padding that was applied (Nav2's `footprint_padding`).
     padding: f64,
+    /// The pieces as parry shapes in the robot's frame, built once (every motion check
+    /// places them at a pose).
+    shapes: std::sync::Arc<Vec<rapier2d::parry::shape::SharedShape>>,
+}
+
+impl PartialEq for Footprint {
+    fn eq(&self, o: &Self) -> bool {
+        self.outline == o.outline && self.padding == o.padding
+    }
+}
+
+impl std::fmt::Debug for Footprint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Footprint")
+            .field("outline", &self.outline)
+            .field("padding", &self.padding)
+            .field("pieces", &self.pieces.len())
+            .finish()
+    }
 }
 
 impl Footprint {
@@ -98,12 +117,14 @@ impl Footprint {
         } else {
             0.0
         };
+        let shapes = pieces.iter().flat_map(|p| super::part_shapes(p)).collect();
         Ok(Footprint {
             outline,
             pieces,
             circumscribed,
             inscribed,
             padding,
+            shapes: std::sync::Arc::new(shapes),
         })
     }
 
@@ -136,6 +157,12 @@ impl Footprint {
     /// rapier body and every motion check are made of them.
     pub fn pieces(&self) -> &[Vec<Vec2>] {
         &self.pieces
+    }
+
+    /// The pieces as parry shapes in the robot's frame (each piece exactly: corners parry's
+    /// convex polygon would drop are kept as triangles).
+    pub fn shapes(&self) -> &[rapier2d::parry::shape::SharedShape] {
+        &self.shapes
     }
 
     /// The padding applied to the corners given.

@@ -19,7 +19,6 @@
 
 use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier2d::parry::query::{self, ShapeCastOptions};
-use rapier2d::parry::shape::SharedShape;
 use rapier2d::prelude::ColliderHandle;
 
 use super::{BORDER_TAG, Footprint, World};
@@ -160,27 +159,14 @@ pub struct MoveHit {
     pub depth: f64,
 }
 
-/// The footprint's convex pieces placed at `pose`, as parry shapes (each piece exactly,
-/// corners parry's convex polygon would drop kept as triangles).
-fn placed_shapes(fp: &Footprint, pose: Pose) -> Vec<SharedShape> {
-    let p = pose.to_pose2();
-    fp.pieces()
-        .iter()
-        .flat_map(|piece| {
-            let pts: Vec<Vec2> = piece.iter().map(|&v| p * v).collect();
-            super::part_shapes(&pts)
-        })
-        .collect()
-}
-
 /// The footprint's distance to the collider `h` at `pose` (0 when they overlap).
 fn distance_at(world: &World, fp: &Footprint, pose: Pose, h: ColliderHandle) -> f64 {
     let co = &world.physics.colliders[h];
-    placed_shapes(fp, pose)
+    let p = pose.to_pose2();
+    fp.shapes()
         .iter()
         .map(|s| {
-            query::distance(&Pose2::IDENTITY, s.as_ref(), co.position(), co.shape())
-                .map_or(0.0, |d| d.distance)
+            query::distance(&p, s.as_ref(), co.position(), co.shape()).map_or(0.0, |d| d.distance)
         })
         .fold(f64::MAX, f64::min)
 }
@@ -280,7 +266,12 @@ impl World {
     /// The smallest distance from `fp` to any collider or the border along `m`, and the time
     /// it occurs: exact at a fixed heading; within [`World::tolerance`] where it turns.
     pub fn footprint_clearance(&self, fp: &Footprint, m: &Move) -> (f64, f64) {
-        let eps = self.tolerance();
+        self.footprint_clearance_within(fp, m, self.tolerance())
+    }
+
+    /// [`World::footprint_clearance`] where the heading changes within `eps` (never above the
+    /// truth): a run's many small steps ask for less than the exactness tolerance.
+    pub fn footprint_clearance_within(&self, fp: &Footprint, m: &Move, eps: f64) -> (f64, f64) {
         let (d0, d1) = (
             self.footprint_distance(fp, m.from),
             self.footprint_distance(fp, m.to),
@@ -313,13 +304,29 @@ impl World {
             }
             return (best.0.max(0.0), best.1);
         }
+        // A collider can come nearer than the ends' least only if it starts within the
+        // motion's bound of it: the rest cost one distance each, not the search's many.
+        let lip = m.speed_bound(fp);
+        let cand: Vec<ColliderHandle> = cand
+            .into_iter()
+            .filter(|&h| distance_at(self, fp, m.from, h) - lip < best.0)
+            .collect();
+        let border = border_at(self, fp, m.from) - lip < best.0;
+        if cand.is_empty() && !border {
+            return (best.0.max(0.0), best.1);
+        }
         let f = |t: f64| {
             let pose = m.at(t);
+            let b = if border {
+                border_at(self, fp, pose)
+            } else {
+                f64::MAX
+            };
             cand.iter()
                 .map(|&h| distance_at(self, fp, pose, h))
-                .fold(border_at(self, fp, pose), f64::min)
+                .fold(b, f64::min)
         };
-        let (d, t) = lipschitz_min(&f, m.speed_bound(fp), eps);
+        let (d, t) = lipschitz_min(&f, lip, eps);
         if d < best.0 {
             best = (d, t);
         }
@@ -416,11 +423,12 @@ impl World {
             compute_impact_geometry_on_penetration: true,
         };
         let vel = m.to.at - m.from.at;
-        let t = placed_shapes(fp, m.from)
+        let t = fp
+            .shapes()
             .iter()
             .filter_map(|s| {
                 query::cast_shapes(
-                    &Pose2::IDENTITY,
+                    &a,
                     vel,
                     s.as_ref(),
                     co.position(),
@@ -482,10 +490,11 @@ impl World {
     /// How deep the footprint at `pose` reaches into `h` (0 when apart).
     fn penetration(&self, fp: &Footprint, pose: Pose, h: ColliderHandle) -> f64 {
         let co = &self.physics.colliders[h];
-        placed_shapes(fp, pose)
+        let p = pose.to_pose2();
+        fp.shapes()
             .iter()
             .filter_map(|s| {
-                query::contact(&Pose2::IDENTITY, s.as_ref(), co.position(), co.shape(), 0.0)
+                query::contact(&p, s.as_ref(), co.position(), co.shape(), 0.0)
                     .ok()
                     .flatten()
                     .map(|c| (-c.dist).max(0.0))
@@ -497,14 +506,10 @@ impl World {
     fn touch_point(&self, fp: &Footprint, pose: Pose, h: ColliderHandle) -> Vec2 {
         let co = &self.physics.colliders[h];
         let mut best = (f64::MAX, co.position().translation);
-        for s in placed_shapes(fp, pose) {
-            if let Ok(Some(c)) = query::contact(
-                &Pose2::IDENTITY,
-                s.as_ref(),
-                co.position(),
-                co.shape(),
-                f64::MAX,
-            ) && c.dist < best.0
+        let p = pose.to_pose2();
+        for s in fp.shapes() {
+            if let Ok(Some(c)) = query::contact(&p, s.as_ref(), co.position(), co.shape(), f64::MAX)
+                && c.dist < best.0
             {
                 best = (c.dist, c.point2);
             }
@@ -588,29 +593,42 @@ fn advance(f: &dyn Fn(f64) -> f64, lip: f64, margin: f64, eps: f64) -> Option<f6
     Some(t)
 }
 
-/// The least of `f` over [0, 1] to within `eps` (branch and bound with the Lipschitz
-/// constant `lip`), and where.
+/// Most evaluations [`lipschitz_min`] makes: a distance that hardly changes along a move
+/// (a turn about a point beside a wall) leaves every interval open to the end.
+pub const MAX_MIN_EVALS: usize = 4096;
+
+/// A lower bound on the least of `f` over [0, 1] within `eps` of it (branch and bound
+/// with the Lipschitz constant `lip`), and where the least found is. Never above the
+/// truth: after [`MAX_MIN_EVALS`] evaluations the least of the open intervals' bounds is
+/// given (within `lip / 2^12` of it).
 fn lipschitz_min(f: &dyn Fn(f64) -> f64, lip: f64, eps: f64) -> (f64, f64) {
     let (f0, f1) = (f(0.0), f(1.0));
     let mut best = if f0 <= f1 { (f0, 0.0) } else { (f1, 1.0) };
-    // Intervals (a, b, f(a), f(b)); a lower bound over one is the meeting of the two cones.
-    let mut stack = vec![(0.0f64, 1.0f64, f0, f1)];
+    // Intervals (a, b, f(a), f(b)), widest first; a lower bound over one is where the two
+    // cones from its ends meet.
+    let mut open = std::collections::VecDeque::from([(0.0f64, 1.0f64, f0, f1)]);
+    let bound = |(a, b, fa, fb): (f64, f64, f64, f64)| 0.5 * (fa + fb) - 0.5 * lip * (b - a);
     let mut evals = 0usize;
-    while let Some((a, b, fa, fb)) = stack.pop() {
-        let lower = 0.5 * (fa + fb) - 0.5 * lip * (b - a);
-        if lower >= best.0 - eps || evals > MAX_ADVANCE_STEPS {
+    while let Some(iv) = open.pop_front() {
+        if bound(iv) >= best.0 - eps {
             continue;
         }
+        if evals >= MAX_MIN_EVALS {
+            open.push_front(iv);
+            break;
+        }
+        let (a, b, fa, fb) = iv;
         let mid = 0.5 * (a + b);
         let fm = f(mid);
         evals += 1;
         if fm < best.0 {
             best = (fm, mid);
         }
-        stack.push((a, mid, fa, fm));
-        stack.push((mid, b, fm, fb));
+        open.push_back((a, mid, fa, fm));
+        open.push_back((mid, b, fm, fb));
     }
-    best
+    let floor = open.into_iter().map(bound).fold(best.0, f64::min);
+    (floor, best.1)
 }
 
 #[cfg(test)]
