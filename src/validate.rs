@@ -228,7 +228,8 @@ pub struct Validation {
     pub short_segments: Vec<usize>,
     /// Indices of points equal to the one before.
     pub duplicates: Vec<usize>,
-    /// The exact optimum between the path's ends for radius + safety (as antnav plans it),
+    /// The exact optimum between the path's ends for radius + safety (as antnav plans it;
+    /// a footprint robot's: the disc inside the footprint's, a lower bound on its own),
     /// within [`crate::planner::baselines::optimal_error_bound`]; the path may be shorter when
     /// it keeps less than the safety margin.
     pub optimum_length: Option<f64>,
@@ -280,6 +281,10 @@ impl Validation {
     pub fn headline(&self) -> String {
         match self.problems.first() {
             Some(p) => p.clone(),
+            None if self.footprint.is_some() => format!(
+                "length {:.3}, min clearance {:.3} from the footprint",
+                self.length, self.min_clearance
+            ),
             None => format!(
                 "length {:.3}, min clearance {:.3} (radius {})",
                 self.length, self.min_clearance, self.radius
@@ -386,7 +391,13 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
     warn_movers_on_path(&movers_on_path, &mut found);
 
     // 4. Feasibility.
-    let shape = Feasibility::of(points, checks, spec.cell);
+    let mut shape = Feasibility::of(points, checks, spec.cell);
+    if let Some(yaws) = checks.headings.as_deref().filter(|y| y.len() == n) {
+        // A point repeated with another heading is a turn in place, not a repeat.
+        shape
+            .duplicates
+            .retain(|&i| crate::world::motion::wrap(yaws[i] - yaws[i - 1]).abs() <= 1e-12);
+    }
     shape.report(points, checks, &mut found);
     if n == 1 {
         found
@@ -1103,7 +1114,8 @@ fn closest(world: &World, seg: usize, a: Vec2, b: Vec2) -> Option<Nearest> {
 fn optimum_between(v: &Validator, a: Vec2, b: Vec2) -> Result<f64, String> {
     let world = v.world;
     use crate::planner::baselines::{MAX_VISIBILITY_VERTICES, visibility_graph_path};
-    let r = v.robot.inflation();
+    // A footprint robot's optimum is its inscribed disc's: a lower bound on the footprint's.
+    let r = v.robot.end_inflation();
     for (p, which) in [(a, "first"), (b, "last")] {
         if world.clearance(p) <= r {
             return Err(format!(
@@ -1118,9 +1130,13 @@ fn optimum_between(v: &Validator, a: Vec2, b: Vec2) -> Result<f64, String> {
             world.spec.obstacles.len()
         ));
     }
-    let grid = v
-        .grid
-        .get_or_init(|| crate::grid::Grid::for_robot(world, &v.robot));
+    let grid = v.grid.get_or_init(|| {
+        let robot = match &v.robot.footprint {
+            Some(fp) => RobotSpec::disc(fp.inscribed_radius(), v.robot.safety),
+            None => v.robot.clone(),
+        };
+        crate::grid::Grid::for_robot(world, &robot)
+    });
     let los = crate::planner::LineOfSight::new(world, grid);
     match visibility_graph_path(&los, a, b, MAX_VISIBILITY_VERTICES) {
         Ok(Some(p)) => Ok(crate::path::polyline_length(&p)),
