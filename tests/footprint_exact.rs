@@ -1471,8 +1471,18 @@ fn sweep(seed: u64, worlds: usize, under: Under) -> Stats {
                     .map(|k| pose_distance(&trial, mv.at(at), k))
                     .fold(f64::INFINITY, f64::min)
                     .max(0.0);
-                let value_ok = (theirs - mine).abs() <= band + 1e-9;
-                let time_ok = (there - theirs).abs() <= band + 1e-9;
+                // Where the heading changes, antnav's least is a certified lower bound
+                // (never above the truth) within the motion's bound over 2^12
+                // (`motion::MAX_MIN_EVALS`); at a fixed heading, exact.
+                let acc = if mv.from.yaw != mv.to.yaw {
+                    (mv.from.at.distance(mv.to.at)
+                        + trial.fp.circumscribed_radius() * (mv.to.yaw - mv.from.yaw).abs())
+                        / 4096.0
+                } else {
+                    0.0
+                };
+                let value_ok = theirs <= mine + band + 1e-9 && theirs >= mine - acc - band - 1e-9;
+                let time_ok = there >= theirs - band - 1e-9 && there <= theirs + acc + band + 1e-9;
                 if !(value_ok && time_ok) {
                     let end = (0..=n_obs)
                         .map(|k| pose_distance(&trial, mv.to, k))
@@ -1888,8 +1898,10 @@ fn footprint_clearance_of_a_long_turn_finds_its_least() {
         "footprint_hits: {hits:?}"
     );
     let (d, t) = world.footprint_clearance(&fp, &turn);
+    // A certified lower bound, within the turn's bound over 2^12 (see the sweep).
+    let acc = fp.circumscribed_radius() * (yb - ya).abs() / 4096.0;
     assert!(
-        (d - obstacle).abs() <= world.tolerance(),
+        d <= obstacle + world.tolerance() && d >= obstacle - acc - world.tolerance(),
         "footprint_clearance says {d} (at t = {t}); the polygon comes within {obstacle}, which \
          footprint_hits agrees is within 1"
     );

@@ -610,6 +610,10 @@ fn lipschitz_min(f: &dyn Fn(f64) -> f64, lip: f64, eps: f64) -> (f64, f64) {
     let bound = |(a, b, fa, fb): (f64, f64, f64, f64)| 0.5 * (fa + fb) - 0.5 * lip * (b - a);
     let mut evals = 0usize;
     while let Some(iv) = open.pop_front() {
+        if best.0 <= 0.0 {
+            // Touching: nothing is less (distances stop at 0).
+            return (0.0, best.1);
+        }
         if bound(iv) >= best.0 - eps {
             continue;
         }
