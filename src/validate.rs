@@ -1214,6 +1214,68 @@ fn frame_hint_for(world: &World, points: &[Vec2]) -> Option<String> {
 mod tests {
     use super::*;
 
+    /// A 2 x 1 robot turning 90 degrees where its front nearly meets a wall: both straight
+    /// segments are clear, the turn in place sweeps a corner into the wall. `validate`
+    /// names the turn; the same path with headings that turn away from the wall is valid.
+    #[test]
+    fn a_turn_in_place_that_sweeps_into_a_wall_is_a_collision() {
+        let world = World::from_toml(
+            "name = 'w'\nwidth = 10\nheight = 10\ncell = 0.25\nstart = [2, 5]\ngoal = [5, 8]\n\
+             [robot]\nfootprint = [[1, 0.5], [-1, 0.5], [-1, -0.5], [1, -0.5]]\n\
+             [[obstacles]]\nname = 'wall'\nshape = 'rectangle'\ncenter = [8, 5]\nsize = [3.9, 10]\n",
+            None,
+        )
+        .unwrap();
+        let pts = [
+            Vec2::new(2.0, 5.0),
+            Vec2::new(5.0, 5.0),
+            Vec2::new(5.0, 8.0),
+        ];
+        let v = validate(&world, &pts, &Checks::default());
+        assert_eq!(v.verdict, Verdict::Collision, "{:?}", v.problems);
+        assert_eq!(v.collision_count, 1, "{:?}", v.collisions);
+        let c = &v.collisions[0];
+        assert!(c.turning && c.segment == 1 && c.obstacle == "wall", "{c:?}");
+        assert!(
+            v.problems[0].contains("turning in place at point 1"),
+            "{}",
+            v.problems[0]
+        );
+        // The contact is inside the turn, not at either end.
+        let yaw = c.pose.unwrap()[2];
+        assert!(
+            yaw > 0.01 && yaw < std::f64::consts::FRAC_PI_2 - 0.01,
+            "{yaw}"
+        );
+        // As the disc round it, the first segment already collides (a false collision for
+        // the robot, whose front keeps 0.05 from the wall there).
+        let disc = validate_disc(&world, &pts);
+        assert!(disc.collisions.iter().any(|c| !c.turning && c.segment == 0));
+        // The same motions given as headings (a point per heading): the same verdict.
+        let checks = Checks {
+            headings: Some(vec![
+                0.0,
+                0.0,
+                std::f64::consts::FRAC_PI_2,
+                std::f64::consts::FRAC_PI_2,
+            ]),
+            ..Checks::default()
+        };
+        let posed = [pts[0], pts[1], pts[1], pts[2]];
+        let g = validate(&world, &posed, &checks);
+        assert_eq!(g.verdict, Verdict::Collision);
+        assert!(g.collisions.iter().all(|c| c.turning), "{:?}", g.collisions);
+        assert!(g.duplicates.is_empty());
+    }
+
+    fn validate_disc(world: &World, pts: &[Vec2]) -> Validation {
+        let robot = RobotSpec {
+            footprint: None,
+            ..world.spec.robot.clone()
+        };
+        Validator::for_robot(world, robot).validate(pts, &Checks::default())
+    }
+
     fn world() -> World {
         World::from_toml(
             "name = 'w'\nwidth = 20\nheight = 10\ncell = 0.5\nstart = [1, 5]\ngoal = [19, 5]\n\

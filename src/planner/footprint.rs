@@ -596,3 +596,81 @@ pub(crate) fn point_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
     };
     p.distance(a + d * t)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planner::Algo;
+    use crate::{PlanConfig, Planner};
+
+    /// The door world: the disc round the robot has no path; every planner finds one the
+    /// footprint drives (checked move by move), through the door lengthwise.
+    #[test]
+    fn every_planner_takes_the_long_robot_through_the_door() {
+        let world = World::from_file(std::path::Path::new("worlds/footprint_door.toml")).unwrap();
+        let robot = world.spec.robot.clone();
+        let fp = robot
+            .footprint
+            .clone()
+            .expect("the door world's robot has a footprint");
+        // The disc round it: refused (no path).
+        let disc = RobotSpec {
+            footprint: None,
+            ..robot.clone()
+        };
+        let (s, g) = (world.start(), world.goal());
+        assert!(
+            Planner::for_robot(&world, disc, PlanConfig::default())
+                .unwrap()
+                .run(s, g)
+                .report
+                .outcome
+                != Outcome::Found
+        );
+        for algo in [Algo::Haco, Algo::Astar, Algo::Thetastar, Algo::Optimal] {
+            let config = PlanConfig {
+                algo,
+                ..PlanConfig::default()
+            };
+            let plan = Planner::new(&world, config)
+                .unwrap()
+                .plan(s, g)
+                .unwrap_or_else(|e| panic!("{algo:?}: {e}"));
+            let f = plan.report.footprint.as_ref().unwrap();
+            assert!(
+                matches!(f.stage, Some("inscribed" | "lattice")),
+                "{algo:?}: {:?}",
+                f.stage
+            );
+            let pts = &plan.path.points;
+            assert_eq!(first_clip(&world, &fp, pts, robot.safety), None, "{algo:?}");
+            assert!(f.clearance.unwrap() >= robot.safety - world.tolerance());
+            // One pose per heading; a turn in place repeats the point.
+            assert!(plan.report.poses.len() >= pts.len());
+        }
+    }
+
+    /// The lattice alone, where the door is offset from the lattice's rows by less than the
+    /// step: found, or the finer lattice finds it.
+    #[test]
+    fn the_lattice_finds_a_way_and_its_path_is_checked() {
+        let world = World::from_file(std::path::Path::new("worlds/footprint_door.toml")).unwrap();
+        let fp = world.spec.robot.footprint.clone().unwrap();
+        let start = Vec2::new(1.53, 1.02);
+        let pts = lattice_search(
+            &world,
+            &fp,
+            0.1,
+            (start, world.goal()),
+            0.25,
+            &Budget::unlimited(),
+        )
+        .expect("a path");
+        assert_eq!(pts[0], start);
+        assert_eq!(*pts.last().unwrap(), world.goal());
+        assert_eq!(first_clip(&world, &fp, &pts, 0.1), None);
+        // A path the checker must refuse: straight at the wall.
+        let bad = [start, Vec2::new(4.6, 1.0), world.goal()];
+        assert!(first_clip(&world, &fp, &bad, 0.1).is_some());
+    }
+}

@@ -1190,6 +1190,44 @@ radius = 10.0
 mod toml_error_tests {
     use super::*;
 
+    /// `footprint` (issue #35): the list and Nav2's string form read alike, the radius
+    /// becomes the disc round it; both with `radius`, a padding without a footprint, and a
+    /// crossing outline are refused at the key.
+    #[test]
+    fn footprints_are_read_in_both_forms_and_bad_ones_refused() {
+        let head =
+            "name = 'f'\nwidth = 10\nheight = 10\ncell = 0.5\nstart = [2, 2]\ngoal = [8, 8]\n";
+        let read = |robot: &str| parse_world(&format!("{head}[robot]\n{robot}\n"), None);
+        let list = read("footprint = [[0.6, 0.3], [0.6, -0.3], [-0.6, -0.3], [-0.6, 0.3]]")
+            .unwrap()
+            .0;
+        let text = read("footprint = \"[[0.6, 0.3], [0.6, -0.3], [-0.6, -0.3], [-0.6, 0.3]]\"")
+            .unwrap()
+            .0;
+        assert_eq!(list.robot, text.robot);
+        let fp = list.robot.footprint.as_ref().unwrap();
+        assert_eq!(list.robot.radius, fp.circumscribed_radius());
+        let padded = read("footprint = [[0.5, 0.2], [0.5, -0.2], [-0.5, -0.2], [-0.5, 0.2]]\nfootprint_padding = 0.1")
+            .unwrap()
+            .0;
+        let got = padded.robot.footprint.as_ref().unwrap().outline();
+        assert!(
+            got.iter()
+                .zip(fp.outline())
+                .all(|(a, b)| a.distance(*b) < 1e-12),
+            "{got:?}"
+        );
+        let err = |robot: &str| read(robot).unwrap_err().to_string();
+        let both = err("radius = 0.5\nfootprint = [[1, 0], [0, 1], [-1, 0]]");
+        assert!(
+            both.contains("robot.footprint: give either `radius`") && both.contains("line 9"),
+            "{both}"
+        );
+        assert!(err("footprint_padding = 0.1").contains("pads a footprint"));
+        assert!(err("footprint = [[0, 0], [1, 1], [1, 0], [0, 1]]").contains("self-intersecting"));
+        assert!(err("footprint = \"[0.5, 0.3]\"").contains("not a list of [x, y] points"));
+    }
+
     fn message(src: &str) -> String {
         match parse_world(src, None) {
             Err(e) => e.to_string(),
