@@ -1906,3 +1906,373 @@ fn footprint_clearance_of_a_long_turn_finds_its_least() {
          footprint_hits agrees is within 1"
     );
 }
+
+// ------------------------------------------------------------------------------------------
+// Every planner's paths, driven by the footprint (issue #35).
+// ------------------------------------------------------------------------------------------
+
+/// A wall across the world at `x0` (thickness `t`) with one gap `[gy, gy + g]`.
+#[derive(Debug, Clone, Copy)]
+struct Door {
+    gy: f64,
+    g: f64,
+}
+
+/// A world for the planners: a footprint robot with a safety, obstacles, start and goal.
+struct PlanWorld {
+    w: f64,
+    h: f64,
+    obstacles: Vec<Geom>,
+    outline: Vec<Vec2>,
+    fp_kind: &'static str,
+    safety: f64,
+    start: Vec2,
+    goal: Vec2,
+    door: Option<Door>,
+    toml: String,
+}
+
+impl PlanWorld {
+    fn size(&self) -> f64 {
+        self.w.max(self.h)
+    }
+}
+
+/// A point whose disc of `r` keeps clear of every obstacle and the border, by this geometry.
+fn free_point_for(
+    rng: &mut ChaCha8Rng,
+    (xlo, xhi): (f64, f64),
+    h: f64,
+    r: f64,
+    obstacles: &[Geom],
+) -> Option<Vec2> {
+    if xhi - xlo < 2.0 * r + 0.1 || h < 2.0 * r + 0.1 {
+        return None;
+    }
+    (0..200).find_map(|_| {
+        let p = v2(
+            rng.random_range(xlo + r + 0.05..xhi - r - 0.05),
+            rng.random_range(r + 0.05..h - r - 0.05),
+        );
+        let clear = obstacles.iter().all(|o| match o {
+            Geom::Poly(q) => point_region(p, q) > r + 0.02,
+            Geom::Circle(c, rad) => dist(p, *c) - rad > r + 0.02,
+        });
+        clear.then_some(p)
+    })
+}
+
+fn plan_world_toml(pw: &PlanWorld, cell: f64, tomls: &[String]) -> String {
+    let mut s = format!(
+        "name = 'fp-plan'\nwidth = {:?}\nheight = {:?}\ncell = {cell:?}\nstart = [{:?}, {:?}]\n\
+         goal = [{:?}, {:?}]\n[robot]\nfootprint = [",
+        pw.w, pw.h, pw.start.x, pw.start.y, pw.goal.x, pw.goal.y
+    );
+    for (i, p) in pw.outline.iter().enumerate() {
+        if i > 0 {
+            s.push_str(", ");
+        }
+        let _ = write!(s, "[{:?}, {:?}]", p.x, p.y);
+    }
+    let _ = writeln!(s, "]\nsafety = {:?}", pw.safety);
+    for o in tomls {
+        s.push('\n');
+        s.push_str(o);
+    }
+    s
+}
+
+/// A random small world for the planners; a third of them a wall with a door narrower than
+/// the disc round the footprint (grown by safety) and wider than the footprint across its
+/// heading (grown by safety), start on one side and goal on the other.
+fn random_plan_world(rng: &mut ChaCha8Rng) -> PlanWorld {
+    loop {
+        let w = rng.random_range(10.0..16.0f64).round();
+        let h = rng.random_range(10.0..16.0f64).round();
+        let cell = if rng.random_bool(0.5) { 0.25 } else { 0.5 };
+        let (pts, fp_kind) = random_footprint(rng);
+        let Ok(fp) = Footprint::polygon(&pts, 0.0) else {
+            continue;
+        };
+        let outline = fp.outline().to_vec();
+        let safety = rng.random_range(0.001..0.2);
+        let r_out = outline.iter().map(|&p| norm(p)).fold(0.0, f64::max);
+        let r_in = fp.inscribed_radius();
+        let (ylo, yhi) = outline
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.y), b.max(p.y)));
+        let across = yhi - ylo;
+        let mut tomls = Vec::new();
+        let mut obstacles = Vec::new();
+        let mut door = None;
+        let (mut left, mut right) = ((0.0, w), (0.0, w));
+        if rng.random_bool(1.0 / 3.0) {
+            let (lo, hi) = (across + 2.0 * safety + 0.15, 2.0 * (r_out + safety) - 0.05);
+            if lo >= hi {
+                continue;
+            }
+            let g = rng.random_range(lo..hi);
+            if g + 2.0 > h {
+                continue;
+            }
+            let gy = rng.random_range(1.0..h - 1.0 - g);
+            let x0 = (w / 2.0).round();
+            let t = rng.random_range(0.2..0.5);
+            for (y0, y1) in [(0.0, gy), (gy + g, h)] {
+                let c = v2(x0, (y0 + y1) / 2.0);
+                let size = v2(t, y1 - y0);
+                tomls.push(toml_rect(c, size, 0.0));
+                obstacles.push(rect_geom(c, size, 0.0));
+            }
+            let mouth = v2(x0, gy + g / 2.0);
+            for _ in 0..rng.random_range(0..3usize) {
+                let (t, g) = random_obstacle(rng, w, h);
+                let far = match &g {
+                    Geom::Poly(q) => point_region(mouth, q),
+                    Geom::Circle(c, r) => dist(mouth, *c) - r,
+                };
+                if far > r_out + 1.0 {
+                    tomls.push(t);
+                    obstacles.push(g);
+                }
+            }
+            door = Some(Door { gy, g });
+            left = (0.0, x0 - t / 2.0);
+            right = (x0 + t / 2.0, w);
+        } else {
+            for _ in 0..rng.random_range(1..6usize) {
+                let (t, g) = random_obstacle(rng, w, h);
+                tomls.push(t);
+                obstacles.push(g);
+            }
+        }
+        let r = r_in + safety;
+        let (Some(start), Some(goal)) = (
+            free_point_for(rng, left, h, r, &obstacles),
+            free_point_for(rng, right, h, r, &obstacles),
+        ) else {
+            continue;
+        };
+        let (start, goal) = if rng.random_bool(0.5) {
+            (start, goal)
+        } else {
+            (goal, start)
+        };
+        let mut pw = PlanWorld {
+            w,
+            h,
+            obstacles,
+            outline,
+            fp_kind,
+            safety,
+            start,
+            goal,
+            door,
+            toml: String::new(),
+        };
+        pw.toml = plan_world_toml(&pw, cell, &tomls);
+        return pw;
+    }
+}
+
+/// The least distance, by this geometry, from the footprint to any obstacle or the border
+/// (signed) over the moves of `poses` (each a translation or a turn in place), with the
+/// move where it is least; `Err` for a move that does both.
+fn poses_clearance(pw: &PlanWorld, poses: &[Pose]) -> Result<(f64, usize), String> {
+    let fp = &pw.outline;
+    let mut best = (f64::INFINITY, 0);
+    for (i, mv) in antnav::world::motion::moves_of(poses).iter().enumerate() {
+        let (a, b) = (mv.from, mv.to);
+        let d = if a.yaw == b.yaw {
+            pw.obstacles
+                .iter()
+                .map(|o| translation_obstacle(fp, a.at, b.at, a.yaw, o))
+                .fold(
+                    translation_border(fp, a.at, b.at, a.yaw, pw.w, pw.h),
+                    f64::min,
+                )
+        } else if a.at == b.at {
+            pw.obstacles
+                .iter()
+                .map(|o| turn_obstacle(fp, a.at, a.yaw, b.yaw, o))
+                .fold(turn_border(fp, a.at, a.yaw, b.yaw, pw.w, pw.h), f64::min)
+        } else {
+            return Err(format!("move {i} drives and turns at once: {mv:?}"));
+        };
+        if d < best.0 {
+            best = (d, i);
+        }
+    }
+    Ok(best)
+}
+
+/// Whether the footprint keeps `safety` (less 1e-9 of the world's size) along `poses`.
+fn poses_safe(pw: &PlanWorld, poses: &[Pose]) -> Result<bool, String> {
+    poses_clearance(pw, poses).map(|(d, _)| d >= pw.safety - 1e-9 * pw.size())
+}
+
+const ALGOS: [(antnav::planner::Algo, &str); 4] = [
+    (antnav::planner::Algo::Haco, "haco"),
+    (antnav::planner::Algo::Astar, "astar"),
+    (antnav::planner::Algo::Thetastar, "thetastar"),
+    (antnav::planner::Algo::Optimal, "optimal"),
+];
+const STAGES: [&str; 3] = ["circumscribed", "inscribed", "lattice"];
+
+#[test]
+fn every_planner_returns_paths_the_footprint_drives_safely() {
+    let worlds = std::env::var("FOOTPRINT_PLAN_WORLDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(2000usize);
+    let t0 = Instant::now();
+    let mut rng = ChaCha8Rng::seed_from_u64(0x35_0002);
+    // Per algorithm: found, no path, found per stage, seconds.
+    let mut found = [0usize; 4];
+    let mut no_path = [0usize; 4];
+    let mut by_stage = [[0usize; 3]; 4];
+    let mut secs = [0f64; 4];
+    let mut why_none: std::collections::BTreeMap<String, usize> = Default::default();
+    let (mut doors, mut door_narrow, mut door_none, mut door_wide) = (0, 0, 0, 0);
+    let mut fp_kinds: std::collections::BTreeMap<&str, usize> = Default::default();
+    let (mut unsafe_paths, mut bad) = (Vec::new(), Vec::new());
+    let mut negative: Option<(PlanWorld, Vec<Vec2>)> = None;
+    for wi in 0..worlds {
+        let pw = random_plan_world(&mut rng);
+        let world = World::from_toml(&pw.toml, None)
+            .unwrap_or_else(|e| panic!("antnav refused a world: {e}\n{}", pw.toml));
+        world.check_endpoint(pw.start, "start").unwrap();
+        world.check_endpoint(pw.goal, "goal").unwrap();
+        *fp_kinds.entry(pw.fp_kind).or_default() += 1;
+        let k = wi % 4;
+        let (algo, name) = ALGOS[k];
+        let config = antnav::PlanConfig {
+            algo,
+            ..antnav::PlanConfig::default()
+        };
+        let t = Instant::now();
+        let outcome = antnav::Planner::new(&world, config)
+            .unwrap()
+            .plan(pw.start, pw.goal);
+        secs[k] += t.elapsed().as_secs_f64();
+        doors += usize::from(pw.door.is_some());
+        let plan = match outcome {
+            Ok(p) => p,
+            Err(e) => {
+                no_path[k] += 1;
+                door_none += usize::from(pw.door.is_some());
+                let kind = format!("{e}");
+                let kind = kind.split(':').next().unwrap_or("").to_string();
+                *why_none.entry(format!("{name}: {kind}")).or_default() += 1;
+                continue;
+            }
+        };
+        found[k] += 1;
+        let points = plan.path.points.clone();
+        let poses = antnav::world::motion::poses_of(&points, None);
+        let triples: Vec<[f64; 3]> = poses.iter().map(|p| p.to_triple()).collect();
+        if plan.report.poses != triples {
+            bad.push(format!(
+                "world {wi} ({name}): report.poses {:?} != the rule's {triples:?}",
+                plan.report.poses
+            ));
+        }
+        let stage = plan
+            .report
+            .footprint
+            .as_ref()
+            .and_then(|f| f.stage)
+            .and_then(|s| STAGES.iter().position(|&x| x == s));
+        match stage {
+            Some(s) => {
+                by_stage[k][s] += 1;
+                if pw.door.is_some() {
+                    if s > 0 {
+                        door_narrow += 1;
+                    } else {
+                        door_wide += 1;
+                    }
+                }
+            }
+            None => bad.push(format!(
+                "world {wi} ({name}): report.footprint {:?}",
+                plan.report.footprint
+            )),
+        }
+        match poses_clearance(&pw, &poses) {
+            Ok((d, i)) if d < pw.safety - 1e-9 * pw.size() => unsafe_paths.push(format!(
+                "world {wi}, algo {name}, stage {:?}: the footprint comes within {d} of a \
+                 collider (safety {}) on move {i} of {:?}\npath: {points:?}\nworld:\n{}",
+                plan.report.footprint.as_ref().and_then(|f| f.stage),
+                pw.safety,
+                antnav::world::motion::moves_of(&poses).get(i),
+                pw.toml
+            )),
+            Ok(_) => {}
+            Err(e) => bad.push(format!("world {wi} ({name}): {e}")),
+        }
+        if negative.is_none() && pw.door.is_some() && stage.is_some_and(|s| s > 0) {
+            negative = Some((pw, points));
+        }
+    }
+    let total = t0.elapsed().as_secs_f64();
+    println!("{worlds} worlds in {total:.1} s; footprints {fp_kinds:?}");
+    for (k, (_, name)) in ALGOS.iter().enumerate() {
+        println!(
+            "  {name:>9}: {} found ({} circumscribed, {} inscribed, {} lattice), {} no path, \
+             {:.1} s",
+            found[k], by_stage[k][0], by_stage[k][1], by_stage[k][2], no_path[k], secs[k]
+        );
+    }
+    println!("  no path: {why_none:?}");
+    println!(
+        "  door worlds: {doors}; through stage inscribed/lattice {door_narrow}, \
+         circumscribed {door_wide}, no path {door_none}"
+    );
+    println!("  unsafe paths: {}", unsafe_paths.len());
+    for u in unsafe_paths.iter().take(3) {
+        println!("UNSAFE {u}\n");
+    }
+    for b in bad.iter().take(5) {
+        println!("BAD {b}");
+    }
+    assert!(
+        bad.is_empty(),
+        "{} reports disagree with the rule",
+        bad.len()
+    );
+    assert!(
+        unsafe_paths.is_empty(),
+        "{} paths the footprint does not drive safely",
+        unsafe_paths.len()
+    );
+    assert_eq!(
+        found.iter().sum::<usize>() + no_path.iter().sum::<usize>(),
+        worlds
+    );
+    if worlds >= 2000 {
+        assert!(
+            door_narrow >= 50,
+            "only {door_narrow} door worlds found a path through stage inscribed/lattice"
+        );
+    }
+
+    // The check can fail: the door path shifted along the wall by the door's width, so that
+    // it crosses the wall where the wall is.
+    let (pw, points) = negative.expect("a door path through stage inscribed or lattice");
+    let door = pw.door.unwrap();
+    let dy = if door.gy + 2.0 * door.g <= pw.h - 0.5 {
+        door.g
+    } else {
+        -door.g
+    };
+    let shifted: Vec<Vec2> = points.iter().map(|&p| p + v2(0.0, dy)).collect();
+    let poses = antnav::world::motion::poses_of(&shifted, None);
+    assert!(
+        !poses_safe(&pw, &poses).unwrap(),
+        "the shifted path passes the check: {shifted:?}\n{}",
+        pw.toml
+    );
+    let poses = antnav::world::motion::poses_of(&points, None);
+    assert!(poses_safe(&pw, &poses).unwrap());
+}
