@@ -1987,8 +1987,8 @@ fn plan_world_toml(pw: &PlanWorld, cell: f64, tomls: &[String]) -> String {
 /// heading (grown by safety), start on one side and goal on the other.
 fn random_plan_world(rng: &mut ChaCha8Rng) -> PlanWorld {
     loop {
-        let w = rng.random_range(10.0..16.0f64).round();
-        let h = rng.random_range(10.0..16.0f64).round();
+        let w = rng.random_range(8.0..12.0f64).round();
+        let h = rng.random_range(8.0..12.0f64).round();
         let cell = if rng.random_bool(0.5) { 0.25 } else { 0.5 };
         let (pts, fp_kind) = random_footprint(rng);
         let Ok(fp) = Footprint::polygon(&pts, 0.0) else {
@@ -2046,7 +2046,9 @@ fn random_plan_world(rng: &mut ChaCha8Rng) -> PlanWorld {
                 obstacles.push(g);
             }
         }
-        let r = r_in + safety;
+        // The planner's end check needs the disc inside the footprint (grown by safety);
+        // most ends get room for the disc round it, so that few worlds are searched in vain.
+        let r = if rng.random_bool(0.25) { r_in } else { r_out } + safety;
         let (Some(start), Some(goal)) = (
             free_point_for(rng, left, h, r, &obstacles),
             free_point_for(rng, right, h, r, &obstacles),
@@ -2119,6 +2121,14 @@ const ALGOS: [(antnav::planner::Algo, &str); 4] = [
 ];
 const STAGES: [&str; 3] = ["circumscribed", "inscribed", "lattice"];
 
+/// 2,000 seeded small worlds (`FOOTPRINT_PLAN_WORLDS` to change), the algorithm cycling over
+/// haco, astar, thetastar and optimal: every path found, turned into moves by the heading
+/// rule (face along each segment, turn in place the shorter way at corners), keeps the
+/// footprint `safety` (less 1e-9 of the world's size) from every obstacle and the border by
+/// this file's exact translation and turn distances. Safety is drawn from [0.001, 0.2): an
+/// obstacle's distance is 0 when they overlap, so a margin of 0 could not tell overlap from
+/// touching. A third of the worlds are a wall with a door narrower than the disc round the
+/// footprint, which only the inscribed or lattice stage can pass.
 #[test]
 fn every_planner_returns_paths_the_footprint_drives_safely() {
     let worlds = std::env::var("FOOTPRINT_PLAN_WORLDS")
@@ -2137,6 +2147,7 @@ fn every_planner_returns_paths_the_footprint_drives_safely() {
     let mut fp_kinds: std::collections::BTreeMap<&str, usize> = Default::default();
     let (mut unsafe_paths, mut bad) = (Vec::new(), Vec::new());
     let mut negative: Option<(PlanWorld, Vec<Vec2>)> = None;
+    let (mut none_secs, mut slowest) = (0.0, (0.0, 0, ""));
     for wi in 0..worlds {
         let pw = random_plan_world(&mut rng);
         let world = World::from_toml(&pw.toml, None)
@@ -2154,7 +2165,14 @@ fn every_planner_returns_paths_the_footprint_drives_safely() {
         let outcome = antnav::Planner::new(&world, config)
             .unwrap()
             .plan(pw.start, pw.goal);
-        secs[k] += t.elapsed().as_secs_f64();
+        let took = t.elapsed().as_secs_f64();
+        secs[k] += took;
+        if outcome.is_err() {
+            none_secs += took;
+        }
+        if took > slowest.0 {
+            slowest = (took, wi, name);
+        }
         doors += usize::from(pw.door.is_some());
         let plan = match outcome {
             Ok(p) => p,
@@ -2224,7 +2242,7 @@ fn every_planner_returns_paths_the_footprint_drives_safely() {
             found[k], by_stage[k][0], by_stage[k][1], by_stage[k][2], no_path[k], secs[k]
         );
     }
-    println!("  no path: {why_none:?}");
+    println!("  no path: {why_none:?}, {none_secs:.1} s; slowest plan {slowest:?}");
     println!(
         "  door worlds: {doors}; through stage inscribed/lattice {door_narrow}, \
          circumscribed {door_wide}, no path {door_none}"
