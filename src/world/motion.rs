@@ -593,7 +593,7 @@ fn advance(f: &dyn Fn(f64) -> f64, lip: f64, margin: f64, eps: f64) -> Option<f6
     Some(t)
 }
 
-/// Most evaluations [`lipschitz_min`] makes: a distance that hardly changes along a move
+/// Most evaluations the clearance's branch and bound makes: a distance that hardly changes along a move
 /// (a turn about a point beside a wall) leaves every interval open to the end.
 pub const MAX_MIN_EVALS: usize = 4096;
 
