@@ -276,6 +276,10 @@ fn controller(
     let drive = DiffDrive::from_spec(robot, cell);
     let scale = sim::robot::scale(robot, cell);
     let mut params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
+    if robot.footprint.is_some() {
+        // A footprint robot drives its plan's motions: straight, turning in place at corners.
+        params.rotate_at_corners_deg = Some(5.0);
+    }
     params.fixed_lookahead = opts.lookahead;
     if let Some(v) = opts.cruise_speed {
         if v > drive.max_wheel_speed {

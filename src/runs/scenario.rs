@@ -462,6 +462,9 @@ pub struct Sensing {
     last_replan_hold: f64,
     /// Every stop, in order.
     pub stops: Vec<StopRecord>,
+    /// A footprint robot's outline and safety: its stopping region is the footprint swept
+    /// along the path ahead (turning in place at the corners), not a disc (issue #35).
+    footprint: Option<(crate::world::Footprint, f64)>,
 }
 
 impl<'e> ScenarioHook<'e> {
@@ -515,6 +518,11 @@ impl<'e> ScenarioHook<'e> {
             held_since: None,
             last_replan_hold: f64::NEG_INFINITY,
             stops: Vec::new(),
+            footprint: self
+                .robot
+                .footprint
+                .clone()
+                .map(|fp| (fp, self.robot.safety)),
         });
         Ok(())
     }
@@ -832,17 +840,25 @@ impl ScenarioHook<'_> {
             Vec::new()
         };
         let zone = (s.stop_distance, 2.0 * s.stop_distance);
-        let cap = match &s.belief {
+        let cap = match (&s.belief, &s.footprint) {
             _ if !watching => None,
-            Some(_) => super::sensing::monitor_cap(&rest, zone, s.reach, s.cruise, |piece, r| {
-                super::sensing::point_near(&s.last_unknown, piece, r)
-            }),
-            None if !world.movers.is_empty() => {
+            (_, Some((fp, safety))) => {
+                let points = s.belief.as_ref().map(|_| s.last_unknown.as_slice());
+                super::sensing::monitor_cap(&rest, zone, s.reach, s.cruise, |piece, _| {
+                    footprint_near(world, fp, *safety, piece, points)
+                })
+            }
+            (Some(_), None) => {
+                super::sensing::monitor_cap(&rest, zone, s.reach, s.cruise, |piece, r| {
+                    super::sensing::point_near(&s.last_unknown, piece, r)
+                })
+            }
+            (None, None) if !world.movers.is_empty() => {
                 super::sensing::monitor_cap(&rest, zone, s.reach, s.cruise, |piece, r| {
                     movers_near(world, piece, r)
                 })
             }
-            None => None,
+            (None, None) => None,
         };
         match (cap, s.held_since) {
             (Some(0.0), None) => s.held_since = Some(t),
@@ -921,6 +937,51 @@ impl ScenarioHook<'_> {
 }
 
 /// Whether a mover's collider, where it is now, is within `r` of the polyline.
+/// Whether the footprint `fp`, swept along `path` (facing along it, turning in place at
+/// its corners), comes within `safety` of a mover, or with `points` (a sensed map's
+/// unexplained hits) of one of them.
+fn footprint_near(
+    world: &World,
+    fp: &crate::world::Footprint,
+    safety: f64,
+    path: &[Vec2],
+    points: Option<&[Vec2]>,
+) -> bool {
+    use rapier2d::parry::shape::Ball;
+    let moves: Vec<crate::world::motion::Move> = crate::planner::footprint::path_moves(path)
+        .into_iter()
+        .map(|(_, m)| m)
+        .collect();
+    let dot = Ball::new(1e-9);
+    // Only what is within the footprint's reach of the piece can meet it.
+    let Some(&first) = path.first() else {
+        return false;
+    };
+    let (lo, hi) = path
+        .iter()
+        .fold((first, first), |(a, b), &p| (a.min(p), b.max(p)));
+    let reach = Vec2::splat(fp.circumscribed_radius() + safety + 1e-9);
+    let (lo, hi) = (lo - reach, hi + reach);
+    let inside = |a: Vec2, b: Vec2| !(a.x > hi.x || a.y > hi.y || b.x < lo.x || b.y < lo.y);
+    match points {
+        Some(pts) => pts.iter().filter(|p| inside(**p, **p)).any(|p| {
+            let at = Pose2::translation(p.x, p.y);
+            moves
+                .iter()
+                .any(|m| world.footprint_meets(fp, m, safety, (&dot, &at)))
+        }),
+        None => world.movers.iter().any(|&(_, h)| {
+            world.physics.colliders.get(h).is_some_and(|co| {
+                let b = co.compute_aabb();
+                inside(b.mins, b.maxs)
+                    && moves
+                        .iter()
+                        .any(|m| world.footprint_meets(fp, m, safety, (co.shape(), co.position())))
+            })
+        }),
+    }
+}
+
 fn movers_near(world: &World, path: &[Vec2], r: f64) -> bool {
     use rapier2d::parry::query;
     use rapier2d::parry::shape::Segment;

@@ -74,6 +74,12 @@ pub struct PurePursuitParams {
     pub rotate_speed: f64,
     /// Stop within this distance of the goal.
     pub goal_tolerance: f64,
+    /// Drive the path as its plan has it (issue #35): the lookahead stops at each corner that
+    /// turns by more than this many degrees, the robot slows to it, turns in place there to
+    /// the next segment's heading, and goes on; `None`: pure pursuit cuts the corners. On by
+    /// default (5 degrees) for a robot with a footprint, whose plan is checked for exactly
+    /// these motions.
+    pub rotate_at_corners_deg: Option<f64>,
 }
 
 impl PurePursuitParams {
@@ -97,7 +103,14 @@ impl PurePursuitParams {
             rotate_threshold: 60f64.to_radians(),
             rotate_speed: (v / s).min(std::f64::consts::PI),
             goal_tolerance: 0.5 * s,
+            rotate_at_corners_deg: None,
         }
+    }
+
+    /// The corner at which a robot turning in place there counts as on it: a tenth of
+    /// the goal tolerance.
+    pub fn corner_tolerance(&self) -> f64 {
+        0.1 * self.goal_tolerance
     }
 }
 
@@ -113,6 +126,10 @@ pub struct PurePursuit {
     segment: usize,
     progress: f64,
     reached: bool,
+    /// With `rotate_at_corners_deg`: the corners' indices into `path`, and how many are
+    /// behind the robot.
+    corners: Vec<usize>,
+    passed: usize,
 }
 
 impl PurePursuit {
@@ -126,6 +143,10 @@ impl PurePursuit {
             }
             arc.push(s);
         }
+        let corners = match params.rotate_at_corners_deg {
+            Some(limit) => corners_of(&path, limit.to_radians()),
+            None => Vec::new(),
+        };
         PurePursuit {
             path,
             arc,
@@ -133,7 +154,34 @@ impl PurePursuit {
             segment: 0,
             progress: 0.0,
             reached: false,
+            corners,
+            passed: 0,
         }
+    }
+
+    /// With `rotate_at_corners_deg`: at the next corner, turn in place to the next segment
+    /// (then it is passed), or, short of it, where the lookahead and the approach stop.
+    fn at_corner(&mut self, st: &RobotState) -> Result<Option<(f64, Vec2)>, Command> {
+        let Some(&i) = self.corners.get(self.passed) else {
+            return Ok(None);
+        };
+        let prm = &self.params;
+        let corner = self.path[i];
+        if st.position.distance(corner) <= prm.corner_tolerance() {
+            let d = self.path[i + 1] - corner;
+            let err = crate::world::motion::wrap(d.y.atan2(d.x) - st.heading);
+            if err.abs() > 1f64.to_radians() {
+                // Slower as it lines up, so a step does not overshoot.
+                let w = prm.rotate_speed.min(4.0 * err.abs());
+                return Err(Command {
+                    v: 0.0,
+                    omega: w * err.signum(),
+                });
+            }
+            self.passed += 1;
+            return self.at_corner(st);
+        }
+        Ok(Some((self.arc[i], corner)))
     }
 
     /// Arc length of the whole path, world units.
@@ -217,8 +265,17 @@ impl Controller for PurePursuit {
             return Command::default();
         }
         self.update_progress(st.position);
+        let corner = match self.at_corner(st) {
+            Ok(c) => c,
+            Err(turn) => return turn,
+        };
         let l = self.lookahead(st.v.max(prm.min_speed));
-        let carrot = self.point_at(self.progress + l);
+        let carrot = match corner {
+            // Towards the corner, never past it: its point itself once the lookahead
+            // reaches it (the approach below slows the robot onto it).
+            Some((arc, at)) if self.progress + l >= arc => at,
+            _ => self.point_at(self.progress + l),
+        };
         // The carrot in the robot frame.
         let d = carrot - st.position;
         let (sin, cos) = st.heading.sin_cos();
@@ -247,10 +304,21 @@ impl Controller for PurePursuit {
         }
         v = v.max(prm.min_speed);
         // Approach regulation: slow down on the last stretch (no floor below the final stop).
-        let remaining = (self.length() - self.progress).max(st.position.distance(goal));
-        if remaining < prm.approach_distance {
+        // A corner is approached over a quarter of the goal's distance: the robot stops
+        // there only to turn.
+        let (remaining, approach) = match corner {
+            Some((arc, at)) => (
+                (arc - self.progress).max(st.position.distance(at)),
+                0.25 * prm.approach_distance,
+            ),
+            None => (
+                (self.length() - self.progress).max(st.position.distance(goal)),
+                prm.approach_distance,
+            ),
+        };
+        if remaining < approach {
             v = v
-                .min(prm.desired_speed * (remaining / prm.approach_distance))
+                .min(prm.desired_speed * (remaining / approach))
                 .max(0.05 * prm.desired_speed);
         }
         Command {
@@ -268,6 +336,7 @@ impl Controller for PurePursuit {
     }
 
     fn set_path(&mut self, path: Vec<Vec2>) {
+        // A new path's corners are all ahead.
         let params = self.params.clone();
         *self = PurePursuit::new(path, params);
     }
@@ -280,11 +349,70 @@ impl Controller for PurePursuit {
     }
 }
 
+/// The interior points of `path` where it turns by more than `limit` radians (between its
+/// neighbouring segments of some length).
+fn corners_of(path: &[Vec2], limit: f64) -> Vec<usize> {
+    let mut out = Vec::new();
+    let mut prev: Option<Vec2> = None;
+    for i in 0..path.len().saturating_sub(1) {
+        let d = path[i + 1] - path[i];
+        if d.length_squared() <= 1e-24 {
+            continue;
+        }
+        if let Some(p) = prev
+            && p.perp_dot(d).atan2(p.dot(d)).abs() > limit
+        {
+            out.push(i);
+        }
+        prev = Some(d);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     /// Integrate a unicycle exactly as commanded (no rapier), return the states.
+    /// Issue #35: with `rotate_at_corners_deg` the robot drives an L as planned, straight
+    /// to the corner, turning there in place, straight on; pure pursuit alone cuts it.
+    #[test]
+    fn corners_are_turned_in_place_when_asked() {
+        let path = vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(5.0, 0.0),
+            Vec2::new(5.0, 5.0),
+        ];
+        let off_path = |trace: &[(Vec2, f64)]| {
+            trace
+                .iter()
+                .map(|(p, _)| crate::sim::distance_to_polyline(*p, &path))
+                .fold(0.0, f64::max)
+        };
+        let mut prm = PurePursuitParams::scaled(0.3, 1.2);
+        let mut cut = PurePursuit::new(path.clone(), prm.clone());
+        let cutting = drive(&mut cut, path[0], 0.0, 3000, 0.01);
+        assert!(off_path(&cutting) > 0.1, "{}", off_path(&cutting));
+        prm.rotate_at_corners_deg = Some(5.0);
+        let tol = prm.corner_tolerance();
+        let mut c = PurePursuit::new(path.clone(), prm);
+        let trace = drive(&mut c, path[0], 0.0, 6000, 0.01);
+        assert!(c.goal_reached());
+        assert!(
+            off_path(&trace) <= tol + 1e-9,
+            "{} > {tol}",
+            off_path(&trace)
+        );
+        // It turned at the corner: every pose with a heading between the two segments'
+        // is within the tolerance of it.
+        assert!(
+            trace
+                .iter()
+                .filter(|(_, h)| *h > 0.05 && *h < std::f64::consts::FRAC_PI_2 - 0.05)
+                .all(|(p, _)| p.distance(path[1]) <= tol + 1e-9)
+        );
+    }
+
     fn drive(
         ctrl: &mut PurePursuit,
         mut p: Vec2,

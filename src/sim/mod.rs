@@ -140,7 +140,11 @@ impl<'w> Simulation<'w> {
         }
         let vehicle = Vehicle::from_spec(&self.robot, self.world.spec.cell);
         let params = self.controller.unwrap_or_else(|| {
-            PurePursuitParams::scaled(vehicle.scale, vehicle.drive.max_wheel_speed)
+            let mut p = PurePursuitParams::scaled(vehicle.scale, vehicle.drive.max_wheel_speed);
+            if vehicle.footprint.is_some() {
+                p.rotate_at_corners_deg = Some(5.0);
+            }
+            p
         });
         let speed = params.desired_speed;
         let mut controller = PurePursuit::new(self.path.clone(), params);
@@ -1099,7 +1103,26 @@ fn check_footprint_collisions(
             relative_speed: (vel - other).length(),
         });
     }
-    *touching = now;
+    // Still touching: what overlaps now, and what was touching or a swept check met that is
+    // still within the tolerance (a graze the overlap test sees one moment and not the
+    // next is one contact, not several).
+    let mut still = now;
+    let p = to.to_pose2();
+    let met: Vec<ColliderHandle> = new
+        .iter()
+        .map(|n| n.0)
+        .chain(touching.iter().copied())
+        .collect();
+    for h in met {
+        if !still.contains(&h)
+            && let Some(co) = world.physics.colliders.get(h)
+            && rapier2d::parry::query::distance(&p, shape.as_ref(), co.position(), co.shape())
+                .is_ok_and(|d| d.distance <= 2.0 * world.tolerance())
+        {
+            still.push(h);
+        }
+    }
+    *touching = still;
     !new.is_empty()
 }
 

@@ -263,6 +263,40 @@ impl World {
         })
     }
 
+    /// Whether `fp` moving along `m` comes within `margin` of `shape` placed at `pose` (a
+    /// mover's collider, or a point the sensor saw as a tiny ball): the same exact checks as
+    /// [`World::footprint_hits`], against one shape outside the world's colliders. The
+    /// collision monitor's stopping region is the footprint swept along the path ahead.
+    pub fn footprint_meets(
+        &self,
+        fp: &Footprint,
+        m: &Move,
+        margin: f64,
+        (shape, pose): (&dyn rapier2d::parry::shape::Shape, &Pose2),
+    ) -> bool {
+        let dist = |s: &dyn rapier2d::parry::shape::Shape, at: &Pose2| {
+            query::distance(at, s, pose, shape).map_or(0.0, |d| d.distance)
+        };
+        if m.turns() {
+            let f = |t: f64| {
+                let p = m.at(t).to_pose2();
+                fp.shapes()
+                    .iter()
+                    .map(|s| dist(s.as_ref(), &p))
+                    .fold(f64::MAX, f64::min)
+            };
+            return advance(&f, m.speed_bound(fp), margin, self.tolerance()).is_some();
+        }
+        let (a, b) = (m.from.to_pose2(), m.to.to_pose2());
+        fp.pieces().iter().any(|piece| {
+            let pts: Vec<Vec2> = piece.iter().flat_map(|&v| [a * v, b * v]).collect();
+            let hull = rapier2d::parry::transformation::convex_hull(&pts);
+            super::part_shapes(&hull)
+                .iter()
+                .any(|s| dist(s.as_ref(), &Pose2::IDENTITY) <= margin)
+        })
+    }
+
     /// The smallest distance from `fp` to any collider or the border along `m`, and the time
     /// it occurs: exact at a fixed heading; within [`World::tolerance`] where it turns.
     pub fn footprint_clearance(&self, fp: &Footprint, m: &Move) -> (f64, f64) {
