@@ -14,10 +14,10 @@ pub mod replay;
 
 use crate::error::{Error, Result};
 use crate::grid::Grid;
-use crate::math::Vec2;
+use crate::math::{Pose2, Vec2};
 use crate::planner::haco::{AreaShape, NeighbouringArea, Walk};
 use crate::sim::{Collision, Sample};
-use crate::world::{RobotSpec, Shape, World, convex_parts};
+use crate::world::{Footprint, RobotSpec, Shape, World, convex_parts};
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
@@ -589,8 +589,60 @@ fn path_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<
             .map_err(err)?;
         legend.push((Mark::Line(colour.to_rgba(), 3), name.clone()));
     }
+    plan_footprints(chart, scene, legend)
+}
+
+/// `fp`'s corners placed at `c` facing `heading`, world coordinates (the ring left open).
+fn footprint_ring(fp: &Footprint, c: Vec2, heading: f64) -> Vec<(f64, f64)> {
+    fp.placed(&Pose2::new(c, heading)).iter().map(xy).collect()
+}
+
+/// How far `fp` reaches ahead of its origin (the heading line's length), at least a little.
+fn footprint_front(fp: &Footprint) -> f64 {
+    let front = fp.outline().iter().map(|p| p.x).fold(0.0, f64::max);
+    front.max(0.25 * fp.circumscribed_radius())
+}
+
+/// A footprint robot's outline at the plan's poses (the heading rule of
+/// [`poses_of`](crate::world::motion::poses_of), as the plan report's `poses`): at the start,
+/// at both headings of every turn in place, and at the goal. A long path of many corners shows
+/// it at the start and the goal only; under a run's track, which has the robot's own outlines,
+/// none.
+fn plan_footprints(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<()> {
+    let Some(fp) = &scene.robot.footprint else {
+        return Ok(());
+    };
+    if scene.path.len() < 2 || !scene.track.is_empty() {
+        return Ok(());
+    }
+    let poses = crate::world::motion::poses_of(scene.path, None);
+    let shown: Vec<&crate::world::motion::Pose> = if poses.len() <= MAX_PLAN_FOOTPRINTS {
+        poses.iter().collect()
+    } else {
+        poses.first().into_iter().chain(poses.last()).collect()
+    };
+    let colour = FINAL.mix(0.8);
+    chart
+        .draw_series(shown.iter().map(|p| {
+            let mut ring = footprint_ring(fp, p.at, p.yaw);
+            ring.push(ring[0]);
+            PathElement::new(ring, colour.stroke_width(1))
+        }))
+        .map_err(err)?;
+    legend.push((
+        Mark::Line(colour, 1),
+        if shown.len() == poses.len() {
+            "footprint at the plan's poses".to_string()
+        } else {
+            "footprint at the start and the goal".to_string()
+        },
+    ));
     Ok(())
 }
+
+/// Most plan poses [`plan_footprints`] draws the footprint at; more, and it draws the start and
+/// the goal only.
+const MAX_PLAN_FOOTPRINTS: usize = 24;
 
 /// The robot's track, with its footprint and heading every few seconds.
 fn track_layer(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<()> {
@@ -613,9 +665,13 @@ fn track_layer(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<
             }
             next += every;
             let c = Vec2::new(s.x, s.y);
-            let mut ring = circle_points(c, r, 32);
+            // A footprint robot's polygon at the sample's pose; a round robot's disc.
+            let (mut ring, reach) = match &scene.robot.footprint {
+                Some(fp) => (footprint_ring(fp, c, s.heading), footprint_front(fp)),
+                None => (circle_points(c, r, 32), r),
+            };
             ring.push(ring[0]);
-            let nose = c + Vec2::new(s.heading.cos(), s.heading.sin()) * r;
+            let nose = c + Vec2::new(s.heading.cos(), s.heading.sin()) * reach;
             chart
                 .draw_series([
                     PathElement::new(ring, TRACK.stroke_width(1)),
