@@ -80,6 +80,8 @@
     var W = D.world, track = D.track, colony = D.colony;
     var tEnd = track && track.t.length ? track.t[track.t.length - 1] : 0;
     var radius = W.radius, grownR = W.radius + W.safety;
+    // A footprint robot's outline in its own frame (x forward, y left), or null: a disc.
+    var footprint = W.footprint && W.footprint.length >= 3 ? W.footprint : null;
     var cell = D.grid_cell || W.cell;
     var summary = document.getElementById("summary");
     var sm = [];
@@ -95,7 +97,8 @@
         " (radius " + fmt(radius) + ")");
     }
     sm.push("world " + W.name + ", " + fmt(W.width, 1) + " x " + fmt(W.height, 1) +
-      ", robot radius " + fmt(radius) + " + safety " + fmt(W.safety));
+      (footprint ? ", robot footprint of " + footprint.length + " corners (radius round it " +
+        fmt(radius) + ")" : ", robot radius " + fmt(radius)) + " + safety " + fmt(W.safety));
     summary.textContent = sm.join(" · ");
 
     // Layout: map and side panel, controls, plots, colony.
@@ -364,12 +367,25 @@
         for (var k = 1; k <= rob.k; k++) ctx.lineTo(track.x[k], track.y[k]);
         ctx.lineTo(rob.x, rob.y);
         ctx.strokeStyle = C.track; ctx.lineWidth = px(2); ctx.stroke();
-        // Footprint and heading.
+        // Footprint and heading: a footprint robot's polygon turned to its heading, else
+        // the disc.
         ctx.beginPath();
-        ctx.arc(rob.x, rob.y, Math.max(radius, px(3)), 0, 2 * Math.PI);
+        var hr = Math.max(radius, px(6)) * 1.4;
+        if (footprint) {
+          var ch = Math.cos(rob.heading), sh = Math.sin(rob.heading), front = 0;
+          rob.corners = footprint.map(function (p, i) {
+            var wx = rob.x + ch * p[0] - sh * p[1], wy = rob.y + sh * p[0] + ch * p[1];
+            if (i === 0) ctx.moveTo(wx, wy); else ctx.lineTo(wx, wy);
+            front = Math.max(front, p[0]);
+            return [wx, wy];
+          });
+          ctx.closePath();
+          hr = Math.max(front, px(6)) * 1.2;
+        } else {
+          ctx.arc(rob.x, rob.y, Math.max(radius, px(3)), 0, 2 * Math.PI);
+        }
         ctx.fillStyle = "rgba(0,120,60,0.25)"; ctx.fill();
         ctx.strokeStyle = C.robot; ctx.lineWidth = px(2); ctx.stroke();
-        var hr = Math.max(radius, px(6)) * 1.4;
         ctx.beginPath();
         ctx.moveTo(rob.x, rob.y);
         ctx.lineTo(rob.x + hr * Math.cos(rob.heading), rob.y + hr * Math.sin(rob.heading));
@@ -413,7 +429,9 @@
         return [mv.c[0] + off[0], mv.c[1] + off[1]];
       });
       STATE.collisions_drawn = hits;
-      STATE.robot = rob ? { x: rob.x, y: rob.y, heading: rob.heading } : null;
+      STATE.robot = rob ? {
+        x: rob.x, y: rob.y, heading: rob.heading, corners: rob.corners || null
+      } : null;
       scaleBar();
       STATE.t = t;
       STATE.kind = D.kind;

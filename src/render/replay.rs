@@ -54,6 +54,10 @@ struct WorldView {
     cell: f64,
     radius: f64,
     safety: f64,
+    /// A footprint robot's outline, `[x, y]` corners counter-clockwise in the robot's frame
+    /// (x forward, y left): the replay draws the robot as it, turned to its heading. Null for
+    /// a round robot (drawn as the disc of `radius`).
+    footprint: Option<Vec<[f64; 2]>>,
 }
 
 /// One obstacle as it was between `from` and `to` (seconds; `to` null: to the end).
@@ -230,6 +234,10 @@ fn world_view(world: &World, robot: &RobotSpec) -> WorldView {
         cell: s.cell,
         radius: robot.radius,
         safety: robot.safety,
+        footprint: robot
+            .footprint
+            .as_ref()
+            .map(|fp| fp.outline().iter().map(|p| [q(p.x), q(p.y)]).collect()),
     }
 }
 
