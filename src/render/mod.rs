@@ -58,8 +58,10 @@ pub struct Scene<'a> {
     /// The world drawn: its obstacles, and the obstacles grown by `robot`'s radius + safety.
     pub world: &'a World,
     /// The robot planned and driven: its radius + safety grows the obstacles drawn, its
-    /// radius is the track's footprint. [`Scene::new`] takes the world file's `[robot]`; a
-    /// plan or a run for another (`--radius`, `--safety`) sets its own here.
+    /// footprint polygon (or, for a round robot, the disc of its radius) is drawn along the
+    /// track at each drawn sample's heading, and a plan picture without a track shows the
+    /// polygon at the plan's poses. [`Scene::new`] takes the world file's `[robot]`; a plan or
+    /// a run for another (`--radius`, `--safety`) sets its own here.
     pub robot: &'a RobotSpec,
     /// The inflated grid, for the blocked cells, the smell area and the walks (none of them is
     /// drawn without it).
