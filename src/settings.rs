@@ -47,7 +47,7 @@ named_enum! {
 pub struct Settings {
     /// `[planner]`: the colony and the baselines.
     pub planner: PlannerSettings,
-    /// `[robot]`: the disc and the grid it is planned on.
+    /// `[robot]`: the robot's disc or footprint and the grid it is planned on.
     pub robot: RobotSettings,
     /// `[controller]`: pure pursuit.
     pub controller: ControllerSettings,
@@ -94,7 +94,10 @@ pub struct PlannerSettings {
     pub max_steps: Option<usize>,
 }
 
-/// `[robot]`: overrides of the world file's `[robot]` and `cell`.
+/// `[robot]`: overrides of the world file's `[robot]` and `cell`. A robot is a disc
+/// (`radius`) or an outline (`footprint`, padded by `footprint_padding`), not both: either
+/// replaces the world's disc or footprint, and a layer that gives one drops the other from
+/// the layers under it ([`Settings::overlay`]).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 #[allow(missing_docs)]
@@ -102,6 +105,59 @@ pub struct RobotSettings {
     pub radius: Option<f64>,
     pub safety: Option<f64>,
     pub cell: Option<f64>,
+    /// The outline in the robot's frame (x forward, y left): `[[x, y], ...]` or Nav2's
+    /// string form `"[[x, y], ...]"`.
+    pub footprint: Option<Outline>,
+    /// Nav2's `footprint_padding`: each corner moved out by this in x and y.
+    pub footprint_padding: Option<f64>,
+}
+
+/// A footprint's corners as given (`robot.footprint`), before the polygon is checked: a
+/// list of `[x, y]`, or Nav2's string form of one, read into the list.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(transparent)]
+pub struct Outline(pub Vec<[f64; 2]>);
+
+impl Outline {
+    /// Nav2's string form, `"[[x, y], ...]"` (spaces and a trailing comma allowed).
+    pub fn parse(text: &str) -> std::result::Result<Outline, String> {
+        let points = crate::world::parse_points(text)?;
+        Ok(Outline(points.iter().map(|p| [p.x, p.y]).collect()))
+    }
+
+    /// The footprint of these corners padded by `padding` (the polygon checked: see
+    /// [`Footprint::polygon`](crate::world::Footprint::polygon)).
+    pub fn footprint(&self, padding: f64) -> std::result::Result<crate::world::Footprint, String> {
+        let points: Vec<Vec2> = self.0.iter().map(|&[x, y]| Vec2::new(x, y)).collect();
+        crate::world::Footprint::polygon(&points, padding)
+    }
+}
+
+/// Nav2's form, `[[x, y], [x, y], ...]`, each number as Rust prints it (shortest form).
+impl std::fmt::Display for Outline {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let pairs: Vec<String> = self.0.iter().map(|[x, y]| format!("[{x}, {y}]")).collect();
+        write!(f, "[{}]", pairs.join(", "))
+    }
+}
+
+impl<'de> Deserialize<'de> for Outline {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Given {
+            Points(Vec<[f64; 2]>),
+            Text(String),
+        }
+        match Given::deserialize(d).map_err(|_| {
+            serde::de::Error::custom(
+                "expected a footprint: a list of [x, y] points or Nav2's string \"[[x, y], ...]\"",
+            )
+        })? {
+            Given::Points(p) => Ok(Outline(p)),
+            Given::Text(t) => Outline::parse(&t).map_err(serde::de::Error::custom),
+        }
+    }
 }
 
 /// `[controller]`: pure pursuit.
@@ -136,10 +192,15 @@ macro_rules! layered {
         impl $t {
             /// These settings with every one `over` gives replaced by its.
             pub fn overlay(&self, over: &Self) -> Self {
-                Self { $($f: over.$f.or(self.$f),)* }
+                Self { $($f: pick(&over.$f, &self.$f),)* }
             }
         }
     };
+}
+
+/// The setting `over` gives, else the one under it.
+fn pick<T: Clone>(over: &Option<T>, under: &Option<T>) -> Option<T> {
+    over.as_ref().or(under.as_ref()).cloned()
 }
 
 layered!(PlannerSettings {
@@ -169,7 +230,9 @@ layered!(PlannerSettings {
 layered!(RobotSettings {
     radius,
     safety,
-    cell
+    cell,
+    footprint,
+    footprint_padding
 });
 layered!(ControllerSettings {
     lookahead,
@@ -229,6 +292,8 @@ pub enum Kind {
     Name,
     /// `[x, y]`, both finite.
     Point,
+    /// A footprint: a list of `[x, y]` or Nav2's string `"[[x, y], ...]"`, a simple polygon.
+    Outline,
 }
 
 use Kind::{Bool, Count, Name, Number, Point};
@@ -265,7 +330,13 @@ pub const KEYS: &[(&str, &[(&str, Kind)])] = &[
     ),
     (
         "robot",
-        &[("radius", Number), ("safety", Number), ("cell", Number)],
+        &[
+            ("radius", Number),
+            ("safety", Number),
+            ("cell", Number),
+            ("footprint", Kind::Outline),
+            ("footprint_padding", Number),
+        ],
     ),
     (
         "controller",
@@ -313,7 +384,19 @@ impl Settings {
     pub fn overlay(&self, over: &Settings) -> Settings {
         Settings {
             planner: self.planner.overlay(&over.planner),
-            robot: self.robot.overlay(&over.robot),
+            robot: {
+                // One shape per robot: a layer's radius drops the footprint under it, and its
+                // footprint the radius (the padding stays with a footprint).
+                let mut under = self.robot.clone();
+                let o = &over.robot;
+                if o.radius.is_some() && o.footprint.is_none() {
+                    (under.footprint, under.footprint_padding) = (None, None);
+                }
+                if o.footprint.is_some() && o.radius.is_none() {
+                    under.radius = None;
+                }
+                under.overlay(o)
+            },
             controller: self.controller.overlay(&over.controller),
             sim: self.sim.overlay(&over.sim),
         }
@@ -423,7 +506,42 @@ impl Settings {
             radius: self.robot.radius,
             safety: self.robot.safety,
             cell: self.robot.cell,
+            footprint: self.robot.footprint()?,
         })
+    }
+}
+
+impl RobotSettings {
+    /// The footprint these settings give, padded and checked (`None`: the robot is the
+    /// world's, or the disc `radius` gives). Refused: a radius and a footprint together, a
+    /// padding without a footprint, a footprint that is no simple polygon; the messages name
+    /// the flags.
+    pub fn footprint(&self) -> Result<Option<crate::world::Footprint>> {
+        let Some(outline) = &self.footprint else {
+            if let Some(p) = self.footprint_padding {
+                return Err(Error::input(format!(
+                    "--footprint-padding {p}: pads a footprint; give --footprint (robot.footprint) \
+                     too, or grow --radius"
+                )));
+            }
+            return Ok(None);
+        };
+        if let Some(r) = self.radius {
+            return Err(Error::input(format!(
+                "--radius {r} and --footprint: give either a radius (a round robot) or a \
+                 footprint, not both"
+            )));
+        }
+        let padding = self.footprint_padding.unwrap_or(0.0);
+        if !(0.0..=crate::world::file::MAX_LENGTH).contains(&padding) {
+            return Err(Error::input(format!(
+                "--footprint-padding: must be a finite number >= 0, got {padding}"
+            )));
+        }
+        outline
+            .footprint(padding)
+            .map(Some)
+            .map_err(|why| Error::input(format!("--footprint: {why}")))
     }
 }
 
@@ -505,6 +623,7 @@ mod tests {
             Number => serde_json::json!(0.5),
             Name => serde_json::json!(names_of(key)[0]),
             Point => serde_json::json!([1.0, 2.0]),
+            Kind::Outline => serde_json::json!("[[1, 1], [-1, 1], [-1, -1], [1, -1]]"),
         }
     }
 
@@ -523,6 +642,9 @@ mod tests {
                 assert!(!names_of(key).is_empty() || kind != Name, "{path}");
             }
         }
+        // The footprint, set after the radius, replaced it (one shape per robot).
+        assert_eq!(all.robot.radius, None);
+        all.robot.radius = Some(0.5);
         let v = serde_json::to_value(&all).unwrap();
         for (section, keys) in v.as_object().unwrap() {
             for (key, value) in keys.as_object().unwrap() {
@@ -578,6 +700,7 @@ mod tests {
             (Number, "dt") => serde_json::json!(0.01),
             (Number, _) => serde_json::json!(0.25),
             (Point, _) => serde_json::json!([1.5, 2.5]),
+            (Kind::Outline, _) => serde_json::json!([[1, 0.5], [-1, 0.5], [-1, -0.5], [1, -0.5]]),
         }
     }
 
@@ -598,6 +721,13 @@ mod tests {
                 };
                 let changed = values.iter().any(|v| {
                     let mut s = Settings::default();
+                    // A padding pads a footprint: against the footprint alone.
+                    let mut plain = opts.clone();
+                    if key == "footprint_padding" {
+                        let square = other(Kind::Outline, "footprint");
+                        s.set("robot.footprint", &square).unwrap();
+                        plain = s.job_options().unwrap();
+                    }
                     s.set(&format!("{section}.{key}"), v).unwrap();
                     match (*section, key) {
                         // The preset and the start/goal reach the options, not the colony.
@@ -609,7 +739,7 @@ mod tests {
                             serde_json::to_value(&c).unwrap()
                                 != serde_json::to_value(&config).unwrap()
                         }
-                        _ => shown(&s.job_options().unwrap()) != shown(&opts),
+                        _ => shown(&s.job_options().unwrap()) != shown(&plain),
                     }
                 });
                 assert!(changed, "{section}.{key} changed nothing");
@@ -624,6 +754,50 @@ mod tests {
         let s = Settings::default().overlay(&flags);
         assert!(s.planner.alpha.unwrap().is_nan());
         assert!(s.plan_config().unwrap_err().to_string().contains("--alpha"));
+    }
+
+    #[test]
+    fn a_layers_shape_replaces_the_one_under_it_and_both_in_one_are_refused() {
+        let square = serde_json::json!("[[1, 1], [-1, 1], [-1, -1], [1, -1]]");
+        let mut file = Settings::default();
+        file.set("robot.footprint", &square).unwrap();
+        file.set("robot.footprint_padding", &serde_json::json!(0.1))
+            .unwrap();
+        let fp = file.job_options().unwrap().footprint.unwrap();
+        assert_eq!(fp.outline().len(), 4);
+        assert!((fp.circumscribed_radius() - 1.1 * 2f64.sqrt()).abs() < 1e-12);
+        // A radius over it: the disc, the padding gone with the footprint.
+        let mut flags = Settings::default();
+        flags.robot.radius = Some(0.3);
+        let s = file.overlay(&flags);
+        assert_eq!(
+            (s.robot.radius, s.job_options().unwrap().footprint),
+            (Some(0.3), None)
+        );
+        // And a footprint over a radius.
+        let s = flags.overlay(&file);
+        assert!(s.robot.radius.is_none() && s.job_options().unwrap().footprint.is_some());
+        // Both in one layer; a padding alone; a bad polygon.
+        let mut both = file.clone();
+        both.robot.radius = Some(0.3);
+        let e = both.job_options().unwrap_err().to_string();
+        assert!(e.contains("--radius") && e.contains("--footprint"), "{e}");
+        let mut pad = Settings::default();
+        pad.robot.footprint_padding = Some(0.1);
+        let e = pad.job_options().unwrap_err().to_string();
+        assert!(e.contains("--footprint-padding"), "{e}");
+        let e = Settings::default()
+            .set("robot.footprint", &serde_json::json!("[[0, 0], [1"))
+            .unwrap_err();
+        assert!(e.contains("robot.footprint"), "{e}");
+        let mut line = Settings::default();
+        line.set(
+            "robot.footprint",
+            &serde_json::json!([[0, 0], [1, 0], [2, 0]]),
+        )
+        .unwrap();
+        let e = line.job_options().unwrap_err().to_string();
+        assert!(e.starts_with("--footprint:"), "{e}");
     }
 
     #[test]

@@ -5,8 +5,8 @@
 //! ```toml
 //! [planner]        # the plan flags without dashes: ants, random_ants, iterations, algo, ...
 //! ants = 20
-//! [robot]          # radius, safety, cell
-//! radius = 0.3
+//! [robot]          # radius, safety, cell, footprint, footprint_padding
+//! radius = 0.3     # or footprint = [[0.6, 0.3], [0.6, -0.3], [-0.6, -0.3], [-0.6, 0.3]]
 //! [controller]     # lookahead, cruise_speed, goal_tolerance
 //! cruise_speed = 0.5
 //! [sim]            # dt, max_time, stop_on_collision, stall_time, jitter, replan
@@ -18,7 +18,16 @@
 //! knows is an error that names the file, the line and the key. Every value is checked
 //! against its key's [`Kind`] (a string where a boolean or a number belongs, a NaN, a name
 //! the setting does not take: an error with the file, the value's line and column, the key,
-//! what was expected and what was got).
+//! what was expected and what was got). `[robot]` gives a radius or a footprint (a list of
+//! `[x, y]` or Nav2's string form), not both.
+//!
+//! A Nav2 params file (YAML with `global_costmap:` or `local_costmap:`, or a node's
+//! `ros__parameters:`, and none of antnav's sections) gives the robot: from
+//! `global_costmap: global_costmap: ros__parameters:` (preferred, the planner's costmap), or
+//! else `local_costmap: local_costmap: ros__parameters:`, `footprint` (Nav2's string;
+//! `"[]"` is none) is `robot.footprint` and `footprint_padding` (Nav2's default 0.01 where not
+//! given) is `robot.footprint_padding`; without a footprint, `robot_radius` is
+//! `robot.radius`. Every other key is ignored; a note on stderr says what was read.
 
 use std::ffi::OsString;
 use std::path::Path;
@@ -26,8 +35,8 @@ use std::path::Path;
 use antnav::error::{Error, Location, Result};
 
 use Kind::{Bool, Count, Name, Number, Point};
-use antnav::settings::Settings;
 pub use antnav::settings::{KEYS as SECTIONS, Kind};
+use antnav::settings::{Outline, Settings};
 
 /// Whether `section.key` is a key of the config file (and so of `--sweep`).
 pub fn known(section: &str, key: &str) -> bool {
@@ -218,6 +227,32 @@ pub fn check(key: &str, value: &Raw) -> std::result::Result<serde_json::Value, S
                 }
             }
         }
+        Kind::Outline => {
+            let expected = || {
+                format!(
+                    "expected a footprint, a list of [x, y] points or Nav2's string \
+                     \"[[x, y], ...]\", {}",
+                    got()
+                )
+            };
+            let outline = match value {
+                Raw::Str(s) => Outline::parse(s)?,
+                Raw::List(a) => Outline(
+                    a.iter()
+                        .map(|p| match p {
+                            Raw::List(xy) if xy.len() == 2 => {
+                                Some([xy[0].finite()?, xy[1].finite()?])
+                            }
+                            _ => None,
+                        })
+                        .collect::<Option<Vec<_>>>()
+                        .ok_or_else(expected)?,
+                ),
+                _ => return Err(expected()),
+            };
+            outline.footprint(0.0)?;
+            Ok(serde_json::json!(outline.0))
+        }
         Point => match value {
             Raw::List(a) if a.len() == 2 => match (a[0].finite(), a[1].finite()) {
                 // The bound `--start X,Y` has: a point beyond it is no place in a world.
@@ -266,6 +301,12 @@ pub fn flags_for(
         }
         serde_json::Value::Number(n) => vec![format!("--{long}={n}").into()],
         serde_json::Value::String(s) => vec![format!("--{long}={s}").into()],
+        // A footprint, in Nav2's form.
+        serde_json::Value::Array(a) if a.iter().all(|p| p.is_array()) => {
+            let outline: Outline = serde_json::from_value(serde_json::Value::Array(a))
+                .map_err(|e| format!("{long}: {e}"))?;
+            vec![format!("--{long}={outline}").into()]
+        }
         serde_json::Value::Array(a) => {
             let xy: Vec<String> = a
                 .iter()
@@ -287,9 +328,14 @@ fn toml_value_at(src: &str, section: &str, key: &str) -> Option<Location> {
 /// Where the value of `section.key` starts in a YAML document: serde_yaml_ng gives no
 /// positions but with its errors, so the value is visited with a visitor that refuses it.
 fn yaml_value_at(src: &str, section: &str, key: &str) -> Option<Location> {
+    yaml_at(src, &[section, key])
+}
+
+/// Where the value at `path` (mapping keys from the top) starts in a YAML document.
+fn yaml_at(src: &str, path: &[&str]) -> Option<Location> {
     use serde::de::{DeserializeSeed, Deserializer, IgnoredAny, MapAccess, Visitor};
     struct Find<'a> {
-        path: [&'a str; 2],
+        path: &'a [&'a str],
         depth: usize,
     }
     struct Refuse;
@@ -328,10 +374,7 @@ fn yaml_value_at(src: &str, section: &str, key: &str) -> Option<Location> {
             Ok(())
         }
     }
-    let seek = Find {
-        path: [section, key],
-        depth: 0,
-    };
+    let seek = Find { path, depth: 0 };
     let e = seek
         .deserialize(serde_yaml_ng::Deserializer::from_str(src))
         .err()?;
@@ -392,6 +435,9 @@ pub fn read(path: &Path) -> Result<Vec<Setting>> {
             });
             bad(loc, e.to_string())
         })?;
+        if let Some(nav2) = nav2_settings(path, &src, &v)? {
+            return Ok(nav2);
+        }
         Raw::from_yaml(&v)
     } else {
         let t: toml::Table = toml::from_str(&src).map_err(|e| {
@@ -453,7 +499,149 @@ pub fn read(path: &Path) -> Result<Vec<Setting>> {
             ));
         }
     }
+    // One file, one shape: a later key would silently replace the other.
+    let given = |k: &str| out.iter().find(|(s, key, ..)| s == "robot" && key == k);
+    if let (Some(_), Some(fp)) = (given("radius"), given("footprint")) {
+        return Err(bad(
+            fp.3.clone(),
+            "robot.radius and robot.footprint: give either a radius (a round robot) or a \
+             footprint, not both"
+                .into(),
+        ));
+    }
     Ok(out)
+}
+
+/// Nav2's default `footprint_padding` (nav2_costmap_2d), applied to a footprint given
+/// without one, as Nav2 applies it.
+const NAV2_DEFAULT_PADDING: f64 = 0.01;
+
+/// A Nav2 params file's robot (`--config nav2_params.yaml`): `None` when `doc` is no Nav2
+/// params file (antnav's own sections). From the `ros__parameters` of
+/// `global_costmap: global_costmap:` (preferred: the planner's costmap) or else
+/// `local_costmap: local_costmap:`: `footprint` (Nav2's string, or a list; `"[]"` is none)
+/// becomes `robot.footprint` and `footprint_padding` (Nav2's default 0.01 where not given)
+/// `robot.footprint_padding`; without a footprint, `robot_radius` becomes `robot.radius`.
+/// Every other key is ignored; a note on stderr says what was read. A bad value names the
+/// file, its line and column and its key.
+fn nav2_settings(
+    path: &Path,
+    src: &str,
+    doc: &serde_yaml_ng::Value,
+) -> Result<Option<Vec<Setting>>> {
+    let Some(top) = doc.as_mapping() else {
+        return Ok(None);
+    };
+    let antnav_section = top
+        .keys()
+        .any(|k| SECTIONS.iter().any(|(s, _)| k.as_str() == Some(s)));
+    let nav2 = top.iter().any(|(k, v)| {
+        matches!(k.as_str(), Some("global_costmap" | "local_costmap"))
+            || v.get("ros__parameters").is_some()
+    });
+    if antnav_section || !nav2 {
+        return Ok(None);
+    }
+    let params = |c: &str| {
+        doc.get(c)
+            .and_then(|v| v.get(c))
+            .and_then(|v| v.get("ros__parameters"))
+    };
+    let footprint_of = |p: &serde_yaml_ng::Value| {
+        p.get("footprint")
+            .filter(|f| f.as_str().is_none_or(|s| s.replace(' ', "") != "[]"))
+            .cloned()
+    };
+    let gives = |c: &&&str| {
+        params(c).is_some_and(|p| footprint_of(p).is_some() || p.get("robot_radius").is_some())
+    };
+    let costmaps = ["global_costmap", "local_costmap"];
+    let Some(costmap) = costmaps.iter().find(gives) else {
+        return Err(Error::Input {
+            file: Some(path.to_path_buf()),
+            location: None,
+            what: "a Nav2 params file, but neither global_costmap.global_costmap.ros__parameters \
+                   nor local_costmap.local_costmap.ros__parameters gives a footprint or a \
+                   robot_radius (antnav reads those, and footprint_padding)"
+                .into(),
+        });
+    };
+    let p = params(costmap).expect("the costmap gives a key");
+    let at = |key: &str| yaml_at(src, &[costmap, costmap, "ros__parameters", key]);
+    // A value of the key, checked as antnav's own `key` is; the error names the Nav2 key.
+    let read = |nav2_key: &str, key: &str, v: &serde_yaml_ng::Value| {
+        let value = check(key, &Raw::from_yaml(v)).and_then(|value| match value.as_f64() {
+            Some(x) if x < 0.0 => Err(format!("expected a number >= 0, got {x}")),
+            _ => Ok(value),
+        });
+        value.map_err(|what| Error::Input {
+            file: Some(path.to_path_buf()),
+            location: at(nav2_key),
+            what: format!("{costmap}.{costmap}.ros__parameters.{nav2_key}: {what}"),
+        })
+    };
+    let mut out: Vec<Setting> = Vec::new();
+    let mut said: Vec<String> = Vec::new();
+    let mut ignored: Vec<String> = Vec::new();
+    if let Some(f) = footprint_of(p) {
+        out.push((
+            "robot".into(),
+            "footprint".into(),
+            read("footprint", "footprint", &f)?,
+            at("footprint"),
+        ));
+        said.push("footprint (robot.footprint)".into());
+        let padding = match p.get("footprint_padding") {
+            Some(v) => {
+                let value = read("footprint_padding", "footprint_padding", v)?;
+                said.push(format!(
+                    "footprint_padding {value} (robot.footprint_padding)"
+                ));
+                value
+            }
+            None => {
+                said.push(format!(
+                    "no footprint_padding: Nav2's default {NAV2_DEFAULT_PADDING} \
+                     (robot.footprint_padding)"
+                ));
+                serde_json::json!(NAV2_DEFAULT_PADDING)
+            }
+        };
+        out.push((
+            "robot".into(),
+            "footprint_padding".into(),
+            padding,
+            at("footprint_padding"),
+        ));
+        if p.get("robot_radius").is_some() {
+            ignored.push("robot_radius (a footprint is given: Nav2 uses it)".into());
+        }
+    } else if let Some(r) = p.get("robot_radius") {
+        out.push((
+            "robot".into(),
+            "radius".into(),
+            read("robot_radius", "radius", r)?,
+            at("robot_radius"),
+        ));
+        said.push("robot_radius (robot.radius)".into());
+        if p.get("footprint_padding").is_some() {
+            ignored.push("footprint_padding (it pads a footprint, and none is given)".into());
+        }
+    }
+    for other in costmaps.iter().filter(|c| *c != costmap) {
+        if params(other).is_some() {
+            ignored.push(format!("{other}'s parameters ({costmap} is preferred)"));
+        }
+    }
+    ignored.push("every other key".into());
+    errln!(
+        "antnav: note: {}: a Nav2 params file: read {costmap}.{costmap}.ros__parameters' {}; \
+         ignored {}",
+        path.display(),
+        said.join(", "),
+        ignored.join(", ")
+    );
+    Ok(Some(out))
 }
 
 fn line_of_header(src: &str, section: &str) -> Option<Location> {
@@ -510,6 +698,7 @@ mod tests {
                         Count => t == TypeId::of::<usize>() || t == TypeId::of::<u64>(),
                         Number => t == TypeId::of::<f64>(),
                         Point => t == TypeId::of::<antnav::math::Vec2>(),
+                        Kind::Outline => t == TypeId::of::<Outline>(),
                         Name => !a.get_possible_values().is_empty(),
                     };
                     assert!(ok, "{section}.{key} in {}: not {kind:?}", sub.get_name());

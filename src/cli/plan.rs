@@ -12,7 +12,7 @@ use antnav::maps::Endpoint;
 use antnav::math::Vec2;
 use antnav::planner::{self, HacoConfig, Moves, PlanReport, Planner};
 use antnav::planner::{Algo, AreaShape, ChoiceRule, Heuristic};
-use antnav::settings::{Preset, Settings};
+use antnav::settings::{Outline, Preset, Settings};
 use antnav::world::{RobotSpec, World};
 
 /// Planner flags, shared by every command that plans.
@@ -125,6 +125,21 @@ pub struct PlanFlags {
     /// Override the safety margin [default: the world's; imported maps: 0].
     #[arg(long, help_heading = "Robot")]
     pub safety: Option<f64>,
+    /// The robot's outline in its frame (x forward, y left), Nav2's form, instead of the
+    /// world's disc or footprint: "[[0.6, 0.3], [0.6, -0.3], [-0.6, -0.3], [-0.6, 0.3]]"
+    /// [default: the world's].
+    #[arg(
+        long,
+        value_name = "[[X, Y], ...]",
+        value_parser = parse_footprint,
+        conflicts_with = "radius",
+        help_heading = "Robot"
+    )]
+    pub footprint: Option<Outline>,
+    /// Nav2's footprint_padding: each corner of the footprint moved out by this in x and y
+    /// [default: 0].
+    #[arg(long, value_name = "D", help_heading = "Robot")]
+    pub footprint_padding: Option<f64>,
     /// The `--config` file's settings, under these flags (filled in after parsing).
     #[arg(skip)]
     pub file: Settings,
@@ -271,6 +286,14 @@ pub(crate) fn parse_point(s: &str) -> std::result::Result<Vec2, String> {
     Ok(Vec2::new(x, y))
 }
 
+/// `--footprint "[[X, Y], ...]"`: Nav2's string form of a footprint, a simple polygon.
+pub(crate) fn parse_footprint(s: &str) -> std::result::Result<Outline, String> {
+    let outline = Outline::parse(s)?;
+    // The polygon is checked here, unpadded, so that a bad one is the flag's error.
+    outline.footprint(0.0)?;
+    Ok(outline)
+}
+
 impl PlanFlags {
     /// The start the settings give, as a point or a cell (`--start`, `--start-cell`, the
     /// file's `start`).
@@ -290,12 +313,16 @@ impl PlanFlags {
     }
 
     /// The robot the settings give on a loaded world: its `[robot]` with the radius and
-    /// safety over it, as a value (the world's own table is left as the file has it); and
-    /// the cell they give set in the world, whose grid it is. The robot's values are checked
-    /// before the cell.
+    /// safety over it, or the footprint in place of its disc or footprint, as a value (the
+    /// world's own table is left as the file has it); and the cell they give set in the
+    /// world, whose grid it is. The robot's values are checked before the cell.
     pub fn robot(&self, world: &mut World) -> Result<RobotSpec> {
         let r = self.settings().robot;
-        let robot = world.spec.robot.overridden(r.radius, r.safety)?;
+        let footprint = r.footprint()?;
+        let mut robot = world.spec.robot.overridden(r.radius, r.safety)?;
+        if let Some(fp) = footprint {
+            robot = robot.with_footprint(fp);
+        }
         if let Some(c) = r.cell {
             world.set_cell(c)?;
         }
@@ -322,6 +349,7 @@ impl PlanFlags {
         p.corridor_candidate = given(self.corridor_candidate, self.no_corridor_candidate);
         let r = &mut s.robot;
         (r.radius, r.safety, r.cell) = (self.radius, self.safety, self.cell);
+        (r.footprint, r.footprint_padding) = (self.footprint.clone(), self.footprint_padding);
         s
     }
 
@@ -363,7 +391,8 @@ pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<(World, R
         );
     }
     let robot = flags.robot(&mut world).map_err(|e| e.in_file(path))?;
-    let inflation = robot.inflation();
+    // A footprint robot's ends keep the disc inside it clear (as a run checks them).
+    let inflation = robot.end_inflation();
     let (start_flag, goal_flag) = (
         if flags.start_cell.is_some() {
             "--start-cell"
@@ -388,16 +417,16 @@ pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<(World, R
             .map_err(|e| e.in_file(path))?;
         world.spec.goal = g;
     }
-    // A larger --radius or --safety can put the file's own start or goal inside a grown
-    // obstacle: bad input, not "no path".
+    // A larger --radius, --safety or --footprint can put the file's own start or goal inside
+    // a grown obstacle: bad input, not "no path".
     let flagged = flags.settings().robot;
-    if flagged.radius.is_some() || flagged.safety.is_some() {
+    if flagged.radius.is_some() || flagged.safety.is_some() || flagged.footprint.is_some() {
         for (p, name, given) in [
             (world.spec.start, "start", start.is_some()),
             (world.spec.goal, "goal", goal.is_some()),
         ] {
             if !given {
-                let field = format!("{name} (with --radius/--safety)");
+                let field = format!("{name} (with --radius/--safety/--footprint)");
                 world
                     .check_endpoint_for(p, &field, inflation)
                     .map_err(|e| e.in_file(path))?;
@@ -415,6 +444,8 @@ pub type Planned = (World, RobotSpec, Grid, planner::PlanResult);
 pub fn plan_world(path: &std::path::Path, flags: &PlanFlags, keep_walks: bool) -> Result<Planned> {
     let mut config = flags.config()?;
     config.keep_walks = keep_walks;
+    // The flags' shape, before any file is read: a mistake there is no world file's.
+    flags.settings().robot.footprint()?;
     let (world, robot) = load_world(path, flags)?;
     let planner = Planner::for_robot(&world, robot.clone(), config)?;
     let result = planner.run(world.spec.start, world.spec.goal);

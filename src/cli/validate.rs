@@ -70,10 +70,11 @@ pub struct ValidateArgs {
     #[arg(
         long,
         value_name = "[[X, Y], ...]",
+        value_parser = super::plan::parse_footprint,
         conflicts_with = "radius",
         help_heading = "Robot"
     )]
-    pub footprint: Option<String>,
+    pub footprint: Option<antnav::settings::Outline>,
     /// Nav2's footprint_padding: each corner moved out by this in x and y [default: 0].
     #[arg(long, value_name = "D", requires = "footprint", help_heading = "Robot")]
     pub footprint_padding: Option<f64>,
@@ -87,15 +88,22 @@ pub struct ValidateArgs {
 
 impl ValidateArgs {
     /// These flags with what they do not give taken from the config file: `[planner]`'s
-    /// start and goal, `[controller]`'s goal tolerance, `[robot]`'s radius and safety.
+    /// start and goal, `[controller]`'s goal tolerance, `[robot]`'s radius (or footprint and
+    /// its padding) and safety; a shape flag replaces the file's shape.
     fn with_file(&self) -> ValidateArgs {
         let f = &self.file;
         let point = |p: Option<[f64; 2]>| p.map(|[x, y]| Vec2::new(x, y));
+        let shape_flag = self.radius.is_some() || self.footprint.is_some();
+        let file_footprint = f.robot.footprint.as_ref().filter(|_| !shape_flag);
         ValidateArgs {
             start: self.start.or(point(f.planner.start)),
             goal: self.goal.or(point(f.planner.goal)),
             goal_tolerance: self.goal_tolerance.or(f.controller.goal_tolerance),
-            radius: self.radius.or(f.robot.radius),
+            radius: self.radius.or(f.robot.radius.filter(|_| !shape_flag)),
+            footprint: self.footprint.clone().or(file_footprint.cloned()),
+            footprint_padding: self
+                .footprint_padding
+                .or(f.robot.footprint_padding.filter(|_| self.radius.is_none())),
             safety: self.safety.or(f.robot.safety),
             ..self.clone()
         }
@@ -145,10 +153,10 @@ fn load(args: &ValidateArgs) -> Result<(World, RobotSpec, bool)> {
         .map_err(|e| e.in_file(file))?;
     let robot = match &args.footprint {
         None => robot,
-        Some(text) => {
-            let fp =
-                antnav::world::Footprint::parse_nav2(text, args.footprint_padding.unwrap_or(0.0))
-                    .map_err(|why| Error::input(format!("--footprint: {why}")))?;
+        Some(outline) => {
+            let fp = outline
+                .footprint(args.footprint_padding.unwrap_or(0.0))
+                .map_err(|why| Error::input(format!("--footprint: {why}")))?;
             robot.with_footprint(fp)
         }
     };

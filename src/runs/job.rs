@@ -48,6 +48,10 @@ pub struct JobOptions {
     /// Planning cell instead of the world's (`--cell`), world units: a property of the
     /// world's grid, so it is set in the world.
     pub cell: Option<f64>,
+    /// The robot's outline instead of the world's disc or footprint (`--footprint`, padded
+    /// by `--footprint-padding`); the robot's radius becomes the disc round it. Not with
+    /// `radius`.
+    pub footprint: Option<crate::world::Footprint>,
 }
 
 impl Default for JobOptions {
@@ -66,6 +70,7 @@ impl Default for JobOptions {
             radius: None,
             safety: None,
             cell: None,
+            footprint: None,
         }
     }
 }
@@ -90,7 +95,7 @@ pub struct JobResult {
     /// Every replan the events caused.
     pub replans: Vec<ReplanRecord>,
     /// The robot the run planned, drove and checked for: the world file's `[robot]` with
-    /// the options' radius and safety over it (`world.spec.robot` stays the file's).
+    /// the options' radius, safety or footprint over it (`world.spec.robot` stays the file's).
     pub robot: RobotSpec,
     /// The differential drive the run used.
     pub drive: DiffDrive,
@@ -206,7 +211,7 @@ type Loaded = (World, RobotSpec, Vec<scenario::Event>, bool);
 
 /// The world (or the scenario's world and its events) with the options applied: the
 /// cell, the jitter, the start and goal; the run's robot, the world file's (or the
-/// scenario's) with the options' radius and safety, as a value, the world's own table
+/// scenario's) with the options' radius, safety or footprint, as a value, the world's own table
 /// left as it is; and whether it was a scenario. Planned-for ends that the robot's disc
 /// does not fit are refused here, naming the flag or the field (and the jitter, where it
 /// moved an obstacle onto one).
@@ -221,11 +226,20 @@ fn load(input: &Path, opts: &JobOptions) -> Result<Loaded> {
     // Cells name the map's own cells, before --cell changes the planning cell.
     let (start, goal) = crate::maps::Endpoint::resolve_pair(opts.start, opts.goal, &world, input)?;
     // Checked in the order the flags always were: the robot's, then the cell.
-    let robot = world
+    let mut robot = world
         .spec
         .robot
         .overridden(opts.radius, opts.safety)
         .map_err(|e| e.in_file(input))?;
+    if let Some(fp) = &opts.footprint {
+        if opts.radius.is_some() {
+            return Err(Error::input(
+                "--radius and --footprint: give either a radius (a round robot) or a footprint, \
+                 not both",
+            ));
+        }
+        robot = robot.with_footprint(fp.clone());
+    }
     if let Some(c) = opts.cell {
         world.set_cell(c).map_err(|e| e.in_file(input))?;
     }
