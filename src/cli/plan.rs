@@ -426,7 +426,12 @@ pub fn load_world(path: &std::path::Path, flags: &PlanFlags) -> Result<(World, R
             (world.spec.goal, "goal", goal.is_some()),
         ] {
             if !given {
-                let field = format!("{name} (with --radius/--safety/--footprint)");
+                let shape = if flagged.footprint.is_some() {
+                    "--footprint"
+                } else {
+                    "--radius"
+                };
+                let field = format!("{name} (with {shape}/--safety)");
                 world
                     .check_endpoint_for(p, &field, inflation)
                     .map_err(|e| e.in_file(path))?;
