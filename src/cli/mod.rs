@@ -134,7 +134,9 @@ pub struct Cli {
     pub command: Command,
     /// Settings from a TOML (or YAML) file with sections [planner], [robot], [controller]
     /// and [sim], keys as the flags without dashes (`ants = 20`, `cruise_speed = 0.5`);
-    /// flags on the command line override it. Examples in configs/.
+    /// flags on the command line override it. Examples in configs/. A Nav2 params YAML gives
+    /// the robot: its global_costmap's (else local_costmap's) footprint, footprint_padding
+    /// and robot_radius; its other keys are ignored.
     #[arg(long, global = true, value_name = "FILE", help_heading = "Input")]
     pub config: Option<std::path::PathBuf>,
 }
