@@ -130,6 +130,8 @@ pub struct PurePursuit {
     /// behind the robot.
     corners: Vec<usize>,
     passed: usize,
+    /// Turning in place at the next corner.
+    turning: bool,
 }
 
 impl PurePursuit {
@@ -156,6 +158,7 @@ impl PurePursuit {
             reached: false,
             corners,
             passed: 0,
+            turning: false,
         }
     }
 
@@ -167,7 +170,10 @@ impl PurePursuit {
         };
         let prm = &self.params;
         let corner = self.path[i];
-        if st.position.distance(corner) <= prm.corner_tolerance() {
+        let tol = prm.corner_tolerance();
+        if self.turning || st.position.distance(corner) <= tol {
+            // Latched: a body drifting while it turns stays at this corner until aligned.
+            self.turning = true;
             let d = self.path[i + 1] - corner;
             let err = crate::world::motion::wrap(d.y.atan2(d.x) - st.heading);
             if err.abs() > 1f64.to_radians() {
@@ -178,6 +184,12 @@ impl PurePursuit {
                     omega: w * err.signum(),
                 });
             }
+            self.turning = false;
+            self.passed += 1;
+            return self.at_corner(st);
+        }
+        if self.progress > self.arc[i] + tol {
+            // Past it without stopping (started beyond it, or pushed): not gone back for.
             self.passed += 1;
             return self.at_corner(st);
         }
