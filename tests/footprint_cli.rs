@@ -258,3 +258,13 @@ fn a_batch_sweeps_the_footprint_padding() {
         assert!(r["replay"].as_str().unwrap().contains("--footprint"), "{r}");
     }
 }
+
+#[test]
+fn bench_refuses_a_footprint_rather_than_ignoring_it() {
+    let r = expect(2, ["bench", "worlds/paper.toml", "--footprint", BOX]);
+    assert!(
+        r.stderr.contains("--footprint") && r.stderr.contains("round robots only"),
+        "{}",
+        r.stderr
+    );
+}

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::plan::PlanFlags;
-use antnav::error::Result;
+use antnav::error::{Error, Result};
 use antnav::planner::Algo;
 use antnav::runs::bench::{self, BenchSpec};
 
@@ -62,6 +62,13 @@ pub struct BenchArgs {
 
 pub fn run(args: &BenchArgs) -> Result<()> {
     let robot = args.flags.settings().robot;
+    if robot.footprint.is_some() {
+        // Refused, not ignored: the bench's tables are the disc's.
+        return Err(Error::input(
+            "--footprint: `antnav bench` measures round robots only (give --radius); plan, \
+             simulate, batch and validate take a footprint",
+        ));
+    }
     let spec = BenchSpec {
         inputs: args.inputs.clone(),
         scen: args.scen.clone(),

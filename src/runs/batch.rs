@@ -198,6 +198,15 @@ pub fn settings_json(opts: &JobOptions) -> serde_json::Value {
         "safety": opts.safety,
         "cell": opts.cell,
     });
+    // A footprint only where given: a disc batch's settings, and their hash, stay as they
+    // were; a resume with another footprint is told apart.
+    let mut v = v;
+    if let (Some(fp), Some(map)) = (&opts.footprint, v.as_object_mut()) {
+        map.insert(
+            "footprint".into(),
+            serde_json::json!({"outline": fp.to_pairs(), "padding": fp.padding()}),
+        );
+    }
     // Through a string and back: every number as serde_json writes it, so a settings file
     // read back compares equal to the settings it was written from.
     serde_json::from_str(&v.to_string()).unwrap_or(v)
