@@ -70,7 +70,8 @@ pub struct DriveFlags {
     /// Fixed time step, seconds (1e-4 to 1) [default: 0.016666666666666666]
     #[arg(long, value_name = "S", help_heading = "Simulation")]
     pub dt: Option<f64>,
-    /// Simulated time limit, seconds [default: 10 + 3 x path length / cruise speed].
+    /// Simulated time limit, seconds [default: 10 + 3 x path length / cruise speed, + 3 s a
+    /// corner a footprint robot turns in place at].
     #[arg(long, value_name = "S", help_heading = "Simulation")]
     pub max_time: Option<f64>,
     /// End the run at the first collision.

@@ -13,7 +13,8 @@
 //!    (x, y, heading): a lattice anchored at the start, one cell apart, 16 headings (the
 //!    directions of the lattice's short moves), moves forward to the next lattice point and
 //!    turns in place to the next heading, every move checked exactly; then the path pulled
-//!    straight where the checks allow. Finer lattices are tried while the state budget lasts.
+//!    straight where the checks allow. Where it finds none, one lattice of half the step
+//!    (within the state budget).
 //!
 //! Where nothing is found: proven when the inscribed disc is proven to have no path and the
 //! footprint holds its origin (the disc, grown by safety, is inside the footprint grown by
@@ -35,8 +36,10 @@ use super::{Budget, HacoConfig, Outcome, PlanReport, PlanResult};
 /// about 50 MB of search arrays.
 pub const MAX_LATTICE_STATES: usize = 4_000_000;
 
-/// How many lattices, each half the step of the one before, are tried at most.
-const LATTICE_LEVELS: usize = 3;
+/// How many lattices, each half the step of the one before, are tried at most. A third
+/// found 2.4 % more of the planner sweep's door paths (539 against 526 of 589) for twice
+/// its time (the no-path worlds search every state: 74 s against 37 s for 2,000 worlds).
+const LATTICE_LEVELS: usize = 2;
 
 /// The lattice's short moves, one per heading, counter-clockwise from +x.
 const DIRS: [(i32, i32); 16] = [
@@ -377,6 +380,13 @@ impl<'a> Lattice<'a> {
     }
 
     fn clear(&self, m: &Move) -> bool {
+        // Where the disc inside the footprint (grown by the margin) does not fit, the
+        // footprint does not either: one distance instead of the motion's checks.
+        if self.fp.contains(Vec2::ZERO)
+            && self.world.clearance(m.to.at) < self.fp.inscribed_radius() + self.margin
+        {
+            return false;
+        }
         self.world.footprint_clear(self.fp, m, self.margin)
     }
 

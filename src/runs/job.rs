@@ -292,7 +292,7 @@ fn controller(
     let mut params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
     if robot.footprint.is_some() {
         // A footprint robot drives its plan's motions: straight, turning in place at corners.
-        params.rotate_at_corners_deg = Some(5.0);
+        params.rotate_at_corners_deg = Some(crate::sim::FOOTPRINT_CORNER_DEG);
     }
     params.fixed_lookahead = opts.lookahead;
     if let Some(v) = opts.cruise_speed {

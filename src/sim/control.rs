@@ -361,9 +361,13 @@ impl Controller for PurePursuit {
     }
 }
 
+/// The corner a footprint robot turns in place at, degrees ([`PurePursuitParams::rotate_at_corners_deg`]'s
+/// default for it).
+pub const FOOTPRINT_CORNER_DEG: f64 = 5.0;
+
 /// The interior points of `path` where it turns by more than `limit` radians (between its
 /// neighbouring segments of some length).
-fn corners_of(path: &[Vec2], limit: f64) -> Vec<usize> {
+pub(crate) fn corners_of(path: &[Vec2], limit: f64) -> Vec<usize> {
     let mut out = Vec::new();
     let mut prev: Option<Vec2> = None;
     for i in 0..path.len().saturating_sub(1) {

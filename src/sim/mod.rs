@@ -18,7 +18,9 @@ use serde::Serialize;
 
 use crate::math::{Pose2, Vec2};
 use crate::world::{RobotSpec, World};
-pub use control::{Command, Controller, PurePursuit, PurePursuitParams, RobotState};
+pub use control::{
+    Command, Controller, FOOTPRINT_CORNER_DEG, PurePursuit, PurePursuitParams, RobotState,
+};
 pub use robot::DiffDrive;
 
 /// [`SimConfig::stall_time`]'s default, seconds.
@@ -35,7 +37,7 @@ pub struct SimConfig {
     /// Fixed time step, seconds (default 1/60).
     pub dt: f64,
     /// Give up after this much simulated time; `None`: 10 s + 3 x the path length at
-    /// cruise speed.
+    /// cruise speed (+ 3 s for each corner a footprint robot turns in place at).
     pub max_time: Option<f64>,
     /// End the run at the first collision.
     pub stop_on_collision: bool,
@@ -142,7 +144,7 @@ impl<'w> Simulation<'w> {
         let params = self.controller.unwrap_or_else(|| {
             let mut p = PurePursuitParams::scaled(vehicle.scale, vehicle.drive.max_wheel_speed);
             if vehicle.footprint.is_some() {
-                p.rotate_at_corners_deg = Some(5.0);
+                p.rotate_at_corners_deg = Some(control::FOOTPRINT_CORNER_DEG);
             }
             p
         });
@@ -499,9 +501,14 @@ impl<'a> Run<'a> {
         let heading0 = start_heading(vehicle.start_heading_deg, path);
         let radius = vehicle.drive.radius.max(1e-3);
         let length = crate::path::polyline_length(path);
+        // A footprint robot stops to turn at its corners: 3 s more for each.
+        let corners = match vehicle.footprint {
+            Some(_) => control::corners_of(path, control::FOOTPRINT_CORNER_DEG.to_radians()).len(),
+            None => 0,
+        };
         let max_time = cfg
             .max_time
-            .unwrap_or(Self::limit_for(cruise_speed, 0.0, length));
+            .unwrap_or(Self::limit_for(cruise_speed, 0.0, length) + 3.0 * corners as f64);
         world.physics.integration_parameters.dt = cfg.dt;
         let (body, robot_collider) =
             spawn_robot(world, start, heading0, radius, vehicle.footprint.as_ref());
@@ -685,9 +692,16 @@ impl<'a> Run<'a> {
                 if cfg.max_time.is_none() {
                     // The default limit is the new path's from now, if that is later.
                     let len = crate::path::polyline_length(&p);
+                    let corners = match self.vehicle.footprint {
+                        Some(_) => {
+                            control::corners_of(&p, control::FOOTPRINT_CORNER_DEG.to_radians())
+                                .len()
+                        }
+                        None => 0,
+                    };
                     self.max_time = self
                         .max_time
-                        .max(Self::limit_for(self.cruise_speed, t, len));
+                        .max(Self::limit_for(self.cruise_speed, t, len) + 3.0 * corners as f64);
                 }
                 self.controller.set_path(p.clone());
                 self.monitor.new_path(p, t);
