@@ -1,6 +1,6 @@
 //! A footprint against the disc on large maps (issue #35): seeded Nav2-like block maps
 //! (`antnav::synth::blocks`, 10 % blocks of up to 10 cells, 5 cm cells), corner to corner,
-//! A* and HACO, for a disc of radius r and for a 2 : 1.2 rectangle whose corners are at r
+//! (half way into the free corners), A* and HACO, for a disc of radius r and for a 2 : 1.2 rectangle whose corners are at r
 //! (the same disc round it), each planned on its own grid (built once, not timed). Prints a
 //! Markdown table for BENCHMARKS.md: the plan's wall time (best of three), the footprint's
 //! stage and the ratio.
@@ -28,7 +28,14 @@ fn main() {
     for n in sizes {
         let map = synth::blocks(n, 0.05, 0.10, 10, 1);
         let world = map.to_world().expect("world");
-        let (s, g) = (world.spec.start, world.spec.goal);
+        // In the corners the map keeps free (n / 20 cells), half way in: the map's own ends
+        // are the corner cells, where no robot of some size fits.
+        let inset = 0.5 * (n / 20).max(3) as f64 * 0.05;
+        let side = n as f64 * 0.05;
+        let (s, g) = (
+            antnav::math::Vec2::splat(inset),
+            antnav::math::Vec2::splat(side - inset),
+        );
         let disc = RobotSpec::disc(r, 0.0);
         let boxy = RobotSpec::default().with_footprint(fp.clone());
         let (gd, gf) = (

@@ -94,6 +94,9 @@ pub(crate) fn finish(
     result: &mut PlanResult,
 ) {
     let t0 = std::time::Instant::now();
+    // The disc's plan's times; this stage's whole time (checks and report included) is
+    // added at the end.
+    let (plan_ms, search_ms) = (result.report.plan_ms, result.report.search_ms);
     let safety = robot.safety;
     let mut stage = None;
     if result.report.outcome == Outcome::Found {
@@ -137,9 +140,6 @@ pub(crate) fn finish(
                 Err(why) => {
                     let proven = inscribed_proven && fp.contains(Vec2::ZERO);
                     let report = &mut result.report;
-                    let spent = t0.elapsed().as_secs_f64() * 1e3;
-                    report.search_ms += spent;
-                    report.plan_ms += spent;
                     report.outcome = if proven {
                         Outcome::Proven
                     } else {
@@ -163,10 +163,6 @@ pub(crate) fn finish(
         }
         if let Some((name, mut rep)) = found {
             stage = Some(name);
-            // The disc's plan, then everything this stage did (the inner plan included).
-            let spent = t0.elapsed().as_secs_f64() * 1e3;
-            rep.search_ms = result.report.search_ms + spent;
-            rep.plan_ms = result.report.plan_ms + spent;
             rep.grid_ms = result.report.grid_ms;
             rep.robot_radius = robot.radius;
             let mut notes = std::mem::take(&mut result.report.notes);
@@ -189,6 +185,9 @@ pub(crate) fn finish(
         rep.clearance = None;
     }
     result.report.footprint = Some(rep);
+    let spent = t0.elapsed().as_secs_f64() * 1e3;
+    result.report.search_ms = search_ms + spent;
+    result.report.plan_ms = plan_ms + spent;
 }
 
 impl FootprintReport {
