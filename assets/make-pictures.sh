@@ -11,6 +11,7 @@ bin=target/release/antnav
 "$bin" simulate worlds/scenarios/warehouse_person.toml --png assets/story-person.png > /dev/null
 "$bin" simulate worlds/scenarios/warehouse_pallet.toml --png assets/story-pallet.png > /dev/null
 "$bin" simulate worlds/scenarios/warehouse_door.toml --png assets/story-door.png > /dev/null
+"$bin" simulate worlds/footprint_door.toml --algo astar --png assets/run-footprint-door.png > /dev/null
 "$bin" simulate worlds/scenarios/warehouse_forklift.toml --png assets/story-forklift.png > /dev/null || true
 out=$(mktemp -d)
 "$bin" paper --out "$out" > /dev/null 2>&1
