@@ -783,7 +783,7 @@ struct FootprintMove {
 /// round (the rule [`crate::world::motion::poses_of`] states). A single point is the robot
 /// standing there.
 fn footprint_moves(points: &[Vec2], checks: &Checks) -> Vec<FootprintMove> {
-    use crate::world::motion::{Pose as P, wrap};
+    use crate::world::motion::Pose as P;
     if let Some(yaws) = checks
         .headings
         .as_deref()
@@ -804,38 +804,14 @@ fn footprint_moves(points: &[Vec2], checks: &Checks) -> Vec<FootprintMove> {
             })
             .collect();
     }
-    let mut out = Vec::new();
-    let mut yaw: Option<f64> = None;
-    for i in 0..points.len().saturating_sub(1) {
-        let (a, b) = (points[i], points[i + 1]);
-        let d = b - a;
-        if d.length_squared() <= 1e-24 * (1.0 + a.length_squared()) {
-            continue;
-        }
-        let along = d.y.atan2(d.x);
-        if let Some(y) = yaw {
-            let turn = wrap(along - y);
-            if turn != 0.0 {
-                out.push(FootprintMove {
-                    index: i,
-                    turning: true,
-                    motion: Move {
-                        from: P::new(a, y),
-                        to: P::new(a, y + turn),
-                    },
-                });
-            }
-        }
-        out.push(FootprintMove {
-            index: i,
-            turning: false,
-            motion: Move {
-                from: P::new(a, along),
-                to: P::new(b, along),
-            },
-        });
-        yaw = Some(along);
-    }
+    let mut out: Vec<FootprintMove> = crate::world::motion::rule_moves(points)
+        .into_iter()
+        .map(|m| FootprintMove {
+            index: m.index,
+            turning: m.turning,
+            motion: m.motion,
+        })
+        .collect();
     if out.is_empty() {
         let p = P::new(points[0], 0.0);
         out.push(FootprintMove {

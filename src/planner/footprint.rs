@@ -206,40 +206,14 @@ impl FootprintReport {
     }
 }
 
-/// The moves a footprint robot makes along `points` (facing along each segment, turning in
-/// place at the corners), each with where it is ("on segment 3", "turning at point 3").
+/// The moves a footprint robot makes along `points` (the heading rule,
+/// [`crate::world::motion::rule_moves`]), each with where it is ("on segment 3", "turning in
+/// place at point 3").
 pub fn path_moves(points: &[Vec2]) -> Vec<(String, Move)> {
-    let mut out = Vec::new();
-    let mut yaw: Option<f64> = None;
-    for i in 0..points.len().saturating_sub(1) {
-        let (a, b) = (points[i], points[i + 1]);
-        let d = b - a;
-        if d.length_squared() <= 1e-24 * (1.0 + a.length_squared()) {
-            continue;
-        }
-        let along = d.y.atan2(d.x);
-        if let Some(y) = yaw {
-            let turn = wrap(along - y);
-            if turn != 0.0 {
-                out.push((
-                    format!("turning at point {i}"),
-                    Move {
-                        from: Pose::new(a, y),
-                        to: Pose::new(a, y + turn),
-                    },
-                ));
-            }
-        }
-        out.push((
-            format!("on segment {i}"),
-            Move {
-                from: Pose::new(a, along),
-                to: Pose::new(b, along),
-            },
-        ));
-        yaw = Some(along);
-    }
-    out
+    crate::world::motion::rule_moves(points)
+        .into_iter()
+        .map(|m| (m.place(), m.motion))
+        .collect()
 }
 
 /// Where the footprint moving along `points` first comes within `margin` of a collider or the
@@ -592,18 +566,6 @@ fn pull_straight(world: &World, fp: &Footprint, safety: f64, poses: &[Pose]) -> 
         i = next;
     }
     out
-}
-
-/// Distance from `p` to the segment ab.
-pub(crate) fn point_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
-    let d = b - a;
-    let l2 = d.length_squared();
-    let t = if l2 > 0.0 {
-        ((p - a).dot(d) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    p.distance(a + d * t)
 }
 
 #[cfg(test)]

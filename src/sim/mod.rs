@@ -1101,22 +1101,7 @@ fn check_footprint_collisions(
             new.push((h, t, to.at));
         }
     }
-    new.sort_by(|a, b| a.1.total_cmp(&b.1));
-    for &(h, tc, at) in &new {
-        let mover = match world.tag(h) {
-            Some(crate::world::ColliderTag::Mover(k)) => Some(k),
-            _ => None,
-        };
-        let other = mover.map_or(Vec2::ZERO, |k| world.spec.movers[k].offset_at(tc).1);
-        collisions.push(Collision {
-            t: tc,
-            x: at.x,
-            y: at.y,
-            obstacle: world.label(h),
-            moving: mover.is_some(),
-            relative_speed: (vel - other).length(),
-        });
-    }
+    record_new(world, &mut new, vel, collisions);
     // Still touching: what overlaps now, and what was touching or a swept check met that is
     // still within the tolerance (a graze the overlap test sees one moment and not the
     // next is one contact, not several).
@@ -1167,7 +1152,7 @@ fn mover_footprint_contact(
     let aabb = co.compute_aabb();
     let centre = 0.5 * (aabb.mins + aabb.maxs);
     let half = 0.5 * (aabb.maxs - aabb.mins).length();
-    let seg = crate::planner::footprint::point_segment_distance(centre, m.from.at, m.to.at);
+    let seg = crate::world::footprint_point_segment(centre, m.from.at, m.to.at);
     // A jump is not swept (as for the disc); a mover out of reach in the step is skipped.
     if !reach.is_finite() || seg > half + r + reach + 1e-9 {
         return None;
@@ -1193,6 +1178,32 @@ fn mover_footprint_contact(
         s = (s + d / lip).min(1.0);
     }
     Some((t0 + s * span, m.at(s).at))
+}
+
+/// Record the new contacts `new` (collider, time, robot centre) in time order, each with its
+/// relative speed to the robot moving at `vel` (a mover's own velocity then taken off).
+fn record_new(
+    world: &World,
+    new: &mut [(ColliderHandle, f64, Vec2)],
+    vel: Vec2,
+    collisions: &mut Vec<Collision>,
+) {
+    new.sort_by(|a, b| a.1.total_cmp(&b.1));
+    for &(h, tc, at) in new.iter() {
+        let mover = match world.tag(h) {
+            Some(crate::world::ColliderTag::Mover(k)) => Some(k),
+            _ => None,
+        };
+        let other = mover.map_or(Vec2::ZERO, |k| world.spec.movers[k].offset_at(tc).1);
+        collisions.push(Collision {
+            t: tc,
+            x: at.x,
+            y: at.y,
+            obstacle: world.label(h),
+            moving: mover.is_some(),
+            relative_speed: (vel - other).length(),
+        });
+    }
 }
 
 /// Record the colliders (static ones and movers) the robot disc at `pos`, moving at `vel`,
@@ -1225,22 +1236,7 @@ fn check_collisions(
             new.push((h, t, pos));
         }
     }
-    new.sort_by(|a, b| a.1.total_cmp(&b.1));
-    for &(h, tc, at) in &new {
-        let mover = match world.tag(h) {
-            Some(crate::world::ColliderTag::Mover(k)) => Some(k),
-            _ => None,
-        };
-        let other = mover.map_or(Vec2::ZERO, |k| world.spec.movers[k].offset_at(tc).1);
-        collisions.push(Collision {
-            t: tc,
-            x: at.x,
-            y: at.y,
-            obstacle: world.label(h),
-            moving: mover.is_some(),
-            relative_speed: (vel - other).length(),
-        });
-    }
+    record_new(world, &mut new, vel, collisions);
     *touching = now;
     !new.is_empty()
 }

@@ -12,6 +12,7 @@ mod footprint;
 pub mod motion;
 
 pub use dynamic::{Knowledge, Motion, MoverMode, MoverSpec, SensorSpec};
+pub(crate) use footprint::point_segment as footprint_point_segment;
 pub use footprint::{Footprint, MAX_FOOTPRINT_POINTS, parse_points};
 
 use std::path::Path;

@@ -121,6 +121,68 @@ pub fn poses_of(points: &[Vec2], start_yaw: Option<f64>) -> Vec<Pose> {
     out
 }
 
+/// One move of a path driven by the heading rule ([`poses_of`]), and where in the path it
+/// is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathMove {
+    /// The segment it drives along, or the point it turns at (`turning`).
+    pub index: usize,
+    /// Whether it turns in place at point `index`.
+    pub turning: bool,
+    /// The motion.
+    pub motion: Move,
+}
+
+impl PathMove {
+    /// "on segment 3" or "turning in place at point 3".
+    pub fn place(&self) -> String {
+        if self.turning {
+            format!("turning in place at point {}", self.index)
+        } else {
+            format!("on segment {}", self.index)
+        }
+    }
+}
+
+/// The moves of the heading rule along `points`: a turn in place (the shorter way) at each
+/// corner, then the drive along the segment; repeated points skipped. Empty for a path of
+/// fewer than two distinct points.
+pub fn rule_moves(points: &[Vec2]) -> Vec<PathMove> {
+    let mut out = Vec::new();
+    let mut yaw: Option<f64> = None;
+    for i in 0..points.len().saturating_sub(1) {
+        let (a, b) = (points[i], points[i + 1]);
+        let d = b - a;
+        if d.length_squared() <= 1e-24 * (1.0 + a.length_squared()) {
+            continue;
+        }
+        let along = d.y.atan2(d.x);
+        if let Some(y) = yaw {
+            let turn = wrap(along - y);
+            if turn != 0.0 {
+                out.push(PathMove {
+                    index: i,
+                    turning: true,
+                    motion: Move {
+                        from: Pose::new(a, y),
+                        to: Pose::new(a, y + turn),
+                    },
+                });
+            }
+        }
+        out.push(PathMove {
+            index: i,
+            turning: false,
+            motion: Move {
+                from: Pose::new(a, along),
+                to: Pose::new(b, along),
+            },
+        });
+        yaw = Some(along);
+    }
+    out
+}
+
 /// `a` wrapped into (-pi, pi].
 pub fn wrap(a: f64) -> f64 {
     let t = std::f64::consts::TAU;
