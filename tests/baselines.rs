@@ -1,6 +1,6 @@
 //! Baselines and map imports (issue #6).
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

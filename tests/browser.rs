@@ -6,7 +6,7 @@
 //! `google-chrome` on the PATH. Without one these tests say so and pass, unless
 //! `ANTNAV_REQUIRE_BROWSER=1` (set by `.ci/run`, which installs Debian's `chromium`).
 
-mod common;
+use crate::common;
 
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};

@@ -1,6 +1,6 @@
 //! The `antnav` binary end to end: outputs, exit codes and error messages are contracts.
 
-mod common;
+use crate::common;
 
 use std::ffi::OsStr;
 

@@ -2,7 +2,7 @@
 //! Indexed Job's environment, and a merge that refuses parts of different batches and
 //! names the runs no part has.
 
-mod common;
+use crate::common;
 
 use std::ffi::OsStr;
 use std::path::Path;

@@ -3,7 +3,7 @@
 //! runs every combination, records its params, summarises per (input, params), resumes and
 //! shards over the whole product.
 
-mod common;
+use crate::common;
 
 use common::{run, run_json, write};
 use serde_json::Value;

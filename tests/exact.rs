@@ -6,9 +6,8 @@ use antnav::planner::{self, Algo, HacoConfig};
 use antnav::validate::{Checks, Verdict, validate};
 use antnav::world::{Obstacle, RobotSpec, Shape, World, WorldSpec};
 
-mod common;
-#[path = "support/sweep.rs"]
-mod sweep;
+use crate::common;
+use crate::support::sweep;
 
 use common::{expect, write};
 

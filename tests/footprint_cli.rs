@@ -2,7 +2,7 @@
 //! (`--footprint`, `[robot] footprint`, `--config nav2_params.yaml`): the robot planned and
 //! driven is that outline, in place of the world's disc.
 
-mod common;
+use crate::common;
 
 use common::{expect, run_json, write};
 use serde_json::Value;

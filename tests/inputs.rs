@@ -4,7 +4,7 @@
 //! before anything becomes an argument (a string can never become a flag); a Moving AI row
 //! must be exactly as wide as the header says, and there must be exactly as many rows.
 
-mod common;
+use crate::common;
 
 use common::{WALL, validate_json, write};
 

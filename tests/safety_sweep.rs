@@ -4,8 +4,7 @@
 //! (tests/support/sweep.rs) at 1e-9 of the world's size.
 //! `cargo run --release --example safety_sweep` runs 10,000.
 
-#[path = "support/sweep.rs"]
-mod sweep;
+use crate::support::sweep;
 
 #[test]
 fn three_hundred_random_worlds_give_no_unsafe_path_no_missed_collision_no_wrong_claim() {

@@ -9,7 +9,7 @@ use antnav::runs::job::{self, JobOptions};
 use antnav::runs::scenario::{Replan, Scenario};
 use serde_json::Value;
 
-mod common;
+use crate::common;
 
 use common::antnav;
 

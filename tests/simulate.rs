@@ -1,7 +1,7 @@
 //! `antnav simulate` end to end: the robot drives the plan without touching anything, a path
 //! through an obstacle is caught, and runs reproduce.
 
-mod common;
+use crate::common;
 
 use std::ffi::OsStr;
 

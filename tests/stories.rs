@@ -3,7 +3,7 @@
 //! arrival (a long detour), and a forklift that stopping cannot avoid (a recorded
 //! collision). And a robot with global knowledge drives exactly as before.
 
-mod common;
+use crate::common;
 
 use common::{run, run_json, write};
 use serde_json::Value;

@@ -2,7 +2,7 @@
 //! exists for and a good path that must pass; and the validator's verdict against an
 //! independent f64 geometry written here, on random paths in random worlds.
 
-mod common;
+use crate::common;
 
 use common::{WALL, validate_json, write};
 use rand::rngs::ChaCha8Rng;
@@ -215,8 +215,7 @@ fn simulate_path_refuses_what_cannot_start_and_never_calls_a_short_path_arrived(
 // The property test: an independent geometry, in f64, sharing nothing with the validator.
 
 // The sweep's f64 geometry (tests/support/sweep.rs), shared, not the validator's code.
-#[path = "support/sweep.rs"]
-mod sweep;
+use crate::support::sweep;
 use sweep::{Geo, distance};
 
 /// A random world of circles, rotated rectangles and star-shaped (simple, mostly concave)
