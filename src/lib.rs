@@ -1,3 +1,4 @@
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 //! antnav: a headless mobile-robot simulator with a hybrid ant-colony (HACO) global planner.
 //!
@@ -28,6 +29,7 @@ pub mod named;
 pub mod output;
 pub mod path;
 pub mod planner;
+#[cfg(feature = "render")]
 pub mod render;
 pub mod runs;
 pub mod settings;
