@@ -2294,3 +2294,226 @@ fn every_planner_returns_paths_the_footprint_drives_safely() {
     let poses = antnav::world::motion::poses_of(&points, None);
     assert!(poses_safe(&pw, &poses).unwrap());
 }
+
+// ------------------------------------------------------------------------------------------
+// Simulated runs: every contact recorded, none made up, clearance exact.
+// ------------------------------------------------------------------------------------------
+
+/// The least distance from the footprint to obstacle `k` (the border last) over the step
+/// between two trajectory samples, the pose linear in time between them (the heading the
+/// shorter way round), as the simulation's own between-step check takes it: `Hit`, `Clear`
+/// or `Graze` (within the band, or not settled in the budget) by the Lipschitz bound.
+fn step_verdict(trial: &Trial, a: Pose, b: Pose, k: usize, band: f64) -> Verdict {
+    let r = trial.outline.iter().map(|p| norm(*p)).fold(0.0, f64::max);
+    let dyaw = antnav::world::motion::wrap(b.yaw - a.yaw);
+    let at = |t: f64| Pose::new(a.at + (b.at - a.at) * t, a.yaw + dyaw * t);
+    let f = |t: f64| pose_distance(trial, at(t), k);
+    decide(&f, dist(a.at, b.at) + r * dyaw.abs(), 0.0, band, 4096)
+}
+
+#[derive(Debug, Default)]
+struct RunStats {
+    runs: usize,
+    steps: usize,
+    /// Runs whose first contact the independent geometry finds (some on a turn in place).
+    contacts: usize,
+    turning_contacts: usize,
+    border_contacts: usize,
+    /// Contacts recorded where the solver held the footprint within 1e-6 of the size off.
+    held_off: usize,
+    missed: Vec<String>,
+    spurious: Vec<String>,
+    clearance: Vec<String>,
+    grazes: usize,
+}
+
+/// Drive the trial's footprint along a path that ignores the obstacles (start, one or two
+/// random waypoints, goal) or one that turns in place at the trial's clipping turn, until
+/// the first collision, and hold the run to this file's geometry.
+fn check_run(seed: u64, st: &mut RunStats) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let trial = random_trial(&mut rng);
+    let g = &trial.spec;
+    let band = 1e-9 * g.size();
+    let mut world = World::from_toml(&g.toml, None).expect("the trial's world loads");
+    world.spec.robot = world.spec.robot.clone().with_footprint(trial.fp.clone());
+    let inside = |p: Vec2| v2(p.x.clamp(0.3, g.w - 0.3), p.y.clamp(0.3, g.h - 0.3));
+    let points = if rng.random_bool(0.5) {
+        // Up to the clipping turn's centre along its first heading, then away along its last.
+        let c = &trial.cases[0].mv;
+        let l = rng.random_range(1.0..3.0);
+        vec![
+            inside(c.from.at - unit(c.from.yaw) * l),
+            c.from.at,
+            inside(c.from.at + unit(c.to.yaw) * l),
+        ]
+    } else {
+        let mut pts = vec![world.spec.start];
+        for _ in 0..rng.random_range(1..3usize) {
+            pts.push(v2(
+                rng.random_range(0.3..g.w - 0.3),
+                rng.random_range(0.3..g.h - 0.3),
+            ));
+        }
+        pts.push(world.spec.goal);
+        pts
+    };
+    // Long steps in half the runs: the robot moves a good part of its size between two
+    // samples, so the motion between them is what has to be checked.
+    let dt = if rng.random_bool(0.5) {
+        0.2
+    } else {
+        1.0 / 60.0
+    };
+    let cfg = antnav::SimConfig {
+        dt,
+        stop_on_collision: true,
+        max_time: Some(60.0),
+        ..antnav::SimConfig::default()
+    };
+    let path = antnav::Path::new(points);
+    let o = antnav::Simulation::new(&mut world, &path, cfg).run();
+    st.runs += 1;
+    let tr = &o.trajectory;
+    st.steps += tr.len().saturating_sub(1);
+    let first = o.collisions.iter().find(|c| !c.moving);
+    let colliders = g.obstacles.len() + 1;
+    let name = |k: usize| {
+        if k == g.obstacles.len() {
+            "border".to_string()
+        } else {
+            format!("#{k}")
+        }
+    };
+    let pose = |s: &antnav::sim::Sample| Pose::new(v2(s.x, s.y), s.heading);
+    for (i, s) in tr.iter().enumerate() {
+        // The sample's clearance against the truth, until the first contact.
+        if first.is_none_or(|c| s.t < c.t) {
+            let truth = (0..colliders)
+                .map(|k| pose_distance(&trial, pose(s), k))
+                .fold(f64::INFINITY, f64::min);
+            if truth > band && (s.clearance - truth).abs() > band {
+                st.clearance.push(format!(
+                    "seed {seed}: at t = {} the run says clearance {} where it is {truth}",
+                    s.t, s.clearance
+                ));
+            }
+        }
+        if i == 0 {
+            continue;
+        }
+        let (a, b) = (pose(&tr[i - 1]), pose(s));
+        let verdicts: Vec<Verdict> = (0..colliders)
+            .map(|k| step_verdict(&trial, a, b, k, band))
+            .collect();
+        st.grazes += verdicts.iter().filter(|v| **v == Verdict::Graze).count();
+        if let Some(k) = verdicts.iter().position(|v| *v == Verdict::Hit) {
+            // The footprint meets collider k in this step: the run must have recorded a
+            // contact by the step's end.
+            st.contacts += 1;
+            st.turning_contacts += (dist(a.at, b.at) < 1e-3
+                && antnav::world::motion::wrap(b.yaw - a.yaw) != 0.0)
+                as usize;
+            st.border_contacts += (k == g.obstacles.len()) as usize;
+            if first.is_none_or(|c| c.t > s.t + 1e-9) {
+                st.missed.push(format!(
+                    "seed {seed} ({}): the footprint meets {} between t = {} and {} \
+                     ({a:?} -> {b:?}); the run recorded {:?}",
+                    trial.fp_kind,
+                    name(k),
+                    tr[i - 1].t,
+                    s.t,
+                    first.map(|c| (c.t, &c.obstacle))
+                ));
+            }
+            return;
+        }
+        if let Some(c) = first
+            && c.t <= s.t + 1e-9
+        {
+            // The run says contact here: the geometry must not prove the step clear of the
+            // collider it names.
+            let k = (0..colliders).find(|&k| name(k) == c.obstacle);
+            // Driven into an obstacle or the border, the robot is stopped by rapier's contact
+            // solver a hair before touching (1e-8 to 2e-7 here): a contact, recorded, that
+            // this geometry sees as a gap. Within 1e-6 of the world's size it is counted as
+            // held off, not made up.
+            if let Some(k) = k
+                && verdicts[k] == Verdict::Clear
+                && pose_distance(&trial, b, k) <= 1e-6 * g.size()
+            {
+                st.held_off += 1;
+                return;
+            }
+            if k.is_none_or(|k| verdicts[k] == Verdict::Clear) {
+                st.spurious.push(format!(
+                    "seed {seed} ({}): the run records {} at t = {} where the footprint \
+                     stays clear of it ({a:?} -> {b:?}; {:?} at the step's ends, clearance {})",
+                    trial.fp_kind,
+                    c.obstacle,
+                    c.t,
+                    k.map(|k| (pose_distance(&trial, a, k), pose_distance(&trial, b, k))),
+                    s.clearance
+                ));
+            }
+            return;
+        }
+    }
+}
+
+/// Seeded simulated runs of random footprints (`FOOTPRINT_RUN_WORLDS`, default 100; 2,000
+/// in BENCHMARKS.md) on this file's random worlds, on paths that cross obstacles or turn in
+/// place where a corner cuts through one, half of them at a step of 0.2 s: the first step in which this geometry finds the
+/// footprint touching an obstacle or the border must have a collision recorded by its end
+/// (no contact missed between steps), a recorded collision must not be proved clear (but
+/// where rapier's solver stopped the robot within 1e-6 of the world's size of it, counted),
+/// and every sample's clearance before it is exact within 1e-9 of the world's size.
+#[test]
+fn simulated_runs_record_every_contact_of_the_footprint() {
+    let runs = std::env::var("FOOTPRINT_RUN_WORLDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(100u64);
+    let t0 = Instant::now();
+    let mut st = RunStats::default();
+    for seed in 0..runs {
+        check_run(0x35_0003 + seed, &mut st);
+    }
+    eprintln!(
+        "{} runs, {} steps, {} first contacts ({} turning in place, {} the border), \
+         {} held off by the solver, {} grazes skipped; missed {}, spurious {}, clearance off \
+         {}; {:.1} s",
+        st.runs,
+        st.steps,
+        st.contacts,
+        st.turning_contacts,
+        st.border_contacts,
+        st.held_off,
+        st.grazes,
+        st.missed.len(),
+        st.spurious.len(),
+        st.clearance.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    for m in st
+        .missed
+        .iter()
+        .chain(&st.spurious)
+        .chain(&st.clearance)
+        .take(10)
+    {
+        eprintln!("  {m}");
+    }
+    assert!(st.missed.is_empty() && st.spurious.is_empty() && st.clearance.is_empty());
+    // The sweep must reach the cases it is for: contacts, some of them turning in place.
+    assert!(
+        st.contacts * 4 >= st.runs,
+        "{} contacts in {} runs",
+        st.contacts,
+        st.runs
+    );
+    assert!(
+        st.turning_contacts > 0,
+        "no contact was made turning in place"
+    );
+}

@@ -126,7 +126,14 @@ pub(crate) fn finish(
             }
         }
         if found.is_none() {
-            match lattice_search(world, fp, safety, (start, goal), world.spec.cell, budget) {
+            match lattice_search(
+                world,
+                fp,
+                safety,
+                (start, goal),
+                (world.spec.cell, Some(&grid)),
+                budget,
+            ) {
                 Ok(pts) => {
                     let mut rep = PlanReport::given(world, robot, &grid, pts, config.seed);
                     rep.algo = r.report.algo.clone();
@@ -242,14 +249,37 @@ pub fn path_clearance(world: &World, fp: &Footprint, points: &[Vec2]) -> f64 {
 
 /// The lattice search of stage 3 (see the module docs), at step `cell` and finer: the path,
 /// pulled straight, or why none was found.
+///
+/// `guide`, a grid of the disc inside the footprint (stage 2's), gives the search its
+/// heuristic: that disc's grid distance to the goal, as Hybrid-A*'s obstacle heuristic
+/// (Dolgov et al. 2008; Nav2 Smac's 2D cost). Without it, or where the grid cannot reach a
+/// point, the straight-line distance.
 pub fn lattice_search(
     world: &World,
     fp: &Footprint,
     safety: f64,
     (start, goal): (Vec2, Vec2),
-    cell: f64,
+    (cell, guide): (f64, Option<&Grid>),
     budget: &Budget,
 ) -> Result<Vec<Vec2>, String> {
+    let field = guide.and_then(|g| {
+        let id = g.cell_of(goal)?;
+        g.is_free(id)
+            .then(|| (g, super::distance_field::DistanceField::compute(g, id)))
+    });
+    let h = |p: Vec2| {
+        let straight = p.distance(goal);
+        match &field {
+            // The cell's distance is its centre's: less half a diagonal for a point in it.
+            Some((g, f)) => match g.cell_of(p).map(|id| f.get(id)) {
+                Some(d) if d.is_finite() => {
+                    straight.max(d - g.cell * std::f64::consts::FRAC_1_SQRT_2)
+                }
+                _ => straight,
+            },
+            None => straight,
+        }
+    };
     let mut step = cell;
     let mut last = String::from("no lattice was small enough to search");
     for _ in 0..LATTICE_LEVELS {
@@ -257,7 +287,7 @@ pub fn lattice_search(
         if lattice.states() > MAX_LATTICE_STATES {
             break;
         }
-        match lattice.search(goal, budget) {
+        match lattice.search(goal, &h, budget) {
             Ok(poses) => {
                 // The pulled path, else the lattice's own corners; each checked whole (a
                 // lattice turn of more than half a turn is driven the other way round by
@@ -365,13 +395,24 @@ impl<'a> Lattice<'a> {
 
     /// A* over the states, from every heading the footprint fits at the start; near the goal
     /// (within two long moves) it tries to turn towards the goal and drive there.
-    fn search(&self, goal: Vec2, budget: &Budget) -> Result<Vec<Pose>, String> {
+    ///
+    /// Lazy in its checks (lazy A*, as in Lazy Theta* and lazy PRM): a move is pushed
+    /// unchecked and checked exactly only when its end is taken from the queue, so the moves
+    /// to states never expanded (most of them, with a good heuristic) are never checked. A
+    /// move that fails leaves its end open to the others that reach it, so the search is as
+    /// complete as the eager one and finds the same costs.
+    fn search(
+        &self,
+        goal: Vec2,
+        h: &dyn Fn(Vec2) -> f64,
+        budget: &Budget,
+    ) -> Result<Vec<Pose>, String> {
         let n = self.states();
-        let mut g = vec![f64::INFINITY; n];
+        // Per state, once closed: its parent (u32::MAX at the start).
         let mut parent = vec![u32::MAX; n];
         let mut closed = vec![false; n];
-        let mut heap: BinaryHeap<Reverse<(Key, usize)>> = BinaryHeap::new();
-        let h = |p: Vec2| p.distance(goal);
+        // (f, state, parent state or u32::MAX at the start, g).
+        let mut heap: BinaryHeap<Reverse<(Key, usize, u32, Key)>> = BinaryHeap::new();
         for k in 0..16 {
             let pose = Pose::new(self.start, self.yaws[k]);
             if let Some(s) = self.index(0, 0, k)
@@ -380,8 +421,7 @@ impl<'a> Lattice<'a> {
                     to: pose,
                 })
             {
-                g[s] = 0.0;
-                heap.push(Reverse((Key(h(self.start)), s)));
+                heap.push(Reverse((Key(h(self.start)), s, u32::MAX, Key(0.0))));
             }
         }
         if heap.is_empty() {
@@ -389,11 +429,27 @@ impl<'a> Lattice<'a> {
         }
         let reach = 2.0 * 5f64.sqrt() * self.step;
         let mut expanded = 0usize;
-        while let Some(Reverse((_, s))) = heap.pop() {
+        while let Some(Reverse((_, s, from, Key(gs)))) = heap.pop() {
             if closed[s] {
                 continue;
             }
+            let (i, j, k) = self.unpack(s);
+            let p = self.point(i, j);
+            let yaw = self.yaws[k];
+            if from != u32::MAX {
+                let (fi, fj, fk) = self.unpack(from as usize);
+                let a = self.yaws[fk];
+                let m = Move {
+                    from: Pose::new(self.point(fi, fj), a),
+                    to: Pose::new(p, a + wrap(yaw - a)),
+                };
+                if !self.clear(&m) {
+                    // Other moves into `s` (costlier ones too) may be clear.
+                    continue;
+                }
+            }
             closed[s] = true;
+            parent[s] = from;
             expanded += 1;
             if expanded.is_multiple_of(256) && budget.spent() {
                 return Err(format!(
@@ -401,9 +457,6 @@ impl<'a> Lattice<'a> {
                     self.step
                 ));
             }
-            let (i, j, k) = self.unpack(s);
-            let p = self.point(i, j);
-            let yaw = self.yaws[k];
             if p.distance(goal) <= reach
                 && let Some(tail) = self.reach_goal(p, yaw, goal)
             {
@@ -423,25 +476,13 @@ impl<'a> Lattice<'a> {
                     continue;
                 }
                 let q = self.point(ni, nj);
-                let to = Pose::new(q, yaw + wrap(self.yaws[nk] - yaw));
                 let cost = if nk == k {
                     p.distance(q)
                 } else {
-                    self.turn_cost * (to.yaw - yaw).abs()
+                    self.turn_cost * wrap(self.yaws[nk] - yaw).abs()
                 };
-                let ng = g[s] + cost;
-                if ng >= g[t] {
-                    continue;
-                }
-                if !self.clear(&Move {
-                    from: Pose::new(p, yaw),
-                    to,
-                }) {
-                    continue;
-                }
-                g[t] = ng;
-                parent[t] = s as u32;
-                heap.push(Reverse((Key(ng + h(q)), t)));
+                let ng = gs + cost;
+                heap.push(Reverse((Key(ng + h(q)), t, s as u32, Key(ng))));
             }
         }
         Err(format!(
@@ -520,6 +561,7 @@ fn pull_straight(world: &World, fp: &Footprint, safety: f64, poses: &[Pose]) -> 
         let d = b - a;
         d.y.atan2(d.x)
     };
+    let holds_origin = fp.contains(Vec2::ZERO);
     let n = corners.len();
     let mut out = vec![corners[0]];
     let mut yaw: Option<f64> = None;
@@ -529,23 +571,31 @@ fn pull_straight(world: &World, fp: &Footprint, safety: f64, poses: &[Pose]) -> 
         let mut next = i + 1;
         let mut next_yaw = along(c, corners[i + 1]);
         for j in (i + 2..n).rev() {
+            // Where the disc inside the footprint cannot drive the chord, the footprint
+            // cannot either: one segment query rejects most far corners before the exact
+            // checks (the drive's first, cheaper than the turns').
+            if holds_origin
+                && world.segment_clearance(c, corners[j]) < fp.inscribed_radius() + margin
+            {
+                continue;
+            }
             let y = along(c, corners[j]);
             let face = match yaw {
                 Some(y0) => y0 + wrap(y - y0),
                 None => y,
             };
+            if !clear(&Move {
+                from: Pose::new(c, face),
+                to: Pose::new(corners[j], face),
+            }) {
+                continue;
+            }
             if let Some(y0) = yaw
                 && !clear(&Move {
                     from: Pose::new(c, y0),
                     to: Pose::new(c, face),
                 })
             {
-                continue;
-            }
-            if !clear(&Move {
-                from: Pose::new(c, face),
-                to: Pose::new(corners[j], face),
-            }) {
                 continue;
             }
             if j + 1 < n {
@@ -633,7 +683,7 @@ mod tests {
             &fp,
             0.1,
             (start, world.goal()),
-            0.25,
+            (0.25, None),
             &Budget::unlimited(),
         )
         .expect("a path");

@@ -938,6 +938,12 @@ impl Monitor {
         if let Some((fp, shape)) = &self.footprint {
             use crate::world::motion::Pose;
             let from = prev.map(|(p0, t0)| (Pose::new(p0, self.heading), t0));
+            // rapier's angle is wrapped to (-pi, pi]: the move turns the shorter way from
+            // the last heading (unwrapped from it), not nearly a full turn back across pi.
+            let heading = match from {
+                Some((f, _)) => f.yaw + crate::world::motion::wrap(heading - f.yaw),
+                None => heading,
+            };
             let to = Pose::new(pos, heading);
             let new_collision = check_footprint_collisions(
                 world,
@@ -1054,8 +1060,8 @@ fn footprint_clearance_now(
 /// and, with `from` (the pose at the last sample, and its time), those it touched on the way
 /// there: the static ones by the exact motion check ([`World::footprint_hits`], turning and
 /// driving together), the movers by conservative advancement on the two motions (a mover
-/// the disc round the footprint cannot reach in the step is skipped). The border is caught
-/// where the robot ends: its slabs are as thick as the world.
+/// the disc round the footprint cannot reach in the step is skipped), the border by the
+/// same exact check (a corner may cross it and come back within a step).
 fn check_footprint_collisions(
     world: &World,
     (fp, shape): (&crate::world::Footprint, &SharedShape),
@@ -1081,7 +1087,8 @@ fn check_footprint_collisions(
             world.footprint_hits(fp, &m, 0.0)
         };
         for hit in hits {
-            if let Some(h) = hit.collider
+            // The border too: a corner can cross it and come back within one step.
+            if let Some(h) = hit.collider.or_else(|| world.border_collider_at(hit.point))
                 && !touching.contains(&h)
             {
                 new.push((h, t0 + hit.t * (t - t0), hit.pose.at));

@@ -936,6 +936,18 @@ impl World {
             .is_none()
     }
 
+    /// A border slab at the border point `p` (the one across the side `p` is on; either at
+    /// a corner): the collider a contact with the border is recorded against.
+    pub fn border_collider_at(&self, p: Vec2) -> Option<ColliderHandle> {
+        let e = self.tolerance().max(1e-9);
+        let aabb =
+            rapier2d::parry::bounding_volume::Aabb::new(p - Vec2::splat(e), p + Vec2::splat(e));
+        self.query()
+            .intersect_aabb_conservative(aabb)
+            .find(|(_, co)| co.user_data == BORDER_TAG)
+            .map(|(h, _)| h)
+    }
+
     /// Distance from `p` to the world's border, counted inwards (negative outside). The
     /// border's slabs are as thick as the world is large, and parry's GJK distance between
     /// such a slab and a long segment is unreliable in a large world (0 for 7.5 in a 1e6 m
