@@ -363,3 +363,68 @@ fn a_mover_is_replayed_where_it_was() {
     assert_eq!(v["collisions_drawn"], hits);
     assert_eq!(v["timeline_items"], 2 + stops + hits, "{v}");
 }
+
+/// A footprint robot is replayed as its polygon, turned to the heading the trajectory has
+/// (issue #35): at a time on the first leg and one after the turn at the corner, the page's
+/// corners are the footprint placed at the recorded pose.
+#[test]
+fn a_footprint_robot_is_replayed_as_its_polygon_at_its_heading() {
+    let Some(bin) = browser() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let html = dir.path().join("door.html");
+    let csv = dir.path().join("door.csv");
+    antnav_ok(&[
+        OsStr::new("simulate"),
+        OsStr::new("worlds/footprint_door.toml"),
+        OsStr::new("--html"),
+        html.as_os_str(),
+        OsStr::new("--trajectory"),
+        csv.as_os_str(),
+    ]);
+    let world = antnav::World::from_file(Path::new("worlds/footprint_door.toml")).unwrap();
+    let outline = world
+        .spec
+        .robot
+        .footprint
+        .clone()
+        .unwrap()
+        .outline()
+        .to_vec();
+    let rows: Vec<Vec<f64>> = std::fs::read_to_string(&csv)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let mut headings = Vec::new();
+    for t in [3.0, 20.0] {
+        let at = rows
+            .iter()
+            .min_by(|a, b| (a[0] - t).abs().total_cmp(&(b[0] - t).abs()))
+            .unwrap();
+        let v = page_state(&bin, dir.path(), &html, &format!("t={t}"));
+        let corners = v["robot"]["corners"]
+            .as_array()
+            .expect("the polygon's corners");
+        assert_eq!(corners.len(), outline.len(), "{v}");
+        let (x, y, h) = (at[1], at[2], at[3]);
+        for (c, p) in corners.iter().zip(&outline) {
+            let (cx, cy) = (c[0].as_f64().unwrap(), c[1].as_f64().unwrap());
+            let (wx, wy) = (
+                x + h.cos() * p.x - h.sin() * p.y,
+                y + h.sin() * p.x + h.cos() * p.y,
+            );
+            // Sample times are rounded to 1e-4 s in the page; the robot is slow.
+            assert!(
+                (cx - wx).abs() < 0.01 && (cy - wy).abs() < 0.01,
+                "t = {t}: page corner ({cx}, {cy}), footprint at the recorded pose ({wx}, {wy})"
+            );
+        }
+        headings.push(v["robot"]["heading"].as_f64().unwrap());
+    }
+    // The robot turned at the corner between the two times: the polygon turned with it.
+    assert!(
+        (headings[0] - headings[1]).abs() > 0.5,
+        "headings {headings:?}"
+    );
+}
