@@ -268,3 +268,52 @@ fn bench_refuses_a_footprint_rather_than_ignoring_it() {
         r.stderr
     );
 }
+
+/// `--sweep robot.footprint=A;B`: footprints hold commas, so their values are split at
+/// semicolons as points are; each run is planned and replayed with its own outline, and an
+/// outline that is no polygon is refused naming the key.
+#[test]
+fn a_batch_sweeps_footprints_given_between_semicolons() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("runs.jsonl");
+    let small = "[[1.5,1],[1.5,-1],[-1.5,-1],[-1.5,1]]";
+    let records = common::batch(
+        [
+            "worlds/paper.toml",
+            "--sweep",
+            &format!("robot.footprint={BOX};{small}"),
+            "--seeds",
+            "1",
+            "--iterations",
+            "5",
+        ],
+        &out,
+    );
+    assert_eq!(records.len(), 2);
+    let mut seen = Vec::new();
+    for r in &records {
+        let fp = r["params"]["robot.footprint"].as_str().unwrap().to_string();
+        let replay = r["replay"].as_str().unwrap().replace(' ', "");
+        assert!(replay.contains(&format!("--footprint={fp}")), "{r}");
+        assert_eq!(r["error"], Value::Null, "{r}");
+        seen.push(fp);
+    }
+    seen.sort();
+    let mut want = vec![BOX.to_string(), small.to_string()];
+    want.sort();
+    assert_eq!(seen, want);
+    // Two corners are no polygon.
+    let bad = common::run([
+        "batch",
+        "worlds/paper.toml",
+        "--sweep",
+        "robot.footprint=[[0,0],[1,0]]",
+        "--seeds",
+        "1",
+        "--out",
+        dir.path().join("bad.jsonl").to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert_eq!(bad.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("robot.footprint"), "{stderr}");
+}

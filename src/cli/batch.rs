@@ -48,7 +48,7 @@ pub struct BatchArgs {
     pub shards: Option<usize>,
     /// Sweep a setting: `section.key=V1,V2,...` with the config file's keys
     /// (`robot.radius=0.2,0.3`, `planner.ants=5,10,20`, `controller.lookahead=0.5,1.0`;
-    /// points as `X,Y;X,Y`). Repeatable, each key once and each value once (and not also
+    /// points as `X,Y;X,Y`, footprints as `[[X,Y],...];[[X,Y],...]`). Repeatable, each key once and each value once (and not also
     /// as its flag or in --config): the batch runs every combination x input x seed,
     /// each record carries its values in `params`, the summary has a row per (input,
     /// params), and --shard and resume work over the whole product.
@@ -154,7 +154,8 @@ fn parse_sweep(text: &str) -> Result<batch::Axis> {
     if !super::takes_flag("batch", &long) {
         return Err(bad(format!("batch has no flag --{long} to sweep")));
     }
-    let sep = if matches!(name, "start" | "goal") {
+    // Values that hold commas themselves (points, footprints) are split at semicolons.
+    let sep = if matches!(name, "start" | "goal" | "footprint") {
         ';'
     } else {
         ','
