@@ -286,7 +286,10 @@ pub fn scene_svg(scene: &Scene) -> Result<String> {
 /// and the neighbouring area.
 fn light_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result<()> {
     // Light layers first: blocked cells, the grown obstacles, the smell area.
-    if let Some(g) = scene.grid {
+    // A footprint robot's grid is the disc round it, which a door the robot passes
+    // lengthwise blocks: its cells would show the way shut. The grown obstacles below
+    // show what the robot's centre can never reach instead.
+    if let Some(g) = scene.grid.filter(|_| scene.robot.footprint.is_none()) {
         let runs = cell_runs(g, |c| g.is_blocked(c));
         chart
             .draw_series(runs.iter().map(|r| Rectangle::new(*r, BLOCKED.filled())))
@@ -296,7 +299,9 @@ fn light_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result
             "blocked cells (inflated grid)".into(),
         ));
     }
-    let infl = scene.robot.inflation();
+    // The obstacles grown by what the robot's centre must keep from them: radius + safety,
+    // for a footprint the disc inside it + safety (the planner checks the footprint itself).
+    let infl = scene.robot.end_inflation();
     let grown: Vec<Vec<(f64, f64)>> = scene
         .world
         .active_obstacles()
@@ -308,7 +313,10 @@ fn light_layers(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Result
             .map_err(err)?;
         legend.push((
             Mark::Fill(GROWN.to_rgba()),
-            format!("grown by radius + safety ({infl})"),
+            match scene.robot.footprint {
+                Some(_) => format!("grown by inscribed radius + safety ({infl})"),
+                None => format!("grown by radius + safety ({infl})"),
+            },
         ));
     }
     if let (Some(g), Some(smell), true) = (scene.grid, scene.smell, scene.paper_layers) {

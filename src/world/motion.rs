@@ -234,6 +234,21 @@ fn distance_at(world: &World, fp: &Footprint, pose: Pose, h: ColliderHandle) -> 
 }
 
 /// The footprint's distance to the border at `pose` (negative when a corner is outside).
+
+/// The regions a move at a fixed heading sweeps, in world coordinates: for each convex piece
+/// of the footprint, the convex hull of its two ends (a convex set translated along a segment
+/// sweeps exactly that hull), cut as the footprint's own pieces are ([`super::part_shapes`]).
+fn swept_shapes(fp: &Footprint, m: &Move) -> Vec<rapier2d::parry::shape::SharedShape> {
+    let (a, b) = (m.from.to_pose2(), m.to.to_pose2());
+    fp.pieces()
+        .iter()
+        .flat_map(|piece| {
+            let pts: Vec<Vec2> = piece.iter().flat_map(|&v| [a * v, b * v]).collect();
+            super::part_shapes(&rapier2d::parry::transformation::convex_hull(&pts))
+        })
+        .collect()
+}
+
 fn border_at(world: &World, fp: &Footprint, pose: Pose) -> f64 {
     let p = pose.to_pose2();
     fp.outline()
@@ -306,22 +321,24 @@ impl World {
         if border.is_some() {
             return false;
         }
-        let (a, b) = (m.from.to_pose2(), m.to.to_pose2());
-        self.candidates(fp, m, margin).into_iter().all(|h| {
-            if m.turns() {
+        let cand = self.candidates(fp, m, margin);
+        if m.turns() {
+            return cand.into_iter().all(|h| {
                 let f = |t: f64| distance_at(self, fp, m.at(t), h);
                 advance(&f, m.speed_bound(fp), margin, eps).is_none()
-            } else {
-                let co = &self.physics.colliders[h];
-                fp.pieces().iter().all(|piece| {
-                    let pts: Vec<Vec2> = piece.iter().flat_map(|&v| [a * v, b * v]).collect();
-                    let hull = rapier2d::parry::transformation::convex_hull(&pts);
-                    super::part_shapes(&hull).iter().all(|s| {
-                        query::distance(&Pose2::IDENTITY, s.as_ref(), co.position(), co.shape())
-                            .is_ok_and(|d| d.distance > margin)
-                    })
-                })
-            }
+            });
+        }
+        let swept = if cand.is_empty() {
+            Vec::new()
+        } else {
+            swept_shapes(fp, m)
+        };
+        cand.into_iter().all(|h| {
+            let co = &self.physics.colliders[h];
+            swept.iter().all(|s| {
+                query::distance(&Pose2::IDENTITY, s.as_ref(), co.position(), co.shape())
+                    .is_ok_and(|d| d.distance > margin)
+            })
         })
     }
 
@@ -349,14 +366,9 @@ impl World {
             };
             return advance(&f, m.speed_bound(fp), margin, self.tolerance()).is_some();
         }
-        let (a, b) = (m.from.to_pose2(), m.to.to_pose2());
-        fp.pieces().iter().any(|piece| {
-            let pts: Vec<Vec2> = piece.iter().flat_map(|&v| [a * v, b * v]).collect();
-            let hull = rapier2d::parry::transformation::convex_hull(&pts);
-            super::part_shapes(&hull)
-                .iter()
-                .any(|s| dist(s.as_ref(), &Pose2::IDENTITY) <= margin)
-        })
+        swept_shapes(fp, m)
+            .iter()
+            .any(|s| dist(s.as_ref(), &Pose2::IDENTITY) <= margin)
     }
 
     /// The smallest distance from `fp` to any collider or the border along `m`, and the time
@@ -377,24 +389,20 @@ impl World {
         let cand = self.candidates(fp, m, best.0);
         if !m.turns() {
             // Exact: the swept hulls' distances; the border's least is at an end.
-            let (a, b) = (m.from.to_pose2(), m.to.to_pose2());
+            let swept = if cand.is_empty() {
+                Vec::new()
+            } else {
+                swept_shapes(fp, m)
+            };
             for &h in &cand {
                 let co = &self.physics.colliders[h];
-                for piece in fp.pieces() {
-                    let pts: Vec<Vec2> = piece.iter().flat_map(|&v| [a * v, b * v]).collect();
-                    let hull = rapier2d::parry::transformation::convex_hull(&pts);
-                    for s in super::part_shapes(&hull) {
-                        let d = query::distance(
-                            &Pose2::IDENTITY,
-                            s.as_ref(),
-                            co.position(),
-                            co.shape(),
-                        )
-                        .map_or(0.0, |d| d.distance);
-                        if d < best.0 {
-                            // Where along the move: the piece's own nearest pose.
-                            best = (d, self.nearest_time(fp, m, h));
-                        }
+                for s in &swept {
+                    let d =
+                        query::distance(&Pose2::IDENTITY, s.as_ref(), co.position(), co.shape())
+                            .map_or(0.0, |d| d.distance);
+                    if d < best.0 {
+                        // Where along the move: the piece's own nearest pose.
+                        best = (d, self.nearest_time(fp, m, h));
                     }
                 }
             }
@@ -489,17 +497,13 @@ impl World {
         h: ColliderHandle,
     ) -> Option<MoveHit> {
         let co = &self.physics.colliders[h];
-        let (a, b) = (m.from.to_pose2(), m.to.to_pose2());
-        let mut least = f64::MAX;
-        for piece in fp.pieces() {
-            let pts: Vec<Vec2> = piece.iter().flat_map(|&v| [a * v, b * v]).collect();
-            let hull = rapier2d::parry::transformation::convex_hull(&pts);
-            for s in super::part_shapes(&hull) {
-                let d = query::distance(&Pose2::IDENTITY, s.as_ref(), co.position(), co.shape())
-                    .map_or(0.0, |d| d.distance);
-                least = least.min(d);
-            }
-        }
+        let least = swept_shapes(fp, m)
+            .iter()
+            .map(|s| {
+                query::distance(&Pose2::IDENTITY, s.as_ref(), co.position(), co.shape())
+                    .map_or(0.0, |d| d.distance)
+            })
+            .fold(f64::MAX, f64::min);
         if least > margin {
             return None;
         }
@@ -524,7 +528,7 @@ impl World {
             .iter()
             .filter_map(|s| {
                 query::cast_shapes(
-                    &a,
+                    &m.from.to_pose2(),
                     vel,
                     s.as_ref(),
                     co.position(),
