@@ -233,8 +233,6 @@ fn distance_at(world: &World, fp: &Footprint, pose: Pose, h: ColliderHandle) -> 
         .fold(f64::MAX, f64::min)
 }
 
-/// The footprint's distance to the border at `pose` (negative when a corner is outside).
-
 /// The regions a move at a fixed heading sweeps, in world coordinates: for each convex piece
 /// of the footprint, the convex hull of its two ends (a convex set translated along a segment
 /// sweeps exactly that hull), cut as the footprint's own pieces are ([`super::part_shapes`]).
@@ -249,6 +247,7 @@ fn swept_shapes(fp: &Footprint, m: &Move) -> Vec<rapier2d::parry::shape::SharedS
         .collect()
 }
 
+/// The footprint's distance to the border at `pose` (negative when a corner is outside).
 fn border_at(world: &World, fp: &Footprint, pose: Pose) -> f64 {
     let p = pose.to_pose2();
     fp.outline()
