@@ -109,8 +109,22 @@ pub(crate) fn finish(
             ..robot.clone()
         };
         let grid = Grid::for_robot(world, &inner);
-        let planner = super::Planner::on_grid_for(world, inner, &grid, config.clone())
-            .expect("the settings were checked when the planner was built");
+        // The settings were checked when the disc's planner was built, so this holds; were
+        // it ever refused, the answer is an honest "undecided", not a panic.
+        let planner = match super::Planner::on_grid_for(world, inner, &grid, config.clone()) {
+            Ok(p) => p,
+            Err(e) => {
+                let report = &mut result.report;
+                report.outcome = Outcome::Undecided;
+                report.no_path_proven = false;
+                report.reason = Some(format!(
+                    "no path for the disc round the footprint ({why_disc}), and the inscribed \
+                     disc's planner was refused: {e}"
+                ));
+                report.footprint = Some(FootprintReport::of(world, fp, None, &[]));
+                return;
+            }
+        };
         let r = planner.run_with(start, goal, budget, None);
         let inscribed_proven = r.report.outcome == Outcome::Proven;
         let mut found = None;
