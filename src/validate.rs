@@ -738,11 +738,7 @@ impl Sweep {
 
 /// "on segment 3" or "turning in place at point 3".
 fn where_in(c: &Contact) -> String {
-    if c.turning {
-        format!("turning in place at point {}", c.segment)
-    } else {
-        format!("on segment {}", c.segment)
-    }
+    crate::world::motion::place(c.segment, c.turning)
 }
 
 /// The name of the collider (or `border`) nearest the footprint at `pose`.

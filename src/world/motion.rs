@@ -136,11 +136,17 @@ pub struct PathMove {
 impl PathMove {
     /// "on segment 3" or "turning in place at point 3".
     pub fn place(&self) -> String {
-        if self.turning {
-            format!("turning in place at point {}", self.index)
-        } else {
-            format!("on segment {}", self.index)
-        }
+        place(self.index, self.turning)
+    }
+}
+
+/// Where on a path a move is, as every report says it: "on segment 3", or "turning in place
+/// at point 3".
+pub fn place(index: usize, turning: bool) -> String {
+    if turning {
+        format!("turning in place at point {index}")
+    } else {
+        format!("on segment {index}")
     }
 }
 
