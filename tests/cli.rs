@@ -949,3 +949,65 @@ fn start_and_goal_cells_read_as_the_scen_file_counts_them() {
         ],
     );
 }
+
+/// A batch record's replay writes files of its own (issue #39, friction 1): it leaves out the
+/// batch's `--html` (which it rewrote with a single run's page) and names its picture and
+/// trajectory after the swept values, so two combinations never share one. Run, the replay
+/// leaves the batch's report as it was.
+#[test]
+fn batch_replays_write_names_of_their_own() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("runs.jsonl");
+    let html = dir.path().join("report.html");
+    let world = std::fs::canonicalize("worlds/paper.toml").unwrap();
+    let records = common::batch(
+        [
+            world.to_str().unwrap(),
+            "--seeds",
+            "1",
+            "--iterations",
+            "3",
+            "--sweep",
+            "planner.ants=5,6",
+            "--html",
+            html.to_str().unwrap(),
+        ],
+        &out,
+    );
+    assert_eq!(records.len(), 2);
+    let report = std::fs::read(&html).unwrap();
+    let mut pngs = Vec::new();
+    for r in &records {
+        let replay = r["replay"].as_str().unwrap();
+        assert!(!replay.contains("--html"), "{replay}");
+        let png = replay
+            .split_whitespace()
+            .skip_while(|w| *w != "--png")
+            .nth(1)
+            .unwrap();
+        let ants = r["params"]["planner.ants"].as_i64().unwrap();
+        assert_eq!(png, format!("paper-seed1-ants{ants}.png"), "{replay}");
+        pngs.push(png.to_string());
+        // Run the replay beside the batch's report: it writes its own files, not the report.
+        let words: Vec<&str> = replay.split_whitespace().skip(1).collect();
+        let ran = antnav()
+            .args(&words)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(
+            ran.status.success(),
+            "{}",
+            String::from_utf8_lossy(&ran.stderr)
+        );
+        for f in [png.to_string(), png.replace(".png", ".csv")] {
+            assert!(dir.path().join(&f).is_file(), "{f} not written");
+        }
+    }
+    assert_ne!(pngs[0], pngs[1]);
+    assert_eq!(
+        std::fs::read(&html).unwrap(),
+        report,
+        "the batch's report was rewritten"
+    );
+}

@@ -570,7 +570,8 @@ fn a_batch_record_replays_alone() {
         }
         assert_eq!(v["distance"], r["distance"], "{cmd}");
         assert_eq!(v["plan"]["length"], r["length"], "{cmd}");
-        let tag = format!("drop-seed{}", r["seed"]);
+        // Named after the seed and the swept value: the two combinations' files differ.
+        let tag = format!("drop-seed{}-ants{}", r["seed"], r["params"]["planner.ants"]);
         assert!(dir.path().join(format!("{tag}.png")).exists(), "{cmd}");
         assert!(dir.path().join(format!("{tag}.csv")).exists(), "{cmd}");
     }

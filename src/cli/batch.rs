@@ -559,10 +559,51 @@ fn replay_flags(argv: &[std::ffi::OsString]) -> Vec<String> {
         if !global && !super::takes_flag("simulate", &name) {
             continue;
         }
+        // The batch's own outputs: a replay carrying `--html r.html` rewrote the batch's
+        // report with its single run (issue #39). The replay writes files of its own.
+        if BATCH_OUTPUTS.contains(&name.as_str()) {
+            continue;
+        }
         out.push(tok);
         out.extend(value);
     }
     out
+}
+
+/// The batch's flags that name its outputs (simulate takes `--html` too).
+const BATCH_OUTPUTS: [&str; 3] = ["out", "summary", "html"];
+
+/// The name a replay's files take: the input's stem and the seed, then the swept values
+/// (`paper-seed3-ants10-radius0.2`), or their hash where they do not make a short, plain
+/// file name (footprints, points): two combinations never share a picture.
+fn replay_tag(stem: &str, r: &RunRecord) -> String {
+    let mut tag = format!("{stem}-seed{}", r.seed);
+    if r.params.is_empty() {
+        return tag;
+    }
+    let slug: String = r
+        .params
+        .iter()
+        .map(|(k, v)| {
+            let name = k.split('.').nth(1).unwrap_or(k);
+            let v = v.as_str().map_or_else(|| v.to_string(), str::to_string);
+            format!("-{}{v}", name.replace('_', "-"))
+        })
+        .collect();
+    if slug.len() <= 48
+        && slug
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '.' | '_'))
+    {
+        tag.push_str(&slug);
+    } else {
+        use sha2::Digest;
+        let json = serde_json::to_string(&r.params).unwrap_or_default();
+        let hash = sha2::Sha256::digest(json.as_bytes());
+        tag.push('-');
+        tag.extend(hash.iter().take(4).map(|b| format!("{b:02x}")));
+    }
+    tag
 }
 
 /// The command that replays one run alone: `antnav simulate` on its input with the batch's
@@ -581,7 +622,7 @@ fn replay_command(flags: &[String], r: &RunRecord) -> String {
             words.extend(f.into_iter().map(|w| w.to_string_lossy().into_owned()));
         }
     }
-    let tag = format!("{stem}-seed{}", r.seed);
+    let tag = replay_tag(&stem, r);
     words.extend([
         "--seed".into(),
         r.seed.to_string(),
