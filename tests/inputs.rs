@@ -317,3 +317,28 @@ fn a_moving_ai_map_must_be_exactly_as_wide_and_high_as_its_header() {
     let f = write(&dir, "ok.map", &ok);
     common::expect(0, ["plan", &f, "--start-cell", "0,0", "--goal-cell", "2,2"]);
 }
+
+/// `World::from_file` on a grid map (issue #39): not a TOML parse error, but an error that
+/// names the file and the function that reads it; that function reads it.
+#[test]
+fn world_from_file_on_a_grid_map_names_the_loader_that_reads_it() {
+    for map in [
+        "tests/data/nav2_crop.yaml",
+        "tests/data/arena.map",
+        "tests/data/classic_20x20.txt",
+    ] {
+        let path = std::path::Path::new(map);
+        let Err(e) = antnav::World::from_file(path) else {
+            panic!("{map}: read as a world file");
+        };
+        let text = e.to_string();
+        assert!(
+            matches!(e, antnav::Error::Input { .. })
+                && text.contains(map)
+                && text.contains("antnav::maps::load_world")
+                && !text.contains("TOML parse"),
+            "{map}: {text}"
+        );
+        antnav::maps::load_world(path).unwrap_or_else(|e| panic!("{map}: {e}"));
+    }
+}

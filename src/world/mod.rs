@@ -387,8 +387,11 @@ pub struct World {
 }
 
 impl World {
-    /// Read, validate and build a world file.
+    /// Read, validate and build a world file (TOML). A grid map (ROS YAML, Moving AI,
+    /// ACO matrix) is refused with an error naming [`crate::maps::load_world`], which reads
+    /// every input the command line reads.
     pub fn from_file(path: &Path) -> Result<World> {
+        refuse_grid_map(path)?;
         let src = crate::input::read_text(path)?;
         Self::from_toml(&src, Some(path))
     }
@@ -401,6 +404,7 @@ impl World {
     /// [`World::from_file`] leaving the start and/or the goal unchecked, for a caller that
     /// replaces them (`--start`, `--goal`) and checks its own.
     pub fn from_file_checking(path: &Path, check_start: bool, check_goal: bool) -> Result<World> {
+        refuse_grid_map(path)?;
         let src = crate::input::read_text(path)?;
         Self::from_toml_checking(&src, Some(path), check_start, check_goal)
     }
@@ -1112,6 +1116,32 @@ fn extent_of(physics: &PhysicsWorld, origin: Vec2, width: f64, height: f64) -> f
         m = m.max(b.mins.abs().max(b.maxs.abs()).max_element());
     }
     m
+}
+
+/// A grid map given to [`World::from_file`] (a ROS map YAML, a Moving AI `.map`, an ACO
+/// matrix `.txt`): refused with the function that reads it, not a TOML parse error. The world
+/// module cannot read maps itself (`maps` builds on it).
+fn refuse_grid_map(path: &Path) -> Result<()> {
+    let name = path.to_string_lossy().to_lowercase();
+    let kind = [
+        (".yaml", "a ROS map YAML"),
+        (".yml", "a ROS map YAML"),
+        (".map", "a Moving AI map"),
+        (".txt", "an ACO grid matrix"),
+    ]
+    .into_iter()
+    .find(|(ext, _)| name.ends_with(ext));
+    match kind {
+        Some((_, what)) => Err(Error::Input {
+            file: Some(path.to_path_buf()),
+            location: None,
+            what: format!(
+                "this looks like {what}, not a world TOML file: read it with \
+                 antnav::maps::load_world, which reads every input the command line does"
+            ),
+        }),
+        None => Ok(()),
+    }
 }
 
 /// The corners of a rectangle of full `size`, turned by `angle_deg` about `center`,
