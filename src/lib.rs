@@ -12,12 +12,14 @@
 //! From a file to a driven path:
 //!
 //! ```
-//! let mut world = antnav::World::from_file(std::path::Path::new("worlds/paper.toml"))?;
-//! let planner = antnav::Planner::new(&world, antnav::PlanConfig::default())?;
-//! let plan = planner.plan(world.start(), world.goal()).expect("a path"); // Result<Plan, NoPath>
-//! let run = antnav::Simulation::new(&mut world, &plan.path, antnav::SimConfig::default()).run();
-//! assert!(run.reached_goal() && run.collisions().is_empty());
-//! # Ok::<(), antnav::Error>(())
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let mut world = antnav::World::from_file(std::path::Path::new("worlds/paper.toml"))?;
+//!     let planner = antnav::Planner::new(&world, antnav::PlanConfig::default())?; // the grid, once
+//!     let plan = planner.plan(world.start(), world.goal())?; // Result<Plan, NoPath>
+//!     let run = antnav::Simulation::new(&mut world, &plan.path, antnav::SimConfig::default()).run();
+//!     assert!(run.reached_goal() && run.collisions().is_empty());
+//!     Ok(())
+//! }
 //! ```
 
 pub mod error;

@@ -128,3 +128,37 @@ fn the_cycle_check_catches_a_cycle() {
         None
     );
 }
+
+/// The README's library snippet is the crate's first doctest, line for line (issue #39): the
+/// doctest compiles and runs it, so the README's copy cannot drift into code that does not
+/// build.
+#[test]
+fn the_readme_library_snippet_is_the_crates_doctest() {
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    let start = readme
+        .find("```rust\n")
+        .expect("a rust block in the README")
+        + "```rust\n".len();
+    let snippet: Vec<&str> = readme[start..]
+        .lines()
+        .take_while(|l| *l != "```")
+        .collect();
+    let lib = std::fs::read_to_string("src/lib.rs").unwrap();
+    let doc: Vec<String> = lib
+        .lines()
+        .filter_map(|l| l.strip_prefix("//!"))
+        .map(|l| l.strip_prefix(' ').unwrap_or(l).to_string())
+        .collect();
+    // The first fence line that is exactly ``` closes the data-flow picture (```text); the
+    // second opens the doctest.
+    let fences: Vec<usize> = (0..doc.len()).filter(|&i| doc[i] == "```").collect();
+    assert!(fences.len() >= 3, "no doctest in src/lib.rs's docs");
+    let blocks: Vec<&str> = doc[fences[1] + 1..fences[2]]
+        .iter()
+        .map(String::as_str)
+        .collect();
+    assert_eq!(
+        snippet, blocks,
+        "README's snippet and src/lib.rs's doctest differ"
+    );
+}
