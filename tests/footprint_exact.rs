@@ -2331,10 +2331,15 @@ struct RunStats {
 /// random waypoints, goal) or one that turns in place at the trial's clipping turn, until
 /// the first collision, and hold the run to this file's geometry.
 fn check_run(seed: u64, st: &mut RunStats) {
+    let (trial, o) = drive_trial(seed);
+    judge_run(seed, &trial, &o, st);
+}
+
+/// The trial of `seed` and its run (see [`check_run`]).
+fn drive_trial(seed: u64) -> (Trial, antnav::SimOutcome) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let trial = random_trial(&mut rng);
     let g = &trial.spec;
-    let band = 1e-9 * g.size();
     let mut world = World::from_toml(&g.toml, None).expect("the trial's world loads");
     world.spec.robot = world.spec.robot.clone().with_footprint(trial.fp.clone());
     let inside = |p: Vec2| v2(p.x.clamp(0.3, g.w - 0.3), p.y.clamp(0.3, g.h - 0.3));
@@ -2373,6 +2378,13 @@ fn check_run(seed: u64, st: &mut RunStats) {
     };
     let path = antnav::Path::new(points);
     let o = antnav::Simulation::new(&mut world, &path, cfg).run();
+    (trial, o)
+}
+
+/// Hold the run `o` of `trial` to this file's geometry (see [`check_run`]).
+fn judge_run(seed: u64, trial: &Trial, o: &antnav::SimOutcome, st: &mut RunStats) {
+    let g = &trial.spec;
+    let band = 1e-9 * g.size();
     st.runs += 1;
     let tr = &o.trajectory;
     st.steps += tr.len().saturating_sub(1);
@@ -2515,5 +2527,53 @@ fn simulated_runs_record_every_contact_of_the_footprint() {
     assert!(
         st.turning_contacts > 0,
         "no contact was made turning in place"
+    );
+}
+
+/// The run check catches a run that lies: the same runs with their collisions dropped are
+/// found to have missed contacts, a collision made up at the start of a run that stays clear
+/// of everything there is found spurious, and a clearance moved by a thousandth is found off.
+#[test]
+fn the_run_check_catches_missed_made_up_and_wrong_contacts() {
+    let (mut missed, mut spurious, mut clearance) = (0, 0, 0);
+    for seed in 0..40u64 {
+        let (trial, o) = drive_trial(0x35_0003 + seed);
+        let mut dropped = o.clone();
+        dropped.collisions.clear();
+        let mut st = RunStats::default();
+        judge_run(seed, &trial, &dropped, &mut st);
+        missed += st.missed.len();
+        // A collision with obstacle #0 at the first step, where the footprint keeps a
+        // clearance of a tenth at least from everything.
+        if o.trajectory.len() > 2 && o.trajectory[1].clearance > 0.1 {
+            let mut made_up = o.clone();
+            made_up.collisions.insert(
+                0,
+                antnav::sim::Collision {
+                    t: o.trajectory[1].t,
+                    x: o.trajectory[1].x,
+                    y: o.trajectory[1].y,
+                    obstacle: "#0".into(),
+                    moving: false,
+                    relative_speed: 0.0,
+                },
+            );
+            let mut st = RunStats::default();
+            judge_run(seed, &trial, &made_up, &mut st);
+            spurious += st.spurious.len();
+        }
+        let mut off = o.clone();
+        if let Some(s) = off.trajectory.get_mut(1) {
+            s.clearance += 1e-3;
+        }
+        let mut st = RunStats::default();
+        judge_run(seed, &trial, &off, &mut st);
+        clearance += st.clearance.len();
+    }
+    assert!(missed > 0, "dropping every collision went unnoticed");
+    assert!(spurious > 0, "a made-up collision went unnoticed");
+    assert!(
+        clearance > 0,
+        "a clearance off by a thousandth went unnoticed"
     );
 }
