@@ -2402,7 +2402,7 @@ fn judge_run(seed: u64, trial: &Trial, o: &antnav::SimOutcome, st: &mut RunStats
         // The sample's clearance against the truth, until the first contact.
         if first.is_none_or(|c| s.t < c.t) {
             let truth = (0..colliders)
-                .map(|k| pose_distance(&trial, pose(s), k))
+                .map(|k| pose_distance(trial, pose(s), k))
                 .fold(f64::INFINITY, f64::min);
             if truth > band && (s.clearance - truth).abs() > band {
                 st.clearance.push(format!(
@@ -2416,7 +2416,7 @@ fn judge_run(seed: u64, trial: &Trial, o: &antnav::SimOutcome, st: &mut RunStats
         }
         let (a, b) = (pose(&tr[i - 1]), pose(s));
         let verdicts: Vec<Verdict> = (0..colliders)
-            .map(|k| step_verdict(&trial, a, b, k, band))
+            .map(|k| step_verdict(trial, a, b, k, band))
             .collect();
         st.grazes += verdicts.iter().filter(|v| **v == Verdict::Graze).count();
         if let Some(k) = verdicts.iter().position(|v| *v == Verdict::Hit) {
@@ -2452,7 +2452,7 @@ fn judge_run(seed: u64, trial: &Trial, o: &antnav::SimOutcome, st: &mut RunStats
             // held off, not made up.
             if let Some(k) = k
                 && verdicts[k] == Verdict::Clear
-                && pose_distance(&trial, b, k) <= 1e-6 * g.size()
+                && pose_distance(trial, b, k) <= 1e-6 * g.size()
             {
                 st.held_off += 1;
                 return;
@@ -2464,7 +2464,7 @@ fn judge_run(seed: u64, trial: &Trial, o: &antnav::SimOutcome, st: &mut RunStats
                     trial.fp_kind,
                     c.obstacle,
                     c.t,
-                    k.map(|k| (pose_distance(&trial, a, k), pose_distance(&trial, b, k))),
+                    k.map(|k| (pose_distance(trial, a, k), pose_distance(trial, b, k))),
                     s.clearance
                 ));
             }
