@@ -397,13 +397,8 @@ impl<'a> Lattice<'a> {
     }
 
     fn clear(&self, m: &Move) -> bool {
-        // Where the disc inside the footprint (grown by the margin) does not fit, the
-        // footprint does not either: one distance instead of the motion's checks.
-        if self.fp.contains(Vec2::ZERO)
-            && self.world.clearance(m.to.at) < self.fp.inscribed_radius() + self.margin
-        {
-            return false;
-        }
+        // Where the disc inside the footprint does not fit, `footprint_clear` says so from
+        // one distance, before the motion's checks.
         self.world.footprint_clear(self.fp, m, self.margin)
     }
 
@@ -575,7 +570,6 @@ fn pull_straight(world: &World, fp: &Footprint, safety: f64, poses: &[Pose]) -> 
         let d = b - a;
         d.y.atan2(d.x)
     };
-    let holds_origin = fp.contains(Vec2::ZERO);
     let n = corners.len();
     let mut out = vec![corners[0]];
     let mut yaw: Option<f64> = None;
@@ -585,14 +579,8 @@ fn pull_straight(world: &World, fp: &Footprint, safety: f64, poses: &[Pose]) -> 
         let mut next = i + 1;
         let mut next_yaw = along(c, corners[i + 1]);
         for j in (i + 2..n).rev() {
-            // Where the disc inside the footprint cannot drive the chord, the footprint
-            // cannot either: one segment query rejects most far corners before the exact
-            // checks (the drive's first, cheaper than the turns').
-            if holds_origin
-                && world.segment_clearance(c, corners[j]) < fp.inscribed_radius() + margin
-            {
-                continue;
-            }
+            // The drive first: where the disc inside the footprint cannot drive the chord,
+            // `footprint_clear` rejects it from one distance, before the turns' checks.
             let y = along(c, corners[j]);
             let face = match yaw {
                 Some(y0) => y0 + wrap(y - y0),

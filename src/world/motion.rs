@@ -317,6 +317,13 @@ impl World {
         if line > r + margin + eps {
             return true;
         }
+        // The disc inside the footprint (about the origin, which moves along the segment)
+        // is part of it at every heading: where that disc comes within the margin, so does
+        // the footprint. Free: `line` is the segment's clearance already.
+        let inner = fp.inscribed_radius();
+        if inner > 0.0 && line < inner + margin {
+            return false;
+        }
         let f = |t: f64| border_at(self, fp, m.at(t));
         let border = if m.turns() {
             advance(&f, m.speed_bound(fp), margin, eps)
