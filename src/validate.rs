@@ -39,7 +39,7 @@ use rapier2d::prelude::ColliderHandle;
 use serde::Serialize;
 
 use crate::math::{Pose2, Vec2};
-use crate::world::motion::{Move, Pose};
+use crate::world::motion::{Move, PathMove, Pose};
 use crate::world::{ColliderTag, RobotSpec, World};
 
 /// At most this many entries of each list are kept in a report (the counts stay exact).
@@ -676,13 +676,13 @@ impl Sweep {
     fn of_footprint(
         world: &World,
         fp: &crate::world::Footprint,
-        moves: &[FootprintMove],
+        moves: &[PathMove],
         safety: f64,
     ) -> Self {
         let (mut collision_count, mut collisions) = (0, Vec::new());
         let (mut safety_count, mut safety_violations) = (0, Vec::new());
         let mut nearest: Option<Nearest> = None;
-        let contact = |fm: &FootprintMove, hit: crate::world::motion::MoveHit| Contact {
+        let contact = |fm: &PathMove, hit: crate::world::motion::MoveHit| Contact {
             segment: fm.index,
             at: xy(hit.pose.at),
             point: xy(hit.point),
@@ -764,21 +764,12 @@ fn nearest_label(world: &World, fp: &crate::world::Footprint, pose: Pose) -> Str
         .map_or_else(|| "border".into(), |h| world.label(h))
 }
 
-/// One motion of a footprint robot along a path, and where in the path it is.
-struct FootprintMove {
-    /// The segment it drives along, or the point it turns at (`turning`).
-    index: usize,
-    /// Whether it turns in place at point `index`.
-    turning: bool,
-    motion: Move,
-}
-
 /// The motions a footprint robot makes along `points`: with [`Checks::headings`], from each
 /// pose straight to the next (position and heading together, segment `i` from point `i`);
 /// without, facing along each segment and turning in place at its corners, the shorter way
 /// round (the rule [`crate::world::motion::poses_of`] states). A single point is the robot
 /// standing there.
-fn footprint_moves(points: &[Vec2], checks: &Checks) -> Vec<FootprintMove> {
+fn footprint_moves(points: &[Vec2], checks: &Checks) -> Vec<PathMove> {
     use crate::world::motion::Pose as P;
     if let Some(yaws) = checks
         .headings
@@ -793,24 +784,17 @@ fn footprint_moves(points: &[Vec2], checks: &Checks) -> Vec<FootprintMove> {
         return crate::world::motion::moves_of(&poses)
             .into_iter()
             .enumerate()
-            .map(|(i, motion)| FootprintMove {
+            .map(|(i, motion)| PathMove {
                 index: i,
                 turning: motion.from.at == motion.to.at && motion.turns(),
                 motion,
             })
             .collect();
     }
-    let mut out: Vec<FootprintMove> = crate::world::motion::rule_moves(points)
-        .into_iter()
-        .map(|m| FootprintMove {
-            index: m.index,
-            turning: m.turning,
-            motion: m.motion,
-        })
-        .collect();
+    let mut out = crate::world::motion::rule_moves(points);
     if out.is_empty() {
         let p = P::new(points[0], 0.0);
-        out.push(FootprintMove {
+        out.push(PathMove {
             index: 0,
             turning: false,
             motion: Move { from: p, to: p },
