@@ -500,15 +500,9 @@ impl<'a> Run<'a> {
         let start = path[0];
         let heading0 = start_heading(vehicle.start_heading_deg, path);
         let radius = vehicle.drive.radius.max(1e-3);
-        let length = crate::path::polyline_length(path);
-        // A footprint robot stops to turn at its corners: 3 s more for each.
-        let corners = match vehicle.footprint {
-            Some(_) => control::corners_of(path, control::FOOTPRINT_CORNER_DEG.to_radians()).len(),
-            None => 0,
-        };
         let max_time = cfg
             .max_time
-            .unwrap_or(Self::limit_for(cruise_speed, 0.0, length) + 3.0 * corners as f64);
+            .unwrap_or_else(|| Self::limit_for(&vehicle, cruise_speed, 0.0, path));
         world.physics.integration_parameters.dt = cfg.dt;
         let (body, robot_collider) =
             spawn_robot(world, start, heading0, radius, vehicle.footprint.as_ref());
@@ -548,9 +542,15 @@ impl<'a> Run<'a> {
         }
     }
 
-    /// The default time limit of a path of length `len` from time `t`.
-    fn limit_for(cruise_speed: f64, t: f64, len: f64) -> f64 {
-        t + 10.0 + 3.0 * len / cruise_speed.max(1e-6)
+    /// The default time limit of `path` from time `t`: 10 s + 3 x its length at cruise speed,
+    /// and for a footprint robot (which stops to turn at its corners) 3 s for each corner.
+    fn limit_for(vehicle: &Vehicle, cruise_speed: f64, t: f64, path: &[Vec2]) -> f64 {
+        let len = crate::path::polyline_length(path);
+        let corners = match vehicle.footprint {
+            Some(_) => control::corners_of(path, control::FOOTPRINT_CORNER_DEG.to_radians()).len(),
+            None => 0,
+        };
+        t + 10.0 + 3.0 * len / cruise_speed.max(1e-6) + 3.0 * corners as f64
     }
 
     /// Step until the run is over, `hook` (if any) called before every step, and finish it.
@@ -691,17 +691,9 @@ impl<'a> Run<'a> {
             HookAction::NewPath(p) => {
                 if cfg.max_time.is_none() {
                     // The default limit is the new path's from now, if that is later.
-                    let len = crate::path::polyline_length(&p);
-                    let corners = match self.vehicle.footprint {
-                        Some(_) => {
-                            control::corners_of(&p, control::FOOTPRINT_CORNER_DEG.to_radians())
-                                .len()
-                        }
-                        None => 0,
-                    };
                     self.max_time = self
                         .max_time
-                        .max(Self::limit_for(self.cruise_speed, t, len) + 3.0 * corners as f64);
+                        .max(Self::limit_for(&self.vehicle, self.cruise_speed, t, &p));
                 }
                 self.controller.set_path(p.clone());
                 self.monitor.new_path(p, t);
