@@ -119,6 +119,23 @@ fn antnav_ok(args: &[&OsStr]) -> std::process::Output {
     out
 }
 
+/// A `--trajectory` CSV's rows (t, x, y, heading, ...), the header skipped.
+fn trajectory_rows(csv: &Path) -> Vec<Vec<f64>> {
+    std::fs::read_to_string(csv)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect()
+}
+
+/// The row recorded nearest time `t`.
+fn row_at(rows: &[Vec<f64>], t: f64) -> &[f64] {
+    rows.iter()
+        .min_by(|a, b| (a[0] - t).abs().total_cmp(&(b[0] - t).abs()))
+        .unwrap()
+}
+
 #[test]
 fn a_run_replay_shows_the_robot_where_the_trajectory_has_it() {
     let Some(bin) = browser() else { return };
@@ -141,16 +158,8 @@ fn a_run_replay_shows_the_robot_where_the_trajectory_has_it() {
         "the paper world's run page is {size} bytes"
     );
     // The recorded position at t = 30 s.
-    let rows: Vec<Vec<f64>> = std::fs::read_to_string(&csv)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
-    let at = rows
-        .iter()
-        .min_by(|a, b| (a[0] - 30.0).abs().total_cmp(&(b[0] - 30.0).abs()))
-        .unwrap();
+    let rows = trajectory_rows(&csv);
+    let at = row_at(&rows, 30.0);
     let v = page_state(&bin, dir.path(), &html, "t=30");
     assert_eq!(v["kind"], "run");
     let (x, y) = (
@@ -390,18 +399,10 @@ fn a_footprint_robot_is_replayed_as_its_polygon_at_its_heading() {
         .unwrap()
         .outline()
         .to_vec();
-    let rows: Vec<Vec<f64>> = std::fs::read_to_string(&csv)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
+    let rows = trajectory_rows(&csv);
     let mut headings = Vec::new();
     for t in [3.0, 20.0] {
-        let at = rows
-            .iter()
-            .min_by(|a, b| (a[0] - t).abs().total_cmp(&(b[0] - t).abs()))
-            .unwrap();
+        let at = row_at(&rows, t);
         let v = page_state(&bin, dir.path(), &html, &format!("t={t}"));
         let corners = v["robot"]["corners"]
             .as_array()

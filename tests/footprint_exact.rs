@@ -1691,13 +1691,18 @@ fn report(name: &str, st: &Stats, secs: f64) {
     }
 }
 
-/// How many worlds the sweeps run: 2,000, or FOOTPRINT_SWEEP_WORLDS (more, or fewer to try
-/// something).
-fn sweep_worlds() -> usize {
-    std::env::var("FOOTPRINT_SWEEP_WORLDS")
+/// How many worlds a sweep runs: the environment variable `name` (more, or fewer to try
+/// something), else `default`.
+fn sweep_count(name: &str, default: usize) -> usize {
+    std::env::var(name)
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(2000)
+        .unwrap_or(default)
+}
+
+/// How many worlds the motion sweeps run: 2,000, or FOOTPRINT_SWEEP_WORLDS.
+fn sweep_worlds() -> usize {
+    sweep_count("FOOTPRINT_SWEEP_WORLDS", 2000)
 }
 
 /// The first few disagreements of each kind, in full.
@@ -2131,10 +2136,7 @@ const STAGES: [&str; 3] = ["circumscribed", "inscribed", "lattice"];
 /// footprint, which only the inscribed or lattice stage can pass.
 #[test]
 fn every_planner_returns_paths_the_footprint_drives_safely() {
-    let worlds = std::env::var("FOOTPRINT_PLAN_WORLDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(2000usize);
+    let worlds = sweep_count("FOOTPRINT_PLAN_WORLDS", 2000);
     let t0 = Instant::now();
     let mut rng = ChaCha8Rng::seed_from_u64(0x35_0002);
     // Per algorithm: found, no path, found per stage, seconds.
@@ -2482,10 +2484,7 @@ fn judge_run(seed: u64, trial: &Trial, o: &antnav::SimOutcome, st: &mut RunStats
 /// and every sample's clearance before it is exact within 1e-9 of the world's size.
 #[test]
 fn simulated_runs_record_every_contact_of_the_footprint() {
-    let runs = std::env::var("FOOTPRINT_RUN_WORLDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(100u64);
+    let runs = sweep_count("FOOTPRINT_RUN_WORLDS", 100) as u64;
     let t0 = Instant::now();
     let mut st = RunStats::default();
     for seed in 0..runs {

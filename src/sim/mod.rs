@@ -691,9 +691,9 @@ impl<'a> Run<'a> {
             HookAction::NewPath(p) => {
                 if cfg.max_time.is_none() {
                     // The default limit is the new path's from now, if that is later.
-                    self.max_time = self
-                        .max_time
-                        .max(Self::limit_for(&self.vehicle, self.cruise_speed, t, &p));
+                    self.max_time =
+                        self.max_time
+                            .max(Self::limit_for(&self.vehicle, self.cruise_speed, t, &p));
                 }
                 self.controller.set_path(p.clone());
                 self.monitor.new_path(p, t);
