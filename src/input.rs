@@ -22,6 +22,43 @@ fn kept() -> &'static Mutex<HashMap<PathBuf, Arc<str>>> {
     KEPT.get_or_init(Default::default)
 }
 
+/// The grid-map formats a file's name says it is in (the world TOML and scenarios are not
+/// grid maps): one list for the map loader and for the world reader's refusal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MapFormat {
+    /// A ROS `map_server` YAML (`.yaml`, `.yml`) with its image.
+    Ros,
+    /// A Moving AI `.map`.
+    MovingAi,
+    /// The ACO classic's 0/1 matrix (`.txt`).
+    Aco,
+}
+
+impl MapFormat {
+    /// The format `path`'s name says, if it is a grid map's.
+    pub fn of(path: &Path) -> Option<MapFormat> {
+        let name = path.to_string_lossy().to_lowercase();
+        if name.ends_with(".map") {
+            Some(MapFormat::MovingAi)
+        } else if name.ends_with(".yaml") || name.ends_with(".yml") {
+            Some(MapFormat::Ros)
+        } else if name.ends_with(".txt") {
+            Some(MapFormat::Aco)
+        } else {
+            None
+        }
+    }
+
+    /// What a message calls it ("a ROS map YAML").
+    pub fn describe(self) -> &'static str {
+        match self {
+            MapFormat::Ros => "a ROS map YAML",
+            MapFormat::MovingAi => "a Moving AI map",
+            MapFormat::Aco => "an ACO grid matrix",
+        }
+    }
+}
+
 /// The UTF-8 text of `path`, refusing more than [`MAX_INPUT_BYTES`].
 pub fn read_text(path: &Path) -> Result<Arc<str>> {
     let io = |source| Error::Io {

@@ -236,17 +236,13 @@ pub fn is_scenario_file(path: &Path) -> bool {
 
 /// What kind of input `path` names: from its extension, and for TOML from its content.
 pub fn kind_of(path: &Path) -> InputKind {
-    let name = path.to_string_lossy().to_lowercase();
-    if name.ends_with(".map") {
-        InputKind::MovingAi
-    } else if name.ends_with(".yaml") || name.ends_with(".yml") {
-        InputKind::Ros
-    } else if name.ends_with(".txt") {
-        InputKind::Aco
-    } else if is_scenario_file(path) {
-        InputKind::Scenario
-    } else {
-        InputKind::World
+    use crate::input::MapFormat;
+    match MapFormat::of(path) {
+        Some(MapFormat::MovingAi) => InputKind::MovingAi,
+        Some(MapFormat::Ros) => InputKind::Ros,
+        Some(MapFormat::Aco) => InputKind::Aco,
+        None if is_scenario_file(path) => InputKind::Scenario,
+        None => InputKind::World,
     }
 }
 

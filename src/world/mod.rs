@@ -1122,22 +1122,14 @@ fn extent_of(physics: &PhysicsWorld, origin: Vec2, width: f64, height: f64) -> f
 /// matrix `.txt`): refused with the function that reads it, not a TOML parse error. The world
 /// module cannot read maps itself (`maps` builds on it).
 fn refuse_grid_map(path: &Path) -> Result<()> {
-    let name = path.to_string_lossy().to_lowercase();
-    let kind = [
-        (".yaml", "a ROS map YAML"),
-        (".yml", "a ROS map YAML"),
-        (".map", "a Moving AI map"),
-        (".txt", "an ACO grid matrix"),
-    ]
-    .into_iter()
-    .find(|(ext, _)| name.ends_with(ext));
-    match kind {
-        Some((_, what)) => Err(Error::Input {
+    match crate::input::MapFormat::of(path) {
+        Some(format) => Err(Error::Input {
             file: Some(path.to_path_buf()),
             location: None,
             what: format!(
-                "this looks like {what}, not a world TOML file: read it with \
-                 antnav::maps::load_world, which reads every input the command line does"
+                "this looks like {}, not a world TOML file: read it with \
+                 antnav::maps::load_world, which reads every input the command line does",
+                format.describe()
             ),
         }),
         None => Ok(()),
