@@ -12,6 +12,8 @@ mod browser;
 mod cli;
 mod cluster;
 mod config;
+mod drive_plan;
+mod drive_sim;
 mod exact;
 mod footprint_cli;
 mod footprint_exact;

@@ -145,6 +145,18 @@ pub(crate) struct RawRobot {
     sensor: Option<Spanned<RawSensor>>,
     footprint: Option<Spanned<RawFootprint>>,
     footprint_padding: Option<Spanned<f64>>,
+    goal_heading_deg: Option<Spanned<f64>>,
+    drive: Option<Spanned<String>>,
+    axle_distance: Option<Spanned<f64>>,
+    max_steer_deg: Option<Spanned<f64>>,
+    min_turning_radius: Option<Spanned<f64>>,
+    steer_rate_deg: Option<Spanned<f64>>,
+    max_speed: Option<Spanned<f64>>,
+    max_accel: Option<Spanned<f64>>,
+    reverse: Option<Spanned<bool>>,
+    steer_axle: Option<Spanned<String>>,
+    max_lateral_speed: Option<Spanned<f64>>,
+    max_turn_rate_deg: Option<Spanned<f64>>,
 }
 
 /// `footprint = [[x, y], ...]`, or Nav2's string form `"[[x, y], ...]"`.
@@ -487,10 +499,184 @@ pub(crate) fn robot_into(ctx: &Ctx, r: &RawRobot, robot: &mut RobotSpec) -> Resu
         }
         robot.start_heading_deg = Some(x);
     }
+    if let Some(v) = &r.goal_heading_deg {
+        let x = *v.get_ref();
+        if !x.is_finite() {
+            return Err(ctx.err(v.span(), "robot.goal_heading_deg: must be finite"));
+        }
+        robot.goal_heading_deg = Some(x);
+    }
     if let Some(sn) = &r.sensor {
         robot.sensor = Some(sensor(ctx, sn)?);
     }
-    footprint_into(ctx, r, robot)
+    footprint_into(ctx, r, robot)?;
+    drive_into(ctx, r, robot)
+}
+
+/// `drive` and the keys of each drive (issue #36). A key of another drive than the one named
+/// is refused, naming the drive it belongs to; a car's turning is given by `max_steer_deg`
+/// or `min_turning_radius` (Nav2 Smac's name), not both.
+fn drive_into(ctx: &Ctx, r: &RawRobot, robot: &mut RobotSpec) -> Result<()> {
+    use super::{CarSpec, DriveKind, DriveSpec, OmniSpec, SteerAxle};
+    use crate::named::Named;
+    let kind = match &r.drive {
+        Some(v) => DriveKind::from_name(v.get_ref()).ok_or_else(|| {
+            ctx.err(
+                v.span(),
+                format!(
+                    "robot.drive: unknown drive \"{}\", expected one of {}",
+                    v.get_ref(),
+                    DriveKind::VALUES
+                        .iter()
+                        .map(|d| format!("\"{}\"", d.1))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )
+        })?,
+        None => robot.drive.kind(),
+    };
+    let pos = |v: &Option<Spanned<f64>>, key: &str| -> Result<Option<f64>> {
+        v.as_ref().map(|v| ctx.finite_pos(v, key)).transpose()
+    };
+    let car_keys: [(&str, Option<std::ops::Range<usize>>); 6] = [
+        ("axle_distance", r.axle_distance.as_ref().map(|v| v.span())),
+        ("max_steer_deg", r.max_steer_deg.as_ref().map(|v| v.span())),
+        (
+            "min_turning_radius",
+            r.min_turning_radius.as_ref().map(|v| v.span()),
+        ),
+        (
+            "steer_rate_deg",
+            r.steer_rate_deg.as_ref().map(|v| v.span()),
+        ),
+        ("reverse", r.reverse.as_ref().map(|v| v.span())),
+        ("steer_axle", r.steer_axle.as_ref().map(|v| v.span())),
+    ];
+    let omni_keys: [(&str, Option<std::ops::Range<usize>>); 2] = [
+        (
+            "max_lateral_speed",
+            r.max_lateral_speed.as_ref().map(|v| v.span()),
+        ),
+        (
+            "max_turn_rate_deg",
+            r.max_turn_rate_deg.as_ref().map(|v| v.span()),
+        ),
+    ];
+    let shared: [(&str, Option<std::ops::Range<usize>>); 2] = [
+        ("max_speed", r.max_speed.as_ref().map(|v| v.span())),
+        ("max_accel", r.max_accel.as_ref().map(|v| v.span())),
+    ];
+    let refuse = |keys: &[(&str, Option<std::ops::Range<usize>>)], of: &str| -> Result<()> {
+        match keys.iter().find(|k| k.1.is_some()) {
+            Some((key, Some(span))) => Err(ctx.err(
+                span.clone(),
+                format!(
+                    "robot.{key}: a key of {of}; this robot's drive is \"{}\" (set `drive`)",
+                    kind.name()
+                ),
+            )),
+            _ => Ok(()),
+        }
+    };
+    match kind {
+        DriveKind::Diff => {
+            refuse(&car_keys, "drive = \"ackermann\"")?;
+            refuse(&omni_keys, "drive = \"omni\"")?;
+            refuse(
+                &shared,
+                "drive = \"ackermann\" or \"omni\" (the differential drive's are max_wheel_speed and max_wheel_accel)",
+            )?;
+            robot.drive = DriveSpec::Diff;
+        }
+        DriveKind::Ackermann => {
+            refuse(&omni_keys, "drive = \"omni\"")?;
+            let scale = crate::sim::robot::scale(robot, 0.0);
+            let axle = pos(&r.axle_distance, "robot.axle_distance")?
+                .or(robot.drive.car().map(|c| c.axle_distance))
+                .unwrap_or(2.0 * scale);
+            if !(axle > 0.0) {
+                return Err(ctx.err(
+                    r.drive.as_ref().map_or(0..0, |v| v.span()),
+                    "robot.axle_distance: needed for a point robot (no radius or footprint \
+                     to take it from)",
+                ));
+            }
+            let steer = match (&r.max_steer_deg, &r.min_turning_radius) {
+                (Some(_), Some(v)) => {
+                    return Err(ctx.err(
+                        v.span(),
+                        "robot.min_turning_radius: give either max_steer_deg or \
+                         min_turning_radius, not both (each sets the other)",
+                    ));
+                }
+                (Some(v), None) => {
+                    let d = *v.get_ref();
+                    if !(d > 0.0 && d < 90.0) {
+                        return Err(ctx.err(
+                            v.span(),
+                            format!(
+                                "robot.max_steer_deg: must be in (0, 90) degrees, got {}",
+                                num(d)
+                            ),
+                        ));
+                    }
+                    d
+                }
+                (None, Some(v)) => {
+                    let radius = ctx.finite_pos(v, "robot.min_turning_radius")?;
+                    (axle / radius).atan().to_degrees()
+                }
+                (None, None) => robot.drive.car().map_or(35.0, |c| c.max_steer_deg),
+            };
+            let axle_side = match &r.steer_axle {
+                Some(v) => SteerAxle::from_name(v.get_ref()).ok_or_else(|| {
+                    ctx.err(
+                        v.span(),
+                        format!(
+                            "robot.steer_axle: expected \"front\" or \"rear\", got \"{}\"",
+                            v.get_ref()
+                        ),
+                    )
+                })?,
+                None => robot.drive.car().map_or(SteerAxle::Front, |c| c.steer_axle),
+            };
+            let old = robot.drive.car().cloned();
+            robot.drive = DriveSpec::Ackermann(CarSpec {
+                axle_distance: axle,
+                max_steer_deg: steer,
+                steer_rate_deg: pos(&r.steer_rate_deg, "robot.steer_rate_deg")?
+                    .or(old.as_ref().and_then(|c| c.steer_rate_deg)),
+                max_speed: pos(&r.max_speed, "robot.max_speed")?
+                    .or(old.as_ref().and_then(|c| c.max_speed)),
+                max_accel: pos(&r.max_accel, "robot.max_accel")?
+                    .or(old.as_ref().and_then(|c| c.max_accel)),
+                reverse: r
+                    .reverse
+                    .as_ref()
+                    .map(|v| *v.get_ref())
+                    .or(old.as_ref().map(|c| c.reverse))
+                    .unwrap_or(false),
+                steer_axle: axle_side,
+            });
+        }
+        DriveKind::Omni => {
+            refuse(&car_keys, "drive = \"ackermann\"")?;
+            let old = match &robot.drive {
+                DriveSpec::Omni(o) => o.clone(),
+                _ => OmniSpec::default(),
+            };
+            robot.drive = DriveSpec::Omni(OmniSpec {
+                max_speed: pos(&r.max_speed, "robot.max_speed")?.or(old.max_speed),
+                max_lateral_speed: pos(&r.max_lateral_speed, "robot.max_lateral_speed")?
+                    .or(old.max_lateral_speed),
+                max_turn_rate_deg: pos(&r.max_turn_rate_deg, "robot.max_turn_rate_deg")?
+                    .or(old.max_turn_rate_deg),
+                max_accel: pos(&r.max_accel, "robot.max_accel")?.or(old.max_accel),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// `footprint` and `footprint_padding` (issue #35): a footprint replaces the disc (its

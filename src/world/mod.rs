@@ -6,11 +6,13 @@
 
 pub(crate) mod blocks;
 mod convex;
+pub mod drive;
 pub mod dynamic;
 pub mod file;
 mod footprint;
 pub mod motion;
 
+pub use drive::{CarSpec, DriveKind, DriveSpec, OmniSpec, SteerAxle};
 pub use dynamic::{Knowledge, Motion, MoverMode, MoverSpec, SensorSpec};
 pub(crate) use footprint::point_segment as footprint_point_segment;
 pub use footprint::{Footprint, MAX_FOOTPRINT_POINTS, parse_points};
@@ -50,6 +52,12 @@ pub struct RobotSpec {
     /// footprint, `radius` is the disc round it (its circumscribed radius), so that a stage
     /// that checks the disc stays safe for the footprint.
     pub footprint: Option<Footprint>,
+    /// How it moves (`drive`, issue #36): the differential drive unless the file says
+    /// otherwise.
+    pub drive: DriveSpec,
+    /// The heading the robot must have at the goal, degrees counter-clockwise from +x
+    /// (`goal_heading_deg`, issue #36: a parking manoeuvre); `None`: any.
+    pub goal_heading_deg: Option<f64>,
 }
 
 impl RobotSpec {
@@ -136,14 +144,17 @@ impl RobotSpec {
                 )));
             }
         }
-        if let Some(h) = self.start_heading_deg
-            && !h.is_finite()
-        {
-            return Err(Error::input(format!(
-                "robot.start_heading_deg: must be finite, got {h}"
-            )));
+        for (v, key) in [
+            (self.start_heading_deg, "robot.start_heading_deg"),
+            (self.goal_heading_deg, "robot.goal_heading_deg"),
+        ] {
+            if let Some(h) = v
+                && !h.is_finite()
+            {
+                return Err(Error::input(format!("{key}: must be finite, got {h}")));
+            }
         }
-        Ok(())
+        self.drive.check()
     }
 }
 

@@ -1,0 +1,1 @@
+//! The car-like and omnidirectional drives in the simulation (issue #36).
