@@ -13,7 +13,11 @@
 //!    depth. The same sweep with radius + safety is reported separately, as a warning;
 //! 4. **feasibility** (warnings unless a limit is asked for): sharp turns, segments shorter
 //!    than the cell, repeated points;
-//! 5. **length**, and its ratio to the exact optimum where the world admits one.
+//! 5. **length**, and its ratio to the exact optimum where the world admits one;
+//! 6. **drivability** for a car-like robot (issue #36; [`DriveCheck`]): the curvature of
+//!    the curve through the points under 1 / the minimum turning radius, no turn in place,
+//!    no reversal unless the car may reverse, no heading jump it cannot make, and that curve
+//!    within the safety margin of the segments the clearance check swept.
 //!
 //! ```
 //! use antnav::math::Vec2;
@@ -75,6 +79,38 @@ pub struct Checks {
     /// turns in place at the corners ([`crate::world::motion::poses_of`]). Only a footprint
     /// robot's check reads them (a disc is the same at every heading).
     pub headings: Option<Vec<f64>>,
+}
+
+/// What [`validate`] found of a car-like robot's drivability (issue #36), `drive` in the
+/// JSON; null for a robot that turns in place.
+///
+/// A path file is points: the car drives a curve through them. The curvature at an
+/// interior point is that of the circle through it and its two neighbours (Menger's
+/// curvature: exactly 1 / R for points sampled anywhere on an arc of radius R, at any
+/// spacing). That curve leaves the straight segments the clearance check swept by at most
+/// the circle's sagitta over each segment (`max_chord_deviation`); more than the safety
+/// margin, and the swept segments no longer cover what the car drives: infeasible. A
+/// point where the direction of travel turns by more than 90 degrees is a reversal (a
+/// cusp): the car stops and drives on the other way, which needs `reverse`. With the path
+/// file's headings, a repeated point with a new heading is a turn in place, and a heading
+/// change between two points faster than the circle of radius R turns over their
+/// distance a jump the car cannot make.
+#[derive(Debug, Clone, Serialize)]
+pub struct DriveCheck {
+    /// `ackermann`.
+    pub kind: &'static str,
+    /// The limit checked against.
+    pub min_turning_radius: f64,
+    /// Whether reversals are allowed.
+    pub reverse: bool,
+    /// The largest curvature at an interior point (reversals apart), and that point.
+    pub max_curvature: f64,
+    /// The index of that point; null for a straight path.
+    pub max_curvature_at: Option<usize>,
+    /// The points where the direction of travel reverses.
+    pub reversals: Vec<usize>,
+    /// How far the curve through the points strays from the segments at most.
+    pub max_chord_deviation: f64,
 }
 
 /// The default endpoint tolerance for the world file's own robot: pure pursuit's goal
@@ -242,6 +278,9 @@ pub struct Validation {
     /// The movers (by name) whose shape at t = 0 the disc of `radius` swept along the path
     /// touches, each with the first segment that does: a warning, not a verdict.
     pub movers_on_path: Vec<MoverOnPath>,
+    /// A car-like robot's drivability ([`DriveCheck`]); null for a robot that turns in
+    /// place.
+    pub drive: Option<DriveCheck>,
 }
 
 /// A mover standing on the path at t = 0.
@@ -405,6 +444,13 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
             .push("a single point: the path has no segment".into());
     }
 
+    // 6 (read before the optimum, reported after the shape). Drivability of a car.
+    let drive = v
+        .robot
+        .drive
+        .car()
+        .map(|car| drive_check(points, checks.headings.as_deref(), car, safety, &mut found));
+
     // 5. The optimum.
     let (optimum_length, optimum_note) = match checks.optimum {
         false => (None, None),
@@ -459,6 +505,154 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
         length_ratio,
         optimum_note,
         frame_hint,
+        drive,
+    }
+}
+
+/// Check 6 ([`DriveCheck`]): the curve through `points` against the car's limits; each
+/// break is an infeasibility with the point and the value.
+fn drive_check(
+    points: &[Vec2],
+    yaws: Option<&[f64]>,
+    car: &crate::world::CarSpec,
+    safety: f64,
+    found: &mut Findings,
+) -> DriveCheck {
+    let radius = car.min_turning_radius();
+    let limit = 1.0 / radius;
+    // Curvatures are compared with a relative slack of 1e-9 (points rounded in a file).
+    let over = |k: f64| k > limit * (1.0 + 1e-9);
+    let n = points.len();
+    let scale = points
+        .iter()
+        .fold(1.0f64, |m, p| m.max(p.abs().max_element()));
+    let same = |a: Vec2, b: Vec2| a.distance(b) <= 1e-9 * scale;
+    // The points without repeats, each with its index in the file.
+    let mut idx: Vec<usize> = Vec::with_capacity(n);
+    for i in 0..n {
+        if let Some(&j) = idx.last() {
+            if same(points[i], points[j]) {
+                if let Some(y) = yaws
+                    && y.len() == n
+                    && crate::world::motion::wrap(y[i] - y[j]).abs() > 1e-6
+                {
+                    found.problems.push((
+                        Verdict::Infeasible,
+                        format!(
+                            "turn in place at point {j}: {:.1} degrees; a car-like robot \
+                             cannot turn without driving",
+                            crate::world::motion::wrap(y[i] - y[j]).abs().to_degrees()
+                        ),
+                    ));
+                }
+                continue;
+            }
+        }
+        idx.push(i);
+    }
+    let mut max_curvature = 0.0f64;
+    let mut max_at = None;
+    let mut reversals = Vec::new();
+    let mut deviation = 0.0f64;
+    let mut worst_curve: Option<(usize, f64)> = None;
+    let mut worst_dev: Option<(usize, f64)> = None;
+    for w in idx.windows(3) {
+        let (a, b, c) = (points[w[0]], points[w[1]], points[w[2]]);
+        let (u, v) = (b - a, c - b);
+        if u.dot(v) < 0.0 {
+            // The direction of travel turns by more than 90 degrees: a cusp.
+            reversals.push(w[1]);
+            continue;
+        }
+        // Menger: 4 x area / product of the sides = 2 |u x v| / (|u| |v| |c - a|).
+        let k = 2.0 * u.perp_dot(v).abs() / (u.length() * v.length() * (c - a).length());
+        if k > max_curvature {
+            max_curvature = k;
+            max_at = Some(w[1]);
+        }
+        if over(k) && worst_curve.is_none_or(|(_, x)| k > x) {
+            worst_curve = Some((w[1], k));
+        }
+        if k > 0.0 {
+            for (seg, l) in [(w[0], u.length()), (w[1], v.length())] {
+                let half = (0.5 * l * k).min(1.0);
+                let s = (1.0 - (1.0 - half * half).sqrt()) / k;
+                deviation = deviation.max(s);
+                if s > safety && worst_dev.is_none_or(|(_, x)| s > x) {
+                    worst_dev = Some((seg, s));
+                }
+            }
+        }
+    }
+    if let Some((i, k)) = worst_curve {
+        found.problems.push((
+            Verdict::Infeasible,
+            format!(
+                "curvature {k:.4} at point {i} (a turn of radius {:.4}): over the car's \
+                 limit 1 / {radius:.4}",
+                1.0 / k
+            ),
+        ));
+    }
+    if let Some((seg, s)) = worst_dev {
+        found.problems.push((
+            Verdict::Infeasible,
+            format!(
+                "the curve a car drives through the points strays {s:.4} from segment {seg}, \
+                 more than the safety margin {safety}: the segments checked are not what it \
+                 drives (sample the path more densely)"
+            ),
+        ));
+    }
+    if let Some(&i) = reversals.first()
+        && !car.reverse
+    {
+        found.problems.push((
+            Verdict::Infeasible,
+            format!(
+                "reversal at point {i}: the path turns back on itself, and this car may not \
+                 reverse (reverse = false); {} such points",
+                reversals.len()
+            ),
+        ));
+    }
+    if let Some(y) = yaws.filter(|y| y.len() == n) {
+        // Between two points, the heading can change no faster than the circle of radius R
+        // turns over their chord: |dyaw| <= 2 asin(chord / 2R).
+        let mut worst: Option<(usize, f64, f64, f64)> = None;
+        for w in idx.windows(2) {
+            let chord = points[w[0]].distance(points[w[1]]);
+            let turn = crate::world::motion::wrap(y[w[1]] - y[w[0]]).abs();
+            let most = if chord >= 2.0 * radius {
+                std::f64::consts::PI
+            } else {
+                2.0 * (0.5 * chord / radius).asin()
+            };
+            if turn > most * (1.0 + 1e-9) + 1e-12 && worst.is_none_or(|(_, t, ..)| turn > t) {
+                worst = Some((w[0], turn, most, chord));
+            }
+        }
+        if let Some((i, turn, most, chord)) = worst {
+            found.problems.push((
+                Verdict::Infeasible,
+                format!(
+                    "heading jump on segment {i}: {:.2} degrees over {:.4}, where a turn of \
+                     radius {radius:.4} allows {:.2}",
+                    turn.to_degrees(),
+                    chord,
+                    most.to_degrees()
+                ),
+            ));
+        }
+    }
+    DriveCheck {
+        kind: "ackermann",
+        min_turning_radius: radius,
+        reverse: car.reverse,
+        max_curvature,
+        max_curvature_at: max_at,
+        reversals,
+        max_chord_deviation: deviation,
     }
 }
 

@@ -14,7 +14,7 @@ use antnav::world::{RobotSpec, World};
 
 #[derive(Args, Debug, Clone)]
 #[command(
-    after_help = "Examples:\n  antnav plan worlds/paper.toml --json > plan.json && antnav validate worlds/paper.toml plan.json\n  antnav validate map.yaml plan.yaml --radius 0.25 --safety 0.05 --start 1,1 --goal 8,3   (ros2 topic echo --once /plan > plan.yaml)\n  antnav validate worlds/clutter.toml ompl_path.txt --format ompl --json\n  antnav validate worlds/paper.toml a.json b.csv c.txt --max-turn-deg 100\n\nExit codes: 0 every path valid, 4 collision, 6 leaves the world or does not connect start and goal,\n7 breaks a limit asked for (--max-turn-deg, --min-segment, --reject-duplicates), 2 bad input.\nWith several paths the code is that of the worst (6, then 4, then 7)."
+    after_help = "Examples:\n  antnav plan worlds/paper.toml --json > plan.json && antnav validate worlds/paper.toml plan.json\n  antnav validate map.yaml plan.yaml --radius 0.25 --safety 0.05 --start 1,1 --goal 8,3   (ros2 topic echo --once /plan > plan.yaml)\n  antnav validate worlds/clutter.toml ompl_path.txt --format ompl --json\n  antnav validate worlds/paper.toml a.json b.csv c.txt --max-turn-deg 100\n  antnav validate worlds/tugger.toml plan.json --drive ackermann --min-turning-radius 1.5\n\nExit codes: 0 every path valid, 4 collision, 6 leaves the world or does not connect start and goal,\n7 breaks a limit asked for (--max-turn-deg, --min-segment, --reject-duplicates) or a car's\n(--drive ackermann --min-turning-radius R: curvature, turn in place, reversal, heading jump), 2 bad input.\nWith several paths the code is that of the worst (6, then 4, then 7)."
 )]
 pub struct ValidateArgs {
     /// The world: a world file (TOML), a scenario (its world at t = 0), or a grid map
@@ -78,6 +78,19 @@ pub struct ValidateArgs {
     /// Nav2's footprint_padding: each corner moved out by this in x and y [default: 0].
     #[arg(long, value_name = "D", requires = "footprint", help_heading = "Robot")]
     pub footprint_padding: Option<f64>,
+    /// The drive the paths are checked for: `ackermann` adds the car's checks (curvature
+    /// under 1 / the minimum turning radius, no turn in place, no reversal without
+    /// --reverse, no heading jump) [default: the world's robot's drive].
+    #[arg(long, value_parser = super::named::<antnav::world::DriveKind>(), help_heading = "Robot")]
+    pub drive: Option<antnav::world::DriveKind>,
+    /// A car's minimum turning radius (implies --drive ackermann) [default: the world's
+    /// car's].
+    #[arg(long, value_name = "R", help_heading = "Robot")]
+    pub min_turning_radius: Option<f64>,
+    /// A car may reverse: points where the path turns back on itself are reversals, not
+    /// infeasible [default: the world's car's, else no].
+    #[arg(long, help_heading = "Robot")]
+    pub reverse: bool,
     /// Print one JSON document (every path's report and a summary) instead of text.
     #[arg(long, help_heading = "Output")]
     pub json: bool,
@@ -160,6 +173,7 @@ fn load(args: &ValidateArgs) -> Result<(World, RobotSpec, bool)> {
             robot.with_footprint(fp)
         }
     };
+    let robot = with_drive_flags(args, robot)?;
     // Moving AI and ROS maps name no start or goal: the endpoints are checked only when given.
     let has_endpoints = !matches!(
         kind,
@@ -200,6 +214,57 @@ fn run_inner(args: &ValidateArgs) -> Result<i32> {
         }
     }
     Ok(exit_of(worst).code())
+}
+
+/// The robot with `--drive`, `--min-turning-radius` and `--reverse` over its own drive: a
+/// car's radius from the flag, else the world's car's; a car asked for without either is
+/// refused (there is no radius to check against).
+fn with_drive_flags(args: &ValidateArgs, mut robot: RobotSpec) -> Result<RobotSpec> {
+    use antnav::world::{CarSpec, DriveKind, DriveSpec, OmniSpec};
+    if let Some(r) = args.min_turning_radius
+        && !(r > 0.0 && r.is_finite())
+    {
+        return Err(Error::input(format!(
+            "--min-turning-radius: must be a finite number > 0, got {r}"
+        )));
+    }
+    let kind = args.drive.unwrap_or(match args.min_turning_radius {
+        Some(_) => DriveKind::Ackermann,
+        None => robot.drive.kind(),
+    });
+    robot.drive = match kind {
+        DriveKind::Diff => DriveSpec::Diff,
+        DriveKind::Omni => match robot.drive {
+            DriveSpec::Omni(o) => DriveSpec::Omni(o),
+            _ => DriveSpec::Omni(OmniSpec::default()),
+        },
+        DriveKind::Ackermann => {
+            let mut car = match (robot.drive.car(), args.min_turning_radius) {
+                (Some(c), None) => c.clone(),
+                (old, Some(r)) => {
+                    let axle = old.map_or(1.0, |c| c.axle_distance);
+                    CarSpec {
+                        reverse: old.is_some_and(|c| c.reverse),
+                        ..CarSpec::with_radius(axle, r)
+                    }
+                }
+                (None, None) => {
+                    return Err(Error::input(
+                        "--drive ackermann: give --min-turning-radius (the world's robot is \
+                         not a car, so there is no radius to check against)",
+                    ));
+                }
+            };
+            car.reverse |= args.reverse;
+            DriveSpec::Ackermann(car)
+        }
+    };
+    if args.reverse && robot.drive.car().is_none() {
+        return Err(Error::input(
+            "--reverse: a car's setting; give --drive ackermann (or --min-turning-radius) too",
+        ));
+    }
+    Ok(robot)
 }
 
 /// The checks' flags, before any file is read: tolerances and the shortest segment finite
@@ -408,4 +473,19 @@ fn print_row(r: &Row) {
         v.goal_offset,
         v.max_turn_deg
     );
+    if let Some(d) = &v.drive {
+        outln!(
+            "  car: min turning radius {:.4}, largest curvature {:.4}{} (limit {:.4}); {} \
+             reversal(s){}; curve within {:.2e} of the segments",
+            d.min_turning_radius,
+            d.max_curvature,
+            d.max_curvature_at
+                .map(|i| format!(" at point {i}"))
+                .unwrap_or_default(),
+            1.0 / d.min_turning_radius,
+            d.reversals.len(),
+            if d.reverse { "" } else { " (may not reverse)" },
+            d.max_chord_deviation
+        );
+    }
 }

@@ -231,6 +231,17 @@ impl<'w> Planner<'w> {
                 &mut result,
             );
         }
+        if let Some(car) = self.robot.drive.car() {
+            super::car::finish(
+                self.world,
+                &self.robot,
+                car,
+                &self.grid,
+                (start, goal),
+                budget,
+                &mut result,
+            );
+        }
         result
     }
 

@@ -9,6 +9,7 @@
 
 pub mod baselines;
 mod budget;
+pub mod car;
 pub mod corridor;
 mod distance_field;
 mod facade;

@@ -155,6 +155,10 @@ pub struct PlanReport {
     /// A footprint robot's plan: the footprint, the stage that gave the path and the
     /// footprint's clearance ([`super::footprint`]); null for a round robot.
     pub footprint: Option<super::footprint::FootprintReport>,
+    /// A car-like robot's plan (issue #36): the turning radius, the stage that gave the
+    /// drivable path, its largest curvature and its reversals ([`super::car`]); null for a
+    /// robot that turns in place.
+    pub drive: Option<super::car::DriveReport>,
     /// Line-of-sight tests, and how many needed a parry query. Diagnostics only: with
     /// parallel ants two threads may both fill the same cache entry, so these can differ by a
     /// few between identical runs, and they are not printed in the JSON.
@@ -529,6 +533,7 @@ impl PlanReport {
             refused: false,
             config: colony.then(|| config.clone()),
             poses: Vec::new(),
+            drive: None,
             footprint: None,
             ants: if colony { config.ants } else { 0 },
             random_ants: if colony { config.random_count() } else { 0 },

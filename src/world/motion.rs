@@ -86,6 +86,89 @@ impl Move {
     }
 }
 
+/// A car's move (issue #36): the pose's point drives `length` along a circle of signed
+/// `curvature` (counter-clockwise positive; 0 a straight line), facing along it; a negative
+/// `length` drives it backwards (the heading still the car's, opposite to the travel).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Arc {
+    /// Where it starts.
+    pub from: Pose,
+    /// 1 / radius, signed: > 0 turns left (counter-clockwise) when driving forwards.
+    pub curvature: f64,
+    /// Arc length, signed: < 0 in reverse.
+    pub length: f64,
+}
+
+impl Arc {
+    /// The pose after driving `s` (signed, as `length`) along it. The chord form
+    /// (`2 sin(κs/2) / κ` along the mean heading) stays exact as κ goes to 0.
+    pub fn at_distance(&self, s: f64) -> Pose {
+        let half = 0.5 * self.curvature * s;
+        let sinc = if half.abs() < 1e-4 {
+            1.0 - half * half / 6.0
+        } else {
+            half.sin() / half
+        };
+        let chord = s * sinc;
+        let dir = self.from.yaw + half;
+        Pose {
+            at: self.from.at + Vec2::new(dir.cos(), dir.sin()) * chord,
+            yaw: self.from.yaw + 2.0 * half,
+        }
+    }
+
+    /// The pose at time `t` in [0, 1].
+    pub fn at(&self, t: f64) -> Pose {
+        self.at_distance(t * self.length)
+    }
+
+    /// Where it ends.
+    pub fn end(&self) -> Pose {
+        self.at_distance(self.length)
+    }
+
+    /// Whether it drives backwards.
+    pub fn reverse(&self) -> bool {
+        self.length < 0.0
+    }
+
+    /// The fastest any point within `reach` of the pose's point moves, per unit of t: the
+    /// point's speed plus the turn rate times `reach`.
+    pub fn speed_bound(&self, reach: f64) -> f64 {
+        self.length.abs() * (1.0 + self.curvature.abs() * reach)
+    }
+
+    /// How far the chords between samples `step` apart stray from it at most: the sagitta
+    /// `R (1 - cos(step / 2R))` (0 on a straight line).
+    pub fn sagitta(&self, step: f64) -> f64 {
+        let k = self.curvature.abs();
+        if k == 0.0 {
+            return 0.0;
+        }
+        let a = (0.5 * step * k).min(std::f64::consts::PI);
+        (1.0 - a.cos()) / k
+    }
+}
+
+/// What drives along an [`Arc`]: a disc of a radius, or a footprint.
+#[derive(Debug, Clone, Copy)]
+pub enum Body<'a> {
+    /// A round robot of this radius (0: a point).
+    Disc(f64),
+    /// A robot with an outline.
+    Footprint(&'a Footprint),
+}
+
+impl Body<'_> {
+    /// The disc round it.
+    pub fn reach(&self) -> f64 {
+        match self {
+            Body::Disc(r) => *r,
+            Body::Footprint(fp) => fp.circumscribed_radius(),
+        }
+    }
+}
+
 /// The heading rule for a path without headings (issue #35, said in reports): the robot
 /// faces along each segment and turns in place at the corners, the shorter way round; a
 /// corner where it turns appears once per heading. `start_yaw`, when given, is a turn in
@@ -352,6 +435,35 @@ impl World {
                     .is_ok_and(|d| d.distance > margin)
             })
         })
+    }
+
+    /// The body's distance to the nearest collider or the border at `pose` (0 when it
+    /// touches one; a disc's from its centre less its radius).
+    pub fn body_distance(&self, body: Body, pose: Pose) -> f64 {
+        match body {
+            Body::Disc(r) => {
+                (self.clearance(pose.at).min(self.border_distance(pose.at)) - r).max(0.0)
+            }
+            Body::Footprint(fp) => self.footprint_distance(fp, pose),
+        }
+    }
+
+    /// Whether `body` keeps more than `margin` from every collider and the border along
+    /// `arc` (issue #36): conservative advancement on the distance, which no point of the
+    /// body within its disc changes faster than [`Arc::speed_bound`]; a contact is found to
+    /// within [`World::tolerance`], as every other exact check.
+    pub fn arc_clear(&self, body: Body, arc: &Arc, margin: f64) -> bool {
+        let f = |t: f64| self.body_distance(body, arc.at(t));
+        let lip = arc.speed_bound(body.reach());
+        advance(&f, lip, margin, self.tolerance()).is_none()
+    }
+
+    /// The smallest distance from `body` to any collider or the border along `arc`, and the
+    /// time it occurs: within [`World::tolerance`], never above the truth.
+    pub fn arc_clearance(&self, body: Body, arc: &Arc) -> (f64, f64) {
+        let f = |t: f64| self.body_distance(body, arc.at(t));
+        let (d, t) = lipschitz_min(&f, arc.speed_bound(body.reach()), self.tolerance());
+        (d.max(0.0), t)
     }
 
     /// Whether `fp` moving along `m` comes within `margin` of `shape` placed at `pose` (a
@@ -773,6 +885,44 @@ mod tests {
         );
         let m = moves_of(&back);
         assert!(((m[1].to.yaw - m[1].from.yaw).abs() - half).abs() < 1e-12);
+    }
+
+    #[test]
+    fn an_arc_ends_where_the_circle_says_and_a_straight_one_where_the_line_does() {
+        let from = Pose::new(Vec2::new(1.0, 2.0), 0.3);
+        let quarter = Arc {
+            from,
+            curvature: 0.5,
+            length: std::f64::consts::PI, // a quarter of a circle of radius 2
+        };
+        let centre = from.at + Vec2::new(-(0.3f64).sin(), (0.3f64).cos()) * 2.0;
+        for k in 0..=10 {
+            let p = quarter.at(f64::from(k) / 10.0);
+            assert!((p.at.distance(centre) - 2.0).abs() < 1e-12, "{p:?}");
+        }
+        let end = quarter.end();
+        assert!((end.yaw - (0.3 + std::f64::consts::FRAC_PI_2)).abs() < 1e-12);
+        // Backwards on the same circle: the heading turns the other way.
+        let back = Arc {
+            length: -std::f64::consts::PI,
+            ..quarter
+        };
+        assert!((back.end().yaw - (0.3 - std::f64::consts::FRAC_PI_2)).abs() < 1e-12);
+        assert!((back.end().at.distance(centre) - 2.0).abs() < 1e-12);
+        let line = Arc {
+            from,
+            curvature: 0.0,
+            length: 5.0,
+        };
+        let d = line.end().at - from.at;
+        assert!((d.length() - 5.0).abs() < 1e-12 && (d.y.atan2(d.x) - 0.3).abs() < 1e-12);
+        // A tiny curvature is the line within rounding.
+        let near = Arc {
+            curvature: 1e-12,
+            ..line
+        };
+        assert!(near.end().at.distance(line.end().at) < 1e-10);
+        assert!((quarter.sagitta(0.1) - 2.0 * (1.0 - (0.025f64).cos())).abs() < 1e-15);
     }
 
     #[test]

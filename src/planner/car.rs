@@ -1,0 +1,716 @@
+//! Paths a car-like robot can drive (issue #36), after the polyline's stages.
+//!
+//! A car cannot turn in place, so a polyline's corners are not drivable. Its plan is a
+//! sequence of [`Arc`]s (straights and circles no tighter than the minimum turning radius
+//! R, forward or, with `reverse`, backward), every one checked exactly for the robot's body
+//! (disc or footprint) keeping `safety` from every collider ([`World::arc_clear`]):
+//! 1. **smoothed**: the polyline the configured algorithm found (HACO, A*, Theta*, the
+//!    optimum) joined pose to pose by the shortest Dubins words (Reeds-Shepp with `reverse`)
+//!    of radius R. Each interior point is passed facing along the bisector of its two
+//!    segments, so the curve passes through the polyline's corners (which hug the grown
+//!    obstacles) and bulges to the free side of each turn instead of cutting into it. Where
+//!    a connection is not clear, the next shortest of that pair is tried.
+//! 2. **hybrid_astar**: where no connection clears, a Hybrid-A* search (Dolgov et al. 2008,
+//!    as Nav2's Smac Hybrid-A*): states in (x, y, heading) bins of one cell and 72 headings,
+//!    moves along arcs of curvature 0 and ±1/R, the grid distance of the disc's inflated
+//!    grid to the goal as the obstacle heuristic, the Dubins or Reeds-Shepp length as the
+//!    non-holonomic one, and an analytic shot to the goal from every node near it.
+//!
+//! A car path is never returned unchecked: where neither stage gives a clear path the plan
+//! says "no path found" (undecided), not a path the robot cannot drive.
+//!
+//! The path is written as points on the arcs, at most [`sample_step`] apart; each arc is
+//! checked with the margin grown by twice the chords' sagitta, so the polyline through the
+//! points keeps `safety` too (the chords stay within the sagitta of the arcs, and a pose
+//! on a chord within that of the arc's pose of the same heading).
+
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap};
+
+use serde::Serialize;
+
+use crate::grid::Grid;
+use crate::math::Vec2;
+use crate::path::Path;
+use crate::world::motion::{Arc, Body, Pose, wrap};
+use crate::world::{CarSpec, RobotSpec, World};
+
+use super::{Budget, Outcome, PlanResult};
+
+/// What driving backwards costs per unit of length, against 1 forwards: Nav2 Smac's
+/// `reverse_penalty` default.
+pub const REVERSE_PENALTY: f64 = 2.0;
+
+/// What each change between forward and reverse costs, in turning radii of driving (a stop,
+/// and the wheels turned).
+pub const CUSP_PENALTY: f64 = 1.0;
+
+/// What a length of turning costs against one of driving straight: Nav2 Smac's
+/// `non_straight_penalty` is 1.2; a little keeps the search's paths from weaving.
+pub const TURN_PENALTY: f64 = 1.05;
+
+/// Heading bins of the Hybrid-A* search (5 degrees each).
+pub const HEADINGS: usize = 72;
+
+/// Most nodes the Hybrid-A* search expands.
+pub const MAX_EXPANSIONS: usize = 400_000;
+
+/// A car's path: arcs end to end, from the start pose.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CarPath {
+    /// The moves in order; each starts where the one before ends.
+    pub pieces: Vec<Arc>,
+}
+
+impl CarPath {
+    /// Length driven, forwards and backwards.
+    pub fn length(&self) -> f64 {
+        self.pieces.iter().map(|a| a.length.abs()).sum()
+    }
+
+    /// What the searches minimise: length, reverse at [`REVERSE_PENALTY`], turns at
+    /// [`TURN_PENALTY`], each cusp [`CUSP_PENALTY`] radii.
+    pub fn cost(&self, radius: f64) -> f64 {
+        let mut c = 0.0;
+        for a in &self.pieces {
+            c += piece_cost(a);
+        }
+        c + self.reversals().len() as f64 * CUSP_PENALTY * radius
+    }
+
+    /// Append `other`'s arcs, an arc that goes on as the last one did (same curvature and
+    /// direction) merged into it.
+    pub fn extend(&mut self, other: CarPath) {
+        for a in other.pieces {
+            match self.pieces.last_mut() {
+                Some(l) if l.curvature == a.curvature && l.reverse() == a.reverse() => {
+                    l.length += a.length;
+                }
+                _ => self.pieces.push(a),
+            }
+        }
+    }
+
+    /// Where it ends.
+    pub fn end(&self) -> Option<Pose> {
+        self.pieces.last().map(Arc::end)
+    }
+
+    /// Points where the car changes between forward and reverse.
+    pub fn reversals(&self) -> Vec<Vec2> {
+        let mut out = Vec::new();
+        let mut last: Option<bool> = None;
+        for a in self.pieces.iter().filter(|a| a.length != 0.0) {
+            if last.is_some_and(|r| r != a.reverse()) {
+                out.push(a.from.at);
+            }
+            last = Some(a.reverse());
+        }
+        out
+    }
+
+    /// The largest curvature along it and where (the start of the first arc that has it);
+    /// `(0, start)` for straights only.
+    pub fn max_curvature(&self) -> (f64, Vec2) {
+        let mut best = (0.0, self.pieces.first().map_or(Vec2::ZERO, |a| a.from.at));
+        for a in &self.pieces {
+            if a.length != 0.0 && a.curvature.abs() > best.0 {
+                best = (a.curvature.abs(), a.from.at);
+            }
+        }
+        best
+    }
+
+    /// Poses along it at most `step` apart (each arc's ends included once).
+    pub fn sample(&self, step: f64) -> Vec<Pose> {
+        let mut out: Vec<Pose> = Vec::new();
+        for a in &self.pieces {
+            if out.is_empty() {
+                out.push(a.from);
+            }
+            let n = (a.length.abs() / step).ceil().max(1.0) as usize;
+            for k in 1..=n {
+                out.push(a.at(k as f64 / n as f64));
+            }
+        }
+        out
+    }
+}
+
+fn piece_cost(a: &Arc) -> f64 {
+    let mut c = a.length.abs();
+    if a.reverse() {
+        c *= REVERSE_PENALTY;
+    }
+    if a.curvature != 0.0 {
+        c *= TURN_PENALTY;
+    }
+    c
+}
+
+/// The sample spacing of a car path of turning radius `radius` on a world of cell `cell`:
+/// a tenth of the cell, and at most 2 degrees of turning.
+pub fn sample_step(radius: f64, cell: f64) -> f64 {
+    (0.1 * cell).min(radius * 2f64.to_radians()).max(1e-6)
+}
+
+/// The shortest ways from `from` to `to` with turning radius `radius`, cheapest first
+/// ([`CarPath::cost`]): the six Dubins words, and with `reverse` the Reeds-Shepp words too.
+/// Each is integrated and kept only if it ends at `to` (within 1e-9 of the distance
+/// between the ends and the radius): the crates' words are checked, not trusted.
+pub fn connections(from: Pose, to: Pose, radius: f64, reverse: bool) -> Vec<CarPath> {
+    let mut out = Vec::new();
+    let scale = radius.max(from.at.distance(to.at)).max(1.0);
+    let ok = |p: &CarPath| {
+        p.end().is_some_and(|e| {
+            e.at.distance(to.at) <= 1e-9 * scale && wrap(e.yaw - to.yaw).abs() <= 1e-9
+        })
+    };
+    {
+        use dubins_paths::PathType;
+        use dubins_paths::f64::{DubinsPath, PosRot};
+        let q0 = PosRot::from_floats(from.at.x, from.at.y, from.yaw);
+        let q1 = PosRot::from_floats(to.at.x, to.at.y, to.yaw);
+        for ty in PathType::ALL {
+            let Ok(d) = DubinsPath::new(q0, q1, radius, ty) else {
+                continue;
+            };
+            let mut pieces = Vec::with_capacity(3);
+            let mut pose = from;
+            for (i, seg) in ty.to_segment_types().iter().enumerate() {
+                let len = d.segment_length(i);
+                if !(len.is_finite()) {
+                    pieces.clear();
+                    break;
+                }
+                let curvature = match seg {
+                    dubins_paths::SegmentType::L => 1.0 / radius,
+                    dubins_paths::SegmentType::R => -1.0 / radius,
+                    dubins_paths::SegmentType::S => 0.0,
+                };
+                push(&mut pieces, &mut pose, curvature, len);
+            }
+            let p = CarPath { pieces };
+            if ok(&p) {
+                out.push(p);
+            }
+        }
+    }
+    if reverse {
+        use reeds_shepp_lib::{Gear, Pose as RsPose, Steering};
+        // The crate's words are for a unit radius: the goal in the start's frame, scaled.
+        let local = |p: Pose| RsPose {
+            x: p.at.x / radius,
+            y: p.at.y / radius,
+            theta_degree: p.yaw.to_degrees(),
+        };
+        for word in reeds_shepp_lib::get_all_paths(local(from), local(to)) {
+            let mut pieces = Vec::with_capacity(word.len());
+            let mut pose = from;
+            let mut finite = true;
+            for e in &word {
+                let len = e.param * radius;
+                finite &= len.is_finite();
+                let curvature = match e.steering {
+                    Steering::Left => 1.0 / radius,
+                    Steering::Right => -1.0 / radius,
+                    Steering::Straight => 0.0,
+                };
+                let signed = if e.gear == Gear::Backwards { -len } else { len };
+                push(&mut pieces, &mut pose, curvature, signed);
+            }
+            let p = CarPath { pieces };
+            if finite && ok(&p) {
+                out.push(p);
+            }
+        }
+    }
+    out.sort_by(|a, b| a.cost(radius).total_cmp(&b.cost(radius)));
+    out
+}
+
+/// Append the arc of `curvature` and signed `length` from `pose` (skipping empty ones) and
+/// move `pose` to its end.
+fn push(pieces: &mut Vec<Arc>, pose: &mut Pose, curvature: f64, length: f64) {
+    if length.abs() <= 1e-12 {
+        return;
+    }
+    let a = Arc {
+        from: *pose,
+        curvature,
+        length,
+    };
+    *pose = a.end();
+    pieces.push(a);
+}
+
+/// What `plan --json` says about a car-like robot's plan (`drive`).
+#[derive(Debug, Clone, Serialize)]
+pub struct DriveReport {
+    /// `ackermann`.
+    pub kind: &'static str,
+    /// The turning radius the path keeps to (axle_distance / tan(max_steer)).
+    pub min_turning_radius: f64,
+    /// Whether reversing was allowed.
+    pub reverse: bool,
+    /// The stage that gave the path: `smoothed` or `hybrid_astar`; null with no path.
+    pub stage: Option<&'static str>,
+    /// The path's largest curvature (1 / radius) and where it starts; null with no path.
+    pub max_curvature: Option<f64>,
+    /// Where the largest curvature is, `[x, y]`.
+    pub max_curvature_at: Option<[f64; 2]>,
+    /// Where the car changes between forward and reverse, `[x, y]` each.
+    pub reversals: Vec<[f64; 2]>,
+    /// How many arcs and straights the path is made of.
+    pub pieces: usize,
+    /// The body's smallest distance to any collider or the border along the arcs.
+    pub clearance: Option<f64>,
+    /// The spacing of the path's points along the arcs.
+    pub sample_step: f64,
+}
+
+/// The car stages for `robot` (drive `car`) after the polyline's plan in `result`: the path
+/// replaced by a drivable one, or the plan said to have none (see the module docs).
+pub(crate) fn finish(
+    world: &World,
+    robot: &RobotSpec,
+    car: &CarSpec,
+    grid: &Grid,
+    (start, goal): (Vec2, Vec2),
+    budget: &Budget,
+    result: &mut PlanResult,
+) {
+    let t0 = std::time::Instant::now();
+    let radius = car.min_turning_radius();
+    let step = sample_step(radius, world.spec.cell);
+    let body = match &robot.footprint {
+        Some(fp) => Body::Footprint(fp),
+        None => Body::Disc(robot.radius),
+    };
+    // The arcs keep safety plus what the chords between the samples may stray (twice the
+    // sagitta bounds a chord's pose from its arc's at the same heading).
+    let sag = 2.0 * (1.0 - (0.5 * step / radius).cos()) * radius;
+    let margin = robot.safety + sag - world.tolerance();
+    let report = &mut result.report;
+    let polyline = report.found.then(|| report.path.points.clone());
+    let along = |pts: &[Vec2]| {
+        pts.iter()
+            .find(|p| p.distance(start) > 1e-9)
+            .map(|p| (*p - start).y.atan2((*p - start).x))
+    };
+    let start_yaw = match robot.start_heading_deg {
+        Some(d) => d.to_radians(),
+        None => polyline
+            .as_deref()
+            .and_then(along)
+            .unwrap_or_else(|| (goal - start).y.atan2((goal - start).x)),
+    };
+    let goal_yaw = robot.goal_heading_deg.map(f64::to_radians);
+    let from = Pose::new(start, start_yaw);
+    let mut found: Option<(&'static str, CarPath)> = None;
+    let mut notes = Vec::new();
+    if let Some(pts) = &polyline {
+        match smooth(world, body, margin, car, pts, from, goal_yaw) {
+            Ok(p) => found = Some(("smoothed", p)),
+            Err(why) => notes.push(format!(
+                "the {} path smoothed for the turning radius {radius} is not clear ({why}): \
+                 searched in (x, y, heading)",
+                report.algo
+            )),
+        }
+    }
+    let proven = report.outcome == Outcome::Proven;
+    let mut why_not = None;
+    if found.is_none() && !proven && !budget.spent() {
+        match hybrid_astar(
+            world,
+            body,
+            margin,
+            car,
+            (from, goal, goal_yaw),
+            grid,
+            budget,
+        ) {
+            Ok(p) => found = Some(("hybrid_astar", p)),
+            Err(why) => why_not = Some(why),
+        }
+    }
+    let mut drive = DriveReport {
+        kind: "ackermann",
+        min_turning_radius: radius,
+        reverse: car.reverse,
+        stage: None,
+        max_curvature: None,
+        max_curvature_at: None,
+        reversals: Vec::new(),
+        pieces: 0,
+        clearance: None,
+        sample_step: step,
+    };
+    report.notes.append(&mut notes);
+    match found {
+        Some((stage, path)) => {
+            let poses = path.sample(step);
+            report.path = Path::new(poses.iter().map(|p| p.at).collect());
+            report.poses = poses.iter().map(|p| p.to_triple()).collect();
+            report.length = Some(path.length());
+            report.found = true;
+            report.outcome = Outcome::Found;
+            report.min_clearance = Some(
+                path.pieces
+                    .iter()
+                    .map(|a| world.arc_clearance(Body::Disc(0.0), a).0)
+                    .fold(f64::MAX, f64::min),
+            );
+            let (k, at) = path.max_curvature();
+            drive.stage = Some(stage);
+            drive.max_curvature = Some(k);
+            drive.max_curvature_at = Some([at.x, at.y]);
+            drive.reversals = path.reversals().iter().map(|p| [p.x, p.y]).collect();
+            drive.pieces = path.pieces.len();
+            drive.clearance = Some(
+                path.pieces
+                    .iter()
+                    .map(|a| world.arc_clearance(body, a).0)
+                    .fold(f64::MAX, f64::min),
+            );
+            if let Some(fp) = &mut report.footprint {
+                fp.clearance = drive.clearance;
+                fp.headings = "along_arcs";
+            }
+        }
+        None if proven => {}
+        None => {
+            report.found = false;
+            report.outcome = if budget.spent() {
+                Outcome::TimedOut
+            } else {
+                Outcome::Undecided
+            };
+            report.length = None;
+            report.min_clearance = None;
+            report.path = Path::default();
+            report.poses = Vec::new();
+            let before = report.reason.take();
+            report.reason = Some(match (polyline.is_some(), before) {
+                (true, _) => format!(
+                    "a path exists for the robot turning in place, but none a car of turning \
+                     radius {radius} can drive was found: {}",
+                    why_not.unwrap_or_else(|| "the time limit ran out".into())
+                ),
+                (false, b) => format!(
+                    "{}; the car's own search found none: {}",
+                    b.unwrap_or_default(),
+                    why_not.unwrap_or_else(|| "the time limit ran out".into())
+                ),
+            });
+        }
+    }
+    report.drive = Some(drive);
+    let spent = t0.elapsed().as_secs_f64() * 1e3;
+    report.search_ms += spent;
+    report.plan_ms += spent;
+}
+
+/// Whether every arc of `path` keeps `margin` for `body`.
+fn clear(world: &World, body: Body, margin: f64, path: &CarPath) -> bool {
+    path.pieces.iter().all(|a| world.arc_clear(body, a, margin))
+}
+
+/// Stage 1: the polyline `pts` joined pose to pose (see the module docs). From each pose
+/// reached, the farthest later point that a clear connection reaches is taken (a point
+/// facing along the bisector of its segments, else along the segment into it or out of
+/// it): fewer pieces and reversals than joining every corner, on the same corners.
+fn smooth(
+    world: &World,
+    body: Body,
+    margin: f64,
+    car: &CarSpec,
+    pts: &[Vec2],
+    from: Pose,
+    goal_yaw: Option<f64>,
+) -> Result<CarPath, String> {
+    let radius = car.min_turning_radius();
+    let mut pts: Vec<Vec2> = pts.to_vec();
+    pts.dedup_by(|a, b| a.distance(*b) <= 1e-12);
+    let n = pts.len();
+    if n < 2 {
+        return Err("the path has one point".into());
+    }
+    let dir = |a: Vec2, b: Vec2| (b - a).y.atan2((b - a).x);
+    let yaws = |j: usize| -> Vec<f64> {
+        if j == n - 1 {
+            return vec![goal_yaw.unwrap_or_else(|| dir(pts[n - 2], pts[n - 1]))];
+        }
+        let (a, b) = (dir(pts[j - 1], pts[j]), dir(pts[j], pts[j + 1]));
+        vec![a + 0.5 * wrap(b - a), a, b]
+    };
+    let mut out = CarPath::default();
+    let (mut i, mut pose) = (0usize, from);
+    while i < n - 1 {
+        let mut next = None;
+        'far: for j in (i + 1..n).rev() {
+            for yaw in yaws(j) {
+                let to = Pose::new(pts[j], yaw);
+                if let Some(way) = connections(pose, to, radius, car.reverse)
+                    .into_iter()
+                    .take(SHOTS)
+                    .find(|c| clear(world, body, margin, c))
+                {
+                    next = Some((j, to, way));
+                    break 'far;
+                }
+            }
+        }
+        let Some((j, to, way)) = next else {
+            return Err(format!(
+                "no Dubins{} connection from point {i} to a later point keeps clear",
+                if car.reverse { " or Reeds-Shepp" } else { "" },
+            ));
+        };
+        out.extend(way);
+        (i, pose) = (j, to);
+    }
+    Ok(out)
+}
+
+/// How many of the cheapest connections between two poses are checked.
+const SHOTS: usize = 4;
+
+/// A node of the Hybrid-A* search.
+struct Node {
+    pose: Pose,
+    g: f64,
+    parent: u32,
+    /// The move from the parent (unchecked until the node is expanded).
+    arc: Option<Arc>,
+}
+
+/// Stage 2: the Hybrid-A* search (see the module docs).
+fn hybrid_astar(
+    world: &World,
+    body: Body,
+    margin: f64,
+    car: &CarSpec,
+    (from, goal, goal_yaw): (Pose, Vec2, Option<f64>),
+    grid: &Grid,
+    budget: &Budget,
+) -> Result<CarPath, String> {
+    let radius = car.min_turning_radius();
+    let cell = grid.cell;
+    let bin_yaw = std::f64::consts::TAU / HEADINGS as f64;
+    // Each move leaves its cell, and a turn turns by at least one heading bin.
+    let step = (1.5 * cell).max(radius * bin_yaw);
+    let field = grid.cell_of(goal).and_then(|id| {
+        grid.is_free(id)
+            .then(|| super::distance_field::DistanceField::compute(grid, id))
+    });
+    let goal_poses = |p: Pose| -> Vec<Pose> {
+        match goal_yaw {
+            Some(y) => vec![Pose::new(goal, y)],
+            None => {
+                let towards = (goal - p.at).y.atan2((goal - p.at).x);
+                [0.0, 0.5, -0.5, 1.0, -1.0]
+                    .iter()
+                    .map(|k| Pose::new(goal, towards + k * std::f64::consts::FRAC_PI_2))
+                    .collect()
+            }
+        }
+    };
+    let h = |p: Pose| -> f64 {
+        let straight = p.at.distance(goal);
+        let grid_h = match (&field, grid.cell_of(p.at)) {
+            (Some(f), Some(id)) => {
+                let d = f.get(id);
+                if d.is_finite() {
+                    d - cell * std::f64::consts::FRAC_1_SQRT_2
+                } else {
+                    f64::INFINITY
+                }
+            }
+            _ => straight,
+        };
+        let car_h = match goal_yaw {
+            Some(y) => connections(p, Pose::new(goal, y), radius, car.reverse)
+                .first()
+                .map_or(straight, CarPath::length),
+            None => straight,
+        };
+        straight.max(grid_h).max(car_h)
+    };
+    let key = |p: Pose| -> Option<u64> {
+        let id = grid.cell_of(p.at)?;
+        let k = (p.yaw.rem_euclid(std::f64::consts::TAU) / bin_yaw) as u64 % HEADINGS as u64;
+        Some((id as u64) * HEADINGS as u64 + k)
+    };
+    let mut nodes = vec![Node {
+        pose: from,
+        g: 0.0,
+        parent: u32::MAX,
+        arc: None,
+    }];
+    let mut best: HashMap<u64, f64> = HashMap::new();
+    let mut closed: std::collections::HashSet<u64> = Default::default();
+    let mut open = BinaryHeap::new();
+    open.push((Reverse(OrdF64(h(from))), 0u32));
+    let mut expansions = 0usize;
+    let shot_range = 4.0 * radius + 2.0 * step;
+    while let Some((_, idx)) = open.pop() {
+        if expansions >= MAX_EXPANSIONS {
+            return Err(format!(
+                "the search expanded {MAX_EXPANSIONS} states without reaching the goal"
+            ));
+        }
+        if expansions % 256 == 0 && budget.spent() {
+            return Err("the time limit ran out in the (x, y, heading) search".into());
+        }
+        let node = &nodes[idx as usize];
+        let Some(k) = key(node.pose) else { continue };
+        if closed.contains(&k) {
+            continue;
+        }
+        if let Some(a) = &node.arc
+            && !world.arc_clear(body, a, margin)
+        {
+            continue;
+        }
+        closed.insert(k);
+        expansions += 1;
+        let pose = node.pose;
+        let g = node.g;
+        if pose.at.distance(goal) <= shot_range || expansions % 16 == 0 {
+            let mut shots: Vec<CarPath> = goal_poses(pose)
+                .into_iter()
+                .flat_map(|to| connections(pose, to, radius, car.reverse))
+                .collect();
+            shots.sort_by(|a, b| a.cost(radius).total_cmp(&b.cost(radius)));
+            if let Some(shot) = shots
+                .into_iter()
+                .take(SHOTS)
+                .find(|s| clear(world, body, margin, s))
+            {
+                let mut path = CarPath::default();
+                path.extend(CarPath {
+                    pieces: trace(&nodes, idx),
+                });
+                path.extend(shot);
+                return Ok(path);
+            }
+        }
+        let last_reverse = nodes[idx as usize].arc.map(|a| a.reverse());
+        for dirn in [1.0, -1.0] {
+            if dirn < 0.0 && !car.reverse {
+                continue;
+            }
+            for kappa in [1.0 / radius, 0.0, -1.0 / radius] {
+                let arc = Arc {
+                    from: pose,
+                    curvature: kappa,
+                    length: dirn * step,
+                };
+                let end = arc.end();
+                let Some(kk) = key(end) else { continue };
+                if closed.contains(&kk) || world.border_distance(end.at) < 0.0 {
+                    continue;
+                }
+                let mut cost = g + piece_cost(&arc);
+                if last_reverse.is_some_and(|r| r != arc.reverse()) {
+                    cost += CUSP_PENALTY * radius;
+                }
+                if best.get(&kk).is_some_and(|&b| b <= cost) {
+                    continue;
+                }
+                let hv = h(end);
+                if !hv.is_finite() {
+                    continue;
+                }
+                best.insert(kk, cost);
+                nodes.push(Node {
+                    pose: end,
+                    g: cost,
+                    parent: idx,
+                    arc: Some(arc),
+                });
+                open.push((Reverse(OrdF64(cost + hv)), (nodes.len() - 1) as u32));
+            }
+        }
+    }
+    Err(format!(
+        "every (x, y, heading) state reachable with turning radius {radius} was searched"
+    ))
+}
+
+/// The arcs from the start to node `idx`.
+fn trace(nodes: &[Node], mut idx: u32) -> Vec<Arc> {
+    let mut out = Vec::new();
+    while idx != u32::MAX {
+        let n = &nodes[idx as usize];
+        if let Some(a) = n.arc {
+            out.push(a);
+        }
+        idx = n.parent;
+    }
+    out.reverse();
+    out
+}
+
+/// An f64 ordered by `total_cmp`, for the queue.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct OrdF64(f64);
+
+impl Eq for OrdF64 {}
+
+impl PartialOrd for OrdF64 {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+impl Ord for OrdF64 {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&o.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_connection_ends_at_its_goal_and_the_shortest_comes_first() {
+        let from = Pose::new(Vec2::new(0.0, 0.0), 0.0);
+        for &(x, y, yaw) in &[
+            (10.0, 0.0, 0.0),
+            (3.0, 4.0, 1.0),
+            (-2.0, 1.0, 3.0),
+            (0.5, -0.5, -2.0),
+        ] {
+            let to = Pose::new(Vec2::new(x, y), yaw);
+            for reverse in [false, true] {
+                let ways = connections(from, to, 2.0, reverse);
+                assert!(!ways.is_empty(), "{to:?} reverse {reverse}");
+                for w in &ways {
+                    let e = w.end().unwrap();
+                    assert!(e.at.distance(to.at) < 1e-8 && wrap(e.yaw - to.yaw).abs() < 1e-8);
+                    assert!(w.max_curvature().0 <= 0.5 + 1e-12);
+                    if !reverse {
+                        assert!(w.reversals().is_empty() && w.pieces.iter().all(|a| !a.reverse()));
+                    }
+                }
+                let costs: Vec<f64> = ways.iter().map(|w| w.cost(2.0)).collect();
+                assert!(costs.windows(2).all(|c| c[0] <= c[1]));
+            }
+        }
+        // Straight ahead: the shortest is the straight line.
+        let ahead = connections(from, Pose::new(Vec2::new(10.0, 0.0), 0.0), 2.0, false);
+        assert!((ahead[0].length() - 10.0).abs() < 1e-9);
+        // Just behind, facing the same way: with reversing, the reverse straight (cost
+        // 2 x 3) beats any forward loop.
+        let behind = Pose::new(Vec2::new(-3.0, 0.0), 0.0);
+        let rs = connections(from, behind, 2.0, true);
+        assert!((rs[0].length() - 3.0).abs() < 1e-9, "{:?}", rs[0]);
+        assert!(rs[0].pieces.iter().all(Arc::reverse));
+        let dubins = connections(from, behind, 2.0, false);
+        assert!(dubins[0].length() > 3.0 + 2.0);
+    }
+}
