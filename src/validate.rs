@@ -529,26 +529,30 @@ fn drive_check(
     let same = |a: Vec2, b: Vec2| a.distance(b) <= 1e-9 * scale;
     // The points without repeats, each with its index in the file.
     let mut idx: Vec<usize> = Vec::with_capacity(n);
+    let mut spins: Vec<(usize, f64)> = Vec::new();
     for i in 0..n {
-        if let Some(&j) = idx.last() {
-            if same(points[i], points[j]) {
-                if let Some(y) = yaws
-                    && y.len() == n
-                    && crate::world::motion::wrap(y[i] - y[j]).abs() > 1e-6
-                {
-                    found.problems.push((
-                        Verdict::Infeasible,
-                        format!(
-                            "turn in place at point {j}: {:.1} degrees; a car-like robot \
-                             cannot turn without driving",
-                            crate::world::motion::wrap(y[i] - y[j]).abs().to_degrees()
-                        ),
-                    ));
-                }
-                continue;
+        let repeat = idx.last().copied().filter(|&j| same(points[i], points[j]));
+        let Some(j) = repeat else {
+            idx.push(i);
+            continue;
+        };
+        if let Some(y) = yaws.filter(|y| y.len() == n) {
+            let turn = crate::world::motion::wrap(y[i] - y[j]).abs();
+            if turn > 1e-6 {
+                spins.push((j, turn));
             }
         }
-        idx.push(i);
+    }
+    if let Some(&(j, turn)) = spins.first() {
+        found.problems.push((
+            Verdict::Infeasible,
+            format!(
+                "turn in place at point {j}: {:.1} degrees; a car-like robot cannot turn \
+                 without driving ({} such points)",
+                turn.to_degrees(),
+                spins.len()
+            ),
+        ));
     }
     let mut max_curvature = 0.0f64;
     let mut max_at = None;

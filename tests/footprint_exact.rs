@@ -49,7 +49,7 @@ use rand::{RngExt, SeedableRng};
 // The independent geometry.
 // ------------------------------------------------------------------------------------------
 
-fn v2(x: f64, y: f64) -> Vec2 {
+pub(crate) fn v2(x: f64, y: f64) -> Vec2 {
     Vec2::new(x, y)
 }
 
@@ -65,7 +65,7 @@ fn norm(a: Vec2) -> f64 {
     (a.x * a.x + a.y * a.y).sqrt()
 }
 
-fn dist(a: Vec2, b: Vec2) -> f64 {
+pub(crate) fn dist(a: Vec2, b: Vec2) -> f64 {
     norm(a - b)
 }
 
@@ -73,19 +73,19 @@ fn angle_of(a: Vec2) -> f64 {
     a.y.atan2(a.x)
 }
 
-fn unit(angle: f64) -> Vec2 {
+pub(crate) fn unit(angle: f64) -> Vec2 {
     let (s, c) = angle.sin_cos();
     v2(c, s)
 }
 
 /// `p` turned counter-clockwise by `a` about the origin.
-fn rot(p: Vec2, a: f64) -> Vec2 {
+pub(crate) fn rot(p: Vec2, a: f64) -> Vec2 {
     let (s, c) = a.sin_cos();
     v2(c * p.x - s * p.y, s * p.x + c * p.y)
 }
 
 /// The robot-frame outline placed at (at, yaw).
-fn place(outline: &[Vec2], at: Vec2, yaw: f64) -> Vec<Vec2> {
+pub(crate) fn place(outline: &[Vec2], at: Vec2, yaw: f64) -> Vec<Vec2> {
     outline.iter().map(|&p| at + rot(p, yaw)).collect()
 }
 
@@ -139,7 +139,7 @@ fn inside(p: Vec2, poly: &[Vec2]) -> bool {
 }
 
 /// Distance from a point to a polygon's region (0 inside).
-fn point_region(p: Vec2, poly: &[Vec2]) -> f64 {
+pub(crate) fn point_region(p: Vec2, poly: &[Vec2]) -> f64 {
     if inside(p, poly) {
         return 0.0;
     }
@@ -168,7 +168,7 @@ fn poly_poly(p: &[Vec2], q: &[Vec2]) -> f64 {
 
 /// An obstacle as this geometry sees it.
 #[derive(Debug, Clone)]
-enum Geom {
+pub(crate) enum Geom {
     Poly(Vec<Vec2>),
     Circle(Vec2, f64),
 }
@@ -182,13 +182,13 @@ fn region_obstacle(poly: &[Vec2], o: &Geom) -> f64 {
 }
 
 /// The footprint at a pose against an obstacle.
-fn pose_obstacle(outline: &[Vec2], at: Vec2, yaw: f64, o: &Geom) -> f64 {
+pub(crate) fn pose_obstacle(outline: &[Vec2], at: Vec2, yaw: f64, o: &Geom) -> f64 {
     region_obstacle(&place(outline, at, yaw), o)
 }
 
 /// Signed distance of the footprint at a pose to the box [0, w] x [0, h] (negative when a
 /// corner is outside): the least over corners, since the nearest point to a side is a corner.
-fn pose_border(outline: &[Vec2], at: Vec2, yaw: f64, w: f64, h: f64) -> f64 {
+pub(crate) fn pose_border(outline: &[Vec2], at: Vec2, yaw: f64, w: f64, h: f64) -> f64 {
     place(outline, at, yaw)
         .iter()
         .map(|p| p.x.min(w - p.x).min(p.y).min(h - p.y))
@@ -402,7 +402,7 @@ fn turn_border(outline: &[Vec2], c: Vec2, ya: f64, yb: f64, w: f64, h: f64) -> f
 
 /// What a branch and bound over a move decides about "within the margin".
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Verdict {
+pub(crate) enum Verdict {
     Hit,
     Clear,
     Graze,
@@ -411,7 +411,13 @@ enum Verdict {
 /// For `f` over [0, 1] changing by at most `lip` per unit of t: `Hit` when some f(t) <=
 /// margin - band (or 0), `Clear` when f > margin + band everywhere (proved by the cones between
 /// samples), `Graze` otherwise or when `budget` evaluations do not settle it.
-fn decide(f: &dyn Fn(f64) -> f64, lip: f64, margin: f64, band: f64, budget: usize) -> Verdict {
+pub(crate) fn decide(
+    f: &dyn Fn(f64) -> f64,
+    lip: f64,
+    margin: f64,
+    band: f64,
+    budget: usize,
+) -> Verdict {
     let (f0, f1) = (f(0.0), f(1.0));
     if within(f0.min(f1), margin, band) {
         return Verdict::Hit;
@@ -479,7 +485,7 @@ fn square(c: Vec2, half: f64) -> Vec<Vec2> {
     ]
 }
 
-fn rect_outline(len: f64, width: f64) -> Vec<Vec2> {
+pub(crate) fn rect_outline(len: f64, width: f64) -> Vec<Vec2> {
     let (x, y) = (len / 2.0, width / 2.0);
     vec![v2(x, y), v2(-x, y), v2(-x, -y), v2(x, -y)]
 }
@@ -742,7 +748,7 @@ fn the_closed_forms_agree_with_dense_sampling() {
 // ------------------------------------------------------------------------------------------
 
 /// One obstacle: its TOML entry and its geometry.
-fn rect_geom(center: Vec2, size: Vec2, angle_deg: f64) -> Geom {
+pub(crate) fn rect_geom(center: Vec2, size: Vec2, angle_deg: f64) -> Geom {
     let a = angle_deg.to_radians();
     let (hx, hy) = (size.x / 2.0, size.y / 2.0);
     Geom::Poly(
@@ -753,7 +759,7 @@ fn rect_geom(center: Vec2, size: Vec2, angle_deg: f64) -> Geom {
     )
 }
 
-fn toml_rect(center: Vec2, size: Vec2, angle_deg: f64) -> String {
+pub(crate) fn toml_rect(center: Vec2, size: Vec2, angle_deg: f64) -> String {
     format!(
         "[[obstacles]]\nshape = 'rectangle'\ncenter = [{:?}, {:?}]\nsize = [{:?}, {:?}]\n\
          angle_deg = {:?}\n",
@@ -761,7 +767,7 @@ fn toml_rect(center: Vec2, size: Vec2, angle_deg: f64) -> String {
     )
 }
 
-fn toml_circle(center: Vec2, r: f64) -> String {
+pub(crate) fn toml_circle(center: Vec2, r: f64) -> String {
     format!(
         "[[obstacles]]\nshape = 'circle'\ncenter = [{:?}, {:?}]\nradius = {:?}\n",
         center.x, center.y, r
@@ -782,7 +788,7 @@ fn toml_poly(points: &[Vec2]) -> String {
 
 /// A random obstacle in a w x h world: rectangles (some axis-aligned), circles, L shapes and
 /// star-shaped polygons (convex or not).
-fn random_obstacle(rng: &mut ChaCha8Rng, w: f64, h: f64) -> (String, Geom) {
+pub(crate) fn random_obstacle(rng: &mut ChaCha8Rng, w: f64, h: f64) -> (String, Geom) {
     let c = v2(
         rng.random_range(0.5..w - 0.5),
         rng.random_range(0.5..h - 0.5),
@@ -837,7 +843,7 @@ fn random_obstacle(rng: &mut ChaCha8Rng, w: f64, h: f64) -> (String, Geom) {
 }
 
 /// A random footprint's corners (robot frame) and a description of its kind.
-fn random_footprint(rng: &mut ChaCha8Rng) -> (Vec<Vec2>, &'static str) {
+pub(crate) fn random_footprint(rng: &mut ChaCha8Rng) -> (Vec<Vec2>, &'static str) {
     match rng.random_range(0..7u32) {
         0 => (
             rect_outline(rng.random_range(0.3..3.0), rng.random_range(0.2..1.5)),
@@ -922,7 +928,7 @@ impl Gen {
 }
 
 /// A free point (for the world's start and goal) by this geometry, if one is found.
-fn free_point(rng: &mut ChaCha8Rng, w: f64, h: f64, obstacles: &[Geom]) -> Option<Vec2> {
+pub(crate) fn free_point(rng: &mut ChaCha8Rng, w: f64, h: f64, obstacles: &[Geom]) -> Option<Vec2> {
     (0..200).find_map(|_| {
         let p = v2(
             rng.random_range(0.5..w - 0.5),
@@ -1693,7 +1699,7 @@ fn report(name: &str, st: &Stats, secs: f64) {
 
 /// How many worlds a sweep runs: the environment variable `name` (more, or fewer to try
 /// something), else `default`.
-fn sweep_count(name: &str, default: usize) -> usize {
+pub(crate) fn sweep_count(name: &str, default: usize) -> usize {
     std::env::var(name)
         .ok()
         .and_then(|s| s.parse().ok())

@@ -561,7 +561,7 @@ fn hybrid_astar(
                 "the search expanded {MAX_EXPANSIONS} states without reaching the goal"
             ));
         }
-        if expansions % 256 == 0 && budget.spent() {
+        if expansions.is_multiple_of(256) && budget.spent() {
             return Err("the time limit ran out in the (x, y, heading) search".into());
         }
         let node = &nodes[idx as usize];
@@ -578,7 +578,7 @@ fn hybrid_astar(
         expansions += 1;
         let pose = node.pose;
         let g = node.g;
-        if pose.at.distance(goal) <= shot_range || expansions % 16 == 0 {
+        if pose.at.distance(goal) <= shot_range || expansions.is_multiple_of(16) {
             let mut shots: Vec<CarPath> = goal_poses(pose)
                 .into_iter()
                 .flat_map(|to| connections(pose, to, radius, car.reverse))

@@ -595,7 +595,7 @@ fn drive_into(ctx: &Ctx, r: &RawRobot, robot: &mut RobotSpec) -> Result<()> {
             let axle = pos(&r.axle_distance, "robot.axle_distance")?
                 .or(robot.drive.car().map(|c| c.axle_distance))
                 .unwrap_or(2.0 * scale);
-            if !(axle > 0.0) {
+            if axle <= 0.0 || axle.is_nan() {
                 return Err(ctx.err(
                     r.drive.as_ref().map_or(0..0, |v| v.span()),
                     "robot.axle_distance: needed for a point robot (no radius or footprint \
