@@ -11,7 +11,7 @@ use crate::grid::Grid;
 use crate::math::Vec2;
 use crate::planner::{HacoConfig, PlanReport, PlanResult};
 use crate::runs::scenario::{self, EventRecord, Replan, ReplanRecord, Scenario, ScenarioHook};
-use crate::sim::{self, DiffDrive, PurePursuit, PurePursuitParams, SimConfig, SimOutcome};
+use crate::sim::{self, DiffDrive, PurePursuitParams, SimConfig, SimOutcome};
 use crate::world::{RobotSpec, World};
 
 /// Everything that shapes a run besides the input file.
@@ -52,6 +52,9 @@ pub struct JobOptions {
     /// by `--footprint-padding`); the robot's radius becomes the disc round it. Not with
     /// `radius`.
     pub footprint: Option<crate::world::Footprint>,
+    /// The drive and headings over the world's robot's (issue #36: `--drive`,
+    /// `--min-turning-radius`, a config's or a sweep's `robot.drive`, ...).
+    pub drive: crate::world::DriveKeys,
 }
 
 impl Default for JobOptions {
@@ -71,6 +74,7 @@ impl Default for JobOptions {
             safety: None,
             cell: None,
             footprint: None,
+            drive: crate::world::DriveKeys::default(),
         }
     }
 }
@@ -140,12 +144,13 @@ pub fn jitter(world: &mut World, d: f64, seed: u64) -> Result<()> {
 pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
     let (mut world, robot, events, is_scenario) = load(input, opts)?;
     let mut warnings = world.warnings();
-    let (drive, params) = controller(&robot, world.spec.cell, opts, &mut warnings);
+    let (vehicle, params) = controller(&robot, world.spec.cell, opts, &mut warnings);
+    let drive = vehicle.drive.clone();
     // The run's goal is the world's (or --goal), never merely a given path's last point.
     let goal = world.spec.goal;
     let config = opts.config.clone();
     let mut hook = ScenarioHook::new(&events, config, opts.replan, goal, robot.clone());
-    hook.enable_sensing(&world, params.desired_speed, drive.max_wheel_accel)
+    hook.enable_sensing(&world, params.desired_speed, vehicle.top_accel())
         .map_err(|e| e.in_file(input))?;
     // Events at t = 0 happen before planning, unless they land on the robot (where a given
     // path puts it: its first point).
@@ -169,13 +174,13 @@ pub fn run(input: &Path, opts: &JobOptions) -> Result<JobResult> {
         sim_cfg.goal = Some((goal, params.goal_tolerance));
     }
     let outcome = plan.found.then(|| {
-        let mut controller = PurePursuit::new(plan.path.points.clone(), params.clone());
-        let vehicle = sim::Vehicle::from_spec(&robot, world.spec.cell);
+        // The follower of the robot's drive: pure pursuit, or the holonomic one for omni.
+        let mut controller = vehicle.follower(plan.path.points.clone(), params.clone());
         let outcome = sim::run_vehicle(
             &mut world,
             &plan.path.points,
             vehicle,
-            &mut controller,
+            controller.as_mut(),
             &sim_cfg,
             params.desired_speed,
             Some(&mut hook),
@@ -240,6 +245,9 @@ fn load(input: &Path, opts: &JobOptions) -> Result<Loaded> {
         }
         robot = robot.with_footprint(fp.clone());
     }
+    opts.drive
+        .apply_to(&mut robot)
+        .map_err(|e| crate::world::drive_key_error(&e).in_file(input))?;
     if let Some(c) = opts.cell {
         world.set_cell(c).map_err(|e| e.in_file(input))?;
     }
@@ -278,37 +286,38 @@ fn load(input: &Path, opts: &JobOptions) -> Result<Loaded> {
     Ok((world, robot, events, is_scenario))
 }
 
-/// The drive and the pure-pursuit tuning of the run's `robot` on a world of planning cell
-/// `cell` (a point robot's scale): the robot's own, with the options' lookahead, cruise
-/// speed (capped at the top wheel speed, with a warning) and goal tolerance.
+/// The robot (its drive) and the controller's tuning of the run's `robot` on a world of
+/// planning cell `cell` (a point robot's scale): the robot's own defaults for its drive
+/// ([`sim::Vehicle::controller_params`]: a footprint robot turning at corners, a car's
+/// turning radius), with the options' lookahead, cruise speed (capped at the top speed,
+/// a differential drive's top wheel speed, with a warning) and goal tolerance.
 fn controller(
     robot: &RobotSpec,
     cell: f64,
     opts: &JobOptions,
     warnings: &mut Vec<String>,
-) -> (DiffDrive, PurePursuitParams) {
-    let drive = DiffDrive::from_spec(robot, cell);
-    let scale = sim::robot::scale(robot, cell);
-    let mut params = PurePursuitParams::scaled(scale, drive.max_wheel_speed);
-    if robot.footprint.is_some() {
-        // A footprint robot drives its plan's motions: straight, turning in place at corners.
-        params.rotate_at_corners_deg = Some(crate::sim::FOOTPRINT_CORNER_DEG);
-    }
+) -> (sim::Vehicle, PurePursuitParams) {
+    let vehicle = sim::Vehicle::from_spec(robot, cell);
+    let mut params = vehicle.controller_params();
     params.fixed_lookahead = opts.lookahead;
     if let Some(v) = opts.cruise_speed {
-        if v > drive.max_wheel_speed {
+        let top = vehicle.top_speed();
+        if v > top {
+            let what = match vehicle.model {
+                sim::DriveModel::Diff => "top wheel speed",
+                _ => "top speed",
+            };
             warnings.push(format!(
-                "--cruise-speed {v} is above the robot's top wheel speed {}: it cruises at {}",
-                drive.max_wheel_speed, drive.max_wheel_speed
+                "--cruise-speed {v} is above the robot's {what} {top}: it cruises at {top}"
             ));
         }
-        params.desired_speed = v.min(drive.max_wheel_speed);
+        params.desired_speed = v.min(top);
         params.min_speed = 0.15 * params.desired_speed;
     }
     if let Some(g) = opts.goal_tolerance {
         params.goal_tolerance = g;
     }
-    (drive, params)
+    (vehicle, params)
 }
 
 /// The path to drive: the given one (reported as `given`, on the grid grown for `robot`),

@@ -1,8 +1,10 @@
-//! Path-following control: a small [`Controller`] trait and a Regulated Pure Pursuit
-//! controller after Nav2's `nav2_regulated_pure_pursuit_controller`.
+//! Path-following control: a small [`Controller`] trait, a Regulated Pure Pursuit
+//! controller after Nav2's `nav2_regulated_pure_pursuit_controller` (for a differential
+//! drive, and with [`PurePursuitParams::min_turning_radius`] for a car, reversing at the
+//! path's cusps where it may), and [`HolonomicPursuit`] for an omnidirectional base.
 //!
 //! The controller sees only a [`RobotState`] (pose, speed, clearance) and returns a
-//! [`Command`] (v, ω), so it is tested without rapier.
+//! [`Command`] (v, vy, ω), so it is tested without rapier.
 
 use serde::Serialize;
 
@@ -17,17 +19,22 @@ pub struct RobotState {
     pub heading: f64,
     /// Current forward speed.
     pub v: f64,
+    /// Current sideways speed (robot frame, left positive): an omnidirectional base's.
+    pub vy: f64,
     /// Distance from the robot's edge to the nearest obstacle (centre clearance - radius).
     pub margin: f64,
 }
 
-/// Forward speed and turn rate.
+/// Forward speed, turn rate and (for an omnidirectional base) sideways speed.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Command {
     /// Forward speed, world units per second.
     pub v: f64,
     /// Turn rate, radians per second, counter-clockwise positive.
     pub omega: f64,
+    /// Sideways speed, robot frame, left positive, world units per second (0 but for an
+    /// omnidirectional base).
+    pub vy: f64,
 }
 
 /// A path follower: turns the robot's state into a (v, ω) command each step and keeps track of
@@ -80,6 +87,22 @@ pub struct PurePursuitParams {
     /// default (5 degrees) for a robot with a footprint, whose plan is checked for exactly
     /// these motions.
     pub rotate_at_corners_deg: Option<f64>,
+    /// A car's tightest turning radius (issue #36): then the robot never turns in place
+    /// (neither `rotate_threshold` nor `rotate_at_corners_deg` applies), the pursuit's
+    /// curvature is cut to ±1 / it, and the lookahead is never shorter than it (see
+    /// [`PurePursuit::lookahead`]). `None`: a robot that turns in place.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_turning_radius: Option<f64>,
+    /// With `min_turning_radius`: the car may drive backwards, so the path is split at its
+    /// cusps (a segment turning by more than 90 degrees from the one before) and each piece
+    /// is driven forward or backward in turn, stopping at each cusp.
+    #[serde(skip_serializing_if = "is_false")]
+    pub reverse: bool,
+}
+
+/// serde's test for a `false` flag left out of the JSON.
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 impl PurePursuitParams {
@@ -104,6 +127,8 @@ impl PurePursuitParams {
             rotate_speed: (v / s).min(std::f64::consts::PI),
             goal_tolerance: 0.5 * s,
             rotate_at_corners_deg: None,
+            min_turning_radius: None,
+            reverse: false,
         }
     }
 
@@ -132,6 +157,16 @@ pub struct PurePursuit {
     passed: usize,
     /// Turning in place at the next corner.
     turning: bool,
+    /// The last point of each piece the path is driven in (indices into `path`): a car
+    /// that may reverse has one piece from cusp to cusp, every other robot one piece.
+    ends: Vec<usize>,
+    /// The piece being driven.
+    piece: usize,
+    /// Whether the first piece is driven backwards (the pieces alternate after it): decided
+    /// at the first command, from the robot's heading.
+    first_backward: Option<bool>,
+    /// Stopped (or stopping) at the end of the piece before driving the next one.
+    stopping: bool,
 }
 
 impl PurePursuit {
@@ -146,9 +181,17 @@ impl PurePursuit {
             arc.push(s);
         }
         let corners = match params.rotate_at_corners_deg {
-            Some(limit) => corners_of(&path, limit.to_radians()),
-            None => Vec::new(),
+            // A car turns in place nowhere.
+            Some(limit) if params.min_turning_radius.is_none() => {
+                corners_of(&path, limit.to_radians())
+            }
+            _ => Vec::new(),
         };
+        let mut ends = match params.min_turning_radius {
+            Some(_) if params.reverse => corners_of(&path, std::f64::consts::FRAC_PI_2),
+            _ => Vec::new(),
+        };
+        ends.push(path.len().saturating_sub(1));
         PurePursuit {
             path,
             arc,
@@ -159,6 +202,10 @@ impl PurePursuit {
             corners,
             passed: 0,
             turning: false,
+            ends,
+            piece: 0,
+            first_backward: None,
+            stopping: false,
         }
     }
 
@@ -182,6 +229,7 @@ impl PurePursuit {
                 return Err(Command {
                     v: 0.0,
                     omega: w * err.signum(),
+                    vy: 0.0,
                 });
             }
             self.turning = false;
@@ -239,8 +287,10 @@ impl PurePursuit {
                 .max_lookahead
                 .max(self.params.fixed_lookahead.unwrap_or(0.0));
         let horizon = self.arc[self.segment] + reach;
-        let mut end = (self.segment + 8).min(n - 1);
-        while end < n - 1 && self.arc[end] <= horizon {
+        // Never past the piece's end: a cusp is reached before the next piece counts.
+        let last = self.ends[self.piece];
+        let mut end = (self.segment + 8).min(last);
+        while end < last && self.arc[end] <= horizon {
             end += 1;
         }
         for i in self.segment..end {
@@ -260,16 +310,141 @@ impl PurePursuit {
         self.progress = self.progress.max(best.2);
     }
 
-    /// Lookahead distance for the current speed.
+    /// Lookahead distance for the current speed; for a car, never shorter than its
+    /// minimum turning radius R. Pure pursuit steers onto the arc through the lookahead
+    /// point, of curvature 2·sin(α)/L for a bearing α: a lookahead L < R asks for more than
+    /// the car's 1/R as soon as the heading is off by asin(L / 2R), and a car that cannot
+    /// turn onto its carrot circles it. With L ≥ R the cut curvature binds only beyond 30
+    /// degrees off (on the path itself, an arc of radius ≥ R is tracked exactly at any L ≤
+    /// 2R); a longer L cuts the path's bends more, so R is the floor, not more.
     pub fn lookahead(&self, v: f64) -> f64 {
         let p = &self.params;
-        p.fixed_lookahead
-            .unwrap_or_else(|| (p.lookahead_time * v.abs()).clamp(p.min_lookahead, p.max_lookahead))
+        let l = p.fixed_lookahead.unwrap_or_else(|| {
+            (p.lookahead_time * v.abs()).clamp(p.min_lookahead, p.max_lookahead)
+        });
+        match p.min_turning_radius {
+            Some(r) => l.max(r),
+            None => l,
+        }
     }
+
+    /// Whether piece `k` is driven backwards (the first as decided, then alternating).
+    fn backward(&self, k: usize) -> bool {
+        self.first_backward.unwrap_or(false) ^ (k % 2 == 1)
+    }
+
+    /// The unit direction of the last segment of some length up to `path[end]` (+x for a
+    /// path of one point).
+    fn direction_into(&self, end: usize) -> Vec2 {
+        (1..=end)
+            .rev()
+            .map(|i| self.path[i] - self.path[i - 1])
+            .find(|d| d.length_squared() > 1e-24)
+            .map_or(Vec2::X, Vec2::normalize)
+    }
+
+    /// The car's command ([`PurePursuitParams::min_turning_radius`]): pure pursuit of the
+    /// current piece, forward or backward (on the flipped heading, v < 0), its curvature
+    /// within ±1/R and the lookahead at least R; at a piece's end (within the corner
+    /// tolerance, or abreast of it) a stop, then the next piece the other way.
+    fn car_command(&mut self, st: &RobotState) -> Command {
+        let prm = self.params.clone();
+        let r_min = prm.min_turning_radius.unwrap_or(0.0).max(1e-9);
+        let n = self.path.len();
+        let goal = self.path[n - 1];
+        let last = self.piece + 1 == self.ends.len();
+        if self.reached || (last && st.position.distance(goal) <= prm.goal_tolerance) {
+            self.reached = true;
+            return Command::default();
+        }
+        if self.first_backward.is_none() {
+            // Forward when the first segment points within 90 degrees of the heading.
+            let d = self.path.get(1).map_or(Vec2::ZERO, |p| *p - self.path[0]);
+            let h = Vec2::new(st.heading.cos(), st.heading.sin());
+            self.first_backward = Some(prm.reverse && d.dot(h) < 0.0);
+        }
+        self.update_progress(st.position);
+        let end = self.ends[self.piece];
+        let (at, s_end, along) = (self.path[end], self.arc[end], self.direction_into(end));
+        if !last {
+            let passed = self.progress >= s_end - prm.corner_tolerance()
+                && (st.position - at).dot(along) >= 0.0;
+            if self.stopping || passed || st.position.distance(at) <= prm.corner_tolerance() {
+                self.stopping = true;
+                if st.v.abs() > 1e-3 * prm.desired_speed {
+                    return Command::default();
+                }
+                self.stopping = false;
+                self.piece += 1;
+                self.segment = end;
+                self.progress = self.progress.max(s_end);
+                return self.car_command(st);
+            }
+        }
+        let l = self.lookahead(st.v.abs().max(prm.min_speed));
+        // Past the piece's end the carrot goes on along its last segment, so that the
+        // lookahead keeps its length up to the cusp (or the goal).
+        let carrot = if self.progress + l <= s_end {
+            self.point_at(self.progress + l)
+        } else {
+            at + along * (self.progress + l - s_end)
+        };
+        let back = self.backward(self.piece);
+        let heading = if back {
+            st.heading + std::f64::consts::PI
+        } else {
+            st.heading
+        };
+        let d = carrot - st.position;
+        let (sin, cos) = heading.sin_cos();
+        let (x, y) = (cos * d.x + sin * d.y, -sin * d.x + cos * d.y);
+        let kappa = if x < 0.0 {
+            // Behind: at full lock toward it (2y / L² is 0 for a carrot right behind, which
+            // a car would drive away from).
+            if y < 0.0 { -1.0 / r_min } else { 1.0 / r_min }
+        } else {
+            (2.0 * y / (x * x + y * y).max(1e-9)).clamp(-1.0 / r_min, 1.0 / r_min)
+        };
+        let mut v = regulated(&prm, kappa, st.margin);
+        let remaining = (s_end - self.progress).max(st.position.distance(at));
+        if remaining < prm.approach_distance {
+            v = v
+                .min(prm.desired_speed * (remaining / prm.approach_distance))
+                .max(0.05 * prm.desired_speed);
+        }
+        // Backwards the yaw rate is that of the flipped heading driven forwards.
+        Command {
+            v: if back { -v } else { v },
+            omega: v * kappa,
+            vy: 0.0,
+        }
+    }
+}
+
+/// The regulated cruise speed for a pursuit of curvature `kappa` with `margin` to the
+/// nearest obstacle: slower on turns tighter than `regulated_min_radius` and near
+/// obstacles, never below `min_speed`.
+fn regulated(prm: &PurePursuitParams, kappa: f64, margin: f64) -> f64 {
+    let mut v = prm.desired_speed;
+    // Curvature regulation.
+    if kappa.abs() > 1e-6 {
+        let radius = 1.0 / kappa.abs();
+        if radius < prm.regulated_min_radius {
+            v *= radius / prm.regulated_min_radius;
+        }
+    }
+    // Proximity regulation.
+    if margin < prm.slow_margin {
+        v *= (margin / prm.slow_margin).max(0.0);
+    }
+    v.max(prm.min_speed)
 }
 
 impl Controller for PurePursuit {
     fn command(&mut self, st: &RobotState) -> Command {
+        if self.params.min_turning_radius.is_some() {
+            return self.car_command(st);
+        }
         let prm = self.params.clone();
         let goal = *self.path.last().unwrap();
         if self.reached || st.position.distance(goal) <= prm.goal_tolerance {
@@ -298,23 +473,12 @@ impl Controller for PurePursuit {
             return Command {
                 v: 0.0,
                 omega: prm.rotate_speed * angle.signum(),
+                vy: 0.0,
             };
         }
         // κ = 2y / L², ω = vκ.
         let kappa = 2.0 * y / dist2;
-        let mut v = prm.desired_speed;
-        // Curvature regulation.
-        if kappa.abs() > 1e-6 {
-            let radius = 1.0 / kappa.abs();
-            if radius < prm.regulated_min_radius {
-                v *= radius / prm.regulated_min_radius;
-            }
-        }
-        // Proximity regulation.
-        if st.margin < prm.slow_margin {
-            v *= (st.margin / prm.slow_margin).max(0.0);
-        }
-        v = v.max(prm.min_speed);
+        let mut v = regulated(&prm, kappa, st.margin);
         // Approach regulation: slow down on the last stretch (no floor below the final stop).
         // A corner is approached over a quarter of the goal's distance: the robot stops
         // there only to turn.
@@ -336,6 +500,7 @@ impl Controller for PurePursuit {
         Command {
             v,
             omega: v * kappa,
+            vy: 0.0,
         }
     }
 
@@ -358,6 +523,115 @@ impl Controller for PurePursuit {
         let next = self.arc.partition_point(|&a| a <= self.progress);
         out.extend_from_slice(&self.path[next.min(self.path.len())..]);
         out
+    }
+}
+
+/// A holonomic path follower for an omnidirectional base (issue #36): it moves straight
+/// toward the lookahead point in the world frame at the regulated speed (slower near
+/// obstacles and on the approach to the goal, as [`PurePursuit`]), whatever its heading,
+/// and turns the body meanwhile toward the path's direction (or holds a heading, see
+/// [`HolonomicPursuit::holding`]) at most at `rotate_speed`. Its command is (vx, vy, ω) in
+/// the robot's frame.
+pub struct HolonomicPursuit {
+    /// The path, its progress and lookahead, as pure pursuit keeps them.
+    track: PurePursuit,
+    /// The heading to keep; `None`: the direction of the path's segment the robot is on.
+    hold: Option<f64>,
+}
+
+impl HolonomicPursuit {
+    /// Follow `path` from its first point with `params` (their turn-in-place settings
+    /// aside: an omnidirectional base never stops to turn), heading along the path.
+    pub fn new(path: Vec<Vec2>, params: PurePursuitParams) -> Self {
+        let params = PurePursuitParams {
+            rotate_at_corners_deg: None,
+            min_turning_radius: None,
+            ..params
+        };
+        HolonomicPursuit {
+            track: PurePursuit::new(path, params),
+            hold: None,
+        }
+    }
+
+    /// Keep the heading `heading` (radians) all the way instead of turning along the path:
+    /// a base driving sideways.
+    pub fn holding(mut self, heading: f64) -> Self {
+        self.hold = Some(heading);
+        self
+    }
+
+    /// The tuning it drives with.
+    pub fn params(&self) -> &PurePursuitParams {
+        &self.track.params
+    }
+
+    /// The direction of the path where the robot is: its current segment's, or the last
+    /// one of some length before it.
+    fn path_heading(&self) -> Option<f64> {
+        let t = &self.track;
+        let n = t.path.len();
+        let i = (t.segment + 1).min(n.saturating_sub(1));
+        (i > 0).then(|| t.direction_into(i)).map(|d| d.y.atan2(d.x))
+    }
+}
+
+impl Controller for HolonomicPursuit {
+    fn command(&mut self, st: &RobotState) -> Command {
+        let prm = self.track.params.clone();
+        let goal = *self.track.path.last().unwrap();
+        if self.track.reached || st.position.distance(goal) <= prm.goal_tolerance {
+            self.track.reached = true;
+            return Command::default();
+        }
+        self.track.update_progress(st.position);
+        let l = self.track.lookahead(st.v.hypot(st.vy).max(prm.min_speed));
+        let progress = self.track.progress;
+        let carrot = self.track.point_at(progress + l);
+        let mut v = regulated(&prm, 0.0, st.margin);
+        let remaining = (self.track.length() - progress).max(st.position.distance(goal));
+        if remaining < prm.approach_distance {
+            v = v
+                .min(prm.desired_speed * (remaining / prm.approach_distance))
+                .max(0.05 * prm.desired_speed);
+        }
+        let d = carrot - st.position;
+        let world = if d.length() > 1e-9 {
+            d.normalize() * v
+        } else {
+            Vec2::ZERO
+        };
+        let (sin, cos) = st.heading.sin_cos();
+        let omega = match self.hold.or_else(|| self.path_heading()) {
+            // As at a corner: slower as it lines up, so that a step does not overshoot.
+            Some(h) => {
+                let err = crate::world::motion::wrap(h - st.heading);
+                (4.0 * err).clamp(-prm.rotate_speed, prm.rotate_speed)
+            }
+            None => 0.0,
+        };
+        Command {
+            v: cos * world.x + sin * world.y,
+            vy: -sin * world.x + cos * world.y,
+            omega,
+        }
+    }
+
+    fn goal_reached(&self) -> bool {
+        self.track.reached
+    }
+
+    fn progress(&self) -> f64 {
+        self.track.progress
+    }
+
+    fn set_path(&mut self, path: Vec<Vec2>) {
+        let params = self.track.params.clone();
+        self.track = PurePursuit::new(path, params);
+    }
+
+    fn remaining(&self) -> Vec<Vec2> {
+        self.track.remaining()
     }
 }
 
@@ -443,6 +717,7 @@ mod tests {
                 position: p,
                 heading: h,
                 v,
+                vy: 0.0,
                 margin: 100.0,
             });
             v = c.v;
@@ -508,6 +783,7 @@ mod tests {
             position: Vec2::ZERO,
             heading: std::f64::consts::PI,
             v: 0.0,
+            vy: 0.0,
             margin: 10.0,
         });
         assert_eq!(cmd.v, 0.0);
@@ -523,12 +799,14 @@ mod tests {
             position: Vec2::new(10.0, 0.0),
             heading: 0.0,
             v: 4.0,
+            vy: 0.0,
             margin: 10.0,
         });
         let near = c.command(&RobotState {
             position: Vec2::new(10.0, 0.0),
             heading: 0.0,
             v: 4.0,
+            vy: 0.0,
             margin: 0.3,
         });
         assert!((far.v - prm.desired_speed).abs() < 1e-4);
@@ -537,9 +815,328 @@ mod tests {
             position: Vec2::new(99.8, 0.0),
             heading: 0.0,
             v: 1.0,
+            vy: 0.0,
             margin: 10.0,
         });
         assert_eq!(at_goal, Command::default());
         assert!(c.goal_reached());
+    }
+
+    use crate::sim::robot::{Ackermann, CarState, Omni};
+    use crate::world::{CarSpec, OmniSpec};
+    use std::f64::consts::{FRAC_PI_2, PI};
+
+    /// Points every `step` from `a` to `b` (both included).
+    fn line(a: Vec2, b: Vec2, step: f64) -> Vec<Vec2> {
+        let n = (a.distance(b) / step).ceil().max(1.0) as usize;
+        (0..=n).map(|k| a.lerp(b, k as f64 / n as f64)).collect()
+    }
+
+    /// Points every `step` along the arc of `centre` and `radius` from angle `a0` to `a1`.
+    fn arc(centre: Vec2, radius: f64, a0: f64, a1: f64, step: f64) -> Vec<Vec2> {
+        let n = ((a1 - a0).abs() * radius / step).ceil().max(1.0) as usize;
+        (0..=n)
+            .map(|k| {
+                let a = a0 + (a1 - a0) * k as f64 / n as f64;
+                centre + Vec2::new(a.cos(), a.sin()) * radius
+            })
+            .collect()
+    }
+
+    /// `pieces` joined, each joint point once.
+    fn join(pieces: &[Vec<Vec2>]) -> Vec<Vec2> {
+        let mut out: Vec<Vec2> = Vec::new();
+        for p in pieces {
+            let skip = usize::from(out.last().is_some_and(|l| l.distance(p[0]) < 1e-9));
+            out.extend_from_slice(&p[skip..]);
+        }
+        out
+    }
+
+    /// A straight of 5, a quarter turn left of radius 3, a straight of 5: curvature <= 1/3.
+    fn bend() -> Vec<Vec2> {
+        join(&[
+            line(Vec2::ZERO, Vec2::new(5.0, 0.0), 0.05),
+            arc(Vec2::new(5.0, 3.0), 3.0, -FRAC_PI_2, 0.0, 0.05),
+            line(Vec2::new(8.0, 3.0), Vec2::new(8.0, 8.0), 0.05),
+        ])
+    }
+
+    /// Forward 6 along +x, a cusp, then backwards on a quarter arc of radius 3 into (3, -3),
+    /// where the car faces +y.
+    fn parking() -> Vec<Vec2> {
+        join(&[
+            line(Vec2::ZERO, Vec2::new(6.0, 0.0), 0.05),
+            arc(Vec2::new(6.0, -3.0), 3.0, FRAC_PI_2, PI, 0.05),
+        ])
+    }
+
+    /// A car of axle 1 and minimum turning radius 2, scale 0.5; reversing if asked.
+    fn car(reverse: bool) -> (Ackermann, PurePursuitParams) {
+        let spec = CarSpec {
+            reverse,
+            ..CarSpec::with_radius(1.0, 2.0)
+        };
+        let car = Ackermann::from_spec(&spec, 0.5);
+        let mut prm = PurePursuitParams::scaled(0.5, car.max_speed);
+        prm.min_turning_radius = Some(car.min_turning_radius());
+        prm.reverse = reverse;
+        (car, prm)
+    }
+
+    /// One step of a car's trace: position, heading, the command, the car's state after it.
+    type CarStep = (Vec2, f64, Command, CarState);
+
+    /// Drive `car` with `ctrl` from (`p`, `h`) for at most `steps` of `dt`, integrating its
+    /// kinematics as the simulation's body moves (along the heading of the step's start,
+    /// turning at the model's ω), until the goal is reached.
+    fn drive_car(
+        ctrl: &mut dyn Controller,
+        car: &Ackermann,
+        (mut p, mut h): (Vec2, f64),
+        steps: usize,
+        dt: f64,
+    ) -> Vec<CarStep> {
+        let mut s = CarState::default();
+        let mut out = Vec::new();
+        for _ in 0..steps {
+            if ctrl.goal_reached() {
+                break;
+            }
+            let c = ctrl.command(&RobotState {
+                position: p,
+                heading: h,
+                v: s.v,
+                vy: 0.0,
+                margin: 100.0,
+            });
+            s = car.limit(c, s, dt);
+            let b = car.body(s);
+            p += Vec2::new(h.cos(), h.sin()) * b.v * dt;
+            h += b.omega * dt;
+            out.push((p, h, c, s));
+        }
+        out
+    }
+
+    #[test]
+    fn a_car_follows_a_bend_within_its_turning_radius() {
+        let (car, prm) = car(false);
+        let path = bend();
+        let mut c = PurePursuit::new(path.clone(), prm.clone());
+        let trace = drive_car(&mut c, &car, (Vec2::ZERO, 0.0), 4000, 1.0 / 60.0);
+        assert!(c.goal_reached(), "ended at {:?}", trace.last().map(|t| t.0));
+        let end = trace.last().unwrap().0;
+        assert!(end.distance(Vec2::new(8.0, 8.0)) <= prm.goal_tolerance + 1e-9);
+        // Every command: forward, on a curvature within 1 / R (no turn in place).
+        for (_, _, cmd, s) in &trace {
+            if *cmd != Command::default() {
+                assert!(cmd.v > 0.0, "{cmd:?}");
+                assert!(cmd.omega.abs() <= cmd.v / 2.0 + 1e-12, "{cmd:?}");
+            }
+            assert!(s.steer.abs() <= car.max_steer + 1e-12);
+        }
+        // Near the path: the lookahead (2, the radius) cuts the bend's ends by 0.15.
+        let off = trace
+            .iter()
+            .map(|t| dist_to_polyline(t.0, &path))
+            .fold(0.0, f64::max);
+        assert!(off < 0.2, "off the path by {off}");
+    }
+
+    #[test]
+    fn a_car_never_turns_in_place_at_a_sharp_corner() {
+        // An L: a differential drive turns in place at its corner; a car goes round it on
+        // arcs of radius 2, forward throughout.
+        let path = vec![Vec2::ZERO, Vec2::new(10.0, 0.0), Vec2::new(10.0, 10.0)];
+        let (car, prm) = car(false);
+        let mut diff = PurePursuit::new(path.clone(), PurePursuitParams::scaled(0.5, 2.0));
+        let spun = (0..2000).any(|_| {
+            let cmd = diff.command(&RobotState {
+                position: Vec2::new(10.0, 0.0),
+                heading: 0.0,
+                v: 0.0,
+                vy: 0.0,
+                margin: 100.0,
+            });
+            cmd.v == 0.0 && cmd.omega != 0.0
+        });
+        assert!(
+            spun,
+            "the differential drive's pursuit turns in place there"
+        );
+        let mut c = PurePursuit::new(path, prm);
+        let trace = drive_car(&mut c, &car, (Vec2::ZERO, 0.0), 4000, 1.0 / 60.0);
+        assert!(c.goal_reached());
+        let turned = trace.iter().map(|t| t.1).fold(0.0, f64::max);
+        assert!((turned - FRAC_PI_2).abs() < 0.2, "{turned}");
+        assert!(trace.iter().all(|t| t.3.v >= 0.0));
+        assert!(
+            trace
+                .iter()
+                .all(|t| t.2 == Command::default() || t.2.omega.abs() <= t.2.v / 2.0 + 1e-12)
+        );
+    }
+
+    #[test]
+    fn a_car_that_may_reverse_drives_a_cusp_forward_then_backward() {
+        let (car, prm) = car(true);
+        let path = parking();
+        let total = crate::path::polyline_length(&path);
+        let cusp = Vec2::new(6.0, 0.0);
+        let mut c = PurePursuit::new(path.clone(), prm.clone());
+        assert_eq!(c.ends.len(), 2);
+        assert_eq!(path[c.ends[0]], cusp);
+        let mut progress = Vec::new();
+        let mut s = CarState::default();
+        let (mut p, mut h) = (Vec2::ZERO, 0.0);
+        let dt = 1.0 / 60.0;
+        let mut trace = Vec::new();
+        let mut remaining_at_switch = None;
+        for _ in 0..6000 {
+            if c.goal_reached() {
+                break;
+            }
+            let piece = c.piece;
+            let cmd = c.command(&RobotState {
+                position: p,
+                heading: h,
+                v: s.v,
+                vy: 0.0,
+                margin: 100.0,
+            });
+            if piece == 0 && c.piece == 1 {
+                remaining_at_switch = Some((p, c.remaining()));
+            }
+            s = car.limit(cmd, s, dt);
+            let b = car.body(s);
+            p += Vec2::new(h.cos(), h.sin()) * b.v * dt;
+            h += b.omega * dt;
+            progress.push(c.progress());
+            trace.push((p, h, s));
+        }
+        assert!(c.goal_reached(), "ended at {p:?}");
+        assert!(p.distance(Vec2::new(3.0, -3.0)) <= prm.goal_tolerance + 1e-9);
+        // Backed into the spot: facing +y within 10 degrees.
+        assert!((h - FRAC_PI_2).abs() < 10f64.to_radians(), "{h}");
+        // Forward to the cusp, stopped there, then backwards.
+        let first_back = trace.iter().position(|t| t.2.v < 0.0).expect("reversed");
+        assert!(trace[..first_back].iter().all(|t| t.2.v >= 0.0));
+        assert!(trace[first_back..].iter().all(|t| t.2.v <= 0.0));
+        let stop = &trace[first_back - 1];
+        assert_eq!(stop.2.v, 0.0);
+        assert!(stop.0.distance(cusp) < 0.1, "stopped at {:?}", stop.0);
+        // Progress grows through the cusp to the end, and what remains after it starts at it.
+        assert!(progress.windows(2).all(|w| w[1] >= w[0]));
+        assert!(*progress.last().unwrap() > total - prm.goal_tolerance - 0.05);
+        let (at, rest) = remaining_at_switch.expect("switched pieces");
+        // (the new piece's closest point to the robot, stopped just short of the cusp).
+        assert!(at.distance(cusp) <= prm.corner_tolerance() + 1e-9, "{at:?}");
+        assert!(
+            rest[0].distance(cusp) <= prm.corner_tolerance() + 1e-9,
+            "{:?}",
+            rest[0]
+        );
+        assert_eq!(*rest.last().unwrap(), *path.last().unwrap());
+        // Every step within the car's curvature.
+        assert!(
+            trace
+                .iter()
+                .all(|t| t.2.steer.abs() <= car.max_steer + 1e-12)
+        );
+    }
+
+    #[test]
+    fn a_car_facing_away_backs_along_the_first_piece_only_if_it_may() {
+        let path = line(Vec2::ZERO, Vec2::new(8.0, 0.0), 0.05);
+        let (back_car, back) = car(true);
+        let mut c = PurePursuit::new(path.clone(), back);
+        let trace = drive_car(&mut c, &back_car, (Vec2::ZERO, PI), 3000, 1.0 / 60.0);
+        assert!(c.goal_reached());
+        assert!(trace.iter().all(|t| t.3.v <= 0.0) && trace.iter().any(|t| t.3.v < 0.0));
+        assert!(
+            trace.iter().all(|t| (t.1 - PI).abs() < 1e-9),
+            "backed straight"
+        );
+        // Without reverse: forward all the way, round a loop to turn.
+        let (fwd_car, fwd) = car(false);
+        let mut c = PurePursuit::new(path, fwd);
+        let trace = drive_car(&mut c, &fwd_car, (Vec2::ZERO, PI), 6000, 1.0 / 60.0);
+        assert!(c.goal_reached());
+        assert!(trace.iter().all(|t| t.3.v >= 0.0));
+        let swing = trace.iter().map(|t| t.0.y.abs()).fold(0.0, f64::max);
+        assert!(
+            swing > 2.0,
+            "turned round on a loop of radius >= 2: {swing}"
+        );
+    }
+
+    /// Drive an omnidirectional base with `ctrl`, integrating (vx, vy, ω) in the robot frame.
+    fn drive_omni(
+        ctrl: &mut dyn Controller,
+        base: &Omni,
+        (mut p, mut h): (Vec2, f64),
+        steps: usize,
+        dt: f64,
+    ) -> Vec<(Vec2, f64, Command)> {
+        let mut s = Command::default();
+        let mut out = Vec::new();
+        for _ in 0..steps {
+            if ctrl.goal_reached() {
+                break;
+            }
+            let c = ctrl.command(&RobotState {
+                position: p,
+                heading: h,
+                v: s.v,
+                vy: s.vy,
+                margin: 100.0,
+            });
+            s = base.limit(c, s, dt);
+            let (sin, cos) = h.sin_cos();
+            p += Vec2::new(cos * s.v - sin * s.vy, sin * s.v + cos * s.vy) * dt;
+            h += s.omega * dt;
+            out.push((p, h, s));
+        }
+        out
+    }
+
+    #[test]
+    fn an_omni_base_drives_sideways_holding_its_heading() {
+        let base = Omni::from_spec(&OmniSpec::default(), 0.5);
+        let prm = PurePursuitParams::scaled(0.5, base.max_speed);
+        let path = vec![Vec2::ZERO, Vec2::new(0.0, 5.0), Vec2::new(3.0, 5.0)];
+        let mut c = HolonomicPursuit::new(path.clone(), prm.clone()).holding(0.0);
+        let trace = drive_omni(&mut c, &base, (Vec2::ZERO, 0.0), 3000, 1.0 / 60.0);
+        assert!(c.goal_reached());
+        assert!(trace.last().unwrap().0.distance(Vec2::new(3.0, 5.0)) <= prm.goal_tolerance);
+        assert!(trace.iter().all(|t| t.1 == 0.0), "the heading held");
+        // Up the first leg, until the lookahead (at most 2) reaches round the corner, it
+        // moved sideways (vy) only.
+        let up: Vec<_> = trace.iter().filter(|t| t.0.y < 2.9).collect();
+        assert!(up.len() > 30 && up.iter().all(|t| t.2.vy >= 0.0 && t.2.v.abs() < 1e-9));
+        assert!(up.iter().any(|t| t.2.vy > 0.5 * prm.desired_speed));
+        let off = trace
+            .iter()
+            .map(|t| dist_to_polyline(t.0, &path))
+            .fold(0.0, f64::max);
+        // Heading for a lookahead point 1.6 ahead cuts the corner (by 0.50).
+        assert!(off < 0.6, "{off}");
+        // Along the path instead, it turns to face the leg, no faster than rotate_speed.
+        let mut c = HolonomicPursuit::new(path, prm.clone());
+        let trace = drive_omni(&mut c, &base, (Vec2::ZERO, 0.0), 3000, 1.0 / 60.0);
+        assert!(c.goal_reached());
+        let mid = trace.iter().find(|t| t.0.y > 3.5).unwrap();
+        assert!((mid.1 - FRAC_PI_2).abs() < 0.05, "{}", mid.1);
+        assert!(
+            trace
+                .iter()
+                .all(|t| t.2.omega.abs() <= prm.rotate_speed + 1e-12)
+        );
+        assert!(
+            trace
+                .iter()
+                .any(|t| t.2.omega.abs() > 0.5 * prm.rotate_speed)
+        );
     }
 }

@@ -1,10 +1,12 @@
-//! The simulation: a differential-drive robot, a dynamic rapier body, follows a path with a
-//! [`Controller`]; parry checks every step for collisions and clearance.
+//! The simulation: a robot, a dynamic rapier body, follows a path with a [`Controller`];
+//! parry checks every step for collisions and clearance.
 //!
-//! Each step (fixed `dt`): the controller's (v, ω) become wheel speeds within the speed and
-//! acceleration limits ([`DiffDrive::limit`]), the wheel speeds become the body's velocities,
-//! rapier steps (contacts with static colliders push back, as walls do), and then the robot
-//! disc is tested against the static colliders through the query pipeline.
+//! Each step (fixed `dt`): the controller's (v, vy, ω) become the drive's velocities within
+//! its limits ([`DriveModel::step`]: a differential drive's wheel speeds,
+//! [`DiffDrive::limit`]; a car's speed and steering angle; an omnidirectional base's
+//! velocities), those become the body's velocities, rapier steps (contacts with static
+//! colliders push back, as walls do), and then the robot disc is tested against the static
+//! colliders through the query pipeline.
 
 mod control;
 pub mod robot;
@@ -19,9 +21,10 @@ use serde::Serialize;
 use crate::math::{Pose2, Vec2};
 use crate::world::{RobotSpec, World};
 pub use control::{
-    Command, Controller, FOOTPRINT_CORNER_DEG, PurePursuit, PurePursuitParams, RobotState,
+    Command, Controller, FOOTPRINT_CORNER_DEG, HolonomicPursuit, PurePursuit, PurePursuitParams,
+    RobotState,
 };
-pub use robot::DiffDrive;
+pub use robot::{Ackermann, CarState, DiffDrive, DriveModel, DriveState, Omni};
 
 /// [`SimConfig::stall_time`]'s default, seconds.
 pub const DEFAULT_STALL_TIME: f64 = 30.0;
@@ -74,9 +77,10 @@ impl Default for SimConfig {
     }
 }
 
-/// One run of a robot along a path (issue #14): the differential drive and the regulated
-/// pure pursuit from a [`RobotSpec`] (the world's `[robot]` table unless
-/// [`Simulation::with_robot`] gives another) with their defaults (or
+/// One run of a robot along a path (issue #14): its drive (differential, car-like or
+/// omnidirectional, issue #36) and that drive's follower ([`Vehicle::follower`]) from a
+/// [`RobotSpec`] (the world's `[robot]` table unless [`Simulation::with_robot`] gives
+/// another) with their defaults ([`Vehicle::controller_params`], or
 /// [`Simulation::with_controller`]'s), stepped by rapier and checked by parry every step.
 ///
 /// The robot and the controller's settings are values the simulation holds: the world only
@@ -141,21 +145,17 @@ impl<'w> Simulation<'w> {
             return SimOutcome::empty();
         }
         let vehicle = Vehicle::from_spec(&self.robot, self.world.spec.cell);
-        let params = self.controller.unwrap_or_else(|| {
-            let mut p = PurePursuitParams::scaled(vehicle.scale, vehicle.drive.max_wheel_speed);
-            if vehicle.footprint.is_some() {
-                p.rotate_at_corners_deg = Some(control::FOOTPRINT_CORNER_DEG);
-            }
-            p
-        });
+        let params = self
+            .controller
+            .unwrap_or_else(|| vehicle.controller_params());
         let speed = params.desired_speed;
-        let mut controller = PurePursuit::new(self.path.clone(), params);
+        let mut controller = vehicle.follower(self.path.clone(), params);
         let (world, config) = (self.world, &self.config);
         run_vehicle(
             world,
             &self.path,
             vehicle,
-            &mut controller,
+            controller.as_mut(),
             config,
             speed,
             None,
@@ -163,14 +163,19 @@ impl<'w> Simulation<'w> {
     }
 }
 
-/// The robot a run drives, as values (issue #34): its differential drive, the length it
+/// The robot a run drives, as values (issue #34): its drive, the length it
 /// measures progress and stillness in (a tenth of it counts as moving), and its heading at
 /// the start. [`Vehicle::from_spec`] builds one from a [`RobotSpec`]; a run given one never
 /// reads the world's `[robot]` table.
 #[derive(Debug, Clone)]
 pub struct Vehicle {
-    /// Wheels, limits and the disc's radius.
+    /// Wheels, limits and the disc's radius: the differential drive's limits, and the disc
+    /// of every drive (kept whatever the model, as the callers that pass a [`DiffDrive`]
+    /// read it).
     pub drive: DiffDrive,
+    /// How the body moves (issue #36): [`DriveModel::Diff`] (with `drive`'s limits), a
+    /// car, or an omnidirectional base.
+    pub model: DriveModel,
     /// The robot's length scale ([`robot::scale`]): its radius, or the cell for a point.
     pub scale: f64,
     /// Initial heading, degrees counter-clockwise from +x; `None`: along the path's first
@@ -184,9 +189,11 @@ impl Vehicle {
     /// The robot `spec` describes on a world of planning cell `cell` (the scale of a point
     /// robot), its drive's left-out values at their defaults ([`DiffDrive::from_spec`]).
     pub fn from_spec(spec: &RobotSpec, cell: f64) -> Self {
+        let scale = robot::scale(spec, cell);
         Vehicle {
             drive: DiffDrive::from_spec(spec, cell),
-            scale: robot::scale(spec, cell),
+            model: DriveModel::from_spec(spec, scale),
+            scale,
             start_heading_deg: spec.start_heading_deg,
             footprint: spec.footprint.clone(),
         }
@@ -199,6 +206,45 @@ impl Vehicle {
         Vehicle {
             drive: drive.clone(),
             ..Vehicle::from_spec(&world.spec.robot, world.spec.cell)
+        }
+    }
+
+    /// The top speed along the heading (a differential drive's top wheel speed), of which
+    /// the controller cruises at a fraction.
+    pub fn top_speed(&self) -> f64 {
+        self.model.top_speed(&self.drive)
+    }
+
+    /// The top acceleration along the heading (a differential drive's wheel's).
+    pub fn top_accel(&self) -> f64 {
+        self.model.top_accel(&self.drive)
+    }
+
+    /// The controller's defaults for this robot: [`PurePursuitParams::scaled`] to its scale
+    /// and top speed; a footprint robot that turns in place turns at its path's corners (it
+    /// drives the motions its plan was checked for); a car gets its minimum turning radius
+    /// and whether it may reverse.
+    pub fn controller_params(&self) -> PurePursuitParams {
+        let mut p = PurePursuitParams::scaled(self.scale, self.top_speed());
+        match &self.model {
+            DriveModel::Ackermann(car) => {
+                p.min_turning_radius = Some(car.min_turning_radius());
+                p.reverse = car.reverse;
+            }
+            DriveModel::Diff if self.footprint.is_some() => {
+                p.rotate_at_corners_deg = Some(control::FOOTPRINT_CORNER_DEG);
+            }
+            _ => {}
+        }
+        p
+    }
+
+    /// The path follower of this robot's drive with `params`: [`PurePursuit`] for a
+    /// differential drive or a car, [`HolonomicPursuit`] for an omnidirectional base.
+    pub fn follower(&self, path: Vec<Vec2>, params: PurePursuitParams) -> Box<dyn Controller> {
+        match self.model {
+            DriveModel::Omni(_) => Box::new(HolonomicPursuit::new(path, params)),
+            _ => Box::new(PurePursuit::new(path, params)),
         }
     }
 }
@@ -228,6 +274,7 @@ impl SimOutcome {
             contact_events: 0,
             sim_ms: 0.0,
             trajectory: Vec::new(),
+            drive_trace: Vec::new(),
             trajectory_stride: 1,
         }
     }
@@ -270,6 +317,19 @@ pub struct Sample {
     pub omega: f64,
     /// Distance from the robot centre to the nearest obstacle or border.
     pub clearance: f64,
+}
+
+/// What a row of the trajectory says of a drive other than the differential one (issue
+/// #36), kept beside it ([`SimOutcome::drive_trace`]) so that the trajectory's CSV columns
+/// stay as they are.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq, Default)]
+pub struct DriveSample {
+    /// Sideways speed set on the body this step, robot frame, left positive (an
+    /// omnidirectional base's; 0 for the others), world units per second.
+    pub vy: f64,
+    /// A car's steering angle this step, radians (0 for the others): its driven curvature
+    /// is ±tan(steer) / axle_distance.
+    pub steer: f64,
 }
 
 /// Why a run ended (`end_reason` in the JSON).
@@ -342,6 +402,10 @@ pub struct SimOutcome {
     /// [`MAX_TRAJECTORY_SAMPLES`] steps.
     #[serde(skip)]
     pub trajectory: Vec<Sample>,
+    /// The drive's side of each sample of `trajectory`, index for index (not in the JSON):
+    /// the sideways speed and the steering angle.
+    #[serde(skip)]
+    pub drive_trace: Vec<DriveSample>,
     /// 1, or the steps between two kept samples of a run too long to keep every one.
     pub trajectory_stride: usize,
 }
@@ -464,7 +528,9 @@ pub struct Run<'a> {
     max_time: f64,
     t: f64,
     steps: usize,
-    wheels: (f64, f64),
+    /// The drive's state (a differential drive's wheel speeds, a car's speed and steering
+    /// angle, ...).
+    drive_state: DriveState,
     pos: Vec2,
     heading: f64,
     t0: Instant,
@@ -519,6 +585,7 @@ impl<'a> Run<'a> {
             monitor.set_footprint(world, fp.clone(), path[0]);
         }
         monitor.max_samples = cfg.max_trajectory_samples;
+        let drive_state = vehicle.model.rest();
         Run {
             world,
             vehicle,
@@ -535,7 +602,7 @@ impl<'a> Run<'a> {
             max_time,
             t: 0.0,
             steps: 0,
-            wheels: (0.0, 0.0),
+            drive_state,
             pos: start,
             heading: heading0,
             t0,
@@ -589,6 +656,7 @@ impl<'a> Run<'a> {
             position: pos,
             heading,
             v: v_now,
+            vy: robot_vel.dot(Vec2::new(-heading.sin(), heading.cos())),
             margin: match self.monitor.footprint {
                 Some(_) => self.monitor.clearance,
                 None => self.monitor.clearance - self.vehicle.drive.radius,
@@ -602,19 +670,35 @@ impl<'a> Run<'a> {
             None => f64::INFINITY,
         };
         let mut cmd = self.controller.command(&state);
-        if cmd.v > cap {
-            // Slowing down on a curve keeps its radius.
-            let f = if cmd.v > 0.0 { cap / cmd.v } else { 0.0 };
-            cmd.v = cap;
+        // The speed over the ground: a car's backwards, an omnidirectional base's sideways
+        // too (for a differential drive, v >= 0 and vy = 0: cmd.v itself).
+        let speed = cmd.v.hypot(cmd.vy);
+        if speed > cap {
+            // Slowing down on a curve keeps its radius (and a sideways motion its direction).
+            let f = if speed > 0.0 { cap / speed } else { 0.0 };
+            cmd.v = if cmd.vy == 0.0 {
+                cap * cmd.v.signum()
+            } else {
+                cmd.v * f
+            };
+            cmd.vy *= f;
             cmd.omega *= f;
         }
         if !self.world.movers.is_empty() {
             self.world.move_movers(t + cfg.dt);
         }
-        self.wheels = self.vehicle.drive.limit(cmd, self.wheels, cfg.dt);
-        let c = self.vehicle.drive.body(self.wheels);
+        let c = self
+            .vehicle
+            .model
+            .step(&self.vehicle.drive, cmd, &mut self.drive_state, cfg.dt);
+        let (sin, cos) = heading.sin_cos();
+        let linvel = if c.vy == 0.0 {
+            Vec2::new(heading.cos(), heading.sin()) * c.v
+        } else {
+            Vec2::new(cos * c.v - sin * c.vy, sin * c.v + cos * c.vy)
+        };
         let rb = &mut self.world.physics.bodies[self.body];
-        rb.set_linvel(Vec2::new(heading.cos(), heading.sin()) * c.v, true);
+        rb.set_linvel(linvel, true);
         rb.set_angvel(c.omega, true);
         self.world.physics.step_with_events(&(), &self.events);
         self.steps += 1;
@@ -637,7 +721,7 @@ impl<'a> Run<'a> {
             (pos, self.pos),
             self.heading,
             (t, self.t),
-            c,
+            (c, self.drive_state.steer()),
             self.controller.progress(),
             self.vehicle.scale,
             vel,
@@ -787,8 +871,10 @@ struct Monitor {
     stride: usize,
     since_kept: usize,
     max_samples: usize,
+    /// The drive's side of each kept sample ([`DriveSample`]), index for index.
+    drive_trace: Vec<DriveSample>,
     /// The last sample, when the stride skipped it: the trajectory still ends at the end.
-    skipped: Option<Sample>,
+    skipped: Option<(Sample, DriveSample)>,
     /// Where the robot was when it last moved a tenth of its scale, and when (for
     /// [`EndReason::Stalled`]).
     moved_from: Vec2,
@@ -825,6 +911,11 @@ impl Monitor {
             distance: 0.0,
             tracked: path.to_vec(),
             trajectory,
+            drive_trace: {
+                let mut d = Vec::with_capacity(capacity);
+                d.push(DriveSample::default());
+                d
+            },
             stride: 1,
             since_kept: 0,
             max_samples: MAX_TRAJECTORY_SAMPLES,
@@ -846,12 +937,12 @@ impl Monitor {
         self.footprint = Some((fp, shape));
     }
 
-    /// Keep `sample`, every `stride`-th step's; when the trajectory is full, every other
-    /// sample kept so far is dropped and the stride doubles.
-    fn keep(&mut self, sample: Sample) {
+    /// Keep `sample` (and the drive's side of it), every `stride`-th step's; when the
+    /// trajectory is full, every other sample kept so far is dropped and the stride doubles.
+    fn keep(&mut self, sample: Sample, drive: DriveSample) {
         self.since_kept += 1;
         if self.since_kept < self.stride {
-            self.skipped = Some(sample);
+            self.skipped = Some((sample, drive));
             return;
         }
         self.since_kept = 0;
@@ -863,9 +954,15 @@ impl Monitor {
                 k += 1;
                 k % 2 == 1
             });
+            let mut k = 0;
+            self.drive_trace.retain(|_| {
+                k += 1;
+                k % 2 == 1
+            });
             self.stride *= 2;
         }
         self.trajectory.push(sample);
+        self.drive_trace.push(drive);
     }
 
     /// After the world changed under the robot (a scenario's event): a new collision?
@@ -889,7 +986,7 @@ impl Monitor {
         (prev, pos): (Vec2, Vec2),
         heading: f64,
         (t0, t): (f64, f64),
-        cmd: control::Command,
+        (cmd, steer): (control::Command, f64),
         progress: f64,
         scale: f64,
         vel: Vec2,
@@ -905,15 +1002,18 @@ impl Monitor {
         if pos.distance(self.moved_from) > 0.1 * scale {
             (self.moved_from, self.moved_t) = (pos, t);
         }
-        self.keep(Sample {
-            t,
-            x: pos.x,
-            y: pos.y,
-            heading,
-            v: cmd.v,
-            omega: cmd.omega,
-            clearance: self.clearance,
-        });
+        self.keep(
+            Sample {
+                t,
+                x: pos.x,
+                y: pos.y,
+                heading,
+                v: cmd.v,
+                omega: cmd.omega,
+                clearance: self.clearance,
+            },
+            DriveSample { vy: cmd.vy, steer },
+        );
         new_collision
     }
 
@@ -1007,8 +1107,13 @@ impl Monitor {
             sim_ms,
             trajectory: {
                 let mut t = self.trajectory;
-                t.extend(self.skipped);
+                t.extend(self.skipped.map(|s| s.0));
                 t
+            },
+            drive_trace: {
+                let mut d = self.drive_trace;
+                d.extend(self.skipped.map(|s| s.1));
+                d
             },
             trajectory_stride: self.stride,
         }
