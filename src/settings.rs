@@ -110,6 +110,25 @@ pub struct RobotSettings {
     pub footprint: Option<Outline>,
     /// Nav2's `footprint_padding`: each corner moved out by this in x and y.
     pub footprint_padding: Option<f64>,
+    /// Issue #36: the drive, `diff`, `ackermann` or `omni`, and its keys (the world file's
+    /// `[robot]` keys of the same names, read by [`crate::world::DriveKeys::apply`]).
+    #[serde(with = "by_name")]
+    pub drive: Option<crate::world::DriveKind>,
+    pub axle_distance: Option<f64>,
+    pub max_steer_deg: Option<f64>,
+    pub min_turning_radius: Option<f64>,
+    pub steer_rate_deg: Option<f64>,
+    pub max_speed: Option<f64>,
+    pub max_accel: Option<f64>,
+    pub reverse: Option<bool>,
+    #[serde(with = "by_name")]
+    pub steer_axle: Option<crate::world::SteerAxle>,
+    pub max_lateral_speed: Option<f64>,
+    pub max_turn_rate_deg: Option<f64>,
+    /// Degrees counter-clockwise from +x.
+    pub start_heading_deg: Option<f64>,
+    /// Degrees counter-clockwise from +x; a car's plan ends facing it.
+    pub goal_heading_deg: Option<f64>,
 }
 
 /// A footprint's corners as given (`robot.footprint`), before the polygon is checked: a
@@ -232,7 +251,20 @@ layered!(RobotSettings {
     safety,
     cell,
     footprint,
-    footprint_padding
+    footprint_padding,
+    drive,
+    axle_distance,
+    max_steer_deg,
+    min_turning_radius,
+    steer_rate_deg,
+    max_speed,
+    max_accel,
+    reverse,
+    steer_axle,
+    max_lateral_speed,
+    max_turn_rate_deg,
+    start_heading_deg,
+    goal_heading_deg,
 });
 layered!(ControllerSettings {
     lookahead,
@@ -336,6 +368,19 @@ pub const KEYS: &[(&str, &[(&str, Kind)])] = &[
             ("cell", Number),
             ("footprint", Kind::Outline),
             ("footprint_padding", Number),
+            ("drive", Name),
+            ("axle_distance", Number),
+            ("max_steer_deg", Number),
+            ("min_turning_radius", Number),
+            ("steer_rate_deg", Number),
+            ("max_speed", Number),
+            ("max_accel", Number),
+            ("reverse", Bool),
+            ("steer_axle", Name),
+            ("max_lateral_speed", Number),
+            ("max_turn_rate_deg", Number),
+            ("start_heading_deg", Number),
+            ("goal_heading_deg", Number),
         ],
     ),
     (
@@ -372,6 +417,8 @@ pub fn names_of(key: &str) -> Vec<&'static str> {
         "area" => names::<AreaShape>(),
         "heuristic" => names::<Heuristic>(),
         "replan" => names::<Replan>(),
+        "drive" => names::<crate::world::DriveKind>(),
+        "steer_axle" => names::<crate::world::SteerAxle>(),
         _ => Vec::new(),
     }
 }
@@ -394,6 +441,13 @@ impl Settings {
                 }
                 if o.footprint.is_some() && o.radius.is_none() {
                     under.radius = None;
+                }
+                // A car's turning is one of two keys: a layer's drops the other under it.
+                if o.max_steer_deg.is_some() {
+                    under.min_turning_radius = None;
+                }
+                if o.min_turning_radius.is_some() {
+                    under.max_steer_deg = None;
                 }
                 under.overlay(o)
             },
@@ -507,11 +561,32 @@ impl Settings {
             safety: self.robot.safety,
             cell: self.robot.cell,
             footprint: self.robot.footprint()?,
+            drive: self.robot.drive_keys(),
         })
     }
 }
 
 impl RobotSettings {
+    /// The headings and drive keys these settings give (issue #36), as the world file's
+    /// `[robot]` gives them ([`crate::world::DriveKeys::apply_to`]).
+    pub fn drive_keys(&self) -> crate::world::DriveKeys {
+        crate::world::DriveKeys {
+            drive: self.drive,
+            axle_distance: self.axle_distance,
+            max_steer_deg: self.max_steer_deg,
+            min_turning_radius: self.min_turning_radius,
+            steer_rate_deg: self.steer_rate_deg,
+            max_speed: self.max_speed,
+            max_accel: self.max_accel,
+            reverse: self.reverse,
+            steer_axle: self.steer_axle,
+            max_lateral_speed: self.max_lateral_speed,
+            max_turn_rate_deg: self.max_turn_rate_deg,
+            start_heading_deg: self.start_heading_deg,
+            goal_heading_deg: self.goal_heading_deg,
+        }
+    }
+
     /// The footprint these settings give, padded and checked (`None`: the robot is the
     /// world's, or the disc `radius` gives). Refused: a radius and a footprint together, a
     /// padding without a footprint, a footprint that is no simple polygon; the messages name
@@ -642,9 +717,12 @@ mod tests {
                 assert!(!names_of(key).is_empty() || kind != Name, "{path}");
             }
         }
-        // The footprint, set after the radius, replaced it (one shape per robot).
+        // The footprint, set after the radius, replaced it (one shape per robot); the
+        // turning radius, the steering angle (a car turns by one of the two).
         assert_eq!(all.robot.radius, None);
         all.robot.radius = Some(0.5);
+        assert_eq!(all.robot.max_steer_deg, None);
+        all.robot.max_steer_deg = Some(30.0);
         let v = serde_json::to_value(&all).unwrap();
         for (section, keys) in v.as_object().unwrap() {
             for (key, value) in keys.as_object().unwrap() {

@@ -140,6 +140,19 @@ pub struct PlanFlags {
     /// [default: 0].
     #[arg(long, value_name = "D", help_heading = "Robot")]
     pub footprint_padding: Option<f64>,
+    /// The robot's drive: `ackermann` (car-like: no turn in place, paths of bounded
+    /// curvature; its keys in the world file's [robot] or a --config's), `omni` or `diff`
+    /// [default: the world's].
+    #[arg(long, value_parser = super::named::<antnav::world::DriveKind>(), help_heading = "Robot")]
+    pub drive: Option<antnav::world::DriveKind>,
+    /// A car's minimum turning radius (robot.min_turning_radius; with --drive ackermann, or
+    /// a car-like world) [default: the world's car's].
+    #[arg(long, value_name = "R", help_heading = "Robot")]
+    pub min_turning_radius: Option<f64>,
+    /// A car may reverse (robot.reverse): its plans may hold reversals [default: the
+    /// world's car's].
+    #[arg(long, help_heading = "Robot")]
+    pub reverse: bool,
     /// The `--config` file's settings, under these flags (filled in after parsing).
     #[arg(skip)]
     pub file: Settings,
@@ -227,6 +240,7 @@ pub fn draw(
     scene.grid = Some(grid);
     scene.paper_layers = flags.layers == Some(Layers::Paper);
     scene.path = &report.path.points;
+    scene.poses = &report.poses;
     if report.algo == "given" {
         scene.path_label = "given path".into();
     }
@@ -323,6 +337,9 @@ impl PlanFlags {
         if let Some(fp) = footprint {
             robot = robot.with_footprint(fp);
         }
+        r.drive_keys()
+            .apply_to(&mut robot)
+            .map_err(|e| antnav::world::drive_key_error(&e))?;
         if let Some(c) = r.cell {
             world.set_cell(c)?;
         }
@@ -350,6 +367,8 @@ impl PlanFlags {
         let r = &mut s.robot;
         (r.radius, r.safety, r.cell) = (self.radius, self.safety, self.cell);
         (r.footprint, r.footprint_padding) = (self.footprint.clone(), self.footprint_padding);
+        (r.drive, r.min_turning_radius) = (self.drive, self.min_turning_radius);
+        r.reverse = self.reverse.then_some(true);
         s
     }
 
@@ -532,6 +551,33 @@ pub fn plan_clearance_text(r: &PlanReport, u: &str) -> String {
     }
 }
 
+/// A car's plan in a line (issue #36): its turning radius, the largest curvature and where,
+/// the reversals and the stage.
+pub fn car_text(d: &antnav::planner::car::DriveReport, u: &str) -> String {
+    let at = d
+        .max_curvature_at
+        .map(|[x, y]| format!(" from ({x:.2}, {y:.2})"))
+        .unwrap_or_default();
+    let rev = match d.reversals.as_slice() {
+        [] if d.reverse => "no reversal".to_string(),
+        [] => "forwards only".to_string(),
+        [p] => format!("1 reversal at ({:.2}, {:.2})", p[0], p[1]),
+        ps => format!(
+            "{} reversals, the first at ({:.2}, {:.2})",
+            ps.len(),
+            ps[0][0],
+            ps[0][1]
+        ),
+    };
+    format!(
+        "min turning radius {:.3}{u}, largest curvature {:.3}{at}, {rev}; {} stage, {} arcs",
+        d.min_turning_radius,
+        d.max_curvature.unwrap_or(f64::NAN),
+        d.stage.unwrap_or("no"),
+        d.pieces
+    )
+}
+
 pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
     let u = super::unit(r.units.as_deref());
     outln!("antnav plan: {} ({})", r.world, path.display());
@@ -572,6 +618,9 @@ pub fn print_summary(path: &std::path::Path, r: &PlanReport) {
             r.path.points.len(),
             plan_clearance_text(r, &u)
         );
+        if let Some(d) = &r.drive {
+            outln!("  car      {}", car_text(d, &u));
+        }
         if let Some(it) = first {
             outln!("  best     first reached at iteration {it}");
         }

@@ -19,7 +19,8 @@
 //! A car path is never returned unchecked: where neither stage gives a clear path the plan
 //! says "no path found" (undecided), not a path the robot cannot drive.
 //!
-//! The path is written as points on the arcs, at most [`sample_step`] apart; each arc is
+//! The path is written as points on the arcs: the ends of each straight, and along each
+//! turn at most [`sample_step`] apart; each arc is
 //! checked with the margin grown by twice the chords' sagitta, so the polyline through the
 //! points keeps `safety` too (the chords stay within the sagitta of the arcs, and a pose
 //! on a chord within that of the arc's pose of the same heading).
@@ -121,14 +122,19 @@ impl CarPath {
         best
     }
 
-    /// Poses along it at most `step` apart (each arc's ends included once).
+    /// Poses along it: each straight's ends, and along each turn at most `step` apart (each
+    /// piece's ends included once).
     pub fn sample(&self, step: f64) -> Vec<Pose> {
         let mut out: Vec<Pose> = Vec::new();
         for a in &self.pieces {
             if out.is_empty() {
                 out.push(a.from);
             }
-            let n = (a.length.abs() / step).ceil().max(1.0) as usize;
+            let n = if a.curvature == 0.0 {
+                1
+            } else {
+                (a.length.abs() / step).ceil().max(1.0) as usize
+            };
             for k in 1..=n {
                 out.push(a.at(k as f64 / n as f64));
             }
@@ -148,10 +154,10 @@ fn piece_cost(a: &Arc) -> f64 {
     c
 }
 
-/// The sample spacing of a car path of turning radius `radius` on a world of cell `cell`:
-/// a tenth of the cell, and at most 2 degrees of turning.
+/// The spacing of a car path's points along its turns of radius `radius`: 2 degrees of
+/// turning (the chords then stray 1.5e-4 R from the arc), at most a cell `cell`.
 pub fn sample_step(radius: f64, cell: f64) -> f64 {
-    (0.1 * cell).min(radius * 2f64.to_radians()).max(1e-6)
+    cell.min(radius * 2f64.to_radians()).max(1e-6)
 }
 
 /// The shortest ways from `from` to `to` with turning radius `radius`, cheapest first

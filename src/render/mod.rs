@@ -77,6 +77,10 @@ pub struct Scene<'a> {
     pub best_walk: Option<&'a Walk>,
     /// The final path, world coordinates (drawn wide and pale under a `track`).
     pub path: &'a [Vec2],
+    /// The plan's poses `[x, y, yaw]`, one per point of `path` (the report's `poses`): a
+    /// car's headings, backwards where it reverses; empty: the heading rule
+    /// ([`poses_of`](crate::world::motion::poses_of)).
+    pub poses: &'a [[f64; 3]],
     /// Start (marked A), world coordinates.
     pub start: Vec2,
     /// Goal (marked B), world coordinates.
@@ -111,6 +115,7 @@ impl<'a> Scene<'a> {
             walks: &[],
             best_walk: None,
             path: &[],
+            poses: &[],
             start: world.spec.start,
             goal: world.spec.goal,
             track: &[],
@@ -625,9 +630,24 @@ fn plan_footprints(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Res
     if scene.path.len() < 2 || !scene.track.is_empty() {
         return Ok(());
     }
-    let poses = crate::world::motion::poses_of(scene.path, None);
+    let given = scene.poses.len() == scene.path.len();
+    let poses: Vec<crate::world::motion::Pose> = if given {
+        scene
+            .poses
+            .iter()
+            .map(|&[x, y, yaw]| crate::world::motion::Pose::new(Vec2::new(x, y), yaw))
+            .collect()
+    } else {
+        crate::world::motion::poses_of(scene.path, None)
+    };
     let shown: Vec<&crate::world::motion::Pose> = if poses.len() <= MAX_PLAN_FOOTPRINTS {
         poses.iter().collect()
+    } else if given {
+        // A car's dense poses: evenly along them, the goal's included.
+        let step = poses.len().div_ceil(MAX_PLAN_FOOTPRINTS);
+        let mut v: Vec<_> = poses.iter().step_by(step).collect();
+        v.extend(poses.last());
+        v
     } else {
         poses.first().into_iter().chain(poses.last()).collect()
     };
@@ -641,7 +661,7 @@ fn plan_footprints(chart: &mut Chart, scene: &Scene, legend: &mut Legend) -> Res
         .map_err(err)?;
     legend.push((
         Mark::Line(colour, 1),
-        if shown.len() == poses.len() {
+        if shown.len() == poses.len() || given {
             "footprint at the plan's poses".to_string()
         } else {
             "footprint at the start and the goal".to_string()

@@ -513,170 +513,75 @@ pub(crate) fn robot_into(ctx: &Ctx, r: &RawRobot, robot: &mut RobotSpec) -> Resu
     drive_into(ctx, r, robot)
 }
 
-/// `drive` and the keys of each drive (issue #36). A key of another drive than the one named
-/// is refused, naming the drive it belongs to; a car's turning is given by `max_steer_deg`
-/// or `min_turning_radius` (Nav2 Smac's name), not both.
+/// `drive` and the keys of each drive (issue #36), applied by [`super::DriveKeys::apply`]
+/// (the settings' `[robot]` reads them the same way); its errors point at the key's value.
 fn drive_into(ctx: &Ctx, r: &RawRobot, robot: &mut RobotSpec) -> Result<()> {
-    use super::{CarSpec, DriveKind, DriveSpec, OmniSpec, SteerAxle};
+    use super::{DriveKeys, DriveKind, SteerAxle};
     use crate::named::Named;
-    let kind = match &r.drive {
-        Some(v) => DriveKind::from_name(v.get_ref()).ok_or_else(|| {
-            ctx.err(
-                v.span(),
-                format!(
-                    "robot.drive: unknown drive \"{}\", expected one of {}",
-                    v.get_ref(),
-                    DriveKind::VALUES
-                        .iter()
-                        .map(|d| format!("\"{}\"", d.1))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            )
-        })?,
-        None => robot.drive.kind(),
+    let named = |v: &Spanned<String>, key: &str, values: &[(&'static str, bool)]| -> Result<()> {
+        if values.iter().any(|(n, _)| *n == v.get_ref().as_str()) {
+            return Ok(());
+        }
+        let list: Vec<String> = values.iter().map(|(n, _)| format!("\"{n}\"")).collect();
+        Err(ctx.err(
+            v.span(),
+            format!(
+                "robot.{key}: unknown value \"{}\", expected one of {}",
+                v.get_ref(),
+                list.join(", ")
+            ),
+        ))
     };
-    let pos = |v: &Option<Spanned<f64>>, key: &str| -> Result<Option<f64>> {
-        v.as_ref().map(|v| ctx.finite_pos(v, key)).transpose()
-    };
-    let car_keys: [(&str, Option<std::ops::Range<usize>>); 6] = [
-        ("axle_distance", r.axle_distance.as_ref().map(|v| v.span())),
-        ("max_steer_deg", r.max_steer_deg.as_ref().map(|v| v.span())),
-        (
-            "min_turning_radius",
-            r.min_turning_radius.as_ref().map(|v| v.span()),
-        ),
-        (
-            "steer_rate_deg",
-            r.steer_rate_deg.as_ref().map(|v| v.span()),
-        ),
-        ("reverse", r.reverse.as_ref().map(|v| v.span())),
-        ("steer_axle", r.steer_axle.as_ref().map(|v| v.span())),
-    ];
-    let omni_keys: [(&str, Option<std::ops::Range<usize>>); 2] = [
-        (
-            "max_lateral_speed",
-            r.max_lateral_speed.as_ref().map(|v| v.span()),
-        ),
-        (
-            "max_turn_rate_deg",
-            r.max_turn_rate_deg.as_ref().map(|v| v.span()),
-        ),
-    ];
-    let shared: [(&str, Option<std::ops::Range<usize>>); 2] = [
-        ("max_speed", r.max_speed.as_ref().map(|v| v.span())),
-        ("max_accel", r.max_accel.as_ref().map(|v| v.span())),
-    ];
-    let refuse = |keys: &[(&str, Option<std::ops::Range<usize>>)], of: &str| -> Result<()> {
-        match keys.iter().find(|k| k.1.is_some()) {
-            Some((key, Some(span))) => Err(ctx.err(
-                span.clone(),
-                format!(
-                    "robot.{key}: a key of {of}; this robot's drive is \"{}\" (set `drive`)",
-                    kind.name()
-                ),
-            )),
-            _ => Ok(()),
-        }
-    };
-    match kind {
-        DriveKind::Diff => {
-            refuse(&car_keys, "drive = \"ackermann\"")?;
-            refuse(&omni_keys, "drive = \"omni\"")?;
-            refuse(
-                &shared,
-                "drive = \"ackermann\" or \"omni\" (the differential drive's are max_wheel_speed and max_wheel_accel)",
-            )?;
-            robot.drive = DriveSpec::Diff;
-        }
-        DriveKind::Ackermann => {
-            refuse(&omni_keys, "drive = \"omni\"")?;
-            let scale = crate::sim::robot::scale(robot, 0.0);
-            let axle = pos(&r.axle_distance, "robot.axle_distance")?
-                .or(robot.drive.car().map(|c| c.axle_distance))
-                .unwrap_or(2.0 * scale);
-            if axle <= 0.0 || axle.is_nan() {
-                return Err(ctx.err(
-                    r.drive.as_ref().map_or(0..0, |v| v.span()),
-                    "robot.axle_distance: needed for a point robot (no radius or footprint \
-                     to take it from)",
-                ));
-            }
-            let steer = match (&r.max_steer_deg, &r.min_turning_radius) {
-                (Some(_), Some(v)) => {
-                    return Err(ctx.err(
-                        v.span(),
-                        "robot.min_turning_radius: give either max_steer_deg or \
-                         min_turning_radius, not both (each sets the other)",
-                    ));
-                }
-                (Some(v), None) => {
-                    let d = *v.get_ref();
-                    if !(d > 0.0 && d < 90.0) {
-                        return Err(ctx.err(
-                            v.span(),
-                            format!(
-                                "robot.max_steer_deg: must be in (0, 90) degrees, got {}",
-                                num(d)
-                            ),
-                        ));
-                    }
-                    d
-                }
-                (None, Some(v)) => {
-                    let radius = ctx.finite_pos(v, "robot.min_turning_radius")?;
-                    (axle / radius).atan().to_degrees()
-                }
-                (None, None) => robot.drive.car().map_or(35.0, |c| c.max_steer_deg),
-            };
-            let axle_side = match &r.steer_axle {
-                Some(v) => SteerAxle::from_name(v.get_ref()).ok_or_else(|| {
-                    ctx.err(
-                        v.span(),
-                        format!(
-                            "robot.steer_axle: expected \"front\" or \"rear\", got \"{}\"",
-                            v.get_ref()
-                        ),
-                    )
-                })?,
-                None => robot.drive.car().map_or(SteerAxle::Front, |c| c.steer_axle),
-            };
-            let old = robot.drive.car().cloned();
-            robot.drive = DriveSpec::Ackermann(CarSpec {
-                axle_distance: axle,
-                max_steer_deg: steer,
-                steer_rate_deg: pos(&r.steer_rate_deg, "robot.steer_rate_deg")?
-                    .or(old.as_ref().and_then(|c| c.steer_rate_deg)),
-                max_speed: pos(&r.max_speed, "robot.max_speed")?
-                    .or(old.as_ref().and_then(|c| c.max_speed)),
-                max_accel: pos(&r.max_accel, "robot.max_accel")?
-                    .or(old.as_ref().and_then(|c| c.max_accel)),
-                reverse: r
-                    .reverse
-                    .as_ref()
-                    .map(|v| *v.get_ref())
-                    .or(old.as_ref().map(|c| c.reverse))
-                    .unwrap_or(false),
-                steer_axle: axle_side,
-            });
-        }
-        DriveKind::Omni => {
-            refuse(&car_keys, "drive = \"ackermann\"")?;
-            let old = match &robot.drive {
-                DriveSpec::Omni(o) => o.clone(),
-                _ => OmniSpec::default(),
-            };
-            robot.drive = DriveSpec::Omni(OmniSpec {
-                max_speed: pos(&r.max_speed, "robot.max_speed")?.or(old.max_speed),
-                max_lateral_speed: pos(&r.max_lateral_speed, "robot.max_lateral_speed")?
-                    .or(old.max_lateral_speed),
-                max_turn_rate_deg: pos(&r.max_turn_rate_deg, "robot.max_turn_rate_deg")?
-                    .or(old.max_turn_rate_deg),
-                max_accel: pos(&r.max_accel, "robot.max_accel")?.or(old.max_accel),
-            });
-        }
+    let kinds: Vec<(&'static str, bool)> = DriveKind::VALUES.iter().map(|v| (v.1, true)).collect();
+    let axles: Vec<(&'static str, bool)> = SteerAxle::VALUES.iter().map(|v| (v.1, true)).collect();
+    if let Some(v) = &r.drive {
+        named(v, "drive", &kinds)?;
     }
-    Ok(())
+    if let Some(v) = &r.steer_axle {
+        named(v, "steer_axle", &axles)?;
+    }
+    let num = |v: &Option<Spanned<f64>>| v.as_ref().map(|v| *v.get_ref());
+    let keys = DriveKeys {
+        drive: r
+            .drive
+            .as_ref()
+            .and_then(|v| DriveKind::from_name(v.get_ref())),
+        axle_distance: num(&r.axle_distance),
+        max_steer_deg: num(&r.max_steer_deg),
+        min_turning_radius: num(&r.min_turning_radius),
+        steer_rate_deg: num(&r.steer_rate_deg),
+        max_speed: num(&r.max_speed),
+        max_accel: num(&r.max_accel),
+        reverse: r.reverse.as_ref().map(|v| *v.get_ref()),
+        steer_axle: r
+            .steer_axle
+            .as_ref()
+            .and_then(|v| SteerAxle::from_name(v.get_ref())),
+        max_lateral_speed: num(&r.max_lateral_speed),
+        max_turn_rate_deg: num(&r.max_turn_rate_deg),
+        // Read (with their positions) by `robot_into`.
+        start_heading_deg: None,
+        goal_heading_deg: None,
+    };
+    let scale = crate::sim::robot::scale(robot, 0.0);
+    keys.apply(&mut robot.drive, scale).map_err(|e| {
+        let span = match e.key {
+            "axle_distance" => r.axle_distance.as_ref().map(|v| v.span()),
+            "max_steer_deg" => r.max_steer_deg.as_ref().map(|v| v.span()),
+            "min_turning_radius" => r.min_turning_radius.as_ref().map(|v| v.span()),
+            "steer_rate_deg" => r.steer_rate_deg.as_ref().map(|v| v.span()),
+            "max_speed" => r.max_speed.as_ref().map(|v| v.span()),
+            "max_accel" => r.max_accel.as_ref().map(|v| v.span()),
+            "reverse" => r.reverse.as_ref().map(|v| v.span()),
+            "steer_axle" => r.steer_axle.as_ref().map(|v| v.span()),
+            "max_lateral_speed" => r.max_lateral_speed.as_ref().map(|v| v.span()),
+            "max_turn_rate_deg" => r.max_turn_rate_deg.as_ref().map(|v| v.span()),
+            _ => None,
+        }
+        .or(r.drive.as_ref().map(|v| v.span()))
+        .unwrap_or(0..0);
+        ctx.err(span, format!("robot.{}: {}", e.key, e.what))
+    })
 }
 
 /// `footprint` and `footprint_padding` (issue #35): a footprint replaces the disc (its
@@ -1284,6 +1189,40 @@ radius = 10.0
             .map(|_| ())
             .unwrap_err()
             .to_string()
+    }
+
+    /// Issue #36: the drives' keys, and each refusal naming the key, its line and column.
+    #[test]
+    fn drive_keys_are_read_and_each_mistake_is_named_where_it_is() {
+        let with = |keys: &str| OK.replace("safety = 0.5\n", &format!("safety = 0.5\n{keys}\n"));
+        let (w, _) = parse_world(
+            &with("drive = \"ackermann\"\naxle_distance = 1.2\nmin_turning_radius = 3\nreverse = true"),
+            None,
+        )
+        .unwrap();
+        let car = w.robot.drive.car().unwrap();
+        assert!((car.min_turning_radius() - 3.0).abs() < 1e-12 && car.reverse);
+        assert_eq!(car.steer_axle, super::super::SteerAxle::Front);
+        // Left out: 2 radii between the axles, 35 degrees of steering.
+        let (w, _) = parse_world(&with("drive = \"ackermann\""), None).unwrap();
+        let car = w.robot.drive.car().unwrap();
+        assert_eq!((car.axle_distance, car.max_steer_deg), (2.0, 35.0));
+        let (w, _) = parse_world(&with("drive = \"omni\"\nmax_lateral_speed = 0.5"), None).unwrap();
+        assert!(matches!(&w.robot.drive, super::super::DriveSpec::Omni(o) if o.max_lateral_speed == Some(0.5)));
+        let e = err(&with("drive = \"tank\""));
+        assert!(e.contains("w.toml:11:9") && e.contains("robot.drive") && e.contains("\"ackermann\""), "{e}");
+        let e = err(&with("axle_distance = 1.0"));
+        assert!(e.contains("w.toml:11:17") && e.contains("drive = \"ackermann\""), "{e}");
+        let e = err(&with("drive = \"ackermann\"\nmax_steer_deg = 30\nmin_turning_radius = 2"));
+        assert!(e.contains("w.toml:13:22") && e.contains("not both"), "{e}");
+        let e = err(&with("drive = \"ackermann\"\nmax_steer_deg = 90"));
+        assert!(e.contains("w.toml:12:17") && e.contains("(0, 90)"), "{e}");
+        let e = err(&with("drive = \"omni\"\nreverse = true"));
+        assert!(e.contains("robot.reverse") && e.contains("drive is \"omni\""), "{e}");
+        let e = err(&with("drive = \"ackermann\"\nsteer_axle = \"middle\""));
+        assert!(e.contains("robot.steer_axle") && e.contains("\"rear\""), "{e}");
+        let e = err(&with("drive = \"ackermann\"\nmax_speed = -1"));
+        assert!(e.contains("robot.max_speed") && e.contains("> 0"), "{e}");
     }
 
     #[test]

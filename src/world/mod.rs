@@ -12,7 +12,9 @@ pub mod file;
 mod footprint;
 pub mod motion;
 
-pub use drive::{CarSpec, DriveKind, DriveSpec, OmniSpec, SteerAxle};
+pub use drive::{
+    CarSpec, DriveKeyError, DriveKeys, DriveKind, DriveSpec, OmniSpec, SteerAxle, drive_key_error,
+};
 pub use dynamic::{Knowledge, Motion, MoverMode, MoverSpec, SensorSpec};
 pub(crate) use footprint::point_segment as footprint_point_segment;
 pub use footprint::{Footprint, MAX_FOOTPRINT_POINTS, parse_points};
