@@ -323,7 +323,11 @@ impl DriveKeys {
     /// the robot's value if it has that drive already, else the default (a car: axle
     /// distance 2 s with `scale` s, 35 degrees of steering, forwards only, front steering).
     /// Numbers are checked finite and > 0 (steering in (0, 90) degrees).
-    pub fn apply(&self, drive: &mut DriveSpec, scale: f64) -> std::result::Result<(), DriveKeyError> {
+    pub fn apply(
+        &self,
+        drive: &mut DriveSpec,
+        scale: f64,
+    ) -> std::result::Result<(), DriveKeyError> {
         let kind = self.drive.unwrap_or(drive.kind());
         let err = |key: &'static str, what: String| DriveKeyError { key, what };
         let car_keys = [
@@ -374,7 +378,9 @@ impl DriveKeys {
                 ),
             ));
         }
-        let pos = |v: Option<f64>, key: &'static str| -> std::result::Result<Option<f64>, DriveKeyError> {
+        let pos = |v: Option<f64>,
+                   key: &'static str|
+         -> std::result::Result<Option<f64>, DriveKeyError> {
             match v {
                 Some(x) if !(x > 0.0 && x.is_finite()) => {
                     Err(err(key, format!("must be a finite number > 0, got {x}")))

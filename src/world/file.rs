@@ -1208,19 +1208,35 @@ radius = 10.0
         let car = w.robot.drive.car().unwrap();
         assert_eq!((car.axle_distance, car.max_steer_deg), (2.0, 35.0));
         let (w, _) = parse_world(&with("drive = \"omni\"\nmax_lateral_speed = 0.5"), None).unwrap();
-        assert!(matches!(&w.robot.drive, super::super::DriveSpec::Omni(o) if o.max_lateral_speed == Some(0.5)));
+        assert!(
+            matches!(&w.robot.drive, super::super::DriveSpec::Omni(o) if o.max_lateral_speed == Some(0.5))
+        );
         let e = err(&with("drive = \"tank\""));
-        assert!(e.contains("w.toml:11:9") && e.contains("robot.drive") && e.contains("\"ackermann\""), "{e}");
+        assert!(
+            e.contains("w.toml:11:9") && e.contains("robot.drive") && e.contains("\"ackermann\""),
+            "{e}"
+        );
         let e = err(&with("axle_distance = 1.0"));
-        assert!(e.contains("w.toml:11:17") && e.contains("drive = \"ackermann\""), "{e}");
-        let e = err(&with("drive = \"ackermann\"\nmax_steer_deg = 30\nmin_turning_radius = 2"));
+        assert!(
+            e.contains("w.toml:11:17") && e.contains("drive = \"ackermann\""),
+            "{e}"
+        );
+        let e = err(&with(
+            "drive = \"ackermann\"\nmax_steer_deg = 30\nmin_turning_radius = 2",
+        ));
         assert!(e.contains("w.toml:13:22") && e.contains("not both"), "{e}");
         let e = err(&with("drive = \"ackermann\"\nmax_steer_deg = 90"));
         assert!(e.contains("w.toml:12:17") && e.contains("(0, 90)"), "{e}");
         let e = err(&with("drive = \"omni\"\nreverse = true"));
-        assert!(e.contains("robot.reverse") && e.contains("drive is \"omni\""), "{e}");
+        assert!(
+            e.contains("robot.reverse") && e.contains("drive is \"omni\""),
+            "{e}"
+        );
         let e = err(&with("drive = \"ackermann\"\nsteer_axle = \"middle\""));
-        assert!(e.contains("robot.steer_axle") && e.contains("\"rear\""), "{e}");
+        assert!(
+            e.contains("robot.steer_axle") && e.contains("\"rear\""),
+            "{e}"
+        );
         let e = err(&with("drive = \"ackermann\"\nmax_speed = -1"));
         assert!(e.contains("robot.max_speed") && e.contains("> 0"), "{e}");
     }
