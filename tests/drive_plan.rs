@@ -687,3 +687,83 @@ fn validate_with_a_turning_radius_exits_7_on_corners_and_0_on_a_car_plan() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--min-turning-radius"));
 }
+
+/// Issue #36, "measured": the shipped car examples reach their goals with 0 collisions, and
+/// the driven path's curvature (heading change over distance between the trajectory's
+/// samples, and the recorded steering angle) never exceeds 1 / the minimum turning radius;
+/// the tugger never drives backwards, the parking car does, once.
+#[test]
+fn the_shipped_cars_drive_their_plans_within_their_turning_radius() {
+    use antnav::runs::job::{JobOptions, run};
+    for (file, reverses) in [("worlds/tugger.toml", false), ("worlds/parking.toml", true)] {
+        let job = run(std::path::Path::new(file), &JobOptions::default()).unwrap();
+        let out = job.outcome.as_ref().expect("a run");
+        assert!(out.reached_goal(), "{file}: {:?}", out.end_reason);
+        assert!(
+            out.collisions().is_empty(),
+            "{file}: {:?}",
+            out.collisions()
+        );
+        let car = job.robot.drive.car().unwrap();
+        let limit = 1.0 / car.min_turning_radius();
+        let tr = &out.trajectory;
+        assert_eq!(out.trajectory_stride, 1);
+        let (mut worst, mut backwards, mut flips) = (0.0f64, 0usize, 0usize);
+        let mut last_sign = 0.0;
+        for w in tr.windows(2) {
+            let ds = v2(w[1].x - w[0].x, w[1].y - w[0].y).length();
+            let turn = ((w[1].heading - w[0].heading + PI).rem_euclid(2.0 * PI) - PI).abs();
+            if ds > 1e-6 {
+                worst = worst.max(turn / ds);
+            } else {
+                // Standing: a car does not turn.
+                assert!(
+                    turn < 1e-9,
+                    "{file}: turned {turn} on the spot at t = {}",
+                    w[1].t
+                );
+            }
+            if w[1].v < -1e-9 {
+                backwards += 1;
+            }
+            let sign = if w[1].v > 1e-6 {
+                1.0
+            } else if w[1].v < -1e-6 {
+                -1.0
+            } else {
+                0.0
+            };
+            if sign != 0.0 {
+                if last_sign != 0.0 && sign != last_sign {
+                    flips += 1;
+                }
+                last_sign = sign;
+            }
+        }
+        assert!(
+            worst <= limit * (1.0 + 1e-6),
+            "{file}: curvature {worst} over {limit}"
+        );
+        let steer = out
+            .drive_trace
+            .iter()
+            .map(|d| d.steer.abs().tan() / car.axle_distance)
+            .fold(0.0, f64::max);
+        assert!(
+            steer <= limit * (1.0 + 1e-9),
+            "{file}: steering {steer} over {limit}"
+        );
+        assert!(
+            worst > 0.5 * limit,
+            "{file}: the run never turned ({worst})"
+        );
+        if reverses {
+            assert!(
+                backwards > 0 && flips == 1,
+                "{file}: {backwards} steps back, {flips} flips"
+            );
+        } else {
+            assert_eq!(backwards, 0, "{file}");
+        }
+    }
+}

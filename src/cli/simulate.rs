@@ -121,6 +121,9 @@ pub struct SimulateReport {
     #[serde(flatten)]
     pub outcome: SimOutcome,
     pub robot: DiffDrive,
+    /// How the body moved (issue #36): `{"kind": "diff"}`, or a car's or an omnidirectional
+    /// base's geometry and limits as the run used them (defaults applied).
+    pub drive: antnav::sim::robot::DriveModel,
     pub controller: PurePursuitParams,
     pub dt: f64,
     /// What-if events as they happened (scenarios).
@@ -336,6 +339,7 @@ impl SimulateReport {
             driven_minus_planned: planned_length.map(|l| outcome.distance - l),
             outcome,
             robot: job.drive,
+            drive: antnav::sim::Vehicle::from_spec(&job.robot, job.world.spec.cell).model,
             controller: job.controller,
             dt,
             events: job.events,
@@ -513,12 +517,38 @@ fn print_robot(r: &SimulateReport, u: &str) {
         ),
         None => format!("radius {}{u}", num(r.robot.radius)),
     };
+    use antnav::sim::robot::DriveModel;
+    let drive = match &r.drive {
+        DriveModel::Diff => format!(
+            "wheel base {}{u}, top wheel speed {}{per_s}, accel {}{per_s2}",
+            num(r.robot.wheel_base),
+            num(r.robot.max_wheel_speed),
+            num(r.robot.max_wheel_accel)
+        ),
+        DriveModel::Ackermann(c) => format!(
+            "car: axles {}{u} apart, steering {} deg (turning radius {:.3}{u}), top speed \
+             {}{per_s}, accel {}{per_s2}, {}",
+            num(c.axle_distance),
+            num(c.max_steer.to_degrees()),
+            c.axle_distance / c.max_steer.tan(),
+            num(c.max_speed),
+            num(c.max_accel),
+            if c.reverse {
+                "may reverse"
+            } else {
+                "forwards only"
+            }
+        ),
+        DriveModel::Omni(o) => format!(
+            "omni: top speed {}{per_s}, sideways {}{per_s}, turn {} deg/s, accel {}{per_s2}",
+            num(o.max_speed),
+            num(o.max_lateral_speed),
+            num(o.max_turn_rate.to_degrees()),
+            num(o.max_accel)
+        ),
+    };
     outln!(
-        "  robot    {body}, wheel base {}{u}, top wheel speed {}{per_s}, accel {}{per_s2}, \
-         cruise {}{per_s}",
-        num(r.robot.wheel_base),
-        num(r.robot.max_wheel_speed),
-        num(r.robot.max_wheel_accel),
+        "  robot    {body}, {drive}, cruise {}{per_s}",
         num(r.controller.desired_speed)
     );
 }
