@@ -8,7 +8,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use antnav::math::Vec2;
 use antnav::sim::{HolonomicPursuit, SimOutcome, Vehicle};
-use antnav::world::{CarSpec, DriveSpec, OmniSpec, WorldSpec};
+use antnav::world::{CarSpec, DriveSpec, Footprint, OmniSpec, WorldSpec};
 use antnav::{RobotSpec, SimConfig, Simulation, World};
 
 /// The car of these tests: a disc of radius 0.5, axle 1, minimum turning radius 2.
@@ -306,4 +306,92 @@ fn simulate_drives_a_world_files_car_with_the_car_follower() {
             .contains("above the robot's top speed 1.5")),
         "{warned:?}"
     );
+}
+
+/// The largest sideways share of a step's motion of the reference point (sideways over
+/// distance, steps shorter than 1e-6 left out).
+fn sideways_share(out: &SimOutcome) -> f64 {
+    out.trajectory
+        .windows(2)
+        .filter_map(|w| {
+            let d = Vec2::new(w[1].x - w[0].x, w[1].y - w[0].y);
+            let h = w[0].heading;
+            let side = -d.x * h.sin() + d.y * h.cos();
+            (d.length() > 1e-6).then(|| side.abs() / d.length())
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_car_with_a_footprint_ahead_of_its_axle_turns_about_the_axle() {
+    // The body's centre of mass is 0.6 ahead of the rear axle, where rapier turns it: the
+    // run drives it so that the axle's middle still moves along the heading (a share of
+    // 1e-7 sideways, rapier's linearised turn; 0.24 if the offset were not made up for)
+    // and the driven curvature stays within the car's.
+    let fp = Footprint::polygon(
+        &[
+            Vec2::new(1.6, 0.5),
+            Vec2::new(1.6, -0.5),
+            Vec2::new(-0.4, -0.5),
+            Vec2::new(-0.4, 0.5),
+        ],
+        0.0,
+    )
+    .unwrap();
+    let robot = car(false).with_footprint(fp);
+    let mut world = empty();
+    let out = drive(&mut world, &bend(), robot);
+    assert!(out.reached_goal(), "{:?}", out.end_reason);
+    assert!(out.collisions().is_empty());
+    let side = sideways_share(&out);
+    assert!(side < 1e-5, "the axle slid sideways: {side}");
+    let (motion, steer) = driven_curvature(&out);
+    let limit = (1.0 + CURVATURE_SLACK) / R_MIN;
+    assert!(motion <= limit && steer <= limit, "{motion} {steer}");
+    assert!(motion > 0.3, "{motion}");
+    assert!(out.max_tracking_error < 0.2, "{}", out.max_tracking_error);
+}
+
+#[test]
+fn the_shipped_car_worlds_are_driven_to_their_goals_within_the_turning_radius() {
+    // The tugger (forward only, 90-degree aisles) and the parking manoeuvre (one reversal),
+    // planned and driven by `simulate`: the goal, no collision, the trajectory's curvature
+    // (heading change over distance, from the CSV) within 1 / the turning radius.
+    let dir = tempfile::tempdir().unwrap();
+    for (world, reversals) in [("worlds/tugger.toml", 0), ("worlds/parking.toml", 1)] {
+        let csv = dir.path().join("run.csv");
+        let (code, v) =
+            common::run_json("simulate", &[world, "--trajectory", csv.to_str().unwrap()]);
+        assert_eq!(code, 0, "{world}: {}", v["end_reason"]);
+        assert_eq!(v["end_reason"], "goal_reached", "{world}");
+        assert_eq!(v["collisions"].as_array().unwrap().len(), 0, "{world}");
+        let r = v["controller"]["min_turning_radius"].as_f64().unwrap();
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let rows: Vec<Vec<f64>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        // t,x,y,heading,v,omega,clearance
+        let mut kappa: f64 = 0.0;
+        let mut flips = 0;
+        for w in rows.windows(2) {
+            let ds = Vec2::new(w[0][1], w[0][2]).distance(Vec2::new(w[1][1], w[1][2]));
+            if ds > 1e-6 {
+                kappa = kappa.max(wrap(w[1][3] - w[0][3]).abs() / ds);
+            }
+            if w[1][4] < 0.0 && w[0][4] >= 0.0 {
+                flips += 1;
+            }
+        }
+        assert!(
+            kappa <= (1.0 + CURVATURE_SLACK) / r,
+            "{world}: curvature {kappa} > 1/{r}"
+        );
+        assert!(
+            kappa > 0.9 / r,
+            "{world}: it turned near its limit: {kappa}"
+        );
+        assert_eq!(flips, reversals, "{world}");
+    }
 }

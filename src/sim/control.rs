@@ -89,8 +89,8 @@ pub struct PurePursuitParams {
     pub rotate_at_corners_deg: Option<f64>,
     /// A car's tightest turning radius (issue #36): then the robot never turns in place
     /// (neither `rotate_threshold` nor `rotate_at_corners_deg` applies), the pursuit's
-    /// curvature is cut to ±1 / it, and the lookahead is never shorter than it (see
-    /// [`PurePursuit::lookahead`]). `None`: a robot that turns in place.
+    /// curvature is cut to ±1 / it, and the lookahead is never shorter than half of it
+    /// (see [`PurePursuit::lookahead`]). `None`: a robot that turns in place.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub min_turning_radius: Option<f64>,
     /// With `min_turning_radius`: the car may drive backwards, so the path is split at its
@@ -310,20 +310,22 @@ impl PurePursuit {
         self.progress = self.progress.max(best.2);
     }
 
-    /// Lookahead distance for the current speed; for a car, never shorter than its
+    /// Lookahead distance for the current speed; for a car, never shorter than half its
     /// minimum turning radius R. Pure pursuit steers onto the arc through the lookahead
-    /// point, of curvature 2·sin(α)/L for a bearing α: a lookahead L < R asks for more than
-    /// the car's 1/R as soon as the heading is off by asin(L / 2R), and a car that cannot
-    /// turn onto its carrot circles it. With L ≥ R the cut curvature binds only beyond 30
-    /// degrees off (on the path itself, an arc of radius ≥ R is tracked exactly at any L ≤
-    /// 2R); a longer L cuts the path's bends more, so R is the floor, not more.
+    /// point, of curvature 2·sin(α)/L for a bearing α: the car's 1/R binds once the bearing
+    /// is off by asin(L / 2R), and a car held at full lock by a carrot too close to reach
+    /// steers bang-bang, or circles it. At L ≥ R/2 that takes 14.5 degrees off; an arc of
+    /// radius ≥ R is tracked exactly at any L ≤ 2R, but a longer L cuts the path's bends
+    /// and its turns from one full lock to the other more (as L²): the shipped
+    /// `worlds/parking.toml`, all full-lock arcs, is tracked within 0.13 with L ≥ R/2,
+    /// and with L ≥ R strays 1.8 and never reaches its bay.
     pub fn lookahead(&self, v: f64) -> f64 {
         let p = &self.params;
         let l = p.fixed_lookahead.unwrap_or_else(|| {
             (p.lookahead_time * v.abs()).clamp(p.min_lookahead, p.max_lookahead)
         });
         match p.min_turning_radius {
-            Some(r) => l.max(r),
+            Some(r) => l.max(0.5 * r),
             None => l,
         }
     }
@@ -345,7 +347,7 @@ impl PurePursuit {
 
     /// The car's command ([`PurePursuitParams::min_turning_radius`]): pure pursuit of the
     /// current piece, forward or backward (on the flipped heading, v < 0), its curvature
-    /// within ±1/R and the lookahead at least R; at a piece's end (within the corner
+    /// within ±1/R and the lookahead at least R/2; at a piece's end (within the corner
     /// tolerance, or abreast of it) a stop, then the next piece the other way.
     fn car_command(&mut self, st: &RobotState) -> Command {
         let prm = self.params.clone();
@@ -936,7 +938,7 @@ mod tests {
             }
             assert!(s.steer.abs() <= car.max_steer + 1e-12);
         }
-        // Near the path: the lookahead (2, the radius) cuts the bend's ends by 0.15.
+        // Near the path: the lookahead (1.6) cuts the bend's ends a little.
         let off = trace
             .iter()
             .map(|t| dist_to_polyline(t.0, &path))
@@ -968,8 +970,12 @@ mod tests {
         let mut c = PurePursuit::new(path, prm);
         let trace = drive_car(&mut c, &car, (Vec2::ZERO, 0.0), 4000, 1.0 / 60.0);
         assert!(c.goal_reached());
+        // Round the corner on arcs, overshooting the new heading by 15 degrees (0.27), and
+        // back onto the second leg.
         let turned = trace.iter().map(|t| t.1).fold(0.0, f64::max);
-        assert!((turned - FRAC_PI_2).abs() < 0.2, "{turned}");
+        assert!(turned > FRAC_PI_2 && turned < FRAC_PI_2 + 0.35, "{turned}");
+        let last = trace.last().unwrap().1;
+        assert!((last - FRAC_PI_2).abs() < 0.1, "{last}");
         assert!(trace.iter().all(|t| t.3.v >= 0.0));
         assert!(
             trace

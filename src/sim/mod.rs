@@ -531,6 +531,9 @@ pub struct Run<'a> {
     /// The drive's state (a differential drive's wheel speeds, a car's speed and steering
     /// angle, ...).
     drive_state: DriveState,
+    /// The body's centre of mass in its frame, where it is off the reference point (the
+    /// pose): a footprint not centred on it. `None` for a disc or a centred footprint.
+    com: Option<Vec2>,
     pos: Vec2,
     heading: f64,
     t0: Instant,
@@ -586,6 +589,8 @@ impl<'a> Run<'a> {
         }
         monitor.max_samples = cfg.max_trajectory_samples;
         let drive_state = vehicle.model.rest();
+        let com = world.physics.bodies[body].local_center_of_mass();
+        let com = (com.length() > 1e-9 * vehicle.scale).then_some(com);
         Run {
             world,
             vehicle,
@@ -603,6 +608,7 @@ impl<'a> Run<'a> {
             t: 0.0,
             steps: 0,
             drive_state,
+            com,
             pos: start,
             heading: heading0,
             t0,
@@ -650,7 +656,11 @@ impl<'a> Run<'a> {
         }
         let (t, pos, heading) = (self.t, self.pos, self.heading);
         let rb = &self.world.physics.bodies[self.body];
-        let robot_vel = rb.linvel();
+        // The reference point's velocity: rapier's linvel is the centre of mass's.
+        let robot_vel = match self.com {
+            Some(_) => rb.velocity_at_point(pos),
+            None => rb.linvel(),
+        };
         let v_now = robot_vel.dot(Vec2::new(heading.cos(), heading.sin()));
         let state = RobotState {
             position: pos,
@@ -692,11 +702,20 @@ impl<'a> Run<'a> {
             .model
             .step(&self.vehicle.drive, cmd, &mut self.drive_state, cfg.dt);
         let (sin, cos) = heading.sin_cos();
-        let linvel = if c.vy == 0.0 {
+        let mut linvel = if c.vy == 0.0 {
             Vec2::new(heading.cos(), heading.sin()) * c.v
         } else {
             Vec2::new(cos * c.v - sin * c.vy, sin * c.v + cos * c.vy)
         };
+        if let Some(com) = self.com {
+            // rapier turns the body about its centre of mass, `com` off the reference point
+            // (a footprint round a car's rear axle): the centre of mass then moves by the
+            // chord its offset turns through, so that the reference point moves by
+            // `linvel` * dt along the heading and the body turns by ω * dt about it.
+            let turned = heading + c.omega * cfg.dt;
+            let at = |h: f64| Vec2::new(h.cos(), h.sin()).rotate(com);
+            linvel += (at(turned) - at(heading)) / cfg.dt;
+        }
         let rb = &mut self.world.physics.bodies[self.body];
         rb.set_linvel(linvel, true);
         rb.set_angvel(c.omega, true);
