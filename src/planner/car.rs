@@ -269,7 +269,9 @@ pub struct DriveReport {
     pub reversals: Vec<[f64; 2]>,
     /// How many arcs and straights the path is made of.
     pub pieces: usize,
-    /// The body's smallest distance to any collider or the border along the arcs.
+    /// The body's smallest distance to any collider or the border along the arcs (a disc's
+    /// from its centre, as `min_clearance`); never above the truth, within 1e-6 of the
+    /// world's size.
     pub clearance: Option<f64>,
     /// The spacing of the path's points along the arcs.
     pub sample_step: f64,
@@ -362,24 +364,26 @@ pub(crate) fn finish(
             report.length = Some(path.length());
             report.found = true;
             report.outcome = Outcome::Found;
-            report.min_clearance = Some(
+            // The figures are lower bounds within 1e-6 of the world's size (the checks above
+            // are the exact ones).
+            let eps = 1e-6 * world.size();
+            let least = |b: Body| {
                 path.pieces
                     .iter()
-                    .map(|a| world.arc_clearance(Body::Disc(0.0), a).0)
-                    .fold(f64::MAX, f64::min),
-            );
+                    .map(|a| world.arc_clearance_within(b, a, eps).0)
+                    .fold(f64::MAX, f64::min)
+            };
+            report.min_clearance = Some(least(Body::Disc(0.0)));
             let (k, at) = path.max_curvature();
             drive.stage = Some(stage);
             drive.max_curvature = Some(k);
             drive.max_curvature_at = Some([at.x, at.y]);
             drive.reversals = path.reversals().iter().map(|p| [p.x, p.y]).collect();
             drive.pieces = path.pieces.len();
-            drive.clearance = Some(
-                path.pieces
-                    .iter()
-                    .map(|a| world.arc_clearance(body, a).0)
-                    .fold(f64::MAX, f64::min),
-            );
+            drive.clearance = Some(match body {
+                Body::Disc(_) => report.min_clearance.unwrap_or(f64::MAX),
+                Body::Footprint(_) => least(body),
+            });
             if let Some(fp) = &mut report.footprint {
                 fp.clearance = drive.clearance;
                 fp.headings = "along_arcs";
@@ -451,11 +455,22 @@ fn smooth(
         let (a, b) = (dir(pts[j - 1], pts[j]), dir(pts[j], pts[j + 1]));
         vec![a + 0.5 * wrap(b - a), a, b]
     };
+    // Only points in the body's line of sight are tried beyond the next one (the disc
+    // inside it, grown by the margin, along the straight line): a point behind an obstacle
+    // is rarely reached by a curve, and each try costs its curves' checks.
+    let inner = match body {
+        Body::Disc(r) => r,
+        Body::Footprint(fp) => fp.inscribed_radius(),
+    };
+    let sight = |a: Vec2, b: Vec2| world.segment_clear(a, b, inner + margin.max(0.0));
     let mut out = CarPath::default();
     let (mut i, mut pose) = (0usize, from);
     while i < n - 1 {
         let mut next = None;
         'far: for j in (i + 1..n).rev() {
+            if j > i + 1 && !sight(pts[i], pts[j]) {
+                continue;
+            }
             for yaw in yaws(j) {
                 let to = Pose::new(pts[j], yaw);
                 if let Some(way) = connections(pose, to, radius, car.reverse)

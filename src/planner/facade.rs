@@ -229,6 +229,7 @@ impl<'w> Planner<'w> {
                 (start, goal),
                 budget,
                 &mut result,
+                self.robot.drive.car().is_none(),
             );
         }
         if let Some(car) = self.robot.drive.car() {

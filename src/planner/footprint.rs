@@ -84,6 +84,8 @@ pub struct FootprintReport {
 
 /// Stages 2 and 3 for `robot`'s footprint `fp`, after stage 1 gave `result` (the disc's
 /// plan); the report says the stage, the footprint's clearance and, without a path, why.
+/// The clearance is measured unless `measure` is false (a car's stage replaces the path
+/// and measures its own).
 pub(crate) fn finish(
     world: &World,
     robot: &RobotSpec,
@@ -92,6 +94,7 @@ pub(crate) fn finish(
     (start, goal): (Vec2, Vec2),
     budget: &Budget,
     result: &mut PlanResult,
+    measure: bool,
 ) {
     let t0 = std::time::Instant::now();
     // The disc's plan's times; this stage's whole time (checks and report included) is
@@ -201,7 +204,12 @@ pub(crate) fn finish(
             result.smell = r.smell;
         }
     }
-    let mut rep = FootprintReport::of(world, fp, stage, &result.report.path.points);
+    let measured: &[Vec2] = if measure {
+        &result.report.path.points
+    } else {
+        &[]
+    };
+    let mut rep = FootprintReport::of(world, fp, stage, measured);
     if stage.is_none() {
         rep.clearance = None;
     }

@@ -461,8 +461,14 @@ impl World {
     /// The smallest distance from `body` to any collider or the border along `arc`, and the
     /// time it occurs: within [`World::tolerance`], never above the truth.
     pub fn arc_clearance(&self, body: Body, arc: &Arc) -> (f64, f64) {
+        self.arc_clearance_within(body, arc, self.tolerance())
+    }
+
+    /// [`World::arc_clearance`] within `eps` (never above the truth): a report's figure
+    /// asks for less than the checks' tolerance, at a fraction of the evaluations.
+    pub fn arc_clearance_within(&self, body: Body, arc: &Arc, eps: f64) -> (f64, f64) {
         let f = |t: f64| self.body_distance(body, arc.at(t));
-        let (d, t) = lipschitz_min(&f, arc.speed_bound(body.reach()), self.tolerance());
+        let (d, t) = lipschitz_min(&f, arc.speed_bound(body.reach()), eps);
         (d.max(0.0), t)
     }
 
