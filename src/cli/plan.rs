@@ -151,8 +151,54 @@ pub struct PlanFlags {
     pub min_turning_radius: Option<f64>,
     /// A car may reverse (robot.reverse): its plans may hold reversals [default: the
     /// world's car's].
-    #[arg(long, help_heading = "Robot")]
+    #[arg(long, conflicts_with = "no_reverse", help_heading = "Robot")]
     pub reverse: bool,
+    /// A car drives forwards only (robot.reverse = false).
+    #[arg(long, help_heading = "Robot")]
+    pub no_reverse: bool,
+    /// A car's front-to-rear axle distance (robot.axle_distance).
+    #[arg(long, value_name = "L", help_heading = "Robot")]
+    pub axle_distance: Option<f64>,
+    /// A car's largest steering angle, degrees (robot.max_steer_deg; or --min-turning-radius).
+    #[arg(long, value_name = "DEG", help_heading = "Robot")]
+    pub max_steer_deg: Option<f64>,
+    /// A car's steering rate, degrees per second (robot.steer_rate_deg).
+    #[arg(long, value_name = "DEG", help_heading = "Robot")]
+    pub steer_rate_deg: Option<f64>,
+    /// Which axle of a car steers (robot.steer_axle).
+    #[arg(long, value_parser = super::named::<antnav::world::SteerAxle>(), help_heading = "Robot")]
+    pub steer_axle: Option<antnav::world::SteerAxle>,
+    /// A car's or an omni base's top speed (robot.max_speed; the differential drive's is
+    /// max_wheel_speed).
+    #[arg(long, value_name = "V", help_heading = "Robot")]
+    pub max_speed: Option<f64>,
+    /// A car's or an omni base's top acceleration (robot.max_accel).
+    #[arg(long, value_name = "A", help_heading = "Robot")]
+    pub max_accel: Option<f64>,
+    /// An omni base's top sideways speed (robot.max_lateral_speed).
+    #[arg(long, value_name = "V", help_heading = "Robot")]
+    pub max_lateral_speed: Option<f64>,
+    /// An omni base's top turn rate, degrees per second (robot.max_turn_rate_deg).
+    #[arg(long, value_name = "DEG", help_heading = "Robot")]
+    pub max_turn_rate_deg: Option<f64>,
+    /// The robot's heading at the start, degrees counter-clockwise from +x
+    /// (robot.start_heading_deg) [default: the world's, else along the path].
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_negative_numbers = true,
+        help_heading = "Robot"
+    )]
+    pub start_heading_deg: Option<f64>,
+    /// The heading a plan must end with, degrees (robot.goal_heading_deg; a car's plan ends
+    /// facing it) [default: the world's, else any].
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_negative_numbers = true,
+        help_heading = "Robot"
+    )]
+    pub goal_heading_deg: Option<f64>,
     /// The `--config` file's settings, under these flags (filled in after parsing).
     #[arg(skip)]
     pub file: Settings,
@@ -368,7 +414,30 @@ impl PlanFlags {
         (r.radius, r.safety, r.cell) = (self.radius, self.safety, self.cell);
         (r.footprint, r.footprint_padding) = (self.footprint.clone(), self.footprint_padding);
         (r.drive, r.min_turning_radius) = (self.drive, self.min_turning_radius);
-        r.reverse = self.reverse.then_some(true);
+        r.reverse = given(self.reverse, self.no_reverse);
+        (
+            r.axle_distance,
+            r.max_steer_deg,
+            r.steer_rate_deg,
+            r.steer_axle,
+        ) = (
+            self.axle_distance,
+            self.max_steer_deg,
+            self.steer_rate_deg,
+            self.steer_axle,
+        );
+        (
+            r.max_speed,
+            r.max_accel,
+            r.max_lateral_speed,
+            r.max_turn_rate_deg,
+        ) = (
+            self.max_speed,
+            self.max_accel,
+            self.max_lateral_speed,
+            self.max_turn_rate_deg,
+        );
+        (r.start_heading_deg, r.goal_heading_deg) = (self.start_heading_deg, self.goal_heading_deg);
         s
     }
 

@@ -220,11 +220,10 @@ impl<'w> Planner<'w> {
             grid_ms: if first { self.grid_ms } else { 0.0 },
         };
         let mut result = pipeline::plan(&cx, (start, goal), budget, memory);
-        if let Some(fp) = &self.robot.footprint {
+        if self.robot.footprint.is_some() {
             super::footprint::finish(
                 self.world,
                 &self.robot,
-                fp,
                 &self.config,
                 (start, goal),
                 budget,

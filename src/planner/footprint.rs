@@ -89,13 +89,15 @@ pub struct FootprintReport {
 pub(crate) fn finish(
     world: &World,
     robot: &RobotSpec,
-    fp: &Footprint,
     config: &HacoConfig,
     (start, goal): (Vec2, Vec2),
     budget: &Budget,
     result: &mut PlanResult,
     measure: bool,
 ) {
+    let Some(fp) = &robot.footprint else {
+        return;
+    };
     let t0 = std::time::Instant::now();
     // The disc's plan's times; this stage's whole time (checks and report included) is
     // added at the end.

@@ -336,12 +336,7 @@ impl DriveModel {
 
 /// The length scale of a robot: its radius, or the grid cell for a point robot.
 pub fn scale(spec: &RobotSpec, cell: f64) -> f64 {
-    match &spec.footprint {
-        // A footprint robot's wheels sit within its width: its scale is the disc inside it.
-        Some(fp) if fp.inscribed_radius() > 0.0 => fp.inscribed_radius(),
-        _ if spec.radius > 0.0 => spec.radius,
-        _ => cell,
-    }
+    spec.scale(cell)
 }
 
 #[cfg(test)]

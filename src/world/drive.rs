@@ -44,7 +44,7 @@ named_enum! {
 
 /// A car-like drive's geometry and limits. Lengths in world units, angles in degrees as the
 /// file gives them; left-out speeds take the robot's scale `s` (see
-/// [`crate::sim::robot::scale`]): 4 s per second, 4 s per second².
+/// [`super::RobotSpec::scale`]): 4 s per second, 4 s per second².
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CarSpec {
     /// Front to rear axle (not the differential drive's `wheel_base`, which is the track).
@@ -313,7 +313,7 @@ impl DriveKeys {
         if self.drive.is_none() && self.given().is_empty() {
             return Ok(());
         }
-        let scale = crate::sim::robot::scale(robot, 0.0);
+        let scale = robot.scale(0.0);
         self.apply(&mut robot.drive, scale)
     }
 
@@ -395,7 +395,7 @@ impl DriveKeys {
                 let axle = pos(self.axle_distance, "axle_distance")?
                     .or(old.as_ref().map(|c| c.axle_distance))
                     .unwrap_or(2.0 * scale);
-                if !(axle > 0.0) {
+                if axle <= 0.0 || axle.is_nan() {
                     return Err(err(
                         "axle_distance",
                         "needed for a point robot (no radius or footprint to take it from)".into(),

@@ -563,7 +563,7 @@ fn drive_into(ctx: &Ctx, r: &RawRobot, robot: &mut RobotSpec) -> Result<()> {
         start_heading_deg: None,
         goal_heading_deg: None,
     };
-    let scale = crate::sim::robot::scale(robot, 0.0);
+    let scale = robot.scale(0.0);
     keys.apply(&mut robot.drive, scale).map_err(|e| {
         let span = match e.key {
             "axle_distance" => r.axle_distance.as_ref().map(|v| v.span()),

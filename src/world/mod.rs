@@ -73,6 +73,17 @@ impl RobotSpec {
         }
     }
 
+    /// The robot's length scale, which left-out speeds and tunings are counted in: the disc
+    /// inside its footprint, else its radius, else `cell` for a point robot.
+    pub fn scale(&self, cell: f64) -> f64 {
+        match &self.footprint {
+            // A footprint robot's wheels sit within its width: its scale is the disc inside it.
+            Some(fp) if fp.inscribed_radius() > 0.0 => fp.inscribed_radius(),
+            _ if self.radius > 0.0 => self.radius,
+            _ => cell,
+        }
+    }
+
     /// Radius + safety: how far every planned point keeps from every collider.
     pub fn inflation(&self) -> f64 {
         self.radius + self.safety
