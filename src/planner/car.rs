@@ -422,15 +422,37 @@ pub(crate) fn finish(
     report.plan_ms += spent;
 }
 
-/// Whether every arc of `path` keeps `margin` for `body`.
+/// Whether every arc of `path` keeps `margin` for `body`: exact, an arc grazing the margin
+/// for longer than [`CHECK_STEPS`] evaluations counted as not clear.
 fn clear(world: &World, body: Body, margin: f64, path: &CarPath) -> bool {
-    path.pieces.iter().all(|a| world.arc_clear(body, a, margin))
+    // Most curves tried fail somewhere along them: a few poses first (a body's length
+    // apart), so that a failing one costs a few distances, not the advancement up to its
+    // contact; then the exact check of each arc.
+    let gap = (2.0 * body.reach()).max(world.spec.cell);
+    let sampled = path.pieces.iter().all(|a| {
+        let n = (a.length.abs() / gap).ceil().max(1.0) as usize;
+        (1..=n).all(|k| world.body_distance(body, a.at(k as f64 / n as f64)) > margin)
+    });
+    sampled
+        && path
+            .pieces
+            .iter()
+            .all(|a| world.arc_clear_within(body, a, margin, CHECK_STEPS))
 }
 
-/// Stage 1: the polyline `pts` joined pose to pose (see the module docs). From each pose
-/// reached, the farthest later point that a clear connection reaches is taken (a point
-/// facing along the bisector of its segments, else along the segment into it or out of
-/// it): fewer pieces and reversals than joining every corner, on the same corners.
+/// Most distance evaluations one arc's check makes in the car's stages: a curve that runs
+/// along an obstacle at a hair over the margin costs the advancement a step per hair, and
+/// the stages try many curves (on the taut path round a corner, 261,000 evaluations for
+/// one plan); such a curve counts as not clear, the next one is tried.
+pub const CHECK_STEPS: usize = 2000;
+
+/// Stage 1: the polyline `pts` joined pose to pose (see the module docs). The poses tried
+/// are the polyline's corners (facing along the bisector of their segments, else along the
+/// segment into or out of them) and points along its segments a turning radius apart
+/// (facing along the segment, so a curve to one cuts a corner as a fillet does). From each
+/// pose reached, the farthest later one that a clear curve reaches without a loop is taken:
+/// fewer pieces and reversals than joining every corner. A polyline that needs a loop (its
+/// corners too close for the turning radius) is left to the search.
 fn smooth(
     world: &World,
     body: Body,
@@ -448,49 +470,99 @@ fn smooth(
         return Err("the path has one point".into());
     }
     let dir = |a: Vec2, b: Vec2| (b - a).y.atan2((b - a).x);
-    let yaws = |j: usize| -> Vec<f64> {
-        if j == n - 1 {
-            return vec![goal_yaw.unwrap_or_else(|| dir(pts[n - 2], pts[n - 1]))];
+    // The poses to try, in path order: (point, headings).
+    let mut cands: Vec<(Vec2, Vec<f64>)> = Vec::new();
+    for k in 0..n - 1 {
+        let (a, b) = (pts[k], pts[k + 1]);
+        let along = dir(a, b);
+        if k > 0 {
+            let into = dir(pts[k - 1], a);
+            cands.push((a, vec![into + 0.5 * wrap(along - into), into, along]));
         }
-        let (a, b) = (dir(pts[j - 1], pts[j]), dir(pts[j], pts[j + 1]));
-        vec![a + 0.5 * wrap(b - a), a, b]
-    };
-    // Only points in the body's line of sight are tried beyond the next one (the disc
+        let m = (a.distance(b) / radius).floor() as usize;
+        for t in 1..m {
+            cands.push((a.lerp(b, t as f64 / m as f64), vec![along]));
+        }
+    }
+    cands.push((
+        pts[n - 1],
+        vec![goal_yaw.unwrap_or_else(|| dir(pts[n - 2], pts[n - 1]))],
+    ));
+    let c = cands.len();
+    // Only poses in the body's line of sight are tried beyond the next one (the disc
     // inside it, grown by the margin, along the straight line): a point behind an obstacle
     // is rarely reached by a curve, and each try costs its curves' checks.
     let inner = match body {
         Body::Disc(r) => r,
         Body::Footprint(fp) => fp.inscribed_radius(),
     };
-    let sight = |a: Vec2, b: Vec2| world.segment_clear(a, b, inner + margin.max(0.0));
+    let sight = |a: Vec2, b: Vec2| world.segment_clear(a, b, inner);
+    // A curve that turns a full circle more than its ends ask for holds a loop.
+    let looped = |w: &CarPath, from: Pose, to: Pose| {
+        let turning: f64 = w
+            .pieces
+            .iter()
+            .map(|a| (a.curvature * a.length).abs())
+            .sum();
+        turning > wrap(to.yaw - from.yaw).abs() + std::f64::consts::PI
+    };
     let mut out = CarPath::default();
-    let (mut i, mut pose) = (0usize, from);
-    while i < n - 1 {
-        let mut next = None;
-        'far: for j in (i + 1..n).rev() {
-            if j > i + 1 && !sight(pts[i], pts[j]) {
-                continue;
-            }
-            for yaw in yaws(j) {
-                let to = Pose::new(pts[j], yaw);
-                if let Some(way) = connections(pose, to, radius, car.reverse)
+    let (mut i, mut pose) = (None::<usize>, from);
+    loop {
+        let first = i.map_or(0, |k| k + 1);
+        if first >= c {
+            break;
+        }
+        // The poses in sight beyond the next one, nearest first. Reaching them is nearly
+        // monotone along the path (a curve that clears to a far pose mostly clears to a
+        // nearer one): the farthest, then a bisection between the next pose and it, then
+        // the next pose, then (rarely) every one in sight; each try costs its curves'
+        // checks.
+        let in_sight: Vec<usize> = (first + 1..c)
+            .filter(|&j| sight(pose.at, cands[j].0))
+            .collect();
+        let reach = |j: usize| -> Option<(usize, Pose, CarPath)> {
+            cands[j].1.iter().find_map(|&yaw| {
+                let to = Pose::new(cands[j].0, yaw);
+                connections(pose, to, radius, car.reverse)
                     .into_iter()
                     .take(SHOTS)
-                    .find(|c| clear(world, body, margin, c))
-                {
-                    next = Some((j, to, way));
-                    break 'far;
+                    .filter(|w| !looped(w, pose, to))
+                    .find(|w| clear(world, body, margin, w))
+                    .map(|w| (j, to, w))
+            })
+        };
+        let mut next = in_sight.last().and_then(|&j| reach(j));
+        if next.is_none() && in_sight.len() > 1 {
+            let (mut lo, mut hi) = (-1isize, in_sight.len() as isize - 1);
+            while hi - lo > 1 {
+                let mid = (lo + hi) / 2;
+                match reach(in_sight[mid as usize]) {
+                    Some(found) => {
+                        next = Some(found);
+                        lo = mid;
+                    }
+                    None => hi = mid,
                 }
             }
         }
+        if next.is_none() {
+            next = reach(first);
+        }
+        if next.is_none() {
+            next = in_sight.iter().rev().find_map(|&j| reach(j));
+        }
         let Some((j, to, way)) = next else {
             return Err(format!(
-                "no Dubins{} connection from point {i} to a later point keeps clear",
+                "no Dubins{} connection without a loop from ({:.3}, {:.3}) to a later point \
+                 keeps clear",
                 if car.reverse { " or Reeds-Shepp" } else { "" },
+                pose.at.x,
+                pose.at.y
             ));
         };
         out.extend(way);
-        (i, pose) = (j, to);
+        (i, pose) = (Some(j), to);
     }
     Ok(out)
 }
@@ -591,7 +663,7 @@ fn hybrid_astar(
             continue;
         }
         if let Some(a) = &node.arc
-            && !world.arc_clear(body, a, margin)
+            && !world.arc_clear_within(body, a, margin, CHECK_STEPS)
         {
             continue;
         }

@@ -453,9 +453,16 @@ impl World {
     /// body within its disc changes faster than [`Arc::speed_bound`]; a contact is found to
     /// within [`World::tolerance`], as every other exact check.
     pub fn arc_clear(&self, body: Body, arc: &Arc, margin: f64) -> bool {
+        self.arc_clear_within(body, arc, margin, MAX_ADVANCE_STEPS)
+    }
+
+    /// [`World::arc_clear`] settled within `steps` distance evaluations: an arc that grazes
+    /// the margin for so long that they do not settle it counts as not clear (never a miss;
+    /// a planner trying many curves gives up on a graze sooner).
+    pub fn arc_clear_within(&self, body: Body, arc: &Arc, margin: f64, steps: usize) -> bool {
         let f = |t: f64| self.body_distance(body, arc.at(t));
         let lip = arc.speed_bound(body.reach());
-        advance(&f, lip, margin, self.tolerance()).is_none()
+        advance_within(&f, lip, margin, self.tolerance(), steps).is_none()
     }
 
     /// The smallest distance from `body` to any collider or the border along `arc`, and the
@@ -806,8 +813,19 @@ fn linear_first(world: &World, fp: &Footprint, m: &Move, margin: f64) -> Option<
 /// [`MAX_ADVANCE_STEPS`] the current time is called a contact (a graze within a few
 /// tolerances along the whole move): never a miss.
 fn advance(f: &dyn Fn(f64) -> f64, lip: f64, margin: f64, eps: f64) -> Option<f64> {
+    advance_within(f, lip, margin, eps, MAX_ADVANCE_STEPS)
+}
+
+/// [`advance`] with at most `steps` evaluations before it calls the move a contact.
+fn advance_within(
+    f: &dyn Fn(f64) -> f64,
+    lip: f64,
+    margin: f64,
+    eps: f64,
+    steps: usize,
+) -> Option<f64> {
     let mut t = 0.0;
-    for _ in 0..MAX_ADVANCE_STEPS {
+    for _ in 0..steps {
         let d = f(t);
         if d <= margin + eps {
             return Some(t);
