@@ -767,3 +767,66 @@ fn the_shipped_cars_drive_their_plans_within_their_turning_radius() {
         }
     }
 }
+
+/// In a world with nothing in the way, a forwards-only car's plan is the Dubins optimum
+/// between its start and goal poses, for every planner (the smoother's first try is the
+/// direct curve); with reversing, it costs no more than the cheapest Reeds-Shepp word by the
+/// same cost (reversing at twice the length, a cusp a turning radius).
+#[test]
+fn in_an_empty_world_a_car_plan_is_the_dubins_optimum() {
+    use antnav::planner::car::{CarPath, connections};
+    use antnav::world::motion::Pose;
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    for _ in 0..12 {
+        let (s, g) = (
+            v2(rng.random_range(20.0..30.0), rng.random_range(20.0..30.0)),
+            v2(rng.random_range(30.0..40.0), rng.random_range(20.0..40.0)),
+        );
+        let (hs, hg) = (
+            rng.random_range(-180.0..180.0),
+            rng.random_range(-180.0..180.0),
+        );
+        let r = rng.random_range(1.0..4.0);
+        for reverse in [false, true] {
+            let toml = format!(
+                "name = 'open'\nwidth = 60\nheight = 60\ncell = 0.5\nstart = [{:?}, {:?}]\n\
+                 goal = [{:?}, {:?}]\n[robot]\nradius = 0.3\nsafety = 0.1\ndrive = 'ackermann'\n\
+                 axle_distance = 1.0\nmin_turning_radius = {r:?}\nreverse = {reverse}\n\
+                 start_heading_deg = {hs:?}\ngoal_heading_deg = {hg:?}\n",
+                s.x, s.y, g.x, g.y
+            );
+            let world = World::from_toml(&toml, None).unwrap();
+            let from = Pose::new(s, f64::to_radians(hs));
+            let to = Pose::new(g, f64::to_radians(hg));
+            let best: &CarPath = &connections(from, to, r, reverse)[0];
+            for algo in [Algo::Haco, Algo::Astar, Algo::Thetastar] {
+                let config = PlanConfig {
+                    algo,
+                    ..PlanConfig::default()
+                };
+                let plan = Planner::new(&world, config)
+                    .unwrap()
+                    .plan(s, g)
+                    .unwrap_or_else(|e| panic!("{algo:?}: {e}\n{toml}"));
+                // The report's length is the curve's (the polyline through its points is
+                // shorter by the chords, at most 5e-5 of it).
+                let got = plan.report.length.unwrap();
+                let want = best.length();
+                assert!(plan.length() <= got && plan.length() >= got * (1.0 - 5.1e-5));
+                if reverse {
+                    // The cost of the plan's curve (lengths from the JSON's drive report are
+                    // the curve's) is at most the best word's: here they are the same curve.
+                    assert!(
+                        got <= want * (1.0 + 1e-9) || (got - want).abs() < 1e-9,
+                        "{algo:?} {got} > {want}"
+                    );
+                } else {
+                    assert!(
+                        (got - want).abs() <= 1e-9 * want.max(1.0),
+                        "{algo:?}: {got} against the Dubins optimum {want}\n{toml}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -69,12 +69,13 @@ impl CarPath {
         self.pieces.iter().map(|a| a.length.abs()).sum()
     }
 
-    /// What the searches minimise: length, reverse at [`REVERSE_PENALTY`], turns at
-    /// [`TURN_PENALTY`], each cusp [`CUSP_PENALTY`] radii.
+    /// What a connection is chosen by: its length, reverse at [`REVERSE_PENALTY`], each cusp
+    /// [`CUSP_PENALTY`] radii (forwards only, the length itself: the Dubins optimum comes
+    /// first). The search's steps also weigh turning ([`TURN_PENALTY`]).
     pub fn cost(&self, radius: f64) -> f64 {
         let mut c = 0.0;
         for a in &self.pieces {
-            c += piece_cost(a);
+            c += a.length.abs() * if a.reverse() { REVERSE_PENALTY } else { 1.0 };
         }
         c + self.reversals().len() as f64 * CUSP_PENALTY * radius
     }
@@ -168,10 +169,15 @@ pub fn connections(from: Pose, to: Pose, radius: f64, reverse: bool) -> Vec<CarP
     let mut out = Vec::new();
     let scale = radius.max(from.at.distance(to.at)).max(1.0);
     let ok = |p: &CarPath| {
-        p.end().is_some_and(|e| {
-            e.at.distance(to.at) <= 1e-9 * scale && wrap(e.yaw - to.yaw).abs() <= 1e-9
-        })
+        let e = p.end().unwrap_or(from);
+        e.at.distance(to.at) <= 1e-9 * scale && wrap(e.yaw - to.yaw).abs() <= 1e-9
     };
+    // Already there: the empty way.
+    let none = CarPath::default();
+    if ok(&none) {
+        return vec![none];
+    }
+    let full = std::f64::consts::TAU * radius;
     {
         use dubins_paths::PathType;
         use dubins_paths::f64::{DubinsPath, PosRot};
@@ -184,7 +190,7 @@ pub fn connections(from: Pose, to: Pose, radius: f64, reverse: bool) -> Vec<CarP
             let mut pieces = Vec::with_capacity(3);
             let mut pose = from;
             for (i, seg) in ty.to_segment_types().iter().enumerate() {
-                let len = d.segment_length(i);
+                let mut len = d.segment_length(i);
                 if !(len.is_finite()) {
                     pieces.clear();
                     break;
@@ -194,7 +200,12 @@ pub fn connections(from: Pose, to: Pose, radius: f64, reverse: bool) -> Vec<CarP
                     dubins_paths::SegmentType::R => -1.0 / radius,
                     dubins_paths::SegmentType::S => 0.0,
                 };
-                push(&mut pieces, &mut pose, curvature, len);
+                // The crate wraps a turn a rounding below 0 to a full circle (its `mod2pi`):
+                // a full circle is never part of a shortest word. The end is checked below.
+                if curvature != 0.0 && len >= full * (1.0 - 1e-9) {
+                    len -= full;
+                }
+                push(&mut pieces, &mut pose, curvature, len.max(0.0));
             }
             let p = CarPath { pieces };
             if ok(&p) {
@@ -202,7 +213,10 @@ pub fn connections(from: Pose, to: Pose, radius: f64, reverse: bool) -> Vec<CarP
             }
         }
     }
-    if reverse {
+    // The Reeds-Shepp words: all of them with reversing, the forwards-only ones without (they
+    // hold the CSC words, and catch the Dubins crate's misses: it refuses a word whose
+    // squared length is a rounding below 0, as when the goal is one turn away).
+    {
         use reeds_shepp_lib::{Gear, Pose as RsPose, Steering};
         // The crate's words are for a unit radius: the goal in the start's frame, scaled.
         let local = |p: Pose| RsPose {
@@ -226,7 +240,8 @@ pub fn connections(from: Pose, to: Pose, radius: f64, reverse: bool) -> Vec<CarP
                 push(&mut pieces, &mut pose, curvature, signed);
             }
             let p = CarPath { pieces };
-            if finite && ok(&p) {
+            let forwards = p.pieces.iter().all(|a| !a.reverse());
+            if finite && (reverse || forwards) && ok(&p) {
                 out.push(p);
             }
         }
@@ -497,14 +512,16 @@ fn smooth(
         Body::Footprint(fp) => fp.inscribed_radius(),
     };
     let sight = |a: Vec2, b: Vec2| world.segment_clear(a, b, inner);
-    // A curve that turns a full circle more than its ends ask for holds a loop.
+    // A curve that turns three quarters of a circle more than its ends ask for holds a
+    // loop (a Reeds-Shepp word with a cusp turns up to twice its ends' turn, never a loop);
+    // one is taken to the goal only.
     let looped = |w: &CarPath, from: Pose, to: Pose| {
         let turning: f64 = w
             .pieces
             .iter()
             .map(|a| (a.curvature * a.length).abs())
             .sum();
-        turning > wrap(to.yaw - from.yaw).abs() + std::f64::consts::PI
+        turning > 2.0 * wrap(to.yaw - from.yaw).abs() + 1.5 * std::f64::consts::PI
     };
     let mut out = CarPath::default();
     let (mut i, mut pose) = (None::<usize>, from);
@@ -527,7 +544,8 @@ fn smooth(
                 connections(pose, to, radius, car.reverse)
                     .into_iter()
                     .take(SHOTS)
-                    .filter(|w| !looped(w, pose, to))
+                    // The goal's heading is the goal's; a pose on the way has others to try.
+                    .filter(|w| j + 1 == c || !looped(w, pose, to))
                     .find(|w| clear(world, body, margin, w))
                     .map(|w| (j, to, w))
             })
@@ -769,6 +787,8 @@ impl Ord for OrdF64 {
 mod tests {
     use super::*;
 
+    use std::f64::consts::{FRAC_PI_2, PI};
+
     #[test]
     fn every_connection_ends_at_its_goal_and_the_shortest_comes_first() {
         let from = Pose::new(Vec2::new(0.0, 0.0), 0.0);
@@ -805,5 +825,36 @@ mod tests {
         assert!(rs[0].pieces.iter().all(Arc::reverse));
         let dubins = connections(from, behind, 2.0, false);
         assert!(dubins[0].length() > 3.0 + 2.0);
+    }
+
+    /// The Dubins crate's misses (found against OMPL's `DubinsStateSpace`, benches/ompl): a
+    /// goal one turn away, where rounding makes a word's squared length a hair below 0 or a
+    /// turn a full circle; and a goal where the car already is.
+    #[test]
+    fn a_goal_one_turn_away_is_that_turn_and_one_already_reached_is_no_way_at_all() {
+        let from = Pose::new(Vec2::ZERO, 0.0);
+        let quarter = connections(from, Pose::new(Vec2::new(1.0, 1.0), FRAC_PI_2), 1.0, false);
+        assert!(
+            (quarter[0].length() - FRAC_PI_2).abs() < 1e-9,
+            "{:?}",
+            quarter[0]
+        );
+        for k in 1..100 {
+            // Goals on the left circle of radius 2, a turn of k/100 of a half circle away.
+            let a = PI * f64::from(k) / 100.0;
+            let to = Pose::new(Vec2::new(2.0 * a.sin(), 2.0 - 2.0 * a.cos()), a);
+            let w = &connections(from, to, 2.0, false)[0];
+            assert!(
+                (w.length() - 2.0 * a).abs() < 1e-9,
+                "{k}: {} for {}",
+                w.length(),
+                2.0 * a
+            );
+        }
+        for reverse in [false, true] {
+            let here = connections(from, from, 1.5, reverse);
+            assert_eq!(here[0].length(), 0.0);
+            assert!(here[0].pieces.is_empty());
+        }
     }
 }
