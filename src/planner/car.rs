@@ -247,6 +247,14 @@ pub fn connections(from: Pose, to: Pose, radius: f64, reverse: bool) -> Vec<CarP
         }
     }
     out.sort_by(|a, b| a.cost(radius).total_cmp(&b.cost(radius)));
+    // The same curve from both crates (a CSC word is in both) once.
+    let same = |a: &CarPath, b: &CarPath| {
+        a.pieces.len() == b.pieces.len()
+            && a.pieces.iter().zip(&b.pieces).all(|(x, y)| {
+                x.curvature == y.curvature && (x.length - y.length).abs() <= 1e-9 * scale
+            })
+    };
+    out.dedup_by(|b, a| same(a, b));
     out
 }
 
@@ -512,16 +520,15 @@ fn smooth(
         Body::Footprint(fp) => fp.inscribed_radius(),
     };
     let sight = |a: Vec2, b: Vec2| world.segment_clear(a, b, inner);
-    // A curve that turns three quarters of a circle more than its ends ask for holds a
-    // loop (a Reeds-Shepp word with a cusp turns up to twice its ends' turn, never a loop);
-    // one is taken to the goal only.
+    // A curve that turns half a circle more than its ends ask for holds a loop (or a
+    // manoeuvre): one is taken only to a goal whose heading is given.
     let looped = |w: &CarPath, from: Pose, to: Pose| {
         let turning: f64 = w
             .pieces
             .iter()
             .map(|a| (a.curvature * a.length).abs())
             .sum();
-        turning > 2.0 * wrap(to.yaw - from.yaw).abs() + 1.5 * std::f64::consts::PI
+        turning > wrap(to.yaw - from.yaw).abs() + std::f64::consts::PI
     };
     let mut out = CarPath::default();
     let (mut i, mut pose) = (None::<usize>, from);
@@ -541,11 +548,21 @@ fn smooth(
         let reach = |j: usize| -> Option<(usize, Pose, CarPath)> {
             cands[j].1.iter().find_map(|&yaw| {
                 let to = Pose::new(cands[j].0, yaw);
-                connections(pose, to, radius, car.reverse)
-                    .into_iter()
+                let mut ways = connections(pose, to, radius, car.reverse);
+                if j + 1 < c {
+                    // On the way, the curves that turn least first (the search's cost): they
+                    // keep off the corners the polyline hugs. To the goal, the shortest.
+                    let weigh = |w: &CarPath| {
+                        w.pieces.iter().map(piece_cost).sum::<f64>()
+                            + w.reversals().len() as f64 * CUSP_PENALTY * radius
+                    };
+                    ways.sort_by(|a, b| weigh(a).total_cmp(&weigh(b)));
+                }
+                ways.into_iter()
                     .take(SHOTS)
-                    // The goal's heading is the goal's; a pose on the way has others to try.
-                    .filter(|w| j + 1 == c || !looped(w, pose, to))
+                    // A heading the goal asks for may need a loop; a pose on the way (or a
+                    // goal facing along the last segment) has others to try.
+                    .filter(|w| (j + 1 == c && goal_yaw.is_some()) || !looped(w, pose, to))
                     .find(|w| clear(world, body, margin, w))
                     .map(|w| (j, to, w))
             })
