@@ -213,6 +213,10 @@ pub fn connections(from: Pose, to: Pose, radius: f64, reverse: bool) -> Vec<CarP
             }
         }
     }
+    let dubins_best = out
+        .iter()
+        .map(CarPath::length)
+        .fold(f64::INFINITY, f64::min);
     // The Reeds-Shepp words: all of them with reversing, the forwards-only ones without (they
     // hold the CSC words, and catch the Dubins crate's misses: it refuses a word whose
     // squared length is a rounding below 0, as when the goal is one turn away).
@@ -240,8 +244,11 @@ pub fn connections(from: Pose, to: Pose, radius: f64, reverse: bool) -> Vec<CarP
                 push(&mut pieces, &mut pose, curvature, signed);
             }
             let p = CarPath { pieces };
+            // Forwards only, a word is kept only where it beats the Dubins crate's best
+            // (its misses): the same curves twice would crowd the few tried.
             let forwards = p.pieces.iter().all(|a| !a.reverse());
-            if finite && (reverse || forwards) && ok(&p) {
+            let beats = p.length() < dubins_best * (1.0 - 1e-9);
+            if finite && (reverse || (forwards && beats)) && ok(&p) {
                 out.push(p);
             }
         }
