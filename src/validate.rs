@@ -437,6 +437,12 @@ fn check(v: &Validator, points: &[Vec2], checks: &Checks) -> Validation {
             .duplicates
             .retain(|&i| crate::world::motion::wrap(yaws[i] - yaws[i - 1]).abs() <= 1e-12);
     }
+    if v.robot.drive.car().is_some() && checks.min_segment.is_none() {
+        // A car's path is a curve sampled densely (antnav writes a point every 2 degrees of
+        // turning): its short segments are the samples, not a flaw; `--min-segment` still
+        // holds it to a limit.
+        shape.short_segments.clear();
+    }
     shape.report(points, checks, &mut found);
     if n == 1 {
         found

@@ -451,6 +451,12 @@ fn the_tugger_and_the_parking_manoeuvre_are_planned_drivable() {
             },
         );
         assert_eq!(v.verdict, Valid::Valid, "{file}: {:?}", v.problems);
+        // The dense samples of a car's curve are not "short segments".
+        assert!(
+            v.warnings.iter().all(|w| !w.contains("short segment")),
+            "{:?}",
+            v.warnings
+        );
         let dc = v.drive.unwrap();
         assert_eq!(dc.reversals.len(), reversals, "{file}");
         assert!(dc.max_curvature <= 1.0 / car.min_turning_radius() * (1.0 + 1e-6));
