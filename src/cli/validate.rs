@@ -220,50 +220,32 @@ fn run_inner(args: &ValidateArgs) -> Result<i32> {
 /// car's radius from the flag, else the world's car's; a car asked for without either is
 /// refused (there is no radius to check against).
 fn with_drive_flags(args: &ValidateArgs, mut robot: RobotSpec) -> Result<RobotSpec> {
-    use antnav::world::{CarSpec, DriveKind, DriveSpec, OmniSpec};
-    if let Some(r) = args.min_turning_radius
-        && !(r > 0.0 && r.is_finite())
-    {
-        return Err(Error::input(format!(
-            "--min-turning-radius: must be a finite number > 0, got {r}"
-        )));
+    use antnav::world::{DriveKeys, DriveKind};
+    // `--min-turning-radius` alone asks for a car's checks: the radius to hold the path to.
+    let drive = args
+        .drive
+        .or(args.min_turning_radius.map(|_| DriveKind::Ackermann));
+    let car = drive.unwrap_or(robot.drive.kind()) == DriveKind::Ackermann;
+    if car && robot.drive.car().is_none() && args.min_turning_radius.is_none() {
+        return Err(Error::input(
+            "--drive ackermann: give --min-turning-radius (the world's robot is not a car, so \
+             there is no radius to check against)",
+        ));
     }
-    let kind = args.drive.unwrap_or(match args.min_turning_radius {
-        Some(_) => DriveKind::Ackermann,
-        None => robot.drive.kind(),
-    });
-    robot.drive = match kind {
-        DriveKind::Diff => DriveSpec::Diff,
-        DriveKind::Omni => match robot.drive {
-            DriveSpec::Omni(o) => DriveSpec::Omni(o),
-            _ => DriveSpec::Omni(OmniSpec::default()),
-        },
-        DriveKind::Ackermann => {
-            let mut car = match (robot.drive.car(), args.min_turning_radius) {
-                (Some(c), None) => c.clone(),
-                (old, Some(r)) => {
-                    let axle = old.map_or(1.0, |c| c.axle_distance);
-                    CarSpec {
-                        reverse: old.is_some_and(|c| c.reverse),
-                        ..CarSpec::with_radius(axle, r)
-                    }
-                }
-                (None, None) => {
-                    return Err(Error::input(
-                        "--drive ackermann: give --min-turning-radius (the world's robot is \
-                         not a car, so there is no radius to check against)",
-                    ));
-                }
-            };
-            car.reverse |= args.reverse;
-            DriveSpec::Ackermann(car)
-        }
-    };
-    if args.reverse && robot.drive.car().is_none() {
+    if args.reverse && !car {
         return Err(Error::input(
             "--reverse: a car's setting; give --drive ackermann (or --min-turning-radius) too",
         ));
     }
+    // The same keys as a world file's `[robot]` and a config's (one reading of them).
+    let keys = DriveKeys {
+        drive,
+        min_turning_radius: args.min_turning_radius,
+        reverse: args.reverse.then_some(true),
+        ..DriveKeys::default()
+    };
+    keys.apply_to(&mut robot)
+        .map_err(|e| antnav::world::drive_key_error(&e))?;
     Ok(robot)
 }
 

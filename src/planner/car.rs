@@ -327,7 +327,12 @@ pub(crate) fn finish(
     };
     // The arcs keep safety plus what the chords between the samples may stray (twice the
     // sagitta bounds a chord's pose from its arc's at the same heading).
-    let sag = 2.0 * (1.0 - (0.5 * step / radius).cos()) * radius;
+    let turn = Arc {
+        from: Pose::new(start, 0.0),
+        curvature: 1.0 / radius,
+        length: step,
+    };
+    let sag = 2.0 * turn.sagitta(step);
     let margin = robot.safety + sag - world.tolerance();
     let report = &mut result.report;
     let polyline = report.found.then(|| report.path.points.clone());
