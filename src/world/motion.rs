@@ -949,6 +949,58 @@ mod tests {
         assert!((quarter.sagitta(0.1) - 2.0 * (1.0 - (0.025f64).cos())).abs() < 1e-15);
     }
 
+    /// `arc_clear` catches an arc through an obstacle and one that grazes inside the margin,
+    /// for a disc and for a footprint whose corner swings into a wall the centre line misses;
+    /// and passes one that keeps clear. The quarter circle of radius 2 about (5, 5) from
+    /// (5, 3) to (7, 5): its centre line reaches x = 7.
+    #[test]
+    fn an_arc_through_or_grazing_an_obstacle_is_not_clear() {
+        let world = |x0: f64| {
+            World::from_toml(
+                &format!(
+                    "name = 'a'\nwidth = 20\nheight = 20\ncell = 0.5\nstart = [1, 1]\n\
+                     goal = [2, 2]\n[[obstacles]]\nshape = 'rectangle'\ncenter = [{}, 5]\n\
+                     size = [2, 6]\n",
+                    x0 + 1.0
+                ),
+                None,
+            )
+            .unwrap()
+        };
+        let arc = Arc {
+            from: Pose::new(Vec2::new(5.0, 3.0), 0.0),
+            curvature: 0.5,
+            length: std::f64::consts::PI,
+        };
+        let disc = Body::Disc(0.2);
+        // A wall from x = 7.5: the disc's edge reaches 7.2.
+        assert!(world(7.5).arc_clear(disc, &arc, 0.1));
+        assert!(
+            !world(7.5).arc_clear(disc, &arc, 0.35),
+            "grazes inside the margin"
+        );
+        assert!(!world(6.5).arc_clear(disc, &arc, 0.0), "through the wall");
+        let (d, t) = world(7.5).arc_clearance(disc, &arc);
+        assert!(
+            (d - 0.3).abs() < 1e-6 && (t - 1.0).abs() < 1e-3,
+            "{d} at {t}"
+        );
+        // A footprint 1.6 long ahead of the axle: at the end (heading +y) its corners are at
+        // x = 7.4, past the wall at 7.3 that the disc of 0.2 keeps off.
+        let fp = Footprint::polygon(
+            &[
+                Vec2::new(1.6, 0.4),
+                Vec2::new(1.6, -0.4),
+                Vec2::new(-0.2, -0.4),
+                Vec2::new(-0.2, 0.4),
+            ],
+            0.0,
+        )
+        .unwrap();
+        assert!(world(7.3).arc_clear(disc, &arc, 0.0));
+        assert!(!world(7.3).arc_clear(Body::Footprint(&fp), &arc, 0.0));
+    }
+
     #[test]
     fn advancement_finds_the_first_dip_and_never_steps_over_it() {
         // A narrow dip below the margin at t = 0.7, of slope 10.
